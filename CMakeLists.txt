@@ -1,0 +1,54 @@
+cmake_minimum_required(VERSION 3.25)
+project(clutchopt VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Design optimisation of force-aided lever clutch actuators")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CLUTCHOPT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(CLUTCHOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CLUTCHOPT_BUILD_TESTS "Build the Catch2 tests" ON)
+option(CLUTCHOPT_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+
+include(GNUInstallDirs)
+include(cmake/ClutchoptTarget.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Ceres 2.1 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt>=3.11)
+find_package(tomlplusplus 3 REQUIRED)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 2 REQUIRED)
+
+add_subdirectory(model)
+add_subdirectory(studies)
+
+if(CLUTCHOPT_BUILD_TESTS)
+  enable_testing()
+  find_package(Catch2 2.13 REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(CLUTCHOPT_BUILD_BENCHMARKS)
+  find_package(benchmark 1.7 REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+# --- install as a CMake package: find_package(clutchopt) gives clutchopt::model, ... ---
+include(CMakePackageConfigHelpers)
+install(EXPORT clutchoptTargets NAMESPACE clutchopt::
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clutchopt)
+configure_package_config_file(cmake/clutchoptConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/clutchoptConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clutchopt)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/clutchoptConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/clutchoptConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/clutchoptConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/clutchopt)

@@ -1,0 +1,1 @@
+# Google Benchmark executables; not run by ctest.

@@ -1,0 +1,160 @@
+// Clutch diaphragm spring force-travel laws, eqs. (15)-(16) of Liu et al. 2017.
+// The paper writes both with piston travel lp in mm; clutchopt keeps SI inside:
+//   (15)  Fc = Σ_{k=0..10} c_k (lp / 1 mm)^k        piston force [N], c_k in N
+//         (the paper's degree-5 form without intercept: p1..p5 = c5..c1, c0 = 0)
+//   (16)  Fn = a1 [ x − (1 − exp(−a3 x)) / a3 ] · (0.5 tanh(g x) + 0.5),  x = lp − a2
+//         a1 [N/m] asymptotic stiffness, a2 [m] kiss point, a3 [1/m] > 0, g [1/m] gate
+//         gain (the paper's 100 /mm = 1e5 /m): zero value and slope at the kiss point.
+// Fc is the force the piston needs (it loads the lever); Fn is the clamp force (output).
+// MODEL.md decision: the paper gives no coefficients; the defaults below reproduce its
+// stated shapes, 3000 N at a 36 rad motor angle and ~30 % torque saving at 3000 N.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+#include "model/field_info.hpp"
+#include "model/scalar.hpp"
+
+namespace clutchopt {
+
+/// Highest polynomial degree of the piston-force law (15).
+inline constexpr std::size_t kPistonForceMaxDegree = 10;
+/// Travel unit of the polynomial (15): coefficients multiply (lp / 1 mm)^k.
+inline constexpr double kPistonForceTravelUnit = 1e-3;  // [m]
+
+template <class T>
+struct DiaphragmParams {
+  /// c_k, piston-force coefficients [N] of (lp / 1 mm)^k, k = 0..10; each in [-1e7, 1e7].
+  std::array<T, kPistonForceMaxDegree + 1> piston_force_coefficients{
+      T(0.0), T(70.0), T(26.28915354), T(-2.99166989), T(0.19183027), T(-0.00462455),
+      T(0.0), T(0.0), T(0.0), T(0.0), T(0.0)};
+  /// a1, asymptotic normal-force stiffness [N/m], (0, 1e8].
+  T normal_force_stiffness{525.0e3};
+  /// a2, kiss point: piston travel where the plates start to clamp [m], [0, 0.05].
+  T kiss_point{1.6e-3};
+  /// a3, curvature of the approach to a1 [1/m], (0, 1e6].
+  T normal_force_curvature{3.0e3};
+  /// g, gain of the tanh gate at the kiss point [1/m], (0, 1e8]; paper: 100 /mm.
+  T gate_gain{1.0e5};
+  /// Largest piston travel where the laws are valid (data range) [m], (0, 0.1].
+  T valid_travel_max{10e-3};
+};
+
+template <class T, class Visitor>
+void VisitFields(DiaphragmParams<T>& p, Visitor&& visit) {
+  static constexpr const char* kNames[kPistonForceMaxDegree + 1] = {
+      "piston_force_c0", "piston_force_c1", "piston_force_c2", "piston_force_c3",
+      "piston_force_c4", "piston_force_c5", "piston_force_c6", "piston_force_c7",
+      "piston_force_c8", "piston_force_c9", "piston_force_c10"};
+  static constexpr const char* kSymbols[kPistonForceMaxDegree + 1] = {
+      "c0", "c1 (p5)", "c2 (p4)", "c3 (p3)", "c4 (p2)", "c5 (p1)", "c6", "c7", "c8", "c9", "c10"};
+  for (std::size_t k = 0; k <= kPistonForceMaxDegree; ++k) {
+    visit(p.piston_force_coefficients[k],
+          FieldInfo{kNames[k], kSymbols[k], "N", -1e7, 1e7, "piston-force coefficient of (lp/1mm)^k, eq. (15)"});
+  }
+  visit(p.normal_force_stiffness, FieldInfo{"normal_force_stiffness", "a1", "N/m", 1e-6, 1e8, "asymptotic normal-force stiffness, eq. (16)"});
+  visit(p.kiss_point, FieldInfo{"kiss_point", "a2", "m", 0.0, 0.05, "kiss point travel, eq. (16)"});
+  visit(p.normal_force_curvature, FieldInfo{"normal_force_curvature", "a3", "1/m", 1e-6, 1e6, "curvature of the normal-force law, eq. (16)"});
+  visit(p.gate_gain, FieldInfo{"gate_gain", "g", "1/m", 1e-6, 1e8, "tanh gate gain at the kiss point (paper 100/mm)"});
+  visit(p.valid_travel_max, FieldInfo{"valid_travel_max", "lp_max", "m", 1e-6, 0.1, "largest piston travel where the laws hold"});
+}
+
+/// The default diaphragm with a monotone rising ("upward") piston-force characteristic.
+template <class T>
+DiaphragmParams<T> UpwardDiaphragm() {
+  return DiaphragmParams<T>{};
+}
+
+/// The default "downward" diaphragm: Fc falls between about 1.6 and 5.5 mm, rises after.
+template <class T>
+DiaphragmParams<T> DownwardDiaphragm() {
+  DiaphragmParams<T> p;
+  p.piston_force_coefficients = {T(0.0),      T(2304.15), T(-1318.47), T(319.038), T(-35.7441), T(1.53738),
+                                 T(0.0),      T(0.0),     T(0.0),      T(0.0),     T(0.0)};
+  p.valid_travel_max = T(8.5e-3);
+  return p;
+}
+
+/// Named diaphragms: "upward", "downward". Throws std::invalid_argument otherwise.
+template <class T>
+DiaphragmParams<T> NamedDiaphragm(const std::string& name) {
+  if (name == "upward") return UpwardDiaphragm<T>();
+  if (name == "downward") return DownwardDiaphragm<T>();
+  throw std::invalid_argument("unknown diaphragm '" + name + "'; expected one of: upward, downward");
+}
+
+/// (15): Fc [N] at piston travel lp [m] (Horner in lp / 1 mm).
+template <class T>
+T PistonForce(const DiaphragmParams<T>& p, const T& piston_travel) {
+  const T x = piston_travel / kPistonForceTravelUnit;
+  T sum = p.piston_force_coefficients[kPistonForceMaxDegree];
+  for (std::size_t k = kPistonForceMaxDegree; k-- > 0;) sum = sum * x + p.piston_force_coefficients[k];
+  return sum;
+}
+
+/// dFc/dlp [N/m], the diaphragm's piston stiffness (negative on a "downward" branch).
+template <class T>
+T PistonForceSlope(const DiaphragmParams<T>& p, const T& piston_travel) {
+  const T x = piston_travel / kPistonForceTravelUnit;
+  T sum = T(double(kPistonForceMaxDegree)) * p.piston_force_coefficients[kPistonForceMaxDegree];
+  for (std::size_t k = kPistonForceMaxDegree - 1; k >= 1; --k) sum = sum * x + T(double(k)) * p.piston_force_coefficients[k];
+  return sum / kPistonForceTravelUnit;
+}
+
+/// (16): Fn [N] at piston travel lp [m].
+template <class T>
+T NormalForce(const DiaphragmParams<T>& p, const T& piston_travel) {
+  using std::exp;
+  using std::tanh;
+  const T x = piston_travel - p.kiss_point;
+  const T a3 = p.normal_force_curvature;
+  const T shape = x - (T(1.0) - exp(-a3 * x)) / a3;
+  const T gate = T(0.5) * tanh(p.gate_gain * x) + T(0.5);
+  return p.normal_force_stiffness * shape * gate;
+}
+
+/// Inverse of (16): the piston travel lp [m] at which Fn equals target [N]; the kiss
+/// point for a target ≤ 0. Fn rises monotonically past the kiss point, so bisection on
+/// the double values brackets the root; one Newton step in T then carries exact
+/// derivatives through (implicit function theorem: the residual is zero at the root).
+template <class T>
+T PistonTravelForNormalForce(const DiaphragmParams<T>& p, const T& target) {
+  if (!(ValueOf(target) > 0.0)) return p.kiss_point;
+  DiaphragmParams<double> pd;
+  pd.normal_force_stiffness = ValueOf(p.normal_force_stiffness);
+  pd.kiss_point = ValueOf(p.kiss_point);
+  pd.normal_force_curvature = ValueOf(p.normal_force_curvature);
+  pd.gate_gain = ValueOf(p.gate_gain);
+  const double goal = ValueOf(target);
+  double low = pd.kiss_point;
+  double step = 1e-3;
+  double high = low + step;
+  while (NormalForce(pd, high) < goal) {
+    low = high;
+    step *= 2.0;
+    high = low + step;
+    if (step > 10.0) throw std::domain_error("PistonTravelForNormalForce: target force not reachable");
+  }
+  for (int iteration = 0; iteration < 200 && high - low > 1e-15 * (1.0 + high); ++iteration) {
+    const double middle = 0.5 * (low + high);
+    (NormalForce(pd, middle) < goal ? low : high) = middle;
+  }
+  const T travel(0.5 * (low + high));
+  // dFn/dlp by the analytic derivative of (16) for the Newton step.
+  using std::exp;
+  using std::tanh;
+  const T x = travel - p.kiss_point;
+  const T a3 = p.normal_force_curvature;
+  const T shape = x - (T(1.0) - exp(-a3 * x)) / a3;
+  const T th = tanh(p.gate_gain * x);
+  const T gate = T(0.5) * th + T(0.5);
+  const T slope = p.normal_force_stiffness *
+                  ((T(1.0) - exp(-a3 * x)) * gate + shape * T(0.5) * p.gate_gain * (T(1.0) - th * th));
+  return travel - (NormalForce(p, travel) - target) / slope;
+}
+
+}  // namespace clutchopt

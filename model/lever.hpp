@@ -1,0 +1,108 @@
+// Lever geometry and kinematics, eqs. (9)-(10), (14), (17) of Liu et al. 2017 (Fig. 6).
+// Pivot O; slider contact A (|OA| = l); piston C (|OC| = l1); spring attachment B
+// (|OB| = l0); fixed spring pivot D (|OD| = l2). θ lever angle, 0 = clutch fully open.
+//   (14)  tan θ = k θm / l,    k = rm tan αb         (slider travel k θm along a line at l)
+//   (17)  lp = l1 tan θ                               piston travel [m]
+// so lp = (l1 k / l) θm is exactly linear in θm (0.2124 mm/rad with Table 3).
+//   (9)   Fq = Fm / cos θ                             slider-lever contact force [N]
+//   (10)  I θ'' = Fq l / cos θ + Fs l2 sin α − Fc l1 − c θ'
+// Virtual work: the slider force Fm moves through k dθm = l dθ / cos²θ, so its moment
+// is Fm l / cos²θ = Fq l / cos θ, as (9)-(10) state. The piston moves dlp = l1 dθ / cos²θ,
+// so the virtual-work moment of Fc is Fc l1 / cos²θ, not the printed Fc l1 (1.6 % apart
+// at 7.6 mm). PistonArmModel selects the arm; the paper's l1 is the default.
+#pragma once
+
+#include <cmath>
+
+#include "model/field_info.hpp"
+
+namespace clutchopt {
+
+template <class T>
+struct LeverParams {
+  /// l = |OA|, slider-contact arm [m], (0, 1].
+  T slider_arm{0.18};
+  /// l1 = |OC|, piston arm [m], (0, 1].
+  T piston_arm{0.060};
+  /// l2 = |OD|, distance from the lever pivot to the fixed spring pivot [m], (0, 1].
+  T spring_pivot_distance{0.070};
+  /// l0 = |OB|, spring attachment arm on the lever [m], (0, 1); must be < l2.
+  T spring_attachment_arm{0.030};
+  /// I, lever inertia about O [kg·m²], (0, 1].
+  T inertia{0.002};
+  /// c, lever rotary damping [N·m·s/rad], [0, 100].
+  T damping{0.1};
+};
+
+template <class T, class Visitor>
+void VisitFields(LeverParams<T>& p, Visitor&& visit) {
+  visit(p.slider_arm, FieldInfo{"slider_arm", "l", "m", 1e-4, 1.0, "|OA|, slider contact arm"});
+  visit(p.piston_arm, FieldInfo{"piston_arm", "l1", "m", 1e-4, 1.0, "|OC|, piston arm"});
+  visit(p.spring_pivot_distance, FieldInfo{"spring_pivot_distance", "l2", "m", 1e-4, 1.0, "|OD|, lever pivot to spring pivot"});
+  visit(p.spring_attachment_arm, FieldInfo{"spring_attachment_arm", "l0", "m", 1e-4, 1.0, "|OB|, spring attachment arm (< l2)"});
+  visit(p.inertia, FieldInfo{"inertia", "I", "kg*m^2", 1e-9, 1.0, "lever inertia about the pivot O"});
+  visit(p.damping, FieldInfo{"damping", "c", "N*m*s/rad", 0.0, 100.0, "lever rotary damping"});
+}
+
+/// Which moment arm the piston force Fc has about O (see the header comment).
+enum class PistonArmModel {
+  as_printed,    ///< Fc l1, eq. (10) as printed (default)
+  virtual_work,  ///< Fc l1 / cos²θ, consistent with lp = l1 tan θ
+};
+
+/// (14): θ [rad] from the motor angle θm [rad]; k = screw travel per radian [m/rad].
+template <class T>
+T LeverAngleFromMotorAngle(const LeverParams<T>& p, const T& travel_per_radian, const T& motor_angle) {
+  using std::atan;
+  return atan(travel_per_radian * motor_angle / p.slider_arm);
+}
+
+/// Inverse of (14): θm [rad] from θ [rad].
+template <class T>
+T MotorAngleFromLeverAngle(const LeverParams<T>& p, const T& travel_per_radian, const T& lever_angle) {
+  using std::tan;
+  return p.slider_arm * tan(lever_angle) / travel_per_radian;
+}
+
+/// (17): piston travel lp [m] from θ [rad].
+template <class T>
+T PistonTravelFromLeverAngle(const LeverParams<T>& p, const T& lever_angle) {
+  using std::tan;
+  return p.piston_arm * tan(lever_angle);
+}
+
+/// Inverse of (17): θ [rad] from lp [m].
+template <class T>
+T LeverAngleFromPistonTravel(const LeverParams<T>& p, const T& piston_travel) {
+  using std::atan;
+  return atan(piston_travel / p.piston_arm);
+}
+
+/// J = dθ/dθm = (k / l) cos²θ [1], the transmission ratio of (14).
+template <class T>
+T LeverAnglePerMotorAngle(const LeverParams<T>& p, const T& travel_per_radian, const T& lever_angle) {
+  using std::cos;
+  const T c = cos(lever_angle);
+  return travel_per_radian / p.slider_arm * c * c;
+}
+
+/// Moment arm of the piston force about O [m] for the chosen PistonArmModel.
+template <class T>
+T PistonMomentArm(const LeverParams<T>& p, PistonArmModel model, const T& lever_angle) {
+  using std::cos;
+  if (model == PistonArmModel::virtual_work) {
+    const T c = cos(lever_angle);
+    return p.piston_arm / (c * c);
+  }
+  return p.piston_arm;
+}
+
+/// Moment of the slider force Fm [N] about O [N·m]: Fm l / cos²θ, from (9)-(10).
+template <class T>
+T SliderMoment(const LeverParams<T>& p, const T& slider_force, const T& lever_angle) {
+  using std::cos;
+  const T c = cos(lever_angle);
+  return slider_force * p.slider_arm / (c * c);
+}
+
+}  // namespace clutchopt

@@ -1,0 +1,20 @@
+// Scalar-generic helpers shared by the model: the model is templated on its scalar type T
+// (double, or ceres::Jet<double, N> for automatic differentiation) and must not depend on
+// Ceres itself, so these helpers recognise a Jet by its value member `a`.
+#pragma once
+
+#include <type_traits>
+
+namespace clutchopt {
+
+/// The double value of a scalar: the number itself, or a Jet's value part (recursively).
+template <class T>
+double ValueOf(const T& x) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    return static_cast<double>(x);
+  } else {
+    return ValueOf(x.a);
+  }
+}
+
+}  // namespace clutchopt

@@ -1,0 +1,31 @@
+# clutchopt::studies — study files, parameter files, output writing — and the `clutchopt` CLI.
+# The only module that touches the file system and the command line.
+add_library(clutchopt_studies STATIC
+  output_directory.cpp
+  parameter_file.cpp
+  study_runner.cpp
+  surface.cpp
+  surface_output.cpp
+  surface_section.cpp)
+add_library(clutchopt::studies ALIAS clutchopt_studies)
+set_target_properties(clutchopt_studies PROPERTIES EXPORT_NAME studies)
+target_include_directories(clutchopt_studies PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
+target_link_libraries(clutchopt_studies PUBLIC clutchopt::model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+clutchopt_set_options(clutchopt_studies)
+
+add_executable(clutchopt
+  main.cpp
+  command_params.cpp
+  command_quasi_static.cpp
+  command_run.cpp
+  command_surface.cpp)
+target_link_libraries(clutchopt PRIVATE clutchopt::studies CLI11::CLI11)
+clutchopt_set_options(clutchopt)
+
+install(TARGETS clutchopt_studies EXPORT clutchoptTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS clutchopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/studies
+        FILES_MATCHING PATTERN "*.hpp")

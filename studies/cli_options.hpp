@@ -1,0 +1,32 @@
+// Options shared by the subcommands: --params FILE and repeated --set name=value.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "studies/parameter_file.hpp"
+
+namespace clutchopt {
+
+struct ParameterOptions {
+  std::string params_file;
+  std::vector<std::string> assignments;
+
+  void AddTo(CLI::App& command) {
+    command.add_option("--params", params_file,
+                       "TOML parameter file (keys: `clutchopt params`; lengths also as NAME_mm in mm)");
+    command.add_option("--set", assignments, "override one parameter, e.g. --set spring.stiffness=7e4 "
+                       "(also parameter_set=, diaphragm=, piston_arm_model=)")
+        ->take_all();
+  }
+  /// Parameter file first, then --set in order; validated.
+  ResolvedParameters Resolve(ParameterBuilder builder = {}) const {
+    if (!params_file.empty()) builder.AddFile(params_file);
+    for (const auto& assignment : assignments) builder.AddAssignment(assignment);
+    return builder.Resolve();
+  }
+};
+
+}  // namespace clutchopt

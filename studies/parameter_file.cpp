@@ -1,0 +1,187 @@
+#include "studies/parameter_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "studies/input_error.hpp"
+#include "studies/text.hpp"
+
+namespace clutchopt {
+namespace {
+
+bool IsChoiceKey(const std::string& key) {
+  return key == "parameter_set" || key == "diaphragm" || key == "piston_arm_model";
+}
+
+// Flattens nested tables into dotted keys with the line each value stands on.
+void Flatten(const toml::table& table, const std::string& prefix, const std::string& file,
+             std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [key, node] : table) {
+    const std::string name = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    if (const auto* sub = node.as_table()) {
+      Flatten(*sub, name, file, out);
+    } else {
+      out.emplace_back(name, &node);
+    }
+  }
+}
+
+std::size_t EditDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
+
+std::string UnknownParameterMessage(const std::string& name) {
+  std::string best;
+  std::size_t best_distance = 1000;
+  for (const auto& candidate : ParameterNames()) {
+    for (const std::string& spelled : {candidate, candidate + "_mm"}) {
+      const std::size_t d = EditDistance(name, spelled);
+      if (d < best_distance) best_distance = d, best = spelled;
+    }
+  }
+  std::string message = "unknown parameter '" + name + "'";
+  if (best_distance <= 4) message += "; did you mean '" + best + "'?";
+  message += " (`clutchopt params` lists them all)";
+  return message;
+}
+
+double* FindField(ActuatorParams<double>& params, const std::string& name, FieldInfo* info) {
+  double* found = nullptr;
+  VisitFields(params, [&](const char* group, double& x, const FieldInfo& field) {
+    if (!found && name == std::string(group) + "." + field.name) {
+      found = &x;
+      if (info) *info = field;
+    }
+  });
+  return found;
+}
+
+toml::table ParseTomlFile(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& error) {
+    const auto& begin = error.source().begin;
+    std::ostringstream message;
+    message << Location(path, static_cast<long>(begin.line)) << "TOML syntax error: " << error.description();
+    if (std::string(error.description()).find("File could not be opened") != std::string::npos)
+      throw InputError(path + ": cannot open the file");
+    throw InputError(message.str());
+  }
+}
+
+void ParameterBuilder::AddTable(const toml::table& table, const std::string& file) {
+  std::vector<std::pair<std::string, const toml::node*>> flat;
+  Flatten(table, "", file, flat);
+  for (const auto& [key, node] : flat) {
+    const std::string where = Location(file, static_cast<long>(node->source().begin.line));
+    Entry entry{key, "", std::nullopt, where.substr(0, where.size() - 2)};
+    if (IsChoiceKey(key)) {
+      const auto* text = node->as_string();
+      if (!text) throw InputError(where + key + ": expected a string");
+      entry.text = text->get();
+    } else if (const auto* integer = node->as_integer()) {
+      entry.number = static_cast<double>(integer->get());
+    } else if (const auto* floating = node->as_floating_point()) {
+      entry.number = floating->get();
+      if (!std::isfinite(*entry.number))
+        throw InputError(where + key + ": value is not finite (nan or inf); expected a finite number");
+    } else {
+      throw InputError(where + key + ": expected a number, got a " +
+                       std::string(node->is_string() ? "string" : node->is_boolean() ? "boolean" : node->is_array() ? "array" : "non-number"));
+    }
+    entries_.push_back(std::move(entry));
+  }
+}
+
+void ParameterBuilder::AddFile(const std::string& path) { AddTable(ParseTomlFile(path), path); }
+
+void ParameterBuilder::AddAssignment(const std::string& assignment) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0)
+    throw InputError("--set " + assignment + ": expected name=value, e.g. --set spring.stiffness=7e4");
+  const std::string key = Trim(assignment.substr(0, equals));
+  const std::string value = Trim(assignment.substr(equals + 1));
+  Entry entry{key, "", std::nullopt, "--set"};
+  if (IsChoiceKey(key)) {
+    entry.text = value;
+  } else {
+    const auto number = ParseFiniteNumber(value);
+    if (!number) throw InputError("--set " + key + ": '" + value + "' is not a finite number");
+    entry.number = *number;
+  }
+  entries_.push_back(std::move(entry));
+}
+
+ResolvedParameters ParameterBuilder::Resolve() const {
+  ResolvedParameters resolved;
+  std::string arm_model = "as-printed";
+  for (const auto& entry : entries_) {
+    if (entry.key == "parameter_set") resolved.parameter_set = entry.text;
+    if (entry.key == "diaphragm") resolved.diaphragm = entry.text;
+    if (entry.key == "piston_arm_model") arm_model = entry.text;
+  }
+  auto where_of = [&](const std::string& key) {
+    std::string where = "(default)";
+    for (const auto& entry : entries_)
+      if (entry.key == key) where = entry.where;
+    return where;
+  };
+  try {
+    resolved.params = NamedParameterSet<double>(resolved.parameter_set);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(where_of("parameter_set") + ": parameter_set: " + error.what());
+  }
+  try {
+    resolved.params.diaphragm = NamedDiaphragm<double>(resolved.diaphragm);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(where_of("diaphragm") + ": diaphragm: " + error.what());
+  }
+  try {
+    resolved.params.piston_arm_model = ParsePistonArmModel(arm_model);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(where_of("piston_arm_model") + ": piston_arm_model: " + error.what());
+  }
+  for (const auto& entry : entries_) {
+    if (IsChoiceKey(entry.key)) continue;
+    std::string field = entry.key;
+    double scale = 1.0;
+    FieldInfo info{};
+    double* target = FindField(resolved.params, field, &info);
+    if (!target && field.size() > 3 && field.ends_with("_mm")) {
+      field = field.substr(0, field.size() - 3);
+      target = FindField(resolved.params, field, &info);
+      if (target && std::string(info.unit) != "m")
+        throw InputError(entry.where + ": " + entry.key + ": only lengths (unit m) take a _mm key; " + field +
+                         " is in " + info.unit);
+      scale = 1e-3;
+    }
+    if (!target) throw InputError(entry.where + ": " + UnknownParameterMessage(entry.key));
+    *target = *entry.number * scale;
+    resolved.origin[field] = entry.where;
+  }
+  try {
+    Validate(resolved.params);
+  } catch (const ValidationError& error) {
+    const auto origin = resolved.origin.find(error.field());
+    const std::string where = origin == resolved.origin.end() ? "(default value)" : origin->second;
+    throw InputError(where + ": " + error.what());
+  }
+  return resolved;
+}
+
+}  // namespace clutchopt

@@ -1,0 +1,117 @@
+#include "studies/study_runner.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include "studies/parameter_json.hpp"
+#include "studies/surface_output.hpp"
+#include "studies/surface_section.hpp"
+#include "studies/version.hpp"
+
+namespace clutchopt {
+namespace {
+
+Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& params,
+                                 const OutputDirectory& out, const std::string& folder) {
+  const SurfaceSpec spec = ReadSurfaceSpec(section);
+  SurfaceResult surface;
+  try {
+    surface = ComputeSurface(params.params, spec);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(section.Where(nullptr) + section.path + ": " + error.what());
+  }
+  return WriteSurface(surface, params, out, folder + "/");
+}
+
+// Every section kind a study file may contain, by its array-of-tables key.
+const std::map<std::string, StudySectionRunner>& SectionRunners() {
+  static const std::map<std::string, StudySectionRunner> runners = {
+      {"surface", RunSurfaceSection},
+  };
+  return runners;
+}
+
+}  // namespace
+
+std::string RunStudy(const StudyOptions& options) {
+  const toml::table root = ParseTomlFile(options.study_file);
+  const TomlContext top{root, options.study_file, ""};
+  std::vector<const char*> allowed = {"name", "description", "parameters_file", "parameters"};
+  for (const auto& [key, runner] : SectionRunners()) allowed.push_back(key.c_str());
+  for (const auto& [key, node] : root) {
+    bool known = false;
+    for (const char* name : allowed) known = known || key.str() == name;
+    if (!known) {
+      std::string list;
+      for (const char* name : allowed) list += (list.empty() ? "" : ", ") + std::string(name);
+      throw InputError(top.Where(&node) + std::string(key.str()) + ": unknown key; expected one of: " + list);
+    }
+  }
+  const std::string name = top.RequireString("name");
+
+  ParameterBuilder builder;
+  const std::filesystem::path study_folder = std::filesystem::path(options.study_file).parent_path();
+  if (const auto file = top.String("parameters_file")) builder.AddFile((study_folder / *file).string());
+  if (const toml::table* table = top.Table("parameters")) builder.AddTable(*table, options.study_file);
+  for (const auto& assignment : options.assignments) builder.AddAssignment(assignment);
+  const ResolvedParameters params = builder.Resolve();
+
+  // Collect the sections first so that every one is checked before anything runs.
+  struct Section {
+    std::string kind;
+    TomlContext context;
+    std::string folder;
+  };
+  std::vector<Section> sections;
+  std::map<std::string, int> folders;
+  for (const auto& [kind, runner] : SectionRunners()) {
+    const toml::node* node = root.get(kind);
+    if (!node) continue;
+    const toml::array* array = node->as_array();
+    if (!array) throw InputError(top.Where(node) + kind + ": expected [[" + kind + "]] tables");
+    int index = 0;
+    for (const auto& element : *array) {
+      ++index;
+      const toml::table* table = element.as_table();
+      const std::string path = kind + "[" + std::to_string(index) + "]";
+      if (!table) throw InputError(top.Where(&element) + path + ": expected a table");
+      const TomlContext context{*table, options.study_file, path};
+      const std::string folder = context.RequireString("name");
+      if (folder.empty() || folder.find('/') != std::string::npos || folder.starts_with("."))
+        throw InputError(context.Where(table->get("name")) + path + ".name: '" + folder + "' is not a plain folder name");
+      if (folders[folder]++)
+        throw InputError(context.Where(table->get("name")) + path + ".name: '" + folder + "' is used twice");
+      sections.push_back({kind, context, folder});
+    }
+  }
+  if (sections.empty()) throw InputError(options.study_file + ": the study has no sections to run");
+
+  OutputDirectory out(options.out.empty() ? "results/" + name : options.out);
+  Json summary = {{"kind", "study"},
+                            {"name", name},
+                            {"description", top.String("description").value_or("")},
+                            {"study_file", options.study_file},
+                            {"clutchopt_version", kVersion},
+                            {"parameters", ParametersToJson(params)},
+                            {"sections", Json::array()}};
+  int done = 0;
+  for (const auto& section : sections) {
+    const auto start = std::chrono::steady_clock::now();
+    std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
+    std::fflush(stderr);
+    Json result = SectionRunners().at(section.kind)(section.context, params, out, section.folder);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    std::fprintf(stderr, " done (%.2f s)\n", seconds);
+    result.erase("parameters");  // stated once at the top
+    result["folder"] = section.folder;
+    result["wall_time_s"] = seconds;
+    summary["sections"].push_back(result);
+  }
+  out.Write("summary.json", summary.dump(2) + "\n");
+  out.Commit();
+  return out.target().string();
+}
+
+}  // namespace clutchopt

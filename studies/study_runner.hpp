@@ -1,0 +1,37 @@
+// Runs a study file: shared parameters, then each section ([[surface]], ...) in order,
+// each into its own sub-folder of one atomically committed output folder.
+//   name = "fig13"                 # default output folder results/<name>
+//   description = "..."
+//   parameters_file = "x.toml"     # optional, relative to the study file
+//   [parameters]                   # optional overrides, same keys as a parameter file
+//   [[surface]] ...                # see surface_section.hpp
+// A section kind is one entry of the table in study_runner.cpp.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "studies/json.hpp"
+
+#include "studies/output_directory.hpp"
+#include "studies/parameter_file.hpp"
+#include "studies/toml_fields.hpp"
+
+namespace clutchopt {
+
+/// Runs one section: reads `section`, computes, writes into out under `folder` + "/",
+/// and returns its summary.
+using StudySectionRunner = std::function<Json(const TomlContext& section, const ResolvedParameters& params,
+                                                        const OutputDirectory& out, const std::string& folder)>;
+
+struct StudyOptions {
+  std::string study_file;
+  std::string out;                       ///< empty: results/<name>
+  std::vector<std::string> assignments;  ///< --set, applied after the study's parameters
+};
+
+/// Runs the study; returns the output folder written.
+std::string RunStudy(const StudyOptions& options);
+
+}  // namespace clutchopt

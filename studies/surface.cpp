@@ -1,0 +1,118 @@
+#include "studies/surface.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "model/quasi_static.hpp"
+#include "studies/parameter_file.hpp"
+#include "studies/text.hpp"
+
+namespace clutchopt {
+namespace {
+
+bool IsOperating(const std::string& name) {
+  return name == "motor_angle_rad" || name == "lever_angle_rad" || name == "piston_travel_m" ||
+         name == "normal_force_N";
+}
+bool IsRatio(const std::string& name) { return name == "lever.l1_over_l2" || name == "lever.l0_over_l2"; }
+
+// Sets a parameter or ratio axis value on params.
+void ApplyAxis(ActuatorParams<double>& params, const std::string& name, double value) {
+  if (name == "lever.l1_over_l2") {
+    params.lever.piston_arm = value * params.lever.spring_pivot_distance;
+  } else if (name == "lever.l0_over_l2") {
+    params.lever.spring_attachment_arm = value * params.lever.spring_pivot_distance;
+  } else if (double* field = FindField(params, name)) {
+    *field = value;
+  }
+}
+
+double OutputValue(QuasiStaticPoint<double>& q, const std::string& output) {
+  double result = std::nan("");
+  VisitOutputs(q, [&](const char* name, double& value) {
+    if (output == name) result = value;
+  });
+  return result;
+}
+
+}  // namespace
+
+std::vector<double> SurfaceAxis::Values() const {
+  std::vector<double> values(static_cast<std::size_t>(points));
+  for (int k = 0; k < points; ++k) {
+    const double t = static_cast<double>(k) / (points - 1);
+    values[static_cast<std::size_t>(k)] =
+        log ? std::exp(std::log(from) + t * (std::log(to) - std::log(from))) : from + t * (to - from);
+  }
+  values.back() = to;
+  return values;
+}
+
+bool IsSurfaceVariable(const std::string& name) {
+  ActuatorParams<double> p;
+  return IsOperating(name) || IsRatio(name) || FindField(p, name) != nullptr;
+}
+
+void CheckSurfaceSpec(const SurfaceSpec& spec) {
+  const auto outputs = QuasiStaticOutputNames();
+  if (std::find(outputs.begin(), outputs.end(), spec.output) == outputs.end()) {
+    std::string list;
+    for (const auto& n : outputs) list += (list.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("output: unknown quasi-static output '" + spec.output + "'; expected one of: " + list);
+  }
+  for (const auto* axis : {&spec.x, &spec.y}) {
+    const std::string which = axis == &spec.x ? "x" : "y";
+    if (!IsSurfaceVariable(axis->variable))
+      throw std::invalid_argument(which + ".variable: unknown variable '" + axis->variable +
+                                  "'; expected an operating variable (motor_angle_rad, lever_angle_rad, "
+                                  "piston_travel_m, normal_force_N), lever.l1_over_l2, lever.l0_over_l2 or a "
+                                  "parameter name (clutchopt params)");
+    if (axis->points < 2 || axis->points > 100000)
+      throw std::invalid_argument(which + ".points: " + std::to_string(axis->points) + " is out of range; allowed [2, 100000]");
+    if (!(axis->to > axis->from))
+      throw std::invalid_argument(which + ": 'to' (" + FormatNumber(axis->to) + ") must be greater than 'from' (" +
+                                  FormatNumber(axis->from) + ")");
+    if (axis->log && !(axis->from > 0.0))
+      throw std::invalid_argument(which + ".from: a log axis needs from > 0, got " + FormatNumber(axis->from));
+  }
+  if (spec.x.variable == spec.y.variable) throw std::invalid_argument("y.variable: x and y are the same variable");
+  if (IsOperating(spec.x.variable) && IsOperating(spec.y.variable))
+    throw std::invalid_argument("y.variable: at most one axis may be an operating variable");
+  if (!IsOperating(spec.at_variable))
+    throw std::invalid_argument("at: '" + spec.at_variable +
+                                "' is not an operating variable (motor_angle_rad, lever_angle_rad, piston_travel_m, normal_force_N)");
+}
+
+SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec) {
+  CheckSurfaceSpec(spec);
+  SurfaceResult result{spec, spec.x.Values(), spec.y.Values(), {}};
+  result.values.resize(result.x.size() * result.y.size());
+  std::string operating = spec.at_variable;
+  double operating_value = spec.at_value;
+  for (std::size_t i = 0; i < result.x.size(); ++i) {
+    for (std::size_t j = 0; j < result.y.size(); ++j) {
+      ActuatorParams<double> p = params;
+      for (const auto& [axis, value] : {std::pair{&spec.x, result.x[i]}, std::pair{&spec.y, result.y[j]}}) {
+        if (IsOperating(axis->variable)) {
+          operating = axis->variable;
+          operating_value = value;
+        } else {
+          ApplyAxis(p, axis->variable, value);
+        }
+      }
+      try {
+        Validate(p);
+      } catch (const std::invalid_argument& error) {
+        throw std::invalid_argument("grid point " + spec.x.variable + " = " + FormatNumber(result.x[i]) + ", " +
+                                    spec.y.variable + " = " + FormatNumber(result.y[j]) +
+                                    " gives invalid parameters: " + error.what());
+      }
+      auto q = EvaluateQuasiStaticAt(p, ParseOperatingVariable(operating), operating_value);
+      result.values[i * result.y.size() + j] = OutputValue(q, spec.output);
+    }
+  }
+  return result;
+}
+
+}  // namespace clutchopt

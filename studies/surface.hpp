@@ -1,0 +1,52 @@
+// Two-variable trade-off surfaces of any quasi-static output (Liu et al. 2017, Fig. 13).
+// An axis is an operating variable (lever_angle_rad, motor_angle_rad, piston_travel_m,
+// normal_force_N), any parameter by full name ("spring.preload"), or a lever ratio with
+// l2 held fixed: "lever.l1_over_l2" (sets l1) or "lever.l0_over_l2" (sets l0).
+// Computation only: no files here (see surface_output.hpp).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "model/actuator_params.hpp"
+
+namespace clutchopt {
+
+struct SurfaceAxis {
+  std::string variable;  ///< name as above
+  double from = 0.0;     ///< first value [SI unit of the variable]
+  double to = 1.0;       ///< last value [SI unit of the variable]
+  int points = 41;       ///< number of grid values, ≥ 2
+  bool log = false;      ///< logarithmic spacing (from, to > 0)
+  std::vector<double> Values() const;
+};
+
+struct SurfaceSpec {
+  std::string name;                            ///< folder name of the result
+  std::string title;                           ///< plot title
+  std::string output = "aiding_force_N";       ///< a QuasiStaticOutputNames() entry
+  SurfaceAxis x;
+  SurfaceAxis y;
+  std::string at_variable = "motor_angle_rad"; ///< operating point when no axis is one
+  double at_value = 36.0;                      ///< [SI unit of at_variable]
+};
+
+struct SurfaceResult {
+  SurfaceSpec spec;
+  std::vector<double> x;       ///< x grid
+  std::vector<double> y;       ///< y grid
+  std::vector<double> values;  ///< output at (x[i], y[j]) stored at i * y.size() + j
+  double At(std::size_t i, std::size_t j) const { return values[i * y.size() + j]; }
+};
+
+/// True for names accepted as a surface axis.
+bool IsSurfaceVariable(const std::string& name);
+
+/// Checks names and ranges; throws std::invalid_argument with the offending field.
+void CheckSurfaceSpec(const SurfaceSpec& spec);
+
+/// Evaluates the surface. Throws std::invalid_argument when a grid point gives invalid
+/// parameters (e.g. l0 ≥ l2), naming the axis value.
+SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec);
+
+}  // namespace clutchopt

@@ -1,0 +1,73 @@
+#include "studies/surface_section.hpp"
+
+#include <sstream>
+#include <vector>
+
+#include "studies/text.hpp"
+
+namespace clutchopt {
+namespace {
+
+SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
+  const toml::table* table = parent.Table(key);
+  if (!table) throw InputError(parent.Where(nullptr) + parent.Field(key) + ": missing; expected a table "
+                               "{ variable = \"...\", from = ..., to = ..., points = ... }");
+  const TomlContext axis{*table, parent.file, parent.Field(key)};
+  axis.CheckKeys({"variable", "from", "to", "points", "log"});
+  SurfaceAxis result;
+  result.variable = axis.RequireString("variable");
+  result.from = axis.RequireNumber("from");
+  result.to = axis.RequireNumber("to");
+  result.points = static_cast<int>(axis.Integer("points").value_or(41));
+  result.log = axis.Boolean("log").value_or(false);
+  return result;
+}
+
+}  // namespace
+
+SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
+  context.CheckKeys({"name", "title", "output", "x", "y", "at"});
+  SurfaceSpec spec;
+  spec.name = context.RequireString("name");
+  spec.title = context.String("title").value_or("");
+  spec.output = context.String("output").value_or(spec.output);
+  spec.x = ReadAxis(context, "x");
+  spec.y = ReadAxis(context, "y");
+  if (const toml::table* at = context.Table("at")) {
+    if (at->size() != 1)
+      throw InputError(context.Where(at) + context.Field("at") + ": expected exactly one operating variable, e.g. { motor_angle_rad = 36 }");
+    const TomlContext at_context{*at, context.file, context.Field("at")};
+    spec.at_variable = std::string(at->begin()->first.str());
+    spec.at_value = at_context.RequireNumber(spec.at_variable);
+  }
+  try {
+    CheckSurfaceSpec(spec);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(context.Where(nullptr) + context.path + "." + error.what());
+  }
+  return spec;
+}
+
+SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text) {
+  const auto equals = text.find('=');
+  const std::string usage = option + " " + text + ": expected NAME=FROM:TO:POINTS[:log], e.g. lever_angle_rad=0:0.5:51";
+  if (equals == std::string::npos) throw InputError(usage);
+  SurfaceAxis axis;
+  axis.variable = Trim(text.substr(0, equals));
+  std::vector<std::string> parts;
+  std::stringstream rest(text.substr(equals + 1));
+  for (std::string part; std::getline(rest, part, ':');) parts.push_back(Trim(part));
+  if (parts.size() < 3 || parts.size() > 4) throw InputError(usage);
+  const auto from = ParseFiniteNumber(parts[0]);
+  const auto to = ParseFiniteNumber(parts[1]);
+  const auto points = ParseFiniteNumber(parts[2]);
+  if (!from || !to || !points || *points != static_cast<double>(static_cast<int>(*points))) throw InputError(usage);
+  if (parts.size() == 4 && parts[3] != "log") throw InputError(usage);
+  axis.from = *from;
+  axis.to = *to;
+  axis.points = static_cast<int>(*points);
+  axis.log = parts.size() == 4;
+  return axis;
+}
+
+}  // namespace clutchopt

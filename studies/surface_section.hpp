@@ -1,0 +1,24 @@
+// The [[surface]] section of a study file and the --x/--y axis syntax of the CLI.
+//   [[surface]]
+//   name = "fig13a"                     # output sub-folder
+//   title = "Fseq over lever angle and preload"
+//   output = "aiding_force_N"           # any quasi-static output (clutchopt quasi-static)
+//   x = { variable = "lever_angle_rad", from = 0.0, to = 0.5, points = 51 }
+//   y = { variable = "spring.preload", from = 0.0, to = 5000.0, points = 41, log = false }
+//   at = { motor_angle_rad = 36.0 }     # operating point when no axis is one
+#pragma once
+
+#include <string>
+
+#include "studies/surface.hpp"
+#include "studies/toml_fields.hpp"
+
+namespace clutchopt {
+
+/// Reads one [[surface]] table; throws InputError with file, line and field.
+SurfaceSpec ReadSurfaceSpec(const TomlContext& context);
+
+/// Parses "NAME=FROM:TO:POINTS[:log]" from the command line.
+SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text);
+
+}  // namespace clutchopt
