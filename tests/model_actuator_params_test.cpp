@@ -1,0 +1,62 @@
+// Parameter sets, the field list and validation.
+#include <catch2/catch.hpp>
+
+#include <set>
+
+#include "model/actuator_params.hpp"
+
+using namespace clutchopt;
+
+TEST_CASE("defaults are Table 3 with the MODEL.md decisions", "[params]") {
+  const auto p = NamedParameterSet<double>("paper");
+  CHECK(p.spring.stiffness == 7e4);
+  CHECK(p.motor.back_emf_constant == p.motor.torque_constant);
+  CHECK(p.lever.slider_arm == 0.18);
+  CHECK(p.limits.current_limit == 8.0);
+  CHECK(NamedParameterSet<double>("paper-printed-ks").spring.stiffness == 7e7);
+  CHECK(NamedParameterSet<double>("no-spring").spring.preload == 0.0);
+  CHECK_THROWS_WITH(NamedParameterSet<double>("papr"), Catch::Contains("paper, paper-printed-ks, no-spring"));
+}
+
+TEST_CASE("field names are unique and every default validates", "[params]") {
+  const auto names = ParameterNames();
+  CHECK(std::set<std::string>(names.begin(), names.end()).size() == names.size());
+  for (const auto& set : ParameterSetNames()) {
+    auto p = NamedParameterSet<double>(set);
+    CHECK_NOTHROW(Validate(p));
+    p.diaphragm = DownwardDiaphragm<double>();
+    CHECK_NOTHROW(Validate(p));
+  }
+}
+
+TEST_CASE("Validate names the field, the range and the value", "[params]") {
+  ActuatorParams<double> p;
+  p.spring.stiffness = -5.0;
+  CHECK_THROWS_WITH(Validate(p), Catch::Contains("spring.stiffness") && Catch::Contains("[0, 1e+09] N/m") &&
+                                     Catch::Contains("-5"));
+  p = {};
+  p.motor.coil_resistance = std::nan("");
+  CHECK_THROWS_WITH(Validate(p), Catch::Contains("motor.coil_resistance") && Catch::Contains("not finite"));
+  p = {};
+  p.lever.spring_attachment_arm = 0.07;
+  try {
+    Validate(p);
+    FAIL("expected a ValidationError");
+  } catch (const ValidationError& error) {
+    CHECK(error.field() == "lever.spring_attachment_arm");
+    CHECK_THAT(error.what(), Catch::Contains("impossible geometry") && Catch::Contains("l2"));
+  }
+  p = {};
+  p.screw.kinetic_friction = 0.2;
+  CHECK_THROWS_WITH(Validate(p), Catch::Contains("screw.kinetic_friction"));
+}
+
+TEST_CASE("CastParams round-trips every field", "[params]") {
+  ActuatorParams<double> p;
+  p.spring.preload = 1234.5;
+  p.piston_arm_model = PistonArmModel::virtual_work;
+  const auto back = CastParams<double>(CastParams<long double>(p));
+  CHECK(back.spring.preload == 1234.5);
+  CHECK(back.piston_arm_model == PistonArmModel::virtual_work);
+  CHECK(PackValues(CastParams<long double>(p)) == PackValues(p));
+}

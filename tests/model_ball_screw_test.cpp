@@ -1,0 +1,34 @@
+// Ball screw (3)-(8): the closed form tan(alpha_b + atan(mu)) against the force balances.
+#include <catch2/catch.hpp>
+
+#include "model/ball_screw.hpp"
+
+using namespace clutchopt;
+
+TEST_CASE("Tmo from the closed form equals the force balances (4)-(5)", "[ball_screw]") {
+  BallScrewParams<double> s;
+  const double slider_force = 300.0;
+  for (double sigma : {+1.0, -1.0}) {
+    // Solve (5) for Fbs with FfB = sigma mu Fbs, then (4) and (3) for Tmo.
+    const double mu = s.kinetic_friction;
+    const double normal = slider_force / (std::cos(s.lead_angle) - sigma * mu * std::sin(s.lead_angle));
+    const double tangential = normal * std::sin(s.lead_angle) + sigma * mu * normal * std::cos(s.lead_angle);
+    const double torque = tangential * s.acting_radius;
+    const auto motion = sigma > 0 ? ScrewMotion::engaging : ScrewMotion::releasing;
+    CHECK(MotorTorqueForSliderForce(s, slider_force, motion) == Approx(torque).epsilon(1e-14));
+  }
+}
+
+TEST_CASE("screw: engaging > frictionless > releasing > 0; efficiency about 63 %; back-drivable", "[ball_screw]") {
+  BallScrewParams<double> s;
+  const double engaging = MotorTorqueForSliderForce(s, 100.0, ScrewMotion::engaging);
+  const double frictionless = MotorTorqueForSliderForce(s, 100.0, ScrewMotion::frictionless);
+  const double releasing = MotorTorqueForSliderForce(s, 100.0, ScrewMotion::releasing);
+  CHECK(engaging > frictionless);
+  CHECK(frictionless > releasing);
+  CHECK(releasing > 0.0);
+  CHECK(frictionless / engaging == Approx(0.63).margin(0.01));
+  CHECK(IsBackDrivable(s));
+  s.static_friction = 0.2;
+  CHECK_FALSE(IsBackDrivable(s));
+}

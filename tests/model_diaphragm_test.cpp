@@ -1,0 +1,56 @@
+// Diaphragm (15)-(16): default shapes, kiss point, inverse, slope.
+#include <catch2/catch.hpp>
+
+#include <ceres/jet.h>
+
+#include "model/quasi_static.hpp"
+
+using namespace clutchopt;
+
+TEST_CASE("default diaphragm gives 3000 N at a 36 rad motor angle", "[diaphragm]") {
+  ActuatorParams<double> p;
+  const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, 36.0);
+  CHECK(q.normal_force == Approx(3000.0).epsilon(0.005));
+  CHECK(q.piston_travel * 1e3 == Approx(7.646).epsilon(1e-3));
+}
+
+TEST_CASE("Fn has zero value and zero slope at the kiss point and tends to slope a1", "[diaphragm]") {
+  const auto d = UpwardDiaphragm<double>();
+  CHECK(std::abs(NormalForce(d, d.kiss_point)) < 1e-12);
+  const double h = 1e-9;
+  CHECK(std::abs(NormalForce(d, d.kiss_point + h) - NormalForce(d, d.kiss_point - h)) / (2 * h) < 1e-3);
+  CHECK(NormalForce(d, d.kiss_point - 0.5e-3) == Approx(0.0).margin(1e-6));  // gated off before the kiss point
+  const double far = d.kiss_point + 20e-3;
+  CHECK((NormalForce(d, far + 1e-6) - NormalForce(d, far - 1e-6)) / 2e-6 == Approx(d.normal_force_stiffness).epsilon(1e-6));
+}
+
+TEST_CASE("PistonTravelForNormalForce inverts (16), also for Jets", "[diaphragm]") {
+  const auto d = UpwardDiaphragm<double>();
+  for (double target : {1.0, 100.0, 1000.0, 3000.0, 4000.0}) {
+    const double travel = PistonTravelForNormalForce(d, target);
+    CHECK(NormalForce(d, travel) == Approx(target).epsilon(1e-12));
+  }
+  CHECK(PistonTravelForNormalForce(d, 0.0) == d.kiss_point);
+  // d lp / d Fn from the Jet equals 1 / (dFn/dlp).
+  using Jet = ceres::Jet<double, 1>;
+  const auto dj = UpwardDiaphragm<Jet>();
+  const Jet travel = PistonTravelForNormalForce(dj, Jet(3000.0, 0));
+  const double lp = travel.a;
+  const double slope = (NormalForce(d, lp + 1e-9) - NormalForce(d, lp - 1e-9)) / 2e-9;
+  CHECK(travel.v[0] == Approx(1.0 / slope).epsilon(1e-6));
+}
+
+TEST_CASE("upward diaphragm rises; downward falls between 1.6 and 5.5 mm and rises after", "[diaphragm]") {
+  const auto up = UpwardDiaphragm<double>();
+  for (double mm = 0.0; mm <= 10.0; mm += 0.1) CHECK(PistonForceSlope(up, mm * 1e-3) > 0.0);
+  const auto down = DownwardDiaphragm<double>();
+  CHECK(PistonForceSlope(down, 1.0e-3) > 0.0);
+  for (double mm = 1.8; mm <= 5.3; mm += 0.1) CHECK(PistonForceSlope(down, mm * 1e-3) < 0.0);
+  for (double mm = 5.8; mm <= 8.5; mm += 0.1) CHECK(PistonForceSlope(down, mm * 1e-3) > 0.0);
+  // The analytic slope matches a central difference of (15).
+  for (double mm : {0.5, 3.0, 7.0}) {
+    const double h = 1e-8;
+    CHECK(PistonForceSlope(down, mm * 1e-3) ==
+          Approx((PistonForce(down, mm * 1e-3 + h) - PistonForce(down, mm * 1e-3 - h)) / (2 * h)).epsilon(1e-6));
+  }
+}

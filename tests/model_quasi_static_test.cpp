@@ -1,0 +1,150 @@
+// Quasi-static equilibrium (33): Jet gradients of every output against central
+// differences, virtual work, limits and the paper's torque saving.
+#include <catch2/catch.hpp>
+
+#include <vector>
+
+#include "model/quasi_static.hpp"
+#include "tests/model_test_support.hpp"
+
+using namespace clutchopt;
+using testing::Jet1;
+
+namespace {
+
+std::vector<double> Outputs(const ActuatorParams<double>& p, OperatingVariable variable, double value) {
+  auto q = EvaluateQuasiStaticAt(p, variable, value);
+  std::vector<double> out;
+  VisitOutputs(q, [&](const char*, double& x) { out.push_back(x); });
+  return out;
+}
+
+}  // namespace
+
+// Explicit instantiation for double and Jet: every template of the model compiles for both.
+template struct clutchopt::QuasiStaticPoint<double>;
+template struct clutchopt::QuasiStaticPoint<Jet1>;
+template QuasiStaticPoint<double> clutchopt::EvaluateQuasiStatic(const ActuatorParams<double>&, const double&);
+template QuasiStaticPoint<Jet1> clutchopt::EvaluateQuasiStatic(const ActuatorParams<Jet1>&, const Jet1&);
+template QuasiStaticPoint<Jet1> clutchopt::EvaluateQuasiStaticAt(const ActuatorParams<Jet1>&, OperatingVariable, const Jet1&);
+
+TEST_CASE("Jet gradient of every quasi-static output w.r.t. every parameter matches central differences",
+          "[quasi_static][gradient]") {
+  const auto names = ParameterNames();
+  const auto outputs = QuasiStaticOutputNames();
+  for (const std::string set : {"paper", "paper-printed-ks"}) {
+    for (const std::string diaphragm : {"upward", "downward"}) {
+      for (const auto& [variable, value] : std::vector<std::pair<OperatingVariable, double>>{
+               {OperatingVariable::motor_angle, 36.0},
+               {OperatingVariable::lever_angle, 0.05},
+               {OperatingVariable::normal_force, 1500.0}}) {
+        auto base = NamedParameterSet<double>(set);
+        base.diaphragm = NamedDiaphragm<double>(diaphragm);
+        const std::vector<double> values = PackValues(base);
+        for (std::size_t k = 0; k < values.size(); ++k) {
+          // Jet seeded on parameter k.
+          auto jet_params = CastParams<Jet1>(base);
+          std::size_t index = 0;
+          VisitFields(jet_params, [&](const char*, Jet1& x, const FieldInfo&) {
+            if (index++ == k) x.v[0] = 1.0;
+          });
+          auto q = EvaluateQuasiStaticAt(jet_params, variable, Jet1(value));
+          std::vector<Jet1> jets;
+          VisitOutputs(q, [&](const char*, Jet1& x) { jets.push_back(x); });
+          // Fourth-order central difference on parameter k (Richardson: (8 D(h) - D(2h)) / 12h).
+          const double h = testing::StepFor(values[k]);
+          auto shifted = [&](double delta) {
+            auto moved = base;
+            std::size_t position = 0;
+            VisitFields(moved, [&](const char*, double& x, const FieldInfo&) { if (position++ == k) x += delta; });
+            return Outputs(moved, variable, value);
+          };
+          const auto f_plus = shifted(h), f_minus = shifted(-h), f_plus2 = shifted(2 * h), f_minus2 = shifted(-2 * h);
+          for (std::size_t o = 0; o < jets.size(); ++o) {
+            const double numeric = (8.0 * (f_plus[o] - f_minus[o]) - (f_plus2[o] - f_minus2[o])) / (12.0 * h);
+            INFO(set << " " << diaphragm << " d " << outputs[o] << " / d " << names[k] << ": jet " << jets[o].v[0]
+                     << " vs central difference " << numeric);
+            REQUIRE(testing::DerivativesAgree(jets[o].v[0], numeric, std::abs(jets[o].a), h));
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("Jet gradient with respect to the operating point matches central differences", "[quasi_static][gradient]") {
+  const ActuatorParams<double> base;
+  const auto jet_params = CastParams<Jet1>(base);
+  for (double motor_angle : {5.0, 20.0, 36.0}) {
+    auto q = EvaluateQuasiStaticAt(jet_params, OperatingVariable::motor_angle, Jet1(motor_angle, 0));
+    std::vector<Jet1> jets;
+    VisitOutputs(q, [&](const char*, Jet1& x) { jets.push_back(x); });
+    const double h = 1e-5;
+    const auto f_plus = Outputs(base, OperatingVariable::motor_angle, motor_angle + h);
+    const auto f_minus = Outputs(base, OperatingVariable::motor_angle, motor_angle - h);
+    for (std::size_t o = 0; o < jets.size(); ++o)
+      REQUIRE(testing::DerivativesAgree(jets[o].v[0], (f_plus[o] - f_minus[o]) / (2 * h), std::abs(jets[o].a), h));
+  }
+}
+
+TEST_CASE("frictionless motor torque is the virtual work of piston force and spring (virtual-work arm)",
+          "[quasi_static][energy]") {
+  // With the arm consistent with lp = l1 tan(theta), Tmo dthetam = Fc dlp + dU: the
+  // equilibrium (33) is the derivative of the stored energy.
+  auto p = ActuatorParams<double>{};
+  p.piston_arm_model = PistonArmModel::virtual_work;
+  const double k = ScrewTravelPerRadian(p.screw);
+  for (double motor_angle : {5.0, 20.0, 36.0, 45.0}) {
+    const double h = 1e-4;
+    auto travel = [&](double m) { return PistonTravelFromLeverAngle(p.lever, LeverAngleFromMotorAngle(p.lever, k, m)); };
+    auto energy = [&](double m) { return SpringEnergy(p.spring, p.lever, LeverAngleFromMotorAngle(p.lever, k, m)); };
+    const double piston_work_rate = PistonForce(p.diaphragm, travel(motor_angle)) * (travel(motor_angle + h) - travel(motor_angle - h)) / (2 * h);
+    const double spring_rate = (energy(motor_angle + h) - energy(motor_angle - h)) / (2 * h);
+    const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
+    CHECK(q.motor_torque_frictionless == Approx(piston_work_rate + spring_rate).epsilon(1e-7));
+  }
+  // The printed arm differs from it by the factor cos^2(theta) on the piston term.
+  const auto printed = EvaluateQuasiStaticAt(ActuatorParams<double>{}, OperatingVariable::motor_angle, 36.0);
+  const auto consistent = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, 36.0);
+  CHECK(consistent.motor_torque_frictionless > printed.motor_torque_frictionless);
+}
+
+TEST_CASE("no-spring actuator: zero aid, zero saving, torque equal to the no-spring torque", "[quasi_static]") {
+  const auto p = NamedParameterSet<double>("no-spring");
+  for (double motor_angle : {0.0, 10.0, 36.0}) {
+    const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
+    CHECK(q.aiding_force == 0.0);
+    CHECK(q.torque_saving == 0.0);
+    CHECK(q.motor_torque_engaging == q.motor_torque_engaging_no_spring);
+    CHECK(q.fail_safe_margin == q.piston_force);
+  }
+}
+
+TEST_CASE("paper design: about 30 % torque saving at 3000 N and fail-safe over the travel", "[quasi_static]") {
+  const ActuatorParams<double> p;
+  const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::normal_force, 3000.0);
+  CHECK(q.torque_saving == Approx(0.30).margin(0.02));
+  CHECK(q.motor_torque_engaging / q.motor_torque_engaging_no_spring == Approx(1.0 - q.torque_saving).epsilon(1e-12));
+  CHECK(q.motor_current_engaging < p.limits.current_limit);
+  for (double motor_angle = 0.5; motor_angle <= 40.0; motor_angle += 0.5) {
+    const auto point = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
+    INFO("motor angle " << motor_angle);
+    CHECK(point.fail_safe_margin > 0.0);
+  }
+  // Signs: engaging needs more current than holding, holding less than releasing (mu_sk > mu_Bk).
+  CHECK(q.motor_current_engaging > q.motor_current_frictionless);
+  CHECK(q.motor_current_frictionless > q.motor_current_releasing);
+  CHECK(q.motor_current_releasing > q.motor_current_holding);
+  CHECK(q.motor_current_holding > 0.0);
+}
+
+TEST_CASE("slider force holds the lever: moments balance (10) at rest", "[quasi_static]") {
+  const ActuatorParams<double> p;
+  for (double theta : {0.02, 0.08, 0.13}) {
+    const auto q = EvaluateQuasiStatic(p, theta);
+    const double moment = SliderMoment(p.lever, q.slider_force, theta) + q.spring_moment -
+                          q.piston_force * PistonMomentArm(p.lever, p.piston_arm_model, theta);
+    CHECK(moment == Approx(0.0).margin(1e-10));
+    CHECK(SliderForceToHold(p, theta) == Approx(q.slider_force).epsilon(1e-14));
+  }
+}
