@@ -29,6 +29,10 @@ struct SurfaceSpec {
   SurfaceAxis y;
   std::string at_variable = "motor_angle_rad"; ///< operating point when no axis is one
   double at_value = 36.0;                      ///< [SI unit of at_variable]
+  /// Colour-scale limits of the plot [unit of the output]; equal = automatic. Values
+  /// outside are drawn in the end colours (the CSV keeps them all).
+  double color_min = 0.0;
+  double color_max = 0.0;
 };
 
 struct SurfaceResult {

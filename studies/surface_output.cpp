@@ -67,7 +67,14 @@ Json WriteSurface(const SurfaceResult& s, const ResolvedParameters& params, cons
        << "set cblabel " << GnuplotQuote(s.spec.output) << " noenhanced\n"
        << (s.spec.x.log ? "set logscale x\n" : "") << (s.spec.y.log ? "set logscale y\n" : "")
        << "set xrange [" << FormatNumber(s.spec.x.from) << ":" << FormatNumber(s.spec.x.to) << "]\n"
-       << "set yrange [" << FormatNumber(s.spec.y.from) << ":" << FormatNumber(s.spec.y.to) << "]\n"
+       << "set yrange [" << FormatNumber(s.spec.y.from) << ":" << FormatNumber(s.spec.y.to) << "]\n";
+  if (s.spec.color_max > s.spec.color_min) {
+    const double step = (s.spec.color_max - s.spec.color_min) / 12.0;
+    plot << "set cbrange [" << FormatNumber(s.spec.color_min) << ":" << FormatNumber(s.spec.color_max) << "]\n"
+         << "set cntrparam levels incremental " << FormatNumber(s.spec.color_min) << "," << FormatNumber(step) << ","
+         << FormatNumber(s.spec.color_max) << "\n";
+  }
+  plot
        << "splot 'surface.csv' using 1:2:3 with pm3d notitle, \\\n"
        << "      'surface.csv' using 1:2:3 with lines nosurface lc rgb 'black' notitle\n";
   const std::string preamble =

@@ -26,7 +26,7 @@ SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
 }  // namespace
 
 SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
-  context.CheckKeys({"name", "title", "output", "x", "y", "at"});
+  context.CheckKeys({"name", "title", "output", "x", "y", "at", "color_range"});
   SurfaceSpec spec;
   spec.name = context.RequireString("name");
   spec.title = context.String("title").value_or("");
@@ -39,6 +39,15 @@ SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
     const TomlContext at_context{*at, context.file, context.Field("at")};
     spec.at_variable = std::string(at->begin()->first.str());
     spec.at_value = at_context.RequireNumber(spec.at_variable);
+  }
+  if (const toml::node* range = context.table.get("color_range")) {
+    const toml::array* array = range->as_array();
+    const auto low = array && array->size() == 2 ? array->get(0)->value<double>() : std::nullopt;
+    const auto high = array && array->size() == 2 ? array->get(1)->value<double>() : std::nullopt;
+    if (!low || !high || !(*high > *low))
+      throw InputError(context.Where(range) + context.Field("color_range") + ": expected [min, max] with max > min");
+    spec.color_min = *low;
+    spec.color_max = *high;
   }
   try {
     CheckSurfaceSpec(spec);

@@ -6,6 +6,7 @@
 //   x = { variable = "lever_angle_rad", from = 0.0, to = 0.5, points = 51 }
 //   y = { variable = "spring.preload", from = 0.0, to = 5000.0, points = 41, log = false }
 //   at = { motor_angle_rad = 36.0 }     # operating point when no axis is one
+//   color_range = [-1000.0, 1000.0]      # optional colour-scale limits of the plot
 #pragma once
 
 #include <string>
