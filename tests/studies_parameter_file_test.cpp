@@ -41,7 +41,7 @@ TEST_CASE("a parameter file overrides fields by name, as tables or dotted keys, 
   CHECK(r.origin.at("spring.preload").ends_with("good.toml:5"));
 }
 
-TEST_CASE("--set applies after the file and reports its origin", "[parameter_file]") {
+TEST_CASE("set assignments apply after the file and report their origin", "[parameter_file]") {
   ParameterBuilder builder;
   builder.AddFile(WriteTemp("set.toml", "spring.preload = 3000\n"));
   builder.AddAssignment("spring.preload=2500");
