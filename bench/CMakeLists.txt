@@ -1,1 +1,9 @@
-# Google Benchmark executables; not run by ctest.
+# Google Benchmark executables; not run by ctest. Each reports medians with
+# --benchmark_repetitions=N --benchmark_report_aggregates_only=true.
+function(clutchopt_add_benchmark name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE benchmark::benchmark ${ARGN})
+  clutchopt_set_options(${name})
+endfunction()
+
+clutchopt_add_benchmark(bench_quasi_static clutchopt::model Ceres::ceres)

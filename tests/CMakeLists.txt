@@ -23,3 +23,9 @@ clutchopt_add_test(studies_surface_test clutchopt::studies)
 clutchopt_add_test(studies_cli_test nlohmann_json::nlohmann_json)
 target_compile_definitions(studies_cli_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(studies_cli_test clutchopt)
+
+# The libraries install as a CMake package usable by another project.
+add_test(NAME install_and_use_cmake_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer/run.cmake)
+set_tests_properties(install_and_use_cmake_package PROPERTIES TIMEOUT 300)
