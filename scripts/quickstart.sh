@@ -5,5 +5,5 @@ cd "$(dirname "$0")/.."
 bash scripts/install-dependencies.sh
 cmake --preset release
 cmake --build --preset release
-./build/studies/clutchopt run studies/flagship.toml --out results/flagship
-echo "quickstart: results in results/flagship (summary.json, one folder per section)"
+./build/studies/clutchopt run studies/fig13.toml
+echo "quickstart: results in results/fig13 (summary.json, one folder per section)"
