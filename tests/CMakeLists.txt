@@ -29,3 +29,4 @@ add_test(NAME install_and_use_cmake_package
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
                  -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer/run.cmake)
 set_tests_properties(install_and_use_cmake_package PROPERTIES TIMEOUT 300)
+clutchopt_add_test(optimize_solver_test clutchopt::optimize)

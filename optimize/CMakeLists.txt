@@ -1,0 +1,20 @@
+# clutchopt::optimize — design vectors, constraints over the travel, exact Jet gradients,
+# NLopt (C++ API) and Ipopt (TNLP) drivers with multi-start, one result form.
+# Knows the model; knows nothing of files, study files or the command line.
+add_library(clutchopt_optimize STATIC
+  gradient_check.cpp
+  ipopt_driver.cpp
+  nlopt_driver.cpp
+  quasi_static_design.cpp
+  solver.cpp)
+add_library(clutchopt::optimize ALIAS clutchopt_optimize)
+set_target_properties(clutchopt_optimize PROPERTIES EXPORT_NAME optimize)
+target_include_directories(clutchopt_optimize PUBLIC
+  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
+target_link_libraries(clutchopt_optimize PUBLIC clutchopt::model Ceres::ceres Eigen3::Eigen
+                      PRIVATE NLopt::nlopt PkgConfig::IPOPT)
+clutchopt_set_options(clutchopt_optimize)
+install(TARGETS clutchopt_optimize EXPORT clutchoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/optimize
+        FILES_MATCHING PATTERN "*.hpp")

@@ -1,0 +1,47 @@
+// Exact first derivatives of a scalar-templated function by forward-mode automatic
+// differentiation with ceres::Jet<double, N>: seed x_j = Jet(x_j, e_j), evaluate once,
+// read f.v and g_i.v. One Jet evaluation gives the objective gradient and the whole
+// constraint Jacobian (n ≤ N; unused dual parts stay zero).
+#pragma once
+
+#include <cstddef>
+#include <span>
+#include <stdexcept>
+#include <vector>
+
+#include <ceres/jet.h>
+
+namespace clutchopt::optimize {
+
+/// Largest number of design variables the Jet evaluation supports.
+inline constexpr int kMaxJetVariables = 16;
+using GradientJet = ceres::Jet<double, kMaxJetVariables>;
+
+/// Evaluates `function` (callable as function(std::span<const T> x, T& f, std::span<T> g)
+/// -> bool for T = double and T = GradientJet) and, when the gradient spans are not
+/// empty, its exact derivatives. Spans as in Problem::Evaluate.
+template <class Function>
+bool JetEvaluate(const Function& function, std::span<const double> x, double& objective,
+                 std::span<double> constraints, std::span<double> objective_gradient, std::span<double> jacobian) {
+  const std::size_t n = x.size();
+  const std::size_t m = constraints.size();
+  if (objective_gradient.empty() && jacobian.empty()) {
+    return function(x, objective, constraints);
+  }
+  if (n > static_cast<std::size_t>(kMaxJetVariables))
+    throw std::invalid_argument("JetEvaluate: more than 16 design variables");
+  std::vector<GradientJet> xj(n), gj(m);
+  for (std::size_t j = 0; j < n; ++j) xj[j] = GradientJet(x[j], static_cast<int>(j));
+  GradientJet fj;
+  if (!function(std::span<const GradientJet>(xj), fj, std::span<GradientJet>(gj))) return false;
+  objective = fj.a;
+  for (std::size_t i = 0; i < m; ++i) constraints[i] = gj[i].a;
+  if (!objective_gradient.empty())
+    for (std::size_t j = 0; j < n; ++j) objective_gradient[j] = fj.v[static_cast<int>(j)];
+  if (!jacobian.empty())
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t j = 0; j < n; ++j) jacobian[i * n + j] = gj[i].v[static_cast<int>(j)];
+  return true;
+}
+
+}  // namespace clutchopt::optimize

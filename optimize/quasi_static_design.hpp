@@ -1,0 +1,139 @@
+// Problem 1 and its kin: design of the force-aided actuator on the quasi-static model
+// (model/quasi_static.hpp, eqs. (11)-(17), (33)-(35)), as an optimize::Problem.
+//
+// Design variables: any scalar model parameter by its full name ("spring.preload"),
+// with bounds, scale and start. The engagement travel is the piston travel
+// lp ∈ [0, lp*], lp* = the travel where Fn = target (inverse of (16)), discretised at
+// `travel_points` equally spaced points lp_k = u_k lp*; θ_k = atan(lp_k / l1) (17).
+// Constraints, each g ≥ bound or g ≤ bound:
+//   over_travel  a quasi-static output at every grid point with lp_k ≥ travel_from
+//                (the point set is fixed from the start design's lp*);
+//   at_target    a quasi-static output at lp*;
+//   design       a design quantity: a parameter, or
+//                spring.preload_deflection_m = Fp / Ks,  spring.open_length_m = l2 − l0,
+//                spring.stroke_m = ls(θ*) − ls(0),  lever.slider_minus_piston_arm_m = l − l1,
+//                lever.l0_over_l2_1 = l0 / l2.
+// Objectives:
+//   peak_abs      min max_k |q_k| over the travel, exactly, by the epigraph form: an
+//                 auxiliary variable t ("peak_bound") with t − q_k ≥ 0 and t + q_k ≥ 0;
+//   at_target     min or max of q at lp*;
+//   cycle_energy  mechanical energy the motor supplies in one engage-release cycle,
+//                 W = ∫ [Tmo_eng]+ dθm + ∫ [−Tmo_rel]+ dθm over [0, θm*] (trapezoid on the grid;
+//                 released work is not recovered). [x]+ is smoothed for gradients as
+//                 ½(x + sqrt(x² + w²)) with the named width w = energy_smoothing_torque [N·m];
+//                 Figures() reports the exact max(x, 0) form.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "model/actuator_params.hpp"
+#include "model/quasi_static.hpp"
+#include "optimize/problem.hpp"
+
+namespace clutchopt::optimize {
+
+struct DesignVariableSpec {
+  std::string parameter;  ///< full model parameter name, e.g. "lever.slider_arm"
+  double lower = 0.0;     ///< [SI unit of the parameter]
+  double upper = 0.0;
+  double scale = 0.0;     ///< 0: max(|lower|, |upper|)
+  double initial = 0.0;   ///< used when has_initial; otherwise the base parameter value
+  bool has_initial = false;
+};
+
+enum class ConstraintLocation { over_travel, at_target, design };
+
+struct QuasiStaticConstraintSpec {
+  std::string name;      ///< e.g. "fail_safe"
+  std::string quantity;  ///< quasi-static output (e.g. "fail_safe_margin_N") or design quantity
+  ConstraintLocation location = ConstraintLocation::over_travel;
+  ConstraintSense sense = ConstraintSense::at_least;
+  double bound = 0.0;        ///< [unit of the quantity]
+  double scale = 0.0;        ///< 0: max(|bound|, largest |value| at the start design), or 1
+  double travel_from = 0.0;  ///< over_travel only: smallest piston travel checked [m]
+};
+
+enum class ObjectiveMeasure { peak_abs, at_target, cycle_energy };
+
+struct QuasiStaticObjectiveSpec {
+  std::string quantity = "motor_torque_engaging_Nm";  ///< peak_abs / at_target: the output
+  ObjectiveMeasure measure = ObjectiveMeasure::peak_abs;
+  ObjectiveSense sense = ObjectiveSense::minimize;
+  double scale = 0.0;                     ///< 0: |objective at the start design|, or 1
+  double energy_smoothing_torque = 1e-3;  ///< w [N·m] of the smooth positive part (cycle_energy)
+};
+
+struct QuasiStaticDesignSpec {
+  std::vector<DesignVariableSpec> variables;
+  std::vector<QuasiStaticConstraintSpec> constraints;
+  QuasiStaticObjectiveSpec objective;
+  double target_normal_force = 3000.0;  ///< Fn at the end of the engagement travel [N], > 0
+  int travel_points = 41;               ///< grid points over [0, lp*], ≥ 3
+};
+
+/// Key quasi-static figures of one design, for before/after tables.
+struct DesignFigures {
+  double piston_travel_at_target_m = 0.0;
+  double motor_angle_at_target_rad = 0.0;
+  double peak_motor_torque_engaging_Nm = 0.0;   ///< max_k |Tmo_eng|
+  double peak_motor_current_engaging_A = 0.0;   ///< max_k |i_eng|
+  double motor_torque_at_target_Nm = 0.0;
+  double motor_current_at_target_A = 0.0;
+  double cycle_energy_J = 0.0;                  ///< exact positive parts
+  double aiding_force_at_target_N = 0.0;
+  double torque_saving_at_target_1 = 0.0;
+  double min_fail_safe_margin_N = 0.0;          ///< min (Fc − Fseq) over lp ∈ [kiss point, lp*]
+  double min_spring_force_N = 0.0;              ///< min Fs over the travel
+};
+
+/// Names accepted as `design` constraint quantities besides the parameter names.
+std::vector<std::string> DerivedDesignQuantityNames();
+
+class QuasiStaticDesignProblem : public Problem {
+ public:
+  /// Throws std::invalid_argument naming the bad field (unknown names, empty ranges).
+  QuasiStaticDesignProblem(const ActuatorParams<double>& base, QuasiStaticDesignSpec spec);
+
+  const std::vector<VariableInfo>& Variables() const override { return variables_; }
+  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
+  const ObjectiveInfo& Objective() const override { return objective_; }
+  bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
+                std::span<double> objective_gradient, std::span<double> jacobian) const override;
+  void CompleteStart(std::span<double> x) const override;
+
+  /// The model parameters at design vector x (auxiliary variables ignored).
+  ActuatorParams<double> ParamsAt(std::span<const double> x) const;
+  /// The design vector of a parameter set (auxiliary variables completed).
+  std::vector<double> DesignOf(const ActuatorParams<double>& params) const;
+  DesignFigures Figures(const ActuatorParams<double>& params) const;
+  const QuasiStaticDesignSpec& spec() const { return spec_; }
+  /// Piston travel of each grid point as a fraction of lp* [1].
+  const std::vector<double>& travel_fractions() const { return fractions_; }
+
+  /// Scalar-generic evaluation (T = double or GradientJet).
+  template <class T>
+  bool Compute(std::span<const T> x, T& objective, std::span<T> constraints) const;
+
+ private:
+  struct ConstraintPlan {
+    std::size_t spec_index;
+    int output_index;      ///< quasi-static output index (−1: design quantity)
+    int parameter_index;   ///< parameter visiting index for a parameter design quantity (−1 otherwise)
+    std::string derived;   ///< derived design quantity name
+    std::vector<std::size_t> points;  ///< grid points (over_travel) or {last} (at_target)
+  };
+  ActuatorParams<double> base_;
+  QuasiStaticDesignSpec spec_;
+  std::vector<int> parameter_index_;  ///< per design variable: index in VisitFields order
+  int objective_output_ = -1;
+  bool epigraph_ = false;
+  std::vector<double> fractions_;
+  std::vector<ConstraintPlan> plans_;
+  std::vector<VariableInfo> variables_;
+  std::vector<ConstraintInfo> constraints_;
+  ObjectiveInfo objective_;
+};
+
+}  // namespace clutchopt::optimize

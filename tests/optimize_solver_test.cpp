@@ -1,0 +1,229 @@
+// The optimisation machinery on problems with known optima: every algorithm, multipliers
+// against the analytic KKT values, bounds never violated, infeasibility reported as such,
+// seeds reproducible, and every gradient callback against central differences (with a
+// deliberately wrong gradient that the check must catch).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "optimize/gradient_check.hpp"
+#include "optimize/jet_evaluation.hpp"
+#include "optimize/scaled_evaluator.hpp"
+#include "optimize/solver.hpp"
+
+using namespace clutchopt::optimize;
+
+namespace {
+
+/// min (x−1)² + (y−2)²  s.t.  x + y ≤ 2: optimum (0.5, 1.5), f* = 0.5, multiplier 1
+/// (df*/d bound = −1: tightening the bound by δ raises f* by δ). Scales ≠ 1 on purpose.
+class DiscProblem : public Problem {
+ public:
+  explicit DiscProblem(double wrong_gradient_factor = 1.0) : wrong_(wrong_gradient_factor) {
+    variables_ = {{"x", "m", -5.0, 5.0, 2.0, 4.0}, {"y", "m", -5.0, 5.0, 0.5, -4.0}};
+    constraints_ = {{"sum", "sum", "m", ConstraintSense::at_most, 2.0, 3.0}};
+    objective_ = {"distance squared", "m^2", ObjectiveSense::minimize, 0.5};
+  }
+  const std::vector<VariableInfo>& Variables() const override { return variables_; }
+  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
+  const ObjectiveInfo& Objective() const override { return objective_; }
+  bool Evaluate(std::span<const double> x, double& f, std::span<double> g, std::span<double> gradient,
+                std::span<double> jacobian) const override {
+    const bool ok = JetEvaluate(
+        [](auto xs, auto& fs, auto gs) {
+          using T = std::decay_t<decltype(fs)>;
+          fs = (xs[0] - T(1.0)) * (xs[0] - T(1.0)) + (xs[1] - T(2.0)) * (xs[1] - T(2.0));
+          gs[0] = xs[0] + xs[1];
+          return true;
+        },
+        x, f, g, gradient, jacobian);
+    if (!gradient.empty()) gradient[1] *= wrong_;
+    return ok;
+  }
+
+ protected:
+  double wrong_;
+  std::vector<VariableInfo> variables_;
+  std::vector<ConstraintInfo> constraints_;
+  ObjectiveInfo objective_;
+};
+
+/// max −(x−3)² − y² on x ∈ [−1, 2]: optimum at the upper bound x = 2, bound multiplier 2.
+class BoundProblem : public DiscProblem {
+ public:
+  BoundProblem() {
+    variables_ = {{"x", "m", -1.0, 2.0, 1.0, 0.0}, {"y", "m", -1.0, 1.0, 1.0, 0.5}};
+    constraints_.clear();
+    objective_ = {"negative distance", "m^2", ObjectiveSense::maximize, 1.0};
+  }
+  bool Evaluate(std::span<const double> x, double& f, std::span<double> g, std::span<double> gradient,
+                std::span<double> jacobian) const override {
+    return JetEvaluate(
+        [](auto xs, auto& fs, auto) {
+          using T = std::decay_t<decltype(fs)>;
+          fs = -(xs[0] - T(3.0)) * (xs[0] - T(3.0)) - xs[1] * xs[1];
+          return true;
+        },
+        x, f, g, gradient, jacobian);
+  }
+};
+
+/// x² + y² ≤ 1 and x + y ≥ 3 cannot both hold.
+class InfeasibleProblem : public DiscProblem {
+ public:
+  InfeasibleProblem() {
+    variables_ = {{"x", "m", -3.0, 3.0, 1.0, 0.2}, {"y", "m", -3.0, 3.0, 1.0, 0.1}};
+    constraints_ = {{"inside unit circle", "circle", "m^2", ConstraintSense::at_most, 1.0, 1.0},
+                    {"sum at least 3", "sum", "m", ConstraintSense::at_least, 3.0, 1.0}};
+    objective_ = {"x", "m", ObjectiveSense::minimize, 1.0};
+  }
+  bool Evaluate(std::span<const double> x, double& f, std::span<double> g, std::span<double> gradient,
+                std::span<double> jacobian) const override {
+    return JetEvaluate(
+        [](auto xs, auto& fs, auto gs) {
+          fs = xs[0];
+          gs[0] = xs[0] * xs[0] + xs[1] * xs[1];
+          gs[1] = xs[0] + xs[1];
+          return true;
+        },
+        x, f, g, gradient, jacobian);
+  }
+};
+
+SolverOptions Options(const std::string& algorithm) {
+  SolverOptions o;
+  o.algorithm = algorithm;
+  o.max_evaluations = 3000;
+  o.relative_tolerance = 1e-10;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("local solvers find the analytic optimum and multiplier of the disc problem", "[optimize]") {
+  DiscProblem problem;
+  for (const std::string algorithm : {"ipopt", "slsqp", "mma", "cobyla", "lbfgs", "bobyqa", "neldermead"}) {
+    CAPTURE(algorithm);
+    const OptimizationResult r = Solve(problem, Options(algorithm));
+    CHECK(r.feasible);
+    CHECK(r.status == "optimal");
+    CHECK(r.x[0] == Approx(0.5).margin(2e-4));
+    CHECK(r.x[1] == Approx(1.5).margin(2e-4));
+    CHECK(r.objective == Approx(0.5).margin(2e-4));
+    REQUIRE(r.constraints.size() == 1);
+    CHECK(r.constraints[0].active);
+    CHECK(r.constraints[0].value == Approx(2.0).margin(2e-4));
+    CHECK(r.constraints[0].multiplier == Approx(1.0).margin(2e-3));
+    CHECK(r.requests_outside_bounds == 0);
+    CHECK(r.model_evaluations == r.function_evaluations + r.gradient_evaluations);
+    CHECK(r.model_evaluations > 0);
+    CHECK_FALSE(r.history.empty());
+    if (UsesGradients(algorithm)) CHECK(r.gradient_evaluations > 0);
+    else CHECK(r.gradient_evaluations == 0);
+  }
+}
+
+TEST_CASE("global solvers come close to the disc optimum within their evaluation budget", "[optimize]") {
+  DiscProblem problem;
+  for (const std::string algorithm : {"direct", "crs2", "isres", "mlsl"}) {
+    CAPTURE(algorithm);
+    SolverOptions o = Options(algorithm);
+    o.max_evaluations = 4000;
+    o.relative_tolerance = 1e-6;
+    o.feasibility_tolerance = 1e-4;
+    const OptimizationResult r = Solve(problem, o);
+    CHECK(r.feasible);
+    CHECK(r.x[0] == Approx(0.5).margin(0.05));
+    CHECK(r.x[1] == Approx(1.5).margin(0.05));
+    CHECK(r.requests_outside_bounds == 0);
+  }
+}
+
+TEST_CASE("an active bound is reported with its multiplier, maximisation included", "[optimize]") {
+  BoundProblem problem;
+  for (const std::string algorithm : {"ipopt", "slsqp", "lbfgs", "bobyqa"}) {
+    CAPTURE(algorithm);
+    const OptimizationResult r = Solve(problem, Options(algorithm));
+    CHECK(r.status == "optimal");
+    CHECK(r.x[0] == Approx(2.0).margin(1e-6));
+    CHECK(r.x[1] == Approx(0.0).margin(1e-4));
+    CHECK(r.objective == Approx(-1.0).margin(1e-6));
+    CHECK(r.variables[0].at_upper);
+    CHECK(r.variables[0].bound_multiplier == Approx(2.0).margin(1e-3));
+    CHECK(std::find(r.active_set.begin(), r.active_set.end(), "x at upper bound") != r.active_set.end());
+    CHECK(r.requests_outside_bounds == 0);
+  }
+}
+
+TEST_CASE("an infeasible problem is reported as infeasible with the violated constraints", "[optimize]") {
+  InfeasibleProblem problem;
+  for (const std::string algorithm : {"ipopt", "slsqp", "cobyla"}) {
+    CAPTURE(algorithm);
+    SolverOptions o = Options(algorithm);
+    o.starts = 3;
+    const OptimizationResult r = Solve(problem, o);
+    CHECK_FALSE(r.feasible);
+    CHECK(r.status.rfind("infeasible", 0) == 0);
+    CHECK(r.max_violation > 0.1);
+    REQUIRE_FALSE(r.most_violated.empty());
+    for (const auto& name : r.most_violated) CHECK((name == "inside unit circle" || name == "sum at least 3"));
+    int violated = 0;
+    for (const auto& c : r.constraints) violated += c.violated ? 1 : 0;
+    CHECK(violated >= 1);
+  }
+}
+
+TEST_CASE("the same seed gives the same answer; starts are counted", "[optimize]") {
+  DiscProblem problem;
+  for (const std::string algorithm : {"slsqp", "isres", "crs2"}) {
+    CAPTURE(algorithm);
+    SolverOptions o = Options(algorithm);
+    o.starts = 3;
+    o.seed = 42;
+    o.max_evaluations = 1500;
+    const OptimizationResult a = Solve(problem, o);
+    const OptimizationResult b = Solve(problem, o);
+    CHECK(a.x == b.x);
+    CHECK(a.model_evaluations == b.model_evaluations);
+    CHECK(a.starts.size() == 3);
+    CHECK(a.starts[1].start_point == b.starts[1].start_point);
+    o.seed = 43;
+    const OptimizationResult c = Solve(problem, o);
+    CHECK(c.starts[1].start_point != a.starts[1].start_point);
+  }
+}
+
+TEST_CASE("the gradient check passes exact Jet gradients and catches a wrong one", "[optimize][gradient]") {
+  const std::vector<double> x = {0.3, -1.2};
+  const GradientCheckReport good = CheckGradients(DiscProblem(), x);
+  CHECK(good.passed);
+  CHECK(good.derivatives_checked == 4);
+  CHECK(good.max_error < 1e-8);
+  const GradientCheckReport bad = CheckGradients(DiscProblem(1.01), x);
+  CHECK_FALSE(bad.passed);
+  REQUIRE_FALSE(bad.worst.empty());
+  CHECK(bad.worst[0].function == "objective");
+  CHECK(bad.worst[0].variable == "y");
+}
+
+TEST_CASE("the scaled gradient callbacks the solvers receive match central differences", "[optimize][gradient]") {
+  InfeasibleProblem problem;
+  ScaledEvaluator ev(problem, nullptr, 0, 0, 1e-6);
+  const std::vector<double> z = {0.4, -0.7};
+  REQUIRE(ev.Evaluate(z.data(), true));
+  const std::vector<double> gradient = ev.gradient(), jacobian = ev.jacobian();
+  const double h = 1e-6;
+  for (std::size_t j = 0; j < 2; ++j) {
+    std::vector<double> zp = z, zm = z;
+    zp[j] += h;
+    zm[j] -= h;
+    REQUIRE(ev.Evaluate(zp.data(), false));
+    const double fp = ev.f();
+    const std::vector<double> cp = ev.c();
+    REQUIRE(ev.Evaluate(zm.data(), false));
+    CHECK(gradient[j] == Approx((fp - ev.f()) / (2 * h)).margin(1e-7));
+    for (std::size_t i = 0; i < 2; ++i) CHECK(jacobian[i * 2 + j] == Approx((cp[i] - ev.c()[i]) / (2 * h)).margin(1e-7));
+  }
+}
