@@ -28,6 +28,7 @@ find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2 REQUIRED)
 
 add_subdirectory(model)
+add_subdirectory(simulate)
 add_subdirectory(optimize)
 add_subdirectory(studies)
 

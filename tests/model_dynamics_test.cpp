@@ -1,0 +1,248 @@
+// Tests of model/actuator_dynamics.hpp, model/screw_friction.hpp and model/controller.hpp:
+// the dynamic model at rest reproduces the quasi-static holding torques (33) with each
+// friction direction, the stick-slip law holds exactly inside the static range, the
+// smooth friction law tends to the exact one, saturations never exceed their limits,
+// the reduced dynamics conserve energy instant by instant (power balance), and the force
+// lookup inverts (16), (17), (14).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <ceres/jet.h>
+
+#include "model/actuator_dynamics.hpp"
+#include "model/controller.hpp"
+#include "model/quasi_static.hpp"
+
+using namespace clutchopt;
+
+namespace {
+
+// Current that gives zero motor acceleration at state (θm, ωm), by secant iteration
+// (ωm' is affine in i up to the friction coefficient's dependence on Fm).
+double CurrentForZeroAcceleration(const ActuatorParams<double>& p, const DynamicsParams<double>& d, double angle,
+                                  double speed) {
+  auto acceleration = [&](double current) {
+    return EvaluateActuatorForces(p, d, ActuatorState<double>{angle, speed, current}, ActuatorInput<double>{})
+        .motor_acceleration;
+  };
+  double a = 0.0, b = 5.0, fa = acceleration(a), fb = acceleration(b);
+  for (int k = 0; k < 30 && std::abs(fb) > 1e-12; ++k) {
+    const double c = b - fb * (b - a) / (fb - fa);
+    a = b, fa = fb, b = c, fb = acceleration(b);
+  }
+  return b;
+}
+
+DynamicsParams<double> SharpFriction() {
+  DynamicsParams<double> d;
+  d.friction.sliding_velocity_width = 1e-5;
+  d.friction.static_bump_width = 1e-5;
+  d.friction.force_sign_width = 1e-6;
+  return d;
+}
+
+}  // namespace
+
+TEST_CASE("at rest the smooth model holds with the frictionless quasi-static torque", "[dynamics]") {
+  for (const char* diaphragm : {"upward", "downward"}) {
+    ActuatorParams<double> p;
+    p.diaphragm = NamedDiaphragm<double>(diaphragm);
+    for (double motor_angle : {5.0, 20.0, 36.0}) {
+      DynamicsParams<double> d;  // smooth law: no friction at ωm = 0
+      const double current = CurrentForZeroAcceleration(p, d, motor_angle, 0.0);
+      const double lever_angle = LeverAngleFromMotorAngle(p.lever, ScrewTravelPerRadian(p.screw), motor_angle);
+      const QuasiStaticPoint<double> q = EvaluateQuasiStatic(p, lever_angle);
+      CHECK(p.motor.torque_constant * current == Approx(q.motor_torque_frictionless).epsilon(1e-9));
+      d.friction_law = FrictionLaw::frictionless;
+      CHECK(CurrentForZeroAcceleration(p, d, motor_angle, 0.0) == Approx(q.motor_current_frictionless).epsilon(1e-9));
+    }
+  }
+}
+
+TEST_CASE("sliding slowly the dynamic torque equals the quasi-static one in each friction direction", "[dynamics]") {
+  for (const char* diaphragm : {"upward", "downward"}) {
+    for (const auto law : {FrictionLaw::smooth, FrictionLaw::stick_slip}) {
+      ActuatorParams<double> p;
+      p.diaphragm = NamedDiaphragm<double>(diaphragm);
+      DynamicsParams<double> d = SharpFriction();
+      d.friction_law = law;
+      const double speed = 1e-3;  // ≫ the widths above, ≫ e0; velocity terms ~1e-8 relative
+      for (double motor_angle : {10.0, 36.0}) {
+        const double lever_angle = LeverAngleFromMotorAngle(p.lever, ScrewTravelPerRadian(p.screw), motor_angle);
+        const QuasiStaticPoint<double> q = EvaluateQuasiStatic(p, lever_angle);
+        const auto torque = [&](double v) {
+          const double i = CurrentForZeroAcceleration(p, d, motor_angle, v);
+          return EvaluateActuatorForces(p, d, ActuatorState<double>{motor_angle, v, i}, ActuatorInput<double>{})
+              .motor_load_torque;
+        };
+        CHECK(torque(+speed) == Approx(q.motor_torque_engaging).epsilon(1e-6));
+        CHECK(torque(-speed) == Approx(q.motor_torque_releasing).epsilon(1e-6));
+      }
+    }
+  }
+}
+
+TEST_CASE("stick-slip law: stuck exactly inside the static range, slipping outside", "[dynamics][friction]") {
+  ActuatorParams<double> p;
+  DynamicsParams<double> d;
+  d.friction_law = FrictionLaw::stick_slip;
+  const double motor_angle = 36.0;
+  const double lever_angle = LeverAngleFromMotorAngle(p.lever, ScrewTravelPerRadian(p.screw), motor_angle);
+  const double slider_force = SliderForceToHold(p, lever_angle);
+  REQUIRE(slider_force > 0.0);
+  const double rm = p.screw.acting_radius;
+  const double low = rm * slider_force * std::tan(p.screw.lead_angle - std::atan(p.screw.static_friction));
+  const double high = rm * slider_force * std::tan(p.screw.lead_angle + std::atan(p.screw.static_friction));
+  auto forces = [&](double torque) {
+    return EvaluateActuatorForces(p, d, ActuatorState<double>{motor_angle, 0.0, torque / p.motor.torque_constant},
+                                  ActuatorInput<double>{});
+  };
+  for (double s : {0.001, 0.5, 0.999}) {
+    const auto f = forces(low + s * (high - low));
+    CHECK(f.stuck == 1.0);
+    CHECK(f.motor_acceleration == 0.0);
+  }
+  CHECK(forces(high * 1.001).motor_acceleration > 0.0);
+  CHECK(forces(low * 0.999).motor_acceleration < 0.0);
+  CHECK(forces(high * 1.001).stuck == 0.0);
+  // Zero current: the load back-drives the screw (μsk < tan αb), so the lever opens.
+  CHECK(forces(0.0).motor_acceleration < 0.0);
+}
+
+TEST_CASE("smooth friction tends to the exact kinetic law as its widths shrink", "[friction]") {
+  BallScrewParams<double> screw;
+  double previous = 1.0;
+  for (double width : {1.0, 0.1, 0.01, 0.001}) {
+    FrictionParams<double> f;
+    f.sliding_velocity_width = width;
+    f.static_bump_width = 2.0 * width;
+    f.force_sign_width = width;
+    double worst = 0.0;
+    for (double speed : {-5.0, -0.5, -0.05, 0.05, 0.5, 5.0}) {
+      for (double force : {-300.0, -3.0, 3.0, 300.0}) {
+        const double smooth = SmoothFrictionCoefficient(screw, f, speed, force);
+        const double exact = KineticFrictionCoefficient(screw, speed, force);
+        worst = std::max(worst, std::abs(smooth - exact));
+      }
+    }
+    CHECK(worst < previous);
+    previous = worst;
+  }
+  CHECK(previous < 1e-12);
+  // The static bump: at low speed the smooth coefficient exceeds μBk (towards μsk).
+  FrictionParams<double> f;
+  double peak = 0.0;
+  for (double v = 0.01; v < 10.0; v *= 1.05) peak = std::max(peak, SmoothFrictionCoefficient(screw, f, v, 1e3));
+  CHECK(peak > screw.kinetic_friction);
+  CHECK(peak < screw.static_friction);
+}
+
+TEST_CASE("power balance of the reduced dynamics at arbitrary states", "[dynamics][energy]") {
+  // d/dt(stored) must equal V i − losses − Fc a θ' + Fd a θ' + (Km − Kb) i ωm, with the
+  // stored-energy rate computed by a Jet through StoredEnergy along the state derivative.
+  using J = ceres::Jet<double, 1>;
+  for (const auto law : {FrictionLaw::smooth, FrictionLaw::stick_slip, FrictionLaw::frictionless}) {
+    for (const auto arm : {PistonArmModel::as_printed, PistonArmModel::virtual_work}) {
+      for (const auto& x : {ActuatorState<double>{20.0, 30.0, 2.0}, ActuatorState<double>{36.0, -40.0, -1.0},
+                            ActuatorState<double>{47.02, 5.0, 4.0}, ActuatorState<double>{-0.003, -2.0, 0.5}}) {
+        ActuatorParams<double> p;
+        p.piston_arm_model = arm;
+        p.motor.back_emf_constant = 0.12;  // Kb ≠ Km: the mismatch term must account for it
+        DynamicsParams<double> d;
+        d.friction_law = law;
+        const ActuatorInput<double> u{7.0, 15.0};
+        const ActuatorForces<double> f = EvaluateActuatorForces(p, d, x, u);
+        const PowerFlows<double> w = EvaluatePowerFlows(p, d, x, u, f);
+        const ActuatorState<double> rate = ActuatorStateDerivative(p, d, x, u);
+        // Directional derivative of the stored energy along the rate.
+        ActuatorParams<J> pj = CastParams<J>(p);
+        DynamicsParams<J> dj;
+        dj.friction_law = law;
+        ActuatorState<J> xj{J(x.motor_angle, 0), J(x.motor_speed, 0), J(x.current, 0)};
+        xj.motor_angle.v[0] = rate.motor_angle;
+        xj.motor_speed.v[0] = rate.motor_speed;
+        xj.current.v[0] = rate.current;
+        const ActuatorForces<J> fj = EvaluateActuatorForces(pj, dj, xj, ActuatorInput<J>{J(7.0), J(15.0)});
+        const double stored_rate = StoredEnergy(pj, xj, fj).v[0];
+        const double supplied = w.electrical_input + w.disturbance_power + w.conversion_mismatch - w.resistive_loss -
+                                w.motor_viscous_loss - w.lever_damping_loss - w.screw_friction_loss -
+                                w.end_stop_damping_loss - w.diaphragm_power;
+        const double scale = std::abs(w.electrical_input) + std::abs(w.diaphragm_power) + 1.0;
+        CHECK(std::abs(stored_rate - supplied) < 1e-9 * scale);
+        if (law != FrictionLaw::stick_slip) CHECK(w.screw_friction_loss >= 0.0);
+      }
+    }
+  }
+}
+
+TEST_CASE("saturations never exceed their limits and are exact inside", "[controller]") {
+  for (const auto model : {SaturationModel::smooth, SaturationModel::exact}) {
+    for (double u = -30.0; u <= 30.0; u += 0.01) {
+      const double y = Saturate(u, 8.0, 0.05, model);
+      CHECK(std::abs(y) <= 8.0);
+      if (std::abs(u) <= 8.0 - 0.025) CHECK(y == u);
+      if (std::abs(u) >= 8.0 + 0.025) CHECK(std::abs(y) == 8.0);
+    }
+  }
+  // C¹: the smooth slope is continuous across the knee.
+  using J = ceres::Jet<double, 1>;
+  double last = 1.0;
+  for (double u = 7.9; u <= 8.1; u += 1e-4) {
+    const double slope = Saturate(J(u, 0), J(8.0), J(0.05), SaturationModel::smooth).v[0];
+    CHECK(std::abs(slope - last) < 0.01);
+    last = slope;
+  }
+}
+
+TEST_CASE("controller: no derivative kick on a set-point step, anti-windup bounds the integrator", "[controller]") {
+  ControllerParams<double> c;
+  ElectricalLimits<double> limits;
+  const ControllerState<double> rest = ControllerStateAtRest(10.0);
+  // Step of the command from 10 to 10.5 rad: only the proportional part jumps.
+  const auto before = EvaluateController(c, limits, SaturationModel::exact, rest, 10.0, 10.0, 0.0);
+  const auto after = EvaluateController(c, limits, SaturationModel::exact, rest, 10.5, 10.0, 0.0);
+  CHECK(after.current_command_unsaturated - before.current_command_unsaturated == Approx(c.position_gain * 0.5));
+  // Saturated: back-calculation drives the integral state back (z' < e).
+  const auto saturated = EvaluateController(c, limits, SaturationModel::exact, rest, 46.0, 10.0, 0.0);
+  CHECK(saturated.current_command == limits.current_limit);
+  CHECK(saturated.rate.position_error_integral < 36.0);
+  CHECK(std::abs(saturated.voltage) <= limits.supply_voltage);
+}
+
+TEST_CASE("force lookup inverts the normal-force law through the kinematics", "[controller]") {
+  for (const char* diaphragm : {"upward", "downward"}) {
+    ActuatorParams<double> p;
+    p.diaphragm = NamedDiaphragm<double>(diaphragm);
+    for (double target : {100.0, 1000.0, 3000.0}) {
+      const double motor_angle = MotorAngleForNormalForce(p, target);
+      const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
+      CHECK(q.normal_force == Approx(target).epsilon(1e-9));
+    }
+    CHECK(MotorAngleForNormalForce(p, 0.0) == 0.0);
+  }
+  ActuatorParams<double> p;
+  CHECK(MotorAngleForNormalForce(p, 3000.0) == Approx(36.0).epsilon(0.01));  // MODEL.md: 3000 N ↔ 36 rad
+}
+
+TEST_CASE("end stops: zero force before contact, restoring after, energy = integral of the torque", "[dynamics]") {
+  EndStopParams<double> e;
+  for (const auto model : {EndStopModel::smooth, EndStopModel::exact}) {
+    CHECK(EvaluateEndStops(e, model, 0.0, 0.0).torque == 0.0);
+    CHECK(EvaluateEndStops(e, model, 30.0, 3.0).torque == 0.0);
+    CHECK(EvaluateEndStops(e, model, -0.01, 0.0).torque < 0.0);
+    CHECK(EvaluateEndStops(e, model, 47.01, 0.0).torque > 0.0);
+    // U(θ) − U(θ0) = ∫ elastic torque dθ (Simpson).
+    const double a = 46.99, b = 47.02;
+    const int n = 3000;
+    double integral = 0.0;
+    for (int k = 0; k <= n; ++k) {
+      const double t = a + (b - a) * k / n;
+      const double weight = (k == 0 || k == n) ? 1.0 : (k % 2 ? 4.0 : 2.0);
+      integral += weight * EvaluateEndStops(e, model, t, 0.0).elastic_torque;
+    }
+    integral *= (b - a) / (3.0 * n);
+    CHECK(EvaluateEndStops(e, model, b, 0.0).energy - EvaluateEndStops(e, model, a, 0.0).energy ==
+          Approx(integral).epsilon(1e-6));
+  }
+}
