@@ -61,7 +61,7 @@ T SmoothSlipWidth(const ClutchParams<T>& p) {
 /// Magnitude of the friction coefficient while slipping at |Δω| [rad/s], the Stribeck
 /// factor of (27): μk [1 + (μs/μk − 1) exp(−ζ |Δω|)]; μs at Δω = 0, μk at large slip.
 template <class T>
-T SlippingFrictionMagnitude(const ClutchParams<T>& p, const T& slip_speed) {
+T ClutchSlippingFrictionMagnitude(const ClutchParams<T>& p, const T& slip_speed) {
   using std::abs;
   using std::exp;
   return p.kinetic_friction *
@@ -70,9 +70,9 @@ T SlippingFrictionMagnitude(const ClutchParams<T>& p, const T& slip_speed) {
 
 /// (27): smooth signed friction coefficient μ [1] at slip speed Δω [rad/s].
 template <class T>
-T SmoothFrictionCoefficient(const ClutchParams<T>& p, const T& slip_speed) {
+T SmoothClutchFrictionCoefficient(const ClutchParams<T>& p, const T& slip_speed) {
   using std::tanh;
-  return SlippingFrictionMagnitude(p, slip_speed) * tanh(p.slip_sharpness * slip_speed * p.effective_radius);
+  return ClutchSlippingFrictionMagnitude(p, slip_speed) * tanh(p.slip_sharpness * slip_speed * p.effective_radius);
 }
 
 /// (26) with (27): smooth clutch torque [N·m] at normal force Fn [N] and slip Δω [rad/s].
@@ -80,7 +80,7 @@ T SmoothFrictionCoefficient(const ClutchParams<T>& p, const T& slip_speed) {
 /// the caller supplies Fn ≥ 0 (NormalForce of (16) is ≥ 0 by construction).
 template <class T>
 T SmoothClutchTorque(const ClutchParams<T>& p, const T& normal_force, const T& slip_speed) {
-  return SmoothFrictionCoefficient(p, slip_speed) * p.friction_interfaces * p.effective_radius * normal_force;
+  return SmoothClutchFrictionCoefficient(p, slip_speed) * p.friction_interfaces * p.effective_radius * normal_force;
 }
 
 /// Static torque capacity μs N Rcp Fn [N·m] of a locked clutch (exact variant).
@@ -93,7 +93,7 @@ T StaticClutchCapacity(const ClutchParams<T>& p, const T& normal_force) {
 /// zero at Δω = 0 exactly (a clutch with zero slip is handled as locked by the caller).
 template <class T>
 T SlippingClutchTorqueExact(const ClutchParams<T>& p, const T& normal_force, const T& slip_speed) {
-  const T magnitude = SlippingFrictionMagnitude(p, slip_speed) * p.friction_interfaces * p.effective_radius * normal_force;
+  const T magnitude = ClutchSlippingFrictionMagnitude(p, slip_speed) * p.friction_interfaces * p.effective_radius * normal_force;
   if (slip_speed > T(0.0)) return magnitude;
   if (slip_speed < T(0.0)) return -magnitude;
   return T(0.0);
