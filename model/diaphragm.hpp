@@ -157,4 +157,38 @@ T PistonTravelForNormalForce(const DiaphragmParams<T>& p, const T& target) {
   return travel - (NormalForce(p, travel) - target) / slope;
 }
 
+/// Inverse of (15): the smallest piston travel lp in [0, valid_travel_max] [m] at which
+/// Fc equals target [N]. Fc need not be monotone (a "downward" diaphragm has up to three
+/// travels for one force); the first crossing from the open position is the one an
+/// engaging actuator reaches. A scan brackets it, bisection on the double values refines
+/// it, and one Newton step in T carries exact derivatives. Throws std::domain_error when
+/// the force is not reached within the valid range.
+template <class T>
+T PistonTravelForPistonForce(const DiaphragmParams<T>& p, const T& target) {
+  DiaphragmParams<double> pd;
+  for (std::size_t k = 0; k <= kPistonForceMaxDegree; ++k) pd.piston_force_coefficients[k] = ValueOf(p.piston_force_coefficients[k]);
+  const double goal = ValueOf(target);
+  const double end = ValueOf(p.valid_travel_max);
+  constexpr int kScanSteps = 2000;
+  double low = 0.0;
+  if (PistonForce(pd, low) - goal >= 0.0) return T(0.0);  // reached at the open position already
+  double high = low;
+  bool bracketed = false;
+  for (int step = 1; step <= kScanSteps && !bracketed; ++step) {
+    high = end * step / kScanSteps;
+    if (PistonForce(pd, high) - goal >= 0.0) {
+      bracketed = true;
+    } else {
+      low = high;
+    }
+  }
+  if (!bracketed) throw std::domain_error("PistonTravelForPistonForce: piston force not reached within the diaphragm's valid travel");
+  for (int iteration = 0; iteration < 200 && high - low > 1e-15 * (1.0 + high); ++iteration) {
+    const double middle = 0.5 * (low + high);
+    (PistonForce(pd, middle) < goal ? low : high) = middle;
+  }
+  const T travel(0.5 * (low + high));
+  return travel - (PistonForce(p, travel) - target) / PistonForceSlope(p, travel);
+}
+
 }  // namespace clutchopt

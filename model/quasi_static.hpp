@@ -28,6 +28,7 @@ enum class OperatingVariable {
   lever_angle,   ///< θ [rad]
   piston_travel, ///< lp [m]
   normal_force,  ///< target Fn [N] (engaged side of the kiss point)
+  piston_force,  ///< target Fc [N] (first travel from the open position that reaches it)
 };
 
 /// Every quasi-static quantity at one operating point. Units are in the output names.
@@ -108,8 +109,10 @@ inline OperatingVariable ParseOperatingVariable(const std::string& name) {
   if (name == "lever_angle_rad") return OperatingVariable::lever_angle;
   if (name == "piston_travel_m") return OperatingVariable::piston_travel;
   if (name == "normal_force_N") return OperatingVariable::normal_force;
+  if (name == "piston_force_N") return OperatingVariable::piston_force;
   throw std::invalid_argument("unknown operating variable '" + name +
-                              "'; expected motor_angle_rad, lever_angle_rad, piston_travel_m or normal_force_N");
+                              "'; expected motor_angle_rad, lever_angle_rad, piston_travel_m, normal_force_N or "
+                              "piston_force_N");
 }
 
 /// θ [rad] at the operating point given by `variable` = value (SI).
@@ -124,6 +127,8 @@ T LeverAngleAt(const ActuatorParams<T>& p, OperatingVariable variable, const T& 
       return LeverAngleFromPistonTravel(p.lever, value);
     case OperatingVariable::normal_force:
       return LeverAngleFromPistonTravel(p.lever, PistonTravelForNormalForce(p.diaphragm, value));
+    case OperatingVariable::piston_force:
+      return LeverAngleFromPistonTravel(p.lever, PistonTravelForPistonForce(p.diaphragm, value));
   }
   throw std::invalid_argument("LeverAngleAt: bad operating variable");
 }
@@ -181,6 +186,44 @@ QuasiStaticPoint<T> EvaluateQuasiStatic(const ActuatorParams<T>& p, const T& lev
   q.fail_safe_margin = q.piston_force - q.aiding_force;
   q.current_margin = p.limits.current_limit - q.motor_current_engaging;
   return q;
+}
+
+/// Extremes of the quasi-static quantities over the travel, for fail-safe and
+/// current-limit checks: the motor angle is swept uniformly from 0 to the angle where the
+/// piston reaches `travel_end` [m] (default: the diaphragm's valid_travel_max).
+template <class T>
+struct TravelExtremes {
+  T minimum_fail_safe_margin;           ///< min over the travel of Fc − Fseq [N]
+  T motor_angle_at_minimum_margin;      ///< where it occurs [rad]
+  T maximum_engaging_current;           ///< max of i_engaging [A]
+  T motor_angle_at_maximum_current;     ///< where it occurs [rad]
+  T minimum_spring_force;               ///< min of Fs [N] (the spring must stay in compression)
+  T maximum_engaging_torque;            ///< max of Tmo_engaging [N·m]
+};
+
+template <class T>
+TravelExtremes<T> EvaluateOverTravel(const ActuatorParams<T>& p, int points = 201, const T* travel_end = nullptr) {
+  const T end = travel_end ? *travel_end : p.diaphragm.valid_travel_max;
+  const T end_angle = MotorAngleFromLeverAngle(p.lever, ScrewTravelPerRadian(p.screw), LeverAngleFromPistonTravel(p.lever, end));
+  TravelExtremes<T> e;
+  for (int k = 0; k < points; ++k) {
+    const T motor_angle = end_angle * T(double(k) / double(points - 1));
+    const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
+    // The open position (k = 0) has Fc = Fseq = 0: the margin there is 0 by definition, so
+    // the minimum is taken over the points that press the diaphragm.
+    if (k == 1 || (k > 1 && ValueOf(q.fail_safe_margin) < ValueOf(e.minimum_fail_safe_margin))) {
+      e.minimum_fail_safe_margin = q.fail_safe_margin;
+      e.motor_angle_at_minimum_margin = motor_angle;
+    }
+    if (k == 0 || ValueOf(q.motor_current_engaging) > ValueOf(e.maximum_engaging_current)) {
+      e.maximum_engaging_current = q.motor_current_engaging;
+      e.motor_angle_at_maximum_current = motor_angle;
+    }
+    if (k == 0 || ValueOf(q.spring_force) < ValueOf(e.minimum_spring_force)) e.minimum_spring_force = q.spring_force;
+    if (k == 0 || ValueOf(q.motor_torque_engaging) > ValueOf(e.maximum_engaging_torque))
+      e.maximum_engaging_torque = q.motor_torque_engaging;
+  }
+  return e;
 }
 
 /// Every quasi-static quantity where `variable` = value [SI unit of the variable].

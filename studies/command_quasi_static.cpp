@@ -20,8 +20,8 @@ void RegisterQuasiStaticCommand(CLI::App& app) {
   auto with_parameters = std::make_shared<bool>(false);
   options->AddTo(*command);
   command->add_option("--at", *at,
-                      "operating point: motor_angle_rad=, lever_angle_rad=, piston_travel_m=, piston_travel_mm= "
-                      "or normal_force_N=")
+                      "operating point: motor_angle_rad=, lever_angle_rad=, piston_travel_m=, piston_travel_mm=, "
+                      "normal_force_N= or piston_force_N=")
       ->capture_default_str();
   command->add_flag("--with-parameters", *with_parameters, "include the resolved parameters in the JSON");
   command->callback([options, at, with_parameters] {
@@ -47,7 +47,19 @@ void RegisterQuasiStaticCommand(CLI::App& app) {
     }
     Json outputs = Json::object();
     VisitOutputs(q, [&](const char* name, double& x) { outputs[name] = x; });
-    Json result = {{"operating_point", {{variable, value}}}, {"outputs", outputs}};
+    const auto travel = EvaluateOverTravel(resolved.params);
+    Json over_travel = {
+        {"travel_end_m", resolved.params.diaphragm.valid_travel_max},
+        {"minimum_fail_safe_margin_N", travel.minimum_fail_safe_margin},
+        {"motor_angle_at_minimum_margin_rad", travel.motor_angle_at_minimum_margin},
+        {"fail_safe", travel.minimum_fail_safe_margin > 0.0 && IsBackDrivable(resolved.params.screw)},
+        {"screw_back_drivable", IsBackDrivable(resolved.params.screw)},
+        {"maximum_engaging_current_A", travel.maximum_engaging_current},
+        {"motor_angle_at_maximum_current_rad", travel.motor_angle_at_maximum_current},
+        {"within_current_limit", travel.maximum_engaging_current <= resolved.params.limits.current_limit},
+        {"minimum_spring_force_N", travel.minimum_spring_force},
+        {"maximum_engaging_torque_Nm", travel.maximum_engaging_torque}};
+    Json result = {{"operating_point", {{variable, value}}}, {"outputs", outputs}, {"over_travel", over_travel}};
     if (q.piston_travel > resolved.params.diaphragm.valid_travel_max || q.piston_travel < 0.0) {
       const std::string warning = "piston travel " + FormatNumber(q.piston_travel * 1e3) +
                                   " mm is outside the diaphragm's valid range [0, " +

@@ -13,7 +13,7 @@ namespace {
 
 bool IsOperating(const std::string& name) {
   return name == "motor_angle_rad" || name == "lever_angle_rad" || name == "piston_travel_m" ||
-         name == "normal_force_N";
+         name == "normal_force_N" || name == "piston_force_N";
 }
 bool IsRatio(const std::string& name) { return name == "lever.l1_over_l2" || name == "lever.l0_over_l2"; }
 
@@ -66,7 +66,7 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
     if (!IsSurfaceVariable(axis->variable))
       throw std::invalid_argument(which + ".variable: unknown variable '" + axis->variable +
                                   "'; expected an operating variable (motor_angle_rad, lever_angle_rad, "
-                                  "piston_travel_m, normal_force_N), lever.l1_over_l2, lever.l0_over_l2 or a "
+                                  "piston_travel_m, normal_force_N, piston_force_N), lever.l1_over_l2, lever.l0_over_l2 or a "
                                   "parameter name (clutchopt params)");
     if (axis->points < 2 || axis->points > 100000)
       throw std::invalid_argument(which + ".points: " + std::to_string(axis->points) + " is out of range; allowed [2, 100000]");
@@ -81,7 +81,7 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
     throw std::invalid_argument("y.variable: at most one axis may be an operating variable");
   if (!IsOperating(spec.at_variable))
     throw std::invalid_argument("at: '" + spec.at_variable +
-                                "' is not an operating variable (motor_angle_rad, lever_angle_rad, piston_travel_m, normal_force_N)");
+                                "' is not an operating variable (motor_angle_rad, lever_angle_rad, piston_travel_m, normal_force_N, piston_force_N)");
 }
 
 SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec) {

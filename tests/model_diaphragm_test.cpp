@@ -54,3 +54,23 @@ TEST_CASE("upward diaphragm rises; downward falls between 1.6 and 5.5 mm and ris
           Approx((PistonForce(down, mm * 1e-3 + h) - PistonForce(down, mm * 1e-3 - h)) / (2 * h)).epsilon(1e-6));
   }
 }
+
+TEST_CASE("PistonTravelForPistonForce inverts (15) at the first crossing, also for Jets", "[diaphragm]") {
+  const auto down = DownwardDiaphragm<double>();
+  // The downward curve peaks near 1.6 mm and dips near 5.5 mm: a force between the dip
+  // and the peak is met three times; the engaging actuator reaches the first.
+  const double peak = PistonForce(down, 1.6e-3), dip = PistonForce(down, 5.5e-3);
+  REQUIRE(peak > dip);
+  const double target = 0.5 * (peak + dip);
+  const double travel = PistonTravelForPistonForce(down, target);
+  CHECK(PistonForce(down, travel) == Approx(target).epsilon(1e-12));
+  CHECK(travel < 1.6e-3);
+  for (double lp = 0.0; lp < travel * 0.999; lp += travel / 100) CHECK(PistonForce(down, lp) < target);
+  CHECK(PistonTravelForPistonForce(down, 0.0) == 0.0);
+  CHECK_THROWS_AS(PistonTravelForPistonForce(down, 1e6), std::domain_error);
+  using Jet = ceres::Jet<double, 1>;
+  const auto up = UpwardDiaphragm<Jet>();
+  const Jet lp = PistonTravelForPistonForce(up, Jet(1000.0, 0));
+  const auto upd = UpwardDiaphragm<double>();
+  CHECK(lp.v[0] == Approx(1.0 / PistonForceSlope(upd, lp.a)).epsilon(1e-10));
+}

@@ -148,3 +148,30 @@ TEST_CASE("slider force holds the lever: moments balance (10) at rest", "[quasi_
     CHECK(SliderForceToHold(p, theta) == Approx(q.slider_force).epsilon(1e-14));
   }
 }
+
+TEST_CASE("over the travel: the paper design is fail-safe and within the current limit", "[quasi_static]") {
+  const ActuatorParams<double> paper;
+  const auto e = EvaluateOverTravel(paper, 401);
+  CHECK(e.minimum_fail_safe_margin > 0.0);
+  CHECK(e.maximum_engaging_current < paper.limits.current_limit);
+  CHECK(e.minimum_spring_force > 0.0);
+  // The sweep's extremes equal a direct evaluation at the reported location.
+  const auto at = EvaluateQuasiStaticAt(paper, OperatingVariable::motor_angle, e.motor_angle_at_minimum_margin);
+  CHECK(at.fail_safe_margin == Approx(e.minimum_fail_safe_margin).epsilon(1e-14));
+  // A preload so large that the spring alone closes the clutch is not fail-safe.
+  auto strong = paper;
+  strong.spring.preload = 20000.0;
+  CHECK(EvaluateOverTravel(strong).minimum_fail_safe_margin < 0.0);
+  // Without a spring the margin is the piston force itself.
+  const auto none = EvaluateOverTravel(NamedParameterSet<double>("no-spring"));
+  CHECK(none.minimum_fail_safe_margin > 0.0);
+  // The printed Ks makes the spring pull (negative Fs) over most of the travel.
+  CHECK(EvaluateOverTravel(NamedParameterSet<double>("paper-printed-ks")).minimum_spring_force < 0.0);
+}
+
+TEST_CASE("holding a given Fc: piston_force operating variable", "[quasi_static]") {
+  const ActuatorParams<double> paper;
+  const auto q = EvaluateQuasiStaticAt(paper, OperatingVariable::piston_force, 1270.0);
+  CHECK(q.piston_force == Approx(1270.0).epsilon(1e-12));
+  CHECK(q.motor_angle == Approx(36.0).epsilon(1e-4));
+}
