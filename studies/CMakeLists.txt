@@ -3,6 +3,7 @@
 add_library(clutchopt_studies STATIC
   output_directory.cpp
   parameter_file.cpp
+  optimize_section.cpp
   study_runner.cpp
   surface.cpp
   surface_output.cpp
@@ -14,12 +15,14 @@ target_include_directories(clutchopt_studies PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 clutchopt_set_options(clutchopt_studies)
+target_link_libraries(clutchopt_studies PUBLIC clutchopt::optimize)
 
 add_executable(clutchopt
   main.cpp
   command_params.cpp
   command_quasi_static.cpp
   command_run.cpp
+  command_optimize.cpp
   command_surface.cpp)
 target_link_libraries(clutchopt PRIVATE clutchopt::studies CLI11::CLI11)
 clutchopt_set_options(clutchopt)

@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   clutchopt::RegisterQuasiStaticCommand(app);
   clutchopt::RegisterSurfaceCommand(app);
   clutchopt::RegisterRunCommand(app);
+  clutchopt::RegisterOptimizeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

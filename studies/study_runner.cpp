@@ -6,6 +6,7 @@
 #include <map>
 
 #include "studies/parameter_json.hpp"
+#include "studies/optimize_section.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
 #include "studies/version.hpp"
@@ -29,6 +30,7 @@ Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& par
 const std::map<std::string, StudySectionRunner>& SectionRunners() {
   static const std::map<std::string, StudySectionRunner> runners = {
       {"surface", RunSurfaceSection},
+      {"optimize", RunOptimizeSection},
   };
   return runners;
 }

@@ -1,0 +1,66 @@
+// `clutchopt optimize STUDY.toml`: runs a study whose sections are [[optimize]] problems
+// (optionally with other sections), with solver/start/seed overrides. Exit code 3 when a
+// section ends infeasible: an infeasible design is never reported as a success.
+#include <cstdio>
+#include <fstream>
+
+#include "studies/commands.hpp"
+#include "studies/json.hpp"
+#include "studies/optimize_section.hpp"
+#include "studies/study_runner.hpp"
+
+namespace clutchopt {
+
+void RegisterOptimizeCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("optimize", "solve the [[optimize]] design problems of a study file "
+                                                 "(Ipopt and NLopt, exact Jet gradients)");
+  struct Options {
+    StudyOptions study;
+    std::vector<std::string> solvers;
+    int starts = 0;
+    long long seed = -1;
+  };
+  auto o = std::make_shared<Options>();
+  command->add_option("study", o->study.study_file, "study file (TOML), e.g. studies/optimize_sizing.toml")->required();
+  command->add_option("--out", o->study.out, "output folder (default: results/<study name>)");
+  command->add_option("--set", o->study.assignments, "override a parameter after the study's own, name=value")->take_all();
+  command->add_option("--solver", o->solvers, "solver(s) instead of each section's `solvers` (ipopt, slsqp, mma, lbfgs, "
+                      "cobyla, bobyqa, neldermead, direct, crs2, isres, mlsl)")->take_all();
+  command->add_option("--starts", o->starts, "number of starts instead of each section's (1 = the given start only)")
+      ->check(CLI::Range(1, 1000));
+  command->add_option("--seed", o->seed, "random seed for extra starts and stochastic solvers")->check(CLI::NonNegativeNumber);
+  command->callback([o] {
+    const auto names = optimize::AlgorithmNames();
+    for (const auto& s : o->solvers)
+      if (std::find(names.begin(), names.end(), s) == names.end())
+        throw InputError("--solver " + s + ": unknown solver; expected one of: ipopt, slsqp, mma, lbfgs, cobyla, bobyqa, "
+                         "neldermead, direct, crs2, isres, mlsl");
+    OptimizeOverrides overrides;
+    overrides.solvers = o->solvers;
+    if (o->starts > 0) overrides.starts = o->starts;
+    if (o->seed >= 0) overrides.seed = static_cast<std::uint64_t>(o->seed);
+    SetOptimizeOverrides(overrides);
+    const std::string folder = RunStudy(o->study);
+    SetOptimizeOverrides({});
+    std::ifstream file(folder + "/summary.json");
+    const Json summary = Json::parse(file);
+    int infeasible = 0;
+    for (const auto& section : summary["sections"]) {
+      if (section.value("kind", "") != "optimize") continue;
+      const bool feasible = section.value("feasible", false);
+      std::fprintf(stderr, "clutchopt: %s: %s; objective %.6g %s (start %.6g)%s\n", section["name"].get<std::string>().c_str(),
+                   section["status"].get<std::string>().c_str(), section["objective"].get<double>(),
+                   section["results"][0]["objective_unit"].get<std::string>().c_str(),
+                   section["objective_at_start"].get<double>(),
+                   section.value("solvers_agree", true) ? "" : "; WARNING: the solvers disagree");
+      if (!feasible) ++infeasible;
+    }
+    std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", folder.c_str());
+    if (infeasible > 0) {
+      std::fprintf(stderr, "clutchopt: %d section(s) INFEASIBLE: see most_violated in summary.json\n", infeasible);
+      throw CLI::RuntimeError(3);
+    }
+  });
+}
+
+}  // namespace clutchopt

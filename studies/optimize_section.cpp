@@ -1,0 +1,472 @@
+#include "studies/optimize_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "studies/gnuplot_script.hpp"
+#include "studies/parameter_json.hpp"
+#include "studies/text.hpp"
+#include "studies/version.hpp"
+
+namespace clutchopt {
+namespace {
+
+using namespace clutchopt::optimize;
+
+OptimizeOverrides& Overrides() {
+  static OptimizeOverrides overrides;
+  return overrides;
+}
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
+const toml::array* ArrayOfTables(const TomlContext& context, const std::string& key) {
+  const toml::node* node = context.table.get(key);
+  if (!node) return nullptr;
+  const toml::array* array = node->as_array();
+  if (!array) throw InputError(context.Where(node) + context.Field(key) + ": expected [[" + context.path + "." + key + "]] tables");
+  return array;
+}
+
+TomlContext Element(const TomlContext& parent, const toml::array& array, std::size_t index, const std::string& key) {
+  const toml::node& node = array[index];
+  const toml::table* table = node.as_table();
+  const std::string path = parent.Field(key) + "[" + std::to_string(index + 1) + "]";
+  if (!table) throw InputError(parent.Where(&node) + path + ": expected a table");
+  return TomlContext{*table, parent.file, path};
+}
+
+double Positive(const TomlContext& c, const std::string& key, double fallback) {
+  const auto value = c.Number(key);
+  if (!value) return fallback;
+  if (!(*value > 0.0)) throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": must be > 0");
+  return *value;
+}
+
+std::string ColumnUnit(std::string unit) {
+  std::replace(unit.begin(), unit.end(), '*', '_');
+  std::replace(unit.begin(), unit.end(), '/', '_');
+  std::replace(unit.begin(), unit.end(), '^', '_');
+  return unit.empty() ? "1" : unit;
+}
+
+}  // namespace
+
+void SetOptimizeOverrides(const OptimizeOverrides& overrides) { Overrides() = overrides; }
+
+OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
+  context.CheckKeys({"name", "title", "diaphragm", "target_normal_force_N", "travel_points", "solvers", "starts", "seed",
+                     "relative_tolerance", "feasibility_tolerance", "max_evaluations", "objective", "variable",
+                     "constraint"});
+  OptimizeSectionSpec spec;
+  spec.name = context.RequireString("name");
+  spec.title = context.String("title").value_or("");
+  if (const auto d = context.String("diaphragm")) {
+    if (*d != "upward" && *d != "downward")
+      throw InputError(context.Where(context.table.get("diaphragm")) + context.Field("diaphragm") + ": '" + *d +
+                       "' is not a diaphragm; expected upward or downward");
+    spec.diaphragm = *d;
+  }
+  spec.design.target_normal_force = Positive(context, "target_normal_force_N", 3000.0);
+  if (const auto points = context.Integer("travel_points")) {
+    if (*points < 3 || *points > 2001)
+      throw InputError(context.Where(context.table.get("travel_points")) + context.Field("travel_points") + ": " +
+                       std::to_string(*points) + " is out of range; allowed [3, 2001]");
+    spec.design.travel_points = static_cast<int>(*points);
+  }
+  if (const toml::node* node = context.table.get("solvers")) {
+    const toml::array* array = node->as_array();
+    if (!array || array->empty()) throw InputError(context.Where(node) + context.Field("solvers") + ": expected a non-empty array of solver names");
+    spec.solvers.clear();
+    for (const auto& element : *array) {
+      const auto* name = element.as_string();
+      const auto names = AlgorithmNames();
+      if (!name || std::find(names.begin(), names.end(), name->get()) == names.end())
+        throw InputError(context.Where(&element) + context.Field("solvers") + ": unknown solver; expected one of: " + JoinNames(names));
+      spec.solvers.push_back(name->get());
+    }
+  }
+  if (const auto starts = context.Integer("starts")) {
+    if (*starts < 1 || *starts > 1000)
+      throw InputError(context.Where(context.table.get("starts")) + context.Field("starts") + ": allowed [1, 1000]");
+    spec.options.starts = static_cast<int>(*starts);
+  }
+  if (const auto seed = context.Integer("seed")) {
+    if (*seed < 0) throw InputError(context.Where(context.table.get("seed")) + context.Field("seed") + ": must be ≥ 0");
+    spec.options.seed = static_cast<std::uint64_t>(*seed);
+  }
+  spec.options.relative_tolerance = Positive(context, "relative_tolerance", spec.options.relative_tolerance);
+  spec.options.feasibility_tolerance = Positive(context, "feasibility_tolerance", spec.options.feasibility_tolerance);
+  if (const auto evaluations = context.Integer("max_evaluations")) {
+    if (*evaluations < 10 || *evaluations > 10000000)
+      throw InputError(context.Where(context.table.get("max_evaluations")) + context.Field("max_evaluations") + ": allowed [10, 1e7]");
+    spec.options.max_evaluations = static_cast<int>(*evaluations);
+  }
+
+  const toml::table* objective = context.Table("objective");
+  if (!objective) throw InputError(context.Where(nullptr) + context.Field("objective") + ": missing; expected a table [" + context.path + ".objective]");
+  {
+    const TomlContext o{*objective, context.file, context.Field("objective")};
+    o.CheckKeys({"measure", "quantity", "sense", "scale", "energy_smoothing_torque_Nm"});
+    const std::string measure = o.String("measure").value_or("peak_abs");
+    if (measure == "peak_abs") spec.design.objective.measure = ObjectiveMeasure::peak_abs;
+    else if (measure == "at_target") spec.design.objective.measure = ObjectiveMeasure::at_target;
+    else if (measure == "cycle_energy") spec.design.objective.measure = ObjectiveMeasure::cycle_energy;
+    else throw InputError(o.Where(objective->get("measure")) + o.Field("measure") + ": '" + measure + "'; expected peak_abs, at_target or cycle_energy");
+    spec.design.objective.quantity = o.String("quantity").value_or(spec.design.objective.quantity);
+    const std::string sense = o.String("sense").value_or("minimize");
+    if (sense != "minimize" && sense != "maximize")
+      throw InputError(o.Where(objective->get("sense")) + o.Field("sense") + ": '" + sense + "'; expected minimize or maximize");
+    spec.design.objective.sense = sense == "minimize" ? ObjectiveSense::minimize : ObjectiveSense::maximize;
+    spec.design.objective.scale = o.Number("scale").value_or(0.0);
+    spec.design.objective.energy_smoothing_torque = Positive(o, "energy_smoothing_torque_Nm", spec.design.objective.energy_smoothing_torque);
+  }
+
+  const toml::array* variables = ArrayOfTables(context, "variable");
+  if (!variables || variables->empty())
+    throw InputError(context.Where(nullptr) + context.Field("variable") + ": missing; at least one [[" + context.path + ".variable]] is required");
+  for (std::size_t k = 0; k < variables->size(); ++k) {
+    const TomlContext v = Element(context, *variables, k, "variable");
+    v.CheckKeys({"parameter", "lower", "upper", "scale", "initial"});
+    DesignVariableSpec d;
+    d.parameter = v.RequireString("parameter");
+    ActuatorParams<double> probe;
+    FieldInfo info{};
+    if (!FindField(probe, d.parameter, &info))
+      throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": " + UnknownParameterMessage(d.parameter));
+    d.lower = v.RequireNumber("lower");
+    d.upper = v.RequireNumber("upper");
+    if (!(d.lower < d.upper) || d.lower < info.lower || d.upper > info.upper)
+      throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
+                       d.parameter + "'s allowed range " + RangeText(info));
+    d.scale = v.Number("scale").value_or(0.0);
+    if (d.scale < 0.0) throw InputError(v.Where(v.table.get("scale")) + v.Field("scale") + ": must be ≥ 0 (0 = automatic)");
+    if (const auto initial = v.Number("initial")) {
+      if (*initial < d.lower || *initial > d.upper)
+        throw InputError(v.Where(v.table.get("initial")) + v.Field("initial") + ": must lie in [lower, upper]");
+      d.initial = *initial;
+      d.has_initial = true;
+    }
+    spec.design.variables.push_back(d);
+  }
+
+  if (const toml::array* constraints = ArrayOfTables(context, "constraint")) {
+    const auto outputs = QuasiStaticOutputNames();
+    const auto derived = DerivedDesignQuantityNames();
+    for (std::size_t k = 0; k < constraints->size(); ++k) {
+      const TomlContext c = Element(context, *constraints, k, "constraint");
+      c.CheckKeys({"name", "quantity", "over", "at_least", "at_most", "scale", "travel_from_mm"});
+      QuasiStaticConstraintSpec s;
+      s.name = c.RequireString("name");
+      s.quantity = c.RequireString("quantity");
+      const std::string over = c.String("over").value_or("travel");
+      if (over == "travel") s.location = ConstraintLocation::over_travel;
+      else if (over == "target") s.location = ConstraintLocation::at_target;
+      else if (over == "design") s.location = ConstraintLocation::design;
+      else throw InputError(c.Where(c.table.get("over")) + c.Field("over") + ": '" + over + "'; expected travel, target or design");
+      if (s.location == ConstraintLocation::design) {
+        ActuatorParams<double> probe;
+        if (!FindField(probe, s.quantity) && std::find(derived.begin(), derived.end(), s.quantity) == derived.end())
+          throw InputError(c.Where(c.table.get("quantity")) + c.Field("quantity") + ": '" + s.quantity +
+                           "' is no design quantity; expected a parameter name or one of: " + JoinNames(derived));
+      } else if (std::find(outputs.begin(), outputs.end(), s.quantity) == outputs.end()) {
+        throw InputError(c.Where(c.table.get("quantity")) + c.Field("quantity") + ": '" + s.quantity +
+                         "' is no quasi-static output; expected one of: " + JoinNames(outputs));
+      }
+      const auto at_least = c.Number("at_least"), at_most = c.Number("at_most");
+      if (at_least.has_value() == at_most.has_value())
+        throw InputError(c.Where(nullptr) + c.path + ": give exactly one of at_least or at_most");
+      s.sense = at_least ? ConstraintSense::at_least : ConstraintSense::at_most;
+      s.bound = at_least ? *at_least : *at_most;
+      s.scale = c.Number("scale").value_or(0.0);
+      if (s.scale < 0.0) throw InputError(c.Where(c.table.get("scale")) + c.Field("scale") + ": must be ≥ 0 (0 = automatic)");
+      if (const auto from = c.Number("travel_from_mm")) {
+        if (s.location != ConstraintLocation::over_travel || *from < 0.0)
+          throw InputError(c.Where(c.table.get("travel_from_mm")) + c.Field("travel_from_mm") +
+                           ": only for over = \"travel\", and ≥ 0 mm");
+        s.travel_from = *from * 1e-3;
+      }
+      spec.design.constraints.push_back(s);
+    }
+  }
+  return spec;
+}
+
+OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
+                            const std::string& where) {
+  OptimizeOutcome outcome;
+  outcome.base = params;
+  if (spec.diaphragm) outcome.base.diaphragm = NamedDiaphragm<double>(*spec.diaphragm);
+  std::unique_ptr<QuasiStaticDesignProblem> problem;
+  try {
+    problem = std::make_unique<QuasiStaticDesignProblem>(outcome.base, spec.design);
+  } catch (const std::exception& error) {
+    throw InputError(where + error.what());
+  }
+  outcome.start.clear();
+  for (const auto& v : problem->Variables()) outcome.start.push_back(v.initial);
+  problem->CompleteStart(outcome.start);
+  outcome.start_assessment = Assess(*problem, outcome.start, spec.options);
+  outcome.gradient_check = CheckGradients(*problem, outcome.start);
+  outcome.before = problem->Figures(problem->ParamsAt(outcome.start));
+  std::vector<std::string> solvers = Overrides().solvers.empty() ? spec.solvers : Overrides().solvers;
+  for (const auto& solver : solvers) {
+    SolverOptions options = spec.options;
+    options.algorithm = solver;
+    options.start = outcome.start;
+    if (Overrides().starts) options.starts = *Overrides().starts;
+    if (Overrides().seed) options.seed = *Overrides().seed;
+    std::fprintf(stderr, " %s", solver.c_str());
+    std::fflush(stderr);
+    outcome.results.push_back(Solve(*problem, options));
+  }
+  const auto& first = outcome.results.front();
+  outcome.after = problem->Figures(problem->ParamsAt(first.x));
+  for (std::size_t s = 1; s < outcome.results.size(); ++s) {
+    const auto& other = outcome.results[s];
+    for (std::size_t j = 0; j < first.x.size(); ++j) {
+      const auto& v = problem->Variables()[j];
+      if (v.auxiliary) continue;
+      outcome.largest_disagreement = std::max(outcome.largest_disagreement, std::abs(other.x[j] - first.x[j]) / (v.upper - v.lower));
+    }
+    outcome.objective_disagreement = std::max(
+        outcome.objective_disagreement, std::abs(other.objective - first.objective) / std::max(1e-300, std::abs(first.objective)));
+    if (other.feasible != first.feasible) outcome.agree = false;
+  }
+  outcome.agree = outcome.agree && outcome.objective_disagreement <= 1e-4 && outcome.largest_disagreement <= 1e-3;
+  return outcome;
+}
+
+namespace {
+
+Json ResultToJson(const OptimizationResult& r) {
+  Json variables = Json::array();
+  for (const auto& v : r.variables)
+    variables.push_back({{"name", v.info.name}, {"unit", v.info.unit}, {"lower", v.info.lower}, {"upper", v.info.upper},
+                         {"scale", v.info.scale}, {"auxiliary", v.info.auxiliary}, {"start", v.start}, {"value", v.value},
+                         {"at_lower", v.at_lower}, {"at_upper", v.at_upper}, {"bound_multiplier", v.bound_multiplier}});
+  Json constraints = Json::array();
+  for (const auto& c : r.constraints)
+    constraints.push_back({{"name", c.info.name}, {"group", c.info.group}, {"unit", c.info.unit},
+                           {"sense", c.info.sense == ConstraintSense::at_least ? ">=" : "<="}, {"bound", c.info.bound},
+                           {"value", c.value}, {"margin", c.margin}, {"multiplier", c.multiplier}, {"active", c.active},
+                           {"violated", c.violated}});
+  Json starts = Json::array();
+  for (const auto& s : r.starts)
+    starts.push_back({{"start", s.start}, {"objective", s.objective}, {"max_violation", s.max_violation},
+                      {"feasible", s.feasible}, {"solver_status", s.solver_status}});
+  return {{"algorithm", r.algorithm},
+          {"algorithm_detail", r.algorithm_detail},
+          {"status", r.status},
+          {"solver_status", r.solver_status},
+          {"feasible", r.feasible},
+          {"converged", r.converged},
+          {"objective", r.objective},
+          {"objective_name", r.objective_info.name},
+          {"objective_unit", r.objective_info.unit},
+          {"max_scaled_violation", r.max_violation},
+          {"most_violated", r.most_violated},
+          {"active_set", r.active_set},
+          {"iterations", r.iterations >= 0 ? Json(r.iterations) : Json(nullptr)},
+          {"function_evaluations", r.function_evaluations},
+          {"gradient_evaluations", r.gradient_evaluations},
+          {"model_evaluations", r.model_evaluations},
+          {"requests_outside_bounds", r.requests_outside_bounds},
+          {"wall_time_s", r.wall_time_s},
+          {"multiplier_source", r.multiplier_source},
+          {"best_start", r.best_start},
+          {"starts", starts},
+          {"variables", variables},
+          {"constraints", constraints}};
+}
+
+Json FiguresToJson(const DesignFigures& d) {
+  return {{"piston_travel_at_target_m", d.piston_travel_at_target_m},
+          {"motor_angle_at_target_rad", d.motor_angle_at_target_rad},
+          {"peak_motor_torque_engaging_Nm", d.peak_motor_torque_engaging_Nm},
+          {"peak_motor_current_engaging_A", d.peak_motor_current_engaging_A},
+          {"motor_torque_at_target_Nm", d.motor_torque_at_target_Nm},
+          {"motor_current_at_target_A", d.motor_current_at_target_A},
+          {"cycle_energy_J", d.cycle_energy_J},
+          {"aiding_force_at_target_N", d.aiding_force_at_target_N},
+          {"torque_saving_at_target_1", d.torque_saving_at_target_1},
+          {"min_fail_safe_margin_N", d.min_fail_safe_margin_N},
+          {"min_spring_force_N", d.min_spring_force_N}};
+}
+
+std::string Percent(double before, double after) {
+  if (before == 0.0) return "";
+  return FormatNumber(100.0 * (after - before) / std::abs(before));
+}
+
+}  // namespace
+
+Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                        const std::string& folder) {
+  const OptimizeSectionSpec spec = ReadOptimizeSpec(section);
+  const OptimizeOutcome o = RunOptimize(spec, params.params, section.Where(nullptr) + section.path + ": ");
+  const std::string prefix = folder + "/";
+  const OptimizationResult& best = o.results.front();
+  const std::string objective_unit = ColumnUnit(best.objective_info.unit);
+
+  // variables.csv
+  std::ostringstream variables;
+  variables << "variable,unit,lower,upper,start,optimum,change_percent,at_bound\n";
+  for (const auto& v : best.variables)
+    variables << v.info.name << ',' << v.info.unit << ',' << FormatNumber(v.info.lower) << ',' << FormatNumber(v.info.upper)
+              << ',' << FormatNumber(o.start[static_cast<std::size_t>(&v - best.variables.data())]) << ','
+              << FormatNumber(v.value) << ',' << Percent(o.start[static_cast<std::size_t>(&v - best.variables.data())], v.value)
+              << ',' << (v.at_lower ? "lower" : (v.at_upper ? "upper" : "")) << '\n';
+  out.Write(prefix + "variables.csv", variables.str());
+
+  // before_after.csv: the start design (the paper's unless `initial` was given) against the optimum.
+  std::ostringstream table;
+  table << "quantity,unit,start_design,optimum,change_percent\n";
+  table << "objective: " << best.objective_info.name << ',' << best.objective_info.unit << ','
+        << FormatNumber(o.start_assessment.objective) << ',' << FormatNumber(best.objective) << ','
+        << Percent(o.start_assessment.objective, best.objective) << '\n';
+  const Json before = FiguresToJson(o.before), after = FiguresToJson(o.after);
+  for (auto it = before.begin(); it != before.end(); ++it) {
+    const std::string key = it.key();
+    const auto underscore = key.rfind('_');
+    table << key << ',' << key.substr(underscore + 1) << ',' << FormatNumber(it.value().get<double>()) << ','
+          << FormatNumber(after[key].get<double>()) << ',' << Percent(it.value().get<double>(), after[key].get<double>()) << '\n';
+  }
+  table << "constraints met (discretised)," << "1," << (o.start_assessment.feasible ? 1 : 0) << ',' << (best.feasible ? 1 : 0) << ",\n";
+  out.Write(prefix + "before_after.csv", table.str());
+
+  // constraints.csv: every constraint of the result, start value beside it.
+  std::ostringstream constraints;
+  constraints << "constraint,group,unit,sense,bound,start_value,value,margin,multiplier,active,violated\n";
+  for (std::size_t i = 0; i < best.constraints.size(); ++i) {
+    const auto& c = best.constraints[i];
+    constraints << '"' << c.info.name << "\"," << c.info.group << ',' << c.info.unit << ','
+                << (c.info.sense == ConstraintSense::at_least ? ">=" : "<=") << ',' << FormatNumber(c.info.bound) << ','
+                << FormatNumber(o.start_assessment.constraints[i].value) << ',' << FormatNumber(c.value) << ','
+                << FormatNumber(c.margin) << ',' << FormatNumber(c.multiplier) << ',' << (c.active ? 1 : 0) << ','
+                << (c.violated ? 1 : 0) << '\n';
+  }
+  out.Write(prefix + "constraints.csv", constraints.str());
+
+  // history_<solver>.csv and the convergence plot.
+  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv", prefix + "before_after.csv",
+                                    prefix + "constraints.csv"};
+  std::ostringstream objective_plot, violation_plot;
+  for (std::size_t s = 0; s < o.results.size(); ++s) {
+    const auto& r = o.results[s];
+    std::ostringstream history;
+    history << "start,evaluation,objective_" << objective_unit << ",max_scaled_violation_1,best_feasible_objective_"
+            << objective_unit << '\n';
+    for (const auto& h : r.history)
+      history << h.start << ',' << h.evaluation << ',' << FormatNumber(h.objective) << ',' << FormatNumber(h.max_violation)
+              << ',' << (std::isnan(h.best_feasible) ? "NaN" : FormatNumber(h.best_feasible)) << '\n';
+    const std::string name = "history_" + r.algorithm + ".csv";
+    out.Write(prefix + name, history.str());
+    files.push_back(prefix + name);
+    objective_plot << (s ? ", \\\n     " : "plot ") << GnuplotQuote(name) << " using 2:5 with steps lw 2 title "
+                   << GnuplotQuote(r.algorithm + " best feasible") << ", " << GnuplotQuote(name)
+                   << " using 2:3 with points pt 7 ps 0.3 title " << GnuplotQuote(r.algorithm + " evaluations");
+    violation_plot << (s ? ", \\\n     " : "plot ") << GnuplotQuote(name) << " using 2:($4 > 0 ? $4 : 1e-12) with steps lw 1.5 title "
+                   << GnuplotQuote(r.algorithm);
+  }
+  std::ostringstream plot;
+  plot << "set multiplot layout 2,1 title " << GnuplotQuote(spec.title.empty() ? spec.name : spec.title) << " noenhanced\n"
+       << "set logscale x\nset grid\nset key top right noenhanced\n"
+       << "set ylabel " << GnuplotQuote("objective [" + best.objective_info.unit + "]") << " noenhanced\n"
+       << "set yrange [" << FormatNumber(std::min(best.objective, o.start_assessment.objective) * 0.9) << ":"
+       << FormatNumber(std::max(best.objective, o.start_assessment.objective) * 1.3) << "]\n"
+       << objective_plot.str() << "\n"
+       << "set yrange [*:*]\nset logscale y\nset xlabel 'model evaluations'\nset ylabel 'largest scaled violation'\n"
+       << violation_plot.str() << "\nunset multiplot\n";
+  out.Write(prefix + "convergence.gp",
+            "# Convergence of every solver: objective and largest scaled violation per model evaluation.\n"
+            "# Data: history_<solver>.csv. Rerun: gnuplot convergence.gp\nset datafile separator ','\nset datafile missing 'NaN'\n" +
+                GnuplotPngAndSvg("convergence", plot.str(), 900, 800));
+  out.RunGnuplot(prefix + "convergence.gp");
+  for (const char* f : {"convergence.gp", "convergence.png", "convergence.svg"}) files.push_back(prefix + f);
+
+  // travel.csv: start and optimum over the engagement travel.
+  std::ostringstream travel;
+  travel << "design,piston_travel_mm,motor_angle_rad,motor_torque_engaging_Nm,fail_safe_margin_N,aiding_force_N,"
+            "piston_force_N,spring_force_N\n";
+  auto design_params = [&](const std::vector<double>& x) {
+    auto p = o.base;
+    std::size_t j = 0;
+    for (const auto& v : spec.design.variables) *FindField(p, v.parameter) = x[j++];
+    return p;
+  };
+  const auto start_params = design_params(o.start), best_params = design_params(best.x);
+  for (const auto* design : {&start_params, &best_params}) {
+    const double target = PistonTravelForNormalForce(design->diaphragm, spec.design.target_normal_force);
+    for (int k = 0; k <= 200; ++k) {
+      const double lp = target * k / 200.0;
+      const auto q = EvaluateQuasiStatic(*design, LeverAngleFromPistonTravel(design->lever, lp));
+      travel << (design == &start_params ? "start" : "optimum") << ',' << FormatNumber(lp * 1e3) << ','
+             << FormatNumber(q.motor_angle) << ',' << FormatNumber(q.motor_torque_engaging) << ','
+             << FormatNumber(q.fail_safe_margin) << ',' << FormatNumber(q.aiding_force) << ','
+             << FormatNumber(q.piston_force) << ',' << FormatNumber(q.spring_force) << '\n';
+    }
+    travel << "\n\n";
+  }
+  out.Write(prefix + "travel.csv", travel.str());
+  std::ostringstream tplot;
+  tplot << "set multiplot layout 2,1 title " << GnuplotQuote("start design (index 0) vs optimum (index 1)") << "\n"
+        << "set grid\nset key top left\nset ylabel 'motor torque engaging [N m]'\n"
+        << "plot 'travel.csv' index 0 using 2:4 with lines lw 2 title 'start', 'travel.csv' index 1 using 2:4 with lines lw 2 title 'optimum'\n"
+        << "set xlabel 'piston travel [mm]'\nset ylabel 'force [N]'\n"
+        << "plot 'travel.csv' index 0 using 2:5 with lines lw 2 title 'Fc - Fseq, start', "
+           "'travel.csv' index 1 using 2:5 with lines lw 2 title 'Fc - Fseq, optimum', "
+           "'travel.csv' index 0 using 2:6 with lines dt 2 title 'Fseq, start', "
+           "'travel.csv' index 1 using 2:6 with lines dt 2 title 'Fseq, optimum'\nunset multiplot\n";
+  out.Write(prefix + "travel.gp",
+            "# Motor torque and fail-safe margin over the engagement travel. Data: travel.csv.\n"
+            "set datafile separator ','\nset key noenhanced\n" + GnuplotPngAndSvg("travel", tplot.str(), 900, 800));
+  out.RunGnuplot(prefix + "travel.gp");
+  for (const char* f : {"travel.csv", "travel.gp", "travel.png", "travel.svg"}) files.push_back(prefix + f);
+
+  Json results = Json::array();
+  for (const auto& r : o.results) results.push_back(ResultToJson(r));
+  Json check_worst = Json::array();
+  for (const auto& e : o.gradient_check.worst)
+    check_worst.push_back({{"function", e.function}, {"variable", e.variable}, {"analytic", e.analytic},
+                           {"numeric", e.numeric}, {"error", e.error}});
+  Json summary = {
+      {"kind", "optimize"},
+      {"name", spec.name},
+      {"title", spec.title},
+      {"clutchopt_version", kVersion},
+      {"diaphragm", spec.diaphragm.value_or(params.diaphragm)},
+      {"target_normal_force_N", spec.design.target_normal_force},
+      {"travel_points", spec.design.travel_points},
+      {"status", best.status},
+      {"feasible", best.feasible},
+      {"objective", best.objective},
+      {"objective_at_start", o.start_assessment.objective},
+      {"start_feasible", o.start_assessment.feasible},
+      {"beats_start", best.feasible && (best.objective_info.sense == ObjectiveSense::minimize
+                                            ? best.objective < o.start_assessment.objective
+                                            : best.objective > o.start_assessment.objective)},
+      {"solvers_agree", o.agree},
+      {"largest_variable_disagreement_of_range", o.largest_disagreement},
+      {"largest_relative_objective_disagreement", o.objective_disagreement},
+      {"gradient_check_at_start", {{"derivatives_checked", o.gradient_check.derivatives_checked},
+                                   {"max_error", o.gradient_check.max_error},
+                                   {"passed", o.gradient_check.passed},
+                                   {"worst", check_worst}}},
+      {"figures_start", before},
+      {"figures_optimum", after},
+      {"figures_note", "figures are computed on a 401-point check grid over [0, lp*], finer than the constraint grid"},
+      {"results", results},
+      {"start_assessment", ResultToJson(o.start_assessment)},
+      {"parameters", ParametersToJson(params)},
+      {"files", files}};
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace clutchopt

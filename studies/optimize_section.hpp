@@ -1,0 +1,91 @@
+// The [[optimize]] section of a study file: a quasi-static design problem (Problem 1,
+// spring and lever sizing), the solvers to run on it, and its outputs.
+//   [[optimize]]
+//   name = "sizing_upward"                 # output sub-folder
+//   title = "..."
+//   diaphragm = "upward"                   # optional: upward | downward (default: the study's)
+//   target_normal_force_N = 3000.0         # end of the engagement travel
+//   travel_points = 41                     # grid over [0, lp*] for constraints over the travel
+//   solvers = ["ipopt", "slsqp"]           # the first is the result; the others must agree
+//   starts = 1                             # k > 1 adds k−1 seeded random starts
+//   seed = 1
+//   relative_tolerance = 1e-8
+//   feasibility_tolerance = 1e-6           # scaled violation that still counts as met
+//   max_evaluations = 5000                 # per start
+//   [optimize.objective]
+//   measure = "peak_abs"                   # peak_abs | at_target | cycle_energy
+//   quantity = "motor_torque_engaging_Nm"  # a quasi-static output (`clutchopt quasi-static`)
+//   sense = "minimize"                     # minimize | maximize
+//   [[optimize.variable]]                  # one per design variable
+//   parameter = "spring.preload"           # any model parameter (`clutchopt params`), SI units
+//   lower = 500.0
+//   upper = 8000.0
+//   scale = 0.0                            # optional; 0 = max(|lower|, |upper|)
+//   initial = 3500.0                       # optional; default the study's parameter value
+//   [[optimize.constraint]]
+//   name = "fail_safe"
+//   quantity = "fail_safe_margin_N"
+//   over = "travel"                        # travel | target | design
+//   at_least = 50.0                        # or at_most = ...
+//   travel_from_mm = 1.6                   # optional (over = "travel"): first checked travel
+// Writes summary.json, variables.csv, before_after.csv, constraints.csv, history_<solver>.csv,
+// travel.csv and convergence/travel plots (PNG + SVG with their .gp).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optimize/gradient_check.hpp"
+#include "optimize/quasi_static_design.hpp"
+#include "optimize/solver.hpp"
+#include "studies/json.hpp"
+#include "studies/output_directory.hpp"
+#include "studies/parameter_file.hpp"
+#include "studies/toml_fields.hpp"
+
+namespace clutchopt {
+
+struct OptimizeSectionSpec {
+  std::string name;
+  std::string title;
+  std::optional<std::string> diaphragm;
+  optimize::QuasiStaticDesignSpec design;
+  std::vector<std::string> solvers = {"ipopt", "slsqp"};
+  optimize::SolverOptions options;  ///< algorithm is set per solver
+};
+
+/// Reads one [[optimize]] table; throws InputError naming file, line and field.
+OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context);
+
+/// Everything one section computes (no files).
+struct OptimizeOutcome {
+  ActuatorParams<double> base;      ///< the study's parameters with the section's diaphragm
+  std::vector<double> start;        ///< the start design (the paper's, unless `initial` given)
+  optimize::OptimizationResult start_assessment;
+  std::vector<optimize::OptimizationResult> results;  ///< one per solver, in order
+  optimize::GradientCheckReport gradient_check;       ///< at the start design
+  optimize::DesignFigures before, after;              ///< on a 401-point check grid
+  double largest_disagreement = 0.0;  ///< max over solvers of |Δx_j| / (upper_j − lower_j)
+  double objective_disagreement = 0.0;  ///< max relative objective difference to the first solver
+  bool agree = true;
+};
+
+/// Builds the problem and runs every solver. Throws InputError for bad specs.
+OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
+                            const std::string& where);
+
+/// Overrides `clutchopt optimize` applies to every section (empty: the study's values).
+struct OptimizeOverrides {
+  std::vector<std::string> solvers;
+  std::optional<int> starts;
+  std::optional<std::uint64_t> seed;
+};
+void SetOptimizeOverrides(const OptimizeOverrides& overrides);
+
+/// The study-runner entry: reads, runs, writes into out under folder + "/".
+Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                        const std::string& folder);
+
+}  // namespace clutchopt
