@@ -178,9 +178,11 @@ struct UpshiftSample {
   double clutch_lock;  ///< 0 none, 1 first, 2 second (exact law)
 };
 
-/// Column names of UpshiftSample in declaration order, and the values of a sample.
+/// Column names of UpshiftSample in declaration order (units in the names; "_1" marks a
+/// dimensionless code: shift_phase_1 = ShiftPhase 0..4, locked_clutch_1 = 0 none, 1, 2),
+/// and the values of a sample.
 inline std::vector<std::string> UpshiftSampleNames() {
-  return {"time_s", "phase", "motor_angle_command_1_rad", "motor_angle_command_2_rad", "motor_angle_1_rad",
+  return {"time_s", "shift_phase_1", "motor_angle_command_1_rad", "motor_angle_command_2_rad", "motor_angle_1_rad",
           "motor_angle_2_rad", "motor_speed_1_rad_per_s", "motor_speed_2_rad_per_s", "motor_current_1_A",
           "motor_current_2_A", "motor_voltage_1_V", "motor_voltage_2_V", "motor_power_1_W", "motor_power_2_W",
           "motor_power_2_no_spring_W", "motor_current_2_no_spring_A", "motor_torque_2_Nm", "motor_torque_2_no_spring_Nm",
@@ -188,7 +190,7 @@ inline std::vector<std::string> UpshiftSampleNames() {
           "normal_force_2_no_spring_N", "engine_speed_rad_per_s", "secondary_speed_rad_per_s", "first_gear_input_speed_rad_per_s",
           "second_gear_input_speed_rad_per_s", "slip_1_rad_per_s", "slip_2_rad_per_s", "slip_reference_rad_per_s",
           "engine_torque_Nm", "clutch_torque_1_Nm", "clutch_torque_2_Nm", "output_torque_Nm", "vehicle_speed_m_per_s",
-          "vehicle_acceleration_m_per_s2", "vehicle_jerk_m_per_s3", "clutch_lock"};
+          "vehicle_acceleration_m_per_s2", "vehicle_jerk_m_per_s3", "locked_clutch_1"};
 }
 inline std::vector<double> UpshiftSampleValues(const UpshiftSample& s) {
   return {s.time_s, s.phase, s.motor_angle_command_1_rad, s.motor_angle_command_2_rad, s.motor_angle_1_rad,

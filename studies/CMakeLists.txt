@@ -7,7 +7,8 @@ add_library(clutchopt_studies STATIC
   study_runner.cpp
   surface.cpp
   surface_output.cpp
-  surface_section.cpp)
+  surface_section.cpp
+  upshift_section.cpp)
 add_library(clutchopt::studies ALIAS clutchopt_studies)
 set_target_properties(clutchopt_studies PROPERTIES EXPORT_NAME studies)
 target_include_directories(clutchopt_studies PUBLIC
@@ -23,7 +24,8 @@ add_executable(clutchopt
   command_quasi_static.cpp
   command_run.cpp
   command_optimize.cpp
-  command_surface.cpp)
+  command_surface.cpp
+  command_upshift.cpp)
 target_link_libraries(clutchopt PRIVATE clutchopt::studies CLI11::CLI11)
 clutchopt_set_options(clutchopt)
 

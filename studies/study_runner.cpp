@@ -9,6 +9,7 @@
 #include "studies/optimize_section.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
+#include "studies/upshift_section.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {
@@ -26,10 +27,16 @@ Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& par
   return WriteSurface(surface, params, out, folder + "/");
 }
 
+Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                       const std::string& folder) {
+  return RunUpshift(ReadUpshiftSpec(section), params, out, folder + "/");
+}
+
 // Every section kind a study file may contain, by its array-of-tables key.
 const std::map<std::string, StudySectionRunner>& SectionRunners() {
   static const std::map<std::string, StudySectionRunner> runners = {
       {"surface", RunSurfaceSection},
+      {"upshift", RunUpshiftSection},
       {"optimize", RunOptimizeSection},
   };
   return runners;

@@ -1,0 +1,76 @@
+// The [[upshift]] study section: keys reach the model, bad input is refused with file,
+// line, field and allowed range, and a failed study writes nothing.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "studies/input_error.hpp"
+#include "studies/study_runner.hpp"
+#include "studies/upshift_section.hpp"
+
+using namespace clutchopt;
+using Catch::Contains;
+
+namespace {
+
+UpshiftSpec Read(const std::string& text, const std::string& file = "study.toml") {
+  const toml::table root = toml::parse(text, file);
+  const toml::array& sections = *root["upshift"].as_array();
+  const TomlContext context{*sections[0].as_table(), file, "upshift[1]"};
+  return ReadUpshiftSpec(context);
+}
+
+}  // namespace
+
+TEST_CASE("[[upshift]] keys set the model fields and remember where", "[upshift][study]") {
+  const UpshiftSpec spec = Read(
+      "[[upshift]]\nname = \"a\"\nfriction_law = \"exact\"\nactuator_model = \"quasi-static\"\n"
+      "shift_engine_speed_rpm = 3000\nengine = { throttle = 0.4 }\ndriveline = { shaft_stiffness = 20000 }\n"
+      "controller = { position_gain = 6.0 }\n");
+  CHECK(spec.name == "a");
+  CHECK(spec.settings.friction_law == ClutchFrictionLaw::exact);
+  CHECK(spec.settings.actuator_model == ActuatorModel::quasi_static);
+  CHECK(spec.params.shift_engine_speed == Approx(3000 * kRadPerSecondPerRpm));
+  CHECK(spec.params.engine.throttle == 0.4);
+  CHECK(spec.params.driveline.shaft_stiffness == 20000.0);
+  CHECK(spec.params.controller.position_gain == 6.0);
+  CHECK(spec.origin.at("driveline.shaft_stiffness") == "study.toml:7");
+  // Every name the section accepts is unique.
+  auto names = UpshiftFieldNames();
+  std::sort(names.begin(), names.end());
+  CHECK(std::adjacent_find(names.begin(), names.end()) == names.end());
+}
+
+TEST_CASE("bad [[upshift]] input names file, line, field and range", "[upshift][study]") {
+  CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\nengine = { throttle = 1.5 }\n"),
+                    Contains("study.toml:3:") && Contains("engine.throttle") && Contains("[0, 1]"));
+  CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\nengine = { throtle = 0.5 }\n"),
+                    Contains("study.toml:3:") && Contains("engine.throtle") && Contains("unknown"));
+  CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\nfriction_law = \"coulomb\"\n"),
+                    Contains("study.toml:3:") && Contains("friction_law") && Contains("smooth or exact"));
+  CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\ntime_step_s = 1e-3\n"),
+                    Contains("time_step_s") && Contains("[1e-07, 0.0001] s"));
+  CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\nshift_engine_speed_rpm = 1200\n"),
+                    Contains("shift_engine_speed") && Contains("below engine.idle_speed"));
+  CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\nspeed = 3\n"), Contains("study.toml:3:") && Contains("unknown key"));
+  UpshiftSpec spec;
+  CHECK_THROWS_WITH(ApplyUpshiftAssignment(spec, "clutch.static_friction=5"),
+                    Contains("--shift-set") && Contains("clutch.static_friction") && Contains("[1e-06, 2]"));
+  CHECK_THROWS_AS(ApplyUpshiftAssignment(spec, "engine.throttle"), InputError);
+}
+
+TEST_CASE("a study with a bad [[upshift]] section writes nothing", "[upshift][study]") {
+  const auto folder = std::filesystem::temp_directory_path() / "clutchopt_upshift_section_test";
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  const auto study = folder / "bad.toml";
+  std::ofstream(study) << "name = \"bad\"\n[[upshift]]\nname = \"a\"\nshift = { clamp_force = -1 }\n";
+  StudyOptions options;
+  options.study_file = study.string();
+  options.out = (folder / "out").string();
+  CHECK_THROWS_WITH(RunStudy(options), Contains("bad.toml:4:") && Contains("shift.clamp_force"));
+  CHECK_FALSE(std::filesystem::exists(folder / "out"));
+  std::filesystem::remove_all(folder);
+}
