@@ -1,6 +1,7 @@
 // Cascaded actuator controller, eqs. (28)-(31) of Liu et al. 2017.
 //   Force lookup (28): target Fn → lp = Fn⁻¹(target) by inverting (16), θ = atan(lp/l1)
-//     (17), θm* = l tan θ / k (14). A target Fn ≤ 0 means "release": θm* = 0 (open).
+//     (17), θm* = l tan θ / k (14). A target Fn ≤ 0 means "release":
+//     θm* = θrel (release_motor_angle, just above the open stop at 0 rad).
 //   Position PID (29)-(30), output the current command [A], saturated at ±i_max:
 //     u = Kpp (e + z/Tpi) − Kpp τp ŵ,   e = θm* − θm,   i* = sat(u, ±i_max)
 //     The derivative acts on the measured angle, not on e, so a set-point step gives no
@@ -61,6 +62,10 @@ struct ControllerParams {
   T current_saturation_width{0.05};
   /// Width of the smooth voltage saturation [V], (0, 100].
   T voltage_saturation_width{0.05};
+  /// θrel, motor-angle command for a release (target Fn ≤ 0) [rad], [0, 100]. Slightly
+  /// above the open end stop (0 rad) so that the loop does not push into the stop and
+  /// hold current against it; 0.1 rad is lp = 0.02 mm, far below the 1.6 mm kiss point.
+  T release_motor_angle{0.1};
 };
 
 template <class T, class Visitor>
@@ -75,6 +80,7 @@ void VisitFields(ControllerParams<T>& p, Visitor&& visit) {
   visit(p.current_tracking_time, FieldInfo{"current_tracking_time", "Tt_i", "s", 1e-9, 1e3, "anti-windup back-calculation time, current loop"});
   visit(p.current_saturation_width, FieldInfo{"current_saturation_width", "w_i", "A", 1e-9, 100.0, "width of the smooth current-command saturation"});
   visit(p.voltage_saturation_width, FieldInfo{"voltage_saturation_width", "w_V", "V", 1e-9, 100.0, "width of the smooth voltage saturation"});
+  visit(p.release_motor_angle, FieldInfo{"release_motor_angle", "theta_rel", "rad", 0.0, 100.0, "motor-angle command for a release (target Fn <= 0)"});
 }
 
 /// Integrator and filter states of the controller.
@@ -130,10 +136,11 @@ T Saturate(const T& u, const T& limit, const T& width, SaturationModel model) {
 }
 
 /// Force lookup (28): motor-angle command θm* [rad] for a target normal force [N];
-/// 0 (fully open) for a target ≤ 0.
+/// `release_motor_angle` [rad] (the open position) for a target ≤ 0.
 template <class T>
-T MotorAngleForNormalForce(const ActuatorParams<T>& p, const T& target_normal_force) {
-  if (!(ValueOf(target_normal_force) > 0.0)) return T(0.0);
+T MotorAngleForNormalForce(const ActuatorParams<T>& p, const T& target_normal_force,
+                           const T& release_motor_angle = T(0.0)) {
+  if (!(ValueOf(target_normal_force) > 0.0)) return release_motor_angle;
   const T travel = PistonTravelForNormalForce(p.diaphragm, target_normal_force);
   const T lever_angle = LeverAngleFromPistonTravel(p.lever, travel);
   return MotorAngleFromLeverAngle(p.lever, ScrewTravelPerRadian(p.screw), lever_angle);

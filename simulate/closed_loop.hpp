@@ -128,8 +128,10 @@ struct ForceAidedSystem {
   T MotorAngleCommand(SetpointKind kind, double value) const {
     switch (kind) {
       case SetpointKind::motor_angle: return T(value);
-      case SetpointKind::normal_force: return MotorAngleForNormalForce(actuator, T(value));
+      case SetpointKind::normal_force:
+        return MotorAngleForNormalForce(actuator, T(value), controller.release_motor_angle);
       case SetpointKind::piston_travel:
+        if (!(value > 0.0)) return controller.release_motor_angle;
         return MotorAngleFromLeverAngle(actuator.lever, ScrewTravelPerRadian(actuator.screw),
                                         LeverAngleFromPistonTravel(actuator.lever, T(value)));
     }

@@ -3,6 +3,7 @@
 add_library(clutchopt_studies STATIC
   output_directory.cpp
   parameter_file.cpp
+  simulation_section.cpp
   optimize_section.cpp
   study_runner.cpp
   surface.cpp
@@ -16,6 +17,7 @@ target_include_directories(clutchopt_studies PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 clutchopt_set_options(clutchopt_studies)
+target_link_libraries(clutchopt_studies PUBLIC clutchopt::simulate)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::optimize)
 
 add_executable(clutchopt
@@ -23,6 +25,7 @@ add_executable(clutchopt
   command_params.cpp
   command_quasi_static.cpp
   command_run.cpp
+  command_simulate.cpp
   command_optimize.cpp
   command_surface.cpp
   command_upshift.cpp)

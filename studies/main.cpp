@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   clutchopt::RegisterQuasiStaticCommand(app);
   clutchopt::RegisterSurfaceCommand(app);
   clutchopt::RegisterRunCommand(app);
+  clutchopt::RegisterSimulateCommand(app);
   clutchopt::RegisterUpshiftCommand(app);
   clutchopt::RegisterOptimizeCommand(app);
   try {

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "studies/parameter_json.hpp"
+#include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
@@ -32,10 +33,16 @@ Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& par
   return RunUpshift(ReadUpshiftSpec(section), params, out, folder + "/");
 }
 
+Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                          const std::string& folder) {
+  return RunSimulation(ReadSimulationSpec(section), params, out, folder + "/");
+}
+
 // Every section kind a study file may contain, by its array-of-tables key.
 const std::map<std::string, StudySectionRunner>& SectionRunners() {
   static const std::map<std::string, StudySectionRunner> runners = {
       {"surface", RunSurfaceSection},
+      {"simulation", RunSimulationSection},
       {"upshift", RunUpshiftSection},
       {"optimize", RunOptimizeSection},
   };

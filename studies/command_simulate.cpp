@@ -1,0 +1,56 @@
+// `clutchopt simulate SCENARIO`: a closed-loop simulation of a built-in scenario (step,
+// engagement, disturbance; see studies/simulation_section.hpp), written like a study
+// section: trajectory CSVs, summary.json, response.gp/.png/.svg.
+#include <cstdio>
+#include <iostream>
+
+#include "studies/cli_options.hpp"
+#include "studies/commands.hpp"
+#include "studies/input_error.hpp"
+#include "studies/simulation_section.hpp"
+#include "studies/text.hpp"
+
+namespace clutchopt {
+
+void RegisterSimulateCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("simulate", "closed-loop actuator simulation of a built-in scenario (Figs. 14-20)");
+  struct Options {
+    ParameterOptions parameters;
+    std::string scenario, out, integrator = "cvode";
+    double step = 5e-5, relative_tolerance = 1e-8;
+  };
+  auto o = std::make_shared<Options>();
+  command->add_option("scenario", o->scenario, "step (36 rad at 1 s), engagement (0->1000->3000->0 N), "
+                      "disturbance (hold 1.6 mm, 15 N at 6 s)")->required();
+  o->parameters.AddTo(*command);
+  command->add_option("--integrator", o->integrator, "cvode (adaptive BDF) or rk4 (fixed step)")->capture_default_str();
+  command->add_option("--step", o->step, "rk4 step [s]")->capture_default_str();
+  command->add_option("--rtol", o->relative_tolerance, "cvode relative tolerance")->capture_default_str();
+  command->add_option("--out", o->out, "output folder (default results/simulate-SCENARIO)");
+  command->callback([o] {
+    const ResolvedParameters resolved = o->parameters.Resolve();
+    SimulationSpec spec = BuiltinScenario(o->scenario);
+    if (o->integrator != "cvode" && o->integrator != "rk4")
+      throw InputError("--integrator " + o->integrator + ": expected cvode or rk4");
+    if (!(o->step >= 1e-8 && o->step <= 1e-3)) throw InputError("--step " + FormatNumber(o->step) + ": allowed [1e-08, 0.001] s");
+    if (!(o->relative_tolerance >= 1e-14 && o->relative_tolerance <= 1e-2))
+      throw InputError("--rtol " + FormatNumber(o->relative_tolerance) + ": allowed [1e-14, 0.01]");
+    spec.integrator = o->integrator;
+    spec.step_s = o->step;
+    spec.adaptive.relative_tolerance = o->relative_tolerance;
+    OutputDirectory out(o->out.empty() ? "results/simulate-" + o->scenario : o->out);
+    const Json summary = RunSimulation(spec, resolved, out);
+    out.Commit();
+    for (const auto& variant : summary["variants"]) {
+      std::fprintf(stderr, "clutchopt: %s: final Fn %.1f N at %.3f mm", variant["label"].get<std::string>().c_str(),
+                   variant["final"]["normal_force_N"].get<double>(), variant["final"]["piston_travel_mm"].get<double>());
+      for (const auto& m : variant["manoeuvres"])
+        if (!m["t90_s"].is_null()) std::fprintf(stderr, "; t90 %.1f ms", 1e3 * m["t90_s"].get<double>());
+      std::fprintf(stderr, "\n");
+    }
+    std::fprintf(stderr, "clutchopt: wrote %s/{trajectory_*.csv,summary.json,response.gp,response.png,response.svg}\n",
+                 out.target().c_str());
+  });
+}
+
+}  // namespace clutchopt

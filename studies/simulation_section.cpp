@@ -1,0 +1,454 @@
+#include "studies/simulation_section.hpp"
+
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "model/existing_actuator.hpp"
+#include "simulate/closed_loop.hpp"
+#include "simulate/existing_system.hpp"
+#include "simulate/fixed_step.hpp"
+#include "simulate/metrics.hpp"
+#include "studies/gnuplot_script.hpp"
+#include "studies/parameter_json.hpp"
+#include "studies/text.hpp"
+#include "studies/version.hpp"
+
+namespace clutchopt {
+namespace {
+
+FrictionLaw ParseFrictionLaw(const std::string& name) {
+  if (name == "smooth") return FrictionLaw::smooth;
+  if (name == "stick-slip") return FrictionLaw::stick_slip;
+  if (name == "frictionless") return FrictionLaw::frictionless;
+  throw std::invalid_argument("expected smooth, stick-slip or frictionless");
+}
+
+const char* ActuatorKindName(ActuatorKind kind) { return kind == ActuatorKind::existing ? "existing" : "force-aided"; }
+
+std::string Text(double v) { return FormatNumber(v); }
+
+// Reads a table of numeric fields of a parameter struct (VisitFields(s, visit(T&, info))).
+template <class Struct>
+void ReadFields(const TomlContext& parent, const std::string& key, Struct& target) {
+  const toml::table* table = parent.Table(key);
+  if (!table) return;
+  const TomlContext context{*table, parent.file, parent.Field(key)};
+  for (const auto& [name, node] : *table) {
+    bool found = false;
+    std::string list;
+    VisitFields(target, [&](double& value, const FieldInfo& info) {
+      list += (list.empty() ? "" : ", ") + std::string(info.name);
+      if (found || name.str() != info.name) return;
+      found = true;
+      const double number = context.RequireNumber(std::string(name.str()));
+      if (number < info.lower || number > info.upper)
+        throw InputError(context.Where(&node) + context.Field(std::string(name.str())) + ": value " + Text(number) +
+                         " is out of range; allowed " + RangeText(info));
+      value = number;
+    });
+    if (!found)
+      throw InputError(context.Where(&node) + context.Field(std::string(name.str())) +
+                       ": unknown key; expected one of: " + list);
+  }
+}
+
+std::vector<ScheduleEvent> ReadSchedule(const TomlContext& context, const std::string& key) {
+  std::vector<ScheduleEvent> events;
+  const toml::node* node = context.table.get(key);
+  if (!node) return events;
+  const toml::array* array = node->as_array();
+  if (!array) throw InputError(context.Where(node) + context.Field(key) + ": expected an array of { time_s = ..., value = ... }");
+  int index = 0;
+  for (const auto& element : *array) {
+    ++index;
+    const toml::table* table = element.as_table();
+    const std::string path = context.Field(key) + "[" + std::to_string(index) + "]";
+    if (!table) throw InputError(context.Where(&element) + path + ": expected { time_s = ..., value = ... }");
+    const TomlContext item{*table, context.file, path};
+    item.CheckKeys({"time_s", "value"});
+    events.push_back({item.RequireNumber("time_s"), item.RequireNumber("value")});
+  }
+  return events;
+}
+
+// Fn the manoeuvre aims at [N], from the set point.
+double TargetNormalForce(const ActuatorParams<double>& p, ActuatorKind kind, SetpointKind setpoint, double value,
+                         double final_value) {
+  switch (setpoint) {
+    case SetpointKind::normal_force: return value > 0.0 ? value : 0.0;
+    case SetpointKind::piston_travel: return NormalForce(p.diaphragm, value);
+    case SetpointKind::motor_angle:
+      if (kind == ActuatorKind::existing) return final_value;
+      return NormalForce(p.diaphragm, PistonTravelFromLeverAngle(p.lever, LeverAngleFromMotorAngle(p.lever, ScrewTravelPerRadian(p.screw), value)));
+  }
+  return final_value;
+}
+
+Json OptionalJson(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
+
+Json ManoeuvreJson(const ManoeuvreMetrics& m) {
+  return {{"start_s", m.start_s},
+          {"end_s", m.end_s},
+          {"initial_normal_force_N", m.initial_normal_force_N},
+          {"target_normal_force_N", m.target_normal_force_N},
+          {"final_normal_force_N", m.final_normal_force_N},
+          {"kiss_point_time_s", OptionalJson(m.kiss_point_time_s)},
+          {"t10_s", OptionalJson(m.t10_s)},
+          {"t50_s", OptionalJson(m.t50_s)},
+          {"t90_s", OptionalJson(m.t90_s)},
+          {"settling_2_percent_s", m.settling_2_percent_s},
+          {"settling_5_percent_s", m.settling_5_percent_s},
+          {"overshoot_1", m.overshoot_1},
+          {"itae_normal_force_N_s2", m.itae_normal_force_N_s2},
+          {"itae_motor_angle_rad_s2", m.itae_motor_angle_rad_s2},
+          {"peak_current_A", m.peak_current_A},
+          {"peak_electrical_power_W", m.peak_electrical_power_W},
+          {"energy_J", m.energy_J},
+          {"holding_current_A", m.holding_current_A},
+          {"holding_motor_torque_Nm", m.holding_motor_torque_Nm},
+          {"peak_motor_torque_Nm", m.peak_motor_torque_Nm},
+          {"mean_abs_motor_torque_Nm", m.mean_abs_motor_torque_Nm}};
+}
+
+std::string SafeLabel(const std::string& label) {
+  std::string out;
+  for (char c : label) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return out.empty() ? "run" : out;
+}
+
+}  // namespace
+
+SimulationSpec ReadSimulationSpec(const TomlContext& c) {
+  c.CheckKeys({"name", "title", "duration_s", "sample_interval_s", "setpoint", "initial_setpoint", "steps",
+               "disturbances", "initial_disturbance_N", "initial_motor_angle_rad", "integrator", "step_s",
+               "relative_tolerance", "absolute_tolerance", "friction_law", "saturation", "controller", "friction",
+               "end_stops", "variants"});
+  SimulationSpec spec;
+  spec.name = c.RequireString("name");
+  spec.title = c.String("title").value_or("");
+  Scenario& s = spec.scenario;
+  s.name = spec.name;
+  s.duration_s = c.Number("duration_s").value_or(2.0);
+  s.sample_interval_s = c.Number("sample_interval_s").value_or(1e-3);
+  if (const auto kind = c.String("setpoint")) {
+    try {
+      s.setpoint_kind = ParseSetpointKind(*kind);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(c.Where(c.table.get("setpoint")) + c.Field("setpoint") + ": " + error.what());
+    }
+  }
+  s.initial_setpoint = c.Number("initial_setpoint").value_or(0.0);
+  s.setpoints = ReadSchedule(c, "steps");
+  s.disturbances = ReadSchedule(c, "disturbances");
+  s.initial_disturbance_N = c.Number("initial_disturbance_N").value_or(0.0);
+  s.initial_motor_angle_rad = c.Number("initial_motor_angle_rad").value_or(0.0);
+  try {
+    CheckScenario(s);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(c.Where(nullptr) + c.path + "." + error.what());
+  }
+  spec.integrator = c.String("integrator").value_or("cvode");
+  if (spec.integrator != "cvode" && spec.integrator != "rk4")
+    throw InputError(c.Where(c.table.get("integrator")) + c.Field("integrator") + ": '" + spec.integrator +
+                     "' is not an integrator; expected cvode or rk4");
+  spec.step_s = c.Number("step_s").value_or(spec.step_s);
+  if (!(spec.step_s >= 1e-8 && spec.step_s <= 1e-3))
+    throw InputError(c.Where(c.table.get("step_s")) + c.Field("step_s") + ": value " + Text(spec.step_s) +
+                     " is out of range; allowed [1e-08, 0.001] s");
+  spec.adaptive.relative_tolerance = c.Number("relative_tolerance").value_or(spec.adaptive.relative_tolerance);
+  spec.adaptive.absolute_tolerance = c.Number("absolute_tolerance").value_or(spec.adaptive.absolute_tolerance);
+  if (!(spec.adaptive.relative_tolerance >= 1e-14 && spec.adaptive.relative_tolerance <= 1e-2))
+    throw InputError(c.Where(c.table.get("relative_tolerance")) + c.Field("relative_tolerance") +
+                     ": out of range; allowed [1e-14, 0.01]");
+  if (!(spec.adaptive.absolute_tolerance >= 1e-16 && spec.adaptive.absolute_tolerance <= 1.0))
+    throw InputError(c.Where(c.table.get("absolute_tolerance")) + c.Field("absolute_tolerance") +
+                     ": out of range; allowed [1e-16, 1]");
+  if (const auto law = c.String("friction_law")) {
+    try {
+      spec.friction_law = ParseFrictionLaw(*law);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(c.Where(c.table.get("friction_law")) + c.Field("friction_law") + ": '" + *law + "': " + error.what());
+    }
+  }
+  if (const auto saturation = c.String("saturation")) {
+    if (*saturation == "smooth") spec.saturation = SaturationModel::smooth;
+    else if (*saturation == "exact") spec.saturation = SaturationModel::exact;
+    else throw InputError(c.Where(c.table.get("saturation")) + c.Field("saturation") + ": '" + *saturation + "': expected smooth or exact");
+  }
+  ReadFields(c, "controller", spec.controller);
+  ReadFields(c, "friction", spec.dynamics.friction);
+  ReadFields(c, "end_stops", spec.dynamics.end_stops);
+  if (spec.dynamics.end_stops.lower_motor_angle >= spec.dynamics.end_stops.upper_motor_angle)
+    throw InputError(c.Where(c.table.get("end_stops")) + c.Field("end_stops") + ".lower_motor_angle: must be below upper_motor_angle");
+  if (const toml::node* node = c.table.get("variants")) {
+    const toml::array* array = node->as_array();
+    if (!array || array->empty()) throw InputError(c.Where(node) + c.Field("variants") + ": expected a non-empty array of tables");
+    spec.variants.clear();
+    int index = 0;
+    for (const auto& element : *array) {
+      ++index;
+      const std::string path = c.Field("variants") + "[" + std::to_string(index) + "]";
+      const toml::table* table = element.as_table();
+      if (!table) throw InputError(c.Where(&element) + path + ": expected a table");
+      const TomlContext v{*table, c.file, path};
+      v.CheckKeys({"label", "actuator", "diaphragm", "without_spring", "friction_law"});
+      SimulationVariant variant;
+      variant.label = v.String("label").value_or("run" + std::to_string(index));
+      for (const auto& other : spec.variants)
+        if (SafeLabel(other.label) == SafeLabel(variant.label))
+          throw InputError(v.Where(table->get("label")) + path + ".label: '" + variant.label + "' is used twice");
+      const std::string actuator = v.String("actuator").value_or("force-aided");
+      if (actuator == "force-aided") variant.actuator = ActuatorKind::force_aided;
+      else if (actuator == "existing") variant.actuator = ActuatorKind::existing;
+      else throw InputError(v.Where(table->get("actuator")) + path + ".actuator: '" + actuator + "': expected force-aided or existing");
+      if (const auto diaphragm = v.String("diaphragm")) {
+        if (*diaphragm != "upward" && *diaphragm != "downward")
+          throw InputError(v.Where(table->get("diaphragm")) + path + ".diaphragm: '" + *diaphragm + "': expected upward or downward");
+        variant.diaphragm = *diaphragm;
+      }
+      variant.without_spring = v.Boolean("without_spring").value_or(false);
+      if (variant.without_spring && variant.actuator == ActuatorKind::existing)
+        throw InputError(v.Where(table->get("without_spring")) + path + ".without_spring: only for the force-aided actuator");
+      if (const auto law = v.String("friction_law")) {
+        try {
+          variant.friction_law = ParseFrictionLaw(*law);
+        } catch (const std::invalid_argument& error) {
+          throw InputError(v.Where(table->get("friction_law")) + path + ".friction_law: '" + *law + "': " + error.what());
+        }
+        if (variant.actuator == ActuatorKind::existing && *variant.friction_law == FrictionLaw::stick_slip)
+          throw InputError(v.Where(table->get("friction_law")) + path + ".friction_law: stick-slip is not available for the existing actuator");
+      }
+      spec.variants.push_back(variant);
+    }
+  }
+  return spec;
+}
+
+std::vector<std::string> BuiltinScenarioNames() { return {"step", "engagement", "disturbance"}; }
+
+SimulationSpec BuiltinScenario(const std::string& name) {
+  SimulationSpec spec;
+  spec.name = name;
+  if (name == "step") {
+    spec.title = "36 rad motor-angle step at 1 s";
+    spec.scenario.duration_s = 2.0;
+    spec.scenario.setpoints = {{1.0, 36.0}};
+    spec.variants = {{"with spring", ActuatorKind::force_aided, std::nullopt, false, std::nullopt},
+                     {"without spring", ActuatorKind::force_aided, std::nullopt, true, std::nullopt}};
+  } else if (name == "engagement") {
+    spec.title = "Engagement 0 -> 1000 -> 3000 N and disengagement";
+    spec.scenario.duration_s = 4.0;
+    spec.scenario.setpoint_kind = SetpointKind::normal_force;
+    spec.scenario.setpoints = {{0.5, 1000.0}, {1.5, 3000.0}, {2.5, 0.0}};
+    spec.variants = {{"with spring", ActuatorKind::force_aided, std::nullopt, false, std::nullopt},
+                     {"without spring", ActuatorKind::force_aided, std::nullopt, true, std::nullopt}};
+  } else if (name == "disturbance") {
+    spec.title = "Hold the kiss point 1.6 mm, 15 N disturbance at the piston at 6 s";
+    spec.scenario.duration_s = 10.0;
+    spec.scenario.setpoint_kind = SetpointKind::piston_travel;
+    // Approach in two steps: the existing actuator's margin at the crest is ~2 N, which
+    // the position overshoot of one 41 rad step already exceeds (see the README).
+    spec.scenario.setpoints = {{1.0, 1.4e-3}, {3.0, 1.6e-3}};
+    spec.scenario.disturbances = {{6.0, 15.0}};
+    spec.variants = {{"force-aided", ActuatorKind::force_aided, std::nullopt, false, std::nullopt},
+                     {"existing", ActuatorKind::existing, std::nullopt, false, std::nullopt}};
+  } else {
+    std::string list;
+    for (const auto& n : BuiltinScenarioNames()) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("simulate: unknown scenario '" + name + "'; expected one of: " + list +
+                     " (or use a study file with [[simulation]] sections: clutchopt run STUDY.toml)");
+  }
+  return spec;
+}
+
+Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
+                   const std::string& prefix) {
+  Json variants = Json::array();
+  std::vector<std::string> files;
+  std::vector<std::string> csv_names;
+  const std::vector<std::string> output_names = SampleOutputNames();
+  for (const auto& variant : spec.variants) {
+    ActuatorParams<double> p = params.params;
+    std::string diaphragm_name = params.diaphragm;
+    if (variant.diaphragm) p.diaphragm = NamedDiaphragm<double>(*variant.diaphragm), diaphragm_name = *variant.diaphragm;
+    if (variant.without_spring) p.spring.preload = 0.0, p.spring.stiffness = 0.0;
+    const FrictionLaw law = variant.friction_law.value_or(spec.friction_law);
+    const auto start = std::chrono::steady_clock::now();
+    Trajectory<double> trajectory;
+    double residual = std::nan("");
+    try {
+      if (variant.actuator == ActuatorKind::force_aided) {
+        ForceAidedSystem<double> system;
+        system.actuator = p;
+        system.dynamics = spec.dynamics;
+        system.dynamics.friction_law = law;
+        system.controller = spec.controller;
+        system.saturation = spec.saturation;
+        Validate(system.controller);
+        Validate(system.dynamics);
+        trajectory = spec.integrator == "rk4" ? SimulateFixedStep(system, spec.scenario, spec.step_s)
+                                              : SimulateAdaptive(system, spec.scenario, spec.adaptive);
+        std::array<double, kClosedLoopStateSize> first{}, last{};
+        std::copy(trajectory.states.front().begin(), trajectory.states.front().end(), first.begin());
+        std::copy(trajectory.states.back().begin(), trajectory.states.back().end(), last.begin());
+        residual = EnergyBalanceResidual(system, first, last);
+      } else {
+        ExistingSystem<double> system;
+        system.actuator.motor = p.motor;
+        system.actuator.limits = p.limits;
+        system.actuator.diaphragm = p.diaphragm;
+        system.actuator.friction = spec.dynamics.friction;
+        system.actuator.friction_law = law;
+        system.controller = spec.controller;
+        system.saturation = spec.saturation;
+        Validate(system.controller);
+        trajectory = spec.integrator == "rk4" ? SimulateFixedStep(system, spec.scenario, spec.step_s)
+                                              : SimulateAdaptive(system, spec.scenario, spec.adaptive);
+      }
+    } catch (const std::invalid_argument& error) {
+      throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what());
+    } catch (const std::domain_error& error) {
+      throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what());
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    // Trajectory CSV.
+    const std::string csv_name = "trajectory_" + SafeLabel(variant.label) + ".csv";
+    std::ostringstream csv;
+    csv << "time_s";
+    for (const auto& n : output_names) csv << ',' << n;
+    for (const auto& n : trajectory.state_names) csv << ",state." << n;
+    csv << '\n';
+    for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+      csv << FormatNumber(trajectory.time[k]);
+      auto o = trajectory.outputs[k];
+      VisitOutputs(o, [&](const char*, double& v) { csv << ',' << FormatNumber(v); });
+      for (double v : trajectory.states[k]) csv << ',' << FormatNumber(v);
+      csv << '\n';
+    }
+    out.Write(prefix + csv_name, csv.str());
+    files.push_back(prefix + csv_name);
+    csv_names.push_back(csv_name);
+
+    // Metrics per set-point manoeuvre and per disturbance.
+    Json manoeuvres = Json::array();
+    const auto& events = spec.scenario.setpoints;
+    for (std::size_t e = 0; e < events.size(); ++e) {
+      const double t0 = events[e].time_s;
+      const double t1 = e + 1 < events.size() ? events[e + 1].time_s : spec.scenario.duration_s;
+      if (t1 <= t0) continue;
+      const auto [first, last] = WindowIndices(trajectory, t0, t1);
+      (void)first;
+      const double target = TargetNormalForce(p, variant.actuator, spec.scenario.setpoint_kind, events[e].value,
+                                              trajectory.outputs[last].normal_force);
+      Json m = ManoeuvreJson(EvaluateManoeuvre(trajectory, t0, t1, target, p.diaphragm.kiss_point));
+      m["setpoint"] = {{SetpointKindName(spec.scenario.setpoint_kind), events[e].value}};
+      manoeuvres.push_back(m);
+    }
+    Json disturbances = Json::array();
+    const auto& pushes = spec.scenario.disturbances;
+    for (std::size_t e = 0; e < pushes.size(); ++e) {
+      const double t0 = pushes[e].time_s;
+      const double t1 = e + 1 < pushes.size() ? pushes[e + 1].time_s : spec.scenario.duration_s;
+      const auto [first, last] = WindowIndices(trajectory, t0, t1);
+      double travel_max = trajectory.outputs[first].piston_travel;
+      for (std::size_t k = first; k <= last; ++k) travel_max = std::max(travel_max, trajectory.outputs[k].piston_travel);
+      disturbances.push_back({{"time_s", t0},
+                              {"force_N", pushes[e].value},
+                              {"piston_travel_before_mm", trajectory.outputs[first].piston_travel * 1e3},
+                              {"piston_travel_after_mm", trajectory.outputs[last].piston_travel * 1e3},
+                              {"piston_travel_max_mm", travel_max * 1e3},
+                              {"normal_force_before_N", trajectory.outputs[first].normal_force},
+                              {"normal_force_after_N", trajectory.outputs[last].normal_force}});
+    }
+    const auto& final_output = trajectory.outputs.back();
+    variants.push_back({{"label", variant.label},
+                        {"actuator", ActuatorKindName(variant.actuator)},
+                        {"diaphragm", diaphragm_name},
+                        {"without_spring", variant.without_spring},
+                        {"friction_law", FrictionLawName(law)},
+                        {"trajectory", prefix + csv_name},
+                        {"integrator", trajectory.integrator},
+                        {"rhs_evaluations", trajectory.rhs_evaluations},
+                        {"integrator_steps", trajectory.steps},
+                        {"wall_time_s", seconds},
+                        {"energy_balance_residual_J", std::isnan(residual) ? Json(nullptr) : Json(residual)},
+                        {"electrical_energy_J", final_output.electrical_energy},
+                        {"final", {{"time_s", trajectory.time.back()},
+                                   {"motor_angle_rad", final_output.motor_angle},
+                                   {"piston_travel_mm", final_output.piston_travel * 1e3},
+                                   {"normal_force_N", final_output.normal_force},
+                                   {"current_A", final_output.current}}},
+                        {"manoeuvres", manoeuvres},
+                        {"disturbances", disturbances}});
+  }
+
+  // One 2×2 panel figure of all variants.
+  auto column = [&](const std::string& name) {
+    for (std::size_t k = 0; k < output_names.size(); ++k)
+      if (output_names[k] == name) return std::to_string(k + 2);
+    return std::string("2");
+  };
+  std::ostringstream plot;
+  auto panel = [&](const std::string& title, const std::string& ylabel, const std::string& expression) {
+    plot << "set title " << GnuplotQuote(title) << " noenhanced\nset ylabel " << GnuplotQuote(ylabel) << " noenhanced\nplot ";
+    for (std::size_t v = 0; v < csv_names.size(); ++v)
+      plot << (v ? ", \\\n     " : "") << GnuplotQuote(csv_names[v]) << " using 1:" << expression << " with lines lw 2 title "
+           << GnuplotQuote(spec.variants[v].label);
+    plot << "\n";
+  };
+  plot << "set multiplot layout 2,2 title " << GnuplotQuote(spec.title.empty() ? spec.name : spec.title) << " noenhanced\n";
+  panel("Normal force", "normal_force_N", column("normal_force_N"));
+  panel("Piston travel", "piston_travel_mm", "($" + column("piston_travel_m") + "*1000)");
+  panel("Motor current", "current_A", column("current_A"));
+  panel("Motor torque", "motor_torque_Nm", column("motor_torque_Nm"));
+  plot << "unset multiplot\n";
+  const std::string preamble =
+      "# Closed-loop responses; data: trajectory_*.csv (column names carry units). Rerun: gnuplot response.gp\n"
+      "set datafile separator ','\nset key autotitle columnhead\nset key bottom right\nset grid\nset xlabel 'time_s' noenhanced\n";
+  out.Write(prefix + "response.gp", preamble + GnuplotPngAndSvg("response", plot.str(), 1200, 850));
+  out.RunGnuplot(prefix + "response.gp");
+  files.push_back(prefix + "response.gp");
+  files.push_back(prefix + "response.png");
+  files.push_back(prefix + "response.svg");
+
+  Json scenario = {{"duration_s", spec.scenario.duration_s},
+                   {"sample_interval_s", spec.scenario.sample_interval_s},
+                   {"setpoint", SetpointKindName(spec.scenario.setpoint_kind)},
+                   {"initial_setpoint", spec.scenario.initial_setpoint},
+                   {"steps", Json::array()},
+                   {"initial_disturbance_N", spec.scenario.initial_disturbance_N},
+                   {"disturbances", Json::array()},
+                   {"initial_motor_angle_rad", spec.scenario.initial_motor_angle_rad}};
+  for (const auto& e : spec.scenario.setpoints) scenario["steps"].push_back({{"time_s", e.time_s}, {"value", e.value}});
+  for (const auto& e : spec.scenario.disturbances) scenario["disturbances"].push_back({{"time_s", e.time_s}, {"value", e.value}});
+  Json controller = Json::object();
+  auto c = spec.controller;
+  VisitFields(c, [&](double& v, const FieldInfo& info) { controller[std::string(info.name) + "_" + info.unit] = v; });
+  Json dynamics = Json::object();
+  auto d = spec.dynamics;
+  VisitFields(d, [&](const char* group, double& v, const FieldInfo& info) {
+    dynamics[std::string(group) + "." + info.name + "_" + info.unit] = v;
+  });
+  Json summary = {{"kind", "simulation"},
+                  {"name", spec.name},
+                  {"title", spec.title},
+                  {"clutchopt_version", kVersion},
+                  {"scenario", scenario},
+                  {"integrator", {{"name", spec.integrator},
+                                  {"step_s", spec.step_s},
+                                  {"relative_tolerance", spec.adaptive.relative_tolerance},
+                                  {"absolute_tolerance", spec.adaptive.absolute_tolerance}}},
+                  {"saturation", spec.saturation == SaturationModel::exact ? "exact" : "smooth"},
+                  {"controller", controller},
+                  {"dynamics", dynamics},
+                  {"variants", variants},
+                  {"parameters", ParametersToJson(params)},
+                  {"files", files}};
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace clutchopt

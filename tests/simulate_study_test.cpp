@@ -1,0 +1,84 @@
+// Tests of the [[simulation]] study section (studies/simulation_section.*): every bad
+// input gives one InputError naming file, line and field; a good section runs and writes
+// its CSV (units in every column), summary.json with metrics, and the plot script.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "model/quasi_static.hpp"
+#include "studies/input_error.hpp"
+#include "studies/simulation_section.hpp"
+
+using namespace clutchopt;
+
+namespace {
+
+std::string ErrorOf(const std::string& text) {
+  const toml::table root = toml::parse(std::string_view(text), std::string_view("study.toml"));
+  const toml::table& section = *root["simulation"].as_array()->get(0)->as_table();
+  try {
+    ReadSimulationSpec(TomlContext{section, "study.toml", "simulation[1]"});
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("bad [[simulation]] input names file, line, field and range", "[study]") {
+  const std::string head = "[[simulation]]\nname = \"x\"\n";
+  CHECK(ErrorOf(head + "step_s = 1.0\n") == "study.toml:3: simulation[1].step_s: value 1 is out of range; allowed [1e-08, 0.001] s");
+  CHECK(ErrorOf(head + "controller = { position_gain = -1.0 }\n").find("study.toml:3: simulation[1].controller.position_gain: value -1 is out of range; allowed [1e-09, 10000] A/rad") != std::string::npos);
+  CHECK(ErrorOf(head + "controller = { position_gian = 1.0 }\n").find("simulation[1].controller.position_gian: unknown key; expected one of: position_gain") != std::string::npos);
+  CHECK(ErrorOf(head + "integrator = \"euler\"\n").find("study.toml:3: simulation[1].integrator: 'euler' is not an integrator") == 0);
+  CHECK(ErrorOf(head + "steps = [ { time_s = 5.0, value = 1.0 } ]\n").find("simulation[1].setpoints: event time 5") != std::string::npos);
+  CHECK(ErrorOf(head + "setpoint = \"force\"\n").find("study.toml:3: simulation[1].setpoint: unknown set-point kind 'force'") == 0);
+  CHECK(ErrorOf(head + "variants = [ { label = \"a\", actuator = \"other\" } ]\n").find("simulation[1].variants[1].actuator: 'other'") != std::string::npos);
+  CHECK(ErrorOf(head + "variants = [ { label = \"a\" }, { label = \"a\" } ]\n").find("simulation[1].variants[2].label: 'a' is used twice") != std::string::npos);
+  CHECK(ErrorOf(head + "colour = 1\n").find("study.toml:3: simulation[1].colour: unknown key") == 0);
+  CHECK(ErrorOf(head + "duration_s = 1.0\n") == "");
+}
+
+TEST_CASE("a [[simulation]] section writes CSV with units, summary with metrics, plot script", "[study]") {
+  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "clutchopt_simulate_study_test";
+  std::filesystem::remove_all(folder);
+  SimulationSpec spec = BuiltinScenario("step");
+  spec.scenario.duration_s = 4.0;
+  spec.scenario.setpoints = {{0.2, 36.0}};
+  ResolvedParameters params;
+  Json summary;
+  {
+    OutputDirectory out(folder);
+    summary = RunSimulation(spec, params, out);
+    out.Commit();
+  }
+  REQUIRE(std::filesystem::exists(folder / "trajectory_with_spring.csv"));
+  REQUIRE(std::filesystem::exists(folder / "response.gp"));
+  std::ifstream csv(folder / "trajectory_with_spring.csv");
+  std::string header;
+  std::getline(csv, header);
+  std::stringstream columns(header);
+  for (std::string column; std::getline(columns, column, ',');) {
+    INFO(column);
+    const auto underscore = column.rfind('_');
+    CHECK(underscore != std::string::npos);  // every column ends in _unit
+  }
+  const Json& with = summary["variants"][0];
+  const Json& without = summary["variants"][1];
+  CHECK(with["manoeuvres"][0]["t90_s"].get<double>() > 0.2);  // the published motor cannot do 160 ms
+  // After settling, the holding torque is the quasi-static frictionless one (smooth
+  // friction vanishes at rest), with and without the spring; the spring saves ~Fseq/Fc.
+  const double lever_angle = LeverAngleFromMotorAngle(params.params.lever, ScrewTravelPerRadian(params.params.screw), 36.0);
+  const QuasiStaticPoint<double> q = EvaluateQuasiStatic(params.params, lever_angle);
+  ActuatorParams<double> no_spring = params.params;
+  no_spring.spring.preload = 0.0, no_spring.spring.stiffness = 0.0;
+  const QuasiStaticPoint<double> q0 = EvaluateQuasiStatic(no_spring, lever_angle);
+  CHECK(with["manoeuvres"][0]["holding_motor_torque_Nm"].get<double>() == Approx(q.motor_torque_frictionless).epsilon(0.02));
+  CHECK(without["manoeuvres"][0]["holding_motor_torque_Nm"].get<double>() == Approx(q0.motor_torque_frictionless).epsilon(0.02));
+  CHECK(q.torque_saving > 0.25);
+  CHECK(std::abs(with["energy_balance_residual_J"].get<double>()) < 1e-5 * with["electrical_energy_J"].get<double>());
+  std::filesystem::remove_all(folder);
+}
