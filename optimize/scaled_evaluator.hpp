@@ -41,9 +41,17 @@ class ScaledEvaluator {
   /// Scaled objective and constraints at z; the derivatives when `with_gradient`.
   /// Returns false when the model fails at z.
   bool Evaluate(const double* z, bool with_gradient) {
-    const bool same_as_gradient_point = have_gradient_ && std::equal(z, z + n_, gradient_point_.begin());
-    if (same_as_gradient_point) return gradient_ok_;
-    if (!with_gradient && have_value_ && std::equal(z, z + n_, value_point_.begin())) return value_ok_;
+    // A repeated point returns the values (and derivatives) stored for that point.
+    if (have_gradient_ && std::equal(z, z + n_, gradient_point_.begin())) {
+      f_scaled_ = gradient_f_;
+      c_scaled_ = gradient_c_;
+      return gradient_ok_;
+    }
+    if (!with_gradient && have_value_ && std::equal(z, z + n_, value_point_.begin())) {
+      f_scaled_ = value_f_;
+      c_scaled_ = value_c_;
+      return value_ok_;
+    }
     bool outside = false;
     for (std::size_t j = 0; j < n_; ++j) {
       double zj = z[j];
@@ -85,10 +93,14 @@ class ScaledEvaluator {
       gradient_point_.assign(z, z + n_);
       have_gradient_ = true;
       gradient_ok_ = ok;
+      gradient_f_ = f_scaled_;
+      gradient_c_ = c_scaled_;
     }
     value_point_.assign(z, z + n_);
     have_value_ = true;
     value_ok_ = ok;
+    value_f_ = f_scaled_;
+    value_c_ = c_scaled_;
     if (history_ && ok) {
       if (violation <= feasibility_tolerance_ && (std::isnan(best_feasible_) || f * sign < best_feasible_ * sign)) best_feasible_ = f;
       history_->push_back({start_, evaluation_offset_ + function_evaluations_ + gradient_evaluations_, f, violation,
@@ -117,6 +129,8 @@ class ScaledEvaluator {
   double f_scaled_ = 0.0;
   std::vector<double> c_scaled_, grad_scaled_, jac_scaled_;
   std::vector<double> value_point_, gradient_point_;
+  double value_f_ = 0.0, gradient_f_ = 0.0;
+  std::vector<double> value_c_, gradient_c_;
   bool have_value_ = false, have_gradient_ = false, value_ok_ = false, gradient_ok_ = false;
   int function_evaluations_ = 0, gradient_evaluations_ = 0, requests_outside_bounds_ = 0;
   double best_feasible_ = std::numeric_limits<double>::quiet_NaN();
