@@ -5,6 +5,7 @@ add_library(clutchopt_optimize STATIC
   gradient_check.cpp
   ipopt_driver.cpp
   nlopt_driver.cpp
+  pid_tuning.cpp
   quasi_static_design.cpp
   solver.cpp)
 add_library(clutchopt::optimize ALIAS clutchopt_optimize)
@@ -12,7 +13,7 @@ set_target_properties(clutchopt_optimize PROPERTIES EXPORT_NAME optimize)
 target_include_directories(clutchopt_optimize PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
-target_link_libraries(clutchopt_optimize PUBLIC clutchopt::model Ceres::ceres Eigen3::Eigen
+target_link_libraries(clutchopt_optimize PUBLIC clutchopt::model clutchopt::simulate Ceres::ceres Eigen3::Eigen
                       PRIVATE NLopt::nlopt PkgConfig::IPOPT)
 clutchopt_set_options(clutchopt_optimize)
 install(TARGETS clutchopt_optimize EXPORT clutchoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -18,9 +18,9 @@ inline constexpr int kMaxJetVariables = 16;
 using GradientJet = ceres::Jet<double, kMaxJetVariables>;
 
 /// Evaluates `function` (callable as function(std::span<const T> x, T& f, std::span<T> g)
-/// -> bool for T = double and T = GradientJet) and, when the gradient spans are not
+/// -> bool for T = double and T = Jet, by default GradientJet) and, when the gradient spans are not
 /// empty, its exact derivatives. Spans as in Problem::Evaluate.
-template <class Function>
+template <class Function, class Jet = GradientJet>
 bool JetEvaluate(const Function& function, std::span<const double> x, double& objective,
                  std::span<double> constraints, std::span<double> objective_gradient, std::span<double> jacobian) {
   const std::size_t n = x.size();
@@ -28,12 +28,12 @@ bool JetEvaluate(const Function& function, std::span<const double> x, double& ob
   if (objective_gradient.empty() && jacobian.empty()) {
     return function(x, objective, constraints);
   }
-  if (n > static_cast<std::size_t>(kMaxJetVariables))
-    throw std::invalid_argument("JetEvaluate: more than 16 design variables");
-  std::vector<GradientJet> xj(n), gj(m);
-  for (std::size_t j = 0; j < n; ++j) xj[j] = GradientJet(x[j], static_cast<int>(j));
-  GradientJet fj;
-  if (!function(std::span<const GradientJet>(xj), fj, std::span<GradientJet>(gj))) return false;
+  if (n > static_cast<std::size_t>(Jet::DIMENSION))
+    throw std::invalid_argument("JetEvaluate: more design variables than the Jet dimension");
+  std::vector<Jet> xj(n), gj(m);
+  for (std::size_t j = 0; j < n; ++j) xj[j] = Jet(x[j], static_cast<int>(j));
+  Jet fj;
+  if (!function(std::span<const Jet>(xj), fj, std::span<Jet>(gj))) return false;
   objective = fj.a;
   for (std::size_t i = 0; i < m; ++i) constraints[i] = gj[i].a;
   if (!objective_gradient.empty())

@@ -31,6 +31,7 @@ add_test(NAME install_and_use_cmake_package
 set_tests_properties(install_and_use_cmake_package PROPERTIES TIMEOUT 300)
 clutchopt_add_test(optimize_solver_test clutchopt::optimize)
 clutchopt_add_test(optimize_quasi_static_design_test clutchopt::studies)
+clutchopt_add_test(optimize_pid_tuning_test clutchopt::optimize)
 clutchopt_add_test(model_dynamics_test clutchopt::model Ceres::ceres)
 clutchopt_add_test(simulate_closed_loop_test clutchopt::simulate Ceres::ceres)
 clutchopt_add_test(driveline_model_test clutchopt::model Ceres::ceres)

@@ -1,0 +1,173 @@
+#include "optimize/pid_tuning.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "optimize/jet_evaluation.hpp"
+#include "simulate/fixed_step.hpp"
+#include "simulate/metrics.hpp"
+
+namespace clutchopt::optimize {
+namespace {
+
+template <class T>
+T* ControllerField(ControllerParams<T>& c, int index) {
+  int k = 0;
+  T* found = nullptr;
+  VisitFields(c, [&](T& value, const FieldInfo&) {
+    if (k++ == index) found = &value;
+  });
+  return found;
+}
+
+int ControllerFieldIndex(const std::string& name, FieldInfo* info) {
+  ControllerParams<double> c;
+  int k = 0, found = -1;
+  VisitFields(c, [&](double&, const FieldInfo& i) {
+    if (name == std::string("controller.") + i.name) {
+      found = k;
+      *info = i;
+    }
+    ++k;
+  });
+  return found;
+}
+
+Scenario StepScenario(const PidTuningSpec& spec, double target) {
+  Scenario s;
+  s.name = "step";
+  s.duration_s = spec.duration;
+  s.sample_interval_s = spec.sample_interval;
+  s.setpoint_kind = SetpointKind::normal_force;
+  s.initial_setpoint = 0.0;
+  s.setpoints = {{spec.step_time, target}};
+  return s;
+}
+
+std::string Label(const PidScenario& s) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%s %g N", s.diaphragm.c_str(), s.target_normal_force);
+  return buffer;
+}
+
+}  // namespace
+
+PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuningSpec spec)
+    : base_(base), spec_(std::move(spec)) {
+  if (spec_.variables.empty() || spec_.variables.size() > static_cast<std::size_t>(Jet::DIMENSION))
+    throw std::invalid_argument("variables: between 1 and 8 controller gains");
+  if (spec_.scenarios.empty()) throw std::invalid_argument("scenarios: at least one");
+  if (!(spec_.overshoot_max >= 0.0) || !(spec_.settle_band >= spec_.overshoot_max))
+    throw std::invalid_argument("settle_band: must be at least overshoot_max (the band's upper side is the overshoot constraint)");
+  if (!(spec_.step_time >= 0.0 && spec_.duration > spec_.step_time && spec_.rk4_step > 0.0 && spec_.sample_interval > 0.0))
+    throw std::invalid_argument("times: need 0 <= step_time < duration, rk4_step > 0, sample_interval > 0");
+  for (const auto& v : spec_.variables) {
+    FieldInfo info{};
+    const int index = ControllerFieldIndex(v.parameter, &info);
+    if (index < 0) throw std::invalid_argument("variable '" + v.parameter + "': unknown controller parameter");
+    if (!(v.lower < v.upper) || v.lower < info.lower || v.upper > info.upper)
+      throw std::invalid_argument("variable '" + v.parameter + "': bounds must satisfy lower < upper inside " + RangeText(info));
+    field_index_.push_back(index);
+    auto copy = base_.controller;
+    VariableInfo variable{v.parameter, info.unit, v.lower, v.upper,
+                          v.scale > 0.0 ? v.scale : std::max(std::abs(v.lower), std::abs(v.upper)),
+                          std::clamp(*ControllerField(copy, index), v.lower, v.upper)};
+    variables_.push_back(variable);
+  }
+  for (const auto& s : spec_.scenarios) {
+    if (s.diaphragm != "upward" && s.diaphragm != "downward")
+      throw std::invalid_argument("scenario diaphragm '" + s.diaphragm + "': expected upward or downward");
+    if (!(s.target_normal_force > 0.0)) throw std::invalid_argument("scenario target_normal_force_N: must be > 0");
+    const Scenario scenario = StepScenario(spec_, s.target_normal_force);
+    const TimeGrid grid = MakeTimeGrid(scenario);
+    std::size_t samples = 0;
+    for (std::size_t g = 0; g < grid.times.size(); ++g)
+      if (grid.is_sample[g]) ++samples;
+    for (std::size_t k = 0; k < samples; ++k) {
+      const double t = double(k) * spec_.sample_interval;
+      if (t < spec_.step_time - 1e-12) continue;
+      char where[48];
+      std::snprintf(where, sizeof where, "@t=%.3fs", t);
+      constraints_.push_back({"overshoot " + Label(s) + where, "overshoot", "N", ConstraintSense::at_most,
+                              s.target_normal_force * (1.0 + spec_.overshoot_max), s.target_normal_force * spec_.overshoot_max});
+      if (t >= spec_.step_time + spec_.settle_by - 1e-12)
+        constraints_.push_back({"settled from below " + Label(s) + where, "settling", "N", ConstraintSense::at_least,
+                                s.target_normal_force * (1.0 - spec_.settle_band), s.target_normal_force * spec_.settle_band});
+    }
+  }
+  objective_ = {"sum over scenarios of ITAE(Fn) / target", "s^2", ObjectiveSense::minimize, 1.0};
+  std::vector<double> x0 = StartDesign();
+  std::vector<double> g(constraints_.size());
+  double f = 0.0;
+  if (!Compute<double>(x0, f, g)) throw std::invalid_argument("the closed loop cannot be simulated at the start gains");
+  objective_.scale = f > 0.0 ? f : 1.0;
+}
+
+std::vector<double> PidTuningProblem::StartDesign() const {
+  std::vector<double> x;
+  for (const auto& v : variables_) x.push_back(v.initial);
+  return x;
+}
+
+template <class T>
+bool PidTuningProblem::Compute(std::span<const T> x, T& objective, std::span<T> constraints) const {
+  ForceAidedSystem<T> system = CastSystem<T>(base_);
+  for (std::size_t j = 0; j < field_index_.size(); ++j) *ControllerField(system.controller, field_index_[j]) = x[j];
+  objective = T(0.0);
+  std::size_t c = 0;
+  for (const auto& s : spec_.scenarios) {
+    system.actuator.diaphragm = CastParams<T>([&] {
+      ActuatorParams<double> p = base_.actuator;
+      p.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+      return p;
+    }()).diaphragm;
+    const Trajectory<T> trajectory = SimulateFixedStep(system, StepScenario(spec_, s.target_normal_force), spec_.rk4_step);
+    const T target(s.target_normal_force);
+    objective += Itae<T>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<T>, target) / target;
+    for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+      const double t = trajectory.time[k];
+      if (t < spec_.step_time - 1e-12) continue;
+      if (c >= constraints.size()) return false;
+      constraints[c++] = trajectory.outputs[k].normal_force;
+      if (t >= spec_.step_time + spec_.settle_by - 1e-12) {
+        if (c >= constraints.size()) return false;
+        constraints[c++] = trajectory.outputs[k].normal_force;
+      }
+    }
+  }
+  return c == constraints.size();
+}
+
+template bool PidTuningProblem::Compute<double>(std::span<const double>, double&, std::span<double>) const;
+template bool PidTuningProblem::Compute<PidTuningProblem::Jet>(std::span<const PidTuningProblem::Jet>, PidTuningProblem::Jet&,
+                                                               std::span<PidTuningProblem::Jet>) const;
+
+std::vector<PidTuningProblem::ScenarioFigures> PidTuningProblem::Figures(std::span<const double> x) const {
+  ForceAidedSystem<double> system = base_;
+  for (std::size_t j = 0; j < field_index_.size(); ++j) *ControllerField(system.controller, field_index_[j]) = x[j];
+  std::vector<ScenarioFigures> figures;
+  for (const auto& s : spec_.scenarios) {
+    system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+    const auto trajectory = SimulateFixedStep(system, StepScenario(spec_, s.target_normal_force), spec_.rk4_step);
+    const double r = s.target_normal_force;
+    ScenarioFigures f;
+    f.name = Label(s);
+    f.itae_normalised_s2 = Itae<double>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<double>, r) / r;
+    f.overshoot_1 = Overshoot<double>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<double>, r);
+    const auto t90 = FractionTime<double>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<double>, r, 0.9);
+    f.t90_s = t90 ? *t90 : std::nan("");
+    f.settling_s = SettlingTime<double>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<double>, r, spec_.settle_band);
+    figures.push_back(f);
+  }
+  return figures;
+}
+
+bool PidTuningProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
+                                std::span<double> objective_gradient, std::span<double> jacobian) const {
+  const auto function = [this](auto xs, auto& f, auto gs) { return Compute(xs, f, gs); };
+  return JetEvaluate<decltype(function), Jet>(function, x, objective, constraints, objective_gradient, jacobian);
+}
+
+}  // namespace clutchopt::optimize

@@ -1,0 +1,78 @@
+// Problem 2: gains of the cascaded PID/PI controller (model/controller.hpp, eqs. (28)-(31))
+// on the closed-loop response, as an optimize::Problem.
+//   minimise  Σ_s ITAE_s / |r_s|,   ITAE_s = ∫_{t0}^{t1} (t − t0) |r_s − Fn(t)| dt   [s²]
+// over a scenario set s (diaphragm × step target r_s in Fn [N], from rest with the clutch
+// open, step at t0), simulated by the fixed-step RK4 of simulate/fixed_step.hpp, templated
+// on the scalar, so ceres::Jet carries exact derivatives through the whole simulation.
+// Constraints, imposed at every sample (discretised in time, like the travel in Problem 1):
+//   overshoot:   Fn(t_k) − r ≤ overshoot_max · r                    for all t_k ≥ t0
+//   settling:    Fn(t_k) ≥ (1 − settle_band) r                      for all t_k ≥ t0 + settle_by
+//                (with the overshoot constraint and settle_band ≥ overshoot_max this is
+//                |Fn − r| ≤ settle_band · r; it also rules out a limit cycle inside the
+//                window); only one-sided smooth constraints, no max or |·| enters them.
+// Design variables: any field of ControllerParams by "controller.<field>".
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include <ceres/jet.h>
+
+#include "optimize/problem.hpp"
+#include "simulate/closed_loop.hpp"
+
+namespace clutchopt::optimize {
+
+struct PidScenario {
+  std::string diaphragm = "upward";  ///< upward | downward
+  double target_normal_force = 3000.0;  ///< r [N], > 0
+};
+
+struct PidTuningSpec {
+  struct Variable {
+    std::string parameter;  ///< "controller.position_gain", ...
+    double lower = 0.0, upper = 0.0, scale = 0.0;  ///< scale 0: max(|lower|, |upper|)
+  };
+  std::vector<Variable> variables;
+  std::vector<PidScenario> scenarios;
+  double step_time = 0.01;        ///< t0 [s]
+  double duration = 0.8;          ///< t1 [s]
+  double rk4_step = 1e-4;         ///< fixed RK4 step [s]
+  double sample_interval = 5e-3;  ///< samples for ITAE and the constraints [s]
+  double overshoot_max = 0.02;    ///< [1]
+  double settle_band = 0.02;      ///< [1]
+  double settle_by = 0.6;         ///< settling time bound after t0 [s]
+};
+
+class PidTuningProblem : public Problem {
+ public:
+  using Jet = ceres::Jet<double, 8>;
+  /// Throws std::invalid_argument naming the bad field.
+  PidTuningProblem(const ForceAidedSystem<double>& base, PidTuningSpec spec);
+  const std::vector<VariableInfo>& Variables() const override { return variables_; }
+  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
+  const ObjectiveInfo& Objective() const override { return objective_; }
+  bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
+                std::span<double> objective_gradient, std::span<double> jacobian) const override;
+  template <class T>
+  bool Compute(std::span<const T> x, T& objective, std::span<T> constraints) const;
+
+  /// Per scenario at x: ITAE/r [s²], overshoot [1], t90 [s] (NaN if not reached).
+  struct ScenarioFigures {
+    std::string name;
+    double itae_normalised_s2 = 0.0, overshoot_1 = 0.0, t90_s = 0.0, settling_s = 0.0;
+  };
+  std::vector<ScenarioFigures> Figures(std::span<const double> x) const;
+  std::vector<double> StartDesign() const;
+
+ private:
+  ForceAidedSystem<double> base_;
+  PidTuningSpec spec_;
+  std::vector<int> field_index_;  ///< index in VisitFields(ControllerParams) order
+  std::vector<VariableInfo> variables_;
+  std::vector<ConstraintInfo> constraints_;
+  ObjectiveInfo objective_;
+};
+
+}  // namespace clutchopt::optimize
