@@ -29,6 +29,7 @@ find_package(CLI11 2 REQUIRED)
 
 add_subdirectory(model)
 add_subdirectory(simulate)
+add_subdirectory(fit)
 add_subdirectory(optimize)
 add_subdirectory(studies)
 

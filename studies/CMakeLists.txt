@@ -2,6 +2,7 @@
 # The only module that touches the file system and the command line.
 add_library(clutchopt_studies STATIC
   output_directory.cpp
+  fit_section.cpp
   parameter_file.cpp
   simulation_section.cpp
   optimize_section.cpp
@@ -15,7 +16,7 @@ set_target_properties(clutchopt_studies PROPERTIES EXPORT_NAME studies)
 target_include_directories(clutchopt_studies PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
-target_link_libraries(clutchopt_studies PUBLIC clutchopt::model tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(clutchopt_studies PUBLIC clutchopt::model clutchopt::fit tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 clutchopt_set_options(clutchopt_studies)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::simulate)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::optimize)
@@ -24,6 +25,7 @@ add_executable(clutchopt
   main.cpp
   command_params.cpp
   command_quasi_static.cpp
+  command_fit.cpp
   command_run.cpp
   command_simulate.cpp
   command_optimize.cpp

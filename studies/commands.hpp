@@ -10,8 +10,9 @@ void RegisterParamsCommand(CLI::App& app);
 void RegisterQuasiStaticCommand(CLI::App& app);
 void RegisterSurfaceCommand(CLI::App& app);
 void RegisterRunCommand(CLI::App& app);
-void RegisterSimulateCommand(CLI::App& app);
 void RegisterUpshiftCommand(CLI::App& app);
+void RegisterSimulateCommand(CLI::App& app);
 void RegisterOptimizeCommand(CLI::App& app);
+void RegisterFitCommand(CLI::App& app);
 
 }  // namespace clutchopt

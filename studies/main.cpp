@@ -16,9 +16,10 @@ int main(int argc, char** argv) {
   clutchopt::RegisterQuasiStaticCommand(app);
   clutchopt::RegisterSurfaceCommand(app);
   clutchopt::RegisterRunCommand(app);
-  clutchopt::RegisterSimulateCommand(app);
   clutchopt::RegisterUpshiftCommand(app);
+  clutchopt::RegisterSimulateCommand(app);
   clutchopt::RegisterOptimizeCommand(app);
+  clutchopt::RegisterFitCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& error) {

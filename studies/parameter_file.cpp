@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
+#include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
 #include "studies/text.hpp"
 
@@ -12,7 +14,7 @@ namespace clutchopt {
 namespace {
 
 bool IsChoiceKey(const std::string& key) {
-  return key == "parameter_set" || key == "diaphragm" || key == "piston_arm_model";
+  return key == "parameter_set" || key == "diaphragm" || key == "piston_arm_model" || key == "diaphragm_fit";
 }
 
 // Flattens nested tables into dotted keys with the line each value stands on.
@@ -94,6 +96,8 @@ void ParameterBuilder::AddTable(const toml::table& table, const std::string& fil
       const auto* text = node->as_string();
       if (!text) throw InputError(where + key + ": expected a string");
       entry.text = text->get();
+      // diaphragm_fit: a fit's summary.json, relative to the parameter file.
+      if (key == "diaphragm_fit") entry.text = (std::filesystem::path(file).parent_path() / entry.text).lexically_normal().string();
     } else if (const auto* integer = node->as_integer()) {
       entry.number = static_cast<double>(integer->get());
     } else if (const auto* floating = node->as_floating_point()) {
@@ -156,6 +160,8 @@ ResolvedParameters ParameterBuilder::Resolve() const {
   } catch (const std::invalid_argument& error) {
     throw InputError(where_of("piston_arm_model") + ": piston_arm_model: " + error.what());
   }
+  for (const auto& entry : entries_)
+    if (entry.key == "diaphragm_fit") ApplyDiaphragmFit(entry.text, entry.where, resolved.params.diaphragm, resolved.origin);
   for (const auto& entry : entries_) {
     if (IsChoiceKey(entry.key)) continue;
     std::string field = entry.key;

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <map>
 
+#include "studies/fit_section.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
@@ -28,9 +29,9 @@ Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& par
   return WriteSurface(surface, params, out, folder + "/");
 }
 
-Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
-                       const std::string& folder) {
-  return RunUpshift(ReadUpshiftSpec(section), params, out, folder + "/");
+Json RunFitSection(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out,
+                   const std::string& folder) {
+  return RunFit(ReadFitSpec(section), out, folder + "/");
 }
 
 Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
@@ -38,13 +39,19 @@ Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& 
   return RunSimulation(ReadSimulationSpec(section), params, out, folder + "/");
 }
 
+Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                       const std::string& folder) {
+  return RunUpshift(ReadUpshiftSpec(section), params, out, folder + "/");
+}
+
 // Every section kind a study file may contain, by its array-of-tables key.
 const std::map<std::string, StudySectionRunner>& SectionRunners() {
   static const std::map<std::string, StudySectionRunner> runners = {
       {"surface", RunSurfaceSection},
-      {"simulation", RunSimulationSection},
       {"upshift", RunUpshiftSection},
+      {"simulation", RunSimulationSection},
       {"optimize", RunOptimizeSection},
+      {"fit", RunFitSection},
   };
   return runners;
 }

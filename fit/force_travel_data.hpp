@@ -1,0 +1,59 @@
+// Force-travel test data of a clutch diaphragm: reading a CSV table and splitting it
+// into loading and unloading branches (a diaphragm's curve has hysteresis).
+//
+// Columns are chosen by header name; the unit is the name's suffix after the last '_':
+// travel in `m` or `mm` (e.g. travel_mm), force in `N` or `kN` (e.g. force_N). Values are
+// converted to SI (m, N). Lines starting with '#' before the header are comments (the
+// sample files keep their provenance there). Optional columns: a direction column
+// (loading/unloading, load/unload, up/down, +1/-1) and positive weights (dimensionless,
+// relative 1/variance). Without a direction column the branches are found from the
+// order of the points: loading up to the point of largest travel, unloading after it.
+// Every problem raises DataError with "FILE:LINE: column 'NAME': what; expected ...".
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace clutchopt::fit {
+
+/// Bad input data; the message names file, line and column.
+class DataError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+enum class Branch { kLoading, kUnloading };
+
+struct CsvColumns {
+  std::string travel = "travel_mm";  ///< header of the travel column (suffix _m or _mm)
+  std::string force = "force_N";     ///< header of the force column (suffix _N or _kN)
+  std::string direction;             ///< optional direction column; empty: split automatically
+  std::string weight;                ///< optional weight column (> 0); empty: all 1
+};
+
+struct ForceTravelData {
+  std::string file;                  ///< for messages
+  std::vector<double> travel_m;      ///< piston (release) travel [m]
+  std::vector<double> force_N;       ///< force [N]
+  std::vector<double> weight;        ///< relative weight [1] (> 0)
+  std::vector<Branch> branch;        ///< loading or unloading
+  std::vector<long> line;            ///< source line of each point (1-based)
+  std::string travel_column, force_column;
+
+  std::size_t size() const { return travel_m.size(); }
+};
+
+/// Parses CSV text read from `file` (the name is used in messages only).
+ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& file, const CsvColumns& columns);
+
+/// Which points a fit uses.
+enum class BranchSelection { kLoading, kUnloading, kAll };
+BranchSelection ParseBranchSelection(const std::string& text);  ///< "loading", "unloading", "all"
+const char* ToString(BranchSelection selection);
+
+/// The points of one branch (or all), in their original order.
+ForceTravelData SelectBranch(const ForceTravelData& data, BranchSelection selection);
+
+}  // namespace clutchopt::fit

@@ -1,0 +1,75 @@
+// Exponential/tanh normal-force law, eq. (16):
+//   Fn = a1 [ x − (1 − exp(−a3 x)) / a3 ] · (0.5 tanh(g x) + 0.5),  x = lp − a2
+// a1 asymptotic stiffness, a2 kiss point, a3 > 0 curvature, g gate gain (fixed at the
+// paper's 100 /mm or free). Internal units: mm, N/mm, 1/mm; reported in SI. A free gate
+// starts soft, at min(given gain, 20 / data range): from a sharp gate its gradient vanishes.
+// The product exp(−a3 x) · gate is evaluated in the form that cannot overflow below the
+// kiss point: for x < 0, exp(−a3 x)(0.5 tanh(g x) + 0.5) = exp((2g − a3) x) / (1 + exp(2 g x)),
+// the same function (an identity, not an approximation), so both branches share value
+// and derivatives. When a3 > 2g that term grows without bound below the kiss point (the law
+// itself does); its exponent is capped at kExponentCap = 80 so that a trial step of the
+// solver there gives a huge finite residual (~1e35 N), which Ceres rejects, instead of
+// inf. The cap changes nothing where |Fn| < ~1e30 N.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+
+#include "fit/curve_form.hpp"
+
+namespace clutchopt::fit {
+
+class ExpTanhForm : public AutoDiffCurveForm<ExpTanhForm> {
+ public:
+  static constexpr double kExponentCap = 80.0;
+
+  ExpTanhForm(double travel_min_mm, double travel_max_mm, bool gate_gain_free, double gate_gain_per_mm)
+      : travel_min_mm_(travel_min_mm), travel_max_mm_(travel_max_mm), gate_gain_free_(gate_gain_free),
+        gate_gain_per_mm_(gate_gain_per_mm) {}
+
+  template <class T>
+  T Evaluate(const T* p, double travel_mm) const {
+    using std::exp;
+    using std::tanh;
+    const T& a1 = p[0];
+    const T& a2 = p[1];
+    const T& a3 = p[2];
+    const T& g = p[3];
+    const T x = T(travel_mm) - a2;
+    const T gate = T(0.5) * tanh(g * x) + T(0.5);
+    T exponent = x >= T(0.0) ? -a3 * x : (T(2.0) * g - a3) * x;
+    if (exponent > T(kExponentCap)) exponent = T(kExponentCap);
+    const T decaying_gate = x >= T(0.0) ? exp(exponent) * gate : exp(exponent) / (T(1.0) + exp(T(2.0) * g * x));
+    return a1 * (x * gate - (gate - decaying_gate) / a3);
+  }
+
+  std::string Name() const override { return "exp-tanh"; }
+  std::string Description() const override {
+    return std::string("exp-tanh normal force, eq. (16), gate gain ") + (gate_gain_free_ ? "free" : "fixed");
+  }
+  std::vector<ParameterSpec> Parameters() const override {
+    const double range = travel_max_mm_ - travel_min_mm_;
+    return {{"a1", "N/m", "asymptotic stiffness (normal_force_stiffness)", 1e3, 1e-6, 1e7},
+            {"a2", "m", "kiss point (kiss_point)", 1e-3, travel_min_mm_ - range, travel_max_mm_},
+            {"a3", "1/m", "curvature of the approach to a1 (normal_force_curvature)", 1e3, 1e-3, 1e3},
+            {"gate_gain", "1/m", "tanh gate gain at the kiss point", 1e3, 1e-1, 1e4, !gate_gain_free_}};
+  }
+  std::vector<double> InitialGuess(const std::vector<double>& x, const std::vector<double>& y,
+                                   const std::vector<double>& w) const override;
+  std::map<std::string, double> ModelDiaphragm(const Eigen::VectorXd& internal) const override {
+    return {{"normal_force_stiffness", internal(0) * 1e3},
+            {"kiss_point", internal(1) * 1e-3},
+            {"normal_force_curvature", internal(2) * 1e3},
+            {"gate_gain", internal(3) * 1e3}};
+  }
+  double gate_gain_per_mm() const { return gate_gain_per_mm_; }
+
+ private:
+  double travel_min_mm_, travel_max_mm_;
+  bool gate_gain_free_;
+  double gate_gain_per_mm_;
+};
+
+extern template class AutoDiffCurveForm<ExpTanhForm>;  // instantiated in curve_forms.cpp
+
+}  // namespace clutchopt::fit

@@ -1,0 +1,31 @@
+// Small statistics for least-squares reporting: Student-t quantiles and the Gaussian
+// information criteria.
+//   log-likelihood at the ML variance σ² = RSS/n of weighted residuals:
+//     ln L = −n/2 (ln(2π RSS/n) + 1) + ½ Σ ln w_i
+//   AIC = 2k − 2 ln L,  BIC = k ln n − 2 ln L,  k = free parameters + 1 (the variance).
+#pragma once
+
+#include <cstddef>
+
+namespace clutchopt::fit {
+
+/// Regularised incomplete beta function I_x(a, b), a, b > 0, x in [0, 1].
+double RegularizedIncompleteBeta(double a, double b, double x);
+
+/// CDF of Student's t distribution with `dof` > 0 degrees of freedom.
+double StudentTCdf(double t, double dof);
+
+/// The p-quantile (0 < p < 1) of Student's t with `dof` > 0 degrees of freedom.
+double StudentTQuantile(double p, double dof);
+
+struct InformationCriteria {
+  double log_likelihood;
+  double aic;
+  double bic;
+};
+
+/// From the weighted RSS, n points, `free_parameters` and Σ ln w.
+InformationCriteria ComputeInformationCriteria(double rss, std::size_t points, std::size_t free_parameters,
+                                               double sum_log_weight);
+
+}  // namespace clutchopt::fit

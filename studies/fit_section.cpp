@@ -1,0 +1,300 @@
+#include "studies/fit_section.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "studies/gnuplot_script.hpp"
+#include "studies/input_error.hpp"
+#include "studies/parameter_file.hpp"
+#include "studies/text.hpp"
+#include "studies/version.hpp"
+
+namespace clutchopt {
+namespace {
+
+std::string ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// NaN and infinities become null in JSON (nlohmann does so too); keep it explicit.
+Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+Json ParametersJson(const fit::FitResult& fit) {
+  Json parameters = Json::array();
+  for (const auto& p : fit.parameters)
+    parameters.push_back({{"name", p.name},
+                          {"unit", p.unit},
+                          {"value", Number(p.value)},
+                          {"standard_error", Number(p.standard_error)},
+                          {"ci95_lower", Number(p.lower_95)},
+                          {"ci95_upper", Number(p.upper_95)},
+                          {"at_bound", p.at_bound},
+                          {"description", p.description}});
+  return parameters;
+}
+
+Json FitJson(const fit::FitResult& fit) {
+  Json fixed = Json::array();
+  for (const auto& q : fit.fixed) fixed.push_back({{"name", q.name}, {"unit", q.unit}, {"value", q.value}, {"description", q.description}});
+  Json covariance = Json::array();
+  for (Eigen::Index i = 0; i < fit.covariance.rows(); ++i) {
+    Json row = Json::array();
+    for (Eigen::Index j = 0; j < fit.covariance.cols(); ++j) row.push_back(Number(fit.covariance(i, j)));
+    covariance.push_back(row);
+  }
+  Json names = Json::array();
+  for (const auto& p : fit.parameters) names.push_back(p.name);
+  Json downward = Json::array();
+  for (const auto& r : fit.downward_regions)
+    downward.push_back({{"from_m", r.from_m}, {"to_m", r.to_m}, {"from_mm", r.from_m * 1e3}, {"to_mm", r.to_m * 1e3},
+                        {"force_from_N", r.force_from_N}, {"force_to_N", r.force_to_N}});
+  Json model = Json::object();
+  for (const auto& [key, value] : fit.model_diaphragm) model[key] = Number(value);
+  return {{"form", fit.form},
+          {"description", fit.description},
+          {"status", fit.converged ? "converged" : "not converged"},
+          {"solver", fit.solver},
+          {"solver_report", fit.status},
+          {"iterations", fit.iterations},
+          {"loss", fit.loss},
+          {"points", fit.points},
+          {"free_parameters", fit.free_parameters},
+          {"degrees_of_freedom", fit.points - fit.free_parameters},
+          {"parameters", ParametersJson(fit)},
+          {"fixed_quantities", fixed},
+          {"covariance", {{"parameters", names}, {"matrix", covariance}, {"available", fit.covariance_available}}},
+          {"rss_N2", Number(fit.rss)},
+          {"rmse_N", Number(fit.rmse)},
+          {"r_squared", Number(fit.r_squared)},
+          {"residual_scale_N", Number(fit.residual_scale_N)},
+          {"log_likelihood", Number(fit.log_likelihood)},
+          {"aic", Number(fit.aic)},
+          {"bic", Number(fit.bic)},
+          {"t_quantile_95", Number(fit.t_quantile_95)},
+          {"condition_number", Number(fit.condition_number)},
+          {"raw_monomial_condition_number", Number(fit.raw_monomial_condition_number)},
+          {"travel_range_m", {fit.travel_min_m, fit.travel_max_m}},
+          {"downward_regions", downward},
+          {"model_diaphragm", model},
+          {"warnings", fit.warnings}};
+}
+
+std::string BranchName(fit::Branch branch) { return branch == fit::Branch::kLoading ? "loading" : "unloading"; }
+
+void WriteCurve(const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
+  std::ostringstream csv;
+  csv << "travel_m,travel_mm,force_N,standard_error_N,band95_lower_N,band95_upper_N,slope_N_per_m\n";
+  constexpr int kPoints = 401;
+  for (int i = 0; i < kPoints; ++i) {
+    const double travel = fit.travel_min_m + (fit.travel_max_m - fit.travel_min_m) * i / (kPoints - 1);
+    const fit::Prediction p = fit.Predict(travel);
+    const double half = fit.t_quantile_95 * p.standard_error_N;
+    csv << FormatNumber(travel) << ',' << FormatNumber(travel * 1e3) << ',' << FormatNumber(p.force_N) << ','
+        << FormatNumber(p.standard_error_N) << ',' << FormatNumber(p.force_N - half) << ',' << FormatNumber(p.force_N + half) << ','
+        << FormatNumber(p.slope_N_per_m) << '\n';
+  }
+  out.Write(prefix + "curve.csv", csv.str());
+}
+
+void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
+  std::map<long, std::size_t> fitted;  // source line → index in the fit
+  for (std::size_t i = 0; i < fit.line.size(); ++i) fitted[fit.line[i]] = i;
+  std::ostringstream csv;
+  csv << "source_line,branch,in_fit,travel_m,travel_mm,force_N,weight_1,fitted_force_N,residual_N\n";
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const auto it = fitted.find(all.line[i]);
+    const double model = fit.Predict(all.travel_m[i]).force_N;
+    csv << all.line[i] << ',' << BranchName(all.branch[i]) << ',' << (it != fitted.end() ? 1 : 0) << ',' << FormatNumber(all.travel_m[i])
+        << ',' << FormatNumber(all.travel_m[i] * 1e3) << ',' << FormatNumber(all.force_N[i]) << ',' << FormatNumber(all.weight[i]) << ','
+        << FormatNumber(model) << ',' << FormatNumber(all.force_N[i] - model) << '\n';
+  }
+  out.Write(prefix + "points.csv", csv.str());
+}
+
+void WritePlot(const FitSpec& spec, const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
+  const std::string title = (spec.title.empty() ? spec.name : spec.title) + ": " + fit.description + ", RMSE " +
+                            FormatNumber(std::round(fit.rmse * 100) / 100) + " N";
+  std::ostringstream plot;
+  plot << "set multiplot layout 2,1 title " << GnuplotQuote(title) << " noenhanced\n"
+       << "set size 1,0.68\nset origin 0,0.32\nset key bottom right noenhanced\nset grid\n"
+       << "set ylabel 'force [N]'\nset format x ''\nunset xlabel\n";
+  for (const auto& region : fit.downward_regions)
+    plot << "set object rect from " << FormatNumber(region.from_m * 1e3) << ", graph 0 to " << FormatNumber(region.to_m * 1e3)
+         << ", graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind\n";
+  plot << "plot 'curve.csv' using 2:5:6 with filledcurves fc rgb '#9ecae1' fs solid 0.6 title '95 % confidence band', \\\n"
+       << "     'points.csv' using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \\\n"
+       << "     'points.csv' using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted)', \\\n"
+       << "     'curve.csv' using 2:3 with lines lw 2 lc rgb '#d62728' title 'fit'\n"
+       << "set size 1,0.32\nset origin 0,0\nset format x '%g'\nset xlabel 'travel [mm]'\nset ylabel 'residual [N]'\nunset key\n"
+       << "unset object\nplot 'points.csv' using 5:($3==1 ? $9 : 1/0) with impulses lc rgb '#444444', 0 lc rgb '#d62728'\n"
+       << "unset multiplot\n";
+  const std::string preamble = "# Data, fit, 95 % band and residuals; data: curve.csv, points.csv. Rerun: gnuplot fit.gp\n"
+                               "# Shaded travel ranges: the fitted force falls there (downward regions).\n"
+                               "set datafile separator ','\n";
+  out.Write(prefix + "fit.gp", preamble + GnuplotPngAndSvg("fit", plot.str(), 900, 750));
+  out.RunGnuplot(prefix + "fit.gp");
+}
+
+void WriteComparison(const fit::Comparison& comparison, const OutputDirectory& out, const std::string& prefix) {
+  std::ostringstream csv;
+  csv << "rank_1,form,description,free_parameters_1,rss_N2,rmse_N,r_squared_1,aic_1,bic_1,delta_aic_1,akaike_weight_1,converged_1,downward_regions_1\n";
+  for (std::size_t i = 0; i < comparison.rows.size(); ++i) {
+    const auto& r = comparison.rows[i];
+    csv << i + 1 << ',' << r.form << ",\"" << r.description << "\"," << r.free_parameters << ',' << FormatNumber(r.rss) << ','
+        << FormatNumber(r.rmse) << ',' << FormatNumber(r.r_squared) << ',' << FormatNumber(r.aic) << ',' << FormatNumber(r.bic) << ','
+        << FormatNumber(r.delta_aic) << ',' << FormatNumber(r.akaike_weight) << ',' << (r.converged ? 1 : 0) << ',' << r.downward_regions
+        << '\n';
+  }
+  out.Write(prefix + "compare.csv", csv.str());
+}
+
+}  // namespace
+
+FitSpec ReadFitSpec(const TomlContext& context) {
+  context.CheckKeys({"name", "title", "data", "travel_column", "force_column", "direction_column", "weight_column", "branch", "model",
+                     "degree", "intercept", "loss", "gate_gain_free", "gate_gain_per_m", "outer_diameter_m", "inner_diameter_m",
+                     "youngs_modulus_Pa", "poissons_ratio", "compare"});
+  FitSpec spec;
+  spec.name = context.RequireString("name");
+  spec.title = context.String("title").value_or("");
+  const std::filesystem::path folder = std::filesystem::path(context.file).parent_path();
+  spec.data_file = (folder / context.RequireString("data")).lexically_normal().string();
+  spec.columns.travel = context.String("travel_column").value_or(spec.columns.travel);
+  spec.columns.force = context.String("force_column").value_or(spec.columns.force);
+  spec.columns.direction = context.String("direction_column").value_or("");
+  spec.columns.weight = context.String("weight_column").value_or("");
+  auto where = [&](const char* key) { return context.Where(context.table.get(key)) + context.Field(key) + ": "; };
+  try {
+    spec.branch = fit::ParseBranchSelection(context.String("branch").value_or("loading"));
+  } catch (const std::invalid_argument& error) {
+    throw InputError(where("branch") + error.what());
+  }
+  spec.options.form.form = context.String("model").value_or("poly");
+  const auto names = fit::CurveFormNames();
+  if (std::find(names.begin(), names.end(), spec.options.form.form) == names.end())
+    throw InputError(where("model") + "'" + spec.options.form.form + "' is not a curve form; expected poly, exp-tanh or almen-laszlo");
+  const long long degree = context.Integer("degree").value_or(5);
+  if (degree < 1 || degree > 10) throw InputError(where("degree") + std::to_string(degree) + " is outside the allowed range 1..10");
+  spec.options.form.degree = static_cast<int>(degree);
+  spec.options.form.intercept = context.Boolean("intercept").value_or(false);
+  try {
+    spec.options.loss = fit::ParseLoss(context.String("loss").value_or("squared"));
+  } catch (const std::invalid_argument& error) {
+    throw InputError(where("loss") + error.what());
+  }
+  spec.options.form.gate_gain_free = context.Boolean("gate_gain_free").value_or(false);
+  auto positive = [&](const char* key, double fallback, double upper) {
+    const double value = context.Number(key).value_or(fallback);
+    if (!(value > 0 && value < upper))
+      throw InputError(where(key) + FormatNumber(value) + " is outside the allowed range (0, " + FormatNumber(upper) + ")");
+    return value;
+  };
+  spec.options.form.gate_gain_per_m = positive("gate_gain_per_m", spec.options.form.gate_gain_per_m, 1e8);
+  spec.options.form.outer_diameter_m = positive("outer_diameter_m", spec.options.form.outer_diameter_m, 2.0);
+  spec.options.form.inner_diameter_m = positive("inner_diameter_m", spec.options.form.inner_diameter_m, spec.options.form.outer_diameter_m);
+  spec.options.form.youngs_modulus_Pa = positive("youngs_modulus_Pa", spec.options.form.youngs_modulus_Pa, 1e13);
+  spec.options.form.poissons_ratio = positive("poissons_ratio", spec.options.form.poissons_ratio, 0.5);
+  spec.compare = context.Boolean("compare").value_or(false);
+  return spec;
+}
+
+Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix) {
+  fit::ForceTravelData all, data;
+  fit::FitResult result;
+  fit::Comparison comparison;
+  try {
+    all = fit::ParseForceTravelCsv(ReadTextFile(spec.data_file), spec.data_file, spec.columns);
+    data = fit::SelectBranch(all, spec.branch);
+    if (data.size() == 0)
+      throw InputError(spec.data_file + ": branch " + fit::ToString(spec.branch) + ": no points on this branch; expected loading, unloading or all");
+    if (spec.compare) {
+      comparison = fit::CompareForms(data, spec.options);
+      result = comparison.fits[comparison.best_aic];
+    } else {
+      result = fit::FitCurve(data, spec.options);
+    }
+  } catch (const fit::DataError& error) {
+    throw InputError(error.what());
+  } catch (const std::invalid_argument& error) {
+    throw InputError(spec.data_file + ": " + error.what());
+  }
+
+  WriteCurve(result, out, prefix);
+  WritePoints(all, result, out, prefix);
+  Json summary = {{"kind", "fit"},
+                  {"name", spec.name},
+                  {"title", spec.title},
+                  {"clutchopt_version", kVersion},
+                  {"inputs",
+                   {{"data_file", spec.data_file},
+                    {"travel_column", spec.columns.travel},
+                    {"force_column", spec.columns.force},
+                    {"direction_column", spec.columns.direction},
+                    {"weight_column", spec.columns.weight},
+                    {"branch", fit::ToString(spec.branch)},
+                    {"points_in_file", all.size()},
+                    {"model", spec.compare ? "compare" : spec.options.form.form},
+                    {"degree", spec.options.form.degree},
+                    {"intercept", spec.options.form.intercept},
+                    {"loss", spec.options.loss.ToString()},
+                    {"gate_gain_free", spec.options.form.gate_gain_free},
+                    {"gate_gain_per_m", spec.options.form.gate_gain_per_m}}}};
+  summary.update(FitJson(result));
+  Json files = {prefix + "summary.json", prefix + "curve.csv", prefix + "points.csv", prefix + "fit.gp", prefix + "fit.png", prefix + "fit.svg"};
+  if (spec.compare) {
+    WriteComparison(comparison, out, prefix);
+    Json rows = Json::array();
+    for (const auto& r : comparison.rows)
+      rows.push_back({{"form", r.form}, {"description", r.description}, {"free_parameters", r.free_parameters}, {"rss_N2", Number(r.rss)},
+                      {"rmse_N", Number(r.rmse)}, {"r_squared", Number(r.r_squared)}, {"aic", Number(r.aic)}, {"bic", Number(r.bic)},
+                      {"delta_aic", Number(r.delta_aic)}, {"akaike_weight", Number(r.akaike_weight)}, {"converged", r.converged},
+                      {"downward_regions", r.downward_regions}});
+    summary["comparison"] = {{"selected_by", "lowest AIC"},
+                             {"best_aic", comparison.rows[comparison.best_aic].description},
+                             {"best_bic", comparison.rows[comparison.best_bic].description},
+                             {"rows", rows},
+                             {"notes", comparison.notes}};
+    files.push_back(prefix + "compare.csv");
+  }
+  summary["files"] = files;
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  WritePlot(spec, result, out, prefix);
+  return summary;
+}
+
+void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
+                       std::map<std::string, std::string>& origin) {
+  const std::string prefix = where + ": diaphragm_fit: " + summary_path + ": ";
+  std::ifstream in(summary_path);
+  if (!in) throw InputError(prefix + "cannot open the file; expected the summary.json of `clutchopt fit`");
+  Json summary;
+  try {
+    summary = Json::parse(in);
+  } catch (const Json::parse_error& error) {
+    throw InputError(prefix + "not valid JSON: " + error.what());
+  }
+  if (!summary.is_object() || summary.value("kind", "") != "fit" || !summary.contains("model_diaphragm") ||
+      !summary["model_diaphragm"].is_object())
+    throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\" and a \"model_diaphragm\" object)");
+  if (summary.value("status", "") != "converged")
+    throw InputError(prefix + "the fit did not converge; refit before using it in the model");
+  ActuatorParams<double> params;
+  params.diaphragm = diaphragm;
+  for (const auto& [key, value] : summary["model_diaphragm"].items()) {
+    FieldInfo info{};
+    double* field = FindField(params, "diaphragm." + key, &info);
+    if (!field) throw InputError(prefix + "model_diaphragm." + key + ": not a diaphragm parameter");
+    if (!value.is_number()) throw InputError(prefix + "model_diaphragm." + key + ": expected a number");
+    *field = value.get<double>();
+    origin["diaphragm." + key] = where + " (diaphragm_fit " + summary_path + ")";
+  }
+  diaphragm = params.diaphragm;
+}
+
+}  // namespace clutchopt

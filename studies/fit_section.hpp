@@ -1,0 +1,58 @@
+// Fitting diaphragm force-travel data from the CLI (`clutchopt fit`) and from study files
+// ([[fit]] sections), writing the results, and loading a fit into the model's diaphragm.
+//   [[fit]]
+//   name = "upward_poly5"            # output sub-folder
+//   title = "..."                    # optional plot title
+//   data = "../data/diaphragm_upward.csv"   # relative to the study file
+//   travel_column = "travel_mm"      # suffix _m or _mm
+//   force_column = "force_N"         # suffix _N or _kN
+//   direction_column = "direction"   # optional; otherwise split at the largest travel
+//   weight_column = "weight"         # optional, > 0
+//   branch = "loading"               # loading, unloading, all
+//   model = "poly"                   # poly, exp-tanh, almen-laszlo
+//   degree = 5                       # poly: 1..10
+//   intercept = false                # poly
+//   loss = "huber:20"                # squared, huber:SCALE_N, cauchy:SCALE_N
+//   gate_gain_free = false           # exp-tanh
+//   gate_gain_per_m = 1e5            # exp-tanh, > 0
+//   outer_diameter_m = 0.2           # almen-laszlo geometry (also inner_diameter_m,
+//                                    #   youngs_modulus_Pa, poissons_ratio)
+//   compare = false                  # model selection across forms and degrees
+// Output: summary.json, curve.csv (fit and 95 % band), points.csv (data, fitted, residual),
+// compare.csv (with compare), fit.gp → fit.png + fit.svg.
+#pragma once
+
+#include <map>
+#include <string>
+
+#include "fit/fit.hpp"
+#include "model/diaphragm.hpp"
+#include "studies/json.hpp"
+#include "studies/output_directory.hpp"
+#include "studies/toml_fields.hpp"
+
+namespace clutchopt {
+
+struct FitSpec {
+  std::string name;   ///< for titles
+  std::string title;
+  std::string data_file;
+  fit::CsvColumns columns;
+  fit::BranchSelection branch = fit::BranchSelection::kLoading;
+  fit::FitOptions options;
+  bool compare = false;
+};
+
+/// Reads one [[fit]] table (data path relative to the study file); InputError on bad input.
+FitSpec ReadFitSpec(const TomlContext& context);
+
+/// Reads the data, fits (or compares), writes the files under `prefix` and returns the summary.
+/// Bad data or options → InputError, nothing written.
+Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix = "");
+
+/// Sets the DiaphragmParams fields a fit's summary.json determines ("model_diaphragm").
+/// `where` ("file:line") prefixes messages; `origin` records "where (diaphragm_fit PATH)".
+void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
+                       std::map<std::string, std::string>& origin);
+
+}  // namespace clutchopt

@@ -1,0 +1,128 @@
+// The fit as a user meets it: RunFit writes summary.json, CSVs and plots atomically; a
+// parameter file's `diaphragm_fit` loads the result into the model; [[fit]] study
+// sections run; bad options give one InputError with file, line and field, nothing written.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+
+#include "model/diaphragm.hpp"
+#include "studies/fit_section.hpp"
+#include "studies/input_error.hpp"
+#include "studies/parameter_file.hpp"
+#include "studies/study_runner.hpp"
+
+using namespace clutchopt;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path TempFolder(const std::string& name) {
+  const fs::path folder = fs::temp_directory_path() / ("clutchopt_fit_study_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(folder);
+  fs::create_directories(folder);
+  return folder;
+}
+
+void WriteFile(const fs::path& path, const std::string& text) {
+  std::ofstream out(path);
+  out << text;
+}
+
+std::string DataFile(const std::string& name) { return std::string(CLUTCHOPT_SOURCE_DIR) + "/data/" + name; }
+
+}  // namespace
+
+TEST_CASE("fit study: RunFit writes every file and the fit plugs into the model through diaphragm_fit") {
+  const fs::path folder = TempFolder("plugin");
+  FitSpec spec;
+  spec.name = "downward";
+  spec.data_file = DataFile("diaphragm_downward.csv");
+  spec.columns.direction = "direction";
+  spec.options.form.degree = 5;
+  spec.options.loss = fit::ParseLoss("huber:20");
+  {
+    OutputDirectory out(folder / "downward_fit");
+    const Json summary = RunFit(spec, out);
+    out.Commit();
+    CHECK(summary["status"] == "converged");
+    CHECK(summary["downward_regions"].size() == 1);
+  }
+  for (const char* file : {"summary.json", "curve.csv", "points.csv", "fit.gp", "fit.png", "fit.svg"})
+    CHECK(fs::exists(folder / "downward_fit" / file));
+  std::ifstream curve(folder / "downward_fit" / "curve.csv");
+  std::string header;
+  std::getline(curve, header);
+  CHECK(header == "travel_m,travel_mm,force_N,standard_error_N,band95_lower_N,band95_upper_N,slope_N_per_m");
+
+  // A parameter file next to the results references the summary by a relative path.
+  WriteFile(folder / "params.toml", "diaphragm = \"upward\"\ndiaphragm_fit = \"downward_fit/summary.json\"\n");
+  ParameterBuilder builder;
+  builder.AddFile((folder / "params.toml").string());
+  const ResolvedParameters resolved = builder.Resolve();
+  std::ifstream in(folder / "downward_fit" / "summary.json");
+  const Json summary = Json::parse(in);
+  const auto& model = summary["model_diaphragm"];
+  for (int k = 0; k <= 10; ++k)
+    CHECK(resolved.params.diaphragm.piston_force_coefficients[static_cast<std::size_t>(k)] ==
+          model["piston_force_c" + std::to_string(k)].get<double>());
+  CHECK(resolved.params.diaphragm.valid_travel_max == Approx(8.5e-3));
+  // The model's eq. (15) with the loaded coefficients reproduces the fitted curve.
+  std::ifstream points(folder / "downward_fit" / "curve.csv");
+  std::getline(points, header);
+  std::string line;
+  int rows = 0;
+  while (std::getline(points, line)) {
+    double travel_m, travel_mm, force;
+    std::sscanf(line.c_str(), "%lf,%lf,%lf", &travel_m, &travel_mm, &force);
+    CHECK(PistonForce(resolved.params.diaphragm, travel_m) == Approx(force).margin(1e-6));
+    ++rows;
+  }
+  CHECK(rows == 401);
+  CHECK_THAT(resolved.origin.at("diaphragm.piston_force_c3"), Catch::Contains("params.toml:2") && Catch::Contains("diaphragm_fit"));
+  // The normal force was not part of this fit and keeps its default.
+  CHECK(resolved.params.diaphragm.kiss_point == Approx(1.6e-3));
+
+  // A bad reference names the file and line.
+  WriteFile(folder / "bad.toml", "\ndiaphragm_fit = \"missing/summary.json\"\n");
+  ParameterBuilder bad;
+  bad.AddFile((folder / "bad.toml").string());
+  CHECK_THROWS_WITH(bad.Resolve(), Catch::Contains("bad.toml:2") && Catch::Contains("diaphragm_fit") && Catch::Contains("cannot open"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("fit study: [[fit]] sections run in a study, and bad fields are refused before anything is written") {
+  const fs::path folder = TempFolder("section");
+  const std::string data = DataFile("clamp_force.csv");
+  WriteFile(folder / "study.toml", "name = \"fit_test\"\n[[fit]]\nname = \"clamp\"\ndata = \"" + data +
+                                       "\"\nforce_column = \"normal_force_kN\"\nmodel = \"exp-tanh\"\nloss = \"huber:30\"\n"
+                                       "[[fit]]\nname = \"clamp_compare\"\ndata = \"" + data +
+                                       "\"\nforce_column = \"normal_force_kN\"\ncompare = true\n");
+  StudyOptions options;
+  options.study_file = (folder / "study.toml").string();
+  options.out = (folder / "out").string();
+  RunStudy(options);
+  CHECK(fs::exists(folder / "out" / "clamp" / "fit.png"));
+  CHECK(fs::exists(folder / "out" / "clamp_compare" / "compare.csv"));
+  std::ifstream in(folder / "out" / "clamp_compare" / "summary.json");
+  const Json summary = Json::parse(in);
+  CHECK(summary["form"] == "exp-tanh");
+  CHECK(summary["comparison"]["rows"].size() >= 20);
+
+  auto refused = [&](const std::string& body, const std::string& expected) {
+    WriteFile(folder / "bad.toml", "name = \"bad\"\n[[fit]]\nname = \"x\"\ndata = \"" + data + "\"\n" + body);
+    StudyOptions bad;
+    bad.study_file = (folder / "bad.toml").string();
+    bad.out = (folder / "bad_out").string();
+    CHECK_THROWS_WITH(RunStudy(bad), Catch::Contains(expected));
+    CHECK_FALSE(fs::exists(folder / "bad_out"));
+  };
+  refused("degree = 12\n", "bad.toml:5: fit[1].degree: 12 is outside the allowed range 1..10");
+  refused("model = \"spline\"\n", "bad.toml:5: fit[1].model: 'spline' is not a curve form");
+  refused("loss = \"huber:-3\"\n", "bad.toml:5: fit[1].loss");
+  refused("branch = \"sideways\"\n", "bad.toml:5: fit[1].branch");
+  refused("colour = 3\n", "bad.toml:5: fit[1].colour: unknown key");
+  refused("force_column = \"force_lbf\"\n", "clamp_force.csv:5: force column 'force_lbf'");
+  refused("", "clamp_force.csv:5: force column 'force_N': no such column");
+  fs::remove_all(folder);
+}
