@@ -7,5 +7,6 @@ function(clutchopt_add_benchmark name)
 endfunction()
 
 clutchopt_add_benchmark(bench_quasi_static clutchopt::model Ceres::ceres)
+clutchopt_add_benchmark(bench_driveline clutchopt::model Ceres::ceres)
 clutchopt_add_benchmark(bench_optimize clutchopt::studies)
 target_compile_definitions(bench_optimize PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
