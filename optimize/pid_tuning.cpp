@@ -164,6 +164,14 @@ std::vector<PidTuningProblem::ScenarioFigures> PidTuningProblem::Figures(std::sp
   return figures;
 }
 
+Trajectory<double> PidTuningProblem::Simulate(std::span<const double> x, std::size_t index) const {
+  ForceAidedSystem<double> system = base_;
+  for (std::size_t j = 0; j < field_index_.size(); ++j) *ControllerField(system.controller, field_index_[j]) = x[j];
+  const PidScenario& s = spec_.scenarios.at(index);
+  system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+  return SimulateFixedStep(system, StepScenario(spec_, s.target_normal_force), spec_.rk4_step);
+}
+
 bool PidTuningProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                                 std::span<double> objective_gradient, std::span<double> jacobian) const {
   const auto function = [this](auto xs, auto& f, auto gs) { return Compute(xs, f, gs); };

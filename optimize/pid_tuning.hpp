@@ -21,6 +21,7 @@
 
 #include "optimize/problem.hpp"
 #include "simulate/closed_loop.hpp"
+#include "simulate/scenario.hpp"
 
 namespace clutchopt::optimize {
 
@@ -64,6 +65,9 @@ class PidTuningProblem : public Problem {
     double itae_normalised_s2 = 0.0, overshoot_1 = 0.0, t90_s = 0.0, settling_s = 0.0;
   };
   std::vector<ScenarioFigures> Figures(std::span<const double> x) const;
+  /// The sampled closed-loop response of scenario `index` at gains x.
+  Trajectory<double> Simulate(std::span<const double> x, std::size_t index) const;
+  const PidTuningSpec& spec() const { return spec_; }
   std::vector<double> StartDesign() const;
 
  private:

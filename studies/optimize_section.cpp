@@ -59,9 +59,21 @@ std::string ColumnUnit(std::string unit) {
 
 void SetOptimizeOverrides(const OptimizeOverrides& overrides) { Overrides() = overrides; }
 
+namespace {
+
+void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec);
+OptimizeSectionSpec ReadPidSpec(const TomlContext& context);
+
+}  // namespace
+
 OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
-  context.CheckKeys({"name", "title", "diaphragm", "target_normal_force_N", "travel_points", "solvers", "starts", "seed",
-                     "relative_tolerance", "feasibility_tolerance", "max_evaluations", "objective", "variable",
+  const std::string problem = context.String("problem").value_or("sizing");
+  if (problem == "pid_gains") return ReadPidSpec(context);
+  if (problem != "sizing")
+    throw InputError(context.Where(context.table.get("problem")) + context.Field("problem") + ": '" + problem +
+                     "'; expected sizing or pid_gains");
+  context.CheckKeys({"name", "title", "problem", "diaphragm", "target_normal_force_N", "travel_points", "solvers", "starts",
+                     "seed", "relative_tolerance", "feasibility_tolerance", "max_evaluations", "objective", "variable",
                      "constraint"});
   OptimizeSectionSpec spec;
   spec.name = context.RequireString("name");
@@ -79,34 +91,7 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
                        std::to_string(*points) + " is out of range; allowed [3, 2001]");
     spec.design.travel_points = static_cast<int>(*points);
   }
-  if (const toml::node* node = context.table.get("solvers")) {
-    const toml::array* array = node->as_array();
-    if (!array || array->empty()) throw InputError(context.Where(node) + context.Field("solvers") + ": expected a non-empty array of solver names");
-    spec.solvers.clear();
-    for (const auto& element : *array) {
-      const auto* name = element.as_string();
-      const auto names = AlgorithmNames();
-      if (!name || std::find(names.begin(), names.end(), name->get()) == names.end())
-        throw InputError(context.Where(&element) + context.Field("solvers") + ": unknown solver; expected one of: " + JoinNames(names));
-      spec.solvers.push_back(name->get());
-    }
-  }
-  if (const auto starts = context.Integer("starts")) {
-    if (*starts < 1 || *starts > 1000)
-      throw InputError(context.Where(context.table.get("starts")) + context.Field("starts") + ": allowed [1, 1000]");
-    spec.options.starts = static_cast<int>(*starts);
-  }
-  if (const auto seed = context.Integer("seed")) {
-    if (*seed < 0) throw InputError(context.Where(context.table.get("seed")) + context.Field("seed") + ": must be ≥ 0");
-    spec.options.seed = static_cast<std::uint64_t>(*seed);
-  }
-  spec.options.relative_tolerance = Positive(context, "relative_tolerance", spec.options.relative_tolerance);
-  spec.options.feasibility_tolerance = Positive(context, "feasibility_tolerance", spec.options.feasibility_tolerance);
-  if (const auto evaluations = context.Integer("max_evaluations")) {
-    if (*evaluations < 10 || *evaluations > 10000000)
-      throw InputError(context.Where(context.table.get("max_evaluations")) + context.Field("max_evaluations") + ": allowed [10, 1e7]");
-    spec.options.max_evaluations = static_cast<int>(*evaluations);
-  }
+  ReadSolverOptions(context, spec);
 
   const toml::table* objective = context.Table("objective");
   if (!objective) throw InputError(context.Where(nullptr) + context.Field("objective") + ": missing; expected a table [" + context.path + ".objective]");
@@ -196,6 +181,114 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
   }
   return spec;
 }
+
+namespace {
+
+void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
+  if (const toml::node* node = context.table.get("solvers")) {
+    const toml::array* array = node->as_array();
+    if (!array || array->empty()) throw InputError(context.Where(node) + context.Field("solvers") + ": expected a non-empty array of solver names");
+    spec.solvers.clear();
+    for (const auto& element : *array) {
+      const auto* name = element.as_string();
+      const auto names = AlgorithmNames();
+      if (!name || std::find(names.begin(), names.end(), name->get()) == names.end())
+        throw InputError(context.Where(&element) + context.Field("solvers") + ": unknown solver; expected one of: " + JoinNames(names));
+      spec.solvers.push_back(name->get());
+    }
+  }
+  if (const auto starts = context.Integer("starts")) {
+    if (*starts < 1 || *starts > 1000)
+      throw InputError(context.Where(context.table.get("starts")) + context.Field("starts") + ": allowed [1, 1000]");
+    spec.options.starts = static_cast<int>(*starts);
+  }
+  if (const auto seed = context.Integer("seed")) {
+    if (*seed < 0) throw InputError(context.Where(context.table.get("seed")) + context.Field("seed") + ": must be ≥ 0");
+    spec.options.seed = static_cast<std::uint64_t>(*seed);
+  }
+  spec.options.relative_tolerance = Positive(context, "relative_tolerance", spec.options.relative_tolerance);
+  spec.options.feasibility_tolerance = Positive(context, "feasibility_tolerance", spec.options.feasibility_tolerance);
+  if (const auto evaluations = context.Integer("max_evaluations")) {
+    if (*evaluations < 10 || *evaluations > 10000000)
+      throw InputError(context.Where(context.table.get("max_evaluations")) + context.Field("max_evaluations") + ": allowed [10, 1e7]");
+    spec.options.max_evaluations = static_cast<int>(*evaluations);
+  }
+
+}
+
+OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
+  context.CheckKeys({"name", "title", "problem", "solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance",
+                     "max_evaluations", "variable", "scenario", "step_time_s", "duration_s", "rk4_step_s",
+                     "sample_interval_s", "overshoot_max", "settle_band", "settle_by_s"});
+  OptimizeSectionSpec spec;
+  spec.problem = "pid_gains";
+  spec.name = context.RequireString("name");
+  spec.title = context.String("title").value_or("");
+  spec.solvers = {"slsqp", "cobyla"};
+  spec.options.relative_tolerance = 1e-4;
+  spec.options.max_evaluations = 200;
+  ReadSolverOptions(context, spec);
+  PidTuningSpec& pid = spec.pid;
+  pid.step_time = context.Number("step_time_s").value_or(pid.step_time);
+  pid.duration = Positive(context, "duration_s", pid.duration);
+  pid.rk4_step = Positive(context, "rk4_step_s", pid.rk4_step);
+  pid.sample_interval = Positive(context, "sample_interval_s", pid.sample_interval);
+  pid.overshoot_max = context.Number("overshoot_max").value_or(pid.overshoot_max);
+  pid.settle_band = Positive(context, "settle_band", pid.settle_band);
+  pid.settle_by = Positive(context, "settle_by_s", pid.settle_by);
+  if (pid.step_time < 0.0 || pid.step_time >= pid.duration)
+    throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
+  if (pid.rk4_step > 1e-3)
+    throw InputError(context.Where(context.table.get("rk4_step_s")) + context.Field("rk4_step_s") +
+                     ": at most 1e-3 s (the current loop has time constants below 1 ms)");
+  if (pid.overshoot_max < 0.0 || pid.settle_band < pid.overshoot_max)
+    throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
+  const toml::array* variables = ArrayOfTables(context, "variable");
+  if (!variables || variables->empty())
+    throw InputError(context.Where(nullptr) + context.Field("variable") + ": missing; at least one controller gain");
+  for (std::size_t k = 0; k < variables->size(); ++k) {
+    const TomlContext v = Element(context, *variables, k, "variable");
+    v.CheckKeys({"parameter", "lower", "upper", "scale"});
+    PidTuningSpec::Variable d;
+    d.parameter = v.RequireString("parameter");
+    ControllerParams<double> probe;
+    FieldInfo info{};
+    bool found = false;
+    std::string names;
+    VisitFields(probe, [&](double&, const FieldInfo& i) {
+      names += (names.empty() ? "controller." : ", controller.") + std::string(i.name);
+      if (d.parameter == std::string("controller.") + i.name) found = true, info = i;
+    });
+    if (!found)
+      throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": '" + d.parameter +
+                       "' is no controller parameter; expected one of: " + names);
+    d.lower = v.RequireNumber("lower");
+    d.upper = v.RequireNumber("upper");
+    if (!(d.lower < d.upper) || d.lower < info.lower || d.upper > info.upper)
+      throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
+                       d.parameter + "'s allowed range " + RangeText(info));
+    d.scale = v.Number("scale").value_or(0.0);
+    pid.variables.push_back(d);
+  }
+  const toml::array* scenarios = ArrayOfTables(context, "scenario");
+  if (!scenarios || scenarios->empty())
+    throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
+  for (std::size_t k = 0; k < scenarios->size(); ++k) {
+    const TomlContext c = Element(context, *scenarios, k, "scenario");
+    c.CheckKeys({"diaphragm", "target_normal_force_N"});
+    PidScenario scenario;
+    scenario.diaphragm = c.String("diaphragm").value_or("upward");
+    if (scenario.diaphragm != "upward" && scenario.diaphragm != "downward")
+      throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": expected upward or downward");
+    scenario.target_normal_force = c.RequireNumber("target_normal_force_N");
+    if (!(scenario.target_normal_force > 0.0) || scenario.target_normal_force > 5000.0)
+      throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") + ": allowed (0, 5000] N");
+    pid.scenarios.push_back(scenario);
+  }
+  return spec;
+}
+
+}  // namespace
 
 OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
                             const std::string& where) {
@@ -304,42 +397,22 @@ std::string Percent(double before, double after) {
   return FormatNumber(100.0 * (after - before) / std::abs(before));
 }
 
-}  // namespace
-
-Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
-                        const std::string& folder) {
-  const OptimizeSectionSpec spec = ReadOptimizeSpec(section);
-  const OptimizeOutcome o = RunOptimize(spec, params.params, section.Where(nullptr) + section.path + ": ");
-  const std::string prefix = folder + "/";
-  const OptimizationResult& best = o.results.front();
-  const std::string objective_unit = ColumnUnit(best.objective_info.unit);
-
+void WriteVariablesCsv(const OutputDirectory& out, const std::string& prefix, const OptimizationResult& best,
+                       const std::vector<double>& start) {
   // variables.csv
   std::ostringstream variables;
   variables << "variable,unit,lower,upper,start,optimum,change_percent,at_bound\n";
   for (const auto& v : best.variables)
     variables << v.info.name << ',' << v.info.unit << ',' << FormatNumber(v.info.lower) << ',' << FormatNumber(v.info.upper)
-              << ',' << FormatNumber(o.start[static_cast<std::size_t>(&v - best.variables.data())]) << ','
-              << FormatNumber(v.value) << ',' << Percent(o.start[static_cast<std::size_t>(&v - best.variables.data())], v.value)
+              << ',' << FormatNumber(start[static_cast<std::size_t>(&v - best.variables.data())]) << ','
+              << FormatNumber(v.value) << ',' << Percent(start[static_cast<std::size_t>(&v - best.variables.data())], v.value)
               << ',' << (v.at_lower ? "lower" : (v.at_upper ? "upper" : "")) << '\n';
   out.Write(prefix + "variables.csv", variables.str());
 
-  // before_after.csv: the start design (the paper's unless `initial` was given) against the optimum.
-  std::ostringstream table;
-  table << "quantity,unit,start_design,optimum,change_percent\n";
-  table << "objective: " << best.objective_info.name << ',' << best.objective_info.unit << ','
-        << FormatNumber(o.start_assessment.objective) << ',' << FormatNumber(best.objective) << ','
-        << Percent(o.start_assessment.objective, best.objective) << '\n';
-  const Json before = FiguresToJson(o.before), after = FiguresToJson(o.after);
-  for (auto it = before.begin(); it != before.end(); ++it) {
-    const std::string key = it.key();
-    const auto underscore = key.rfind('_');
-    table << key << ',' << key.substr(underscore + 1) << ',' << FormatNumber(it.value().get<double>()) << ','
-          << FormatNumber(after[key].get<double>()) << ',' << Percent(it.value().get<double>(), after[key].get<double>()) << '\n';
-  }
-  table << "constraints met (discretised)," << "1," << (o.start_assessment.feasible ? 1 : 0) << ',' << (best.feasible ? 1 : 0) << ",\n";
-  out.Write(prefix + "before_after.csv", table.str());
+}
 
+void WriteConstraintsCsv(const OutputDirectory& out, const std::string& prefix, const OptimizationResult& best,
+                         const OptimizationResult& start_assessment) {
   // constraints.csv: every constraint of the result, start value beside it.
   std::ostringstream constraints;
   constraints << "constraint,group,unit,sense,bound,start_value,value,margin,multiplier,active,violated\n";
@@ -347,18 +420,24 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
     const auto& c = best.constraints[i];
     constraints << '"' << c.info.name << "\"," << c.info.group << ',' << c.info.unit << ','
                 << (c.info.sense == ConstraintSense::at_least ? ">=" : "<=") << ',' << FormatNumber(c.info.bound) << ','
-                << FormatNumber(o.start_assessment.constraints[i].value) << ',' << FormatNumber(c.value) << ','
+                << FormatNumber(start_assessment.constraints[i].value) << ',' << FormatNumber(c.value) << ','
                 << FormatNumber(c.margin) << ',' << FormatNumber(c.multiplier) << ',' << (c.active ? 1 : 0) << ','
                 << (c.violated ? 1 : 0) << '\n';
   }
   out.Write(prefix + "constraints.csv", constraints.str());
 
+}
+
+/// history_<solver>.csv per solver and convergence.{gp,png,svg}; appends the file names.
+void WriteConvergence(const OutputDirectory& out, const std::string& prefix, const std::string& title,
+                      const std::vector<OptimizationResult>& results, double start_objective,
+                      std::vector<std::string>& files) {
+  const OptimizationResult& best = results.front();
+  const std::string objective_unit = ColumnUnit(best.objective_info.unit);
   // history_<solver>.csv and the convergence plot.
-  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv", prefix + "before_after.csv",
-                                    prefix + "constraints.csv"};
   std::ostringstream objective_plot, violation_plot;
-  for (std::size_t s = 0; s < o.results.size(); ++s) {
-    const auto& r = o.results[s];
+  for (std::size_t s = 0; s < results.size(); ++s) {
+    const auto& r = results[s];
     std::ostringstream history;
     history << "start,evaluation,objective_" << objective_unit << ",max_scaled_violation_1,best_feasible_objective_"
             << objective_unit << '\n';
@@ -375,11 +454,11 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
                    << GnuplotQuote(r.algorithm);
   }
   std::ostringstream plot;
-  plot << "set multiplot layout 2,1 title " << GnuplotQuote(spec.title.empty() ? spec.name : spec.title) << " noenhanced\n"
+  plot << "set multiplot layout 2,1 title " << GnuplotQuote(title) << " noenhanced\n"
        << "set logscale x\nset grid\nset key top right noenhanced\n"
        << "set ylabel " << GnuplotQuote("objective [" + best.objective_info.unit + "]") << " noenhanced\n"
-       << "set yrange [" << FormatNumber(std::min(best.objective, o.start_assessment.objective) * 0.9) << ":"
-       << FormatNumber(std::max(best.objective, o.start_assessment.objective) * 1.3) << "]\n"
+       << "set yrange [" << FormatNumber(std::min(best.objective, start_objective) * 0.9) << ":"
+       << FormatNumber(std::max(best.objective, start_objective) * 1.3) << "]\n"
        << objective_plot.str() << "\n"
        << "set yrange [*:*]\nset logscale y\nset xlabel 'model evaluations'\nset ylabel 'largest scaled violation'\n"
        << violation_plot.str() << "\nunset multiplot\n";
@@ -390,6 +469,147 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
   out.RunGnuplot(prefix + "convergence.gp");
   for (const char* f : {"convergence.gp", "convergence.png", "convergence.svg"}) files.push_back(prefix + f);
 
+}
+
+}  // namespace
+
+namespace {
+
+std::vector<OptimizationResult> RunSolvers(const Problem& problem, const OptimizeSectionSpec& spec,
+                                           const std::vector<double>& start) {
+  std::vector<OptimizationResult> results;
+  const std::vector<std::string> solvers = Overrides().solvers.empty() ? spec.solvers : Overrides().solvers;
+  for (const auto& solver : solvers) {
+    SolverOptions options = spec.options;
+    options.algorithm = solver;
+    options.start = start;
+    if (Overrides().starts) options.starts = *Overrides().starts;
+    if (Overrides().seed) options.seed = *Overrides().seed;
+    std::fprintf(stderr, " %s", solver.c_str());
+    std::fflush(stderr);
+    results.push_back(Solve(problem, options));
+  }
+  return results;
+}
+
+Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
+                   const std::string& folder, const std::string& where) {
+  ForceAidedSystem<double> base;
+  base.actuator = params.params;
+  std::unique_ptr<PidTuningProblem> problem;
+  try {
+    problem = std::make_unique<PidTuningProblem>(base, spec.pid);
+  } catch (const std::exception& error) {
+    throw InputError(where + error.what());
+  }
+  const std::vector<double> start = problem->StartDesign();
+  const OptimizationResult start_assessment = Assess(*problem, start, spec.options);
+  const GradientCheckReport check = CheckGradients(*problem, start, 1e-6, 1e-4);
+  const std::vector<OptimizationResult> results = RunSolvers(*problem, spec, start);
+  const OptimizationResult& best = results.front();
+  const std::string prefix = folder + "/";
+  WriteVariablesCsv(out, prefix, best, start);
+  WriteConstraintsCsv(out, prefix, best, start_assessment);
+  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv", prefix + "constraints.csv",
+                                    prefix + "scenarios.csv"};
+  WriteConvergence(out, prefix, spec.title.empty() ? spec.name : spec.title, results, start_assessment.objective, files);
+
+  const auto before = problem->Figures(start), after = problem->Figures(best.x);
+  std::ostringstream table;
+  table << "scenario,itae_over_target_start_s2,itae_over_target_optimum_s2,overshoot_start_1,overshoot_optimum_1,"
+           "t90_start_s,t90_optimum_s,settling_start_s,settling_optimum_s\n";
+  Json scenarios = Json::array();
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    table << before[k].name << ',' << FormatNumber(before[k].itae_normalised_s2) << ',' << FormatNumber(after[k].itae_normalised_s2)
+          << ',' << FormatNumber(before[k].overshoot_1) << ',' << FormatNumber(after[k].overshoot_1) << ','
+          << FormatNumber(before[k].t90_s) << ',' << FormatNumber(after[k].t90_s) << ',' << FormatNumber(before[k].settling_s)
+          << ',' << FormatNumber(after[k].settling_s) << '\n';
+    auto figures = [](const PidTuningProblem::ScenarioFigures& f) {
+      return Json{{"itae_over_target_s2", f.itae_normalised_s2}, {"overshoot_1", f.overshoot_1},
+                  {"t90_s", std::isnan(f.t90_s) ? Json(nullptr) : Json(f.t90_s)}, {"settling_s", f.settling_s}};
+    };
+    scenarios.push_back({{"scenario", before[k].name}, {"start", figures(before[k])}, {"optimum", figures(after[k])}});
+  }
+  out.Write(prefix + "scenarios.csv", table.str());
+
+  std::ostringstream response, plot;
+  response << "design,scenario,time_s,normal_force_N,motor_current_A\n";
+  plot << "set grid\nset key bottom right noenhanced\nset xlabel 'time [s]'\nset ylabel 'Fn [N]'\nplot ";
+  int block = 0;
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    for (const auto* x : {&start, &best.x}) {
+      const auto trajectory = problem->Simulate(*x, k);
+      for (std::size_t i = 0; i < trajectory.time.size(); ++i)
+        response << (x == &start ? "start" : "optimum") << ',' << k << ',' << FormatNumber(trajectory.time[i]) << ','
+                 << FormatNumber(trajectory.outputs[i].normal_force) << ',' << FormatNumber(trajectory.outputs[i].current) << '\n';
+      response << "\n\n";
+      plot << (block ? ", \\\n     " : "") << "'response.csv' index " << block << " using 3:4 with lines lw 2 "
+           << (x == &start ? "dt 2 " : "") << "lc " << (k + 1) << " title "
+           << GnuplotQuote(before[k].name + (x == &start ? ", start gains" : ", optimum gains"));
+      ++block;
+    }
+  }
+  out.Write(prefix + "response.csv", response.str());
+  out.Write(prefix + "response.gp", "# Closed-loop Fn responses, start vs optimum gains. Data: response.csv.\n"
+                                    "set datafile separator ','\n" + GnuplotPngAndSvg("response", plot.str() + "\n"));
+  out.RunGnuplot(prefix + "response.gp");
+  for (const char* f : {"response.csv", "response.gp", "response.png", "response.svg"}) files.push_back(prefix + f);
+
+  Json result_list = Json::array();
+  for (const auto& r : results) result_list.push_back(ResultToJson(r));
+  Json summary = {{"kind", "optimize"},
+                  {"problem", "pid_gains"},
+                  {"name", spec.name},
+                  {"title", spec.title},
+                  {"clutchopt_version", kVersion},
+                  {"status", best.status},
+                  {"feasible", best.feasible},
+                  {"objective", best.objective},
+                  {"objective_at_start", start_assessment.objective},
+                  {"start_feasible", start_assessment.feasible},
+                  {"beats_start", best.feasible && best.objective < start_assessment.objective},
+                  {"gradient_check_at_start", {{"derivatives_checked", check.derivatives_checked},
+                                               {"max_error", check.max_error}, {"passed", check.passed}}},
+                  {"scenarios", scenarios},
+                  {"results", result_list},
+                  {"parameters", ParametersToJson(params)},
+                  {"files", files}};
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace
+
+Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                        const std::string& folder) {
+  const OptimizeSectionSpec spec = ReadOptimizeSpec(section);
+  if (spec.problem == "pid_gains")
+    return RunPidSection(spec, params, out, folder, section.Where(nullptr) + section.path + ": ");
+  const OptimizeOutcome o = RunOptimize(spec, params.params, section.Where(nullptr) + section.path + ": ");
+  const std::string prefix = folder + "/";
+  const OptimizationResult& best = o.results.front();
+
+  WriteVariablesCsv(out, prefix, best, o.start);
+  // before_after.csv: the start design (the paper's unless `initial` was given) against the optimum.
+  std::ostringstream table;
+  table << "quantity,unit,start_design,optimum,change_percent\n";
+  table << "objective: " << best.objective_info.name << ',' << best.objective_info.unit << ','
+        << FormatNumber(o.start_assessment.objective) << ',' << FormatNumber(best.objective) << ','
+        << Percent(o.start_assessment.objective, best.objective) << '\n';
+  const Json before = FiguresToJson(o.before), after = FiguresToJson(o.after);
+  for (auto it = before.begin(); it != before.end(); ++it) {
+    const std::string key = it.key();
+    const auto underscore = key.rfind('_');
+    table << key << ',' << key.substr(underscore + 1) << ',' << FormatNumber(it.value().get<double>()) << ','
+          << FormatNumber(after[key].get<double>()) << ',' << Percent(it.value().get<double>(), after[key].get<double>()) << '\n';
+  }
+  table << "constraints met (discretised)," << "1," << (o.start_assessment.feasible ? 1 : 0) << ',' << (best.feasible ? 1 : 0) << ",\n";
+  out.Write(prefix + "before_after.csv", table.str());
+
+  WriteConstraintsCsv(out, prefix, best, o.start_assessment);
+  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv", prefix + "before_after.csv",
+                                    prefix + "constraints.csv"};
+  WriteConvergence(out, prefix, spec.title.empty() ? spec.name : spec.title, o.results, o.start_assessment.objective, files);
   // travel.csv: start and optimum over the engagement travel.
   std::ostringstream travel;
   travel << "design,piston_travel_mm,motor_angle_rad,motor_torque_engaging_Nm,fail_safe_margin_N,aiding_force_N,"

@@ -28,6 +28,18 @@
 //   over = "travel"                        # travel | target | design
 //   at_least = 50.0                        # or at_most = ...
 //   travel_from_mm = 1.6                   # optional (over = "travel"): first checked travel
+//
+// Problem 2, PID gains on the closed loop (optimize/pid_tuning.hpp):
+//   [[optimize]]
+//   name = "pid"
+//   problem = "pid_gains"
+//   solvers = ["slsqp", "cobyla"]            # gradient-based (Jets through RK4) vs derivative-free
+//   step_time_s = 0.01, duration_s = 0.8, rk4_step_s = 1e-4, sample_interval_s = 5e-3
+//   overshoot_max = 0.02, settle_band = 0.02, settle_by_s = 0.6
+//   [[optimize.variable]]  parameter = "controller.position_gain", lower = 1.0, upper = 40.0
+//   [[optimize.scenario]]  diaphragm = "upward", target_normal_force_N = 3000.0
+// It writes scenarios.csv (ITAE, overshoot, t90, settling per scenario, start vs optimum)
+// and response.png/svg instead of before_after.csv and travel.png/svg.
 // Writes summary.json, variables.csv, before_after.csv, constraints.csv, history_<solver>.csv,
 // travel.csv and convergence/travel plots (PNG + SVG with their .gp).
 #pragma once
@@ -38,6 +50,7 @@
 #include <vector>
 
 #include "optimize/gradient_check.hpp"
+#include "optimize/pid_tuning.hpp"
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
 #include "studies/json.hpp"
@@ -48,10 +61,12 @@
 namespace clutchopt {
 
 struct OptimizeSectionSpec {
+  std::string problem = "sizing";  ///< "sizing" (quasi-static design) or "pid_gains"
   std::string name;
   std::string title;
   std::optional<std::string> diaphragm;
-  optimize::QuasiStaticDesignSpec design;
+  optimize::QuasiStaticDesignSpec design;  ///< problem = "sizing"
+  optimize::PidTuningSpec pid;             ///< problem = "pid_gains"
   std::vector<std::string> solvers = {"ipopt", "slsqp"};
   optimize::SolverOptions options;  ///< algorithm is set per solver
 };
