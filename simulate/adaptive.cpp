@@ -5,6 +5,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 namespace clutchopt {
 
@@ -13,12 +14,13 @@ struct CvodeSolver::Impl {
   N_Vector y = nullptr;
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear_solver = nullptr;
+  SUNNonlinearSolver fixed_point = nullptr;
   void* memory = nullptr;
   std::size_t n = 0;
   AdaptiveOptions options;
   Rhs rhs;
   bool initialised = false;
-  long rhs_before = 0, steps_before = 0;  // totals of earlier restarts (ReInit keeps counting? no: resets)
+  long rhs_before = 0, steps_before = 0;  // totals of earlier restarts (CVodeReInit resets CVODE's counters)
 
   static int Callback(realtype, N_Vector state, N_Vector rate, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -52,6 +54,7 @@ CvodeSolver::CvodeSolver(std::size_t n, const AdaptiveOptions& options) : impl_(
 CvodeSolver::~CvodeSolver() {
   if (impl_->memory) CVodeFree(&impl_->memory);
   if (impl_->linear_solver) SUNLinSolFree(impl_->linear_solver);
+  if (impl_->fixed_point) SUNNonlinSolFree(impl_->fixed_point);
   if (impl_->matrix) SUNMatDestroy(impl_->matrix);
   if (impl_->y) N_VDestroy(impl_->y);
   if (impl_->context) SUNContext_Free(&impl_->context);
@@ -73,10 +76,14 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
       s.linear_solver = SUNLinSol_Dense(s.y, s.matrix, s.context);
       if (!s.matrix || !s.linear_solver) throw std::runtime_error("CVODE: dense linear solver creation failed");
       s.Check(CVodeSetLinearSolver(s.memory, s.linear_solver, s.matrix), "CVodeSetLinearSolver");
+    } else {
+      s.fixed_point = SUNNonlinSol_FixedPoint(s.y, 0, s.context);
+      if (!s.fixed_point) throw std::runtime_error("CVODE: fixed-point nonlinear solver creation failed");
+      s.Check(CVodeSetNonlinearSolver(s.memory, s.fixed_point), "CVodeSetNonlinearSolver");
     }
     s.initialised = true;
   } else {
-    s.rhs_before += s.Counter(CVodeGetNumRhsEvals) + s.Counter(CVodeGetNumLinRhsEvals);
+    s.rhs_before += s.Counter(CVodeGetNumRhsEvals) + (s.options.stiff ? s.Counter(CVodeGetNumLinRhsEvals) : 0);
     s.steps_before += s.Counter(CVodeGetNumSteps);
     s.Check(CVodeReInit(s.memory, t0, s.y), "CVodeReInit");
   }
@@ -93,7 +100,8 @@ void CvodeSolver::AdvanceTo(double t, double stop_time, double* x) {
 }
 
 long CvodeSolver::rhs_evaluations() const {
-  return impl_->rhs_before + impl_->Counter(CVodeGetNumRhsEvals) + impl_->Counter(CVodeGetNumLinRhsEvals);
+  return impl_->rhs_before + impl_->Counter(CVodeGetNumRhsEvals) +
+         (impl_->options.stiff ? impl_->Counter(CVodeGetNumLinRhsEvals) : 0);
 }
 
 long CvodeSolver::steps() const { return impl_->steps_before + impl_->Counter(CVodeGetNumSteps); }

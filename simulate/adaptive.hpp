@@ -59,6 +59,10 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   Trajectory<double> trajectory;
   trajectory.integrator = "cvode";
   trajectory.state_names = System::StateNames();
+  const std::size_t samples = static_cast<std::size_t>(scenario.duration_s / scenario.sample_interval_s) + 2;
+  trajectory.time.reserve(samples);
+  trajectory.outputs.reserve(samples);
+  trajectory.states.reserve(samples);
   std::array<double, n> x = system.InitialState(scenario.initial_motor_angle_rad);
   CvodeSolver solver(n, options);
 

@@ -40,6 +40,10 @@ Trajectory<typename System::Scalar> SimulateFixedStep(const System& system, cons
   Trajectory<T> trajectory;
   trajectory.integrator = "rk4";
   trajectory.state_names = System::StateNames();
+  const std::size_t samples = static_cast<std::size_t>(scenario.duration_s / scenario.sample_interval_s) + 2;
+  trajectory.time.reserve(samples);
+  trajectory.outputs.reserve(samples);
+  trajectory.states.reserve(samples);
   std::array<T, System::kStateSize> x = system.InitialState(T(scenario.initial_motor_angle_rad));
 
   auto command_at = [&](double t) {

@@ -174,3 +174,27 @@ TEST_CASE("at the end of the step the actuator holds 36 rad and Fn ≈ 3000 N", 
   // Before the step nothing moves.
   CHECK(t.outputs[999].motor_angle == 0.0);
 }
+
+TEST_CASE("trajectories with the smooth friction law approach the stick-slip law as its widths shrink", "[simulate][friction]") {
+  // During the 10 rad move (the screw slides the whole time) the smooth law must converge
+  // to Karnopp's: compare the motor angle over the motion for shrinking widths.
+  const Scenario s = StepScenario(0.2, 0.02, 10.0);
+  ForceAidedSystem<double> exact;
+  exact.dynamics.friction_law = FrictionLaw::stick_slip;
+  const auto reference = SimulateFixedStep(exact, s, 1e-5);
+  double previous = 1e9;
+  for (const auto& [width, step] : {std::pair{3.0, 5e-5}, std::pair{1.0, 5e-5}, std::pair{0.3, 2e-5}, std::pair{0.1, 1e-5}}) {
+    ForceAidedSystem<double> smooth;
+    smooth.dynamics.friction.sliding_velocity_width = width;
+    smooth.dynamics.friction.static_bump_width = 2.0 * width;
+    smooth.dynamics.friction.force_sign_width = width;  // [N], shrinks with the others
+    const auto t = SimulateFixedStep(smooth, s, step);
+    double worst = 0.0;
+    for (std::size_t k = 0; k < t.time.size(); ++k)
+      if (t.time[k] <= 0.13) worst = std::max(worst, std::abs(t.outputs[k].motor_angle - reference.outputs[k].motor_angle));
+    INFO("width " << width << " rad/s: largest motor-angle difference " << worst << " rad");
+    CHECK(worst < previous);
+    previous = worst;
+  }
+  CHECK(previous < 1e-6);  // about width² convergence: 2.4e-4, 2.8e-5, 1.6e-6, 1.8e-7 rad
+}
