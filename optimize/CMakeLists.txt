@@ -2,6 +2,7 @@
 # NLopt (C++ API) and Ipopt (TNLP) drivers with multi-start, one result form.
 # Knows the model; knows nothing of files, study files or the command line.
 add_library(clutchopt_optimize STATIC
+  calibration.cpp
   gradient_check.cpp
   ipopt_driver.cpp
   nlopt_driver.cpp

@@ -63,15 +63,17 @@ namespace {
 
 void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec);
 OptimizeSectionSpec ReadPidSpec(const TomlContext& context);
+OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context);
 
 }  // namespace
 
 OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
   const std::string problem = context.String("problem").value_or("sizing");
   if (problem == "pid_gains") return ReadPidSpec(context);
+  if (problem == "calibration") return ReadCalibrationSpec(context);
   if (problem != "sizing")
     throw InputError(context.Where(context.table.get("problem")) + context.Field("problem") + ": '" + problem +
-                     "'; expected sizing or pid_gains");
+                     "'; expected sizing, pid_gains or calibration");
   context.CheckKeys({"name", "title", "problem", "diaphragm", "target_normal_force_N", "travel_points", "solvers", "starts",
                      "seed", "relative_tolerance", "feasibility_tolerance", "max_evaluations", "objective", "variable",
                      "constraint"});
@@ -284,6 +286,70 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
     if (!(scenario.target_normal_force > 0.0) || scenario.target_normal_force > 5000.0)
       throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") + ": allowed (0, 5000] N");
     pid.scenarios.push_back(scenario);
+  }
+  return spec;
+}
+
+OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context) {
+  context.CheckKeys({"name", "title", "problem", "solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance",
+                     "max_evaluations", "variable", "scenario", "motor_angle_step_rad", "step_time_s", "duration_s",
+                     "rk4_step_s", "sample_interval_s", "response_fraction"});
+  OptimizeSectionSpec spec;
+  spec.problem = "calibration";
+  spec.name = context.RequireString("name");
+  spec.title = context.String("title").value_or("");
+  spec.solvers = {"ipopt", "slsqp"};
+  spec.options.relative_tolerance = 1e-6;
+  spec.options.max_evaluations = 200;
+  ReadSolverOptions(context, spec);
+  CalibrationSpec& c = spec.calibration;
+  c.motor_angle_step = Positive(context, "motor_angle_step_rad", c.motor_angle_step);
+  c.step_time = context.Number("step_time_s").value_or(c.step_time);
+  c.duration = Positive(context, "duration_s", c.duration);
+  c.rk4_step = Positive(context, "rk4_step_s", c.rk4_step);
+  c.sample_interval = Positive(context, "sample_interval_s", c.sample_interval);
+  c.response_fraction = Positive(context, "response_fraction", c.response_fraction);
+  if (c.step_time < 0.0 || c.step_time >= c.duration)
+    throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
+  if (c.rk4_step > 1e-3)
+    throw InputError(context.Where(context.table.get("rk4_step_s")) + context.Field("rk4_step_s") + ": at most 1e-3 s");
+  if (c.response_fraction >= 1.0)
+    throw InputError(context.Where(context.table.get("response_fraction")) + context.Field("response_fraction") + ": allowed (0, 1)");
+  const toml::array* variables = ArrayOfTables(context, "variable");
+  if (!variables || variables->empty())
+    throw InputError(context.Where(nullptr) + context.Field("variable") + ": missing; at least one actuator parameter");
+  for (std::size_t k = 0; k < variables->size(); ++k) {
+    const TomlContext v = Element(context, *variables, k, "variable");
+    v.CheckKeys({"parameter", "lower", "upper", "scale"});
+    CalibrationSpec::Variable d;
+    d.parameter = v.RequireString("parameter");
+    ActuatorParams<double> probe;
+    FieldInfo info{};
+    if (!FindField(probe, d.parameter, &info))
+      throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": " + UnknownParameterMessage(d.parameter));
+    d.lower = v.RequireNumber("lower");
+    d.upper = v.RequireNumber("upper");
+    if (!(d.lower < d.upper) || d.lower < info.lower || d.upper > info.upper)
+      throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
+                       d.parameter + "'s allowed range " + RangeText(info));
+    d.scale = v.Number("scale").value_or(0.0);
+    c.variables.push_back(d);
+  }
+  const toml::array* scenarios = ArrayOfTables(context, "scenario");
+  if (!scenarios || scenarios->empty())
+    throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
+  for (std::size_t k = 0; k < scenarios->size(); ++k) {
+    const TomlContext e = Element(context, *scenarios, k, "scenario");
+    e.CheckKeys({"diaphragm", "with_spring", "response_time_ms"});
+    CalibrationScenario scenario;
+    scenario.diaphragm = e.String("diaphragm").value_or("upward");
+    if (scenario.diaphragm != "upward" && scenario.diaphragm != "downward")
+      throw InputError(e.Where(e.table.get("diaphragm")) + e.Field("diaphragm") + ": expected upward or downward");
+    scenario.with_spring = e.Boolean("with_spring").value_or(true);
+    scenario.response_time = Positive(e, "response_time_ms", 0.0) * 1e-3;
+    if (!(scenario.response_time > 0.0))
+      throw InputError(e.Where(nullptr) + e.Field("response_time_ms") + ": missing; the published response time in ms is required");
+    c.scenarios.push_back(scenario);
   }
   return spec;
 }
@@ -578,6 +644,67 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
   return summary;
 }
 
+Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
+                           const std::string& folder, const std::string& where) {
+  ForceAidedSystem<double> base;
+  base.actuator = params.params;
+  std::unique_ptr<CalibrationProblem> problem;
+  try {
+    problem = std::make_unique<CalibrationProblem>(base, spec.calibration);
+  } catch (const std::exception& error) {
+    throw InputError(where + error.what());
+  }
+  const std::vector<double> start = problem->StartDesign();
+  const OptimizationResult start_assessment = Assess(*problem, start, spec.options);
+  const GradientCheckReport check = CheckGradients(*problem, start, 1e-6, 1e-4);
+  const std::vector<OptimizationResult> results = RunSolvers(*problem, spec, start);
+  const OptimizationResult& best = results.front();
+  const std::string prefix = folder + "/";
+  WriteVariablesCsv(out, prefix, best, start);
+  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv", prefix + "scenarios.csv"};
+  WriteConvergence(out, prefix, spec.title.empty() ? spec.name : spec.title, results, start_assessment.objective, files);
+  const auto before = problem->ResponseTimes(start), after = problem->ResponseTimes(best.x);
+  std::ostringstream table;
+  table << "scenario,published_response_time_ms,start_response_time_ms,calibrated_response_time_ms,calibrated_error_percent\n";
+  Json scenarios = Json::array();
+  for (std::size_t k = 0; k < before.size(); ++k) {
+    const double published = spec.calibration.scenarios[k].response_time;
+    table << problem->ScenarioName(k) << ',' << FormatNumber(published * 1e3) << ',' << FormatNumber(before[k] * 1e3) << ','
+          << FormatNumber(after[k] * 1e3) << ',' << FormatNumber(100.0 * (after[k] - published) / published) << '\n';
+    scenarios.push_back({{"scenario", problem->ScenarioName(k)}, {"published_s", published}, {"start_s", before[k]},
+                         {"calibrated_s", after[k]}});
+  }
+  out.Write(prefix + "scenarios.csv", table.str());
+  Json table3 = Json::array();
+  for (const auto& v : best.variables) {
+    const double start_value = start[static_cast<std::size_t>(&v - best.variables.data())];
+    table3.push_back({{"parameter", v.info.name}, {"unit", v.info.unit}, {"default", start_value}, {"calibrated", v.value},
+                      {"ratio_to_default", start_value != 0.0 ? Json(v.value / start_value) : Json(nullptr)},
+                      {"at_bound", v.at_lower || v.at_upper}});
+  }
+  Json result_list = Json::array();
+  for (const auto& r : results) result_list.push_back(ResultToJson(r));
+  Json summary = {{"kind", "optimize"},
+                  {"problem", "calibration"},
+                  {"name", spec.name},
+                  {"title", spec.title},
+                  {"clutchopt_version", kVersion},
+                  {"status", best.status},
+                  {"feasible", best.feasible},
+                  {"objective", best.objective},
+                  {"objective_at_start", start_assessment.objective},
+                  {"rms_relative_error", std::sqrt(best.objective / double(before.size()))},
+                  {"gradient_check_at_start", {{"derivatives_checked", check.derivatives_checked},
+                                               {"max_error", check.max_error}, {"passed", check.passed}}},
+                  {"calibrated_vs_defaults", table3},
+                  {"scenarios", scenarios},
+                  {"results", result_list},
+                  {"parameters", ParametersToJson(params)},
+                  {"files", files}};
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
 }  // namespace
 
 Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
@@ -585,6 +712,8 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
   const OptimizeSectionSpec spec = ReadOptimizeSpec(section);
   if (spec.problem == "pid_gains")
     return RunPidSection(spec, params, out, folder, section.Where(nullptr) + section.path + ": ");
+  if (spec.problem == "calibration")
+    return RunCalibrationSection(spec, params, out, folder, section.Where(nullptr) + section.path + ": ");
   const OptimizeOutcome o = RunOptimize(spec, params.params, section.Where(nullptr) + section.path + ": ");
   const std::string prefix = folder + "/";
   const OptimizationResult& best = o.results.front();

@@ -40,6 +40,14 @@
 //   [[optimize.scenario]]  diaphragm = "upward", target_normal_force_N = 3000.0
 // It writes scenarios.csv (ITAE, overshoot, t90, settling per scenario, start vs optimum)
 // and response.png/svg instead of before_after.csv and travel.png/svg.
+//
+// Problem 3b, calibration against published response times (optimize/calibration.hpp):
+//   problem = "calibration", solvers = ["ipopt", "slsqp"]
+//   motor_angle_step_rad = 36.0, step_time_s = 0.01, duration_s = 0.8, rk4_step_s = 1e-4,
+//   sample_interval_s = 1e-3, response_fraction = 0.9
+//   [[optimize.variable]]  parameter = "motor.back_emf_constant", lower = 0.02, upper = 0.3
+//   [[optimize.scenario]]  diaphragm = "upward", with_spring = true, response_time_ms = 160.0
+// It writes scenarios.csv (published, start and calibrated response time per scenario).
 // Writes summary.json, variables.csv, before_after.csv, constraints.csv, history_<solver>.csv,
 // travel.csv and convergence/travel plots (PNG + SVG with their .gp).
 #pragma once
@@ -49,6 +57,7 @@
 #include <string>
 #include <vector>
 
+#include "optimize/calibration.hpp"
 #include "optimize/gradient_check.hpp"
 #include "optimize/pid_tuning.hpp"
 #include "optimize/quasi_static_design.hpp"
@@ -61,12 +70,13 @@
 namespace clutchopt {
 
 struct OptimizeSectionSpec {
-  std::string problem = "sizing";  ///< "sizing" (quasi-static design) or "pid_gains"
+  std::string problem = "sizing";  ///< "sizing" (quasi-static design), "pid_gains" or "calibration"
   std::string name;
   std::string title;
   std::optional<std::string> diaphragm;
   optimize::QuasiStaticDesignSpec design;  ///< problem = "sizing"
   optimize::PidTuningSpec pid;             ///< problem = "pid_gains"
+  optimize::CalibrationSpec calibration;   ///< problem = "calibration"
   std::vector<std::string> solvers = {"ipopt", "slsqp"};
   optimize::SolverOptions options;  ///< algorithm is set per solver
 };

@@ -1,0 +1,141 @@
+#include "optimize/calibration.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "optimize/jet_evaluation.hpp"
+#include "simulate/fixed_step.hpp"
+#include "simulate/metrics.hpp"
+
+namespace clutchopt::optimize {
+namespace {
+
+template <class T>
+T* ParameterAt(ActuatorParams<T>& p, int index) {
+  int k = 0;
+  T* result = nullptr;
+  VisitFields(p, [&](const char*, T& value, const FieldInfo&) {
+    if (k++ == index) result = &value;
+  });
+  return result;
+}
+
+int ParameterIndex(const std::string& name, FieldInfo* info) {
+  ActuatorParams<double> p;
+  int k = 0, found = -1;
+  VisitFields(p, [&](const char* group, double&, const FieldInfo& i) {
+    if (name == std::string(group) + "." + i.name) found = k, *info = i;
+    ++k;
+  });
+  return found;
+}
+
+Scenario StepScenario(const CalibrationSpec& spec) {
+  Scenario s;
+  s.name = "calibration step";
+  s.duration_s = spec.duration;
+  s.sample_interval_s = spec.sample_interval;
+  s.setpoint_kind = SetpointKind::motor_angle;
+  s.setpoints = {{spec.step_time, spec.motor_angle_step}};
+  return s;
+}
+
+}  // namespace
+
+CalibrationProblem::CalibrationProblem(const ForceAidedSystem<double>& base, CalibrationSpec spec)
+    : base_(base), spec_(std::move(spec)) {
+  if (spec_.variables.empty() || spec_.variables.size() > static_cast<std::size_t>(Jet::DIMENSION))
+    throw std::invalid_argument("variables: between 1 and 8 actuator parameters");
+  if (spec_.scenarios.empty()) throw std::invalid_argument("scenarios: at least one");
+  if (!(spec_.response_fraction > 0.0 && spec_.response_fraction < 1.0))
+    throw std::invalid_argument("response_fraction: must lie in (0, 1)");
+  for (const auto& v : spec_.variables) {
+    FieldInfo info{};
+    const int index = ParameterIndex(v.parameter, &info);
+    if (index < 0) throw std::invalid_argument("variable '" + v.parameter + "': unknown model parameter");
+    if (!(v.lower < v.upper) || v.lower < info.lower || v.upper > info.upper)
+      throw std::invalid_argument("variable '" + v.parameter + "': bounds must satisfy lower < upper inside " + RangeText(info));
+    parameter_index_.push_back(index);
+    auto copy = base_.actuator;
+    variables_.push_back({v.parameter, info.unit, v.lower, v.upper,
+                          v.scale > 0.0 ? v.scale : std::max(std::abs(v.lower), std::abs(v.upper)),
+                          std::clamp(*ParameterAt(copy, index), v.lower, v.upper)});
+  }
+  for (const auto& s : spec_.scenarios) {
+    if (s.diaphragm != "upward" && s.diaphragm != "downward")
+      throw std::invalid_argument("scenario diaphragm '" + s.diaphragm + "': expected upward or downward");
+    if (!(s.response_time > 0.0)) throw std::invalid_argument("scenario response_time_s: must be > 0");
+  }
+  objective_ = {"sum of squared relative response-time errors", "1", ObjectiveSense::minimize, 1.0};
+  std::vector<double> x0 = StartDesign();
+  double f = 0.0;
+  std::vector<double> none;
+  if (!Compute<double>(x0, f, none)) throw std::invalid_argument("the start parameters do not reach the response fraction within duration_s");
+  objective_.scale = f > 0.0 ? f : 1.0;
+}
+
+std::vector<double> CalibrationProblem::StartDesign() const {
+  std::vector<double> x;
+  for (const auto& v : variables_) x.push_back(v.initial);
+  return x;
+}
+
+std::string CalibrationProblem::ScenarioName(std::size_t index) const {
+  const auto& s = spec_.scenarios.at(index);
+  return s.diaphragm + (s.with_spring ? ", with spring" : ", without spring");
+}
+
+template <class T>
+ForceAidedSystem<T> CalibrationProblem::SystemFor(std::span<const T> x, std::size_t scenario) const {
+  ForceAidedSystem<double> plain = base_;
+  const auto& s = spec_.scenarios[scenario];
+  plain.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+  if (!s.with_spring) plain.actuator.spring.preload = 0.0, plain.actuator.spring.stiffness = 0.0;
+  ForceAidedSystem<T> system = CastSystem<T>(plain);
+  for (std::size_t j = 0; j < parameter_index_.size(); ++j) {
+    // The spring of a no-spring scenario stays absent even if it is a design variable.
+    const std::string& name = spec_.variables[j].parameter;
+    if (!s.with_spring && (name == "spring.preload" || name == "spring.stiffness")) continue;
+    *ParameterAt(system.actuator, parameter_index_[j]) = x[j];
+  }
+  return system;
+}
+
+template <class T>
+bool CalibrationProblem::Compute(std::span<const T> x, T& objective, std::span<T>) const {
+  objective = T(0.0);
+  for (std::size_t k = 0; k < spec_.scenarios.size(); ++k) {
+    const auto trajectory = SimulateFixedStep(SystemFor(x, k), StepScenario(spec_), spec_.rk4_step);
+    const auto t = FractionTime<T>(trajectory, spec_.step_time, spec_.duration, MotorAngleSignal<T>,
+                                   T(spec_.motor_angle_step), spec_.response_fraction);
+    if (!t) return false;
+    const T error = (*t - T(spec_.scenarios[k].response_time)) / T(spec_.scenarios[k].response_time);
+    objective += error * error;
+  }
+  return true;
+}
+
+template bool CalibrationProblem::Compute<double>(std::span<const double>, double&, std::span<double>) const;
+template bool CalibrationProblem::Compute<CalibrationProblem::Jet>(std::span<const CalibrationProblem::Jet>,
+                                                                   CalibrationProblem::Jet&,
+                                                                   std::span<CalibrationProblem::Jet>) const;
+
+std::vector<double> CalibrationProblem::ResponseTimes(std::span<const double> x) const {
+  std::vector<double> times;
+  for (std::size_t k = 0; k < spec_.scenarios.size(); ++k) {
+    const auto trajectory = SimulateFixedStep(SystemFor(x, k), StepScenario(spec_), spec_.rk4_step);
+    const auto t = FractionTime<double>(trajectory, spec_.step_time, spec_.duration, MotorAngleSignal<double>,
+                                        spec_.motor_angle_step, spec_.response_fraction);
+    times.push_back(t ? *t : std::nan(""));
+  }
+  return times;
+}
+
+bool CalibrationProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
+                                  std::span<double> objective_gradient, std::span<double> jacobian) const {
+  const auto function = [this](auto xs, auto& f, auto gs) { return Compute(xs, f, gs); };
+  return JetEvaluate<decltype(function), Jet>(function, x, objective, constraints, objective_gradient, jacobian);
+}
+
+}  // namespace clutchopt::optimize

@@ -1,0 +1,75 @@
+// Problem 3b: calibration. Which actuator parameters (e.g. the back-EMF constant Kb and
+// the supply voltage, neither of which Table 3 pins down) reproduce the paper's published
+// response times? As an optimize::Problem:
+//   minimise Σ_s ((t90_s(p) − t_s) / t_s)²                                      [1]
+// t90_s: time from the set-point step until the motor angle first covers 90 % of a
+// θm* step (36 rad ↔ 3000 N in the paper), linearly interpolated between samples so it is
+// differentiable; simulated by fixed-step RK4 (simulate/fixed_step.hpp) with Jets carrying
+// exact derivatives through the run. Scenarios: diaphragm × with/without the aiding spring,
+// each with its published response time t_s. The paper's "response time" is read as t90
+// of the motor angle (a clutchopt choice; the paper does not define it).
+// Design variables: any actuator parameter by its full name ("motor.back_emf_constant").
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include <ceres/jet.h>
+
+#include "optimize/problem.hpp"
+#include "simulate/closed_loop.hpp"
+#include "simulate/scenario.hpp"
+
+namespace clutchopt::optimize {
+
+struct CalibrationScenario {
+  std::string diaphragm = "upward";   ///< upward | downward
+  bool with_spring = true;            ///< false: Fp = Ks = 0
+  double response_time = 0.16;        ///< published t90 [s], > 0
+};
+
+struct CalibrationSpec {
+  struct Variable {
+    std::string parameter;
+    double lower = 0.0, upper = 0.0, scale = 0.0;
+  };
+  std::vector<Variable> variables;
+  std::vector<CalibrationScenario> scenarios;
+  double motor_angle_step = 36.0;  ///< θm* [rad]
+  double step_time = 0.01;         ///< [s]
+  double duration = 0.6;           ///< [s]; t90 must occur before it
+  double rk4_step = 1e-4;          ///< [s]
+  double sample_interval = 1e-3;   ///< [s]
+  double response_fraction = 0.9;  ///< the "response time" is t at this fraction of the step
+};
+
+class CalibrationProblem : public Problem {
+ public:
+  using Jet = ceres::Jet<double, 8>;
+  CalibrationProblem(const ForceAidedSystem<double>& base, CalibrationSpec spec);
+  const std::vector<VariableInfo>& Variables() const override { return variables_; }
+  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
+  const ObjectiveInfo& Objective() const override { return objective_; }
+  bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
+                std::span<double> objective_gradient, std::span<double> jacobian) const override;
+  template <class T>
+  bool Compute(std::span<const T> x, T& objective, std::span<T> constraints) const;
+  /// Simulated response time of each scenario at x [s] (NaN when not reached).
+  std::vector<double> ResponseTimes(std::span<const double> x) const;
+  std::vector<double> StartDesign() const;
+  const CalibrationSpec& spec() const { return spec_; }
+  std::string ScenarioName(std::size_t index) const;
+
+ private:
+  template <class T>
+  ForceAidedSystem<T> SystemFor(std::span<const T> x, std::size_t scenario) const;
+  ForceAidedSystem<double> base_;
+  CalibrationSpec spec_;
+  std::vector<int> parameter_index_;
+  std::vector<VariableInfo> variables_;
+  std::vector<ConstraintInfo> constraints_;
+  ObjectiveInfo objective_;
+};
+
+}  // namespace clutchopt::optimize
