@@ -84,6 +84,7 @@ OptimizationResult Assess(const Problem& problem, std::span<const double> x, con
   ScaledEvaluator ev(problem, nullptr, 0, 0, options.feasibility_tolerance);
   const auto& variables = problem.Variables();
   const std::size_t n = variables.size(), m = problem.NumConstraints();
+  if (x.size() != n) throw std::invalid_argument("Assess: the point has the wrong number of variables");
   std::vector<double> z(n);
   for (std::size_t j = 0; j < n; ++j) z[j] = x[j] / variables[j].scale;
   OptimizationResult r;
@@ -152,9 +153,11 @@ OptimizationResult Solve(const Problem& problem, const SolverOptions& options) {
   if (options.starts < 1) throw std::invalid_argument("starts must be at least 1");
   const auto& variables = problem.Variables();
   const std::size_t n = variables.size();
+  if (!options.start.empty() && options.start.size() != n)
+    throw std::invalid_argument("start has " + std::to_string(options.start.size()) + " values for " + std::to_string(n) +
+                                " variables");
   std::vector<double> first(n);
   for (std::size_t j = 0; j < n; ++j) first[j] = options.start.empty() ? variables[j].initial : options.start[j];
-  if (first.size() != n) throw std::invalid_argument("start has the wrong size");
 
   std::mt19937_64 random(options.seed);
   const auto begin = std::chrono::steady_clock::now();
