@@ -40,6 +40,9 @@ TEST_CASE("bad [[simulation]] input names file, line, field and range", "[study]
   CHECK(ErrorOf(head + "variants = [ { label = \"a\" }, { label = \"a\" } ]\n").find("simulation[1].variants[2].label: 'a' is used twice") != std::string::npos);
   CHECK(ErrorOf(head + "colour = 1\n").find("study.toml:3: simulation[1].colour: unknown key") == 0);
   CHECK(ErrorOf(head + "duration_s = 1.0\n") == "");
+  // The built-in scenarios of `clutchopt simulate`, and an unknown name.
+  for (const auto& name : BuiltinScenarioNames()) CHECK_NOTHROW(CheckScenario(BuiltinScenario(name).scenario));
+  CHECK_THROWS_WITH(BuiltinScenario("stepp"), Catch::Contains("unknown scenario 'stepp'; expected one of: step, engagement, disturbance"));
 }
 
 TEST_CASE("a [[simulation]] section writes CSV with units, summary with metrics, plot script", "[study]") {
@@ -81,4 +84,23 @@ TEST_CASE("a [[simulation]] section writes CSV with units, summary with metrics,
   CHECK(q.torque_saving > 0.25);
   CHECK(std::abs(with["energy_balance_residual_J"].get<double>()) < 1e-5 * with["electrical_energy_J"].get<double>());
   std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("an unreachable target is one InputError and nothing is written", "[study]") {
+  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "clutchopt_simulate_study_fail";
+  std::filesystem::remove_all(folder);
+  SimulationSpec spec = BuiltinScenario("engagement");
+  spec.scenario.setpoints = {{0.5, 1e7}};  // far beyond the diaphragm's range
+  ResolvedParameters params;
+  bool thrown = false;
+  try {
+    OutputDirectory out(folder);
+    RunSimulation(spec, params, out);
+    out.Commit();
+  } catch (const InputError& error) {
+    thrown = true;
+    CHECK(std::string(error.what()).find("variant 'with spring'") != std::string::npos);
+  }
+  CHECK(thrown);
+  CHECK_FALSE(std::filesystem::exists(folder));
 }
