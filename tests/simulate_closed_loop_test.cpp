@@ -198,3 +198,40 @@ TEST_CASE("trajectories with the smooth friction law approach the stick-slip law
   }
   CHECK(previous < 1e-6);  // about width² convergence: 2.4e-4, 2.8e-5, 1.6e-6, 1.8e-7 rad
 }
+
+TEST_CASE("Jet gradient of the Fn ITAE with respect to design parameters matches central differences", "[simulate][gradient]") {
+  // Spring preload, piston arm l1 and the diaphragm's a1: the gradient flows through the
+  // plant (and, for the target Fn, through the kinematics), not only the controller.
+  using J = ceres::Jet<double, 3>;
+  const ForceAidedSystem<double> base;
+  const Scenario s = StepScenario(0.45, 0.05, 10.0);
+  const double step = 1e-4;
+  auto itae = [&](const auto& system) {
+    using T = typename std::decay_t<decltype(system)>::Scalar;
+    const auto t = SimulateFixedStep(system, s, step);
+    const T travel = PistonTravelFromLeverAngle(system.actuator.lever,
+        LeverAngleFromMotorAngle(system.actuator.lever, ScrewTravelPerRadian(system.actuator.screw), T(10.0)));
+    return Itae<T>(t, 0.05, 0.45, NormalForceSignal<T>, NormalForce(system.actuator.diaphragm, travel));
+  };
+  ForceAidedSystem<J> jets = CastSystem<J>(base);
+  jets.actuator.spring.preload.v[0] = 1.0;
+  jets.actuator.lever.piston_arm.v[1] = 1.0;
+  jets.actuator.diaphragm.normal_force_stiffness.v[2] = 1.0;
+  const J value = itae(jets);
+  REQUIRE(value.a > 0.0);
+  auto perturbed = [&](int k, double relative) {
+    ForceAidedSystem<double> system = base;
+    double* p[3] = {&system.actuator.spring.preload, &system.actuator.lever.piston_arm,
+                    &system.actuator.diaphragm.normal_force_stiffness};
+    *p[k] *= 1.0 + relative;
+    return itae(system);
+  };
+  const double nominal[3] = {base.actuator.spring.preload, base.actuator.lever.piston_arm,
+                             base.actuator.diaphragm.normal_force_stiffness};
+  for (int k = 0; k < 3; ++k) {
+    const double h = 1e-5;
+    const double difference = (perturbed(k, h) - perturbed(k, -h)) / (2.0 * h * nominal[k]);
+    INFO("parameter " << k << ": jet " << value.v[k] << " central difference " << difference);
+    CHECK(value.v[k] == Approx(difference).epsilon(1e-4));
+  }
+}
