@@ -1,5 +1,6 @@
 #include "studies/fit_section.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -122,7 +123,7 @@ void WritePlot(const FitSpec& spec, const fit::FitResult& fit, const OutputDirec
                             FormatNumber(std::round(fit.rmse * 100) / 100) + " N";
   std::ostringstream plot;
   plot << "set multiplot layout 2,1 title " << GnuplotQuote(title) << " noenhanced\n"
-       << "set size 1,0.68\nset origin 0,0.32\nset key bottom right noenhanced\nset grid\n"
+       << "set size 1,0.66\nset origin 0,0.32\nset tmargin 3\nset key bottom right noenhanced\nset grid\n"
        << "set ylabel 'force [N]'\nset format x ''\nunset xlabel\n";
   for (const auto& region : fit.downward_regions)
     plot << "set object rect from " << FormatNumber(region.from_m * 1e3) << ", graph 0 to " << FormatNumber(region.to_m * 1e3)
@@ -131,7 +132,7 @@ void WritePlot(const FitSpec& spec, const fit::FitResult& fit, const OutputDirec
        << "     'points.csv' using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \\\n"
        << "     'points.csv' using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted)', \\\n"
        << "     'curve.csv' using 2:3 with lines lw 2 lc rgb '#d62728' title 'fit'\n"
-       << "set size 1,0.32\nset origin 0,0\nset format x '%g'\nset xlabel 'travel [mm]'\nset ylabel 'residual [N]'\nunset key\n"
+       << "set size 1,0.32\nset origin 0,0\nset tmargin 1\nset format x '%g'\nset xlabel 'travel [mm]'\nset ylabel 'residual [N]'\nunset key\n"
        << "unset object\nplot 'points.csv' using 5:($3==1 ? $9 : 1/0) with impulses lc rgb '#444444', 0 lc rgb '#d62728'\n"
        << "unset multiplot\n";
   const std::string preamble = "# Data, fit, 95 % band and residuals; data: curve.csv, points.csv. Rerun: gnuplot fit.gp\n"
@@ -291,7 +292,10 @@ void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where
     double* field = FindField(params, "diaphragm." + key, &info);
     if (!field) throw InputError(prefix + "model_diaphragm." + key + ": not a diaphragm parameter");
     if (!value.is_number()) throw InputError(prefix + "model_diaphragm." + key + ": expected a number");
-    *field = value.get<double>();
+    // With several fits the laws hold only where all their data reach.
+    const auto previous = origin.find("diaphragm." + key);
+    const bool from_earlier_fit = previous != origin.end() && previous->second.find("(diaphragm_fit ") != std::string::npos;
+    *field = key == "valid_travel_max" && from_earlier_fit ? std::min(*field, value.get<double>()) : value.get<double>();
     origin["diaphragm." + key] = where + " (diaphragm_fit " + summary_path + ")";
   }
   diaphragm = params.diaphragm;

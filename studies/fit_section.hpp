@@ -50,7 +50,8 @@ FitSpec ReadFitSpec(const TomlContext& context);
 /// Bad data or options → InputError, nothing written.
 Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix = "");
 
-/// Sets the DiaphragmParams fields a fit's summary.json determines ("model_diaphragm").
+/// Sets the DiaphragmParams fields a fit's summary.json determines ("model_diaphragm");
+/// valid_travel_max becomes the smallest data range of the fits applied so far.
 /// `where` ("file:line") prefixes messages; `origin` records "where (diaphragm_fit PATH)".
 void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
                        std::map<std::string, std::string>& origin);

@@ -92,6 +92,14 @@ void ParameterBuilder::AddTable(const toml::table& table, const std::string& fil
   for (const auto& [key, node] : flat) {
     const std::string where = Location(file, static_cast<long>(node->source().begin.line));
     Entry entry{key, "", std::nullopt, where.substr(0, where.size() - 2)};
+    if (key == "diaphragm_fit" && node->is_array()) {  // several fits, e.g. piston force and normal force
+      for (const auto& element : *node->as_array()) {
+        const auto* path = element.as_string();
+        if (!path) throw InputError(where + key + ": expected a string or an array of strings");
+        entries_.push_back({key, (std::filesystem::path(file).parent_path() / path->get()).lexically_normal().string(), std::nullopt, entry.where});
+      }
+      continue;
+    }
     if (IsChoiceKey(key)) {
       const auto* text = node->as_string();
       if (!text) throw InputError(where + key + ": expected a string");

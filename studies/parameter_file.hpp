@@ -6,8 +6,8 @@
 // a "_mm" key in millimetres ("lever.slider_arm_mm = 180"). Top-level keys
 // `parameter_set` (paper, paper-printed-ks, no-spring), `diaphragm` (upward, downward)
 // and `piston_arm_model` (as-printed, virtual-work) choose the base; `diaphragm_fit =
-// "fit/summary.json"` (relative to the file) then loads the diaphragm fields a
-// `clutchopt fit` result determines (see studies/fit_section.hpp).
+// "fit/summary.json"` (relative to the file; or an array of such paths) then loads the
+// diaphragm fields a `clutchopt fit` result determines (see studies/fit_section.hpp).
 // Any bad input throws InputError naming the file, line, field and allowed range.
 #pragma once
 

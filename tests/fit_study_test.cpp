@@ -83,6 +83,26 @@ TEST_CASE("fit study: RunFit writes every file and the fit plugs into the model 
   // The normal force was not part of this fit and keeps its default.
   CHECK(resolved.params.diaphragm.kiss_point == Approx(1.6e-3));
 
+  // Several fits at once: the piston force from one, the normal force from another.
+  {
+    FitSpec clamp;
+    clamp.name = "clamp";
+    clamp.data_file = DataFile("clamp_force.csv");
+    clamp.columns.force = "normal_force_kN";
+    clamp.options.form.form = "exp-tanh";
+    OutputDirectory out(folder / "clamp_fit");
+    RunFit(clamp, out);
+    out.Commit();
+  }
+  WriteFile(folder / "both.toml", "diaphragm_fit = [\"downward_fit/summary.json\", \"clamp_fit/summary.json\"]\n");
+  ParameterBuilder both;
+  both.AddFile((folder / "both.toml").string());
+  const ResolvedParameters combined = both.Resolve();
+  CHECK(combined.params.diaphragm.piston_force_coefficients[1] == resolved.params.diaphragm.piston_force_coefficients[1]);
+  CHECK(combined.params.diaphragm.kiss_point != Approx(1.6e-3).epsilon(1e-6));
+  CHECK(combined.params.diaphragm.kiss_point == Approx(1.6e-3).epsilon(0.1));
+  CHECK(combined.params.diaphragm.valid_travel_max == Approx(8e-3));  // min(8.5 mm, 8 mm) of the two data ranges
+
   // A bad reference names the file and line.
   WriteFile(folder / "bad.toml", "\ndiaphragm_fit = \"missing/summary.json\"\n");
   ParameterBuilder bad;
