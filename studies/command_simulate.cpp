@@ -9,6 +9,7 @@
 #include "studies/input_error.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/text.hpp"
+#include "studies/upshift_section.hpp"
 
 namespace clutchopt {
 
@@ -29,6 +30,8 @@ void RegisterSimulateCommand(CLI::App& app) {
   command->add_option("--out", o->out, "output folder (default results/simulate-SCENARIO)");
   command->callback([o] {
     const ResolvedParameters resolved = o->parameters.Resolve();
+    if (o->scenario == "upshift")  // Figs. 21-22: studies/upshift_section.hpp (options: clutchopt upshift)
+      return RunUpshiftIntoFolder(UpshiftSpec{}, resolved, o->out.empty() ? "results/simulate-upshift" : o->out);
     SimulationSpec spec = BuiltinScenario(o->scenario);
     if (o->integrator != "cvode" && o->integrator != "rk4")
       throw InputError("--integrator " + o->integrator + ": expected cvode or rk4");

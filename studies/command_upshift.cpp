@@ -1,8 +1,6 @@
 // `clutchopt upshift`: the 1st -> 2nd clutch-to-clutch upshift of Figs. 21-22 with two
 // force-aided actuators, written like an [[upshift]] study section: upshift.csv,
 // summary.json, fig21.gp/.png/.svg, fig22.gp/.png/.svg.
-#include <cstdio>
-
 #include "studies/cli_options.hpp"
 #include "studies/commands.hpp"
 #include "studies/input_error.hpp"
@@ -41,19 +39,7 @@ void RegisterUpshiftCommand(CLI::App& app) {
     spec.settings.time_step = o->step;
     for (const auto& assignment : o->shift_set) ApplyUpshiftAssignment(spec, assignment);
     CheckUpshiftSpec(spec, "");
-    OutputDirectory out(o->out);
-    const Json summary = RunUpshift(spec, resolved, out);
-    out.Commit();
-    const Json& m = summary["metrics"];
-    std::fprintf(stderr,
-                 "clutchopt: shift %.3f s (fill %.3f, torque %.3f, inertia %.3f), peak jerk %.1f m/s^3, torque dip %.0f N*m, "
-                 "clutch-2 heat %.0f J, oncoming motor %.2f J (%.2f J without spring)\n",
-                 m["shift_time_s"].get<double>(), m["fill_phase_s"].get<double>(), m["torque_phase_s"].get<double>(),
-                 m["inertia_phase_s"].get<double>(), m["peak_jerk_m_per_s3"].get<double>(),
-                 m["output_torque_dip_Nm"].get<double>(), m["clutch_energy_2_J"].get<double>(),
-                 m["motor_energy_2_J"].get<double>(), m["motor_energy_2_no_spring_J"].get<double>());
-    std::fprintf(stderr, "clutchopt: wrote %s/{upshift.csv,summary.json,fig21.gp,fig21.png,fig21.svg,fig22.*}\n",
-                 out.target().c_str());
+    RunUpshiftIntoFolder(spec, resolved, o->out);
   });
 }
 

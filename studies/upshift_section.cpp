@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <sstream>
 #include <stdexcept>
@@ -378,6 +380,22 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
                  prefix + "fig22.gp", prefix + "fig22.png", prefix + "fig22.svg"}}};
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   return summary;
+}
+
+void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder) {
+  OutputDirectory out(out_folder);
+  const Json summary = RunUpshift(spec, params, out);
+  out.Commit();
+  const Json& m = summary["metrics"];
+  std::fprintf(stderr,
+               "clutchopt: shift %.3f s (fill %.3f, torque %.3f, inertia %.3f), peak jerk %.1f m/s^3, torque dip %.0f N*m, "
+               "clutch-2 heat %.0f J, oncoming motor %.2f J (%.2f J without spring)\n",
+               m["shift_time_s"].get<double>(), m["fill_phase_s"].get<double>(), m["torque_phase_s"].get<double>(),
+               m["inertia_phase_s"].get<double>(), m["peak_jerk_m_per_s3"].get<double>(),
+               m["output_torque_dip_Nm"].get<double>(), m["clutch_energy_2_J"].get<double>(),
+               m["motor_energy_2_J"].get<double>(), m["motor_energy_2_no_spring_J"].get<double>());
+  std::fprintf(stderr, "clutchopt: wrote %s/{upshift.csv,summary.json,fig21.gp,fig21.png,fig21.svg,fig22.*}\n",
+               out.target().c_str());
 }
 
 }  // namespace clutchopt

@@ -73,4 +73,9 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where);
 Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                 const std::string& prefix = "");
 
+/// Runs `spec` into the folder `out_folder` (atomically committed) and prints the key
+/// figures and the files written on stderr: the body of `clutchopt upshift` and of
+/// `clutchopt simulate upshift` (the latter with the default spec).
+void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder);
+
 }  // namespace clutchopt
