@@ -14,6 +14,13 @@ option(CLUTCHOPT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(CLUTCHOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CLUTCHOPT_BUILD_TESTS "Build the Catch2 tests" ON)
 option(CLUTCHOPT_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+# Under ASan, Eigen stops trusting malloc's 16-byte alignment (__SANITIZE_ADDRESS__) and
+# switches to its offset "handmade" allocator, which is ABI-incompatible with libceres (built
+# without ASan): Eigen matrices freed across the boundary crash (bad-free in
+# ceres::Covariance). ASan's malloc on x86-64 is 16-byte aligned, so keep Eigen's plain one.
+if(CLUTCHOPT_SANITIZE)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
 
 include(GNUInstallDirs)
 include(cmake/ClutchoptTarget.cmake)
