@@ -1,6 +1,8 @@
 // Quasi-static model throughput: Fseq points per second over a grid (eq. 35), and the
 // cost of a full Jet gradient of every quasi-static output relative to a value.
 // Run: ./build/bench/bench_quasi_static --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+// DoNotOptimize is given const objects only: with g++ 12, Google Benchmark 1.7's
+// non-const overload ("+m,r" asm constraint) was seen to corrupt doubles here.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -64,7 +66,7 @@ void BM_QuasiStaticValue(benchmark::State& state) {
   ActuatorParams<double> p;
   double motor_angle = 36.0;
   for (auto _ : state) {
-    auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
+    const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
     benchmark::DoNotOptimize(q);
     motor_angle = 36.0 + 1e-12 * q.aiding_force;  // keeps the call from being hoisted
   }
@@ -91,7 +93,7 @@ void BM_QuasiStaticJetGradient(benchmark::State& state) {
   const auto p = SeededParams();
   JetAll motor_angle(36.0);
   for (auto _ : state) {
-    auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
+    const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
     benchmark::DoNotOptimize(q);
   }
   state.SetItemsProcessed(state.iterations());
@@ -107,12 +109,12 @@ void BM_JetOverValueRatio(benchmark::State& state) {
   for (auto _ : state) {
     auto start = std::chrono::steady_clock::now();
     for (int k = 0; k < kInner; ++k) {
-      auto q = EvaluateQuasiStaticAt(value_params, OperatingVariable::motor_angle, 36.0 + 1e-9 * k);
+      const auto q = EvaluateQuasiStaticAt(value_params, OperatingVariable::motor_angle, 36.0 + 1e-9 * k);
       benchmark::DoNotOptimize(q);
     }
     auto middle = std::chrono::steady_clock::now();
     for (int k = 0; k < kInner; ++k) {
-      auto q = EvaluateQuasiStaticAt(jet_params, OperatingVariable::motor_angle, JetAll(36.0 + 1e-9 * k));
+      const auto q = EvaluateQuasiStaticAt(jet_params, OperatingVariable::motor_angle, JetAll(36.0 + 1e-9 * k));
       benchmark::DoNotOptimize(q);
     }
     auto end = std::chrono::steady_clock::now();
