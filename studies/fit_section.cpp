@@ -205,15 +205,41 @@ FitSpec ReadFitSpec(const TomlContext& context) {
   return spec;
 }
 
+namespace {
+
+struct FitData {
+  fit::ForceTravelData all;   ///< every row of the file
+  fit::ForceTravelData data;  ///< the selected branch
+};
+
+// Reads the data file and selects the branch; InputError for an unreadable file, missing
+// columns, bad rows or an empty branch.
+FitData LoadFitData(const FitSpec& spec) {
+  FitData loaded;
+  try {
+    loaded.all = fit::ParseForceTravelCsv(ReadTextFile(spec.data_file), spec.data_file, spec.columns);
+    loaded.data = fit::SelectBranch(loaded.all, spec.branch);
+  } catch (const fit::DataError& error) {
+    throw InputError(error.what());
+  } catch (const std::invalid_argument& error) {
+    throw InputError(spec.data_file + ": " + error.what());
+  }
+  if (loaded.data.size() == 0)
+    throw InputError(spec.data_file + ": branch " + fit::ToString(spec.branch) + ": no points on this branch; expected loading, unloading or all");
+  return loaded;
+}
+
+}  // namespace
+
+void CheckFitData(const FitSpec& spec) { LoadFitData(spec); }
+
 Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix) {
-  fit::ForceTravelData all, data;
+  const FitData loaded = LoadFitData(spec);
+  const fit::ForceTravelData& all = loaded.all;
+  const fit::ForceTravelData& data = loaded.data;
   fit::FitResult result;
   fit::Comparison comparison;
   try {
-    all = fit::ParseForceTravelCsv(ReadTextFile(spec.data_file), spec.data_file, spec.columns);
-    data = fit::SelectBranch(all, spec.branch);
-    if (data.size() == 0)
-      throw InputError(spec.data_file + ": branch " + fit::ToString(spec.branch) + ": no points on this branch; expected loading, unloading or all");
     if (spec.compare) {
       comparison = fit::CompareForms(data, spec.options);
       result = comparison.fits[comparison.best_aic];

@@ -46,6 +46,10 @@ struct FitSpec {
 /// Reads one [[fit]] table (data path relative to the study file); InputError on bad input.
 FitSpec ReadFitSpec(const TomlContext& context);
 
+/// Reads the data file and selects the branch as RunFit does, without fitting: InputError
+/// when the file cannot be read, a column is missing, a row is bad or the branch is empty.
+void CheckFitData(const FitSpec& spec);
+
 /// Reads the data, fits (or compares), writes the files under `prefix` and returns the summary.
 /// Bad data or options → InputError, nothing written.
 Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix = "");

@@ -17,6 +17,10 @@
 namespace clutchopt {
 namespace {
 
+// Per kind: `check` reads and validates the spec (and what else is cheap: data files);
+// `run` reads it again (cheap) and computes.
+void CheckSurfaceSection(const TomlContext& section, const ResolvedParameters&) { ReadSurfaceSpec(section); }
+
 Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& params,
                                  const OutputDirectory& out, const std::string& folder) {
   const SurfaceSpec spec = ReadSurfaceSpec(section);
@@ -29,36 +33,52 @@ Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& par
   return WriteSurface(surface, params, out, folder + "/");
 }
 
+// A data file that cannot be read or parsed is named with the study line of `data`.
+void CheckFitSection(const TomlContext& section, const ResolvedParameters&) {
+  const FitSpec spec = ReadFitSpec(section);
+  try {
+    CheckFitData(spec);
+  } catch (const InputError& error) {
+    throw InputError(section.Where(section.table.get("data")) + section.Field("data") + ": " + error.what());
+  }
+}
+
 Json RunFitSection(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out,
                    const std::string& folder) {
   return RunFit(ReadFitSpec(section), out, folder + "/");
 }
+
+void CheckSimulationSection(const TomlContext& section, const ResolvedParameters&) { ReadSimulationSpec(section); }
 
 Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                           const std::string& folder) {
   return RunSimulation(ReadSimulationSpec(section), params, out, folder + "/");
 }
 
+void CheckUpshiftSection(const TomlContext& section, const ResolvedParameters&) { ReadUpshiftSpec(section); }
+
 Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                        const std::string& folder) {
   return RunUpshift(ReadUpshiftSpec(section), params, out, folder + "/");
 }
 
+void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters&) { ReadOptimizeSpec(section); }
+
 // Every section kind a study file may contain, by its array-of-tables key.
-const std::map<std::string, StudySectionRunner>& SectionRunners() {
-  static const std::map<std::string, StudySectionRunner> runners = {
-      {"surface", RunSurfaceSection},
-      {"upshift", RunUpshiftSection},
-      {"simulation", RunSimulationSection},
-      {"optimize", RunOptimizeSection},
-      {"fit", RunFitSection},
+const std::map<std::string, StudySectionKind>& SectionRunners() {
+  static const std::map<std::string, StudySectionKind> runners = {
+      {"surface", {CheckSurfaceSection, RunSurfaceSection}},
+      {"upshift", {CheckUpshiftSection, RunUpshiftSection}},
+      {"simulation", {CheckSimulationSection, RunSimulationSection}},
+      {"optimize", {CheckOptimizeSection, RunOptimizeSection}},
+      {"fit", {CheckFitSection, RunFitSection}},
   };
   return runners;
 }
 
-}  // namespace
-
-std::string RunStudy(const StudyOptions& options) {
+// Reads the study and checks every section; with `run`, then runs them and returns the
+// output folder (else returns "").
+std::string CheckAndRunStudy(const StudyOptions& options, bool run) {
   const toml::table root = ParseTomlFile(options.study_file);
   const TomlContext top{root, options.study_file, ""};
   std::vector<const char*> allowed = {"name", "description", "parameters_file", "parameters"};
@@ -110,6 +130,9 @@ std::string RunStudy(const StudyOptions& options) {
     }
   }
   if (sections.empty()) throw InputError(options.study_file + ": the study has no sections to run");
+  // Every section's spec is read and validated before the first one runs.
+  for (const auto& section : sections) SectionRunners().at(section.kind).check(section.context, params);
+  if (!run) return "";
 
   OutputDirectory out(options.out.empty() ? "results/" + name : options.out);
   Json summary = {{"kind", "study"},
@@ -124,7 +147,7 @@ std::string RunStudy(const StudyOptions& options) {
     const auto start = std::chrono::steady_clock::now();
     std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
     std::fflush(stderr);
-    Json result = SectionRunners().at(section.kind)(section.context, params, out, section.folder);
+    Json result = SectionRunners().at(section.kind).run(section.context, params, out, section.folder);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::fprintf(stderr, " done (%.2f s)\n", seconds);
     result.erase("parameters");  // stated once at the top
@@ -136,5 +159,11 @@ std::string RunStudy(const StudyOptions& options) {
   out.Commit();
   return out.target().string();
 }
+
+}  // namespace
+
+void CheckStudy(const StudyOptions& options) { CheckAndRunStudy(options, false); }
+
+std::string RunStudy(const StudyOptions& options) { return CheckAndRunStudy(options, true); }
 
 }  // namespace clutchopt
