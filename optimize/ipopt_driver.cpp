@@ -2,6 +2,24 @@
 // of the Lagrangian by Ipopt's limited-memory quasi-Newton update. Constraints are the
 // scaled c(z) ≤ 0 (g_l = −inf, g_u = 0); bound_relax_factor = 0 keeps every evaluated
 // point inside the bounds.
+//
+// Evaluations: Ipopt asks for f and g at each trial point (eval_f, eval_g) and, once the
+// point is accepted, for ∇f and the Jacobian at the same point (eval_grad_f, eval_jac_g,
+// new_x = false). With SolverOptions::derivatives_at_every_point (default) the first
+// request at a new point does one Jet evaluation that gives all four, and the others are
+// served from the ScaledEvaluator's cache: one model evaluation per point. Without it the
+// values come from a plain evaluation and the derivatives from a second, Jet evaluation.
+//
+// Where Ipopt's time goes (Problem 1, 7 variables, 205 inequality constraints; Ipopt's
+// print_timing_statistics and bench/bench_optimize): 3-8 % in the model, the rest in
+// Ipopt itself, ≈ 2-3 ms per iteration: the KKT system has ~420 rows (variables, slacks,
+// multipliers) and MUMPS factorises and solves it several times per iteration (the L-BFGS
+// low-rank correction and the adaptive-mu predictor/corrector each add solves; about 2/3
+// of Ipopt's time is inside UpdateBarrierParameter's solves), with getrusage-based timing
+// of every task on top. Problem 1 takes 20-170 iterations because the interior point
+// approaches a vertex optimum along the barrier path. No option tried (mu_strategy
+// monotone, mu_oracle probing/loqo, mehrotra_algorithm, limited_memory_max_history 20,
+// SR1, bound_push) was faster on all eight Problem-1 runs, so the defaults stay.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -20,7 +38,8 @@ using Ipopt::Number;
 
 class ScaledTnlp : public Ipopt::TNLP {
  public:
-  ScaledTnlp(ScaledEvaluator& evaluator, std::vector<double> start) : evaluator_(evaluator), start_(std::move(start)) {}
+  ScaledTnlp(ScaledEvaluator& evaluator, std::vector<double> start, bool derivatives_at_every_point)
+      : evaluator_(evaluator), start_(std::move(start)), derivatives_at_every_point_(derivatives_at_every_point) {}
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = static_cast<Index>(evaluator_.n());
@@ -48,7 +67,7 @@ class ScaledTnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& value) override {
-    if (!evaluator_.Evaluate(x, false)) return false;
+    if (!evaluator_.Evaluate(x, derivatives_at_every_point_)) return false;
     value = evaluator_.f();
     return true;
   }
@@ -58,7 +77,7 @@ class ScaledTnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
-    if (!evaluator_.Evaluate(x, false)) return false;
+    if (!evaluator_.Evaluate(x, derivatives_at_every_point_)) return false;
     for (Index i = 0; i < m; ++i) g[i] = evaluator_.c()[static_cast<std::size_t>(i)];
     return true;
   }
@@ -94,6 +113,7 @@ class ScaledTnlp : public Ipopt::TNLP {
 
   ScaledEvaluator& evaluator_;
   std::vector<double> start_;
+  bool derivatives_at_every_point_;
   Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
   std::vector<double> final_, lower_multipliers_, upper_multipliers_, multipliers_;
   int iterations_ = 0;
@@ -124,7 +144,7 @@ std::string StatusText(Ipopt::ApplicationReturnStatus status) {
 
 RunOutcome RunIpopt(ScaledEvaluator& evaluator, const SolverOptions& options, std::vector<double> z0) {
   for (std::size_t j = 0; j < z0.size(); ++j) z0[j] = std::clamp(z0[j], evaluator.lower()[j], evaluator.upper()[j]);
-  Ipopt::SmartPtr<ScaledTnlp> tnlp = new ScaledTnlp(evaluator, z0);
+  Ipopt::SmartPtr<ScaledTnlp> tnlp = new ScaledTnlp(evaluator, z0, options.derivatives_at_every_point);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");

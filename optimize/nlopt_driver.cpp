@@ -1,6 +1,11 @@
 // NLopt through its C++ API (nlopt.hpp, NLopt 2.7). The callbacks share one
 // ScaledEvaluator, whose cache turns NLopt's separate objective and constraint calls at
-// one point into one model evaluation.
+// one point into one model evaluation. With SolverOptions::derivatives_at_every_point the
+// local gradient-based algorithms get a Jet evaluation at every point, so that SLSQP's
+// derivative request at the end of a line search (at a point it has just evaluated
+// without derivatives) is served from the cache instead of evaluating the model again.
+// Iterations are reported for SLSQP only: the points after the start at which it asked
+// for derivatives, one per SQP major iteration (see OptimizationResult::iterations).
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -38,12 +43,15 @@ const std::map<std::string, AlgorithmChoice>& NloptAlgorithms() {
 
 struct CallbackData {
   ScaledEvaluator* evaluator;
+  bool derivatives_at_every_point = false;
   bool failed = false;
+  int derivative_requests = 0;  ///< objective calls that asked for the gradient
 };
 
 double Objective(unsigned n, const double* z, double* gradient, void* data) {
   auto* d = static_cast<CallbackData*>(data);
-  if (!d->evaluator->Evaluate(z, gradient != nullptr)) {
+  if (gradient) ++d->derivative_requests;
+  if (!d->evaluator->Evaluate(z, gradient != nullptr || d->derivatives_at_every_point)) {
     d->failed = true;
     throw nlopt::forced_stop();
   }
@@ -54,7 +62,7 @@ double Objective(unsigned n, const double* z, double* gradient, void* data) {
 
 void Constraints(unsigned m, double* result, unsigned n, const double* z, double* gradient, void* data) {
   auto* d = static_cast<CallbackData*>(data);
-  if (!d->evaluator->Evaluate(z, gradient != nullptr)) {
+  if (!d->evaluator->Evaluate(z, gradient != nullptr || d->derivatives_at_every_point)) {
     d->failed = true;
     throw nlopt::forced_stop();
   }
@@ -117,6 +125,7 @@ RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
   const auto m = static_cast<unsigned>(evaluator.m());
   nlopt::srand(static_cast<unsigned long>(seed));
   CallbackData data{&evaluator};
+  data.derivatives_at_every_point = options.derivatives_at_every_point && choice.gradient && !choice.global;
 
   // Local algorithms without constraint support run inside AUGLAG. Global ones do not
   // work there (NLopt 2.7's AUGLAG returns its start after a global subproblem), so they
@@ -202,6 +211,7 @@ RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
   }
   if (!std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); })) z = z0;
   outcome.z = z;
+  if (options.algorithm == "slsqp") outcome.iterations = std::max(0, data.derivative_requests - 1);
   return outcome;
 }
 

@@ -62,10 +62,19 @@ struct OptimizationResult {
   std::string status;                       ///< "optimal", "infeasible: ...", "stopped: ..."
   std::string solver_status;                ///< the solver's own words for the best run
   std::string multiplier_source;            ///< "ipopt" or "kkt-least-squares"
-  int iterations = -1;                      ///< summed solver iterations; −1: not reported (NLopt)
-  int function_evaluations = 0;             ///< model evaluations without derivatives
-  int gradient_evaluations = 0;             ///< model evaluations with exact (Jet) derivatives
-  int model_evaluations = 0;                ///< function + gradient evaluations
+  /// Summed solver iterations over the starts; −1 when any start's solver has no iteration
+  /// count. Ipopt: its own iteration counter. NLopt SLSQP: the SQP major iterations, i.e. the
+  /// points after the start at which SLSQP asked for derivatives (once per completed line
+  /// search). Other NLopt algorithms report −1 (JSON null): NLopt exposes only evaluation
+  /// counts, and for them evaluations do not map onto iterations (MMA and L-BFGS evaluate
+  /// derivatives at every inner/line-search point too; COBYLA, BOBYQA and Nelder–Mead take
+  /// one new point per step, so an "iteration" would just repeat the evaluation count; the
+  /// global ones sample).
+  int iterations = -1;
+  int function_evaluations = 0;             ///< model evaluations without derivatives (plain double)
+  int gradient_evaluations = 0;             ///< model evaluations with exact derivatives: one Jet evaluation gives f, ∇f, g and the Jacobian
+  int model_evaluations = 0;                ///< function + gradient evaluations: each distinct call of Problem::Evaluate counts once
+  double evaluation_time_s = 0.0;           ///< wall time spent inside Problem::Evaluate during the runs (rest of wall_time_s: solver + driver)
   int requests_outside_bounds = 0;          ///< points a solver asked for outside the bounds (clamped)
   double wall_time_s = 0.0;
   int best_start = 0;

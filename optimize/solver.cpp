@@ -77,6 +77,32 @@ void EstimateMultipliers(const ScaledEvaluator& ev, const std::vector<bool>& act
   }
 }
 
+/// Forwards to a Problem and adds up the wall time spent in its Evaluate, so that a
+/// result can tell model time from solver time.
+class TimedProblem : public Problem {
+ public:
+  explicit TimedProblem(const Problem& inner) : inner_(inner) {}
+  const std::vector<VariableInfo>& Variables() const override { return inner_.Variables(); }
+  const std::vector<ConstraintInfo>& Constraints() const override { return inner_.Constraints(); }
+  const ObjectiveInfo& Objective() const override { return inner_.Objective(); }
+  bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
+                std::span<double> objective_gradient, std::span<double> jacobian) const override {
+    const auto begin = std::chrono::steady_clock::now();
+    struct AddTime {  // also when Evaluate throws
+      const TimedProblem& self;
+      std::chrono::steady_clock::time_point begin;
+      ~AddTime() { self.seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count(); }
+    } add_time{*this, begin};
+    return inner_.Evaluate(x, objective, constraints, objective_gradient, jacobian);
+  }
+  void CompleteStart(std::span<double> x) const override { inner_.CompleteStart(x); }
+  double seconds() const { return seconds_; }
+
+ private:
+  const Problem& inner_;
+  mutable double seconds_ = 0.0;
+};
+
 }  // namespace
 
 OptimizationResult Assess(const Problem& problem, std::span<const double> x, const SolverOptions& options) {
@@ -167,6 +193,7 @@ OptimizationResult Solve(const Problem& problem, const SolverOptions& options) {
   int function_evaluations = 0, gradient_evaluations = 0, iterations = 0, outside = 0;
   bool iterations_reported = true;
   std::vector<StartResult> starts;
+  const TimedProblem timed(problem);
   for (int s = 0; s < options.starts; ++s) {
     std::vector<double> x0 = first;
     if (s > 0)
@@ -178,7 +205,7 @@ OptimizationResult Solve(const Problem& problem, const SolverOptions& options) {
     problem.CompleteStart(x0);
     std::vector<double> z0(n);
     for (std::size_t j = 0; j < n; ++j) z0[j] = x0[j] / variables[j].scale;
-    ScaledEvaluator ev(problem, options.record_history ? &history : nullptr, s,
+    ScaledEvaluator ev(timed, options.record_history ? &history : nullptr, s,
                        function_evaluations + gradient_evaluations, options.feasibility_tolerance);
     RunOutcome outcome = ipopt ? RunIpopt(ev, options, z0) : RunNlopt(ev, options, z0, options.seed + static_cast<std::uint64_t>(s));
     function_evaluations += ev.function_evaluations();
@@ -221,6 +248,7 @@ OptimizationResult Solve(const Problem& problem, const SolverOptions& options) {
   best.requests_outside_bounds = outside;
   best.iterations = iterations_reported ? iterations : -1;
   best.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
+  best.evaluation_time_s = timed.seconds();
   best.starts = starts;
   best.history = std::move(history);
   if (!best.feasible) {

@@ -32,6 +32,14 @@ struct SolverOptions {
   std::vector<double> start;            ///< empty: VariableInfo::initial
   double penalty_weight = 1e3;          ///< ρ of the quadratic penalty the global algorithms without constraint support minimise
   bool record_history = true;
+  /// Local gradient-based algorithms (ipopt, slsqp, mma, lbfgs): evaluate f, g and their
+  /// exact derivatives in one Jet evaluation at every point the solver asks for, so that a
+  /// derivative request at a point already evaluated is served from the evaluator's cache:
+  /// one model evaluation per distinct point. false: a plain evaluation where the solver
+  /// asks for values only, and a second (Jet) evaluation when it then asks for derivatives
+  /// at the same point (Ipopt does so at every accepted iterate, SLSQP after each line
+  /// search). Derivative-free and global algorithms always evaluate plainly.
+  bool derivatives_at_every_point = true;
 };
 
 /// Names accepted by SolverOptions::algorithm.

@@ -227,3 +227,121 @@ TEST_CASE("the scaled gradient callbacks the solvers receive match central diffe
     for (std::size_t i = 0; i < 2; ++i) CHECK(jacobian[i * 2 + j] == Approx((cp[i] - ev.c()[i]) / (2 * h)).margin(1e-7));
   }
 }
+
+namespace {
+
+/// min (1−x)² + 100 (y − x²)² on the unit disc x² + y² ≤ 1: optimum (0.7864, 0.6177)
+/// (the constrained Rosenbrock example; the constraint is active). Values and Jet parts
+/// come from the same double operations, so a solver sees the same numbers either way.
+class RosenbrockDiscProblem : public DiscProblem {
+ public:
+  RosenbrockDiscProblem() {
+    variables_ = {{"x", "m", -1.5, 1.5, 1.0, -0.5}, {"y", "m", -1.5, 1.5, 1.0, 0.2}};
+    constraints_ = {{"inside unit disc", "disc", "m^2", ConstraintSense::at_most, 1.0, 1.0}};
+    objective_ = {"rosenbrock", "1", ObjectiveSense::minimize, 1.0};
+  }
+  bool Evaluate(std::span<const double> x, double& f, std::span<double> g, std::span<double> gradient,
+                std::span<double> jacobian) const override {
+    return JetEvaluate(
+        [](auto xs, auto& fs, auto gs) {
+          using T = std::decay_t<decltype(fs)>;
+          const T a = T(1.0) - xs[0], b = xs[1] - xs[0] * xs[0];
+          fs = a * a + T(100.0) * b * b;
+          gs[0] = xs[0] * xs[0] + xs[1] * xs[1];
+          return true;
+        },
+        x, f, g, gradient, jacobian);
+  }
+};
+
+/// Forwards to a problem and records every point it is asked to evaluate.
+class RecordingProblem : public Problem {
+ public:
+  explicit RecordingProblem(const Problem& inner) : inner_(inner) {}
+  const std::vector<VariableInfo>& Variables() const override { return inner_.Variables(); }
+  const std::vector<ConstraintInfo>& Constraints() const override { return inner_.Constraints(); }
+  const ObjectiveInfo& Objective() const override { return inner_.Objective(); }
+  bool Evaluate(std::span<const double> x, double& f, std::span<double> g, std::span<double> gradient,
+                std::span<double> jacobian) const override {
+    points.emplace_back(x.begin(), x.end());
+    with_derivatives.push_back(!gradient.empty());
+    return inner_.Evaluate(x, f, g, gradient, jacobian);
+  }
+  std::size_t DistinctPoints() const {
+    std::vector<std::vector<double>> sorted = points;
+    std::sort(sorted.begin(), sorted.end());
+    return static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+  }
+  mutable std::vector<std::vector<double>> points;
+  mutable std::vector<bool> with_derivatives;
+
+ private:
+  const Problem& inner_;
+};
+
+}  // namespace
+
+TEST_CASE("one Jet evaluation per point: the same iterates and answer, each point evaluated once", "[optimize]") {
+  const RosenbrockDiscProblem rosenbrock;
+  for (const std::string algorithm : {"ipopt", "slsqp"}) {
+    CAPTURE(algorithm);
+    const RecordingProblem once(rosenbrock), separate(rosenbrock);
+    SolverOptions o = Options(algorithm);
+    o.derivatives_at_every_point = true;
+    const OptimizationResult a = Solve(once, o);
+    o.derivatives_at_every_point = false;
+    const OptimizationResult b = Solve(separate, o);
+    CHECK(a.status == "optimal");
+    CHECK(a.x[0] == Approx(0.7864).margin(1e-3));
+    CHECK(a.x[1] == Approx(0.6177).margin(1e-3));
+    // Same numbers reach the solver either way, so the runs are identical ...
+    CHECK(a.x == b.x);
+    CHECK(a.iterations == b.iterations);
+    // ... visiting the same points, but the default evaluates each of them once, with
+    // derivatives. (The last recorded point is Assess's evaluation of the final point.)
+    auto run_points = [](const RecordingProblem& p) {
+      std::vector<std::vector<double>> points(p.points.begin(), p.points.end() - 1);
+      std::sort(points.begin(), points.end());
+      points.erase(std::unique(points.begin(), points.end()), points.end());
+      return points;
+    };
+    const auto distinct_a = run_points(once), distinct_b = run_points(separate);
+    CHECK(distinct_a == distinct_b);
+    CHECK(a.model_evaluations == static_cast<int>(once.points.size()) - 1);
+    CHECK(b.model_evaluations == static_cast<int>(separate.points.size()) - 1);
+    CHECK(a.model_evaluations == static_cast<int>(distinct_a.size()));
+    CHECK(a.gradient_evaluations == a.model_evaluations);
+    CHECK(a.function_evaluations == 0);
+    CHECK(std::all_of(once.with_derivatives.begin(), once.with_derivatives.end() - 1, [](bool d) { return d; }));
+    // Ipopt and SLSQP ask for derivatives at accepted points they have evaluated already:
+    // the separate mode evaluates those twice.
+    CHECK(b.model_evaluations > static_cast<int>(distinct_b.size()));
+    CHECK(a.model_evaluations < b.model_evaluations);
+  }
+}
+
+TEST_CASE("counts are consistent: iterations where defined, evaluations, history, model time", "[optimize]") {
+  const RosenbrockDiscProblem rosenbrock;
+  for (const std::string algorithm : {"ipopt", "slsqp", "mma", "cobyla", "bobyqa"}) {
+    CAPTURE(algorithm);
+    const RecordingProblem recording(rosenbrock);
+    SolverOptions o = Options(algorithm);
+    o.starts = 2;
+    const OptimizationResult r = Solve(recording, o);
+    CHECK(r.feasible);
+    CHECK(r.model_evaluations == r.function_evaluations + r.gradient_evaluations);
+    // Every call of Problem::Evaluate by the runs counts once (Assess adds one per start).
+    CHECK(r.model_evaluations + o.starts == static_cast<int>(recording.points.size()));
+    CHECK(r.history.size() == static_cast<std::size_t>(r.model_evaluations));
+    CHECK(r.history.back().evaluation == r.model_evaluations);
+    CHECK(r.evaluation_time_s > 0.0);
+    CHECK(r.evaluation_time_s <= r.wall_time_s);
+    if (algorithm == "ipopt" || algorithm == "slsqp") {
+      // Ipopt: its iteration counter; SLSQP: one derivative request per major iteration after the start.
+      CHECK(r.iterations > 0);
+      CHECK(r.iterations < r.gradient_evaluations);
+    } else {
+      CHECK(r.iterations == -1);
+    }
+  }
+}
