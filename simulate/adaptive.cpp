@@ -1,8 +1,14 @@
 #include "simulate/adaptive.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 #include <cvode/cvode.h>
+#include <cvode/cvode_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
@@ -14,16 +20,27 @@ struct CvodeSolver::Impl {
   N_Vector y = nullptr;
   SUNMatrix matrix = nullptr;
   SUNLinearSolver linear_solver = nullptr;
+  bool custom_linear_solver = false;  // linear_solver is ours (SUNLinSolFreeEmpty)
   SUNNonlinearSolver fixed_point = nullptr;
   void* memory = nullptr;
   std::size_t n = 0;
   AdaptiveOptions options;
   Rhs rhs;
   bool initialised = false;
-  long rhs_before = 0, steps_before = 0;  // totals of earlier restarts (CVodeReInit resets CVODE's counters)
+  long rhs_calls = 0;     // every call of rhs (CVODE's own, Newton, Jacobian)
+  long steps_before = 0;  // steps of earlier restarts (CVodeReInit resets CVODE's counters)
+
+  // Quadrature structure: dynamic (d) and quadrature (q) state indices; LU of M_dd.
+  std::vector<sunindextype> dynamic, quadratures;
+  std::vector<double> jacobian;   // n × nd, column-major: J(:, dynamic)
+  std::vector<double> coupling;   // nq × nd, row-major: γ J_qd of the factorised M
+  std::vector<double> lu;         // nd × nd, row-major, LU of M_dd with partial pivoting
+  std::vector<std::size_t> pivot;  // row exchanged with row k at step k
+  mutable std::vector<double> work;  // nd
 
   static int Callback(realtype, N_Vector state, N_Vector rate, void* user) {
     auto* self = static_cast<Impl*>(user);
+    ++self->rhs_calls;
     try {
       self->rhs(N_VGetArrayPointer(state), N_VGetArrayPointer(rate));
     } catch (...) {
@@ -31,6 +48,108 @@ struct CvodeSolver::Impl {
     }
     return 0;
   }
+
+  // The Newton matrix M = I − γJ for the quadrature structure (CVodeSetLinSysFn; CVODE's
+  // dense matrix is left unused). J is needed only in its dynamic columns: the quadrature
+  // columns are exactly zero (no rate depends on a quadrature state). They are formed by
+  // forward differences with CVODE's increments (cvLsDenseDQJac: inc = max(√u·|y_j|,
+  // minInc/w_j), minInc = 1000·|h|·u·N·‖f‖_WRMS) when CVODE asks for a new Jacobian
+  // (!jok), else the stored one is reused; then M_dd = I − γJ_dd is LU-factored and
+  // M_qd = −γJ_qd kept for the substitution in Solve.
+  static int LinearSystem(realtype, N_Vector y, N_Vector fy, SUNMatrix, booleantype jacobian_ok,
+                          booleantype* jacobian_current, realtype gamma, void* user, N_Vector perturbed,
+                          N_Vector rate, N_Vector weights) {
+    auto* self = static_cast<Impl*>(user);
+    const std::size_t nd = self->dynamic.size();
+    if (!jacobian_ok) {
+      const double unit_roundoff = std::numeric_limits<double>::epsilon();
+      if (CVodeGetErrWeights(self->memory, weights) < 0) return -1;
+      realtype h = 0.0;
+      CVodeGetCurrentStep(self->memory, &h);
+      const double norm = N_VWrmsNorm(fy, weights);
+      const double min_increment =
+          norm != 0.0 ? 1000.0 * std::abs(h) * unit_roundoff * static_cast<double>(self->n) * norm : 1.0;
+      N_VScale(1.0, y, perturbed);
+      double* p = N_VGetArrayPointer(perturbed);
+      const double* w = N_VGetArrayPointer(weights);
+      const double* f0 = N_VGetArrayPointer(fy);
+      const double* f1 = N_VGetArrayPointer(rate);
+      for (std::size_t c = 0; c < nd; ++c) {
+        const sunindextype j = self->dynamic[c];
+        const double saved = p[j];
+        const double increment = std::max(std::sqrt(unit_roundoff) * std::abs(saved), min_increment / w[j]);
+        p[j] = saved + increment;
+        if (Callback(0.0, perturbed, rate, user) != 0) return -1;
+        p[j] = saved;
+        double* column = &self->jacobian[c * self->n];  // column c of J(:, dynamic)
+        for (std::size_t i = 0; i < self->n; ++i) column[i] = (f1[i] - f0[i]) / increment;
+      }
+      *jacobian_current = SUNTRUE;
+    } else {
+      *jacobian_current = SUNFALSE;
+    }
+    // γ J_qd (row-major, nq × nd) for the substitution in Solve.
+    const std::size_t nq = self->quadratures.size();
+    for (std::size_t r = 0; r < nq; ++r)
+      for (std::size_t c = 0; c < nd; ++c)
+        self->coupling[r * nd + c] = gamma * self->jacobian[c * self->n + self->quadratures[r]];
+    // LU of M_dd (row-major) with partial pivoting.
+    for (std::size_t r = 0; r < nd; ++r)
+      for (std::size_t c = 0; c < nd; ++c)
+        self->lu[r * nd + c] = (r == c ? 1.0 : 0.0) - gamma * self->jacobian[c * self->n + self->dynamic[r]];
+    for (std::size_t k = 0; k < nd; ++k) {
+      std::size_t best = k;
+      for (std::size_t r = k + 1; r < nd; ++r)
+        if (std::abs(self->lu[r * nd + k]) > std::abs(self->lu[best * nd + k])) best = r;
+      self->pivot[k] = best;
+      if (self->lu[best * nd + k] == 0.0) return static_cast<int>(k + 1);  // singular: recoverable
+      if (best != k)
+        for (std::size_t c = 0; c < nd; ++c) std::swap(self->lu[k * nd + c], self->lu[best * nd + c]);
+      const double inverse = 1.0 / self->lu[k * nd + k];
+      for (std::size_t r = k + 1; r < nd; ++r) {
+        const double factor = self->lu[r * nd + k] *= inverse;
+        if (factor != 0.0)
+          for (std::size_t c = k + 1; c < nd; ++c) self->lu[r * nd + c] -= factor * self->lu[k * nd + c];
+      }
+    }
+    return 0;
+  }
+
+  // The linear solver CVODE calls with M: the factorisation is made in LinearSystem.
+  static SUNLinearSolver_Type LinearSolverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID LinearSolverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int LinearSolverSetup(SUNLinearSolver, SUNMatrix) { return 0; }
+  static int LinearSolverFree(SUNLinearSolver solver) {
+    SUNLinSolFreeEmpty(solver);
+    return 0;
+  }
+  // Solves M x = b: M_dd x_d = b_d by the LU, then x_q = b_q − M_qd x_d = b_q + γ J_qd x_d
+  // (M_qq = I, M_dq = 0).
+  static int LinearSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    const auto* self = static_cast<const Impl*>(solver->content);
+    const std::size_t nd = self->dynamic.size(), nq = self->quadratures.size();
+    const double* rhs = N_VGetArrayPointer(b);
+    double* solution = N_VGetArrayPointer(x);
+    const double* lu = self->lu.data();
+    const double* coupling = self->coupling.data();
+    double* z = self->work.data();
+    for (std::size_t r = 0; r < nd; ++r) z[r] = rhs[self->dynamic[r]];
+    for (std::size_t k = 0; k < nd; ++k) std::swap(z[k], z[self->pivot[k]]);
+    for (std::size_t r = 1; r < nd; ++r)
+      for (std::size_t c = 0; c < r; ++c) z[r] -= lu[r * nd + c] * z[c];
+    for (std::size_t r = nd; r-- > 0;) {
+      for (std::size_t c = r + 1; c < nd; ++c) z[r] -= lu[r * nd + c] * z[c];
+      z[r] /= lu[r * nd + r];
+    }
+    for (std::size_t r = 0; r < nq; ++r) {
+      double value = rhs[self->quadratures[r]];
+      for (std::size_t c = 0; c < nd; ++c) value += coupling[r * nd + c] * z[c];
+      solution[self->quadratures[r]] = value;
+    }
+    for (std::size_t r = 0; r < nd; ++r) solution[self->dynamic[r]] = z[r];
+    return 0;
+  }
+
   void Check(int flag, const char* what) const {
     if (flag < 0) throw std::runtime_error(std::string("CVODE ") + what + " failed with flag " + std::to_string(flag));
   }
@@ -41,9 +160,12 @@ struct CvodeSolver::Impl {
   }
 };
 
-CvodeSolver::CvodeSolver(std::size_t n, const AdaptiveOptions& options) : impl_(std::make_unique<Impl>()) {
+CvodeSolver::CvodeSolver(std::size_t n, const AdaptiveOptions& options, const std::vector<bool>& quadrature)
+    : impl_(std::make_unique<Impl>()) {
   impl_->n = n;
   impl_->options = options;
+  for (std::size_t i = 0; i < n; ++i)
+    (i < quadrature.size() && quadrature[i] ? impl_->quadratures : impl_->dynamic).push_back(static_cast<sunindextype>(i));
   impl_->Check(SUNContext_Create(nullptr, &impl_->context), "SUNContext_Create");
   impl_->y = N_VNew_Serial(static_cast<sunindextype>(n), impl_->context);
   if (!impl_->y) throw std::runtime_error("CVODE: N_VNew_Serial failed");
@@ -53,7 +175,10 @@ CvodeSolver::CvodeSolver(std::size_t n, const AdaptiveOptions& options) : impl_(
 
 CvodeSolver::~CvodeSolver() {
   if (impl_->memory) CVodeFree(&impl_->memory);
-  if (impl_->linear_solver) SUNLinSolFree(impl_->linear_solver);
+  if (impl_->linear_solver) {
+    if (impl_->custom_linear_solver) SUNLinSolFreeEmpty(impl_->linear_solver);
+    else SUNLinSolFree(impl_->linear_solver);
+  }
   if (impl_->fixed_point) SUNNonlinSolFree(impl_->fixed_point);
   if (impl_->matrix) SUNMatDestroy(impl_->matrix);
   if (impl_->y) N_VDestroy(impl_->y);
@@ -73,9 +198,30 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
     if (s.options.max_step_s > 0.0) s.Check(CVodeSetMaxStep(s.memory, s.options.max_step_s), "CVodeSetMaxStep");
     if (s.options.stiff) {
       s.matrix = SUNDenseMatrix(static_cast<sunindextype>(s.n), static_cast<sunindextype>(s.n), s.context);
-      s.linear_solver = SUNLinSol_Dense(s.y, s.matrix, s.context);
-      if (!s.matrix || !s.linear_solver) throw std::runtime_error("CVODE: dense linear solver creation failed");
+      if (!s.matrix) throw std::runtime_error("CVODE: dense matrix creation failed");
+      const bool structured = s.options.use_quadrature_structure && !s.quadratures.empty();
+      if (structured) {
+        s.linear_solver = SUNLinSolNewEmpty(s.context);
+        if (!s.linear_solver) throw std::runtime_error("CVODE: linear solver creation failed");
+        s.custom_linear_solver = true;
+        s.linear_solver->content = &s;
+        s.linear_solver->ops->gettype = Impl::LinearSolverType;
+        s.linear_solver->ops->getid = Impl::LinearSolverId;
+        s.linear_solver->ops->setup = Impl::LinearSolverSetup;
+        s.linear_solver->ops->solve = Impl::LinearSolverSolve;
+        s.linear_solver->ops->free = Impl::LinearSolverFree;
+        const std::size_t nd = s.dynamic.size();
+        s.jacobian.assign(s.n * nd, 0.0);
+        s.coupling.assign(s.quadratures.size() * nd, 0.0);
+        s.lu.assign(nd * nd, 0.0);
+        s.pivot.assign(nd, 0);
+        s.work.assign(nd, 0.0);
+      } else {
+        s.linear_solver = SUNLinSol_Dense(s.y, s.matrix, s.context);
+        if (!s.linear_solver) throw std::runtime_error("CVODE: dense linear solver creation failed");
+      }
       s.Check(CVodeSetLinearSolver(s.memory, s.linear_solver, s.matrix), "CVodeSetLinearSolver");
+      if (structured) s.Check(CVodeSetLinSysFn(s.memory, Impl::LinearSystem), "CVodeSetLinSysFn");
     } else {
       s.fixed_point = SUNNonlinSol_FixedPoint(s.y, 0, s.context);
       if (!s.fixed_point) throw std::runtime_error("CVODE: fixed-point nonlinear solver creation failed");
@@ -83,7 +229,6 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
     }
     s.initialised = true;
   } else {
-    s.rhs_before += s.Counter(CVodeGetNumRhsEvals) + (s.options.stiff ? s.Counter(CVodeGetNumLinRhsEvals) : 0);
     s.steps_before += s.Counter(CVodeGetNumSteps);
     s.Check(CVodeReInit(s.memory, t0, s.y), "CVodeReInit");
   }
@@ -99,10 +244,7 @@ void CvodeSolver::AdvanceTo(double t, double stop_time, double* x) {
   std::copy(data, data + s.n, x);
 }
 
-long CvodeSolver::rhs_evaluations() const {
-  return impl_->rhs_before + impl_->Counter(CVodeGetNumRhsEvals) +
-         (impl_->options.stiff ? impl_->Counter(CVodeGetNumLinRhsEvals) : 0);
-}
+long CvodeSolver::rhs_evaluations() const { return impl_->rhs_calls; }
 
 long CvodeSolver::steps() const { return impl_->steps_before + impl_->Counter(CVodeGetNumSteps); }
 

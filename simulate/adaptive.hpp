@@ -1,13 +1,21 @@
 // Adaptive, error-controlled integration for double with SUNDIALS CVODE 6.4 (variable-
-// order BDF with Newton iteration and a dense difference-quotient Jacobian: the loop is
-// stiff — current loop ~7e3 1/s, friction regularisation ~1e4 1/s — while the hold phases
-// allow long steps). CVODE is restarted at every input event (set-point or disturbance
-// change) so that no step straddles a discontinuity; samples come from CVODE's
-// interpolant (CV_NORMAL with a stop time at the next event).
+// order BDF with Newton iteration: the loop is stiff — current loop ~7e3 1/s, friction
+// regularisation ~1e4 1/s — while the hold phases allow long steps). CVODE is restarted
+// at every input event (set-point or disturbance change) so that no step straddles a
+// discontinuity; samples come from CVODE's interpolant (CV_NORMAL steps past a sample
+// time and interpolates, it does not shorten steps; the stop time is the next event).
+// Structure used in the Newton iteration (options.use_quadrature_structure): the
+// states named "energy.*" are quadratures — integrals of power flows that no rate
+// depends on (both Systems; tested) — so their Jacobian columns are exactly zero and
+// M = I − γJ = [[I − γJ_dd, 0], [−γJ_qd, I]]. The Jacobian is formed by forward
+// differences over the other states only (CVODE's increments) and only M_dd is
+// LU-factored; the quadrature part of a Newton correction follows by substitution.
+// Same iteration, same error control over all states; cheaper linear algebra.
 // Why not hand-written: CVODE is the reference implementation of exactly this method,
 // it is in Debian, and its local-error control is what the agreement test relies on.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <memory>
@@ -25,13 +33,26 @@ struct AdaptiveOptions {
   double max_step_s = 0.0;            ///< largest step [s]; 0 = unlimited
   long max_steps = 2000000;           ///< per output interval
   bool stiff = true;                  ///< BDF + Newton (true) or Adams + fixed point (false)
+  /// BDF: Jacobian and LU over the non-quadrature states only (see the top); false =
+  /// CVODE's dense difference-quotient Jacobian and dense LU over every state.
+  bool use_quadrature_structure = true;
+  /// A sample whose state and inputs equal the previous sample's bit for bit (at rest)
+  /// copies its outputs instead of recomputing them (Outputs is a pure function).
+  bool reuse_equal_samples = true;
+  /// A segment (constant inputs) that starts where every rate is exactly zero is an
+  /// equilibrium: the solution stays there until the next event (it is unique), so the
+  /// segment is not integrated (one right-hand side to check). Typical: at rest before
+  /// the first set-point step.
+  bool skip_equilibrium_segments = true;
 };
 
 /// Thin RAII wrapper around one CVODE instance for x' = f(x) with n states.
 class CvodeSolver {
  public:
   using Rhs = std::function<void(const double* x, double* dx)>;
-  CvodeSolver(std::size_t n, const AdaptiveOptions& options);
+  /// `quadrature[i]`: no rate depends on state i (used with use_quadrature_structure);
+  /// empty = none.
+  CvodeSolver(std::size_t n, const AdaptiveOptions& options, const std::vector<bool>& quadrature = {});
   ~CvodeSolver();
   CvodeSolver(const CvodeSolver&) = delete;
   CvodeSolver& operator=(const CvodeSolver&) = delete;
@@ -40,7 +61,8 @@ class CvodeSolver {
   void Restart(double t0, const double* x0, Rhs rhs);
   /// Advances to t (≤ stop time) and writes the state there; throws on failure.
   void AdvanceTo(double t, double stop_time, double* x);
-  /// Statistics since construction (summed over restarts).
+  /// Statistics since construction (summed over restarts); rhs_evaluations counts every
+  /// call of the right-hand side (steps, Newton iterations, Jacobians).
   long rhs_evaluations() const;
   long steps() const;
 
@@ -64,7 +86,10 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   trajectory.outputs.reserve(samples);
   trajectory.states.reserve(samples);
   std::array<double, n> x = system.InitialState(scenario.initial_motor_angle_rad);
-  CvodeSolver solver(n, options);
+  std::vector<bool> quadrature(n, false);
+  const std::vector<std::string> names = System::StateNames();
+  for (std::size_t i = 0; i < n && i < names.size(); ++i) quadrature[i] = names[i].rfind("energy.", 0) == 0;
+  CvodeSolver solver(n, options, quadrature);
 
   // Event times (and the end) are the restart points; samples are outputs in between.
   std::vector<double> events;
@@ -77,33 +102,54 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
     return next;
   };
   double command = 0.0, disturbance = 0.0, segment_end = -1.0, t = 0.0;
+  bool at_equilibrium = false;  // this segment stays at x
+  long equilibrium_checks = 0;  // right-hand sides evaluated for skip_equilibrium_segments
   auto restart = [&](double t0) {
     command = system.MotorAngleCommand(scenario.setpoint_kind,
                                        ScheduleValue(scenario.initial_setpoint, scenario.setpoints, t0));
     disturbance = ScheduleValue(scenario.initial_disturbance_N, scenario.disturbances, t0);
     segment_end = next_event_after(t0);
+    if (options.skip_equilibrium_segments) {
+      std::array<double, System::kStateSize> rate;
+      system.Derivative(x, command, disturbance, rate);
+      ++equilibrium_checks;
+      at_equilibrium = std::all_of(rate.begin(), rate.end(), [](double r) { return r == 0.0; });
+      if (at_equilibrium) return;
+    }
     solver.Restart(t0, x.data(), [&system, &command, &disturbance](const double* state, double* rate) {
-      std::array<double, n> in, out;
+      std::array<double, System::kStateSize> in, out;
       std::copy(state, state + n, in.begin());
       system.Derivative(in, command, disturbance, out);
       std::copy(out.begin(), out.end(), rate);
     });
   };
+  // The previous sample, for reuse_equal_samples.
+  std::array<double, n> sampled_state{};
+  double sampled_command = 0.0, sampled_disturbance = 0.0;
+  bool have_sample = false;
   restart(0.0);
   for (std::size_t g = 0; g < grid.times.size(); ++g) {
     const double target = grid.times[g];
     if (target > t) {
-      solver.AdvanceTo(target, segment_end, x.data());
+      if (!at_equilibrium) solver.AdvanceTo(target, segment_end, x.data());
       t = target;
     }
     if (t >= segment_end - 1e-12 && t < scenario.duration_s) restart(t);
     if (grid.is_sample[g]) {
       trajectory.time.push_back(t);
-      trajectory.outputs.push_back(system.Outputs(x, command, disturbance));
+      const bool equal = options.reuse_equal_samples && have_sample && x == sampled_state &&
+                         command == sampled_command && disturbance == sampled_disturbance;
+      if (equal) {
+        const auto previous = trajectory.outputs.back();
+        trajectory.outputs.push_back(previous);
+      } else {
+        trajectory.outputs.push_back(system.Outputs(x, command, disturbance));
+      }
       trajectory.states.emplace_back(x.begin(), x.end());
+      sampled_state = x, sampled_command = command, sampled_disturbance = disturbance, have_sample = true;
     }
   }
-  trajectory.rhs_evaluations = solver.rhs_evaluations();
+  trajectory.rhs_evaluations = solver.rhs_evaluations() + equilibrium_checks;
   trajectory.steps = solver.steps();
   return trajectory;
 }

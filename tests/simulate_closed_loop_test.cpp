@@ -235,3 +235,128 @@ TEST_CASE("Jet gradient of the Fn ITAE with respect to design parameters matches
     CHECK(value.v[k] == Approx(difference).epsilon(1e-4));
   }
 }
+
+#include "simulate/existing_system.hpp"  // for the tests below (added at the end of the file)
+
+// The quadrature structure SimulateAdaptive uses (simulate/adaptive.hpp): no rate depends
+// on a state named "energy.*". Checked at states along a whole step (rest, current
+// transient, motion, hold) for both Systems by changing every energy state by large
+// amounts: the rates must be bit for bit the same.
+template <class System>
+void CheckEnergyStatesAreQuadratures(const System& system, const Scenario& scenario) {
+  const auto names = System::StateNames();
+  const auto trajectory = SimulateFixedStep(system, scenario, 1e-4);
+  int energy_states = 0;
+  for (const auto& name : names) energy_states += name.rfind("energy.", 0) == 0 ? 1 : 0;
+  REQUIRE(energy_states >= 2);
+  for (std::size_t k = 0; k < trajectory.time.size(); k += 25) {
+    typename System::StateVector x{};
+    std::copy(trajectory.states[k].begin(), trajectory.states[k].end(), x.begin());
+    const double command = trajectory.outputs[k].motor_angle_command;
+    const double disturbance = trajectory.outputs[k].disturbance_force;
+    typename System::StateVector rate{}, rate_changed{};
+    system.Derivative(x, command, disturbance, rate);
+    auto changed = x;
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i].rfind("energy.", 0) == 0) changed[i] = 1e3 * (1.0 + static_cast<double>(i)) - 7.0 * x[i];
+    system.Derivative(changed, command, disturbance, rate_changed);
+    INFO("t = " << trajectory.time[k]);
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      INFO(names[i]);
+      REQUIRE(rate_changed[i] == rate[i]);
+    }
+  }
+}
+
+TEST_CASE("energy states are quadratures: no rate depends on them (both Systems)", "[simulate][adaptive]") {
+  Scenario s = StepScenario(0.6, 0.05, 36.0);
+  s.disturbances = {{0.4, 15.0}};
+  CheckEnergyStatesAreQuadratures(ForceAidedSystem<double>{}, s);
+  ForceAidedSystem<double> stick_slip;
+  stick_slip.dynamics.friction_law = FrictionLaw::stick_slip;
+  CheckEnergyStatesAreQuadratures(stick_slip, s);
+  Scenario engagement = s;
+  engagement.setpoint_kind = SetpointKind::normal_force;
+  engagement.setpoints = {{0.05, 3000.0}};
+  CheckEnergyStatesAreQuadratures(ExistingSystem<double>{}, engagement);
+}
+
+// The structured Newton iteration (Jacobian and LU over the non-energy states, the
+// default) against CVODE's dense difference-quotient Jacobian and dense LU over all 15
+// states (the path before it): the same trajectory to within the tolerance-scale error
+// of either, both against a fine RK4 reference, for Fn, the motor angle and the energy.
+TEST_CASE("CVODE: structured Newton iteration matches the dense one and the RK4 reference", "[simulate][adaptive]") {
+  for (const char* diaphragm : {"upward", "downward"}) {
+    ForceAidedSystem<double> system;
+    system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
+    Scenario s = StepScenario(1.0, 0.1, 36.0);
+    s.disturbances = {{0.6, 15.0}};
+    const auto reference = SimulateFixedStep(system, s, 1e-5);
+    AdaptiveOptions dense_options;
+    dense_options.use_quadrature_structure = false;
+    dense_options.reuse_equal_samples = false;
+    dense_options.skip_equilibrium_segments = false;
+    const auto dense = SimulateAdaptive(system, s, dense_options);
+    const auto structured = SimulateAdaptive(system, s, AdaptiveOptions{});
+    REQUIRE(dense.time.size() == reference.time.size());
+    REQUIRE(structured.time.size() == reference.time.size());
+    double fn_dense = 0.0, fn_structured = 0.0, fn_between = 0.0, angle_between = 0.0, energy_between = 0.0;
+    for (std::size_t k = 0; k < reference.time.size(); ++k) {
+      fn_dense = std::max(fn_dense, std::abs(dense.outputs[k].normal_force - reference.outputs[k].normal_force));
+      fn_structured = std::max(fn_structured, std::abs(structured.outputs[k].normal_force - reference.outputs[k].normal_force));
+      fn_between = std::max(fn_between, std::abs(structured.outputs[k].normal_force - dense.outputs[k].normal_force));
+      angle_between = std::max(angle_between, std::abs(structured.outputs[k].motor_angle - dense.outputs[k].motor_angle));
+      energy_between =
+          std::max(energy_between, std::abs(structured.outputs[k].electrical_energy - dense.outputs[k].electrical_energy));
+    }
+    INFO(diaphragm << ": |Fn - RK4| dense " << fn_dense << " N, structured " << fn_structured << " N; between "
+                   << fn_between << " N, " << angle_between << " rad, " << energy_between << " J");
+    // Default tolerances (rtol 1e-8, atol 1e-10): both within 1e-7 of 3000 N of RK4 at
+    // 10 µs (whose own error is ~1e-9 of 3000 N), and of each other.
+    CHECK(fn_dense < 1e-7 * 3000.0);
+    CHECK(fn_structured < 1e-7 * 3000.0);
+    CHECK(fn_between < 1e-7 * 3000.0);
+    CHECK(angle_between < 1e-7 * 36.0);
+    CHECK(energy_between < 1e-7 * structured.outputs.back().electrical_energy);
+    // The structured Jacobian costs 6 right-hand sides instead of 15.
+    CHECK(structured.rhs_evaluations < dense.rhs_evaluations);
+    // Energy balance holds on the structured path as on the dense one.
+    const double residual = EnergyBalanceResidual(system, First(structured), Last(structured));
+    CHECK(std::abs(residual) < 1e-6 * structured.outputs.back().electrical_energy);
+  }
+}
+
+// The two exact shortcuts change nothing: a segment at an exact equilibrium (at rest
+// before the step) stays there, and a sample equal to the previous one has its outputs.
+TEST_CASE("CVODE: skipping equilibrium segments and reusing equal samples leave the trajectory bit for bit", "[simulate][adaptive]") {
+  const ForceAidedSystem<double> system;
+  const Scenario s = StepScenario(1.5, 1.0, 36.0);
+  AdaptiveOptions all;
+  AdaptiveOptions none = all;
+  none.reuse_equal_samples = false;
+  none.skip_equilibrium_segments = false;
+  const auto fast = SimulateAdaptive(system, s, all);
+  const auto plain = SimulateAdaptive(system, s, none);
+  REQUIRE(fast.time.size() == plain.time.size());
+  for (std::size_t k = 0; k < fast.time.size(); ++k) {
+    INFO("t = " << fast.time[k]);
+    REQUIRE(fast.time[k] == plain.time[k]);
+    REQUIRE(fast.states[k] == plain.states[k]);
+    auto a = fast.outputs[k], b = plain.outputs[k];
+    std::vector<double> values_a, values_b;
+    VisitOutputs(a, [&](const char*, double& v) { values_a.push_back(v); });
+    VisitOutputs(b, [&](const char*, double& v) { values_b.push_back(v); });
+    REQUIRE(values_a == values_b);
+  }
+  // The rest segment [0, 1) s took no steps: only the 1 s after the step did.
+  CHECK(fast.steps < plain.steps);
+  // Not at rest (the step at t = 0): nothing is skipped and the result is still right.
+  const Scenario at_zero = StepScenario(0.5, 0.0, 36.0);
+  const auto moving = SimulateAdaptive(system, at_zero, all);
+  const auto reference = SimulateFixedStep(system, at_zero, 1e-5);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < moving.time.size(); ++k)
+    worst = std::max(worst, std::abs(moving.outputs[k].normal_force - reference.outputs[k].normal_force));
+  CHECK(worst < 1e-7 * 3000.0);
+  CHECK(moving.outputs.back().motor_angle > 30.0);
+}
