@@ -3,6 +3,7 @@
 # Knows the model; knows nothing of files, study files or the command line.
 add_library(clutchopt_optimize STATIC
   calibration.cpp
+  co_design.cpp
   gradient_check.cpp
   ipopt_driver.cpp
   nlopt_driver.cpp

@@ -36,23 +36,61 @@ int ControllerFieldIndex(const std::string& name, FieldInfo* info) {
 }
 
 Scenario StepScenario(const PidTuningSpec& spec, double target) {
+  return NormalForceStepScenario(spec.step_time, spec.duration, spec.sample_interval, target);
+}
+
+std::string Label(const PidScenario& s) { return ScenarioLabel(s); }
+
+}  // namespace
+
+Scenario NormalForceStepScenario(double step_time, double duration, double sample_interval, double target) {
   Scenario s;
   s.name = "step";
-  s.duration_s = spec.duration;
-  s.sample_interval_s = spec.sample_interval;
+  s.duration_s = duration;
+  s.sample_interval_s = sample_interval;
   s.setpoint_kind = SetpointKind::normal_force;
   s.initial_setpoint = 0.0;
-  s.setpoints = {{spec.step_time, target}};
+  s.setpoints = {{step_time, target}};
   return s;
 }
 
-std::string Label(const PidScenario& s) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%s %g N", s.diaphragm.c_str(), s.target_normal_force);
+Scenario DisturbanceScenario(const ForceAidedSystem<double>& system, const PidScenario& scenario, double duration,
+                             double sample_interval) {
+  Scenario s;
+  s.name = "disturbance";
+  s.duration_s = duration;
+  s.sample_interval_s = sample_interval;
+  s.setpoint_kind = SetpointKind::piston_travel;
+  s.initial_setpoint = scenario.hold_piston_travel;
+  s.initial_motor_angle_rad = system.MotorAngleCommand(SetpointKind::piston_travel, scenario.hold_piston_travel);
+  s.disturbances = {{scenario.disturbance_time, scenario.disturbance_force}};
+  return s;
+}
+
+std::string ScenarioLabel(const PidScenario& s) {
+  char buffer[96];
+  if (s.disturbance)
+    std::snprintf(buffer, sizeof buffer, "%s %g N push at %g mm", s.diaphragm.c_str(), s.disturbance_force,
+                  s.hold_piston_travel * 1e3);
+  else
+    std::snprintf(buffer, sizeof buffer, "%s %g N", s.diaphragm.c_str(), s.target_normal_force);
   return buffer;
 }
 
-}  // namespace
+template <class T>
+T PistonTravelSignal(const SampleOutputs<T>& o) {
+  return o.piston_travel;
+}
+
+/// Steps start at rest with the clutch open; a disturbance scenario starts in equilibrium
+/// at its hold point, so that the push is the only excitation.
+template <class T>
+Trajectory<T> SimulateScenario(const ForceAidedSystem<T>& system, const Scenario& scenario, const PidScenario& s,
+                               double rk4_step) {
+  if (!s.disturbance) return SimulateFixedStep(system, scenario, rk4_step);
+  const auto start = system.EquilibriumState(T(scenario.initial_motor_angle_rad), T(scenario.initial_disturbance_N));
+  return SimulateFixedStep(system, scenario, rk4_step, &start);
+}
 
 PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuningSpec spec)
     : base_(base), spec_(std::move(spec)) {
@@ -79,6 +117,13 @@ PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuni
   for (const auto& s : spec_.scenarios) {
     if (s.diaphragm != "upward" && s.diaphragm != "downward")
       throw std::invalid_argument("scenario diaphragm '" + s.diaphragm + "': expected upward or downward");
+    if (s.disturbance) {
+      if (!(s.hold_piston_travel > 0.0)) throw std::invalid_argument("scenario hold_piston_travel_mm: must be > 0");
+      if (!(s.disturbance_time > 0.0 && s.disturbance_time < spec_.duration))
+        throw std::invalid_argument("scenario disturbance_time_s: must lie in (0, duration_s)");
+      if (!std::isfinite(s.disturbance_force)) throw std::invalid_argument("scenario disturbance_force_N: must be finite");
+      continue;  // no step constraints: the objective measures the push
+    }
     if (!(s.target_normal_force > 0.0)) throw std::invalid_argument("scenario target_normal_force_N: must be > 0");
     const Scenario scenario = StepScenario(spec_, s.target_normal_force);
     const TimeGrid grid = MakeTimeGrid(scenario);
@@ -117,13 +162,19 @@ bool PidTuningProblem::Compute(std::span<const T> x, T& objective, std::span<T> 
   for (std::size_t j = 0; j < field_index_.size(); ++j) *ControllerField(system.controller, field_index_[j]) = x[j];
   objective = T(0.0);
   std::size_t c = 0;
-  for (const auto& s : spec_.scenarios) {
+  for (std::size_t index = 0; index < spec_.scenarios.size(); ++index) {
+    const PidScenario& s = spec_.scenarios[index];
     system.actuator.diaphragm = CastParams<T>([&] {
       ActuatorParams<double> p = base_.actuator;
       p.diaphragm = NamedDiaphragm<double>(s.diaphragm);
       return p;
     }()).diaphragm;
-    const Trajectory<T> trajectory = SimulateFixedStep(system, StepScenario(spec_, s.target_normal_force), spec_.rk4_step);
+    const Trajectory<T> trajectory = SimulateScenario(system, ScenarioOf(index), s, spec_.rk4_step);
+    if (s.disturbance) {
+      const T hold(s.hold_piston_travel);
+      objective += Itae<T>(trajectory, s.disturbance_time, spec_.duration, PistonTravelSignal<T>, hold) / hold;
+      continue;
+    }
     const T target(s.target_normal_force);
     objective += Itae<T>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<T>, target) / target;
     for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
@@ -144,21 +195,37 @@ template bool PidTuningProblem::Compute<double>(std::span<const double>, double&
 template bool PidTuningProblem::Compute<PidTuningProblem::Jet>(std::span<const PidTuningProblem::Jet>, PidTuningProblem::Jet&,
                                                                std::span<PidTuningProblem::Jet>) const;
 
-std::vector<PidTuningProblem::ScenarioFigures> PidTuningProblem::Figures(std::span<const double> x) const {
+Scenario PidTuningProblem::ScenarioOf(std::size_t index) const {
+  const PidScenario& s = spec_.scenarios.at(index);
+  if (!s.disturbance) return StepScenario(spec_, s.target_normal_force);
   ForceAidedSystem<double> system = base_;
-  for (std::size_t j = 0; j < field_index_.size(); ++j) *ControllerField(system.controller, field_index_[j]) = x[j];
+  system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+  return DisturbanceScenario(system, s, spec_.duration, spec_.sample_interval);
+}
+
+std::vector<PidTuningProblem::ScenarioFigures> PidTuningProblem::Figures(std::span<const double> x) const {
   std::vector<ScenarioFigures> figures;
-  for (const auto& s : spec_.scenarios) {
-    system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
-    const auto trajectory = SimulateFixedStep(system, StepScenario(spec_, s.target_normal_force), spec_.rk4_step);
-    const double r = s.target_normal_force;
+  for (std::size_t index = 0; index < spec_.scenarios.size(); ++index) {
+    const PidScenario& s = spec_.scenarios[index];
+    const auto trajectory = Simulate(x, index);
     ScenarioFigures f;
     f.name = Label(s);
+    if (s.disturbance) {
+      const double hold = s.hold_piston_travel;
+      f.itae_normalised_s2 = Itae<double>(trajectory, s.disturbance_time, spec_.duration, PistonTravelSignal<double>, hold) / hold;
+      f.max_deviation_m = PeakOf<double>(trajectory, s.disturbance_time, spec_.duration,
+                                         [hold](const SampleOutputs<double>& o) { return std::abs(o.piston_travel - hold); });
+      f.overshoot_1 = f.t90_s = f.settling_s = std::nan("");
+      figures.push_back(f);
+      continue;
+    }
+    const double r = s.target_normal_force;
     f.itae_normalised_s2 = Itae<double>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<double>, r) / r;
     f.overshoot_1 = Overshoot<double>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<double>, r);
     const auto t90 = FractionTime<double>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<double>, r, 0.9);
     f.t90_s = t90 ? *t90 : std::nan("");
     f.settling_s = SettlingTime<double>(trajectory, spec_.step_time, spec_.duration, NormalForceSignal<double>, r, spec_.settle_band);
+    f.max_deviation_m = std::nan("");
     figures.push_back(f);
   }
   return figures;
@@ -167,9 +234,8 @@ std::vector<PidTuningProblem::ScenarioFigures> PidTuningProblem::Figures(std::sp
 Trajectory<double> PidTuningProblem::Simulate(std::span<const double> x, std::size_t index) const {
   ForceAidedSystem<double> system = base_;
   for (std::size_t j = 0; j < field_index_.size(); ++j) *ControllerField(system.controller, field_index_[j]) = x[j];
-  const PidScenario& s = spec_.scenarios.at(index);
-  system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
-  return SimulateFixedStep(system, StepScenario(spec_, s.target_normal_force), spec_.rk4_step);
+  system.actuator.diaphragm = NamedDiaphragm<double>(spec_.scenarios.at(index).diaphragm);
+  return SimulateScenario(system, ScenarioOf(index), spec_.scenarios.at(index), spec_.rk4_step);
 }
 
 bool PidTuningProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,

@@ -1,9 +1,17 @@
 // Problem 2: gains of the cascaded PID/PI controller (model/controller.hpp, eqs. (28)-(31))
 // on the closed-loop response, as an optimize::Problem.
-//   minimise  Σ_s ITAE_s / |r_s|,   ITAE_s = ∫_{t0}^{t1} (t − t0) |r_s − Fn(t)| dt   [s²]
-// over a scenario set s (diaphragm × step target r_s in Fn [N], from rest with the clutch
-// open, step at t0), simulated by the fixed-step RK4 of simulate/fixed_step.hpp, templated
-// on the scalar, so ceres::Jet carries exact derivatives through the whole simulation.
+//   minimise  Σ_s ITAE_s / |r_s|                                                 [s²]
+// over a scenario set s, simulated by the fixed-step RK4 of simulate/fixed_step.hpp,
+// templated on the scalar, so ceres::Jet carries exact derivatives through the whole run.
+// Two kinds of scenario, each on one diaphragm:
+//   step         target Fn 0 → r_s at t0 from rest with the clutch open;
+//                ITAE_s = ∫_{t0}^{t1} (t − t0) |r_s − Fn(t)| dt  [N·s²]
+//   disturbance  hold the piston travel r_s = lp* (1.6 mm, the kiss point, as in the
+//                paper's Figs. 19-20), starting in equilibrium there
+//                (ForceAidedSystem::EquilibriumState); a force Fd (15 N) pushes
+//                the piston at td; ITAE_s = ∫_{td}^{t1} (t − td) |lp* − lp(t)| dt  [m·s²]
+//                (the loop's stiffness against the push; Fn is 0 at the kiss point, so
+//                the travel is the measured quantity).
 // Constraints, imposed at every sample (discretised in time, like the travel in Problem 1):
 //   overshoot:   Fn(t_k) − r ≤ overshoot_max · r                    for all t_k ≥ t0
 //   settling:    Fn(t_k) ≥ (1 − settle_band) r                      for all t_k ≥ t0 + settle_by
@@ -27,8 +35,21 @@ namespace clutchopt::optimize {
 
 struct PidScenario {
   std::string diaphragm = "upward";  ///< upward | downward
-  double target_normal_force = 3000.0;  ///< r [N], > 0
+  double target_normal_force = 3000.0;  ///< step: r [N], > 0
+  bool disturbance = false;             ///< true: the disturbance kind (Problem 2 only)
+  double hold_piston_travel = 1.6e-3;   ///< disturbance: lp* [m], > 0
+  double disturbance_force = 15.0;      ///< disturbance: Fd at the piston [N]
+  double disturbance_time = 0.2;        ///< disturbance: td [s], in (0, duration)
 };
+
+/// The step of Problems 2 and 3a: target Fn 0 → r [N] at step_time [s], from rest with
+/// the clutch open, until duration [s], sampled every sample_interval [s].
+Scenario NormalForceStepScenario(double step_time, double duration, double sample_interval, double target);
+/// The disturbance kind: hold lp* from rest there, Fd at td, until duration [s].
+Scenario DisturbanceScenario(const ForceAidedSystem<double>& system, const PidScenario& scenario, double duration,
+                             double sample_interval);
+/// "upward 3000 N" or "downward 15 N push at 1.6 mm".
+std::string ScenarioLabel(const PidScenario& scenario);
 
 struct PidTuningSpec {
   struct Variable {
@@ -59,12 +80,16 @@ class PidTuningProblem : public Problem {
   template <class T>
   bool Compute(std::span<const T> x, T& objective, std::span<T> constraints) const;
 
-  /// Per scenario at x: ITAE/r [s²], overshoot [1], t90 [s] (NaN if not reached).
+  /// Per scenario at x: ITAE/r [s²]; steps: overshoot [1], t90 [s] (NaN if not reached),
+  /// settling [s]; disturbances: the largest travel deviation after td [m] (NaN for steps).
   struct ScenarioFigures {
     std::string name;
     double itae_normalised_s2 = 0.0, overshoot_1 = 0.0, t90_s = 0.0, settling_s = 0.0;
+    double max_deviation_m = 0.0;
   };
   std::vector<ScenarioFigures> Figures(std::span<const double> x) const;
+  /// The simulation scenario of scenarios()[index].
+  Scenario ScenarioOf(std::size_t index) const;
   /// The sampled closed-loop response of scenario `index` at gains x.
   Trajectory<double> Simulate(std::span<const double> x, std::size_t index) const;
   const PidTuningSpec& spec() const { return spec_; }

@@ -325,8 +325,12 @@ std::vector<double> QuasiStaticDesignProblem::DesignOf(const ActuatorParams<doub
 }
 
 DesignFigures QuasiStaticDesignProblem::Figures(const ActuatorParams<double>& p) const {
+  return EvaluateDesignFigures(p, spec_.target_normal_force);
+}
+
+DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double target_normal_force) {
   DesignFigures d;
-  d.piston_travel_at_target_m = PistonTravelForNormalForce(p.diaphragm, spec_.target_normal_force);
+  d.piston_travel_at_target_m = PistonTravelForNormalForce(p.diaphragm, target_normal_force);
   const int points = 401;
   d.min_fail_safe_margin_N = kInfinity;
   d.min_spring_force_N = kInfinity;

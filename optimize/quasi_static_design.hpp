@@ -88,6 +88,10 @@ struct DesignFigures {
   double min_spring_force_N = 0.0;              ///< min Fs over the travel
 };
 
+/// The figures of `params` on a 401-point grid over the engagement travel [0, lp*], lp*
+/// the travel where Fn = target_normal_force [N].
+DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& params, double target_normal_force);
+
 /// Names accepted as `design` constraint quantities besides the parameter names.
 std::vector<std::string> DerivedDesignQuantityNames();
 

@@ -124,6 +124,35 @@ struct ForceAidedSystem {
     return PackState(s);
   }
 
+  /// In equilibrium at motor angle θm0 [rad] with the command θm* = θm0 and the constant
+  /// disturbance Fd [N]: ωm = 0; i = the current whose torque holds the lever (the plant's
+  /// acceleration at rest is affine in i: i = −a(0)/(a(1 A) − a(0)) A); the position
+  /// integrator z = Tpi i / Kpp and the current integrator w = Tii R i / Kip, so that the
+  /// PID commands exactly i (e = 0, ŵ = 0) and the PI applies V = R i (ei = 0, ωm = 0).
+  /// Every rate of the plant and the controller is then zero (energy states start at 0).
+  /// The current is computed without screw friction: the frictionless holding point of
+  /// the quasi-static model (33), an equilibrium of every friction law (smooth friction
+  /// vanishes at rest; stick-slip holds it). Assumes |i| < i_max and |R i| < Vs.
+  StateVector EquilibriumState(const T& motor_angle, const T& disturbance_force) const {
+    ClosedLoopState<T> s;
+    s.plant = ActuatorStateAtRest(motor_angle);
+    s.controller = ControllerStateAtRest(motor_angle);
+    DynamicsParams<T> frictionless = dynamics;
+    frictionless.friction_law = FrictionLaw::frictionless;
+    auto acceleration_at = [&](const T& current) {
+      ActuatorState<T> x = s.plant;
+      x.current = current;
+      return EvaluateActuatorForces(actuator, frictionless, x, ActuatorInput<T>{T(0.0), disturbance_force}).motor_acceleration;
+    };
+    const T a0 = acceleration_at(T(0.0));
+    const T current = -a0 / (acceleration_at(T(1.0)) - a0);
+    s.plant.current = current;
+    s.controller.position_error_integral = controller.position_integral_time * current / controller.position_gain;
+    s.controller.current_error_integral =
+        controller.current_integral_time * actuator.motor.coil_resistance * current / controller.current_gain;
+    return PackState(s);
+  }
+
   /// θm* [rad] for a set point of the given kind (SI value).
   T MotorAngleCommand(SetpointKind kind, double value) const {
     switch (kind) {

@@ -30,9 +30,12 @@ int Rk4Step(Rhs&& rhs, const double h, std::array<T, N>& x) {
 
 /// Simulates the scenario with RK4 and step ≤ max_step_s [s] (each grid interval is cut
 /// into equal steps). Returns the trajectory sampled at scenario.sample_interval_s.
+/// Starts at rest at scenario.initial_motor_angle_rad (System::InitialState), or from
+/// *initial_state when given (e.g. System::EquilibriumState).
 template <class System>
 Trajectory<typename System::Scalar> SimulateFixedStep(const System& system, const Scenario& scenario,
-                                                      double max_step_s) {
+                                                      double max_step_s,
+                                                      const typename System::StateVector* initial_state = nullptr) {
   using T = typename System::Scalar;
   CheckScenario(scenario);
   if (!(max_step_s > 0.0)) throw std::invalid_argument("max_step_s: must be > 0");
@@ -44,7 +47,8 @@ Trajectory<typename System::Scalar> SimulateFixedStep(const System& system, cons
   trajectory.time.reserve(samples);
   trajectory.outputs.reserve(samples);
   trajectory.states.reserve(samples);
-  std::array<T, System::kStateSize> x = system.InitialState(T(scenario.initial_motor_angle_rad));
+  std::array<T, System::kStateSize> x =
+      initial_state ? *initial_state : system.InitialState(T(scenario.initial_motor_angle_rad));
 
   auto command_at = [&](double t) {
     return system.MotorAngleCommand(scenario.setpoint_kind,

@@ -5,6 +5,8 @@ add_library(clutchopt_studies STATIC
   fit_section.cpp
   parameter_file.cpp
   simulation_section.cpp
+  co_design_section.cpp
+  optimize_common.cpp
   optimize_section.cpp
   study_runner.cpp
   surface.cpp

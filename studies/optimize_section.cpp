@@ -1,5 +1,8 @@
 #include "studies/optimize_section.hpp"
 
+#include "studies/co_design_section.hpp"
+#include "studies/optimize_common.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -10,58 +13,11 @@
 #include "studies/version.hpp"
 
 namespace clutchopt {
-namespace {
 
 using namespace clutchopt::optimize;
 
-OptimizeOverrides& Overrides() {
-  static OptimizeOverrides overrides;
-  return overrides;
-}
-
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
-  return text;
-}
-
-const toml::array* ArrayOfTables(const TomlContext& context, const std::string& key) {
-  const toml::node* node = context.table.get(key);
-  if (!node) return nullptr;
-  const toml::array* array = node->as_array();
-  if (!array) throw InputError(context.Where(node) + context.Field(key) + ": expected [[" + context.path + "." + key + "]] tables");
-  return array;
-}
-
-TomlContext Element(const TomlContext& parent, const toml::array& array, std::size_t index, const std::string& key) {
-  const toml::node& node = array[index];
-  const toml::table* table = node.as_table();
-  const std::string path = parent.Field(key) + "[" + std::to_string(index + 1) + "]";
-  if (!table) throw InputError(parent.Where(&node) + path + ": expected a table");
-  return TomlContext{*table, parent.file, path};
-}
-
-double Positive(const TomlContext& c, const std::string& key, double fallback) {
-  const auto value = c.Number(key);
-  if (!value) return fallback;
-  if (!(*value > 0.0)) throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": must be > 0");
-  return *value;
-}
-
-std::string ColumnUnit(std::string unit) {
-  std::replace(unit.begin(), unit.end(), '*', '_');
-  std::replace(unit.begin(), unit.end(), '/', '_');
-  std::replace(unit.begin(), unit.end(), '^', '_');
-  return unit.empty() ? "1" : unit;
-}
-
-}  // namespace
-
-void SetOptimizeOverrides(const OptimizeOverrides& overrides) { Overrides() = overrides; }
-
 namespace {
 
-void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec);
 OptimizeSectionSpec ReadPidSpec(const TomlContext& context);
 OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context);
 
@@ -71,9 +27,10 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
   const std::string problem = context.String("problem").value_or("sizing");
   if (problem == "pid_gains") return ReadPidSpec(context);
   if (problem == "calibration") return ReadCalibrationSpec(context);
+  if (problem == "co_design") return ReadCoDesignSpec(context);
   if (problem != "sizing")
     throw InputError(context.Where(context.table.get("problem")) + context.Field("problem") + ": '" + problem +
-                     "'; expected sizing, pid_gains or calibration");
+                     "'; expected sizing, pid_gains, calibration or co_design");
   context.CheckKeys({"name", "title", "problem", "diaphragm", "target_normal_force_N", "travel_points", "solvers", "starts",
                      "seed", "relative_tolerance", "feasibility_tolerance", "max_evaluations", "objective", "variable",
                      "constraint"});
@@ -114,109 +71,12 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
     spec.design.objective.energy_smoothing_torque = Positive(o, "energy_smoothing_torque_Nm", spec.design.objective.energy_smoothing_torque);
   }
 
-  const toml::array* variables = ArrayOfTables(context, "variable");
-  if (!variables || variables->empty())
-    throw InputError(context.Where(nullptr) + context.Field("variable") + ": missing; at least one [[" + context.path + ".variable]] is required");
-  for (std::size_t k = 0; k < variables->size(); ++k) {
-    const TomlContext v = Element(context, *variables, k, "variable");
-    v.CheckKeys({"parameter", "lower", "upper", "scale", "initial"});
-    DesignVariableSpec d;
-    d.parameter = v.RequireString("parameter");
-    ActuatorParams<double> probe;
-    FieldInfo info{};
-    if (!FindField(probe, d.parameter, &info))
-      throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": " + UnknownParameterMessage(d.parameter));
-    d.lower = v.RequireNumber("lower");
-    d.upper = v.RequireNumber("upper");
-    if (!(d.lower < d.upper) || d.lower < info.lower || d.upper > info.upper)
-      throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
-                       d.parameter + "'s allowed range " + RangeText(info));
-    d.scale = v.Number("scale").value_or(0.0);
-    if (d.scale < 0.0) throw InputError(v.Where(v.table.get("scale")) + v.Field("scale") + ": must be ≥ 0 (0 = automatic)");
-    if (const auto initial = v.Number("initial")) {
-      if (*initial < d.lower || *initial > d.upper)
-        throw InputError(v.Where(v.table.get("initial")) + v.Field("initial") + ": must lie in [lower, upper]");
-      d.initial = *initial;
-      d.has_initial = true;
-    }
-    spec.design.variables.push_back(d);
-  }
-
-  if (const toml::array* constraints = ArrayOfTables(context, "constraint")) {
-    const auto outputs = QuasiStaticOutputNames();
-    const auto derived = DerivedDesignQuantityNames();
-    for (std::size_t k = 0; k < constraints->size(); ++k) {
-      const TomlContext c = Element(context, *constraints, k, "constraint");
-      c.CheckKeys({"name", "quantity", "over", "at_least", "at_most", "scale", "travel_from_mm"});
-      QuasiStaticConstraintSpec s;
-      s.name = c.RequireString("name");
-      s.quantity = c.RequireString("quantity");
-      const std::string over = c.String("over").value_or("travel");
-      if (over == "travel") s.location = ConstraintLocation::over_travel;
-      else if (over == "target") s.location = ConstraintLocation::at_target;
-      else if (over == "design") s.location = ConstraintLocation::design;
-      else throw InputError(c.Where(c.table.get("over")) + c.Field("over") + ": '" + over + "'; expected travel, target or design");
-      if (s.location == ConstraintLocation::design) {
-        ActuatorParams<double> probe;
-        if (!FindField(probe, s.quantity) && std::find(derived.begin(), derived.end(), s.quantity) == derived.end())
-          throw InputError(c.Where(c.table.get("quantity")) + c.Field("quantity") + ": '" + s.quantity +
-                           "' is no design quantity; expected a parameter name or one of: " + JoinNames(derived));
-      } else if (std::find(outputs.begin(), outputs.end(), s.quantity) == outputs.end()) {
-        throw InputError(c.Where(c.table.get("quantity")) + c.Field("quantity") + ": '" + s.quantity +
-                         "' is no quasi-static output; expected one of: " + JoinNames(outputs));
-      }
-      const auto at_least = c.Number("at_least"), at_most = c.Number("at_most");
-      if (at_least.has_value() == at_most.has_value())
-        throw InputError(c.Where(nullptr) + c.path + ": give exactly one of at_least or at_most");
-      s.sense = at_least ? ConstraintSense::at_least : ConstraintSense::at_most;
-      s.bound = at_least ? *at_least : *at_most;
-      s.scale = c.Number("scale").value_or(0.0);
-      if (s.scale < 0.0) throw InputError(c.Where(c.table.get("scale")) + c.Field("scale") + ": must be ≥ 0 (0 = automatic)");
-      if (const auto from = c.Number("travel_from_mm")) {
-        if (s.location != ConstraintLocation::over_travel || *from < 0.0)
-          throw InputError(c.Where(c.table.get("travel_from_mm")) + c.Field("travel_from_mm") +
-                           ": only for over = \"travel\", and ≥ 0 mm");
-        s.travel_from = *from * 1e-3;
-      }
-      spec.design.constraints.push_back(s);
-    }
-  }
+  spec.design.variables = ReadDesignVariables(context, DesignVariableKind::actuator);
+  spec.design.constraints = ReadQuasiStaticConstraints(context);
   return spec;
 }
 
 namespace {
-
-void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
-  if (const toml::node* node = context.table.get("solvers")) {
-    const toml::array* array = node->as_array();
-    if (!array || array->empty()) throw InputError(context.Where(node) + context.Field("solvers") + ": expected a non-empty array of solver names");
-    spec.solvers.clear();
-    for (const auto& element : *array) {
-      const auto* name = element.as_string();
-      const auto names = AlgorithmNames();
-      if (!name || std::find(names.begin(), names.end(), name->get()) == names.end())
-        throw InputError(context.Where(&element) + context.Field("solvers") + ": unknown solver; expected one of: " + JoinNames(names));
-      spec.solvers.push_back(name->get());
-    }
-  }
-  if (const auto starts = context.Integer("starts")) {
-    if (*starts < 1 || *starts > 1000)
-      throw InputError(context.Where(context.table.get("starts")) + context.Field("starts") + ": allowed [1, 1000]");
-    spec.options.starts = static_cast<int>(*starts);
-  }
-  if (const auto seed = context.Integer("seed")) {
-    if (*seed < 0) throw InputError(context.Where(context.table.get("seed")) + context.Field("seed") + ": must be ≥ 0");
-    spec.options.seed = static_cast<std::uint64_t>(*seed);
-  }
-  spec.options.relative_tolerance = Positive(context, "relative_tolerance", spec.options.relative_tolerance);
-  spec.options.feasibility_tolerance = Positive(context, "feasibility_tolerance", spec.options.feasibility_tolerance);
-  if (const auto evaluations = context.Integer("max_evaluations")) {
-    if (*evaluations < 10 || *evaluations > 10000000)
-      throw InputError(context.Where(context.table.get("max_evaluations")) + context.Field("max_evaluations") + ": allowed [10, 1e7]");
-    spec.options.max_evaluations = static_cast<int>(*evaluations);
-  }
-
-}
 
 OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
   context.CheckKeys({"name", "title", "problem", "solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance",
@@ -277,14 +137,38 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
     throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
   for (std::size_t k = 0; k < scenarios->size(); ++k) {
     const TomlContext c = Element(context, *scenarios, k, "scenario");
-    c.CheckKeys({"diaphragm", "target_normal_force_N"});
+    c.CheckKeys({"kind", "diaphragm", "target_normal_force_N", "hold_piston_travel_mm", "disturbance_force_N",
+                 "disturbance_time_s"});
     PidScenario scenario;
     scenario.diaphragm = c.String("diaphragm").value_or("upward");
     if (scenario.diaphragm != "upward" && scenario.diaphragm != "downward")
       throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": expected upward or downward");
-    scenario.target_normal_force = c.RequireNumber("target_normal_force_N");
-    if (!(scenario.target_normal_force > 0.0) || scenario.target_normal_force > 5000.0)
-      throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") + ": allowed (0, 5000] N");
+    const std::string kind = c.String("kind").value_or("step");
+    if (kind != "step" && kind != "disturbance")
+      throw InputError(c.Where(c.table.get("kind")) + c.Field("kind") + ": '" + kind + "'; expected step or disturbance");
+    scenario.disturbance = kind == "disturbance";
+    const char* other_kind[] = {"hold_piston_travel_mm", "disturbance_force_N", "disturbance_time_s"};
+    if (scenario.disturbance) {
+      if (c.table.get("target_normal_force_N"))
+        throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") +
+                         ": not for kind = \"disturbance\" (it holds hold_piston_travel_mm)");
+      scenario.hold_piston_travel = Positive(c, "hold_piston_travel_mm", scenario.hold_piston_travel * 1e3) * 1e-3;
+      if (scenario.hold_piston_travel > 10e-3)
+        throw InputError(c.Where(c.table.get("hold_piston_travel_mm")) + c.Field("hold_piston_travel_mm") + ": allowed (0, 10] mm");
+      scenario.disturbance_force = c.Number("disturbance_force_N").value_or(scenario.disturbance_force);
+      if (std::abs(scenario.disturbance_force) > 1000.0)
+        throw InputError(c.Where(c.table.get("disturbance_force_N")) + c.Field("disturbance_force_N") + ": allowed [-1000, 1000] N");
+      scenario.disturbance_time = Positive(c, "disturbance_time_s", scenario.disturbance_time);
+      if (scenario.disturbance_time >= pid.duration)
+        throw InputError(c.Where(c.table.get("disturbance_time_s")) + c.Field("disturbance_time_s") + ": must be < duration_s");
+    } else {
+      for (const char* key : other_kind)
+        if (c.table.get(key))
+          throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": only for kind = \"disturbance\"");
+      scenario.target_normal_force = c.RequireNumber("target_normal_force_N");
+      if (!(scenario.target_normal_force > 0.0) || scenario.target_normal_force > 5000.0)
+        throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") + ": allowed (0, 5000] N");
+    }
     pid.scenarios.push_back(scenario);
   }
   return spec;
@@ -373,17 +257,7 @@ OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParam
   outcome.start_assessment = Assess(*problem, outcome.start, spec.options);
   outcome.gradient_check = CheckGradients(*problem, outcome.start);
   outcome.before = problem->Figures(problem->ParamsAt(outcome.start));
-  std::vector<std::string> solvers = Overrides().solvers.empty() ? spec.solvers : Overrides().solvers;
-  for (const auto& solver : solvers) {
-    SolverOptions options = spec.options;
-    options.algorithm = solver;
-    options.start = outcome.start;
-    if (Overrides().starts) options.starts = *Overrides().starts;
-    if (Overrides().seed) options.seed = *Overrides().seed;
-    std::fprintf(stderr, " %s", solver.c_str());
-    std::fflush(stderr);
-    outcome.results.push_back(Solve(*problem, options));
-  }
+  outcome.results = RunSolvers(*problem, spec, outcome.start);
   const auto& first = outcome.results.front();
   outcome.after = problem->Figures(problem->ParamsAt(first.x));
   for (std::size_t s = 1; s < outcome.results.size(); ++s) {
@@ -401,162 +275,8 @@ OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParam
   return outcome;
 }
 
-namespace {
-
-Json ResultToJson(const OptimizationResult& r) {
-  Json variables = Json::array();
-  for (const auto& v : r.variables)
-    variables.push_back({{"name", v.info.name}, {"unit", v.info.unit}, {"lower", v.info.lower}, {"upper", v.info.upper},
-                         {"scale", v.info.scale}, {"auxiliary", v.info.auxiliary}, {"start", v.start}, {"value", v.value},
-                         {"at_lower", v.at_lower}, {"at_upper", v.at_upper}, {"bound_multiplier", v.bound_multiplier}});
-  Json constraints = Json::array();
-  for (const auto& c : r.constraints)
-    constraints.push_back({{"name", c.info.name}, {"group", c.info.group}, {"unit", c.info.unit},
-                           {"sense", c.info.sense == ConstraintSense::at_least ? ">=" : "<="}, {"bound", c.info.bound},
-                           {"value", c.value}, {"margin", c.margin}, {"multiplier", c.multiplier}, {"active", c.active},
-                           {"violated", c.violated}});
-  Json starts = Json::array();
-  for (const auto& s : r.starts)
-    starts.push_back({{"start", s.start}, {"objective", s.objective}, {"max_violation", s.max_violation},
-                      {"feasible", s.feasible}, {"solver_status", s.solver_status}});
-  return {{"algorithm", r.algorithm},
-          {"algorithm_detail", r.algorithm_detail},
-          {"status", r.status},
-          {"solver_status", r.solver_status},
-          {"feasible", r.feasible},
-          {"converged", r.converged},
-          {"objective", r.objective},
-          {"objective_name", r.objective_info.name},
-          {"objective_unit", r.objective_info.unit},
-          {"max_scaled_violation", r.max_violation},
-          {"most_violated", r.most_violated},
-          {"active_set", r.active_set},
-          {"iterations", r.iterations >= 0 ? Json(r.iterations) : Json(nullptr)},
-          {"function_evaluations", r.function_evaluations},
-          {"gradient_evaluations", r.gradient_evaluations},
-          {"model_evaluations", r.model_evaluations},
-          {"requests_outside_bounds", r.requests_outside_bounds},
-          {"wall_time_s", r.wall_time_s},
-          {"multiplier_source", r.multiplier_source},
-          {"best_start", r.best_start},
-          {"starts", starts},
-          {"variables", variables},
-          {"constraints", constraints}};
-}
-
-Json FiguresToJson(const DesignFigures& d) {
-  return {{"piston_travel_at_target_m", d.piston_travel_at_target_m},
-          {"motor_angle_at_target_rad", d.motor_angle_at_target_rad},
-          {"peak_motor_torque_engaging_Nm", d.peak_motor_torque_engaging_Nm},
-          {"peak_motor_current_engaging_A", d.peak_motor_current_engaging_A},
-          {"motor_torque_at_target_Nm", d.motor_torque_at_target_Nm},
-          {"motor_current_at_target_A", d.motor_current_at_target_A},
-          {"cycle_energy_J", d.cycle_energy_J},
-          {"aiding_force_at_target_N", d.aiding_force_at_target_N},
-          {"torque_saving_at_target_1", d.torque_saving_at_target_1},
-          {"min_fail_safe_margin_N", d.min_fail_safe_margin_N},
-          {"min_spring_force_N", d.min_spring_force_N}};
-}
-
-std::string Percent(double before, double after) {
-  if (before == 0.0) return "";
-  return FormatNumber(100.0 * (after - before) / std::abs(before));
-}
-
-void WriteVariablesCsv(const OutputDirectory& out, const std::string& prefix, const OptimizationResult& best,
-                       const std::vector<double>& start) {
-  // variables.csv
-  std::ostringstream variables;
-  variables << "variable,unit,lower,upper,start,optimum,change_percent,at_bound\n";
-  for (const auto& v : best.variables)
-    variables << v.info.name << ',' << v.info.unit << ',' << FormatNumber(v.info.lower) << ',' << FormatNumber(v.info.upper)
-              << ',' << FormatNumber(start[static_cast<std::size_t>(&v - best.variables.data())]) << ','
-              << FormatNumber(v.value) << ',' << Percent(start[static_cast<std::size_t>(&v - best.variables.data())], v.value)
-              << ',' << (v.at_lower ? "lower" : (v.at_upper ? "upper" : "")) << '\n';
-  out.Write(prefix + "variables.csv", variables.str());
-
-}
-
-void WriteConstraintsCsv(const OutputDirectory& out, const std::string& prefix, const OptimizationResult& best,
-                         const OptimizationResult& start_assessment) {
-  // constraints.csv: every constraint of the result, start value beside it.
-  std::ostringstream constraints;
-  constraints << "constraint,group,unit,sense,bound,start_value,value,margin,multiplier,active,violated\n";
-  for (std::size_t i = 0; i < best.constraints.size(); ++i) {
-    const auto& c = best.constraints[i];
-    constraints << '"' << c.info.name << "\"," << c.info.group << ',' << c.info.unit << ','
-                << (c.info.sense == ConstraintSense::at_least ? ">=" : "<=") << ',' << FormatNumber(c.info.bound) << ','
-                << FormatNumber(start_assessment.constraints[i].value) << ',' << FormatNumber(c.value) << ','
-                << FormatNumber(c.margin) << ',' << FormatNumber(c.multiplier) << ',' << (c.active ? 1 : 0) << ','
-                << (c.violated ? 1 : 0) << '\n';
-  }
-  out.Write(prefix + "constraints.csv", constraints.str());
-
-}
-
-/// history_<solver>.csv per solver and convergence.{gp,png,svg}; appends the file names.
-void WriteConvergence(const OutputDirectory& out, const std::string& prefix, const std::string& title,
-                      const std::vector<OptimizationResult>& results, double start_objective,
-                      std::vector<std::string>& files) {
-  const OptimizationResult& best = results.front();
-  const std::string objective_unit = ColumnUnit(best.objective_info.unit);
-  // history_<solver>.csv and the convergence plot.
-  std::ostringstream objective_plot, violation_plot;
-  for (std::size_t s = 0; s < results.size(); ++s) {
-    const auto& r = results[s];
-    std::ostringstream history;
-    history << "start,evaluation,objective_" << objective_unit << ",max_scaled_violation_1,best_feasible_objective_"
-            << objective_unit << '\n';
-    for (const auto& h : r.history)
-      history << h.start << ',' << h.evaluation << ',' << FormatNumber(h.objective) << ',' << FormatNumber(h.max_violation)
-              << ',' << (std::isnan(h.best_feasible) ? "NaN" : FormatNumber(h.best_feasible)) << '\n';
-    const std::string name = "history_" + r.algorithm + ".csv";
-    out.Write(prefix + name, history.str());
-    files.push_back(prefix + name);
-    objective_plot << (s ? ", \\\n     " : "plot ") << GnuplotQuote(name) << " using 2:5 with steps lw 2 title "
-                   << GnuplotQuote(r.algorithm + " best feasible") << ", " << GnuplotQuote(name)
-                   << " using 2:3 with points pt 7 ps 0.3 title " << GnuplotQuote(r.algorithm + " evaluations");
-    violation_plot << (s ? ", \\\n     " : "plot ") << GnuplotQuote(name) << " using 2:($4 > 0 ? $4 : 1e-12) with steps lw 1.5 title "
-                   << GnuplotQuote(r.algorithm);
-  }
-  std::ostringstream plot;
-  plot << "set multiplot layout 2,1 title " << GnuplotQuote(title) << " noenhanced\n"
-       << "set logscale x\nset grid\nset key top right noenhanced\n"
-       << "set ylabel " << GnuplotQuote("objective [" + best.objective_info.unit + "]") << " noenhanced\n"
-       << "set yrange [" << FormatNumber(std::min(best.objective, start_objective) * 0.9) << ":"
-       << FormatNumber(std::max(best.objective, start_objective) * 1.3) << "]\n"
-       << objective_plot.str() << "\n"
-       << "set yrange [*:*]\nset logscale y\nset xlabel 'model evaluations'\nset ylabel 'largest scaled violation'\n"
-       << violation_plot.str() << "\nunset multiplot\n";
-  out.Write(prefix + "convergence.gp",
-            "# Convergence of every solver: objective and largest scaled violation per model evaluation.\n"
-            "# Data: history_<solver>.csv. Rerun: gnuplot convergence.gp\nset datafile separator ','\nset datafile missing 'NaN'\n" +
-                GnuplotPngAndSvg("convergence", plot.str(), 900, 800));
-  out.RunGnuplot(prefix + "convergence.gp");
-  for (const char* f : {"convergence.gp", "convergence.png", "convergence.svg"}) files.push_back(prefix + f);
-
-}
-
-}  // namespace
 
 namespace {
-
-std::vector<OptimizationResult> RunSolvers(const Problem& problem, const OptimizeSectionSpec& spec,
-                                           const std::vector<double>& start) {
-  std::vector<OptimizationResult> results;
-  const std::vector<std::string> solvers = Overrides().solvers.empty() ? spec.solvers : Overrides().solvers;
-  for (const auto& solver : solvers) {
-    SolverOptions options = spec.options;
-    options.algorithm = solver;
-    options.start = start;
-    if (Overrides().starts) options.starts = *Overrides().starts;
-    if (Overrides().seed) options.seed = *Overrides().seed;
-    std::fprintf(stderr, " %s", solver.c_str());
-    std::fflush(stderr);
-    results.push_back(Solve(problem, options));
-  }
-  return results;
-}
 
 Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                    const std::string& folder, const std::string& where) {
@@ -583,41 +303,60 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
   const auto before = problem->Figures(start), after = problem->Figures(best.x);
   std::ostringstream table;
   table << "scenario,itae_over_target_start_s2,itae_over_target_optimum_s2,overshoot_start_1,overshoot_optimum_1,"
-           "t90_start_s,t90_optimum_s,settling_start_s,settling_optimum_s\n";
+           "t90_start_s,t90_optimum_s,settling_start_s,settling_optimum_s,max_deviation_start_m,max_deviation_optimum_m\n";
   Json scenarios = Json::array();
   for (std::size_t k = 0; k < before.size(); ++k) {
     table << before[k].name << ',' << FormatNumber(before[k].itae_normalised_s2) << ',' << FormatNumber(after[k].itae_normalised_s2)
           << ',' << FormatNumber(before[k].overshoot_1) << ',' << FormatNumber(after[k].overshoot_1) << ','
           << FormatNumber(before[k].t90_s) << ',' << FormatNumber(after[k].t90_s) << ',' << FormatNumber(before[k].settling_s)
-          << ',' << FormatNumber(after[k].settling_s) << '\n';
+          << ',' << FormatNumber(after[k].settling_s) << ',' << FormatNumber(before[k].max_deviation_m) << ','
+          << FormatNumber(after[k].max_deviation_m) << '\n';
     auto figures = [](const PidTuningProblem::ScenarioFigures& f) {
-      return Json{{"itae_over_target_s2", f.itae_normalised_s2}, {"overshoot_1", f.overshoot_1},
-                  {"t90_s", std::isnan(f.t90_s) ? Json(nullptr) : Json(f.t90_s)}, {"settling_s", f.settling_s}};
+      const auto number = [](double v) { return std::isnan(v) ? Json(nullptr) : Json(v); };
+      return Json{{"itae_over_target_s2", f.itae_normalised_s2}, {"overshoot_1", number(f.overshoot_1)},
+                  {"t90_s", number(f.t90_s)}, {"settling_s", number(f.settling_s)},
+                  {"max_deviation_m", number(f.max_deviation_m)}};
     };
     scenarios.push_back({{"scenario", before[k].name}, {"start", figures(before[k])}, {"optimum", figures(after[k])}});
   }
   out.Write(prefix + "scenarios.csv", table.str());
 
-  std::ostringstream response, plot;
-  response << "design,scenario,time_s,normal_force_N,motor_current_A\n";
-  plot << "set grid\nset key bottom right noenhanced\nset xlabel 'time [s]'\nset ylabel 'Fn [N]'\nplot ";
-  int block = 0;
+  // response.csv: every scenario, start and optimum gains; steps plot Fn, disturbances the
+  // piston travel's deviation from its hold value.
+  std::ostringstream response, steps, pushes;
+  response << "design,scenario,time_s,normal_force_N,piston_travel_mm,motor_current_A\n";
+  int block = 0, step_curves = 0, push_curves = 0;
   for (std::size_t k = 0; k < before.size(); ++k) {
+    const PidScenario& scenario = spec.pid.scenarios[k];
     for (const auto* x : {&start, &best.x}) {
       const auto trajectory = problem->Simulate(*x, k);
       for (std::size_t i = 0; i < trajectory.time.size(); ++i)
         response << (x == &start ? "start" : "optimum") << ',' << k << ',' << FormatNumber(trajectory.time[i]) << ','
-                 << FormatNumber(trajectory.outputs[i].normal_force) << ',' << FormatNumber(trajectory.outputs[i].current) << '\n';
+                 << FormatNumber(trajectory.outputs[i].normal_force) << ','
+                 << FormatNumber(trajectory.outputs[i].piston_travel * 1e3) << ',' << FormatNumber(trajectory.outputs[i].current)
+                 << '\n';
       response << "\n\n";
-      plot << (block ? ", \\\n     " : "") << "'response.csv' index " << block << " using 3:4 with lines lw 2 "
-           << (x == &start ? "dt 2 " : "") << "lc " << (k + 1) << " title "
-           << GnuplotQuote(before[k].name + (x == &start ? ", start gains" : ", optimum gains"));
+      const std::string curve = "'response.csv' index " + std::to_string(block) +
+                                (scenario.disturbance ? " using 3:(($5 - " + FormatNumber(scenario.hold_piston_travel * 1e3) +
+                                                            ") * 1000)"
+                                                      : " using 3:4") +
+                                " with lines lw 2 " + (x == &start ? "dt 2 " : "") + "lc " + std::to_string(k + 1) + " title " +
+                                GnuplotQuote(before[k].name + (x == &start ? ", start gains" : ", optimum gains"));
+      auto& plot = scenario.disturbance ? pushes : steps;
+      int& count = scenario.disturbance ? push_curves : step_curves;
+      plot << (count++ ? ", \\\n     " : "plot ") << curve;
       ++block;
     }
   }
   out.Write(prefix + "response.csv", response.str());
-  out.Write(prefix + "response.gp", "# Closed-loop Fn responses, start vs optimum gains. Data: response.csv.\n"
-                                    "set datafile separator ','\n" + GnuplotPngAndSvg("response", plot.str() + "\n"));
+  std::ostringstream plot;
+  plot << "set grid\nset key noenhanced\nset xlabel 'time [s]'\n";
+  if (push_curves) plot << "set multiplot layout 2,1\n";
+  if (step_curves) plot << "set key bottom right\nset ylabel 'Fn [N]'\n" << steps.str() << "\n";
+  if (push_curves) plot << "set key top right\nset ylabel 'lp - lp* [um]'\n" << pushes.str() << "\nunset multiplot\n";
+  out.Write(prefix + "response.gp", "# Closed-loop responses, start vs optimum gains. Data: response.csv.\n"
+                                    "set datafile separator ','\n" +
+                                        GnuplotPngAndSvg("response", plot.str(), 900, push_curves ? 900 : 650));
   out.RunGnuplot(prefix + "response.gp");
   for (const char* f : {"response.csv", "response.gp", "response.png", "response.svg"}) files.push_back(prefix + f);
 
@@ -714,6 +453,8 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
     return RunPidSection(spec, params, out, folder, section.Where(nullptr) + section.path + ": ");
   if (spec.problem == "calibration")
     return RunCalibrationSection(spec, params, out, folder, section.Where(nullptr) + section.path + ": ");
+  if (spec.problem == "co_design")
+    return RunCoDesignSection(spec, params, out, folder, section.Where(nullptr) + section.path + ": ");
   const OptimizeOutcome o = RunOptimize(spec, params.params, section.Where(nullptr) + section.path + ": ");
   const std::string prefix = folder + "/";
   const OptimizationResult& best = o.results.front();

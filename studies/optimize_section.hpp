@@ -48,6 +48,9 @@
 //   [[optimize.variable]]  parameter = "motor.back_emf_constant", lower = 0.02, upper = 0.3
 //   [[optimize.scenario]]  diaphragm = "upward", with_spring = true, response_time_ms = 160.0
 // It writes scenarios.csv (published, start and calibrated response time per scenario).
+//
+// Problem 3a, co-design of mechanism and gains (optimize/co_design.hpp): see
+// studies/co_design_section.hpp.
 // Writes summary.json, variables.csv, before_after.csv, constraints.csv, history_<solver>.csv,
 // travel.csv and convergence/travel plots (PNG + SVG with their .gp).
 #pragma once
@@ -58,6 +61,7 @@
 #include <vector>
 
 #include "optimize/calibration.hpp"
+#include "optimize/co_design.hpp"
 #include "optimize/gradient_check.hpp"
 #include "optimize/pid_tuning.hpp"
 #include "optimize/quasi_static_design.hpp"
@@ -70,13 +74,15 @@
 namespace clutchopt {
 
 struct OptimizeSectionSpec {
-  std::string problem = "sizing";  ///< "sizing" (quasi-static design), "pid_gains" or "calibration"
+  std::string problem = "sizing";  ///< "sizing" (quasi-static design), "pid_gains", "calibration" or "co_design"
   std::string name;
   std::string title;
   std::optional<std::string> diaphragm;
   optimize::QuasiStaticDesignSpec design;  ///< problem = "sizing"
   optimize::PidTuningSpec pid;             ///< problem = "pid_gains"
   optimize::CalibrationSpec calibration;   ///< problem = "calibration"
+  optimize::CoDesignSpec co_design;        ///< problem = "co_design"
+  bool aiding_spring = true;               ///< co_design: false removes the spring (Fp = Ks = 0)
   std::vector<std::string> solvers = {"ipopt", "slsqp"};
   optimize::SolverOptions options;  ///< algorithm is set per solver
 };

@@ -78,3 +78,43 @@ TEST_CASE("PID tuning: SLSQP lowers the ITAE and keeps every constraint", "[opti
   CHECK(r.objective < start.objective);
   CHECK(r.requests_outside_bounds == 0);
 }
+
+TEST_CASE("PID tuning: the disturbance scenario adds the ITAE of the held travel, with exact gradients",
+          "[optimize][gradient][pid]") {
+  PidTuningSpec spec = ShortSpec();
+  PidScenario push;
+  push.diaphragm = "downward";
+  push.disturbance = true;
+  push.hold_piston_travel = 1.6e-3;
+  push.disturbance_force = 15.0;
+  push.disturbance_time = 0.15;
+  spec.scenarios.push_back(push);
+  const PidTuningProblem with_push(ForceAidedSystem<double>{}, spec);
+  const PidTuningProblem steps_only(ForceAidedSystem<double>{}, ShortSpec());
+  REQUIRE(with_push.NumConstraints() == steps_only.NumConstraints());  // the push adds no step constraints
+  const std::vector<double> x = with_push.StartDesign();
+  double f_push = 0.0, f_steps = 0.0;
+  std::vector<double> g(with_push.NumConstraints());
+  REQUIRE(with_push.Evaluate(x, f_push, g, {}, {}));
+  REQUIRE(steps_only.Evaluate(x, f_steps, g, {}, {}));
+  // The push term computed here from its own simulation: hold 1.6 mm from rest there, Fd at td.
+  const auto trajectory = with_push.Simulate(x, 1);
+  REQUIRE(trajectory.outputs.front().disturbance_force == 0.0);
+  REQUIRE(trajectory.outputs.back().disturbance_force == 15.0);
+  double itae = 0.0;
+  for (std::size_t k = 0; k + 1 < trajectory.time.size(); ++k) {
+    const double ta = trajectory.time[k], tb = trajectory.time[k + 1];
+    if (ta < push.disturbance_time - 1e-12) continue;
+    const double ea = std::abs(trajectory.outputs[k].piston_travel - 1.6e-3) * (ta - push.disturbance_time);
+    const double eb = std::abs(trajectory.outputs[k + 1].piston_travel - 1.6e-3) * (tb - push.disturbance_time);
+    itae += 0.5 * (tb - ta) * (ea + eb);
+  }
+  CHECK(f_push - f_steps == Approx(itae / 1.6e-3).epsilon(1e-9));
+  // The force-aided actuator holds against the push (Figs. 19-20: no visible motion).
+  const auto figures = with_push.Figures(x);
+  CHECK(figures[1].max_deviation_m > 0.0);
+  CHECK(figures[1].max_deviation_m < 1e-5);
+  CHECK(std::isnan(figures[1].t90_s));
+  const GradientCheckReport report = CheckGradients(with_push, x, 1e-6, 1e-4);
+  CHECK(report.passed);
+}

@@ -1,0 +1,65 @@
+// Shared pieces of the [[optimize]] section runners (studies/optimize_section.cpp for
+// Problems 1, 2 and 3b; studies/co_design_section.cpp for Problem 3a): reading the parts
+// every problem has (solver options, design variables, quasi-static constraints) with
+// file:line messages, the solver loop, and the result files every problem writes.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "optimize/quasi_static_design.hpp"
+#include "optimize/result.hpp"
+#include "studies/json.hpp"
+#include "studies/optimize_section.hpp"
+#include "studies/output_directory.hpp"
+#include "studies/toml_fields.hpp"
+
+namespace clutchopt {
+
+/// The overrides set by SetOptimizeOverrides (`clutchopt optimize --solver/--starts/--seed`).
+OptimizeOverrides& Overrides();
+
+std::string JoinNames(const std::vector<std::string>& names);
+/// The [[path.key]] array of tables, or nullptr when absent; throws when key is no array.
+const toml::array* ArrayOfTables(const TomlContext& context, const std::string& key);
+/// Element `index` of that array as a context named "path.key[index+1]".
+TomlContext Element(const TomlContext& parent, const toml::array& array, std::size_t index, const std::string& key);
+/// The number under key (> 0 required), or fallback when absent.
+double Positive(const TomlContext& c, const std::string& key, double fallback);
+/// A unit as a CSV column suffix ("N*m" → "N_m"; empty → "1").
+std::string ColumnUnit(std::string unit);
+/// Percentage change from before to after ("" when before = 0).
+std::string Percent(double before, double after);
+
+/// solvers, starts, seed, relative_tolerance, feasibility_tolerance, max_evaluations.
+void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec);
+
+enum class DesignVariableKind {
+  actuator,                ///< ActuatorParams names only ("spring.preload")
+  actuator_or_controller,  ///< also ControllerParams ("controller.position_gain")
+};
+/// Every [[path.variable]] (parameter, lower, upper, scale, initial) in SI units.
+std::vector<optimize::DesignVariableSpec> ReadDesignVariables(const TomlContext& context, DesignVariableKind kind);
+/// Every [[path.constraint]] of the quasi-static kind (name, quantity, over, at_least |
+/// at_most, scale, travel_from_mm); none is fine.
+std::vector<optimize::QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(const TomlContext& context);
+
+/// Runs every solver of the section (or of the overrides) from `start`, in order.
+std::vector<optimize::OptimizationResult> RunSolvers(const optimize::Problem& problem, const OptimizeSectionSpec& spec,
+                                                     const std::vector<double>& start);
+
+Json ResultToJson(const optimize::OptimizationResult& result);
+Json FiguresToJson(const optimize::DesignFigures& figures);
+
+/// variables.csv: bounds, start and optimum of every variable.
+void WriteVariablesCsv(const OutputDirectory& out, const std::string& prefix, const optimize::OptimizationResult& best,
+                       const std::vector<double>& start);
+/// constraints.csv: every constraint at the start and at the optimum, with multipliers.
+void WriteConstraintsCsv(const OutputDirectory& out, const std::string& prefix, const optimize::OptimizationResult& best,
+                         const optimize::OptimizationResult& start_assessment);
+/// history_<solver>.csv per solver and convergence.{gp,png,svg}; appends the file names.
+void WriteConvergence(const OutputDirectory& out, const std::string& prefix, const std::string& title,
+                      const std::vector<optimize::OptimizationResult>& results, double start_objective,
+                      std::vector<std::string>& files);
+
+}  // namespace clutchopt
