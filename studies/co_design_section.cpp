@@ -120,7 +120,9 @@ Json ScenarioFiguresToJson(const CoDesignProblem::ScenarioFigures& f) {
           {"electrical_energy_J", f.energy_J}};
 }
 
-/// response.csv (Fn, power, current over time, start vs optimum) and its plot.
+/// response.csv (Fn, power, current over time, start vs optimum) and its plot: every
+/// sample in the first 20 ms after the step (the power peak of the run-up), then one per
+/// response_sample_interval (keeps the files ~10× smaller).
 void WriteResponse(const CoDesignProblem& problem, const std::vector<double>& start, const std::vector<double>& best,
                    const OutputDirectory& out, const std::string& prefix, std::vector<std::string>& files) {
   const bool electrical = problem.spec().power == MotorPowerMeasure::electrical;
@@ -131,7 +133,11 @@ void WriteResponse(const CoDesignProblem& problem, const std::vector<double>& st
     const std::string label = ScenarioLabel(problem.spec().scenarios[k]);
     for (const auto* x : {&start, &best}) {
       const auto trajectory = problem.Simulate(*x, k);
+      const auto& spec = problem.spec();
+      const auto stride = static_cast<std::size_t>(std::llround(spec.response_sample_interval / spec.sample_interval));
       for (std::size_t i = 0; i < trajectory.time.size(); ++i) {
+        const double t = trajectory.time[i];
+        if (i % stride != 0 && !(t >= spec.step_time && t <= spec.step_time + 0.02)) continue;
         const auto& o = trajectory.outputs[i];
         response << (x == &start ? "start" : "optimum") << ',' << k << ',' << FormatNumber(trajectory.time[i]) << ','
                  << FormatNumber(o.normal_force) << ','
@@ -215,7 +221,13 @@ Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameter
   WriteResponse(*problem, start, best.x, out, prefix, files);
 
   Json result_list = Json::array();
-  for (const auto& r : results) result_list.push_back(ResultToJson(r));
+  for (const auto& r : results) result_list.push_back(ResultToJson(r, ConstraintDetail::active_or_violated));
+  // The other solvers against the first: this problem is not convex (README, Problem 3a).
+  Json others = Json::array();
+  for (std::size_t k = 1; k < results.size(); ++k)
+    others.push_back({{"algorithm", results[k].algorithm}, {"feasible", results[k].feasible},
+                      {"objective_W", results[k].objective},
+                      {"relative_difference_to_first", (results[k].objective - best.objective) / best.objective}});
   Json summary = {{"kind", "optimize"},
                   {"problem", "co_design"},
                   {"name", spec.name},
@@ -231,6 +243,7 @@ Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameter
                   {"objective_at_start", start_assessment.objective},
                   {"start_feasible", start_assessment.feasible},
                   {"beats_start", best.feasible && best.objective < start_assessment.objective},
+                  {"other_solvers", others},
                   {"gradient_check_at_start", {{"derivatives_checked", check.derivatives_checked},
                                                {"max_error", check.max_error}, {"passed", check.passed}}},
                   {"scenarios", scenarios},

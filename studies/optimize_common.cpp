@@ -87,15 +87,30 @@ void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
 
 }
 
-Json ResultToJson(const OptimizationResult& r) {
+Json ResultToJson(const OptimizationResult& r, ConstraintDetail detail) {
   Json variables = Json::array();
   for (const auto& v : r.variables)
     variables.push_back({{"name", v.info.name}, {"unit", v.info.unit}, {"lower", v.info.lower}, {"upper", v.info.upper},
                          {"scale", v.info.scale}, {"auxiliary", v.info.auxiliary}, {"start", v.start}, {"value", v.value},
                          {"at_lower", v.at_lower}, {"at_upper", v.at_upper}, {"bound_multiplier", v.bound_multiplier}});
   Json constraints = Json::array();
+  Json groups = Json::array();
+  std::vector<std::string> group_names;
   for (const auto& c : r.constraints)
-    constraints.push_back({{"name", c.info.name}, {"group", c.info.group}, {"unit", c.info.unit},
+    if (std::find(group_names.begin(), group_names.end(), c.info.group) == group_names.end()) group_names.push_back(c.info.group);
+  for (const auto& group : group_names) {
+    int count = 0, active = 0, violated = 0;
+    const ConstraintResult* tightest = nullptr;
+    for (const auto& c : r.constraints) {
+      if (c.info.group != group) continue;
+      ++count, active += c.active, violated += c.violated;
+      if (!tightest || c.margin / c.info.scale < tightest->margin / tightest->info.scale) tightest = &c;
+    }
+    groups.push_back({{"group", group}, {"count", count}, {"active", active}, {"violated", violated},
+                      {"tightest", tightest->info.name}, {"tightest_margin", tightest->margin}, {"unit", tightest->info.unit}});
+  }
+  for (const auto& c : r.constraints)
+    if (detail == ConstraintDetail::every || c.active || c.violated) constraints.push_back({{"name", c.info.name}, {"group", c.info.group}, {"unit", c.info.unit},
                            {"sense", c.info.sense == ConstraintSense::at_least ? ">=" : "<="}, {"bound", c.info.bound},
                            {"value", c.value}, {"margin", c.margin}, {"multiplier", c.multiplier}, {"active", c.active},
                            {"violated", c.violated}});
@@ -125,7 +140,8 @@ Json ResultToJson(const OptimizationResult& r) {
           {"best_start", r.best_start},
           {"starts", starts},
           {"variables", variables},
-          {"constraints", constraints}};
+          {"constraint_groups", groups},
+          {detail == ConstraintDetail::every ? "constraints" : "constraints_active_or_violated", constraints}};
 }
 
 std::string Percent(double before, double after) {

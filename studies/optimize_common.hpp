@@ -48,7 +48,13 @@ std::vector<optimize::QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(cons
 std::vector<optimize::OptimizationResult> RunSolvers(const optimize::Problem& problem, const OptimizeSectionSpec& spec,
                                                      const std::vector<double>& start);
 
-Json ResultToJson(const optimize::OptimizationResult& result);
+/// How many constraints ResultToJson lists one by one (all are in constraints.csv).
+enum class ConstraintDetail {
+  every,                ///< every constraint
+  active_or_violated,   ///< only those (for problems with thousands of sampled constraints)
+};
+/// One result; also a per-group summary (count, active, violated, tightest margin).
+Json ResultToJson(const optimize::OptimizationResult& result, ConstraintDetail detail = ConstraintDetail::every);
 Json FiguresToJson(const optimize::DesignFigures& figures);
 
 /// variables.csv: bounds, start and optimum of every variable.
