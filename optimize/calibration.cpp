@@ -11,26 +11,6 @@
 namespace clutchopt::optimize {
 namespace {
 
-template <class T>
-T* ParameterAt(ActuatorParams<T>& p, int index) {
-  int k = 0;
-  T* result = nullptr;
-  VisitFields(p, [&](const char*, T& value, const FieldInfo&) {
-    if (k++ == index) result = &value;
-  });
-  return result;
-}
-
-int ParameterIndex(const std::string& name, FieldInfo* info) {
-  ActuatorParams<double> p;
-  int k = 0, found = -1;
-  VisitFields(p, [&](const char* group, double&, const FieldInfo& i) {
-    if (name == std::string(group) + "." + i.name) found = k, *info = i;
-    ++k;
-  });
-  return found;
-}
-
 Scenario StepScenario(const CalibrationSpec& spec) {
   Scenario s;
   s.name = "calibration step";
@@ -51,16 +31,16 @@ CalibrationProblem::CalibrationProblem(const ForceAidedSystem<double>& base, Cal
   if (!(spec_.response_fraction > 0.0 && spec_.response_fraction < 1.0))
     throw std::invalid_argument("response_fraction: must lie in (0, 1)");
   for (const auto& v : spec_.variables) {
-    FieldInfo info{};
-    const int index = ParameterIndex(v.parameter, &info);
-    if (index < 0) throw std::invalid_argument("variable '" + v.parameter + "': unknown model parameter");
+    const auto ref = FindSystemParameter(v.parameter);
+    if (!ref || ref->in_controller) throw std::invalid_argument("variable '" + v.parameter + "': unknown model parameter");
+    const FieldInfo info = ref->info;
     if (!(v.lower < v.upper) || v.lower < info.lower || v.upper > info.upper)
       throw std::invalid_argument("variable '" + v.parameter + "': bounds must satisfy lower < upper inside " + RangeText(info));
-    parameter_index_.push_back(index);
-    auto copy = base_.actuator;
+    references_.push_back(*ref);
+    auto copy = base_;
     variables_.push_back({v.parameter, info.unit, v.lower, v.upper,
                           v.scale > 0.0 ? v.scale : std::max(std::abs(v.lower), std::abs(v.upper)),
-                          std::clamp(*ParameterAt(copy, index), v.lower, v.upper)});
+                          std::clamp(SystemParameter(copy, *ref), v.lower, v.upper)});
   }
   for (const auto& s : spec_.scenarios) {
     if (s.diaphragm != "upward" && s.diaphragm != "downward")
@@ -93,11 +73,11 @@ ForceAidedSystem<T> CalibrationProblem::SystemFor(std::span<const T> x, std::siz
   plain.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
   if (!s.with_spring) plain.actuator.spring.preload = 0.0, plain.actuator.spring.stiffness = 0.0;
   ForceAidedSystem<T> system = CastSystem<T>(plain);
-  for (std::size_t j = 0; j < parameter_index_.size(); ++j) {
+  for (std::size_t j = 0; j < references_.size(); ++j) {
     // The spring of a no-spring scenario stays absent even if it is a design variable.
     const std::string& name = spec_.variables[j].parameter;
     if (!s.with_spring && (name == "spring.preload" || name == "spring.stiffness")) continue;
-    *ParameterAt(system.actuator, parameter_index_[j]) = x[j];
+    SystemParameter(system, references_[j]) = x[j];
   }
   return system;
 }

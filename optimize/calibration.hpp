@@ -18,6 +18,7 @@
 #include <ceres/jet.h>
 
 #include "optimize/problem.hpp"
+#include "optimize/system_parameters.hpp"
 #include "simulate/closed_loop.hpp"
 #include "simulate/scenario.hpp"
 
@@ -66,7 +67,7 @@ class CalibrationProblem : public Problem {
   ForceAidedSystem<T> SystemFor(std::span<const T> x, std::size_t scenario) const;
   ForceAidedSystem<double> base_;
   CalibrationSpec spec_;
-  std::vector<int> parameter_index_;
+  std::vector<SystemParameterRef> references_;  ///< per variable: an actuator parameter
   std::vector<VariableInfo> variables_;
   std::vector<ConstraintInfo> constraints_;
   ObjectiveInfo objective_;

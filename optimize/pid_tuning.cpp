@@ -12,29 +12,6 @@
 namespace clutchopt::optimize {
 namespace {
 
-template <class T>
-T* ControllerField(ControllerParams<T>& c, int index) {
-  int k = 0;
-  T* found = nullptr;
-  VisitFields(c, [&](T& value, const FieldInfo&) {
-    if (k++ == index) found = &value;
-  });
-  return found;
-}
-
-int ControllerFieldIndex(const std::string& name, FieldInfo* info) {
-  ControllerParams<double> c;
-  int k = 0, found = -1;
-  VisitFields(c, [&](double&, const FieldInfo& i) {
-    if (name == std::string("controller.") + i.name) {
-      found = k;
-      *info = i;
-    }
-    ++k;
-  });
-  return found;
-}
-
 Scenario StepScenario(const PidTuningSpec& spec, double target) {
   return NormalForceStepScenario(spec.step_time, spec.duration, spec.sample_interval, target);
 }
@@ -102,16 +79,16 @@ PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuni
   if (!(spec_.step_time >= 0.0 && spec_.duration > spec_.step_time && spec_.rk4_step > 0.0 && spec_.sample_interval > 0.0))
     throw std::invalid_argument("times: need 0 <= step_time < duration, rk4_step > 0, sample_interval > 0");
   for (const auto& v : spec_.variables) {
-    FieldInfo info{};
-    const int index = ControllerFieldIndex(v.parameter, &info);
-    if (index < 0) throw std::invalid_argument("variable '" + v.parameter + "': unknown controller parameter");
+    const auto ref = FindSystemParameter(v.parameter);
+    if (!ref || !ref->in_controller) throw std::invalid_argument("variable '" + v.parameter + "': unknown controller parameter");
+    const FieldInfo info = ref->info;
     if (!(v.lower < v.upper) || v.lower < info.lower || v.upper > info.upper)
       throw std::invalid_argument("variable '" + v.parameter + "': bounds must satisfy lower < upper inside " + RangeText(info));
-    field_index_.push_back(index);
-    auto copy = base_.controller;
+    references_.push_back(*ref);
+    auto copy = base_;
     VariableInfo variable{v.parameter, info.unit, v.lower, v.upper,
                           v.scale > 0.0 ? v.scale : std::max(std::abs(v.lower), std::abs(v.upper)),
-                          std::clamp(*ControllerField(copy, index), v.lower, v.upper)};
+                          std::clamp(SystemParameter(copy, *ref), v.lower, v.upper)};
     variables_.push_back(variable);
   }
   for (const auto& s : spec_.scenarios) {
@@ -159,7 +136,7 @@ std::vector<double> PidTuningProblem::StartDesign() const {
 template <class T>
 bool PidTuningProblem::Compute(std::span<const T> x, T& objective, std::span<T> constraints) const {
   ForceAidedSystem<T> system = CastSystem<T>(base_);
-  for (std::size_t j = 0; j < field_index_.size(); ++j) *ControllerField(system.controller, field_index_[j]) = x[j];
+  for (std::size_t j = 0; j < references_.size(); ++j) SystemParameter(system, references_[j]) = x[j];
   objective = T(0.0);
   std::size_t c = 0;
   for (std::size_t index = 0; index < spec_.scenarios.size(); ++index) {
@@ -233,7 +210,7 @@ std::vector<PidTuningProblem::ScenarioFigures> PidTuningProblem::Figures(std::sp
 
 Trajectory<double> PidTuningProblem::Simulate(std::span<const double> x, std::size_t index) const {
   ForceAidedSystem<double> system = base_;
-  for (std::size_t j = 0; j < field_index_.size(); ++j) *ControllerField(system.controller, field_index_[j]) = x[j];
+  for (std::size_t j = 0; j < references_.size(); ++j) SystemParameter(system, references_[j]) = x[j];
   system.actuator.diaphragm = NamedDiaphragm<double>(spec_.scenarios.at(index).diaphragm);
   return SimulateScenario(system, ScenarioOf(index), spec_.scenarios.at(index), spec_.rk4_step);
 }

@@ -28,6 +28,7 @@
 #include <ceres/jet.h>
 
 #include "optimize/problem.hpp"
+#include "optimize/system_parameters.hpp"
 #include "simulate/closed_loop.hpp"
 #include "simulate/scenario.hpp"
 
@@ -98,7 +99,7 @@ class PidTuningProblem : public Problem {
  private:
   ForceAidedSystem<double> base_;
   PidTuningSpec spec_;
-  std::vector<int> field_index_;  ///< index in VisitFields(ControllerParams) order
+  std::vector<SystemParameterRef> references_;  ///< per variable: a controller gain
   std::vector<VariableInfo> variables_;
   std::vector<ConstraintInfo> constraints_;
   ObjectiveInfo objective_;

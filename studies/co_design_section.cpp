@@ -172,16 +172,12 @@ Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameter
   ForceAidedSystem<double> base;
   base.actuator = params.params;
   if (!spec.aiding_spring) base.actuator.spring.preload = 0.0, base.actuator.spring.stiffness = 0.0;
-  std::unique_ptr<CoDesignProblem> problem;
-  try {
-    problem = std::make_unique<CoDesignProblem>(base, spec.co_design);
-  } catch (const std::exception& error) {
-    throw InputError(where + error.what());
-  }
-  const std::vector<double> start = problem->StartDesign();
-  const OptimizationResult start_assessment = Assess(*problem, start, spec.options);
-  const GradientCheckReport check = CheckGradients(*problem, start, 1e-6, 1e-4);
-  const std::vector<OptimizationResult> results = RunSolvers(*problem, spec, start);
+  const auto solve = BuildAndSolve<CoDesignProblem>(spec, where, base, spec.co_design);
+  const auto& problem = solve.problem;
+  const std::vector<double>& start = solve.start;
+  const OptimizationResult& start_assessment = solve.start_assessment;
+  const GradientCheckReport& check = solve.check;
+  const std::vector<OptimizationResult>& results = solve.results;
   const OptimizationResult& best = results.front();
   const std::string prefix = folder + "/";
   WriteVariablesCsv(out, prefix, best, start);

@@ -4,8 +4,14 @@
 // file:line messages, the solver loop, and the result files every problem writes.
 #pragma once
 
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
+
+#include "optimize/gradient_check.hpp"
+#include "optimize/solver.hpp"
+#include "studies/input_error.hpp"
 
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/result.hpp"
@@ -54,6 +60,36 @@ enum class ConstraintDetail {
   active_or_violated,   ///< only those (for problems with thousands of sampled constraints)
 };
 /// One result; also a per-group summary (count, active, violated, tightest margin).
+/// What a closed-loop section computes before writing: the problem, its start, the start
+/// assessed, the gradient check there and one result per solver.
+template <class ProblemType>
+struct SectionSolve {
+  std::unique_ptr<ProblemType> problem;
+  std::vector<double> start;
+  optimize::OptimizationResult start_assessment;
+  optimize::GradientCheckReport check;
+  std::vector<optimize::OptimizationResult> results;
+  const optimize::OptimizationResult& best() const { return results.front(); }
+};
+
+/// Builds ProblemType(args...) (its std::invalid_argument becomes an InputError prefixed
+/// by `where`), assesses and gradient-checks the start (1e-6 steps, 1e-4 tolerance: the
+/// central differences run through whole simulations) and runs every solver.
+template <class ProblemType, class... Args>
+SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const std::string& where, Args&&... args) {
+  SectionSolve<ProblemType> s;
+  try {
+    s.problem = std::make_unique<ProblemType>(std::forward<Args>(args)...);
+  } catch (const std::exception& error) {
+    throw InputError(where + error.what());
+  }
+  s.start = s.problem->StartDesign();
+  s.start_assessment = optimize::Assess(*s.problem, s.start, spec.options);
+  s.check = optimize::CheckGradients(*s.problem, s.start, 1e-6, 1e-4);
+  s.results = RunSolvers(*s.problem, spec, s.start);
+  return s;
+}
+
 Json ResultToJson(const optimize::OptimizationResult& result, ConstraintDetail detail = ConstraintDetail::every);
 Json FiguresToJson(const optimize::DesignFigures& figures);
 

@@ -282,16 +282,12 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
                    const std::string& folder, const std::string& where) {
   ForceAidedSystem<double> base;
   base.actuator = params.params;
-  std::unique_ptr<PidTuningProblem> problem;
-  try {
-    problem = std::make_unique<PidTuningProblem>(base, spec.pid);
-  } catch (const std::exception& error) {
-    throw InputError(where + error.what());
-  }
-  const std::vector<double> start = problem->StartDesign();
-  const OptimizationResult start_assessment = Assess(*problem, start, spec.options);
-  const GradientCheckReport check = CheckGradients(*problem, start, 1e-6, 1e-4);
-  const std::vector<OptimizationResult> results = RunSolvers(*problem, spec, start);
+  const auto solve = BuildAndSolve<PidTuningProblem>(spec, where, base, spec.pid);
+  const auto& problem = solve.problem;
+  const std::vector<double>& start = solve.start;
+  const OptimizationResult& start_assessment = solve.start_assessment;
+  const GradientCheckReport& check = solve.check;
+  const std::vector<OptimizationResult>& results = solve.results;
   const OptimizationResult& best = results.front();
   const std::string prefix = folder + "/";
   WriteVariablesCsv(out, prefix, best, start);
@@ -387,16 +383,12 @@ Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParame
                            const std::string& folder, const std::string& where) {
   ForceAidedSystem<double> base;
   base.actuator = params.params;
-  std::unique_ptr<CalibrationProblem> problem;
-  try {
-    problem = std::make_unique<CalibrationProblem>(base, spec.calibration);
-  } catch (const std::exception& error) {
-    throw InputError(where + error.what());
-  }
-  const std::vector<double> start = problem->StartDesign();
-  const OptimizationResult start_assessment = Assess(*problem, start, spec.options);
-  const GradientCheckReport check = CheckGradients(*problem, start, 1e-6, 1e-4);
-  const std::vector<OptimizationResult> results = RunSolvers(*problem, spec, start);
+  const auto solve = BuildAndSolve<CalibrationProblem>(spec, where, base, spec.calibration);
+  const auto& problem = solve.problem;
+  const std::vector<double>& start = solve.start;
+  const OptimizationResult& start_assessment = solve.start_assessment;
+  const GradientCheckReport& check = solve.check;
+  const std::vector<OptimizationResult>& results = solve.results;
   const OptimizationResult& best = results.front();
   const std::string prefix = folder + "/";
   WriteVariablesCsv(out, prefix, best, start);
