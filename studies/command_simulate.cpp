@@ -22,7 +22,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   command->add_option("scenario", o->scenario, "step (36 rad at 1 s), engagement (0->1000->3000->0 N), "
-                      "disturbance (hold 1.6 mm, 15 N at 6 s)")->required();
+                      "disturbance (hold 1.6 mm, 15 N at 6 s), upshift (Figs. 21-22; options: clutchopt upshift)")->required();
   o->parameters.AddTo(*command);
   command->add_option("--integrator", o->integrator, "cvode (adaptive BDF) or rk4 (fixed step)")->capture_default_str();
   command->add_option("--step", o->step, "rk4 step [s]")->capture_default_str();
