@@ -26,6 +26,9 @@
 // After the benchmarks a markdown summary (medians of CPU time per solve over all
 // benchmark iterations) and the COBYLA ratios are printed.
 //   bench_optimize --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+// takes ~12 min on 2 cores (MMA alone: up to 8 s per solve); for a quick look add
+// --benchmark_min_time=0.01 (one solve per case; the counts are deterministic), or
+// --benchmark_filter='algorithm:(0|2|4)/' for Ipopt, SLSQP and COBYLA only.
 #include <benchmark/benchmark.h>
 
 #include <time.h>

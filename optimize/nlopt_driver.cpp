@@ -6,6 +6,10 @@
 // without derivatives) is served from the cache instead of evaluating the model again.
 // Iterations are reported for SLSQP only: the points after the start at which it asked
 // for derivatives, one per SQP major iteration (see OptimizationResult::iterations).
+// MMA's time on problems with many constraints (Problem 1: 121-205) goes into NLopt's dual
+// subproblem (one dual variable per constraint, solved to NLopt's dual_ftol_rel = 1e-14),
+// up to seconds per solve with < 1 % in the model; loosening it to 1e-8 made MMA miss the
+// optimum in all 16 Problem-1 runs of bench_optimize, so NLopt's default is kept.
 #include <algorithm>
 #include <cmath>
 #include <map>
