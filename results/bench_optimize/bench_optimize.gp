@@ -1,6 +1,6 @@
 # Problem 1 (studies/optimize_sizing.toml): model evaluations and CPU time per solver,
 # from the paper's design and three seeded random starts. Data: bench_optimize_evaluations.csv
-# (from bench_optimize, see README). Rerun: gnuplot bench_optimize.gp
+# (from bench_optimize, see README; the raw output is bench_optimize_output.txt). Rerun: gnuplot bench_optimize.gp
 set datafile separator ','
 set style data histogram
 set style histogram clustered gap 1
