@@ -204,6 +204,7 @@ std::map<std::tuple<int, int, int>, std::vector<double>>& EvaluationSeconds() {
   return seconds;
 }
 
+/// jet = 0: plain; 1: Jet of 16 dual parts; 2: Jet of 8 (Evaluate's choice for ≤ 8 variables).
 void BM_ModelEvaluation(benchmark::State& state) {
   const int jet = static_cast<int>(state.range(0));
   const int diaphragm = static_cast<int>(state.range(1));
@@ -214,14 +215,15 @@ void BM_ModelEvaluation(benchmark::State& state) {
   double f = 0.0;
   const double begin = CpuSeconds();
   for (auto _ : state) {
-    const bool ok = c.problem->Evaluate(x, f, g, gradient, jacobian);
+    const bool ok = jet == 0 ? c.problem->Evaluate(x, f, g, gradient, jacobian)
+                             : c.problem->EvaluateWithJetWidth(jet == 1 ? 16 : 8, x, f, g, gradient, jacobian);
     benchmark::DoNotOptimize(ok);
     const double value = f;
     benchmark::DoNotOptimize(value);
   }
   EvaluationSeconds()[{objective, diaphragm, jet}].push_back((CpuSeconds() - begin) /
                                                               static_cast<double>(state.iterations()));
-  state.SetLabel(std::string(jet ? "Jet: f, grad f, g, Jacobian" : "plain: f, g") + " / " +
+  state.SetLabel(std::string(jet == 0 ? "plain: f, g" : (jet == 1 ? "Jet<16>: f, grad f, g, Jacobian" : "Jet<8>: f, grad f, g, Jacobian")) + " / " +
                  kObjectives[static_cast<std::size_t>(objective)] + "/" + kDiaphragms[static_cast<std::size_t>(diaphragm)] +
                  " (" + std::to_string(m) + " constraints, " + std::to_string(n) + " variables)");
 }
@@ -233,13 +235,13 @@ void PrintSummary() {
   std::printf("\n## Problem 1 summary (medians of CPU time per solve; f* reached = violation <= %.0e and gap <= %.0e)\n",
               kFeasibility, kAccuracy);
   for (const auto& [key, seconds] : EvaluationSeconds())
-    if (std::get<2>(key) == 1) {
+    if (std::get<2>(key) >= 1) {
       const auto plain = EvaluationSeconds().find({std::get<0>(key), std::get<1>(key), 0});
       if (plain == EvaluationSeconds().end()) continue;
-      std::printf("model evaluation, %s/%s: plain %.1f us, Jet %.1f us (Jet / plain = %.2f)\n",
+      std::printf("model evaluation, %s/%s: plain %.1f us, Jet<%d> %.1f us (Jet / plain = %.2f)\n",
                   kObjectives[static_cast<std::size_t>(std::get<0>(key))].c_str(),
                   kDiaphragms[static_cast<std::size_t>(std::get<1>(key))].c_str(), 1e6 * Median(plain->second),
-                  1e6 * Median(seconds), Median(seconds) / Median(plain->second));
+                  std::get<2>(key) == 1 ? 16 : 8, 1e6 * Median(seconds), Median(seconds) / Median(plain->second));
     }
   std::printf("\n| objective | diaphragm | start | algorithm | evaluations (Jet) | evaluations to f* | iterations | CPU ms | model share | gap (f-f*)/f* | max violation | f* reached |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -282,7 +284,7 @@ void PrintSummary() {
 }  // namespace
 
 BENCHMARK(BM_ModelEvaluation)
-    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0, 1}})
     ->ArgNames({"jet", "diaphragm", "objective"})
     ->Unit(benchmark::kMicrosecond);
 

@@ -144,6 +144,8 @@ bool QuasiStaticDesignProblem::Compute(std::span<const T> x, T& objective, std::
 template bool QuasiStaticDesignProblem::Compute<double>(std::span<const double>, double&, std::span<double>) const;
 template bool QuasiStaticDesignProblem::Compute<GradientJet>(std::span<const GradientJet>, GradientJet&,
                                                              std::span<GradientJet>) const;
+using NarrowJet = ceres::Jet<double, 8>;
+template bool QuasiStaticDesignProblem::Compute<NarrowJet>(std::span<const NarrowJet>, NarrowJet&, std::span<NarrowJet>) const;
 
 QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>& base, QuasiStaticDesignSpec spec)
     : base_(base), spec_(std::move(spec)) {
@@ -293,8 +295,19 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
 
 bool QuasiStaticDesignProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                                         std::span<double> objective_gradient, std::span<double> jacobian) const {
-  return JetEvaluate([this](auto xs, auto& f, auto gs) { return Compute(xs, f, gs); }, x, objective, constraints,
-                     objective_gradient, jacobian);
+  return EvaluateWithJetWidth(x.size() <= static_cast<std::size_t>(NarrowJet::DIMENSION) ? NarrowJet::DIMENSION : kMaxJetVariables,
+                              x, objective, constraints, objective_gradient, jacobian);
+}
+
+bool QuasiStaticDesignProblem::EvaluateWithJetWidth(int jet_width, std::span<const double> x, double& objective,
+                                                    std::span<double> constraints, std::span<double> objective_gradient,
+                                                    std::span<double> jacobian) const {
+  const auto function = [this](auto xs, auto& f, auto gs) { return Compute(xs, f, gs); };
+  if (jet_width == NarrowJet::DIMENSION)
+    return JetEvaluate<decltype(function), NarrowJet>(function, x, objective, constraints, objective_gradient, jacobian);
+  if (jet_width == kMaxJetVariables)
+    return JetEvaluate<decltype(function), GradientJet>(function, x, objective, constraints, objective_gradient, jacobian);
+  throw std::invalid_argument("jet_width: 8 or 16");
 }
 
 void QuasiStaticDesignProblem::CompleteStart(std::span<double> x) const {

@@ -103,8 +103,14 @@ class QuasiStaticDesignProblem : public Problem {
   const std::vector<VariableInfo>& Variables() const override { return variables_; }
   const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
   const ObjectiveInfo& Objective() const override { return objective_; }
+  /// Derivatives by the narrowest Jet that holds every variable: 8 dual parts for up to
+  /// 8 variables (Problem 1 has 7), else kMaxJetVariables = 16 (a Jet's cost grows with
+  /// its width, not with the number of variables seeded).
   bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                 std::span<double> objective_gradient, std::span<double> jacobian) const override;
+  /// Evaluate with a Jet of exactly `jet_width` dual parts (8 or 16; for benchmarks).
+  bool EvaluateWithJetWidth(int jet_width, std::span<const double> x, double& objective, std::span<double> constraints,
+                            std::span<double> objective_gradient, std::span<double> jacobian) const;
   void CompleteStart(std::span<double> x) const override;
 
   /// The model parameters at design vector x (auxiliary variables ignored).
@@ -116,7 +122,7 @@ class QuasiStaticDesignProblem : public Problem {
   /// Piston travel of each grid point as a fraction of lp* [1].
   const std::vector<double>& travel_fractions() const { return fractions_; }
 
-  /// Scalar-generic evaluation (T = double or GradientJet).
+  /// Scalar-generic evaluation (T = double, ceres::Jet<double, 8> or GradientJet).
   template <class T>
   bool Compute(std::span<const T> x, T& objective, std::span<T> constraints) const;
 
