@@ -172,9 +172,18 @@ TEST_CASE("study runner: a valid study still runs every section after the checks
   fs::remove_all(folder);
 }
 
-// The executable is built beside this test (build/studies/clutchopt next to build/tests/).
+// The executable: CLUTCHOPT_EXECUTABLE when the build defines it (as for studies_cli_test),
+// else the one built beside this test (build/studies/clutchopt next to build/tests/).
+fs::path Executable() {
+#ifdef CLUTCHOPT_EXECUTABLE
+  return CLUTCHOPT_EXECUTABLE;
+#else
+  return fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "studies" / "clutchopt";
+#endif
+}
+
 TEST_CASE("study runner: `clutchopt run` exits with 2 and the section's message before running anything") {
-  const fs::path executable = fs::read_symlink("/proc/self/exe").parent_path().parent_path() / "studies" / "clutchopt";
+  const fs::path executable = Executable();
   INFO("executable: " << executable.string());
   REQUIRE(fs::exists(executable));
   const BadStudy study = BadStudies()[1];  // a 2 s closed-loop simulation, then a bad upshift
