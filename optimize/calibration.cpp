@@ -40,7 +40,7 @@ CalibrationProblem::CalibrationProblem(const ForceAidedSystem<double>& base, Cal
     auto copy = base_;
     variables_.push_back({v.parameter, info.unit, v.lower, v.upper,
                           v.scale > 0.0 ? v.scale : std::max(std::abs(v.lower), std::abs(v.upper)),
-                          std::clamp(SystemParameter(copy, *ref), v.lower, v.upper)});
+                          std::clamp(v.has_initial ? v.initial : SystemParameter(copy, *ref), v.lower, v.upper)});
   }
   for (const auto& s : spec_.scenarios) {
     if (s.diaphragm != "upward" && s.diaphragm != "downward")

@@ -31,11 +31,7 @@ struct CalibrationScenario {
 };
 
 struct CalibrationSpec {
-  struct Variable {
-    std::string parameter;
-    double lower = 0.0, upper = 0.0, scale = 0.0;
-  };
-  std::vector<Variable> variables;
+  std::vector<DesignVariableSpec> variables;  ///< actuator parameters: "motor.back_emf_constant", ...
   std::vector<CalibrationScenario> scenarios;
   double motor_angle_step = 36.0;  ///< θm* [rad]
   double step_time = 0.01;         ///< [s]

@@ -88,7 +88,7 @@ PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuni
     auto copy = base_;
     VariableInfo variable{v.parameter, info.unit, v.lower, v.upper,
                           v.scale > 0.0 ? v.scale : std::max(std::abs(v.lower), std::abs(v.upper)),
-                          std::clamp(SystemParameter(copy, *ref), v.lower, v.upper)};
+                          std::clamp(v.has_initial ? v.initial : SystemParameter(copy, *ref), v.lower, v.upper)};
     variables_.push_back(variable);
   }
   for (const auto& s : spec_.scenarios) {

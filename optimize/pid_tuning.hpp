@@ -53,11 +53,7 @@ Scenario DisturbanceScenario(const ForceAidedSystem<double>& system, const PidSc
 std::string ScenarioLabel(const PidScenario& scenario);
 
 struct PidTuningSpec {
-  struct Variable {
-    std::string parameter;  ///< "controller.position_gain", ...
-    double lower = 0.0, upper = 0.0, scale = 0.0;  ///< scale 0: max(|lower|, |upper|)
-  };
-  std::vector<Variable> variables;
+  std::vector<DesignVariableSpec> variables;  ///< controller gains: "controller.position_gain", ...
   std::vector<PidScenario> scenarios;
   double step_time = 0.01;        ///< t0 [s]
   double duration = 0.8;          ///< t1 [s]

@@ -24,6 +24,17 @@ struct VariableInfo {
   bool auxiliary = false; ///< an epigraph variable of the formulation, not a design quantity
 };
 
+/// A design variable as a study declares it: a parameter by its full name, bounds, scale
+/// and an optional start (the problems turn it into a VariableInfo).
+struct DesignVariableSpec {
+  std::string parameter;  ///< full parameter name, e.g. "lever.slider_arm", "controller.position_gain"
+  double lower = 0.0;     ///< [SI unit of the parameter]
+  double upper = 0.0;
+  double scale = 0.0;     ///< 0: max(|lower|, |upper|)
+  double initial = 0.0;   ///< used when has_initial; otherwise the base parameter value
+  bool has_initial = false;
+};
+
 enum class ConstraintSense { at_least, at_most };
 
 /// One inequality g_i(x) ≥ bound (at_least) or g_i(x) ≤ bound (at_most).

@@ -34,15 +34,6 @@
 
 namespace clutchopt::optimize {
 
-struct DesignVariableSpec {
-  std::string parameter;  ///< full model parameter name, e.g. "lever.slider_arm"
-  double lower = 0.0;     ///< [SI unit of the parameter]
-  double upper = 0.0;
-  double scale = 0.0;     ///< 0: max(|lower|, |upper|)
-  double initial = 0.0;   ///< used when has_initial; otherwise the base parameter value
-  bool has_initial = false;
-};
-
 enum class ConstraintLocation { over_travel, at_target, design };
 
 struct QuasiStaticConstraintSpec {

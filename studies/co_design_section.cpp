@@ -173,18 +173,10 @@ Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameter
   base.actuator = params.params;
   if (!spec.aiding_spring) base.actuator.spring.preload = 0.0, base.actuator.spring.stiffness = 0.0;
   const auto solve = BuildAndSolve<CoDesignProblem>(spec, where, base, spec.co_design);
-  const auto& problem = solve.problem;
-  const std::vector<double>& start = solve.start;
-  const OptimizationResult& start_assessment = solve.start_assessment;
-  const GradientCheckReport& check = solve.check;
-  const std::vector<OptimizationResult>& results = solve.results;
-  const OptimizationResult& best = results.front();
+  const auto& [problem, start, start_assessment, check, results] = solve;
+  const OptimizationResult& best = solve.best();
   const std::string prefix = folder + "/";
-  WriteVariablesCsv(out, prefix, best, start);
-  WriteConstraintsCsv(out, prefix, best, start_assessment);
-  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv", prefix + "constraints.csv",
-                                    prefix + "scenarios.csv", prefix + "mechanism.csv"};
-  WriteConvergence(out, prefix, spec.title.empty() ? spec.name : spec.title, results, start_assessment.objective, files);
+  std::vector<std::string> files = WriteResultFiles(out, prefix, spec, results, start, start_assessment, true, {"scenarios.csv", "mechanism.csv"});
 
   const auto before = problem->Figures(start), after = problem->Figures(best.x);
   std::ostringstream table;

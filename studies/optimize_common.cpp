@@ -265,10 +265,15 @@ std::vector<DesignVariableSpec> ReadDesignVariables(const TomlContext& context, 
     DesignVariableSpec d;
     d.parameter = v.RequireString("parameter");
     const auto ref = optimize::FindSystemParameter(d.parameter);
-    if (!ref || (ref->in_controller && kind == DesignVariableKind::actuator)) {
+    const bool wrong_kind = ref && ((ref->in_controller && kind == DesignVariableKind::actuator) ||
+                                    (!ref->in_controller && kind == DesignVariableKind::controller));
+    if (!ref || wrong_kind) {
       const toml::node* where = v.table.get("parameter");
-      if (ref) throw InputError(v.Where(where) + v.Field("parameter") + ": '" + d.parameter + "' is a controller gain; this problem has actuator parameters only");
-      if (!d.parameter.starts_with("controller.") || kind == DesignVariableKind::actuator)
+      if (wrong_kind)
+        throw InputError(v.Where(where) + v.Field("parameter") + ": '" + d.parameter + "' is " +
+                         (ref->in_controller ? "a controller gain; this problem has actuator parameters only"
+                                             : "an actuator parameter; this problem has controller gains only"));
+      if (kind == DesignVariableKind::actuator || (kind == DesignVariableKind::actuator_or_controller && !d.parameter.starts_with("controller.")))
         throw InputError(v.Where(where) + v.Field("parameter") + ": " + UnknownParameterMessage(d.parameter));
       std::vector<std::string> controller_names;
       for (const auto& name : optimize::SystemParameterNames())
@@ -338,6 +343,22 @@ std::vector<QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(const TomlCont
     }
   }
   return result;
+}
+
+std::vector<std::string> WriteResultFiles(const OutputDirectory& out, const std::string& prefix, const OptimizeSectionSpec& spec,
+                                          const std::vector<OptimizationResult>& results, const std::vector<double>& start,
+                                          const OptimizationResult& start_assessment, bool constraints_file,
+                                          const std::vector<std::string>& more) {
+  const OptimizationResult& best = results.front();
+  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv"};
+  WriteVariablesCsv(out, prefix, best, start);
+  if (constraints_file) {
+    WriteConstraintsCsv(out, prefix, best, start_assessment);
+    files.push_back(prefix + "constraints.csv");
+  }
+  for (const auto& file : more) files.push_back(prefix + file);
+  WriteConvergence(out, prefix, spec.title.empty() ? spec.name : spec.title, results, start_assessment.objective, files);
+  return files;
 }
 
 void SetOptimizeOverrides(const OptimizeOverrides& overrides) { Overrides() = overrides; }

@@ -42,6 +42,7 @@ void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec);
 
 enum class DesignVariableKind {
   actuator,                ///< ActuatorParams names only ("spring.preload")
+  controller,              ///< ControllerParams names only ("controller.position_gain")
   actuator_or_controller,  ///< also ControllerParams ("controller.position_gain")
 };
 /// Every [[path.variable]] (parameter, lower, upper, scale, initial) in SI units.
@@ -103,5 +104,14 @@ void WriteConstraintsCsv(const OutputDirectory& out, const std::string& prefix, 
 void WriteConvergence(const OutputDirectory& out, const std::string& prefix, const std::string& title,
                       const std::vector<optimize::OptimizationResult>& results, double start_objective,
                       std::vector<std::string>& files);
+
+/// The files every closed-loop section writes first: variables.csv, constraints.csv (when
+/// `constraints_file`), history_<solver>.csv and convergence.{gp,png,svg}. Returns
+/// summary.json, those files and `more` (files the caller writes), prefixed, for the summary.
+std::vector<std::string> WriteResultFiles(const OutputDirectory& out, const std::string& prefix, const OptimizeSectionSpec& spec,
+                                          const std::vector<optimize::OptimizationResult>& results,
+                                          const std::vector<double>& start,
+                                          const optimize::OptimizationResult& start_assessment, bool constraints_file,
+                                          const std::vector<std::string>& more);
 
 }  // namespace clutchopt

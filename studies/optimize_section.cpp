@@ -105,33 +105,7 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
                      ": at most 1e-3 s (the current loop has time constants below 1 ms)");
   if (pid.overshoot_max < 0.0 || pid.settle_band < pid.overshoot_max)
     throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
-  const toml::array* variables = ArrayOfTables(context, "variable");
-  if (!variables || variables->empty())
-    throw InputError(context.Where(nullptr) + context.Field("variable") + ": missing; at least one controller gain");
-  for (std::size_t k = 0; k < variables->size(); ++k) {
-    const TomlContext v = Element(context, *variables, k, "variable");
-    v.CheckKeys({"parameter", "lower", "upper", "scale"});
-    PidTuningSpec::Variable d;
-    d.parameter = v.RequireString("parameter");
-    ControllerParams<double> probe;
-    FieldInfo info{};
-    bool found = false;
-    std::string names;
-    VisitFields(probe, [&](double&, const FieldInfo& i) {
-      names += (names.empty() ? "controller." : ", controller.") + std::string(i.name);
-      if (d.parameter == std::string("controller.") + i.name) found = true, info = i;
-    });
-    if (!found)
-      throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": '" + d.parameter +
-                       "' is no controller parameter; expected one of: " + names);
-    d.lower = v.RequireNumber("lower");
-    d.upper = v.RequireNumber("upper");
-    if (!(d.lower < d.upper) || d.lower < info.lower || d.upper > info.upper)
-      throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
-                       d.parameter + "'s allowed range " + RangeText(info));
-    d.scale = v.Number("scale").value_or(0.0);
-    pid.variables.push_back(d);
-  }
+  pid.variables = ReadDesignVariables(context, DesignVariableKind::controller);
   const toml::array* scenarios = ArrayOfTables(context, "scenario");
   if (!scenarios || scenarios->empty())
     throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
@@ -199,26 +173,7 @@ OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context) {
     throw InputError(context.Where(context.table.get("rk4_step_s")) + context.Field("rk4_step_s") + ": at most 1e-3 s");
   if (c.response_fraction >= 1.0)
     throw InputError(context.Where(context.table.get("response_fraction")) + context.Field("response_fraction") + ": allowed (0, 1)");
-  const toml::array* variables = ArrayOfTables(context, "variable");
-  if (!variables || variables->empty())
-    throw InputError(context.Where(nullptr) + context.Field("variable") + ": missing; at least one actuator parameter");
-  for (std::size_t k = 0; k < variables->size(); ++k) {
-    const TomlContext v = Element(context, *variables, k, "variable");
-    v.CheckKeys({"parameter", "lower", "upper", "scale"});
-    CalibrationSpec::Variable d;
-    d.parameter = v.RequireString("parameter");
-    ActuatorParams<double> probe;
-    FieldInfo info{};
-    if (!FindField(probe, d.parameter, &info))
-      throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": " + UnknownParameterMessage(d.parameter));
-    d.lower = v.RequireNumber("lower");
-    d.upper = v.RequireNumber("upper");
-    if (!(d.lower < d.upper) || d.lower < info.lower || d.upper > info.upper)
-      throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
-                       d.parameter + "'s allowed range " + RangeText(info));
-    d.scale = v.Number("scale").value_or(0.0);
-    c.variables.push_back(d);
-  }
+  c.variables = ReadDesignVariables(context, DesignVariableKind::actuator);
   const toml::array* scenarios = ArrayOfTables(context, "scenario");
   if (!scenarios || scenarios->empty())
     throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
@@ -283,18 +238,10 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
   ForceAidedSystem<double> base;
   base.actuator = params.params;
   const auto solve = BuildAndSolve<PidTuningProblem>(spec, where, base, spec.pid);
-  const auto& problem = solve.problem;
-  const std::vector<double>& start = solve.start;
-  const OptimizationResult& start_assessment = solve.start_assessment;
-  const GradientCheckReport& check = solve.check;
-  const std::vector<OptimizationResult>& results = solve.results;
-  const OptimizationResult& best = results.front();
+  const auto& [problem, start, start_assessment, check, results] = solve;
+  const OptimizationResult& best = solve.best();
   const std::string prefix = folder + "/";
-  WriteVariablesCsv(out, prefix, best, start);
-  WriteConstraintsCsv(out, prefix, best, start_assessment);
-  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv", prefix + "constraints.csv",
-                                    prefix + "scenarios.csv"};
-  WriteConvergence(out, prefix, spec.title.empty() ? spec.name : spec.title, results, start_assessment.objective, files);
+  std::vector<std::string> files = WriteResultFiles(out, prefix, spec, results, start, start_assessment, true, {"scenarios.csv"});
 
   const auto before = problem->Figures(start), after = problem->Figures(best.x);
   std::ostringstream table;
@@ -384,16 +331,10 @@ Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParame
   ForceAidedSystem<double> base;
   base.actuator = params.params;
   const auto solve = BuildAndSolve<CalibrationProblem>(spec, where, base, spec.calibration);
-  const auto& problem = solve.problem;
-  const std::vector<double>& start = solve.start;
-  const OptimizationResult& start_assessment = solve.start_assessment;
-  const GradientCheckReport& check = solve.check;
-  const std::vector<OptimizationResult>& results = solve.results;
-  const OptimizationResult& best = results.front();
+  const auto& [problem, start, start_assessment, check, results] = solve;
+  const OptimizationResult& best = solve.best();
   const std::string prefix = folder + "/";
-  WriteVariablesCsv(out, prefix, best, start);
-  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv", prefix + "scenarios.csv"};
-  WriteConvergence(out, prefix, spec.title.empty() ? spec.name : spec.title, results, start_assessment.objective, files);
+  std::vector<std::string> files = WriteResultFiles(out, prefix, spec, results, start, start_assessment, false, {"scenarios.csv"});
   const auto before = problem->ResponseTimes(start), after = problem->ResponseTimes(best.x);
   std::ostringstream table;
   table << "scenario,published_response_time_ms,start_response_time_ms,calibrated_response_time_ms,calibrated_error_percent\n";
