@@ -63,6 +63,11 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
     else if (measure == "cycle_energy") spec.design.objective.measure = ObjectiveMeasure::cycle_energy;
     else throw InputError(o.Where(objective->get("measure")) + o.Field("measure") + ": '" + measure + "'; expected peak_abs, at_target or cycle_energy");
     spec.design.objective.quantity = o.String("quantity").value_or(spec.design.objective.quantity);
+    const auto outputs = QuasiStaticOutputNames();
+    if (spec.design.objective.measure != ObjectiveMeasure::cycle_energy &&
+        std::find(outputs.begin(), outputs.end(), spec.design.objective.quantity) == outputs.end())
+      throw InputError(o.Where(objective->get("quantity")) + o.Field("quantity") + ": '" + spec.design.objective.quantity +
+                       "' is no quasi-static output; expected one of: " + JoinNames(outputs));
     const std::string sense = o.String("sense").value_or("minimize");
     if (sense != "minimize" && sense != "maximize")
       throw InputError(o.Where(objective->get("sense")) + o.Field("sense") + ": '" + sense + "'; expected minimize or maximize");

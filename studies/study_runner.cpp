@@ -1,5 +1,6 @@
 #include "studies/study_runner.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -130,6 +131,16 @@ std::string CheckAndRunStudy(const StudyOptions& options, bool run) {
     }
   }
   if (sections.empty()) throw InputError(options.study_file + ": the study has no sections to run");
+  // In the order they stand in the file (the TOML root is keyed by kind, so sections were
+  // collected kind by kind; TomlContext holds a reference, so sort an index).
+  std::vector<std::size_t> order(sections.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return sections[a].context.table.source().begin.line < sections[b].context.table.source().begin.line;
+  });
+  std::vector<Section> in_file_order;
+  for (std::size_t k : order) in_file_order.push_back(sections[k]);
+  sections.swap(in_file_order);
   // Every section's spec is read and validated before the first one runs.
   for (const auto& section : sections) SectionRunners().at(section.kind).check(section.context, params);
   if (!run) return "";

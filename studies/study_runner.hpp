@@ -1,4 +1,4 @@
-// Runs a study file: shared parameters, then each section ([[surface]], ...) in order,
+// Runs a study file: shared parameters, then each section ([[surface]], ...) in file order,
 // each into its own sub-folder of one atomically committed output folder.
 //   name = "fig13"                 # default output folder results/<name>
 //   description = "..."

@@ -117,3 +117,10 @@ TEST_CASE("a small co-design study writes its tables, plots and summary", "[stud
                   "electrical_energy_J");
   fs::remove_all(folder);
 }
+
+TEST_CASE("sizing sections: an unknown objective quantity is refused when the file is read", "[study][sizing]") {
+  const std::string text = "[[optimize]]\nname = \"s\"\n[optimize.objective]\nquantity = \"motor_torque_Nm\"\n"
+                           "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 1.0\nupper = 2.0\n";
+  CHECK(ErrorOf(text).find("study.toml:4: optimize[1].objective.quantity: 'motor_torque_Nm' is no quasi-static output; "
+                           "expected one of: ") == 0);
+}

@@ -154,7 +154,7 @@ TEST_CASE("study runner: a bad later section fails before any section runs, noth
   }
 }
 
-TEST_CASE("study runner: a valid study still runs every section after the checks") {
+TEST_CASE("study runner: a valid study still runs every section after the checks, in file order") {
   const fs::path folder = TempFolder("good");
   std::ofstream(folder / "study.toml") << "name = \"s\"\n[[surface]]\nname = \"a\"\n" + kSurface +
                                               "[[fit]]\nname = \"f\"\ndata = \"" + DataFile("diaphragm_upward.csv") +
@@ -165,7 +165,7 @@ TEST_CASE("study runner: a valid study still runs every section after the checks
   const InProcessRun run = RunStudyCapturingStderr(options, folder);
   INFO(run.message);
   REQUIRE_FALSE(run.threw_input_error);
-  CHECK_THAT(run.err, Catch::Contains("[1/2] fit f ...") && Catch::Contains("[2/2] surface a ..."));
+  CHECK_THAT(run.err, Catch::Contains("[1/2] surface a ...") && Catch::Contains("[2/2] fit f ..."));
   CHECK(fs::exists(folder / "out" / "summary.json"));
   CHECK(fs::exists(folder / "out" / "a" / "surface.csv"));
   CHECK(fs::exists(folder / "out" / "f" / "summary.json"));
