@@ -32,7 +32,9 @@ CalibrationProblem::CalibrationProblem(const ForceAidedSystem<double>& base, Cal
     throw std::invalid_argument("response_fraction: must lie in (0, 1)");
   for (const auto& v : spec_.variables) {
     const auto ref = FindSystemParameter(v.parameter);
-    if (!ref || ref->in_controller) throw std::invalid_argument("variable '" + v.parameter + "': unknown model parameter");
+    if (!ref) throw std::invalid_argument("variable '" + v.parameter + "': unknown model parameter");
+    if (ref->in_controller)
+      throw std::invalid_argument("variable '" + v.parameter + "': a controller gain; calibration takes actuator parameters");
     const FieldInfo info = ref->info;
     if (!(v.lower < v.upper) || v.lower < info.lower || v.upper > info.upper)
       throw std::invalid_argument("variable '" + v.parameter + "': bounds must satisfy lower < upper inside " + RangeText(info));

@@ -206,6 +206,7 @@ bool CoDesignProblem::ComputeDynamic(std::span<const T> x, T& objective, std::sp
     for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
       const SampleRoles roles = RolesOf(k, trajectory.time[k]);
       const T& normal_force = trajectory.outputs[k].normal_force;
+      if (!std::isfinite(ValueOf(normal_force)) || !std::isfinite(ValueOf(Power(trajectory.outputs[k])))) return false;
       if (c + roles.Count() > constraints.size()) return false;
       if (roles.power) constraints[c++] = peak - Power(trajectory.outputs[k]);
       if (roles.overshoot) constraints[c++] = normal_force;

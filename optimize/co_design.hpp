@@ -62,8 +62,9 @@ struct CoDesignSpec {
   double step_time = 0.01;          ///< t0 [s]
   double duration = 0.8;            ///< end of each simulation [s]
   double rk4_step = 1e-4;           ///< fixed RK4 step [s]
-  /// Samples of the trajectory and of the power epigraph [s]: fine, because the peak
-  /// occurs while the rotor accelerates to no-load speed in the first ~2 ms of a step.
+  /// Samples of the trajectory and of the power epigraph [s]: fine, because the peak of
+  /// the paper's design comes in the voltage-limited run-up of the rotor, ~1.6 ms after
+  /// the step.
   double sample_interval = 1e-4;
   /// Samples of the Fn constraints (overshoot, response, settling) [s], a whole multiple
   /// of sample_interval (Fn changes on a scale of tens of ms).

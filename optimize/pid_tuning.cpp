@@ -80,7 +80,9 @@ PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuni
     throw std::invalid_argument("times: need 0 <= step_time < duration, rk4_step > 0, sample_interval > 0");
   for (const auto& v : spec_.variables) {
     const auto ref = FindSystemParameter(v.parameter);
-    if (!ref || !ref->in_controller) throw std::invalid_argument("variable '" + v.parameter + "': unknown controller parameter");
+    if (!ref) throw std::invalid_argument("variable '" + v.parameter + "': unknown controller parameter");
+    if (!ref->in_controller)
+      throw std::invalid_argument("variable '" + v.parameter + "': an actuator parameter; PID tuning takes controller gains");
     const FieldInfo info = ref->info;
     if (!(v.lower < v.upper) || v.lower < info.lower || v.upper > info.upper)
       throw std::invalid_argument("variable '" + v.parameter + "': bounds must satisfy lower < upper inside " + RangeText(info));
@@ -99,6 +101,7 @@ PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuni
       if (!(s.disturbance_time > 0.0 && s.disturbance_time < spec_.duration))
         throw std::invalid_argument("scenario disturbance_time_s: must lie in (0, duration_s)");
       if (!std::isfinite(s.disturbance_force)) throw std::invalid_argument("scenario disturbance_force_N: must be finite");
+      CheckHoldable(s);
       continue;  // no step constraints: the objective measures the push
     }
     if (!(s.target_normal_force > 0.0)) throw std::invalid_argument("scenario target_normal_force_N: must be > 0");
@@ -113,7 +116,8 @@ PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuni
       char where[48];
       std::snprintf(where, sizeof where, "@t=%.3fs", t);
       constraints_.push_back({"overshoot " + Label(s) + where, "overshoot", "N", ConstraintSense::at_most,
-                              s.target_normal_force * (1.0 + spec_.overshoot_max), s.target_normal_force * spec_.overshoot_max});
+                              s.target_normal_force * (1.0 + spec_.overshoot_max),
+                              s.target_normal_force * std::max(spec_.overshoot_max, 1e-3)});
       if (t >= spec_.step_time + spec_.settle_by - 1e-12)
         constraints_.push_back({"settled from below " + Label(s) + where, "settling", "N", ConstraintSense::at_least,
                                 s.target_normal_force * (1.0 - spec_.settle_band), s.target_normal_force * spec_.settle_band});
@@ -165,12 +169,30 @@ bool PidTuningProblem::Compute(std::span<const T> x, T& objective, std::span<T> 
       }
     }
   }
-  return c == constraints.size();
+  using std::isfinite;
+  return c == constraints.size() && isfinite(ValueOf(objective));
 }
 
 template bool PidTuningProblem::Compute<double>(std::span<const double>, double&, std::span<double>) const;
 template bool PidTuningProblem::Compute<PidTuningProblem::Jet>(std::span<const PidTuningProblem::Jet>, PidTuningProblem::Jet&,
                                                                std::span<PidTuningProblem::Jet>) const;
+
+void PidTuningProblem::CheckHoldable(const PidScenario& s) const {
+  // The start must be an equilibrium (EquilibriumState holds only inside the saturations).
+  ForceAidedSystem<double> system = base_;
+  system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+  const double angle = system.MotorAngleCommand(SetpointKind::piston_travel, s.hold_piston_travel);
+  const auto x = system.EquilibriumState(angle, 0.0);
+  std::array<double, ForceAidedSystem<double>::kStateSize> rate{};
+  system.Derivative(x, angle, 0.0, rate);
+  const ClosedLoopState<double> r = UnpackState(rate);
+  const double current = UnpackState(x).plant.current;
+  if (!(std::abs(r.plant.current) <= 1e-6 * std::max(1.0, std::abs(current)) / system.actuator.motor.coil_inductance &&
+        std::abs(r.plant.motor_speed) <= 1e-6 && std::abs(r.controller.position_error_integral) <= 1e-9 &&
+        std::abs(r.controller.current_error_integral) <= 1e-9))
+    throw std::invalid_argument("scenario hold_piston_travel_mm: the loop cannot hold " + std::to_string(s.hold_piston_travel * 1e3) +
+                                " mm at rest within the current and voltage limits (holding current " + std::to_string(current) + " A)");
+}
 
 Scenario PidTuningProblem::ScenarioOf(std::size_t index) const {
   const PidScenario& s = spec_.scenarios.at(index);

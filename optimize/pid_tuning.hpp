@@ -93,6 +93,9 @@ class PidTuningProblem : public Problem {
   std::vector<double> StartDesign() const;
 
  private:
+  /// Throws std::invalid_argument when the hold point of a disturbance scenario is no
+  /// equilibrium of the closed loop (outside the current or voltage limits).
+  void CheckHoldable(const PidScenario& scenario) const;
   ForceAidedSystem<double> base_;
   PidTuningSpec spec_;
   std::vector<SystemParameterRef> references_;  ///< per variable: a controller gain

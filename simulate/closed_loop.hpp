@@ -132,7 +132,9 @@ struct ForceAidedSystem {
   /// Every rate of the plant and the controller is then zero (energy states start at 0).
   /// The current is computed without screw friction: the frictionless holding point of
   /// the quasi-static model (33), an equilibrium of every friction law (smooth friction
-  /// vanishes at rest; stick-slip holds it). Assumes |i| < i_max and |R i| < Vs.
+  /// vanishes at rest; stick-slip holds it). It is an equilibrium only while both
+  /// saturations are the identity: |i| ≤ i_max − w_i/2 and |R i| ≤ Vs − w_V/2 with the
+  /// smooth law (|i| ≤ i_max, |R i| ≤ Vs exact); callers check it with Derivative.
   StateVector EquilibriumState(const T& motor_angle, const T& disturbance_force) const {
     ClosedLoopState<T> s;
     s.plant = ActuatorStateAtRest(motor_angle);

@@ -66,7 +66,7 @@ TEST_CASE("co-design: Jet Jacobian through the simulation and the mechanism rows
   CHECK(report.derivatives_checked == static_cast<int>((problem.NumConstraints() + 1) * problem.NumVariables()));
 }
 
-TEST_CASE("co-design: the start's peak bound is the sampled peak power, and only the epigraph binds there",
+TEST_CASE("co-design: the start's peak bound is the sampled peak power, and its epigraph row binds there",
           "[optimize][co_design]") {
   for (const auto power : {MotorPowerMeasure::mechanical, MotorPowerMeasure::electrical}) {
     CoDesignSpec spec = ShortSpec();

@@ -110,6 +110,14 @@ TEST_CASE("PID tuning: the disturbance scenario adds the ITAE of the held travel
     itae += 0.5 * (tb - ta) * (ea + eb);
   }
   CHECK(f_push - f_steps == Approx(itae / 1.6e-3).epsilon(1e-9));
+  // It starts in the closed loop's equilibrium at the hold point and stays there until the push.
+  ForceAidedSystem<double> system;
+  system.actuator.diaphragm = DownwardDiaphragm<double>();
+  const auto equilibrium = system.EquilibriumState(system.MotorAngleCommand(SetpointKind::piston_travel, 1.6e-3), 0.0);
+  REQUIRE(trajectory.states.front().size() == equilibrium.size());
+  for (std::size_t i = 0; i < equilibrium.size(); ++i) CHECK(trajectory.states.front()[i] == equilibrium[i]);
+  for (std::size_t k = 0; k < trajectory.time.size() && trajectory.time[k] < push.disturbance_time - 1e-12; ++k)
+    CHECK(std::abs(trajectory.outputs[k].piston_travel - 1.6e-3) < 1e-12);
   // The force-aided actuator holds against the push (Figs. 19-20: no visible motion).
   const auto figures = with_push.Figures(x);
   CHECK(figures[1].max_deviation_m > 0.0);
@@ -117,4 +125,16 @@ TEST_CASE("PID tuning: the disturbance scenario adds the ITAE of the held travel
   CHECK(std::isnan(figures[1].t90_s));
   const GradientCheckReport report = CheckGradients(with_push, x, 1e-6, 1e-4);
   CHECK(report.passed);
+}
+
+TEST_CASE("PID tuning: a hold point the limits cannot hold is refused", "[optimize][pid]") {
+  PidTuningSpec spec = ShortSpec();
+  PidScenario push;
+  push.disturbance = true;
+  push.hold_piston_travel = 7.0e-3;  // ~2 A of holding current
+  spec.scenarios = {push};
+  ForceAidedSystem<double> weak;
+  weak.actuator.limits.current_limit = 1.0;  // [A]
+  CHECK_THROWS_WITH(PidTuningProblem(weak, spec), Catch::Contains("cannot hold 7.0"));
+  CHECK_NOTHROW(PidTuningProblem(ForceAidedSystem<double>{}, spec));
 }

@@ -16,22 +16,26 @@ TEST_CASE("equilibrium state: zero rates and the quasi-static frictionless holdi
   for (const std::string diaphragm : {"upward", "downward"}) {
     for (const double travel : {1.0e-3, 1.6e-3, 4.0e-3, 7.0e-3}) {
       for (const auto law : {FrictionLaw::smooth, FrictionLaw::stick_slip, FrictionLaw::frictionless}) {
+       for (const double push : {0.0, 15.0}) {  // a constant disturbance at the piston [N]
         ForceAidedSystem<double> system;
         system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
         system.dynamics.friction_law = law;
         const double angle = system.MotorAngleCommand(SetpointKind::piston_travel, travel);
-        const auto x = system.EquilibriumState(angle, 0.0);
+        const auto x = system.EquilibriumState(angle, push);
         std::array<double, ForceAidedSystem<double>::kStateSize> rate{};
-        system.Derivative(x, angle, 0.0, rate);
+        system.Derivative(x, angle, push, rate);
         const ClosedLoopState<double> r = UnpackState(rate);
-        INFO(diaphragm << " lp = " << travel * 1e3 << " mm, law " << int(law));
+        INFO(diaphragm << " lp = " << travel * 1e3 << " mm, law " << int(law) << ", Fd = " << push << " N");
         CHECK(r.plant.motor_angle == 0.0);
         CHECK(std::abs(r.plant.motor_speed) < 1e-9);  // [rad/s²]
         CHECK(std::abs(r.plant.current) < 1e-9);      // [A/s]
         CHECK(std::abs(r.controller.position_error_integral) < 1e-12);
         CHECK(std::abs(r.controller.current_error_integral) < 1e-12);
+        CHECK(r.controller.filtered_motor_angle == 0.0);
+        if (push != 0.0) continue;  // the quasi-static model has no disturbance input
         const auto q = EvaluateQuasiStatic(system.actuator, LeverAngleFromPistonTravel(system.actuator.lever, travel));
         CHECK(UnpackState(x).plant.current == Approx(q.motor_current_frictionless).epsilon(1e-9));
+       }
       }
     }
   }
