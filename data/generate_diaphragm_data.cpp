@@ -5,7 +5,7 @@
 //     of an Almen-László disc spring with finger lever (fit/forms/almen_laszlo_form.hpp),
 //     with hysteresis: loading Fc (1 + η), unloading Fc (1 − η) (friction at the fulcrum
 //     rings and finger tips), Gaussian force noise, and a few planted outliers.
-//   clamp_force.csv: normal (clamp) force Fn of eq. (16) (model/diaphragm.hpp, MODEL.md
+//   clamp_force.csv: normal (clamp) force Fn of eq. (16) (model/diaphragm.hpp, docs/model.md
 //     default a1 = 525 N/mm, a2 = 1.6 mm, a3 = 3 /mm, gate 100 /mm), loading only, noise,
 //     outliers, written in kN to exercise the unit suffixes.
 // The random numbers come from std::mt19937_64 (portable) through std::normal_distribution
@@ -85,7 +85,7 @@ void WriteReleaseCurve(const std::string& folder, const Curve& curve) {
 
 void WriteClampCurve(const std::string& folder) {
   const std::uint64_t seed = 20170803;
-  const clutchopt::DiaphragmParams<double> diaphragm;  // MODEL.md default Fn
+  const clutchopt::DiaphragmParams<double> diaphragm;  // docs/model.md default Fn
   std::mt19937_64 random(seed);
   const double noise_N = 12.0;
   std::normal_distribution<double> noise(0.0, noise_N);

@@ -1,5 +1,5 @@
 // All parameters of the force-aided lever actuator, their single field list, the named
-// parameter sets and validation. Defaults: Table 3 of Liu et al. 2017 with the MODEL.md
+// parameter sets and validation. Defaults: Table 3 of Liu et al. 2017 with the docs/model.md
 // decisions (Ks = 7e4 N/m, Kb = Km, the "upward" default diaphragm).
 #pragma once
 
@@ -87,7 +87,7 @@ inline PistonArmModel ParsePistonArmModel(const std::string& name) {
 inline std::vector<std::string> ParameterSetNames() { return {"paper", "paper-printed-ks", "no-spring"}; }
 
 /// Named parameter sets:
-///  - "paper": Table 3 with Ks = 7e4 N/m (MODEL.md: the printed 7e7 is an exponent misprint);
+///  - "paper": Table 3 with Ks = 7e4 N/m (docs/model.md: the printed 7e7 is an exponent misprint);
 ///  - "paper-printed-ks": Table 3 as printed, Ks = 7e7 N/m (Fs turns negative at θ ≈ 0.044 rad);
 ///  - "no-spring": the same actuator without the aiding spring (Fp = 0, Ks = 0).
 template <class T>

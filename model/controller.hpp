@@ -10,7 +10,7 @@
 //     Anti-windup by back-calculation: z' = e + (Tpi/Kpp)(i* − u)/Ttp.
 //   Current PI (31), output the voltage [V], saturated at ±Vs:
 //     v = Kip (ei + w/Tii),   ei = i* − i,   V = sat(v, ±Vs),   w' = ei + (Tii/Kip)(V − v)/Tti.
-// Defaults (MODEL.md baseline): Kpp = 8 A/rad, Tpi = 0.05 s, τp = 0.01 s, Kip = 3 V/A,
+// Defaults (docs/model.md baseline): Kpp = 8 A/rad, Tpi = 0.05 s, τp = 0.01 s, Kip = 3 V/A,
 // Tii = L/R = 4.13e-4/0.567 s; tracking times Ttp = sqrt(Tpi τp) (Åström's rule), Tti = Tii.
 // Limits i_max and Vs are ActuatorParams::limits (ElectricalLimits).
 //

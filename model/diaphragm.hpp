@@ -6,7 +6,7 @@
 //         a1 [N/m] asymptotic stiffness, a2 [m] kiss point, a3 [1/m] > 0, g [1/m] gate
 //         gain (the paper's 100 /mm = 1e5 /m): zero value and slope at the kiss point.
 // Fc is the force the piston needs (it loads the lever); Fn is the clamp force (output).
-// MODEL.md decision: the paper gives no coefficients; the defaults below reproduce its
+// docs/model.md decision: the paper gives no coefficients; the defaults below reproduce its
 // stated shapes, 3000 N at a 36 rad motor angle and ~30 % torque saving at 3000 N.
 #pragma once
 

@@ -16,7 +16,7 @@
 // Road load (24): c1 carries the sign of V (rolling resistance opposes motion); the
 // scenarios here drive forward, V > 0, and the code uses (24) as printed.
 //
-// Paper silent, decisions (MODEL.md: "be, bfd ... choose and document"):
+// Paper silent, decisions (docs/model.md: "be, bfd ... choose and document"):
 //  - be = 0.01 N·m·s/rad: bearing and seal drag ahead of the clutches, 2.6 N·m at
 //    2500 rpm (≈ 2 % of the engine's peak torque; the engine map is brake torque already).
 //  - bfd = 1.0 N·m·s/rad at the final-drive shaft: gear mesh and churning loss, 18 N·m at

@@ -1,5 +1,5 @@
 // Engine brake torque map Te = f(TP, θe'), eq. (23) of Liu et al. 2017. The paper gives
-// no engine; MODEL.md asks for a published ~1.9 L gasoline engine, blended by throttle
+// no engine; docs/model.md asks for a published ~1.9 L gasoline engine, blended by throttle
 // with closed-throttle drag, with idle.
 //
 // Source of the data (numbers only, re-entered here):

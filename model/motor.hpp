@@ -3,7 +3,7 @@
 //   (2)  Im dωm/dt = Km i − Kf ωm − Tmo                  [N·m]
 // i armature current [A], V applied voltage [V], ωm = dθm/dt motor speed [rad/s],
 // Tmo load (output) torque of the motor shaft [N·m].
-// Kb is not given by the paper; MODEL.md decision: Kb = Km (SI, power-consistent).
+// Kb is not given by the paper; docs/model.md decision: Kb = Km (SI, power-consistent).
 #pragma once
 
 #include "model/field_info.hpp"

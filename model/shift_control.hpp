@@ -20,7 +20,7 @@
 //  - end (te = 0.1 s): the oncoming clamp force ramps to the clamp level Fmax and stays.
 // The targets are normal forces; each actuator's force lookup turns them into motor-angle
 // commands. The controller samples the state once per integration step (zero-order hold).
-// Decisions (MODEL.md: phase targets given, the rest to choose): m = 1.2, Ks = 5 N·m·s/rad
+// Decisions (docs/model.md: phase targets given, the rest to choose): m = 1.2, Ks = 5 N·m·s/rad
 // (slip error time constant Jin/Ks ≈ 0.03 s), s_lock = 0.5 rad/s, Fmax = 3000 N (the
 // actuator's 36 rad operating point; capacity μs N Rcp Fmax = 222 N·m > 165 N·m).
 #pragma once

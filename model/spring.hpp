@@ -20,7 +20,7 @@ template <class T>
 struct SpringParams {
   /// Fp, spring preload at θ = 0 [N], [0, 1e5].
   T preload{3500.0};
-  /// Ks, spring stiffness [N/m], [0, 1e9]. Table 3 prints 7e7; MODEL.md decision: 7e4.
+  /// Ks, spring stiffness [N/m], [0, 1e9]. Table 3 prints 7e7; docs/model.md decision: 7e4.
   T stiffness{7e4};
 };
 

@@ -103,11 +103,11 @@ struct UpshiftParams {
   ReferenceMotionParams<T> motion;
   /// Engine speed at the shift command [rad/s], (0, 700]; 2500 rpm.
   T shift_engine_speed{2500.0 * kRadPerSecondPerRpm};
-  /// The force-aided actuator of both clutches (Table 3, MODEL.md decisions).
+  /// The force-aided actuator of both clutches (Table 3, docs/model.md decisions).
   ActuatorParams<T> actuator;
   /// Friction widths and end stops of the dynamic actuator model.
   DynamicsParams<T> dynamics;
-  /// The cascaded actuator controller (MODEL.md baseline gains).
+  /// The cascaded actuator controller (docs/model.md baseline gains).
   ControllerParams<T> controller;
 };
 

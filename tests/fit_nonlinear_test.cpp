@@ -39,7 +39,7 @@ FitOptions Form(const std::string& name, const std::string& loss = "squared") {
   return options;
 }
 
-// Clamp-force data from the model's eq. (16) with the MODEL.md default diaphragm.
+// Clamp-force data from the model's eq. (16) with the docs/model.md default diaphragm.
 ForceTravelData NormalForceData(std::mt19937_64& random, double noise_N, int points = 81) {
   const clutchopt::DiaphragmParams<double> diaphragm;
   std::normal_distribution<double> noise(0.0, noise_N);

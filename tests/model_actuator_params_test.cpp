@@ -7,7 +7,7 @@
 
 using namespace clutchopt;
 
-TEST_CASE("defaults are Table 3 with the MODEL.md decisions", "[params]") {
+TEST_CASE("defaults are Table 3 with the docs/model.md decisions", "[params]") {
   const auto p = NamedParameterSet<double>("paper");
   CHECK(p.spring.stiffness == 7e4);
   CHECK(p.motor.back_emf_constant == p.motor.torque_constant);

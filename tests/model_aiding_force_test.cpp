@@ -47,7 +47,7 @@ TEST_CASE("Fseq is nearly linear in theta up to 0.26 rad (paper, Fig. 13(a))", "
   CHECK(std::abs(at_026 - slope * 0.26) < 0.10 * slope * 0.26);
 }
 
-TEST_CASE("printed Ks = 7e7 turns Fs negative at theta ~ 0.044 rad, lp ~ 2.6 mm (MODEL.md)", "[aiding_force]") {
+TEST_CASE("printed Ks = 7e7 turns Fs negative at theta ~ 0.044 rad, lp ~ 2.6 mm (docs/model.md)", "[aiding_force]") {
   const auto p = NamedParameterSet<double>("paper-printed-ks");
   double low = 0.0, high = 0.2;
   REQUIRE(SpringForce(p.spring, p.lever, low) > 0.0);
@@ -71,5 +71,5 @@ TEST_CASE("virtual-work arm divides the spring moment by l1/cos^2(theta)", "[aid
   const double printed = AidingForce(p.spring, p.lever, PistonArmModel::as_printed, theta);
   const double virtual_work = AidingForce(p.spring, p.lever, PistonArmModel::virtual_work, theta);
   CHECK(printed / virtual_work == Approx(1.0 / std::pow(std::cos(theta), 2)).epsilon(1e-14));
-  CHECK(printed / virtual_work - 1.0 == Approx(0.0163).margin(0.0005));  // MODEL.md: 1.6 % at 7.6 mm
+  CHECK(printed / virtual_work - 1.0 == Approx(0.0163).margin(0.0005));  // docs/model.md: 1.6 % at 7.6 mm
 }

@@ -222,7 +222,7 @@ TEST_CASE("force lookup inverts the normal-force law through the kinematics", "[
     CHECK(MotorAngleForNormalForce(p, 0.0) == 0.0);
   }
   ActuatorParams<double> p;
-  CHECK(MotorAngleForNormalForce(p, 3000.0) == Approx(36.0).epsilon(0.01));  // MODEL.md: 3000 N ↔ 36 rad
+  CHECK(MotorAngleForNormalForce(p, 3000.0) == Approx(36.0).epsilon(0.01));  // docs/model.md: 3000 N ↔ 36 rad
 }
 
 TEST_CASE("end stops: zero force before contact, restoring after, energy = integral of the torque", "[dynamics]") {
