@@ -1,6 +1,7 @@
 // Options shared by the subcommands: --params FILE and repeated --set name=value.
 #pragma once
 
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,11 @@ struct ParameterOptions {
     command.add_option("--set", assignments, "override one parameter, e.g. --set spring.stiffness=7e4 "
                        "(also parameter_set=, diaphragm=, piston_arm_model=)")
         ->take_all();
+  }
+  /// The files these options read (for OutputDirectory's input check).
+  std::vector<std::filesystem::path> Inputs() const {
+    if (params_file.empty()) return {};
+    return {params_file};
   }
   /// Parameter file first, then --set in order; validated.
   ResolvedParameters Resolve(ParameterBuilder builder = {}) const {

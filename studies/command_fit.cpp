@@ -75,7 +75,7 @@ void RegisterFitCommand(CLI::App& app) {
                          positive("--inner-diameter", o->inner_diameter, o->outer_diameter),
                          positive("--youngs-modulus", o->youngs_modulus, 1e13),
                          positive("--poissons-ratio", o->poissons_ratio, 0.5)};
-    OutputDirectory out(o->out.empty() ? "results/fit_" + spec.name : o->out);
+    OutputDirectory out(o->out.empty() ? "results/fit_" + spec.name : o->out, "clutchopt fit", {o->data});
     const Json summary = RunFit(spec, out);
     out.Commit();
     std::fprintf(stderr, "clutchopt: %s, RMSE %.4g N, R^2 %.6f, AIC %.6g (%s)\n", summary["description"].get<std::string>().c_str(),

@@ -31,7 +31,8 @@ void RegisterSimulateCommand(CLI::App& app) {
   command->callback([o] {
     const ResolvedParameters resolved = o->parameters.Resolve();
     if (o->scenario == "upshift")  // Figs. 21-22: studies/upshift_section.hpp (options: clutchopt upshift)
-      return RunUpshiftIntoFolder(UpshiftSpec{}, resolved, o->out.empty() ? "results/simulate-upshift" : o->out);
+      return RunUpshiftIntoFolder(UpshiftSpec{}, resolved, o->out.empty() ? "results/simulate-upshift" : o->out,
+                                  "clutchopt simulate upshift", o->parameters.Inputs());
     SimulationSpec spec = BuiltinScenario(o->scenario);
     if (o->integrator != "cvode" && o->integrator != "rk4")
       throw InputError("--integrator " + o->integrator + ": expected cvode or rk4");
@@ -41,7 +42,8 @@ void RegisterSimulateCommand(CLI::App& app) {
     spec.integrator = o->integrator;
     spec.step_s = o->step;
     spec.adaptive.relative_tolerance = o->relative_tolerance;
-    OutputDirectory out(o->out.empty() ? "results/simulate-" + o->scenario : o->out);
+    OutputDirectory out(o->out.empty() ? "results/simulate-" + o->scenario : o->out, "clutchopt simulate " + o->scenario,
+                        o->parameters.Inputs());
     const Json summary = RunSimulation(spec, resolved, out);
     out.Commit();
     for (const auto& variant : summary["variants"]) {

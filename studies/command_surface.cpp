@@ -38,13 +38,18 @@ void RegisterSurfaceCommand(CLI::App& app) {
     if (!value) throw InputError("--at " + o->at + ": expected VARIABLE=VALUE, e.g. motor_angle_rad=36");
     spec.at_variable = Trim(o->at.substr(0, equals));
     spec.at_value = *value;
+    try {
+      CheckSurfaceSpec(spec);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(std::string("surface: ") + error.what());
+    }
+    OutputDirectory out(o->out, "clutchopt surface", o->parameters.Inputs());  // refused before the work
     SurfaceResult surface;
     try {
       surface = ComputeSurface(resolved.params, spec);
     } catch (const std::invalid_argument& error) {
       throw InputError(std::string("surface: ") + error.what());
     }
-    OutputDirectory out(o->out);
     WriteSurface(surface, resolved, out);
     out.Commit();
     std::fprintf(stderr, "clutchopt: wrote %s/{surface.csv,summary.json,surface.gp,surface.png,surface.svg}\n",

@@ -39,7 +39,7 @@ void RegisterUpshiftCommand(CLI::App& app) {
     spec.settings.time_step = o->step;
     for (const auto& assignment : o->shift_set) ApplyUpshiftAssignment(spec, assignment);
     CheckUpshiftSpec(spec, "");
-    RunUpshiftIntoFolder(spec, resolved, o->out);
+    RunUpshiftIntoFolder(spec, resolved, o->out, "clutchopt upshift", o->parameters.Inputs());
   });
 }
 

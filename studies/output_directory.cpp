@@ -1,29 +1,142 @@
 #include "studies/output_directory.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
+
+#include "studies/input_error.hpp"
+#include "studies/json.hpp"
+#include "studies/version.hpp"
 
 namespace clutchopt {
 namespace fs = std::filesystem;
 
 namespace {
+
 std::string ShellQuote(const std::string& s) {
   std::string quoted = "'";
   for (char c : s) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";
 }
+
+std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+// The PID of a staging folder ".NAME.partial-PID" / ".NAME.old-PID", or 0 when `entry`
+// is not one for this target name.
+pid_t StagingPid(const std::string& entry, const std::string& name) {
+  for (const std::string& prefix : {"." + name + ".partial-", "." + name + ".old-"}) {
+    if (!entry.starts_with(prefix) || entry.size() == prefix.size() || entry.size() > prefix.size() + 9) continue;
+    const std::string digits = entry.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    return static_cast<pid_t>(std::stol(digits));
+  }
+  return 0;
+}
+
+bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno == EPERM; }
+
+// True when `inside` is `folder` or lies below it (both made absolute, symlinks resolved
+// as far as they exist).
+bool IsWithin(const fs::path& inside, const fs::path& folder) {
+  std::error_code error;
+  const fs::path a = fs::weakly_canonical(fs::absolute(inside), error);
+  const fs::path b = fs::weakly_canonical(fs::absolute(folder), error);
+  auto i = a.begin();
+  for (auto j = b.begin(); j != b.end(); ++j, ++i) {
+    if (j->empty()) continue;  // trailing separator
+    if (i == a.end() || *i != *j) return false;
+  }
+  return true;
+}
+
+// Removes the stale staging folders of `name` in `parent`: those whose process is gone
+// and that carry the marker. Anything else is left alone.
+void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
+  std::error_code error;
+  for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
+    const pid_t pid = StagingPid(it->path().filename().string(), name);
+    if (pid <= 0 || pid == ::getpid() || ProcessAlive(pid)) continue;
+    if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) continue;
+    std::error_code ignored;
+    fs::remove_all(it->path(), ignored);
+  }
+}
+
 }  // namespace
 
-OutputDirectory::OutputDirectory(fs::path target) : target_(std::move(target)) {
+void CheckPlainFolderName(const std::string& name, const std::string& where) {
+  std::string problem;
+  if (name.empty()) problem = "is empty";
+  else if (name.size() > 200) problem = "is longer than 200 bytes";
+  else if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos) problem = "contains a path separator";
+  else if (name.front() == '.') problem = "starts with '.'";
+  for (char c : name)
+    if (problem.empty() && static_cast<unsigned char>(c) < 0x20) problem = "contains a control character";
+  if (!problem.empty())
+    throw InputError(where + ": '" + name + "' " + problem +
+                     "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
+                     "1 to 200 bytes)");
+}
+
+bool IsClutchoptOutput(const fs::path& folder) {
+  std::error_code error;
+  return fs::symlink_status(folder / kOutputMarkerName, error).type() == fs::file_type::regular;
+}
+
+OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const std::vector<fs::path>& inputs)
+    : target_(std::move(target)) {
   if (target_.filename().empty()) target_ = target_.parent_path();
+  const std::string name = target_.filename().string();
+  if (target_.empty() || name == "." || name == "..")
+    throw InputError("output folder " + Quoted(target_) + ": not a folder name clutchopt can replace; "
+                     "allowed: a path ending in a plain folder name, e.g. results/my_run");
+  const std::string what = "output folder " + Quoted(target_) + ": ";
+  const std::string rule = "; clutchopt replaces only folders it wrote (marked with " + std::string(kOutputMarkerName) +
+                           ") or empty folders: choose another output folder or remove it yourself";
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(target_, error);
+  if (status.type() == fs::file_type::symlink) throw InputError(what + "exists and is a symbolic link" + rule);
+  if (fs::exists(status) && status.type() != fs::file_type::directory)
+    throw InputError(what + "exists and is " + (status.type() == fs::file_type::regular ? "a file" : "not a folder") + rule);
+  if (status.type() == fs::file_type::directory && !IsClutchoptOutput(target_) && !fs::is_empty(target_, error))
+    throw InputError(what + "exists, is not empty and was not written by clutchopt (no " + kOutputMarkerName + ")" + rule);
+  for (const auto& input : inputs)
+    if (!input.empty() && IsWithin(input, target_))
+      throw InputError(what + "holds the input " + Quoted(input) +
+                       ", which replacing the folder would delete; allowed: an output folder that holds no input");
+
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
-  fs::create_directories(parent);
-  staging_ = parent / ("." + target_.filename().string() + ".partial-" + std::to_string(::getpid()));
-  fs::remove_all(staging_);
-  fs::create_directories(staging_);
+  try {
+    fs::create_directories(parent);
+  } catch (const fs::filesystem_error& failure) {
+    throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " + failure.code().message());
+  }
+  RemoveStaleStaging(parent, name);
+  staging_ = parent / ("." + name + ".partial-" + std::to_string(::getpid()));
+  const fs::file_status staged = fs::symlink_status(staging_, error);
+  if (fs::exists(staged)) {  // left by an earlier OutputDirectory of this process
+    if (staged.type() != fs::file_type::directory || !IsClutchoptOutput(staging_))
+      throw InputError(what + "the staging path " + Quoted(staging_) + " exists and is not clutchopt's" + rule);
+    fs::remove_all(staging_);
+  }
+  if (!fs::create_directory(staging_, error) || error)
+    throw InputError(what + "cannot write into the folder " + Quoted(parent) + ": " + error.message() +
+                     "; allowed: a folder you may write to");
+  const Json marker = {{"tool", "clutchopt"},
+                       {"version", kVersion},
+                       {"written_by", written_by},
+                       {"note", "clutchopt wrote this folder and may replace it when the same command runs again; "
+                                "delete this file to keep clutchopt from ever replacing or deleting the folder"}};
+  try {
+    Write(kOutputMarkerName, marker.dump(2) + "\n");
+  } catch (const std::exception& failure) {
+    fs::remove_all(staging_, error);
+    throw InputError(what + "cannot write into the folder " + Quoted(parent) + ": " + failure.what());
+  }
 }
 
 OutputDirectory::~OutputDirectory() {
@@ -35,11 +148,13 @@ OutputDirectory::~OutputDirectory() {
 
 void OutputDirectory::Write(const std::string& name, const std::string& content) const {
   const fs::path path = File(name);
-  fs::create_directories(path.parent_path());
+  std::error_code error;
+  fs::create_directories(path.parent_path(), error);
+  if (error) throw std::runtime_error("cannot create the folder " + Quoted(path.parent_path()) + ": " + error.message());
   std::ofstream out(path, std::ios::binary);
   out << content;
   out.close();
-  if (!out) throw std::runtime_error("cannot write " + path.string());
+  if (!out) throw std::runtime_error("cannot write " + Quoted(path) + " (disk full or not writable?)");
 }
 
 void OutputDirectory::RunGnuplot(const std::string& script_name) const {
@@ -53,13 +168,32 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
     throw std::runtime_error("gnuplot failed on " + script_name + " (is gnuplot installed?): " + text);
   }
-  fs::remove(folder / "gnuplot.log");
+  std::error_code ignored;
+  fs::remove(folder / "gnuplot.log", ignored);
 }
 
 void OutputDirectory::Commit() {
-  const fs::path old = target_.string() + ".old-" + std::to_string(::getpid());
-  if (fs::exists(target_)) fs::rename(target_, old);
-  fs::rename(staging_, target_);
+  const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  const fs::path old = parent / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
+  const std::string what = "output folder " + Quoted(target_) + ": ";
+  // Checked again: the target may have changed while the work ran.
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(target_, error);
+  const bool exists = fs::exists(status);
+  if (exists && (status.type() != fs::file_type::directory ||
+                 (!IsClutchoptOutput(target_) && !fs::is_empty(target_, error))))
+    throw std::runtime_error(what + "was replaced by something clutchopt did not write while the work ran; "
+                             "nothing was changed, the new results are not kept");
+  if (exists) {
+    fs::rename(target_, old, error);
+    if (error) throw std::runtime_error(what + "cannot move the previous results aside: " + error.message());
+  }
+  fs::rename(staging_, target_, error);
+  if (error) {
+    std::error_code ignored;
+    if (exists) fs::rename(old, target_, ignored);  // put the previous results back
+    throw std::runtime_error(what + "cannot move the new results into place: " + error.message());
+  }
   committed_ = true;
   std::error_code ignored;
   fs::remove_all(old, ignored);

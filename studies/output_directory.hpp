@@ -1,16 +1,42 @@
 // Atomic output: every file of a result goes into a hidden staging folder beside the
 // target; Commit() swaps it into place. A failure or an interrupt before Commit() leaves
 // the previous results untouched and no partial folder behind (the destructor removes it).
+//
+// clutchopt only deletes or replaces what it created. Every folder it writes carries the
+// marker file `.clutchopt-output` (JSON: tool, version, what wrote it). The constructor
+// refuses, with InputError and before any work, a target that exists and is not
+// clutchopt's: a file, a symbolic link, or a folder that has content but no marker (an
+// empty folder is accepted). It also refuses a target that holds one of the inputs.
+// Stale staging folders of killed runs (`.NAME.partial-PID`, `.NAME.old-PID` beside the
+// target) are removed when their process is gone and they carry the marker; nothing else
+// is ever removed. See docs/reliability.md.
 #pragma once
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace clutchopt {
 
+/// Name of the marker file inside every output folder clutchopt writes.
+inline constexpr const char* kOutputMarkerName = ".clutchopt-output";
+
+/// Throws InputError "`where`: '`name`' is not a plain folder name; ..." unless `name` is
+/// one path component: not empty, no '/' or '\\', not starting with '.', no control
+/// characters, at most 200 bytes. `where` is e.g. "study.toml:3: name".
+void CheckPlainFolderName(const std::string& name, const std::string& where);
+
+/// True when `folder` is a folder that carries clutchopt's marker file.
+bool IsClutchoptOutput(const std::filesystem::path& folder);
+
 class OutputDirectory {
  public:
-  explicit OutputDirectory(std::filesystem::path target);
+  /// Checks the target (see above) and creates the marked staging folder; `written_by`
+  /// goes into the marker ("clutchopt fit", ...); `inputs` are files the command reads,
+  /// which must not lie inside the target. Throws InputError for a refused target or an
+  /// unwritable parent folder.
+  explicit OutputDirectory(std::filesystem::path target, std::string written_by = "clutchopt",
+                           const std::vector<std::filesystem::path>& inputs = {});
   ~OutputDirectory();
   OutputDirectory(const OutputDirectory&) = delete;
   OutputDirectory& operator=(const OutputDirectory&) = delete;
@@ -21,7 +47,7 @@ class OutputDirectory {
   void Write(const std::string& name, const std::string& content) const;
   /// Runs gnuplot on a script already written into the staging folder, from the script's folder.
   void RunGnuplot(const std::string& script_name) const;
-  /// Moves the staged folder onto the target (replacing an older one).
+  /// Moves the staged folder onto the target (replacing an older clutchopt output).
   void Commit();
 
   const std::filesystem::path& target() const { return target_; }

@@ -94,6 +94,7 @@ std::string CheckAndRunStudy(const StudyOptions& options, bool run) {
     }
   }
   const std::string name = top.RequireString("name");
+  CheckPlainFolderName(name, top.Where(root.get("name")) + "name");
 
   ParameterBuilder builder;
   const std::filesystem::path study_folder = std::filesystem::path(options.study_file).parent_path();
@@ -145,7 +146,7 @@ std::string CheckAndRunStudy(const StudyOptions& options, bool run) {
   for (const auto& section : sections) SectionRunners().at(section.kind).check(section.context, params);
   if (!run) return "";
 
-  OutputDirectory out(options.out.empty() ? "results/" + name : options.out);
+  OutputDirectory out(options.out.empty() ? "results/" + name : options.out, "clutchopt study " + name);
   Json summary = {{"kind", "study"},
                             {"name", name},
                             {"description", top.String("description").value_or("")},

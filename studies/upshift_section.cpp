@@ -382,8 +382,9 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
   return summary;
 }
 
-void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder) {
-  OutputDirectory out(out_folder);
+void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder,
+                          const std::string& written_by, const std::vector<std::filesystem::path>& inputs) {
+  OutputDirectory out(out_folder, written_by, inputs);
   const Json summary = RunUpshift(spec, params, out);
   out.Commit();
   const Json& m = summary["metrics"];

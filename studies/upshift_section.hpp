@@ -76,6 +76,9 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
 /// Runs `spec` into the folder `out_folder` (atomically committed) and prints the key
 /// figures and the files written on stderr: the body of `clutchopt upshift` and of
 /// `clutchopt simulate upshift` (the latter with the default spec).
-void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder);
+/// `written_by` and `inputs` as for OutputDirectory (checked before the simulation runs).
+void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder,
+                          const std::string& written_by = "clutchopt upshift",
+                          const std::vector<std::filesystem::path>& inputs = {});
 
 }  // namespace clutchopt
