@@ -9,6 +9,7 @@
 #include "studies/commands.hpp"
 #include "studies/input_error.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/decimal_number.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -29,7 +30,7 @@ void RegisterQuasiStaticCommand(CLI::App& app) {
     const auto equals = at->find('=');
     if (equals == std::string::npos) throw InputError("--at " + *at + ": expected VARIABLE=VALUE, e.g. motor_angle_rad=36");
     std::string variable = Trim(at->substr(0, equals));
-    const auto number = ParseFiniteNumber(at->substr(equals + 1));
+    const auto number = ParseDecimalNumber(at->substr(equals + 1));
     if (!number) throw InputError("--at " + variable + ": '" + at->substr(equals + 1) + "' is not a finite number");
     double value = *number;
     if (variable == "piston_travel_mm") variable = "piston_travel_m", value *= 1e-3;

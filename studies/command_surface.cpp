@@ -6,6 +6,7 @@
 #include "studies/input_error.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
+#include "studies/decimal_number.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -34,7 +35,7 @@ void RegisterSurfaceCommand(CLI::App& app) {
     spec.x = ParseAxisArgument("--x", o->x);
     spec.y = ParseAxisArgument("--y", o->y);
     const auto equals = o->at.find('=');
-    const auto value = equals == std::string::npos ? std::nullopt : ParseFiniteNumber(o->at.substr(equals + 1));
+    const auto value = equals == std::string::npos ? std::nullopt : ParseDecimalNumber(o->at.substr(equals + 1));
     if (!value) throw InputError("--at " + o->at + ": expected VARIABLE=VALUE, e.g. motor_angle_rad=36");
     spec.at_variable = Trim(o->at.substr(0, equals));
     spec.at_value = *value;

@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
+#include <string_view>
 
+#include "studies/decimal_number.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
 #include "studies/text.hpp"
@@ -73,9 +76,99 @@ double* FindField(ActuatorParams<double>& params, const std::string& name, Field
   return found;
 }
 
+std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);
+  if (!fs::exists(status)) throw InputError(path + ": cannot open the file (it does not exist)");
+  if (status.type() != fs::file_type::regular)
+    throw InputError(path + ": not a regular file (" +
+                     std::string(status.type() == fs::file_type::directory ? "a folder" : "a device, pipe or socket") +
+                     "); allowed: a regular file");
+  const std::uintmax_t size = fs::file_size(path, error);
+  if (error) throw InputError(path + ": cannot read the file size: " + error.message());
+  if (size > max_bytes)
+    throw InputError(path + ": " + std::to_string(size) + " bytes; allowed at most " + std::to_string(max_bytes) + " bytes");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the file");
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), static_cast<std::streamsize>(size));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw InputError(path + ": cannot read the file");
+  return text;
+}
+
+// toml++ parses and frees nested tables and arrays recursively, so a table header
+// nested 100 000 deep overflows the stack (it has no limit of its own for dotted keys).
+// This cheap pre-scan bounds the nesting before parsing. Its depth is the number of open
+// brackets and braces plus the dots of the keys on the way there (and of the header the
+// line is under); a decimal point in a number counts too, so it errs on the deep side by
+// about one. Strings and comments are skipped. Hand-written because no library offers a
+// bounded TOML parse.
+void CheckTomlNesting(std::string_view text, const std::string& path) {
+  std::vector<int> open_dots;  // dots when each open bracket or brace was opened
+  int dots = 0, header_dots = 0;
+  bool line_start = true, in_header = false;
+  long line = 1;
+  auto too_deep = [&] {
+    throw InputError(Location(path, line) + "TOML nesting deeper than " + std::to_string(kMaxTomlNesting) +
+                     " levels (tables, dotted keys, arrays, inline tables); allowed at most " +
+                     std::to_string(kMaxTomlNesting));
+  };
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    if (c == '\n') {
+      ++line;
+      line_start = true;
+      dots = open_dots.empty() ? header_dots : open_dots.back();
+      continue;
+    }
+    if (c == '#') {
+      while (k + 1 < text.size() && text[k + 1] != '\n') ++k;
+      continue;
+    }
+    if (c == '"' || c == '\'') {
+      const bool triple = text.substr(k, 3) == std::string(3, c);
+      std::size_t j = k + (triple ? 3 : 1);
+      for (; j < text.size(); ++j) {
+        if (c == '"' && text[j] == '\\') {
+          ++j;
+          continue;
+        }
+        if (text[j] == '\n') {
+          if (!triple) break;  // an unterminated string: toml++ reports it
+          ++line;
+        }
+        if (triple ? text.substr(j, 3) == std::string(3, c) : text[j] == c) break;
+      }
+      k = triple ? j + 2 : j;
+      if (k < text.size() && text[k] == '\n') --k;  // count the line break above
+      line_start = false;
+      continue;
+    }
+    if (c == ' ' || c == '\t' || c == '\r') continue;
+    if (c == '[' || c == '{') {
+      if (c == '[' && line_start && open_dots.empty()) in_header = true, dots = 0;
+      open_dots.push_back(dots);
+    } else if (c == ']' || c == '}') {
+      if (!open_dots.empty()) open_dots.pop_back();
+      if (open_dots.empty() && in_header) in_header = false, header_dots = dots + 1;
+    } else if (c == ',') {
+      dots = open_dots.empty() ? header_dots : open_dots.back();
+    } else if (c == '.') {
+      ++dots;
+    }
+    line_start = false;
+    if (static_cast<long>(open_dots.size()) + dots > kMaxTomlNesting) too_deep();
+  }
+}
+
 toml::table ParseTomlFile(const std::string& path) {
+  std::string text = ReadInputFile(path, kMaxTomlFileBytes);
+  if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 byte-order mark (some editors write one)
+  CheckTomlNesting(text, path);
   try {
-    return toml::parse_file(path);
+    return toml::parse(text, path);
   } catch (const toml::parse_error& error) {
     const auto& begin = error.source().begin;
     std::ostringstream message;
@@ -89,14 +182,15 @@ toml::table ParseTomlFile(const std::string& path) {
 void ParameterBuilder::AddTable(const toml::table& table, const std::string& file) {
   std::vector<std::pair<std::string, const toml::node*>> flat;
   Flatten(table, "", file, flat);
+  const int source = ++sources_;
   for (const auto& [key, node] : flat) {
     const std::string where = Location(file, static_cast<long>(node->source().begin.line));
-    Entry entry{key, "", std::nullopt, where.substr(0, where.size() - 2)};
+    Entry entry{key, "", std::nullopt, where.substr(0, where.size() - 2), source};
     if (key == "diaphragm_fit" && node->is_array()) {  // several fits, e.g. piston force and normal force
       for (const auto& element : *node->as_array()) {
         const auto* path = element.as_string();
         if (!path) throw InputError(where + key + ": expected a string or an array of strings");
-        entries_.push_back({key, (std::filesystem::path(file).parent_path() / path->get()).lexically_normal().string(), std::nullopt, entry.where});
+        entries_.push_back({key, (std::filesystem::path(file).parent_path() / path->get()).lexically_normal().string(), std::nullopt, entry.where, source});
       }
       continue;
     }
@@ -128,12 +222,14 @@ void ParameterBuilder::AddAssignment(const std::string& assignment) {
     throw InputError("--set " + assignment + ": expected name=value, e.g. --set spring.stiffness=7e4");
   const std::string key = Trim(assignment.substr(0, equals));
   const std::string value = Trim(assignment.substr(equals + 1));
-  Entry entry{key, "", std::nullopt, "--set"};
+  Entry entry{key, "", std::nullopt, "--set", kCommandLine};
   if (IsChoiceKey(key)) {
     entry.text = value;
   } else {
-    const auto number = ParseFiniteNumber(value);
-    if (!number) throw InputError("--set " + key + ": '" + value + "' is not a finite number");
+    const auto number = ParseDecimalNumber(value);
+    if (!number)
+      throw InputError("--set " + key + ": '" + value + "' is not a plain decimal number; allowed: a finite number "
+                       "such as 7e4, -0.25 or 1.5e-3 (no hexadecimal, inf or nan)");
     entry.number = *number;
   }
   entries_.push_back(std::move(entry));
@@ -170,6 +266,19 @@ ResolvedParameters ParameterBuilder::Resolve() const {
   }
   for (const auto& entry : entries_)
     if (entry.key == "diaphragm_fit") ApplyDiaphragmFit(entry.text, entry.where, resolved.params.diaphragm, resolved.origin);
+  // The field each entry sets, for the once-per-source rule: (source, field) -> entry.
+  std::map<std::pair<int, std::string>, const Entry*> set_in_source;
+  auto once_per_source = [&](const Entry& entry, const std::string& field) {
+    const auto [it, inserted] = set_in_source.emplace(std::pair{entry.source, field}, &entry);
+    if (inserted) return;
+    const Entry& first = *it->second;
+    const std::string how = first.key == entry.key ? "again" : "again (as " + entry.key + ")";
+    throw InputError(entry.where + ": " + entry.key + ": sets " + field + " " + how + "; first set at " + first.where +
+                     (first.key == entry.key ? "" : " as " + first.key) +
+                     "; allowed: each parameter once per file or table, and once on the command line");
+  };
+  for (const auto& entry : entries_)
+    if (IsChoiceKey(entry.key) && entry.key != "diaphragm_fit") once_per_source(entry, entry.key);
   for (const auto& entry : entries_) {
     if (IsChoiceKey(entry.key)) continue;
     std::string field = entry.key;
@@ -185,6 +294,7 @@ ResolvedParameters ParameterBuilder::Resolve() const {
       scale = 1e-3;
     }
     if (!target) throw InputError(entry.where + ": " + UnknownParameterMessage(entry.key));
+    once_per_source(entry, field);
     *target = *entry.number * scale;
     resolved.origin[field] = entry.where;
   }

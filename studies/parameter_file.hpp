@@ -11,6 +11,7 @@
 // Any bad input throws InputError naming the file, line, field and allowed range.
 #pragma once
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <string>
@@ -40,7 +41,9 @@ class ParameterBuilder {
   void AddFile(const std::string& path);
   /// Adds one "name=value" assignment from the command line.
   void AddAssignment(const std::string& assignment);
-  /// Builds and validates the parameters.
+  /// Builds and validates the parameters. A field set twice in one source (one file or
+  /// table, or the command line), e.g. as lever.piston_arm and lever.piston_arm_mm, is an
+  /// error naming both places; a later source overrides an earlier one.
   ResolvedParameters Resolve() const;
 
  private:
@@ -49,11 +52,27 @@ class ParameterBuilder {
     std::string text;  // for choice keys
     std::optional<double> number;
     std::string where;  // "file:line" or "--set"
+    int source = 0;     // one number per file or table added; all --set assignments share kCommandLine
   };
+  static constexpr int kCommandLine = -1;
   std::vector<Entry> entries_;
+  int sources_ = 0;
 };
 
-/// Parses a TOML file, turning a syntax error into InputError with file and line.
+/// Largest parameter or study file accepted [bytes] (the shipped ones are below 6 kB).
+inline constexpr std::uintmax_t kMaxTomlFileBytes = 1 << 20;
+/// Deepest nesting of tables, dotted keys, arrays and inline tables accepted in a TOML
+/// file (the shipped ones nest at most 5 deep).
+inline constexpr long kMaxTomlNesting = 64;
+
+/// The whole content of a user's input file. Throws InputError "FILE: ..." when it does
+/// not exist, is not a regular file (a folder, /dev/zero, a pipe) or has more than
+/// `max_bytes` bytes.
+std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes);
+
+/// Parses a TOML file, turning a syntax error into InputError with file and line. Refuses
+/// what ReadInputFile refuses (limit kMaxTomlFileBytes) and nesting deeper than
+/// kMaxTomlNesting before parsing; a UTF-8 byte-order mark is skipped.
 toml::table ParseTomlFile(const std::string& path);
 
 /// Looks a parameter field up by full name; nullptr when unknown.

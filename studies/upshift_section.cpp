@@ -11,6 +11,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/decimal_number.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -185,7 +186,7 @@ UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
 
 void ApplyUpshiftAssignment(UpshiftSpec& spec, const std::string& assignment) {
   const auto equals = assignment.find('=');
-  const auto value = equals == std::string::npos ? std::nullopt : ParseFiniteNumber(assignment.substr(equals + 1));
+  const auto value = equals == std::string::npos ? std::nullopt : ParseDecimalNumber(assignment.substr(equals + 1));
   if (!value)
     throw InputError("--shift-set " + assignment + ": expected GROUP.FIELD=NUMBER, e.g. engine.throttle=0.3");
   SetUpshiftField(spec, Trim(assignment.substr(0, equals)), *value, "--shift-set ", "--shift-set");

@@ -208,3 +208,105 @@ TEST_CASE("an output folder below a file fails before the work with a clear mess
   CHECK(s.Snapshot() == before);
 }
 
+// ---------------------------------------------------------------- 2. crash, unbounded work
+
+TEST_CASE("deeply nested TOML is refused before parsing", "[reliability][crash]") {
+  Scratch s;
+  std::string header = "[";
+  for (int k = 0; k < 100000; ++k) header += "a.";
+  WriteText(s.work / "header.toml", header + "a]\nx = 1\n");
+  WriteText(s.work / "arrays.toml", "x = " + std::string(100000, '[') + std::string(100000, ']') + "\n");
+  std::string inline_tables = "x = ";
+  for (int k = 0; k < 20000; ++k) inline_tables += "{a=";
+  WriteText(s.work / "inline.toml", inline_tables + "1" + std::string(20000, '}') + "\n");
+  std::string dotted = "spring";
+  for (int k = 0; k < 100000; ++k) dotted += ".a";
+  WriteText(s.work / "dotted.toml", "# comment [[[[ \"\n" + dotted + " = 1\n");
+  const auto before = s.Snapshot();
+  for (const char* file : {"header.toml", "arrays.toml", "inline.toml", "dotted.toml"}) {
+    INFO(file);
+    const Run run = s.Cli(std::string("params --params ") + file);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains(std::string(file) + ":") && Catch::Contains("nesting deeper than 64"));
+  }
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("shallow TOML with brackets in strings and many numbers still parses", "[reliability][crash]") {
+  Scratch s;
+  std::string numbers = "# [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[\n"
+                        "parameter_set = \"paper\" # {{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{\n"
+                        "[spring]\npreload = 1.5e3\n";
+  WriteText(s.work / "ok.toml", numbers);
+  const Run run = s.Cli("params --params ok.toml --json");
+  REQUIRE(run.exit_code == 0);
+  CHECK(nlohmann::json::parse(run.out)["fields"]["spring.preload"]["value"].get<double>() == 1500.0);
+}
+
+TEST_CASE("non-regular and oversized parameter files are refused", "[reliability][garbage]") {
+  Scratch s;
+  fs::create_directories(s.work / "folder.toml");
+  WriteText(s.work / "big.toml", std::string(2 << 20, '#'));
+  const auto before = s.Snapshot();
+  const Run device = s.Cli("params --params /dev/zero");
+  CHECK(device.exit_code == 2);
+  CHECK_THAT(device.err, Catch::Contains("/dev/zero: not a regular file"));
+  const Run folder = s.Cli("params --params folder.toml");
+  CHECK(folder.exit_code == 2);
+  CHECK_THAT(folder.err, Catch::Contains("folder.toml: not a regular file (a folder)"));
+  const Run big = s.Cli("params --params big.toml");
+  CHECK(big.exit_code == 2);
+  CHECK_THAT(big.err, Catch::Contains("big.toml: 2097152 bytes; allowed at most 1048576 bytes"));
+  const Run study = s.Cli("run folder.toml");
+  CHECK(study.exit_code == 2);
+  CHECK_THAT(study.err, Catch::Contains("not a regular file"));
+  CHECK(s.Snapshot() == before);
+}
+
+// ---------------------------------------------------------------- 3. success on garbage
+
+TEST_CASE("set assignments take plain decimal numbers only", "[reliability][garbage]") {
+  Scratch s;
+  for (const std::string value : {"0x10", "0x1p4", "inf", "nan", "1e400", "7e4x", "1,5", ""}) {
+    INFO("value '" << value << "'");
+    const Run run = s.Cli("params --set 'spring.stiffness=" + value + "'");
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains("--set spring.stiffness: '" + value + "' is not a plain decimal number"));
+  }
+  const Run good = s.Cli("params --json --set spring.stiffness=+7.5e4");
+  REQUIRE(good.exit_code == 0);
+  CHECK(nlohmann::json::parse(good.out)["fields"]["spring.stiffness"]["value"].get<double>() == 75000.0);
+  const Run at = s.Cli("quasi-static --at motor_angle_rad=0x24");
+  CHECK(at.exit_code == 2);
+}
+
+TEST_CASE("a parameter set twice in one source is refused naming both places", "[reliability][garbage]") {
+  Scratch s;
+  WriteText(s.work / "twice.toml", "[lever]\npiston_arm = 0.05\npiston_arm_mm = 50\n");
+  const Run file = s.Cli("params --params twice.toml");
+  CHECK(file.exit_code == 2);
+  CHECK_THAT(file.err, Catch::Contains("twice.toml:3: lever.piston_arm_mm: sets lever.piston_arm again") &&
+                           Catch::Contains("first set at twice.toml:2 as lever.piston_arm"));
+  const Run command_line = s.Cli("params --set spring.preload=1000 --set spring.preload=2000");
+  CHECK(command_line.exit_code == 2);
+  CHECK_THAT(command_line.err, Catch::Contains("spring.preload: sets spring.preload again"));
+  // A later source overrides an earlier one: file, then --set.
+  WriteText(s.work / "once.toml", "[spring]\npreload = 1000\n");
+  const Run override_run = s.Cli("params --json --params once.toml --set spring.preload=2000");
+  REQUIRE(override_run.exit_code == 0);
+  CHECK(nlohmann::json::parse(override_run.out)["fields"]["spring.preload"]["value"].get<double>() == 2000.0);
+}
+
+// ---------------------------------------------------------------- 4. contract
+
+TEST_CASE("a UTF-8 byte-order mark in a TOML file is accepted", "[reliability][contract]") {
+  Scratch s;
+  WriteText(s.work / "bom.toml", "\xEF\xBB\xBF[spring]\npreload = 1234\n");
+  const Run run = s.Cli("params --json --params bom.toml");
+  REQUIRE(run.exit_code == 0);
+  CHECK(nlohmann::json::parse(run.out)["fields"]["spring.preload"]["value"].get<double>() == 1234.0);
+  WriteText(s.work / "bom_study.toml", "\xEF\xBB\xBF" + SurfaceStudy("name = \"bom\""));
+  const Run study = s.Cli("run bom_study.toml --out bom");
+  CHECK(study.exit_code == 0);
+  CHECK(fs::is_regular_file(s.work / "bom" / "map" / "surface.csv"));
+}
