@@ -57,6 +57,7 @@ OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context) {
   if (c.rk4_step > 1e-3)
     throw InputError(field("rk4_step_s") + ": at most 1e-3 s (the current loop has time constants below 1 ms)");
   if (c.sample_interval < c.rk4_step) throw InputError(field("sample_interval_s") + ": must be at least rk4_step_s");
+  CheckClosedLoopWork(context, c.duration, c.rk4_step, c.sample_interval);
   c.response_sample_interval = Positive(context, "response_sample_interval_s", c.response_sample_interval);
   const double stride = c.response_sample_interval / c.sample_interval;
   if (stride < 1.0 - 1e-9 || std::abs(stride - std::round(stride)) > 1e-6 * stride)

@@ -48,6 +48,24 @@ double Positive(const TomlContext& c, const std::string& key, double fallback) {
   return *value;
 }
 
+void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_step_s, double sample_interval_s) {
+  auto where = [&](const char* key) {
+    return c.Where(c.table.get(key) ? c.table.get(key) : c.table.get("duration_s")) + c.Field(key);
+  };
+  const double steps = duration_s / rk4_step_s;
+  if (!(steps <= kMaxClosedLoopRk4Steps))
+    throw InputError(where("rk4_step_s") + ": duration_s / rk4_step_s = " + FormatNumber(duration_s) + " / " +
+                     FormatNumber(rk4_step_s) + " = " + FormatNumber(std::ceil(steps)) +
+                     " RK4 steps per simulation; allowed at most " + FormatNumber(kMaxClosedLoopRk4Steps) +
+                     " (raise rk4_step_s or shorten duration_s)");
+  const double samples = duration_s / sample_interval_s;
+  if (!(samples <= kMaxClosedLoopSamples))
+    throw InputError(where("sample_interval_s") + ": duration_s / sample_interval_s = " + FormatNumber(duration_s) + " / " +
+                     FormatNumber(sample_interval_s) + " = " + FormatNumber(std::ceil(samples)) +
+                     " samples per simulation; allowed at most " + FormatNumber(kMaxClosedLoopSamples) +
+                     " (raise sample_interval_s)");
+}
+
 std::string ColumnUnit(std::string unit) {
   std::replace(unit.begin(), unit.end(), '*', '_');
   std::replace(unit.begin(), unit.end(), '/', '_');

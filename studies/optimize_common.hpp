@@ -40,6 +40,16 @@ std::string Percent(double before, double after);
 /// solvers, starts, seed, relative_tolerance, feasibility_tolerance, max_evaluations.
 void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec);
 
+/// Work and memory bounds of one closed-loop simulation inside an optimisation (it runs
+/// once per scenario and evaluation, with Jets): RK4 steps (duration_s / rk4_step_s) and
+/// samples (duration_s / sample_interval_s). The shipped studies take 8e3 steps.
+inline constexpr double kMaxClosedLoopRk4Steps = 1e6;
+inline constexpr double kMaxClosedLoopSamples = 1e5;
+
+/// Throws InputError naming rk4_step_s or sample_interval_s (at their lines in
+/// `context`) when one simulation of duration_s exceeds the bounds above.
+void CheckClosedLoopWork(const TomlContext& context, double duration_s, double rk4_step_s, double sample_interval_s);
+
 enum class DesignVariableKind {
   actuator,                ///< ActuatorParams names only ("spring.preload")
   controller,              ///< ControllerParams names only ("controller.position_gain")

@@ -108,6 +108,7 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
   if (pid.rk4_step > 1e-3)
     throw InputError(context.Where(context.table.get("rk4_step_s")) + context.Field("rk4_step_s") +
                      ": at most 1e-3 s (the current loop has time constants below 1 ms)");
+  CheckClosedLoopWork(context, pid.duration, pid.rk4_step, pid.sample_interval);
   if (pid.overshoot_max < 0.0 || pid.settle_band < pid.overshoot_max)
     throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
   pid.variables = ReadDesignVariables(context, DesignVariableKind::controller);
@@ -176,6 +177,7 @@ OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context) {
     throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
   if (c.rk4_step > 1e-3)
     throw InputError(context.Where(context.table.get("rk4_step_s")) + context.Field("rk4_step_s") + ": at most 1e-3 s");
+  CheckClosedLoopWork(context, c.duration, c.rk4_step, c.sample_interval);
   if (c.response_fraction >= 1.0)
     throw InputError(context.Where(context.table.get("response_fraction")) + context.Field("response_fraction") + ": allowed (0, 1)");
   c.variables = ReadDesignVariables(context, DesignVariableKind::actuator);

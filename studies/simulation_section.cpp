@@ -223,7 +223,22 @@ SimulationSpec ReadSimulationSpec(const TomlContext& c) {
       spec.variants.push_back(variant);
     }
   }
+  CheckSimulationBounds(spec, c.Where(nullptr) + c.path + ".");
   return spec;
+}
+
+void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where) {
+  const Scenario& s = spec.scenario;
+  const double samples = s.duration_s / s.sample_interval_s;
+  if (!(samples <= kMaxSimulationSamples))
+    throw InputError(where + "sample_interval_s: duration_s / sample_interval_s = " + Text(s.duration_s) + " / " +
+                     Text(s.sample_interval_s) + " = " + Text(std::ceil(samples)) + " samples; allowed at most " +
+                     Text(kMaxSimulationSamples) + " (raise sample_interval_s or shorten duration_s)");
+  const double steps = s.duration_s / spec.step_s;
+  if (spec.integrator == "rk4" && !(steps <= kMaxRk4Steps))
+    throw InputError(where + "step_s: duration_s / step_s = " + Text(s.duration_s) + " / " + Text(spec.step_s) + " = " +
+                     Text(std::ceil(steps)) + " RK4 steps; allowed at most " + Text(kMaxRk4Steps) +
+                     " (raise step_s, shorten duration_s or use integrator = \"cvode\")");
 }
 
 std::vector<std::string> BuiltinScenarioNames() { return {"step", "engagement", "disturbance"}; }

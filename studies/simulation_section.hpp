@@ -68,6 +68,16 @@ struct SimulationSpec {
   std::vector<SimulationVariant> variants{SimulationVariant{}};
 };
 
+/// Work and memory bounds of one simulation variant, checked before it runs: samples
+/// (duration_s / sample_interval_s; each keeps every output and state, ~0.4 kB, and a
+/// CSV row of ~0.6 kB) and RK4 steps (duration_s / step_s).
+inline constexpr double kMaxSimulationSamples = 200000;
+inline constexpr double kMaxRk4Steps = 5e7;
+
+/// Throws InputError "`where`FIELD: ..." when the spec exceeds the bounds above; `where`
+/// is e.g. "study.toml:12: simulation[1]." or "--".
+void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where);
+
 /// Reads one [[simulation]] table; throws InputError with file, line, field and range.
 SimulationSpec ReadSimulationSpec(const TomlContext& context);
 

@@ -68,14 +68,20 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
                                   "'; expected an operating variable (motor_angle_rad, lever_angle_rad, "
                                   "piston_travel_m, normal_force_N, piston_force_N), lever.l1_over_l2, lever.l0_over_l2 or a "
                                   "parameter name (clutchopt params)");
-    if (axis->points < 2 || axis->points > 100000)
-      throw std::invalid_argument(which + ".points: " + std::to_string(axis->points) + " is out of range; allowed [2, 100000]");
+    if (axis->points < kMinAxisPoints || axis->points > kMaxAxisPoints)
+      throw std::invalid_argument(which + ".points: " + std::to_string(axis->points) + " is out of range; allowed [" +
+                                  std::to_string(kMinAxisPoints) + ", " + std::to_string(kMaxAxisPoints) + "]");
     if (!(axis->to > axis->from))
       throw std::invalid_argument(which + ": 'to' (" + FormatNumber(axis->to) + ") must be greater than 'from' (" +
                                   FormatNumber(axis->from) + ")");
     if (axis->log && !(axis->from > 0.0))
       throw std::invalid_argument(which + ".from: a log axis needs from > 0, got " + FormatNumber(axis->from));
   }
+  const long long cells = static_cast<long long>(spec.x.points) * spec.y.points;
+  if (cells > kMaxSurfaceCells)
+    throw std::invalid_argument("y.points: x.points x y.points = " + std::to_string(spec.x.points) + " x " +
+                                std::to_string(spec.y.points) + " = " + std::to_string(cells) +
+                                " cells; allowed at most " + std::to_string(kMaxSurfaceCells));
   if (spec.x.variable == spec.y.variable) throw std::invalid_argument("y.variable: x and y are the same variable");
   if (IsOperating(spec.x.variable) && IsOperating(spec.y.variable))
     throw std::invalid_argument("y.variable: at most one axis may be an operating variable");

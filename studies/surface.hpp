@@ -12,6 +12,13 @@
 
 namespace clutchopt {
 
+/// Grid values per axis and cells per surface (x points × y points) accepted: the work
+/// (one quasi-static evaluation per cell) and the CSV (about 60 bytes per cell) stay
+/// bounded; 1e6 cells take about a second and write a 60 MB table.
+inline constexpr int kMinAxisPoints = 2;
+inline constexpr int kMaxAxisPoints = 100000;
+inline constexpr long long kMaxSurfaceCells = 1000000;
+
 struct SurfaceAxis {
   std::string variable;  ///< name as above
   double from = 0.0;     ///< first value [SI unit of the variable]

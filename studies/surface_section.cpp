@@ -1,8 +1,10 @@
 #include "studies/surface_section.hpp"
 
+#include <cmath>
 #include <sstream>
 #include <vector>
 
+#include "studies/decimal_number.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -18,7 +20,7 @@ SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
   result.variable = axis.RequireString("variable");
   result.from = axis.RequireNumber("from");
   result.to = axis.RequireNumber("to");
-  result.points = static_cast<int>(axis.Integer("points").value_or(41));
+  result.points = static_cast<int>(axis.Integer("points", kMinAxisPoints, kMaxAxisPoints).value_or(41));
   result.log = axis.Boolean("log").value_or(false);
   return result;
 }
@@ -67,10 +69,14 @@ SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text
   std::stringstream rest(text.substr(equals + 1));
   for (std::string part; std::getline(rest, part, ':');) parts.push_back(Trim(part));
   if (parts.size() < 3 || parts.size() > 4) throw InputError(usage);
-  const auto from = ParseFiniteNumber(parts[0]);
-  const auto to = ParseFiniteNumber(parts[1]);
-  const auto points = ParseFiniteNumber(parts[2]);
-  if (!from || !to || !points || *points != static_cast<double>(static_cast<int>(*points))) throw InputError(usage);
+  const auto from = ParseDecimalNumber(parts[0]);
+  const auto to = ParseDecimalNumber(parts[1]);
+  const auto points = ParseDecimalNumber(parts[2]);
+  if (!from || !to || !points) throw InputError(usage);
+  // Range-checked before narrowing to int (a huge count would wrap or be undefined).
+  if (!(*points >= kMinAxisPoints && *points <= kMaxAxisPoints) || *points != std::floor(*points))
+    throw InputError(option + " " + text + ": POINTS " + parts[2] + " is out of range; allowed an integer in [" +
+                     std::to_string(kMinAxisPoints) + ", " + std::to_string(kMaxAxisPoints) + "]");
   if (parts.size() == 4 && parts[3] != "log") throw InputError(usage);
   axis.from = *from;
   axis.to = *to;

@@ -58,7 +58,16 @@ struct TomlContext {
     const toml::node* node = table.get(key);
     if (!node) return std::nullopt;
     if (const auto* i = node->as_integer()) return i->get();
-    throw InputError(Where(node) + Field(key) + ": expected an integer");
+    throw InputError(Where(node) + Field(key) + ": expected an integer" +
+                     (node->is_floating_point() ? std::string(" (without a decimal point or exponent)") : std::string()));
+  }
+  /// An integer in [lower, upper], range-checked before any narrowing.
+  std::optional<long long> Integer(const std::string& key, long long lower, long long upper) const {
+    const auto value = Integer(key);
+    if (value && (*value < lower || *value > upper))
+      throw InputError(Where(table.get(key)) + Field(key) + ": " + std::to_string(*value) + " is out of range; allowed [" +
+                       std::to_string(lower) + ", " + std::to_string(upper) + "]");
+    return value;
   }
   std::optional<bool> Boolean(const std::string& key) const {
     const toml::node* node = table.get(key);

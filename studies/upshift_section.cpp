@@ -204,6 +204,19 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
           "[time_step_s, 0.1] s");
   require(s.pre_shift_time >= 0.0 && s.pre_shift_time <= 10.0, "pre_shift_time_s", s.pre_shift_time, "[0, 10] s");
   require(s.post_shift_time >= 0.0 && s.post_shift_time <= 10.0, "post_shift_time_s", s.post_shift_time, "[0, 10] s");
+  // Work and memory bounds: RK4 steps and rows of upshift.csv over the whole run.
+  const ShiftParams<double>& shift = spec.params.shift;
+  const double duration = s.pre_shift_time + shift.fill_duration + shift.torque_phase_duration +
+                          shift.inertia_phase_duration + shift.end_phase_duration + s.post_shift_time;
+  if (!(duration / s.time_step <= kMaxUpshiftSteps))
+    throw InputError(where + "time_step_s: run time / time_step_s = " + FormatNumber(duration) + " s / " +
+                     FormatNumber(s.time_step) + " s = " + FormatNumber(std::ceil(duration / s.time_step)) +
+                     " RK4 steps; allowed at most " + FormatNumber(kMaxUpshiftSteps) +
+                     " (raise time_step_s or shorten pre_shift_time_s, post_shift_time_s or the shift phases)");
+  if (!(duration / s.sample_period <= kMaxUpshiftSamples))
+    throw InputError(where + "sample_period_s: run time / sample_period_s = " + FormatNumber(duration) + " s / " +
+                     FormatNumber(s.sample_period) + " s = " + FormatNumber(std::ceil(duration / s.sample_period)) +
+                     " rows; allowed at most " + FormatNumber(kMaxUpshiftSamples) + " (raise sample_period_s)");
   try {
     ValidateDriveline(spec.params.driveline);
     ValidateEngine(spec.params.engine);

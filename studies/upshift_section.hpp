@@ -40,6 +40,12 @@
 
 namespace clutchopt {
 
+/// Work and memory bounds of one upshift run (pre-shift time + shift phases + post-shift
+/// time): RK4 steps (run time / time_step_s) and rows of upshift.csv (run time /
+/// sample_period_s). The shipped runs take about 7e4 steps and 1.4e3 rows.
+inline constexpr double kMaxUpshiftSteps = 2e7;
+inline constexpr double kMaxUpshiftSamples = 200000;
+
 struct UpshiftSpec {
   std::string name = "upshift";
   std::string title;

@@ -263,6 +263,55 @@ TEST_CASE("non-regular and oversized parameter files are refused", "[reliability
   CHECK(s.Snapshot() == before);
 }
 
+TEST_CASE("absurd sizes in a study are refused up front naming the field", "[reliability][crash]") {
+  Scratch s;
+  WriteText(s.work / "cells.toml", SurfaceStudy("name = \"cells\"", "10000", "10000"));
+  WriteText(s.work / "samples.toml", "name = \"samples\"\n[[simulation]]\nname = \"long\"\nduration_s = 1e4\n"
+                                     "sample_interval_s = 1e-3\n");
+  WriteText(s.work / "steps.toml", "name = \"steps\"\n[[simulation]]\nname = \"fine\"\nduration_s = 1e3\n"
+                                   "sample_interval_s = 1e-2\nintegrator = \"rk4\"\nstep_s = 1e-8\n");
+  WriteText(s.work / "upshift.toml", "name = \"upshift\"\n[[upshift]]\nname = \"fine\"\ntime_step_s = 1e-7\n"
+                                     "post_shift_time_s = 10\n");
+  WriteText(s.work / "pid.toml", "name = \"pid\"\n[[optimize]]\nname = \"gains\"\nproblem = \"pid_gains\"\n"
+                                 "rk4_step_s = 1e-12\n"
+                                 "[[optimize.variable]]\nparameter = \"controller.position_gain\"\nlower = 1\nupper = 20\n"
+                                 "[[optimize.scenario]]\nkind = \"step\"\n");
+  WriteText(s.work / "wrap.toml", SurfaceStudy("name = \"wrap\"", "4294967298"));
+  const auto before = s.Snapshot();
+  const std::map<std::string, std::string> expected = {
+      {"cells.toml", "surface[1].y.points: x.points x y.points = 10000 x 10000 = 100000000 cells; allowed at most 1000000"},
+      {"samples.toml", "simulation[1].sample_interval_s: duration_s / sample_interval_s = 10000 / 0.001 = 10000000 samples; "
+                       "allowed at most 200000"},
+      {"steps.toml", "simulation[1].step_s: duration_s / step_s = 1000 / 1e-08 = 100000000000 RK4 steps; allowed at most 50000000"},
+      {"upshift.toml", "upshift[1].time_step_s: run time / time_step_s"},
+      {"pid.toml", "pid.toml:5: optimize[1].rk4_step_s: duration_s / rk4_step_s"},
+      {"wrap.toml", "wrap.toml:4: surface[1].x.points: 4294967298 is out of range; allowed [2, 100000]"},
+  };
+  for (const auto& [file, message] : expected) {
+    INFO(file);
+    const Run run = s.Cli("run " + file);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains(message));
+    CHECK_THAT(run.err, !Catch::Contains("bad_alloc"));
+  }
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("absurd sizes on the command line are refused up front", "[reliability][crash]") {
+  Scratch s;
+  const auto before = s.Snapshot();
+  const Run cells = s.Cli("surface --x lever_angle_rad=0:0.2:10000 --y spring.preload=1000:3000:10000 --out big");
+  CHECK(cells.exit_code == 2);
+  CHECK_THAT(cells.err, Catch::Contains("100000000 cells; allowed at most 1000000"));
+  const Run wrap = s.Cli("surface --x lever_angle_rad=0:0.2:4294967298 --y spring.preload=1000:3000:3 --out big");
+  CHECK(wrap.exit_code == 2);
+  CHECK_THAT(wrap.err, Catch::Contains("POINTS 4294967298 is out of range; allowed an integer in [2, 100000]"));
+  const Run steps = s.Cli("simulate disturbance --integrator rk4 --step 1e-8 --out sim");
+  CHECK(steps.exit_code == 2);
+  CHECK_THAT(steps.err, Catch::Contains("step_s: duration_s / step_s = 10 / 1e-08 = 1000000000 RK4 steps; allowed at most"));
+  CHECK(s.Snapshot() == before);
+}
+
 // ---------------------------------------------------------------- 3. success on garbage
 
 TEST_CASE("set assignments take plain decimal numbers only", "[reliability][garbage]") {
