@@ -1,6 +1,9 @@
 // clutchopt: the command-line interface. Subcommands live in command_*.cpp.
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <new>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -20,13 +23,29 @@ int main(int argc, char** argv) {
   clutchopt::RegisterSimulateCommand(app);
   clutchopt::RegisterOptimizeCommand(app);
   clutchopt::RegisterFitCommand(app);
+  // Exit codes: 0 success (and --help, --version), 2 bad input (the command line, a file,
+  // a value), 3 an infeasible optimum (clutchopt optimize), 1 any other failure.
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& error) {
-    return app.exit(error);
+  } catch (const CLI::Success& done) {  // --help, --version
+    return app.exit(done);
+  } catch (const CLI::RuntimeError& error) {  // a command's own exit code, e.g. 3
+    return error.get_exit_code();
+  } catch (const CLI::ParseError& error) {  // CLI11's own codes are 104-109: a bad command line is bad input
+    std::fprintf(stderr, "clutchopt: error: %s (see clutchopt --help)\n", error.what());
+    return 2;
   } catch (const clutchopt::InputError& error) {
     std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
     return 2;
+  } catch (const std::filesystem::filesystem_error& error) {
+    std::string paths = error.path1().empty() ? "" : " '" + error.path1().string() + "'";
+    if (!error.path2().empty()) paths += " -> '" + error.path2().string() + "'";
+    std::fprintf(stderr, "clutchopt: error: file system:%s: %s; earlier results are left as they were\n", paths.c_str(),
+                 error.code().message().c_str());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "clutchopt: error: out of memory; earlier results are left as they were\n");
+    return 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
     return 1;

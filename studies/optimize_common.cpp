@@ -299,6 +299,15 @@ std::vector<DesignVariableSpec> ReadDesignVariables(const TomlContext& context, 
       throw InputError(v.Where(where) + v.Field("parameter") + ": '" + d.parameter +
                        "' is no controller parameter; expected one of: " + JoinNames(controller_names));
     }
+    // Checked here, when the study is read, not first when the problem is built to run.
+    for (std::size_t other = 0; other < result.size(); ++other) {
+      const auto other_ref = optimize::FindSystemParameter(result[other].parameter);
+      if (other_ref && other_ref->name == ref->name)
+        throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": '" + d.parameter +
+                         "' is already variable[" + std::to_string(other + 1) + "] (line " +
+                         std::to_string(variables->get(other)->as_table()->get("parameter")->source().begin.line) +
+                         "); allowed: each parameter once per problem");
+    }
     const FieldInfo info = ref->info;
     d.lower = v.RequireNumber("lower");
     d.upper = v.RequireNumber("upper");

@@ -112,6 +112,18 @@ Json ManoeuvreJson(const ManoeuvreMetrics& m) {
           {"mean_abs_motor_torque_Nm", m.mean_abs_motor_torque_Nm}};
 }
 
+// Time of the first sample whose state or outputs are not all finite, if any.
+std::optional<double> FirstNonFiniteTime(const Trajectory<double>& trajectory) {
+  for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+    bool finite = std::isfinite(trajectory.time[k]);
+    for (double v : trajectory.states[k]) finite = finite && std::isfinite(v);
+    auto o = trajectory.outputs[k];
+    VisitOutputs(o, [&](const char*, double& v) { finite = finite && std::isfinite(v); });
+    if (!finite) return trajectory.time[k];
+  }
+  return std::nullopt;
+}
+
 std::string SafeLabel(const std::string& label) {
   std::string out;
   for (char c : label) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
@@ -326,7 +338,18 @@ Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params,
       throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what());
     } catch (const std::domain_error& error) {
       throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what());
+    } catch (const std::runtime_error& error) {  // e.g. CVODE gave up
+      throw std::runtime_error("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what() +
+                               "; nothing was written");
     }
+    // A diverged solution is a failure, never rows of NaN reported as success.
+    if (const auto t = FirstNonFiniteTime(trajectory))
+      throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': the " + spec.integrator +
+                       " solution is not finite from t = " + Text(*t) + " s on (it diverged); " +
+                       (spec.integrator == "rk4" ? "reduce the RK4 step (step_s = " + Text(spec.step_s) +
+                                                       " s) or use the cvode integrator"
+                                                 : std::string("tighten the tolerances or check the parameters")) +
+                       "; nothing was written");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     // Trajectory CSV.

@@ -115,7 +115,13 @@ SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const Surface
                                     " gives invalid parameters: " + error.what());
       }
       auto q = EvaluateQuasiStaticAt(p, ParseOperatingVariable(operating), operating_value);
-      result.values[i * result.y.size() + j] = OutputValue(q, spec.output);
+      const double value = OutputValue(q, spec.output);
+      // A non-finite cell would reach the CSV, the plot and the summary's extremes.
+      if (!std::isfinite(value))
+        throw std::invalid_argument("grid point " + spec.x.variable + " = " + FormatNumber(result.x[i]) + ", " +
+                                    spec.y.variable + " = " + FormatNumber(result.y[j]) + ": " + spec.output +
+                                    " is not finite there; allowed: axis ranges where the output is defined");
+      result.values[i * result.y.size() + j] = value;
     }
   }
   return result;

@@ -252,9 +252,17 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
     if (!std::isfinite(value))
       throw InputError(spec.name + ": the simulation diverged (non-finite result); reduce time_step_s");
 
-  // upshift.csv
-  std::ostringstream csv;
+  // upshift.csv; a non-finite signal anywhere is a failure, not a row of NaN.
   const auto names = UpshiftSampleNames();
+  for (const auto& sample : result.samples) {
+    const auto values = UpshiftSampleValues(sample);
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!std::isfinite(values[k]))
+        throw InputError(spec.name + ": the simulation diverged: " + names[k] + " is not finite at " + names[0] + " = " +
+                         FormatNumber(values[0]) + "; reduce time_step_s (" + FormatNumber(spec.settings.time_step) +
+                         " s); nothing was written");
+  }
+  std::ostringstream csv;
   for (std::size_t k = 0; k < names.size(); ++k) csv << (k ? "," : "") << names[k];
   csv << '\n';
   for (const auto& sample : result.samples) {

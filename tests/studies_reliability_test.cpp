@@ -314,6 +314,16 @@ TEST_CASE("absurd sizes on the command line are refused up front", "[reliability
 
 // ---------------------------------------------------------------- 3. success on garbage
 
+TEST_CASE("a diverging RK4 run fails and writes nothing", "[reliability][garbage]") {
+  Scratch s;
+  const auto before = s.Snapshot();
+  const Run run = s.Cli("simulate step --integrator rk4 --set motor.coil_inductance=1e-12 --out sim");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("variant 'with spring'") && Catch::Contains("not finite from t = ") &&
+                          Catch::Contains("reduce the RK4 step") && Catch::Contains("cvode"));
+  CHECK(s.Snapshot() == before);
+}
+
 TEST_CASE("set assignments take plain decimal numbers only", "[reliability][garbage]") {
   Scratch s;
   for (const std::string value : {"0x10", "0x1p4", "inf", "nan", "1e400", "7e4x", "1,5", ""}) {
@@ -347,6 +357,41 @@ TEST_CASE("a parameter set twice in one source is refused naming both places", "
 }
 
 // ---------------------------------------------------------------- 4. contract
+
+TEST_CASE("command-line errors exit 2 with one message and help exits 0", "[reliability][contract]") {
+  Scratch s;
+  const auto before = s.Snapshot();
+  for (const std::string arguments : {"--no-such-option", "params --no-such-option", "no-such-command", "",
+                                      "surface --x lever_angle_rad=0:1:3", "optimize study.toml --starts 0",
+                                      "fit --degree x data.csv"}) {
+    INFO("clutchopt " << arguments);
+    const Run run = s.Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: "));
+    CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+  }
+  CHECK(s.Snapshot() == before);
+  const Run help = s.Cli("--help");
+  CHECK(help.exit_code == 0);
+  CHECK_THAT(help.out, Catch::Contains("Subcommands"));
+  CHECK(s.Cli("surface --help").exit_code == 0);
+}
+
+TEST_CASE("a duplicate design variable in a later section fails before the first section runs", "[reliability][contract]") {
+  Scratch s;
+  WriteText(s.work / "study.toml",
+            SurfaceStudy("name = \"both\"") +
+                "[[optimize]]\nname = \"sizing\"\n[optimize.objective]\nquantity = \"motor_torque_engaging_Nm\"\n"
+                "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 1000\nupper = 5000\n"
+                "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 1000\nupper = 4000\n");
+  const auto before = s.Snapshot();
+  const Run run = s.Cli("run study.toml");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("study.toml:15: optimize[1].variable[2].parameter: 'spring.preload' is already "
+                                      "variable[1] (line 11)"));
+  CHECK_THAT(run.err, !Catch::Contains("[1/2]"));  // no section started
+  CHECK(s.Snapshot() == before);
+}
 
 TEST_CASE("a UTF-8 byte-order mark in a TOML file is accepted", "[reliability][contract]") {
   Scratch s;
