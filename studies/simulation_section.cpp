@@ -112,6 +112,18 @@ Json ManoeuvreJson(const ManoeuvreMetrics& m) {
           {"mean_abs_motor_torque_Nm", m.mean_abs_motor_torque_Nm}};
 }
 
+// Time of the first sample whose state or outputs are not all finite, if any.
+std::optional<double> FirstNonFiniteTime(const Trajectory<double>& trajectory) {
+  for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+    bool finite = std::isfinite(trajectory.time[k]);
+    for (double v : trajectory.states[k]) finite = finite && std::isfinite(v);
+    auto o = trajectory.outputs[k];
+    VisitOutputs(o, [&](const char*, double& v) { finite = finite && std::isfinite(v); });
+    if (!finite) return trajectory.time[k];
+  }
+  return std::nullopt;
+}
+
 std::string SafeLabel(const std::string& label) {
   std::string out;
   for (char c : label) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
@@ -223,7 +235,22 @@ SimulationSpec ReadSimulationSpec(const TomlContext& c) {
       spec.variants.push_back(variant);
     }
   }
+  CheckSimulationBounds(spec, c.Where(nullptr) + c.path + ".");
   return spec;
+}
+
+void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where) {
+  const Scenario& s = spec.scenario;
+  const double samples = s.duration_s / s.sample_interval_s;
+  if (!(samples <= kMaxSimulationSamples))
+    throw InputError(where + "sample_interval_s: duration_s / sample_interval_s = " + Text(s.duration_s) + " / " +
+                     Text(s.sample_interval_s) + " = " + Text(std::ceil(samples)) + " samples; allowed at most " +
+                     Text(kMaxSimulationSamples) + " (raise sample_interval_s or shorten duration_s)");
+  const double steps = s.duration_s / spec.step_s;
+  if (spec.integrator == "rk4" && !(steps <= kMaxRk4Steps))
+    throw InputError(where + "step_s: duration_s / step_s = " + Text(s.duration_s) + " / " + Text(spec.step_s) + " = " +
+                     Text(std::ceil(steps)) + " RK4 steps; allowed at most " + Text(kMaxRk4Steps) +
+                     " (raise step_s, shorten duration_s or use integrator = \"cvode\")");
 }
 
 std::vector<std::string> BuiltinScenarioNames() { return {"step", "engagement", "disturbance"}; }
@@ -311,7 +338,18 @@ Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params,
       throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what());
     } catch (const std::domain_error& error) {
       throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what());
+    } catch (const std::runtime_error& error) {  // e.g. CVODE gave up
+      throw std::runtime_error("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what() +
+                               "; nothing was written");
     }
+    // A diverged solution is a failure, never rows of NaN reported as success.
+    if (const auto t = FirstNonFiniteTime(trajectory))
+      throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': the " + spec.integrator +
+                       " solution is not finite from t = " + Text(*t) + " s on (it diverged); " +
+                       (spec.integrator == "rk4" ? "reduce the RK4 step (step_s = " + Text(spec.step_s) +
+                                                       " s) or use the cvode integrator"
+                                                 : std::string("tighten the tolerances or check the parameters")) +
+                       "; nothing was written");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
     // Trajectory CSV.

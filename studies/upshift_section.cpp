@@ -11,6 +11,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/decimal_number.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -185,7 +186,7 @@ UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
 
 void ApplyUpshiftAssignment(UpshiftSpec& spec, const std::string& assignment) {
   const auto equals = assignment.find('=');
-  const auto value = equals == std::string::npos ? std::nullopt : ParseFiniteNumber(assignment.substr(equals + 1));
+  const auto value = equals == std::string::npos ? std::nullopt : ParseDecimalNumber(assignment.substr(equals + 1));
   if (!value)
     throw InputError("--shift-set " + assignment + ": expected GROUP.FIELD=NUMBER, e.g. engine.throttle=0.3");
   SetUpshiftField(spec, Trim(assignment.substr(0, equals)), *value, "--shift-set ", "--shift-set");
@@ -203,6 +204,19 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
           "[time_step_s, 0.1] s");
   require(s.pre_shift_time >= 0.0 && s.pre_shift_time <= 10.0, "pre_shift_time_s", s.pre_shift_time, "[0, 10] s");
   require(s.post_shift_time >= 0.0 && s.post_shift_time <= 10.0, "post_shift_time_s", s.post_shift_time, "[0, 10] s");
+  // Work and memory bounds: RK4 steps and rows of upshift.csv over the whole run.
+  const ShiftParams<double>& shift = spec.params.shift;
+  const double duration = s.pre_shift_time + shift.fill_duration + shift.torque_phase_duration +
+                          shift.inertia_phase_duration + shift.end_phase_duration + s.post_shift_time;
+  if (!(duration / s.time_step <= kMaxUpshiftSteps))
+    throw InputError(where + "time_step_s: run time / time_step_s = " + FormatNumber(duration) + " s / " +
+                     FormatNumber(s.time_step) + " s = " + FormatNumber(std::ceil(duration / s.time_step)) +
+                     " RK4 steps; allowed at most " + FormatNumber(kMaxUpshiftSteps) +
+                     " (raise time_step_s or shorten pre_shift_time_s, post_shift_time_s or the shift phases)");
+  if (!(duration / s.sample_period <= kMaxUpshiftSamples))
+    throw InputError(where + "sample_period_s: run time / sample_period_s = " + FormatNumber(duration) + " s / " +
+                     FormatNumber(s.sample_period) + " s = " + FormatNumber(std::ceil(duration / s.sample_period)) +
+                     " rows; allowed at most " + FormatNumber(kMaxUpshiftSamples) + " (raise sample_period_s)");
   try {
     ValidateDriveline(spec.params.driveline);
     ValidateEngine(spec.params.engine);
@@ -238,9 +252,17 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
     if (!std::isfinite(value))
       throw InputError(spec.name + ": the simulation diverged (non-finite result); reduce time_step_s");
 
-  // upshift.csv
-  std::ostringstream csv;
+  // upshift.csv; a non-finite signal anywhere is a failure, not a row of NaN.
   const auto names = UpshiftSampleNames();
+  for (const auto& sample : result.samples) {
+    const auto values = UpshiftSampleValues(sample);
+    for (std::size_t k = 0; k < values.size(); ++k)
+      if (!std::isfinite(values[k]))
+        throw InputError(spec.name + ": the simulation diverged: " + names[k] + " is not finite at " + names[0] + " = " +
+                         FormatNumber(values[0]) + "; reduce time_step_s (" + FormatNumber(spec.settings.time_step) +
+                         " s); nothing was written");
+  }
+  std::ostringstream csv;
   for (std::size_t k = 0; k < names.size(); ++k) csv << (k ? "," : "") << names[k];
   csv << '\n';
   for (const auto& sample : result.samples) {
@@ -382,8 +404,9 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
   return summary;
 }
 
-void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder) {
-  OutputDirectory out(out_folder);
+void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder,
+                          const std::string& written_by, const std::vector<std::filesystem::path>& inputs) {
+  OutputDirectory out(out_folder, written_by, inputs);
   const Json summary = RunUpshift(spec, params, out);
   out.Commit();
   const Json& m = summary["metrics"];

@@ -40,6 +40,12 @@
 
 namespace clutchopt {
 
+/// Work and memory bounds of one upshift run (pre-shift time + shift phases + post-shift
+/// time): RK4 steps (run time / time_step_s) and rows of upshift.csv (run time /
+/// sample_period_s). The shipped runs take about 7e4 steps and 1.4e3 rows.
+inline constexpr double kMaxUpshiftSteps = 2e7;
+inline constexpr double kMaxUpshiftSamples = 200000;
+
 struct UpshiftSpec {
   std::string name = "upshift";
   std::string title;
@@ -76,6 +82,9 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
 /// Runs `spec` into the folder `out_folder` (atomically committed) and prints the key
 /// figures and the files written on stderr: the body of `clutchopt upshift` and of
 /// `clutchopt simulate upshift` (the latter with the default spec).
-void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder);
+/// `written_by` and `inputs` as for OutputDirectory (checked before the simulation runs).
+void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder,
+                          const std::string& written_by = "clutchopt upshift",
+                          const std::vector<std::filesystem::path>& inputs = {});
 
 }  // namespace clutchopt

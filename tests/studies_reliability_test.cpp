@@ -1,0 +1,406 @@
+// Issue 14 through the `clutchopt` executable: clutchopt only replaces what it created,
+// bounds the work of absurd inputs up front, refuses garbage instead of reporting it as
+// success, and keeps its command-line contract (exit 2 and one message for bad input).
+// Every refusal is checked for the exact exit code, the message, and that nothing in the
+// scratch folder was written or deleted.
+#include <catch2/catch.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+  int exit_code;  ///< WEXITSTATUS; -1 when the process did not exit normally (a crash)
+  std::string out;
+  std::string err;
+};
+
+std::string Slurp(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteText(const fs::path& path, const std::string& text) {
+  fs::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+// A scratch folder unique to this test: root/work is the working folder of the CLI, the
+// captured output goes beside it so that it does not count as something written.
+struct Scratch {
+  fs::path root;
+  fs::path work;
+  Scratch() {
+    std::string pattern = (fs::temp_directory_path() / "clutchopt_reliability_XXXXXX").string();
+    REQUIRE(::mkdtemp(pattern.data()) != nullptr);
+    root = pattern;
+    work = root / "work";
+    fs::create_directories(work);
+  }
+  ~Scratch() {
+    std::error_code ignored;
+    fs::remove_all(root, ignored);
+  }
+  Run Cli(const std::string& arguments) const {
+    const std::string command = "cd '" + work.string() + "' && '" CLUTCHOPT_EXECUTABLE "' " + arguments + " > '" +
+                                (root / "stdout.txt").string() + "' 2> '" + (root / "stderr.txt").string() + "'";
+    const int status = std::system(command.c_str());
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return {code, Slurp(root / "stdout.txt"), Slurp(root / "stderr.txt")};
+  }
+  // Every file and folder under work/ with its content ("<dir>" for folders).
+  std::map<std::string, std::string> Snapshot() const {
+    std::map<std::string, std::string> files;
+    for (const auto& entry : fs::recursive_directory_iterator(work))
+      files[fs::relative(entry.path(), work).string()] = entry.is_directory() ? "<dir>" : Slurp(entry.path());
+    return files;
+  }
+};
+
+// A small surface: 3 x 3 cells, a fraction of a second.
+const std::string kSurface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
+
+// A force-travel CSV the fit command accepts (a smooth rising curve, 21 points).
+std::string MeasurementCsv() {
+  std::string csv = "travel_mm,force_N\n";
+  for (int k = 0; k <= 20; ++k) {
+    const double x = 0.2 * k;
+    csv += std::to_string(x) + "," + std::to_string(400.0 * x - 20.0 * x * x) + "\n";
+  }
+  return csv;
+}
+
+// A study with one small surface section; `name_line` is line 1.
+std::string SurfaceStudy(const std::string& name_line, const std::string& x_points = "3", const std::string& y_points = "3") {
+  return name_line + "\n"
+         "[[surface]]\n"
+         "name = \"map\"\n"
+         "x = { variable = \"lever_angle_rad\", from = 0.0, to = 0.2, points = " + x_points + " }\n"
+         "y = { variable = \"spring.preload\", from = 1000.0, to = 3000.0, points = " + y_points + " }\n";
+}
+
+pid_t DeadPid() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
+const char* kMarker = ".clutchopt-output";
+
+}  // namespace
+
+// ---------------------------------------------------------------- 1. data loss
+
+TEST_CASE("an existing file given as the output folder is refused and kept", "[reliability][data-loss]") {
+  Scratch s;
+  WriteText(s.work / "notes.txt", "my notes\n");
+  const auto before = s.Snapshot();
+  const Run run = s.Cli(kSurface + " --out notes.txt");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("'notes.txt'") && Catch::Contains("exists and is a file"));
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("a folder holding the input is refused before the fit", "[reliability][data-loss]") {
+  Scratch s;
+  WriteText(s.work / "d" / "measurement.csv", MeasurementCsv());
+  const auto before = s.Snapshot();
+  const Run run = s.Cli("fit d/measurement.csv --out d");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("'d'") && Catch::Contains("not written by clutchopt"));
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("an unmarked folder with content is refused", "[reliability][data-loss]") {
+  Scratch s;
+  WriteText(s.work / "mine" / "thesis.tex", "\\documentclass{article}\n");
+  const auto before = s.Snapshot();
+  const Run run = s.Cli(kSurface + " --out mine");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("no .clutchopt-output"));
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("an empty folder is accepted and comes back marked", "[reliability][data-loss]") {
+  Scratch s;
+  fs::create_directories(s.work / "empty");
+  const Run run = s.Cli(kSurface + " --out empty");
+  REQUIRE(run.exit_code == 0);
+  CHECK(fs::is_regular_file(s.work / "empty" / "surface.csv"));
+  const auto marker = nlohmann::json::parse(Slurp(s.work / "empty" / kMarker));
+  CHECK(marker["tool"] == "clutchopt");
+  CHECK(marker["written_by"] == "clutchopt surface");
+  CHECK(marker["version"].is_string());
+}
+
+TEST_CASE("a clutchopt folder is replaced but not when it holds the input", "[reliability][data-loss]") {
+  Scratch s;
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  WriteText(s.work / "maps" / "left_over.txt", "from an older version\n");
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  CHECK_FALSE(fs::exists(s.work / "maps" / "left_over.txt"));  // the whole folder was replaced
+  CHECK(fs::is_regular_file(s.work / "maps" / kMarker));
+
+  WriteText(s.work / "maps" / "measurement.csv", MeasurementCsv());
+  const auto before = s.Snapshot();
+  const Run run = s.Cli("fit maps/measurement.csv --out maps");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("holds the input"));
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("study names that are not plain folder names are refused", "[reliability][data-loss]") {
+  for (const std::string name : {"", "../victim", ".", "..", "a/b", "/tmp/victim", ".hidden"}) {
+    INFO("name = '" << name << "'");
+    Scratch s;
+    WriteText(s.work / "victim" / "precious.txt", "keep me\n");
+    WriteText(s.work / "results" / "other" / "precious.txt", "keep me too\n");
+    WriteText(s.work / "study.toml", SurfaceStudy("name = \"" + name + "\""));
+    const auto before = s.Snapshot();
+    const Run run = s.Cli("run study.toml");
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains("study.toml:1: name: '" + name + "'") && Catch::Contains("plain folder name"));
+    CHECK(s.Snapshot() == before);
+  }
+}
+
+TEST_CASE("stale staging folders are removed only when dead and marked", "[reliability][data-loss]") {
+  Scratch s;
+  const std::string dead = std::to_string(DeadPid());
+  const std::string alive = std::to_string(::getpid());
+  WriteText(s.work / (".maps.partial-" + dead) / kMarker, "{}\n");
+  WriteText(s.work / (".maps.partial-" + dead) / "surface.csv", "half\n");
+  WriteText(s.work / (".maps.old-" + dead) / "not_ours.txt", "no marker: not clutchopt's\n");
+  WriteText(s.work / (".maps.partial-" + alive) / kMarker, "{}\n");
+  WriteText(s.work / (".other.partial-" + dead) / kMarker, "{}\n");
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  CHECK_FALSE(fs::exists(s.work / (".maps.partial-" + dead)));
+  CHECK(fs::exists(s.work / (".maps.old-" + dead) / "not_ours.txt"));
+  CHECK(fs::exists(s.work / (".maps.partial-" + alive) / kMarker));
+  CHECK(fs::exists(s.work / (".other.partial-" + dead) / kMarker));  // another target's: left alone
+  CHECK(fs::is_regular_file(s.work / "maps" / "surface.csv"));
+}
+
+TEST_CASE("an output folder below a file fails before the work with a clear message", "[reliability][contract]") {
+  Scratch s;
+  WriteText(s.work / "notes.txt", "my notes\n");
+  const auto before = s.Snapshot();
+  const Run run = s.Cli(kSurface + " --out notes.txt/maps");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("cannot create its parent folder 'notes.txt'"));
+  CHECK_THAT(run.err, !Catch::Contains("filesystem error"));
+  CHECK(s.Snapshot() == before);
+}
+
+// ---------------------------------------------------------------- 2. crash, unbounded work
+
+TEST_CASE("deeply nested TOML is refused before parsing", "[reliability][crash]") {
+  Scratch s;
+  std::string header = "[";
+  for (int k = 0; k < 100000; ++k) header += "a.";
+  WriteText(s.work / "header.toml", header + "a]\nx = 1\n");
+  WriteText(s.work / "arrays.toml", "x = " + std::string(100000, '[') + std::string(100000, ']') + "\n");
+  std::string inline_tables = "x = ";
+  for (int k = 0; k < 20000; ++k) inline_tables += "{a=";
+  WriteText(s.work / "inline.toml", inline_tables + "1" + std::string(20000, '}') + "\n");
+  std::string dotted = "spring";
+  for (int k = 0; k < 100000; ++k) dotted += ".a";
+  WriteText(s.work / "dotted.toml", "# comment [[[[ \"\n" + dotted + " = 1\n");
+  const auto before = s.Snapshot();
+  for (const char* file : {"header.toml", "arrays.toml", "inline.toml", "dotted.toml"}) {
+    INFO(file);
+    const Run run = s.Cli(std::string("params --params ") + file);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains(std::string(file) + ":") && Catch::Contains("nesting deeper than 64"));
+  }
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("shallow TOML with brackets in strings and many numbers still parses", "[reliability][crash]") {
+  Scratch s;
+  std::string numbers = "# [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[\n"
+                        "parameter_set = \"paper\" # {{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{\n"
+                        "[spring]\npreload = 1.5e3\n";
+  WriteText(s.work / "ok.toml", numbers);
+  const Run run = s.Cli("params --params ok.toml --json");
+  REQUIRE(run.exit_code == 0);
+  CHECK(nlohmann::json::parse(run.out)["fields"]["spring.preload"]["value"].get<double>() == 1500.0);
+}
+
+TEST_CASE("non-regular and oversized parameter files are refused", "[reliability][garbage]") {
+  Scratch s;
+  fs::create_directories(s.work / "folder.toml");
+  WriteText(s.work / "big.toml", std::string(2 << 20, '#'));
+  const auto before = s.Snapshot();
+  const Run device = s.Cli("params --params /dev/zero");
+  CHECK(device.exit_code == 2);
+  CHECK_THAT(device.err, Catch::Contains("/dev/zero: not a regular file"));
+  const Run folder = s.Cli("params --params folder.toml");
+  CHECK(folder.exit_code == 2);
+  CHECK_THAT(folder.err, Catch::Contains("folder.toml: not a regular file (a folder)"));
+  const Run big = s.Cli("params --params big.toml");
+  CHECK(big.exit_code == 2);
+  CHECK_THAT(big.err, Catch::Contains("big.toml: 2097152 bytes; allowed at most 1048576 bytes"));
+  const Run study = s.Cli("run folder.toml");
+  CHECK(study.exit_code == 2);
+  CHECK_THAT(study.err, Catch::Contains("not a regular file"));
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("absurd sizes in a study are refused up front naming the field", "[reliability][crash]") {
+  Scratch s;
+  WriteText(s.work / "cells.toml", SurfaceStudy("name = \"cells\"", "10000", "10000"));
+  WriteText(s.work / "samples.toml", "name = \"samples\"\n[[simulation]]\nname = \"long\"\nduration_s = 1e4\n"
+                                     "sample_interval_s = 1e-3\n");
+  WriteText(s.work / "steps.toml", "name = \"steps\"\n[[simulation]]\nname = \"fine\"\nduration_s = 1e3\n"
+                                   "sample_interval_s = 1e-2\nintegrator = \"rk4\"\nstep_s = 1e-8\n");
+  WriteText(s.work / "upshift.toml", "name = \"upshift\"\n[[upshift]]\nname = \"fine\"\ntime_step_s = 1e-7\n"
+                                     "post_shift_time_s = 10\n");
+  WriteText(s.work / "pid.toml", "name = \"pid\"\n[[optimize]]\nname = \"gains\"\nproblem = \"pid_gains\"\n"
+                                 "rk4_step_s = 1e-12\n"
+                                 "[[optimize.variable]]\nparameter = \"controller.position_gain\"\nlower = 1\nupper = 20\n"
+                                 "[[optimize.scenario]]\nkind = \"step\"\n");
+  WriteText(s.work / "wrap.toml", SurfaceStudy("name = \"wrap\"", "4294967298"));
+  const auto before = s.Snapshot();
+  const std::map<std::string, std::string> expected = {
+      {"cells.toml", "surface[1].y.points: x.points x y.points = 10000 x 10000 = 100000000 cells; allowed at most 1000000"},
+      {"samples.toml", "simulation[1].sample_interval_s: duration_s / sample_interval_s = 10000 / 0.001 = 10000000 samples; "
+                       "allowed at most 200000"},
+      {"steps.toml", "simulation[1].step_s: duration_s / step_s = 1000 / 1e-08 = 100000000000 RK4 steps; allowed at most 50000000"},
+      {"upshift.toml", "upshift[1].time_step_s: run time / time_step_s"},
+      {"pid.toml", "pid.toml:5: optimize[1].rk4_step_s: duration_s / rk4_step_s"},
+      {"wrap.toml", "wrap.toml:4: surface[1].x.points: 4294967298 is out of range; allowed [2, 100000]"},
+  };
+  for (const auto& [file, message] : expected) {
+    INFO(file);
+    const Run run = s.Cli("run " + file);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains(message));
+    CHECK_THAT(run.err, !Catch::Contains("bad_alloc"));
+  }
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("absurd sizes on the command line are refused up front", "[reliability][crash]") {
+  Scratch s;
+  const auto before = s.Snapshot();
+  const Run cells = s.Cli("surface --x lever_angle_rad=0:0.2:10000 --y spring.preload=1000:3000:10000 --out big");
+  CHECK(cells.exit_code == 2);
+  CHECK_THAT(cells.err, Catch::Contains("100000000 cells; allowed at most 1000000"));
+  const Run wrap = s.Cli("surface --x lever_angle_rad=0:0.2:4294967298 --y spring.preload=1000:3000:3 --out big");
+  CHECK(wrap.exit_code == 2);
+  CHECK_THAT(wrap.err, Catch::Contains("POINTS 4294967298 is out of range; allowed an integer in [2, 100000]"));
+  const Run steps = s.Cli("simulate disturbance --integrator rk4 --step 1e-8 --out sim");
+  CHECK(steps.exit_code == 2);
+  CHECK_THAT(steps.err, Catch::Contains("step_s: duration_s / step_s = 10 / 1e-08 = 1000000000 RK4 steps; allowed at most"));
+  CHECK(s.Snapshot() == before);
+}
+
+// ---------------------------------------------------------------- 3. success on garbage
+
+TEST_CASE("a diverging RK4 run fails and writes nothing", "[reliability][garbage]") {
+  Scratch s;
+  const auto before = s.Snapshot();
+  const Run run = s.Cli("simulate step --integrator rk4 --set motor.coil_inductance=1e-12 --out sim");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("variant 'with spring'") && Catch::Contains("not finite from t = ") &&
+                          Catch::Contains("reduce the RK4 step") && Catch::Contains("cvode"));
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("set assignments take plain decimal numbers only", "[reliability][garbage]") {
+  Scratch s;
+  for (const std::string value : {"0x10", "0x1p4", "inf", "nan", "1e400", "7e4x", "1,5", ""}) {
+    INFO("value '" << value << "'");
+    const Run run = s.Cli("params --set 'spring.stiffness=" + value + "'");
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains("--set spring.stiffness: '" + value + "' is not a plain decimal number"));
+  }
+  const Run good = s.Cli("params --json --set spring.stiffness=+7.5e4");
+  REQUIRE(good.exit_code == 0);
+  CHECK(nlohmann::json::parse(good.out)["fields"]["spring.stiffness"]["value"].get<double>() == 75000.0);
+  const Run at = s.Cli("quasi-static --at motor_angle_rad=0x24");
+  CHECK(at.exit_code == 2);
+}
+
+TEST_CASE("a parameter set twice in one source is refused naming both places", "[reliability][garbage]") {
+  Scratch s;
+  WriteText(s.work / "twice.toml", "[lever]\npiston_arm = 0.05\npiston_arm_mm = 50\n");
+  const Run file = s.Cli("params --params twice.toml");
+  CHECK(file.exit_code == 2);
+  CHECK_THAT(file.err, Catch::Contains("twice.toml:3: lever.piston_arm_mm: sets lever.piston_arm again") &&
+                           Catch::Contains("first set at twice.toml:2 as lever.piston_arm"));
+  const Run command_line = s.Cli("params --set spring.preload=1000 --set spring.preload=2000");
+  CHECK(command_line.exit_code == 2);
+  CHECK_THAT(command_line.err, Catch::Contains("spring.preload: sets spring.preload again"));
+  // A later source overrides an earlier one: file, then --set.
+  WriteText(s.work / "once.toml", "[spring]\npreload = 1000\n");
+  const Run override_run = s.Cli("params --json --params once.toml --set spring.preload=2000");
+  REQUIRE(override_run.exit_code == 0);
+  CHECK(nlohmann::json::parse(override_run.out)["fields"]["spring.preload"]["value"].get<double>() == 2000.0);
+}
+
+// ---------------------------------------------------------------- 4. contract
+
+TEST_CASE("command-line errors exit 2 with one message and help exits 0", "[reliability][contract]") {
+  Scratch s;
+  const auto before = s.Snapshot();
+  for (const std::string arguments : {"--no-such-option", "params --no-such-option", "no-such-command", "",
+                                      "surface --x lever_angle_rad=0:1:3", "optimize study.toml --starts 0",
+                                      "fit --degree x data.csv"}) {
+    INFO("clutchopt " << arguments);
+    const Run run = s.Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: "));
+    CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+  }
+  CHECK(s.Snapshot() == before);
+  const Run help = s.Cli("--help");
+  CHECK(help.exit_code == 0);
+  CHECK_THAT(help.out, Catch::Contains("Subcommands"));
+  CHECK(s.Cli("surface --help").exit_code == 0);
+}
+
+TEST_CASE("a duplicate design variable in a later section fails before the first section runs", "[reliability][contract]") {
+  Scratch s;
+  WriteText(s.work / "study.toml",
+            SurfaceStudy("name = \"both\"") +
+                "[[optimize]]\nname = \"sizing\"\n[optimize.objective]\nquantity = \"motor_torque_engaging_Nm\"\n"
+                "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 1000\nupper = 5000\n"
+                "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 1000\nupper = 4000\n");
+  const auto before = s.Snapshot();
+  const Run run = s.Cli("run study.toml");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("study.toml:15: optimize[1].variable[2].parameter: 'spring.preload' is already "
+                                      "variable[1] (line 11)"));
+  CHECK_THAT(run.err, !Catch::Contains("[1/2]"));  // no section started
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("a UTF-8 byte-order mark in a TOML file is accepted", "[reliability][contract]") {
+  Scratch s;
+  WriteText(s.work / "bom.toml", "\xEF\xBB\xBF[spring]\npreload = 1234\n");
+  const Run run = s.Cli("params --json --params bom.toml");
+  REQUIRE(run.exit_code == 0);
+  CHECK(nlohmann::json::parse(run.out)["fields"]["spring.preload"]["value"].get<double>() == 1234.0);
+  WriteText(s.work / "bom_study.toml", "\xEF\xBB\xBF" + SurfaceStudy("name = \"bom\""));
+  const Run study = s.Cli("run bom_study.toml --out bom");
+  CHECK(study.exit_code == 0);
+  CHECK(fs::is_regular_file(s.work / "bom" / "map" / "surface.csv"));
+}
