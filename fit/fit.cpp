@@ -59,6 +59,58 @@ double GoldenSection(const std::function<double(double)>& f, double a, double b,
   return 0.5 * (a + b);
 }
 
+// DataError when a point is outside the physical ranges of fit/force_travel_data.hpp (data
+// built in code bypass the CSV reader's checks) or the forces do not vary.
+void CheckData(const ForceTravelData& data) {
+  auto where = [&](std::size_t i) { return data.file + ":" + std::to_string(i < data.line.size() ? data.line[i] : 0) + ": "; };
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (!(data.travel_m[i] >= 0.0 && data.travel_m[i] <= kMaximumTravel_m))
+      throw DataError(where(i) + "travel " + Format(data.travel_m[i]) + " m is outside the allowed range 0..1 m");
+    if (!(std::fabs(data.force_N[i]) <= kMaximumForce_N))
+      throw DataError(where(i) + "force " + Format(data.force_N[i]) + " N is outside the allowed range -1e+08..1e+08 N");
+    if (!(data.weight[i] > 0.0 && data.weight[i] <= kMaximumWeight))
+      throw DataError(where(i) + "weight " + Format(data.weight[i]) + " is outside the allowed range (0, 1e+12]");
+  }
+  const auto [low, high] = std::minmax_element(data.force_N.begin(), data.force_N.end());
+  if (!(*high - *low >= kMinimumForceSpan_N))
+    throw DataError(where(0) + (data.force_column.empty() ? std::string("force") : data.force_column) + ": the forces span only " + Format(*high - *low) + " N (" + Format(*low) + " to " +
+                    Format(*high) + " N); allowed: a force span of at least " + Format(kMinimumForceSpan_N) +
+                    " N (a curve needs forces that vary; check the column's unit)");
+}
+
+// DataError unless every reported number of the fit is finite: a fit with a NaN or an
+// infinity in its parameters, covariance or statistics is a failure, never "converged".
+void CheckFinite(const FitResult& fit, const ForceTravelData& data) {
+  auto fail = [&](const std::string& what, double value) {
+    throw DataError(data.file + ":" + std::to_string(data.line.empty() ? 0 : data.line.front()) + ": " +
+                    (data.force_column.empty() ? std::string("force") : data.force_column) +
+                    ": the " + fit.description + " fit gives " + what + " = " + Format(value) +
+                    ", not finite; allowed: finite parameters, covariance and statistics (check the scale of the data)");
+  };
+  for (const auto& parameter : fit.parameters) {
+    if (!std::isfinite(parameter.value)) fail(parameter.name, parameter.value);
+    if (fit.covariance_available && !std::isfinite(parameter.standard_error)) fail("the standard error of " + parameter.name, parameter.standard_error);
+  }
+  if (fit.covariance_available)
+    for (Eigen::Index i = 0; i < fit.covariance.size(); ++i)
+      if (!std::isfinite(fit.covariance.data()[i])) fail("a covariance entry", fit.covariance.data()[i]);
+  const std::pair<const char*, double> statistics[] = {{"rss_N2", fit.rss},
+                                                       {"rmse_N", fit.rmse},
+                                                       {"r_squared", fit.r_squared},
+                                                       {"residual_scale_N", fit.residual_scale_N},
+                                                       {"log_likelihood", fit.log_likelihood},
+                                                       {"aic", fit.aic},
+                                                       {"bic", fit.bic},
+                                                       {"t_quantile_95", fit.t_quantile_95}};
+  for (const auto& [name, value] : statistics)
+    if (!std::isfinite(value)) fail(name, value);
+  for (const auto& [name, value] : fit.model_diaphragm)
+    if (!std::isfinite(value)) fail("model_diaphragm." + name, value);
+  for (const auto& region : fit.downward_regions)
+    for (double value : {region.from_m, region.to_m, region.force_from_N, region.force_to_N})
+      if (!std::isfinite(value)) fail("a downward region", value);
+}
+
 }  // namespace
 
 std::string LossOptions::ToString() const { return kind == "squared" ? kind : kind + ":" + Format(scale_N, "%.17g"); }
@@ -126,6 +178,7 @@ std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>
 }
 
 FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
+  CheckData(data);
   const std::size_t n = data.size();
   std::vector<double> x(n), y(data.force_N), w(data.weight);
   for (std::size_t i = 0; i < n; ++i) x[i] = data.travel_m[i] * 1e3;
@@ -332,6 +385,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     result.warnings.push_back(std::to_string(outliers) + " point(s) have |residual| > 4 residual scales (" +
                               Format(4.0 * result.residual_scale_N) + " N): outliers?" +
                               (robust ? "" : " consider --loss huber:SCALE_N"));
+  CheckFinite(result, data);
   return result;
 }
 

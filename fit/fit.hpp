@@ -93,8 +93,15 @@ struct FitResult {
   std::string RangeWarning(double at_travel_m) const;
 };
 
+/// Smallest span max − min of the forces a fit accepts [N]: below it the data carry no
+/// curve (and forces near 1e-310 N would give NaN statistics).
+inline constexpr double kMinimumForceSpan_N = 1e-6;
+
 /// Fits one form to the data. Throws DataError (via data.file) when there are not more
-/// points than free parameters, std::invalid_argument for bad options.
+/// points than free parameters, when a point is outside the physical ranges of
+/// force_travel_data.hpp or the forces span less than kMinimumForceSpan_N, and when the
+/// fit's parameters, covariance (if available) or statistics are not all finite (a fit
+/// is then a failure, never "converged"); std::invalid_argument for bad options.
 FitResult FitCurve(const ForceTravelData& data, const FitOptions& options);
 
 /// Ranges of [from, to] where a smooth force(travel) falls (dF/dlp < 0), merged, with

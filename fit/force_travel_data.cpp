@@ -1,8 +1,9 @@
 #include "fit/force_travel_data.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdlib>
+#include <cstdio>
 #include <sstream>
 
 namespace clutchopt::fit {
@@ -39,6 +40,55 @@ std::vector<std::string> SplitCells(const std::string& line) {
 
 std::string Where(const std::string& file, long line) { return file + ":" + std::to_string(line) + ": "; }
 
+std::string Format(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", value);
+  return buffer;
+}
+
+/// A name as it can be read in a message: bytes outside printable ASCII as \xNN, so that
+/// two names that look the same on a terminal (a byte-order mark, a no-break space) do not.
+std::string Visible(const std::string& name) {
+  std::string out;
+  for (unsigned char c : name) {
+    if (c >= 0x20 && c < 0x7f) {
+      out += static_cast<char>(c);
+    } else {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\x%02X", c);
+      out += buffer;
+    }
+  }
+  return out;
+}
+
+/// A plain decimal number, the whole cell: [+-] digits [. digits] [(e|E) [+-] digits], at
+/// least one digit before the exponent. No hex (0x10), no inf/nan, no spaces. Hand-written
+/// because std::from_chars accepts "inf" and "nan" and refuses a leading '+'; the
+/// conversion itself is std::from_chars (exact, locale-independent).
+bool IsPlainDecimal(const std::string& cell) {
+  std::size_t i = 0;
+  const std::size_t n = cell.size();
+  auto digits = [&] {
+    const std::size_t start = i;
+    while (i < n && cell[i] >= '0' && cell[i] <= '9') ++i;
+    return i - start;
+  };
+  if (i < n && (cell[i] == '+' || cell[i] == '-')) ++i;
+  std::size_t mantissa = digits();
+  if (i < n && cell[i] == '.') {
+    ++i;
+    mantissa += digits();
+  }
+  if (mantissa == 0) return false;
+  if (i < n && (cell[i] == 'e' || cell[i] == 'E')) {
+    ++i;
+    if (i < n && (cell[i] == '+' || cell[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == n;
+}
+
 /// Unit factor to SI from the suffix after the last '_' of a column name.
 double UnitFactor(const std::string& file, long line, const std::string& option, const std::string& name,
                   bool travel) {
@@ -55,6 +105,31 @@ double UnitFactor(const std::string& file, long line, const std::string& option,
                   (travel ? "_m or _mm (e.g. travel_mm)" : "_N or _kN (e.g. force_N)"));
 }
 
+/// Empty when the travel rises to its peak and falls after it (within kStrokeTolerance of
+/// the travel range), else the message why the order of the rows cannot give the branches.
+std::string BranchesFromOrder(const ForceTravelData& data, std::size_t peak, const std::string& column) {
+  const auto [low, high] = std::minmax_element(data.travel_m.begin(), data.travel_m.end());
+  const double tolerance = kStrokeTolerance * (*high - *low);
+  auto refuse = [&](std::size_t turn, std::size_t at, const char* what) {
+    return Where(data.file, data.line[at]) + "column '" + Visible(column) + "': travel " + Format(data.travel_m[at] * 1e3) + " mm " +
+           what + " " + Format(data.travel_m[turn] * 1e3) + " mm at line " + std::to_string(data.line[turn]) +
+           ": without a direction column the branches come from the order of the rows (loading up to the largest travel, "
+           "unloading after it), and these rows are not one stroke out and one back (unsorted, or several cycles); "
+           "allowed: give a direction column (--direction), fit every point (--branch all), or sort the rows by travel";
+  };
+  std::size_t extreme = 0;  // running maximum on the way out
+  for (std::size_t i = 1; i <= peak; ++i) {
+    if (data.travel_m[i] > data.travel_m[extreme]) extreme = i;
+    if (data.travel_m[i] < data.travel_m[extreme] - tolerance) return refuse(extreme, i, "before the largest travel falls below");
+  }
+  extreme = peak;  // running minimum on the way back
+  for (std::size_t i = peak + 1; i < data.size(); ++i) {
+    if (data.travel_m[i] < data.travel_m[extreme]) extreme = i;
+    if (data.travel_m[i] > data.travel_m[extreme] + tolerance) return refuse(extreme, i, "after the largest travel rises above");
+  }
+  return "";
+}
+
 }  // namespace
 
 ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& file, const CsvColumns& columns) {
@@ -62,7 +137,9 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
   data.file = file;
   data.travel_column = columns.travel;
   data.force_column = columns.force;
-  std::istringstream in(text);
+  // A UTF-8 byte-order mark (spreadsheet exports) is not part of the first column's name.
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  std::istringstream in(std::string_view(text).starts_with(kByteOrderMark) ? text.substr(kByteOrderMark.size()) : text);
   std::string raw;
   long line = 0;
   std::vector<std::string> header;
@@ -85,11 +162,11 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
                         std::to_string(j + 1) + " and " + std::to_string(i + 1) + ")");
   }
   std::string names;
-  for (const auto& h : header) names += (names.empty() ? "" : ", ") + h;
+  for (const auto& h : header) names += (names.empty() ? "" : ", ") + Visible(h);
   auto find = [&](const std::string& option, const std::string& name) -> long {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end())
-      throw DataError(Where(file, header_line) + option + " column '" + name + "': no such column; columns are: " + names);
+      throw DataError(Where(file, header_line) + option + " column '" + Visible(name) + "': no such column; columns are: " + names);
     return static_cast<long>(it - header.begin());
   };
   const long travel_index = find("travel", columns.travel);
@@ -110,23 +187,37 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
                       std::to_string(header.size()) + " as in the header (" + names + ")");
     auto number = [&](long index, const std::string& what) {
       const std::string& cell = cells[static_cast<std::size_t>(index)];
-      char* end = nullptr;
-      const double value = std::strtod(cell.c_str(), &end);
-      if (cell.empty() || end != cell.c_str() + cell.size())
-        throw DataError(Where(file, line) + "column '" + header[static_cast<std::size_t>(index)] + "': '" + cell +
-                        "' is not a number; expected a finite " + what);
-      if (!std::isfinite(value))
-        throw DataError(Where(file, line) + "column '" + header[static_cast<std::size_t>(index)] + "': '" + cell +
-                        "' is not finite; expected a finite " + what);
+      const std::string where = Where(file, line) + "column '" + Visible(header[static_cast<std::size_t>(index)]) + "': '" + Visible(cell) + "' ";
+      if (!IsPlainDecimal(cell)) {
+        const bool infinite_or_nan = cell.find_first_of("iInN") != std::string::npos && cell.find_first_of("xX") == std::string::npos;
+        throw DataError(where + (infinite_or_nan ? "is not finite" : "is not a number") + "; expected a finite " + what +
+                        " as a plain decimal number (e.g. 12.5 or -1.25e3; no hex, inf, nan or spaces)");
+      }
+      double value = 0.0;
+      const char* first = cell.data() + (cell.front() == '+' ? 1 : 0);
+      const auto [end, error] = std::from_chars(first, cell.data() + cell.size(), value);
+      if (error != std::errc() || end != cell.data() + cell.size() || !std::isfinite(value))
+        throw DataError(where + "is outside the range of double precision (about 1e-308..1e308 in magnitude); expected a finite " + what);
       return value;
     };
-    data.travel_m.push_back(number(travel_index, "travel") * travel_factor);
-    data.force_N.push_back(number(force_index, "force") * force_factor);
+    // Physical ranges [SI]: a travel in [0, 1 m], a force within ±1e8 N, a weight in (0, 1e12].
+    auto bounded = [&](long index, const std::string& what, double factor, double low_si, double high_si, const char* unit) {
+      const double value = number(index, what);
+      if (!(value * factor >= low_si && value * factor <= high_si))
+        throw DataError(Where(file, line) + "column '" + Visible(header[static_cast<std::size_t>(index)]) + "': " + what + " " +
+                        cells[static_cast<std::size_t>(index)] + " is outside the allowed range " + Format(low_si / factor) +
+                        ".." + Format(high_si / factor) + (unit[0] ? " " : "") + unit);
+      return value * factor;
+    };
+    const std::string travel_unit = travel_factor == 1.0 ? "m" : "mm";
+    const std::string force_unit = force_factor == 1.0 ? "N" : "kN";
+    data.travel_m.push_back(bounded(travel_index, "travel", travel_factor, 0.0, kMaximumTravel_m, travel_unit.c_str()));
+    data.force_N.push_back(bounded(force_index, "force", force_factor, -kMaximumForce_N, kMaximumForce_N, force_unit.c_str()));
     if (weight_index >= 0) {
       const double w = number(weight_index, "weight");
-      if (!(w > 0.0))
-        throw DataError(Where(file, line) + "column '" + columns.weight + "': weight " + cells[static_cast<std::size_t>(weight_index)] +
-                        " is not positive; expected a weight > 0");
+      if (!(w > 0.0 && w <= kMaximumWeight))
+        throw DataError(Where(file, line) + "column '" + Visible(columns.weight) + "': weight " + cells[static_cast<std::size_t>(weight_index)] +
+                        " is outside the allowed range (0, " + Format(kMaximumWeight) + "]; expected a weight > 0");
       data.weight.push_back(w);
     } else {
       data.weight.push_back(1.0);
@@ -151,9 +242,11 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
   if (direction_index >= 0) {
     for (std::size_t i = 0; i < data.size(); ++i) data.branch[i] = direction[i] > 0 ? Branch::kLoading : Branch::kUnloading;
   } else {
-    // Loading up to (and including) the first point of largest travel, unloading after.
+    // Loading up to (and including) the first point of largest travel, unloading after,
+    // provided the rows are one stroke out and at most one stroke back (BranchesFromOrder).
     const auto peak = static_cast<std::size_t>(std::max_element(data.travel_m.begin(), data.travel_m.end()) - data.travel_m.begin());
     for (std::size_t i = peak + 1; i < data.size(); ++i) data.branch[i] = Branch::kUnloading;
+    data.branch_problem = BranchesFromOrder(data, peak, columns.travel);
   }
   const auto [low, high] = std::minmax_element(data.travel_m.begin(), data.travel_m.end());
   if (!(*high > *low))
@@ -179,6 +272,7 @@ const char* ToString(BranchSelection selection) {
 }
 
 ForceTravelData SelectBranch(const ForceTravelData& data, BranchSelection selection) {
+  if (selection != BranchSelection::kAll && !data.branch_problem.empty()) throw DataError(data.branch_problem);
   ForceTravelData out;
   out.file = data.file;
   out.travel_column = data.travel_column;

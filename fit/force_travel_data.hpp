@@ -7,8 +7,16 @@
 // sample files keep their provenance there). Optional columns: a direction column
 // (loading/unloading, load/unload, up/down, +1/-1) and positive weights (dimensionless,
 // relative 1/variance). Without a direction column the branches are found from the
-// order of the points: loading up to the point of largest travel, unloading after it.
-// Every problem raises DataError with "FILE:LINE: column 'NAME': what; expected ...".
+// order of the points: loading up to the point of largest travel, unloading after it —
+// only when the rows are one stroke out and at most one back (the travel never falls by
+// more than kStrokeTolerance of its range below its running maximum before the peak, nor
+// rises by more than that above its running minimum after it). Otherwise (unsorted rows,
+// several cycles) the order says nothing about the branch, and selecting the loading or
+// unloading branch is refused (branch_problem); --branch all still fits every point.
+// Cells: plain decimal numbers only, the whole cell (no hex, inf, nan); travel in
+// [0, kMaximumTravel_m], |force| <= kMaximumForce_N, weight in (0, kMaximumWeight].
+// A UTF-8 byte-order mark before the header is skipped.
+// Every problem raises DataError with "FILE:LINE: column 'NAME': what; allowed ...".
 #pragma once
 
 #include <cstddef>
@@ -26,6 +34,11 @@ class DataError : public std::runtime_error {
 
 enum class Branch { kLoading, kUnloading };
 
+inline constexpr double kMaximumTravel_m = 1.0;  ///< largest travel a data row may give [m]
+inline constexpr double kMaximumForce_N = 1e8;   ///< largest |force| a data row may give [N]
+inline constexpr double kMaximumWeight = 1e12;   ///< largest relative weight [1]
+inline constexpr double kStrokeTolerance = 0.01; ///< of the travel range: jitter allowed within one stroke [1]
+
 struct CsvColumns {
   std::string travel = "travel_mm";  ///< header of the travel column (suffix _m or _mm)
   std::string force = "force_N";     ///< header of the force column (suffix _N or _kN)
@@ -41,6 +54,8 @@ struct ForceTravelData {
   std::vector<Branch> branch;        ///< loading or unloading
   std::vector<long> line;            ///< source line of each point (1-based)
   std::string travel_column, force_column;
+  /// Without a direction column: why the row order gives no branches (empty when it does).
+  std::string branch_problem;
 
   std::size_t size() const { return travel_m.size(); }
 };
@@ -53,7 +68,8 @@ enum class BranchSelection { kLoading, kUnloading, kAll };
 BranchSelection ParseBranchSelection(const std::string& text);  ///< "loading", "unloading", "all"
 const char* ToString(BranchSelection selection);
 
-/// The points of one branch (or all), in their original order.
+/// The points of one branch (or all), in their original order. DataError (branch_problem)
+/// for loading or unloading when the branches could not be told from the row order.
 ForceTravelData SelectBranch(const ForceTravelData& data, BranchSelection selection);
 
 }  // namespace clutchopt::fit

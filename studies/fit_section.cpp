@@ -266,6 +266,8 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
                     {"weight_column", spec.columns.weight},
                     {"branch", fit::ToString(spec.branch)},
                     {"points_in_file", all.size()},
+                    {"points_fitted", data.size()},
+                    {"points_not_fitted", all.size() - data.size()},
                     {"model", spec.compare ? "compare" : spec.options.form.form},
                     {"degree", spec.options.form.degree},
                     {"intercept", spec.options.form.intercept},
@@ -273,6 +275,10 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
                     {"gate_gain_free", spec.options.form.gate_gain_free},
                     {"gate_gain_per_m", spec.options.form.gate_gain_per_m}}}};
   summary.update(FitJson(result));
+  if (data.size() < all.size())
+    summary["warnings"].push_back("fitted " + std::to_string(data.size()) + " of the " + std::to_string(all.size()) + " points (branch " +
+                                  fit::ToString(spec.branch) + "); the other " + std::to_string(all.size() - data.size()) +
+                                  " are on the other branch and not fitted (--branch all fits every point)");
   Json files = {prefix + "summary.json", prefix + "curve.csv", prefix + "points.csv", prefix + "fit.gp", prefix + "fit.png", prefix + "fit.svg"};
   if (spec.compare) {
     WriteComparison(comparison, out, prefix);
@@ -317,7 +323,11 @@ void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where
     FieldInfo info{};
     double* field = FindField(params, "diaphragm." + key, &info);
     if (!field) throw InputError(prefix + "model_diaphragm." + key + ": not a diaphragm parameter");
-    if (!value.is_number()) throw InputError(prefix + "model_diaphragm." + key + ": expected a number");
+    if (!value.is_number() || !std::isfinite(value.get<double>()))
+      throw InputError(prefix + "model_diaphragm." + key + ": " + value.dump() + " is not a finite number; expected the finite value a fit writes");
+    if (key == "valid_travel_max" && !(value.get<double>() > 0.0 && value.get<double>() <= fit::kMaximumTravel_m))
+      throw InputError(prefix + "model_diaphragm.valid_travel_max: " + value.dump() + " m is outside the allowed range (0, " +
+                       FormatNumber(fit::kMaximumTravel_m) + "] m");
     // With several fits the laws hold only where all their data reach.
     const auto previous = origin.find("diaphragm." + key);
     const bool from_earlier_fit = previous != origin.end() && previous->second.find("(diaphragm_fit ") != std::string::npos;
