@@ -1,5 +1,5 @@
-// Small statistics for least-squares reporting: Student-t quantiles and the Gaussian
-// information criteria.
+// Small statistics for least-squares reporting: Student-t CDF and quantiles (Boost.Math's
+// students_t) and the Gaussian information criteria.
 //   log-likelihood at the ML variance σ² = RSS/n of weighted residuals:
 //     ln L = −n/2 (ln(2π RSS/n) + 1) + ½ Σ ln w_i
 //   AIC = 2k − 2 ln L,  BIC = k ln n − 2 ln L,  k = free parameters + 1 (the variance).
@@ -9,13 +9,12 @@
 
 namespace clutchopt::fit {
 
-/// Regularised incomplete beta function I_x(a, b), a, b > 0, x in [0, 1].
-double RegularizedIncompleteBeta(double a, double b, double x);
-
-/// CDF of Student's t distribution with `dof` > 0 degrees of freedom.
+/// CDF of Student's t distribution with `dof` > 0 degrees of freedom; std::invalid_argument
+/// for dof <= 0 or NaN arguments.
 double StudentTCdf(double t, double dof);
 
-/// The p-quantile (0 < p < 1) of Student's t with `dof` > 0 degrees of freedom.
+/// The p-quantile (0 < p < 1) of Student's t with `dof` > 0 degrees of freedom;
+/// std::invalid_argument otherwise.
 double StudentTQuantile(double p, double dof);
 
 struct InformationCriteria {
