@@ -1,6 +1,7 @@
 # clutchopt::simulate — closed-loop systems, scenarios, integrators (RK4 templated on the
-# scalar; SUNDIALS CVODE for double) and response metrics. Knows the model, not files.
-find_package(SUNDIALS 6 REQUIRED COMPONENTS cvode nvecserial sunmatrixdense sunlinsoldense
+# scalar; SUNDIALS CVODES for double, with forward sensitivities) and response metrics.
+# Knows the model, not files.
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense
              sunnonlinsolfixedpoint)
 add_library(clutchopt_simulate STATIC adaptive.cpp)
 add_library(clutchopt::simulate ALIAS clutchopt_simulate)
@@ -9,7 +10,7 @@ target_include_directories(clutchopt_simulate PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
 target_link_libraries(clutchopt_simulate PUBLIC clutchopt::model
-  PRIVATE SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+  PRIVATE SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
           SUNDIALS::sunlinsoldense_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
 clutchopt_set_options(clutchopt_simulate)
 install(TARGETS clutchopt_simulate EXPORT clutchoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

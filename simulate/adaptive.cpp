@@ -4,8 +4,8 @@
 #include <cmath>
 #include <limits>
 
-#include <cvode/cvode.h>
-#include <cvode/cvode_ls.h>
+#include <cvodes/cvodes.h>
+#include <cvodes/cvodes_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sundials/sundials_linearsolver.h>
@@ -30,6 +30,15 @@ struct CvodeSolver::Impl {
   long rhs_calls = 0;     // every call of rhs (CVODE's own, Newton, Jacobian)
   long steps_before = 0;  // steps of earlier restarts (CVodeReInit resets CVODE's counters)
 
+  // Forward sensitivities (EnableSensitivities): count vectors of n, packed column-major
+  // in sensitivity_buffer / sensitivity_rate_buffer for the SensitivityRhs.
+  std::size_t sensitivity_count = 0;
+  SensitivitySettings sensitivity_settings;
+  N_Vector* sensitivities = nullptr;
+  SensitivityRhs sensitivity_rhs;
+  std::vector<double> sensitivity_buffer, sensitivity_rate_buffer;
+  long sensitivity_rhs_calls = 0;
+
   // Quadrature structure: dynamic (d) and quadrature (q) state indices; LU of M_dd.
   std::vector<sunindextype> dynamic, quadratures;
   std::vector<double> jacobian;   // n × nd, column-major: J(:, dynamic)
@@ -46,6 +55,28 @@ struct CvodeSolver::Impl {
     } catch (...) {
       return -1;  // unrecoverable
     }
+    return 0;
+  }
+
+  static int SensitivityCallback(int count, realtype, N_Vector state, N_Vector, N_Vector* s, N_Vector* ds, void* user,
+                                 N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    ++self->sensitivity_rhs_calls;
+    const std::size_t n = self->n;
+    double* packed = self->sensitivity_buffer.data();
+    for (int j = 0; j < count; ++j) {
+      const double* column = N_VGetArrayPointer(s[j]);
+      std::copy(column, column + n, packed + static_cast<std::size_t>(j) * n);
+    }
+    try {
+      self->sensitivity_rhs(N_VGetArrayPointer(state), packed, self->sensitivity_rate_buffer.data());
+    } catch (...) {
+      return -1;
+    }
+    const double* rates = self->sensitivity_rate_buffer.data();
+    for (int j = 0; j < count; ++j)
+      std::copy(rates + static_cast<std::size_t>(j) * n, rates + static_cast<std::size_t>(j + 1) * n,
+                N_VGetArrayPointer(ds[j]));
     return 0;
   }
 
@@ -175,6 +206,7 @@ CvodeSolver::CvodeSolver(std::size_t n, const AdaptiveOptions& options, const st
 
 CvodeSolver::~CvodeSolver() {
   if (impl_->memory) CVodeFree(&impl_->memory);
+  if (impl_->sensitivities) N_VDestroyVectorArray(impl_->sensitivities, static_cast<int>(impl_->sensitivity_count));
   if (impl_->linear_solver) {
     if (impl_->custom_linear_solver) SUNLinSolFreeEmpty(impl_->linear_solver);
     else SUNLinSolFree(impl_->linear_solver);
@@ -228,11 +260,60 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
       s.Check(CVodeSetNonlinearSolver(s.memory, s.fixed_point), "CVodeSetNonlinearSolver");
     }
     s.initialised = true;
+    if (s.sensitivity_count > 0) {
+      const int count = static_cast<int>(s.sensitivity_count);
+      const int method = s.sensitivity_settings.staggered ? CV_STAGGERED : CV_SIMULTANEOUS;
+      s.Check(CVodeSensInit(s.memory, count, method, Impl::SensitivityCallback, s.sensitivities), "CVodeSensInit");
+      s.Check(CVodeSensEEtolerances(s.memory), "CVodeSensEEtolerances");
+      s.Check(CVodeSetSensErrCon(s.memory, s.sensitivity_settings.error_control ? SUNTRUE : SUNFALSE), "CVodeSetSensErrCon");
+      std::vector<double> scales(s.sensitivity_count, 1.0);
+      for (std::size_t j = 0; j < s.sensitivity_count && j < s.sensitivity_settings.parameter_scales.size(); ++j)
+        if (std::isfinite(s.sensitivity_settings.parameter_scales[j]) && s.sensitivity_settings.parameter_scales[j] != 0.0)
+          scales[j] = std::abs(s.sensitivity_settings.parameter_scales[j]);
+      s.Check(CVodeSetSensParams(s.memory, nullptr, scales.data(), nullptr), "CVodeSetSensParams");
+    }
   } else {
     s.steps_before += s.Counter(CVodeGetNumSteps);
     s.Check(CVodeReInit(s.memory, t0, s.y), "CVodeReInit");
+    if (s.sensitivity_count > 0)
+      s.Check(CVodeSensReInit(s.memory, s.sensitivity_settings.staggered ? CV_STAGGERED : CV_SIMULTANEOUS, s.sensitivities),
+              "CVodeSensReInit");
   }
 }
+
+void CvodeSolver::EnableSensitivities(std::size_t count, const SensitivitySettings& settings) {
+  Impl& s = *impl_;
+  if (s.initialised) throw std::logic_error("CvodeSolver::EnableSensitivities: call before the first Restart");
+  if (count == 0 || s.sensitivities) return;
+  s.sensitivity_count = count;
+  s.sensitivity_settings = settings;
+  s.sensitivities = N_VCloneVectorArray(static_cast<int>(count), s.y);
+  if (!s.sensitivities) throw std::runtime_error("CVODES: sensitivity vectors could not be created");
+  s.sensitivity_buffer.assign(count * s.n, 0.0);
+  s.sensitivity_rate_buffer.assign(count * s.n, 0.0);
+}
+
+void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs, const double* s0, SensitivityRhs sensitivity_rhs) {
+  Impl& s = *impl_;
+  if (s.sensitivity_count == 0) throw std::logic_error("CvodeSolver::Restart: sensitivities not enabled");
+  for (std::size_t j = 0; j < s.sensitivity_count; ++j)
+    std::copy(s0 + j * s.n, s0 + (j + 1) * s.n, N_VGetArrayPointer(s.sensitivities[j]));
+  s.sensitivity_rhs = std::move(sensitivity_rhs);
+  Restart(t0, x0, std::move(rhs));
+}
+
+void CvodeSolver::AdvanceTo(double t, double stop_time, double* x, double* sensitivities) {
+  AdvanceTo(t, stop_time, x);
+  Impl& s = *impl_;
+  realtype reached = 0.0;
+  s.Check(CVodeGetSens(s.memory, &reached, s.sensitivities), "CVodeGetSens");
+  for (std::size_t j = 0; j < s.sensitivity_count; ++j) {
+    const double* column = N_VGetArrayPointer(s.sensitivities[j]);
+    std::copy(column, column + s.n, sensitivities + j * s.n);
+  }
+}
+
+long CvodeSolver::sensitivity_rhs_evaluations() const { return impl_->sensitivity_rhs_calls; }
 
 void CvodeSolver::AdvanceTo(double t, double stop_time, double* x) {
   Impl& s = *impl_;

@@ -1,4 +1,4 @@
-// Adaptive, error-controlled integration for double with SUNDIALS CVODE 6.4 (variable-
+// Adaptive, error-controlled integration for double with SUNDIALS CVODES 6.4 (variable-
 // order BDF with Newton iteration: the loop is stiff — current loop ~7e3 1/s, friction
 // regularisation ~1e4 1/s — while the hold phases allow long steps). CVODE is restarted
 // at every input event (set-point or disturbance change) so that no step straddles a
@@ -13,6 +13,9 @@
 // Same iteration, same error control over all states; cheaper linear algebra.
 // Why not hand-written: CVODE is the reference implementation of exactly this method,
 // it is in Debian, and its local-error control is what the agreement test relies on.
+// The solver is CVODES (CVODE plus forward sensitivities, the same integrator): with
+// EnableSensitivities it also integrates s_j = dx/dp_j, s_j' = J s_j + df/dp_j, used by
+// simulate/sensitivity.hpp.
 #pragma once
 
 #include <algorithm>
@@ -46,10 +49,26 @@ struct AdaptiveOptions {
   bool skip_equilibrium_segments = true;
 };
 
-/// Thin RAII wrapper around one CVODE instance for x' = f(x) with n states.
+/// How CVODES integrates forward sensitivities (simulate/sensitivity.hpp).
+struct SensitivitySettings {
+  /// CV_STAGGERED (true: the state's Newton iteration converges first, then the
+  /// sensitivities') or CV_SIMULTANEOUS (false: one Newton iteration over both).
+  bool staggered = true;
+  /// Sensitivities in the local error test (true), or only the state (false: same steps
+  /// as the plain simulation, sensitivities less accurate).
+  bool error_control = true;
+  /// |p_j| per sensitivity [unit of p_j]: the sensitivity tolerances are the state's
+  /// applied to p_j s_j (CVodeSensEEtolerances with pbar); empty = 1 for every j.
+  std::vector<double> parameter_scales;
+};
+
+/// Thin RAII wrapper around one CVODES instance for x' = f(x) with n states.
 class CvodeSolver {
  public:
   using Rhs = std::function<void(const double* x, double* dx)>;
+  /// Sensitivity right-hand side: s holds the count sensitivity vectors, column j at
+  /// s[j n ... j n + n); writes ds_j = J(x) s_j + df/dp_j in the same layout.
+  using SensitivityRhs = std::function<void(const double* x, const double* s, double* ds)>;
   /// `quadrature[i]`: no rate depends on state i (used with use_quadrature_structure);
   /// empty = none.
   CvodeSolver(std::size_t n, const AdaptiveOptions& options, const std::vector<bool>& quadrature = {});
@@ -61,6 +80,14 @@ class CvodeSolver {
   void Restart(double t0, const double* x0, Rhs rhs);
   /// Advances to t (≤ stop time) and writes the state there; throws on failure.
   void AdvanceTo(double t, double stop_time, double* x);
+  /// Before the first Restart: integrate `count` forward sensitivities.
+  void EnableSensitivities(std::size_t count, const SensitivitySettings& settings);
+  /// Restart with sensitivities s0 (count × n, column-major as in SensitivityRhs).
+  void Restart(double t0, const double* x0, Rhs rhs, const double* s0, SensitivityRhs sensitivity_rhs);
+  /// AdvanceTo that also writes the sensitivities at t (count × n).
+  void AdvanceTo(double t, double stop_time, double* x, double* s);
+  /// Calls of the sensitivity right-hand side (each for all sensitivities at once).
+  long sensitivity_rhs_evaluations() const;
   /// Statistics since construction (summed over restarts); rhs_evaluations counts every
   /// call of the right-hand side (steps, Newton iterations, Jacobians).
   long rhs_evaluations() const;
@@ -72,9 +99,11 @@ class CvodeSolver {
 };
 
 /// Simulates the scenario with CVODE; the trajectory is sampled like SimulateFixedStep's.
+/// Starts at rest at scenario.initial_motor_angle_rad, or from *initial_state when given.
 template <class System>
 Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenario,
-                                    const AdaptiveOptions& options = {}) {
+                                    const AdaptiveOptions& options = {},
+                                    const typename System::StateVector* initial_state = nullptr) {
   CheckScenario(scenario);
   constexpr std::size_t n = System::kStateSize;
   const TimeGrid grid = MakeTimeGrid(scenario);
@@ -85,7 +114,7 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   trajectory.time.reserve(samples);
   trajectory.outputs.reserve(samples);
   trajectory.states.reserve(samples);
-  std::array<double, n> x = system.InitialState(scenario.initial_motor_angle_rad);
+  std::array<double, n> x = initial_state ? *initial_state : system.InitialState(scenario.initial_motor_angle_rad);
   std::vector<bool> quadrature(n, false);
   const std::vector<std::string> names = System::StateNames();
   for (std::size_t i = 0; i < n && i < names.size(); ++i) quadrature[i] = names[i].rfind("energy.", 0) == 0;

@@ -1,0 +1,192 @@
+// Tests of simulate/sensitivity.hpp: CVODES forward-sensitivity gradients of step metrics
+// (ITAE, t90, energy, a sampled Fn) against central differences of CVODE simulations at a
+// tight tolerance, and against the RK4-Jet path (simulate/fixed_step.hpp) — an independent
+// integrator and an independent way of differentiating.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include <ceres/jet.h>
+
+#include "simulate/adaptive.hpp"
+#include "simulate/closed_loop.hpp"
+#include "simulate/fixed_step.hpp"
+#include "simulate/metrics.hpp"
+#include "simulate/sensitivity.hpp"
+
+using namespace clutchopt;
+
+namespace {
+
+using Jet = ceres::Jet<double, 6>;
+constexpr std::size_t kGains = 5;
+
+// Parameter k of the test: five controller gains.
+template <class T>
+T& Gain(ForceAidedSystem<T>& system, std::size_t k) {
+  switch (k) {
+    case 0: return system.controller.position_gain;
+    case 1: return system.controller.position_integral_time;
+    case 2: return system.controller.position_derivative_time;
+    case 3: return system.controller.current_gain;
+    default: return system.controller.current_integral_time;
+  }
+}
+
+Scenario AngleStep() {
+  Scenario s;
+  s.duration_s = 0.3;
+  s.sample_interval_s = 1e-3;
+  s.setpoints = {{0.01, 4.0}};
+  return s;
+}
+
+Scenario ForceStep() {
+  Scenario s;
+  s.duration_s = 0.3;
+  s.sample_interval_s = 1e-3;
+  s.setpoint_kind = SetpointKind::normal_force;
+  s.setpoints = {{0.01, 3000.0}};
+  return s;
+}
+
+// The metrics of the test, for any scalar.
+template <class T>
+std::array<T, 4> Metrics(const Trajectory<T>& t) {
+  const T itae = ItaeMotorAngle(t, 0.01, 0.3);
+  const auto t90 = FractionTime<T>(t, 0.01, 0.3, MotorAngleSignal<T>, T(4.0), 0.5);
+  const T energy = EnergyInWindow(t, 0.0, 0.3);
+  const T angle = t.outputs[60].motor_angle;  // a sampled signal (t = 60 ms)
+  return {itae, t90 ? *t90 : T(std::nan("")), energy, angle};
+}
+
+template <class T>
+std::array<T, 4> ForceMetrics(const Trajectory<T>& t) {
+  const T itae = Itae<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0));
+  const auto t90 = FractionTime<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0), 0.5);
+  const T energy = EnergyInWindow(t, 0.0, 0.3);
+  const T force = t.outputs[150].normal_force;
+  return {itae, t90 ? *t90 : T(std::nan("")), energy, force};
+}
+
+AdaptiveOptions Tight() {
+  AdaptiveOptions o;
+  o.relative_tolerance = 1e-10;
+  o.absolute_tolerance = 1e-12;
+  return o;
+}
+
+// Central differences of the metrics of CVODE simulations at rtol 1e-10 [metric / unit of p].
+template <class MetricsOf>
+std::array<std::array<double, 4>, kGains> CentralDifferences(const Scenario& scenario, MetricsOf metrics_of) {
+  std::array<std::array<double, 4>, kGains> d{};
+  for (std::size_t k = 0; k < kGains; ++k) {
+    ForceAidedSystem<double> up, down;
+    const double h = 1e-4 * std::abs(Gain(up, k));
+    Gain(up, k) += h;
+    Gain(down, k) -= h;
+    const auto mu = metrics_of(SimulateAdaptive(up, scenario, Tight()));
+    const auto md = metrics_of(SimulateAdaptive(down, scenario, Tight()));
+    for (std::size_t i = 0; i < 4; ++i) d[k][i] = (mu[i] - md[i]) / (2.0 * h);
+  }
+  return d;
+}
+
+ForceAidedSystem<Jet> Seeded() {
+  ForceAidedSystem<Jet> system = CastSystem<Jet>(ForceAidedSystem<double>{});
+  for (std::size_t k = 0; k < kGains; ++k) Gain(system, k).v[static_cast<int>(k)] = 1.0;
+  return system;
+}
+
+SensitivityOptions Options(bool staggered) {
+  SensitivityOptions o;
+  o.adaptive.relative_tolerance = 1e-8;
+  o.adaptive.absolute_tolerance = 1e-10;
+  o.settings.staggered = staggered;
+  ForceAidedSystem<double> base;
+  for (std::size_t k = 0; k < kGains; ++k) o.settings.parameter_scales.push_back(Gain(base, k));
+  return o;
+}
+
+// Scaled sensitivities p_k dM_i/dp_k against central differences (5e-4 of the largest
+// scaled entry of metric i: their own noise is ~1e-4) and RK4-Jet (3e-2: RK4 at 0.1 ms is
+// another discretisation; its current-loop sensitivities differ by up to ~2 %).
+template <class Parameter>
+void CheckAgainst(const std::array<Jet, 4>& cvodes, const std::array<std::array<double, 4>, kGains>& reference,
+                  const std::array<Jet, 4>& rk4, Parameter parameter) {
+  for (std::size_t i = 0; i < 4; ++i) {
+    double scale = 0.0;
+    for (std::size_t k = 0; k < kGains; ++k) scale = std::max(scale, std::abs(parameter(k) * reference[k][i]));
+    REQUIRE(scale > 0.0);
+    for (std::size_t k = 0; k < kGains; ++k) {
+      const double p = parameter(k);
+      const double exact = p * cvodes[i].v[static_cast<int>(k)], central = p * reference[k][i];
+      const double jet = p * rk4[i].v[static_cast<int>(k)];
+      INFO("parameter " << k << " metric " << i << ": cvodes " << exact << " central " << central << " rk4-jet " << jet
+                        << " scale " << scale);
+      CHECK(std::abs(exact - central) <= 5e-4 * scale);
+      CHECK(std::abs(jet - exact) <= 3e-2 * scale);
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("CVODES sensitivities of ITAE t50 energy and a sample match central differences and RK4-Jet",
+          "[simulate][sensitivity]") {
+  const Scenario scenario = AngleStep();
+  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return Metrics(t); });
+  const ForceAidedSystem<Jet> system = Seeded();
+  const auto rk4 = Metrics(SimulateFixedStep(system, scenario, 1e-4));
+  for (bool staggered : {true, false}) {
+    const Trajectory<Jet> trajectory = SimulateSensitivities(system, scenario, kGains, Options(staggered));
+    REQUIRE(trajectory.integrator == "cvodes");
+    const auto cvodes = Metrics(trajectory);
+    INFO("staggered " << staggered);
+    // Values: the CVODE trajectory itself (same integrator at rtol 1e-8).
+    const auto plain = Metrics(SimulateAdaptive(ForceAidedSystem<double>{}, scenario, Tight()));
+    for (std::size_t i = 0; i < 4; ++i) {
+      INFO("metric " << i);
+      CHECK(cvodes[i].a == Approx(plain[i]).epsilon(1e-5));
+    }
+    CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return Gain(base, k); });
+  }
+}
+
+// Actuator parameters on a normal-force step: the command θm*(p) of the force lookup and
+// the plant carry derivatives.
+template <class T>
+T& ActuatorParameter(ForceAidedSystem<T>& system, std::size_t k) {
+  switch (k) {
+    case 0: return system.actuator.motor.back_emf_constant;
+    case 1: return system.actuator.motor.coil_resistance;
+    case 2: return system.actuator.spring.preload;
+    case 3: return system.actuator.lever.slider_arm;
+    default: return system.actuator.motor.rotor_inertia;
+  }
+}
+
+TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step match central differences",
+          "[simulate][sensitivity]") {
+  const Scenario scenario = ForceStep();
+  std::array<std::array<double, 4>, kGains> reference{};
+  for (std::size_t k = 0; k < kGains; ++k) {
+    ForceAidedSystem<double> up, down;
+    const double h = 1e-4 * std::abs(ActuatorParameter(up, k));
+    ActuatorParameter(up, k) += h;
+    ActuatorParameter(down, k) -= h;
+    const auto mu = ForceMetrics(SimulateAdaptive(up, scenario, Tight()));
+    const auto md = ForceMetrics(SimulateAdaptive(down, scenario, Tight()));
+    for (std::size_t i = 0; i < 4; ++i) reference[k][i] = (mu[i] - md[i]) / (2.0 * h);
+  }
+  ForceAidedSystem<Jet> system = CastSystem<Jet>(ForceAidedSystem<double>{});
+  SensitivityOptions options = Options(true);
+  options.settings.parameter_scales.clear();
+  for (std::size_t k = 0; k < kGains; ++k) {
+    ActuatorParameter(system, k).v[static_cast<int>(k)] = 1.0;
+    options.settings.parameter_scales.push_back(ActuatorParameter(system, k).a);
+  }
+  const auto cvodes = ForceMetrics(SimulateSensitivities(system, scenario, kGains, options));
+  const auto rk4 = ForceMetrics(SimulateFixedStep(system, scenario, 1e-4));
+  CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return ActuatorParameter(base, k); });
+}
