@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "optimize/jet_evaluation.hpp"
-#include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
 
 namespace clutchopt::optimize {
@@ -30,6 +29,8 @@ CalibrationProblem::CalibrationProblem(const ForceAidedSystem<double>& base, Cal
   if (spec_.scenarios.empty()) throw std::invalid_argument("scenarios: at least one");
   if (!(spec_.response_fraction > 0.0 && spec_.response_fraction < 1.0))
     throw std::invalid_argument("response_fraction: must lie in (0, 1)");
+  if (!(spec_.relative_tolerance > 0.0 && spec_.relative_tolerance <= 1e-3 && spec_.absolute_tolerance > 0.0))
+    throw std::invalid_argument("tolerances: need 0 < relative_tolerance <= 1e-3 and absolute_tolerance > 0");
   for (const auto& v : spec_.variables) {
     const auto ref = FindSystemParameter(v.parameter);
     if (!ref) throw std::invalid_argument("variable '" + v.parameter + "': unknown model parameter");
@@ -88,7 +89,8 @@ template <class T>
 bool CalibrationProblem::Compute(std::span<const T> x, T& objective, std::span<T>) const {
   objective = T(0.0);
   for (std::size_t k = 0; k < spec_.scenarios.size(); ++k) {
-    const auto trajectory = SimulateFixedStep(SystemFor(x, k), StepScenario(spec_), spec_.rk4_step);
+    const auto trajectory =
+        SimulateClosedLoop(SystemFor(x, k), StepScenario(spec_), Integration(), references_.size(), ParameterScales());
     const auto t = FractionTime<T>(trajectory, spec_.step_time, spec_.duration, MotorAngleSignal<T>,
                                    T(spec_.motor_angle_step), spec_.response_fraction);
     if (!t) return false;
@@ -106,12 +108,22 @@ template bool CalibrationProblem::Compute<CalibrationProblem::Jet>(std::span<con
 std::vector<double> CalibrationProblem::ResponseTimes(std::span<const double> x) const {
   std::vector<double> times;
   for (std::size_t k = 0; k < spec_.scenarios.size(); ++k) {
-    const auto trajectory = SimulateFixedStep(SystemFor(x, k), StepScenario(spec_), spec_.rk4_step);
+    const auto trajectory = SimulateClosedLoop(SystemFor(x, k), StepScenario(spec_), Integration(), 0);
     const auto t = FractionTime<double>(trajectory, spec_.step_time, spec_.duration, MotorAngleSignal<double>,
                                         spec_.motor_angle_step, spec_.response_fraction);
     times.push_back(t ? *t : std::nan(""));
   }
   return times;
+}
+
+ClosedLoopIntegration CalibrationProblem::Integration() const {
+  return {spec_.integrator, spec_.rk4_step, spec_.relative_tolerance, spec_.absolute_tolerance};
+}
+
+std::vector<double> CalibrationProblem::ParameterScales() const {
+  std::vector<double> scales;
+  for (const auto& v : variables_) scales.push_back(v.scale);
+  return scales;
 }
 
 bool CalibrationProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,

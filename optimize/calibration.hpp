@@ -4,8 +4,10 @@
 //   minimise Σ_s ((t90_s(p) − t_s) / t_s)²                                      [1]
 // t90_s: time from the set-point step until the motor angle first covers 90 % of a
 // θm* step (36 rad ↔ 3000 N in the paper), linearly interpolated between samples so it is
-// differentiable; simulated by fixed-step RK4 (simulate/fixed_step.hpp) with Jets carrying
-// exact derivatives through the run. Scenarios: diaphragm × with/without the aiding spring,
+// differentiable; simulated by CVODE with gradients from CVODES forward sensitivities
+// (default; simulate/sensitivity.hpp) or by fixed-step RK4 with Jets through the run (for
+// validation; simulate/closed_loop_integration.hpp). The Jet derivative of the interpolated
+// crossing is dt/dp = −(dθ/dp)/(dθ/dt) of the interpolant at the crossing. Scenarios: diaphragm × with/without the aiding spring,
 // each with its published response time t_s. The paper's "response time" is read as t90
 // of the motor angle (a clutchopt choice; the paper does not define it).
 // Design variables: any actuator parameter by its full name ("motor.back_emf_constant").
@@ -20,6 +22,7 @@
 #include "optimize/problem.hpp"
 #include "optimize/system_parameters.hpp"
 #include "simulate/closed_loop.hpp"
+#include "simulate/closed_loop_integration.hpp"
 #include "simulate/scenario.hpp"
 
 namespace clutchopt::optimize {
@@ -36,7 +39,11 @@ struct CalibrationSpec {
   double motor_angle_step = 36.0;  ///< θm* [rad]
   double step_time = 0.01;         ///< [s]
   double duration = 0.6;           ///< [s]; t90 must occur before it
-  double rk4_step = 1e-4;          ///< [s]
+  double rk4_step = 1e-4;          ///< [s] (integrator rk4)
+  /// cvodes (default: CVODE values, CVODES sensitivity gradients) or rk4 (RK4-Jet).
+  ClosedLoopIntegrator integrator = ClosedLoopIntegrator::cvodes;
+  double relative_tolerance = 1e-7;   ///< cvodes: reltol [1]
+  double absolute_tolerance = 1e-10;  ///< cvodes: abstol of every state [state unit]
   double sample_interval = 1e-3;   ///< [s]
   double response_fraction = 0.9;  ///< the "response time" is t at this fraction of the step
 };
@@ -61,6 +68,8 @@ class CalibrationProblem : public Problem {
  private:
   template <class T>
   ForceAidedSystem<T> SystemFor(std::span<const T> x, std::size_t scenario) const;
+  ClosedLoopIntegration Integration() const;
+  std::vector<double> ParameterScales() const;  ///< |p_j| of the variables
   ForceAidedSystem<double> base_;
   CalibrationSpec spec_;
   std::vector<SystemParameterRef> references_;  ///< per variable: an actuator parameter

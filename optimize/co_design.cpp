@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "optimize/jet_evaluation.hpp"
-#include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
 
 namespace clutchopt::optimize {
@@ -39,6 +38,8 @@ CoDesignProblem::CoDesignProblem(const ForceAidedSystem<double>& base, CoDesignS
     throw std::invalid_argument("settle_band: must be at least overshoot_max (the band's upper side is the overshoot constraint)");
   if (!(spec_.step_time >= 0.0 && spec_.duration > spec_.step_time && spec_.rk4_step > 0.0 && spec_.sample_interval > 0.0))
     throw std::invalid_argument("times: need 0 <= step_time < duration, rk4_step > 0, sample_interval > 0");
+  if (!(spec_.relative_tolerance > 0.0 && spec_.relative_tolerance <= 1e-3 && spec_.absolute_tolerance > 0.0))
+    throw std::invalid_argument("tolerances: need 0 < relative_tolerance <= 1e-3 and absolute_tolerance > 0");
   const double stride = spec_.response_sample_interval / spec_.sample_interval;
   if (!(stride >= 1.0 - 1e-9) || std::abs(stride - std::round(stride)) > 1e-6 * stride)
     throw std::invalid_argument("response_sample_interval: must be a whole multiple of sample_interval");
@@ -202,7 +203,8 @@ bool CoDesignProblem::ComputeDynamic(std::span<const T> x, T& objective, std::sp
   for (const auto& s : spec_.scenarios) {
     const ForceAidedSystem<T> system = SystemFor(x, s.diaphragm);
     const Scenario scenario = NormalForceStepScenario(spec_.step_time, spec_.duration, spec_.sample_interval, s.target_normal_force);
-    const Trajectory<T> trajectory = SimulateFixedStep(system, scenario, spec_.rk4_step);
+    const Trajectory<T> trajectory =
+        SimulateClosedLoop(system, scenario, Integration(), references_.size(), ParameterScales());
     for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
       const SampleRoles roles = RolesOf(k, trajectory.time[k]);
       const T& normal_force = trajectory.outputs[k].normal_force;
@@ -274,9 +276,19 @@ ForceAidedSystem<double> CoDesignProblem::SystemAt(std::span<const double> x) co
 
 Trajectory<double> CoDesignProblem::Simulate(std::span<const double> x, std::size_t index) const {
   const PidScenario& s = spec_.scenarios.at(index);
-  return SimulateFixedStep(SystemFor(x, s.diaphragm),
-                           NormalForceStepScenario(spec_.step_time, spec_.duration, spec_.sample_interval, s.target_normal_force),
-                           spec_.rk4_step);
+  return SimulateClosedLoop(SystemFor(x, s.diaphragm),
+                            NormalForceStepScenario(spec_.step_time, spec_.duration, spec_.sample_interval, s.target_normal_force),
+                            Integration(), 0);
+}
+
+ClosedLoopIntegration CoDesignProblem::Integration() const {
+  return {spec_.integrator, spec_.rk4_step, spec_.relative_tolerance, spec_.absolute_tolerance};
+}
+
+std::vector<double> CoDesignProblem::ParameterScales() const {
+  std::vector<double> scales;
+  for (std::size_t j = 0; j < references_.size(); ++j) scales.push_back(variables_[j].scale);
+  return scales;
 }
 
 std::vector<CoDesignProblem::ScenarioFigures> CoDesignProblem::Figures(std::span<const double> x) const {

@@ -21,9 +21,10 @@
 // at every sample_interval (0.1 ms; a peak between two samples is not seen), the Fn
 // constraints every response_sample_interval (1 ms); the response deadline t0 + t90_max
 // is rounded down to a response sample (stricter by less than one sample).
-// The simulation is fixed-step RK4 (simulate/fixed_step.hpp) with ceres::Jet carrying
-// exact derivatives with respect to every design variable through the whole run; the
-// mechanism constraints get theirs from QuasiStaticDesignProblem.
+// The simulation is CVODE, with gradients from CVODES forward sensitivities with respect to
+// every design variable (the default; simulate/sensitivity.hpp), or fixed-step RK4 with
+// ceres::Jet through the whole run (for validation; simulate/closed_loop_integration.hpp);
+// the mechanism constraints get theirs from QuasiStaticDesignProblem.
 #pragma once
 
 #include <memory>
@@ -38,6 +39,7 @@
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/system_parameters.hpp"
 #include "simulate/closed_loop.hpp"
+#include "simulate/closed_loop_integration.hpp"
 #include "simulate/scenario.hpp"
 
 namespace clutchopt::optimize {
@@ -61,7 +63,11 @@ struct CoDesignSpec {
   double settle_by = 0.6;           ///< settling time bound after t0 [s]
   double step_time = 0.01;          ///< t0 [s]
   double duration = 0.8;            ///< end of each simulation [s]
-  double rk4_step = 1e-4;           ///< fixed RK4 step [s]
+  double rk4_step = 1e-4;           ///< fixed RK4 step [s] (integrator rk4)
+  /// cvodes (default: CVODE values, CVODES sensitivity gradients) or rk4 (RK4-Jet).
+  ClosedLoopIntegrator integrator = ClosedLoopIntegrator::cvodes;
+  double relative_tolerance = 1e-7;   ///< cvodes: reltol [1]
+  double absolute_tolerance = 1e-10;  ///< cvodes: abstol of every state [state unit]
   /// Samples of the trajectory and of the power epigraph [s]: fine, because the peak of
   /// the paper's design comes in the voltage-limited run-up of the rotor, ~1.6 ms after
   /// the step.
@@ -126,6 +132,8 @@ class CoDesignProblem : public Problem {
   template <class T>
   T Power(const SampleOutputs<T>& o) const;
   std::vector<double> MechanismPart(std::span<const double> x) const;
+  ClosedLoopIntegration Integration() const;
+  std::vector<double> ParameterScales() const;  ///< |p_j| of the design variables
 
   ForceAidedSystem<double> base_;
   CoDesignSpec spec_;

@@ -6,7 +6,6 @@
 #include <stdexcept>
 
 #include "optimize/jet_evaluation.hpp"
-#include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
 
 namespace clutchopt::optimize {
@@ -63,10 +62,11 @@ T PistonTravelSignal(const SampleOutputs<T>& o) {
 /// at its hold point, so that the push is the only excitation.
 template <class T>
 Trajectory<T> SimulateScenario(const ForceAidedSystem<T>& system, const Scenario& scenario, const PidScenario& s,
-                               double rk4_step) {
-  if (!s.disturbance) return SimulateFixedStep(system, scenario, rk4_step);
+                               const ClosedLoopIntegration& integration, std::size_t directions,
+                               const std::vector<double>& scales) {
+  if (!s.disturbance) return SimulateClosedLoop(system, scenario, integration, directions, scales);
   const auto start = system.EquilibriumState(T(scenario.initial_motor_angle_rad), T(scenario.initial_disturbance_N));
-  return SimulateFixedStep(system, scenario, rk4_step, &start);
+  return SimulateClosedLoop(system, scenario, integration, directions, scales, &start);
 }
 
 PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuningSpec spec)
@@ -78,6 +78,8 @@ PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuni
     throw std::invalid_argument("settle_band: must be at least overshoot_max (the band's upper side is the overshoot constraint)");
   if (!(spec_.step_time >= 0.0 && spec_.duration > spec_.step_time && spec_.rk4_step > 0.0 && spec_.sample_interval > 0.0))
     throw std::invalid_argument("times: need 0 <= step_time < duration, rk4_step > 0, sample_interval > 0");
+  if (!(spec_.relative_tolerance > 0.0 && spec_.relative_tolerance <= 1e-3 && spec_.absolute_tolerance > 0.0))
+    throw std::invalid_argument("tolerances: need 0 < relative_tolerance <= 1e-3 and absolute_tolerance > 0");
   for (const auto& v : spec_.variables) {
     const auto ref = FindSystemParameter(v.parameter);
     if (!ref) throw std::invalid_argument("variable '" + v.parameter + "': unknown controller parameter");
@@ -150,7 +152,8 @@ bool PidTuningProblem::Compute(std::span<const T> x, T& objective, std::span<T> 
       p.diaphragm = NamedDiaphragm<double>(s.diaphragm);
       return p;
     }()).diaphragm;
-    const Trajectory<T> trajectory = SimulateScenario(system, ScenarioOf(index), s, spec_.rk4_step);
+    const Trajectory<T> trajectory =
+        SimulateScenario(system, ScenarioOf(index), s, Integration(), references_.size(), ParameterScales());
     if (s.disturbance) {
       const T hold(s.hold_piston_travel);
       objective += Itae<T>(trajectory, s.disturbance_time, spec_.duration, PistonTravelSignal<T>, hold) / hold;
@@ -176,6 +179,16 @@ bool PidTuningProblem::Compute(std::span<const T> x, T& objective, std::span<T> 
 template bool PidTuningProblem::Compute<double>(std::span<const double>, double&, std::span<double>) const;
 template bool PidTuningProblem::Compute<PidTuningProblem::Jet>(std::span<const PidTuningProblem::Jet>, PidTuningProblem::Jet&,
                                                                std::span<PidTuningProblem::Jet>) const;
+
+ClosedLoopIntegration PidTuningProblem::Integration() const {
+  return {spec_.integrator, spec_.rk4_step, spec_.relative_tolerance, spec_.absolute_tolerance};
+}
+
+std::vector<double> PidTuningProblem::ParameterScales() const {
+  std::vector<double> scales;
+  for (const auto& v : variables_) scales.push_back(v.scale);
+  return scales;
+}
 
 void PidTuningProblem::CheckHoldable(const PidScenario& s) const {
   // The start must be an equilibrium (EquilibriumState holds only inside the saturations).
@@ -234,7 +247,7 @@ Trajectory<double> PidTuningProblem::Simulate(std::span<const double> x, std::si
   ForceAidedSystem<double> system = base_;
   for (std::size_t j = 0; j < references_.size(); ++j) SystemParameter(system, references_[j]) = x[j];
   system.actuator.diaphragm = NamedDiaphragm<double>(spec_.scenarios.at(index).diaphragm);
-  return SimulateScenario(system, ScenarioOf(index), spec_.scenarios.at(index), spec_.rk4_step);
+  return SimulateScenario(system, ScenarioOf(index), spec_.scenarios.at(index), Integration(), 0, {});
 }
 
 bool PidTuningProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,

@@ -1,8 +1,10 @@
 // Problem 2: gains of the cascaded PID/PI controller (model/controller.hpp, eqs. (28)-(31))
 // on the closed-loop response, as an optimize::Problem.
 //   minimise  Σ_s ITAE_s / |r_s|                                                 [s²]
-// over a scenario set s, simulated by the fixed-step RK4 of simulate/fixed_step.hpp,
-// templated on the scalar, so ceres::Jet carries exact derivatives through the whole run.
+// over a scenario set s, simulated by CVODE with gradients from CVODES forward
+// sensitivities (the default, simulate/sensitivity.hpp), or by the fixed-step RK4 of
+// simulate/fixed_step.hpp with ceres::Jet through the whole run (for validation); see
+// simulate/closed_loop_integration.hpp.
 // Two kinds of scenario, each on one diaphragm:
 //   step         target Fn 0 → r_s at t0 from rest with the clutch open;
 //                ITAE_s = ∫_{t0}^{t1} (t − t0) |r_s − Fn(t)| dt  [N·s²]
@@ -30,6 +32,7 @@
 #include "optimize/problem.hpp"
 #include "optimize/system_parameters.hpp"
 #include "simulate/closed_loop.hpp"
+#include "simulate/closed_loop_integration.hpp"
 #include "simulate/scenario.hpp"
 
 namespace clutchopt::optimize {
@@ -57,7 +60,11 @@ struct PidTuningSpec {
   std::vector<PidScenario> scenarios;
   double step_time = 0.01;        ///< t0 [s]
   double duration = 0.8;          ///< t1 [s]
-  double rk4_step = 1e-4;         ///< fixed RK4 step [s]
+  double rk4_step = 1e-4;         ///< fixed RK4 step [s] (integrator rk4)
+  /// cvodes (default: CVODE values, CVODES sensitivity gradients) or rk4 (RK4-Jet).
+  ClosedLoopIntegrator integrator = ClosedLoopIntegrator::cvodes;
+  double relative_tolerance = 1e-7;   ///< cvodes: reltol [1]
+  double absolute_tolerance = 1e-10;  ///< cvodes: abstol of every state [state unit]
   double sample_interval = 5e-3;  ///< samples for ITAE and the constraints [s]
   double overshoot_max = 0.02;    ///< [1]
   double settle_band = 0.02;      ///< [1]
@@ -96,6 +103,8 @@ class PidTuningProblem : public Problem {
   /// Throws std::invalid_argument when the hold point of a disturbance scenario is no
   /// equilibrium of the closed loop (outside the current or voltage limits).
   void CheckHoldable(const PidScenario& scenario) const;
+  ClosedLoopIntegration Integration() const;
+  std::vector<double> ParameterScales() const;  ///< |p_j| for the sensitivity tolerances
   ForceAidedSystem<double> base_;
   PidTuningSpec spec_;
   std::vector<SystemParameterRef> references_;  ///< per variable: a controller gain

@@ -39,6 +39,24 @@ struct CvodeSolver::Impl {
   std::vector<double> sensitivity_buffer, sensitivity_rate_buffer;
   long sensitivity_rhs_calls = 0;
 
+  // Pure quadratures (EnableQuadratures): integrated by CVODES beside the ODE, in the error
+  // test, never in the Newton iteration.
+  std::size_t quadrature_count = 0;
+  N_Vector quadrature_state = nullptr;
+  QuadratureRhs quadrature_rhs;
+  long quadrature_rhs_calls = 0;
+
+  static int QuadratureCallback(realtype, N_Vector state, N_Vector rate, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    ++self->quadrature_rhs_calls;
+    try {
+      self->quadrature_rhs(N_VGetArrayPointer(state), N_VGetArrayPointer(rate));
+    } catch (...) {
+      return -1;
+    }
+    return 0;
+  }
+
   // Quadrature structure: dynamic (d) and quadrature (q) state indices; LU of M_dd.
   std::vector<sunindextype> dynamic, quadratures;
   std::vector<double> jacobian;   // n × nd, column-major: J(:, dynamic)
@@ -207,6 +225,7 @@ CvodeSolver::CvodeSolver(std::size_t n, const AdaptiveOptions& options, const st
 CvodeSolver::~CvodeSolver() {
   if (impl_->memory) CVodeFree(&impl_->memory);
   if (impl_->sensitivities) N_VDestroyVectorArray(impl_->sensitivities, static_cast<int>(impl_->sensitivity_count));
+  if (impl_->quadrature_state) N_VDestroy(impl_->quadrature_state);
   if (impl_->linear_solver) {
     if (impl_->custom_linear_solver) SUNLinSolFreeEmpty(impl_->linear_solver);
     else SUNLinSolFree(impl_->linear_solver);
@@ -260,6 +279,12 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
       s.Check(CVodeSetNonlinearSolver(s.memory, s.fixed_point), "CVodeSetNonlinearSolver");
     }
     s.initialised = true;
+    if (s.quadrature_count > 0) {
+      s.Check(CVodeQuadInit(s.memory, Impl::QuadratureCallback, s.quadrature_state), "CVodeQuadInit");
+      s.Check(CVodeSetQuadErrCon(s.memory, SUNTRUE), "CVodeSetQuadErrCon");
+      s.Check(CVodeQuadSStolerances(s.memory, s.options.relative_tolerance, s.options.absolute_tolerance),
+              "CVodeQuadSStolerances");
+    }
     if (s.sensitivity_count > 0) {
       const int count = static_cast<int>(s.sensitivity_count);
       const int method = s.sensitivity_settings.staggered ? CV_STAGGERED : CV_SIMULTANEOUS;
@@ -275,6 +300,7 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
   } else {
     s.steps_before += s.Counter(CVodeGetNumSteps);
     s.Check(CVodeReInit(s.memory, t0, s.y), "CVodeReInit");
+    if (s.quadrature_count > 0) s.Check(CVodeQuadReInit(s.memory, s.quadrature_state), "CVodeQuadReInit");
     if (s.sensitivity_count > 0)
       s.Check(CVodeSensReInit(s.memory, s.sensitivity_settings.staggered ? CV_STAGGERED : CV_SIMULTANEOUS, s.sensitivities),
               "CVodeSensReInit");
@@ -312,6 +338,34 @@ void CvodeSolver::AdvanceTo(double t, double stop_time, double* x, double* sensi
     std::copy(column, column + s.n, sensitivities + j * s.n);
   }
 }
+
+void CvodeSolver::EnableQuadratures(std::size_t count) {
+  Impl& s = *impl_;
+  if (s.initialised) throw std::logic_error("CvodeSolver::EnableQuadratures: call before the first Restart");
+  if (count == 0 || s.quadrature_state) return;
+  s.quadrature_count = count;
+  s.quadrature_state = N_VNew_Serial(static_cast<sunindextype>(count), s.context);
+  if (!s.quadrature_state) throw std::runtime_error("CVODES: quadrature vector could not be created");
+}
+
+void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs, const double* q0, QuadratureRhs quadrature_rhs) {
+  Impl& s = *impl_;
+  if (s.quadrature_count == 0) throw std::logic_error("CvodeSolver::Restart: quadratures not enabled");
+  std::copy(q0, q0 + s.quadrature_count, N_VGetArrayPointer(s.quadrature_state));
+  s.quadrature_rhs = std::move(quadrature_rhs);
+  Restart(t0, x0, std::move(rhs));
+}
+
+void CvodeSolver::AdvanceWithQuadraturesTo(double t, double stop_time, double* x, double* q) {
+  AdvanceTo(t, stop_time, x);
+  Impl& s = *impl_;
+  realtype reached = 0.0;
+  s.Check(CVodeGetQuad(s.memory, &reached, s.quadrature_state), "CVodeGetQuad");
+  const double* data = N_VGetArrayPointer(s.quadrature_state);
+  std::copy(data, data + s.quadrature_count, q);
+}
+
+long CvodeSolver::quadrature_rhs_evaluations() const { return impl_->quadrature_rhs_calls; }
 
 long CvodeSolver::sensitivity_rhs_evaluations() const { return impl_->sensitivity_rhs_calls; }
 

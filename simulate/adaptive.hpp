@@ -69,6 +69,8 @@ class CvodeSolver {
   /// Sensitivity right-hand side: s holds the count sensitivity vectors, column j at
   /// s[j n ... j n + n); writes ds_j = J(x) s_j + df/dp_j in the same layout.
   using SensitivityRhs = std::function<void(const double* x, const double* s, double* ds)>;
+  /// Rates of the pure quadratures q' = g(x) (nothing depends on q).
+  using QuadratureRhs = std::function<void(const double* x, double* dq)>;
   /// `quadrature[i]`: no rate depends on state i (used with use_quadrature_structure);
   /// empty = none.
   CvodeSolver(std::size_t n, const AdaptiveOptions& options, const std::vector<bool>& quadrature = {});
@@ -86,6 +88,14 @@ class CvodeSolver {
   void Restart(double t0, const double* x0, Rhs rhs, const double* s0, SensitivityRhs sensitivity_rhs);
   /// AdvanceTo that also writes the sensitivities at t (count × n).
   void AdvanceTo(double t, double stop_time, double* x, double* s);
+  /// Before the first Restart: integrate `count` pure quadratures beside the ODE
+  /// (CVodeQuadInit; in the local error test with the same tolerances, never in Newton).
+  void EnableQuadratures(std::size_t count);
+  /// Restart with quadratures q0 (count values).
+  void Restart(double t0, const double* x0, Rhs rhs, const double* q0, QuadratureRhs quadrature_rhs);
+  /// AdvanceTo that also writes the quadratures at t.
+  void AdvanceWithQuadraturesTo(double t, double stop_time, double* x, double* q);
+  long quadrature_rhs_evaluations() const;
   /// Calls of the sensitivity right-hand side (each for all sensitivities at once).
   long sensitivity_rhs_evaluations() const;
   /// Statistics since construction (summed over restarts); rhs_evaluations counts every

@@ -16,6 +16,7 @@ namespace {
 
 CalibrationSpec ShortSpec() {
   CalibrationSpec spec;
+  spec.integrator = ClosedLoopIntegrator::rk4;  // the RK4-Jet path; CVODES: simulate_problem_gradients_test
   spec.variables = {{"motor.back_emf_constant", 0.03, 0.3}};
   spec.scenarios = {{"upward", true, 0.1}};
   spec.motor_angle_step = 10.0;

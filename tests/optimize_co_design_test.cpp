@@ -31,6 +31,7 @@ QuasiStaticConstraintSpec FailSafe() {
 /// A short co-design problem: 1000 N step on the downward diaphragm, 0.35 s (t90 ≈ 0.22 s).
 CoDesignSpec ShortSpec() {
   CoDesignSpec spec;
+  spec.integrator = ClosedLoopIntegrator::rk4;  // the RK4-Jet path; CVODES: simulate_problem_gradients_test
   spec.variables = {{"spring.preload", 500.0, 8000.0},
                     {"limits.current_limit", 1.0, 8.0},
                     {"controller.position_gain", 1.0, 40.0}};

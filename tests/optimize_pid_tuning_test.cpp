@@ -19,6 +19,7 @@ namespace {
 
 PidTuningSpec ShortSpec() {
   PidTuningSpec spec;
+  spec.integrator = ClosedLoopIntegrator::rk4;  // the RK4-Jet path; CVODES: simulate_problem_gradients_test
   spec.variables = {{"controller.position_gain", 1.0, 40.0},
                     {"controller.position_integral_time", 0.005, 1.0},
                     {"controller.position_derivative_time", 0.0, 0.1},
