@@ -10,5 +10,8 @@ clutchopt_add_benchmark(bench_quasi_static clutchopt::model Ceres::ceres)
 clutchopt_add_benchmark(bench_optimize clutchopt::studies)
 target_compile_definitions(bench_optimize PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 clutchopt_add_benchmark(bench_driveline clutchopt::model Ceres::ceres)
-clutchopt_add_benchmark(bench_simulate clutchopt::simulate Ceres::ceres)
+# bench_simulate also runs a minimal program on CVODES directly (the side-by-side baseline).
+find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
+clutchopt_add_benchmark(bench_simulate clutchopt::simulate Ceres::ceres SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
+                        SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 clutchopt_add_benchmark(bench_fit clutchopt::fit)

@@ -4,11 +4,13 @@
 // against a reference (RK4 at 2.5 µs; it agrees with CVODE at rtol 1e-12 to ~4e-10).
 // Also the cost of one right-hand side (double and Jet<7>) and of a whole simulation
 // with Jet<7> (ITAE gradient with respect to 7 controller gains).
-// CVODE BDF runs twice per tolerance: method 0 = the path before the quadrature
-// structure (CVODE's dense difference-quotient Jacobian and dense LU over all 15 states,
-// outputs computed at every sample), method 1 = the default (Jacobian and LU over the
-// 6 non-energy states, outputs of bitwise-equal samples reused). Compare them in one run
-// with the repetitions interleaved, so that the shared machine's load hits both alike:
+// CVODE BDF runs three times per tolerance: method 0 = the first path (CVODE's dense
+// difference-quotient Jacobian and dense LU over all 15 states, outputs computed at every
+// sample), method 1 = Jacobian and LU over the 6 non-energy states, outputs of bitwise-
+// equal samples reused, method 2 = the default: the energies as CVODES quadratures.
+// BM_MinimalCvodeProgram is a plain use of the same CVODE; the gradient benchmarks divide
+// by BM_CvodeBdfStepAtZero/method:2. Compare them in one run with the repetitions
+// interleaved, so that the shared machine's load hits all alike:
 //   build-sim/bench/bench_simulate --benchmark_filter=Cvode --benchmark_repetitions=10
 //     --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 // (one command line).
@@ -18,10 +20,17 @@
 
 #include <cstdint>
 
+#include <cvodes/cvodes.h>
+#include <cvodes/cvodes_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
 #include "simulate/adaptive.hpp"
 #include "simulate/closed_loop.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
+#include "simulate/sensitivity.hpp"
 
 namespace {
 
@@ -77,13 +86,15 @@ void BM_Rk4(benchmark::State& state) {
 }
 BENCHMARK(BM_Rk4)->ArgName("step_us")->Arg(150)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond);
 
-// method 0: the previous path (dense Jacobian by CVODE's differences over all states,
-// dense LU, outputs at every sample, the rest phase integrated); method 1: the default
-// AdaptiveOptions.
+// method 0: the first path (dense Jacobian by CVODE's differences over all states, dense
+// LU, outputs at every sample, the rest phase integrated); method 1: the path before the
+// energy quadratures (Jacobian and LU over the 6 dynamic states, energies in the ODE);
+// method 2: the default AdaptiveOptions (energies as CVODES quadratures).
 void SetMethod(AdaptiveOptions& options, std::int64_t method) {
-  options.use_quadrature_structure = method == 1;
-  options.reuse_equal_samples = method == 1;
-  options.skip_equilibrium_segments = method == 1;
+  options.use_quadrature_structure = method >= 1;
+  options.reuse_equal_samples = method >= 1;
+  options.skip_equilibrium_segments = method >= 1;
+  options.energy_as_quadratures = method >= 2;
 }
 
 void BM_CvodeBdf(benchmark::State& state) {
@@ -102,9 +113,9 @@ void BM_CvodeBdf(benchmark::State& state) {
 }
 BENCHMARK(BM_CvodeBdf)
     ->ArgNames({"rtol_exp", "atol_exp", "method"})
-    ->ArgsProduct({{5}, {8}, {0, 1}})
-    ->ArgsProduct({{6}, {8}, {0, 1}})
-    ->ArgsProduct({{8}, {10}, {0, 1}})
+    ->ArgsProduct({{5}, {8}, {0, 1, 2}})
+    ->ArgsProduct({{6}, {8}, {0, 1, 2}})
+    ->ArgsProduct({{8}, {10}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond);
 
 // The step at t = 0 (1 s, 1001 samples): the cost of the dynamics alone, without the
@@ -123,7 +134,7 @@ void BM_CvodeBdfStepAtZero(benchmark::State& state) {
   }
   Report(state, t, true);
 }
-BENCHMARK(BM_CvodeBdfStepAtZero)->ArgName("method")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CvodeBdfStepAtZero)->ArgName("method")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 // The same, sampled every 10 ms instead of 1 ms (the cost of the samples).
 void BM_CvodeBdfSparseSamples(benchmark::State& state) {
@@ -142,7 +153,7 @@ void BM_CvodeBdfSparseSamples(benchmark::State& state) {
   state.counters["rhs_evaluations"] = static_cast<double>(t.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(t.steps);
 }
-BENCHMARK(BM_CvodeBdfSparseSamples)->ArgName("method")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CvodeBdfSparseSamples)->ArgName("method")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
 
 void BM_CvodeAdams(benchmark::State& state) {
   AdaptiveOptions options;
@@ -190,6 +201,124 @@ void BM_Rk4JetGradientOfItae(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_Rk4JetGradientOfItae)->Unit(benchmark::kMillisecond);
+
+// A minimal independent program with the same CVODE: the six plant and controller states
+// only (no energy states), the model's free functions as the right-hand side, dense BDF
+// with CVODE's own difference-quotient Jacobian and dense LU, rtol 1e-5, atol 1e-8, CVode
+// to each 1 ms sample (CV_NORMAL, stop time at the end) and Fn computed there.
+struct MinimalLoop {
+  ForceAidedSystem<double> system;
+  double command = 36.0;
+  static int Rhs(realtype, N_Vector y, N_Vector ydot, void* user) {
+    const auto* self = static_cast<const MinimalLoop*>(user);
+    const double* x = N_VGetArrayPointer(y);
+    double* r = N_VGetArrayPointer(ydot);
+    const ActuatorState<double> plant{x[0], x[1], x[2]};
+    const ControllerState<double> state{x[3], x[4], x[5]};
+    const auto& s = self->system;
+    const ControllerOutput<double> c =
+        EvaluateController(s.controller, s.actuator.limits, s.saturation, state, self->command, plant.motor_angle, plant.current);
+    const ActuatorForces<double> f = EvaluateActuatorForces(s.actuator, s.dynamics, plant, ActuatorInput<double>{c.voltage, 0.0});
+    r[0] = plant.motor_speed, r[1] = f.motor_acceleration, r[2] = f.current_rate;
+    r[3] = c.rate.position_error_integral, r[4] = c.rate.filtered_motor_angle, r[5] = c.rate.current_error_integral;
+    return 0;
+  }
+};
+
+void BM_MinimalCvodeProgram(benchmark::State& state) {
+  MinimalLoop loop;
+  std::vector<double> fn(1001);
+  long steps = 0;
+  for (auto _ : state) {
+    SUNContext context;
+    SUNContext_Create(nullptr, &context);
+    N_Vector y = N_VNew_Serial(6, context);
+    N_VConst(0.0, y);
+    N_VGetArrayPointer(y)[4] = 0.0;  // filter at the start angle 0
+    void* memory = CVodeCreate(CV_BDF, context);
+    CVodeInit(memory, MinimalLoop::Rhs, 0.0, y);
+    CVodeSetUserData(memory, &loop);
+    CVodeSStolerances(memory, 1e-5, 1e-8);
+    CVodeSetMaxNumSteps(memory, 100000);
+    SUNMatrix matrix = SUNDenseMatrix(6, 6, context);
+    SUNLinearSolver solver = SUNLinSol_Dense(y, matrix, context);
+    CVodeSetLinearSolver(memory, solver, matrix);
+    CVodeSetStopTime(memory, 1.0);
+    realtype t = 0.0;
+    for (int k = 0; k <= 1000; ++k) {
+      if (k > 0) CVode(memory, 1e-3 * k, y, &t, CV_NORMAL);
+      const double* x = N_VGetArrayPointer(y);
+      fn[static_cast<std::size_t>(k)] =
+          EvaluateActuatorForces(loop.system.actuator, loop.system.dynamics, ActuatorState<double>{x[0], x[1], x[2]},
+                                 ActuatorInput<double>{}).normal_force;
+    }
+    CVodeGetNumSteps(memory, &steps);
+    benchmark::DoNotOptimize(fn.back());
+    CVodeFree(&memory);
+    SUNLinSolFree(solver);
+    SUNMatDestroy(matrix);
+    N_VDestroy(y);
+    SUNContext_Free(&context);
+  }
+  const auto& r = Reference(true);
+  double worst = 0.0;
+  for (std::size_t k = 0; k < fn.size(); ++k) worst = std::max(worst, std::abs(fn[k] - r.outputs[k].normal_force));
+  state.counters["fn_error_rel"] = worst / 3000.0;
+  state.counters["steps"] = static_cast<double>(steps);
+}
+BENCHMARK(BM_MinimalCvodeProgram)->Unit(benchmark::kMillisecond);
+
+// Gradient of the ITAE of the motor angle (the step at zero, 1 s, 1001 samples) with
+// respect to the 7 gains; divide by BM_CvodeBdfStepAtZero/method:2 of the same run for the
+// gradient cost ratio. integrator 0: RK4-Jet at 0.1 ms (the path it replaces); 1: CVODES
+// forward sensitivities at the simulation's tolerances (rtol 1e-5, atol 1e-8), staggered
+// or simultaneous corrector, sensitivities in the error test or not.
+using GradientJet = ceres::Jet<double, 7>;
+ForceAidedSystem<GradientJet> SeededGains() {
+  ForceAidedSystem<GradientJet> system = CastSystem<GradientJet>(ForceAidedSystem<double>{});
+  GradientJet* gains[7] = {&system.controller.position_gain,          &system.controller.position_integral_time,
+                           &system.controller.position_derivative_time, &system.controller.derivative_filter_time,
+                           &system.controller.position_tracking_time,  &system.controller.current_gain,
+                           &system.controller.current_integral_time};
+  for (int k = 0; k < 7; ++k) gains[k]->v[k] = 1.0;
+  return system;
+}
+
+void BM_Rk4JetGradientOfItaeStepAtZero(benchmark::State& state) {
+  const ForceAidedSystem<GradientJet> system = SeededGains();
+  const Scenario s = Step36AtZero();
+  for (auto _ : state) {
+    const auto t = SimulateFixedStep(system, s, 1e-4);
+    benchmark::DoNotOptimize(ItaeMotorAngle(t, 0.0, 1.0).v);
+  }
+}
+BENCHMARK(BM_Rk4JetGradientOfItaeStepAtZero)->Unit(benchmark::kMillisecond);
+
+void BM_CvodesGradientOfItaeStepAtZero(benchmark::State& state) {
+  const ForceAidedSystem<GradientJet> system = SeededGains();
+  const Scenario s = Step36AtZero();
+  SensitivityOptions options;
+  options.adaptive.relative_tolerance = 1e-5;
+  options.adaptive.absolute_tolerance = 1e-8;
+  options.settings.staggered = state.range(0) == 1;
+  options.settings.error_control = state.range(1) == 1;
+  const ForceAidedSystem<double> plain;
+  options.settings.parameter_scales = {plain.controller.position_gain,          plain.controller.position_integral_time,
+                                       plain.controller.position_derivative_time, plain.controller.derivative_filter_time,
+                                       plain.controller.position_tracking_time,  plain.controller.current_gain,
+                                       plain.controller.current_integral_time};
+  Trajectory<GradientJet> t;
+  for (auto _ : state) {
+    t = SimulateSensitivities(system, s, 7, options);
+    benchmark::DoNotOptimize(ItaeMotorAngle(t, 0.0, 1.0).v);
+  }
+  state.counters["rhs_evaluations"] = static_cast<double>(t.rhs_evaluations);
+  state.counters["steps"] = static_cast<double>(t.steps);
+}
+BENCHMARK(BM_CvodesGradientOfItaeStepAtZero)
+    ->ArgNames({"staggered", "error_control"})
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

@@ -47,6 +47,14 @@ struct AdaptiveOptions {
   /// segment is not integrated (one right-hand side to check). Typical: at rest before
   /// the first set-point step.
   bool skip_equilibrium_segments = true;
+  /// The "energy.*" states as CVODES quadratures (CVodeQuadInit): CVODE integrates the
+  /// dynamic states only (Newton, Jacobian, interpolation and vector work over 6 states
+  /// instead of 15) and the energies beside them with the same BDF formulas, in the local
+  /// error test (CVodeSetQuadErrCon) at the same tolerances. Off by default: measured
+  /// slower (bench_simulate method 2: more steps, since CVODES tests the quadratures'
+  /// error separately instead of in one norm over all states, and one more right-hand
+  /// side per step). false: all states in the ODE (with use_quadrature_structure).
+  bool energy_as_quadratures = false;
 };
 
 /// How CVODES integrates forward sensitivities (simulate/sensitivity.hpp).
@@ -128,7 +136,16 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   std::vector<bool> quadrature(n, false);
   const std::vector<std::string> names = System::StateNames();
   for (std::size_t i = 0; i < n && i < names.size(); ++i) quadrature[i] = names[i].rfind("energy.", 0) == 0;
-  CvodeSolver solver(n, options, quadrature);
+  // With energy_as_quadratures CVODE sees the dynamic states d only; the quadratures q
+  // are integrated beside them. No rate depends on q, so the right-hand side is evaluated
+  // on a full state whose q entries are left at their last sampled values.
+  std::vector<std::size_t> dynamic, quadratures;
+  for (std::size_t i = 0; i < n; ++i) (quadrature[i] ? quadratures : dynamic).push_back(i);
+  const bool split = options.energy_as_quadratures && !quadratures.empty();
+  CvodeSolver solver(split ? dynamic.size() : n, options, split ? std::vector<bool>{} : quadrature);
+  if (split) solver.EnableQuadratures(quadratures.size());
+  std::vector<double> dynamic_state(dynamic.size()), quadrature_state(quadratures.size());
+  std::array<double, n> frame{};  // the full state the split right-hand sides fill in
 
   // Event times (and the end) are the restart points; samples are outputs in between.
   std::vector<double> events;
@@ -155,12 +172,33 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
       at_equilibrium = std::all_of(rate.begin(), rate.end(), [](double r) { return r == 0.0; });
       if (at_equilibrium) return;
     }
-    solver.Restart(t0, x.data(), [&system, &command, &disturbance](const double* state, double* rate) {
-      std::array<double, System::kStateSize> in, out;
-      std::copy(state, state + n, in.begin());
-      system.Derivative(in, command, disturbance, out);
-      std::copy(out.begin(), out.end(), rate);
-    });
+    if (!split) {
+      solver.Restart(t0, x.data(), [&system, &command, &disturbance](const double* state, double* rate) {
+        std::array<double, System::kStateSize> in, out;
+        std::copy(state, state + n, in.begin());
+        system.Derivative(in, command, disturbance, out);
+        std::copy(out.begin(), out.end(), rate);
+      });
+      return;
+    }
+    frame = x;
+    for (std::size_t k = 0; k < dynamic.size(); ++k) dynamic_state[k] = x[dynamic[k]];
+    for (std::size_t k = 0; k < quadratures.size(); ++k) quadrature_state[k] = x[quadratures[k]];
+    solver.Restart(
+        t0, dynamic_state.data(),
+        [&system, &command, &disturbance, &dynamic, &frame](const double* state, double* rate) {
+          std::array<double, System::kStateSize> in = frame, out;
+          for (std::size_t k = 0; k < dynamic.size(); ++k) in[dynamic[k]] = state[k];
+          system.Derivative(in, command, disturbance, out);
+          for (std::size_t k = 0; k < dynamic.size(); ++k) rate[k] = out[dynamic[k]];
+        },
+        quadrature_state.data(),
+        [&system, &command, &disturbance, &dynamic, &quadratures, &frame](const double* state, double* rate) {
+          std::array<double, System::kStateSize> in = frame, out;
+          for (std::size_t k = 0; k < dynamic.size(); ++k) in[dynamic[k]] = state[k];
+          system.Derivative(in, command, disturbance, out);
+          for (std::size_t k = 0; k < quadratures.size(); ++k) rate[k] = out[quadratures[k]];
+        });
   };
   // The previous sample, for reuse_equal_samples.
   std::array<double, n> sampled_state{};
@@ -170,7 +208,14 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   for (std::size_t g = 0; g < grid.times.size(); ++g) {
     const double target = grid.times[g];
     if (target > t) {
-      if (!at_equilibrium) solver.AdvanceTo(target, segment_end, x.data());
+      if (at_equilibrium) {
+      } else if (!split) {
+        solver.AdvanceTo(target, segment_end, x.data());
+      } else {
+        solver.AdvanceWithQuadraturesTo(target, segment_end, dynamic_state.data(), quadrature_state.data());
+        for (std::size_t k = 0; k < dynamic.size(); ++k) x[dynamic[k]] = dynamic_state[k];
+        for (std::size_t k = 0; k < quadratures.size(); ++k) x[quadratures[k]] = quadrature_state[k];
+      }
       t = target;
     }
     if (t >= segment_end - 1e-12 && t < scenario.duration_s) restart(t);
@@ -188,7 +233,7 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
       sampled_state = x, sampled_command = command, sampled_disturbance = disturbance, have_sample = true;
     }
   }
-  trajectory.rhs_evaluations = solver.rhs_evaluations() + equilibrium_checks;
+  trajectory.rhs_evaluations = solver.rhs_evaluations() + solver.quadrature_rhs_evaluations() + equilibrium_checks;
   trajectory.steps = solver.steps();
   return trajectory;
 }
