@@ -1,5 +1,5 @@
 // Tests of simulate/sensitivity.hpp: CVODES forward-sensitivity gradients of step metrics
-// (ITAE, t90, energy, a sampled Fn) against central differences of CVODE simulations at a
+// (ITAE, t50, energy, a sampled signal) against central differences of CVODE simulations at a
 // tight tolerance, and against the RK4-Jet path (simulate/fixed_step.hpp) — an independent
 // integrator and an independent way of differentiating.
 #include <catch2/catch.hpp>
@@ -54,19 +54,19 @@ Scenario ForceStep() {
 template <class T>
 std::array<T, 4> Metrics(const Trajectory<T>& t) {
   const T itae = ItaeMotorAngle(t, 0.01, 0.3);
-  const auto t90 = FractionTime<T>(t, 0.01, 0.3, MotorAngleSignal<T>, T(4.0), 0.5);
+  const auto t50 = FractionTime<T>(t, 0.01, 0.3, MotorAngleSignal<T>, T(4.0), 0.5);
   const T energy = EnergyInWindow(t, 0.0, 0.3);
   const T angle = t.outputs[60].motor_angle;  // a sampled signal (t = 60 ms)
-  return {itae, t90 ? *t90 : T(std::nan("")), energy, angle};
+  return {itae, t50 ? *t50 : T(std::nan("")), energy, angle};
 }
 
 template <class T>
 std::array<T, 4> ForceMetrics(const Trajectory<T>& t) {
   const T itae = Itae<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0));
-  const auto t90 = FractionTime<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0), 0.5);
+  const auto t50 = FractionTime<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0), 0.5);
   const T energy = EnergyInWindow(t, 0.0, 0.3);
   const T force = t.outputs[150].normal_force;
-  return {itae, t90 ? *t90 : T(std::nan("")), energy, force};
+  return {itae, t50 ? *t50 : T(std::nan("")), energy, force};
 }
 
 AdaptiveOptions Tight() {
