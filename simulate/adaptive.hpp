@@ -1,4 +1,4 @@
-// Adaptive, error-controlled integration for double with SUNDIALS CVODE 6.4 (variable-
+// Adaptive, error-controlled integration for double with SUNDIALS CVODES 6.4 (variable-
 // order BDF with Newton iteration: the loop is stiff — current loop ~7e3 1/s, friction
 // regularisation ~1e4 1/s — while the hold phases allow long steps). CVODE is restarted
 // at every input event (set-point or disturbance change) so that no step straddles a
@@ -13,6 +13,9 @@
 // Same iteration, same error control over all states; cheaper linear algebra.
 // Why not hand-written: CVODE is the reference implementation of exactly this method,
 // it is in Debian, and its local-error control is what the agreement test relies on.
+// The solver is CVODES (CVODE plus forward sensitivities, the same integrator): with
+// EnableSensitivities it also integrates s_j = dx/dp_j, s_j' = J s_j + df/dp_j, used by
+// simulate/sensitivity.hpp.
 #pragma once
 
 #include <algorithm>
@@ -44,12 +47,38 @@ struct AdaptiveOptions {
   /// segment is not integrated (one right-hand side to check). Typical: at rest before
   /// the first set-point step.
   bool skip_equilibrium_segments = true;
+  /// The "energy.*" states as CVODES quadratures (CVodeQuadInit): CVODE integrates the
+  /// dynamic states only (Newton, Jacobian, interpolation and vector work over 6 states
+  /// instead of 15) and the energies beside them with the same BDF formulas, in the local
+  /// error test (CVodeSetQuadErrCon) at the same tolerances. Off by default: measured
+  /// slower (bench_simulate method 2: more steps, since CVODES tests the quadratures'
+  /// error separately instead of in one norm over all states, and one more right-hand
+  /// side per step). false: all states in the ODE (with use_quadrature_structure).
+  bool energy_as_quadratures = false;
 };
 
-/// Thin RAII wrapper around one CVODE instance for x' = f(x) with n states.
+/// How CVODES integrates forward sensitivities (simulate/sensitivity.hpp).
+struct SensitivitySettings {
+  /// CV_STAGGERED (true: the state's Newton iteration converges first, then the
+  /// sensitivities') or CV_SIMULTANEOUS (false: one Newton iteration over both).
+  bool staggered = true;
+  /// Sensitivities in the local error test (true), or only the state (false: same steps
+  /// as the plain simulation, sensitivities less accurate).
+  bool error_control = true;
+  /// |p_j| per sensitivity [unit of p_j]: the sensitivity tolerances are the state's
+  /// applied to p_j s_j (CVodeSensEEtolerances with pbar); empty = 1 for every j.
+  std::vector<double> parameter_scales;
+};
+
+/// Thin RAII wrapper around one CVODES instance for x' = f(x) with n states.
 class CvodeSolver {
  public:
   using Rhs = std::function<void(const double* x, double* dx)>;
+  /// Sensitivity right-hand side: s holds the count sensitivity vectors, column j at
+  /// s[j n ... j n + n); writes ds_j = J(x) s_j + df/dp_j in the same layout.
+  using SensitivityRhs = std::function<void(const double* x, const double* s, double* ds)>;
+  /// Rates of the pure quadratures q' = g(x) (nothing depends on q).
+  using QuadratureRhs = std::function<void(const double* x, double* dq)>;
   /// `quadrature[i]`: no rate depends on state i (used with use_quadrature_structure);
   /// empty = none.
   CvodeSolver(std::size_t n, const AdaptiveOptions& options, const std::vector<bool>& quadrature = {});
@@ -61,6 +90,22 @@ class CvodeSolver {
   void Restart(double t0, const double* x0, Rhs rhs);
   /// Advances to t (≤ stop time) and writes the state there; throws on failure.
   void AdvanceTo(double t, double stop_time, double* x);
+  /// Before the first Restart: integrate `count` forward sensitivities.
+  void EnableSensitivities(std::size_t count, const SensitivitySettings& settings);
+  /// Restart with sensitivities s0 (count × n, column-major as in SensitivityRhs).
+  void Restart(double t0, const double* x0, Rhs rhs, const double* s0, SensitivityRhs sensitivity_rhs);
+  /// AdvanceTo that also writes the sensitivities at t (count × n).
+  void AdvanceTo(double t, double stop_time, double* x, double* s);
+  /// Before the first Restart: integrate `count` pure quadratures beside the ODE
+  /// (CVodeQuadInit; in the local error test with the same tolerances, never in Newton).
+  void EnableQuadratures(std::size_t count);
+  /// Restart with quadratures q0 (count values).
+  void Restart(double t0, const double* x0, Rhs rhs, const double* q0, QuadratureRhs quadrature_rhs);
+  /// AdvanceTo that also writes the quadratures at t.
+  void AdvanceWithQuadraturesTo(double t, double stop_time, double* x, double* q);
+  long quadrature_rhs_evaluations() const;
+  /// Calls of the sensitivity right-hand side (each for all sensitivities at once).
+  long sensitivity_rhs_evaluations() const;
   /// Statistics since construction (summed over restarts); rhs_evaluations counts every
   /// call of the right-hand side (steps, Newton iterations, Jacobians).
   long rhs_evaluations() const;
@@ -72,9 +117,11 @@ class CvodeSolver {
 };
 
 /// Simulates the scenario with CVODE; the trajectory is sampled like SimulateFixedStep's.
+/// Starts at rest at scenario.initial_motor_angle_rad, or from *initial_state when given.
 template <class System>
 Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenario,
-                                    const AdaptiveOptions& options = {}) {
+                                    const AdaptiveOptions& options = {},
+                                    const typename System::StateVector* initial_state = nullptr) {
   CheckScenario(scenario);
   constexpr std::size_t n = System::kStateSize;
   const TimeGrid grid = MakeTimeGrid(scenario);
@@ -85,11 +132,20 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   trajectory.time.reserve(samples);
   trajectory.outputs.reserve(samples);
   trajectory.states.reserve(samples);
-  std::array<double, n> x = system.InitialState(scenario.initial_motor_angle_rad);
+  std::array<double, n> x = initial_state ? *initial_state : system.InitialState(scenario.initial_motor_angle_rad);
   std::vector<bool> quadrature(n, false);
   const std::vector<std::string> names = System::StateNames();
   for (std::size_t i = 0; i < n && i < names.size(); ++i) quadrature[i] = names[i].rfind("energy.", 0) == 0;
-  CvodeSolver solver(n, options, quadrature);
+  // With energy_as_quadratures CVODE sees the dynamic states d only; the quadratures q
+  // are integrated beside them. No rate depends on q, so the right-hand side is evaluated
+  // on a full state whose q entries are left at their last sampled values.
+  std::vector<std::size_t> dynamic, quadratures;
+  for (std::size_t i = 0; i < n; ++i) (quadrature[i] ? quadratures : dynamic).push_back(i);
+  const bool split = options.energy_as_quadratures && !quadratures.empty();
+  CvodeSolver solver(split ? dynamic.size() : n, options, split ? std::vector<bool>{} : quadrature);
+  if (split) solver.EnableQuadratures(quadratures.size());
+  std::vector<double> dynamic_state(dynamic.size()), quadrature_state(quadratures.size());
+  std::array<double, n> frame{};  // the full state the split right-hand sides fill in
 
   // Event times (and the end) are the restart points; samples are outputs in between.
   std::vector<double> events;
@@ -116,12 +172,33 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
       at_equilibrium = std::all_of(rate.begin(), rate.end(), [](double r) { return r == 0.0; });
       if (at_equilibrium) return;
     }
-    solver.Restart(t0, x.data(), [&system, &command, &disturbance](const double* state, double* rate) {
-      std::array<double, System::kStateSize> in, out;
-      std::copy(state, state + n, in.begin());
-      system.Derivative(in, command, disturbance, out);
-      std::copy(out.begin(), out.end(), rate);
-    });
+    if (!split) {
+      solver.Restart(t0, x.data(), [&system, &command, &disturbance](const double* state, double* rate) {
+        std::array<double, System::kStateSize> in, out;
+        std::copy(state, state + n, in.begin());
+        system.Derivative(in, command, disturbance, out);
+        std::copy(out.begin(), out.end(), rate);
+      });
+      return;
+    }
+    frame = x;
+    for (std::size_t k = 0; k < dynamic.size(); ++k) dynamic_state[k] = x[dynamic[k]];
+    for (std::size_t k = 0; k < quadratures.size(); ++k) quadrature_state[k] = x[quadratures[k]];
+    solver.Restart(
+        t0, dynamic_state.data(),
+        [&system, &command, &disturbance, &dynamic, &frame](const double* state, double* rate) {
+          std::array<double, System::kStateSize> in = frame, out;
+          for (std::size_t k = 0; k < dynamic.size(); ++k) in[dynamic[k]] = state[k];
+          system.Derivative(in, command, disturbance, out);
+          for (std::size_t k = 0; k < dynamic.size(); ++k) rate[k] = out[dynamic[k]];
+        },
+        quadrature_state.data(),
+        [&system, &command, &disturbance, &dynamic, &quadratures, &frame](const double* state, double* rate) {
+          std::array<double, System::kStateSize> in = frame, out;
+          for (std::size_t k = 0; k < dynamic.size(); ++k) in[dynamic[k]] = state[k];
+          system.Derivative(in, command, disturbance, out);
+          for (std::size_t k = 0; k < quadratures.size(); ++k) rate[k] = out[quadratures[k]];
+        });
   };
   // The previous sample, for reuse_equal_samples.
   std::array<double, n> sampled_state{};
@@ -131,7 +208,14 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   for (std::size_t g = 0; g < grid.times.size(); ++g) {
     const double target = grid.times[g];
     if (target > t) {
-      if (!at_equilibrium) solver.AdvanceTo(target, segment_end, x.data());
+      if (at_equilibrium) {
+      } else if (!split) {
+        solver.AdvanceTo(target, segment_end, x.data());
+      } else {
+        solver.AdvanceWithQuadraturesTo(target, segment_end, dynamic_state.data(), quadrature_state.data());
+        for (std::size_t k = 0; k < dynamic.size(); ++k) x[dynamic[k]] = dynamic_state[k];
+        for (std::size_t k = 0; k < quadratures.size(); ++k) x[quadratures[k]] = quadrature_state[k];
+      }
       t = target;
     }
     if (t >= segment_end - 1e-12 && t < scenario.duration_s) restart(t);
@@ -149,7 +233,7 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
       sampled_state = x, sampled_command = command, sampled_disturbance = disturbance, have_sample = true;
     }
   }
-  trajectory.rhs_evaluations = solver.rhs_evaluations() + equilibrium_checks;
+  trajectory.rhs_evaluations = solver.rhs_evaluations() + solver.quadrature_rhs_evaluations() + equilibrium_checks;
   trajectory.steps = solver.steps();
   return trajectory;
 }
