@@ -51,3 +51,4 @@ target_compile_definitions(studies_study_runner_test PRIVATE CLUTCHOPT_EXECUTABL
 add_dependencies(studies_study_runner_test clutchopt)
 clutchopt_add_test(studies_optimize_closed_loop_test clutchopt::studies)
 clutchopt_add_test(studies_doe_sampling_test clutchopt::studies)
+clutchopt_add_test(studies_doe_section_test clutchopt::studies)

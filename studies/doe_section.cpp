@@ -1,0 +1,908 @@
+#include "studies/doe_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "model/quasi_static.hpp"
+#include "optimize/pid_tuning.hpp"
+#include "optimize/quasi_static_design.hpp"
+#include "simulate/adaptive.hpp"
+#include "simulate/closed_loop.hpp"
+#include "simulate/fixed_step.hpp"
+#include "simulate/metrics.hpp"
+#include "studies/doe_sampling.hpp"
+#include "studies/gnuplot_script.hpp"
+#include "studies/surface_output.hpp"
+#include "studies/text.hpp"
+#include "studies/version.hpp"
+
+namespace clutchopt {
+namespace {
+
+using optimize::DesignFigures;
+
+// The over-travel figures: Problem 1's figures of a design (optimize/quasi_static_design.hpp).
+struct OverTravelFigure {
+  const char* name;
+  double DesignFigures::*member;
+};
+constexpr OverTravelFigure kOverTravel[] = {
+    {"min_fail_safe_margin_N", &DesignFigures::min_fail_safe_margin_N},
+    {"peak_motor_current_engaging_A", &DesignFigures::peak_motor_current_engaging_A},
+    {"peak_motor_torque_engaging_Nm", &DesignFigures::peak_motor_torque_engaging_Nm},
+    {"min_spring_force_N", &DesignFigures::min_spring_force_N},
+    {"cycle_energy_J", &DesignFigures::cycle_energy_J},
+    {"piston_travel_at_target_m", &DesignFigures::piston_travel_at_target_m},
+    {"motor_angle_at_target_rad", &DesignFigures::motor_angle_at_target_rad},
+    {"motor_torque_at_target_Nm", &DesignFigures::motor_torque_at_target_Nm},
+    {"motor_current_at_target_A", &DesignFigures::motor_current_at_target_A},
+    {"aiding_force_at_target_N", &DesignFigures::aiding_force_at_target_N},
+    {"torque_saving_at_target_1", &DesignFigures::torque_saving_at_target_1},
+};
+
+const std::vector<std::string>& ClosedLoopMetrics() {
+  static const std::vector<std::string> names = {
+      "t10_s", "t50_s", "t90_s", "settling_2_percent_s", "settling_5_percent_s", "overshoot_1",
+      "itae_normal_force_N_s2", "itae_motor_angle_rad_s2", "peak_current_A", "peak_electrical_power_W",
+      "peak_mechanical_power_W", "energy_J", "final_normal_force_N", "holding_current_A", "peak_motor_torque_Nm"};
+  return names;
+}
+
+std::string Join(const std::vector<std::string>& names) {
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+bool Contains(const std::vector<std::string>& names, const std::string& name) {
+  return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// "%g": for ranges converted to mm (1e-4 / 1e-3 is not exactly 0.1).
+std::string ShortNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", value);
+  return buffer;
+}
+
+bool IsPlainName(const std::string& name) {
+  if (name.empty() || name.size() > 40) return false;
+  for (char c : name)
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
+  return true;
+}
+
+// An array under `key` (nullptr when absent), or InputError.
+const toml::array* ArrayOf(const TomlContext& c, const std::string& key) {
+  const toml::node* node = c.table.get(key);
+  if (!node) return nullptr;
+  if (const auto* array = node->as_array()) return array;
+  throw InputError(c.Where(node) + c.Field(key) + ": expected an array");
+}
+
+// The table of element `index` (0-based) of an array, as a context "key[index+1]".
+TomlContext ElementTable(const TomlContext& c, const std::string& key, const toml::array& array, std::size_t index) {
+  const toml::node& element = array[index];
+  const std::string path = c.Field(key) + "[" + std::to_string(index + 1) + "]";
+  const toml::table* table = element.as_table();
+  if (!table) throw InputError(c.Where(&element) + path + ": expected a table { ... }");
+  return TomlContext{*table, c.file, path};
+}
+
+// A number that must lie in [lower, upper] (open ends when the flags say so).
+double NumberIn(const TomlContext& c, const std::string& key, double fallback, double lower, double upper,
+                bool open_lower, const std::string& unit) {
+  const auto value = c.Number(key);
+  if (!value) return fallback;
+  const bool low_ok = open_lower ? *value > lower : *value >= lower;
+  if (!low_ok || *value > upper)
+    throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": " + FormatNumber(*value) + " is out of range; allowed " +
+                     (open_lower ? "(" : "[") + FormatNumber(lower) + ", " + FormatNumber(upper) + "] " + unit);
+  return *value;
+}
+
+DoeFactor ReadFactor(const TomlContext& f, DoeMethod method, std::vector<std::string>& seen) {
+  f.CheckKeys({"parameter", "from", "to", "levels"});
+  DoeFactor factor;
+  const std::string key = f.RequireString("parameter");
+  const toml::node* key_node = f.table.get("parameter");
+  ActuatorParams<double> probe;
+  FieldInfo info{};
+  double scale = 1.0;
+  std::string shown_unit;
+  if (FindField(probe, key, &info)) {
+    factor.parameter = key;
+    shown_unit = info.unit;
+  } else if (key.size() > 3 && key.ends_with("_mm") && FindField(probe, key.substr(0, key.size() - 3), &info)) {
+    if (std::string(info.unit) != "m")
+      throw InputError(f.Where(key_node) + f.Field("parameter") + ": only lengths (unit m) take a _mm name; " +
+                       key.substr(0, key.size() - 3) + " is in " + info.unit);
+    factor.parameter = key.substr(0, key.size() - 3);
+    scale = 1e-3;
+    shown_unit = "mm";
+  } else {
+    throw InputError(f.Where(key_node) + f.Field("parameter") + ": " + UnknownParameterMessage(key));
+  }
+  if (Contains(seen, factor.parameter))
+    throw InputError(f.Where(key_node) + f.Field("parameter") + ": '" + factor.parameter + "' is a factor twice");
+  seen.push_back(factor.parameter);
+  factor.unit = info.unit;
+  factor.column = SurfaceColumnName(factor.parameter);
+  const double from_shown = f.RequireNumber("from");
+  const double to_shown = f.RequireNumber("to");
+  factor.from = from_shown * scale;
+  factor.to = to_shown * scale;
+  const std::string range = "[" + ShortNumber(info.lower / scale) + ", " + ShortNumber(info.upper / scale) + "] " + shown_unit;
+  for (const auto& [name, value, shown] :
+       {std::tuple{"from", factor.from, from_shown}, std::tuple{"to", factor.to, to_shown}}) {
+    if (value < info.lower || value > info.upper)
+      throw InputError(f.Where(f.table.get(name)) + f.Field(name) + ": " + FormatNumber(shown) + " " + shown_unit +
+                       " is outside the range of " + factor.parameter + "; allowed " + range);
+  }
+  if (!(factor.to > factor.from))
+    throw InputError(f.Where(f.table.get("to")) + f.Field("to") + ": " + FormatNumber(to_shown) + " " + shown_unit +
+                     " must be greater than from = " + FormatNumber(from_shown) + " " + shown_unit);
+  const auto levels = f.Integer("levels");
+  if (method == DoeMethod::full_factorial) {
+    if (!levels) throw InputError(f.Where(nullptr) + f.Field("levels") + ": missing; full-factorial needs levels per factor, allowed [2, 1000]");
+    if (*levels < 2 || *levels > 1000)
+      throw InputError(f.Where(f.table.get("levels")) + f.Field("levels") + ": " + std::to_string(*levels) +
+                       " is out of range; allowed [2, 1000]");
+    factor.levels = static_cast<int>(*levels);
+  } else if (levels) {
+    throw InputError(f.Where(f.table.get("levels")) + f.Field("levels") + ": only full-factorial takes levels; " +
+                     DoeMethodName(method) + " takes samples");
+  }
+  return factor;
+}
+
+DoeScenario ReadScenario(const TomlContext& s, const std::vector<DoeScenario>& earlier) {
+  s.CheckKeys({"name", "target_normal_force_N", "step_time_s", "duration_s", "sample_interval_s", "integrator", "rk4_step_s",
+               "relative_tolerance", "absolute_tolerance"});
+  DoeScenario scenario;
+  scenario.name = s.RequireString("name");
+  if (!IsPlainName(scenario.name))
+    throw InputError(s.Where(s.table.get("name")) + s.Field("name") + ": '" + scenario.name +
+                     "' is not a plain name; allowed: 1-40 characters a-z, 0-9, _");
+  for (const auto& other : earlier)
+    if (other.name == scenario.name)
+      throw InputError(s.Where(s.table.get("name")) + s.Field("name") + ": '" + scenario.name + "' is used twice");
+  scenario.target_normal_force_N = NumberIn(s, "target_normal_force_N", scenario.target_normal_force_N, 0.0, 1e5, true, "N");
+  scenario.duration_s = NumberIn(s, "duration_s", scenario.duration_s, 0.0, 100.0, true, "s");
+  scenario.step_time_s = NumberIn(s, "step_time_s", scenario.step_time_s, 0.0, 100.0, false, "s");
+  if (!(scenario.step_time_s < scenario.duration_s))
+    throw InputError(s.Where(s.table.get("step_time_s")) + s.Field("step_time_s") + ": " + FormatNumber(scenario.step_time_s) +
+                     " s must be less than duration_s = " + FormatNumber(scenario.duration_s) + " s");
+  scenario.sample_interval_s = NumberIn(s, "sample_interval_s", scenario.sample_interval_s, 0.0, scenario.duration_s, true, "s");
+  if (scenario.duration_s / scenario.sample_interval_s > 1e6)
+    throw InputError(s.Where(s.table.get("sample_interval_s")) + s.Field("sample_interval_s") +
+                     ": more than 1e6 samples; allowed duration_s / sample_interval_s <= 1e6");
+  scenario.integrator = s.String("integrator").value_or(scenario.integrator);
+  if (scenario.integrator != "cvode" && scenario.integrator != "rk4")
+    throw InputError(s.Where(s.table.get("integrator")) + s.Field("integrator") + ": '" + scenario.integrator +
+                     "' is unknown; expected cvode or rk4");
+  scenario.rk4_step_s = NumberIn(s, "rk4_step_s", scenario.rk4_step_s, 0.0, 1e-2, true, "s");
+  scenario.relative_tolerance = NumberIn(s, "relative_tolerance", scenario.relative_tolerance, 0.0, 1e-2, true, "");
+  scenario.absolute_tolerance = NumberIn(s, "absolute_tolerance", scenario.absolute_tolerance, 0.0, 1e-2, true, "");
+  return scenario;
+}
+
+DoeOutput ParseOutput(const TomlContext& c, const toml::node& node, const std::string& field,
+                      const std::vector<DoeScenario>& scenarios) {
+  const auto* text = node.as_string();
+  if (!text) throw InputError(c.Where(&node) + field + ": expected a string (an output name)");
+  DoeOutput output;
+  output.name = text->get();
+  const auto dot = output.name.find('.');
+  if (dot != std::string::npos) {
+    const std::string scenario = output.name.substr(0, dot);
+    output.quantity = output.name.substr(dot + 1);
+    output.kind = DoeOutputKind::closed_loop;
+    std::vector<std::string> names;
+    for (const auto& s : scenarios) names.push_back(s.name);
+    const auto found = std::find(names.begin(), names.end(), scenario);
+    if (found == names.end())
+      throw InputError(c.Where(&node) + field + ": '" + output.name + "' names scenario '" + scenario +
+                       "', which is not declared; scenarios: " + (names.empty() ? "(none; declare scenarios = [{ name = ... }])" : Join(names)));
+    if (!Contains(ClosedLoopMetrics(), output.quantity))
+      throw InputError(c.Where(&node) + field + ": unknown closed-loop metric '" + output.quantity + "'; expected one of: " +
+                       Join(ClosedLoopMetrics()));
+    output.scenario = static_cast<std::size_t>(found - names.begin());
+    return output;
+  }
+  output.quantity = output.name;
+  if (Contains(QuasiStaticOutputNames(), output.name)) {
+    output.kind = DoeOutputKind::quasi_static;
+  } else if (Contains(DoeOverTravelNames(), output.name)) {
+    output.kind = DoeOutputKind::over_travel;
+  } else {
+    throw InputError(c.Where(&node) + field + ": unknown output '" + output.name +
+                     "'; expected a quasi-static output (" + Join(QuasiStaticOutputNames()) + "), an over-travel figure (" +
+                     Join(DoeOverTravelNames()) + ") or SCENARIO.METRIC with METRIC one of " + Join(ClosedLoopMetrics()));
+  }
+  return output;
+}
+
+const DoeOutput* FindOutput(const DoeSpec& spec, const std::string& name) {
+  for (const auto& o : spec.outputs)
+    if (o.name == name) return &o;
+  return nullptr;
+}
+
+std::string OutputNameList(const DoeSpec& spec) {
+  std::vector<std::string> names;
+  for (const auto& o : spec.outputs) names.push_back(o.name);
+  return Join(names);
+}
+
+const char* OutputKindName(DoeOutputKind kind) {
+  switch (kind) {
+    case DoeOutputKind::quasi_static: return "quasi-static";
+    case DoeOutputKind::over_travel: return "over-travel";
+    case DoeOutputKind::closed_loop: return "closed-loop";
+  }
+  return "quasi-static";
+}
+
+Json SpecJson(const DoeSpec& spec) {
+  Json factors = Json::array();
+  for (const auto& f : spec.factors) {
+    Json j = {{"parameter", f.parameter}, {"column", f.column}, {"unit", f.unit}, {"from", f.from}, {"to", f.to}};
+    if (spec.method == DoeMethod::full_factorial) j["levels"] = f.levels;
+    factors.push_back(j);
+  }
+  Json outputs = Json::array();
+  for (const auto& o : spec.outputs) {
+    Json j = {{"name", o.name}, {"kind", OutputKindName(o.kind)}};
+    if (o.kind == DoeOutputKind::closed_loop) j["scenario"] = spec.scenarios[o.scenario].name;
+    outputs.push_back(j);
+  }
+  Json scenarios = Json::array();
+  for (const auto& s : spec.scenarios)
+    scenarios.push_back({{"name", s.name},
+                         {"kind", "normal-force step from rest, clutch open"},
+                         {"target_normal_force_N", s.target_normal_force_N},
+                         {"step_time_s", s.step_time_s},
+                         {"duration_s", s.duration_s},
+                         {"sample_interval_s", s.sample_interval_s},
+                         {"integrator", s.integrator},
+                         {"rk4_step_s", s.rk4_step_s},
+                         {"relative_tolerance", s.relative_tolerance},
+                         {"absolute_tolerance", s.absolute_tolerance}});
+  Json j = {{"method", DoeMethodName(spec.method)}, {"cases", spec.CaseCount()}};
+  if (spec.method != DoeMethod::full_factorial) j["seed"] = spec.seed;
+  if (spec.method == DoeMethod::sobol) j["digital_shift"] = spec.digital_shift;
+  j["factors"] = factors;
+  j["outputs"] = outputs;
+  j["operating_point"] = {{spec.at_variable, spec.at_value}};
+  j["over_travel_target_normal_force_N"] = spec.target_normal_force_N;
+  j["scenarios"] = scenarios;
+  if (spec.objective) j["objective"] = {{"output", spec.objective->output}, {"sense", spec.objective->minimize ? "minimize" : "maximize"}};
+  Json constraints = Json::array();
+  for (const auto& c : spec.constraints) {
+    Json k = {{"output", c.output}};
+    if (c.min) k["min"] = *c.min;
+    if (c.max) k["max"] = *c.max;
+    constraints.push_back(k);
+  }
+  j["constraints"] = constraints;
+  j["main_effect_bins"] = spec.main_effect_bins;
+  return j;
+}
+
+// The design's cases; inputs from (spec, id) only.
+class DoeCases : public engine::CaseSection {
+ public:
+  DoeCases(const DoeSpec& spec, const ResolvedParameters& params) : spec_(spec), base_(params.params) {
+    Validate(base_);
+    if (spec_.method == DoeMethod::latin_hypercube)
+      hypercube_ = std::make_unique<doe::LatinHypercube>(spec_.samples, spec_.factors.size(), spec_.seed);
+    if (spec_.method == DoeMethod::sobol && spec_.digital_shift) shift_ = doe::SobolDigitalShift(spec_.factors.size(), spec_.seed);
+    for (const auto& f : spec_.factors) {
+      levels_.push_back(f.levels);
+      ActuatorParams<double> probe;
+      int index = 0, found = -1;
+      VisitFields(probe, [&](const char* group, double&, const FieldInfo& info) {
+        if (found < 0 && f.parameter == std::string(group) + "." + info.name) found = index;
+        ++index;
+      });
+      if (found < 0) throw std::invalid_argument("DoeCases: unknown parameter " + f.parameter);
+      field_index_.push_back(found);
+    }
+    const auto qs = QuasiStaticOutputNames();
+    for (const auto& o : spec_.outputs) {
+      if (o.kind == DoeOutputKind::quasi_static) {
+        need_quasi_static_ = true;
+        quasi_static_index_.push_back(static_cast<std::size_t>(std::find(qs.begin(), qs.end(), o.quantity) - qs.begin()));
+      } else {
+        quasi_static_index_.push_back(0);
+      }
+      need_over_travel_ = need_over_travel_ || o.kind == DoeOutputKind::over_travel;
+    }
+    Json signature = SpecJson(spec_);
+    signature["at_variable"] = spec_.at_variable;
+    std::vector<std::string> values;
+    for (double v : PackValues(base_)) values.push_back(FormatNumber(v));
+    signature["parameters"] = values;
+    signature["piston_arm_model"] = PistonArmModelName(base_.piston_arm_model);
+    signature_ = signature.dump();
+  }
+
+  std::vector<std::string> InputColumns() const override {
+    std::vector<std::string> columns;
+    for (const auto& f : spec_.factors) columns.push_back(f.column);
+    return columns;
+  }
+  std::vector<std::string> OutputColumns() const override {
+    std::vector<std::string> columns;
+    for (const auto& o : spec_.outputs) columns.push_back(o.name);
+    return columns;
+  }
+  std::int64_t CaseCount() const override { return spec_.CaseCount(); }
+
+  std::vector<double> CaseInputs(std::int64_t id) const override {
+    if (id < 0 || id >= CaseCount()) throw std::out_of_range("case id " + std::to_string(id) + " outside the design");
+    const std::size_t n = spec_.factors.size();
+    std::vector<double> fractions(n);
+    if (spec_.method == DoeMethod::full_factorial) {
+      const auto index = doe::FullFactorialLevels(levels_, id);
+      for (std::size_t f = 0; f < n; ++f) fractions[f] = double(index[f]) / double(levels_[f] - 1);
+    } else if (spec_.method == DoeMethod::latin_hypercube) {
+      fractions = hypercube_->Point(id);
+    } else {
+      fractions = doe::SobolPoint(n, id, shift_);
+    }
+    std::vector<double> inputs(n);
+    for (std::size_t f = 0; f < n; ++f) {
+      const auto& factor = spec_.factors[f];
+      inputs[f] = fractions[f] >= 1.0 ? factor.to : factor.from + fractions[f] * (factor.to - factor.from);
+    }
+    return inputs;
+  }
+
+  std::vector<double> Evaluate(std::int64_t, const std::vector<double>& inputs) const override {
+    if (inputs.size() != spec_.factors.size()) throw std::invalid_argument("Evaluate: one input per factor expected");
+    ActuatorParams<double> p = base_;
+    int index = 0;
+    VisitFields(p, [&](const char*, double& x, const FieldInfo&) {
+      for (std::size_t f = 0; f < field_index_.size(); ++f)
+        if (field_index_[f] == index) x = inputs[f];
+      ++index;
+    });
+    try {
+      Validate(p);
+    } catch (const std::invalid_argument& error) {
+      throw std::invalid_argument(std::string("invalid parameters: ") + error.what());
+    }
+    std::vector<double> outputs(spec_.outputs.size(), std::nan(""));
+    if (need_quasi_static_) {
+      auto q = EvaluateQuasiStaticAt(p, ParseOperatingVariable(spec_.at_variable), spec_.at_value);
+      std::vector<double> values;
+      VisitOutputs(q, [&](const char*, double& v) { values.push_back(v); });
+      for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
+        if (spec_.outputs[k].kind == DoeOutputKind::quasi_static) outputs[k] = values[quasi_static_index_[k]];
+    }
+    if (need_over_travel_) {
+      const DesignFigures figures = optimize::EvaluateDesignFigures(p, spec_.target_normal_force_N);
+      for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
+        for (const auto& figure : kOverTravel)
+          if (spec_.outputs[k].kind == DoeOutputKind::over_travel && spec_.outputs[k].quantity == figure.name)
+            outputs[k] = figures.*figure.member;
+    }
+    for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
+      bool needed = false;
+      for (const auto& o : spec_.outputs) needed = needed || (o.kind == DoeOutputKind::closed_loop && o.scenario == s);
+      if (needed) ClosedLoop(p, s, outputs);
+    }
+    for (std::size_t k = 0; k < outputs.size(); ++k)
+      if (!std::isfinite(outputs[k]))
+        throw std::domain_error("output " + spec_.outputs[k].name + " is not finite (" + FormatNumber(outputs[k]) + ")");
+    return outputs;
+  }
+
+  std::string Signature() const override { return signature_; }
+
+ private:
+  // Simulates scenario s at p and fills its metrics into `outputs`.
+  void ClosedLoop(const ActuatorParams<double>& p, std::size_t s, std::vector<double>& outputs) const {
+    const DoeScenario& scenario = spec_.scenarios[s];
+    ForceAidedSystem<double> system;
+    system.actuator = p;
+    const Scenario run = optimize::NormalForceStepScenario(scenario.step_time_s, scenario.duration_s,
+                                                           scenario.sample_interval_s, scenario.target_normal_force_N);
+    Trajectory<double> trajectory;
+    if (scenario.integrator == "rk4") {
+      trajectory = SimulateFixedStep(system, run, scenario.rk4_step_s);
+    } else {
+      AdaptiveOptions options;
+      options.relative_tolerance = scenario.relative_tolerance;
+      options.absolute_tolerance = scenario.absolute_tolerance;
+      trajectory = SimulateAdaptive(system, run, options);
+    }
+    const double t0 = scenario.step_time_s, t1 = scenario.duration_s;
+    const ManoeuvreMetrics m = EvaluateManoeuvre(trajectory, t0, t1, scenario.target_normal_force_N, p.diaphragm.kiss_point);
+    for (std::size_t k = 0; k < spec_.outputs.size(); ++k) {
+      const DoeOutput& o = spec_.outputs[k];
+      if (o.kind != DoeOutputKind::closed_loop || o.scenario != s) continue;
+      auto time = [&](const std::optional<double>& t, const char* percent) {
+        if (!t)
+          throw std::domain_error("scenario " + scenario.name + ": Fn did not reach " + percent + " % of " +
+                                  FormatNumber(scenario.target_normal_force_N) + " N by " + FormatNumber(t1) + " s (" +
+                                  o.quantity + " undefined)");
+        return *t;
+      };
+      const std::string& q = o.quantity;
+      double v = std::nan("");
+      if (q == "t10_s") v = time(m.t10_s, "10");
+      else if (q == "t50_s") v = time(m.t50_s, "50");
+      else if (q == "t90_s") v = time(m.t90_s, "90");
+      else if (q == "settling_2_percent_s") v = m.settling_2_percent_s;
+      else if (q == "settling_5_percent_s") v = m.settling_5_percent_s;
+      else if (q == "overshoot_1") v = m.overshoot_1;
+      else if (q == "itae_normal_force_N_s2") v = m.itae_normal_force_N_s2;
+      else if (q == "itae_motor_angle_rad_s2") v = m.itae_motor_angle_rad_s2;
+      else if (q == "peak_current_A") v = m.peak_current_A;
+      else if (q == "peak_electrical_power_W") v = m.peak_electrical_power_W;
+      else if (q == "peak_mechanical_power_W")
+        v = PeakOf<double>(trajectory, t0, t1, [](const SampleOutputs<double>& x) { return x.motor_torque * x.motor_speed; });
+      else if (q == "energy_J") v = m.energy_J;
+      else if (q == "final_normal_force_N") v = m.final_normal_force_N;
+      else if (q == "holding_current_A") v = m.holding_current_A;
+      else if (q == "peak_motor_torque_Nm") v = m.peak_motor_torque_Nm;
+      outputs[k] = v;
+    }
+  }
+
+  DoeSpec spec_;
+  ActuatorParams<double> base_;
+  std::unique_ptr<doe::LatinHypercube> hypercube_;
+  std::vector<std::uint64_t> shift_;
+  std::vector<int> levels_;
+  std::vector<int> field_index_;
+  std::vector<std::size_t> quasi_static_index_;
+  bool need_quasi_static_ = false;
+  bool need_over_travel_ = false;
+  std::string signature_;
+};
+
+// Records ordered by id (the engine hands them so; a test loop may not).
+std::vector<const engine::CaseRecord*> OrderedRecords(const std::vector<engine::CaseRecord>& records) {
+  std::vector<const engine::CaseRecord*> ordered;
+  for (const auto& r : records) ordered.push_back(&r);
+  std::stable_sort(ordered.begin(), ordered.end(), [](const auto* a, const auto* b) { return a->id < b->id; });
+  return ordered;
+}
+
+bool Usable(const DoeSpec& spec, const engine::CaseRecord& r) {
+  return r.done && r.outputs.size() == spec.outputs.size() && r.inputs.size() == spec.factors.size();
+}
+
+std::string CsvText(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += "\"\"";
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
+  return out + "\"";
+}
+
+}  // namespace
+
+const char* DoeMethodName(DoeMethod method) {
+  switch (method) {
+    case DoeMethod::full_factorial: return "full-factorial";
+    case DoeMethod::latin_hypercube: return "latin-hypercube";
+    case DoeMethod::sobol: return "sobol";
+  }
+  return "latin-hypercube";
+}
+
+std::vector<std::string> DoeClosedLoopMetricNames() { return ClosedLoopMetrics(); }
+
+std::vector<std::string> DoeOverTravelNames() {
+  std::vector<std::string> names;
+  for (const auto& f : kOverTravel) names.push_back(f.name);
+  return names;
+}
+
+std::int64_t DoeSpec::CaseCount() const {
+  if (method != DoeMethod::full_factorial) return samples;
+  std::vector<int> levels;
+  for (const auto& f : factors) levels.push_back(f.levels);
+  return doe::FullFactorialCount(levels, kMaxDoeCases);
+}
+
+DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
+  c.CheckKeys({"name", "title", "method", "samples", "seed", "digital_shift", "factors", "outputs", "at",
+               "target_normal_force_N", "scenarios", "objective", "constraints", "main_effect_bins"});
+  DoeSpec spec;
+  spec.name = c.RequireString("name");
+  spec.title = c.String("title").value_or("");
+  spec.where = c.Where(nullptr) + c.path;
+
+  const std::string method = c.RequireString("method");
+  if (method == "full-factorial") spec.method = DoeMethod::full_factorial;
+  else if (method == "latin-hypercube") spec.method = DoeMethod::latin_hypercube;
+  else if (method == "sobol") spec.method = DoeMethod::sobol;
+  else
+    throw InputError(c.Where(c.table.get("method")) + c.Field("method") + ": unknown method '" + method +
+                     "'; expected full-factorial, latin-hypercube or sobol");
+  const bool sampled = spec.method != DoeMethod::full_factorial;
+  const auto samples = c.Integer("samples");
+  const std::string cap = std::to_string(kMaxDoeCases);
+  if (sampled) {
+    if (!samples) throw InputError(c.Where(nullptr) + c.Field("samples") + ": missing; " + method + " needs the number of cases, allowed [1, " + cap + "]");
+    if (*samples < 1 || *samples > kMaxDoeCases)
+      throw InputError(c.Where(c.table.get("samples")) + c.Field("samples") + ": " + std::to_string(*samples) +
+                       " is out of range; allowed [1, " + cap + "] (the cap on cases per section)");
+    spec.samples = *samples;
+    if (const auto seed = c.Integer("seed")) {
+      if (*seed < 0)
+        throw InputError(c.Where(c.table.get("seed")) + c.Field("seed") + ": " + std::to_string(*seed) +
+                         " is out of range; allowed [0, 9223372036854775807]");
+      spec.seed = static_cast<std::uint64_t>(*seed);
+    }
+  } else {
+    for (const char* key : {"samples", "seed"})
+      if (c.table.get(key))
+        throw InputError(c.Where(c.table.get(key)) + c.Field(key) +
+                         ": not used by full-factorial (its cases are the level combinations; give levels per factor)");
+  }
+  if (const auto shift = c.Boolean("digital_shift")) {
+    if (spec.method != DoeMethod::sobol)
+      throw InputError(c.Where(c.table.get("digital_shift")) + c.Field("digital_shift") + ": only sobol takes digital_shift");
+    spec.digital_shift = *shift;
+  }
+
+  const toml::array* factors = ArrayOf(c, "factors");
+  if (!factors || factors->empty() || factors->size() > kMaxDoeFactors)
+    throw InputError(c.Where(factors) + c.Field("factors") + ": expected 1 to " + std::to_string(kMaxDoeFactors) +
+                     " factors [{ parameter = \"group.field\", from = ..., to = ... }]");
+  std::vector<std::string> seen;
+  for (std::size_t k = 0; k < factors->size(); ++k)
+    spec.factors.push_back(ReadFactor(ElementTable(c, "factors", *factors, k), spec.method, seen));
+  if (spec.CaseCount() < 0) {
+    std::string product;
+    for (const auto& f : spec.factors) product += (product.empty() ? "" : " x ") + std::to_string(f.levels);
+    throw InputError(c.Where(factors) + c.Field("factors") + ": the full factorial " + product + " has more than " + cap +
+                     " cases; allowed at most " + cap + " cases per section");
+  }
+
+  if (const toml::table* at = c.Table("at")) {
+    const TomlContext at_context{*at, c.file, c.Field("at")};
+    if (at->size() != 1)
+      throw InputError(c.Where(at) + c.Field("at") + ": expected exactly one operating variable, e.g. { motor_angle_rad = 36 }");
+    spec.at_variable = std::string(at->begin()->first.str());
+    try {
+      ParseOperatingVariable(spec.at_variable);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(c.Where(at) + at_context.Field(spec.at_variable) + ": " + error.what());
+    }
+    spec.at_value = at_context.RequireNumber(spec.at_variable);
+  }
+  spec.target_normal_force_N = NumberIn(c, "target_normal_force_N", spec.target_normal_force_N, 0.0, 1e5, true, "N");
+
+  if (const toml::array* scenarios = ArrayOf(c, "scenarios"))
+    for (std::size_t k = 0; k < scenarios->size(); ++k)
+      spec.scenarios.push_back(ReadScenario(ElementTable(c, "scenarios", *scenarios, k), spec.scenarios));
+
+  const toml::array* outputs = ArrayOf(c, "outputs");
+  if (!outputs || outputs->empty() || outputs->size() > 64)
+    throw InputError(c.Where(outputs) + c.Field("outputs") + ": expected 1 to 64 output names");
+  for (std::size_t k = 0; k < outputs->size(); ++k) {
+    const std::string field = c.Field("outputs") + "[" + std::to_string(k + 1) + "]";
+    DoeOutput output = ParseOutput(c, (*outputs)[k], field, spec.scenarios);
+    if (FindOutput(spec, output.name))
+      throw InputError(c.Where(&(*outputs)[k]) + field + ": '" + output.name + "' is listed twice");
+    spec.outputs.push_back(output);
+  }
+  if (const toml::array* scenarios = ArrayOf(c, "scenarios"))
+    for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+      bool used = false;
+      for (const auto& o : spec.outputs) used = used || (o.kind == DoeOutputKind::closed_loop && o.scenario == s);
+      if (!used)
+        throw InputError(c.Where(&(*scenarios)[s]) + c.Field("scenarios") + "[" + std::to_string(s + 1) + "]: scenario '" +
+                         spec.scenarios[s].name + "' is used by no output; add e.g. \"" + spec.scenarios[s].name + ".t90_s\" to outputs");
+    }
+
+  if (const toml::table* objective = c.Table("objective")) {
+    const TomlContext o{*objective, c.file, c.Field("objective")};
+    o.CheckKeys({"output", "sense"});
+    DoeObjective result;
+    result.output = o.RequireString("output");
+    if (!FindOutput(spec, result.output))
+      throw InputError(o.Where(objective->get("output")) + o.Field("output") + ": '" + result.output +
+                       "' is not one of the outputs (" + OutputNameList(spec) + ")");
+    const std::string sense = o.String("sense").value_or("minimize");
+    if (sense != "minimize" && sense != "maximize")
+      throw InputError(o.Where(objective->get("sense")) + o.Field("sense") + ": '" + sense + "'; expected minimize or maximize");
+    result.minimize = sense == "minimize";
+    spec.objective = result;
+  }
+  if (const toml::array* constraints = ArrayOf(c, "constraints")) {
+    for (std::size_t k = 0; k < constraints->size(); ++k) {
+      const TomlContext k_context = ElementTable(c, "constraints", *constraints, k);
+      k_context.CheckKeys({"output", "min", "max"});
+      DoeConstraint constraint;
+      constraint.output = k_context.RequireString("output");
+      if (!FindOutput(spec, constraint.output))
+        throw InputError(k_context.Where(k_context.table.get("output")) + k_context.Field("output") + ": '" + constraint.output +
+                         "' is not one of the outputs (" + OutputNameList(spec) + ")");
+      constraint.min = k_context.Number("min");
+      constraint.max = k_context.Number("max");
+      if (!constraint.min && !constraint.max)
+        throw InputError(k_context.Where(nullptr) + k_context.path + ": expected min, max or both");
+      if (constraint.min && constraint.max && !(*constraint.min <= *constraint.max))
+        throw InputError(k_context.Where(k_context.table.get("max")) + k_context.Field("max") + ": " + FormatNumber(*constraint.max) +
+                         " must not be less than min = " + FormatNumber(*constraint.min));
+      spec.constraints.push_back(constraint);
+    }
+  }
+  if (const auto bins = c.Integer("main_effect_bins")) {
+    if (!sampled)
+      throw InputError(c.Where(c.table.get("main_effect_bins")) + c.Field("main_effect_bins") +
+                       ": not used by full-factorial (its main effects are per level)");
+    if (*bins < 2 || *bins > 100)
+      throw InputError(c.Where(c.table.get("main_effect_bins")) + c.Field("main_effect_bins") + ": " + std::to_string(*bins) +
+                       " is out of range; allowed [2, 100]");
+    spec.main_effect_bins = static_cast<int>(*bins);
+  }
+
+  // Cheap checks at the resolved parameters: the operating point and the over-travel
+  // target exist for the study's diaphragm.
+  bool quasi_static = false, over_travel = false;
+  for (const auto& o : spec.outputs) {
+    quasi_static = quasi_static || o.kind == DoeOutputKind::quasi_static;
+    over_travel = over_travel || o.kind == DoeOutputKind::over_travel;
+  }
+  try {
+    if (quasi_static) EvaluateQuasiStaticAt(params.params, ParseOperatingVariable(spec.at_variable), spec.at_value);
+  } catch (const std::exception& error) {
+    throw InputError(c.Where(c.table.get("at")) + c.Field("at") + ": the operating point cannot be evaluated at the study's parameters: " + error.what());
+  }
+  try {
+    if (over_travel) optimize::EvaluateDesignFigures(params.params, spec.target_normal_force_N);
+  } catch (const std::exception& error) {
+    throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") +
+                     ": the over-travel figures cannot be evaluated at the study's parameters: " + error.what());
+  }
+  return spec;
+}
+
+std::unique_ptr<engine::CaseSection> MakeDoeCases(const DoeSpec& spec, const ResolvedParameters& params) {
+  return std::make_unique<DoeCases>(spec, params);
+}
+
+DoeStatistics ComputeDoeStatistics(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id) {
+  DoeStatistics s;
+  const auto ordered = OrderedRecords(records_by_id);
+  s.cases = static_cast<std::int64_t>(ordered.size());
+  for (const auto& o : spec.outputs) s.outputs.push_back({o.name, 0, 0.0, 0.0, 0.0});
+  std::vector<double> sums(spec.outputs.size(), 0.0);
+  std::vector<std::size_t> constraint_index, all;
+  for (const auto& c : spec.constraints)
+    for (std::size_t k = 0; k < spec.outputs.size(); ++k)
+      if (spec.outputs[k].name == c.output) constraint_index.push_back(k);
+  std::size_t objective_index = 0;
+  if (spec.objective)
+    for (std::size_t k = 0; k < spec.outputs.size(); ++k)
+      if (spec.outputs[k].name == spec.objective->output) objective_index = k;
+  for (std::size_t r = 0; r < ordered.size(); ++r) {
+    const auto& record = *ordered[r];
+    if (!Usable(spec, record)) {
+      ++s.failed;
+      continue;
+    }
+    ++s.done;
+    for (std::size_t k = 0; k < spec.outputs.size(); ++k) {
+      const double v = record.outputs[k];
+      auto& o = s.outputs[k];
+      o.min = o.count == 0 ? v : std::min(o.min, v);
+      o.max = o.count == 0 ? v : std::max(o.max, v);
+      sums[k] += v;
+      ++o.count;
+    }
+    bool feasible = true;
+    for (std::size_t c = 0; c < spec.constraints.size(); ++c) {
+      const double v = record.outputs[constraint_index[c]];
+      if (spec.constraints[c].min && !(v >= *spec.constraints[c].min)) feasible = false;
+      if (spec.constraints[c].max && !(v <= *spec.constraints[c].max)) feasible = false;
+    }
+    if (!feasible) continue;
+    ++s.feasible;
+    if (!spec.objective) continue;
+    const double v = record.outputs[objective_index];
+    if (!s.best) {
+      s.best = r;
+      continue;
+    }
+    const double best = ordered[*s.best]->outputs[objective_index];
+    if (spec.objective->minimize ? v < best : v > best) s.best = r;
+  }
+  for (std::size_t k = 0; k < spec.outputs.size(); ++k)
+    if (s.outputs[k].count > 0) s.outputs[k].mean = sums[k] / double(s.outputs[k].count);
+  // `best` indexes the ordered records; map it back to records_by_id.
+  if (s.best) s.best = static_cast<std::size_t>(ordered[*s.best] - records_by_id.data());
+  return s;
+}
+
+DoeMainEffects ComputeDoeMainEffects(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id) {
+  DoeMainEffects effects;
+  const std::size_t outputs = spec.outputs.size();
+  for (const auto& factor : spec.factors) {
+    DoeMainEffects::Factor e;
+    const bool levels = spec.method == DoeMethod::full_factorial;
+    const int bins = levels ? factor.levels : spec.main_effect_bins;
+    for (int b = 0; b < bins; ++b) {
+      const double fraction = levels ? double(b) / double(bins - 1) : (b + 0.5) / bins;
+      e.fraction.push_back(fraction);
+      e.centre.push_back(factor.from + fraction * (factor.to - factor.from));
+    }
+    e.mean.assign(outputs, std::vector<double>(static_cast<std::size_t>(bins), 0.0));
+    e.count.assign(static_cast<std::size_t>(bins), 0);
+    effects.factors.push_back(e);
+  }
+  for (const auto& record : records_by_id) {
+    if (!Usable(spec, record)) continue;
+    for (std::size_t f = 0; f < spec.factors.size(); ++f) {
+      const auto& factor = spec.factors[f];
+      auto& e = effects.factors[f];
+      const auto bins = static_cast<int>(e.count.size());
+      const double fraction = (record.inputs[f] - factor.from) / (factor.to - factor.from);
+      int b = spec.method == DoeMethod::full_factorial ? static_cast<int>(std::lround(fraction * (bins - 1)))
+                                                       : static_cast<int>(std::floor(fraction * bins));
+      b = std::clamp(b, 0, bins - 1);
+      ++e.count[static_cast<std::size_t>(b)];
+      for (std::size_t o = 0; o < outputs; ++o) e.mean[o][static_cast<std::size_t>(b)] += record.outputs[o];
+    }
+  }
+  for (auto& e : effects.factors)
+    for (auto& per_output : e.mean)
+      for (std::size_t b = 0; b < per_output.size(); ++b)
+        per_output[b] = e.count[b] > 0 ? per_output[b] / double(e.count[b]) : std::nan("");
+  return effects;
+}
+
+Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
+                      const std::string& folder) {
+  const std::string prefix = folder.empty() ? "" : folder + "/";
+  const auto ordered = OrderedRecords(records_by_id);
+  const std::size_t factors = spec.factors.size(), outputs = spec.outputs.size();
+
+  // cases.csv
+  std::ostringstream csv;
+  csv << "case_id";
+  for (const auto& f : spec.factors) csv << ',' << f.column;
+  for (const auto& o : spec.outputs) csv << ',' << o.name;
+  csv << ",status,error\n";
+  for (const auto* r : ordered) {
+    csv << r->id;
+    for (std::size_t f = 0; f < factors; ++f) csv << ',' << (f < r->inputs.size() ? FormatNumber(r->inputs[f]) : "");
+    const bool usable = Usable(spec, *r);
+    for (std::size_t o = 0; o < outputs; ++o) csv << ',' << (usable ? FormatNumber(r->outputs[o]) : "");
+    csv << ',' << (usable ? "done" : "failed") << ',';
+    if (!usable) csv << CsvText(r->error.empty() ? "outputs missing" : r->error);
+    csv << '\n';
+  }
+  out.Write(prefix + "cases.csv", csv.str());
+
+  // summary.json
+  const DoeStatistics statistics = ComputeDoeStatistics(spec, records_by_id);
+  Json per_output = Json::object();
+  for (const auto& s : statistics.outputs) {
+    if (s.count == 0) per_output[s.name] = {{"count", 0}, {"min", nullptr}, {"max", nullptr}, {"mean", nullptr}};
+    else per_output[s.name] = {{"count", s.count}, {"min", s.min}, {"max", s.max}, {"mean", s.mean}};
+  }
+  Json best = nullptr;
+  if (statistics.best) {
+    const auto& r = records_by_id[*statistics.best];
+    Json inputs = Json::object(), values = Json::object();
+    for (std::size_t f = 0; f < factors; ++f) inputs[spec.factors[f].column] = r.inputs[f];
+    for (std::size_t o = 0; o < outputs; ++o) values[spec.outputs[o].name] = r.outputs[o];
+    best = {{"case_id", r.id}, {"inputs", inputs}, {"outputs", values}};
+  }
+  Json failures = Json::array();
+  for (const auto* r : ordered)
+    if (!Usable(spec, *r) && failures.size() < 10) failures.push_back({{"case_id", r->id}, {"error", r->error}});
+  const std::vector<std::string> files = {prefix + "cases.csv",          prefix + "summary.json",       prefix + "scatter_matrix.gp",
+                                          prefix + "scatter_matrix.png", prefix + "scatter_matrix.svg", prefix + "main_effects.csv",
+                                          prefix + "main_effects.gp",    prefix + "main_effects.png",   prefix + "main_effects.svg"};
+  Json summary = {{"kind", "doe"}, {"name", spec.name}, {"title", spec.title}, {"clutchopt_version", kVersion}};
+  summary["design"] = SpecJson(spec);
+  summary["counts"] = {{"cases", statistics.cases}, {"done", statistics.done}, {"failed", statistics.failed}};
+  summary["statistics"] = per_output;
+  if (spec.objective || !spec.constraints.empty()) {
+    summary["feasible"] = statistics.feasible;
+    summary["best_feasible"] = best;
+  }
+  summary["first_failures"] = failures;
+  summary["files"] = files;
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+
+  // scatter_matrix.gp: rows = outputs, columns = factors; cases.csv column 1 is case_id.
+  const std::string title = spec.title.empty() ? spec.name : spec.title;
+  // At most ~1000 points per panel (every step-th case), so that the SVG stays small.
+  const std::int64_t step = std::max<std::int64_t>(1, (statistics.cases + 999) / 1000);
+  std::ostringstream scatter;
+  scatter << "set termoption noenhanced\nset multiplot layout " << outputs << "," << factors << " rowsfirst title "
+          << GnuplotQuote(title + " (" + std::to_string(statistics.done) + " cases)") << "\n";
+  for (std::size_t o = 0; o < outputs; ++o) {
+    for (std::size_t f = 0; f < factors; ++f) {
+      scatter << (o + 1 == outputs ? "set xlabel " + GnuplotQuote(spec.factors[f].column) : std::string("unset xlabel")) << "\n"
+              << (f == 0 ? "set ylabel " + GnuplotQuote(spec.outputs[o].name) : std::string("unset ylabel")) << "\n"
+              << "plot 'cases.csv' skip 1 every step using " << f + 2 << ":" << factors + o + 2
+              << " with points pt 7 ps 0.3 lc rgb '#1f77b4' notitle\n";
+    }
+  }
+  scatter << "unset multiplot\n";
+  const std::string scatter_preamble =
+      "# Scatter matrix: each output (row) over each factor (column); data: cases.csv (failed cases have\n"
+      "# empty outputs and are not drawn). Rerun: gnuplot scatter_matrix.gp\n"
+      "# Every step-th case is drawn (step = 1: all of them).\n"
+      "step = " + std::to_string(step) + "\n"
+      "set datafile separator ','\nset key off\nset tics font ',8'\nset xtics rotate by 30 right\n";
+  const int width = std::max(900, 300 * static_cast<int>(factors));
+  const int height = std::max(650, 230 * static_cast<int>(outputs));
+  out.Write(prefix + "scatter_matrix.gp", scatter_preamble + GnuplotPngAndSvg("scatter_matrix", scatter.str(), width, height));
+  out.RunGnuplot(prefix + "scatter_matrix.gp");
+
+  // main_effects.csv: one row per bin; per factor its bin centre, the centre as a fraction
+  // of the range and the count; then per factor and output the mean.
+  const DoeMainEffects effects = ComputeDoeMainEffects(spec, records_by_id);
+  std::size_t rows = 0;
+  for (const auto& e : effects.factors) rows = std::max(rows, e.count.size());
+  std::ostringstream table;
+  table << "bin";
+  for (const auto& f : spec.factors) table << ',' << f.column << ',' << f.column << ".fraction_1," << f.column << ".cases_1";
+  for (const auto& f : spec.factors)
+    for (const auto& o : spec.outputs) table << ',' << o.name << ".mean_by." << f.column;
+  table << '\n';
+  auto cell = [](double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); };
+  for (std::size_t b = 0; b < rows; ++b) {
+    table << b;
+    for (const auto& e : effects.factors) {
+      if (b < e.count.size()) table << ',' << cell(e.centre[b]) << ',' << cell(e.fraction[b]) << ',' << e.count[b];
+      else table << ",,,";
+    }
+    for (const auto& e : effects.factors)
+      for (std::size_t o = 0; o < outputs; ++o) table << ',' << (b < e.count.size() ? cell(e.mean[o][b]) : "");
+    table << '\n';
+  }
+  out.Write(prefix + "main_effects.csv", table.str());
+
+  // main_effects.gp: one panel per output, one line per factor over its range fraction.
+  const auto columns = static_cast<std::size_t>(std::ceil(std::sqrt(double(outputs))));
+  const std::size_t panel_rows = (outputs + columns - 1) / columns;
+  std::ostringstream effects_plot;
+  effects_plot << "set termoption noenhanced\nset multiplot layout " << panel_rows << "," << columns << " rowsfirst title "
+               << GnuplotQuote(title + ": main effects (mean over bins of each factor)") << "\n";
+  for (std::size_t o = 0; o < outputs; ++o) {
+    effects_plot << "set title " << GnuplotQuote(spec.outputs[o].name) << "\nplot ";
+    for (std::size_t f = 0; f < factors; ++f) {
+      const std::size_t fraction_column = 2 + 3 * f + 1;
+      const std::size_t mean_column = 1 + 3 * factors + f * outputs + o + 1;
+      effects_plot << (f ? ", \\\n     " : "") << "'main_effects.csv' skip 1 using " << fraction_column << ":" << mean_column
+                   << " with linespoints pt 7 ps 0.6 title " << GnuplotQuote(spec.factors[f].column);
+    }
+    effects_plot << "\n";
+  }
+  effects_plot << "unset multiplot\n";
+  const std::string effects_preamble =
+      "# Main effects: per output, the mean over the done cases in each bin of each factor, drawn over the\n"
+      "# bin centre as a fraction of the factor's range (0 = from, 1 = to); data: main_effects.csv.\n"
+      "# Rerun: gnuplot main_effects.gp\n"
+      "set datafile separator ','\nset key outside right top font ',8'\nset xlabel 'position in the factor range [1]'\n"
+      "set xrange [0:1]\nset tics font ',8'\n";
+  out.Write(prefix + "main_effects.gp",
+            effects_preamble + GnuplotPngAndSvg("main_effects", effects_plot.str(), std::max(900, 520 * static_cast<int>(columns)),
+                                                std::max(650, 380 * static_cast<int>(panel_rows))));
+  out.RunGnuplot(prefix + "main_effects.gp");
+  return summary;
+}
+
+}  // namespace clutchopt
