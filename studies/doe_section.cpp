@@ -826,16 +826,23 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
 
   // scatter_matrix.gp: rows = outputs, columns = factors; cases.csv column 1 is case_id.
   const std::string title = spec.title.empty() ? spec.name : spec.title;
-  // At most ~1000 points per panel (every step-th case), so that the SVG stays small.
-  const std::int64_t step = std::max<std::int64_t>(1, (statistics.cases + 999) / 1000);
+  // At most the first 1000 cases of a Latin hypercube or Sobol design are drawn, so that
+  // the SVG stays small: a prefix of a Sobol sequence is itself evenly spread, while
+  // every k-th point of it is not (it aliases with the sequence's base-2 structure). A
+  // full factorial is drawn whole (its points coincide on the level grid).
+  const std::int64_t drawn = spec.method == DoeMethod::full_factorial ? statistics.cases
+                                                                      : std::min<std::int64_t>(statistics.cases, 1000);
   std::ostringstream scatter;
   scatter << "set termoption noenhanced\nset multiplot layout " << outputs << "," << factors << " rowsfirst title "
-          << GnuplotQuote(title + " (" + std::to_string(statistics.done) + " cases)") << "\n";
+          << GnuplotQuote(title + (drawn < statistics.cases ? " (cases 0 to " + std::to_string(drawn - 1) + " of " +
+                                                                 std::to_string(statistics.cases) + " drawn)"
+                                                           : std::string()))
+          << "\n";
   for (std::size_t o = 0; o < outputs; ++o) {
     for (std::size_t f = 0; f < factors; ++f) {
       scatter << (o + 1 == outputs ? "set xlabel " + GnuplotQuote(spec.factors[f].column) : std::string("unset xlabel")) << "\n"
               << (f == 0 ? "set ylabel " + GnuplotQuote(spec.outputs[o].name) : std::string("unset ylabel")) << "\n"
-              << "plot 'cases.csv' skip 1 every step using " << f + 2 << ":" << factors + o + 2
+              << "plot 'cases.csv' skip 1 every ::0::last_case using " << f + 2 << ":" << factors + o + 2
               << " with points pt 7 ps 0.3 lc rgb '#1f77b4' notitle\n";
     }
   }
@@ -843,8 +850,8 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
   const std::string scatter_preamble =
       "# Scatter matrix: each output (row) over each factor (column); data: cases.csv (failed cases have\n"
       "# empty outputs and are not drawn). Rerun: gnuplot scatter_matrix.gp\n"
-      "# Every step-th case is drawn (step = 1: all of them).\n"
-      "step = " + std::to_string(step) + "\n"
+      "# Cases 0 .. last_case are drawn (cases.csv has them all).\n"
+      "last_case = " + std::to_string(std::max<std::int64_t>(drawn - 1, 0)) + "\n"
       "set datafile separator ','\nset key off\nset tics font ',8'\nset xtics rotate by 30 right\n";
   const int width = std::max(900, 300 * static_cast<int>(factors));
   const int height = std::max(650, 230 * static_cast<int>(outputs));

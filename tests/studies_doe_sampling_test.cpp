@@ -33,7 +33,7 @@ TEST_CASE("latin hypercube: one point per stratum per factor", "[doe][sampling]"
   }
 }
 
-TEST_CASE("latin hypercube: same seed same design; another seed another; order does not matter", "[doe][sampling]") {
+TEST_CASE("latin hypercube: the same seed gives the same design in any order and another seed another", "[doe][sampling]") {
   const LatinHypercube a(40, 3, 11), b(40, 3, 11), c(40, 3, 12);
   std::vector<std::vector<double>> forward;
   for (std::int64_t id = 0; id < 40; ++id) forward.push_back(a.Point(id));
@@ -61,7 +61,7 @@ TEST_CASE("sobol points equal Boost's sequence drawn in order and lie in the cub
   }
 }
 
-TEST_CASE("sobol: the first points are the published ones (Bratley and Fox, 2 dimensions)", "[doe][sampling]") {
+TEST_CASE("sobol: the first points are the published ones of the 2-dimensional sequence", "[doe][sampling]") {
   // Sobol's sequence in two dimensions without the zero point: (1/2, 1/2), (3/4, 1/4),
   // (1/4, 3/4), (3/8, 3/8), (7/8, 7/8).
   const double expected[5][2] = {{0.5, 0.5}, {0.75, 0.25}, {0.25, 0.75}, {0.375, 0.375}, {0.875, 0.875}};
@@ -72,7 +72,7 @@ TEST_CASE("sobol: the first points are the published ones (Bratley and Fox, 2 di
   }
 }
 
-TEST_CASE("sobol digital shift: XOR of Boost's words, seeded, still one point per dyadic interval", "[doe][sampling]") {
+TEST_CASE("sobol digital shift: XOR of Boost's words from the seed keeps one point per dyadic interval", "[doe][sampling]") {
   const auto shift = SobolDigitalShift(3, 5);
   CHECK(shift == SobolDigitalShift(3, 5));
   CHECK(shift != SobolDigitalShift(3, 6));

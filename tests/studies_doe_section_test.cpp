@@ -113,7 +113,7 @@ outputs = ["aiding_force_N"]
   CHECK(seen.size() == 12);
 }
 
-TEST_CASE("doe latin hypercube and sobol inputs: bounds, seed, order independence", "[doe]") {
+TEST_CASE("doe latin hypercube and sobol inputs: bounds and seed and order independence", "[doe]") {
   const DoeSpec a = Read(kQuasiStatic);
   std::string text = kQuasiStatic;
   text.replace(text.find("seed = 3"), 8, "seed = 4");
@@ -206,7 +206,7 @@ outputs = ["up.t90_s", "up.peak_electrical_power_W", "up.energy_J", "up.itae_nor
   CHECK(y[0] < 0.5);
 }
 
-TEST_CASE("doe: parameters the model refuses fail that case, not the study", "[doe]") {
+TEST_CASE("doe: parameters the model refuses fail that case and not the study", "[doe]") {
   // l0 = 30, 60, 90 mm with l2 = 70 mm: the last case (l0 >= l2) is impossible.
   const DoeSpec spec = Read(R"([[doe]]
 name = "fail"
