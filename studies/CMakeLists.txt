@@ -1,6 +1,11 @@
 # clutchopt::studies — study files, parameter files, output writing — and the `clutchopt` CLI.
 # The only module that touches the file system and the command line.
 add_library(clutchopt_studies STATIC
+  engine/case_engine.cpp
+  engine/case_store.cpp
+  engine/cluster.cpp
+  engine/progress.cpp
+  engine/study_database.cpp
   output_directory.cpp
   fit_section.cpp
   parameter_file.cpp
@@ -22,8 +27,14 @@ target_link_libraries(clutchopt_studies PUBLIC clutchopt::model clutchopt::fit t
 clutchopt_set_options(clutchopt_studies)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::simulate)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::optimize)
+target_link_libraries(clutchopt_studies PRIVATE SQLite::SQLite3 Threads::Threads)
+if(CLUTCHOPT_HAVE_MPI)
+  target_link_libraries(clutchopt_studies PRIVATE MPI::MPI_CXX)
+  set_property(SOURCE engine/cluster.cpp APPEND PROPERTY COMPILE_DEFINITIONS CLUTCHOPT_HAVE_MPI)
+endif()
 
-add_executable(clutchopt
+# The CLI's objects, shared by `clutchopt` and the tests' executable with an extra section kind.
+add_library(clutchopt_cli OBJECT
   main.cpp
   command_params.cpp
   command_quasi_static.cpp
@@ -33,7 +44,11 @@ add_executable(clutchopt
   command_optimize.cpp
   command_surface.cpp
   command_upshift.cpp)
-target_link_libraries(clutchopt PRIVATE clutchopt::studies CLI11::CLI11)
+target_link_libraries(clutchopt_cli PUBLIC clutchopt::studies CLI11::CLI11)
+clutchopt_set_options(clutchopt_cli)
+
+add_executable(clutchopt)
+target_link_libraries(clutchopt PRIVATE clutchopt_cli)
 clutchopt_set_options(clutchopt)
 
 install(TARGETS clutchopt_studies EXPORT clutchoptTargets

@@ -1,0 +1,245 @@
+#include "studies/engine/case_engine.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <mutex>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "studies/engine/progress.hpp"
+
+namespace clutchopt::engine {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Work per MPI chunk, s: long enough that a message round trip (~10 us) is negligible, short
+// enough that the last chunks do not leave ranks idle for long.
+constexpr double kChunkWork_s = 0.2;
+
+}  // namespace
+
+CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector<double> inputs,
+                        const std::string& worker) {
+  CaseRecord record;
+  record.id = id;
+  record.worker = worker;
+  record.inputs = std::move(inputs);
+  const auto start = Clock::now();
+  try {
+    std::vector<double> outputs = section.Evaluate(id, record.inputs);
+    const std::vector<std::string> columns = section.OutputColumns();
+    if (outputs.size() != columns.size())
+      throw std::logic_error("the section returned " + std::to_string(outputs.size()) + " outputs for " +
+                             std::to_string(columns.size()) + " columns");
+    for (std::size_t k = 0; k < outputs.size(); ++k)
+      if (!std::isfinite(outputs[k]))
+        throw std::runtime_error("output " + columns[k] + " is not finite (" + std::to_string(outputs[k]) + ")");
+    record.outputs = std::move(outputs);
+    record.done = true;
+  } catch (const std::exception& error) {
+    record.done = false;
+    record.error = error.what();
+    if (record.error.empty()) record.error = "failed (exception without a message)";
+  } catch (...) {
+    record.done = false;
+    record.error = "failed (unknown exception)";
+  }
+  record.seconds = SecondsSince(start);
+  return record;
+}
+
+CaseEngine::CaseEngine(CaseStore* store, Cluster* cluster, EngineOptions options)
+    : store_(store), cluster_(cluster), options_(options) {
+  const bool distributed = cluster_ && cluster_->distributed();
+  threads_ = options_.jobs > 0 ? options_.jobs
+                               : (distributed ? 1 : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+}
+
+std::vector<CaseRecord> CaseEngine::RunAllCases(const SectionInfo& info, int section_index,
+                                                const CaseSection& section) {
+  std::vector<std::int64_t> ids(static_cast<std::size_t>(section.CaseCount()));
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>(k);
+  return RunCases(info, section_index, section, ids);
+}
+
+std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int section_index, const CaseSection& section,
+                                             const std::vector<std::int64_t>& ids) {
+  const std::set<std::int64_t> wanted(ids.begin(), ids.end());
+  std::set<std::int64_t> recorded;
+  std::int64_t failed_before = 0;
+  if (store_) {
+    const auto found = store_->RecordedIds(info.section);
+    recorded.insert(found.begin(), found.end());
+    for (const CaseRecord& record : store_->Read(info.section))
+      if (!record.done && wanted.count(record.id)) ++failed_before;
+  } else {
+    for (const auto& [id, record] : memory_[info.section]) {
+      recorded.insert(id);
+      if (!record.done && wanted.count(id)) ++failed_before;
+    }
+  }
+  std::vector<std::int64_t> pending;
+  for (const std::int64_t id : wanted)
+    if (!recorded.count(id)) pending.push_back(id);
+  const std::int64_t already = static_cast<std::int64_t>(wanted.size() - pending.size());
+
+  std::optional<Progress> progress;
+  if (options_.progress) {
+    if (already > 0)
+      std::fprintf(stderr, "  %s: %lld of %zu cases already recorded, %zu to run\n", info.section.c_str(),
+                   static_cast<long long>(already), wanted.size(), pending.size());
+    progress.emplace(info.section, static_cast<std::int64_t>(wanted.size()), already);
+  }
+
+  // Shared with the evaluation threads.
+  std::atomic<std::size_t> next{0};
+  std::mutex mutex;
+  std::condition_variable wake;
+  std::vector<CaseRecord> finished;
+  const bool distributed = cluster_ && cluster_->distributed();
+  const int threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), pending.size()));
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t)
+    pool.emplace_back([&, t] {
+      const std::string worker = (distributed ? "rank 0 thread " : "thread ") + std::to_string(t + 1);
+      for (;;) {
+        const std::size_t k = next.fetch_add(1);
+        if (k >= pending.size()) break;
+        const std::int64_t id = pending[k];
+        std::vector<double> inputs;
+        CaseRecord record;
+        try {
+          inputs = section.CaseInputs(id);
+          record = EvaluateCase(section, id, std::move(inputs), worker);
+        } catch (const std::exception& error) {
+          record.id = id;
+          record.worker = worker;
+          record.error = std::string("inputs: ") + error.what();
+        }
+        std::lock_guard<std::mutex> lock(mutex);
+        finished.push_back(std::move(record));
+      }
+      wake.notify_one();
+    });
+  auto stop_threads = [&] {
+    next.store(pending.size());
+    for (auto& thread : pool)
+      if (thread.joinable()) thread.join();
+  };
+
+  // The main thread: hands chunks to worker ranks, collects, commits, reports.
+  std::vector<CaseRecord> batch;
+  std::size_t collected = 0;
+  std::int64_t failed = failed_before;
+  double cost_sum_s = 0.0;
+  std::size_t cost_count = 0;
+  auto next_chunk = [&](WorkChunk& chunk) {
+    const std::size_t remaining = pending.size() - std::min(pending.size(), next.load());
+    const std::size_t ranks = static_cast<std::size_t>(cluster_->size() - 1 + threads);
+    std::size_t size = 1;
+    if (cost_count > 0) {
+      const double mean_s = std::max(cost_sum_s / static_cast<double>(cost_count), 1e-9);
+      size = static_cast<std::size_t>(std::max(1.0, std::floor(kChunkWork_s / mean_s)));
+    }
+    size = std::max<std::size_t>(1, std::min(size, remaining / (2 * ranks)));
+    const std::size_t first = next.fetch_add(size);
+    chunk.section_index = section_index;
+    chunk.ids.clear();
+    chunk.inputs.clear();
+    for (std::size_t k = first; k < std::min(first + size, pending.size()); ++k) {
+      chunk.ids.push_back(pending[k]);
+      chunk.inputs.push_back(section.CaseInputs(pending[k]));
+    }
+    return !chunk.ids.empty();
+  };
+  auto take = [&](std::vector<CaseRecord>& records) {
+    for (CaseRecord& record : records) {
+      if (!record.done) ++failed;
+      cost_sum_s += record.seconds;
+      ++cost_count;
+      batch.push_back(std::move(record));
+    }
+    collected += records.size();
+    records.clear();
+  };
+  auto commit = [&] {
+    if (store_) {
+      store_->Insert(info.section, batch);
+    } else {
+      for (CaseRecord& record : batch) memory_[info.section][record.id] = std::move(record);
+    }
+    evaluated_ += static_cast<std::int64_t>(batch.size());
+    batch.clear();
+  };
+  try {
+    WorkChunk chunk;
+    if (distributed)
+      for (int worker = 1; worker < cluster_->size(); ++worker)
+        if (next_chunk(chunk)) cluster_->SendWork(worker, chunk);
+    auto last_commit = Clock::now();
+    std::vector<CaseRecord> received;
+    while (collected < pending.size()) {
+      {
+        std::unique_lock<std::mutex> lock(mutex);
+        if (finished.empty())
+          wake.wait_for(lock, distributed ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
+        received.swap(finished);
+      }
+      take(received);
+      if (distributed) {
+        int worker = 0;
+        while (cluster_->PollResults(worker, received)) {
+          take(received);
+          if (next_chunk(chunk)) cluster_->SendWork(worker, chunk);
+        }
+      }
+      if (SecondsSince(last_commit) >= options_.commit_interval_s) {
+        commit();
+        last_commit = Clock::now();
+      }
+      if (progress) progress->Update(static_cast<std::int64_t>(collected), failed);
+    }
+    stop_threads();
+    commit();
+  } catch (...) {
+    stop_threads();
+    throw;
+  }
+  if (progress) progress->Finish(static_cast<std::int64_t>(collected), failed);
+
+  std::vector<CaseRecord> records;
+  if (store_) {
+    for (CaseRecord& record : store_->Read(info.section))
+      if (wanted.count(record.id)) records.push_back(std::move(record));
+  } else {
+    for (const auto& [id, record] : memory_[info.section])
+      if (wanted.count(id)) records.push_back(record);
+  }
+  return records;
+}
+
+void ServeCases(Cluster& cluster, const std::vector<const CaseSection*>& sections) {
+  const std::string worker = "rank " + std::to_string(cluster.rank());
+  WorkChunk chunk;
+  std::vector<CaseRecord> records;
+  while (cluster.ReceiveWork(chunk)) {
+    if (chunk.section_index < 0 || static_cast<std::size_t>(chunk.section_index) >= sections.size())
+      throw std::logic_error("MPI: work for an unknown section");
+    const CaseSection& section = *sections[static_cast<std::size_t>(chunk.section_index)];
+    records.clear();
+    for (std::size_t k = 0; k < chunk.ids.size(); ++k)
+      records.push_back(EvaluateCase(section, chunk.ids[k], std::move(chunk.inputs[k]), worker));
+    cluster.SendResults(records);
+  }
+}
+
+}  // namespace clutchopt::engine

@@ -1,0 +1,71 @@
+// Evaluates the cases of a many-case section on threads of this process and, under MPI, on
+// worker ranks; records finished cases in the case store in batches; shows progress.
+//
+//   CaseEngine engine(&store, &cluster, options);
+//   store.AddSection(info);                       // the section's columns and signature
+//   records = engine.RunCases(info, index, section, ids);   // a round: any subset of ids
+//
+// RunCases may be called repeatedly for one section (rounds: generations of an evolutionary
+// algorithm, steps of a chain): ids already recorded are not evaluated again. The records
+// returned are read back from the store, so a resumed run returns what a fresh one would.
+// Threads take the next case from one atomic counter; worker ranks get chunks of ids whose
+// size follows the measured cost of a case (about 0.2 s of work per chunk), so 1000x costlier
+// closed-loop cases and cheap quasi-static ones both keep every rank busy.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <vector>
+
+#include "studies/engine/case_section.hpp"
+#include "studies/engine/case_store.hpp"
+#include "studies/engine/cluster.hpp"
+
+namespace clutchopt::engine {
+
+struct EngineOptions {
+  /// Evaluation threads of this process; 0: std::thread::hardware_concurrency() in a
+  /// single process, 1 per rank under MPI (run one rank per core).
+  int jobs = 0;
+  /// Finished cases are committed at least this often, s.
+  double commit_interval_s = 1.0;
+  /// Progress lines on stderr.
+  bool progress = true;
+};
+
+/// Evaluates one case: catches what Evaluate throws and non-finite outputs as failures.
+CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector<double> inputs,
+                        const std::string& worker);
+
+class CaseEngine {
+ public:
+  /// `store` null: records kept in memory (benchmarks); `cluster` null: this process only.
+  CaseEngine(CaseStore* store, Cluster* cluster, EngineOptions options);
+
+  /// Evaluates the cases `ids` of `section` not yet recorded, records them and returns the
+  /// records of all `ids`, ordered by id. `section_index`: the section's index among the
+  /// study's many-case sections (the same on every rank).
+  std::vector<CaseRecord> RunCases(const SectionInfo& info, int section_index, const CaseSection& section,
+                                   const std::vector<std::int64_t>& ids);
+  /// Every case 0 .. CaseCount() - 1.
+  std::vector<CaseRecord> RunAllCases(const SectionInfo& info, int section_index, const CaseSection& section);
+
+  /// Cases evaluated by this engine (not those found recorded).
+  std::int64_t evaluated() const { return evaluated_; }
+  /// Threads used for evaluation on this process.
+  int threads() const { return threads_; }
+
+ private:
+  CaseStore* store_;
+  Cluster* cluster_;
+  EngineOptions options_;
+  int threads_ = 1;
+  std::int64_t evaluated_ = 0;
+  std::map<std::string, std::map<std::int64_t, CaseRecord>> memory_;  ///< without a store
+};
+
+/// A worker rank's loop: evaluates the chunks rank 0 sends, with `sections` indexed as on
+/// rank 0, until rank 0 says stop.
+void ServeCases(Cluster& cluster, const std::vector<const CaseSection*>& sections);
+
+}  // namespace clutchopt::engine

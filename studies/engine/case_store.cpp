@@ -1,0 +1,293 @@
+#include "studies/engine/case_store.hpp"
+
+#include <sqlite3.h>
+
+#include <chrono>
+#include <ctime>
+#include <limits>
+#include <set>
+#include <stdexcept>
+
+#include "studies/engine/fnv_hash.hpp"
+
+namespace clutchopt::engine {
+namespace {
+
+// The fixed columns of `cases`, before the sections' own.
+const char* const kFixedColumns[] = {"section", "case_id", "status", "error", "seconds", "worker"};
+
+// A prepared statement that finalizes itself.
+class Statement {
+ public:
+  Statement(sqlite3* db, const std::string& sql) : db_(db) {
+    if (sqlite3_prepare_v2(db, sql.c_str(), -1, &statement_, nullptr) != SQLITE_OK)
+      throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db)) + " in: " + sql);
+  }
+  ~Statement() { sqlite3_finalize(statement_); }
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+
+  void Bind(int index, const std::string& text) {
+    Check(sqlite3_bind_text(statement_, index, text.c_str(), static_cast<int>(text.size()), SQLITE_TRANSIENT));
+  }
+  void Bind(int index, std::int64_t value) { Check(sqlite3_bind_int64(statement_, index, value)); }
+  void Bind(int index, double value) { Check(sqlite3_bind_double(statement_, index, value)); }
+  void BindNull(int index) { Check(sqlite3_bind_null(statement_, index)); }
+  /// Steps once: true while a row is available.
+  bool Step() {
+    const int status = sqlite3_step(statement_);
+    if (status == SQLITE_ROW) return true;
+    if (status == SQLITE_DONE) return false;
+    throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db_)));
+  }
+  void Reset() {
+    sqlite3_reset(statement_);
+    sqlite3_clear_bindings(statement_);
+  }
+  std::string Text(int column) const {
+    const unsigned char* text = sqlite3_column_text(statement_, column);
+    return text ? reinterpret_cast<const char*>(text) : "";
+  }
+  std::int64_t Integer(int column) const { return sqlite3_column_int64(statement_, column); }
+  double Real(int column) const { return sqlite3_column_double(statement_, column); }
+  bool IsNull(int column) const { return sqlite3_column_type(statement_, column) == SQLITE_NULL; }
+
+ private:
+  void Check(int status) const {
+    if (status != SQLITE_OK) throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db_)));
+  }
+  sqlite3* db_;
+  sqlite3_stmt* statement_ = nullptr;
+};
+
+std::string UtcNow() {
+  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+}  // namespace
+
+std::string QuoteIdentifier(const std::string& name) {
+  std::string quoted = "\"";
+  for (const char c : name) quoted += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) {
+  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+    const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw std::runtime_error("cannot open " + file.string() + ": " + message);
+  }
+  sqlite3_busy_timeout(db_, 10000);  // a reader (sqlite3, pandas) may hold a lock briefly
+  // WAL: readers do not block the writer; synchronous=NORMAL: a committed transaction
+  // survives the process being killed (only an operating-system crash may lose the last ones).
+  Execute("PRAGMA journal_mode=WAL");
+  Execute("PRAGMA synchronous=NORMAL");
+  Execute(
+      "CREATE TABLE IF NOT EXISTS study (study_file TEXT, study_text TEXT, study_hash_fnv1a64 TEXT, "
+      "clutchopt_version TEXT, parameters_json TEXT, written_utc TEXT)");
+  Execute(
+      "CREATE TABLE IF NOT EXISTS sections (section TEXT PRIMARY KEY, kind TEXT NOT NULL, position INTEGER, "
+      "case_count INTEGER, signature TEXT NOT NULL)");
+  Execute(
+      "CREATE TABLE IF NOT EXISTS columns (section TEXT NOT NULL, column_name TEXT NOT NULL, "
+      "role TEXT NOT NULL CHECK (role IN ('input', 'output')), position INTEGER, "
+      "PRIMARY KEY (section, column_name))");
+  Execute(
+      "CREATE TABLE IF NOT EXISTS cases (section TEXT NOT NULL, case_id INTEGER NOT NULL, "
+      "status TEXT NOT NULL CHECK (status IN ('done', 'failed')), error TEXT, seconds REAL, worker TEXT, "
+      "PRIMARY KEY (section, case_id))");
+}
+
+CaseStore::~CaseStore() {
+  try {
+    Close();
+  } catch (...) {
+  }
+}
+
+void CaseStore::Close() {
+  if (!db_) return;
+  sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+  sqlite3_close(db_);
+  db_ = nullptr;
+}
+
+void CaseStore::Fail(const std::string& what) const {
+  throw std::runtime_error(file_.string() + ": " + what + ": " + (db_ ? sqlite3_errmsg(db_) : "closed"));
+}
+
+void CaseStore::Execute(const std::string& sql) const {
+  char* error = nullptr;
+  if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string message = error ? error : "unknown error";
+    sqlite3_free(error);
+    throw std::runtime_error(file_.string() + ": " + message + " in: " + sql);
+  }
+}
+
+void CaseStore::WriteStudy(const StudyInfo& study) {
+  Execute("BEGIN");
+  Execute("DELETE FROM study");
+  Statement insert(db_, "INSERT INTO study VALUES (?, ?, ?, ?, ?, ?)");
+  insert.Bind(1, study.study_file);
+  insert.Bind(2, study.study_text);
+  insert.Bind(3, Fnv1a64Hex(study.study_text));
+  insert.Bind(4, study.clutchopt_version);
+  insert.Bind(5, study.parameters_json);
+  insert.Bind(6, UtcNow());
+  insert.Step();
+  Execute("COMMIT");
+}
+
+std::map<std::string, std::string> CaseStore::SectionSignatures() const {
+  std::map<std::string, std::string> signatures;
+  Statement select(db_, "SELECT section, signature FROM sections");
+  while (select.Step()) signatures[select.Text(0)] = select.Text(1);
+  return signatures;
+}
+
+void CaseStore::AddSection(const SectionInfo& section) {
+  std::set<std::string> existing;
+  {
+    Statement info(db_, "PRAGMA table_info(cases)");
+    while (info.Step()) existing.insert(info.Text(1));
+  }
+  std::set<std::string> own;
+  for (const auto* list : {&section.input_columns, &section.output_columns})
+    for (const auto& column : *list) {
+      for (const char* fixed : kFixedColumns)
+        if (column == fixed)
+          throw std::logic_error("section " + section.section + ": column '" + column + "' is reserved by the engine");
+      if (!own.insert(column).second)
+        throw std::logic_error("section " + section.section + ": column '" + column + "' appears twice");
+    }
+  Execute("BEGIN");
+  try {
+    for (const auto* list : {&section.input_columns, &section.output_columns})  // in the kind's CSV order
+      for (const auto& column : *list)
+        if (!existing.count(column)) Execute("ALTER TABLE cases ADD COLUMN " + QuoteIdentifier(column) + " REAL");
+    Statement put(db_, "INSERT OR REPLACE INTO sections VALUES (?, ?, ?, ?, ?)");
+    put.Bind(1, section.section);
+    put.Bind(2, section.kind);
+    put.Bind(3, static_cast<std::int64_t>(section.position));
+    put.Bind(4, section.case_count);
+    put.Bind(5, section.signature);
+    put.Step();
+    Statement drop(db_, "DELETE FROM columns WHERE section = ?");
+    drop.Bind(1, section.section);
+    drop.Step();
+    Statement column_row(db_, "INSERT INTO columns VALUES (?, ?, ?, ?)");
+    std::int64_t position = 0;
+    for (const auto& [list, role] : {std::pair{&section.input_columns, "input"}, {&section.output_columns, "output"}})
+      for (const auto& column : *list) {
+        column_row.Reset();
+        column_row.Bind(1, section.section);
+        column_row.Bind(2, column);
+        column_row.Bind(3, std::string(role));
+        column_row.Bind(4, ++position);
+        column_row.Step();
+      }
+    Execute("COMMIT");
+  } catch (...) {
+    Execute("ROLLBACK");
+    throw;
+  }
+  sections_[section.section] = section;
+}
+
+std::vector<std::int64_t> CaseStore::RecordedIds(const std::string& section) const {
+  std::vector<std::int64_t> ids;
+  Statement select(db_, "SELECT case_id FROM cases WHERE section = ? ORDER BY case_id");
+  select.Bind(1, section);
+  while (select.Step()) ids.push_back(select.Integer(0));
+  return ids;
+}
+
+std::int64_t CaseStore::CaseRowCount() const {
+  Statement select(db_, "SELECT count(*) FROM cases");
+  select.Step();
+  return select.Integer(0);
+}
+
+void CaseStore::Insert(const std::string& section, const std::vector<CaseRecord>& records) {
+  if (records.empty()) return;
+  const auto found = sections_.find(section);
+  if (found == sections_.end()) throw std::logic_error("CaseStore::Insert: section " + section + " was not added");
+  const SectionInfo& info = found->second;
+  std::string names;
+  std::string marks;
+  for (const char* fixed : kFixedColumns) {
+    names += (names.empty() ? "" : ", ") + std::string(fixed);
+    marks += marks.empty() ? "?" : ", ?";
+  }
+  for (const auto* list : {&info.input_columns, &info.output_columns})
+    for (const auto& column : *list) {
+      names += ", " + QuoteIdentifier(column);
+      marks += ", ?";
+    }
+  Statement insert(db_, "INSERT INTO cases (" + names + ") VALUES (" + marks + ")");
+  Execute("BEGIN");
+  try {
+    for (const CaseRecord& record : records) {
+      insert.Reset();
+      insert.Bind(1, section);
+      insert.Bind(2, record.id);
+      insert.Bind(3, std::string(record.done ? "done" : "failed"));
+      if (record.done)
+        insert.BindNull(4);
+      else
+        insert.Bind(4, record.error);
+      insert.Bind(5, record.seconds);
+      insert.Bind(6, record.worker);
+      int index = 7;
+      // Values missing from a record (a failed case's outputs) stay NULL; SQLite stores NaN as NULL.
+      for (std::size_t k = 0; k < info.input_columns.size(); ++k, ++index)
+        if (k < record.inputs.size()) insert.Bind(index, record.inputs[k]);
+      for (std::size_t k = 0; k < info.output_columns.size(); ++k, ++index)
+        if (record.done && k < record.outputs.size()) insert.Bind(index, record.outputs[k]);
+      insert.Step();
+    }
+    Execute("COMMIT");
+  } catch (...) {
+    Execute("ROLLBACK");
+    throw;
+  }
+}
+
+std::vector<CaseRecord> CaseStore::Read(const std::string& section) const {
+  const auto found = sections_.find(section);
+  if (found == sections_.end()) throw std::logic_error("CaseStore::Read: section " + section + " was not added");
+  const SectionInfo& info = found->second;
+  std::string names = "case_id, status, error, seconds, worker";
+  for (const auto* list : {&info.input_columns, &info.output_columns})
+    for (const auto& column : *list) names += ", " + QuoteIdentifier(column);
+  Statement select(db_, "SELECT " + names + " FROM cases WHERE section = ? ORDER BY case_id");
+  select.Bind(1, section);
+  std::vector<CaseRecord> records;
+  const int inputs = static_cast<int>(info.input_columns.size());
+  const int outputs = static_cast<int>(info.output_columns.size());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  while (select.Step()) {
+    CaseRecord record;
+    record.id = select.Integer(0);
+    record.done = select.Text(1) == "done";
+    record.error = select.Text(2);
+    record.seconds = select.Real(3);
+    record.worker = select.Text(4);
+    for (int k = 0; k < inputs; ++k) record.inputs.push_back(select.IsNull(5 + k) ? nan : select.Real(5 + k));
+    if (record.done)
+      for (int k = 0; k < outputs; ++k)
+        record.outputs.push_back(select.IsNull(5 + inputs + k) ? nan : select.Real(5 + inputs + k));
+    records.push_back(std::move(record));
+  }
+  return records;
+}
+
+}  // namespace clutchopt::engine

@@ -1,0 +1,68 @@
+#include "studies/engine/study_database.hpp"
+
+#include <fstream>
+
+#include "studies/input_error.hpp"
+
+namespace clutchopt::engine {
+namespace fs = std::filesystem;
+namespace {
+
+constexpr const char* kDatabase = "cases.sqlite";
+constexpr const char* kMarker = "clutchopt-work-folder.txt";
+
+fs::path WorkFolderOf(fs::path target) {
+  if (target.filename().empty()) target = target.parent_path();
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  return parent / ("." + target.filename().string() + ".cases");
+}
+
+void CreateWorkFolder(const fs::path& folder) {
+  fs::create_directories(folder);
+  std::ofstream marker(folder / kMarker);
+  marker << "clutchopt's work folder of a running or interrupted study: cases.sqlite holds the cases\n"
+            "recorded so far. Continue with `clutchopt run STUDY.toml --resume`, discard with --restart.\n";
+  if (!marker) throw std::runtime_error("cannot write " + (folder / kMarker).string());
+}
+
+}  // namespace
+
+StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
+    : target_(target), work_folder_(WorkFolderOf(target)) {
+  const fs::path database = work_folder_ / kDatabase;
+  if (fs::exists(work_folder_)) {
+    if (!fs::exists(work_folder_ / kMarker))
+      throw InputError(work_folder_.string() + ": exists but is not a clutchopt work folder (no " + kMarker +
+                       "); move it away");
+    if (mode == ResumeMode::kFresh)
+      throw InputError(work_folder_.string() +
+                       ": an interrupted run of this study is recorded here; continue it with --resume or "
+                       "discard it with --restart");
+    if (mode == ResumeMode::kRestart) fs::remove_all(work_folder_);
+  } else if (mode == ResumeMode::kResume) {
+    const fs::path finished = target / kDatabase;
+    if (!fs::exists(finished))
+      throw InputError(target.string() + ": --resume: nothing to resume (no " + work_folder_.string() + " and no " +
+                       finished.string() + "); run without --resume");
+    CreateWorkFolder(work_folder_);
+    fs::copy_file(finished, database);
+  }
+  if (!fs::exists(work_folder_)) CreateWorkFolder(work_folder_);
+  store_ = std::make_unique<CaseStore>(database);
+  resumed_ = store_->CaseRowCount() > 0;
+}
+
+void StudyDatabase::PlaceInto(const fs::path& folder) {
+  store_->Close();
+  const fs::path database = work_folder_ / kDatabase;
+  std::error_code link_error;
+  fs::create_hard_link(database, folder / kDatabase, link_error);
+  if (link_error) fs::copy_file(database, folder / kDatabase, fs::copy_options::overwrite_existing);
+}
+
+void StudyDatabase::RemoveWorkFolder() {
+  std::error_code ignored;
+  fs::remove_all(work_folder_, ignored);
+}
+
+}  // namespace clutchopt::engine

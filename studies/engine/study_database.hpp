@@ -1,0 +1,52 @@
+// Where a study's case database lives, and how --resume and --restart find it.
+//
+// While a study runs, cases.sqlite lives in a work folder beside the output folder:
+//   results/NAME/            the finished products (replaced atomically at the end)
+//   results/.NAME.cases/     cases.sqlite (+ -wal, -shm while open) and a marker file
+// so that a kill -9 at any moment leaves every committed case in the work folder and the
+// previous results untouched. At the end the database is checkpointed, closed and hard-linked
+// into the staging folder, the staging folder is renamed onto the target, and only then is
+// the work folder removed. --resume continues from the work folder, or, when there is none,
+// from a copy of a finished target's cases.sqlite (so the products are rewritten from it).
+// Without --resume a leftover work folder is refused (nothing is deleted silently);
+// --restart deletes it (only when it carries clutchopt's marker) and starts afresh.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "studies/engine/case_store.hpp"
+
+namespace clutchopt::engine {
+
+enum class ResumeMode {
+  kFresh,    ///< refuse a leftover work folder
+  kResume,   ///< continue the recorded run
+  kRestart,  ///< discard a recorded run
+};
+
+class StudyDatabase {
+ public:
+  /// Opens or creates the database of the study whose output folder is `target`. Throws
+  /// InputError (nothing written or deleted) for a leftover run without --resume/--restart,
+  /// or --resume with nothing to resume.
+  StudyDatabase(const std::filesystem::path& target, ResumeMode mode);
+
+  CaseStore& store() { return *store_; }
+  /// True when cases were recorded before this run.
+  bool resumed() const { return resumed_; }
+  const std::filesystem::path& work_folder() const { return work_folder_; }
+
+  /// Checkpoints and closes the database and links (or copies) it into `folder` as cases.sqlite.
+  void PlaceInto(const std::filesystem::path& folder);
+  /// After the output folder is committed: removes the work folder.
+  void RemoveWorkFolder();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path work_folder_;
+  std::unique_ptr<CaseStore> store_;
+  bool resumed_ = false;
+};
+
+}  // namespace clutchopt::engine
