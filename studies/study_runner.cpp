@@ -4,8 +4,13 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 
+#include "studies/engine/case_engine.hpp"
+#include "studies/engine/cluster.hpp"
+#include "studies/engine/study_database.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/simulation_section.hpp"
@@ -14,6 +19,12 @@
 #include "studies/surface_section.hpp"
 #include "studies/upshift_section.hpp"
 #include "studies/version.hpp"
+// The [[doe]] kind is written in parallel on another branch against engine/case_section.hpp;
+// it is wired in here as soon as its header is in the tree (drop this guard after the merge).
+#if __has_include("studies/doe_section.hpp")
+#include "studies/doe_section.hpp"
+#define CLUTCHOPT_HAVE_DOE_SECTION 1
+#endif
 
 namespace clutchopt {
 namespace {
@@ -65,21 +76,82 @@ Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& par
 
 void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters&) { ReadOptimizeSpec(section); }
 
+#ifdef CLUTCHOPT_HAVE_DOE_SECTION
+// [[doe]]: a design of experiments, many cases on the engine.
+void CheckDoeSection(const TomlContext& section, const ResolvedParameters& params) { ReadDoeSpec(section, params); }
+
+std::unique_ptr<engine::CaseSection> MakeDoeSection(const TomlContext& section, const ResolvedParameters& params) {
+  return MakeDoeCases(ReadDoeSpec(section, params), params);
+}
+
+Json WriteDoeSection(const TomlContext& section, const ResolvedParameters& params,
+                     const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
+                     const std::string& folder) {
+  return WriteDoeProducts(ReadDoeSpec(section, params), records_by_id, out, folder);
+}
+#endif
+
 // Every section kind a study file may contain, by its array-of-tables key.
-const std::map<std::string, StudySectionKind>& SectionRunners() {
-  static const std::map<std::string, StudySectionKind> runners = {
-      {"surface", {CheckSurfaceSection, RunSurfaceSection}},
-      {"upshift", {CheckUpshiftSection, RunUpshiftSection}},
-      {"simulation", {CheckSimulationSection, RunSimulationSection}},
-      {"optimize", {CheckOptimizeSection, RunOptimizeSection}},
-      {"fit", {CheckFitSection, RunFitSection}},
+std::map<std::string, StudySectionKind>& SectionRunners() {
+  static std::map<std::string, StudySectionKind> runners = {
+      {"surface", {CheckSurfaceSection, RunSurfaceSection, {}, {}}},
+      {"upshift", {CheckUpshiftSection, RunUpshiftSection, {}, {}}},
+      {"simulation", {CheckSimulationSection, RunSimulationSection, {}, {}}},
+      {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
+      {"fit", {CheckFitSection, RunFitSection, {}, {}}},
+#ifdef CLUTCHOPT_HAVE_DOE_SECTION
+      {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
+#endif
   };
   return runners;
 }
 
+std::string ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// What the engine records as a section's signature: the kind's own plus the columns and the
+// case count, one "key=value" line each, so that a refused --resume can name the first
+// differing line.
+std::string EngineSignature(const std::string& kind, const engine::CaseSection& section) {
+  std::string signature = "kind=" + kind + "\n";
+  std::string list;
+  for (const auto& column : section.InputColumns()) list += (list.empty() ? "" : ",") + column;
+  signature += "input_columns=" + list + "\n";
+  list.clear();
+  for (const auto& column : section.OutputColumns()) list += (list.empty() ? "" : ",") + column;
+  signature += "output_columns=" + list + "\n";
+  signature += "case_count=" + std::to_string(section.CaseCount()) + "\n";
+  return signature + section.Signature();
+}
+
+// The first line that differs between two signatures, "'old' -> 'new'", on one line.
+std::string FirstDifference(const std::string& recorded, const std::string& current) {
+  std::istringstream a(recorded);
+  std::istringstream b(current);
+  std::string line_a;
+  std::string line_b;
+  auto clip = [](std::string text) {
+    for (char& c : text)
+      if (c == '\n' || c == '\r') c = ' ';
+    return text.size() > 160 ? text.substr(0, 157) + "..." : text;
+  };
+  for (;;) {
+    const bool more_a = static_cast<bool>(std::getline(a, line_a));
+    const bool more_b = static_cast<bool>(std::getline(b, line_b));
+    if (!more_a && !more_b) return "signatures differ";
+    if (!more_a) line_a = "(nothing)";
+    if (!more_b) line_b = "(nothing)";
+    if (line_a != line_b || !more_a || !more_b) return "'" + clip(line_a) + "' -> '" + clip(line_b) + "'";
+  }
+}
+
 // Reads the study and checks every section; with `run`, then runs them and returns the
-// output folder (else returns "").
-std::string CheckAndRunStudy(const StudyOptions& options, bool run) {
+// output folder (else returns an empty outcome).
+StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   const toml::table root = ParseTomlFile(options.study_file);
   const TomlContext top{root, options.study_file, ""};
   std::vector<const char*> allowed = {"name", "description", "parameters_file", "parameters"};
@@ -143,9 +215,67 @@ std::string CheckAndRunStudy(const StudyOptions& options, bool run) {
   sections.swap(in_file_order);
   // Every section's spec is read and validated before the first one runs.
   for (const auto& section : sections) SectionRunners().at(section.kind).check(section.context, params);
-  if (!run) return "";
+  if (!run) return {};
+  if (options.jobs < 0)
+    throw InputError("--jobs: " + std::to_string(options.jobs) + " is negative; allowed: 1 or more, 0 for all cores");
 
-  OutputDirectory out(options.out.empty() ? "results/" + name : options.out);
+  // Many-case sections: every rank builds the same CaseSections, indexed in file order.
+  std::vector<std::unique_ptr<engine::CaseSection>> case_sections;
+  std::vector<int> case_index(sections.size(), -1);
+  for (std::size_t k = 0; k < sections.size(); ++k) {
+    const StudySectionKind& kind = SectionRunners().at(sections[k].kind);
+    if (!kind.make_cases) continue;
+    case_index[k] = static_cast<int>(case_sections.size());
+    case_sections.push_back(kind.make_cases(sections[k].context, params));
+  }
+  engine::Cluster* cluster = options.cluster;
+  if (cluster && cluster->rank() != 0) {  // an MPI worker: evaluate what rank 0 hands out
+    std::vector<const engine::CaseSection*> pointers;
+    for (const auto& section : case_sections) pointers.push_back(section.get());
+    engine::ServeCases(*cluster, pointers);
+    return {};
+  }
+
+  const std::string target = options.out.empty() ? "results/" + name : options.out;
+  std::vector<engine::SectionInfo> infos(sections.size());
+  std::unique_ptr<engine::StudyDatabase> database;
+  if (!case_sections.empty()) {
+    for (std::size_t k = 0; k < sections.size(); ++k) {
+      if (case_index[k] < 0) continue;
+      const engine::CaseSection& cases = *case_sections[static_cast<std::size_t>(case_index[k])];
+      infos[k] = {sections[k].folder, sections[k].kind, static_cast<int>(k + 1), cases.CaseCount(),
+                  EngineSignature(sections[k].kind, cases), cases.InputColumns(), cases.OutputColumns()};
+    }
+    const auto mode = options.resume == StudyResume::kResume    ? engine::ResumeMode::kResume
+                      : options.resume == StudyResume::kRestart ? engine::ResumeMode::kRestart
+                                                                : engine::ResumeMode::kFresh;
+    database = std::make_unique<engine::StudyDatabase>(target, mode);
+    // A recorded run continues only with the same cases: every recorded section must still be
+    // in the study with the same signature (a description or a single-run section may change).
+    const std::map<std::string, std::string> recorded = database->store().SectionSignatures();
+    for (const auto& [folder, signature] : recorded) {
+      std::size_t k = 0;
+      while (k < sections.size() && !(case_index[k] >= 0 && sections[k].folder == folder)) ++k;
+      if (k == sections.size())
+        throw InputError(options.study_file + ": --resume: section '" + folder +
+                         "' of the recorded run is no longer in the study; undo the change or use --restart to "
+                         "discard the recorded cases (" + database->work_folder().string() + ")");
+      if (signature != infos[k].signature)
+        throw InputError(sections[k].context.Where(nullptr) + sections[k].context.path + " ('" + folder +
+                         "'): --resume: its cases changed since the recorded run (" +
+                         FirstDifference(signature, infos[k].signature) +
+                         "); undo the change or use --restart to discard the recorded cases");
+    }
+    database->store().WriteStudy({options.study_file, ReadWholeFile(options.study_file), kVersion,
+                                  ParametersToJson(params).dump()});
+    for (std::size_t k = 0; k < sections.size(); ++k)
+      if (case_index[k] >= 0) database->store().AddSection(infos[k]);
+  }
+  engine::CaseEngine case_engine(database ? &database->store() : nullptr, cluster,
+                                 {options.jobs, 1.0, options.progress});
+  StudyOutcome outcome;
+
+  OutputDirectory out(target);
   Json summary = {{"kind", "study"},
                             {"name", name},
                             {"description", top.String("description").value_or("")},
@@ -156,25 +286,59 @@ std::string CheckAndRunStudy(const StudyOptions& options, bool run) {
   int done = 0;
   for (const auto& section : sections) {
     const auto start = std::chrono::steady_clock::now();
-    std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
-    std::fflush(stderr);
-    Json result = SectionRunners().at(section.kind).run(section.context, params, out, section.folder);
+    const std::size_t k = static_cast<std::size_t>(&section - sections.data());
+    const StudySectionKind& kind = SectionRunners().at(section.kind);
+    Json result;
+    if (case_index[k] >= 0) {
+      std::fprintf(stderr, "[%d/%zu] %s %s: %lld cases on %d thread(s)%s\n", ++done, sections.size(),
+                   section.kind.c_str(), section.folder.c_str(), static_cast<long long>(infos[k].case_count),
+                   case_engine.threads(),
+                   cluster && cluster->distributed() ? (" and " + std::to_string(cluster->size() - 1) + " worker rank(s)").c_str() : "");
+      const std::int64_t evaluated_before = case_engine.evaluated();
+      const std::vector<engine::CaseRecord> records =
+          case_engine.RunAllCases(infos[k], case_index[k], *case_sections[static_cast<std::size_t>(case_index[k])]);
+      std::int64_t failed = 0;
+      for (const auto& record : records) failed += record.done ? 0 : 1;
+      result = kind.write_products(section.context, params, records, out, section.folder);
+      result["cases"] = records.size();
+      result["failed_cases"] = failed;
+      result["evaluated_cases"] = case_engine.evaluated() - evaluated_before;
+      outcome.cases += static_cast<std::int64_t>(records.size());
+      outcome.failed_cases += failed;
+    } else {
+      std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
+      std::fflush(stderr);
+      result = kind.run(section.context, params, out, section.folder);
+    }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, " done (%.2f s)\n", seconds);
+    if (case_index[k] < 0) std::fprintf(stderr, " done (%.2f s)\n", seconds);
     result.erase("parameters");  // stated once at the top
     result["folder"] = section.folder;
     result["wall_time_s"] = seconds;
     summary["sections"].push_back(result);
   }
+  if (database) {
+    summary["cases"] = outcome.cases;
+    summary["failed_cases"] = outcome.failed_cases;
+    summary["case_database"] = "cases.sqlite";
+  }
   out.Write("summary.json", summary.dump(2) + "\n");
+  if (database) database->PlaceInto(out.staging());
   out.Commit();
-  return out.target().string();
+  if (database) database->RemoveWorkFolder();
+  outcome.folder = out.target().string();
+  outcome.evaluated_cases = case_engine.evaluated();
+  return outcome;
 }
 
 }  // namespace
 
+void RegisterStudySectionKind(const std::string& key, StudySectionKind kind) { SectionRunners()[key] = std::move(kind); }
+
 void CheckStudy(const StudyOptions& options) { CheckAndRunStudy(options, false); }
 
-std::string RunStudy(const StudyOptions& options) { return CheckAndRunStudy(options, true); }
+std::string RunStudy(const StudyOptions& options) { return CheckAndRunStudy(options, true).folder; }
+
+StudyOutcome RunStudyWithOutcome(const StudyOptions& options) { return CheckAndRunStudy(options, true); }
 
 }  // namespace clutchopt

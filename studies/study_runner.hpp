@@ -5,17 +5,24 @@
 //   parameters_file = "x.toml"     # optional, relative to the study file
 //   [parameters]                   # optional overrides, same keys as a parameter file
 //   [[surface]] ...                # see surface_section.hpp
-// A section kind is one entry of the table in study_runner.cpp: a check and a runner.
-// Every section is checked (spec read and validated, referenced files readable) before
-// the first one runs, so a bad section fails at once with its file:line: field message.
+// A section kind is one entry of the table in study_runner.cpp: a check and either a runner
+// (single-run kinds: surface, simulation, optimize, fit, upshift) or, for kinds with many
+// cases (doe), a maker of its engine::CaseSection and a writer of its products from the
+// records. Many-case sections run on the study engine (studies/engine/): threads, MPI ranks,
+// the case database cases.sqlite, --resume. Every section is checked (spec read and
+// validated, referenced files readable) before the first one runs, so a bad section fails at
+// once with its file:line: field message.
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "studies/json.hpp"
 
+#include "studies/engine/case_section.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"
@@ -32,16 +39,53 @@ using StudySectionRunner = std::function<Json(const TomlContext& section, const 
 /// read). Throws InputError naming file, line and field.
 using StudySectionCheck = std::function<void(const TomlContext& section, const ResolvedParameters& params)>;
 
-/// One section kind of a study file.
+/// Many-case kinds: reads the spec (throws InputError) and describes its cases. Called on
+/// every MPI rank, so it must give the same CaseSection everywhere.
+using CaseSectionMaker =
+    std::function<std::unique_ptr<engine::CaseSection>(const TomlContext& section, const ResolvedParameters& params)>;
+
+/// Many-case kinds: writes the products (CSV, summary, plots) into out under `folder` + "/"
+/// from the records of every case, ordered by id; returns the section's summary.
+using CaseProductsWriter = std::function<Json(const TomlContext& section, const ResolvedParameters& params,
+                                              const std::vector<engine::CaseRecord>& records_by_id,
+                                              const OutputDirectory& out, const std::string& folder)>;
+
+/// One section kind of a study file: `check` and either `run` (single-run kinds) or
+/// `make_cases` and `write_products` (many-case kinds).
 struct StudySectionKind {
   StudySectionCheck check;
   StudySectionRunner run;
+  CaseSectionMaker make_cases;
+  CaseProductsWriter write_products;
 };
+
+/// Adds a section kind under its study-file key (e.g. a kind defined outside this library,
+/// such as the tests' engine kind). Call before running a study; replaces an existing key.
+void RegisterStudySectionKind(const std::string& key, StudySectionKind kind);
+
+namespace engine {
+class Cluster;
+}
+
+/// --resume / --restart of a study with many-case sections (see engine/study_database.hpp).
+enum class StudyResume { kFresh, kResume, kRestart };
 
 struct StudyOptions {
   std::string study_file;
   std::string out;                       ///< empty: results/<name>
   std::vector<std::string> assignments;  ///< --set, applied after the study's parameters
+  StudyResume resume = StudyResume::kFresh;
+  int jobs = 0;                      ///< evaluation threads; 0: all cores (1 per rank under MPI)
+  engine::Cluster* cluster = nullptr;  ///< the MPI ranks; null: this process alone
+  bool progress = true;              ///< progress lines on stderr
+};
+
+/// What a run did.
+struct StudyOutcome {
+  std::string folder;             ///< output folder written; empty on an MPI worker rank
+  std::int64_t cases = 0;         ///< cases of the many-case sections
+  std::int64_t failed_cases = 0;  ///< of which failed
+  std::int64_t evaluated_cases = 0;  ///< evaluated by this run (the rest were recorded before)
 };
 
 /// Reads the study and checks every section as RunStudy does first, without running or
@@ -50,5 +94,8 @@ void CheckStudy(const StudyOptions& options);
 
 /// Checks every section, then runs them; returns the output folder written.
 std::string RunStudy(const StudyOptions& options);
+
+/// As RunStudy, with the case counts. On an MPI worker rank: evaluates what rank 0 sends.
+StudyOutcome RunStudyWithOutcome(const StudyOptions& options);
 
 }  // namespace clutchopt

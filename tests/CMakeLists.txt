@@ -50,3 +50,30 @@ clutchopt_add_test(studies_study_runner_test clutchopt::studies)
 target_compile_definitions(studies_study_runner_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(studies_study_runner_test clutchopt)
 clutchopt_add_test(studies_optimize_closed_loop_test clutchopt::studies)
+# The study engine (studies/engine/): in process, through the executable, and under MPI.
+# clutchopt_with_test_kind is the `clutchopt` CLI plus the tests' [[engine_test]] kind.
+add_library(clutchopt_engine_test_kind STATIC engine_test_kind.cpp)
+target_link_libraries(clutchopt_engine_test_kind PUBLIC clutchopt::studies)
+clutchopt_set_options(clutchopt_engine_test_kind)
+add_executable(clutchopt_with_test_kind engine_test_kind_registration.cpp)
+target_link_libraries(clutchopt_with_test_kind PRIVATE clutchopt_cli clutchopt_engine_test_kind)
+clutchopt_set_options(clutchopt_with_test_kind)
+clutchopt_add_test(studies_engine_test clutchopt_engine_test_kind SQLite::SQLite3)
+clutchopt_add_test(studies_engine_cli_test SQLite::SQLite3)
+target_include_directories(studies_engine_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(studies_engine_cli_test PRIVATE
+  CLUTCHOPT_TEST_KIND_EXECUTABLE="$<TARGET_FILE:clutchopt_with_test_kind>")
+add_dependencies(studies_engine_cli_test clutchopt_with_test_kind)
+if(CLUTCHOPT_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  # OpenMPI keeps allocations to its exit that LeakSanitizer reports; suppressed for this test only
+  # (the slow unwinder reaches the OpenMPI frames below its unloaded plugins).
+  add_executable(studies_engine_mpi_test studies_engine_mpi_test.cpp)
+  target_link_libraries(studies_engine_mpi_test PRIVATE clutchopt_test_main SQLite::SQLite3)
+  target_include_directories(studies_engine_mpi_test PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(studies_engine_mpi_test PRIVATE
+    CLUTCHOPT_TEST_KIND_EXECUTABLE="$<TARGET_FILE:clutchopt_with_test_kind>" CLUTCHOPT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(studies_engine_mpi_test clutchopt_with_test_kind)
+  clutchopt_set_options(studies_engine_mpi_test)
+  catch_discover_tests(studies_engine_mpi_test WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    PROPERTIES TIMEOUT 600 ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openmpi.supp:fast_unwind_on_malloc=0")
+endif()

@@ -1,0 +1,129 @@
+// The study engine through the executable (clutchopt plus the tests' [[engine_test]] kind):
+// a run killed with SIGKILL mid-study and continued with --resume records every case exactly
+// once with the values of an uninterrupted run; a leftover run without --resume and a changed
+// study with --resume are refused with exit code 2; failed cases give exit code 3; --jobs 2
+// equals --jobs 1 in the cases table.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "tests/engine_test_support.hpp"
+
+namespace fs = std::filesystem;
+using engine_test::Query;
+
+namespace {
+
+const std::string kExecutable = CLUTCHOPT_TEST_KIND_EXECUTABLE;
+
+std::string Study(const std::string& description, const std::string& keys, int cases = 60) {
+  return "name = \"engine_cli\"\ndescription = \"" + description + "\"\n\n[[engine_test]]\nname = \"slow\"\ncases = " +
+         std::to_string(cases) + "\n" + keys;
+}
+
+std::vector<std::string> RunArgs(const std::string& study, const std::string& out, std::vector<std::string> extra) {
+  std::vector<std::string> args = {kExecutable, "run", study, "--out", out, "--no-progress"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return args;
+}
+
+// Rows of `cases` committed so far in a database being written (0 while it cannot be read).
+long CommittedRows(const fs::path& database) {
+  if (!fs::exists(database)) return 0;
+  try {
+    const auto rows = Query(database, "SELECT count(*) FROM cases");
+    return rows.empty() ? 0 : std::stol(rows[0]);
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+}  // namespace
+
+TEST_CASE("kill -9 mid-study then --resume records every case once with the uninterrupted values", "[engine_cli]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_kill");
+  const fs::path log = folder / "log.txt";
+  // The reference: uninterrupted, serial.
+  engine_test::WriteText(folder / "reference.toml", Study("reference", "scale = 1.5\n"));
+  REQUIRE(engine_test::Run(RunArgs("reference.toml", "reference", {"--jobs", "1"}), folder, log) == 0);
+
+  // 60 cases of 50 ms on one thread (3 s); the first batch is committed after about 1 s.
+  engine_test::WriteText(folder / "study.toml", Study("first", "scale = 1.5\nsleep_s = 0.05\n"));
+  const pid_t child = engine_test::Spawn(RunArgs("study.toml", "out", {"--jobs", "1"}), folder, log);
+  const fs::path work_database = folder / ".out.cases" / "cases.sqlite";
+  long seen = 0;
+  for (int k = 0; k < 2000 && seen == 0; ++k) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    seen = CommittedRows(work_database);
+  }
+  REQUIRE(::kill(child, SIGKILL) == 0);
+  const int status = engine_test::Wait(child);
+  INFO(engine_test::ReadText(log));
+  REQUIRE(WIFSIGNALED(status));  // killed, not finished
+  CHECK(WTERMSIG(status) == SIGKILL);
+  const long committed = CommittedRows(work_database);
+  CHECK(committed >= seen);
+  REQUIRE(committed > 0);
+  REQUIRE(committed < 60);
+  CHECK_FALSE(fs::exists(folder / "out"));
+  const auto before = Query(work_database, "SELECT case_id, seconds, worker FROM cases ORDER BY case_id");
+
+  // A plain run over the leftover is refused, and deletes nothing.
+  CHECK(engine_test::Run(RunArgs("study.toml", "out", {}), folder, log) == 2);
+  CHECK(engine_test::ReadText(log).find("--resume or discard it with --restart") != std::string::npos);
+  CHECK(CommittedRows(work_database) == committed);
+
+  // A change that changes the cases is refused with --resume, naming the key.
+  engine_test::WriteText(folder / "study.toml", Study("first", "scale = 2.5\nsleep_s = 0.05\n"));
+  CHECK(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 2);
+  const std::string refused = engine_test::ReadText(log);
+  CHECK(refused.find("engine_test[1] ('slow'): --resume: its cases changed") != std::string::npos);
+  CHECK(refused.find("'scale=1.5' -> 'scale=2.5'") != std::string::npos);
+  CHECK(CommittedRows(work_database) == committed);
+
+  // Description and sleep changed only: the resume goes ahead and runs only the rest.
+  engine_test::WriteText(folder / "study.toml", Study("second", "scale = 1.5\n"));
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume", "--jobs", "2"}), folder, log) == 0);
+  CHECK_FALSE(fs::exists(folder / ".out.cases"));
+  const fs::path database = folder / "out" / "cases.sqlite";
+  CHECK(Query(database, "SELECT count(*), count(DISTINCT case_id), min(case_id), max(case_id) FROM cases") ==
+        std::vector<std::string>{"60|60|0|59"});
+  CHECK(engine_test::DumpCases(database) == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  // The cases committed before the kill were kept, not recomputed (same seconds and worker).
+  const auto after = Query(database, "SELECT case_id, seconds, worker FROM cases ORDER BY case_id");
+  for (const auto& row : before) CHECK(std::find(after.begin(), after.end(), row) != after.end());
+  CHECK(engine_test::ReadText(folder / "out" / "slow" / "cases.csv") ==
+        engine_test::ReadText(folder / "reference" / "slow" / "cases.csv"));
+  // The study table holds the file that was resumed.
+  CHECK(Query(database, "SELECT study_text FROM study") ==
+        std::vector<std::string>{engine_test::ReadText(folder / "study.toml")});
+
+  // --resume on a finished output folder rewrites the products from its database.
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 0);
+  CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("failed cases give exit code 3 and --jobs 2 equals --jobs 1 byte for byte", "[engine_cli]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_jobs");
+  const fs::path log = folder / "log.txt";
+  engine_test::WriteText(folder / "study.toml", Study("jobs", "scale = 0.3\nfail_ids = [5, 77]\nnan_ids = [300]\n", 400));
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "one", {"--jobs", "1"}), folder, log) == 3);
+  CHECK(engine_test::ReadText(log).find("3 of 400 cases failed") != std::string::npos);
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "two", {"--jobs", "2"}), folder, log) == 3);
+  const auto one = engine_test::DumpCases(folder / "one" / "cases.sqlite");
+  CHECK(one.size() == 400);
+  CHECK(one == engine_test::DumpCases(folder / "two" / "cases.sqlite"));
+  CHECK(Query(folder / "two" / "cases.sqlite", "SELECT case_id, error FROM cases WHERE status = 'failed' ORDER BY case_id") ==
+        std::vector<std::string>{"5|case 5: deliberately failed", "77|case 77: deliberately failed",
+                                 "300|output energy_J is not finite (nan)"});
+  // A bad --jobs is refused before anything is written.
+  CHECK(engine_test::Run(RunArgs("study.toml", "three", {"--jobs", "-1"}), folder, log) == 2);
+  CHECK_FALSE(fs::exists(folder / "three"));
+  fs::remove_all(folder);
+}

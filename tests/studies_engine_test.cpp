@@ -1,0 +1,171 @@
+// The study engine in process: the schema of cases.sqlite as documented (docs/engine.md),
+// stored values against the closed forms of the test kind, failures recorded with their
+// message, rounds (RunCases on subsets) evaluating each case once, threads equal to one thread.
+#include <catch2/catch.hpp>
+
+#include <atomic>
+#include <cmath>
+#include <string>
+
+#include "studies/engine/case_engine.hpp"
+#include "studies/engine/fnv_hash.hpp"
+#include "studies/json.hpp"
+#include "studies/study_runner.hpp"
+#include "tests/engine_test_kind.hpp"
+#include "tests/engine_test_support.hpp"
+
+using namespace clutchopt;
+using engine_test::Query;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Runs a study with one [[engine_test]] section (extra keys in `keys`) into folder/out.
+StudyOutcome RunTestStudy(const fs::path& folder, const std::string& keys, int jobs) {
+  testing::RegisterEngineTestKind();
+  const fs::path study = folder / "study.toml";
+  engine_test::WriteText(study, "name = \"engine_test\"\ndescription = \"engine test\"\n\n[[engine_test]]\nname = \"cases\"\n" + keys);
+  StudyOptions options;
+  options.study_file = study.string();
+  options.out = (folder / "out").string();
+  options.jobs = jobs;
+  options.progress = false;
+  return RunStudyWithOutcome(options);
+}
+
+// A section counting its evaluations (the count is the only shared state; atomic).
+class CountingCases : public engine::CaseSection {
+ public:
+  std::vector<std::string> InputColumns() const override { return {"speed_rad_per_s"}; }
+  std::vector<std::string> OutputColumns() const override { return {"power_W"}; }
+  std::int64_t CaseCount() const override { return 10; }
+  std::vector<double> CaseInputs(std::int64_t id) const override { return {2.0 * static_cast<double>(id)}; }
+  std::vector<double> Evaluate(std::int64_t, const std::vector<double>& inputs) const override {
+    ++evaluations;
+    return {3.0 * inputs[0]};
+  }
+  std::string Signature() const override { return "counting\n"; }
+  mutable std::atomic<int> evaluations{0};
+};
+
+}  // namespace
+
+TEST_CASE("FNV-1a 64 matches the published test vectors", "[engine]") {
+  CHECK(engine::Fnv1a64Hex("") == "cbf29ce484222325");
+  CHECK(engine::Fnv1a64Hex("a") == "af63dc4c8601ec8c");
+  CHECK(engine::Fnv1a64Hex("foobar") == "85944171f73967e8");
+}
+
+TEST_CASE("cases.sqlite has the documented schema and the closed-form values", "[engine]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_schema");
+  const StudyOutcome outcome = RunTestStudy(folder, "cases = 12\nscale = 2.0\n", 2);
+  CHECK(outcome.cases == 12);
+  CHECK(outcome.failed_cases == 0);
+  CHECK(outcome.evaluated_cases == 12);
+  const fs::path database = folder / "out" / "cases.sqlite";
+  REQUIRE(fs::exists(database));
+  CHECK_FALSE(fs::exists(folder / ".out.cases"));  // the work folder is gone after the commit
+
+  CHECK(Query(database, "SELECT name || ':' || type FROM pragma_table_info('cases') ORDER BY cid") ==
+        std::vector<std::string>{"section:TEXT", "case_id:INTEGER", "status:TEXT", "error:TEXT", "seconds:REAL",
+                                 "worker:TEXT", "x_m:REAL", "angle_rad:REAL", "force_N:REAL", "energy_J:REAL"});
+  CHECK(Query(database, "SELECT name FROM pragma_table_info('study') ORDER BY cid") ==
+        std::vector<std::string>{"study_file", "study_text", "study_hash_fnv1a64", "clutchopt_version",
+                                 "parameters_json", "written_utc"});
+  CHECK(Query(database, "SELECT section, column_name, role, position FROM columns ORDER BY position") ==
+        std::vector<std::string>{"cases|x_m|input|1", "cases|angle_rad|input|2", "cases|force_N|output|3",
+                                 "cases|energy_J|output|4"});
+  CHECK(Query(database, "SELECT section, kind, position, case_count FROM sections") ==
+        std::vector<std::string>{"cases|engine_test|1|12"});
+  CHECK(Query(database, "PRAGMA journal_mode") == std::vector<std::string>{"wal"});
+  const std::string text = engine_test::ReadText(folder / "study.toml");
+  CHECK(Query(database, "SELECT study_text FROM study") == std::vector<std::string>{text});
+  CHECK(Query(database, "SELECT study_hash_fnv1a64 FROM study") == std::vector<std::string>{engine::Fnv1a64Hex(text)});
+  const auto parameters = Query(database, "SELECT parameters_json FROM study");
+  REQUIRE(parameters.size() == 1);
+  CHECK(Json::parse(parameters[0]).contains("fields"));
+
+  // Values: force_N = scale 1000 x + sin(angle), energy_J = scale x cos(angle), x = 0.001 k, angle = 0.1 k.
+  const auto rows = Query(database, "SELECT case_id, status, x_m, angle_rad, force_N, energy_J FROM cases ORDER BY case_id");
+  REQUIRE(rows.size() == 12);
+  const auto summary = Json::parse(engine_test::ReadText(folder / "out" / "summary.json"));
+  CHECK(summary["cases"] == 12);
+  CHECK(summary["failed_cases"] == 0);
+  for (int k = 0; k < 12; ++k) {
+    const auto value = Query(database, "SELECT x_m, angle_rad, force_N, energy_J FROM cases WHERE case_id = " +
+                                           std::to_string(k));
+    REQUIRE(value.size() == 1);
+    double x = 0, angle = 0, force = 0, energy = 0;
+    REQUIRE(std::sscanf(value[0].c_str(), "%la|%la|%la|%la", &x, &angle, &force, &energy) == 4);
+    CHECK(x == Approx(0.001 * k).margin(1e-15));
+    CHECK(angle == Approx(0.1 * k).margin(1e-15));
+    CHECK(force == Approx(2.0 * k + std::sin(0.1 * k)).epsilon(1e-13));
+    CHECK(energy == Approx(2.0 * 0.001 * k * std::cos(0.1 * k)).margin(1e-15));
+  }
+  fs::remove_all(folder);
+}
+
+TEST_CASE("a throwing case and a NaN case are recorded failed with their messages and the study finishes", "[engine]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_failures");
+  const StudyOutcome outcome = RunTestStudy(folder, "cases = 8\nfail_ids = [2]\nnan_ids = [5]\n", 2);
+  CHECK(outcome.cases == 8);
+  CHECK(outcome.failed_cases == 2);
+  const fs::path database = folder / "out" / "cases.sqlite";
+  CHECK(Query(database, "SELECT case_id, status, error, force_N, energy_J FROM cases WHERE status = 'failed' ORDER BY case_id") ==
+        std::vector<std::string>{"2|failed|case 2: deliberately failed|NULL|NULL",
+                                 "5|failed|output energy_J is not finite (nan)|NULL|NULL"});
+  CHECK(Query(database, "SELECT count(*) FROM cases WHERE status = 'done' AND error IS NULL") ==
+        std::vector<std::string>{"6"});
+  const auto summary = Json::parse(engine_test::ReadText(folder / "out" / "summary.json"));
+  CHECK(summary["failed_cases"] == 2);
+  CHECK(summary["sections"][0]["failed_cases"] == 2);
+  fs::remove_all(folder);
+}
+
+TEST_CASE("rounds on subsets evaluate each case once and return the records asked for", "[engine]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_rounds");
+  CountingCases section;
+  const engine::SectionInfo info{"rounds", "counting", 1, 10, "counting\n", section.InputColumns(),
+                                 section.OutputColumns()};
+  engine::CaseStore store(folder / "cases.sqlite");
+  store.AddSection(info);
+  engine::CaseEngine engine(&store, nullptr, {2, 1.0, false});
+  const auto first = engine.RunCases(info, 0, section, {0, 1, 2, 3, 4});
+  CHECK(first.size() == 5);
+  CHECK(section.evaluations == 5);
+  const auto second = engine.RunCases(info, 0, section, {9, 3, 4, 5, 6, 7, 8});
+  CHECK(section.evaluations == 10);  // 3 and 4 were recorded by the first round
+  CHECK(engine.evaluated() == 10);
+  REQUIRE(second.size() == 7);
+  for (std::size_t k = 0; k < second.size(); ++k) {
+    CHECK(second[k].id == static_cast<std::int64_t>(k + 3));
+    CHECK(second[k].done);
+    CHECK(second[k].outputs == std::vector<double>{6.0 * static_cast<double>(k + 3)});
+  }
+  CHECK(Query(folder / "cases.sqlite", "SELECT count(*), count(DISTINCT case_id) FROM cases") ==
+        std::vector<std::string>{"10|10"});
+  // Without a store (in memory) the same records.
+  CountingCases again;
+  engine::CaseEngine in_memory(nullptr, nullptr, {1, 1.0, false});
+  const auto all = in_memory.RunAllCases(info, 0, again);
+  REQUIRE(all.size() == 10);
+  for (std::size_t k = 3; k < 10; ++k) CHECK(all[k].outputs == second[k - 3].outputs);
+  fs::remove_all(folder);
+}
+
+TEST_CASE("two threads give the cases table of one thread bit for bit", "[engine]") {
+  const fs::path one = engine_test::MakeTempFolder("engine_jobs1");
+  const fs::path two = engine_test::MakeTempFolder("engine_jobs2");
+  RunTestStudy(one, "cases = 300\nscale = 0.7\nfail_ids = [17]\n", 1);
+  RunTestStudy(two, "cases = 300\nscale = 0.7\nfail_ids = [17]\nsleep_s = 0.001\n", 2);  // both threads busy
+  const auto a = engine_test::DumpCases(one / "out" / "cases.sqlite");
+  const auto b = engine_test::DumpCases(two / "out" / "cases.sqlite");
+  CHECK(a.size() == 300);
+  CHECK(a == b);
+  CHECK(Query(two / "out" / "cases.sqlite", "SELECT count(DISTINCT worker) FROM cases") ==
+        std::vector<std::string>{"2"});
+  CHECK(engine_test::ReadText(one / "out" / "cases" / "cases.csv") ==
+        engine_test::ReadText(two / "out" / "cases" / "cases.csv"));
+  fs::remove_all(one);
+  fs::remove_all(two);
+}
