@@ -11,6 +11,7 @@
 #include "studies/engine/case_engine.hpp"
 #include "studies/engine/cluster.hpp"
 #include "studies/engine/study_database.hpp"
+#include "studies/doe_section.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/simulation_section.hpp"
@@ -19,12 +20,6 @@
 #include "studies/surface_section.hpp"
 #include "studies/upshift_section.hpp"
 #include "studies/version.hpp"
-// The [[doe]] kind is written in parallel on another branch against engine/case_section.hpp;
-// it is wired in here as soon as its header is in the tree (drop this guard after the merge).
-#if __has_include("studies/doe_section.hpp")
-#include "studies/doe_section.hpp"
-#define CLUTCHOPT_HAVE_DOE_SECTION 1
-#endif
 
 namespace clutchopt {
 namespace {
@@ -76,7 +71,6 @@ Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& par
 
 void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters&) { ReadOptimizeSpec(section); }
 
-#ifdef CLUTCHOPT_HAVE_DOE_SECTION
 // [[doe]]: a design of experiments, many cases on the engine.
 void CheckDoeSection(const TomlContext& section, const ResolvedParameters& params) { ReadDoeSpec(section, params); }
 
@@ -89,7 +83,6 @@ Json WriteDoeSection(const TomlContext& section, const ResolvedParameters& param
                      const std::string& folder) {
   return WriteDoeProducts(ReadDoeSpec(section, params), records_by_id, out, folder);
 }
-#endif
 
 // Every section kind a study file may contain, by its array-of-tables key.
 std::map<std::string, StudySectionKind>& SectionRunners() {
@@ -99,9 +92,7 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
       {"simulation", {CheckSimulationSection, RunSimulationSection, {}, {}}},
       {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
       {"fit", {CheckFitSection, RunFitSection, {}, {}}},
-#ifdef CLUTCHOPT_HAVE_DOE_SECTION
       {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
-#endif
   };
   return runners;
 }
