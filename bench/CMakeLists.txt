@@ -12,3 +12,4 @@ target_compile_definitions(bench_optimize PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJEC
 clutchopt_add_benchmark(bench_driveline clutchopt::model Ceres::ceres)
 clutchopt_add_benchmark(bench_simulate clutchopt::simulate Ceres::ceres)
 clutchopt_add_benchmark(bench_fit clutchopt::fit)
+clutchopt_add_benchmark(bench_engine clutchopt::studies)
