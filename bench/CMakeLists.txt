@@ -15,3 +15,4 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sun
 clutchopt_add_benchmark(bench_simulate clutchopt::simulate Ceres::ceres SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 clutchopt_add_benchmark(bench_fit clutchopt::fit)
+clutchopt_add_benchmark(bench_engine clutchopt::studies)
