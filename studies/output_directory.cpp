@@ -91,7 +91,7 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
     : target_(std::move(target)) {
   if (target_.filename().empty()) target_ = target_.parent_path();
   const std::string name = target_.filename().string();
-  if (target_.empty() || name == "." || name == "..")
+  if (target_.empty() || name.empty() || name == "." || name == "..")
     throw InputError("output folder " + Quoted(target_) + ": not a folder name clutchopt can replace; "
                      "allowed: a path ending in a plain folder name, e.g. results/my_run");
   const std::string what = "output folder " + Quoted(target_) + ": ";

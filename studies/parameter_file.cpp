@@ -228,8 +228,8 @@ void ParameterBuilder::AddAssignment(const std::string& assignment) {
   } else {
     const auto number = ParseDecimalNumber(value);
     if (!number)
-      throw InputError("--set " + key + ": '" + value + "' is not a plain decimal number; allowed: a finite number "
-                       "such as 7e4, -0.25 or 1.5e-3 (no hexadecimal, inf or nan)");
+      throw InputError("--set " + key + ": '" + value + "' is not a finite number in plain decimal notation; allowed: "
+                       "e.g. 7e4, -0.25 or 1.5e-3 (no hexadecimal, inf or nan)");
     entry.number = *number;
   }
   entries_.push_back(std::move(entry));

@@ -117,6 +117,20 @@ TEST_CASE("an existing file given as the output folder is refused and kept", "[r
   CHECK(s.Snapshot() == before);
 }
 
+TEST_CASE("the current folder and its parent are refused as output folders", "[reliability][data-loss]") {
+  Scratch s;
+  WriteText(s.work / "notes.txt", "my notes\n");
+  const auto before = s.Snapshot();
+  for (const char* out : {".", "..", "./", "/"}) {
+    INFO("--out " << out);
+    const Run run = s.Cli(kSurface + " --out " + out);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains("output folder '"));
+  }
+  CHECK(s.Snapshot() == before);
+  CHECK(fs::exists(s.root / "work"));
+}
+
 TEST_CASE("a folder holding the input is refused before the fit", "[reliability][data-loss]") {
   Scratch s;
   WriteText(s.work / "d" / "measurement.csv", MeasurementCsv());
@@ -330,7 +344,7 @@ TEST_CASE("set assignments take plain decimal numbers only", "[reliability][garb
     INFO("value '" << value << "'");
     const Run run = s.Cli("params --set 'spring.stiffness=" + value + "'");
     CHECK(run.exit_code == 2);
-    CHECK_THAT(run.err, Catch::Contains("--set spring.stiffness: '" + value + "' is not a plain decimal number"));
+    CHECK_THAT(run.err, Catch::Contains("--set spring.stiffness: '" + value + "' is not a finite number in plain decimal notation"));
   }
   const Run good = s.Cli("params --json --set spring.stiffness=+7.5e4");
   REQUIRE(good.exit_code == 0);
