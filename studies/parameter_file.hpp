@@ -62,7 +62,7 @@ class ParameterBuilder {
 /// Largest parameter or study file accepted [bytes] (the shipped ones are below 6 kB).
 inline constexpr std::uintmax_t kMaxTomlFileBytes = 1 << 20;
 /// Deepest nesting of tables, dotted keys, arrays and inline tables accepted in a TOML
-/// file (the shipped ones nest at most 5 deep).
+/// file, as CheckTomlNesting counts it (the shipped files measure at most 4).
 inline constexpr long kMaxTomlNesting = 64;
 
 /// The whole content of a user's input file. Throws InputError "FILE: ..." when it does

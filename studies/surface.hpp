@@ -13,8 +13,8 @@
 namespace clutchopt {
 
 /// Grid values per axis and cells per surface (x points × y points) accepted: the work
-/// (one quasi-static evaluation per cell) and the CSV (about 60 bytes per cell) stay
-/// bounded; 1e6 cells take about a second and write a 60 MB table.
+/// (one quasi-static evaluation per cell) and the CSV (about 30 bytes per cell, as in
+/// results/fig13) stay bounded; 1e6 cells write a table of about 30 MB.
 inline constexpr int kMinAxisPoints = 2;
 inline constexpr int kMaxAxisPoints = 100000;
 inline constexpr long long kMaxSurfaceCells = 1000000;
