@@ -13,11 +13,12 @@
 namespace clutchopt {
 
 /// Grid values per axis and cells per surface (x points × y points) accepted: the work
-/// (one quasi-static evaluation per cell) and the CSV (about 30 bytes per cell, as in
-/// results/fig13) stay bounded; 1e6 cells write a table of about 30 MB.
+/// (one quasi-static evaluation per cell) and the files stay bounded. Measured with the
+/// test build: 1000 × 1000 cells wrote a 58 MB CSV and a 109 MB SVG in 45 s of CPU, so
+/// the cap is 250 000 cells (about 15 MB and 27 MB); the shipped surfaces have 5151.
 inline constexpr int kMinAxisPoints = 2;
 inline constexpr int kMaxAxisPoints = 100000;
-inline constexpr long long kMaxSurfaceCells = 1000000;
+inline constexpr long long kMaxSurfaceCells = 250000;
 
 struct SurfaceAxis {
   std::string variable;  ///< name as above

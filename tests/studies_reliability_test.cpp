@@ -293,7 +293,7 @@ TEST_CASE("absurd sizes in a study are refused up front naming the field", "[rel
   WriteText(s.work / "wrap.toml", SurfaceStudy("name = \"wrap\"", "4294967298"));
   const auto before = s.Snapshot();
   const std::map<std::string, std::string> expected = {
-      {"cells.toml", "surface[1].y.points: x.points x y.points = 10000 x 10000 = 100000000 cells; allowed at most 1000000"},
+      {"cells.toml", "surface[1].y.points: x.points x y.points = 10000 x 10000 = 100000000 cells; allowed at most 250000"},
       {"samples.toml", "simulation[1].sample_interval_s: duration_s / sample_interval_s = 10000 / 0.001 = 10000000 samples; "
                        "allowed at most 200000"},
       {"steps.toml", "simulation[1].step_s: duration_s / step_s = 1000 / 1e-08 = 100000000000 RK4 steps; allowed at most 50000000"},
@@ -316,7 +316,7 @@ TEST_CASE("absurd sizes on the command line are refused up front", "[reliability
   const auto before = s.Snapshot();
   const Run cells = s.Cli("surface --x lever_angle_rad=0:0.2:10000 --y spring.preload=1000:3000:10000 --out big");
   CHECK(cells.exit_code == 2);
-  CHECK_THAT(cells.err, Catch::Contains("100000000 cells; allowed at most 1000000"));
+  CHECK_THAT(cells.err, Catch::Contains("100000000 cells; allowed at most 250000"));
   const Run wrap = s.Cli("surface --x lever_angle_rad=0:0.2:4294967298 --y spring.preload=1000:3000:3 --out big");
   CHECK(wrap.exit_code == 2);
   CHECK_THAT(wrap.err, Catch::Contains("POINTS 4294967298 is out of range; allowed an integer in [2, 100000]"));
