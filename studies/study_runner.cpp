@@ -187,8 +187,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       if (!table) throw InputError(top.Where(&element) + path + ": expected a table");
       const TomlContext context{*table, options.study_file, path};
       const std::string folder = context.RequireString("name");
-      if (folder.empty() || folder.find('/') != std::string::npos || folder.starts_with("."))
-        throw InputError(context.Where(table->get("name")) + path + ".name: '" + folder + "' is not a plain folder name");
+      CheckPlainFolderName(folder, context.Where(table->get("name")) + path + ".name");
       if (folders[folder]++)
         throw InputError(context.Where(table->get("name")) + path + ".name: '" + folder + "' is used twice");
       sections.push_back({kind, context, folder});
@@ -231,7 +230,9 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   const std::string target = options.out.empty() ? "results/" + name : options.out;
   // The target is checked (clutchopt replaces only folders it created) before the case
   // database or anything else is created.
-  OutputDirectory out(target, "clutchopt study " + name);
+  std::vector<std::filesystem::path> inputs = {options.study_file};
+  if (const auto file = top.String("parameters_file")) inputs.push_back(study_folder / *file);
+  OutputDirectory out(target, "clutchopt study " + name, inputs);
   std::vector<engine::SectionInfo> infos(sections.size());
   std::unique_ptr<engine::StudyDatabase> database;
   if (!case_sections.empty()) {

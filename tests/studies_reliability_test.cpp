@@ -194,6 +194,33 @@ TEST_CASE("study names that are not plain folder names are refused", "[reliabili
   }
 }
 
+TEST_CASE("a study whose output folder holds the study file is refused", "[reliability][data-loss]") {
+  Scratch s;
+  // A clutchopt-marked folder is replaceable, but not while it holds the study being run.
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  WriteText(s.work / "maps" / "study.toml", SurfaceStudy("name = \"maps\""));
+  const auto before = s.Snapshot();
+  const Run run = s.Cli("run maps/study.toml --out maps");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::Contains("holds the input"));
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("section names that are not plain folder names are refused", "[reliability][data-loss]") {
+  for (const std::string name : {"", "..", "a/b", ".hidden"}) {
+    INFO("section name = '" << name << "'");
+    Scratch s;
+    std::string study = SurfaceStudy("name = \"ok\"");
+    study.replace(study.find("name = \"map\""), std::string("name = \"map\"").size(), "name = \"" + name + "\"");
+    WriteText(s.work / "study.toml", study);
+    const auto before = s.Snapshot();
+    const Run run = s.Cli("run study.toml");
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains("study.toml:3: surface[1].name") && Catch::Contains("plain folder name"));
+    CHECK(s.Snapshot() == before);
+  }
+}
+
 TEST_CASE("stale staging folders are removed only when dead and marked", "[reliability][data-loss]") {
   Scratch s;
   const std::string dead = std::to_string(DeadPid());
