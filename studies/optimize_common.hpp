@@ -83,20 +83,37 @@ struct SectionSolve {
   const optimize::OptimizationResult& best() const { return results.front(); }
 };
 
-/// Builds ProblemType(args...) (its std::invalid_argument becomes an InputError prefixed
-/// by `where`), assesses and gradient-checks the start (1e-6 steps, 1e-4 tolerance: the
-/// central differences run through whole simulations) and runs every solver.
-template <class ProblemType, class... Args>
-SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const std::string& where, Args&&... args) {
+/// Builds ProblemType(base, problem_spec) (its std::invalid_argument becomes an InputError
+/// prefixed by `where`), assesses and gradient-checks the start and runs every solver.
+///
+/// The check's central differences run through whole simulations, so they need values that
+/// are smooth on the scale of the step. RK4 values are (1e-6 scaled steps, tolerance 1e-4).
+/// CVODE's at the Problems' rtol 1e-7 are not: its error control picks other step sequences
+/// at x ± h, and the differences stop measuring the derivative (max errors 0.05-2.6 seen).
+/// With CVODES the check therefore runs on a twin of the problem integrated at rtol 1e-10,
+/// atol 1e-12, with 1e-5 scaled steps and tolerance 2e-3: the same settings as
+/// tests/simulate_problem_gradients_test.cpp, where the measured worst error is 6e-4, while a
+/// wrong derivative (sign, missing term) gives errors of order 1.
+template <class ProblemType, class Base, class ProblemSpec>
+SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const std::string& where, const Base& base,
+                                        const ProblemSpec& problem_spec) {
   SectionSolve<ProblemType> s;
   try {
-    s.problem = std::make_unique<ProblemType>(std::forward<Args>(args)...);
+    s.problem = std::make_unique<ProblemType>(base, problem_spec);
   } catch (const std::exception& error) {
     throw InputError(where + error.what());
   }
   s.start = s.problem->StartDesign();
   s.start_assessment = optimize::Assess(*s.problem, s.start, spec.options);
-  s.check = optimize::CheckGradients(*s.problem, s.start, 1e-6, 1e-4);
+  if (problem_spec.integrator == decltype(problem_spec.integrator)::cvodes) {  // ClosedLoopIntegrator
+    ProblemSpec tight = problem_spec;
+    tight.relative_tolerance = 1e-10;
+    tight.absolute_tolerance = 1e-12;
+    const ProblemType twin(base, tight);
+    s.check = optimize::CheckGradients(twin, s.start, 1e-5, 2e-3);
+  } else {
+    s.check = optimize::CheckGradients(*s.problem, s.start, 1e-6, 1e-4);
+  }
   s.results = RunSolvers(*s.problem, spec, s.start);
   return s;
 }
