@@ -12,6 +12,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -55,6 +56,11 @@ class CurveForm {
   virtual double Force(const double* p, double travel_mm) const = 0;
   /// Force [N] and its gradient with respect to the internal parameters.
   virtual double ForceAndGradient(const double* p, double travel_mm, double* gradient) const = 0;
+  /// Forces [N] at n travels [mm] and, unless `jacobian` is null, their gradients as an
+  /// n × ParameterCount() row-major matrix (Ceres's layout): the fit's hot loop, one call.
+  virtual void ForcesAndJacobian(const double* p, const double* travel_mm, std::size_t n, double* force, double* jacobian) const = 0;
+  /// Parameters().size(), without building the specs.
+  virtual std::size_t ParameterCount() const { return Parameters().size(); }
   /// Residual sqrt_weight · (force − f(travel)) as a new Ceres cost function (caller owns it).
   virtual ceres::CostFunction* NewResidual(double travel_mm, double force_N, double sqrt_weight) const = 0;
   /// Starting values (internal units) from the data (x in mm, y in N, weights).
@@ -78,18 +84,41 @@ class AutoDiffCurveForm : public CurveForm {
   double Force(const double* p, double travel_mm) const override { return Self().Evaluate(p, travel_mm); }
 
   double ForceAndGradient(const double* p, double travel_mm, double* gradient) const override {
-    using Jet = ceres::Jet<double, kMaxCurveParameters>;
-    const auto count = Parameters().size();
-    std::array<Jet, kMaxCurveParameters> jets;
-    for (std::size_t i = 0; i < count; ++i) jets[i] = Jet(p[i], static_cast<int>(i));
-    const Jet force = Self().Evaluate(jets.data(), travel_mm);
-    for (std::size_t i = 0; i < count; ++i) gradient[i] = force.v[static_cast<Eigen::Index>(i)];
-    return force.a;
+    double force = 0.0;
+    ForcesAndJacobian(p, &travel_mm, 1, &force, gradient);
+    return force;
+  }
+
+  // Jets as wide as the form's parameter count (3 or 4 for the nonlinear forms), not the
+  // widest form's: a Jet's cost grows with its width.
+  void ForcesAndJacobian(const double* p, const double* travel_mm, std::size_t n, double* force, double* jacobian) const override {
+    if (!jacobian) {
+      for (std::size_t i = 0; i < n; ++i) force[i] = Self().Evaluate(p, travel_mm[i]);
+      return;
+    }
+    switch (ParameterCount()) {
+      case 3: return JetPass<3>(p, travel_mm, n, force, jacobian);
+      case 4: return JetPass<4>(p, travel_mm, n, force, jacobian);
+      default: return JetPass<kMaxCurveParameters>(p, travel_mm, n, force, jacobian);
+    }
   }
 
   ceres::CostFunction* NewResidual(double travel_mm, double force_N, double sqrt_weight) const override;
 
  private:
+  template <int kWidth>
+  void JetPass(const double* p, const double* travel_mm, std::size_t n, double* force, double* jacobian) const {
+    using Jet = ceres::Jet<double, kWidth>;
+    const std::size_t count = ParameterCount();
+    std::array<Jet, kWidth> jets;
+    for (std::size_t k = 0; k < count; ++k) jets[k] = Jet(p[k], static_cast<int>(k));
+    for (std::size_t i = 0; i < n; ++i) {
+      const Jet value = Self().Evaluate(jets.data(), travel_mm[i]);
+      force[i] = value.a;
+      for (std::size_t k = 0; k < count; ++k) jacobian[i * count + k] = value.v[static_cast<Eigen::Index>(k)];
+    }
+  }
+
   const Form& Self() const { return static_cast<const Form&>(*this); }
 };
 

@@ -5,13 +5,14 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
 #include <ceres/ceres.h>
 
+#include "fit/curve_residuals.hpp"
 #include "fit/forms/polynomial_form.hpp"
-#include "fit/gradient_check.hpp"
 #include "fit/polynomial_basis.hpp"
 #include "fit/statistics.hpp"
 
@@ -41,6 +42,32 @@ double ConditionNumber(const Eigen::MatrixXd& matrix) {
   const Eigen::VectorXd sigma = svd.singularValues();
   return sigma(sigma.size() - 1) > 0 ? sigma(0) / sigma(sigma.size() - 1) : std::numeric_limits<double>::infinity();
 }
+
+// The 2-norm condition number of a QR's triangular factor (only the upper triangle of
+// `qr` is read), equal to that of the factored matrix.
+double TriangularConditionNumber(const Eigen::MatrixXd& qr) {
+  const Eigen::MatrixXd upper = qr.triangularView<Eigen::Upper>();
+  return ConditionNumber(upper);
+}
+
+// Condition number of the weighted raw Vandermonde matrix V (columns x^k, k from 0, or from
+// 1 without intercept) of a polynomial fit, NaN for other forms, from any F with AᵀA = FᵀF
+// where A = V M is the solved Chebyshev design and M the basis's monomial map (without its
+// zero x^0 row when there is no intercept; upper triangular): V = A M⁻¹ has the singular
+// values of F M⁻¹ (p × p), so no n × p Vandermonde matrix is built and no power taken.
+double RawMonomialConditionNumber(const CurveForm& form, const Eigen::MatrixXd& factor) {
+  const auto* polynomial = dynamic_cast<const PolynomialForm*>(&form);
+  if (!polynomial) return kNaN;
+  const PolynomialBasis& basis = polynomial->basis();
+  const Eigen::MatrixXd map = basis.MonomialMap();
+  const Eigen::MatrixXd square = basis.intercept ? map : Eigen::MatrixXd(map.bottomRows(map.rows() - 1));
+  // X = F M⁻¹  ⇔  Mᵀ Xᵀ = Fᵀ (Mᵀ lower triangular).
+  const Eigen::MatrixXd transposed = square.transpose().triangularView<Eigen::Lower>().solve(factor.transpose());
+  return ConditionNumber(transposed.transpose());
+}
+
+// Starting values of the nonlinear and robust fits use at most this many points [1].
+constexpr std::size_t kGuessPoints = 256;
 
 // Extremum of f on [a, b] by golden-section search (sign = +1 maximum, −1 minimum).
 double GoldenSection(const std::function<double(double)>& f, double a, double b, double sign) {
@@ -180,13 +207,15 @@ std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>
 FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   CheckData(data);
   const std::size_t n = data.size();
-  std::vector<double> x(n), y(data.force_N), w(data.weight);
-  for (std::size_t i = 0; i < n; ++i) x[i] = data.travel_m[i] * 1e3;
+  std::vector<double> x(n), y(data.force_N), w(data.weight), sqrt_w(n);
+  for (std::size_t i = 0; i < n; ++i) x[i] = data.travel_m[i] * 1e3, sqrt_w[i] = std::sqrt(w[i]);
   std::shared_ptr<const CurveForm> form = MakeCurveForm(options.form, x);
   const auto specs = form->Parameters();
   const std::size_t p = specs.size();
-  std::size_t free = 0;
-  for (const auto& spec : specs) free += spec.fixed ? 0 : 1;
+  std::vector<Eigen::Index> free_index;  // internal index of each free parameter
+  for (std::size_t k = 0; k < p; ++k)
+    if (!specs[k].fixed) free_index.push_back(static_cast<Eigen::Index>(k));
+  const std::size_t free = free_index.size();
   if (n <= free)
     throw DataError(data.file + ": " + std::to_string(n) + " data points for the " + std::to_string(free) +
                     " free parameters of the " + form->Description() + " fit; need more points than parameters");
@@ -204,32 +233,36 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.force_N = data.force_N;
   result.line = data.line;
 
-  std::vector<double> params = form->InitialGuess(x, y, w);
-  for (std::size_t i = 0; i < p; ++i)
-    if (!specs[i].fixed) params[i] = std::clamp(params[i], specs[i].lower, specs[i].upper);
-
-  // Jacobian of the weighted residuals' model part (internal units), for the condition number
-  // and, in the linear case, the exact solution.
+  // Forces and the weighted Jacobian of the free parameters, n × free, at `at` (one batch
+  // call of the form); `forces` receives f(x_i).
+  std::vector<double> forces, gradients;
   auto weighted_jacobian = [&](const std::vector<double>& at) {
+    forces.resize(n), gradients.resize(n * p);
+    form->ForcesAndJacobian(at.data(), x.data(), n, forces.data(), gradients.data());
     Eigen::MatrixXd jacobian(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(free));
-    std::vector<double> gradient(p);
-    for (std::size_t i = 0; i < n; ++i) {
-      form->ForceAndGradient(at.data(), x[i], gradient.data());
-      Eigen::Index column = 0;
-      for (std::size_t k = 0; k < p; ++k)
-        if (!specs[k].fixed) jacobian(static_cast<Eigen::Index>(i), column++) = std::sqrt(w[i]) * gradient[k];
-    }
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t column = 0; column < free; ++column)
+        jacobian(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(column)) =
+            sqrt_w[i] * gradients[i * p + static_cast<std::size_t>(free_index[column])];
     return jacobian;
   };
 
   const bool robust = options.loss.kind != "squared";
+  const bool unit_weights = std::all_of(w.begin(), w.end(), [](double weight) { return weight == 1.0; });
+  std::vector<double> params(p, 0.0);
+  Eigen::MatrixXd design;  // poly by QR: the basis φ_j(x_i), unweighted
   Eigen::MatrixXd unit_covariance = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
   if (form->IsLinear() && !robust) {
-    // Exact weighted linear least squares in the scaled basis (p free parameters, none fixed).
-    Eigen::MatrixXd a = weighted_jacobian(params);
+    // Exact weighted linear least squares in the scaled basis (p free parameters, none fixed):
+    // no starting values needed, the design matrix is the basis itself.
+    const auto* polynomial = dynamic_cast<const PolynomialForm*>(form.get());
+    if (polynomial) design = polynomial->basis().Matrix(x);
+    Eigen::MatrixXd weighted;
+    if (!polynomial) weighted = weighted_jacobian(params);
+    else if (!unit_weights) weighted = Eigen::Map<const Eigen::VectorXd>(sqrt_w.data(), design.rows()).asDiagonal() * design;
     Eigen::VectorXd b(static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) b(static_cast<Eigen::Index>(i)) = std::sqrt(w[i]) * y[i];
-    const LinearLeastSquares solution = SolveLinearLeastSquares(a, b);
+    for (std::size_t i = 0; i < n; ++i) b(static_cast<Eigen::Index>(i)) = sqrt_w[i] * y[i];
+    const LinearLeastSquares solution = SolveLinearLeastSquares(polynomial && unit_weights ? design : weighted, b);
     for (std::size_t k = 0; k < p; ++k) params[k] = solution.solution(static_cast<Eigen::Index>(k));
     unit_covariance = solution.inverse_normal_matrix;
     result.condition_number = solution.condition_number;
@@ -238,12 +271,22 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     result.covariance_available = result.converged && std::isfinite(solution.condition_number);
     result.status = "exact weighted least squares, column-pivoted Householder QR, rank " + std::to_string(solution.rank) +
                     " of " + std::to_string(p);
+    result.raw_monomial_condition_number = RawMonomialConditionNumber(*form, solution.normal_factor);
   } else {
+    // Starting values from at most kGuessPoints points (a stride through the rows): a
+    // starting value needs the curve's shape, not every point.
+    const std::size_t stride = (n + kGuessPoints - 1) / kGuessPoints;
+    std::vector<double> guess_x, guess_y, guess_w;
+    for (std::size_t i = 0; i < n; i += stride) guess_x.push_back(x[i]), guess_y.push_back(y[i]), guess_w.push_back(w[i]);
+    params = form->InitialGuess(guess_x, guess_y, guess_w);
+    for (std::size_t i = 0; i < p; ++i)
+      if (!specs[i].fixed) params[i] = std::clamp(params[i], specs[i].lower, specs[i].upper);
+
+    std::unique_ptr<ceres::LossFunction> loss;
+    if (options.loss.kind == "huber") loss = std::make_unique<ceres::HuberLoss>(options.loss.scale_N);
+    if (options.loss.kind == "cauchy") loss = std::make_unique<ceres::CauchyLoss>(options.loss.scale_N);
     ceres::Problem problem;
-    ceres::LossFunction* loss = nullptr;
-    if (options.loss.kind == "huber") loss = new ceres::HuberLoss(options.loss.scale_N);
-    if (options.loss.kind == "cauchy") loss = new ceres::CauchyLoss(options.loss.scale_N);
-    for (std::size_t i = 0; i < n; ++i) problem.AddResidualBlock(form->NewResidual(x[i], y[i], std::sqrt(w[i])), loss, params.data());
+    problem.AddResidualBlock(new CurveResiduals(*form, x, y, sqrt_w, loss.get()), nullptr, params.data());
     std::vector<int> fixed_indices;
     for (std::size_t k = 0; k < p; ++k) {
       if (specs[k].fixed) {
@@ -260,6 +303,11 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     solver_options.function_tolerance = 1e-14;
     solver_options.parameter_tolerance = 1e-12;
     solver_options.gradient_tolerance = 1e-14;
+    solver_options.num_threads = 1;
+    // No projected line search after each trust-region step (Ceres's default for bounded
+    // problems): it costs two more Jacobian evaluations per iteration, and the bounds are
+    // enforced by the projection of every step anyway; only the iterates change.
+    solver_options.max_num_line_search_step_size_iterations = 0;
     solver_options.logging_type = ceres::SILENT;
     solver_options.minimizer_progress_to_stdout = false;
     ceres::Solver::Summary summary;
@@ -269,15 +317,36 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     result.status = summary.BriefReport();
     result.iterations = static_cast<int>(summary.iterations.size()) - 1;
 
-    // Rank check first (JᵀJ is singular to working precision when cond(J)² > 1e14), so that
-    // Ceres is not asked for a covariance it would refuse with a log message.
-    result.condition_number = ConditionNumber(weighted_jacobian(params));
-    ceres::Covariance::Options covariance_options;
-    covariance_options.algorithm_type = ceres::DENSE_SVD;
-    ceres::Covariance covariance(covariance_options);
-    std::vector<std::pair<const double*, const double*>> blocks = {{params.data(), params.data()}};
-    if (summary.IsSolutionUsable() && result.condition_number < 1e7 && covariance.Compute(blocks, &problem)) {
-      covariance.GetCovarianceBlock(params.data(), params.data(), unit_covariance.data());
+    // Covariance (JᵀJ)⁻¹ of the free parameters from the QR of the Jacobian, J robustified
+    // as Ceres does (rows × sqrt ρ'(r²), its Corrector where ρ'' <= 0, true of Huber and
+    // Cauchy) — what ceres::Covariance computed from one block per point. Rank check first:
+    // JᵀJ is singular to working precision when cond(J)² > 1e14.
+    Eigen::MatrixXd jacobian = weighted_jacobian(params);
+    const Eigen::HouseholderQR<Eigen::MatrixXd> plain(jacobian);
+    result.condition_number = TriangularConditionNumber(plain.matrixQR().topRows(static_cast<Eigen::Index>(free)));
+    if (free == p)  // a polynomial under a robust loss: A = J, AᵀA = RᵀR
+      result.raw_monomial_condition_number = RawMonomialConditionNumber(
+          *form, plain.matrixQR().topRows(static_cast<Eigen::Index>(free)).triangularView<Eigen::Upper>().toDenseMatrix());
+    if (summary.IsSolutionUsable() && result.condition_number < 1e7) {
+      Eigen::MatrixXd r_factor = plain.matrixQR().topRows(static_cast<Eigen::Index>(free)).triangularView<Eigen::Upper>();
+      if (robust) {
+        for (std::size_t i = 0; i < n; ++i) {
+          const double residual = sqrt_w[i] * (y[i] - forces[i]);
+          double rho[3];
+          loss->Evaluate(residual * residual, rho);
+          jacobian.row(static_cast<Eigen::Index>(i)) *= std::sqrt(rho[1]);
+        }
+        const Eigen::HouseholderQR<Eigen::MatrixXd> robustified(jacobian);
+        r_factor = robustified.matrixQR().topRows(static_cast<Eigen::Index>(free)).triangularView<Eigen::Upper>();
+      }
+      // (RᵀR)⁻¹ = R⁻¹ R⁻ᵀ
+      const Eigen::MatrixXd r_inverse = r_factor.triangularView<Eigen::Upper>().solve(
+          Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(free), static_cast<Eigen::Index>(free)));
+      const Eigen::MatrixXd free_covariance = r_inverse * r_inverse.transpose();
+      for (std::size_t row = 0; row < free; ++row)
+        for (std::size_t column = 0; column < free; ++column)
+          unit_covariance(free_index[row], free_index[column]) =
+              free_covariance(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(column));
       result.covariance_available = unit_covariance.allFinite();
     }
   }
@@ -287,12 +356,19 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.residual_N.resize(n);
   double rss = 0, sum_w = 0, sum_wy = 0, sum_log_w = 0;
   std::vector<double> scaled_abs(n);
+  if (design.size() > 0) {
+    // Σ_j b_j φ_j(x_i) column by column, in the order of PolynomialForm::Force (same bits).
+    Eigen::Map<Eigen::VectorXd> fitted(result.fitted_N.data(), static_cast<Eigen::Index>(n));
+    fitted.setZero();
+    for (std::size_t j = 0; j < p; ++j) fitted += design.col(static_cast<Eigen::Index>(j)) * params[j];
+  } else {
+    form->ForcesAndJacobian(params.data(), x.data(), n, result.fitted_N.data(), nullptr);
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    result.fitted_N[i] = form->Force(params.data(), x[i]);
     result.residual_N[i] = y[i] - result.fitted_N[i];
     rss += w[i] * result.residual_N[i] * result.residual_N[i];
-    sum_w += w[i], sum_wy += w[i] * y[i], sum_log_w += std::log(w[i]);
-    scaled_abs[i] = std::sqrt(w[i]) * std::fabs(result.residual_N[i]);
+    sum_w += w[i], sum_wy += w[i] * y[i], sum_log_w += unit_weights ? 0.0 : std::log(w[i]);
+    scaled_abs[i] = sqrt_w[i] * std::fabs(result.residual_N[i]);
   }
   const double mean = sum_wy / sum_w;
   double tss = 0;
@@ -352,20 +428,11 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.downward_regions = FindDownwardRegions([&](double travel) { return form->Force(params.data(), travel * 1e3); },
                                                 result.travel_min_m, result.travel_max_m, 1e-4 * (force_max - force_min + 1.0));
 
-  if (const auto* polynomial = dynamic_cast<const PolynomialForm*>(form.get())) {
-    const PolynomialBasis& basis = polynomial->basis();
-    Eigen::MatrixXd vandermonde(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(basis.Size()));
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t k = 0; k < basis.Size(); ++k)
-        vandermonde(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(k)) =
-            std::sqrt(w[i]) * std::pow(x[i], static_cast<double>(basis.intercept ? k : k + 1));
-    result.raw_monomial_condition_number = ConditionNumber(vandermonde);
-    if (result.raw_monomial_condition_number > 1e12)
-      result.warnings.push_back("the monomial coefficients c_k (the model's form of eq. 15) are badly conditioned here "
-                                "(condition number " + Format(result.raw_monomial_condition_number, "%.3g") +
-                                " of the raw Vandermonde matrix): the fit itself is solved in a scaled Chebyshev basis, "
-                                "but c_k reproduce the curve only with all their digits and their intervals are strongly correlated");
-  }
+  if (result.raw_monomial_condition_number > 1e12)
+    result.warnings.push_back("the monomial coefficients c_k (the model's form of eq. 15) are badly conditioned here "
+                              "(condition number " + Format(result.raw_monomial_condition_number, "%.3g") +
+                              " of the raw Vandermonde matrix): the fit itself is solved in a scaled Chebyshev basis, "
+                              "but c_k reproduce the curve only with all their digits and their intervals are strongly correlated");
 
   // Warnings.
   if (!result.converged) result.warnings.push_back("the solver did not converge: " + result.status);

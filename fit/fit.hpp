@@ -89,6 +89,8 @@ struct FitResult {
 
   /// Fitted force, its standard error and slope at travel [m].
   Prediction Predict(double at_travel_m) const;
+  /// Fitted force [N] at travel [m] only (no gradient, no band): for many points.
+  double Force(double at_travel_m) const { return curve->Force(internal_values.data(), at_travel_m * 1e3); }
   /// A warning text when travel is outside the data range, else empty.
   std::string RangeWarning(double at_travel_m) const;
 };

@@ -63,6 +63,28 @@ void PolynomialBasis::Row(double x, double* row) const {
   }
 }
 
+Eigen::MatrixXd PolynomialBasis::Matrix(const std::vector<double>& x) const {
+  const auto n = static_cast<Eigen::Index>(x.size());
+  const Eigen::Map<const Eigen::ArrayXd> travel(x.data(), n);
+  const Eigen::ArrayXd u = (travel - centre) / half_width;
+  const Eigen::ArrayXd front = intercept ? Eigen::ArrayXd::Ones(n) : Eigen::ArrayXd(travel / reference);
+  Eigen::MatrixXd matrix(n, static_cast<Eigen::Index>(Size()));
+  Eigen::ArrayXd previous = Eigen::ArrayXd::Ones(n), current = u;
+  for (Eigen::Index j = 0; j < matrix.cols(); ++j) {
+    if (j == 0) {
+      matrix.col(j) = front.matrix();
+    } else if (j == 1) {
+      matrix.col(j) = (front * u).matrix();
+    } else {
+      Eigen::ArrayXd next = 2.0 * u * current - previous;
+      previous.swap(current);
+      current.swap(next);
+      matrix.col(j) = (front * current).matrix();
+    }
+  }
+  return matrix;
+}
+
 Eigen::MatrixXd PolynomialBasis::MonomialMap() const {
   // T_0 = 1, T_1 = u(x) = x / h − c / h, T_{j+1} = 2 u T_j − T_{j−1}, all as polynomials in x.
   const double alpha = 1.0 / half_width, beta = -centre / half_width;
@@ -95,6 +117,7 @@ LinearLeastSquares SolveLinearLeastSquares(const Eigen::MatrixXd& a, const Eigen
   const Eigen::MatrixXd inner = svd.matrixV() * inverse_square.asDiagonal() * svd.matrixV().transpose();
   const auto& permutation = qr.colsPermutation();
   result.inverse_normal_matrix = permutation * inner * permutation.transpose();
+  result.normal_factor = r * permutation.transpose();
   return result;
 }
 

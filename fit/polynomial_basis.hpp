@@ -29,6 +29,9 @@ struct PolynomialBasis {
   std::size_t Size() const { return static_cast<std::size_t>(intercept ? degree + 1 : degree); }
   /// φ_j(x), j < Size().
   void Row(double x, double* row) const;
+  /// The n × Size() matrix of φ_j(x_i), column by column (the recurrence of Row on whole
+  /// columns, so the compiler vectorises it; the same numbers as Row, bit for bit).
+  Eigen::MatrixXd Matrix(const std::vector<double>& x) const;
   /// (degree+1) × Size() map from basis coefficients b to monomial coefficients c_0..c_d.
   Eigen::MatrixXd MonomialMap() const;
 };
@@ -38,6 +41,7 @@ struct PolynomialBasis {
 struct LinearLeastSquares {
   Eigen::VectorXd solution;
   Eigen::MatrixXd inverse_normal_matrix;  ///< (AᵀA)⁻¹
+  Eigen::MatrixXd normal_factor;          ///< F = R Pᵀ (p × p) with AᵀA = FᵀF
   double condition_number = 0.0;
   int rank = 0;
 };

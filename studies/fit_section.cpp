@@ -110,7 +110,7 @@ void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, con
   csv << "source_line,branch,in_fit,travel_m,travel_mm,force_N,weight_1,fitted_force_N,residual_N\n";
   for (std::size_t i = 0; i < all.size(); ++i) {
     const auto it = fitted.find(all.line[i]);
-    const double model = fit.Predict(all.travel_m[i]).force_N;
+    const double model = fit.Force(all.travel_m[i]);
     csv << all.line[i] << ',' << BranchName(all.branch[i]) << ',' << (it != fitted.end() ? 1 : 0) << ',' << FormatNumber(all.travel_m[i])
         << ',' << FormatNumber(all.travel_m[i] * 1e3) << ',' << FormatNumber(all.force_N[i]) << ',' << FormatNumber(all.weight[i]) << ','
         << FormatNumber(model) << ',' << FormatNumber(all.force_N[i] - model) << '\n';
@@ -118,7 +118,13 @@ void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, con
   out.Write(prefix + "points.csv", csv.str());
 }
 
-void WritePlot(const FitSpec& spec, const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
+// The plot draws at most about this many data points (every k-th row of points.csv); the
+// CSV keeps every point. 1e6 points drawn one by one made a 134 MB SVG.
+constexpr std::size_t kPlottedPoints = 5000;
+
+void WritePlot(const FitSpec& spec, const fit::FitResult& fit, std::size_t rows, const OutputDirectory& out, const std::string& prefix) {
+  const std::size_t stride = std::max<std::size_t>(1, (rows + kPlottedPoints - 1) / kPlottedPoints);
+  const std::string every = stride > 1 ? " every " + std::to_string(stride) : "";
   const std::string title = (spec.title.empty() ? spec.name : spec.title) + ": " + fit.description + ", RMSE " +
                             FormatNumber(std::round(fit.rmse * 100) / 100) + " N";
   std::ostringstream plot;
@@ -129,14 +135,18 @@ void WritePlot(const FitSpec& spec, const fit::FitResult& fit, const OutputDirec
     plot << "set object rect from " << FormatNumber(region.from_m * 1e3) << ", graph 0 to " << FormatNumber(region.to_m * 1e3)
          << ", graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind\n";
   plot << "plot 'curve.csv' using 2:5:6 with filledcurves fc rgb '#9ecae1' fs solid 0.6 title '95 % confidence band', \\\n"
-       << "     'points.csv' using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \\\n"
-       << "     'points.csv' using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted)', \\\n"
+       << "     'points.csv'" << every << " using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \\\n"
+       << "     'points.csv'" << every << " using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted)', \\\n"
        << "     'curve.csv' using 2:3 with lines lw 2 lc rgb '#d62728' title 'fit'\n"
        << "set size 1,0.32\nset origin 0,0\nset tmargin 1\nset format x '%g'\nset xlabel 'travel [mm]'\nset ylabel 'residual [N]'\nunset key\n"
-       << "unset object\nplot 'points.csv' using 5:($3==1 ? $9 : 1/0) with impulses lc rgb '#444444', 0 lc rgb '#d62728'\n"
+       << "unset object\nplot 'points.csv'" << every << " using 5:($3==1 ? $9 : 1/0) with impulses lc rgb '#444444', 0 lc rgb '#d62728'\n"
        << "unset multiplot\n";
+  const std::string thinning = stride > 1 ? "# Draws one row in " + std::to_string(stride) + " of the " + std::to_string(rows) +
+                                                 " rows of points.csv (at most ~" + std::to_string(kPlottedPoints) +
+                                                 " points); the CSV keeps every point.\n"
+                                           : "";
   const std::string preamble = "# Data, fit, 95 % band and residuals; data: curve.csv, points.csv. Rerun: gnuplot fit.gp\n"
-                               "# Shaded travel ranges: the fitted force falls there (downward regions).\n"
+                               "# Shaded travel ranges: the fitted force falls there (downward regions).\n" + thinning +
                                "set datafile separator ','\n";
   out.Write(prefix + "fit.gp", preamble + GnuplotPngAndSvg("fit", plot.str(), 900, 750));
   out.RunGnuplot(prefix + "fit.gp");
@@ -297,7 +307,7 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
   }
   summary["files"] = files;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
-  WritePlot(spec, result, out, prefix);
+  WritePlot(spec, result, all.size(), out, prefix);
   return summary;
 }
 

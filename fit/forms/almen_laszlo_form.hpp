@@ -59,6 +59,7 @@ class AlmenLaszloForm : public AutoDiffCurveForm<AlmenLaszloForm> {
 
   std::string Name() const override { return "almen-laszlo"; }
   std::string Description() const override { return "Almen-Laszlo disc spring with finger lever"; }
+  std::size_t ParameterCount() const override { return 3; }
   std::vector<ParameterSpec> Parameters() const override {
     return {{"thickness", "m", "disc thickness t", 1e-3, 0.2, 10.0},
             {"cone_height", "m", "free cone height h0", 1e-3, 0.05, 20.0},

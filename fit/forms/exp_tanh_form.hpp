@@ -43,6 +43,7 @@ class ExpTanhForm : public AutoDiffCurveForm<ExpTanhForm> {
     return a1 * (x * gate - (gate - decaying_gate) / a3);
   }
 
+  std::size_t ParameterCount() const override { return 4; }
   std::string Name() const override { return "exp-tanh"; }
   std::string Description() const override {
     return std::string("exp-tanh normal force, eq. (16), gate gain ") + (gate_gain_free_ ? "free" : "fixed");

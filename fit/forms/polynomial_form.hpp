@@ -24,6 +24,32 @@ class PolynomialForm : public AutoDiffCurveForm<PolynomialForm> {
     return sum;
   }
 
+  // Linear in p: the gradient is the basis row itself, no Jets needed.
+  double Force(const double* p, double travel_mm) const override {
+    double row[kMaxCurveParameters];
+    basis_.Row(travel_mm, row);
+    double sum = 0.0;
+    for (std::size_t j = 0; j < basis_.Size(); ++j) sum += row[j] * p[j];
+    return sum;
+  }
+  double ForceAndGradient(const double* p, double travel_mm, double* gradient) const override {
+    double force = 0.0;
+    ForcesAndJacobian(p, &travel_mm, 1, &force, gradient);
+    return force;
+  }
+  void ForcesAndJacobian(const double* p, const double* travel_mm, std::size_t n, double* force, double* jacobian) const override {
+    const std::size_t size = basis_.Size();
+    double row[kMaxCurveParameters];
+    for (std::size_t i = 0; i < n; ++i) {
+      basis_.Row(travel_mm[i], row);
+      double sum = 0.0;
+      for (std::size_t j = 0; j < size; ++j) sum += row[j] * p[j];
+      force[i] = sum;
+      if (jacobian)
+        for (std::size_t j = 0; j < size; ++j) jacobian[i * size + j] = row[j];
+    }
+  }
+  std::size_t ParameterCount() const override { return basis_.Size(); }
   std::string Name() const override { return "poly"; }
   std::string Description() const override {
     return "polynomial degree " + std::to_string(basis_.degree) + (basis_.intercept ? " with" : " without") + " intercept";

@@ -1,0 +1,132 @@
+// The fast FitCurve (one Ceres block for all points, batch Jets, QR covariance, starting
+// values from a subsample, Vandermonde condition from the p × p factor) against the path it
+// replaced (ReferenceFitCurve: one block per point, ceres::Covariance, every point), an
+// independent implementation: same parameters, covariance, statistics and downward regions.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "fit/fit.hpp"
+#include "fit/forms/almen_laszlo_form.hpp"
+#include "fit/reference_fit.hpp"
+#include "model/diaphragm.hpp"
+
+using namespace clutchopt::fit;
+
+namespace {
+
+// Upward (poly) or default (normal force) diaphragm over 0..8 mm, N(0, 10 N) noise, 3 outliers.
+ForceTravelData Data(bool normal_force, int points) {
+  const auto upward = clutchopt::UpwardDiaphragm<double>();
+  const clutchopt::DiaphragmParams<double> normal;
+  std::mt19937_64 random(2026);
+  std::normal_distribution<double> noise(0.0, 10.0);
+  ForceTravelData data;
+  data.file = "synthetic";
+  data.force_column = "force_N";
+  for (int i = 0; i < points; ++i) {
+    const double travel = 8e-3 * i / (points - 1);
+    data.travel_m.push_back(travel);
+    data.force_N.push_back((normal_force ? clutchopt::NormalForce(normal, travel) : clutchopt::PistonForce(upward, travel)) +
+                           noise(random) + (i % 397 == 100 ? 300.0 : 0.0));
+    data.weight.push_back(1.0 + 0.5 * (i % 3));
+    data.branch.push_back(Branch::kLoading);
+    data.line.push_back(i + 2);
+  }
+  return data;
+}
+
+// The Almen-László law itself (t = 1.7 mm, h0 = 3.3 mm, r = 1.15) over 0..8.5 mm + N(0, 5 N).
+ForceTravelData AlmenData(int points) {
+  const AlmenLaszloForm form{AlmenLaszloGeometry{}};
+  const double truth[] = {1.7, 3.3, 1.15};
+  std::mt19937_64 random(7);
+  std::normal_distribution<double> noise(0.0, 5.0);
+  ForceTravelData data;
+  data.file = "almen";
+  data.force_column = "force_N";
+  for (int i = 0; i < points; ++i) {
+    const double travel_mm = 8.5 * i / (points - 1);
+    data.travel_m.push_back(travel_mm * 1e-3);
+    data.force_N.push_back(form.Force(truth, travel_mm) + noise(random));
+    data.weight.push_back(1.0);
+    data.branch.push_back(Branch::kLoading);
+    data.line.push_back(i + 2);
+  }
+  return data;
+}
+
+double Relative(double a, double b, double scale) { return std::fabs(a - b) / std::max(std::fabs(b), scale); }
+
+void CheckSame(const FitResult& fast, const FitResult& reference, double tolerance) {
+  REQUIRE(fast.converged);
+  REQUIRE(reference.converged);
+  REQUIRE(fast.covariance_available == reference.covariance_available);
+  REQUIRE(fast.parameters.size() == reference.parameters.size());
+  for (std::size_t k = 0; k < fast.parameters.size(); ++k) {
+    INFO(fast.parameters[k].name);
+    CHECK(Relative(fast.parameters[k].value, reference.parameters[k].value, 1e-9) < tolerance);
+    CHECK(Relative(fast.parameters[k].standard_error, reference.parameters[k].standard_error, 0.0) < tolerance);
+    for (std::size_t j = 0; j < fast.parameters.size(); ++j) {
+      const double scale = std::sqrt(reference.covariance(Eigen::Index(k), Eigen::Index(k)) * reference.covariance(Eigen::Index(j), Eigen::Index(j)));
+      CHECK(std::fabs(fast.covariance(Eigen::Index(k), Eigen::Index(j)) - reference.covariance(Eigen::Index(k), Eigen::Index(j))) < tolerance * scale);
+    }
+  }
+  CHECK(Relative(fast.rss, reference.rss, 0.0) < tolerance);
+  CHECK(Relative(fast.residual_scale_N, reference.residual_scale_N, 0.0) < tolerance);
+  CHECK(Relative(fast.aic, reference.aic, 0.0) < tolerance);
+  CHECK(Relative(fast.r_squared, reference.r_squared, 0.0) < tolerance);
+  CHECK(Relative(fast.t_quantile_95, reference.t_quantile_95, 0.0) < 1e-14);
+  CHECK(Relative(fast.condition_number, reference.condition_number, 0.0) < std::max(1e-8, tolerance));
+  if (std::isfinite(reference.raw_monomial_condition_number))
+    CHECK(Relative(fast.raw_monomial_condition_number, reference.raw_monomial_condition_number, 0.0) < 1e-6);
+  REQUIRE(fast.downward_regions.size() == reference.downward_regions.size());
+  for (std::size_t r = 0; r < fast.downward_regions.size(); ++r) {
+    CHECK(std::fabs(fast.downward_regions[r].from_m - reference.downward_regions[r].from_m) < 1e-9);
+    CHECK(std::fabs(fast.downward_regions[r].to_m - reference.downward_regions[r].to_m) < 1e-9);
+  }
+  CHECK(fast.warnings == reference.warnings);
+}
+
+FitOptions Options(const std::string& form, const std::string& loss) {
+  FitOptions options;
+  options.form.form = form;
+  options.loss = ParseLoss(loss);
+  return options;
+}
+
+}  // namespace
+
+TEST_CASE("fast path: poly by QR gives the reference's outputs") {
+  const ForceTravelData data = Data(false, 3000);
+  CheckSame(FitCurve(data, Options("poly", "squared")), ReferenceFitCurve(data, Options("poly", "squared")), 1e-10);
+  FitOptions high = Options("poly", "squared");
+  high.form.degree = 9;
+  high.form.intercept = true;
+  CheckSame(FitCurve(data, high), ReferenceFitCurve(data, high), 1e-9);
+}
+
+// Both Ceres paths stop at the same tolerances (function 1e-14, parameter 1e-12) from
+// different iterates (one block per point with Ceres's robustified steps and a projected line
+// search, against one block, robust residuals and no line search): squared-loss fits agree
+// to 1e-8, robust ones to ~1e-7 of the parameters, the precision at which the reference's
+// own stopping rule leaves them.
+TEST_CASE("fast path: robust and nonlinear fits by Ceres give the reference's outputs") {
+  const ForceTravelData poly = Data(false, 2000);
+  const ForceTravelData normal = Data(true, 2000);
+  SECTION("poly Huber") { CheckSame(FitCurve(poly, Options("poly", "huber:20")), ReferenceFitCurve(poly, Options("poly", "huber:20")), 1e-6); }
+  SECTION("exp-tanh") { CheckSame(FitCurve(normal, Options("exp-tanh", "squared")), ReferenceFitCurve(normal, Options("exp-tanh", "squared")), 1e-8); }
+  SECTION("exp-tanh Huber") {
+    CheckSame(FitCurve(normal, Options("exp-tanh", "huber:20")), ReferenceFitCurve(normal, Options("exp-tanh", "huber:20")), 1e-6);
+  }
+  SECTION("exp-tanh Cauchy") {
+    CheckSame(FitCurve(normal, Options("exp-tanh", "cauchy:20")), ReferenceFitCurve(normal, Options("exp-tanh", "cauchy:20")), 1e-6);
+  }
+  SECTION("almen-laszlo") {
+    const ForceTravelData almen = AlmenData(1500);
+    CheckSame(FitCurve(almen, Options("almen-laszlo", "squared")), ReferenceFitCurve(almen, Options("almen-laszlo", "squared")), 1e-8);
+  }
+}
