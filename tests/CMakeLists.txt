@@ -89,3 +89,4 @@ if(CLUTCHOPT_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   catch_discover_tests(studies_engine_mpi_test WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     PROPERTIES TIMEOUT 600 ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openmpi.supp:fast_unwind_on_malloc=0")
 endif()
+clutchopt_add_test(fit_fast_path_test clutchopt::fit)
