@@ -24,7 +24,7 @@ TEST_CASE("Fn has zero value and zero slope at the kiss point and tends to slope
   CHECK((NormalForce(d, far + 1e-6) - NormalForce(d, far - 1e-6)) / 2e-6 == Approx(d.normal_force_stiffness).epsilon(1e-6));
 }
 
-TEST_CASE("PistonTravelForNormalForce inverts (16), also for Jets", "[diaphragm]") {
+TEST_CASE("PistonTravelForNormalForce inverts (16) - also for Jets", "[diaphragm]") {
   const auto d = UpwardDiaphragm<double>();
   for (double target : {1.0, 100.0, 1000.0, 3000.0, 4000.0}) {
     const double travel = PistonTravelForNormalForce(d, target);
@@ -40,7 +40,7 @@ TEST_CASE("PistonTravelForNormalForce inverts (16), also for Jets", "[diaphragm]
   CHECK(travel.v[0] == Approx(1.0 / slope).epsilon(1e-6));
 }
 
-TEST_CASE("upward diaphragm rises; downward falls between 1.6 and 5.5 mm and rises after", "[diaphragm]") {
+TEST_CASE("upward diaphragm rises - downward falls between 1.6 and 5.5 mm and rises after", "[diaphragm]") {
   const auto up = UpwardDiaphragm<double>();
   for (double mm = 0.0; mm <= 10.0; mm += 0.1) CHECK(PistonForceSlope(up, mm * 1e-3) > 0.0);
   const auto down = DownwardDiaphragm<double>();
@@ -55,7 +55,7 @@ TEST_CASE("upward diaphragm rises; downward falls between 1.6 and 5.5 mm and ris
   }
 }
 
-TEST_CASE("PistonTravelForPistonForce inverts (15) at the first crossing, also for Jets", "[diaphragm]") {
+TEST_CASE("PistonTravelForPistonForce inverts (15) at the first crossing - also for Jets", "[diaphragm]") {
   const auto down = DownwardDiaphragm<double>();
   // The downward curve peaks near 1.6 mm and dips near 5.5 mm: a force between the dip
   // and the peak is met three times; the engaging actuator reaches the first.
@@ -72,5 +72,14 @@ TEST_CASE("PistonTravelForPistonForce inverts (15) at the first crossing, also f
   const auto up = UpwardDiaphragm<Jet>();
   const Jet lp = PistonTravelForPistonForce(up, Jet(1000.0, 0));
   const auto upd = UpwardDiaphragm<double>();
-  CHECK(lp.v[0] == Approx(1.0 / PistonForceSlope(upd, lp.a)).epsilon(1e-10));
+  // Derived independently of PistonForceSlope (which the Newton step itself uses):
+  // (a) the inverse function rule with a central difference of the forward curve (15) ...
+  const double h = 1e-8;  // [m]
+  const double forward_slope = (PistonForce(upd, lp.a + h) - PistonForce(upd, lp.a - h)) / (2 * h);
+  CHECK(lp.v[0] == Approx(1.0 / forward_slope).epsilon(1e-6));
+  // ... and (b) a central difference of the inverse itself, in force.
+  const double dF = 0.1;  // [N]
+  const double inverse_slope =
+      (PistonTravelForPistonForce(upd, 1000.0 + dF) - PistonTravelForPistonForce(upd, 1000.0 - dF)) / (2 * dF);
+  CHECK(lp.v[0] == Approx(inverse_slope).epsilon(1e-6));
 }

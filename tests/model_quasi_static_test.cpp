@@ -2,6 +2,7 @@
 // differences, virtual work, limits and the paper's torque saving.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <vector>
 
 #include "model/quasi_static.hpp"
@@ -61,10 +62,13 @@ TEST_CASE("Jet gradient of every quasi-static output w.r.t. every parameter matc
           };
           const auto f_plus = shifted(h), f_minus = shifted(-h), f_plus2 = shifted(2 * h), f_minus2 = shifted(-2 * h);
           for (std::size_t o = 0; o < jets.size(); ++o) {
-            const double numeric = (8.0 * (f_plus[o] - f_minus[o]) - (f_plus2[o] - f_minus2[o])) / (12.0 * h);
+            const double central_h = (f_plus[o] - f_minus[o]) / (2.0 * h);
+            const double central_2h = (f_plus2[o] - f_minus2[o]) / (4.0 * h);
             INFO(set << " " << diaphragm << " d " << outputs[o] << " / d " << names[k] << ": jet " << jets[o].v[0]
-                     << " vs central difference " << numeric);
-            REQUIRE(testing::DerivativesAgree(jets[o].v[0], numeric, std::abs(jets[o].a), h));
+                     << " vs central difference " << testing::RichardsonDerivative(central_h, central_2h)
+                     << " (tolerance "
+                     << testing::DerivativeTolerance(jets[o].v[0], central_h, central_2h, std::abs(jets[o].a), h) << ")");
+            REQUIRE(testing::DerivativesAgree(jets[o].v[0], central_h, central_2h, std::abs(jets[o].a), h));
           }
         }
       }
@@ -82,9 +86,45 @@ TEST_CASE("Jet gradient with respect to the operating point matches central diff
     const double h = 1e-5;
     const auto f_plus = Outputs(base, OperatingVariable::motor_angle, motor_angle + h);
     const auto f_minus = Outputs(base, OperatingVariable::motor_angle, motor_angle - h);
-    for (std::size_t o = 0; o < jets.size(); ++o)
-      REQUIRE(testing::DerivativesAgree(jets[o].v[0], (f_plus[o] - f_minus[o]) / (2 * h), std::abs(jets[o].a), h));
+    const auto f_plus2 = Outputs(base, OperatingVariable::motor_angle, motor_angle + 2 * h);
+    const auto f_minus2 = Outputs(base, OperatingVariable::motor_angle, motor_angle - 2 * h);
+    for (std::size_t o = 0; o < jets.size(); ++o) {
+      const double central_h = (f_plus[o] - f_minus[o]) / (2 * h), central_2h = (f_plus2[o] - f_minus2[o]) / (4 * h);
+      INFO("d " << QuasiStaticOutputNames()[o] << " / d motor_angle at " << motor_angle << ": jet " << jets[o].v[0]
+                << " vs " << testing::RichardsonDerivative(central_h, central_2h));
+      REQUIRE(testing::DerivativesAgree(jets[o].v[0], central_h, central_2h, std::abs(jets[o].a), h));
+    }
   }
+}
+
+TEST_CASE("the derivative check rejects a 1 % error in a small SI output", "[quasi_static][gradient]") {
+  // d lp / d l1 at 36 rad: lp = l1 tan(theta) ~ 7.6e-3 m, so the derivative tan(theta) ~ 0.13
+  // is a small number in SI units. A Jet derivative 1 % off must fail the check (the former
+  // tolerance 1e-9 (|f| + 1) / h = 0.017 accepted anything within 13 %).
+  const ActuatorParams<double> base;
+  const std::vector<double> values = PackValues(base);
+  const auto names = ParameterNames();
+  const auto outputs = QuasiStaticOutputNames();
+  const auto k = static_cast<std::size_t>(std::find(names.begin(), names.end(), "lever.piston_arm") - names.begin());
+  const auto o = static_cast<std::size_t>(std::find(outputs.begin(), outputs.end(), "piston_travel_m") - outputs.begin());
+  REQUIRE(k < names.size());
+  REQUIRE(o < outputs.size());
+  const double h = testing::StepFor(values[k]);
+  auto shifted = [&](double delta) {
+    auto moved = base;
+    moved.lever.piston_arm += delta;
+    return Outputs(moved, OperatingVariable::motor_angle, 36.0)[o];
+  };
+  const double central_h = (shifted(h) - shifted(-h)) / (2 * h), central_2h = (shifted(2 * h) - shifted(-2 * h)) / (4 * h);
+  const double value = shifted(0.0);
+  // Independent value: lp = l1 tan(theta) with theta fixed by the motor angle, so dlp/dl1 = lp / l1.
+  const double exact = value / base.lever.piston_arm;
+  CHECK(testing::DerivativesAgree(exact, central_h, central_2h, std::abs(value), h));
+  CHECK_FALSE(testing::DerivativesAgree(1.01 * exact, central_h, central_2h, std::abs(value), h));
+  CHECK_FALSE(testing::DerivativesAgree(0.99 * exact, central_h, central_2h, std::abs(value), h));
+  // The former tolerance, for the record: it accepted the 1 % error.
+  const double former = 1e-5 * std::abs(exact) + 1e-9 * (std::abs(value) + 1.0) / h;
+  CHECK(0.01 * exact < former);
 }
 
 TEST_CASE("frictionless motor torque is the virtual work of piston force and spring (virtual-work arm)",
@@ -109,7 +149,7 @@ TEST_CASE("frictionless motor torque is the virtual work of piston force and spr
   CHECK(consistent.motor_torque_frictionless > printed.motor_torque_frictionless);
 }
 
-TEST_CASE("no-spring actuator: zero aid, zero saving, torque equal to the no-spring torque", "[quasi_static]") {
+TEST_CASE("no-spring actuator: zero aid - zero saving - torque equal to the no-spring torque", "[quasi_static]") {
   const auto p = NamedParameterSet<double>("no-spring");
   for (double motor_angle : {0.0, 10.0, 36.0}) {
     const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);

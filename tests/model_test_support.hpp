@@ -1,6 +1,7 @@
 // Shared helpers for the model tests: random parameter sets and derivative checks.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -28,10 +29,29 @@ inline ActuatorParams<double> RandomParams(std::mt19937_64& rng) {
 /// Central-difference step for a parameter of value x.
 inline double StepFor(double x) { return x != 0.0 ? 1e-6 * std::abs(x) : 1e-8; }
 
-/// |analytic − numeric| within rounding of a central difference of f with step h.
-inline bool DerivativesAgree(double analytic, double numeric, double value_scale, double h) {
-  const double tolerance = 1e-5 * std::max(std::abs(analytic), std::abs(numeric)) + 1e-9 * (value_scale + 1.0) / h;
-  return std::abs(analytic - numeric) <= tolerance;
+/// Richardson-extrapolated central difference (4 D(h) − D(2h)) / 3 from the two
+/// second-order central differences D(h) = (f(x+h) − f(x−h)) / 2 and D(2h).
+inline double RichardsonDerivative(double central_h, double central_2h) { return (4.0 * central_h - central_2h) / 3.0; }
+
+/// Whether an analytic derivative agrees with the Richardson estimate built from the central
+/// differences D(h) and D(2h) of a function whose value has magnitude value_scale.
+/// The tolerance is scaled to the quantity, not to 1 in SI units:
+///  - 1e-6 relative to the derivative itself;
+///  - the truncation error, estimated from the two step sizes: D(h) − D(2h) ≈ −3 c h²
+///    bounds the O(h²) error of D(h) and so, generously, the O(h⁴) error of the estimate;
+///  - rounding: f carries a relative error of a few hundred ulp after the model's
+///    iterations, and a central difference divides it by h: 1e-13 |f| / h.
+/// (The former bound 1e-9 (|f| + 1) / h let a 13 % error pass for small SI outputs: for
+/// the piston travel ~7e-3 m and h = 6e-8 m it allowed 0.017 against a derivative of 0.13.)
+inline double DerivativeTolerance(double analytic, double central_h, double central_2h, double value_scale, double h) {
+  const double numeric = RichardsonDerivative(central_h, central_2h);
+  return 1e-6 * std::max(std::abs(analytic), std::abs(numeric)) + std::abs(central_h - central_2h) +
+         1e-13 * value_scale / h;
+}
+
+inline bool DerivativesAgree(double analytic, double central_h, double central_2h, double value_scale, double h) {
+  const double numeric = RichardsonDerivative(central_h, central_2h);
+  return std::abs(analytic - numeric) <= DerivativeTolerance(analytic, central_h, central_2h, value_scale, h);
 }
 
 }  // namespace clutchopt::testing
