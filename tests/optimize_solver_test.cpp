@@ -4,6 +4,7 @@
 // deliberately wrong gradient that the check must catch).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -92,6 +93,31 @@ class InfeasibleProblem : public DiscProblem {
   }
 };
 
+/// Forwards to a problem and records every point it is asked to evaluate.
+class RecordingProblem : public Problem {
+ public:
+  explicit RecordingProblem(const Problem& inner) : inner_(inner) {}
+  const std::vector<VariableInfo>& Variables() const override { return inner_.Variables(); }
+  const std::vector<ConstraintInfo>& Constraints() const override { return inner_.Constraints(); }
+  const ObjectiveInfo& Objective() const override { return inner_.Objective(); }
+  bool Evaluate(std::span<const double> x, double& f, std::span<double> g, std::span<double> gradient,
+                std::span<double> jacobian) const override {
+    points.emplace_back(x.begin(), x.end());
+    with_derivatives.push_back(!gradient.empty());
+    return inner_.Evaluate(x, f, g, gradient, jacobian);
+  }
+  std::size_t DistinctPoints() const {
+    std::vector<std::vector<double>> sorted = points;
+    std::sort(sorted.begin(), sorted.end());
+    return static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+  }
+  mutable std::vector<std::vector<double>> points;
+  mutable std::vector<bool> with_derivatives;
+
+ private:
+  const Problem& inner_;
+};
+
 SolverOptions Options(const std::string& algorithm) {
   SolverOptions o;
   o.algorithm = algorithm;
@@ -103,9 +129,10 @@ SolverOptions Options(const std::string& algorithm) {
 }  // namespace
 
 TEST_CASE("local solvers find the analytic optimum and multiplier of the disc problem", "[optimize]") {
-  DiscProblem problem;
+  DiscProblem disc;
   for (const std::string algorithm : {"ipopt", "slsqp", "mma", "cobyla", "lbfgs", "bobyqa", "neldermead"}) {
     CAPTURE(algorithm);
+    const RecordingProblem problem(disc);
     const OptimizationResult r = Solve(problem, Options(algorithm));
     CHECK(r.feasible);
     CHECK(r.status == "optimal");
@@ -117,7 +144,14 @@ TEST_CASE("local solvers find the analytic optimum and multiplier of the disc pr
     CHECK(r.constraints[0].value == Approx(2.0).margin(2e-4));
     CHECK(r.constraints[0].multiplier == Approx(1.0).margin(2e-3));
     CHECK(r.requests_outside_bounds == 0);
-    CHECK(r.model_evaluations == r.function_evaluations + r.gradient_evaluations);
+    // The counts against the calls the problem itself saw (one start; Assess adds one
+    // evaluation with derivatives at the final point).
+    const auto with_derivatives =
+        static_cast<int>(std::count(problem.with_derivatives.begin(), problem.with_derivatives.end(), true));
+    const auto without_derivatives = static_cast<int>(problem.with_derivatives.size()) - with_derivatives;
+    CHECK(r.function_evaluations == without_derivatives);
+    CHECK(r.gradient_evaluations + 1 == with_derivatives);
+    CHECK(r.model_evaluations + 1 == static_cast<int>(problem.points.size()));
     CHECK(r.model_evaluations > 0);
     CHECK_FALSE(r.history.empty());
     if (UsesGradients(algorithm)) CHECK(r.gradient_evaluations > 0);
@@ -141,7 +175,7 @@ TEST_CASE("global solvers come close to the disc optimum within their evaluation
   }
 }
 
-TEST_CASE("an active bound is reported with its multiplier, maximisation included", "[optimize]") {
+TEST_CASE("an active bound is reported with its multiplier - maximisation included", "[optimize]") {
   BoundProblem problem;
   for (const std::string algorithm : {"ipopt", "slsqp", "lbfgs", "bobyqa"}) {
     CAPTURE(algorithm);
@@ -175,7 +209,7 @@ TEST_CASE("an infeasible problem is reported as infeasible with the violated con
   }
 }
 
-TEST_CASE("the same seed gives the same answer; starts are counted", "[optimize]") {
+TEST_CASE("the same seed gives the same answer - starts are counted", "[optimize]") {
   DiscProblem problem;
   for (const std::string algorithm : {"slsqp", "isres", "crs2"}) {
     CAPTURE(algorithm);
@@ -254,34 +288,10 @@ class RosenbrockDiscProblem : public DiscProblem {
   }
 };
 
-/// Forwards to a problem and records every point it is asked to evaluate.
-class RecordingProblem : public Problem {
- public:
-  explicit RecordingProblem(const Problem& inner) : inner_(inner) {}
-  const std::vector<VariableInfo>& Variables() const override { return inner_.Variables(); }
-  const std::vector<ConstraintInfo>& Constraints() const override { return inner_.Constraints(); }
-  const ObjectiveInfo& Objective() const override { return inner_.Objective(); }
-  bool Evaluate(std::span<const double> x, double& f, std::span<double> g, std::span<double> gradient,
-                std::span<double> jacobian) const override {
-    points.emplace_back(x.begin(), x.end());
-    with_derivatives.push_back(!gradient.empty());
-    return inner_.Evaluate(x, f, g, gradient, jacobian);
-  }
-  std::size_t DistinctPoints() const {
-    std::vector<std::vector<double>> sorted = points;
-    std::sort(sorted.begin(), sorted.end());
-    return static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
-  }
-  mutable std::vector<std::vector<double>> points;
-  mutable std::vector<bool> with_derivatives;
-
- private:
-  const Problem& inner_;
-};
 
 }  // namespace
 
-TEST_CASE("one Jet evaluation per point: the same iterates and answer, each point evaluated once", "[optimize]") {
+TEST_CASE("one Jet evaluation per point: the same iterates and answer - each point evaluated once", "[optimize]") {
   const RosenbrockDiscProblem rosenbrock;
   for (const std::string algorithm : {"ipopt", "slsqp"}) {
     CAPTURE(algorithm);
@@ -320,7 +330,7 @@ TEST_CASE("one Jet evaluation per point: the same iterates and answer, each poin
   }
 }
 
-TEST_CASE("counts are consistent: iterations where defined, evaluations, history, model time", "[optimize]") {
+TEST_CASE("counts are consistent: iterations where defined - evaluations - history - model time", "[optimize]") {
   const RosenbrockDiscProblem rosenbrock;
   for (const std::string algorithm : {"ipopt", "slsqp", "mma", "cobyla", "bobyqa"}) {
     CAPTURE(algorithm);
@@ -329,8 +339,12 @@ TEST_CASE("counts are consistent: iterations where defined, evaluations, history
     o.starts = 2;
     const OptimizationResult r = Solve(recording, o);
     CHECK(r.feasible);
-    CHECK(r.model_evaluations == r.function_evaluations + r.gradient_evaluations);
-    // Every call of Problem::Evaluate by the runs counts once (Assess adds one per start).
+    // Every call of Problem::Evaluate by the runs counts once (Assess adds one per start,
+    // with derivatives), split by whether derivatives were asked for.
+    const auto with_derivatives =
+        static_cast<int>(std::count(recording.with_derivatives.begin(), recording.with_derivatives.end(), true));
+    CHECK(r.gradient_evaluations + o.starts == with_derivatives);
+    CHECK(r.function_evaluations == static_cast<int>(recording.with_derivatives.size()) - with_derivatives);
     CHECK(r.model_evaluations + o.starts == static_cast<int>(recording.points.size()));
     CHECK(r.history.size() == static_cast<std::size_t>(r.model_evaluations));
     CHECK(r.history.back().evaluation == r.model_evaluations);
