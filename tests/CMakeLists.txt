@@ -6,6 +6,7 @@ target_link_libraries(clutchopt_test_main PUBLIC Catch2::Catch2)
 function(clutchopt_add_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE clutchopt_test_main ${ARGN})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/run_command.hpp" etc.
   target_compile_definitions(${name} PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   clutchopt_set_options(${name})
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES TIMEOUT 600)
@@ -50,3 +51,14 @@ clutchopt_add_test(studies_study_runner_test clutchopt::studies)
 target_compile_definitions(studies_study_runner_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(studies_study_runner_test clutchopt)
 clutchopt_add_test(studies_optimize_closed_loop_test clutchopt::studies)
+clutchopt_add_test(studies_commands_end_to_end_test nlohmann_json::nlohmann_json)
+target_compile_definitions(studies_commands_end_to_end_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
+add_dependencies(studies_commands_end_to_end_test clutchopt)
+# libFuzzer smoke run of the CSV reader, built with clang by scripts/fuzz.sh (two source
+# files, ~30 s). The TOML targets need all of clutchopt rebuilt with clang: scripts/fuzz.sh.
+find_program(CLUTCHOPT_CLANGXX clang++)
+if(CLUTCHOPT_CLANGXX)
+  add_test(NAME fuzz_csv_reader_smoke COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 5000 fuzz_csv_reader)
+  set_tests_properties(fuzz_csv_reader_smoke PROPERTIES TIMEOUT 600
+                       ENVIRONMENT "CLUTCHOPT_FUZZ_BUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz;CLUTCHOPT_FUZZ_JOBS=1")
+endif()

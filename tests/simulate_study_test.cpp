@@ -10,6 +10,7 @@
 #include "model/quasi_static.hpp"
 #include "studies/input_error.hpp"
 #include "studies/simulation_section.hpp"
+#include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
 
@@ -26,9 +27,21 @@ std::string ErrorOf(const std::string& text) {
   return "";
 }
 
+// The unit suffixes the simulation writes in CSV column names (SI; "per" or "_" for a
+// quotient or product, as the column writers spell "rad/s", "rad*s", "A*s"; "1" for a
+// dimensionless quantity). Listed here, not taken from the code under test.
+bool HasUnitSuffix(const std::string& column) {
+  static const char* const units[] = {"s", "rad", "rad_per_s", "rad_s", "A", "A_s", "V", "N", "Nm", "W", "J", "m", "1"};
+  for (const char* unit : units) {
+    const std::string suffix = std::string("_") + unit;
+    if (column.size() > suffix.size() && column.compare(column.size() - suffix.size(), suffix.size(), suffix) == 0) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
-TEST_CASE("bad [[simulation]] input names file, line, field and range", "[study]") {
+TEST_CASE("bad [[simulation]] input names file and line and field and range", "[study]") {
   const std::string head = "[[simulation]]\nname = \"x\"\n";
   CHECK(ErrorOf(head + "step_s = 1.0\n") == "study.toml:3: simulation[1].step_s: value 1 is out of range; allowed [1e-08, 0.001] s");
   CHECK(ErrorOf(head + "controller = { position_gain = -1.0 }\n").find("study.toml:3: simulation[1].controller.position_gain: value -1 is out of range; allowed [1e-09, 10000] A/rad") != std::string::npos);
@@ -45,9 +58,9 @@ TEST_CASE("bad [[simulation]] input names file, line, field and range", "[study]
   CHECK_THROWS_WITH(BuiltinScenario("stepp"), Catch::Contains("unknown scenario 'stepp'; expected one of: step, engagement, disturbance"));
 }
 
-TEST_CASE("a [[simulation]] section writes CSV with units, summary with metrics, plot script", "[study]") {
-  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "clutchopt_simulate_study_test";
-  std::filesystem::remove_all(folder);
+TEST_CASE("a [[simulation]] section writes CSV with units and summary with metrics and plot script", "[study]") {
+  const testing::TemporaryDirectory scratch("simulate_study_test");
+  const std::filesystem::path folder = scratch / "out";
   SimulationSpec spec = BuiltinScenario("step");
   spec.scenario.duration_s = 4.0;
   spec.scenario.setpoints = {{0.2, 36.0}};
@@ -64,11 +77,15 @@ TEST_CASE("a [[simulation]] section writes CSV with units, summary with metrics,
   std::string header;
   std::getline(csv, header);
   std::stringstream columns(header);
+  int column_count = 0;
   for (std::string column; std::getline(columns, column, ',');) {
     INFO(column);
-    const auto underscore = column.rfind('_');
-    CHECK(underscore != std::string::npos);  // every column ends in _unit
+    CHECK(HasUnitSuffix(column));  // every column ends in _UNIT, a unit the simulation writes
+    ++column_count;
   }
+  CHECK(column_count > 10);
+  CHECK_FALSE(HasUnitSuffix("motor_angle"));  // an underscore alone is not a unit
+  CHECK_FALSE(HasUnitSuffix("_N"));
   const Json& with = summary["variants"][0];
   const Json& without = summary["variants"][1];
   CHECK(with["manoeuvres"][0]["t90_s"].get<double>() > 0.2);  // the published motor cannot do 160 ms
@@ -83,12 +100,11 @@ TEST_CASE("a [[simulation]] section writes CSV with units, summary with metrics,
   CHECK(without["manoeuvres"][0]["holding_motor_torque_Nm"].get<double>() == Approx(q0.motor_torque_frictionless).epsilon(0.02));
   CHECK(q.torque_saving > 0.25);
   CHECK(std::abs(with["energy_balance_residual_J"].get<double>()) < 1e-5 * with["electrical_energy_J"].get<double>());
-  std::filesystem::remove_all(folder);
 }
 
 TEST_CASE("an unreachable target is one InputError and nothing is written", "[study]") {
-  const std::filesystem::path folder = std::filesystem::temp_directory_path() / "clutchopt_simulate_study_fail";
-  std::filesystem::remove_all(folder);
+  const testing::TemporaryDirectory scratch("simulate_study_fail");
+  const std::filesystem::path folder = scratch / "out";
   SimulationSpec spec = BuiltinScenario("engagement");
   spec.scenario.setpoints = {{0.5, 1e7}};  // far beyond the diaphragm's range
   ResolvedParameters params;
