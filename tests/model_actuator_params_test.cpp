@@ -29,7 +29,7 @@ TEST_CASE("field names are unique and every default validates", "[params]") {
   }
 }
 
-TEST_CASE("Validate names the field, the range and the value", "[params]") {
+TEST_CASE("Validate names the field and the range and the value", "[params]") {
   ActuatorParams<double> p;
   p.spring.stiffness = -5.0;
   CHECK_THROWS_WITH(Validate(p), Catch::Contains("spring.stiffness") && Catch::Contains("[0, 1e+09] N/m") &&

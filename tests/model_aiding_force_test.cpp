@@ -39,7 +39,7 @@ TEST_CASE("Ks = 0 gives Fs = Fp at every angle", "[aiding_force]") {
   for (double theta = 0.0; theta < 1.5; theta += 0.1) CHECK(SpringForce(p.spring, p.lever, theta) == p.spring.preload);
 }
 
-TEST_CASE("Fseq is nearly linear in theta up to 0.26 rad (paper, Fig. 13(a))", "[aiding_force]") {
+TEST_CASE("Fseq is nearly linear in theta up to 0.26 rad (paper Fig. 13(a))", "[aiding_force]") {
   ActuatorParams<double> p;
   const double slope = AidingForceClosedForm(p.spring, p.lever, 1e-4) / 1e-4;
   const double at_026 = AidingForceClosedForm(p.spring, p.lever, 0.26);
@@ -47,7 +47,7 @@ TEST_CASE("Fseq is nearly linear in theta up to 0.26 rad (paper, Fig. 13(a))", "
   CHECK(std::abs(at_026 - slope * 0.26) < 0.10 * slope * 0.26);
 }
 
-TEST_CASE("printed Ks = 7e7 turns Fs negative at theta ~ 0.044 rad, lp ~ 2.6 mm (docs/model.md)", "[aiding_force]") {
+TEST_CASE("printed Ks = 7e7 turns Fs negative at theta ~ 0.044 rad - lp ~ 2.6 mm (docs/model.md)", "[aiding_force]") {
   const auto p = NamedParameterSet<double>("paper-printed-ks");
   double low = 0.0, high = 0.2;
   REQUIRE(SpringForce(p.spring, p.lever, low) > 0.0);

@@ -19,7 +19,7 @@ TEST_CASE("Tmo from the closed form equals the force balances (4)-(5)", "[ball_s
   }
 }
 
-TEST_CASE("screw: engaging > frictionless > releasing > 0; efficiency about 63 %; back-drivable", "[ball_screw]") {
+TEST_CASE("screw: engaging > frictionless > releasing > 0 - efficiency about 63 % - back-drivable", "[ball_screw]") {
   BallScrewParams<double> s;
   const double engaging = MotorTorqueForSliderForce(s, 100.0, ScrewMotion::engaging);
   const double frictionless = MotorTorqueForSliderForce(s, 100.0, ScrewMotion::frictionless);
