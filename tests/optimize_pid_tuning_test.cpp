@@ -44,7 +44,7 @@ TEST_CASE("PID tuning: Jet gradients through the simulation match central differ
   CHECK(report.passed);
 }
 
-TEST_CASE("PID tuning: constraint values are the simulated normal force; objective is ITAE/r", "[optimize][pid]") {
+TEST_CASE("PID tuning: constraint values are the simulated normal force - objective is ITAE/r", "[optimize][pid]") {
   const PidTuningSpec spec = ShortSpec();
   const PidTuningProblem problem(ForceAidedSystem<double>{}, spec);
   const std::vector<double> x = problem.StartDesign();
@@ -79,7 +79,7 @@ TEST_CASE("PID tuning: SLSQP lowers the ITAE and keeps every constraint", "[opti
   CHECK(r.requests_outside_bounds == 0);
 }
 
-TEST_CASE("PID tuning: the disturbance scenario adds the ITAE of the held travel, with exact gradients",
+TEST_CASE("PID tuning: the disturbance scenario adds the ITAE of the held travel - with exact gradients",
           "[optimize][gradient][pid]") {
   PidTuningSpec spec = ShortSpec();
   PidScenario push;
