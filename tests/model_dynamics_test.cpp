@@ -83,7 +83,7 @@ TEST_CASE("sliding slowly the dynamic torque equals the quasi-static one in each
   }
 }
 
-TEST_CASE("stick-slip law: stuck exactly inside the static range, slipping outside", "[dynamics][friction]") {
+TEST_CASE("stick-slip law: stuck exactly inside the static range - slipping outside", "[dynamics][friction]") {
   ActuatorParams<double> p;
   DynamicsParams<double> d;
   d.friction_law = FrictionLaw::stick_slip;
@@ -195,7 +195,7 @@ TEST_CASE("saturations never exceed their limits and are exact inside", "[contro
   }
 }
 
-TEST_CASE("controller: no derivative kick on a set-point step, anti-windup bounds the integrator", "[controller]") {
+TEST_CASE("controller: no derivative kick on a set-point step - anti-windup bounds the integrator", "[controller]") {
   ControllerParams<double> c;
   ElectricalLimits<double> limits;
   const ControllerState<double> rest = ControllerStateAtRest(10.0);
@@ -225,7 +225,7 @@ TEST_CASE("force lookup inverts the normal-force law through the kinematics", "[
   CHECK(MotorAngleForNormalForce(p, 3000.0) == Approx(36.0).epsilon(0.01));  // docs/model.md: 3000 N ↔ 36 rad
 }
 
-TEST_CASE("end stops: zero force before contact, restoring after, energy = integral of the torque", "[dynamics]") {
+TEST_CASE("end stops: zero force before contact - restoring after - energy = integral of the torque", "[dynamics]") {
   EndStopParams<double> e;
   for (const auto model : {EndStopModel::smooth, EndStopModel::exact}) {
     CHECK(EvaluateEndStops(e, model, 0.0, 0.0).torque == 0.0);
