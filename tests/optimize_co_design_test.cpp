@@ -66,7 +66,7 @@ TEST_CASE("co-design: Jet Jacobian through the simulation and the mechanism rows
   CHECK(report.derivatives_checked == static_cast<int>((problem.NumConstraints() + 1) * problem.NumVariables()));
 }
 
-TEST_CASE("co-design: the start's peak bound is the sampled peak power, and its epigraph row binds there",
+TEST_CASE("co-design: the start's peak bound is the sampled peak power - and its epigraph row binds there",
           "[optimize][co_design]") {
   for (const auto power : {MotorPowerMeasure::mechanical, MotorPowerMeasure::electrical}) {
     CoDesignSpec spec = ShortSpec();
@@ -189,7 +189,7 @@ TEST_CASE("co-design: bad specifications are refused with the field named", "[op
   CHECK_THROWS_WITH(CoDesignProblem(base, bounds), Catch::Contains("limits.current_limit"));
 }
 
-TEST_CASE("co-design: Ipopt finds the least current limit that meets the deadline, and the least peak power with it",
+TEST_CASE("co-design: Ipopt finds the least current limit that meets the deadline - and the least peak power with it",
           "[optimize][co_design]") {
   CoDesignSpec spec = ShortSpec();
   spec.variables = {{"spring.preload", 500.0, 8000.0}, {"limits.current_limit", 1.0, 8.0}};
