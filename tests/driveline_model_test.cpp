@@ -30,7 +30,7 @@ Params<Jet1> ToJet(Params<double> source) {
 
 }  // namespace
 
-TEST_CASE("clutch friction (27): static at zero slip, kinetic at large slip, odd", "[driveline][clutch]") {
+TEST_CASE("clutch friction (27): static at zero slip - kinetic at large slip - odd", "[driveline][clutch]") {
   ClutchParams<double> c;
   // The Stribeck factor is μs at zero slip; the tanh width is 1/(ξ Rcp) = 0.1 rad/s.
   const double width = SmoothSlipWidth(c);
@@ -263,7 +263,7 @@ TEST_CASE("exact lock-up is the limit of the smooth law as its width shrinks", "
   CHECK(previous_speed_error < 5e-3);
 }
 
-TEST_CASE("engine map: published full-load points, blend limits, C1 interpolation", "[driveline][engine]") {
+TEST_CASE("engine map: published full-load points - blend limits - C1 interpolation", "[driveline][engine]") {
   EngineParams<double> e;
   const auto& rpm = FullLoadCurve::speed_rpm;
   const auto& bmep = FullLoadCurve::bmep_bar;

@@ -41,7 +41,7 @@ TEST_CASE("equilibrium state: zero rates and the quasi-static frictionless holdi
   }
 }
 
-TEST_CASE("equilibrium state: a run started there holds still; a 15 N push moves it", "[simulate][equilibrium]") {
+TEST_CASE("equilibrium state: a run started there holds still - a 15 N push moves it", "[simulate][equilibrium]") {
   ForceAidedSystem<double> system;
   system.actuator.diaphragm = DownwardDiaphragm<double>();
   Scenario scenario;
