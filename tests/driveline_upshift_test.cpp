@@ -21,7 +21,7 @@ const UpshiftResult<double>& SmoothDynamicRun() {
 
 }  // namespace
 
-TEST_CASE("upshift: energy balance over the shift (smooth law, dynamic actuators)", "[upshift][energy]") {
+TEST_CASE("upshift: energy balance over the shift (smooth law with dynamic actuators)", "[upshift][energy]") {
   const auto& m = SmoothDynamicRun().metrics;
   INFO("work " << m.engine_work_J << " J, change " << m.driveline_energy_change_J << " J, losses " << m.driveline_losses_J);
   CHECK(m.engine_work_J > 0.0);
@@ -31,7 +31,7 @@ TEST_CASE("upshift: energy balance over the shift (smooth law, dynamic actuators
   CHECK(m.clutch_energy_2_J < m.driveline_losses_J);
 }
 
-TEST_CASE("upshift: phases, torque hole and the end state in 2nd gear", "[upshift]") {
+TEST_CASE("upshift: phases - torque hole and the end state in 2nd gear", "[upshift]") {
   const auto& r = SmoothDynamicRun();
   const auto& m = r.metrics;
   const UpshiftParams<double> p;
