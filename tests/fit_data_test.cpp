@@ -57,7 +57,7 @@ TEST_CASE("fit data: weights are read and must be positive") {
   CHECK_THAT(message, Catch::Contains("test.csv:3:") && Catch::Contains("'w'") && Catch::Contains("> 0"));
 }
 
-TEST_CASE("fit data: every bad input gives one message with file, line and column") {
+TEST_CASE("fit data: every bad input gives one message with file and line and column") {
   // Missing column: names the option, the column and the columns there are.
   CHECK_THAT(ErrorOf("travel_mm,load_N\n0,0\n"),
              Catch::Contains("test.csv:1:") && Catch::Contains("'force_N'") && Catch::Contains("columns are: travel_mm, load_N"));
