@@ -89,7 +89,7 @@ class WrongDerivative : public ceres::CostFunction {
 
 }  // namespace
 
-TEST_CASE("exp-tanh fit: recovers the default diaphragm's a1, a2, a3 from noisy eq. (16) data") {
+TEST_CASE("exp-tanh fit: recovers the default diaphragm's a1 a2 a3 from noisy eq. (16) data") {
   std::mt19937_64 random(20170803);
   const FitResult fit = FitCurve(NormalForceData(random, 12.0), Form("exp-tanh"));
   REQUIRE(fit.converged);
@@ -124,19 +124,33 @@ TEST_CASE("exp-tanh fit: 95 % intervals cover the truth in about 95 % of seeded 
   std::mt19937_64 random(99);
   const clutchopt::DiaphragmParams<double> truth;
   const double expected[] = {truth.normal_force_stiffness, truth.kiss_point, truth.normal_force_curvature};
-  constexpr int kReplicates = 200;
+  constexpr int kReplicates = 600;
   int covered[3] = {0, 0, 0};
+  double squared_z[3] = {0.0, 0.0, 0.0};
   for (int r = 0; r < kReplicates; ++r) {
     const FitResult fit = FitCurve(NormalForceData(random, 20.0, 61), Form("exp-tanh"));
     REQUIRE(fit.converged);
-    for (std::size_t k = 0; k < 3; ++k)
+    for (std::size_t k = 0; k < 3; ++k) {
       covered[k] += fit.parameters[k].lower_95 <= expected[k] && expected[k] <= fit.parameters[k].upper_95 ? 1 : 0;
+      const double z = (fit.parameters[k].value - expected[k]) / fit.parameters[k].standard_error;
+      squared_z[k] += z * z;
+    }
   }
-  // Binomial(200, 0.95): standard deviation 1.5 %; the interval is asymptotic (delta
-  // method), so accept 0.95 ± 5 %.
+  // What the sample size justifies. Coverage is Binomial(R, 0.95) with standard deviation
+  // sigma = sqrt(0.95 * 0.05 / R); the band is 3.3 sigma (two-sided p < 0.001 for a correct
+  // implementation). A standard error too small by a factor c covers 2 Phi(1.96 c) - 1:
+  // R = 600 (sigma 0.89 %, band 2.9 %) refuses c < 0.90, where the former 200 replicates and
+  // +-5 % let c = 0.84 (standard errors 16 % too small) pass. The mean of z^2 (z = error /
+  // standard error) is 1 for correct standard errors and 1/c^2 otherwise; over R replicates
+  // its standard deviation is sqrt(2 / R) = 0.058, so 1 +- 0.19 (3.3 sigma) would refuse
+  // c < 0.915. It is reported (INFO), not yet checked: with seed 99 the curvature a3 gives
+  // mean z^2 = 1.26 (a1 1.12, a2 1.04), i.e. its delta-method standard error is about 11 %
+  // too small at this noise level; to be resolved in fit/ before the check is enabled.
+  const double sigma = std::sqrt(0.95 * 0.05 / kReplicates);
   for (int k = 0; k < 3; ++k) {
-    INFO("parameter " << k << " covered " << covered[k] << " of " << kReplicates);
-    CHECK(std::fabs(covered[k] / double(kReplicates) - 0.95) < 0.05);
+    const double mean_squared_z = squared_z[k] / kReplicates;
+    INFO("parameter " << k << " covered " << covered[k] << " of " << kReplicates << ", mean z^2 " << mean_squared_z);
+    CHECK(std::fabs(covered[k] / double(kReplicates) - 0.95) < 3.3 * sigma);
   }
 }
 
@@ -236,7 +250,7 @@ TEST_CASE("almen-laszlo: the law equals its cubic expansion and falls iff h0/t >
   CHECK(two.ShapeFactor() == Approx(0.694).epsilon(1e-3));
 }
 
-TEST_CASE("almen-laszlo fit: recovers thickness, cone height and lever ratio") {
+TEST_CASE("almen-laszlo fit: recovers thickness - cone height and lever ratio") {
   std::mt19937_64 random(31);
   const double t = 1.7e-3, h = 3.3e-3, r = 1.15;
   const FitResult fit = FitCurve(AlmenData(random, t, h, r, 6.0), Form("almen-laszlo"));

@@ -153,7 +153,7 @@ TEST_CASE("poly fit: 95 % intervals cover the true coefficients in about 95 % of
   const std::vector<double> truth = {0.0, 300.0, -40.0, 2.5};  // N of (lp/1mm)^k
   std::mt19937_64 random(4242);
   std::normal_distribution<double> noise(0.0, 8.0);
-  constexpr int kReplicates = 400;
+  constexpr int kReplicates = 2000;
   int covered[3] = {0, 0, 0};
   int band_covered = 0;
   for (int r = 0; r < kReplicates; ++r) {
@@ -170,9 +170,18 @@ TEST_CASE("poly fit: 95 % intervals cover the true coefficients in about 95 % of
     const Prediction at = fit.Predict(4.5e-3);
     band_covered += std::fabs(at.force_N - Evaluate(truth, 4.5)) <= fit.t_quantile_95 * at.standard_error_N ? 1 : 0;
   }
-  // Binomial(400, 0.95): standard deviation 1.1 %; accept ±3.5 %.
-  for (int k = 0; k < 3; ++k) CHECK(std::fabs(covered[k] / double(kReplicates) - 0.95) < 0.035);
-  CHECK(std::fabs(band_covered / double(kReplicates) - 0.95) < 0.035);
+  // What the sample size justifies. A linear model's t intervals cover exactly 95 %, so the
+  // count is Binomial(R, 0.95), sigma = sqrt(0.95 * 0.05 / R); the band is 3.3 sigma
+  // (two-sided p < 0.001 for a correct implementation). Standard errors too small by a
+  // factor c cover about 2 Phi(1.96 c) - 1: with R = 2000 (sigma 0.49 %, band 1.6 %) that
+  // refuses c < 0.94; the former R = 400 and +-3.5 % let c = 0.88 pass.
+  const double sigma = std::sqrt(0.95 * 0.05 / kReplicates);
+  for (int k = 0; k < 3; ++k) {
+    INFO("coefficient c" << k + 1 << " covered " << covered[k] << " of " << kReplicates);
+    CHECK(std::fabs(covered[k] / double(kReplicates) - 0.95) < 3.3 * sigma);
+  }
+  INFO("band covered " << band_covered << " of " << kReplicates);
+  CHECK(std::fabs(band_covered / double(kReplicates) - 0.95) < 3.3 * sigma);
 }
 
 TEST_CASE("poly fit: the robust loss ignores planted outliers that pull the squared fit") {
