@@ -7,13 +7,21 @@
 
 #include "studies/input_error.hpp"
 #include "studies/parameter_file.hpp"
+#include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
 
 namespace {
 
+// One unique folder for this test process (mkdtemp), removed at exit: parallel test
+// processes never share a file.
+const testing::TemporaryDirectory& Scratch() {
+  static const testing::TemporaryDirectory folder("parameter_file_test");
+  return folder;
+}
+
 std::string WriteTemp(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / ("clutchopt_test_" + name);
+  const auto path = Scratch() / name;
   std::ofstream(path) << text;
   return path.string();
 }
@@ -26,7 +34,7 @@ ResolvedParameters FromFile(const std::string& name, const std::string& text) {
 
 }  // namespace
 
-TEST_CASE("a parameter file overrides fields by name, as tables or dotted keys, mm allowed", "[parameter_file]") {
+TEST_CASE("a parameter file overrides fields by name - as tables or dotted keys - mm allowed", "[parameter_file]") {
   const auto r = FromFile("good.toml",
                           "parameter_set = \"paper-printed-ks\"\n"
                           "diaphragm = \"downward\"\n"
@@ -52,7 +60,7 @@ TEST_CASE("set assignments apply after the file and report their origin", "[para
   CHECK(r.origin.at("spring.preload") == "--set");
 }
 
-TEST_CASE("bad parameter files give one message naming file, line, field and range", "[parameter_file]") {
+TEST_CASE("bad parameter files give one message naming file and line and field and range", "[parameter_file]") {
   using Catch::Contains;
   CHECK_THROWS_WITH(FromFile("unknown.toml", "\n[spring]\nstifness = 7e4\n"),
                     Contains("unknown.toml:3") && Contains("spring.stifness") && Contains("did you mean 'spring.stiffness'"));
