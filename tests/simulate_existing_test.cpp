@@ -50,7 +50,7 @@ TEST_CASE("existing actuator: the force lookup puts the lever equilibrium at the
   }
 }
 
-TEST_CASE("existing actuator: lever stiffness positive with the upward diaphragm, negative past the downward crest", "[existing]") {
+TEST_CASE("existing actuator: lever stiffness positive with the upward diaphragm - negative past the downward crest", "[existing]") {
   ExistingActuatorParams<double> up;
   ExistingActuatorParams<double> down;
   down.diaphragm = DownwardDiaphragm<double>();
@@ -61,7 +61,7 @@ TEST_CASE("existing actuator: lever stiffness positive with the upward diaphragm
   CHECK(ExistingLeverStiffness(down, roller_down, 3.0e-3) < 0.0);   // unstable on the falling branch
 }
 
-TEST_CASE("15 N at the piston: existing actuator leaves 1.6 mm with the downward diaphragm, force-aided holds", "[existing][disturbance]") {
+TEST_CASE("15 N at the piston: existing actuator leaves 1.6 mm with the downward diaphragm - force-aided holds", "[existing][disturbance]") {
   for (const char* diaphragm : {"upward", "downward"}) {
     ExistingSystem<double> existing;
     existing.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);

@@ -24,7 +24,7 @@ TEST_CASE("surface values equal direct evaluations of the model", "[surface]") {
     }
 }
 
-TEST_CASE("ratio axes keep l2 and set l1 or l0; the operating point is held", "[surface]") {
+TEST_CASE("ratio axes keep l2 and set l1 or l0 - the operating point is held", "[surface]") {
   SurfaceSpec spec;
   spec.output = "aiding_force_N";
   spec.x = {"lever.l1_over_l2", 0.5, 1.0, 3, false};
