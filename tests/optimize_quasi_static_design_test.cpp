@@ -16,6 +16,7 @@
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
 #include "studies/optimize_section.hpp"
+#include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
 using namespace clutchopt::optimize;
@@ -207,8 +208,9 @@ TEST_CASE("multi-start on Problem 1: the same seed gives the same answer", "[opt
   CHECK(a.requests_outside_bounds == 0);
 }
 
-TEST_CASE("study-file errors name file, line and field", "[optimize][input]") {
-  const std::filesystem::path path = std::filesystem::temp_directory_path() / "clutchopt_optimize_bad.toml";
+TEST_CASE("study-file errors name file and line and field", "[optimize][input]") {
+  const clutchopt::testing::TemporaryDirectory scratch("optimize_bad");
+  const std::filesystem::path path = scratch / "bad.toml";
   auto read = [&](const std::string& text) {
     std::ofstream(path) << text;
     const toml::table root = ParseTomlFile(path.string());
@@ -237,5 +239,4 @@ TEST_CASE("study-file errors name file, line and field", "[optimize][input]") {
   } catch (const InputError& error) {
     CHECK(std::string(error.what()).find(":3: optimize[1].solvers: unknown solver") != std::string::npos);
   }
-  std::filesystem::remove(path);
 }
