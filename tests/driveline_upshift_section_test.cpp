@@ -9,6 +9,7 @@
 #include "studies/input_error.hpp"
 #include "studies/study_runner.hpp"
 #include "studies/upshift_section.hpp"
+#include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
 using Catch::Contains;
@@ -43,7 +44,7 @@ TEST_CASE("[[upshift]] keys set the model fields and remember where", "[upshift]
   CHECK(std::adjacent_find(names.begin(), names.end()) == names.end());
 }
 
-TEST_CASE("bad [[upshift]] input names file, line, field and range", "[upshift][study]") {
+TEST_CASE("bad [[upshift]] input names file and line and field and range", "[upshift][study]") {
   CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\nengine = { throttle = 1.5 }\n"),
                     Contains("study.toml:3:") && Contains("engine.throttle") && Contains("[0, 1]"));
   CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\nengine = { throtle = 0.5 }\n"),
@@ -62,9 +63,8 @@ TEST_CASE("bad [[upshift]] input names file, line, field and range", "[upshift][
 }
 
 TEST_CASE("a study with a bad [[upshift]] section writes nothing", "[upshift][study]") {
-  const auto folder = std::filesystem::temp_directory_path() / "clutchopt_upshift_section_test";
-  std::filesystem::remove_all(folder);
-  std::filesystem::create_directories(folder);
+  const testing::TemporaryDirectory scratch("upshift_section_test");
+  const std::filesystem::path& folder = scratch.path();
   const auto study = folder / "bad.toml";
   std::ofstream(study) << "name = \"bad\"\n[[upshift]]\nname = \"a\"\nshift = { clamp_force = -1 }\n";
   StudyOptions options;
@@ -72,5 +72,4 @@ TEST_CASE("a study with a bad [[upshift]] section writes nothing", "[upshift][st
   options.out = (folder / "out").string();
   CHECK_THROWS_WITH(RunStudy(options), Contains("bad.toml:4:") && Contains("shift.clamp_force"));
   CHECK_FALSE(std::filesystem::exists(folder / "out"));
-  std::filesystem::remove_all(folder);
 }
