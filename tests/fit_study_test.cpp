@@ -11,6 +11,7 @@
 #include "studies/input_error.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/study_runner.hpp"
+#include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
 namespace fs = std::filesystem;
@@ -18,10 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 fs::path TempFolder(const std::string& name) {
-  const fs::path folder = fs::temp_directory_path() / ("clutchopt_fit_study_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
+  return testing::MakeTemporaryDirectory("fit_study_test_" + name);  // unique (mkdtemp)
 }
 
 void WriteFile(const fs::path& path, const std::string& text) {
@@ -111,7 +109,7 @@ TEST_CASE("fit study: RunFit writes every file and the fit plugs into the model 
   fs::remove_all(folder);
 }
 
-TEST_CASE("fit study: [[fit]] sections run in a study, and bad fields are refused before anything is written") {
+TEST_CASE("fit study: [[fit]] sections run in a study - and bad fields are refused before anything is written") {
   const fs::path folder = TempFolder("section");
   const std::string data = DataFile("clamp_force.csv");
   WriteFile(folder / "study.toml", "name = \"fit_test\"\n[[fit]]\nname = \"clamp\"\ndata = \"" + data +

@@ -5,7 +5,6 @@
 #include <catch2/catch.hpp>
 
 #include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -17,19 +16,14 @@
 
 #include "studies/input_error.hpp"
 #include "studies/study_runner.hpp"
+#include "tests/run_command.hpp"
+#include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
+using clutchopt::testing::TemporaryDirectory;
 namespace fs = std::filesystem;
 
 namespace {
-
-fs::path TempFolder(const std::string& name) {
-  const fs::path folder =
-      fs::temp_directory_path() / ("clutchopt_study_runner_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(folder);
-  fs::create_directories(folder);
-  return folder;
-}
 
 std::string Slurp(const fs::path& path) {
   std::ifstream in(path);
@@ -126,10 +120,11 @@ std::vector<BadStudy> BadStudies() {
 
 }  // namespace
 
-TEST_CASE("study runner: a bad later section fails before any section runs, nothing written") {
+TEST_CASE("study runner: a bad later section fails before any section runs - nothing written") {
   for (const auto& study : BadStudies()) {
     SECTION(study.description) {
-      const fs::path folder = TempFolder("bad");
+      const TemporaryDirectory scratch("study_runner_bad");
+      const fs::path& folder = scratch.path();
       const fs::path study_file = folder / "study.toml";
       std::ofstream(study_file) << study.text;
       StudyOptions options;
@@ -149,13 +144,13 @@ TEST_CASE("study runner: a bad later section fails before any section runs, noth
       CHECK_FALSE(fs::exists(folder / "out"));
       for (const auto& entry : fs::directory_iterator(folder))
         CHECK(entry.path().filename().string().find("out") == std::string::npos);
-      fs::remove_all(folder);
     }
   }
 }
 
-TEST_CASE("study runner: a valid study still runs every section after the checks, in file order") {
-  const fs::path folder = TempFolder("good");
+TEST_CASE("study runner: a valid study still runs every section after the checks - in file order") {
+  const TemporaryDirectory scratch("study_runner_good");
+  const fs::path& folder = scratch.path();
   std::ofstream(folder / "study.toml") << "name = \"s\"\n[[surface]]\nname = \"a\"\n" + kSurface +
                                               "[[fit]]\nname = \"f\"\ndata = \"" + DataFile("diaphragm_upward.csv") +
                                               "\"\ndirection_column = \"direction\"\n";
@@ -169,7 +164,6 @@ TEST_CASE("study runner: a valid study still runs every section after the checks
   CHECK(fs::exists(folder / "out" / "summary.json"));
   CHECK(fs::exists(folder / "out" / "a" / "surface.csv"));
   CHECK(fs::exists(folder / "out" / "f" / "summary.json"));
-  fs::remove_all(folder);
 }
 
 // The executable: CLUTCHOPT_EXECUTABLE when the build defines it (as for studies_cli_test),
@@ -187,20 +181,19 @@ TEST_CASE("study runner: `clutchopt run` exits with 2 and the section's message 
   INFO("executable: " << executable.string());
   REQUIRE(fs::exists(executable));
   const BadStudy study = BadStudies()[1];  // a 2 s closed-loop simulation, then a bad upshift
-  const fs::path folder = TempFolder("cli");
+  const TemporaryDirectory scratch("study_runner_cli");
+  const fs::path& folder = scratch.path();
   std::ofstream(folder / "study.toml") << study.text;
-  const std::string command = "cd '" + folder.string() + "' && '" + executable.string() +
-                              "' run study.toml --out out > stdout.txt 2> stderr.txt";
-  const int status = std::system(command.c_str());
-  const std::string err = Slurp(folder / "stderr.txt");
+  const testing::CommandResult run =
+      testing::RunCommand(testing::ShellQuote(executable.string()) + " run study.toml --out out", folder);
+  const std::string& err = run.stderr_text;
   INFO(err);
-  REQUIRE(WIFEXITED(status));
-  CHECK(WEXITSTATUS(status) == 2);
+  REQUIRE_FALSE(run.signalled);
+  CHECK(run.exit_code == 2);
   CHECK_THAT(err, Catch::Contains("clutchopt: error: " + study.location) && Catch::Contains(study.reason));
   CHECK(err.find("[1/2]") == std::string::npos);
   CHECK(err.find("done") == std::string::npos);
   CHECK_FALSE(fs::exists(folder / "out"));
-  fs::remove_all(folder);
 }
 
 // The checks are no stricter than the runs: every shipped study file passes them (run from
