@@ -15,6 +15,7 @@
 #include "studies/input_error.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/study_runner.hpp"
+#include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
 namespace fs = std::filesystem;
@@ -48,7 +49,7 @@ const std::string kScenario = "[[optimize.scenario]]\ndiaphragm = \"downward\"\n
 
 }  // namespace
 
-TEST_CASE("co-design sections: bad input names file, line and field", "[study][co_design]") {
+TEST_CASE("co-design sections: bad input names file and line and field", "[study][co_design]") {
   CHECK(ErrorOf(kCoDesign + kVariable + kScenario) == "");
   CHECK(ErrorOf(kCoDesign + "power = \"thermal\"\n" + kVariable + kScenario) ==
         "study.toml:11: optimize[1].power: 'thermal'; expected electrical (V i) or mechanical (Km i wm)");
@@ -87,10 +88,9 @@ TEST_CASE("PID sections: the disturbance scenario kind and its keys", "[study][p
             .find("optimize[1].scenario[1].hold_piston_travel_mm: allowed (0, 10] mm") != std::string::npos);
 }
 
-TEST_CASE("a small co-design study writes its tables, plots and summary", "[study][co_design]") {
-  const fs::path folder = fs::temp_directory_path() / ("clutchopt_co_design_study_" + std::to_string(::getpid()));
-  fs::remove_all(folder);
-  fs::create_directories(folder);
+TEST_CASE("a small co-design study writes its tables and plots and summary", "[study][co_design]") {
+  const clutchopt::testing::TemporaryDirectory scratch("co_design_study");
+  const fs::path& folder = scratch.path();
   {
     std::ofstream study(folder / "study.toml");
     study << "name = \"small_co_design\"\n" << kCoDesign << kVariable << kScenario;
@@ -115,7 +115,6 @@ TEST_CASE("a small co-design study writes its tables, plots and summary", "[stud
   std::getline(scenarios, header);
   CHECK(header == "scenario,design,t90_s,peak_power_W,peak_electrical_power_W,peak_current_A,overshoot_1,settling_s,"
                   "electrical_energy_J");
-  fs::remove_all(folder);
 }
 
 TEST_CASE("sizing sections: an unknown objective quantity is refused when the file is read", "[study][sizing]") {
