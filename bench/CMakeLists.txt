@@ -16,3 +16,4 @@ clutchopt_add_benchmark(bench_simulate clutchopt::simulate Ceres::ceres SUNDIALS
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
 clutchopt_add_benchmark(bench_fit clutchopt::fit)
 clutchopt_add_benchmark(bench_engine clutchopt::studies)
+target_compile_definitions(bench_engine PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,63 +1,51 @@
-// Study engine throughput: cases per second at 1 and 2 threads, with the case database
-// (cases.sqlite, WAL, batches committed every second) and without it (records kept in
-// memory), side by side in one run, on cheap quasi-static cases:
-//   point:  one quasi-static evaluation per case (about the cheapest case a study has)
-//   travel: the over-travel figures, 201 quasi-static points per case (a [[doe]] quasi-static case)
+// Study engine: the case database's cost, on the quasi-static section of the shipped
+// studies/doe_sizing.toml (4096 Sobol cases, 7 outputs, a 401-point over-travel sweep each,
+// the real [[doe]] cases). Side by side in one run, at 1 and 2 evaluation threads: the
+// records kept in memory (store:0) against cases.sqlite (store:1, WAL, synchronous=NORMAL,
+// a batch committed every second, created, filled, checkpointed and closed inside each
+// iteration, as `clutchopt run` does).
 // Run: ./build/bench/bench_engine --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-// The database's cost is the ratio of store:1 to store:0 at the same case and jobs.
+// The database's cost is the ratio of the store:1 median to the store:0 median at the same jobs.
 #include <benchmark/benchmark.h>
 
 #include <unistd.h>
 
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 
-#include "model/quasi_static.hpp"
+#include "studies/doe_section.hpp"
 #include "studies/engine/case_engine.hpp"
 
 using namespace clutchopt;
 
 namespace {
 
-constexpr std::int64_t kCases = 20000;
-
-// Case k: spring preload and stiffness on a 100 x 200 grid.
-class QuasiStaticCases : public engine::CaseSection {
- public:
-  explicit QuasiStaticCases(int points) : points_(points) {}
-  std::vector<std::string> InputColumns() const override { return {"spring_preload_N", "spring_stiffness_N_per_m"}; }
-  std::vector<std::string> OutputColumns() const override {
-    return {"minimum_fail_safe_margin_N", "maximum_engaging_current_A", "maximum_engaging_torque_Nm"};
+// The quasi-static [[doe]] section of studies/doe_sizing.toml, read once.
+struct DoeSizingQuasiStatic {
+  toml::table root = ParseTomlFile(CLUTCHOPT_SOURCE_DIR "/studies/doe_sizing.toml");
+  ResolvedParameters params = ParameterBuilder().Resolve();
+  std::unique_ptr<engine::CaseSection> cases;
+  DoeSizingQuasiStatic() {
+    const toml::array* sections = root["doe"].as_array();
+    if (!sections || sections->empty()) throw std::runtime_error("doe_sizing.toml: no [[doe]] section");
+    const TomlContext context{*(*sections)[0].as_table(), "doe_sizing.toml", "doe[1]"};
+    cases = MakeDoeCases(ReadDoeSpec(context, params), params);
   }
-  std::int64_t CaseCount() const override { return kCases; }
-  std::vector<double> CaseInputs(std::int64_t id) const override {
-    return {2000.0 + 20.0 * static_cast<double>(id % 100), 4e4 + 300.0 * static_cast<double>(id / 100)};
-  }
-  std::vector<double> Evaluate(std::int64_t, const std::vector<double>& inputs) const override {
-    ActuatorParams<double> p;
-    p.spring.preload = inputs[0];
-    p.spring.stiffness = inputs[1];
-    if (points_ == 1) {
-      const auto q = EvaluateQuasiStatic(p, 0.1);
-      return {q.fail_safe_margin, q.motor_current_engaging, q.motor_torque_engaging};
-    }
-    const auto e = EvaluateOverTravel(p, points_);
-    return {e.minimum_fail_safe_margin, e.maximum_engaging_current, e.maximum_engaging_torque};
-  }
-  std::string Signature() const override { return "points=" + std::to_string(points_) + "\n"; }
-
- private:
-  int points_;
 };
 
-// Arguments: points per case, jobs, store (0: in memory, 1: cases.sqlite).
-void BM_EngineCases(benchmark::State& state) {
-  const int points = static_cast<int>(state.range(0));
-  const int jobs = static_cast<int>(state.range(1));
-  const bool with_store = state.range(2) != 0;
-  const QuasiStaticCases section(points);
-  const engine::SectionInfo info{"bench", "bench", 1, kCases, section.Signature(), section.InputColumns(),
-                                 section.OutputColumns()};
+const DoeSizingQuasiStatic& Section() {
+  static const DoeSizingQuasiStatic section;
+  return section;
+}
+
+// Arguments: jobs, store (0: in memory, 1: cases.sqlite).
+void BM_DoeSizingQuasiStatic(benchmark::State& state) {
+  const int jobs = static_cast<int>(state.range(0));
+  const bool with_store = state.range(1) != 0;
+  const engine::CaseSection& section = *Section().cases;
+  const engine::SectionInfo info{"quasi_static", "doe", 1, section.CaseCount(), section.Signature(),
+                                 section.InputColumns(), section.OutputColumns()};
   const auto folder = std::filesystem::temp_directory_path() / ("clutchopt_bench_engine_" + std::to_string(::getpid()));
   for (auto _ : state) {
     std::filesystem::remove_all(folder);
@@ -73,11 +61,11 @@ void BM_EngineCases(benchmark::State& state) {
     benchmark::DoNotOptimize(records.data());
   }
   std::filesystem::remove_all(folder);
-  state.SetItemsProcessed(state.iterations() * kCases);
+  state.SetItemsProcessed(state.iterations() * section.CaseCount());
 }
-BENCHMARK(BM_EngineCases)
-    ->ArgNames({"points", "jobs", "store"})
-    ->ArgsProduct({{1, 201}, {1, 2}, {0, 1}})
+BENCHMARK(BM_DoeSizingQuasiStatic)
+    ->ArgNames({"jobs", "store"})
+    ->ArgsProduct({{1, 2}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
