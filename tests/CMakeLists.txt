@@ -102,3 +102,10 @@ if(CLUTCHOPT_CLANGXX)
   set_tests_properties(fuzz_csv_reader_smoke PROPERTIES TIMEOUT 600
                        ENVIRONMENT "CLUTCHOPT_FUZZ_BUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz;CLUTCHOPT_FUZZ_JOBS=1")
 endif()
+# Replay of the two TOML fuzz targets (their LLVMFuzzerTestOneInput linked into a g++ test
+# against the libraries this build already has): corpus + shipped studies + seeded
+# mutations. Not coverage-guided; the libFuzzer runs are scripts/fuzz.sh (docs/testing.md).
+clutchopt_add_test(fuzz_parameter_file_replay_test clutchopt::studies)
+target_sources(fuzz_parameter_file_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/parameter_file_fuzzer.cpp)
+clutchopt_add_test(fuzz_study_check_replay_test clutchopt::studies)
+target_sources(fuzz_study_check_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp)

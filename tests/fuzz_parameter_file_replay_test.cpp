@@ -1,0 +1,28 @@
+// Replays fuzz/parameter_file_fuzzer.cpp (linked in) under the test preset's ASan+UBSan:
+// fuzz/corpus/parameter_file/ and studies/*.toml, plus 300 seeded mutations of each.
+// Not coverage-guided fuzzing (that is scripts/fuzz.sh): see tests/fuzz_replay.hpp.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <vector>
+
+#include "tests/fuzz_replay.hpp"
+
+namespace {
+
+std::vector<clutchopt::testing::FuzzSeed> ParameterSeeds() {
+  const std::filesystem::path source(CLUTCHOPT_SOURCE_DIR);
+  std::vector<clutchopt::testing::FuzzSeed> seeds = clutchopt::testing::ReadSeeds(source / "fuzz/corpus/parameter_file");
+  for (auto& seed : clutchopt::testing::ReadSeeds(source / "studies", ".toml")) seeds.push_back(std::move(seed));
+  return seeds;
+}
+
+}  // namespace
+
+TEST_CASE("the parameter file fuzz target survives its corpus and seeded mutations", "[fuzz]") {
+  const auto seeds = ParameterSeeds();
+  REQUIRE(seeds.size() >= 3);  // the corpus and the shipped studies were found
+  const std::size_t mutations_per_seed = 300;
+  CHECK(clutchopt::testing::ReplayThroughFuzzTarget(seeds, mutations_per_seed, 20261215u) ==
+        seeds.size() * (1 + mutations_per_seed));
+}
