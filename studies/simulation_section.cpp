@@ -35,7 +35,11 @@ void ReadFields(const TomlContext& parent, const std::string& key, Struct& targe
   const toml::table* table = parent.Table(key);
   if (!table) return;
   const TomlContext context{*table, parent.file, parent.Field(key)};
-  for (const auto& [name, node] : *table) {
+  for (const auto& entry : *table) {
+    // Named references, not a structured binding: clang 14 (the fuzz build) cannot capture
+    // structured bindings in the lambda below (a C++20 feature it gained in clang 16).
+    const auto& name = entry.first;
+    const auto& node = entry.second;
     bool found = false;
     std::string list;
     VisitFields(target, [&](double& value, const FieldInfo& info) {
