@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <random>
+#include <string>
 #include <vector>
 
 #include "tests/fuzz_replay.hpp"
@@ -25,4 +27,16 @@ TEST_CASE("the parameter file fuzz target survives its corpus and seeded mutatio
   const std::size_t mutations_per_seed = 300;
   CHECK(clutchopt::testing::ReplayThroughFuzzTarget(seeds, mutations_per_seed, 20261215u) ==
         seeds.size() * (1 + mutations_per_seed));
+}
+
+TEST_CASE("the replay mutations are the same on every run and change the input", "[fuzz]") {
+  const std::string seed = "[spring]\npreload = 3000\n";
+  std::mt19937 first(7u), second(7u);
+  std::size_t changed = 0;
+  for (int mutation = 0; mutation < 100; ++mutation) {
+    const std::string a = clutchopt::testing::Mutate(seed, "other = 1\n", first);
+    CHECK(a == clutchopt::testing::Mutate(seed, "other = 1\n", second));
+    if (a != seed) ++changed;
+  }
+  CHECK(changed >= 90);  // only an edit at the very end (a flip or deletion past the last byte) is a no-op
 }
