@@ -95,7 +95,7 @@ clutchopt_add_test(studies_commands_end_to_end_test nlohmann_json::nlohmann_json
 target_compile_definitions(studies_commands_end_to_end_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(studies_commands_end_to_end_test clutchopt)
 # libFuzzer smoke run of the CSV reader, built with clang by scripts/fuzz.sh (two source
-# files, ~30 s). The TOML targets need all of clutchopt rebuilt with clang: scripts/fuzz.sh.
+# files, ~30 s). The TOML targets cost minutes of clang CPU: replayed below instead.
 find_program(CLUTCHOPT_CLANGXX clang++)
 if(CLUTCHOPT_CLANGXX)
   add_test(NAME fuzz_csv_reader_smoke COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 5000 fuzz_csv_reader)
