@@ -95,10 +95,17 @@ clutchopt_add_test(studies_commands_end_to_end_test nlohmann_json::nlohmann_json
 target_compile_definitions(studies_commands_end_to_end_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(studies_commands_end_to_end_test clutchopt)
 # libFuzzer smoke run of the CSV reader, built with clang by scripts/fuzz.sh (two source
-# files, ~30 s). The TOML targets need all of clutchopt rebuilt with clang: scripts/fuzz.sh.
+# files, ~30 s). The TOML targets cost minutes of clang CPU: replayed below instead.
 find_program(CLUTCHOPT_CLANGXX clang++)
 if(CLUTCHOPT_CLANGXX)
   add_test(NAME fuzz_csv_reader_smoke COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 5000 fuzz_csv_reader)
   set_tests_properties(fuzz_csv_reader_smoke PROPERTIES TIMEOUT 600
                        ENVIRONMENT "CLUTCHOPT_FUZZ_BUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz;CLUTCHOPT_FUZZ_JOBS=1")
 endif()
+# Replay of the two TOML fuzz targets (their LLVMFuzzerTestOneInput linked into a g++ test
+# against the libraries this build already has): corpus + shipped studies + seeded
+# mutations. Not coverage-guided; the libFuzzer runs are scripts/fuzz.sh (docs/testing.md).
+clutchopt_add_test(fuzz_parameter_file_replay_test clutchopt::studies)
+target_sources(fuzz_parameter_file_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/parameter_file_fuzzer.cpp)
+clutchopt_add_test(fuzz_study_check_replay_test clutchopt::studies)
+target_sources(fuzz_study_check_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp)
