@@ -290,8 +290,9 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
                    case_engine.threads(),
                    cluster && cluster->distributed() ? (" and " + std::to_string(cluster->size() - 1) + " worker rank(s)").c_str() : "");
       const std::int64_t evaluated_before = case_engine.evaluated();
-      const std::vector<engine::CaseRecord> records =
-          case_engine.RunAllCases(infos[k], case_index[k], *case_sections[static_cast<std::size_t>(case_index[k])]);
+      engine::CaseSection& cases = *case_sections[static_cast<std::size_t>(case_index[k])];
+      const std::vector<engine::CaseRecord> records = cases.RunRounds(
+          [&](const std::vector<std::int64_t>& ids) { return case_engine.RunCases(infos[k], case_index[k], cases, ids); });
       std::int64_t failed = 0;
       for (const auto& record : records) failed += record.done ? 0 : 1;
       result = kind.write_products(section.context, params, records, out, section.folder);

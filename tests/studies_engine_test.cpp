@@ -1,10 +1,13 @@
 // The study engine in process: the schema of cases.sqlite as documented (docs/engine.md),
 // stored values against the closed forms of the test kind, failures recorded with their
-// message, rounds (RunCases on subsets) evaluating each case once, threads equal to one thread.
+// message, rounds (RunCases on subsets) evaluating each case once, threads equal to one thread,
+// a section driving its own rounds (RunRounds) resumed after an interruption.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <stdexcept>
 #include <string>
 
 #include "studies/engine/case_engine.hpp"
@@ -46,6 +49,44 @@ class CountingCases : public engine::CaseSection {
   }
   std::string Signature() const override { return "counting\n"; }
   mutable std::atomic<int> evaluations{0};
+};
+
+// A chain driven in rounds of `round_size` consecutive cases, y = x / 2 + 1: case j of a round
+// has input x = c + j, c the last output of the previous round (10 before the first), so the
+// cases of a round are independent and each round depends on the one before.
+class ChainCases : public engine::CaseSection {
+ public:
+  explicit ChainCases(int round_size) : round_size_(round_size) {}
+  std::vector<std::string> InputColumns() const override { return {"start_m"}; }
+  std::vector<std::string> OutputColumns() const override { return {"end_m"}; }
+  std::int64_t CaseCount() const override { return 12; }
+  std::vector<double> CaseInputs(std::int64_t id) const override {
+    return {carried_ + static_cast<double>(id - round_start_)};
+  }
+  std::vector<double> Evaluate(std::int64_t, const std::vector<double>& inputs) const override {
+    ++evaluations;
+    return {inputs[0] / 2.0 + 1.0};
+  }
+  std::string Signature() const override { return "chain\n"; }
+  std::vector<engine::CaseRecord> RunRounds(const engine::RoundRunner& run_round) override {
+    std::vector<engine::CaseRecord> all;
+    carried_ = 10.0;
+    for (std::int64_t start = 0; start < CaseCount(); start += round_size_) {
+      round_start_ = start;
+      std::vector<std::int64_t> ids;
+      for (std::int64_t id = start; id < std::min<std::int64_t>(start + round_size_, CaseCount()); ++id) ids.push_back(id);
+      const auto records = run_round(ids);
+      all.insert(all.end(), records.begin(), records.end());
+      carried_ = records.back().outputs.at(0);
+    }
+    return all;
+  }
+  mutable std::atomic<int> evaluations{0};
+
+ private:
+  int round_size_;
+  double carried_ = 10.0;
+  std::int64_t round_start_ = 0;
 };
 
 }  // namespace
@@ -168,4 +209,51 @@ TEST_CASE("two threads give the cases table of one thread bit for bit", "[engine
         engine_test::ReadText(two / "out" / "cases" / "cases.csv"));
   fs::remove_all(one);
   fs::remove_all(two);
+}
+
+TEST_CASE("a section driving its own rounds resumes after an interruption with the records of a whole run", "[engine]") {
+  // The expected chain by hand: rounds of 3; a round's case j starts at c + j, c the last
+  // output of the previous round (10 for the first).
+  std::vector<double> expected_inputs;
+  std::vector<double> expected_outputs;
+  double carried = 10.0;
+  for (int round = 0; round < 4; ++round) {
+    for (int j = 0; j < 3; ++j) {
+      expected_inputs.push_back(carried + j);
+      expected_outputs.push_back((carried + j) / 2.0 + 1.0);
+    }
+    carried = expected_outputs.back();
+  }
+  const fs::path folder = engine_test::MakeTempFolder("engine_own_rounds");
+  ChainCases section(3);
+  const engine::SectionInfo info{"chain", "chain", 1, 12, "chain\n", section.InputColumns(), section.OutputColumns()};
+  {
+    // Interrupted: the round runner gives up in the third round, after two were recorded.
+    engine::CaseStore store(folder / "cases.sqlite");
+    store.AddSection(info);
+    engine::CaseEngine engine(&store, nullptr, {2, 1.0, false});
+    int rounds = 0;
+    CHECK_THROWS_AS(section.RunRounds([&](const std::vector<std::int64_t>& ids) {
+      if (++rounds == 3) throw std::runtime_error("killed");
+      return engine.RunCases(info, 0, section, ids);
+    }),
+                    std::runtime_error);
+    CHECK(section.evaluations == 6);
+  }
+  engine::CaseStore store(folder / "cases.sqlite");
+  store.AddSection(info);
+  engine::CaseEngine engine(&store, nullptr, {2, 1.0, false});
+  ChainCases resumed(3);
+  const auto records =
+      resumed.RunRounds([&](const std::vector<std::int64_t>& ids) { return engine.RunCases(info, 0, resumed, ids); });
+  CHECK(resumed.evaluations == 6);  // only the last two rounds
+  REQUIRE(records.size() == 12);
+  for (std::size_t k = 0; k < records.size(); ++k) {
+    CHECK(records[k].id == static_cast<std::int64_t>(k));
+    CHECK(records[k].inputs == std::vector<double>{expected_inputs[k]});
+    CHECK(records[k].outputs == std::vector<double>{expected_outputs[k]});
+  }
+  // An id beyond CaseCount() is a programming error, refused.
+  CHECK_THROWS_AS(engine.RunCases(info, 0, resumed, {12}), std::logic_error);
+  fs::remove_all(folder);
 }

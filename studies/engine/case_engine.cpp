@@ -73,6 +73,10 @@ std::vector<CaseRecord> CaseEngine::RunAllCases(const SectionInfo& info, int sec
 
 std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int section_index, const CaseSection& section,
                                              const std::vector<std::int64_t>& ids) {
+  for (const std::int64_t id : ids)
+    if (id < 0 || id >= section.CaseCount())
+      throw std::logic_error("section " + info.section + ": case id " + std::to_string(id) + " outside 0 .. " +
+                             std::to_string(section.CaseCount() - 1));
   const std::set<std::int64_t> wanted(ids.begin(), ids.end());
   std::set<std::int64_t> recorded;
   std::int64_t failed_before = 0;

@@ -14,13 +14,25 @@
 // - Signature() changes whenever anything that changes the cases changes (the engine refuses
 //   --resume on a database written with another signature and says which section changed).
 // Section kinds know nothing of threads, ranks or SQLite; the engine knows nothing of physics.
+//
+// Rounds. Some kinds choose their cases from earlier results: the generations of an
+// evolutionary algorithm, a chain of warm-started optimisations, wavefronts over a grid. They
+// override RunRounds and call the engine once per round. Resume then needs nothing more: a
+// round's ids already recorded are read back, not evaluated, so a deterministic driver replays
+// the recorded rounds and continues where the run was killed.
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
 namespace clutchopt::engine {
+
+struct CaseRecord;
+
+/// Evaluates the cases `ids` not yet recorded and returns the records of all `ids`, by id.
+using RoundRunner = std::function<std::vector<CaseRecord>(const std::vector<std::int64_t>& ids)>;
 
 /// What a section kind with many evaluations tells the engine.
 class CaseSection {
@@ -43,6 +55,16 @@ class CaseSection {
 
   /// Everything that determines the cases (spec, resolved parameters), as text or a digest.
   virtual std::string Signature() const = 0;
+
+  /// Runs the cases and returns the records the products are written from, ordered by id.
+  /// Default: one round of every case 0 .. CaseCount() - 1.
+  ///
+  /// A kind whose cases depend on earlier results overrides this: it calls run_round(ids) as
+  /// often as needed and changes what CaseInputs(id) returns between rounds (this runs on
+  /// rank 0 only, and only here may the section change its state). Evaluate(id, inputs) must
+  /// still depend on (id, inputs) alone: MPI worker ranks receive the inputs from rank 0 and
+  /// never see the rounds. CaseCount() is then an upper bound on the ids used.
+  virtual std::vector<CaseRecord> RunRounds(const RoundRunner& run_round);
 };
 
 /// One finished case as recorded in the case database.
@@ -55,5 +77,11 @@ struct CaseRecord {
   std::vector<double> inputs;  ///< as CaseInputs(id)
   std::vector<double> outputs; ///< as Evaluate(); empty when failed
 };
+
+inline std::vector<CaseRecord> CaseSection::RunRounds(const RoundRunner& run_round) {
+  std::vector<std::int64_t> ids(static_cast<std::size_t>(CaseCount()));
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>(k);
+  return run_round(ids);
+}
 
 }  // namespace clutchopt::engine
