@@ -3,6 +3,9 @@
 // section ends infeasible: an infeasible design is never reported as a success.
 #include <cstdio>
 #include <fstream>
+#include <sstream>
+
+#include <toml++/toml.h>
 
 #include "studies/commands.hpp"
 #include "studies/json.hpp"
@@ -17,31 +20,30 @@ void RegisterOptimizeCommand(CLI::App& app) {
   struct Options {
     StudyOptions study;
     std::vector<std::string> solvers;
-    int starts = 0;
-    long long seed = -1;
+    std::string starts;
+    std::string seed;
   };
   auto o = std::make_shared<Options>();
   command->add_option("study", o->study.study_file, "study file (TOML), e.g. studies/optimize_sizing.toml")->required();
   command->add_option("--out", o->study.out, "output folder (default: results/<study name>)");
   command->add_option("--set", o->study.assignments, "override a parameter after the study's own, name=value")->take_all();
+  // These set the [[optimize]] keys of the same names in every section; the study reader
+  // checks them like the file's own values (one check, one message).
   command->add_option("--solver", o->solvers, "solver(s) instead of each section's `solvers` (ipopt, slsqp, mma, lbfgs, "
                       "cobyla, bobyqa, neldermead, direct, crs2, isres, mlsl)")->take_all();
-  command->add_option("--starts", o->starts, "number of starts instead of each section's (1 = the given start only)")
-      ->check(CLI::Range(1, 1000));
-  command->add_option("--seed", o->seed, "random seed for extra starts and stochastic solvers")->check(CLI::NonNegativeNumber);
+  command->add_option("--starts", o->starts, "number of starts instead of each section's `starts` (1 = the given start only)");
+  command->add_option("--seed", o->seed, "random seed for extra starts and stochastic solvers, instead of each section's `seed`");
   command->callback([o] {
-    const auto names = optimize::AlgorithmNames();
-    for (const auto& s : o->solvers)
-      if (std::find(names.begin(), names.end(), s) == names.end())
-        throw InputError("--solver " + s + ": unknown solver; expected one of: ipopt, slsqp, mma, lbfgs, cobyla, bobyqa, "
-                         "neldermead, direct, crs2, isres, mlsl");
-    OptimizeOverrides overrides;
-    overrides.solvers = o->solvers;
-    if (o->starts > 0) overrides.starts = o->starts;
-    if (o->seed >= 0) overrides.seed = static_cast<std::uint64_t>(o->seed);
-    SetOptimizeOverrides(overrides);
+    if (!o->solvers.empty()) {
+      toml::array names;
+      for (const auto& name : o->solvers) names.push_back(name);
+      std::ostringstream text;
+      text << names;
+      o->study.section_settings.push_back({"optimize", "solvers", text.str()});
+    }
+    if (!o->starts.empty()) o->study.section_settings.push_back({"optimize", "starts", o->starts});
+    if (!o->seed.empty()) o->study.section_settings.push_back({"optimize", "seed", o->seed});
     const std::string folder = RunStudy(o->study);
-    SetOptimizeOverrides({});
     std::ifstream file(folder + "/summary.json");
     const Json summary = Json::parse(file);
     int infeasible = 0;

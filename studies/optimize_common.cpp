@@ -4,6 +4,7 @@
 #include "studies/optimize_common.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
@@ -14,10 +15,6 @@ namespace clutchopt {
 
 using namespace clutchopt::optimize;
 
-OptimizeOverrides& Overrides() {
-  static OptimizeOverrides overrides;
-  return overrides;
-}
 
 std::string JoinNames(const std::vector<std::string>& names) {
   std::string text;
@@ -86,15 +83,9 @@ void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
       spec.solvers.push_back(name->get());
     }
   }
-  if (const auto starts = context.Integer("starts")) {
-    if (*starts < 1 || *starts > 1000)
-      throw InputError(context.Where(context.table.get("starts")) + context.Field("starts") + ": allowed [1, 1000]");
-    spec.options.starts = static_cast<int>(*starts);
-  }
-  if (const auto seed = context.Integer("seed")) {
-    if (*seed < 0) throw InputError(context.Where(context.table.get("seed")) + context.Field("seed") + ": must be ≥ 0");
+  if (const auto starts = context.Integer("starts", 1, 1000)) spec.options.starts = static_cast<int>(*starts);
+  if (const auto seed = context.Integer("seed", 0, std::numeric_limits<long long>::max()))
     spec.options.seed = static_cast<std::uint64_t>(*seed);
-  }
   spec.options.relative_tolerance = Positive(context, "relative_tolerance", spec.options.relative_tolerance);
   spec.options.feasibility_tolerance = Positive(context, "feasibility_tolerance", spec.options.feasibility_tolerance);
   if (const auto evaluations = context.Integer("max_evaluations")) {
@@ -244,13 +235,10 @@ void WriteConvergence(const OutputDirectory& out, const std::string& prefix, con
 std::vector<OptimizationResult> RunSolvers(const Problem& problem, const OptimizeSectionSpec& spec,
                                            const std::vector<double>& start) {
   std::vector<OptimizationResult> results;
-  const std::vector<std::string> solvers = Overrides().solvers.empty() ? spec.solvers : Overrides().solvers;
-  for (const auto& solver : solvers) {
+  for (const auto& solver : spec.solvers) {
     SolverOptions options = spec.options;
     options.algorithm = solver;
     options.start = start;
-    if (Overrides().starts) options.starts = *Overrides().starts;
-    if (Overrides().seed) options.seed = *Overrides().seed;
     std::fprintf(stderr, " %s", solver.c_str());
     std::fflush(stderr);
     results.push_back(Solve(problem, options));
@@ -388,6 +376,5 @@ std::vector<std::string> WriteResultFiles(const OutputDirectory& out, const std:
   return files;
 }
 
-void SetOptimizeOverrides(const OptimizeOverrides& overrides) { Overrides() = overrides; }
 
 }  // namespace clutchopt

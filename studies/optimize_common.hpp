@@ -22,9 +22,6 @@
 
 namespace clutchopt {
 
-/// The overrides set by SetOptimizeOverrides (`clutchopt optimize --solver/--starts/--seed`).
-OptimizeOverrides& Overrides();
-
 std::string JoinNames(const std::vector<std::string>& names);
 /// The [[path.key]] array of tables, or nullptr when absent; throws when key is no array.
 const toml::array* ArrayOfTables(const TomlContext& context, const std::string& key);
@@ -61,7 +58,7 @@ std::vector<optimize::DesignVariableSpec> ReadDesignVariables(const TomlContext&
 /// at_most, scale, travel_from_mm); none is fine.
 std::vector<optimize::QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(const TomlContext& context);
 
-/// Runs every solver of the section (or of the overrides) from `start`, in order.
+/// Runs every solver of the section from `start`, in order.
 std::vector<optimize::OptimizationResult> RunSolvers(const optimize::Problem& problem, const OptimizeSectionSpec& spec,
                                                      const std::vector<double>& start);
 

@@ -107,14 +107,6 @@ struct OptimizeOutcome {
 OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
                             const std::string& where);
 
-/// Overrides `clutchopt optimize` applies to every section (empty: the study's values).
-struct OptimizeOverrides {
-  std::vector<std::string> solvers;
-  std::optional<int> starts;
-  std::optional<std::uint64_t> seed;
-};
-void SetOptimizeOverrides(const OptimizeOverrides& overrides);
-
 /// The study-runner entry: reads, runs, writes into out under folder + "/".
 Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                         const std::string& folder);

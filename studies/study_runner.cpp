@@ -140,10 +140,30 @@ std::string FirstDifference(const std::string& recorded, const std::string& curr
   }
 }
 
+// Sets each setting's key in every [[kind]] table of `root`, replacing the file's value. The
+// inserted nodes carry no source line, which TomlContext::Where reports as the command line.
+void ApplySectionSettings(const std::vector<SectionSetting>& settings, toml::table& root) {
+  for (const SectionSetting& setting : settings) {
+    toml::table parsed;
+    try {
+      parsed = toml::parse(setting.key + " = " + setting.toml_value);
+    } catch (const toml::parse_error& error) {
+      throw InputError("command line: " + setting.kind + "." + setting.key + " = " + setting.toml_value +
+                       ": not a TOML value (" + std::string(error.description()) + ")");
+    }
+    toml::array* sections = root[setting.kind].as_array();
+    if (!sections) continue;
+    for (toml::node& element : *sections)
+      if (toml::table* table = element.as_table())
+        parsed.get(setting.key)->visit([&](const auto& value) { table->insert_or_assign(setting.key, value); });
+  }
+}
+
 // Reads the study and checks every section; with `run`, then runs them and returns the
 // output folder (else returns an empty outcome).
 StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
-  const toml::table root = ParseTomlFile(options.study_file);
+  toml::table root = ParseTomlFile(options.study_file);
+  ApplySectionSettings(options.section_settings, root);
   const TomlContext top{root, options.study_file, ""};
   std::vector<const char*> allowed = {"name", "description", "parameters_file", "parameters"};
   for (const auto& [key, runner] : SectionRunners()) allowed.push_back(key.c_str());
@@ -278,6 +298,12 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
                             {"clutchopt_version", kVersion},
                             {"parameters", ParametersToJson(params)},
                             {"sections", Json::array()}};
+  if (!options.section_settings.empty()) {
+    Json settings = Json::array();
+    for (const auto& setting : options.section_settings)
+      settings.push_back(setting.kind + "." + setting.key + " = " + setting.toml_value);
+    summary["command_line_settings"] = settings;
+  }
   int done = 0;
   for (const auto& section : sections) {
     const auto start = std::chrono::steady_clock::now();

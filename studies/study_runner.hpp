@@ -70,10 +70,21 @@ class Cluster;
 /// --resume / --restart of a study with many-case sections (see engine/study_database.hpp).
 enum class StudyResume { kFresh, kResume, kRestart };
 
+/// A key set in every section of one kind as if the study file said it, e.g. `clutchopt
+/// optimize --starts 4` is {"optimize", "starts", "4"}: the value is TOML text, read and
+/// checked by the kind exactly like the file's own (one check for the file and the command
+/// line; a bad value is reported at "command line: optimize[1].starts: ...").
+struct SectionSetting {
+  std::string kind;        ///< array-of-tables key, e.g. "optimize"
+  std::string key;         ///< e.g. "solvers"
+  std::string toml_value;  ///< e.g. "4" or "[\"ipopt\"]"
+};
+
 struct StudyOptions {
   std::string study_file;
   std::string out;                       ///< empty: results/<name>
   std::vector<std::string> assignments;  ///< --set, applied after the study's parameters
+  std::vector<SectionSetting> section_settings;  ///< applied to the study file's sections before checking
   StudyResume resume = StudyResume::kFresh;
   int jobs = 0;                      ///< evaluation threads; 0: all cores (1 per rank under MPI)
   engine::Cluster* cluster = nullptr;  ///< the MPI ranks; null: this process alone

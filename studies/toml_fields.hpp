@@ -18,7 +18,10 @@ struct TomlContext {
   std::string file;
   std::string path;  ///< e.g. "surface[1]"; empty at top level
 
+  /// "file:line: " of `node` (of the table when null); "command line: " for a node the
+  /// command line set (StudyOptions::section_settings: such nodes have no source line).
   std::string Where(const toml::node* node) const {
+    if (node && node->source().begin.line == 0 && table.source().begin.line != 0) return "command line: ";
     const long line = node ? static_cast<long>(node->source().begin.line)
                            : static_cast<long>(table.source().begin.line);
     return Location(file, line);

@@ -89,3 +89,45 @@ TEST_CASE("surface writes CSV with units and summary.json and gnuplot script and
   const auto summary = nlohmann::json::parse(summary_file);
   CHECK(summary["maximum"]["aiding_force_N"].get<double>() > 0.0);
 }
+
+TEST_CASE("optimize --solver --starts --seed set the sections' keys and are checked like the file's own", "[cli]") {
+  const TemporaryDirectory folder("cli_optimize_settings");
+  {
+    // A small Problem 1 (two variables) the file solves with Ipopt from 2 starts, seed 1.
+    std::ofstream study(folder.path() / "study.toml");
+    study << "name = \"settings\"\n[[optimize]]\nname = \"sizing\"\ntravel_points = 11\nsolvers = [\"ipopt\"]\n"
+             "starts = 2\nseed = 1\n[optimize.objective]\nmeasure = \"peak_abs\"\nquantity = \"motor_torque_engaging_Nm\"\n"
+             "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 500.0\nupper = 8000.0\n"
+             "[[optimize.variable]]\nparameter = \"spring.stiffness\"\nlower = 1.0e4\nupper = 3.0e5\n";
+  }
+  const CommandResult run = RunCli("optimize study.toml --solver slsqp cobyla --starts 1 --seed 7 --out out", folder);
+  REQUIRE(run.exit_code == 0);
+  std::ifstream file(folder.path() / "out" / "summary.json");
+  const auto summary = nlohmann::json::parse(file);
+  CHECK(summary["command_line_settings"] ==
+        nlohmann::json::array({"optimize.solvers = [ 'slsqp', 'cobyla' ]", "optimize.starts = 1", "optimize.seed = 7"}));
+  const auto& results = summary["sections"][0]["results"];
+  REQUIRE(results.size() == 2);  // the command line's two solvers, not the file's one
+  CHECK(results[0]["algorithm"] == "slsqp");
+  CHECK(results[1]["algorithm"] == "cobyla");
+  CHECK(results[0]["starts"].size() == 1);  // --starts 1, not the file's 2
+
+  // Bad values get the study file's checks and messages, at "command line", and write nothing.
+  const struct {
+    const char* arguments;
+    const char* message;
+  } bad[] = {
+      {"--starts 0", "command line: optimize[1].starts: 0 is out of range; allowed [1, 1000]"},
+      {"--starts 2.5", "command line: optimize[1].starts: expected an integer"},
+      {"--seed -1", "command line: optimize[1].seed: -1 is out of range"},
+      {"--solver bogus", "command line: optimize[1].solvers: unknown solver; expected one of: "},
+      {"--seed x", "command line: optimize.seed = x: not a TOML value"},
+  };
+  for (const auto& c : bad) {
+    const CommandResult refused = RunCli(std::string("optimize study.toml --out refused ") + c.arguments, folder);
+    INFO(c.arguments << ": " << refused.stderr_text);
+    CHECK(refused.exit_code == 2);
+    CHECK(refused.stderr_text.find(c.message) != std::string::npos);
+    CHECK_FALSE(fs::exists(folder.path() / "refused"));
+  }
+}
