@@ -294,12 +294,8 @@ SimulationSpec BuiltinScenario(const std::string& name) {
   return spec;
 }
 
-Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
-                   const std::string& prefix) {
-  Json variants = Json::array();
-  std::vector<std::string> files;
-  std::vector<std::string> csv_names;
-  const std::vector<std::string> output_names = SampleOutputNames();
+std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const ResolvedParameters& params) {
+  std::vector<VariantRun> runs;
   for (const auto& variant : spec.variants) {
     ActuatorParams<double> p = params.params;
     std::string diaphragm_name = params.diaphragm;
@@ -355,6 +351,25 @@ Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params,
                                                  : std::string("tighten the tolerances or check the parameters")) +
                        "; nothing was written");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    runs.push_back({variant, p, diaphragm_name, law, std::move(trajectory), residual, seconds});
+  }
+  return runs;
+}
+
+Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const std::vector<VariantRun>& runs,
+                     const OutputDirectory& out, const std::string& prefix) {
+  Json variants = Json::array();
+  std::vector<std::string> files;
+  std::vector<std::string> csv_names;
+  const std::vector<std::string> output_names = SampleOutputNames();
+  for (const VariantRun& run : runs) {
+    const SimulationVariant& variant = run.variant;
+    const ActuatorParams<double>& p = run.params;
+    const Trajectory<double>& trajectory = run.trajectory;
+    const FrictionLaw law = run.friction_law;
+    const std::string& diaphragm_name = run.diaphragm;
+    const double residual = run.energy_balance_residual_J;
+    const double seconds = run.wall_time_s;
 
     // Trajectory CSV.
     const std::string csv_name = "trajectory_" + SafeLabel(variant.label) + ".csv";
@@ -491,6 +506,11 @@ Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params,
                   {"files", files}};
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   return summary;
+}
+
+Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
+                   const std::string& prefix) {
+  return WriteSimulation(spec, params, ComputeSimulation(spec, params), out, prefix);
 }
 
 }  // namespace clutchopt

@@ -89,8 +89,27 @@ std::vector<std::string> BuiltinScenarioNames();
 /// force-aided and existing). Throws InputError for an unknown name.
 SimulationSpec BuiltinScenario(const std::string& name);
 
-/// Runs every variant, writes the files under `prefix` into `out` (not committed) and
-/// returns the summary. Throws InputError when a variant's parameters are invalid.
+/// One variant's run: what it ran on and its trajectory (SI units).
+struct VariantRun {
+  SimulationVariant variant;
+  ActuatorParams<double> params;    ///< the study's parameters with the variant's changes
+  std::string diaphragm;            ///< the diaphragm's name
+  FrictionLaw friction_law = FrictionLaw::smooth;
+  Trajectory<double> trajectory;
+  double energy_balance_residual_J = 0.0;  ///< NaN for the existing actuator (not computed)
+  double wall_time_s = 0.0;
+};
+
+/// Runs every variant; writes nothing. Throws InputError when a variant's parameters are
+/// invalid or its solution diverges, std::runtime_error when the integrator gives up.
+std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const ResolvedParameters& params);
+
+/// Writes the trajectories, metrics, plot and summary of `runs` under `prefix` into `out`
+/// (not committed) and returns the summary.
+Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const std::vector<VariantRun>& runs,
+                     const OutputDirectory& out, const std::string& prefix = "");
+
+/// ComputeSimulation, then WriteSimulation.
 Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                    const std::string& prefix = "");
 

@@ -235,8 +235,7 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
                      FormatNumber(spec.params.engine.idle_speed) + " rad/s");
 }
 
-Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
-                const std::string& prefix) {
+UpshiftRun ComputeUpshift(const UpshiftSpec& spec, const ResolvedParameters& params) {
   UpshiftParams<double> p = spec.params;
   p.actuator = params.params;
   const auto start = std::chrono::steady_clock::now();
@@ -262,6 +261,15 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
                          FormatNumber(values[0]) + "; reduce time_step_s (" + FormatNumber(spec.settings.time_step) +
                          " s); nothing was written");
   }
+  return {std::move(result), seconds};
+}
+
+Json WriteUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const UpshiftRun& run,
+                  const OutputDirectory& out, const std::string& prefix) {
+  const UpshiftResult<double>& result = run.result;
+  const UpshiftMetrics<double>& m = result.metrics;
+  const double seconds = run.wall_time_s;
+  const auto names = UpshiftSampleNames();
   std::ostringstream csv;
   for (std::size_t k = 0; k < names.size(); ++k) csv << (k ? "," : "") << names[k];
   csv << '\n';
@@ -402,6 +410,11 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
                  prefix + "fig22.gp", prefix + "fig22.png", prefix + "fig22.svg"}}};
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   return summary;
+}
+
+Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
+                const std::string& prefix) {
+  return WriteUpshift(spec, params, ComputeUpshift(spec, params), out, prefix);
 }
 
 void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder,

@@ -74,8 +74,21 @@ void ApplyUpshiftAssignment(UpshiftSpec& spec, const std::string& assignment);
 /// Checks the spec (ranges, settings); throws InputError with `where` in front.
 void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where);
 
-/// Runs the shift with the actuator of `params` and writes upshift.csv, summary.json,
-/// fig21.* and fig22.* under prefix; returns the summary.
+/// One upshift run: its samples and metrics (SI units) and its wall time.
+struct UpshiftRun {
+  UpshiftResult<double> result;
+  double wall_time_s = 0.0;
+};
+
+/// Runs the shift with the actuator of `params`; writes nothing. Throws InputError when the
+/// simulation fails or diverges (a non-finite metric or sample).
+UpshiftRun ComputeUpshift(const UpshiftSpec& spec, const ResolvedParameters& params);
+
+/// Writes upshift.csv, summary.json, fig21.* and fig22.* of `run` under prefix; returns the summary.
+Json WriteUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const UpshiftRun& run,
+                  const OutputDirectory& out, const std::string& prefix = "");
+
+/// ComputeUpshift, then WriteUpshift.
 Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                 const std::string& prefix = "");
 
