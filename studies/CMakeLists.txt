@@ -18,6 +18,8 @@ add_library(clutchopt_studies STATIC
   surface_output.cpp
   surface_section.cpp
   doe_sampling.cpp doe_section.cpp
+  report_section.cpp
+  quasi_static_section.cpp
   upshift_section.cpp)
 add_library(clutchopt::studies ALIAS clutchopt_studies)
 set_target_properties(clutchopt_studies PROPERTIES EXPORT_NAME studies)

@@ -22,22 +22,6 @@ std::string JoinNames(const std::vector<std::string>& names) {
   return text;
 }
 
-const toml::array* ArrayOfTables(const TomlContext& context, const std::string& key) {
-  const toml::node* node = context.table.get(key);
-  if (!node) return nullptr;
-  const toml::array* array = node->as_array();
-  if (!array) throw InputError(context.Where(node) + context.Field(key) + ": expected [[" + context.path + "." + key + "]] tables");
-  return array;
-}
-
-TomlContext Element(const TomlContext& parent, const toml::array& array, std::size_t index, const std::string& key) {
-  const toml::node& node = array[index];
-  const toml::table* table = node.as_table();
-  const std::string path = parent.Field(key) + "[" + std::to_string(index + 1) + "]";
-  if (!table) throw InputError(parent.Where(&node) + path + ": expected a table");
-  return TomlContext{*table, parent.file, path};
-}
-
 double Positive(const TomlContext& c, const std::string& key, double fallback) {
   const auto value = c.Number(key);
   if (!value) return fallback;

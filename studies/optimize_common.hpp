@@ -23,10 +23,6 @@
 namespace clutchopt {
 
 std::string JoinNames(const std::vector<std::string>& names);
-/// The [[path.key]] array of tables, or nullptr when absent; throws when key is no array.
-const toml::array* ArrayOfTables(const TomlContext& context, const std::string& key);
-/// Element `index` of that array as a context named "path.key[index+1]".
-TomlContext Element(const TomlContext& parent, const toml::array& array, std::size_t index, const std::string& key);
 /// The number under key (> 0 required), or fallback when absent.
 double Positive(const TomlContext& c, const std::string& key, double fallback);
 /// A unit as a CSV column suffix ("N*m" → "N_m"; empty → "1").

@@ -14,6 +14,8 @@
 #include "studies/doe_section.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/quasi_static_section.hpp"
+#include "studies/report_section.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/surface_output.hpp"
@@ -84,6 +86,25 @@ Json WriteDoeSection(const TomlContext& section, const ResolvedParameters& param
   return WriteDoeProducts(ReadDoeSpec(section, params), records_by_id, out, folder);
 }
 
+// [[quasi_static]]: every quasi-static quantity at one operating point.
+// The point is evaluated when checking (cheap), so a point the model refuses stops the study
+// before anything runs.
+void CheckQuasiStaticSection(const TomlContext& section, const ResolvedParameters& params) {
+  ComputeQuasiStaticSection(ReadQuasiStaticSpec(section), params);
+}
+
+Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                    const std::string& folder) {
+  return RunQuasiStaticSection(ReadQuasiStaticSpec(section), params, out, folder);
+}
+
+// [[report]]: claims of a paper against the summaries of the sections before it.
+void CheckReportSection(const TomlContext& section, const ResolvedParameters&) { ReadReportSpec(section); }
+
+Json RunReport(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out, const std::string& folder) {
+  return RunReportSection(section, out, folder);
+}
+
 // Every section kind a study file may contain, by its array-of-tables key.
 std::map<std::string, StudySectionKind>& SectionRunners() {
   static std::map<std::string, StudySectionKind> runners = {
@@ -93,6 +114,8 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
       {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
       {"fit", {CheckFitSection, RunFitSection, {}, {}}},
       {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
+      {"report", {CheckReportSection, RunReport, {}, {}}},
+      {"quasi_static", {CheckQuasiStaticSection, RunQuasiStatic, {}, {}}},
   };
   return runners;
 }

@@ -98,4 +98,22 @@ struct TomlContext {
   }
 };
 
+/// The [[path.key]] array of tables, or nullptr when absent; throws when key is no array.
+inline const toml::array* ArrayOfTables(const TomlContext& context, const std::string& key) {
+  const toml::node* node = context.table.get(key);
+  if (!node) return nullptr;
+  const toml::array* array = node->as_array();
+  if (!array) throw InputError(context.Where(node) + context.Field(key) + ": expected [[" + context.path + "." + key + "]] tables");
+  return array;
+}
+
+/// Element `index` of that array as a context named "path.key[index+1]".
+inline TomlContext Element(const TomlContext& parent, const toml::array& array, std::size_t index, const std::string& key) {
+  const toml::node& node = array[index];
+  const toml::table* table = node.as_table();
+  const std::string path = parent.Field(key) + "[" + std::to_string(index + 1) + "]";
+  if (!table) throw InputError(parent.Where(&node) + path + ": expected a table");
+  return TomlContext{*table, parent.file, path};
+}
+
 }  // namespace clutchopt
