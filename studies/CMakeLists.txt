@@ -57,3 +57,5 @@ install(TARGETS clutchopt_studies EXPORT clutchoptTargets
 install(TARGETS clutchopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/studies
         FILES_MATCHING PATTERN "*.hpp")
+# [[optimum_surface]]: surfaces of optima (issue 11).
+target_sources(clutchopt_studies PRIVATE optimum_surface_section.cpp optimum_surface_output.cpp)

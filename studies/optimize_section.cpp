@@ -37,6 +37,11 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
   OptimizeSectionSpec spec;
   spec.name = context.RequireString("name");
   spec.title = context.String("title").value_or("");
+  ReadSizingProblem(context, spec);
+  return spec;
+}
+
+void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec) {
   if (const auto d = context.String("diaphragm")) {
     if (*d != "upward" && *d != "downward")
       throw InputError(context.Where(context.table.get("diaphragm")) + context.Field("diaphragm") + ": '" + *d +
@@ -78,7 +83,6 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
 
   spec.design.variables = ReadDesignVariables(context, DesignVariableKind::actuator);
   spec.design.constraints = ReadQuasiStaticConstraints(context);
-  return spec;
 }
 
 namespace {

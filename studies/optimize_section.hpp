@@ -89,6 +89,10 @@ struct OptimizeSectionSpec {
 
 /// Reads one [[optimize]] table; throws InputError naming file, line and field.
 OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context);
+/// The sizing problem's fields of a table (diaphragm, target_normal_force_N, travel_points,
+/// solver options, objective, variables, constraints) into spec, without checking the table's
+/// keys: for kinds that embed Problem 1 ([[optimum_surface]]). Throws InputError.
+void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec);
 
 /// Everything one section computes (no files).
 struct OptimizeOutcome {

@@ -16,6 +16,7 @@
 #include "studies/parameter_json.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
+#include "studies/optimum_surface_output.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
 #include "studies/upshift_section.hpp"
@@ -93,6 +94,7 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
       {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
       {"fit", {CheckFitSection, RunFitSection, {}, {}}},
       {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
+      {"optimum_surface", OptimumSurfaceSectionKind()},
   };
   return runners;
 }
