@@ -15,9 +15,11 @@ namespace {
 
 constexpr int kCellFailed = 3;  // status code of a failed cell in cells.csv (the engine's failures)
 
-// A qualitative palette for the active sets (cycled when there are more sets).
-constexpr const char* kSetColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
-                                       "#e377c2", "#17becf", "#bcbd22", "#7f7f7f", "#aec7e8", "#ffbb78"};
+// A qualitative palette for the active sets, without greys (grey marks infeasible cells);
+// cycled when there are more sets.
+constexpr const char* kSetColours[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#17becf",
+                                       "#bcbd22", "#aec7e8", "#ffbb78", "#98df8a", "#ff9896", "#c5b0d5", "#c49c94", "#f7b6d2",
+                                       "#9edae5", "#dbdb8d", "#393b79", "#637939", "#8c6d31", "#843c39", "#7b4173", "#3182bd"};
 
 bool Usable(const OptimumSurfaceOutput& at, const engine::CaseRecord& r) {
   return r.done && r.outputs.size() == at.count && r.inputs.size() >= 3;
@@ -214,27 +216,35 @@ Json WriteOptimumSurfaceProducts(const OptimumSurfaceSpec& spec, const ResolvedP
   const double dx = (spec.x.to - spec.x.from) / (spec.x.points - 1), dy = (spec.y.to - spec.y.from) / (spec.y.points - 1);
   const std::string title = spec.title.empty() ? spec.name : spec.title;
   std::ostringstream common;
-  common << "set datafile separator ','\nset termoption noenhanced\n"
+  common << "set datafile separator ','\n"
          << "dx2 = " << FormatNumber(dx / 2) << "\ndy2 = " << FormatNumber(dy / 2) << "\n"
          << "set xrange [" << FormatNumber(spec.x.from - dx / 2) << ":" << FormatNumber(spec.x.to + dx / 2) << "]\n"
          << "set yrange [" << FormatNumber(spec.y.from - dy / 2) << ":" << FormatNumber(spec.y.to + dy / 2) << "]\n"
-         << "set xlabel " << GnuplotQuote(spec.x.column) << "\nset ylabel " << GnuplotQuote(spec.y.column) << "\n"
          << "set style fill solid 1.0 noborder\nset tics out\n";
+  // After `set terminal` (which GnuplotPngAndSvg writes, enhanced): names keep their underscores.
+  const std::string labels = "set termoption noenhanced\nset xlabel " + GnuplotQuote(spec.x.column) + "\nset ylabel " +
+                             GnuplotQuote(spec.y.column) + "\n";
   const int label_font = std::max(5, std::min(9, 160 / std::max(spec.x.points, spec.y.points)));
-  const std::string infeasible_and_failed =
-      "'cells.csv' skip 1 using ($7 == 2 ? $4 : NaN):5:(dx2):(dy2) with boxxyerror lc rgb '#c8c8c8' title 'infeasible', \\\n"
-      "     'cells.csv' skip 1 using ($7 == 2 ? $4 : NaN):5 with points pt 2 ps 1.2 lc rgb '#505050' notitle, \\\n"
-      "     'cells.csv' skip 1 using ($7 == 3 ? $4 : NaN):5:(dx2):(dy2) with boxxyerror lc rgb 'black' title 'failed'";
+  auto infeasible_and_failed = [&](bool titled) {
+    auto entry = [&](std::int64_t count, const std::string& text) {
+      return titled && count > 0 ? "title " + GnuplotQuote(text + " (" + std::to_string(count) + " cells)") : std::string("notitle");
+    };
+    return "'cells.csv' skip 1 using ($7 == 2 ? $4 : NaN):5:(dx2):(dy2) with boxxyerror lc rgb '#c8c8c8' " +
+           entry(counts.infeasible, "infeasible") +
+           ", \\\n     'cells.csv' skip 1 using ($7 == 2 ? $4 : NaN):5 with points pt 2 ps 1.2 lc rgb '#505050' notitle"
+           ", \\\n     'cells.csv' skip 1 using ($7 == 3 ? $4 : NaN):5:(dx2):(dy2) with boxxyerror lc rgb 'black' " +
+           entry(counts.failed, "failed");
+  };
   std::ostringstream optimum;
-  optimum << "set title " << GnuplotQuote(title) << " . \"\\n\" . "
+  optimum << labels << "set title " << GnuplotQuote(title) << " . \"\\n\" . "
           << GnuplotQuote(layout.objective_name + " [" + layout.objective_unit + "] at the optimum of each cell")
           << "\nset cblabel " << GnuplotQuote(layout.objective_column) << "\n"
           << "set palette defined (0 '#440154', 1 '#3b528b', 2 '#21918c', 3 '#5ec962', 4 '#fde725')\n"
-          << "set key outside below horizontal\n"
+          << "set bmargin 6\nset key at screen 0.5, screen 0.015 center bottom horizontal\n"
           << "plot 'cells.csv' skip 1 using 4:5:(dx2):(dy2):($7 <= 1 ? $9 : NaN) with boxxyerror lc palette notitle, \\\n"
-          << "     " << infeasible_and_failed << ", \\\n"
+          << "     " << infeasible_and_failed(true) << ", \\\n"
           << "     'cells.csv' skip 1 using ($7 == 1 ? $4 : NaN):5 with points pt 6 ps 2 lc rgb 'red' "
-             "title 'feasible, not converged', \\\n"
+          << (counts.not_converged > 0 ? "title 'feasible, not converged'" : "notitle") << ", \\\n"
           << "     'cells.csv' skip 1 using 4:5:($7 <= 1 ? sprintf('%.3g', $9) : '') with labels font '," << label_font
           << "' tc rgb 'white' notitle\n";
   out.Write(prefix + "optimum.gp",
@@ -244,26 +254,54 @@ Json WriteOptimumSurfaceProducts(const OptimumSurfaceSpec& spec, const ResolvedP
                 common.str() + GnuplotPngAndSvg("optimum", optimum.str(), 900, 800));
   out.RunGnuplot(prefix + "optimum.gp");
 
-  // active_constraints: one colour and letter per distinct active set; the active-set label
-  // is column `label_column` of cells.csv.
+  // active_constraints: one colour and letter per distinct active set (column `label_column`
+  // of cells.csv). The sets are spelt out below the plot: first what every feasible cell has
+  // active, then per set what it adds (+) or lacks (-), wrapped to lines of ~140 characters.
   const std::size_t label_column = 9 + n + 1 + 2 * groups + n + 1;
-  std::ostringstream active;
-  active << "set title " << GnuplotQuote(title) << " . \"\\n\" . "
-         << GnuplotQuote("active constraints and bounds at the optimum of each cell") << "\n"
-         << "set key outside below vertical maxcols 1 font ',9'\nunset colorbox\nplot ";
+  std::vector<std::string> core = sets.empty() ? std::vector<std::string>{} : sets.front();
+  for (const auto& set : sets)
+    std::erase_if(core, [&](const std::string& name) { return std::find(set.begin(), set.end(), name) == set.end(); });
+  std::vector<std::string> lines;
+  auto add_wrapped = [&](const std::string& head, const std::vector<std::string>& words) {
+    std::string line = head;
+    for (std::size_t w = 0; w < words.size(); ++w) {
+      const std::string word = words[w] + (w + 1 < words.size() ? "," : "");
+      if (line.size() + word.size() > 140 && line.size() > head.size()) lines.push_back(line), line = "      ";
+      line += " " + word;
+    }
+    lines.push_back(line);
+  };
+  if (!sets.empty()) add_wrapped("active in every feasible cell:", core.empty() ? std::vector<std::string>{"(nothing)"} : core);
   for (std::size_t s = 0; s < sets.size(); ++s) {
-    const std::string words = sets[s].empty() ? "(none active)" : Join(sets[s], ", ");
+    std::vector<std::string> words;
+    for (const auto& name : sets[s])
+      if (std::find(core.begin(), core.end(), name) == core.end()) words.push_back("+ " + name);
+    for (const auto& name : core)
+      if (std::find(sets[s].begin(), sets[s].end(), name) == sets[s].end()) words.push_back("- " + name);
+    if (words.empty()) words.push_back("nothing else");
+    add_wrapped(SetLabel(s) + " (" + std::to_string(set_cells[s]) + " cells):", words);
+  }
+  if (counts.infeasible > 0) lines.push_back("grey with a cross: infeasible (" + std::to_string(counts.infeasible) + " cells)");
+  if (counts.failed > 0) lines.push_back("black: failed (" + std::to_string(counts.failed) + " cells)");
+  std::ostringstream active;
+  active << labels << "set title " << GnuplotQuote(title) << " . \"\\n\" . "
+         << GnuplotQuote("active constraints and bounds at the optimum of each cell") << "\n"
+         << "unset key\nunset colorbox\nset bmargin " << lines.size() + 4 << "\n";
+  for (std::size_t k = 0; k < lines.size(); ++k)
+    active << "set label " << k + 1 << " " << GnuplotQuote(lines[k]) << " at character 2, character "
+           << FormatNumber(double(lines.size() - k) - 0.2) << " font ',10'\n";
+  active << "plot ";
+  for (std::size_t s = 0; s < sets.size(); ++s)
     active << (s ? ", \\\n     " : "") << "'cells.csv' skip 1 using (strcol(" << label_column << ") eq '" << SetLabel(s)
            << "' ? $4 : NaN):5:(dx2):(dy2) with boxxyerror lc rgb '" << kSetColours[s % std::size(kSetColours)]
-           << "' title " << GnuplotQuote(SetLabel(s) + ": " + words + " (" + std::to_string(set_cells[s]) + " cells)");
-  }
-  active << (sets.empty() ? "" : ", \\\n     ") << infeasible_and_failed << ", \\\n"
+           << "' notitle";
+  active << (sets.empty() ? "" : ", \\\n     ") << infeasible_and_failed(false) << ", \\\n"
          << "     'cells.csv' skip 1 using 4:5:(strcol(" << label_column << ")) with labels font '," << label_font
          << "' notitle\n";
-  const int height = 700 + 22 * static_cast<int>(sets.size() + 2);
+  const int height = 720 + 18 * static_cast<int>(lines.size());
   out.Write(prefix + "active_constraints.gp",
             "# Which constraints and variable bounds are active at each cell's optimum: one colour and letter\n"
-            "# per distinct active set, spelt out in the key. Data: cells.csv (column " + std::to_string(label_column) +
+            "# per distinct active set, spelt out below the plot. Data: cells.csv (column " + std::to_string(label_column) +
                 " active_set_label). Rerun: gnuplot active_constraints.gp\n" +
                 common.str() + GnuplotPngAndSvg("active_constraints", active.str(), 900, height));
   out.RunGnuplot(prefix + "active_constraints.gp");

@@ -298,7 +298,7 @@ class OptimumSurfaceCases : public engine::CaseSection {
 
   // Round k holds the cells i + j = k; before it, each cell's warm start is set from the
   // records of round k − 1.
-  std::vector<engine::CaseRecord> RunRounds(const engine::RoundRunner& run_round) /*override: after the engine's rounds are merged*/ {
+  std::vector<engine::CaseRecord> RunRounds(const engine::RoundRunner& run_round) override {
     const int nx = spec_.x.points, ny = spec_.y.points;
     std::map<std::int64_t, engine::CaseRecord> records;
     for (int k = 0; k <= nx + ny - 2; ++k) {

@@ -50,12 +50,6 @@
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"
 
-// TEMPORARY until the engine's rounds (CaseSection::RunRounds) are merged: the same alias.
-#include <functional>
-namespace clutchopt::engine {
-using RoundRunner = std::function<std::vector<CaseRecord>(const std::vector<std::int64_t>& ids)>;
-}
-
 namespace clutchopt {
 
 /// Most grid points per axis of one [[optimum_surface]] section.

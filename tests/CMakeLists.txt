@@ -109,3 +109,7 @@ clutchopt_add_test(fuzz_parameter_file_replay_test clutchopt::studies)
 target_sources(fuzz_parameter_file_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/parameter_file_fuzzer.cpp)
 clutchopt_add_test(fuzz_study_check_replay_test clutchopt::studies)
 target_sources(fuzz_study_check_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp)
+# [[optimum_surface]] (issue 11): cells against direct [[optimize]] runs, rounds, --jobs, resume, bad specs.
+clutchopt_add_test(studies_optimum_surface_test clutchopt::studies SQLite::SQLite3)
+target_compile_definitions(studies_optimum_surface_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
+add_dependencies(studies_optimum_surface_test clutchopt)

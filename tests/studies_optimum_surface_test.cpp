@@ -1,0 +1,414 @@
+// The [[optimum_surface]] section kind: every axis kind sets what it names; the rounds are the
+// anti-diagonals and each cell warm-starts from its better neighbour; a cell equals a direct
+// [[optimize]] run with the same limits; a cell infeasible by a hand argument is reported as
+// infeasible and counted; through `clutchopt run`: --jobs 2 equals --jobs 1, a resume after an
+// interruption gives the same cells.csv, and bad specs exit 2 with one file:line: field
+// message and write nothing.
+#include <catch2/catch.hpp>
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "studies/engine/case_engine.hpp"
+#include "studies/input_error.hpp"
+#include "studies/optimize_section.hpp"
+#include "studies/optimum_surface_output.hpp"
+#include "studies/optimum_surface_section.hpp"
+#include "studies/text.hpp"
+#include "tests/engine_test_support.hpp"
+#include "tests/run_command.hpp"
+#include "tests/temporary_directory.hpp"
+
+using namespace clutchopt;
+namespace fs = std::filesystem;
+
+namespace {
+
+// Problem 1 of studies/optimize_sizing.toml (upward diaphragm), under the table key `kind`,
+// with the stroke and preload-deflection bounds and the spring open length given.
+std::string SizingProblem(const std::string& kind, double stroke_rad = 40.0, double deflection_m = 0.06,
+                          double open_length_m = 0.03) {
+  std::string text = R"(diaphragm = "upward"
+target_normal_force_N = 3000.0
+travel_points = 21
+solvers = ["slsqp"]
+[KIND.objective]
+measure = "peak_abs"
+quantity = "motor_torque_engaging_Nm"
+[[KIND.variable]]
+parameter = "spring.preload"
+lower = 500.0
+upper = 8000.0
+[[KIND.variable]]
+parameter = "spring.stiffness"
+lower = 1.0e4
+upper = 3.0e5
+[[KIND.variable]]
+parameter = "lever.spring_attachment_arm"
+lower = 0.010
+upper = 0.060
+[[KIND.variable]]
+parameter = "lever.piston_arm"
+lower = 0.030
+upper = 0.100
+[[KIND.variable]]
+parameter = "lever.spring_pivot_distance"
+lower = 0.040
+upper = 0.120
+[[KIND.variable]]
+parameter = "lever.slider_arm"
+lower = 0.100
+upper = 0.180
+[[KIND.constraint]]
+name = "spring_compressed"
+quantity = "spring_force_N"
+at_least = 100.0
+[[KIND.constraint]]
+name = "fail_safe"
+quantity = "fail_safe_margin_N"
+at_least = 50.0
+travel_from_mm = 1.6
+[[KIND.constraint]]
+name = "stroke"
+quantity = "motor_angle_rad"
+over = "target"
+at_most = STROKE
+[[KIND.constraint]]
+name = "spring_open_length"
+quantity = "spring.open_length_m"
+over = "design"
+at_least = OPEN
+[[KIND.constraint]]
+name = "preload_deflection"
+quantity = "spring.preload_deflection_m"
+over = "design"
+at_most = DEFLECTION
+)";
+  auto replace = [&](const std::string& from, const std::string& to) {
+    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
+  };
+  replace("KIND", kind);
+  replace("STROKE", FormatNumber(stroke_rad));
+  replace("DEFLECTION", FormatNumber(deflection_m));
+  replace("OPEN", FormatNumber(open_length_m));
+  return text;
+}
+
+// An [[optimum_surface]] section with axes x and y (TOML inline tables) before the problem.
+std::string SurfaceSection(const std::string& x, const std::string& y, const std::string& extra = "") {
+  return "[[optimum_surface]]\nname = \"grid\"\nx = " + x + "\ny = " + y + "\n" + extra + SizingProblem("optimum_surface");
+}
+
+struct Section {
+  toml::table root;
+  explicit Section(const std::string& text) : root(toml::parse(std::string_view(text), std::string_view("study.toml"))) {}
+  TomlContext Context(const std::string& kind) const {
+    return TomlContext{*root[kind][0].as_table(), "study.toml", kind + "[1]"};
+  }
+};
+
+OptimumSurfaceSpec Read(const std::string& text) {
+  const Section section(text);
+  return ReadOptimumSurfaceSpec(section.Context("optimum_surface"), {});
+}
+
+std::string ReadError(const std::string& text) {
+  try {
+    Read(text);
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "(accepted)";
+}
+
+// A round runner that evaluates serially with the engine's EvaluateCase and keeps the records.
+struct SerialRounds {
+  const engine::CaseSection& cases;
+  std::map<std::int64_t, engine::CaseRecord> recorded;
+  std::vector<std::vector<std::int64_t>> rounds;
+  std::vector<engine::CaseRecord> operator()(const std::vector<std::int64_t>& ids) {
+    rounds.push_back(ids);
+    std::vector<engine::CaseRecord> records;
+    for (const auto id : ids) {
+      if (!recorded.count(id)) recorded[id] = engine::EvaluateCase(cases, id, cases.CaseInputs(id), "test");
+      records.push_back(recorded[id]);
+    }
+    return records;
+  }
+};
+
+const char* kStrokeAxis = R"({ axis = "constraint.stroke", from = 30.0, to = 40.0, points = 2 })";
+const char* kDeflectionAxis = R"({ axis = "constraint.preload_deflection", from = 0.03, to = 0.06, points = 2 })";
+
+fs::path Executable() { return CLUTCHOPT_EXECUTABLE; }
+
+std::vector<std::string> RunArgs(const std::string& study, const std::string& out, std::vector<std::string> more) {
+  std::vector<std::string> args = {Executable().string(), "run", study, "--out", out, "--no-progress"};
+  args.insert(args.end(), more.begin(), more.end());
+  return args;
+}
+
+nlohmann::json ReadJson(const fs::path& path) { return nlohmann::json::parse(engine_test::ReadText(path)); }
+
+void Execute(const fs::path& database, const std::string& sql) {
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open(database.c_str(), &db) == SQLITE_OK);
+  char* message = nullptr;
+  const int status = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &message);
+  INFO((message ? message : ""));
+  sqlite3_free(message);
+  sqlite3_close(db);
+  REQUIRE(status == SQLITE_OK);
+}
+
+}  // namespace
+
+TEST_CASE("optimum_surface axes set the parameter, bound, constraint bound or target they name", "[optimum_surface]") {
+  const OptimumSurfaceSpec spec = Read(SurfaceSection(
+      R"({ axis = "variable.lever.slider_arm.upper", from = 0.12, to = 0.2, points = 5 })",
+      R"({ axis = "constraint.stroke", from = 30.0, to = 45.0, points = 4 })"));
+  CHECK(spec.CellCount() == 20);
+  CHECK(spec.x.column == "variable.lever.slider_arm.upper_m");
+  CHECK(spec.y.column == "constraint.stroke.bound_rad");
+  CHECK(spec.x.Value(0) == 0.12);
+  CHECK(spec.x.Value(4) == 0.2);
+  CHECK(spec.x.Value(2) == Approx(0.16).epsilon(1e-15));
+  CHECK(spec.y.Value(1) == Approx(35.0).epsilon(1e-15));
+  const auto cell = CellProblem(spec, {}, 0.15, 33.0);
+  CHECK(cell.design.variables[5].upper == 0.15);
+  CHECK(cell.design.variables[5].lower == 0.1);
+  CHECK(cell.design.constraints[2].bound == 33.0);
+  CHECK(cell.design.constraints[2].sense == optimize::ConstraintSense::at_most);
+
+  const OptimumSurfaceSpec other = Read(SurfaceSection(
+      R"({ axis = "motor.coil_resistance", from = 0.3, to = 0.6, points = 2 })",
+      R"({ axis = "target_normal_force_N", from = 2000.0, to = 3500.0, points = 2 })"));
+  const auto second = CellProblem(other, {}, 0.45, 2500.0);
+  CHECK(second.base.motor.coil_resistance == 0.45);
+  CHECK(second.design.target_normal_force == 2500.0);
+  CHECK(other.x.column == "motor.coil_resistance_ohm");
+}
+
+TEST_CASE("optimum_surface rounds are the anti-diagonals; a cell starts from its better neighbour", "[optimum_surface]") {
+  const OptimumSurfaceSpec spec = Read(SurfaceSection(
+      R"({ axis = "constraint.stroke", from = 30.0, to = 40.0, points = 3 })", kDeflectionAxis));
+  const auto cases = MakeOptimumSurfaceCases(spec, {});
+  const auto layout = MakeOptimumSurfaceLayout(spec, {});
+  const auto at = OptimumSurfaceOutputLayout(6, layout.group_names.size());
+  // Fabricated records (no optimisation): cell id k has objective 10 - k and variables all k,
+  // feasible except cell 1.
+  std::vector<std::vector<std::int64_t>> rounds;
+  std::map<std::int64_t, std::vector<double>> inputs_seen;
+  const auto records = cases->RunRounds([&](const std::vector<std::int64_t>& ids) {
+    rounds.push_back(ids);
+    std::vector<engine::CaseRecord> out;
+    for (const auto id : ids) {
+      engine::CaseRecord r;
+      r.id = id;
+      r.done = true;
+      r.inputs = cases->CaseInputs(id);
+      inputs_seen[id] = r.inputs;
+      r.outputs.assign(at.count, 0.0);
+      for (std::size_t v = 0; v < 6; ++v) r.outputs[at.variables + v] = double(id);
+      r.outputs[at.objective] = 10.0 - double(id);
+      r.outputs[at.feasible] = id == 1 ? 0.0 : 1.0;
+      out.push_back(r);
+    }
+    return out;
+  });
+  // 3 x 2 grid, id = j * 3 + i: rounds {0}, {1, 3}, {2, 4}, {5}.
+  CHECK(rounds == std::vector<std::vector<std::int64_t>>{{0}, {1, 3}, {2, 4}, {5}});
+  REQUIRE(records.size() == 6);
+  for (std::size_t k = 0; k < records.size(); ++k) CHECK(records[k].id == std::int64_t(k));
+  CHECK(inputs_seen[0][2] == 0.0);  // no neighbour
+  CHECK(inputs_seen[1][2] == 1.0);  // (i-1, j) = cell 0
+  CHECK(inputs_seen[1][3] == 0.0);
+  CHECK(inputs_seen[3][2] == 2.0);  // (i, j-1) = cell 0
+  // Cell 4 = (1, 1): neighbours cell 3 (feasible, objective 7) and cell 1 (infeasible): cell 3.
+  CHECK(inputs_seen[4][2] == 1.0);
+  CHECK(inputs_seen[4][3] == 3.0);
+  // Cell 5 = (2, 1): cell 4 (objective 6) beats cell 2 (objective 8).
+  CHECK(inputs_seen[5][2] == 1.0);
+  CHECK(inputs_seen[5][8] == 4.0);
+  CHECK(inputs_seen[0][0] == 30.0);
+  CHECK(inputs_seen[5][0] == 40.0);
+  CHECK(inputs_seen[5][1] == 0.06);
+}
+
+TEST_CASE("an optimum_surface cell equals a direct [[optimize]] run with the same limits", "[optimum_surface]") {
+  const OptimumSurfaceSpec spec = Read(SurfaceSection(kStrokeAxis, kDeflectionAxis));
+  const auto cases = MakeOptimumSurfaceCases(spec, {});
+  const auto layout = MakeOptimumSurfaceLayout(spec, {});
+  const auto at = OptimumSurfaceOutputLayout(6, layout.group_names.size());
+  SerialRounds runner{*cases, {}, {}};
+  const auto records = cases->RunRounds(std::ref(runner));
+  REQUIRE(records.size() == 4);
+  int equal_exactly = 0;
+  for (const auto& record : records) {
+    INFO("cell " << record.id << ": " << record.error);
+    REQUIRE(record.done);
+    const double stroke = record.inputs[0], deflection = record.inputs[1];
+    const Section direct("[[optimize]]\nname = \"direct\"\n" + SizingProblem("optimize", stroke, deflection));
+    const OptimizeSectionSpec optimize_spec = ReadOptimizeSpec(direct.Context("optimize"));
+    const OptimizeOutcome outcome = RunOptimize(optimize_spec, ActuatorParams<double>{}, "direct: ");
+    const auto& best = outcome.results.front();
+    REQUIRE(best.feasible);
+    CHECK(record.outputs[at.feasible] == 1.0);
+    CHECK(record.outputs[at.status] == kCellOptimal);
+    // The cell keeps the better of its base-design start (the direct run's start) and its
+    // warm start: never worse than the direct run, and equal to it (all variables too).
+    CHECK(record.outputs[at.objective] <= best.objective * (1.0 + 1e-12));
+    CHECK(record.outputs[at.objective] == Approx(best.objective).epsilon(1e-6));
+    for (std::size_t v = 0; v < 6; ++v) {
+      const auto& info = best.variables[v].info;
+      CHECK(std::abs(record.outputs[at.variables + v] - best.x[v]) <= 1e-4 * (info.upper - info.lower));
+    }
+    if (record.outputs[at.start_used] == 0.0) {
+      CHECK(record.outputs[at.objective] == best.objective);  // the same computation
+      ++equal_exactly;
+    }
+    // The active flags agree with the direct result's constraints.
+    for (std::size_t g = 0; g < layout.group_names.size(); ++g) {
+      bool active = false;
+      for (const auto& c : best.constraints) active = active || (c.info.group == layout.group_names[g] && c.active);
+      CHECK((record.outputs[at.active + g] != 0.0) == active);
+    }
+  }
+  CHECK(equal_exactly >= 1);
+  // A tighter stroke limit costs torque: the stroke constraint is active in every cell.
+  CHECK(records[0].outputs[at.objective] > records[1].outputs[at.objective]);
+}
+
+TEST_CASE("an optimum_surface cell infeasible by hand is reported infeasible and counted", "[optimum_surface]") {
+  // spring.open_length = l2 - l0 <= 0.120 - 0.010 = 0.110 m over the variables' bounds, so
+  // open_length >= 0.15 m cannot be met: every cell of the second column is infeasible.
+  const OptimumSurfaceSpec spec = Read(SurfaceSection(
+      R"({ axis = "constraint.spring_open_length", from = 0.03, to = 0.15, points = 2 })", kStrokeAxis));
+  const auto cases = MakeOptimumSurfaceCases(spec, {});
+  const auto layout = MakeOptimumSurfaceLayout(spec, {});
+  const auto at = OptimumSurfaceOutputLayout(6, layout.group_names.size());
+  SerialRounds runner{*cases, {}, {}};
+  const auto records = cases->RunRounds(std::ref(runner));
+  REQUIRE(records.size() == 4);
+  for (const auto& record : records) {
+    REQUIRE(record.done);
+    const bool impossible = record.inputs[0] == 0.15;
+    CHECK(record.outputs[at.feasible] == (impossible ? 0.0 : 1.0));
+    CHECK(record.outputs[at.status] == (impossible ? kCellInfeasible : kCellOptimal));
+    if (impossible) {
+      // Within the bounds the shortfall is at least 0.15 - 0.11 = 0.04 m.
+      CHECK(record.outputs[at.margins + 3] <= -0.04 + 1e-12);
+      CHECK(record.outputs[at.max_violation] > 0.0);
+    }
+  }
+  const OptimumSurfaceCounts counts = CountCells(spec, layout, records);
+  CHECK(counts.cells == 4);
+  CHECK(counts.infeasible == 2);
+  CHECK(counts.optimal == 2);
+  CHECK(counts.failed == 0);
+}
+
+TEST_CASE("bad optimum_surface specs give one file:line: field message", "[optimum_surface]") {
+  const std::string y = kStrokeAxis;
+  struct Bad {
+    std::string x;
+    std::string expected;
+  };
+  const std::vector<Bad> cases = {
+      {R"({ axis = "lever.no_such_arm", from = 0.1, to = 0.2, points = 3 })", "study.toml:3: optimum_surface[1].x.axis: unknown axis 'lever.no_such_arm'"},
+      {R"({ axis = "lever.slider_arm", from = 0.1, to = 0.2, points = 3 })", "study.toml:3: optimum_surface[1].x.axis: 'lever.slider_arm' is also design variable[6]"},
+      {R"({ axis = "variable.motor.coil_resistance.upper", from = 0.1, to = 0.2, points = 3 })", "study.toml:3: optimum_surface[1].x.axis: 'motor.coil_resistance' is no design variable"},
+      {R"({ axis = "constraint.no_such", from = 1.0, to = 2.0, points = 3 })", "study.toml:3: optimum_surface[1].x.axis: 'no_such' is no constraint"},
+      {R"({ axis = "constraint.stroke", from = 40.0, to = 40.0, points = 3 })", "study.toml:3: optimum_surface[1].x.to: 40 must be greater than from = 40 (the range is empty)"},
+      {R"({ axis = "constraint.fail_safe", from = 10.0, to = 50.0, points = 1 })", "study.toml:3: optimum_surface[1].x.points: 1 is out of range; allowed [2, 60]"},
+      {R"({ axis = "variable.lever.slider_arm.upper", from = 0.09, to = 0.2, points = 3 })", "study.toml:3: optimum_surface[1].x.from: 0.09 must be greater than the variable's lower = 0.1"},
+      {R"({ axis = "target_normal_force_N", from = -5.0, to = 3000.0, points = 3 })", "study.toml:3: optimum_surface[1].x.from: -5 is outside the range of target_normal_force_N"},
+      {R"({ axis = "constraint.stroke", from = 30.0, to = 50.0, points = 3 })", "study.toml:4: optimum_surface[1].y.axis: 'constraint.stroke' is the x axis too"},
+      {R"({ axis = "constraint.fail_safe", from = 10.0, to = 50.0, points = 3, step = 2 })", "study.toml:3: optimum_surface[1].x.step: unknown key"},
+  };
+  for (const auto& bad : cases) {
+    const std::string message = ReadError(SurfaceSection(bad.x, y));
+    INFO(bad.x << "\n-> " << message);
+    CHECK(message.rfind(bad.expected, 0) == 0);
+    CHECK(message.find('\n') == std::string::npos);
+  }
+  CHECK(ReadError("[[optimum_surface]]\nname = \"grid\"\ny = " + y + "\n" + SizingProblem("optimum_surface"))
+            .rfind("study.toml:1: optimum_surface[1].x: missing", 0) == 0);
+  // A target set twice: by the axis and by the key.
+  CHECK(ReadError(SurfaceSection(R"({ axis = "target_normal_force_N", from = 2000.0, to = 3000.0, points = 2 })", y,
+                                 "target_normal_force_N = 2500.0\n"))
+            .find("target_normal_force_N: set by an axis") != std::string::npos);
+}
+
+TEST_CASE("clutchopt run: optimum_surface with --jobs 1 and 2 and after an interrupted run", "[optimum_surface]") {
+  const fs::path folder = engine_test::MakeTempFolder("optimum_surface_cli");
+  const fs::path log = folder / "log.txt";
+  // 3 x 2 cells; the column at spring open length 0.15 m is infeasible (see above).
+  engine_test::WriteText(folder / "study.toml",
+                         "name = \"surface\"\n" +
+                             SurfaceSection(R"({ axis = "constraint.spring_open_length", from = 0.03, to = 0.15, points = 3 })",
+                                            kStrokeAxis));
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "one", {"--jobs", "1"}), folder, log) == 0);
+  INFO(engine_test::ReadText(log));
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "two", {"--jobs", "2"}), folder, log) == 0);
+  const std::string cells = engine_test::ReadText(folder / "one" / "grid" / "cells.csv");
+  CHECK(cells == engine_test::ReadText(folder / "two" / "grid" / "cells.csv"));
+  CHECK(engine_test::DumpCases(folder / "one" / "cases.sqlite") == engine_test::DumpCases(folder / "two" / "cases.sqlite"));
+  const auto summary = ReadJson(folder / "one" / "grid" / "summary.json");
+  CHECK(summary["counts"]["cells"] == 6);
+  CHECK(summary["counts"]["infeasible"] == 2);
+  CHECK(summary["counts"]["failed"] == 0);
+  CHECK(summary["counts"]["feasible"].get<int>() + summary["counts"]["infeasible"].get<int>() == 6);
+  CHECK(cells.find(",0.15,30,infeasible,2,0,") != std::string::npos);
+  CHECK(cells.find(",0.15,40,infeasible,2,0,") != std::string::npos);
+  CHECK(engine_test::ReadText(folder / "one" / "grid" / "optimum.gp").find("'infeasible (2 cells)'") == std::string::npos);
+  CHECK(engine_test::ReadText(folder / "one" / "grid" / "optimum.gp").find("\"infeasible (2 cells)\"") != std::string::npos);
+  for (const char* file : {"optimum.png", "optimum.svg", "active_constraints.png", "active_constraints.svg"})
+    CHECK(fs::file_size(folder / "one" / "grid" / file) > 1000);
+
+  // An interrupted run: the database holds round 0 and part of round 1 (cells 0 and 1; cell 3
+  // of round 1 and the later rounds missing), as a kill between two commits leaves it.
+  // --resume replays the rounds, evaluates the missing cells and writes the same cells.csv.
+  fs::copy(folder / "one", folder / "resumed", fs::copy_options::recursive);
+  Execute(folder / "resumed" / "cases.sqlite", "DELETE FROM cases WHERE case_id >= 2");
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "resumed", {"--resume", "--jobs", "2"}), folder, log) == 0);
+  CHECK(engine_test::ReadText(folder / "resumed" / "grid" / "cells.csv") == cells);
+  CHECK(engine_test::DumpCases(folder / "resumed" / "cases.sqlite") == engine_test::DumpCases(folder / "one" / "cases.sqlite"));
+  CHECK(ReadJson(folder / "resumed" / "summary.json")["sections"][0]["evaluated_cases"] == 4);
+  fs::remove_all(folder);
+}
+
+TEST_CASE("clutchopt run refuses a bad optimum_surface with exit code 2 and writes nothing", "[optimum_surface]") {
+  const fs::path folder = engine_test::MakeTempFolder("optimum_surface_bad");
+  const fs::path log = folder / "log.txt";
+  engine_test::WriteText(folder / "study.toml",
+                         "name = \"surface\"\n" + SurfaceSection(R"({ axis = "spring.preload", from = 1000.0, to = 2000.0, points = 3 })",
+                                                                 kStrokeAxis));
+  CHECK(engine_test::Run(RunArgs("study.toml", "out", {}), folder, log) == 2);
+  const std::string message = engine_test::ReadText(log);
+  INFO(message);
+  CHECK(message.find("study.toml:4: optimum_surface[1].x.axis: 'spring.preload' is also design variable[1]") != std::string::npos);
+  CHECK(std::count(message.begin(), message.end(), '\n') == 1);
+  CHECK_FALSE(fs::exists(folder / "out"));
+  CHECK_FALSE(fs::exists(folder / ".out.cases"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("the shipped surface_of_optima study reads: 19 x 19 cells over two packaging limits", "[optimum_surface]") {
+  const std::string path = CLUTCHOPT_SOURCE_DIR "/studies/surface_of_optima.toml";
+  const toml::table root = toml::parse_file(path);
+  const TomlContext context{*root["optimum_surface"][0].as_table(), path, "optimum_surface[1]"};
+  const OptimumSurfaceSpec spec = ReadOptimumSurfaceSpec(context, {});
+  CHECK(spec.CellCount() == 361);
+  CHECK(spec.x.axis == "constraint.stroke");
+  CHECK(spec.y.axis == "constraint.preload_deflection");
+  CHECK(spec.problem.design.variables.size() == 6);
+}
