@@ -103,8 +103,12 @@ at_most = DEFLECTION
 }
 
 // An [[optimum_surface]] section with axes x and y (TOML inline tables) before the problem.
+// A target-force axis replaces the problem's target_normal_force_N line.
 std::string SurfaceSection(const std::string& x, const std::string& y, const std::string& extra = "") {
-  return "[[optimum_surface]]\nname = \"grid\"\nx = " + x + "\ny = " + y + "\n" + extra + SizingProblem("optimum_surface");
+  std::string problem = SizingProblem("optimum_surface");
+  if ((x + y).find("\"target_normal_force_N\"") != std::string::npos)
+    problem.erase(problem.find("target_normal_force_N = 3000.0\n"), 31);
+  return "[[optimum_surface]]\nname = \"grid\"\nx = " + x + "\ny = " + y + "\n" + extra + problem;
 }
 
 struct Section {
