@@ -38,14 +38,11 @@ const char* StatusText(int code) {
   }
 }
 
-std::string CsvText(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += "\"\"";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
-  }
-  return out + "\"";
+// A free text as one CSV field that gnuplot's plain comma splitting also reads: commas become
+// semicolons, quotes apostrophes, line breaks spaces.
+std::string PlainField(std::string text) {
+  for (char& c : text) c = c == ',' ? ';' : c == '"' ? '\'' : (c == '\n' || c == '\r') ? ' ' : c;
+  return text;
 }
 
 std::string Join(const std::vector<std::string>& names, const std::string& separator) {
@@ -158,7 +155,7 @@ Json WriteOptimumSurfaceProducts(const OptimumSurfaceSpec& spec, const ResolvedP
     }
     const double from = r->inputs.size() > 2 ? r->inputs[2] : 0.0;
     csv << ',' << (from == 1.0 ? "(i-1 j)" : (from == 2.0 ? "(i j-1)" : "none")) << ','
-        << (usable ? "" : CsvText(r->error.empty() ? "outputs missing" : r->error)) << '\n';
+        << (usable ? "" : PlainField(r->error.empty() ? "outputs missing" : r->error)) << '\n';
   }
   out.Write(prefix + "cells.csv", csv.str());
 

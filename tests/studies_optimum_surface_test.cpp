@@ -12,7 +12,9 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -36,73 +38,28 @@ namespace {
 // with the stroke and preload-deflection bounds and the spring open length given.
 std::string SizingProblem(const std::string& kind, double stroke_rad = 40.0, double deflection_m = 0.06,
                           double open_length_m = 0.03) {
-  std::string text = R"(diaphragm = "upward"
-target_normal_force_N = 3000.0
-travel_points = 21
-solvers = ["slsqp"]
-[KIND.objective]
-measure = "peak_abs"
-quantity = "motor_torque_engaging_Nm"
-[[KIND.variable]]
-parameter = "spring.preload"
-lower = 500.0
-upper = 8000.0
-[[KIND.variable]]
-parameter = "spring.stiffness"
-lower = 1.0e4
-upper = 3.0e5
-[[KIND.variable]]
-parameter = "lever.spring_attachment_arm"
-lower = 0.010
-upper = 0.060
-[[KIND.variable]]
-parameter = "lever.piston_arm"
-lower = 0.030
-upper = 0.100
-[[KIND.variable]]
-parameter = "lever.spring_pivot_distance"
-lower = 0.040
-upper = 0.120
-[[KIND.variable]]
-parameter = "lever.slider_arm"
-lower = 0.100
-upper = 0.180
-[[KIND.constraint]]
-name = "spring_compressed"
-quantity = "spring_force_N"
-at_least = 100.0
-[[KIND.constraint]]
-name = "fail_safe"
-quantity = "fail_safe_margin_N"
-at_least = 50.0
-travel_from_mm = 1.6
-[[KIND.constraint]]
-name = "stroke"
-quantity = "motor_angle_rad"
-over = "target"
-at_most = STROKE
-[[KIND.constraint]]
-name = "spring_open_length"
-quantity = "spring.open_length_m"
-over = "design"
-at_least = OPEN
-[[KIND.constraint]]
-name = "preload_deflection"
-quantity = "spring.preload_deflection_m"
-over = "design"
-at_most = DEFLECTION
-)";
-  auto replace = [&](const std::string& from, const std::string& to) {
-    for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size())) text.replace(at, from.size(), to);
-  };
-  replace("KIND", kind);
-  replace("STROKE", FormatNumber(stroke_rad));
-  replace("DEFLECTION", FormatNumber(deflection_m));
-  replace("OPEN", FormatNumber(open_length_m));
+  std::string text = "diaphragm = \"upward\"\ntarget_normal_force_N = 3000.0\ntravel_points = 21\nsolvers = [\"slsqp\"]\n"
+                     "[" + kind + ".objective]\nmeasure = \"peak_abs\"\nquantity = \"motor_torque_engaging_Nm\"\n";
+  const std::tuple<const char*, double, double> variables[] = {
+      {"spring.preload", 500.0, 8000.0},           {"spring.stiffness", 1.0e4, 3.0e5},
+      {"lever.spring_attachment_arm", 0.010, 0.060}, {"lever.piston_arm", 0.030, 0.100},
+      {"lever.spring_pivot_distance", 0.040, 0.120}, {"lever.slider_arm", 0.100, 0.180}};
+  for (const auto& [parameter, lower, upper] : variables)
+    text += "[[" + kind + ".variable]]\nparameter = \"" + parameter + "\"\nlower = " + FormatNumber(lower) +
+            "\nupper = " + FormatNumber(upper) + "\n";
+  // name, quantity, over, at_least / at_most = bound, extra line
+  const std::tuple<const char*, const char*, const char*, std::string, std::string> constraints[] = {
+      {"spring_compressed", "spring_force_N", "travel", "at_least = 100", ""},
+      {"fail_safe", "fail_safe_margin_N", "travel", "at_least = 50", "travel_from_mm = 1.6\n"},
+      {"stroke", "motor_angle_rad", "target", "at_most = " + FormatNumber(stroke_rad), ""},
+      {"spring_open_length", "spring.open_length_m", "design", "at_least = " + FormatNumber(open_length_m), ""},
+      {"preload_deflection", "spring.preload_deflection_m", "design", "at_most = " + FormatNumber(deflection_m), ""}};
+  for (const auto& [name, quantity, over, bound, extra] : constraints)
+    text += "[[" + kind + ".constraint]]\nname = \"" + name + "\"\nquantity = \"" + quantity + "\"\nover = \"" + over +
+            "\"\n" + bound + "\n" + extra;
   return text;
 }
 
-// An [[optimum_surface]] section with axes x and y (TOML inline tables) before the problem.
 // A target-force axis replaces the problem's target_normal_force_N line.
 std::string SurfaceSection(const std::string& x, const std::string& y, const std::string& extra = "") {
   std::string problem = SizingProblem("optimum_surface");
@@ -146,6 +103,21 @@ struct SerialRounds {
       records.push_back(recorded[id]);
     }
     return records;
+  }
+};
+
+// A section read from axes x and y, its cells, layout and output positions.
+struct Grid {
+  OptimumSurfaceSpec spec;
+  std::unique_ptr<engine::CaseSection> cases;
+  OptimumSurfaceLayout layout;
+  OptimumSurfaceOutput at;
+  Grid(const std::string& x, const std::string& y)
+      : spec(Read(SurfaceSection(x, y))), cases(MakeOptimumSurfaceCases(spec, {})), layout(MakeOptimumSurfaceLayout(spec, {})),
+        at(OptimumSurfaceOutputLayout(spec.problem.design.variables.size(), layout.group_names.size())) {}
+  std::vector<engine::CaseRecord> RunSerially() {
+    SerialRounds runner{*cases, {}, {}};
+    return cases->RunRounds(std::ref(runner));
   }
 };
 
@@ -202,11 +174,9 @@ TEST_CASE("optimum_surface axes set the parameter, bound, constraint bound or ta
 }
 
 TEST_CASE("optimum_surface rounds are the anti-diagonals; a cell starts from its better neighbour", "[optimum_surface]") {
-  const OptimumSurfaceSpec spec = Read(SurfaceSection(
-      R"({ axis = "constraint.stroke", from = 30.0, to = 40.0, points = 3 })", kDeflectionAxis));
-  const auto cases = MakeOptimumSurfaceCases(spec, {});
-  const auto layout = MakeOptimumSurfaceLayout(spec, {});
-  const auto at = OptimumSurfaceOutputLayout(6, layout.group_names.size());
+  Grid grid(R"({ axis = "constraint.stroke", from = 30.0, to = 40.0, points = 3 })", kDeflectionAxis);
+  const auto& cases = grid.cases;
+  const auto& at = grid.at;
   // Fabricated records (no optimisation): cell id k has objective 10 - k and variables all k,
   // feasible except cell 1.
   std::vector<std::vector<std::int64_t>> rounds;
@@ -248,12 +218,9 @@ TEST_CASE("optimum_surface rounds are the anti-diagonals; a cell starts from its
 }
 
 TEST_CASE("an optimum_surface cell equals a direct [[optimize]] run with the same limits", "[optimum_surface]") {
-  const OptimumSurfaceSpec spec = Read(SurfaceSection(kStrokeAxis, kDeflectionAxis));
-  const auto cases = MakeOptimumSurfaceCases(spec, {});
-  const auto layout = MakeOptimumSurfaceLayout(spec, {});
-  const auto at = OptimumSurfaceOutputLayout(6, layout.group_names.size());
-  SerialRounds runner{*cases, {}, {}};
-  const auto records = cases->RunRounds(std::ref(runner));
+  Grid grid(kStrokeAxis, kDeflectionAxis);
+  const auto& [layout, at] = std::tie(grid.layout, grid.at);
+  const auto records = grid.RunSerially();
   REQUIRE(records.size() == 4);
   int equal_exactly = 0;
   for (const auto& record : records) {
@@ -294,13 +261,9 @@ TEST_CASE("an optimum_surface cell equals a direct [[optimize]] run with the sam
 TEST_CASE("an optimum_surface cell infeasible by hand is reported infeasible and counted", "[optimum_surface]") {
   // spring.open_length = l2 - l0 <= 0.120 - 0.010 = 0.110 m over the variables' bounds, so
   // open_length >= 0.15 m cannot be met: every cell of the second column is infeasible.
-  const OptimumSurfaceSpec spec = Read(SurfaceSection(
-      R"({ axis = "constraint.spring_open_length", from = 0.03, to = 0.15, points = 2 })", kStrokeAxis));
-  const auto cases = MakeOptimumSurfaceCases(spec, {});
-  const auto layout = MakeOptimumSurfaceLayout(spec, {});
-  const auto at = OptimumSurfaceOutputLayout(6, layout.group_names.size());
-  SerialRounds runner{*cases, {}, {}};
-  const auto records = cases->RunRounds(std::ref(runner));
+  Grid grid(R"({ axis = "constraint.spring_open_length", from = 0.03, to = 0.15, points = 2 })", kStrokeAxis);
+  const auto& [spec, layout, at] = std::tie(grid.spec, grid.layout, grid.at);
+  const auto records = grid.RunSerially();
   REQUIRE(records.size() == 4);
   for (const auto& record : records) {
     REQUIRE(record.done);
