@@ -2,7 +2,8 @@
 // anti-diagonals and each cell warm-starts from its better neighbour; a cell equals a direct
 // [[optimize]] run with the same limits; a cell infeasible by a hand argument is reported as
 // infeasible and counted; through `clutchopt run`: --jobs 2 equals --jobs 1, a resume after an
-// interruption gives the same cells.csv, and bad specs exit 2 with one file:line: field
+// interruption (a database missing later rounds, in a finished output folder or a killed run's
+// work folder) gives the same cells.csv, and bad specs exit 2 with one file:line: field
 // message and write nothing.
 #include <catch2/catch.hpp>
 
@@ -350,6 +351,17 @@ TEST_CASE("clutchopt run: optimum_surface with --jobs 1 and 2 and after an inter
   CHECK(engine_test::ReadText(folder / "resumed" / "grid" / "cells.csv") == cells);
   CHECK(engine_test::DumpCases(folder / "resumed" / "cases.sqlite") == engine_test::DumpCases(folder / "one" / "cases.sqlite"));
   CHECK(ReadJson(folder / "resumed" / "summary.json")["sections"][0]["evaluated_cases"] == 4);
+  // The same partial database left in the work folder of a run killed before it finished
+  // (no output folder yet): --resume continues it and removes the work folder.
+  fs::create_directories(folder / ".killed.cases");
+  engine_test::WriteText(folder / ".killed.cases" / "clutchopt-work-folder.txt", "interrupted\n");
+  fs::copy_file(folder / "one" / "cases.sqlite", folder / ".killed.cases" / "cases.sqlite");
+  Execute(folder / ".killed.cases" / "cases.sqlite", "DELETE FROM cases WHERE case_id IN (1, 3, 4, 5)");
+  CHECK(engine_test::Run(RunArgs("study.toml", "killed", {}), folder, log) == 2);  // refused without --resume
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "killed", {"--resume", "--jobs", "2"}), folder, log) == 0);
+  CHECK(engine_test::ReadText(folder / "killed" / "grid" / "cells.csv") == cells);
+  CHECK(ReadJson(folder / "killed" / "summary.json")["sections"][0]["evaluated_cases"] == 4);
+  CHECK_FALSE(fs::exists(folder / ".killed.cases"));
   fs::remove_all(folder);
 }
 
