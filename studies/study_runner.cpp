@@ -18,6 +18,7 @@
 #include "studies/report_section.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
+#include "studies/optimum_surface_output.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
 #include "studies/upshift_section.hpp"
@@ -116,6 +117,7 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
       {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
       {"report", {CheckReportSection, RunReport, {}, {}}},
       {"quasi_static", {CheckQuasiStaticSection, RunQuasiStatic, {}, {}}},
+      {"optimum_surface", OptimumSurfaceSectionKind()},
   };
   return runners;
 }

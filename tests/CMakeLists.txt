@@ -112,3 +112,7 @@ target_sources(fuzz_study_check_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/s
 clutchopt_add_test(studies_report_section_test nlohmann_json::nlohmann_json)
 target_compile_definitions(studies_report_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(studies_report_section_test clutchopt)
+# [[optimum_surface]] (issue 11): cells against direct [[optimize]] runs, rounds, --jobs, resume, bad specs.
+clutchopt_add_test(studies_optimum_surface_test clutchopt::studies SQLite::SQLite3)
+target_compile_definitions(studies_optimum_surface_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
+add_dependencies(studies_optimum_surface_test clutchopt)
