@@ -4,9 +4,12 @@
 add_library(clutchopt_optimize STATIC
   calibration.cpp
   co_design.cpp
+  epsilon_constraint.cpp
   gradient_check.cpp
   ipopt_driver.cpp
+  multi_objective.cpp
   nlopt_driver.cpp
+  nsga2.cpp
   pid_tuning.cpp
   quasi_static_design.cpp
   solver.cpp)
@@ -21,3 +24,9 @@ clutchopt_set_options(clutchopt_optimize)
 install(TARGETS clutchopt_optimize EXPORT clutchoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/optimize
         FILES_MATCHING PATTERN "*.hpp")
+
+# Pareto fronts (multi_objective, nsga2): pagmo 2.18's hypervolume, non-dominated sorting,
+# crowding distance and genetic operators. Debian's libpagmo-dev ships pagmo-config.cmake
+# (target Pagmo::pagmo, which brings Boost and Eigen).
+find_package(pagmo 2.18 REQUIRED)
+target_link_libraries(clutchopt_optimize PRIVATE Pagmo::pagmo)

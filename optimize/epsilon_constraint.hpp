@@ -1,0 +1,127 @@
+// The epsilon-constraint method for a MultiObjectiveProblem (optimize/multi_objective.hpp):
+// every front point is one single-objective solve
+//   minimise (or maximise) f_1(x)
+//   subject to  f_j(x) ≤ ε_j  (f_j minimised)   or   f_j(x) ≥ ε_j  (f_j maximised),  j = 2..k,
+//               the problem's own constraints and bounds,
+// with a gradient solver (SLSQP or Ipopt, optimize/solver.hpp) on exact derivatives. A
+// bound on f_j is the smooth constraints p_j,r ≤ ε_j on each of its pieces; a primary
+// objective of several pieces becomes an epigraph variable t, min t s.t. t ≥ p_1,r
+// (max t s.t. t ≤ p_1,r).
+//
+// The plan (EpsilonConstraintPlan) asks for its solves in rounds:
+//   round 0 (anchors): f_i alone for every i, from the given start (the single-objective
+//     optima; they set the range of each ε_j: from the loosest value of f_j over the anchors
+//     to the tightest, its own optimum);
+//   then the grid of ε (`points` values per bounded objective, both ends included; for three
+//   objectives the grid is walked in snake order) as two chains that meet in the middle: one
+//   from the loose end, warm-started from the anchor of f_1, one from the tight end, from the
+//   anchor of f_k; each solve starts from its chain's previous feasible optimum. A round holds
+//   the next solve of each chain, so two solves run side by side.
+// A solve depends only on its task (objective, ε, start): the study engine can evaluate it
+// anywhere (studies/engine/case_section.hpp).
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "optimize/multi_objective.hpp"
+#include "optimize/problem.hpp"
+#include "optimize/solver.hpp"
+
+namespace clutchopt::optimize {
+
+/// One single-objective solve of the method.
+struct EpsilonTask {
+  std::size_t primary = 0;       ///< the objective optimised
+  /// Per objective: the bound ε_j [unit of objective j]; NaN = not bounded (always for primary).
+  std::vector<double> epsilon;
+  std::vector<double> start;     ///< design vector the solver starts from [units of the variables]
+};
+
+/// The single-objective problem of a task, as an optimize::Problem.
+class EpsilonProblem : public Problem {
+ public:
+  /// Throws std::invalid_argument for a task that does not fit the problem.
+  EpsilonProblem(const MultiObjectiveProblem& problem, const EpsilonTask& task);
+  const std::vector<VariableInfo>& Variables() const override { return variables_; }
+  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
+  const ObjectiveInfo& Objective() const override { return objective_; }
+  bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
+                std::span<double> objective_gradient, std::span<double> jacobian) const override;
+  void CompleteStart(std::span<double> x) const override;
+  /// The solver's start: task.start, plus the epigraph variable when there is one.
+  std::vector<double> Start() const;
+  bool HasEpigraph() const { return epigraph_; }
+
+ private:
+  const MultiObjectiveProblem& problem_;
+  EpsilonTask task_;
+  bool epigraph_ = false;
+  std::vector<std::size_t> bounded_pieces_;  ///< piece index of each ε constraint row
+  std::vector<VariableInfo> variables_;
+  std::vector<ConstraintInfo> constraints_;
+  ObjectiveInfo objective_;
+};
+
+/// The result of one solve.
+struct EpsilonPoint {
+  EvaluatedDesign design;        ///< the optimum, assessed on the multi-objective problem
+  bool solved = false;           ///< the solver met every constraint of the task (ε bounds too)
+  bool converged = false;        ///< the solver's own convergence test was met
+  std::string status;            ///< the solver's status in words
+  int model_evaluations = 0;     ///< calls of the model (with and without derivatives)
+  double wall_time_s = 0.0;
+};
+
+/// Solves a task with options.algorithm (a gradient algorithm: "slsqp" or "ipopt");
+/// options.start is ignored (the task's start is used). Never throws for a model failure:
+/// the point is then reported not solved.
+EpsilonPoint SolveEpsilonTask(const MultiObjectiveProblem& problem, const EpsilonTask& task, const SolverOptions& options);
+
+struct EpsilonOptions {
+  int points = 11;               ///< ε values per bounded objective, both ends included, ≥ 2
+  std::vector<double> start;     ///< start of the anchors [units of the variables]
+};
+
+class EpsilonConstraintPlan {
+ public:
+  EpsilonConstraintPlan(const MultiObjectiveProblem& problem, EpsilonOptions options);
+  /// The solves of the next round; empty when the plan is done.
+  std::vector<EpsilonTask> Ask();
+  /// Their results, in the order Ask returned them.
+  void Tell(const std::vector<EpsilonPoint>& results);
+  bool Done() const { return done_; }
+  /// Every task asked and every result told, in order (anchors first).
+  const std::vector<EpsilonTask>& Tasks() const { return tasks_; }
+  const std::vector<EpsilonPoint>& Results() const { return results_; }
+  /// Number of anchors (the first results).
+  std::size_t AnchorCount() const { return problem_.NumObjectives(); }
+  /// Most tasks the plan can ask: k anchors + points^(k−1) grid points.
+  std::size_t MaxTasks() const;
+
+ private:
+  void BuildGrid();
+  const MultiObjectiveProblem& problem_;
+  EpsilonOptions options_;
+  std::vector<EpsilonTask> tasks_;
+  std::vector<EpsilonPoint> results_;
+  std::vector<std::vector<double>> chain_epsilon_[2];  ///< per chain: its ε vectors in walking order
+  std::vector<double> chain_start_[2];                 ///< per chain: the start of its next solve
+  std::size_t round_ = 0;        ///< grid rounds asked so far
+  bool anchors_asked_ = false, grid_built_ = false, done_ = false;
+  std::size_t pending_ = 0;      ///< tasks of the last Ask not yet told
+  std::vector<int> pending_chain_;
+};
+
+/// Indices into `points` of the feasible, non-dominated designs, ordered by the first objective.
+std::vector<std::size_t> FrontOf(const MultiObjectiveProblem& problem, const std::vector<EvaluatedDesign>& points);
+
+/// The whole method serially (tests, benchmarks); the study runs the plan on the engine.
+std::vector<EpsilonPoint> RunEpsilonConstraint(const MultiObjectiveProblem& problem, const EpsilonOptions& options,
+                                               const SolverOptions& solver);
+
+}  // namespace clutchopt::optimize
