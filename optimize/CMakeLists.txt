@@ -12,6 +12,7 @@ add_library(clutchopt_optimize STATIC
   nsga2.cpp
   pid_tuning.cpp
   quasi_static_design.cpp
+  quasi_static_multi_objective.cpp
   solver.cpp)
 add_library(clutchopt::optimize ALIAS clutchopt_optimize)
 set_target_properties(clutchopt_optimize PROPERTIES EXPORT_NAME optimize)

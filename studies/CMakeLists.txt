@@ -57,3 +57,6 @@ install(TARGETS clutchopt_studies EXPORT clutchoptTargets
 install(TARGETS clutchopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/studies
         FILES_MATCHING PATTERN "*.hpp")
+
+# [[pareto]]: Pareto fronts by epsilon-constraint and NSGA-II on the engine.
+target_sources(clutchopt_studies PRIVATE pareto_section.cpp)

@@ -12,6 +12,7 @@
 #include "studies/engine/cluster.hpp"
 #include "studies/engine/study_database.hpp"
 #include "studies/doe_section.hpp"
+#include "studies/pareto_section.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/simulation_section.hpp"
@@ -93,6 +94,14 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
       {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
       {"fit", {CheckFitSection, RunFitSection, {}, {}}},
       {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
+      {"pareto",
+       {[](const TomlContext& s, const ResolvedParameters& p) { ReadParetoSpec(s, p); },
+        {},
+        [](const TomlContext& s, const ResolvedParameters& p) { return MakeParetoCases(ReadParetoSpec(s, p), p); },
+        [](const TomlContext& s, const ResolvedParameters& p, const std::vector<engine::CaseRecord>& records,
+           const OutputDirectory& out, const std::string& folder) {
+          return WriteParetoProducts(ReadParetoSpec(s, p), p, records, out, folder);
+        }}},
   };
   return runners;
 }

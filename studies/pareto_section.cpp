@@ -1,0 +1,750 @@
+#include "studies/pareto_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "optimize/epsilon_constraint.hpp"
+#include "optimize/multi_objective.hpp"
+#include "studies/gnuplot_script.hpp"
+#include "studies/input_error.hpp"
+#include "studies/optimize_common.hpp"
+#include "studies/text.hpp"
+#include "studies/version.hpp"
+
+namespace clutchopt {
+
+using namespace clutchopt::optimize;
+
+const char* ParetoMethodName(ParetoMethod method) {
+  return method == ParetoMethod::epsilon_constraint ? "epsilon_constraint" : "nsga2";
+}
+
+bool ParetoSpec::Has(ParetoMethod method) const {
+  return std::find(methods.begin(), methods.end(), method) != methods.end();
+}
+
+namespace {
+
+/// Share of the front's range added beyond its worst point for the default reference point.
+constexpr double kReferenceMargin = 0.1;
+
+ActuatorParams<double> BaseOf(const ParetoSpec& spec, const ResolvedParameters& params) {
+  ActuatorParams<double> base = params.params;
+  if (spec.diaphragm) base.diaphragm = NamedDiaphragm<double>(*spec.diaphragm);
+  return base;
+}
+
+std::unique_ptr<QuasiStaticMultiObjectiveProblem> BuildProblem(const ParetoSpec& spec, const ResolvedParameters& params) {
+  try {
+    return std::make_unique<QuasiStaticMultiObjectiveProblem>(BaseOf(spec, params), spec.design);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(spec.where + ": " + error.what());
+  }
+}
+
+double NumberIn(const TomlContext& c, const std::string& key, double fallback, double lower, double upper) {
+  const auto value = c.Number(key);
+  if (!value) return fallback;
+  if (!(*value >= lower && *value <= upper))
+    throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": " + FormatNumber(*value) + " is out of range; allowed [" +
+                     FormatNumber(lower) + ", " + FormatNumber(upper) + "]");
+  return *value;
+}
+
+long long IntegerIn(const TomlContext& c, const std::string& key, long long fallback, long long lower, long long upper) {
+  const auto value = c.Integer(key);
+  if (!value) return fallback;
+  if (*value < lower || *value > upper)
+    throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": " + std::to_string(*value) + " is out of range; allowed [" +
+                     std::to_string(lower) + ", " + std::to_string(upper) + "]");
+  return *value;
+}
+
+// --- the cases -------------------------------------------------------------------------
+
+/// Case layout: epsilon-constraint solves take ids [0, E), E = its MaxTasks(); NSGA-II
+/// individuals ids E + generation · N + index.
+/// Inputs: method (0 ε, 1 NSGA-II), primary objective, per objective ε and whether bounded
+/// (1/0), then the design vector (the start of a solve, the individual itself).
+/// Outputs: the objectives, the design vector, the least margin of each constraint group,
+/// total scaled violation, feasible (1/0), solved (1/0: the solve met its ε bounds too),
+/// converged (1/0), model evaluations.
+struct Layout {
+  std::size_t objectives = 0, variables = 0, groups = 0;
+  std::int64_t epsilon_cases = 0, nsga2_cases = 0;
+  std::size_t InputCount() const { return 2 + 2 * objectives + variables; }
+  std::size_t OutputCount() const { return objectives + variables + groups + 5; }
+  std::size_t Design() const { return objectives; }
+  std::size_t Margin() const { return objectives + variables; }
+  std::size_t Violation() const { return objectives + variables + groups; }
+  std::size_t Feasible() const { return Violation() + 1; }
+  std::size_t Solved() const { return Violation() + 2; }
+  std::size_t Converged() const { return Violation() + 3; }
+  std::size_t Evaluations() const { return Violation() + 4; }
+};
+
+/// The constraint groups of the problem, in order of first appearance.
+std::vector<std::string> Groups(const MultiObjectiveProblem& problem) {
+  std::vector<std::string> groups;
+  for (const auto& c : problem.Constraints())
+    if (std::find(groups.begin(), groups.end(), c.group) == groups.end()) groups.push_back(c.group);
+  return groups;
+}
+
+std::string Unit(const std::string& unit) { return ColumnUnit(unit); }
+
+std::vector<std::string> DesignColumns(const MultiObjectiveProblem& problem) {
+  std::vector<std::string> names;
+  for (const auto& v : problem.Variables()) names.push_back(v.name + "_" + Unit(v.unit));
+  return names;
+}
+
+std::vector<std::string> MarginColumns(const MultiObjectiveProblem& problem) {
+  std::vector<std::string> names;
+  for (const auto& group : Groups(problem)) {
+    std::string unit;
+    for (const auto& c : problem.Constraints())
+      if (c.group == group) unit = c.unit;
+    names.push_back("margin." + group + "_" + Unit(unit));
+  }
+  return names;
+}
+
+/// Least margin (g − bound, or bound − g) of each group at constraint values g.
+std::vector<double> GroupMargins(const MultiObjectiveProblem& problem, const std::vector<double>& g) {
+  const auto groups = Groups(problem);
+  std::vector<double> margins(groups.size(), std::numeric_limits<double>::infinity());
+  const auto& constraints = problem.Constraints();
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    const auto& c = constraints[i];
+    const double margin = c.sense == ConstraintSense::at_least ? g[i] - c.bound : c.bound - g[i];
+    const auto group = static_cast<std::size_t>(std::find(groups.begin(), groups.end(), c.group) - groups.begin());
+    margins[group] = std::min(margins[group], margin);
+  }
+  return margins;
+}
+
+class ParetoCases : public engine::CaseSection {
+ public:
+  ParetoCases(const ParetoSpec& spec, const ResolvedParameters& params) : spec_(spec), problem_(BuildProblem(spec, params)) {
+    layout_.objectives = problem_->NumObjectives();
+    layout_.variables = problem_->NumVariables();
+    layout_.groups = Groups(*problem_).size();
+    if (spec_.Has(ParetoMethod::epsilon_constraint))
+      layout_.epsilon_cases = static_cast<std::int64_t>(
+          EpsilonConstraintPlan(*problem_, {spec_.epsilon_points, problem_->StartDesign()}).MaxTasks());
+    if (spec_.Has(ParetoMethod::nsga2))
+      layout_.nsga2_cases = static_cast<std::int64_t>(spec_.nsga2.population) * (1 + spec_.nsga2.generations);
+  }
+
+  std::vector<std::string> InputColumns() const override {
+    std::vector<std::string> names = {"method_1", "primary_objective_1"};
+    for (const auto& o : problem_->Objectives()) names.push_back("epsilon." + o.name);
+    for (const auto& o : problem_->Objectives()) names.push_back("bounded." + o.name + "_1");
+    for (const auto& d : DesignColumns(*problem_)) names.push_back("start." + d);
+    return names;
+  }
+  std::vector<std::string> OutputColumns() const override {
+    std::vector<std::string> names;
+    for (const auto& o : problem_->Objectives()) names.push_back(o.name);
+    for (const auto& d : DesignColumns(*problem_)) names.push_back(d);
+    for (const auto& m : MarginColumns(*problem_)) names.push_back(m);
+    for (const char* n : {"violation_1", "feasible_1", "solved_1", "converged_1", "model_evaluations_1"}) names.push_back(n);
+    return names;
+  }
+  std::int64_t CaseCount() const override { return layout_.epsilon_cases + layout_.nsga2_cases; }
+  std::vector<double> CaseInputs(std::int64_t id) const override {
+    const auto found = inputs_.find(id);
+    if (found == inputs_.end()) throw std::logic_error("pareto: case " + std::to_string(id) + " was not scheduled");
+    return found->second;
+  }
+
+  std::vector<double> Evaluate(std::int64_t, const std::vector<double>& inputs) const override {
+    const std::size_t k = layout_.objectives;
+    const std::vector<double> x(inputs.begin() + static_cast<std::ptrdiff_t>(2 + 2 * k), inputs.end());
+    EvaluatedDesign design;
+    double solved = 0.0, converged = 0.0, evaluations = 1.0;
+    if (inputs[0] == 0.0) {
+      EpsilonTask task;
+      task.primary = static_cast<std::size_t>(inputs[1]);
+      task.epsilon.assign(k, std::numeric_limits<double>::quiet_NaN());
+      for (std::size_t i = 0; i < k; ++i)
+        if (inputs[2 + k + i] != 0.0) task.epsilon[i] = inputs[2 + i];
+      task.start = x;
+      const EpsilonPoint point = SolveEpsilonTask(*problem_, task, spec_.solver);
+      design = point.design;
+      solved = point.solved ? 1.0 : 0.0;
+      converged = point.converged ? 1.0 : 0.0;
+      evaluations = point.model_evaluations;
+    } else {
+      design = EvaluateDesign(*problem_, x, spec_.solver.feasibility_tolerance);
+      solved = converged = design.feasible ? 1.0 : 0.0;
+    }
+    if (!design.evaluated) throw std::runtime_error("the model cannot be evaluated at the design");
+    std::vector<double> out = design.objectives;
+    out.insert(out.end(), design.x.begin(), design.x.end());
+    const auto margins = GroupMargins(*problem_, design.constraints);
+    out.insert(out.end(), margins.begin(), margins.end());
+    out.push_back(design.violation);
+    out.push_back(design.feasible ? 1.0 : 0.0);
+    out.push_back(solved);
+    out.push_back(converged);
+    out.push_back(evaluations);
+    return out;
+  }
+
+  std::string Signature() const override {
+    std::ostringstream s;
+    s << "pareto " << spec_.name << "\nmethods";
+    for (auto m : spec_.methods) s << ' ' << ParetoMethodName(m);
+    s << "\nsolver=" << spec_.solver.algorithm << " rtol=" << FormatNumber(spec_.solver.relative_tolerance)
+      << " ftol=" << FormatNumber(spec_.solver.feasibility_tolerance) << " maxeval=" << spec_.solver.max_evaluations
+      << "\npoints=" << spec_.epsilon_points << "\nnsga2 population=" << spec_.nsga2.population
+      << " generations=" << spec_.nsga2.generations << " seed=" << spec_.nsga2.seed
+      << " pc=" << FormatNumber(spec_.nsga2.crossover_probability) << " etac=" << FormatNumber(spec_.nsga2.crossover_distribution)
+      << " pm=" << FormatNumber(spec_.nsga2.mutation_probability) << " etam=" << FormatNumber(spec_.nsga2.mutation_distribution)
+      << "\ntarget=" << FormatNumber(spec_.design.target_normal_force) << " travel_points=" << spec_.design.travel_points;
+    for (const auto& o : spec_.design.objectives)
+      s << "\nobjective " << o.quantity << (o.sense == ObjectiveSense::minimize ? " min" : " max") << " from "
+        << FormatNumber(o.travel_from);
+    for (const auto& v : problem_->Variables())
+      s << "\nvariable " << v.name << " [" << FormatNumber(v.lower) << ", " << FormatNumber(v.upper) << "] start "
+        << FormatNumber(v.initial) << " scale " << FormatNumber(v.scale);
+    for (const auto& c : problem_->Constraints())
+      s << "\nconstraint " << c.name << (c.sense == ConstraintSense::at_least ? " >= " : " <= ") << FormatNumber(c.bound)
+        << " scale " << FormatNumber(c.scale);
+    return s.str();
+  }
+
+  std::vector<engine::CaseRecord> RunRounds(const engine::RoundRunner& run_round) override {
+    std::vector<engine::CaseRecord> all;
+    const std::size_t k = layout_.objectives;
+    if (spec_.Has(ParetoMethod::epsilon_constraint)) {
+      EpsilonConstraintPlan plan(*problem_, {spec_.epsilon_points, problem_->StartDesign()});
+      std::int64_t next = 0;
+      for (auto tasks = plan.Ask(); !tasks.empty(); tasks = plan.Ask()) {
+        std::vector<std::int64_t> ids;
+        for (const auto& task : tasks) {
+          std::vector<double> in = {0.0, static_cast<double>(task.primary)};
+          for (std::size_t i = 0; i < k; ++i) in.push_back(std::isnan(task.epsilon[i]) ? 0.0 : task.epsilon[i]);
+          for (std::size_t i = 0; i < k; ++i) in.push_back(std::isnan(task.epsilon[i]) ? 0.0 : 1.0);
+          in.insert(in.end(), task.start.begin(), task.start.end());
+          inputs_[next] = in;
+          ids.push_back(next++);
+        }
+        const auto records = run_round(ids);
+        std::vector<EpsilonPoint> points;
+        for (const auto& r : records) {
+          EpsilonPoint p;
+          if (r.done) {
+            p.design = DesignOf(r);
+            p.solved = r.outputs[layout_.Solved()] != 0.0;
+          }
+          points.push_back(std::move(p));
+        }
+        plan.Tell(points);
+        all.insert(all.end(), records.begin(), records.end());
+      }
+    }
+    if (spec_.Has(ParetoMethod::nsga2)) {
+      std::vector<double> lower, upper;
+      for (const auto& v : problem_->Variables()) {
+        lower.push_back(v.lower);
+        upper.push_back(v.upper);
+      }
+      Nsga2 loop(lower, upper, spec_.nsga2);
+      std::int64_t next = layout_.epsilon_cases;
+      for (auto designs = loop.Ask(); !designs.empty(); designs = loop.Ask()) {
+        std::vector<std::int64_t> ids;
+        for (const auto& x : designs) {
+          std::vector<double> in(2 + 2 * k, 0.0);
+          in[0] = 1.0;
+          in.insert(in.end(), x.begin(), x.end());
+          inputs_[next] = in;
+          ids.push_back(next++);
+        }
+        const auto records = run_round(ids);
+        std::vector<Nsga2Fitness> fitness;
+        for (const auto& r : records) {
+          Nsga2Fitness f;
+          if (r.done) {
+            const auto design = DesignOf(r);
+            f = FitnessOf(*problem_, design);
+          } else {
+            f.violation = std::numeric_limits<double>::infinity();
+          }
+          fitness.push_back(std::move(f));
+        }
+        loop.Tell(fitness);
+        all.insert(all.end(), records.begin(), records.end());
+      }
+    }
+    std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
+    return all;
+  }
+
+ private:
+  EvaluatedDesign DesignOf(const engine::CaseRecord& r) const {
+    EvaluatedDesign d;
+    d.evaluated = true;
+    d.objectives.assign(r.outputs.begin(), r.outputs.begin() + static_cast<std::ptrdiff_t>(layout_.objectives));
+    d.x.assign(r.outputs.begin() + static_cast<std::ptrdiff_t>(layout_.Design()),
+               r.outputs.begin() + static_cast<std::ptrdiff_t>(layout_.Margin()));
+    d.violation = r.outputs[layout_.Violation()];
+    d.feasible = r.outputs[layout_.Feasible()] != 0.0;
+    return d;
+  }
+
+  ParetoSpec spec_;
+  std::unique_ptr<QuasiStaticMultiObjectiveProblem> problem_;
+  Layout layout_;
+  std::map<std::int64_t, std::vector<double>> inputs_;
+};
+
+}  // namespace
+
+// --- reading -----------------------------------------------------------------------------
+
+ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params) {
+  c.CheckKeys({"name", "title", "diaphragm", "target_normal_force_N", "travel_points", "methods", "feasibility_tolerance",
+               "reference_point", "objective", "epsilon_constraint", "nsga2", "variable", "constraint"});
+  ParetoSpec spec;
+  spec.where = c.Where(nullptr) + c.path;
+  spec.name = c.RequireString("name");
+  spec.title = c.String("title").value_or("");
+  if (const auto d = c.String("diaphragm")) {
+    if (*d != "upward" && *d != "downward")
+      throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": '" + *d + "'; allowed: upward, downward");
+    spec.diaphragm = *d;
+  }
+  spec.design.target_normal_force = NumberIn(c, "target_normal_force_N", 3000.0, 1.0, 1e5);
+  spec.design.travel_points = static_cast<int>(IntegerIn(c, "travel_points", 41, 3, 2001));
+  spec.solver.feasibility_tolerance = NumberIn(c, "feasibility_tolerance", 1e-6, 1e-12, 1e-2);
+
+  // Methods.
+  spec.methods = {ParetoMethod::epsilon_constraint, ParetoMethod::nsga2};
+  if (const toml::node* node = c.table.get("methods")) {
+    const toml::array* array = node->as_array();
+    if (!array || array->empty())
+      throw InputError(c.Where(node) + c.Field("methods") + ": expected a non-empty array; allowed: epsilon_constraint, nsga2");
+    spec.methods.clear();
+    for (const auto& element : *array) {
+      const auto* name = element.as_string();
+      const std::string text = name ? name->get() : "";
+      ParetoMethod method;
+      if (text == "epsilon_constraint") method = ParetoMethod::epsilon_constraint;
+      else if (text == "nsga2") method = ParetoMethod::nsga2;
+      else throw InputError(c.Where(&element) + c.Field("methods") + ": '" + text + "'; allowed: epsilon_constraint, nsga2");
+      if (spec.Has(method)) throw InputError(c.Where(&element) + c.Field("methods") + ": '" + text + "' twice; allowed: each once");
+      spec.methods.push_back(method);
+    }
+  }
+
+  // Objectives.
+  const toml::array* objectives = ArrayOfTables(c, "objective");
+  const std::size_t count = objectives ? objectives->size() : 0;
+  if (count < 2 || count > kMaxObjectives)
+    throw InputError((objectives && !objectives->empty() ? c.Where(&(*objectives)[0]) : c.Where(nullptr)) + c.Field("objective") +
+                     ": " + std::to_string(count) + " given; allowed: 2 or 3 [[" + c.path + ".objective]] tables");
+  std::vector<const toml::node*> quantity_nodes;
+  for (std::size_t i = 0; i < count; ++i) {
+    const TomlContext o = Element(c, *objectives, i, "objective");
+    o.CheckKeys({"quantity", "sense", "travel_from_mm"});
+    QuasiStaticObjectiveChoice choice;
+    choice.quantity = o.RequireString("quantity");
+    const toml::node* quantity_node = o.table.get("quantity");
+    quantity_nodes.push_back(quantity_node);
+    const auto quantities = QuasiStaticObjectiveQuantities();
+    if (std::find(quantities.begin(), quantities.end(), choice.quantity) == quantities.end())
+      throw InputError(o.Where(quantity_node) + o.Field("quantity") + ": '" + choice.quantity + "' is no objective quantity; allowed: " +
+                       JoinNames(quantities));
+    const std::string sense = o.String("sense").value_or(AllowedSense(choice.quantity) == "maximize" ? "maximize" : "minimize");
+    if (sense != "minimize" && sense != "maximize")
+      throw InputError(o.Where(o.table.get("sense")) + o.Field("sense") + ": '" + sense + "'; allowed: minimize, maximize");
+    choice.sense = sense == "minimize" ? ObjectiveSense::minimize : ObjectiveSense::maximize;
+    const std::string allowed = AllowedSense(choice.quantity);
+    if (allowed != "either" && allowed != sense)
+      throw InputError(o.Where(o.table.get("sense")) + o.Field("sense") + ": " + choice.quantity + " can only be " + allowed + "d; allowed: " +
+                       allowed);
+    if (const auto from = o.Number("travel_from_mm")) {
+      if (choice.quantity != "min_fail_safe_margin_N")
+        throw InputError(o.Where(o.table.get("travel_from_mm")) + o.Field("travel_from_mm") +
+                         ": only for min_fail_safe_margin_N");
+      if (!(*from >= 0.0 && *from <= 100.0))
+        throw InputError(o.Where(o.table.get("travel_from_mm")) + o.Field("travel_from_mm") + ": allowed [0, 100] mm");
+      choice.travel_from = *from * 1e-3;
+    }
+    for (std::size_t j = 0; j < spec.design.objectives.size(); ++j)
+      if (spec.design.objectives[j].quantity == choice.quantity)
+        throw InputError(o.Where(quantity_node) + o.Field("quantity") + ": '" + choice.quantity + "' is already objective[" +
+                         std::to_string(j + 1) + "]; allowed: each quantity once");
+    spec.design.objectives.push_back(choice);
+  }
+  spec.design.variables = ReadDesignVariables(c, DesignVariableKind::actuator);
+  spec.design.constraints = ReadQuasiStaticConstraints(c);
+  for (std::size_t i = 0; i < count; ++i) {
+    const std::string underlying = UnderlyingQuantity(spec.design.objectives[i].quantity);
+    for (const auto& constraint : spec.design.constraints)
+      if (constraint.quantity == underlying) {
+        const TomlContext o = Element(c, *objectives, i, "objective");
+        throw InputError(o.Where(quantity_nodes[i]) + o.Field("quantity") + ": '" + spec.design.objectives[i].quantity +
+                         "' is made of " + underlying + ", which constraint '" + constraint.name +
+                         "' bounds; allowed: an objective or a constraint, not both");
+      }
+  }
+
+  // Epsilon-constraint options.
+  spec.solver.algorithm = "slsqp";
+  spec.solver.relative_tolerance = 1e-8;
+  spec.solver.max_evaluations = 500;
+  if (const toml::table* table = c.Table("epsilon_constraint")) {
+    const TomlContext e{*table, c.file, c.Field("epsilon_constraint")};
+    e.CheckKeys({"solver", "points", "relative_tolerance", "max_evaluations"});
+    const std::string solver = e.String("solver").value_or("slsqp");
+    if (solver != "slsqp" && solver != "ipopt")
+      throw InputError(e.Where(table->get("solver")) + e.Field("solver") + ": '" + solver + "'; allowed: slsqp, ipopt");
+    spec.solver.algorithm = solver;
+    spec.epsilon_points = static_cast<int>(IntegerIn(e, "points", 11, 2, count == 3 ? 30 : 1000));
+    spec.solver.relative_tolerance = NumberIn(e, "relative_tolerance", 1e-8, 1e-14, 1e-2);
+    spec.solver.max_evaluations = static_cast<int>(IntegerIn(e, "max_evaluations", 500, 10, 100000));
+  }
+  if (const toml::table* table = c.Table("nsga2")) {
+    const TomlContext g{*table, c.file, c.Field("nsga2")};
+    g.CheckKeys({"population", "generations", "seed", "crossover_probability", "crossover_distribution", "mutation_probability",
+                 "mutation_distribution"});
+    spec.nsga2.population = static_cast<int>(IntegerIn(g, "population", 40, 8, 10000));
+    if (spec.nsga2.population % 4 != 0)
+      throw InputError(g.Where(table->get("population")) + g.Field("population") + ": " + std::to_string(spec.nsga2.population) +
+                       " is no multiple of 4; allowed: 8, 12, 16, ...");
+    spec.nsga2.generations = static_cast<int>(IntegerIn(g, "generations", 50, 0, 100000));
+    if (static_cast<long long>(spec.nsga2.population) * (spec.nsga2.generations + 1) > 10000000)
+      throw InputError(g.Where(table->get("generations")) + g.Field("generations") +
+                       ": population × (generations + 1) exceeds 1e7 evaluations");
+    spec.nsga2.seed = static_cast<std::uint64_t>(IntegerIn(g, "seed", 1, 0, 4294967295LL));
+    spec.nsga2.crossover_probability = NumberIn(g, "crossover_probability", 0.95, 0.0, 1.0);
+    spec.nsga2.crossover_distribution = NumberIn(g, "crossover_distribution", 10.0, 1.0, 100.0);
+    spec.nsga2.mutation_probability = NumberIn(g, "mutation_probability", -1.0, 0.0, 1.0);
+    spec.nsga2.mutation_distribution = NumberIn(g, "mutation_distribution", 50.0, 1.0, 100.0);
+  }
+  if (const toml::node* node = c.table.get("reference_point")) {
+    const toml::array* array = node->as_array();
+    if (!array || array->size() != count)
+      throw InputError(c.Where(node) + c.Field("reference_point") + ": expected " + std::to_string(count) +
+                       " numbers, one per objective, in the objectives' units");
+    for (const auto& element : *array) {
+      const auto value = element.value<double>();
+      if (!value || !std::isfinite(*value))
+        throw InputError(c.Where(&element) + c.Field("reference_point") + ": expected a finite number");
+      spec.reference_point.push_back(*value);
+    }
+  }
+  BuildProblem(spec, params);  // refuses what only the model can tell (a start it cannot evaluate)
+  return spec;
+}
+
+std::unique_ptr<engine::CaseSection> MakeParetoCases(const ParetoSpec& spec, const ResolvedParameters& params) {
+  return std::make_unique<ParetoCases>(spec, params);
+}
+
+// --- products ----------------------------------------------------------------------------
+
+namespace {
+
+struct MethodPoints {
+  std::vector<const engine::CaseRecord*> records;  ///< done cases of the method, by id
+  std::vector<EvaluatedDesign> designs;
+  std::vector<std::size_t> front;                  ///< indices into designs: feasible, non-dominated
+  long long model_evaluations = 0;
+  double evaluation_time_s = 0.0;                  ///< Σ case wall times
+  double critical_path_s = 0.0;                    ///< Σ over rounds of the longest case of the round
+  std::int64_t cases = 0, failed = 0;
+};
+
+std::string ActiveList(const MultiObjectiveProblem& problem, const EvaluatedDesign& d, double tolerance) {
+  std::vector<std::string> active;
+  const auto groups = Groups(problem);
+  const auto& constraints = problem.Constraints();
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < constraints.size(); ++i) {
+    const auto& c = constraints[i];
+    const double margin = c.sense == ConstraintSense::at_least ? d.constraints[i] - c.bound : c.bound - d.constraints[i];
+    if (std::abs(margin) <= tolerance * c.scale && seen.insert(c.group).second) active.push_back(c.group);
+  }
+  const auto& variables = problem.Variables();
+  for (std::size_t j = 0; j < variables.size(); ++j) {
+    const auto& v = variables[j];
+    const double width = v.upper - v.lower;
+    if (d.x[j] <= v.lower + tolerance * width) active.push_back(v.name + "@lower");
+    else if (d.x[j] >= v.upper - tolerance * width) active.push_back(v.name + "@upper");
+  }
+  std::string text;
+  for (const auto& a : active) text += (text.empty() ? "" : ";") + a;
+  return text;
+}
+
+Json ObjectivesJson(const MultiObjectiveProblem& problem, const std::vector<double>& values) {
+  Json j = Json::object();
+  for (std::size_t i = 0; i < values.size(); ++i) j[problem.Objectives()[i].name] = values[i];
+  return j;
+}
+
+Json DesignJson(const MultiObjectiveProblem& problem, const std::vector<double>& x) {
+  Json j = Json::object();
+  for (std::size_t i = 0; i < x.size(); ++i) j[problem.Variables()[i].name] = x[i];
+  return j;
+}
+
+}  // namespace
+
+Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& params,
+                         const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
+                         const std::string& folder) {
+  const std::string prefix = folder.empty() ? "" : folder + "/";
+  const auto problem = BuildProblem(spec, params);
+  const std::size_t k = problem->NumObjectives(), n = problem->NumVariables();
+  const double tolerance = spec.solver.active_tolerance;
+  Layout layout;
+  layout.objectives = k;
+  layout.variables = n;
+  layout.groups = Groups(*problem).size();
+  const std::int64_t epsilon_cases =
+      spec.Has(ParetoMethod::epsilon_constraint)
+          ? static_cast<std::int64_t>(EpsilonConstraintPlan(*problem, {spec.epsilon_points, problem->StartDesign()}).MaxTasks())
+          : 0;
+
+  // Each method's points, re-assessed on the problem (constraint values for the active sets).
+  std::map<ParetoMethod, MethodPoints> methods;
+  std::map<std::pair<ParetoMethod, std::int64_t>, double> round_longest;  // (method, round) → longest case [s]
+  for (const auto& r : records_by_id) {
+    const ParetoMethod method = r.id < epsilon_cases ? ParetoMethod::epsilon_constraint : ParetoMethod::nsga2;
+    auto& m = methods[method];
+    ++m.cases;
+    m.evaluation_time_s += r.seconds;
+    // Rounds: the k anchors, then pairs of chain solves; NSGA-II generations of N cases.
+    const std::int64_t round = method == ParetoMethod::epsilon_constraint
+                                   ? (r.id < static_cast<std::int64_t>(k) ? 0 : 1 + (r.id - static_cast<std::int64_t>(k)) / 2)
+                                   : (r.id - epsilon_cases) / spec.nsga2.population;
+    double& longest = round_longest[{method, round}];
+    longest = std::max(longest, r.seconds);
+    if (!r.done) {
+      ++m.failed;
+      continue;
+    }
+    m.model_evaluations += static_cast<long long>(r.outputs[layout.Evaluations()]);
+    const std::vector<double> x(r.outputs.begin() + static_cast<std::ptrdiff_t>(layout.Design()),
+                                r.outputs.begin() + static_cast<std::ptrdiff_t>(layout.Margin()));
+    m.records.push_back(&r);
+    m.designs.push_back(EvaluateDesign(*problem, x, spec.solver.feasibility_tolerance));
+  }
+  for (const auto& [key, longest] : round_longest) methods[key.first].critical_path_s += longest;
+  for (auto& [method, m] : methods) m.front = FrontOf(*problem, m.designs);
+
+  // The combined front (best known) and the reference point.
+  std::vector<std::pair<ParetoMethod, std::size_t>> combined_source;
+  std::vector<std::vector<double>> combined;
+  for (const auto& [method, m] : methods)
+    for (std::size_t i : m.front) {
+      combined_source.push_back({method, i});
+      combined.push_back(MinimizationForm(*problem, m.designs[i].objectives));
+    }
+  const auto combined_index = NonDominated(combined);
+  std::vector<std::vector<double>> best_front;
+  for (std::size_t i : combined_index) best_front.push_back(combined[i]);
+  std::vector<double> reference(k, 0.0);  // minimisation form
+  std::string reference_source = "given";
+  if (!spec.reference_point.empty()) {
+    for (std::size_t i = 0; i < k; ++i) reference[i] = MinimizationSign(problem->Objectives()[i]) * spec.reference_point[i];
+  } else if (!best_front.empty()) {
+    reference_source = "worst value over the fronts + 10 % of their range";
+    const auto ideal = IdealPoint(combined), nadir = NadirPoint(combined);
+    for (std::size_t i = 0; i < k; ++i) {
+      const double range = nadir[i] > ideal[i] ? nadir[i] - ideal[i] : std::max(1e-12, std::abs(nadir[i]));
+      reference[i] = nadir[i] + kReferenceMargin * range;
+    }
+  }
+  std::vector<double> reference_units(k);
+  for (std::size_t i = 0; i < k; ++i) reference_units[i] = MinimizationSign(problem->Objectives()[i]) * reference[i];
+  const double best_hypervolume = Hypervolume(best_front, reference);
+
+  // CSV of a set of points.
+  const auto header = [&]() {
+    std::ostringstream h;
+    h << "method,case_id";
+    for (const auto& o : problem->Objectives()) h << ',' << o.name;
+    for (const auto& d : DesignColumns(*problem)) h << ',' << d;
+    for (const auto& mcol : MarginColumns(*problem)) h << ',' << mcol;
+    h << ",knee,active\n";
+    return h.str();
+  };
+  const auto row = [&](ParetoMethod method, const MethodPoints& m, std::size_t i, bool knee) {
+    std::ostringstream r;
+    const auto& d = m.designs[i];
+    r << ParetoMethodName(method) << ',' << m.records[i]->id;
+    for (double v : d.objectives) r << ',' << FormatNumber(v);
+    for (double v : d.x) r << ',' << FormatNumber(v);
+    for (double v : GroupMargins(*problem, d.constraints)) r << ',' << FormatNumber(v);
+    r << ',' << (knee ? 1 : 0) << ',' << ActiveList(*problem, d, tolerance) << '\n';
+    return r.str();
+  };
+
+  std::vector<std::string> files;
+  Json methods_json = Json::object();
+  for (const auto& [method, m] : methods) {
+    std::vector<std::vector<double>> front;
+    for (std::size_t i : m.front) front.push_back(MinimizationForm(*problem, m.designs[i].objectives));
+    const auto knee = KneePoint(front);
+    std::string csv = header();
+    for (std::size_t q = 0; q < m.front.size(); ++q) csv += row(method, m, m.front[q], knee && *knee == q);
+    const std::string file = std::string("front_") + ParetoMethodName(method) + ".csv";
+    out.Write(prefix + file, csv);
+    files.push_back(prefix + file);
+    const double hv = Hypervolume(front, reference);
+    Json j = {{"front_points", m.front.size()},
+              {"cases", m.cases},
+              {"failed_cases", m.failed},
+              {"model_evaluations", m.model_evaluations},
+              {"evaluation_time_s", m.evaluation_time_s},
+              {"critical_path_s", m.critical_path_s},
+              {"hypervolume", hv},
+              {"hypervolume_ratio_to_best_known", best_hypervolume > 0.0 ? hv / best_hypervolume : 0.0}};
+    if (knee) {
+      const auto& d = m.designs[m.front[*knee]];
+      j["knee"] = {{"case_id", m.records[m.front[*knee]]->id}, {"objectives", ObjectivesJson(*problem, d.objectives)},
+                   {"design", DesignJson(*problem, d.x)}};
+    }
+    if (method == ParetoMethod::epsilon_constraint) {
+      Json anchors = Json::array();
+      for (std::size_t a = 0; a < m.designs.size() && m.records[a]->id < static_cast<std::int64_t>(k); ++a)
+        anchors.push_back({{"optimum_of", problem->Objectives()[static_cast<std::size_t>(m.records[a]->id)].name},
+                           {"feasible", m.designs[a].feasible},
+                           {"objectives", ObjectivesJson(*problem, m.designs[a].objectives)},
+                           {"design", DesignJson(*problem, m.designs[a].x)}});
+      j["single_objective_optima"] = anchors;
+      j["solver"] = spec.solver.algorithm;
+      j["points_per_objective"] = spec.epsilon_points;
+    } else {
+      j["population"] = spec.nsga2.population;
+      j["generations"] = spec.nsga2.generations;
+      j["seed"] = spec.nsga2.seed;
+    }
+    methods_json[ParetoMethodName(method)] = j;
+  }
+
+  // front.csv: the best known front (non-dominated over both methods).
+  std::string csv = header();
+  const auto knee = KneePoint(best_front);
+  for (std::size_t q = 0; q < combined_index.size(); ++q) {
+    const auto [method, i] = combined_source[combined_index[q]];
+    csv += row(method, methods.at(method), i, knee && *knee == q);
+  }
+  out.Write(prefix + "front.csv", csv);
+  files.insert(files.begin(), prefix + "front.csv");
+
+  // markers.csv: the paper's design, the single-objective optima, the knee.
+  const auto paper = EvaluateDesign(*problem, problem->StartDesign(), spec.solver.feasibility_tolerance);
+  std::ostringstream markers;
+  markers << "marker";
+  for (const auto& o : problem->Objectives()) markers << ',' << o.name;
+  markers << '\n';
+  const auto marker = [&](const std::string& label, const std::vector<double>& objectives) {
+    markers << label;
+    for (double v : objectives) markers << ',' << FormatNumber(v);
+    markers << '\n';
+  };
+  if (paper.evaluated) marker("paper_design", paper.objectives);
+  if (methods.count(ParetoMethod::epsilon_constraint)) {
+    const auto& m = methods.at(ParetoMethod::epsilon_constraint);
+    for (std::size_t a = 0; a < m.designs.size() && m.records[a]->id < static_cast<std::int64_t>(k); ++a)
+      if (m.designs[a].feasible)
+        marker("optimum_of_" + problem->Objectives()[static_cast<std::size_t>(m.records[a]->id)].name, m.designs[a].objectives);
+  }
+  Json knee_json = nullptr;
+  if (knee) {
+    const auto [method, i] = combined_source[combined_index[*knee]];
+    const auto& d = methods.at(method).designs[i];
+    marker("knee", d.objectives);
+    knee_json = {{"method", ParetoMethodName(method)}, {"case_id", methods.at(method).records[i]->id},
+                 {"objectives", ObjectivesJson(*problem, d.objectives)}, {"design", DesignJson(*problem, d.x)},
+                 {"active", ActiveList(*problem, d, tolerance)}};
+  }
+  out.Write(prefix + "markers.csv", markers.str());
+  files.push_back(prefix + "markers.csv");
+
+  // front.gp: objective pairs (one panel for 2 objectives, three projections for 3).
+  const std::string title = spec.title.empty() ? spec.name : spec.title;
+  std::vector<std::pair<std::size_t, std::size_t>> pairs = {{0, 1}};
+  if (k == 3) pairs = {{0, 1}, {0, 2}, {1, 2}};
+  std::ostringstream plot;
+  plot << "set termoption noenhanced\n";
+  if (pairs.size() > 1) plot << "set multiplot layout 1," << pairs.size() << " title " << GnuplotQuote(title) << "\n";
+  else plot << "set title " << GnuplotQuote(title) << "\n";
+  const std::size_t first_objective_column = 3;  // method, case_id, objectives...
+  const std::size_t marker_column = 2;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    const auto [a, b] = pairs[p];
+    plot << "set xlabel " << GnuplotQuote(problem->Objectives()[a].name) << "\nset ylabel "
+         << GnuplotQuote(problem->Objectives()[b].name) << "\nplot ";
+    std::string sep;
+    for (const auto& [method, m] : methods) {
+      const bool epsilon = method == ParetoMethod::epsilon_constraint;
+      plot << sep << "'front_" << ParetoMethodName(method) << ".csv' skip 1 using " << first_objective_column + a << ":"
+           << first_objective_column + b
+           << (epsilon ? " with linespoints pt 7 ps 0.7 lw 1.5 lc rgb '#1f77b4' title 'epsilon-constraint (" + spec.solver.algorithm + ")'"
+                       : " with points pt 6 ps 0.9 lc rgb '#ff7f0e' title 'NSGA-II'");
+      sep = ", \\\n     ";
+    }
+    // Markers: row 0 the paper's design (if any), then the optima, then the knee (last).
+    plot << sep << "'markers.csv' skip 1 using " << marker_column + a << ":" << marker_column + b
+         << ":(stringcolumn(1) eq 'paper_design' ? 0 : (stringcolumn(1) eq 'knee' ? 2 : 1)) with points pt 5 ps 1.6 lc variable notitle";
+    plot << ", \\\n     'markers.csv' skip 1 using " << marker_column + a << ":" << marker_column + b
+         << ":1 with labels offset 1,1 left font ',9' notitle\n";
+  }
+  if (pairs.size() > 1) plot << "unset multiplot\n";
+  const std::string preamble =
+      "# Pareto front: each method's feasible, non-dominated points (front_<method>.csv); labelled markers\n"
+      "# (markers.csv): the paper's design, the single-objective optima, the knee of the best known front.\n"
+      "# Rerun: gnuplot front.gp\n"
+      "set datafile separator ','\nset key outside bottom center horizontal\nset grid\n"
+      "set offsets graph 0.03, graph 0.25, graph 0.05, graph 0.05\n"
+      "set linetype 1 lc rgb '#2ca02c'\nset linetype 2 lc rgb '#9467bd'\nset linetype 3 lc rgb '#d62728'\n";
+  out.Write(prefix + "front.gp", preamble + GnuplotPngAndSvg("front", plot.str(), pairs.size() > 1 ? 1500 : 900, 650));
+  out.RunGnuplot(prefix + "front.gp");
+  files.push_back(prefix + "front.gp");
+  files.push_back(prefix + "front.png");
+  files.push_back(prefix + "front.svg");
+  files.push_back(prefix + "summary.json");
+
+  Json summary = {{"kind", "pareto"}, {"name", spec.name}, {"title", spec.title}, {"clutchopt_version", kVersion}};
+  summary["diaphragm"] = spec.diaphragm.value_or(params.diaphragm);
+  Json objectives = Json::array();
+  for (const auto& o : problem->Objectives())
+    objectives.push_back({{"quantity", o.name}, {"unit", o.unit}, {"sense", o.sense == ObjectiveSense::minimize ? "minimize" : "maximize"}});
+  summary["objectives"] = objectives;
+  summary["reference_point"] = {{"objectives", ObjectivesJson(*problem, reference_units)}, {"source", reference_source}};
+  summary["best_known_front"] = {{"points", best_front.size()}, {"hypervolume", best_hypervolume}, {"knee", knee_json}};
+  summary["paper_design"] = paper.evaluated ? Json{{"objectives", ObjectivesJson(*problem, paper.objectives)},
+                                                   {"feasible", paper.feasible},
+                                                   {"design", DesignJson(*problem, paper.x)}}
+                                            : Json(nullptr);
+  summary["methods"] = methods_json;
+  if (methods.size() == 2) {
+    const double hv_eps = methods_json["epsilon_constraint"]["hypervolume"].get<double>();
+    const double hv_nsga = methods_json["nsga2"]["hypervolume"].get<double>();
+    summary["comparison"] = {
+        {"hypervolume_ratio_nsga2_to_epsilon_constraint", hv_eps > 0.0 ? hv_nsga / hv_eps : 0.0},
+        {"model_evaluations_ratio_nsga2_to_epsilon_constraint",
+         methods.at(ParetoMethod::epsilon_constraint).model_evaluations > 0
+             ? double(methods.at(ParetoMethod::nsga2).model_evaluations) / double(methods.at(ParetoMethod::epsilon_constraint).model_evaluations)
+             : 0.0}};
+  }
+  summary["files"] = files;
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+}  // namespace clutchopt
