@@ -17,3 +17,5 @@ clutchopt_add_benchmark(bench_simulate clutchopt::simulate Ceres::ceres SUNDIALS
 clutchopt_add_benchmark(bench_fit clutchopt::fit)
 clutchopt_add_benchmark(bench_engine clutchopt::studies)
 target_compile_definitions(bench_engine PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+clutchopt_add_benchmark(bench_pareto clutchopt::studies)
+target_compile_definitions(bench_pareto PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

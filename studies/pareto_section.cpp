@@ -350,7 +350,7 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
   const std::size_t count = objectives ? objectives->size() : 0;
   if (count < 2 || count > kMaxObjectives)
     throw InputError((objectives && !objectives->empty() ? c.Where(&(*objectives)[0]) : c.Where(nullptr)) + c.Field("objective") +
-                     ": " + std::to_string(count) + " given; allowed: 2 or 3 [[" + c.path + ".objective]] tables");
+                     ": " + std::to_string(count) + " given; allowed: 2 or 3");
   std::vector<const toml::node*> quantity_nodes;
   for (std::size_t i = 0; i < count; ++i) {
     const TomlContext o = Element(c, *objectives, i, "objective");
@@ -445,6 +445,10 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
   }
   BuildProblem(spec, params);  // refuses what only the model can tell (a start it cannot evaluate)
   return spec;
+}
+
+std::unique_ptr<QuasiStaticMultiObjectiveProblem> MakeParetoProblem(const ParetoSpec& spec, const ResolvedParameters& params) {
+  return BuildProblem(spec, params);
 }
 
 std::unique_ptr<engine::CaseSection> MakeParetoCases(const ParetoSpec& spec, const ResolvedParameters& params) {

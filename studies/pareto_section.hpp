@@ -74,6 +74,10 @@ struct ParetoSpec {
 /// refusal happens before any work); throws InputError "FILE:LINE: FIELD: what; allowed ...".
 ParetoSpec ReadParetoSpec(const TomlContext& section, const ResolvedParameters& params);
 
+/// The multi-objective problem of a spec at the resolved parameters (throws InputError).
+std::unique_ptr<optimize::QuasiStaticMultiObjectiveProblem> MakeParetoProblem(const ParetoSpec& spec,
+                                                                            const ResolvedParameters& params);
+
 std::unique_ptr<engine::CaseSection> MakeParetoCases(const ParetoSpec& spec, const ResolvedParameters& params);
 
 /// Writes front.csv, front_<method>.csv, markers.csv, front.{gp,png,svg} and summary.json under

@@ -112,3 +112,6 @@ target_sources(fuzz_study_check_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/s
 clutchopt_add_test(optimize_multi_objective_test clutchopt::optimize)
 clutchopt_add_test(optimize_epsilon_constraint_test clutchopt::optimize)
 clutchopt_add_test(optimize_nsga2_test clutchopt::optimize)
+clutchopt_add_test(studies_pareto_section_test nlohmann_json::nlohmann_json)
+target_compile_definitions(studies_pareto_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
+add_dependencies(studies_pareto_section_test clutchopt)

@@ -51,7 +51,7 @@ TEST_CASE("NSGA-II reaches the analytic front, feasible only") {
   CHECK(free.Hypervolume(2.0) - hv >= 2 * 2.0 * c2 - c2 * c2 - 1e-12);
 }
 
-TEST_CASE("the same seed gives the same designs; another seed others") {
+TEST_CASE("the same seed gives the same designs, another seed others") {
   const TwoQuadratics problem(0.3);
   Nsga2Options options;
   options.population = 12;
