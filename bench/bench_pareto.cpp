@@ -4,7 +4,7 @@
 // The best known front is the non-dominated union of a dense epsilon-constraint run (41
 // points) and a long NSGA-II run (48 × 301 designs); the reference point is its worst value
 // per objective plus 10 % of its range (as the [[pareto]] section's default). Then:
-//   epsilon-constraint: the whole method for points = 5, 9, 15, 25, 41 (its front is only
+//   epsilon-constraint: the whole method for points = 5, 9, 15, 25, 41, 81 (its front is only
 //     complete at the end of the chains), hypervolume ratio, evaluations and time of each;
 //   NSGA-II (the study's settings: 48 per generation, seed 1): the archive's hypervolume after
 //     every generation, the first generation reaching 99 %.
@@ -93,7 +93,7 @@ void PrintTable(Setup& s) {
               best_front.size(), s.best, s.reference[0], s.reference[1]);
   std::printf("| method | setting | front points | hypervolume / best known | model evaluations | wall time, s |\n");
   std::printf("|---|---|---|---|---|---|\n");
-  for (int points : {5, 9, 15, 25, 41}) {
+  for (int points : {5, 9, 15, 25, 41, 81}) {
     const auto begin = std::chrono::steady_clock::now();
     const auto result = RunEpsilonConstraint(problem, {points, problem.StartDesign()}, s.spec.solver);
     const double seconds = Seconds(begin);
@@ -108,19 +108,24 @@ void PrintTable(Setup& s) {
   options.generations = 300;
   Nsga2 loop(lower, upper, options);
   std::vector<EvaluatedDesign> all;
-  const auto begin = std::chrono::steady_clock::now();
+  // The time of the method alone (Ask, evaluations, Tell), without the front and hypervolume
+  // computed here after every generation for the table.
+  double seconds = 0.0;
   bool reported99 = false;
-  for (auto batch = loop.Ask(); !batch.empty(); batch = loop.Ask()) {
+  for (;;) {
+    const auto begin = std::chrono::steady_clock::now();
+    const auto batch = loop.Ask();
+    if (batch.empty()) break;
     std::vector<Nsga2Fitness> fitness;
     for (const auto& x : batch) {
       all.push_back(EvaluateDesign(problem, x, s.spec.solver.feasibility_tolerance));
       fitness.push_back(FitnessOf(problem, all.back()));
     }
     loop.Tell(fitness);
+    seconds += Seconds(begin);
     const int generation = loop.rounds_asked() - 1;
-    const bool milestone = generation == s.spec.nsga2.generations || generation % 20 == 0;
+    const bool milestone = generation == s.spec.nsga2.generations || generation % 40 == 0;
     if (!milestone && reported99) continue;
-    const double seconds = Seconds(begin);
     const auto front = FrontPoints(problem, all);
     const double ratio = Hypervolume(front, s.reference) / s.best;
     if (ratio >= 0.99 && !reported99) {

@@ -652,11 +652,15 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   // markers.csv: the paper's design, the single-objective optima, the knee.
   const auto paper = EvaluateDesign(*problem, problem->StartDesign(), spec.solver.feasibility_tolerance);
   std::ostringstream markers;
-  markers << "marker";
+  markers << "marker,label";
   for (const auto& o : problem->Objectives()) markers << ',' << o.name;
   markers << '\n';
-  const auto marker = [&](const std::string& label, const std::vector<double>& objectives) {
-    markers << label;
+  const auto marker = [&](const std::string& name, const std::vector<double>& objectives) {
+    // The plot's label: short, so that it fits beside a point at the edge of the plot.
+    std::string label = name == "paper_design" ? "paper" : name;
+    for (std::size_t i = 0; i < k; ++i)
+      if (name == "optimum_of_" + problem->Objectives()[i].name) label = "optimum " + std::to_string(i + 1);
+    markers << name << ',' << label;
     for (double v : objectives) markers << ',' << FormatNumber(v);
     markers << '\n';
   };
@@ -688,11 +692,11 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   if (pairs.size() > 1) plot << "set multiplot layout 1," << pairs.size() << " title " << GnuplotQuote(title) << "\n";
   else plot << "set title " << GnuplotQuote(title) << "\n";
   const std::size_t first_objective_column = 3;  // method, case_id, objectives...
-  const std::size_t marker_column = 2;
+  const std::size_t marker_column = 3;  // marker, label, objectives...
   for (std::size_t p = 0; p < pairs.size(); ++p) {
     const auto [a, b] = pairs[p];
-    plot << "set xlabel " << GnuplotQuote(problem->Objectives()[a].name) << "\nset ylabel "
-         << GnuplotQuote(problem->Objectives()[b].name) << "\nplot ";
+    plot << "set xlabel " << GnuplotQuote("objective " + std::to_string(a + 1) + ": " + problem->Objectives()[a].name) << "\nset ylabel "
+         << GnuplotQuote("objective " + std::to_string(b + 1) + ": " + problem->Objectives()[b].name) << "\nplot ";
     std::string sep;
     for (const auto& [method, m] : methods) {
       const bool epsilon = method == ParetoMethod::epsilon_constraint;
@@ -706,12 +710,13 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
     plot << sep << "'markers.csv' skip 1 using " << marker_column + a << ":" << marker_column + b
          << ":(stringcolumn(1) eq 'paper_design' ? 0 : (stringcolumn(1) eq 'knee' ? 2 : 1)) with points pt 5 ps 1.6 lc variable notitle";
     plot << ", \\\n     'markers.csv' skip 1 using " << marker_column + a << ":" << marker_column + b
-         << ":1 with labels offset 1,1 left font ',9' notitle\n";
+         << ":2 with labels offset 1,1 left font ',9' notitle\n";
   }
   if (pairs.size() > 1) plot << "unset multiplot\n";
   const std::string preamble =
       "# Pareto front: each method's feasible, non-dominated points (front_<method>.csv); labelled markers\n"
-      "# (markers.csv): the paper's design, the single-objective optima, the knee of the best known front.\n"
+      "# (markers.csv): the paper's design, the single-objective optima ('optimum i': the optimum of objective i\n"
+      "# alone), the knee of the best known front.\n"
       "# Rerun: gnuplot front.gp\n"
       "set datafile separator ','\nset key outside bottom center horizontal\nset grid\n"
       "set offsets graph 0.03, graph 0.25, graph 0.05, graph 0.05\n"
