@@ -702,7 +702,8 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
       const bool epsilon = method == ParetoMethod::epsilon_constraint;
       plot << sep << "'front_" << ParetoMethodName(method) << ".csv' skip 1 using " << first_objective_column + a << ":"
            << first_objective_column + b
-           << (epsilon ? " with linespoints pt 7 ps 0.7 lw 1.5 lc rgb '#1f77b4' title 'epsilon-constraint (" + spec.solver.algorithm + ")'"
+           << (epsilon ? std::string(k == 2 ? " with linespoints" : " with points") +  // a 3-objective grid has no order to join
+                             " pt 7 ps 0.7 lw 1.5 lc rgb '#1f77b4' title 'epsilon-constraint (" + spec.solver.algorithm + ")'"
                        : " with points pt 6 ps 0.9 lc rgb '#ff7f0e' title 'NSGA-II'");
       sep = ", \\\n     ";
     }
