@@ -4,15 +4,11 @@
 add_library(clutchopt_optimize STATIC
   calibration.cpp
   co_design.cpp
-  epsilon_constraint.cpp
   gradient_check.cpp
   ipopt_driver.cpp
-  multi_objective.cpp
   nlopt_driver.cpp
-  nsga2.cpp
   pid_tuning.cpp
   quasi_static_design.cpp
-  quasi_static_multi_objective.cpp
   solver.cpp)
 add_library(clutchopt::optimize ALIAS clutchopt_optimize)
 set_target_properties(clutchopt_optimize PROPERTIES EXPORT_NAME optimize)
@@ -30,4 +26,5 @@ install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLU
 # crowding distance and genetic operators. Debian's libpagmo-dev ships pagmo-config.cmake
 # (target Pagmo::pagmo, which brings Boost and Eigen).
 find_package(pagmo 2.18 REQUIRED)
+target_sources(clutchopt_optimize PRIVATE epsilon_constraint.cpp multi_objective.cpp nsga2.cpp quasi_static_multi_objective.cpp)
 target_link_libraries(clutchopt_optimize PRIVATE Pagmo::pagmo)
