@@ -21,3 +21,10 @@ clutchopt_set_options(clutchopt_optimize)
 install(TARGETS clutchopt_optimize EXPORT clutchoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/optimize
         FILES_MATCHING PATTERN "*.hpp")
+
+# Pareto fronts (multi_objective, nsga2): pagmo 2.18's hypervolume, non-dominated sorting,
+# crowding distance and genetic operators. Debian's libpagmo-dev ships pagmo-config.cmake
+# (target Pagmo::pagmo, which brings Boost and Eigen).
+find_package(pagmo 2.18 REQUIRED)
+target_sources(clutchopt_optimize PRIVATE epsilon_constraint.cpp multi_objective.cpp nsga2.cpp quasi_static_multi_objective.cpp)
+target_link_libraries(clutchopt_optimize PRIVATE Pagmo::pagmo)

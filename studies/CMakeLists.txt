@@ -61,3 +61,6 @@ install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLU
         FILES_MATCHING PATTERN "*.hpp")
 # [[optimum_surface]]: surfaces of optima (issue 11).
 target_sources(clutchopt_studies PRIVATE optimum_surface_section.cpp optimum_surface_output.cpp)
+
+# [[pareto]]: Pareto fronts by epsilon-constraint and NSGA-II on the engine.
+target_sources(clutchopt_studies PRIVATE pareto_section.cpp)
