@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <limits>
 #include <stdexcept>
+
+#include <boost/math/tools/minima.hpp>
 
 #include "optimize/jet_evaluation.hpp"
 
@@ -341,11 +345,52 @@ DesignFigures QuasiStaticDesignProblem::Figures(const ActuatorParams<double>& p)
   return EvaluateDesignFigures(p, spec_.target_normal_force);
 }
 
+TravelMinimum MinimumOverTravel(const ActuatorParams<double>& p,
+                                const std::function<double(const QuasiStaticPoint<double>&)>& quantity,
+                                double travel_begin, double travel_end, int sweep_points) {
+  if (sweep_points < 3) throw std::invalid_argument("MinimumOverTravel: sweep_points must be >= 3");
+  const auto value_at = [&](double lp) { return quantity(EvaluateQuasiStatic(p, LeverAngleFromPistonTravel(p.lever, lp))); };
+  TravelMinimum best{value_at(travel_begin), travel_begin};
+  if (!(travel_end > travel_begin)) return best;
+  std::vector<double> travel(static_cast<std::size_t>(sweep_points)), value(travel.size());
+  for (std::size_t k = 0; k < travel.size(); ++k) {
+    // Both ends exactly: the kiss point is where the fail-safe margin is often smallest.
+    travel[k] = k + 1 == travel.size() ? travel_end
+                                       : travel_begin + (travel_end - travel_begin) * double(k) / double(sweep_points - 1);
+    value[k] = k == 0 ? best.value : value_at(travel[k]);
+    if (value[k] < best.value) best = {value[k], travel[k]};
+  }
+  // Refine every bracket that can hold a minimum: each interior local minimum of the
+  // sweep (bracket [k−1, k+1]) and the end intervals (a dip inside the first or last
+  // interval). Brent's method to half the double mantissa (2^-26 relative in travel, the
+  // most a minimum can be located to): near a smooth minimum the value's error is of
+  // order (travel error)² · curvature, below 1e-9 N for the fail-safe margin here.
+  const auto refine = [&](std::size_t low, std::size_t high) {
+    const auto [lp, v] = boost::math::tools::brent_find_minima(value_at, travel[low], travel[high],
+                                                               std::numeric_limits<double>::digits / 2);
+    if (v < best.value) best = {v, lp};
+  };
+  refine(0, 1);
+  refine(travel.size() - 2, travel.size() - 1);
+  for (std::size_t k = 1; k + 1 < travel.size(); ++k)
+    if (value[k] <= value[k - 1] && value[k] <= value[k + 1]) refine(k - 1, k + 1);
+  return best;
+}
+
+TravelMinimum MinimumFailSafeMargin(const ActuatorParams<double>& p, double travel_begin, double travel_end,
+                                    int sweep_points) {
+  return MinimumOverTravel(p, [](const QuasiStaticPoint<double>& q) { return q.fail_safe_margin; }, travel_begin,
+                           travel_end, sweep_points);
+}
+
 DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double target_normal_force) {
   DesignFigures d;
   d.piston_travel_at_target_m = PistonTravelForNormalForce(p.diaphragm, target_normal_force);
   const int points = 401;
-  d.min_fail_safe_margin_N = kInfinity;
+  const double kiss = p.diaphragm.kiss_point;
+  const TravelMinimum fail_safe = MinimumFailSafeMargin(p, kiss, std::max(kiss, d.piston_travel_at_target_m), points);
+  d.min_fail_safe_margin_N = fail_safe.value;
+  d.min_fail_safe_margin_travel_m = fail_safe.piston_travel_m;
   d.min_spring_force_N = kInfinity;
   QuasiStaticPoint<double> previous{};
   for (int k = 0; k < points; ++k) {
@@ -354,7 +399,6 @@ DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double targ
     d.peak_motor_torque_engaging_Nm = std::max(d.peak_motor_torque_engaging_Nm, std::abs(q.motor_torque_engaging));
     d.peak_motor_current_engaging_A = std::max(d.peak_motor_current_engaging_A, std::abs(q.motor_current_engaging));
     d.min_spring_force_N = std::min(d.min_spring_force_N, q.spring_force);
-    if (lp >= p.diaphragm.kiss_point) d.min_fail_safe_margin_N = std::min(d.min_fail_safe_margin_N, q.fail_safe_margin);
     if (k > 0) {
       const double step = q.motor_angle - previous.motor_angle;
       d.cycle_energy_J += 0.5 * step *

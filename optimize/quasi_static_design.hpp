@@ -24,6 +24,7 @@
 //                 Figures() reports the exact max(x, 0) form.
 #pragma once
 
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -75,12 +76,36 @@ struct DesignFigures {
   double cycle_energy_J = 0.0;                  ///< exact positive parts
   double aiding_force_at_target_N = 0.0;
   double torque_saving_at_target_1 = 0.0;
-  double min_fail_safe_margin_N = 0.0;          ///< min (Fc − Fseq) over lp ∈ [kiss point, lp*]
+  double min_fail_safe_margin_N = 0.0;          ///< min (Fc − Fseq) over lp ∈ [kiss point, lp*], exact (MinimumFailSafeMargin)
+  double min_fail_safe_margin_travel_m = 0.0;   ///< the piston travel lp where it occurs [m]
   double min_spring_force_N = 0.0;              ///< min Fs over the travel
 };
 
+/// The least value of a quasi-static quantity over a piston-travel interval and where it
+/// occurs.
+struct TravelMinimum {
+  double value = 0.0;            ///< [unit of the quantity]
+  double piston_travel_m = 0.0;  ///< lp where it occurs [m]
+};
+
+/// The exact minimum of q(lp) = quantity(EvaluateQuasiStatic at θ = atan(lp / l1)) over
+/// [travel_begin, travel_end] [m], both ends included: a sweep of `sweep_points` equally
+/// spaced travels (ends exact) finds the candidate brackets (every interior local minimum
+/// of the sweep, and the first and last interval), Brent's method
+/// (boost::math::tools::brent_find_minima) refines each, and the least of the refined
+/// minima and the end values is returned. Exact unless q has two minima closer together
+/// than the sweep's spacing. A maximum is the minimum of −q.
+TravelMinimum MinimumOverTravel(const ActuatorParams<double>& params,
+                                const std::function<double(const QuasiStaticPoint<double>&)>& quantity,
+                                double travel_begin, double travel_end, int sweep_points = 401);
+
+/// MinimumOverTravel of the fail-safe margin m = Fc − Fseq [N].
+TravelMinimum MinimumFailSafeMargin(const ActuatorParams<double>& params, double travel_begin, double travel_end,
+                                    int sweep_points = 401);
+
 /// The figures of `params` on a 401-point grid over the engagement travel [0, lp*], lp*
-/// the travel where Fn = target_normal_force [N].
+/// the travel where Fn = target_normal_force [N]; min_fail_safe_margin_N is the exact
+/// minimum over [kiss point, lp*] (MinimumFailSafeMargin), not the grid's.
 DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& params, double target_normal_force);
 
 /// Names accepted as `design` constraint quantities besides the parameter names.

@@ -240,3 +240,95 @@ TEST_CASE("study-file errors name file and line and field", "[optimize][input]")
     CHECK(std::string(error.what()).find(":3: optimize[1].solvers: unknown solver") != std::string::npos);
   }
 }
+
+namespace {
+
+/// The shipped Problem 1 optima (results/optimize_sizing/*/variables.csv, Ipopt).
+ActuatorParams<double> ShippedOptimum(const std::string& diaphragm) {
+  ActuatorParams<double> p = WithDiaphragm(diaphragm);
+  if (diaphragm == "upward") {
+    p.spring.preload = 6108.626868249894;
+    p.spring.stiffness = 101810.44814385737;
+    p.lever.spring_attachment_arm = 0.010000000020400591;
+    p.lever.piston_arm = 0.030000000005940327;
+    p.lever.spring_pivot_distance = 0.11999999943733998;
+    p.lever.slider_arm = 0.10000165494708498;
+  } else {
+    p.spring.preload = 1606.4687570535241;
+    p.spring.stiffness = 293192.66282708553;
+    p.lever.spring_attachment_arm = 0.059999999966231725;
+    p.lever.piston_arm = 0.030000000008454528;
+    p.lever.spring_pivot_distance = 0.089999999977275674;
+    p.lever.slider_arm = 0.10000165495556503;
+  }
+  return p;
+}
+
+/// m(lp) = Fc(lp) − Fseq(θ), θ = atan(lp / l1), composed from (15), (17) and the composed
+/// aiding force (34) (not EvaluateQuasiStatic's closed form), with dm/dlp by a one-part Jet.
+ceres::Jet<double, 1> ComposedMargin(const ActuatorParams<double>& p, double lp) {
+  using J = ceres::Jet<double, 1>;
+  const ActuatorParams<J> pj = CastParams<J>(p);
+  const J travel(lp, 0);
+  const J angle = atan(travel / pj.lever.piston_arm);
+  return PistonForce(pj.diaphragm, travel) - AidingForceComposed(pj.spring, pj.lever, angle);
+}
+
+/// Least m over [a, b]: the ends, and every sign change − → + of dm/dlp on a 20 001-point
+/// sweep refined by 200 bisections of dm/dlp.
+std::pair<double, double> BisectedMinimum(const ActuatorParams<double>& p, double a, double b) {
+  std::pair<double, double> best{ComposedMargin(p, a).a, a};
+  if (ComposedMargin(p, b).a < best.first) best = {ComposedMargin(p, b).a, b};
+  const int n = 20000;
+  for (int k = 0; k < n; ++k) {
+    double low = a + (b - a) * k / n, high = a + (b - a) * (k + 1) / n;
+    if (!(ComposedMargin(p, low).v[0] < 0.0 && ComposedMargin(p, high).v[0] >= 0.0)) continue;
+    for (int i = 0; i < 200; ++i) {
+      const double middle = 0.5 * (low + high);
+      (ComposedMargin(p, middle).v[0] < 0.0 ? low : high) = middle;
+    }
+    const double value = ComposedMargin(p, 0.5 * (low + high)).a;
+    if (value < best.first) best = {value, 0.5 * (low + high)};
+  }
+  return best;
+}
+
+}  // namespace
+
+TEST_CASE("The least fail-safe margin is exact: the kiss point and interior minima, against bisection", "[optimize][figures]") {
+  for (const std::string diaphragm : {"upward", "downward"}) {
+    CAPTURE(diaphragm);
+    const ActuatorParams<double> p = ShippedOptimum(diaphragm);
+    const double kiss = p.diaphragm.kiss_point;
+    const double target = PistonTravelForNormalForce(p.diaphragm, 3000.0);
+    const auto [expected, where] = BisectedMinimum(p, kiss, target);
+    const DesignFigures figures = EvaluateDesignFigures(p, 3000.0);
+    CHECK(figures.min_fail_safe_margin_N == Approx(expected).margin(1e-7));
+    CHECK(figures.min_fail_safe_margin_travel_m == Approx(where).margin(1e-8));
+    // A coarse sweep finds the same minimum: only the brackets come from the sweep.
+    const TravelMinimum coarse = MinimumFailSafeMargin(p, kiss, target, 7);
+    CHECK(coarse.value == Approx(expected).margin(1e-7));
+    // What the figures reported before: the 401-point grid over [0, lp*] from the kiss point on.
+    double grid = 1e300;
+    for (int k = 0; k <= 400; ++k)
+      if (target * k / 400.0 >= kiss) grid = std::min(grid, ComposedMargin(p, target * k / 400.0).a);
+    if (diaphragm == "upward") {
+      // The upward optimum's least margin is at the kiss point itself, on the 50 N bound
+      // (the constraint grid holds the kiss point); the 401-point grid's first point past it
+      // (1.606 mm) read about 0.36 N more.
+      CHECK(where == kiss);
+      CHECK(expected == Approx(50.0).margin(1e-6));
+      CHECK(grid - expected == Approx(0.3635).margin(1e-3));
+    } else {
+      // The downward optimum's least margin is interior (Fc falls from 1.6 to 5.5 mm),
+      // between the constraint grid's points: below the 50 N bound the grid enforces.
+      CHECK(where > kiss + 1e-4);
+      CHECK(where < target - 1e-4);
+      CHECK(expected < 50.0 - 0.01);
+    }
+  }
+  // A single point (target at the kiss point): the margin there.
+  const ActuatorParams<double> p = ShippedOptimum("upward");
+  const TravelMinimum point = MinimumFailSafeMargin(p, p.diaphragm.kiss_point, p.diaphragm.kiss_point);
+  CHECK(point.value == Approx(ComposedMargin(p, p.diaphragm.kiss_point).a).margin(1e-9));
+}
