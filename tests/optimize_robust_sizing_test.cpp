@@ -1,0 +1,279 @@
+// Robust sizing (optimize/robust_sizing.hpp): a one-variable problem whose robust optimum
+// has a closed form (the aid at the target is linear in the preload, the noise on the
+// preload is additive or relative), exact Jet gradients of the SAA objective and
+// constraints against central differences on Problem 1 with sampled diaphragms and
+// tolerances, determinism, the failure-probability estimator and its Clopper-Pearson
+// interval, and bad specs.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "optimize/gradient_check.hpp"
+#include "optimize/robust_sizing.hpp"
+#include "optimize/solver.hpp"
+
+using namespace clutchopt;
+using namespace clutchopt::optimize;
+
+namespace {
+
+/// n standard normal numbers from a fixed seed (the test's own sample set).
+std::vector<double> Normals(int n, unsigned seed) {
+  std::mt19937_64 engine(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::vector<double> z(static_cast<std::size_t>(n));
+  for (double& v : z) v = normal(engine);
+  return z;
+}
+
+double Mean(const std::vector<double>& v) {
+  double sum = 0.0;
+  for (double x : v) sum += x;
+  return sum / double(v.size());
+}
+
+double SampleSd(const std::vector<double>& v) {
+  const double mean = Mean(v);
+  double sum = 0.0;
+  for (double x : v) sum += (x - mean) * (x - mean);
+  return std::sqrt(sum / double(v.size() - 1));
+}
+
+/// Largest aid at the target, one variable (Fp), the fail-safe margin at the target ≥ M.
+QuasiStaticDesignSpec LargestAidSpec(double margin) {
+  QuasiStaticDesignSpec spec;
+  spec.variables = {{"spring.preload", 100.0, 20000.0}};
+  spec.objective.measure = ObjectiveMeasure::at_target;
+  spec.objective.quantity = "aiding_force_N";
+  spec.objective.sense = ObjectiveSense::maximize;
+  spec.constraints = {{"fail_safe_at_target", "fail_safe_margin_N", ConstraintLocation::at_target,
+                       ConstraintSense::at_least, margin}};
+  return spec;
+}
+
+/// Fseq(θ*) = k (Fp − C) at the target travel (35): k and C by hand.
+struct LinearAid {
+  double k, c, fc;
+};
+LinearAid AidAtTarget(const ActuatorParams<double>& p) {
+  const double lp = PistonTravelForNormalForce(p.diaphragm, 3000.0);
+  const double theta = std::atan(lp / p.lever.piston_arm);
+  const double r0 = p.lever.spring_attachment_arm / p.lever.spring_pivot_distance;
+  const double s = std::sqrt(1 + r0 * r0 - 2 * r0 * std::cos(theta));
+  return {r0 * std::sin(theta) / s * p.lever.spring_pivot_distance / p.lever.piston_arm,
+          p.spring.stiffness * p.lever.spring_pivot_distance * (r0 - 1 + s), PistonForce(p.diaphragm, lp)};
+}
+
+/// Problem 1 of the shipped study (optimize_sizing.toml, downward diaphragm), by hand.
+QuasiStaticDesignSpec ProblemOne() {
+  QuasiStaticDesignSpec spec;
+  spec.variables = {{"spring.preload", 500.0, 8000.0},        {"spring.stiffness", 1e4, 3e5},
+                    {"lever.spring_attachment_arm", 0.01, 0.06}, {"lever.piston_arm", 0.03, 0.1},
+                    {"lever.spring_pivot_distance", 0.04, 0.12}, {"lever.slider_arm", 0.1, 0.18}};
+  spec.constraints = {
+      {"spring_compressed", "spring_force_N", ConstraintLocation::over_travel, ConstraintSense::at_least, 100.0},
+      {"fail_safe", "fail_safe_margin_N", ConstraintLocation::over_travel, ConstraintSense::at_least, 50.0, 0.0, 1.6e-3},
+      {"current_limit", "motor_current_engaging_A", ConstraintLocation::over_travel, ConstraintSense::at_most, 8.0},
+      {"stroke", "motor_angle_rad", ConstraintLocation::at_target, ConstraintSense::at_most, 40.0},
+      {"spring_open_length", "spring.open_length_m", ConstraintLocation::design, ConstraintSense::at_least, 0.03},
+      {"preload_deflection", "spring.preload_deflection_m", ConstraintLocation::design, ConstraintSense::at_most, 0.06}};
+  spec.travel_points = 21;
+  return spec;
+}
+
+/// Samples of the downward diaphragm: the piston-force curve scaled by 1 ± 3 % (sd), Fp ± 60 N
+/// (sd, additive), Ks ± 5 % (sd, relative), l1 ± 0.2 mm (sd, additive).
+std::vector<ActuatorParams<double>> ScatteredSamples(const ActuatorParams<double>& base, int n, unsigned seed) {
+  const auto z = Normals(4 * n, seed);
+  std::vector<ActuatorParams<double>> samples;
+  for (int s = 0; s < n; ++s) {
+    ActuatorParams<double> p = base;
+    for (auto& c : p.diaphragm.piston_force_coefficients) c *= 1.0 + 0.03 * z[4 * s];
+    p.spring.preload += 60.0 * z[4 * s + 1];
+    p.spring.stiffness *= 1.0 + 0.05 * z[4 * s + 2];
+    p.lever.piston_arm += 0.2e-3 * z[4 * s + 3];
+    samples.push_back(p);
+  }
+  return samples;
+}
+
+std::vector<SampleDeviation> ProblemOneDeviation() {
+  return {SampleDeviation::additive, SampleDeviation::relative, SampleDeviation::additive,
+          SampleDeviation::additive, SampleDeviation::additive, SampleDeviation::additive};
+}
+
+}  // namespace
+
+TEST_CASE("robust largest aid: mean - k sd of a constraint linear in a noisy preload has a closed-form optimum", "[optimize][robust]") {
+  // g_s = Fc − k (x + δ_s − C) (additive) or Fc − k (x (1 + r_s) − C) (relative): the robust
+  // limit ḡ − κ s_g ≥ M gives x* = (Fc − M)/k + C − δ̄ − κ s_δ, or ((Fc − M)/k + C) / (1 + r̄ + κ s_r);
+  // the objective mean − κ_f sd of Fseq = k (x + δ_s − C) is then Fc − M − (κ + κ_f) k s_δ.
+  const ActuatorParams<double> base;
+  const LinearAid aid = AidAtTarget(base);
+  const double margin = 200.0, kappa = 2.0, kappa_f = 0.5;
+  const auto z = Normals(64, 7);
+  for (const auto deviation : {SampleDeviation::additive, SampleDeviation::relative}) {
+    CAPTURE(static_cast<int>(deviation));
+    RobustSizingSpec spec;
+    spec.design = LargestAidSpec(margin);
+    spec.deviation = {deviation};
+    spec.constraint_k_sd = kappa;
+    spec.objective_k_sd = kappa_f;
+    std::vector<double> offsets;
+    for (double v : z) {
+      ActuatorParams<double> p = base;
+      const double offset = deviation == SampleDeviation::additive ? 80.0 * v : 0.02 * v;
+      p.spring.preload = deviation == SampleDeviation::additive ? base.spring.preload + offset : base.spring.preload * (1 + offset);
+      offsets.push_back(offset);
+      spec.samples.push_back(p);
+    }
+    const double mean = Mean(offsets), sd = SampleSd(offsets);
+    const double nominal = (aid.fc - margin) / aid.k + aid.c;
+    const double expected = deviation == SampleDeviation::additive ? nominal - mean - kappa * sd : nominal / (1 + mean + kappa * sd);
+    const double spread = deviation == SampleDeviation::additive ? aid.k * sd : aid.k * expected * sd;
+    const double expected_objective = aid.fc - margin - kappa * spread - kappa_f * spread;
+    const RobustSizingProblem problem(base, spec);
+    for (const std::string algorithm : {"ipopt", "slsqp"}) {
+      CAPTURE(algorithm);
+      SolverOptions options;
+      options.algorithm = algorithm;
+      const OptimizationResult r = Solve(problem, options);
+      CHECK(r.status == "optimal");
+      CHECK(r.x[0] == Approx(expected).epsilon(1e-6));
+      CHECK(r.objective == Approx(expected_objective).epsilon(1e-6));
+      CHECK(r.constraints[0].active);
+    }
+    // The nominal optimum lies beyond the robust one by κ s (additive): the price of robustness.
+    CHECK(nominal - expected > 1.5 * 80.0);
+  }
+}
+
+TEST_CASE("robust sizing: the fresh-sample failure count of the closed-form problem", "[optimize][robust]") {
+  const ActuatorParams<double> base;
+  const LinearAid aid = AidAtTarget(base);
+  const double margin = 200.0;
+  const auto z = Normals(500, 11);
+  std::vector<ActuatorParams<double>> fresh;
+  for (double v : z) {
+    ActuatorParams<double> p = base;
+    p.spring.preload += 80.0 * v;
+    fresh.push_back(p);
+  }
+  const QuasiStaticDesignSpec spec = LargestAidSpec(margin);
+  const double x = (aid.fc - margin) / aid.k + aid.c - 1.0 * 80.0;  // one σ inside the limit
+  const std::vector<SampleDeviation> deviation = {SampleDeviation::additive};
+  const UncertaintyAssessment a = AssessUnderUncertainty(base, spec, deviation, std::vector<double>{x}, fresh);
+  int expected = 0;
+  for (double v : z) expected += aid.fc - aid.k * (x + 80.0 * v - aid.c) < margin ? 1 : 0;
+  REQUIRE(a.by_constraint.size() == 1);
+  CHECK(a.by_constraint[0].failures == expected);
+  CHECK(a.any.failures == expected);
+  CHECK(a.by_constraint[0].samples == 500);
+  // About P(z > 1) = 15.9 % of 500.
+  CHECK(a.by_constraint[0].probability == Approx(0.1587).margin(0.05));
+  CHECK(a.by_constraint[0].lower95 < a.by_constraint[0].probability);
+  CHECK(a.by_constraint[0].upper95 > a.by_constraint[0].probability);
+  // The objective column is the aid at the target: k (x + δ_s − C).
+  CHECK(a.peak[3] == Approx(aid.k * (x + 80.0 * z[3] - aid.c)).epsilon(1e-9));
+}
+
+TEST_CASE("Clopper-Pearson interval of a failure probability", "[optimize][robust]") {
+  // 0 of n: [0, 1 − 0.025^(1/n)]; n of n: [0.025^(1/n), 1].
+  const FailureEstimate none = EstimateFailure("x", 0, 100);
+  CHECK(none.probability == 0.0);
+  CHECK(none.lower95 == 0.0);
+  CHECK(none.upper95 == Approx(1.0 - std::pow(0.025, 0.01)).epsilon(1e-9));
+  const FailureEstimate all = EstimateFailure("x", 50, 50);
+  CHECK(all.lower95 == Approx(std::pow(0.025, 1.0 / 50.0)).epsilon(1e-9));
+  CHECK(all.upper95 == 1.0);
+  // 10 of 100: the exact interval [0.0490, 0.1762] (tables of the binomial).
+  const FailureEstimate ten = EstimateFailure("x", 10, 100);
+  CHECK(ten.lower95 == Approx(0.0490).margin(5e-4));
+  CHECK(ten.upper95 == Approx(0.1762).margin(5e-4));
+  CHECK_THROWS_AS(EstimateFailure("x", 3, 2), std::invalid_argument);
+}
+
+TEST_CASE("robust Problem 1: exact Jet gradients of the SAA objective and constraints against central differences", "[optimize][robust][gradient]") {
+  ActuatorParams<double> base;
+  base.diaphragm = NamedDiaphragm<double>("downward");
+  RobustSizingSpec spec;
+  spec.design = ProblemOne();
+  spec.samples = ScatteredSamples(base, 12, 3);
+  spec.deviation = ProblemOneDeviation();
+  spec.constraint_k_sd = 2.0;
+  spec.objective_k_sd = 1.0;
+  const RobustSizingProblem problem(base, spec);
+  std::vector<double> x;
+  for (const auto& v : problem.Variables()) x.push_back(v.initial);
+  problem.CompleteStart(x);
+  const GradientCheckReport at_start = CheckGradients(problem, x);
+  CHECK(at_start.passed);
+  CHECK(at_start.max_error < 1e-6);
+  CHECK(at_start.derivatives_checked == static_cast<int>(problem.NumVariables() * (problem.NumConstraints() + 1)));
+  for (std::size_t j = 0; j + 1 < x.size(); ++j) {
+    const auto& v = problem.Variables()[j];
+    x[j] = v.lower + (0.3 + 0.05 * double(j)) * (v.upper - v.lower);
+  }
+  problem.CompleteStart(x);
+  CHECK(CheckGradients(problem, x).max_error < 1e-6);
+  // At κ = 0 and one sample repeated, the robust rows are the nominal ones.
+  RobustSizingSpec same = spec;
+  same.samples = {base, base};
+  same.constraint_k_sd = 0.0;
+  same.objective_k_sd = 0.0;
+  const RobustSizingProblem repeated(base, same);
+  std::vector<double> g1(repeated.NumConstraints()), g0(repeated.NumConstraints());
+  double f1 = 0.0, f0 = 0.0;
+  REQUIRE(repeated.Evaluate(x, f1, g1, {}, {}));
+  REQUIRE(repeated.nominal().Evaluate(x, f0, g0, {}, {}));
+  CHECK(f1 == f0);
+  for (std::size_t i = 0; i < g0.size(); ++i) CHECK(g1[i] == Approx(g0[i]).epsilon(1e-14).margin(1e-14));
+}
+
+TEST_CASE("robust Problem 1 is deterministic and takes each constraint's own k_sd", "[optimize][robust]") {
+  ActuatorParams<double> base;
+  base.diaphragm = NamedDiaphragm<double>("downward");
+  RobustSizingSpec spec;
+  spec.design = ProblemOne();
+  spec.samples = ScatteredSamples(base, 8, 5);
+  spec.deviation = ProblemOneDeviation();
+  spec.constraint_k_sd_by_name = {{"spring_open_length", 0.0}};
+  const RobustSizingProblem a(base, spec), b(base, spec);
+  std::vector<double> x;
+  for (const auto& v : a.Variables()) x.push_back(v.initial);
+  a.CompleteStart(x);
+  std::vector<double> ga(a.NumConstraints()), gb(a.NumConstraints()), ja(a.NumConstraints() * x.size()),
+      jb(a.NumConstraints() * x.size()), fa_grad(x.size()), fb_grad(x.size());
+  double fa = 0.0, fb = 0.0;
+  REQUIRE(a.Evaluate(x, fa, ga, fa_grad, ja));
+  REQUIRE(b.Evaluate(x, fb, gb, fb_grad, jb));
+  CHECK(fa == fb);
+  CHECK(ga == gb);
+  CHECK(ja == jb);
+  // Row κ: the override for spring_open_length, 2 elsewhere.
+  for (std::size_t i = 0; i < a.NumConstraints(); ++i) {
+    const auto& c = a.Constraints()[i];
+    if (c.group == "spring_open_length") CHECK(a.RowKappa(i) == 0.0);
+    if (c.group == "fail_safe") CHECK(a.RowKappa(i) == 2.0);
+  }
+}
+
+TEST_CASE("robust sizing refuses bad specs", "[optimize][robust]") {
+  const ActuatorParams<double> base;
+  RobustSizingSpec spec;
+  spec.design = LargestAidSpec(200.0);
+  spec.samples = {base};
+  CHECK_THROWS_WITH(RobustSizingProblem(base, spec), Catch::Contains("at least 2"));
+  spec.samples = {base, base};
+  spec.constraint_k_sd = -1.0;
+  CHECK_THROWS_WITH(RobustSizingProblem(base, spec), Catch::Contains("k_sd"));
+  spec.constraint_k_sd = 1.0;
+  spec.constraint_k_sd_by_name = {{"no_such", 1.0}};
+  CHECK_THROWS_WITH(RobustSizingProblem(base, spec), Catch::Contains("no_such"));
+  spec.constraint_k_sd_by_name.clear();
+  spec.deviation = {SampleDeviation::additive, SampleDeviation::additive};
+  CHECK_THROWS_WITH(RobustSizingProblem(base, spec), Catch::Contains("one per design variable"));
+}
