@@ -110,3 +110,4 @@ target_sources(fuzz_parameter_file_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuz
 clutchopt_add_test(fuzz_study_check_replay_test clutchopt::studies)
 target_sources(fuzz_study_check_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp)
 clutchopt_add_test(optimize_robust_sizing_test clutchopt::optimize)
+clutchopt_add_test(studies_uncertain_inputs_test clutchopt::studies Ceres::ceres)
