@@ -69,6 +69,11 @@ RobustSizingProblem::RobustSizingProblem(const ActuatorParams<double>& base, Rob
     if (!(kappa >= 0.0) || !std::isfinite(kappa))
       throw std::invalid_argument("k_sd_by_constraint." + name + ": must be a finite number >= 0");
   }
+  for (const auto& name : spec_.nominal_constraints) {
+    const bool known = std::any_of(spec_.design.constraints.begin(), spec_.design.constraints.end(),
+                                   [&](const QuasiStaticConstraintSpec& c) { return c.name == name; });
+    if (!known) throw std::invalid_argument("nominal_constraints: no constraint named '" + name + "'");
+  }
   for (std::size_t j = 0; j < spec_.design.variables.size(); ++j) {
     const std::string& name = spec_.design.variables[j].parameter;
     base_design_.push_back(FieldValue(base_, name));
@@ -90,12 +95,17 @@ RobustSizingProblem::RobustSizingProblem(const ActuatorParams<double>& base, Rob
   epigraph_rows_ = spec_.design.objective.measure == ObjectiveMeasure::peak_abs ? 2 * nominal_.travel_fractions().size() : 0;
   constraints_ = nominal_.Constraints();
   row_kappa_.assign(constraints_.size(), 0.0);
+  row_nominal_.assign(constraints_.size(), false);
   for (std::size_t i = 0; i < constraints_.size(); ++i) {
     ConstraintInfo& c = constraints_[i];
     if (i < epigraph_rows_) {
       row_kappa_[i] = spec_.objective_k_sd;
       continue;
     }
+    row_nominal_[i] = std::find(spec_.nominal_constraints.begin(), spec_.nominal_constraints.end(), c.group) !=
+                      spec_.nominal_constraints.end();
+    any_nominal_ = any_nominal_ || row_nominal_[i];
+    if (row_nominal_[i]) continue;
     const auto it = spec_.constraint_k_sd_by_name.find(c.group);
     row_kappa_[i] = it != spec_.constraint_k_sd_by_name.end() ? it->second : spec_.constraint_k_sd;
   }
@@ -137,7 +147,18 @@ bool RobustSizingProblem::Compute(std::span<const T> x, T& objective, std::span<
   // s = sqrt(m2 / (N − 1)); a row no sample moves has m2 = 0 exactly and keeps s = 0 (the
   // square root's derivative is infinite there).
   const auto sd = [dof](const T& sum_of_squares) { return ValueOf(sum_of_squares) > 0.0 ? T(sqrt(sum_of_squares / dof)) : T(0.0); };
+  // Limits on the drawing's values: the nominal problem's rows at x.
+  std::vector<T> nominal_rows;
+  if (any_nominal_) {
+    nominal_rows.resize(m);
+    T f;
+    if (!nominal_.Compute<T>(x, f, std::span<T>(nominal_rows))) return false;
+  }
   for (std::size_t i = 0; i < m; ++i) {
+    if (row_nominal_[i]) {
+      constraints[i] = nominal_rows[i];
+      continue;
+    }
     const T spread = T(row_kappa_[i]) * sd(m2[i]);
     if (i < epigraph_rows_) constraints[i] = x[n_design] + mean[i] - spread;
     else constraints[i] = constraints_[i].sense == ConstraintSense::at_least ? T(mean[i] - spread) : T(mean[i] + spread);
@@ -189,8 +210,12 @@ FailureEstimate EstimateFailure(const std::string& name, int failures, int sampl
 
 UncertaintyAssessment AssessUnderUncertainty(const ActuatorParams<double>& base, const QuasiStaticDesignSpec& design,
                                              std::span<const SampleDeviation> deviation, std::span<const double> x,
-                                             const std::vector<ActuatorParams<double>>& samples) {
+                                             const std::vector<ActuatorParams<double>>& samples,
+                                             std::span<const std::string> nominal_constraints) {
   if (samples.empty()) throw std::invalid_argument("AssessUnderUncertainty: no samples");
+  // Sweep points that find the brackets Brent refines (0.08 mm apart over a 7.6 mm travel);
+  // two minima of one curve closer together than that would be taken for one.
+  constexpr int kSweep = 101;
   UncertaintyAssessment a;
   for (const auto& c : design.constraints) a.constraint_names.push_back(c.name);
   // Design quantities and the target point from a 3-point Problem 1 of the same spec (its
@@ -200,8 +225,14 @@ UncertaintyAssessment AssessUnderUncertainty(const ActuatorParams<double>& base,
   const auto names = QuasiStaticOutputNames();
   std::vector<int> failures(design.constraints.size(), 0);
   int any = 0, negative = 0;
-  for (const auto& sample : samples) {
-    const ActuatorParams<double> p = SampleAtDesign(base, sample, design, deviation, x);
+  const auto is_nominal = [&](const std::string& name) {
+    return std::find(nominal_constraints.begin(), nominal_constraints.end(), name) != nominal_constraints.end();
+  };
+  for (std::size_t sample = 0; sample <= samples.size(); ++sample) {
+    // Sample N: the base parameters, for the limits on the drawing's values.
+    const bool at_base = sample == samples.size();
+    if (at_base && nominal_constraints.empty()) break;
+    const ActuatorParams<double> p = SampleAtDesign(base, at_base ? base : samples[sample], design, deviation, x);
     const QuasiStaticDesignProblem rows(p, coarse);
     std::vector<double> xs = rows.DesignOf(p), g(rows.NumConstraints());
     double f = 0.0;
@@ -229,28 +260,33 @@ UncertaintyAssessment AssessUnderUncertainty(const ActuatorParams<double>& base,
       if (cs.location == ConstraintLocation::over_travel) {
         const auto q = output(cs.quantity);
         const double from = std::min(cs.travel_from, target);
-        value = at_least ? MinimumOverTravel(p, q, from, target).value
-                         : -MinimumOverTravel(p, [&](const QuasiStaticPoint<double>& point) { return -q(point); }, from, target).value;
+        value = at_least ? MinimumOverTravel(p, q, from, target, kSweep).value
+                         : -MinimumOverTravel(p, [&](const QuasiStaticPoint<double>& point) { return -q(point); }, from, target, kSweep).value;
         // Skip this constraint's grid rows of the coarse problem.
         while (row < g.size() && rows.Constraints()[row].group == cs.name) ++row;
       } else {
         value = g[row++];
       }
       worst.push_back(value);
+      if (is_nominal(cs.name) != at_base) continue;
       const bool violated = at_least ? value < cs.bound : value > cs.bound;
-      if (violated) ++failures[c];
+      if (violated) failures[c] += at_base ? static_cast<int>(samples.size()) : 1;
       failed = failed || violated;
+    }
+    if (at_base) {
+      if (failed) any = static_cast<int>(samples.size());
+      break;
     }
     if (failed) ++any;
     a.worst.push_back(std::move(worst));
     if (design.objective.measure == ObjectiveMeasure::peak_abs) {
       const auto q = output(design.objective.quantity);
-      a.peak.push_back(-MinimumOverTravel(p, [&](const QuasiStaticPoint<double>& point) { return -std::abs(q(point)); }, 0.0, target).value);
+      a.peak.push_back(-MinimumOverTravel(p, [&](const QuasiStaticPoint<double>& point) { return -std::abs(q(point)); }, 0.0, target, kSweep).value);
     } else {
       a.peak.push_back(f);
     }
     const double kiss = p.diaphragm.kiss_point;
-    a.min_fail_safe_margin_N.push_back(MinimumFailSafeMargin(p, kiss, std::max(kiss, target)).value);
+    a.min_fail_safe_margin_N.push_back(MinimumFailSafeMargin(p, kiss, std::max(kiss, target), kSweep).value);
     if (a.min_fail_safe_margin_N.back() < 0.0) ++negative;
   }
   const int n = static_cast<int>(samples.size());

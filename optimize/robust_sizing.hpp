@@ -64,6 +64,9 @@ struct RobustSizingSpec {
   double constraint_k_sd = 2.0;                ///< κ of every limit, ≥ 0
   std::map<std::string, double> constraint_k_sd_by_name;  ///< κ of a named constraint (overrides)
   double objective_k_sd = 0.0;                 ///< κ_f: mean (0) or mean + κ_f sd of the objective, ≥ 0
+  /// Constraints on the drawing's values (packaging, manufacturing): held at the base
+  /// parameters, as in Problem 1; a built part's scatter does not violate its drawing.
+  std::vector<std::string> nominal_constraints;
 };
 
 /// P_s at design x: the sample's parameters with the design variables moved to x as the
@@ -105,6 +108,8 @@ class RobustSizingProblem : public Problem {
   std::vector<double> base_design_;                  ///< P0's value of design variable j
   std::size_t epigraph_rows_ = 0;
   std::vector<double> row_kappa_;
+  std::vector<bool> row_nominal_;  ///< row of a nominal constraint
+  bool any_nominal_ = false;
   std::vector<ConstraintInfo> constraints_;
   ObjectiveInfo objective_;
 };
@@ -135,10 +140,13 @@ struct UncertaintyAssessment {
   double peak_mean = 0.0, peak_sd = 0.0, peak_quantile95 = 0.0;
 };
 
-/// Evaluates design x (the nominal problem's variables) of `problem`'s spec under every
-/// sample (SampleAtDesign). Independent of the SAA: uses fresh samples as given.
+/// Evaluates design x (the nominal problem's variables) of `design` under every sample
+/// (SampleAtDesign). Independent of the SAA: uses the samples as given. A constraint named
+/// in `nominal_constraints` is evaluated once at the base parameters: met, it fails no
+/// sample; violated, every sample.
 UncertaintyAssessment AssessUnderUncertainty(const ActuatorParams<double>& base, const QuasiStaticDesignSpec& design,
                                              std::span<const SampleDeviation> deviation, std::span<const double> x,
-                                             const std::vector<ActuatorParams<double>>& samples);
+                                             const std::vector<ActuatorParams<double>>& samples,
+                                             std::span<const std::string> nominal_constraints = {});
 
 }  // namespace clutchopt::optimize

@@ -58,3 +58,4 @@ install(TARGETS clutchopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/studies
         FILES_MATCHING PATTERN "*.hpp")
 target_sources(clutchopt_studies PRIVATE parameter_target.cpp uncertain_inputs.cpp)
+target_sources(clutchopt_studies PRIVATE robust_section.cpp)

@@ -14,6 +14,7 @@
 #include "studies/doe_section.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/robust_section.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/surface_output.hpp"
@@ -93,6 +94,7 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
       {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
       {"fit", {CheckFitSection, RunFitSection, {}, {}}},
       {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
+      {"robust", {CheckRobustSection, RunRobustSection, {}, {}}},
   };
   return runners;
 }

@@ -253,6 +253,19 @@ TEST_CASE("robust Problem 1 is deterministic and takes each constraint's own k_s
   CHECK(fa == fb);
   CHECK(ga == gb);
   CHECK(ja == jb);
+  // A nominal constraint's rows are the nominal problem's.
+  RobustSizingSpec with_nominal = spec;
+  with_nominal.nominal_constraints = {"preload_deflection"};
+  const RobustSizingProblem held(base, with_nominal);
+  std::vector<double> gc(held.NumConstraints()), g0(held.NumConstraints());
+  double fc = 0.0, f0 = 0.0;
+  REQUIRE(held.Evaluate(x, fc, gc, {}, {}));
+  REQUIRE(held.nominal().Evaluate(x, f0, g0, {}, {}));
+  for (std::size_t i = 0; i < gc.size(); ++i) {
+    if (held.Constraints()[i].group == "preload_deflection") CHECK(gc[i] == g0[i]);
+    if (held.Constraints()[i].group == "fail_safe") CHECK(gc[i] == Approx(ga[i]).epsilon(1e-12));
+  }
+  CHECK(CheckGradients(held, x).max_error < 1e-6);
   // Row κ: the override for spring_open_length, 2 elsewhere.
   for (std::size_t i = 0; i < a.NumConstraints(); ++i) {
     const auto& c = a.Constraints()[i];
