@@ -105,6 +105,21 @@ std::vector<SampleDeviation> ProblemOneDeviation() {
           SampleDeviation::additive, SampleDeviation::additive, SampleDeviation::additive};
 }
 
+ActuatorParams<double> DownwardBase() {
+  ActuatorParams<double> base;
+  base.diaphragm = NamedDiaphragm<double>("downward");
+  return base;
+}
+
+/// Robust Problem 1 over n scattered samples of `seed`.
+RobustSizingSpec RobustProblemOne(const ActuatorParams<double>& base, int n, unsigned seed) {
+  RobustSizingSpec spec;
+  spec.design = ProblemOne();
+  spec.samples = ScatteredSamples(base, n, seed);
+  spec.deviation = ProblemOneDeviation();
+  return spec;
+}
+
 }  // namespace
 
 TEST_CASE("robust largest aid: mean - k sd of a constraint linear in a noisy preload has a closed-form optimum", "[optimize][robust]") {
@@ -197,12 +212,8 @@ TEST_CASE("Clopper-Pearson interval of a failure probability", "[optimize][robus
 }
 
 TEST_CASE("robust Problem 1: exact Jet gradients of the SAA objective and constraints against central differences", "[optimize][robust][gradient]") {
-  ActuatorParams<double> base;
-  base.diaphragm = NamedDiaphragm<double>("downward");
-  RobustSizingSpec spec;
-  spec.design = ProblemOne();
-  spec.samples = ScatteredSamples(base, 12, 3);
-  spec.deviation = ProblemOneDeviation();
+  const ActuatorParams<double> base = DownwardBase();
+  RobustSizingSpec spec = RobustProblemOne(base, 12, 3);
   spec.constraint_k_sd = 2.0;
   spec.objective_k_sd = 1.0;
   const RobustSizingProblem problem(base, spec);
@@ -234,12 +245,8 @@ TEST_CASE("robust Problem 1: exact Jet gradients of the SAA objective and constr
 }
 
 TEST_CASE("robust Problem 1 is deterministic and takes each constraint's own k_sd", "[optimize][robust]") {
-  ActuatorParams<double> base;
-  base.diaphragm = NamedDiaphragm<double>("downward");
-  RobustSizingSpec spec;
-  spec.design = ProblemOne();
-  spec.samples = ScatteredSamples(base, 8, 5);
-  spec.deviation = ProblemOneDeviation();
+  const ActuatorParams<double> base = DownwardBase();
+  RobustSizingSpec spec = RobustProblemOne(base, 8, 5);
   spec.constraint_k_sd_by_name = {{"spring_open_length", 0.0}};
   const RobustSizingProblem a(base, spec), b(base, spec);
   std::vector<double> x;
