@@ -159,16 +159,23 @@ TEST_CASE("doe quasi-static and over-travel outputs equal direct model evaluatio
     p.lever.spring_attachment_arm = x[1];
     // Fseq from the closed form of eqs. (11)-(13), (33), independent of the composed model.
     CHECK(y[0] == Approx(AidingForceClosedForm(p.spring, p.lever, 0.1)).epsilon(1e-12));
-    // Problem 1's figures by hand: 401 points over lp in [0, lp*], Fn(lp*) = 3000 N.
+    // Problem 1's figures by hand: the peak current on 401 points over lp in [0, lp*],
+    // Fn(lp*) = 3000 N; the least margin (exact in the figures) on 4001 points over
+    // [kiss point, lp*], both ends included (1.5 um apart: within 1e-6 of the minimum).
     const double end = PistonTravelForNormalForce(p.diaphragm, 3000.0);
     double margin = 1e300, current = 0.0;
     for (int k = 0; k <= 400; ++k) {
       const double lp = end * k / 400.0;
       const auto q = EvaluateQuasiStatic(p, std::atan(lp / p.lever.piston_arm));
-      if (lp >= p.diaphragm.kiss_point) margin = std::min(margin, q.piston_force - q.aiding_force);
       current = std::max(current, std::abs(q.motor_current_engaging));
     }
-    CHECK(y[1] == Approx(margin).epsilon(1e-12));
+    const double kiss = p.diaphragm.kiss_point;
+    for (int k = 0; k <= 4000; ++k) {
+      const double lp = kiss + (end - kiss) * k / 4000.0;
+      const auto q = EvaluateQuasiStatic(p, std::atan(lp / p.lever.piston_arm));
+      margin = std::min(margin, q.piston_force - q.aiding_force);
+    }
+    CHECK(y[1] == Approx(margin).epsilon(1e-6));
     CHECK(y[2] == Approx(current).epsilon(1e-12));
   }
 }
