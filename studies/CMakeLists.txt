@@ -57,4 +57,5 @@ install(TARGETS clutchopt_studies EXPORT clutchoptTargets
 install(TARGETS clutchopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/studies
         FILES_MATCHING PATTERN "*.hpp")
-target_sources(clutchopt_studies PRIVATE parameter_target.cpp uncertain_inputs.cpp)
+target_sources(clutchopt_studies PRIVATE parameter_target.cpp uncertain_inputs.cpp case_outputs.cpp design_point.cpp montecarlo_statistics.cpp montecarlo_section.cpp
+  sobol_indices.cpp local_sensitivity.cpp sensitivity_section.cpp)

@@ -7,15 +7,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "model/quasi_static.hpp"
-#include "optimize/pid_tuning.hpp"
-#include "optimize/quasi_static_design.hpp"
-#include "simulate/adaptive.hpp"
-#include "simulate/closed_loop.hpp"
-#include "simulate/fixed_step.hpp"
-#include "simulate/metrics.hpp"
+#include "studies/case_records.hpp"
 #include "studies/doe_sampling.hpp"
 #include "studies/gnuplot_script.hpp"
+#include "studies/section_fields.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
@@ -23,87 +18,7 @@
 namespace clutchopt {
 namespace {
 
-using optimize::DesignFigures;
-
-// The over-travel figures: Problem 1's figures of a design (optimize/quasi_static_design.hpp).
-struct OverTravelFigure {
-  const char* name;
-  double DesignFigures::*member;
-};
-constexpr OverTravelFigure kOverTravel[] = {
-    {"min_fail_safe_margin_N", &DesignFigures::min_fail_safe_margin_N},
-    {"peak_motor_current_engaging_A", &DesignFigures::peak_motor_current_engaging_A},
-    {"peak_motor_torque_engaging_Nm", &DesignFigures::peak_motor_torque_engaging_Nm},
-    {"min_spring_force_N", &DesignFigures::min_spring_force_N},
-    {"cycle_energy_J", &DesignFigures::cycle_energy_J},
-    {"piston_travel_at_target_m", &DesignFigures::piston_travel_at_target_m},
-    {"motor_angle_at_target_rad", &DesignFigures::motor_angle_at_target_rad},
-    {"motor_torque_at_target_Nm", &DesignFigures::motor_torque_at_target_Nm},
-    {"motor_current_at_target_A", &DesignFigures::motor_current_at_target_A},
-    {"aiding_force_at_target_N", &DesignFigures::aiding_force_at_target_N},
-    {"torque_saving_at_target_1", &DesignFigures::torque_saving_at_target_1},
-};
-
-const std::vector<std::string>& ClosedLoopMetrics() {
-  static const std::vector<std::string> names = {
-      "t10_s", "t50_s", "t90_s", "settling_2_percent_s", "settling_5_percent_s", "overshoot_1",
-      "itae_normal_force_N_s2", "itae_motor_angle_rad_s2", "peak_current_A", "peak_electrical_power_W",
-      "peak_mechanical_power_W", "energy_J", "final_normal_force_N", "holding_current_A", "peak_motor_torque_Nm"};
-  return names;
-}
-
-std::string Join(const std::vector<std::string>& names) {
-  std::string list;
-  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
-
-bool Contains(const std::vector<std::string>& names, const std::string& name) {
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
-
-// "%g": for ranges converted to mm (1e-4 / 1e-3 is not exactly 0.1).
-std::string ShortNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
-}
-
-bool IsPlainName(const std::string& name) {
-  if (name.empty() || name.size() > 40) return false;
-  for (char c : name)
-    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_')) return false;
-  return true;
-}
-
-// An array under `key` (nullptr when absent), or InputError.
-const toml::array* ArrayOf(const TomlContext& c, const std::string& key) {
-  const toml::node* node = c.table.get(key);
-  if (!node) return nullptr;
-  if (const auto* array = node->as_array()) return array;
-  throw InputError(c.Where(node) + c.Field(key) + ": expected an array");
-}
-
-// The table of element `index` (0-based) of an array, as a context "key[index+1]".
-TomlContext ElementTable(const TomlContext& c, const std::string& key, const toml::array& array, std::size_t index) {
-  const toml::node& element = array[index];
-  const std::string path = c.Field(key) + "[" + std::to_string(index + 1) + "]";
-  const toml::table* table = element.as_table();
-  if (!table) throw InputError(c.Where(&element) + path + ": expected a table { ... }");
-  return TomlContext{*table, c.file, path};
-}
-
-// A number that must lie in [lower, upper] (open ends when the flags say so).
-double NumberIn(const TomlContext& c, const std::string& key, double fallback, double lower, double upper,
-                bool open_lower, const std::string& unit) {
-  const auto value = c.Number(key);
-  if (!value) return fallback;
-  const bool low_ok = open_lower ? *value > lower : *value >= lower;
-  if (!low_ok || *value > upper)
-    throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": " + FormatNumber(*value) + " is out of range; allowed " +
-                     (open_lower ? "(" : "[") + FormatNumber(lower) + ", " + FormatNumber(upper) + "] " + unit);
-  return *value;
-}
+using namespace section_fields;
 
 DoeFactor ReadFactor(const TomlContext& f, DoeMethod method, std::vector<std::string>& seen) {
   f.CheckKeys({"parameter", "from", "to", "levels"});
@@ -160,94 +75,6 @@ DoeFactor ReadFactor(const TomlContext& f, DoeMethod method, std::vector<std::st
   return factor;
 }
 
-DoeScenario ReadScenario(const TomlContext& s, const std::vector<DoeScenario>& earlier) {
-  s.CheckKeys({"name", "target_normal_force_N", "step_time_s", "duration_s", "sample_interval_s", "integrator", "rk4_step_s",
-               "relative_tolerance", "absolute_tolerance"});
-  DoeScenario scenario;
-  scenario.name = s.RequireString("name");
-  if (!IsPlainName(scenario.name))
-    throw InputError(s.Where(s.table.get("name")) + s.Field("name") + ": '" + scenario.name +
-                     "' is not a plain name; allowed: 1-40 characters a-z, 0-9, _");
-  for (const auto& other : earlier)
-    if (other.name == scenario.name)
-      throw InputError(s.Where(s.table.get("name")) + s.Field("name") + ": '" + scenario.name + "' is used twice");
-  scenario.target_normal_force_N = NumberIn(s, "target_normal_force_N", scenario.target_normal_force_N, 0.0, 1e5, true, "N");
-  scenario.duration_s = NumberIn(s, "duration_s", scenario.duration_s, 0.0, 100.0, true, "s");
-  scenario.step_time_s = NumberIn(s, "step_time_s", scenario.step_time_s, 0.0, 100.0, false, "s");
-  if (!(scenario.step_time_s < scenario.duration_s))
-    throw InputError(s.Where(s.table.get("step_time_s")) + s.Field("step_time_s") + ": " + FormatNumber(scenario.step_time_s) +
-                     " s must be less than duration_s = " + FormatNumber(scenario.duration_s) + " s");
-  scenario.sample_interval_s = NumberIn(s, "sample_interval_s", scenario.sample_interval_s, 0.0, scenario.duration_s, true, "s");
-  if (scenario.duration_s / scenario.sample_interval_s > 1e6)
-    throw InputError(s.Where(s.table.get("sample_interval_s")) + s.Field("sample_interval_s") +
-                     ": more than 1e6 samples; allowed duration_s / sample_interval_s <= 1e6");
-  scenario.integrator = s.String("integrator").value_or(scenario.integrator);
-  if (scenario.integrator != "cvode" && scenario.integrator != "rk4")
-    throw InputError(s.Where(s.table.get("integrator")) + s.Field("integrator") + ": '" + scenario.integrator +
-                     "' is unknown; expected cvode or rk4");
-  scenario.rk4_step_s = NumberIn(s, "rk4_step_s", scenario.rk4_step_s, 0.0, 1e-2, true, "s");
-  scenario.relative_tolerance = NumberIn(s, "relative_tolerance", scenario.relative_tolerance, 0.0, 1e-2, true, "");
-  scenario.absolute_tolerance = NumberIn(s, "absolute_tolerance", scenario.absolute_tolerance, 0.0, 1e-2, true, "");
-  return scenario;
-}
-
-DoeOutput ParseOutput(const TomlContext& c, const toml::node& node, const std::string& field,
-                      const std::vector<DoeScenario>& scenarios) {
-  const auto* text = node.as_string();
-  if (!text) throw InputError(c.Where(&node) + field + ": expected a string (an output name)");
-  DoeOutput output;
-  output.name = text->get();
-  const auto dot = output.name.find('.');
-  if (dot != std::string::npos) {
-    const std::string scenario = output.name.substr(0, dot);
-    output.quantity = output.name.substr(dot + 1);
-    output.kind = DoeOutputKind::closed_loop;
-    std::vector<std::string> names;
-    for (const auto& s : scenarios) names.push_back(s.name);
-    const auto found = std::find(names.begin(), names.end(), scenario);
-    if (found == names.end())
-      throw InputError(c.Where(&node) + field + ": '" + output.name + "' names scenario '" + scenario +
-                       "', which is not declared; scenarios: " + (names.empty() ? "(none; declare scenarios = [{ name = ... }])" : Join(names)));
-    if (!Contains(ClosedLoopMetrics(), output.quantity))
-      throw InputError(c.Where(&node) + field + ": unknown closed-loop metric '" + output.quantity + "'; expected one of: " +
-                       Join(ClosedLoopMetrics()));
-    output.scenario = static_cast<std::size_t>(found - names.begin());
-    return output;
-  }
-  output.quantity = output.name;
-  if (Contains(QuasiStaticOutputNames(), output.name)) {
-    output.kind = DoeOutputKind::quasi_static;
-  } else if (Contains(DoeOverTravelNames(), output.name)) {
-    output.kind = DoeOutputKind::over_travel;
-  } else {
-    throw InputError(c.Where(&node) + field + ": unknown output '" + output.name +
-                     "'; expected a quasi-static output (" + Join(QuasiStaticOutputNames()) + "), an over-travel figure (" +
-                     Join(DoeOverTravelNames()) + ") or SCENARIO.METRIC with METRIC one of " + Join(ClosedLoopMetrics()));
-  }
-  return output;
-}
-
-const DoeOutput* FindOutput(const DoeSpec& spec, const std::string& name) {
-  for (const auto& o : spec.outputs)
-    if (o.name == name) return &o;
-  return nullptr;
-}
-
-std::string OutputNameList(const DoeSpec& spec) {
-  std::vector<std::string> names;
-  for (const auto& o : spec.outputs) names.push_back(o.name);
-  return Join(names);
-}
-
-const char* OutputKindName(DoeOutputKind kind) {
-  switch (kind) {
-    case DoeOutputKind::quasi_static: return "quasi-static";
-    case DoeOutputKind::over_travel: return "over-travel";
-    case DoeOutputKind::closed_loop: return "closed-loop";
-  }
-  return "quasi-static";
-}
-
 Json SpecJson(const DoeSpec& spec) {
   Json factors = Json::array();
   for (const auto& f : spec.factors) {
@@ -255,32 +82,11 @@ Json SpecJson(const DoeSpec& spec) {
     if (spec.method == DoeMethod::full_factorial) j["levels"] = f.levels;
     factors.push_back(j);
   }
-  Json outputs = Json::array();
-  for (const auto& o : spec.outputs) {
-    Json j = {{"name", o.name}, {"kind", OutputKindName(o.kind)}};
-    if (o.kind == DoeOutputKind::closed_loop) j["scenario"] = spec.scenarios[o.scenario].name;
-    outputs.push_back(j);
-  }
-  Json scenarios = Json::array();
-  for (const auto& s : spec.scenarios)
-    scenarios.push_back({{"name", s.name},
-                         {"kind", "normal-force step from rest, clutch open"},
-                         {"target_normal_force_N", s.target_normal_force_N},
-                         {"step_time_s", s.step_time_s},
-                         {"duration_s", s.duration_s},
-                         {"sample_interval_s", s.sample_interval_s},
-                         {"integrator", s.integrator},
-                         {"rk4_step_s", s.rk4_step_s},
-                         {"relative_tolerance", s.relative_tolerance},
-                         {"absolute_tolerance", s.absolute_tolerance}});
   Json j = {{"method", DoeMethodName(spec.method)}, {"cases", spec.CaseCount()}};
   if (spec.method != DoeMethod::full_factorial) j["seed"] = spec.seed;
   if (spec.method == DoeMethod::sobol) j["digital_shift"] = spec.digital_shift;
   j["factors"] = factors;
-  j["outputs"] = outputs;
-  j["operating_point"] = {{spec.at_variable, spec.at_value}};
-  j["over_travel_target_normal_force_N"] = spec.target_normal_force_N;
-  j["scenarios"] = scenarios;
+  AddCaseOutputsJson(spec, j);
   if (spec.objective) j["objective"] = {{"output", spec.objective->output}, {"sense", spec.objective->minimize ? "minimize" : "maximize"}};
   Json constraints = Json::array();
   for (const auto& c : spec.constraints) {
@@ -297,7 +103,7 @@ Json SpecJson(const DoeSpec& spec) {
 // The design's cases; inputs from (spec, id) only.
 class DoeCases : public engine::CaseSection {
  public:
-  DoeCases(const DoeSpec& spec, const ResolvedParameters& params) : spec_(spec), base_(params.params) {
+  DoeCases(const DoeSpec& spec, const ResolvedParameters& params) : spec_(spec), base_(params.params), evaluator_(spec) {
     Validate(base_);
     if (spec_.method == DoeMethod::latin_hypercube)
       hypercube_ = std::make_unique<doe::LatinHypercube>(spec_.samples, spec_.factors.size(), spec_.seed);
@@ -312,16 +118,6 @@ class DoeCases : public engine::CaseSection {
       });
       if (found < 0) throw std::invalid_argument("DoeCases: unknown parameter " + f.parameter);
       field_index_.push_back(found);
-    }
-    const auto qs = QuasiStaticOutputNames();
-    for (const auto& o : spec_.outputs) {
-      if (o.kind == DoeOutputKind::quasi_static) {
-        need_quasi_static_ = true;
-        quasi_static_index_.push_back(static_cast<std::size_t>(std::find(qs.begin(), qs.end(), o.quantity) - qs.begin()));
-      } else {
-        quasi_static_index_.push_back(0);
-      }
-      need_over_travel_ = need_over_travel_ || o.kind == DoeOutputKind::over_travel;
     }
     Json signature = SpecJson(spec_);
     signature["at_variable"] = spec_.at_variable;
@@ -373,122 +169,24 @@ class DoeCases : public engine::CaseSection {
         if (field_index_[f] == index) x = inputs[f];
       ++index;
     });
-    try {
-      Validate(p);
-    } catch (const std::invalid_argument& error) {
-      throw std::invalid_argument(std::string("invalid parameters: ") + error.what());
-    }
-    std::vector<double> outputs(spec_.outputs.size(), std::nan(""));
-    if (need_quasi_static_) {
-      auto q = EvaluateQuasiStaticAt(p, ParseOperatingVariable(spec_.at_variable), spec_.at_value);
-      std::vector<double> values;
-      VisitOutputs(q, [&](const char*, double& v) { values.push_back(v); });
-      for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
-        if (spec_.outputs[k].kind == DoeOutputKind::quasi_static) outputs[k] = values[quasi_static_index_[k]];
-    }
-    if (need_over_travel_) {
-      const DesignFigures figures = optimize::EvaluateDesignFigures(p, spec_.target_normal_force_N);
-      for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
-        for (const auto& figure : kOverTravel)
-          if (spec_.outputs[k].kind == DoeOutputKind::over_travel && spec_.outputs[k].quantity == figure.name)
-            outputs[k] = figures.*figure.member;
-    }
-    for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
-      bool needed = false;
-      for (const auto& o : spec_.outputs) needed = needed || (o.kind == DoeOutputKind::closed_loop && o.scenario == s);
-      if (needed) ClosedLoop(p, s, outputs);
-    }
-    for (std::size_t k = 0; k < outputs.size(); ++k)
-      if (!std::isfinite(outputs[k]))
-        throw std::domain_error("output " + spec_.outputs[k].name + " is not finite (" + FormatNumber(outputs[k]) + ")");
-    return outputs;
+    return evaluator_.Evaluate(p);
   }
 
   std::string Signature() const override { return signature_; }
 
  private:
-  // Simulates scenario s at p and fills its metrics into `outputs`.
-  void ClosedLoop(const ActuatorParams<double>& p, std::size_t s, std::vector<double>& outputs) const {
-    const DoeScenario& scenario = spec_.scenarios[s];
-    ForceAidedSystem<double> system;
-    system.actuator = p;
-    const Scenario run = optimize::NormalForceStepScenario(scenario.step_time_s, scenario.duration_s,
-                                                           scenario.sample_interval_s, scenario.target_normal_force_N);
-    Trajectory<double> trajectory;
-    if (scenario.integrator == "rk4") {
-      trajectory = SimulateFixedStep(system, run, scenario.rk4_step_s);
-    } else {
-      AdaptiveOptions options;
-      options.relative_tolerance = scenario.relative_tolerance;
-      options.absolute_tolerance = scenario.absolute_tolerance;
-      trajectory = SimulateAdaptive(system, run, options);
-    }
-    const double t0 = scenario.step_time_s, t1 = scenario.duration_s;
-    const ManoeuvreMetrics m = EvaluateManoeuvre(trajectory, t0, t1, scenario.target_normal_force_N, p.diaphragm.kiss_point);
-    for (std::size_t k = 0; k < spec_.outputs.size(); ++k) {
-      const DoeOutput& o = spec_.outputs[k];
-      if (o.kind != DoeOutputKind::closed_loop || o.scenario != s) continue;
-      auto time = [&](const std::optional<double>& t, const char* percent) {
-        if (!t)
-          throw std::domain_error("scenario " + scenario.name + ": Fn did not reach " + percent + " % of " +
-                                  FormatNumber(scenario.target_normal_force_N) + " N by " + FormatNumber(t1) + " s (" +
-                                  o.quantity + " undefined)");
-        return *t;
-      };
-      const std::string& q = o.quantity;
-      double v = std::nan("");
-      if (q == "t10_s") v = time(m.t10_s, "10");
-      else if (q == "t50_s") v = time(m.t50_s, "50");
-      else if (q == "t90_s") v = time(m.t90_s, "90");
-      else if (q == "settling_2_percent_s") v = m.settling_2_percent_s;
-      else if (q == "settling_5_percent_s") v = m.settling_5_percent_s;
-      else if (q == "overshoot_1") v = m.overshoot_1;
-      else if (q == "itae_normal_force_N_s2") v = m.itae_normal_force_N_s2;
-      else if (q == "itae_motor_angle_rad_s2") v = m.itae_motor_angle_rad_s2;
-      else if (q == "peak_current_A") v = m.peak_current_A;
-      else if (q == "peak_electrical_power_W") v = m.peak_electrical_power_W;
-      else if (q == "peak_mechanical_power_W")
-        v = PeakOf<double>(trajectory, t0, t1, [](const SampleOutputs<double>& x) { return x.motor_torque * x.motor_speed; });
-      else if (q == "energy_J") v = m.energy_J;
-      else if (q == "final_normal_force_N") v = m.final_normal_force_N;
-      else if (q == "holding_current_A") v = m.holding_current_A;
-      else if (q == "peak_motor_torque_Nm") v = m.peak_motor_torque_Nm;
-      outputs[k] = v;
-    }
-  }
-
   DoeSpec spec_;
   ActuatorParams<double> base_;
+  CaseOutputEvaluator evaluator_;
   std::unique_ptr<doe::LatinHypercube> hypercube_;
   std::vector<std::uint64_t> shift_;
   std::vector<int> levels_;
   std::vector<int> field_index_;
-  std::vector<std::size_t> quasi_static_index_;
-  bool need_quasi_static_ = false;
-  bool need_over_travel_ = false;
   std::string signature_;
 };
 
-// Records ordered by id (the engine hands them so; a test loop may not).
-std::vector<const engine::CaseRecord*> OrderedRecords(const std::vector<engine::CaseRecord>& records) {
-  std::vector<const engine::CaseRecord*> ordered;
-  for (const auto& r : records) ordered.push_back(&r);
-  std::stable_sort(ordered.begin(), ordered.end(), [](const auto* a, const auto* b) { return a->id < b->id; });
-  return ordered;
-}
-
 bool Usable(const DoeSpec& spec, const engine::CaseRecord& r) {
   return r.done && r.outputs.size() == spec.outputs.size() && r.inputs.size() == spec.factors.size();
-}
-
-std::string CsvText(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += "\"\"";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
-  }
-  return out + "\"";
 }
 
 }  // namespace
@@ -500,14 +198,6 @@ const char* DoeMethodName(DoeMethod method) {
     case DoeMethod::sobol: return "sobol";
   }
   return "latin-hypercube";
-}
-
-std::vector<std::string> DoeClosedLoopMetricNames() { return ClosedLoopMetrics(); }
-
-std::vector<std::string> DoeOverTravelNames() {
-  std::vector<std::string> names;
-  for (const auto& f : kOverTravel) names.push_back(f.name);
-  return names;
 }
 
 std::int64_t DoeSpec::CaseCount() const {
@@ -573,51 +263,16 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
                      " cases; allowed at most " + cap + " cases per section");
   }
 
-  if (const toml::table* at = c.Table("at")) {
-    const TomlContext at_context{*at, c.file, c.Field("at")};
-    if (at->size() != 1)
-      throw InputError(c.Where(at) + c.Field("at") + ": expected exactly one operating variable, e.g. { motor_angle_rad = 36 }");
-    spec.at_variable = std::string(at->begin()->first.str());
-    try {
-      ParseOperatingVariable(spec.at_variable);
-    } catch (const std::invalid_argument& error) {
-      throw InputError(c.Where(at) + at_context.Field(spec.at_variable) + ": " + error.what());
-    }
-    spec.at_value = at_context.RequireNumber(spec.at_variable);
-  }
-  spec.target_normal_force_N = NumberIn(c, "target_normal_force_N", spec.target_normal_force_N, 0.0, 1e5, true, "N");
-
-  if (const toml::array* scenarios = ArrayOf(c, "scenarios"))
-    for (std::size_t k = 0; k < scenarios->size(); ++k)
-      spec.scenarios.push_back(ReadScenario(ElementTable(c, "scenarios", *scenarios, k), spec.scenarios));
-
-  const toml::array* outputs = ArrayOf(c, "outputs");
-  if (!outputs || outputs->empty() || outputs->size() > 64)
-    throw InputError(c.Where(outputs) + c.Field("outputs") + ": expected 1 to 64 output names");
-  for (std::size_t k = 0; k < outputs->size(); ++k) {
-    const std::string field = c.Field("outputs") + "[" + std::to_string(k + 1) + "]";
-    DoeOutput output = ParseOutput(c, (*outputs)[k], field, spec.scenarios);
-    if (FindOutput(spec, output.name))
-      throw InputError(c.Where(&(*outputs)[k]) + field + ": '" + output.name + "' is listed twice");
-    spec.outputs.push_back(output);
-  }
-  if (const toml::array* scenarios = ArrayOf(c, "scenarios"))
-    for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
-      bool used = false;
-      for (const auto& o : spec.outputs) used = used || (o.kind == DoeOutputKind::closed_loop && o.scenario == s);
-      if (!used)
-        throw InputError(c.Where(&(*scenarios)[s]) + c.Field("scenarios") + "[" + std::to_string(s + 1) + "]: scenario '" +
-                         spec.scenarios[s].name + "' is used by no output; add e.g. \"" + spec.scenarios[s].name + ".t90_s\" to outputs");
-    }
+  ReadCaseOutputs(c, spec);
 
   if (const toml::table* objective = c.Table("objective")) {
     const TomlContext o{*objective, c.file, c.Field("objective")};
     o.CheckKeys({"output", "sense"});
     DoeObjective result;
     result.output = o.RequireString("output");
-    if (!FindOutput(spec, result.output))
+    if (!spec.Find(result.output))
       throw InputError(o.Where(objective->get("output")) + o.Field("output") + ": '" + result.output +
-                       "' is not one of the outputs (" + OutputNameList(spec) + ")");
+                       "' is not one of the outputs (" + spec.NameList() + ")");
     const std::string sense = o.String("sense").value_or("minimize");
     if (sense != "minimize" && sense != "maximize")
       throw InputError(o.Where(objective->get("sense")) + o.Field("sense") + ": '" + sense + "'; expected minimize or maximize");
@@ -630,9 +285,9 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
       k_context.CheckKeys({"output", "min", "max"});
       DoeConstraint constraint;
       constraint.output = k_context.RequireString("output");
-      if (!FindOutput(spec, constraint.output))
+      if (!spec.Find(constraint.output))
         throw InputError(k_context.Where(k_context.table.get("output")) + k_context.Field("output") + ": '" + constraint.output +
-                         "' is not one of the outputs (" + OutputNameList(spec) + ")");
+                         "' is not one of the outputs (" + spec.NameList() + ")");
       constraint.min = k_context.Number("min");
       constraint.max = k_context.Number("max");
       if (!constraint.min && !constraint.max)
@@ -655,22 +310,7 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
 
   // Cheap checks at the resolved parameters: the operating point and the over-travel
   // target exist for the study's diaphragm.
-  bool quasi_static = false, over_travel = false;
-  for (const auto& o : spec.outputs) {
-    quasi_static = quasi_static || o.kind == DoeOutputKind::quasi_static;
-    over_travel = over_travel || o.kind == DoeOutputKind::over_travel;
-  }
-  try {
-    if (quasi_static) EvaluateQuasiStaticAt(params.params, ParseOperatingVariable(spec.at_variable), spec.at_value);
-  } catch (const std::exception& error) {
-    throw InputError(c.Where(c.table.get("at")) + c.Field("at") + ": the operating point cannot be evaluated at the study's parameters: " + error.what());
-  }
-  try {
-    if (over_travel) optimize::EvaluateDesignFigures(params.params, spec.target_normal_force_N);
-  } catch (const std::exception& error) {
-    throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") +
-                     ": the over-travel figures cannot be evaluated at the study's parameters: " + error.what());
-  }
+  CheckCaseOutputsAt(c, spec, params.params);
   return spec;
 }
 

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "studies/case_outputs.hpp"
 #include "studies/engine/case_section.hpp"
 #include "studies/json.hpp"
 #include "studies/output_directory.hpp"
@@ -57,37 +58,15 @@ struct DoeFactor {
   int levels = 0;         ///< full factorial: number of levels, ≥ 2 (0 otherwise)
 };
 
-enum class DoeOutputKind {
-  quasi_static,  ///< a QuasiStaticOutputNames() entry at the section's operating point
-  over_travel,   ///< a DesignFigures field over the engagement travel to the target Fn
-  closed_loop,   ///< a metric of the step response of a named scenario
-};
-
-struct DoeOutput {
-  std::string name;  ///< CSV column with unit: "aiding_force_N", "step.t90_s"
-  DoeOutputKind kind = DoeOutputKind::quasi_static;
-  std::string quantity;      ///< the quantity without the scenario prefix
-  std::size_t scenario = 0;  ///< closed_loop: index into DoeSpec::scenarios
-};
-
-/// A step of the target normal force 0 → target at step_time_s from rest, clutch open
-/// (the step of Problems 2 and 3a), simulated in closed loop with double precision.
-struct DoeScenario {
-  std::string name = "step";
-  double target_normal_force_N = 3000.0;  ///< r [N], (0, 1e5]
-  double step_time_s = 0.01;              ///< t0 [s], [0, duration_s)
-  double duration_s = 0.8;                ///< end [s], (step_time_s, 100]
-  double sample_interval_s = 1e-3;        ///< samples of the metrics [s], (0, duration_s]
-  std::string integrator = "cvode";       ///< "cvode" or "rk4"
-  double rk4_step_s = 1e-4;               ///< rk4 step [s], (0, 1e-2]
-  double relative_tolerance = 1e-6;       ///< cvode [1], (0, 1e-2]
-  double absolute_tolerance = 1e-8;       ///< cvode [state units], (0, 1e-2]
-};
+// The outputs and scenarios are shared with the other many-case kinds (studies/case_outputs.hpp).
+using DoeOutputKind = CaseOutputKind;
+using DoeOutput = CaseOutput;
+using DoeScenario = StepScenario;
 
 /// Closed-loop metric names (suffix after "SCENARIO.").
-std::vector<std::string> DoeClosedLoopMetricNames();
+inline std::vector<std::string> DoeClosedLoopMetricNames() { return ClosedLoopMetricNames(); }
 /// Over-travel figure names.
-std::vector<std::string> DoeOverTravelNames();
+inline std::vector<std::string> DoeOverTravelNames() { return OverTravelFigureNames(); }
 
 struct DoeConstraint {
   std::string output;          ///< a DoeOutput name
@@ -100,7 +79,9 @@ struct DoeObjective {
   bool minimize = true;   ///< false: maximise
 };
 
-struct DoeSpec {
+/// The design; the outputs, operating point, over-travel target and scenarios are the
+/// CaseOutputSpec base.
+struct DoeSpec : CaseOutputSpec {
   std::string name;   ///< output sub-folder
   std::string title;
   std::string where;  ///< "file:line: doe[1]" of the section, for messages
@@ -109,11 +90,6 @@ struct DoeSpec {
   std::uint64_t seed = 1;    ///< latin-hypercube, sobol
   bool digital_shift = true; ///< sobol
   std::vector<DoeFactor> factors;
-  std::vector<DoeOutput> outputs;
-  std::string at_variable = "motor_angle_rad";  ///< operating variable of quasi-static outputs
-  double at_value = 36.0;                       ///< [SI unit of at_variable]
-  double target_normal_force_N = 3000.0;        ///< over-travel figures: Fn at the end of the travel [N]
-  std::vector<DoeScenario> scenarios;
   std::optional<DoeObjective> objective;
   std::vector<DoeConstraint> constraints;
   int main_effect_bins = 10;  ///< latin-hypercube, sobol: bins per factor, [2, 100]

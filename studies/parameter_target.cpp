@@ -5,9 +5,29 @@
 
 namespace clutchopt {
 
-bool ResolveParameterTarget(const std::string& name, ParameterTarget& target, std::string* why) {
+bool ResolveParameterTarget(const std::string& name, ParameterTarget& target, std::string* why, bool allow_controller) {
   if (name == kPistonForceScaleName) {
-    target = ParameterTarget{name, std::string(kPistonForceScaleName) + "_1", "1", "1", 1.0, 0.0, 10.0, -1};
+    target = ParameterTarget{name, std::string(kPistonForceScaleName) + "_1", "1", "1", 1.0, 0.0, 10.0, -1, -1};
+    return true;
+  }
+  if (name.starts_with("controller.")) {
+    ControllerParams<double> probe;
+    int index = 0, found = -1;
+    FieldInfo info{};
+    VisitFields(probe, [&](double&, const FieldInfo& field) {
+      if (found < 0 && name == std::string("controller.") + field.name) found = index, info = field;
+      ++index;
+    });
+    if (found < 0 || !allow_controller) {
+      if (why)
+        *why = found < 0 ? "unknown controller setting '" + name + "' (model/controller.hpp: controller.position_gain, ...)"
+                         : "controller settings ('" + name + "') are allowed only as sensitivity factors";
+      return false;
+    }
+    std::string unit = info.unit;
+    for (char& c : unit)
+      if (c == '*' || c == '/' || c == '^') c = '_';
+    target = ParameterTarget{name, name + "_" + unit, info.unit, info.unit, 1.0, info.lower, info.upper, -1, found};
     return true;
   }
   ActuatorParams<double> probe;
@@ -16,7 +36,7 @@ bool ResolveParameterTarget(const std::string& name, ParameterTarget& target, st
   double scale = 1.0;
   if (!FindField(probe, parameter, &info)) {
     if (!(name.size() > 3 && name.ends_with("_mm") && FindField(probe, name.substr(0, name.size() - 3), &info))) {
-      if (why) *why = UnknownParameterMessage(name) + " (or " + kPistonForceScaleName + ")";
+      if (why) *why = UnknownParameterMessage(name) + "; besides the parameters: " + kPistonForceScaleName;
       return false;
     }
     parameter = name.substr(0, name.size() - 3);
@@ -32,8 +52,25 @@ bool ResolveParameterTarget(const std::string& name, ParameterTarget& target, st
     ++index;
   });
   target = ParameterTarget{parameter, SurfaceColumnName(parameter), info.unit, scale == 1.0 ? info.unit : "mm",
-                           scale, info.lower, info.upper, found};
+                           scale, info.lower, info.upper, found, -1};
   return true;
+}
+
+double ControllerTargetValue(const ParameterTarget& target, const ControllerParams<double>& controller) {
+  auto copy = controller;
+  double value = 0.0;
+  int index = 0;
+  VisitFields(copy, [&](double& x, const FieldInfo&) {
+    if (index++ == target.controller_index) value = x;
+  });
+  return value;
+}
+
+void SetControllerTarget(const ParameterTarget& target, double value, ControllerParams<double>& controller) {
+  int index = 0;
+  VisitFields(controller, [&](double& x, const FieldInfo&) {
+    if (index++ == target.controller_index) x = value;
+  });
 }
 
 }  // namespace clutchopt

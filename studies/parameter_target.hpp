@@ -1,5 +1,6 @@
 // A scalar input of a robustness or sensitivity study: a model parameter by its full name
-// ("spring.preload"; a length also as "NAME_mm", given in mm), or the one derived input
+// ("spring.preload"; a length also as "NAME_mm", given in mm), a controller setting of the
+// closed-loop scenarios ("controller.position_gain", model/controller.hpp), or the derived input
 // "diaphragm.piston_force_scale" [1], a factor on every piston-force coefficient c_k of
 // eq. (15) (nominal 1: Fc(lp) scaled as a whole, the part-to-part scatter of a diaphragm's
 // force level). Values are SI inside; `shown_scale` converts a value given in the study file
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "model/actuator_params.hpp"
+#include "model/controller.hpp"
 #include "model/scalar.hpp"
 
 namespace clutchopt {
@@ -26,18 +28,29 @@ struct ParameterTarget {
   double shown_scale = 1.0;  ///< study-file value × shown_scale = SI value
   double lower = 0.0;        ///< valid range [SI unit], from the parameter's metadata
   double upper = 0.0;
-  int field_index = -1;      ///< index in VisitFields order; −1 for the piston-force scale
+  int field_index = -1;      ///< index in VisitFields order of ActuatorParams; −1 otherwise
+  int controller_index = -1; ///< index in VisitFields order of ControllerParams; −1 otherwise
 
-  bool IsPistonForceScale() const { return field_index < 0; }
+  bool IsController() const { return controller_index >= 0; }
+  bool IsPistonForceScale() const { return field_index < 0 && controller_index < 0; }
 };
 
 /// Resolves a study-file name; false when it is neither a parameter nor the scale (or a
-/// "_mm" name of a field whose unit is not m; `why` then says so).
-bool ResolveParameterTarget(const std::string& name, ParameterTarget& target, std::string* why = nullptr);
+/// "_mm" name of a field whose unit is not m, or a controller setting when
+/// `allow_controller` is false; `why` then says so).
+bool ResolveParameterTarget(const std::string& name, ParameterTarget& target, std::string* why = nullptr,
+                            bool allow_controller = false);
 
-/// The target's value in `params` [SI]; the piston-force scale is 1 (it is not stored).
+/// A controller target's value [SI].
+double ControllerTargetValue(const ParameterTarget& target, const ControllerParams<double>& controller);
+/// Sets a controller target [SI].
+void SetControllerTarget(const ParameterTarget& target, double value, ControllerParams<double>& controller);
+
+/// The target's value in `params` [SI]; the piston-force scale is 1 (it is not stored); a
+/// controller target is not in `params` (0).
 template <class T>
 T TargetValue(const ParameterTarget& target, const ActuatorParams<T>& params) {
+  if (target.IsController()) return T(0.0);
   if (target.IsPistonForceScale()) return T(1.0);
   auto copy = params;
   T value(0.0);
@@ -48,9 +61,11 @@ T TargetValue(const ParameterTarget& target, const ActuatorParams<T>& params) {
   return value;
 }
 
-/// Sets the target in `params` [SI]; the piston-force scale multiplies every c_k by `value`.
+/// Sets the target in `params` [SI]; the piston-force scale multiplies every c_k by `value`;
+/// a controller target leaves `params` as it is.
 template <class T>
 void SetTarget(const ParameterTarget& target, const T& value, ActuatorParams<T>& params) {
+  if (target.IsController()) return;
   if (target.IsPistonForceScale()) {
     for (auto& c : params.diaphragm.piston_force_coefficients) c = c * value;
     return;

@@ -13,6 +13,8 @@
 #include "studies/engine/study_database.hpp"
 #include "studies/doe_section.hpp"
 #include "studies/fit_section.hpp"
+#include "studies/montecarlo_section.hpp"
+#include "studies/sensitivity_section.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
@@ -93,6 +95,8 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
       {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
       {"fit", {CheckFitSection, RunFitSection, {}, {}}},
       {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
+      {"montecarlo", MonteCarloSectionKind()},
+      {"sensitivity", SensitivitySectionKind()},
   };
   return runners;
 }

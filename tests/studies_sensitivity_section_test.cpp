@@ -1,0 +1,129 @@
+// [[sensitivity]]: local sensitivities (Jets) against central differences of the double
+// model (EvaluateQuasiStaticAt, optimize::EvaluateDesignFigures), the templated over-travel
+// figures against EvaluateDesignFigures, a Sobol section's cases, and through the CLI:
+// --jobs 2 = --jobs 1 and bad specs (exit 2, one message, nothing written).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "model/quasi_static.hpp"
+#include "optimize/quasi_static_design.hpp"
+#include "studies/local_sensitivity.hpp"
+#include "studies/sensitivity_section.hpp"
+#include "tests/run_command.hpp"
+#include "tests/temporary_directory.hpp"
+
+using namespace clutchopt;
+namespace fs = std::filesystem;
+
+namespace {
+
+CaseOutputSpec Outputs() {
+  const toml::table root = toml::parse(
+      "outputs = [\"aiding_force_N\", \"motor_current_engaging_A\", \"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\", "
+      "\"cycle_energy_J\", \"piston_travel_at_target_m\"]\nat = { motor_angle_rad = 30.0 }\n");
+  CaseOutputSpec spec;
+  ReadCaseOutputs(TomlContext{root, "x.toml", ""}, spec);
+  return spec;
+}
+
+std::vector<double> Direct(const ActuatorParams<double>& p) {
+  const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, 30.0);
+  const auto f = optimize::EvaluateDesignFigures(p, 3000.0);
+  return {q.aiding_force, q.motor_current_engaging, f.min_fail_safe_margin_N, f.peak_motor_current_engaging_A, f.cycle_energy_J,
+          f.piston_travel_at_target_m};
+}
+
+std::string ReadText(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+TEST_CASE("the templated over-travel figures in double equal optimize::EvaluateDesignFigures", "[sensitivity]") {
+  for (const char* diaphragm : {"upward", "downward"}) {
+    ActuatorParams<double> p;
+    p.diaphragm = NamedDiaphragm<double>(diaphragm);
+    const auto mine = OverTravelFigures(p, 3000.0);
+    const auto f = optimize::EvaluateDesignFigures(p, 3000.0);
+    const std::vector<double> theirs = {f.min_fail_safe_margin_N,   f.peak_motor_current_engaging_A, f.peak_motor_torque_engaging_Nm,
+                                        f.min_spring_force_N,       f.cycle_energy_J,                f.piston_travel_at_target_m,
+                                        f.motor_angle_at_target_rad, f.motor_torque_at_target_Nm,    f.motor_current_at_target_A,
+                                        f.aiding_force_at_target_N, f.torque_saving_at_target_1};
+    REQUIRE(mine.size() == theirs.size());
+    for (std::size_t k = 0; k < mine.size(); ++k) CHECK(mine[k] == theirs[k]);
+  }
+}
+
+TEST_CASE("local sensitivities from Jets equal central differences of the double model", "[sensitivity]") {
+  const CaseOutputEvaluator evaluator(Outputs());
+  ActuatorParams<double> design;
+  design.diaphragm = DownwardDiaphragm<double>();
+  for (const char* name : {"spring.preload", "lever.piston_arm", "lever.slider_arm", "diaphragm.piston_force_scale", "diaphragm.kiss_point"}) {
+    INFO(name);
+    ParameterTarget target;
+    REQUIRE(ResolveParameterTarget(name, target));
+    const LocalSensitivity s = ComputeLocalSensitivity(evaluator, design, ControllerParams<double>{}, target);
+    const double p0 = TargetValue(target, design), h = 1e-6 * p0;
+    ActuatorParams<double> up = design, down = design;
+    SetTarget(target, p0 + h, up);
+    SetTarget(target, p0 - h, down);
+    const auto y_up = Direct(up), y_down = Direct(down), y0 = Direct(design);
+    for (std::size_t k = 0; k < y0.size(); ++k) {
+      INFO(evaluator.spec().outputs[k].name);
+      const double central = (y_up[k] - y_down[k]) / (2.0 * h);
+      CHECK(s.values[k] == y0[k]);
+      // A grid min/max switches its point between p ± h only at a tie; the Jet differentiates the attained point.
+      CHECK(s.derivatives[k] == Approx(central).epsilon(2e-4).margin(1e-9 * std::abs(y0[k]) / p0));
+      CHECK(s.elasticities[k] == Approx(p0 * s.derivatives[k] / y0[k]));
+    }
+  }
+}
+
+TEST_CASE("sensitivity through the CLI: sobol and local, --jobs 2 equals --jobs 1, bad specs refused", "[sensitivity]") {
+  const clutchopt::testing::TemporaryDirectory folder("sensitivity");
+  const std::string text =
+      "name = \"sens\"\n[parameters]\ndiaphragm = \"downward\"\n"
+      "[[sensitivity]]\nname = \"sobol\"\nmethod = \"sobol\"\nsamples = 16\nbootstrap = 20\n"
+      "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 5.0 }, { parameter = \"lever.piston_arm_mm\", from = 58.0, to = 62.0 } ]\n"
+      "outputs = [\"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\"]\n"
+      "[[sensitivity]]\nname = \"local\"\nmethod = \"local\"\n"
+      "factors = [ { parameter = \"spring.preload\" }, { parameter = \"diaphragm.piston_force_scale\" } ]\n"
+      "outputs = [\"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\"]\n";
+  std::ofstream(folder / "s.toml") << text;
+  auto run = [&](const std::string& file, const std::string& arguments) {
+    const auto result = clutchopt::testing::RunCommand("'" CLUTCHOPT_EXECUTABLE "' run " + file + " --no-progress " + arguments, folder.path());
+    INFO(result.stderr_text);
+    CHECK_FALSE(result.signalled);
+    return result;
+  };
+  REQUIRE(run("s.toml", "--jobs 1 --out one").exit_code == 0);
+  REQUIRE(run("s.toml", "--jobs 2 --out two").exit_code == 0);
+  CHECK(ReadText(folder / "one/sobol/cases.csv") == ReadText(folder / "two/sobol/cases.csv"));
+  CHECK(ReadText(folder / "one/sobol/indices.csv") == ReadText(folder / "two/sobol/indices.csv"));
+  CHECK(ReadText(folder / "one/local/sensitivities.csv") == ReadText(folder / "two/local/sensitivities.csv"));
+  const std::string cases = ReadText(folder / "one/sobol/cases.csv");
+  CHECK(std::count(cases.begin(), cases.end(), '\n') == 1 + 16 * 4);
+  for (const char* file : {"sobol/indices.png", "local/tornado.png", "local/summary.json"}) CHECK(fs::exists(folder / "one" / file));
+
+  for (const auto& [bad, replacement] : std::vector<std::pair<std::string, std::string>>{
+           {"samples = 16", "samples = 16\ntrajectories = 4"},
+           {"plus_minus_percent = 5.0", "plus_minus_percent = 5.0, from = 1.0"},
+           {"{ parameter = \"diaphragm.piston_force_scale\" }", "{ parameter = \"controller.position_gain\", from = 1.0, to = 2.0 }"},
+       }) {
+    std::string broken = text;
+    broken.replace(broken.find(bad), bad.size(), replacement);
+    std::ofstream(folder / "bad.toml") << broken;
+    const auto result = run("bad.toml", "--out bad");
+    CHECK(result.exit_code == 2);
+    CHECK(result.stderr_text.starts_with("clutchopt: error: bad.toml:"));
+    CHECK(std::count(result.stderr_text.begin(), result.stderr_text.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(folder / "bad"));
+  }
+}
