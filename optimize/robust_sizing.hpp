@@ -33,7 +33,8 @@
 // (κ_f = 0: the mean). t is then max_k (q̄_k + κ_f s_k), the peak over the travel of the
 // mean (+ κ_f sd) curve |q|. That is not the mean of each sample's own peak
 // max_k |q_k,s| (a max of means ≤ the mean of maxima); the two are equal when every sample
-// peaks at the same grid point, as at the Problem 1 optima (peak at the target travel).
+// peaks at the same grid point, as in studies/robust_sizing.toml (all at the target travel:
+// the objective and the mean of the 64 per-sample peaks agree to 1e-11).
 // AssessUnderUncertainty reports the mean of the per-sample peaks. For objectives without
 // an epigraph (at_target, cycle_energy): f = f̄ ± κ_f s_f (+ when minimising).
 //
