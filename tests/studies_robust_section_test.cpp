@@ -92,8 +92,8 @@ TEST_CASE("[[robust]]: the robust optimum of a one-variable sizing in closed for
   REQUIRE_FALSE(first.signalled);
   REQUIRE(first.exit_code == 0);
   const auto summary = Summary(folder / "one/aid/summary.json");
-  const double nominal = summary["nominal_results"][0]["x"][0].get<double>();
-  const double robust = summary["robust_results"][0]["x"][0].get<double>();
+  const double nominal = summary["nominal_results"][0]["variables"][0]["value"].get<double>();
+  const double robust = summary["robust_results"][0]["variables"][0]["value"].get<double>();
   // Closed form in the written samples: x* = x_nominal − mean(δ) − κ sd(δ), δ = Fp_s − Fp0.
   const auto preload = Column(folder / "one/aid/samples.csv", "spring.preload_N");
   REQUIRE(preload.size() == 24);
@@ -103,7 +103,7 @@ TEST_CASE("[[robust]]: the robust optimum of a one-variable sizing in closed for
   const double sd = std::sqrt(squares / 23.0);
   CHECK(sd == Approx(80.0).epsilon(0.25));
   CHECK(robust == Approx(nominal - mean - 2.0 * sd).epsilon(1e-6));
-  CHECK(summary["robust_results"][1]["x"][0].get<double>() == Approx(robust).epsilon(1e-6));  // SLSQP agrees
+  CHECK(summary["robust_results"][1]["variables"][0]["value"].get<double>() == Approx(robust).epsilon(1e-6));  // SLSQP agrees
   // Fresh samples: the nominal optimum sits on the limit (about half fail), the robust one
   // two sd inside (about 2 % fail).
   const double p_nominal = summary["nominal_fresh"]["probability_of_failure_any_limit"]["probability"].get<double>();
@@ -116,7 +116,7 @@ TEST_CASE("[[robust]]: the robust optimum of a one-variable sizing in closed for
   const auto again = Run(folder.path(), std::string(kHead) + kSizing, "two");
   REQUIRE(again.exit_code == 0);
   const auto repeat = Summary(folder / "two/aid/summary.json");
-  CHECK(repeat["robust_results"][0]["x"] == summary["robust_results"][0]["x"]);
+  CHECK(repeat["robust_results"][0]["variables"] == summary["robust_results"][0]["variables"]);
   CHECK(repeat["robust_fresh"] == summary["robust_fresh"]);
   CHECK(repeat["nominal_fresh"] == summary["nominal_fresh"]);
   std::ifstream a(folder / "one/aid/samples.csv"), b(folder / "two/aid/samples.csv");
@@ -125,7 +125,7 @@ TEST_CASE("[[robust]]: the robust optimum of a one-variable sizing in closed for
   std::string other = std::string(kHead) + kSizing;
   other.replace(other.find("seed = 4"), 8, "seed = 5");
   REQUIRE(Run(folder.path(), other, "three").exit_code == 0);
-  CHECK(Summary(folder / "three/aid/summary.json")["robust_results"][0]["x"][0].get<double>() != robust);
+  CHECK(Summary(folder / "three/aid/summary.json")["robust_results"][0]["variables"][0]["value"].get<double>() != robust);
 }
 
 TEST_CASE("[[robust]]: bad specs exit 2 with one file:line: field message and write nothing", "[studies][robust]") {
