@@ -64,3 +64,6 @@ target_sources(clutchopt_studies PRIVATE optimum_surface_section.cpp optimum_sur
 
 # [[pareto]]: Pareto fronts by epsilon-constraint and NSGA-II on the engine.
 target_sources(clutchopt_studies PRIVATE pareto_section.cpp)
+target_sources(clutchopt_studies PRIVATE parameter_target.cpp uncertain_inputs.cpp case_outputs.cpp design_point.cpp montecarlo_statistics.cpp montecarlo_section.cpp
+  sobol_indices.cpp local_sensitivity.cpp sensitivity_section.cpp)
+target_sources(clutchopt_studies PRIVATE robust_section.cpp)

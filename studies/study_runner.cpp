@@ -14,9 +14,12 @@
 #include "studies/doe_section.hpp"
 #include "studies/pareto_section.hpp"
 #include "studies/fit_section.hpp"
+#include "studies/montecarlo_section.hpp"
+#include "studies/sensitivity_section.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/quasi_static_section.hpp"
 #include "studies/report_section.hpp"
+#include "studies/robust_section.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/optimum_surface_output.hpp"
@@ -127,6 +130,9 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
            const OutputDirectory& out, const std::string& folder) {
           return WriteParetoProducts(ReadParetoSpec(s, p), p, records, out, folder);
         }}},
+      {"montecarlo", MonteCarloSectionKind()},
+      {"sensitivity", SensitivitySectionKind()},
+      {"robust", {CheckRobustSection, RunRobustSection, {}, {}}},
   };
   return runners;
 }
