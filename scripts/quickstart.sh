@@ -7,16 +7,23 @@ cd "$(dirname "$0")/.."
 bash scripts/install-dependencies.sh
 cmake --preset release
 cmake --build --preset release
-studies=(
-  studies/fig13.toml                  # Fig. 13: aiding-force trade-off surfaces
-  studies/fit_diaphragms.toml         # diaphragm test curves fitted (eqs. 15-16, Almen-Laszlo)
-  studies/fig14_20.toml               # Figs. 14-20: steps, spring on/off, engagement, disturbance
-  studies/optimize_sizing.toml        # spring and lever sizing, Ipopt and SLSQP, both diaphragms
-  studies/optimize_sizing_fitted.toml # the same on the fitted downward diaphragm
-  studies/upshift.toml                # Figs. 21-22: 1st-to-2nd clutch-to-clutch upshift
+# The flagship: the paper reproduced claim by claim, then one run of each kind of study the
+# toolkit does on top of the model. Every part writes results/<study name>/ (its outputs are
+# committed, so a reader sees them without building). About a minute after the build.
+parts=(
+  "studies/paper.toml|the paper reproduced: Table 1, Figs. 13-22, REPORT.md"
+  "studies/fit_diaphragms.toml|the sample diaphragm curves fitted with Ceres, with 95 % intervals"
+  "studies/optimize_sizing.toml|spring and lever sizing (Problem 1), Ipopt and SLSQP"
+  "studies/pareto_torque_margin.toml|Pareto fronts: peak torque vs fail-safe margin"
+  "studies/montecarlo_fail_safe.toml|Monte Carlo of the optimum from the fit's covariance and tolerances"
+  "studies/surface_of_optima.toml|a surface of optima over two packaging limits"
 )
-for study in "${studies[@]}"; do
-  echo "== clutchopt run $study"
-  ./build/studies/clutchopt run "$study"
+start=$SECONDS
+for k in "${!parts[@]}"; do
+  study=${parts[$k]%%|*}
+  echo "== [$((k + 1))/${#parts[@]}] ${parts[$k]#*|}: clutchopt run $study"
+  part_start=$SECONDS
+  ./build/studies/clutchopt run --no-progress "$study"
+  echo "   done in $((SECONDS - part_start)) s"
 done
-echo "quickstart: results in results/ (one folder per study; start with each summary.json)"
+echo "quickstart: ${#parts[@]} studies in $((SECONDS - start)) s; start with results/paper/REPORT.md and results/README.md"
