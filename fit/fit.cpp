@@ -152,6 +152,9 @@ LossOptions ParseLoss(const std::string& text) {
   if (colon == std::string::npos)
     throw std::invalid_argument("loss '" + text + "': give the residual scale in N, e.g. " + loss.kind + ":20");
   const std::string number = text.substr(colon + 1);
+  // A plain decimal only: strtod alone would also read hex ("0x10") and "infinity".
+  if (number.find_first_not_of("0123456789.eE+-") != std::string::npos)
+    throw std::invalid_argument("loss '" + text + "': scale '" + number + "' must be a plain decimal number > 0 (N)");
   char* end = nullptr;
   loss.scale_N = std::strtod(number.c_str(), &end);
   if (number.empty() || end != number.c_str() + number.size() || !std::isfinite(loss.scale_N) || !(loss.scale_N > 0))

@@ -24,6 +24,8 @@
 // main_effects.csv and main_effects.gp/.png/.svg. docs/doe.md documents every key.
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -143,5 +145,8 @@ DoeMainEffects ComputeDoeMainEffects(const DoeSpec& spec, const std::vector<engi
 /// summary: cases.csv, summary.json, scatter_matrix.{gp,png,svg}, main_effects.{csv,gp,png,svg}.
 Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id,
                       const OutputDirectory& out, const std::string& folder);
+
+/// The [[doe]] kind for the study runner's table.
+StudySectionKind DoeSectionKind();
 
 }  // namespace clutchopt

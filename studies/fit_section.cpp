@@ -347,4 +347,25 @@ void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where
   diaphragm = params.diaphragm;
 }
 
+namespace {
+
+// A data file that cannot be read or parsed is named with the study line of `data`.
+void CheckFitSection(const TomlContext& section, const ResolvedParameters&) {
+  const FitSpec spec = ReadFitSpec(section);
+  try {
+    CheckFitData(spec);
+  } catch (const InputError& error) {
+    throw InputError(section.Where(section.table.get("data")) + section.Field("data") + ": " + error.what());
+  }
+}
+
+Json RunFitSection(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out,
+                   const std::string& folder) {
+  return RunFit(ReadFitSpec(section), out, folder + "/");
+}
+
+}  // namespace
+
+StudySectionKind FitSectionKind() { return {CheckFitSection, RunFitSection, {}, {}}; }
+
 }  // namespace clutchopt

@@ -22,6 +22,8 @@
 // compare.csv (with compare), fit.gp → fit.png + fit.svg.
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <map>
 #include <string>
 
@@ -59,5 +61,8 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
 /// `where` ("file:line") prefixes messages; `origin` records "where (diaphragm_fit PATH)".
 void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
                        std::map<std::string, std::string>& origin);
+
+/// The [[fit]] kind for the study runner's table.
+StudySectionKind FitSectionKind();
 
 }  // namespace clutchopt

@@ -503,4 +503,12 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
   return summary;
 }
 
+namespace {
+
+void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters&) { ReadOptimizeSpec(section); }
+
+}  // namespace
+
+StudySectionKind OptimizeSectionKind() { return {CheckOptimizeSection, RunOptimizeSection, {}, {}}; }
+
 }  // namespace clutchopt

@@ -55,6 +55,8 @@
 // travel.csv and convergence/travel plots (PNG + SVG with their .gp).
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -114,5 +116,8 @@ OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParam
 /// The study-runner entry: reads, runs, writes into out under folder + "/".
 Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                         const std::string& folder);
+
+/// The [[optimize]] kind for the study runner's table.
+StudySectionKind OptimizeSectionKind();
 
 }  // namespace clutchopt

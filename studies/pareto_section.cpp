@@ -757,4 +757,14 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   return summary;
 }
 
+StudySectionKind ParetoSectionKind() {
+  return {[](const TomlContext& s, const ResolvedParameters& p) { ReadParetoSpec(s, p); },
+          {},
+          [](const TomlContext& s, const ResolvedParameters& p) { return MakeParetoCases(ReadParetoSpec(s, p), p); },
+          [](const TomlContext& s, const ResolvedParameters& p, const std::vector<engine::CaseRecord>& records,
+             const OutputDirectory& out, const std::string& folder) {
+            return WriteParetoProducts(ReadParetoSpec(s, p), p, records, out, folder);
+          }};
+}
+
 }  // namespace clutchopt

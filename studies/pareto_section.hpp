@@ -36,6 +36,8 @@
 // summary.json. docs/pareto.md documents every key and column.
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -85,5 +87,8 @@ std::unique_ptr<engine::CaseSection> MakeParetoCases(const ParetoSpec& spec, con
 Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& params,
                          const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
                          const std::string& folder);
+
+/// The [[pareto]] kind for the study runner's table.
+StudySectionKind ParetoSectionKind();
 
 }  // namespace clutchopt

@@ -46,7 +46,7 @@ Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable,
 }
 
 QuasiStaticSectionSpec ReadQuasiStaticSpec(const TomlContext& c) {
-  c.CheckKeys({"name", "title", "at", "without_spring", "diaphragm"});
+  c.CheckKeys({"name", "title", "at", "without_spring", "diaphragm", "set"});
   QuasiStaticSectionSpec spec;
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or("");
@@ -57,13 +57,28 @@ QuasiStaticSectionSpec ReadQuasiStaticSpec(const TomlContext& c) {
   const TomlContext point{*at, c.file, c.Field("at")};
   spec.variable = std::string(at->begin()->first.str());
   spec.value = point.RequireNumber(spec.variable);
-  spec.where = point.Where(&at->begin()->second) + point.path + ".";
+  spec.where = point.Where(&at->begin()->second) + point.path + ": ";
   if (const auto name = c.String("diaphragm")) {
     if (*name != "upward" && *name != "downward")
       throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": '" + *name + "'; allowed: upward, downward");
     spec.diaphragm = *name;
   }
   spec.without_spring = c.Boolean("without_spring").value_or(false);
+  if (const toml::table* set = c.Table("set")) {
+    const TomlContext fields{*set, c.file, c.Field("set")};
+    ActuatorParams<double> probe;
+    for (const auto& [key, node] : *set) {
+      const std::string name(key.str());
+      FieldInfo info{};
+      if (!FindField(probe, name, &info))
+        throw InputError(fields.Where(&node) + fields.Field(name) + ": " + UnknownParameterMessage(name));
+      const double value = fields.RequireNumber(name);
+      if (!(value >= info.lower && value <= info.upper))
+        throw InputError(fields.Where(&node) + fields.Field(name) + ": " + FormatNumber(value) + " is out of range; allowed " +
+                         RangeText(info));
+      spec.set.emplace_back(name, value);
+    }
+  }
   return spec;
 }
 
@@ -71,6 +86,7 @@ Json ComputeQuasiStaticSection(const QuasiStaticSectionSpec& spec, const Resolve
   ActuatorParams<double> params = resolved.params;
   if (!spec.diaphragm.empty()) params.diaphragm = NamedDiaphragm<double>(spec.diaphragm);
   if (spec.without_spring) params.spring.preload = 0.0, params.spring.stiffness = 0.0;
+  for (const auto& [name, value] : spec.set) *FindField(params, name) = value;
   return QuasiStaticJson(params, spec.variable, spec.value, spec.where);
 }
 
@@ -81,15 +97,36 @@ Json RunQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedPar
                   {"title", spec.title},
                   {"clutchopt_version", kVersion},
                   {"diaphragm", spec.diaphragm.empty() ? params.diaphragm : spec.diaphragm},
-                  {"without_spring", spec.without_spring}};
+                  {"without_spring", spec.without_spring},
+                  {"set", Json::object()}};
+  for (const auto& [name, value] : spec.set) summary["set"][name] = value;
   summary.update(ComputeQuasiStaticSection(spec, params));
   ResolvedParameters evaluated = params;  // what the point was evaluated with
   if (!spec.diaphragm.empty()) evaluated.params.diaphragm = NamedDiaphragm<double>(spec.diaphragm), evaluated.diaphragm = spec.diaphragm;
   if (spec.without_spring) evaluated.params.spring.preload = 0.0, evaluated.params.spring.stiffness = 0.0;
+  for (const auto& [name, value] : spec.set) *FindField(evaluated.params, name) = value;
   summary["parameters"] = ParametersToJson(evaluated);
   summary["files"] = {folder + "/summary.json"};
   out.Write(folder + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }
+
+namespace {
+
+// [[quasi_static]]: every quasi-static quantity at one operating point.
+// The point is evaluated when checking (cheap), so a point the model refuses stops the study
+// before anything runs.
+void CheckQuasiStaticSection(const TomlContext& section, const ResolvedParameters& params) {
+  ComputeQuasiStaticSection(ReadQuasiStaticSpec(section), params);
+}
+
+Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                    const std::string& folder) {
+  return RunQuasiStaticSection(ReadQuasiStaticSpec(section), params, out, folder);
+}
+
+}  // namespace
+
+StudySectionKind QuasiStaticSectionKind() { return {CheckQuasiStaticSection, RunQuasiStatic, {}, {}}; }
 
 }  // namespace clutchopt

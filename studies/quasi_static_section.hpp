@@ -6,12 +6,17 @@
 //   at = { normal_force_N = 3000.0 }    # exactly one of motor_angle_rad, lever_angle_rad,
 //                                       # piston_travel_m, piston_travel_mm, normal_force_N, piston_force_N
 //   without_spring = true               # optional: Fp = Ks = 0 (the same actuator, no aid)
+//   set = { "spring.stiffness" = 1e6 }  # optional: parameters by full name, SI, in their ranges
 //   diaphragm = "downward"              # optional: replaces the study's diaphragm
 // summary.json: {"operating_point", "outputs" (every quantity with its unit in the name),
 // "over_travel", "warnings" (a point outside the diaphragm's valid travel), "parameters"}.
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "model/actuator_params.hpp"
 #include "studies/json.hpp"
@@ -32,7 +37,8 @@ struct QuasiStaticSectionSpec {
   double value = 0.0;                    ///< [unit of the variable; mm for piston_travel_mm]
   std::string diaphragm;                 ///< empty: the study's
   bool without_spring = false;
-  std::string where;                     ///< "file:line: quasi_static[1].at." for messages
+  std::vector<std::pair<std::string, double>> set;  ///< parameter full name, value [SI]
+  std::string where;                     ///< "file:line: quasi_static[1].at: " for messages
 };
 
 /// Reads one [[quasi_static]] table; throws InputError with file, line and field.
@@ -44,5 +50,8 @@ Json ComputeQuasiStaticSection(const QuasiStaticSectionSpec& spec, const Resolve
 /// Computes the section and writes folder/summary.json; returns the summary.
 Json RunQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                            const std::string& folder);
+
+/// The [[quasi_static]] kind for the study runner's table.
+StudySectionKind QuasiStaticSectionKind();
 
 }  // namespace clutchopt

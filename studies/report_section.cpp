@@ -268,4 +268,17 @@ Json RunReportSection(const TomlContext& context, const OutputDirectory& out, co
   return summary;
 }
 
+namespace {
+
+// [[report]]: claims of a paper against the summaries of the sections before it.
+void CheckReportSection(const TomlContext& section, const ResolvedParameters&) { ReadReportSpec(section); }
+
+Json RunReport(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out, const std::string& folder) {
+  return RunReportSection(section, out, folder);
+}
+
+}  // namespace
+
+StudySectionKind ReportSectionKind() { return {CheckReportSection, RunReport, {}, {}}; }
+
 }  // namespace clutchopt

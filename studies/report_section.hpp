@@ -31,6 +31,8 @@
 // finite number, or the study fails before anything is committed.
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -88,5 +90,8 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
 /// Reads the earlier sections' summaries from the staging folder, evaluates every claim,
 /// checks the images, writes REPORT.md (root), claims.csv and summary.json (folder).
 Json RunReportSection(const TomlContext& context, const OutputDirectory& out, const std::string& folder);
+
+/// The [[report]] kind for the study runner's table.
+StudySectionKind ReportSectionKind();
 
 }  // namespace clutchopt

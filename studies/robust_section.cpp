@@ -354,4 +354,6 @@ Json RunRobustSection(const TomlContext& section, const ResolvedParameters& para
   return summary;
 }
 
+StudySectionKind RobustSectionKind() { return {CheckRobustSection, RunRobustSection, {}, {}}; }
+
 }  // namespace clutchopt

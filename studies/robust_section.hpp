@@ -31,6 +31,8 @@
 // validation.{gp,png,svg} (empirical CDFs of the least fail-safe margin and the peak).
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <cstdint>
 #include <map>
 #include <string>
@@ -90,5 +92,8 @@ RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<doub
 void CheckRobustSection(const TomlContext& section, const ResolvedParameters& params);
 Json RunRobustSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                       const std::string& folder);
+
+/// The [[robust]] kind for the study runner's table.
+StudySectionKind RobustSectionKind();
 
 }  // namespace clutchopt

@@ -513,4 +513,17 @@ Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params,
   return WriteSimulation(spec, params, ComputeSimulation(spec, params), out, prefix);
 }
 
+namespace {
+
+void CheckSimulationSection(const TomlContext& section, const ResolvedParameters&) { ReadSimulationSpec(section); }
+
+Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                          const std::string& folder) {
+  return RunSimulation(ReadSimulationSpec(section), params, out, folder + "/");
+}
+
+}  // namespace
+
+StudySectionKind SimulationSectionKind() { return {CheckSimulationSection, RunSimulationSection, {}, {}}; }
+
 }  // namespace clutchopt

@@ -29,6 +29,8 @@
 // (Fn, piston travel, current, motor torque over time, all variants overlaid).
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -112,5 +114,8 @@ Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& param
 /// ComputeSimulation, then WriteSimulation.
 Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                    const std::string& prefix = "");
+
+/// The [[simulation]] kind for the study runner's table.
+StudySectionKind SimulationSectionKind();
 
 }  // namespace clutchopt

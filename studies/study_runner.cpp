@@ -31,108 +31,22 @@
 namespace clutchopt {
 namespace {
 
-// Per kind: `check` reads and validates the spec (and what else is cheap: data files);
-// `run` reads it again (cheap) and computes.
-void CheckSurfaceSection(const TomlContext& section, const ResolvedParameters&) { ReadSurfaceSpec(section); }
-
-Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& params,
-                                 const OutputDirectory& out, const std::string& folder) {
-  const SurfaceSpec spec = ReadSurfaceSpec(section);
-  SurfaceResult surface;
-  try {
-    surface = ComputeSurface(params.params, spec);
-  } catch (const std::invalid_argument& error) {
-    throw InputError(section.Where(nullptr) + section.path + ": " + error.what());
-  }
-  return WriteSurface(surface, params, out, folder + "/");
-}
-
-// A data file that cannot be read or parsed is named with the study line of `data`.
-void CheckFitSection(const TomlContext& section, const ResolvedParameters&) {
-  const FitSpec spec = ReadFitSpec(section);
-  try {
-    CheckFitData(spec);
-  } catch (const InputError& error) {
-    throw InputError(section.Where(section.table.get("data")) + section.Field("data") + ": " + error.what());
-  }
-}
-
-Json RunFitSection(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out,
-                   const std::string& folder) {
-  return RunFit(ReadFitSpec(section), out, folder + "/");
-}
-
-void CheckSimulationSection(const TomlContext& section, const ResolvedParameters&) { ReadSimulationSpec(section); }
-
-Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
-                          const std::string& folder) {
-  return RunSimulation(ReadSimulationSpec(section), params, out, folder + "/");
-}
-
-void CheckUpshiftSection(const TomlContext& section, const ResolvedParameters&) { ReadUpshiftSpec(section); }
-
-Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
-                       const std::string& folder) {
-  return RunUpshift(ReadUpshiftSpec(section), params, out, folder + "/");
-}
-
-void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters&) { ReadOptimizeSpec(section); }
-
-// [[doe]]: a design of experiments, many cases on the engine.
-void CheckDoeSection(const TomlContext& section, const ResolvedParameters& params) { ReadDoeSpec(section, params); }
-
-std::unique_ptr<engine::CaseSection> MakeDoeSection(const TomlContext& section, const ResolvedParameters& params) {
-  return MakeDoeCases(ReadDoeSpec(section, params), params);
-}
-
-Json WriteDoeSection(const TomlContext& section, const ResolvedParameters& params,
-                     const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
-                     const std::string& folder) {
-  return WriteDoeProducts(ReadDoeSpec(section, params), records_by_id, out, folder);
-}
-
-// [[quasi_static]]: every quasi-static quantity at one operating point.
-// The point is evaluated when checking (cheap), so a point the model refuses stops the study
-// before anything runs.
-void CheckQuasiStaticSection(const TomlContext& section, const ResolvedParameters& params) {
-  ComputeQuasiStaticSection(ReadQuasiStaticSpec(section), params);
-}
-
-Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
-                    const std::string& folder) {
-  return RunQuasiStaticSection(ReadQuasiStaticSpec(section), params, out, folder);
-}
-
-// [[report]]: claims of a paper against the summaries of the sections before it.
-void CheckReportSection(const TomlContext& section, const ResolvedParameters&) { ReadReportSpec(section); }
-
-Json RunReport(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out, const std::string& folder) {
-  return RunReportSection(section, out, folder);
-}
-
 // Every section kind a study file may contain, by its array-of-tables key.
 std::map<std::string, StudySectionKind>& SectionRunners() {
   static std::map<std::string, StudySectionKind> runners = {
-      {"surface", {CheckSurfaceSection, RunSurfaceSection, {}, {}}},
-      {"upshift", {CheckUpshiftSection, RunUpshiftSection, {}, {}}},
-      {"simulation", {CheckSimulationSection, RunSimulationSection, {}, {}}},
-      {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
-      {"fit", {CheckFitSection, RunFitSection, {}, {}}},
-      {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
-      {"report", {CheckReportSection, RunReport, {}, {}}},
-      {"quasi_static", {CheckQuasiStaticSection, RunQuasiStatic, {}, {}}},
+      {"surface", SurfaceSectionKind()},
+      {"upshift", UpshiftSectionKind()},
+      {"simulation", SimulationSectionKind()},
+      {"optimize", OptimizeSectionKind()},
+      {"fit", FitSectionKind()},
+      {"doe", DoeSectionKind()},
+      {"report", ReportSectionKind()},
+      {"quasi_static", QuasiStaticSectionKind()},
       {"optimum_surface", OptimumSurfaceSectionKind()},
-      {"pareto",
-       {[](const TomlContext& s, const ResolvedParameters& p) { ReadParetoSpec(s, p); },
-        {},
-        [](const TomlContext& s, const ResolvedParameters& p) { return MakeParetoCases(ReadParetoSpec(s, p), p); },
-        [](const TomlContext& s, const ResolvedParameters& p, const std::vector<engine::CaseRecord>& records,
-           const OutputDirectory& out, const std::string& folder) {
-          return WriteParetoProducts(ReadParetoSpec(s, p), p, records, out, folder);
-        }}},
+      {"pareto", ParetoSectionKind()},
       {"montecarlo", MonteCarloSectionKind()},
       {"sensitivity", SensitivitySectionKind()},
-      {"robust", {CheckRobustSection, RunRobustSection, {}, {}}},
+      {"robust", RobustSectionKind()},
   };
   return runners;
 }

@@ -85,4 +85,24 @@ SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text
   return axis;
 }
 
+namespace {
+
+void CheckSurfaceSection(const TomlContext& section, const ResolvedParameters&) { ReadSurfaceSpec(section); }
+
+Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& params,
+                                 const OutputDirectory& out, const std::string& folder) {
+  const SurfaceSpec spec = ReadSurfaceSpec(section);
+  SurfaceResult surface;
+  try {
+    surface = ComputeSurface(params.params, spec);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(section.Where(nullptr) + section.path + ": " + error.what());
+  }
+  return WriteSurface(surface, params, out, folder + "/");
+}
+
+}  // namespace
+
+StudySectionKind SurfaceSectionKind() { return {CheckSurfaceSection, RunSurfaceSection, {}, {}}; }
+
 }  // namespace clutchopt

@@ -9,6 +9,8 @@
 //   color_range = [-1000.0, 1000.0]      # optional colour-scale limits of the plot
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <string>
 
 #include "studies/surface.hpp"
@@ -21,5 +23,8 @@ SurfaceSpec ReadSurfaceSpec(const TomlContext& context);
 
 /// Parses "NAME=FROM:TO:POINTS[:log]" from the command line.
 SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text);
+
+/// The [[surface]] kind for the study runner's table.
+StudySectionKind SurfaceSectionKind();
 
 }  // namespace clutchopt

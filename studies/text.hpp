@@ -16,16 +16,6 @@ inline std::string Trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
-/// The whole string as a finite number, or nothing (rejects "", "1x", "nan", "inf").
-inline std::optional<double> ParseFiniteNumber(const std::string& text) {
-  const std::string s = Trim(text);
-  if (s.empty()) return std::nullopt;
-  char* end = nullptr;
-  const double value = std::strtod(s.c_str(), &end);
-  if (end != s.c_str() + s.size() || !std::isfinite(value)) return std::nullopt;
-  return value;
-}
-
 /// Shortest round-trip-safe text of a double for CSV and messages ("%.17g" trimmed).
 inline std::string FormatNumber(double value) {
   char buffer[40];

@@ -434,4 +434,17 @@ void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& par
                out.target().c_str());
 }
 
+namespace {
+
+void CheckUpshiftSection(const TomlContext& section, const ResolvedParameters&) { ReadUpshiftSpec(section); }
+
+Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                       const std::string& folder) {
+  return RunUpshift(ReadUpshiftSpec(section), params, out, folder + "/");
+}
+
+}  // namespace
+
+StudySectionKind UpshiftSectionKind() { return {CheckUpshiftSection, RunUpshiftSection, {}, {}}; }
+
 }  // namespace clutchopt

@@ -28,6 +28,8 @@
 // without the aiding spring at the same normal-force commands).
 #pragma once
 
+#include "studies/section_kind.hpp"
+
 #include <map>
 #include <string>
 #include <vector>
@@ -99,5 +101,8 @@ Json RunUpshift(const UpshiftSpec& spec, const ResolvedParameters& params, const
 void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& params, const std::string& out_folder,
                           const std::string& written_by = "clutchopt upshift",
                           const std::vector<std::filesystem::path>& inputs = {});
+
+/// The [[upshift]] kind for the study runner's table.
+StudySectionKind UpshiftSectionKind();
 
 }  // namespace clutchopt

@@ -111,6 +111,9 @@ TEST_CASE("fit data: loss and branch options are checked") {
   CHECK(ParseLoss("squared").kind == "squared");
   CHECK_THROWS_WITH(ParseLoss("huber"), Catch::Contains("residual scale in N"));
   CHECK_THROWS_WITH(ParseLoss("huber:-1"), Catch::Contains("> 0"));
+  CHECK_THROWS_WITH(ParseLoss("huber:0x10"), Catch::Contains("plain decimal"));
+  CHECK_THROWS_WITH(ParseLoss("cauchy:infinity"), Catch::Contains("plain decimal"));
+  CHECK(ParseLoss("huber:2.5e1").scale_N == 25.0);
   CHECK_THROWS_WITH(ParseLoss("tukey:1"), Catch::Contains("expected squared, huber"));
   CHECK_THROWS_WITH(ParseBranchSelection("both"), Catch::Contains("loading, unloading or all"));
 }
