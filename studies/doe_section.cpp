@@ -185,9 +185,7 @@ class DoeCases : public engine::CaseSection {
   std::string signature_;
 };
 
-bool Usable(const DoeSpec& spec, const engine::CaseRecord& r) {
-  return r.done && r.outputs.size() == spec.outputs.size() && r.inputs.size() == spec.factors.size();
-}
+bool Usable(const DoeSpec& spec, const engine::CaseRecord& r) { return RecordUsable(r, spec.factors.size(), spec.outputs.size()); }
 
 }  // namespace
 
@@ -415,21 +413,10 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
   const std::size_t factors = spec.factors.size(), outputs = spec.outputs.size();
 
   // cases.csv
-  std::ostringstream csv;
-  csv << "case_id";
-  for (const auto& f : spec.factors) csv << ',' << f.column;
-  for (const auto& o : spec.outputs) csv << ',' << o.name;
-  csv << ",status,error\n";
-  for (const auto* r : ordered) {
-    csv << r->id;
-    for (std::size_t f = 0; f < factors; ++f) csv << ',' << (f < r->inputs.size() ? FormatNumber(r->inputs[f]) : "");
-    const bool usable = Usable(spec, *r);
-    for (std::size_t o = 0; o < outputs; ++o) csv << ',' << (usable ? FormatNumber(r->outputs[o]) : "");
-    csv << ',' << (usable ? "done" : "failed") << ',';
-    if (!usable) csv << CsvText(r->error.empty() ? "outputs missing" : r->error);
-    csv << '\n';
-  }
-  out.Write(prefix + "cases.csv", csv.str());
+  std::vector<std::string> input_columns, output_columns;
+  for (const auto& f : spec.factors) input_columns.push_back(f.column);
+  for (const auto& o : spec.outputs) output_columns.push_back(o.name);
+  out.Write(prefix + "cases.csv", CasesCsv(input_columns, output_columns, ordered));
 
   // summary.json
   const DoeStatistics statistics = ComputeDoeStatistics(spec, records_by_id);
@@ -509,7 +496,7 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
   for (const auto& f : spec.factors)
     for (const auto& o : spec.outputs) table << ',' << o.name << ".mean_by." << f.column;
   table << '\n';
-  auto cell = [](double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); };
+  const auto cell = CsvCell;
   for (std::size_t b = 0; b < rows; ++b) {
     table << b;
     for (const auto& e : effects.factors) {

@@ -72,11 +72,9 @@ class MonteCarloCases : public engine::CaseSection {
   std::string signature_;
 };
 
-bool Usable(const MonteCarloSpec& spec, const engine::CaseRecord& r) {
-  return r.done && r.outputs.size() == spec.outputs.size() && r.inputs.size() == spec.inputs.Dimension();
-}
+bool Usable(const MonteCarloSpec& spec, const engine::CaseRecord& r) { return RecordUsable(r, spec.inputs.Dimension(), spec.outputs.size()); }
 
-std::string Cell(double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); }
+const auto Cell = CsvCell;
 
 Json ProbabilityJson(const montecarlo::ProbabilityEstimate& e, double confidence) {
   return {{"violations", e.events},
@@ -86,13 +84,6 @@ Json ProbabilityJson(const montecarlo::ProbabilityEstimate& e, double confidence
           {"confidence", confidence},
           {"clopper_pearson", {e.clopper_pearson_lower, e.clopper_pearson_upper}},
           {"wilson", {e.wilson_lower, e.wilson_upper}}};
-}
-
-// Panels layout: about square.
-std::pair<int, int> Layout(std::size_t panels) {
-  const int columns = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(panels)))));
-  const int rows = std::max(1, static_cast<int>((panels + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns)));
-  return {rows, columns};
 }
 
 // Vertical lines at the limits' bounds of output k (gnuplot arrows in graph y).
@@ -199,22 +190,9 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
   const std::vector<std::string> input_columns = spec.inputs.Columns();
   const std::string title = spec.title.empty() ? spec.name : spec.title;
 
-  // cases.csv
-  std::ostringstream csv;
-  csv << "case_id";
-  for (const auto& column : input_columns) csv << ',' << column;
-  for (const auto& o : spec.outputs) csv << ',' << o.name;
-  csv << ",status,error\n";
-  for (const auto* r : ordered) {
-    csv << r->id;
-    for (std::size_t f = 0; f < input_columns.size(); ++f) csv << ',' << (f < r->inputs.size() ? FormatNumber(r->inputs[f]) : "");
-    const bool usable = Usable(spec, *r);
-    for (std::size_t o = 0; o < outputs; ++o) csv << ',' << (usable ? FormatNumber(r->outputs[o]) : "");
-    csv << ',' << (usable ? "done" : "failed") << ',';
-    if (!usable) csv << CsvText(r->error.empty() ? "outputs missing" : r->error);
-    csv << '\n';
-  }
-  out.Write(prefix + "cases.csv", csv.str());
+  std::vector<std::string> output_columns;
+  for (const auto& o : spec.outputs) output_columns.push_back(o.name);
+  out.Write(prefix + "cases.csv", CasesCsv(input_columns, output_columns, ordered));
 
   std::vector<engine::CaseRecord> in_order;
   for (const auto* r : ordered) in_order.push_back(*r);
@@ -367,7 +345,7 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
   out.Write(prefix + "convergence.csv", convergence.str());
 
   // Plots.
-  const auto [rows, columns] = Layout(outputs);
+  const auto [rows, columns] = PanelLayout(outputs);
   std::ostringstream histogram_plot, cdf_plot;
   histogram_plot << "set termoption noenhanced\nset multiplot layout " << rows << "," << columns << " rowsfirst title "
                  << GnuplotQuote(title + ": histograms of " + std::to_string(results.done) + " samples (dashed: limits, dotted: nominal)") << "\n";
@@ -397,7 +375,7 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
   out.RunGnuplot(prefix + "cdf.gp");
 
   const std::size_t panels = outputs + spec.limits.size();
-  const auto [c_rows, c_columns] = Layout(panels);
+  const auto [c_rows, c_columns] = PanelLayout(panels);
   std::ostringstream convergence_plot;
   convergence_plot << "set termoption noenhanced\nset multiplot layout " << c_rows << "," << c_columns << " rowsfirst title "
                    << GnuplotQuote(title + ": estimates on the first N samples (band: mean ± 2 se; Clopper-Pearson " +

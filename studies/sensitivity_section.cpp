@@ -131,13 +131,7 @@ std::vector<double> OutputValues(const std::vector<const engine::CaseRecord*>& o
   return values;
 }
 
-std::pair<int, int> Layout(std::size_t panels) {
-  const int columns = std::max(1, static_cast<int>(std::ceil(std::sqrt(double(panels)))));
-  const int rows = std::max(1, static_cast<int>((panels + static_cast<std::size_t>(columns) - 1) / static_cast<std::size_t>(columns)));
-  return {rows, columns};
-}
-
-std::string Cell(double v) { return std::isfinite(v) ? FormatNumber(v) : std::string(); }
+const auto Cell = CsvCell;
 
 std::string FactorTics(const SensitivitySpec& spec) {
   std::string tics = "set xtics (";
@@ -284,33 +278,20 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
   const std::string title = spec.title.empty() ? spec.name : spec.title;
   const std::size_t outputs = spec.outputs.size(), d = spec.factors.size();
 
-  std::ostringstream csv;
-  csv << "case_id";
-  for (const auto& column : input_columns) csv << ',' << column;
-  for (const auto& column : output_columns) csv << ',' << column;
-  csv << ",status,error\n";
   std::int64_t failed = 0;
   Json failures = Json::array();
-  for (const auto* r : ordered) {
-    csv << r->id;
-    for (std::size_t f = 0; f < input_columns.size(); ++f) csv << ',' << (f < r->inputs.size() ? FormatNumber(r->inputs[f]) : "");
-    const bool usable = r->done && r->outputs.size() == output_columns.size();
-    for (std::size_t o = 0; o < output_columns.size(); ++o) csv << ',' << (usable ? FormatNumber(r->outputs[o]) : "");
-    csv << ',' << (usable ? "done" : "failed") << ',';
-    if (!usable) {
-      csv << CsvText(r->error.empty() ? "outputs missing" : r->error);
+  for (const auto* r : ordered)
+    if (!RecordUsable(*r, input_columns.size(), output_columns.size())) {
       ++failed;
       if (failures.size() < 10) failures.push_back({{"case_id", r->id}, {"error", r->error}});
     }
-    csv << '\n';
-  }
-  out.Write(prefix + "cases.csv", csv.str());
+  out.Write(prefix + "cases.csv", CasesCsv(input_columns, output_columns, ordered));
 
   Json summary = {{"kind", "sensitivity"}, {"name", spec.name}, {"title", spec.title}, {"clutchopt_version", kVersion}};
   summary["spec"] = SpecJson(spec);
   summary["counts"] = {{"cases", static_cast<std::int64_t>(ordered.size())}, {"failed", failed}};
   std::vector<std::string> files = {prefix + "cases.csv", prefix + "summary.json"};
-  const auto [rows, columns] = Layout(outputs);
+  const auto [rows, columns] = PanelLayout(outputs);
   const int width = std::max(900, 480 * columns), height = std::max(650, 360 * rows);
   std::ostringstream plot;
   plot << "set termoption noenhanced\nset multiplot layout " << rows << "," << columns << " rowsfirst title ";

@@ -58,6 +58,13 @@ boost::random::mt19937_64 PlainGenerator(std::uint64_t seed, std::uint64_t id) {
   return boost::random::mt19937_64(sequence);
 }
 
+// x = μ + A z, z_i = Φ⁻¹(u_d), d running on from `d`.
+Eigen::VectorXd DrawFit(const FitUncertainty& fit, std::span<const double> u, std::size_t& d) {
+  Eigen::VectorXd z(fit.mean.size());
+  for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = StandardNormalQuantile(u[d++]);
+  return fit.mean + fit.factor * z;
+}
+
 }  // namespace
 
 std::map<std::string, double> FitUncertainty::DiaphragmFields(const Eigen::VectorXd& x) const {
@@ -378,10 +385,7 @@ std::vector<std::pair<int, double>> FitFieldValues(const UncertainInputs& inputs
   std::vector<std::pair<int, double>> assignments;
   std::size_t d = 0;
   for (const auto& fit : inputs.fits) {
-    const Eigen::Index n = fit.mean.size();
-    Eigen::VectorXd z(n);
-    for (Eigen::Index i = 0; i < n; ++i) z(i) = StandardNormalQuantile(u[d++]);
-    const Eigen::VectorXd x = fit.mean + fit.factor * z;
+    const Eigen::VectorXd x = DrawFit(fit, u, d);
     ActuatorParams<double> probe;
     for (const auto& [name, value] : fit.DiaphragmFields(x)) {
       int index = 0, found = -1;
@@ -401,11 +405,8 @@ std::vector<double> SampleValues(const UncertainInputs& inputs, std::span<const 
   std::vector<double> values;
   std::size_t d = 0;
   for (const auto& fit : inputs.fits) {
-    const Eigen::Index n = fit.mean.size();
-    Eigen::VectorXd z(n);
-    for (Eigen::Index i = 0; i < n; ++i) z(i) = StandardNormalQuantile(u[d++]);
-    const Eigen::VectorXd x = fit.mean + fit.factor * z;
-    values.insert(values.end(), x.data(), x.data() + n);
+    const Eigen::VectorXd x = DrawFit(fit, u, d);
+    values.insert(values.end(), x.data(), x.data() + x.size());
   }
   for (const auto& t : inputs.tolerances) {
     const double x0 = TargetValue(t.target, nominal);
