@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "studies/parameter_target.hpp"
+#include "studies/summary_file.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -49,14 +50,7 @@ DesignPoint ReadDesignPoint(const TomlContext& c, const ResolvedParameters& reso
     const std::string given = f.RequireString("summary");
     const std::string path = (std::filesystem::path(c.file).parent_path() / given).lexically_normal().string();
     const std::string prefix = f.Where(from->get("summary")) + f.Field("summary") + ": " + path + ": ";
-    std::ifstream in(path);
-    if (!in) throw InputError(prefix + "cannot open the file; expected the summary.json of an optimisation");
-    Json summary;
-    try {
-      summary = Json::parse(in);
-    } catch (const Json::parse_error& error) {
-      throw InputError(prefix + "not valid JSON: " + error.what());
-    }
+    const Json summary = ReadSummaryFile(path, prefix, "the summary.json of an optimisation");
     const std::string section = f.String("section").value_or("");
     const Json& optimize = FindOptimizeSection(summary, section, prefix);
     if (!optimize.value("feasible", false) || !optimize.contains("objective") || !optimize["objective"].is_number())

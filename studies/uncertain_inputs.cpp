@@ -13,6 +13,7 @@
 
 #include "fit/forms/almen_laszlo_form.hpp"
 #include "studies/doe_sampling.hpp"
+#include "studies/summary_file.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -123,14 +124,7 @@ Eigen::MatrixXd CovarianceFactor(const Eigen::MatrixXd& covariance, int* rank) {
 
 FitUncertainty ReadFitUncertainty(const std::string& summary_path, const std::string& where) {
   const std::string prefix = where + ": " + summary_path + ": ";
-  std::ifstream in(summary_path);
-  if (!in) throw InputError(prefix + "cannot open the file; expected the summary.json of `clutchopt fit` or a [[fit]] section");
-  Json summary;
-  try {
-    summary = Json::parse(in);
-  } catch (const Json::parse_error& error) {
-    throw InputError(prefix + "not valid JSON: " + error.what());
-  }
+  const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit` or a [[fit]] section");
   if (!summary.is_object() || summary.value("kind", "") != "fit" || !summary.contains("parameters") ||
       !summary["parameters"].is_array() || !summary.contains("covariance") || !summary["covariance"].is_object())
     throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\", \"parameters\" and \"covariance\")");

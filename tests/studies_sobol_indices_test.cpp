@@ -79,7 +79,7 @@ TEST_CASE("a linear model's Sobol indices equal its normalised squared coefficie
   CHECK(left_out == 1);
 }
 
-TEST_CASE("Morris effects of a linear model are exact; trajectories move one factor by ±Δ", "[sobol]") {
+TEST_CASE("Morris effects of a linear model are exact, and trajectories move one factor by ±Δ", "[sobol]") {
   const MorrisDesign design{30, 3, 4, 9};
   CHECK(design.Delta() == Approx(2.0 / 3.0));
   const std::vector<double> c = {3.0, -2.0, 0.0};
