@@ -292,7 +292,7 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
   summary["counts"] = {{"cases", static_cast<std::int64_t>(ordered.size())}, {"failed", failed}};
   std::vector<std::string> files = {prefix + "cases.csv", prefix + "summary.json"};
   const auto [rows, columns] = PanelLayout(outputs);
-  const int width = std::max(900, 480 * columns), height = std::max(650, 360 * rows);
+  const int width = std::max(1150, 480 * columns), height = std::max(650, 360 * rows);  // room for the title
   std::ostringstream plot;
   plot << "set termoption noenhanced\nset multiplot layout " << rows << "," << columns << " rowsfirst title ";
 
@@ -388,7 +388,7 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
     plot << "unset multiplot\n";
     out.Write(prefix + "indices.gp", "# Sobol first-order and total indices per output with bootstrap intervals; data: indices.csv.\n"
                                      "# Rerun: gnuplot indices.gp\nset datafile separator ','\nset key off\nset yrange [-0.05:1.05]\nset grid y\n"
-                                     "set xrange [-0.6:" + FormatNumber(double(d) - 0.4) + "]\nset tics font ',8'\nset title font ',10'\n" +
+                                     "set xrange [-0.6:" + FormatNumber(double(d) - 0.4) + "]\nset tics font ',8'\nset title font ',10'\nset lmargin 14\n" +
                                          FactorTics(spec) + GnuplotPngAndSvg("indices", plot.str(), width, height));
     out.RunGnuplot(prefix + "indices.gp");
     for (const char* f : {"indices.csv", "indices.gp", "indices.png", "indices.svg"}) files.push_back(prefix + f);

@@ -7,6 +7,7 @@ set grid y
 set xrange [-0.6:6.6]
 set tics font ',8'
 set title font ',10'
+set lmargin 14
 set xtics ("spring.preload" 0, "spring.stiffness" 1, "lever.spring_attachment_arm" 2, "lever.piston_arm" 3, "lever.spring_pivot_distance" 4, "lever.slider_arm" 5, "diaphragm.piston_force_scale" 6) rotate by 30 right
 set terminal pngcairo size 1440,720 enhanced font 'Sans,11'
 set output "indices.png"
