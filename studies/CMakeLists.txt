@@ -18,6 +18,8 @@ add_library(clutchopt_studies STATIC
   surface_output.cpp
   surface_section.cpp
   doe_sampling.cpp doe_section.cpp
+  report_section.cpp
+  quasi_static_section.cpp
   upshift_section.cpp)
 add_library(clutchopt::studies ALIAS clutchopt_studies)
 set_target_properties(clutchopt_studies PROPERTIES EXPORT_NAME studies)
@@ -57,5 +59,11 @@ install(TARGETS clutchopt_studies EXPORT clutchoptTargets
 install(TARGETS clutchopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/studies
         FILES_MATCHING PATTERN "*.hpp")
+# [[optimum_surface]]: surfaces of optima (issue 11).
+target_sources(clutchopt_studies PRIVATE optimum_surface_section.cpp optimum_surface_output.cpp)
+
+# [[pareto]]: Pareto fronts by epsilon-constraint and NSGA-II on the engine.
+target_sources(clutchopt_studies PRIVATE pareto_section.cpp)
 target_sources(clutchopt_studies PRIVATE parameter_target.cpp uncertain_inputs.cpp case_outputs.cpp design_point.cpp montecarlo_statistics.cpp montecarlo_section.cpp
   sobol_indices.cpp local_sensitivity.cpp sensitivity_section.cpp)
+target_sources(clutchopt_studies PRIVATE robust_section.cpp)

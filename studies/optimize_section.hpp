@@ -89,6 +89,10 @@ struct OptimizeSectionSpec {
 
 /// Reads one [[optimize]] table; throws InputError naming file, line and field.
 OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context);
+/// The sizing problem's fields of a table (diaphragm, target_normal_force_N, travel_points,
+/// solver options, objective, variables, constraints) into spec, without checking the table's
+/// keys: for kinds that embed Problem 1 ([[optimum_surface]]). Throws InputError.
+void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec);
 
 /// Everything one section computes (no files).
 struct OptimizeOutcome {
@@ -106,14 +110,6 @@ struct OptimizeOutcome {
 /// Builds the problem and runs every solver. Throws InputError for bad specs.
 OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
                             const std::string& where);
-
-/// Overrides `clutchopt optimize` applies to every section (empty: the study's values).
-struct OptimizeOverrides {
-  std::vector<std::string> solvers;
-  std::optional<int> starts;
-  std::optional<std::uint64_t> seed;
-};
-void SetOptimizeOverrides(const OptimizeOverrides& overrides);
 
 /// The study-runner entry: reads, runs, writes into out under folder + "/".
 Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,

@@ -12,12 +12,17 @@
 #include "studies/engine/cluster.hpp"
 #include "studies/engine/study_database.hpp"
 #include "studies/doe_section.hpp"
+#include "studies/pareto_section.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/montecarlo_section.hpp"
 #include "studies/sensitivity_section.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/quasi_static_section.hpp"
+#include "studies/report_section.hpp"
+#include "studies/robust_section.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/optimize_section.hpp"
+#include "studies/optimum_surface_output.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
 #include "studies/upshift_section.hpp"
@@ -86,6 +91,25 @@ Json WriteDoeSection(const TomlContext& section, const ResolvedParameters& param
   return WriteDoeProducts(ReadDoeSpec(section, params), records_by_id, out, folder);
 }
 
+// [[quasi_static]]: every quasi-static quantity at one operating point.
+// The point is evaluated when checking (cheap), so a point the model refuses stops the study
+// before anything runs.
+void CheckQuasiStaticSection(const TomlContext& section, const ResolvedParameters& params) {
+  ComputeQuasiStaticSection(ReadQuasiStaticSpec(section), params);
+}
+
+Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                    const std::string& folder) {
+  return RunQuasiStaticSection(ReadQuasiStaticSpec(section), params, out, folder);
+}
+
+// [[report]]: claims of a paper against the summaries of the sections before it.
+void CheckReportSection(const TomlContext& section, const ResolvedParameters&) { ReadReportSpec(section); }
+
+Json RunReport(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out, const std::string& folder) {
+  return RunReportSection(section, out, folder);
+}
+
 // Every section kind a study file may contain, by its array-of-tables key.
 std::map<std::string, StudySectionKind>& SectionRunners() {
   static std::map<std::string, StudySectionKind> runners = {
@@ -95,8 +119,20 @@ std::map<std::string, StudySectionKind>& SectionRunners() {
       {"optimize", {CheckOptimizeSection, RunOptimizeSection, {}, {}}},
       {"fit", {CheckFitSection, RunFitSection, {}, {}}},
       {"doe", {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}},
+      {"report", {CheckReportSection, RunReport, {}, {}}},
+      {"quasi_static", {CheckQuasiStaticSection, RunQuasiStatic, {}, {}}},
+      {"optimum_surface", OptimumSurfaceSectionKind()},
+      {"pareto",
+       {[](const TomlContext& s, const ResolvedParameters& p) { ReadParetoSpec(s, p); },
+        {},
+        [](const TomlContext& s, const ResolvedParameters& p) { return MakeParetoCases(ReadParetoSpec(s, p), p); },
+        [](const TomlContext& s, const ResolvedParameters& p, const std::vector<engine::CaseRecord>& records,
+           const OutputDirectory& out, const std::string& folder) {
+          return WriteParetoProducts(ReadParetoSpec(s, p), p, records, out, folder);
+        }}},
       {"montecarlo", MonteCarloSectionKind()},
       {"sensitivity", SensitivitySectionKind()},
+      {"robust", {CheckRobustSection, RunRobustSection, {}, {}}},
   };
   return runners;
 }
@@ -144,10 +180,30 @@ std::string FirstDifference(const std::string& recorded, const std::string& curr
   }
 }
 
+// Sets each setting's key in every [[kind]] table of `root`, replacing the file's value. The
+// inserted nodes carry no source line, which TomlContext::Where reports as the command line.
+void ApplySectionSettings(const std::vector<SectionSetting>& settings, toml::table& root) {
+  for (const SectionSetting& setting : settings) {
+    toml::table parsed;
+    try {
+      parsed = toml::parse(setting.key + " = " + setting.toml_value);
+    } catch (const toml::parse_error& error) {
+      throw InputError("command line: " + setting.kind + "." + setting.key + " = " + setting.toml_value +
+                       ": not a TOML value (" + std::string(error.description()) + ")");
+    }
+    toml::array* sections = root[setting.kind].as_array();
+    if (!sections) continue;
+    for (toml::node& element : *sections)
+      if (toml::table* table = element.as_table())
+        parsed.get(setting.key)->visit([&](const auto& value) { table->insert_or_assign(setting.key, value); });
+  }
+}
+
 // Reads the study and checks every section; with `run`, then runs them and returns the
 // output folder (else returns an empty outcome).
 StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
-  const toml::table root = ParseTomlFile(options.study_file);
+  toml::table root = ParseTomlFile(options.study_file);
+  ApplySectionSettings(options.section_settings, root);
   const TomlContext top{root, options.study_file, ""};
   std::vector<const char*> allowed = {"name", "description", "parameters_file", "parameters"};
   for (const auto& [key, runner] : SectionRunners()) allowed.push_back(key.c_str());
@@ -282,6 +338,12 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
                             {"clutchopt_version", kVersion},
                             {"parameters", ParametersToJson(params)},
                             {"sections", Json::array()}};
+  if (!options.section_settings.empty()) {
+    Json settings = Json::array();
+    for (const auto& setting : options.section_settings)
+      settings.push_back(setting.kind + "." + setting.key + " = " + setting.toml_value);
+    summary["command_line_settings"] = settings;
+  }
   int done = 0;
   for (const auto& section : sections) {
     const auto start = std::chrono::steady_clock::now();
@@ -294,8 +356,9 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
                    case_engine.threads(),
                    cluster && cluster->distributed() ? (" and " + std::to_string(cluster->size() - 1) + " worker rank(s)").c_str() : "");
       const std::int64_t evaluated_before = case_engine.evaluated();
-      const std::vector<engine::CaseRecord> records =
-          case_engine.RunAllCases(infos[k], case_index[k], *case_sections[static_cast<std::size_t>(case_index[k])]);
+      engine::CaseSection& cases = *case_sections[static_cast<std::size_t>(case_index[k])];
+      const std::vector<engine::CaseRecord> records = cases.RunRounds(
+          [&](const std::vector<std::int64_t>& ids) { return case_engine.RunCases(infos[k], case_index[k], cases, ids); });
       std::int64_t failed = 0;
       for (const auto& record : records) failed += record.done ? 0 : 1;
       result = kind.write_products(section.context, params, records, out, section.folder);

@@ -18,7 +18,10 @@ struct TomlContext {
   std::string file;
   std::string path;  ///< e.g. "surface[1]"; empty at top level
 
+  /// "file:line: " of `node` (of the table when null); "command line: " for a node the
+  /// command line set (StudyOptions::section_settings: such nodes have no source line).
   std::string Where(const toml::node* node) const {
+    if (node && node->source().begin.line == 0 && table.source().begin.line != 0) return "command line: ";
     const long line = node ? static_cast<long>(node->source().begin.line)
                            : static_cast<long>(table.source().begin.line);
     return Location(file, line);
@@ -94,5 +97,23 @@ struct TomlContext {
     throw InputError(Where(node) + Field(key) + ": expected a table");
   }
 };
+
+/// The [[path.key]] array of tables, or nullptr when absent; throws when key is no array.
+inline const toml::array* ArrayOfTables(const TomlContext& context, const std::string& key) {
+  const toml::node* node = context.table.get(key);
+  if (!node) return nullptr;
+  const toml::array* array = node->as_array();
+  if (!array) throw InputError(context.Where(node) + context.Field(key) + ": expected [[" + context.path + "." + key + "]] tables");
+  return array;
+}
+
+/// Element `index` of that array as a context named "path.key[index+1]".
+inline TomlContext Element(const TomlContext& parent, const toml::array& array, std::size_t index, const std::string& key) {
+  const toml::node& node = array[index];
+  const toml::table* table = node.as_table();
+  const std::string path = parent.Field(key) + "[" + std::to_string(index + 1) + "]";
+  if (!table) throw InputError(parent.Where(&node) + path + ": expected a table");
+  return TomlContext{*table, parent.file, path};
+}
 
 }  // namespace clutchopt
