@@ -9,6 +9,7 @@
 
 #include "model/lever.hpp"
 #include "model/quasi_static.hpp"
+#include "optimize/quasi_static_design.hpp"
 
 namespace clutchopt {
 namespace {
@@ -57,6 +58,18 @@ std::vector<T> OverTravelFigures(const ActuatorParams<T>& p, double target_norma
     }
     previous = q;
     last = q;
+  }
+  // The least margin exactly, as EvaluateDesignFigures finds it (sweep + Brent, in double):
+  // re-evaluated in T at its travel (envelope theorem: the derivative of a minimum is the
+  // partial one at the minimiser); at the kiss point end the travel moves with a2 itself.
+  {
+    ActuatorParams<double> pd = CastParams<double>(p);
+    const double kiss = pd.diaphragm.kiss_point, end = std::max(kiss, ValueOf(travel_end));
+    const auto least = optimize::MinimumFailSafeMargin(pd, kiss, end, kPoints);
+    const T lp = least.piston_travel_m == kiss ? p.diaphragm.kiss_point
+                 : least.piston_travel_m == end ? travel_end
+                                                : T(least.piston_travel_m);
+    if (margin_seen || least.piston_travel_m == kiss) min_margin = EvaluateQuasiStatic(p, LeverAngleFromPistonTravel(p.lever, lp)).fail_safe_margin;
   }
   return {min_margin,         peak_current,           peak_torque,       min_spring,
           energy,             travel_end,             last.motor_angle,  last.motor_torque_engaging,

@@ -7,8 +7,10 @@
 //   differentiation, the model evaluated with ceres::Jet<double, 1> seeded on p. The
 //   over-travel figures are Problem 1's (optimize::EvaluateDesignFigures: 401 equally spaced
 //   points over [0, lp*], Fn(lp*) = target) recomputed here in the scalar T, because that
-//   function is double-only; a minimum or maximum over the grid takes the derivative at the
-//   grid point where it is attained (the envelope of the grid values), the energy's
+//   function is double-only; the least fail-safe margin is its exact one (the minimiser found
+//   in double by optimize::MinimumFailSafeMargin, the margin re-evaluated there in T), other
+//   minima and maxima over the grid take the derivative at the grid point where they are
+//   attained (the envelope of the grid values), the energy's
 //   positive part max(x, 0) its one-sided derivative. OverTravelFigures<double> equals
 //   EvaluateDesignFigures (tested).
 // - Closed-loop metrics: the simulation is double-only here, so central differences
