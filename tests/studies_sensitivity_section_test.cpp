@@ -80,7 +80,10 @@ TEST_CASE("local sensitivities from Jets equal central differences of the double
       const double central = (y_up[k] - y_down[k]) / (2.0 * h);
       CHECK(s.values[k] == y0[k]);
       // A grid min/max switches its point between p ± h only at a tie; the Jet differentiates the attained point.
-      CHECK(s.derivatives[k] == Approx(central).epsilon(2e-4).margin(1e-9 * std::abs(y0[k]) / p0));
+      // The least margin comes from Brent's method, its value good to ~1e-9 N: the central
+      // difference carries up to 1e-9 N / h of that noise (0.6 N/m for the kiss point).
+      const double noise = evaluator.spec().outputs[k].name == "min_fail_safe_margin_N" ? 1e-9 / h : 0.0;
+      CHECK(s.derivatives[k] == Approx(central).epsilon(2e-4).margin(std::max(1e-9 * std::abs(y0[k]) / p0, noise)));
       CHECK(s.elasticities[k] == Approx(p0 * s.derivatives[k] / y0[k]));
     }
   }
