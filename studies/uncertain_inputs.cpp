@@ -13,6 +13,7 @@
 
 #include "fit/forms/almen_laszlo_form.hpp"
 #include "studies/doe_sampling.hpp"
+#include "studies/summary_file.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -56,6 +57,13 @@ boost::random::mt19937_64 PlainGenerator(std::uint64_t seed, std::uint64_t id) {
   auto high = [](std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); };
   boost::random::seed_seq sequence{low(seed), high(seed), low(id), high(id), 0x4d43504cu /* "MCPL" */};
   return boost::random::mt19937_64(sequence);
+}
+
+// x = μ + A z, z_i = Φ⁻¹(u_d), d running on from `d`.
+Eigen::VectorXd DrawFit(const FitUncertainty& fit, std::span<const double> u, std::size_t& d) {
+  Eigen::VectorXd z(fit.mean.size());
+  for (Eigen::Index i = 0; i < z.size(); ++i) z(i) = StandardNormalQuantile(u[d++]);
+  return fit.mean + fit.factor * z;
 }
 
 }  // namespace
@@ -116,14 +124,7 @@ Eigen::MatrixXd CovarianceFactor(const Eigen::MatrixXd& covariance, int* rank) {
 
 FitUncertainty ReadFitUncertainty(const std::string& summary_path, const std::string& where) {
   const std::string prefix = where + ": " + summary_path + ": ";
-  std::ifstream in(summary_path);
-  if (!in) throw InputError(prefix + "cannot open the file; expected the summary.json of `clutchopt fit` or a [[fit]] section");
-  Json summary;
-  try {
-    summary = Json::parse(in);
-  } catch (const Json::parse_error& error) {
-    throw InputError(prefix + "not valid JSON: " + error.what());
-  }
+  const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit` or a [[fit]] section");
   if (!summary.is_object() || summary.value("kind", "") != "fit" || !summary.contains("parameters") ||
       !summary["parameters"].is_array() || !summary.contains("covariance") || !summary["covariance"].is_object())
     throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\", \"parameters\" and \"covariance\")");
@@ -378,10 +379,7 @@ std::vector<std::pair<int, double>> FitFieldValues(const UncertainInputs& inputs
   std::vector<std::pair<int, double>> assignments;
   std::size_t d = 0;
   for (const auto& fit : inputs.fits) {
-    const Eigen::Index n = fit.mean.size();
-    Eigen::VectorXd z(n);
-    for (Eigen::Index i = 0; i < n; ++i) z(i) = StandardNormalQuantile(u[d++]);
-    const Eigen::VectorXd x = fit.mean + fit.factor * z;
+    const Eigen::VectorXd x = DrawFit(fit, u, d);
     ActuatorParams<double> probe;
     for (const auto& [name, value] : fit.DiaphragmFields(x)) {
       int index = 0, found = -1;
@@ -401,11 +399,8 @@ std::vector<double> SampleValues(const UncertainInputs& inputs, std::span<const 
   std::vector<double> values;
   std::size_t d = 0;
   for (const auto& fit : inputs.fits) {
-    const Eigen::Index n = fit.mean.size();
-    Eigen::VectorXd z(n);
-    for (Eigen::Index i = 0; i < n; ++i) z(i) = StandardNormalQuantile(u[d++]);
-    const Eigen::VectorXd x = fit.mean + fit.factor * z;
-    values.insert(values.end(), x.data(), x.data() + n);
+    const Eigen::VectorXd x = DrawFit(fit, u, d);
+    values.insert(values.end(), x.data(), x.data() + x.size());
   }
   for (const auto& t : inputs.tolerances) {
     const double x0 = TargetValue(t.target, nominal);
