@@ -1,5 +1,7 @@
 #include "studies/surface_section.hpp"
 
+#include "studies/surface_output.hpp"
+
 #include <cmath>
 #include <sstream>
 #include <vector>
