@@ -29,3 +29,4 @@ install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLU
 find_package(pagmo 2.18 REQUIRED)
 target_sources(clutchopt_optimize PRIVATE epsilon_constraint.cpp multi_objective.cpp nsga2.cpp quasi_static_multi_objective.cpp)
 target_link_libraries(clutchopt_optimize PRIVATE Pagmo::pagmo)
+target_sources(clutchopt_optimize PRIVATE closed_loop_multi_objective.cpp)

@@ -36,7 +36,8 @@
 namespace clutchopt {
 
 /// Reads a problem = "co_design" table; throws InputError naming file, line and field.
-OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context);
+/// `nested`: the table is part of another section ([pareto.co_design]): no name is read.
+OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested = false);
 
 /// Builds the problem, runs the solvers, writes the files under folder + "/".
 Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,

@@ -8,8 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "optimize/closed_loop_multi_objective.hpp"
 #include "optimize/epsilon_constraint.hpp"
 #include "optimize/multi_objective.hpp"
+#include "studies/co_design_section.hpp"
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
 #include "studies/optimize_common.hpp"
@@ -39,12 +41,48 @@ ActuatorParams<double> BaseOf(const ParetoSpec& spec, const ResolvedParameters& 
   return base;
 }
 
-std::unique_ptr<QuasiStaticMultiObjectiveProblem> BuildProblem(const ParetoSpec& spec, const ResolvedParameters& params) {
+std::unique_ptr<QuasiStaticMultiObjectiveProblem> BuildQuasiStaticProblem(const ParetoSpec& spec, const ResolvedParameters& params) {
   try {
     return std::make_unique<QuasiStaticMultiObjectiveProblem>(BaseOf(spec, params), spec.design);
   } catch (const std::invalid_argument& error) {
     throw InputError(spec.where + ": " + error.what());
   }
+}
+
+std::unique_ptr<MultiObjectiveProblem> BuildProblem(const ParetoSpec& spec, const ResolvedParameters& params) {
+  if (!spec.closed_loop) return BuildQuasiStaticProblem(spec, params);
+  ForceAidedSystem<double> base;
+  base.actuator = params.params;
+  if (!spec.aiding_spring) base.actuator.spring.preload = 0.0, base.actuator.spring.stiffness = 0.0;
+  try {
+    return std::make_unique<ClosedLoopMultiObjectiveProblem>(base, spec.co_design, spec.closed_loop_objectives);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(spec.where + ": " + error.what());
+  }
+}
+
+/// The start design: every variable's initial value (the base parameters, or `initial`).
+std::vector<double> StartOf(const MultiObjectiveProblem& problem) {
+  std::vector<double> x;
+  for (const auto& v : problem.Variables()) x.push_back(v.initial);
+  return x;
+}
+
+/// Epsilon-constraint cases: the closed loop has no anchors (the ε grid spans the given t90
+/// range), the quasi-static fronts k anchors before the grid.
+std::int64_t EpsilonCaseCount(const ParetoSpec& spec, const MultiObjectiveProblem& problem) {
+  if (!spec.Has(ParetoMethod::epsilon_constraint)) return 0;
+  if (spec.closed_loop) return spec.epsilon_points;
+  return static_cast<std::int64_t>(EpsilonConstraintPlan(problem, {spec.epsilon_points, StartOf(problem)}).MaxTasks());
+}
+
+std::size_t AnchorCount(const ParetoSpec& spec, const MultiObjectiveProblem& problem) {
+  return spec.closed_loop ? 0 : problem.NumObjectives();
+}
+
+/// The closed-loop ε grid of t90 [s]: from the loose end (greatest) to the tight end.
+double ClosedLoopEpsilon(const ParetoSpec& spec, std::size_t j) {
+  return spec.t90_greatest - double(j) * (spec.t90_greatest - spec.t90_least) / double(spec.epsilon_points - 1);
 }
 
 double NumberIn(const TomlContext& c, const std::string& key, double fallback, double lower, double upper) {
@@ -135,9 +173,7 @@ class ParetoCases : public engine::CaseSection {
     layout_.objectives = problem_->NumObjectives();
     layout_.variables = problem_->NumVariables();
     layout_.groups = Groups(*problem_).size();
-    if (spec_.Has(ParetoMethod::epsilon_constraint))
-      layout_.epsilon_cases = static_cast<std::int64_t>(
-          EpsilonConstraintPlan(*problem_, {spec_.epsilon_points, problem_->StartDesign()}).MaxTasks());
+    layout_.epsilon_cases = EpsilonCaseCount(spec_, *problem_);
     if (spec_.Has(ParetoMethod::nsga2))
       layout_.nsga2_cases = static_cast<std::int64_t>(spec_.nsga2.population) * (1 + spec_.nsga2.generations);
   }
@@ -176,7 +212,12 @@ class ParetoCases : public engine::CaseSection {
       for (std::size_t i = 0; i < k; ++i)
         if (inputs[2 + k + i] != 0.0) task.epsilon[i] = inputs[2 + i];
       task.start = x;
-      const EpsilonPoint point = SolveEpsilonTask(*problem_, task, spec_.solver);
+      const EpsilonPoint point =
+          spec_.closed_loop
+              ? SolveClosedLoopEpsilon(dynamic_cast<const ClosedLoopMultiObjectiveProblem&>(*problem_),
+                                       task.epsilon[dynamic_cast<const ClosedLoopMultiObjectiveProblem&>(*problem_).T90Objective()], x,
+                                       spec_.solver)
+              : SolveEpsilonTask(*problem_, task, spec_.solver);
       design = point.design;
       solved = point.solved ? 1.0 : 0.0;
       converged = point.converged ? 1.0 : 0.0;
@@ -209,6 +250,19 @@ class ParetoCases : public engine::CaseSection {
       << " pc=" << FormatNumber(spec_.nsga2.crossover_probability) << " etac=" << FormatNumber(spec_.nsga2.crossover_distribution)
       << " pm=" << FormatNumber(spec_.nsga2.mutation_probability) << " etam=" << FormatNumber(spec_.nsga2.mutation_distribution)
       << "\ntarget=" << FormatNumber(spec_.design.target_normal_force) << " travel_points=" << spec_.design.travel_points;
+    if (spec_.closed_loop) {
+      const auto& d = spec_.co_design;
+      s << "\nclosed_loop t90_range=" << FormatNumber(spec_.t90_least) << "," << FormatNumber(spec_.t90_greatest)
+        << " aiding_spring=" << spec_.aiding_spring << " power=" << (d.power == MotorPowerMeasure::electrical ? "electrical" : "mechanical")
+        << " fraction=" << FormatNumber(d.response_fraction) << " overshoot=" << FormatNumber(d.overshoot_max)
+        << " band=" << FormatNumber(d.settle_band) << " settle_by=" << FormatNumber(d.settle_by) << " t0=" << FormatNumber(d.step_time)
+        << " duration=" << FormatNumber(d.duration) << " integrator=" << (d.integrator == ClosedLoopIntegrator::rk4 ? "rk4" : "cvodes")
+        << " rk4_step=" << FormatNumber(d.rk4_step) << " rtol=" << FormatNumber(d.relative_tolerance)
+        << " atol=" << FormatNumber(d.absolute_tolerance) << " samples=" << FormatNumber(d.sample_interval) << ","
+        << FormatNumber(d.response_sample_interval) << " travel_points=" << d.travel_points;
+      for (const auto& scenario : d.scenarios) s << "\nscenario " << ScenarioLabel(scenario);
+      for (const auto& o : spec_.closed_loop_objectives) s << "\nobjective " << o << " min";
+    }
     for (const auto& o : spec_.design.objectives)
       s << "\nobjective " << o.quantity << (o.sense == ObjectiveSense::minimize ? " min" : " max") << " from "
         << FormatNumber(o.travel_from);
@@ -224,8 +278,9 @@ class ParetoCases : public engine::CaseSection {
   std::vector<engine::CaseRecord> RunRounds(const engine::RoundRunner& run_round) override {
     std::vector<engine::CaseRecord> all;
     const std::size_t k = layout_.objectives;
-    if (spec_.Has(ParetoMethod::epsilon_constraint)) {
-      EpsilonConstraintPlan plan(*problem_, {spec_.epsilon_points, problem_->StartDesign()});
+    if (spec_.Has(ParetoMethod::epsilon_constraint) && spec_.closed_loop) RunClosedLoopEpsilon(run_round, all);
+    if (spec_.Has(ParetoMethod::epsilon_constraint) && !spec_.closed_loop) {
+      EpsilonConstraintPlan plan(*problem_, {spec_.epsilon_points, StartOf(*problem_)});
       std::int64_t next = 0;
       for (auto tasks = plan.Ask(); !tasks.empty(); tasks = plan.Ask()) {
         std::vector<std::int64_t> ids;
@@ -289,6 +344,35 @@ class ParetoCases : public engine::CaseSection {
   }
 
  private:
+  /// The closed-loop ε grid as two chains that meet in the middle: one from the loose end
+  /// (t90 ≤ greatest), one from the tight end, each solve warm-started from its chain's last
+  /// solved optimum (the paper's design until there is one); a round holds one solve per chain.
+  void RunClosedLoopEpsilon(const engine::RoundRunner& run_round, std::vector<engine::CaseRecord>& all) {
+    const std::size_t k = layout_.objectives;
+    const auto& problem = dynamic_cast<const ClosedLoopMultiObjectiveProblem&>(*problem_);
+    const auto points = static_cast<std::size_t>(spec_.epsilon_points);
+    std::vector<double> chain_start[2] = {StartOf(problem), StartOf(problem)};
+    std::int64_t next = 0;
+    for (std::size_t low = 0, high = points - 1; low <= high && high < points; ++low, --high) {
+      std::vector<std::size_t> grid = {low};
+      if (high != low) grid.push_back(high);
+      std::vector<std::int64_t> ids;
+      for (std::size_t c = 0; c < grid.size(); ++c) {
+        std::vector<double> in = {0.0, static_cast<double>(problem.PowerObjective())};
+        for (std::size_t i = 0; i < k; ++i) in.push_back(i == problem.T90Objective() ? ClosedLoopEpsilon(spec_, grid[c]) : 0.0);
+        for (std::size_t i = 0; i < k; ++i) in.push_back(i == problem.T90Objective() ? 1.0 : 0.0);
+        in.insert(in.end(), chain_start[c].begin(), chain_start[c].end());
+        inputs_[next] = in;
+        ids.push_back(next++);
+      }
+      const auto records = run_round(ids);
+      for (std::size_t c = 0; c < records.size(); ++c)
+        if (records[c].done && records[c].outputs[layout_.Solved()] != 0.0) chain_start[c] = DesignOf(records[c]).x;
+      all.insert(all.end(), records.begin(), records.end());
+      if (high == 0) break;
+    }
+  }
+
   EvaluatedDesign DesignOf(const engine::CaseRecord& r) const {
     EvaluatedDesign d;
     d.evaluated = true;
@@ -301,7 +385,7 @@ class ParetoCases : public engine::CaseSection {
   }
 
   ParetoSpec spec_;
-  std::unique_ptr<QuasiStaticMultiObjectiveProblem> problem_;
+  std::unique_ptr<MultiObjectiveProblem> problem_;
   Layout layout_;
   std::map<std::int64_t, std::vector<double>> inputs_;
 };
@@ -310,9 +394,60 @@ class ParetoCases : public engine::CaseSection {
 
 // --- reading -----------------------------------------------------------------------------
 
+namespace {
+
+bool IsClosedLoopQuantity(const std::string& quantity) {
+  const auto names = ClosedLoopObjectiveQuantities();
+  return std::find(names.begin(), names.end(), quantity) != names.end();
+}
+
+/// The closed-loop front's keys: t90_range_ms = [least, greatest] and [pareto.co_design]
+/// (an [[optimize]] co_design table without name, solvers and response_time_max_ms).
+void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec) {
+  for (const char* key : {"variable", "constraint", "diaphragm", "target_normal_force_N", "travel_points"})
+    if (const toml::node* node = c.table.get(key))
+      throw InputError(c.Where(node) + c.Field(key) + ": not for the closed-loop front; allowed: in [" + c.Field("co_design") +
+                       "] (variables, scenarios, constraints, travel_points)");
+  const toml::table* table = c.Table("co_design");
+  if (!table)
+    throw InputError(c.Where(nullptr) + c.Field("co_design") + ": missing; the closed-loop objectives need [" + c.Field("co_design") +
+                     "] (Problem 3a's variables, scenarios and constraints, as in [[optimize]] problem = \"co_design\")");
+  const TomlContext d{*table, c.file, c.Field("co_design")};
+  for (const char* key : {"name", "problem", "solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance",
+                          "max_evaluations", "response_time_max_ms"})
+    if (const toml::node* node = table->get(key))
+      throw InputError(d.Where(node) + d.Field(key) + ": not in [" + d.path + "]; allowed: the solver in [" + c.Field("epsilon_constraint") +
+                       "], feasibility_tolerance in [" + c.path + "], the t90 bound from t90_range_ms");
+  const OptimizeSectionSpec co_design = ReadCoDesignSpec(d, true);
+  spec.co_design = co_design.co_design;
+  spec.aiding_spring = co_design.aiding_spring;
+
+  const toml::node* node = c.table.get("t90_range_ms");
+  const double window_ms = (spec.co_design.duration - spec.co_design.step_time) * 1e3;
+  const std::string allowed = "; allowed: [least, greatest] in ms with 0 < least < greatest < duration_s - step_time_s = " +
+                              FormatNumber(window_ms) + " ms";
+  if (!node)
+    throw InputError(c.Where(nullptr) + c.Field("t90_range_ms") +
+                     ": missing; the t90_s objective needs the range of its epsilon bounds (t90 has no gradient, so its fast end "
+                     "cannot be found by minimising it)" + allowed);
+  const toml::array* array = node->as_array();
+  std::vector<double> range;
+  if (array)
+    for (const auto& element : *array)
+      if (const auto value = element.value<double>()) range.push_back(*value);
+  if (!array || array->size() != 2 || range.size() != 2 || !(range[0] > 0.0 && range[0] < range[1] && range[1] < window_ms))
+    throw InputError(c.Where(node) + c.Field("t90_range_ms") + ": expected two numbers" + allowed);
+  spec.t90_least = range[0] * 1e-3;
+  spec.t90_greatest = range[1] * 1e-3;
+  spec.co_design.response_time_max = spec.t90_greatest;
+}
+
+}  // namespace
+
 ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params) {
   c.CheckKeys({"name", "title", "diaphragm", "target_normal_force_N", "travel_points", "methods", "feasibility_tolerance",
-               "reference_point", "objective", "epsilon_constraint", "nsga2", "variable", "constraint"});
+               "reference_point", "objective", "epsilon_constraint", "nsga2", "variable", "constraint", "t90_range_ms",
+               "co_design"});
   ParetoSpec spec;
   spec.where = c.Where(nullptr) + c.path;
   spec.name = c.RequireString("name");
@@ -359,15 +494,17 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
     choice.quantity = o.RequireString("quantity");
     const toml::node* quantity_node = o.table.get("quantity");
     quantity_nodes.push_back(quantity_node);
-    const auto quantities = QuasiStaticObjectiveQuantities();
+    auto quantities = QuasiStaticObjectiveQuantities();
+    for (const auto& q : ClosedLoopObjectiveQuantities()) quantities.push_back(q);
     if (std::find(quantities.begin(), quantities.end(), choice.quantity) == quantities.end())
       throw InputError(o.Where(quantity_node) + o.Field("quantity") + ": '" + choice.quantity + "' is no objective quantity; allowed: " +
                        JoinNames(quantities));
-    const std::string sense = o.String("sense").value_or(AllowedSense(choice.quantity) == "maximize" ? "maximize" : "minimize");
+    const bool closed_loop = IsClosedLoopQuantity(choice.quantity);
+    const std::string allowed = closed_loop ? "minimize" : AllowedSense(choice.quantity);
+    const std::string sense = o.String("sense").value_or(allowed == "maximize" ? "maximize" : "minimize");
     if (sense != "minimize" && sense != "maximize")
       throw InputError(o.Where(o.table.get("sense")) + o.Field("sense") + ": '" + sense + "'; allowed: minimize, maximize");
     choice.sense = sense == "minimize" ? ObjectiveSense::minimize : ObjectiveSense::maximize;
-    const std::string allowed = AllowedSense(choice.quantity);
     if (allowed != "either" && allowed != sense)
       throw InputError(o.Where(o.table.get("sense")) + o.Field("sense") + ": " + choice.quantity + " can only be " + allowed + "d; allowed: " +
                        allowed);
@@ -383,11 +520,18 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
       if (spec.design.objectives[j].quantity == choice.quantity)
         throw InputError(o.Where(quantity_node) + o.Field("quantity") + ": '" + choice.quantity + "' is already objective[" +
                          std::to_string(j + 1) + "]; allowed: each quantity once");
-    spec.design.objectives.push_back(choice);
+    if (i > 0 && closed_loop != spec.closed_loop)
+      throw InputError(o.Where(quantity_node) + o.Field("quantity") + ": '" + choice.quantity +
+                       "' mixes closed-loop and quasi-static objectives; allowed: " +
+                       JoinNames(spec.closed_loop ? ClosedLoopObjectiveQuantities() : QuasiStaticObjectiveQuantities()));
+    spec.closed_loop = closed_loop;
+    if (closed_loop) spec.closed_loop_objectives.push_back(choice.quantity);
+    else spec.design.objectives.push_back(choice);
   }
-  spec.design.variables = ReadDesignVariables(c, DesignVariableKind::actuator);
-  spec.design.constraints = ReadQuasiStaticConstraints(c);
-  for (std::size_t i = 0; i < count; ++i) {
+  if (spec.closed_loop) ReadClosedLoop(c, spec);
+  if (!spec.closed_loop) spec.design.variables = ReadDesignVariables(c, DesignVariableKind::actuator);
+  if (!spec.closed_loop) spec.design.constraints = ReadQuasiStaticConstraints(c);
+  for (std::size_t i = 0; i < spec.design.objectives.size(); ++i) {
     const std::string underlying = UnderlyingQuantity(spec.design.objectives[i].quantity);
     for (const auto& constraint : spec.design.constraints)
       if (constraint.quantity == underlying) {
@@ -448,7 +592,7 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
 }
 
 std::unique_ptr<QuasiStaticMultiObjectiveProblem> MakeParetoProblem(const ParetoSpec& spec, const ResolvedParameters& params) {
-  return BuildProblem(spec, params);
+  return BuildQuasiStaticProblem(spec, params);
 }
 
 std::unique_ptr<engine::CaseSection> MakeParetoCases(const ParetoSpec& spec, const ResolvedParameters& params) {
@@ -516,10 +660,8 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   layout.objectives = k;
   layout.variables = n;
   layout.groups = Groups(*problem).size();
-  const std::int64_t epsilon_cases =
-      spec.Has(ParetoMethod::epsilon_constraint)
-          ? static_cast<std::int64_t>(EpsilonConstraintPlan(*problem, {spec.epsilon_points, problem->StartDesign()}).MaxTasks())
-          : 0;
+  const std::int64_t epsilon_cases = EpsilonCaseCount(spec, *problem);
+  const auto anchors = static_cast<std::int64_t>(AnchorCount(spec, *problem));
 
   // Each method's points, re-assessed on the problem (constraint values for the active sets).
   std::map<ParetoMethod, MethodPoints> methods;
@@ -531,7 +673,7 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
     m.evaluation_time_s += r.seconds;
     // Rounds: the k anchors, then pairs of chain solves; NSGA-II generations of N cases.
     const std::int64_t round = method == ParetoMethod::epsilon_constraint
-                                   ? (r.id < static_cast<std::int64_t>(k) ? 0 : 1 + (r.id - static_cast<std::int64_t>(k)) / 2)
+                                   ? (r.id < anchors ? 0 : 1 + (r.id - anchors) / 2)
                                    : (r.id - epsilon_cases) / spec.nsga2.population;
     double& longest = round_longest[{method, round}];
     longest = std::max(longest, r.seconds);
@@ -622,13 +764,19 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
                    {"design", DesignJson(*problem, d.x)}};
     }
     if (method == ParetoMethod::epsilon_constraint) {
-      Json anchors = Json::array();
-      for (std::size_t a = 0; a < m.designs.size() && m.records[a]->id < static_cast<std::int64_t>(k); ++a)
-        anchors.push_back({{"optimum_of", problem->Objectives()[static_cast<std::size_t>(m.records[a]->id)].name},
+      Json anchor_json = Json::array();
+      for (std::size_t a = 0; a < m.designs.size() && m.records[a]->id < anchors; ++a)
+        anchor_json.push_back({{"optimum_of", problem->Objectives()[static_cast<std::size_t>(m.records[a]->id)].name},
                            {"feasible", m.designs[a].feasible},
                            {"objectives", ObjectivesJson(*problem, m.designs[a].objectives)},
                            {"design", DesignJson(*problem, m.designs[a].x)}});
-      j["single_objective_optima"] = anchors;
+      if (spec.closed_loop && !m.records.empty() && m.records[0]->id == 0)  // the loosest ε: Problem 3a at t90 ≤ greatest
+        anchor_json.push_back({{"optimum_of", problem->Objectives()[1 - dynamic_cast<const ClosedLoopMultiObjectiveProblem&>(*problem).T90Objective()].name +
+                                                  " with t90_s <= " + FormatNumber(spec.t90_greatest) + " (Problem 3a)"},
+                               {"feasible", m.designs[0].feasible},
+                               {"objectives", ObjectivesJson(*problem, m.designs[0].objectives)},
+                               {"design", DesignJson(*problem, m.designs[0].x)}});
+      j["single_objective_optima"] = anchor_json;
       j["solver"] = spec.solver.algorithm;
       j["points_per_objective"] = spec.epsilon_points;
     } else {
@@ -650,14 +798,14 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   files.insert(files.begin(), prefix + "front.csv");
 
   // markers.csv: the paper's design, the single-objective optima, the knee.
-  const auto paper = EvaluateDesign(*problem, problem->StartDesign(), spec.solver.feasibility_tolerance);
+  const auto paper = EvaluateDesign(*problem, StartOf(*problem), spec.solver.feasibility_tolerance);
   std::ostringstream markers;
   markers << "marker,label";
   for (const auto& o : problem->Objectives()) markers << ',' << o.name;
   markers << '\n';
   const auto marker = [&](const std::string& name, const std::vector<double>& objectives) {
     // The plot's label: short, so that it fits beside a point at the edge of the plot.
-    std::string label = name == "paper_design" ? "paper" : name;
+    std::string label = name == "paper_design" ? "paper" : (name == "problem_3a_optimum" ? "optimum t90<=" + FormatNumber(spec.t90_greatest * 1e3) + "ms" : name);
     for (std::size_t i = 0; i < k; ++i)
       if (name == "optimum_of_" + problem->Objectives()[i].name) label = "optimum " + std::to_string(i + 1);
     markers << name << ',' << label;
@@ -667,9 +815,12 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   if (paper.evaluated) marker("paper_design", paper.objectives);
   if (methods.count(ParetoMethod::epsilon_constraint)) {
     const auto& m = methods.at(ParetoMethod::epsilon_constraint);
-    for (std::size_t a = 0; a < m.designs.size() && m.records[a]->id < static_cast<std::int64_t>(k); ++a)
+    for (std::size_t a = 0; a < m.designs.size() && m.records[a]->id < anchors; ++a)
       if (m.designs[a].feasible)
         marker("optimum_of_" + problem->Objectives()[static_cast<std::size_t>(m.records[a]->id)].name, m.designs[a].objectives);
+    // The closed loop: the loosest ε point is Problem 3a's optimum (least peak power, t90 ≤ greatest).
+    if (spec.closed_loop && !m.records.empty() && m.records[0]->id == 0 && m.designs[0].feasible)
+      marker("problem_3a_optimum", m.designs[0].objectives);
   }
   Json knee_json = nullptr;
   if (knee) {

@@ -1,5 +1,7 @@
 // The [[pareto]] section of a study file: the front of two or three objectives of the
-// quasi-static design problem (optimize/quasi_static_multi_objective.hpp), by the
+// quasi-static design problem (optimize/quasi_static_multi_objective.hpp), or of peak motor
+// power and t90 on the closed loop (optimize/closed_loop_multi_objective.hpp: keys
+// t90_range_ms and [pareto.co_design], docs/pareto.md), by the
 // epsilon-constraint method (optimize/epsilon_constraint.hpp) and NSGA-II
 // (optimize/nsga2.hpp), both on the study engine: every solve and every individual is a case.
 //   [[pareto]]
@@ -42,6 +44,7 @@
 #include <string>
 #include <vector>
 
+#include "optimize/co_design.hpp"
 #include "optimize/nsga2.hpp"
 #include "optimize/quasi_static_multi_objective.hpp"
 #include "optimize/solver.hpp"
@@ -67,6 +70,13 @@ struct ParetoSpec {
   int epsilon_points = 11;
   optimize::Nsga2Options nsga2;
   std::vector<double> reference_point;  ///< objective units; empty: automatic
+  /// The closed-loop front (objectives peak_motor_power_W and t90_s,
+  /// optimize/closed_loop_multi_objective.hpp): Problem 3a's settings from [pareto.co_design].
+  bool closed_loop = false;
+  optimize::CoDesignSpec co_design;
+  bool aiding_spring = true;
+  std::vector<std::string> closed_loop_objectives;  ///< in the file's order
+  double t90_least = 0.0, t90_greatest = 0.0;       ///< the ε range of t90 [s] (t90_range_ms)
   bool Has(ParetoMethod method) const;
 };
 
@@ -74,7 +84,7 @@ struct ParetoSpec {
 /// refusal happens before any work); throws InputError "FILE:LINE: FIELD: what; allowed ...".
 ParetoSpec ReadParetoSpec(const TomlContext& section, const ResolvedParameters& params);
 
-/// The multi-objective problem of a spec at the resolved parameters (throws InputError).
+/// The multi-objective problem of a quasi-static spec at the resolved parameters (throws InputError).
 std::unique_ptr<optimize::QuasiStaticMultiObjectiveProblem> MakeParetoProblem(const ParetoSpec& spec,
                                                                             const ResolvedParameters& params);
 

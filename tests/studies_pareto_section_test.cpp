@@ -212,3 +212,45 @@ TEST_CASE("bad pareto specs: exit code 2, one file:line:field message, nothing w
     CHECK_FALSE(fs::exists(folder.path() / "out"));
   }
 }
+
+TEST_CASE("the closed-loop front refuses a t90 objective without its range, before any work", "[pareto][closed_loop]") {
+  // Line 1 is the first line of the string; the [[pareto]] table is on line 2.
+  const std::string without_range = R"(name = "pareto_closed_loop_test"
+[[pareto]]
+name = "front"
+[[pareto.objective]]
+quantity = "peak_motor_power_W"
+[[pareto.objective]]
+quantity = "t90_s"
+[pareto.co_design]
+duration_s = 0.8
+[[pareto.co_design.variable]]
+parameter = "limits.current_limit"
+lower = 1.0
+upper = 8.0
+[[pareto.co_design.scenario]]
+diaphragm = "downward"
+target_normal_force_N = 3000.0
+)";
+  struct Bad {
+    std::string what, text, expected;
+  };
+  const std::vector<Bad> cases = {
+      {"no t90 range", without_range, "study.toml:2: pareto[1].t90_range_ms: missing; the t90_s objective needs the range"},
+      {"t90 range beyond the window", Replace(without_range, "name = \"front\"\n", "name = \"front\"\nt90_range_ms = [400.0, 900.0]\n"),
+       "study.toml:4: pareto[1].t90_range_ms: expected two numbers; allowed: [least, greatest] in ms with 0 < least < greatest < "
+       "duration_s - step_time_s = 790 ms"},
+      {"mixed with a quasi-static objective", Replace(without_range, "\"t90_s\"", "\"cycle_energy_J\""),
+       "study.toml:7: pareto[1].objective[2].quantity: 'cycle_energy_J' mixes closed-loop and quasi-static objectives"},
+  };
+  for (const auto& bad : cases) {
+    CAPTURE(bad.what);
+    const TemporaryDirectory folder("pareto_closed_loop_bad");
+    std::ofstream(folder.path() / "study.toml") << bad.text;
+    const CommandResult run = RunCli("run study.toml --out out --no-progress", folder);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.stderr_text, Catch::Contains(bad.expected));
+    CHECK(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(folder.path() / "out"));
+  }
+}
