@@ -178,10 +178,30 @@ TEST_CASE("two jobs write the fronts of one job, and the seed decides the NSGA-I
         ReadText(folder.path() / "seed2" / "front" / "front_nsga2.csv"));
 }
 
+namespace {
+
+struct Bad {
+  std::string what, text, expected;
+};
+
+/// Each study is refused: exit code 2, one line on stderr holding `expected`, nothing written.
+void CheckRefused(const std::vector<Bad>& cases) {
+  for (const auto& bad : cases) {
+    CAPTURE(bad.what);
+    const TemporaryDirectory folder("pareto_bad");
+    std::ofstream(folder.path() / "study.toml") << bad.text;
+    const CommandResult run = RunCli("run study.toml --out out --no-progress", folder);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.stderr_text, Catch::Contains(bad.expected));
+    // One message: a single line on stderr.
+    CHECK(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n') == 1);
+    CHECK_FALSE(fs::exists(folder.path() / "out"));
+  }
+}
+
+}  // namespace
+
 TEST_CASE("bad pareto specs: exit code 2, one file:line:field message, nothing written", "[pareto]") {
-  struct Bad {
-    std::string what, text, expected;
-  };
   const std::string one_objective = Replace(Study(), "[[pareto.objective]]\nquantity = \"min_fail_safe_margin_N\"\nsense = \"maximize\"\ntravel_from_mm = 1.6\n", "");
   const std::vector<Bad> cases = {
       {"one objective", one_objective, "study.toml:7: pareto[1].objective: 1 given; allowed: 2 or 3"},
@@ -200,17 +220,7 @@ TEST_CASE("bad pareto specs: exit code 2, one file:line:field message, nothing w
       {"population not a multiple of 4", Replace(Study(), "population = 12", "population = 10"),
        "study.toml:18: pareto[1].nsga2.population: 10 is no multiple of 4"},
   };
-  for (const auto& bad : cases) {
-    CAPTURE(bad.what);
-    const TemporaryDirectory folder("pareto_bad");
-    std::ofstream(folder.path() / "study.toml") << bad.text;
-    const CommandResult run = RunCli("run study.toml --out out --no-progress", folder);
-    CHECK(run.exit_code == 2);
-    CHECK_THAT(run.stderr_text, Catch::Contains(bad.expected));
-    // One message: a single line on stderr.
-    CHECK(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n') == 1);
-    CHECK_FALSE(fs::exists(folder.path() / "out"));
-  }
+  CheckRefused(cases);
 }
 
 TEST_CASE("the closed-loop front refuses a t90 objective without its range, before any work", "[pareto][closed_loop]") {
@@ -232,9 +242,6 @@ upper = 8.0
 diaphragm = "downward"
 target_normal_force_N = 3000.0
 )";
-  struct Bad {
-    std::string what, text, expected;
-  };
   const std::vector<Bad> cases = {
       {"no t90 range", without_range, "study.toml:2: pareto[1].t90_range_ms: missing; the t90_s objective needs the range"},
       {"t90 range beyond the window", Replace(without_range, "name = \"front\"\n", "name = \"front\"\nt90_range_ms = [400.0, 900.0]\n"),
@@ -243,14 +250,5 @@ target_normal_force_N = 3000.0
       {"mixed with a quasi-static objective", Replace(without_range, "\"t90_s\"", "\"cycle_energy_J\""),
        "study.toml:7: pareto[1].objective[2].quantity: 'cycle_energy_J' mixes closed-loop and quasi-static objectives"},
   };
-  for (const auto& bad : cases) {
-    CAPTURE(bad.what);
-    const TemporaryDirectory folder("pareto_closed_loop_bad");
-    std::ofstream(folder.path() / "study.toml") << bad.text;
-    const CommandResult run = RunCli("run study.toml --out out --no-progress", folder);
-    CHECK(run.exit_code == 2);
-    CHECK_THAT(run.stderr_text, Catch::Contains(bad.expected));
-    CHECK(std::count(run.stderr_text.begin(), run.stderr_text.end(), '\n') == 1);
-    CHECK_FALSE(fs::exists(folder.path() / "out"));
-  }
+  CheckRefused(cases);
 }
