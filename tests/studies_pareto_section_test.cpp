@@ -13,28 +13,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/run_command.hpp"
+#include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace fs = std::filesystem;
 using clutchopt::testing::CommandResult;
+using clutchopt::testing::ReadTextFile;
+using clutchopt::testing::RunClutchopt;
 using clutchopt::testing::TemporaryDirectory;
 
 namespace {
-
-CommandResult RunCli(const std::string& arguments, const TemporaryDirectory& folder) {
-  const CommandResult run = clutchopt::testing::RunCommand("'" CLUTCHOPT_EXECUTABLE "' " + arguments, folder.path());
-  INFO("clutchopt " << arguments << "\nstderr: " << run.stderr_text);
-  CHECK_FALSE(run.signalled);
-  return run;
-}
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // Line 1 is the first line of the string.
 const std::string kStudy = R"(name = "pareto_test"
@@ -115,13 +103,13 @@ std::size_t Column(const std::vector<std::string>& header, const std::string& na
 TEST_CASE("a pareto section writes feasible, non-dominated fronts of both methods", "[pareto]") {
   const TemporaryDirectory folder("pareto_run");
   std::ofstream(folder.path() / "study.toml") << Study();
-  const CommandResult run = RunCli("run study.toml --out out --jobs 1 --no-progress", folder);
+  const CommandResult run = RunClutchopt("run study.toml --out out --jobs 1 --no-progress", folder.path());
   REQUIRE(run.exit_code == 0);
   const fs::path out = folder.path() / "out" / "front";
   for (const char* file : {"front.csv", "front_epsilon_constraint.csv", "front_nsga2.csv", "markers.csv", "front.gp",
                            "front.png", "front.svg", "summary.json"})
     CHECK(fs::exists(out / file));
-  const auto summary = nlohmann::json::parse(ReadText(out / "summary.json"));
+  const auto summary = nlohmann::json::parse(ReadTextFile(out / "summary.json"));
   const auto& methods = summary["methods"];
   CHECK(methods["epsilon_constraint"]["cases"].get<int>() == 2 + 5);
   CHECK(methods["nsga2"]["cases"].get<int>() == 12 * 5);
@@ -163,19 +151,19 @@ TEST_CASE("two jobs write the fronts of one job, and the seed decides the NSGA-I
   const TemporaryDirectory folder("pareto_jobs");
   std::ofstream(folder.path() / "study.toml") << Study();
   std::ofstream(folder.path() / "other_seed.toml") << Study("2");
-  REQUIRE(RunCli("run study.toml --out one --jobs 1 --no-progress", folder).exit_code == 0);
-  REQUIRE(RunCli("run study.toml --out two --jobs 2 --no-progress", folder).exit_code == 0);
-  REQUIRE(RunCli("run other_seed.toml --out seed2 --jobs 2 --no-progress", folder).exit_code == 0);
+  REQUIRE(RunClutchopt("run study.toml --out one --jobs 1 --no-progress", folder.path()).exit_code == 0);
+  REQUIRE(RunClutchopt("run study.toml --out two --jobs 2 --no-progress", folder.path()).exit_code == 0);
+  REQUIRE(RunClutchopt("run other_seed.toml --out seed2 --jobs 2 --no-progress", folder.path()).exit_code == 0);
   for (const char* file : {"front.csv", "front_epsilon_constraint.csv", "front_nsga2.csv", "markers.csv"}) {
     CAPTURE(file);
-    const std::string one = ReadText(folder.path() / "one" / "front" / file);
+    const std::string one = ReadTextFile(folder.path() / "one" / "front" / file);
     CHECK(!one.empty());
-    CHECK(one == ReadText(folder.path() / "two" / "front" / file));
+    CHECK(one == ReadTextFile(folder.path() / "two" / "front" / file));
   }
-  CHECK(ReadText(folder.path() / "one" / "front" / "front_epsilon_constraint.csv") ==
-        ReadText(folder.path() / "seed2" / "front" / "front_epsilon_constraint.csv"));
-  CHECK(ReadText(folder.path() / "one" / "front" / "front_nsga2.csv") !=
-        ReadText(folder.path() / "seed2" / "front" / "front_nsga2.csv"));
+  CHECK(ReadTextFile(folder.path() / "one" / "front" / "front_epsilon_constraint.csv") ==
+        ReadTextFile(folder.path() / "seed2" / "front" / "front_epsilon_constraint.csv"));
+  CHECK(ReadTextFile(folder.path() / "one" / "front" / "front_nsga2.csv") !=
+        ReadTextFile(folder.path() / "seed2" / "front" / "front_nsga2.csv"));
 }
 
 namespace {
@@ -190,7 +178,7 @@ void CheckRefused(const std::vector<Bad>& cases) {
     CAPTURE(bad.what);
     const TemporaryDirectory folder("pareto_bad");
     std::ofstream(folder.path() / "study.toml") << bad.text;
-    const CommandResult run = RunCli("run study.toml --out out --no-progress", folder);
+    const CommandResult run = RunClutchopt("run study.toml --out out --no-progress", folder.path());
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.stderr_text, Catch::Contains(bad.expected));
     // One message: a single line on stderr.

@@ -10,21 +10,15 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/run_command.hpp"
+#include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace fs = std::filesystem;
 using clutchopt::testing::CommandResult;
+using clutchopt::testing::RunClutchopt;
 using clutchopt::testing::TemporaryDirectory;
 
 namespace {
-
-CommandResult Run(const std::string& arguments, const TemporaryDirectory& folder) {
-  const CommandResult run = clutchopt::testing::RunCommand("'" CLUTCHOPT_EXECUTABLE "' " + arguments, folder.path());
-  INFO("clutchopt " << arguments << "\nstderr: " << run.stderr_text);
-  CHECK_FALSE(run.signalled);
-  return run;
-}
 
 nlohmann::json ReadJson(const fs::path& path) {
   std::ifstream in(path);
@@ -42,18 +36,18 @@ TEST_CASE("quasi_static sections equal the quasi-static command with the same pa
          "set = { \"spring.stiffness\" = 1e6, \"lever.slider_arm\" = 0.17 }\n"
          "[[quasi_static]]\nname = \"no_spring\"\nat = { normal_force_N = 3000.0 }\nwithout_spring = true\n"
          "[[quasi_static]]\nname = \"in_mm\"\nat = { piston_travel_mm = 5.0 }\n";
-  REQUIRE(Run("run study.toml --out out", folder).exit_code == 0);
+  REQUIRE(RunClutchopt("run study.toml --out out", folder.path()).exit_code == 0);
   const auto base = ReadJson(folder.path() / "out" / "base" / "summary.json");
   const auto stiff = ReadJson(folder.path() / "out" / "stiff_downward" / "summary.json");
   const auto no_spring = ReadJson(folder.path() / "out" / "no_spring" / "summary.json");
   const auto in_mm = ReadJson(folder.path() / "out" / "in_mm" / "summary.json");
 
-  const CommandResult cli = Run("quasi-static --at normal_force_N=3000", folder);
+  const CommandResult cli = RunClutchopt("quasi-static --at normal_force_N=3000", folder.path());
   REQUIRE(cli.exit_code == 0);
   CHECK(nlohmann::json::parse(cli.stdout_text)["outputs"] == base["outputs"]);
-  const CommandResult stiff_cli = Run(
+  const CommandResult stiff_cli = RunClutchopt(
       "quasi-static --at lever_angle_rad=0.1268 --set diaphragm=downward --set spring.stiffness=1e6 --set lever.slider_arm=0.17",
-      folder);
+      folder.path());
   REQUIRE(stiff_cli.exit_code == 0);
   CHECK(nlohmann::json::parse(stiff_cli.stdout_text)["outputs"] == stiff["outputs"]);
   CHECK(stiff["set"]["spring.stiffness"] == 1e6);
@@ -84,7 +78,7 @@ TEST_CASE("quasi_static: bad keys give exit 2, one message naming the field, and
   };
   for (const auto& c : bad) {
     std::ofstream(folder.path() / "study.toml") << "name = \"points\"\n[[quasi_static]]\nname = \"p\"\n" << c.keys << "\n";
-    const CommandResult run = Run("run study.toml --out out", folder);
+    const CommandResult run = RunClutchopt("run study.toml --out out", folder.path());
     INFO(c.keys << "\n" << run.stderr_text);
     CHECK(run.exit_code == 2);
     CHECK(run.stderr_text.find(c.message) != std::string::npos);

@@ -11,28 +11,16 @@
 
 #include <nlohmann/json.hpp>
 
-#include "tests/run_command.hpp"
+#include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace fs = std::filesystem;
 using clutchopt::testing::CommandResult;
+using clutchopt::testing::ReadTextFile;
+using clutchopt::testing::RunClutchopt;
 using clutchopt::testing::TemporaryDirectory;
 
 namespace {
-
-CommandResult Run(const std::string& arguments, const TemporaryDirectory& folder) {
-  const CommandResult run = clutchopt::testing::RunCommand("'" CLUTCHOPT_EXECUTABLE "' " + arguments, folder.path());
-  INFO("clutchopt " << arguments << "\nstderr: " << run.stderr_text);
-  CHECK_FALSE(run.signalled);
-  return run;
-}
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // A small quasi-static surface (preload from `preload_from_N` to 5000 N) and a report on it.
 std::string Study(double preload_from_N, const std::string& claims) {
@@ -58,8 +46,8 @@ const char* kClaims =
 TEST_CASE("report: claims from earlier summaries, verdicts, links that resolve, and a changed study changes it", "[report]") {
   const TemporaryDirectory folder("report_claims");
   std::ofstream(folder.path() / "paper.toml") << Study(1000.0, kClaims);
-  REQUIRE(Run("run paper.toml --out out", folder).exit_code == 0);
-  const std::string report = ReadText(folder.path() / "out" / "REPORT.md");
+  REQUIRE(RunClutchopt("run paper.toml --out out", folder.path()).exit_code == 0);
+  const std::string report = ReadTextFile(folder.path() / "out" / "REPORT.md");
   INFO(report);
   CHECK(report.find("# Test report") != std::string::npos);
   CHECK(report.find("**3 claims: 2 agree with the paper, 1 differ.**") != std::string::npos);
@@ -84,8 +72,8 @@ TEST_CASE("report: claims from earlier summaries, verdicts, links that resolve, 
 
   // The same study from a preload of 2500 N: the change becomes 5000 / 2500 - 1 = +100 %.
   std::ofstream(folder.path() / "paper.toml") << Study(2500.0, kClaims);
-  REQUIRE(Run("run paper.toml --out out", folder).exit_code == 0);
-  const std::string changed = ReadText(folder.path() / "out" / "REPORT.md");
+  REQUIRE(RunClutchopt("run paper.toml --out out", folder.path()).exit_code == 0);
+  const std::string changed = ReadTextFile(folder.path() / "out" / "REPORT.md");
   CHECK(changed.find("| the preload grows to five times its start | +400.0 % | +100.0 % | ±4.0 % | **differs** (1) |") !=
         std::string::npos);
   CHECK(changed.find("1. the preload grows to five times its start: no reason given in the study file.") != std::string::npos);
@@ -122,7 +110,7 @@ TEST_CASE("report: bad claims are refused with exit 2, one message naming the fi
   };
   for (const auto& c : bad) {
     std::ofstream(folder.path() / "paper.toml") << Study(0.0, c.claims);
-    const CommandResult run = Run("run paper.toml --out out", folder);
+    const CommandResult run = RunClutchopt("run paper.toml --out out", folder.path());
     INFO(c.claims << "\n" << run.stderr_text);
     CHECK(run.exit_code == 2);
     CHECK(run.stderr_text.find(c.message) != std::string::npos);
@@ -132,9 +120,9 @@ TEST_CASE("report: bad claims are refused with exit 2, one message naming the fi
 
 TEST_CASE("report: the committed results/paper/REPORT.md has every claim of studies/paper.toml and its links resolve", "[report]") {
   const fs::path source(CLUTCHOPT_SOURCE_DIR);
-  const std::string report = ReadText(source / "results" / "paper" / "REPORT.md");
+  const std::string report = ReadTextFile(source / "results" / "paper" / "REPORT.md");
   REQUIRE_FALSE(report.empty());
-  std::istringstream study(ReadText(source / "studies" / "paper.toml"));
+  std::istringstream study(ReadTextFile(source / "studies" / "paper.toml"));
   int claims = 0;
   for (std::string line; std::getline(study, line);) {
     const std::string key = "claim = \"";
