@@ -273,6 +273,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       engine::CaseSection& cases = *case_sections[static_cast<std::size_t>(case_index[k])];
       const std::vector<engine::CaseRecord> records = cases.RunRounds(
           [&](const std::vector<std::int64_t>& ids) { return case_engine.RunCases(infos[k], case_index[k], cases, ids); });
+      case_engine.FinishSection(infos[k]);
       std::int64_t failed = 0;
       for (const auto& record : records) failed += record.done ? 0 : 1;
       result = kind.write_products(section.context, params, records, out, section.folder);

@@ -1,12 +1,14 @@
 // The study engine in process: the schema of cases.sqlite as documented (docs/engine.md),
 // stored values against the closed forms of the test kind, failures recorded with their
 // message, rounds (RunCases on subsets) evaluating each case once, threads equal to one thread,
-// a section driving its own rounds (RunRounds) resumed after an interruption.
+// a section driving its own rounds (RunRounds) resumed after an interruption, one progress
+// line for all the rounds of a section.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -255,5 +257,30 @@ TEST_CASE("a section driving its own rounds resumes after an interruption with t
   }
   // An id beyond CaseCount() is a programming error, refused.
   CHECK_THROWS_AS(engine.RunCases(info, 0, resumed, {12}), std::logic_error);
+  fs::remove_all(folder);
+}
+
+TEST_CASE("the rounds of a section show one progress line counting against all its cases", "[engine]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_rounds_progress");
+  std::FILE* stream = std::tmpfile();
+  REQUIRE(stream != nullptr);
+  ChainCases section(3);  // 4 rounds of 3 cases
+  const engine::SectionInfo info{"chain", "chain", 1, 12, "chain\n", section.InputColumns(), section.OutputColumns()};
+  engine::EngineOptions options;
+  options.jobs = 1;
+  options.progress_stream = stream;
+  engine::CaseEngine engine(nullptr, nullptr, options);
+  section.RunRounds([&](const std::vector<std::int64_t>& ids) { return engine.RunCases(info, 0, section, ids); });
+  engine.FinishSection(info);
+  std::rewind(stream);
+  std::string text;
+  for (int c = std::fgetc(stream); c != EOF; c = std::fgetc(stream)) text += static_cast<char>(c);
+  std::fclose(stream);
+  INFO(text);
+  // Not a terminal: a line at most every 5 s and the last one; the rounds take milliseconds,
+  // so only the last line, with all 12 cases (one line per round before).
+  CHECK(std::count(text.begin(), text.end(), '\n') == 1);
+  CHECK(text.rfind("  chain: 12/12 cases, 0 failed, ", 0) == 0);
+  CHECK(text.find("elapsed") != std::string::npos);
   fs::remove_all(folder);
 }

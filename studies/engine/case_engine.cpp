@@ -68,7 +68,9 @@ std::vector<CaseRecord> CaseEngine::RunAllCases(const SectionInfo& info, int sec
                                                 const CaseSection& section) {
   std::vector<std::int64_t> ids(static_cast<std::size_t>(section.CaseCount()));
   for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>(k);
-  return RunCases(info, section_index, section, ids);
+  std::vector<CaseRecord> records = RunCases(info, section_index, section, ids);
+  FinishSection(info);
+  return records;
 }
 
 std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int section_index, const CaseSection& section,
@@ -79,29 +81,36 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
                              std::to_string(section.CaseCount() - 1));
   const std::set<std::int64_t> wanted(ids.begin(), ids.end());
   std::set<std::int64_t> recorded;
-  std::int64_t failed_before = 0;
+  std::int64_t failed_recorded = 0;  // of the whole section, before this round
   if (store_) {
     const auto found = store_->RecordedIds(info.section);
     recorded.insert(found.begin(), found.end());
     for (const CaseRecord& record : store_->Read(info.section))
-      if (!record.done && wanted.count(record.id)) ++failed_before;
+      if (!record.done) ++failed_recorded;
   } else {
     for (const auto& [id, record] : memory_[info.section]) {
       recorded.insert(id);
-      if (!record.done && wanted.count(id)) ++failed_before;
+      if (!record.done) ++failed_recorded;
     }
   }
   std::vector<std::int64_t> pending;
   for (const std::int64_t id : wanted)
     if (!recorded.count(id)) pending.push_back(id);
-  const std::int64_t already = static_cast<std::int64_t>(wanted.size() - pending.size());
 
-  std::optional<Progress> progress;
+  // One progress line for the section over all its rounds: created by the first round,
+  // counting against CaseCount(); FinishSection prints its last line.
+  SectionProgress* progress = nullptr;
   if (options_.progress) {
-    if (already > 0)
-      std::fprintf(stderr, "  %s: %lld of %zu cases already recorded, %zu to run\n", info.section.c_str(),
-                   static_cast<long long>(already), wanted.size(), pending.size());
-    progress.emplace(info.section, static_cast<std::int64_t>(wanted.size()), already);
+    auto [entry, first_round] = progress_.try_emplace(info.section);
+    progress = &entry->second;
+    if (first_round) {
+      const std::int64_t already = static_cast<std::int64_t>(recorded.size());
+      if (already > 0)
+        std::fprintf(options_.progress_stream, "  %s: %lld of %lld cases already recorded\n", info.section.c_str(),
+                     static_cast<long long>(already), static_cast<long long>(section.CaseCount()));
+      progress->line.emplace(info.section, section.CaseCount(), already, options_.progress_stream);
+      progress->failed = failed_recorded;
+    }
   }
 
   // Shared with the evaluation threads.
@@ -143,7 +152,6 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   // The main thread: hands chunks to worker ranks, collects, commits, reports.
   std::vector<CaseRecord> batch;
   std::size_t collected = 0;
-  std::int64_t failed = failed_before;
   double cost_sum_s = 0.0;
   std::size_t cost_count = 0;
   auto next_chunk = [&](WorkChunk& chunk) {
@@ -167,7 +175,7 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   };
   auto take = [&](std::vector<CaseRecord>& records) {
     for (CaseRecord& record : records) {
-      if (!record.done) ++failed;
+      if (!record.done && progress) ++progress->failed;
       cost_sum_s += record.seconds;
       ++cost_count;
       batch.push_back(std::move(record));
@@ -210,7 +218,7 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
         commit();
         last_commit = Clock::now();
       }
-      if (progress) progress->Update(static_cast<std::int64_t>(collected), failed);
+      if (progress) progress->line->Update(progress->done + static_cast<std::int64_t>(collected), progress->failed);
     }
     stop_threads();
     commit();
@@ -218,7 +226,7 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
     stop_threads();
     throw;
   }
-  if (progress) progress->Finish(static_cast<std::int64_t>(collected), failed);
+  if (progress) progress->done += static_cast<std::int64_t>(collected);
 
   std::vector<CaseRecord> records;
   if (store_) {
@@ -229,6 +237,13 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
       if (wanted.count(id)) records.push_back(record);
   }
   return records;
+}
+
+void CaseEngine::FinishSection(const SectionInfo& info) {
+  const auto found = progress_.find(info.section);
+  if (found == progress_.end()) return;
+  found->second.line->Finish(found->second.done, found->second.failed);
+  progress_.erase(found);
 }
 
 void ServeCases(Cluster& cluster, const std::vector<const CaseSection*>& sections) {

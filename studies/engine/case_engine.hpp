@@ -14,12 +14,15 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <map>
+#include <optional>
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
 #include "studies/engine/case_store.hpp"
 #include "studies/engine/cluster.hpp"
+#include "studies/engine/progress.hpp"
 
 namespace clutchopt::engine {
 
@@ -29,8 +32,9 @@ struct EngineOptions {
   int jobs = 0;
   /// Finished cases are committed at least this often, s.
   double commit_interval_s = 1.0;
-  /// Progress lines on stderr.
+  /// Progress lines on `progress_stream`.
   bool progress = true;
+  std::FILE* progress_stream = stderr;
 };
 
 /// Evaluates one case: catches what Evaluate throws and non-finite outputs as failures.
@@ -47,8 +51,11 @@ class CaseEngine {
   /// study's many-case sections (the same on every rank).
   std::vector<CaseRecord> RunCases(const SectionInfo& info, int section_index, const CaseSection& section,
                                    const std::vector<std::int64_t>& ids);
-  /// Every case 0 .. CaseCount() - 1.
+  /// Every case 0 .. CaseCount() - 1, then FinishSection.
   std::vector<CaseRecord> RunAllCases(const SectionInfo& info, int section_index, const CaseSection& section);
+  /// Prints the last progress line of the section's rounds (one line counts all rounds
+  /// against CaseCount(); nothing when no round ran or progress is off).
+  void FinishSection(const SectionInfo& info);
 
   /// Cases evaluated by this engine (not those found recorded).
   std::int64_t evaluated() const { return evaluated_; }
@@ -62,6 +69,12 @@ class CaseEngine {
   int threads_ = 1;
   std::int64_t evaluated_ = 0;
   std::map<std::string, std::map<std::int64_t, CaseRecord>> memory_;  ///< without a store
+  struct SectionProgress {
+    std::optional<Progress> line;
+    std::int64_t done = 0;    ///< cases evaluated in this run, over all rounds so far
+    std::int64_t failed = 0;  ///< failed cases of the section, recorded before or now
+  };
+  std::map<std::string, SectionProgress> progress_;  ///< sections whose rounds are running
 };
 
 /// A worker rank's loop: evaluates the chunks rank 0 sends, with `sections` indexed as on
