@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/clutchopt_cli.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
@@ -18,10 +19,7 @@ namespace {
 
 // Runs the CLI with arguments (shell syntax) from a scratch folder.
 CommandResult RunCli(const std::string& arguments, const TemporaryDirectory& folder) {
-  const CommandResult run = clutchopt::testing::RunCommand("'" CLUTCHOPT_EXECUTABLE "' " + arguments, folder.path());
-  INFO("clutchopt " << arguments << "\nstderr: " << run.stderr_text);
-  CHECK_FALSE(run.signalled);
-  return run;
+  return clutchopt::testing::RunClutchopt(arguments, folder.path());
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "tests/clutchopt_cli.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
@@ -26,8 +27,9 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// A run that must succeed: exit code 0 exactly, not signalled.
 CommandResult RunClutchopt(const std::string& arguments, const TemporaryDirectory& folder) {
-  const CommandResult run = clutchopt::testing::RunCommand("'" CLUTCHOPT_EXECUTABLE "' " + arguments, folder.path());
+  const CommandResult run = clutchopt::testing::RunClutchopt(arguments, folder.path());
   INFO("clutchopt " << arguments << "\nstdout: " << run.stdout_text << "\nstderr: " << run.stderr_text);
   REQUIRE_FALSE(run.signalled);
   REQUIRE(run.exit_code == 0);
