@@ -13,6 +13,7 @@
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
 #include "studies/section_fields.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -48,10 +49,20 @@ const std::vector<std::string>& ClosedLoopMetrics() {
   return names;
 }
 
+// A scenario's numbers: keys, units, ranges (defaults: StepScenario's initialisers).
+constexpr auto kScenarioFields = [](StepScenario& scenario, auto&& visit) {
+  visit(scenario.target_normal_force_N, SettingInfo{"target_normal_force_N", "N", 0.0, 1e5, true});
+  visit(scenario.duration_s, SettingInfo{"duration_s", "s", 0.0, 100.0, true});
+  visit(scenario.step_time_s, SettingInfo{"step_time_s", "s", 0.0, 100.0});
+  visit(scenario.sample_interval_s, SettingInfo{"sample_interval_s", "s", 0.0, 100.0, true});
+  visit(scenario.rk4_step_s, SettingInfo{"rk4_step_s", "s", 0.0, 1e-2, true});
+  visit(scenario.relative_tolerance, SettingInfo{"relative_tolerance", "", 0.0, 1e-2, true});
+  visit(scenario.absolute_tolerance, SettingInfo{"absolute_tolerance", "", 0.0, 1e-2, true});
+};
+
 StepScenario ReadScenario(const TomlContext& s, const std::vector<StepScenario>& earlier) {
-  s.CheckKeys({"name", "target_normal_force_N", "step_time_s", "duration_s", "sample_interval_s", "integrator", "rk4_step_s",
-               "relative_tolerance", "absolute_tolerance"});
   StepScenario scenario;
+  ReadSettings(s, scenario, kScenarioFields, {"name", "integrator"});
   scenario.name = s.RequireString("name");
   if (!IsPlainName(scenario.name))
     throw InputError(s.Where(s.table.get("name")) + s.Field("name") + ": '" + scenario.name +
@@ -59,13 +70,13 @@ StepScenario ReadScenario(const TomlContext& s, const std::vector<StepScenario>&
   for (const auto& other : earlier)
     if (other.name == scenario.name)
       throw InputError(s.Where(s.table.get("name")) + s.Field("name") + ": '" + scenario.name + "' is used twice");
-  scenario.target_normal_force_N = NumberIn(s, "target_normal_force_N", scenario.target_normal_force_N, 0.0, 1e5, true, "N");
-  scenario.duration_s = NumberIn(s, "duration_s", scenario.duration_s, 0.0, 100.0, true, "s");
-  scenario.step_time_s = NumberIn(s, "step_time_s", scenario.step_time_s, 0.0, 100.0, false, "s");
   if (!(scenario.step_time_s < scenario.duration_s))
     throw InputError(s.Where(s.table.get("step_time_s")) + s.Field("step_time_s") + ": " + FormatNumber(scenario.step_time_s) +
                      " s must be less than duration_s = " + FormatNumber(scenario.duration_s) + " s");
-  scenario.sample_interval_s = NumberIn(s, "sample_interval_s", scenario.sample_interval_s, 0.0, scenario.duration_s, true, "s");
+  if (scenario.sample_interval_s > scenario.duration_s)
+    throw InputError(s.Where(s.table.get("sample_interval_s")) + s.Field("sample_interval_s") + ": " +
+                     FormatNumber(scenario.sample_interval_s) + " s is out of range; allowed (0, duration_s = " +
+                     FormatNumber(scenario.duration_s) + "] s");
   if (scenario.duration_s / scenario.sample_interval_s > 1e6)
     throw InputError(s.Where(s.table.get("sample_interval_s")) + s.Field("sample_interval_s") +
                      ": more than 1e6 samples; allowed duration_s / sample_interval_s <= 1e6");
@@ -73,9 +84,6 @@ StepScenario ReadScenario(const TomlContext& s, const std::vector<StepScenario>&
   if (scenario.integrator != "cvode" && scenario.integrator != "rk4")
     throw InputError(s.Where(s.table.get("integrator")) + s.Field("integrator") + ": '" + scenario.integrator +
                      "' is unknown; expected cvode or rk4");
-  scenario.rk4_step_s = NumberIn(s, "rk4_step_s", scenario.rk4_step_s, 0.0, 1e-2, true, "s");
-  scenario.relative_tolerance = NumberIn(s, "relative_tolerance", scenario.relative_tolerance, 0.0, 1e-2, true, "");
-  scenario.absolute_tolerance = NumberIn(s, "absolute_tolerance", scenario.absolute_tolerance, 0.0, 1e-2, true, "");
   return scenario;
 }
 

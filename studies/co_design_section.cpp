@@ -18,10 +18,10 @@ namespace clutchopt {
 using namespace clutchopt::optimize;
 
 OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
-  context.CheckKeys({"name", "title", "problem", "solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance",
-                     "max_evaluations", "aiding_spring", "power", "response_time_max_ms", "response_fraction",
-                     "overshoot_max", "settle_band", "settle_by_s", "step_time_s", "duration_s", "rk4_step_s",
-                     "sample_interval_s", "response_sample_interval_s", "travel_points", "variable", "scenario", "constraint"});
+  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "aiding_spring", "power", "response_time_max_ms",
+                                    "response_fraction", "overshoot_max", "settle_band", "settle_by_s", "step_time_s",
+                                    "duration_s", "rk4_step_s", "sample_interval_s", "response_sample_interval_s",
+                                    "travel_points", "variable", "scenario", "constraint"}));
   OptimizeSectionSpec spec;
   spec.problem = "co_design";
   spec.name = nested ? context.String("name").value_or("") : context.RequireString("name");

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "studies/gnuplot_script.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -54,6 +55,16 @@ std::string ColumnUnit(std::string unit) {
   return unit.empty() ? "1" : unit;
 }
 
+// The solver settings every optimisation section takes (`solvers` is read apart): keys,
+// ranges; defaults are the section's (SolverOptions' initialisers or what the problem sets).
+constexpr auto kSolverFields = [](SolverOptions& o, auto&& visit) {
+  visit(o.starts, SettingInfo{"starts", "", 1, 1000});
+  visit(o.seed, SettingInfo{"seed", "", 0, 4294967295.0});
+  visit(o.relative_tolerance, SettingInfo{"relative_tolerance", "", 0.0, 1.0, true});
+  visit(o.feasibility_tolerance, SettingInfo{"feasibility_tolerance", "", 0.0, 1.0, true});
+  visit(o.max_evaluations, SettingInfo{"max_evaluations", "", 10, 10000000});
+};
+
 void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
   if (const toml::node* node = context.table.get("solvers")) {
     const toml::array* array = node->as_array();
@@ -67,17 +78,13 @@ void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
       spec.solvers.push_back(name->get());
     }
   }
-  if (const auto starts = context.Integer("starts", 1, 1000)) spec.options.starts = static_cast<int>(*starts);
-  if (const auto seed = context.Integer("seed", 0, std::numeric_limits<long long>::max()))
-    spec.options.seed = static_cast<std::uint64_t>(*seed);
-  spec.options.relative_tolerance = Positive(context, "relative_tolerance", spec.options.relative_tolerance);
-  spec.options.feasibility_tolerance = Positive(context, "feasibility_tolerance", spec.options.feasibility_tolerance);
-  if (const auto evaluations = context.Integer("max_evaluations")) {
-    if (*evaluations < 10 || *evaluations > 10000000)
-      throw InputError(context.Where(context.table.get("max_evaluations")) + context.Field("max_evaluations") + ": allowed [10, 1e7]");
-    spec.options.max_evaluations = static_cast<int>(*evaluations);
-  }
+  ReadSettingValues(context, spec.options, kSolverFields);
+}
 
+std::vector<std::string> WithSolverKeys(std::vector<std::string> keys) {
+  keys.emplace_back("solvers");
+  for (auto& key : SettingKeys<SolverOptions>(kSolverFields)) keys.push_back(std::move(key));
+  return keys;
 }
 
 Json ResultToJson(const OptimizationResult& r, ConstraintDetail detail) {

@@ -32,6 +32,9 @@ std::string Percent(double before, double after);
 
 /// solvers, starts, seed, relative_tolerance, feasibility_tolerance, max_evaluations.
 void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec);
+/// `keys` and the solver settings' keys that ReadSolverOptions reads (solvers, starts, seed,
+/// relative_tolerance, feasibility_tolerance, max_evaluations): for CheckKeys.
+std::vector<std::string> WithSolverKeys(std::vector<std::string> keys);
 
 /// Work and memory bounds of one closed-loop simulation inside an optimisation (it runs
 /// once per scenario and evaluation, with Jets): RK4 steps (duration_s / rk4_step_s) and

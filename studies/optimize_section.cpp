@@ -31,9 +31,8 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
   if (problem != "sizing")
     throw InputError(context.Where(context.table.get("problem")) + context.Field("problem") + ": '" + problem +
                      "'; expected sizing, pid_gains, calibration or co_design");
-  context.CheckKeys({"name", "title", "problem", "diaphragm", "target_normal_force_N", "travel_points", "solvers", "starts",
-                     "seed", "relative_tolerance", "feasibility_tolerance", "max_evaluations", "objective", "variable",
-                     "constraint"});
+  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "diaphragm", "target_normal_force_N", "travel_points",
+                                    "objective", "variable", "constraint"}));
   OptimizeSectionSpec spec;
   spec.name = context.RequireString("name");
   spec.title = context.String("title").value_or("");
@@ -88,9 +87,8 @@ void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec) {
 namespace {
 
 OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
-  context.CheckKeys({"name", "title", "problem", "solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance",
-                     "max_evaluations", "variable", "scenario", "step_time_s", "duration_s", "rk4_step_s",
-                     "sample_interval_s", "overshoot_max", "settle_band", "settle_by_s"});
+  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "variable", "scenario", "step_time_s", "duration_s",
+                                    "rk4_step_s", "sample_interval_s", "overshoot_max", "settle_band", "settle_by_s"}));
   OptimizeSectionSpec spec;
   spec.problem = "pid_gains";
   spec.name = context.RequireString("name");
@@ -159,9 +157,8 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
 }
 
 OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context) {
-  context.CheckKeys({"name", "title", "problem", "solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance",
-                     "max_evaluations", "variable", "scenario", "motor_angle_step_rad", "step_time_s", "duration_s",
-                     "rk4_step_s", "sample_interval_s", "response_fraction"});
+  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "variable", "scenario", "motor_angle_step_rad", "step_time_s",
+                                    "duration_s", "rk4_step_s", "sample_interval_s", "response_fraction"}));
   OptimizeSectionSpec spec;
   spec.problem = "calibration";
   spec.name = context.RequireString("name");

@@ -434,9 +434,8 @@ OptimumSurfaceLayout MakeOptimumSurfaceLayout(const OptimumSurfaceSpec& spec, co
 }
 
 OptimumSurfaceSpec ReadOptimumSurfaceSpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys({"name", "title", "diaphragm", "target_normal_force_N", "travel_points", "solvers", "starts", "seed",
-               "relative_tolerance", "feasibility_tolerance", "max_evaluations", "objective", "variable", "constraint", "x",
-               "y"});
+  c.CheckKeys(WithSolverKeys({"name", "title", "diaphragm", "target_normal_force_N", "travel_points", "objective", "variable",
+                              "constraint", "x", "y"}));
   OptimumSurfaceSpec spec;
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or("");

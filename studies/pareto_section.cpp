@@ -15,6 +15,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
 #include "studies/optimize_common.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -83,24 +84,6 @@ std::size_t AnchorCount(const ParetoSpec& spec, const MultiObjectiveProblem& pro
 /// The closed-loop ε grid of t90 [s]: from the loose end (greatest) to the tight end.
 double ClosedLoopEpsilon(const ParetoSpec& spec, std::size_t j) {
   return spec.t90_greatest - double(j) * (spec.t90_greatest - spec.t90_least) / double(spec.epsilon_points - 1);
-}
-
-double NumberIn(const TomlContext& c, const std::string& key, double fallback, double lower, double upper) {
-  const auto value = c.Number(key);
-  if (!value) return fallback;
-  if (!(*value >= lower && *value <= upper))
-    throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": " + FormatNumber(*value) + " is out of range; allowed [" +
-                     FormatNumber(lower) + ", " + FormatNumber(upper) + "]");
-  return *value;
-}
-
-long long IntegerIn(const TomlContext& c, const std::string& key, long long fallback, long long lower, long long upper) {
-  const auto value = c.Integer(key);
-  if (!value) return fallback;
-  if (*value < lower || *value > upper)
-    throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": " + std::to_string(*value) + " is out of range; allowed [" +
-                     std::to_string(lower) + ", " + std::to_string(upper) + "]");
-  return *value;
 }
 
 // --- the cases -------------------------------------------------------------------------
@@ -413,8 +396,7 @@ void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec) {
     throw InputError(c.Where(nullptr) + c.Field("co_design") + ": missing; the closed-loop objectives need [" + c.Field("co_design") +
                      "] (Problem 3a's variables, scenarios and constraints, as in [[optimize]] problem = \"co_design\")");
   const TomlContext d{*table, c.file, c.Field("co_design")};
-  for (const char* key : {"name", "problem", "solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance",
-                          "max_evaluations", "response_time_max_ms"})
+  for (const std::string& key : WithSolverKeys({"name", "problem", "response_time_max_ms"}))
     if (const toml::node* node = table->get(key))
       throw InputError(d.Where(node) + d.Field(key) + ": not in [" + d.path + "]; allowed: the solver in [" + c.Field("epsilon_constraint") +
                        "], feasibility_tolerance in [" + c.path + "], the t90 bound from t90_range_ms");
@@ -442,13 +424,35 @@ void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec) {
   spec.co_design.response_time_max = spec.t90_greatest;
 }
 
+// [[pareto]]'s numbers, [pareto.epsilon_constraint] and [pareto.nsga2]: keys, units and ranges (defaults: the
+// structs' initialisers, the solver's set above).
+constexpr auto kParetoFields = [](ParetoSpec& spec, auto&& visit) {
+  visit(spec.design.target_normal_force, SettingInfo{"target_normal_force_N", "N", 1.0, 1e5});
+  visit(spec.design.travel_points, SettingInfo{"travel_points", "", 3, 2001});
+  visit(spec.solver.feasibility_tolerance, SettingInfo{"feasibility_tolerance", "", 1e-12, 1e-2});
+};
+constexpr auto kEpsilonConstraintFields = [](ParetoSpec& spec, auto&& visit) {
+  visit(spec.epsilon_points, SettingInfo{"points", "", 2, 1000});
+  visit(spec.solver.relative_tolerance, SettingInfo{"relative_tolerance", "", 1e-14, 1e-2});
+  visit(spec.solver.max_evaluations, SettingInfo{"max_evaluations", "", 10, 100000});
+};
+constexpr auto kNsga2Fields = [](optimize::Nsga2Options& o, auto&& visit) {
+  visit(o.population, SettingInfo{"population", "", 8, 10000});
+  visit(o.generations, SettingInfo{"generations", "", 0, 100000});
+  visit(o.seed, SettingInfo{"seed", "", 0, 4294967295.0});
+  visit(o.crossover_probability, SettingInfo{"crossover_probability", "", 0.0, 1.0});
+  visit(o.crossover_distribution, SettingInfo{"crossover_distribution", "", 1.0, 100.0});
+  visit(o.mutation_probability, SettingInfo{"mutation_probability", "", 0.0, 1.0});
+  visit(o.mutation_distribution, SettingInfo{"mutation_distribution", "", 1.0, 100.0});
+};
+
 }  // namespace
 
 ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys({"name", "title", "diaphragm", "target_normal_force_N", "travel_points", "methods", "feasibility_tolerance",
-               "reference_point", "objective", "epsilon_constraint", "nsga2", "variable", "constraint", "t90_range_ms",
-               "co_design"});
   ParetoSpec spec;
+  ReadSettings(c, spec, kParetoFields,
+               {"name", "title", "diaphragm", "methods", "reference_point", "objective", "epsilon_constraint", "nsga2", "variable",
+                "constraint", "t90_range_ms", "co_design"});
   spec.where = c.Where(nullptr) + c.path;
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or("");
@@ -457,9 +461,6 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
       throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": '" + *d + "'; allowed: upward, downward");
     spec.diaphragm = *d;
   }
-  spec.design.target_normal_force = NumberIn(c, "target_normal_force_N", 3000.0, 1.0, 1e5);
-  spec.design.travel_points = static_cast<int>(IntegerIn(c, "travel_points", 41, 3, 2001));
-  spec.solver.feasibility_tolerance = NumberIn(c, "feasibility_tolerance", 1e-6, 1e-12, 1e-2);
 
   // Methods.
   spec.methods = {ParetoMethod::epsilon_constraint, ParetoMethod::nsga2};
@@ -548,32 +549,24 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
   spec.solver.max_evaluations = 500;
   if (const toml::table* table = c.Table("epsilon_constraint")) {
     const TomlContext e{*table, c.file, c.Field("epsilon_constraint")};
-    e.CheckKeys({"solver", "points", "relative_tolerance", "max_evaluations"});
+    ReadSettings(e, spec, kEpsilonConstraintFields, {"solver"});
     const std::string solver = e.String("solver").value_or("slsqp");
     if (solver != "slsqp" && solver != "ipopt")
       throw InputError(e.Where(table->get("solver")) + e.Field("solver") + ": '" + solver + "'; allowed: slsqp, ipopt");
     spec.solver.algorithm = solver;
-    spec.epsilon_points = static_cast<int>(IntegerIn(e, "points", 11, 2, count == 3 ? 30 : 1000));
-    spec.solver.relative_tolerance = NumberIn(e, "relative_tolerance", 1e-8, 1e-14, 1e-2);
-    spec.solver.max_evaluations = static_cast<int>(IntegerIn(e, "max_evaluations", 500, 10, 100000));
+    if (count == 3 && spec.epsilon_points > 30)
+      throw InputError(e.Where(table->get("points")) + e.Field("points") + ": " + std::to_string(spec.epsilon_points) +
+                       " is out of range for three objectives (points² ε-problems); allowed [2, 30]");
   }
   if (const toml::table* table = c.Table("nsga2")) {
     const TomlContext g{*table, c.file, c.Field("nsga2")};
-    g.CheckKeys({"population", "generations", "seed", "crossover_probability", "crossover_distribution", "mutation_probability",
-                 "mutation_distribution"});
-    spec.nsga2.population = static_cast<int>(IntegerIn(g, "population", 40, 8, 10000));
+    ReadSettings(g, spec.nsga2, kNsga2Fields);
     if (spec.nsga2.population % 4 != 0)
       throw InputError(g.Where(table->get("population")) + g.Field("population") + ": " + std::to_string(spec.nsga2.population) +
                        " is no multiple of 4; allowed: 8, 12, 16, ...");
-    spec.nsga2.generations = static_cast<int>(IntegerIn(g, "generations", 50, 0, 100000));
     if (static_cast<long long>(spec.nsga2.population) * (spec.nsga2.generations + 1) > 10000000)
       throw InputError(g.Where(table->get("generations")) + g.Field("generations") +
                        ": population × (generations + 1) exceeds 1e7 evaluations");
-    spec.nsga2.seed = static_cast<std::uint64_t>(IntegerIn(g, "seed", 1, 0, 4294967295LL));
-    spec.nsga2.crossover_probability = NumberIn(g, "crossover_probability", 0.95, 0.0, 1.0);
-    spec.nsga2.crossover_distribution = NumberIn(g, "crossover_distribution", 10.0, 1.0, 100.0);
-    spec.nsga2.mutation_probability = NumberIn(g, "mutation_probability", -1.0, 0.0, 1.0);
-    spec.nsga2.mutation_distribution = NumberIn(g, "mutation_distribution", 50.0, 1.0, 100.0);
   }
   if (const toml::node* node = c.table.get("reference_point")) {
     const toml::array* array = node->as_array();

@@ -11,6 +11,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/optimize_common.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -23,33 +24,27 @@ namespace {
 constexpr int kMaxSamples = 2000;
 constexpr int kMaxValidationSamples = 100000;
 
-double NumberIn(const TomlContext& c, const std::string& key, double fallback, double lower, double upper,
-                const std::string& allowed) {
-  const double value = c.Number(key).value_or(fallback);
-  if (!(value >= lower && value <= upper))
-    throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": " + FormatNumber(value) + " is out of range; allowed " + allowed);
-  return value;
-}
+// [[robust]]'s numbers: keys, units, ranges (defaults: RobustSectionSpec's initialisers).
+constexpr auto kRobustFields = [](RobustSectionSpec& spec, auto&& visit) {
+  visit(spec.samples, SettingInfo{"samples", "", 2, kMaxSamples});
+  visit(spec.k_sd, SettingInfo{"k_sd", "", 0.0, 10.0});
+  visit(spec.objective_k_sd, SettingInfo{"objective_k_sd", "", 0.0, 10.0});
+  visit(spec.validation_samples, SettingInfo{"validation_samples", "", 10, kMaxValidationSamples});
+  visit(spec.validation_seed, SettingInfo{"validation_seed", "", 0, 4294967295.0});
+};
 
 }  // namespace
 
 RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
-  std::vector<const char*> keys = {"name", "title", "samples", "k_sd", "failure_probability", "k_sd_by_constraint",
-                                   "nominal_constraints", "objective_k_sd", "validation_samples", "validation_seed", "sizing"};
-  for (const char* key : kUncertainInputKeys) keys.push_back(key);
-  for (const auto& [key, node] : context.table) {
-    if (std::find_if(keys.begin(), keys.end(), [&](const char* k) { return key.str() == k; }) == keys.end())
-      throw InputError(context.Where(&node) + context.Field(std::string(key.str())) + ": unknown key; expected one of: " +
-                       JoinNames(std::vector<std::string>(keys.begin(), keys.end())));
-  }
+  std::vector<std::string> other_keys = {"name", "title", "failure_probability", "k_sd_by_constraint", "nominal_constraints", "sizing"};
+  for (const char* key : kUncertainInputKeys) other_keys.emplace_back(key);
   RobustSectionSpec spec;
+  ReadSettings(context, spec, kRobustFields, other_keys);
   spec.name = context.RequireString("name");
   spec.title = context.String("title").value_or("");
-  spec.samples = static_cast<int>(context.Integer("samples", 2, kMaxSamples).value_or(spec.samples));
   if (context.table.get("k_sd") && context.table.get("failure_probability"))
     throw InputError(context.Where(context.table.get("failure_probability")) + context.Field("failure_probability") +
                      ": give k_sd or failure_probability, not both");
-  spec.k_sd = NumberIn(context, "k_sd", spec.k_sd, 0.0, 10.0, "[0, 10]");
   if (context.table.get("failure_probability")) {
     const double p = context.RequireNumber("failure_probability");
     if (!(p > 0.0 && p <= 0.5))
@@ -57,11 +52,6 @@ RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
                        FormatNumber(p) + " is out of range; allowed (0, 0.5]");
     spec.k_sd = boost::math::quantile(boost::math::normal_distribution<>(), 1.0 - p);
   }
-  spec.objective_k_sd = NumberIn(context, "objective_k_sd", spec.objective_k_sd, 0.0, 10.0, "[0, 10]");
-  spec.validation_samples =
-      static_cast<int>(context.Integer("validation_samples", 10, kMaxValidationSamples).value_or(spec.validation_samples));
-  if (const auto seed = context.Integer("validation_seed", 0, std::numeric_limits<long long>::max()))
-    spec.validation_seed = static_cast<std::uint64_t>(*seed);
 
   const toml::table* sizing = context.Table("sizing");
   if (!sizing)
@@ -84,7 +74,9 @@ RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
         throw InputError(c.Where(&node) + c.Field(name) + ": no constraint of that name in " + sizing_context.path +
                          "; expected one of: " + JoinNames(names));
       }
-      spec.k_sd_by_constraint[name] = NumberIn(c, name, 0.0, 0.0, 10.0, "[0, 10]");
+      double k_sd = 0.0;
+      setting_fields::Read(c, k_sd, SettingInfo{name.c_str(), "", 0.0, 10.0});
+      spec.k_sd_by_constraint[name] = k_sd;
     }
   }
 

@@ -5,6 +5,7 @@
 #include <initializer_list>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -29,13 +30,14 @@ struct TomlContext {
   std::string Field(const std::string& key) const { return path.empty() ? key : path + "." + key; }
 
   /// Throws for any key not in `allowed`.
-  void CheckKeys(std::initializer_list<const char*> allowed) const {
+  void CheckKeys(std::initializer_list<const char*> allowed) const { CheckKeys(std::vector<std::string>(allowed.begin(), allowed.end())); }
+  void CheckKeys(const std::vector<std::string>& allowed) const {
     for (const auto& [key, node] : table) {
       bool known = false;
-      for (const char* name : allowed) known = known || key.str() == name;
+      for (const auto& name : allowed) known = known || key.str() == name;
       if (!known) {
         std::string list;
-        for (const char* name : allowed) list += (list.empty() ? "" : ", ") + std::string(name);
+        for (const auto& name : allowed) list += (list.empty() ? "" : ", ") + name;
         throw InputError(Where(&node) + Field(std::string(key.str())) + ": unknown key; expected one of: " + list);
       }
     }

@@ -1,0 +1,100 @@
+// A section's settings described once: each field's key, unit and allowed range in one
+// list, from which the reading, the range check, the message and the keys a table may
+// hold are derived — as model/*.hpp's VisitFields describe the model's parameters.
+//
+//   constexpr auto kNsga2Fields = [](optimize::Nsga2Options& o, auto&& visit) {
+//     visit(o.population, SettingInfo{"population", "", 8, 10000});
+//     visit(o.crossover_probability, SettingInfo{"crossover_probability", "", 0, 1});
+//   };
+//   ReadSettings(table, options, kNsga2Fields);            // a table of only these keys
+//   ReadSettings(table, options, kNsga2Fields, {"name"});  // and keys the section reads itself
+//
+// A field absent from the table keeps the struct's default (so the default, too, lives in
+// one place: the struct's member initialiser). Messages:
+//   "study.toml:12: pareto[1].nsga2.population: 2 is out of range; allowed [8, 10000]"
+//   "study.toml:12: scenario[1].duration_s: 0 is out of range; allowed (0, 100] s"
+// Cross-field rules (step time before the duration, a population multiple of 4) stay
+// with the section, after ReadSettings.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
+
+namespace clutchopt {
+
+struct SettingInfo {
+  const char* key;
+  const char* unit;  ///< shown after the range; "" when dimensionless
+  double lower;      ///< integers: exact up to 2^53
+  double upper;
+  bool open_lower = false;  ///< (lower, upper] instead of [lower, upper]
+};
+
+namespace setting_fields {
+
+inline std::string AllowedRange(const SettingInfo& info, bool integer) {
+  const auto bound = [&](double value) {
+    return integer ? std::to_string(static_cast<long long>(value)) : FormatNumber(value);
+  };
+  std::string text = std::string(info.open_lower ? "(" : "[") + bound(info.lower) + ", " + bound(info.upper) + "]";
+  if (info.unit[0] != '\0') text += std::string(" ") + info.unit;
+  return text;
+}
+
+inline void Read(const TomlContext& c, double& value, const SettingInfo& info) {
+  const auto read = c.Number(info.key);
+  if (!read) return;
+  const bool low_ok = info.open_lower ? *read > info.lower : *read >= info.lower;
+  if (!low_ok || *read > info.upper)
+    throw InputError(c.Where(c.table.get(info.key)) + c.Field(info.key) + ": " + FormatNumber(*read) +
+                     " is out of range; allowed " + AllowedRange(info, false));
+  value = *read;
+}
+
+/// Integers of any width: range-checked as long long before the narrowing.
+template <class Integer, std::enable_if_t<std::is_integral_v<Integer> && !std::is_same_v<Integer, bool>, int> = 0>
+void Read(const TomlContext& c, Integer& value, const SettingInfo& info) {
+  const auto read = c.Integer(info.key);
+  if (!read) return;
+  const long long lower = static_cast<long long>(info.lower) + (info.open_lower ? 1 : 0);
+  if (*read < lower || static_cast<double>(*read) > info.upper)
+    throw InputError(c.Where(c.table.get(info.key)) + c.Field(info.key) + ": " + std::to_string(*read) +
+                     " is out of range; allowed " + AllowedRange(info, true));
+  value = static_cast<Integer>(*read);
+}
+
+inline void Read(const TomlContext& c, bool& value, const SettingInfo& info) {
+  if (const auto read = c.Boolean(info.key)) value = *read;
+}
+
+}  // namespace setting_fields
+
+/// `other_keys`, then the keys of a field list.
+template <class Settings, class FieldList>
+std::vector<std::string> SettingKeys(FieldList&& fields, std::vector<std::string> other_keys = {}) {
+  Settings unused{};
+  std::vector<std::string> keys = std::move(other_keys);
+  fields(unused, [&](auto&, const SettingInfo& info) { keys.emplace_back(info.key); });
+  return keys;
+}
+
+/// Reads every field present in the table (the keys are checked elsewhere).
+template <class Settings, class FieldList>
+void ReadSettingValues(const TomlContext& c, Settings& settings, FieldList&& fields) {
+  fields(settings, [&](auto& value, const SettingInfo& info) { setting_fields::Read(c, value, info); });
+}
+
+/// Refuses keys neither in the field list nor in `other_keys` (read by the section itself),
+/// then reads every field present.
+template <class Settings, class FieldList>
+void ReadSettings(const TomlContext& c, Settings& settings, FieldList&& fields, std::vector<std::string> other_keys = {}) {
+  c.CheckKeys(SettingKeys<Settings>(fields, std::move(other_keys)));
+  ReadSettingValues(c, settings, fields);
+}
+
+}  // namespace clutchopt
