@@ -5,6 +5,7 @@ add_library(clutchopt_fit STATIC
   force_travel_data.cpp
   statistics.cpp
   polynomial_basis.cpp
+  row_block_qr.cpp
   curve_forms.cpp
   gradient_check.cpp
   fit.cpp

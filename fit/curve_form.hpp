@@ -135,6 +135,8 @@ struct CurveFormOptions {
   double poissons_ratio = 0.3;       ///< almen-laszlo: ν [1]
 };
 std::unique_ptr<CurveForm> MakeCurveForm(const CurveFormOptions& options, const std::vector<double>& travel_mm);
+/// The same for data whose travels span [travel_min_mm, travel_max_mm] (all a form needs of them).
+std::unique_ptr<CurveForm> MakeCurveForm(const CurveFormOptions& options, double travel_min_mm, double travel_max_mm);
 /// The names MakeCurveForm knows.
 std::vector<std::string> CurveFormNames();
 

@@ -154,13 +154,17 @@ std::vector<std::string> CurveFormNames() { return {"poly", "exp-tanh", "almen-l
 std::unique_ptr<CurveForm> MakeCurveForm(const CurveFormOptions& options, const std::vector<double>& travel_mm) {
   if (travel_mm.empty()) throw std::invalid_argument("no data points");
   const auto [low, high] = std::minmax_element(travel_mm.begin(), travel_mm.end());
+  return MakeCurveForm(options, *low, *high);
+}
+
+std::unique_ptr<CurveForm> MakeCurveForm(const CurveFormOptions& options, double travel_min_mm, double travel_max_mm) {
   if (options.form == "poly") {
-    return std::make_unique<PolynomialForm>(PolynomialBasis::ForData(travel_mm, options.degree, options.intercept));
+    return std::make_unique<PolynomialForm>(PolynomialBasis::ForRange(travel_min_mm, travel_max_mm, options.degree, options.intercept));
   }
   if (options.form == "exp-tanh") {
     if (!(options.gate_gain_per_m > 0))
       throw std::invalid_argument("gate gain " + std::to_string(options.gate_gain_per_m) + " 1/m: expected > 0");
-    return std::make_unique<ExpTanhForm>(*low, *high, options.gate_gain_free, options.gate_gain_per_m * 1e-3);
+    return std::make_unique<ExpTanhForm>(travel_min_mm, travel_max_mm, options.gate_gain_free, options.gate_gain_per_m * 1e-3);
   }
   if (options.form == "almen-laszlo") {
     AlmenLaszloGeometry geometry{options.outer_diameter_m, options.inner_diameter_m, options.youngs_modulus_Pa,

@@ -14,6 +14,7 @@
 #include "fit/curve_residuals.hpp"
 #include "fit/forms/polynomial_form.hpp"
 #include "fit/polynomial_basis.hpp"
+#include "fit/row_block_qr.hpp"
 #include "fit/statistics.hpp"
 
 namespace clutchopt::fit {
@@ -89,8 +90,19 @@ double GoldenSection(const std::function<double(double)>& f, double a, double b,
 // DataError when a point is outside the physical ranges of fit/force_travel_data.hpp (data
 // built in code bypass the CSV reader's checks) or the forces do not vary.
 void CheckData(const ForceTravelData& data) {
+  // One branch-free pass first (every point is checked; NaN fails every comparison); the
+  // loop that names the offending line only runs when some point is out of range.
+  bool inside = true;
+  for (std::size_t i = 0; inside && i < data.size();) {
+    const std::size_t end = std::min(data.size(), i + 1024);
+    bool block = true;
+    for (; i < end; ++i)
+      block &= (data.travel_m[i] >= 0.0) & (data.travel_m[i] <= kMaximumTravel_m) & (std::fabs(data.force_N[i]) <= kMaximumForce_N) &
+               (data.weight[i] > 0.0) & (data.weight[i] <= kMaximumWeight);
+    inside = block;
+  }
   auto where = [&](std::size_t i) { return data.file + ":" + std::to_string(i < data.line.size() ? data.line[i] : 0) + ": "; };
-  for (std::size_t i = 0; i < data.size(); ++i) {
+  for (std::size_t i = 0; !inside && i < data.size(); ++i) {
     if (!(data.travel_m[i] >= 0.0 && data.travel_m[i] <= kMaximumTravel_m))
       throw DataError(where(i) + "travel " + Format(data.travel_m[i]) + " m is outside the allowed range 0..1 m");
     if (!(std::fabs(data.force_N[i]) <= kMaximumForce_N))
@@ -183,11 +195,20 @@ std::string FitResult::RangeWarning(double at_travel_m) const {
 
 std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>& force, double from_m, double to_m,
                                              double minimum_drop_N, int grid_points) {
+  return FindDownwardRegions(
+      force, [&](const double* travel_m, std::size_t n, double* force_N) {
+        for (std::size_t i = 0; i < n; ++i) force_N[i] = force(travel_m[i]);
+      },
+      from_m, to_m, minimum_drop_N, grid_points);
+}
+
+std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>& force,
+                                             const std::function<void(const double*, std::size_t, double*)>& forces, double from_m,
+                                             double to_m, double minimum_drop_N, int grid_points) {
   std::vector<double> x(static_cast<std::size_t>(grid_points)), f(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) {
+  for (std::size_t i = 0; i < x.size(); ++i)
     x[i] = from_m + (to_m - from_m) * static_cast<double>(i) / static_cast<double>(grid_points - 1);
-    f[i] = force(x[i]);
-  }
+  forces(x.data(), x.size(), f.data());
   std::vector<TravelRange> regions;
   std::size_t i = 0;
   while (i + 1 < x.size()) {
@@ -210,9 +231,29 @@ std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>
 FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   CheckData(data);
   const std::size_t n = data.size();
-  std::vector<double> x(n), y(data.force_N), w(data.weight), sqrt_w(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = data.travel_m[i] * 1e3, sqrt_w[i] = std::sqrt(w[i]);
-  std::shared_ptr<const CurveForm> form = MakeCurveForm(options.form, x);
+  const std::vector<double>& y = data.force_N;
+  const std::vector<double>& w = data.weight;
+  const bool unit_weights = std::all_of(w.begin(), w.end(), [](double weight) { return weight == 1.0; });
+  auto root_weight = [&](std::size_t i) { return unit_weights ? 1.0 : std::sqrt(w[i]); };  // sqrt(1) = 1 exactly
+  // Travel in mm: x_i = 1e3 travel_i (monotone rounding: the extremes of x are 1e3 × those of the travel).
+  const auto [travel_low, travel_high] = std::minmax_element(data.travel_m.begin(), data.travel_m.end());
+  std::shared_ptr<const CurveForm> form = MakeCurveForm(options.form, *travel_low * 1e3, *travel_high * 1e3);
+  const bool robust = options.loss.kind != "squared";
+  // A polynomial under squared loss is solved exactly, a block of rows at a time (below);
+  // its basis evaluates φ_j(x_i) by whole columns, which the fitted forces and the downward
+  // regions' grid use too (the same numbers as Force, bit for bit). Every other fit goes to
+  // Ceres and needs the travels in mm and sqrt(w) of all points.
+  const auto* polynomial = dynamic_cast<const PolynomialForm*>(form.get());
+  const bool exact_linear = polynomial && !robust;
+  std::vector<double> x, sqrt_w;
+  if (!exact_linear) {
+    x.resize(n), sqrt_w.resize(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = data.travel_m[i] * 1e3, sqrt_w[i] = root_weight(i);
+  }
+  constexpr std::size_t kBlockRows = RowBlockQr::kBlockRows;
+  auto travel_block_mm = [&](std::size_t start, std::size_t m, double* block_mm) {
+    for (std::size_t i = 0; i < m; ++i) block_mm[i] = data.travel_m[start + i] * 1e3;
+  };
   const auto specs = form->Parameters();
   const std::size_t p = specs.size();
   std::vector<Eigen::Index> free_index;  // internal index of each free parameter
@@ -230,8 +271,8 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.points = n;
   result.free_parameters = free;
   result.loss = options.loss.ToString();
-  result.travel_min_m = *std::min_element(data.travel_m.begin(), data.travel_m.end());
-  result.travel_max_m = *std::max_element(data.travel_m.begin(), data.travel_m.end());
+  result.travel_min_m = *travel_low;
+  result.travel_max_m = *travel_high;
   result.travel_m = data.travel_m;
   result.force_N = data.force_N;
   result.line = data.line;
@@ -250,30 +291,37 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     return jacobian;
   };
 
-  const bool robust = options.loss.kind != "squared";
-  const bool unit_weights = std::all_of(w.begin(), w.end(), [](double weight) { return weight == 1.0; });
   std::vector<double> params(p, 0.0);
-  Eigen::MatrixXd design;  // poly by QR: the basis φ_j(x_i), unweighted
   Eigen::MatrixXd unit_covariance = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
-  if (form->IsLinear() && !robust) {
-    // Exact weighted linear least squares in the scaled basis (p free parameters, none fixed):
-    // no starting values needed, the design matrix is the basis itself.
-    const auto* polynomial = dynamic_cast<const PolynomialForm*>(form.get());
-    if (polynomial) design = polynomial->basis().Matrix(x);
-    Eigen::MatrixXd weighted;
-    if (!polynomial) weighted = weighted_jacobian(params);
-    else if (!unit_weights) weighted = Eigen::Map<const Eigen::VectorXd>(sqrt_w.data(), design.rows()).asDiagonal() * design;
-    Eigen::VectorXd b(static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) b(static_cast<Eigen::Index>(i)) = sqrt_w[i] * y[i];
-    const LinearLeastSquares solution = SolveLinearLeastSquares(polynomial && unit_weights ? design : weighted, b);
+  if (exact_linear) {
+    // Exact weighted linear least squares (p free parameters, none fixed; no starting
+    // values): the rows [sqrt(w_i) φ(x_i), sqrt(w_i) y_i] stream through a row-block
+    // Householder QR (fit/row_block_qr.hpp) — no n × p matrix is built — and the small
+    // p × p problem R_A b = r_b is solved by SolveLinearLeastSquares (column-pivoted QR of
+    // R_A, its rank, and the condition number and (AᵀA)⁻¹ from the SVD of the p × p factor:
+    // R_A has the singular values of the weighted design matrix A, as RᵀR = AᵀA).
+    RowBlockQr qr(p + 1);
+    std::vector<double> block((p + 1) * kBlockRows), block_mm(kBlockRows);
+    for (std::size_t start = 0; start < n; start += kBlockRows) {
+      const std::size_t m = std::min(kBlockRows, n - start);
+      travel_block_mm(start, m, block_mm.data());
+      polynomial->basis().Columns(block_mm.data(), m, block.data(), m);
+      if (!unit_weights)
+        for (std::size_t j = 0; j < p; ++j)
+          for (std::size_t i = 0; i < m; ++i) block[j * m + i] *= root_weight(start + i);
+      for (std::size_t i = 0; i < m; ++i) block[p * m + i] = root_weight(start + i) * y[start + i];
+      qr.AddRows(block.data(), m);
+    }
+    const auto q = static_cast<Eigen::Index>(p);
+    const LinearLeastSquares solution = SolveLinearLeastSquares(qr.R().topLeftCorner(q, q), qr.R().col(q).head(q));
     for (std::size_t k = 0; k < p; ++k) params[k] = solution.solution(static_cast<Eigen::Index>(k));
     unit_covariance = solution.inverse_normal_matrix;
     result.condition_number = solution.condition_number;
     result.solver = "qr";
     result.converged = solution.rank == static_cast<int>(p);
     result.covariance_available = result.converged && std::isfinite(solution.condition_number);
-    result.status = "exact weighted least squares, column-pivoted Householder QR, rank " + std::to_string(solution.rank) +
-                    " of " + std::to_string(p);
+    result.status = "exact weighted least squares, Householder QR by row blocks then column-pivoted QR of R, rank " +
+                    std::to_string(solution.rank) + " of " + std::to_string(p);
     result.raw_monomial_condition_number = RawMonomialConditionNumber(*form, solution.normal_factor);
   } else {
     // Starting values from at most kGuessPoints points (a stride through the rows): a
@@ -357,22 +405,31 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   // Residuals and goodness of fit (weighted).
   result.fitted_N.resize(n);
   result.residual_N.resize(n);
-  double rss = 0, sum_w = 0, sum_wy = 0, sum_log_w = 0;
-  std::vector<double> scaled_abs(n);
-  if (design.size() > 0) {
-    // Σ_j b_j φ_j(x_i) column by column, in the order of PolynomialForm::Force (same bits).
-    Eigen::Map<Eigen::VectorXd> fitted(result.fitted_N.data(), static_cast<Eigen::Index>(n));
-    fitted.setZero();
-    for (std::size_t j = 0; j < p; ++j) fitted += design.col(static_cast<Eigen::Index>(j)) * params[j];
+  if (polynomial) {
+    // Σ_j b_j φ_j(x_i) in the order of PolynomialForm::Force (same bits), a block at a time.
+    std::vector<double> block(p * kBlockRows), block_mm(kBlockRows);
+    for (std::size_t start = 0; start < n; start += kBlockRows) {
+      const std::size_t m = std::min(kBlockRows, n - start);
+      travel_block_mm(start, m, block_mm.data());
+      polynomial->basis().Columns(block_mm.data(), m, block.data(), m);
+      double* fitted = result.fitted_N.data() + start;
+      for (std::size_t i = 0; i < m; ++i) fitted[i] = 0.0;
+      for (std::size_t j = 0; j < p; ++j)
+        for (std::size_t i = 0; i < m; ++i) fitted[i] += block[j * m + i] * params[j];
+    }
   } else {
     form->ForcesAndJacobian(params.data(), x.data(), n, result.fitted_N.data(), nullptr);
   }
+  double rss = 0, sum_w = 0, sum_wy = 0, sum_log_w = 0;
   for (std::size_t i = 0; i < n; ++i) {
     result.residual_N[i] = y[i] - result.fitted_N[i];
     rss += w[i] * result.residual_N[i] * result.residual_N[i];
-    sum_w += w[i], sum_wy += w[i] * y[i], sum_log_w += unit_weights ? 0.0 : std::log(w[i]);
-    scaled_abs[i] = sqrt_w[i] * std::fabs(result.residual_N[i]);
+    sum_w += w[i], sum_wy += w[i] * y[i];
   }
+  if (!unit_weights)
+    for (std::size_t i = 0; i < n; ++i) sum_log_w += std::log(w[i]);
+  // |residual| × sqrt(w): the robust scale's median and the outlier count.
+  auto scaled_abs = [&](std::size_t i) { return root_weight(i) * std::fabs(result.residual_N[i]); };
   const double mean = sum_wy / sum_w;
   double tss = 0;
   for (std::size_t i = 0; i < n; ++i) tss += w[i] * (y[i] - mean) * (y[i] - mean);
@@ -380,7 +437,13 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.rss = rss;
   result.rmse = std::sqrt(rss / sum_w);
   result.r_squared = tss > 0 ? 1.0 - rss / tss : kNaN;
-  result.residual_scale_N = robust ? 1.482602218505602 * Median(scaled_abs) : std::sqrt(rss / dof);
+  if (robust) {
+    std::vector<double> scaled(n);
+    for (std::size_t i = 0; i < n; ++i) scaled[i] = scaled_abs(i);
+    result.residual_scale_N = 1.482602218505602 * Median(std::move(scaled));
+  } else {
+    result.residual_scale_N = std::sqrt(rss / dof);
+  }
   const InformationCriteria criteria = ComputeInformationCriteria(rss, n, free, sum_log_w);
   result.log_likelihood = criteria.log_likelihood;
   result.aic = criteria.aic;
@@ -428,8 +491,20 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
 
   double force_min = *std::min_element(result.fitted_N.begin(), result.fitted_N.end());
   double force_max = *std::max_element(result.fitted_N.begin(), result.fitted_N.end());
-  result.downward_regions = FindDownwardRegions([&](double travel) { return form->Force(params.data(), travel * 1e3); },
-                                                result.travel_min_m, result.travel_max_m, 1e-4 * (force_max - force_min + 1.0));
+  std::vector<double> grid_mm, grid_block;
+  result.downward_regions = FindDownwardRegions(
+      [&](double travel) { return form->Force(params.data(), travel * 1e3); },
+      [&](const double* travel_m, std::size_t count, double* force_N) {
+        grid_mm.resize(count);
+        for (std::size_t i = 0; i < count; ++i) grid_mm[i] = travel_m[i] * 1e3;
+        if (!polynomial) return form->ForcesAndJacobian(params.data(), grid_mm.data(), count, force_N, nullptr);
+        grid_block.resize(count * p);
+        polynomial->basis().Columns(grid_mm.data(), count, grid_block.data(), count);
+        for (std::size_t i = 0; i < count; ++i) force_N[i] = 0.0;
+        for (std::size_t j = 0; j < p; ++j)
+          for (std::size_t i = 0; i < count; ++i) force_N[i] += grid_block[j * count + i] * params[j];
+      },
+      result.travel_min_m, result.travel_max_m, 1e-4 * (force_max - force_min + 1.0));
 
   if (result.raw_monomial_condition_number > 1e12)
     result.warnings.push_back("the monomial coefficients c_k (the model's form of eq. 15) are badly conditioned here "
@@ -450,7 +525,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
                             Format(result.travel_max_m * 1e3) + "] mm; the model gets valid_travel_max = " +
                             Format(result.travel_max_m * 1e3) + " mm");
   std::size_t outliers = 0;
-  for (double r : scaled_abs) outliers += r > 4.0 * result.residual_scale_N ? 1 : 0;
+  for (std::size_t i = 0; i < n; ++i) outliers += scaled_abs(i) > 4.0 * result.residual_scale_N ? 1 : 0;
   if (outliers > 0)
     result.warnings.push_back(std::to_string(outliers) + " point(s) have |residual| > 4 residual scales (" +
                               Format(4.0 * result.residual_scale_N) + " N): outliers?" +

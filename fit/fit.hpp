@@ -111,6 +111,11 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options);
 /// (FitCurve uses 1e-4 of the fitted force range).
 std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>& force, double from_m, double to_m,
                                              double minimum_drop_N, int grid_points = 2001);
+/// The same with the grid's forces from one batch call forces(travel_m, n, force_N) (the
+/// same numbers as `force` at those travels), which is much cheaper for a fitted form.
+std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>& force,
+                                             const std::function<void(const double*, std::size_t, double*)>& forces, double from_m,
+                                             double to_m, double minimum_drop_N, int grid_points = 2001);
 
 /// Model selection: every poly degree 1..10 (with and without intercept), exp-tanh and
 /// almen-laszlo that has more points than parameters; fits that fail are skipped with a

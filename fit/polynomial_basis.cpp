@@ -31,16 +31,20 @@ Poly Combine(const Poly& a, double scale_a, const Poly& b, double scale_b) {
 }  // namespace
 
 PolynomialBasis PolynomialBasis::ForData(const std::vector<double>& x, int degree, bool intercept) {
-  if (degree < 1 || degree > 10) throw std::invalid_argument("polynomial degree " + std::to_string(degree) + " is outside 1..10");
   if (x.empty()) throw std::invalid_argument("PolynomialBasis: no data");
   const auto [low, high] = std::minmax_element(x.begin(), x.end());
+  return ForRange(*low, *high, degree, intercept);
+}
+
+PolynomialBasis PolynomialBasis::ForRange(double low, double high, int degree, bool intercept) {
+  if (degree < 1 || degree > 10) throw std::invalid_argument("polynomial degree " + std::to_string(degree) + " is outside 1..10");
   PolynomialBasis basis;
   basis.degree = degree;
   basis.intercept = intercept;
-  basis.centre = 0.5 * (*low + *high);
-  basis.half_width = 0.5 * (*high - *low);
+  basis.centre = 0.5 * (low + high);
+  basis.half_width = 0.5 * (high - low);
   if (!(basis.half_width > 0.0)) throw std::invalid_argument("PolynomialBasis: zero travel range");
-  basis.reference = std::max(std::fabs(*low), std::fabs(*high));
+  basis.reference = std::max(std::fabs(low), std::fabs(high));
   return basis;
 }
 
@@ -63,26 +67,30 @@ void PolynomialBasis::Row(double x, double* row) const {
   }
 }
 
-Eigen::MatrixXd PolynomialBasis::Matrix(const std::vector<double>& x) const {
-  const auto n = static_cast<Eigen::Index>(x.size());
-  const Eigen::Map<const Eigen::ArrayXd> travel(x.data(), n);
-  const Eigen::ArrayXd u = (travel - centre) / half_width;
-  const Eigen::ArrayXd front = intercept ? Eigen::ArrayXd::Ones(n) : Eigen::ArrayXd(travel / reference);
-  Eigen::MatrixXd matrix(n, static_cast<Eigen::Index>(Size()));
-  Eigen::ArrayXd previous = Eigen::ArrayXd::Ones(n), current = u;
-  for (Eigen::Index j = 0; j < matrix.cols(); ++j) {
-    if (j == 0) {
-      matrix.col(j) = front.matrix();
-    } else if (j == 1) {
-      matrix.col(j) = (front * u).matrix();
+void PolynomialBasis::Columns(const double* x, std::size_t n, double* out, std::size_t leading) const {
+  const std::size_t size = Size();
+  double* front = out;  // column 0: 1 or x / reference
+  for (std::size_t i = 0; i < n; ++i) front[i] = intercept ? 1.0 : x[i] / reference;
+  if (size == 1) return;
+  double* u = out + leading;  // column 1 holds u until it is multiplied by the front
+  for (std::size_t i = 0; i < n; ++i) u[i] = (x[i] - centre) / half_width;
+  // T_j in columns 2.. first (they need u), front · u last.
+  for (std::size_t j = 2; j < size; ++j) {
+    double* next = out + j * leading;
+    const double* current = out + (j - 1) * leading;
+    if (j == 2) {
+      for (std::size_t i = 0; i < n; ++i) next[i] = 2.0 * u[i] * u[i] - 1.0;
     } else {
-      Eigen::ArrayXd next = 2.0 * u * current - previous;
-      previous.swap(current);
-      current.swap(next);
-      matrix.col(j) = (front * current).matrix();
+      const double* previous = out + (j - 2) * leading;
+      // columns j−1 and j−2 still hold T_{j−1} and T_{j−2} (j−2 >= 1 is u itself for j = 3)
+      for (std::size_t i = 0; i < n; ++i) next[i] = 2.0 * u[i] * current[i] - previous[i];
     }
   }
-  return matrix;
+  // Multiply by the front, highest column first (column 1 is u until the very end).
+  for (std::size_t j = size; j-- > 1;) {
+    double* column = out + j * leading;
+    for (std::size_t i = 0; i < n; ++i) column[i] = front[i] * column[i];
+  }
 }
 
 Eigen::MatrixXd PolynomialBasis::MonomialMap() const {

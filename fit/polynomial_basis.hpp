@@ -25,13 +25,16 @@ struct PolynomialBasis {
 
   /// The basis for data x values (degree 1..10).
   static PolynomialBasis ForData(const std::vector<double>& x, int degree, bool intercept);
+  /// The same for data whose x values span [low, high].
+  static PolynomialBasis ForRange(double low, double high, int degree, bool intercept);
 
   std::size_t Size() const { return static_cast<std::size_t>(intercept ? degree + 1 : degree); }
   /// φ_j(x), j < Size().
   void Row(double x, double* row) const;
-  /// The n × Size() matrix of φ_j(x_i), column by column (the recurrence of Row on whole
-  /// columns, so the compiler vectorises it; the same numbers as Row, bit for bit).
-  Eigen::MatrixXd Matrix(const std::vector<double>& x) const;
+  /// φ_j(x_i) for i < n, column-major into `out` (column j at out + j · leading, leading
+  /// >= n): the recurrence of Row on whole columns, so the compiler vectorises it; the same
+  /// numbers as Row, bit for bit.
+  void Columns(const double* x, std::size_t n, double* out, std::size_t leading) const;
   /// (degree+1) × Size() map from basis coefficients b to monomial coefficients c_0..c_d.
   Eigen::MatrixXd MonomialMap() const;
 };

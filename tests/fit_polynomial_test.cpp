@@ -247,6 +247,23 @@ TEST_CASE("poly fit: the Chebyshev-to-monomial map reproduces the basis exactly"
   }
 }
 
+TEST_CASE("poly fit: the basis by columns is the basis by rows, bit for bit") {
+  const std::vector<double> x = {0.0, 0.37, 2.5, 3.0, 7.99, 8.0, 1.25};
+  for (int degree : {1, 2, 3, 10})
+    for (bool intercept : {false, true}) {
+      const PolynomialBasis basis = PolynomialBasis::ForData(x, degree, intercept);
+      const std::size_t leading = x.size() + 2;
+      std::vector<double> columns(leading * basis.Size(), -1.0);
+      basis.Columns(x.data(), x.size(), columns.data(), leading);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        double row[11];
+        basis.Row(x[i], row);
+        for (std::size_t j = 0; j < basis.Size(); ++j) CHECK(columns[j * leading + i] == row[j]);
+      }
+      CHECK(columns[leading - 1] == -1.0);  // the padding rows are not written
+    }
+}
+
 TEST_CASE("poly fit: downward regions of the model's default downward diaphragm") {
   const auto downward = clutchopt::DownwardDiaphragm<double>();
   const auto regions = FindDownwardRegions([&](double lp) { return clutchopt::PistonForce(downward, lp); }, 0.0, 8.5e-3, 1e-3);
