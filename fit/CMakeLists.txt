@@ -6,6 +6,7 @@ add_library(clutchopt_fit STATIC
   statistics.cpp
   polynomial_basis.cpp
   row_block_qr.cpp
+  polynomial_huber.cpp
   curve_forms.cpp
   gradient_check.cpp
   fit.cpp

@@ -14,6 +14,7 @@
 #include "fit/curve_residuals.hpp"
 #include "fit/forms/polynomial_form.hpp"
 #include "fit/polynomial_basis.hpp"
+#include "fit/polynomial_huber.hpp"
 #include "fit/row_block_qr.hpp"
 #include "fit/statistics.hpp"
 
@@ -244,12 +245,17 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   // regions' grid use too (the same numbers as Force, bit for bit). Every other fit goes to
   // Ceres and needs the travels in mm and sqrt(w) of all points.
   const auto* polynomial = dynamic_cast<const PolynomialForm*>(form.get());
-  const bool exact_linear = polynomial && !robust;
+  // A polynomial under Huber loss is solved exactly too, by Newton's method from the
+  // squared-loss fit (fit/polynomial_huber.hpp); Ceres when that fails or is asked for.
+  const bool exact_huber = polynomial && options.loss.kind == "huber" && !options.ceres_only;
+  const bool exact_linear = polynomial && (!robust || exact_huber);
   std::vector<double> x, sqrt_w;
-  if (!exact_linear) {
+  auto point_vectors = [&] {
+    if (!x.empty()) return;
     x.resize(n), sqrt_w.resize(n);
     for (std::size_t i = 0; i < n; ++i) x[i] = data.travel_m[i] * 1e3, sqrt_w[i] = root_weight(i);
-  }
+  };
+  if (!exact_linear) point_vectors();
   constexpr std::size_t kBlockRows = RowBlockQr::kBlockRows;
   auto travel_block_mm = [&](std::size_t start, std::size_t m, double* block_mm) {
     for (std::size_t i = 0; i < m; ++i) block_mm[i] = data.travel_m[start + i] * 1e3;
@@ -293,6 +299,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
 
   std::vector<double> params(p, 0.0);
   Eigen::MatrixXd unit_covariance = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
+  bool solved = false;
   if (exact_linear) {
     // Exact weighted linear least squares (p free parameters, none fixed; no starting
     // values): the rows [sqrt(w_i) φ(x_i), sqrt(w_i) y_i] stream through a row-block
@@ -315,15 +322,41 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     const auto q = static_cast<Eigen::Index>(p);
     const LinearLeastSquares solution = SolveLinearLeastSquares(qr.R().topLeftCorner(q, q), qr.R().col(q).head(q));
     for (std::size_t k = 0; k < p; ++k) params[k] = solution.solution(static_cast<Eigen::Index>(k));
-    unit_covariance = solution.inverse_normal_matrix;
     result.condition_number = solution.condition_number;
-    result.solver = "qr";
-    result.converged = solution.rank == static_cast<int>(p);
-    result.covariance_available = result.converged && std::isfinite(solution.condition_number);
-    result.status = "exact weighted least squares, Householder QR by row blocks then column-pivoted QR of R, rank " +
-                    std::to_string(solution.rank) + " of " + std::to_string(p);
     result.raw_monomial_condition_number = RawMonomialConditionNumber(*form, solution.normal_factor);
-  } else {
+    if (!robust) {
+      unit_covariance = solution.inverse_normal_matrix;
+      result.solver = "qr";
+      result.converged = solution.rank == static_cast<int>(p);
+      result.covariance_available = result.converged && std::isfinite(solution.condition_number);
+      result.status = "exact weighted least squares, Householder QR by row blocks then column-pivoted QR of R, rank " +
+                      std::to_string(solution.rank) + " of " + std::to_string(p);
+      solved = true;
+    } else if (solution.rank == static_cast<int>(p)) {
+      const PolynomialHuberFit huber = FitPolynomialHuber(polynomial->basis(), data.travel_m, y, w, unit_weights, options.loss.scale_N,
+                                                          params, options.max_iterations);
+      if (huber.converged) {
+        params = huber.coefficients;
+        result.solver = "newton-huber";
+        result.converged = true;
+        result.iterations = huber.iterations;
+        result.status = "exact Huber minimiser: Newton's method on the inlier/outlier sets from the squared-loss fit, " +
+                        std::to_string(huber.iterations) + " passes";
+        // Covariance as for Ceres's fits below: (JᵀJ)⁻¹ of the robustified Jacobian when
+        // the plain one is well conditioned.
+        if (result.condition_number < 1e7) {
+          const Eigen::MatrixXd r_inverse = huber.robustified_r.triangularView<Eigen::Upper>().solve(
+              Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p)));
+          unit_covariance = r_inverse * r_inverse.transpose();
+          result.covariance_available = unit_covariance.allFinite();
+        }
+        solved = true;
+      }
+    }
+  }
+  if (!solved) {
+    point_vectors();
+
     // Starting values from at most kGuessPoints points (a stride through the rows): a
     // starting value needs the curve's shape, not every point.
     const std::size_t stride = (n + kGuessPoints - 1) / kGuessPoints;

@@ -37,6 +37,9 @@ struct FitOptions {
   CurveFormOptions form;
   LossOptions loss;
   int max_iterations = 500;
+  /// Solve polynomial Huber fits with Ceres too (validation and benchmarks of the exact
+  /// Newton path of fit/polynomial_huber.hpp, which is the default).
+  bool ceres_only = false;
 };
 
 struct FittedParameter {
@@ -68,7 +71,7 @@ struct FitResult {
   double log_likelihood = 0, aic = 0, bic = 0;
   double t_quantile_95 = 0;
   std::string loss = "squared";
-  std::string solver;            ///< "qr" or "ceres"
+  std::string solver;            ///< "qr", "newton-huber" (poly, Huber loss) or "ceres"
   bool converged = false;
   std::string status;            ///< solver report
   int iterations = 0;

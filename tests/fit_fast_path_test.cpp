@@ -118,6 +118,32 @@ TEST_CASE("fast path: robust and nonlinear fits by Ceres give the reference's ou
   const ForceTravelData poly = Data(false, 2000);
   const ForceTravelData normal = Data(true, 2000);
   SECTION("poly Huber") { CheckSame(FitCurve(poly, Options("poly", "huber:20")), ReferenceFitCurve(poly, Options("poly", "huber:20")), 1e-6); }
+  SECTION("poly Huber: the exact Newton path and Ceres on the same objective") {
+    FitOptions by_ceres = Options("poly", "huber:20");
+    by_ceres.ceres_only = true;
+    const FitResult exact = FitCurve(poly, Options("poly", "huber:20"));
+    CHECK(exact.solver == "newton-huber");
+    CheckSame(exact, FitCurve(poly, by_ceres), 1e-6);
+    FitOptions high = Options("poly", "huber:5");
+    high.form.degree = 8;
+    high.form.intercept = true;
+    FitOptions high_by_ceres = high;
+    high_by_ceres.ceres_only = true;
+    // Degree 8: Ceres stops (function tolerance 1e-14) a few 1e-8 from the minimiser in the
+    // Chebyshev coefficients, which the ill-conditioned monomial map makes ~3e-6 in c_k.
+    // The exact path's objective ½ Σ ρ(w r²) is no higher, its coefficients as close.
+    const FitResult exact_high = FitCurve(poly, high), ceres_high = FitCurve(poly, high_by_ceres);
+    auto objective = [&](const FitResult& fit) {
+      double sum = 0;
+      for (std::size_t i = 0; i < poly.size(); ++i) {
+        const double squared = poly.weight[i] * fit.residual_N[i] * fit.residual_N[i];
+        sum += squared <= 25.0 ? squared : 2.0 * 5.0 * std::sqrt(squared) - 25.0;
+      }
+      return 0.5 * sum;
+    };
+    CHECK(objective(exact_high) <= objective(ceres_high) * (1.0 + 1e-14));
+    CHECK((exact_high.internal_values - ceres_high.internal_values).norm() < 1e-6 * ceres_high.internal_values.norm());
+  }
   SECTION("exp-tanh") { CheckSame(FitCurve(normal, Options("exp-tanh", "squared")), ReferenceFitCurve(normal, Options("exp-tanh", "squared")), 1e-8); }
   SECTION("exp-tanh Huber") {
     CheckSame(FitCurve(normal, Options("exp-tanh", "huber:20")), ReferenceFitCurve(normal, Options("exp-tanh", "huber:20")), 1e-6);

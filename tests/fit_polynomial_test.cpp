@@ -197,7 +197,10 @@ TEST_CASE("poly fit: the robust loss ignores planted outliers that pull the squa
   const FitResult squared = FitCurve(MakeData(x, y), Poly(3, false));
   const FitResult huber = FitCurve(MakeData(x, y), Poly(3, false, "huber:10"));
   const FitResult cauchy = FitCurve(MakeData(x, y), Poly(3, false, "cauchy:10"));
-  CHECK(huber.solver == "ceres");
+  CHECK(huber.solver == "newton-huber");  // the exact path; Ceres on request
+  FitOptions by_ceres = Poly(3, false, "huber:10");
+  by_ceres.ceres_only = true;
+  CHECK(FitCurve(MakeData(x, y), by_ceres).solver == "ceres");
   CHECK(huber.converged);
   CHECK(cauchy.converged);
   auto worst_error = [&](const FitResult& fit) {
