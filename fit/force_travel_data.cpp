@@ -187,17 +187,18 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
                       std::to_string(header.size()) + " as in the header (" + names + ")");
     auto number = [&](long index, const std::string& what) {
       const std::string& cell = cells[static_cast<std::size_t>(index)];
-      const std::string where = Where(file, line) + "column '" + Visible(header[static_cast<std::size_t>(index)]) + "': '" + Visible(cell) + "' ";
+      // Built only for a message (per cell it cost more than the number itself).
+      auto where = [&] { return Where(file, line) + "column '" + Visible(header[static_cast<std::size_t>(index)]) + "': '" + Visible(cell) + "' "; };
       if (!IsPlainDecimal(cell)) {
         const bool infinite_or_nan = cell.find_first_of("iInN") != std::string::npos && cell.find_first_of("xX") == std::string::npos;
-        throw DataError(where + (infinite_or_nan ? "is not finite" : "is not a number") + "; expected a finite " + what +
+        throw DataError(where() + (infinite_or_nan ? "is not finite" : "is not a number") + "; expected a finite " + what +
                         " as a plain decimal number (e.g. 12.5 or -1.25e3; no hex, inf, nan or spaces)");
       }
       double value = 0.0;
       const char* first = cell.data() + (cell.front() == '+' ? 1 : 0);
       const auto [end, error] = std::from_chars(first, cell.data() + cell.size(), value);
       if (error != std::errc() || end != cell.data() + cell.size() || !std::isfinite(value))
-        throw DataError(where + "is outside the range of double precision (about 1e-308..1e308 in magnitude); expected a finite " + what);
+        throw DataError(where() + "is outside the range of double precision (about 1e-308..1e308 in magnitude); expected a finite " + what);
       return value;
     };
     // Physical ranges [SI]: a travel in [0, 1 m], a force within ±1e8 N, a weight in (0, 1e12].

@@ -1,6 +1,7 @@
 #include "studies/fit_section.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -103,19 +104,47 @@ void WriteCurve(const fit::FitResult& fit, const OutputDirectory& out, const std
   out.Write(prefix + "curve.csv", csv.str());
 }
 
-void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
-  std::map<long, std::size_t> fitted;  // source line → index in the fit
-  for (std::size_t i = 0; i < fit.line.size(); ++i) fitted[fit.line[i]] = i;
-  std::ostringstream csv;
-  csv << "source_line,branch,in_fit,travel_m,travel_mm,force_N,weight_1,fitted_force_N,residual_N\n";
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const auto it = fitted.find(all.line[i]);
-    const double model = fit.Force(all.travel_m[i]);
-    csv << all.line[i] << ',' << BranchName(all.branch[i]) << ',' << (it != fitted.end() ? 1 : 0) << ',' << FormatNumber(all.travel_m[i])
-        << ',' << FormatNumber(all.travel_m[i] * 1e3) << ',' << FormatNumber(all.force_N[i]) << ',' << FormatNumber(all.weight[i]) << ','
-        << FormatNumber(model) << ',' << FormatNumber(all.force_N[i] - model) << '\n';
+// FormatNumber's text ("%.15g", or "%.17g" when that does not read back) by std::to_chars
+// (the same digits; printf and strtod per cell made a 1e6-point points.csv take ~10 s),
+// appended to `text`.
+void AppendNumber(std::string& text, double value) {
+  char buffer[40];
+  auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 15);
+  double back = 0.0;
+  const auto read = std::from_chars(buffer, end, back);
+  if (error != std::errc() || read.ec != std::errc() || back != value) {
+    if (!std::isfinite(value)) {
+      text += FormatNumber(value);
+      return;
+    }
+    end = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17).ptr;
   }
-  out.Write(prefix + "points.csv", csv.str());
+  text.append(buffer, end);
+}
+
+void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
+  // Which source lines the fit used (lines are positive and at most the file's length).
+  long last_line = 0;
+  for (long line : all.line) last_line = std::max(last_line, line);
+  std::vector<unsigned char> fitted(static_cast<std::size_t>(last_line) + 1, 0);
+  for (long line : fit.line)
+    if (line >= 0 && line <= last_line) fitted[static_cast<std::size_t>(line)] = 1;
+  std::string csv = "source_line,branch,in_fit,travel_m,travel_mm,force_N,weight_1,fitted_force_N,residual_N\n";
+  csv.reserve(csv.size() + all.size() * 100);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const double model = fit.Force(all.travel_m[i]);
+    const bool in_fit = all.line[i] >= 0 && fitted[static_cast<std::size_t>(all.line[i])] != 0;
+    csv += std::to_string(all.line[i]);
+    csv += ',';
+    csv += BranchName(all.branch[i]);
+    csv += in_fit ? ",1," : ",0,";
+    for (const double value : {all.travel_m[i], all.travel_m[i] * 1e3, all.force_N[i], all.weight[i], model, all.force_N[i] - model}) {
+      AppendNumber(csv, value);
+      csv += ',';
+    }
+    csv.back() = '\n';
+  }
+  out.Write(prefix + "points.csv", csv);
 }
 
 // The plot draws at most about this many data points (every k-th row of points.csv); the
