@@ -151,9 +151,14 @@ void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, con
 // CSV keeps every point. 1e6 points drawn one by one made a 134 MB SVG.
 constexpr std::size_t kPlottedPoints = 5000;
 
+// The plot draws rows 0, k, 2k, ... of points.csv: k and how many rows that is.
+std::size_t PlotStride(std::size_t rows) { return std::max<std::size_t>(1, (rows + kPlottedPoints - 1) / kPlottedPoints); }
+std::size_t PlottedRows(std::size_t rows) { return (rows + PlotStride(rows) - 1) / PlotStride(rows); }
+
 void WritePlot(const FitSpec& spec, const fit::FitResult& fit, std::size_t rows, const OutputDirectory& out, const std::string& prefix) {
-  const std::size_t stride = std::max<std::size_t>(1, (rows + kPlottedPoints - 1) / kPlottedPoints);
+  const std::size_t stride = PlotStride(rows);
   const std::string every = stride > 1 ? " every " + std::to_string(stride) : "";
+  const std::string drawn = stride > 1 ? ", " + std::to_string(PlottedRows(rows)) + " of " + std::to_string(rows) + " points drawn" : "";
   const std::string title = (spec.title.empty() ? spec.name : spec.title) + ": " + fit.description + ", RMSE " +
                             FormatNumber(std::round(fit.rmse * 100) / 100) + " N";
   std::ostringstream plot;
@@ -165,7 +170,7 @@ void WritePlot(const FitSpec& spec, const fit::FitResult& fit, std::size_t rows,
          << ", graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind\n";
   plot << "plot 'curve.csv' using 2:5:6 with filledcurves fc rgb '#9ecae1' fs solid 0.6 title '95 % confidence band', \\\n"
        << "     'points.csv'" << every << " using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \\\n"
-       << "     'points.csv'" << every << " using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted)', \\\n"
+       << "     'points.csv'" << every << " using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted" << drawn << ")', \\\n"
        << "     'curve.csv' using 2:3 with lines lw 2 lc rgb '#d62728' title 'fit'\n"
        << "set size 1,0.32\nset origin 0,0\nset tmargin 1\nset format x '%g'\nset xlabel 'travel [mm]'\nset ylabel 'residual [N]'\nunset key\n"
        << "unset object\nplot 'points.csv'" << every << " using 5:($3==1 ? $9 : 1/0) with impulses lc rgb '#444444', 0 lc rgb '#d62728'\n"
@@ -335,6 +340,11 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
     files.push_back(prefix + "compare.csv");
   }
   summary["files"] = files;
+  summary["plot"] = {{"points_drawn", PlottedRows(all.size())},
+                     {"points_in_file", all.size()},
+                     {"every", PlotStride(all.size())},
+                     {"note", "fit.png and fit.svg draw every k-th row of points.csv (at most ~" + std::to_string(kPlottedPoints) +
+                                  " points); points.csv keeps every point"}};
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   WritePlot(spec, result, all.size(), out, prefix);
   return summary;

@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -149,5 +150,32 @@ TEST_CASE("fit cli: the summary and the notes say how many points of the other b
   CHECK(summary["inputs"]["points_fitted"] == 25);
   CHECK(summary["inputs"]["points_not_fitted"] == 12);
   CHECK_THAT(run.err, Catch::Contains("fitted 25 of the 37 points (branch loading); the other 12"));
+  fs::remove_all(folder);
+}
+
+// 2e5 points (a 1e6-point fit made a 134 MB SVG when every point was drawn): the plot draws
+// every 40th row, 5000 points, and says so; points.csv keeps every row.
+TEST_CASE("fit cli: a large fit draws a bounded number of points and keeps every point in points.csv") {
+  const fs::path folder = Scratch();
+  constexpr int kRows = 200000;
+  std::string text = "travel_mm,force_N\n";
+  text.reserve(kRows * 24);
+  for (int i = 0; i < kRows; ++i) {
+    const double x = 8.0 * i / (kRows - 1);
+    text += std::to_string(x) + "," + std::to_string(100.0 * x + 3.0 * x * x - 0.2 * x * x * x + 0.5 * ((i * 7) % 5 - 2)) + "\n";
+  }
+  Write(folder / "large.csv", text);
+  const Run run = RunFit(folder, "large.csv --out out");
+  REQUIRE(run.exit_code == 0);
+  const auto summary = nlohmann::json::parse(Slurp(folder / "out" / "summary.json"));
+  CHECK(summary["inputs"]["points_fitted"] == kRows);
+  CHECK(summary["plot"]["every"] == 40);
+  CHECK(summary["plot"]["points_drawn"] == 5000);
+  const std::string points = Slurp(folder / "out" / "points.csv");
+  CHECK(std::count(points.begin(), points.end(), '\n') == kRows + 1);  // the header and every row
+  CHECK_THAT(Slurp(folder / "out" / "fit.gp"), Catch::Contains("every 40") && Catch::Contains("5000 of 200000 points drawn"));
+  // Drawn one by one the 2e5 points made a ~27 MB SVG; thinned, ~0.7 MB.
+  CHECK(fs::file_size(folder / "out" / "fit.svg") < 3'000'000);
+  CHECK(fs::file_size(folder / "out" / "fit.svg") > 10'000);
   fs::remove_all(folder);
 }
