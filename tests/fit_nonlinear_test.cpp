@@ -297,3 +297,25 @@ TEST_CASE("statistics: Student-t quantiles and information criteria") {
   CHECK(ic.aic == Approx(8.0 - 2.0 * log_likelihood));
   CHECK(ic.bic == Approx(4.0 * std::log(20.0) - 2.0 * log_likelihood));
 }
+
+// The closed-form gradient of ForcesAndJacobian against central differences of Force (an
+// independent check) above and below the kiss point, and where the exponent is capped.
+TEST_CASE("exp-tanh form: the closed-form Jacobian equals central differences of the force") {
+  const ExpTanhForm form(0.0, 8.0, true, 0.1);
+  const double smooth[] = {300.0, 1.5, 0.8, 2.0};
+  const double capped[] = {300.0, 5.0, 900.0, 0.5};  // a3 > 2g: (2g − a3) x > 80 for x < −0.09 mm
+  for (const double* p : {smooth, capped})
+    for (double travel : {0.0, 0.5, 1.4, 1.6, 3.0, 4.9, 7.0}) {
+      double force = 0.0, gradient[4];
+      form.ForcesAndJacobian(p, &travel, 1, &force, gradient);
+      CHECK(force == Approx(form.Force(p, travel)).epsilon(1e-14).margin(1e-300));
+      for (int k = 0; k < 4; ++k) {
+        const double h = 1e-6 * std::max(1.0, std::fabs(p[k]));
+        double plus[4] = {p[0], p[1], p[2], p[3]}, minus[4] = {p[0], p[1], p[2], p[3]};
+        plus[k] += h, minus[k] -= h;
+        const double difference = (form.Force(plus, travel) - form.Force(minus, travel)) / (2.0 * h);
+        INFO("travel " << travel << " mm, parameter " << k << ", a3 " << p[2]);
+        CHECK(gradient[k] == Approx(difference).epsilon(1e-5).margin(1e-6 * (1.0 + std::fabs(force))));
+      }
+    }
+}

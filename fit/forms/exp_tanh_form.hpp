@@ -43,6 +43,57 @@ class ExpTanhForm : public AutoDiffCurveForm<ExpTanhForm> {
     return a1 * (x * gate - (gate - decaying_gate) / a3);
   }
 
+  // The fit's hot loop: value and gradient in closed form (the Jets cost ~4 × the value).
+  // With t = tanh(g x), G = (1 + t) / 2, E = exp(exponent), D = the decaying gate, h = G − D:
+  //   f = a1 (x G − h / a3),  ∂f/∂a1 = x G − h / a3,  ∂f/∂a2 = −∂f/∂x,
+  //   ∂f/∂x = a1 (G + x G_x − (G_x − D_x) / a3),  ∂f/∂a3 = a1 (D_a3 / a3 + h / a3²),
+  //   ∂f/∂g = a1 (x G_g − (G_g − D_g) / a3),  G_x = g (1 − t²) / 2,  G_g = x (1 − t²) / 2;
+  //   x >= 0: D = E G, E = exp(−a3 x);  x < 0: D = E / (1 + Q), E = exp((2g − a3) x),
+  //   Q = exp(2 g x); a capped exponent has no derivative (as in Evaluate's Jets).
+  void ForcesAndJacobian(const double* p, const double* travel_mm, std::size_t n, double* force, double* jacobian) const override {
+    if (!jacobian) {
+      for (std::size_t i = 0; i < n; ++i) force[i] = Evaluate(p, travel_mm[i]);
+      return;
+    }
+    const double a1 = p[0], a2 = p[1], a3 = p[2], g = p[3];
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = travel_mm[i] - a2;
+      const double t = std::tanh(g * x);
+      const double gate = 0.5 * t + 0.5;
+      const double sech2 = 1.0 - t * t;
+      const double gate_x = 0.5 * g * sech2, gate_g = 0.5 * x * sech2;
+      double decaying, decaying_x, decaying_a3, decaying_g;
+      if (x >= 0.0) {
+        double exponent = -a3 * x;
+        const bool capped = exponent > kExponentCap;
+        if (capped) exponent = kExponentCap;
+        const double e = std::exp(exponent);
+        const double e_x = capped ? 0.0 : -a3 * e, e_a3 = capped ? 0.0 : -x * e;
+        decaying = e * gate;
+        decaying_x = e_x * gate + e * gate_x;
+        decaying_a3 = e_a3 * gate;
+        decaying_g = e * gate_g;
+      } else {
+        double exponent = (2.0 * g - a3) * x;
+        const bool capped = exponent > kExponentCap;
+        if (capped) exponent = kExponentCap;
+        const double e = std::exp(exponent), q = std::exp(2.0 * g * x), denominator = 1.0 + q;
+        const double e_x = capped ? 0.0 : (2.0 * g - a3) * e, e_a3 = capped ? 0.0 : -x * e, e_g = capped ? 0.0 : 2.0 * x * e;
+        decaying = e / denominator;
+        decaying_x = e_x / denominator - e * (2.0 * g * q) / (denominator * denominator);
+        decaying_a3 = e_a3 / denominator;
+        decaying_g = e_g / denominator - e * (2.0 * x * q) / (denominator * denominator);
+      }
+      const double h = gate - decaying;
+      const double shape = x * gate - h / a3;
+      force[i] = a1 * shape;
+      double* row = jacobian + 4 * i;
+      row[0] = shape;
+      row[1] = -a1 * (gate + x * gate_x - (gate_x - decaying_x) / a3);
+      row[2] = a1 * (decaying_a3 / a3 + h / (a3 * a3));
+      row[3] = a1 * (x * gate_g - (gate_g - decaying_g) / a3);
+    }
+  }
   std::size_t ParameterCount() const override { return 4; }
   std::string Name() const override { return "exp-tanh"; }
   std::string Description() const override {
