@@ -6,7 +6,12 @@
 //   build/bench/bench_fit --export-data=DIR       # writes DIR/poly.csv, DIR/normal.csv, DIR/clutchopt.json
 //   taskset -c 1 build/bench/bench_fit --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 //   env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE taskset -c 1 python3 bench/bench_fit_python.py DIR
-// BM_*Reference are the old path; BM_Poly5_1e6 is the 1e6-point fit.
+// BM_*Reference are the old path; BM_Poly5HuberCeres the Ceres path of today's FitCurve that
+// the exact Newton Huber fit replaced; BM_Poly5_1e6 is the 1e6-point fit. glibc returns the
+// freed heap to the kernel after every fit by default, so each iteration page-faults its
+// result's 5 vectors of n doubles again (~0.2-0.8 ms for 10 000 points on this VM); run once
+// more with GLIBC_TUNABLES=glibc.malloc.trim_threshold=268435456:glibc.malloc.mmap_threshold=268435456
+// to see the fit without that (docs/fit.md gives both).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
@@ -69,6 +74,11 @@ void Run(benchmark::State& state, Fit fit, bool normal_force, const std::string&
 void BM_Poly5(benchmark::State& state) { Run(state, FitCurve, false, "poly", "squared"); }
 void BM_Poly5Reference(benchmark::State& state) { Run(state, ReferenceFitCurve, false, "poly", "squared"); }
 void BM_Poly5Huber(benchmark::State& state) { Run(state, FitCurve, false, "poly", "huber:20"); }
+// The Ceres path the exact Newton Huber fit replaced (same FitCurve, FitOptions::ceres_only).
+void BM_Poly5HuberCeres(benchmark::State& state) {
+  Run(state, [](const ForceTravelData& data, FitOptions options) { options.ceres_only = true; return FitCurve(data, options); }, false, "poly",
+      "huber:20");
+}
 void BM_Poly5HuberReference(benchmark::State& state) { Run(state, ReferenceFitCurve, false, "poly", "huber:20"); }
 void BM_ExpTanh(benchmark::State& state) { Run(state, FitCurve, true, "exp-tanh", "squared"); }
 void BM_ExpTanhReference(benchmark::State& state) { Run(state, ReferenceFitCurve, true, "exp-tanh", "squared"); }
@@ -130,6 +140,7 @@ void ExportData(const std::string& folder) {
 BENCHMARK(BM_Poly5)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poly5Reference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poly5Huber)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Poly5HuberCeres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poly5HuberReference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExpTanh)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExpTanhReference)->Unit(benchmark::kMillisecond);
