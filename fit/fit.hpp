@@ -1,6 +1,7 @@
 // Fitting a curve form to force-travel data: Ceres (automatic differentiation, bounds,
 // optional Huber/Cauchy loss) or, for a polynomial under squared loss, the exact QR
-// solution; then standard errors and 95 % intervals (ceres::Covariance, or (AᵀA)⁻¹ for
+// solution (streamed, fit/row_block_qr.hpp) and under Huber loss the exact minimiser by
+// Newton's method (fit/polynomial_huber.hpp); then standard errors and 95 % intervals (ceres::Covariance, or (AᵀA)⁻¹ for
 // the linear case), RSS, RMSE, R², AIC, BIC, residuals, a confidence band, the travel
 // ranges where the fitted force falls ("downward" regions) and warnings.
 //
