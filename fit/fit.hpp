@@ -1,6 +1,7 @@
 // Fitting a curve form to force-travel data: Ceres (automatic differentiation, bounds,
 // optional Huber/Cauchy loss) or, for a polynomial under squared loss, the exact QR
-// solution; then standard errors and 95 % intervals (ceres::Covariance, or (AᵀA)⁻¹ for
+// solution (streamed, fit/row_block_qr.hpp) and under Huber loss the exact minimiser by
+// Newton's method (fit/polynomial_huber.hpp); then standard errors and 95 % intervals (ceres::Covariance, or (AᵀA)⁻¹ for
 // the linear case), RSS, RMSE, R², AIC, BIC, residuals, a confidence band, the travel
 // ranges where the fitted force falls ("downward" regions) and warnings.
 //
@@ -37,6 +38,9 @@ struct FitOptions {
   CurveFormOptions form;
   LossOptions loss;
   int max_iterations = 500;
+  /// Solve polynomial Huber fits with Ceres too (validation and benchmarks of the exact
+  /// Newton path of fit/polynomial_huber.hpp, which is the default).
+  bool ceres_only = false;
 };
 
 struct FittedParameter {
@@ -68,7 +72,7 @@ struct FitResult {
   double log_likelihood = 0, aic = 0, bic = 0;
   double t_quantile_95 = 0;
   std::string loss = "squared";
-  std::string solver;            ///< "qr" or "ceres"
+  std::string solver;            ///< "qr", "newton-huber" (poly, Huber loss) or "ceres"
   bool converged = false;
   std::string status;            ///< solver report
   int iterations = 0;
@@ -111,6 +115,11 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options);
 /// (FitCurve uses 1e-4 of the fitted force range).
 std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>& force, double from_m, double to_m,
                                              double minimum_drop_N, int grid_points = 2001);
+/// The same with the grid's forces from one batch call forces(travel_m, n, force_N) (the
+/// same numbers as `force` at those travels), which is much cheaper for a fitted form.
+std::vector<TravelRange> FindDownwardRegions(const std::function<double(double)>& force,
+                                             const std::function<void(const double*, std::size_t, double*)>& forces, double from_m,
+                                             double to_m, double minimum_drop_N, int grid_points = 2001);
 
 /// Model selection: every poly degree 1..10 (with and without intercept), exp-tanh and
 /// almen-laszlo that has more points than parameters; fits that fail are skipped with a

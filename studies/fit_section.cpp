@@ -1,6 +1,7 @@
 #include "studies/fit_section.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -103,28 +104,61 @@ void WriteCurve(const fit::FitResult& fit, const OutputDirectory& out, const std
   out.Write(prefix + "curve.csv", csv.str());
 }
 
-void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
-  std::map<long, std::size_t> fitted;  // source line → index in the fit
-  for (std::size_t i = 0; i < fit.line.size(); ++i) fitted[fit.line[i]] = i;
-  std::ostringstream csv;
-  csv << "source_line,branch,in_fit,travel_m,travel_mm,force_N,weight_1,fitted_force_N,residual_N\n";
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const auto it = fitted.find(all.line[i]);
-    const double model = fit.Force(all.travel_m[i]);
-    csv << all.line[i] << ',' << BranchName(all.branch[i]) << ',' << (it != fitted.end() ? 1 : 0) << ',' << FormatNumber(all.travel_m[i])
-        << ',' << FormatNumber(all.travel_m[i] * 1e3) << ',' << FormatNumber(all.force_N[i]) << ',' << FormatNumber(all.weight[i]) << ','
-        << FormatNumber(model) << ',' << FormatNumber(all.force_N[i] - model) << '\n';
+// FormatNumber's text ("%.15g", or "%.17g" when that does not read back) by std::to_chars
+// (the same digits; printf and strtod per cell made a 1e6-point points.csv take ~10 s),
+// appended to `text`.
+void AppendNumber(std::string& text, double value) {
+  char buffer[40];
+  auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 15);
+  double back = 0.0;
+  const auto read = std::from_chars(buffer, end, back);
+  if (error != std::errc() || read.ec != std::errc() || back != value) {
+    if (!std::isfinite(value)) {
+      text += FormatNumber(value);
+      return;
+    }
+    end = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17).ptr;
   }
-  out.Write(prefix + "points.csv", csv.str());
+  text.append(buffer, end);
+}
+
+void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
+  // Which source lines the fit used (lines are positive and at most the file's length).
+  long last_line = 0;
+  for (long line : all.line) last_line = std::max(last_line, line);
+  std::vector<unsigned char> fitted(static_cast<std::size_t>(last_line) + 1, 0);
+  for (long line : fit.line)
+    if (line >= 0 && line <= last_line) fitted[static_cast<std::size_t>(line)] = 1;
+  std::string csv = "source_line,branch,in_fit,travel_m,travel_mm,force_N,weight_1,fitted_force_N,residual_N\n";
+  csv.reserve(csv.size() + all.size() * 100);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const double model = fit.Force(all.travel_m[i]);
+    const bool in_fit = all.line[i] >= 0 && fitted[static_cast<std::size_t>(all.line[i])] != 0;
+    csv += std::to_string(all.line[i]);
+    csv += ',';
+    csv += BranchName(all.branch[i]);
+    csv += in_fit ? ",1," : ",0,";
+    for (const double value : {all.travel_m[i], all.travel_m[i] * 1e3, all.force_N[i], all.weight[i], model, all.force_N[i] - model}) {
+      AppendNumber(csv, value);
+      csv += ',';
+    }
+    csv.back() = '\n';
+  }
+  out.Write(prefix + "points.csv", csv);
 }
 
 // The plot draws at most about this many data points (every k-th row of points.csv); the
 // CSV keeps every point. 1e6 points drawn one by one made a 134 MB SVG.
 constexpr std::size_t kPlottedPoints = 5000;
 
+// The plot draws rows 0, k, 2k, ... of points.csv: k and how many rows that is.
+std::size_t PlotStride(std::size_t rows) { return std::max<std::size_t>(1, (rows + kPlottedPoints - 1) / kPlottedPoints); }
+std::size_t PlottedRows(std::size_t rows) { return (rows + PlotStride(rows) - 1) / PlotStride(rows); }
+
 void WritePlot(const FitSpec& spec, const fit::FitResult& fit, std::size_t rows, const OutputDirectory& out, const std::string& prefix) {
-  const std::size_t stride = std::max<std::size_t>(1, (rows + kPlottedPoints - 1) / kPlottedPoints);
+  const std::size_t stride = PlotStride(rows);
   const std::string every = stride > 1 ? " every " + std::to_string(stride) : "";
+  const std::string drawn = stride > 1 ? ", " + std::to_string(PlottedRows(rows)) + " of " + std::to_string(rows) + " points drawn" : "";
   const std::string title = (spec.title.empty() ? spec.name : spec.title) + ": " + fit.description + ", RMSE " +
                             FormatNumber(std::round(fit.rmse * 100) / 100) + " N";
   std::ostringstream plot;
@@ -136,7 +170,7 @@ void WritePlot(const FitSpec& spec, const fit::FitResult& fit, std::size_t rows,
          << ", graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind\n";
   plot << "plot 'curve.csv' using 2:5:6 with filledcurves fc rgb '#9ecae1' fs solid 0.6 title '95 % confidence band', \\\n"
        << "     'points.csv'" << every << " using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \\\n"
-       << "     'points.csv'" << every << " using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted)', \\\n"
+       << "     'points.csv'" << every << " using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted" << drawn << ")', \\\n"
        << "     'curve.csv' using 2:3 with lines lw 2 lc rgb '#d62728' title 'fit'\n"
        << "set size 1,0.32\nset origin 0,0\nset tmargin 1\nset format x '%g'\nset xlabel 'travel [mm]'\nset ylabel 'residual [N]'\nunset key\n"
        << "unset object\nplot 'points.csv'" << every << " using 5:($3==1 ? $9 : 1/0) with impulses lc rgb '#444444', 0 lc rgb '#d62728'\n"
@@ -306,6 +340,11 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
     files.push_back(prefix + "compare.csv");
   }
   summary["files"] = files;
+  summary["plot"] = {{"points_drawn", PlottedRows(all.size())},
+                     {"points_in_file", all.size()},
+                     {"every", PlotStride(all.size())},
+                     {"note", "fit.png and fit.svg draw every k-th row of points.csv (at most ~" + std::to_string(kPlottedPoints) +
+                                  " points); points.csv keeps every point"}};
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   WritePlot(spec, result, all.size(), out, prefix);
   return summary;

@@ -197,7 +197,10 @@ TEST_CASE("poly fit: the robust loss ignores planted outliers that pull the squa
   const FitResult squared = FitCurve(MakeData(x, y), Poly(3, false));
   const FitResult huber = FitCurve(MakeData(x, y), Poly(3, false, "huber:10"));
   const FitResult cauchy = FitCurve(MakeData(x, y), Poly(3, false, "cauchy:10"));
-  CHECK(huber.solver == "ceres");
+  CHECK(huber.solver == "newton-huber");  // the exact path; Ceres on request
+  FitOptions by_ceres = Poly(3, false, "huber:10");
+  by_ceres.ceres_only = true;
+  CHECK(FitCurve(MakeData(x, y), by_ceres).solver == "ceres");
   CHECK(huber.converged);
   CHECK(cauchy.converged);
   auto worst_error = [&](const FitResult& fit) {
@@ -245,6 +248,23 @@ TEST_CASE("poly fit: the Chebyshev-to-monomial map reproduces the basis exactly"
       }
     }
   }
+}
+
+TEST_CASE("poly fit: the basis by columns is the basis by rows, bit for bit") {
+  const std::vector<double> x = {0.0, 0.37, 2.5, 3.0, 7.99, 8.0, 1.25};
+  for (int degree : {1, 2, 3, 10})
+    for (bool intercept : {false, true}) {
+      const PolynomialBasis basis = PolynomialBasis::ForData(x, degree, intercept);
+      const std::size_t leading = x.size() + 2;
+      std::vector<double> columns(leading * basis.Size(), -1.0);
+      basis.Columns(x.data(), x.size(), columns.data(), leading);
+      for (std::size_t i = 0; i < x.size(); ++i) {
+        double row[11];
+        basis.Row(x[i], row);
+        for (std::size_t j = 0; j < basis.Size(); ++j) CHECK(columns[j * leading + i] == row[j]);
+      }
+      CHECK(columns[leading - 1] == -1.0);  // the padding rows are not written
+    }
 }
 
 TEST_CASE("poly fit: downward regions of the model's default downward diaphragm") {
