@@ -12,7 +12,7 @@ cmake --build --preset release
 # committed, so a reader sees them without building). About a minute after the build.
 parts=(
   "studies/paper.toml|the paper reproduced: Table 1, Figs. 13-22, REPORT.md"
-  "studies/fit_diaphragms.toml|the sample diaphragm curves fitted with Ceres, with 95 % intervals"
+  "studies/fit_diaphragms.toml|the sample diaphragm curves fitted by least squares and Huber loss, with 95 % intervals"
   "studies/optimize_sizing.toml|spring and lever sizing (Problem 1), Ipopt and SLSQP"
   "studies/pareto_torque_margin.toml|Pareto fronts: peak torque vs fail-safe margin"
   "studies/montecarlo_fail_safe.toml|Monte Carlo of the optimum from the fit's covariance and tolerances"
