@@ -1,24 +1,26 @@
 // Closed-loop 36 rad step of the force-aided actuator (step at 1 s, 2 s simulated,
-// sampled every 1 ms), each integrator side by side: wall time per simulation, right-
+// sampled every 1 ms), each integrator side by side: CPU time per simulation, right-
 // hand-side evaluations, and the largest Fn error over the samples relative to 3000 N
 // against a reference (RK4 at 2.5 µs; it agrees with CVODE at rtol 1e-12 to ~4e-10).
-// Also the cost of one right-hand side (double and Jet<7>) and of a whole simulation
-// with Jet<7> (ITAE gradient with respect to 7 controller gains).
-// CVODE BDF runs three times per tolerance: method 0 = the first path (CVODE's dense
-// difference-quotient Jacobian and dense LU over all 15 states, outputs computed at every
-// sample), method 1 = Jacobian and LU over the 6 non-energy states, outputs of bitwise-
-// equal samples reused, method 2 = the default: the energies as CVODES quadratures.
-// BM_MinimalCvodeProgram is a plain use of the same CVODE; the gradient benchmarks divide
-// by BM_CvodeBdfStepAtZero/method:2. Compare them in one run with the repetitions
-// interleaved, so that the shared machine's load hits all alike:
-//   build-sim/bench/bench_simulate --benchmark_filter=Cvode --benchmark_repetitions=10
-//     --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+// Also the cost of one right-hand side (double and Jet<7>) and of the ITAE gradient with
+// respect to 7 controller gains (RK4-Jet and CVODES sensitivities), each with its cost
+// ratio to one default simulation measured in the same benchmark (cost_ratio).
+// CVODE BDF methods: see SetMethod (1 = the path before, 3 = the default now).
+// BM_MinimalCvodeProgram is a plain use of the same CVODE. Compare them in one run with
+// the repetitions interleaved, so that the shared machine's load hits all alike:
+//   taskset -c 1 build/bench/bench_simulate
+//     --benchmark_filter='StepAtZero|Minimal|RightHandSide|GradientOfItaeStepAtZero'
+//     --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
+//     --benchmark_report_aggregates_only=true
 // (one command line).
 #include <benchmark/benchmark.h>
 
 #include <ceres/jet.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <ctime>
+#include <vector>
 
 #include <cvodes/cvodes.h>
 #include <cvodes/cvodes_ls.h>
@@ -87,14 +89,20 @@ void BM_Rk4(benchmark::State& state) {
 BENCHMARK(BM_Rk4)->ArgName("step_us")->Arg(150)->Arg(100)->Arg(50)->Unit(benchmark::kMillisecond);
 
 // method 0: the first path (dense Jacobian by CVODE's differences over all states, dense
-// LU, outputs at every sample, the rest phase integrated); method 1: the path before the
-// energy quadratures (Jacobian and LU over the 6 dynamic states, energies in the ODE);
-// method 2: the default AdaptiveOptions (energies as CVODES quadratures).
+// LU, outputs at every sample, the rest phase integrated); method 1: the path before
+// (Jacobian and LU over the 6 dynamic states, energies in the ODE, SUNDIALS' own vector
+// kernels); method 2: the energies as CVODES quadratures (compiled kernels); method 3:
+// the default AdaptiveOptions (method 1 with the compiled vector kernels,
+// simulate/fast_serial_vector.hpp: the same numbers bit for bit); method 4: method 3 with
+// only the kinematic outputs at the samples (force_outputs = false: θm, lp, Fn, ...; what
+// the Fn error and the minimal program read).
 void SetMethod(AdaptiveOptions& options, std::int64_t method) {
   options.use_quadrature_structure = method >= 1;
   options.reuse_equal_samples = method >= 1;
   options.skip_equilibrium_segments = method >= 1;
-  options.energy_as_quadratures = method >= 2;
+  options.energy_as_quadratures = method == 2;
+  options.compiled_vector_operations = method >= 2;
+  options.force_outputs = method <= 3;
 }
 
 void BM_CvodeBdf(benchmark::State& state) {
@@ -113,9 +121,9 @@ void BM_CvodeBdf(benchmark::State& state) {
 }
 BENCHMARK(BM_CvodeBdf)
     ->ArgNames({"rtol_exp", "atol_exp", "method"})
-    ->ArgsProduct({{5}, {8}, {0, 1, 2}})
-    ->ArgsProduct({{6}, {8}, {0, 1, 2}})
-    ->ArgsProduct({{8}, {10}, {0, 1, 2}})
+    ->ArgsProduct({{5}, {8}, {1, 3}})
+    ->ArgsProduct({{6}, {8}, {1, 3}})
+    ->ArgsProduct({{8}, {10}, {1, 3}})
     ->Unit(benchmark::kMillisecond);
 
 // The step at t = 0 (1 s, 1001 samples): the cost of the dynamics alone, without the
@@ -134,7 +142,7 @@ void BM_CvodeBdfStepAtZero(benchmark::State& state) {
   }
   Report(state, t, true);
 }
-BENCHMARK(BM_CvodeBdfStepAtZero)->ArgName("method")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CvodeBdfStepAtZero)->ArgName("method")->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
 
 // The same, sampled every 10 ms instead of 1 ms (the cost of the samples).
 void BM_CvodeBdfSparseSamples(benchmark::State& state) {
@@ -153,7 +161,7 @@ void BM_CvodeBdfSparseSamples(benchmark::State& state) {
   state.counters["rhs_evaluations"] = static_cast<double>(t.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(t.steps);
 }
-BENCHMARK(BM_CvodeBdfSparseSamples)->ArgName("method")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CvodeBdfSparseSamples)->ArgName("method")->Arg(1)->Arg(3)->Unit(benchmark::kMillisecond);
 
 void BM_CvodeAdams(benchmark::State& state) {
   AdaptiveOptions options;
@@ -269,10 +277,11 @@ void BM_MinimalCvodeProgram(benchmark::State& state) {
 BENCHMARK(BM_MinimalCvodeProgram)->Unit(benchmark::kMillisecond);
 
 // Gradient of the ITAE of the motor angle (the step at zero, 1 s, 1001 samples) with
-// respect to the 7 gains; divide by BM_CvodeBdfStepAtZero/method:2 of the same run for the
-// gradient cost ratio. integrator 0: RK4-Jet at 0.1 ms (the path it replaces); 1: CVODES
-// forward sensitivities at the simulation's tolerances (rtol 1e-5, atol 1e-8), staggered
-// or simultaneous corrector, sensitivities in the error test or not.
+// respect to the 7 gains: RK4-Jet at 0.1 ms (the path CVODES replaces) and CVODES forward
+// sensitivities at the simulation's tolerances (rtol 1e-5, atol 1e-8), staggered or
+// simultaneous corrector, sensitivities in the error test or not. cost_ratio = CPU per
+// gradient / CPU per default simulation (BM_CvodeBdfStepAtZero/method:3), both measured
+// inside the benchmark.
 using GradientJet = ceres::Jet<double, 7>;
 ForceAidedSystem<GradientJet> SeededGains() {
   ForceAidedSystem<GradientJet> system = CastSystem<GradientJet>(ForceAidedSystem<double>{});
@@ -284,16 +293,62 @@ ForceAidedSystem<GradientJet> SeededGains() {
   return system;
 }
 
+// CPU time of this thread [s] (the benchmark's own CPU column, per call).
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Median CPU time of one default simulation of the step at zero (BM_CvodeBdfStepAtZero's
+// default method) [s], measured in the gradient benchmark itself, so that the cost ratio
+// is of two figures taken under the same load.
+double SimulationCpuSeconds() {
+  const ForceAidedSystem<double> system;
+  const Scenario s = Step36AtZero();
+  AdaptiveOptions options;
+  options.relative_tolerance = 1e-5;
+  options.absolute_tolerance = 1e-8;
+  std::vector<double> times;
+  for (int k = 0; k < 21; ++k) {
+    const double start = ThreadCpuSeconds();
+    const auto t = SimulateAdaptive(system, s, options);
+    benchmark::DoNotOptimize(t.outputs.back().normal_force);
+    times.push_back(ThreadCpuSeconds() - start);
+  }
+  std::nth_element(times.begin(), times.begin() + 10, times.end());
+  return times[10];
+}
+
+// gradient_ms: CPU per gradient; simulation_ms: CPU per default simulation (same run);
+// cost_ratio = gradient_ms / simulation_ms.
+void ReportRatio(benchmark::State& state, double gradient_cpu_s, std::int64_t gradients) {
+  const double gradient = gradient_cpu_s / static_cast<double>(std::max<std::int64_t>(gradients, 1));
+  const double simulation = SimulationCpuSeconds();
+  state.counters["gradient_ms"] = 1e3 * gradient;
+  state.counters["simulation_ms"] = 1e3 * simulation;
+  state.counters["cost_ratio"] = gradient / simulation;
+}
+
 void BM_Rk4JetGradientOfItaeStepAtZero(benchmark::State& state) {
   const ForceAidedSystem<GradientJet> system = SeededGains();
   const Scenario s = Step36AtZero();
+  double cpu = 0.0;
+  std::int64_t count = 0;
   for (auto _ : state) {
+    const double start = ThreadCpuSeconds();
     const auto t = SimulateFixedStep(system, s, 1e-4);
     benchmark::DoNotOptimize(ItaeMotorAngle(t, 0.0, 1.0).v);
+    cpu += ThreadCpuSeconds() - start, ++count;
   }
+  ReportRatio(state, cpu, count);
 }
 BENCHMARK(BM_Rk4JetGradientOfItaeStepAtZero)->Unit(benchmark::kMillisecond);
 
+// outputs 0: everything computed (energies in the ODE, all outputs with Jets: the path
+// before); 1: without the energies (6 states and their sensitivities in CVODES); 2: also
+// only the kinematic outputs with Jets (what the ITAE of θm reads; Problems 2 and 3b's
+// setting). compiled 0: SUNDIALS' own (unoptimised) vector kernels, 1: compiled ones.
 void BM_CvodesGradientOfItaeStepAtZero(benchmark::State& state) {
   const ForceAidedSystem<GradientJet> system = SeededGains();
   const Scenario s = Step36AtZero();
@@ -302,22 +357,31 @@ void BM_CvodesGradientOfItaeStepAtZero(benchmark::State& state) {
   options.adaptive.absolute_tolerance = 1e-8;
   options.settings.staggered = state.range(0) == 1;
   options.settings.error_control = state.range(1) == 1;
+  options.outputs.energies = state.range(2) == 0;
+  options.outputs.forces = state.range(2) <= 1;
+  options.adaptive.compiled_vector_operations = state.range(3) == 1;
   const ForceAidedSystem<double> plain;
   options.settings.parameter_scales = {plain.controller.position_gain,          plain.controller.position_integral_time,
                                        plain.controller.position_derivative_time, plain.controller.derivative_filter_time,
                                        plain.controller.position_tracking_time,  plain.controller.current_gain,
                                        plain.controller.current_integral_time};
   Trajectory<GradientJet> t;
+  double cpu = 0.0;
+  std::int64_t count = 0;
   for (auto _ : state) {
+    const double start = ThreadCpuSeconds();
     t = SimulateSensitivities(system, s, 7, options);
     benchmark::DoNotOptimize(ItaeMotorAngle(t, 0.0, 1.0).v);
+    cpu += ThreadCpuSeconds() - start, ++count;
   }
   state.counters["rhs_evaluations"] = static_cast<double>(t.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(t.steps);
+  ReportRatio(state, cpu, count);
 }
 BENCHMARK(BM_CvodesGradientOfItaeStepAtZero)
-    ->ArgNames({"staggered", "error_control"})
-    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"staggered", "error_control", "outputs", "compiled"})
+    ->Args({1, 1, 0, 0})
+    ->ArgsProduct({{0, 1}, {0, 1}, {0, 1, 2}, {1}})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

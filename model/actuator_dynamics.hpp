@@ -184,6 +184,7 @@ struct ActuatorForces {
   T piston_moment_arm;   ///< a [m]
   T slider_force;        ///< Fm [N]
   T screw_torque_ratio;  ///< G = Tmo / (rm Fm) [1]
+  T lead_tangent;        ///< tan αb [1]
   T motor_load_torque;   ///< Tmo [N·m]
   T motor_torque;        ///< Km i [N·m]
   T end_stop_torque;     ///< Tstop [N·m]
@@ -216,7 +217,8 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
   using std::sin;
   using std::tan;
   ActuatorForces<T> f;
-  const T k = ScrewTravelPerRadian(p.screw);  // [m/rad]
+  f.lead_tangent = tan(p.screw.lead_angle);     // once per call: every tan(αb + atan μ) follows from it
+  const T k = p.screw.acting_radius * f.lead_tangent;  // ScrewTravelPerRadian [m/rad]
   f.lever_angle = LeverAngleFromMotorAngle(p.lever, k, x.motor_angle);
   const T cosine = cos(f.lever_angle);
   const T sine = sin(f.lever_angle);
@@ -247,17 +249,19 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
            (p.motor.rotor_inertia + p.screw.acting_radius * ratio * inertia_coefficient);
   };
   f.stuck = T(0.0);
-  T ratio = tan(p.screw.lead_angle);
+  T ratio = f.lead_tangent;
   switch (d.friction_law) {
     case FrictionLaw::frictionless:
       break;
     case FrictionLaw::smooth: {
       T slider_force = load;
       for (int pass = 0; pass < 2; ++pass) {
-        ratio = ScrewTorqueRatio(p.screw, SmoothFrictionCoefficient(p.screw, d.friction, x.motor_speed, slider_force));
+        ratio = ScrewTorqueRatioFromLeadTangent(
+            f.lead_tangent, SmoothFrictionCoefficient(p.screw, d.friction, x.motor_speed, slider_force));
         slider_force = inertia_coefficient * acceleration_for(ratio) + load;
       }
-      ratio = ScrewTorqueRatio(p.screw, SmoothFrictionCoefficient(p.screw, d.friction, x.motor_speed, slider_force));
+      ratio = ScrewTorqueRatioFromLeadTangent(f.lead_tangent,
+                                              SmoothFrictionCoefficient(p.screw, d.friction, x.motor_speed, slider_force));
       break;
     }
     case FrictionLaw::stick_slip: {
@@ -265,7 +269,7 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
       using std::atan;
       T direction = x.motor_speed;
       if (ValueOf(abs(x.motor_speed)) < ValueOf(d.friction.stick_velocity_window)) {
-        const T frictionless = p.screw.acting_radius * tan(p.screw.lead_angle) * load;
+        const T frictionless = p.screw.acting_radius * f.lead_tangent * load;
         const T bound_a = p.screw.acting_radius * load * tan(p.screw.lead_angle + atan(p.screw.static_friction));
         const T bound_b = p.screw.acting_radius * load * tan(p.screw.lead_angle - atan(p.screw.static_friction));
         const double low = std::min(ValueOf(bound_a), ValueOf(bound_b));
@@ -283,10 +287,10 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
       }
       T slider_force = load;
       for (int pass = 0; pass < 2; ++pass) {
-        ratio = ScrewTorqueRatio(p.screw, KineticFrictionCoefficient(p.screw, direction, slider_force));
+        ratio = ScrewTorqueRatioFromLeadTangent(f.lead_tangent, KineticFrictionCoefficient(p.screw, direction, slider_force));
         slider_force = inertia_coefficient * acceleration_for(ratio) + load;
       }
-      ratio = ScrewTorqueRatio(p.screw, KineticFrictionCoefficient(p.screw, direction, slider_force));
+      ratio = ScrewTorqueRatioFromLeadTangent(f.lead_tangent, KineticFrictionCoefficient(p.screw, direction, slider_force));
       break;
     }
   }
@@ -321,7 +325,7 @@ PowerFlows<T> EvaluatePowerFlows(const ActuatorParams<T>& p, const DynamicsParam
   w.motor_viscous_loss = p.motor.viscous_friction * x.motor_speed * x.motor_speed;
   w.lever_damping_loss = p.lever.damping * f.lever_rate * f.lever_rate;
   w.screw_friction_loss =
-      (f.motor_load_torque - p.screw.acting_radius * tan(p.screw.lead_angle) * f.slider_force) * x.motor_speed;
+      (f.motor_load_torque - p.screw.acting_radius * f.lead_tangent * f.slider_force) * x.motor_speed;
   const EndStopTorque<T> elastic = EvaluateEndStops(d.end_stops, d.end_stop_model, x.motor_angle, T(0.0));
   w.end_stop_damping_loss = (f.end_stop_torque - elastic.torque) * x.motor_speed;
   w.diaphragm_power = f.piston_force * f.piston_moment_arm * f.lever_rate;

@@ -3,6 +3,7 @@
 // Ceres itself, so these helpers recognise a Jet by its value member `a`.
 #pragma once
 
+#include <limits>
 #include <type_traits>
 
 namespace clutchopt {
@@ -14,6 +15,19 @@ double ValueOf(const T& x) {
     return static_cast<double>(x);
   } else {
     return ValueOf(x.a);
+  }
+}
+
+/// NaN in the value and (for a Jet) in every derivative part: a quantity not computed.
+template <class T>
+T NotANumber() {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  if constexpr (std::is_arithmetic_v<T>) {
+    return static_cast<T>(nan);
+  } else {
+    T x(nan);
+    x.v.setConstant(nan);
+    return x;
   }
 }
 

@@ -103,4 +103,12 @@ T ScrewTorqueRatio(const BallScrewParams<T>& screw, const T& friction_coefficien
   return tan(screw.lead_angle + atan(friction_coefficient));
 }
 
+/// (F1) from t = tan αb [1], computed once by the caller: by the tangent addition
+/// formula tan(αb + atan μ) = (t + μ) / (1 − μ t) (μ t < 1, see the top), two
+/// operations instead of a tan and an atan for each μeff of the right-hand side.
+template <class T>
+T ScrewTorqueRatioFromLeadTangent(const T& lead_tangent, const T& friction_coefficient) {
+  return (lead_tangent + friction_coefficient) / (T(1.0) - friction_coefficient * lead_tangent);
+}
+
 }  // namespace clutchopt

@@ -181,7 +181,8 @@ template bool PidTuningProblem::Compute<PidTuningProblem::Jet>(std::span<const P
                                                                std::span<PidTuningProblem::Jet>) const;
 
 ClosedLoopIntegration PidTuningProblem::Integration() const {
-  return {spec_.integrator, spec_.rk4_step, spec_.relative_tolerance, spec_.absolute_tolerance};
+  // Jets: the gradients read Fn and lp only (ITAE, epigraph rows), so no energies and no force balance at the samples.
+  return {spec_.integrator, spec_.rk4_step, spec_.relative_tolerance, spec_.absolute_tolerance, SensitivityOutputs{false, false}};
 }
 
 std::vector<double> PidTuningProblem::ParameterScales() const {

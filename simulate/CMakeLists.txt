@@ -3,7 +3,7 @@
 # Knows the model, not files.
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense
              sunnonlinsolfixedpoint)
-add_library(clutchopt_simulate STATIC adaptive.cpp)
+add_library(clutchopt_simulate STATIC adaptive.cpp fast_serial_vector.cpp)
 add_library(clutchopt::simulate ALIAS clutchopt_simulate)
 set_target_properties(clutchopt_simulate PROPERTIES EXPORT_NAME simulate)
 target_include_directories(clutchopt_simulate PUBLIC

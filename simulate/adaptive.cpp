@@ -13,6 +13,8 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "simulate/fast_serial_vector.hpp"
+
 namespace clutchopt {
 
 struct CvodeSolver::Impl {
@@ -218,6 +220,7 @@ CvodeSolver::CvodeSolver(std::size_t n, const AdaptiveOptions& options, const st
   impl_->Check(SUNContext_Create(nullptr, &impl_->context), "SUNContext_Create");
   impl_->y = N_VNew_Serial(static_cast<sunindextype>(n), impl_->context);
   if (!impl_->y) throw std::runtime_error("CVODE: N_VNew_Serial failed");
+  if (options.compiled_vector_operations) UseCompiledSerialOperations(impl_->y);  // clones inherit them
   impl_->memory = CVodeCreate(options.stiff ? CV_BDF : CV_ADAMS, impl_->context);
   if (!impl_->memory) throw std::runtime_error("CVODE: CVodeCreate failed");
 }
@@ -250,7 +253,7 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
     if (s.options.stiff) {
       s.matrix = SUNDenseMatrix(static_cast<sunindextype>(s.n), static_cast<sunindextype>(s.n), s.context);
       if (!s.matrix) throw std::runtime_error("CVODE: dense matrix creation failed");
-      const bool structured = s.options.use_quadrature_structure && !s.quadratures.empty();
+      const bool structured = s.options.use_quadrature_structure;  // also with no quadratures: our LU
       if (structured) {
         s.linear_solver = SUNLinSolNewEmpty(s.context);
         if (!s.linear_solver) throw std::runtime_error("CVODE: linear solver creation failed");
@@ -346,6 +349,7 @@ void CvodeSolver::EnableQuadratures(std::size_t count) {
   s.quadrature_count = count;
   s.quadrature_state = N_VNew_Serial(static_cast<sunindextype>(count), s.context);
   if (!s.quadrature_state) throw std::runtime_error("CVODES: quadrature vector could not be created");
+  if (s.options.compiled_vector_operations) UseCompiledSerialOperations(s.quadrature_state);
 }
 
 void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs, const double* q0, QuadratureRhs quadrature_rhs) {

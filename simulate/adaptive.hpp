@@ -55,6 +55,13 @@ struct AdaptiveOptions {
   /// error separately instead of in one norm over all states, and one more right-hand
   /// side per step). false: all states in the ODE (with use_quadrature_structure).
   bool energy_as_quadratures = false;
+  /// CVODES' vector operations by compiled kernels (simulate/fast_serial_vector.hpp):
+  /// the same numbers bit for bit, faster than the Debian library's unoptimised ones.
+  bool compiled_vector_operations = true;
+  /// false: at the samples only the outputs of the kinematics (System::KinematicOutputs:
+  /// θm, ωm, i, θm*, Fd, θ, lp, Fc, Fn), the others NaN — for a caller that reads no
+  /// more (no controller and force balance per sample). Only Systems with KinematicOutputs.
+  bool force_outputs = true;
 };
 
 /// How CVODES integrates forward sensitivities (simulate/sensitivity.hpp).
@@ -226,8 +233,12 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
       if (equal) {
         const auto previous = trajectory.outputs.back();
         trajectory.outputs.push_back(previous);
-      } else {
+      } else if (options.force_outputs) {
         trajectory.outputs.push_back(system.Outputs(x, command, disturbance));
+      } else if constexpr (requires { system.KinematicOutputs(x, command, disturbance); }) {
+        trajectory.outputs.push_back(system.KinematicOutputs(x, command, disturbance));
+      } else {
+        throw std::invalid_argument("SimulateAdaptive: force_outputs = false needs a System with KinematicOutputs");
       }
       trajectory.states.emplace_back(x.begin(), x.end());
       sampled_state = x, sampled_command = command, sampled_disturbance = disturbance, have_sample = true;

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -169,19 +170,25 @@ struct ForceAidedSystem {
     return T(value);
   }
 
+  /// dX/dt. With energy_rates = false the energy rates are left zero and not computed
+  /// (no other rate depends on them: for a caller that does not integrate the energies).
   void Derivative(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force,
-                  StateVector& rate_packed) const {
+                  StateVector& rate_packed, bool energy_rates = true) const {
     const ClosedLoopState<T> s = UnpackState(packed);
     const ControllerOutput<T> c = EvaluateController(controller, actuator.limits, saturation, s.controller,
                                                      motor_angle_command, s.plant.motor_angle, s.plant.current);
     const ActuatorInput<T> u{c.voltage, disturbance_force};
     const ActuatorForces<T> f = EvaluateActuatorForces(actuator, dynamics, s.plant, u);
-    const PowerFlows<T> w = EvaluatePowerFlows(actuator, dynamics, s.plant, u, f);
     ClosedLoopState<T> r;
     r.plant.motor_angle = s.plant.motor_speed;
     r.plant.motor_speed = f.motor_acceleration;
     r.plant.current = f.current_rate;
     r.controller = c.rate;
+    if (!energy_rates) {
+      rate_packed = PackState(r);
+      return;
+    }
+    const PowerFlows<T> w = EvaluatePowerFlows(actuator, dynamics, s.plant, u, f);
     r.energy.electrical_input = w.electrical_input;
     r.energy.resistive_loss = w.resistive_loss;
     r.energy.motor_viscous_loss = w.motor_viscous_loss;
@@ -220,6 +227,27 @@ struct ForceAidedSystem {
     o.electrical_energy = s.energy.electrical_input;
     o.stored_energy = StoredEnergy(actuator, s.plant, f);
     o.stuck = f.stuck;
+    return o;
+  }
+
+  /// The outputs that follow from the state, the command and the disturbance through the
+  /// kinematics alone — θm, ωm, i, θm*, Fd, θ, lp, Fc, Fn (the same functions as Outputs,
+  /// so the same values) — without the controller and the force balance; every other
+  /// output is NaN, so that a use of one shows.
+  SampleOutputs<T> KinematicOutputs(const StateVector& packed, const T& motor_angle_command,
+                                    const T& disturbance_force) const {
+    const ActuatorState<T> plant = UnpackState(packed).plant;
+    SampleOutputs<T> o;
+    VisitOutputs(o, [](const char*, T& value) { value = NotANumber<T>(); });
+    o.motor_angle = plant.motor_angle;
+    o.motor_speed = plant.motor_speed;
+    o.current = plant.current;
+    o.motor_angle_command = motor_angle_command;
+    o.disturbance_force = disturbance_force;
+    o.lever_angle = LeverAngleFromMotorAngle(actuator.lever, ScrewTravelPerRadian(actuator.screw), plant.motor_angle);
+    o.piston_travel = PistonTravelFromLeverAngle(actuator.lever, o.lever_angle);
+    o.piston_force = PistonForce(actuator.diaphragm, o.piston_travel);
+    o.normal_force = NormalForce(actuator.diaphragm, o.piston_travel);
     return o;
   }
 };

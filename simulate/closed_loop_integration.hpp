@@ -32,6 +32,9 @@ struct ClosedLoopIntegration {
   double rk4_step_s = 1e-4;           ///< rk4: fixed step [s], > 0
   double relative_tolerance = 1e-7;   ///< cvodes: CVODE reltol [1] (sensitivities alike)
   double absolute_tolerance = 1e-10;  ///< cvodes: abstol of every state [state unit]
+  /// cvodes with a Jet: what the caller reads from the Jets (the rest is NaN and not
+  /// computed: no energy states in CVODES, no force balance at the samples).
+  SensitivityOutputs jet_outputs;
 };
 
 /// The closed-loop trajectory for T = double or a Jet. With cvodes and a Jet, the first
@@ -51,6 +54,7 @@ Trajectory<T> SimulateClosedLoop(const ForceAidedSystem<T>& system, const Scenar
     return SimulateAdaptive(system, scenario, options.adaptive, initial_state);
   } else {
     options.settings.parameter_scales = parameter_scales;
+    options.outputs = integration.jet_outputs;
     return SimulateSensitivities(system, scenario, directions, options, initial_state);
   }
 }

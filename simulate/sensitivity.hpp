@@ -30,6 +30,8 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <limits>
+#include <string>
 #include <stdexcept>
 #include <vector>
 
@@ -39,9 +41,24 @@
 
 namespace clutchopt {
 
+/// What the caller will read from the Jets of the trajectory. What it does not read is
+/// not computed and is NaN (value and derivatives), so that a use of it shows.
+struct SensitivityOutputs {
+  /// The energy states (and the output electrical_energy). false: CVODES integrates the 6
+  /// dynamic states and their sensitivities only (the energies are quadratures no rate
+  /// depends on), which cuts the vector work of the sensitivities by 60 %.
+  bool energies = true;
+  /// The outputs that need the controller and the force balance (V, i*, Fseq, Fm, Km i,
+  /// Tmo, V i, stored energy, stuck). false: only SampleOutputs of the kinematics
+  /// (ForceAidedSystem::KinematicOutputs: θm, ωm, i, θm*, Fd, θ, lp, Fc, Fn), a few Jet
+  /// operations per sample instead of a Jet pass through the whole model.
+  bool forces = true;
+};
+
 struct SensitivityOptions {
   AdaptiveOptions adaptive;      ///< the state's integration (tolerances, structure, skips)
   SensitivitySettings settings;  ///< corrector, error control, parameter scales
+  SensitivityOutputs outputs;    ///< what is computed (default: everything)
 };
 
 /// Simulates the scenario with CVODES, the state and its sensitivities with respect to the
@@ -69,15 +86,42 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
   trajectory.outputs.reserve(samples);
   trajectory.states.reserve(samples);
 
-  // State x and sensitivities s (m columns of n) from the initial Jet state.
+  // The states CVODES integrates: all, or the dynamic ones when the energies are not asked
+  // for (those are then NaN in the trajectory).
+  std::vector<bool> quadrature(n, false);
+  const std::vector<std::string> names = System::StateNames();
+  for (std::size_t i = 0; i < n && i < names.size(); ++i) quadrature[i] = names[i].rfind("energy.", 0) == 0;
+  const bool energies = options.outputs.energies;
+  std::vector<std::size_t> integrated;
+  for (std::size_t i = 0; i < n; ++i)
+    if (energies || !quadrature[i]) integrated.push_back(i);
+  const std::size_t ni = integrated.size();
+
+  // Full state x and sensitivities s (m columns of n) from the initial Jet state; y and sy
+  // the integrated part (m columns of ni) as CVODES holds it.
   const typename System::StateVector start =
       initial_state ? *initial_state : system.InitialState(Jet(scenario.initial_motor_angle_rad));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   std::array<double, n> x{};
   std::vector<double> s(m * n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    x[i] = start[i].a;
-    for (std::size_t j = 0; j < m; ++j) s[j * n + i] = start[i].v[static_cast<int>(j)];
+    const bool kept = energies || !quadrature[i];
+    x[i] = kept ? start[i].a : nan;
+    for (std::size_t j = 0; j < m; ++j) s[j * n + i] = kept ? start[i].v[static_cast<int>(j)] : nan;
   }
+  std::vector<double> y(ni), sy(m * ni);
+  auto gather = [&] {
+    for (std::size_t k = 0; k < ni; ++k) {
+      y[k] = x[integrated[k]];
+      for (std::size_t j = 0; j < m; ++j) sy[j * ni + k] = s[j * n + integrated[k]];
+    }
+  };
+  auto scatter = [&] {
+    for (std::size_t k = 0; k < ni; ++k) {
+      x[integrated[k]] = y[k];
+      for (std::size_t j = 0; j < m; ++j) s[j * n + integrated[k]] = sy[j * ni + k];
+    }
+  };
   auto as_jets = [m](const double* values, const double* columns) {
     typename System::StateVector packed;
     for (std::size_t i = 0; i < n; ++i) {
@@ -87,10 +131,7 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
     return packed;
   };
 
-  std::vector<bool> quadrature(n, false);
-  const std::vector<std::string> names = System::StateNames();
-  for (std::size_t i = 0; i < n && i < names.size(); ++i) quadrature[i] = names[i].rfind("energy.", 0) == 0;
-  CvodeSolver solver(n, options.adaptive, quadrature);
+  CvodeSolver solver(ni, options.adaptive, energies ? quadrature : std::vector<bool>{});
   solver.EnableSensitivities(m, options.settings);
 
   std::vector<double> events;
@@ -106,20 +147,27 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
   double command_value = 0.0, disturbance_value = 0.0, segment_end = -1.0, t = 0.0;
   bool at_equilibrium = false;
   long equilibrium_checks = 0;
-  auto rhs = [&plain, &command_value, &disturbance_value](const double* state, double* rate) {
-    std::array<double, n> in, out;
-    std::copy(state, state + n, in.begin());
-    plain.Derivative(in, command_value, disturbance_value, out);
-    std::copy(out.begin(), out.end(), rate);
+  // The right-hand sides on the integrated states; the others (energies, when not
+  // integrated) stay at NaN in the frame: no rate depends on them.
+  std::array<double, n> frame = x;
+  auto rhs = [&](const double* state, double* rate) {
+    for (std::size_t k = 0; k < ni; ++k) frame[integrated[k]] = state[k];
+    std::array<double, n> out;
+    plain.Derivative(frame, command_value, disturbance_value, out, energies);
+    for (std::size_t k = 0; k < ni; ++k) rate[k] = out[integrated[k]];
   };
   // One Jet pass: the derivative parts of f(Jet(x, s), p) are J s_j + ∂f/∂p_j.
-  auto sensitivity_rhs = [&system, &command, &disturbance, &as_jets, m](const double* state, const double* columns,
-                                                                         double* rates) {
-    const typename System::StateVector in = as_jets(state, columns);
+  std::vector<double> frame_columns = s;
+  auto sensitivity_rhs = [&](const double* state, const double* columns, double* rates) {
+    for (std::size_t k = 0; k < ni; ++k) {
+      frame[integrated[k]] = state[k];
+      for (std::size_t j = 0; j < m; ++j) frame_columns[j * n + integrated[k]] = columns[j * ni + k];
+    }
+    const typename System::StateVector in = as_jets(frame.data(), frame_columns.data());
     typename System::StateVector out;
-    system.Derivative(in, command, disturbance, out);
+    system.Derivative(in, command, disturbance, out, energies);
     for (std::size_t j = 0; j < m; ++j)
-      for (std::size_t i = 0; i < n; ++i) rates[j * n + i] = out[i].v[static_cast<int>(j)];
+      for (std::size_t k = 0; k < ni; ++k) rates[j * ni + k] = out[integrated[k]].v[static_cast<int>(j)];
   };
   auto restart = [&](double t0) {
     command = system.MotorAngleCommand(scenario.setpoint_kind,
@@ -127,19 +175,19 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
     disturbance = Jet(ScheduleValue(scenario.initial_disturbance_N, scenario.disturbances, t0));
     command_value = command.a, disturbance_value = disturbance.a;
     segment_end = next_event_after(t0);
+    gather();
     if (options.adaptive.skip_equilibrium_segments) {
       // At rest when every rate of the state and of the sensitivities is exactly zero:
       // x' = 0 and s' = J s + ∂f/∂p = 0 with constant J, so both stay (unique solution).
-      std::array<double, n> rate;
-      rhs(x.data(), rate.data());
-      std::vector<double> sensitivity_rate(m * n);
-      sensitivity_rhs(x.data(), s.data(), sensitivity_rate.data());
+      std::vector<double> rate(ni), sensitivity_rate(m * ni);
+      rhs(y.data(), rate.data());
+      sensitivity_rhs(y.data(), sy.data(), sensitivity_rate.data());
       ++equilibrium_checks;
       at_equilibrium = std::all_of(rate.begin(), rate.end(), [](double r) { return r == 0.0; }) &&
                        std::all_of(sensitivity_rate.begin(), sensitivity_rate.end(), [](double r) { return r == 0.0; });
       if (at_equilibrium) return;
     }
-    solver.Restart(t0, x.data(), rhs, s.data(), sensitivity_rhs);
+    solver.Restart(t0, y.data(), rhs, sy.data(), sensitivity_rhs);
   };
   std::array<double, n> sampled_state{};
   std::vector<double> sampled_sensitivities;
@@ -149,24 +197,31 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
   for (std::size_t g = 0; g < grid.times.size(); ++g) {
     const double target = grid.times[g];
     if (target > t) {
-      if (!at_equilibrium) solver.AdvanceTo(target, segment_end, x.data(), s.data());
+      if (!at_equilibrium) {
+        solver.AdvanceTo(target, segment_end, y.data(), sy.data());
+        scatter();
+      }
       t = target;
     }
     if (t >= segment_end - 1e-12 && t < scenario.duration_s) restart(t);
     if (grid.is_sample[g]) {
       trajectory.time.push_back(t);
       const typename System::StateVector state = as_jets(x.data(), s.data());
-      const bool equal = options.adaptive.reuse_equal_samples && have_sample && x == sampled_state &&
-                         s == sampled_sensitivities && command_value == sampled_command &&
-                         disturbance_value == sampled_disturbance;
+      // (NaN energies compare unequal: bitwise comparison of the integrated part only.)
+      const bool equal = options.adaptive.reuse_equal_samples && have_sample &&
+                         std::equal(y.begin(), y.end(), sampled_state.begin()) && sy == sampled_sensitivities &&
+                         command_value == sampled_command && disturbance_value == sampled_disturbance;
       if (equal) {
         const auto previous = trajectory.outputs.back();
         trajectory.outputs.push_back(previous);
-      } else {
+      } else if (options.outputs.forces) {
         trajectory.outputs.push_back(system.Outputs(state, command, disturbance));
+      } else {
+        trajectory.outputs.push_back(system.KinematicOutputs(state, command, disturbance));
       }
       trajectory.states.emplace_back(state.begin(), state.end());
-      sampled_state = x, sampled_sensitivities = s, have_sample = true;
+      std::copy(y.begin(), y.end(), sampled_state.begin());
+      sampled_sensitivities = sy, have_sample = true;
       sampled_command = command_value, sampled_disturbance = disturbance_value;
     }
   }
