@@ -140,4 +140,4 @@ clutchopt_add_test(studies_quasi_static_section_test nlohmann_json::nlohmann_jso
 target_compile_definitions(studies_quasi_static_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(studies_quasi_static_section_test clutchopt)
 clutchopt_add_test(optimize_closed_loop_multi_objective_test clutchopt::optimize)
-clutchopt_add_test(simulate_sensitivity_outputs_test clutchopt::simulate Ceres::ceres)
+clutchopt_add_test(simulate_fast_serial_vector_test clutchopt::simulate Ceres::ceres)

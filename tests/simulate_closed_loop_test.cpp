@@ -360,3 +360,40 @@ TEST_CASE("CVODE: skipping equilibrium segments and reusing equal samples leave 
   CHECK(worst < 1e-7 * 3000.0);
   CHECK(moving.outputs.back().motor_angle > 30.0);
 }
+
+// KinematicOutputs (the outputs a Jet trajectory carries without the force balance).
+using KinematicJet = ceres::Jet<double, 2>;
+
+TEST_CASE("kinematic outputs equal the full outputs in the fields they compute", "[simulate][sensitivity]") {
+  ForceAidedSystem<KinematicJet> system = CastSystem<KinematicJet>(ForceAidedSystem<double>{});
+  system.actuator.lever.slider_arm.v[0] = 1.0;
+  auto state = system.InitialState(KinematicJet(20.0));
+  state[0].v[1] = 1.0;
+  state[1] = KinematicJet(30.0);
+  state[2] = KinematicJet(2.0);
+  const auto full = system.Outputs(state, KinematicJet(36.0), KinematicJet(100.0));
+  const auto kinematic = system.KinematicOutputs(state, KinematicJet(36.0), KinematicJet(100.0));
+  for (auto member : {&SampleOutputs<KinematicJet>::motor_angle, &SampleOutputs<KinematicJet>::motor_speed, &SampleOutputs<KinematicJet>::current,
+                      &SampleOutputs<KinematicJet>::motor_angle_command, &SampleOutputs<KinematicJet>::disturbance_force,
+                      &SampleOutputs<KinematicJet>::lever_angle, &SampleOutputs<KinematicJet>::piston_travel,
+                      &SampleOutputs<KinematicJet>::piston_force, &SampleOutputs<KinematicJet>::normal_force}) {
+    CHECK(kinematic.*member == full.*member);
+    for (int j = 0; j < KinematicJet::DIMENSION; ++j) CHECK((kinematic.*member).v[j] == (full.*member).v[j]);
+  }
+  CHECK(std::isnan(kinematic.motor_torque.a));
+  CHECK(std::isnan(kinematic.stored_energy.a));
+
+  // The same in a double simulation (AdaptiveOptions::force_outputs = false).
+  Scenario s;
+  s.duration_s = 0.1;
+  s.setpoints = {{0.01, 20.0}};
+  AdaptiveOptions options;
+  const Trajectory<double> all = SimulateAdaptive(ForceAidedSystem<double>{}, s, options);
+  options.force_outputs = false;
+  const Trajectory<double> some = SimulateAdaptive(ForceAidedSystem<double>{}, s, options);
+  REQUIRE(all.outputs.size() == some.outputs.size());
+  for (std::size_t k = 0; k < all.outputs.size(); ++k) {
+    CHECK(some.outputs[k].normal_force == all.outputs[k].normal_force);
+    CHECK(std::isnan(some.outputs[k].voltage));
+  }
+}

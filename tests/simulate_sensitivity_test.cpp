@@ -190,3 +190,73 @@ TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step ma
   const auto rk4 = ForceMetrics(SimulateFixedStep(system, scenario, 1e-4));
   CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return ActuatorParameter(base, k); });
 }
+
+// The reduced paths (SensitivityOutputs): without the energy states (6 states and their
+// sensitivities in CVODES) and with Jets only in the kinematic outputs; what is not
+// computed is NaN.
+namespace {
+
+// ITAE and t50 of Fn, Fn and lp at samples: what the kinematic outputs carry.
+template <class T>
+std::array<T, 4> KinematicMetrics(const Trajectory<T>& t) {
+  const T itae = Itae<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0));
+  const auto t50 = FractionTime<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0), 0.5);
+  return {itae, t50 ? *t50 : T(std::nan("")), t.outputs[150].normal_force, t.outputs[40].piston_travel};
+}
+
+// ITAE of θm, V i, Km i and Fm at samples after the voltage saturation (which ends near
+// 50 ms; while saturated they do not depend on the gains): force outputs, no energies.
+template <class T>
+std::array<T, 4> ForceOutputMetrics(const Trajectory<T>& t) {
+  return {ItaeMotorAngle(t, 0.01, 0.3), t.outputs[60].electrical_power, t.outputs[100].motor_torque,
+          t.outputs[150].slider_force};
+}
+
+}  // namespace
+
+TEST_CASE("sensitivities without energies and with kinematic outputs match central differences and RK4-Jet",
+          "[simulate][sensitivity]") {
+  const Scenario scenario = ForceStep();
+  std::array<std::array<double, 4>, kGains> reference{};
+  for (std::size_t k = 0; k < kGains; ++k) {
+    ForceAidedSystem<double> up, down;
+    const double h = 1e-4 * std::abs(ActuatorParameter(up, k));
+    ActuatorParameter(up, k) += h;
+    ActuatorParameter(down, k) -= h;
+    const auto mu = KinematicMetrics(SimulateAdaptive(up, scenario, Tight()));
+    const auto md = KinematicMetrics(SimulateAdaptive(down, scenario, Tight()));
+    for (std::size_t i = 0; i < 4; ++i) reference[k][i] = (mu[i] - md[i]) / (2.0 * h);
+  }
+  ForceAidedSystem<Jet> system = CastSystem<Jet>(ForceAidedSystem<double>{});
+  SensitivityOptions options = Options(true);
+  options.settings.parameter_scales.clear();
+  for (std::size_t k = 0; k < kGains; ++k) {
+    ActuatorParameter(system, k).v[static_cast<int>(k)] = 1.0;
+    options.settings.parameter_scales.push_back(ActuatorParameter(system, k).a);
+  }
+  options.outputs.energies = false;
+  options.outputs.forces = false;
+  const Trajectory<Jet> trajectory = SimulateSensitivities(system, scenario, kGains, options);
+  const auto cvodes = KinematicMetrics(trajectory);
+  const auto rk4 = KinematicMetrics(SimulateFixedStep(system, scenario, 1e-4));
+  CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return ActuatorParameter(base, k); });
+  // What was not computed is NaN, value and derivatives; the states' energies too.
+  const SampleOutputs<Jet>& o = trajectory.outputs[100];
+  CHECK(std::isnan(o.voltage.a));
+  CHECK(std::isnan(o.electrical_energy.a));
+  CHECK(std::isnan(o.slider_force.v[0]));
+  CHECK(std::isnan(trajectory.states[100].back().a));
+  CHECK(std::isfinite(o.normal_force.a));
+}
+
+TEST_CASE("sensitivities without energies but with force outputs match central differences and RK4-Jet",
+          "[simulate][sensitivity]") {
+  const Scenario scenario = AngleStep();
+  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceOutputMetrics(t); });
+  const ForceAidedSystem<Jet> system = Seeded();
+  SensitivityOptions options = Options(true);
+  options.outputs.energies = false;
+  const auto cvodes = ForceOutputMetrics(SimulateSensitivities(system, scenario, kGains, options));
+  const auto rk4 = ForceOutputMetrics(SimulateFixedStep(system, scenario, 1e-4));
+  CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return Gain(base, k); });
+}
