@@ -166,19 +166,26 @@ T& ActuatorParameter(ForceAidedSystem<T>& system, std::size_t k) {
   }
 }
 
-TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step match central differences",
-          "[simulate][sensitivity]") {
-  const Scenario scenario = ForceStep();
+namespace {
+
+// Central differences of the metrics w.r.t. the actuator parameters (CVODE at rtol 1e-10).
+template <class MetricsOf>
+std::array<std::array<double, 4>, kGains> ActuatorCentralDifferences(const Scenario& scenario, MetricsOf metrics_of) {
   std::array<std::array<double, 4>, kGains> reference{};
   for (std::size_t k = 0; k < kGains; ++k) {
     ForceAidedSystem<double> up, down;
     const double h = 1e-4 * std::abs(ActuatorParameter(up, k));
     ActuatorParameter(up, k) += h;
     ActuatorParameter(down, k) -= h;
-    const auto mu = ForceMetrics(SimulateAdaptive(up, scenario, Tight()));
-    const auto md = ForceMetrics(SimulateAdaptive(down, scenario, Tight()));
+    const auto mu = metrics_of(SimulateAdaptive(up, scenario, Tight()));
+    const auto md = metrics_of(SimulateAdaptive(down, scenario, Tight()));
     for (std::size_t i = 0; i < 4; ++i) reference[k][i] = (mu[i] - md[i]) / (2.0 * h);
   }
+  return reference;
+}
+
+// The system with the actuator parameters seeded, and the options with their scales.
+std::pair<ForceAidedSystem<Jet>, SensitivityOptions> ActuatorSeeded() {
   ForceAidedSystem<Jet> system = CastSystem<Jet>(ForceAidedSystem<double>{});
   SensitivityOptions options = Options(true);
   options.settings.parameter_scales.clear();
@@ -186,6 +193,16 @@ TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step ma
     ActuatorParameter(system, k).v[static_cast<int>(k)] = 1.0;
     options.settings.parameter_scales.push_back(ActuatorParameter(system, k).a);
   }
+  return {system, options};
+}
+
+}  // namespace
+
+TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step match central differences",
+          "[simulate][sensitivity]") {
+  const Scenario scenario = ForceStep();
+  const auto reference = ActuatorCentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceMetrics(t); });
+  auto [system, options] = ActuatorSeeded();
   const auto cvodes = ForceMetrics(SimulateSensitivities(system, scenario, kGains, options));
   const auto rk4 = ForceMetrics(SimulateFixedStep(system, scenario, 1e-4));
   CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return ActuatorParameter(base, k); });
@@ -217,23 +234,8 @@ std::array<T, 4> ForceOutputMetrics(const Trajectory<T>& t) {
 TEST_CASE("sensitivities without energies and with kinematic outputs match central differences and RK4-Jet",
           "[simulate][sensitivity]") {
   const Scenario scenario = ForceStep();
-  std::array<std::array<double, 4>, kGains> reference{};
-  for (std::size_t k = 0; k < kGains; ++k) {
-    ForceAidedSystem<double> up, down;
-    const double h = 1e-4 * std::abs(ActuatorParameter(up, k));
-    ActuatorParameter(up, k) += h;
-    ActuatorParameter(down, k) -= h;
-    const auto mu = KinematicMetrics(SimulateAdaptive(up, scenario, Tight()));
-    const auto md = KinematicMetrics(SimulateAdaptive(down, scenario, Tight()));
-    for (std::size_t i = 0; i < 4; ++i) reference[k][i] = (mu[i] - md[i]) / (2.0 * h);
-  }
-  ForceAidedSystem<Jet> system = CastSystem<Jet>(ForceAidedSystem<double>{});
-  SensitivityOptions options = Options(true);
-  options.settings.parameter_scales.clear();
-  for (std::size_t k = 0; k < kGains; ++k) {
-    ActuatorParameter(system, k).v[static_cast<int>(k)] = 1.0;
-    options.settings.parameter_scales.push_back(ActuatorParameter(system, k).a);
-  }
+  const auto reference = ActuatorCentralDifferences(scenario, [](const Trajectory<double>& t) { return KinematicMetrics(t); });
+  auto [system, options] = ActuatorSeeded();
   options.outputs.energies = false;
   options.outputs.forces = false;
   const Trajectory<Jet> trajectory = SimulateSensitivities(system, scenario, kGains, options);
