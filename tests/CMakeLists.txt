@@ -141,3 +141,4 @@ target_compile_definitions(studies_quasi_static_section_test PRIVATE CLUTCHOPT_E
 add_dependencies(studies_quasi_static_section_test clutchopt)
 clutchopt_add_test(optimize_closed_loop_multi_objective_test clutchopt::optimize)
 clutchopt_add_test(fit_row_block_qr_test clutchopt::fit)
+clutchopt_add_test(simulate_fast_serial_vector_test clutchopt::simulate Ceres::ceres)

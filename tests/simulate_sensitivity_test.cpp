@@ -166,19 +166,26 @@ T& ActuatorParameter(ForceAidedSystem<T>& system, std::size_t k) {
   }
 }
 
-TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step match central differences",
-          "[simulate][sensitivity]") {
-  const Scenario scenario = ForceStep();
+namespace {
+
+// Central differences of the metrics w.r.t. the actuator parameters (CVODE at rtol 1e-10).
+template <class MetricsOf>
+std::array<std::array<double, 4>, kGains> ActuatorCentralDifferences(const Scenario& scenario, MetricsOf metrics_of) {
   std::array<std::array<double, 4>, kGains> reference{};
   for (std::size_t k = 0; k < kGains; ++k) {
     ForceAidedSystem<double> up, down;
     const double h = 1e-4 * std::abs(ActuatorParameter(up, k));
     ActuatorParameter(up, k) += h;
     ActuatorParameter(down, k) -= h;
-    const auto mu = ForceMetrics(SimulateAdaptive(up, scenario, Tight()));
-    const auto md = ForceMetrics(SimulateAdaptive(down, scenario, Tight()));
+    const auto mu = metrics_of(SimulateAdaptive(up, scenario, Tight()));
+    const auto md = metrics_of(SimulateAdaptive(down, scenario, Tight()));
     for (std::size_t i = 0; i < 4; ++i) reference[k][i] = (mu[i] - md[i]) / (2.0 * h);
   }
+  return reference;
+}
+
+// The system with the actuator parameters seeded, and the options with their scales.
+std::pair<ForceAidedSystem<Jet>, SensitivityOptions> ActuatorSeeded() {
   ForceAidedSystem<Jet> system = CastSystem<Jet>(ForceAidedSystem<double>{});
   SensitivityOptions options = Options(true);
   options.settings.parameter_scales.clear();
@@ -186,7 +193,72 @@ TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step ma
     ActuatorParameter(system, k).v[static_cast<int>(k)] = 1.0;
     options.settings.parameter_scales.push_back(ActuatorParameter(system, k).a);
   }
+  return {system, options};
+}
+
+}  // namespace
+
+TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step match central differences",
+          "[simulate][sensitivity]") {
+  const Scenario scenario = ForceStep();
+  const auto reference = ActuatorCentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceMetrics(t); });
+  auto [system, options] = ActuatorSeeded();
   const auto cvodes = ForceMetrics(SimulateSensitivities(system, scenario, kGains, options));
   const auto rk4 = ForceMetrics(SimulateFixedStep(system, scenario, 1e-4));
   CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return ActuatorParameter(base, k); });
+}
+
+// The reduced paths (SensitivityOutputs): without the energy states (6 states and their
+// sensitivities in CVODES) and with Jets only in the kinematic outputs; what is not
+// computed is NaN.
+namespace {
+
+// ITAE and t50 of Fn, Fn and lp at samples: what the kinematic outputs carry.
+template <class T>
+std::array<T, 4> KinematicMetrics(const Trajectory<T>& t) {
+  const T itae = Itae<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0));
+  const auto t50 = FractionTime<T>(t, 0.01, 0.3, NormalForceSignal<T>, T(3000.0), 0.5);
+  return {itae, t50 ? *t50 : T(std::nan("")), t.outputs[150].normal_force, t.outputs[40].piston_travel};
+}
+
+// ITAE of θm, V i, Km i and Fm at samples after the voltage saturation (which ends near
+// 50 ms; while saturated they do not depend on the gains): force outputs, no energies.
+template <class T>
+std::array<T, 4> ForceOutputMetrics(const Trajectory<T>& t) {
+  return {ItaeMotorAngle(t, 0.01, 0.3), t.outputs[60].electrical_power, t.outputs[100].motor_torque,
+          t.outputs[150].slider_force};
+}
+
+}  // namespace
+
+TEST_CASE("sensitivities without energies and with kinematic outputs match central differences and RK4-Jet",
+          "[simulate][sensitivity]") {
+  const Scenario scenario = ForceStep();
+  const auto reference = ActuatorCentralDifferences(scenario, [](const Trajectory<double>& t) { return KinematicMetrics(t); });
+  auto [system, options] = ActuatorSeeded();
+  options.outputs.energies = false;
+  options.outputs.forces = false;
+  const Trajectory<Jet> trajectory = SimulateSensitivities(system, scenario, kGains, options);
+  const auto cvodes = KinematicMetrics(trajectory);
+  const auto rk4 = KinematicMetrics(SimulateFixedStep(system, scenario, 1e-4));
+  CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return ActuatorParameter(base, k); });
+  // What was not computed is NaN, value and derivatives; the states' energies too.
+  const SampleOutputs<Jet>& o = trajectory.outputs[100];
+  CHECK(std::isnan(o.voltage.a));
+  CHECK(std::isnan(o.electrical_energy.a));
+  CHECK(std::isnan(o.slider_force.v[0]));
+  CHECK(std::isnan(trajectory.states[100].back().a));
+  CHECK(std::isfinite(o.normal_force.a));
+}
+
+TEST_CASE("sensitivities without energies but with force outputs match central differences and RK4-Jet",
+          "[simulate][sensitivity]") {
+  const Scenario scenario = AngleStep();
+  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceOutputMetrics(t); });
+  const ForceAidedSystem<Jet> system = Seeded();
+  SensitivityOptions options = Options(true);
+  options.outputs.energies = false;
+  const auto cvodes = ForceOutputMetrics(SimulateSensitivities(system, scenario, kGains, options));
+  const auto rk4 = ForceOutputMetrics(SimulateFixedStep(system, scenario, 1e-4));
+  CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return Gain(base, k); });
 }
