@@ -21,15 +21,15 @@ bool SetParameter(ActuatorParams<double>& p, const std::string& name, double val
 
 // The optimize section of an optimisation summary (a study's or a single optimize run's).
 const Json& FindOptimizeSection(const Json& summary, const std::string& section, const std::string& prefix) {
-  if (summary.value("kind", "") == "optimize") return summary;
-  if (summary.value("kind", "") != "study" || !summary.contains("sections") || !summary["sections"].is_array())
+  if (JsonString(summary, "kind") == "optimize") return summary;
+  if (JsonString(summary, "kind") != "study" || !summary.contains("sections") || !summary["sections"].is_array())
     throw InputError(prefix + "not an optimisation summary (expected \"kind\": \"study\" with sections, or \"optimize\")");
   std::vector<const Json*> candidates;
   std::string names;
   for (const auto& s : summary["sections"]) {
-    if (!s.is_object() || s.value("kind", "") != "optimize") continue;
-    names += (names.empty() ? "" : ", ") + s.value("name", std::string("?"));
-    if (section.empty() || s.value("name", "") == section || s.value("folder", "") == section) candidates.push_back(&s);
+    if (!s.is_object() || JsonString(s, "kind") != "optimize") continue;
+    names += (names.empty() ? "" : ", ") + JsonString(s, "name", "?");
+    if (section.empty() || JsonString(s, "name") == section || JsonString(s, "folder") == section) candidates.push_back(&s);
   }
   if (candidates.empty())
     throw InputError(prefix + (section.empty() ? "no optimize section" : "no optimize section '" + section + "'") +
@@ -53,30 +53,32 @@ DesignPoint ReadDesignPoint(const TomlContext& c, const ResolvedParameters& reso
     const Json summary = ReadSummaryFile(path, prefix, "the summary.json of an optimisation");
     const std::string section = f.String("section").value_or("");
     const Json& optimize = FindOptimizeSection(summary, section, prefix);
-    if (!optimize.value("feasible", false) || !optimize.contains("objective") || !optimize["objective"].is_number())
+    if (!JsonBool(optimize, "feasible") || !optimize.contains("objective") || !optimize["objective"].is_number())
       throw InputError(prefix + "the optimisation found no feasible optimum (feasible = false); nothing to evaluate");
     const double objective = optimize["objective"].get<double>();
     const Json* best = nullptr;
-    const Json results = optimize.value("results", Json::array());  // a copy: `best` points into it
+    const Json results = JsonArray(optimize, "results");  // a copy: `best` points into it
     for (const auto& r : results)
-      if (r.is_object() && r.value("feasible", false) && r.contains("objective") && r["objective"].is_number() &&
+      if (r.is_object() && JsonBool(r, "feasible") && r.contains("objective") && r["objective"].is_number() &&
           (!best || std::abs(r["objective"].get<double>() - objective) < std::abs((*best)["objective"].get<double>() - objective)))
         best = &r;
     if (!best || !best->contains("variables") || !(*best)["variables"].is_array())
       throw InputError(prefix + "no feasible result with variables in results[]");
     for (const auto& v : (*best)["variables"]) {
-      if (!v.is_object() || v.value("auxiliary", false)) continue;
-      const std::string name = v.value("name", "");
+      if (!v.is_object() || JsonBool(v, "auxiliary")) continue;
+      const std::string name = JsonString(v, "name");
       if (!v.contains("value") || !v["value"].is_number() || !std::isfinite(v["value"].get<double>()))
         throw InputError(prefix + "variable '" + name + "' has no finite value");
       if (!SetParameter(design.params, name, v["value"].get<double>()))
         throw InputError(prefix + "variable '" + name + "' is not a model parameter");
       design.values.push_back({name, v["value"].get<double>()});
     }
-    design.source = path + " (section " + optimize.value("name", std::string("?")) + ", " + best->value("algorithm", std::string("?")) + ")";
+    design.source = path + " (section " + JsonString(optimize, "name", "?") + ", " + JsonString(*best, "algorithm", "?") + ")";
     // How far the optimisation's other parameters are from the study's.
-    const Json& fields = summary.contains("parameters") && summary["parameters"].contains("fields") ? summary["parameters"]["fields"]
-                                                                                                     : Json::object();
+    static const Json no_fields = Json::object();
+    const bool has_fields = summary.is_object() && summary.contains("parameters") && summary["parameters"].is_object() &&
+                            summary["parameters"].contains("fields") && summary["parameters"]["fields"].is_object();
+    const Json& fields = has_fields ? summary["parameters"]["fields"] : no_fields;
     for (const auto& [name, entry] : fields.items()) {
       bool is_variable = false;
       for (const auto& [variable, value] : design.values) is_variable = is_variable || variable == name;

@@ -9,6 +9,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
 #include "studies/parameter_file.hpp"
+#include "studies/summary_file.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -314,18 +315,10 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
 void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
                        std::map<std::string, std::string>& origin) {
   const std::string prefix = where + ": diaphragm_fit: " + summary_path + ": ";
-  std::ifstream in(summary_path);
-  if (!in) throw InputError(prefix + "cannot open the file; expected the summary.json of `clutchopt fit`");
-  Json summary;
-  try {
-    summary = Json::parse(in);
-  } catch (const Json::parse_error& error) {
-    throw InputError(prefix + "not valid JSON: " + error.what());
-  }
-  if (!summary.is_object() || summary.value("kind", "") != "fit" || !summary.contains("model_diaphragm") ||
-      !summary["model_diaphragm"].is_object())
+  const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit`");
+  if (JsonString(summary, "kind") != "fit" || !summary.contains("model_diaphragm") || !summary["model_diaphragm"].is_object())
     throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\" and a \"model_diaphragm\" object)");
-  if (summary.value("status", "") != "converged")
+  if (JsonString(summary, "status") != "converged")
     throw InputError(prefix + "the fit did not converge; refit before using it in the model");
   ActuatorParams<double> params;
   params.diaphragm = diaphragm;

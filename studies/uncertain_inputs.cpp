@@ -125,34 +125,39 @@ Eigen::MatrixXd CovarianceFactor(const Eigen::MatrixXd& covariance, int* rank) {
 FitUncertainty ReadFitUncertainty(const std::string& summary_path, const std::string& where) {
   const std::string prefix = where + ": " + summary_path + ": ";
   const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit` or a [[fit]] section");
-  if (!summary.is_object() || summary.value("kind", "") != "fit" || !summary.contains("parameters") ||
+  if (JsonString(summary, "kind") != "fit" || !summary.contains("parameters") ||
       !summary["parameters"].is_array() || !summary.contains("covariance") || !summary["covariance"].is_object())
     throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\", \"parameters\" and \"covariance\")");
-  if (summary.value("status", "") != "converged") throw InputError(prefix + "the fit did not converge; refit before sampling from it");
+  if (JsonString(summary, "status") != "converged") throw InputError(prefix + "the fit did not converge; refit before sampling from it");
   FitUncertainty fit;
   fit.summary_path = summary_path;
   fit.label = FitLabel(summary_path);
-  fit.form = summary.value("form", "");
+  fit.form = JsonString(summary, "form");
   if (fit.form != "poly" && fit.form != "exp-tanh" && fit.form != "almen-laszlo")
     throw InputError(prefix + "form '" + fit.form + "' is unknown; allowed poly, exp-tanh, almen-laszlo");
   const Json& covariance = summary["covariance"];
-  if (!covariance.value("available", false))
+  if (!JsonBool(covariance, "available"))
     throw InputError(prefix + "the fit has no parameter covariance (\"covariance.available\" is false); nothing to sample");
   const Json& parameters = summary["parameters"];
   const auto n = static_cast<Eigen::Index>(parameters.size());
   if (n == 0) throw InputError(prefix + "the fit has no parameters");
+  // Bounded before anything is sized by it: the largest form is the degree-10 polynomial.
+  constexpr Eigen::Index kMaxFitParameters = static_cast<Eigen::Index>(kPistonForceMaxDegree) + 1;
+  if (n > kMaxFitParameters)
+    throw InputError(prefix + "parameters: " + std::to_string(n) + " entries; allowed at most " + std::to_string(kMaxFitParameters) +
+                     " (c0..c10 of a polynomial fit)");
   fit.mean.resize(n);
   for (Eigen::Index i = 0; i < n; ++i) {
     const Json& p = parameters[static_cast<std::size_t>(i)];
     if (!p.is_object() || !p.contains("name") || !p["name"].is_string() || !p.contains("value") || !p["value"].is_number())
       throw InputError(prefix + "parameters[" + std::to_string(i + 1) + "]: expected { name, unit, value }");
     fit.parameter_names.push_back(p["name"].get<std::string>());
-    fit.units.push_back(p.value("unit", "1"));
+    fit.units.push_back(JsonString(p, "unit", "1"));
     fit.mean(i) = p["value"].get<double>();
     if (!std::isfinite(fit.mean(i))) throw InputError(prefix + "parameters[" + std::to_string(i + 1) + "].value is not finite");
     fit.columns.push_back(fit.label + "." + fit.parameter_names.back() + "_" + UnitSuffix(fit.units.back()));
   }
-  const Json& matrix = covariance.value("matrix", Json::array());
+  const Json& matrix = JsonArray(covariance, "matrix");
   if (!matrix.is_array() || static_cast<Eigen::Index>(matrix.size()) != n)
     throw InputError(prefix + "covariance.matrix: expected " + std::to_string(n) + " rows, one per parameter");
   fit.covariance.resize(n, n);
@@ -174,7 +179,7 @@ FitUncertainty ReadFitUncertainty(const std::string& summary_path, const std::st
   }
   if (fit.form == "poly") {
     for (const auto& name : fit.parameter_names) {
-      const bool ok = name.size() >= 2 && name[0] == 'c' && name.find_first_not_of("0123456789", 1) == std::string::npos &&
+      const bool ok = name.size() >= 2 && name.size() <= 3 && name[0] == 'c' && name.find_first_not_of("0123456789", 1) == std::string::npos &&
                       std::stoi(name.substr(1)) <= static_cast<int>(kPistonForceMaxDegree);
       if (!ok) throw InputError(prefix + "parameter '" + name + "' is not a polynomial coefficient c0..c10");
     }
@@ -185,7 +190,7 @@ FitUncertainty ReadFitUncertainty(const std::string& summary_path, const std::st
   } else {
     if (fit.parameter_names != std::vector<std::string>{"thickness", "cone_height", "lever_ratio"})
       throw InputError(prefix + "expected the parameters thickness, cone_height, lever_ratio");
-    const Json& fixed = summary.value("fixed_quantities", Json::array());
+    const Json& fixed = JsonArray(summary, "fixed_quantities");
     for (const auto& q : fixed)
       if (q.is_object() && q.contains("name") && q["name"].is_string() && q.contains("value") && q["value"].is_number())
         fit.fixed[q["name"].get<std::string>()] = q["value"].get<double>();
