@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace clutchopt::optimize {
 
-GradientCheckReport CheckGradients(const Problem& problem, std::span<const double> x, double step, double tolerance) {
+GradientCheckReport CheckGradients(const Problem& problem, std::span<const double> x, double step, double tolerance,
+                                   double function_noise) {
   const auto& variables = problem.Variables();
   const std::size_t n = variables.size(), m = problem.NumConstraints();
   const double fscale = problem.Objective().scale;
@@ -25,21 +27,29 @@ GradientCheckReport CheckGradients(const Problem& problem, std::span<const doubl
     const bool ok_minus = problem.Evaluate(xs, fm, gm, {}, {});
     xs[j] = x[j];
     if (!ok_plus || !ok_minus) throw std::invalid_argument("CheckGradients: the model fails near the point");
-    auto add = [&](const std::string& name, double analytic, double numeric) {
-      entries.push_back({name, variables[j].name, analytic, numeric,
-                         std::abs(analytic - numeric) / std::max(1.0, std::abs(numeric))});
+    // values: F at z, z + h e_j and z − h e_j (scaled), for the rounding floor atol.
+    auto add = [&](const std::string& name, double analytic, double numeric, double at, double plus, double minus) {
+      const double atol = function_noise * std::max({std::abs(at), std::abs(plus), std::abs(minus)}) / h;
+      const double floor = tolerance > 0.0 ? atol / tolerance : 0.0;
+      const double difference = std::abs(analytic - numeric);
+      const double magnitude = std::max(std::abs(analytic), std::abs(numeric)) + floor;
+      const double error = !std::isfinite(difference) || !std::isfinite(magnitude) ? std::numeric_limits<double>::infinity()
+                           : difference == 0.0                                      ? 0.0
+                                                                                    : difference / magnitude;
+      entries.push_back({name, variables[j].name, analytic, numeric, error, atol});
     };
-    add("objective", gradient[j] * s / fscale, (fp - fm) / (2.0 * h) / fscale);
+    add("objective", gradient[j] * s / fscale, (fp - fm) / (2.0 * h) / fscale, f / fscale, fp / fscale, fm / fscale);
     for (std::size_t i = 0; i < m; ++i) {
       const double cs = problem.Constraints()[i].scale;
-      add(problem.Constraints()[i].name, jacobian[i * n + j] * s / cs, (gp[i] - gm[i]) / (2.0 * h) / cs);
+      add(problem.Constraints()[i].name, jacobian[i * n + j] * s / cs, (gp[i] - gm[i]) / (2.0 * h) / cs, g[i] / cs, gp[i] / cs,
+          gm[i] / cs);
     }
   }
   std::sort(entries.begin(), entries.end(), [](const auto& a, const auto& b) { return a.error > b.error; });
   GradientCheckReport report;
   report.derivatives_checked = static_cast<int>(entries.size());
   report.max_error = entries.empty() ? 0.0 : entries.front().error;
-  report.passed = report.max_error <= tolerance;
+  report.passed = std::isfinite(report.max_error) && report.max_error <= tolerance;
   for (std::size_t k = 0; k < entries.size() && k < 5; ++k) report.worst.push_back(entries[k]);
   return report;
 }

@@ -1,7 +1,19 @@
 // Checks every gradient callback of a Problem (objective gradient and each row of the
 // constraint Jacobian) against central differences, in the solvers' scaled variables:
-//   error = |analytic − numeric| / max(1, |numeric|),  numeric = (F(z + h e_j) − F(z − h e_j)) / 2h,
-// F = f / objective scale and g_i / constraint scale, z_j = x_j / scale_j, h = step · max(1, |z_j|).
+//   numeric = (F(z + h e_j) − F(z − h e_j)) / 2h,   z_j = x_j / scale_j,  h = step · max(1, |z_j|),
+//   F = f / objective scale and g_i / constraint scale,
+// with a mixed relative/absolute test (one entry passes when)
+//   |analytic − numeric| <= atol + rtol · max(|analytic|, |numeric|),
+//   rtol = `tolerance`,  atol = function_noise · max(|F(z)|, |F(z + h e_j)|, |F(z − h e_j)|) / h.
+// atol is the rounding error of the difference quotient itself: each value of F carries a
+// relative error of at most `function_noise` (default 1e-13, some 500 ulp of a double for a
+// model that is a chain of closed forms; an iterative inner solve needs more), so the
+// quotient carries up to function_noise · |F| / h. It scales with the function, not with 1:
+// the former |analytic − numeric| / max(1, |numeric|) was an absolute test below 1 and let a
+// 13 % error through for a function of size 1e-4 (issue 14). The error reported per entry is
+//   error = |analytic − numeric| / (max(|analytic|, |numeric|) + atol / rtol),
+// a relative error with a floor where the derivative is lost in rounding; passed ⇔ every
+// error <= rtol (the same test as above).
 #pragma once
 
 #include <span>
@@ -17,7 +29,8 @@ struct GradientCheckEntry {
   std::string variable;
   double analytic = 0.0;  ///< scaled derivative
   double numeric = 0.0;   ///< scaled central difference
-  double error = 0.0;
+  double error = 0.0;      ///< |analytic − numeric| / (max(|analytic|, |numeric|) + atol / rtol)
+  double absolute_floor = 0.0;  ///< atol [scaled units]
 };
 
 struct GradientCheckReport {
@@ -27,7 +40,9 @@ struct GradientCheckReport {
   std::vector<GradientCheckEntry> worst;  ///< largest errors first (at most 5)
 };
 
+/// `step`: relative central-difference step in scaled variables; `tolerance`: rtol;
+/// `function_noise`: relative error of one evaluation of f and g (sets atol, see above).
 GradientCheckReport CheckGradients(const Problem& problem, std::span<const double> x, double step = 1e-6,
-                                   double tolerance = 1e-5);
+                                   double tolerance = 1e-5, double function_noise = 1e-13);
 
 }  // namespace clutchopt::optimize

@@ -103,7 +103,9 @@ SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const s
     tight.relative_tolerance = 1e-10;
     tight.absolute_tolerance = 1e-12;
     const ProblemType twin(base, tight);
-    s.check = optimize::CheckGradients(twin, s.start, 1e-5, 2e-3);
+    // The twin's outputs carry CVODES's relative error (its relative tolerance), which sets
+    // the check's rounding floor (optimize/gradient_check.hpp).
+    s.check = optimize::CheckGradients(twin, s.start, 1e-5, 2e-3, tight.relative_tolerance);
   } else {
     s.check = optimize::CheckGradients(*s.problem, s.start, 1e-6, 1e-4);
   }
