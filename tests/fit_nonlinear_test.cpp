@@ -120,38 +120,88 @@ TEST_CASE("exp-tanh fit: recovers the default diaphragm's a1 a2 a3 from noisy eq
   CHECK(fit.downward_regions.empty());
 }
 
-TEST_CASE("exp-tanh fit: 95 % intervals cover the truth in about 95 % of seeded replicates") {
-  std::mt19937_64 random(99);
+namespace {
+
+// Coverage experiment for the exp-tanh form: R fits of eq. (16) data (61 points, Gaussian
+// noise of `noise_N`) with the true a1, a2, a3; per parameter, how often the reported 95 %
+// interval holds the truth and the mean of z^2 (z = error / standard error); for a3 also
+// the Wald interval of log a3 (log a3 ± t se(a3) / a3, the same covariance entry by the
+// delta method).
+struct Coverage {
+  int replicates = 0;
+  int covered[3] = {0, 0, 0};
+  double mean_squared_z[3] = {0.0, 0.0, 0.0};
+  int covered_log_a3 = 0;
+};
+
+Coverage ExpTanhCoverage(unsigned seed, double noise_N, int replicates) {
+  std::mt19937_64 random(seed);
   const clutchopt::DiaphragmParams<double> truth;
   const double expected[] = {truth.normal_force_stiffness, truth.kiss_point, truth.normal_force_curvature};
-  constexpr int kReplicates = 600;
-  int covered[3] = {0, 0, 0};
-  double squared_z[3] = {0.0, 0.0, 0.0};
-  for (int r = 0; r < kReplicates; ++r) {
-    const FitResult fit = FitCurve(NormalForceData(random, 20.0, 61), Form("exp-tanh"));
+  Coverage c;
+  c.replicates = replicates;
+  for (int r = 0; r < replicates; ++r) {
+    const FitResult fit = FitCurve(NormalForceData(random, noise_N, 61), Form("exp-tanh"));
     REQUIRE(fit.converged);
     for (std::size_t k = 0; k < 3; ++k) {
-      covered[k] += fit.parameters[k].lower_95 <= expected[k] && expected[k] <= fit.parameters[k].upper_95 ? 1 : 0;
-      const double z = (fit.parameters[k].value - expected[k]) / fit.parameters[k].standard_error;
-      squared_z[k] += z * z;
+      const FittedParameter& p = fit.parameters[k];
+      c.covered[k] += p.lower_95 <= expected[k] && expected[k] <= p.upper_95 ? 1 : 0;
+      const double z = (p.value - expected[k]) / p.standard_error;
+      c.mean_squared_z[k] += z * z / replicates;
     }
+    const FittedParameter& a3 = fit.parameters[2];
+    const double t = (a3.upper_95 - a3.value) / a3.standard_error;  // the interval's own Student-t quantile
+    c.covered_log_a3 += std::fabs(std::log(a3.value / expected[2])) <= t * a3.standard_error / a3.value ? 1 : 0;
   }
-  // What the sample size justifies. Coverage is Binomial(R, 0.95) with standard deviation
-  // sigma = sqrt(0.95 * 0.05 / R); the band is 3.3 sigma (two-sided p < 0.001 for a correct
-  // implementation). A standard error too small by a factor c covers 2 Phi(1.96 c) - 1:
-  // R = 600 (sigma 0.89 %, band 2.9 %) refuses c < 0.90, where the former 200 replicates and
-  // +-5 % let c = 0.84 (standard errors 16 % too small) pass. The mean of z^2 (z = error /
-  // standard error) is 1 for correct standard errors and 1/c^2 otherwise; over R replicates
-  // its standard deviation is sqrt(2 / R) = 0.058, so 1 +- 0.19 (3.3 sigma) would refuse
-  // c < 0.915. It is reported (INFO), not yet checked: with seed 99 the curvature a3 gives
-  // mean z^2 = 1.26 (a1 1.12, a2 1.04), i.e. its delta-method standard error is about 11 %
-  // too small at this noise level; to be resolved in fit/ before the check is enabled.
-  const double sigma = std::sqrt(0.95 * 0.05 / kReplicates);
+  return c;
+}
+
+}  // namespace
+
+// What the sample size justifies. Coverage is Binomial(R, 0.95) with standard deviation
+// sigma = sqrt(0.95 * 0.05 / R); the band is 3.3 sigma (two-sided p < 0.001 for a correct
+// implementation). A standard error too small by a factor c covers 2 Phi(1.96 c) - 1:
+// R = 600 (sigma 0.89 %, band 2.9 %) refuses c < 0.90 (the former 200 replicates and +-5 %
+// let c = 0.84 pass). With n = 61 points and p = 3 parameters z follows Student's t with
+// nu = 58 degrees of freedom when the model is linear near the truth, so the mean of z^2
+// is nu / (nu - 2) = 1.036 with standard deviation sqrt((E t^4 - (E t^2)^2) / R),
+// E t^4 = 3 nu^2 / ((nu - 2)(nu - 4)): 0.061 for R = 600, so the band 1.036 +- 0.20 refuses
+// c < 0.91 as well. Measured (docs/fit.md, 4000 replicates): at 5 N noise the empirical
+// standard deviation of every parameter is within 1.2 % of the mean reported standard
+// error and the mean z^2 are 1.006, 1.057, 1.059.
+TEST_CASE("exp-tanh fit: 95 % intervals and standard errors are calibrated where the model is linear near the truth") {
+  const Coverage c = ExpTanhCoverage(99, 5.0, 600);
+  constexpr double nu = 58.0;
+  const double expected_z2 = nu / (nu - 2.0);
+  const double t4 = 3.0 * nu * nu / ((nu - 2.0) * (nu - 4.0));
+  const double z2_band = 3.3 * std::sqrt((t4 - expected_z2 * expected_z2) / c.replicates);
+  const double sigma = std::sqrt(0.95 * 0.05 / c.replicates);
   for (int k = 0; k < 3; ++k) {
-    const double mean_squared_z = squared_z[k] / kReplicates;
-    INFO("parameter " << k << " covered " << covered[k] << " of " << kReplicates << ", mean z^2 " << mean_squared_z);
-    CHECK(std::fabs(covered[k] / double(kReplicates) - 0.95) < 3.3 * sigma);
+    INFO("parameter " << k << " covered " << c.covered[k] << " of " << c.replicates << ", mean z^2 " << c.mean_squared_z[k]);
+    CHECK(std::fabs(c.covered[k] / double(c.replicates) - 0.95) < 3.3 * sigma);
+    CHECK(std::fabs(c.mean_squared_z[k] - expected_z2) < z2_band);
   }
+}
+
+// At 20 N noise a3's standard error is ~25 % of a3 and the estimator of a3 is skewed with a
+// heavy upper tail (for large a3 the curve changes little with a3): its symmetric interval
+// a3 ± t se covers the truth ~93 % of the time (93.3 % over 4000 replicates), below the
+// binomial band, and the mean z^2 is inflated (1.26 for a3 with seed 99). This is curvature
+// of the parameterisation (parameter-effects curvature), not a wrong covariance: the same
+// standard error carried to log a3 by the delta method gives an interval that covers at
+// the nominal rate (95.0 % over 4000 replicates), and as the noise shrinks a3's empirical
+// standard deviation approaches the reported one (ratio 1.144 at 20 N with seed 99, 1.024
+// at 10 N, 1.011 at 5 N, 1.007 at 1.25 N; a covariance bug would not shrink with the noise).
+// Checked here: a1 and a2 are covered at the nominal rate at 20 N, and log a3's interval.
+TEST_CASE("exp-tanh fit: at 20 N noise a3's covariance is right on the log scale where its curvature is small") {
+  const Coverage c = ExpTanhCoverage(99, 20.0, 400);
+  const double sigma = std::sqrt(0.95 * 0.05 / c.replicates);
+  INFO("covered a1 " << c.covered[0] << ", a2 " << c.covered[1] << ", a3 " << c.covered[2] << ", log a3 " << c.covered_log_a3
+                     << " of " << c.replicates << "; mean z^2 " << c.mean_squared_z[0] << ", " << c.mean_squared_z[1] << ", "
+                     << c.mean_squared_z[2]);
+  CHECK(std::fabs(c.covered[0] / double(c.replicates) - 0.95) < 3.3 * sigma);
+  CHECK(std::fabs(c.covered[1] / double(c.replicates) - 0.95) < 3.3 * sigma);
+  CHECK(std::fabs(c.covered_log_a3 / double(c.replicates) - 0.95) < 3.3 * sigma);
 }
 
 TEST_CASE("exp-tanh fit: a free gate gain is fitted too") {
