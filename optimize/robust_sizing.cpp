@@ -62,7 +62,10 @@ RobustSizingProblem::RobustSizingProblem(const ActuatorParams<double>& base, Rob
     throw std::invalid_argument("k_sd: must be a finite number >= 0");
   if (!(spec_.objective_k_sd >= 0.0) || !std::isfinite(spec_.objective_k_sd))
     throw std::invalid_argument("objective_k_sd: must be a finite number >= 0");
-  for (const auto& [name, kappa] : spec_.constraint_k_sd_by_name) {
+  for (const auto& entry : spec_.constraint_k_sd_by_name) {
+    // Named references, not a structured binding: clang 14 (the fuzz build) cannot capture one in a lambda.
+    const std::string& name = entry.first;
+    const double kappa = entry.second;
     const bool known = std::any_of(spec_.design.constraints.begin(), spec_.design.constraints.end(),
                                    [&](const QuasiStaticConstraintSpec& c) { return c.name == name; });
     if (!known) throw std::invalid_argument("k_sd_by_constraint." + name + ": no constraint of that name");

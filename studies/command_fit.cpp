@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "studies/cli_options.hpp"
 #include "studies/commands.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
@@ -39,7 +40,7 @@ void RegisterFitCommand(CLI::App& app) {
   command->add_flag("--compare", o->compare, "model selection: every poly degree with and without intercept, exp-tanh, "
                     "almen-laszlo; the lowest AIC is reported and plotted");
   command->add_option("--title", o->title, "plot title");
-  command->add_option("--out", o->out, "output folder (default results/fit_<data file name>)");
+  command->add_option("--out", o->out, "output folder (default results/fit_<data file name>)")->check(kNonEmptyPath);
   command->callback([o] {
     FitSpec spec;
     spec.data_file = o->data;

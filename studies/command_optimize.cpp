@@ -7,6 +7,7 @@
 
 #include <toml++/toml.h>
 
+#include "studies/cli_options.hpp"
 #include "studies/commands.hpp"
 #include "studies/json.hpp"
 #include "studies/optimize_section.hpp"
@@ -25,7 +26,7 @@ void RegisterOptimizeCommand(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   command->add_option("study", o->study.study_file, "study file (TOML), e.g. studies/optimize_sizing.toml")->required();
-  command->add_option("--out", o->study.out, "output folder (default: results/<study name>)");
+  command->add_option("--out", o->study.out, "output folder (default: results/<study name>)")->check(kNonEmptyPath);
   command->add_option("--set", o->study.assignments, "override a parameter after the study's own, name=value")->take_all();
   // These set the [[optimize]] keys of the same names in every section; the study reader
   // checks them like the file's own values (one check, one message).

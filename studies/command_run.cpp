@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <optional>
 
+#include "studies/cli_options.hpp"
 #include "studies/commands.hpp"
 #include "studies/engine/cluster.hpp"
 #include "studies/input_error.hpp"
@@ -19,7 +20,7 @@ void RegisterRunCommand(CLI::App& app) {
   auto resume = std::make_shared<bool>(false);
   auto restart = std::make_shared<bool>(false);
   command->add_option("study", options->study_file, "study file (TOML), e.g. studies/fig13.toml")->required();
-  command->add_option("--out", options->out, "output folder (default: results/<study name>)");
+  command->add_option("--out", options->out, "output folder (default: results/<study name>)")->check(kNonEmptyPath);
   command->add_option("--set", options->assignments, "override a parameter after the study's own, name=value")->take_all();
   command->add_option("--jobs,-j", options->jobs,
                       "threads evaluating cases (default 0: all cores; 1 per rank under mpirun)");

@@ -27,7 +27,7 @@ void RegisterSimulateCommand(CLI::App& app) {
   command->add_option("--integrator", o->integrator, "cvode (adaptive BDF) or rk4 (fixed step)")->capture_default_str();
   command->add_option("--step", o->step, "rk4 step [s]")->capture_default_str();
   command->add_option("--rtol", o->relative_tolerance, "cvode relative tolerance")->capture_default_str();
-  command->add_option("--out", o->out, "output folder (default results/simulate-SCENARIO)");
+  command->add_option("--out", o->out, "output folder (default results/simulate-SCENARIO)")->check(kNonEmptyPath);
   command->callback([o] {
     const ResolvedParameters resolved = o->parameters.Resolve();
     if (o->scenario == "upshift")  // Figs. 21-22: studies/upshift_section.hpp (options: clutchopt upshift)

@@ -25,7 +25,7 @@ void RegisterSurfaceCommand(CLI::App& app) {
   command->add_option("--output", o->output, "quasi-static output to map (see `clutchopt quasi-static`)")->capture_default_str();
   command->add_option("--at", o->at, "operating point when no axis is one")->capture_default_str();
   command->add_option("--title", o->title, "plot title");
-  command->add_option("--out", o->out, "output folder")->required();
+  command->add_option("--out", o->out, "output folder")->required()->check(kNonEmptyPath);
   command->callback([o] {
     const ResolvedParameters resolved = o->parameters.Resolve();
     SurfaceSpec spec;

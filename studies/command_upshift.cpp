@@ -26,7 +26,7 @@ void RegisterUpshiftCommand(CLI::App& app) {
   command->add_option("--friction-law", o->friction_law, "clutch law: smooth (27) or exact (lock-up)")->capture_default_str();
   command->add_option("--actuator-model", o->actuator_model, "dynamic or quasi-static")->capture_default_str();
   command->add_option("--step", o->step, "RK4 step [s]")->capture_default_str();
-  command->add_option("--out", o->out, "output folder")->capture_default_str();
+  command->add_option("--out", o->out, "output folder")->capture_default_str()->check(kNonEmptyPath);
   command->callback([o] {
     const ResolvedParameters resolved = o->parameters.Resolve();
     UpshiftSpec spec;

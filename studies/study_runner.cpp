@@ -181,8 +181,12 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   // Every section's spec is read and validated before the first one runs.
   for (const auto& section : sections) SectionRunners().at(section.kind).check(section.context, params);
   if (!run) return {};
-  if (options.jobs < 0)
-    throw InputError("--jobs: " + std::to_string(options.jobs) + " is negative; allowed: 1 or more, 0 for all cores");
+  // Bounded: `--jobs 100000` on 60 000 cases aborted (a thread failed to start) after two
+  // minutes and 2.3 GB.
+  constexpr int kMaxJobs = 1024;
+  if (options.jobs < 0 || options.jobs > kMaxJobs)
+    throw InputError("--jobs: " + std::to_string(options.jobs) + (options.jobs < 0 ? " is negative" : " threads is too many") +
+                     "; allowed: 1 to " + std::to_string(kMaxJobs) + ", 0 for all cores");
 
   // Many-case sections: every rank builds the same CaseSections, indexed in file order.
   std::vector<std::unique_ptr<engine::CaseSection>> case_sections;

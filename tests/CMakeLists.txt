@@ -140,3 +140,9 @@ clutchopt_add_test(studies_quasi_static_section_test nlohmann_json::nlohmann_jso
 target_compile_definitions(studies_quasi_static_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(studies_quasi_static_section_test clutchopt)
 clutchopt_add_test(optimize_closed_loop_multi_objective_test clutchopt::optimize)
+# studies/summary_file.hpp (issue 14): referenced summary.json files bounded and checked, through the executable.
+clutchopt_add_test(studies_summary_file_test nlohmann_json::nlohmann_json)
+target_compile_definitions(studies_summary_file_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
+add_dependencies(studies_summary_file_test clutchopt)
+clutchopt_add_test(optimize_gradient_check_test clutchopt::optimize)
+clutchopt_add_test(fit_gradient_check_test clutchopt::fit Ceres::ceres)

@@ -14,6 +14,7 @@
 #include <map>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -416,6 +417,37 @@ TEST_CASE("command-line errors exit 2 with one message and help exits 0", "[reli
   CHECK(help.exit_code == 0);
   CHECK_THAT(help.out, Catch::Contains("Subcommands"));
   CHECK(s.Cli("surface --help").exit_code == 0);
+}
+
+TEST_CASE("more than 1024 --jobs are refused before any work", "[reliability][crash]") {
+  // `--jobs 100000` on a 60 000-case DOE aborted (SIGABRT) after two minutes and 2.3 GB.
+  Scratch s;
+  WriteText(s.work / "study.toml", SurfaceStudy("name = \"jobs\""));
+  const auto before = s.Snapshot();
+  const Run run = s.Cli("run study.toml --jobs 100000 --out out");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "clutchopt: error: --jobs: 100000 threads is too many; allowed: 1 to 1024, 0 for all cores\n");
+  CHECK(s.Snapshot() == before);
+  CHECK(s.Cli("run study.toml --jobs 1024 --out out").exit_code == 0);
+}
+
+TEST_CASE("an empty --out or --params is refused instead of falling back to a default", "[reliability][contract]") {
+  // `--out ''` (e.g. an unset shell variable) used to write results/fit_data and exit 0;
+  // `--params ''` used the default parameters without a word.
+  Scratch s;
+  WriteText(s.work / "data.csv", MeasurementCsv());
+  WriteText(s.work / "study.toml", SurfaceStudy("name = \"empty_out\""));
+  const auto before = s.Snapshot();
+  for (const std::string& arguments : std::vector<std::string>
+       {"fit data.csv --out ''", "run study.toml --out ''", "optimize study.toml --out ''", "simulate step --out ''",
+        "upshift --out ''", kSurface + " --out ''", "params --params ''", "simulate step --params '' --out sim"}) {
+    INFO("clutchopt " << arguments);
+    const Run run = s.Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: ") && Catch::Contains("an empty path"));
+    CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+  }
+  CHECK(s.Snapshot() == before);
 }
 
 TEST_CASE("a duplicate design variable in a later section fails before the first section runs", "[reliability][contract]") {
