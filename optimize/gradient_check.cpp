@@ -29,7 +29,9 @@ GradientCheckReport CheckGradients(const Problem& problem, std::span<const doubl
     if (!ok_plus || !ok_minus) throw std::invalid_argument("CheckGradients: the model fails near the point");
     // values: F at z, z + h e_j and z − h e_j (scaled), for the rounding floor atol.
     auto add = [&](const std::string& name, double analytic, double numeric, double at, double plus, double minus) {
-      const double atol = function_noise * std::max({std::abs(at), std::abs(plus), std::abs(minus)}) / h;
+      // 1: the declared scale of F in scaled units; a value near 0 by cancellation (an
+      // overshoot of ~1e-14) still carries the rounding of its scale.
+      const double atol = function_noise * std::max({1.0, std::abs(at), std::abs(plus), std::abs(minus)}) / h;
       const double floor = tolerance > 0.0 ? atol / tolerance : 0.0;
       const double difference = std::abs(analytic - numeric);
       const double magnitude = std::max(std::abs(analytic), std::abs(numeric)) + floor;

@@ -4,13 +4,16 @@
 //   F = f / objective scale and g_i / constraint scale,
 // with a mixed relative/absolute test (one entry passes when)
 //   |analytic − numeric| <= atol + rtol · max(|analytic|, |numeric|),
-//   rtol = `tolerance`,  atol = function_noise · max(|F(z)|, |F(z + h e_j)|, |F(z − h e_j)|) / h.
+//   rtol = `tolerance`,  atol = function_noise · max(1, |F(z)|, |F(z + h e_j)|, |F(z − h e_j)|) / h.
 // atol is the rounding error of the difference quotient itself: each value of F carries a
 // relative error of at most `function_noise` (default 1e-13, some 500 ulp of a double for a
 // model that is a chain of closed forms; an iterative inner solve needs more), so the
-// quotient carries up to function_noise · |F| / h. It scales with the function, not with 1:
-// the former |analytic − numeric| / max(1, |numeric|) was an absolute test below 1 and let a
-// 13 % error through for a function of size 1e-4 (issue 14). The error reported per entry is
+// quotient carries up to function_noise · |F| / h; the 1 is the function's declared scale
+// (F is divided by it), the rounding floor of a value that is near 0 by cancellation (the
+// PID study's overshoot constraints are ~1e-14 at the start). With the defaults atol is 1e-7
+// in scaled units, so an error e in a derivative d is caught once e |d| > 1e-7 + rtol |d|:
+// the former |analytic − numeric| / max(1, |numeric|) <= rtol was an absolute test at rtol
+// below 1 and let a 13 % error through for a function of size 1e-4 (issue 14). The error reported per entry is
 //   error = |analytic − numeric| / (max(|analytic|, |numeric|) + atol / rtol),
 // a relative error with a floor where the derivative is lost in rounding; passed ⇔ every
 // error <= rtol (the same test as above).

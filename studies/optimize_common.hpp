@@ -114,6 +114,17 @@ SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const s
 }
 
 Json ResultToJson(const optimize::OptimizationResult& result, ConstraintDetail detail = ConstraintDetail::every);
+
+/// The gradient check at the start for a summary: counts, verdict and the worst entries
+/// (function, variable, scaled analytic and numeric derivatives, error, absolute floor).
+inline Json GradientCheckJson(const optimize::GradientCheckReport& check) {
+  Json worst = Json::array();
+  for (const auto& e : check.worst)
+    worst.push_back({{"function", e.function}, {"variable", e.variable}, {"analytic", e.analytic}, {"numeric", e.numeric},
+                     {"error", e.error}, {"absolute_floor", e.absolute_floor}});
+  return {{"derivatives_checked", check.derivatives_checked}, {"max_error", check.max_error}, {"passed", check.passed},
+          {"worst", worst}};
+}
 Json FiguresToJson(const optimize::DesignFigures& figures);
 
 /// variables.csv: bounds, start and optimum of every variable.

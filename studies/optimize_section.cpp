@@ -327,8 +327,7 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
                   {"objective_at_start", start_assessment.objective},
                   {"start_feasible", start_assessment.feasible},
                   {"beats_start", best.feasible && best.objective < start_assessment.objective},
-                  {"gradient_check_at_start", {{"derivatives_checked", check.derivatives_checked},
-                                               {"max_error", check.max_error}, {"passed", check.passed}}},
+                  {"gradient_check_at_start", GradientCheckJson(check)},
                   {"scenarios", scenarios},
                   {"results", result_list},
                   {"parameters", ParametersToJson(params)},
@@ -377,8 +376,7 @@ Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParame
                   {"objective", best.objective},
                   {"objective_at_start", start_assessment.objective},
                   {"rms_relative_error", std::sqrt(best.objective / double(before.size()))},
-                  {"gradient_check_at_start", {{"derivatives_checked", check.derivatives_checked},
-                                               {"max_error", check.max_error}, {"passed", check.passed}}},
+                  {"gradient_check_at_start", GradientCheckJson(check)},
                   {"calibrated_vs_defaults", table3},
                   {"scenarios", scenarios},
                   {"results", result_list},
@@ -465,10 +463,6 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
 
   Json results = Json::array();
   for (const auto& r : o.results) results.push_back(ResultToJson(r));
-  Json check_worst = Json::array();
-  for (const auto& e : o.gradient_check.worst)
-    check_worst.push_back({{"function", e.function}, {"variable", e.variable}, {"analytic", e.analytic},
-                           {"numeric", e.numeric}, {"error", e.error}});
   Json summary = {
       {"kind", "optimize"},
       {"name", spec.name},
@@ -488,10 +482,7 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
       {"solvers_agree", o.agree},
       {"largest_variable_disagreement_of_range", o.largest_disagreement},
       {"largest_relative_objective_disagreement", o.objective_disagreement},
-      {"gradient_check_at_start", {{"derivatives_checked", o.gradient_check.derivatives_checked},
-                                   {"max_error", o.gradient_check.max_error},
-                                   {"passed", o.gradient_check.passed},
-                                   {"worst", check_worst}}},
+      {"gradient_check_at_start", GradientCheckJson(o.gradient_check)},
       {"figures_start", before},
       {"figures_optimum", after},
       {"figures_note", "figures are computed on a 401-point check grid over [0, lp*], finer than the constraint grid"},

@@ -46,6 +46,7 @@ class SmallOutputProblem : public Problem {
 };
 
 // The former test, |analytic − numeric| / max(1, |numeric|) <= tolerance, for comparison.
+// (atol with the defaults: 1e-13 · max(1, |F|) / 1e-6 = 1e-7 for these functions.)
 bool FormerCheckPasses(const GradientCheckReport& report, double tolerance) {
   for (const auto& e : report.worst)
     if (std::abs(e.analytic - e.numeric) / std::max(1.0, std::abs(e.numeric)) > tolerance) return false;
@@ -75,9 +76,9 @@ TEST_CASE("the gradient check rejects a 1 % and a 13 % error in a small SI outpu
     const GradientCheckReport report = CheckGradients(SmallOutputProblem(1e-4, factor), x);
     CHECK_FALSE(report.passed);
     // The worst entry is the constraint's: |g'| (factor − 1) over max(|analytic|, |numeric|) =
-    // max(factor, 1) |g'| plus the floor atol / rtol = 1e-13 · |g| / 1e-6 / 1e-5 with
-    // g = 5e-5 and g' = 2e-4 at x = 0.5, i.e. |factor − 1| / (max(factor, 1) + 0.0025).
-    CHECK(report.max_error == Approx(std::abs(factor - 1.0) / (std::max(factor, 1.0) + 0.0025)).epsilon(1e-4));
+    // max(factor, 1) |g'| plus the floor atol / rtol = 1e-13 · max(1, |g|) / 1e-6 / 1e-5 = 1e-2
+    // with g' = 2e-4 at x = 0.5, i.e. |factor − 1| / (max(factor, 1) + 50).
+    CHECK(report.max_error == Approx(std::abs(factor - 1.0) / (std::max(factor, 1.0) + 50.0)).epsilon(1e-4));
     CHECK(report.worst[0].function == "g");
     REQUIRE(report.worst.size() == 2);
     // With the tolerance the closed-loop optimisation studies use (1e-4) the former
