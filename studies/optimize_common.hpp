@@ -22,6 +22,11 @@
 
 namespace clutchopt {
 
+/// function_noise of the CVODES-twin gradient check: an absolute floor of 2e-3 (scaled) at
+/// the step 1e-5 (see RunOptimizeSection's use).
+inline constexpr double kClosedLoopGradientCheckNoise = 2e-8;
+
+
 std::string JoinNames(const std::vector<std::string>& names);
 /// The number under key (> 0 required), or fallback when absent.
 double Positive(const TomlContext& c, const std::string& key, double fallback);
@@ -103,9 +108,11 @@ SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const s
     tight.relative_tolerance = 1e-10;
     tight.absolute_tolerance = 1e-12;
     const ProblemType twin(base, tight);
-    // The twin's outputs carry CVODES's relative error (its relative tolerance), which sets
-    // the check's rounding floor (optimize/gradient_check.hpp).
-    s.check = optimize::CheckGradients(twin, s.start, 1e-5, 2e-3, tight.relative_tolerance);
+    // The central difference of the closed-loop outputs has its own error of ~1e-3 (scaled)
+    // near the C¹ kinks of the smooth saturations (tests/simulate_problem_gradients_test.cpp),
+    // far above CVODES's noise: the floor atol = noise · max(1, |F|) / h is set to 2e-3 for
+    // h = 1e-5, the absolute level the former check used, so errors below it are not seen.
+    s.check = optimize::CheckGradients(twin, s.start, 1e-5, 2e-3, kClosedLoopGradientCheckNoise);
   } else {
     s.check = optimize::CheckGradients(*s.problem, s.start, 1e-6, 1e-4);
   }

@@ -109,7 +109,9 @@ void CheckProblem(Spec spec, double rk4_agreement) {
   std::vector<double> x = tight.StartDesign();
   x.resize(tight.NumVariables(), 0.0);
   tight.CompleteStart(x);
-  const GradientCheckReport report = CheckGradients(tight, x, 1e-5, 2e-3);
+  // function_noise 2e-8: an absolute floor of 2e-3 (scaled) at h = 1e-5 for the differences'
+  // own error near the kinks (as the studies' twin check, studies/optimize_common.hpp).
+  const GradientCheckReport report = CheckGradients(tight, x, 1e-5, 2e-3, 2e-8);
   INFO("worst: " << report.worst[0].function << " / " << report.worst[0].variable << " analytic "
                  << report.worst[0].analytic << " numeric " << report.worst[0].numeric);
   CHECK(report.passed);
