@@ -22,6 +22,11 @@
 
 namespace clutchopt {
 
+/// function_noise of the CVODES-twin gradient check: an absolute floor of 2e-3 (scaled) at
+/// the step 1e-5 (see RunOptimizeSection's use).
+inline constexpr double kClosedLoopGradientCheckNoise = 2e-8;
+
+
 std::string JoinNames(const std::vector<std::string>& names);
 /// The number under key (> 0 required), or fallback when absent.
 double Positive(const TomlContext& c, const std::string& key, double fallback);
@@ -106,7 +111,11 @@ SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const s
     tight.relative_tolerance = 1e-10;
     tight.absolute_tolerance = 1e-12;
     const ProblemType twin(base, tight);
-    s.check = optimize::CheckGradients(twin, s.start, 1e-5, 2e-3);
+    // The central difference of the closed-loop outputs has its own error of ~1e-3 (scaled)
+    // near the C¹ kinks of the smooth saturations (tests/simulate_problem_gradients_test.cpp),
+    // far above CVODES's noise: the floor atol = noise · max(1, |F|) / h is set to 2e-3 for
+    // h = 1e-5, the absolute level the former check used, so errors below it are not seen.
+    s.check = optimize::CheckGradients(twin, s.start, 1e-5, 2e-3, kClosedLoopGradientCheckNoise);
   } else {
     s.check = optimize::CheckGradients(*s.problem, s.start, 1e-6, 1e-4);
   }
@@ -115,6 +124,17 @@ SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const s
 }
 
 Json ResultToJson(const optimize::OptimizationResult& result, ConstraintDetail detail = ConstraintDetail::every);
+
+/// The gradient check at the start for a summary: counts, verdict and the worst entries
+/// (function, variable, scaled analytic and numeric derivatives, error, absolute floor).
+inline Json GradientCheckJson(const optimize::GradientCheckReport& check) {
+  Json worst = Json::array();
+  for (const auto& e : check.worst)
+    worst.push_back({{"function", e.function}, {"variable", e.variable}, {"analytic", e.analytic}, {"numeric", e.numeric},
+                     {"error", e.error}, {"absolute_floor", e.absolute_floor}});
+  return {{"derivatives_checked", check.derivatives_checked}, {"max_error", check.max_error}, {"passed", check.passed},
+          {"worst", worst}};
+}
 Json FiguresToJson(const optimize::DesignFigures& figures);
 
 /// variables.csv: bounds, start and optimum of every variable.
