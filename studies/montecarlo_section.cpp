@@ -8,6 +8,7 @@
 #include "studies/case_records.hpp"
 #include "studies/gnuplot_script.hpp"
 #include "studies/section_fields.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -100,12 +101,19 @@ std::string LimitArrows(const MonteCarloSpec& spec, std::size_t k) {
   return s.str();
 }
 
+// [[montecarlo]]'s own numbers (samples, seed and sampling belong to the uncertain inputs).
+constexpr auto kMonteCarloFields = [](MonteCarloSpec& spec, auto&& visit) {
+  visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
+  visit(spec.histogram_bins, SettingInfo{"histogram_bins", "", 2, 1000});
+};
+
 }  // namespace
 
 MonteCarloSpec ReadMonteCarloSpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys({"name", "title", "samples", "sampling", "seed", "diaphragm_fit", "tolerances", "design", "design_from", "outputs", "at",
-               "target_normal_force_N", "scenarios", "limits", "confidence", "histogram_bins"});
   MonteCarloSpec spec;
+  ReadSettings(c, spec, kMonteCarloFields,
+               {"name", "title", "samples", "sampling", "seed", "diaphragm_fit", "tolerances", "design", "design_from", "outputs", "at",
+                "target_normal_force_N", "scenarios", "limits"});
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or("");
   spec.where = c.Where(nullptr) + c.path;
@@ -142,8 +150,6 @@ MonteCarloSpec ReadMonteCarloSpec(const TomlContext& c, const ResolvedParameters
       spec.limits.push_back(limit);
     }
   }
-  spec.confidence = NumberIn(c, "confidence", spec.confidence, 0.5, 0.9999, false, "");
-  spec.histogram_bins = static_cast<int>(c.Integer("histogram_bins", 2, 1000).value_or(spec.histogram_bins));
   CheckCaseOutputsAt(c, spec, spec.design.params);
   return spec;
 }
