@@ -10,6 +10,8 @@
 #include <fstream>
 #include <numbers>
 
+#include <nlohmann/json.hpp>
+
 #include "studies/input_error.hpp"
 #include "studies/uncertain_inputs.hpp"
 #include "tests/temporary_directory.hpp"
@@ -54,7 +56,10 @@ TEST_CASE("samples drawn from a fit's covariance reproduce its mean and covarian
   REQUIRE(fit.form == "poly");
   REQUIRE(fit.mean.size() == 5);
   CHECK(inputs.Columns()[0] == "downward_poly5.c1_N");
-  CHECK(fit.mean(0) == Approx(1013.1800917177377).epsilon(1e-14));  // the file's value
+  // The mean is the file's value of c1, read here apart from the code under test.
+  std::ifstream file(kPolyFit);
+  const double c1_in_file = nlohmann::json::parse(file)["parameters"][0]["value"].get<double>();
+  CHECK(fit.mean(0) == c1_in_file);
   const std::int64_t n = 20000;
   const UncertainSampler sampler(inputs, n);
   const ActuatorParams<double> nominal;
