@@ -14,7 +14,7 @@ endfunction()
 
 clutchopt_add_test(model_actuator_params_test clutchopt::model)
 clutchopt_add_test(model_aiding_force_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(model_ball_screw_test clutchopt::model)
+clutchopt_add_test(model_ball_screw_test clutchopt::model Ceres::ceres)
 clutchopt_add_test(model_diaphragm_test clutchopt::model Ceres::ceres)
 clutchopt_add_test(model_lever_test clutchopt::model)
 clutchopt_add_test(model_quasi_static_test clutchopt::model Ceres::ceres)

@@ -1,7 +1,12 @@
 // Ball screw (3)-(8): the closed form tan(alpha_b + atan(mu)) against the force balances.
 #include <catch2/catch.hpp>
 
+#include <ceres/jet.h>
+
+#include <cmath>
+
 #include "model/ball_screw.hpp"
+#include "model/screw_friction.hpp"
 
 using namespace clutchopt;
 
@@ -31,4 +36,19 @@ TEST_CASE("screw: engaging > frictionless > releasing > 0 - efficiency about 63 
   CHECK(IsBackDrivable(s));
   s.static_friction = 0.2;
   CHECK_FALSE(IsBackDrivable(s));
+}
+
+TEST_CASE("the screw ratio from tan(alpha_b) equals tan(alpha_b + atan(mu)), with its derivatives", "[ball_screw]") {
+  // (t + mu) / (1 - mu t) against the composed tangent, and d/dmu against the closed form
+  // of the composed expression: d tan(a + atan mu)/dmu = (1 + tan²(a + atan mu)) / (1 + mu²).
+  for (const double lead_angle : {0.02, 0.06, 0.2}) {
+    for (const double mu : {-0.3, -0.01, 0.0, 0.005, 0.1, 0.3}) {
+      const double t = std::tan(lead_angle);
+      const double composed = std::tan(lead_angle + std::atan(mu));
+      CHECK(ScrewTorqueRatioFromLeadTangent(t, mu) == Approx(composed).epsilon(1e-14));
+      using Jet = ceres::Jet<double, 1>;
+      const Jet ratio = ScrewTorqueRatioFromLeadTangent(Jet(t), Jet(mu, 0));
+      CHECK(ratio.v[0] == Approx((1.0 + composed * composed) / (1.0 + mu * mu)).epsilon(1e-12));
+    }
+  }
 }
