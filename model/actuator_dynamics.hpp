@@ -209,10 +209,21 @@ struct PowerFlows {
   T conversion_mismatch;   ///< (Km − Kb) i ωm (0 with Kb = Km)
 };
 
-/// (D1)-(D2) and everything computed on the way.
+/// What EvaluateActuatorForces computes besides the rates.
+enum class ForceDetail {
+  everything,  ///< every field of ActuatorForces
+  /// only what (D1)-(D2) and PowerFlows need: normal_force, aiding_force and
+  /// spring_energy are NaN (not computed; the closed loop's right-hand side reads none)
+  rates,
+};
+
+/// (D1)-(D2) and everything computed on the way. The lever's cos θ and sin θ, the
+/// spring length and the speed part of the smooth friction law are computed once and
+/// shared (the same values as the single-purpose functions, bit for bit).
 template <class T>
 ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const DynamicsParams<T>& d,
-                                         const ActuatorState<T>& x, const ActuatorInput<T>& u) {
+                                         const ActuatorState<T>& x, const ActuatorInput<T>& u,
+                                         ForceDetail detail = ForceDetail::everything) {
   using std::cos;
   using std::sin;
   using std::tan;
@@ -222,15 +233,20 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
   f.lever_angle = LeverAngleFromMotorAngle(p.lever, k, x.motor_angle);
   const T cosine = cos(f.lever_angle);
   const T sine = sin(f.lever_angle);
-  f.transmission = LeverAnglePerMotorAngle(p.lever, k, f.lever_angle);
+  f.transmission = k / p.lever.slider_arm * cosine * cosine;  // LeverAnglePerMotorAngle
   const T transmission_slope = T(-2.0) * (k / p.lever.slider_arm) * cosine * sine * f.transmission;  // J' [1/rad]
   f.lever_rate = f.transmission * x.motor_speed;
   f.piston_travel = PistonTravelFromLeverAngle(p.lever, f.lever_angle);
   f.piston_force = PistonForce(p.diaphragm, f.piston_travel);
-  f.normal_force = NormalForce(p.diaphragm, f.piston_travel);
-  f.aiding_force = AidingForce(p.spring, p.lever, p.piston_arm_model, f.lever_angle);
-  f.spring_moment = SpringMoment(p.spring, p.lever, f.lever_angle);
-  f.spring_energy = SpringEnergy(p.spring, p.lever, f.lever_angle);
+  const T spring_length = SpringLengthFromCosine(p.lever, cosine);
+  f.spring_moment = SpringMomentFromLength(p.spring, p.lever, spring_length, sine);
+  if (detail == ForceDetail::everything) {
+    f.normal_force = NormalForce(p.diaphragm, f.piston_travel);
+    f.aiding_force = AidingForce(p.spring, p.lever, p.piston_arm_model, f.lever_angle);
+    f.spring_energy = SpringEnergyFromLength(p.spring, p.lever, spring_length);
+  } else {
+    f.normal_force = f.aiding_force = f.spring_energy = NotANumber<T>();
+  }
   f.piston_moment_arm = PistonMomentArm(p.lever, p.piston_arm_model, f.lever_angle);
   const EndStopTorque<T> stop = EvaluateEndStops(d.end_stops, d.end_stop_model, x.motor_angle, x.motor_speed);
   f.end_stop_torque = stop.torque;
@@ -254,14 +270,15 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
     case FrictionLaw::frictionless:
       break;
     case FrictionLaw::smooth: {
+      const T speed_factor = SmoothFrictionSpeedFactor(p.screw, d.friction, x.motor_speed);
       T slider_force = load;
       for (int pass = 0; pass < 2; ++pass) {
         ratio = ScrewTorqueRatioFromLeadTangent(
-            f.lead_tangent, SmoothFrictionCoefficient(p.screw, d.friction, x.motor_speed, slider_force));
+            f.lead_tangent, SmoothFrictionCoefficientFromSpeedFactor(speed_factor, d.friction, slider_force));
         slider_force = inertia_coefficient * acceleration_for(ratio) + load;
       }
-      ratio = ScrewTorqueRatioFromLeadTangent(f.lead_tangent,
-                                              SmoothFrictionCoefficient(p.screw, d.friction, x.motor_speed, slider_force));
+      ratio = ScrewTorqueRatioFromLeadTangent(
+          f.lead_tangent, SmoothFrictionCoefficientFromSpeedFactor(speed_factor, d.friction, slider_force));
       break;
     }
     case FrictionLaw::stick_slip: {

@@ -77,16 +77,32 @@ T SignOf(const T& x) {
   return T(v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0));
 }
 
+/// The speed part of (F2), μ(ωm) tanh(ωm/ωt) [1]: what the smooth law needs of ωm, for a
+/// caller that evaluates the law at several slider forces and one speed (the friction
+/// fixed point of the dynamics: one exp and one tanh instead of three each).
+template <class T>
+T SmoothFrictionSpeedFactor(const BallScrewParams<T>& screw, const FrictionParams<T>& f, const T& motor_speed) {
+  using std::exp;
+  using std::tanh;
+  const T r = motor_speed / f.static_bump_width;
+  const T magnitude = screw.kinetic_friction + (screw.static_friction - screw.kinetic_friction) * exp(-r * r);
+  return magnitude * tanh(motor_speed / f.sliding_velocity_width);
+}
+
+/// (F2) from its speed part (SmoothFrictionSpeedFactor) at the slider force Fm [N]; the
+/// same value as SmoothFrictionCoefficient bit for bit.
+template <class T>
+T SmoothFrictionCoefficientFromSpeedFactor(const T& speed_factor, const FrictionParams<T>& f, const T& slider_force) {
+  using std::tanh;
+  return speed_factor * tanh(slider_force / f.force_sign_width);
+}
+
 /// (F2): smooth effective friction coefficient μeff [1] at motor speed [rad/s] and
 /// slider force [N].
 template <class T>
 T SmoothFrictionCoefficient(const BallScrewParams<T>& screw, const FrictionParams<T>& f, const T& motor_speed,
                             const T& slider_force) {
-  using std::exp;
-  using std::tanh;
-  const T r = motor_speed / f.static_bump_width;
-  const T magnitude = screw.kinetic_friction + (screw.static_friction - screw.kinetic_friction) * exp(-r * r);
-  return magnitude * tanh(motor_speed / f.sliding_velocity_width) * tanh(slider_force / f.force_sign_width);
+  return SmoothFrictionCoefficientFromSpeedFactor(SmoothFrictionSpeedFactor(screw, f, motor_speed), f, slider_force);
 }
 
 /// Exact kinetic coefficient μBk sign(ωm) sign(Fm) [1] (sliding branch of (6)-(8)).

@@ -30,14 +30,21 @@ void VisitFields(SpringParams<T>& p, Visitor&& visit) {
   visit(p.stiffness, FieldInfo{"stiffness", "Ks", "N/m", 0.0, 1e9, "aiding-spring stiffness (Table 3 prints 7e7; default 7e4)"});
 }
 
+/// (12): ls [m] from cos θ [1] (for a caller that has cos θ already; the same value as
+/// SpringLength bit for bit).
+template <class T>
+T SpringLengthFromCosine(const LeverParams<T>& lever, const T& lever_cosine) {
+  using std::sqrt;
+  const T& l2 = lever.spring_pivot_distance;
+  const T& l0 = lever.spring_attachment_arm;
+  return sqrt(l2 * l2 + l0 * l0 - T(2.0) * l2 * l0 * lever_cosine);
+}
+
 /// (12): ls [m] at lever angle θ [rad].
 template <class T>
 T SpringLength(const LeverParams<T>& lever, const T& lever_angle) {
   using std::cos;
-  using std::sqrt;
-  const T& l2 = lever.spring_pivot_distance;
-  const T& l0 = lever.spring_attachment_arm;
-  return sqrt(l2 * l2 + l0 * l0 - T(2.0) * l2 * l0 * cos(lever_angle));
+  return SpringLengthFromCosine(lever, T(cos(lever_angle)));
 }
 
 /// Δ = ls − (l2 − l0), spring extension from its θ = 0 length [m].
@@ -59,17 +66,34 @@ T SpringAngleSine(const LeverParams<T>& lever, const T& lever_angle) {
   return lever.spring_attachment_arm * sin(lever_angle) / SpringLength(lever, lever_angle);
 }
 
+/// Ms [N·m] from the spring length ls [m] (SpringLength) and sin θ [1]: the same
+/// expression as SpringMoment, for a caller that has ls and sin θ already (one sqrt, no
+/// trigonometry; the same value bit for bit).
+template <class T>
+T SpringMomentFromLength(const SpringParams<T>& spring, const LeverParams<T>& lever, const T& spring_length,
+                         const T& lever_sine) {
+  const T force = spring.preload - spring.stiffness * (spring_length - (lever.spring_pivot_distance -
+                                                                        lever.spring_attachment_arm));
+  return force * lever.spring_pivot_distance * (lever.spring_attachment_arm * lever_sine / spring_length);
+}
+
 /// Ms = Fs l2 sin α [N·m], the spring's moment on the lever about O (aiding when > 0).
 template <class T>
 T SpringMoment(const SpringParams<T>& spring, const LeverParams<T>& lever, const T& lever_angle) {
   return SpringForce(spring, lever, lever_angle) * lever.spring_pivot_distance * SpringAngleSine(lever, lever_angle);
 }
 
+/// U [J] from the spring length ls [m] (SpringLength): the same value as SpringEnergy.
+template <class T>
+T SpringEnergyFromLength(const SpringParams<T>& spring, const LeverParams<T>& lever, const T& spring_length) {
+  const T extension = spring_length - (lever.spring_pivot_distance - lever.spring_attachment_arm);
+  return -spring.preload * extension + T(0.5) * spring.stiffness * extension * extension;
+}
+
 /// U = −Fp Δ + ½ Ks Δ² [J], stored spring energy relative to θ = 0; Ms = −dU/dθ.
 template <class T>
 T SpringEnergy(const SpringParams<T>& spring, const LeverParams<T>& lever, const T& lever_angle) {
-  const T extension = SpringExtension(lever, lever_angle);
-  return -spring.preload * extension + T(0.5) * spring.stiffness * extension * extension;
+  return SpringEnergyFromLength(spring, lever, SpringLength(lever, lever_angle));
 }
 
 }  // namespace clutchopt

@@ -178,7 +178,7 @@ struct ForceAidedSystem {
     const ControllerOutput<T> c = EvaluateController(controller, actuator.limits, saturation, s.controller,
                                                      motor_angle_command, s.plant.motor_angle, s.plant.current);
     const ActuatorInput<T> u{c.voltage, disturbance_force};
-    const ActuatorForces<T> f = EvaluateActuatorForces(actuator, dynamics, s.plant, u);
+    const ActuatorForces<T> f = EvaluateActuatorForces(actuator, dynamics, s.plant, u, ForceDetail::rates);
     ClosedLoopState<T> r;
     r.plant.motor_angle = s.plant.motor_speed;
     r.plant.motor_speed = f.motor_acceleration;
