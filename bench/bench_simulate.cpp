@@ -95,7 +95,9 @@ BENCHMARK(BM_Rk4)->ArgName("step_us")->Arg(150)->Arg(100)->Arg(50)->Unit(benchma
 // the default AdaptiveOptions (method 1 with the compiled vector kernels,
 // simulate/fast_serial_vector.hpp: the same numbers bit for bit); method 4: method 3 with
 // only the kinematic outputs at the samples (force_outputs = false: θm, lp, Fn, ...; what
-// the Fn error and the minimal program read).
+// the Fn error and the minimal program read); method 5: method 4 without the energy
+// states (energies = false: CVODE over the 6 dynamic states, what the minimal program
+// integrates and reads).
 void SetMethod(AdaptiveOptions& options, std::int64_t method) {
   options.use_quadrature_structure = method >= 1;
   options.reuse_equal_samples = method >= 1;
@@ -103,6 +105,7 @@ void SetMethod(AdaptiveOptions& options, std::int64_t method) {
   options.energy_as_quadratures = method == 2;
   options.compiled_vector_operations = method >= 2;
   options.force_outputs = method <= 3;
+  options.energies = method <= 4;
 }
 
 void BM_CvodeBdf(benchmark::State& state) {
@@ -142,7 +145,7 @@ void BM_CvodeBdfStepAtZero(benchmark::State& state) {
   }
   Report(state, t, true);
 }
-BENCHMARK(BM_CvodeBdfStepAtZero)->ArgName("method")->DenseRange(0, 4)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CvodeBdfStepAtZero)->ArgName("method")->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
 // The same, sampled every 10 ms instead of 1 ms (the cost of the samples).
 void BM_CvodeBdfSparseSamples(benchmark::State& state) {

@@ -184,20 +184,29 @@ struct CvodeSolver::Impl {
     const double* lu = self->lu.data();
     const double* coupling = self->coupling.data();
     double* z = self->work.data();
-    for (std::size_t r = 0; r < nd; ++r) z[r] = rhs[self->dynamic[r]];
-    for (std::size_t k = 0; k < nd; ++k) std::swap(z[k], z[self->pivot[k]]);
-    for (std::size_t r = 1; r < nd; ++r)
-      for (std::size_t c = 0; c < r; ++c) z[r] -= lu[r * nd + c] * z[c];
+    const sunindextype* dynamic = self->dynamic.data();
+    const sunindextype* quadratures = self->quadratures.data();
+    const std::size_t* pivot = self->pivot.data();
+    for (std::size_t r = 0; r < nd; ++r) z[r] = rhs[dynamic[r]];
+    for (std::size_t k = 0; k < nd; ++k) std::swap(z[k], z[pivot[k]]);
+    // Each row's sum in a register (the same operations in the same order as
+    // z[r] -= l_rc z[c] in place, without a store and reload per term).
+    for (std::size_t r = 1; r < nd; ++r) {
+      double value = z[r];
+      for (std::size_t c = 0; c < r; ++c) value -= lu[r * nd + c] * z[c];
+      z[r] = value;
+    }
     for (std::size_t r = nd; r-- > 0;) {
-      for (std::size_t c = r + 1; c < nd; ++c) z[r] -= lu[r * nd + c] * z[c];
-      z[r] /= lu[r * nd + r];
+      double value = z[r];
+      for (std::size_t c = r + 1; c < nd; ++c) value -= lu[r * nd + c] * z[c];
+      z[r] = value / lu[r * nd + r];
     }
     for (std::size_t r = 0; r < nq; ++r) {
-      double value = rhs[self->quadratures[r]];
+      double value = rhs[quadratures[r]];
       for (std::size_t c = 0; c < nd; ++c) value += coupling[r * nd + c] * z[c];
-      solution[self->quadratures[r]] = value;
+      solution[quadratures[r]] = value;
     }
-    for (std::size_t r = 0; r < nd; ++r) solution[self->dynamic[r]] = z[r];
+    for (std::size_t r = 0; r < nd; ++r) solution[dynamic[r]] = z[r];
     return 0;
   }
 

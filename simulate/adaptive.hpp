@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <array>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -62,6 +63,14 @@ struct AdaptiveOptions {
   /// θm, ωm, i, θm*, Fd, θ, lp, Fc, Fn), the others NaN — for a caller that reads no
   /// more (no controller and force balance per sample). Only Systems with KinematicOutputs.
   bool force_outputs = true;
+  /// false: the "energy.*" states are not integrated (no rate depends on them): CVODE
+  /// integrates the dynamic states only (6 instead of 15 for ForceAidedSystem: Newton,
+  /// interpolation and vector work over 6), the energy states and the output
+  /// electrical_energy are NaN in the trajectory — for a caller that reads no energy.
+  /// The error test then runs over the dynamic states alone (as in a plain 6-state
+  /// program): a different step sequence, no looser. Default true (everything).
+  /// SimulateSensitivities reads SensitivityOutputs::energies instead.
+  bool energies = true;
 };
 
 /// How CVODES integrates forward sensitivities (simulate/sensitivity.hpp).
@@ -148,8 +157,11 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   // on a full state whose q entries are left at their last sampled values.
   std::vector<std::size_t> dynamic, quadratures;
   for (std::size_t i = 0; i < n; ++i) (quadrature[i] ? quadratures : dynamic).push_back(i);
-  const bool split = options.energy_as_quadratures && !quadratures.empty();
-  CvodeSolver solver(split ? dynamic.size() : n, options, split ? std::vector<bool>{} : quadrature);
+  // Without the energies CVODE sees the dynamic states alone as well, with no quadratures.
+  const bool without_energies = !options.energies && !quadratures.empty();
+  const bool split = options.energy_as_quadratures && !quadratures.empty() && !without_energies;
+  const bool dynamic_only = split || without_energies;
+  CvodeSolver solver(dynamic_only ? dynamic.size() : n, options, dynamic_only ? std::vector<bool>{} : quadrature);
   if (split) solver.EnableQuadratures(quadratures.size());
   std::vector<double> dynamic_state(dynamic.size()), quadrature_state(quadratures.size());
   std::array<double, n> frame{};  // the full state the split right-hand sides fill in
@@ -176,8 +188,26 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
       std::array<double, System::kStateSize> rate;
       system.Derivative(x, command, disturbance, rate);
       ++equilibrium_checks;
-      at_equilibrium = std::all_of(rate.begin(), rate.end(), [](double r) { return r == 0.0; });
+      // (Without the energies only the integrated rates count: a held current dissipates.)
+      at_equilibrium = without_energies
+                           ? std::all_of(dynamic.begin(), dynamic.end(), [&](std::size_t i) { return rate[i] == 0.0; })
+                           : std::all_of(rate.begin(), rate.end(), [](double r) { return r == 0.0; });
       if (at_equilibrium) return;
+    }
+    if (without_energies) {
+      frame = x;
+      for (std::size_t k = 0; k < dynamic.size(); ++k) dynamic_state[k] = x[dynamic[k]];
+      solver.Restart(t0, dynamic_state.data(),
+                     [&system, &command, &disturbance, &dynamic, &frame](const double* state, double* rate) {
+                       std::array<double, System::kStateSize> in = frame, out;
+                       for (std::size_t k = 0; k < dynamic.size(); ++k) in[dynamic[k]] = state[k];
+                       if constexpr (requires { system.Derivative(in, command, disturbance, out, false); })
+                         system.Derivative(in, command, disturbance, out, false);  // no power flows
+                       else
+                         system.Derivative(in, command, disturbance, out);
+                       for (std::size_t k = 0; k < dynamic.size(); ++k) rate[k] = out[dynamic[k]];
+                     });
+      return;
     }
     if (!split) {
       solver.Restart(t0, x.data(), [&system, &command, &disturbance](const double* state, double* rate) {
@@ -216,6 +246,9 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
     const double target = grid.times[g];
     if (target > t) {
       if (at_equilibrium) {
+      } else if (without_energies) {
+        solver.AdvanceTo(target, segment_end, dynamic_state.data());
+        for (std::size_t k = 0; k < dynamic.size(); ++k) x[dynamic[k]] = dynamic_state[k];
       } else if (!split) {
         solver.AdvanceTo(target, segment_end, x.data());
       } else {
@@ -241,6 +274,10 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
         throw std::invalid_argument("SimulateAdaptive: force_outputs = false needs a System with KinematicOutputs");
       }
       trajectory.states.emplace_back(x.begin(), x.end());
+      if (without_energies) {  // not integrated: NaN, so that a use shows
+        trajectory.outputs.back().electrical_energy = std::numeric_limits<double>::quiet_NaN();
+        for (std::size_t i : quadratures) trajectory.states.back()[i] = std::numeric_limits<double>::quiet_NaN();
+      }
       sampled_state = x, sampled_command = command, sampled_disturbance = disturbance, have_sample = true;
     }
   }

@@ -94,7 +94,11 @@ inline TimeGrid MakeTimeGrid(const Scenario& s) {
   for (const auto& e : s.setpoints) points.emplace_back(e.time_s, false);
   for (const auto& e : s.disturbances) points.emplace_back(e.time_s, false);
   points.emplace_back(s.duration_s, false);
-  std::sort(points.begin(), points.end());
+  // The samples are in order already: sort the events and merge (the order std::sort of
+  // all points gives, without sorting the ~1000 samples again).
+  const auto first_event = points.begin() + (samples + 1);
+  std::sort(first_event, points.end());
+  std::inplace_merge(points.begin(), first_event, points.end());
   const double tolerance = 1e-9 * s.sample_interval_s;
   for (const auto& [t, sample] : points) {
     if (!grid.times.empty() && std::abs(t - grid.times.back()) <= tolerance) {
