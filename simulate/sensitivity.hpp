@@ -156,14 +156,16 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
     plain.Derivative(frame, command_value, disturbance_value, out, energies);
     for (std::size_t k = 0; k < ni; ++k) rate[k] = out[integrated[k]];
   };
-  // One Jet pass: the derivative parts of f(Jet(x, s), p) are J s_j + ∂f/∂p_j.
-  std::vector<double> frame_columns = s;
+  // One Jet pass: the derivative parts of f(Jet(x, s), p) are J s_j + ∂f/∂p_j. The Jet
+  // state is kept between calls: the entries not integrated stay as they are (NaN), the
+  // integrated ones are overwritten from CVODES' vectors.
+  typename System::StateVector in = as_jets(x.data(), s.data());
   auto sensitivity_rhs = [&](const double* state, const double* columns, double* rates) {
     for (std::size_t k = 0; k < ni; ++k) {
-      frame[integrated[k]] = state[k];
-      for (std::size_t j = 0; j < m; ++j) frame_columns[j * n + integrated[k]] = columns[j * ni + k];
+      Jet& entry = in[integrated[k]];
+      entry.a = state[k];
+      for (std::size_t j = 0; j < m; ++j) entry.v[static_cast<int>(j)] = columns[j * ni + k];
     }
-    const typename System::StateVector in = as_jets(frame.data(), frame_columns.data());
     typename System::StateVector out;
     system.Derivative(in, command, disturbance, out, energies);
     for (std::size_t j = 0; j < m; ++j)
