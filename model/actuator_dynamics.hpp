@@ -242,7 +242,9 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
   f.spring_moment = SpringMomentFromLength(p.spring, p.lever, spring_length, sine);
   if (detail == ForceDetail::everything) {
     f.normal_force = NormalForce(p.diaphragm, f.piston_travel);
-    f.aiding_force = AidingForce(p.spring, p.lever, p.piston_arm_model, f.lever_angle);
+    f.aiding_force = p.piston_arm_model == PistonArmModel::as_printed  // AidingForce with cos θ, sin θ shared
+                         ? AidingForceClosedFormFromTrig(p.spring, p.lever, cosine, sine)
+                         : AidingForce(p.spring, p.lever, p.piston_arm_model, f.lever_angle);
     f.spring_energy = SpringEnergyFromLength(p.spring, p.lever, spring_length);
   } else {
     f.normal_force = f.aiding_force = f.spring_energy = NotANumber<T>();

@@ -14,16 +14,24 @@
 
 namespace clutchopt {
 
+/// (35) from cos θ and sin θ [1] (for a caller that has them; the same value as
+/// AidingForceClosedForm bit for bit).
+template <class T>
+T AidingForceClosedFormFromTrig(const SpringParams<T>& spring, const LeverParams<T>& lever, const T& lever_cosine,
+                                const T& lever_sine) {
+  using std::sqrt;
+  const T ratio = lever.spring_attachment_arm / lever.spring_pivot_distance;  // r0 [1]
+  const T s = sqrt(T(1.0) + ratio * ratio - T(2.0) * ratio * lever_cosine);
+  return (spring.preload - spring.stiffness * lever.spring_pivot_distance * (ratio - T(1.0) + s)) *
+         (ratio * lever_sine / s) * (lever.spring_pivot_distance / lever.piston_arm);
+}
+
 /// (35): Fseq [N] at lever angle θ [rad], closed form, printed piston arm l1.
 template <class T>
 T AidingForceClosedForm(const SpringParams<T>& spring, const LeverParams<T>& lever, const T& lever_angle) {
   using std::cos;
   using std::sin;
-  using std::sqrt;
-  const T ratio = lever.spring_attachment_arm / lever.spring_pivot_distance;  // r0 [1]
-  const T s = sqrt(T(1.0) + ratio * ratio - T(2.0) * ratio * cos(lever_angle));
-  return (spring.preload - spring.stiffness * lever.spring_pivot_distance * (ratio - T(1.0) + s)) *
-         (ratio * sin(lever_angle) / s) * (lever.spring_pivot_distance / lever.piston_arm);
+  return AidingForceClosedFormFromTrig(spring, lever, T(cos(lever_angle)), T(sin(lever_angle)));
 }
 
 /// (34): Fseq [N] composed from (11)-(13), printed piston arm l1.
