@@ -397,3 +397,39 @@ TEST_CASE("kinematic outputs equal the full outputs in the fields they compute",
     CHECK(std::isnan(some.outputs[k].voltage));
   }
 }
+
+// AdaptiveOptions::energies = false: CVODE integrates the 6 dynamic states only. The
+// dynamics must be as accurate as with the energy states (against RK4 at 10 µs, whose own
+// error is ~1e-9 of 3000 N), and what was not integrated must show as NaN.
+TEST_CASE("CVODE without the energy states: the same dynamics, energies NaN", "[simulate][adaptive]") {
+  for (const char* diaphragm : {"upward", "downward"}) {
+    ForceAidedSystem<double> system;
+    system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
+    Scenario s = StepScenario(1.0, 0.1, 36.0);
+    s.disturbances = {{0.6, 15.0}};
+    const auto reference = SimulateFixedStep(system, s, 1e-5);
+    AdaptiveOptions options;
+    const auto with = SimulateAdaptive(system, s, options);
+    options.energies = false;
+    const auto without = SimulateAdaptive(system, s, options);
+    REQUIRE(without.time.size() == reference.time.size());
+    double fn_without = 0.0, fn_with = 0.0, angle_between = 0.0, current_between = 0.0;
+    for (std::size_t k = 0; k < reference.time.size(); ++k) {
+      fn_without = std::max(fn_without, std::abs(without.outputs[k].normal_force - reference.outputs[k].normal_force));
+      fn_with = std::max(fn_with, std::abs(with.outputs[k].normal_force - reference.outputs[k].normal_force));
+      angle_between = std::max(angle_between, std::abs(without.outputs[k].motor_angle - with.outputs[k].motor_angle));
+      current_between = std::max(current_between, std::abs(without.outputs[k].current - with.outputs[k].current));
+      CHECK(std::isnan(without.outputs[k].electrical_energy));
+      CHECK(std::isfinite(without.outputs[k].stored_energy));
+      CHECK(without.outputs[k].voltage == Approx(reference.outputs[k].voltage).margin(1e-4));
+      for (std::size_t i = 0; i < without.states[k].size(); ++i)
+        CHECK(std::isnan(without.states[k][i]) == (without.state_names[i].rfind("energy.", 0) == 0));
+    }
+    INFO(diaphragm << ": |Fn - RK4| without energies " << fn_without << " N, with " << fn_with << " N; between "
+                   << angle_between << " rad, " << current_between << " A");
+    CHECK(fn_without < 1e-7 * 3000.0);
+    CHECK(angle_between < 1e-7 * 36.0);
+    CHECK(current_between < 1e-6 * 8.0);
+    CHECK(without.rhs_evaluations > 0);
+  }
+}
