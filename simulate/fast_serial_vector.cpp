@@ -14,25 +14,44 @@ inline double* Data(N_Vector v) { return NV_DATA_S(v); }
 // z = a x + b y with NVECTOR_SERIAL's cases: a = b (≠ ±1) → a (x + y), a = −b (≠ ±1) →
 // a (x − y); every other case there (axpy, sums, differences, one coefficient ±1) equals
 // a x + b y exactly in IEEE arithmetic (1·x = x, negation exact, + commutative).
-void LinearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
-  const long n = Length(z);
-  const double* xd = Data(x);
-  const double* yd = Data(y);
-  double* zd = Data(z);
+// The case depends on a and b only: chosen once per call (also for a whole vector array).
+enum class SumCase { common_factor, common_factor_difference, sum, axpy, xpby, general };
+
+inline SumCase ClassifySum(double a, double b) {
   const bool unit = a == 1.0 || a == -1.0 || b == 1.0 || b == -1.0;
-  if (!unit && a == b) {
-    for (long k = 0; k < n; ++k) zd[k] = a * (xd[k] + yd[k]);
-  } else if (!unit && a == -b) {
-    for (long k = 0; k < n; ++k) zd[k] = a * (xd[k] - yd[k]);
-  } else if (a == 1.0 && b == 1.0) {
-    for (long k = 0; k < n; ++k) zd[k] = xd[k] + yd[k];
-  } else if (b == 1.0) {
-    for (long k = 0; k < n; ++k) zd[k] = a * xd[k] + yd[k];
-  } else if (a == 1.0) {
-    for (long k = 0; k < n; ++k) zd[k] = xd[k] + b * yd[k];
-  } else {
-    for (long k = 0; k < n; ++k) zd[k] = a * xd[k] + b * yd[k];
+  if (!unit && a == b) return SumCase::common_factor;
+  if (!unit && a == -b) return SumCase::common_factor_difference;
+  if (a == 1.0 && b == 1.0) return SumCase::sum;
+  if (b == 1.0) return SumCase::axpy;
+  if (a == 1.0) return SumCase::xpby;
+  return SumCase::general;
+}
+
+inline void ApplySum(SumCase sum_case, double a, const double* xd, double b, const double* yd, double* zd, long n) {
+  switch (sum_case) {
+    case SumCase::common_factor:
+      for (long k = 0; k < n; ++k) zd[k] = a * (xd[k] + yd[k]);
+      return;
+    case SumCase::common_factor_difference:
+      for (long k = 0; k < n; ++k) zd[k] = a * (xd[k] - yd[k]);
+      return;
+    case SumCase::sum:
+      for (long k = 0; k < n; ++k) zd[k] = xd[k] + yd[k];
+      return;
+    case SumCase::axpy:
+      for (long k = 0; k < n; ++k) zd[k] = a * xd[k] + yd[k];
+      return;
+    case SumCase::xpby:
+      for (long k = 0; k < n; ++k) zd[k] = xd[k] + b * yd[k];
+      return;
+    case SumCase::general:
+      for (long k = 0; k < n; ++k) zd[k] = a * xd[k] + b * yd[k];
+      return;
   }
+}
+
+void LinearSum(double a, N_Vector x, double b, N_Vector y, N_Vector z) {
+  ApplySum(ClassifySum(a, b), a, Data(x), b, Data(y), Data(z), Length(z));
 }
 
 void Const(double c, N_Vector z) {
@@ -219,7 +238,8 @@ int DotProdMulti(int count, N_Vector x, N_Vector* y, double* products) {
 }
 
 int LinearSumVectorArray(int count, double a, N_Vector* x, double b, N_Vector* y, N_Vector* z) {
-  for (int i = 0; i < count; ++i) LinearSum(a, x[i], b, y[i], z[i]);
+  const SumCase sum_case = ClassifySum(a, b);
+  for (int i = 0; i < count; ++i) ApplySum(sum_case, a, Data(x[i]), b, Data(y[i]), Data(z[i]), Length(z[i]));
   return 0;
 }
 
@@ -246,7 +266,8 @@ int WrmsNormMaskVectorArray(int count, N_Vector* x, N_Vector* w, N_Vector id, do
 // Z[j][i] = a_j X[i] + Y[j][i], for i, for j (the fallback's order).
 int ScaleAddMultiVectorArray(int count, int sums, double* a, N_Vector* x, N_Vector** y, N_Vector** z) {
   for (int i = 0; i < count; ++i)
-    for (int j = 0; j < sums; ++j) LinearSum(a[j], x[i], 1.0, y[j][i], z[j][i]);
+    for (int j = 0; j < sums; ++j)
+      ApplySum(ClassifySum(a[j], 1.0), a[j], Data(x[i]), 1.0, Data(y[j][i]), Data(z[j][i]), Length(z[j][i]));
   return 0;
 }
 
