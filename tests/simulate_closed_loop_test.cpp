@@ -24,6 +24,20 @@ Scenario StepScenario(double duration, double step_time, double target_rad) {
   return s;
 }
 
+// The 36 rad step at 0.1 s with a 15 N push at 0.6 s, 1 s, on the named diaphragm.
+struct PushedStep {
+  ForceAidedSystem<double> system;
+  Scenario scenario;
+};
+
+PushedStep PushedStepOn(const char* diaphragm) {
+  PushedStep case_;
+  case_.system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
+  case_.scenario = StepScenario(1.0, 0.1, 36.0);
+  case_.scenario.disturbances = {{0.6, 15.0}};
+  return case_;
+}
+
 template <class T>
 std::array<T, kClosedLoopStateSize> Last(const Trajectory<T>& t) {
   std::array<T, kClosedLoopStateSize> x;
@@ -146,10 +160,7 @@ TEST_CASE("RK4 converges with order 4 on smooth dynamics", "[simulate][convergen
 
 TEST_CASE("RK4 and CVODE agree on the closed-loop step", "[simulate][adaptive]") {
   for (const char* diaphragm : {"upward", "downward"}) {
-    ForceAidedSystem<double> system;
-    system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
-    Scenario s = StepScenario(1.0, 0.1, 36.0);
-    s.disturbances = {{0.6, 15.0}};
+    const auto [system, s] = PushedStepOn(diaphragm);
     const auto fixed = SimulateFixedStep(system, s, 2.5e-5);
     AdaptiveOptions options;
     options.relative_tolerance = 1e-9;
@@ -287,10 +298,7 @@ TEST_CASE("energy states are quadratures: no rate depends on them (both Systems)
 // of either, both against a fine RK4 reference, for Fn, the motor angle and the energy.
 TEST_CASE("CVODE: structured Newton iteration matches the dense one and the RK4 reference", "[simulate][adaptive]") {
   for (const char* diaphragm : {"upward", "downward"}) {
-    ForceAidedSystem<double> system;
-    system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
-    Scenario s = StepScenario(1.0, 0.1, 36.0);
-    s.disturbances = {{0.6, 15.0}};
+    const auto [system, s] = PushedStepOn(diaphragm);
     const auto reference = SimulateFixedStep(system, s, 1e-5);
     AdaptiveOptions dense_options;
     dense_options.use_quadrature_structure = false;
@@ -403,10 +411,7 @@ TEST_CASE("kinematic outputs equal the full outputs in the fields they compute",
 // error is ~1e-9 of 3000 N), and what was not integrated must show as NaN.
 TEST_CASE("CVODE without the energy states: the same dynamics, energies NaN", "[simulate][adaptive]") {
   for (const char* diaphragm : {"upward", "downward"}) {
-    ForceAidedSystem<double> system;
-    system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
-    Scenario s = StepScenario(1.0, 0.1, 36.0);
-    s.disturbances = {{0.6, 15.0}};
+    const auto [system, s] = PushedStepOn(diaphragm);
     const auto reference = SimulateFixedStep(system, s, 1e-5);
     AdaptiveOptions options;
     const auto with = SimulateAdaptive(system, s, options);
