@@ -246,3 +246,47 @@ TEST_CASE("end stops: zero force before contact - restoring after - energy = int
           Approx(integral).epsilon(1e-6));
   }
 }
+
+// ForceDetail::rates (what the closed loop's right-hand side asks for) computes the same
+// rates and forces as ForceDetail::everything, bit for bit, and leaves the outputs-only
+// fields NaN so that a use of one shows. Also for Jets (the sensitivities' pass).
+TEST_CASE("forces for the rates only: the same rates bit for bit, the outputs-only fields NaN", "[dynamics]") {
+  using Jet = ceres::Jet<double, 2>;
+  for (const auto law : {FrictionLaw::smooth, FrictionLaw::stick_slip, FrictionLaw::frictionless}) {
+    for (const auto arm : {PistonArmModel::as_printed, PistonArmModel::virtual_work}) {
+      for (const double angle : {-0.5, 5.0, 20.0, 36.0, 47.5}) {
+        for (const double speed : {-40.0, -1e-4, 0.0, 3.0, 80.0}) {
+          ActuatorParams<Jet> p = CastParams<Jet>(ActuatorParams<double>{});
+          p.piston_arm_model = arm;
+          p.spring.preload.v[0] = 1.0;
+          DynamicsParams<Jet> d;
+          d.friction_law = law;
+          ActuatorState<Jet> x{Jet(angle), Jet(speed), Jet(2.5)};
+          x.motor_angle.v[1] = 1.0;
+          const ActuatorInput<Jet> u{Jet(9.0), Jet(15.0)};
+          const auto all = EvaluateActuatorForces(p, d, x, u);
+          const auto rates = EvaluateActuatorForces(p, d, x, u, ForceDetail::rates);
+          INFO("law " << int(law) << ", arm " << int(arm) << ", angle " << angle << ", speed " << speed);
+          for (auto member : {&ActuatorForces<Jet>::lever_angle, &ActuatorForces<Jet>::lever_rate,
+                              &ActuatorForces<Jet>::transmission, &ActuatorForces<Jet>::piston_travel,
+                              &ActuatorForces<Jet>::piston_force, &ActuatorForces<Jet>::spring_moment,
+                              &ActuatorForces<Jet>::piston_moment_arm, &ActuatorForces<Jet>::slider_force,
+                              &ActuatorForces<Jet>::screw_torque_ratio, &ActuatorForces<Jet>::motor_load_torque,
+                              &ActuatorForces<Jet>::motor_torque, &ActuatorForces<Jet>::end_stop_torque,
+                              &ActuatorForces<Jet>::stuck, &ActuatorForces<Jet>::motor_acceleration,
+                              &ActuatorForces<Jet>::current_rate}) {
+            REQUIRE((rates.*member).a == (all.*member).a);
+            REQUIRE((rates.*member).v[0] == (all.*member).v[0]);
+            REQUIRE((rates.*member).v[1] == (all.*member).v[1]);
+          }
+          CHECK(std::isnan(rates.normal_force.a));
+          CHECK(std::isnan(rates.aiding_force.a));
+          CHECK(std::isnan(rates.spring_energy.a));
+          CHECK(std::isfinite(all.normal_force.a));
+          CHECK(std::isfinite(all.aiding_force.a));
+          CHECK(std::isfinite(all.spring_energy.a));
+        }
+      }
+    }
+  }
+}

@@ -38,3 +38,19 @@ TEST_CASE("spring energy is zero at theta = 0 and falls as the preloaded spring 
   CHECK(SpringEnergy(p.spring, p.lever, 0.0) == Approx(0.0).margin(1e-12));  // rounding of ls - (l2 - l0)
   CHECK(SpringEnergy(p.spring, p.lever, 0.1) < 0.0);  // the spring gives energy to the lever
 }
+
+// The shared-geometry forms the dynamics use (one cos, one sqrt per right-hand side) are
+// the single-purpose functions' expressions: equal bit for bit, not just close.
+TEST_CASE("spring moment and energy from the spring length equal SpringMoment and SpringEnergy bit for bit", "[spring]") {
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> angle(-0.2, 1.4);
+  for (int trial = 0; trial < 500; ++trial) {
+    const auto p = testing::RandomParams(rng);
+    const double theta = angle(rng);
+    const double length = SpringLengthFromCosine(p.lever, std::cos(theta));
+    INFO("trial " << trial << ", theta " << theta);
+    REQUIRE(length == SpringLength(p.lever, theta));
+    REQUIRE(SpringMomentFromLength(p.spring, p.lever, length, std::sin(theta)) == SpringMoment(p.spring, p.lever, theta));
+    REQUIRE(SpringEnergyFromLength(p.spring, p.lever, length) == SpringEnergy(p.spring, p.lever, theta));
+  }
+}
