@@ -29,7 +29,8 @@ std::string Format(double value, const char* format = "%.6g") {
   return buffer;
 }
 
-double Median(std::vector<double> values) {
+// The median of `values`, which it reorders (std::nth_element).
+double MedianInPlace(std::vector<double>& values) {
   if (values.empty()) return kNaN;
   const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
   std::nth_element(values.begin(), middle, values.end());
@@ -279,9 +280,6 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.loss = options.loss.ToString();
   result.travel_min_m = *travel_low;
   result.travel_max_m = *travel_high;
-  result.travel_m = data.travel_m;
-  result.force_N = data.force_N;
-  result.line = data.line;
 
   // Forces and the weighted Jacobian of the free parameters, n × free, at `at` (one batch
   // call of the form); `forces` receives f(x_i).
@@ -435,34 +433,51 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     }
   }
 
-  // Residuals and goodness of fit (weighted).
-  result.fitted_N.resize(n);
-  result.residual_N.resize(n);
-  if (polynomial) {
-    // Σ_j b_j φ_j(x_i) in the order of PolynomialForm::Force (same bits), a block at a time.
-    std::vector<double> block(p * kBlockRows), block_mm(kBlockRows);
-    for (std::size_t start = 0; start < n; start += kBlockRows) {
-      const std::size_t m = std::min(kBlockRows, n - start);
-      travel_block_mm(start, m, block_mm.data());
-      polynomial->basis().Columns(block_mm.data(), m, block.data(), m);
-      double* fitted = result.fitted_N.data() + start;
-      for (std::size_t i = 0; i < m; ++i) fitted[i] = 0.0;
-      for (std::size_t j = 0; j < p; ++j)
-        for (std::size_t i = 0; i < m; ++i) fitted[i] += block[j * m + i] * params[j];
-    }
-  } else {
-    form->ForcesAndJacobian(params.data(), x.data(), n, result.fitted_N.data(), nullptr);
+  // Residuals and goodness of fit (weighted), a block of points at a time: the fitted
+  // forces and residuals are not kept (the per-point arrays of the result were ~0.5 MB per
+  // 10 000-point fit, which glibc returned to the kernel and page-faulted again on every
+  // call; studies/fit_section.cpp computes what points.csv needs from the curve).
+  std::vector<double> fitted_block(kBlockRows), scaled;  // scaled: sqrt(w) |residual| of every point, robust fits only
+  std::vector<double> basis_block, block_mm;
+  if (robust) scaled.resize(n);
+  if (polynomial) basis_block.resize(p * kBlockRows), block_mm.resize(kBlockRows);
+  std::vector<double> fitted_all;  // other forms: one batch call of the form
+  if (!polynomial) {
+    fitted_all.resize(n);
+    form->ForcesAndJacobian(params.data(), x.data(), n, fitted_all.data(), nullptr);
   }
-  double rss = 0, sum_w = 0, sum_wy = 0, sum_log_w = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    result.residual_N[i] = y[i] - result.fitted_N[i];
-    rss += w[i] * result.residual_N[i] * result.residual_N[i];
-    sum_w += w[i], sum_wy += w[i] * y[i];
+  // f(x_i) for i in [start, start + m), m <= kBlockRows; polynomials as Σ_j b_j φ_j(x_i) in
+  // the order of PolynomialForm::Force (same bits).
+  auto fitted_forces = [&](std::size_t start, std::size_t m) -> const double* {
+    if (!polynomial) return fitted_all.data() + start;
+    travel_block_mm(start, m, block_mm.data());
+    polynomial->basis().Columns(block_mm.data(), m, basis_block.data(), m);
+    double* fitted = fitted_block.data();
+    for (std::size_t i = 0; i < m; ++i) fitted[i] = 0.0;
+    for (std::size_t j = 0; j < p; ++j)
+      for (std::size_t i = 0; i < m; ++i) fitted[i] += basis_block[j * m + i] * params[j];
+    return fitted;
+  };
+  // |residual| × sqrt(w): the robust scale's median and the outlier count.
+  auto scaled_abs = [&](std::size_t i, double residual) { return root_weight(i) * std::fabs(residual); };
+  double rss = 0, sum_w = 0, sum_wy = 0, sum_log_w = 0, largest_scaled = 0;
+  double force_min = std::numeric_limits<double>::infinity(), force_max = -std::numeric_limits<double>::infinity();
+  for (std::size_t start = 0; start < n; start += kBlockRows) {
+    const std::size_t m = std::min(kBlockRows, n - start);
+    const double* fitted = fitted_forces(start, m);
+    for (std::size_t k = 0; k < m; ++k) {
+      const std::size_t i = start + k;
+      const double residual = y[i] - fitted[k];
+      rss += w[i] * residual * residual;
+      sum_w += w[i], sum_wy += w[i] * y[i];
+      force_min = std::min(force_min, fitted[k]), force_max = std::max(force_max, fitted[k]);
+      const double magnitude = scaled_abs(i, residual);
+      largest_scaled = std::max(largest_scaled, magnitude);
+      if (robust) scaled[i] = magnitude;
+    }
   }
   if (!unit_weights)
     for (std::size_t i = 0; i < n; ++i) sum_log_w += std::log(w[i]);
-  // |residual| × sqrt(w): the robust scale's median and the outlier count.
-  auto scaled_abs = [&](std::size_t i) { return root_weight(i) * std::fabs(result.residual_N[i]); };
   const double mean = sum_wy / sum_w;
   double tss = 0;
   for (std::size_t i = 0; i < n; ++i) tss += w[i] * (y[i] - mean) * (y[i] - mean);
@@ -470,12 +485,20 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.rss = rss;
   result.rmse = std::sqrt(rss / sum_w);
   result.r_squared = tss > 0 ? 1.0 - rss / tss : kNaN;
+  // Points with |residual| > 4 residual scales; the median's selection only reorders `scaled`.
+  std::size_t outliers = 0;
   if (robust) {
-    std::vector<double> scaled(n);
-    for (std::size_t i = 0; i < n; ++i) scaled[i] = scaled_abs(i);
-    result.residual_scale_N = 1.482602218505602 * Median(std::move(scaled));
+    result.residual_scale_N = 1.482602218505602 * MedianInPlace(scaled);
+    for (const double magnitude : scaled) outliers += magnitude > 4.0 * result.residual_scale_N ? 1 : 0;
   } else {
     result.residual_scale_N = std::sqrt(rss / dof);
+    // A second pass only when some point can be one (the largest is above the bound).
+    if (largest_scaled > 4.0 * result.residual_scale_N)
+      for (std::size_t start = 0; start < n; start += kBlockRows) {
+        const std::size_t m = std::min(kBlockRows, n - start);
+        const double* fitted = fitted_forces(start, m);
+        for (std::size_t k = 0; k < m; ++k) outliers += scaled_abs(start + k, y[start + k] - fitted[k]) > 4.0 * result.residual_scale_N ? 1 : 0;
+      }
   }
   const InformationCriteria criteria = ComputeInformationCriteria(rss, n, free, sum_log_w);
   result.log_likelihood = criteria.log_likelihood;
@@ -522,20 +545,22 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.model_diaphragm = form->ModelDiaphragm(result.internal_values);
   result.model_diaphragm["valid_travel_max"] = result.travel_max_m;
 
-  double force_min = *std::min_element(result.fitted_N.begin(), result.fitted_N.end());
-  double force_max = *std::max_element(result.fitted_N.begin(), result.fitted_N.end());
-  std::vector<double> grid_mm, grid_block;
+  std::vector<double> grid_mm;
   result.downward_regions = FindDownwardRegions(
       [&](double travel) { return form->Force(params.data(), travel * 1e3); },
       [&](const double* travel_m, std::size_t count, double* force_N) {
         grid_mm.resize(count);
         for (std::size_t i = 0; i < count; ++i) grid_mm[i] = travel_m[i] * 1e3;
         if (!polynomial) return form->ForcesAndJacobian(params.data(), grid_mm.data(), count, force_N, nullptr);
-        grid_block.resize(count * p);
-        polynomial->basis().Columns(grid_mm.data(), count, grid_block.data(), count);
-        for (std::size_t i = 0; i < count; ++i) force_N[i] = 0.0;
-        for (std::size_t j = 0; j < p; ++j)
-          for (std::size_t i = 0; i < count; ++i) force_N[i] += grid_block[j * count + i] * params[j];
+        // A block of grid points at a time (the basis of all 2001 would be 80 KB more per fit).
+        for (std::size_t start = 0; start < count; start += kBlockRows) {
+          const std::size_t m = std::min(kBlockRows, count - start);
+          polynomial->basis().Columns(grid_mm.data() + start, m, basis_block.data(), m);
+          double* force = force_N + start;
+          for (std::size_t i = 0; i < m; ++i) force[i] = 0.0;
+          for (std::size_t j = 0; j < p; ++j)
+            for (std::size_t i = 0; i < m; ++i) force[i] += basis_block[j * m + i] * params[j];
+        }
       },
       result.travel_min_m, result.travel_max_m, 1e-4 * (force_max - force_min + 1.0));
 
@@ -557,8 +582,6 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.warnings.push_back("valid only on the data range [" + Format(result.travel_min_m * 1e3) + ", " +
                             Format(result.travel_max_m * 1e3) + "] mm; the model gets valid_travel_max = " +
                             Format(result.travel_max_m * 1e3) + " mm");
-  std::size_t outliers = 0;
-  for (std::size_t i = 0; i < n; ++i) outliers += scaled_abs(i) > 4.0 * result.residual_scale_N ? 1 : 0;
   if (outliers > 0)
     result.warnings.push_back(std::to_string(outliers) + " point(s) have |residual| > 4 residual scales (" +
                               Format(4.0 * result.residual_scale_N) + " N): outliers?" +

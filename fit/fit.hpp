@@ -80,8 +80,6 @@ struct FitResult {
   double condition_number = 0;           ///< of the scaled design matrix (poly) or of J (nonlinear)
   double raw_monomial_condition_number = std::numeric_limits<double>::quiet_NaN();  ///< poly: of the unscaled Vandermonde matrix in lp/1mm
   double travel_min_m = 0, travel_max_m = 0;
-  std::vector<double> travel_m, force_N, fitted_N, residual_N;  ///< the points fitted
-  std::vector<long> line;
   std::vector<TravelRange> downward_regions;  ///< over the data range
   std::map<std::string, double> model_diaphragm;  ///< DiaphragmParams fields this fit sets (SI)
   std::vector<std::string> warnings;

@@ -71,9 +71,6 @@ FitResult ReferenceFitCurve(const ForceTravelData& data, const FitOptions& optio
   result.loss = options.loss.ToString();
   result.travel_min_m = *std::min_element(data.travel_m.begin(), data.travel_m.end());
   result.travel_max_m = *std::max_element(data.travel_m.begin(), data.travel_m.end());
-  result.travel_m = data.travel_m;
-  result.force_N = data.force_N;
-  result.line = data.line;
 
   std::vector<double> params = form->InitialGuess(x, y, w);
   for (std::size_t i = 0; i < p; ++i)
@@ -154,16 +151,15 @@ FitResult ReferenceFitCurve(const ForceTravelData& data, const FitOptions& optio
   }
 
   // Residuals and goodness of fit (weighted).
-  result.fitted_N.resize(n);
-  result.residual_N.resize(n);
+  std::vector<double> fitted_N(n), residual_N(n);
   double rss = 0, sum_w = 0, sum_wy = 0, sum_log_w = 0;
   std::vector<double> scaled_abs(n);
   for (std::size_t i = 0; i < n; ++i) {
-    result.fitted_N[i] = form->Force(params.data(), x[i]);
-    result.residual_N[i] = y[i] - result.fitted_N[i];
-    rss += w[i] * result.residual_N[i] * result.residual_N[i];
+    fitted_N[i] = form->Force(params.data(), x[i]);
+    residual_N[i] = y[i] - fitted_N[i];
+    rss += w[i] * residual_N[i] * residual_N[i];
     sum_w += w[i], sum_wy += w[i] * y[i], sum_log_w += std::log(w[i]);
-    scaled_abs[i] = std::sqrt(w[i]) * std::fabs(result.residual_N[i]);
+    scaled_abs[i] = std::sqrt(w[i]) * std::fabs(residual_N[i]);
   }
   const double mean = sum_wy / sum_w;
   double tss = 0;
@@ -218,8 +214,8 @@ FitResult ReferenceFitCurve(const ForceTravelData& data, const FitOptions& optio
   result.model_diaphragm = form->ModelDiaphragm(result.internal_values);
   result.model_diaphragm["valid_travel_max"] = result.travel_max_m;
 
-  double force_min = *std::min_element(result.fitted_N.begin(), result.fitted_N.end());
-  double force_max = *std::max_element(result.fitted_N.begin(), result.fitted_N.end());
+  double force_min = *std::min_element(fitted_N.begin(), fitted_N.end());
+  double force_max = *std::max_element(fitted_N.begin(), fitted_N.end());
   result.downward_regions = FindDownwardRegions([&](double travel) { return form->Force(params.data(), travel * 1e3); },
                                                 result.travel_min_m, result.travel_max_m, 1e-4 * (force_max - force_min + 1.0));
 

@@ -123,12 +123,15 @@ void AppendNumber(std::string& text, double value) {
   text.append(buffer, end);
 }
 
-void WritePoints(const fit::ForceTravelData& all, const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
+// Every row of the file with the fit's force and residual (computed here from the fitted
+// curve: FitResult keeps no per-point arrays); `fitted_data` are the points the fit used.
+void WritePoints(const fit::ForceTravelData& all, const fit::ForceTravelData& fitted_data, const fit::FitResult& fit, const OutputDirectory& out,
+                 const std::string& prefix) {
   // Which source lines the fit used (lines are positive and at most the file's length).
   long last_line = 0;
   for (long line : all.line) last_line = std::max(last_line, line);
   std::vector<unsigned char> fitted(static_cast<std::size_t>(last_line) + 1, 0);
-  for (long line : fit.line)
+  for (long line : fitted_data.line)
     if (line >= 0 && line <= last_line) fitted[static_cast<std::size_t>(line)] = 1;
   std::string csv = "source_line,branch,in_fit,travel_m,travel_mm,force_N,weight_1,fitted_force_N,residual_N\n";
   csv.reserve(csv.size() + all.size() * 100);
@@ -298,7 +301,7 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
   }
 
   WriteCurve(result, out, prefix);
-  WritePoints(all, result, out, prefix);
+  WritePoints(all, data, result, out, prefix);
   Json summary = {{"kind", "fit"},
                   {"name", spec.name},
                   {"title", spec.title},

@@ -136,7 +136,8 @@ TEST_CASE("fast path: robust and nonlinear fits by Ceres give the reference's ou
     auto objective = [&](const FitResult& fit) {
       double sum = 0;
       for (std::size_t i = 0; i < poly.size(); ++i) {
-        const double squared = poly.weight[i] * fit.residual_N[i] * fit.residual_N[i];
+        const double residual = poly.force_N[i] - fit.Force(poly.travel_m[i]);
+        const double squared = poly.weight[i] * residual * residual;
         sum += squared <= 25.0 ? squared : 2.0 * 5.0 * std::sqrt(squared) - 25.0;
       }
       return 0.5 * sum;
