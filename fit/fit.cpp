@@ -298,6 +298,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   std::vector<double> params(p, 0.0);
   Eigen::MatrixXd unit_covariance = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
   bool solved = false;
+  bool huber_covariance = false;  // the exact Huber fit's covariance, from the statistics pass
   if (exact_linear) {
     // Exact weighted linear least squares (p free parameters, none fixed; no starting
     // values): the rows [sqrt(w_i) φ(x_i), sqrt(w_i) y_i] stream through a row-block
@@ -331,8 +332,11 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
                       std::to_string(solution.rank) + " of " + std::to_string(p);
       solved = true;
     } else if (solution.rank == static_cast<int>(p)) {
+      // AᵀA of every point = R_AᵀR_A of the squared-loss factor: the Newton iterations'
+      // first Hessian before their outliers are taken out.
+      const Eigen::MatrixXd factor = qr.R().topLeftCorner(q, q).triangularView<Eigen::Upper>();
       const PolynomialHuberFit huber = FitPolynomialHuber(polynomial->basis(), data.travel_m, y, w, unit_weights, options.loss.scale_N,
-                                                          params, options.max_iterations);
+                                                          params, factor.transpose() * factor, options.max_iterations);
       if (huber.converged) {
         params = huber.coefficients;
         result.solver = "newton-huber";
@@ -340,14 +344,9 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
         result.iterations = huber.iterations;
         result.status = "exact Huber minimiser: Newton's method on the inlier/outlier sets from the squared-loss fit, " +
                         std::to_string(huber.iterations) + " passes";
-        // Covariance as for Ceres's fits below: (JᵀJ)⁻¹ of the robustified Jacobian when
-        // the plain one is well conditioned.
-        if (result.condition_number < 1e7) {
-          const Eigen::MatrixXd r_inverse = huber.robustified_r.triangularView<Eigen::Upper>().solve(
-              Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p)));
-          unit_covariance = r_inverse * r_inverse.transpose();
-          result.covariance_available = unit_covariance.allFinite();
-        }
+        // Covariance as for Ceres's fits below, (JᵀJ)⁻¹ of the robustified Jacobian when
+        // the plain one is well conditioned: its factor from the statistics pass below.
+        huber_covariance = result.condition_number < 1e7;
         solved = true;
       }
     }
@@ -439,6 +438,9 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   // call; studies/fit_section.cpp computes what points.csv needs from the curve).
   std::vector<double> fitted_block(kBlockRows), scaled;  // scaled: sqrt(w) |residual| of every point, robust fits only
   std::vector<double> basis_block, block_mm;
+  // The exact Huber fit's robustified Jacobian goes through a row-block QR in the same pass.
+  RowBlockQr robustified_qr(p);
+  std::vector<double> robustified_rows(huber_covariance ? p * kBlockRows : 0), root_block(huber_covariance ? kBlockRows : 0);
   if (robust) scaled.resize(n);
   if (polynomial) basis_block.resize(p * kBlockRows), block_mm.resize(kBlockRows);
   std::vector<double> fitted_all;  // other forms: one batch call of the form
@@ -475,6 +477,17 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
       largest_scaled = std::max(largest_scaled, magnitude);
       if (robust) scaled[i] = magnitude;
     }
+    if (huber_covariance) {
+      for (std::size_t k = 0; k < m; ++k) root_block[k] = root_weight(start + k);
+      AddRobustifiedRows(basis_block.data(), p, m, scaled.data() + start, root_block.data(), options.loss.scale_N, robustified_rows.data(),
+                         robustified_qr);
+    }
+  }
+  if (huber_covariance) {
+    const Eigen::MatrixXd r_inverse = robustified_qr.R().triangularView<Eigen::Upper>().solve(
+        Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p)));
+    unit_covariance = r_inverse * r_inverse.transpose();
+    result.covariance_available = unit_covariance.allFinite();
   }
   if (!unit_weights)
     for (std::size_t i = 0; i < n; ++i) sum_log_w += std::log(w[i]);

@@ -3,25 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "fit/dot_product.hpp"
+
 namespace clutchopt::fit {
-namespace {
-
-// Σ a_i b_i with four partial sums (independent chains the compiler can vectorise; a single
-// running sum is bound by the latency of one addition per element).
-double Dot(const double* a, const double* b, std::size_t n) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    s0 += a[i] * b[i];
-    s1 += a[i + 1] * b[i + 1];
-    s2 += a[i + 2] * b[i + 2];
-    s3 += a[i + 3] * b[i + 3];
-  }
-  for (; i < n; ++i) s0 += a[i] * b[i];
-  return (s0 + s1) + (s2 + s3);
-}
-
-}  // namespace
 
 RowBlockQr::RowBlockQr(std::size_t columns) : columns_(columns), r_(Eigen::MatrixXd::Zero(Eigen::Index(columns), Eigen::Index(columns))) {
   if (columns == 0) throw std::invalid_argument("RowBlockQr: no columns");
