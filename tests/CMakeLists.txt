@@ -148,3 +148,4 @@ target_compile_definitions(studies_summary_file_test PRIVATE CLUTCHOPT_EXECUTABL
 add_dependencies(studies_summary_file_test clutchopt)
 clutchopt_add_test(optimize_gradient_check_test clutchopt::optimize)
 clutchopt_add_test(fit_gradient_check_test clutchopt::fit Ceres::ceres)
+clutchopt_add_test(fit_polynomial_huber_test clutchopt::fit)
