@@ -29,16 +29,6 @@ std::string Format(double value, const char* format = "%.6g") {
   return buffer;
 }
 
-// The median of `values`, which it reorders (std::nth_element).
-double MedianInPlace(std::vector<double>& values) {
-  if (values.empty()) return kNaN;
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  double median = *middle;
-  if (values.size() % 2 == 0) median = 0.5 * (median + *std::max_element(values.begin(), middle));
-  return median;
-}
-
 double ConditionNumber(const Eigen::MatrixXd& matrix) {
   if (matrix.cols() == 0) return 1.0;
   const Eigen::JacobiSVD<Eigen::MatrixXd> svd(matrix);
@@ -498,10 +488,10 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   result.rss = rss;
   result.rmse = std::sqrt(rss / sum_w);
   result.r_squared = tss > 0 ? 1.0 - rss / tss : kNaN;
-  // Points with |residual| > 4 residual scales; the median's selection only reorders `scaled`.
+  // Points with |residual| > 4 residual scales.
   std::size_t outliers = 0;
   if (robust) {
-    result.residual_scale_N = 1.482602218505602 * MedianInPlace(scaled);
+    result.residual_scale_N = 1.482602218505602 * MedianOfMagnitudes(scaled);
     for (const double magnitude : scaled) outliers += magnitude > 4.0 * result.residual_scale_N ? 1 : 0;
   } else {
     result.residual_scale_N = std::sqrt(rss / dof);

@@ -23,8 +23,7 @@ struct Block {
 };
 
 // Points [start, start + m): φ_j(x_i) column-major into block.basis, sqrt(w_i) into
-// block.root and r_i = sqrt(w_i) (y_i − φ(x_i)ᵀ b) into block.residual (Σ_j in the order
-// of ResidualAt).
+// block.root and r_i = sqrt(w_i) (y_i − φ(x_i)ᵀ b) into block.residual.
 void Residuals(const PolynomialBasis& basis, const std::vector<double>& travel_m, const std::vector<double>& force_N,
                const std::vector<double>& weight, bool unit_weights, const std::vector<double>& b, std::size_t start, std::size_t m,
                Block& block) {
@@ -46,14 +45,6 @@ void Residuals(const PolynomialBasis& basis, const std::vector<double>& travel_m
     for (std::size_t i = 0; i < m; ++i) root[i] = std::sqrt(weight[start + i]);
     for (std::size_t i = 0; i < m; ++i) residual[i] = root[i] * (force[i] - residual[i]);
   }
-}
-
-// r_i at b for one point, the same number as Residuals gives (Row gives Columns' numbers).
-double ResidualAt(const PolynomialBasis& basis, double travel_m, double force_N, double root, const std::vector<double>& b, double* row) {
-  basis.Row(travel_m * 1e3, row);
-  double fitted = 0.0;
-  for (std::size_t j = 0; j < b.size(); ++j) fitted += row[j] * b[j];
-  return root * (force_N - fitted);
 }
 
 // One Newton pass at b: F(b), ∇F(b), and the sides of the points (`inside`, updated), H
@@ -149,7 +140,6 @@ PolynomialHuberFit FitPolynomialHuber(const PolynomialBasis& basis, const std::v
   const double largest_force = std::max(std::fabs(*lowest_force), std::fabs(*highest_force));
   const double border_N = 0.125 * scale_N / largest_root;
   std::vector<std::size_t> near_border(n / 4 + kBlockRows);
-  std::vector<double> row(p);
   double previous_objective = std::numeric_limits<double>::infinity();
   bool newton_point = true;  // b is a full Newton step from the sets of the pass before (or the squared-loss minimiser)
   for (int iteration = 0; iteration < max_iterations; ++iteration) {
@@ -194,20 +184,31 @@ PolynomialHuberFit FitPolynomialHuber(const PolynomialBasis& basis, const std::v
       if (!(reach_N < border_N)) break;  // a full pass
       Eigen::VectorXd gradient = Eigen::VectorXd::Zero(q);
       std::size_t changed = 0;
-      for (std::size_t k = 0; k < pass.near_border; ++k) {
-        const std::size_t i = near_border[k];
-        const double root = unit_weights ? 1.0 : std::sqrt(weight[i]);
-        const double r = ResidualAt(basis, travel_m[i], force_N[i], root, b, row.data());
-        const unsigned char in = std::fabs(r) <= scale_N ? 1 : 0;
-        if (in == inside[i]) continue;
-        ++changed;
-        const double difference = (in ? r : std::copysign(scale_N, r)) - (inside[i] ? r : std::copysign(scale_N, r));  // ψ − ψ^S
-        const double w = (in ? 1.0 : -1.0) * root * root;
-        for (std::size_t j = 0; j < p; ++j) {
-          gradient(static_cast<Eigen::Index>(j)) -= difference * root * row[j];
-          for (std::size_t l = 0; l <= j; ++l) hessian(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(l)) += w * row[j] * row[l];
+      // The listed points a block at a time (gathered; Columns and the sum as in a pass).
+      for (std::size_t first = 0; first < pass.near_border; first += kBlockRows) {
+        const std::size_t m = std::min(kBlockRows, pass.near_border - first);
+        const std::size_t* listed = near_border.data() + first;
+        for (std::size_t k = 0; k < m; ++k) block.x[k] = travel_m[listed[k]] * 1e3;
+        basis.Columns(block.x.data(), m, block.basis.data(), m);
+        for (std::size_t k = 0; k < m; ++k) block.residual[k] = 0.0;
+        for (std::size_t j = 0; j < p; ++j)
+          for (std::size_t k = 0; k < m; ++k) block.residual[k] += block.basis[j * m + k] * b[j];
+        for (std::size_t k = 0; k < m; ++k) {
+          const std::size_t i = listed[k];
+          const double root = unit_weights ? 1.0 : std::sqrt(weight[i]);
+          const double r = root * (force_N[i] - block.residual[k]);
+          const unsigned char in = std::fabs(r) <= scale_N ? 1 : 0;
+          if (in == inside[i]) continue;
+          ++changed;
+          const double difference = (in ? r : std::copysign(scale_N, r)) - (inside[i] ? r : std::copysign(scale_N, r));  // ψ − ψ^S
+          const double w = (in ? 1.0 : -1.0) * root * root;
+          for (std::size_t j = 0; j < p; ++j) {
+            const double phi_j = block.basis[j * m + k];
+            gradient(static_cast<Eigen::Index>(j)) -= difference * root * phi_j;
+            for (std::size_t l = 0; l <= j; ++l) hessian(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(l)) += w * phi_j * block.basis[l * m + k];
+          }
+          inside[i] = in;
         }
-        inside[i] = in;
       }
       if (changed == 0) {
         fit.converged = true;
