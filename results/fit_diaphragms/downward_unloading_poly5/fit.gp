@@ -12,7 +12,7 @@ set grid
 set ylabel 'force [N]'
 set format x ''
 unset xlabel
-set object rect from 2.2948944382378786, graph 0 to 5.297447796326761, graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind
+set object rect from 2.294894452752362, graph 0 to 5.2974478077625529, graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind
 plot 'curve.csv' using 2:5:6 with filledcurves fc rgb '#9ecae1' fs solid 0.6 title '95 % confidence band', \
      'points.csv' using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \
      'points.csv' using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted)', \
@@ -40,7 +40,7 @@ set grid
 set ylabel 'force [N]'
 set format x ''
 unset xlabel
-set object rect from 2.2948944382378786, graph 0 to 5.297447796326761, graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind
+set object rect from 2.294894452752362, graph 0 to 5.2974478077625529, graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind
 plot 'curve.csv' using 2:5:6 with filledcurves fc rgb '#9ecae1' fs solid 0.6 title '95 % confidence band', \
      'points.csv' using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \
      'points.csv' using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted)', \
