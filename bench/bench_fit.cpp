@@ -5,13 +5,12 @@
 // numpy/scipy figures come from bench/bench_fit_python.py on the same data:
 //   build/bench/bench_fit --export-data=DIR       # writes DIR/poly.csv, DIR/normal.csv, DIR/clutchopt.json
 //   taskset -c 1 build/bench/bench_fit --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
-//   env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE taskset -c 1 python3 bench/bench_fit_python.py DIR
+//   env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE taskset -c 1 python3 bench/bench_fit_python.py DIR   # DIR must exist
 // BM_*Reference are the old path; BM_Poly5HuberCeres the Ceres path of today's FitCurve that
-// the exact Newton Huber fit replaced; BM_Poly5_1e6 is the 1e6-point fit. glibc returns the
-// freed heap to the kernel after every fit by default, so each iteration page-faults its
-// result's 5 vectors of n doubles again (~0.2-0.8 ms for 10 000 points on this VM); run once
-// more with GLIBC_TUNABLES=glibc.malloc.trim_threshold=268435456:glibc.malloc.mmap_threshold=268435456
-// to see the fit without that (docs/fit.md gives both).
+// the exact Newton Huber fit replaced; BM_Poly5_1e6 is the 1e6-point fit. Run with glibc's
+// default allocator (no tunables, no mallopt): a fit that allocates more than glibc's
+// 128 KiB trim threshold per call pays page faults in every iteration, and that is part
+// of its cost (docs/fit.md: the poly fits allocate ~95-260 KB, no block >= 128 KiB).
 #include <benchmark/benchmark.h>
 
 #include <cstdio>
