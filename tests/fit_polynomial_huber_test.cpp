@@ -136,6 +136,28 @@ TEST_CASE("polynomial Huber fit: zero gradient and a minimum, unit and varied we
   }
 }
 
+TEST_CASE("polynomial Huber fit: every point near the border (the list overflows: full passes only)") {
+  // y = cubic ± (a + 0.02 u), u in [−1, 1], signs alternating: every residual near ±a.
+  const double a = 5.0;
+  Points points = Data(2000, false, 11);
+  std::mt19937_64 random(13);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  for (std::size_t i = 0; i < points.force_N.size(); ++i) {
+    const double x = points.travel_m[i] * 1e3;
+    points.force_N[i] = 900.0 * x - 160.0 * x * x + 9.0 * x * x * x + (i % 2 ? 1.0 : -1.0) * (a + 0.02 * uniform(random));
+  }
+  const Solved solved = Solve(points, 5, false, a);
+  REQUIRE(solved.fit.converged);
+  const Eigen::VectorXd b = Coefficients(solved.fit);
+  CHECK(RelativeGradient(solved, points, a, b) < 1e-6);
+  const double minimum = Objective(solved.design, points, a, b);
+  for (Eigen::Index k = 0; k < b.size(); ++k) {
+    Eigen::VectorXd other = b;
+    other(k) += 1e-3 * (1.0 + std::fabs(b(k)));
+    CHECK(Objective(solved.design, points, a, other) > minimum);
+  }
+}
+
 TEST_CASE("polynomial Huber fit: no outlier at the squared-loss solution leaves it unchanged") {
   const Points points = Data(1000, true, 3);
   const Solved solved = Solve(points, 4, false, 1e6);  // a far above every residual
