@@ -133,8 +133,8 @@ PolynomialHuberFit FitPolynomialHuber(const PolynomialBasis& basis, const std::v
   // Every point counts as an inlier of H = AᵀA at first; the first pass removes the outliers.
   std::vector<unsigned char> inside(n, 1);
   Eigen::MatrixXd hessian = normal_matrix;
-  // The points near the border (an eighth of the scale, in N for the heaviest point): a
-  // Newton step that moves every fitted force by less than that can only move them across.
+  // The points near the border (within an eighth of the scale, in N for the heaviest
+  // point): while b moves every fitted force by less than that, only they can cross it.
   const double largest_root = unit_weights ? 1.0 : std::sqrt(*std::max_element(weight.begin(), weight.end()));
   const auto [lowest_force, highest_force] = std::minmax_element(force_N.begin(), force_N.end());
   const double largest_force = std::max(std::fabs(*lowest_force), std::fabs(*highest_force));

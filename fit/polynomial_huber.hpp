@@ -16,7 +16,9 @@
 // accurate as a QR solve of the inlier system made it, although H is a normal matrix (of
 // the scaled, well-conditioned basis; the updates' rounding only slows the refinement by a
 // factor ~1e-14 cond(H)). A step that raises F is halved (backtracking), so F never
-// increases. The start is the squared-loss fit.
+// increases. The start is the squared-loss fit. Between full passes, Newton steps only
+// revisit the points a pass listed as near the border while b stays close enough that no
+// other point can cross it (FitPolynomialHuber's comments): usually one full pass in all.
 // The covariance needs Ceres's robustified Jacobian sqrt(ρ'(r_i²)) sqrt(w_i) φ(x_i)ᵀ (ρ' = 1
 // inside, a / |r_i| outside) at the minimiser: its R factor comes from one row-block
 // Householder QR (fit/row_block_qr.hpp), fed by AddRobustifiedRows in the caller's pass
@@ -35,7 +37,7 @@ namespace clutchopt::fit {
 
 struct PolynomialHuberFit {
   std::vector<double> coefficients;  ///< b, the minimiser (when converged)
-  int iterations = 0;                ///< Newton passes
+  int iterations = 0;                ///< full passes over the points
   bool converged = false;            ///< false: too many passes or a singular inlier system (use Ceres)
 };
 
