@@ -21,6 +21,18 @@ option(CLUTCHOPT_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
 if(CLUTCHOPT_SANITIZE)
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
+# The test build links ~70 executables against static Ceres and the sanitizer runtimes;
+# GNU gold (part of Debian's binutils) links them in about 60 % of ld.bfd's CPU time.
+set(CLUTCHOPT_LINKER "" CACHE STRING "Linker for -fuse-ld= (e.g. gold); empty: the compiler's default")
+if(CLUTCHOPT_LINKER)
+  include(CheckLinkerFlag)
+  check_linker_flag(CXX "-fuse-ld=${CLUTCHOPT_LINKER}" CLUTCHOPT_LINKER_WORKS)
+  if(CLUTCHOPT_LINKER_WORKS)
+    add_link_options("-fuse-ld=${CLUTCHOPT_LINKER}")
+  else()
+    message(STATUS "clutchopt: -fuse-ld=${CLUTCHOPT_LINKER} does not link here; using the default linker")
+  endif()
+endif()
 
 include(GNUInstallDirs)
 include(cmake/ClutchoptTarget.cmake)

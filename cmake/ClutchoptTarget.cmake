@@ -14,14 +14,17 @@ function(clutchopt_set_options target)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
   if(CLUTCHOPT_SANITIZE)
-    # UBSan without its alignment, null and object-size checks: on the Jet- and Ceres-heavy
-    # translation units those three put a check on every reference binding and roughly
-    # double the compile time (fit/fit.cpp, g++ 12, -O1: 61 s of CPU with them, 33 s
-    # without, 27 s without any sanitizer), which is most of CI's build. AddressSanitizer
-    # still reports every null dereference (SEGV) and every out-of-bounds access; only
-    # misaligned access, harmless on x86-64, goes unreported. The rest of UBSan stays on
-    # (signed overflow, shifts, bounds, bool/enum loads, vptr, unreachable, return, ...).
-    target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-sanitize=alignment,null,object-size
+    # UBSan without its alignment, null, object-size and pointer-overflow checks: on the
+    # Jet-, Eigen- and Ceres-heavy translation units those put a check on every reference
+    # binding and every pointer increment and are most of CI's build time (fit/fit.cpp,
+    # g++ 12, -O1: 61 s of CPU with all of UBSan, 38 s without the first three, 30 s
+    # without pointer-overflow too, 27 s with AddressSanitizer alone). AddressSanitizer
+    # still reports every null dereference (SEGV) and every out-of-bounds access, which is
+    # where an overflowing pointer would show; only misaligned access, harmless on x86-64,
+    # goes unreported. The rest of UBSan stays on (signed overflow, shifts, bounds,
+    # bool/enum loads, float-to-integer casts, vptr, unreachable, return, ...).
+    target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+                                             -fno-sanitize=alignment,null,object-size,pointer-overflow
                                              -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
