@@ -8,7 +8,10 @@
 # The growing corpus lives in BUILD/corpus/<target>/, crashes in BUILD/artifacts/.
 # Environment: CLUTCHOPT_FUZZ_BUILD_DIR (default build-fuzz/), CLUTCHOPT_FUZZ_JOBS (2),
 # CLUTCHOPT_FUZZ_TIMEOUT_S (per input, default 20), CLUTCHOPT_FUZZ_MAX_TIME_S (per target,
-# default 0 = no limit: stop after this many seconds even if RUNS is not reached).
+# default 0 = no limit: stop after this many seconds even if RUNS is not reached),
+# CLUTCHOPT_FUZZ_MAX_LEN (longest input in bytes, default 4096: most shipped studies are
+# shorter; libFuzzer's own default, the longest seed, is studies/paper.toml's 18 kB and
+# makes an execution of the TOML targets about three times slower).
 # The fuzzers run under `nice -n 10` (the machine is shared).
 # Exit status: 0 when every target ran (RUNS executions or MAX_TIME_S) without a crash, 1 otherwise.
 set -euo pipefail
@@ -21,8 +24,10 @@ build="${CLUTCHOPT_FUZZ_BUILD_DIR:-$root/build-fuzz}"
 jobs="${CLUTCHOPT_FUZZ_JOBS:-2}"
 timeout_s="${CLUTCHOPT_FUZZ_TIMEOUT_S:-20}"
 max_time_s="${CLUTCHOPT_FUZZ_MAX_TIME_S:-0}"
+max_len="${CLUTCHOPT_FUZZ_MAX_LEN:-4096}"
 case "$runs" in ''|*[!0-9]*) echo "fuzz.sh: RUNS must be a whole number, got '$runs'" >&2; exit 2 ;; esac
 case "$max_time_s" in ''|*[!0-9]*) echo "fuzz.sh: CLUTCHOPT_FUZZ_MAX_TIME_S must be a whole number of seconds, got '$max_time_s'" >&2; exit 2 ;; esac
+case "$max_len" in ''|0|*[!0-9]*) echo "fuzz.sh: CLUTCHOPT_FUZZ_MAX_LEN must be a positive whole number of bytes, got '$max_len'" >&2; exit 2 ;; esac
 
 csv_only=ON
 for target in "${targets[@]}"; do
@@ -56,7 +61,7 @@ for target in "${targets[@]}"; do
   echo "fuzz.sh: $target, $runs executions (log: $log)"
   set +e
   ASAN_OPTIONS="${ASAN_OPTIONS:-detect_leaks=1}" UBSAN_OPTIONS="${UBSAN_OPTIONS:-print_stacktrace=1}" \
-    nice -n 10 "$build/$target" -runs="$runs" -timeout="$timeout_s" -max_total_time="$max_time_s" -print_final_stats=1 \
+    nice -n 10 "$build/$target" -runs="$runs" -timeout="$timeout_s" -max_total_time="$max_time_s" -max_len="$max_len" -print_final_stats=1 \
     -artifact_prefix="$artifacts/" "$corpus" "$seeds" > "$log" 2>&1
   code=$?
   set -e
