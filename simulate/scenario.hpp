@@ -49,9 +49,13 @@ inline SetpointKind ParseSetpointKind(const std::string& name) {
                               "'; expected motor_angle_rad, normal_force_N or piston_travel_m");
 }
 
+/// Longest scenario [s]: CheckScenario's bound, which the [[simulation]] study section's
+/// field list (studies/simulation_section.cpp) states to the user.
+inline constexpr double kMaxScenarioDuration_s = 1e4;
+
 /// Throws std::invalid_argument naming the offending field.
 inline void CheckScenario(const Scenario& s) {
-  if (!(s.duration_s > 0.0) || !std::isfinite(s.duration_s) || s.duration_s > 1e4)
+  if (!(s.duration_s > 0.0) || !std::isfinite(s.duration_s) || s.duration_s > kMaxScenarioDuration_s)
     throw std::invalid_argument("duration_s: must be in (0, 1e4] s");
   if (!(s.sample_interval_s > 0.0) || s.sample_interval_s > s.duration_s)
     throw std::invalid_argument("sample_interval_s: must be in (0, duration_s]");

@@ -36,9 +36,8 @@ void RegisterSimulateCommand(CLI::App& app) {
     SimulationSpec spec = BuiltinScenario(o->scenario);
     if (o->integrator != "cvode" && o->integrator != "rk4")
       throw InputError("--integrator " + o->integrator + ": expected cvode or rk4");
-    if (!(o->step >= 1e-8 && o->step <= 1e-3)) throw InputError("--step " + FormatNumber(o->step) + ": allowed [1e-08, 0.001] s");
-    if (!(o->relative_tolerance >= 1e-14 && o->relative_tolerance <= 1e-2))
-      throw InputError("--rtol " + FormatNumber(o->relative_tolerance) + ": allowed [1e-14, 0.01]");
+    CheckSimulationSetting("step_s", o->step, "--step");
+    CheckSimulationSetting("relative_tolerance", o->relative_tolerance, "--rtol");
     spec.integrator = o->integrator;
     spec.step_s = o->step;
     spec.adaptive.relative_tolerance = o->relative_tolerance;

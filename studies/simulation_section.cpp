@@ -12,6 +12,7 @@
 #include "simulate/metrics.hpp"
 #include "studies/gnuplot_script.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -136,18 +137,33 @@ std::string SafeLabel(const std::string& label) {
 
 }  // namespace
 
+// The numeric settings of a [[simulation]] section: key, unit, range (studies/setting_fields.hpp);
+// the defaults are the member initialisers of Scenario, SimulationSpec and AdaptiveOptions.
+// Cross-field rules stay after the reading: sample_interval_s <= duration_s and event times
+// within the duration (CheckScenario), the sample and RK4 step counts (CheckSimulationBounds).
+constexpr auto kSimulationFields = [](SimulationSpec& spec, auto&& visit) {
+  Scenario& s = spec.scenario;
+  visit(s.duration_s, SettingInfo{"duration_s", "s", 0.0, kMaxScenarioDuration_s, true});
+  visit(s.sample_interval_s, SettingInfo{"sample_interval_s", "s", 0.0, kMaxScenarioDuration_s, true});
+  // In the set point's SI unit (rad, N or m, from `setpoint`); wide: any value the
+  // schedule could hold.
+  visit(s.initial_setpoint, SettingInfo{"initial_setpoint", "", -1e5, 1e5});
+  visit(s.initial_disturbance_N, SettingInfo{"initial_disturbance_N", "N", -1e5, 1e5});
+  visit(s.initial_motor_angle_rad, SettingInfo{"initial_motor_angle_rad", "rad", -1e3, 1e3});
+  visit(spec.step_s, SettingInfo{"step_s", "s", 1e-8, 1e-3});
+  visit(spec.adaptive.relative_tolerance, SettingInfo{"relative_tolerance", "", 1e-14, 1e-2});
+  visit(spec.adaptive.absolute_tolerance, SettingInfo{"absolute_tolerance", "", 1e-16, 1.0});
+};
+
 SimulationSpec ReadSimulationSpec(const TomlContext& c) {
-  c.CheckKeys({"name", "title", "duration_s", "sample_interval_s", "setpoint", "initial_setpoint", "steps",
-               "disturbances", "initial_disturbance_N", "initial_motor_angle_rad", "integrator", "step_s",
-               "relative_tolerance", "absolute_tolerance", "friction_law", "saturation", "controller", "friction",
-               "end_stops", "variants"});
   SimulationSpec spec;
+  ReadSettings(c, spec, kSimulationFields,
+               {"name", "title", "setpoint", "steps", "disturbances", "integrator", "friction_law", "saturation",
+                "controller", "friction", "end_stops", "variants"});
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or("");
   Scenario& s = spec.scenario;
   s.name = spec.name;
-  s.duration_s = c.Number("duration_s").value_or(2.0);
-  s.sample_interval_s = c.Number("sample_interval_s").value_or(1e-3);
   if (const auto kind = c.String("setpoint")) {
     try {
       s.setpoint_kind = ParseSetpointKind(*kind);
@@ -155,11 +171,8 @@ SimulationSpec ReadSimulationSpec(const TomlContext& c) {
       throw InputError(c.Where(c.table.get("setpoint")) + c.Field("setpoint") + ": " + error.what());
     }
   }
-  s.initial_setpoint = c.Number("initial_setpoint").value_or(0.0);
   s.setpoints = ReadSchedule(c, "steps");
   s.disturbances = ReadSchedule(c, "disturbances");
-  s.initial_disturbance_N = c.Number("initial_disturbance_N").value_or(0.0);
-  s.initial_motor_angle_rad = c.Number("initial_motor_angle_rad").value_or(0.0);
   try {
     CheckScenario(s);
   } catch (const std::invalid_argument& error) {
@@ -169,18 +182,6 @@ SimulationSpec ReadSimulationSpec(const TomlContext& c) {
   if (spec.integrator != "cvode" && spec.integrator != "rk4")
     throw InputError(c.Where(c.table.get("integrator")) + c.Field("integrator") + ": '" + spec.integrator +
                      "' is not an integrator; expected cvode or rk4");
-  spec.step_s = c.Number("step_s").value_or(spec.step_s);
-  if (!(spec.step_s >= 1e-8 && spec.step_s <= 1e-3))
-    throw InputError(c.Where(c.table.get("step_s")) + c.Field("step_s") + ": value " + Text(spec.step_s) +
-                     " is out of range; allowed [1e-08, 0.001] s");
-  spec.adaptive.relative_tolerance = c.Number("relative_tolerance").value_or(spec.adaptive.relative_tolerance);
-  spec.adaptive.absolute_tolerance = c.Number("absolute_tolerance").value_or(spec.adaptive.absolute_tolerance);
-  if (!(spec.adaptive.relative_tolerance >= 1e-14 && spec.adaptive.relative_tolerance <= 1e-2))
-    throw InputError(c.Where(c.table.get("relative_tolerance")) + c.Field("relative_tolerance") +
-                     ": out of range; allowed [1e-14, 0.01]");
-  if (!(spec.adaptive.absolute_tolerance >= 1e-16 && spec.adaptive.absolute_tolerance <= 1.0))
-    throw InputError(c.Where(c.table.get("absolute_tolerance")) + c.Field("absolute_tolerance") +
-                     ": out of range; allowed [1e-16, 1]");
   if (const auto law = c.String("friction_law")) {
     try {
       spec.friction_law = ParseFrictionLaw(*law);
@@ -255,6 +256,19 @@ void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where)
     throw InputError(where + "step_s: duration_s / step_s = " + Text(s.duration_s) + " / " + Text(spec.step_s) + " = " +
                      Text(std::ceil(steps)) + " RK4 steps; allowed at most " + Text(kMaxRk4Steps) +
                      " (raise step_s, shorten duration_s or use integrator = \"cvode\")");
+}
+
+void CheckSimulationSetting(const char* key, double value, const std::string& option) {
+  SimulationSpec unused;
+  bool found = false;
+  kSimulationFields(unused, [&](double&, const SettingInfo& info) {
+    if (std::string(info.key) != key) return;
+    found = true;
+    const bool low_ok = info.open_lower ? value > info.lower : value >= info.lower;
+    if (!low_ok || !(value <= info.upper))
+      throw InputError(option + " " + Text(value) + ": allowed " + setting_fields::AllowedRange(info, false));
+  });
+  if (!found) throw std::logic_error(std::string("CheckSimulationSetting: no setting ") + key);
 }
 
 std::vector<std::string> BuiltinScenarioNames() { return {"step", "engagement", "disturbance"}; }

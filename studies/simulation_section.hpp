@@ -80,6 +80,11 @@ inline constexpr double kMaxRk4Steps = 5e7;
 /// is e.g. "study.toml:12: simulation[1]." or "--".
 void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where);
 
+/// Throws InputError "`option` VALUE: allowed RANGE" when `value` lies outside the range of
+/// the [[simulation]] setting `key` (e.g. "step_s"): `clutchopt simulate --step` checks its
+/// options against the section's one field list.
+void CheckSimulationSetting(const char* key, double value, const std::string& option);
+
 /// Reads one [[simulation]] table; throws InputError with file, line, field and range.
 SimulationSpec ReadSimulationSpec(const TomlContext& context);
 

@@ -43,7 +43,7 @@ bool HasUnitSuffix(const std::string& column) {
 
 TEST_CASE("bad [[simulation]] input names file and line and field and range", "[study]") {
   const std::string head = "[[simulation]]\nname = \"x\"\n";
-  CHECK(ErrorOf(head + "step_s = 1.0\n") == "study.toml:3: simulation[1].step_s: value 1 is out of range; allowed [1e-08, 0.001] s");
+  CHECK(ErrorOf(head + "step_s = 1.0\n") == "study.toml:3: simulation[1].step_s: 1 is out of range; allowed [1e-08, 0.001] s");
   CHECK(ErrorOf(head + "controller = { position_gain = -1.0 }\n").find("study.toml:3: simulation[1].controller.position_gain: value -1 is out of range; allowed [1e-09, 10000] A/rad") != std::string::npos);
   CHECK(ErrorOf(head + "controller = { position_gian = 1.0 }\n").find("simulation[1].controller.position_gian: unknown key; expected one of: position_gain") != std::string::npos);
   CHECK(ErrorOf(head + "integrator = \"euler\"\n").find("study.toml:3: simulation[1].integrator: 'euler' is not an integrator") == 0);
@@ -56,6 +56,73 @@ TEST_CASE("bad [[simulation]] input names file and line and field and range", "[
   // The built-in scenarios of `clutchopt simulate`, and an unknown name.
   for (const auto& name : BuiltinScenarioNames()) CHECK_NOTHROW(CheckScenario(BuiltinScenario(name).scenario));
   CHECK_THROWS_WITH(BuiltinScenario("stepp"), Catch::Contains("unknown scenario 'stepp'; expected one of: step, engagement, disturbance"));
+}
+
+TEST_CASE("each numeric [[simulation]] setting is refused just outside each end of its range and accepted just inside", "[study]") {
+  // The ranges, written here from the section's documented limits (not read from the code):
+  // key, lower, upper, open lower end, unit.
+  struct Range {
+    const char* key;
+    double lower, upper;
+    bool open_lower;
+    const char* unit;
+    const char* lower_text;
+    const char* upper_text;
+  };
+  const Range ranges[] = {
+      {"duration_s", 0.0, 1e4, true, " s", "0", "10000"},
+      {"sample_interval_s", 0.0, 1e4, true, " s", "0", "10000"},
+      {"initial_setpoint", -1e5, 1e5, false, "", "-100000", "100000"},
+      {"initial_disturbance_N", -1e5, 1e5, false, " N", "-100000", "100000"},
+      {"initial_motor_angle_rad", -1e3, 1e3, false, " rad", "-1000", "1000"},
+      {"step_s", 1e-8, 1e-3, false, " s", "1e-08", "0.001"},
+      {"relative_tolerance", 1e-14, 1e-2, false, "", "1e-14", "0.01"},
+      {"absolute_tolerance", 1e-16, 1.0, false, "", "1e-16", "1"},
+  };
+  const auto text = [](double value) {
+    std::ostringstream out;
+    out.precision(17);
+    out << value;
+    return out.str();
+  };
+  for (const Range& range : ranges) {
+    CAPTURE(range.key);
+    const bool is_duration = std::string(range.key) == "duration_s";
+    const bool is_interval = std::string(range.key) == "sample_interval_s";
+    // The setting on line 3; `rest` after it (a duration or sample interval that lets the
+    // value through the cross-field rules).
+    const auto section = [&](double value, const std::string& rest) {
+      return std::string("[[simulation]]\nname = \"x\"\n") + range.key + " = " + text(value) + "\n" + rest;
+    };
+    const std::string short_duration = is_duration || is_interval ? "" : "duration_s = 1.0\n";
+    const std::string allowed = std::string(range.open_lower ? "(" : "[") + range.lower_text + ", " + range.upper_text + "]" + range.unit;
+    // Just outside: the open end itself, or a relative 1e-9 beyond a closed end.
+    const double below = range.open_lower ? range.lower : range.lower - std::max(std::abs(range.lower), 1e-300) * 1e-9;
+    const double above = range.upper * (1 + 1e-9);
+    for (const double outside : {below, above}) {
+      const std::string error = ErrorOf(section(outside, short_duration));
+      CHECK(error.find(std::string("study.toml:3: simulation[1].") + range.key + ": ") == 0);
+      CHECK(error.find(" is out of range; allowed " + allowed) != std::string::npos);
+      CHECK(error.size() == error.find(allowed) + allowed.size());
+    }
+    // Just inside each end (the open end: a relative 1e-9 of the upper end above it).
+    const double low_inside = range.open_lower ? range.upper * 1e-9 : range.lower;
+    const std::string rest_upper = is_duration ? "sample_interval_s = 10000.0\n" : is_interval ? "duration_s = 10000.0\n" : short_duration;
+    const std::string rest_lower = is_duration ? "sample_interval_s = " + text(low_inside) + "\n" : is_interval ? "duration_s = 1.0\n" : short_duration;
+    CHECK(ErrorOf(section(range.upper, rest_upper)) == "");
+    CHECK(ErrorOf(section(low_inside, rest_lower)) == "");
+  }
+  // The smallest sample interval is bounded by the sample count (a cross-field rule), not its range.
+  CHECK(ErrorOf("[[simulation]]\nname = \"x\"\nduration_s = 1.0\nsample_interval_s = 1e-6\n")
+            .find("simulation[1].sample_interval_s: duration_s / sample_interval_s = 1 / 1e-06") != std::string::npos);
+  // `clutchopt simulate --step/--rtol` are checked against the same ranges.
+  CHECK_THROWS_WITH(CheckSimulationSetting("step_s", 1.001e-3, "--step"), "--step 0.001001: allowed [1e-08, 0.001] s");
+  CHECK_THROWS_WITH(CheckSimulationSetting("relative_tolerance", 0.99e-14, "--rtol"), "--rtol 9.9e-15: allowed [1e-14, 0.01]");
+  CHECK_NOTHROW(CheckSimulationSetting("step_s", 1e-3, "--step"));
+  CHECK_NOTHROW(CheckSimulationSetting("relative_tolerance", 1e-14, "--rtol"));
+  // sample_interval_s above the duration: CheckScenario's cross-field rule.
+  CHECK(ErrorOf("[[simulation]]\nname = \"x\"\nduration_s = 1.0\nsample_interval_s = 2.0\n")
+            .find("simulation[1].sample_interval_s: must be in (0, duration_s]") != std::string::npos);
 }
 
 TEST_CASE("a [[simulation]] section writes CSV with units and summary with metrics and plot script", "[study]") {
