@@ -10,6 +10,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/local_sensitivity.hpp"
 #include "studies/section_fields.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/sobol_indices.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
@@ -161,9 +162,46 @@ std::int64_t SensitivitySpec::CaseCount() const {
   return 0;
 }
 
+// The numeric settings of a [[sensitivity]] section (studies/setting_fields.hpp): those of
+// every method, and those only one method takes (refused with the others; its first
+// setting is required). Defaults: SensitivitySpec's member initialisers. Cross-field
+// rules (an even levels, the case count, the Sobol dimension) stay after the reading.
+constexpr auto kSensitivityFields = [](SensitivitySpec& spec, auto&& visit) {
+  visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
+};
+constexpr auto kSobolFields = [](SensitivitySpec& spec, auto&& visit) {
+  visit(spec.samples, SettingInfo{"samples", "", 2, 100000});  // required: N, the rows of Saltelli's scheme
+  visit(spec.bootstrap, SettingInfo{"bootstrap", "", 0, 10000});
+};
+constexpr auto kMorrisFields = [](SensitivitySpec& spec, auto&& visit) {
+  visit(spec.trajectories, SettingInfo{"trajectories", "", 2, 100000});  // required: r, the trajectories
+  visit(spec.levels, SettingInfo{"levels", "", 2, 100});
+};
+
+// Refuses the settings of `fields` unless the method is `owner`; when it is, reads them and
+// refuses a missing first setting ("missing; `meaning`, allowed RANGE").
+template <class FieldList>
+void ReadMethodSettings(const TomlContext& c, SensitivitySpec& spec, SensitivityMethod owner, FieldList&& fields, const char* meaning) {
+  SensitivitySpec unused;
+  bool first = true;
+  fields(unused, [&](auto&, const SettingInfo& info) {
+    const toml::node* node = c.table.get(info.key);
+    if (node && spec.method != owner)
+      throw InputError(c.Where(node) + c.Field(info.key) + ": only method = \"" + SensitivityMethodName(owner) + "\" takes " + info.key);
+    if (first && !node && spec.method == owner)
+      throw InputError(c.Where(nullptr) + c.Field(info.key) + ": missing; " + SensitivityMethodName(owner) + " needs " + meaning +
+                       ", allowed " + setting_fields::AllowedRange(info, true));
+    first = false;
+  });
+  if (spec.method == owner) ReadSettingValues(c, spec, fields);
+}
+
 SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys({"name", "title", "method", "design", "design_from", "factors", "samples", "trajectories", "levels", "bootstrap", "confidence",
-               "seed", "outputs", "at", "target_normal_force_N", "scenarios"});
+  c.CheckKeys(SettingKeys<SensitivitySpec>(
+      kSensitivityFields, SettingKeys<SensitivitySpec>(
+                              kSobolFields, SettingKeys<SensitivitySpec>(
+                                                kMorrisFields, {"name", "title", "method", "design", "design_from", "factors", "seed",
+                                                                "outputs", "at", "target_normal_force_N", "scenarios"}))));
   SensitivitySpec spec;
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or("");
@@ -174,14 +212,9 @@ SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParamete
   else if (method == "morris") spec.method = SensitivityMethod::morris;
   else
     throw InputError(c.Where(c.table.get("method")) + c.Field("method") + ": unknown method '" + method + "'; allowed local, sobol, morris");
-  auto only = [&](const char* key, SensitivityMethod allowed) {
-    if (c.table.get(key) && spec.method != allowed)
-      throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": only method = \"" + SensitivityMethodName(allowed) + "\" takes " + key);
-  };
-  only("samples", SensitivityMethod::sobol);
-  only("bootstrap", SensitivityMethod::sobol);
-  only("trajectories", SensitivityMethod::morris);
-  only("levels", SensitivityMethod::morris);
+  ReadMethodSettings(c, spec, SensitivityMethod::sobol, kSobolFields, "N, the rows of Saltelli's scheme");
+  ReadMethodSettings(c, spec, SensitivityMethod::morris, kMorrisFields, "r, the trajectories");
+  ReadSettingValues(c, spec, kSensitivityFields);
   spec.design = ReadDesignPoint(c, params);
 
   const toml::array* factors = ArrayOf(c, "factors");
@@ -238,26 +271,13 @@ SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParamete
                            ShortNumber(factor.target.upper / factor.target.shown_scale) + "] " + factor.target.shown_unit);
     spec.factors.push_back(factor);
   }
-  if (spec.method == SensitivityMethod::sobol) {
-    const auto samples = c.Integer("samples");
-    if (!samples) throw InputError(c.Where(nullptr) + c.Field("samples") + ": missing; sobol needs N, the rows of Saltelli's scheme, allowed [2, 100000]");
-    spec.samples = *c.Integer("samples", 2, 100000);
-    spec.bootstrap = static_cast<int>(c.Integer("bootstrap", 0, 10000).value_or(spec.bootstrap));
-    if (2 * spec.factors.size() > doe::SobolMaxDimension())
-      throw InputError(c.Where(factors) + c.Field("factors") + ": too many factors for the Sobol sequence");
-  }
-  if (spec.method == SensitivityMethod::morris) {
-    const auto trajectories = c.Integer("trajectories");
-    if (!trajectories) throw InputError(c.Where(nullptr) + c.Field("trajectories") + ": missing; morris needs r, the trajectories, allowed [2, 100000]");
-    spec.trajectories = *c.Integer("trajectories", 2, 100000);
-    spec.levels = static_cast<int>(c.Integer("levels", 2, 100).value_or(spec.levels));
-    if (spec.levels % 2 != 0)
-      throw InputError(c.Where(c.table.get("levels")) + c.Field("levels") + ": " + std::to_string(spec.levels) + " is odd; allowed an even number in [2, 100]");
-  }
+  if (spec.method == SensitivityMethod::sobol && 2 * spec.factors.size() > doe::SobolMaxDimension())
+    throw InputError(c.Where(factors) + c.Field("factors") + ": too many factors for the Sobol sequence");
+  if (spec.method == SensitivityMethod::morris && spec.levels % 2 != 0)
+    throw InputError(c.Where(c.table.get("levels")) + c.Field("levels") + ": " + std::to_string(spec.levels) + " is odd; allowed an even number in [2, 100]");
   if (spec.CaseCount() > kMaxSensitivityCases)
     throw InputError(c.Where(nullptr) + c.path + ": " + std::to_string(spec.CaseCount()) + " cases; allowed at most " +
                      std::to_string(kMaxSensitivityCases));
-  spec.confidence = NumberIn(c, "confidence", spec.confidence, 0.5, 0.9999, false, "");
   if (const auto seed = c.Integer("seed")) {
     if (*seed < 0) throw InputError(c.Where(c.table.get("seed")) + c.Field("seed") + ": " + std::to_string(*seed) + " is out of range; allowed [0, 9223372036854775807]");
     spec.seed = static_cast<std::uint64_t>(*seed);

@@ -130,3 +130,68 @@ TEST_CASE("sensitivity through the CLI: sobol and local, --jobs 2 equals --jobs 
     CHECK_FALSE(fs::exists(folder / "bad"));
   }
 }
+
+namespace {
+
+// The message ReadSensitivitySpec gives for a [[sensitivity]] section, "" when accepted.
+std::string SensitivityErrorOf(const std::string& text) {
+  const toml::table root = toml::parse(std::string_view(text), std::string_view("study.toml"));
+  const toml::table& section = *root["sensitivity"].as_array()->get(0)->as_table();
+  try {
+    ReadSensitivitySpec(TomlContext{section, "study.toml", "sensitivity[1]"}, ResolvedParameters{});
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST_CASE("each numeric [[sensitivity]] setting is refused just outside each end of its range and accepted just inside", "[sensitivity]") {
+  // The ranges as the section's header documents them, written here independently of the code.
+  struct Range {
+    const char* method;
+    const char* key;
+    const char* below;
+    const char* lower;
+    const char* upper;
+    const char* above;
+    const char* allowed;
+  };
+  const Range ranges[] = {
+      {"sobol", "samples", "1", "2", "100000", "100001", "[2, 100000]"},
+      {"sobol", "bootstrap", "-1", "0", "10000", "10001", "[0, 10000]"},
+      {"morris", "trajectories", "1", "2", "100000", "100001", "[2, 100000]"},
+      {"morris", "levels", "1", "2", "100", "101", "[2, 100]"},
+      {"sobol", "confidence", "0.4999999", "0.5", "0.9999", "0.99990001", "[0.5, 0.9999]"},
+  };
+  for (const Range& range : ranges) {
+    CAPTURE(range.key);
+    const std::string sobol = std::string(range.method) == "sobol" ? "samples = 4\n" : "trajectories = 4\n";
+    // The setting on line 4 (after the method's required count, unless it is that count).
+    const auto section = [&](const std::string& value) {
+      const bool is_count = std::string(range.key) == "samples" || std::string(range.key) == "trajectories";
+      return std::string("[[sensitivity]]\nname = \"s\"\nmethod = \"") + range.method + "\"\n" + range.key + " = " + value + "\n" +
+             (is_count ? "" : sobol) +
+             "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 5.0 } ]\noutputs = [\"min_fail_safe_margin_N\"]\n";
+    };
+    for (const char* outside : {range.below, range.above})
+      CHECK(SensitivityErrorOf(section(outside)) == std::string("study.toml:4: sensitivity[1].") + range.key + ": " + outside +
+                                                        " is out of range; allowed " + range.allowed);
+    CHECK(SensitivityErrorOf(section(range.lower)) == "");
+    CHECK(SensitivityErrorOf(section(range.upper)) == "");
+  }
+  const std::string factors = "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 5.0 } ]\noutputs = [\"min_fail_safe_margin_N\"]\n";
+  // A method's count is required; another method's settings are refused.
+  CHECK(SensitivityErrorOf("[[sensitivity]]\nname = \"s\"\nmethod = \"sobol\"\n" + factors) ==
+        "study.toml:1: sensitivity[1].samples: missing; sobol needs N, the rows of Saltelli's scheme, allowed [2, 100000]");
+  CHECK(SensitivityErrorOf("[[sensitivity]]\nname = \"s\"\nmethod = \"morris\"\n" + factors) ==
+        "study.toml:1: sensitivity[1].trajectories: missing; morris needs r, the trajectories, allowed [2, 100000]");
+  CHECK(SensitivityErrorOf("[[sensitivity]]\nname = \"s\"\nmethod = \"sobol\"\nsamples = 4\nlevels = 4\n" + factors) ==
+        "study.toml:5: sensitivity[1].levels: only method = \"morris\" takes levels");
+  CHECK(SensitivityErrorOf("[[sensitivity]]\nname = \"s\"\nmethod = \"local\"\nbootstrap = 4\nfactors = [ { parameter = \"spring.preload\" } ]\n"
+                           "outputs = [\"min_fail_safe_margin_N\"]\n") ==
+        "study.toml:4: sensitivity[1].bootstrap: only method = \"sobol\" takes bootstrap");
+  CHECK(SensitivityErrorOf("[[sensitivity]]\nname = \"s\"\nmethod = \"morris\"\ntrajectories = 4\nlevels = 3\n" + factors)
+            .find("sensitivity[1].levels: 3 is odd") != std::string::npos);
+}
