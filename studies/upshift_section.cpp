@@ -7,10 +7,12 @@
 #include <functional>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/decimal_number.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
@@ -122,19 +124,29 @@ void SetUpshiftField(UpshiftSpec& spec, const std::string& name, double value, c
   spec.origin[name] = origin;
 }
 
+// The run settings of an [[upshift]] section (studies/setting_fields.hpp); the defaults are
+// UpshiftSettings' member initialisers. CheckUpshiftSpec checks the same list for
+// `clutchopt upshift`'s options, then the cross-field rules (both periods at least
+// time_step_s; the step and row counts).
+constexpr auto kUpshiftSettingFields = [](UpshiftSettings& s, auto&& visit) {
+  visit(s.time_step, SettingInfo{"time_step_s", "s", 1e-7, 1e-4});
+  visit(s.control_period, SettingInfo{"control_period_s", "s", 0.0, 0.1, true});
+  visit(s.sample_period, SettingInfo{"sample_period_s", "s", 0.0, 0.1, true});
+  visit(s.pre_shift_time, SettingInfo{"pre_shift_time_s", "s", 0.0, 10.0});
+  visit(s.post_shift_time, SettingInfo{"post_shift_time_s", "s", 0.0, 10.0});
+  visit(s.end_on_slip, SettingInfo{"end_on_slip", "", 0.0, 1.0});
+};
+
 UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
-  std::vector<const char*> keys = {"name", "title", "friction_law", "actuator_model", "saturation", "time_step_s",
-                                   "control_period_s", "sample_period_s", "pre_shift_time_s", "post_shift_time_s",
-                                   "end_on_slip", "shift_engine_speed", "shift_engine_speed_rpm"};
-  for (const auto& group : Groups()) keys.push_back(group.c_str());
+  std::vector<std::string> keys = SettingKeys<UpshiftSettings>(
+      kUpshiftSettingFields, {"name", "title", "friction_law", "actuator_model", "saturation", "shift_engine_speed", "shift_engine_speed_rpm"});
+  for (const auto& group : Groups()) keys.push_back(group);
   for (const auto& [key, node] : context.table) {
     bool known = false;
-    for (const char* k : keys) known = known || key.str() == k;
-    if (!known) {
-      std::vector<std::string> list(keys.begin(), keys.end());
+    for (const auto& k : keys) known = known || key.str() == k;
+    if (!known)
       throw InputError(context.Where(&node) + context.Field(std::string(key.str())) + ": unknown key; expected one of: " +
-                       Join(list));
-    }
+                       Join(keys));
   }
   UpshiftSpec spec;
   spec.name = context.RequireString("name");
@@ -146,12 +158,7 @@ UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
     spec.settings.actuator_model = ParseActuator(*model, context.Where(context.table.get("actuator_model")) + context.path + ".");
   if (const auto saturation = context.String("saturation"))
     spec.settings.saturation = ParseSaturation(*saturation, context.Where(context.table.get("saturation")) + context.path + ".");
-  spec.settings.time_step = context.Number("time_step_s").value_or(spec.settings.time_step);
-  spec.settings.control_period = context.Number("control_period_s").value_or(spec.settings.control_period);
-  spec.settings.sample_period = context.Number("sample_period_s").value_or(spec.settings.sample_period);
-  spec.settings.pre_shift_time = context.Number("pre_shift_time_s").value_or(spec.settings.pre_shift_time);
-  spec.settings.post_shift_time = context.Number("post_shift_time_s").value_or(spec.settings.post_shift_time);
-  spec.settings.end_on_slip = context.Boolean("end_on_slip").value_or(spec.settings.end_on_slip);
+  ReadSettingValues(context, spec.settings, kUpshiftSettingFields);
   auto line_of = [&](const toml::node* node) { return context.Where(node); };
   auto origin_of = [&](const toml::node* node) {
     std::string text = context.Where(node);
@@ -197,13 +204,17 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
   auto require = [&](bool ok, const std::string& field, double value, const std::string& range) {
     if (!ok) throw InputError(where + field + ": value " + FormatNumber(value) + " is out of range; allowed " + range);
   };
-  require(s.time_step >= 1e-7 && s.time_step <= 1e-4, "time_step_s", s.time_step, "[1e-07, 0.0001] s");
-  require(s.control_period >= s.time_step && s.control_period <= 0.1, "control_period_s", s.control_period,
-          "[time_step_s, 0.1] s");
-  require(s.sample_period >= s.time_step && s.sample_period <= 0.1, "sample_period_s", s.sample_period,
-          "[time_step_s, 0.1] s");
-  require(s.pre_shift_time >= 0.0 && s.pre_shift_time <= 10.0, "pre_shift_time_s", s.pre_shift_time, "[0, 10] s");
-  require(s.post_shift_time >= 0.0 && s.post_shift_time <= 10.0, "post_shift_time_s", s.post_shift_time, "[0, 10] s");
+  // The ranges of the field list (a study's values were checked as they were read; this
+  // checks `clutchopt upshift`'s options), then the cross-field rules.
+  UpshiftSettings values = s;
+  kUpshiftSettingFields(values, [&](auto& value, const SettingInfo& info) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>) {
+      const bool low_ok = info.open_lower ? value > info.lower : value >= info.lower;
+      require(low_ok && value <= info.upper, info.key, value, setting_fields::AllowedRange(info, false));
+    }
+  });
+  require(s.control_period >= s.time_step, "control_period_s", s.control_period, "[time_step_s, 0.1] s");
+  require(s.sample_period >= s.time_step, "sample_period_s", s.sample_period, "[time_step_s, 0.1] s");
   // Work and memory bounds: RK4 steps and rows of upshift.csv over the whole run.
   const ShiftParams<double>& shift = spec.params.shift;
   const double duration = s.pre_shift_time + shift.fill_duration + shift.torque_phase_duration +

@@ -73,3 +73,42 @@ TEST_CASE("a study with a bad [[upshift]] section writes nothing", "[upshift][st
   CHECK_THROWS_WITH(RunStudy(options), Contains("bad.toml:4:") && Contains("shift.clamp_force"));
   CHECK_FALSE(std::filesystem::exists(folder / "out"));
 }
+
+TEST_CASE("each [[upshift]] run setting is refused just outside each end of its range and accepted just inside", "[upshift][study]") {
+  // The ranges as the section's documentation gives them, written here independently:
+  // key, just below, lower end (or "" when the lower end is a cross-field rule), upper end,
+  // just above, the allowed text.
+  struct Range {
+    const char* key;
+    const char* below;
+    const char* lower;
+    const char* upper;
+    const char* above;
+    const char* allowed;
+  };
+  const Range ranges[] = {
+      {"time_step_s", "9.9999999e-08", "1e-07", "0.0001", "0.000100000001", "[1e-07, 0.0001] s"},
+      {"control_period_s", "0", "2e-05", "0.1", "0.100000001", "(0, 0.1] s"},
+      {"sample_period_s", "0", "2e-05", "0.1", "0.100000001", "(0, 0.1] s"},
+      {"pre_shift_time_s", "-1e-09", "0", "10", "10.000000001", "[0, 10] s"},
+      {"post_shift_time_s", "-1e-09", "0", "10", "10.000000001", "[0, 10] s"},
+  };
+  for (const Range& range : ranges) {
+    CAPTURE(range.key);
+    const auto section = [&](const std::string& value) { return "[[upshift]]\nname = \"a\"\n" + std::string(range.key) + " = " + value + "\n"; };
+    for (const char* outside : {range.below, range.above})
+      CHECK_THROWS_WITH(Read(section(outside)), std::string("study.toml:3: upshift[1].") + range.key + ": " + outside +
+                                                    " is out of range; allowed " + range.allowed);
+    CHECK_NOTHROW(Read(section(range.upper)));
+    if (range.lower[0] != '\0') CHECK_NOTHROW(Read(section(range.lower)));
+  }
+  // Both periods at least time_step_s (cross-field).
+  CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\ncontrol_period_s = 1e-5\n"),
+                    Contains("upshift[1].control_period_s: value 1e-05 is out of range; allowed [time_step_s, 0.1] s"));
+  // `clutchopt upshift`'s options (no file): the same ranges through CheckUpshiftSpec.
+  UpshiftSpec spec;
+  spec.settings.post_shift_time = 11.0;
+  CHECK_THROWS_WITH(CheckUpshiftSpec(spec, "--"), "--post_shift_time_s: value 11 is out of range; allowed [0, 10] s");
+  spec.settings.post_shift_time = 10.0;
+  CHECK_NOTHROW(CheckUpshiftSpec(spec, "--"));
+}

@@ -94,7 +94,7 @@ std::vector<BadStudy> BadStudies() {
        "name = \"s\"\n"
        "[[simulation]]\nname = \"sim\"\nsteps = [ { time_s = 0.1, value = 36.0 } ]\n"  // lines 2-4
        "[[upshift]]\nname = \"shift\"\ntime_step_s = 1.0\n",                             // lines 5-7
-       "study.toml:5: upshift[1].time_step_s", "out of range; allowed [1e-07, 0.0001] s"},
+       "study.toml:7: upshift[1].time_step_s", "1 is out of range; allowed [1e-07, 0.0001] s"},
       {"fit then a fit whose data file does not exist",
        "name = \"s\"\n"
        "[[fit]]\nname = \"good\"\ndata = \"" + upward + "\"\ndirection_column = \"direction\"\n"  // lines 2-5
