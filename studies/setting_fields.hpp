@@ -46,11 +46,17 @@ inline std::string AllowedRange(const SettingInfo& info, bool integer) {
   return text;
 }
 
+/// Whether `value` lies in the field's range (false for NaN): for the sections that also
+/// check values given on the command line.
+inline bool InRange(double value, const SettingInfo& info) {
+  const bool low_ok = info.open_lower ? value > info.lower : value >= info.lower;
+  return low_ok && value <= info.upper;
+}
+
 inline void Read(const TomlContext& c, double& value, const SettingInfo& info) {
   const auto read = c.Number(info.key);
   if (!read) return;
-  const bool low_ok = info.open_lower ? *read > info.lower : *read >= info.lower;
-  if (!low_ok || *read > info.upper)
+  if (!InRange(*read, info))
     throw InputError(c.Where(c.table.get(info.key)) + c.Field(info.key) + ": " + FormatNumber(*read) +
                      " is out of range; allowed " + AllowedRange(info, false));
   value = *read;

@@ -264,8 +264,7 @@ void CheckSimulationSetting(const char* key, double value, const std::string& op
   kSimulationFields(unused, [&](double&, const SettingInfo& info) {
     if (std::string(info.key) != key) return;
     found = true;
-    const bool low_ok = info.open_lower ? value > info.lower : value >= info.lower;
-    if (!low_ok || !(value <= info.upper))
+    if (!setting_fields::InRange(value, info))
       throw InputError(option + " " + Text(value) + ": allowed " + setting_fields::AllowedRange(info, false));
   });
   if (!found) throw std::logic_error(std::string("CheckSimulationSetting: no setting ") + key);

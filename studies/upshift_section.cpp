@@ -208,10 +208,8 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
   // checks `clutchopt upshift`'s options), then the cross-field rules.
   UpshiftSettings values = s;
   kUpshiftSettingFields(values, [&](auto& value, const SettingInfo& info) {
-    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>) {
-      const bool low_ok = info.open_lower ? value > info.lower : value >= info.lower;
-      require(low_ok && value <= info.upper, info.key, value, setting_fields::AllowedRange(info, false));
-    }
+    if constexpr (std::is_same_v<std::decay_t<decltype(value)>, double>)
+      require(setting_fields::InRange(value, info), info.key, value, setting_fields::AllowedRange(info, false));
   });
   require(s.control_period >= s.time_step, "control_period_s", s.control_period, "[time_step_s, 0.1] s");
   require(s.sample_period >= s.time_step, "sample_period_s", s.sample_period, "[time_step_s, 0.1] s");
