@@ -11,36 +11,36 @@ set multiplot layout 3,3 rowsfirst title "Problem 1 optimum, fitted downward dia
 unset arrow
 set arrow from 0, graph 0 to 0, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
 set arrow from 50, graph 0 to 50, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 49.017198690788291, graph 0 to 49.017198690788291, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 49.017197728765154, graph 0 to 49.017197728765154, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "min_fail_safe_margin_N"
 plot 'histograms.csv' skip 1 using ($1 == 0 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 1.93553822009571, graph 0 to 1.93553822009571, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 1.9355382173297924, graph 0 to 1.9355382173297924, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "peak_motor_current_engaging_A"
 plot 'histograms.csv' skip 1 using ($1 == 1 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
-set arrow from 0.253555506832538, graph 0 to 0.253555506832538, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.25355550647020281, graph 0 to 0.25355550647020281, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "peak_motor_torque_engaging_Nm"
 plot 'histograms.csv' skip 1 using ($1 == 2 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 100, graph 0 to 100, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 7950.7096567448807, graph 0 to 7950.7096567448807, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 7950.7096566638565, graph 0 to 7950.7096566638565, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "min_spring_force_N"
 plot 'histograms.csv' skip 1 using ($1 == 3 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 40, graph 0 to 40, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 39.999999999323308, graph 0 to 39.999999999323308, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 39.9999999993233, graph 0 to 39.9999999993233, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "motor_angle_at_target_rad"
 plot 'histograms.csv' skip 1 using ($1 == 4 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 0.44, graph 0 to 0.44, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 0.43619717392147306, graph 0 to 0.43619717392147306, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.4361972718640395, graph 0 to 0.4361972718640395, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.t90_s"
 plot 'histograms.csv' skip 1 using ($1 == 5 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 7.0267153660553863, graph 0 to 7.0267153660553863, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 7.0267153660277222, graph 0 to 7.0267153660277222, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.peak_current_A"
 plot 'histograms.csv' skip 1 using ($1 == 6 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset multiplot
@@ -53,36 +53,36 @@ set multiplot layout 3,3 rowsfirst title "Problem 1 optimum, fitted downward dia
 unset arrow
 set arrow from 0, graph 0 to 0, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
 set arrow from 50, graph 0 to 50, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 49.017198690788291, graph 0 to 49.017198690788291, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 49.017197728765154, graph 0 to 49.017197728765154, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "min_fail_safe_margin_N"
 plot 'histograms.csv' skip 1 using ($1 == 0 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 1.93553822009571, graph 0 to 1.93553822009571, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 1.9355382173297924, graph 0 to 1.9355382173297924, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "peak_motor_current_engaging_A"
 plot 'histograms.csv' skip 1 using ($1 == 1 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
-set arrow from 0.253555506832538, graph 0 to 0.253555506832538, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.25355550647020281, graph 0 to 0.25355550647020281, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "peak_motor_torque_engaging_Nm"
 plot 'histograms.csv' skip 1 using ($1 == 2 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 100, graph 0 to 100, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 7950.7096567448807, graph 0 to 7950.7096567448807, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 7950.7096566638565, graph 0 to 7950.7096566638565, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "min_spring_force_N"
 plot 'histograms.csv' skip 1 using ($1 == 3 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 40, graph 0 to 40, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 39.999999999323308, graph 0 to 39.999999999323308, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 39.9999999993233, graph 0 to 39.9999999993233, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "motor_angle_at_target_rad"
 plot 'histograms.csv' skip 1 using ($1 == 4 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 0.44, graph 0 to 0.44, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 0.43619717392147306, graph 0 to 0.43619717392147306, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.4361972718640395, graph 0 to 0.4361972718640395, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.t90_s"
 plot 'histograms.csv' skip 1 using ($1 == 5 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 7.0267153660553863, graph 0 to 7.0267153660553863, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 7.0267153660277222, graph 0 to 7.0267153660277222, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.peak_current_A"
 plot 'histograms.csv' skip 1 using ($1 == 6 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset multiplot
