@@ -386,7 +386,11 @@ std::vector<std::pair<int, double>> FitFieldValues(const UncertainInputs& inputs
   for (const auto& fit : inputs.fits) {
     const Eigen::VectorXd x = DrawFit(fit, u, d);
     ActuatorParams<double> probe;
-    for (const auto& [name, value] : fit.DiaphragmFields(x)) {
+    // Named references, not a structured binding: clang 14 (the fuzz build) cannot capture
+    // a structured binding in the lambda below.
+    for (const auto& field : fit.DiaphragmFields(x)) {
+      const std::string& name = field.first;
+      const double value = field.second;
       int index = 0, found = -1;
       VisitFields(probe, [&](const char* group, double&, const FieldInfo& info) {
         if (found < 0 && std::string(group) == "diaphragm" && name == info.name) found = index;
