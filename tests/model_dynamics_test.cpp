@@ -290,3 +290,22 @@ TEST_CASE("forces for the rates only: the same rates bit for bit, the outputs-on
     }
   }
 }
+
+TEST_CASE("the dynamics transmission J is the lever's dtheta/dthetam and matches a central difference of theta(thetam)", "[dynamics]") {
+  // EvaluateActuatorForces writes J = (k/l) cos^2(theta) inline from the cos(theta) it shares;
+  // checked here against model/lever.hpp's LeverAnglePerMotorAngle and, independently, against
+  // a central difference of LeverAngleFromMotorAngle.
+  const ActuatorParams<double> p;
+  const DynamicsParams<double> d;
+  const double k = ScrewTravelPerRadian(p.screw);
+  for (const double motor_angle : {-0.5, 5.0, 20.0, 36.0, 47.5}) {
+    const ActuatorState<double> x{motor_angle, 3.0, 2.5};
+    const auto f = EvaluateActuatorForces(p, d, x, ActuatorInput<double>{9.0, 15.0}, ForceDetail::rates);
+    CHECK(f.transmission == Approx(LeverAnglePerMotorAngle(p.lever, k, f.lever_angle)).epsilon(1e-14));
+    const double h = 1e-5;
+    const double numeric = (LeverAngleFromMotorAngle(p.lever, k, motor_angle + h) -
+                            LeverAngleFromMotorAngle(p.lever, k, motor_angle - h)) / (2.0 * h);
+    CHECK(f.transmission == Approx(numeric).epsilon(1e-8));
+    CHECK(f.lever_rate == Approx(numeric * 3.0).epsilon(1e-8));
+  }
+}
