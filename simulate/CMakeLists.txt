@@ -1,9 +1,10 @@
 # clutchopt::simulate — closed-loop systems, scenarios, integrators (RK4 templated on the
-# scalar; SUNDIALS CVODES for double, with forward sensitivities) and response metrics.
+# scalar; SUNDIALS CVODES for double, with forward and adjoint sensitivities) and response
+# metrics.
 # Knows the model, not files.
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense
              sunnonlinsolfixedpoint)
-add_library(clutchopt_simulate STATIC adaptive.cpp fast_serial_vector.cpp)
+add_library(clutchopt_simulate STATIC adaptive.cpp backward_problem.cpp fast_serial_vector.cpp)
 add_library(clutchopt::simulate ALIAS clutchopt_simulate)
 set_target_properties(clutchopt_simulate PROPERTIES EXPORT_NAME simulate)
 target_include_directories(clutchopt_simulate PUBLIC

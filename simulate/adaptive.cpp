@@ -30,6 +30,10 @@ struct CvodeSolver::Impl {
   Rhs rhs;
   bool initialised = false;
   long rhs_calls = 0;     // every call of rhs (CVODE's own, Newton, Jacobian)
+  // Adjoint recording (EnableAdjoint): CVodeAdjInit after CVodeInit, CVodeF steps.
+  long adjoint_steps = 0;  // steps between check points; 0 = no adjoint
+  bool adjoint_hermite = true;
+  N_Vector interpolated = nullptr;  // Interpolate's result (created on first use)
   long steps_before = 0;  // steps of earlier restarts (CVodeReInit resets CVODE's counters)
 
   // Forward sensitivities (EnableSensitivities): count vectors of n, packed column-major
@@ -238,6 +242,7 @@ CvodeSolver::~CvodeSolver() {
   if (impl_->memory) CVodeFree(&impl_->memory);
   if (impl_->sensitivities) N_VDestroyVectorArray(impl_->sensitivities, static_cast<int>(impl_->sensitivity_count));
   if (impl_->quadrature_state) N_VDestroy(impl_->quadrature_state);
+  if (impl_->interpolated) N_VDestroy(impl_->interpolated);
   if (impl_->linear_solver) {
     if (impl_->custom_linear_solver) SUNLinSolFreeEmpty(impl_->linear_solver);
     else SUNLinSolFree(impl_->linear_solver);
@@ -291,6 +296,8 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
       s.Check(CVodeSetNonlinearSolver(s.memory, s.fixed_point), "CVodeSetNonlinearSolver");
     }
     s.initialised = true;
+    if (s.adjoint_steps > 0)
+      s.Check(CVodeAdjInit(s.memory, s.adjoint_steps, s.adjoint_hermite ? CV_HERMITE : CV_POLYNOMIAL), "CVodeAdjInit");
     if (s.quadrature_count > 0) {
       s.Check(CVodeQuadInit(s.memory, Impl::QuadratureCallback, s.quadrature_state), "CVodeQuadInit");
       s.Check(CVodeSetQuadErrCon(s.memory, SUNTRUE), "CVodeSetQuadErrCon");
@@ -310,6 +317,7 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
       s.Check(CVodeSetSensParams(s.memory, nullptr, scales.data(), nullptr), "CVodeSetSensParams");
     }
   } else {
+    if (s.adjoint_steps > 0) throw std::logic_error("CvodeSolver::Restart: an adjoint recording has one segment only");
     s.steps_before += s.Counter(CVodeGetNumSteps);
     s.Check(CVodeReInit(s.memory, t0, s.y), "CVodeReInit");
     if (s.quadrature_count > 0) s.Check(CVodeQuadReInit(s.memory, s.quadrature_state), "CVodeQuadReInit");
@@ -391,6 +399,46 @@ void CvodeSolver::AdvanceTo(double t, double stop_time, double* x) {
   const double* data = N_VGetArrayPointer(s.y);
   std::copy(data, data + s.n, x);
 }
+
+void CvodeSolver::EnableAdjoint(long steps_between_checkpoints, bool hermite) {
+  Impl& s = *impl_;
+  if (s.initialised) throw std::logic_error("CvodeSolver::EnableAdjoint: call before the first Restart");
+  if (steps_between_checkpoints <= 0) throw std::invalid_argument("CvodeSolver::EnableAdjoint: steps must be > 0");
+  s.adjoint_steps = steps_between_checkpoints;
+  s.adjoint_hermite = hermite;
+}
+
+void CvodeSolver::AdvanceStepwiseTo(double t, const std::function<void(double, const double*)>& each_step, double* x) {
+  Impl& s = *impl_;
+  if (s.adjoint_steps == 0) throw std::logic_error("CvodeSolver::AdvanceStepwiseTo: needs EnableAdjoint");
+  s.Check(CVodeSetStopTime(s.memory, t), "CVodeSetStopTime");
+  realtype reached = 0.0;
+  int checkpoints = 0;
+  const double* data = N_VGetArrayPointer(s.y);
+  for (long steps = 0;; ++steps) {
+    if (steps >= s.options.max_steps) throw std::runtime_error("CVodeF: more than max_steps steps");
+    const int flag = CVodeF(s.memory, t, s.y, &reached, CV_ONE_STEP, &checkpoints);
+    s.Check(flag, "CVodeF");
+    each_step(reached, data);
+    if (flag == CV_TSTOP_RETURN || reached >= t) break;
+  }
+  std::copy(data, data + s.n, x);
+}
+
+void CvodeSolver::Interpolate(double t, double* x) {
+  Impl& s = *impl_;
+  if (!s.interpolated) {
+    s.interpolated = N_VClone(s.y);
+    if (!s.interpolated) throw std::runtime_error("CVODE: N_VClone failed");
+  }
+  s.Check(CVodeGetDky(s.memory, t, 0, s.interpolated), "CVodeGetDky");
+  const double* data = N_VGetArrayPointer(s.interpolated);
+  std::copy(data, data + s.n, x);
+}
+
+void* CvodeSolver::cvodes_memory() const { return impl_->memory; }
+
+void* CvodeSolver::sundials_context() const { return impl_->context; }
 
 long CvodeSolver::rhs_evaluations() const { return impl_->rhs_calls; }
 

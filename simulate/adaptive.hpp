@@ -120,6 +120,25 @@ class CvodeSolver {
   /// AdvanceTo that also writes the quadratures at t.
   void AdvanceWithQuadraturesTo(double t, double stop_time, double* x, double* q);
   long quadrature_rhs_evaluations() const;
+  /// Before the first Restart: record the forward solution for a backward (adjoint)
+  /// problem (simulate/backward_problem.hpp): CVodeAdjInit with a check point every
+  /// `steps_between_checkpoints` steps, the forward state between steps interpolated by
+  /// cubic Hermite polynomials (hermite) or CVODE's own variable-order ones (CVODES'
+  /// CV_HERMITE / CV_POLYNOMIAL). The steps are then taken by CVodeF: the same steps as
+  /// CVode. One segment only (the check points belong to one forward history): a second
+  /// Restart throws.
+  void EnableAdjoint(long steps_between_checkpoints, bool hermite);
+  /// With EnableAdjoint: advances step by step (CVodeF, CV_ONE_STEP) to t = stop time,
+  /// calling each_step(t_n, x_n) after every step (x_n: the state CVODE holds there), and
+  /// writes the state at t.
+  void AdvanceStepwiseTo(double t, const std::function<void(double, const double*)>& each_step, double* x);
+  /// The state at t inside the last step taken (CVodeGetDky: CVODE's interpolant), e.g.
+  /// from each_step of AdvanceStepwiseTo.
+  void Interpolate(double t, double* x);
+  /// The CVODES memory and the SUNDIALS context of this solver (opaque), for the backward
+  /// problem; valid while the solver lives.
+  void* cvodes_memory() const;
+  void* sundials_context() const;
   /// Calls of the sensitivity right-hand side (each for all sensitivities at once).
   long sensitivity_rhs_evaluations() const;
   /// Statistics since construction (summed over restarts); rhs_evaluations counts every

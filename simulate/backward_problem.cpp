@@ -1,0 +1,193 @@
+#include "simulate/backward_problem.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include <cvodes/cvodes.h>
+#include <cvodes/cvodes_ls.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include "simulate/fast_serial_vector.hpp"
+
+namespace clutchopt {
+
+struct BackwardProblem::Impl {
+  void* memory = nullptr;  // the forward solver's CVODES memory
+  int which = -1;          // index of this backward problem
+  std::size_t n = 0, quadrature_count = 0;
+  N_Vector lambda = nullptr, quadratures = nullptr;
+  SUNMatrix matrix = nullptr;
+  SUNLinearSolver linear_solver = nullptr;
+  Rhs rhs;
+  QuadratureRhs quadrature_rhs;
+  Jacobian jacobian;
+  std::vector<double> jacobian_buffer;
+  long rhs_calls = 0, quadrature_calls = 0, jacobian_calls = 0;
+  double time = 0.0;  // the time the backward integration has reached [s]
+  long steps_before = 0;  // steps before the last Restart (CVodeReInitB resets the counter)
+
+  static int RhsCallback(realtype t, N_Vector x, N_Vector lambda, N_Vector rate, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    ++self->rhs_calls;
+    try {
+      self->rhs(t, N_VGetArrayPointer(x), N_VGetArrayPointer(lambda), N_VGetArrayPointer(rate));
+    } catch (...) {
+      return -1;
+    }
+    return 0;
+  }
+  static int QuadratureCallback(realtype t, N_Vector x, N_Vector lambda, N_Vector rate, void* user) {
+    auto* self = static_cast<Impl*>(user);
+    ++self->quadrature_calls;
+    try {
+      self->quadrature_rhs(t, N_VGetArrayPointer(x), N_VGetArrayPointer(lambda), N_VGetArrayPointer(rate));
+    } catch (...) {
+      return -1;
+    }
+    return 0;
+  }
+  // ∂fB/∂λ into SUNDIALS' dense matrix (column-major, column j contiguous).
+  static int JacobianCallback(realtype t, N_Vector x, N_Vector, N_Vector, SUNMatrix matrix, void* user, N_Vector,
+                              N_Vector, N_Vector) {
+    auto* self = static_cast<Impl*>(user);
+    ++self->jacobian_calls;
+    try {
+      self->jacobian(t, N_VGetArrayPointer(x), self->jacobian_buffer.data());
+    } catch (...) {
+      return -1;
+    }
+    for (std::size_t j = 0; j < self->n; ++j) {
+      double* column = SUNDenseMatrix_Column(matrix, static_cast<sunindextype>(j));
+      std::copy(self->jacobian_buffer.begin() + static_cast<std::ptrdiff_t>(j * self->n),
+                self->jacobian_buffer.begin() + static_cast<std::ptrdiff_t>((j + 1) * self->n), column);
+    }
+    return 0;
+  }
+  void Check(int flag, const char* what) const {
+    if (flag < 0) throw std::runtime_error(std::string("CVODES ") + what + " failed with flag " + std::to_string(flag));
+  }
+};
+
+BackwardProblem::BackwardProblem(CvodeSolver& forward, std::size_t n, std::size_t quadratures, double tB0,
+                                 const double* lambda0, Rhs rhs, QuadratureRhs quadrature_rhs, Jacobian jacobian,
+                                 const BackwardTolerances& tolerances, bool compiled_vector_operations)
+    : impl_(std::make_unique<Impl>()) {
+  Impl& s = *impl_;
+  if (tolerances.absolute.size() != n || tolerances.quadrature_absolute.size() != quadratures)
+    throw std::invalid_argument("BackwardProblem: one absolute tolerance per value and per quadrature");
+  if (!jacobian) throw std::invalid_argument("BackwardProblem: needs the Jacobian of the backward right-hand side");
+  s.memory = forward.cvodes_memory();
+  s.n = n, s.quadrature_count = quadratures;
+  s.rhs = std::move(rhs), s.quadrature_rhs = std::move(quadrature_rhs), s.jacobian = std::move(jacobian);
+  s.jacobian_buffer.assign(n * n, 0.0);
+  auto context = static_cast<SUNContext>(forward.sundials_context());
+  s.lambda = N_VNew_Serial(static_cast<sunindextype>(n), context);
+  if (!s.lambda) throw std::runtime_error("CVODES: backward vector could not be created");
+  if (compiled_vector_operations) UseCompiledSerialOperations(s.lambda);  // CVODES' clones inherit them
+  std::copy(lambda0, lambda0 + n, N_VGetArrayPointer(s.lambda));
+  s.time = tB0;
+  s.Check(CVodeCreateB(s.memory, CV_BDF, &s.which), "CVodeCreateB");
+  s.Check(CVodeInitB(s.memory, s.which, Impl::RhsCallback, tB0, s.lambda), "CVodeInitB");
+  s.Check(CVodeSetUserDataB(s.memory, s.which, &s), "CVodeSetUserDataB");
+  N_Vector absolute = N_VClone(s.lambda);
+  std::copy(tolerances.absolute.begin(), tolerances.absolute.end(), N_VGetArrayPointer(absolute));
+  const int flag = CVodeSVtolerancesB(s.memory, s.which, tolerances.relative, absolute);
+  N_VDestroy(absolute);
+  s.Check(flag, "CVodeSVtolerancesB");
+  s.matrix = SUNDenseMatrix(static_cast<sunindextype>(n), static_cast<sunindextype>(n), context);
+  if (!s.matrix) throw std::runtime_error("CVODES: backward matrix could not be created");
+  s.linear_solver = SUNLinSol_Dense(s.lambda, s.matrix, context);
+  if (!s.linear_solver) throw std::runtime_error("CVODES: backward linear solver could not be created");
+  s.Check(CVodeSetLinearSolverB(s.memory, s.which, s.linear_solver, s.matrix), "CVodeSetLinearSolverB");
+  s.Check(CVodeSetJacFnB(s.memory, s.which, Impl::JacobianCallback), "CVodeSetJacFnB");
+  s.Check(CVodeSetMaxNumStepsB(s.memory, s.which, 2000000), "CVodeSetMaxNumStepsB");
+  if (quadratures > 0) {
+    s.quadratures = N_VNew_Serial(static_cast<sunindextype>(quadratures), context);
+    if (!s.quadratures) throw std::runtime_error("CVODES: backward quadrature vector could not be created");
+    if (compiled_vector_operations) UseCompiledSerialOperations(s.quadratures);
+    N_VConst(0.0, s.quadratures);
+    s.Check(CVodeQuadInitB(s.memory, s.which, Impl::QuadratureCallback, s.quadratures), "CVodeQuadInitB");
+    s.Check(CVodeSetQuadErrConB(s.memory, s.which, tolerances.quadrature_error_control ? SUNTRUE : SUNFALSE),
+            "CVodeSetQuadErrConB");
+    N_Vector quadrature_absolute = N_VClone(s.quadratures);
+    std::copy(tolerances.quadrature_absolute.begin(), tolerances.quadrature_absolute.end(),
+              N_VGetArrayPointer(quadrature_absolute));
+    const int quadrature_flag = CVodeQuadSVtolerancesB(s.memory, s.which, tolerances.relative, quadrature_absolute);
+    N_VDestroy(quadrature_absolute);
+    s.Check(quadrature_flag, "CVodeQuadSVtolerancesB");
+  }
+}
+
+BackwardProblem::~BackwardProblem() {
+  // The backward memory itself belongs to the forward CVODES memory (freed with it).
+  if (impl_->linear_solver) SUNLinSolFree(impl_->linear_solver);
+  if (impl_->matrix) SUNMatDestroy(impl_->matrix);
+  if (impl_->quadratures) N_VDestroy(impl_->quadratures);
+  if (impl_->lambda) N_VDestroy(impl_->lambda);
+}
+
+void BackwardProblem::BackwardTo(double t, double* lambda, double* q) {
+  Impl& s = *impl_;
+  s.Check(CVodeB(s.memory, t, CV_NORMAL), "CVodeB");
+  realtype reached = 0.0;
+  s.Check(CVodeGetB(s.memory, s.which, &reached, s.lambda), "CVodeGetB");
+  s.time = reached;
+  const double* data = N_VGetArrayPointer(s.lambda);
+  std::copy(data, data + s.n, lambda);
+  if (s.quadrature_count > 0) {
+    s.Check(CVodeGetQuadB(s.memory, s.which, &reached, s.quadratures), "CVodeGetQuadB");
+    const double* qdata = N_VGetArrayPointer(s.quadratures);
+    std::copy(qdata, qdata + s.quadrature_count, q);
+  }
+}
+
+void BackwardProblem::Restart(double t, const double* lambda) {
+  Impl& s = *impl_;
+  s.steps_before = steps();
+  std::copy(lambda, lambda + s.n, N_VGetArrayPointer(s.lambda));
+  s.Check(CVodeReInitB(s.memory, s.which, t, s.lambda), "CVodeReInitB");
+  if (s.quadrature_count > 0) {
+    N_VConst(0.0, s.quadratures);
+    s.Check(CVodeQuadReInitB(s.memory, s.which, s.quadratures), "CVodeQuadReInitB");
+  }
+  s.time = t;
+}
+
+void BackwardProblem::BackwardStepwiseTo(double t, const std::function<double(double)>& max_step, double* lambda,
+                                         double* q) {
+  Impl& s = *impl_;
+  void* backward = CVodeGetAdjCVodeBmem(s.memory, s.which);
+  if (!backward) throw std::runtime_error("CVODES: no backward memory");
+  realtype reached = s.time;
+  while (reached > t) {
+    const double limit = max_step(reached);
+    s.Check(CVodeSetMaxStep(backward, limit > 0.0 ? limit : 0.0), "CVodeSetMaxStep");
+    s.Check(CVodeB(s.memory, t, CV_ONE_STEP), "CVodeB");
+    s.Check(CVodeGetB(s.memory, s.which, &reached, s.lambda), "CVodeGetB");
+  }
+  s.time = reached;
+  const double* data = N_VGetArrayPointer(s.lambda);
+  std::copy(data, data + s.n, lambda);
+  if (s.quadrature_count > 0) {
+    s.Check(CVodeGetQuadB(s.memory, s.which, &reached, s.quadratures), "CVodeGetQuadB");
+    const double* qdata = N_VGetArrayPointer(s.quadratures);
+    std::copy(qdata, qdata + s.quadrature_count, q);
+  }
+}
+
+long BackwardProblem::steps() const {
+  long value = 0;
+  void* backward = CVodeGetAdjCVodeBmem(impl_->memory, impl_->which);
+  if (backward) CVodeGetNumSteps(backward, &value);
+  return impl_->steps_before + value;
+}
+
+long BackwardProblem::rhs_evaluations() const { return impl_->rhs_calls; }
+long BackwardProblem::quadrature_rhs_evaluations() const { return impl_->quadrature_calls; }
+long BackwardProblem::jacobian_evaluations() const { return impl_->jacobian_calls; }
+
+}  // namespace clutchopt
