@@ -3,8 +3,9 @@
 // hand-side evaluations, and the largest Fn error over the samples relative to 3000 N
 // against a reference (RK4 at 2.5 µs; it agrees with CVODE at rtol 1e-12 to ~4e-10).
 // Also the cost of one right-hand side (double and Jet<7>) and of the ITAE gradient with
-// respect to 7 controller gains (RK4-Jet and CVODES sensitivities), each with its cost
-// ratio to one default simulation measured in the same benchmark (cost_ratio).
+// respect to 7 controller gains (RK4-Jet, CVODES forward sensitivities and CVODES adjoint),
+// each with its cost ratio to one default simulation measured in the same benchmark
+// (cost_ratio) and, for the *Accuracy and Adjoint ones, its error (error_rel).
 // CVODE BDF methods: see SetMethod (1 = the path before, 3 = the default now).
 // BM_MinimalCvodeProgram is a plain use of the same CVODE. Compare them in one run with
 // the repetitions interleaved, so that the shared machine's load hits all alike:
@@ -29,6 +30,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "simulate/adaptive.hpp"
+#include "simulate/adjoint.hpp"
 #include "simulate/closed_loop.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
@@ -385,6 +387,122 @@ BENCHMARK(BM_CvodesGradientOfItaeStepAtZero)
     ->ArgNames({"staggered", "error_control", "outputs", "compiled"})
     ->Args({1, 1, 0, 0})
     ->ArgsProduct({{0, 1}, {0, 1}, {0, 1, 2}, {1}})
+    ->Unit(benchmark::kMillisecond);
+
+// The same 7 gains, each entry scaled by its gain: the worst entry's error relative to the
+// largest entry (docs/dynamics-performance.md's accuracy table).
+std::vector<double> GainScales() {
+  const ForceAidedSystem<double> plain;
+  return {plain.controller.position_gain,          plain.controller.position_integral_time,
+          plain.controller.position_derivative_time, plain.controller.derivative_filter_time,
+          plain.controller.position_tracking_time,  plain.controller.current_gain,
+          plain.controller.current_integral_time};
+}
+
+double WorstScaledError(const GradientJet& gradient, const GradientJet& reference) {
+  const std::vector<double> scales = GainScales();
+  double largest = 0.0, worst = 0.0;
+  for (int k = 0; k < 7; ++k) largest = std::max(largest, std::abs(scales[k] * reference.v[k]));
+  for (int k = 0; k < 7; ++k) worst = std::max(worst, std::abs(scales[k] * (gradient.v[k] - reference.v[k])));
+  return worst / largest;
+}
+
+// The gradient of the sampled (trapezoid, 1 ms) ITAE of θm by CVODES staggered at rtol
+// 1e-11, atol 1e-13: the reference of the accuracy table.
+const GradientJet& TrapezoidReference() {
+  static const GradientJet reference = [] {
+    SensitivityOptions options;
+    options.adaptive.relative_tolerance = 1e-11;
+    options.adaptive.absolute_tolerance = 1e-13;
+    options.outputs.energies = false;
+    options.outputs.forces = false;
+    options.settings.parameter_scales = GainScales();
+    return ItaeMotorAngle(SimulateSensitivities(SeededGains(), Step36AtZero(), 7, options), 0.0, 1.0);
+  }();
+  return reference;
+}
+
+// Forward sensitivities in the Problems' setting (staggered, in the error test, kinematic
+// outputs) with the accuracy against TrapezoidReference, for the table beside the adjoint.
+void BM_CvodesGradientOfItaeStepAtZeroAccuracy(benchmark::State& state) {
+  const ForceAidedSystem<GradientJet> system = SeededGains();
+  SensitivityOptions options;
+  options.adaptive.relative_tolerance = 1e-5;
+  options.adaptive.absolute_tolerance = 1e-8;
+  options.outputs.energies = false;
+  options.outputs.forces = false;
+  options.settings.parameter_scales = GainScales();
+  GradientJet itae;
+  double cpu = 0.0;
+  std::int64_t count = 0;
+  for (auto _ : state) {
+    const double start = ThreadCpuSeconds();
+    itae = ItaeMotorAngle(SimulateSensitivities(system, Step36AtZero(), 7, options), 0.0, 1.0);
+    benchmark::DoNotOptimize(itae.v);
+    cpu += ThreadCpuSeconds() - start, ++count;
+  }
+  state.counters["error_rel"] = WorstScaledError(itae, TrapezoidReference());
+  ReportRatio(state, cpu, count);
+}
+BENCHMARK(BM_CvodesGradientOfItaeStepAtZeroAccuracy)->Unit(benchmark::kMillisecond);
+
+// CVODES adjoint (simulate/adjoint.hpp): the gradient of the continuous ITAE ∫ t |36 − θm|
+// dt over [0, 1 s] w.r.t. the same 7 gains, one forward recording and one backward
+// integration. forward_rtol_exp: the forward's rtol 10^(−arg/10) (50: the simulation's
+// 1e-5; atol 1e-3 rtol); the backward's rtol 1e-5 (atol scaled to the metric, default
+// AdjointSettings). error_rel: against the adjoint at rtol 1e-11 (forward and backward) —
+// the continuous integral's gradient, which the sampled one above differs from.
+AdjointOptions AdjointBenchOptions(double forward_rtol, double backward_rtol) {
+  AdjointOptions options;
+  options.adaptive.relative_tolerance = forward_rtol;
+  options.adaptive.absolute_tolerance = 1e-3 * forward_rtol;
+  options.settings.relative_tolerance = backward_rtol;
+  options.settings.parameter_scales = GainScales();
+  return options;
+}
+
+IntegralMetric ItaeOfMotorAngleStepAtZero() {
+  IntegralMetric metric;
+  metric.signal = "motor_angle_rad";  // target: the command, 36 rad
+  metric.window_start_s = 0.0;
+  metric.window_end_s = 1.0;
+  return metric;
+}
+
+const GradientJet& AdjointReference() {
+  static const GradientJet reference =
+      AdjointGradientOfIntegral(SeededGains(), Step36AtZero(), ItaeOfMotorAngleStepAtZero(), 7,
+                                AdjointBenchOptions(1e-11, 1e-11))
+          .metric;
+  return reference;
+}
+
+void BM_CvodesAdjointGradientOfItaeStepAtZero(benchmark::State& state) {
+  const ForceAidedSystem<GradientJet> system = SeededGains();
+  const Scenario s = Step36AtZero();
+  const IntegralMetric metric = ItaeOfMotorAngleStepAtZero();
+  const AdjointOptions options = AdjointBenchOptions(std::pow(10.0, -static_cast<double>(state.range(0)) / 10.0), 1e-5);
+  AdjointGradient<GradientJet> result;
+  double cpu = 0.0;
+  std::int64_t count = 0;
+  for (auto _ : state) {
+    const double start = ThreadCpuSeconds();
+    result = AdjointGradientOfIntegral(system, s, metric, 7, options);
+    benchmark::DoNotOptimize(result.metric.v);
+    cpu += ThreadCpuSeconds() - start, ++count;
+  }
+  state.counters["forward_steps"] = static_cast<double>(result.forward_steps);
+  state.counters["backward_steps"] = static_cast<double>(result.backward_steps);
+  state.counters["jet_passes"] = static_cast<double>(result.jet_evaluations);
+  state.counters["crossings"] = static_cast<double>(result.crossings);
+  state.counters["error_rel"] = WorstScaledError(result.metric, AdjointReference());
+  ReportRatio(state, cpu, count);
+}
+BENCHMARK(BM_CvodesAdjointGradientOfItaeStepAtZero)
+    ->ArgName("forward_rtol_exp")
+    ->Arg(50)
+    ->Arg(55)
+    ->Arg(60)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

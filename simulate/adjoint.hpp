@@ -81,6 +81,13 @@ struct AdjointSettings {
   /// the forward atol/rtol) and p̄_j the parameter scales: λ_i x̂_i and p̄_j dJ/dp_j are
   /// held to factor·rtol of the metric, the way the sensitivities hold p̄_j s_j [1].
   double absolute_tolerance_factor = 1e-3;
+  /// Backward steps toward a segment's start (an input event, where the forward has its
+  /// fast transient) at most grading·(t − start) long (and ≥ 1e-9 of the segment): the
+  /// quadrature f_pᵀλ varies on the forward's short time scale there while λ may not, and
+  /// an error test on the step's nodes alone can step over it (measured: one 15 ms
+  /// backward step over the first millisecond of the bench step lost the current-loop
+  /// gains' derivatives). 0 = no limit [1].
+  double start_grading = 0.5;
   /// The gradient quadratures in the backward local error test.
   bool quadrature_error_control = true;
   /// The forward state between steps by cubic Hermite interpolation (true) or CVODE's
@@ -492,6 +499,7 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
   // its sign is smooth there, and λ, q at the crossing are CVODES' interpolants.
   std::array<double, kDynamic> lambda{};
   std::vector<double> q(m + 1), total(m + 1, 0.0);
+  const double grading = options.settings.start_grading;
   for (std::size_t k = segment_count; k-- > 0;) {
     const Segment& segment = segments[k];
     current = &segment;
@@ -502,7 +510,14 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
                              tolerances, options.adaptive.compiled_vector_operations);
     for (std::size_t piece = pieces; piece-- > 0;) {
       const double begin = piece == 0 ? segment.begin : segment.crossings[piece - 1];
-      backward.BackwardTo(begin, lambda.data(), q.data());
+      if (piece == 0 && grading > 0.0) {
+        const double length = segment.end - segment.begin;
+        backward.BackwardTo(begin, lambda.data(), q.data(), [&](double t) {
+          return std::max(grading * (t - begin), 1e-9 * length);
+        });
+      } else {
+        backward.BackwardTo(begin, lambda.data(), q.data());
+      }
       for (std::size_t j = 0; j <= m; ++j) total[j] += q[j];
       if (piece == 0) break;
       sign = segment.signs[piece - 1];

@@ -1,6 +1,7 @@
 #include "simulate/backward_problem.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -29,6 +30,7 @@ struct BackwardProblem::Impl {
   long rhs_calls = 0, quadrature_calls = 0, jacobian_calls = 0;
   double time = 0.0;  // the time the backward integration has reached [s]
   long steps_before = 0;  // steps before the last Restart (CVodeReInitB resets the counter)
+  long restarts = 0;       // restarts by BackwardTo's step limit
 
   static int RhsCallback(realtype t, N_Vector x, N_Vector lambda, N_Vector rate, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -157,26 +159,64 @@ void BackwardProblem::Restart(double t, const double* lambda) {
   s.time = t;
 }
 
-void BackwardProblem::BackwardStepwiseTo(double t, const std::function<double(double)>& max_step, double* lambda,
-                                         double* q) {
+void BackwardProblem::BackwardTo(double t, double* lambda, double* q, const std::function<double(double)>& max_step) {
   Impl& s = *impl_;
   void* backward = CVodeGetAdjCVodeBmem(s.memory, s.which);
   if (!backward) throw std::runtime_error("CVODES: no backward memory");
-  realtype reached = s.time;
-  while (reached > t) {
-    const double limit = max_step(reached);
-    s.Check(CVodeSetMaxStep(backward, limit > 0.0 ? limit : 0.0), "CVodeSetMaxStep");
+  std::vector<double> carried(s.quadrature_count, 0.0);  // q of the parts before a restart
+  bool narrowed = false, reached_t = false;
+  while (s.time > t) {
+    realtype next = 0.0;  // the step CVODE attempts next (0 before the first)
+    s.Check(CVodeGetCurrentStep(backward, &next), "CVodeGetCurrentStep");
+    const double here = max_step(s.time);
+    if (next != 0.0 && here > 0.0 && std::abs(next) > 1.5 * here) {
+      // The step chosen is well over the limit here (CVODE applies hmax only when
+      // a step grows): restart here with the limit as the first step.
+      if (s.quadrature_count > 0) {
+        realtype at = 0.0;
+        s.Check(CVodeGetQuadB(s.memory, s.which, &at, s.quadratures), "CVodeGetQuadB");
+        const double* qdata = N_VGetArrayPointer(s.quadratures);
+        for (std::size_t j = 0; j < s.quadrature_count; ++j) carried[j] += qdata[j];
+      }
+      realtype at = 0.0;
+      s.Check(CVodeGetB(s.memory, s.which, &at, s.lambda), "CVodeGetB");
+      Restart(s.time, N_VGetArrayPointer(s.lambda));
+      s.Check(CVodeSetInitStepB(s.memory, s.which, -here), "CVodeSetInitStepB");
+      ++s.restarts;
+      continue;
+    }
+    // CVODE chooses the step after this one at this one's end: the limit of that time.
+    const double limit = max_step(std::max(t, s.time - std::abs(next)));
+    const bool binds = limit > 0.0 && (next == 0.0 || limit < 2.0 * std::abs(next));
+    s.Check(CVodeSetMaxStep(backward, binds ? limit : 0.0), "CVodeSetMaxStep");
+    if (binds != narrowed) {
+      s.Check(CVodeSetEtaFixedStepBounds(backward, 0.0, binds ? 1.0 + 1e-9 : 1.5), "CVodeSetEtaFixedStepBounds");
+      narrowed = binds;
+    }
+    if (next != 0.0 && s.time - std::abs(next) <= t) break;  // the last step: CV_NORMAL below
     s.Check(CVodeB(s.memory, t, CV_ONE_STEP), "CVodeB");
+    realtype reached = 0.0;
     s.Check(CVodeGetB(s.memory, s.which, &reached, s.lambda), "CVodeGetB");
+    if (reached < t) throw std::logic_error("BackwardProblem::BackwardTo: a step passed t (not the recording's start)");
+    s.time = reached;
+    if (reached <= t) reached_t = true;
   }
-  s.time = reached;
-  const double* data = N_VGetArrayPointer(s.lambda);
-  std::copy(data, data + s.n, lambda);
-  if (s.quadrature_count > 0) {
-    s.Check(CVodeGetQuadB(s.memory, s.which, &reached, s.quadratures), "CVodeGetQuadB");
-    const double* qdata = N_VGetArrayPointer(s.quadratures);
-    std::copy(qdata, qdata + s.quadrature_count, q);
+  if (narrowed) s.Check(CVodeSetEtaFixedStepBounds(backward, 0.0, 1.5), "CVodeSetEtaFixedStepBounds");
+  s.Check(CVodeSetMaxStep(backward, 0.0), "CVodeSetMaxStep");
+  if (!reached_t) {
+    BackwardTo(t, lambda, q);
+  } else {
+    realtype reached = 0.0;
+    s.Check(CVodeGetB(s.memory, s.which, &reached, s.lambda), "CVodeGetB");
+    const double* data = N_VGetArrayPointer(s.lambda);
+    std::copy(data, data + s.n, lambda);
+    if (s.quadrature_count > 0) {
+      s.Check(CVodeGetQuadB(s.memory, s.which, &reached, s.quadratures), "CVodeGetQuadB");
+      const double* qdata = N_VGetArrayPointer(s.quadratures);
+      std::copy(qdata, qdata + s.quadrature_count, q);
+    }
   }
+  for (std::size_t j = 0; j < s.quadrature_count; ++j) q[j] += carried[j];
 }
 
 long BackwardProblem::steps() const {
@@ -189,5 +229,6 @@ long BackwardProblem::steps() const {
 long BackwardProblem::rhs_evaluations() const { return impl_->rhs_calls; }
 long BackwardProblem::quadrature_rhs_evaluations() const { return impl_->quadrature_calls; }
 long BackwardProblem::jacobian_evaluations() const { return impl_->jacobian_calls; }
+long BackwardProblem::limit_restarts() const { return impl_->restarts; }
 
 }  // namespace clutchopt

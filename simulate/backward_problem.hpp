@@ -49,16 +49,23 @@ class BackwardProblem {
   /// Restarts the backward integration at t with λ(t) = lambda and the quadratures at 0
   /// (CVodeReInitB, CVodeQuadReInitB): for a right-hand side that changes at t.
   void Restart(double t, const double* lambda);
-  /// The same step by step (CVodeB, CV_ONE_STEP), each step at most max_step(tB) long
-  /// [s] (CVodeSetMaxStep on the backward memory before each step; 0 = unlimited), tB the
-  /// time reached. t must be the forward recording's start (the first check point's
-  /// time, where CVODES stops the backward steps).
-  void BackwardStepwiseTo(double t, const std::function<double(double)>& max_step, double* lambda, double* q);
+  /// The same, each step at most max_step(tB) long [s] (0 = unlimited), tB the step's
+  /// start (CVODE chooses a step at the end of the previous one: the limit is set one step
+  /// ahead, at the time the current step will reach). CVodeB step by step (CV_ONE_STEP; the last one CV_NORMAL, which stops at t
+  /// by interpolation), CVodeSetMaxStep on the backward memory before each step, and while
+  /// the limit binds the fixed-step band of CVODE's step control narrowed to none
+  /// (CVodeSetEtaFixedStepBounds(0, 1 + 1e-9): a limit below the current step then takes
+  /// effect at the next step instead of only when the step would grow); where a step CVODE
+  /// chose is still over 1.5 times the limit, a restart there (CVodeReInitB, the limit
+  /// as the first step: CVodeSetInitStepB), its quadratures carried over.
+  /// t must be the recording's start (where CVODES stops the backward steps).
+  void BackwardTo(double t, double* lambda, double* q, const std::function<double(double)>& max_step);
   /// Statistics of the backward integration.
   long steps() const;
   long rhs_evaluations() const;
   long quadrature_rhs_evaluations() const;
   long jacobian_evaluations() const;
+  long limit_restarts() const;  ///< restarts by BackwardTo's step limit
 
  private:
   struct Impl;

@@ -1,7 +1,7 @@
 // Tests of simulate/adjoint.hpp: CVODES adjoint gradients of integral metrics (ITAE of θm,
 // of Fn and of lp; electrical energy) against central differences of the same continuous
 // integral computed independently (a forward CVODE quadrature of g over the closed loop at
-// rtol 1e-10, with a clock state for the weight t − t0), and against the forward
+// rtol 1e-12, with a clock state for the weight t − t0), and against the forward
 // sensitivities of simulate/sensitivity.hpp (the trapezoid over 0.1 ms samples: another
 // integrator of the gradient and another discretisation of the integral).
 #include <catch2/catch.hpp>
@@ -81,7 +81,7 @@ Scenario Push(const ForceAidedSystem<double>& system) {
 }
 
 // The metric J = ∫_{t0}^{t1} g dt by CVODE with g as a forward quadrature in the local
-// error test (rtol 1e-10, atol 1e-12): the states are the 6 dynamic ones and a clock τ
+// error test (rtol 1e-12, atol 1e-14): the states are the 6 dynamic ones and a clock τ
 // (τ' = 1, for the ITAE's weight τ − t0), restarted at every event; e = r − y from
 // KinematicOutputs (ITAE) or V i from the controller (energy). Independent of
 // simulate/adjoint.hpp: no adjoint, no Jets, no pieces.
@@ -98,8 +98,8 @@ double ContinuousMetric(const ForceAidedSystem<double>& system, const Scenario& 
                                                                     scenario.initial_disturbance_N)
                                           : system.InitialState(scenario.initial_motor_angle_rad);
   AdaptiveOptions options;
-  options.relative_tolerance = 1e-10;
-  options.absolute_tolerance = 1e-12;
+  options.relative_tolerance = 1e-12;
+  options.absolute_tolerance = 1e-14;
   std::vector<double> times = {0.0, metric.window_start_s, metric.window_end_s};
   for (const auto& e : scenario.setpoints) times.push_back(e.time_s);
   for (const auto& e : scenario.disturbances) times.push_back(e.time_s);
@@ -161,13 +161,16 @@ double ContinuousMetric(const ForceAidedSystem<double>& system, const Scenario& 
   return total;
 }
 
-// Central differences p dJ/dp of ContinuousMetric, relative step 1e-4.
+// Central differences p dJ/dp of ContinuousMetric, relative step 3e-4. On the 1 s step the
+// ITAE is strongly curved in the position integral time (the hold's creep): relative steps
+// 3e-3, 1e-3, 3e-4 give −2.1534e-2, −2.1564e-2, −2.15679e-2 (O(h²), ~2e-5 left at 3e-4),
+// and at rtol 1e-10 with 1e-4 the integrator's noise was ~3e-4 of the entry.
 std::array<double, kParameters> CentralDifferences(const Scenario& scenario, const IntegralMetric& metric,
                                                    const Parameter& parameter, bool equilibrium_start) {
   std::array<double, kParameters> d{};
   for (std::size_t k = 0; k < kParameters; ++k) {
     ForceAidedSystem<double> up, down;
-    const double p = parameter(up, k), h = 1e-4 * std::abs(p);
+    const double p = parameter(up, k), h = 3e-4 * std::abs(p);
     parameter(up, k) += h;
     parameter(down, k) -= h;
     d[k] = p * (ContinuousMetric(up, scenario, metric, equilibrium_start) -
@@ -228,11 +231,13 @@ TEST_CASE("adjoint gradient of the ITAE of the motor angle matches central diffe
   reference_metric.target = 4.0;
   const double value = ContinuousMetric(ForceAidedSystem<double>{}, scenario, reference_metric, false);
   CHECK(result.metric.a == Approx(value).epsilon(1e-6));
-  CheckScaled(result.metric, CentralDifferences(scenario, reference_metric, kGain, false), kGain, 5e-4,
+  CheckScaled(result.metric, CentralDifferences(scenario, reference_metric, kGain, false), kGain, 1e-4,
               "central differences");
-  // Forward sensitivities of the trapezoid over 0.1 ms samples (rtol 1e-9): the trapezoid
-  // differs from the integral by O(Δ²) (~3e-3 of the gradient at 1 ms on the bench step,
-  // so ~3e-5 at 0.1 ms).
+  // Central differences: within 1e-4 of the largest entry (their own truncation error is
+  // ~2e-5 on the 1 s step; the adjoint at rtol 1e-8 agrees to ~1e-6 here). Forward
+  // sensitivities of the trapezoid over 0.1 ms samples (rtol 1e-9): the trapezoid differs
+  // from the integral by O(Δ²) (~3e-3 of the gradient at 1 ms on the bench step, so ~3e-5
+  // at 0.1 ms): within 2e-4.
   Scenario fine = scenario;
   fine.sample_interval_s = 1e-4;
   SensitivityOptions forward;
@@ -248,7 +253,7 @@ TEST_CASE("adjoint gradient of the ITAE of the motor angle matches central diffe
     sensitivities[k] = Gain(base, k) * trapezoid.v[static_cast<int>(k)];
   }
   CHECK(trapezoid.a == Approx(value).epsilon(1e-5));
-  CheckScaled(result.metric, sensitivities, kGain, 5e-4, "forward sensitivities");
+  CheckScaled(result.metric, sensitivities, kGain, 2e-4, "forward sensitivities");
 }
 
 TEST_CASE("adjoint gradient of the ITAE of Fn and of the electrical energy w.r.t. actuator parameters",
@@ -262,7 +267,7 @@ TEST_CASE("adjoint gradient of the ITAE of Fn and of the electrical energy w.r.t
   itae.window_end_s = 0.3;
   const auto result = AdjointGradientOfIntegral(Seeded(kJetActuator), scenario, itae, kParameters, Options(kActuator));
   CHECK(result.metric.a == Approx(ContinuousMetric(ForceAidedSystem<double>{}, scenario, itae, false)).epsilon(1e-6));
-  CheckScaled(result.metric, CentralDifferences(scenario, itae, kActuator, false), kActuator, 5e-4, "ITAE of Fn");
+  CheckScaled(result.metric, CentralDifferences(scenario, itae, kActuator, false), kActuator, 1e-4, "ITAE of Fn");
 
   IntegralMetric energy;
   energy.kind = IntegralMetric::Kind::electrical_energy;
@@ -273,7 +278,7 @@ TEST_CASE("adjoint gradient of the ITAE of Fn and of the electrical energy w.r.t
   CHECK(energy_result.crossings == 0);
   CHECK(energy_result.metric.a ==
         Approx(ContinuousMetric(ForceAidedSystem<double>{}, scenario, energy, false)).epsilon(1e-6));
-  CheckScaled(energy_result.metric, CentralDifferences(scenario, energy, kActuator, false), kActuator, 5e-4,
+  CheckScaled(energy_result.metric, CentralDifferences(scenario, energy, kActuator, false), kActuator, 1e-4,
               "electrical energy");
 }
 
@@ -292,7 +297,7 @@ TEST_CASE("adjoint gradient from an equilibrium start includes lambda(0) dx0/dp"
   metric.window_end_s = 0.3;
   const auto result = AdjointGradientOfIntegral(system, scenario, metric, kParameters, Options(kGain), &start);
   const auto reference = CentralDifferences(scenario, metric, kGain, true);
-  CheckScaled(result.metric, reference, kGain, 5e-4, "with the start's term");
+  CheckScaled(result.metric, reference, kGain, 1e-4, "with the start's term");
   double scale = 0.0, term = 0.0;
   for (std::size_t k = 0; k < kParameters; ++k) {
     scale = std::max(scale, std::abs(reference[k]));
@@ -300,7 +305,32 @@ TEST_CASE("adjoint gradient from an equilibrium start includes lambda(0) dx0/dp"
     term = std::max(term, std::abs(Gain(b, k) * result.initial_state_term[k]));
   }
   INFO("largest scaled lambda(0) dx0/dp " << term << " of the largest scaled entry " << scale);
-  CHECK(term > 20.0 * 5e-4 * scale);
+  CHECK(term > 20.0 * 1e-4 * scale);
+}
+
+TEST_CASE("adjoint gradient at the benchmark's tolerances resolves the current loop's first milliseconds",
+          "[simulate][adjoint]") {
+  // The 36 rad step at t = 0 of bench_simulate (1 s): forward rtol 1e-6, backward 1e-5.
+  // Without AdjointSettings::start_grading one backward step of 15 ms crossed the first
+  // millisecond, where the current-loop gains act, and their derivatives came out with
+  // the wrong sign (5e-2 of the largest entry; measured, docs/dynamics-performance.md).
+  Scenario scenario;
+  scenario.duration_s = 1.0;
+  scenario.sample_interval_s = 1e-3;
+  scenario.setpoints = {{0.0, 36.0}};
+  IntegralMetric metric;
+  metric.signal = "motor_angle_rad";
+  metric.target = 36.0;
+  metric.window_start_s = 0.0;
+  metric.window_end_s = 1.0;
+  AdjointOptions options = Options(kGain);
+  options.adaptive.relative_tolerance = 1e-6;
+  options.adaptive.absolute_tolerance = 1e-9;
+  options.settings.relative_tolerance = 1e-5;
+  const auto result = AdjointGradientOfIntegral(Seeded(kJetGain), scenario, metric, kParameters, options);
+  CHECK(result.crossings > 0);  // |e| has kinks here: the backward restarts there
+  CheckScaled(result.metric, CentralDifferences(scenario, metric, kGain, false), kGain, 2e-4,
+              "bench step at the bench tolerances");
 }
 
 TEST_CASE("adjoint gradient refuses what it cannot differentiate", "[simulate][adjoint]") {
