@@ -9,7 +9,7 @@
 #include <cvodes/cvodes_ls.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_dense.h>
+#include <sundials/sundials_linearsolver.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include "simulate/fast_serial_vector.hpp"
@@ -52,20 +52,70 @@ struct BackwardProblem::Impl {
     }
     return 0;
   }
-  // ∂fB/∂λ into SUNDIALS' dense matrix (column-major, column j contiguous).
-  static int JacobianCallback(realtype t, N_Vector x, N_Vector, N_Vector, SUNMatrix matrix, void* user, N_Vector,
-                              N_Vector, N_Vector) {
+  // The Newton matrix M = I − γ ∂fB/∂λ, LU-factored here with partial pivoting (row-major)
+  // and solved by the linear solver below (CVodeSetLinSysFnB): SUNDIALS' dense LU is in
+  // Debian's unoptimised build.
+  std::vector<double> lu;
+  std::vector<std::size_t> pivot;
+  static int LinearSystem(realtype t, N_Vector x, N_Vector, N_Vector, SUNMatrix, booleantype jacobian_ok,
+                          booleantype* jacobian_current, realtype gamma, void* user, N_Vector, N_Vector, N_Vector) {
     auto* self = static_cast<Impl*>(user);
-    ++self->jacobian_calls;
-    try {
-      self->jacobian(t, N_VGetArrayPointer(x), self->jacobian_buffer.data());
-    } catch (...) {
-      return -1;
+    const std::size_t n = self->n;
+    if (!jacobian_ok) {
+      ++self->jacobian_calls;
+      try {
+        self->jacobian(t, N_VGetArrayPointer(x), self->jacobian_buffer.data());
+      } catch (...) {
+        return -1;
+      }
+      *jacobian_current = SUNTRUE;
+    } else {
+      *jacobian_current = SUNFALSE;
     }
-    for (std::size_t j = 0; j < self->n; ++j) {
-      double* column = SUNDenseMatrix_Column(matrix, static_cast<sunindextype>(j));
-      std::copy(self->jacobian_buffer.begin() + static_cast<std::ptrdiff_t>(j * self->n),
-                self->jacobian_buffer.begin() + static_cast<std::ptrdiff_t>((j + 1) * self->n), column);
+    std::vector<double>& lu = self->lu;
+    for (std::size_t r = 0; r < n; ++r)
+      for (std::size_t c = 0; c < n; ++c) lu[r * n + c] = (r == c ? 1.0 : 0.0) - gamma * self->jacobian_buffer[c * n + r];
+    for (std::size_t k = 0; k < n; ++k) {
+      std::size_t best = k;
+      for (std::size_t r = k + 1; r < n; ++r)
+        if (std::abs(lu[r * n + k]) > std::abs(lu[best * n + k])) best = r;
+      self->pivot[k] = best;
+      if (lu[best * n + k] == 0.0) return static_cast<int>(k + 1);  // singular: recoverable
+      if (best != k)
+        for (std::size_t c = 0; c < n; ++c) std::swap(lu[k * n + c], lu[best * n + c]);
+      const double inverse = 1.0 / lu[k * n + k];
+      for (std::size_t r = k + 1; r < n; ++r) {
+        const double factor = lu[r * n + k] *= inverse;
+        if (factor != 0.0)
+          for (std::size_t c = k + 1; c < n; ++c) lu[r * n + c] -= factor * lu[k * n + c];
+      }
+    }
+    return 0;
+  }
+  static SUNLinearSolver_Type LinearSolverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+  static SUNLinearSolver_ID LinearSolverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+  static int LinearSolverSetup(SUNLinearSolver, SUNMatrix) { return 0; }
+  static int LinearSolverFree(SUNLinearSolver solver) {
+    SUNLinSolFreeEmpty(solver);
+    return 0;
+  }
+  static int LinearSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    const auto* self = static_cast<const Impl*>(solver->content);
+    const std::size_t n = self->n;
+    const double* lu = self->lu.data();
+    double* z = N_VGetArrayPointer(x);
+    const double* rhs = N_VGetArrayPointer(b);
+    if (z != rhs) std::copy(rhs, rhs + n, z);
+    for (std::size_t k = 0; k < n; ++k) std::swap(z[k], z[self->pivot[k]]);
+    for (std::size_t r = 1; r < n; ++r) {
+      double value = z[r];
+      for (std::size_t c = 0; c < r; ++c) value -= lu[r * n + c] * z[c];
+      z[r] = value;
+    }
+    for (std::size_t r = n; r-- > 0;) {
+      double value = z[r];
+      for (std::size_t c = r + 1; c < n; ++c) value -= lu[r * n + c] * z[c];
+      z[r] = value / lu[r * n + r];
     }
     return 0;
   }
@@ -102,10 +152,18 @@ BackwardProblem::BackwardProblem(CvodeSolver& forward, std::size_t n, std::size_
   s.Check(flag, "CVodeSVtolerancesB");
   s.matrix = SUNDenseMatrix(static_cast<sunindextype>(n), static_cast<sunindextype>(n), context);
   if (!s.matrix) throw std::runtime_error("CVODES: backward matrix could not be created");
-  s.linear_solver = SUNLinSol_Dense(s.lambda, s.matrix, context);
+  s.linear_solver = SUNLinSolNewEmpty(context);
   if (!s.linear_solver) throw std::runtime_error("CVODES: backward linear solver could not be created");
+  s.linear_solver->content = &s;
+  s.linear_solver->ops->gettype = Impl::LinearSolverType;
+  s.linear_solver->ops->getid = Impl::LinearSolverId;
+  s.linear_solver->ops->setup = Impl::LinearSolverSetup;
+  s.linear_solver->ops->solve = Impl::LinearSolverSolve;
+  s.linear_solver->ops->free = Impl::LinearSolverFree;
+  s.lu.assign(n * n, 0.0);
+  s.pivot.assign(n, 0);
   s.Check(CVodeSetLinearSolverB(s.memory, s.which, s.linear_solver, s.matrix), "CVodeSetLinearSolverB");
-  s.Check(CVodeSetJacFnB(s.memory, s.which, Impl::JacobianCallback), "CVodeSetJacFnB");
+  s.Check(CVodeSetLinSysFnB(s.memory, s.which, Impl::LinearSystem), "CVodeSetLinSysFnB");
   s.Check(CVodeSetMaxNumStepsB(s.memory, s.which, 2000000), "CVodeSetMaxNumStepsB");
   if (quadratures > 0) {
     s.quadratures = N_VNew_Serial(static_cast<sunindextype>(quadratures), context);
@@ -126,7 +184,7 @@ BackwardProblem::BackwardProblem(CvodeSolver& forward, std::size_t n, std::size_
 
 BackwardProblem::~BackwardProblem() {
   // The backward memory itself belongs to the forward CVODES memory (freed with it).
-  if (impl_->linear_solver) SUNLinSolFree(impl_->linear_solver);
+  if (impl_->linear_solver) SUNLinSolFreeEmpty(impl_->linear_solver);
   if (impl_->matrix) SUNMatDestroy(impl_->matrix);
   if (impl_->quadratures) N_VDestroy(impl_->quadratures);
   if (impl_->lambda) N_VDestroy(impl_->lambda);

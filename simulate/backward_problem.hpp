@@ -4,9 +4,10 @@
 //   q' = fQB(t, x(t), λ), q(tB0) = 0           (backward quadratures, CVodeQuadInitB)
 // with x(t) the forward state interpolated between the recorded steps (CVODES' check
 // points: a second forward pass over an interval when its data are not stored). BDF with
-// Newton iteration and a dense LU of I − γ ∂fB/∂λ (SUNDIALS' dense solver), the Jacobian
-// ∂fB/∂λ supplied by the caller; the vectors use the compiled kernels
-// (simulate/fast_serial_vector.hpp). What λ and q mean is the caller's
+// Newton iteration; the Newton matrix I − γ ∂fB/∂λ from the caller's exact ∂fB/∂λ, LU-
+// factored and solved by compiled loops here (CVodeSetLinSysFnB and a custom linear
+// solver: SUNDIALS' dense LU is in Debian's unoptimised build); the vectors use the
+// compiled kernels (simulate/fast_serial_vector.hpp). What λ and q mean is the caller's
 // (simulate/adjoint.hpp: λ' = −Jᵀλ − g_xᵀ and q' = −(g_p + f_pᵀλ)).
 #pragma once
 
