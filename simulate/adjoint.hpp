@@ -29,9 +29,13 @@
 // split the time into segments; each is one forward recording and one backward problem.
 // λ is continuous at a boundary: x is continuous there and the boundary times do not
 // depend on p (no jump term). The forward stops at t1 (nothing after it enters J).
+// |r − y| has a kink where e = r − y changes sign: the forward steps locate the crossings
+// (sign changes, refined on CVODE's interpolant) and the backward problem restarts at
+// each, g = σ e with the sign σ of the piece (smooth on it and beyond its ends). Toward a
+// segment's start (after an input event: the forward's fast transient, where λ can be
+// smooth while f_pᵀλ is not) the backward steps are at most start_grading · (t − start).
 // Exact only for the smooth laws, like the forward sensitivities: at a switch of the exact
-// saturation, stick-slip or hard end stops the derivative of one side is taken; |r − y| is
-// differentiated as sign(r − y) (its kinks at the crossings are a set of measure zero).
+// saturation, stick-slip or hard end stops the derivative of one side is taken.
 #pragma once
 
 #include <algorithm>

@@ -51,15 +51,15 @@ class BackwardProblem {
   /// (CVodeReInitB, CVodeQuadReInitB): for a right-hand side that changes at t.
   void Restart(double t, const double* lambda);
   /// The same, each step at most max_step(tB) long [s] (0 = unlimited), tB the step's
-  /// start (CVODE chooses a step at the end of the previous one: the limit is set one step
-  /// ahead, at the time the current step will reach). CVodeB step by step (CV_ONE_STEP; the last one CV_NORMAL, which stops at t
-  /// by interpolation), CVodeSetMaxStep on the backward memory before each step, and while
-  /// the limit binds the fixed-step band of CVODE's step control narrowed to none
-  /// (CVodeSetEtaFixedStepBounds(0, 1 + 1e-9): a limit below the current step then takes
-  /// effect at the next step instead of only when the step would grow); where a step CVODE
-  /// chose is still over 1.5 times the limit, a restart there (CVodeReInitB, the limit
-  /// as the first step: CVodeSetInitStepB), its quadratures carried over.
-  /// t must be the recording's start (where CVODES stops the backward steps).
+  /// start. CVodeB step by step (CV_ONE_STEP; the last step CV_NORMAL), with
+  /// CVodeSetMaxStep on the backward memory before each step, set one step ahead (CVODE
+  /// chooses a step at the end of the previous one) and, while it binds, the upper end of
+  /// CVODE's fixed-step band lowered from 1.5 to 1 + 1e-9 (CVodeSetEtaFixedStepBounds):
+  /// CVODE applies hmax only to a step that keeps or grows its size, which is then every
+  /// step whose error allows it. Where the step CVODE chose is still over 1.5 × the limit,
+  /// a restart there (CVodeReInitB with the limit as the first step, CVodeSetInitStepB;
+  /// the quadratures so far carried over). t must be the recording's start (where CVODES
+  /// stops the backward steps).
   void BackwardTo(double t, double* lambda, double* q, const std::function<double(double)>& max_step);
   /// Statistics of the backward integration.
   long steps() const;
