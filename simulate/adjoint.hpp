@@ -188,14 +188,14 @@ inline SignalChoice ChooseSignal(const std::string& name) {
   const std::vector<std::string> names = SampleOutputNames();
   const auto found = std::find(names.begin(), names.end(), name);
   if (found == names.end()) throw std::invalid_argument("adjoint metric: unknown signal '" + name + "'");
-  static const std::vector<std::string> kinematic = {"motor_angle_rad",   "motor_speed_rad_per_s", "current_A",
-                                                     "motor_angle_command_rad", "disturbance_force_N",
-                                                     "lever_angle_rad",   "piston_travel_m",       "normal_force_N",
-                                                     "piston_force_N"};
+  static const std::vector<std::string> kinematic = {
+      "motor_angle_rad", "motor_speed_rad_per_s", "current_A",      "motor_angle_command_rad", "disturbance_force_N",
+      "lever_angle_rad", "piston_travel_m",       "normal_force_N", "piston_force_N"};
   // The outputs that are states (read directly: KinematicOutputs copies them).
-  const std::vector<std::pair<std::string, std::string>> state_of = {{"motor_angle_rad", "plant.motor_angle_rad"},
-                                                                     {"motor_speed_rad_per_s", "plant.motor_speed_rad_s"},
-                                                                     {"current_A", "plant.current_A"}};
+  const std::vector<std::pair<std::string, std::string>> state_of = {
+      {"motor_angle_rad", "plant.motor_angle_rad"},
+      {"motor_speed_rad_per_s", "plant.motor_speed_rad_s"},
+      {"current_A", "plant.current_A"}};
   const std::vector<std::string> states = ClosedLoopStateNames();
   auto state = states.end();
   for (const auto& [output, state_name] : state_of)
@@ -222,10 +222,9 @@ T SelectOutput(SampleOutputs<T>& outputs, std::size_t index) {
 /// rest at scenario.initial_motor_angle_rad, or from *initial_state (e.g. EquilibriumState:
 /// its derivative parts are ∂x0/∂p).
 template <class Jet>
-AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& system, const Scenario& scenario,
-                                               const IntegralMetric& metric, std::size_t directions,
-                                               const AdjointOptions& options = {},
-                                               const typename ForceAidedSystem<Jet>::StateVector* initial_state = nullptr) {
+AdjointGradient<Jet> AdjointGradientOfIntegral(
+    const ForceAidedSystem<Jet>& system, const Scenario& scenario, const IntegralMetric& metric, std::size_t directions,
+    const AdjointOptions& options = {}, const typename ForceAidedSystem<Jet>::StateVector* initial_state = nullptr) {
   using System = ForceAidedSystem<Jet>;
   constexpr std::size_t n = System::kStateSize;
   constexpr int kDynamic = 6;  // plant θm, ωm, i; controller z, θf, w (checked below)
@@ -236,7 +235,8 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
     throw std::invalid_argument("AdjointGradientOfIntegral: directions must lie in [1, Jet dimension]");
   const double t0 = metric.window_start_s, t1 = metric.window_end_s;
   if (!(t0 >= 0.0 && t1 > t0 && t1 <= scenario.duration_s + 1e-12))
-    throw std::invalid_argument("AdjointGradientOfIntegral: the window needs 0 <= window_start_s < window_end_s <= duration_s");
+    throw std::invalid_argument(
+        "AdjointGradientOfIntegral: the window needs 0 <= window_start_s < window_end_s <= duration_s");
   const adjoint_detail::SignalChoice signal = adjoint_detail::ChooseSignal(metric.signal);
   if (metric.kind == IntegralMetric::Kind::itae && !metric.target && metric.signal != "motor_angle_rad")
     throw std::invalid_argument("AdjointGradientOfIntegral: a target is needed unless the signal is motor_angle_rad");
@@ -286,11 +286,13 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
   auto error_of = [&](const auto& sys, const auto& state, const auto& command, const auto& disturbance) {
     using T = std::decay_t<decltype(command)>;
     T r;
-    if constexpr (std::is_same_v<T, double>) r = target_value;
-    else r = target;
+    if constexpr (std::is_same_v<T, double>)
+      r = target_value;
+    else
+      r = target;
     if (signal.state >= 0) return T(r - state[static_cast<std::size_t>(signal.state)]);
-    SampleOutputs<T> outputs = signal.kinematic ? sys.KinematicOutputs(state, command, disturbance)
-                                                : sys.Outputs(state, command, disturbance);
+    SampleOutputs<T> outputs =
+        signal.kinematic ? sys.KinematicOutputs(state, command, disturbance) : sys.Outputs(state, command, disturbance);
     return T(r - adjoint_detail::SelectOutput(outputs, signal.index));
   };
   // g at t; for the ITAE |e| = sign·e with the sign given (the sign of e on the piece
@@ -300,8 +302,8 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
     using T = std::decay_t<decltype(command)>;
     if (metric.kind == IntegralMetric::Kind::electrical_energy) {
       const ClosedLoopState<T> s = UnpackState(state);
-      const ControllerOutput<T> c = EvaluateController(sys.controller, sys.actuator.limits, sys.saturation, s.controller,
-                                                       command, s.plant.motor_angle, s.plant.current);
+      const ControllerOutput<T> c = EvaluateController(sys.controller, sys.actuator.limits, sys.saturation,
+                                                       s.controller, command, s.plant.motor_angle, s.plant.current);
       return T(c.voltage * s.plant.current * weight(t));
     }
     return T(error_of(sys, state, command, disturbance) * (sign * weight(t)));
@@ -356,7 +358,9 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
       for (int i = 0; i < kDynamic; ++i) full[dynamic[i]] = state[i];
       return full;
     };
-    auto error_at = [&](const double* state) { return itae ? error_of(plain, full_state(state), command, disturbance) : 1.0; };
+    auto error_at = [&](const double* state) {
+      return itae ? error_of(plain, full_state(state), command, disturbance) : 1.0;
+    };
     auto g_at = [&](double t, const double* state, double error) {
       if (weight(t) == 0.0) return 0.0;
       return integrand_of(plain, full_state(state), command, disturbance, t, error < 0.0 ? -1.0 : 1.0);
@@ -415,14 +419,15 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
 
   // Tolerances of the backward problem, scaled to the metric.
   const double rtol = options.settings.relative_tolerance > 0.0 ? options.settings.relative_tolerance
-                                                                 : options.adaptive.relative_tolerance;
+                                                                : options.adaptive.relative_tolerance;
   const double scale = std::abs(estimate) > 0.0 ? std::abs(estimate) : 1.0;
   const double floor = options.adaptive.absolute_tolerance / options.adaptive.relative_tolerance;
   BackwardTolerances tolerances;
   tolerances.relative = rtol;
   tolerances.quadrature_error_control = options.settings.quadrature_error_control;
   const double factor = options.settings.absolute_tolerance_factor;
-  for (int i = 0; i < kDynamic; ++i) tolerances.absolute.push_back(factor * rtol * scale / std::max(state_scale[i], floor));
+  for (int i = 0; i < kDynamic; ++i)
+    tolerances.absolute.push_back(factor * rtol * scale / std::max(state_scale[i], floor));
   for (std::size_t j = 0; j < m; ++j) {
     double p = j < options.settings.parameter_scales.size() ? std::abs(options.settings.parameter_scales[j]) : 1.0;
     if (!(p > 0.0) || !std::isfinite(p)) p = 1.0;
@@ -434,7 +439,7 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
   struct Linearisation {
     double t = std::numeric_limits<double>::quiet_NaN();
     std::array<double, kDynamic> x{};
-    std::array<double, kDynamic * kDynamic> jacobian{};  // ∂f_r/∂x_c at [r * 6 + c]
+    std::array<double, kDynamic * kDynamic> jacobian{};       // ∂f_r/∂x_c at [r * 6 + c]
     std::array<double, kDynamic * kParameters> parameters{};  // ∂f_r/∂p_j at [r * N + j]
     std::array<double, kDynamic> g_x{};
     std::array<double, kParameters> g_p{};
@@ -510,15 +515,14 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
     point.t = std::numeric_limits<double>::quiet_NaN();
     const std::size_t pieces = segment.crossings.size() + 1;
     sign = segment.signs[pieces - 1];
-    BackwardProblem backward(*segment.solver, kDynamic, m + 1, segment.end, lambda.data(), rhs, quadrature_rhs, jacobian,
-                             tolerances, options.adaptive.compiled_vector_operations);
+    BackwardProblem backward(*segment.solver, kDynamic, m + 1, segment.end, lambda.data(), rhs, quadrature_rhs,
+                             jacobian, tolerances, options.adaptive.compiled_vector_operations);
     for (std::size_t piece = pieces; piece-- > 0;) {
       const double begin = piece == 0 ? segment.begin : segment.crossings[piece - 1];
       if (piece == 0 && grading > 0.0) {
         const double length = segment.end - segment.begin;
-        backward.BackwardTo(begin, lambda.data(), q.data(), [&](double t) {
-          return std::max(grading * (t - begin), 1e-9 * length);
-        });
+        backward.BackwardTo(begin, lambda.data(), q.data(),
+                            [&](double t) { return std::max(grading * (t - begin), 1e-9 * length); });
       } else {
         backward.BackwardTo(begin, lambda.data(), q.data());
       }
@@ -536,10 +540,10 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(const ForceAidedSystem<Jet>& syst
   result.initial_adjoint.assign(lambda.begin(), lambda.end());
   result.initial_state_term.assign(m, 0.0);
   for (std::size_t j = 0; j < m; ++j)
-    for (int i = 0; i < kDynamic; ++i) result.initial_state_term[j] += lambda[i] * start[dynamic[i]].v[static_cast<int>(j)];
+    for (int i = 0; i < kDynamic; ++i)
+      result.initial_state_term[j] += lambda[i] * start[dynamic[i]].v[static_cast<int>(j)];
   result.metric = Jet(total[m]);
-  for (std::size_t j = 0; j < m; ++j)
-    result.metric.v[static_cast<int>(j)] = total[j] + result.initial_state_term[j];
+  for (std::size_t j = 0; j < m; ++j) result.metric.v[static_cast<int>(j)] = total[j] + result.initial_state_term[j];
   return result;
 }
 

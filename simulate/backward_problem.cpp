@@ -28,9 +28,9 @@ struct BackwardProblem::Impl {
   Jacobian jacobian;
   std::vector<double> jacobian_buffer;
   long rhs_calls = 0, quadrature_calls = 0, jacobian_calls = 0;
-  double time = 0.0;  // the time the backward integration has reached [s]
+  double time = 0.0;      // the time the backward integration has reached [s]
   long steps_before = 0;  // steps before the last Restart (CVodeReInitB resets the counter)
-  long restarts = 0;       // restarts by BackwardTo's step limit
+  long restarts = 0;      // restarts by BackwardTo's step limit
 
   static int RhsCallback(realtype t, N_Vector x, N_Vector lambda, N_Vector rate, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -74,7 +74,8 @@ struct BackwardProblem::Impl {
     }
     std::vector<double>& lu = self->lu;
     for (std::size_t r = 0; r < n; ++r)
-      for (std::size_t c = 0; c < n; ++c) lu[r * n + c] = (r == c ? 1.0 : 0.0) - gamma * self->jacobian_buffer[c * n + r];
+      for (std::size_t c = 0; c < n; ++c)
+        lu[r * n + c] = (r == c ? 1.0 : 0.0) - gamma * self->jacobian_buffer[c * n + r];
     for (std::size_t k = 0; k < n; ++k) {
       std::size_t best = k;
       for (std::size_t r = k + 1; r < n; ++r)
@@ -284,9 +285,17 @@ long BackwardProblem::steps() const {
   return impl_->steps_before + value;
 }
 
-long BackwardProblem::rhs_evaluations() const { return impl_->rhs_calls; }
-long BackwardProblem::quadrature_rhs_evaluations() const { return impl_->quadrature_calls; }
-long BackwardProblem::jacobian_evaluations() const { return impl_->jacobian_calls; }
-long BackwardProblem::limit_restarts() const { return impl_->restarts; }
+long BackwardProblem::rhs_evaluations() const {
+  return impl_->rhs_calls;
+}
+long BackwardProblem::quadrature_rhs_evaluations() const {
+  return impl_->quadrature_calls;
+}
+long BackwardProblem::jacobian_evaluations() const {
+  return impl_->jacobian_calls;
+}
+long BackwardProblem::limit_restarts() const {
+  return impl_->restarts;
+}
 
 }  // namespace clutchopt

@@ -21,10 +21,10 @@
 namespace clutchopt {
 
 struct BackwardTolerances {
-  double relative = 1e-8;                ///< for λ and q [1]
-  std::vector<double> absolute;          ///< per λ component [unit of λ_i]
+  double relative = 1e-8;                   ///< for λ and q [1]
+  std::vector<double> absolute;             ///< per λ component [unit of λ_i]
   std::vector<double> quadrature_absolute;  ///< per q component [unit of q_j]
-  bool quadrature_error_control = true;  ///< q in the local error test (CVodeSetQuadErrConB)
+  bool quadrature_error_control = true;     ///< q in the local error test (CVodeSetQuadErrConB)
 };
 
 class BackwardProblem {
