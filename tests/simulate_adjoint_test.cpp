@@ -333,6 +333,26 @@ TEST_CASE("adjoint gradient at the benchmark's tolerances resolves the current l
               "bench step at the bench tolerances");
 }
 
+TEST_CASE("adjoint gradient with fewer directions than the Jet has", "[simulate][adjoint]") {
+  // Jet<8> seeded in 5 directions: the same 5 derivatives (each derivative part is computed
+  // by the same operations on the same values, the steps depend on the values only) and
+  // zeros in the other 3.
+  using Wide = ceres::Jet<double, 8>;
+  ForceAidedSystem<Wide> wide = CastSystem<Wide>(ForceAidedSystem<double>{});
+  for (std::size_t k = 0; k < kParameters; ++k) Gain(wide, k).v[static_cast<int>(k)] = 1.0;
+  IntegralMetric metric;
+  metric.signal = "motor_angle_rad";
+  metric.window_start_s = 0.01;
+  metric.window_end_s = 0.3;
+  const auto narrow = AdjointGradientOfIntegral(Seeded(kJetGain), AngleStep(), metric, kParameters, Options(kGain));
+  const auto result = AdjointGradientOfIntegral(wide, AngleStep(), metric, kParameters, Options(kGain));
+  CHECK(result.metric.a == narrow.metric.a);
+  for (int k = 0; k < 8; ++k) {
+    INFO("direction " << k);
+    CHECK(result.metric.v[k] == (k < 5 ? narrow.metric.v[k] : 0.0));
+  }
+}
+
 TEST_CASE("adjoint gradient refuses what it cannot differentiate", "[simulate][adjoint]") {
   const ForceAidedSystem<Jet> system = Seeded(kJetGain);
   IntegralMetric metric;
