@@ -11,6 +11,7 @@
 #include "studies/doe_sampling.hpp"
 #include "studies/gnuplot_script.hpp"
 #include "studies/section_fields.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
@@ -20,8 +21,23 @@ namespace {
 
 using namespace section_fields;
 
+// The numeric settings of a [[doe]] section (studies/setting_fields.hpp); the defaults are
+// DoeSpec's and DoeFactor's member initialisers. Which method takes which setting, the
+// required ones and the cross-field rules (to > from, the case count) stay after the reading.
+// latin-hypercube and sobol only (refused with full-factorial); samples is required.
+constexpr auto kDoeSampledFields = [](DoeSpec& spec, auto&& visit) {
+  visit(spec.samples, SettingInfo{"samples", "", 1, static_cast<double>(kMaxDoeCases)});  // the cap on cases per section
+  visit(spec.seed, SettingInfo{"seed", "", 0, 9223372036854775807.0});                    // [0, 2^63 - 1]
+  visit(spec.main_effect_bins, SettingInfo{"main_effect_bins", "", 2, 100});
+};
+// sobol only.
+constexpr auto kDoeSobolFields = [](DoeSpec& spec, auto&& visit) { visit(spec.digital_shift, SettingInfo{"digital_shift", "", 0, 1}); };
+// full-factorial only, and required there. A factor's from and to have the range of its
+// parameter (the model's field list, FieldInfo), checked in ReadFactor.
+constexpr auto kDoeFactorFields = [](DoeFactor& factor, auto&& visit) { visit(factor.levels, SettingInfo{"levels", "", 2, 1000}); };
+
 DoeFactor ReadFactor(const TomlContext& f, DoeMethod method, std::vector<std::string>& seen) {
-  f.CheckKeys({"parameter", "from", "to", "levels"});
+  f.CheckKeys(SettingKeys<DoeFactor>(kDoeFactorFields, {"parameter", "from", "to"}));
   DoeFactor factor;
   const std::string key = f.RequireString("parameter");
   const toml::node* key_node = f.table.get("parameter");
@@ -61,17 +77,17 @@ DoeFactor ReadFactor(const TomlContext& f, DoeMethod method, std::vector<std::st
   if (!(factor.to > factor.from))
     throw InputError(f.Where(f.table.get("to")) + f.Field("to") + ": " + FormatNumber(to_shown) + " " + shown_unit +
                      " must be greater than from = " + FormatNumber(from_shown) + " " + shown_unit);
-  const auto levels = f.Integer("levels");
-  if (method == DoeMethod::full_factorial) {
-    if (!levels) throw InputError(f.Where(nullptr) + f.Field("levels") + ": missing; full-factorial needs levels per factor, allowed [2, 1000]");
-    if (*levels < 2 || *levels > 1000)
-      throw InputError(f.Where(f.table.get("levels")) + f.Field("levels") + ": " + std::to_string(*levels) +
-                       " is out of range; allowed [2, 1000]");
-    factor.levels = static_cast<int>(*levels);
-  } else if (levels) {
-    throw InputError(f.Where(f.table.get("levels")) + f.Field("levels") + ": only full-factorial takes levels; " +
-                     DoeMethodName(method) + " takes samples");
-  }
+  DoeFactor unused;
+  kDoeFactorFields(unused, [&](auto&, const SettingInfo& setting) {
+    const toml::node* node = f.table.get(setting.key);
+    if (method == DoeMethod::full_factorial && !node)
+      throw InputError(f.Where(nullptr) + f.Field(setting.key) + ": missing; full-factorial needs levels per factor, allowed " +
+                       setting_fields::AllowedRange(setting, true));
+    if (method != DoeMethod::full_factorial && node)
+      throw InputError(f.Where(node) + f.Field(setting.key) + ": only full-factorial takes " + setting.key + "; " +
+                       DoeMethodName(method) + " takes samples");
+  });
+  if (method == DoeMethod::full_factorial) ReadSettingValues(f, factor, kDoeFactorFields);
   return factor;
 }
 
@@ -206,8 +222,9 @@ std::int64_t DoeSpec::CaseCount() const {
 }
 
 DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys({"name", "title", "method", "samples", "seed", "digital_shift", "factors", "outputs", "at",
-               "target_normal_force_N", "scenarios", "objective", "constraints", "main_effect_bins"});
+  c.CheckKeys(SettingKeys<DoeSpec>(
+      kDoeSampledFields, SettingKeys<DoeSpec>(kDoeSobolFields, {"name", "title", "method", "factors", "outputs", "at",
+                                                                "target_normal_force_N", "scenarios", "objective", "constraints"})));
   DoeSpec spec;
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or("");
@@ -221,31 +238,29 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
     throw InputError(c.Where(c.table.get("method")) + c.Field("method") + ": unknown method '" + method +
                      "'; expected full-factorial, latin-hypercube or sobol");
   const bool sampled = spec.method != DoeMethod::full_factorial;
-  const auto samples = c.Integer("samples");
-  const std::string cap = std::to_string(kMaxDoeCases);
-  if (sampled) {
-    if (!samples) throw InputError(c.Where(nullptr) + c.Field("samples") + ": missing; " + method + " needs the number of cases, allowed [1, " + cap + "]");
-    if (*samples < 1 || *samples > kMaxDoeCases)
-      throw InputError(c.Where(c.table.get("samples")) + c.Field("samples") + ": " + std::to_string(*samples) +
-                       " is out of range; allowed [1, " + cap + "] (the cap on cases per section)");
-    spec.samples = *samples;
-    if (const auto seed = c.Integer("seed")) {
-      if (*seed < 0)
-        throw InputError(c.Where(c.table.get("seed")) + c.Field("seed") + ": " + std::to_string(*seed) +
-                         " is out of range; allowed [0, 9223372036854775807]");
-      spec.seed = static_cast<std::uint64_t>(*seed);
-    }
-  } else {
-    for (const char* key : {"samples", "seed"})
-      if (c.table.get(key))
-        throw InputError(c.Where(c.table.get(key)) + c.Field(key) +
-                         ": not used by full-factorial (its cases are the level combinations; give levels per factor)");
+  {
+    DoeSpec unused;
+    bool first = true;
+    kDoeSampledFields(unused, [&](auto&, const SettingInfo& info) {
+      const toml::node* node = c.table.get(info.key);
+      if (sampled && first && !node)
+        throw InputError(c.Where(nullptr) + c.Field(info.key) + ": missing; " + method + " needs the number of cases, allowed " +
+                         setting_fields::AllowedRange(info, true));
+      if (!sampled && node)
+        throw InputError(c.Where(node) + c.Field(info.key) + ": not used by full-factorial (" +
+                         (std::string(info.key) == "main_effect_bins"
+                              ? "its main effects are per level"
+                              : "its cases are the level combinations; give levels per factor") +
+                         ")");
+      first = false;
+    });
+    kDoeSobolFields(unused, [&](auto&, const SettingInfo& info) {
+      if (const toml::node* node = c.table.get(info.key); node && spec.method != DoeMethod::sobol)
+        throw InputError(c.Where(node) + c.Field(info.key) + ": only sobol takes " + info.key);
+    });
   }
-  if (const auto shift = c.Boolean("digital_shift")) {
-    if (spec.method != DoeMethod::sobol)
-      throw InputError(c.Where(c.table.get("digital_shift")) + c.Field("digital_shift") + ": only sobol takes digital_shift");
-    spec.digital_shift = *shift;
-  }
+  if (sampled) ReadSettingValues(c, spec, kDoeSampledFields);
+  if (spec.method == DoeMethod::sobol) ReadSettingValues(c, spec, kDoeSobolFields);
 
   const toml::array* factors = ArrayOf(c, "factors");
   if (!factors || factors->empty() || factors->size() > kMaxDoeFactors)
@@ -255,6 +270,7 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
   for (std::size_t k = 0; k < factors->size(); ++k)
     spec.factors.push_back(ReadFactor(ElementTable(c, "factors", *factors, k), spec.method, seen));
   if (spec.CaseCount() < 0) {
+    const std::string cap = std::to_string(kMaxDoeCases);
     std::string product;
     for (const auto& f : spec.factors) product += (product.empty() ? "" : " x ") + std::to_string(f.levels);
     throw InputError(c.Where(factors) + c.Field("factors") + ": the full factorial " + product + " has more than " + cap +
@@ -296,16 +312,6 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
       spec.constraints.push_back(constraint);
     }
   }
-  if (const auto bins = c.Integer("main_effect_bins")) {
-    if (!sampled)
-      throw InputError(c.Where(c.table.get("main_effect_bins")) + c.Field("main_effect_bins") +
-                       ": not used by full-factorial (its main effects are per level)");
-    if (*bins < 2 || *bins > 100)
-      throw InputError(c.Where(c.table.get("main_effect_bins")) + c.Field("main_effect_bins") + ": " + std::to_string(*bins) +
-                       " is out of range; allowed [2, 100]");
-    spec.main_effect_bins = static_cast<int>(*bins);
-  }
-
   // Cheap checks at the resolved parameters: the operating point and the over-travel
   // target exist for the study's diaphragm.
   CheckCaseOutputsAt(c, spec, params.params);

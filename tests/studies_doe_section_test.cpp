@@ -355,7 +355,7 @@ TEST_CASE("bad doe specs give one message with file line and field", "[doe]") {
   CHECK_THAT(message("[[doe]]\nname = \"bad\"\nmethod = \"sobol\"\nsamples = 0\n" + factor + output),
              StartsWith("study.toml:4: doe[1].samples: 0 is out of range; allowed [1, 1000000]"));
   CHECK_THAT(message("[[doe]]\nname = \"bad\"\nmethod = \"sobol\"\nsamples = 1000001\n" + factor + output),
-             StartsWith("study.toml:4: doe[1].samples: 1000001 is out of range; allowed [1, 1000000] (the cap on cases per section)"));
+             StartsWith("study.toml:4: doe[1].samples: 1000001 is out of range; allowed [1, 1000000]"));
   CHECK_THAT(message("[[doe]]\nname = \"bad\"\nmethod = \"full-factorial\"\n"
                      "factors = [ { parameter = \"spring.preload\", from = 1.0, to = 2.0, levels = 1000 },\n"
                      "            { parameter = \"spring.stiffness\", from = 1.0, to = 2.0, levels = 1000 },\n"
@@ -367,6 +367,74 @@ TEST_CASE("bad doe specs give one message with file line and field", "[doe]") {
   CHECK_THAT(message(head + factor + output + "objective = { output = \"energy_J\" }\n"),
              StartsWith("study.toml:7: doe[1].objective.output: 'energy_J' is not one of the outputs"));
   CHECK_THAT(message(head + factor + output + "colour = 1\n"), StartsWith("study.toml:7: doe[1].colour: unknown key"));
+}
+
+TEST_CASE("doe settings from the field lists: each end of each range accepted, just outside refused", "[doe]") {
+  const std::string factor = "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0 } ]\n";
+  const std::string output = "outputs = [\"aiding_force_N\"]\n";
+  auto message = [](const std::string& text) {
+    try {
+      Read(text);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  // The setting on line 4 of a sampled design; the expected range written out here.
+  struct Range {
+    const char* method;
+    const char* key;
+    long long lower, upper;
+    const char* allowed;
+  };
+  const Range ranges[] = {
+      {"latin-hypercube", "samples", 1, 1000000, "[1, 1000000]"},
+      {"sobol", "main_effect_bins", 2, 100, "[2, 100]"},
+      {"latin-hypercube", "seed", 0, 9223372036854775807LL, "[0, 9223372036854775807]"},
+  };
+  for (const Range& range : ranges) {
+    CAPTURE(range.key);
+    const auto section = [&](long long value) {
+      const std::string samples = std::string(range.key) == "samples" ? "" : "samples = 8\n";
+      return "[[doe]]\nname = \"ends\"\nmethod = \"" + std::string(range.method) + "\"\n" + range.key + " = " +
+             std::to_string(value) + "\n" + samples + factor + output;
+    };
+    CHECK(message(section(range.lower)).empty());
+    CHECK(message(section(range.upper)).empty());
+    CHECK(message(section(range.lower - 1)) == "study.toml:4: doe[1]." + std::string(range.key) + ": " + std::to_string(range.lower - 1) +
+                                                   " is out of range; allowed " + range.allowed);
+    if (range.upper < 9223372036854775807LL)
+      CHECK(message(section(range.upper + 1)) == "study.toml:4: doe[1]." + std::string(range.key) + ": " +
+                                                     std::to_string(range.upper + 1) + " is out of range; allowed " + range.allowed);
+  }
+  CHECK(Read("[[doe]]\nname = \"ends\"\nmethod = \"sobol\"\nseed = 9223372036854775807\nsamples = 8\n" + factor + output).seed ==
+        9223372036854775807ULL);
+  CHECK(Read("[[doe]]\nname = \"ends\"\nmethod = \"sobol\"\nmain_effect_bins = 100\nsamples = 8\n" + factor + output).main_effect_bins == 100);
+  // A factor's levels (full-factorial): [2, 1000], on the factor's line.
+  const auto levels = [&](int value) {
+    return "[[doe]]\nname = \"ends\"\nmethod = \"full-factorial\"\n"
+           "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0, levels = " +
+           std::to_string(value) + " } ]\n" + output;
+  };
+  CHECK(Read(levels(2)).factors.at(0).levels == 2);
+  CHECK(Read(levels(1000)).factors.at(0).levels == 1000);
+  CHECK(message(levels(1)) == "study.toml:4: doe[1].factors[1].levels: 1 is out of range; allowed [2, 1000]");
+  CHECK(message(levels(1001)) == "study.toml:4: doe[1].factors[1].levels: 1001 is out of range; allowed [2, 1000]");
+  // Each method's settings only: refused by the others with the same words as before.
+  CHECK(message("[[doe]]\nname = \"m\"\nmethod = \"full-factorial\"\nmain_effect_bins = 4\n" + factor + output) ==
+        "study.toml:4: doe[1].main_effect_bins: not used by full-factorial (its main effects are per level)");
+  CHECK(message("[[doe]]\nname = \"m\"\nmethod = \"full-factorial\"\nseed = 4\n" + factor + output) ==
+        "study.toml:4: doe[1].seed: not used by full-factorial (its cases are the level combinations; give levels per factor)");
+  CHECK(message("[[doe]]\nname = \"m\"\nmethod = \"latin-hypercube\"\nsamples = 8\ndigital_shift = false\n" + factor + output) ==
+        "study.toml:5: doe[1].digital_shift: only sobol takes digital_shift");
+  CHECK(message("[[doe]]\nname = \"m\"\nmethod = \"sobol\"\n" + factor + output) ==
+        "study.toml:1: doe[1].samples: missing; sobol needs the number of cases, allowed [1, 1000000]");
+  CHECK(message("[[doe]]\nname = \"m\"\nmethod = \"sobol\"\nsamples = 8\n"
+                "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0, levels = 3 } ]\n" + output) ==
+        "study.toml:5: doe[1].factors[1].levels: only full-factorial takes levels; sobol takes samples");
+  CHECK(message("[[doe]]\nname = \"m\"\nmethod = \"sobol\"\nsamples = 8\n"
+                "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0, level = 3 } ]\n" + output) ==
+        "study.toml:5: doe[1].factors[1].level: unknown key; expected one of: parameter, from, to, levels");
 }
 
 TEST_CASE("the shipped doe_sizing study reads and its first cases evaluate", "[doe]") {
