@@ -7,6 +7,7 @@
 #include "studies/commands.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
+#include "studies/text.hpp"
 
 namespace clutchopt {
 
@@ -56,26 +57,21 @@ void RegisterFitCommand(CLI::App& app) {
     const auto names = fit::CurveFormNames();
     if (std::find(names.begin(), names.end(), o->model) == names.end())
       throw InputError("--model " + o->model + ": not a curve form; expected poly, exp-tanh or almen-laszlo");
-    if (o->degree < 1 || o->degree > 10) throw InputError("--degree " + std::to_string(o->degree) + ": outside the allowed range 1..10");
+    CheckFitSetting("degree", o->degree, "--degree");
     try {
       spec.options.loss = fit::ParseLoss(o->loss);
     } catch (const std::invalid_argument& error) {
       throw InputError("--loss " + std::string(error.what()));
     }
-    auto positive = [](const char* option, double value, double upper) {
-      if (!(value > 0 && value < upper))
-        throw InputError(std::string(option) + " " + std::to_string(value) + ": outside the allowed range (0, " + std::to_string(upper) + ")");
-      return value;
-    };
-    spec.options.form = {o->model,
-                         o->degree,
-                         o->intercept,
-                         o->gate_gain_free,
-                         positive("--gate-gain", o->gate_gain, 1e8),
-                         positive("--outer-diameter", o->outer_diameter, 2.0),
-                         positive("--inner-diameter", o->inner_diameter, o->outer_diameter),
-                         positive("--youngs-modulus", o->youngs_modulus, 1e13),
-                         positive("--poissons-ratio", o->poissons_ratio, 0.5)};
+    // The ranges of the [[fit]] section's keys (one field list, studies/fit_section.cpp).
+    CheckFitSetting("gate_gain_per_m", o->gate_gain, "--gate-gain");
+    CheckFitSetting("outer_diameter_m", o->outer_diameter, "--outer-diameter");
+    CheckFitSetting("inner_diameter_m", o->inner_diameter, "--inner-diameter");
+    CheckFitSetting("youngs_modulus_Pa", o->youngs_modulus, "--youngs-modulus");
+    CheckFitSetting("poissons_ratio", o->poissons_ratio, "--poissons-ratio");
+    spec.options.form = {o->model,         o->degree,         o->intercept,      o->gate_gain_free,  o->gate_gain,
+                         o->outer_diameter, o->inner_diameter, o->youngs_modulus, o->poissons_ratio};
+    CheckFitDiameters(spec.options.form, "--inner-diameter " + FormatNumber(o->inner_diameter) + ": must be less than --outer-diameter ");
     OutputDirectory out(o->out.empty() ? "results/fit_" + spec.name : o->out, "clutchopt fit", {o->data});
     const Json summary = RunFit(spec, out);
     out.Commit();

@@ -10,6 +10,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
 #include "studies/parameter_file.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/summary_file.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
@@ -203,13 +204,35 @@ void WriteComparison(const fit::Comparison& comparison, const OutputDirectory& o
   out.Write(prefix + "compare.csv", csv.str());
 }
 
+// The numeric settings of a [[fit]] section and of `clutchopt fit`'s flags
+// (studies/setting_fields.hpp); the defaults are fit::CurveFormOptions' member initialisers.
+// The cross-field rule inner_diameter_m < outer_diameter_m stays after the reading
+// (CheckFitDiameters).
+constexpr auto kFitFields = [](FitSpec& spec, auto&& visit) {
+  fit::CurveFormOptions& form = spec.options.form;
+  visit(form.degree, SettingInfo{"degree", "", 1, 10});
+  visit(form.gate_gain_per_m, SettingInfo{"gate_gain_per_m", "1/m", 0.0, 1e8, true, true});
+  visit(form.outer_diameter_m, SettingInfo{"outer_diameter_m", "m", 0.0, 2.0, true, true});
+  visit(form.inner_diameter_m, SettingInfo{"inner_diameter_m", "m", 0.0, 2.0, true, true});  // and < outer_diameter_m
+  visit(form.youngs_modulus_Pa, SettingInfo{"youngs_modulus_Pa", "Pa", 0.0, 1e13, true, true});
+  visit(form.poissons_ratio, SettingInfo{"poissons_ratio", "", 0.0, 0.5, true, true});
+};
+
 }  // namespace
 
+void CheckFitDiameters(const fit::CurveFormOptions& form, const std::string& message) {
+  if (!(form.inner_diameter_m < form.outer_diameter_m)) throw InputError(message + FormatNumber(form.outer_diameter_m) + " m");
+}
+
+void CheckFitSetting(const char* key, double value, const std::string& option) {
+  CheckOptionSetting<FitSpec>(kFitFields, key, value, option);
+}
+
 FitSpec ReadFitSpec(const TomlContext& context) {
-  context.CheckKeys({"name", "title", "data", "travel_column", "force_column", "direction_column", "weight_column", "branch", "model",
-                     "degree", "intercept", "loss", "gate_gain_free", "gate_gain_per_m", "outer_diameter_m", "inner_diameter_m",
-                     "youngs_modulus_Pa", "poissons_ratio", "compare"});
   FitSpec spec;
+  ReadSettings(context, spec, kFitFields,
+               {"name", "title", "data", "travel_column", "force_column", "direction_column", "weight_column", "branch", "model",
+                "intercept", "loss", "gate_gain_free", "compare"});
   spec.name = context.RequireString("name");
   spec.title = context.String("title").value_or("");
   const std::filesystem::path folder = std::filesystem::path(context.file).parent_path();
@@ -228,9 +251,6 @@ FitSpec ReadFitSpec(const TomlContext& context) {
   const auto names = fit::CurveFormNames();
   if (std::find(names.begin(), names.end(), spec.options.form.form) == names.end())
     throw InputError(where("model") + "'" + spec.options.form.form + "' is not a curve form; expected poly, exp-tanh or almen-laszlo");
-  const long long degree = context.Integer("degree").value_or(5);
-  if (degree < 1 || degree > 10) throw InputError(where("degree") + std::to_string(degree) + " is outside the allowed range 1..10");
-  spec.options.form.degree = static_cast<int>(degree);
   spec.options.form.intercept = context.Boolean("intercept").value_or(false);
   try {
     spec.options.loss = fit::ParseLoss(context.String("loss").value_or("squared"));
@@ -238,17 +258,8 @@ FitSpec ReadFitSpec(const TomlContext& context) {
     throw InputError(where("loss") + error.what());
   }
   spec.options.form.gate_gain_free = context.Boolean("gate_gain_free").value_or(false);
-  auto positive = [&](const char* key, double fallback, double upper) {
-    const double value = context.Number(key).value_or(fallback);
-    if (!(value > 0 && value < upper))
-      throw InputError(where(key) + FormatNumber(value) + " is outside the allowed range (0, " + FormatNumber(upper) + ")");
-    return value;
-  };
-  spec.options.form.gate_gain_per_m = positive("gate_gain_per_m", spec.options.form.gate_gain_per_m, 1e8);
-  spec.options.form.outer_diameter_m = positive("outer_diameter_m", spec.options.form.outer_diameter_m, 2.0);
-  spec.options.form.inner_diameter_m = positive("inner_diameter_m", spec.options.form.inner_diameter_m, spec.options.form.outer_diameter_m);
-  spec.options.form.youngs_modulus_Pa = positive("youngs_modulus_Pa", spec.options.form.youngs_modulus_Pa, 1e13);
-  spec.options.form.poissons_ratio = positive("poissons_ratio", spec.options.form.poissons_ratio, 0.5);
+  CheckFitDiameters(spec.options.form, where("inner_diameter_m") + FormatNumber(spec.options.form.inner_diameter_m) +
+                                            " m must be less than outer_diameter_m = ");
   spec.compare = context.Boolean("compare").value_or(false);
   return spec;
 }

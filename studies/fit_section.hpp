@@ -10,13 +10,14 @@
 //   weight_column = "weight"         # optional, > 0
 //   branch = "loading"               # loading, unloading, all
 //   model = "poly"                   # poly, exp-tanh, almen-laszlo
-//   degree = 5                       # poly: 1..10
+//   degree = 5                       # poly: [1, 10]
 //   intercept = false                # poly
 //   loss = "huber:20"                # squared, huber:SCALE_N, cauchy:SCALE_N
 //   gate_gain_free = false           # exp-tanh
-//   gate_gain_per_m = 1e5            # exp-tanh, > 0
-//   outer_diameter_m = 0.2           # almen-laszlo geometry (also inner_diameter_m,
-//                                    #   youngs_modulus_Pa, poissons_ratio)
+//   gate_gain_per_m = 1e5            # exp-tanh, (0, 1e8) 1/m
+//   outer_diameter_m = 0.2           # almen-laszlo geometry, (0, 2) m; inner_diameter_m
+//                                    #   (0, 2) m and < outer; youngs_modulus_Pa (0, 1e13);
+//                                    #   poissons_ratio (0, 0.5)
 //   compare = false                  # model selection across forms and degrees
 // Output: summary.json, curve.csv (fit and 95 % band), points.csv (data, fitted, residual),
 // compare.csv (with compare), fit.gp → fit.png + fit.svg.
@@ -47,6 +48,15 @@ struct FitSpec {
 
 /// Reads one [[fit]] table (data path relative to the study file); InputError on bad input.
 FitSpec ReadFitSpec(const TomlContext& context);
+
+/// Checks a `clutchopt fit` flag against the [[fit]] section's range of setting `key`
+/// ("degree", "gate_gain_per_m", "outer_diameter_m", "inner_diameter_m",
+/// "youngs_modulus_Pa", "poissons_ratio"): InputError "OPTION VALUE: allowed RANGE".
+void CheckFitSetting(const char* key, double value, const std::string& option);
+
+/// The cross-field rule of the Almen-Laszlo geometry: inner diameter < outer diameter;
+/// InputError `message` + the outer diameter + " m" otherwise.
+void CheckFitDiameters(const fit::CurveFormOptions& form, const std::string& message);
 
 /// Reads the data file and selects the branch as RunFit does, without fitting: InputError
 /// when the file cannot be read, a column is missing, a row is bad or the branch is empty.

@@ -179,3 +179,21 @@ TEST_CASE("fit cli: a large fit draws a bounded number of points and keeps every
   CHECK(fs::file_size(folder / "out" / "fit.svg") > 10'000);
   fs::remove_all(folder);
 }
+
+TEST_CASE("fit cli: a flag outside the range of its [[fit]] key exits 2 with the range and writes nothing") {
+  const fs::path folder = Scratch();
+  Write(folder / "data.csv", Csv(Range(12, 0.5)));
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--degree 11", "--degree 11: allowed [1, 10]"},
+      {"--model almen-laszlo --poissons-ratio 0.5", "--poissons-ratio 0.5: allowed (0, 0.5)"},
+      {"--model almen-laszlo --inner-diameter 0.3", "--inner-diameter 0.3: must be less than --outer-diameter 0.2 m"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    INFO(arguments);
+    const Run run = RunFit(folder, "data.csv " + arguments + " --out out");
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains(message));
+    CHECK_FALSE(fs::exists(folder / "out"));
+  }
+  fs::remove_all(folder);
+}

@@ -5,12 +5,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "model/diaphragm.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/study_runner.hpp"
+#include "studies/text.hpp"
 #include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
@@ -135,7 +137,10 @@ TEST_CASE("fit study: [[fit]] sections run in a study - and bad fields are refus
     CHECK_THROWS_WITH(RunStudy(bad), Catch::Contains(expected));
     CHECK_FALSE(fs::exists(folder / "bad_out"));
   };
-  refused("degree = 12\n", "bad.toml:5: fit[1].degree: 12 is outside the allowed range 1..10");
+  refused("degree = 12\n", "bad.toml:5: fit[1].degree: 12 is out of range; allowed [1, 10]");
+  refused("poissons_ratio = 0.5\n", "bad.toml:5: fit[1].poissons_ratio: 0.5 is out of range; allowed (0, 0.5)");
+  refused("gate_gain_per_m = 0\n", "bad.toml:5: fit[1].gate_gain_per_m: 0 is out of range; allowed (0, 100000000) 1/m");
+  refused("inner_diameter_m = 0.25\n", "bad.toml:5: fit[1].inner_diameter_m: 0.25 m must be less than outer_diameter_m = 0.2 m");
   refused("model = \"spline\"\n", "bad.toml:5: fit[1].model: 'spline' is not a curve form");
   refused("loss = \"huber:-3\"\n", "bad.toml:5: fit[1].loss");
   refused("branch = \"sideways\"\n", "bad.toml:5: fit[1].branch");
@@ -143,4 +148,70 @@ TEST_CASE("fit study: [[fit]] sections run in a study - and bad fields are refus
   refused("force_column = \"force_lbf\"\n", "clamp_force.csv:5: force column 'force_lbf'");
   refused("", "clamp_force.csv:5: force column 'force_N': no such column");
   fs::remove_all(folder);
+}
+
+TEST_CASE("fit study: each setting's range from the field list, ends and just inside, and the same ranges for the flags") {
+  // ReadFitSpec reads the data path only (the file is opened by RunFit), so none is needed here.
+  auto message = [](const std::string& body) {
+    const toml::table root = toml::parse("[[fit]]\nname = \"x\"\ndata = \"d.csv\"\n" + body, std::string_view("study.toml"));
+    try {
+      ReadFitSpec(TomlContext{*root["fit"][0].as_table(), "study.toml", "fit[1]"});
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  // Ranges written out here: key, lower, upper, whether the ends are open, the shown range.
+  struct Range {
+    const char* key;
+    double lower, upper;
+    bool open;
+    const char* allowed;
+  };
+  const Range ranges[] = {
+      {"degree", 1, 10, false, "[1, 10]"},
+      {"gate_gain_per_m", 0, 1e8, true, "(0, 100000000) 1/m"},
+      {"outer_diameter_m", 0, 2, true, "(0, 2) m"},
+      {"youngs_modulus_Pa", 0, 1e13, true, "(0, 10000000000000) Pa"},
+      {"poissons_ratio", 0, 0.5, true, "(0, 0.5)"},
+  };
+  const auto text = [](double v) {
+    std::ostringstream out;
+    out.precision(17);
+    out << v;
+    return out.str();
+  };
+  for (const Range& range : ranges) {
+    CAPTURE(range.key);
+    const std::string key = range.key;
+    // The outer diameter's lower end needs a smaller inner diameter (the cross-field rule).
+    const std::string rest = key == "outer_diameter_m" ? "inner_diameter_m = 1e-12\n" : "";
+    const auto line = [&](double v) { return key + " = " + (key == "degree" ? std::to_string(static_cast<int>(v)) : text(v)) + "\n" + rest; };
+    const double step = key == "degree" ? 1.0 : 0.0;
+    const double below = range.open ? range.lower : range.lower - step;
+    const double above = range.open ? range.upper : range.upper + step;
+    const double low_inside = range.open ? range.upper * 1e-9 : range.lower;
+    const double high_inside = range.open ? range.upper * (1 - 1e-9) : range.upper;
+    CHECK(message(line(low_inside)).empty());
+    CHECK(message(line(high_inside)).empty());
+    for (const double outside : {below, above}) {
+      const std::string shown = key == "degree" ? std::to_string(static_cast<int>(outside)) : FormatNumber(outside);
+      CHECK(message(line(outside)) == "study.toml:4: fit[1]." + key + ": " + shown + " is out of range; allowed " + range.allowed);
+    }
+  }
+  // The inner diameter: (0, 2) m, and below the outer diameter (0.2 m by default).
+  CHECK(message("inner_diameter_m = 0.199\n").empty());
+  CHECK(message("inner_diameter_m = 0\n") == "study.toml:4: fit[1].inner_diameter_m: 0 is out of range; allowed (0, 2) m");
+  CHECK(message("inner_diameter_m = 0.2\n") == "study.toml:4: fit[1].inner_diameter_m: 0.2 m must be less than outer_diameter_m = 0.2 m");
+  CHECK(message("outer_diameter_m = 0.1\n") == "study.toml:1: fit[1].inner_diameter_m: 0.15 m must be less than outer_diameter_m = 0.1 m");
+  CHECK(message("degree = 2.0\n").find("study.toml:4: fit[1].degree: expected an integer") == 0);
+  // `clutchopt fit`'s flags: the same entries.
+  CHECK_THROWS_WITH(CheckFitSetting("degree", 11, "--degree"), "--degree 11: allowed [1, 10]");
+  CHECK_THROWS_WITH(CheckFitSetting("degree", 0, "--degree"), "--degree 0: allowed [1, 10]");
+  CHECK_NOTHROW(CheckFitSetting("degree", 10, "--degree"));
+  CHECK_NOTHROW(CheckFitSetting("degree", 1, "--degree"));
+  CHECK_THROWS_WITH(CheckFitSetting("poissons_ratio", 0.5, "--poissons-ratio"), "--poissons-ratio 0.5: allowed (0, 0.5)");
+  CHECK_NOTHROW(CheckFitSetting("poissons_ratio", 0.4999, "--poissons-ratio"));
+  CHECK_THROWS_WITH(CheckFitSetting("gate_gain_per_m", 0, "--gate-gain"), "--gate-gain 0: allowed (0, 100000000) 1/m");
+  CHECK_THROWS_AS(CheckFitSetting("no_such_setting", 1, "--x"), std::logic_error);
 }
