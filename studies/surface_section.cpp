@@ -7,23 +7,31 @@
 #include <vector>
 
 #include "studies/decimal_number.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
 namespace {
+
+// The numeric settings of a [[surface]] axis and of the POINTS of `clutchopt surface --x/--y`
+// (studies/setting_fields.hpp); the defaults are SurfaceAxis' member initialisers. An
+// axis' from and to are in the unit of its variable (no one range); CheckSurfaceSpec checks
+// to > from, a log axis' from > 0 and the cell count.
+constexpr auto kSurfaceAxisFields = [](SurfaceAxis& axis, auto&& visit) {
+  visit(axis.points, SettingInfo{"points", "", kMinAxisPoints, kMaxAxisPoints});
+  visit(axis.log, SettingInfo{"log", "", 0, 1});
+};
 
 SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
   const toml::table* table = parent.Table(key);
   if (!table) throw InputError(parent.Where(nullptr) + parent.Field(key) + ": missing; expected a table "
                                "{ variable = \"...\", from = ..., to = ..., points = ... }");
   const TomlContext axis{*table, parent.file, parent.Field(key)};
-  axis.CheckKeys({"variable", "from", "to", "points", "log"});
   SurfaceAxis result;
+  ReadSettings(axis, result, kSurfaceAxisFields, {"variable", "from", "to"});
   result.variable = axis.RequireString("variable");
   result.from = axis.RequireNumber("from");
   result.to = axis.RequireNumber("to");
-  result.points = static_cast<int>(axis.Integer("points", kMinAxisPoints, kMaxAxisPoints).value_or(41));
-  result.log = axis.Boolean("log").value_or(false);
   return result;
 }
 
@@ -75,10 +83,9 @@ SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text
   const auto to = ParseDecimalNumber(parts[1]);
   const auto points = ParseDecimalNumber(parts[2]);
   if (!from || !to || !points) throw InputError(usage);
-  // Range-checked before narrowing to int (a huge count would wrap or be undefined).
-  if (!(*points >= kMinAxisPoints && *points <= kMaxAxisPoints) || *points != std::floor(*points))
-    throw InputError(option + " " + text + ": POINTS " + parts[2] + " is out of range; allowed an integer in [" +
-                     std::to_string(kMinAxisPoints) + ", " + std::to_string(kMaxAxisPoints) + "]");
+  // Range-checked (the [[surface]] key's range, an integer) before narrowing to int (a huge
+  // count would wrap or be undefined).
+  CheckOptionSetting<SurfaceAxis>(kSurfaceAxisFields, "points", *points, option + " " + text + ": POINTS");
   if (parts.size() == 4 && parts[3] != "log") throw InputError(usage);
   axis.from = *from;
   axis.to = *to;

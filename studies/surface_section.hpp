@@ -5,6 +5,7 @@
 //   output = "aiding_force_N"           # any quasi-static output (clutchopt quasi-static)
 //   x = { variable = "lever_angle_rad", from = 0.0, to = 0.5, points = 51 }
 //   y = { variable = "spring.preload", from = 0.0, to = 5000.0, points = 41, log = false }
+//                                       # points: [2, 100000], default 41 (also --x/--y's POINTS)
 //   at = { motor_angle_rad = 36.0 }     # operating point when no axis is one
 //   color_range = [-1000.0, 1000.0]      # optional colour-scale limits of the plot
 #pragma once

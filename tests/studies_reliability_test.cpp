@@ -347,7 +347,7 @@ TEST_CASE("absurd sizes on the command line are refused up front", "[reliability
   CHECK_THAT(cells.err, Catch::Contains("100000000 cells; allowed at most 250000"));
   const Run wrap = s.Cli("surface --x lever_angle_rad=0:0.2:4294967298 --y spring.preload=1000:3000:3 --out big");
   CHECK(wrap.exit_code == 2);
-  CHECK_THAT(wrap.err, Catch::Contains("POINTS 4294967298 is out of range; allowed an integer in [2, 100000]"));
+  CHECK_THAT(wrap.err, Catch::Contains("--x lever_angle_rad=0:0.2:4294967298: POINTS 4294967298: allowed [2, 100000]"));
   const Run steps = s.Cli("simulate disturbance --integrator rk4 --step 1e-8 --out sim");
   CHECK(steps.exit_code == 2);
   CHECK_THAT(steps.err, Catch::Contains("step_s: duration_s / step_s = 10 / 1e-08 = 1000000000 RK4 steps; allowed at most"));

@@ -2,7 +2,9 @@
 #include <catch2/catch.hpp>
 
 #include "model/quasi_static.hpp"
+#include "studies/input_error.hpp"
 #include "studies/surface.hpp"
+#include "studies/surface_section.hpp"
 
 using namespace clutchopt;
 
@@ -63,4 +65,37 @@ TEST_CASE("bad surface specs are refused with the field named", "[surface]") {
   bad = spec;
   bad.y = {"lever.l0_over_l2", 0.5, 1.2, 3, false};
   CHECK_THROWS_WITH(ComputeSurface(params, bad), Contains("invalid parameters") && Contains("impossible geometry"));
+}
+
+TEST_CASE("[[surface]] axis points from the field list: each end accepted, just outside refused; --x uses the same range", "[surface]") {
+  auto read = [](const std::string& x_points, const std::string& y_extra = "") {
+    const std::string text = "[[surface]]\nname = \"s\"\nx = { variable = \"lever_angle_rad\", from = 0.0, to = 0.3, points = " + x_points +
+                             " }\ny = { variable = \"spring.preload\", from = 1.0, to = 1000.0" + y_extra + " }\n";
+    const toml::table root = toml::parse(text, std::string_view("study.toml"));
+    return ReadSurfaceSpec(TomlContext{*root["surface"][0].as_table(), "study.toml", "surface[1]"});
+  };
+  auto message = [&](const std::string& x_points, const std::string& y_extra = "") {
+    try {
+      read(x_points, y_extra);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  CHECK(read("2").x.points == 2);
+  CHECK(read("100000", ", points = 2").x.points == 100000);
+  CHECK(read("3").y.points == 41);  // the default
+  CHECK(read("3", ", log = true").y.log);
+  CHECK(message("1") == "study.toml:3: surface[1].x.points: 1 is out of range; allowed [2, 100000]");
+  CHECK(message("100001") == "study.toml:3: surface[1].x.points: 100001 is out of range; allowed [2, 100000]");
+  CHECK(message("3", ", points = 0") == "study.toml:4: surface[1].y.points: 0 is out of range; allowed [2, 100000]");
+  CHECK(message("3", ", log = 1") == "study.toml:4: surface[1].y.log: expected true or false");
+  CHECK(message("3", ", pionts = 3") == "study.toml:4: surface[1].y.pionts: unknown key; expected one of: variable, from, to, points, log");
+  // clutchopt surface --x/--y: the same range, and an integer.
+  CHECK(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:2").points == 2);
+  CHECK(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:100000").points == 100000);
+  CHECK_THROWS_WITH(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:1"), "--x lever_angle_rad=0:0.3:1: POINTS 1: allowed [2, 100000]");
+  CHECK_THROWS_WITH(ParseAxisArgument("--y", "spring.preload=1:1000:100001"),
+                    "--y spring.preload=1:1000:100001: POINTS 100001: allowed [2, 100000]");
+  CHECK_THROWS_WITH(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:2.5"), "--x lever_angle_rad=0:0.3:2.5: POINTS 2.5: allowed [2, 100000]");
 }
