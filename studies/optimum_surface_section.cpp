@@ -13,6 +13,7 @@
 #include "studies/json.hpp"
 #include "studies/optimize_common.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/text.hpp"
 
@@ -34,6 +35,13 @@ std::size_t FindVariable(const OptimumSurfaceSpec& spec, const std::string& para
   throw InputError(where + ": '" + parameter + "' is no design variable of this section; variables: " + JoinNames(names));
 }
 
+// The numeric settings of an [[optimum_surface]] axis (studies/setting_fields.hpp); points is
+// required. An axis' from and to have the range of what it sweeps (a parameter's, a
+// variable bound's, the target's), checked in ReadAxis.
+constexpr auto kOptimumAxisFields = [](OptimumAxis& axis, auto&& visit) {
+  visit(axis.points, SettingInfo{"points", "", 2, kMaxOptimumSurfacePoints});
+};
+
 // Reads x or y: { axis, from, to, points }.
 OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const OptimumSurfaceSpec& spec) {
   const toml::table* table = c.Table(key);
@@ -41,8 +49,8 @@ OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const Optimum
     throw InputError(c.Where(nullptr) + c.Field(key) + ": missing; expected " + key +
                      " = { axis = \"...\", from = ..., to = ..., points = ... }");
   const TomlContext a{*table, c.file, c.Field(key)};
-  a.CheckKeys({"axis", "from", "to", "points"});
   OptimumAxis axis;
+  ReadSettings(a, axis, kOptimumAxisFields, {"axis", "from", "to"});
   axis.axis = a.RequireString("axis");
   const std::string where = a.Where(table->get("axis")) + a.Field("axis");
   const auto& variables = spec.problem.design.variables;
@@ -108,12 +116,10 @@ OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const Optimum
   if (!(axis.to > axis.from))
     throw InputError(a.Where(table->get("to")) + a.Field("to") + ": " + FormatNumber(axis.to) +
                      " must be greater than from = " + FormatNumber(axis.from) + " (the range is empty)");
-  const auto points = a.Integer("points");
-  if (!points)
-    throw InputError(a.Where(nullptr) + a.Field("points") + ": missing; allowed [2, " +
-                     std::to_string(kMaxOptimumSurfacePoints) + "]");
-  a.Integer("points", 2, kMaxOptimumSurfacePoints);
-  axis.points = static_cast<int>(*points);
+  kOptimumAxisFields(axis, [&](auto&, const SettingInfo& info) {
+    if (!table->get(info.key))
+      throw InputError(a.Where(nullptr) + a.Field(info.key) + ": missing; allowed " + setting_fields::AllowedRange(info, true));
+  });
   // A bound axis must leave the variable a non-empty range at every grid value.
   if (axis.kind == OptimumAxisKind::variable_upper && !(axis.from > variables[axis.index].lower))
     throw InputError(a.Where(table->get("from")) + a.Field("from") + ": " + FormatNumber(axis.from) +

@@ -310,6 +310,19 @@ TEST_CASE("bad optimum_surface specs give one file:line: field message", "[optim
   }
   CHECK(ReadError("[[optimum_surface]]\nname = \"grid\"\ny = " + y + "\n" + SizingProblem("optimum_surface"))
             .rfind("study.toml:1: optimum_surface[1].x: missing", 0) == 0);
+  // points from the field list: [2, 60], required; each end accepted, just outside refused
+  // (on both axes: each axis is read with the same list).
+  const auto fail_safe = [](const std::string& points) {
+    return R"({ axis = "constraint.fail_safe", from = 10.0, to = 50.0)" + points + " }";
+  };
+  CHECK(ReadError(SurfaceSection(fail_safe(", points = 2"), y)) == "(accepted)");
+  CHECK(ReadError(SurfaceSection(fail_safe(", points = 60"), y)) == "(accepted)");
+  CHECK(Read(SurfaceSection(fail_safe(", points = 60"), y)).x.points == 60);
+  CHECK(ReadError(SurfaceSection(fail_safe(", points = 61"), y)) ==
+        "study.toml:3: optimum_surface[1].x.points: 61 is out of range; allowed [2, 60]");
+  CHECK(ReadError(SurfaceSection(y, fail_safe(", points = 0"))) ==
+        "study.toml:4: optimum_surface[1].y.points: 0 is out of range; allowed [2, 60]");
+  CHECK(ReadError(SurfaceSection(fail_safe(""), y)) == "study.toml:3: optimum_surface[1].x.points: missing; allowed [2, 60]");
   // A target set twice: by the axis and by the key.
   CHECK(ReadError(SurfaceSection(R"({ axis = "target_normal_force_N", from = 2000.0, to = 3000.0, points = 2 })", y,
                                  "target_normal_force_N = 2500.0\n"))
