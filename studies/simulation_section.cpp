@@ -30,33 +30,20 @@ const char* ActuatorKindName(ActuatorKind kind) { return kind == ActuatorKind::e
 
 std::string Text(double v) { return FormatNumber(v); }
 
-// Reads a table of numeric fields of a parameter struct (VisitFields(s, visit(T&, info))).
+// The field list of a model struct (VisitFields: each field's name, unit and range, in the
+// struct's header) as a settings field list (studies/setting_fields.hpp), so that the
+// [[simulation]] tables controller, friction and end_stops are read, range-checked and
+// worded as the section's own settings are. A dimensionless field ("1") shows no unit.
 template <class Struct>
-void ReadFields(const TomlContext& parent, const std::string& key, Struct& target) {
+void ReadModelTable(const TomlContext& parent, const std::string& key, Struct& target) {
   const toml::table* table = parent.Table(key);
   if (!table) return;
-  const TomlContext context{*table, parent.file, parent.Field(key)};
-  for (const auto& entry : *table) {
-    // Named references, not a structured binding: clang 14 (the fuzz build) cannot capture
-    // structured bindings in the lambda below (a C++20 feature it gained in clang 16).
-    const auto& name = entry.first;
-    const auto& node = entry.second;
-    bool found = false;
-    std::string list;
-    VisitFields(target, [&](double& value, const FieldInfo& info) {
-      list += (list.empty() ? "" : ", ") + std::string(info.name);
-      if (found || name.str() != info.name) return;
-      found = true;
-      const double number = context.RequireNumber(std::string(name.str()));
-      if (number < info.lower || number > info.upper)
-        throw InputError(context.Where(&node) + context.Field(std::string(name.str())) + ": value " + Text(number) +
-                         " is out of range; allowed " + RangeText(info));
-      value = number;
+  const auto fields = [](Struct& s, auto&& visit) {
+    VisitFields(s, [&](double& value, const FieldInfo& info) {
+      visit(value, SettingInfo{info.name, std::string(info.unit) == "1" ? "" : info.unit, info.lower, info.upper});
     });
-    if (!found)
-      throw InputError(context.Where(&node) + context.Field(std::string(name.str())) +
-                       ": unknown key; expected one of: " + list);
-  }
+  };
+  ReadSettings(TomlContext{*table, parent.file, parent.Field(key)}, target, fields);
 }
 
 std::vector<ScheduleEvent> ReadSchedule(const TomlContext& context, const std::string& key) {
@@ -194,9 +181,9 @@ SimulationSpec ReadSimulationSpec(const TomlContext& c) {
     else if (*saturation == "exact") spec.saturation = SaturationModel::exact;
     else throw InputError(c.Where(c.table.get("saturation")) + c.Field("saturation") + ": '" + *saturation + "': expected smooth or exact");
   }
-  ReadFields(c, "controller", spec.controller);
-  ReadFields(c, "friction", spec.dynamics.friction);
-  ReadFields(c, "end_stops", spec.dynamics.end_stops);
+  ReadModelTable(c, "controller", spec.controller);
+  ReadModelTable(c, "friction", spec.dynamics.friction);
+  ReadModelTable(c, "end_stops", spec.dynamics.end_stops);
   if (spec.dynamics.end_stops.lower_motor_angle >= spec.dynamics.end_stops.upper_motor_angle)
     throw InputError(c.Where(c.table.get("end_stops")) + c.Field("end_stops") + ".lower_motor_angle: must be below upper_motor_angle");
   if (const toml::node* node = c.table.get("variants")) {
@@ -259,15 +246,7 @@ void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where)
 }
 
 void CheckSimulationSetting(const char* key, double value, const std::string& option) {
-  SimulationSpec unused;
-  bool found = false;
-  kSimulationFields(unused, [&](double&, const SettingInfo& info) {
-    if (std::string(info.key) != key) return;
-    found = true;
-    if (!setting_fields::InRange(value, info))
-      throw InputError(option + " " + Text(value) + ": allowed " + setting_fields::AllowedRange(info, false));
-  });
-  if (!found) throw std::logic_error(std::string("CheckSimulationSetting: no setting ") + key);
+  CheckOptionSetting<SimulationSpec>(kSimulationFields, key, value, option);
 }
 
 std::vector<std::string> BuiltinScenarioNames() { return {"step", "engagement", "disturbance"}; }

@@ -10,6 +10,7 @@
 #include "model/quasi_static.hpp"
 #include "studies/input_error.hpp"
 #include "studies/simulation_section.hpp"
+#include "studies/text.hpp"
 #include "tests/temporary_directory.hpp"
 
 using namespace clutchopt;
@@ -44,7 +45,7 @@ bool HasUnitSuffix(const std::string& column) {
 TEST_CASE("bad [[simulation]] input names file and line and field and range", "[study]") {
   const std::string head = "[[simulation]]\nname = \"x\"\n";
   CHECK(ErrorOf(head + "step_s = 1.0\n") == "study.toml:3: simulation[1].step_s: 1 is out of range; allowed [1e-08, 0.001] s");
-  CHECK(ErrorOf(head + "controller = { position_gain = -1.0 }\n").find("study.toml:3: simulation[1].controller.position_gain: value -1 is out of range; allowed [1e-09, 10000] A/rad") != std::string::npos);
+  CHECK(ErrorOf(head + "controller = { position_gain = -1.0 }\n") == "study.toml:3: simulation[1].controller.position_gain: -1 is out of range; allowed [1e-09, 10000] A/rad");
   CHECK(ErrorOf(head + "controller = { position_gian = 1.0 }\n").find("simulation[1].controller.position_gian: unknown key; expected one of: position_gain") != std::string::npos);
   CHECK(ErrorOf(head + "integrator = \"euler\"\n").find("study.toml:3: simulation[1].integrator: 'euler' is not an integrator") == 0);
   CHECK(ErrorOf(head + "steps = [ { time_s = 5.0, value = 1.0 } ]\n").find("simulation[1].setpoints: event time 5") != std::string::npos);
@@ -123,6 +124,44 @@ TEST_CASE("each numeric [[simulation]] setting is refused just outside each end 
   // sample_interval_s above the duration: CheckScenario's cross-field rule.
   CHECK(ErrorOf("[[simulation]]\nname = \"x\"\nduration_s = 1.0\nsample_interval_s = 2.0\n")
             .find("simulation[1].sample_interval_s: must be in (0, duration_s]") != std::string::npos);
+}
+
+TEST_CASE("[[simulation]] controller, friction and end_stops tables from the model's field lists: each end accepted, just outside refused", "[study]") {
+  const std::string head = "[[simulation]]\nname = \"x\"\nduration_s = 1.0\n";
+  // The model's ranges (model/controller.hpp, model/screw_friction.hpp,
+  // model/actuator_dynamics.hpp), written out here.
+  struct Range {
+    const char* table;
+    const char* key;
+    const char* lower;
+    const char* upper;
+    const char* below;
+    const char* above;
+    const char* allowed;
+  };
+  const Range ranges[] = {
+      {"controller", "position_gain", "1e-9", "1e4", "0.99e-9", "10000.01", "[1e-09, 10000] A/rad"},
+      {"controller", "position_derivative_time", "0.0", "10.0", "-1e-12", "10.000001", "[0, 10] s"},
+      {"friction", "stick_velocity_window", "1e-12", "100.0", "0.0", "100.0001", "[1e-12, 100] rad/s"},
+      {"friction", "force_sign_width", "1e-9", "1e4", "-1.0", "1e5", "[1e-09, 10000] N"},
+      {"end_stops", "stiffness", "0.0", "1e6", "-1.0", "1.000001e6", "[0, 1000000] N*m/rad"},
+      {"end_stops", "contact_width", "1e-9", "10.0", "0.0", "10.5", "[1e-09, 10] rad"},
+  };
+  for (const Range& range : ranges) {
+    CAPTURE(range.table, range.key);
+    const auto line = [&](const char* value) { return head + range.table + " = { " + range.key + " = " + value + " }\n"; };
+    CHECK(ErrorOf(line(range.lower)) == "");
+    CHECK(ErrorOf(line(range.upper)) == "");
+    for (const char* outside : {range.below, range.above})
+      CHECK(ErrorOf(line(outside)) == "study.toml:4: simulation[1]." + std::string(range.table) + "." + range.key + ": " +
+                                         FormatNumber(std::stod(outside)) + " is out of range; allowed " + range.allowed);
+  }
+  // The end stops' order: a cross-field rule after the reading.
+  CHECK(ErrorOf(head + "end_stops = { lower_motor_angle = 5.0, upper_motor_angle = 4.0 }\n") ==
+        "study.toml:4: simulation[1].end_stops.lower_motor_angle: must be below upper_motor_angle");
+  CHECK(ErrorOf(head + "friction = { stick_window = 1.0 }\n") ==
+        "study.toml:4: simulation[1].friction.stick_window: unknown key; expected one of: sliding_velocity_width, static_bump_width, "
+        "force_sign_width, stick_velocity_window");
 }
 
 TEST_CASE("a [[simulation]] section writes CSV with units and summary with metrics and plot script", "[study]") {
