@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "studies/parameter_file.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -83,6 +84,21 @@ double NumberAt(const Json& summaries, const std::string& source, const ReportCl
   return value.get<double>();
 }
 
+// The numeric settings of a [[report.claim]] (studies/setting_fields.hpp); the defaults are
+// ReportClaim's member initialisers. paper and agree_within are in the claim's `unit` (read
+// first; "1" shows none), which may be any unit, so their ranges bound the magnitude only:
+// 1e12 of a unit is beyond any figure the paper prints. scale converts SI to `unit` (1000
+// for s -> ms, 1e-3 for Pa -> kPa), so |scale| <= 1e12 too. Cross-field rules after the
+// reading: paper is required, scale non-zero, exactly one of agree_within and
+// agree_within_percent.
+constexpr auto kClaimFields = [](ReportClaim& claim, auto&& visit) {
+  const char* unit = claim.unit == "1" ? "" : claim.unit.c_str();
+  visit(claim.paper, SettingInfo{"paper", unit, -1e12, 1e12});
+  visit(claim.scale, SettingInfo{"scale", "", -1e12, 1e12});
+  visit(claim.agree_within, SettingInfo{"agree_within", unit, 0.0, 1e12});
+  visit(claim.agree_within_percent, SettingInfo{"agree_within_percent", "%", 0.0, 100.0});
+};
+
 }  // namespace
 
 ReportSpec ReadReportSpec(const TomlContext& c) {
@@ -97,15 +113,15 @@ ReportSpec ReadReportSpec(const TomlContext& c) {
       SectionFoldersBefore(c.file, static_cast<long>(c.table.source().begin.line), c.Where(nullptr) + c.path);
   for (std::size_t k = 0; k < claims->size(); ++k) {
     const TomlContext e = Element(c, *claims, k, "claim");
-    e.CheckKeys({"group", "claim", "paper", "paper_text", "unit", "model", "versus", "as", "scale", "agree_within",
-                 "agree_within_percent", "why", "images"});
+    e.CheckKeys(SettingKeys<ReportClaim>(kClaimFields, {"group", "claim", "paper_text", "unit", "model", "versus", "as", "why", "images"}));
     ReportClaim claim;
     claim.where = e.Where(nullptr) + e.path;
     claim.group = e.RequireString("group");
     claim.claim = e.RequireString("claim");
-    claim.paper = e.RequireNumber("paper");
+    e.RequireNumber("paper");
     claim.paper_text = e.String("paper_text").value_or("");
     claim.unit = e.RequireString("unit");
+    ReadSettingValues(e, claim, kClaimFields);
     claim.why = e.String("why").value_or("");
     for (const char* key : {"model", "versus"}) {
       const auto source = e.String(key);
@@ -130,20 +146,9 @@ ReportSpec ReadReportSpec(const TomlContext& c) {
       throw InputError(e.Where(e.table.get(claim.versus.empty() ? "as" : "versus")) + e.Field("versus") +
                        (claim.versus.empty() ? ": missing; as = \"" + as + "\" compares model with versus"
                                              : std::string(": given, but as = \"value\" uses the model alone; set as = \"ratio\" or \"change\"")));
-    if (const auto scale = e.Number("scale")) {
-      if (*scale == 0.0) throw InputError(e.Where(e.table.get("scale")) + e.Field("scale") + ": 0; allowed: any non-zero factor");
-      claim.scale = *scale;
-    }
-    const auto absolute = e.Number("agree_within");
-    claim.agree_within_percent = e.Number("agree_within_percent");
-    if (absolute.has_value() == claim.agree_within_percent.has_value())
+    if (claim.scale == 0.0) throw InputError(e.Where(e.table.get("scale")) + e.Field("scale") + ": 0; allowed: any non-zero factor");
+    if ((e.table.get("agree_within") != nullptr) == claim.agree_within_percent.has_value())
       throw InputError(e.Where(nullptr) + e.path + ": give exactly one of agree_within (in unit) and agree_within_percent");
-    if (absolute) {
-      if (!(*absolute >= 0.0)) throw InputError(e.Where(e.table.get("agree_within")) + e.Field("agree_within") + ": negative; allowed >= 0");
-      claim.agree_within = *absolute;
-    }
-    if (claim.agree_within_percent && !(*claim.agree_within_percent >= 0.0 && *claim.agree_within_percent <= 100.0))
-      throw InputError(e.Where(e.table.get("agree_within_percent")) + e.Field("agree_within_percent") + ": allowed [0, 100]");
     if (const toml::node* node = e.table.get("images")) {
       const toml::array* images = node->as_array();
       if (!images) throw InputError(e.Where(node) + e.Field("images") + ": expected an array of file names");

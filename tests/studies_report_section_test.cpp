@@ -97,6 +97,19 @@ TEST_CASE("report: bad claims are refused with exit 2, one message naming the fi
       {claim + "model = \"aid#/x/to\"\nagree_within = 0.1\nimages = [\"../secret.png\"]\n",
        "report[1].claim[1].images: expected a path inside the study's output"},
       {"", "report[1].claim: a report needs at least one [[report[1].claim]]"},
+      // The claim's field list: each range, the unit of the claim shown ("1": none).
+      {claim + "model = \"aid#/x/to\"\nagree_within = -0.1\n",
+       "paper.toml:16: report[1].claim[1].agree_within: -0.1 is out of range; allowed [0, 1000000000000]\n"},
+      {claim + "model = \"aid#/x/to\"\nagree_within_percent = 100.5\n",
+       "paper.toml:16: report[1].claim[1].agree_within_percent: 100.5 is out of range; allowed [0, 100] %\n"},
+      {claim + "model = \"aid#/x/to\"\nagree_within = 0.1\nscale = -2e12\n",
+       "paper.toml:17: report[1].claim[1].scale: -2000000000000 is out of range; allowed [-1000000000000, 1000000000000]\n"},
+      {claim + "model = \"aid#/x/to\"\nagree_within = 0.1\nscale = 0.0\n", "paper.toml:17: report[1].claim[1].scale: 0; allowed: any non-zero factor"},
+      {"[[report.claim]]\ngroup = \"g\"\nclaim = \"c\"\npaper = 2e12\nunit = \"N\"\nmodel = \"aid#/x/to\"\nagree_within = 0.1\n",
+       "paper.toml:13: report[1].claim[1].paper: 2000000000000 is out of range; allowed [-1000000000000, 1000000000000] N\n"},
+      {claim + "model = \"aid#/x/to\"\nagree_within = 0.1\nagree = 1\n",
+       "paper.toml:17: report[1].claim[1].agree: unknown key; expected one of: group, claim, paper_text, unit, model, versus, as, why, "
+       "images, paper, scale, agree_within, agree_within_percent"},
       {claim + "model = \"aid#/x/to\"\nagree_within = 0.1\n[[report]]\nname = \"again\"\n" + claim +
            "model = \"aid#/x/to\"\nagree_within = 0.1\n",
        "allowed: one (it writes REPORT.md at the study's root)"},
@@ -143,4 +156,20 @@ TEST_CASE("report: the committed results/paper/REPORT.md has every claim of stud
     CHECK(fs::is_regular_file(source / "results" / "paper" / target));
   }
   CHECK(links > 0);
+}
+
+TEST_CASE("report: a claim's settings at each end of their ranges are accepted", "[report]") {
+  const TemporaryDirectory folder("report_ends");
+  const std::string head = "[[report.claim]]\ngroup = \"Ends\"\nunit = \"rad\"\nmodel = \"aid#/x/to\"\n";
+  const std::string claims = head + "claim = \"c1\"\npaper = 1e12\nscale = 1e12\nagree_within = 1e12\n" +
+                             head + "claim = \"c2\"\npaper = -1e12\nscale = -1e12\nagree_within = 0.0\n" +
+                             head + "claim = \"c3\"\npaper = 0.2\nagree_within_percent = 0.0\n" +
+                             head + "claim = \"c4\"\npaper = 0.2\nagree_within_percent = 100.0\n";
+  std::ofstream(folder.path() / "paper.toml") << Study(1000.0, claims);
+  const CommandResult run = RunClutchopt("run paper.toml --out out", folder.path());
+  INFO(run.stderr_text);
+  REQUIRE(run.exit_code == 0);
+  // c1: 0.2 x 1e12 = 2e11 is within 1e12 of 1e12; c2: -2e11 is not within 0 of -1e12;
+  // c3, c4: 0.2 rad exactly.
+  CHECK(ReadTextFile(folder.path() / "out" / "REPORT.md").find("**4 claims: 3 agree with the paper, 1 differ.**") != std::string::npos);
 }
