@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 #include <type_traits>
@@ -137,9 +138,34 @@ constexpr auto kUpshiftSettingFields = [](UpshiftSettings& s, auto&& visit) {
   visit(s.end_on_slip, SettingInfo{"end_on_slip", "", 0.0, 1.0});
 };
 
+// The model's entry for the shift point, upshift.shift_engine_speed (model/upshift.hpp).
+FieldInfo ShiftEngineSpeedInfo() {
+  UpshiftParams<double> params;
+  FieldInfo found{};
+  VisitFields(params, [&](const char* group, double&, const FieldInfo& info) {
+    if (std::string(group) == "upshift" && std::string(info.name) == "shift_engine_speed") found = info;
+  });
+  return found;
+}
+
+// The shift point of an [[upshift]] section, in rad/s or in rpm (not both): one field list,
+// both entries with the model's range of upshift.shift_engine_speed, the rpm one converted
+// ([1, 700] rad/s = [9.549..., 6684.5...] rpm). Cross-field rules after the reading: one of
+// the two keys; the 2nd gear holds the engine above idle (CheckUpshiftSpec).
+struct ShiftPoint {
+  std::optional<double> rad_per_s;
+  std::optional<double> rpm;
+};
+constexpr auto kShiftPointFields = [](ShiftPoint& point, auto&& visit) {
+  const FieldInfo speed = ShiftEngineSpeedInfo();
+  visit(point.rad_per_s, SettingInfo{"shift_engine_speed", speed.unit, speed.lower, speed.upper});
+  visit(point.rpm, SettingInfo{"shift_engine_speed_rpm", "rpm", speed.lower / kRadPerSecondPerRpm, speed.upper / kRadPerSecondPerRpm});
+};
+
 UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
   std::vector<std::string> keys = SettingKeys<UpshiftSettings>(
-      kUpshiftSettingFields, {"name", "title", "friction_law", "actuator_model", "saturation", "shift_engine_speed", "shift_engine_speed_rpm"});
+      kUpshiftSettingFields,
+      SettingKeys<ShiftPoint>(kShiftPointFields, {"name", "title", "friction_law", "actuator_model", "saturation"}));
   for (const auto& group : Groups()) keys.push_back(group);
   for (const auto& [key, node] : context.table) {
     bool known = false;
@@ -164,16 +190,15 @@ UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
     std::string text = context.Where(node);
     return text.substr(0, text.size() - 2);  // "file:line"
   };
-  if (const auto speed = context.Number("shift_engine_speed"))
-    SetUpshiftField(spec, "upshift.shift_engine_speed", *speed, line_of(context.table.get("shift_engine_speed")) + context.path + ".",
-                    origin_of(context.table.get("shift_engine_speed")));
-  if (const auto rpm = context.Number("shift_engine_speed_rpm")) {
-    if (context.table.get("shift_engine_speed"))
-      throw InputError(line_of(context.table.get("shift_engine_speed_rpm")) + context.Field("shift_engine_speed_rpm") +
-                       ": give shift_engine_speed or shift_engine_speed_rpm, not both");
-    SetUpshiftField(spec, "upshift.shift_engine_speed", *rpm * kRadPerSecondPerRpm,
-                    line_of(context.table.get("shift_engine_speed_rpm")) + context.path + ".",
-                    origin_of(context.table.get("shift_engine_speed_rpm")));
+  ShiftPoint point;
+  ReadSettingValues(context, point, kShiftPointFields);
+  if (point.rad_per_s && point.rpm)
+    throw InputError(line_of(context.table.get("shift_engine_speed_rpm")) + context.Field("shift_engine_speed_rpm") +
+                     ": give shift_engine_speed or shift_engine_speed_rpm, not both");
+  if (point.rad_per_s || point.rpm) {
+    spec.params.shift_engine_speed = point.rad_per_s ? *point.rad_per_s : *point.rpm * kRadPerSecondPerRpm;
+    spec.origin["upshift.shift_engine_speed"] =
+        origin_of(context.table.get(point.rad_per_s ? "shift_engine_speed" : "shift_engine_speed_rpm"));
   }
   for (const auto& group : Groups()) {
     const toml::table* table = context.Table(group);

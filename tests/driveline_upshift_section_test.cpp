@@ -112,3 +112,34 @@ TEST_CASE("each [[upshift]] run setting is refused just outside each end of its 
   spec.settings.post_shift_time = 10.0;
   CHECK_NOTHROW(CheckUpshiftSpec(spec, "--"));
 }
+
+TEST_CASE("[[upshift]] shift point from one field list: rad/s or rpm, the model's range, each end", "[upshift][study]") {
+  const std::string head = "[[upshift]]\nname = \"a\"\n";
+  auto message = [&](const std::string& line) {
+    try {
+      Read(head + line);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  // [1, 700] rad/s (model/upshift.hpp): the upper end accepted, just above refused.
+  CHECK(Read(head + "shift_engine_speed = 700\n").params.shift_engine_speed == 700.0);
+  CHECK(Read(head + "shift_engine_speed = 700\n").origin.at("upshift.shift_engine_speed") == "study.toml:3");
+  CHECK(message("shift_engine_speed = 700.001\n") == "study.toml:3: upshift[1].shift_engine_speed: 700.001 is out of range; allowed [1, 700] rad/s");
+  CHECK(message("shift_engine_speed = 0.999\n") == "study.toml:3: upshift[1].shift_engine_speed: 0.999 is out of range; allowed [1, 700] rad/s");
+  // The lower end is in range but refused by the cross-field rule (the 2nd gear drops the
+  // engine below idle), not by the range.
+  CHECK(message("shift_engine_speed = 1\n").find("study.toml:1: upshift[1].shift_engine_speed: 1 rad/s drops the engine to") == 0);
+  // The same range in rpm (30/pi rpm per rad/s: [9.549..., 6684.5...] rpm).
+  CHECK(Read(head + "shift_engine_speed_rpm = 6684\n").params.shift_engine_speed == Approx(6684 * 3.14159265358979323846 / 30));
+  CHECK(Read(head + "shift_engine_speed_rpm = 6684\n").origin.at("upshift.shift_engine_speed") == "study.toml:3");
+  CHECK_THAT(message("shift_engine_speed_rpm = 6685\n"),
+             Catch::StartsWith("study.toml:3: upshift[1].shift_engine_speed_rpm: 6685 is out of range; allowed [9.549296585513") &&
+                 Catch::Contains(", 6684.50760985") && Catch::EndsWith("] rpm"));
+  CHECK_THAT(message("shift_engine_speed_rpm = 9.5\n"),
+             Catch::StartsWith("study.toml:3: upshift[1].shift_engine_speed_rpm: 9.5 is out of range; allowed [9.549296585513"));
+  CHECK(message("shift_engine_speed = 300\nshift_engine_speed_rpm = 3000\n") ==
+        "study.toml:4: upshift[1].shift_engine_speed_rpm: give shift_engine_speed or shift_engine_speed_rpm, not both");
+  CHECK(message("shift_engine_speed = \"fast\"\n") == "study.toml:3: upshift[1].shift_engine_speed: expected a number");
+}
