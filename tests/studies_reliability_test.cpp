@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -335,6 +336,44 @@ TEST_CASE("absurd sizes in a study are refused up front naming the field", "[rel
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::Contains(message));
     CHECK_THAT(run.err, !Catch::Contains("bad_alloc"));
+  }
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("a setting outside the range of its field list exits 2 naming file, line, field and range, and writes nothing", "[reliability][fields]") {
+  Scratch s;
+  const std::string doe = "[[doe]]\nname = \"x\"\nmethod = \"sobol\"\n";
+  const std::string factor = "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0 } ]\noutputs = [\"aiding_force_N\"]\n";
+  const std::string fit = "[[fit]]\nname = \"x\"\ndata = \"" + std::string(CLUTCHOPT_SOURCE_DIR) + "/data/clamp_force.csv\"\n"
+                          "force_column = \"normal_force_kN\"\n";
+  // file, text, the whole message (each ends the line).
+  const std::vector<std::array<std::string, 3>> cases = {
+      {"doe1.toml", "name = \"d\"\n" + doe + "samples = 0\n" + factor, "doe1.toml:5: doe[1].samples: 0 is out of range; allowed [1, 1000000]"},
+      {"doe2.toml", "name = \"d\"\n" + doe + "samples = 8\nmain_effect_bins = 101\n" + factor,
+       "doe2.toml:6: doe[1].main_effect_bins: 101 is out of range; allowed [2, 100]"},
+      {"doe3.toml", "name = \"d\"\n[[doe]]\nname = \"x\"\nmethod = \"full-factorial\"\n"
+                    "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0, levels = 1001 } ]\noutputs = [\"aiding_force_N\"]\n",
+       "doe3.toml:5: doe[1].factors[1].levels: 1001 is out of range; allowed [2, 1000]"},
+      {"surface1.toml", SurfaceStudy("name = \"s\"", "1"), "surface1.toml:4: surface[1].x.points: 1 is out of range; allowed [2, 100000]"},
+      {"surface2.toml", SurfaceStudy("name = \"s\"", "3", "100001"),
+       "surface2.toml:5: surface[1].y.points: 100001 is out of range; allowed [2, 100000]"},
+      {"sim1.toml", "name = \"sim\"\n[[simulation]]\nname = \"x\"\ncontroller = { current_gain = 2e4 }\n",
+       "sim1.toml:4: simulation[1].controller.current_gain: 20000 is out of range; allowed [1e-09, 10000] V/A"},
+      {"sim2.toml", "name = \"sim\"\n[[simulation]]\nname = \"x\"\nend_stops = { damping = -1.0 }\n",
+       "sim2.toml:4: simulation[1].end_stops.damping: -1 is out of range; allowed [0, 1000] N*m*s/rad"},
+      {"up1.toml", "name = \"up\"\n[[upshift]]\nname = \"x\"\nshift_engine_speed = 800\n",
+       "up1.toml:4: upshift[1].shift_engine_speed: 800 is out of range; allowed [1, 700] rad/s"},
+      {"fit1.toml", "name = \"f\"\n" + fit + "degree = 0\n", "fit1.toml:6: fit[1].degree: 0 is out of range; allowed [1, 10]"},
+      {"fit2.toml", "name = \"f\"\n" + fit + "model = \"almen-laszlo\"\npoissons_ratio = 0\n",
+       "fit2.toml:7: fit[1].poissons_ratio: 0 is out of range; allowed (0, 0.5)"},
+  };
+  for (const auto& [file, text, message] : cases) WriteText(s.work / file, text);
+  const auto before = s.Snapshot();
+  for (const auto& [file, text, message] : cases) {
+    INFO(file);
+    const Run run = s.Cli("run " + file + " --out out");
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains("clutchopt: error: " + message + "\n"));
   }
   CHECK(s.Snapshot() == before);
 }
