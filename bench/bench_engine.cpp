@@ -3,11 +3,13 @@
 // the real [[doe]] cases). Side by side in one run, at 1 and 2 evaluation threads: the
 // records kept in memory (store:0) against cases.sqlite (store:1, WAL, synchronous=NORMAL,
 // a batch committed every second, created, filled, checkpointed and closed inside each
-// iteration, as `clutchopt run` does).
+// iteration, as `clutchopt run` does: the file is created while the first cases run,
+// CaseStore::CreateNew).
 // Run: ./build/bench/bench_engine --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // The database's cost is the ratio of the store:1 median to the store:0 median at the same jobs.
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -20,6 +22,14 @@
 using namespace clutchopt;
 
 namespace {
+
+// CPU time of the whole process (every thread: evaluation, collecting, the database's), s.
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 // The quasi-static [[doe]] section of studies/doe_sizing.toml, read once.
 struct DoeSizingQuasiStatic {
@@ -47,21 +57,25 @@ void BM_DoeSizingQuasiStatic(benchmark::State& state) {
   const engine::SectionInfo info{"quasi_static", "doe", 1, section.CaseCount(), section.Signature(),
                                  section.InputColumns(), section.OutputColumns()};
   const auto folder = std::filesystem::temp_directory_path() / ("clutchopt_bench_engine_" + std::to_string(::getpid()));
+  double process_cpu_s = 0.0;
   for (auto _ : state) {
+    const double cpu_start_s = ProcessCpuSeconds();
     std::filesystem::remove_all(folder);
     std::filesystem::create_directories(folder);
     std::unique_ptr<engine::CaseStore> store;
-    if (with_store) {
-      store = std::make_unique<engine::CaseStore>(folder / "cases.sqlite");
-      store->AddSection(info);
-    }
+    if (with_store)
+      store = engine::CaseStore::CreateNew(folder / "cases.sqlite", [&info](engine::CaseStore& created) {
+        created.AddSection(info);
+      });
     engine::CaseEngine engine(store.get(), nullptr, {jobs, 1.0, false});
     const auto records = engine.RunAllCases(info, 0, section);
     if (store) store->Close();
     benchmark::DoNotOptimize(records.data());
+    process_cpu_s += ProcessCpuSeconds() - cpu_start_s;
   }
   std::filesystem::remove_all(folder);
   state.SetItemsProcessed(state.iterations() * section.CaseCount());
+  state.counters["process_cpu_ms"] = benchmark::Counter(1e3 * process_cpu_s, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_DoeSizingQuasiStatic)
     ->ArgNames({"jobs", "store"})

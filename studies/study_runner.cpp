@@ -226,7 +226,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
     database = std::make_unique<engine::StudyDatabase>(target, mode);
     // A recorded run continues only with the same cases: every recorded section must still be
     // in the study with the same signature (a description or a single-run section may change).
-    const std::map<std::string, std::string> recorded = database->store().SectionSignatures();
+    const std::map<std::string, std::string> recorded = database->RecordedSignatures();
     for (const auto& [folder, signature] : recorded) {
       std::size_t k = 0;
       while (k < sections.size() && !(case_index[k] >= 0 && sections[k].folder == folder)) ++k;
@@ -240,10 +240,12 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
                          FirstDifference(signature, infos[k].signature) +
                          "); undo the change or use --restart to discard the recorded cases");
     }
-    database->store().WriteStudy({options.study_file, ReadWholeFile(options.study_file), kVersion,
-                                  ParametersToJson(params).dump()});
+    std::vector<engine::SectionInfo> case_infos;
     for (std::size_t k = 0; k < sections.size(); ++k)
-      if (case_index[k] >= 0) database->store().AddSection(infos[k]);
+      if (case_index[k] >= 0) case_infos.push_back(infos[k]);
+    // A new run's database is created while the first cases run; a recorded one is written now.
+    database->Prepare({options.study_file, ReadWholeFile(options.study_file), kVersion, ParametersToJson(params).dump()},
+                      case_infos);
   }
   engine::CaseEngine case_engine(database ? &database->store() : nullptr, cluster,
                                  {options.jobs, 1.0, options.progress});

@@ -1,6 +1,7 @@
 // The study engine through the executable (clutchopt plus the tests' [[engine_test]] kind):
 // a run killed with SIGKILL mid-study and continued with --resume records every case exactly
-// once with the values of an uninterrupted run; a leftover run without --resume and a changed
+// once with the values of an uninterrupted run, also when killed while its database is being
+// created; a leftover run without --resume and a changed
 // study with --resume are refused with exit code 2; failed cases give exit code 3; --jobs 2
 // equals --jobs 1 in the cases table.
 #include <catch2/catch.hpp>
@@ -106,6 +107,41 @@ TEST_CASE("kill -9 mid-study then --resume records every case once with the unin
   // --resume on a finished output folder rewrites the products from its database.
   REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 0);
   CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("kill -9 while the database is created then --resume gives the uninterrupted run", "[engine_cli]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_kill_creation");
+  const fs::path log = folder / "log.txt";
+  engine_test::WriteText(folder / "study.toml", Study("creation", "scale = 0.8\nsleep_s = 0.002\nfail_ids = [3]\n"));
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "reference", {"--jobs", "1"}), folder, log) == 3);
+  const auto expected = engine_test::DumpCases(folder / "reference" / "cases.sqlite");
+  REQUIRE(expected.size() == 60);
+  // The work folder appears just before the database is created (while the first cases run,
+  // 60 cases of 2 ms); killed 0 to 16 ms after it appears, the run is in or near that window.
+  for (const int delay_us : {0, 500, 1000, 2000, 4000, 8000, 16000}) {
+    INFO("killed " << delay_us << " us after the work folder appeared");
+    const pid_t child = engine_test::Spawn(RunArgs("study.toml", "out", {"--jobs", "1"}), folder, log);
+    const fs::path work = folder / ".out.cases";
+    for (int k = 0; k < 200000 && !fs::exists(work); ++k) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
+    REQUIRE(::kill(child, SIGKILL) == 0);
+    const int status = engine_test::Wait(child);
+    REQUIRE(WIFSIGNALED(status));
+    INFO("left: database " << fs::exists(work / "cases.sqlite") << ", rollback journal "
+                          << fs::exists(work / "cases.sqlite-journal") << ", log " << fs::exists(work / "cases.sqlite-wal")
+                          << ", rows " << CommittedRows(work / "cases.sqlite"));
+    REQUIRE(fs::exists(work));
+    CHECK_FALSE(fs::exists(folder / "out"));
+    const int resumed = engine_test::Run(RunArgs("study.toml", "out", {"--resume", "--jobs", "2"}), folder, log);
+    INFO(engine_test::ReadText(log));
+    REQUIRE(resumed == 3);
+    CHECK_FALSE(fs::exists(work));
+    CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == expected);
+    CHECK(engine_test::ReadText(folder / "out" / "slow" / "cases.csv") ==
+          engine_test::ReadText(folder / "reference" / "slow" / "cases.csv"));
+    fs::remove_all(folder / "out");
+  }
   fs::remove_all(folder);
 }
 

@@ -2,15 +2,23 @@
 // stored values against the closed forms of the test kind, failures recorded with their
 // message, rounds (RunCases on subsets) evaluating each case once, threads equal to one thread,
 // a section driving its own rounds (RunRounds) resumed after an interruption, one progress
-// line for all the rounds of a section.
+// line for all the rounds of a section, cases finished before a new database is created
+// recorded once, the records handed to the products equal to those read back from the file,
+// a run interrupted while its database was being created resumed.
 #include <catch2/catch.hpp>
+
+#include <sqlite3.h>
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "studies/engine/case_engine.hpp"
 #include "studies/engine/fnv_hash.hpp"
@@ -26,7 +34,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Runs a study with one [[engine_test]] section (extra keys in `keys`) into folder/out.
-StudyOutcome RunTestStudy(const fs::path& folder, const std::string& keys, int jobs) {
+StudyOutcome RunTestStudy(const fs::path& folder, const std::string& keys, int jobs,
+                          StudyResume resume = StudyResume::kFresh) {
   testing::RegisterEngineTestKind();
   const fs::path study = folder / "study.toml";
   engine_test::WriteText(study, "name = \"engine_test\"\ndescription = \"engine test\"\n\n[[engine_test]]\nname = \"cases\"\n" + keys);
@@ -35,6 +44,7 @@ StudyOutcome RunTestStudy(const fs::path& folder, const std::string& keys, int j
   options.out = (folder / "out").string();
   options.jobs = jobs;
   options.progress = false;
+  options.resume = resume;
   return RunStudyWithOutcome(options);
 }
 
@@ -90,6 +100,54 @@ class ChainCases : public engine::CaseSection {
   double carried_ = 10.0;
   std::int64_t round_start_ = 0;
 };
+
+// Values that SQLite does not store as they are (-0.0, NaN), values it stores as integers
+// (integral ones), extremes, and records of the wrong size: ids 0..7 done, 8 fails in its
+// inputs, 9 in its evaluation.
+class AwkwardCases : public engine::CaseSection {
+ public:
+  std::vector<std::string> InputColumns() const override { return {"a_m", "b_m"}; }
+  std::vector<std::string> OutputColumns() const override { return {"y_N", "z_N"}; }
+  std::int64_t CaseCount() const override { return 10; }
+  std::vector<double> CaseInputs(std::int64_t id) const override {
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    switch (id) {
+      case 0: return {-0.0, 0.0};
+      case 1: return {-nan, std::numeric_limits<double>::infinity()};
+      case 2: return {std::ldexp(1.0, 60), -3.0};
+      case 3: return {5e-324, -1e300};
+      case 4: return {0.1};                  // one input short: the second column stays NULL
+      case 5: return {1.0, 2.0, 3.0};        // one too many: the third is not stored
+      case 6: return {-std::ldexp(1.0, 51), 123456789.0};
+      case 7: return {0.5, -0.25};
+      case 8: throw std::runtime_error("no inputs for case 8");
+      default: return {2.0, 4.0};
+    }
+  }
+  std::vector<double> Evaluate(std::int64_t id, const std::vector<double>& inputs) const override {
+    if (id == 9) throw std::runtime_error("case 9 fails");
+    return {-0.0 * inputs[0], static_cast<double>(id)};  // -0.0 for positive inputs; integral
+  }
+  std::string Signature() const override { return "awkward\n"; }
+};
+
+// The bits of a double, so that -0.0 differs from 0.0 and NaN equals NaN.
+std::uint64_t Bits(double value) {
+  std::uint64_t bits = 0;
+  std::memcpy(&bits, &value, sizeof bits);
+  return bits;
+}
+
+bool SameRecord(const engine::CaseRecord& a, const engine::CaseRecord& b) {
+  const auto same = [](const std::vector<double>& x, const std::vector<double>& y) {
+    if (x.size() != y.size()) return false;
+    for (std::size_t k = 0; k < x.size(); ++k)
+      if (Bits(x[k]) != Bits(y[k])) return false;
+    return true;
+  };
+  return a.id == b.id && a.done == b.done && a.error == b.error && Bits(a.seconds) == Bits(b.seconds) &&
+         a.worker == b.worker && same(a.inputs, b.inputs) && same(a.outputs, b.outputs);
+}
 
 }  // namespace
 
@@ -283,4 +341,140 @@ TEST_CASE("the rounds of a section show one progress line counting against all i
   CHECK(text.rfind("  chain: 12/12 cases, 0 failed, ", 0) == 0);
   CHECK(text.find("elapsed") != std::string::npos);
   fs::remove_all(folder);
+}
+
+TEST_CASE("cases finished before a new database is created are recorded once each", "[engine]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_not_ready");
+  CountingCases section;
+  const engine::SectionInfo info{"early", "counting", 1, 10, "counting\n", section.InputColumns(),
+                                 section.OutputColumns()};
+  // The creation waits until every case has been evaluated (at most 20 s), so all ten finish
+  // while the database does not exist yet; it records when it went on.
+  std::atomic<int> evaluated_when_created{-1};
+  auto store = engine::CaseStore::CreateNew(folder / "cases.sqlite", [&](engine::CaseStore& created) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+    while (section.evaluations < 10 && std::chrono::steady_clock::now() < give_up)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    evaluated_when_created = section.evaluations.load();
+    created.AddSection(info);
+  });
+  CHECK_FALSE(store->Ready());  // it cannot be: no case has run
+  engine::CaseEngine engine(store.get(), nullptr, {2, 1.0, false});
+  const auto first = engine.RunCases(info, 0, section, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
+  CHECK(store->Ready());
+  CHECK(evaluated_when_created == 10);
+  CHECK(section.evaluations == 10);
+  REQUIRE(first.size() == 10);
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    CHECK(first[k].id == static_cast<std::int64_t>(k));
+    CHECK(first[k].outputs == std::vector<double>{6.0 * static_cast<double>(k)});
+  }
+  // A second round of the same ids evaluates nothing; then the file holds each case once.
+  const auto second = engine.RunCases(info, 0, section, {3, 9});
+  CHECK(section.evaluations == 10);
+  REQUIRE(second.size() == 2);
+  CHECK(second[1].outputs == std::vector<double>{54.0});
+  store->Close();
+  CHECK(Query(folder / "cases.sqlite", "SELECT count(*), count(DISTINCT case_id), sum(power_W) FROM cases") ==
+        std::vector<std::string>{"10|10|0x1.0ep+8"});  // 6 (0 + 1 + ... + 9) = 270
+  fs::remove_all(folder);
+}
+
+TEST_CASE("a creation that fails is reported by the first use of the store", "[engine]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_create_fails");
+  CountingCases section;
+  const engine::SectionInfo info{"early", "counting", 1, 10, "counting\n", section.InputColumns(),
+                                 section.OutputColumns()};
+  // No such folder: SQLite cannot create the file.
+  auto store = engine::CaseStore::CreateNew(folder / "missing" / "cases.sqlite",
+                                            [&](engine::CaseStore& created) { created.AddSection(info); });
+  engine::CaseEngine engine(store.get(), nullptr, {1, 1.0, false});
+  CHECK_THROWS_WITH(engine.RunAllCases(info, 0, section), Catch::Contains("cannot open"));
+  CHECK_THROWS_WITH(store->Close(), Catch::Contains("cannot open"));
+  fs::remove_all(folder);
+}
+
+TEST_CASE("the records handed to the products are those read back from the file, bit for bit", "[engine]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_as_stored");
+  AwkwardCases section;
+  const engine::SectionInfo info{"awkward", "awkward", 1, 10, "awkward\n", section.InputColumns(),
+                                 section.OutputColumns()};
+  std::vector<engine::CaseRecord> handed;
+  {
+    auto store = engine::CaseStore::CreateNew(folder / "cases.sqlite",
+                                              [&](engine::CaseStore& created) { created.AddSection(info); });
+    engine::CaseEngine engine(store.get(), nullptr, {2, 1.0, false});
+    handed = engine.RunAllCases(info, 0, section);
+    store->Close();
+  }
+  REQUIRE(handed.size() == 10);
+  // What a resumed run reads: the same file opened again.
+  engine::CaseStore reopened(folder / "cases.sqlite");
+  reopened.AddSection(info);
+  const auto read = reopened.Read(info.section);
+  REQUIRE(read.size() == 10);
+  for (std::size_t k = 0; k < read.size(); ++k) {
+    INFO("case " << k);
+    CHECK(SameRecord(handed[k], read[k]));
+  }
+  // The awkward values as stored: -0.0 as 0.0, NaN as NaN, a short record padded with NaN,
+  // a long one cut, a failure in the inputs with NaN inputs and no outputs.
+  CHECK(Bits(handed[0].inputs[0]) == Bits(0.0));
+  CHECK(Bits(handed[0].outputs[0]) == Bits(0.0));
+  CHECK(std::isnan(handed[1].inputs[0]));
+  CHECK(std::isinf(handed[1].inputs[1]));
+  CHECK(handed[2].inputs[0] == std::ldexp(1.0, 60));
+  CHECK(handed[3].inputs[0] == 5e-324);
+  CHECK(handed[4].inputs.size() == 2);
+  CHECK(std::isnan(handed[4].inputs[1]));
+  CHECK(handed[5].inputs == std::vector<double>{1.0, 2.0});
+  CHECK(Bits(handed[7].outputs[0]) == Bits(0.0));  // -0.0 * 0.5
+  CHECK(handed[7].outputs[1] == 7.0);
+  CHECK_FALSE(handed[8].done);
+  CHECK(handed[8].error == "inputs: no inputs for case 8");
+  CHECK(handed[8].inputs.size() == 2);
+  CHECK(handed[8].outputs.empty());
+  CHECK(handed[9].error == "case 9 fails");
+  fs::remove_all(folder);
+}
+
+TEST_CASE("a run interrupted while its database was created resumes to the whole run's products", "[engine]") {
+  const fs::path reference = engine_test::MakeTempFolder("engine_creation_reference");
+  RunTestStudy(reference, "cases = 40\nscale = 1.3\nfail_ids = [7]\n", 1);
+  const auto expected = engine_test::DumpCases(reference / "out" / "cases.sqlite");
+  REQUIRE(expected.size() == 40);
+  // The states a kill -9 can leave while the database is created: the work folder with its
+  // marker and no file, an empty file, a file switched to WAL without tables, with the tables
+  // but no section. Each resumes and gives the uninterrupted run's cases and products.
+  for (int state = 0; state < 4; ++state) {
+    INFO("state " << state);
+    const fs::path folder = engine_test::MakeTempFolder("engine_creation_killed");
+    const fs::path work = folder / ".out.cases";
+    fs::create_directories(work);
+    engine_test::WriteText(work / "clutchopt-work-folder.txt", "clutchopt's work folder\n");
+    const fs::path database = work / "cases.sqlite";
+    if (state == 1) engine_test::WriteText(database, "");
+    if (state >= 2) {
+      sqlite3* db = nullptr;
+      REQUIRE(sqlite3_open(database.c_str(), &db) == SQLITE_OK);
+      REQUIRE(sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, nullptr) == SQLITE_OK);
+      if (state == 3) {
+        sqlite3_close(db);
+        engine::CaseStore tables(database);  // the tables, no study row, no section
+        tables.Close();
+      } else {
+        sqlite3_close(db);
+      }
+    }
+    // Without --resume the leftover is refused; with it the run is completed.
+    CHECK_THROWS(RunTestStudy(folder, "cases = 40\nscale = 1.3\nfail_ids = [7]\n", 2));
+    const StudyOutcome outcome = RunTestStudy(folder, "cases = 40\nscale = 1.3\nfail_ids = [7]\n", 2, StudyResume::kResume);
+    CHECK(outcome.evaluated_cases == 40);
+    CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == expected);
+    CHECK(engine_test::ReadText(folder / "out" / "cases" / "cases.csv") ==
+          engine_test::ReadText(reference / "out" / "cases" / "cases.csv"));
+    CHECK_FALSE(fs::exists(work));
+    fs::remove_all(folder);
+  }
+  fs::remove_all(reference);
 }

@@ -80,22 +80,20 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
       throw std::logic_error("section " + info.section + ": case id " + std::to_string(id) + " outside 0 .. " +
                              std::to_string(section.CaseCount() - 1));
   const std::set<std::int64_t> wanted(ids.begin(), ids.end());
-  std::set<std::int64_t> recorded;
+  // The section's records: those of an earlier (resumed) run read from the store once, at the
+  // section's first round, then every case finished here as the store holds it (AsStored).
+  // The records returned come from here, so the products are those of a run that read them
+  // all back, without reading back what was just written.
+  auto [section_records, first_time] = records_.try_emplace(info.section);
+  std::map<std::int64_t, CaseRecord>& known = section_records->second;
+  if (first_time && store_)
+    for (CaseRecord& record : store_->Read(info.section)) known.emplace(record.id, std::move(record));
   std::int64_t failed_recorded = 0;  // of the whole section, before this round
-  if (store_) {
-    const auto found = store_->RecordedIds(info.section);
-    recorded.insert(found.begin(), found.end());
-    for (const CaseRecord& record : store_->Read(info.section))
-      if (!record.done) ++failed_recorded;
-  } else {
-    for (const auto& [id, record] : memory_[info.section]) {
-      recorded.insert(id);
-      if (!record.done) ++failed_recorded;
-    }
-  }
+  for (const auto& [id, record] : known)
+    if (!record.done) ++failed_recorded;
   std::vector<std::int64_t> pending;
   for (const std::int64_t id : wanted)
-    if (!recorded.count(id)) pending.push_back(id);
+    if (!known.count(id)) pending.push_back(id);
 
   // One progress line for the section over all its rounds: created by the first round,
   // counting against CaseCount(); FinishSection prints its last line.
@@ -104,7 +102,7 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
     auto [entry, first_round] = progress_.try_emplace(info.section);
     progress = &entry->second;
     if (first_round) {
-      const std::int64_t already = static_cast<std::int64_t>(recorded.size());
+      const std::int64_t already = static_cast<std::int64_t>(known.size());
       if (already > 0)
         std::fprintf(options_.progress_stream, "  %s: %lld of %lld cases already recorded\n", info.section.c_str(),
                      static_cast<long long>(already), static_cast<long long>(section.CaseCount()));
@@ -178,16 +176,27 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
       if (!record.done && progress) ++progress->failed;
       cost_sum_s += record.seconds;
       ++cost_count;
-      batch.push_back(std::move(record));
+      batch.push_back(store_ ? AsStored(info, std::move(record)) : std::move(record));
     }
     collected += records.size();
     records.clear();
   };
-  auto commit = [&] {
-    if (store_) {
-      store_->Insert(info.section, batch);
-    } else {
-      for (CaseRecord& record : batch) memory_[info.section][record.id] = std::move(record);
+  // Finished cases go into the store's open transaction in blocks of kAppendRows while the
+  // cases run (on this thread, idle between collections), so that little is left to insert
+  // when the last case is done; a new database takes them once it is created (Ready), and
+  // until then they wait in `batch`. A commit (durable against kill -9) follows at least every
+  // commit_interval_s and every kCommitRows cases: each commit also checkpoints the log into
+  // the database file (CaseStore::Commit), so the final checkpoint, which the results wait
+  // for, has only the last rows left to sync (its time grows with the rows not yet synced).
+  constexpr std::size_t kAppendRows = 256;
+  constexpr std::size_t kCommitRows = 1024;
+  std::size_t uncommitted = 0;
+  auto append = [&] {
+    if (store_) store_->Append(info.section, batch);
+    uncommitted += batch.size();
+    for (CaseRecord& record : batch) {
+      const std::int64_t id = record.id;
+      known[id] = std::move(record);
     }
     evaluated_ += static_cast<std::int64_t>(batch.size());
     batch.clear();
@@ -214,32 +223,37 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
           if (next_chunk(chunk)) cluster_->SendWork(worker, chunk);
         }
       }
-      if (SecondsSince(last_commit) >= options_.commit_interval_s) {
-        commit();
+      const bool store_ready = !store_ || store_->Ready();
+      if (store_ready && batch.size() >= kAppendRows) append();
+      if (store_ready && (uncommitted >= kCommitRows || SecondsSince(last_commit) >= options_.commit_interval_s)) {
+        append();
+        if (store_) store_->Commit();
+        uncommitted = 0;
         last_commit = Clock::now();
       }
       if (progress) progress->line->Update(progress->done + static_cast<std::int64_t>(collected), progress->failed);
     }
     stop_threads();
-    commit();
+    append();  // waits for a database still being created
+    if (store_) store_->Commit();
   } catch (...) {
     stop_threads();
+    // The cases appended but not committed may have been rolled back: read the section from
+    // the store again should this engine be asked for it after the error.
+    if (store_) records_.erase(info.section);
     throw;
   }
   if (progress) progress->done += static_cast<std::int64_t>(collected);
 
   std::vector<CaseRecord> records;
-  if (store_) {
-    for (CaseRecord& record : store_->Read(info.section))
-      if (wanted.count(record.id)) records.push_back(std::move(record));
-  } else {
-    for (const auto& [id, record] : memory_[info.section])
-      if (wanted.count(id)) records.push_back(record);
-  }
+  for (const std::int64_t id : wanted) records.push_back(known.at(id));
   return records;
 }
 
 void CaseEngine::FinishSection(const SectionInfo& info) {
+  // With a store, a later round would read the section back: free its records (10^5 of them
+  // in a large design) once the section is done.
+  if (store_) records_.erase(info.section);
   const auto found = progress_.find(info.section);
   if (found == progress_.end()) return;
   found->second.line->Finish(found->second.done, found->second.failed);

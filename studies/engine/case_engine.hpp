@@ -7,7 +7,10 @@
 //
 // RunCases may be called repeatedly for one section (rounds: generations of an evolutionary
 // algorithm, steps of a chain): ids already recorded are not evaluated again. The records
-// returned are read back from the store, so a resumed run returns what a fresh one would.
+// returned are those of an earlier run read from the store (once per section) and those
+// finished here as the store holds them (AsStored), so a resumed run returns what a fresh one
+// would. The store may be a new database still being created (CaseStore::CreateNew): the
+// finished cases wait in memory until it is ready.
 // Threads take the next case from one atomic counter; worker ranks get chunks of ids whose
 // size follows the measured cost of a case (about 0.2 s of work per chunk), so 1000x costlier
 // closed-loop cases and cheap quasi-static ones both keep every rank busy.
@@ -68,7 +71,9 @@ class CaseEngine {
   EngineOptions options_;
   int threads_ = 1;
   std::int64_t evaluated_ = 0;
-  std::map<std::string, std::map<std::int64_t, CaseRecord>> memory_;  ///< without a store
+  /// Per section, by id: the records recorded before (read from the store at the section's
+  /// first round) and those finished by this engine; with a store, freed by FinishSection.
+  std::map<std::string, std::map<std::int64_t, CaseRecord>> records_;
   struct SectionProgress {
     std::optional<Progress> line;
     std::int64_t done = 0;    ///< cases evaluated in this run, over all rounds so far

@@ -3,10 +3,12 @@
 #include <sqlite3.h>
 
 #include <chrono>
+#include <cmath>
 #include <ctime>
 #include <limits>
 #include <set>
 #include <stdexcept>
+#include <string>
 
 #include "studies/engine/fnv_hash.hpp"
 
@@ -60,6 +62,10 @@ class Statement {
   sqlite3_stmt* statement_ = nullptr;
 };
 
+// The store whose creation this thread runs (CreateNew): its prepare step calls the public
+// methods, which must not wait for the thread they run on.
+thread_local const CaseStore* creating_store = nullptr;
+
 std::string UtcNow() {
   const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
   std::tm utc{};
@@ -77,12 +83,47 @@ std::string QuoteIdentifier(const std::string& name) {
   return quoted + "\"";
 }
 
-CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) {
-  if (sqlite3_open_v2(file.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) { Open(); }
+
+CaseStore::CaseStore(const std::filesystem::path& file, Deferred) : file_(file) {}
+
+std::unique_ptr<CaseStore> CaseStore::CreateNew(const std::filesystem::path& file,
+                                                std::function<void(CaseStore&)> prepare) {
+  if (std::filesystem::exists(file))
+    throw std::logic_error("CaseStore::CreateNew: " + file.string() + " exists already");
+  std::unique_ptr<CaseStore> store(new CaseStore(file, Deferred{}));
+  store->created_ = true;
+  store->ready_ = false;
+  CaseStore* const raw = store.get();
+  // Until ready_ is set the thread alone touches the connection and sections_; the owner
+  // waits for it (join) before using them.
+  store->creating_ = std::thread([raw, prepare = std::move(prepare)] {
+    creating_store = raw;
+    try {
+      raw->Open();
+      if (prepare) prepare(*raw);
+    } catch (...) {
+      raw->creation_error_ = std::current_exception();
+    }
+    raw->ready_ = true;
+  });
+  return store;
+}
+
+bool CaseStore::Ready() const { return ready_; }
+
+void CaseStore::WaitUntilReady() const {
+  if (creating_store == this) return;  // the prepare step, on the creating thread
+  if (creating_.joinable()) creating_.join();
+  if (creation_error_) std::rethrow_exception(creation_error_);
+}
+
+void CaseStore::Open() {
+  if (sqlite3_open_v2(file_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
-    throw std::runtime_error("cannot open " + file.string() + ": " + message);
+    throw std::runtime_error("cannot open " + file_.string() + ": " + message);
   }
   sqlite3_busy_timeout(db_, 10000);  // a reader (sqlite3, pandas) may hold a lock briefly
   // WAL: readers do not block the writer; synchronous=NORMAL: a committed transaction
@@ -107,20 +148,29 @@ CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) {
 
 CaseStore::~CaseStore() {
   try {
-    Close();
+    if (creating_.joinable()) creating_.join();
+    if (!creation_error_) Close();
   } catch (...) {
   }
+  if (db_) sqlite3_close(db_);
 }
 
 void CaseStore::Close() {
+  WaitUntilReady();
   if (!db_) return;
-  sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, nullptr, nullptr);
+  Commit();
+  // The checkpoint syncs the log and then the database file: after it the file alone holds
+  // every case durably, so it may be linked into results/. A reader still holding the log
+  // after the busy timeout would leave cases only in the log: refuse rather than link.
+  int log_frames = 0;
+  int checkpointed = 0;
+  const int status = sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, &log_frames, &checkpointed);
+  if (status != SQLITE_OK) {
+    const std::string message = sqlite3_errmsg(db_);
+    throw std::runtime_error(file_.string() + ": the final checkpoint failed: " + message);
+  }
   sqlite3_close(db_);
   db_ = nullptr;
-}
-
-void CaseStore::Fail(const std::string& what) const {
-  throw std::runtime_error(file_.string() + ": " + what + ": " + (db_ ? sqlite3_errmsg(db_) : "closed"));
 }
 
 void CaseStore::Execute(const std::string& sql) const {
@@ -133,6 +183,8 @@ void CaseStore::Execute(const std::string& sql) const {
 }
 
 void CaseStore::WriteStudy(const StudyInfo& study) {
+  WaitUntilReady();
+  Commit();
   Execute("BEGIN");
   Execute("DELETE FROM study");
   Statement insert(db_, "INSERT INTO study VALUES (?, ?, ?, ?, ?, ?)");
@@ -147,6 +199,7 @@ void CaseStore::WriteStudy(const StudyInfo& study) {
 }
 
 std::map<std::string, std::string> CaseStore::SectionSignatures() const {
+  WaitUntilReady();
   std::map<std::string, std::string> signatures;
   Statement select(db_, "SELECT section, signature FROM sections");
   while (select.Step()) signatures[select.Text(0)] = select.Text(1);
@@ -154,6 +207,8 @@ std::map<std::string, std::string> CaseStore::SectionSignatures() const {
 }
 
 void CaseStore::AddSection(const SectionInfo& section) {
+  WaitUntilReady();
+  Commit();
   std::set<std::string> existing;
   {
     Statement info(db_, "PRAGMA table_info(cases)");
@@ -203,6 +258,7 @@ void CaseStore::AddSection(const SectionInfo& section) {
 }
 
 std::vector<std::int64_t> CaseStore::RecordedIds(const std::string& section) const {
+  WaitUntilReady();
   std::vector<std::int64_t> ids;
   Statement select(db_, "SELECT case_id FROM cases WHERE section = ? ORDER BY case_id");
   select.Bind(1, section);
@@ -211,15 +267,17 @@ std::vector<std::int64_t> CaseStore::RecordedIds(const std::string& section) con
 }
 
 std::int64_t CaseStore::CaseRowCount() const {
+  WaitUntilReady();
   Statement select(db_, "SELECT count(*) FROM cases");
   select.Step();
   return select.Integer(0);
 }
 
-void CaseStore::Insert(const std::string& section, const std::vector<CaseRecord>& records) {
+void CaseStore::Append(const std::string& section, const std::vector<CaseRecord>& records) {
+  WaitUntilReady();
   if (records.empty()) return;
   const auto found = sections_.find(section);
-  if (found == sections_.end()) throw std::logic_error("CaseStore::Insert: section " + section + " was not added");
+  if (found == sections_.end()) throw std::logic_error("CaseStore::Append: section " + section + " was not added");
   const SectionInfo& info = found->second;
   std::string names;
   std::string marks;
@@ -233,7 +291,11 @@ void CaseStore::Insert(const std::string& section, const std::vector<CaseRecord>
       marks += ", ?";
     }
   Statement insert(db_, "INSERT INTO cases (" + names + ") VALUES (" + marks + ")");
-  Execute("BEGIN");
+  if (!in_transaction_) {
+    Execute("BEGIN");
+    in_transaction_ = true;
+  }
+  appended_.insert(section);
   try {
     for (const CaseRecord& record : records) {
       insert.Reset();
@@ -254,14 +316,32 @@ void CaseStore::Insert(const std::string& section, const std::vector<CaseRecord>
         if (record.done && k < record.outputs.size()) insert.Bind(index, record.outputs[k]);
       insert.Step();
     }
-    Execute("COMMIT");
   } catch (...) {
+    in_transaction_ = false;
     Execute("ROLLBACK");
     throw;
   }
 }
 
+void CaseStore::Commit() {
+  WaitUntilReady();
+  if (!in_transaction_) return;
+  in_transaction_ = false;
+  try {
+    Execute("COMMIT");
+  } catch (...) {
+    sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+    throw;
+  }
+  // Copies the log into the database file now (syncing both; PASSIVE: never waits for a
+  // reader) rather than all at the end, in Close(), where the results wait for it.
+  sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+}
+
 std::vector<CaseRecord> CaseStore::Read(const std::string& section) const {
+  // Only this store writes the cases of a database it created (the work folder is its own).
+  if (created_ && !appended_.count(section)) return {};
+  WaitUntilReady();
   const auto found = sections_.find(section);
   if (found == sections_.end()) throw std::logic_error("CaseStore::Read: section " + section + " was not added");
   const SectionInfo& info = found->second;
@@ -288,6 +368,34 @@ std::vector<CaseRecord> CaseStore::Read(const std::string& section) const {
     records.push_back(std::move(record));
   }
   return records;
+}
+
+CaseRecord AsStored(const SectionInfo& section, CaseRecord record) {
+  // A REAL column: NaN is stored as NULL (read as the quiet NaN); an integral value as an
+  // integer, so -0.0 comes back as 0.0; every other double comes back bit for bit.
+  const auto stored = [](double value) {
+    if (std::isnan(value)) return std::numeric_limits<double>::quiet_NaN();
+    return value == 0.0 ? 0.0 : value;
+  };
+  // TEXT: read back up to the first NUL.
+  const auto text = [](std::string value) {
+    value.resize(std::char_traits<char>::length(value.c_str()));
+    return value;
+  };
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  record.inputs.resize(section.input_columns.size(), nan);
+  for (double& value : record.inputs) value = stored(value);
+  if (record.done) {
+    record.outputs.resize(section.output_columns.size(), nan);
+    for (double& value : record.outputs) value = stored(value);
+    record.error.clear();
+  } else {
+    record.outputs.clear();
+    record.error = text(std::move(record.error));
+  }
+  record.seconds = std::isnan(record.seconds) ? 0.0 : stored(record.seconds);  // Read(): NULL as 0
+  record.worker = text(std::move(record.worker));
+  return record;
 }
 
 }  // namespace clutchopt::engine

@@ -9,14 +9,22 @@
 //         columns, REAL, named like the kind's CSV columns with units>, PRIMARY KEY(section, case_id))
 //       one table for every section: the union of the sections' columns, NULL where a section
 //       has no such column (and for the outputs of a failed case).
-// A CaseStore is used from one thread only (the engine's main thread on rank 0).
+// A CaseStore is used from one thread only (the engine's main thread on rank 0); a store
+// created in the background (CreateNew) lends its connection to its creating thread until the
+// creation is done, and every method but Ready() first waits for that.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <exception>
 #include <filesystem>
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
@@ -48,9 +56,20 @@ class CaseStore {
  public:
   /// Opens (creating if absent) the database at `file` and its tables.
   explicit CaseStore(const std::filesystem::path& file);
+  /// Creates a new database at `file` (which must not exist) on a thread of its own, then runs
+  /// `prepare` on it there (the study row, the sections). Why a thread: creating the file,
+  /// switching it to WAL and writing the first tables is ~30 ms of mostly fsync waits, which
+  /// would otherwise come before the first case; this way the cases run meanwhile. Ready()
+  /// tells without waiting whether it is done; every other method waits for it and rethrows
+  /// what the creation threw.
+  static std::unique_ptr<CaseStore> CreateNew(const std::filesystem::path& file,
+                                              std::function<void(CaseStore&)> prepare);
   ~CaseStore();
   CaseStore(const CaseStore&) = delete;
   CaseStore& operator=(const CaseStore&) = delete;
+
+  /// False while a database of CreateNew is still being created (never waits).
+  bool Ready() const;
 
   /// Replaces the one row of `study`.
   void WriteStudy(const StudyInfo& study);
@@ -62,23 +81,46 @@ class CaseStore {
   std::vector<std::int64_t> RecordedIds(const std::string& section) const;
   /// Number of rows of `cases` (all sections).
   std::int64_t CaseRowCount() const;
-  /// Inserts finished cases of an added section in one transaction.
-  void Insert(const std::string& section, const std::vector<CaseRecord>& records);
-  /// Every recorded case of `section`, ordered by case id.
+  /// Inserts finished cases of an added section into the open transaction (beginning one if
+  /// none is open); they are committed, and visible to readers, by the next Commit().
+  void Append(const std::string& section, const std::vector<CaseRecord>& records);
+  /// Commits the open transaction, if any.
+  void Commit();
+  /// Every recorded case of `section`, ordered by case id. On a database this store created,
+  /// a section into which nothing was appended is answered at once ({}, without waiting).
   std::vector<CaseRecord> Read(const std::string& section) const;
-  /// Checkpoints the write-ahead log into the database file and closes it (idempotent).
+  /// Commits, checkpoints the write-ahead log into the database file (synced: the file alone
+  /// then holds every case) and closes it (idempotent). Throws when the checkpoint cannot
+  /// complete (a reader holding the log for longer than the busy timeout).
   void Close();
 
   const std::filesystem::path& file() const { return file_; }
 
  private:
+  struct Deferred {};
+  CaseStore(const std::filesystem::path& file, Deferred);
+  void Open();
+  /// Joins the creating thread, if any, and rethrows what it threw.
+  void WaitUntilReady() const;
   void Execute(const std::string& sql) const;
-  [[noreturn]] void Fail(const std::string& what) const;
 
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;
   std::map<std::string, SectionInfo> sections_;
+  bool in_transaction_ = false;
+  bool created_ = false;                  ///< the file was created by this store (CreateNew)
+  std::set<std::string> appended_;        ///< sections appended to through this store
+  mutable std::thread creating_;          ///< CreateNew's thread until joined
+  mutable std::exception_ptr creation_error_;
+  std::atomic<bool> ready_{true};
 };
+
+/// `record` as Read() returns it once stored: one input per input column (NaN for a missing
+/// or NaN value), the outputs of a done case likewise and none for a failed one, -0.0 as 0.0
+/// (SQLite stores an integral REAL as an integer), NaN as the quiet NaN (stored as NULL), texts
+/// up to a NUL, no error text for a done case. The engine hands these to the products, so
+/// a run's products equal those of a resumed run, which reads earlier cases from the file.
+CaseRecord AsStored(const SectionInfo& section, CaseRecord record);
 
 /// An SQL identifier in double quotes ("force_N"), with inner quotes doubled.
 std::string QuoteIdentifier(const std::string& name);

@@ -1,6 +1,7 @@
 #include "studies/engine/study_database.hpp"
 
 #include <fstream>
+#include <stdexcept>
 
 #include "studies/input_error.hpp"
 
@@ -47,13 +48,36 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
     CreateWorkFolder(work_folder_);
     fs::copy_file(finished, database);
   }
-  if (!fs::exists(work_folder_)) CreateWorkFolder(work_folder_);
-  store_ = std::make_unique<CaseStore>(database);
-  resumed_ = store_->CaseRowCount() > 0;
+  if (fs::exists(work_folder_)) {  // a recorded run (perhaps killed while its database was created)
+    store_ = std::make_unique<CaseStore>(database);
+    resumed_ = store_->CaseRowCount() > 0;
+  }
+}
+
+std::map<std::string, std::string> StudyDatabase::RecordedSignatures() const {
+  return store_ ? store_->SectionSignatures() : std::map<std::string, std::string>{};
+}
+
+void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections) {
+  const auto write = [study, sections](CaseStore& store) {
+    store.WriteStudy(study);
+    for (const SectionInfo& section : sections) store.AddSection(section);
+  };
+  if (store_) {
+    write(*store_);
+    return;
+  }
+  CreateWorkFolder(work_folder_);  // the marker first: a kill from here on leaves a run to resume
+  store_ = CaseStore::CreateNew(work_folder_ / kDatabase, write);
+}
+
+CaseStore& StudyDatabase::store() {
+  if (!store_) throw std::logic_error("StudyDatabase::store() before Prepare");
+  return *store_;
 }
 
 void StudyDatabase::PlaceInto(const fs::path& folder) {
-  store_->Close();
+  store().Close();
   const fs::path database = work_folder_ / kDatabase;
   std::error_code link_error;
   fs::create_hard_link(database, folder / kDatabase, link_error);

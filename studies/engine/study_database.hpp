@@ -4,7 +4,10 @@
 //   results/NAME/            the finished products (replaced atomically at the end)
 //   results/.NAME.cases/     cases.sqlite (+ -wal, -shm while open) and a marker file
 // so that a kill -9 at any moment leaves every committed case in the work folder and the
-// previous results untouched. At the end the database is checkpointed, closed and hard-linked
+// previous results untouched. A new run's database is created while its first cases run
+// (CaseStore::CreateNew); a kill -9 before it is complete leaves a work folder that --resume
+// continues like any other (SQLite rolls back or completes the creation, the missing tables
+// and rows are written again). At the end the database is checkpointed, closed and hard-linked
 // into the staging folder, the staging folder is renamed onto the target, and only then is
 // the work folder removed. --resume continues from the work folder, or, when there is none,
 // from a copy of a finished target's cases.sqlite (so the products are rewritten from it).
@@ -13,7 +16,10 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "studies/engine/case_store.hpp"
 
@@ -27,17 +33,27 @@ enum class ResumeMode {
 
 class StudyDatabase {
  public:
-  /// Opens or creates the database of the study whose output folder is `target`. Throws
-  /// InputError (nothing written or deleted) for a leftover run without --resume/--restart,
-  /// or --resume with nothing to resume.
+  /// Finds the database of the study whose output folder is `target`: a recorded run (the work
+  /// folder, or with --resume a copy of the finished target's) is opened now; for a new run
+  /// nothing is written yet (Prepare does). Throws InputError (nothing written or deleted) for
+  /// a leftover run without --resume/--restart, or --resume with nothing to resume.
   StudyDatabase(const std::filesystem::path& target, ResumeMode mode);
 
-  CaseStore& store() { return *store_; }
+  /// The sections of the recorded run with their signatures; none for a new run.
+  std::map<std::string, std::string> RecordedSignatures() const;
+  /// Writes the `study` row and the many-case sections: into a recorded run's database at
+  /// once; for a new run, creates the work folder and starts creating the database, which
+  /// gets them when it is created, while the first cases run (CaseStore::CreateNew).
+  void Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections);
+
+  /// The database; after Prepare.
+  CaseStore& store();
   /// True when cases were recorded before this run.
   bool resumed() const { return resumed_; }
   const std::filesystem::path& work_folder() const { return work_folder_; }
 
-  /// Checkpoints and closes the database and links (or copies) it into `folder` as cases.sqlite.
+  /// Checkpoints and closes the database (waiting for its creation and the last commit; the
+  /// file is synced) and links (or copies) it into `folder` as cases.sqlite.
   void PlaceInto(const std::filesystem::path& folder);
   /// After the output folder is committed: removes the work folder.
   void RemoveWorkFolder();
@@ -45,7 +61,7 @@ class StudyDatabase {
  private:
   std::filesystem::path target_;
   std::filesystem::path work_folder_;
-  std::unique_ptr<CaseStore> store_;
+  std::unique_ptr<CaseStore> store_;  ///< null for a new run until Prepare
   bool resumed_ = false;
 };
 
