@@ -7,6 +7,8 @@
 // CaseStore::CreateNew).
 // Run: ./build/bench/bench_engine --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // The database's cost is the ratio of the store:1 median to the store:0 median at the same jobs.
+// CPU is the benchmark thread's (the engine's collecting, inserting thread); process_cpu_ms
+// is every thread of the process per iteration (evaluation, collecting, creating the file).
 #include <benchmark/benchmark.h>
 
 #include <sys/resource.h>

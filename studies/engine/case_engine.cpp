@@ -184,16 +184,11 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   // Finished cases go into the store's open transaction in blocks of kAppendRows while the
   // cases run (on this thread, idle between collections), so that little is left to insert
   // when the last case is done; a new database takes them once it is created (Ready), and
-  // until then they wait in `batch`. A commit (durable against kill -9) follows at least every
-  // commit_interval_s and every kCommitRows cases: each commit also checkpoints the log into
-  // the database file (CaseStore::Commit), so the final checkpoint, which the results wait
-  // for, has only the last rows left to sync (its time grows with the rows not yet synced).
+  // until then they wait in `batch`. They are committed (durable against kill -9) at least
+  // every commit_interval_s and at the end.
   constexpr std::size_t kAppendRows = 256;
-  constexpr std::size_t kCommitRows = 1024;
-  std::size_t uncommitted = 0;
   auto append = [&] {
     if (store_) store_->Append(info.section, batch);
-    uncommitted += batch.size();
     for (CaseRecord& record : batch) {
       const std::int64_t id = record.id;
       known[id] = std::move(record);
@@ -225,10 +220,9 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
       }
       const bool store_ready = !store_ || store_->Ready();
       if (store_ready && batch.size() >= kAppendRows) append();
-      if (store_ready && (uncommitted >= kCommitRows || SecondsSince(last_commit) >= options_.commit_interval_s)) {
+      if (store_ready && SecondsSince(last_commit) >= options_.commit_interval_s) {
         append();
         if (store_) store_->Commit();
-        uncommitted = 0;
         last_commit = Clock::now();
       }
       if (progress) progress->line->Update(progress->done + static_cast<std::int64_t>(collected), progress->failed);

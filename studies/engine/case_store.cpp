@@ -333,9 +333,6 @@ void CaseStore::Commit() {
     sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
     throw;
   }
-  // Copies the log into the database file now (syncing both; PASSIVE: never waits for a
-  // reader) rather than all at the end, in Close(), where the results wait for it.
-  sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
 }
 
 std::vector<CaseRecord> CaseStore::Read(const std::string& section) const {
