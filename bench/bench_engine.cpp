@@ -51,10 +51,10 @@ const DoeSizingQuasiStatic& Section() {
   return section;
 }
 
-// Arguments: jobs, store (0: in memory, 1: cases.sqlite).
+// Arguments: jobs, store (0: in memory, 1: cases.sqlite created while the first cases run, as
+// `clutchopt run` does, 2: cases.sqlite created before the cases, for comparison).
 void BM_DoeSizingQuasiStatic(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
-  const bool with_store = state.range(1) != 0;
   const engine::CaseSection& section = *Section().cases;
   const engine::SectionInfo info{"quasi_static", "doe", 1, section.CaseCount(), section.Signature(),
                                  section.InputColumns(), section.OutputColumns()};
@@ -65,10 +65,14 @@ void BM_DoeSizingQuasiStatic(benchmark::State& state) {
     std::filesystem::remove_all(folder);
     std::filesystem::create_directories(folder);
     std::unique_ptr<engine::CaseStore> store;
-    if (with_store)
+    if (state.range(1) == 1)
       store = engine::CaseStore::CreateNew(folder / "cases.sqlite", [&info](engine::CaseStore& created) {
         created.AddSection(info);
       });
+    if (state.range(1) == 2) {
+      store = std::make_unique<engine::CaseStore>(folder / "cases.sqlite");
+      store->AddSection(info);
+    }
     engine::CaseEngine engine(store.get(), nullptr, {jobs, 1.0, false});
     const auto records = engine.RunAllCases(info, 0, section);
     if (store) store->Close();
@@ -81,7 +85,7 @@ void BM_DoeSizingQuasiStatic(benchmark::State& state) {
 }
 BENCHMARK(BM_DoeSizingQuasiStatic)
     ->ArgNames({"jobs", "store"})
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
