@@ -3,11 +3,15 @@
 // the real [[doe]] cases). Side by side in one run, at 1 and 2 evaluation threads: the
 // records kept in memory (store:0) against cases.sqlite (store:1, WAL, synchronous=NORMAL,
 // a batch committed every second, created, filled, checkpointed and closed inside each
-// iteration, as `clutchopt run` does).
+// iteration, as `clutchopt run` does: the file is created while the first cases run,
+// CaseStore::CreateNew).
 // Run: ./build/bench/bench_engine --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 // The database's cost is the ratio of the store:1 median to the store:0 median at the same jobs.
+// CPU is the benchmark thread's (the engine's collecting, inserting thread); process_cpu_ms
+// is every thread of the process per iteration (evaluation, collecting, creating the file).
 #include <benchmark/benchmark.h>
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <filesystem>
@@ -20,6 +24,14 @@
 using namespace clutchopt;
 
 namespace {
+
+// CPU time of the whole process (every thread: evaluation, collecting, the database's), s.
+double ProcessCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 // The quasi-static [[doe]] section of studies/doe_sizing.toml, read once.
 struct DoeSizingQuasiStatic {
@@ -39,19 +51,25 @@ const DoeSizingQuasiStatic& Section() {
   return section;
 }
 
-// Arguments: jobs, store (0: in memory, 1: cases.sqlite).
+// Arguments: jobs, store (0: in memory, 1: cases.sqlite created while the first cases run, as
+// `clutchopt run` does, 2: cases.sqlite created before the cases, for comparison).
 void BM_DoeSizingQuasiStatic(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
-  const bool with_store = state.range(1) != 0;
   const engine::CaseSection& section = *Section().cases;
   const engine::SectionInfo info{"quasi_static", "doe", 1, section.CaseCount(), section.Signature(),
                                  section.InputColumns(), section.OutputColumns()};
   const auto folder = std::filesystem::temp_directory_path() / ("clutchopt_bench_engine_" + std::to_string(::getpid()));
+  double process_cpu_s = 0.0;
   for (auto _ : state) {
+    const double cpu_start_s = ProcessCpuSeconds();
     std::filesystem::remove_all(folder);
     std::filesystem::create_directories(folder);
     std::unique_ptr<engine::CaseStore> store;
-    if (with_store) {
+    if (state.range(1) == 1)
+      store = engine::CaseStore::CreateNew(folder / "cases.sqlite", [&info](engine::CaseStore& created) {
+        created.AddSection(info);
+      });
+    if (state.range(1) == 2) {
       store = std::make_unique<engine::CaseStore>(folder / "cases.sqlite");
       store->AddSection(info);
     }
@@ -59,13 +77,15 @@ void BM_DoeSizingQuasiStatic(benchmark::State& state) {
     const auto records = engine.RunAllCases(info, 0, section);
     if (store) store->Close();
     benchmark::DoNotOptimize(records.data());
+    process_cpu_s += ProcessCpuSeconds() - cpu_start_s;
   }
   std::filesystem::remove_all(folder);
   state.SetItemsProcessed(state.iterations() * section.CaseCount());
+  state.counters["process_cpu_ms"] = benchmark::Counter(1e3 * process_cpu_s, benchmark::Counter::kAvgIterations);
 }
 BENCHMARK(BM_DoeSizingQuasiStatic)
     ->ArgNames({"jobs", "store"})
-    ->ArgsProduct({{1, 2}, {0, 1}})
+    ->ArgsProduct({{1, 2}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
