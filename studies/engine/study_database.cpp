@@ -18,12 +18,23 @@ fs::path WorkFolderOf(fs::path target) {
   return parent / ("." + target.filename().string() + ".cases");
 }
 
-void CreateWorkFolder(const fs::path& folder) {
-  fs::create_directories(folder);
+void WriteMarker(const fs::path& folder) {
   std::ofstream marker(folder / kMarker);
   marker << "clutchopt's work folder of a running or interrupted study: cases.sqlite holds the cases\n"
             "recorded so far. Continue with `clutchopt run STUDY.toml --resume`, discard with --restart.\n";
   if (!marker) throw std::runtime_error("cannot write " + (folder / kMarker).string());
+}
+
+void CreateWorkFolder(const fs::path& folder) {
+  fs::create_directories(folder);
+  WriteMarker(folder);
+}
+
+// A run killed between creating its work folder and writing the marker leaves the folder
+// empty: nothing in it can be anyone's data, so the next run takes it as that run's.
+bool IsEmptyFolder(const fs::path& folder) {
+  std::error_code error;
+  return fs::symlink_status(folder, error).type() == fs::file_type::directory && fs::is_empty(folder, error) && !error;
 }
 
 }  // namespace
@@ -32,7 +43,8 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
     : target_(target), work_folder_(WorkFolderOf(target)) {
   const fs::path database = work_folder_ / kDatabase;
   if (fs::exists(work_folder_)) {
-    if (!fs::exists(work_folder_ / kMarker))
+    const bool unmarked_but_empty = !fs::exists(work_folder_ / kMarker) && IsEmptyFolder(work_folder_);
+    if (!fs::exists(work_folder_ / kMarker) && !unmarked_but_empty)
       throw InputError(work_folder_.string() + ": exists but is not a clutchopt work folder (no " + kMarker +
                        "); move it away");
     if (mode == ResumeMode::kFresh)
@@ -40,6 +52,7 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
                        ": an interrupted run of this study is recorded here; continue it with --resume or "
                        "discard it with --restart");
     if (mode == ResumeMode::kRestart) fs::remove_all(work_folder_);
+    else if (unmarked_but_empty) WriteMarker(work_folder_);  // --resume: nothing recorded, every case runs
   } else if (mode == ResumeMode::kResume) {
     const fs::path finished = target / kDatabase;
     if (!fs::exists(finished))
