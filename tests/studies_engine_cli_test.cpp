@@ -15,6 +15,8 @@
 
 #include "tests/engine_test_support.hpp"
 
+namespace studies_engine_cli_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 using engine_test::Query;
 
@@ -145,6 +147,42 @@ TEST_CASE("kill -9 while the database is created then --resume gives the uninter
   fs::remove_all(folder);
 }
 
+// The kill test above lands in this window only by chance: a run killed between creating its
+// work folder and writing the marker leaves an empty folder. --resume takes it (every case
+// runs); a run without --resume is refused as for any interrupted run, writing nothing; an
+// unmarked folder that holds anything is never touched.
+TEST_CASE("an empty work folder left by a kill is resumed - an unmarked one with content is refused untouched", "[engine_cli]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_empty_work_folder");
+  const fs::path log = folder / "log.txt";
+  engine_test::WriteText(folder / "study.toml", Study("empty work folder", "scale = 0.8\nfail_ids = [3]\n", 12));
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "reference", {"--jobs", "1"}), folder, log) == 3);
+  const fs::path work = folder / ".out.cases";
+
+  fs::create_directory(work);
+  CHECK(engine_test::Run(RunArgs("study.toml", "out", {}), folder, log) == 2);
+  CHECK(engine_test::ReadText(log).find("an interrupted run of this study is recorded here") != std::string::npos);
+  CHECK(fs::is_empty(work));
+  CHECK_FALSE(fs::exists(folder / "out"));
+
+  CHECK(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 3);
+  CHECK_FALSE(fs::exists(work));
+  CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  CHECK(engine_test::ReadText(folder / "out" / "slow" / "cases.csv") ==
+        engine_test::ReadText(folder / "reference" / "slow" / "cases.csv"));
+
+  const fs::path other = folder / ".other.cases";
+  fs::create_directory(other);
+  engine_test::WriteText(other / "notes.txt", "mine\n");
+  for (const char* mode : {"--resume", "--restart"}) {
+    INFO(mode);
+    CHECK(engine_test::Run(RunArgs("study.toml", "other", {mode}), folder, log) == 2);
+    CHECK(engine_test::ReadText(log).find(".other.cases: exists but is not a clutchopt work folder") != std::string::npos);
+    CHECK(engine_test::ReadText(other / "notes.txt") == "mine\n");
+    CHECK_FALSE(fs::exists(folder / "other"));
+  }
+  fs::remove_all(folder);
+}
+
 TEST_CASE("failed cases give exit code 3 and --jobs 2 equals --jobs 1 byte for byte", "[engine_cli]") {
   const fs::path folder = engine_test::MakeTempFolder("engine_jobs");
   const fs::path log = folder / "log.txt";
@@ -163,3 +201,5 @@ TEST_CASE("failed cases give exit code 3 and --jobs 2 equals --jobs 1 byte for b
   CHECK_FALSE(fs::exists(folder / "three"));
   fs::remove_all(folder);
 }
+
+}  // namespace studies_engine_cli_test
