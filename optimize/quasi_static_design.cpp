@@ -10,6 +10,7 @@
 #include <boost/math/tools/minima.hpp>
 
 #include "optimize/jet_evaluation.hpp"
+#include "optimize/name_list.hpp"
 
 namespace clutchopt::optimize {
 namespace {
@@ -66,16 +67,10 @@ std::string OutputUnit(const std::string& name) {
   return underscore == std::string::npos ? "" : name.substr(underscore + 1);
 }
 
-std::string Number(double value) {
+std::string ShortNumber(double value) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.4g", value);
   return buffer;
-}
-
-std::string List(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
-  return text;
 }
 
 }  // namespace
@@ -166,7 +161,7 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
     for (int existing : parameter_index_)
       if (existing == index) throw std::invalid_argument("variable '" + v.parameter + "': declared twice");
     if (!(v.lower < v.upper) || v.lower < info.lower || v.upper > info.upper)
-      throw std::invalid_argument("variable '" + v.parameter + "': bounds [" + Number(v.lower) + ", " + Number(v.upper) +
+      throw std::invalid_argument("variable '" + v.parameter + "': bounds [" + ShortNumber(v.lower) + ", " + ShortNumber(v.upper) +
                                   "] must satisfy lower < upper inside the parameter's range " + RangeText(info));
     parameter_index_.push_back(index);
     auto copy = base_;
@@ -186,7 +181,7 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
     objective_output_ = OutputIndex(objective.quantity);
     if (objective_output_ < 0)
       throw std::invalid_argument("objective.quantity: unknown quasi-static output '" + objective.quantity +
-                                  "'; expected one of: " + List(QuasiStaticOutputNames()));
+                                  "'; expected one of: " + JoinNames(QuasiStaticOutputNames()));
   }
   epigraph_ = objective.measure == ObjectiveMeasure::peak_abs;
   if (epigraph_ && objective.sense != ObjectiveSense::minimize)
@@ -198,7 +193,7 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
       objective_.unit = OutputUnit(objective.quantity);
       break;
     case ObjectiveMeasure::at_target:
-      objective_.name = objective.quantity + " at Fn = " + Number(spec_.target_normal_force) + " N";
+      objective_.name = objective.quantity + " at Fn = " + ShortNumber(spec_.target_normal_force) + " N";
       objective_.unit = OutputUnit(objective.quantity);
       break;
     case ObjectiveMeasure::cycle_energy:
@@ -227,7 +222,7 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
     variables_.push_back(bound);  // bounds and scale set below
     x0.push_back(0.0);
     for (double u : fractions_) {
-      const std::string where = "@lp=" + Number(u * target0 * 1e3) + "mm";
+      const std::string where = "@lp=" + ShortNumber(u * target0 * 1e3) + "mm";
       constraints_.push_back({"peak_bound - q" + where, "objective epigraph", objective_.unit, ConstraintSense::at_least, 0.0, 1.0});
       constraints_.push_back({"peak_bound + q" + where, "objective epigraph", objective_.unit, ConstraintSense::at_least, 0.0, 1.0});
     }
@@ -242,7 +237,7 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
       plan.parameter_index = ParameterIndex(cs.quantity, nullptr);
       if (plan.parameter_index < 0) {
         if (std::find(derived.begin(), derived.end(), cs.quantity) == derived.end())
-          throw std::invalid_argument(field + ": unknown design quantity '" + cs.quantity + "'; expected a parameter name or one of: " + List(derived));
+          throw std::invalid_argument(field + ": unknown design quantity '" + cs.quantity + "'; expected a parameter name or one of: " + JoinNames(derived));
         plan.derived = cs.quantity;
       }
       FieldInfo info{};
@@ -252,17 +247,17 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
     } else {
       plan.output_index = OutputIndex(cs.quantity);
       if (plan.output_index < 0)
-        throw std::invalid_argument(field + ": unknown quasi-static output '" + cs.quantity + "'; expected one of: " + List(QuasiStaticOutputNames()));
+        throw std::invalid_argument(field + ": unknown quasi-static output '" + cs.quantity + "'; expected one of: " + JoinNames(QuasiStaticOutputNames()));
       if (cs.location == ConstraintLocation::at_target) {
         plan.points = {fractions_.size() - 1};
       } else {
         for (std::size_t k = 0; k < fractions_.size(); ++k)
           if (fractions_[k] * target0 >= cs.travel_from * (1.0 - 1e-12)) plan.points.push_back(k);
         if (plan.points.empty())
-          throw std::invalid_argument(field + ": travel_from is beyond the target travel " + Number(target0 * 1e3) + " mm");
+          throw std::invalid_argument(field + ": travel_from is beyond the target travel " + ShortNumber(target0 * 1e3) + " mm");
       }
       for (std::size_t k : plan.points)
-        constraints_.push_back({cs.name + "@lp=" + Number(fractions_[k] * target0 * 1e3) + "mm", cs.name,
+        constraints_.push_back({cs.name + "@lp=" + ShortNumber(fractions_[k] * target0 * 1e3) + "mm", cs.name,
                                 OutputUnit(cs.quantity), cs.sense, cs.bound, 1.0});
     }
     plans_.push_back(plan);

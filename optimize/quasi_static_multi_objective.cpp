@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "optimize/name_list.hpp"
+
 namespace clutchopt::optimize {
 
 namespace {
@@ -35,12 +37,6 @@ const QuantityDefinition* Find(const std::string& quantity) {
   for (const auto& d : Definitions())
     if (quantity == d.name) return &d;
   return nullptr;
-}
-
-std::string List(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
-  return text;
 }
 
 }  // namespace
@@ -85,7 +81,7 @@ QuasiStaticMultiObjectiveProblem::QuasiStaticMultiObjectiveProblem(const Actuato
     const auto* d = Find(o.quantity);
     if (!d)
       throw std::invalid_argument("objective " + std::to_string(i + 1) + ": unknown quantity '" + o.quantity +
-                                  "'; expected one of: " + List(QuasiStaticObjectiveQuantities()));
+                                  "'; expected one of: " + JoinNames(QuasiStaticObjectiveQuantities()));
     const std::string allowed = d->sense;
     if (allowed != "either" && (allowed == "minimize") != (o.sense == ObjectiveSense::minimize))
       throw std::invalid_argument("objective " + std::to_string(i + 1) + ": " + o.quantity + " can only be " +

@@ -45,7 +45,7 @@ std::string PlainField(std::string text) {
   return text;
 }
 
-std::string Join(const std::vector<std::string>& names, const std::string& separator) {
+std::string JoinWithSeparator(const std::vector<std::string>& names, const std::string& separator) {
   std::string text;
   for (const auto& n : names) text += (text.empty() ? "" : separator) + n;
   return text;
@@ -146,7 +146,7 @@ Json WriteOptimumSurfaceProducts(const OptimumSurfaceSpec& spec, const ResolvedP
     }
     const auto found = set_of.find(r->id);
     csv << ',' << (found != set_of.end() ? SetLabel(found->second) : "") << ','
-        << (usable ? Join(ActiveSet(spec, layout, *r), "; ") : "") << ',';
+        << (usable ? JoinWithSeparator(ActiveSet(spec, layout, *r), "; ") : "") << ',';
     if (usable) {
       csv << (r->outputs[at.start_used] == 0.0 ? "base design" : "warm start") << ','
           << spec.problem.solvers[static_cast<std::size_t>(r->outputs[at.solver])] << ',' << value(at.model_evaluations);

@@ -132,7 +132,6 @@ std::vector<double> OutputValues(const std::vector<const engine::CaseRecord*>& o
   return values;
 }
 
-const auto Cell = CsvCell;
 
 std::string FactorTics(const SensitivitySpec& spec) {
   std::string tics = "set xtics (";
@@ -382,8 +381,8 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
           const auto& s = indices.first_order[i];
           const auto& t = indices.total[i];
           sum_first += s.value;
-          table << k << ',' << spec.outputs[k].name << ',' << i << ',' << spec.factors[i].target.parameter << ',' << Cell(s.value) << ','
-                << Cell(s.lower) << ',' << Cell(s.upper) << ',' << Cell(t.value) << ',' << Cell(t.lower) << ',' << Cell(t.upper) << '\n';
+          table << k << ',' << spec.outputs[k].name << ',' << i << ',' << spec.factors[i].target.parameter << ',' << CsvCell(s.value) << ','
+                << CsvCell(s.lower) << ',' << CsvCell(s.upper) << ',' << CsvCell(t.value) << ',' << CsvCell(t.lower) << ',' << CsvCell(t.upper) << '\n';
           factors[spec.factors[i].target.parameter] = {{"first_order", s.value}, {"first_order_interval", {s.lower, s.upper}},
                                                        {"total", t.value}, {"total_interval", {t.lower, t.upper}}};
         }
@@ -421,8 +420,8 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
       const auto effects = sensitivity::EstimateMorrisEffects(design, OutputValues(ordered, k, spec.CaseCount()));
       Json factors = Json::object();
       for (std::size_t i = 0; i < d; ++i) {
-        table << k << ',' << spec.outputs[k].name << ',' << i << ',' << spec.factors[i].target.parameter << ',' << Cell(effects.mu[i]) << ','
-              << Cell(effects.mu_star[i]) << ',' << Cell(effects.sigma[i]) << ',' << effects.effects[i] << '\n';
+        table << k << ',' << spec.outputs[k].name << ',' << i << ',' << spec.factors[i].target.parameter << ',' << CsvCell(effects.mu[i]) << ','
+              << CsvCell(effects.mu_star[i]) << ',' << CsvCell(effects.sigma[i]) << ',' << effects.effects[i] << '\n';
         factors[spec.factors[i].target.parameter] = {{"mu", effects.mu[i]}, {"mu_star", effects.mu_star[i]}, {"sigma", effects.sigma[i]},
                                                      {"effects", effects.effects[i]}};
       }

@@ -13,6 +13,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/section_fields.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/decimal_number.hpp"
 #include "studies/text.hpp"
@@ -35,12 +36,6 @@ const std::vector<std::string>& Groups() {
   static const std::vector<std::string> groups = {"driveline", "clutch", "engine", "shift", "motion",
                                                   "controller", "friction", "end_stops"};
   return groups;
-}
-
-std::string Join(const std::vector<std::string>& items) {
-  std::string text;
-  for (const auto& item : items) text += (text.empty() ? "" : ", ") + item;
-  return text;
 }
 
 ClutchFrictionLaw ParseClutchLaw(const std::string& text, const std::string& where) {
@@ -121,7 +116,7 @@ void SetUpshiftField(UpshiftSpec& spec, const std::string& name, double value, c
     x = value;
   });
   if (!found) throw InputError(where + name + ": unknown upshift field; see `clutchopt upshift --help` (groups: " +
-                               Join(Groups()) + ", upshift.shift_engine_speed)");
+                               section_fields::Join(Groups()) + ", upshift.shift_engine_speed)");
   spec.origin[name] = origin;
 }
 
@@ -172,7 +167,7 @@ UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
     for (const auto& k : keys) known = known || key.str() == k;
     if (!known)
       throw InputError(context.Where(&node) + context.Field(std::string(key.str())) + ": unknown key; expected one of: " +
-                       Join(keys));
+                       section_fields::Join(keys));
   }
   UpshiftSpec spec;
   spec.name = context.RequireString("name");
