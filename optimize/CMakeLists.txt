@@ -19,6 +19,8 @@ target_include_directories(clutchopt_optimize PUBLIC
 target_link_libraries(clutchopt_optimize PUBLIC clutchopt::model clutchopt::simulate Ceres::ceres Eigen3::Eigen
                       PRIVATE NLopt::nlopt PkgConfig::IPOPT)
 clutchopt_set_options(clutchopt_optimize)
+# CLUTCHOPT_UNITY_BUILD (CMakeLists.txt): 8 files per translation unit, as studies/ (why there).
+set_target_properties(clutchopt_optimize PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 install(TARGETS clutchopt_optimize EXPORT clutchoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/optimize
         FILES_MATCHING PATTERN "*.hpp")

@@ -28,6 +28,11 @@ target_include_directories(clutchopt_studies PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::model clutchopt::fit tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 clutchopt_set_options(clutchopt_studies)
+# CLUTCHOPT_UNITY_BUILD (CMakeLists.txt): the library's files compiled 8 at a time as one
+# translation unit. Each file parses toml++, nlohmann/json, Eigen and the model and generates
+# their inline code again; a batch does that once. A file's helpers in its anonymous
+# namespace therefore take names no other file of the library uses.
+set_target_properties(clutchopt_studies PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::simulate)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::optimize)
 target_link_libraries(clutchopt_studies PRIVATE SQLite::SQLite3 Threads::Threads)
@@ -49,6 +54,7 @@ add_library(clutchopt_cli OBJECT
   command_upshift.cpp)
 target_link_libraries(clutchopt_cli PUBLIC clutchopt::studies CLI11::CLI11)
 clutchopt_set_options(clutchopt_cli)
+set_target_properties(clutchopt_cli PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)  # as the library
 
 add_executable(clutchopt)
 target_link_libraries(clutchopt PRIVATE clutchopt_cli)

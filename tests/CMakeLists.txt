@@ -1,83 +1,150 @@
-# Catch2 tests, one file per source file; each registered with ctest via catch_discover_tests.
+# Catch2 tests: one test file per source file, compiled into one executable per module
+# (model_tests, fit_tests, simulate_tests, optimize_tests, studies_tests) plus the few that
+# need their own process setup. Each Catch test case is registered with ctest by
+# catch_discover_tests, so ctest runs every test case in its own process and `ctest -R`
+# selects by test name as before; `build-test/tests/fit_tests '[huber]'` runs one
+# executable's cases by tag or name.
+#
+# Why module executables: most of a test file's compile time is code generation for the
+# same inline functions and templates (Catch2, Eigen, the model's Jet instantiations), once
+# per translation unit. With CLUTCHOPT_UNITY_BUILD (on in the presets) CMake compiles the
+# files of an executable UNITY_BUILD_BATCH_SIZE at a time as one translation unit, which
+# generates that shared code once per batch: four model test files took 9.3 s of CPU
+# separately and 3.7 s as one unit (g++ 12, -O1, ASan + UBSan). A test file therefore keeps
+# its helpers in an anonymous namespace under names no other file of its executable uses.
 include(Catch)
 add_library(clutchopt_test_main STATIC test_main.cpp)
 target_link_libraries(clutchopt_test_main PUBLIC Catch2::Catch2)
 
-function(clutchopt_add_test name)
-  add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE clutchopt_test_main ${ARGN})
+# clutchopt_add_test_executable(NAME SOURCES file.cpp... LIBRARIES target...)
+function(clutchopt_add_test_executable name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES")
+  add_executable(${name} ${arg_SOURCES})
+  target_link_libraries(${name} PRIVATE clutchopt_test_main ${arg_LIBRARIES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/run_command.hpp" etc.
   target_compile_definitions(${name} PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
   clutchopt_set_options(${name})
   catch_discover_tests(${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} PROPERTIES TIMEOUT 600)
 endfunction()
 
-clutchopt_add_test(model_actuator_params_test clutchopt::model)
-clutchopt_add_test(model_aiding_force_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(model_ball_screw_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(model_diaphragm_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(model_lever_test clutchopt::model)
-clutchopt_add_test(model_quasi_static_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(model_spring_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(studies_parameter_file_test clutchopt::studies)
-clutchopt_add_test(studies_surface_test clutchopt::studies)
-clutchopt_add_test(studies_cli_test nlohmann_json::nlohmann_json)
-target_compile_definitions(studies_cli_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_cli_test clutchopt)
+# The physics (model/): closed forms against composed equations, Jet gradients against
+# central differences, the driveline.
+clutchopt_add_test_executable(model_tests
+  SOURCES
+    driveline_model_test.cpp
+    driveline_upshift_test.cpp
+    model_actuator_params_test.cpp
+    model_aiding_force_test.cpp
+    model_ball_screw_test.cpp
+    model_diaphragm_test.cpp
+    model_dynamics_test.cpp
+    model_lever_test.cpp
+    model_quasi_static_test.cpp
+    model_spring_test.cpp
+  LIBRARIES clutchopt::model Ceres::ceres)
 
-# The libraries install as a CMake package usable by another project.
-add_test(NAME install_and_use_cmake_package
-         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer/run.cmake)
-set_tests_properties(install_and_use_cmake_package PROPERTIES TIMEOUT 300)
-clutchopt_add_test(optimize_solver_test clutchopt::optimize)
-clutchopt_add_test(optimize_quasi_static_design_test clutchopt::studies)
-clutchopt_add_test(optimize_pid_tuning_test clutchopt::optimize)
-clutchopt_add_test(optimize_calibration_test clutchopt::optimize)
-clutchopt_add_test(optimize_co_design_test clutchopt::optimize)
-clutchopt_add_test(model_dynamics_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(simulate_closed_loop_test clutchopt::simulate Ceres::ceres)
-clutchopt_add_test(simulate_equilibrium_test clutchopt::simulate)
-clutchopt_add_test(driveline_model_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(driveline_upshift_test clutchopt::model Ceres::ceres)
-clutchopt_add_test(fit_data_test clutchopt::fit)
-clutchopt_add_test(fit_polynomial_test clutchopt::fit)
-clutchopt_add_test(fit_nonlinear_test clutchopt::fit)
-clutchopt_add_test(fit_study_test clutchopt::studies)
-clutchopt_add_test(simulate_existing_test clutchopt::simulate)
-clutchopt_add_test(driveline_upshift_section_test clutchopt::studies)
-clutchopt_add_test(simulate_study_test clutchopt::studies)
-clutchopt_add_test(studies_study_runner_test clutchopt::studies)
-target_compile_definitions(studies_study_runner_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_study_runner_test clutchopt)
-clutchopt_add_test(studies_optimize_closed_loop_test clutchopt::studies)
-clutchopt_add_test(studies_reliability_test nlohmann_json::nlohmann_json)
-target_compile_definitions(studies_reliability_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_reliability_test clutchopt)
-clutchopt_add_test(fit_input_test clutchopt::fit)
-clutchopt_add_test(fit_cli_test nlohmann_json::nlohmann_json)
-target_compile_definitions(fit_cli_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(fit_cli_test clutchopt)
-clutchopt_add_test(simulate_sensitivity_test clutchopt::simulate Ceres::ceres)
-clutchopt_add_test(simulate_adjoint_test clutchopt::simulate Ceres::ceres)
-clutchopt_add_test(simulate_problem_gradients_test clutchopt::optimize)
-clutchopt_add_test(simulate_adaptive_quadratures_test clutchopt::simulate)
-clutchopt_add_test(studies_doe_sampling_test clutchopt::studies)
-clutchopt_add_test(studies_doe_section_test clutchopt::studies)
-# The study engine (studies/engine/): in process, through the executable, and under MPI.
-# clutchopt_with_test_kind is the `clutchopt` CLI plus the tests' [[engine_test]] kind.
+# The diaphragm fits (fit/), in process and through `clutchopt fit`.
+clutchopt_add_test_executable(fit_tests
+  SOURCES
+    fit_cli_test.cpp
+    fit_data_test.cpp
+    fit_fast_path_test.cpp
+    fit_gradient_check_test.cpp
+    fit_input_test.cpp
+    fit_nonlinear_test.cpp
+    fit_polynomial_huber_test.cpp
+    fit_polynomial_test.cpp
+    fit_row_block_qr_test.cpp
+    fit_statistics_test.cpp
+    fit_study_test.cpp
+  LIBRARIES clutchopt::studies Ceres::ceres nlohmann_json::nlohmann_json)
+target_compile_definitions(fit_tests PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
+add_dependencies(fit_tests clutchopt)
+
+# The dynamics (simulate/): CVODE, CVODES sensitivities, RK4, the existing actuator.
+clutchopt_add_test_executable(simulate_tests
+  SOURCES
+    simulate_adaptive_quadratures_test.cpp
+    simulate_adjoint_test.cpp
+    simulate_closed_loop_test.cpp
+    simulate_equilibrium_test.cpp
+    simulate_existing_test.cpp
+    simulate_fast_serial_vector_test.cpp
+    simulate_problem_gradients_test.cpp
+    simulate_sensitivity_test.cpp
+  LIBRARIES clutchopt::optimize clutchopt::simulate Ceres::ceres)
+
+# The solvers and the Problems (optimize/): analytic optima, multipliers, fronts.
+clutchopt_add_test_executable(optimize_tests
+  SOURCES
+    optimize_calibration_test.cpp
+    optimize_closed_loop_multi_objective_test.cpp
+    optimize_co_design_test.cpp
+    optimize_epsilon_constraint_test.cpp
+    optimize_gradient_check_test.cpp
+    optimize_multi_objective_test.cpp
+    optimize_nsga2_test.cpp
+    optimize_pid_tuning_test.cpp
+    optimize_quasi_static_design_test.cpp
+    optimize_quasi_static_multi_objective_test.cpp
+    optimize_robust_sizing_test.cpp
+    optimize_solver_test.cpp
+  LIBRARIES clutchopt::studies)
+
+# The study engine's test section kind: clutchopt_with_test_kind is the `clutchopt` CLI plus
+# the tests' [[engine_test]] kind.
 add_library(clutchopt_engine_test_kind STATIC engine_test_kind.cpp)
 target_link_libraries(clutchopt_engine_test_kind PUBLIC clutchopt::studies)
 clutchopt_set_options(clutchopt_engine_test_kind)
 add_executable(clutchopt_with_test_kind engine_test_kind_registration.cpp)
 target_link_libraries(clutchopt_with_test_kind PRIVATE clutchopt_cli clutchopt_engine_test_kind)
 clutchopt_set_options(clutchopt_with_test_kind)
-clutchopt_add_test(studies_engine_test clutchopt_engine_test_kind SQLite::SQLite3)
-clutchopt_add_test(studies_engine_cli_test SQLite::SQLite3)
-target_include_directories(studies_engine_cli_test PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(studies_engine_cli_test PRIVATE
+
+# Study files, section kinds, the command line and the docs (studies/), in process and
+# through the executables.
+clutchopt_add_test_executable(studies_tests
+  SOURCES
+    docs_links_test.cpp
+    driveline_upshift_section_test.cpp
+    simulate_study_test.cpp
+    studies_cli_test.cpp
+    studies_commands_end_to_end_test.cpp
+    studies_doe_sampling_test.cpp
+    studies_doe_section_test.cpp
+    studies_engine_cli_test.cpp
+    studies_montecarlo_section_test.cpp
+    studies_optimize_closed_loop_test.cpp
+    studies_optimum_surface_test.cpp
+    studies_parameter_file_test.cpp
+    studies_pareto_section_test.cpp
+    studies_quasi_static_section_test.cpp
+    studies_reliability_test.cpp
+    studies_report_section_test.cpp
+    studies_robust_section_test.cpp
+    studies_sensitivity_section_test.cpp
+    studies_sobol_indices_test.cpp
+    studies_study_runner_test.cpp
+    studies_summary_file_test.cpp
+    studies_surface_test.cpp
+    studies_uncertain_inputs_test.cpp
+  LIBRARIES clutchopt::studies Ceres::ceres nlohmann_json::nlohmann_json SQLite::SQLite3)
+target_compile_definitions(studies_tests PRIVATE
+  CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>"
   CLUTCHOPT_TEST_KIND_EXECUTABLE="$<TARGET_FILE:clutchopt_with_test_kind>")
-add_dependencies(studies_engine_cli_test clutchopt_with_test_kind)
+add_dependencies(studies_tests clutchopt clutchopt_with_test_kind)
+
+# The engine in process with the test kind linked in (its registration must not reach the
+# other study tests).
+clutchopt_add_test_executable(studies_engine_test
+  SOURCES studies_engine_test.cpp
+  LIBRARIES clutchopt_engine_test_kind SQLite::SQLite3)
+
+# COST: ctest -j starts the tests that take longest first (a clean clone has no timings
+# yet), so that they overlap the many short ones instead of running alone at the end: the
+# package build (a Release compile of a consumer), the clang build of the CSV fuzz smoke run
+# and the MPI runs take 30-80 s each.
+
 if(CLUTCHOPT_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   # OpenMPI keeps allocations to its exit that LeakSanitizer reports; suppressed for this test only
   # (the slow unwinder reaches the OpenMPI frames below its unloaded plugins).
@@ -89,65 +156,30 @@ if(CLUTCHOPT_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   add_dependencies(studies_engine_mpi_test clutchopt_with_test_kind)
   clutchopt_set_options(studies_engine_mpi_test)
   catch_discover_tests(studies_engine_mpi_test WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
-    PROPERTIES TIMEOUT 600 ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openmpi.supp:fast_unwind_on_malloc=0")
+    PROPERTIES TIMEOUT 600 COST 500 ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan_openmpi.supp:fast_unwind_on_malloc=0")
 endif()
-clutchopt_add_test(fit_fast_path_test clutchopt::fit)
-clutchopt_add_test(studies_commands_end_to_end_test nlohmann_json::nlohmann_json)
-target_compile_definitions(studies_commands_end_to_end_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_commands_end_to_end_test clutchopt)
+
+# The libraries install as a CMake package usable by another project.
+add_test(NAME install_and_use_cmake_package
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                 -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/package_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/package_consumer/run.cmake)
+set_tests_properties(install_and_use_cmake_package PROPERTIES TIMEOUT 300 COST 1000)
+
 # libFuzzer smoke run of the CSV reader, built with clang by scripts/fuzz.sh (two source
 # files, ~30 s). The TOML targets cost minutes of clang CPU: replayed below instead.
 find_program(CLUTCHOPT_CLANGXX clang++)
 if(CLUTCHOPT_CLANGXX)
   add_test(NAME fuzz_csv_reader_smoke COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh 5000 fuzz_csv_reader)
-  set_tests_properties(fuzz_csv_reader_smoke PROPERTIES TIMEOUT 600
+  set_tests_properties(fuzz_csv_reader_smoke PROPERTIES TIMEOUT 600 COST 1000
                        ENVIRONMENT "CLUTCHOPT_FUZZ_BUILD_DIR=${CMAKE_CURRENT_BINARY_DIR}/fuzz;CLUTCHOPT_FUZZ_JOBS=1")
 endif()
 # Replay of the two TOML fuzz targets (their LLVMFuzzerTestOneInput linked into a g++ test
 # against the libraries this build already has): corpus + shipped studies + seeded
 # mutations. Not coverage-guided; the libFuzzer runs are scripts/fuzz.sh (docs/testing.md).
-clutchopt_add_test(fuzz_parameter_file_replay_test clutchopt::studies)
-target_sources(fuzz_parameter_file_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/parameter_file_fuzzer.cpp)
-clutchopt_add_test(fuzz_study_check_replay_test clutchopt::studies)
-target_sources(fuzz_study_check_replay_test PRIVATE ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp)
-clutchopt_add_test(studies_report_section_test nlohmann_json::nlohmann_json)
-target_compile_definitions(studies_report_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_report_section_test clutchopt)
-# [[optimum_surface]] (issue 11): cells against direct [[optimize]] runs, rounds, --jobs, resume, bad specs.
-clutchopt_add_test(studies_optimum_surface_test clutchopt::studies SQLite::SQLite3)
-target_compile_definitions(studies_optimum_surface_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_optimum_surface_test clutchopt)
-clutchopt_add_test(optimize_multi_objective_test clutchopt::optimize)
-clutchopt_add_test(optimize_epsilon_constraint_test clutchopt::optimize)
-clutchopt_add_test(optimize_nsga2_test clutchopt::optimize)
-clutchopt_add_test(studies_pareto_section_test nlohmann_json::nlohmann_json)
-target_compile_definitions(studies_pareto_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_pareto_section_test clutchopt)
-clutchopt_add_test(optimize_quasi_static_multi_objective_test clutchopt::studies)
-clutchopt_add_test(optimize_robust_sizing_test clutchopt::optimize)
-clutchopt_add_test(studies_uncertain_inputs_test clutchopt::studies Ceres::ceres)
-clutchopt_add_test(studies_robust_section_test nlohmann_json::nlohmann_json)
-target_compile_definitions(studies_robust_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_robust_section_test clutchopt)
-clutchopt_add_test(studies_montecarlo_section_test clutchopt::studies)
-target_compile_definitions(studies_montecarlo_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_montecarlo_section_test clutchopt)
-clutchopt_add_test(studies_sobol_indices_test clutchopt::studies)
-clutchopt_add_test(studies_sensitivity_section_test clutchopt::studies)
-target_compile_definitions(studies_sensitivity_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_sensitivity_section_test clutchopt)
-clutchopt_add_test(docs_links_test)
-clutchopt_add_test(studies_quasi_static_section_test nlohmann_json::nlohmann_json)
-target_compile_definitions(studies_quasi_static_section_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_quasi_static_section_test clutchopt)
-clutchopt_add_test(optimize_closed_loop_multi_objective_test clutchopt::optimize)
-clutchopt_add_test(fit_row_block_qr_test clutchopt::fit)
-clutchopt_add_test(simulate_fast_serial_vector_test clutchopt::simulate Ceres::ceres)
-# studies/summary_file.hpp (issue 14): referenced summary.json files bounded and checked, through the executable.
-clutchopt_add_test(studies_summary_file_test nlohmann_json::nlohmann_json)
-target_compile_definitions(studies_summary_file_test PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(studies_summary_file_test clutchopt)
-clutchopt_add_test(optimize_gradient_check_test clutchopt::optimize)
-clutchopt_add_test(fit_gradient_check_test clutchopt::fit Ceres::ceres)
-clutchopt_add_test(fit_polynomial_huber_test clutchopt::fit)
-clutchopt_add_test(fit_statistics_test clutchopt::fit)
+# One executable each: both targets define LLVMFuzzerTestOneInput.
+clutchopt_add_test_executable(fuzz_parameter_file_replay_test
+  SOURCES fuzz_parameter_file_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/parameter_file_fuzzer.cpp
+  LIBRARIES clutchopt::studies)
+clutchopt_add_test_executable(fuzz_study_check_replay_test
+  SOURCES fuzz_study_check_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp
+  LIBRARIES clutchopt::studies)

@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+namespace docs_links_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -61,3 +63,5 @@ TEST_CASE("every relative link and image of the documentation resolves", "[docs]
   }
   CHECK(links > 50);
 }
+
+}  // namespace docs_links_test

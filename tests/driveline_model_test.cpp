@@ -12,6 +12,8 @@
 #include "model/driveline.hpp"
 #include "model/engine_map.hpp"
 
+namespace driveline_model_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using Jet1 = ceres::Jet<double, 1>;
 
@@ -331,3 +333,5 @@ TEST_CASE("engine idle governor: an unloaded engine at closed throttle settles j
     CHECK(w > 0.8 * e.idle_speed);
   }
 }
+
+}  // namespace driveline_model_test

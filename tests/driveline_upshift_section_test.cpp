@@ -11,6 +11,8 @@
 #include "studies/upshift_section.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace driveline_upshift_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using Catch::Contains;
 
@@ -143,3 +145,5 @@ TEST_CASE("[[upshift]] shift point from one field list: rad/s or rpm, the model'
         "study.toml:4: upshift[1].shift_engine_speed_rpm: give shift_engine_speed or shift_engine_speed_rpm, not both");
   CHECK(message("shift_engine_speed = \"fast\"\n") == "study.toml:3: upshift[1].shift_engine_speed: expected a number");
 }
+
+}  // namespace driveline_upshift_section_test

@@ -10,6 +10,8 @@
 
 #include "model/upshift.hpp"
 
+namespace driveline_upshift_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -127,3 +129,5 @@ TEST_CASE("upshift: Jet gradients of shift metrics match central differences", "
   CHECK(jet.clutch_energy_2_J.v[1] == Approx(clutch_stiffness).epsilon(1e-3).margin(1e-9));
   CHECK(jet.motor_energy_2_J.v[0] == Approx(motor_throttle).epsilon(1e-3).margin(1e-6));
 }
+
+}  // namespace driveline_upshift_test

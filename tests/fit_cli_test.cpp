@@ -14,6 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
+namespace fit_cli_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -197,3 +199,5 @@ TEST_CASE("fit cli: a flag outside the range of its [[fit]] key exits 2 with the
   }
   fs::remove_all(folder);
 }
+
+}  // namespace fit_cli_test

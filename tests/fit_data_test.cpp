@@ -7,6 +7,8 @@
 #include "fit/fit.hpp"
 #include "fit/force_travel_data.hpp"
 
+namespace fit_data_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::fit;
 
 namespace {
@@ -117,3 +119,5 @@ TEST_CASE("fit data: loss and branch options are checked") {
   CHECK_THROWS_WITH(ParseLoss("tukey:1"), Catch::Contains("expected squared, huber"));
   CHECK_THROWS_WITH(ParseBranchSelection("both"), Catch::Contains("loading, unloading or all"));
 }
+
+}  // namespace fit_data_test

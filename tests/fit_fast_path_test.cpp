@@ -14,6 +14,8 @@
 #include "fit/reference_fit.hpp"
 #include "model/diaphragm.hpp"
 
+namespace fit_fast_path_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::fit;
 
 namespace {
@@ -157,3 +159,5 @@ TEST_CASE("fast path: robust and nonlinear fits by Ceres give the reference's ou
     CheckSame(FitCurve(almen, Options("almen-laszlo", "squared")), ReferenceFitCurve(almen, Options("almen-laszlo", "squared")), 1e-8);
   }
 }
+
+}  // namespace fit_fast_path_test

@@ -12,6 +12,8 @@
 
 #include "fit/gradient_check.hpp"
 
+namespace fit_gradient_check_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using clutchopt::fit::CheckGradient;
 
 namespace {
@@ -75,3 +77,5 @@ TEST_CASE("function_scale sets the floor for a small difference of large values"
   CHECK_FALSE(CheckGradient(ScaledExp(1e-9, 1.5), {0.5, 2.0}, 1e-6, &report));
   CHECK(CheckGradient(ScaledExp(1e-9, 1.5), {0.5, 2.0}, 1e-6, &report, 1e4));
 }
+
+}  // namespace fit_gradient_check_test

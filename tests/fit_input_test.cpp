@@ -9,6 +9,8 @@
 #include "fit/fit.hpp"
 #include "fit/force_travel_data.hpp"
 
+namespace fit_input_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::fit;
 
 namespace {
@@ -132,3 +134,5 @@ TEST_CASE("fit input: rows that are one stroke out and one back give the branche
       ParseForceTravelCsv("travel_mm,force_N,d\n1,1,up\n4,4,up\n2,2,up\n9,9,down\n3,3,down\n", "d.csv", {"travel_mm", "force_N", "d", ""});
   CHECK(SelectBranch(directed, BranchSelection::kLoading).size() == 3);
 }
+
+}  // namespace fit_input_test

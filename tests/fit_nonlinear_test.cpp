@@ -17,6 +17,8 @@
 #include "fit/statistics.hpp"
 #include "model/diaphragm.hpp"
 
+namespace fit_nonlinear_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::fit;
 
 namespace {
@@ -369,3 +371,5 @@ TEST_CASE("exp-tanh form: the closed-form Jacobian equals central differences of
       }
     }
 }
+
+}  // namespace fit_nonlinear_test

@@ -18,6 +18,8 @@
 #include "fit/polynomial_huber.hpp"
 #include "fit/row_block_qr.hpp"
 
+namespace fit_polynomial_huber_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::fit;
 
 namespace {
@@ -204,3 +206,5 @@ TEST_CASE("polynomial Huber fit: the robustified rows' factor") {
   const Eigen::MatrixXd gram = robust.transpose() * robust;
   CHECK((qr.R().transpose() * qr.R() - gram).norm() < 1e-12 * gram.norm());
 }
+
+}  // namespace fit_polynomial_huber_test

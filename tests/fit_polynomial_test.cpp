@@ -12,6 +12,8 @@
 #include "fit/gradient_check.hpp"
 #include "model/diaphragm.hpp"
 
+namespace fit_polynomial_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::fit;
 
 namespace {
@@ -286,3 +288,5 @@ TEST_CASE("poly fit: downward regions of the model's default downward diaphragm"
   const auto upward = clutchopt::UpwardDiaphragm<double>();
   CHECK(FindDownwardRegions([&](double lp) { return clutchopt::PistonForce(upward, lp); }, 0.0, 10e-3, 1e-3).empty());
 }
+
+}  // namespace fit_polynomial_test

@@ -10,6 +10,8 @@
 
 #include "fit/row_block_qr.hpp"
 
+namespace fit_row_block_qr_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using clutchopt::fit::RowBlockQr;
 
 namespace {
@@ -75,3 +77,5 @@ TEST_CASE("row-block QR: zero rows and too many rows") {
   CHECK_THROWS_AS(qr.AddRows(too_many.data(), RowBlockQr::kBlockRows + 1), std::invalid_argument);
   CHECK_THROWS_AS(RowBlockQr(0), std::invalid_argument);
 }
+
+}  // namespace fit_row_block_qr_test

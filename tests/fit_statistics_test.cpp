@@ -10,6 +10,8 @@
 
 #include "fit/statistics.hpp"
 
+namespace fit_statistics_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using clutchopt::fit::MedianOfMagnitudes;
 
 namespace {
@@ -46,3 +48,5 @@ TEST_CASE("median of magnitudes: the sorted copy's middle, for every path") {
   }
   CHECK(std::isnan(MedianOfMagnitudes({})));
 }
+
+}  // namespace fit_statistics_test

@@ -15,6 +15,8 @@
 #include "studies/text.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace fit_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 namespace fs = std::filesystem;
 
@@ -215,3 +217,5 @@ TEST_CASE("fit study: each setting's range from the field list, ends and just in
   CHECK_THROWS_WITH(CheckFitSetting("gate_gain_per_m", 0, "--gate-gain"), "--gate-gain 0: allowed (0, 100000000) 1/m");
   CHECK_THROWS_AS(CheckFitSetting("no_such_setting", 1, "--x"), std::logic_error);
 }
+
+}  // namespace fit_study_test

@@ -10,6 +10,8 @@
 
 #include "tests/fuzz_replay.hpp"
 
+namespace fuzz_parameter_file_replay_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace {
 
 std::vector<clutchopt::testing::FuzzSeed> ParameterSeeds() {
@@ -40,3 +42,5 @@ TEST_CASE("the replay mutations are the same on every run and change the input",
   }
   CHECK(changed >= 90);  // only an edit at the very end (a flip or deletion past the last byte) is a no-op
 }
+
+}  // namespace fuzz_parameter_file_replay_test

@@ -8,6 +8,8 @@
 
 #include "tests/fuzz_replay.hpp"
 
+namespace fuzz_study_check_replay_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace {
 
 std::vector<clutchopt::testing::FuzzSeed> StudySeeds() {
@@ -27,3 +29,5 @@ TEST_CASE("the study check fuzz target survives its corpus and seeded mutations"
   CHECK(clutchopt::testing::ReplayThroughFuzzTarget(seeds, mutations_per_seed, 20261215u) ==
         seeds.size() * (1 + mutations_per_seed));
 }
+
+}  // namespace fuzz_study_check_replay_test

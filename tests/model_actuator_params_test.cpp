@@ -5,6 +5,8 @@
 
 #include "model/actuator_params.hpp"
 
+namespace model_actuator_params_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("defaults are Table 3 with the docs/model.md decisions", "[params]") {
@@ -60,3 +62,5 @@ TEST_CASE("CastParams round-trips every field", "[params]") {
   CHECK(back.piston_arm_model == PistonArmModel::virtual_work);
   CHECK(PackValues(CastParams<long double>(p)) == PackValues(p));
 }
+
+}  // namespace model_actuator_params_test

@@ -5,6 +5,8 @@
 #include "model/quasi_static.hpp"
 #include "tests/model_test_support.hpp"
 
+namespace model_aiding_force_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("(35) equals (34) over seeded random parameter sets to 1e-12 relative", "[aiding_force]") {
@@ -73,3 +75,5 @@ TEST_CASE("virtual-work arm divides the spring moment by l1/cos^2(theta)", "[aid
   CHECK(printed / virtual_work == Approx(1.0 / std::pow(std::cos(theta), 2)).epsilon(1e-14));
   CHECK(printed / virtual_work - 1.0 == Approx(0.0163).margin(0.0005));  // docs/model.md: 1.6 % at 7.6 mm
 }
+
+}  // namespace model_aiding_force_test

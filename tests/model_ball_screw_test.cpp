@@ -8,6 +8,8 @@
 #include "model/ball_screw.hpp"
 #include "model/screw_friction.hpp"
 
+namespace model_ball_screw_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("Tmo from the closed form equals the force balances (4)-(5)", "[ball_screw]") {
@@ -52,3 +54,5 @@ TEST_CASE("the screw ratio from tan(alpha_b) equals tan(alpha_b + atan(mu)), wit
     }
   }
 }
+
+}  // namespace model_ball_screw_test

@@ -5,6 +5,8 @@
 
 #include "model/quasi_static.hpp"
 
+namespace model_diaphragm_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("default diaphragm gives 3000 N at a 36 rad motor angle", "[diaphragm]") {
@@ -83,3 +85,5 @@ TEST_CASE("PistonTravelForPistonForce inverts (15) at the first crossing - also 
       (PistonTravelForPistonForce(upd, 1000.0 + dF) - PistonTravelForPistonForce(upd, 1000.0 - dF)) / (2 * dF);
   CHECK(lp.v[0] == Approx(inverse_slope).epsilon(1e-6));
 }
+
+}  // namespace model_diaphragm_test

@@ -14,6 +14,8 @@
 #include "model/controller.hpp"
 #include "model/quasi_static.hpp"
 
+namespace model_dynamics_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -309,3 +311,5 @@ TEST_CASE("the dynamics transmission J is the lever's dtheta/dthetam and matches
     CHECK(f.lever_rate == Approx(numeric * 3.0).epsilon(1e-8));
   }
 }
+
+}  // namespace model_dynamics_test

@@ -3,6 +3,8 @@
 
 #include "model/actuator_params.hpp"
 
+namespace model_lever_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("piston travel is exactly linear in motor angle: 0.2124 mm/rad with Table 3", "[lever]") {
@@ -36,3 +38,5 @@ TEST_CASE("transmission ratio J = dtheta/dthetam = (k/l) cos^2(theta)", "[lever]
     CHECK(LeverAnglePerMotorAngle(p.lever, k, theta) == Approx(numeric).epsilon(1e-8));
   }
 }
+
+}  // namespace model_lever_test

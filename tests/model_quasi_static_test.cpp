@@ -8,6 +8,18 @@
 #include "model/quasi_static.hpp"
 #include "tests/model_test_support.hpp"
 
+// Explicit instantiation for double and Jet: every template of the model compiles for both
+// (at global scope: an explicit instantiation must be in a namespace enclosing clutchopt).
+template struct clutchopt::QuasiStaticPoint<double>;
+template struct clutchopt::QuasiStaticPoint<clutchopt::testing::Jet1>;
+template clutchopt::QuasiStaticPoint<double> clutchopt::EvaluateQuasiStatic(const clutchopt::ActuatorParams<double>&, const double&);
+template clutchopt::QuasiStaticPoint<clutchopt::testing::Jet1> clutchopt::EvaluateQuasiStatic(
+    const clutchopt::ActuatorParams<clutchopt::testing::Jet1>&, const clutchopt::testing::Jet1&);
+template clutchopt::QuasiStaticPoint<clutchopt::testing::Jet1> clutchopt::EvaluateQuasiStaticAt(
+    const clutchopt::ActuatorParams<clutchopt::testing::Jet1>&, clutchopt::OperatingVariable, const clutchopt::testing::Jet1&);
+
+namespace model_quasi_static_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using testing::Jet1;
 
@@ -21,13 +33,6 @@ std::vector<double> Outputs(const ActuatorParams<double>& p, OperatingVariable v
 }
 
 }  // namespace
-
-// Explicit instantiation for double and Jet: every template of the model compiles for both.
-template struct clutchopt::QuasiStaticPoint<double>;
-template struct clutchopt::QuasiStaticPoint<Jet1>;
-template QuasiStaticPoint<double> clutchopt::EvaluateQuasiStatic(const ActuatorParams<double>&, const double&);
-template QuasiStaticPoint<Jet1> clutchopt::EvaluateQuasiStatic(const ActuatorParams<Jet1>&, const Jet1&);
-template QuasiStaticPoint<Jet1> clutchopt::EvaluateQuasiStaticAt(const ActuatorParams<Jet1>&, OperatingVariable, const Jet1&);
 
 TEST_CASE("Jet gradient of every quasi-static output w.r.t. every parameter matches central differences",
           "[quasi_static][gradient]") {
@@ -215,3 +220,5 @@ TEST_CASE("holding a given Fc: piston_force operating variable", "[quasi_static]
   CHECK(q.piston_force == Approx(1270.0).epsilon(1e-12));
   CHECK(q.motor_angle == Approx(36.0).epsilon(1e-4));
 }
+
+}  // namespace model_quasi_static_test

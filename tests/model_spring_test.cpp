@@ -4,6 +4,8 @@
 #include "model/spring.hpp"
 #include "tests/model_test_support.hpp"
 
+namespace model_spring_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("spring moment equals -dU/dtheta", "[spring]") {
@@ -54,3 +56,5 @@ TEST_CASE("spring moment and energy from the spring length equal SpringMoment an
     REQUIRE(SpringEnergyFromLength(p.spring, p.lever, length) == SpringEnergy(p.spring, p.lever, theta));
   }
 }
+
+}  // namespace model_spring_test

@@ -9,6 +9,8 @@
 #include "optimize/gradient_check.hpp"
 #include "optimize/solver.hpp"
 
+namespace optimize_calibration_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::optimize;
 
@@ -56,3 +58,5 @@ TEST_CASE("calibration: response times made by the model at a known Kb give that
     CHECK(r.objective < 1e-8);
   }
 }
+
+}  // namespace optimize_calibration_test

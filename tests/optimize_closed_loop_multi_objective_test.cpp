@@ -11,6 +11,8 @@
 
 #include "optimize/closed_loop_multi_objective.hpp"
 
+namespace optimize_closed_loop_multi_objective_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::optimize;
 
@@ -113,3 +115,5 @@ TEST_CASE("closed-loop objectives: bad objective lists are refused", "[optimize]
   CHECK_THROWS_AS(ClosedLoopMultiObjectiveProblem(ForceAidedSystem<double>{}, ShortSpec(), Names{"t90_s", "cycle_energy_J"}),
                   std::invalid_argument);
 }
+
+}  // namespace optimize_closed_loop_multi_objective_test

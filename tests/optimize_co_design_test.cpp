@@ -12,6 +12,8 @@
 #include "optimize/gradient_check.hpp"
 #include "optimize/solver.hpp"
 
+namespace optimize_co_design_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::optimize;
 
@@ -230,3 +232,5 @@ TEST_CASE("co-design: Ipopt finds the least current limit that meets the deadlin
   }
   CHECK(response_missed);
 }
+
+}  // namespace optimize_co_design_test

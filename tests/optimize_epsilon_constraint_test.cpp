@@ -11,6 +11,8 @@
 #include "optimize/gradient_check.hpp"
 #include "tests/multi_objective_test_problems.hpp"
 
+namespace optimize_epsilon_constraint_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::optimize;
 using clutchopt::testing::TwoQuadratics;
 
@@ -112,3 +114,5 @@ TEST_CASE("the plan asks anchors first, then two chains that meet in the middle"
   // The second solve of a chain starts where the chain's first ended.
   CHECK(tasks[4].start == plan.Results()[2].design.x);
 }
+
+}  // namespace optimize_epsilon_constraint_test

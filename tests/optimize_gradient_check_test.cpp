@@ -10,6 +10,8 @@
 #include "optimize/gradient_check.hpp"
 #include "optimize/problem.hpp"
 
+namespace optimize_gradient_check_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::optimize;
 
 namespace {
@@ -116,3 +118,5 @@ TEST_CASE("a non-finite gradient fails the check", "[optimize][gradient]") {
   CHECK_FALSE(report.passed);
   CHECK(std::isinf(report.max_error));
 }
+
+}  // namespace optimize_gradient_check_test

@@ -7,6 +7,8 @@
 #include "optimize/multi_objective.hpp"
 #include "tests/multi_objective_test_problems.hpp"
 
+namespace optimize_multi_objective_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::optimize;
 
 TEST_CASE("dominance is strict in one objective and weak in the others") {
@@ -63,3 +65,5 @@ TEST_CASE("objective values take the peak of the pieces of a minimised objective
   CHECK_FALSE(outside.feasible);
   CHECK(outside.violation == Approx(0.2));
 }
+
+}  // namespace optimize_multi_objective_test

@@ -11,6 +11,8 @@
 #include "optimize/nsga2.hpp"
 #include "tests/multi_objective_test_problems.hpp"
 
+namespace optimize_nsga2_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::optimize;
 using clutchopt::testing::TwoQuadratics;
 
@@ -99,3 +101,5 @@ TEST_CASE("a feasible design outranks every infeasible one, and less violation o
   CHECK(survivors[2].feasible);
   for (std::size_t i = 3; i < 8; ++i) CHECK(survivors[i].violation == Approx(static_cast<double>(i - 1)));
 }
+
+}  // namespace optimize_nsga2_test

@@ -12,6 +12,8 @@
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
 
+namespace optimize_pid_tuning_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::optimize;
 
@@ -139,3 +141,5 @@ TEST_CASE("PID tuning: a hold point the limits cannot hold is refused", "[optimi
   CHECK_THROWS_WITH(PidTuningProblem(weak, spec), Catch::Contains("cannot hold 7.0"));
   CHECK_NOTHROW(PidTuningProblem(ForceAidedSystem<double>{}, spec));
 }
+
+}  // namespace optimize_pid_tuning_test

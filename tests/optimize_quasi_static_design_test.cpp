@@ -18,6 +18,8 @@
 #include "studies/optimize_section.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace optimize_quasi_static_design_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::optimize;
 
@@ -332,3 +334,5 @@ TEST_CASE("The least fail-safe margin is exact: the kiss point and interior mini
   const TravelMinimum point = MinimumFailSafeMargin(p, p.diaphragm.kiss_point, p.diaphragm.kiss_point);
   CHECK(point.value == Approx(ComposedMargin(p, p.diaphragm.kiss_point).a).margin(1e-9));
 }
+
+}  // namespace optimize_quasi_static_design_test

@@ -17,6 +17,8 @@
 #include "optimize/solver.hpp"
 #include "studies/optimize_section.hpp"
 
+namespace optimize_quasi_static_multi_objective_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::optimize;
 
@@ -123,3 +125,5 @@ TEST_CASE("objectives that are constrained, repeated or of the wrong sense are r
   unknown.objectives[1].quantity = "margin";
   CHECK_THROWS_WITH(QuasiStaticMultiObjectiveProblem(ActuatorParams<double>{}, unknown), Catch::Contains("unknown quantity 'margin'"));
 }
+
+}  // namespace optimize_quasi_static_multi_objective_test

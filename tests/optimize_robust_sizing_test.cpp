@@ -15,6 +15,8 @@
 #include "optimize/robust_sizing.hpp"
 #include "optimize/solver.hpp"
 
+namespace optimize_robust_sizing_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::optimize;
 
@@ -297,3 +299,5 @@ TEST_CASE("robust sizing refuses bad specs", "[optimize][robust]") {
   spec.deviation = {SampleDeviation::additive, SampleDeviation::additive};
   CHECK_THROWS_WITH(RobustSizingProblem(base, spec), Catch::Contains("one per design variable"));
 }
+
+}  // namespace optimize_robust_sizing_test

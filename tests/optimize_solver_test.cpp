@@ -14,6 +14,8 @@
 #include "optimize/scaled_evaluator.hpp"
 #include "optimize/solver.hpp"
 
+namespace optimize_solver_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::optimize;
 
 namespace {
@@ -359,3 +361,5 @@ TEST_CASE("counts are consistent: iterations where defined - evaluations - histo
     }
   }
 }
+
+}  // namespace optimize_solver_test

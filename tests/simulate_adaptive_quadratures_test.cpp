@@ -8,6 +8,8 @@
 #include "simulate/adaptive.hpp"
 #include "simulate/closed_loop.hpp"
 
+namespace simulate_adaptive_quadratures_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("energies as CVODES quadratures match energies in the ODE and close the energy balance",
@@ -38,3 +40,5 @@ TEST_CASE("energies as CVODES quadratures match energies in the ODE and close th
   // Kb = Km by default: the balance residual is the integration error only.
   CHECK(std::abs(EnergyBalanceResidual(system, first, last)) <= 1e-6 * b.outputs.back().electrical_energy);
 }
+
+}  // namespace simulate_adaptive_quadratures_test

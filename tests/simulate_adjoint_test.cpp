@@ -18,6 +18,8 @@
 #include "simulate/metrics.hpp"
 #include "simulate/sensitivity.hpp"
 
+namespace simulate_adjoint_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -369,3 +371,5 @@ TEST_CASE("adjoint gradient refuses what it cannot differentiate", "[simulate][a
   metric.window_end_s = 0.3;
   CHECK_THROWS_AS(AdjointGradientOfIntegral(system, AngleStep(), metric, 0), std::invalid_argument);
 }
+
+}  // namespace simulate_adjoint_test

@@ -9,8 +9,11 @@
 
 #include "simulate/adaptive.hpp"
 #include "simulate/closed_loop.hpp"
+#include "simulate/existing_system.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
+
+namespace simulate_closed_loop_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
 
@@ -247,7 +250,6 @@ TEST_CASE("Jet gradient of the Fn ITAE with respect to design parameters matches
   }
 }
 
-#include "simulate/existing_system.hpp"  // for the tests below (added at the end of the file)
 
 // The quadrature structure SimulateAdaptive uses (simulate/adaptive.hpp): no rate depends
 // on a state named "energy.*". Checked at states along a whole step (rest, current
@@ -438,3 +440,5 @@ TEST_CASE("CVODE without the energy states: the same dynamics, energies NaN", "[
     CHECK(without.rhs_evaluations > 0);
   }
 }
+
+}  // namespace simulate_closed_loop_test

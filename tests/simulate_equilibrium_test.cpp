@@ -10,6 +10,8 @@
 #include "simulate/closed_loop.hpp"
 #include "simulate/fixed_step.hpp"
 
+namespace simulate_equilibrium_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("equilibrium state: zero rates and the quasi-static frictionless holding current", "[simulate][equilibrium]") {
@@ -61,3 +63,5 @@ TEST_CASE("equilibrium state: a run started there holds still - a 15 N push move
   CHECK(before < 1e-12);  // [m]
   CHECK(after > 1e-8);
 }
+
+}  // namespace simulate_equilibrium_test

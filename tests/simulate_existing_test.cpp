@@ -13,6 +13,8 @@
 #include "simulate/existing_system.hpp"
 #include "simulate/fixed_step.hpp"
 
+namespace simulate_existing_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -104,3 +106,5 @@ TEST_CASE("existing actuator: RK4 and CVODE agree", "[existing][adaptive]") {
   CHECK(worst < 1e-2);
   CHECK(fixed.outputs.back().normal_force == Approx(3000.0).epsilon(0.01));
 }
+
+}  // namespace simulate_existing_test

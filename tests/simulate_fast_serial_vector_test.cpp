@@ -9,6 +9,8 @@
 #include "simulate/closed_loop.hpp"
 #include "simulate/sensitivity.hpp"
 
+namespace simulate_fast_serial_vector_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("compiled vector kernels give bit for bit the trajectories of SUNDIALS' own", "[simulate][cvode]") {
@@ -44,3 +46,5 @@ TEST_CASE("compiled vector kernels give bit for bit the trajectories of SUNDIALS
       for (int j = 0; j < Jet::DIMENSION; ++j) REQUIRE(c.states[k][i].v[j] == d.states[k][i].v[j]);
     }
 }
+
+}  // namespace simulate_fast_serial_vector_test

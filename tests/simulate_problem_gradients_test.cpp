@@ -12,6 +12,8 @@
 #include "optimize/gradient_check.hpp"
 #include "optimize/pid_tuning.hpp"
 
+namespace simulate_problem_gradients_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::optimize;
 
@@ -144,3 +146,5 @@ TEST_CASE("Problem 3b on CVODES sensitivities: gradient matches central differen
           "[optimize][gradient][calibration][sensitivity]") {
   CheckProblem<CalibrationProblem>(Calibration(), 2e-3);
 }
+
+}  // namespace simulate_problem_gradients_test

@@ -14,6 +14,8 @@
 #include "simulate/metrics.hpp"
 #include "simulate/sensitivity.hpp"
 
+namespace simulate_sensitivity_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -262,3 +264,5 @@ TEST_CASE("sensitivities without energies but with force outputs match central d
   const auto rk4 = ForceOutputMetrics(SimulateFixedStep(system, scenario, 1e-4));
   CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return Gain(base, k); });
 }
+
+}  // namespace simulate_sensitivity_test

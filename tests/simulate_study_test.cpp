@@ -13,6 +13,8 @@
 #include "studies/text.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace simulate_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -226,3 +228,5 @@ TEST_CASE("an unreachable target is one InputError and nothing is written", "[st
   CHECK(thrown);
   CHECK_FALSE(std::filesystem::exists(folder));
 }
+
+}  // namespace simulate_study_test

@@ -11,6 +11,8 @@
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_cli_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 using clutchopt::testing::CommandResult;
 using clutchopt::testing::TemporaryDirectory;
@@ -129,3 +131,5 @@ TEST_CASE("optimize --solver --starts --seed set the sections' keys and are chec
     CHECK_FALSE(fs::exists(folder.path() / "refused"));
   }
 }
+
+}  // namespace studies_cli_test

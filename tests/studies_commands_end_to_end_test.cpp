@@ -19,6 +19,8 @@
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_commands_end_to_end_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 using clutchopt::testing::CommandResult;
 using clutchopt::testing::TemporaryDirectory;
@@ -202,3 +204,5 @@ TEST_CASE("upshift through the executable: locked in 2nd the engine turns at i2 
   // ... and the car has gained speed: above the 2500 rpm · i2 / i1 of an instantaneous shift.
   CHECK(metrics["engine_speed_after_rad_per_s"].get<double>() > 2500.0 * 2.0 * kPi / 60.0 * 2.249 / 3.917);
 }
+
+}  // namespace studies_commands_end_to_end_test

@@ -11,6 +11,8 @@
 
 #include "studies/doe_sampling.hpp"
 
+namespace studies_doe_sampling_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt::doe;
 
 TEST_CASE("latin hypercube: one point per stratum per factor", "[doe][sampling]") {
@@ -109,3 +111,5 @@ TEST_CASE("full factorial: every level combination once, first factor slowest", 
   CHECK(FullFactorialCount({1000, 1000, 1000}, 1000000) == -1);
   CHECK_THROWS(FullFactorialLevels(levels, 24));
 }
+
+}  // namespace studies_doe_sampling_test

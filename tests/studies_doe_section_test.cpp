@@ -26,6 +26,8 @@
 #include "studies/doe_section.hpp"
 #include "studies/input_error.hpp"
 
+namespace studies_doe_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 namespace fs = std::filesystem;
 
@@ -494,3 +496,5 @@ TEST_CASE("doe_sizing evaluated serially into CLUTCHOPT_DOE_OUT", "[.][doe-run]"
   }
   out.Commit();
 }
+
+}  // namespace studies_doe_section_test

@@ -27,6 +27,8 @@
 #include "tests/engine_test_kind.hpp"
 #include "tests/engine_test_support.hpp"
 
+namespace studies_engine_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using engine_test::Query;
 namespace fs = std::filesystem;
@@ -478,3 +480,5 @@ TEST_CASE("a run interrupted while its database was created resumes to the whole
   }
   fs::remove_all(reference);
 }
+
+}  // namespace studies_engine_test

@@ -15,6 +15,8 @@
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_montecarlo_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 namespace fs = std::filesystem;
 
@@ -189,3 +191,5 @@ TEST_CASE("montecarlo through the CLI: seeded, --jobs 2 equals --jobs 1, bad spe
     CHECK_FALSE(fs::exists(folder / "bad"));
   }
 }
+
+}  // namespace studies_montecarlo_section_test

@@ -17,6 +17,8 @@
 #include "studies/study_runner.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_optimize_closed_loop_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 namespace fs = std::filesystem;
 
@@ -123,3 +125,5 @@ TEST_CASE("sizing sections: an unknown objective quantity is refused when the fi
   CHECK(ErrorOf(text).find("study.toml:4: optimize[1].objective.quantity: 'motor_torque_Nm' is no quasi-static output; "
                            "expected one of: ") == 0);
 }
+
+}  // namespace studies_optimize_closed_loop_test

@@ -30,6 +30,8 @@
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_optimum_surface_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 namespace fs = std::filesystem;
 
@@ -404,3 +406,5 @@ TEST_CASE("the shipped surface_of_optima study reads: 19 x 19 cells over two pac
   CHECK(spec.y.axis == "constraint.preload_deflection");
   CHECK(spec.problem.design.variables.size() == 6);
 }
+
+}  // namespace studies_optimum_surface_test

@@ -9,6 +9,8 @@
 #include "studies/parameter_file.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_parameter_file_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -98,3 +100,5 @@ TEST_CASE("bad --set assignments give one message", "[parameter_file]") {
   CHECK_THROWS_WITH(resolve("screw.lead_angle=2"), Contains("--set") && Contains("screw.lead_angle") && Contains("[1e-06, 1.2] rad"));
   CHECK_THROWS_AS(resolve("diaphragm=sideways"), InputError);
 }
+
+}  // namespace studies_parameter_file_test

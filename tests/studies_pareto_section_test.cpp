@@ -16,6 +16,8 @@
 #include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_pareto_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 using clutchopt::testing::CommandResult;
 using clutchopt::testing::ReadTextFile;
@@ -240,3 +242,5 @@ target_normal_force_N = 3000.0
   };
   CheckRefused(cases);
 }
+
+}  // namespace studies_pareto_section_test

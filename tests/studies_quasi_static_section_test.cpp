@@ -13,6 +13,8 @@
 #include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_quasi_static_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 using clutchopt::testing::CommandResult;
 using clutchopt::testing::RunClutchopt;
@@ -85,3 +87,5 @@ TEST_CASE("quasi_static: bad keys give exit 2, one message naming the field, and
     CHECK_FALSE(fs::exists(folder.path() / "out"));
   }
 }
+
+}  // namespace studies_quasi_static_section_test

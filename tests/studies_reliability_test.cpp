@@ -19,6 +19,8 @@
 
 #include <nlohmann/json.hpp>
 
+namespace studies_reliability_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -516,3 +518,5 @@ TEST_CASE("a UTF-8 byte-order mark in a TOML file is accepted", "[reliability][c
   CHECK(study.exit_code == 0);
   CHECK(fs::is_regular_file(s.work / "bom" / "map" / "surface.csv"));
 }
+
+}  // namespace studies_reliability_test

@@ -14,6 +14,8 @@
 #include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_report_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 using clutchopt::testing::CommandResult;
 using clutchopt::testing::ReadTextFile;
@@ -173,3 +175,5 @@ TEST_CASE("report: a claim's settings at each end of their ranges are accepted",
   // c3, c4: 0.2 rad exactly.
   CHECK(ReadTextFile(folder.path() / "out" / "REPORT.md").find("**4 claims: 3 agree with the paper, 1 differ.**") != std::string::npos);
 }
+
+}  // namespace studies_report_section_test

@@ -16,6 +16,8 @@
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_robust_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -159,3 +161,5 @@ TEST_CASE("[[robust]]: bad specs exit 2 with one file:line: field message and wr
     CHECK_FALSE(std::filesystem::exists(folder / "out"));
   }
 }
+
+}  // namespace studies_robust_section_test

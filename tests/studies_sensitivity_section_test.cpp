@@ -16,6 +16,8 @@
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_sensitivity_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 namespace fs = std::filesystem;
 
@@ -195,3 +197,5 @@ TEST_CASE("each numeric [[sensitivity]] setting is refused just outside each end
   CHECK(SensitivityErrorOf("[[sensitivity]]\nname = \"s\"\nmethod = \"morris\"\ntrajectories = 4\nlevels = 3\n" + factors)
             .find("sensitivity[1].levels: 3 is odd") != std::string::npos);
 }
+
+}  // namespace studies_sensitivity_section_test

@@ -9,6 +9,8 @@
 #include "studies/doe_sampling.hpp"
 #include "studies/sobol_indices.hpp"
 
+namespace studies_sobol_indices_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using namespace clutchopt::sensitivity;
 
@@ -105,3 +107,5 @@ TEST_CASE("Morris effects of a linear model are exact, and trajectories move one
   CHECK(MorrisDesign{30, 3, 4, 9}.Point(17) == design.Point(17));
   CHECK(MorrisDesign{30, 3, 4, 10}.Point(16) != design.Point(16));
 }
+
+}  // namespace studies_sobol_indices_test

@@ -19,6 +19,8 @@
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_study_runner_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 using clutchopt::testing::TemporaryDirectory;
 namespace fs = std::filesystem;
@@ -217,3 +219,5 @@ TEST_CASE("study runner: every shipped study file passes the checks") {
   fs::current_path(previous);
   CHECK(studies >= 6);
 }
+
+}  // namespace studies_study_runner_test

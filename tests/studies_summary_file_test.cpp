@@ -17,6 +17,8 @@
 #include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_summary_file_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 namespace fs = std::filesystem;
 using clutchopt::testing::ReadTextFile;
 using clutchopt::testing::RunClutchopt;
@@ -175,3 +177,5 @@ TEST_CASE("a design_from summary of the wrong shape is refused", "[summary_file]
   WriteText(folder / "opt.json", R"({"kind": "optimize", "feasible": "yes"})");
   CheckRefused(folder, "run dp.toml --out out", "opt.json: the optimisation found no feasible optimum");
 }
+
+}  // namespace studies_summary_file_test

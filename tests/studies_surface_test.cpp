@@ -6,6 +6,8 @@
 #include "studies/surface.hpp"
 #include "studies/surface_section.hpp"
 
+namespace studies_surface_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 TEST_CASE("surface values equal direct evaluations of the model", "[surface]") {
@@ -99,3 +101,5 @@ TEST_CASE("[[surface]] axis points from the field list: each end accepted, just 
                     "--y spring.preload=1:1000:100001: POINTS 100001: allowed [2, 100000]");
   CHECK_THROWS_WITH(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:2.5"), "--x lever_angle_rad=0:0.3:2.5: POINTS 2.5: allowed [2, 100000]");
 }
+
+}  // namespace studies_surface_test

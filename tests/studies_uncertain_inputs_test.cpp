@@ -16,6 +16,8 @@
 #include "studies/uncertain_inputs.hpp"
 #include "tests/temporary_directory.hpp"
 
+namespace studies_uncertain_inputs_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
 using namespace clutchopt;
 
 namespace {
@@ -231,3 +233,5 @@ TEST_CASE("bad uncertain inputs give one message with file, line and field", "[u
   std::ofstream(folder / "summary.json") << summary.dump();
   CHECK(Message("diaphragm_fit = \"" + (folder / "summary.json").string() + "\"\n").find("covariance.matrix: covariance is") != std::string::npos);
 }
+
+}  // namespace studies_uncertain_inputs_test
