@@ -14,10 +14,11 @@ option(CLUTCHOPT_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(CLUTCHOPT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(CLUTCHOPT_BUILD_TESTS "Build the Catch2 tests" ON)
 option(CLUTCHOPT_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
-# The test executables and the studies library compile their files in batches of 8 as one
-# translation unit (CMake's UNITY_BUILD; tests/CMakeLists.txt and studies/CMakeLists.txt say
-# why). OFF compiles every file on its own (one-file rebuilds while editing).
-option(CLUTCHOPT_UNITY_BUILD "Compile the tests and the studies library in unity batches" ON)
+# The test executables, the studies and optimize libraries and the CLI compile their files
+# in batches of 8 as one translation unit (CMake's UNITY_BUILD; tests/CMakeLists.txt and
+# studies/CMakeLists.txt say why). OFF compiles every file on its own (one-file rebuilds
+# while editing; how a file that misses an include shows).
+option(CLUTCHOPT_UNITY_BUILD "Compile the tests, studies, optimize and the CLI in unity batches" ON)
 # Under ASan, Eigen stops trusting malloc's 16-byte alignment (__SANITIZE_ADDRESS__) and
 # switches to its offset "handmade" allocator, which is ABI-incompatible with libceres (built
 # without ASan): Eigen matrices freed across the boundary crash (bad-free in
