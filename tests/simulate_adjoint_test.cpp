@@ -17,57 +17,23 @@
 #include "simulate/closed_loop.hpp"
 #include "simulate/metrics.hpp"
 #include "simulate/sensitivity.hpp"
+#include "tests/closed_loop_test_support.hpp"
 
 namespace simulate_adjoint_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
+using testing::ActuatorParameter;
+using testing::AngleStep;
+using testing::ForceStep;
+using testing::Gain;
 
 namespace {
 
 using Jet = ceres::Jet<double, 5>;
 constexpr std::size_t kParameters = 5;
 
-template <class T>
-T& Gain(ForceAidedSystem<T>& system, std::size_t k) {
-  switch (k) {
-    case 0: return system.controller.position_gain;
-    case 1: return system.controller.position_integral_time;
-    case 2: return system.controller.position_derivative_time;
-    case 3: return system.controller.current_gain;
-    default: return system.controller.current_integral_time;
-  }
-}
-
-template <class T>
-T& ActuatorParameter(ForceAidedSystem<T>& system, std::size_t k) {
-  switch (k) {
-    case 0: return system.actuator.motor.back_emf_constant;
-    case 1: return system.actuator.motor.coil_resistance;
-    case 2: return system.actuator.spring.preload;
-    case 3: return system.actuator.lever.slider_arm;
-    default: return system.actuator.motor.rotor_inertia;
-  }
-}
-
 using Parameter = std::function<double&(ForceAidedSystem<double>&, std::size_t)>;
 using JetParameter = std::function<Jet&(ForceAidedSystem<Jet>&, std::size_t)>;
-
-Scenario AngleStep() {
-  Scenario s;
-  s.duration_s = 0.3;
-  s.sample_interval_s = 1e-3;
-  s.setpoints = {{0.01, 4.0}};
-  return s;
-}
-
-Scenario ForceStep() {
-  Scenario s;
-  s.duration_s = 0.3;
-  s.sample_interval_s = 1e-3;
-  s.setpoint_kind = SetpointKind::normal_force;
-  s.setpoints = {{0.01, 3000.0}};
-  return s;
-}
 
 // Problem 2's disturbance scenario: in equilibrium at the hold point lp* = 1.6 mm with
 // Fd = 0, a 15 N push at 0.2 s.

@@ -13,44 +13,20 @@
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
 #include "simulate/sensitivity.hpp"
+#include "tests/closed_loop_test_support.hpp"
 
 namespace simulate_sensitivity_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
+using testing::ActuatorParameter;
+using testing::AngleStep;
+using testing::ForceStep;
+using testing::Gain;
 
 namespace {
 
 using Jet = ceres::Jet<double, 6>;
 constexpr std::size_t kGains = 5;
-
-// Parameter k of the test: five controller gains.
-template <class T>
-T& Gain(ForceAidedSystem<T>& system, std::size_t k) {
-  switch (k) {
-    case 0: return system.controller.position_gain;
-    case 1: return system.controller.position_integral_time;
-    case 2: return system.controller.position_derivative_time;
-    case 3: return system.controller.current_gain;
-    default: return system.controller.current_integral_time;
-  }
-}
-
-Scenario AngleStep() {
-  Scenario s;
-  s.duration_s = 0.3;
-  s.sample_interval_s = 1e-3;
-  s.setpoints = {{0.01, 4.0}};
-  return s;
-}
-
-Scenario ForceStep() {
-  Scenario s;
-  s.duration_s = 0.3;
-  s.sample_interval_s = 1e-3;
-  s.setpoint_kind = SetpointKind::normal_force;
-  s.setpoints = {{0.01, 3000.0}};
-  return s;
-}
 
 // The metrics of the test, for any scalar.
 template <class T>
@@ -152,19 +128,6 @@ TEST_CASE("CVODES sensitivities of ITAE t50 energy and a sample match central di
       CHECK(cvodes[i].a == Approx(plain[i]).epsilon(1e-5));
     }
     CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return Gain(base, k); });
-  }
-}
-
-// Actuator parameters on a normal-force step: the command θm*(p) of the force lookup and
-// the plant carry derivatives.
-template <class T>
-T& ActuatorParameter(ForceAidedSystem<T>& system, std::size_t k) {
-  switch (k) {
-    case 0: return system.actuator.motor.back_emf_constant;
-    case 1: return system.actuator.motor.coil_resistance;
-    case 2: return system.actuator.spring.preload;
-    case 3: return system.actuator.lever.slider_arm;
-    default: return system.actuator.motor.rotor_inertia;
   }
 }
 
