@@ -143,7 +143,7 @@ clutchopt_add_test_executable(studies_engine_test
 # COST: ctest -j starts the tests that take longest first (a clean clone has no timings
 # yet), so that they overlap the many short ones instead of running alone at the end: the
 # package build (a Release compile of a consumer), the clang build of the CSV fuzz smoke run
-# and the MPI runs take 30-80 s each.
+# and the MPI runs take 5-11 s each on a quiet machine and 50-210 s under load.
 
 if(CLUTCHOPT_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   # OpenMPI keeps allocations to its exit that LeakSanitizer reports; suppressed for this test only
