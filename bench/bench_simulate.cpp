@@ -198,6 +198,7 @@ void BM_RightHandSide(benchmark::State& state) {
 }
 BENCHMARK_TEMPLATE(BM_RightHandSide, double);
 BENCHMARK_TEMPLATE(BM_RightHandSide, ceres::Jet<double, 7>);
+BENCHMARK_TEMPLATE(BM_RightHandSide, ceres::Jet<double, 8>);
 
 void BM_Rk4JetGradientOfItae(benchmark::State& state) {
   using J = ceres::Jet<double, 7>;
@@ -287,7 +288,9 @@ BENCHMARK(BM_MinimalCvodeProgram)->Unit(benchmark::kMillisecond);
 // simultaneous corrector, sensitivities in the error test or not. cost_ratio = CPU per
 // gradient / CPU per default simulation (BM_CvodeBdfStepAtZero/method:3), both measured
 // inside the benchmark.
-using GradientJet = ceres::Jet<double, 7>;
+// Jet<8> with 7 directions: what Problem 2 (optimize/pid_tuning.hpp) evaluates with (an even
+// dimension vectorises: one Jet<8> right-hand side costs ~0.85 of a Jet<7> one).
+using GradientJet = ceres::Jet<double, 8>;
 ForceAidedSystem<GradientJet> SeededGains() {
   ForceAidedSystem<GradientJet> system = CastSystem<GradientJet>(ForceAidedSystem<double>{});
   GradientJet* gains[7] = {&system.controller.position_gain,          &system.controller.position_integral_time,
@@ -422,29 +425,43 @@ const GradientJet& TrapezoidReference() {
   return reference;
 }
 
-// Forward sensitivities in the Problems' setting (staggered, in the error test, kinematic
-// outputs) with the accuracy against TrapezoidReference, for the table beside the adjoint.
+// Forward sensitivities in the Problems' setting (kinematic outputs, no energies, in the
+// error test) with the accuracy against TrapezoidReference, for the table beside the
+// adjoint and the accuracy-cost table of the three correctors. method 0: CVODES staggered
+// (the default), 1: CVODES simultaneous, 2: augmented (state and sensitivities as one ODE
+// in CVODE, SensitivitySettings::augmented); rtol = 10^(-rtol_exp10 / 10), atol = 1e-3 rtol;
+// CVODE's Newton convergence coefficient 10^(-nlconv_exp) (1: its default 0.1).
 void BM_CvodesGradientOfItaeStepAtZeroAccuracy(benchmark::State& state) {
   const ForceAidedSystem<GradientJet> system = SeededGains();
   SensitivityOptions options;
-  options.adaptive.relative_tolerance = 1e-5;
-  options.adaptive.absolute_tolerance = 1e-8;
+  options.adaptive.relative_tolerance = std::pow(10.0, -static_cast<double>(state.range(1)) / 10.0);
+  options.adaptive.absolute_tolerance = 1e-3 * options.adaptive.relative_tolerance;
+  options.adaptive.nonlinear_convergence_coefficient = std::pow(10.0, -static_cast<double>(state.range(2)));
+  options.settings.staggered = state.range(0) == 0;
+  options.settings.augmented = state.range(0) == 2;
   options.outputs.energies = false;
   options.outputs.forces = false;
   options.settings.parameter_scales = GainScales();
+  Trajectory<GradientJet> trajectory;
   GradientJet itae;
   double cpu = 0.0;
   std::int64_t count = 0;
   for (auto _ : state) {
     const double start = ThreadCpuSeconds();
-    itae = ItaeMotorAngle(SimulateSensitivities(system, Step36AtZero(), 7, options), 0.0, 1.0);
+    trajectory = SimulateSensitivities(system, Step36AtZero(), 7, options);
+    itae = ItaeMotorAngle(trajectory, 0.0, 1.0);
     benchmark::DoNotOptimize(itae.v);
     cpu += ThreadCpuSeconds() - start, ++count;
   }
   state.counters["error_rel"] = WorstScaledError(itae, TrapezoidReference());
+  state.counters["steps"] = static_cast<double>(trajectory.steps);
   ReportRatio(state, cpu, count);
 }
-BENCHMARK(BM_CvodesGradientOfItaeStepAtZeroAccuracy)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CvodesGradientOfItaeStepAtZeroAccuracy)
+    ->ArgNames({"method", "rtol_exp10", "nlconv_exp"})
+    ->ArgsProduct({{0, 1, 2}, {50, 55, 60, 65, 70}, {1}})
+    ->ArgsProduct({{2}, {50, 55, 60, 65, 70}, {2}})
+    ->Unit(benchmark::kMillisecond);
 
 // CVODES adjoint (simulate/adjoint.hpp): the gradient of the continuous ITAE ∫ t |36 − θm|
 // dt over [0, 1 s] w.r.t. the same 7 gains, one forward recording and one backward

@@ -63,6 +63,12 @@ struct CvodeSolver::Impl {
     return 0;
   }
 
+  // Block-diagonal Newton (UseBlockDiagonalNewton): block size (0 = off), the first
+  // block's right-hand side and its buffers, the per-state absolute tolerances.
+  std::size_t block_size = 0;
+  Rhs block_rhs;
+  std::vector<double> block_state, block_rate0, block_rate1, absolute_tolerances;
+
   // Quadrature structure: dynamic (d) and quadrature (q) state indices; LU of M_dd.
   std::vector<sunindextype> dynamic, quadratures;
   std::vector<double> jacobian;   // n × nd, column-major: J(:, dynamic)
@@ -143,6 +149,60 @@ struct CvodeSolver::Impl {
     } else {
       *jacobian_current = SUNFALSE;
     }
+    return self->FactorNewtonMatrix(gamma);
+  }
+
+  // The block-diagonal Newton matrix (UseBlockDiagonalNewton): J of the first block by
+  // forward differences of block_rhs with CVODE's increments over that block (as in
+  // LinearSystem), then the LU of M = I − γJ, used for every block by BlockSolve.
+  static int BlockLinearSystem(realtype, N_Vector y, N_Vector, SUNMatrix, booleantype jacobian_ok,
+                               booleantype* jacobian_current, realtype gamma, void* user, N_Vector, N_Vector,
+                               N_Vector weights) {
+    auto* self = static_cast<Impl*>(user);
+    const std::size_t nb = self->block_size;
+    if (!jacobian_ok) {
+      const double unit_roundoff = std::numeric_limits<double>::epsilon();
+      if (CVodeGetErrWeights(self->memory, weights) < 0) return -1;
+      realtype h = 0.0;
+      CVodeGetCurrentStep(self->memory, &h);
+      const double* w = N_VGetArrayPointer(weights);
+      double* p = self->block_state.data();
+      std::copy(N_VGetArrayPointer(y), N_VGetArrayPointer(y) + nb, p);
+      double* f0 = self->block_rate0.data();
+      double* f1 = self->block_rate1.data();
+      try {
+        self->block_rhs(p, f0);
+        ++self->rhs_calls;
+        double sum = 0.0;
+        for (std::size_t i = 0; i < nb; ++i) sum += (f0[i] * w[i]) * (f0[i] * w[i]);
+        const double norm = std::sqrt(sum / static_cast<double>(nb));
+        const double min_increment =
+            norm != 0.0 ? 1000.0 * std::abs(h) * unit_roundoff * static_cast<double>(nb) * norm : 1.0;
+        for (std::size_t c = 0; c < nb; ++c) {
+          const double saved = p[c];
+          const double increment = std::max(std::sqrt(unit_roundoff) * std::abs(saved), min_increment / w[c]);
+          p[c] = saved + increment;
+          self->block_rhs(p, f1);
+          ++self->rhs_calls;
+          p[c] = saved;
+          double* column = &self->jacobian[c * self->n];  // rows 0 .. nb of column c
+          for (std::size_t i = 0; i < nb; ++i) column[i] = (f1[i] - f0[i]) / increment;
+        }
+      } catch (...) {
+        return -1;
+      }
+      *jacobian_current = SUNTRUE;
+    } else {
+      *jacobian_current = SUNFALSE;
+    }
+    return self->FactorNewtonMatrix(gamma);
+  }
+
+  // M_dd = I − γJ_dd LU-factored with partial pivoting (row-major) and γ J_qd kept for
+  // the substitution in Solve. Returns CVODE's code: 0, or k + 1 when M is singular at k.
+  int FactorNewtonMatrix(double gamma) {
+    Impl* self = this;  // (the body as it was in LinearSystem)
+    const std::size_t nd = self->dynamic.size();
     // γ J_qd (row-major, nq × nd) for the substitution in Solve.
     const std::size_t nq = self->quadratures.size();
     for (std::size_t r = 0; r < nq; ++r)
@@ -214,6 +274,32 @@ struct CvodeSolver::Impl {
     return 0;
   }
 
+  // Solves diag(M, .., M) x = b block by block with the LU of BlockLinearSystem.
+  static int BlockSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    const auto* self = static_cast<const Impl*>(solver->content);
+    const std::size_t nb = self->block_size;
+    const double* lu = self->lu.data();
+    const std::size_t* pivot = self->pivot.data();
+    double* z = self->work.data();
+    for (std::size_t offset = 0; offset < self->n; offset += nb) {
+      const double* rhs = N_VGetArrayPointer(b) + offset;
+      std::copy(rhs, rhs + nb, z);
+      for (std::size_t k = 0; k < nb; ++k) std::swap(z[k], z[pivot[k]]);
+      for (std::size_t r = 1; r < nb; ++r) {
+        double value = z[r];
+        for (std::size_t c = 0; c < r; ++c) value -= lu[r * nb + c] * z[c];
+        z[r] = value;
+      }
+      for (std::size_t r = nb; r-- > 0;) {
+        double value = z[r];
+        for (std::size_t c = r + 1; c < nb; ++c) value -= lu[r * nb + c] * z[c];
+        z[r] = value / lu[r * nb + r];
+      }
+      std::copy(z, z + nb, N_VGetArrayPointer(x) + offset);
+    }
+    return 0;
+  }
+
   void Check(int flag, const char* what) const {
     if (flag < 0) throw std::runtime_error(std::string("CVODE ") + what + " failed with flag " + std::to_string(flag));
   }
@@ -261,9 +347,20 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
   if (!s.initialised) {
     s.Check(CVodeInit(s.memory, Impl::Callback, t0, s.y), "CVodeInit");
     s.Check(CVodeSetUserData(s.memory, &s), "CVodeSetUserData");
-    s.Check(CVodeSStolerances(s.memory, s.options.relative_tolerance, s.options.absolute_tolerance), "CVodeSStolerances");
+    if (s.absolute_tolerances.empty()) {
+      s.Check(CVodeSStolerances(s.memory, s.options.relative_tolerance, s.options.absolute_tolerance), "CVodeSStolerances");
+    } else {
+      N_Vector tolerances = N_VClone(s.y);
+      if (!tolerances) throw std::runtime_error("CVODE: N_VClone failed");
+      std::copy(s.absolute_tolerances.begin(), s.absolute_tolerances.end(), N_VGetArrayPointer(tolerances));
+      const int flag = CVodeSVtolerances(s.memory, s.options.relative_tolerance, tolerances);  // copies them
+      N_VDestroy(tolerances);
+      s.Check(flag, "CVodeSVtolerances");
+    }
     s.Check(CVodeSetMaxNumSteps(s.memory, s.options.max_steps), "CVodeSetMaxNumSteps");
     if (s.options.max_step_s > 0.0) s.Check(CVodeSetMaxStep(s.memory, s.options.max_step_s), "CVodeSetMaxStep");
+    if (s.options.nonlinear_convergence_coefficient != 0.1)
+      s.Check(CVodeSetNonlinConvCoef(s.memory, s.options.nonlinear_convergence_coefficient), "CVodeSetNonlinConvCoef");
     if (s.options.stiff) {
       s.matrix = SUNDenseMatrix(static_cast<sunindextype>(s.n), static_cast<sunindextype>(s.n), s.context);
       if (!s.matrix) throw std::runtime_error("CVODE: dense matrix creation failed");
@@ -276,7 +373,7 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
         s.linear_solver->ops->gettype = Impl::LinearSolverType;
         s.linear_solver->ops->getid = Impl::LinearSolverId;
         s.linear_solver->ops->setup = Impl::LinearSolverSetup;
-        s.linear_solver->ops->solve = Impl::LinearSolverSolve;
+        s.linear_solver->ops->solve = s.block_size > 0 ? Impl::BlockSolve : Impl::LinearSolverSolve;
         s.linear_solver->ops->free = Impl::LinearSolverFree;
         const std::size_t nd = s.dynamic.size();
         s.jacobian.assign(s.n * nd, 0.0);
@@ -289,7 +386,9 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
         if (!s.linear_solver) throw std::runtime_error("CVODE: dense linear solver creation failed");
       }
       s.Check(CVodeSetLinearSolver(s.memory, s.linear_solver, s.matrix), "CVodeSetLinearSolver");
-      if (structured) s.Check(CVodeSetLinSysFn(s.memory, Impl::LinearSystem), "CVodeSetLinSysFn");
+      if (structured)
+        s.Check(CVodeSetLinSysFn(s.memory, s.block_size > 0 ? Impl::BlockLinearSystem : Impl::LinearSystem),
+                "CVodeSetLinSysFn");
     } else {
       s.fixed_point = SUNNonlinSol_FixedPoint(s.y, 0, s.context);
       if (!s.fixed_point) throw std::runtime_error("CVODE: fixed-point nonlinear solver creation failed");
@@ -337,6 +436,26 @@ void CvodeSolver::EnableSensitivities(std::size_t count, const SensitivitySettin
   if (!s.sensitivities) throw std::runtime_error("CVODES: sensitivity vectors could not be created");
   s.sensitivity_buffer.assign(count * s.n, 0.0);
   s.sensitivity_rate_buffer.assign(count * s.n, 0.0);
+}
+
+void CvodeSolver::UseBlockDiagonalNewton(std::size_t block_size, Rhs block_rhs,
+                                         const std::vector<double>& absolute_tolerances) {
+  Impl& s = *impl_;
+  if (s.initialised) throw std::logic_error("CvodeSolver::UseBlockDiagonalNewton: call before the first Restart");
+  if (block_size == 0 || s.n % block_size != 0 || absolute_tolerances.size() != s.n || !s.options.stiff ||
+      !s.options.use_quadrature_structure || s.sensitivity_count > 0 || s.quadrature_count > 0)
+    throw std::invalid_argument(
+        "CvodeSolver::UseBlockDiagonalNewton: n must be a multiple of the block size, one tolerance per state, "
+        "BDF with use_quadrature_structure, no CVODES sensitivities or quadratures");
+  s.block_size = block_size;
+  s.block_rhs = std::move(block_rhs);
+  s.absolute_tolerances = absolute_tolerances;
+  s.dynamic.clear();
+  s.quadratures.clear();
+  for (std::size_t i = 0; i < block_size; ++i) s.dynamic.push_back(static_cast<sunindextype>(i));
+  s.block_state.assign(block_size, 0.0);
+  s.block_rate0.assign(block_size, 0.0);
+  s.block_rate1.assign(block_size, 0.0);
 }
 
 void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs, const double* s0, SensitivityRhs sensitivity_rhs) {

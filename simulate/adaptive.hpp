@@ -36,6 +36,11 @@ struct AdaptiveOptions {
   double absolute_tolerance = 1e-10;  ///< CVODE abstol, every state [state unit]
   double max_step_s = 0.0;            ///< largest step [s]; 0 = unlimited
   long max_steps = 2000000;           ///< per output interval
+  /// CVODE's safety factor in the Newton convergence test (CVodeSetNonlinConvCoef; its
+  /// default 0.1) [1]. Smaller: more Newton iterations per step, the corrector closer to
+  /// the BDF solution — matters with SensitivitySettings::augmented, whose block-diagonal
+  /// Newton matrix converges linearly on the sensitivities (docs/dynamics-performance.md).
+  double nonlinear_convergence_coefficient = 0.1;
   bool stiff = true;                  ///< BDF + Newton (true) or Adams + fixed point (false)
   /// BDF: Jacobian and LU over the non-quadrature states only (see the top); false =
   /// CVODE's dense difference-quotient Jacobian and dense LU over every state.
@@ -75,6 +80,12 @@ struct AdaptiveOptions {
 
 /// How CVODES integrates forward sensitivities (simulate/sensitivity.hpp).
 struct SensitivitySettings {
+  /// true: the state and its sensitivities as one ODE z = (x, s_1 .. s_m) in plain CVODE
+  /// (one right-hand side, a Jet pass, gives f and every J s_j + ∂f/∂p_j; one local error
+  /// test in one WRMS norm over all of z; the Newton matrix block-diagonal, M = I − γJ for
+  /// each block, as in CVODES' simultaneous corrector). false: CVODES' sensitivity module
+  /// (`staggered`, `error_control` below).
+  bool augmented = false;
   /// CV_STAGGERED (true: the state's Newton iteration converges first, then the
   /// sensitivities') or CV_SIMULTANEOUS (false: one Newton iteration over both).
   bool staggered = true;
@@ -112,6 +123,14 @@ class CvodeSolver {
   void Restart(double t0, const double* x0, Rhs rhs, const double* s0, SensitivityRhs sensitivity_rhs);
   /// AdvanceTo that also writes the sensitivities at t (count × n).
   void AdvanceTo(double t, double stop_time, double* x, double* s);
+  /// Before the first Restart, for an ODE whose n states are blocks of `block_size`: the
+  /// first block x' = f(x) on its own, each further block s' = J(x) s + b(x) (forward
+  /// sensitivities integrated as states, SensitivitySettings::augmented). The Newton matrix
+  /// is taken block-diagonal, diag(M, .., M) with M = I − γJ (the coupling ∂(J s)/∂x left
+  /// out: CVODES' simultaneous-corrector approximation); J by forward differences of
+  /// `block_rhs` (the first block's rates from the first block alone), M LU-factored once
+  /// for every block. `absolute_tolerances`: CVODE's abstol per state (n values).
+  void UseBlockDiagonalNewton(std::size_t block_size, Rhs block_rhs, const std::vector<double>& absolute_tolerances);
   /// Before the first Restart: integrate `count` pure quadratures beside the ODE
   /// (CVodeQuadInit; in the local error test with the same tolerances, never in Newton).
   void EnableQuadratures(std::size_t count);

@@ -10,7 +10,14 @@
 // the same code as the simulation: exact, no difference quotients). The state is
 // integrated with the plain double right-hand side, the sensitivities by CVODES in the same
 // BDF steps (staggered or simultaneous corrector, SensitivitySettings), so x is the CVODE
-// trajectory and s its derivative up to the tolerances. At every sample the outputs are
+// trajectory and s its derivative up to the tolerances. Or (SensitivitySettings::augmented)
+// z = (x, s_1 .. s_m) is one ODE in plain CVODE: its right-hand side is that Jet pass alone
+// (values: f, derivative parts: J s_j + ∂f/∂p_j), one error test in one WRMS norm over z,
+// the Newton matrix diag(M, .., M), M = I − γJ with J of the state by differences — fewer
+// and longer vector operations than CVODES' per-sensitivity ones, and no separate
+// sensitivity corrector; the coupling ∂(J s)/∂x left out of M makes the sensitivities'
+// Newton iteration converge linearly, so at a given tolerance they are less accurate
+// (docs/dynamics-performance.md). At every sample the outputs are
 // the System's Outputs evaluated with x = Jet(x, s): y(x(p), p) and dy/dp = ∂y/∂x s + ∂y/∂p,
 // exactly (chain rule by the Jets). The result is a Trajectory<Jet<N>>, so every metric of
 // simulate/metrics.hpp (ITAE, energies, sampled constraints, crossing times) gets its
@@ -29,6 +36,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <limits>
 #include <string>
@@ -131,8 +139,14 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
     return packed;
   };
 
-  CvodeSolver solver(ni, options.adaptive, energies ? quadrature : std::vector<bool>{});
-  solver.EnableSensitivities(m, options.settings);
+  // CVODES' sensitivity module on the ni states, or (augmented) plain CVODE on
+  // z = (y, sy), ni (1 + m) states, with the sensitivities' tolerances of
+  // CVodeSensEEtolerances: abstol / |p̄_j| for s_j (rtol shared).
+  const bool augmented = options.settings.augmented;
+  std::vector<double> z;
+  CvodeSolver solver(augmented ? ni * (1 + m) : ni, options.adaptive,
+                     energies && !augmented ? quadrature : std::vector<bool>{});
+  if (!augmented) solver.EnableSensitivities(m, options.settings);
 
   std::vector<double> events;
   for (const auto& e : scenario.setpoints) events.push_back(e.time_s);
@@ -171,6 +185,31 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t k = 0; k < ni; ++k) rates[j * ni + k] = out[integrated[k]].v[static_cast<int>(j)];
   };
+  // Augmented: one Jet pass gives the state's rates (values) and the sensitivities' (the
+  // derivative parts) for z = (y, sy).
+  auto augmented_rhs = [&](const double* state, double* rate) {
+    for (std::size_t k = 0; k < ni; ++k) {
+      Jet& entry = in[integrated[k]];
+      entry.a = state[k];
+      for (std::size_t j = 0; j < m; ++j) entry.v[static_cast<int>(j)] = state[(1 + j) * ni + k];
+    }
+    typename System::StateVector out;
+    system.Derivative(in, command, disturbance, out, energies);
+    for (std::size_t k = 0; k < ni; ++k) rate[k] = out[integrated[k]].a;
+    for (std::size_t j = 0; j < m; ++j)
+      for (std::size_t k = 0; k < ni; ++k) rate[(1 + j) * ni + k] = out[integrated[k]].v[static_cast<int>(j)];
+  };
+  if (augmented) {
+    std::vector<double> tolerances(ni * (1 + m), options.adaptive.absolute_tolerance);
+    for (std::size_t j = 0; j < m; ++j) {
+      const auto& scales = options.settings.parameter_scales;
+      const double scale = j < scales.size() && std::isfinite(scales[j]) && scales[j] != 0.0 ? std::abs(scales[j]) : 1.0;
+      std::fill(tolerances.begin() + static_cast<std::ptrdiff_t>((1 + j) * ni),
+                tolerances.begin() + static_cast<std::ptrdiff_t>((2 + j) * ni), options.adaptive.absolute_tolerance / scale);
+    }
+    solver.UseBlockDiagonalNewton(ni, rhs, tolerances);
+    z.assign(ni * (1 + m), 0.0);
+  }
   auto restart = [&](double t0) {
     command = system.MotorAngleCommand(scenario.setpoint_kind,
                                        ScheduleValue(scenario.initial_setpoint, scenario.setpoints, t0));
@@ -189,7 +228,13 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
                        std::all_of(sensitivity_rate.begin(), sensitivity_rate.end(), [](double r) { return r == 0.0; });
       if (at_equilibrium) return;
     }
-    solver.Restart(t0, y.data(), rhs, sy.data(), sensitivity_rhs);
+    if (augmented) {
+      std::copy(y.begin(), y.end(), z.begin());
+      std::copy(sy.begin(), sy.end(), z.begin() + static_cast<std::ptrdiff_t>(ni));
+      solver.Restart(t0, z.data(), augmented_rhs);
+    } else {
+      solver.Restart(t0, y.data(), rhs, sy.data(), sensitivity_rhs);
+    }
   };
   std::array<double, n> sampled_state{};
   std::vector<double> sampled_sensitivities;
@@ -199,7 +244,13 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
   for (std::size_t g = 0; g < grid.times.size(); ++g) {
     const double target = grid.times[g];
     if (target > t) {
-      if (!at_equilibrium) {
+      if (at_equilibrium) {
+      } else if (augmented) {
+        solver.AdvanceTo(target, segment_end, z.data());
+        std::copy(z.begin(), z.begin() + static_cast<std::ptrdiff_t>(ni), y.begin());
+        std::copy(z.begin() + static_cast<std::ptrdiff_t>(ni), z.end(), sy.begin());
+        scatter();
+      } else {
         solver.AdvanceTo(target, segment_end, y.data(), sy.data());
         scatter();
       }

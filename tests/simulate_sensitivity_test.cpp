@@ -76,11 +76,20 @@ ForceAidedSystem<Jet> Seeded() {
   return system;
 }
 
-SensitivityOptions Options(bool staggered) {
+// The three correctors of SensitivitySettings: CVODES staggered, CVODES simultaneous, and
+// the state with its sensitivities as one ODE in CVODE (augmented).
+enum class Corrector { staggered, simultaneous, augmented };
+
+const char* CorrectorName(Corrector corrector) {
+  return corrector == Corrector::staggered ? "staggered" : corrector == Corrector::simultaneous ? "simultaneous" : "augmented";
+}
+
+SensitivityOptions Options(Corrector corrector = Corrector::staggered) {
   SensitivityOptions o;
   o.adaptive.relative_tolerance = 1e-8;
   o.adaptive.absolute_tolerance = 1e-10;
-  o.settings.staggered = staggered;
+  o.settings.staggered = corrector == Corrector::staggered;
+  o.settings.augmented = corrector == Corrector::augmented;
   ForceAidedSystem<double> base;
   for (std::size_t k = 0; k < kGains; ++k) o.settings.parameter_scales.push_back(Gain(base, k));
   return o;
@@ -116,11 +125,11 @@ TEST_CASE("CVODES sensitivities of ITAE t50 energy and a sample match central di
   const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return Metrics(t); });
   const ForceAidedSystem<Jet> system = Seeded();
   const auto rk4 = Metrics(SimulateFixedStep(system, scenario, 1e-4));
-  for (bool staggered : {true, false}) {
-    const Trajectory<Jet> trajectory = SimulateSensitivities(system, scenario, kGains, Options(staggered));
+  for (Corrector corrector : {Corrector::staggered, Corrector::simultaneous, Corrector::augmented}) {
+    const Trajectory<Jet> trajectory = SimulateSensitivities(system, scenario, kGains, Options(corrector));
     REQUIRE(trajectory.integrator == "cvodes");
     const auto cvodes = Metrics(trajectory);
-    INFO("staggered " << staggered);
+    INFO("corrector " << CorrectorName(corrector));
     // Values: the CVODE trajectory itself (same integrator at rtol 1e-8).
     const auto plain = Metrics(SimulateAdaptive(ForceAidedSystem<double>{}, scenario, Tight()));
     for (std::size_t i = 0; i < 4; ++i) {
@@ -152,7 +161,7 @@ std::array<std::array<double, 4>, kGains> ActuatorCentralDifferences(const Scena
 // The system with the actuator parameters seeded, and the options with their scales.
 std::pair<ForceAidedSystem<Jet>, SensitivityOptions> ActuatorSeeded() {
   ForceAidedSystem<Jet> system = CastSystem<Jet>(ForceAidedSystem<double>{});
-  SensitivityOptions options = Options(true);
+  SensitivityOptions options = Options();
   options.settings.parameter_scales.clear();
   for (std::size_t k = 0; k < kGains; ++k) {
     ActuatorParameter(system, k).v[static_cast<int>(k)] = 1.0;
@@ -203,6 +212,9 @@ TEST_CASE("sensitivities without energies and with kinematic outputs match centr
   auto [system, options] = ActuatorSeeded();
   options.outputs.energies = false;
   options.outputs.forces = false;
+  const bool augmented = GENERATE(false, true);
+  INFO("augmented " << augmented);
+  options.settings.augmented = augmented;
   const Trajectory<Jet> trajectory = SimulateSensitivities(system, scenario, kGains, options);
   const auto cvodes = KinematicMetrics(trajectory);
   const auto rk4 = KinematicMetrics(SimulateFixedStep(system, scenario, 1e-4));
@@ -221,11 +233,44 @@ TEST_CASE("sensitivities without energies but with force outputs match central d
   const Scenario scenario = AngleStep();
   const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceOutputMetrics(t); });
   const ForceAidedSystem<Jet> system = Seeded();
-  SensitivityOptions options = Options(true);
+  SensitivityOptions options = Options();
   options.outputs.energies = false;
   const auto cvodes = ForceOutputMetrics(SimulateSensitivities(system, scenario, kGains, options));
   const auto rk4 = ForceOutputMetrics(SimulateFixedStep(system, scenario, 1e-4));
   CheckAgainst(cvodes, reference, rk4, [](std::size_t k) { ForceAidedSystem<double> base; return Gain(base, k); });
+}
+
+// The augmented corrector converges to the same derivatives as CVODES' staggered one, two
+// different iterations and error tests: at rtol 1e-10 (Newton convergence coefficient
+// 0.01) within 1e-8 of the largest scaled entry of each metric (4e-10 when written); at
+// looser tolerances the augmented one is the less accurate (docs/dynamics-performance.md).
+// The gains on the normal-force step, the kinematic outputs.
+TEST_CASE("augmented and staggered sensitivities agree at tight tolerances", "[simulate][sensitivity]") {
+  const Scenario scenario = ForceStep();
+  const ForceAidedSystem<Jet> system = Seeded();
+  SensitivityOptions staggered = Options(Corrector::staggered), augmented = Options(Corrector::augmented);
+  for (SensitivityOptions* o : {&staggered, &augmented}) {
+    o->adaptive.relative_tolerance = 1e-10;
+    o->adaptive.absolute_tolerance = 1e-12;
+    o->adaptive.nonlinear_convergence_coefficient = 0.01;
+    o->outputs.energies = false;
+    o->outputs.forces = false;
+  }
+  const auto a = KinematicMetrics(SimulateSensitivities(system, scenario, kGains, augmented));
+  const auto b = KinematicMetrics(SimulateSensitivities(system, scenario, kGains, staggered));
+  ForceAidedSystem<double> base;  // (Gain gives a reference)
+  for (std::size_t i = 0; i < 4; ++i) {
+    double scale = 0.0;
+    for (std::size_t k = 0; k < kGains; ++k) scale = std::max(scale, std::abs(Gain(base, k) * b[i].v[static_cast<int>(k)]));
+    REQUIRE(scale > 0.0);
+    CHECK(a[i].a == Approx(b[i].a).epsilon(1e-8));
+    for (std::size_t k = 0; k < kGains; ++k) {
+      const double p = Gain(base, k);
+      INFO("metric " << i << " gain " << k << ": augmented " << p * a[i].v[static_cast<int>(k)] << " staggered "
+                     << p * b[i].v[static_cast<int>(k)] << " scale " << scale);
+      CHECK(std::abs(p * (a[i].v[static_cast<int>(k)] - b[i].v[static_cast<int>(k)])) <= 1e-8 * scale);
+    }
+  }
 }
 
 }  // namespace simulate_sensitivity_test
