@@ -98,17 +98,26 @@ void BM_ParseCsv(benchmark::State& state) {
 }
 
 // The benchmark data as CSV (17 significant digits) for bench_fit_python.py, and the fits'
-// results, for comparing values as well as times.
-void ExportData(const std::string& folder) {
+// results, for comparing values as well as times. False (and a message) when a file cannot
+// be written, e.g. `folder` does not exist.
+bool ExportData(const std::string& folder) {
+  const auto written = [](std::ofstream& stream, const std::string& file) {
+    stream.flush();
+    if (stream) return true;
+    std::fprintf(stderr, "bench_fit: cannot write %s (does the folder exist?)\n", file.c_str());
+    return false;
+  };
   for (bool normal_force : {false, true}) {
     const ForceTravelData data = Data(normal_force);
-    std::ofstream csv(folder + (normal_force ? "/normal.csv" : "/poly.csv"));
+    const std::string file = folder + (normal_force ? "/normal.csv" : "/poly.csv");
+    std::ofstream csv(file);
     csv << "travel_mm,force_N\n";
     char line[96];
     for (std::size_t i = 0; i < data.size(); ++i) {
       std::snprintf(line, sizeof line, "%.17g,%.17g\n", data.travel_m[i] * 1e3, data.force_N[i]);
       csv << line;
     }
+    if (!written(csv, file)) return false;
   }
   std::ofstream json(folder + "/clutchopt.json");
   json << "{\n";
@@ -131,7 +140,9 @@ void ExportData(const std::string& folder) {
     json << "], \"rss_N2\": " << number << "}" << (k + 1 < 4 ? "," : "") << "\n";
   }
   json << "}\n";
+  if (!written(json, folder + "/clutchopt.json")) return false;
   std::printf("wrote %s/{poly.csv,normal.csv,clutchopt.json}\n", folder.c_str());
+  return true;
 }
 
 }  // namespace
@@ -155,8 +166,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i < argc; ++i) {
     const std::string argument = argv[i];
     if (argument.rfind("--export-data=", 0) == 0) {
-      ExportData(argument.substr(std::strlen("--export-data=")));
-      return 0;
+      return ExportData(argument.substr(std::strlen("--export-data="))) ? 0 : 1;
     }
   }
   benchmark::Initialize(&argc, argv);
