@@ -238,6 +238,25 @@ struct CvodeSolver::Impl {
     SUNLinSolFreeEmpty(solver);
     return 0;
   }
+  // z ← M_dd⁻¹ z in place (nd values) by the LU of FactorNewtonMatrix. Each row's sum in a
+  // register (the same operations in the same order as z[r] -= l_rc z[c] in place,
+  // without a store and reload per term).
+  void SolveWithLu(double* z) const {
+    const std::size_t nd = dynamic.size();
+    const double* factors = lu.data();
+    for (std::size_t k = 0; k < nd; ++k) std::swap(z[k], z[pivot[k]]);
+    for (std::size_t r = 1; r < nd; ++r) {
+      double value = z[r];
+      for (std::size_t c = 0; c < r; ++c) value -= factors[r * nd + c] * z[c];
+      z[r] = value;
+    }
+    for (std::size_t r = nd; r-- > 0;) {
+      double value = z[r];
+      for (std::size_t c = r + 1; c < nd; ++c) value -= factors[r * nd + c] * z[c];
+      z[r] = value / factors[r * nd + r];
+    }
+  }
+
   // Solves M x = b: M_dd x_d = b_d by the LU, then x_q = b_q − M_qd x_d = b_q + γ J_qd x_d
   // (M_qq = I, M_dq = 0).
   static int LinearSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
@@ -245,26 +264,12 @@ struct CvodeSolver::Impl {
     const std::size_t nd = self->dynamic.size(), nq = self->quadratures.size();
     const double* rhs = N_VGetArrayPointer(b);
     double* solution = N_VGetArrayPointer(x);
-    const double* lu = self->lu.data();
     const double* coupling = self->coupling.data();
     double* z = self->work.data();
     const sunindextype* dynamic = self->dynamic.data();
     const sunindextype* quadratures = self->quadratures.data();
-    const std::size_t* pivot = self->pivot.data();
     for (std::size_t r = 0; r < nd; ++r) z[r] = rhs[dynamic[r]];
-    for (std::size_t k = 0; k < nd; ++k) std::swap(z[k], z[pivot[k]]);
-    // Each row's sum in a register (the same operations in the same order as
-    // z[r] -= l_rc z[c] in place, without a store and reload per term).
-    for (std::size_t r = 1; r < nd; ++r) {
-      double value = z[r];
-      for (std::size_t c = 0; c < r; ++c) value -= lu[r * nd + c] * z[c];
-      z[r] = value;
-    }
-    for (std::size_t r = nd; r-- > 0;) {
-      double value = z[r];
-      for (std::size_t c = r + 1; c < nd; ++c) value -= lu[r * nd + c] * z[c];
-      z[r] = value / lu[r * nd + r];
-    }
+    self->SolveWithLu(z);
     for (std::size_t r = 0; r < nq; ++r) {
       double value = rhs[quadratures[r]];
       for (std::size_t c = 0; c < nd; ++c) value += coupling[r * nd + c] * z[c];
@@ -278,23 +283,11 @@ struct CvodeSolver::Impl {
   static int BlockSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
     const auto* self = static_cast<const Impl*>(solver->content);
     const std::size_t nb = self->block_size;
-    const double* lu = self->lu.data();
-    const std::size_t* pivot = self->pivot.data();
     double* z = self->work.data();
     for (std::size_t offset = 0; offset < self->n; offset += nb) {
       const double* rhs = N_VGetArrayPointer(b) + offset;
       std::copy(rhs, rhs + nb, z);
-      for (std::size_t k = 0; k < nb; ++k) std::swap(z[k], z[pivot[k]]);
-      for (std::size_t r = 1; r < nb; ++r) {
-        double value = z[r];
-        for (std::size_t c = 0; c < r; ++c) value -= lu[r * nb + c] * z[c];
-        z[r] = value;
-      }
-      for (std::size_t r = nb; r-- > 0;) {
-        double value = z[r];
-        for (std::size_t c = r + 1; c < nb; ++c) value -= lu[r * nb + c] * z[c];
-        z[r] = value / lu[r * nb + r];
-      }
+      self->SolveWithLu(z);
       std::copy(z, z + nb, N_VGetArrayPointer(x) + offset);
     }
     return 0;
