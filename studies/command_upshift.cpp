@@ -36,6 +36,7 @@ void RegisterUpshiftCommand(CLI::App& app) {
     if (o->actuator_model == "quasi-static") spec.settings.actuator_model = ActuatorModel::quasi_static;
     else if (o->actuator_model != "dynamic")
       throw InputError("--actuator-model " + o->actuator_model + ": expected dynamic or quasi-static");
+    CheckUpshiftSetting("time_step_s", o->step, "--step");
     spec.settings.time_step = o->step;
     for (const auto& assignment : o->shift_set) ApplyUpshiftAssignment(spec, assignment);
     CheckUpshiftSpec(spec, "");

@@ -106,13 +106,18 @@ std::vector<std::string> UpshiftFieldNames() {
 }
 
 void SetUpshiftField(UpshiftSpec& spec, const std::string& name, double value, const std::string& where,
-                     const std::string& origin) {
+                     const std::string& origin, const std::string& option) {
   bool found = false;
   VisitSpecFields(spec, [&](const char* group, double& x, const FieldInfo& info) {
     if (found || name != std::string(group) + "." + info.name) return;
     found = true;
-    if (!std::isfinite(value) || value < info.lower || value > info.upper)
-      throw InputError(where + name + ": value " + FormatNumber(value) + " is out of range; allowed " + RangeText(info));
+    // The model's entry as a setting: one range and one check for the study file and the flag.
+    const SettingInfo setting = ModelFieldSetting(info);
+    if (!std::isfinite(value) || !setting_fields::InRange(value, setting)) {
+      const std::string allowed = setting_fields::AllowedRange(setting, false);
+      if (!option.empty()) throw setting_fields::OptionOutOfRange(option, allowed);
+      throw setting_fields::OutOfRange(where, name, FormatNumber(value), allowed);
+    }
     x = value;
   });
   if (!found) throw InputError(where + name + ": unknown upshift field; see `clutchopt upshift --help` (groups: " +
@@ -216,13 +221,17 @@ void ApplyUpshiftAssignment(UpshiftSpec& spec, const std::string& assignment) {
   const auto value = equals == std::string::npos ? std::nullopt : ParseDecimalNumber(assignment.substr(equals + 1));
   if (!value)
     throw InputError("--shift-set " + assignment + ": expected GROUP.FIELD=NUMBER, e.g. engine.throttle=0.3");
-  SetUpshiftField(spec, Trim(assignment.substr(0, equals)), *value, "--shift-set ", "--shift-set");
+  SetUpshiftField(spec, Trim(assignment.substr(0, equals)), *value, "--shift-set ", "--shift-set", "--shift-set " + assignment);
+}
+
+void CheckUpshiftSetting(const char* key, double value, const std::string& option) {
+  CheckOptionSetting<UpshiftSettings>(kUpshiftSettingFields, key, value, option);
 }
 
 void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
   const UpshiftSettings& s = spec.settings;
   auto require = [&](bool ok, const std::string& field, double value, const std::string& range) {
-    if (!ok) throw InputError(where + field + ": value " + FormatNumber(value) + " is out of range; allowed " + range);
+    if (!ok) throw setting_fields::OutOfRange(where, field, FormatNumber(value), range);
   };
   // The ranges of the field list (a study's values were checked as they were read; this
   // checks `clutchopt upshift`'s options), then the cross-field rules.

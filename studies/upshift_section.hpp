@@ -63,15 +63,22 @@ std::vector<std::string> UpshiftFieldNames();
 /// Sets one field "group.field" (e.g. "driveline.shaft_stiffness", "engine.throttle",
 /// "upshift.shift_engine_speed"); `where` prefixes messages ("file:12: upshift[1]."),
 /// `origin` is recorded as where the field was set ("file:12", "--shift-set"). Throws
-/// InputError naming where, the field and its allowed range.
+/// InputError naming where, the field and its allowed range (the model's field list, as a
+/// setting: studies/setting_fields.hpp), "file:12: upshift[1].engine.throttle: 1.5 is out
+/// of range; allowed [0, 1]"; in the flag's form, "OPTION: allowed [0, 1]", when `option`
+/// (the assignment as typed, "--shift-set engine.throttle=1.5") is given.
 void SetUpshiftField(UpshiftSpec& spec, const std::string& name, double value, const std::string& where,
-                     const std::string& origin);
+                     const std::string& origin, const std::string& option = "");
 
 /// Reads one [[upshift]] table; throws InputError with file, line and field.
 UpshiftSpec ReadUpshiftSpec(const TomlContext& context);
 
 /// Parses "group.field=value" from the command line (--shift-set) into the spec.
 void ApplyUpshiftAssignment(UpshiftSpec& spec, const std::string& assignment);
+
+/// Checks a `clutchopt upshift` option that sets run setting `key` (time_step_s, ...) against
+/// the [[upshift]] key's range: "--step 0.001: allowed [1e-07, 0.0001] s".
+void CheckUpshiftSetting(const char* key, double value, const std::string& option);
 
 /// Checks the spec (ranges, settings); throws InputError with `where` in front.
 void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where);

@@ -59,8 +59,7 @@ TEST_CASE("bad [[upshift]] input names file and line and field and range", "[ups
                     Contains("shift_engine_speed") && Contains("below engine.idle_speed"));
   CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\nspeed = 3\n"), Contains("study.toml:3:") && Contains("unknown key"));
   UpshiftSpec spec;
-  CHECK_THROWS_WITH(ApplyUpshiftAssignment(spec, "clutch.static_friction=5"),
-                    Contains("--shift-set") && Contains("clutch.static_friction") && Contains("[1e-06, 2]"));
+  CHECK_THROWS_WITH(ApplyUpshiftAssignment(spec, "clutch.static_friction=5"), "--shift-set clutch.static_friction=5: allowed [1e-06, 2]");
   CHECK_THROWS_AS(ApplyUpshiftAssignment(spec, "engine.throttle"), InputError);
 }
 
@@ -106,11 +105,11 @@ TEST_CASE("each [[upshift]] run setting is refused just outside each end of its 
   }
   // Both periods at least time_step_s (cross-field).
   CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\ncontrol_period_s = 1e-5\n"),
-                    Contains("upshift[1].control_period_s: value 1e-05 is out of range; allowed [time_step_s, 0.1] s"));
+                    Contains("upshift[1].control_period_s: 1e-05 is out of range; allowed [time_step_s, 0.1] s"));
   // `clutchopt upshift`'s options (no file): the same ranges through CheckUpshiftSpec.
   UpshiftSpec spec;
   spec.settings.post_shift_time = 11.0;
-  CHECK_THROWS_WITH(CheckUpshiftSpec(spec, "--"), "--post_shift_time_s: value 11 is out of range; allowed [0, 10] s");
+  CHECK_THROWS_WITH(CheckUpshiftSpec(spec, "--"), "--post_shift_time_s: 11 is out of range; allowed [0, 10] s");
   spec.settings.post_shift_time = 10.0;
   CHECK_NOTHROW(CheckUpshiftSpec(spec, "--"));
 }
@@ -144,6 +143,69 @@ TEST_CASE("[[upshift]] shift point from one field list: rad/s or rpm, the model'
   CHECK(message("shift_engine_speed = 300\nshift_engine_speed_rpm = 3000\n") ==
         "study.toml:4: upshift[1].shift_engine_speed_rpm: give shift_engine_speed or shift_engine_speed_rpm, not both");
   CHECK(message("shift_engine_speed = \"fast\"\n") == "study.toml:3: upshift[1].shift_engine_speed: expected a number");
+}
+
+TEST_CASE("[[upshift]] model fields and --shift-set share one range: each end accepted, just outside refused", "[upshift][study]") {
+  // Ranges as model/engine_map.hpp, model/clutch_torque.hpp and model/upshift.hpp give them,
+  // written here independently: field, lower end, just below, upper end, just above, allowed.
+  struct Range {
+    const char* group;
+    const char* key;
+    const char* lower;
+    const char* below;
+    const char* upper;
+    const char* above;
+    const char* allowed;
+  };
+  const Range ranges[] = {
+      {"engine", "throttle", "0", "-1e-09", "1", "1.000000001", "[0, 1]"},
+      {"engine", "idle_speed", "0", "-1e-09", "300", "300.000001", "[0, 300] rad/s"},
+      {"clutch", "static_friction", "1e-06", "9.99e-07", "2", "2.000001", "[1e-06, 2]"},
+      {"driveline", "shaft_stiffness", "1e-06", "9.99e-07", "10000000", "10000000.1", "[1e-06, 10000000] N*m/rad"},
+  };
+  for (const Range& range : ranges) {
+    const std::string field = std::string(range.group) + "." + range.key;
+    CAPTURE(field);
+    // The study file: the table's line, the section's path, the field, the allowed range.
+    for (const char* outside : {range.below, range.above}) {
+      const std::string text = "[[upshift]]\nname = \"a\"\n" + std::string(range.group) + " = { " + range.key + " = " + outside + " }\n";
+      CHECK_THROWS_WITH(Read(text), "study.toml:3: upshift[1]." + field + ": " + outside + " is out of range; allowed " + range.allowed);
+    }
+    // The flag: the same range, in the flag's form.
+    for (const char* outside : {range.below, range.above}) {
+      UpshiftSpec spec;
+      CHECK_THROWS_WITH(ApplyUpshiftAssignment(spec, field + "=" + outside),
+                        "--shift-set " + field + "=" + outside + ": allowed " + range.allowed);
+    }
+    // Each end accepted by both (the range check; cross-field rules come after, in CheckUpshiftSpec).
+    for (const char* end : {range.lower, range.upper}) {
+      UpshiftSpec from_flag, from_file;
+      CHECK_NOTHROW(ApplyUpshiftAssignment(from_flag, field + "=" + end));
+      CHECK_NOTHROW(SetUpshiftField(from_file, field, std::stod(end), "study.toml:3: upshift[1].", "study.toml:3"));
+      CHECK(from_flag.origin.at(field) == "--shift-set");
+      CHECK(from_file.origin.at(field) == "study.toml:3");
+    }
+  }
+  // A whole section at both ends of the throttle.
+  CHECK(Read("[[upshift]]\nname = \"a\"\nengine = { throttle = 1 }\n").params.engine.throttle == 1.0);
+  CHECK(Read("[[upshift]]\nname = \"a\"\nengine = { throttle = 0 }\n").params.engine.throttle == 0.0);
+  // The shift point: the study key and the flag refuse 700.001 rad/s with the same [1, 700].
+  UpshiftSpec spec;
+  CHECK_THROWS_WITH(ApplyUpshiftAssignment(spec, "upshift.shift_engine_speed=700.001"),
+                    "--shift-set upshift.shift_engine_speed=700.001: allowed [1, 700] rad/s");
+  CHECK_NOTHROW(ApplyUpshiftAssignment(spec, "upshift.shift_engine_speed=700"));
+  CHECK(spec.params.shift_engine_speed == 700.0);
+}
+
+TEST_CASE("clutchopt upshift --step and the time_step_s key share one range", "[upshift][study]") {
+  // [1e-07, 0.0001] s, as the section's documentation gives it.
+  CHECK_THROWS_WITH(CheckUpshiftSetting("time_step_s", 1e-3, "--step"), "--step 0.001: allowed [1e-07, 0.0001] s");
+  CHECK_THROWS_WITH(CheckUpshiftSetting("time_step_s", 9.9999999e-08, "--step"), "--step 9.9999999e-08: allowed [1e-07, 0.0001] s");
+  CHECK_NOTHROW(CheckUpshiftSetting("time_step_s", 1e-7, "--step"));
+  CHECK_NOTHROW(CheckUpshiftSetting("time_step_s", 1e-4, "--step"));
+  CHECK_THROWS_WITH(Read("[[upshift]]\nname = \"a\"\ntime_step_s = 0.001\n"),
+                    "study.toml:3: upshift[1].time_step_s: 0.001 is out of range; allowed [1e-07, 0.0001] s");
+  CHECK_THROWS_AS(CheckUpshiftSetting("no_such_setting", 1.0, "--x"), std::logic_error);
 }
 
 }  // namespace driveline_upshift_section_test
