@@ -50,6 +50,11 @@ const std::vector<std::string>& ClosedLoopMetrics() {
 }
 
 // A scenario's numbers: keys, units, ranges (defaults: StepScenario's initialisers).
+// The sections' own target of the over-travel figures (the default: CaseOutputSpec's).
+constexpr auto kCaseOutputFields = [](CaseOutputSpec& spec, auto&& visit) {
+  visit(spec.target_normal_force_N, SettingInfo{"target_normal_force_N", "N", 0.0, 1e5, true});
+};
+
 constexpr auto kScenarioFields = [](StepScenario& scenario, auto&& visit) {
   visit(scenario.target_normal_force_N, SettingInfo{"target_normal_force_N", "N", 0.0, 1e5, true});
   visit(scenario.duration_s, SettingInfo{"duration_s", "s", 0.0, 100.0, true});
@@ -157,7 +162,7 @@ void ReadCaseOutputs(const TomlContext& c, CaseOutputSpec& spec) {
     }
     spec.at_value = at_context.RequireNumber(spec.at_variable);
   }
-  spec.target_normal_force_N = NumberIn(c, "target_normal_force_N", spec.target_normal_force_N, 0.0, 1e5, true, "N");
+  ReadSettingValues(c, spec, kCaseOutputFields);
 
   if (const toml::array* scenarios = ArrayOf(c, "scenarios"))
     for (std::size_t k = 0; k < scenarios->size(); ++k)

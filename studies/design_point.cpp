@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "studies/parameter_target.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/summary_file.hpp"
 #include "studies/text.hpp"
 
@@ -101,11 +102,8 @@ DesignPoint ReadDesignPoint(const TomlContext& c, const ResolvedParameters& reso
       std::string why;
       if (!ResolveParameterTarget(name, target, &why) || target.IsPistonForceScale())
         throw InputError(d.Where(&node) + d.Field(name) + ": " + (why.empty() ? "not a model parameter" : why));
-      const double value = d.RequireNumber(name) * target.shown_scale;
-      if (value < target.lower || value > target.upper)
-        throw InputError(d.Where(&node) + d.Field(name) + ": " + FormatNumber(value / target.shown_scale) + " " + target.shown_unit +
-                         " is out of range; allowed [" + FormatNumber(target.lower / target.shown_scale) + ", " +
-                         FormatNumber(target.upper / target.shown_scale) + "] " + target.shown_unit);
+      const double value = CheckParameterValue(d, name, d.RequireNumber(name),
+                                               ParameterRange{target.lower, target.upper, target.shown_unit, target.shown_scale});
       SetParameter(design.params, target.parameter, value);
       design.values.push_back({target.parameter, value});
     }

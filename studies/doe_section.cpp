@@ -63,20 +63,14 @@ DoeFactor ReadFactor(const TomlContext& f, DoeMethod method, std::vector<std::st
   seen.push_back(factor.parameter);
   factor.unit = info.unit;
   factor.column = SurfaceColumnName(factor.parameter);
+  const ParameterRange range{info.lower, info.upper, shown_unit, scale};
   const double from_shown = f.RequireNumber("from");
   const double to_shown = f.RequireNumber("to");
-  factor.from = from_shown * scale;
-  factor.to = to_shown * scale;
-  const std::string range = "[" + ShortNumber(info.lower / scale) + ", " + ShortNumber(info.upper / scale) + "] " + shown_unit;
-  for (const auto& [name, value, shown] :
-       {std::tuple{"from", factor.from, from_shown}, std::tuple{"to", factor.to, to_shown}}) {
-    if (value < info.lower || value > info.upper)
-      throw InputError(f.Where(f.table.get(name)) + f.Field(name) + ": " + FormatNumber(shown) + " " + shown_unit +
-                       " is outside the range of " + factor.parameter + "; allowed " + range);
-  }
+  factor.from = CheckParameterValue(f, "from", from_shown, range);
+  factor.to = CheckParameterValue(f, "to", to_shown, range);
   if (!(factor.to > factor.from))
-    throw InputError(f.Where(f.table.get("to")) + f.Field("to") + ": " + FormatNumber(to_shown) + " " + shown_unit +
-                     " must be greater than from = " + FormatNumber(from_shown) + " " + shown_unit);
+    throw InputError(f.Where(f.table.get("to")) + f.Field("to") + ": " + range.Text(to_shown) +
+                     " must be greater than from = " + range.Text(from_shown));
   DoeFactor unused;
   kDoeFactorFields(unused, [&](auto&, const SettingInfo& setting) {
     const toml::node* node = f.table.get(setting.key);

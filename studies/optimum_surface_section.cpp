@@ -54,15 +54,16 @@ OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const Optimum
   axis.axis = a.RequireString("axis");
   const std::string where = a.Where(table->get("axis")) + a.Field("axis");
   const auto& variables = spec.problem.design.variables;
-  // Allowed values of the axis [lower, upper] in its unit, for the range check below.
-  double lower = -kInfinity, upper = kInfinity;
-  bool open_lower = false;
+  // Allowed values of the axis in its unit, for the range check below: a parameter's or a
+  // variable bound's, the parameter's own range (model field list); the target's (0, 1e5] N;
+  // a constraint bound's, none.
+  std::optional<ParameterRange> parameter_range;
+  const SettingInfo target_range{kTarget, "N", 0.0, 1e5, true};
   const std::string& name = axis.axis;
   if (name == kTarget) {
     axis.kind = OptimumAxisKind::target_normal_force;
     axis.unit = "N";
     axis.column = kTarget;
-    lower = 0.0, upper = 1e5, open_lower = true;
   } else if (name.starts_with("variable.") && (name.ends_with(".lower") || name.ends_with(".upper"))) {
     const bool is_upper = name.ends_with(".upper");
     axis.kind = is_upper ? OptimumAxisKind::variable_upper : OptimumAxisKind::variable_lower;
@@ -71,7 +72,7 @@ OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const Optimum
     const auto ref = optimize::FindSystemParameter(axis.parameter);
     axis.unit = ref->info.unit;
     axis.column = name + "_" + ColumnUnit(axis.unit);
-    lower = ref->info.lower, upper = ref->info.upper;
+    parameter_range = ParameterRange::Of(ref->info);
   } else if (name.starts_with("constraint.")) {
     axis.kind = OptimumAxisKind::constraint_bound;
     const std::string constraint = name.substr(11);
@@ -102,16 +103,17 @@ OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const Optimum
     axis.parameter = name;
     axis.unit = info.unit;
     axis.column = SurfaceColumnName(name);
-    lower = info.lower, upper = info.upper;
+    parameter_range = ParameterRange::Of(info);
   }
-  axis.from = a.RequireNumber("from");
-  axis.to = a.RequireNumber("to");
   for (const char* field : {"from", "to"}) {
-    const double v = std::string(field) == "from" ? axis.from : axis.to;
-    if ((open_lower ? !(v > lower) : v < lower) || v > upper)
-      throw InputError(a.Where(table->get(field)) + a.Field(field) + ": " + FormatNumber(v) + " is outside the range of " +
-                       name + "; allowed " + (open_lower ? "(" : "[") + FormatNumber(lower) + ", " + FormatNumber(upper) +
-                       "] " + axis.unit);
+    double& value = std::string(field) == "from" ? axis.from : axis.to;
+    value = a.RequireNumber(field);
+    if (parameter_range) {
+      value = CheckParameterValue(a, field, value, *parameter_range);
+    } else if (axis.kind == OptimumAxisKind::target_normal_force && !setting_fields::InRange(value, target_range)) {
+      throw setting_fields::OutOfRange(a.Where(table->get(field)), a.Field(field), FormatNumber(value) + " N",
+                                       setting_fields::AllowedRange(target_range, false));
+    }
   }
   if (!(axis.to > axis.from))
     throw InputError(a.Where(table->get("to")) + a.Field("to") + ": " + FormatNumber(axis.to) +

@@ -5,6 +5,7 @@
 #include "model/diaphragm.hpp"
 #include "model/quasi_static.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -72,10 +73,7 @@ QuasiStaticSectionSpec ReadQuasiStaticSpec(const TomlContext& c) {
       FieldInfo info{};
       if (!FindField(probe, name, &info))
         throw InputError(fields.Where(&node) + fields.Field(name) + ": " + UnknownParameterMessage(name));
-      const double value = fields.RequireNumber(name);
-      if (!(value >= info.lower && value <= info.upper))
-        throw InputError(fields.Where(&node) + fields.Field(name) + ": " + FormatNumber(value) + " is out of range; allowed " +
-                         RangeText(info));
+      const double value = CheckParameterValue(fields, name, fields.RequireNumber(name), ParameterRange::Of(info));
       spec.set.emplace_back(name, value);
     }
   }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "studies/decimal_number.hpp"
+#include "studies/parameter_file.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 
@@ -22,6 +23,16 @@ constexpr auto kSurfaceAxisFields = [](SurfaceAxis& axis, auto&& visit) {
   visit(axis.log, SettingInfo{"log", "", 0, 1});
 };
 
+// The range of an axis that sweeps a model parameter: the parameter's own (its field list,
+// SI); none for an operating variable or a lever ratio. The [[surface]] key and
+// `clutchopt surface --x/--y` are checked against it.
+std::optional<ParameterRange> AxisParameterRange(const std::string& variable) {
+  ActuatorParams<double> probe;
+  FieldInfo info{};
+  if (!FindField(probe, variable, &info)) return std::nullopt;
+  return ParameterRange::Of(info);
+}
+
 SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
   const toml::table* table = parent.Table(key);
   if (!table) throw InputError(parent.Where(nullptr) + parent.Field(key) + ": missing; expected a table "
@@ -32,6 +43,10 @@ SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
   result.variable = axis.RequireString("variable");
   result.from = axis.RequireNumber("from");
   result.to = axis.RequireNumber("to");
+  if (const auto range = AxisParameterRange(result.variable)) {
+    result.from = CheckParameterValue(axis, "from", result.from, *range);
+    result.to = CheckParameterValue(axis, "to", result.to, *range);
+  }
   return result;
 }
 
@@ -89,6 +104,10 @@ SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text
   if (parts.size() == 4 && parts[3] != "log") throw InputError(usage);
   axis.from = *from;
   axis.to = *to;
+  if (const auto range = AxisParameterRange(axis.variable)) {
+    axis.from = CheckParameterOption(option + " " + text + ": FROM " + FormatNumber(*from), *from, *range);
+    axis.to = CheckParameterOption(option + " " + text + ": TO " + FormatNumber(*to), *to, *range);
+  }
   axis.points = static_cast<int>(*points);
   axis.log = parts.size() == 4;
   return axis;

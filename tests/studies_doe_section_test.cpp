@@ -347,7 +347,7 @@ TEST_CASE("bad doe specs give one message with file line and field", "[doe]") {
              StartsWith("study.toml:5: doe[1].factors[1].to: 3000 N must be greater than from = 3000 N"));
   // Outside the parameter's range, in the mm of the key.
   CHECK_THAT(message(head + "factors = [ { parameter = \"lever.slider_arm_mm\", from = 100.0, to = 1200.0 } ]\n" + output),
-             StartsWith("study.toml:5: doe[1].factors[1].to: 1200 mm is outside the range of lever.slider_arm; allowed [0.1, 1000] mm"));
+             StartsWith("study.toml:5: doe[1].factors[1].to: 1200 mm is out of range; allowed [0.1, 1000] mm"));
   // Unknown output, and an unknown scenario.
   CHECK_THAT(message(head + factor + "outputs = [\"aiding_force_N\",\n  \"aiding_forse_N\"]\n"),
              StartsWith("study.toml:7: doe[1].outputs[2]: unknown output 'aiding_forse_N'; expected a quasi-static output"));
@@ -437,6 +437,48 @@ TEST_CASE("doe settings from the field lists: each end of each range accepted, j
   CHECK(message("[[doe]]\nname = \"m\"\nmethod = \"sobol\"\nsamples = 8\n"
                 "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0, level = 3 } ]\n" + output) ==
         "study.toml:5: doe[1].factors[1].level: unknown key; expected one of: parameter, from, to, levels");
+}
+
+TEST_CASE("a doe factor's from and to: the parameter's own range, each end accepted, just outside refused", "[doe]") {
+  // The ranges of model/spring.hpp, model/lever.hpp and model/ball_screw.hpp written here
+  // independently: spring.preload [0, 1e5] N; lever.slider_arm [1e-4, 1] m, in mm for the
+  // _mm name; screw.kinetic_friction [0, 1] (dimensionless: no unit shown).
+  const std::string head = "[[doe]]\nname = \"ends\"\nmethod = \"latin-hypercube\"\nsamples = 4\n";
+  const std::string output = "outputs = [\"aiding_force_N\"]\n";
+  const auto factor = [&](const std::string& parameter, const std::string& from, const std::string& to) {
+    return head + "factors = [ { parameter = \"" + parameter + "\", from = " + from + ", to = " + to + " } ]\n" + output;
+  };
+  auto message = [](const std::string& text) {
+    try {
+      Read(text);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  const std::string at = "study.toml:5: doe[1].factors[1].";
+  CHECK(message(factor("spring.preload", "-0.001", "3000.0")) == at + "from: -0.001 N is out of range; allowed [0, 100000] N");
+  CHECK(message(factor("spring.preload", "1000.0", "100000.001")) == at + "to: 100000.001 N is out of range; allowed [0, 100000] N");
+  const DoeSpec si = Read(factor("spring.preload", "0.0", "100000.0"));
+  CHECK(si.factors.at(0).from == 0.0);
+  CHECK(si.factors.at(0).to == 100000.0);
+  CHECK(message(factor("lever.slider_arm_mm", "0.0999", "200.0")) == at + "from: 0.0999 mm is out of range; allowed [0.1, 1000] mm");
+  CHECK(message(factor("lever.slider_arm_mm", "100.0", "1000.001")) == at + "to: 1000.001 mm is out of range; allowed [0.1, 1000] mm");
+  const DoeSpec mm = Read(factor("lever.slider_arm_mm", "0.1", "1000.0"));
+  CHECK(mm.factors.at(0).from == 1e-4);  // the end as shown is the end itself in SI
+  CHECK(mm.factors.at(0).to == 1.0);
+  CHECK(message(factor("lever.slider_arm", "0.0000999", "0.2")) == at + "from: 9.99e-05 m is out of range; allowed [0.0001, 1] m");
+  CHECK(message(factor("screw.kinetic_friction", "0.0", "1.0000001")) == at + "to: 1.0000001 is out of range; allowed [0, 1]");
+  CHECK(message(factor("screw.kinetic_friction", "0.0", "1.0")).empty());
+  // The cross-field rule stays: to > from (after both are in range).
+  CHECK(message(factor("screw.kinetic_friction", "0.5", "0.5")) == at + "to: 0.5 must be greater than from = 0.5");
+  // The case outputs' target_normal_force_N (0, 1e5] N, from their field list.
+  const std::string target = head + "target_normal_force_N = ";
+  const std::string rest = "\nfactors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0 } ]\n" + output;
+  CHECK(message(target + "0.0" + rest) == "study.toml:5: doe[1].target_normal_force_N: 0 is out of range; allowed (0, 100000] N");
+  CHECK(message(target + "100000.5" + rest) == "study.toml:5: doe[1].target_normal_force_N: 100000.5 is out of range; allowed (0, 100000] N");
+  CHECK(Read(target + "100000.0" + rest).target_normal_force_N == 100000.0);
+  CHECK(Read(target + "1e-9" + rest).target_normal_force_N == 1e-9);
 }
 
 TEST_CASE("the shipped doe_sizing study reads and its first cases evaluate", "[doe]") {

@@ -300,7 +300,7 @@ TEST_CASE("bad optimum_surface specs give one file:line: field message", "[optim
       {R"({ axis = "constraint.stroke", from = 40.0, to = 40.0, points = 3 })", "study.toml:3: optimum_surface[1].x.to: 40 must be greater than from = 40 (the range is empty)"},
       {R"({ axis = "constraint.fail_safe", from = 10.0, to = 50.0, points = 1 })", "study.toml:3: optimum_surface[1].x.points: 1 is out of range; allowed [2, 60]"},
       {R"({ axis = "variable.lever.slider_arm.upper", from = 0.09, to = 0.2, points = 3 })", "study.toml:3: optimum_surface[1].x.from: 0.09 must be greater than the variable's lower = 0.1"},
-      {R"({ axis = "target_normal_force_N", from = -5.0, to = 3000.0, points = 3 })", "study.toml:3: optimum_surface[1].x.from: -5 is outside the range of target_normal_force_N"},
+      {R"({ axis = "target_normal_force_N", from = -5.0, to = 3000.0, points = 3 })", "study.toml:3: optimum_surface[1].x.from: -5 N is out of range; allowed (0, 100000] N"},
       {R"({ axis = "constraint.stroke", from = 30.0, to = 50.0, points = 3 })", "study.toml:4: optimum_surface[1].y.axis: 'constraint.stroke' is the x axis too"},
       {R"({ axis = "constraint.fail_safe", from = 10.0, to = 50.0, points = 3, step = 2 })", "study.toml:3: optimum_surface[1].x.step: unknown key"},
   };
@@ -329,6 +329,38 @@ TEST_CASE("bad optimum_surface specs give one file:line: field message", "[optim
   CHECK(ReadError(SurfaceSection(R"({ axis = "target_normal_force_N", from = 2000.0, to = 3000.0, points = 2 })", y,
                                  "target_normal_force_N = 2500.0\n"))
             .find("target_normal_force_N: set by an axis") != std::string::npos);
+}
+
+TEST_CASE("optimum_surface axis from and to: the range of what the axis sweeps, each end accepted, just outside refused", "[optimum_surface]") {
+  // Written here independently: screw.kinetic_friction [0, 1] (model/ball_screw.hpp),
+  // lever.damping [0, 100] N*m*s/rad (model/lever.hpp), a bound
+  // of lever.slider_arm [1e-4, 1] m (model/lever.hpp), the target (0, 1e5] N; on line 3.
+  const std::string y = kStrokeAxis;
+  const auto x = [](const std::string& axis, const std::string& from, const std::string& to) {
+    return "{ axis = \"" + axis + "\", from = " + from + ", to = " + to + ", points = 2 }";
+  };
+  const std::string at = "study.toml:3: optimum_surface[1].x.";
+  CHECK(ReadError(SurfaceSection(x("screw.kinetic_friction", "-0.0001", "0.5"), y)) ==
+        at + "from: -0.0001 is out of range; allowed [0, 1]");
+  CHECK(ReadError(SurfaceSection(x("screw.kinetic_friction", "0.0", "1.0000001"), y)) ==
+        at + "to: 1.0000001 is out of range; allowed [0, 1]");
+  CHECK(ReadError(SurfaceSection(x("screw.kinetic_friction", "0.0", "0.1"), y)) == "(accepted)");  // above mu_sk = 0.1 no cell builds
+  CHECK(ReadError(SurfaceSection(x("lever.damping", "-0.0001", "50.0"), y)) ==
+        at + "from: -0.0001 N*m*s/rad is out of range; allowed [0, 100] N*m*s/rad");
+  CHECK(ReadError(SurfaceSection(x("lever.damping", "0.0", "100.001"), y)) ==
+        at + "to: 100.001 N*m*s/rad is out of range; allowed [0, 100] N*m*s/rad");
+  CHECK(ReadError(SurfaceSection(x("lever.damping", "0.0", "100.0"), y)) == "(accepted)");
+  CHECK(ReadError(SurfaceSection(x("variable.lever.slider_arm.upper", "0.2", "1.0000001"), y)) ==
+        at + "to: 1.0000001 m is out of range; allowed [0.0001, 1] m");
+  CHECK(ReadError(SurfaceSection(x("variable.lever.slider_arm.upper", "0.2", "1.0"), y)) == "(accepted)");
+  CHECK(ReadError(SurfaceSection(x("variable.lever.slider_arm.lower", "0.00009", "0.17"), y)) ==
+        at + "from: 9e-05 m is out of range; allowed [0.0001, 1] m");
+  CHECK(ReadError(SurfaceSection(x("variable.lever.slider_arm.lower", "0.0001", "0.17"), y)) == "(accepted)");
+  CHECK(ReadError(SurfaceSection(x("target_normal_force_N", "0.0", "3000.0"), y)) ==
+        at + "from: 0 N is out of range; allowed (0, 100000] N");
+  CHECK(ReadError(SurfaceSection(x("target_normal_force_N", "2000.0", "100000.001"), y)) ==
+        at + "to: 100000.001 N is out of range; allowed (0, 100000] N");
+  CHECK(ReadError(SurfaceSection(x("target_normal_force_N", "1e-9", "100000.0"), y)) == "(accepted)");
 }
 
 TEST_CASE("clutchopt run: optimum_surface with --jobs 1 and 2 and after an interrupted run", "[optimum_surface]") {

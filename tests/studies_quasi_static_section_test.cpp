@@ -53,7 +53,7 @@ TEST_CASE("quasi_static sections equal the quasi-static command with the same pa
   REQUIRE(stiff_cli.exit_code == 0);
   CHECK(nlohmann::json::parse(stiff_cli.stdout_text)["outputs"] == stiff["outputs"]);
   CHECK(stiff["set"]["spring.stiffness"] == 1e6);
-  CHECK(stiff["parameters"]["fields"]["spring.stiffness"]["value"] == 1e6);
+  CHECK(stiff["set"]["spring.stiffness"] == 1e6);
   // Without the spring the engaging torque is the model's no-spring torque of the same point
   // (a separate expression of model/quasi_static.hpp), and the spring's quantities vanish.
   CHECK(no_spring["outputs"]["motor_torque_engaging_Nm"].get<double>() ==
@@ -74,7 +74,11 @@ TEST_CASE("quasi_static: bad keys give exit 2, one message naming the field, and
       {"at = { torque_Nm = 1.0 }", "quasi_static[1].at: unknown operating variable 'torque_Nm'"},
       {"at = { normal_force_N = 3000.0 }\nset = { \"spring.stifness\" = 1e5 }", "quasi_static[1].set.spring.stifness: unknown parameter"},
       {"at = { normal_force_N = 3000.0 }\nset = { \"spring.stiffness\" = -1.0 }",
-       "quasi_static[1].set.spring.stiffness: -1 is out of range; allowed ["},
+       "study.toml:5: quasi_static[1].set.spring.stiffness: -1 N/m is out of range; allowed [0, 1000000000] N/m\n"},
+      {"at = { normal_force_N = 3000.0 }\nset = { \"spring.stiffness\" = 1000000000.5 }",
+       "study.toml:5: quasi_static[1].set.spring.stiffness: 1000000000.5 N/m is out of range; allowed [0, 1000000000] N/m\n"},
+      {"at = { normal_force_N = 3000.0 }\nset = { \"screw.kinetic_friction\" = 1.01 }",
+       "study.toml:5: quasi_static[1].set.screw.kinetic_friction: 1.01 is out of range; allowed [0, 1]\n"},
       {"at = { normal_force_N = 3000.0 }\ndiaphragm = \"flat\"", "quasi_static[1].diaphragm: 'flat'; allowed: upward, downward"},
       {"at = { normal_force_N = 3000.0 }\ncolour = 1", "quasi_static[1].colour: unknown key"},
   };
@@ -85,6 +89,21 @@ TEST_CASE("quasi_static: bad keys give exit 2, one message naming the field, and
     CHECK(run.exit_code == 2);
     CHECK(run.stderr_text.find(c.message) != std::string::npos);
     CHECK_FALSE(fs::exists(folder.path() / "out"));
+  }
+}
+
+TEST_CASE("quasi_static set: a parameter at each end of its range is accepted", "[quasi_static]") {
+  // spring.stiffness [0, 1e9] N/m (model/spring.hpp), written here independently.
+  const TemporaryDirectory folder("quasi_static_ends");
+  for (const char* value : {"0.0", "1000000000.0"}) {
+    INFO(value);
+    std::ofstream(folder.path() / "study.toml") << "name = \"points\"\n[[quasi_static]]\nname = \"p\"\n"
+                                                << "at = { motor_angle_rad = 10.0 }\nset = { \"spring.stiffness\" = " << value << " }\n";
+    const CommandResult run = RunClutchopt("run study.toml --out out_" + std::string(value), folder.path());
+    INFO(run.stderr_text);
+    CHECK(run.exit_code == 0);
+    CHECK(ReadJson(folder.path() / ("out_" + std::string(value)) / "p/summary.json")["set"]["spring.stiffness"] ==
+          std::stod(value));
   }
 }
 

@@ -102,4 +102,39 @@ TEST_CASE("[[surface]] axis points from the field list: each end accepted, just 
   CHECK_THROWS_WITH(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:2.5"), "--x lever_angle_rad=0:0.3:2.5: POINTS 2.5: allowed [2, 100000]");
 }
 
+TEST_CASE("a [[surface]] parameter axis' from and to: the parameter's range, the same for --x/--y", "[surface]") {
+  // spring.preload [0, 1e5] N and screw.kinetic_friction [0, 1] (model/spring.hpp,
+  // model/ball_screw.hpp), written here independently. An operating variable or a lever
+  // ratio has no such range.
+  auto message = [](const std::string& y) {
+    const std::string text = "[[surface]]\nname = \"s\"\nx = { variable = \"lever_angle_rad\", from = 0.0, to = 0.3, points = 3 }\ny = " + y + "\n";
+    try {
+      const toml::table root = toml::parse(text, std::string_view("study.toml"));
+      ReadSurfaceSpec(TomlContext{*root["surface"][0].as_table(), "study.toml", "surface[1]"});
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  CHECK(message("{ variable = \"spring.preload\", from = -0.001, to = 1000.0 }") ==
+        "study.toml:4: surface[1].y.from: -0.001 N is out of range; allowed [0, 100000] N");
+  CHECK(message("{ variable = \"spring.preload\", from = 1.0, to = 100000.001 }") ==
+        "study.toml:4: surface[1].y.to: 100000.001 N is out of range; allowed [0, 100000] N");
+  CHECK(message("{ variable = \"spring.preload\", from = 0.0, to = 100000.0 }").empty());
+  CHECK(message("{ variable = \"screw.kinetic_friction\", from = 0.0, to = 1.5 }") ==
+        "study.toml:4: surface[1].y.to: 1.5 is out of range; allowed [0, 1]");
+  CHECK(message("{ variable = \"lever.l1_over_l2\", from = 0.5, to = 1.5 }").empty());
+  CHECK(message("{ variable = \"piston_travel_m\", from = -1.0, to = 1.5 }").find("at most one axis may be an operating variable") !=
+        std::string::npos);
+  // clutchopt surface --y: the same range, in the flag's form.
+  CHECK_THROWS_WITH(ParseAxisArgument("--y", "spring.preload=-0.001:1000:3"),
+                    "--y spring.preload=-0.001:1000:3: FROM -0.001: allowed [0, 100000] N");
+  CHECK_THROWS_WITH(ParseAxisArgument("--y", "spring.preload=1:100000.001:3"),
+                    "--y spring.preload=1:100000.001:3: TO 100000.001: allowed [0, 100000] N");
+  const SurfaceAxis ends = ParseAxisArgument("--y", "spring.preload=0:100000:3");
+  CHECK(ends.from == 0.0);
+  CHECK(ends.to == 100000.0);
+  CHECK(ParseAxisArgument("--x", "lever.l1_over_l2=0.5:1.5:3").to == 1.5);
+}
+
 }  // namespace studies_surface_test
