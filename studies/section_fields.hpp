@@ -1,5 +1,6 @@
-// Helpers for reading the arrays and ranged numbers of many-case sections ([[doe]],
-// [[montecarlo]], [[sensitivity]]) with "file:line: field: what; allowed ..." messages.
+// Helpers for reading the arrays of many-case sections ([[doe]], [[montecarlo]],
+// [[sensitivity]]) with "file:line: field: what; allowed ..." messages (their numbers:
+// studies/setting_fields.hpp).
 #pragma once
 
 #include <algorithm>
@@ -20,13 +21,6 @@ inline std::string Join(const std::vector<std::string>& names) {
 
 inline bool Contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();
-}
-
-/// "%g": for ranges converted to mm (1e-4 / 1e-3 is not exactly 0.1).
-inline std::string ShortNumber(double value) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", value);
-  return buffer;
 }
 
 /// 1-40 characters a-z, 0-9, _.
@@ -52,18 +46,6 @@ inline TomlContext ElementTable(const TomlContext& c, const std::string& key, co
   const toml::table* table = element.as_table();
   if (!table) throw InputError(c.Where(&element) + path + ": expected a table { ... }");
   return TomlContext{*table, c.file, path};
-}
-
-/// A number that must lie in [lower, upper] (open lower end when `open_lower`).
-inline double NumberIn(const TomlContext& c, const std::string& key, double fallback, double lower, double upper, bool open_lower,
-                       const std::string& unit) {
-  const auto value = c.Number(key);
-  if (!value) return fallback;
-  const bool low_ok = open_lower ? *value > lower : *value >= lower;
-  if (!low_ok || *value > upper)
-    throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": " + FormatNumber(*value) + " is out of range; allowed " +
-                     (open_lower ? "(" : "[") + FormatNumber(lower) + ", " + FormatNumber(upper) + "] " + unit);
-  return *value;
 }
 
 }  // namespace clutchopt::section_fields

@@ -167,6 +167,7 @@ std::int64_t SensitivitySpec::CaseCount() const {
 // rules (an even levels, the case count, the Sobol dimension) stay after the reading.
 constexpr auto kSensitivityFields = [](SensitivitySpec& spec, auto&& visit) {
   visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
+  visit(spec.seed, SettingInfo{"seed", "", 0, 9223372036854775807.0});  // [0, 2^63 - 1]
 };
 constexpr auto kSobolFields = [](SensitivitySpec& spec, auto&& visit) {
   visit(spec.samples, SettingInfo{"samples", "", 2, 100000});  // required: N, the rows of Saltelli's scheme
@@ -176,6 +177,21 @@ constexpr auto kMorrisFields = [](SensitivitySpec& spec, auto&& visit) {
   visit(spec.trajectories, SettingInfo{"trajectories", "", 2, 100000});  // required: r, the trajectories
   visit(spec.levels, SettingInfo{"levels", "", 2, 100});
 };
+
+// A factor's spread about the design (sobol, morris; one of these, or from and to): the
+// half-width in the unit the factor is given in (`unit`: "mm" for a "_mm" name), or a
+// percentage of |nominal|. from and to have the range of the factor's parameter
+// (setting_fields' ParameterRange), as have nominal -/+ the spread.
+struct FactorSpread {
+  double plus_minus = 0.0;
+  double plus_minus_percent = 0.0;
+};
+auto FactorSpreadFields(const char* unit) {
+  return [unit](FactorSpread& spread, auto&& visit) {
+    visit(spread.plus_minus, SettingInfo{"plus_minus", unit, 0.0, 1e12, true});
+    visit(spread.plus_minus_percent, SettingInfo{"plus_minus_percent", "%", 0.0, 100.0, true});
+  };
+}
 
 // Refuses the settings of `fields` unless the method is `owner`; when it is, reads them and
 // refuses a missing first setting ("missing; `meaning`, allowed RANGE").
@@ -199,7 +215,7 @@ SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParamete
   c.CheckKeys(SettingKeys<SensitivitySpec>(
       kSensitivityFields, SettingKeys<SensitivitySpec>(
                               kSobolFields, SettingKeys<SensitivitySpec>(
-                                                kMorrisFields, {"name", "title", "method", "design", "design_from", "factors", "seed",
+                                                kMorrisFields, {"name", "title", "method", "design", "design_from", "factors",
                                                                 "outputs", "at", "target_normal_force_N", "scenarios"}))));
   SensitivitySpec spec;
   spec.name = c.RequireString("name");
@@ -221,11 +237,16 @@ SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParamete
     throw InputError(c.Where(factors) + c.Field("factors") + ": expected 1 to 64 factors [{ parameter = \"group.field\", ... }]");
   for (std::size_t k = 0; k < factors->size(); ++k) {
     const TomlContext f = ElementTable(c, "factors", *factors, k);
-    f.CheckKeys({"parameter", "from", "to", "plus_minus", "plus_minus_percent"});
+    // The unit of plus_minus is the factor's (checked once the parameter is known).
+    f.CheckKeys(SettingKeys<FactorSpread>(FactorSpreadFields(""), {"parameter", "from", "to"}));
     SensitivityFactor factor;
     const std::string name = f.RequireString("parameter");
     std::string why;
     if (!ResolveParameterTarget(name, factor.target, &why, true)) throw InputError(f.Where(f.table.get("parameter")) + f.Field("parameter") + ": " + why);
+    const ParameterRange parameter_range{factor.target.lower, factor.target.upper, factor.target.shown_unit, factor.target.shown_scale};
+    const std::string spread_unit = parameter_range.ShownUnit();
+    const auto spread_fields = FactorSpreadFields(spread_unit.c_str());
+    FactorSpread spread;
     for (const auto& other : spec.factors)
       if (other.target.parameter == factor.target.parameter)
         throw InputError(f.Where(f.table.get("parameter")) + f.Field("parameter") + ": '" + factor.target.parameter + "' is a factor twice");
@@ -243,31 +264,33 @@ SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParamete
       throw InputError(f.Where(nullptr) + f.path + ": expected one of: from and to, plus_minus, plus_minus_percent (" +
                        std::to_string(ways) + " given)");
     } else if (plus_minus) {
-      const double half = NumberIn(f, "plus_minus", 0.0, 0.0, 1e12, true, factor.target.shown_unit) * factor.target.shown_scale;
+      ReadSettingValues(f, spread, spread_fields);
+      const double half = spread.plus_minus * factor.target.shown_scale;
       factor.from = nominal - half;
       factor.to = nominal + half;
     } else if (percent) {
-      const double fraction = NumberIn(f, "plus_minus_percent", 0.0, 0.0, 100.0, true, "%") / 100.0;
+      ReadSettingValues(f, spread, spread_fields);
+      const double fraction = spread.plus_minus_percent / 100.0;
       factor.from = nominal - fraction * std::abs(nominal);
       factor.to = nominal + fraction * std::abs(nominal);
       if (!(factor.to > factor.from))
         throw InputError(f.Where(f.table.get("plus_minus_percent")) + f.Field("plus_minus_percent") + ": " + factor.target.parameter +
                          " is 0 at the design; give from and to");
     } else {
-      factor.from = f.RequireNumber("from") * factor.target.shown_scale;
-      factor.to = f.RequireNumber("to") * factor.target.shown_scale;
+      factor.from = CheckParameterValue(f, "from", f.RequireNumber("from"), parameter_range);
+      factor.to = CheckParameterValue(f, "to", f.RequireNumber("to"), parameter_range);
       if (!(factor.to > factor.from))
         throw InputError(f.Where(f.table.get("to")) + f.Field("to") + ": must be greater than from");
     }
-    if (spec.method != SensitivityMethod::local)
-      for (const auto& [key, value] : {std::pair{"from", factor.from}, std::pair{"to", factor.to}})
-        if (value < factor.target.lower || value > factor.target.upper)
-          throw InputError(f.Where(f.table.get(percent ? "plus_minus_percent" : plus_minus ? "plus_minus" : key)) +
-                           f.Field(percent ? "plus_minus_percent" : plus_minus ? "plus_minus" : key) + ": " +
-                           key + " = " + FormatNumber(value / factor.target.shown_scale) + " " + factor.target.shown_unit +
-                           " is outside the range of " + factor.target.parameter + "; allowed [" +
-                           ShortNumber(factor.target.lower / factor.target.shown_scale) + ", " +
-                           ShortNumber(factor.target.upper / factor.target.shown_scale) + "] " + factor.target.shown_unit);
+    // nominal -/+ the spread in the parameter's range (cross-field: the design's value and the spread).
+    if (plus_minus || percent)
+      for (const auto& [end, value] : {std::pair{"from", factor.from}, std::pair{"to", factor.to}}) {
+        const double given = value / factor.target.shown_scale;
+        const char* key = percent ? "plus_minus_percent" : "plus_minus";
+        if (!parameter_range.Contains(given))
+          throw setting_fields::OutOfRange(f.Where(f.table.get(key)), f.Field(key), std::string(end) + " = " + parameter_range.Text(given),
+                                           parameter_range.Allowed());
+      }
     spec.factors.push_back(factor);
   }
   if (spec.method == SensitivityMethod::sobol && 2 * spec.factors.size() > doe::SobolMaxDimension())
@@ -277,10 +300,6 @@ SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParamete
   if (spec.CaseCount() > kMaxSensitivityCases)
     throw InputError(c.Where(nullptr) + c.path + ": " + std::to_string(spec.CaseCount()) + " cases; allowed at most " +
                      std::to_string(kMaxSensitivityCases));
-  if (const auto seed = c.Integer("seed")) {
-    if (*seed < 0) throw InputError(c.Where(c.table.get("seed")) + c.Field("seed") + ": " + std::to_string(*seed) + " is out of range; allowed [0, 9223372036854775807]");
-    spec.seed = static_cast<std::uint64_t>(*seed);
-  }
   ReadCaseOutputs(c, spec);
   CheckCaseOutputsAt(c, spec, spec.design.params);
   return spec;

@@ -198,4 +198,62 @@ TEST_CASE("each numeric [[sensitivity]] setting is refused just outside each end
             .find("sensitivity[1].levels: 3 is odd") != std::string::npos);
 }
 
+TEST_CASE("a [[sensitivity]] factor's spread, from and to, and the seed: each end accepted, just outside refused", "[sensitivity]") {
+  // Ranges as docs/sensitivity.md and the model's field lists give them, written here
+  // independently: plus_minus (0, 1e12] in the factor's unit, plus_minus_percent (0, 100] %,
+  // from and to the parameter's own range (spring.preload [0, 1e5] N; lever.piston_arm
+  // [1e-4, 1] m = [0.1, 1000] mm), seed [0, 2^63 - 1]. The factor is on line 5.
+  const auto section = [](const std::string& factor, const std::string& extra = "") {
+    return "[[sensitivity]]\nname = \"s\"\nmethod = \"sobol\"\nsamples = 4\nfactors = [ { " + factor + " } ]\n" + extra +
+           "outputs = [\"min_fail_safe_margin_N\"]\n";
+  };
+  const std::string at = "study.toml:5: sensitivity[1].factors[1].";
+  // plus_minus, in the unit of the factor (N; mm for a _mm name; none for the scale [1]).
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 0")) ==
+        at + "plus_minus: 0 is out of range; allowed (0, 1000000000000] N");
+  CHECK(SensitivityErrorOf(section("parameter = \"lever.piston_arm_mm\", plus_minus = 0")) ==
+        at + "plus_minus: 0 is out of range; allowed (0, 1000000000000] mm");
+  CHECK(SensitivityErrorOf(section("parameter = \"diaphragm.piston_force_scale\", plus_minus = -0.5")) ==
+        at + "plus_minus: -0.5 is out of range; allowed (0, 1000000000000]");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 1000000000001.0")) ==
+        at + "plus_minus: 1000000000001 is out of range; allowed (0, 1000000000000] N");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 1e-6")) == "");
+  // The upper end passes the spread's range; the design value 3500 N -/+ 1e12 N then leaves the preload's.
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 1e12")) ==
+        at + "plus_minus: from = -999999996500 N is out of range; allowed [0, 100000] N");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 3500")) == "");  // from = 0 N, the lower end
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 3600")) ==
+        at + "plus_minus: from = -100 N is out of range; allowed [0, 100000] N");
+  // plus_minus_percent.
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus_percent = 0")) ==
+        at + "plus_minus_percent: 0 is out of range; allowed (0, 100] %");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus_percent = 100.000001")) ==
+        at + "plus_minus_percent: 100.000001 is out of range; allowed (0, 100] %");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus_percent = 100")) == "");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus_percent = 1e-9")) == "");
+  CHECK(SensitivityErrorOf("[[sensitivity]]\nname = \"s\"\nmethod = \"sobol\"\nsamples = 4\ndesign = { \"spring.preload\" = 60000.0 }\n"
+                           "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 100 } ]\noutputs = [\"min_fail_safe_margin_N\"]\n") ==
+        "study.toml:6: sensitivity[1].factors[1].plus_minus_percent: to = 120000 N is out of range; allowed [0, 100000] N");
+  // from and to: the parameter's range, in the key's unit.
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", from = -0.001, to = 4000")) ==
+        at + "from: -0.001 N is out of range; allowed [0, 100000] N");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", from = 3000, to = 100000.001")) ==
+        at + "to: 100000.001 N is out of range; allowed [0, 100000] N");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", from = 0, to = 100000")) == "");
+  CHECK(SensitivityErrorOf(section("parameter = \"lever.piston_arm_mm\", from = 0.099, to = 70")) ==
+        at + "from: 0.099 mm is out of range; allowed [0.1, 1000] mm");
+  CHECK(SensitivityErrorOf(section("parameter = \"lever.piston_arm_mm\", from = 50, to = 1000.001")) ==
+        at + "to: 1000.001 mm is out of range; allowed [0.1, 1000] mm");
+  CHECK(SensitivityErrorOf(section("parameter = \"lever.piston_arm_mm\", from = 0.1, to = 1000")) == "");
+  CHECK(SensitivityErrorOf(section("parameter = \"diaphragm.piston_force_scale\", from = 0.5, to = 10.5")) ==
+        at + "to: 10.5 is out of range; allowed [0, 10]");
+  // seed: [0, 2^63 - 1] (a larger integer is no TOML integer).
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 1", "seed = -1\n")) ==
+        "study.toml:6: sensitivity[1].seed: -1 is out of range; allowed [0, 9223372036854775807]");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 1", "seed = 0\n")) == "");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 1", "seed = 9223372036854775807\n")) == "");
+  CHECK(SensitivityErrorOf(section("parameter = \"spring.preload\", plus_minus = 1", "seed = 1.5\n")) ==
+        "study.toml:6: sensitivity[1].seed: expected an integer (without a decimal point or exponent)");
+}
+
 }  // namespace studies_sensitivity_section_test
