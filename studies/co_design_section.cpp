@@ -10,12 +10,24 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/optimize_common.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {
 
 using namespace clutchopt::optimize;
+
+namespace {
+
+// Co-design's single-field ranges (studies/setting_fields.hpp; defaults: CoDesignSpec's); the
+// other numbers are > 0 (Positive), then the cross-field rules.
+constexpr auto kCoDesignFields = [](CoDesignSpec& c, auto&& visit) {
+  visit(c.response_fraction, SettingInfo{"response_fraction", "", 0.0, 1.0, true, true});
+  visit(c.travel_points, SettingInfo{"travel_points", "", 3, 2001});
+};
+
+}  // namespace
 
 OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
   context.CheckKeys(WithSolverKeys({"name", "title", "problem", "aiding_spring", "power", "response_time_max_ms",
@@ -42,8 +54,7 @@ OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
     else throw InputError(field("power") + ": '" + *power + "'; expected electrical (V i) or mechanical (Km i wm)");
   }
   c.response_time_max = Positive(context, "response_time_max_ms", c.response_time_max * 1e3) * 1e-3;
-  c.response_fraction = Positive(context, "response_fraction", c.response_fraction);
-  if (c.response_fraction >= 1.0) throw InputError(field("response_fraction") + ": allowed (0, 1)");
+  ReadSettingValues(context, c, kCoDesignFields);
   c.overshoot_max = context.Number("overshoot_max").value_or(c.overshoot_max);
   c.settle_band = Positive(context, "settle_band", c.settle_band);
   c.settle_by = Positive(context, "settle_by_s", c.settle_by);
@@ -51,11 +62,9 @@ OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
     throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
   c.step_time = context.Number("step_time_s").value_or(c.step_time);
   c.duration = Positive(context, "duration_s", c.duration);
-  c.rk4_step = Positive(context, "rk4_step_s", c.rk4_step);
+  c.rk4_step = ReadRk4Step(context, c.rk4_step);
   c.sample_interval = Positive(context, "sample_interval_s", c.sample_interval);
   if (c.step_time < 0.0 || c.step_time >= c.duration) throw InputError(field("step_time_s") + ": must lie in [0, duration_s)");
-  if (c.rk4_step > 1e-3)
-    throw InputError(field("rk4_step_s") + ": at most 1e-3 s (the current loop has time constants below 1 ms)");
   if (c.sample_interval < c.rk4_step) throw InputError(field("sample_interval_s") + ": must be at least rk4_step_s");
   CheckClosedLoopWork(context, c.duration, c.rk4_step, c.sample_interval);
   c.response_sample_interval = Positive(context, "response_sample_interval_s", c.response_sample_interval);
@@ -65,10 +74,6 @@ OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
                      FormatNumber(c.sample_interval) + " s)");
   if (c.step_time + c.response_time_max >= c.duration)
     throw InputError(field("duration_s") + ": must exceed step_time_s + response_time_max_ms so that t90 can be reached");
-  if (const auto points = context.Integer("travel_points")) {
-    if (*points < 3 || *points > 2001) throw InputError(field("travel_points") + ": allowed [3, 2001]");
-    c.travel_points = static_cast<int>(*points);
-  }
   c.variables = ReadDesignVariables(context, DesignVariableKind::actuator_or_controller);
   if (c.variables.size() > static_cast<std::size_t>(CoDesignProblem::kMaxDesignVariables))
     throw InputError(context.Where(nullptr) + context.Field("variable") + ": at most " +
@@ -94,9 +99,7 @@ OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
     scenario.diaphragm = e.String("diaphragm").value_or("upward");
     if (scenario.diaphragm != "upward" && scenario.diaphragm != "downward")
       throw InputError(e.Where(e.table.get("diaphragm")) + e.Field("diaphragm") + ": expected upward or downward");
-    scenario.target_normal_force = e.RequireNumber("target_normal_force_N");
-    if (!(scenario.target_normal_force > 0.0) || scenario.target_normal_force > 5000.0)
-      throw InputError(e.Where(e.table.get("target_normal_force_N")) + e.Field("target_normal_force_N") + ": allowed (0, 5000] N");
+    scenario.target_normal_force = ReadScenarioTargetForce(e);
     c.scenarios.push_back(scenario);
   }
   c.mechanism_constraints = ReadQuasiStaticConstraints(context);

@@ -101,8 +101,10 @@ std::string LimitArrows(const MonteCarloSpec& spec, std::size_t k) {
   return s.str();
 }
 
-// [[montecarlo]]'s own numbers (samples, seed and sampling belong to the uncertain inputs).
+// [[montecarlo]]'s own numbers (seed and sampling belong to the uncertain inputs); samples
+// is required.
 constexpr auto kMonteCarloFields = [](MonteCarloSpec& spec, auto&& visit) {
+  visit(spec.samples, SettingInfo{"samples", "", 2, static_cast<double>(kMaxMonteCarloSamples)});
   visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
   visit(spec.histogram_bins, SettingInfo{"histogram_bins", "", 2, 1000});
 };
@@ -112,18 +114,19 @@ constexpr auto kMonteCarloFields = [](MonteCarloSpec& spec, auto&& visit) {
 MonteCarloSpec ReadMonteCarloSpec(const TomlContext& c, const ResolvedParameters& params) {
   MonteCarloSpec spec;
   ReadSettings(c, spec, kMonteCarloFields,
-               {"name", "title", "samples", "sampling", "seed", "diaphragm_fit", "tolerances", "design", "design_from", "outputs", "at",
+               {"name", "title", "sampling", "seed", "diaphragm_fit", "tolerances", "design", "design_from", "outputs", "at",
                 "target_normal_force_N", "scenarios", "limits"});
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or("");
   spec.where = c.Where(nullptr) + c.path;
-  const auto samples = c.Integer("samples");
-  const std::string cap = std::to_string(kMaxMonteCarloSamples);
-  if (!samples) throw InputError(c.Where(nullptr) + c.Field("samples") + ": missing; the number of samples is required, allowed [2, " + cap + "]");
-  if (*samples < 2 || *samples > kMaxMonteCarloSamples)
-    throw InputError(c.Where(c.table.get("samples")) + c.Field("samples") + ": " + std::to_string(*samples) +
-                     " is out of range; allowed [2, " + cap + "]");
-  spec.samples = *samples;
+  {
+    MonteCarloSpec unused;
+    kMonteCarloFields(unused, [&](auto&, const SettingInfo& info) {
+      if (std::string(info.key) == "samples" && !c.table.get(info.key))
+        throw InputError(c.Where(nullptr) + c.Field(info.key) + ": missing; the number of samples is required, allowed " +
+                         setting_fields::AllowedRange(info, true));
+    });
+  }
   spec.design = ReadDesignPoint(c, params);
   spec.inputs = ReadUncertainInputs(c);
   if (spec.inputs.Empty())

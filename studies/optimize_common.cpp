@@ -30,6 +30,33 @@ double Positive(const TomlContext& c, const std::string& key, double fallback) {
   return *value;
 }
 
+namespace {
+
+struct ClosedLoopSettings {
+  double rk4_step = 0.0;
+  double target_normal_force = 0.0;
+};
+constexpr auto kRk4StepFields = [](ClosedLoopSettings& s, auto&& visit) {
+  visit(s.rk4_step, SettingInfo{"rk4_step_s", "s", 0.0, 1e-3, true});
+};
+constexpr auto kScenarioTargetFields = [](ClosedLoopSettings& s, auto&& visit) {
+  visit(s.target_normal_force, SettingInfo{"target_normal_force_N", "N", 0.0, 5000.0, true});
+};
+
+}  // namespace
+
+double ReadRk4Step(const TomlContext& c, double fallback_s) {
+  ClosedLoopSettings settings{fallback_s, 0.0};
+  ReadSettingValues(c, settings, kRk4StepFields);
+  return settings.rk4_step;
+}
+
+double ReadScenarioTargetForce(const TomlContext& scenario) {
+  ClosedLoopSettings settings{0.0, scenario.RequireNumber("target_normal_force_N")};
+  ReadSettingValues(scenario, settings, kScenarioTargetFields);
+  return settings.target_normal_force;
+}
+
 void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_step_s, double sample_interval_s) {
   auto where = [&](const char* key) {
     return c.Where(c.table.get(key) ? c.table.get(key) : c.table.get("duration_s")) + c.Field(key);
@@ -287,12 +314,13 @@ std::vector<DesignVariableSpec> ReadDesignVariables(const TomlContext& context, 
                          std::to_string(variables->get(other)->as_table()->get("parameter")->source().begin.line) +
                          "); allowed: each parameter once per problem");
     }
-    const FieldInfo info = ref->info;
-    d.lower = v.RequireNumber("lower");
-    d.upper = v.RequireNumber("upper");
-    if (!(d.lower < d.upper) || d.lower < info.lower || d.upper > info.upper)
+    // Each bound in the parameter's own range (its field list); then lower < upper.
+    const ParameterRange range = ParameterRange::Of(ref->info);
+    d.lower = CheckParameterValue(v, "lower", v.RequireNumber("lower"), range);
+    d.upper = CheckParameterValue(v, "upper", v.RequireNumber("upper"), range);
+    if (!(d.lower < d.upper))
       throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
-                       d.parameter + "'s allowed range " + RangeText(info));
+                       d.parameter + "'s allowed range " + range.Allowed());
     d.scale = v.Number("scale").value_or(0.0);
     if (d.scale < 0.0) throw InputError(v.Where(v.table.get("scale")) + v.Field("scale") + ": must be ≥ 0 (0 = automatic)");
     if (const auto initial = v.Number("initial")) {

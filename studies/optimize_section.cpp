@@ -9,6 +9,7 @@
 
 #include "studies/gnuplot_script.hpp"
 #include "studies/parameter_json.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 #include "studies/version.hpp"
 
@@ -20,6 +21,28 @@ namespace {
 
 OptimizeSectionSpec ReadPidSpec(const TomlContext& context);
 OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context);
+
+// The sizing problem's numeric settings (studies/setting_fields.hpp; the default is
+// QuasiStaticDesignSpec's): the travel grid of the over-travel figures.
+constexpr auto kSizingFields = [](OptimizeSectionSpec& spec, auto&& visit) {
+  visit(spec.design.travel_points, SettingInfo{"travel_points", "", 3, 2001});
+};
+
+// A pid_gains disturbance scenario's ranges: the held piston travel (in mm in the file, m in
+// PidScenario) and the push at the piston; disturbance_time_s is > 0 and before duration_s.
+struct DisturbanceSettings {
+  double hold_piston_travel_mm = 0.0;
+  double disturbance_force = 0.0;
+};
+constexpr auto kDisturbanceFields = [](DisturbanceSettings& s, auto&& visit) {
+  visit(s.hold_piston_travel_mm, SettingInfo{"hold_piston_travel_mm", "mm", 0.0, 10.0, true});
+  visit(s.disturbance_force, SettingInfo{"disturbance_force_N", "N", -1000.0, 1000.0});
+};
+
+// calibration's response fraction (the others: > 0, rk4_step_s shared, cross-field rules).
+constexpr auto kCalibrationFields = [](CalibrationSpec& c, auto&& visit) {
+  visit(c.response_fraction, SettingInfo{"response_fraction", "", 0.0, 1.0, true, true});
+};
 
 }  // namespace
 
@@ -48,12 +71,7 @@ void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec) {
     spec.diaphragm = *d;
   }
   spec.design.target_normal_force = Positive(context, "target_normal_force_N", 3000.0);
-  if (const auto points = context.Integer("travel_points")) {
-    if (*points < 3 || *points > 2001)
-      throw InputError(context.Where(context.table.get("travel_points")) + context.Field("travel_points") + ": " +
-                       std::to_string(*points) + " is out of range; allowed [3, 2001]");
-    spec.design.travel_points = static_cast<int>(*points);
-  }
+  ReadSettingValues(context, spec, kSizingFields);
   ReadSolverOptions(context, spec);
 
   const toml::table* objective = context.Table("objective");
@@ -100,16 +118,13 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
   PidTuningSpec& pid = spec.pid;
   pid.step_time = context.Number("step_time_s").value_or(pid.step_time);
   pid.duration = Positive(context, "duration_s", pid.duration);
-  pid.rk4_step = Positive(context, "rk4_step_s", pid.rk4_step);
+  pid.rk4_step = ReadRk4Step(context, pid.rk4_step);
   pid.sample_interval = Positive(context, "sample_interval_s", pid.sample_interval);
   pid.overshoot_max = context.Number("overshoot_max").value_or(pid.overshoot_max);
   pid.settle_band = Positive(context, "settle_band", pid.settle_band);
   pid.settle_by = Positive(context, "settle_by_s", pid.settle_by);
   if (pid.step_time < 0.0 || pid.step_time >= pid.duration)
     throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
-  if (pid.rk4_step > 1e-3)
-    throw InputError(context.Where(context.table.get("rk4_step_s")) + context.Field("rk4_step_s") +
-                     ": at most 1e-3 s (the current loop has time constants below 1 ms)");
   CheckClosedLoopWork(context, pid.duration, pid.rk4_step, pid.sample_interval);
   if (pid.overshoot_max < 0.0 || pid.settle_band < pid.overshoot_max)
     throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
@@ -134,12 +149,10 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
       if (c.table.get("target_normal_force_N"))
         throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") +
                          ": not for kind = \"disturbance\" (it holds hold_piston_travel_mm)");
-      scenario.hold_piston_travel = Positive(c, "hold_piston_travel_mm", scenario.hold_piston_travel * 1e3) * 1e-3;
-      if (scenario.hold_piston_travel > 10e-3)
-        throw InputError(c.Where(c.table.get("hold_piston_travel_mm")) + c.Field("hold_piston_travel_mm") + ": allowed (0, 10] mm");
-      scenario.disturbance_force = c.Number("disturbance_force_N").value_or(scenario.disturbance_force);
-      if (std::abs(scenario.disturbance_force) > 1000.0)
-        throw InputError(c.Where(c.table.get("disturbance_force_N")) + c.Field("disturbance_force_N") + ": allowed [-1000, 1000] N");
+      DisturbanceSettings settings{scenario.hold_piston_travel * 1e3, scenario.disturbance_force};
+      ReadSettingValues(c, settings, kDisturbanceFields);
+      scenario.hold_piston_travel = settings.hold_piston_travel_mm * 1e-3;
+      scenario.disturbance_force = settings.disturbance_force;
       scenario.disturbance_time = Positive(c, "disturbance_time_s", scenario.disturbance_time);
       if (scenario.disturbance_time >= pid.duration)
         throw InputError(c.Where(c.table.get("disturbance_time_s")) + c.Field("disturbance_time_s") + ": must be < duration_s");
@@ -147,9 +160,7 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
       for (const char* key : other_kind)
         if (c.table.get(key))
           throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": only for kind = \"disturbance\"");
-      scenario.target_normal_force = c.RequireNumber("target_normal_force_N");
-      if (!(scenario.target_normal_force > 0.0) || scenario.target_normal_force > 5000.0)
-        throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") + ": allowed (0, 5000] N");
+      scenario.target_normal_force = ReadScenarioTargetForce(c);
     }
     pid.scenarios.push_back(scenario);
   }
@@ -171,16 +182,12 @@ OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context) {
   c.motor_angle_step = Positive(context, "motor_angle_step_rad", c.motor_angle_step);
   c.step_time = context.Number("step_time_s").value_or(c.step_time);
   c.duration = Positive(context, "duration_s", c.duration);
-  c.rk4_step = Positive(context, "rk4_step_s", c.rk4_step);
+  c.rk4_step = ReadRk4Step(context, c.rk4_step);
   c.sample_interval = Positive(context, "sample_interval_s", c.sample_interval);
-  c.response_fraction = Positive(context, "response_fraction", c.response_fraction);
+  ReadSettingValues(context, c, kCalibrationFields);
   if (c.step_time < 0.0 || c.step_time >= c.duration)
     throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
-  if (c.rk4_step > 1e-3)
-    throw InputError(context.Where(context.table.get("rk4_step_s")) + context.Field("rk4_step_s") + ": at most 1e-3 s");
   CheckClosedLoopWork(context, c.duration, c.rk4_step, c.sample_interval);
-  if (c.response_fraction >= 1.0)
-    throw InputError(context.Where(context.table.get("response_fraction")) + context.Field("response_fraction") + ": allowed (0, 1)");
   c.variables = ReadDesignVariables(context, DesignVariableKind::actuator);
   const toml::array* scenarios = ArrayOfTables(context, "scenario");
   if (!scenarios || scenarios->empty())

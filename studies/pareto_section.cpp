@@ -424,6 +424,14 @@ void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec) {
   spec.co_design.response_time_max = spec.t90_greatest;
 }
 
+// The fail-safe margin objective's start of the travel range, in mm in the file (m inside).
+struct ObjectiveTravel {
+  double travel_from_mm = 0.0;
+};
+constexpr auto kObjectiveTravelFields = [](ObjectiveTravel& t, auto&& visit) {
+  visit(t.travel_from_mm, SettingInfo{"travel_from_mm", "mm", 0.0, 100.0});
+};
+
 // [[pareto]]'s numbers, [pareto.epsilon_constraint] and [pareto.nsga2]: keys, units and ranges (defaults: the
 // structs' initialisers, the solver's set above).
 constexpr auto kParetoFields = [](ParetoSpec& spec, auto&& visit) {
@@ -509,13 +517,13 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
     if (allowed != "either" && allowed != sense)
       throw InputError(o.Where(o.table.get("sense")) + o.Field("sense") + ": " + choice.quantity + " can only be " + allowed + "d; allowed: " +
                        allowed);
-    if (const auto from = o.Number("travel_from_mm")) {
+    if (o.table.get("travel_from_mm")) {
       if (choice.quantity != "min_fail_safe_margin_N")
         throw InputError(o.Where(o.table.get("travel_from_mm")) + o.Field("travel_from_mm") +
                          ": only for min_fail_safe_margin_N");
-      if (!(*from >= 0.0 && *from <= 100.0))
-        throw InputError(o.Where(o.table.get("travel_from_mm")) + o.Field("travel_from_mm") + ": allowed [0, 100] mm");
-      choice.travel_from = *from * 1e-3;
+      ObjectiveTravel travel;
+      ReadSettingValues(o, travel, kObjectiveTravelFields);
+      choice.travel_from = travel.travel_from_mm * 1e-3;
     }
     for (std::size_t j = 0; j < spec.design.objectives.size(); ++j)
       if (spec.design.objectives[j].quantity == choice.quantity)

@@ -33,25 +33,29 @@ constexpr auto kRobustFields = [](RobustSectionSpec& spec, auto&& visit) {
   visit(spec.validation_seed, SettingInfo{"validation_seed", "", 0, 4294967295.0});
 };
 
+// The failure probability, another way to give k_sd (not both): k_sd = Phi^-1(1 - p).
+struct FailureProbability {
+  std::optional<double> p;
+};
+constexpr auto kFailureProbabilityFields = [](FailureProbability& f, auto&& visit) {
+  visit(f.p, SettingInfo{"failure_probability", "", 0.0, 0.5, true});
+};
+
 }  // namespace
 
 RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
-  std::vector<std::string> other_keys = {"name", "title", "failure_probability", "k_sd_by_constraint", "nominal_constraints", "sizing"};
+  std::vector<std::string> other_keys = {"name", "title", "k_sd_by_constraint", "nominal_constraints", "sizing"};
   for (const char* key : kUncertainInputKeys) other_keys.emplace_back(key);
   RobustSectionSpec spec;
-  ReadSettings(context, spec, kRobustFields, other_keys);
+  ReadSettings(context, spec, kRobustFields, SettingKeys<FailureProbability>(kFailureProbabilityFields, other_keys));
   spec.name = context.RequireString("name");
   spec.title = context.String("title").value_or("");
   if (context.table.get("k_sd") && context.table.get("failure_probability"))
     throw InputError(context.Where(context.table.get("failure_probability")) + context.Field("failure_probability") +
                      ": give k_sd or failure_probability, not both");
-  if (context.table.get("failure_probability")) {
-    const double p = context.RequireNumber("failure_probability");
-    if (!(p > 0.0 && p <= 0.5))
-      throw InputError(context.Where(context.table.get("failure_probability")) + context.Field("failure_probability") + ": " +
-                       FormatNumber(p) + " is out of range; allowed (0, 0.5]");
-    spec.k_sd = boost::math::quantile(boost::math::normal_distribution<>(), 1.0 - p);
-  }
+  FailureProbability failure;
+  ReadSettingValues(context, failure, kFailureProbabilityFields);
+  if (failure.p) spec.k_sd = boost::math::quantile(boost::math::normal_distribution<>(), 1.0 - *failure.p);
 
   const toml::table* sizing = context.Table("sizing");
   if (!sizing)

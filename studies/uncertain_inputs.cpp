@@ -13,6 +13,7 @@
 
 #include "fit/forms/almen_laszlo_form.hpp"
 #include "studies/doe_sampling.hpp"
+#include "studies/setting_fields.hpp"
 #include "studies/summary_file.hpp"
 #include "studies/text.hpp"
 
@@ -213,6 +214,32 @@ std::vector<std::string> UncertainInputs::Columns() const {
   return columns;
 }
 
+namespace {
+
+// A tolerance's width: exactly one of these keys (cross-field, checked after the reading); sd
+// and plus_minus in the unit the parameter is given in (`unit`: mm for a _mm name), the
+// _percent ones of |nominal|.
+struct ToleranceWidths {
+  double sd = 0.0;
+  double plus_minus = 0.0;
+  double sd_percent = 0.0;
+  double plus_minus_percent = 0.0;
+};
+auto ToleranceFields(const char* unit) {
+  return [unit](ToleranceWidths& widths, auto&& visit) {
+    visit(widths.sd, SettingInfo{"sd", unit, 0.0, 1e12, true});
+    visit(widths.plus_minus, SettingInfo{"plus_minus", unit, 0.0, 1e12, true});
+    visit(widths.sd_percent, SettingInfo{"sd_percent", "%", 0.0, 100.0, true});
+    visit(widths.plus_minus_percent, SettingInfo{"plus_minus_percent", "%", 0.0, 100.0, true});
+  };
+}
+
+constexpr auto kUncertainInputFields = [](UncertainInputs& inputs, auto&& visit) {
+  visit(inputs.seed, SettingInfo{"seed", "", 0, 9223372036854775807.0});  // [0, 2^63 - 1]
+};
+
+}  // namespace
+
 UncertainInputs ReadUncertainInputs(const TomlContext& c) {
   UncertainInputs inputs;
   const std::filesystem::path folder = std::filesystem::path(c.file).parent_path();
@@ -258,7 +285,9 @@ UncertainInputs ReadUncertainInputs(const TomlContext& c) {
       const toml::table* table = element.as_table();
       if (!table) throw InputError(c.Where(&element) + path + ": expected a table { parameter = ..., sd = ... }");
       const TomlContext t{*table, c.file, path};
-      t.CheckKeys({"parameter", "sd", "plus_minus", "sd_percent", "plus_minus_percent", "truncate"});
+      std::vector<std::string> keys = SettingKeys<ToleranceWidths>(ToleranceFields(""), {"parameter"});
+      keys.emplace_back("truncate");
+      t.CheckKeys(keys);
       ParameterTolerance tolerance;
       const std::string name = t.RequireString("parameter");
       std::string why;
@@ -268,20 +297,19 @@ UncertainInputs ReadUncertainInputs(const TomlContext& c) {
         if (other.target.parameter == tolerance.target.parameter)
           throw InputError(t.Where(table->get("parameter")) + t.Field("parameter") + ": '" + tolerance.target.parameter +
                            "' has a tolerance twice");
+      const std::string unit = tolerance.target.shown_unit == "1" ? "" : tolerance.target.shown_unit;
+      const auto width_fields = ToleranceFields(unit.c_str());
+      ToleranceWidths widths;
+      ReadSettingValues(t, widths, width_fields);
       int given = 0;
-      for (const char* key : {"sd", "plus_minus", "sd_percent", "plus_minus_percent"}) {
-        const auto value = t.Number(key);
-        if (!value) continue;
+      width_fields(widths, [&](double& value, const SettingInfo& info) {
+        if (!table->get(info.key)) return;
         ++given;
-        const std::string k_name = key;
+        const std::string k_name = info.key;
         tolerance.distribution = k_name.starts_with("sd") ? ToleranceDistribution::normal : ToleranceDistribution::uniform;
         tolerance.relative = k_name.ends_with("_percent");
-        const double upper = tolerance.relative ? 100.0 : 1e12;
-        if (!(*value > 0.0) || *value > upper)
-          throw InputError(t.Where(table->get(key)) + t.Field(key) + ": " + FormatNumber(*value) + " is out of range; allowed (0, " +
-                           FormatNumber(upper) + "] " + (tolerance.relative ? "%" : tolerance.target.shown_unit));
-        tolerance.width = tolerance.relative ? *value / 100.0 : *value * tolerance.target.shown_scale;
-      }
+        tolerance.width = tolerance.relative ? value / 100.0 : value * tolerance.target.shown_scale;
+      });
       if (given != 1)
         throw InputError(t.Where(nullptr) + path + ": expected exactly one of sd, plus_minus, sd_percent, plus_minus_percent (" +
                          std::to_string(given) + " given)");
@@ -297,12 +325,7 @@ UncertainInputs ReadUncertainInputs(const TomlContext& c) {
       throw InputError(c.Where(c.table.get("sampling")) + c.Field("sampling") + ": unknown sampling '" + *sampling +
                        "'; allowed plain, latin-hypercube, sobol");
   }
-  if (const auto seed = c.Integer("seed")) {
-    if (*seed < 0)
-      throw InputError(c.Where(c.table.get("seed")) + c.Field("seed") + ": " + std::to_string(*seed) +
-                       " is out of range; allowed [0, 9223372036854775807]");
-    inputs.seed = static_cast<std::uint64_t>(*seed);
-  }
+  ReadSettingValues(c, inputs, kUncertainInputFields);
   if (inputs.sampling == UncertainSampling::sobol && inputs.Dimension() > doe::SobolMaxDimension())
     throw InputError(c.Where(c.table.get("sampling")) + c.Field("sampling") + ": sobol supports at most " +
                      std::to_string(doe::SobolMaxDimension()) + " dimensions; these inputs have " + std::to_string(inputs.Dimension()));

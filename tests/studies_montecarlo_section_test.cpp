@@ -192,4 +192,46 @@ TEST_CASE("montecarlo through the CLI: seeded, --jobs 2 equals --jobs 1, bad spe
   }
 }
 
+TEST_CASE("montecarlo samples from the field list: required, [2, 1000000], each end accepted, just outside refused", "[montecarlo]") {
+  // The range as docs/montecarlo.md gives it, written here independently.
+  const std::string rest = kLinear.substr(kLinear.find('\n') + 1);  // kLinear without its samples line
+  auto message = [&](const std::string& samples) {
+    try {
+      Read(samples + rest);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  CHECK(Read("samples = 2\n" + rest).samples == 2);
+  CHECK(Read("samples = 1000000\n" + rest).samples == 1000000);
+  CHECK(message("samples = 1\n") == "/study/mc.toml:3: montecarlo[1].samples: 1 is out of range; allowed [2, 1000000]");
+  CHECK(message("samples = 1000001\n") == "/study/mc.toml:3: montecarlo[1].samples: 1000001 is out of range; allowed [2, 1000000]");
+  CHECK(message("samples = 2.0\n") == "/study/mc.toml:3: montecarlo[1].samples: expected an integer (without a decimal point or exponent)");
+  CHECK(message("") == "/study/mc.toml:1: montecarlo[1].samples: missing; the number of samples is required, allowed [2, 1000000]");
+}
+
+TEST_CASE("a section's design values: the parameter's own range, in the key's unit, each end accepted", "[montecarlo]") {
+  // spring.preload [0, 1e5] N, lever.piston_arm [1e-4, 1] m = [0.1, 1000] mm (model/spring.hpp,
+  // model/lever.hpp), written here independently; the design table on line 3.
+  auto message = [&](const std::string& design) {
+    try {
+      Read("design = { " + design + " }\n" + kLinear);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  CHECK(message("\"spring.preload\" = -0.5") == "/study/mc.toml:3: montecarlo[1].design.spring.preload: -0.5 N is out of range; allowed [0, 100000] N");
+  CHECK(message("\"spring.preload\" = 100000.5") ==
+        "/study/mc.toml:3: montecarlo[1].design.spring.preload: 100000.5 N is out of range; allowed [0, 100000] N");
+  CHECK(message("\"lever.piston_arm_mm\" = 1000.5") ==
+        "/study/mc.toml:3: montecarlo[1].design.lever.piston_arm_mm: 1000.5 mm is out of range; allowed [0.1, 1000] mm");
+  CHECK(message("\"lever.piston_arm_mm\" = 0.05") ==
+        "/study/mc.toml:3: montecarlo[1].design.lever.piston_arm_mm: 0.05 mm is out of range; allowed [0.1, 1000] mm");
+  CHECK(Read("design = { \"spring.preload\" = 0.0 }\n" + kLinear).design.params.spring.preload == 0.0);
+  CHECK(Read("design = { \"spring.preload\" = 100000.0 }\n" + kLinear).design.params.spring.preload == 100000.0);
+  CHECK(Read("design = { \"lever.piston_arm_mm\" = 61.5 }\n" + kLinear).design.params.lever.piston_arm == 0.0615);
+}
+
 }  // namespace studies_montecarlo_section_test

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "studies/input_error.hpp"
+#include "studies/pareto_section.hpp"
 #include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 
@@ -209,8 +211,26 @@ TEST_CASE("bad pareto specs: exit code 2, one file:line:field message, nothing w
        "study.toml:9: pareto[1].objective[1].sense: peak_motor_torque_engaging_Nm can only be minimized"},
       {"population not a multiple of 4", Replace(Study(), "population = 12", "population = 10"),
        "study.toml:18: pareto[1].nsga2.population: 10 is no multiple of 4"},
+      {"travel below 0 mm", Replace(Study(), "travel_from_mm = 1.6", "travel_from_mm = -0.1"),
+       "study.toml:13: pareto[1].objective[2].travel_from_mm: -0.1 is out of range; allowed [0, 100] mm\n"},
+      {"travel beyond 100 mm", Replace(Study(), "travel_from_mm = 1.6", "travel_from_mm = 100.1"),
+       "study.toml:13: pareto[1].objective[2].travel_from_mm: 100.1 is out of range; allowed [0, 100] mm\n"},
   };
   CheckRefused(cases);
+}
+
+TEST_CASE("a pareto objective's travel_from_mm: each end of [0, 100] mm passes the range", "[pareto]") {
+  // The range as docs/pareto.md gives it, written here independently; refused just outside above.
+  const auto read = [](const std::string& text) {
+    const std::string study = Replace(Study(), "travel_from_mm = 1.6", "travel_from_mm = " + text);
+    const toml::table root = toml::parse(std::string_view(study), std::string_view("study.toml"));
+    return clutchopt::ReadParetoSpec(clutchopt::TomlContext{*root["pareto"][0].as_table(), "study.toml", "pareto[1]"},
+                                     clutchopt::ResolvedParameters{});
+  };
+  CHECK(read("0.0").design.objectives.at(1).travel_from == 0.0);
+  // 100 mm is in the range; the problem then refuses it as beyond the target travel (a
+  // cross-field rule of the built problem), not as out of range.
+  CHECK_THROWS_WITH(read("100.0"), Catch::Contains("travel_from is beyond the target travel") && !Catch::Contains("out of range"));
 }
 
 TEST_CASE("the closed-loop front refuses a t90 objective without its range, before any work", "[pareto][closed_loop]") {

@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "studies/input_error.hpp"
+#include "studies/robust_section.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
@@ -160,6 +162,32 @@ TEST_CASE("[[robust]]: bad specs exit 2 with one file:line: field message and wr
     CHECK(std::count(result.stderr_text.begin(), result.stderr_text.end(), '\n') == 1);
     CHECK_FALSE(std::filesystem::exists(folder / "out"));
   }
+}
+
+TEST_CASE("[[robust]] failure_probability from a field list: 0 < p <= 0.5, each end, just outside refused", "[studies][robust]") {
+  // The range as docs/robust-sizing.md gives it, written here independently; k_sd = Phi^-1(1 - p).
+  const auto read = [](const std::string& setting) {
+    std::string study = std::string(kHead) + kSizing;
+    study.replace(study.find("k_sd = 2.0"), 10, setting);
+    const toml::table root = toml::parse(std::string_view(study), std::string_view("study.toml"));
+    return ReadRobustSpec(TomlContext{*root["robust"][0].as_table(), "study.toml", "robust[1]"});
+  };
+  const auto message = [&](const std::string& setting) {
+    try {
+      read(setting);
+    } catch (const InputError& error) {
+      return std::string(error.what());
+    }
+    return std::string();
+  };
+  CHECK(message("failure_probability = 0") == "study.toml:5: robust[1].failure_probability: 0 is out of range; allowed (0, 0.5]");
+  CHECK(message("failure_probability = 0.5000001") ==
+        "study.toml:5: robust[1].failure_probability: 0.5000001 is out of range; allowed (0, 0.5]");
+  CHECK(message("failure_probability = -0.01") == "study.toml:5: robust[1].failure_probability: -0.01 is out of range; allowed (0, 0.5]");
+  CHECK(read("failure_probability = 0.5").k_sd == Approx(0.0).margin(1e-12));
+  CHECK(read("failure_probability = 1e-10").k_sd == Approx(6.3613409).epsilon(1e-6));  // Phi(-6.3613409) = 1e-10
+  CHECK(read("failure_probability = 0.01").k_sd == Approx(2.3263479).epsilon(1e-6));
+  CHECK(message("failure_probability = \"1%\"") == "study.toml:5: robust[1].failure_probability: expected a number");
 }
 
 }  // namespace studies_robust_section_test

@@ -234,4 +234,36 @@ TEST_CASE("bad uncertain inputs give one message with file, line and field", "[u
   CHECK(Message("diaphragm_fit = \"" + (folder / "summary.json").string() + "\"\n").find("covariance.matrix: covariance is") != std::string::npos);
 }
 
+TEST_CASE("a tolerance's width and the seed from field lists: each end accepted, just outside refused", "[uncertain]") {
+  // Written here independently (docs/montecarlo.md): sd and plus_minus (0, 1e12] in the
+  // parameter's unit (mm for a _mm name, none for a dimensionless one), sd_percent and
+  // plus_minus_percent (0, 100] %, seed [0, 2^63 - 1].
+  const auto tolerance = [](const std::string& parameter, const std::string& width) {
+    return "tolerances = [ { parameter = \"" + parameter + "\", " + width + " } ]\n";
+  };
+  const std::string at = "/study/x.toml:2: montecarlo[1].tolerances[1].";
+  CHECK(Message(tolerance("spring.preload", "sd = 0.0")) == at + "sd: 0 is out of range; allowed (0, 1000000000000] N");
+  CHECK(Message(tolerance("spring.preload", "sd = 1000000000001.0")) ==
+        at + "sd: 1000000000001 is out of range; allowed (0, 1000000000000] N");
+  CHECK(Read(tolerance("spring.preload", "sd = 1e12")).tolerances.at(0).width == 1e12);
+  CHECK(Message(tolerance("lever.piston_arm_mm", "plus_minus = -2.0")) == at + "plus_minus: -2 is out of range; allowed (0, 1000000000000] mm");
+  CHECK(Read(tolerance("lever.piston_arm_mm", "plus_minus = 2.0")).tolerances.at(0).width == Approx(2e-3));
+  CHECK(Message(tolerance("screw.kinetic_friction", "sd = 0.0")) == at + "sd: 0 is out of range; allowed (0, 1000000000000]");
+  CHECK(Message(tolerance("spring.preload", "sd_percent = 100.5")) == at + "sd_percent: 100.5 is out of range; allowed (0, 100] %");
+  CHECK(Message(tolerance("spring.preload", "plus_minus_percent = 0.0")) == at + "plus_minus_percent: 0 is out of range; allowed (0, 100] %");
+  const UncertainInputs full = Read(tolerance("spring.preload", "plus_minus_percent = 100.0"));
+  CHECK(full.tolerances.at(0).width == 1.0);
+  CHECK(full.tolerances.at(0).relative);
+  CHECK(full.tolerances.at(0).distribution == ToleranceDistribution::uniform);
+  const UncertainInputs tiny = Read(tolerance("spring.preload", "sd_percent = 1e-9"));
+  CHECK(tiny.tolerances.at(0).width == Approx(1e-11));
+  CHECK(tiny.tolerances.at(0).distribution == ToleranceDistribution::normal);
+  CHECK(Message(tolerance("spring.preload", "sd = 1.0, truncat = true")) ==
+        at + "truncat: unknown key; expected one of: parameter, sd, plus_minus, sd_percent, plus_minus_percent, truncate");
+  // The seed.
+  CHECK(Message("seed = -1\n") == "/study/x.toml:2: montecarlo[1].seed: -1 is out of range; allowed [0, 9223372036854775807]");
+  CHECK(Read("seed = 0\n").seed == 0);
+  CHECK(Read("seed = 9223372036854775807\n").seed == 9223372036854775807ULL);
+}
+
 }  // namespace studies_uncertain_inputs_test
