@@ -368,6 +368,32 @@ TEST_CASE("a setting outside the range of its field list exits 2 naming file, li
       {"fit1.toml", "name = \"f\"\n" + fit + "degree = 0\n", "fit1.toml:6: fit[1].degree: 0 is out of range; allowed [1, 10]"},
       {"fit2.toml", "name = \"f\"\n" + fit + "model = \"almen-laszlo\"\npoissons_ratio = 0\n",
        "fit2.toml:7: fit[1].poissons_ratio: 0 is out of range; allowed (0, 0.5)"},
+      // A model group of [[upshift]]: the model's own field list.
+      {"up2.toml", "name = \"up\"\n[[upshift]]\nname = \"x\"\nengine = { throttle = 1.5 }\n",
+       "up2.toml:4: upshift[1].engine.throttle: 1.5 is out of range; allowed [0, 1]"},
+      // Values given for a parameter: its own range, in the key's unit.
+      {"doe4.toml", "name = \"d\"\n" + doe + "samples = 8\nfactors = [ { parameter = \"lever.slider_arm_mm\", from = 100.0, to = 1200.0 } ]\n"
+                    "outputs = [\"aiding_force_N\"]\n",
+       "doe4.toml:6: doe[1].factors[1].to: 1200 mm is out of range; allowed [0.1, 1000] mm"},
+      {"surface3.toml", "name = \"s\"\n[[surface]]\nname = \"x\"\nx = { variable = \"lever_angle_rad\", from = 0.0, to = 0.3, points = 3 }\n"
+                        "y = { variable = \"spring.preload\", from = -1.0, to = 1000.0 }\n",
+       "surface3.toml:5: surface[1].y.from: -1 N is out of range; allowed [0, 100000] N"},
+      {"qs1.toml", "name = \"q\"\n[[quasi_static]]\nname = \"x\"\nat = { motor_angle_rad = 10.0 }\nset = { \"spring.preload\" = 200000.0 }\n",
+       "qs1.toml:5: quasi_static[1].set.spring.preload: 200000 N is out of range; allowed [0, 100000] N"},
+      {"sens1.toml", "name = \"s\"\n[[sensitivity]]\nname = \"x\"\nmethod = \"sobol\"\nsamples = 4\n"
+                     "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 0 } ]\noutputs = [\"aiding_force_N\"]\n",
+       "sens1.toml:6: sensitivity[1].factors[1].plus_minus_percent: 0 is out of range; allowed (0, 100] %"},
+      {"sens2.toml", "name = \"s\"\n[[sensitivity]]\nname = \"x\"\nmethod = \"sobol\"\nsamples = 4\nseed = -1\n"
+                     "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0 } ]\noutputs = [\"aiding_force_N\"]\n",
+       "sens2.toml:6: sensitivity[1].seed: -1 is out of range; allowed [0, 9223372036854775807]"},
+      // Single-field ranges moved to field lists.
+      {"mc1.toml", "name = \"m\"\n[[montecarlo]]\nname = \"x\"\nsamples = 1\ntolerances = [ { parameter = \"spring.preload\", sd = 50.0 } ]\n"
+                   "outputs = [\"aiding_force_N\"]\n",
+       "mc1.toml:4: montecarlo[1].samples: 1 is out of range; allowed [2, 1000000]"},
+      {"robust1.toml", "name = \"r\"\n[[robust]]\nname = \"x\"\nfailure_probability = 0\n",
+       "robust1.toml:4: robust[1].failure_probability: 0 is out of range; allowed (0, 0.5]"},
+      {"opt1.toml", "name = \"o\"\n[[optimize]]\nname = \"x\"\ntravel_points = 2\n",
+       "opt1.toml:4: optimize[1].travel_points: 2 is out of range; allowed [3, 2001]"},
   };
   for (const auto& [file, text, message] : cases) WriteText(s.work / file, text);
   const auto before = s.Snapshot();
@@ -392,6 +418,26 @@ TEST_CASE("absurd sizes on the command line are refused up front", "[reliability
   const Run steps = s.Cli("simulate disturbance --integrator rk4 --step 1e-8 --out sim");
   CHECK(steps.exit_code == 2);
   CHECK_THAT(steps.err, Catch::Contains("step_s: duration_s / step_s = 10 / 1e-08 = 1000000000 RK4 steps; allowed at most"));
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("a flag that sets a field is refused with the range of the study file's key", "[reliability][fields]") {
+  Scratch s;
+  const auto before = s.Snapshot();
+  // flag, the whole message; the study-file key with the same range is refused in the test above.
+  const std::vector<std::array<std::string, 2>> cases = {
+      {"upshift --shift-set engine.throttle=1.5 --out up", "--shift-set engine.throttle=1.5: allowed [0, 1]"},
+      {"upshift --shift-set upshift.shift_engine_speed=800 --out up", "--shift-set upshift.shift_engine_speed=800: allowed [1, 700] rad/s"},
+      {"upshift --step 0.001 --out up", "--step 0.001: allowed [1e-07, 0.0001] s"},
+      {"surface --x lever_angle_rad=0:0.3:3 --y spring.preload=-1:1000:3 --out map",
+       "--y spring.preload=-1:1000:3: FROM -1: allowed [0, 100000] N"},
+  };
+  for (const auto& [arguments, message] : cases) {
+    INFO(arguments);
+    const Run run = s.Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: " + message + "\n");
+  }
   CHECK(s.Snapshot() == before);
 }
 
