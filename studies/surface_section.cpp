@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "studies/decimal_number.hpp"
-#include "studies/parameter_file.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 
