@@ -40,7 +40,7 @@ void ReadModelTable(const TomlContext& parent, const std::string& key, Struct& t
   if (!table) return;
   const auto fields = [](Struct& s, auto&& visit) {
     VisitFields(s, [&](double& value, const FieldInfo& info) {
-      visit(value, SettingInfo{info.name, std::string(info.unit) == "1" ? "" : info.unit, info.lower, info.upper});
+      visit(value, ModelFieldSetting(info));
     });
   };
   ReadSettings(TomlContext{*table, parent.file, parent.Field(key)}, target, fields);
