@@ -15,6 +15,7 @@
 
 #include "studies/input_error.hpp"
 #include "studies/pareto_section.hpp"
+#include "studies/toml_fields.hpp"
 #include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 

@@ -15,6 +15,7 @@
 
 #include "studies/input_error.hpp"
 #include "studies/robust_section.hpp"
+#include "studies/toml_fields.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
