@@ -34,11 +34,13 @@ constexpr auto kRobustFields = [](RobustSectionSpec& spec, auto&& visit) {
 };
 
 // The failure probability, another way to give k_sd (not both): k_sd = Phi^-1(1 - p).
+// From 1e-12 (k_sd 7.03): below ~1e-16, 1 - p rounds to 1 and the quantile overflows, and
+// a normal tail that far out says nothing about a real actuator.
 struct FailureProbability {
   std::optional<double> p;
 };
 constexpr auto kFailureProbabilityFields = [](FailureProbability& f, auto&& visit) {
-  visit(f.p, SettingInfo{"failure_probability", "", 0.0, 0.5, true});
+  visit(f.p, SettingInfo{"failure_probability", "", 1e-12, 0.5});
 };
 
 }  // namespace

@@ -391,7 +391,7 @@ TEST_CASE("a setting outside the range of its field list exits 2 naming file, li
                    "outputs = [\"aiding_force_N\"]\n",
        "mc1.toml:4: montecarlo[1].samples: 1 is out of range; allowed [2, 1000000]"},
       {"robust1.toml", "name = \"r\"\n[[robust]]\nname = \"x\"\nfailure_probability = 0\n",
-       "robust1.toml:4: robust[1].failure_probability: 0 is out of range; allowed (0, 0.5]"},
+       "robust1.toml:4: robust[1].failure_probability: 0 is out of range; allowed [1e-12, 0.5]"},
       {"opt1.toml", "name = \"o\"\n[[optimize]]\nname = \"x\"\ntravel_points = 2\n",
        "opt1.toml:4: optimize[1].travel_points: 2 is out of range; allowed [3, 2001]"},
   };

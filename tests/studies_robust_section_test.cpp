@@ -165,7 +165,7 @@ TEST_CASE("[[robust]]: bad specs exit 2 with one file:line: field message and wr
   }
 }
 
-TEST_CASE("[[robust]] failure_probability from a field list: 0 < p <= 0.5, each end, just outside refused", "[studies][robust]") {
+TEST_CASE("[[robust]] failure_probability from a field list: 1e-12 <= p <= 0.5, each end, just outside refused", "[studies][robust]") {
   // The range as docs/robust-sizing.md gives it, written here independently; k_sd = Phi^-1(1 - p).
   const auto read = [](const std::string& setting) {
     std::string study = std::string(kHead) + kSizing;
@@ -181,12 +181,17 @@ TEST_CASE("[[robust]] failure_probability from a field list: 0 < p <= 0.5, each 
     }
     return std::string();
   };
-  CHECK(message("failure_probability = 0") == "study.toml:5: robust[1].failure_probability: 0 is out of range; allowed (0, 0.5]");
+  CHECK(message("failure_probability = 0") == "study.toml:5: robust[1].failure_probability: 0 is out of range; allowed [1e-12, 0.5]");
   CHECK(message("failure_probability = 0.5000001") ==
-        "study.toml:5: robust[1].failure_probability: 0.5000001 is out of range; allowed (0, 0.5]");
-  CHECK(message("failure_probability = -0.01") == "study.toml:5: robust[1].failure_probability: -0.01 is out of range; allowed (0, 0.5]");
+        "study.toml:5: robust[1].failure_probability: 0.5000001 is out of range; allowed [1e-12, 0.5]");
+  CHECK(message("failure_probability = -0.01") == "study.toml:5: robust[1].failure_probability: -0.01 is out of range; allowed [1e-12, 0.5]");
   CHECK(read("failure_probability = 0.5").k_sd == Approx(0.0).margin(1e-12));
   CHECK(read("failure_probability = 1e-10").k_sd == Approx(6.3613409).epsilon(1e-6));  // Phi(-6.3613409) = 1e-10
+  CHECK(read("failure_probability = 1e-12").k_sd == Approx(7.0344838).epsilon(1e-6));  // Phi(-7.0344838) = 1e-12
+  CHECK(message("failure_probability = 9e-13") ==
+        "study.toml:5: robust[1].failure_probability: 9e-13 is out of range; allowed [1e-12, 0.5]");
+  CHECK(message("failure_probability = 1e-30") ==  // 1 - p = 1: the quantile would overflow
+        "study.toml:5: robust[1].failure_probability: 1e-30 is out of range; allowed [1e-12, 0.5]");
   CHECK(read("failure_probability = 0.01").k_sd == Approx(2.3263479).epsilon(1e-6));
   CHECK(message("failure_probability = \"1%\"") == "study.toml:5: robust[1].failure_probability: expected a number");
 }
