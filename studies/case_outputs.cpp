@@ -12,6 +12,7 @@
 #include "simulate/closed_loop.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
+#include "studies/json.hpp"
 #include "studies/section_fields.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"

@@ -17,7 +17,7 @@
 
 #include "model/actuator_params.hpp"
 #include "model/controller.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"
 

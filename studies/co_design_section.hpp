@@ -27,7 +27,7 @@
 
 #include <string>
 
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"

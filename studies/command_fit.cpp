@@ -7,6 +7,7 @@
 #include "studies/commands.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {

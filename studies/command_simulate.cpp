@@ -7,6 +7,7 @@
 #include "studies/cli_options.hpp"
 #include "studies/commands.hpp"
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/text.hpp"
 #include "studies/upshift_section.hpp"

@@ -4,6 +4,7 @@
 #include "studies/cli_options.hpp"
 #include "studies/commands.hpp"
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
 #include "studies/decimal_number.hpp"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "model/actuator_params.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"
 

@@ -10,6 +10,7 @@
 #include "studies/case_records.hpp"
 #include "studies/doe_sampling.hpp"
 #include "studies/gnuplot_script.hpp"
+#include "studies/json.hpp"
 #include "studies/section_fields.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/surface_output.hpp"

@@ -34,7 +34,7 @@
 
 #include "studies/case_outputs.hpp"
 #include "studies/engine/case_section.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"

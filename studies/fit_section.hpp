@@ -30,7 +30,7 @@
 
 #include "fit/fit.hpp"
 #include "model/diaphragm.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/toml_fields.hpp"
 

@@ -1,9 +1,7 @@
-// JSON for summaries and CLI output: nlohmann::ordered_json keeps keys in the order they
-// were written, so a summary reads top-down as the code builds it.
+// JSON for summaries and CLI output: the whole of nlohmann/json, for code that builds, reads
+// or copies Json values (the alias itself is in studies/json_fwd.hpp).
 #pragma once
 
 #include <nlohmann/json.hpp>
 
-namespace clutchopt {
-using Json = nlohmann::ordered_json;
-}
+#include "studies/json_fwd.hpp"

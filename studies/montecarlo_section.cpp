@@ -7,6 +7,7 @@
 
 #include "studies/case_records.hpp"
 #include "studies/gnuplot_script.hpp"
+#include "studies/json.hpp"
 #include "studies/section_fields.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "studies/gnuplot_script.hpp"
+#include "studies/json.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 
@@ -142,6 +143,15 @@ Json ResultToJson(const OptimizationResult& r, ConstraintDetail detail) {
           {"variables", variables},
           {"constraint_groups", groups},
           {detail == ConstraintDetail::every ? "constraints" : "constraints_active_or_violated", constraints}};
+}
+
+Json GradientCheckJson(const optimize::GradientCheckReport& check) {
+  Json worst = Json::array();
+  for (const auto& e : check.worst)
+    worst.push_back({{"function", e.function}, {"variable", e.variable}, {"analytic", e.analytic}, {"numeric", e.numeric},
+                     {"error", e.error}, {"absolute_floor", e.absolute_floor}});
+  return {{"derivatives_checked", check.derivatives_checked}, {"max_error", check.max_error}, {"passed", check.passed},
+          {"worst", worst}};
 }
 
 std::string Percent(double before, double after) {

@@ -15,12 +15,13 @@
 
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/result.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
 
 /// function_noise of the CVODES-twin gradient check: an absolute floor of 2e-3 (scaled) at
 /// the step 1e-5 (see RunOptimizeSection's use).
@@ -127,14 +128,7 @@ Json ResultToJson(const optimize::OptimizationResult& result, ConstraintDetail d
 
 /// The gradient check at the start for a summary: counts, verdict and the worst entries
 /// (function, variable, scaled analytic and numeric derivatives, error, absolute floor).
-inline Json GradientCheckJson(const optimize::GradientCheckReport& check) {
-  Json worst = Json::array();
-  for (const auto& e : check.worst)
-    worst.push_back({{"function", e.function}, {"variable", e.variable}, {"analytic", e.analytic}, {"numeric", e.numeric},
-                     {"error", e.error}, {"absolute_floor", e.absolute_floor}});
-  return {{"derivatives_checked", check.derivatives_checked}, {"max_error", check.max_error}, {"passed", check.passed},
-          {"worst", worst}};
-}
+Json GradientCheckJson(const optimize::GradientCheckReport& check);
 Json FiguresToJson(const optimize::DesignFigures& figures);
 
 /// variables.csv: bounds, start and optimum of every variable.

@@ -68,7 +68,7 @@
 #include "optimize/pid_tuning.hpp"
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"

@@ -15,7 +15,7 @@
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/optimum_surface_section.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"

@@ -45,7 +45,7 @@
 
 #include "optimize/quasi_static_design.hpp"
 #include "studies/engine/case_section.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"

@@ -14,6 +14,7 @@
 #include "studies/co_design_section.hpp"
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 #include "studies/optimize_common.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"

@@ -51,7 +51,7 @@
 #include "optimize/quasi_static_multi_objective.hpp"
 #include "optimize/solver.hpp"
 #include "studies/engine/case_section.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"

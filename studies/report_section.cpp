@@ -8,6 +8,7 @@
 #include <map>
 #include <sstream>
 
+#include "studies/json.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"

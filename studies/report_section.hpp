@@ -37,7 +37,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/toml_fields.hpp"
 

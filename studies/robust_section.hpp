@@ -39,7 +39,7 @@
 #include <vector>
 
 #include "optimize/robust_sizing.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"

@@ -32,7 +32,7 @@
 #include "studies/case_outputs.hpp"
 #include "studies/design_point.hpp"
 #include "studies/engine/case_section.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/parameter_target.hpp"

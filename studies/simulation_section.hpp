@@ -39,7 +39,7 @@
 #include "model/controller.hpp"
 #include "simulate/adaptive.hpp"
 #include "simulate/scenario.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"

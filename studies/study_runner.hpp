@@ -20,8 +20,6 @@
 #include <string>
 #include <vector>
 
-#include "studies/json.hpp"
-
 #include "studies/engine/case_section.hpp"
 #include "studies/section_kind.hpp"
 #include "studies/output_directory.hpp"

@@ -3,7 +3,7 @@
 // summary.json, surface.gp and the heat map with contours as surface.png and .svg.
 #pragma once
 
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"

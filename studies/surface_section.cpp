@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "studies/decimal_number.hpp"
+#include "studies/json.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
 

@@ -42,7 +42,7 @@
 #include <Eigen/Dense>
 
 #include "model/actuator_params.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/parameter_target.hpp"
 #include "studies/toml_fields.hpp"

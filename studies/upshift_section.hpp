@@ -35,7 +35,7 @@
 #include <vector>
 
 #include "model/upshift.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/toml_fields.hpp"

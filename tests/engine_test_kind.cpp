@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "studies/json.hpp"
 #include "studies/study_runner.hpp"
 
 namespace clutchopt::testing {

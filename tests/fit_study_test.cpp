@@ -10,6 +10,7 @@
 #include "model/diaphragm.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/study_runner.hpp"
 #include "studies/text.hpp"

@@ -9,6 +9,7 @@
 
 #include "model/quasi_static.hpp"
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/text.hpp"
 #include "tests/temporary_directory.hpp"

@@ -25,6 +25,7 @@
 #include "simulate/metrics.hpp"
 #include "studies/doe_section.hpp"
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 
 namespace studies_doe_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 

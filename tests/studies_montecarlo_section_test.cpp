@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 #include "studies/montecarlo_section.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
