@@ -20,6 +20,8 @@
 
 #include "studies/doe_section.hpp"
 #include "studies/engine/case_engine.hpp"
+#include "studies/toml_fields.hpp"
+#include "studies/toml_file.hpp"
 
 using namespace clutchopt;
 

@@ -22,6 +22,8 @@
 #include "optimize/nsga2.hpp"
 #include "studies/pareto_section.hpp"
 #include "studies/parameter_file.hpp"
+#include "studies/toml_fields.hpp"
+#include "studies/toml_file.hpp"
 
 using namespace clutchopt;
 using namespace clutchopt::optimize;

@@ -19,9 +19,10 @@
 #include "model/controller.hpp"
 #include "studies/json_fwd.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 enum class CaseOutputKind {
   quasi_static,  ///< a QuasiStaticOutputNames() entry at the section's operating point

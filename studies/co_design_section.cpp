@@ -11,6 +11,7 @@
 #include "studies/optimize_common.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {

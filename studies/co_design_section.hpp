@@ -31,9 +31,10 @@
 #include "studies/optimize_section.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// Reads a problem = "co_design" table; throws InputError naming file, line and field.
 /// `nested`: the table is part of another section ([pareto.co_design]): no name is read.

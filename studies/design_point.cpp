@@ -7,6 +7,7 @@
 #include "studies/parameter_target.hpp"
 #include "studies/summary_file.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
 namespace {

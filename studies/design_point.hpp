@@ -17,9 +17,10 @@
 #include "model/actuator_params.hpp"
 #include "studies/json_fwd.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 struct DesignPoint {
   ActuatorParams<double> params;                         ///< the study's parameters at the design

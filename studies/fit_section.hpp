@@ -32,9 +32,10 @@
 #include "model/diaphragm.hpp"
 #include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 struct FitSpec {
   std::string name;   ///< for titles

@@ -36,10 +36,11 @@
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/toml_fields.hpp"
 #include "studies/uncertain_inputs.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// Most samples of one [[montecarlo]] section.
 inline constexpr std::int64_t kMaxMonteCarloSamples = 1000000;

@@ -18,10 +18,10 @@
 #include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/output_directory.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
 
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// function_noise of the CVODES-twin gradient check: an absolute floor of 2e-3 (scaled) at
 /// the step 1e-5 (see RunOptimizeSection's use).

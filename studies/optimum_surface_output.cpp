@@ -8,6 +8,7 @@
 #include "studies/gnuplot_script.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {

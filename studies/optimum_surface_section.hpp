@@ -48,9 +48,10 @@
 #include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// Most grid points per axis of one [[optimum_surface]] section.
 inline constexpr int kMaxOptimumSurfacePoints = 60;

@@ -12,6 +12,8 @@
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
+#include "studies/toml_file.hpp"
 
 namespace clutchopt {
 namespace {
@@ -179,7 +181,9 @@ toml::table ParseTomlFile(const std::string& path) {
   }
 }
 
-void ParameterBuilder::AddTable(const toml::table& table, const std::string& file) {
+void ParameterBuilder::AddTable(const TomlContext& context) {
+  const toml::table& table = context.table;
+  const std::string& file = context.file;
   std::vector<std::pair<std::string, const toml::node*>> flat;
   Flatten(table, "", file, flat);
   const int source = ++sources_;
@@ -214,7 +218,10 @@ void ParameterBuilder::AddTable(const toml::table& table, const std::string& fil
   }
 }
 
-void ParameterBuilder::AddFile(const std::string& path) { AddTable(ParseTomlFile(path), path); }
+void ParameterBuilder::AddFile(const std::string& path) {
+  const toml::table table = ParseTomlFile(path);
+  AddTable(TomlContext{table, path, ""});
+}
 
 void ParameterBuilder::AddAssignment(const std::string& assignment) {
   const auto equals = assignment.find('=');

@@ -17,11 +17,11 @@
 #include <string>
 #include <vector>
 
-#include <toml++/toml.h>
-
 #include "model/actuator_params.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 struct ResolvedParameters {
   ActuatorParams<double> params;
@@ -34,9 +34,10 @@ struct ResolvedParameters {
 /// Collects overrides in order, then resolves them (base set first, fields after).
 class ParameterBuilder {
  public:
-  /// Adds every key of a parameter table read from `file` (a parameter file, or the
-  /// [parameters] table of a study file).
-  void AddTable(const toml::table& table, const std::string& file);
+  /// Adds every key of a parameter table (a parameter file, or the [parameters] table of a
+  /// study file): `table.table` read from `table.file`. Messages name the file, the line and
+  /// the field by its full name (`table.path` is not used).
+  void AddTable(const TomlContext& table);
   /// Adds a parameter file by path.
   void AddFile(const std::string& path);
   /// Adds one "name=value" assignment from the command line.
@@ -62,18 +63,14 @@ class ParameterBuilder {
 /// Largest parameter or study file accepted [bytes] (the shipped ones are below 6 kB).
 inline constexpr std::uintmax_t kMaxTomlFileBytes = 1 << 20;
 /// Deepest nesting of tables, dotted keys, arrays and inline tables accepted in a TOML
-/// file, as CheckTomlNesting counts it (the shipped files measure at most 4).
+/// file (ParseTomlFile, studies/toml_file.hpp), as CheckTomlNesting counts it (the shipped
+/// files measure at most 4).
 inline constexpr long kMaxTomlNesting = 64;
 
 /// The whole content of a user's input file. Throws InputError "FILE: ..." when it does
 /// not exist, is not a regular file (a folder, /dev/zero, a pipe) or has more than
 /// `max_bytes` bytes.
 std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes);
-
-/// Parses a TOML file, turning a syntax error into InputError with file and line. Refuses
-/// what ReadInputFile refuses (limit kMaxTomlFileBytes) and nesting deeper than
-/// kMaxTomlNesting before parsing; a UTF-8 byte-order mark is skipped.
-toml::table ParseTomlFile(const std::string& path);
 
 /// Looks a parameter field up by full name; nullptr when unknown.
 double* FindField(ActuatorParams<double>& params, const std::string& name, FieldInfo* info = nullptr);

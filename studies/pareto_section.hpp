@@ -54,9 +54,10 @@
 #include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 enum class ParetoMethod { epsilon_constraint, nsga2 };
 const char* ParetoMethodName(ParetoMethod method);

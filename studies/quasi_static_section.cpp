@@ -6,6 +6,7 @@
 #include "model/quasi_static.hpp"
 #include "studies/parameter_json.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {

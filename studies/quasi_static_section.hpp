@@ -22,9 +22,10 @@
 #include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// The JSON of `clutchopt quasi-static` at `variable` = value [SI; "piston_travel_mm" in mm].
 /// Throws InputError "`where`...: ..." for an unknown variable or a point the model refuses.

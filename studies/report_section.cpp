@@ -12,6 +12,7 @@
 #include "studies/parameter_file.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_file.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {

@@ -39,9 +39,10 @@
 
 #include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 enum class ClaimComparison { value, ratio, change };
 

@@ -43,10 +43,11 @@
 #include "studies/optimize_section.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 #include "studies/uncertain_inputs.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 struct RobustSectionSpec {
   std::string name;

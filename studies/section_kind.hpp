@@ -13,9 +13,10 @@
 #include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// Runs one section: reads `section`, computes, writes into out under `folder` + "/",
 /// and returns its summary.

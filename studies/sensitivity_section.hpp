@@ -37,9 +37,10 @@
 #include "studies/parameter_file.hpp"
 #include "studies/parameter_target.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 enum class SensitivityMethod { local, sobol, morris };
 

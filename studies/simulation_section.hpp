@@ -42,9 +42,10 @@
 #include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 enum class ActuatorKind { force_aided, existing };
 

@@ -25,6 +25,8 @@
 #include "studies/optimum_surface_output.hpp"
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
+#include "studies/toml_fields.hpp"
+#include "studies/toml_file.hpp"
 #include "studies/upshift_section.hpp"
 #include "studies/version.hpp"
 
@@ -136,7 +138,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   ParameterBuilder builder;
   const std::filesystem::path study_folder = std::filesystem::path(options.study_file).parent_path();
   if (const auto file = top.String("parameters_file")) builder.AddFile((study_folder / *file).string());
-  if (const toml::table* table = top.Table("parameters")) builder.AddTable(*table, options.study_file);
+  if (const toml::table* table = top.Table("parameters")) builder.AddTable(TomlContext{*table, options.study_file, "parameters"});
   for (const auto& assignment : options.assignments) builder.AddAssignment(assignment);
   const ResolvedParameters params = builder.Resolve();
 

@@ -15,9 +15,10 @@
 #include <string>
 
 #include "studies/surface.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// Reads one [[surface]] table; throws InputError with file, line and field.
 SurfaceSpec ReadSurfaceSpec(const TomlContext& context);

@@ -15,6 +15,7 @@
 #include "studies/doe_sampling.hpp"
 #include "studies/summary_file.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
 

@@ -45,9 +45,10 @@
 #include "studies/json_fwd.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/parameter_target.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 enum class UncertainSampling { plain, latin_hypercube, sobol };
 

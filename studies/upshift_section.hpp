@@ -38,9 +38,10 @@
 #include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// Work and memory bounds of one upshift run (pre-shift time + shift phases + post-shift
 /// time): RK4 steps (run time / time_step_s) and rows of upshift.csv (run time /

@@ -8,6 +8,7 @@
 
 #include "studies/input_error.hpp"
 #include "studies/study_runner.hpp"
+#include "studies/toml_fields.hpp"
 #include "studies/upshift_section.hpp"
 #include "tests/temporary_directory.hpp"
 

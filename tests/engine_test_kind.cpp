@@ -9,6 +9,7 @@
 
 #include "studies/json.hpp"
 #include "studies/study_runner.hpp"
+#include "studies/toml_fields.hpp"
 
 namespace clutchopt::testing {
 namespace {

@@ -14,6 +14,7 @@
 #include "studies/parameter_file.hpp"
 #include "studies/study_runner.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace fit_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

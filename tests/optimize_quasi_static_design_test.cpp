@@ -5,6 +5,7 @@
 // the bounds) for both diaphragms, infeasibility, seeds and study-file errors.
 #include <catch2/catch.hpp>
 
+
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +17,8 @@
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
 #include "studies/optimize_section.hpp"
+#include "studies/toml_fields.hpp"
+#include "studies/toml_file.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace optimize_quasi_static_design_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

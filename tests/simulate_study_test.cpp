@@ -12,6 +12,7 @@
 #include "studies/json.hpp"
 #include "studies/simulation_section.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace simulate_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

@@ -26,6 +26,8 @@
 #include "studies/doe_section.hpp"
 #include "studies/input_error.hpp"
 #include "studies/json.hpp"
+#include "studies/toml_fields.hpp"
+#include "studies/toml_file.hpp"
 
 namespace studies_doe_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -444,7 +446,7 @@ TEST_CASE("the shipped doe_sizing study reads and its first cases evaluate", "[d
   const std::string path = std::string(CLUTCHOPT_SOURCE_DIR) + "/studies/doe_sizing.toml";
   const toml::table root = ParseTomlFile(path);
   ParameterBuilder builder;
-  if (const toml::table* parameters = root["parameters"].as_table()) builder.AddTable(*parameters, path);
+  if (const toml::table* parameters = root["parameters"].as_table()) builder.AddTable(TomlContext{*parameters, path, "parameters"});
   const ResolvedParameters params = builder.Resolve();
   const toml::array* sections = root["doe"].as_array();
   REQUIRE(sections);

@@ -13,6 +13,7 @@
 #include "studies/input_error.hpp"
 #include "studies/json.hpp"
 #include "studies/montecarlo_section.hpp"
+#include "studies/toml_fields.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 

@@ -26,6 +26,7 @@
 #include "studies/optimum_surface_output.hpp"
 #include "studies/optimum_surface_section.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 #include "tests/engine_test_support.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"

@@ -5,6 +5,7 @@
 #include "studies/input_error.hpp"
 #include "studies/surface.hpp"
 #include "studies/surface_section.hpp"
+#include "studies/toml_fields.hpp"
 
 namespace studies_surface_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
