@@ -5,7 +5,7 @@
 
 #include <ceres/dynamic_autodiff_cost_function.h>
 
-#include "fit/curve_form.hpp"
+#include "fit/autodiff_curve_form.hpp"
 
 namespace clutchopt::fit {
 

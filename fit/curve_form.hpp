@@ -1,14 +1,12 @@
-// The interface every force-travel curve form implements, and the CRTP helper that gives
-// a form its Ceres residual and its parameter gradient by automatic differentiation.
+// The interface every force-travel curve form implements (the CRTP helper that gives a form
+// its Ceres residual and its parameter gradient by automatic differentiation is
+// AutoDiffCurveForm, fit/autodiff_curve_form.hpp: only the forms' headers parse ceres/jet.h).
 //
 // A form works in internal units chosen for conditioning (travel x in mm, force in N,
 // parameters of order one); Report() maps the internal parameters to the reported SI
 // ones, ReportJacobian() carries the covariance along (C_reported = J C Jᵀ).
 // Adding a form = one header deriving from AutoDiffCurveForm<Form> with a templated
 // `T Evaluate(const T* p, double travel_mm) const`, plus one line in curve_forms.cpp.
-// (NewResidual is defined in fit/autodiff_residual.hpp and instantiated explicitly in
-// curve_forms.cpp, so that this header does not pull in glog, whose CHECK macro would
-// clash with Catch's in the tests.)
 #pragma once
 
 #include <array>
@@ -23,7 +21,6 @@
 
 #include <Eigen/Dense>
 #include <ceres/cost_function.h>
-#include <ceres/jet.h>
 
 namespace clutchopt::fit {
 
@@ -76,50 +73,6 @@ class CurveForm {
   virtual std::vector<FixedQuantity> FixedQuantities() const { return {}; }
   /// DiaphragmParams fields (names of model/diaphragm.hpp, SI) this fit determines.
   virtual std::map<std::string, double> ModelDiaphragm(const Eigen::VectorXd& internal) const = 0;
-};
-
-template <class Form>
-class AutoDiffCurveForm : public CurveForm {
- public:
-  double Force(const double* p, double travel_mm) const override { return Self().Evaluate(p, travel_mm); }
-
-  double ForceAndGradient(const double* p, double travel_mm, double* gradient) const override {
-    double force = 0.0;
-    ForcesAndJacobian(p, &travel_mm, 1, &force, gradient);
-    return force;
-  }
-
-  // Jets as wide as the form's parameter count (3 or 4 for the nonlinear forms), not the
-  // widest form's: a Jet's cost grows with its width.
-  void ForcesAndJacobian(const double* p, const double* travel_mm, std::size_t n, double* force, double* jacobian) const override {
-    if (!jacobian) {
-      for (std::size_t i = 0; i < n; ++i) force[i] = Self().Evaluate(p, travel_mm[i]);
-      return;
-    }
-    switch (ParameterCount()) {
-      case 3: return JetPass<3>(p, travel_mm, n, force, jacobian);
-      case 4: return JetPass<4>(p, travel_mm, n, force, jacobian);
-      default: return JetPass<kMaxCurveParameters>(p, travel_mm, n, force, jacobian);
-    }
-  }
-
-  ceres::CostFunction* NewResidual(double travel_mm, double force_N, double sqrt_weight) const override;
-
- private:
-  template <int kWidth>
-  void JetPass(const double* p, const double* travel_mm, std::size_t n, double* force, double* jacobian) const {
-    using Jet = ceres::Jet<double, kWidth>;
-    const std::size_t count = ParameterCount();
-    std::array<Jet, kWidth> jets;
-    for (std::size_t k = 0; k < count; ++k) jets[k] = Jet(p[k], static_cast<int>(k));
-    for (std::size_t i = 0; i < n; ++i) {
-      const Jet value = Self().Evaluate(jets.data(), travel_mm[i]);
-      force[i] = value.a;
-      for (std::size_t k = 0; k < count; ++k) jacobian[i * count + k] = value.v[static_cast<Eigen::Index>(k)];
-    }
-  }
-
-  const Form& Self() const { return static_cast<const Form&>(*this); }
 };
 
 /// Creates a form by name for the given data (x in mm); see curve_forms.cpp.

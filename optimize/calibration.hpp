@@ -17,7 +17,7 @@
 #include <string>
 #include <vector>
 
-#include <ceres/jet.h>
+#include <ceres/jet_fwd.h>
 
 #include "optimize/problem.hpp"
 #include "optimize/system_parameters.hpp"

@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include <ceres/jet.h>
+#include <ceres/jet_fwd.h>
 
 #include "optimize/pid_tuning.hpp"
 #include "optimize/problem.hpp"

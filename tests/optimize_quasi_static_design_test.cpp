@@ -5,6 +5,7 @@
 // the bounds) for both diaphragms, infeasibility, seeds and study-file errors.
 #include <catch2/catch.hpp>
 
+#include <ceres/jet.h>
 
 #include <cmath>
 #include <cstdio>

@@ -14,7 +14,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "fit/curve_form.hpp"
+#include "fit/autodiff_curve_form.hpp"
 
 namespace clutchopt::fit {
 

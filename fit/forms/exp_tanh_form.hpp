@@ -15,7 +15,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "fit/curve_form.hpp"
+#include "fit/autodiff_curve_form.hpp"
 
 namespace clutchopt::fit {
 

@@ -6,7 +6,7 @@
 
 #include <string>
 
-#include "fit/curve_form.hpp"
+#include "fit/autodiff_curve_form.hpp"
 #include "fit/polynomial_basis.hpp"
 
 namespace clutchopt::fit {
