@@ -12,6 +12,7 @@
 #include "studies/parameter_json.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {

@@ -31,15 +31,16 @@
 #include "studies/case_outputs.hpp"
 #include "studies/design_point.hpp"
 #include "studies/engine/case_section.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/montecarlo_statistics.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/toml_fields.hpp"
 #include "studies/uncertain_inputs.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// Most samples of one [[montecarlo]] section.
 inline constexpr std::int64_t kMaxMonteCarloSamples = 1000000;

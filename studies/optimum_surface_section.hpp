@@ -45,12 +45,13 @@
 
 #include "optimize/quasi_static_design.hpp"
 #include "studies/engine/case_section.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 /// Most grid points per axis of one [[optimum_surface]] section.
 inline constexpr int kMaxOptimumSurfacePoints = 60;

@@ -8,9 +8,11 @@
 #include <map>
 #include <sstream>
 
+#include "studies/json.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_file.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {

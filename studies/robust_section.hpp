@@ -39,14 +39,15 @@
 #include <vector>
 
 #include "optimize/robust_sizing.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 #include "studies/uncertain_inputs.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 struct RobustSectionSpec {
   std::string name;

@@ -32,14 +32,15 @@
 #include "studies/case_outputs.hpp"
 #include "studies/design_point.hpp"
 #include "studies/engine/case_section.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/parameter_target.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 enum class SensitivityMethod { local, sobol, morris };
 

@@ -20,13 +20,10 @@
 #include <string>
 #include <vector>
 
-#include "studies/json.hpp"
-
 #include "studies/engine/case_section.hpp"
 #include "studies/section_kind.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
 

@@ -16,6 +16,7 @@
 #include "studies/setting_fields.hpp"
 #include "studies/summary_file.hpp"
 #include "studies/text.hpp"
+#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
 

@@ -42,12 +42,13 @@
 #include <Eigen/Dense>
 
 #include "model/actuator_params.hpp"
-#include "studies/json.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/parameter_target.hpp"
-#include "studies/toml_fields.hpp"
 
 namespace clutchopt {
+
+struct TomlContext;  // studies/toml_fields.hpp
 
 enum class UncertainSampling { plain, latin_hypercube, sobol };
 

@@ -7,7 +7,9 @@
 #include <stdexcept>
 #include <thread>
 
+#include "studies/json.hpp"
 #include "studies/study_runner.hpp"
+#include "studies/toml_fields.hpp"
 
 namespace clutchopt::testing {
 namespace {

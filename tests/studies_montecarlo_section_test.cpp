@@ -11,7 +11,9 @@
 #include <sstream>
 
 #include "studies/input_error.hpp"
+#include "studies/json.hpp"
 #include "studies/montecarlo_section.hpp"
+#include "studies/toml_fields.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 
