@@ -29,8 +29,9 @@ target_include_directories(clutchopt_studies PUBLIC
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::model clutchopt::fit tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 clutchopt_set_options(clutchopt_studies)
 # CLUTCHOPT_UNITY_BUILD (CMakeLists.txt): the library's files compiled 8 at a time as one
-# translation unit. Each file parses toml++, nlohmann/json, Eigen and the model and generates
-# their inline code again; a batch does that once. A file's helpers in its anonymous
+# translation unit. Most files parse toml++ or nlohmann/json (the ones that read or write
+# study files: 38 and 46 of the project's 150 files), Eigen and the model, and generate their inline code
+# again; a batch does that once. A file's helpers in its anonymous
 # namespace therefore take names no other file of the library uses.
 set_target_properties(clutchopt_studies PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::simulate)
