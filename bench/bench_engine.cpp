@@ -1,12 +1,14 @@
 // Study engine: the case database's cost, on the quasi-static section of the shipped
 // studies/doe_sizing.toml (4096 Sobol cases, 7 outputs, a 401-point over-travel sweep each,
 // the real [[doe]] cases). Side by side in one run, at 1 and 2 evaluation threads: the
-// records kept in memory (store:0) against cases.sqlite (store:1, WAL, synchronous=NORMAL,
-// a batch committed every second, created, filled, checkpointed and closed inside each
-// iteration, as `clutchopt run` does: the file is created while the first cases run,
-// CaseStore::CreateNew).
-// Run: ./build/bench/bench_engine --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
-// The database's cost is the ratio of the store:1 median to the store:0 median at the same jobs.
+// records kept in memory (store:0) against cases.sqlite (WAL, synchronous=NORMAL, a batch
+// committed every second, created, filled, checkpointed and closed inside each iteration),
+// created before the cases as `clutchopt run` does (store:2, StudyDatabase::Prepare) or on
+// a thread while the first cases run (store:1, CaseStore::CreateNew; the engine's way until
+// 2026-12-23, dropped because it was slower at jobs 1).
+// Run (one line): ./build/bench/bench_engine --benchmark_repetitions=5
+//          --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
+// The database's cost is the ratio of the store:2 median to the store:0 median at the same jobs.
 // CPU is the benchmark thread's (the engine's collecting, inserting thread); process_cpu_ms
 // is every thread of the process per iteration (evaluation, collecting, creating the file).
 #include <benchmark/benchmark.h>
@@ -53,8 +55,8 @@ const DoeSizingQuasiStatic& Section() {
   return section;
 }
 
-// Arguments: jobs, store (0: in memory, 1: cases.sqlite created while the first cases run, as
-// `clutchopt run` does, 2: cases.sqlite created before the cases, for comparison).
+// Arguments: jobs, store (0: in memory, 1: cases.sqlite created while the first cases run,
+// for comparison, 2: cases.sqlite created before the cases, as `clutchopt run` does).
 void BM_DoeSizingQuasiStatic(benchmark::State& state) {
   const int jobs = static_cast<int>(state.range(0));
   const engine::CaseSection& section = *Section().cases;

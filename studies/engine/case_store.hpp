@@ -57,11 +57,12 @@ class CaseStore {
   /// Opens (creating if absent) the database at `file` and its tables.
   explicit CaseStore(const std::filesystem::path& file);
   /// Creates a new database at `file` (which must not exist) on a thread of its own, then runs
-  /// `prepare` on it there (the study row, the sections). Why a thread: creating the file,
-  /// switching it to WAL and writing the first tables is ~30 ms of mostly fsync waits, which
-  /// would otherwise come before the first case; this way the cases run meanwhile. Ready()
-  /// tells without waiting whether it is done; every other method waits for it and rethrows
-  /// what the creation threw.
+  /// `prepare` on it there (the study row, the sections), so that the ~10-30 ms of mostly
+  /// fsync waits overlap the first cases. Ready() tells without waiting whether it is done;
+  /// every other method waits for it and rethrows what the creation threw. Not what the
+  /// engine uses (StudyDatabase::Prepare creates the database before the first case): at rest
+  /// this made a jobs-1 run 1.28-1.38 x slower in 5 of 9 runs, cause not found
+  /// (docs/engine.md); kept for bench_engine's comparison (store:1).
   static std::unique_ptr<CaseStore> CreateNew(const std::filesystem::path& file,
                                               std::function<void(CaseStore&)> prepare);
   ~CaseStore();

@@ -81,7 +81,11 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
     return;
   }
   CreateWorkFolder(work_folder_);  // the marker first: a kill from here on leaves a run to resume
-  store_ = CaseStore::CreateNew(work_folder_ / kDatabase, write);
+  // Created here, before the first case, not on a thread while the cases run
+  // (CaseStore::CreateNew): at rest that cost 1.28-1.38 x the in-memory time at jobs 1 in 5
+  // of 9 runs, this 1.03-1.04 x in all (bench_engine store:1 and store:2, docs/engine.md).
+  store_ = std::make_unique<CaseStore>(work_folder_ / kDatabase);
+  write(*store_);
 }
 
 CaseStore& StudyDatabase::store() {

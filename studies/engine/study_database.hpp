@@ -4,8 +4,8 @@
 //   results/NAME/            the finished products (replaced atomically at the end)
 //   results/.NAME.cases/     cases.sqlite (+ -wal, -shm while open) and a marker file
 // so that a kill -9 at any moment leaves every committed case in the work folder and the
-// previous results untouched. A new run's database is created while its first cases run
-// (CaseStore::CreateNew); a kill -9 before it is complete leaves a work folder that --resume
+// previous results untouched. A new run's database is created before its first case; a
+// kill -9 before it is complete leaves a work folder that --resume
 // continues like any other (SQLite rolls back or completes the creation, the missing tables
 // and rows are written again). At the end the database is checkpointed, closed and hard-linked
 // into the staging folder, the staging folder is renamed onto the target, and only then is
@@ -41,9 +41,8 @@ class StudyDatabase {
 
   /// The sections of the recorded run with their signatures; none for a new run.
   std::map<std::string, std::string> RecordedSignatures() const;
-  /// Writes the `study` row and the many-case sections: into a recorded run's database at
-  /// once; for a new run, creates the work folder and starts creating the database, which
-  /// gets them when it is created, while the first cases run (CaseStore::CreateNew).
+  /// Writes the `study` row and the many-case sections: into a recorded run's database, or,
+  /// for a new run, into the database it creates in the work folder it creates.
   void Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections);
 
   /// The database; after Prepare.
