@@ -374,17 +374,20 @@ TEST_CASE("bad doe specs give one message with file line and field", "[doe]") {
   CHECK_THAT(message(head + factor + output + "colour = 1\n"), StartsWith("study.toml:7: doe[1].colour: unknown key"));
 }
 
+// The message of reading a study text's [[doe]] section; empty when it is accepted.
+std::string ReadMessage(const std::string& text) {
+  try {
+    Read(text);
+  } catch (const InputError& error) {
+    return std::string(error.what());
+  }
+  return std::string();
+}
+
 TEST_CASE("doe settings from the field lists: each end of each range accepted, just outside refused", "[doe]") {
   const std::string factor = "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0 } ]\n";
   const std::string output = "outputs = [\"aiding_force_N\"]\n";
-  auto message = [](const std::string& text) {
-    try {
-      Read(text);
-    } catch (const InputError& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  };
+  const auto message = &ReadMessage;
   // The setting on line 4 of a sampled design; the expected range written out here.
   struct Range {
     const char* method;
@@ -451,14 +454,7 @@ TEST_CASE("a doe factor's from and to: the parameter's own range, each end accep
   const auto factor = [&](const std::string& parameter, const std::string& from, const std::string& to) {
     return head + "factors = [ { parameter = \"" + parameter + "\", from = " + from + ", to = " + to + " } ]\n" + output;
   };
-  auto message = [](const std::string& text) {
-    try {
-      Read(text);
-    } catch (const InputError& error) {
-      return std::string(error.what());
-    }
-    return std::string();
-  };
+  const auto message = &ReadMessage;
   const std::string at = "study.toml:5: doe[1].factors[1].";
   CHECK(message(factor("spring.preload", "-0.001", "3000.0")) == at + "from: -0.001 N is out of range; allowed [0, 100000] N");
   CHECK(message(factor("spring.preload", "1000.0", "100000.001")) == at + "to: 100000.001 N is out of range; allowed [0, 100000] N");
