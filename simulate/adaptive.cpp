@@ -13,6 +13,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "simulate/dense_lu.hpp"
 #include "simulate/fast_serial_vector.hpp"
 
 namespace clutchopt {
@@ -201,33 +202,14 @@ struct CvodeSolver::Impl {
   // M_dd = I − γJ_dd LU-factored with partial pivoting (row-major) and γ J_qd kept for
   // the substitution in Solve. Returns CVODE's code: 0, or k + 1 when M is singular at k.
   int FactorNewtonMatrix(double gamma) {
-    Impl* self = this;  // (the body as it was in LinearSystem)
-    const std::size_t nd = self->dynamic.size();
+    const std::size_t nd = dynamic.size(), nq = quadratures.size();
     // γ J_qd (row-major, nq × nd) for the substitution in Solve.
-    const std::size_t nq = self->quadratures.size();
     for (std::size_t r = 0; r < nq; ++r)
-      for (std::size_t c = 0; c < nd; ++c)
-        self->coupling[r * nd + c] = gamma * self->jacobian[c * self->n + self->quadratures[r]];
-    // LU of M_dd (row-major) with partial pivoting.
+      for (std::size_t c = 0; c < nd; ++c) coupling[r * nd + c] = gamma * jacobian[c * n + quadratures[r]];
+    // M_dd = I − γJ_dd (row-major), then its LU with partial pivoting.
     for (std::size_t r = 0; r < nd; ++r)
-      for (std::size_t c = 0; c < nd; ++c)
-        self->lu[r * nd + c] = (r == c ? 1.0 : 0.0) - gamma * self->jacobian[c * self->n + self->dynamic[r]];
-    for (std::size_t k = 0; k < nd; ++k) {
-      std::size_t best = k;
-      for (std::size_t r = k + 1; r < nd; ++r)
-        if (std::abs(self->lu[r * nd + k]) > std::abs(self->lu[best * nd + k])) best = r;
-      self->pivot[k] = best;
-      if (self->lu[best * nd + k] == 0.0) return static_cast<int>(k + 1);  // singular: recoverable
-      if (best != k)
-        for (std::size_t c = 0; c < nd; ++c) std::swap(self->lu[k * nd + c], self->lu[best * nd + c]);
-      const double inverse = 1.0 / self->lu[k * nd + k];
-      for (std::size_t r = k + 1; r < nd; ++r) {
-        const double factor = self->lu[r * nd + k] *= inverse;
-        if (factor != 0.0)
-          for (std::size_t c = k + 1; c < nd; ++c) self->lu[r * nd + c] -= factor * self->lu[k * nd + c];
-      }
-    }
-    return 0;
+      for (std::size_t c = 0; c < nd; ++c) lu[r * nd + c] = (r == c ? 1.0 : 0.0) - gamma * jacobian[c * n + dynamic[r]];
+    return FactorDenseLu(lu.data(), pivot.data(), nd);
   }
 
   // The linear solver CVODE calls with M: the factorisation is made in LinearSystem.
@@ -238,24 +220,8 @@ struct CvodeSolver::Impl {
     SUNLinSolFreeEmpty(solver);
     return 0;
   }
-  // z ← M_dd⁻¹ z in place (nd values) by the LU of FactorNewtonMatrix. Each row's sum in a
-  // register (the same operations in the same order as z[r] -= l_rc z[c] in place,
-  // without a store and reload per term).
-  void SolveWithLu(double* z) const {
-    const std::size_t nd = dynamic.size();
-    const double* factors = lu.data();
-    for (std::size_t k = 0; k < nd; ++k) std::swap(z[k], z[pivot[k]]);
-    for (std::size_t r = 1; r < nd; ++r) {
-      double value = z[r];
-      for (std::size_t c = 0; c < r; ++c) value -= factors[r * nd + c] * z[c];
-      z[r] = value;
-    }
-    for (std::size_t r = nd; r-- > 0;) {
-      double value = z[r];
-      for (std::size_t c = r + 1; c < nd; ++c) value -= factors[r * nd + c] * z[c];
-      z[r] = value / factors[r * nd + r];
-    }
-  }
+  // z ← M_dd⁻¹ z in place (nd values) by the LU of FactorNewtonMatrix.
+  void SolveWithLu(double* z) const { SolveDenseLu(lu.data(), pivot.data(), dynamic.size(), z); }
 
   // Solves M x = b: M_dd x_d = b_d by the LU, then x_q = b_q − M_qd x_d = b_q + γ J_qd x_d
   // (M_qq = I, M_dq = 0).

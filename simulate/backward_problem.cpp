@@ -12,6 +12,7 @@
 #include <sundials/sundials_linearsolver.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "simulate/dense_lu.hpp"
 #include "simulate/fast_serial_vector.hpp"
 
 namespace clutchopt {
@@ -76,22 +77,7 @@ struct BackwardProblem::Impl {
     for (std::size_t r = 0; r < n; ++r)
       for (std::size_t c = 0; c < n; ++c)
         lu[r * n + c] = (r == c ? 1.0 : 0.0) - gamma * self->jacobian_buffer[c * n + r];
-    for (std::size_t k = 0; k < n; ++k) {
-      std::size_t best = k;
-      for (std::size_t r = k + 1; r < n; ++r)
-        if (std::abs(lu[r * n + k]) > std::abs(lu[best * n + k])) best = r;
-      self->pivot[k] = best;
-      if (lu[best * n + k] == 0.0) return static_cast<int>(k + 1);  // singular: recoverable
-      if (best != k)
-        for (std::size_t c = 0; c < n; ++c) std::swap(lu[k * n + c], lu[best * n + c]);
-      const double inverse = 1.0 / lu[k * n + k];
-      for (std::size_t r = k + 1; r < n; ++r) {
-        const double factor = lu[r * n + k] *= inverse;
-        if (factor != 0.0)
-          for (std::size_t c = k + 1; c < n; ++c) lu[r * n + c] -= factor * lu[k * n + c];
-      }
-    }
-    return 0;
+    return FactorDenseLu(lu.data(), self->pivot.data(), n);
   }
   static SUNLinearSolver_Type LinearSolverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
   static SUNLinearSolver_ID LinearSolverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
@@ -107,17 +93,7 @@ struct BackwardProblem::Impl {
     double* z = N_VGetArrayPointer(x);
     const double* rhs = N_VGetArrayPointer(b);
     if (z != rhs) std::copy(rhs, rhs + n, z);
-    for (std::size_t k = 0; k < n; ++k) std::swap(z[k], z[self->pivot[k]]);
-    for (std::size_t r = 1; r < n; ++r) {
-      double value = z[r];
-      for (std::size_t c = 0; c < r; ++c) value -= lu[r * n + c] * z[c];
-      z[r] = value;
-    }
-    for (std::size_t r = n; r-- > 0;) {
-      double value = z[r];
-      for (std::size_t c = r + 1; c < n; ++c) value -= lu[r * n + c] * z[c];
-      z[r] = value / lu[r * n + r];
-    }
+    SolveDenseLu(lu, self->pivot.data(), n, z);
     return 0;
   }
   void Check(int flag, const char* what) const {

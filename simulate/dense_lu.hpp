@@ -1,0 +1,54 @@
+// A small dense LU with partial pivoting, in place (row-major), and its solve: the Newton
+// matrices M = I − γJ of the CVODE solvers (simulate/adaptive.cpp: 6 × 6 to 15 × 15;
+// simulate/backward_problem.cpp: the adjoint's). Why by hand: CVODE calls the factorisation
+// and the solve thousands of times per simulation on matrices this small, where a call into
+// SUNDIALS' dense solver (built unoptimised in Debian) or a general library's LU costs more
+// than the arithmetic; these loops are the textbook Doolittle elimination.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <utility>
+
+namespace clutchopt {
+
+/// Factors the n × n row-major matrix in `lu` in place: P A = L U (unit L below the
+/// diagonal, U on and above). pivot[k] is the row exchanged with row k at step k. Returns 0,
+/// or k + 1 when the pivot of column k is exactly 0 (CVODE's "singular, recoverable").
+inline int FactorDenseLu(double* lu, std::size_t* pivot, std::size_t n) {
+  for (std::size_t k = 0; k < n; ++k) {
+    std::size_t best = k;
+    for (std::size_t r = k + 1; r < n; ++r)
+      if (std::abs(lu[r * n + k]) > std::abs(lu[best * n + k])) best = r;
+    pivot[k] = best;
+    if (lu[best * n + k] == 0.0) return static_cast<int>(k + 1);
+    if (best != k)
+      for (std::size_t c = 0; c < n; ++c) std::swap(lu[k * n + c], lu[best * n + c]);
+    const double inverse = 1.0 / lu[k * n + k];
+    for (std::size_t r = k + 1; r < n; ++r) {
+      const double factor = lu[r * n + k] *= inverse;
+      if (factor != 0.0)
+        for (std::size_t c = k + 1; c < n; ++c) lu[r * n + c] -= factor * lu[k * n + c];
+    }
+  }
+  return 0;
+}
+
+/// z ← A⁻¹ z in place by the factors of FactorDenseLu. Each row's sum in a register (the
+/// same operations in the same order as z[r] -= l_rc z[c] in place, without a store and
+/// reload per term).
+inline void SolveDenseLu(const double* lu, const std::size_t* pivot, std::size_t n, double* z) {
+  for (std::size_t k = 0; k < n; ++k) std::swap(z[k], z[pivot[k]]);
+  for (std::size_t r = 1; r < n; ++r) {
+    double value = z[r];
+    for (std::size_t c = 0; c < r; ++c) value -= lu[r * n + c] * z[c];
+    z[r] = value;
+  }
+  for (std::size_t r = n; r-- > 0;) {
+    double value = z[r];
+    for (std::size_t c = r + 1; c < n; ++c) value -= lu[r * n + c] * z[c];
+    z[r] = value / lu[r * n + r];
+  }
+}
+
+}  // namespace clutchopt
