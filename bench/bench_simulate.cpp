@@ -289,7 +289,7 @@ BENCHMARK(BM_MinimalCvodeProgram)->Unit(benchmark::kMillisecond);
 // gradient / CPU per default simulation (BM_CvodeBdfStepAtZero/method:3), both measured
 // inside the benchmark.
 // Jet<8> with 7 directions: what Problem 2 (optimize/pid_tuning.hpp) evaluates with (an even
-// dimension vectorises: one Jet<8> right-hand side costs ~0.85 of a Jet<7> one).
+// dimension vectorises: one Jet<8> right-hand side costs ~0.83 of a Jet<7> one).
 using GradientJet = ceres::Jet<double, 8>;
 ForceAidedSystem<GradientJet> SeededGains() {
   ForceAidedSystem<GradientJet> system = CastSystem<GradientJet>(ForceAidedSystem<double>{});
