@@ -245,17 +245,20 @@ struct CvodeSolver::Impl {
     return 0;
   }
 
-  // Solves diag(M, .., M) x = b block by block with the LU of BlockLinearSystem.
+  // Solves diag(M, .., M) x = b with the LU of BlockLinearSystem: the blocks of b are the
+  // columns of one nb × (n / nb) right-hand side, solved together (SolveDenseLuColumns: per
+  // block the same operations as one SolveDenseLu).
   static int BlockSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
     const auto* self = static_cast<const Impl*>(solver->content);
-    const std::size_t nb = self->block_size;
+    const std::size_t nb = self->block_size, blocks = self->n / nb;
     double* z = self->work.data();
-    for (std::size_t offset = 0; offset < self->n; offset += nb) {
-      const double* rhs = N_VGetArrayPointer(b) + offset;
-      std::copy(rhs, rhs + nb, z);
-      self->SolveWithLu(z);
-      std::copy(z, z + nb, N_VGetArrayPointer(x) + offset);
-    }
+    const double* rhs = N_VGetArrayPointer(b);
+    for (std::size_t j = 0; j < blocks; ++j)
+      for (std::size_t r = 0; r < nb; ++r) z[r * blocks + j] = rhs[j * nb + r];
+    SolveDenseLuColumns(self->lu.data(), self->pivot.data(), nb, z, blocks);
+    double* solution = N_VGetArrayPointer(x);
+    for (std::size_t j = 0; j < blocks; ++j)
+      for (std::size_t r = 0; r < nb; ++r) solution[j * nb + r] = z[r * blocks + j];
     return 0;
   }
 
@@ -339,7 +342,7 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
         s.coupling.assign(s.quadratures.size() * nd, 0.0);
         s.lu.assign(nd * nd, 0.0);
         s.pivot.assign(nd, 0);
-        s.work.assign(nd, 0.0);
+        s.work.assign(s.block_size > 0 ? s.n : nd, 0.0);  // BlockSolve: every block
       } else {
         s.linear_solver = SUNLinSol_Dense(s.y, s.matrix, s.context);
         if (!s.linear_solver) throw std::runtime_error("CVODE: dense linear solver creation failed");

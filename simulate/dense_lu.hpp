@@ -51,4 +51,34 @@ inline void SolveDenseLu(const double* lu, const std::size_t* pivot, std::size_t
   }
 }
 
+/// Z ← A⁻¹ Z in place for `count` right-hand sides at once, Z n × count row-major
+/// (z[r · count + j] is entry r of column j): each column gets exactly the operations of
+/// SolveDenseLu in the same order, so the same bits; the inner loops run across the
+/// columns, whose chains of multiply-subtracts are independent (SolveDenseLu's one chain
+/// per row waits on every term; here the compiler vectorises across the columns).
+inline void SolveDenseLuColumns(const double* lu, const std::size_t* pivot, std::size_t n, double* z,
+                                std::size_t count) {
+  for (std::size_t k = 0; k < n; ++k)
+    if (pivot[k] != k)
+      for (std::size_t j = 0; j < count; ++j) std::swap(z[k * count + j], z[pivot[k] * count + j]);
+  for (std::size_t r = 1; r < n; ++r) {
+    double* row = z + r * count;
+    for (std::size_t c = 0; c < r; ++c) {
+      const double factor = lu[r * n + c];
+      const double* known = z + c * count;
+      for (std::size_t j = 0; j < count; ++j) row[j] -= factor * known[j];
+    }
+  }
+  for (std::size_t r = n; r-- > 0;) {
+    double* row = z + r * count;
+    for (std::size_t c = r + 1; c < n; ++c) {
+      const double factor = lu[r * n + c];
+      const double* known = z + c * count;
+      for (std::size_t j = 0; j < count; ++j) row[j] -= factor * known[j];
+    }
+    const double diagonal = lu[r * n + r];
+    for (std::size_t j = 0; j < count; ++j) row[j] /= diagonal;
+  }
+}
+
 }  // namespace clutchopt

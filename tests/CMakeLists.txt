@@ -68,6 +68,7 @@ clutchopt_add_test_executable(simulate_tests
     simulate_adaptive_quadratures_test.cpp
     simulate_adjoint_test.cpp
     simulate_closed_loop_test.cpp
+    simulate_dense_lu_test.cpp
     simulate_equilibrium_test.cpp
     simulate_existing_test.cpp
     simulate_fast_serial_vector_test.cpp
