@@ -18,6 +18,7 @@
 
 #include "model/actuator_dynamics.hpp"
 #include "model/controller.hpp"
+#include "simulate/flatten.hpp"
 #include "simulate/sample_outputs.hpp"
 
 namespace clutchopt {
@@ -172,7 +173,7 @@ struct ForceAidedSystem {
 
   /// dX/dt. With energy_rates = false the energy rates are left zero and not computed
   /// (no other rate depends on them: for a caller that does not integrate the energies).
-  void Derivative(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force,
+  CLUTCHOPT_FLATTEN void Derivative(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force,
                   StateVector& rate_packed, bool energy_rates = true) const {
     const ClosedLoopState<T> s = UnpackState(packed);
     const ControllerOutput<T> c = EvaluateController(controller, actuator.limits, saturation, s.controller,
@@ -201,7 +202,7 @@ struct ForceAidedSystem {
     rate_packed = PackState(r);
   }
 
-  SampleOutputs<T> Outputs(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force) const {
+  CLUTCHOPT_FLATTEN SampleOutputs<T> Outputs(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force) const {
     const ClosedLoopState<T> s = UnpackState(packed);
     const ControllerOutput<T> c = EvaluateController(controller, actuator.limits, saturation, s.controller,
                                                      motor_angle_command, s.plant.motor_angle, s.plant.current);
@@ -234,7 +235,7 @@ struct ForceAidedSystem {
   /// kinematics alone — θm, ωm, i, θm*, Fd, θ, lp, Fc, Fn (the same functions as Outputs,
   /// so the same values) — without the controller and the force balance; every other
   /// output is NaN, so that a use of one shows.
-  SampleOutputs<T> KinematicOutputs(const StateVector& packed, const T& motor_angle_command,
+  CLUTCHOPT_FLATTEN SampleOutputs<T> KinematicOutputs(const StateVector& packed, const T& motor_angle_command,
                                     const T& disturbance_force) const {
     const ActuatorState<T> plant = UnpackState(packed).plant;
     SampleOutputs<T> o;
