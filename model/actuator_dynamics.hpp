@@ -228,7 +228,7 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
   using std::sin;
   using std::tan;
   ActuatorForces<T> f;
-  f.lead_tangent = tan(p.screw.lead_angle);     // once per call: every tan(αb + atan μ) follows from it
+  f.lead_tangent = LeadTangent(p.screw);  // once per call: every tan(αb + atan μ) follows from it
   const T k = p.screw.acting_radius * f.lead_tangent;  // ScrewTravelPerRadian [m/rad]
   f.lever_angle = LeverAngleFromMotorAngle(p.lever, k, x.motor_angle);
   const T cosine = cos(f.lever_angle);

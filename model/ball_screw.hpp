@@ -13,7 +13,11 @@
 // The screw is back-drivable when μsk < tan αb (paper: 0.10 < 0.159).
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
+#include <type_traits>
 
 #include "model/field_info.hpp"
 
@@ -51,6 +55,24 @@ template <class T>
 T ScrewTravelPerRadian(const BallScrewParams<T>& p) {
   using std::tan;
   return p.acting_radius * tan(p.lead_angle);
+}
+
+/// tan αb [1]. For T = double the last lead angle and its tangent are remembered per
+/// thread (compared bit for bit, so the value is exactly tan αb): the dynamics ask for it
+/// at every right-hand side with the same αb, and tan is the dearest libm call there
+/// (~5 % of a simulation, perf). A Jet's αb may carry derivatives: computed every time.
+template <class T>
+T LeadTangent(const BallScrewParams<T>& p) {
+  using std::tan;
+  if constexpr (std::is_same_v<T, double>) {
+    thread_local std::uint64_t remembered_angle = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN());
+    thread_local double remembered_tangent = std::numeric_limits<double>::quiet_NaN();
+    const std::uint64_t angle = std::bit_cast<std::uint64_t>(p.lead_angle);
+    if (angle != remembered_angle) remembered_tangent = tan(p.lead_angle), remembered_angle = angle;
+    return remembered_tangent;
+  } else {
+    return tan(p.lead_angle);
+  }
 }
 
 /// Tmo = rm Fm tan(αb + atan(σ μBk)) [N·m]: motor torque that moves the slider force
