@@ -219,24 +219,30 @@ enum class ForceDetail {
 
 /// (D1)-(D2) and everything computed on the way. The lever's cos θ and sin θ, the
 /// spring length and the speed part of the smooth friction law are computed once and
-/// shared (the same values as the single-purpose functions, bit for bit).
+/// shared (the spring length and friction the same values as the single-purpose
+/// functions bit for bit; lp, cos θ and sin θ from tan θ, to rounding).
 template <class T>
 ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const DynamicsParams<T>& d,
                                          const ActuatorState<T>& x, const ActuatorInput<T>& u,
                                          ForceDetail detail = ForceDetail::everything) {
-  using std::cos;
-  using std::sin;
+  using std::atan;
+  using std::sqrt;
   using std::tan;
   ActuatorForces<T> f;
   f.lead_tangent = LeadTangent(p.screw);  // once per call: every tan(αb + atan μ) follows from it
   const T k = p.screw.acting_radius * f.lead_tangent;  // ScrewTravelPerRadian [m/rad]
-  f.lever_angle = LeverAngleFromMotorAngle(p.lever, k, x.motor_angle);
-  const T cosine = cos(f.lever_angle);
-  const T sine = sin(f.lever_angle);
+  // (14), (17) through t = tan θ = k θm / l: θ = atan t (LeverAngleFromMotorAngle, bit for
+  // bit), lp = l1 t, cos θ = 1/√(1 + t²), sin θ = t cos θ — the values of lp, cos θ and
+  // sin θ from θ by the single-purpose functions up to rounding (a few ulp), for one sqrt
+  // instead of a tan and a sincos per call (~7 % of a simulation, perf).
+  const T lever_tangent = LeverTangentFromMotorAngle(p.lever, k, x.motor_angle);
+  f.lever_angle = atan(lever_tangent);
+  const T cosine = T(1.0) / sqrt(T(1.0) + lever_tangent * lever_tangent);
+  const T sine = lever_tangent * cosine;
   f.transmission = k / p.lever.slider_arm * cosine * cosine;  // LeverAnglePerMotorAngle
   const T transmission_slope = T(-2.0) * (k / p.lever.slider_arm) * cosine * sine * f.transmission;  // J' [1/rad]
   f.lever_rate = f.transmission * x.motor_speed;
-  f.piston_travel = PistonTravelFromLeverAngle(p.lever, f.lever_angle);
+  f.piston_travel = p.lever.piston_arm * lever_tangent;  // (17)
   f.piston_force = PistonForce(p.diaphragm, f.piston_travel);
   const T spring_length = SpringLengthFromCosine(p.lever, cosine);
   f.spring_moment = SpringMomentFromLength(p.spring, p.lever, spring_length, sine);

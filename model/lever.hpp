@@ -50,11 +50,18 @@ enum class PistonArmModel {
   virtual_work,  ///< Fc l1 / cos²θ, consistent with lp = l1 tan θ
 };
 
+/// (14): tan θ = k θm / l [1] from the motor angle θm [rad]; k = screw travel per radian
+/// [m/rad]. With (17), lp = l1 tan θ: the piston travel without θ itself.
+template <class T>
+T LeverTangentFromMotorAngle(const LeverParams<T>& p, const T& travel_per_radian, const T& motor_angle) {
+  return travel_per_radian * motor_angle / p.slider_arm;
+}
+
 /// (14): θ [rad] from the motor angle θm [rad]; k = screw travel per radian [m/rad].
 template <class T>
 T LeverAngleFromMotorAngle(const LeverParams<T>& p, const T& travel_per_radian, const T& motor_angle) {
   using std::atan;
-  return atan(travel_per_radian * motor_angle / p.slider_arm);
+  return atan(LeverTangentFromMotorAngle(p, travel_per_radian, motor_angle));
 }
 
 /// Inverse of (14): θm [rad] from θ [rad].

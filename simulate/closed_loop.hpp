@@ -245,8 +245,11 @@ struct ForceAidedSystem {
     o.current = plant.current;
     o.motor_angle_command = motor_angle_command;
     o.disturbance_force = disturbance_force;
-    o.lever_angle = LeverAngleFromMotorAngle(actuator.lever, ScrewTravelPerRadian(actuator.screw), plant.motor_angle);
-    o.piston_travel = PistonTravelFromLeverAngle(actuator.lever, o.lever_angle);
+    // θ and lp from tan θ, as EvaluateActuatorForces computes them (the same bits).
+    const T lever_tangent = LeverTangentFromMotorAngle(actuator.lever, ScrewTravelPerRadian(actuator.screw), plant.motor_angle);
+    using std::atan;
+    o.lever_angle = atan(lever_tangent);
+    o.piston_travel = actuator.lever.piston_arm * lever_tangent;
     o.piston_force = PistonForce(actuator.diaphragm, o.piston_travel);
     o.normal_force = NormalForce(actuator.diaphragm, o.piston_travel);
     return o;
