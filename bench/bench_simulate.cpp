@@ -21,6 +21,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <ctime>
+#include <random>
 #include <vector>
 
 #include <cvodes/cvodes.h>
@@ -461,6 +462,100 @@ BENCHMARK(BM_CvodesGradientOfItaeStepAtZeroAccuracy)
     ->ArgNames({"method", "rtol_exp10", "nlconv_exp"})
     ->ArgsProduct({{0, 1, 2}, {50, 55, 60, 65, 70}, {1}})
     ->ArgsProduct({{2}, {50, 55, 60, 65, 70}, {2}})
+    ->Unit(benchmark::kMillisecond);
+
+// The accuracy of one gain point (the rows above) moves by up to 10 × with a rounding-level
+// change of the model or the tolerance, so the correctors are compared over 30 gain points
+// instead: point 0 the default gains, the others each gain × U(0.7, 1.4) (seed 3). At each
+// point the ITAE gradient w.r.t. the 7 gains and the sampled Fn gradients (the Problems'
+// epigraph rows: every 1 ms sample) against CVODES staggered at rtol 1e-11, each entry
+// scaled by its gain, the worst relative to the largest; the counters are the median and
+// largest over the points, and the median CPU of one gradient. method 0: CVODES
+// staggered, 2: augmented; rtol 10^(−rtol_exp10/10), atol 1e-3 rtol, Problems' outputs.
+// One iteration: the whole distribution (~0.2-1 s per row).
+void BM_GradientErrorOverGainPoints(benchmark::State& state) {
+  const Scenario scenario = Step36AtZero();
+  const double rtol = std::pow(10.0, -static_cast<double>(state.range(1)) / 10.0);
+  constexpr int kPoints = 30;
+  struct Point {
+    ForceAidedSystem<GradientJet> system;
+    std::vector<double> scales;  // the 7 gains [their units]
+  };
+  auto gradient = [&](const Point& point, bool augmented, double relative_tolerance) {
+    SensitivityOptions options;
+    options.adaptive.relative_tolerance = relative_tolerance;
+    options.adaptive.absolute_tolerance = 1e-3 * relative_tolerance;
+    options.settings.augmented = augmented;
+    options.outputs.energies = false;
+    options.outputs.forces = false;
+    options.settings.parameter_scales = point.scales;
+    return SimulateSensitivities(point.system, scenario, 7, options);
+  };
+  std::vector<double> itae_errors, fn_errors, cpu;
+  for (auto _ : state) {
+    std::mt19937 random(3);
+    std::uniform_real_distribution<double> factor(0.7, 1.4);
+    std::vector<Point> points;
+    std::vector<Trajectory<GradientJet>> references;
+    for (int p = 0; p < kPoints; ++p) {
+      ForceAidedSystem<double> plain;
+      double* gains[7] = {&plain.controller.position_gain,          &plain.controller.position_integral_time,
+                          &plain.controller.position_derivative_time, &plain.controller.derivative_filter_time,
+                          &plain.controller.position_tracking_time,  &plain.controller.current_gain,
+                          &plain.controller.current_integral_time};
+      Point point{CastSystem<GradientJet>(plain), {}};
+      for (double* gain : gains) {
+        if (p > 0) *gain *= factor(random);
+        point.scales.push_back(*gain);
+      }
+      point.system = CastSystem<GradientJet>(plain);
+      GradientJet* seeded[7] = {&point.system.controller.position_gain,          &point.system.controller.position_integral_time,
+                                &point.system.controller.position_derivative_time, &point.system.controller.derivative_filter_time,
+                                &point.system.controller.position_tracking_time,  &point.system.controller.current_gain,
+                                &point.system.controller.current_integral_time};
+      for (int k = 0; k < 7; ++k) seeded[k]->v[k] = 1.0;
+      references.push_back(gradient(point, false, 1e-11));
+      points.push_back(std::move(point));
+    }
+    // The timed gradients one after the other, as a study runs them (a gradient right after
+    // a 1e-11 reference paid glibc's heap trimming: 3 × the time, in page faults).
+    itae_errors.clear(), fn_errors.clear(), cpu.clear();
+    for (int p = 0; p < kPoints; ++p) {
+      const Point& point = points[static_cast<std::size_t>(p)];
+      const Trajectory<GradientJet>& reference = references[static_cast<std::size_t>(p)];
+      const double start = ThreadCpuSeconds();
+      const Trajectory<GradientJet> trajectory = gradient(point, state.range(0) == 2, rtol);
+      cpu.push_back(ThreadCpuSeconds() - start);
+      const GradientJet itae = ItaeMotorAngle(trajectory, 0.0, 1.0), exact = ItaeMotorAngle(reference, 0.0, 1.0);
+      double largest = 0.0, worst = 0.0, fn_largest = 0.0, fn_worst = 0.0;
+      for (int k = 0; k < 7; ++k) {
+        const double scale = point.scales[static_cast<std::size_t>(k)];
+        largest = std::max(largest, std::abs(scale * exact.v[k]));
+        worst = std::max(worst, std::abs(scale * (itae.v[k] - exact.v[k])));
+        for (std::size_t i = 0; i < reference.outputs.size(); ++i) {
+          fn_largest = std::max(fn_largest, std::abs(scale * reference.outputs[i].normal_force.v[k]));
+          fn_worst = std::max(fn_worst, std::abs(scale * (trajectory.outputs[i].normal_force.v[k] -
+                                                          reference.outputs[i].normal_force.v[k])));
+        }
+      }
+      itae_errors.push_back(worst / largest);
+      fn_errors.push_back(fn_worst / fn_largest);
+    }
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["itae_error_median"] = median(itae_errors);
+  state.counters["itae_error_max"] = *std::max_element(itae_errors.begin(), itae_errors.end());
+  state.counters["fn_error_median"] = median(fn_errors);
+  state.counters["fn_error_max"] = *std::max_element(fn_errors.begin(), fn_errors.end());
+  state.counters["gradient_ms_median"] = 1e3 * median(cpu);
+}
+BENCHMARK(BM_GradientErrorOverGainPoints)
+    ->ArgNames({"method", "rtol_exp10"})
+    ->ArgsProduct({{0, 2}, {50, 60, 70}})
+    ->Iterations(1)
     ->Unit(benchmark::kMillisecond);
 
 // CVODES adjoint (simulate/adjoint.hpp): the gradient of the continuous ITAE ∫ t |36 − θm|

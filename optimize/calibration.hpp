@@ -42,6 +42,7 @@ struct CalibrationSpec {
   double rk4_step = 1e-4;          ///< [s] (integrator rk4)
   /// cvodes (default: CVODE values, CVODES sensitivity gradients) or rk4 (RK4-Jet).
   ClosedLoopIntegrator integrator = ClosedLoopIntegrator::cvodes;
+  GradientCorrector corrector = GradientCorrector::augmented;  ///< cvodes: the gradients' corrector
   double relative_tolerance = 1e-7;   ///< cvodes: reltol [1]
   double absolute_tolerance = 1e-10;  ///< cvodes: abstol of every state [state unit]
   double sample_interval = 1e-3;   ///< [s]

@@ -66,6 +66,7 @@ struct CoDesignSpec {
   double rk4_step = 1e-4;           ///< fixed RK4 step [s] (integrator rk4)
   /// cvodes (default: CVODE values, CVODES sensitivity gradients) or rk4 (RK4-Jet).
   ClosedLoopIntegrator integrator = ClosedLoopIntegrator::cvodes;
+  GradientCorrector corrector = GradientCorrector::augmented;  ///< cvodes: the gradients' corrector
   double relative_tolerance = 1e-7;   ///< cvodes: reltol [1]
   double absolute_tolerance = 1e-10;  ///< cvodes: abstol of every state [state unit]
   /// Samples of the trajectory and of the power epigraph [s]: fine, because the peak of

@@ -38,8 +38,9 @@ struct AdaptiveOptions {
   long max_steps = 2000000;           ///< per output interval
   /// CVODE's safety factor in the Newton convergence test (CVodeSetNonlinConvCoef; its
   /// default 0.1) [1]. Smaller: more Newton iterations per step, the corrector closer to
-  /// the BDF solution — matters with SensitivitySettings::augmented, whose block-diagonal
-  /// Newton matrix converges linearly on the sensitivities (docs/dynamics-performance.md).
+  /// the BDF solution. With SensitivitySettings::augmented (whose block-diagonal Newton
+  /// matrix converges linearly on the sensitivities) 0.01 did not make the gradients more
+  /// accurate over 30 gain points (docs/dynamics-performance.md), so 0.1 stays.
   double nonlinear_convergence_coefficient = 0.1;
   bool stiff = true;                  ///< BDF + Newton (true) or Adams + fixed point (false)
   /// BDF: Jacobian and LU over the non-quadrature states only (see the top); false =

@@ -1,8 +1,10 @@
 // Which integrator simulates the closed loop for an optimisation problem, for the scalar
 // the problem evaluates with: one choice for the value (T = double) and the gradient
 // (T = ceres::Jet) so that both come from the same trajectory.
-//   cvodes  values: CVODE (simulate/adaptive.hpp); gradients: CVODES forward sensitivities
+//   cvodes  values: CVODE (simulate/adaptive.hpp); gradients: forward sensitivities
 //           (simulate/sensitivity.hpp) — the default: a gradient costs a few simulations.
+//           The sensitivities' corrector (GradientCorrector): augmented (the default: the
+//           state and sensitivities as one ODE in CVODE) or CVODES' staggered corrector.
 //   rk4     values and gradients: fixed-step RK4 with the Jets through every step
 //           (simulate/fixed_step.hpp) — kept for validation; exact derivatives of the
 //           discrete RK4 map, at the cost of a Jet pass per stage and step.
@@ -27,6 +29,16 @@ inline const char* ClosedLoopIntegratorName(ClosedLoopIntegrator integrator) {
   return integrator == ClosedLoopIntegrator::cvodes ? "cvodes" : "rk4";
 }
 
+/// How the cvodes integrator's gradients are corrected in each BDF step
+/// (docs/dynamics-performance.md has the measured cost and error of both: bench_simulate's
+/// BM_GradientErrorOverGainPoints, the ITAE and sampled-Fn gradients w.r.t. 7 gains at 30
+/// gain points).
+///   augmented  z = (x, s_1 .. s_m) as one ODE in CVODE (SensitivitySettings::augmented):
+///              0.44-0.48 × the staggered corrector's time at the same tolerance, its
+///              errors 1.4-2.5 × larger (medians over the points);
+///   staggered  CVODES' sensitivity module, CV_STAGGERED.
+enum class GradientCorrector { augmented, staggered };
+
 struct ClosedLoopIntegration {
   ClosedLoopIntegrator integrator = ClosedLoopIntegrator::cvodes;
   double rk4_step_s = 1e-4;           ///< rk4: fixed step [s], > 0
@@ -35,6 +47,8 @@ struct ClosedLoopIntegration {
   /// cvodes with a Jet: what the caller reads from the Jets (the rest is NaN and not
   /// computed: no energy states in CVODES, no force balance at the samples).
   SensitivityOutputs jet_outputs;
+  /// cvodes with a Jet: the sensitivities' corrector.
+  GradientCorrector corrector = GradientCorrector::augmented;
 };
 
 /// The closed-loop trajectory for T = double or a Jet. With cvodes and a Jet, the first
@@ -55,6 +69,7 @@ Trajectory<T> SimulateClosedLoop(const ForceAidedSystem<T>& system, const Scenar
   } else {
     options.settings.parameter_scales = parameter_scales;
     options.outputs = integration.jet_outputs;
+    options.settings.augmented = integration.corrector == GradientCorrector::augmented;
     return SimulateSensitivities(system, scenario, directions, options, initial_state);
   }
 }

@@ -1,7 +1,8 @@
 // The closed-loop Problems 2, 3a and 3b (optimize/pid_tuning, co_design, calibration) on
-// their default integrator, CVODES forward sensitivities: every gradient callback against
-// central differences (optimize/gradient_check.hpp), and against the RK4-Jet path of the
-// same problem (another integrator, another way of differentiating).
+// their default integrator, forward sensitivities (the augmented corrector): every gradient
+// callback against central differences (optimize/gradient_check.hpp), against CVODES'
+// staggered corrector, and against the RK4-Jet path of the same problem (another
+// integrator, another way of differentiating).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -128,6 +129,17 @@ void CheckProblem(Spec spec, double rk4_agreement) {
   default_spec.absolute_tolerance = Spec{}.absolute_tolerance;
   const Derivatives by_default = Evaluate(ProblemType(ForceAidedSystem<double>{}, default_spec), x);
   CHECK(RelativeDifference(by_default, exact) < 1e-5);
+  // CVODES' staggered corrector, the other choice: the same derivatives at rtol 1e-10 (two
+  // different corrector iterations converging to one BDF solution) and at the default.
+  REQUIRE(spec.corrector == GradientCorrector::augmented);  // the default
+  Spec staggered_spec = spec;
+  staggered_spec.corrector = GradientCorrector::staggered;
+  const Derivatives staggered = Evaluate(ProblemType(ForceAidedSystem<double>{}, staggered_spec), x);
+  CHECK(RelativeDifference(staggered, exact) < 1e-7);
+  staggered_spec.relative_tolerance = default_spec.relative_tolerance;
+  staggered_spec.absolute_tolerance = default_spec.absolute_tolerance;
+  const Derivatives staggered_by_default = Evaluate(ProblemType(ForceAidedSystem<double>{}, staggered_spec), x);
+  CHECK(RelativeDifference(staggered_by_default, exact) < 1e-5);
 }
 
 }  // namespace
