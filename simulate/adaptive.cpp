@@ -201,15 +201,20 @@ struct CvodeSolver::Impl {
 
   // M_dd = I − γJ_dd LU-factored with partial pivoting (row-major) and γ J_qd kept for
   // the substitution in Solve. Returns CVODE's code: 0, or k + 1 when M is singular at k.
+  // The closed loop's 6 dynamic states with unrolled loops (the same operations).
   int FactorNewtonMatrix(double gamma) {
-    const std::size_t nd = dynamic.size(), nq = quadratures.size();
+    return dynamic.size() == 6 ? FactorNewtonMatrixOfSize<6>(gamma) : FactorNewtonMatrixOfSize<0>(gamma);
+  }
+  template <std::size_t kDynamic>
+  int FactorNewtonMatrixOfSize(double gamma) {
+    const std::size_t nd = kDynamic > 0 ? kDynamic : dynamic.size(), nq = quadratures.size();
     // γ J_qd (row-major, nq × nd) for the substitution in Solve.
     for (std::size_t r = 0; r < nq; ++r)
       for (std::size_t c = 0; c < nd; ++c) coupling[r * nd + c] = gamma * jacobian[c * n + quadratures[r]];
     // M_dd = I − γJ_dd (row-major), then its LU with partial pivoting.
     for (std::size_t r = 0; r < nd; ++r)
       for (std::size_t c = 0; c < nd; ++c) lu[r * nd + c] = (r == c ? 1.0 : 0.0) - gamma * jacobian[c * n + dynamic[r]];
-    return FactorDenseLu(lu.data(), pivot.data(), nd);
+    return FactorDenseLu<kDynamic>(lu.data(), pivot.data(), nd);
   }
 
   // The linear solver CVODE calls with M: the factorisation is made in LinearSystem.
@@ -220,14 +225,12 @@ struct CvodeSolver::Impl {
     SUNLinSolFreeEmpty(solver);
     return 0;
   }
-  // z ← M_dd⁻¹ z in place (nd values) by the LU of FactorNewtonMatrix.
-  void SolveWithLu(double* z) const { SolveDenseLu(lu.data(), pivot.data(), dynamic.size(), z); }
-
   // Solves M x = b: M_dd x_d = b_d by the LU, then x_q = b_q − M_qd x_d = b_q + γ J_qd x_d
-  // (M_qq = I, M_dq = 0).
-  static int LinearSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
-    const auto* self = static_cast<const Impl*>(solver->content);
-    const std::size_t nd = self->dynamic.size(), nq = self->quadratures.size();
+  // (M_qq = I, M_dq = 0). kDynamic > 0: nd is that compile-time size, for unrolled loops
+  // (the same operations in the same order as the general case).
+  template <std::size_t kDynamic>
+  static int SolveStructured(const Impl* self, N_Vector x, N_Vector b) {
+    const std::size_t nd = kDynamic > 0 ? kDynamic : self->dynamic.size(), nq = self->quadratures.size();
     const double* rhs = N_VGetArrayPointer(b);
     double* solution = N_VGetArrayPointer(x);
     const double* coupling = self->coupling.data();
@@ -235,7 +238,7 @@ struct CvodeSolver::Impl {
     const sunindextype* dynamic = self->dynamic.data();
     const sunindextype* quadratures = self->quadratures.data();
     for (std::size_t r = 0; r < nd; ++r) z[r] = rhs[dynamic[r]];
-    self->SolveWithLu(z);
+    SolveDenseLu<kDynamic>(self->lu.data(), self->pivot.data(), nd, z);
     for (std::size_t r = 0; r < nq; ++r) {
       double value = rhs[quadratures[r]];
       for (std::size_t c = 0; c < nd; ++c) value += coupling[r * nd + c] * z[c];
@@ -243,6 +246,13 @@ struct CvodeSolver::Impl {
     }
     for (std::size_t r = 0; r < nd; ++r) solution[dynamic[r]] = z[r];
     return 0;
+  }
+
+  // The linear solver's solve: the closed loop's 6 dynamic states unrolled, any other size
+  // by the general loops.
+  static int LinearSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
+    const auto* self = static_cast<const Impl*>(solver->content);
+    return self->dynamic.size() == 6 ? SolveStructured<6>(self, x, b) : SolveStructured<0>(self, x, b);
   }
 
   // Solves diag(M, .., M) x = b with the LU of BlockLinearSystem: the blocks of b are the

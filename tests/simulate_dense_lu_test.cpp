@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cstring>
 #include <random>
 #include <vector>
@@ -42,6 +43,31 @@ TEST_CASE("dense LU: the solve agrees with Eigen's partial-pivoting LU", "[simul
     const double condition = a.norm() * a.inverse().norm();
     for (std::size_t i = 0; i < n; ++i)
       CHECK(std::abs(x[i] - expected[static_cast<Eigen::Index>(i)]) <= 1e-14 * condition * (1.0 + expected.lpNorm<Eigen::Infinity>()));
+  }
+}
+
+// The compile-time size (unrolled loops) runs the same operations in the same order.
+template <std::size_t kSize>
+std::size_t DifferingFromRuntimeSize(std::mt19937& random) {
+  std::uniform_real_distribution<double> entry(-1.0, 1.0);
+  std::vector<double> lu = NewtonMatrix(kSize, random);
+  std::vector<std::size_t> pivot(kSize);
+  REQUIRE(FactorDenseLu(lu.data(), pivot.data(), kSize) == 0);
+  std::vector<double> runtime(kSize), fixed(kSize);
+  for (double& v : runtime) v = entry(random);
+  fixed = runtime;
+  SolveDenseLu(lu.data(), pivot.data(), kSize, runtime.data());
+  SolveDenseLu<kSize>(lu.data(), pivot.data(), 0, fixed.data());
+  return kSize - static_cast<std::size_t>(std::count_if(runtime.begin(), runtime.end(), [&, i = std::size_t{0}](double v) mutable {
+           return std::memcmp(&v, &fixed[i++], sizeof v) == 0;
+         }));
+}
+
+TEST_CASE("dense LU: the compile-time size gives the runtime size's solve bit for bit", "[simulate][dense_lu]") {
+  std::mt19937 random(5);
+  for (int repeat = 0; repeat < 20; ++repeat) {
+    CHECK(DifferingFromRuntimeSize<6>(random) == 0);
+    CHECK(DifferingFromRuntimeSize<15>(random) == 0);
   }
 }
 
