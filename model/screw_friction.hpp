@@ -25,6 +25,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "model/ball_screw.hpp"
 #include "model/field_info.hpp"
@@ -77,6 +78,19 @@ T SignOf(const T& x) {
   return T(v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0));
 }
 
+/// exp(−r²) [1] of the static-friction bump. For double, 0 without calling exp when
+/// r² ≥ 746: exp(−746) is below half the least subnormal, so exp returns exactly 0 there
+/// too, but glibc reaches it through its underflow path (errno), which at ωm ≫ ωs (every
+/// right-hand side of a fast motion, ωs = 2 rad/s) cost ~1.3 % of a simulation (perf).
+template <class T>
+T BumpOf(const T& r_squared) {
+  using std::exp;
+  if constexpr (std::is_same_v<T, double>) {
+    if (r_squared >= 746.0) return 0.0;
+  }
+  return exp(-r_squared);
+}
+
 /// The speed part of (F2), μ(ωm) tanh(ωm/ωt) [1]: what the smooth law needs of ωm, for a
 /// caller that evaluates the law at several slider forces and one speed (the friction
 /// fixed point of the dynamics: one exp and one tanh instead of three each).
@@ -85,7 +99,7 @@ T SmoothFrictionSpeedFactor(const BallScrewParams<T>& screw, const FrictionParam
   using std::exp;
   using std::tanh;
   const T r = motor_speed / f.static_bump_width;
-  const T magnitude = screw.kinetic_friction + (screw.static_friction - screw.kinetic_friction) * exp(-r * r);
+  const T magnitude = screw.kinetic_friction + (screw.static_friction - screw.kinetic_friction) * BumpOf(r * r);
   return magnitude * tanh(motor_speed / f.sliding_velocity_width);
 }
 
