@@ -78,15 +78,22 @@ T SignOf(const T& x) {
   return T(v > 0.0 ? 1.0 : (v < 0.0 ? -1.0 : 0.0));
 }
 
-/// exp(−r²) [1] of the static-friction bump. For double, 0 without calling exp when
-/// r² ≥ 746: exp(−746) is below half the least subnormal, so exp returns exactly 0 there
-/// too, but glibc reaches it through its underflow path (errno), which at ωm ≫ ωs (every
-/// right-hand side of a fast motion, ωs = 2 rad/s) cost ~1.3 % of a simulation (perf).
+/// exp(−r²) [1] of the static-friction bump, without calling exp when r² ≥ 746: exp(−746)
+/// is below half the least subnormal, so exp returns exactly 0 there too, but glibc
+/// reaches it through its underflow path (errno), at every right-hand side of a motion
+/// with ωm ≫ ωs (ωs = 2 rad/s): 5 % of a simulation (bench_simulate). A Jet gets what its
+/// exp gives there, bit for bit: value +0, derivative parts (+0)·(−r²)' = (−r²)' · 0.
 template <class T>
 T BumpOf(const T& r_squared) {
   using std::exp;
-  if constexpr (std::is_same_v<T, double>) {
-    if (r_squared >= 746.0) return 0.0;
+  if (ValueOf(r_squared) >= 746.0) {
+    if constexpr (std::is_arithmetic_v<T>) {
+      return T(0.0);
+    } else {
+      T zero = -r_squared * 0.0;
+      zero.a = 0.0;
+      return zero;
+    }
   }
   return exp(-r_squared);
 }

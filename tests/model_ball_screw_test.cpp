@@ -112,6 +112,20 @@ TEST_CASE("screw friction: BumpOf is exp(-r^2) bit for bit, through the underflo
   CHECK(checked > 6000);
   CHECK(differing == 0);
   CHECK(std::isnan(BumpOf(std::numeric_limits<double>::quiet_NaN())));
+  // A Jet: value and every derivative part as ceres' exp gives them (signed zeros too).
+  using Jet = ceres::Jet<double, 3>;
+  std::size_t jet_differing = 0;
+  for (double r_squared : {1.0, 745.0, 745.2, 746.0, 800.0, 1e300})
+    for (double slope : {2.0, -3.0, 0.0, std::numeric_limits<double>::infinity()}) {
+      Jet x(r_squared);
+      x.v << slope, -slope, 1.0;
+      const Jet expected = exp(-x), bump = BumpOf(x);
+      jet_differing += std::memcmp(&expected.a, &bump.a, sizeof(double)) != 0;
+      for (int k = 0; k < 3; ++k)
+        jet_differing += std::memcmp(&expected.v[k], &bump.v[k], sizeof(double)) != 0 &&
+                         !(std::isnan(expected.v[k]) && std::isnan(bump.v[k]));
+    }
+  CHECK(jet_differing == 0);
 }
 
 }  // namespace model_ball_screw_test
