@@ -150,6 +150,24 @@ void BM_CvodeBdfStepAtZero(benchmark::State& state) {
 }
 BENCHMARK(BM_CvodeBdfStepAtZero)->ArgName("method")->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
 
+// The default simulation of the step at zero at the gradient rows' tolerances (rtol
+// 10^(−rtol_exp10/10), atol 1e-3 rtol): the denominator of a cost ratio at the same
+// tolerance (the gradient rows divide by the simulation at rtol 1e-5).
+void BM_CvodeBdfStepAtZeroTolerance(benchmark::State& state) {
+  AdaptiveOptions options;
+  options.relative_tolerance = std::pow(10.0, -static_cast<double>(state.range(0)) / 10.0);
+  options.absolute_tolerance = 1e-3 * options.relative_tolerance;
+  const ForceAidedSystem<double> system;
+  const Scenario s = Step36AtZero();
+  Trajectory<double> t;
+  for (auto _ : state) {
+    t = SimulateAdaptive(system, s, options);
+    benchmark::DoNotOptimize(t.outputs.back().normal_force);
+  }
+  state.counters["steps"] = static_cast<double>(t.steps);
+}
+BENCHMARK(BM_CvodeBdfStepAtZeroTolerance)->ArgName("rtol_exp10")->Arg(50)->Arg(60)->Arg(70)->Unit(benchmark::kMillisecond);
+
 // The same, sampled every 10 ms instead of 1 ms (the cost of the samples).
 void BM_CvodeBdfSparseSamples(benchmark::State& state) {
   AdaptiveOptions options;
