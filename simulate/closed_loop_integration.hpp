@@ -34,8 +34,8 @@ inline const char* ClosedLoopIntegratorName(ClosedLoopIntegrator integrator) {
 /// BM_GradientErrorOverGainPoints, the ITAE and sampled-Fn gradients w.r.t. 7 gains at 30
 /// gain points).
 ///   augmented  z = (x, s_1 .. s_m) as one ODE in CVODE (SensitivitySettings::augmented):
-///              0.44-0.48 × the staggered corrector's time at the same tolerance, its
-///              errors 1.4-2.5 × larger (medians over the points);
+///              0.41-0.55 × the staggered corrector's time at the same tolerance, its
+///              errors 1.4-2.6 × larger (medians over the points);
 ///   staggered  CVODES' sensitivity module, CV_STAGGERED.
 enum class GradientCorrector { augmented, staggered };
 
