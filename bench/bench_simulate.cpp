@@ -19,6 +19,7 @@
 #include <ceres/jet.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <ctime>
 #include <random>
@@ -219,14 +220,32 @@ BENCHMARK_TEMPLATE(BM_RightHandSide, double);
 BENCHMARK_TEMPLATE(BM_RightHandSide, ceres::Jet<double, 7>);
 BENCHMARK_TEMPLATE(BM_RightHandSide, ceres::Jet<double, 8>);
 
+// The 7 controller gains the gradient rows differentiate (Kpp, Tpi, τp, τf, Tpt, Kip, Tii).
+template <class T>
+std::array<T*, 7> Gains(ForceAidedSystem<T>& system) {
+  auto& c = system.controller;
+  return {&c.position_gain,          &c.position_integral_time, &c.position_derivative_time, &c.derivative_filter_time,
+          &c.position_tracking_time, &c.current_gain,           &c.current_integral_time};
+}
+
+// The system with the 7 gains seeded as the first 7 derivative directions of its Jets.
+template <class J>
+ForceAidedSystem<J> SeedGains(const ForceAidedSystem<double>& plain) {
+  ForceAidedSystem<J> system = CastSystem<J>(plain);
+  const auto gains = Gains(system);
+  for (int k = 0; k < 7; ++k) gains[static_cast<std::size_t>(k)]->v[k] = 1.0;
+  return system;
+}
+
+// The 7 gains' values [their units]: the parameter scales of the sensitivities.
+std::vector<double> GainValues(ForceAidedSystem<double> plain) {
+  std::vector<double> values;
+  for (const double* gain : Gains(plain)) values.push_back(*gain);
+  return values;
+}
+
 void BM_Rk4JetGradientOfItae(benchmark::State& state) {
-  using J = ceres::Jet<double, 7>;
-  ForceAidedSystem<J> system = CastSystem<J>(ForceAidedSystem<double>{});
-  J* gains[7] = {&system.controller.position_gain,          &system.controller.position_integral_time,
-                 &system.controller.position_derivative_time, &system.controller.derivative_filter_time,
-                 &system.controller.position_tracking_time,  &system.controller.current_gain,
-                 &system.controller.current_integral_time};
-  for (int k = 0; k < 7; ++k) gains[k]->v[k] = 1.0;
+  const ForceAidedSystem<ceres::Jet<double, 7>> system = SeedGains<ceres::Jet<double, 7>>(ForceAidedSystem<double>{});
   const Scenario s = Step36();
   for (auto _ : state) {
     const auto t = SimulateFixedStep(system, s, 1e-4);
@@ -310,15 +329,7 @@ BENCHMARK(BM_MinimalCvodeProgram)->Unit(benchmark::kMillisecond);
 // Jet<8> with 7 directions: what Problem 2 (optimize/pid_tuning.hpp) evaluates with (an even
 // dimension vectorises: one Jet<8> right-hand side costs ~0.83 of a Jet<7> one).
 using GradientJet = ceres::Jet<double, 8>;
-ForceAidedSystem<GradientJet> SeededGains() {
-  ForceAidedSystem<GradientJet> system = CastSystem<GradientJet>(ForceAidedSystem<double>{});
-  GradientJet* gains[7] = {&system.controller.position_gain,          &system.controller.position_integral_time,
-                           &system.controller.position_derivative_time, &system.controller.derivative_filter_time,
-                           &system.controller.position_tracking_time,  &system.controller.current_gain,
-                           &system.controller.current_integral_time};
-  for (int k = 0; k < 7; ++k) gains[k]->v[k] = 1.0;
-  return system;
-}
+ForceAidedSystem<GradientJet> SeededGains() { return SeedGains<GradientJet>(ForceAidedSystem<double>{}); }
 
 // CPU time of this thread [s] (the benchmark's own CPU column, per call).
 double ThreadCpuSeconds() {
@@ -387,11 +398,7 @@ void BM_CvodesGradientOfItaeStepAtZero(benchmark::State& state) {
   options.outputs.energies = state.range(2) == 0;
   options.outputs.forces = state.range(2) <= 1;
   options.adaptive.compiled_vector_operations = state.range(3) == 1;
-  const ForceAidedSystem<double> plain;
-  options.settings.parameter_scales = {plain.controller.position_gain,          plain.controller.position_integral_time,
-                                       plain.controller.position_derivative_time, plain.controller.derivative_filter_time,
-                                       plain.controller.position_tracking_time,  plain.controller.current_gain,
-                                       plain.controller.current_integral_time};
+  options.settings.parameter_scales = GainValues(ForceAidedSystem<double>{});
   Trajectory<GradientJet> t;
   double cpu = 0.0;
   std::int64_t count = 0;
@@ -413,13 +420,7 @@ BENCHMARK(BM_CvodesGradientOfItaeStepAtZero)
 
 // The same 7 gains, each entry scaled by its gain: the worst entry's error relative to the
 // largest entry (docs/dynamics-performance.md's accuracy table).
-std::vector<double> GainScales() {
-  const ForceAidedSystem<double> plain;
-  return {plain.controller.position_gain,          plain.controller.position_integral_time,
-          plain.controller.position_derivative_time, plain.controller.derivative_filter_time,
-          plain.controller.position_tracking_time,  plain.controller.current_gain,
-          plain.controller.current_integral_time};
-}
+std::vector<double> GainScales() { return GainValues(ForceAidedSystem<double>{}); }
 
 double WorstScaledError(const GradientJet& gradient, const GradientJet& reference) {
   const std::vector<double> scales = GainScales();
@@ -517,21 +518,9 @@ void BM_GradientErrorOverGainPoints(benchmark::State& state) {
     std::vector<Trajectory<GradientJet>> references;
     for (int p = 0; p < kPoints; ++p) {
       ForceAidedSystem<double> plain;
-      double* gains[7] = {&plain.controller.position_gain,          &plain.controller.position_integral_time,
-                          &plain.controller.position_derivative_time, &plain.controller.derivative_filter_time,
-                          &plain.controller.position_tracking_time,  &plain.controller.current_gain,
-                          &plain.controller.current_integral_time};
-      Point point{CastSystem<GradientJet>(plain), {}};
-      for (double* gain : gains) {
-        if (p > 0) *gain *= factor(random);
-        point.scales.push_back(*gain);
-      }
-      point.system = CastSystem<GradientJet>(plain);
-      GradientJet* seeded[7] = {&point.system.controller.position_gain,          &point.system.controller.position_integral_time,
-                                &point.system.controller.position_derivative_time, &point.system.controller.derivative_filter_time,
-                                &point.system.controller.position_tracking_time,  &point.system.controller.current_gain,
-                                &point.system.controller.current_integral_time};
-      for (int k = 0; k < 7; ++k) seeded[k]->v[k] = 1.0;
+      if (p > 0)
+        for (double* gain : Gains(plain)) *gain *= factor(random);
+      Point point{SeedGains<GradientJet>(plain), GainValues(plain)};
       references.push_back(gradient(point, false, 1e-11));
       points.push_back(std::move(point));
     }
