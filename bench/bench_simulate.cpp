@@ -167,7 +167,12 @@ void BM_CvodeBdfStepAtZeroTolerance(benchmark::State& state) {
   }
   state.counters["steps"] = static_cast<double>(t.steps);
 }
-BENCHMARK(BM_CvodeBdfStepAtZeroTolerance)->ArgName("rtol_exp10")->Arg(50)->Arg(60)->Arg(70)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_CvodeBdfStepAtZeroTolerance)
+    ->ArgName("rtol_exp10")
+    ->Arg(50)
+    ->Arg(60)
+    ->Arg(70)
+    ->Unit(benchmark::kMillisecond);
 
 // The same, sampled every 10 ms instead of 1 ms (the cost of the samples).
 void BM_CvodeBdfSparseSamples(benchmark::State& state) {
@@ -329,7 +334,9 @@ BENCHMARK(BM_MinimalCvodeProgram)->Unit(benchmark::kMillisecond);
 // Jet<8> with 7 directions: what Problem 2 (optimize/pid_tuning.hpp) evaluates with (an even
 // dimension vectorises: one Jet<8> right-hand side costs ~0.83 of a Jet<7> one).
 using GradientJet = ceres::Jet<double, 8>;
-ForceAidedSystem<GradientJet> SeededGains() { return SeedGains<GradientJet>(ForceAidedSystem<double>{}); }
+ForceAidedSystem<GradientJet> SeededGains() {
+  return SeedGains<GradientJet>(ForceAidedSystem<double>{});
+}
 
 // CPU time of this thread [s] (the benchmark's own CPU column, per call).
 double ThreadCpuSeconds() {
@@ -420,7 +427,9 @@ BENCHMARK(BM_CvodesGradientOfItaeStepAtZero)
 
 // The same 7 gains, each entry scaled by its gain: the worst entry's error relative to the
 // largest entry (docs/dynamics-performance.md's accuracy table).
-std::vector<double> GainScales() { return GainValues(ForceAidedSystem<double>{}); }
+std::vector<double> GainScales() {
+  return GainValues(ForceAidedSystem<double>{});
+}
 
 double WorstScaledError(const GradientJet& gradient, const GradientJet& reference) {
   const std::vector<double> scales = GainScales();

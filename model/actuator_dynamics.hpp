@@ -229,12 +229,12 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
   using std::sqrt;
   using std::tan;
   ActuatorForces<T> f;
-  f.lead_tangent = LeadTangent(p.screw);  // once per call: every tan(αb + atan μ) follows from it
+  f.lead_tangent = LeadTangent(p.screw);               // once per call: every tan(αb + atan μ) follows from it
   const T k = p.screw.acting_radius * f.lead_tangent;  // ScrewTravelPerRadian [m/rad]
   // (14), (17) through t = tan θ = k θm / l: θ = atan t (LeverAngleFromMotorAngle, bit for
   // bit), lp = l1 t, cos θ = 1/√(1 + t²), sin θ = t cos θ — the values of lp, cos θ and
   // sin θ from θ by the single-purpose functions up to rounding (a few ulp), for one sqrt
-  // instead of a tan and a sincos per call (~7 % of a simulation, perf).
+  // instead of a tan and a sincos per call (a double right-hand side 79 → 48 ns).
   const T lever_tangent = LeverTangentFromMotorAngle(p.lever, k, x.motor_angle);
   f.lever_angle = atan(lever_tangent);
   const T cosine = T(1.0) / sqrt(T(1.0) + lever_tangent * lever_tangent);

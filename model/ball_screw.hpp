@@ -59,13 +59,14 @@ T ScrewTravelPerRadian(const BallScrewParams<T>& p) {
 
 /// tan αb [1]. For T = double the last lead angle and its tangent are remembered per
 /// thread (compared bit for bit, so the value is exactly tan αb): the dynamics ask for it
-/// at every right-hand side with the same αb, and tan is the dearest libm call there
-/// (~5 % of a simulation, perf). A Jet's αb may carry derivatives: computed every time.
+/// at every right-hand side with the same αb (a double right-hand side 92 → 79 ns with
+/// it). A Jet's αb may carry derivatives: computed every time.
 template <class T>
 T LeadTangent(const BallScrewParams<T>& p) {
   using std::tan;
   if constexpr (std::is_same_v<T, double>) {
-    thread_local std::uint64_t remembered_angle = std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN());
+    thread_local std::uint64_t remembered_angle =
+        std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN());
     thread_local double remembered_tangent = std::numeric_limits<double>::quiet_NaN();
     const std::uint64_t angle = std::bit_cast<std::uint64_t>(p.lead_angle);
     if (angle != remembered_angle) remembered_tangent = tan(p.lead_angle), remembered_angle = angle;

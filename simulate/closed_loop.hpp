@@ -174,7 +174,7 @@ struct ForceAidedSystem {
   /// dX/dt. With energy_rates = false the energy rates are left zero and not computed
   /// (no other rate depends on them: for a caller that does not integrate the energies).
   CLUTCHOPT_FLATTEN void Derivative(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force,
-                  StateVector& rate_packed, bool energy_rates = true) const {
+                                    StateVector& rate_packed, bool energy_rates = true) const {
     const ClosedLoopState<T> s = UnpackState(packed);
     const ControllerOutput<T> c = EvaluateController(controller, actuator.limits, saturation, s.controller,
                                                      motor_angle_command, s.plant.motor_angle, s.plant.current);
@@ -202,7 +202,8 @@ struct ForceAidedSystem {
     rate_packed = PackState(r);
   }
 
-  CLUTCHOPT_FLATTEN SampleOutputs<T> Outputs(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force) const {
+  CLUTCHOPT_FLATTEN SampleOutputs<T> Outputs(const StateVector& packed, const T& motor_angle_command,
+                                             const T& disturbance_force) const {
     const ClosedLoopState<T> s = UnpackState(packed);
     const ControllerOutput<T> c = EvaluateController(controller, actuator.limits, saturation, s.controller,
                                                      motor_angle_command, s.plant.motor_angle, s.plant.current);
@@ -236,7 +237,7 @@ struct ForceAidedSystem {
   /// so the same values) — without the controller and the force balance; every other
   /// output is NaN, so that a use of one shows.
   CLUTCHOPT_FLATTEN SampleOutputs<T> KinematicOutputs(const StateVector& packed, const T& motor_angle_command,
-                                    const T& disturbance_force) const {
+                                                      const T& disturbance_force) const {
     const ActuatorState<T> plant = UnpackState(packed).plant;
     SampleOutputs<T> o;
     VisitOutputs(o, [](const char*, T& value) { value = NotANumber<T>(); });
@@ -246,7 +247,8 @@ struct ForceAidedSystem {
     o.motor_angle_command = motor_angle_command;
     o.disturbance_force = disturbance_force;
     // θ and lp from tan θ, as EvaluateActuatorForces computes them (the same bits).
-    const T lever_tangent = LeverTangentFromMotorAngle(actuator.lever, ScrewTravelPerRadian(actuator.screw), plant.motor_angle);
+    const T lever_tangent =
+        LeverTangentFromMotorAngle(actuator.lever, ScrewTravelPerRadian(actuator.screw), plant.motor_angle);
     using std::atan;
     o.lever_angle = atan(lever_tangent);
     o.piston_travel = actuator.lever.piston_arm * lever_tangent;

@@ -1,8 +1,7 @@
 // Ball screw (3)-(8): the closed form tan(alpha_b + atan(mu)) against the force balances.
-#include <catch2/catch.hpp>
-
 #include <ceres/jet.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -98,8 +97,10 @@ namespace model_ball_screw_test {
 // also through the subnormal range just below the threshold and at the threshold itself.
 TEST_CASE("screw friction: BumpOf is exp(-r^2) bit for bit, through the underflow", "[ball_screw]") {
   std::size_t differing = 0, checked = 0;
-  for (double r_squared : {0.0, 1e-300, 0.5, 1.0, 10.0, 700.0, 708.4, 709.0, 740.0, 744.4, 745.0, 745.1, 745.13, 745.14,
-                           745.9999999, 746.0, 746.0000001, 800.0, 1e6, 1e300, std::numeric_limits<double>::infinity()}) {
+  for (double r_squared :
+       {0.0,         1e-300, 0.5,         1.0,   10.0,  700.0,  708.4,
+        709.0,       740.0,  744.4,       745.0, 745.1, 745.13, 745.14,
+        745.9999999, 746.0,  746.0000001, 800.0, 1e6,   1e300,  std::numeric_limits<double>::infinity()}) {
     const double expected = std::exp(-r_squared), bump = BumpOf(r_squared);
     differing += std::memcmp(&expected, &bump, sizeof bump) != 0;
     ++checked;

@@ -2,18 +2,17 @@
 // partial-pivoting LU (an independent implementation), singular pivots reported, and the
 // several-columns solve (the augmented sensitivities' block-diagonal Newton matrix) giving
 // every column bit for bit what the one-column solve gives.
-#include <catch2/catch.hpp>
-
 #include <Eigen/Dense>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cstring>
 #include <random>
 #include <vector>
 
 #include "simulate/dense_lu.hpp"
 
-namespace simulate_dense_lu_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+namespace simulate_dense_lu_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity
+                                    // batches
 
 using namespace clutchopt;
 
@@ -39,10 +38,12 @@ TEST_CASE("dense LU: the solve agrees with Eigen's partial-pivoting LU", "[simul
     SolveDenseLu(lu.data(), pivot.data(), n, x.data());
     const Eigen::MatrixXd a = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
         m.data(), static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-    const Eigen::VectorXd expected = a.partialPivLu().solve(Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(n)));
+    const Eigen::VectorXd expected =
+        a.partialPivLu().solve(Eigen::Map<const Eigen::VectorXd>(b.data(), static_cast<Eigen::Index>(n)));
     const double condition = a.norm() * a.inverse().norm();
     for (std::size_t i = 0; i < n; ++i)
-      CHECK(std::abs(x[i] - expected[static_cast<Eigen::Index>(i)]) <= 1e-14 * condition * (1.0 + expected.lpNorm<Eigen::Infinity>()));
+      CHECK(std::abs(x[i] - expected[static_cast<Eigen::Index>(i)]) <=
+            1e-14 * condition * (1.0 + expected.lpNorm<Eigen::Infinity>()));
   }
 }
 
@@ -58,9 +59,10 @@ std::size_t DifferingFromRuntimeSize(std::mt19937& random) {
   fixed = runtime;
   SolveDenseLu(lu.data(), pivot.data(), kSize, runtime.data());
   SolveDenseLu<kSize>(lu.data(), pivot.data(), 0, fixed.data());
-  return kSize - static_cast<std::size_t>(std::count_if(runtime.begin(), runtime.end(), [&, i = std::size_t{0}](double v) mutable {
-           return std::memcmp(&v, &fixed[i++], sizeof v) == 0;
-         }));
+  return kSize - static_cast<std::size_t>(
+                     std::count_if(runtime.begin(), runtime.end(), [&, i = std::size_t{0}](double v) mutable {
+                       return std::memcmp(&v, &fixed[i++], sizeof v) == 0;
+                     }));
 }
 
 TEST_CASE("dense LU: the compile-time size gives the runtime size's solve bit for bit", "[simulate][dense_lu]") {
