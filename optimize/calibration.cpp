@@ -118,12 +118,7 @@ std::vector<double> CalibrationProblem::ResponseTimes(std::span<const double> x)
 
 ClosedLoopIntegration CalibrationProblem::Integration() const {
   // Jets: the gradients read θm only (the response time), so no energies and no force balance at the samples.
-  return {spec_.integrator,
-          spec_.rk4_step,
-          spec_.relative_tolerance,
-          spec_.absolute_tolerance,
-          SensitivityOutputs{false, false},
-          spec_.corrector};
+  return IntegrationOf(spec_, SensitivityOutputs{false, false});
 }
 
 std::vector<double> CalibrationProblem::ParameterScales() const {

@@ -283,12 +283,7 @@ Trajectory<double> CoDesignProblem::Simulate(std::span<const double> x, std::siz
 
 ClosedLoopIntegration CoDesignProblem::Integration() const {
   // Jets: the gradients read Fn and the motor power (a force output), never the energies.
-  return {spec_.integrator,
-          spec_.rk4_step,
-          spec_.relative_tolerance,
-          spec_.absolute_tolerance,
-          SensitivityOutputs{false, true},
-          spec_.corrector};
+  return IntegrationOf(spec_, SensitivityOutputs{false, true});
 }
 
 std::vector<double> CoDesignProblem::ParameterScales() const {

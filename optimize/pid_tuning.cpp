@@ -182,12 +182,7 @@ template bool PidTuningProblem::Compute<PidTuningProblem::Jet>(std::span<const P
 
 ClosedLoopIntegration PidTuningProblem::Integration() const {
   // Jets: the gradients read Fn and lp only (ITAE, epigraph rows), so no energies and no force balance at the samples.
-  return {spec_.integrator,
-          spec_.rk4_step,
-          spec_.relative_tolerance,
-          spec_.absolute_tolerance,
-          SensitivityOutputs{false, false},
-          spec_.corrector};
+  return IntegrationOf(spec_, SensitivityOutputs{false, false});
 }
 
 std::vector<double> PidTuningProblem::ParameterScales() const {

@@ -51,6 +51,14 @@ struct ClosedLoopIntegration {
   GradientCorrector corrector = GradientCorrector::augmented;
 };
 
+/// A Problem's integration from its spec's fields of the same names (integrator, rk4_step,
+/// relative_tolerance, absolute_tolerance, corrector) and what its Jets are read for.
+template <class Spec>
+ClosedLoopIntegration IntegrationOf(const Spec& spec, SensitivityOutputs jet_outputs) {
+  return {spec.integrator,         spec.rk4_step, spec.relative_tolerance,
+          spec.absolute_tolerance, jet_outputs,   spec.corrector};
+}
+
 /// The closed-loop trajectory for T = double or a Jet. With cvodes and a Jet, the first
 /// `directions` derivative directions are integrated as sensitivities, the tolerances of
 /// direction j applied to |parameter_scales[j]| s_j (empty: 1).
