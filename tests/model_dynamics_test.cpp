@@ -6,7 +6,9 @@
 // lookup inverts (16), (17), (14).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <ceres/jet.h>
 
@@ -310,6 +312,41 @@ TEST_CASE("the dynamics transmission J is the lever's dtheta/dthetam and matches
     CHECK(f.transmission == Approx(numeric).epsilon(1e-8));
     CHECK(f.lever_rate == Approx(numeric * 3.0).epsilon(1e-8));
   }
+}
+
+}  // namespace model_dynamics_test
+
+namespace model_dynamics_test {
+
+// The dynamics take lp, cos θ and sin θ from t = tan θ = k θm / l (eq. 14): lp = l1 t (17),
+// cos θ = 1/√(1 + t²), sin θ = t cos θ. Against the single-purpose functions of θ = atan t
+// (tan, cos, sin of the angle itself): θ bit for bit, the rest to a few ulp, over the whole
+// stroke and beyond it (negative angles too).
+TEST_CASE("dynamics: lever kinematics from tan(theta) equal the functions of theta to rounding", "[dynamics]") {
+  const ActuatorParams<double> p;
+  const DynamicsParams<double> d;
+  const double k = ScrewTravelPerRadian(p.screw);
+  double worst_travel = 0.0, worst_transmission = 0.0, worst_spring_length = 0.0;
+  std::size_t angle_differs = 0;
+  for (double motor_angle = -20.0; motor_angle <= 120.0; motor_angle += 0.37) {
+    const ActuatorForces<double> f =
+        EvaluateActuatorForces(p, d, ActuatorState<double>{motor_angle, 3.0, 1.0}, ActuatorInput<double>{});
+    const double theta = std::atan(k * motor_angle / p.lever.slider_arm);
+    angle_differs += f.lever_angle != theta;
+    const double travel = PistonTravelFromLeverAngle(p.lever, theta);
+    worst_travel = std::max(worst_travel, std::abs(f.piston_travel - travel) / std::max(std::abs(travel), 1e-300));
+    const double transmission = LeverAnglePerMotorAngle(p.lever, k, theta);
+    worst_transmission = std::max(worst_transmission, std::abs(f.transmission - transmission) / transmission);
+    const double spring_length = SpringLength(p.lever, theta);
+    const double tangent = k * motor_angle / p.lever.slider_arm;  // what the dynamics take cos θ from
+    const double spring_from_forces = SpringLengthFromCosine(p.lever, 1.0 / std::sqrt(1.0 + tangent * tangent));
+    worst_spring_length = std::max(worst_spring_length, std::abs(spring_from_forces - spring_length) / spring_length);
+  }
+  INFO("relative: lp " << worst_travel << ", J " << worst_transmission << ", spring length " << worst_spring_length);
+  CHECK(angle_differs == 0);
+  CHECK(worst_travel < 8.0 * std::numeric_limits<double>::epsilon());
+  CHECK(worst_transmission < 8.0 * std::numeric_limits<double>::epsilon());
+  CHECK(worst_spring_length < 8.0 * std::numeric_limits<double>::epsilon());
 }
 
 }  // namespace model_dynamics_test
