@@ -79,6 +79,19 @@ void Report(benchmark::State& state, const Trajectory<double>& t, bool at_zero =
   state.counters["fn_error_rel"] = FnError(t, at_zero);
 }
 
+// The benchmark loop of the CVODE rows: the default system simulated once per iteration;
+// returns the last trajectory for the counters.
+Trajectory<double> SimulateRepeatedly(benchmark::State& state, const Scenario& scenario,
+                                      const AdaptiveOptions& options) {
+  const ForceAidedSystem<double> system;
+  Trajectory<double> t;
+  for (auto _ : state) {
+    t = SimulateAdaptive(system, scenario, options);
+    benchmark::DoNotOptimize(t.outputs.back().normal_force);
+  }
+  return t;
+}
+
 void BM_Rk4(benchmark::State& state) {
   const double step = static_cast<double>(state.range(0)) * 1e-6;
   const ForceAidedSystem<double> system;
@@ -117,13 +130,7 @@ void BM_CvodeBdf(benchmark::State& state) {
   options.relative_tolerance = std::pow(10.0, -static_cast<double>(state.range(0)));
   options.absolute_tolerance = std::pow(10.0, -static_cast<double>(state.range(1)));
   SetMethod(options, state.range(2));
-  const ForceAidedSystem<double> system;
-  const Scenario s = Step36();
-  Trajectory<double> t;
-  for (auto _ : state) {
-    t = SimulateAdaptive(system, s, options);
-    benchmark::DoNotOptimize(t.outputs.back().normal_force);
-  }
+  const Trajectory<double> t = SimulateRepeatedly(state, Step36(), options);
   Report(state, t);
 }
 BENCHMARK(BM_CvodeBdf)
@@ -140,13 +147,7 @@ void BM_CvodeBdfStepAtZero(benchmark::State& state) {
   options.relative_tolerance = 1e-5;
   options.absolute_tolerance = 1e-8;
   SetMethod(options, state.range(0));
-  const ForceAidedSystem<double> system;
-  const Scenario s = Step36AtZero();
-  Trajectory<double> t;
-  for (auto _ : state) {
-    t = SimulateAdaptive(system, s, options);
-    benchmark::DoNotOptimize(t.outputs.back().normal_force);
-  }
+  const Trajectory<double> t = SimulateRepeatedly(state, Step36AtZero(), options);
   Report(state, t, true);
 }
 BENCHMARK(BM_CvodeBdfStepAtZero)->ArgName("method")->DenseRange(0, 5)->Unit(benchmark::kMillisecond);
@@ -158,13 +159,7 @@ void BM_CvodeBdfStepAtZeroTolerance(benchmark::State& state) {
   AdaptiveOptions options;
   options.relative_tolerance = std::pow(10.0, -static_cast<double>(state.range(0)) / 10.0);
   options.absolute_tolerance = 1e-3 * options.relative_tolerance;
-  const ForceAidedSystem<double> system;
-  const Scenario s = Step36AtZero();
-  Trajectory<double> t;
-  for (auto _ : state) {
-    t = SimulateAdaptive(system, s, options);
-    benchmark::DoNotOptimize(t.outputs.back().normal_force);
-  }
+  const Trajectory<double> t = SimulateRepeatedly(state, Step36AtZero(), options);
   state.counters["steps"] = static_cast<double>(t.steps);
 }
 BENCHMARK(BM_CvodeBdfStepAtZeroTolerance)
@@ -180,14 +175,9 @@ void BM_CvodeBdfSparseSamples(benchmark::State& state) {
   options.relative_tolerance = 1e-5;
   options.absolute_tolerance = 1e-8;
   SetMethod(options, state.range(0));
-  const ForceAidedSystem<double> system;
   Scenario s = Step36();
   s.sample_interval_s = 1e-2;
-  Trajectory<double> t;
-  for (auto _ : state) {
-    t = SimulateAdaptive(system, s, options);
-    benchmark::DoNotOptimize(t.outputs.back().normal_force);
-  }
+  const Trajectory<double> t = SimulateRepeatedly(state, s, options);
   state.counters["rhs_evaluations"] = static_cast<double>(t.rhs_evaluations);
   state.counters["steps"] = static_cast<double>(t.steps);
 }
@@ -198,13 +188,7 @@ void BM_CvodeAdams(benchmark::State& state) {
   options.stiff = false;
   options.relative_tolerance = std::pow(10.0, -static_cast<double>(state.range(0)));
   options.absolute_tolerance = options.relative_tolerance * 1e-2;
-  const ForceAidedSystem<double> system;
-  const Scenario s = Step36();
-  Trajectory<double> t;
-  for (auto _ : state) {
-    t = SimulateAdaptive(system, s, options);
-    benchmark::DoNotOptimize(t.outputs.back().normal_force);
-  }
+  const Trajectory<double> t = SimulateRepeatedly(state, Step36(), options);
   Report(state, t);
 }
 BENCHMARK(BM_CvodeAdams)->ArgName("rtol_exp")->Arg(6)->Unit(benchmark::kMillisecond);
