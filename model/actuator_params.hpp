@@ -144,6 +144,15 @@ inline void Validate(const ActuatorParams<double>& params) {
     throw ValidationError("screw.kinetic_friction", "mu_Bk = " + text(p.screw.kinetic_friction) +
                                                         " must not exceed mu_sk = screw.static_friction = " +
                                                         text(p.screw.static_friction));
+  // (S1) needs αb + atan μ < π/2 for every friction coefficient the laws use (μBk, and μsk
+  // at the static bump): at μsk tan αb ≥ 1 the screw locks in the driving direction, no
+  // finite motor torque moves the load and tan(αb + atan μ) turns negative.
+  if (p.screw.static_friction * std::tan(p.screw.lead_angle) >= 1.0)
+    throw ValidationError("screw.lead_angle", "self-locking screw: mu_sk tan(alpha_b) = " +
+                                                  text(p.screw.static_friction * std::tan(p.screw.lead_angle)) +
+                                                  " must be below 1 (alpha_b = " + text(p.screw.lead_angle) +
+                                                  " rad, mu_sk = screw.static_friction = " +
+                                                  text(p.screw.static_friction) + ")");
   if (p.diaphragm.kiss_point >= p.diaphragm.valid_travel_max)
     throw ValidationError("diaphragm.kiss_point", "kiss point " + text(p.diaphragm.kiss_point) +
                                                       " m must be below diaphragm.valid_travel_max = " +

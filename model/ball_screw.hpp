@@ -5,9 +5,19 @@
 //   (5)  Fm = Fbs cos αb − FfB sin αb                 slider-side balance, Fm slider force [N]
 //   (6)-(8) FfB = μBk Fbs sign(ωm) when slipping (|ωm| > e0); stuck: |FfB| ≤ μsk Fbs.
 // Eliminating Fbs and FfB while slipping:
-//   Tmo = rm Fm tan(αb + atan(σ μ)),  σ = +1 when the motor drives the load (engaging,
-//   power flows motor → slider), σ = −1 when the load back-drives the screw (releasing
-//   under a positive Fm); frictionless: Tmo = rm Fm tan αb.
+//   Tmo = rm Fm tan(αb + atan(σ μ)),  σ = s · sign(Fm),                         (S1)
+//   s = +1 when the slider moves forward (engaging, θm rising), −1 backward (releasing).
+//   σ = +1: the motor drives the load (power motor → slider), friction adds torque;
+//   σ = −1: the load drives the screw, friction subtracts. Friction always opposes the
+//   sliding, so when an over-aiding spring makes Fm < 0 the two directions swap roles:
+//   engaging then uses tan(αb − atan μ), releasing tan(αb + atan μ).
+//   Frictionless: Tmo = rm Fm tan αb.
+// At Fm = 0 both branches give Tmo = 0, so Tmo is continuous in Fm with a kink there:
+// dTmo/dFm = rm tan(αb ± atan μ) on either side. sign(Fm) is exact (no smoothing); a Jet
+// gets the derivative of the branch its value lies on (one-sided), and exactly at Fm = 0
+// (sign 0) the frictionless slope rm tan αb, which lies between the two one-sided slopes.
+// The dynamic model's smooth law regularises sign(Fm) instead (model/screw_friction.hpp,
+// friction.force_sign_width); the two agree to 1e-9 where |Fm| > 11 Fw.
 // Frictionless power balance Tmo ωm = Fm ẋ gives the slider travel per motor radian
 //   k = dx/dθm = rm tan αb   [m/rad]  (used by (14)).
 // The screw is back-drivable when μsk < tan αb (paper: 0.10 < 0.159).
@@ -20,6 +30,7 @@
 #include <type_traits>
 
 #include "model/field_info.hpp"
+#include "model/scalar.hpp"
 
 namespace clutchopt {
 
@@ -43,10 +54,10 @@ void VisitFields(BallScrewParams<T>& p, Visitor&& visit) {
   visit(p.static_friction, FieldInfo{"static_friction", "mu_sk", "1", 0.0, 1.0, "static friction coefficient"});
 }
 
-/// Direction of power flow through the screw, which decides the sign of friction.
+/// Direction in which the screw slides; with sign(Fm) it decides the sign of friction (S1).
 enum class ScrewMotion {
-  engaging,      ///< motor drives the load forward: friction adds to the torque, σ = +1
-  releasing,     ///< load back-drives the screw: friction subtracts, σ = −1
+  engaging,      ///< slider moving forward (θm rising): σ = +sign(Fm)
+  releasing,     ///< slider moving back (θm falling): σ = −sign(Fm)
   frictionless,  ///< ideal screw, μ = 0
 };
 
@@ -76,20 +87,19 @@ T LeadTangent(const BallScrewParams<T>& p) {
   }
 }
 
-/// Tmo = rm Fm tan(αb + atan(σ μBk)) [N·m]: motor torque that moves the slider force
-/// Fm [N] in the given direction of power flow, from (3)-(8) while slipping.
+/// Tmo = rm Fm tan(αb + atan(σ μBk)) [N·m], σ = s · sign(Fm) (S1): motor torque that
+/// moves the slider force Fm [N] in the given direction while slipping, from (3)-(8).
+/// Friction opposes the sliding whatever the sign of Fm; Fm = 0 gives 0 (see the top for
+/// the derivative there).
 template <class T>
 T MotorTorqueForSliderForce(const BallScrewParams<T>& p, const T& slider_force, ScrewMotion motion) {
   using std::atan;
   using std::tan;
-  switch (motion) {
-    case ScrewMotion::engaging:
-      return p.acting_radius * slider_force * tan(p.lead_angle + atan(p.kinetic_friction));
-    case ScrewMotion::releasing:
-      return p.acting_radius * slider_force * tan(p.lead_angle - atan(p.kinetic_friction));
-    case ScrewMotion::frictionless:
-      break;
-  }
+  const double force = ValueOf(slider_force);
+  const double direction = motion == ScrewMotion::engaging ? 1.0 : (motion == ScrewMotion::releasing ? -1.0 : 0.0);
+  const double sigma = direction * (force > 0.0 ? 1.0 : (force < 0.0 ? -1.0 : 0.0));
+  if (sigma > 0.0) return p.acting_radius * slider_force * tan(p.lead_angle + atan(p.kinetic_friction));
+  if (sigma < 0.0) return p.acting_radius * slider_force * tan(p.lead_angle - atan(p.kinetic_friction));
   return p.acting_radius * slider_force * tan(p.lead_angle);
 }
 

@@ -4,7 +4,9 @@
 //   (33)  Fc = Fm l / (l1 cos²θ) + Fs (l2 / l1) sin α = Fm l / (l1 cos²θ) + Fseq
 // so the slider force that holds a piston force Fc is
 //   Fm = (Fc − Fseq) · arm · cos²θ / l,   arm = l1 (printed) or l1 / cos²θ (virtual work),
-// the motor torque through the screw (3)-(8) is Tmo = rm Fm tan(αb ± atan μ), and the
+// the motor torque through the screw (3)-(8) is Tmo = rm Fm tan(αb + atan(σ μ)), σ = ±sign(Fm)
+// for engaging / releasing (model/ball_screw.hpp (S1): with an over-aiding spring, Fm < 0,
+// the load drives the screw forward and friction's sign turns with Fm), and the
 // current i = Tmo / Km from (2) at rest. The no-spring actuator needs Fm0 = Fc · arm ·
 // cos²θ / l, so the torque saving at equal Fc is 1 − Tmo/Tmo0 = Fseq / Fc.
 // Fail-safe margin: with the motor unpowered the net force Fc − Fseq must push the lever
@@ -48,10 +50,10 @@ struct QuasiStaticPoint {
   T piston_stiffness;                 ///< dFc/dlp [N/m]
   T normal_force;                     ///< Fn [N]
   T slider_force;                     ///< Fm [N] that holds Fc (33)
-  T motor_torque_engaging;            ///< Tmo [N·m], moving forward, friction opposing
-  T motor_torque_releasing;           ///< Tmo [N·m], moving back under load
+  T motor_torque_engaging;            ///< Tmo [N·m], moving forward, friction opposing the sliding
+  T motor_torque_releasing;           ///< Tmo [N·m], moving back, friction opposing the sliding
   T motor_torque_frictionless;        ///< Tmo [N·m], ideal screw
-  T motor_torque_holding;             ///< least Tmo [N·m] that holds against back-driving (μsk)
+  T motor_torque_holding;             ///< Tmo [N·m] at the edge of slipping the way the load pushes (μsk)
   T motor_current_engaging;           ///< i [A]
   T motor_current_releasing;          ///< i [A]
   T motor_current_frictionless;       ///< i [A]

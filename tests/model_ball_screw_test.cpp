@@ -130,3 +130,83 @@ TEST_CASE("screw friction: BumpOf is exp(-r^2) bit for bit, through the underflo
 }
 
 }  // namespace model_ball_screw_test
+
+namespace model_ball_screw_test {
+
+// The force balances (4)-(5) solved for either sign of the slider force, with friction
+// written as a force on the contact, independently of (S1): the ball flank that carries
+// the load turns with sign(Fm), so the contact normal force Fbs has the sign of Fm, and
+// the friction force FfB = μ |Fbs| s always opposes the sliding direction s.
+double TorqueFromForceBalance(const BallScrewParams<double>& p, double slider_force, double sliding_direction) {
+  const double mu = p.kinetic_friction, a = p.lead_angle;
+  // (5): Fm = Fbs cos a − μ |Fbs| s sin a, with sign(Fbs) = sign(Fm).
+  const double contact_sign = slider_force > 0.0 ? 1.0 : -1.0;
+  const double normal = slider_force / (std::cos(a) - contact_sign * mu * sliding_direction * std::sin(a));
+  // (4) and (3): Tmo = rm (Fbs sin a + μ |Fbs| s cos a).
+  return p.acting_radius * (normal * std::sin(a) + mu * std::abs(normal) * sliding_direction * std::cos(a));
+}
+
+TEST_CASE("screw: Tmo equals the force balances for both signs of the slider force", "[ball_screw]") {
+  for (const double lead_angle : {0.05, 0.158, 0.6, 1.0}) {
+    for (const double mu : {0.0, 0.02, 0.09, 0.3}) {
+      BallScrewParams<double> s;
+      s.lead_angle = lead_angle;
+      s.kinetic_friction = mu;
+      s.static_friction = mu;
+      for (const double slider_force : {-2000.0, -114.3, -1e-3, 1e-3, 114.3, 2000.0}) {
+        INFO("alpha_b " << lead_angle << " mu " << mu << " Fm " << slider_force);
+        CHECK(MotorTorqueForSliderForce(s, slider_force, ScrewMotion::engaging) ==
+              Approx(TorqueFromForceBalance(s, slider_force, +1.0)).epsilon(1e-13));
+        CHECK(MotorTorqueForSliderForce(s, slider_force, ScrewMotion::releasing) ==
+              Approx(TorqueFromForceBalance(s, slider_force, -1.0)).epsilon(1e-13));
+      }
+    }
+  }
+}
+
+TEST_CASE("screw: friction never produces energy - its power is >= 0 for either sign of Fm", "[ball_screw]") {
+  // Moving forward by dθm the motor delivers Tmo dθm and the load takes Fm k dθm; the screw
+  // dissipates the difference, which must be >= 0; backwards the signs of both turn.
+  BallScrewParams<double> s;
+  const double k = ScrewTravelPerRadian(s);
+  for (const double slider_force : {-500.0, -1.0, 0.0, 1.0, 500.0}) {
+    const double forward = MotorTorqueForSliderForce(s, slider_force, ScrewMotion::engaging) - slider_force * k;
+    const double backward = -(MotorTorqueForSliderForce(s, slider_force, ScrewMotion::releasing) - slider_force * k);
+    INFO("Fm " << slider_force);
+    CHECK(forward >= 0.0);
+    CHECK(backward >= 0.0);
+    CHECK((slider_force == 0.0) == (forward == 0.0));
+  }
+  // The example of issue 24: Fm = −114.3 N, engaging −0.0313 N·m (not −0.1157).
+  CHECK(MotorTorqueForSliderForce(s, -114.3, ScrewMotion::engaging) == Approx(-0.0313).margin(1e-4));
+}
+
+TEST_CASE("screw: Tmo is continuous across Fm = 0 - its Jet derivative is the one-sided slope", "[ball_screw][gradient]") {
+  // dTmo/dFm = rm tan(αb ± atan μ) on either side of 0 (the one-sided derivative), and the
+  // frictionless rm tan αb exactly at 0; each checked against central differences taken on
+  // that side (h below |Fm| so the difference does not cross the kink).
+  using Jet = ceres::Jet<double, 1>;
+  BallScrewParams<double> s;
+  BallScrewParams<Jet> sj;
+  sj.lead_angle = Jet(s.lead_angle), sj.acting_radius = Jet(s.acting_radius);
+  sj.kinetic_friction = Jet(s.kinetic_friction), sj.static_friction = Jet(s.static_friction);
+  for (const auto motion : {ScrewMotion::engaging, ScrewMotion::releasing}) {
+    const auto torque = [&](double f) { return MotorTorqueForSliderForce(s, f, motion); };
+    CHECK(std::abs(torque(1e-12)) < 1e-14);
+    CHECK(std::abs(torque(-1e-12)) < 1e-14);
+    for (const double slider_force : {-300.0, -1e-3, 1e-3, 300.0}) {
+      const double h = 1e-3 * std::abs(slider_force);
+      const double central = (torque(slider_force + h) - torque(slider_force - h)) / (2.0 * h);
+      const Jet jet = MotorTorqueForSliderForce(sj, Jet(slider_force, 0), motion);
+      INFO("Fm " << slider_force);
+      CHECK(jet.v[0] == Approx(central).epsilon(1e-10));
+      const double sigma = (motion == ScrewMotion::engaging ? 1.0 : -1.0) * (slider_force > 0.0 ? 1.0 : -1.0);
+      CHECK(jet.v[0] == Approx(s.acting_radius * std::tan(s.lead_angle + std::atan(sigma * s.kinetic_friction))).epsilon(1e-14));
+    }
+    const Jet at_zero = MotorTorqueForSliderForce(sj, Jet(0.0, 0), motion);
+    CHECK(at_zero.a == 0.0);
+    CHECK(at_zero.v[0] == Approx(s.acting_radius * std::tan(s.lead_angle)).epsilon(1e-15));
+  }
+}
+
+}  // namespace model_ball_screw_test

@@ -87,6 +87,43 @@ TEST_CASE("sliding slowly the dynamic torque equals the quasi-static one in each
   }
 }
 
+TEST_CASE("sliding slowly over an over-aiding spring (Fm < 0) the dynamic torque equals the quasi-static one",
+          "[dynamics]") {
+  // A preload that makes the spring push harder than the diaphragm over part of the travel:
+  // there the load drives the screw forward, and friction's sign turns with Fm in both
+  // models (quasi-static (S1) of model/ball_screw.hpp, dynamic (F1)-(F2)).
+  // (The downward diaphragm needs ~1e3 N at 0.4 mm: no preload in range over-aids it there.)
+  for (const char* diaphragm : {"upward"}) {
+    for (const auto law : {FrictionLaw::smooth, FrictionLaw::stick_slip}) {
+      ActuatorParams<double> p;
+      p.diaphragm = NamedDiaphragm<double>(diaphragm);
+      p.spring.preload = 9000.0;  // Fm < 0 from the open position to lp ≈ 3.5 mm
+      DynamicsParams<double> d = SharpFriction();
+      d.friction_law = law;
+      const double speed = 1e-3;
+      int negative = 0, positive = 0;
+      for (double motor_angle : {2.0, 6.0, 10.0, 20.0, 30.0, 36.0}) {
+        const double lever_angle = LeverAngleFromMotorAngle(p.lever, ScrewTravelPerRadian(p.screw), motor_angle);
+        const QuasiStaticPoint<double> q = EvaluateQuasiStatic(p, lever_angle);
+        (q.slider_force < 0.0 ? negative : positive) += 1;
+        const auto torque = [&](double v) {
+          const double i = CurrentForZeroAcceleration(p, d, motor_angle, v);
+          return EvaluateActuatorForces(p, d, ActuatorState<double>{motor_angle, v, i}, ActuatorInput<double>{})
+              .motor_load_torque;
+        };
+        INFO(diaphragm << " law " << int(law) << " motor angle " << motor_angle << " rad, Fm " << q.slider_force << " N");
+        CHECK(torque(+speed) == Approx(q.motor_torque_engaging).epsilon(1e-6));
+        CHECK(torque(-speed) == Approx(q.motor_torque_releasing).epsilon(1e-6));
+        // Friction opposes the sliding: engaging needs more torque than the ideal screw.
+        CHECK(q.motor_torque_engaging > q.motor_torque_frictionless);
+        CHECK(q.motor_torque_releasing < q.motor_torque_frictionless);
+      }
+      CHECK(negative >= 2);  // the design does over-aid somewhere, and not everywhere
+      CHECK(positive >= 1);
+    }
+  }
+}
+
 TEST_CASE("stick-slip law: stuck exactly inside the static range - slipping outside", "[dynamics][friction]") {
   ActuatorParams<double> p;
   DynamicsParams<double> d;
