@@ -51,6 +51,15 @@ TEST_CASE("Validate names the field and the range and the value", "[params]") {
   p = {};
   p.screw.kinetic_friction = 0.2;
   CHECK_THROWS_WITH(Validate(p), Catch::Contains("screw.kinetic_friction"));
+  // A screw that locks in the driving direction: αb + atan μsk ≥ π/2, i.e. μsk tan αb ≥ 1.
+  // At μsk = 1 that is αb ≥ π/4; just below it is accepted, just above refused.
+  p = {};
+  p.screw.static_friction = 1.0;
+  p.screw.kinetic_friction = 0.5;
+  p.screw.lead_angle = std::atan(1.0) * (1.0 - 1e-9);
+  CHECK_NOTHROW(Validate(p));
+  p.screw.lead_angle = std::atan(1.0) * (1.0 + 1e-9);
+  CHECK_THROWS_WITH(Validate(p), Catch::Contains("screw.lead_angle") && Catch::Contains("self-locking"));
 }
 
 TEST_CASE("CastParams round-trips every field", "[params]") {
