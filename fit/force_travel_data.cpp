@@ -49,6 +49,9 @@ std::string Format(double value) {
 /// A name as it can be read in a message: bytes outside printable ASCII as \xNN, so that
 /// two names that look the same on a terminal (a byte-order mark, a no-break space) do not.
 std::string Visible(const std::string& name) {
+  // A short excerpt: a cell can be a megabyte of garbage, and the message one line.
+  constexpr std::size_t kShown = 40;
+  if (name.size() > kShown) return Visible(name.substr(0, kShown)) + "... (" + std::to_string(name.size()) + " bytes)";
   std::string out;
   for (unsigned char c : name) {
     if (c >= 0x20 && c < 0x7f) {
@@ -132,6 +135,18 @@ std::string BranchesFromOrder(const ForceTravelData& data, std::size_t peak, con
 
 }  // namespace
 
+namespace {
+
+// A data line is a few numbers; a longer one is not data (and echoing it would flood the
+// message), so it is refused with its length only.
+void CheckLineLength(const std::string& raw, const std::string& file, long line) {
+  if (raw.size() > kMaximumLineBytes)
+    throw DataError(Where(file, line) + "a line of " + std::to_string(raw.size()) + " bytes; allowed at most " +
+                    std::to_string(kMaximumLineBytes) + " bytes (a row of a few numbers)");
+}
+
+}  // namespace
+
 ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& file, const CsvColumns& columns) {
   ForceTravelData data;
   data.file = file;
@@ -146,6 +161,7 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
   long header_line = 0;
   while (std::getline(in, raw)) {
     ++line;
+    CheckLineLength(raw, file, line);
     const std::string trimmed = Trim(raw);
     if (trimmed.empty() || trimmed.front() == '#') continue;
     header = SplitCells(trimmed);
@@ -179,6 +195,7 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
   std::vector<int> direction;  // +1 loading, -1 unloading (when a column is given)
   while (std::getline(in, raw)) {
     ++line;
+    CheckLineLength(raw, file, line);
     const std::string trimmed = Trim(raw);
     if (trimmed.empty() || trimmed.front() == '#') continue;
     const auto cells = SplitCells(trimmed);

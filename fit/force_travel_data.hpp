@@ -38,6 +38,7 @@ inline constexpr double kMaximumTravel_m = 1.0;  ///< largest travel a data row 
 inline constexpr double kMaximumForce_N = 1e8;   ///< largest |force| a data row may give [N]
 inline constexpr double kMaximumWeight = 1e12;   ///< largest relative weight [1]
 inline constexpr double kStrokeTolerance = 0.01; ///< of the travel range: jitter allowed within one stroke [1]
+inline constexpr std::size_t kMaximumLineBytes = 4096;  ///< longest CSV line accepted [bytes]
 
 struct CsvColumns {
   std::string travel = "travel_mm";  ///< header of the travel column (suffix _m or _mm)

@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -137,7 +138,11 @@ T PistonTravelForNormalForce(const DiaphragmParams<T>& p, const T& target) {
     low = high;
     step *= 2.0;
     high = low + step;
-    if (step > 10.0) throw std::domain_error("PistonTravelForNormalForce: target force not reachable");
+    if (step > 10.0) {
+      char text[160];
+      std::snprintf(text, sizeof text, "the normal force %g N is not reached within 10 m of piston travel", goal);
+      throw std::domain_error(text);
+    }
   }
   for (int iteration = 0; iteration < 200 && high - low > 1e-15 * (1.0 + high); ++iteration) {
     const double middle = 0.5 * (low + high);
@@ -182,7 +187,13 @@ T PistonTravelForPistonForce(const DiaphragmParams<T>& p, const T& target) {
       low = high;
     }
   }
-  if (!bracketed) throw std::domain_error("PistonTravelForPistonForce: piston force not reached within the diaphragm's valid travel");
+  if (!bracketed) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "the piston force %g N is not reached within the diaphragm's valid travel (diaphragm.valid_travel_max = %g mm)",
+                  goal, end * 1e3);
+    throw std::domain_error(text);
+  }
   for (int iteration = 0; iteration < 200 && high - low > 1e-15 * (1.0 + high); ++iteration) {
     const double middle = 0.5 * (low + high);
     (PistonForce(pd, middle) < goal ? low : high) = middle;

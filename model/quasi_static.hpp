@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -115,6 +116,20 @@ inline OperatingVariable ParseOperatingVariable(const std::string& name) {
   throw std::invalid_argument("unknown operating variable '" + name +
                               "'; expected motor_angle_rad, lever_angle_rad, piston_travel_m, normal_force_N or "
                               "piston_force_N");
+}
+
+/// Why `value` [SI] cannot be an operating point of `variable`, or "" when it can: a target
+/// normal force Fn or piston force Fc is a compressive force, ≥ 0 N (the inverses below
+/// would otherwise answer at the kiss point or the open position, as if it were 0 N).
+/// Angles and travels may be any finite value (outside the diaphragm's valid travel the
+/// callers warn).
+inline std::string OperatingValueError(OperatingVariable variable, double value) {
+  if ((variable == OperatingVariable::normal_force || variable == OperatingVariable::piston_force) && !(value >= 0.0)) {
+    char text[160];
+    std::snprintf(text, sizeof text, "%g N is below 0; allowed [0, inf) N (a compressive force)", value);
+    return text;
+  }
+  return "";
 }
 
 /// θ [rad] at the operating point given by `variable` = value (SI).

@@ -162,6 +162,8 @@ void ReadCaseOutputs(const TomlContext& c, CaseOutputSpec& spec) {
       throw InputError(c.Where(at) + at_context.Field(spec.at_variable) + ": " + error.what());
     }
     spec.at_value = at_context.RequireNumber(spec.at_variable);
+    if (const std::string error = OperatingValueError(ParseOperatingVariable(spec.at_variable), spec.at_value); !error.empty())
+      throw InputError(c.Where(at) + at_context.Field(spec.at_variable) + ": " + error);
   }
   ReadSettingValues(c, spec, kCaseOutputFields);
 

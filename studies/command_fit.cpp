@@ -8,6 +8,7 @@
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
 #include "studies/json.hpp"
+#include "studies/study_runner.hpp"
 #include "studies/text.hpp"
 
 namespace clutchopt {
@@ -73,6 +74,7 @@ void RegisterFitCommand(CLI::App& app) {
     spec.options.form = {o->model,         o->degree,         o->intercept,      o->gate_gain_free,  o->gate_gain,
                          o->outer_diameter, o->inner_diameter, o->youngs_modulus, o->poissons_ratio};
     CheckFitDiameters(spec.options.form, "--inner-diameter " + FormatNumber(o->inner_diameter) + ": must be less than --outer-diameter ");
+    CheckInputFile(o->data, kMaxDataFileBytes);  // a pipe or /dev/zero: refused before the output folder exists
     OutputDirectory out(o->out.empty() ? "results/fit_" + spec.name : o->out, "clutchopt fit", {o->data});
     const Json summary = RunFit(spec, out);
     out.Commit();
@@ -83,6 +85,10 @@ void RegisterFitCommand(CLI::App& app) {
     for (const auto& warning : summary["warnings"]) std::fprintf(stderr, "clutchopt: note: %s\n", warning.get<std::string>().c_str());
     std::fprintf(stderr, "clutchopt: wrote %s/{summary.json,curve.csv,points.csv,fit.gp,fit.png,fit.svg%s}\n", out.target().c_str(),
                  spec.compare ? ",compare.csv" : "");
+    if (const std::string why = UnsuccessfulSectionReason(summary); !why.empty()) {
+      std::fprintf(stderr, "clutchopt: %s; exit code 3 (a study refuses this fit as diaphragm_fit)\n", why.c_str());
+      throw CLI::RuntimeError(3);
+    }
   });
 }
 

@@ -44,7 +44,8 @@ void RegisterOptimizeCommand(CLI::App& app) {
     }
     if (!o->starts.empty()) o->study.section_settings.push_back({"optimize", "starts", o->starts});
     if (!o->seed.empty()) o->study.section_settings.push_back({"optimize", "seed", o->seed});
-    const std::string folder = RunStudy(o->study);
+    const StudyOutcome outcome = RunStudyWithOutcome(o->study);
+    const std::string& folder = outcome.folder;
     std::ifstream file(folder + "/summary.json");
     const Json summary = Json::parse(file);
     int infeasible = 0;
@@ -59,10 +60,11 @@ void RegisterOptimizeCommand(CLI::App& app) {
       if (!feasible) ++infeasible;
     }
     std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", folder.c_str());
-    if (infeasible > 0) {
+    if (infeasible > 0)
       std::fprintf(stderr, "clutchopt: %d section(s) INFEASIBLE: see most_violated in summary.json\n", infeasible);
-      throw CLI::RuntimeError(3);
-    }
+    for (const std::string& section : outcome.unsuccessful_sections)
+      if (section.find("INFEASIBLE") == std::string::npos) std::fprintf(stderr, "clutchopt: %s\n", section.c_str());
+    if (infeasible > 0 || !outcome.unsuccessful_sections.empty() || outcome.failed_cases > 0) throw CLI::RuntimeError(3);
   });
 }
 

@@ -54,9 +54,12 @@ void RegisterRunCommand(CLI::App& app) {
     options->cluster = nullptr;
     cluster.reset();
     std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", outcome.folder.c_str());
-    if (outcome.failed_cases > 0) {
+    for (const std::string& section : outcome.unsuccessful_sections)
+      std::fprintf(stderr, "clutchopt: %s; exit code 3\n", section.c_str());
+    if (outcome.failed_cases > 0)
       std::fprintf(stderr, "clutchopt: %lld of %lld cases failed (status 'failed' in cases.sqlite); exit code 3\n",
                    static_cast<long long>(outcome.failed_cases), static_cast<long long>(outcome.cases));
+    if (outcome.failed_cases > 0 || !outcome.unsuccessful_sections.empty()) {
       std::fflush(stderr);
       std::exit(3);
     }

@@ -18,14 +18,6 @@
 namespace clutchopt {
 namespace {
 
-std::string ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // NaN and infinities become null in JSON (nlohmann does so too); keep it explicit.
 Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
 
@@ -276,7 +268,7 @@ struct FitData {
 FitData LoadFitData(const FitSpec& spec) {
   FitData loaded;
   try {
-    loaded.all = fit::ParseForceTravelCsv(ReadTextFile(spec.data_file), spec.data_file, spec.columns);
+    loaded.all = fit::ParseForceTravelCsv(ReadInputFile(spec.data_file, kMaxDataFileBytes), spec.data_file, spec.columns);
     loaded.data = fit::SelectBranch(loaded.all, spec.branch);
   } catch (const fit::DataError& error) {
     throw InputError(error.what());

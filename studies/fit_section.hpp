@@ -25,6 +25,7 @@
 
 #include "studies/section_kind.hpp"
 
+#include <cstdint>
 #include <map>
 #include <string>
 
@@ -34,6 +35,11 @@
 #include "studies/output_directory.hpp"
 
 namespace clutchopt {
+
+/// Largest force-travel CSV accepted [bytes]: 64 MiB, about a million rows of a test
+/// rig's log (the shipped samples are below 10 kB). A larger file is refused before it is
+/// read, as is anything that is not a regular file (CheckInputFile).
+inline constexpr std::uintmax_t kMaxDataFileBytes = std::uintmax_t{64} << 20;
 
 struct TomlContext;  // studies/toml_fields.hpp
 

@@ -1,13 +1,17 @@
 // clutchopt: the command-line interface. Subcommands live in command_*.cpp.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <filesystem>
+#include <iostream>
 #include <new>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "studies/commands.hpp"
+#include "studies/decimal_options.hpp"
 #include "studies/input_error.hpp"
 #include "studies/version.hpp"
 
@@ -23,6 +27,7 @@ int main(int argc, char** argv) {
   clutchopt::RegisterSimulateCommand(app);
   clutchopt::RegisterOptimizeCommand(app);
   clutchopt::RegisterFitCommand(app);
+  clutchopt::RequireDecimalNumbers(app);  // after every option exists: no hex or octal anywhere
   // Exit codes: 0 success (and --help, --version), 2 bad input (the command line, a file,
   // a value), 3 an infeasible optimum (clutchopt optimize), 1 any other failure.
   try {
@@ -48,6 +53,14 @@ int main(int argc, char** argv) {
     return 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
+    return 1;
+  }
+  // What a command printed is its result (params, quasi-static): a full disk or a closed
+  // file must not pass for success. std::cout shares stdout's buffer (synchronised).
+  std::cout.flush();
+  if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "clutchopt: error: writing the standard output failed (%s); the output is incomplete\n",
+                 errno != 0 ? std::strerror(errno) : "stream error");
     return 1;
   }
   return 0;

@@ -78,7 +78,7 @@ double* FindField(ActuatorParams<double>& params, const std::string& name, Field
   return found;
 }
 
-std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes) {
+void CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
   namespace fs = std::filesystem;
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
@@ -91,6 +91,13 @@ std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes) {
   if (error) throw InputError(path + ": cannot read the file size: " + error.message());
   if (size > max_bytes)
     throw InputError(path + ": " + std::to_string(size) + " bytes; allowed at most " + std::to_string(max_bytes) + " bytes");
+}
+
+std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes) {
+  CheckInputFile(path, max_bytes);
+  std::error_code error;
+  const std::uintmax_t size = std::filesystem::file_size(path, error);
+  if (error) throw InputError(path + ": cannot read the file size: " + error.message());
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");
   std::string text(static_cast<std::size_t>(size), '\0');
@@ -165,12 +172,41 @@ void CheckTomlNesting(std::string_view text, const std::string& path) {
   }
 }
 
+namespace {
+
+void RefuseNonDecimalIntegersIn(const toml::node& node, const std::string& key, const std::string& file) {
+  if (const auto* table = node.as_table()) {
+    for (const auto& [name, child] : *table)
+      RefuseNonDecimalIntegersIn(child, key.empty() ? std::string(name.str()) : key + "." + std::string(name.str()), file);
+  } else if (const auto* array = node.as_array()) {
+    for (std::size_t k = 0; k < array->size(); ++k)
+      RefuseNonDecimalIntegersIn((*array)[k], key + "[" + std::to_string(k + 1) + "]", file);
+  } else if (const auto* integer = node.as_integer()) {
+    const toml::value_flags flags = integer->flags();
+    if (flags == toml::value_flags::none) return;
+    const char* form = flags == toml::value_flags::format_as_hexadecimal ? "hexadecimal"
+                       : flags == toml::value_flags::format_as_octal     ? "octal"
+                                                                          : "binary";
+    const auto line = static_cast<long>(node.source().begin.line);
+    throw InputError((file.empty() ? std::string("command line: ") : Location(file, line)) + key + ": an integer written in " +
+                     form + "; write it in decimal (" + std::to_string(integer->get()) + ")");
+  }
+}
+
+}  // namespace
+
+void RefuseNonDecimalIntegers(const toml::table& table, const std::string& file, const std::string& prefix) {
+  RefuseNonDecimalIntegersIn(table, prefix, file);
+}
+
 toml::table ParseTomlFile(const std::string& path) {
   std::string text = ReadInputFile(path, kMaxTomlFileBytes);
   if (text.starts_with("\xEF\xBB\xBF")) text.erase(0, 3);  // a UTF-8 byte-order mark (some editors write one)
   CheckTomlNesting(text, path);
   try {
-    return toml::parse(text, path);
+    toml::table table = toml::parse(text, path);
+    RefuseNonDecimalIntegers(table, path);
+    return table;
   } catch (const toml::parse_error& error) {
     const auto& begin = error.source().begin;
     std::ostringstream message;

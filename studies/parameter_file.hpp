@@ -67,9 +67,12 @@ inline constexpr std::uintmax_t kMaxTomlFileBytes = 1 << 20;
 /// files measure at most 4).
 inline constexpr long kMaxTomlNesting = 64;
 
-/// The whole content of a user's input file. Throws InputError "FILE: ..." when it does
-/// not exist, is not a regular file (a folder, /dev/zero, a pipe) or has more than
-/// `max_bytes` bytes.
+/// Throws InputError "FILE: ..." when a user's input file does not exist, is not a regular
+/// file (a folder, /dev/zero, a pipe: reading one would never end or never start) or has
+/// more than `max_bytes` bytes. Reads nothing.
+void CheckInputFile(const std::string& path, std::uintmax_t max_bytes);
+
+/// The whole content of a user's input file, after CheckInputFile.
 std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes);
 
 /// Looks a parameter field up by full name; nullptr when unknown.

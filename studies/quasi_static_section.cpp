@@ -20,6 +20,8 @@ Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable,
   } catch (const std::invalid_argument& error) {
     throw InputError(where + error.what());
   }
+  if (const std::string error = OperatingValueError(kind, value); !error.empty())
+    throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error);
   QuasiStaticPoint<double> q;
   try {
     q = EvaluateQuasiStaticAt(params, kind, value);

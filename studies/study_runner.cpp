@@ -107,6 +107,7 @@ void ApplySectionSettings(const std::vector<SectionSetting>& settings, toml::tab
       throw InputError("command line: " + setting.kind + "." + setting.key + " = " + setting.toml_value +
                        ": not a TOML value (" + std::string(error.description()) + ")");
     }
+    RefuseNonDecimalIntegers(parsed, "", setting.kind);  // as a study file's would be
     toml::array* sections = root[setting.kind].as_array();
     if (!sections) continue;
     for (toml::node& element : *sections)
@@ -298,6 +299,8 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (case_index[k] < 0) std::fprintf(stderr, " done (%.2f s)\n", seconds);
     result.erase("parameters");  // stated once at the top
+    if (const std::string why = UnsuccessfulSectionReason(result); !why.empty())
+      outcome.unsuccessful_sections.push_back(section.folder + ": " + why);
     result["folder"] = section.folder;
     result["wall_time_s"] = seconds;
     summary["sections"].push_back(result);
@@ -317,6 +320,19 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
 }
 
 }  // namespace
+
+std::string UnsuccessfulSectionReason(const Json& section_summary) {
+  if (!section_summary.is_object()) return "";
+  const auto feasible = section_summary.find("feasible");
+  if (feasible != section_summary.end() && feasible->is_boolean() && !feasible->get<bool>())
+    return "the optimum is INFEASIBLE (see most_violated in its summary.json)";
+  const auto kind = section_summary.find("kind");
+  const auto status = section_summary.find("status");
+  if (kind != section_summary.end() && *kind == "fit" && status != section_summary.end() && status->is_string() &&
+      *status != "converged")
+    return "the fit's status is '" + status->get<std::string>() + "' (see solver_report in its summary.json)";
+  return "";
+}
 
 void RegisterStudySectionKind(const std::string& key, StudySectionKind kind) { SectionRunners()[key] = std::move(kind); }
 

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
+#include "studies/json_fwd.hpp"
 #include "studies/section_kind.hpp"
 #include "studies/output_directory.hpp"
 #include "studies/parameter_file.hpp"
@@ -65,7 +66,14 @@ struct StudyOutcome {
   std::int64_t cases = 0;         ///< cases of the many-case sections
   std::int64_t failed_cases = 0;  ///< of which failed
   std::int64_t evaluated_cases = 0;  ///< evaluated by this run (the rest were recorded before)
+  /// Sections that finished without the success they were asked for, as "NAME: why" (an
+  /// infeasible optimum, a fit that did not converge): the CLI exits 3 for them.
+  std::vector<std::string> unsuccessful_sections;
 };
+
+/// Why a section's summary is not a full success ("" when it is): "feasible": false (an
+/// optimum that violates a constraint) or a fit whose "status" is not "converged".
+std::string UnsuccessfulSectionReason(const Json& section_summary);
 
 /// Reads the study and checks every section as RunStudy does first, without running or
 /// writing anything; throws InputError for the first bad section.

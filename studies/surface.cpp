@@ -88,6 +88,13 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
   if (!IsOperating(spec.at_variable))
     throw std::invalid_argument("at: '" + spec.at_variable +
                                 "' is not an operating variable (motor_angle_rad, lever_angle_rad, piston_travel_m, normal_force_N, piston_force_N)");
+  if (const std::string error = OperatingValueError(ParseOperatingVariable(spec.at_variable), spec.at_value); !error.empty())
+    throw std::invalid_argument("at: " + spec.at_variable + " = " + FormatNumber(spec.at_value) + ": " + error);
+  for (const auto* axis : {&spec.x, &spec.y})
+    if (IsOperating(axis->variable))
+      if (const std::string error = OperatingValueError(ParseOperatingVariable(axis->variable), axis->from); !error.empty())
+        throw std::invalid_argument(std::string(axis == &spec.x ? "x" : "y") + ".from: " + axis->variable + " = " +
+                                    FormatNumber(axis->from) + ": " + error);
 }
 
 SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec) {

@@ -115,6 +115,7 @@ clutchopt_add_test_executable(studies_tests
     studies_doe_section_test.cpp
     studies_engine_cli_test.cpp
     studies_montecarlo_section_test.cpp
+    studies_garbage_input_test.cpp
     studies_optimize_closed_loop_test.cpp
     studies_optimum_surface_test.cpp
     studies_parameter_file_test.cpp
