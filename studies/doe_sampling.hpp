@@ -8,10 +8,12 @@
 //                   strata, at (π_f(i) + U_fi) / N, U_fi ~ U[0, 1). The permutations π_f
 //                   are drawn once from the seed (Fisher-Yates); U_fi from a generator
 //                   seeded with (seed, i, f).
-//   Sobol           point i of boost::random::sobol (Joe-Kuo direction numbers; point 0 is
-//                   (1/2, ..., 1/2), the all-zero point is not produced), optionally
-//                   XOR-ed with a random digital shift per dimension drawn from the seed
-//                   (a digital shift keeps the net's stratification in base 2).
+//   Sobol           point i = x_i of Sobol's sequence in Gray-code order with Boost's
+//                   Joe-Kuo direction numbers, starting at x_0 = (0, ..., 0) (Boost's
+//                   engine starts at x_1; x_0 is added here), so points 0 .. 2^m - 1 are a
+//                   (t, m, s)-net in base 2; optionally XOR-ed with a random digital shift
+//                   per dimension drawn from the seed (a digital shift maps elementary
+//                   intervals onto elementary intervals, so it keeps the net).
 // Random numbers come from Boost.Random (mt19937_64, seed_seq, uniform_int_distribution,
 // uniform_real_distribution), whose algorithms are fixed, unlike std::shuffle's and the
 // std distributions', so a seed gives the same design with every compiler.
@@ -57,9 +59,11 @@ std::size_t SobolMaxDimension();
 /// One random 64-bit digital shift per dimension, drawn from `seed`.
 std::vector<std::uint64_t> SobolDigitalShift(std::size_t dimensions, std::uint64_t seed);
 
-/// Point `id` (0-based) of boost::random::sobol in `dimensions` dimensions, XOR-ed with
-/// `shift` (one word per dimension; empty: no shift), as fractions in [0, 1) (the top 53
-/// bits of each 64-bit coordinate).
+/// Point x_id (0-based; x_0 = 0, x_id = boost::random::sobol's point id - 1 for id >= 1) of
+/// Sobol's sequence in `dimensions` dimensions, XOR-ed with `shift` (one word per
+/// dimension; empty: no shift), as fractions in [0, 1) (the top 53 bits of each 64-bit
+/// coordinate). Points 0 .. 2^m - 1 put exactly one point into each interval
+/// [k/2^m, (k+1)/2^m) of every coordinate.
 std::vector<double> SobolPoint(std::size_t dimensions, std::int64_t id, const std::vector<std::uint64_t>& shift = {});
 
 }  // namespace clutchopt::doe

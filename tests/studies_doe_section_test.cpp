@@ -145,9 +145,11 @@ TEST_CASE("doe latin hypercube and sobol inputs: bounds and seed and order indep
   const auto s1 = MakeDoeCases(Read(sobol), {});
   sobol.replace(sobol.find("seed = 3"), 8, "digital_shift = false");
   const auto plain = MakeDoeCases(Read(sobol), {});
-  // Boost's first Sobol point is (1/2, 1/2): the middle of both ranges.
-  CHECK(plain->CaseInputs(0)[0] == 3500.0);
-  CHECK(plain->CaseInputs(0)[1] == Approx(0.030).epsilon(1e-15));
+  // Sobol's x_0 = (0, 0) is every factor at `from`; x_1 = (1/2, 1/2) the middle of both ranges.
+  CHECK(plain->CaseInputs(0)[0] == 2000.0);
+  CHECK(plain->CaseInputs(0)[1] == Approx(0.020).epsilon(1e-15));
+  CHECK(plain->CaseInputs(1)[0] == 3500.0);
+  CHECK(plain->CaseInputs(1)[1] == Approx(0.030).epsilon(1e-15));
   CHECK(s1->CaseInputs(0) != plain->CaseInputs(0));
 }
 
