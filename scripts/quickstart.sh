@@ -10,8 +10,11 @@ cmake --build --preset release
 # The flagship: the paper reproduced claim by claim, then one run of each kind of study the
 # toolkit does on top of the model. Every part writes results/<study name>/ (its outputs are
 # committed, so a reader sees them without building). About a minute after the build.
+# optimize_calibration comes first: paper.toml's report reads its calibrated Kb and Km
+# (results/optimize_calibration/summary.json) for its second model column.
 parts=(
-  "studies/paper.toml|the paper reproduced: Table 1, Figs. 13-22, REPORT.md"
+  "studies/optimize_calibration.toml|the motor's Kb and Km fitted to the paper's response times (an input of the report)"
+  "studies/paper.toml|the paper reproduced: Table 1, Figs. 13-22, REPORT.md with the calibrated motor's column"
   "studies/fit_diaphragms.toml|the sample diaphragm curves fitted by least squares and Huber loss, with 95 % intervals"
   "studies/optimize_sizing.toml|spring and lever sizing (Problem 1), Ipopt and SLSQP"
   "studies/pareto_torque_margin.toml|Pareto fronts: peak torque vs fail-safe margin"

@@ -7,7 +7,9 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 
+#include "studies/design_point.hpp"
 #include "studies/json.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/setting_fields.hpp"
@@ -101,10 +103,44 @@ constexpr auto kClaimFields = [](ReportClaim& claim, auto&& visit) {
   visit(claim.agree_within_percent, SettingInfo{"agree_within_percent", "%", 0.0, 100.0});
 };
 
+// "motor.back_emf_constant = 0.05184 V*s/rad, motor.torque_constant = 0.08 N*m/A": the
+// calibrated column's values with their units, for the report's text.
+std::string CalibratedValuesText(const ReportCalibrated& calibrated) {
+  std::string text;
+  for (const auto& [name, value] : calibrated.design.values) {
+    ActuatorParams<double> copy = calibrated.design.params;
+    FieldInfo info{};
+    FindField(copy, name, &info);
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%.4g", value);
+    const std::string unit = info.unit && std::string(info.unit) != "1" ? std::string(" ") + info.unit : std::string();
+    text += (text.empty() ? "" : ", ") + name + " = " + buffer + unit;
+  }
+  return text;
+}
+
+// The summaries of the sections the claims read: folder -> summary.json, from
+// `subfolder` + FOLDER + "/summary.json" of the staging folder.
+Json ReadSourceSummaries(const ReportSpec& spec, const OutputDirectory& out, const std::string& subfolder) {
+  Json summaries = Json::object();
+  for (const auto& claim : spec.claims)
+    for (const std::string* source : {&claim.model, &claim.versus}) {
+      if (source->empty()) continue;
+      const std::string name = SplitSource(*source, claim.where).first;
+      if (summaries.contains(name)) continue;
+      std::ifstream file(out.File(subfolder + name + "/summary.json"));
+      if (!file)
+        throw InputError(claim.where + ": section '" + name + "' wrote no summary.json" +
+                         (subfolder.empty() ? std::string() : " in " + subfolder));
+      summaries[name] = Json::parse(file);
+    }
+  return summaries;
+}
+
 }  // namespace
 
-ReportSpec ReadReportSpec(const TomlContext& c) {
-  c.CheckKeys({"name", "title", "introduction", "claim"});
+ReportSpec ReadReportSpec(const TomlContext& c, const ResolvedParameters& params) {
+  c.CheckKeys({"name", "title", "introduction", "claim", "calibrated"});
   ReportSpec spec;
   spec.name = c.RequireString("name");
   spec.title = c.String("title").value_or(spec.name);
@@ -164,7 +200,56 @@ ReportSpec ReadReportSpec(const TomlContext& c) {
     }
     spec.claims.push_back(std::move(claim));
   }
+  if (const toml::table* table = c.Table("calibrated")) {
+    const TomlContext k{*table, c.file, c.Field("calibrated")};
+    k.CheckKeys({"label", "design_from"});
+    ReportCalibrated calibrated;
+    calibrated.where = k.Where(nullptr) + k.path;
+    // The values come from the optimisation that finds them, never typed here, so a rerun of
+    // that optimisation changes the column.
+    if (!table->get("design_from"))
+      throw InputError(calibrated.where + ".design_from: missing; the calibrated column reads its parameters from an "
+                       "optimisation's summary.json: design_from = { summary = \"...\", section = \"...\" }");
+    calibrated.label = k.String("label").value_or("calibrated");
+    try {
+      calibrated.design = ReadDesignPoint(k, params);
+    } catch (const InputError& error) {
+      throw InputError(std::string(error.what()) + " (the report's calibrated column reads its parameters from it: run the "
+                       "study that writes it first)");
+    }
+    if (calibrated.design.values.empty())
+      throw InputError(calibrated.where + ".design_from: the optimisation sets no parameter; nothing to calibrate");
+    spec.calibrated = std::move(calibrated);
+  }
   return spec;
+}
+
+std::vector<std::string> ReportSourceFolders(const ReportSpec& spec) {
+  std::vector<std::string> folders;
+  for (const auto& claim : spec.claims)
+    for (const std::string* source : {&claim.model, &claim.versus}) {
+      if (source->empty()) continue;
+      const std::string name = SplitSource(*source, claim.where).first;
+      if (std::find(folders.begin(), folders.end(), name) == folders.end()) folders.push_back(name);
+    }
+  return folders;
+}
+
+ResolvedParameters CalibratedParameters(const ReportSpec& spec, const ResolvedParameters& params) {
+  if (!spec.calibrated) throw std::logic_error("CalibratedParameters: the report has no calibrated column");
+  ResolvedParameters calibrated = params;
+  for (const auto& [name, value] : spec.calibrated->design.values) {
+    double* field = FindField(calibrated.params, name);
+    if (!field) throw InputError(spec.calibrated->where + ": '" + name + "' is not a model parameter");
+    *field = value;
+    calibrated.origin[name] = spec.calibrated->design.source;
+  }
+  try {
+    Validate(calibrated.params);
+  } catch (const ValidationError& error) {
+    throw InputError(spec.calibrated->where + ": the calibrated parameters are invalid: " + error.what());
+  }
+  return calibrated;
 }
 
 ClaimOutcome EvaluateClaim(const ReportClaim& claim, const Json& summaries) {
@@ -181,7 +266,11 @@ ClaimOutcome EvaluateClaim(const ReportClaim& claim, const Json& summaries) {
   return outcome;
 }
 
-std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcome>& outcomes) {
+std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcome>& outcomes,
+                           const std::vector<ClaimOutcome>& calibrated) {
+  const bool second = spec.calibrated.has_value();
+  if (second && calibrated.size() != outcomes.size())
+    throw std::invalid_argument("ReportMarkdown: one calibrated outcome per claim expected");
   int agree = 0;
   for (const auto& o : outcomes) agree += o.agree ? 1 : 0;
   std::ostringstream md;
@@ -190,11 +279,44 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
   md << "**" << outcomes.size() << " claims: " << agree << " agree with the paper, " << outcomes.size() - agree
      << " differ.** Every model number below is read from the summaries this study run wrote "
         "(generated by clutchopt " << kVersion << "); \"agree\" means within the stated tolerance.\n\n";
+  if (second) {
+    // What the calibrated parameters explain: each claim's pair of verdicts, so a reader sees
+    // which differences the calibrated constants remove and which remain.
+    int calibrated_agree = 0;
+    std::vector<std::size_t> explained, remain, lost;
+    for (std::size_t k = 0; k < outcomes.size(); ++k) {
+      calibrated_agree += calibrated[k].agree ? 1 : 0;
+      if (!outcomes[k].agree) (calibrated[k].agree ? explained : remain).push_back(k);
+      else if (!calibrated[k].agree) lost.push_back(k);
+    }
+    const ReportCalibrated& c = *spec.calibrated;
+    md << "**With the " << c.label << ": " << calibrated_agree << " agree, " << outcomes.size() - static_cast<std::size_t>(calibrated_agree)
+       << " differ.** The column \"" << c.label << "\" is every claim again with " << CalibratedValuesText(c)
+       << ", the optimum of " << c.design.source << "; every other parameter is the first column's. The sections the "
+          "claims read ran a second time with these values (their products are in `" << spec.name << "/"
+       << kCalibratedSubfolder << "/`).\n\n";
+    md << "## What the " << c.label << " explains\n\n";
+    auto list = [&](const char* heading, const std::vector<std::size_t>& claims) {
+      md << heading << " (" << claims.size() << ")" << (claims.empty() ? ": none.\n\n" : ":\n\n");
+      for (std::size_t k : claims) {
+        const ReportClaim& claim = spec.claims[k];
+        md << "- " << claim.group << ": " << claim.claim << ": paper " << Shown(claim.paper, claim.unit, claim.comparison)
+           << ", model " << Shown(outcomes[k].model, claim.unit, claim.comparison) << ", " << c.label << " "
+           << Shown(calibrated[k].model, claim.unit, claim.comparison) << "\n";
+      }
+      if (!claims.empty()) md << "\n";
+    };
+    list("Differ with the first column's parameters and agree with the calibrated ones", explained);
+    list("Differ with both", remain);
+    list("Agree with the first column's parameters and differ with the calibrated ones", lost);
+  }
   std::vector<std::string> groups;
   for (const auto& claim : spec.claims)
     if (std::find(groups.begin(), groups.end(), claim.group) == groups.end()) groups.push_back(claim.group);
   for (const auto& group : groups) {
-    md << "## " << group << "\n\n| claim | paper | model | tolerance | verdict |\n|---|---|---|---|---|\n";
+    md << "## " << group << "\n\n| claim | paper | model | tolerance | verdict |";
+    if (second) md << " " << spec.calibrated->label << " | verdict |";
+    md << "\n|---|---|---|---|---|" << (second ? "---|---|" : "") << "\n";
     std::vector<std::string> reasons;
     std::vector<std::string> images;
     for (std::size_t k = 0; k < spec.claims.size(); ++k) {
@@ -212,7 +334,11 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
          << (claim.comparison == ClaimComparison::change && claim.unit == "1"
                  ? Shown(o.tolerance, claim.unit, claim.comparison).substr(1)
                  : Shown(o.tolerance, claim.unit, ClaimComparison::value))
-         << " | " << verdict << " |\n";
+         << " | " << verdict << " |";
+      if (second)
+        md << " " << Shown(calibrated[k].model, claim.unit, claim.comparison) << " | "
+           << (calibrated[k].agree ? "agrees" : "**differs**") << " |";
+      md << "\n";
       for (const auto& image : claim.images)
         if (std::find(images.begin(), images.end(), image) == images.end()) images.push_back(image);
     }
@@ -223,36 +349,37 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
     md << "\n";
     for (const auto& image : images) md << "![" << image << "](" << image << ")\n\n";
   }
-  md << "## Where the numbers come from\n\n| claim | model | versus |\n|---|---|---|\n";
+  md << "## Where the numbers come from\n\n";
+  if (second)
+    md << "The " << spec.calibrated->label << " column reads the same pointers in `" << spec.name << "/" << kCalibratedSubfolder
+       << "/FOLDER/summary.json`.\n\n";
+  md << "| claim | model | versus |\n|---|---|---|\n";
   for (const auto& claim : spec.claims)
     md << "| " << claim.claim << " | `" << claim.model << "` | " << (claim.versus.empty() ? "" : "`" + claim.versus + "`") << " |\n";
   return md.str();
 }
 
-Json RunReportSection(const TomlContext& context, const OutputDirectory& out, const std::string& folder) {
-  const ReportSpec spec = ReadReportSpec(context);
-  Json summaries = Json::object();
-  for (const auto& claim : spec.claims)
-    for (const std::string* source : {&claim.model, &claim.versus}) {
-      if (source->empty()) continue;
-      const std::string name = SplitSource(*source, claim.where).first;
-      if (summaries.contains(name)) continue;
-      std::ifstream file(out.File(name + "/summary.json"));
-      if (!file) throw InputError(claim.where + ": section '" + name + "' wrote no summary.json");
-      summaries[name] = Json::parse(file);
-    }
+Json RunReportSection(const TomlContext& context, const ResolvedParameters& params, const OutputDirectory& out,
+                      const std::string& folder) {
+  const ReportSpec spec = ReadReportSpec(context, params);
+  const Json summaries = ReadSourceSummaries(spec, out, "");
+  const Json calibrated_summaries =
+      spec.calibrated ? ReadSourceSummaries(spec, out, folder + "/" + kCalibratedSubfolder + "/") : Json::object();
   std::vector<ClaimOutcome> outcomes;
+  std::vector<ClaimOutcome> calibrated;
   for (const auto& claim : spec.claims) {
     outcomes.push_back(EvaluateClaim(claim, summaries));
+    if (spec.calibrated) calibrated.push_back(EvaluateClaim(claim, calibrated_summaries));
     for (const auto& image : claim.images)
       if (!std::filesystem::is_regular_file(out.File(image)))
         throw InputError(claim.where + ".images: '" + image + "' was not written by this study");
   }
-  out.Write("REPORT.md", ReportMarkdown(spec, outcomes));
+  out.Write("REPORT.md", ReportMarkdown(spec, outcomes, calibrated));
   std::ostringstream csv;
-  csv << "group,claim,paper,paper_text,unit,model,tolerance,agree,model_source,versus_source,why\n";
+  csv << "group,claim,paper,paper_text,unit,model,tolerance,agree,model_source,versus_source,why,calibrated_model,calibrated_agree\n";
   Json claims = Json::array();
   int agree = 0;
+  int calibrated_agree = 0;
   for (std::size_t k = 0; k < spec.claims.size(); ++k) {
     const ReportClaim& c = spec.claims[k];
     const ClaimOutcome& o = outcomes[k];
@@ -260,9 +387,19 @@ Json RunReportSection(const TomlContext& context, const OutputDirectory& out, co
     csv << CsvField(c.group) << ',' << CsvField(c.claim) << ',' << FormatNumber(c.paper) << ',' << CsvField(c.paper_text)
         << ',' << CsvField(c.unit) << ',' << FormatNumber(o.model) << ',' << FormatNumber(o.tolerance) << ','
         << (o.agree ? "true" : "false") << ',' << CsvField(c.model) << ',' << CsvField(c.versus) << ',' << CsvField(c.why)
-        << '\n';
-    claims.push_back({{"group", c.group}, {"claim", c.claim}, {"paper", c.paper}, {"unit", c.unit}, {"model", o.model},
-                      {"tolerance", o.tolerance}, {"agree", o.agree}});
+        << ',';
+    Json entry = {{"group", c.group}, {"claim", c.claim}, {"paper", c.paper}, {"unit", c.unit}, {"model", o.model},
+                  {"tolerance", o.tolerance}, {"agree", o.agree}};
+    if (spec.calibrated) {
+      calibrated_agree += calibrated[k].agree ? 1 : 0;
+      csv << FormatNumber(calibrated[k].model) << ',' << (calibrated[k].agree ? "true" : "false");
+      entry["calibrated_model"] = calibrated[k].model;
+      entry["calibrated_agree"] = calibrated[k].agree;
+    } else {
+      csv << ',';
+    }
+    csv << '\n';
+    claims.push_back(entry);
   }
   out.Write(folder + "/claims.csv", csv.str());
   Json summary = {{"kind", "report"},       {"name", spec.name},
@@ -271,6 +408,15 @@ Json RunReportSection(const TomlContext& context, const OutputDirectory& out, co
                   {"differ", static_cast<int>(claims.size()) - agree},
                   {"report", "REPORT.md"},   {"claim_list", claims},
                   {"files", {"REPORT.md", folder + "/claims.csv", folder + "/summary.json"}}};
+  if (spec.calibrated) {
+    Json calibration = DesignPointJson(spec.calibrated->design);
+    calibration["label"] = spec.calibrated->label;
+    calibration["agree"] = calibrated_agree;
+    calibration["differ"] = static_cast<int>(claims.size()) - calibrated_agree;
+    calibration["sections_run_again"] = ReportSourceFolders(spec);
+    calibration["folder"] = folder + "/" + kCalibratedSubfolder;
+    summary["calibrated"] = calibration;
+  }
   out.Write(folder + "/summary.json", summary.dump(2) + "\n");
   return summary;
 }
@@ -278,10 +424,13 @@ Json RunReportSection(const TomlContext& context, const OutputDirectory& out, co
 namespace {
 
 // [[report]]: claims of a paper against the summaries of the sections before it.
-void CheckReportSection(const TomlContext& section, const ResolvedParameters&) { ReadReportSpec(section); }
+void CheckReportSection(const TomlContext& section, const ResolvedParameters& params) {
+  const ReportSpec spec = ReadReportSpec(section, params);
+  if (spec.calibrated) CalibratedParameters(spec, params);
+}
 
-Json RunReport(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out, const std::string& folder) {
-  return RunReportSection(section, out, folder);
+Json RunReport(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out, const std::string& folder) {
+  return RunReportSection(section, params, out, folder);
 }
 
 }  // namespace

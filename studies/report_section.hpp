@@ -24,6 +24,18 @@
 //   why = "..."                           # the reason where they differ (shown when they do)
 //   images = ["fig14_step_upward/response.png"]   # optional, inside this study's output
 //
+// Optionally a second model column, the same claims with other parameters:
+//   calibrated = { label = "calibrated motor",
+//                  design_from = { summary = "../results/optimize_calibration/summary.json",
+//                                  section = "response_times" } }
+// design_from is read as a robust or sensitivity section's (studies/design_point.hpp; the
+// path relative to the study file): the variables of that optimisation's optimum replace the
+// study's values. Every section the claims read (model, versus) runs a second time with them,
+// into REPORT_FOLDER/calibrated/FOLDER/, and the report shows the calibrated value and its
+// verdict beside the first column, which stays as it was. Only single-run sections can run
+// again (a many-case section is refused). A missing, unreadable or infeasible summary is
+// refused with exit 2 before anything runs.
+//
 // FOLDER is the name of a section listed before the report in the same study file; the
 // pointer (RFC 6901) addresses a number in that section's summary.json. The report writes
 // REPORT.md at the root of the study's output folder (so a study has at most one [[report]]),
@@ -37,8 +49,10 @@
 #include <string>
 #include <vector>
 
+#include "studies/design_point.hpp"
 #include "studies/json_fwd.hpp"
 #include "studies/output_directory.hpp"
+#include "studies/parameter_file.hpp"
 
 namespace clutchopt {
 
@@ -63,12 +77,24 @@ struct ReportClaim {
   std::string where;                ///< "file:line: report[1].claim[3]" for messages
 };
 
+/// The second model column: the parameters it is computed with.
+struct ReportCalibrated {
+  std::string label;   ///< the column's heading, e.g. "calibrated motor"
+  DesignPoint design;  ///< the values set (full SI names) and where they come from
+  std::string where;   ///< "file:line: report[1].calibrated" for messages
+};
+
 struct ReportSpec {
   std::string name;
   std::string title;
   std::string introduction;
   std::vector<ReportClaim> claims;
+  std::optional<ReportCalibrated> calibrated;
 };
+
+/// Sub-folder of the report's folder the sections run again into for the calibrated column:
+/// REPORT_FOLDER/calibrated/FOLDER/summary.json.
+inline constexpr const char* kCalibratedSubfolder = "calibrated";
 
 /// One claim with the model's value, as the report shows it.
 struct ClaimOutcome {
@@ -78,19 +104,33 @@ struct ClaimOutcome {
 };
 
 /// Reads and checks one [[report]] table; every claim's FOLDER must be a section listed
-/// before the report in the study file (context.file). Throws InputError (file:line:field).
-ReportSpec ReadReportSpec(const TomlContext& context);
+/// before the report in the study file (context.file). `calibrated`, when given, is read
+/// with the study's parameters `params` (its summary must exist and hold a feasible
+/// optimum). Throws InputError (file:line:field).
+ReportSpec ReadReportSpec(const TomlContext& context, const ResolvedParameters& params);
+
+/// The folders the claims read (model and versus), each once, in the order of first use.
+std::vector<std::string> ReportSourceFolders(const ReportSpec& spec);
+
+/// `params` with the calibrated column's values set (origin: the summary they come from);
+/// `spec.calibrated` must be set.
+ResolvedParameters CalibratedParameters(const ReportSpec& spec, const ResolvedParameters& params);
 
 /// The model's value of `claim` from the summaries (folder -> summary.json) and whether it
 /// agrees with the paper. Throws InputError naming the claim when a pointer names no finite number.
 ClaimOutcome EvaluateClaim(const ReportClaim& claim, const Json& summaries_by_folder);
 
-/// The Markdown of REPORT.md; `outcomes` parallel to spec.claims.
-std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcome>& outcomes);
+/// The Markdown of REPORT.md; `outcomes` parallel to spec.claims, and so is `calibrated`
+/// (the second column's outcomes) when spec.calibrated is set (else empty).
+std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcome>& outcomes,
+                           const std::vector<ClaimOutcome>& calibrated = {});
 
-/// Reads the earlier sections' summaries from the staging folder, evaluates every claim,
-/// checks the images, writes REPORT.md (root), claims.csv and summary.json (folder).
-Json RunReportSection(const TomlContext& context, const OutputDirectory& out, const std::string& folder);
+/// Reads the earlier sections' summaries from the staging folder (and, with `calibrated`,
+/// their second runs from folder/calibrated/, which the study runner writes before this),
+/// evaluates every claim, checks the images, writes REPORT.md (root), claims.csv and
+/// summary.json (folder).
+Json RunReportSection(const TomlContext& context, const ResolvedParameters& params, const OutputDirectory& out,
+                      const std::string& folder);
 
 /// The [[report]] kind for the study runner's table.
 StudySectionKind ReportSectionKind();

@@ -115,6 +115,43 @@ void ApplySectionSettings(const std::vector<SectionSetting>& settings, toml::tab
   }
 }
 
+struct RunnerSection {
+  std::string kind;
+  TomlContext context;
+  std::string folder;
+};
+
+// A [[report]] with a calibrated column: the sections its claims read, to be run a second
+// time with the calibrated parameters before the report (into REPORT/calibrated/FOLDER/).
+// Empty for any other section. Only single-run kinds can run again: a many-case section's
+// cases live in the case database under its own folder, once. Each is checked with the
+// calibrated parameters, so a section they make invalid fails before anything runs.
+std::vector<const RunnerSection*> CalibratedSources(const RunnerSection& section, const std::vector<RunnerSection>& sections,
+                                                    const ResolvedParameters& params, ResolvedParameters* calibrated) {
+  if (section.kind != "report") return {};
+  const ReportSpec spec = ReadReportSpec(section.context, params);
+  if (!spec.calibrated) return {};
+  const ResolvedParameters values = CalibratedParameters(spec, params);
+  std::vector<const RunnerSection*> sources;
+  for (const auto& folder : ReportSourceFolders(spec)) {
+    const auto found = std::find_if(sections.begin(), sections.end(), [&](const RunnerSection& s) { return s.folder == folder; });
+    if (found == sections.end()) throw InputError(spec.calibrated->where + ": no section '" + folder + "'");
+    const StudySectionKind& kind = SectionRunners().at(found->kind);
+    if (!kind.run)
+      throw InputError(spec.calibrated->where + ": the claims read '" + folder + "', a [[" + found->kind +
+                       "]] section of many cases, which cannot run a second time for the calibrated column; allowed: "
+                       "single-run sections (quasi_static, simulation, surface, upshift, optimize, ...)");
+    try {
+      kind.check(found->context, values);
+    } catch (const InputError& error) {
+      throw InputError(std::string(error.what()) + " (with the calibrated parameters of " + spec.calibrated->where + ")");
+    }
+    sources.push_back(&*found);
+  }
+  if (calibrated) *calibrated = values;
+  return sources;
+}
+
 // Reads the study and checks every section; with `run`, then runs them and returns the
 // output folder (else returns an empty outcome).
 StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
@@ -143,12 +180,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   const ResolvedParameters params = builder.Resolve();
 
   // Collect the sections first so that every one is checked before anything runs.
-  struct Section {
-    std::string kind;
-    TomlContext context;
-    std::string folder;
-  };
-  std::vector<Section> sections;
+  std::vector<RunnerSection> sections;
   std::map<std::string, int> folders;
   for (const auto& [kind, runner] : SectionRunners()) {
     const toml::node* node = root.get(kind);
@@ -177,11 +209,12 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     return sections[a].context.table.source().begin.line < sections[b].context.table.source().begin.line;
   });
-  std::vector<Section> in_file_order;
+  std::vector<RunnerSection> in_file_order;
   for (std::size_t k : order) in_file_order.push_back(sections[k]);
   sections.swap(in_file_order);
   // Every section's spec is read and validated before the first one runs.
   for (const auto& section : sections) SectionRunners().at(section.kind).check(section.context, params);
+  for (const auto& section : sections) CalibratedSources(section, sections, params, nullptr);
   if (!run) return {};
   // Bounded: `--jobs 100000` on 60 000 cases aborted (a thread failed to start) after two
   // minutes and 2.3 GB.
@@ -293,6 +326,15 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
     } else {
       std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
       std::fflush(stderr);
+      ResolvedParameters calibrated;
+      const std::vector<const RunnerSection*> again = CalibratedSources(section, sections, params, &calibrated);
+      if (!again.empty()) {
+        std::fprintf(stderr, " %zu section(s) again with the calibrated parameters ...", again.size());
+        std::fflush(stderr);
+      }
+      for (const RunnerSection* source : again)
+        SectionRunners().at(source->kind).run(source->context, calibrated, out,
+                                              section.folder + "/" + kCalibratedSubfolder + "/" + source->folder);
       result = kind.run(section.context, params, out, section.folder);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

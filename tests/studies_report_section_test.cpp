@@ -176,4 +176,143 @@ TEST_CASE("report: a claim's settings at each end of their ranges are accepted",
   CHECK(ReadTextFile(folder.path() / "out" / "REPORT.md").find("**4 claims: 3 agree with the paper, 1 differ.**") != std::string::npos);
 }
 
+namespace {
+
+// A holding point at 3000 N and a report with a calibrated column read from calibration.json
+// (written by the test as an optimisation's summary would be: Kb and Km of its optimum).
+std::string CalibratedStudy(const std::string& calibrated, const std::string& extra_sections = "") {
+  return "name = \"paper\"\n"
+         "[[quasi_static]]\nname = \"hold\"\nat = { normal_force_N = 3000.0 }\n" + extra_sections +
+         "[[report]]\nname = \"report\"\ntitle = \"Calibrated report\"\n" + calibrated +
+         "[[report.claim]]\ngroup = \"Motor\"\nclaim = \"back-EMF constant\"\npaper = 0.131\nunit = \"V*s/rad\"\n"
+         "model = \"hold#/parameters/fields/motor.back_emf_constant/value\"\nagree_within = 1e-12\n"
+         "[[report.claim]]\ngroup = \"Motor\"\nclaim = \"torque constant\"\npaper = 0.09\nunit = \"N*m/A\"\n"
+         "model = \"hold#/parameters/fields/motor.torque_constant/value\"\nagree_within = 1e-12\nwhy = \"Table 3 says 0.131\"\n"
+         "[[report.claim]]\ngroup = \"Holding\"\nclaim = \"engaging torque at 3000 N\"\npaper = 0.3\nunit = \"N*m\"\n"
+         "model = \"hold#/outputs/motor_torque_engaging_Nm\"\nagree_within_percent = 5\n"
+         "[[report.claim]]\ngroup = \"Holding\"\nclaim = \"engaging current at 3000 N\"\npaper = 3.3\nunit = \"A\"\n"
+         "model = \"hold#/outputs/motor_current_engaging_A\"\nagree_within_percent = 5\n";
+}
+
+const char* kCalibratedKey =
+    "calibrated = { label = \"calibrated motor\", design_from = { summary = \"calibration.json\", section = \"response_times\" } }\n";
+
+// An optimisation's summary as `clutchopt run` writes it, reduced to what design_from reads.
+std::string CalibrationSummary(double back_emf_constant, double torque_constant, bool feasible = true,
+                               const std::string& section = "response_times", const std::string& first_variable = "motor.back_emf_constant") {
+  nlohmann::json variables = nlohmann::json::array();
+  variables.push_back({{"name", first_variable}, {"value", back_emf_constant}});
+  variables.push_back({{"name", "motor.torque_constant"}, {"value", torque_constant}});
+  nlohmann::json optimize = {{"kind", "optimize"}, {"name", section}, {"feasible", feasible}, {"objective", 0.0348},
+                             {"results", nlohmann::json::array({{{"algorithm", "ipopt"}, {"feasible", feasible}, {"objective", 0.0348},
+                                                                  {"variables", variables}}})}};
+  return nlohmann::json{{"kind", "study"}, {"sections", nlohmann::json::array({optimize})}}.dump(2);
+}
+
+}  // namespace
+
+TEST_CASE("report: the calibrated column is every claim again with the calibrated constants, the first column unchanged", "[report]") {
+  const TemporaryDirectory folder("report_calibrated");
+  // Kb and Km of the calibration: 0.05 V s/rad and 0.09 N m/A (the paper's Table 3: 0.131 both).
+  const double kb = 0.05, km = 0.09, km_table3 = 0.131;
+  std::ofstream(folder.path() / "calibration.json") << CalibrationSummary(kb, km);
+  std::ofstream(folder.path() / "paper.toml") << CalibratedStudy(kCalibratedKey);
+  const CommandResult run = RunClutchopt("run paper.toml --out out", folder.path());
+  INFO(run.stderr_text);
+  REQUIRE(run.exit_code == 0);
+  const std::string report = ReadTextFile(folder.path() / "out" / "REPORT.md");
+  INFO(report);
+  std::ifstream summary_file(folder.path() / "out" / "report" / "summary.json");
+  const auto summary = nlohmann::json::parse(summary_file);
+  const auto& claims = summary["claim_list"];
+  // The constants themselves, as the sections that ran again recorded them.
+  CHECK(claims[0]["model"].get<double>() == km_table3);
+  CHECK(claims[0]["agree"] == true);
+  CHECK(claims[0]["calibrated_model"].get<double>() == kb);
+  CHECK(claims[0]["calibrated_agree"] == false);
+  CHECK(claims[1]["model"].get<double>() == km_table3);
+  CHECK(claims[1]["calibrated_model"].get<double>() == km);
+  CHECK(claims[1]["agree"] == false);
+  CHECK(claims[1]["calibrated_agree"] == true);
+  // Quasi-statically the motor torque is set by the forces alone (no Kb, no Km in it), and the
+  // current is torque / Km: the calibrated current is the Table 3 current x 0.131 / 0.09.
+  const double torque = claims[2]["model"].get<double>();
+  CHECK(claims[2]["calibrated_model"].get<double>() == Approx(torque).epsilon(1e-12));
+  CHECK(claims[3]["model"].get<double>() == Approx(torque / km_table3).epsilon(1e-12));
+  CHECK(claims[3]["calibrated_model"].get<double>() == Approx(torque / km).epsilon(1e-12));
+  CHECK(summary["agree"] == 2);  // back-EMF constant and torque (0.295 N m); the current 0.295 / 0.131 = 2.25 A is not 3.3 A
+  CHECK(claims[3]["agree"] == false);
+  CHECK(claims[3]["calibrated_agree"] == true);
+  CHECK(summary["calibrated"]["agree"] == 3);  // torque constant, torque, and the current 0.295 / 0.09 = 3.28 A within 5 % of 3.3 A
+  CHECK(summary["calibrated"]["values"]["motor.back_emf_constant"].get<double>() == kb);
+  CHECK(summary["calibrated"]["sections_run_again"] == nlohmann::json::array({"hold"}));
+  // The section ran a second time with the calibrated motor, and its summary says where the values come from.
+  std::ifstream again_file(folder.path() / "out" / "report" / "calibrated" / "hold" / "summary.json");
+  REQUIRE(again_file);
+  const auto again = nlohmann::json::parse(again_file);
+  CHECK(again["parameters"]["fields"]["motor.back_emf_constant"]["value"].get<double>() == kb);
+  CHECK(again["parameters"]["fields"]["motor.torque_constant"]["value"].get<double>() == km);
+  CHECK(again["parameters"]["fields"]["motor.back_emf_constant"]["set_by"].get<std::string>().find("calibration.json") != std::string::npos);
+  CHECK(again["parameters"]["fields"]["motor.coil_resistance"]["set_by"] == "default");
+  // The first column's section ran with Table 3.
+  std::ifstream first_file(folder.path() / "out" / "hold" / "summary.json");
+  CHECK(nlohmann::json::parse(first_file)["parameters"]["fields"]["motor.back_emf_constant"]["value"].get<double>() == km_table3);
+  // The tables: the first column as without calibration, the calibrated value and verdict beside it.
+  CHECK(report.find("| claim | paper | model | tolerance | verdict | calibrated motor | verdict |") != std::string::npos);
+  CHECK(report.find("| back-EMF constant | 0.131 V*s/rad | 0.131 V*s/rad | ±1e-12 V*s/rad | agrees | 0.05 V*s/rad | **differs** |") !=
+        std::string::npos);
+  CHECK(report.find("| torque constant | 0.09 N*m/A | 0.131 N*m/A | ±1e-12 N*m/A | **differs** (1) | 0.09 N*m/A | agrees |") !=
+        std::string::npos);
+  CHECK(report.find("**4 claims: 2 agree with the paper, 2 differ.**") != std::string::npos);
+  CHECK(report.find("**With the calibrated motor: 3 agree, 1 differ.**") != std::string::npos);
+  CHECK(report.find("motor.back_emf_constant = 0.05 V*s/rad, motor.torque_constant = 0.09 N*m/A") != std::string::npos);
+  CHECK(report.find("Differ with the first column's parameters and agree with the calibrated ones (2):\n\n- Motor: torque constant") !=
+        std::string::npos);
+  CHECK(report.find("Agree with the first column's parameters and differ with the calibrated ones (1):\n\n- Motor: back-EMF constant") !=
+        std::string::npos);
+  const std::string csv = ReadTextFile(folder.path() / "out" / "report" / "claims.csv");
+  CHECK(csv.rfind("group,claim,paper,paper_text,unit,model,tolerance,agree,model_source,versus_source,why,calibrated_model,calibrated_agree\n", 0) == 0);
+  CHECK(csv.find(",0.05,false\n") != std::string::npos);
+}
+
+TEST_CASE("report: a missing or bad calibration input is refused with exit 2 before anything runs", "[report]") {
+  const TemporaryDirectory folder("report_calibrated_bad");
+  const std::string doe = "[[doe]]\nname = \"grid\"\nmethod = \"full-factorial\"\n"
+                          "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0, levels = 2 } ]\n"
+                          "outputs = [\"aiding_force_N\"]\n";
+  const std::string doe_claim = "[[report.claim]]\ngroup = \"g\"\nclaim = \"c\"\npaper = 1.0\nunit = \"1\"\n"
+                                "model = \"grid#/outputs/aiding_force_N/max\"\nagree_within = 1.0\n";
+  const struct {
+    std::string calibration;  // calibration.json; empty: none
+    std::string key;
+    std::string extra_sections;
+    std::string claims;
+    std::string message;
+  } bad[] = {
+      {"", kCalibratedKey, "", "",
+       "report[1].calibrated.design_from.summary: calibration.json: cannot open the file"},
+      {"{ not json", kCalibratedKey, "", "", "report[1].calibrated.design_from.summary: calibration.json: not valid JSON"},
+      {CalibrationSummary(0.05, 0.09, true, "other"), kCalibratedKey, "", "", "no optimize section 'response_times'; optimize sections: other"},
+      {CalibrationSummary(0.05, 0.09, false), kCalibratedKey, "", "", "the optimisation found no feasible optimum"},
+      {CalibrationSummary(0.05, 0.09, true, "response_times", "motor.nonsense"), kCalibratedKey, "", "",
+       "variable 'motor.nonsense' is not a model parameter"},
+      {CalibrationSummary(-0.05, 0.09), kCalibratedKey, "", "", "report[1].calibrated.design_from: the design is invalid"},
+      {CalibrationSummary(0.05, 0.09), "calibrated = { label = \"x\" }\n", "", "", "report[1].calibrated.design_from: missing"},
+      {CalibrationSummary(0.05, 0.09), "calibrated = { design_from = { summary = \"calibration.json\" }, design = { \"motor.back_emf_constant\" = 0.1 } }\n",
+       "", "", "report[1].calibrated.design: unknown key; expected one of: label, design_from"},
+      {CalibrationSummary(0.05, 0.09), kCalibratedKey, doe, doe_claim,
+       "report[1].calibrated: the claims read 'grid', a [[doe]] section of many cases, which cannot run a second time"},
+  };
+  for (const auto& c : bad) {
+    fs::remove(folder.path() / "calibration.json");
+    if (!c.calibration.empty()) std::ofstream(folder.path() / "calibration.json") << c.calibration;
+    std::ofstream(folder.path() / "paper.toml") << CalibratedStudy(c.key, c.extra_sections) + c.claims;
+    const CommandResult run = RunClutchopt("run paper.toml --out out", folder.path());
+    INFO(c.key << c.calibration << "\n" << run.stderr_text);
+    CHECK(run.exit_code == 2);
+    CHECK(run.stderr_text.find(c.message) != std::string::npos);
+    CHECK_FALSE(fs::exists(folder.path() / "out"));
+  }
+}
+
 }  // namespace studies_report_section_test
