@@ -188,7 +188,7 @@ TEST_CASE("the unit point applied with Jets equals the double path and carries t
   }
 }
 
-TEST_CASE("uncertain samples are seeded: same seed same points, in any order; LHS strata", "[uncertain]") {
+TEST_CASE("uncertain samples are seeded: same seed same points, in any order; LHS and Sobol strata", "[uncertain]") {
   for (const char* sampling : {"plain", "latin-hypercube", "sobol"}) {
     INFO(sampling);
     const std::string text = "tolerances = [ { parameter = \"spring.preload\", sd = 10.0 }, { parameter = \"spring.stiffness\", sd = 100.0 } ]\nsampling = \"" +
@@ -198,7 +198,9 @@ TEST_CASE("uncertain samples are seeded: same seed same points, in any order; LH
     const UncertainSampler sampler(one, 64);
     for (std::int64_t id = 63; id >= 0; --id) CHECK(sampler.Point(id) == forward[static_cast<std::size_t>(id)]);
     CHECK(UnitPoints(other, 64) != forward);
-    if (std::string(sampling) == "latin-hypercube")
+    // A Latin hypercube of 64 points, and 64 = 2^6 Sobol points from x_0 (docs/doe.md): one
+    // point in each of the 64 strata of every dimension.
+    if (std::string(sampling) != "plain")
       for (std::size_t f = 0; f < 2; ++f) {
         std::vector<int> strata(64, 0);
         for (const auto& p : forward) ++strata[static_cast<std::size_t>(p[f] * 64)];
