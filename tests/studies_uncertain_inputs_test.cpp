@@ -188,7 +188,7 @@ TEST_CASE("the unit point applied with Jets equals the double path and carries t
   }
 }
 
-TEST_CASE("uncertain samples are seeded: same seed same points, in any order; LHS and Sobol strata", "[uncertain]") {
+TEST_CASE("uncertain samples are seeded: same seed same points in any order, and LHS and Sobol strata", "[uncertain]") {
   for (const char* sampling : {"plain", "latin-hypercube", "sobol"}) {
     INFO(sampling);
     const std::string text = "tolerances = [ { parameter = \"spring.preload\", sd = 10.0 }, { parameter = \"spring.stiffness\", sd = 100.0 } ]\nsampling = \"" +
