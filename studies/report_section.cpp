@@ -343,7 +343,8 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
         if (std::find(images.begin(), images.end(), image) == images.end()) images.push_back(image);
     }
     if (!reasons.empty()) {
-      md << "\nWhere they differ:\n";
+      // The reasons are the study file's, written for the first column's parameters.
+      md << (second ? "\nWhere the first column differs:\n" : "\nWhere they differ:\n");
       for (std::size_t r = 0; r < reasons.size(); ++r) md << r + 1 << ". " << reasons[r] << "\n";
     }
     md << "\n";

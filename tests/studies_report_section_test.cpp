@@ -264,6 +264,7 @@ TEST_CASE("report: the calibrated column is every claim again with the calibrate
   CHECK(report.find("| torque constant | 0.09 N*m/A | 0.131 N*m/A | ±1e-12 N*m/A | **differs** (1) | 0.09 N*m/A | agrees |") !=
         std::string::npos);
   CHECK(report.find("**4 claims: 2 agree with the paper, 2 differ.**") != std::string::npos);
+  CHECK(report.find("Where the first column differs:\n1. torque constant: Table 3 says 0.131") != std::string::npos);
   CHECK(report.find("**With the calibrated motor: 3 agree, 1 differ.**") != std::string::npos);
   CHECK(report.find("motor.back_emf_constant = 0.05 V*s/rad, motor.torque_constant = 0.09 N*m/A") != std::string::npos);
   CHECK(report.find("Differ with the first column's parameters and agree with the calibrated ones (2):\n\n- Motor: torque constant") !=
