@@ -130,6 +130,7 @@ clutchopt_add_test_executable(studies_tests
     studies_summary_file_test.cpp
     studies_surface_test.cpp
     studies_uncertain_inputs_test.cpp
+    test_names_test.cpp
   LIBRARIES clutchopt::studies Ceres::ceres nlohmann_json::nlohmann_json SQLite::SQLite3)
 target_compile_definitions(studies_tests PRIVATE
   CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>"

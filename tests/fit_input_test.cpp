@@ -106,7 +106,7 @@ TEST_CASE("fit input: forces near 1e-310 N or data built in code outside the ran
   CHECK_THROWS_WITH(FitCurve(negative, options), Catch::Contains("negative.csv:6:") && Catch::Contains("0..1 m"));
 }
 
-TEST_CASE("fit input: rows that are one stroke out and one back give the branches; any other order refuses a branch") {
+TEST_CASE("fit input: rows that are one stroke out and one back give the branches - any other order refuses a branch") {
   // Out and back, with jitter below 1 % of the range on the way out: split at the peak.
   const ForceTravelData stroke = ParseForceTravelCsv(Csv({0, 2, 4, 3.99, 6, 8, 10, 7, 5, 2, 0}), "s.csv", {});
   CHECK(stroke.branch_problem.empty());

@@ -177,7 +177,7 @@ TEST_CASE("optimum_surface axes set the parameter, bound, constraint bound or ta
   CHECK(other.x.column == "motor.coil_resistance_ohm");
 }
 
-TEST_CASE("optimum_surface rounds are the anti-diagonals; a cell starts from its better neighbour", "[optimum_surface]") {
+TEST_CASE("optimum_surface rounds are the anti-diagonals - a cell starts from its better neighbour", "[optimum_surface]") {
   Grid grid(R"({ axis = "constraint.stroke", from = 30.0, to = 40.0, points = 3 })", kDeflectionAxis);
   const auto& cases = grid.cases;
   const auto& at = grid.at;

@@ -70,7 +70,7 @@ TEST_CASE("bad surface specs are refused with the field named", "[surface]") {
   CHECK_THROWS_WITH(ComputeSurface(params, bad), Contains("invalid parameters") && Contains("impossible geometry"));
 }
 
-TEST_CASE("[[surface]] axis points from the field list: each end accepted, just outside refused; --x uses the same range", "[surface]") {
+TEST_CASE("[[surface]] axis points from the field list: each end accepted, just outside refused - --x uses the same range", "[surface]") {
   auto read = [](const std::string& x_points, const std::string& y_extra = "") {
     const std::string text = "[[surface]]\nname = \"s\"\nx = { variable = \"lever_angle_rad\", from = 0.0, to = 0.3, points = " + x_points +
                              " }\ny = { variable = \"spring.preload\", from = 1.0, to = 1000.0" + y_extra + " }\n";
