@@ -5,7 +5,7 @@ packages=(
   g++ cmake make pkgconf
   libeigen3-dev libceres-dev libnlopt-cxx-dev coinor-libipopt-dev
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libsundials-dev
-  catch2 libbenchmark-dev gnuplot-nox
+  catch2 librapidcheck-dev libbenchmark-dev gnuplot-nox
   libsqlite3-dev sqlite3 libtbb-dev libopenmpi-dev openmpi-bin libpagmo-dev
   libboost-dev libboost-math-dev
   clang libclang-rt-14-dev

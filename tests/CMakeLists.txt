@@ -44,6 +44,13 @@ clutchopt_add_test_executable(model_tests
     model_spring_test.cpp
   LIBRARIES clutchopt::model Ceres::ceres)
 
+# Physical laws over random designs (RapidCheck): every parameter drawn over its full
+# allowed range from the VisitFields list, failing designs shrunk and printed with field
+# names; counts and seed are set in the test (docs/testing.md, "Property-based tests").
+clutchopt_add_test_executable(model_property_tests
+  SOURCES model_property_test.cpp
+  LIBRARIES clutchopt::model Ceres::ceres rapidcheck)
+
 # The diaphragm fits (fit/), in process and through `clutchopt fit`.
 clutchopt_add_test_executable(fit_tests
   SOURCES
