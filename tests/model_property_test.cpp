@@ -507,6 +507,29 @@ TEST_CASE("property: before the kiss point the clamp force stays below its bound
   });
 }
 
+TEST_CASE("property: every quasi-static output is finite wherever the laws are", "[property][finite]") {
+  // Over the valid travel every law's value is finite except (16) where a3 ≥ 2 g (it grows
+  // like e^((a3 − 2 g)|x|) before the kiss point): there only NaN is refused.
+  // Fails today (model/diaphragm.hpp NormalForce, not changed here): before the kiss point
+  // e^(−a3 x) overflows to inf where a3 |x| > 709 while the gate ½ tanh(g x) + ½ rounds to
+  // 0, and inf · 0 = NaN; e.g. a3 = 1e6 /m, g = 1e8 /m (both in range), lp = 0, where (16)
+  // is 0 to double precision.
+  CheckProperty("finite outputs", kQuasiStaticDesigns, [] {
+    const QuasiStaticCase c = *QuasiStaticCases();
+    RC_PRE(IsValid(c.params));
+    QuasiStaticPoint<double> q = ModelAt(c);
+    const double fn_true = NormalForceReference(c.params.diaphragm, c.piston_travel()).first;
+    VisitOutputs(q, [&](const char* name, double& value) {
+      const bool law_finite = std::string(name) != "normal_force_N" || std::isfinite(fn_true);
+      if ((law_finite && !std::isfinite(value)) || std::isnan(value)) {
+        RC_LOG() << name << " = " << value << " (the law's value: "
+                 << (std::string(name) == "normal_force_N" ? fn_true : 0.0) << ")\n";
+        RC_FAIL(std::string(name) + " is not finite");
+      }
+    });
+  });
+}
+
 /// Gauss-Legendre nodes and weights on [-1, 1], 8 points.
 constexpr std::array<double, 8> kGaussNodes{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
                                             -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
@@ -1206,6 +1229,33 @@ TEST_CASE("property: the dynamic model's energy balance closes at random designs
     RC_LOG() << "stored energy rate " << stored_rate << " W, supplied " << supplied << " W, scale " << scale << " W\n";
     RC_ASSERT(std::isfinite(stored_rate));
     RC_ASSERT(std::abs(stored_rate - supplied) <= 1e-9 * scale);
+  });
+}
+
+TEST_CASE("property: the dynamic model's screw friction never produces energy", "[property][dynamics][energy]") {
+  // Pfriction = (Tmo − rm tan αb Fm) ωm ≥ 0 (model/actuator_dynamics.hpp), except inside the
+  // Karnopp stick band |ωm| < e0, where the screw slides the way of the excess torque, not
+  // of ωm (docs/model.md).
+  // Fails today (model/actuator_dynamics.hpp, not changed here): with μBk > tan αb and a
+  // large reflected lever inertia, the exact law has no consistent sliding solution for one
+  // of the signs of Fm (Painlevé's paradox: Im + rm G A < 0 for G = tan(αb − atan μ) < 0),
+  // and the two fixed-point passes return Fm with the sign opposite to the one its friction
+  // coefficient assumed: friction then delivers power.
+  CheckProperty("dynamic friction dissipates", kQuasiStaticDesigns, [] {
+    const DynamicCase c = *DynamicCases();
+    RC_PRE(IsValidDynamics(c));
+    const auto& p = c.design.params;
+    const auto& d = c.dynamics;
+    RC_PRE(d.friction_law != FrictionLaw::stick_slip || std::abs(c.state.motor_speed) >= d.friction.stick_velocity_window);
+    const ActuatorForces<double> f = EvaluateActuatorForces(p, d, c.state, c.input);
+    const PowerFlows<double> w = EvaluatePowerFlows(p, d, c.state, c.input, f);
+    RC_TAG(FrictionLawName(d.friction_law));
+    const double scale = std::abs(f.motor_load_torque * c.state.motor_speed) +
+                         std::abs(p.screw.acting_radius * f.lead_tangent * f.slider_force * c.state.motor_speed);
+    RC_LOG() << "friction power " << w.screw_friction_loss << " W: Tmo " << f.motor_load_torque << " N*m, Fm "
+             << f.slider_force << " N, G " << f.screw_torque_ratio << ", tan ab " << f.lead_tangent << ", motor acceleration "
+             << f.motor_acceleration << " rad/s^2\n";
+    RC_ASSERT(w.screw_friction_loss >= -1e-12 * scale);
   });
 }
 
