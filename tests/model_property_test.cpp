@@ -114,13 +114,14 @@ std::vector<FieldSlot> Slots(Params& p) {
 }
 
 /// Shrink candidates of one value towards its target (the default): the target, then half,
-/// a quarter, ... an eighth of the way there; none when already (almost) there.
-std::vector<double> TowardsTarget(double value, double target) {
+/// a quarter, an eighth of the way there, as long as the step exceeds 1e-12 of the field's
+/// range `scale` (so that shrinking does not wander into subnormal numbers).
+std::vector<double> TowardsTarget(double value, double target, double scale = 1.0) {
   std::vector<double> out;
   if (value == target) return out;
   out.push_back(target);
   double step = (target - value) / 2.0;
-  for (int k = 0; k < 3 && std::abs(step) > 1e-9 * (std::abs(value) + std::abs(target)); ++k, step /= 2.0)
+  for (int k = 0; k < 3 && std::abs(step) > 1e-12 * scale; ++k, step /= 2.0)
     if (value + step != value) out.push_back(value + step);
   return out;
 }
@@ -202,8 +203,10 @@ rc::Seq<QuasiStaticCase> ShrinkQuasiStaticCase(const QuasiStaticCase& c) {
   const ActuatorParams<double> defaults;
   const std::vector<double> targets = PackValues(defaults);
   const std::vector<double> values = PackValues(c.params);
+  auto copy = c.params;
+  const auto slots = Slots(copy);
   for (std::size_t k = 0; k < values.size(); ++k) {
-    for (double candidate : TowardsTarget(values[k], targets[k])) {
+    for (double candidate : TowardsTarget(values[k], targets[k], slots[k].info.upper - slots[k].info.lower)) {
       QuasiStaticCase s = c;
       *Slots(s.params)[k].value = candidate;
       out.push_back(s);
@@ -387,7 +390,10 @@ std::pair<double, double> NormalForceReference(const DiaphragmParams<double>& d,
   return {a1 * shape * gate, a1 * magnitude * gate};
 }
 
-bool Near(double actual, double expected, double tolerance) { return std::abs(actual - expected) <= tolerance; }
+/// Equal within the tolerance; differences below 1e-300 (subnormal rounding) never count.
+bool Near(double actual, double expected, double tolerance) {
+  return std::abs(actual - expected) <= tolerance + 1e-300;
+}
 
 #define PROPERTY_NEAR(actual, expected, tolerance)                                                              \
   do {                                                                                                          \
