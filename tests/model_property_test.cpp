@@ -464,8 +464,8 @@ TEST_CASE("property: quasi-static outputs equal an independent implementation of
 
 TEST_CASE("property: the clamp force equals (16) up to the rounding of its cancellation", "[property][normal_force]") {
   // (16) as written forms x − (1 − e^(−a3 x)) / a3, two terms that cancel for a3 |x| ≪ 1:
-  // rounding 1 − e^(−a3 x) leaves an absolute error of a few eps a1 gate / a3 (at most
-  // 0.02 N over the allowed ranges, a1 ≤ 1e8 N/m, a3 ≥ 1e-6 /m), however small Fn is.
+  // rounding 1 − e^(−a3 x) leaves an absolute error of the order of eps a1 gate / a3 (2e-2 N
+  // at a1 = 1e8 N/m, a3 = 1e-6 /m, the ranges' extremes), however small Fn is.
   CheckProperty("normal force = (16)", kQuasiStaticDesigns, [] {
     const QuasiStaticCase c = *QuasiStaticCases();
     RC_PRE(IsValid(c.params));
