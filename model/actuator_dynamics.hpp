@@ -393,4 +393,31 @@ inline void Validate(const DynamicsParams<double>& params) {
     throw std::invalid_argument("end_stops.lower_motor_angle: must be below end_stops.upper_motor_angle");
 }
 
+/// Validate(dynamics) and the one condition the dynamics put on the actuator: no
+/// Painlevé paradox. (D1) divides by the effective inertia Im + rm G A, A = I k cos⁴θ / l²
+/// (largest at θ = 0). The friction laws use G anywhere in [tan(αb − atan μsk),
+/// tan(αb + atan μsk)] (|μeff| ≤ μsk); when μsk > tan αb the lower end is negative, and if
+/// rm |G| I k / l² reaches Im the effective inertia vanishes or turns negative: Coulomb
+/// friction then has no consistent sliding solution for one sign of Fm (the property tests
+/// found a design whose friction delivered power there). Such a design is refused for
+/// the dynamic model; the quasi-static model does not need the condition.
+/// Throws std::invalid_argument naming the fields.
+inline void ValidateDynamics(const ActuatorParams<double>& actuator, const DynamicsParams<double>& dynamics) {
+  Validate(dynamics);
+  const auto& s = actuator.screw;
+  const double lowest_ratio = std::tan(s.lead_angle - std::atan(s.static_friction));  // G_min [1]
+  if (lowest_ratio >= 0.0) return;
+  const double l = actuator.lever.slider_arm;
+  const double reflected = s.acting_radius * -lowest_ratio * actuator.lever.inertia * ScrewTravelPerRadian(s) / (l * l);
+  if (actuator.motor.rotor_inertia > reflected) return;
+  char text[400];
+  std::snprintf(text, sizeof text,
+                "lever.inertia: Painleve's paradox of Coulomb friction: with mu_sk = %g > tan(alpha_b) = %g the "
+                "reflected lever inertia rm |G| I k / l^2 = %g kg*m^2 reaches the rotor inertia motor.rotor_inertia = "
+                "%g kg*m^2, so the screw has no consistent sliding motion; allowed: a smaller lever.inertia or "
+                "screw.static_friction, or a longer lever.slider_arm (the quasi-static model has no such limit)",
+                s.static_friction, std::tan(s.lead_angle), reflected, actuator.motor.rotor_inertia);
+  throw std::invalid_argument(text);
+}
+
 }  // namespace clutchopt

@@ -153,6 +153,13 @@ inline void Validate(const ActuatorParams<double>& params) {
                                                   " must be below 1 (alpha_b = " + text(p.screw.lead_angle) +
                                                   " rad, mu_sk = screw.static_friction = " +
                                                   text(p.screw.static_friction) + ")");
+  // (16) before the kiss point behaves like e^((a3 − 2 g)|x|): with a3 ≥ 2 g the clamp force
+  // of an open clutch grows without bound (docs/model.md, "Where the laws hold").
+  if (p.diaphragm.normal_force_curvature >= 2.0 * p.diaphragm.gate_gain)
+    throw ValidationError("diaphragm.normal_force_curvature",
+                          "a3 = " + text(p.diaphragm.normal_force_curvature) +
+                              " /m must be below 2 g = 2 x diaphragm.gate_gain = " + text(2.0 * p.diaphragm.gate_gain) +
+                              " /m: otherwise (16) grows without bound before the kiss point");
   if (p.diaphragm.kiss_point >= p.diaphragm.valid_travel_max)
     throw ValidationError("diaphragm.kiss_point", "kiss point " + text(p.diaphragm.kiss_point) +
                                                       " m must be below diaphragm.valid_travel_max = " +

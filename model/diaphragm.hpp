@@ -107,15 +107,30 @@ T PistonForceSlope(const DiaphragmParams<T>& p, const T& piston_travel) {
 }
 
 /// (16): Fn [N] at piston travel lp [m].
+/// Before the kiss point (x = lp − a2 < 0) with a3 |x| > 709, e^(−a3 x) overflows while the
+/// gate ½ tanh(g x) + ½ rounds to 0, and the product was inf · 0 = NaN (found by the
+/// property tests: a3 = 1e6 /m at lp = 0). There the same product is formed with the
+/// exponentials combined, gate = 1 / (1 + e^(2 g |x|)):
+///   shape · gate = x gate + (e^(a3 |x|) − 1) gate / a3,
+///   e^(a3 |x|) gate = exp(a3 |x| − 2 g |x| − log1p(e^(−2 g |x|))),
+/// finite because Validate requires a3 < 2 g. Wherever the plain form is finite it is
+/// used unchanged (the same bits as before).
 template <class T>
 T NormalForce(const DiaphragmParams<T>& p, const T& piston_travel) {
   using std::exp;
+  using std::log1p;
   using std::tanh;
   const T x = piston_travel - p.kiss_point;
   const T a3 = p.normal_force_curvature;
   const T shape = x - (T(1.0) - exp(-a3 * x)) / a3;
   const T gate = T(0.5) * tanh(p.gate_gain * x) + T(0.5);
-  return p.normal_force_stiffness * shape * gate;
+  const T force = p.normal_force_stiffness * shape * gate;
+  if (std::isfinite(ValueOf(force)) || !(ValueOf(x) < 0.0)) return force;
+  const T distance = -x;  // |x| [m]
+  const T twice_gate_exponent = T(2.0) * p.gate_gain * distance;
+  const T log_gate = -twice_gate_exponent - log1p(exp(-twice_gate_exponent));
+  const T gate_combined = exp(log_gate);
+  return p.normal_force_stiffness * (x * gate_combined + (exp(a3 * distance + log_gate) - gate_combined) / a3);
 }
 
 /// Inverse of (16): the piston travel lp [m] at which Fn equals target [N]; the kiss

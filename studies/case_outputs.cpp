@@ -295,6 +295,7 @@ void CaseOutputEvaluator::ClosedLoop(const ActuatorParams<double>& p, const Cont
   ForceAidedSystem<double> system;
   system.actuator = p;
   system.controller = controller;
+  ValidateDynamics(system.actuator, system.dynamics);  // a case in Painleve's paradox fails, naming it
   const Scenario run = optimize::NormalForceStepScenario(scenario.step_time_s, scenario.duration_s, scenario.sample_interval_s,
                                                          scenario.target_normal_force_N);
   Trajectory<double> trajectory;

@@ -306,7 +306,7 @@ std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const Reso
         system.controller = spec.controller;
         system.saturation = spec.saturation;
         Validate(system.controller);
-        Validate(system.dynamics);
+        ValidateDynamics(system.actuator, system.dynamics);
         trajectory = spec.integrator == "rk4" ? SimulateFixedStep(system, spec.scenario, spec.step_s)
                                               : SimulateAdaptive(system, spec.scenario, spec.adaptive);
         std::array<double, kClosedLoopStateSize> first{}, last{};

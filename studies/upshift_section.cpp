@@ -260,7 +260,7 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
     ValidateEngine(spec.params.engine);
     ValidateShift(spec.params.shift);
     Validate(spec.params.controller);
-    Validate(spec.params.dynamics);
+    ValidateDynamics(spec.params.actuator, spec.params.dynamics);
   } catch (const std::invalid_argument& error) {
     throw InputError(where + error.what());
   }

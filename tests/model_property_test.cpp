@@ -514,12 +514,11 @@ TEST_CASE("property: before the kiss point the clamp force stays below its bound
 }
 
 TEST_CASE("property: every quasi-static output is finite wherever the laws are", "[property][finite]") {
-  // Over the valid travel every law's value is finite except (16) where a3 ≥ 2 g (it grows
-  // like e^((a3 − 2 g)|x|) before the kiss point): there only NaN is refused.
-  // Fails today (model/diaphragm.hpp NormalForce, not changed here): before the kiss point
-  // e^(−a3 x) overflows to inf where a3 |x| > 709 while the gate ½ tanh(g x) + ½ rounds to
-  // 0, and inf · 0 = NaN; e.g. a3 = 1e6 /m, g = 1e8 /m (both in range), lp = 0, where (16)
-  // is 0 to double precision.
+  // Over the valid travel every law's value is finite (Validate refuses a3 ≥ 2 g, where
+  // (16) grows like e^((a3 − 2 g)|x|) before the kiss point; the check of the law's own
+  // value stays for designs drawn without it). Before 2026-12-24 NormalForce gave NaN
+  // before the kiss point where e^(−a3 x) overflowed while the gate rounded to 0 (inf · 0;
+  // a3 = 1e6 /m, g = 1e8 /m, lp = 0, where (16) is 0): this property found it.
   CheckProperty("finite outputs", kQuasiStaticDesigns, [] {
     const QuasiStaticCase c = *QuasiStaticCases();
     RC_PRE(IsValid(c.params));
@@ -1133,7 +1132,7 @@ DynamicCase DrawDynamicCase(rc::Random random) {
 bool IsValidDynamics(const DynamicCase& c) {
   if (!IsValid(c.design.params)) return false;
   try {
-    Validate(c.dynamics);
+    ValidateDynamics(c.design.params, c.dynamics);  // Validate(dynamics) and no Painleve paradox
     return true;
   } catch (const std::invalid_argument&) {
     return false;
@@ -1242,11 +1241,11 @@ TEST_CASE("property: the dynamic model's screw friction never produces energy", 
   // Pfriction = (Tmo − rm tan αb Fm) ωm ≥ 0 (model/actuator_dynamics.hpp), except inside the
   // Karnopp stick band |ωm| < e0, where the screw slides the way of the excess torque, not
   // of ωm (docs/model.md).
-  // Fails today (model/actuator_dynamics.hpp, not changed here): with μBk > tan αb and a
-  // large reflected lever inertia, the exact law has no consistent sliding solution for one
-  // of the signs of Fm (Painlevé's paradox: Im + rm G A < 0 for G = tan(αb − atan μ) < 0),
-  // and the two fixed-point passes return Fm with the sign opposite to the one its friction
-  // coefficient assumed: friction then delivers power.
+  // With μBk > tan αb and a large reflected lever inertia the exact law has no consistent
+  // sliding solution for one of the signs of Fm (Painlevé's paradox: Im + rm G A < 0 for
+  // G = tan(αb − atan μ) < 0), and the two fixed-point passes returned Fm with the sign
+  // opposite to the one its friction coefficient assumed: friction delivered power. Such
+  // designs are refused for the dynamic model (ValidateDynamics), so they are not drawn.
   CheckProperty("dynamic friction dissipates", kQuasiStaticDesigns, [] {
     const DynamicCase c = *DynamicCases();
     RC_PRE(IsValidDynamics(c));

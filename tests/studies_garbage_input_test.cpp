@@ -9,8 +9,9 @@
 
 #include <sys/stat.h>
 
-#include <regex>
+#include <algorithm>
 #include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -33,12 +34,18 @@ const std::vector<std::string> kSubcommands = {"params", "quasi-static", "surfac
 std::vector<std::string> NumericOptions(const CliScratch& scratch, const std::string& subcommand) {
   const CliRun help = scratch.Cli(subcommand + " --help");
   REQUIRE(help.exit_code == 0);
+  // CLI11's option lines: "  -j,--jobs INT  text" or "  --rtol FLOAT=1e-08  text".
   std::vector<std::string> options;
-  const std::regex line(R"(^\s+(?:-\w,)?(--[\w-]+)(?:,-\w)?\s+(INT|UINT|FLOAT)\b)");
   std::istringstream text(help.out);
   for (std::string row; std::getline(text, row);) {
-    std::smatch match;
-    if (std::regex_search(row, match, line)) options.push_back(match[1]);
+    std::istringstream words(row);
+    std::string names, type;
+    if (!(words >> names >> type) || names.rfind("-", 0) != 0) continue;
+    type = type.substr(0, type.find_first_of("=:"));
+    if (type != "INT" && type != "UINT" && type != "FLOAT") continue;
+    const auto long_name = names.find("--");
+    if (long_name == std::string::npos) continue;
+    options.push_back(names.substr(long_name, names.find(',', long_name) - long_name));
   }
   return options;
 }
@@ -230,11 +237,9 @@ TEST_CASE("a data file that is a pipe, a device or a folder is refused before an
   for (const auto& [file, kind] : std::vector<std::pair<std::string, std::string>>{
            {"pipe.csv", "a device, pipe or socket"}, {"/dev/zero", "a device, pipe or socket"}, {"folder.csv", "a folder"}}) {
     const CliRun run = scratch.Cli("fit " + file + " --out out");
-    INFO(file << "
-" << run.err);
+    INFO(file << "\n" << run.err);
     CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: " + file + ": not a regular file (" + kind + "); allowed: a regular file
-");
+    CHECK(run.err == "clutchopt: error: " + file + ": not a regular file (" + kind + "); allowed: a regular file\n");
     CHECK(scratch.Snapshot() == before);
   }
 }

@@ -7,7 +7,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 
@@ -15,7 +14,6 @@ namespace test_names_test {  // each test file in its own namespace: tests/CMake
 
 TEST_CASE("no TEST_CASE name in tests/ contains a semicolon", "[hygiene]") {
   const std::filesystem::path tests = std::filesystem::path(CLUTCHOPT_SOURCE_DIR) / "tests";
-  const std::regex name(R"re(TEST_CASE\s*\(\s*"([^"]*)")re");
   int names = 0;
   for (const auto& entry : std::filesystem::directory_iterator(tests)) {
     if (entry.path().extension() != ".cpp") continue;
@@ -23,10 +21,17 @@ TEST_CASE("no TEST_CASE name in tests/ contains a semicolon", "[hygiene]") {
     std::stringstream text;
     text << in.rdbuf();
     const std::string source = text.str();
-    for (std::sregex_iterator it(source.begin(), source.end(), name), end; it != end; ++it) {
+    // TEST_CASE ( "name" : the name runs to the next quote (no test name escapes one).
+    for (auto at = source.find("TEST_CASE"); at != std::string::npos; at = source.find("TEST_CASE", at + 1)) {
+      auto open = source.find_first_not_of(" \t\n", at + 9);
+      if (open == std::string::npos || source[open] != '(') continue;
+      open = source.find_first_not_of(" \t\n", open + 1);
+      if (open == std::string::npos || source[open] != '"') continue;
+      const auto close = source.find('"', open + 1);
+      const std::string name = source.substr(open + 1, close - open - 1);
       ++names;
-      INFO(entry.path().filename().string() << ": TEST_CASE(\"" << (*it)[1] << "\")");
-      CHECK((*it)[1].str().find(';') == std::string::npos);
+      INFO(entry.path().filename().string() << ": TEST_CASE(\"" << name << "\")");
+      CHECK(name.find(';') == std::string::npos);
     }
   }
   CHECK(names > 300);  // the scan found the suite (about 400 cases)
