@@ -257,6 +257,45 @@ std::vector<std::size_t> FrontOf(const MultiObjectiveProblem& problem, const std
   return front;
 }
 
+EpsilonTask PolishTask(const MultiObjectiveProblem& problem, const EvaluatedDesign& point, std::size_t primary) {
+  const std::size_t k = problem.NumObjectives();
+  if (!point.evaluated || point.objectives.size() != k) throw std::invalid_argument("polish: the point has not been evaluated");
+  EpsilonTask task;
+  task.primary = primary;
+  task.epsilon = point.objectives;
+  task.epsilon[primary] = std::numeric_limits<double>::quiet_NaN();
+  task.start = point.x;
+  return task;
+}
+
+bool PolishAccepted(const MultiObjectiveProblem& problem, const EvaluatedDesign& point, const EvaluatedDesign& polished,
+                    double feasibility_tolerance) {
+  if (!polished.evaluated || !polished.feasible) return false;
+  const auto before = MinimizationForm(problem, point.objectives);
+  const auto after = MinimizationForm(problem, polished.objectives);
+  bool better = false;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    const double slack = feasibility_tolerance * problem.Objectives()[i].scale;
+    if (after[i] > before[i] + slack) return false;
+    if (after[i] < before[i] - slack) better = true;
+  }
+  // Moving within the slack of every objective is no improvement: the point stays as found.
+  return better;
+}
+
+std::vector<PolishedPoint> PolishFront(const MultiObjectiveProblem& problem, const std::vector<EvaluatedDesign>& points,
+                                       const SolverOptions& solver) {
+  std::vector<PolishedPoint> polished;
+  for (const auto& point : points) {
+    PolishedPoint p;
+    p.solve = SolveEpsilonTask(problem, PolishTask(problem, point), solver);
+    p.moved = PolishAccepted(problem, point, p.solve.design, solver.feasibility_tolerance);
+    p.design = p.moved ? p.solve.design : point;
+    polished.push_back(std::move(p));
+  }
+  return polished;
+}
+
 std::vector<EpsilonPoint> RunEpsilonConstraint(const MultiObjectiveProblem& problem, const EpsilonOptions& options,
                                                const SolverOptions& solver) {
   EpsilonConstraintPlan plan(problem, options);

@@ -120,6 +120,37 @@ class EpsilonConstraintPlan {
 /// Indices into `points` of the feasible, non-dominated designs, ordered by the first objective.
 std::vector<std::size_t> FrontOf(const MultiObjectiveProblem& problem, const std::vector<EvaluatedDesign>& points);
 
+// --- polishing another method's front ------------------------------------------------
+// A front found without gradients (NSGA-II) is a set of good designs, not of optima: a design
+// next to a point can be better in every objective. Polishing solves, from each such point p,
+//   minimise (or maximise) f_primary(x)  subject to  f_j(x) ≤ f_j(p) (≥ for a maximised f_j), j ≠ primary,
+// with the problem's own constraints and bounds: the same EpsilonProblem and solver as the
+// method's grid points, with ε at the point's own values and the point as start. The start is
+// feasible, so a local solver ends at a design at least as good as p in every objective (up to
+// the feasibility tolerance allowed on the ε bounds) and locally optimal there.
+
+/// The polishing task of a front point (evaluated and feasible).
+EpsilonTask PolishTask(const MultiObjectiveProblem& problem, const EvaluatedDesign& point, std::size_t primary = 0);
+
+/// Whether a polished design replaces the point: evaluated, feasible at `feasibility_tolerance`
+/// (the same test as every other point: EvaluateDesign), and, in minimisation form, no objective
+/// worse than the point's by more than feasibility_tolerance × the objective's scale (the slack
+/// a solve is allowed on its ε bounds).
+bool PolishAccepted(const MultiObjectiveProblem& problem, const EvaluatedDesign& point, const EvaluatedDesign& polished,
+                    double feasibility_tolerance);
+
+/// A front point after polishing.
+struct PolishedPoint {
+  EvaluatedDesign design;  ///< the polished design when accepted, else the point itself
+  bool moved = false;      ///< true: the polished design was accepted
+  EpsilonPoint solve;      ///< the polishing solve
+};
+
+/// Polishes every point serially (tests, benchmarks; the study runs the solves as cases):
+/// one SolveEpsilonTask(PolishTask(point)) each, accepted by PolishAccepted.
+std::vector<PolishedPoint> PolishFront(const MultiObjectiveProblem& problem, const std::vector<EvaluatedDesign>& points,
+                                       const SolverOptions& solver);
+
 /// The whole method serially (tests, benchmarks); the study runs the plan on the engine.
 std::vector<EpsilonPoint> RunEpsilonConstraint(const MultiObjectiveProblem& problem, const EpsilonOptions& options,
                                                const SolverOptions& solver);

@@ -2,9 +2,12 @@
 // (tests/multi_objective_test_problems.hpp): the hypervolume within 1 % of the analytic one,
 // every point feasible, non-dominated and on the analytic curve; with the constraint y ≥ c
 // the unconstrained front (y = 0) is infeasible and the front moves by c² in both objectives.
+// Polishing (PolishFront) moves random feasible designs onto that curve, never worse in an
+// objective, and keeps points already on it.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "optimize/epsilon_constraint.hpp"
@@ -113,6 +116,47 @@ TEST_CASE("the plan asks anchors first, then two chains that meet in the middle"
   CHECK(tasks[4].epsilon[1] == Approx(-0.75).margin(1e-6));
   // The second solve of a chain starts where the chain's first ended.
   CHECK(tasks[4].start == plan.Results()[2].design.x);
+}
+
+TEST_CASE("polishing moves feasible designs onto the analytic front, no objective worse, and keeps front points") {
+  const TwoQuadratics problem(0.3);
+  const double c2 = 0.09, tolerance = 1e-6;
+  SolverOptions solver;
+  solver.algorithm = "slsqp";
+  solver.relative_tolerance = 1e-10;
+  solver.feasibility_tolerance = tolerance;
+  std::mt19937 random(5);
+  std::uniform_real_distribution<double> uniform(-1.0, 2.0);
+  std::vector<EvaluatedDesign> points;
+  while (points.size() < 20) {  // feasible (y ≥ c) and off the front (y > c + 0.05)
+    const std::vector<double> x = {uniform(random), uniform(random)};
+    if (x[1] > 0.35) points.push_back(EvaluateDesign(problem, x, tolerance));
+  }
+  const auto polished = PolishFront(problem, points, solver);
+  REQUIRE(polished.size() == points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    CAPTURE(i, points[i].x[0], points[i].x[1]);
+    const auto& p = polished[i];
+    CHECK(p.moved);
+    CHECK(p.design.feasible);
+    const auto before = MinimizationForm(problem, points[i].objectives), after = MinimizationForm(problem, p.design.objectives);
+    for (std::size_t o = 0; o < 2; ++o) CHECK(after[o] <= before[o] + tolerance);
+    // Minimising f1 with f2 bounded at the point's own value: on the curve (y = c) where f2 is
+    // at that bound, or, for a point beyond the front's end (f2 ≥ 1 + c²), at that end (0, c)
+    // (f1 is flat there, so x only to about the square root of the tolerance).
+    CHECK(p.design.x[1] == Approx(0.3).margin(1e-5));
+    const double f1 = after[0];
+    if (before[1] < 1.0 + c2) {
+      CHECK(after[1] == Approx(before[1]).margin(1e-5));
+      CHECK(after[1] == Approx(std::pow(1.0 - std::sqrt(std::max(0.0, f1 - c2)), 2) + c2).margin(1e-5));
+    } else {
+      CHECK(p.design.x[0] == Approx(0.0).margin(1e-4));
+    }
+  }
+  // A front point is kept as it is: the solve finds nothing better than the slack.
+  const auto again = PolishFront(problem, {polished[0].design}, solver);
+  CHECK_FALSE(again[0].moved);
+  CHECK(again[0].design.x == polished[0].design.x);
 }
 
 }  // namespace optimize_epsilon_constraint_test
