@@ -90,16 +90,19 @@ double ClosedLoopEpsilon(const ParetoSpec& spec, std::size_t j) {
 // --- the cases -------------------------------------------------------------------------
 
 /// Case layout: epsilon-constraint solves take ids [0, E), E = its MaxTasks(); NSGA-II
-/// individuals ids E + generation · N + index.
-/// Inputs: method (0 ε, 1 NSGA-II), primary objective, per objective ε and whether bounded
-/// (1/0), then the design vector (the start of a solve, the individual itself).
+/// individuals ids E + generation · N + index; the polishing solves of NSGA-II's front points
+/// ids E + N (G + 1) + q (q-th front point; the front has at most N (G + 1) points).
+/// Inputs: method (0 ε, 1 NSGA-II, 2 polish), primary objective, per objective ε and whether
+/// bounded (1/0), the design vector (the start of a solve, the individual itself), then the
+/// NSGA-II case a polishing solve starts from (−1 for the others).
 /// Outputs: the objectives, the design vector, the least margin of each constraint group,
 /// total scaled violation, feasible (1/0), solved (1/0: the solve met its ε bounds too),
 /// converged (1/0), model evaluations.
 struct Layout {
   std::size_t objectives = 0, variables = 0, groups = 0;
-  std::int64_t epsilon_cases = 0, nsga2_cases = 0;
-  std::size_t InputCount() const { return 2 + 2 * objectives + variables; }
+  std::int64_t epsilon_cases = 0, nsga2_cases = 0, polish_cases = 0;
+  std::size_t InputCount() const { return 2 + 2 * objectives + variables + 1; }
+  std::size_t SourceInput() const { return 2 + 2 * objectives + variables; }
   std::size_t OutputCount() const { return objectives + variables + groups + 5; }
   std::size_t Design() const { return objectives; }
   std::size_t Margin() const { return objectives + variables; }
@@ -160,6 +163,7 @@ class ParetoCases : public engine::CaseSection {
     layout_.epsilon_cases = EpsilonCaseCount(spec_, *problem_);
     if (spec_.Has(ParetoMethod::nsga2))
       layout_.nsga2_cases = static_cast<std::int64_t>(spec_.nsga2.population) * (1 + spec_.nsga2.generations);
+    if (spec_.Has(ParetoMethod::nsga2) && spec_.polish) layout_.polish_cases = layout_.nsga2_cases;
   }
 
   std::vector<std::string> InputColumns() const override {
@@ -167,6 +171,7 @@ class ParetoCases : public engine::CaseSection {
     for (const auto& o : problem_->Objectives()) names.push_back("epsilon." + o.name);
     for (const auto& o : problem_->Objectives()) names.push_back("bounded." + o.name + "_1");
     for (const auto& d : DesignColumns(*problem_)) names.push_back("start." + d);
+    names.push_back("polish_of_case_1");
     return names;
   }
   std::vector<std::string> OutputColumns() const override {
@@ -177,7 +182,7 @@ class ParetoCases : public engine::CaseSection {
     for (const char* n : {"violation_1", "feasible_1", "solved_1", "converged_1", "model_evaluations_1"}) names.push_back(n);
     return names;
   }
-  std::int64_t CaseCount() const override { return layout_.epsilon_cases + layout_.nsga2_cases; }
+  std::int64_t CaseCount() const override { return layout_.epsilon_cases + layout_.nsga2_cases + layout_.polish_cases; }
   std::vector<double> CaseInputs(std::int64_t id) const override {
     const auto found = inputs_.find(id);
     if (found == inputs_.end()) throw std::logic_error("pareto: case " + std::to_string(id) + " was not scheduled");
@@ -186,10 +191,11 @@ class ParetoCases : public engine::CaseSection {
 
   std::vector<double> Evaluate(std::int64_t, const std::vector<double>& inputs) const override {
     const std::size_t k = layout_.objectives;
-    const std::vector<double> x(inputs.begin() + static_cast<std::ptrdiff_t>(2 + 2 * k), inputs.end());
+    const std::vector<double> x(inputs.begin() + static_cast<std::ptrdiff_t>(2 + 2 * k),
+                                inputs.begin() + static_cast<std::ptrdiff_t>(layout_.SourceInput()));
     EvaluatedDesign design;
     double solved = 0.0, converged = 0.0, evaluations = 1.0;
-    if (inputs[0] == 0.0) {
+    if (inputs[0] == 0.0 || inputs[0] == 2.0) {  // an epsilon-constraint solve (of the grid, or polishing)
       EpsilonTask task;
       task.primary = static_cast<std::size_t>(inputs[1]);
       task.epsilon.assign(k, std::numeric_limits<double>::quiet_NaN());
@@ -233,6 +239,7 @@ class ParetoCases : public engine::CaseSection {
       << " generations=" << spec_.nsga2.generations << " seed=" << spec_.nsga2.seed
       << " pc=" << FormatNumber(spec_.nsga2.crossover_probability) << " etac=" << FormatNumber(spec_.nsga2.crossover_distribution)
       << " pm=" << FormatNumber(spec_.nsga2.mutation_probability) << " etam=" << FormatNumber(spec_.nsga2.mutation_distribution)
+      << " polish=" << (spec_.polish ? 1 : 0)
       << "\ntarget=" << FormatNumber(spec_.design.target_normal_force) << " travel_points=" << spec_.design.travel_points;
     if (spec_.closed_loop) {
       const auto& d = spec_.co_design;
@@ -273,6 +280,7 @@ class ParetoCases : public engine::CaseSection {
           for (std::size_t i = 0; i < k; ++i) in.push_back(std::isnan(task.epsilon[i]) ? 0.0 : task.epsilon[i]);
           for (std::size_t i = 0; i < k; ++i) in.push_back(std::isnan(task.epsilon[i]) ? 0.0 : 1.0);
           in.insert(in.end(), task.start.begin(), task.start.end());
+          in.push_back(-1.0);
           inputs_[next] = in;
           ids.push_back(next++);
         }
@@ -298,12 +306,14 @@ class ParetoCases : public engine::CaseSection {
       }
       Nsga2 loop(lower, upper, spec_.nsga2);
       std::int64_t next = layout_.epsilon_cases;
+      std::vector<engine::CaseRecord> individuals;
       for (auto designs = loop.Ask(); !designs.empty(); designs = loop.Ask()) {
         std::vector<std::int64_t> ids;
         for (const auto& x : designs) {
           std::vector<double> in(2 + 2 * k, 0.0);
           in[0] = 1.0;
           in.insert(in.end(), x.begin(), x.end());
+          in.push_back(-1.0);
           inputs_[next] = in;
           ids.push_back(next++);
         }
@@ -321,7 +331,9 @@ class ParetoCases : public engine::CaseSection {
         }
         loop.Tell(fitness);
         all.insert(all.end(), records.begin(), records.end());
+        individuals.insert(individuals.end(), records.begin(), records.end());
       }
+      if (spec_.polish) PolishNsga2Front(run_round, individuals, all);
     }
     std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
     return all;
@@ -346,6 +358,7 @@ class ParetoCases : public engine::CaseSection {
         for (std::size_t i = 0; i < k; ++i) in.push_back(i == problem.T90Objective() ? ClosedLoopEpsilon(spec_, grid[c]) : 0.0);
         for (std::size_t i = 0; i < k; ++i) in.push_back(i == problem.T90Objective() ? 1.0 : 0.0);
         in.insert(in.end(), chain_start[c].begin(), chain_start[c].end());
+        in.push_back(-1.0);
         inputs_[next] = in;
         ids.push_back(next++);
       }
@@ -355,6 +368,36 @@ class ParetoCases : public engine::CaseSection {
       all.insert(all.end(), records.begin(), records.end());
       if (high == 0) break;
     }
+  }
+
+  /// One round: an epsilon-constraint solve from each point of NSGA-II's front (the feasible,
+  /// non-dominated designs of every generation, as the products compute it), ε at the point's
+  /// own objective values (PolishTask); the products accept or reject each result.
+  void PolishNsga2Front(const engine::RoundRunner& run_round, const std::vector<engine::CaseRecord>& individuals,
+                        std::vector<engine::CaseRecord>& all) {
+    const std::size_t k = layout_.objectives;
+    std::vector<const engine::CaseRecord*> done;
+    std::vector<EvaluatedDesign> designs;
+    for (const auto& r : individuals)
+      if (r.done) {
+        done.push_back(&r);
+        designs.push_back(DesignOf(r));
+      }
+    std::int64_t next = layout_.epsilon_cases + layout_.nsga2_cases;
+    std::vector<std::int64_t> ids;
+    for (std::size_t i : FrontOf(*problem_, designs)) {
+      const EpsilonTask task = PolishTask(*problem_, designs[i]);
+      std::vector<double> in = {2.0, static_cast<double>(task.primary)};
+      for (std::size_t j = 0; j < k; ++j) in.push_back(std::isnan(task.epsilon[j]) ? 0.0 : task.epsilon[j]);
+      for (std::size_t j = 0; j < k; ++j) in.push_back(std::isnan(task.epsilon[j]) ? 0.0 : 1.0);
+      in.insert(in.end(), task.start.begin(), task.start.end());
+      in.push_back(static_cast<double>(done[i]->id));
+      inputs_[next] = in;
+      ids.push_back(next++);
+    }
+    if (ids.empty()) return;
+    const auto records = run_round(ids);
+    all.insert(all.end(), records.begin(), records.end());
   }
 
   EvaluatedDesign DesignOf(const engine::CaseRecord& r) const {
@@ -567,9 +610,17 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
       throw InputError(e.Where(table->get("points")) + e.Field("points") + ": " + std::to_string(spec.epsilon_points) +
                        " is out of range for three objectives (points² ε-problems); allowed [2, 30]");
   }
+  // Polishing needs exact gradients of both objectives: the closed loop's t90 has none.
+  spec.polish = !spec.closed_loop;
   if (const toml::table* table = c.Table("nsga2")) {
     const TomlContext g{*table, c.file, c.Field("nsga2")};
-    ReadSettings(g, spec.nsga2, kNsga2Fields);
+    ReadSettings(g, spec.nsga2, kNsga2Fields, {"polish"});
+    if (const auto polish = g.Boolean("polish")) {
+      if (*polish && spec.closed_loop)
+        throw InputError(g.Where(table->get("polish")) + g.Field("polish") +
+                         ": not for the closed-loop front (t90 has no gradient to polish with); allowed: false");
+      spec.polish = *polish;
+    }
     if (spec.nsga2.population % 4 != 0)
       throw InputError(g.Where(table->get("population")) + g.Field("population") + ": " + std::to_string(spec.nsga2.population) +
                        " is no multiple of 4; allowed: 8, 12, 16, ...");
@@ -609,6 +660,11 @@ struct MethodPoints {
   std::vector<const engine::CaseRecord*> records;  ///< done cases of the method, by id
   std::vector<EvaluatedDesign> designs;
   std::vector<std::size_t> front;                  ///< indices into designs: feasible, non-dominated
+  // NSGA-II's polishing, per design: the solve's case id (−1: none), whether it moved the point,
+  // the objectives as NSGA-II found them.
+  std::vector<std::int64_t> polish_case;
+  std::vector<bool> moved;
+  std::vector<std::vector<double>> found_objectives;
   long long model_evaluations = 0;
   double evaluation_time_s = 0.0;                  ///< Σ case wall times
   double critical_path_s = 0.0;                    ///< Σ over rounds of the longest case of the round
@@ -663,12 +719,31 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   layout.variables = n;
   layout.groups = Groups(*problem).size();
   const std::int64_t epsilon_cases = EpsilonCaseCount(spec, *problem);
+  const std::int64_t nsga2_end =
+      epsilon_cases + (spec.Has(ParetoMethod::nsga2) ? static_cast<std::int64_t>(spec.nsga2.population) * (1 + spec.nsga2.generations) : 0);
   const auto anchors = static_cast<std::int64_t>(AnchorCount(spec, *problem));
+  struct PolishRun {
+    std::vector<const engine::CaseRecord*> records;  ///< done polishing solves
+    std::int64_t cases = 0, failed = 0;
+    long long model_evaluations = 0;
+    double evaluation_time_s = 0.0, critical_path_s = 0.0;  ///< one round: its longest case
+  } polish;
 
   // Each method's points, re-assessed on the problem (constraint values for the active sets).
   std::map<ParetoMethod, MethodPoints> methods;
   std::map<std::pair<ParetoMethod, std::int64_t>, double> round_longest;  // (method, round) → longest case [s]
   for (const auto& r : records_by_id) {
+    if (r.id >= nsga2_end) {  // a polishing solve of NSGA-II's front
+      ++polish.cases;
+      polish.evaluation_time_s += r.seconds;
+      polish.critical_path_s = std::max(polish.critical_path_s, r.seconds);
+      if (!r.done) ++polish.failed;
+      else {
+        polish.model_evaluations += static_cast<long long>(r.outputs[layout.Evaluations()]);
+        polish.records.push_back(&r);
+      }
+      continue;
+    }
     const ParetoMethod method = r.id < epsilon_cases ? ParetoMethod::epsilon_constraint : ParetoMethod::nsga2;
     auto& m = methods[method];
     ++m.cases;
@@ -690,7 +765,46 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
     m.designs.push_back(EvaluateDesign(*problem, x, spec.solver.feasibility_tolerance));
   }
   for (const auto& [key, longest] : round_longest) methods[key.first].critical_path_s += longest;
-  for (auto& [method, m] : methods) m.front = FrontOf(*problem, m.designs);
+  for (auto& [method, m] : methods) {
+    m.front = FrontOf(*problem, m.designs);
+    m.polish_case.assign(m.designs.size(), -1);
+    m.moved.assign(m.designs.size(), false);
+    for (const auto& d : m.designs) m.found_objectives.push_back(d.objectives);
+  }
+
+  // NSGA-II's front polished: each point replaced by its polishing solve's optimum when that is
+  // feasible and no worse in any objective (PolishAccepted; re-assessed here like every point),
+  // then the non-dominated subset of the polished points is the front.
+  std::size_t front_points_found = 0;
+  double hypervolume_found = 0.0;  // against the final reference point, below
+  std::vector<std::vector<double>> found_front;
+  if (methods.count(ParetoMethod::nsga2)) {
+    auto& m = methods.at(ParetoMethod::nsga2);
+    front_points_found = m.front.size();
+    for (std::size_t i : m.front) found_front.push_back(MinimizationForm(*problem, m.designs[i].objectives));
+    std::map<std::int64_t, std::size_t> index_of;
+    for (std::size_t i = 0; i < m.records.size(); ++i) index_of[m.records[i]->id] = i;
+    for (const auto* r : polish.records) {
+      const auto found = index_of.find(static_cast<std::int64_t>(r->inputs[layout.SourceInput()]));
+      if (found == index_of.end()) continue;
+      const std::size_t i = found->second;
+      const std::vector<double> x(r->outputs.begin() + static_cast<std::ptrdiff_t>(layout.Design()),
+                                  r->outputs.begin() + static_cast<std::ptrdiff_t>(layout.Margin()));
+      const EvaluatedDesign polished = EvaluateDesign(*problem, x, spec.solver.feasibility_tolerance);
+      m.polish_case[i] = r->id;
+      if (PolishAccepted(*problem, m.designs[i], polished, spec.solver.feasibility_tolerance)) {
+        m.designs[i] = polished;
+        m.moved[i] = true;
+      }
+    }
+    if (!polish.records.empty()) {
+      std::vector<EvaluatedDesign> points;
+      for (std::size_t i : m.front) points.push_back(m.designs[i]);
+      std::vector<std::size_t> front;
+      for (std::size_t q : FrontOf(*problem, points)) front.push_back(m.front[q]);
+      m.front = front;
+    }
+  }
 
   // The combined front (best known) and the reference point.
   std::vector<std::pair<ParetoMethod, std::size_t>> combined_source;
@@ -718,6 +832,7 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   std::vector<double> reference_units(k);
   for (std::size_t i = 0; i < k; ++i) reference_units[i] = MinimizationSign(problem->Objectives()[i]) * reference[i];
   const double best_hypervolume = Hypervolume(best_front, reference);
+  hypervolume_found = Hypervolume(found_front, reference);
 
   // CSV of a set of points.
   const auto header = [&]() {
@@ -726,7 +841,9 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
     for (const auto& o : problem->Objectives()) h << ',' << o.name;
     for (const auto& d : DesignColumns(*problem)) h << ',' << d;
     for (const auto& mcol : MarginColumns(*problem)) h << ',' << mcol;
-    h << ",knee,active\n";
+    h << ",knee,active,polish,polish_case_id";
+    for (const auto& o : problem->Objectives()) h << ",moved." << o.name;
+    h << '\n';
     return h.str();
   };
   const auto row = [&](ParetoMethod method, const MethodPoints& m, std::size_t i, bool knee) {
@@ -736,7 +853,13 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
     for (double v : d.objectives) r << ',' << FormatNumber(v);
     for (double v : d.x) r << ',' << FormatNumber(v);
     for (double v : GroupMargins(*problem, d.constraints)) r << ',' << FormatNumber(v);
-    r << ',' << (knee ? 1 : 0) << ',' << ActiveList(*problem, d, tolerance) << '\n';
+    r << ',' << (knee ? 1 : 0) << ',' << ActiveList(*problem, d, tolerance);
+    // polish: "moved" (the polishing solve's optimum replaced NSGA-II's point), "kept" (it
+    // found nothing better, or failed), "none" (not polished); moved.<q>: polished − found.
+    const bool polished = m.polish_case[i] >= 0;
+    r << ',' << (m.moved[i] ? "moved" : (polished ? "kept" : "none")) << ',' << m.polish_case[i];
+    for (std::size_t o = 0; o < k; ++o) r << ',' << FormatNumber(d.objectives[o] - m.found_objectives[i][o]);
+    r << '\n';
     return r.str();
   };
 
@@ -785,6 +908,35 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
       j["population"] = spec.nsga2.population;
       j["generations"] = spec.nsga2.generations;
       j["seed"] = spec.nsga2.seed;
+      Json p = {{"enabled", spec.polish}};
+      if (spec.polish) {
+        std::size_t moved = 0, kept = 0;
+        Json largest = Json::object();
+        std::vector<double> most(k, 0.0);  // largest improvement per objective, in its units
+        for (std::size_t i : m.front) {
+          if (m.polish_case[i] < 0) continue;
+          if (!m.moved[i]) {
+            ++kept;
+            continue;
+          }
+          ++moved;
+          for (std::size_t o = 0; o < k; ++o)
+            most[o] = std::max(most[o], -MinimizationSign(problem->Objectives()[o]) * (m.designs[i].objectives[o] - m.found_objectives[i][o]));
+        }
+        for (std::size_t o = 0; o < k; ++o) largest[problem->Objectives()[o].name] = most[o];
+        p["solver"] = spec.solver.algorithm;
+        p["front_points_found"] = front_points_found;
+        p["hypervolume_found"] = hypervolume_found;
+        p["front_points_moved"] = moved;  // of the reported front
+        p["front_points_kept"] = kept;
+        p["largest_improvement"] = largest;  // per objective, in its units (torque saved, margin gained)
+        p["cases"] = polish.cases;
+        p["failed_cases"] = polish.failed;
+        p["model_evaluations"] = polish.model_evaluations;
+        p["evaluation_time_s"] = polish.evaluation_time_s;
+        p["critical_path_s"] = polish.critical_path_s;
+      }
+      j["polish"] = p;
     }
     methods_json[ParetoMethodName(method)] = j;
   }

@@ -31,6 +31,8 @@
 //   seed = 1
 //   crossover_probability = 0.95, crossover_distribution = 10, mutation_distribution = 50
 //   mutation_probability = 0.2              # optional; default 1/(number of variables)
+//   polish = true                           # default (quasi-static fronts): an epsilon-constraint
+//                                           # solve from each front point (docs/pareto.md)
 //   [[pareto.variable]] / [[pareto.constraint]]   as in [[optimize]] (problem = "sizing")
 // Default reference point: per objective, the worst value over both methods' fronts plus
 // 10 % of the front's range (in minimisation form), stated in summary.json.
@@ -72,6 +74,9 @@ struct ParetoSpec {
   optimize::SolverOptions solver;  ///< epsilon-constraint: algorithm, tolerances, max_evaluations
   int epsilon_points = 11;
   optimize::Nsga2Options nsga2;
+  /// Polish NSGA-II's front: one epsilon-constraint solve (the solver above) from each of its
+  /// points, ε at the point's own values (optimize::PolishTask). Quasi-static fronts only.
+  bool polish = true;
   std::vector<double> reference_point;  ///< objective units; empty: automatic
   /// The closed-loop front (objectives peak_motor_power_W and t90_s,
   /// optimize/closed_loop_multi_objective.hpp): Problem 3a's settings from [pareto.co_design].

@@ -260,6 +260,9 @@ target_normal_force_N = 3000.0
        "duration_s - step_time_s = 790 ms"},
       {"mixed with a quasi-static objective", Replace(without_range, "\"t90_s\"", "\"cycle_energy_J\""),
        "study.toml:7: pareto[1].objective[2].quantity: 'cycle_energy_J' mixes closed-loop and quasi-static objectives"},
+      {"polishing asked for", Replace(without_range, "name = \"front\"\n", "name = \"front\"\nt90_range_ms = [400.0, 500.0]\n") +
+                                  "[pareto.nsga2]\npolish = true\n",
+       "study.toml:19: pareto[1].nsga2.polish: not for the closed-loop front (t90 has no gradient to polish with); allowed: false"},
   };
   CheckRefused(cases);
 }
