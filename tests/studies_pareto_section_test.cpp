@@ -135,8 +135,22 @@ TEST_CASE("a pareto section writes feasible, non-dominated fronts of both method
   const auto& header = rows[0];
   const std::size_t torque = Column(header, "peak_motor_torque_engaging_Nm"), margin = Column(header, "min_fail_safe_margin_N");
   const std::size_t spring = Column(header, "margin.spring_compressed_N"), stroke = Column(header, "margin.stroke_rad");
+  // NSGA-II's front polished: one solve per point found, each reported point moved or kept.
+  const auto& polish = methods["nsga2"]["polish"];
+  CHECK(polish["enabled"].get<bool>());
+  CHECK(polish["cases"].get<int>() == polish["front_points_found"].get<int>());
+  CHECK(polish["front_points_moved"].get<int>() + polish["front_points_kept"].get<int>() == methods["nsga2"]["front_points"].get<int>());
+  CHECK(polish["front_points_moved"].get<int>() > 0);
+  const std::size_t polished = Column(header, "polish"), moved_torque = Column(header, "moved.peak_motor_torque_engaging_Nm");
+  const std::size_t moved_margin = Column(header, "moved.min_fail_safe_margin_N");
   for (std::size_t r = 1; r < rows.size(); ++r) {
     const double t = std::stod(rows[r][torque]), m = std::stod(rows[r][margin]);
+    // A polished point is no worse than the point found in either objective, up to the
+    // feasibility tolerance × scale (1e-6 × ~0.3 N*m, 1e-6 × ~100 N) PolishAccepted allows.
+    if (rows[r][0] == "nsga2") CHECK((rows[r][polished] == "moved" || rows[r][polished] == "kept"));
+    else CHECK(rows[r][polished] == "none");
+    CHECK(std::stod(rows[r][moved_torque]) <= 1e-6);
+    CHECK(std::stod(rows[r][moved_margin]) >= -1e-3);
     // Feasible: every group's least margin ≥ 0 (within the feasibility tolerance × scale).
     CHECK(std::stod(rows[r][spring]) >= -1e-3);
     CHECK(std::stod(rows[r][stroke]) >= -1e-3);
