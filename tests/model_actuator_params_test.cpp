@@ -60,6 +60,13 @@ TEST_CASE("Validate names the field and the range and the value", "[params]") {
   CHECK_NOTHROW(Validate(p));
   p.screw.lead_angle = std::atan(1.0) * (1.0 + 1e-9);
   CHECK_THROWS_WITH(Validate(p), Catch::Contains("screw.lead_angle") && Catch::Contains("self-locking"));
+  // (16) before the kiss point grows like e^((a3 − 2 g)|x|): a3 must stay below 2 g.
+  p = {};
+  p.diaphragm.gate_gain = 1e3;
+  p.diaphragm.normal_force_curvature = 2e3 * (1.0 - 1e-12);
+  CHECK_NOTHROW(Validate(p));
+  p.diaphragm.normal_force_curvature = 2e3;
+  CHECK_THROWS_WITH(Validate(p), Catch::Contains("diaphragm.normal_force_curvature") && Catch::Contains("2 g"));
 }
 
 TEST_CASE("CastParams round-trips every field", "[params]") {

@@ -124,6 +124,32 @@ TEST_CASE("sliding slowly over an over-aiding spring (Fm < 0) the dynamic torque
   }
 }
 
+TEST_CASE("ValidateDynamics refuses Painleve's paradox at its boundary, the effective inertia's zero", "[dynamics]") {
+  // Im + rm G A > 0 must hold for G = tan(αb − atan μsk) at θ = 0, A = I k / l²: the lever
+  // inertia at which it vanishes, computed here from (D1)'s denominator.
+  ActuatorParams<double> p;
+  p.screw.static_friction = 1.0;  // > tan αb = 0.159: G_min < 0; the critical inertia is 0.32 kg m² (in range)
+  p.screw.kinetic_friction = 1.0;
+  const DynamicsParams<double> d;
+  const double g_min = std::tan(p.screw.lead_angle - std::atan(p.screw.static_friction));
+  REQUIRE(g_min < 0.0);
+  const double k = p.screw.acting_radius * std::tan(p.screw.lead_angle);
+  const double l = p.lever.slider_arm;
+  const double critical_inertia = p.motor.rotor_inertia / (p.screw.acting_radius * -g_min * k / (l * l));
+  REQUIRE(critical_inertia < 1.0);  // lever.inertia's upper bound
+  p.lever.inertia = critical_inertia * (1.0 - 1e-9);
+  CHECK_NOTHROW(ValidateDynamics(p, d));
+  CHECK_NOTHROW(Validate(p));
+  // Just below: the effective inertia of (D1) is still positive at θ = 0 for every G.
+  CHECK(p.motor.rotor_inertia + p.screw.acting_radius * g_min * p.lever.inertia * k / (l * l) > 0.0);
+  p.lever.inertia = critical_inertia * (1.0 + 1e-9);
+  CHECK_THROWS_WITH(ValidateDynamics(p, d), Catch::Contains("lever.inertia") && Catch::Contains("Painleve"));
+  // A back-drivable screw (μsk < tan αb) has G > 0: any lever inertia in range is accepted.
+  ActuatorParams<double> back_drivable;
+  back_drivable.lever.inertia = 1.0;
+  CHECK_NOTHROW(ValidateDynamics(back_drivable, d));
+}
+
 TEST_CASE("stick-slip law: stuck exactly inside the static range - slipping outside", "[dynamics][friction]") {
   ActuatorParams<double> p;
   DynamicsParams<double> d;
