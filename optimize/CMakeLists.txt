@@ -10,6 +10,7 @@ add_library(clutchopt_optimize STATIC
   pid_tuning.cpp
   quasi_static_design.cpp
   robust_sizing.cpp
+  robust_target.cpp
   solver.cpp)
 add_library(clutchopt::optimize ALIAS clutchopt_optimize)
 set_target_properties(clutchopt_optimize PROPERTIES EXPORT_NAME optimize)

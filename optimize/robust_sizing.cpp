@@ -201,13 +201,17 @@ void RobustSizingProblem::CompleteStart(std::span<double> x) const {
   x[bound] = std::clamp(peak, info.lower, info.upper);
 }
 
-FailureEstimate EstimateFailure(const std::string& name, int failures, int samples) {
+FailureEstimate EstimateFailure(const std::string& name, int failures, int samples, double confidence) {
   if (samples <= 0 || failures < 0 || failures > samples) throw std::invalid_argument("EstimateFailure: need 0 <= failures <= samples, samples > 0");
+  if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("EstimateFailure: confidence in (0, 1)");
   using boost::math::binomial_distribution;
-  FailureEstimate e{name, failures, samples, double(failures) / double(samples), 0.0, 1.0};
-  // Clopper-Pearson: the exact two-sided 95 % interval of a binomial proportion.
+  FailureEstimate e{name, failures, samples, double(failures) / double(samples), 0.0, 1.0, confidence, 1.0};
+  // Clopper-Pearson: the exact two-sided 95 % interval of a binomial proportion, and its
+  // one-sided bound at `confidence` (Boost's find_upper_bound_on_p(n, k, a) solves
+  // P(Binomial(n, p) ≤ k) = a for p; it returns 1 at k = n).
   e.lower95 = binomial_distribution<>::find_lower_bound_on_p(samples, failures, 0.025);
   e.upper95 = binomial_distribution<>::find_upper_bound_on_p(samples, failures, 0.025);
+  e.upper_bound = binomial_distribution<>::find_upper_bound_on_p(samples, failures, 1.0 - confidence);
   return e;
 }
 

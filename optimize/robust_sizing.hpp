@@ -26,7 +26,8 @@
 // does not fit. mean − κ sd is C∞ wherever s_i > 0 (a row with s_i = 0, a limit no sample
 // moves, keeps its nominal form), costs no variables, and its Jet gradient is exact. What it
 // assumes is the normal shape of g_i: the fresh-sample re-estimate (AssessUnderUncertainty)
-// measures the failure probability the robust optimum actually has.
+// measures the failure probability the robust optimum actually has, and a failure target
+// (optimize/robust_target.hpp) corrects κ per limit on calibration samples until it holds.
 //
 // Robust objective by the epigraph over the travel, as in Problem 1: minimise t with
 //   t − (q̄_k + κ_f s_k) ≥ 0  and  t + (q̄_k − κ_f s_k) ≥ 0  at every grid point k
@@ -116,7 +117,10 @@ class RobustSizingProblem : public Problem {
 };
 
 /// A failure probability estimated from `failures` of `samples` independent trials, with
-/// the exact (Clopper-Pearson) 95 % interval.
+/// the exact (Clopper-Pearson) two-sided 95 % interval and the exact one-sided upper bound at
+/// `confidence`: the p at which P(Binomial(samples, p) ≤ failures) = 1 − confidence (1 at
+/// failures = samples). The one-sided bound is what a target is certified with
+/// (optimize/robust_target.hpp); at confidence 0.975 it equals upper95.
 struct FailureEstimate {
   std::string name;      ///< the constraint's name, "any limit", ...
   int failures = 0;
@@ -124,8 +128,10 @@ struct FailureEstimate {
   double probability = 0.0;
   double lower95 = 0.0;
   double upper95 = 0.0;
+  double confidence = 0.95;  ///< of upper_bound, in (0, 1)
+  double upper_bound = 1.0;  ///< one-sided Clopper-Pearson upper bound at `confidence`
 };
-FailureEstimate EstimateFailure(const std::string& name, int failures, int samples);
+FailureEstimate EstimateFailure(const std::string& name, int failures, int samples, double confidence = 0.95);
 
 /// One design under a sample set: per sample the worst value of every constraint of the
 /// spec (exact over the travel: MinimumOverTravel from travel_from to lp*; at_target at lp*;

@@ -13,6 +13,7 @@
 
 #include "optimize/gradient_check.hpp"
 #include "optimize/robust_sizing.hpp"
+#include "optimize/robust_target.hpp"
 #include "optimize/solver.hpp"
 
 namespace optimize_robust_sizing_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -211,6 +212,176 @@ TEST_CASE("Clopper-Pearson interval of a failure probability", "[optimize][robus
   CHECK(ten.lower95 == Approx(0.0490).margin(5e-4));
   CHECK(ten.upper95 == Approx(0.1762).margin(5e-4));
   CHECK_THROWS_AS(EstimateFailure("x", 3, 2), std::invalid_argument);
+  // One-sided bounds: 0 of n at c is 1 − (1 − c)^(1/n); 12 of 1000 at 0.95 is the Beta(13, 988)
+  // 0.95 quantile, 0.0193702 (scipy.stats.beta.ppf(0.95, 13, 988)); at c = 0.975 the bound is
+  // the two-sided 95 % interval's upper end.
+  CHECK(EstimateFailure("x", 0, 1000, 0.95).upper_bound == Approx(1.0 - std::pow(0.05, 1e-3)).epsilon(1e-9));
+  CHECK(EstimateFailure("x", 12, 1000, 0.95).upper_bound == Approx(0.019370199285059248).epsilon(1e-9));
+  CHECK(EstimateFailure("x", 10, 100, 0.975).upper_bound == Approx(ten.upper95).epsilon(1e-12));
+  CHECK(EstimateFailure("x", 7, 7, 0.95).upper_bound == 1.0);
+  CHECK_THROWS_AS(EstimateFailure("x", 1, 2, 1.0), std::invalid_argument);
+}
+
+TEST_CASE("failure target thresholds: the certificate's and the calibration's counts from the binomial", "[optimize][robust][target]") {
+  // Expected values from scipy (beta.ppf for the bounds, brentq on binom.cdf for p_aim):
+  // k_max = the most k with beta.ppf(c, k + 1, M − k) ≤ α; binom.cdf(k_max, M, p_aim) = c;
+  // k_aim = the most k with beta.ppf(c, k + 1, C − k) ≤ p_aim.
+  struct Row {
+    int calibration, certification;
+    double alpha, confidence;
+    int k_max;
+    double p_aim;
+    int k_aim;
+  };
+  for (const Row& row : {Row{1000, 1000, 0.05, 0.95, 38, 0.02945585195742848, 20},
+                         Row{20000, 20000, 0.01, 0.95, 176, 0.0077889477330418564, 135},
+                         Row{4000, 4000, 0.01, 0.95, 29, 0.005403505485559322, 13}}) {
+    CAPTURE(row.certification, row.alpha);
+    FailureTarget target;
+    target.failure_probability = row.alpha;
+    target.confidence = row.confidence;
+    const TargetThresholds t = ThresholdsOf(target, row.calibration, row.certification);
+    CHECK(t.most_certified_failures == row.k_max);
+    CHECK(t.aimed_probability == Approx(row.p_aim).epsilon(1e-8));
+    CHECK(t.most_calibration_failures == row.k_aim);
+  }
+  // 2000 certification samples at c = 0.99 show 1 % with up to 9 failures (p_aim 0.00206762),
+  // but 2000 calibration samples cannot show 0.2 % at 0.99 (that needs 2225: ln 0.01 / ln(1 − p_aim) = 2224.98).
+  FailureTarget strict;
+  strict.confidence = 0.99;
+  const TargetThresholds t = ThresholdsOf(strict, 2000, 2000);
+  CHECK(t.most_certified_failures == 9);
+  CHECK(t.aimed_probability == Approx(0.002067619009298965).epsilon(1e-8));
+  CHECK(t.most_calibration_failures == -1);
+  CHECK(LeastSamplesToShow(t.aimed_probability, 0.99) == 2225);
+  // 0 failures of n show 1 % at 95 % from n = 299 on (ln 0.05 / ln 0.99 = 298.07), 5 % at 99 % from 90.
+  CHECK(LeastSamplesToShow(0.01, 0.95) == 299);
+  CHECK(LeastSamplesToShow(0.05, 0.99) == 90);
+  strict.confidence = 0.95;
+  CHECK(ThresholdsOf(strict, 1000, 298).most_certified_failures == -1);
+  CHECK(ThresholdsOf(strict, 1000, 299).most_certified_failures == 0);
+}
+
+namespace {
+
+// A skewed margin: the preload scatters by δ = a (e^{σ Z} − e^{σ²/2}), Z standard normal (a
+// shifted lognormal of mean 0 and a long upper tail). The fail-safe margin at the target is
+// Fc − k (x + δ − C) (eq. 35), so the limit fails exactly when δ > t = x_nominal − x, and
+//   P(fail | x) = 1 − Φ(ln(t / a + e^{σ²/2}) / σ)         (closed form)
+// mean − κ sd with κ = Φ⁻¹(1 − α) puts t at κ sd(δ) = κ a √((e^{σ²} − 1) e^{σ²}): for σ = 0.5 and
+// α = 5 % that is P = 6.57 % (scipy: 1 − norm.cdf(log(1.6449·0.60395 + 1.13315) / 0.5)).
+constexpr double kSkewScale = 100.0, kSkewSigma = 0.5;
+
+std::vector<ActuatorParams<double>> SkewedSamples(const ActuatorParams<double>& base, int n, unsigned seed) {
+  std::vector<ActuatorParams<double>> samples;
+  for (double z : Normals(n, seed)) {
+    ActuatorParams<double> p = base;
+    p.spring.preload += kSkewScale * (std::exp(kSkewSigma * z) - std::exp(0.5 * kSkewSigma * kSkewSigma));
+    samples.push_back(p);
+  }
+  return samples;
+}
+
+double SkewedFailureProbability(double nominal, double x) {
+  const double argument = (nominal - x) / kSkewScale + std::exp(0.5 * kSkewSigma * kSkewSigma);
+  return argument <= 0.0 ? 1.0 : 0.5 * std::erfc(std::log(argument) / kSkewSigma / std::sqrt(2.0));
+}
+
+std::vector<OptimizationResult> SolveByIpopt(const RobustSizingProblem& problem) {
+  SolverOptions options;
+  options.algorithm = "ipopt";
+  return {Solve(problem, options)};
+}
+
+}  // namespace
+
+TEST_CASE("failure target: a skewed limit that mean - k sd misses, corrected and certified (closed form)", "[optimize][robust][target]") {
+  const ActuatorParams<double> base;
+  const LinearAid aid = AidAtTarget(base);
+  const double margin = 200.0, alpha = 0.05;
+  const double nominal = (aid.fc - margin) / aid.k + aid.c;
+  RobustSizingSpec spec;
+  spec.design = LargestAidSpec(margin);
+  spec.deviation = {SampleDeviation::additive};
+  spec.samples = SkewedSamples(base, 200, 21);
+  spec.constraint_k_sd = 1.6448536269514722;  // Φ⁻¹(0.95)
+  FailureTarget target;
+  target.failure_probability = alpha;
+  target.confidence = 0.95;
+  // The uncorrected rule misses α: about the population's 6.57 % (its sd from 200 samples).
+  const OptimizationResult uncorrected = SolveByIpopt(RobustSizingProblem(base, spec)).front();
+  REQUIRE(uncorrected.feasible);
+  CHECK(SkewedFailureProbability(nominal, uncorrected.x[0]) > 0.055);
+  // Three independent sets: SAA (seed 21), calibration (22), certification (23).
+  const auto calibration = SkewedSamples(base, 1000, 22);
+  const TargetCalibration c = CalibrateToTarget(base, spec, target, calibration, 1000, SolveByIpopt);
+  REQUIRE(c.met);
+  CHECK(c.reason.empty());
+  CHECK(c.thresholds.most_calibration_failures == 20);
+  REQUIRE(c.steps.size() >= 2);
+  CHECK(c.steps.front().limits[0].kappa == spec.constraint_k_sd);
+  CHECK(c.steps.front().limits[0].failures > 20);  // the uncorrected design fails the calibration too
+  CHECK_FALSE(c.steps.front().met);
+  const double x = c.results.front().x[0];
+  const double corrected = c.kappa_by_name.at("fail_safe_at_target");
+  CHECK(corrected > spec.constraint_k_sd);
+  // The calibrated design's true failure probability (closed form) is within α, and near the
+  // 20 of 1000 the calibration aims at (not far more conservative).
+  const double p = SkewedFailureProbability(nominal, x);
+  CHECK(p <= alpha);
+  CHECK(p > 0.012);
+  CHECK(p < 0.03);
+  // Its limit is tight: the 21st worst calibration margin sits on the bound within the tolerance.
+  const LimitCalibration& chosen = c.steps[static_cast<std::size_t>(c.chosen)].limits[0];
+  CHECK(chosen.binding);
+  CHECK(chosen.shortfall <= 0.0);
+  CHECK(chosen.shortfall >= -target.tolerance_sd * chosen.spread);
+  CHECK(chosen.failures <= 20);
+  // Certified on 1000 fresh draws (seed 23): failures counted by hand from the closed form of
+  // the margin, and the bound within α.
+  const auto fresh = SkewedSamples(base, 1000, 23);
+  const std::vector<SampleDeviation> deviation = {SampleDeviation::additive};
+  const UncertaintyAssessment a = AssessUnderUncertainty(base, spec.design, deviation, std::vector<double>{x}, fresh);
+  const TargetCertificate certificate = Certify(a, {"fail_safe_at_target"}, target);
+  int failures = 0;
+  for (const auto& sample : fresh) failures += sample.spring.preload - base.spring.preload > nominal - x ? 1 : 0;
+  REQUIRE(certificate.limits.size() == 1);
+  CHECK(certificate.limits[0].estimate.failures == failures);
+  CHECK(certificate.limits[0].estimate.upper_bound == Approx(EstimateFailure("", failures, 1000, 0.95).upper_bound));
+  CHECK(certificate.limits[0].met);
+  CHECK(certificate.met);
+  // The uncorrected design on the same fresh draws: more failures than the certificate allows.
+  const UncertaintyAssessment before = AssessUnderUncertainty(base, spec.design, deviation, uncorrected.x, fresh);
+  CHECK_FALSE(Certify(before, {"fail_safe_at_target"}, target).met);
+}
+
+TEST_CASE("failure target: not met when the design space cannot hold the corrected limit", "[optimize][robust][target]") {
+  // The preload's lower bound lies between the uncorrected robust optimum and the design the
+  // skewed tail needs (closed form: t = a (e^{σ z} − e^{σ²/2}), z = Φ⁻¹(1 − p)), so the
+  // uncorrected problem is feasible and the corrected one is not.
+  const ActuatorParams<double> base;
+  const LinearAid aid = AidAtTarget(base);
+  const double margin = 200.0;
+  const double nominal = (aid.fc - margin) / aid.k + aid.c;
+  RobustSizingSpec spec;
+  spec.design = LargestAidSpec(margin);
+  spec.deviation = {SampleDeviation::additive};
+  spec.samples = SkewedSamples(base, 200, 21);
+  spec.constraint_k_sd = 1.6448536269514722;
+  const double uncorrected = SolveByIpopt(RobustSizingProblem(base, spec)).front().x[0];
+  const double needed = nominal - kSkewScale * (std::exp(kSkewSigma * 2.0537489) - std::exp(0.5 * kSkewSigma * kSkewSigma));  // z = Φ⁻¹(0.98)
+  REQUIRE(needed < uncorrected - 10.0);
+  spec.design.variables[0].lower = 0.5 * (needed + uncorrected);
+  FailureTarget target;
+  target.failure_probability = 0.05;
+  const TargetCalibration c = CalibrateToTarget(base, spec, target, SkewedSamples(base, 1000, 22), 1000, SolveByIpopt);
+  CHECK_FALSE(c.met);
+  CHECK(c.chosen == -1);
+  CHECK_FALSE(c.reason.empty());
+  CHECK_FALSE(c.steps.back().met);
+  // Too few samples to show the target at all: refused before any solve.
+  CHECK_THROWS_WITH(CalibrateToTarget(base, spec, target, SkewedSamples(base, 1000, 22), 50, SolveByIpopt),
+                    Catch::Contains("at least 59 are needed"));
 }
 
 TEST_CASE("robust Problem 1: exact Jet gradients of the SAA objective and constraints against central differences", "[optimize][robust][gradient]") {
