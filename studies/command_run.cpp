@@ -1,6 +1,8 @@
 // `clutchopt run STUDY.toml`: runs every section of a study file into results/.
 // Exit codes: 0 done; 2 bad input (nothing written); 3 finished, but some cases of a
-// many-case section failed (recorded in cases.sqlite, counted in summary.json); 1 other errors.
+// many-case section failed (recorded in cases.sqlite, counted in summary.json) or a section
+// did not meet what it was asked for (listed in summary.json's requirements_not_met, e.g. a
+// [[robust]] failure target); 1 other errors.
 // Under mpirun every rank runs this; rank 0 alone prints, writes and owns the case database.
 #include <cstdio>
 #include <cstdlib>
@@ -54,9 +56,13 @@ void RegisterRunCommand(CLI::App& app) {
     options->cluster = nullptr;
     cluster.reset();
     std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", outcome.folder.c_str());
-    if (outcome.failed_cases > 0) {
+    for (const auto& why : outcome.requirements_not_met) std::fprintf(stderr, "clutchopt: not met: %s\n", why.c_str());
+    if (outcome.failed_cases > 0)
       std::fprintf(stderr, "clutchopt: %lld of %lld cases failed (status 'failed' in cases.sqlite); exit code 3\n",
                    static_cast<long long>(outcome.failed_cases), static_cast<long long>(outcome.cases));
+    if (!outcome.requirements_not_met.empty())
+      std::fprintf(stderr, "clutchopt: %zu requirement(s) not met; exit code 3\n", outcome.requirements_not_met.size());
+    if (outcome.failed_cases > 0 || !outcome.requirements_not_met.empty()) {
       std::fflush(stderr);
       std::exit(3);
     }

@@ -31,6 +31,11 @@ constexpr auto kRobustFields = [](RobustSectionSpec& spec, auto&& visit) {
   visit(spec.objective_k_sd, SettingInfo{"objective_k_sd", "", 0.0, 10.0});
   visit(spec.validation_samples, SettingInfo{"validation_samples", "", 10, kMaxValidationSamples});
   visit(spec.validation_seed, SettingInfo{"validation_seed", "", 0, 4294967295.0});
+  // A target's keys (only with failure_probability). 0.9999: a certificate at 1 − 1e-4 needs
+  // 10 / p fresh samples already; beyond that a run cannot afford the samples.
+  visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
+  visit(spec.calibration_samples, SettingInfo{"calibration_samples", "", 100, kMaxValidationSamples});
+  visit(spec.calibration_seed, SettingInfo{"calibration_seed", "", 0, 4294967295.0});
 };
 
 // The failure probability, another way to give k_sd (not both): k_sd = Phi^-1(1 - p).
@@ -45,6 +50,13 @@ constexpr auto kFailureProbabilityFields = [](FailureProbability& f, auto&& visi
 
 }  // namespace
 
+FailureTarget TargetOf(const RobustSectionSpec& spec) {
+  FailureTarget target;
+  target.failure_probability = spec.failure_probability.value_or(0.5);
+  target.confidence = spec.confidence;
+  return target;
+}
+
 RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
   std::vector<std::string> other_keys = {"name", "title", "k_sd_by_constraint", "nominal_constraints", "sizing"};
   for (const char* key : kUncertainInputKeys) other_keys.emplace_back(key);
@@ -58,6 +70,12 @@ RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
   FailureProbability failure;
   ReadSettingValues(context, failure, kFailureProbabilityFields);
   if (failure.p) spec.k_sd = boost::math::quantile(boost::math::normal_distribution<>(), 1.0 - *failure.p);
+  spec.failure_probability = failure.p;
+  if (!failure.p)
+    for (const char* key : {"confidence", "calibration_samples", "calibration_seed"})
+      if (const toml::node* node = context.table.get(key))
+        throw InputError(context.Where(node) + context.Field(key) + ": belongs to a failure target; give failure_probability " +
+                         "(k_sd alone holds the limits by mean - k_sd sd, with no target to certify)");
 
   const toml::table* sizing = context.Table("sizing");
   if (!sizing)
@@ -109,6 +127,32 @@ RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
   if (spec.validation_seed == spec.inputs.seed)
     throw InputError(context.Where(context.table.get("validation_seed")) + context.Field("validation_seed") +
                      ": equals seed; the fresh samples need another seed than the SAA sample set");
+  if (spec.failure_probability) {
+    // The three sample sets must be independent: a certificate on samples that also chose
+    // the design would be biased towards passing.
+    const auto where = [&](const char* key) { return context.Where(context.table.get(key)) + context.Field(key); };
+    if (spec.calibration_seed == spec.inputs.seed || spec.calibration_seed == spec.validation_seed)
+      throw InputError(where("calibration_seed") + ": " + std::to_string(spec.calibration_seed) +
+                       " equals seed or validation_seed; the calibration samples need a seed of their own");
+    const FailureTarget target = TargetOf(spec);
+    const TargetThresholds t = ThresholdsOf(target, spec.calibration_samples, spec.validation_samples);
+    if (t.most_certified_failures < 0)
+      throw InputError(where("validation_samples") + ": " + std::to_string(spec.validation_samples) +
+                       " fresh samples cannot certify failure_probability " + FormatNumber(*spec.failure_probability) +
+                       " at confidence " + FormatNumber(spec.confidence) + " even with no failure; at least " +
+                       std::to_string(LeastSamplesToShow(*spec.failure_probability, spec.confidence)) + " are needed");
+    if (t.most_calibration_failures < 0)
+      throw InputError(where("calibration_samples") + ": " + std::to_string(spec.calibration_samples) +
+                       " calibration samples cannot show the aimed failure probability " + FormatNumber(t.aimed_probability) +
+                       " at confidence " + FormatNumber(spec.confidence) + "; at least " +
+                       std::to_string(LeastSamplesToShow(t.aimed_probability, spec.confidence)) + " are needed");
+    RobustSizingSpec limits_of;
+    limits_of.design = spec.sizing.design;
+    limits_of.nominal_constraints = spec.nominal_constraints;
+    limits_of.constraint_k_sd_by_name = spec.k_sd_by_constraint;
+    if (TargetedLimits(limits_of, target).empty())
+      throw InputError(where("failure_probability") + ": every limit is nominal or has its own k_sd; no limit to hold to it");
+  }
   return spec;
 }
 
@@ -159,17 +203,56 @@ RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<doub
   problem->CompleteStart(o.robust_start);
   o.robust_start_assessment = Assess(*problem, o.robust_start, spec.sizing.options);
   o.robust_gradient_check = CheckGradients(*problem, o.robust_start);
-  std::fprintf(stderr, " robust:");
-  o.robust = RunSolvers(*problem, spec.sizing, o.robust_start);
+  if (spec.failure_probability) {
+    // κ per limit tuned on the calibration samples (a seed of their own), the design then
+    // certified once on the fresh samples, which took no part in choosing it.
+    const FailureTarget target = TargetOf(spec);
+    o.targeted_limits = TargetedLimits(robust, target);
+    const auto calibration = DrawParameterSets(spec.inputs, spec.calibration_seed, spec.calibration_samples, base);
+    int step = 0;
+    const RobustSolve solve = [&](const RobustSizingProblem& p) {
+      std::fprintf(stderr, " robust %d:", ++step);
+      return RunSolvers(p, spec.sizing, o.robust_start);
+    };
+    try {
+      o.calibration = CalibrateToTarget(base, robust, target, calibration, spec.validation_samples, solve);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(where + error.what());
+    }
+    o.robust = o.calibration.results;
+    // constraints.csv's start column: the start under the κ the reported optimum was solved with.
+    RobustSizingSpec corrected = robust;
+    corrected.constraint_k_sd_by_name = o.calibration.kappa_by_name;
+    if (!corrected.constraint_k_sd_by_name.empty())
+      o.robust_start_assessment = Assess(RobustSizingProblem(base, corrected), o.robust_start, spec.sizing.options);
+    if (!o.calibration.met) o.requirements_not_met.push_back("calibration: " + o.calibration.reason);
+  } else {
+    std::fprintf(stderr, " robust:");
+    o.robust = RunSolvers(*problem, spec.sizing, o.robust_start);
+  }
   const auto& best = o.robust.front();
   o.robust_figures = problem->nominal().Figures(problem->nominal().ParamsAt(best.x));
 
-  const auto fresh = DrawParameterSets(spec.inputs, spec.validation_seed, spec.validation_samples, base);
+  // Plain independent draws: the Clopper-Pearson bound is exact for independent trials only
+  // (a Latin hypercube's strata make the failures dependent).
+  UncertainInputs independent = spec.inputs;
+  independent.sampling = UncertainSampling::plain;
+  const auto fresh = DrawParameterSets(independent, spec.validation_seed, spec.validation_samples, base);
   const auto& nominal_x = o.nominal.results.front().x;
   o.nominal_in_sample = AssessUnderUncertainty(base, robust.design, robust.deviation, nominal_x, robust.samples, spec.nominal_constraints);
   o.robust_in_sample = AssessUnderUncertainty(base, robust.design, robust.deviation, best.x, robust.samples, spec.nominal_constraints);
   o.nominal_fresh = AssessUnderUncertainty(base, robust.design, robust.deviation, nominal_x, fresh, spec.nominal_constraints);
   o.robust_fresh = AssessUnderUncertainty(base, robust.design, robust.deviation, best.x, fresh, spec.nominal_constraints);
+  if (spec.failure_probability) {
+    const FailureTarget target = TargetOf(spec);
+    o.certificate = Certify(o.robust_fresh, o.targeted_limits, target);
+    for (const auto& limit : o.certificate.limits)
+      if (!limit.met)
+        o.requirements_not_met.push_back(
+            "limit '" + limit.estimate.name + "': " + std::to_string(limit.estimate.failures) + " of " +
+            std::to_string(limit.estimate.samples) + " fresh samples fail; its upper bound " + FormatNumber(limit.estimate.upper_bound) +
+            " at confidence " + FormatNumber(target.confidence) + " exceeds failure_probability " + FormatNumber(target.failure_probability));
+  }
   o.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return o;
 }
@@ -193,6 +276,49 @@ Json AssessmentJson(const UncertaintyAssessment& a) {
           {"peak_mean", a.peak_mean},
           {"peak_sd", a.peak_sd},
           {"peak_quantile95", a.peak_quantile95}};
+}
+
+Json TargetJson(const RobustSectionSpec& spec, const RobustOutcome& o) {
+  const TargetCalibration& c = o.calibration;
+  Json steps = Json::array();
+  for (const auto& step : c.steps) {
+    Json limits = Json::array();
+    for (const auto& l : step.limits)
+      limits.push_back({{"name", l.name}, {"k_sd", l.kappa}, {"calibration_failures", l.failures}, {"shortfall", l.shortfall},
+                        {"spread", l.spread}, {"binding", l.binding}});
+    steps.push_back({{"objective", step.objective}, {"feasible", step.feasible}, {"met", step.met}, {"status", step.status},
+                     {"limits", limits}});
+  }
+  Json certificate = Json::array();
+  for (const auto& l : o.certificate.limits) {
+    Json e = EstimateJson(l.estimate);
+    e["confidence"] = l.estimate.confidence;
+    e["upper_bound"] = l.estimate.upper_bound;
+    e["met"] = l.met;
+    certificate.push_back(e);
+  }
+  Json kappa = Json::object();
+  for (const auto& [name, k] : c.kappa_by_name) kappa[name] = k;
+  return {{"failure_probability", *spec.failure_probability},
+          {"confidence", spec.confidence},
+          {"limits", o.targeted_limits},
+          {"calibration_samples", spec.calibration_samples},
+          {"calibration_seed", spec.calibration_seed},
+          {"calibration_sampling", UncertainSamplingName(spec.inputs.sampling)},
+          {"certification_samples", spec.validation_samples},
+          {"certification_seed", spec.validation_seed},
+          {"certification_sampling", "plain"},
+          {"most_certified_failures", c.thresholds.most_certified_failures},
+          {"aimed_probability", c.thresholds.aimed_probability},
+          {"most_calibration_failures", c.thresholds.most_calibration_failures},
+          {"calibration_met", c.met},
+          {"calibration_converged", c.converged},
+          {"calibration_reason", c.reason},
+          {"chosen_step", c.chosen},
+          {"k_sd_by_constraint", kappa},
+          {"steps", steps},
+          {"certificate", certificate},
+          {"met", c.met && o.certificate.met}};
 }
 
 std::string EstimateText(const FailureEstimate& e) {
@@ -239,6 +365,14 @@ Json RunRobustSection(const TomlContext& section, const ResolvedParameters& para
     probability_rows(o.nominal_fresh.by_constraint[c].name + " violated", o.nominal_fresh.by_constraint[c],
                      o.robust_fresh.by_constraint[c]);
   probability_rows("fail-safe margin < 0", o.nominal_fresh.fail_safe_negative, o.robust_fresh.fail_safe_negative);
+  for (const auto& limit : o.certificate.limits) {
+    const auto& name = limit.estimate.name;
+    const auto at = std::find(o.nominal_fresh.constraint_names.begin(), o.nominal_fresh.constraint_names.end(), name) -
+                    o.nominal_fresh.constraint_names.begin();
+    const FailureEstimate& n = o.nominal_fresh.by_constraint[static_cast<std::size_t>(at)];
+    row("P(" + name + " violated) fresh one-sided upper bound at confidence " + FormatNumber(spec.confidence), "1",
+        EstimateFailure(name, n.failures, n.samples, spec.confidence).upper_bound, limit.estimate.upper_bound);
+  }
   row("P(any limit violated) on the SAA samples", "1", o.nominal_in_sample.any.probability, o.robust_in_sample.any.probability);
   out.Write(prefix + "comparison.csv", table.str());
 
@@ -257,6 +391,24 @@ Json RunRobustSection(const TomlContext& section, const ResolvedParameters& para
     samples << '\n';
   }
   out.Write(prefix + "samples.csv", samples.str());
+
+  // calibration.csv: each κ step of a target, one row per limit.
+  if (spec.failure_probability) {
+    std::ostringstream steps;
+    steps << "step,limit,k_sd,calibration_failures,calibration_samples,most_allowed_failures,shortfall,spread,binding,"
+             "objective,feasible,met,status\n";
+    for (std::size_t k = 0; k < o.calibration.steps.size(); ++k) {
+      const CalibrationStep& step = o.calibration.steps[k];
+      for (const auto& limit : step.limits)
+        steps << k << ',' << limit.name << ',' << FormatNumber(limit.kappa) << ',' << limit.failures << ','
+              << spec.calibration_samples << ',' << o.calibration.thresholds.most_calibration_failures << ','
+              << FormatNumber(limit.shortfall) << ',' << FormatNumber(limit.spread) << ',' << (limit.binding ? 1 : 0) << ','
+              << FormatNumber(step.objective) << ',' << (step.feasible ? 1 : 0) << ',' << (step.met ? 1 : 0) << ",\""
+              << step.status << "\"\n";
+    }
+    out.Write(prefix + "calibration.csv", steps.str());
+    files.push_back(prefix + "calibration.csv");
+  }
 
   // validation.csv: every fresh sample at both optima, one block per design (gnuplot index 0, 1).
   std::ostringstream validation;
@@ -344,11 +496,23 @@ Json RunRobustSection(const TomlContext& section, const ResolvedParameters& para
       {"wall_time_s", o.wall_time_s},
       {"parameters", ParametersToJson(params)},
       {"files", files}};
+  if (spec.failure_probability) {
+    summary["formulation"] = "mean - k_sd sd of every constraint row over the SAA samples, k_sd corrected per limit on the "
+                             "calibration samples; the limits certified on the fresh samples (one-sided Clopper-Pearson); "
+                             "objective: peak over the travel of mean + objective_k_sd sd of |q| (epigraph)";
+    summary["target"] = TargetJson(spec, o);
+  }
+  summary["requirements_not_met"] = o.requirements_not_met;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   std::fprintf(stderr, "\nclutchopt: %s: P(any limit violated) on %d fresh samples: nominal %s, robust %s; peak %.6g -> %.6g %s\n",
                spec.name.c_str(), spec.validation_samples, EstimateText(o.nominal_fresh.any).c_str(),
                EstimateText(o.robust_fresh.any).c_str(), o.nominal.after.peak_motor_torque_engaging_Nm,
                o.robust_figures.peak_motor_torque_engaging_Nm, peak_unit.c_str());
+  for (const auto& limit : o.certificate.limits)
+    std::fprintf(stderr, "clutchopt: %s: %s: %d of %d fresh samples fail, %.4g [95 %%: %.4g, %.4g]; upper bound %.4g at confidence %g: %s %g\n",
+                 spec.name.c_str(), limit.estimate.name.c_str(), limit.estimate.failures, limit.estimate.samples,
+                 limit.estimate.probability, limit.estimate.lower95, limit.estimate.upper95, limit.estimate.upper_bound,
+                 spec.confidence, limit.met ? "within" : "NOT within", *spec.failure_probability);
   return summary;
 }
 

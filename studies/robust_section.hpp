@@ -6,13 +6,19 @@
 //   name = "robust_fitted_downward"        # output sub-folder
 //   title = "..."
 //   samples = 64                           # N, the fixed SAA sample set, [2, 2000]
-//   k_sd = 2.326                           # κ of every limit, [0, 10] ...
-//   failure_probability = 0.01             # ... or κ = Φ⁻¹(1 − p), p in (0, 0.5] (not both)
+//   k_sd = 2.326                           # κ of every limit, [0, 10] (no target) ...
+//   failure_probability = 0.01             # ... or a target: at most p per limit, [1e-12, 0.5]
+//                                          #   (not both); κ starts at Φ⁻¹(1 − p) and is
+//                                          #   corrected per limit (optimize/robust_target.hpp)
+//   confidence = 0.95                      # of the target's certificate, [0.5, 0.9999]
+//   calibration_samples = 2000             # samples that tune κ, [100, 100000]
+//   calibration_seed = 3                   # their seed (differs from seed and validation_seed)
 //   k_sd_by_constraint = { stroke = 1.0 }  # optional κ per named constraint
 //   nominal_constraints = ["spring_open_length"]  # optional: limits on the drawing's values,
 //                                          # held at the nominal parameters as in Problem 1
 //   objective_k_sd = 0.0                   # κ_f: 0 = the mean of the peak, [0, 10]
-//   validation_samples = 4000              # fresh samples, [10, 100000]
+//   validation_samples = 4000              # fresh samples, [10, 100000]: plain independent
+//                                          #   draws whatever `sampling` says (they certify)
 //   validation_seed = 2                    # their seed (must differ from `seed`)
 //   # the uncertain inputs (studies/uncertain_inputs.hpp):
 //   diaphragm_fit = "../results/fit_diaphragms/downward_poly5/summary.json"
@@ -24,10 +30,15 @@
 //   ...
 // A design variable that is also toleranced follows the design: additively for a tolerance
 // in SI units, relatively for a _percent one (optimize/robust_sizing.hpp).
+// With a target, a limit held by `failure_probability` is certified when the one-sided
+// Clopper-Pearson bound of its failures on the validation samples, at `confidence`, is
+// within p; when the calibration cannot reach the target or a limit is not certified the
+// section still writes everything and lists why in summary.json's requirements_not_met, and
+// `clutchopt run` exits 3.
 // Writes summary.json, comparison.csv (nominal vs robust optimum: variables, peak at the
 // nominal parameters, SAA statistics, fresh-sample failure probabilities with 95 %
 // intervals), variables.csv, constraints.csv and history/convergence of the robust problem,
-// samples.csv (the SAA sample set), validation.csv (every fresh sample at both optima) and
+// samples.csv (the SAA sample set), calibration.csv (a target's κ steps), validation.csv (every fresh sample at both optima) and
 // validation.{gp,png,svg} (empirical CDFs of the least fail-safe margin and the peak).
 #pragma once
 
@@ -35,10 +46,12 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "optimize/robust_sizing.hpp"
+#include "optimize/robust_target.hpp"
 #include "studies/json_fwd.hpp"
 #include "studies/optimize_section.hpp"
 #include "studies/output_directory.hpp"
@@ -56,6 +69,10 @@ struct RobustSectionSpec {
   UncertainInputs inputs;
   int samples = 64;
   double k_sd = 2.0;
+  std::optional<double> failure_probability;  ///< set: a target per limit, certified
+  double confidence = 0.95;                   ///< of the certificate (one-sided)
+  int calibration_samples = 2000;
+  std::uint64_t calibration_seed = 3;
   std::map<std::string, double> k_sd_by_constraint;
   std::vector<std::string> nominal_constraints;
   double objective_k_sd = 0.0;
@@ -65,6 +82,9 @@ struct RobustSectionSpec {
 
 /// Reads one [[robust]] table (and its fit summaries); throws InputError "file:line: field: ...".
 RobustSectionSpec ReadRobustSpec(const TomlContext& context);
+
+/// The target of a spec with failure_probability (optimize/robust_target.hpp).
+optimize::FailureTarget TargetOf(const RobustSectionSpec& spec);
 
 /// The sampled parameter sets of `inputs` with `seed`, `count` of them, around `base`, and
 /// how each design variable of `design` follows the design.
@@ -83,6 +103,11 @@ struct RobustOutcome {
   optimize::DesignFigures robust_figures;           ///< at the nominal parameters
   optimize::UncertaintyAssessment nominal_in_sample, robust_in_sample;  ///< on the SAA samples
   optimize::UncertaintyAssessment nominal_fresh, robust_fresh;          ///< on the fresh samples
+  // A target's calibration and certificate (failure_probability given).
+  std::vector<std::string> targeted_limits;
+  optimize::TargetCalibration calibration;
+  optimize::TargetCertificate certificate;
+  std::vector<std::string> requirements_not_met;  ///< empty: met (or no target)
   std::vector<std::vector<double>> sample_values;   ///< the SAA samples (UncertainInputs::Columns())
   double wall_time_s = 0.0;
 };

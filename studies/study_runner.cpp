@@ -294,6 +294,8 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
       std::fflush(stderr);
       result = kind.run(section.context, params, out, section.folder);
+      if (const auto it = result.find("requirements_not_met"); it != result.end())
+        for (const auto& why : *it) outcome.requirements_not_met.push_back(section.folder + ": " + why.get<std::string>());
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (case_index[k] < 0) std::fprintf(stderr, " done (%.2f s)\n", seconds);
@@ -302,6 +304,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
     result["wall_time_s"] = seconds;
     summary["sections"].push_back(result);
   }
+  if (!outcome.requirements_not_met.empty()) summary["requirements_not_met"] = outcome.requirements_not_met;
   if (database) {
     summary["cases"] = outcome.cases;
     summary["failed_cases"] = outcome.failed_cases;

@@ -65,6 +65,9 @@ struct StudyOutcome {
   std::int64_t cases = 0;         ///< cases of the many-case sections
   std::int64_t failed_cases = 0;  ///< of which failed
   std::int64_t evaluated_cases = 0;  ///< evaluated by this run (the rest were recorded before)
+  /// What a single-run section promised and did not deliver ("folder: why"), from its
+  /// summary's `requirements_not_met` (e.g. a [[robust]] failure target not certified).
+  std::vector<std::string> requirements_not_met;
 };
 
 /// Reads the study and checks every section as RunStudy does first, without running or

@@ -149,6 +149,15 @@ TEST_CASE("[[robust]]: bad specs exit 2 with one file:line: field message and wr
        "study.toml:9: robust[1].tolerances"},
       {"at_least = 200.0", "at_least = 200.0\nat_most = 300.0", "robust[1].sizing.constraint[1]: give exactly one of at_least or at_most"},
       {kSizing, "", "study.toml:2: robust[1].sizing: missing"},
+      {"k_sd = 2.0", "k_sd = 2.0\nconfidence = 0.9", "study.toml:6: robust[1].confidence: belongs to a failure target; give failure_probability"},
+      {"k_sd = 2.0", "failure_probability = 0.05\nconfidence = 1.0", "study.toml:6: robust[1].confidence: 1 is out of range; allowed [0.5, 0.9999]"},
+      {"k_sd = 2.0", "failure_probability = 0.05\ncalibration_seed = 9",
+       "study.toml:6: robust[1].calibration_seed: 9 equals seed or validation_seed; the calibration samples need a seed of their own"},
+      {"k_sd = 2.0", "failure_probability = 0.001",
+       "study.toml:7: robust[1].validation_samples: 200 fresh samples cannot certify failure_probability 0.001 at confidence 0.95 even "
+       "with no failure; at least 2995 are needed"},
+      {"k_sd = 2.0", "failure_probability = 0.05\ncalibration_samples = 100",
+       "study.toml:6: robust[1].calibration_samples: 100 calibration samples cannot show the aimed failure probability"},
   };
   for (const auto& c : cases) {
     CAPTURE(c.to);
@@ -170,6 +179,7 @@ TEST_CASE("[[robust]] failure_probability from a field list: 1e-12 <= p <= 0.5, 
   const auto read = [](const std::string& setting) {
     std::string study = std::string(kHead) + kSizing;
     study.replace(study.find("k_sd = 2.0"), 10, setting);
+    if (setting.find("validation_samples") != std::string::npos) study.replace(study.find("validation_samples = 200\n"), 25, "");
     const toml::table root = toml::parse(std::string_view(study), std::string_view("study.toml"));
     return ReadRobustSpec(TomlContext{*root["robust"][0].as_table(), "study.toml", "robust[1]"});
   };
@@ -186,14 +196,94 @@ TEST_CASE("[[robust]] failure_probability from a field list: 1e-12 <= p <= 0.5, 
         "study.toml:5: robust[1].failure_probability: 0.5000001 is out of range; allowed [1e-12, 0.5]");
   CHECK(message("failure_probability = -0.01") == "study.toml:5: robust[1].failure_probability: -0.01 is out of range; allowed [1e-12, 0.5]");
   CHECK(read("failure_probability = 0.5").k_sd == Approx(0.0).margin(1e-12));
-  CHECK(read("failure_probability = 1e-10").k_sd == Approx(6.3613409).epsilon(1e-6));  // Phi(-6.3613409) = 1e-10
-  CHECK(read("failure_probability = 1e-12").k_sd == Approx(7.0344838).epsilon(1e-6));  // Phi(-7.0344838) = 1e-12
+  // In range, but a target of 1e-10 or 1e-12 cannot be certified by Monte Carlo samples:
+  // 0 failures of n show p at 95 % only from n = ln 0.05 / ln(1 - p) on (about 3 / p).
+  CHECK(message("failure_probability = 1e-10") ==
+        "study.toml:7: robust[1].validation_samples: 200 fresh samples cannot certify failure_probability 1e-10 at "
+        "confidence 0.95 even with no failure; at least 29957322735 are needed");
+  CHECK(message("failure_probability = 1e-12").find("robust[1].validation_samples: 200 fresh samples cannot certify") != std::string::npos);
+  CHECK(message("failure_probability = 0.01").find("at least 299 are needed") != std::string::npos);
   CHECK(message("failure_probability = 9e-13") ==
         "study.toml:5: robust[1].failure_probability: 9e-13 is out of range; allowed [1e-12, 0.5]");
   CHECK(message("failure_probability = 1e-30") ==  // 1 - p = 1: the quantile would overflow
         "study.toml:5: robust[1].failure_probability: 1e-30 is out of range; allowed [1e-12, 0.5]");
-  CHECK(read("failure_probability = 0.01").k_sd == Approx(2.3263479).epsilon(1e-6));
+  CHECK(read("failure_probability = 0.01\nvalidation_samples = 4000\n").k_sd == Approx(2.3263479).epsilon(1e-6));
   CHECK(message("failure_probability = \"1%\"") == "study.toml:5: robust[1].failure_probability: expected a number");
+}
+
+namespace {
+
+// A failure target on the one-variable sizing: the preload uniform within ±200 N, so the
+// margin at the target fails exactly when the offset δ exceeds t = x_nominal − x and, in
+// closed form, P(fail) = (200 − t) / 400 for |t| ≤ 200 N.
+void Replace(std::string& text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, from.size(), to);
+}
+
+std::string TargetStudy() {
+  std::string study = std::string(kHead) + kSizing;
+  Replace(study, "k_sd = 2.0", "failure_probability = 0.05\nconfidence = 0.95\ncalibration_samples = 1000\ncalibration_seed = 5");
+  Replace(study, "validation_samples = 200", "validation_samples = 1000");
+  Replace(study, "{ parameter = \"spring.preload\", sd = 80.0 }", "{ parameter = \"spring.preload\", plus_minus = 200.0 }");
+  return study;
+}
+
+}  // namespace
+
+TEST_CASE("[[robust]] failure target: k_sd corrected on calibration samples, certified on fresh ones (closed form)", "[studies][robust][target]") {
+  const testing::TemporaryDirectory folder("robust_target");
+  const auto run = Run(folder.path(), TargetStudy(), "out");
+  REQUIRE_FALSE(run.signalled);
+  INFO(run.stderr_text);
+  REQUIRE(run.exit_code == 0);
+  const auto summary = Summary(folder / "out/aid/summary.json");
+  const double nominal = summary["nominal_results"][0]["variables"][0]["value"].get<double>();
+  const double robust = summary["robust_results"][0]["variables"][0]["value"].get<double>();
+  const double probability = (200.0 - (nominal - robust)) / 400.0;
+  CHECK(probability <= 0.05);
+  CHECK(probability > 0.005);  // the calibration aims at 20 of 1000 (2 %), not at 0
+  const auto& target = summary["target"];
+  CHECK(target["met"].get<bool>());
+  CHECK(target["most_certified_failures"].get<int>() == 38);   // scipy: see optimize_robust_sizing_test
+  CHECK(target["most_calibration_failures"].get<int>() == 20);
+  CHECK(target["certification_sampling"] == "plain");
+  CHECK(summary["requirements_not_met"].empty());
+  // The certificate's count is the fresh samples' own: validation.csv's robust block.
+  const auto margins = Column(folder / "out/aid/validation.csv", "worst_fail_safe_at_target_fail_safe_margin_N");
+  REQUIRE(margins.size() == 2000);
+  int failures = 0;
+  for (std::size_t s = 1000; s < 2000; ++s) failures += margins[s] < 200.0 ? 1 : 0;
+  REQUIRE(target["certificate"].size() == 1);
+  const auto& limit = target["certificate"][0];
+  CHECK(limit["failures"].get<int>() == failures);
+  CHECK(limit["samples"].get<int>() == 1000);
+  CHECK(limit["upper_bound"].get<double>() <= 0.05);
+  CHECK(limit["met"].get<bool>());
+  CHECK(std::filesystem::exists(folder / "out/aid/calibration.csv"));
+  CHECK(run.stderr_text.find("fail_safe_at_target: " + std::to_string(failures) + " of 1000 fresh samples fail") != std::string::npos);
+}
+
+TEST_CASE("[[robust]] failure target that the design space cannot hold: everything written, exit 3", "[studies][robust][target]") {
+  const testing::TemporaryDirectory folder("robust_target_unmet");
+  // The preload may not go below x_nominal − 100 N, where P(fail) = 25 % in closed form, so no
+  // feasible design holds the limit at 5 % (the nominal problem stays feasible).
+  const auto first = Run(folder.path(), TargetStudy(), "met");
+  REQUIRE(first.exit_code == 0);
+  const double nominal = Summary(folder / "met/aid/summary.json")["nominal_results"][0]["variables"][0]["value"].get<double>();
+  std::string study = TargetStudy();
+  Replace(study, "lower = 100.0", "lower = " + std::to_string(nominal - 100.0));
+  const auto run = Run(folder.path(), study, "unmet");
+  REQUIRE_FALSE(run.signalled);
+  CHECK(run.exit_code == 3);
+  CHECK(run.stderr_text.find("clutchopt: not met: aid: calibration: the robust problem with the corrected k_sd has no feasible design") !=
+        std::string::npos);
+  CHECK(run.stderr_text.find("exit code 3") != std::string::npos);
+  const auto summary = Summary(folder / "unmet/aid/summary.json");
+  CHECK_FALSE(summary["target"]["met"].get<bool>());
+  CHECK_FALSE(summary["requirements_not_met"].empty());
+  CHECK(Summary(folder / "unmet/summary.json")["requirements_not_met"].size() == summary["requirements_not_met"].size());
 }
 
 }  // namespace studies_robust_section_test
