@@ -225,7 +225,7 @@ void Replace(std::string& text, const std::string& from, const std::string& to) 
 std::string TargetStudy() {
   std::string study = std::string(kHead) + kSizing;
   Replace(study, "k_sd = 2.0", "failure_probability = 0.05\nconfidence = 0.95\ncalibration_samples = 1000\ncalibration_seed = 5");
-  Replace(study, "validation_samples = 200", "validation_samples = 1000");
+  Replace(study, "validation_samples = 200", "validation_samples = 2000");
   Replace(study, "{ parameter = \"spring.preload\", sd = 80.0 }", "{ parameter = \"spring.preload\", plus_minus = 200.0 }");
   return study;
 }
@@ -243,26 +243,28 @@ TEST_CASE("[[robust]] failure target: k_sd corrected on calibration samples, cer
   const double robust = summary["robust_results"][0]["variables"][0]["value"].get<double>();
   const double probability = (200.0 - (nominal - robust)) / 400.0;
   CHECK(probability <= 0.05);
-  CHECK(probability > 0.005);  // the calibration aims at 20 of 1000 (2 %), not at 0
+  CHECK(probability > 0.005);  // the calibration aims at 25 of 1000 (2.5 %), not at 0
   const auto& target = summary["target"];
   CHECK(target["met"].get<bool>());
-  CHECK(target["most_certified_failures"].get<int>() == 38);   // scipy: see optimize_robust_sizing_test
-  CHECK(target["most_calibration_failures"].get<int>() == 20);
+  // scipy, as in optimize_robust_sizing_test: k_max for M = 2000, α = 5 %, c = 95 %; k_aim for
+  // C = 1000 and p_aim = 0.0348759.
+  CHECK(target["most_certified_failures"].get<int>() == 83);
+  CHECK(target["most_calibration_failures"].get<int>() == 25);
   CHECK(target["certification_sampling"] == "plain");
   CHECK(summary["requirements_not_met"].empty());
   // The certificate's count is the fresh samples' own: validation.csv's robust block.
   const auto margins = Column(folder / "out/aid/validation.csv", "worst_fail_safe_at_target_fail_safe_margin_N");
-  REQUIRE(margins.size() == 2000);
+  REQUIRE(margins.size() == 4000);
   int failures = 0;
-  for (std::size_t s = 1000; s < 2000; ++s) failures += margins[s] < 200.0 ? 1 : 0;
+  for (std::size_t s = 2000; s < 4000; ++s) failures += margins[s] < 200.0 ? 1 : 0;
   REQUIRE(target["certificate"].size() == 1);
   const auto& limit = target["certificate"][0];
   CHECK(limit["failures"].get<int>() == failures);
-  CHECK(limit["samples"].get<int>() == 1000);
+  CHECK(limit["samples"].get<int>() == 2000);
   CHECK(limit["upper_bound"].get<double>() <= 0.05);
   CHECK(limit["met"].get<bool>());
   CHECK(std::filesystem::exists(folder / "out/aid/calibration.csv"));
-  CHECK(run.stderr_text.find("fail_safe_at_target: " + std::to_string(failures) + " of 1000 fresh samples fail") != std::string::npos);
+  CHECK(run.stderr_text.find("fail_safe_at_target: " + std::to_string(failures) + " of 2000 fresh samples fail") != std::string::npos);
 }
 
 TEST_CASE("[[robust]] failure target that the design space cannot hold: everything written, exit 3", "[studies][robust][target]") {
