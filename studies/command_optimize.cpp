@@ -62,9 +62,9 @@ void RegisterOptimizeCommand(CLI::App& app) {
     std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", folder.c_str());
     if (infeasible > 0)
       std::fprintf(stderr, "clutchopt: %d section(s) INFEASIBLE: see most_violated in summary.json\n", infeasible);
-    for (const std::string& section : outcome.unsuccessful_sections)
+    for (const std::string& section : outcome.requirements_not_met)
       if (section.find("INFEASIBLE") == std::string::npos) std::fprintf(stderr, "clutchopt: %s\n", section.c_str());
-    if (infeasible > 0 || !outcome.unsuccessful_sections.empty() || outcome.failed_cases > 0) throw CLI::RuntimeError(3);
+    if (infeasible > 0 || !outcome.requirements_not_met.empty() || outcome.failed_cases > 0) throw CLI::RuntimeError(3);
   });
 }
 

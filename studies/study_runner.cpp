@@ -338,15 +338,18 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
                                               section.folder + "/" + kCalibratedSubfolder + "/" + source->folder);
       result = kind.run(section.context, params, out, section.folder);
     }
+    if (const auto it = result.find("requirements_not_met"); it != result.end() && it->is_array())
+      for (const auto& why : *it) outcome.requirements_not_met.push_back(section.folder + ": " + why.get<std::string>());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (case_index[k] < 0) std::fprintf(stderr, " done (%.2f s)\n", seconds);
     result.erase("parameters");  // stated once at the top
     if (const std::string why = UnsuccessfulSectionReason(result); !why.empty())
-      outcome.unsuccessful_sections.push_back(section.folder + ": " + why);
+      outcome.requirements_not_met.push_back(section.folder + ": " + why);
     result["folder"] = section.folder;
     result["wall_time_s"] = seconds;
     summary["sections"].push_back(result);
   }
+  if (!outcome.requirements_not_met.empty()) summary["requirements_not_met"] = outcome.requirements_not_met;
   if (database) {
     summary["cases"] = outcome.cases;
     summary["failed_cases"] = outcome.failed_cases;

@@ -66,9 +66,11 @@ struct StudyOutcome {
   std::int64_t cases = 0;         ///< cases of the many-case sections
   std::int64_t failed_cases = 0;  ///< of which failed
   std::int64_t evaluated_cases = 0;  ///< evaluated by this run (the rest were recorded before)
-  /// Sections that finished without the success they were asked for, as "NAME: why" (an
-  /// infeasible optimum, a fit that did not converge): the CLI exits 3 for them.
-  std::vector<std::string> unsuccessful_sections;
+  /// What a section promised and did not deliver ("folder: why"): its summary's
+  /// `requirements_not_met` (a [[robust]] failure target not certified) and
+  /// UnsuccessfulSectionReason (an infeasible optimum, a fit that did not converge). The
+  /// CLI exits 3 when any is listed; the study's summary.json lists them too.
+  std::vector<std::string> requirements_not_met;
 };
 
 /// Why a section's summary is not a full success ("" when it is): "feasible": false (an
