@@ -410,7 +410,7 @@ inline void ValidateDynamics(const ActuatorParams<double>& actuator, const Dynam
   const double l = actuator.lever.slider_arm;
   const double reflected = s.acting_radius * -lowest_ratio * actuator.lever.inertia * ScrewTravelPerRadian(s) / (l * l);
   if (actuator.motor.rotor_inertia > reflected) return;
-  char text[400];
+  char text[640];
   std::snprintf(text, sizeof text,
                 "lever.inertia: Painleve's paradox of Coulomb friction: with mu_sk = %g > tan(alpha_b) = %g the "
                 "reflected lever inertia rm |G| I k / l^2 = %g kg*m^2 reaches the rotor inertia motor.rotor_inertia = "
