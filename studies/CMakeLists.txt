@@ -6,6 +6,7 @@ add_library(clutchopt_studies STATIC
   engine/cluster.cpp
   engine/progress.cpp
   engine/study_database.cpp
+  input_files.cpp
   output_directory.cpp
   fit_section.cpp
   parameter_file.cpp

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "studies/input_files.hpp"
 #include "studies/parameter_target.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/summary_file.hpp"
@@ -51,6 +52,7 @@ DesignPoint ReadDesignPoint(const TomlContext& c, const ResolvedParameters& reso
     f.CheckKeys({"summary", "section"});
     const std::string given = f.RequireString("summary");
     const std::string path = (std::filesystem::path(c.file).parent_path() / given).lexically_normal().string();
+    RecordInputFile(path, f.Where(from->get("summary")) + f.Field("summary"));  // the output may not hold it
     const std::string prefix = f.Where(from->get("summary")) + f.Field("summary") + ": " + path + ": ";
     const Json summary = ReadSummaryFile(path, prefix, "the summary.json of an optimisation");
     const std::string section = f.String("section").value_or("");

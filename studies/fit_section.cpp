@@ -9,6 +9,7 @@
 
 #include "studies/gnuplot_script.hpp"
 #include "studies/input_error.hpp"
+#include "studies/input_files.hpp"
 #include "studies/parameter_file.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/summary_file.hpp"
@@ -19,6 +20,7 @@ namespace clutchopt {
 namespace {
 
 std::string ReadTextFile(const std::string& path) {
+  RecordInputFile(path);  // an output folder holding it is refused (studies/input_files.hpp)
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the file");
   std::ostringstream text;
@@ -237,6 +239,7 @@ FitSpec ReadFitSpec(const TomlContext& context) {
   spec.title = context.String("title").value_or("");
   const std::filesystem::path folder = std::filesystem::path(context.file).parent_path();
   spec.data_file = (folder / context.RequireString("data")).lexically_normal().string();
+  RecordInputFile(spec.data_file, context.Where(context.table.get("data")) + context.Field("data"));
   spec.columns.travel = context.String("travel_column").value_or(spec.columns.travel);
   spec.columns.force = context.String("force_column").value_or(spec.columns.force);
   spec.columns.direction = context.String("direction_column").value_or("");

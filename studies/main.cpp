@@ -9,6 +9,7 @@
 
 #include "studies/commands.hpp"
 #include "studies/input_error.hpp"
+#include "studies/input_files.hpp"
 #include "studies/version.hpp"
 
 int main(int argc, char** argv) {
@@ -25,6 +26,9 @@ int main(int argc, char** argv) {
   clutchopt::RegisterFitCommand(app);
   // Exit codes: 0 success (and --help, --version), 2 bad input (the command line, a file,
   // a value), 3 an infeasible optimum (clutchopt optimize), 1 any other failure.
+  // Every file the command reads, directly or named in another file, is recorded so that no
+  // output folder holding one is replaced (studies/input_files.hpp).
+  const clutchopt::InputFileLog input_files;
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {  // --help, --version

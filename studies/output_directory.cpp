@@ -6,9 +6,11 @@
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include "studies/input_error.hpp"
+#include "studies/input_files.hpp"
 #include "studies/json.hpp"
 #include "studies/version.hpp"
 
@@ -39,18 +41,59 @@ pid_t StagingPid(const std::string& entry, const std::string& name) {
 
 bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno == EPERM; }
 
-// True when `inside` is `folder` or lies below it (both made absolute, symlinks resolved
-// as far as they exist).
-bool IsWithin(const fs::path& inside, const fs::path& folder) {
+// The components of `inside` below `folder` when `inside` is `folder` or lies below it
+// (compared both as written, made absolute, and with symbolic links resolved as far as they
+// exist: a link inside the folder and a link to a file in it both count); nullopt otherwise.
+std::optional<fs::path> PathBelow(const fs::path& inside, const fs::path& folder) {
+  auto below = [](const fs::path& a, const fs::path& b) -> std::optional<fs::path> {
+    auto i = a.begin();
+    for (auto j = b.begin(); j != b.end(); ++j, ++i) {
+      if (j->empty()) continue;  // trailing separator
+      if (i == a.end() || *i != *j) return std::nullopt;
+    }
+    fs::path rest;
+    for (; i != a.end(); ++i) rest /= *i;
+    return rest;
+  };
   std::error_code error;
-  const fs::path a = fs::weakly_canonical(fs::absolute(inside), error);
-  const fs::path b = fs::weakly_canonical(fs::absolute(folder), error);
-  auto i = a.begin();
-  for (auto j = b.begin(); j != b.end(); ++j, ++i) {
-    if (j->empty()) continue;  // trailing separator
-    if (i == a.end() || *i != *j) return false;
-  }
-  return true;
+  const fs::path written_inside = fs::absolute(inside, error).lexically_normal();
+  const fs::path written_folder = fs::absolute(folder, error).lexically_normal();
+  if (auto rest = below(written_inside, written_folder)) return rest;
+  return below(fs::weakly_canonical(written_inside, error), fs::weakly_canonical(written_folder, error));
+}
+
+// True when `entry` (a name in the target's parent folder) is one that a run on `name` may
+// delete: the target itself, its staging folders and the study database's work folder.
+bool IsReplacedEntry(const std::string& entry, const std::string& name) {
+  return entry == name || entry == "." + name + ".cases" || entry == "." + name + ".lock" ||
+         entry.starts_with("." + name + ".partial-") || entry.starts_with("." + name + ".old-");
+}
+
+// Refuses (InputError) an input that lies where a run on `target` may replace or delete.
+void CheckInputOutside(const InputFile& input, const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string name = target.filename().string();
+  const auto below = PathBelow(input.path, parent);
+  if (!below || below->empty() || !IsReplacedEntry(below->begin()->string(), name)) return;
+  const std::string entry = below->begin()->string();
+  const std::string named = input.named_by.empty() ? "" : " (named by " + input.named_by + ")";
+  const std::string allowed = "; allowed: an output folder that holds none of the files the command reads, directly "
+                              "or named in another file: choose another output folder or move the input";
+  if (entry == name)
+    throw InputError("output folder " + Quoted(target) + ": holds the input " + Quoted(input.path) + named +
+                     ", which replacing the folder would delete" + allowed);
+  throw InputError("output folder " + Quoted(target) + ": the input " + Quoted(input.path) + named + " lies in " +
+                   Quoted(parent / entry) + ", which a run on this folder may delete" + allowed);
+}
+
+// The inputs to check: those the caller names (the command line's), then every file the
+// command has read so far (studies/input_files.hpp).
+std::vector<InputFile> AllInputs(const std::vector<fs::path>& named) {
+  std::vector<InputFile> inputs;
+  for (const auto& path : named)
+    if (!path.empty()) inputs.push_back({path, ""});
+  for (auto& recorded : RecordedInputFiles()) inputs.push_back(std::move(recorded));
+  return inputs;
 }
 
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
@@ -104,10 +147,8 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
     throw InputError(what + "exists and is " + (status.type() == fs::file_type::regular ? "a file" : "not a folder") + rule);
   if (status.type() == fs::file_type::directory && !IsClutchoptOutput(target_) && !fs::is_empty(target_, error))
     throw InputError(what + "exists, is not empty and was not written by clutchopt (no " + kOutputMarkerName + ")" + rule);
-  for (const auto& input : inputs)
-    if (!input.empty() && IsWithin(input, target_))
-      throw InputError(what + "holds the input " + Quoted(input) +
-                       ", which replacing the folder would delete; allowed: an output folder that holds no input");
+  inputs_ = inputs;
+  for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
 
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   try {
@@ -176,6 +217,8 @@ void OutputDirectory::Commit() {
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   const fs::path old = parent / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
   const std::string what = "output folder " + Quoted(target_) + ": ";
+  // Checked again, with the files read since the constructor: none may be replaced.
+  for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
   // Checked again: the target may have changed while the work ran.
   std::error_code error;
   const fs::file_status status = fs::symlink_status(target_, error);

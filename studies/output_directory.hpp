@@ -6,10 +6,13 @@
 // marker file `.clutchopt-output` (JSON: tool, version, what wrote it). The constructor
 // refuses, with InputError and before any work, a target that exists and is not
 // clutchopt's: a file, a symbolic link, or a folder that has content but no marker (an
-// empty folder is accepted). It also refuses a target that holds one of the inputs.
-// Stale staging folders of killed runs (`.NAME.partial-PID`, `.NAME.old-PID` beside the
-// target) are removed when their process is gone and they carry the marker; nothing else
-// is ever removed. See docs/reliability.md.
+// empty folder is accepted). It also refuses a target that holds one of the inputs: those
+// the caller names and every file the command has read so far, directly or named in another
+// file (studies/input_files.hpp), also when the input lies in one of the target's working
+// entries beside it (`.NAME.partial-PID`, `.NAME.old-PID`, `.NAME.cases`, `.NAME.lock`);
+// Commit() checks again with the files read since. Stale staging folders of killed runs
+// (`.NAME.partial-PID`, `.NAME.old-PID` beside the target) are removed when their process
+// is gone and they carry the marker; nothing else is ever removed. See docs/reliability.md.
 #pragma once
 
 #include <filesystem>
@@ -32,9 +35,10 @@ bool IsClutchoptOutput(const std::filesystem::path& folder);
 class OutputDirectory {
  public:
   /// Checks the target (see above) and creates the marked staging folder; `written_by`
-  /// goes into the marker ("clutchopt fit", ...); `inputs` are files the command reads,
-  /// which must not lie inside the target. Throws InputError for a refused target or an
-  /// unwritable parent folder.
+  /// goes into the marker ("clutchopt fit", ...); `inputs`
+  /// are files named on the command line that the command reads (those read through
+  /// ReadInputFile are checked without being listed). Throws InputError for a refused
+  /// target, an input in the way or an unwritable parent.
   explicit OutputDirectory(std::filesystem::path target, std::string written_by = "clutchopt",
                            const std::vector<std::filesystem::path>& inputs = {});
   ~OutputDirectory();
@@ -47,7 +51,8 @@ class OutputDirectory {
   void Write(const std::string& name, const std::string& content) const;
   /// Runs gnuplot on a script already written into the staging folder, from the script's folder.
   void RunGnuplot(const std::string& script_name) const;
-  /// Moves the staged folder onto the target (replacing an older clutchopt output).
+  /// Moves the staged folder onto the target (replacing an older clutchopt output); refuses
+  /// (InputError, nothing replaced) when an input read since the constructor lies inside.
   void Commit();
 
   const std::filesystem::path& target() const { return target_; }
@@ -56,6 +61,7 @@ class OutputDirectory {
  private:
   std::filesystem::path target_;
   std::filesystem::path staging_;
+  std::vector<std::filesystem::path> inputs_;
   bool committed_ = false;
 };
 

@@ -11,6 +11,7 @@
 #include "studies/decimal_number.hpp"
 #include "studies/fit_section.hpp"
 #include "studies/input_error.hpp"
+#include "studies/input_files.hpp"
 #include "studies/text.hpp"
 #include "studies/toml_fields.hpp"
 #include "studies/toml_file.hpp"
@@ -80,6 +81,7 @@ double* FindField(ActuatorParams<double>& params, const std::string& name, Field
 
 std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes) {
   namespace fs = std::filesystem;
+  RecordInputFile(path);  // an output folder holding it is refused (studies/input_files.hpp)
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
   if (!fs::exists(status)) throw InputError(path + ": cannot open the file (it does not exist)");
@@ -195,6 +197,7 @@ void ParameterBuilder::AddTable(const TomlContext& context) {
         const auto* path = element.as_string();
         if (!path) throw InputError(where + key + ": expected a string or an array of strings");
         entries_.push_back({key, (std::filesystem::path(file).parent_path() / path->get()).lexically_normal().string(), std::nullopt, entry.where, source});
+        RecordInputFile(entries_.back().text, Location(file, static_cast<long>(element.source().begin.line)) + key);
       }
       continue;
     }
@@ -203,7 +206,10 @@ void ParameterBuilder::AddTable(const TomlContext& context) {
       if (!text) throw InputError(where + key + ": expected a string");
       entry.text = text->get();
       // diaphragm_fit: a fit's summary.json, relative to the parameter file.
-      if (key == "diaphragm_fit") entry.text = (std::filesystem::path(file).parent_path() / entry.text).lexically_normal().string();
+      if (key == "diaphragm_fit") {
+        entry.text = (std::filesystem::path(file).parent_path() / entry.text).lexically_normal().string();
+        RecordInputFile(entry.text, where + key);
+      }
     } else if (const auto* integer = node->as_integer()) {
       entry.number = static_cast<double>(integer->get());
     } else if (const auto* floating = node->as_floating_point()) {
@@ -232,6 +238,7 @@ void ParameterBuilder::AddAssignment(const std::string& assignment) {
   Entry entry{key, "", std::nullopt, "--set", kCommandLine};
   if (IsChoiceKey(key)) {
     entry.text = value;
+    if (key == "diaphragm_fit") RecordInputFile(value, "--set diaphragm_fit");
   } else {
     const auto number = ParseDecimalNumber(value);
     if (!number)

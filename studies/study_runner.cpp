@@ -14,6 +14,7 @@
 #include "studies/doe_section.hpp"
 #include "studies/pareto_section.hpp"
 #include "studies/fit_section.hpp"
+#include "studies/input_files.hpp"
 #include "studies/montecarlo_section.hpp"
 #include "studies/sensitivity_section.hpp"
 #include "studies/parameter_json.hpp"
@@ -118,6 +119,9 @@ void ApplySectionSettings(const std::vector<SectionSetting>& settings, toml::tab
 // Reads the study and checks every section; with `run`, then runs them and returns the
 // output folder (else returns an empty outcome).
 StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
+  // Every file read from here on, directly or named in another, is kept out of the output
+  // folder (OutputDirectory checks them; studies/input_files.hpp).
+  const InputFileLog input_files;
   toml::table root = ParseTomlFile(options.study_file);
   ApplySectionSettings(options.section_settings, root);
   const TomlContext top{root, options.study_file, ""};
@@ -137,7 +141,10 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
 
   ParameterBuilder builder;
   const std::filesystem::path study_folder = std::filesystem::path(options.study_file).parent_path();
-  if (const auto file = top.String("parameters_file")) builder.AddFile((study_folder / *file).string());
+  if (const auto file = top.String("parameters_file")) {
+    RecordInputFile((study_folder / *file).lexically_normal(), top.Where(root.get("parameters_file")) + "parameters_file");
+    builder.AddFile((study_folder / *file).string());
+  }
   if (const toml::table* table = top.Table("parameters")) builder.AddTable(TomlContext{*table, options.study_file, "parameters"});
   for (const auto& assignment : options.assignments) builder.AddAssignment(assignment);
   const ResolvedParameters params = builder.Resolve();
@@ -210,9 +217,9 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   const std::string target = options.out.empty() ? "results/" + name : options.out;
   // The target is checked (clutchopt replaces only folders it created) before the case
   // database or anything else is created.
-  std::vector<std::filesystem::path> inputs = {options.study_file};
-  if (const auto file = top.String("parameters_file")) inputs.push_back(study_folder / *file);
-  OutputDirectory out(target, "clutchopt study " + name, inputs);
+  // The files the sections name (parameters_file, diaphragm_fit, design_from, data) were
+  // recorded while they were read above.
+  OutputDirectory out(target, "clutchopt study " + name, {options.study_file});
   std::vector<engine::SectionInfo> infos(sections.size());
   std::unique_ptr<engine::StudyDatabase> database;
   if (!case_sections.empty()) {

@@ -13,6 +13,7 @@
 
 #include "fit/forms/almen_laszlo_form.hpp"
 #include "studies/doe_sampling.hpp"
+#include "studies/input_files.hpp"
 #include "studies/setting_fields.hpp"
 #include "studies/summary_file.hpp"
 #include "studies/text.hpp"
@@ -259,6 +260,7 @@ UncertainInputs ReadUncertainInputs(const TomlContext& c) {
     }
     for (const auto& [path, element] : paths) {
       const std::string resolved = (folder / path).lexically_normal().string();
+      RecordInputFile(resolved, c.Where(element) + c.Field("diaphragm_fit"));  // the output may not hold it
       FitUncertainty fit = ReadFitUncertainty(resolved, c.Where(element) + c.Field("diaphragm_fit"));
       for (const auto& other : inputs.fits) {
         if (other.summary_path == fit.summary_path)

@@ -114,6 +114,7 @@ clutchopt_add_test_executable(studies_tests
     studies_doe_sampling_test.cpp
     studies_doe_section_test.cpp
     studies_engine_cli_test.cpp
+    studies_indirect_inputs_test.cpp
     studies_montecarlo_section_test.cpp
     studies_optimize_closed_loop_test.cpp
     studies_optimum_surface_test.cpp
