@@ -8,6 +8,7 @@ add_library(clutchopt_studies STATIC
   engine/study_database.cpp
   input_files.cpp
   output_directory.cpp
+  output_lock.cpp
   fit_section.cpp
   parameter_file.cpp
   simulation_section.cpp

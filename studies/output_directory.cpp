@@ -65,7 +65,7 @@ std::optional<fs::path> PathBelow(const fs::path& inside, const fs::path& folder
 // True when `entry` (a name in the target's parent folder) is one that a run on `name` may
 // delete: the target itself, its staging folders and the study database's work folder.
 bool IsReplacedEntry(const std::string& entry, const std::string& name) {
-  return entry == name || entry == "." + name + ".cases" || entry == "." + name + ".lock" ||
+  return entry == name || entry == "." + name + ".cases" || entry == OutputLockPath(name).filename().string() ||
          entry.starts_with("." + name + ".partial-") || entry.starts_with("." + name + ".old-");
 }
 
@@ -156,6 +156,8 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   } catch (const fs::filesystem_error& failure) {
     throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " + failure.code().message());
   }
+  // From here to the end of the run no other run may touch this target (studies/output_lock.hpp).
+  lock_ = std::make_unique<OutputLock>(target_, written_by);
   RemoveStaleStaging(parent, name);
   staging_ = parent / ("." + name + ".partial-" + std::to_string(::getpid()));
   const fs::file_status staged = fs::symlink_status(staging_, error);

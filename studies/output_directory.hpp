@@ -10,14 +10,19 @@
 // the caller names and every file the command has read so far, directly or named in another
 // file (studies/input_files.hpp), also when the input lies in one of the target's working
 // entries beside it (`.NAME.partial-PID`, `.NAME.old-PID`, `.NAME.cases`, `.NAME.lock`);
-// Commit() checks again with the files read since. Stale staging folders of killed runs
+// Commit() checks again with the files read since. From the constructor to the destructor
+// the object holds the target's lock (studies/output_lock.hpp): a second run on the same
+// target is refused while this one lives. Stale staging folders of killed runs
 // (`.NAME.partial-PID`, `.NAME.old-PID` beside the target) are removed when their process
 // is gone and they carry the marker; nothing else is ever removed. See docs/reliability.md.
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
+
+#include "studies/output_lock.hpp"
 
 namespace clutchopt {
 
@@ -34,11 +39,11 @@ bool IsClutchoptOutput(const std::filesystem::path& folder);
 
 class OutputDirectory {
  public:
-  /// Checks the target (see above) and creates the marked staging folder; `written_by`
-  /// goes into the marker ("clutchopt fit", ...); `inputs`
+  /// Checks the target (see above), takes its lock and creates the marked staging folder;
+  /// `written_by` goes into the marker and the lock file ("clutchopt fit", ...); `inputs`
   /// are files named on the command line that the command reads (those read through
   /// ReadInputFile are checked without being listed). Throws InputError for a refused
-  /// target, an input in the way or an unwritable parent.
+  /// target, an input in the way, a target locked by another run or an unwritable parent.
   explicit OutputDirectory(std::filesystem::path target, std::string written_by = "clutchopt",
                            const std::vector<std::filesystem::path>& inputs = {});
   ~OutputDirectory();
@@ -62,6 +67,7 @@ class OutputDirectory {
   std::filesystem::path target_;
   std::filesystem::path staging_;
   std::vector<std::filesystem::path> inputs_;
+  std::unique_ptr<OutputLock> lock_;  ///< held from before the staging folder is made until destruction
   bool committed_ = false;
 };
 
