@@ -45,15 +45,13 @@ bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno == EPERM; }
 // (compared both as written, made absolute, and with symbolic links resolved as far as they
 // exist: a link inside the folder and a link to a file in it both count); nullopt otherwise.
 std::optional<fs::path> PathBelow(const fs::path& inside, const fs::path& folder) {
-  auto below = [](const fs::path& a, const fs::path& b) -> std::optional<fs::path> {
-    auto i = a.begin();
-    for (auto j = b.begin(); j != b.end(); ++j, ++i) {
-      if (j->empty()) continue;  // trailing separator
-      if (i == a.end() || *i != *j) return std::nullopt;
-    }
-    fs::path rest;
-    for (; i != a.end(); ++i) rest /= *i;
-    return rest;
+  // Both absolute and normal: "" when a is b, nullopt when a is not below b. (A component
+  // loop tripped over the trailing separator of "/x/." normalised: `--out maps` missed maps/.)
+  auto below = [](const fs::path& a, fs::path b) -> std::optional<fs::path> {
+    if (b.has_parent_path() && b.filename().empty()) b = b.parent_path();  // "/x/" -> "/x"
+    const fs::path rest = a.lexically_relative(b);
+    if (rest.empty() || *rest.begin() == "..") return std::nullopt;
+    return rest == "." ? fs::path() : rest;
   };
   std::error_code error;
   const fs::path written_inside = fs::absolute(inside, error).lexically_normal();
