@@ -1,4 +1,5 @@
 // clutchopt: the command-line interface. Subcommands live in command_*.cpp.
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -13,6 +14,11 @@
 #include "studies/version.hpp"
 
 int main(int argc, char** argv) {
+  // A closed progress or output stream (`clutchopt run ... 2>&1 | head -1`) must not stop
+  // the work: SIGPIPE killed the run mid-study (exit 141), leaving its staging folder and
+  // case database behind. Ignored, a write to the closed pipe fails with EPIPE instead and
+  // the run goes on; its results and exit code are those of a run with a reader.
+  std::signal(SIGPIPE, SIG_IGN);
   CLI::App app{"clutchopt: design optimisation of force-aided lever clutch actuators (Liu et al. 2017)"};
   app.set_version_flag("--version", clutchopt::kVersion);
   app.require_subcommand(1);

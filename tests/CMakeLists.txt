@@ -124,6 +124,7 @@ clutchopt_add_test_executable(studies_tests
     studies_quasi_static_section_test.cpp
     studies_reliability_test.cpp
     studies_report_section_test.cpp
+    studies_signals_test.cpp
     studies_robust_section_test.cpp
     studies_sensitivity_section_test.cpp
     studies_sobol_indices_test.cpp

@@ -1,0 +1,87 @@
+// Issue 25, item 5, through the `clutchopt` executable: a closed progress stream does not
+// stop a run. `clutchopt run studies/doe_sizing.toml 2>&1 | head -1` died of SIGPIPE (141)
+// once head had exited, leaving `.NAME.cases` and `.NAME.partial-PID`, and the next plain
+// run was refused. Here stdout and stderr are a pipe whose reader is gone before clutchopt
+// starts, so every write it makes meets a closed pipe (no timing involved).
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/cli_scratch.hpp"
+
+namespace studies_signals_test {  // each test file in its own namespace: unity batches
+
+namespace fs = std::filesystem;
+using clutchopt::testing::CliScratch;
+using clutchopt::testing::SlurpFile;
+using clutchopt::testing::WriteTextFile;
+
+namespace {
+
+// `clutchopt ARGUMENTS` in work/ with stdout and stderr on a pipe nobody reads; its exit
+// code, -1 when a signal ended it.
+int RunIntoClosedPipe(const CliScratch& s, const std::string& arguments) {
+  int pipe_ends[2];
+  REQUIRE(::pipe(pipe_ends) == 0);
+  ::close(pipe_ends[0]);  // the reader is gone (head -1 after its line)
+  const std::string command = "cd '" + s.work.string() + "' && exec '" CLUTCHOPT_EXECUTABLE "' " + arguments;
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::signal(SIGPIPE, SIG_DFL);  // as from a shell, whatever the test runner set
+    ::dup2(pipe_ends[1], 1);
+    ::dup2(pipe_ends[1], 2);
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(pipe_ends[1]);
+  REQUIRE(child > 0);
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  if (WIFSIGNALED(status)) UNSCOPED_INFO("ended by signal " << WTERMSIG(status));
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+// 16 quasi-static cases: progress lines on stderr while the case database is open.
+const char* kDoeStudy =
+    "name = \"sizing\"\n"
+    "[[doe]]\n"
+    "name = \"quasi_static\"\n"
+    "method = \"sobol\"\n"
+    "samples = 16\n"
+    "seed = 1\n"
+    "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 },\n"
+    "            { parameter = \"spring.stiffness\", from = 2.0e4, to = 1.5e5 } ]\n"
+    "target_normal_force_N = 3000.0\n"
+    "at = { normal_force_N = 3000.0 }\n"
+    "outputs = [\"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\"]\n"
+    "main_effect_bins = 4\n";
+
+}  // namespace
+
+TEST_CASE("issue 25: a run whose progress stream is closed finishes and leaves nothing behind", "[reliability][signals]") {
+  CliScratch s("signals");
+  WriteTextFile(s.work / "study.toml", kDoeStudy);
+  CHECK(RunIntoClosedPipe(s, "run study.toml --jobs 1") == 0);
+  const auto summary = nlohmann::json::parse(SlurpFile(s.work / "results/sizing/summary.json"));
+  CHECK(summary["cases"] == 16);
+  CHECK(summary["failed_cases"] == 0);
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(s.work / "results"))
+    if (entry.path().filename() != "sizing") left.push_back(entry.path().filename().string());
+  CHECK(left.empty());  // no .sizing.cases, .sizing.partial-PID or .sizing.lock
+  // The next plain run is not refused.
+  CHECK(s.Cli("run study.toml --jobs 1").exit_code == 0);
+  // Single-run commands too.
+  CHECK(RunIntoClosedPipe(s, "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --out maps") == 0);
+  CHECK(fs::is_regular_file(s.work / "maps/surface.csv"));
+}
+
+}  // namespace studies_signals_test
