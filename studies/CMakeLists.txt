@@ -9,6 +9,7 @@ add_library(clutchopt_studies STATIC
   input_files.cpp
   output_directory.cpp
   output_lock.cpp
+  stop_request.cpp
   fit_section.cpp
   parameter_file.cpp
   simulation_section.cpp

@@ -11,6 +11,7 @@
 #include "studies/commands.hpp"
 #include "studies/input_error.hpp"
 #include "studies/input_files.hpp"
+#include "studies/stop_request.hpp"
 #include "studies/version.hpp"
 
 int main(int argc, char** argv) {
@@ -19,6 +20,8 @@ int main(int argc, char** argv) {
   // case database behind. Ignored, a write to the closed pipe fails with EPIPE instead and
   // the run goes on; its results and exit code are those of a run with a reader.
   std::signal(SIGPIPE, SIG_IGN);
+  // SIGTERM, SIGINT, SIGHUP: a clean stop at the next case or file (studies/stop_request.hpp).
+  clutchopt::InstallStopHandlers();
   CLI::App app{"clutchopt: design optimisation of force-aided lever clutch actuators (Liu et al. 2017)"};
   app.set_version_flag("--version", clutchopt::kVersion);
   app.require_subcommand(1);
@@ -39,6 +42,9 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {  // --help, --version
     return app.exit(done);
+  } catch (const clutchopt::StopRequested& stop) {  // the exit code of a process ended by the signal, as shells report it
+    std::fprintf(stderr, "clutchopt: %s\n", stop.what());
+    return 128 + stop.signal();
   } catch (const CLI::RuntimeError& error) {  // a command's own exit code, e.g. 3
     return error.get_exit_code();
   } catch (const CLI::ParseError& error) {  // CLI11's own codes are 104-109: a bad command line is bad input

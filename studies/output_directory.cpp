@@ -1,6 +1,7 @@
 #include "studies/output_directory.hpp"
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -12,6 +13,7 @@
 #include "studies/input_error.hpp"
 #include "studies/input_files.hpp"
 #include "studies/json.hpp"
+#include "studies/stop_request.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {
@@ -92,6 +94,18 @@ std::vector<InputFile> AllInputs(const std::vector<fs::path>& named) {
     if (!path.empty()) inputs.push_back({path, ""});
   for (auto& recorded : RecordedInputFiles()) inputs.push_back(std::move(recorded));
   return inputs;
+}
+
+// A clean stop (studies/stop_request.hpp) before anything more is written into the staging
+// folder of `target`; the destructor then removes it.
+void StopIfRequested(const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code error;
+  const bool cases = fs::exists(parent / ("." + target.filename().string() + ".cases"), error);
+  ThrowIfStopRequested("while writing " + Quoted(target) + "; nothing was replaced and the partial results were removed; " +
+                       (cases ? "the cases done are kept in " + Quoted(parent / ("." + target.filename().string() + ".cases")) +
+                                    ": continue with the same command and --resume"
+                              : "run the command again"));
 }
 
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
@@ -188,6 +202,7 @@ OutputDirectory::~OutputDirectory() {
 }
 
 void OutputDirectory::Write(const std::string& name, const std::string& content) const {
+  StopIfRequested(target_);
   const fs::path path = File(name);
   std::error_code error;
   fs::create_directories(path.parent_path(), error);
@@ -199,11 +214,19 @@ void OutputDirectory::Write(const std::string& name, const std::string& content)
 }
 
 void OutputDirectory::RunGnuplot(const std::string& script_name) const {
+  StopIfRequested(target_);
   const fs::path script = File(script_name);
   const fs::path folder = script.parent_path();
   const std::string command = "cd " + ShellQuote(folder.string()) + " && gnuplot " +
                               ShellQuote(script.filename().string()) + " 2> gnuplot.log";
   const int status = std::system(command.c_str());
+  // Ctrl-C reaches gnuplot too (one process group), while system() ignores SIGINT here: a
+  // gnuplot ended by SIGINT is the user's stop, not a gnuplot failure.
+  if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
+    throw StopRequested(SIGINT, "stopped by SIGINT while plotting into " + Quoted(target_) +
+                                    "; nothing was replaced and the partial results were removed; run the command again "
+                                    "(a study: with --resume)");
+  StopIfRequested(target_);
   if (status != 0) {
     std::ifstream log(folder / "gnuplot.log");
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
@@ -216,6 +239,7 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
 void OutputDirectory::Commit() {
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   const fs::path old = parent / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
+  StopIfRequested(target_);
   const std::string what = "output folder " + Quoted(target_) + ": ";
   // Checked again, with the files read since the constructor: none may be replaced.
   for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);

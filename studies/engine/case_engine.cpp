@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "studies/engine/progress.hpp"
+#include "studies/stop_request.hpp"
 
 namespace clutchopt::engine {
 namespace {
@@ -204,6 +205,20 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
     auto last_commit = Clock::now();
     std::vector<CaseRecord> received;
     while (collected < pending.size()) {
+      if (const int signal = StopSignal()) {
+        // A clean stop: the cases finished so far are committed, the rest run on --resume.
+        stop_threads();
+        {
+          std::lock_guard<std::mutex> lock(mutex);
+          received.swap(finished);
+        }
+        take(received);
+        append();
+        if (store_) store_->Commit();
+        throw StopRequested(signal, "stopped by " + SignalName(signal) + " in section '" + info.section + "': " +
+                                        std::to_string(evaluated_) + " case(s) evaluated by this run are kept in the case "
+                                        "database; nothing was replaced: continue with the same command and --resume");
+      }
       {
         std::unique_lock<std::mutex> lock(mutex);
         if (finished.empty())

@@ -1,0 +1,35 @@
+// A clean stop on SIGTERM, SIGINT and SIGHUP (issue 25, item 5): the signal only sets a flag;
+// the run stops at the next point that checks it — between cases on the study engine, and
+// before each file or plot written into an output folder — by throwing StopRequested, so the
+// cases done so far are committed, the staging folder is removed as on any error, the lock is
+// released, and main() says how to continue. A second signal of the same kind ends the process
+// at once (the default action), for a run that does not reach a check point soon enough.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace clutchopt {
+
+/// Installs the handlers (main() does, once).
+void InstallStopHandlers();
+
+/// The signal that asked to stop, 0 when none did.
+int StopSignal();
+
+/// "SIGTERM", "SIGINT", "SIGHUP" or "signal N".
+std::string SignalName(int signal);
+
+class StopRequested : public std::runtime_error {
+ public:
+  StopRequested(int signal, const std::string& what) : std::runtime_error(what), signal_(signal) {}
+  int signal() const { return signal_; }
+
+ private:
+  int signal_;
+};
+
+/// Throws StopRequested ("stopped by SIGTERM " + `where`) when a signal asked to stop.
+void ThrowIfStopRequested(const std::string& where);
+
+}  // namespace clutchopt
