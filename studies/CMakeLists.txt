@@ -6,7 +6,10 @@ add_library(clutchopt_studies STATIC
   engine/cluster.cpp
   engine/progress.cpp
   engine/study_database.cpp
+  input_files.cpp
   output_directory.cpp
+  output_lock.cpp
+  stop_request.cpp
   fit_section.cpp
   parameter_file.cpp
   simulation_section.cpp

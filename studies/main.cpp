@@ -1,5 +1,6 @@
 // clutchopt: the command-line interface. Subcommands live in command_*.cpp.
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -13,9 +14,18 @@
 #include "studies/commands.hpp"
 #include "studies/decimal_options.hpp"
 #include "studies/input_error.hpp"
+#include "studies/input_files.hpp"
+#include "studies/stop_request.hpp"
 #include "studies/version.hpp"
 
 int main(int argc, char** argv) {
+  // A closed progress or output stream (`clutchopt run ... 2>&1 | head -1`) must not stop
+  // the work: SIGPIPE killed the run mid-study (exit 141), leaving its staging folder and
+  // case database behind. Ignored, a write to the closed pipe fails with EPIPE instead and
+  // the run goes on; its results and exit code are those of a run with a reader.
+  std::signal(SIGPIPE, SIG_IGN);
+  // SIGTERM, SIGINT, SIGHUP: a clean stop at the next case or file (studies/stop_request.hpp).
+  clutchopt::InstallStopHandlers();
   CLI::App app{"clutchopt: design optimisation of force-aided lever clutch actuators (Liu et al. 2017)"};
   app.set_version_flag("--version", clutchopt::kVersion);
   app.require_subcommand(1);
@@ -30,10 +40,16 @@ int main(int argc, char** argv) {
   clutchopt::RequireDecimalNumbers(app);  // after every option exists: no hex or octal anywhere
   // Exit codes: 0 success (and --help, --version), 2 bad input (the command line, a file,
   // a value), 3 an infeasible optimum (clutchopt optimize), 1 any other failure.
+  // Every file the command reads, directly or named in another file, is recorded so that no
+  // output folder holding one is replaced (studies/input_files.hpp).
+  const clutchopt::InputFileLog input_files;
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {  // --help, --version
     return app.exit(done);
+  } catch (const clutchopt::StopRequested& stop) {  // the exit code of a process ended by the signal, as shells report it
+    std::fprintf(stderr, "clutchopt: %s\n", stop.what());
+    return 128 + stop.signal();
   } catch (const CLI::RuntimeError& error) {  // a command's own exit code, e.g. 3
     return error.get_exit_code();
   } catch (const CLI::ParseError& error) {  // CLI11's own codes are 104-109: a bad command line is bad input

@@ -1,15 +1,19 @@
 #include "studies/output_directory.hpp"
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstdlib>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include "studies/input_error.hpp"
+#include "studies/input_files.hpp"
 #include "studies/json.hpp"
+#include "studies/stop_request.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {
@@ -39,18 +43,69 @@ pid_t StagingPid(const std::string& entry, const std::string& name) {
 
 bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno == EPERM; }
 
-// True when `inside` is `folder` or lies below it (both made absolute, symlinks resolved
-// as far as they exist).
-bool IsWithin(const fs::path& inside, const fs::path& folder) {
+// The components of `inside` below `folder` when `inside` is `folder` or lies below it
+// (compared both as written, made absolute, and with symbolic links resolved as far as they
+// exist: a link inside the folder and a link to a file in it both count); nullopt otherwise.
+std::optional<fs::path> PathBelow(const fs::path& inside, const fs::path& folder) {
+  // Both absolute and normal: "" when a is b, nullopt when a is not below b. (A component
+  // loop tripped over the trailing separator of "/x/." normalised: `--out maps` missed maps/.)
+  auto below = [](const fs::path& a, fs::path b) -> std::optional<fs::path> {
+    if (b.has_parent_path() && b.filename().empty()) b = b.parent_path();  // "/x/" -> "/x"
+    const fs::path rest = a.lexically_relative(b);
+    if (rest.empty() || *rest.begin() == "..") return std::nullopt;
+    return rest == "." ? fs::path() : rest;
+  };
   std::error_code error;
-  const fs::path a = fs::weakly_canonical(fs::absolute(inside), error);
-  const fs::path b = fs::weakly_canonical(fs::absolute(folder), error);
-  auto i = a.begin();
-  for (auto j = b.begin(); j != b.end(); ++j, ++i) {
-    if (j->empty()) continue;  // trailing separator
-    if (i == a.end() || *i != *j) return false;
-  }
-  return true;
+  const fs::path written_inside = fs::absolute(inside, error).lexically_normal();
+  const fs::path written_folder = fs::absolute(folder, error).lexically_normal();
+  if (auto rest = below(written_inside, written_folder)) return rest;
+  return below(fs::weakly_canonical(written_inside, error), fs::weakly_canonical(written_folder, error));
+}
+
+// True when `entry` (a name in the target's parent folder) is one that a run on `name` may
+// delete: the target itself, its staging folders and the study database's work folder.
+bool IsReplacedEntry(const std::string& entry, const std::string& name) {
+  return entry == name || entry == "." + name + ".cases" || entry == OutputLockPath(name).filename().string() ||
+         entry.starts_with("." + name + ".partial-") || entry.starts_with("." + name + ".old-");
+}
+
+// Refuses (InputError) an input that lies where a run on `target` may replace or delete.
+void CheckInputOutside(const InputFile& input, const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string name = target.filename().string();
+  const auto below = PathBelow(input.path, parent);
+  if (!below || below->empty() || !IsReplacedEntry(below->begin()->string(), name)) return;
+  const std::string entry = below->begin()->string();
+  const std::string named = input.named_by.empty() ? "" : " (named by " + input.named_by + ")";
+  const std::string allowed = "; allowed: an output folder that holds none of the files the command reads, directly "
+                              "or named in another file: choose another output folder or move the input";
+  if (entry == name)
+    throw InputError("output folder " + Quoted(target) + ": holds the input " + Quoted(input.path) + named +
+                     ", which replacing the folder would delete" + allowed);
+  throw InputError("output folder " + Quoted(target) + ": the input " + Quoted(input.path) + named + " lies in " +
+                   Quoted(parent / entry) + ", which a run on this folder may delete" + allowed);
+}
+
+// The inputs to check: those the caller names (the command line's), then every file the
+// command has read so far (studies/input_files.hpp).
+std::vector<InputFile> AllInputs(const std::vector<fs::path>& named) {
+  std::vector<InputFile> inputs;
+  for (const auto& path : named)
+    if (!path.empty()) inputs.push_back({path, ""});
+  for (auto& recorded : RecordedInputFiles()) inputs.push_back(std::move(recorded));
+  return inputs;
+}
+
+// A clean stop (studies/stop_request.hpp) before anything more is written into the staging
+// folder of `target`; the destructor then removes it.
+void StopIfRequested(const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code error;
+  const bool cases = fs::exists(parent / ("." + target.filename().string() + ".cases"), error);
+  ThrowIfStopRequested("while writing " + Quoted(target) + "; nothing was replaced and the partial results were removed; " +
+                       (cases ? "the cases done are kept in " + Quoted(parent / ("." + target.filename().string() + ".cases")) +
+                                    ": continue with the same command and --resume"
+                              : "run the command again"));
 }
 
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
@@ -104,10 +159,8 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
     throw InputError(what + "exists and is " + (status.type() == fs::file_type::regular ? "a file" : "not a folder") + rule);
   if (status.type() == fs::file_type::directory && !IsClutchoptOutput(target_) && !fs::is_empty(target_, error))
     throw InputError(what + "exists, is not empty and was not written by clutchopt (no " + kOutputMarkerName + ")" + rule);
-  for (const auto& input : inputs)
-    if (!input.empty() && IsWithin(input, target_))
-      throw InputError(what + "holds the input " + Quoted(input) +
-                       ", which replacing the folder would delete; allowed: an output folder that holds no input");
+  inputs_ = inputs;
+  for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
 
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   try {
@@ -115,6 +168,8 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   } catch (const fs::filesystem_error& failure) {
     throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " + failure.code().message());
   }
+  // From here to the end of the run no other run may touch this target (studies/output_lock.hpp).
+  lock_ = std::make_unique<OutputLock>(target_, written_by);
   RemoveStaleStaging(parent, name);
   staging_ = parent / ("." + name + ".partial-" + std::to_string(::getpid()));
   const fs::file_status staged = fs::symlink_status(staging_, error);
@@ -147,6 +202,7 @@ OutputDirectory::~OutputDirectory() {
 }
 
 void OutputDirectory::Write(const std::string& name, const std::string& content) const {
+  StopIfRequested(target_);
   const fs::path path = File(name);
   std::error_code error;
   fs::create_directories(path.parent_path(), error);
@@ -158,11 +214,19 @@ void OutputDirectory::Write(const std::string& name, const std::string& content)
 }
 
 void OutputDirectory::RunGnuplot(const std::string& script_name) const {
+  StopIfRequested(target_);
   const fs::path script = File(script_name);
   const fs::path folder = script.parent_path();
   const std::string command = "cd " + ShellQuote(folder.string()) + " && gnuplot " +
                               ShellQuote(script.filename().string()) + " 2> gnuplot.log";
   const int status = std::system(command.c_str());
+  // Ctrl-C reaches gnuplot too (one process group), while system() ignores SIGINT here: a
+  // gnuplot ended by SIGINT is the user's stop, not a gnuplot failure.
+  if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
+    throw StopRequested(SIGINT, "stopped by SIGINT while plotting into " + Quoted(target_) +
+                                    "; nothing was replaced and the partial results were removed; run the command again "
+                                    "(a study: with --resume)");
+  StopIfRequested(target_);
   if (status != 0) {
     std::ifstream log(folder / "gnuplot.log");
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
@@ -175,7 +239,10 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
 void OutputDirectory::Commit() {
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   const fs::path old = parent / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
+  StopIfRequested(target_);
   const std::string what = "output folder " + Quoted(target_) + ": ";
+  // Checked again, with the files read since the constructor: none may be replaced.
+  for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
   // Checked again: the target may have changed while the work ran.
   std::error_code error;
   const fs::file_status status = fs::symlink_status(target_, error);

@@ -121,16 +121,19 @@ clutchopt_add_test_executable(studies_tests
     studies_doe_sampling_test.cpp
     studies_doe_section_test.cpp
     studies_engine_cli_test.cpp
+    studies_indirect_inputs_test.cpp
     studies_montecarlo_section_test.cpp
     studies_garbage_input_test.cpp
     studies_optimize_closed_loop_test.cpp
     studies_optimum_surface_test.cpp
+    studies_output_lock_test.cpp
     studies_parameter_file_test.cpp
     studies_pareto_front_dominance_test.cpp
     studies_pareto_section_test.cpp
     studies_quasi_static_section_test.cpp
     studies_reliability_test.cpp
     studies_report_section_test.cpp
+    studies_signals_test.cpp
     studies_robust_section_test.cpp
     studies_sensitivity_section_test.cpp
     studies_sobol_indices_test.cpp

@@ -220,13 +220,13 @@ TEST_CASE("a fit that did not converge exits 3, and a study refuses it with exit
 TEST_CASE("a failed write of the standard output is an error, not a success", "[cli][garbage]") {
   CliScratch scratch;
   for (const std::string command : {"params", "quasi-static --at motor_angle_rad=36"}) {
-    const CliRun run = scratch.Cli(command, "> /dev/full");
+    const CliRun run = scratch.CliWithStdout(command, "/dev/full");
     INFO(command << "\n" << run.err);
     CHECK(run.exit_code == 1);
     CHECK(run.err == "clutchopt: error: writing the standard output failed (No space left on device); the output is "
                      "incomplete\n");
   }
-  CHECK(scratch.Cli("params", "> /dev/null").exit_code == 0);
+  CHECK(scratch.CliWithStdout("params", "/dev/null").exit_code == 0);
 }
 
 TEST_CASE("a data file that is a pipe, a device or a folder is refused before any work", "[cli][garbage]") {
