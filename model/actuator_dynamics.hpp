@@ -23,8 +23,10 @@
 // Im + rm G A is the motor inertia plus the reflected lever inertia (I J² G / tan αb).
 // μeff depends on sign(Fm) (smooth: tanh(Fm/Fw)) and Fm on ωm'; G is found by two
 // fixed-point passes starting from Fm ≈ B (the reflected inertia is ~0.1 % of Im), and
-// (D1) and Fm = A ωm' + B are then evaluated with that G, so the equations stay exactly
-// consistent: the energy balance below holds for any G.
+// (D1) and Fm = A ωm' + B are then evaluated with that G, so the equations stay
+// consistent (to rounding): the energy balance below holds for any G. Fm is computed as
+// (A Td + Im B) / (Im + rm G A), Td = Km i − Kf ωm − Tstop, the same expression multiplied
+// out, which does not cancel when rm G A ≫ Im (a screw near self-locking).
 // Stick-slip (Karnopp) law, inside |ωm| < e0: the motor torque for ωm' = 0 is
 // Treq = Km i − Kf ωm − Tstop; with Fm = B the screw can hold Treq when it lies between
 // rm B tan(αb − atan μsk) and rm B tan(αb + atan μsk); then ωm' = 0 and Tmo = Treq.
@@ -272,6 +274,15 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
     return (drive - p.screw.acting_radius * ratio * load) /
            (p.motor.rotor_inertia + p.screw.acting_radius * ratio * inertia_coefficient);
   };
+  // Fm = A ωm' + B with ωm' from (D1), multiplied out: (A drive + Im B) / (Im + rm G A). The
+  // same value without A ωm' cancelling B, which near a self-locking screw (rm G A ≫ Im)
+  // left only B's rounding (the property tests: G = 1.9e12 gave Fm = −1e-10 N and a
+  // friction that delivered power). Its sign is that of A drive + Im B whatever G is (the
+  // denominator is positive: ValidateDynamics), so the friction passes below agree on it.
+  auto slider_force_for = [&](const T& ratio) {
+    return (inertia_coefficient * drive + p.motor.rotor_inertia * load) /
+           (p.motor.rotor_inertia + p.screw.acting_radius * ratio * inertia_coefficient);
+  };
   f.stuck = T(0.0);
   T ratio = f.lead_tangent;
   switch (d.friction_law) {
@@ -283,7 +294,7 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
       for (int pass = 0; pass < 2; ++pass) {
         ratio = ScrewTorqueRatioFromLeadTangent(
             f.lead_tangent, SmoothFrictionCoefficientFromSpeedFactor(speed_factor, d.friction, slider_force));
-        slider_force = inertia_coefficient * acceleration_for(ratio) + load;
+        slider_force = slider_force_for(ratio);
       }
       ratio = ScrewTorqueRatioFromLeadTangent(
           f.lead_tangent, SmoothFrictionCoefficientFromSpeedFactor(speed_factor, d.friction, slider_force));
@@ -313,7 +324,7 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
       T slider_force = load;
       for (int pass = 0; pass < 2; ++pass) {
         ratio = ScrewTorqueRatioFromLeadTangent(f.lead_tangent, KineticFrictionCoefficient(p.screw, direction, slider_force));
-        slider_force = inertia_coefficient * acceleration_for(ratio) + load;
+        slider_force = slider_force_for(ratio);
       }
       ratio = ScrewTorqueRatioFromLeadTangent(f.lead_tangent, KineticFrictionCoefficient(p.screw, direction, slider_force));
       break;
@@ -321,7 +332,7 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
   }
   f.screw_torque_ratio = ratio;
   f.motor_acceleration = acceleration_for(ratio);
-  f.slider_force = inertia_coefficient * f.motor_acceleration + load;
+  f.slider_force = slider_force_for(ratio);
   f.motor_load_torque = p.screw.acting_radius * ratio * f.slider_force;
   f.current_rate = MotorCurrentRate(p.motor, u.voltage, x.current, x.motor_speed);
   return f;

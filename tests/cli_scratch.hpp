@@ -102,8 +102,8 @@ class CliScratch {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
-  /// Every file, folder and symbolic link under work/: "dir", "link -> TARGET" or
-  /// "file SIZE HASH", by path relative to work/.
+  /// Every file, folder and symbolic link under work/: "dir", "link -> TARGET", "special"
+  /// (a pipe or socket, not read) or "file SIZE HASH", by path relative to work/.
   std::map<std::string, std::string> Snapshot() const {
     namespace fs = std::filesystem;
     std::map<std::string, std::string> entries;
@@ -111,6 +111,7 @@ class CliScratch {
       const std::string name = fs::relative(entry.path(), work).string();
       if (entry.is_symlink()) entries[name] = "link -> " + fs::read_symlink(entry.path()).string();
       else if (entry.is_directory()) entries[name] = "dir";
+      else if (!entry.is_regular_file()) entries[name] = "special";  // a FIFO: reading it would block
       else {
         const std::string content = SlurpFile(entry.path());
         entries[name] = "file " + std::to_string(content.size()) + " " + std::to_string(ContentHash(content));
