@@ -35,12 +35,12 @@ set xlabel "motor_angle_at_target_rad"
 plot 'histograms.csv' skip 1 using ($1 == 4 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 0.44, graph 0 to 0.44, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 0.43619727171376993, graph 0 to 0.43619727171376993, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.43619727169701705, graph 0 to 0.43619727169701705, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.t90_s"
 plot 'histograms.csv' skip 1 using ($1 == 5 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 7.02671536604837, graph 0 to 7.02671536604837, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 7.026715366051123, graph 0 to 7.026715366051123, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.peak_current_A"
 plot 'histograms.csv' skip 1 using ($1 == 6 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset multiplot
@@ -77,12 +77,12 @@ set xlabel "motor_angle_at_target_rad"
 plot 'histograms.csv' skip 1 using ($1 == 4 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 0.44, graph 0 to 0.44, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 0.43619727171376993, graph 0 to 0.43619727171376993, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.43619727169701705, graph 0 to 0.43619727169701705, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.t90_s"
 plot 'histograms.csv' skip 1 using ($1 == 5 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 7.02671536604837, graph 0 to 7.02671536604837, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 7.026715366051123, graph 0 to 7.026715366051123, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.peak_current_A"
 plot 'histograms.csv' skip 1 using ($1 == 6 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset multiplot
