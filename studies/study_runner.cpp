@@ -345,12 +345,16 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
                                               section.folder + "/" + kCalibratedSubfolder + "/" + source->folder);
       result = kind.run(section.context, params, out, section.folder);
     }
+    // A section that lists its own unmet requirements has said why; the generic reasons
+    // (an infeasible optimum, an unconverged fit) are for the kinds that do not.
+    const std::size_t listed_before = outcome.requirements_not_met.size();
     if (const auto it = result.find("requirements_not_met"); it != result.end() && it->is_array())
       for (const auto& why : *it) outcome.requirements_not_met.push_back(section.folder + ": " + why.get<std::string>());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (case_index[k] < 0) std::fprintf(stderr, " done (%.2f s)\n", seconds);
     result.erase("parameters");  // stated once at the top
-    if (const std::string why = UnsuccessfulSectionReason(result); !why.empty())
+    if (const std::string why = UnsuccessfulSectionReason(result);
+        !why.empty() && outcome.requirements_not_met.size() == listed_before)
       outcome.requirements_not_met.push_back(section.folder + ": " + why);
     result["folder"] = section.folder;
     result["wall_time_s"] = seconds;

@@ -110,7 +110,7 @@ TEST_CASE("every numeric option refuses hexadecimal, binary-float and signs it c
   }
 }
 
-TEST_CASE("--jobs 010 is ten threads, not eight (no octal)", "[cli][garbage]") {
+TEST_CASE("a thread count of 010 is ten threads, not eight (no octal)", "[cli][garbage]") {
   CliScratch scratch;
   WriteTextFile(scratch.work / "small_doe.toml", kSmallDoe);
   const CliRun run = scratch.Cli("run small_doe.toml --jobs 010 --no-progress --out out");

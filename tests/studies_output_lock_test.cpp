@@ -18,6 +18,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli_scratch.hpp"
+#include "tests/small_studies.hpp"
 #include "tests/held_cli_run.hpp"
 
 namespace studies_output_lock_test {  // each test file in its own namespace: unity batches
@@ -31,20 +32,7 @@ using clutchopt::testing::WriteTextFile;
 
 namespace {
 
-// 16 quasi-static cases of the doe_sizing kind: a second on the test build.
-const char* kDoeStudy =
-    "name = \"sizing\"\n"
-    "[[doe]]\n"
-    "name = \"quasi_static\"\n"
-    "method = \"sobol\"\n"
-    "samples = 16\n"
-    "seed = 1\n"
-    "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 },\n"
-    "            { parameter = \"spring.stiffness\", from = 2.0e4, to = 1.5e5 } ]\n"
-    "target_normal_force_N = 3000.0\n"
-    "at = { normal_force_N = 3000.0 }\n"
-    "outputs = [\"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\"]\n"
-    "main_effect_bins = 4\n";
+const char* const kDoeStudy = clutchopt::testing::kSixteenCaseDoeStudy;  // tests/small_studies.hpp
 
 std::string LockedMessage(const std::string& folder, pid_t pid, const std::string& holder) {
   const fs::path lock = fs::path(folder).parent_path() / ("." + fs::path(folder).filename().string() + ".lock");

@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/cli_scratch.hpp"
+#include "tests/small_studies.hpp"
 #include "tests/held_cli_run.hpp"
 
 namespace studies_signals_test {  // each test file in its own namespace: unity batches
@@ -52,20 +53,7 @@ int RunIntoClosedPipe(const CliScratch& s, const std::string& arguments) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-// 16 quasi-static cases: progress lines on stderr while the case database is open.
-const char* kDoeStudy =
-    "name = \"sizing\"\n"
-    "[[doe]]\n"
-    "name = \"quasi_static\"\n"
-    "method = \"sobol\"\n"
-    "samples = 16\n"
-    "seed = 1\n"
-    "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 },\n"
-    "            { parameter = \"spring.stiffness\", from = 2.0e4, to = 1.5e5 } ]\n"
-    "target_normal_force_N = 3000.0\n"
-    "at = { normal_force_N = 3000.0 }\n"
-    "outputs = [\"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\"]\n"
-    "main_effect_bins = 4\n";
+const char* const kDoeStudy = clutchopt::testing::kSixteenCaseDoeStudy;  // tests/small_studies.hpp
 
 }  // namespace
 

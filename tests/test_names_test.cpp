@@ -2,7 +2,8 @@
 // TEST_CASE name to CMake as a list element, and CMake splits a list at ';': a name with a
 // ';' became two tests that match nothing, and Catch2 reports "no test cases matched" with
 // success, so ctest counted them as passed while none of their assertions ran (four such
-// names until 2026-12-24; one of them held 451 assertions).
+// names until 2026-12-24; one of them held 451 assertions). A name that starts with '-' is
+// read by Catch2 as a command-line option ("Unrecognised token") and fails.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -12,7 +13,7 @@
 
 namespace test_names_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
-TEST_CASE("no TEST_CASE name in tests/ contains a semicolon", "[hygiene]") {
+TEST_CASE("no TEST_CASE name in tests/ contains a semicolon or starts with a dash", "[hygiene]") {
   const std::filesystem::path tests = std::filesystem::path(CLUTCHOPT_SOURCE_DIR) / "tests";
   int names = 0;
   for (const auto& entry : std::filesystem::directory_iterator(tests)) {
@@ -32,6 +33,7 @@ TEST_CASE("no TEST_CASE name in tests/ contains a semicolon", "[hygiene]") {
       ++names;
       INFO(entry.path().filename().string() << ": TEST_CASE(\"" << name << "\")");
       CHECK(name.find(';') == std::string::npos);
+      CHECK(name.rfind("-", 0) != 0);  // ctest passes the name first: Catch2 reads "--jobs ..." as an option
     }
   }
   CHECK(names > 300);  // the scan found the suite (about 400 cases)
