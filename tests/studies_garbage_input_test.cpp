@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tests/cli_scratch.hpp"
+#include "tests/small_studies.hpp"
 
 namespace studies_garbage_input_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -258,6 +259,25 @@ TEST_CASE("an over-long CSV line is refused by its length, a long bad cell shown
   CHECK(cell.err.find("'" + std::string(40, 'x') + "... (3000 bytes)' is not a number") != std::string::npos);
   CHECK(cell.err.size() < 400);
   CHECK_FALSE(std::filesystem::exists(scratch.work / "out"));
+}
+
+TEST_CASE("a finished cases.sqlite is in rollback-journal mode: reading it leaves no -wal or -shm", "[cli][garbage]") {
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  REQUIRE(scratch.Cli("run study.toml --no-progress --out out").exit_code == 0);
+  // The file format's write and read versions, bytes 18 and 19 of the header: 1 rollback
+  // journal, 2 WAL (sqlite.org/fileformat.html).
+  const std::string header = SlurpFile(scratch.work / "out" / "cases.sqlite").substr(0, 20);
+  REQUIRE(header.size() == 20);
+  CHECK(int(header[18]) == 1);
+  CHECK(int(header[19]) == 1);
+  const std::string count_file = (scratch.root / "count.txt").string();
+  REQUIRE(std::system(("sqlite3 '" + (scratch.work / "out" / "cases.sqlite").string() +
+                       "' 'SELECT COUNT(*) FROM cases' > '" + count_file + "'")
+                          .c_str()) == 0);
+  CHECK(SlurpFile(count_file) == "16\n");
+  CHECK_FALSE(std::filesystem::exists(scratch.work / "out" / "cases.sqlite-wal"));
+  CHECK_FALSE(std::filesystem::exists(scratch.work / "out" / "cases.sqlite-shm"));
 }
 
 }  // namespace studies_garbage_input_test

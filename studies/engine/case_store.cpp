@@ -169,6 +169,15 @@ void CaseStore::Close() {
     const std::string message = sqlite3_errmsg(db_);
     throw std::runtime_error(file_.string() + ": the final checkpoint failed: " + message);
   }
+  // Back to a rollback journal: a finished cases.sqlite in WAL mode made every reader
+  // create -wal and -shm files beside it, and a reader without write permission failed
+  // with "attempt to write a readonly database". A reopened store sets WAL again.
+  char* error = nullptr;
+  if (sqlite3_exec(db_, "PRAGMA journal_mode=DELETE", nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string message = error ? error : "unknown error";
+    sqlite3_free(error);
+    throw std::runtime_error(file_.string() + ": cannot leave WAL mode: " + message);
+  }
   sqlite3_close(db_);
   db_ = nullptr;
 }
