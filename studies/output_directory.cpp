@@ -14,6 +14,7 @@
 #include "studies/input_files.hpp"
 #include "studies/json.hpp"
 #include "studies/stop_request.hpp"
+#include "studies/text.hpp"
 #include "studies/version.hpp"
 
 namespace clutchopt {
@@ -129,12 +130,17 @@ void CheckPlainFolderName(const std::string& name, const std::string& where) {
   else if (name.size() > 200) problem = "is longer than 200 bytes";
   else if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos) problem = "contains a path separator";
   else if (name.front() == '.') problem = "starts with '.'";
+  else if (FirstInvalidUtf8(name) != std::string::npos) problem = "is not valid UTF-8";
+  // The files a study writes at the top of its folder: a section folder of that name would
+  // collide with them after every case had run.
+  else if (name == "summary.json" || name == "cases.sqlite" || name == "REPORT.md")
+    problem = "is the name of a file the study writes at the top of its folder";
   for (char c : name)
     if (problem.empty() && static_cast<unsigned char>(c) < 0x20) problem = "contains a control character";
   if (!problem.empty())
-    throw InputError(where + ": '" + name + "' " + problem +
+    throw InputError(where + ": '" + EscapedForMessage(name) + "' " + problem +
                      "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
-                     "1 to 200 bytes)");
+                     "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite or REPORT.md)");
 }
 
 bool IsClutchoptOutput(const fs::path& folder) {
@@ -149,6 +155,9 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   if (target_.empty() || name.empty() || name == "." || name == "..")
     throw InputError("output folder " + Quoted(target_) + ": not a folder name clutchopt can replace; "
                      "allowed: a path ending in a plain folder name, e.g. results/my_run");
+  if (const std::size_t at = FirstInvalidUtf8(target_.string()); at != std::string::npos)
+    throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name is not valid UTF-8 (byte " +
+                     std::to_string(at + 1) + "); summary.json records it as UTF-8 text: choose another name");
   const std::string what = "output folder " + Quoted(target_) + ": ";
   const std::string rule = "; clutchopt replaces only folders it wrote (marked with " + std::string(kOutputMarkerName) +
                            ") or empty folders: choose another output folder or remove it yourself";

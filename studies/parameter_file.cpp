@@ -81,6 +81,9 @@ double* FindField(ActuatorParams<double>& params, const std::string& name, Field
 
 void CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
   namespace fs = std::filesystem;
+  if (const std::size_t at = FirstInvalidUtf8(path); at != std::string::npos)
+    throw InputError("'" + EscapedForMessage(path) + "': the file name is not valid UTF-8 (byte " + std::to_string(at + 1) +
+                     "); summary.json records every input's name as UTF-8 text: rename the file");
   RecordInputFile(path);  // an output folder holding it is refused (studies/input_files.hpp)
   std::error_code error;
   const fs::file_status status = fs::status(path, error);

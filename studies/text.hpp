@@ -16,6 +16,42 @@ inline std::string Trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
+/// Offset of the first byte of `text` that is not part of valid UTF-8 (RFC 3629: no
+/// overlong forms, no surrogates, at most U+10FFFF), or npos when all of it is. Written
+/// here: a dozen lines, where a library (ICU, Boost.Locale) would be a large dependency
+/// for one check. summary.json and the CSVs hold names as UTF-8 text, so a file or folder
+/// name that is not UTF-8 is refused where it enters.
+inline std::size_t FirstInvalidUtf8(const std::string& text) {
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(text[k]); };
+  for (std::size_t k = 0; k < text.size();) {
+    const unsigned char lead = byte(k);
+    std::size_t length = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xE ? 3 : (lead >> 3) == 0x1E ? 4 : 0;
+    if (length == 0 || k + length > text.size() || (length == 2 && lead < 0xC2) || (length == 4 && lead > 0xF4)) return k;
+    for (std::size_t j = 1; j < length; ++j)
+      if ((byte(k + j) >> 6) != 0x2) return k;
+    if (length == 3 && ((lead == 0xE0 && byte(k + 1) < 0xA0) || (lead == 0xED && byte(k + 1) >= 0xA0))) return k;
+    if (length == 4 && ((lead == 0xF0 && byte(k + 1) < 0x90) || (lead == 0xF4 && byte(k + 1) >= 0x90))) return k;
+    k += length;
+  }
+  return std::string::npos;
+}
+
+/// `text` with every byte outside printable ASCII written as \xNN, for messages: a name's
+/// invalid or control bytes never reach the terminal raw.
+inline std::string EscapedForMessage(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c >= 0x20 && c < 0x7F) {
+      out += static_cast<char>(c);
+    } else {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\x%02X", c);
+      out += buffer;
+    }
+  }
+  return out;
+}
+
 /// Shortest round-trip-safe text of a double for CSV and messages ("%.17g" trimmed).
 inline std::string FormatNumber(double value) {
   char buffer[40];

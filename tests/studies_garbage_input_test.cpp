@@ -280,4 +280,38 @@ TEST_CASE("a finished cases.sqlite is in rollback-journal mode: reading it leave
   CHECK_FALSE(std::filesystem::exists(scratch.work / "out" / "cases.sqlite-shm"));
 }
 
+TEST_CASE("names the outputs cannot hold are refused before any work: non-UTF-8, reserved", "[cli][garbage]") {
+  CliScratch scratch;
+  const std::string latin1 = "caf\xE9";  // 'café' in Latin-1: not UTF-8
+  WriteTextFile(scratch.work / (latin1 + ".csv"), "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n5,52\n6,60\n7,71\n");
+  WriteTextFile(scratch.work / (latin1 + ".toml"), clutchopt::testing::kSixteenCaseDoeStudy);
+  WriteTextFile(scratch.work / "data.csv", "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n5,52\n6,60\n7,71\n");
+  const auto before = scratch.Snapshot();
+  const CliRun fit = scratch.Cli("fit '" + latin1 + ".csv' --degree 2 --out out");
+  CHECK(fit.exit_code == 2);
+  CHECK(fit.err == "clutchopt: error: 'caf\\xE9.csv': the file name is not valid UTF-8 (byte 4); summary.json records "
+                   "every input's name as UTF-8 text: rename the file\n");
+  const CliRun study = scratch.Cli("run '" + latin1 + ".toml' --out out");
+  CHECK(study.exit_code == 2);
+  CHECK(study.err.find("'caf\\xE9.toml': the file name is not valid UTF-8") != std::string::npos);
+  const CliRun out = scratch.Cli("fit data.csv --degree 2 --out '" + latin1 + "'");
+  CHECK(out.exit_code == 2);
+  CHECK(out.err.find("output folder 'caf\\xE9': the name is not valid UTF-8 (byte 4)") != std::string::npos);
+  CHECK(scratch.Snapshot() == before);
+  // A section folder named like a file the study writes at its top.
+  for (const std::string reserved : {"summary.json", "cases.sqlite", "REPORT.md"}) {
+    std::string text = clutchopt::testing::kSixteenCaseDoeStudy;
+    text.replace(text.find("name = \"quasi_static\""), std::string("name = \"quasi_static\"").size(),
+                 "name = \"" + reserved + "\"");
+    WriteTextFile(scratch.work / "reserved.toml", text);
+    const auto with_study = scratch.Snapshot();
+    const CliRun run = scratch.Cli("run reserved.toml --out reserved");
+    INFO(reserved << "\n" << run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.find("reserved.toml:3: doe[1].name: '" + reserved +
+                       "' is the name of a file the study writes at the top of its folder") != std::string::npos);
+    CHECK(scratch.Snapshot() == with_study);
+  }
+}
+
 }  // namespace studies_garbage_input_test
