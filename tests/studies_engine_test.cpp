@@ -180,7 +180,8 @@ TEST_CASE("cases.sqlite has the documented schema and the closed-form values", "
                                  "cases|energy_J|output|4"});
   CHECK(Query(database, "SELECT section, kind, position, case_count FROM sections") ==
         std::vector<std::string>{"cases|engine_test|1|12"});
-  CHECK(Query(database, "PRAGMA journal_mode") == std::vector<std::string>{"wal"});
+  // A finished database is left in rollback-journal mode (CaseStore::Close; docs/engine.md).
+  CHECK(Query(database, "PRAGMA journal_mode") == std::vector<std::string>{"delete"});
   const std::string text = engine_test::ReadText(folder / "study.toml");
   CHECK(Query(database, "SELECT study_text FROM study") == std::vector<std::string>{text});
   CHECK(Query(database, "SELECT study_hash_fnv1a64 FROM study") == std::vector<std::string>{engine::Fnv1a64Hex(text)});
