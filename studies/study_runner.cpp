@@ -27,6 +27,7 @@
 #include "studies/surface_output.hpp"
 #include "studies/surface_section.hpp"
 #include "studies/toml_fields.hpp"
+#include "studies/text.hpp"
 #include "studies/toml_file.hpp"
 #include "studies/upshift_section.hpp"
 #include "studies/version.hpp"
@@ -77,26 +78,6 @@ std::string EngineSignature(const std::string& kind, const engine::CaseSection& 
 }
 
 // The first line that differs between two signatures, "'old' -> 'new'", on one line.
-std::string FirstDifference(const std::string& recorded, const std::string& current) {
-  std::istringstream a(recorded);
-  std::istringstream b(current);
-  std::string line_a;
-  std::string line_b;
-  auto clip = [](std::string text) {
-    for (char& c : text)
-      if (c == '\n' || c == '\r') c = ' ';
-    return text.size() > 160 ? text.substr(0, 157) + "..." : text;
-  };
-  for (;;) {
-    const bool more_a = static_cast<bool>(std::getline(a, line_a));
-    const bool more_b = static_cast<bool>(std::getline(b, line_b));
-    if (!more_a && !more_b) return "signatures differ";
-    if (!more_a) line_a = "(nothing)";
-    if (!more_b) line_b = "(nothing)";
-    if (line_a != line_b || !more_a || !more_b) return "'" + clip(line_a) + "' -> '" + clip(line_b) + "'";
-  }
-}
-
 // Sets each setting's key in every [[kind]] table of `root`, replacing the file's value. The
 // inserted nodes carry no source line, which TomlContext::Where reports as the command line.
 void ApplySectionSettings(const std::vector<SectionSetting>& settings, toml::table& root) {

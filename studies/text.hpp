@@ -1,11 +1,13 @@
 // Small text helpers for parsing user input and writing tables.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace clutchopt {
 
@@ -50,6 +52,39 @@ inline std::string EscapedForMessage(const std::string& text) {
     }
   }
   return out;
+}
+
+/// "'…old…' -> '…new…'" for the first line where two texts differ, for messages such as
+/// --resume's "its cases changed since the recorded run": each side is cut to a window
+/// around the first differing character (up to 40 bytes before it, 80 after), so a long
+/// line shows the change, not the same first 160 bytes twice. "(nothing)" stands for a
+/// missing line; control characters are shown as \xNN.
+inline std::string FirstDifference(const std::string& recorded, const std::string& current) {
+  auto lines = [](const std::string& text) {
+    std::vector<std::string> out;
+    std::size_t begin = 0;
+    while (begin < text.size()) {
+      const std::size_t end = std::min(text.find('\n', begin), text.size());
+      out.push_back(text.substr(begin, end - begin));
+      begin = end + 1;
+    }
+    return out;
+  };
+  const std::vector<std::string> a = lines(recorded), b = lines(current);
+  for (std::size_t k = 0; k < std::max(a.size(), b.size()); ++k) {
+    const std::string line_a = k < a.size() ? a[k] : "(nothing)";
+    const std::string line_b = k < b.size() ? b[k] : "(nothing)";
+    if (k < a.size() && k < b.size() && line_a == line_b) continue;
+    std::size_t common = 0;
+    while (common < line_a.size() && common < line_b.size() && line_a[common] == line_b[common]) ++common;
+    const std::size_t from = common > 40 ? common - 40 : 0;
+    auto window = [&](const std::string& line) {
+      const std::string middle = from < line.size() ? line.substr(from, 120) : std::string();
+      return (from > 0 ? "..." : "") + EscapedForMessage(middle) + (from + 120 < line.size() ? "..." : "");
+    };
+    return "'" + window(line_a) + "' -> '" + window(line_b) + "'";
+  }
+  return "signatures differ";
 }
 
 /// Shortest round-trip-safe text of a double for CSV and messages ("%.17g" trimmed).

@@ -140,6 +140,7 @@ clutchopt_add_test_executable(studies_tests
     studies_study_runner_test.cpp
     studies_summary_file_test.cpp
     studies_surface_test.cpp
+    studies_text_test.cpp
     studies_uncertain_inputs_test.cpp
     test_names_test.cpp
   LIBRARIES clutchopt::studies Ceres::ceres nlohmann_json::nlohmann_json SQLite::SQLite3)
