@@ -65,8 +65,9 @@ endif()
 message(STATUS "clutchopt: study engine with MPI: ${CLUTCHOPT_HAVE_MPI}")
 
 add_subdirectory(model)
-add_subdirectory(simulate)
 add_subdirectory(fit)
+add_subdirectory(uq)
+add_subdirectory(simulate)
 add_subdirectory(optimize)
 add_subdirectory(studies)
 

@@ -20,10 +20,10 @@
 #include <memory>
 #include <stdexcept>
 
-#include "studies/doe_section.hpp"
+#include "studies/kinds/doe_section.hpp"
 #include "studies/engine/case_engine.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/toml_file.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/toml_file.hpp"
 
 using namespace clutchopt;
 

@@ -45,9 +45,9 @@
 
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
-#include "studies/optimize_section.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/toml_file.hpp"
+#include "studies/kinds/optimize_section.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/toml_file.hpp"
 
 using namespace clutchopt;
 using namespace clutchopt::optimize;

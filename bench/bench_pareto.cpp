@@ -20,10 +20,10 @@
 
 #include "optimize/epsilon_constraint.hpp"
 #include "optimize/nsga2.hpp"
-#include "studies/pareto_section.hpp"
-#include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/toml_file.hpp"
+#include "studies/kinds/pareto_section.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/toml_file.hpp"
 
 using namespace clutchopt;
 using namespace clutchopt::optimize;

@@ -425,7 +425,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   // Residuals and goodness of fit (weighted), a block of points at a time: the fitted
   // forces and residuals are not kept (the per-point arrays of the result were ~0.5 MB per
   // 10 000-point fit, which glibc returned to the kernel and page-faulted again on every
-  // call; studies/fit_section.cpp computes what points.csv needs from the curve).
+  // call; studies/kinds/fit_section.cpp computes what points.csv needs from the curve).
   std::vector<double> fitted_block(kBlockRows), scaled;  // scaled: sqrt(w) |residual| of every point, robust fits only
   std::vector<double> basis_block, block_mm;
   // The exact Huber fit's robustified Jacobian goes through a row-block QR in the same pass.

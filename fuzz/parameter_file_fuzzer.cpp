@@ -14,8 +14,8 @@
 #include "fuzz/fuzz_outcome.hpp"
 #include "fuzz/scratch_file.hpp"
 #include "model/actuator_params.hpp"
-#include "studies/input_error.hpp"
-#include "studies/parameter_file.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/parameter_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t size) {
   static const clutchopt::fuzzing::ScratchFolder folder("parameter_file");

@@ -11,7 +11,7 @@
 
 #include "fuzz/fuzz_outcome.hpp"
 #include "fuzz/scratch_file.hpp"
-#include "studies/input_error.hpp"
+#include "studies/io/input_error.hpp"
 #include "studies/study_runner.hpp"
 
 namespace {

@@ -50,7 +50,7 @@ inline SetpointKind ParseSetpointKind(const std::string& name) {
 }
 
 /// Longest scenario [s]: CheckScenario's bound, which the [[simulation]] study section's
-/// field list (studies/simulation_section.cpp) states to the user.
+/// field list (studies/kinds/simulation_section.cpp) states to the user.
 inline constexpr double kMaxScenarioDuration_s = 1e4;
 
 /// Throws std::invalid_argument naming the offending field.

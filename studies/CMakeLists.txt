@@ -1,35 +1,53 @@
 # clutchopt::studies — study files, parameter files, output writing — and the `clutchopt` CLI.
-# The only module that touches the file system and the command line.
+# The only module that touches the file system and the command line. Its folders, in the
+# order they may include each other (docs/architecture.md; tests/layering_test.cpp):
+#   cli/      the command line: main and one command_*.cpp per subcommand
+#   (root)    the study runner: reads a study file, checks and runs its sections
+#   kinds/    one file pair per section kind ([[doe]], [[optimize]], ...) and the kinds' table types
+#   io/       TOML and field readers, parameter files, summaries, output folders, plots, JSON, text
+#   engine/   the case engine: case database (SQLite), threads, MPI ranks, progress
 add_library(clutchopt_studies STATIC
+  study_runner.cpp
+  case_outputs.cpp
+  local_sensitivity.cpp
+  parameter_target.cpp
+  surface.cpp
+  uncertain_inputs.cpp
   engine/case_engine.cpp
   engine/case_store.cpp
   engine/cluster.cpp
   engine/progress.cpp
   engine/study_database.cpp
-  input_files.cpp
-  output_directory.cpp
-  output_lock.cpp
-  stop_request.cpp
-  fit_section.cpp
-  parameter_file.cpp
-  simulation_section.cpp
-  co_design_section.cpp
-  optimize_common.cpp
-  optimize_section.cpp
-  study_runner.cpp
-  surface.cpp
-  surface_output.cpp
-  surface_section.cpp
-  doe_sampling.cpp doe_section.cpp
-  report_section.cpp
-  quasi_static_section.cpp
-  upshift_section.cpp)
+  io/design_point.cpp
+  io/input_files.cpp
+  io/output_directory.cpp
+  io/output_lock.cpp
+  io/parameter_file.cpp
+  io/stop_request.cpp
+  io/surface_output.cpp
+  kinds/co_design_section.cpp
+  kinds/doe_section.cpp
+  kinds/fit_section.cpp
+  kinds/montecarlo_section.cpp
+  kinds/optimize_common.cpp
+  kinds/optimize_section.cpp
+  kinds/optimum_surface_output.cpp
+  kinds/optimum_surface_section.cpp
+  kinds/pareto_section.cpp
+  kinds/quasi_static_section.cpp
+  kinds/report_section.cpp
+  kinds/robust_section.cpp
+  kinds/sensitivity_section.cpp
+  kinds/simulation_section.cpp
+  kinds/surface_section.cpp
+  kinds/upshift_section.cpp)
 add_library(clutchopt::studies ALIAS clutchopt_studies)
 set_target_properties(clutchopt_studies PROPERTIES EXPORT_NAME studies)
 target_include_directories(clutchopt_studies PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
-target_link_libraries(clutchopt_studies PUBLIC clutchopt::model clutchopt::fit tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+target_link_libraries(clutchopt_studies PUBLIC clutchopt::model clutchopt::fit clutchopt::uq clutchopt::simulate
+                      clutchopt::optimize tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 clutchopt_set_options(clutchopt_studies)
 # CLUTCHOPT_UNITY_BUILD (CMakeLists.txt): the library's files compiled 8 at a time as one
 # translation unit. Most files parse toml++ or nlohmann/json (the ones that read or write
@@ -37,8 +55,6 @@ clutchopt_set_options(clutchopt_studies)
 # again; a batch does that once. A file's helpers in its anonymous
 # namespace therefore take names no other file of the library uses.
 set_target_properties(clutchopt_studies PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
-target_link_libraries(clutchopt_studies PUBLIC clutchopt::simulate)
-target_link_libraries(clutchopt_studies PUBLIC clutchopt::optimize)
 target_link_libraries(clutchopt_studies PRIVATE SQLite::SQLite3 Threads::Threads)
 if(CLUTCHOPT_HAVE_MPI)
   target_link_libraries(clutchopt_studies PRIVATE MPI::MPI_CXX)
@@ -47,15 +63,15 @@ endif()
 
 # The CLI's objects, shared by `clutchopt` and the tests' executable with an extra section kind.
 add_library(clutchopt_cli OBJECT
-  main.cpp
-  command_params.cpp
-  command_quasi_static.cpp
-  command_fit.cpp
-  command_run.cpp
-  command_simulate.cpp
-  command_optimize.cpp
-  command_surface.cpp
-  command_upshift.cpp)
+  cli/main.cpp
+  cli/command_params.cpp
+  cli/command_quasi_static.cpp
+  cli/command_fit.cpp
+  cli/command_run.cpp
+  cli/command_simulate.cpp
+  cli/command_optimize.cpp
+  cli/command_surface.cpp
+  cli/command_upshift.cpp)
 target_link_libraries(clutchopt_cli PUBLIC clutchopt::studies CLI11::CLI11)
 clutchopt_set_options(clutchopt_cli)
 set_target_properties(clutchopt_cli PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)  # as the library
@@ -69,11 +85,3 @@ install(TARGETS clutchopt_studies EXPORT clutchoptTargets
 install(TARGETS clutchopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/studies
         FILES_MATCHING PATTERN "*.hpp")
-# [[optimum_surface]]: surfaces of optima (issue 11).
-target_sources(clutchopt_studies PRIVATE optimum_surface_section.cpp optimum_surface_output.cpp)
-
-# [[pareto]]: Pareto fronts by epsilon-constraint and NSGA-II on the engine.
-target_sources(clutchopt_studies PRIVATE pareto_section.cpp)
-target_sources(clutchopt_studies PRIVATE parameter_target.cpp uncertain_inputs.cpp case_outputs.cpp design_point.cpp montecarlo_statistics.cpp montecarlo_section.cpp
-  sobol_indices.cpp local_sensitivity.cpp sensitivity_section.cpp)
-target_sources(clutchopt_studies PRIVATE robust_section.cpp)

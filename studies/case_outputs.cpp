@@ -12,10 +12,10 @@
 #include "simulate/closed_loop.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
-#include "studies/json.hpp"
-#include "studies/section_fields.hpp"
-#include "studies/setting_fields.hpp"
-#include "studies/text.hpp"
+#include "studies/io/json.hpp"
+#include "studies/io/section_fields.hpp"
+#include "studies/io/setting_fields.hpp"
+#include "studies/io/text.hpp"
 
 namespace clutchopt {
 namespace {

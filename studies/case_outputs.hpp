@@ -17,12 +17,12 @@
 
 #include "model/actuator_params.hpp"
 #include "model/controller.hpp"
-#include "studies/json_fwd.hpp"
-#include "studies/parameter_file.hpp"
+#include "studies/io/json_fwd.hpp"
+#include "studies/io/parameter_file.hpp"
 
 namespace clutchopt {
 
-struct TomlContext;  // studies/toml_fields.hpp
+struct TomlContext;  // studies/io/toml_fields.hpp
 
 enum class CaseOutputKind {
   quasi_static,  ///< a QuasiStaticOutputNames() entry at the section's operating point

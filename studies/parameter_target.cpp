@@ -1,7 +1,7 @@
 #include "studies/parameter_target.hpp"
 
-#include "studies/parameter_file.hpp"
-#include "studies/surface_output.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/io/surface_output.hpp"
 
 namespace clutchopt {
 

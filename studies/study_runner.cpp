@@ -11,26 +11,26 @@
 #include "studies/engine/case_engine.hpp"
 #include "studies/engine/cluster.hpp"
 #include "studies/engine/study_database.hpp"
-#include "studies/doe_section.hpp"
-#include "studies/pareto_section.hpp"
-#include "studies/fit_section.hpp"
-#include "studies/input_files.hpp"
-#include "studies/montecarlo_section.hpp"
-#include "studies/sensitivity_section.hpp"
-#include "studies/parameter_json.hpp"
-#include "studies/quasi_static_section.hpp"
-#include "studies/report_section.hpp"
-#include "studies/robust_section.hpp"
-#include "studies/simulation_section.hpp"
-#include "studies/optimize_section.hpp"
-#include "studies/optimum_surface_output.hpp"
-#include "studies/surface_output.hpp"
-#include "studies/surface_section.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/text.hpp"
-#include "studies/toml_file.hpp"
-#include "studies/upshift_section.hpp"
-#include "studies/version.hpp"
+#include "studies/kinds/doe_section.hpp"
+#include "studies/kinds/pareto_section.hpp"
+#include "studies/kinds/fit_section.hpp"
+#include "studies/io/input_files.hpp"
+#include "studies/kinds/montecarlo_section.hpp"
+#include "studies/kinds/sensitivity_section.hpp"
+#include "studies/io/parameter_json.hpp"
+#include "studies/kinds/quasi_static_section.hpp"
+#include "studies/kinds/report_section.hpp"
+#include "studies/kinds/robust_section.hpp"
+#include "studies/kinds/simulation_section.hpp"
+#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimum_surface_output.hpp"
+#include "studies/io/surface_output.hpp"
+#include "studies/kinds/surface_section.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/toml_file.hpp"
+#include "studies/kinds/upshift_section.hpp"
+#include "studies/io/version.hpp"
 
 namespace clutchopt {
 namespace {
@@ -139,7 +139,7 @@ std::vector<const RunnerSection*> CalibratedSources(const RunnerSection& section
 // output folder (else returns an empty outcome).
 StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   // Every file read from here on, directly or named in another, is kept out of the output
-  // folder (OutputDirectory checks them; studies/input_files.hpp).
+  // folder (OutputDirectory checks them; studies/io/input_files.hpp).
   const InputFileLog input_files;
   toml::table root = ParseTomlFile(options.study_file);
   ApplySectionSettings(options.section_settings, root);

@@ -21,10 +21,10 @@
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
-#include "studies/json_fwd.hpp"
-#include "studies/section_kind.hpp"
-#include "studies/output_directory.hpp"
-#include "studies/parameter_file.hpp"
+#include "studies/io/json_fwd.hpp"
+#include "studies/kinds/section_kind.hpp"
+#include "studies/io/output_directory.hpp"
+#include "studies/io/parameter_file.hpp"
 
 namespace clutchopt {
 

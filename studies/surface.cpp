@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "model/quasi_static.hpp"
-#include "studies/parameter_file.hpp"
-#include "studies/text.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/io/text.hpp"
 
 namespace clutchopt {
 namespace {

@@ -12,12 +12,12 @@
 #include <boost/random/uniform_real_distribution.hpp>
 
 #include "fit/forms/almen_laszlo_form.hpp"
-#include "studies/doe_sampling.hpp"
-#include "studies/input_files.hpp"
-#include "studies/setting_fields.hpp"
-#include "studies/summary_file.hpp"
-#include "studies/text.hpp"
-#include "studies/toml_fields.hpp"
+#include "uq/doe_sampling.hpp"
+#include "studies/io/input_files.hpp"
+#include "studies/io/setting_fields.hpp"
+#include "studies/io/summary_file.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/toml_fields.hpp"
 
 namespace clutchopt {
 

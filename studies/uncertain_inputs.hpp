@@ -42,13 +42,13 @@
 #include <Eigen/Dense>
 
 #include "model/actuator_params.hpp"
-#include "studies/json_fwd.hpp"
-#include "studies/parameter_file.hpp"
+#include "studies/io/json_fwd.hpp"
+#include "studies/io/parameter_file.hpp"
 #include "studies/parameter_target.hpp"
 
 namespace clutchopt {
 
-struct TomlContext;  // studies/toml_fields.hpp
+struct TomlContext;  // studies/io/toml_fields.hpp
 
 enum class UncertainSampling { plain, latin_hypercube, sobol };
 

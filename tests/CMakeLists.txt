@@ -100,6 +100,10 @@ clutchopt_add_test_executable(optimize_tests
     optimize_solver_test.cpp
   LIBRARIES clutchopt::studies)
 
+# The include rules of the layers (tests/layering_rules.hpp, docs/architecture.md), read
+# from every library file's #include lines.
+clutchopt_add_test_executable(layering_tests SOURCES layering_test.cpp)
+
 # The study engine's test section kind: clutchopt_with_test_kind is the `clutchopt` CLI plus
 # the tests' [[engine_test]] kind.
 add_library(clutchopt_engine_test_kind STATIC engine_test_kind.cpp)

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <fstream>
 
-#include "studies/input_error.hpp"
+#include "studies/io/input_error.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/upshift_section.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/kinds/upshift_section.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace driveline_upshift_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include "studies/json.hpp"
+#include "studies/io/json.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/toml_fields.hpp"
 
 namespace clutchopt::testing {
 namespace {

@@ -8,13 +8,13 @@
 #include <sstream>
 
 #include "model/diaphragm.hpp"
-#include "studies/fit_section.hpp"
-#include "studies/input_error.hpp"
-#include "studies/json.hpp"
-#include "studies/parameter_file.hpp"
+#include "studies/kinds/fit_section.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/json.hpp"
+#include "studies/io/parameter_file.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/text.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace fit_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

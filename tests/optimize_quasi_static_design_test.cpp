@@ -17,9 +17,9 @@
 #include "optimize/gradient_check.hpp"
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
-#include "studies/optimize_section.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/toml_file.hpp"
+#include "studies/kinds/optimize_section.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/toml_file.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace optimize_quasi_static_design_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

@@ -15,9 +15,9 @@
 #include "optimize/gradient_check.hpp"
 #include "optimize/quasi_static_multi_objective.hpp"
 #include "optimize/solver.hpp"
-#include "studies/optimize_section.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/toml_file.hpp"
+#include "studies/kinds/optimize_section.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/toml_file.hpp"
 
 namespace optimize_quasi_static_multi_objective_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 

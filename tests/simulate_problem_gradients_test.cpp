@@ -113,7 +113,7 @@ void CheckProblem(Spec spec, double rk4_agreement) {
   x.resize(tight.NumVariables(), 0.0);
   tight.CompleteStart(x);
   // function_noise 2e-8: an absolute floor of 2e-3 (scaled) at h = 1e-5 for the differences'
-  // own error near the kinks (as the studies' twin check, studies/optimize_common.hpp).
+  // own error near the kinks (as the studies' twin check, studies/kinds/optimize_common.hpp).
   const GradientCheckReport report = CheckGradients(tight, x, 1e-5, 2e-3, 2e-8);
   INFO("worst: " << report.worst[0].function << " / " << report.worst[0].variable << " analytic "
                  << report.worst[0].analytic << " numeric " << report.worst[0].numeric);

@@ -8,11 +8,11 @@
 #include <sstream>
 
 #include "model/quasi_static.hpp"
-#include "studies/input_error.hpp"
-#include "studies/json.hpp"
-#include "studies/simulation_section.hpp"
-#include "studies/text.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/json.hpp"
+#include "studies/kinds/simulation_section.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace simulate_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

@@ -13,7 +13,7 @@
 
 #include <boost/random/sobol.hpp>
 
-#include "studies/doe_sampling.hpp"
+#include "uq/doe_sampling.hpp"
 
 namespace studies_doe_sampling_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 

@@ -23,11 +23,11 @@
 #include "simulate/closed_loop.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
-#include "studies/doe_section.hpp"
-#include "studies/input_error.hpp"
-#include "studies/json.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/toml_file.hpp"
+#include "studies/kinds/doe_section.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/json.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/toml_file.hpp"
 
 namespace studies_doe_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 

@@ -22,7 +22,7 @@
 
 #include "studies/engine/case_engine.hpp"
 #include "studies/engine/fnv_hash.hpp"
-#include "studies/json.hpp"
+#include "studies/io/json.hpp"
 #include "studies/study_runner.hpp"
 #include "tests/engine_test_kind.hpp"
 #include "tests/engine_test_support.hpp"

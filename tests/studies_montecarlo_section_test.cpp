@@ -10,10 +10,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "studies/input_error.hpp"
-#include "studies/json.hpp"
-#include "studies/montecarlo_section.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/json.hpp"
+#include "studies/kinds/montecarlo_section.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 

@@ -12,10 +12,10 @@
 
 #include <nlohmann/json.hpp>
 
-#include "studies/input_error.hpp"
-#include "studies/optimize_section.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/kinds/optimize_section.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace studies_optimize_closed_loop_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

@@ -21,12 +21,12 @@
 #include <nlohmann/json.hpp>
 
 #include "studies/engine/case_engine.hpp"
-#include "studies/input_error.hpp"
-#include "studies/optimize_section.hpp"
-#include "studies/optimum_surface_output.hpp"
-#include "studies/optimum_surface_section.hpp"
-#include "studies/text.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimum_surface_output.hpp"
+#include "studies/kinds/optimum_surface_section.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "tests/engine_test_support.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"

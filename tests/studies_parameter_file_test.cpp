@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "studies/input_error.hpp"
-#include "studies/parameter_file.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/parameter_file.hpp"
 #include "tests/temporary_directory.hpp"
 
 namespace studies_parameter_file_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

@@ -29,10 +29,10 @@
 #include <vector>
 
 #include "optimize/multi_objective.hpp"
-#include "studies/pareto_section.hpp"
-#include "studies/parameter_file.hpp"
-#include "studies/toml_fields.hpp"
-#include "studies/toml_file.hpp"
+#include "studies/kinds/pareto_section.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/toml_file.hpp"
 #include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 

@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "studies/input_error.hpp"
-#include "studies/pareto_section.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/kinds/pareto_section.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "tests/clutchopt_cli.hpp"
 #include "tests/temporary_directory.hpp"
 

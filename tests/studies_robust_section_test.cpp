@@ -1,4 +1,4 @@
-// The [[robust]] section (studies/robust_section.hpp) through `clutchopt run`: a
+// The [[robust]] section (studies/kinds/robust_section.hpp) through `clutchopt run`: a
 // one-variable robust sizing whose optimum has a closed form in the written sample set,
 // seeded determinism (the same seed twice gives the same files' numbers; another seed
 // other samples), and bad specs: exit 2, one file:line: field message, nothing written.
@@ -13,9 +13,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "studies/input_error.hpp"
-#include "studies/robust_section.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/kinds/robust_section.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 

@@ -12,8 +12,8 @@
 #include "model/quasi_static.hpp"
 #include "optimize/quasi_static_design.hpp"
 #include "studies/local_sensitivity.hpp"
-#include "studies/sensitivity_section.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/kinds/sensitivity_section.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"
 

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "studies/doe_sampling.hpp"
-#include "studies/sobol_indices.hpp"
+#include "uq/doe_sampling.hpp"
+#include "uq/sobol_indices.hpp"
 
 namespace studies_sobol_indices_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 

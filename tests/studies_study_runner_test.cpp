@@ -14,7 +14,7 @@
 #include <sstream>
 #include <string>
 
-#include "studies/input_error.hpp"
+#include "studies/io/input_error.hpp"
 #include "studies/study_runner.hpp"
 #include "tests/run_command.hpp"
 #include "tests/temporary_directory.hpp"

@@ -1,4 +1,4 @@
-// studies/summary_file.hpp through the `clutchopt` executable: a summary.json that a
+// studies/io/summary_file.hpp through the `clutchopt` executable: a summary.json that a
 // parameter file (`diaphragm_fit`) or a study (a [[montecarlo]] section's `diaphragm_fit`
 // and `design_from`) refers to is bounded and checked before it is used. Oversized, deeply
 // nested, malformed or wrongly typed summaries are refused with exit 2 and one

@@ -2,10 +2,10 @@
 #include <catch2/catch.hpp>
 
 #include "model/quasi_static.hpp"
-#include "studies/input_error.hpp"
+#include "studies/io/input_error.hpp"
 #include "studies/surface.hpp"
-#include "studies/surface_section.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/kinds/surface_section.hpp"
+#include "studies/io/toml_fields.hpp"
 
 namespace studies_surface_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 

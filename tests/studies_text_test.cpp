@@ -1,10 +1,10 @@
-// studies/text.hpp: the UTF-8 check and the escaping that names in messages go through,
+// studies/io/text.hpp: the UTF-8 check and the escaping that names in messages go through,
 // and the first-difference text of --resume's "its cases changed" message.
 #include <catch2/catch.hpp>
 
 #include <string>
 
-#include "studies/text.hpp"
+#include "studies/io/text.hpp"
 
 namespace studies_text_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 

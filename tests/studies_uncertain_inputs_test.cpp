@@ -12,8 +12,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "studies/input_error.hpp"
-#include "studies/toml_fields.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "studies/uncertain_inputs.hpp"
 #include "tests/temporary_directory.hpp"
 

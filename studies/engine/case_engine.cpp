@@ -13,7 +13,7 @@
 #include <thread>
 
 #include "studies/engine/progress.hpp"
-#include "studies/stop_request.hpp"
+#include "studies/io/stop_request.hpp"
 
 namespace clutchopt::engine {
 namespace {

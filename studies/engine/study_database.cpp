@@ -3,7 +3,7 @@
 #include <fstream>
 #include <stdexcept>
 
-#include "studies/input_error.hpp"
+#include "studies/io/input_error.hpp"
 
 namespace clutchopt::engine {
 namespace fs = std::filesystem;

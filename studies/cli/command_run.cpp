@@ -1,0 +1,72 @@
+// `clutchopt run STUDY.toml`: runs every section of a study file into results/.
+// Exit codes: 0 done; 2 bad input (nothing written); 3 finished, but some cases of a
+// many-case section failed (recorded in cases.sqlite, counted in summary.json) or a section
+// did not meet what it was asked for (listed in summary.json's requirements_not_met, e.g. a
+// [[robust]] failure target); 1 other errors.
+// Under mpirun every rank runs this; rank 0 alone prints, writes and owns the case database.
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
+
+#include "studies/cli/cli_options.hpp"
+#include "studies/cli/commands.hpp"
+#include "studies/engine/cluster.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/study_runner.hpp"
+
+namespace clutchopt {
+
+void RegisterRunCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("run", "run a study file (surfaces, designs of experiments, ...) into an output folder");
+  auto options = std::make_shared<StudyOptions>();
+  auto resume = std::make_shared<bool>(false);
+  auto restart = std::make_shared<bool>(false);
+  command->add_option("study", options->study_file, "study file (TOML), e.g. studies/fig13.toml")->required();
+  command->add_option("--out", options->out, "output folder (default: results/<study name>)")->check(kNonEmptyPath);
+  command->add_option("--set", options->assignments, "override a parameter after the study's own, name=value")->take_all();
+  command->add_option("--jobs,-j", options->jobs,
+                      "threads evaluating cases (default 0: all cores; 1 per rank under mpirun)");
+  auto* resume_flag = command->add_flag("--resume", *resume,
+                                        "continue an interrupted run from its case database (results/.NAME.cases/)");
+  command->add_flag("--restart", *restart, "discard the case database of an interrupted run and start afresh")
+      ->excludes(resume_flag);
+  command->add_flag("--no-progress", [options](std::int64_t) { options->progress = false; },
+                    "no progress lines for many-case sections");
+  command->callback([options, resume, restart] {
+    options->resume = *resume ? StudyResume::kResume : *restart ? StudyResume::kRestart : StudyResume::kFresh;
+    // Joins the MPI job under mpirun; reset() stops the workers and finalises MPI.
+    std::optional<engine::Cluster> cluster;
+    cluster.emplace();
+    options->cluster = &*cluster;
+    if (cluster->rank() != 0) {
+      // A worker rank: rank 0 reports every error; a worker leaves with the same exit code, silently.
+      int exit_code = 0;
+      try {
+        RunStudyWithOutcome(*options);
+      } catch (const InputError&) {
+        exit_code = 2;
+      } catch (const std::exception&) {
+        exit_code = 1;
+      }
+      options->cluster = nullptr;
+      cluster.reset();
+      std::_Exit(exit_code);
+    }
+    const StudyOutcome outcome = RunStudyWithOutcome(*options);
+    options->cluster = nullptr;
+    cluster.reset();
+    std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", outcome.folder.c_str());
+    for (const auto& why : outcome.requirements_not_met) std::fprintf(stderr, "clutchopt: not met: %s\n", why.c_str());
+    if (outcome.failed_cases > 0)
+      std::fprintf(stderr, "clutchopt: %lld of %lld cases failed (status 'failed' in cases.sqlite); exit code 3\n",
+                   static_cast<long long>(outcome.failed_cases), static_cast<long long>(outcome.cases));
+    if (!outcome.requirements_not_met.empty())
+      std::fprintf(stderr, "clutchopt: %zu requirement(s) not met; exit code 3\n", outcome.requirements_not_met.size());
+    if (outcome.failed_cases > 0 || !outcome.requirements_not_met.empty()) {
+      std::fflush(stderr);
+      std::exit(3);
+    }
+  });
+}
+
+}  // namespace clutchopt

@@ -1,0 +1,63 @@
+// Every numeric command-line option read as a plain decimal number.
+// CLI11 2.1 converts integers with strtoll(…, 0) and floating-point values with strtold, so
+// "--jobs 010" is 8 (octal), "--jobs 0x2" is 2 and "--rtol 0x1p-20" a hexadecimal float.
+// RequireDecimalNumbers puts a transform in front of every option whose type is INT, UINT
+// or FLOAT, so the text is checked before any conversion or range check: integers are an
+// optional sign and digits (leading zeros dropped, "010" is ten; no minus for
+// unsigned options), floating-point values what
+// ParseDecimalNumber accepts (studies/io/decimal_number.hpp, also used by --set and --at).
+// Walking the options after the subcommands are registered covers every numeric option,
+// including ones added later, without a check at each add_option.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "studies/io/decimal_number.hpp"
+
+namespace clutchopt {
+
+/// Checks `text` as a decimal integer and drops its leading zeros; returns the error text
+/// ("" when it is one).
+inline std::string CheckDecimalInteger(std::string& text) {
+  std::size_t digits_from = (!text.empty() && (text[0] == '+' || text[0] == '-')) ? 1 : 0;
+  bool all_digits = text.size() > digits_from;
+  for (std::size_t k = digits_from; k < text.size(); ++k) all_digits = all_digits && text[k] >= '0' && text[k] <= '9';
+  if (!all_digits) return "'" + text + "' is not a decimal integer; allowed: digits with an optional sign, e.g. 2";
+  const std::size_t first_significant = text.find_first_not_of('0', digits_from);
+  const std::string sign = (digits_from == 1 && text[0] == '-') ? "-" : "";
+  text = first_significant == std::string::npos ? std::string("0") : sign + text.substr(first_significant);
+  return "";
+}
+
+/// CheckDecimalInteger without a minus sign: strtoull reads "-5" as 2^64 − 5.
+inline std::string CheckDecimalUnsigned(std::string& text) {
+  if (!text.empty() && text[0] == '-')
+    return "'" + text + "' is not a decimal integer >= 0; allowed: digits, e.g. 2";
+  return CheckDecimalInteger(text);
+}
+
+/// Checks `text` as a finite decimal number (ParseDecimalNumber); returns the error text.
+inline std::string CheckDecimalReal(std::string& text) {
+  if (ParseDecimalNumber(text)) return "";
+  return "'" + text + "' is not a decimal number; allowed: a finite number such as 1e-6, 0.25 or -3 (no hex, inf or nan)";
+}
+
+/// Puts the decimal check in front of every INT, UINT and FLOAT option of `app` and of its
+/// subcommands, recursively.
+inline void RequireDecimalNumbers(CLI::App& app) {
+  for (CLI::Option* option : app.get_options()) {
+    std::string type = option->get_type_name();
+    type = type.substr(0, type.find(':'));
+    if (type == "INT")
+      option->transform(CLI::Validator(CheckDecimalInteger, "", "DECIMAL_INTEGER"));
+    else if (type == "UINT")
+      option->transform(CLI::Validator(CheckDecimalUnsigned, "", "DECIMAL_UNSIGNED"));
+    else if (type == "FLOAT")
+      option->transform(CLI::Validator(CheckDecimalReal, "", "DECIMAL_NUMBER"));
+  }
+  for (CLI::App* subcommand : app.get_subcommands([](CLI::App*) { return true; })) RequireDecimalNumbers(*subcommand);
+}
+
+}  // namespace clutchopt

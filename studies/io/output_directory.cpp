@@ -1,0 +1,278 @@
+#include "studies/io/output_directory.hpp"
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <fstream>
+#include <optional>
+#include <stdexcept>
+
+#include "studies/io/input_error.hpp"
+#include "studies/io/input_files.hpp"
+#include "studies/io/json.hpp"
+#include "studies/io/stop_request.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/version.hpp"
+
+namespace clutchopt {
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string ShellQuote(const std::string& s) {
+  std::string quoted = "'";
+  for (char c : s) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
+std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
+
+// The PID of a staging folder ".NAME.partial-PID" / ".NAME.old-PID", or 0 when `entry`
+// is not one for this target name.
+pid_t StagingPid(const std::string& entry, const std::string& name) {
+  for (const std::string& prefix : {"." + name + ".partial-", "." + name + ".old-"}) {
+    if (!entry.starts_with(prefix) || entry.size() == prefix.size() || entry.size() > prefix.size() + 9) continue;
+    const std::string digits = entry.substr(prefix.size());
+    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    return static_cast<pid_t>(std::stol(digits));
+  }
+  return 0;
+}
+
+bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno == EPERM; }
+
+// The components of `inside` below `folder` when `inside` is `folder` or lies below it
+// (compared both as written, made absolute, and with symbolic links resolved as far as they
+// exist: a link inside the folder and a link to a file in it both count); nullopt otherwise.
+std::optional<fs::path> PathBelow(const fs::path& inside, const fs::path& folder) {
+  // Both absolute and normal: "" when a is b, nullopt when a is not below b. (A component
+  // loop tripped over the trailing separator of "/x/." normalised: `--out maps` missed maps/.)
+  auto below = [](const fs::path& a, fs::path b) -> std::optional<fs::path> {
+    if (b.has_parent_path() && b.filename().empty()) b = b.parent_path();  // "/x/" -> "/x"
+    const fs::path rest = a.lexically_relative(b);
+    if (rest.empty() || *rest.begin() == "..") return std::nullopt;
+    return rest == "." ? fs::path() : rest;
+  };
+  std::error_code error;
+  const fs::path written_inside = fs::absolute(inside, error).lexically_normal();
+  const fs::path written_folder = fs::absolute(folder, error).lexically_normal();
+  if (auto rest = below(written_inside, written_folder)) return rest;
+  return below(fs::weakly_canonical(written_inside, error), fs::weakly_canonical(written_folder, error));
+}
+
+// True when `entry` (a name in the target's parent folder) is one that a run on `name` may
+// delete: the target itself, its staging folders and the study database's work folder.
+bool IsReplacedEntry(const std::string& entry, const std::string& name) {
+  return entry == name || entry == "." + name + ".cases" || entry == OutputLockPath(name).filename().string() ||
+         entry.starts_with("." + name + ".partial-") || entry.starts_with("." + name + ".old-");
+}
+
+// Refuses (InputError) an input that lies where a run on `target` may replace or delete.
+void CheckInputOutside(const InputFile& input, const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const std::string name = target.filename().string();
+  const auto below = PathBelow(input.path, parent);
+  if (!below || below->empty() || !IsReplacedEntry(below->begin()->string(), name)) return;
+  const std::string entry = below->begin()->string();
+  const std::string named = input.named_by.empty() ? "" : " (named by " + input.named_by + ")";
+  const std::string allowed = "; allowed: an output folder that holds none of the files the command reads, directly "
+                              "or named in another file: choose another output folder or move the input";
+  if (entry == name)
+    throw InputError("output folder " + Quoted(target) + ": holds the input " + Quoted(input.path) + named +
+                     ", which replacing the folder would delete" + allowed);
+  throw InputError("output folder " + Quoted(target) + ": the input " + Quoted(input.path) + named + " lies in " +
+                   Quoted(parent / entry) + ", which a run on this folder may delete" + allowed);
+}
+
+// The inputs to check: those the caller names (the command line's), then every file the
+// command has read so far (studies/io/input_files.hpp).
+std::vector<InputFile> AllInputs(const std::vector<fs::path>& named) {
+  std::vector<InputFile> inputs;
+  for (const auto& path : named)
+    if (!path.empty()) inputs.push_back({path, ""});
+  for (auto& recorded : RecordedInputFiles()) inputs.push_back(std::move(recorded));
+  return inputs;
+}
+
+// A clean stop (studies/io/stop_request.hpp) before anything more is written into the staging
+// folder of `target`; the destructor then removes it.
+void StopIfRequested(const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code error;
+  const bool cases = fs::exists(parent / ("." + target.filename().string() + ".cases"), error);
+  ThrowIfStopRequested("while writing " + Quoted(target) + "; nothing was replaced and the partial results were removed; " +
+                       (cases ? "the cases done are kept in " + Quoted(parent / ("." + target.filename().string() + ".cases")) +
+                                    ": continue with the same command and --resume"
+                              : "run the command again"));
+}
+
+// Removes the stale staging folders of `name` in `parent`: those whose process is gone
+// and that carry the marker. Anything else is left alone.
+void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
+  std::error_code error;
+  for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
+    const pid_t pid = StagingPid(it->path().filename().string(), name);
+    if (pid <= 0 || pid == ::getpid() || ProcessAlive(pid)) continue;
+    if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) continue;
+    std::error_code ignored;
+    fs::remove_all(it->path(), ignored);
+  }
+}
+
+}  // namespace
+
+void CheckPlainFolderName(const std::string& name, const std::string& where) {
+  std::string problem;
+  if (name.empty()) problem = "is empty";
+  else if (name.size() > 200) problem = "is longer than 200 bytes";
+  else if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos) problem = "contains a path separator";
+  else if (name.front() == '.') problem = "starts with '.'";
+  else if (FirstInvalidUtf8(name) != std::string::npos) problem = "is not valid UTF-8";
+  // The files a study writes at the top of its folder: a section folder of that name would
+  // collide with them after every case had run.
+  else if (name == "summary.json" || name == "cases.sqlite" || name == "REPORT.md")
+    problem = "is the name of a file the study writes at the top of its folder";
+  for (char c : name)
+    if (problem.empty() && static_cast<unsigned char>(c) < 0x20) problem = "contains a control character";
+  if (!problem.empty())
+    throw InputError(where + ": '" + EscapedForMessage(name) + "' " + problem +
+                     "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
+                     "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite or REPORT.md)");
+}
+
+bool IsClutchoptOutput(const fs::path& folder) {
+  std::error_code error;
+  return fs::symlink_status(folder / kOutputMarkerName, error).type() == fs::file_type::regular;
+}
+
+OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const std::vector<fs::path>& inputs)
+    : target_(std::move(target)) {
+  if (target_.filename().empty()) target_ = target_.parent_path();
+  const std::string name = target_.filename().string();
+  if (target_.empty() || name.empty() || name == "." || name == "..")
+    throw InputError("output folder " + Quoted(target_) + ": not a folder name clutchopt can replace; "
+                     "allowed: a path ending in a plain folder name, e.g. results/my_run");
+  if (const std::size_t at = FirstInvalidUtf8(target_.string()); at != std::string::npos)
+    throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name is not valid UTF-8 (byte " +
+                     std::to_string(at + 1) + "); summary.json records it as UTF-8 text: choose another name");
+  const std::string what = "output folder " + Quoted(target_) + ": ";
+  const std::string rule = "; clutchopt replaces only folders it wrote (marked with " + std::string(kOutputMarkerName) +
+                           ") or empty folders: choose another output folder or remove it yourself";
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(target_, error);
+  if (status.type() == fs::file_type::symlink) throw InputError(what + "exists and is a symbolic link" + rule);
+  if (fs::exists(status) && status.type() != fs::file_type::directory)
+    throw InputError(what + "exists and is " + (status.type() == fs::file_type::regular ? "a file" : "not a folder") + rule);
+  if (status.type() == fs::file_type::directory && !IsClutchoptOutput(target_) && !fs::is_empty(target_, error))
+    throw InputError(what + "exists, is not empty and was not written by clutchopt (no " + kOutputMarkerName + ")" + rule);
+  inputs_ = inputs;
+  for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
+
+  const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  try {
+    fs::create_directories(parent);
+  } catch (const fs::filesystem_error& failure) {
+    throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " + failure.code().message());
+  }
+  // From here to the end of the run no other run may touch this target (studies/io/output_lock.hpp).
+  lock_ = std::make_unique<OutputLock>(target_, written_by);
+  RemoveStaleStaging(parent, name);
+  staging_ = parent / ("." + name + ".partial-" + std::to_string(::getpid()));
+  const fs::file_status staged = fs::symlink_status(staging_, error);
+  if (fs::exists(staged)) {  // left by an earlier OutputDirectory of this process
+    if (staged.type() != fs::file_type::directory || !IsClutchoptOutput(staging_))
+      throw InputError(what + "the staging path " + Quoted(staging_) + " exists and is not clutchopt's" + rule);
+    fs::remove_all(staging_);
+  }
+  if (!fs::create_directory(staging_, error) || error)
+    throw InputError(what + "cannot write into the folder " + Quoted(parent) + ": " + error.message() +
+                     "; allowed: a folder you may write to");
+  const Json marker = {{"tool", "clutchopt"},
+                       {"version", kVersion},
+                       {"written_by", written_by},
+                       {"note", "clutchopt wrote this folder and may replace it when the same command runs again; "
+                                "delete this file to keep clutchopt from ever replacing or deleting the folder"}};
+  try {
+    Write(kOutputMarkerName, marker.dump(2) + "\n");
+  } catch (const std::exception& failure) {
+    fs::remove_all(staging_, error);
+    throw InputError(what + "cannot write into the folder " + Quoted(parent) + ": " + failure.what());
+  }
+}
+
+OutputDirectory::~OutputDirectory() {
+  if (!committed_) {
+    std::error_code ignored;
+    fs::remove_all(staging_, ignored);
+  }
+}
+
+void OutputDirectory::Write(const std::string& name, const std::string& content) const {
+  StopIfRequested(target_);
+  const fs::path path = File(name);
+  std::error_code error;
+  fs::create_directories(path.parent_path(), error);
+  if (error) throw std::runtime_error("cannot create the folder " + Quoted(path.parent_path()) + ": " + error.message());
+  std::ofstream out(path, std::ios::binary);
+  out << content;
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + Quoted(path) + " (disk full or not writable?)");
+}
+
+void OutputDirectory::RunGnuplot(const std::string& script_name) const {
+  StopIfRequested(target_);
+  const fs::path script = File(script_name);
+  const fs::path folder = script.parent_path();
+  const std::string command = "cd " + ShellQuote(folder.string()) + " && gnuplot " +
+                              ShellQuote(script.filename().string()) + " 2> gnuplot.log";
+  const int status = std::system(command.c_str());
+  // Ctrl-C reaches gnuplot too (one process group), while system() ignores SIGINT here: a
+  // gnuplot ended by SIGINT is the user's stop, not a gnuplot failure.
+  if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
+    throw StopRequested(SIGINT, "stopped by SIGINT while plotting into " + Quoted(target_) +
+                                    "; nothing was replaced and the partial results were removed; run the command again "
+                                    "(a study: with --resume)");
+  StopIfRequested(target_);
+  if (status != 0) {
+    std::ifstream log(folder / "gnuplot.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    throw std::runtime_error("gnuplot failed on " + script_name + " (is gnuplot installed?): " + text);
+  }
+  std::error_code ignored;
+  fs::remove(folder / "gnuplot.log", ignored);
+}
+
+void OutputDirectory::Commit() {
+  const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  const fs::path old = parent / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
+  StopIfRequested(target_);
+  const std::string what = "output folder " + Quoted(target_) + ": ";
+  // Checked again, with the files read since the constructor: none may be replaced.
+  for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
+  // Checked again: the target may have changed while the work ran.
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(target_, error);
+  const bool exists = fs::exists(status);
+  if (exists && (status.type() != fs::file_type::directory ||
+                 (!IsClutchoptOutput(target_) && !fs::is_empty(target_, error))))
+    throw std::runtime_error(what + "was replaced by something clutchopt did not write while the work ran; "
+                             "nothing was changed, the new results are not kept");
+  if (exists) {
+    fs::rename(target_, old, error);
+    if (error) throw std::runtime_error(what + "cannot move the previous results aside: " + error.message());
+  }
+  fs::rename(staging_, target_, error);
+  if (error) {
+    std::error_code ignored;
+    if (exists) fs::rename(old, target_, ignored);  // put the previous results back
+    throw std::runtime_error(what + "cannot move the new results into place: " + error.message());
+  }
+  committed_ = true;
+  std::error_code ignored;
+  fs::remove_all(old, ignored);
+}
+
+}  // namespace clutchopt

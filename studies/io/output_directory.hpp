@@ -1,0 +1,74 @@
+// Atomic output: every file of a result goes into a hidden staging folder beside the
+// target; Commit() swaps it into place. A failure or an interrupt before Commit() leaves
+// the previous results untouched and no partial folder behind (the destructor removes it).
+//
+// clutchopt only deletes or replaces what it created. Every folder it writes carries the
+// marker file `.clutchopt-output` (JSON: tool, version, what wrote it). The constructor
+// refuses, with InputError and before any work, a target that exists and is not
+// clutchopt's: a file, a symbolic link, or a folder that has content but no marker (an
+// empty folder is accepted). It also refuses a target that holds one of the inputs: those
+// the caller names and every file the command has read so far, directly or named in another
+// file (studies/io/input_files.hpp), also when the input lies in one of the target's working
+// entries beside it (`.NAME.partial-PID`, `.NAME.old-PID`, `.NAME.cases`, `.NAME.lock`);
+// Commit() checks again with the files read since. From the constructor to the destructor
+// the object holds the target's lock (studies/io/output_lock.hpp): a second run on the same
+// target is refused while this one lives. Stale staging folders of killed runs
+// (`.NAME.partial-PID`, `.NAME.old-PID` beside the target) are removed when their process
+// is gone and they carry the marker; nothing else is ever removed. See docs/reliability.md.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "studies/io/output_lock.hpp"
+
+namespace clutchopt {
+
+/// Name of the marker file inside every output folder clutchopt writes.
+inline constexpr const char* kOutputMarkerName = ".clutchopt-output";
+
+/// Throws InputError "`where`: '`name`' is not a plain folder name; ..." unless `name` is
+/// one path component: not empty, no '/' or '\\', not starting with '.', no control
+/// characters, at most 200 bytes. `where` is e.g. "study.toml:3: name".
+void CheckPlainFolderName(const std::string& name, const std::string& where);
+
+/// True when `folder` is a folder that carries clutchopt's marker file.
+bool IsClutchoptOutput(const std::filesystem::path& folder);
+
+class OutputDirectory {
+ public:
+  /// Checks the target (see above), takes its lock and creates the marked staging folder;
+  /// `written_by` goes into the marker and the lock file ("clutchopt fit", ...); `inputs`
+  /// are files named on the command line that the command reads (those read through
+  /// ReadInputFile are checked without being listed). Throws InputError for a refused
+  /// target, an input in the way, a target locked by another run or an unwritable parent.
+  explicit OutputDirectory(std::filesystem::path target, std::string written_by = "clutchopt",
+                           const std::vector<std::filesystem::path>& inputs = {});
+  ~OutputDirectory();
+  OutputDirectory(const OutputDirectory&) = delete;
+  OutputDirectory& operator=(const OutputDirectory&) = delete;
+
+  /// Path of a file inside the staging folder.
+  std::filesystem::path File(const std::string& name) const { return staging_ / name; }
+  /// Writes a whole text file into the staging folder.
+  void Write(const std::string& name, const std::string& content) const;
+  /// Runs gnuplot on a script already written into the staging folder, from the script's folder.
+  void RunGnuplot(const std::string& script_name) const;
+  /// Moves the staged folder onto the target (replacing an older clutchopt output); refuses
+  /// (InputError, nothing replaced) when an input read since the constructor lies inside.
+  void Commit();
+
+  const std::filesystem::path& target() const { return target_; }
+  const std::filesystem::path& staging() const { return staging_; }
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path staging_;
+  std::vector<std::filesystem::path> inputs_;
+  std::unique_ptr<OutputLock> lock_;  ///< held from before the staging folder is made until destruction
+  bool committed_ = false;
+};
+
+}  // namespace clutchopt

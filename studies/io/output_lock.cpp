@@ -1,0 +1,89 @@
+#include "studies/io/output_lock.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+#include "studies/io/input_error.hpp"
+
+namespace clutchopt {
+namespace fs = std::filesystem;
+
+namespace {
+
+// Who holds the lock, from the line its holder wrote: "process PID (WHAT)", or a note when
+// the file holds no id yet (the holder locks first and writes just after).
+std::string LockHolder(int descriptor) {
+  char buffer[256] = {};
+  const ssize_t size = ::pread(descriptor, buffer, sizeof buffer - 1, 0);
+  std::string line(buffer, size > 0 ? static_cast<std::size_t>(size) : 0);
+  line = line.substr(0, line.find('\n'));
+  const std::size_t digits = line.find_first_not_of("0123456789");
+  const std::string pid = line.substr(0, digits);
+  if (pid.empty() || pid.size() > 9) return "a process that has not written its id yet";
+  std::string what = digits == std::string::npos ? "" : line.substr(digits + 1);
+  for (char& c : what)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) c = '?';  // the file is not trusted text
+  return "process " + pid + (what.empty() ? "" : ", " + what);
+}
+
+bool SameFile(int descriptor, const fs::path& path) {
+  struct stat held {};
+  struct stat named {};
+  return ::fstat(descriptor, &held) == 0 && ::lstat(path.c_str(), &named) == 0 && held.st_dev == named.st_dev &&
+         held.st_ino == named.st_ino;
+}
+
+}  // namespace
+
+fs::path OutputLockPath(const fs::path& target) { return target.parent_path() / ("." + target.filename().string() + ".lock"); }
+
+OutputLock::OutputLock(const fs::path& target, const std::string& holder) : path_(OutputLockPath(target)) {
+  const std::string what = "output folder '" + target.string() + "': ";
+  const std::string file = "'" + path_.string() + "'";
+  // A holder that ends removes the file while it still holds the lock; a run that opened the
+  // old file just before then locks a file no longer at the path, sees so, and tries again.
+  // Each retry means another run finished in between, so a few suffice.
+  for (int attempt = 0; descriptor_ < 0; ++attempt) {
+    const int descriptor = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+    if (descriptor < 0) {
+      const int error = errno;
+      if (error == ELOOP)
+        throw InputError(what + "its lock file " + file + " is a symbolic link; clutchopt does not follow it: remove it");
+      throw InputError(what + "cannot create its lock file " + file + ": " + std::strerror(error) +
+                       "; allowed: a folder you may write to");
+    }
+    if (::flock(descriptor, LOCK_EX | LOCK_NB) != 0) {
+      const int error = errno;
+      const std::string other = error == EWOULDBLOCK ? LockHolder(descriptor) : "";
+      ::close(descriptor);
+      if (error == EWOULDBLOCK)
+        throw InputError(what + "another clutchopt run (" + other + ") is writing it now and holds its lock " + file +
+                         "; nothing was changed; allowed: one run per output folder at a time: wait for that run to "
+                         "end or stop it, then run again (an interrupted run continues with --resume)");
+      throw InputError(what + "cannot lock its lock file " + file + ": " + std::strerror(error));
+    }
+    if (SameFile(descriptor, path_)) {
+      descriptor_ = descriptor;
+    } else {
+      ::close(descriptor);
+      if (attempt >= 16) throw InputError(what + "its lock file " + file + " keeps being replaced by other runs; try again");
+    }
+  }
+  const std::string line = std::to_string(::getpid()) + " " + holder + "\n";
+  // Best effort: the id only improves the message of a refused run.
+  [[maybe_unused]] const bool written = ::ftruncate(descriptor_, 0) == 0 &&
+                                        ::pwrite(descriptor_, line.data(), line.size(), 0) == static_cast<ssize_t>(line.size());
+}
+
+OutputLock::~OutputLock() {
+  // Removed while still locked, and only when it is still our file (see the constructor).
+  if (SameFile(descriptor_, path_)) ::unlink(path_.c_str());
+  ::close(descriptor_);
+}
+
+}  // namespace clutchopt

@@ -1,0 +1,411 @@
+#include "studies/kinds/fit_section.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "studies/io/gnuplot_script.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/input_files.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/io/setting_fields.hpp"
+#include "studies/io/summary_file.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/version.hpp"
+
+namespace clutchopt {
+namespace {
+
+// NaN and infinities become null in JSON (nlohmann does so too); keep it explicit.
+Json Number(double value) { return std::isfinite(value) ? Json(value) : Json(nullptr); }
+
+Json ParametersJson(const fit::FitResult& fit) {
+  Json parameters = Json::array();
+  for (const auto& p : fit.parameters)
+    parameters.push_back({{"name", p.name},
+                          {"unit", p.unit},
+                          {"value", Number(p.value)},
+                          {"standard_error", Number(p.standard_error)},
+                          {"ci95_lower", Number(p.lower_95)},
+                          {"ci95_upper", Number(p.upper_95)},
+                          {"at_bound", p.at_bound},
+                          {"description", p.description}});
+  return parameters;
+}
+
+Json FitJson(const fit::FitResult& fit) {
+  Json fixed = Json::array();
+  for (const auto& q : fit.fixed) fixed.push_back({{"name", q.name}, {"unit", q.unit}, {"value", q.value}, {"description", q.description}});
+  Json covariance = Json::array();
+  for (Eigen::Index i = 0; i < fit.covariance.rows(); ++i) {
+    Json row = Json::array();
+    for (Eigen::Index j = 0; j < fit.covariance.cols(); ++j) row.push_back(Number(fit.covariance(i, j)));
+    covariance.push_back(row);
+  }
+  Json names = Json::array();
+  for (const auto& p : fit.parameters) names.push_back(p.name);
+  Json downward = Json::array();
+  for (const auto& r : fit.downward_regions)
+    downward.push_back({{"from_m", r.from_m}, {"to_m", r.to_m}, {"from_mm", r.from_m * 1e3}, {"to_mm", r.to_m * 1e3},
+                        {"force_from_N", r.force_from_N}, {"force_to_N", r.force_to_N}});
+  Json model = Json::object();
+  for (const auto& [key, value] : fit.model_diaphragm) model[key] = Number(value);
+  return {{"form", fit.form},
+          {"description", fit.description},
+          {"status", fit.converged ? "converged" : "not converged"},
+          {"solver", fit.solver},
+          {"solver_report", fit.status},
+          {"iterations", fit.iterations},
+          {"loss", fit.loss},
+          {"points", fit.points},
+          {"free_parameters", fit.free_parameters},
+          {"degrees_of_freedom", fit.points - fit.free_parameters},
+          {"parameters", ParametersJson(fit)},
+          {"fixed_quantities", fixed},
+          {"covariance", {{"parameters", names}, {"matrix", covariance}, {"available", fit.covariance_available}}},
+          {"rss_N2", Number(fit.rss)},
+          {"rmse_N", Number(fit.rmse)},
+          {"r_squared", Number(fit.r_squared)},
+          {"residual_scale_N", Number(fit.residual_scale_N)},
+          {"log_likelihood", Number(fit.log_likelihood)},
+          {"aic", Number(fit.aic)},
+          {"bic", Number(fit.bic)},
+          {"t_quantile_95", Number(fit.t_quantile_95)},
+          {"condition_number", Number(fit.condition_number)},
+          {"raw_monomial_condition_number", Number(fit.raw_monomial_condition_number)},
+          {"travel_range_m", {fit.travel_min_m, fit.travel_max_m}},
+          {"downward_regions", downward},
+          {"model_diaphragm", model},
+          {"warnings", fit.warnings}};
+}
+
+std::string BranchName(fit::Branch branch) { return branch == fit::Branch::kLoading ? "loading" : "unloading"; }
+
+void WriteCurve(const fit::FitResult& fit, const OutputDirectory& out, const std::string& prefix) {
+  std::ostringstream csv;
+  csv << "travel_m,travel_mm,force_N,standard_error_N,band95_lower_N,band95_upper_N,slope_N_per_m\n";
+  constexpr int kPoints = 401;
+  for (int i = 0; i < kPoints; ++i) {
+    const double travel = fit.travel_min_m + (fit.travel_max_m - fit.travel_min_m) * i / (kPoints - 1);
+    const fit::Prediction p = fit.Predict(travel);
+    const double half = fit.t_quantile_95 * p.standard_error_N;
+    csv << FormatNumber(travel) << ',' << FormatNumber(travel * 1e3) << ',' << FormatNumber(p.force_N) << ','
+        << FormatNumber(p.standard_error_N) << ',' << FormatNumber(p.force_N - half) << ',' << FormatNumber(p.force_N + half) << ','
+        << FormatNumber(p.slope_N_per_m) << '\n';
+  }
+  out.Write(prefix + "curve.csv", csv.str());
+}
+
+// FormatNumber's text ("%.15g", or "%.17g" when that does not read back) by std::to_chars
+// (the same digits; printf and strtod per cell made a 1e6-point points.csv take ~10 s),
+// appended to `text`.
+void AppendNumber(std::string& text, double value) {
+  char buffer[40];
+  auto [end, error] = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 15);
+  double back = 0.0;
+  const auto read = std::from_chars(buffer, end, back);
+  if (error != std::errc() || read.ec != std::errc() || back != value) {
+    if (!std::isfinite(value)) {
+      text += FormatNumber(value);
+      return;
+    }
+    end = std::to_chars(buffer, buffer + sizeof buffer, value, std::chars_format::general, 17).ptr;
+  }
+  text.append(buffer, end);
+}
+
+// Every row of the file with the fit's force and residual (computed here from the fitted
+// curve: FitResult keeps no per-point arrays); `fitted_data` are the points the fit used.
+void WritePoints(const fit::ForceTravelData& all, const fit::ForceTravelData& fitted_data, const fit::FitResult& fit, const OutputDirectory& out,
+                 const std::string& prefix) {
+  // Which source lines the fit used (lines are positive and at most the file's length).
+  long last_line = 0;
+  for (long line : all.line) last_line = std::max(last_line, line);
+  std::vector<unsigned char> fitted(static_cast<std::size_t>(last_line) + 1, 0);
+  for (long line : fitted_data.line)
+    if (line >= 0 && line <= last_line) fitted[static_cast<std::size_t>(line)] = 1;
+  std::string csv = "source_line,branch,in_fit,travel_m,travel_mm,force_N,weight_1,fitted_force_N,residual_N\n";
+  csv.reserve(csv.size() + all.size() * 100);
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const double model = fit.Force(all.travel_m[i]);
+    const bool in_fit = all.line[i] >= 0 && fitted[static_cast<std::size_t>(all.line[i])] != 0;
+    csv += std::to_string(all.line[i]);
+    csv += ',';
+    csv += BranchName(all.branch[i]);
+    csv += in_fit ? ",1," : ",0,";
+    for (const double value : {all.travel_m[i], all.travel_m[i] * 1e3, all.force_N[i], all.weight[i], model, all.force_N[i] - model}) {
+      AppendNumber(csv, value);
+      csv += ',';
+    }
+    csv.back() = '\n';
+  }
+  out.Write(prefix + "points.csv", csv);
+}
+
+// The plot draws at most about this many data points (every k-th row of points.csv); the
+// CSV keeps every point. 1e6 points drawn one by one made a 134 MB SVG.
+constexpr std::size_t kPlottedPoints = 5000;
+
+// The plot draws rows 0, k, 2k, ... of points.csv: k and how many rows that is.
+std::size_t PlotStride(std::size_t rows) { return std::max<std::size_t>(1, (rows + kPlottedPoints - 1) / kPlottedPoints); }
+std::size_t PlottedRows(std::size_t rows) { return (rows + PlotStride(rows) - 1) / PlotStride(rows); }
+
+void WritePlot(const FitSpec& spec, const fit::FitResult& fit, std::size_t rows, const OutputDirectory& out, const std::string& prefix) {
+  const std::size_t stride = PlotStride(rows);
+  const std::string every = stride > 1 ? " every " + std::to_string(stride) : "";
+  const std::string drawn = stride > 1 ? ", " + std::to_string(PlottedRows(rows)) + " of " + std::to_string(rows) + " points drawn" : "";
+  const std::string title = (spec.title.empty() ? spec.name : spec.title) + ": " + fit.description + ", RMSE " +
+                            FormatNumber(std::round(fit.rmse * 100) / 100) + " N";
+  std::ostringstream plot;
+  plot << "set multiplot layout 2,1 title " << GnuplotQuote(title) << " noenhanced\n"
+       << "set size 1,0.66\nset origin 0,0.32\nset tmargin 3\nset key bottom right noenhanced\nset grid\n"
+       << "set ylabel 'force [N]'\nset format x ''\nunset xlabel\n";
+  for (const auto& region : fit.downward_regions)
+    plot << "set object rect from " << FormatNumber(region.from_m * 1e3) << ", graph 0 to " << FormatNumber(region.to_m * 1e3)
+         << ", graph 1 fc rgb '#f4d6d6' fs solid 0.5 noborder behind\n";
+  plot << "plot 'curve.csv' using 2:5:6 with filledcurves fc rgb '#9ecae1' fs solid 0.6 title '95 % confidence band', \\\n"
+       << "     'points.csv'" << every << " using 5:($3==0 ? $6 : 1/0) with points pt 6 ps 0.6 lc rgb '#aaaaaa' title 'not fitted (other branch)', \\\n"
+       << "     'points.csv'" << every << " using 5:($3==1 ? $6 : 1/0) with points pt 7 ps 0.5 lc rgb '#222222' title 'data (fitted" << drawn << ")', \\\n"
+       << "     'curve.csv' using 2:3 with lines lw 2 lc rgb '#d62728' title 'fit'\n"
+       << "set size 1,0.32\nset origin 0,0\nset tmargin 1\nset format x '%g'\nset xlabel 'travel [mm]'\nset ylabel 'residual [N]'\nunset key\n"
+       << "unset object\nplot 'points.csv'" << every << " using 5:($3==1 ? $9 : 1/0) with impulses lc rgb '#444444', 0 lc rgb '#d62728'\n"
+       << "unset multiplot\n";
+  const std::string thinning = stride > 1 ? "# Draws one row in " + std::to_string(stride) + " of the " + std::to_string(rows) +
+                                                 " rows of points.csv (at most ~" + std::to_string(kPlottedPoints) +
+                                                 " points); the CSV keeps every point.\n"
+                                           : "";
+  const std::string preamble = "# Data, fit, 95 % band and residuals; data: curve.csv, points.csv. Rerun: gnuplot fit.gp\n"
+                               "# Shaded travel ranges: the fitted force falls there (downward regions).\n" + thinning +
+                               "set datafile separator ','\n";
+  out.Write(prefix + "fit.gp", preamble + GnuplotPngAndSvg("fit", plot.str(), 900, 750));
+  out.RunGnuplot(prefix + "fit.gp");
+}
+
+void WriteComparison(const fit::Comparison& comparison, const OutputDirectory& out, const std::string& prefix) {
+  std::ostringstream csv;
+  csv << "rank_1,form,description,free_parameters_1,rss_N2,rmse_N,r_squared_1,aic_1,bic_1,delta_aic_1,akaike_weight_1,converged_1,downward_regions_1\n";
+  for (std::size_t i = 0; i < comparison.rows.size(); ++i) {
+    const auto& r = comparison.rows[i];
+    csv << i + 1 << ',' << r.form << ",\"" << r.description << "\"," << r.free_parameters << ',' << FormatNumber(r.rss) << ','
+        << FormatNumber(r.rmse) << ',' << FormatNumber(r.r_squared) << ',' << FormatNumber(r.aic) << ',' << FormatNumber(r.bic) << ','
+        << FormatNumber(r.delta_aic) << ',' << FormatNumber(r.akaike_weight) << ',' << (r.converged ? 1 : 0) << ',' << r.downward_regions
+        << '\n';
+  }
+  out.Write(prefix + "compare.csv", csv.str());
+}
+
+// The numeric settings of a [[fit]] section and of `clutchopt fit`'s flags
+// (studies/io/setting_fields.hpp); the defaults are fit::CurveFormOptions' member initialisers.
+// The cross-field rule inner_diameter_m < outer_diameter_m stays after the reading
+// (CheckFitDiameters).
+constexpr auto kFitFields = [](FitSpec& spec, auto&& visit) {
+  fit::CurveFormOptions& form = spec.options.form;
+  visit(form.degree, SettingInfo{"degree", "", 1, 10});
+  visit(form.gate_gain_per_m, SettingInfo{"gate_gain_per_m", "1/m", 0.0, 1e8, true, true});
+  visit(form.outer_diameter_m, SettingInfo{"outer_diameter_m", "m", 0.0, 2.0, true, true});
+  visit(form.inner_diameter_m, SettingInfo{"inner_diameter_m", "m", 0.0, 2.0, true, true});  // and < outer_diameter_m
+  visit(form.youngs_modulus_Pa, SettingInfo{"youngs_modulus_Pa", "Pa", 0.0, 1e13, true, true});
+  visit(form.poissons_ratio, SettingInfo{"poissons_ratio", "", 0.0, 0.5, true, true});
+};
+
+}  // namespace
+
+void CheckFitDiameters(const fit::CurveFormOptions& form, const std::string& message) {
+  if (!(form.inner_diameter_m < form.outer_diameter_m)) throw InputError(message + FormatNumber(form.outer_diameter_m) + " m");
+}
+
+void CheckFitSetting(const char* key, double value, const std::string& option) {
+  CheckOptionSetting<FitSpec>(kFitFields, key, value, option);
+}
+
+FitSpec ReadFitSpec(const TomlContext& context) {
+  FitSpec spec;
+  ReadSettings(context, spec, kFitFields,
+               {"name", "title", "data", "travel_column", "force_column", "direction_column", "weight_column", "branch", "model",
+                "intercept", "loss", "gate_gain_free", "compare"});
+  spec.name = context.RequireString("name");
+  spec.title = context.String("title").value_or("");
+  const std::filesystem::path folder = std::filesystem::path(context.file).parent_path();
+  spec.data_file = (folder / context.RequireString("data")).lexically_normal().string();
+  RecordInputFile(spec.data_file, context.Where(context.table.get("data")) + context.Field("data"));
+  spec.columns.travel = context.String("travel_column").value_or(spec.columns.travel);
+  spec.columns.force = context.String("force_column").value_or(spec.columns.force);
+  spec.columns.direction = context.String("direction_column").value_or("");
+  spec.columns.weight = context.String("weight_column").value_or("");
+  auto where = [&](const char* key) { return context.Where(context.table.get(key)) + context.Field(key) + ": "; };
+  try {
+    spec.branch = fit::ParseBranchSelection(context.String("branch").value_or("loading"));
+  } catch (const std::invalid_argument& error) {
+    throw InputError(where("branch") + error.what());
+  }
+  spec.options.form.form = context.String("model").value_or("poly");
+  const auto names = fit::CurveFormNames();
+  if (std::find(names.begin(), names.end(), spec.options.form.form) == names.end())
+    throw InputError(where("model") + "'" + spec.options.form.form + "' is not a curve form; expected poly, exp-tanh or almen-laszlo");
+  spec.options.form.intercept = context.Boolean("intercept").value_or(false);
+  try {
+    spec.options.loss = fit::ParseLoss(context.String("loss").value_or("squared"));
+  } catch (const std::invalid_argument& error) {
+    throw InputError(where("loss") + error.what());
+  }
+  spec.options.form.gate_gain_free = context.Boolean("gate_gain_free").value_or(false);
+  CheckFitDiameters(spec.options.form, where("inner_diameter_m") + FormatNumber(spec.options.form.inner_diameter_m) +
+                                            " m must be less than outer_diameter_m = ");
+  spec.compare = context.Boolean("compare").value_or(false);
+  return spec;
+}
+
+namespace {
+
+struct FitData {
+  fit::ForceTravelData all;   ///< every row of the file
+  fit::ForceTravelData data;  ///< the selected branch
+};
+
+// Reads the data file and selects the branch; InputError for an unreadable file, missing
+// columns, bad rows or an empty branch.
+FitData LoadFitData(const FitSpec& spec) {
+  FitData loaded;
+  try {
+    loaded.all = fit::ParseForceTravelCsv(ReadInputFile(spec.data_file, kMaxDataFileBytes), spec.data_file, spec.columns);
+    loaded.data = fit::SelectBranch(loaded.all, spec.branch);
+  } catch (const fit::DataError& error) {
+    throw InputError(error.what());
+  } catch (const std::invalid_argument& error) {
+    throw InputError(spec.data_file + ": " + error.what());
+  }
+  if (loaded.data.size() == 0)
+    throw InputError(spec.data_file + ": branch " + fit::ToString(spec.branch) + ": no points on this branch; expected loading, unloading or all");
+  return loaded;
+}
+
+}  // namespace
+
+void CheckFitData(const FitSpec& spec) { LoadFitData(spec); }
+
+Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix) {
+  const FitData loaded = LoadFitData(spec);
+  const fit::ForceTravelData& all = loaded.all;
+  const fit::ForceTravelData& data = loaded.data;
+  fit::FitResult result;
+  fit::Comparison comparison;
+  try {
+    if (spec.compare) {
+      comparison = fit::CompareForms(data, spec.options);
+      result = comparison.fits[comparison.best_aic];
+    } else {
+      result = fit::FitCurve(data, spec.options);
+    }
+  } catch (const fit::DataError& error) {
+    throw InputError(error.what());
+  } catch (const std::invalid_argument& error) {
+    throw InputError(spec.data_file + ": " + error.what());
+  }
+
+  WriteCurve(result, out, prefix);
+  WritePoints(all, data, result, out, prefix);
+  Json summary = {{"kind", "fit"},
+                  {"name", spec.name},
+                  {"title", spec.title},
+                  {"clutchopt_version", kVersion},
+                  {"inputs",
+                   {{"data_file", spec.data_file},
+                    {"travel_column", spec.columns.travel},
+                    {"force_column", spec.columns.force},
+                    {"direction_column", spec.columns.direction},
+                    {"weight_column", spec.columns.weight},
+                    {"branch", fit::ToString(spec.branch)},
+                    {"points_in_file", all.size()},
+                    {"points_fitted", data.size()},
+                    {"points_not_fitted", all.size() - data.size()},
+                    {"model", spec.compare ? "compare" : spec.options.form.form},
+                    {"degree", spec.options.form.degree},
+                    {"intercept", spec.options.form.intercept},
+                    {"loss", spec.options.loss.ToString()},
+                    {"gate_gain_free", spec.options.form.gate_gain_free},
+                    {"gate_gain_per_m", spec.options.form.gate_gain_per_m}}}};
+  summary.update(FitJson(result));
+  if (data.size() < all.size())
+    summary["warnings"].push_back("fitted " + std::to_string(data.size()) + " of the " + std::to_string(all.size()) + " points (branch " +
+                                  fit::ToString(spec.branch) + "); the other " + std::to_string(all.size() - data.size()) +
+                                  " are on the other branch and not fitted (--branch all fits every point)");
+  Json files = {prefix + "summary.json", prefix + "curve.csv", prefix + "points.csv", prefix + "fit.gp", prefix + "fit.png", prefix + "fit.svg"};
+  if (spec.compare) {
+    WriteComparison(comparison, out, prefix);
+    Json rows = Json::array();
+    for (const auto& r : comparison.rows)
+      rows.push_back({{"form", r.form}, {"description", r.description}, {"free_parameters", r.free_parameters}, {"rss_N2", Number(r.rss)},
+                      {"rmse_N", Number(r.rmse)}, {"r_squared", Number(r.r_squared)}, {"aic", Number(r.aic)}, {"bic", Number(r.bic)},
+                      {"delta_aic", Number(r.delta_aic)}, {"akaike_weight", Number(r.akaike_weight)}, {"converged", r.converged},
+                      {"downward_regions", r.downward_regions}});
+    summary["comparison"] = {{"selected_by", "lowest AIC"},
+                             {"best_aic", comparison.rows[comparison.best_aic].description},
+                             {"best_bic", comparison.rows[comparison.best_bic].description},
+                             {"rows", rows},
+                             {"notes", comparison.notes}};
+    files.push_back(prefix + "compare.csv");
+  }
+  summary["files"] = files;
+  summary["plot"] = {{"points_drawn", PlottedRows(all.size())},
+                     {"points_in_file", all.size()},
+                     {"every", PlotStride(all.size())},
+                     {"note", "fit.png and fit.svg draw every k-th row of points.csv (at most ~" + std::to_string(kPlottedPoints) +
+                                  " points); points.csv keeps every point"}};
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  WritePlot(spec, result, all.size(), out, prefix);
+  return summary;
+}
+
+void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
+                       std::map<std::string, std::string>& origin) {
+  const std::string prefix = where + ": diaphragm_fit: " + summary_path + ": ";
+  const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit`");
+  if (JsonString(summary, "kind") != "fit" || !summary.contains("model_diaphragm") || !summary["model_diaphragm"].is_object())
+    throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\" and a \"model_diaphragm\" object)");
+  if (JsonString(summary, "status") != "converged")
+    throw InputError(prefix + "the fit did not converge; refit before using it in the model");
+  ActuatorParams<double> params;
+  params.diaphragm = diaphragm;
+  for (const auto& [key, value] : summary["model_diaphragm"].items()) {
+    FieldInfo info{};
+    double* field = FindField(params, "diaphragm." + key, &info);
+    if (!field) throw InputError(prefix + "model_diaphragm." + key + ": not a diaphragm parameter");
+    if (!value.is_number() || !std::isfinite(value.get<double>()))
+      throw InputError(prefix + "model_diaphragm." + key + ": " + value.dump() + " is not a finite number; expected the finite value a fit writes");
+    if (key == "valid_travel_max" && !(value.get<double>() > 0.0 && value.get<double>() <= fit::kMaximumTravel_m))
+      throw InputError(prefix + "model_diaphragm.valid_travel_max: " + value.dump() + " m is outside the allowed range (0, " +
+                       FormatNumber(fit::kMaximumTravel_m) + "] m");
+    // With several fits the laws hold only where all their data reach.
+    const auto previous = origin.find("diaphragm." + key);
+    const bool from_earlier_fit = previous != origin.end() && previous->second.find("(diaphragm_fit ") != std::string::npos;
+    *field = key == "valid_travel_max" && from_earlier_fit ? std::min(*field, value.get<double>()) : value.get<double>();
+    origin["diaphragm." + key] = where + " (diaphragm_fit " + summary_path + ")";
+  }
+  diaphragm = params.diaphragm;
+}
+
+namespace {
+
+// A data file that cannot be read or parsed is named with the study line of `data`.
+void CheckFitSection(const TomlContext& section, const ResolvedParameters&) {
+  const FitSpec spec = ReadFitSpec(section);
+  try {
+    CheckFitData(spec);
+  } catch (const InputError& error) {
+    throw InputError(section.Where(section.table.get("data")) + section.Field("data") + ": " + error.what());
+  }
+}
+
+Json RunFitSection(const TomlContext& section, const ResolvedParameters&, const OutputDirectory& out,
+                   const std::string& folder) {
+  return RunFit(ReadFitSpec(section), out, folder + "/");
+}
+
+}  // namespace
+
+StudySectionKind FitSectionKind() { return {CheckFitSection, RunFitSection, {}, {}}; }
+
+}  // namespace clutchopt

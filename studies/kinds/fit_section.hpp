@@ -1,0 +1,85 @@
+// Fitting diaphragm force-travel data from the CLI (`clutchopt fit`) and from study files
+// ([[fit]] sections), writing the results, and loading a fit into the model's diaphragm.
+//   [[fit]]
+//   name = "upward_poly5"            # output sub-folder
+//   title = "..."                    # optional plot title
+//   data = "../data/diaphragm_upward.csv"   # relative to the study file
+//   travel_column = "travel_mm"      # suffix _m or _mm
+//   force_column = "force_N"         # suffix _N or _kN
+//   direction_column = "direction"   # optional; otherwise split at the largest travel
+//   weight_column = "weight"         # optional, > 0
+//   branch = "loading"               # loading, unloading, all
+//   model = "poly"                   # poly, exp-tanh, almen-laszlo
+//   degree = 5                       # poly: [1, 10]
+//   intercept = false                # poly
+//   loss = "huber:20"                # squared, huber:SCALE_N, cauchy:SCALE_N
+//   gate_gain_free = false           # exp-tanh
+//   gate_gain_per_m = 1e5            # exp-tanh, (0, 1e8) 1/m
+//   outer_diameter_m = 0.2           # almen-laszlo geometry, (0, 2) m; inner_diameter_m
+//                                    #   (0, 2) m and < outer; youngs_modulus_Pa (0, 1e13);
+//                                    #   poissons_ratio (0, 0.5)
+//   compare = false                  # model selection across forms and degrees
+// Output: summary.json, curve.csv (fit and 95 % band), points.csv (data, fitted, residual),
+// compare.csv (with compare), fit.gp → fit.png + fit.svg.
+#pragma once
+
+#include "studies/kinds/section_kind.hpp"
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "fit/fit.hpp"
+#include "model/diaphragm.hpp"
+#include "studies/io/json_fwd.hpp"
+#include "studies/io/output_directory.hpp"
+
+namespace clutchopt {
+
+/// Largest force-travel CSV accepted [bytes]: 64 MiB, about a million rows of a test
+/// rig's log (the shipped samples are below 10 kB). A larger file is refused before it is
+/// read, as is anything that is not a regular file (CheckInputFile).
+inline constexpr std::uintmax_t kMaxDataFileBytes = std::uintmax_t{64} << 20;
+
+struct TomlContext;  // studies/io/toml_fields.hpp
+
+struct FitSpec {
+  std::string name;   ///< for titles
+  std::string title;
+  std::string data_file;
+  fit::CsvColumns columns;
+  fit::BranchSelection branch = fit::BranchSelection::kLoading;
+  fit::FitOptions options;
+  bool compare = false;
+};
+
+/// Reads one [[fit]] table (data path relative to the study file); InputError on bad input.
+FitSpec ReadFitSpec(const TomlContext& context);
+
+/// Checks a `clutchopt fit` flag against the [[fit]] section's range of setting `key`
+/// ("degree", "gate_gain_per_m", "outer_diameter_m", "inner_diameter_m",
+/// "youngs_modulus_Pa", "poissons_ratio"): InputError "OPTION VALUE: allowed RANGE".
+void CheckFitSetting(const char* key, double value, const std::string& option);
+
+/// The cross-field rule of the Almen-Laszlo geometry: inner diameter < outer diameter;
+/// InputError `message` + the outer diameter + " m" otherwise.
+void CheckFitDiameters(const fit::CurveFormOptions& form, const std::string& message);
+
+/// Reads the data file and selects the branch as RunFit does, without fitting: InputError
+/// when the file cannot be read, a column is missing, a row is bad or the branch is empty.
+void CheckFitData(const FitSpec& spec);
+
+/// Reads the data, fits (or compares), writes the files under `prefix` and returns the summary.
+/// Bad data or options → InputError, nothing written.
+Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix = "");
+
+/// Sets the DiaphragmParams fields a fit's summary.json determines ("model_diaphragm");
+/// valid_travel_max becomes the smallest data range of the fits applied so far.
+/// `where` ("file:line") prefixes messages; `origin` records "where (diaphragm_fit PATH)".
+void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
+                       std::map<std::string, std::string>& origin);
+
+/// The [[fit]] kind for the study runner's table.
+StudySectionKind FitSectionKind();
+
+}  // namespace clutchopt

@@ -1,0 +1,440 @@
+#include "studies/kinds/montecarlo_section.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "studies/engine/case_records.hpp"
+#include "studies/io/gnuplot_script.hpp"
+#include "studies/io/json.hpp"
+#include "studies/io/section_fields.hpp"
+#include "studies/io/setting_fields.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/version.hpp"
+
+namespace clutchopt {
+namespace {
+
+using namespace section_fields;
+
+std::string LimitText(const MonteCarloLimit& l) {
+  if (l.min && l.max) return l.output + " in [" + FormatNumber(*l.min) + ", " + FormatNumber(*l.max) + "]";
+  return l.output + (l.min ? " >= " + FormatNumber(*l.min) : " <= " + FormatNumber(*l.max));
+}
+
+Json SpecJson(const MonteCarloSpec& spec) {
+  Json j = {{"samples", spec.samples}};
+  j["uncertain_inputs"] = UncertainInputsJson(spec.inputs);
+  j["design"] = DesignPointJson(spec.design);
+  AddCaseOutputsJson(spec, j);
+  Json limits = Json::array();
+  for (const auto& l : spec.limits) {
+    Json k = {{"name", l.name}, {"output", l.output}, {"requirement", LimitText(l)}};
+    if (l.min) k["min"] = *l.min;
+    if (l.max) k["max"] = *l.max;
+    limits.push_back(k);
+  }
+  j["limits"] = limits;
+  j["confidence"] = spec.confidence;
+  j["histogram_bins"] = spec.histogram_bins;
+  return j;
+}
+
+class MonteCarloCases : public engine::CaseSection {
+ public:
+  explicit MonteCarloCases(const MonteCarloSpec& spec)
+      : spec_(spec), sampler_(spec.inputs, spec.samples), evaluator_(static_cast<const CaseOutputSpec&>(spec)) {
+    Json signature = SpecJson(spec_);
+    std::vector<std::string> values;
+    for (double v : PackValues(spec_.design.params)) values.push_back(FormatNumber(v));
+    signature["parameters"] = values;
+    signature["piston_arm_model"] = PistonArmModelName(spec_.design.params.piston_arm_model);
+    signature_ = signature.dump();
+  }
+  std::vector<std::string> InputColumns() const override { return spec_.inputs.Columns(); }
+  std::vector<std::string> OutputColumns() const override {
+    std::vector<std::string> columns;
+    for (const auto& o : spec_.outputs) columns.push_back(o.name);
+    return columns;
+  }
+  std::int64_t CaseCount() const override { return spec_.samples; }
+  std::vector<double> CaseInputs(std::int64_t id) const override {
+    return SampleValues(spec_.inputs, sampler_.Point(id), spec_.design.params);
+  }
+  std::vector<double> Evaluate(std::int64_t, const std::vector<double>& inputs) const override {
+    return evaluator_.Evaluate(ApplySampleValues(spec_.inputs, spec_.design.params, inputs));
+  }
+  std::string Signature() const override { return signature_; }
+
+ private:
+  MonteCarloSpec spec_;
+  UncertainSampler sampler_;
+  CaseOutputEvaluator evaluator_;
+  std::string signature_;
+};
+
+bool Usable(const MonteCarloSpec& spec, const engine::CaseRecord& r) { return RecordUsable(r, spec.inputs.Dimension(), spec.outputs.size()); }
+
+const auto Cell = CsvCell;
+
+Json ProbabilityJson(const montecarlo::ProbabilityEstimate& e, double confidence) {
+  return {{"violations", e.events},
+          {"cases", e.trials},
+          {"probability", e.probability},
+          {"standard_error", e.standard_error},
+          {"confidence", confidence},
+          {"clopper_pearson", {e.clopper_pearson_lower, e.clopper_pearson_upper}},
+          {"wilson", {e.wilson_lower, e.wilson_upper}}};
+}
+
+// Vertical lines at the limits' bounds of output k (gnuplot arrows in graph y).
+std::string LimitArrows(const MonteCarloSpec& spec, std::size_t k) {
+  std::ostringstream s;
+  s << "unset arrow\n";
+  for (const auto& l : spec.limits) {
+    if (l.output != spec.outputs[k].name) continue;
+    for (const auto& bound : {l.min, l.max})
+      if (bound)
+        s << "set arrow from " << FormatNumber(*bound) << ", graph 0 to " << FormatNumber(*bound)
+          << ", graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'\n";
+  }
+  return s.str();
+}
+
+// [[montecarlo]]'s own numbers (seed and sampling belong to the uncertain inputs); samples
+// is required.
+constexpr auto kMonteCarloFields = [](MonteCarloSpec& spec, auto&& visit) {
+  visit(spec.samples, SettingInfo{"samples", "", 2, static_cast<double>(kMaxMonteCarloSamples)});
+  visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
+  visit(spec.histogram_bins, SettingInfo{"histogram_bins", "", 2, 1000});
+};
+
+}  // namespace
+
+MonteCarloSpec ReadMonteCarloSpec(const TomlContext& c, const ResolvedParameters& params) {
+  MonteCarloSpec spec;
+  ReadSettings(c, spec, kMonteCarloFields,
+               {"name", "title", "sampling", "seed", "diaphragm_fit", "tolerances", "design", "design_from", "outputs", "at",
+                "target_normal_force_N", "scenarios", "limits"});
+  spec.name = c.RequireString("name");
+  spec.title = c.String("title").value_or("");
+  spec.where = c.Where(nullptr) + c.path;
+  {
+    MonteCarloSpec unused;
+    kMonteCarloFields(unused, [&](auto&, const SettingInfo& info) {
+      if (std::string(info.key) == "samples" && !c.table.get(info.key))
+        throw InputError(c.Where(nullptr) + c.Field(info.key) + ": missing; the number of samples is required, allowed " +
+                         setting_fields::AllowedRange(info, true));
+    });
+  }
+  spec.design = ReadDesignPoint(c, params);
+  spec.inputs = ReadUncertainInputs(c);
+  if (spec.inputs.Empty())
+    throw InputError(c.Where(nullptr) + c.path + ": no uncertain inputs; give diaphragm_fit = \"SUMMARY.json\" and/or tolerances = [...]");
+  ReadCaseOutputs(c, spec);
+  if (const toml::array* limits = ArrayOf(c, "limits")) {
+    for (std::size_t k = 0; k < limits->size(); ++k) {
+      const TomlContext l = ElementTable(c, "limits", *limits, k);
+      l.CheckKeys({"output", "min", "max", "name"});
+      MonteCarloLimit limit;
+      limit.output = l.RequireString("output");
+      if (!spec.Find(limit.output))
+        throw InputError(l.Where(l.table.get("output")) + l.Field("output") + ": '" + limit.output + "' is not one of the outputs (" +
+                         spec.NameList() + ")");
+      limit.min = l.Number("min");
+      limit.max = l.Number("max");
+      if (!limit.min && !limit.max) throw InputError(l.Where(nullptr) + l.path + ": expected min, max or both");
+      if (limit.min && limit.max && !(*limit.min <= *limit.max))
+        throw InputError(l.Where(l.table.get("max")) + l.Field("max") + ": " + FormatNumber(*limit.max) + " must not be less than min = " +
+                         FormatNumber(*limit.min));
+      limit.name = l.String("name").value_or(LimitText(limit));
+      for (const auto& other : spec.limits)
+        if (other.name == limit.name) throw InputError(l.Where(l.table.get("name")) + l.Field("name") + ": '" + limit.name + "' is used twice");
+      spec.limits.push_back(limit);
+    }
+  }
+  CheckCaseOutputsAt(c, spec, spec.design.params);
+  return spec;
+}
+
+std::unique_ptr<engine::CaseSection> MakeMonteCarloCases(const MonteCarloSpec& spec) { return std::make_unique<MonteCarloCases>(spec); }
+
+bool ViolatesLimit(const MonteCarloSpec& spec, std::size_t limit, const std::vector<double>& outputs) {
+  const MonteCarloLimit& l = spec.limits[limit];
+  for (std::size_t k = 0; k < spec.outputs.size(); ++k) {
+    if (spec.outputs[k].name != l.output) continue;
+    const double v = outputs[k];
+    return (l.min && !(v >= *l.min)) || (l.max && !(v <= *l.max));
+  }
+  return false;
+}
+
+MonteCarloResults ComputeMonteCarloResults(const MonteCarloSpec& spec, const std::vector<engine::CaseRecord>& records) {
+  MonteCarloResults r;
+  r.cases = static_cast<std::int64_t>(records.size());
+  std::vector<std::vector<double>> values(spec.outputs.size());
+  std::vector<std::int64_t> violations(spec.limits.size(), 0);
+  for (const auto& record : records) {
+    if (!Usable(spec, record)) {
+      ++r.failed;
+      continue;
+    }
+    ++r.done;
+    for (std::size_t k = 0; k < spec.outputs.size(); ++k) values[k].push_back(record.outputs[k]);
+    for (std::size_t l = 0; l < spec.limits.size(); ++l) violations[l] += ViolatesLimit(spec, l, record.outputs) ? 1 : 0;
+  }
+  for (const auto& v : values) r.outputs.push_back(montecarlo::ComputeSampleStatistics(v));
+  for (std::size_t l = 0; l < spec.limits.size(); ++l) {
+    if (r.done > 0) r.limits.push_back(montecarlo::EstimateProbability(violations[l], r.done, spec.confidence));
+    if (r.cases > 0) r.limits_if_failed_violate.push_back(montecarlo::EstimateProbability(violations[l] + r.failed, r.cases, spec.confidence));
+  }
+  return r;
+}
+
+Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
+                             const std::string& folder) {
+  const std::string prefix = folder.empty() ? "" : folder + "/";
+  const auto ordered = OrderedRecords(records_by_id);
+  const std::size_t outputs = spec.outputs.size();
+  const std::vector<std::string> input_columns = spec.inputs.Columns();
+  const std::string title = spec.title.empty() ? spec.name : spec.title;
+
+  std::vector<std::string> output_columns;
+  for (const auto& o : spec.outputs) output_columns.push_back(o.name);
+  out.Write(prefix + "cases.csv", CasesCsv(input_columns, output_columns, ordered));
+
+  std::vector<engine::CaseRecord> in_order;
+  for (const auto* r : ordered) in_order.push_back(*r);
+  const MonteCarloResults results = ComputeMonteCarloResults(spec, in_order);
+
+  // The nominal design (the fits' means, no tolerance): its outputs for reference.
+  Json nominal = Json::object();
+  std::vector<double> nominal_values(outputs, std::nan(""));
+  try {
+    std::vector<double> centre;  // the fits' means and the tolerated parameters' nominal values
+    for (const auto& fit : spec.inputs.fits) centre.insert(centre.end(), fit.mean.data(), fit.mean.data() + fit.mean.size());
+    for (const auto& t : spec.inputs.tolerances) centre.push_back(TargetValue(t.target, spec.design.params));
+    nominal_values = CaseOutputEvaluator(static_cast<const CaseOutputSpec&>(spec)).Evaluate(ApplySampleValues(spec.inputs, spec.design.params, centre));
+    for (std::size_t k = 0; k < outputs; ++k) nominal[spec.outputs[k].name] = nominal_values[k];
+  } catch (const std::exception& error) {
+    nominal = {{"error", error.what()}};
+  }
+
+  // statistics.csv
+  std::ostringstream table;
+  table << "output,cases,mean,mean_standard_error,standard_deviation,standard_deviation_standard_error,min";
+  for (double p : montecarlo::kReportedQuantiles) {
+    const std::string q = "q" + FormatNumber(p * 100.0);
+    table << ',' << q << ',' << q << "_standard_error";
+  }
+  table << ",max,nominal\n";
+  Json statistics = Json::object();
+  for (std::size_t k = 0; k < outputs; ++k) {
+    const auto& s = results.outputs[k];
+    table << spec.outputs[k].name << ',' << s.count;
+    Json quantiles = Json::array();
+    if (s.count > 0) {
+      table << ',' << Cell(s.mean) << ',' << Cell(s.mean_standard_error) << ',' << Cell(s.standard_deviation) << ','
+            << Cell(s.standard_deviation_standard_error) << ',' << Cell(s.min);
+      for (const auto& q : s.quantiles) {
+        table << ',' << Cell(q.value) << ',' << Cell(q.standard_error);
+        quantiles.push_back({{"probability", q.probability}, {"value", q.value}, {"standard_error", q.standard_error}});
+      }
+      table << ',' << Cell(s.max);
+    } else {
+      table << ",,,,,";
+      for (std::size_t q = 0; q < std::size(montecarlo::kReportedQuantiles); ++q) table << ",,";
+      table << ',';
+    }
+    table << ',' << Cell(nominal_values[k]) << '\n';
+    statistics[spec.outputs[k].name] =
+        s.count == 0 ? Json{{"count", 0}}
+                     : Json{{"count", s.count},
+                            {"mean", s.mean},
+                            {"mean_standard_error", s.mean_standard_error},
+                            {"standard_deviation", s.standard_deviation},
+                            {"standard_deviation_standard_error", s.standard_deviation_standard_error},
+                            {"min", s.min},
+                            {"max", s.max},
+                            {"quantiles", quantiles}};
+  }
+  out.Write(prefix + "statistics.csv", table.str());
+
+  // limits.csv
+  std::ostringstream limits_csv;
+  limits_csv << "limit,output,min,max,violations,cases,probability_1,standard_error_1,clopper_pearson_lower_1,clopper_pearson_upper_1,"
+                "wilson_lower_1,wilson_upper_1,failed_cases,probability_if_failed_violate_1\n";
+  Json limits = Json::array();
+  for (std::size_t l = 0; l < spec.limits.size(); ++l) {
+    const auto& limit = spec.limits[l];
+    limits_csv << CsvText(limit.name) << ',' << limit.output << ',' << (limit.min ? FormatNumber(*limit.min) : "") << ','
+               << (limit.max ? FormatNumber(*limit.max) : "");
+    Json j = {{"name", limit.name}, {"output", limit.output}, {"requirement", LimitText(limit)}};
+    if (l < results.limits.size()) {
+      const auto& e = results.limits[l];
+      limits_csv << ',' << e.events << ',' << e.trials << ',' << Cell(e.probability) << ',' << Cell(e.standard_error) << ','
+                 << Cell(e.clopper_pearson_lower) << ',' << Cell(e.clopper_pearson_upper) << ',' << Cell(e.wilson_lower) << ','
+                 << Cell(e.wilson_upper);
+      j["violation"] = ProbabilityJson(e, spec.confidence);
+    } else {
+      limits_csv << ",0,0,,,,,,";
+      j["violation"] = nullptr;
+    }
+    limits_csv << ',' << results.failed << ','
+               << (l < results.limits_if_failed_violate.size() ? Cell(results.limits_if_failed_violate[l].probability) : "") << '\n';
+    if (l < results.limits_if_failed_violate.size())
+      j["if_failed_cases_violate"] = ProbabilityJson(results.limits_if_failed_violate[l], spec.confidence);
+    if (std::isfinite(nominal_values[0])) j["nominal_violates"] = ViolatesLimit(spec, l, nominal_values);
+    limits.push_back(j);
+  }
+  out.Write(prefix + "limits.csv", limits_csv.str());
+
+  // Values per output over the done cases, in id order.
+  std::vector<std::vector<double>> values(outputs);
+  for (const auto& r : in_order)
+    if (Usable(spec, r))
+      for (std::size_t k = 0; k < outputs; ++k) values[k].push_back(r.outputs[k]);
+
+  // histograms.csv: long form, one row per (output, bin).
+  std::ostringstream histograms;
+  histograms << "output_index,output,bin_from,bin_centre,bin_to,count,density_per_unit\n";
+  for (std::size_t k = 0; k < outputs; ++k) {
+    const montecarlo::Histogram h = montecarlo::MakeHistogram(values[k], spec.histogram_bins);
+    for (std::size_t b = 0; b < h.counts.size() && !values[k].empty(); ++b) {
+      const double from = h.from + double(b) * h.width;
+      histograms << k << ',' << spec.outputs[k].name << ',' << FormatNumber(from) << ',' << FormatNumber(from + 0.5 * h.width) << ','
+                 << FormatNumber(from + h.width) << ',' << h.counts[b] << ','
+                 << FormatNumber(double(h.counts[b]) / (double(values[k].size()) * h.width)) << '\n';
+    }
+  }
+  out.Write(prefix + "histograms.csv", histograms.str());
+
+  // cdf.csv: long form, the empirical CDF F(y_(i)) = i / n at every order statistic, or at
+  // 1001 of them spread evenly over the ranks (first and last included) when n > 1001, so
+  // that the file and the SVG stay small.
+  std::ostringstream cdf;
+  cdf << "output_index,output,value,cumulative_probability_1\n";
+  constexpr std::size_t kCdfPoints = 1001;
+  for (std::size_t k = 0; k < outputs; ++k) {
+    std::vector<double> sorted = values[k];
+    std::sort(sorted.begin(), sorted.end());
+    const std::size_t n = sorted.size(), shown = std::min(n, kCdfPoints);
+    for (std::size_t j = 0; j < shown; ++j) {
+      const std::size_t i = shown == n ? j : static_cast<std::size_t>(std::llround(double(j) * double(n - 1) / double(shown - 1)));
+      cdf << k << ',' << spec.outputs[k].name << ',' << FormatNumber(sorted[i]) << ',' << FormatNumber(double(i + 1) / double(n)) << '\n';
+    }
+  }
+  out.Write(prefix + "cdf.csv", cdf.str());
+
+  // convergence.csv: the estimates on the first N done cases (in id order).
+  const auto sizes = montecarlo::ConvergenceSizes(results.done);
+  std::ostringstream convergence;
+  convergence << "samples";
+  for (const auto& o : spec.outputs) convergence << ',' << o.name << ".mean," << o.name << ".mean_lower," << o.name << ".mean_upper";
+  for (std::size_t l = 0; l < spec.limits.size(); ++l)
+    convergence << ",limit" << l + 1 << ".probability_1,limit" << l + 1 << ".lower_1,limit" << l + 1 << ".upper_1";
+  convergence << '\n';
+  std::vector<std::vector<double>> done_outputs;
+  for (const auto& r : in_order)
+    if (Usable(spec, r)) done_outputs.push_back(r.outputs);
+  for (std::int64_t n : sizes) {
+    convergence << n;
+    for (std::size_t k = 0; k < outputs; ++k) {
+      const auto s = montecarlo::ComputeSampleStatistics(std::span<const double>(values[k].data(), static_cast<std::size_t>(n)), {});
+      convergence << ',' << Cell(s.mean) << ',' << Cell(s.mean - 2.0 * s.mean_standard_error) << ',' << Cell(s.mean + 2.0 * s.mean_standard_error);
+    }
+    for (std::size_t l = 0; l < spec.limits.size(); ++l) {
+      std::int64_t events = 0;
+      for (std::int64_t i = 0; i < n; ++i) events += ViolatesLimit(spec, l, done_outputs[static_cast<std::size_t>(i)]) ? 1 : 0;
+      const auto e = montecarlo::EstimateProbability(events, n, spec.confidence);
+      convergence << ',' << Cell(e.probability) << ',' << Cell(e.clopper_pearson_lower) << ',' << Cell(e.clopper_pearson_upper);
+    }
+    convergence << '\n';
+  }
+  out.Write(prefix + "convergence.csv", convergence.str());
+
+  // Plots.
+  const auto [rows, columns] = PanelLayout(outputs);
+  std::ostringstream histogram_plot, cdf_plot;
+  histogram_plot << "set termoption noenhanced\nset multiplot layout " << rows << "," << columns << " rowsfirst title "
+                 << GnuplotQuote(title + ": histograms of " + std::to_string(results.done) + " samples (dashed: limits, dotted: nominal)") << "\n";
+  cdf_plot << "set termoption noenhanced\nset multiplot layout " << rows << "," << columns << " rowsfirst title "
+           << GnuplotQuote(title + ": empirical CDFs of " + std::to_string(results.done) + " samples (dashed: limits)") << "\n";
+  for (std::size_t k = 0; k < outputs; ++k) {
+    const std::string nominal_arrow =
+        std::isfinite(nominal_values[k]) ? "set arrow from " + FormatNumber(nominal_values[k]) + ", graph 0 to " + FormatNumber(nominal_values[k]) +
+                                               ", graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'\n"
+                                         : std::string();
+    histogram_plot << LimitArrows(spec, k) << nominal_arrow << "set xlabel " << GnuplotQuote(spec.outputs[k].name) << "\n"
+                   << "plot 'histograms.csv' skip 1 using ($1 == " << k << " ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle\n";
+    cdf_plot << LimitArrows(spec, k) << "set xlabel " << GnuplotQuote(spec.outputs[k].name) << "\n"
+             << "plot 'cdf.csv' skip 1 using ($1 == " << k << " ? $3 : 1/0):4 with steps lw 2 lc rgb '#1f77b4' notitle\n";
+  }
+  histogram_plot << "unset multiplot\n";
+  cdf_plot << "unset multiplot\n";
+  const int width = std::max(900, 450 * columns), height = std::max(650, 330 * rows);
+  out.Write(prefix + "histograms.gp", "# Histograms of each output over the done samples; data: histograms.csv. Rerun: gnuplot histograms.gp\n"
+                                      "set datafile separator ','\nset key off\nset ylabel 'density [1/unit]'\nset tics font ',8'\n"
+                                      "set style fill solid 0.5\n" +
+                                          GnuplotPngAndSvg("histograms", histogram_plot.str(), width, height));
+  out.RunGnuplot(prefix + "histograms.gp");
+  out.Write(prefix + "cdf.gp", "# Empirical CDF of each output; data: cdf.csv. Rerun: gnuplot cdf.gp\n"
+                               "set datafile separator ','\nset key off\nset ylabel 'F [1]'\nset yrange [0:1]\nset tics font ',8'\n" +
+                                   GnuplotPngAndSvg("cdf", cdf_plot.str(), width, height));
+  out.RunGnuplot(prefix + "cdf.gp");
+
+  const std::size_t panels = outputs + spec.limits.size();
+  const auto [c_rows, c_columns] = PanelLayout(panels);
+  std::ostringstream convergence_plot;
+  convergence_plot << "set termoption noenhanced\nset multiplot layout " << c_rows << "," << c_columns << " rowsfirst title "
+                   << GnuplotQuote(title + ": estimates on the first N samples (band: mean ± 2 se; Clopper-Pearson " +
+                                   FormatNumber(spec.confidence * 100.0) + " % for probabilities)")
+                   << "\n";
+  for (std::size_t k = 0; k < outputs; ++k)
+    convergence_plot << "set title " << GnuplotQuote("mean of " + spec.outputs[k].name) << "\nplot 'convergence.csv' skip 1 using 1:"
+                     << 3 + 3 * k << ":" << 4 + 3 * k << " with filledcurves fs transparent solid 0.3 lc rgb '#1f77b4' notitle, '' skip 1 using 1:"
+                     << 2 + 3 * k << " with linespoints pt 7 ps 0.5 lc rgb '#1f77b4' notitle\n";
+  for (std::size_t l = 0; l < spec.limits.size(); ++l) {
+    const std::size_t base = 2 + 3 * outputs + 3 * l;
+    convergence_plot << "set title " << GnuplotQuote("P(violate " + spec.limits[l].name + ")") << "\nplot 'convergence.csv' skip 1 using 1:"
+                     << base + 1 << ":" << base + 2 << " with filledcurves fs transparent solid 0.3 lc rgb '#d62728' notitle, '' skip 1 using 1:"
+                     << base << " with linespoints pt 7 ps 0.5 lc rgb '#d62728' notitle\n";
+  }
+  convergence_plot << "unset multiplot\n";
+  out.Write(prefix + "convergence.gp", "# Convergence of the estimates with the number of samples N; data: convergence.csv.\n"
+                                       "# Rerun: gnuplot convergence.gp\nset datafile separator ','\nset key off\nset logscale x 2\n"
+                                       "set autoscale xfix\nset xlabel 'samples N'\nset tics font ',8'\nset title font ',10'\n" +
+                                           GnuplotPngAndSvg("convergence", convergence_plot.str(), std::max(900, 450 * c_columns),
+                                                            std::max(650, 330 * c_rows)));
+  out.RunGnuplot(prefix + "convergence.gp");
+
+  // summary.json
+  Json failures = Json::array();
+  for (const auto* r : ordered)
+    if (!Usable(spec, *r) && failures.size() < 10) failures.push_back({{"case_id", r->id}, {"error", r->error}});
+  std::vector<std::string> files;
+  for (const char* f : {"cases.csv", "statistics.csv", "limits.csv", "histograms.csv", "histograms.gp", "histograms.png", "histograms.svg",
+                        "cdf.csv", "cdf.gp", "cdf.png", "cdf.svg", "convergence.csv", "convergence.gp", "convergence.png", "convergence.svg",
+                        "summary.json"})
+    files.push_back(prefix + f);
+  Json summary = {{"kind", "montecarlo"}, {"name", spec.name}, {"title", spec.title}, {"clutchopt_version", kVersion}};
+  summary["spec"] = SpecJson(spec);
+  summary["counts"] = {{"cases", results.cases}, {"done", results.done}, {"failed", results.failed}};
+  summary["nominal"] = nominal;
+  summary["statistics"] = statistics;
+  summary["limits"] = limits;
+  summary["first_failures"] = failures;
+  summary["files"] = files;
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+StudySectionKind MonteCarloSectionKind() {
+  return {[](const TomlContext& c, const ResolvedParameters& p) { ReadMonteCarloSpec(c, p); }, {},
+          [](const TomlContext& c, const ResolvedParameters& p) { return MakeMonteCarloCases(ReadMonteCarloSpec(c, p)); },
+          [](const TomlContext& c, const ResolvedParameters& p, const std::vector<engine::CaseRecord>& records, const OutputDirectory& out,
+             const std::string& folder) { return WriteMonteCarloProducts(ReadMonteCarloSpec(c, p), records, out, folder); }};
+}
+
+}  // namespace clutchopt

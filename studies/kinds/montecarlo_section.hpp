@@ -1,0 +1,95 @@
+// The [[montecarlo]] section of a study file: a design under uncertain inputs (a fit's
+// parameter covariance, tolerances; studies/uncertain_inputs.hpp), N samples evaluated case
+// by case on the study engine, and the statistics of the outputs.
+//   [[montecarlo]]
+//   name = "fail_safe"                             # output sub-folder
+//   title = "..."                                  # optional plot title
+//   samples = 4000                                 # N, [2, 1e6]
+//   sampling = "latin-hypercube"                   # plain | latin-hypercube | sobol
+//   seed = 1
+//   design_from = { summary = "../results/optimize_sizing_fitted/summary.json" }   # and/or
+//   design = { "spring.preload" = 8000.0 }         # studies/io/design_point.hpp
+//   diaphragm_fit = "../results/fit_diaphragms/downward_poly5/summary.json"
+//   tolerances = [ { parameter = "spring.preload", sd_percent = 1.0 } ]
+//   outputs = [ "min_fail_safe_margin_N", "step.t90_s" ]      # studies/case_outputs.hpp
+//   scenarios = [ { name = "step" } ]
+//   limits = [ { output = "min_fail_safe_margin_N", min = 50.0, name = "fail_safe_bound" },
+//              { output = "step.t90_s", max = 0.25 } ]        # violated when output < min or > max
+//   confidence = 0.95                              # of the probability intervals
+//   histogram_bins = 40
+// Products (WriteMonteCarloProducts): cases.csv, statistics.csv, limits.csv,
+// histograms.csv/.gp/.png/.svg, cdf.csv/.gp/.png/.svg, convergence.csv/.gp/.png/.svg,
+// summary.json. docs/montecarlo.md documents every key.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "studies/case_outputs.hpp"
+#include "studies/io/design_point.hpp"
+#include "studies/engine/case_section.hpp"
+#include "studies/io/json_fwd.hpp"
+#include "uq/montecarlo_statistics.hpp"
+#include "studies/io/output_directory.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/study_runner.hpp"
+#include "studies/uncertain_inputs.hpp"
+
+namespace clutchopt {
+
+struct TomlContext;  // studies/io/toml_fields.hpp
+
+/// Most samples of one [[montecarlo]] section.
+inline constexpr std::int64_t kMaxMonteCarloSamples = 1000000;
+
+/// A design limit: violated by a done case when its output < min or > max.
+struct MonteCarloLimit {
+  std::string name;           ///< "min_fail_safe_margin_N >= 50" unless given
+  std::string output;         ///< an output name
+  std::optional<double> min;  ///< [unit of the output]
+  std::optional<double> max;
+};
+
+struct MonteCarloSpec : CaseOutputSpec {
+  std::string name;
+  std::string title;
+  std::string where;  ///< "file:line: montecarlo[1]"
+  std::int64_t samples = 0;
+  UncertainInputs inputs;
+  DesignPoint design;
+  std::vector<MonteCarloLimit> limits;
+  double confidence = 0.95;
+  int histogram_bins = 40;
+};
+
+/// Reads and checks one [[montecarlo]] table; InputError "FILE:LINE: FIELD: ..." for a bad key.
+MonteCarloSpec ReadMonteCarloSpec(const TomlContext& section, const ResolvedParameters& params);
+
+/// The cases: sample id → the uncertain inputs' values at the design → the outputs.
+std::unique_ptr<engine::CaseSection> MakeMonteCarloCases(const MonteCarloSpec& spec);
+
+/// Per output: the statistics over the done cases; per limit: P(violation).
+struct MonteCarloResults {
+  std::int64_t cases = 0, done = 0, failed = 0;
+  std::vector<montecarlo::SampleStatistics> outputs;
+  std::vector<montecarlo::ProbabilityEstimate> limits;          ///< over the done cases
+  std::vector<montecarlo::ProbabilityEstimate> limits_if_failed_violate;  ///< failed cases counted as violations
+};
+
+/// Statistics of records (any order; failed cases are left out and counted).
+MonteCarloResults ComputeMonteCarloResults(const MonteCarloSpec& spec, const std::vector<engine::CaseRecord>& records);
+
+/// Whether a done case's outputs violate limit `limit`.
+bool ViolatesLimit(const MonteCarloSpec& spec, std::size_t limit, const std::vector<double>& outputs);
+
+/// Writes the products under `folder` + "/" and returns the summary.
+Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engine::CaseRecord>& records_by_id,
+                             const OutputDirectory& out, const std::string& folder);
+
+/// The [[montecarlo]] entry of the study runner's section table.
+StudySectionKind MonteCarloSectionKind();
+
+}  // namespace clutchopt

@@ -1,0 +1,409 @@
+// Shared pieces of the [[optimize]] section runners (studies/kinds/optimize_section.cpp for
+// Problems 1, 2, 3b; studies/kinds/co_design_section.cpp for Problem 3a): TOML reading helpers,
+// the solver loop, and the result files every problem writes.
+#include "studies/kinds/optimize_common.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <cmath>
+#include <sstream>
+
+#include "studies/io/gnuplot_script.hpp"
+#include "studies/io/json.hpp"
+#include "studies/io/setting_fields.hpp"
+#include "studies/io/text.hpp"
+
+namespace clutchopt {
+
+using namespace clutchopt::optimize;
+
+
+std::string JoinNames(const std::vector<std::string>& names) {
+  std::string text;
+  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
+  return text;
+}
+
+double Positive(const TomlContext& c, const std::string& key, double fallback) {
+  const auto value = c.Number(key);
+  if (!value) return fallback;
+  if (!(*value > 0.0)) throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": must be > 0");
+  return *value;
+}
+
+namespace {
+
+struct ClosedLoopSettings {
+  double rk4_step = 0.0;
+  double target_normal_force = 0.0;
+};
+constexpr auto kRk4StepFields = [](ClosedLoopSettings& s, auto&& visit) {
+  visit(s.rk4_step, SettingInfo{"rk4_step_s", "s", 0.0, 1e-3, true});
+};
+constexpr auto kScenarioTargetFields = [](ClosedLoopSettings& s, auto&& visit) {
+  visit(s.target_normal_force, SettingInfo{"target_normal_force_N", "N", 0.0, 5000.0, true});
+};
+
+}  // namespace
+
+double ReadRk4Step(const TomlContext& c, double fallback_s) {
+  ClosedLoopSettings settings{fallback_s, 0.0};
+  ReadSettingValues(c, settings, kRk4StepFields);
+  return settings.rk4_step;
+}
+
+double ReadScenarioTargetForce(const TomlContext& scenario) {
+  ClosedLoopSettings settings{0.0, scenario.RequireNumber("target_normal_force_N")};
+  ReadSettingValues(scenario, settings, kScenarioTargetFields);
+  return settings.target_normal_force;
+}
+
+void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_step_s, double sample_interval_s) {
+  auto where = [&](const char* key) {
+    return c.Where(c.table.get(key) ? c.table.get(key) : c.table.get("duration_s")) + c.Field(key);
+  };
+  const double steps = duration_s / rk4_step_s;
+  if (!(steps <= kMaxClosedLoopRk4Steps))
+    throw InputError(where("rk4_step_s") + ": duration_s / rk4_step_s = " + FormatNumber(duration_s) + " / " +
+                     FormatNumber(rk4_step_s) + " = " + FormatNumber(std::ceil(steps)) +
+                     " RK4 steps per simulation; allowed at most " + FormatNumber(kMaxClosedLoopRk4Steps) +
+                     " (raise rk4_step_s or shorten duration_s)");
+  const double samples = duration_s / sample_interval_s;
+  if (!(samples <= kMaxClosedLoopSamples))
+    throw InputError(where("sample_interval_s") + ": duration_s / sample_interval_s = " + FormatNumber(duration_s) + " / " +
+                     FormatNumber(sample_interval_s) + " = " + FormatNumber(std::ceil(samples)) +
+                     " samples per simulation; allowed at most " + FormatNumber(kMaxClosedLoopSamples) +
+                     " (raise sample_interval_s)");
+}
+
+std::string ColumnUnit(std::string unit) {
+  std::replace(unit.begin(), unit.end(), '*', '_');
+  std::replace(unit.begin(), unit.end(), '/', '_');
+  std::replace(unit.begin(), unit.end(), '^', '_');
+  return unit.empty() ? "1" : unit;
+}
+
+// The solver settings every optimisation section takes (`solvers` is read apart): keys,
+// ranges; defaults are the section's (SolverOptions' initialisers or what the problem sets).
+constexpr auto kSolverFields = [](SolverOptions& o, auto&& visit) {
+  visit(o.starts, SettingInfo{"starts", "", 1, 1000});
+  visit(o.seed, SettingInfo{"seed", "", 0, 4294967295.0});
+  visit(o.relative_tolerance, SettingInfo{"relative_tolerance", "", 0.0, 1.0, true});
+  visit(o.feasibility_tolerance, SettingInfo{"feasibility_tolerance", "", 0.0, 1.0, true});
+  visit(o.max_evaluations, SettingInfo{"max_evaluations", "", 10, 10000000});
+};
+
+void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
+  if (const toml::node* node = context.table.get("solvers")) {
+    const toml::array* array = node->as_array();
+    if (!array || array->empty()) throw InputError(context.Where(node) + context.Field("solvers") + ": expected a non-empty array of solver names");
+    spec.solvers.clear();
+    for (const auto& element : *array) {
+      const auto* name = element.as_string();
+      const auto names = AlgorithmNames();
+      if (!name || std::find(names.begin(), names.end(), name->get()) == names.end())
+        throw InputError(context.Where(&element) + context.Field("solvers") + ": unknown solver; expected one of: " + JoinNames(names));
+      spec.solvers.push_back(name->get());
+    }
+  }
+  ReadSettingValues(context, spec.options, kSolverFields);
+}
+
+std::vector<std::string> WithSolverKeys(std::vector<std::string> keys) {
+  keys.emplace_back("solvers");
+  for (auto& key : SettingKeys<SolverOptions>(kSolverFields)) keys.push_back(std::move(key));
+  return keys;
+}
+
+Json ResultToJson(const OptimizationResult& r, ConstraintDetail detail) {
+  Json variables = Json::array();
+  for (const auto& v : r.variables)
+    variables.push_back({{"name", v.info.name}, {"unit", v.info.unit}, {"lower", v.info.lower}, {"upper", v.info.upper},
+                         {"scale", v.info.scale}, {"auxiliary", v.info.auxiliary}, {"start", v.start}, {"value", v.value},
+                         {"at_lower", v.at_lower}, {"at_upper", v.at_upper}, {"bound_multiplier", v.bound_multiplier}});
+  Json constraints = Json::array();
+  Json groups = Json::array();
+  std::vector<std::string> group_names;
+  for (const auto& c : r.constraints)
+    if (std::find(group_names.begin(), group_names.end(), c.info.group) == group_names.end()) group_names.push_back(c.info.group);
+  for (const auto& group : group_names) {
+    int count = 0, active = 0, violated = 0;
+    const ConstraintResult* tightest = nullptr;
+    for (const auto& c : r.constraints) {
+      if (c.info.group != group) continue;
+      ++count, active += c.active, violated += c.violated;
+      if (!tightest || c.margin / c.info.scale < tightest->margin / tightest->info.scale) tightest = &c;
+    }
+    groups.push_back({{"group", group}, {"count", count}, {"active", active}, {"violated", violated},
+                      {"tightest", tightest->info.name}, {"tightest_margin", tightest->margin}, {"unit", tightest->info.unit}});
+  }
+  for (const auto& c : r.constraints)
+    if (detail == ConstraintDetail::every || c.active || c.violated) constraints.push_back({{"name", c.info.name}, {"group", c.info.group}, {"unit", c.info.unit},
+                           {"sense", c.info.sense == ConstraintSense::at_least ? ">=" : "<="}, {"bound", c.info.bound},
+                           {"value", c.value}, {"margin", c.margin}, {"multiplier", c.multiplier}, {"active", c.active},
+                           {"violated", c.violated}});
+  Json starts = Json::array();
+  for (const auto& s : r.starts)
+    starts.push_back({{"start", s.start}, {"objective", s.objective}, {"max_violation", s.max_violation},
+                      {"feasible", s.feasible}, {"solver_status", s.solver_status}});
+  return {{"algorithm", r.algorithm},
+          {"algorithm_detail", r.algorithm_detail},
+          {"status", r.status},
+          {"solver_status", r.solver_status},
+          {"feasible", r.feasible},
+          {"converged", r.converged},
+          {"objective", r.objective},
+          {"objective_name", r.objective_info.name},
+          {"objective_unit", r.objective_info.unit},
+          {"max_scaled_violation", r.max_violation},
+          {"most_violated", r.most_violated},
+          {"active_set", r.active_set},
+          {"iterations", r.iterations >= 0 ? Json(r.iterations) : Json(nullptr)},
+          {"function_evaluations", r.function_evaluations},
+          {"gradient_evaluations", r.gradient_evaluations},
+          {"model_evaluations", r.model_evaluations},
+          {"requests_outside_bounds", r.requests_outside_bounds},
+          {"wall_time_s", r.wall_time_s},
+          {"multiplier_source", r.multiplier_source},
+          {"best_start", r.best_start},
+          {"starts", starts},
+          {"variables", variables},
+          {"constraint_groups", groups},
+          {detail == ConstraintDetail::every ? "constraints" : "constraints_active_or_violated", constraints}};
+}
+
+Json GradientCheckJson(const optimize::GradientCheckReport& check) {
+  Json worst = Json::array();
+  for (const auto& e : check.worst)
+    worst.push_back({{"function", e.function}, {"variable", e.variable}, {"analytic", e.analytic}, {"numeric", e.numeric},
+                     {"error", e.error}, {"absolute_floor", e.absolute_floor}});
+  return {{"derivatives_checked", check.derivatives_checked}, {"max_error", check.max_error}, {"passed", check.passed},
+          {"worst", worst}};
+}
+
+std::string Percent(double before, double after) {
+  if (before == 0.0) return "";
+  return FormatNumber(100.0 * (after - before) / std::abs(before));
+}
+
+void WriteVariablesCsv(const OutputDirectory& out, const std::string& prefix, const OptimizationResult& best,
+                       const std::vector<double>& start) {
+  // variables.csv
+  std::ostringstream variables;
+  variables << "variable,unit,lower,upper,start,optimum,change_percent,at_bound\n";
+  for (const auto& v : best.variables)
+    variables << v.info.name << ',' << v.info.unit << ',' << FormatNumber(v.info.lower) << ',' << FormatNumber(v.info.upper)
+              << ',' << FormatNumber(start[static_cast<std::size_t>(&v - best.variables.data())]) << ','
+              << FormatNumber(v.value) << ',' << Percent(start[static_cast<std::size_t>(&v - best.variables.data())], v.value)
+              << ',' << (v.at_lower ? "lower" : (v.at_upper ? "upper" : "")) << '\n';
+  out.Write(prefix + "variables.csv", variables.str());
+
+}
+
+void WriteConstraintsCsv(const OutputDirectory& out, const std::string& prefix, const OptimizationResult& best,
+                         const OptimizationResult& start_assessment) {
+  // constraints.csv: every constraint of the result, start value beside it.
+  std::ostringstream constraints;
+  constraints << "constraint,group,unit,sense,bound,start_value,value,margin,multiplier,active,violated\n";
+  for (std::size_t i = 0; i < best.constraints.size(); ++i) {
+    const auto& c = best.constraints[i];
+    constraints << '"' << c.info.name << "\"," << c.info.group << ',' << c.info.unit << ','
+                << (c.info.sense == ConstraintSense::at_least ? ">=" : "<=") << ',' << FormatNumber(c.info.bound) << ','
+                << FormatNumber(start_assessment.constraints[i].value) << ',' << FormatNumber(c.value) << ','
+                << FormatNumber(c.margin) << ',' << FormatNumber(c.multiplier) << ',' << (c.active ? 1 : 0) << ','
+                << (c.violated ? 1 : 0) << '\n';
+  }
+  out.Write(prefix + "constraints.csv", constraints.str());
+
+}
+
+/// history_<solver>.csv per solver and convergence.{gp,png,svg}; appends the file names.
+void WriteConvergence(const OutputDirectory& out, const std::string& prefix, const std::string& title,
+                      const std::vector<OptimizationResult>& results, double start_objective,
+                      std::vector<std::string>& files) {
+  const OptimizationResult& best = results.front();
+  const std::string objective_unit = ColumnUnit(best.objective_info.unit);
+  // history_<solver>.csv and the convergence plot.
+  std::ostringstream objective_plot, violation_plot;
+  for (std::size_t s = 0; s < results.size(); ++s) {
+    const auto& r = results[s];
+    std::ostringstream history;
+    history << "start,evaluation,objective_" << objective_unit << ",max_scaled_violation_1,best_feasible_objective_"
+            << objective_unit << '\n';
+    for (const auto& h : r.history)
+      history << h.start << ',' << h.evaluation << ',' << FormatNumber(h.objective) << ',' << FormatNumber(h.max_violation)
+              << ',' << (std::isnan(h.best_feasible) ? "NaN" : FormatNumber(h.best_feasible)) << '\n';
+    const std::string name = "history_" + r.algorithm + ".csv";
+    out.Write(prefix + name, history.str());
+    files.push_back(prefix + name);
+    objective_plot << (s ? ", \\\n     " : "plot ") << GnuplotQuote(name) << " using 2:5 with steps lw 2 title "
+                   << GnuplotQuote(r.algorithm + " best feasible") << ", " << GnuplotQuote(name)
+                   << " using 2:3 with points pt 7 ps 0.3 title " << GnuplotQuote(r.algorithm + " evaluations");
+    violation_plot << (s ? ", \\\n     " : "plot ") << GnuplotQuote(name) << " using 2:($4 > 0 ? $4 : 1e-12) with steps lw 1.5 title "
+                   << GnuplotQuote(r.algorithm);
+  }
+  std::ostringstream plot;
+  plot << "set multiplot layout 2,1 title " << GnuplotQuote(title) << " noenhanced\n"
+       << "set logscale x\nset grid\nset key top right noenhanced\n"
+       << "set ylabel " << GnuplotQuote("objective [" + best.objective_info.unit + "]") << " noenhanced\n"
+       << "set yrange [" << FormatNumber(std::min(best.objective, start_objective) * 0.9) << ":"
+       << FormatNumber(std::max(best.objective, start_objective) * 1.3) << "]\n"
+       << objective_plot.str() << "\n"
+       << "set yrange [*:*]\nset logscale y\nset xlabel 'model evaluations'\nset ylabel 'largest scaled violation'\n"
+       << violation_plot.str() << "\nunset multiplot\n";
+  out.Write(prefix + "convergence.gp",
+            "# Convergence of every solver: objective and largest scaled violation per model evaluation.\n"
+            "# Data: history_<solver>.csv. Rerun: gnuplot convergence.gp\nset datafile separator ','\nset datafile missing 'NaN'\n" +
+                GnuplotPngAndSvg("convergence", plot.str(), 900, 800));
+  out.RunGnuplot(prefix + "convergence.gp");
+  for (const char* f : {"convergence.gp", "convergence.png", "convergence.svg"}) files.push_back(prefix + f);
+
+}
+
+std::vector<OptimizationResult> RunSolvers(const Problem& problem, const OptimizeSectionSpec& spec,
+                                           const std::vector<double>& start) {
+  std::vector<OptimizationResult> results;
+  for (const auto& solver : spec.solvers) {
+    SolverOptions options = spec.options;
+    options.algorithm = solver;
+    options.start = start;
+    std::fprintf(stderr, " %s", solver.c_str());
+    std::fflush(stderr);
+    results.push_back(Solve(problem, options));
+  }
+  return results;
+}
+
+Json FiguresToJson(const DesignFigures& d) {
+  return {{"piston_travel_at_target_m", d.piston_travel_at_target_m},
+          {"motor_angle_at_target_rad", d.motor_angle_at_target_rad},
+          {"peak_motor_torque_engaging_Nm", d.peak_motor_torque_engaging_Nm},
+          {"peak_motor_current_engaging_A", d.peak_motor_current_engaging_A},
+          {"motor_torque_at_target_Nm", d.motor_torque_at_target_Nm},
+          {"motor_current_at_target_A", d.motor_current_at_target_A},
+          {"cycle_energy_J", d.cycle_energy_J},
+          {"aiding_force_at_target_N", d.aiding_force_at_target_N},
+          {"torque_saving_at_target_1", d.torque_saving_at_target_1},
+          {"min_fail_safe_margin_N", d.min_fail_safe_margin_N},
+          {"min_spring_force_N", d.min_spring_force_N}};
+}
+
+std::vector<DesignVariableSpec> ReadDesignVariables(const TomlContext& context, DesignVariableKind kind) {
+  std::vector<DesignVariableSpec> result;
+  const toml::array* variables = ArrayOfTables(context, "variable");
+  if (!variables || variables->empty())
+    throw InputError(context.Where(nullptr) + context.Field("variable") + ": missing; at least one [[" + context.path + ".variable]] is required");
+  for (std::size_t k = 0; k < variables->size(); ++k) {
+    const TomlContext v = Element(context, *variables, k, "variable");
+    v.CheckKeys({"parameter", "lower", "upper", "scale", "initial"});
+    DesignVariableSpec d;
+    d.parameter = v.RequireString("parameter");
+    const auto ref = optimize::FindSystemParameter(d.parameter);
+    const bool wrong_kind = ref && ((ref->in_controller && kind == DesignVariableKind::actuator) ||
+                                    (!ref->in_controller && kind == DesignVariableKind::controller));
+    if (!ref || wrong_kind) {
+      const toml::node* where = v.table.get("parameter");
+      if (wrong_kind)
+        throw InputError(v.Where(where) + v.Field("parameter") + ": '" + d.parameter + "' is " +
+                         (ref->in_controller ? "a controller gain; this problem has actuator parameters only"
+                                             : "an actuator parameter; this problem has controller gains only"));
+      if (kind == DesignVariableKind::actuator || (kind == DesignVariableKind::actuator_or_controller && !d.parameter.starts_with("controller.")))
+        throw InputError(v.Where(where) + v.Field("parameter") + ": " + UnknownParameterMessage(d.parameter));
+      std::vector<std::string> controller_names;
+      for (const auto& name : optimize::SystemParameterNames())
+        if (name.starts_with("controller.")) controller_names.push_back(name);
+      throw InputError(v.Where(where) + v.Field("parameter") + ": '" + d.parameter +
+                       "' is no controller parameter; expected one of: " + JoinNames(controller_names));
+    }
+    // Checked here, when the study is read, not first when the problem is built to run.
+    for (std::size_t other = 0; other < result.size(); ++other) {
+      const auto other_ref = optimize::FindSystemParameter(result[other].parameter);
+      if (other_ref && other_ref->name == ref->name)
+        throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": '" + d.parameter +
+                         "' is already variable[" + std::to_string(other + 1) + "] (line " +
+                         std::to_string(variables->get(other)->as_table()->get("parameter")->source().begin.line) +
+                         "); allowed: each parameter once per problem");
+    }
+    // Each bound in the parameter's own range (its field list); then lower < upper.
+    const ParameterRange range = ParameterRange::Of(ref->info);
+    d.lower = CheckParameterValue(v, "lower", v.RequireNumber("lower"), range);
+    d.upper = CheckParameterValue(v, "upper", v.RequireNumber("upper"), range);
+    if (!(d.lower < d.upper))
+      throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
+                       d.parameter + "'s allowed range " + range.Allowed());
+    d.scale = v.Number("scale").value_or(0.0);
+    if (d.scale < 0.0) throw InputError(v.Where(v.table.get("scale")) + v.Field("scale") + ": must be ≥ 0 (0 = automatic)");
+    if (const auto initial = v.Number("initial")) {
+      if (*initial < d.lower || *initial > d.upper)
+        throw InputError(v.Where(v.table.get("initial")) + v.Field("initial") + ": must lie in [lower, upper]");
+      d.initial = *initial;
+      d.has_initial = true;
+    }
+    result.push_back(d);
+  }
+
+  return result;
+}
+
+std::vector<QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(const TomlContext& context) {
+  std::vector<QuasiStaticConstraintSpec> result;
+  if (const toml::array* constraints = ArrayOfTables(context, "constraint")) {
+    const auto outputs = QuasiStaticOutputNames();
+    const auto derived = DerivedDesignQuantityNames();
+    for (std::size_t k = 0; k < constraints->size(); ++k) {
+      const TomlContext c = Element(context, *constraints, k, "constraint");
+      c.CheckKeys({"name", "quantity", "over", "at_least", "at_most", "scale", "travel_from_mm"});
+      QuasiStaticConstraintSpec s;
+      s.name = c.RequireString("name");
+      s.quantity = c.RequireString("quantity");
+      const std::string over = c.String("over").value_or("travel");
+      if (over == "travel") s.location = ConstraintLocation::over_travel;
+      else if (over == "target") s.location = ConstraintLocation::at_target;
+      else if (over == "design") s.location = ConstraintLocation::design;
+      else throw InputError(c.Where(c.table.get("over")) + c.Field("over") + ": '" + over + "'; expected travel, target or design");
+      if (s.location == ConstraintLocation::design) {
+        ActuatorParams<double> probe;
+        if (!FindField(probe, s.quantity) && std::find(derived.begin(), derived.end(), s.quantity) == derived.end())
+          throw InputError(c.Where(c.table.get("quantity")) + c.Field("quantity") + ": '" + s.quantity +
+                           "' is no design quantity; expected a parameter name or one of: " + JoinNames(derived));
+      } else if (std::find(outputs.begin(), outputs.end(), s.quantity) == outputs.end()) {
+        throw InputError(c.Where(c.table.get("quantity")) + c.Field("quantity") + ": '" + s.quantity +
+                         "' is no quasi-static output; expected one of: " + JoinNames(outputs));
+      }
+      const auto at_least = c.Number("at_least"), at_most = c.Number("at_most");
+      if (at_least.has_value() == at_most.has_value())
+        throw InputError(c.Where(nullptr) + c.path + ": give exactly one of at_least or at_most");
+      s.sense = at_least ? ConstraintSense::at_least : ConstraintSense::at_most;
+      s.bound = at_least ? *at_least : *at_most;
+      s.scale = c.Number("scale").value_or(0.0);
+      if (s.scale < 0.0) throw InputError(c.Where(c.table.get("scale")) + c.Field("scale") + ": must be ≥ 0 (0 = automatic)");
+      if (const auto from = c.Number("travel_from_mm")) {
+        if (s.location != ConstraintLocation::over_travel || *from < 0.0)
+          throw InputError(c.Where(c.table.get("travel_from_mm")) + c.Field("travel_from_mm") +
+                           ": only for over = \"travel\", and ≥ 0 mm");
+        s.travel_from = *from * 1e-3;
+      }
+      result.push_back(s);
+    }
+  }
+  return result;
+}
+
+std::vector<std::string> WriteResultFiles(const OutputDirectory& out, const std::string& prefix, const OptimizeSectionSpec& spec,
+                                          const std::vector<OptimizationResult>& results, const std::vector<double>& start,
+                                          const OptimizationResult& start_assessment, bool constraints_file,
+                                          const std::vector<std::string>& more) {
+  const OptimizationResult& best = results.front();
+  std::vector<std::string> files = {prefix + "summary.json", prefix + "variables.csv"};
+  WriteVariablesCsv(out, prefix, best, start);
+  if (constraints_file) {
+    WriteConstraintsCsv(out, prefix, best, start_assessment);
+    files.push_back(prefix + "constraints.csv");
+  }
+  for (const auto& file : more) files.push_back(prefix + file);
+  WriteConvergence(out, prefix, spec.title.empty() ? spec.name : spec.title, results, start_assessment.objective, files);
+  return files;
+}
+
+
+}  // namespace clutchopt

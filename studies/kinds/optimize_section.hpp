@@ -1,0 +1,124 @@
+// The [[optimize]] section of a study file: a quasi-static design problem (Problem 1,
+// spring and lever sizing), the solvers to run on it, and its outputs.
+//   [[optimize]]
+//   name = "sizing_upward"                 # output sub-folder
+//   title = "..."
+//   diaphragm = "upward"                   # optional: upward | downward (default: the study's)
+//   target_normal_force_N = 3000.0         # end of the engagement travel
+//   travel_points = 41                     # grid over [0, lp*] for constraints over the travel
+//   solvers = ["ipopt", "slsqp"]           # the first is the result; the others must agree
+//   starts = 1                             # k > 1 adds k−1 seeded random starts
+//   seed = 1
+//   relative_tolerance = 1e-8
+//   feasibility_tolerance = 1e-6           # scaled violation that still counts as met
+//   max_evaluations = 5000                 # per start
+//   [optimize.objective]
+//   measure = "peak_abs"                   # peak_abs | at_target | cycle_energy
+//   quantity = "motor_torque_engaging_Nm"  # a quasi-static output (`clutchopt quasi-static`)
+//   sense = "minimize"                     # minimize | maximize
+//   [[optimize.variable]]                  # one per design variable
+//   parameter = "spring.preload"           # any model parameter (`clutchopt params`), SI units
+//   lower = 500.0
+//   upper = 8000.0
+//   scale = 0.0                            # optional; 0 = max(|lower|, |upper|)
+//   initial = 3500.0                       # optional; default the study's parameter value
+//   [[optimize.constraint]]
+//   name = "fail_safe"
+//   quantity = "fail_safe_margin_N"
+//   over = "travel"                        # travel | target | design
+//   at_least = 50.0                        # or at_most = ...
+//   travel_from_mm = 1.6                   # optional (over = "travel"): first checked travel
+//
+// Problem 2, PID gains on the closed loop (optimize/pid_tuning.hpp):
+//   [[optimize]]
+//   name = "pid"
+//   problem = "pid_gains"
+//   solvers = ["slsqp", "cobyla"]            # gradient-based (Jets through RK4) vs derivative-free
+//   step_time_s = 0.01, duration_s = 0.8, rk4_step_s = 1e-4, sample_interval_s = 5e-3
+//   overshoot_max = 0.02, settle_band = 0.02, settle_by_s = 0.6
+//   [[optimize.variable]]  parameter = "controller.position_gain", lower = 1.0, upper = 40.0
+//   [[optimize.scenario]]  diaphragm = "upward", target_normal_force_N = 3000.0
+// It writes scenarios.csv (ITAE, overshoot, t90, settling per scenario, start vs optimum)
+// and response.png/svg instead of before_after.csv and travel.png/svg.
+//
+// Problem 3b, calibration against published response times (optimize/calibration.hpp):
+//   problem = "calibration", solvers = ["ipopt", "slsqp"]
+//   motor_angle_step_rad = 36.0, step_time_s = 0.01, duration_s = 0.8, rk4_step_s = 1e-4,
+//   sample_interval_s = 1e-3, response_fraction = 0.9
+//   [[optimize.variable]]  parameter = "motor.back_emf_constant", lower = 0.02, upper = 0.3
+//   [[optimize.scenario]]  diaphragm = "upward", with_spring = true, response_time_ms = 160.0
+// It writes scenarios.csv (published, start and calibrated response time per scenario).
+//
+// Problem 3a, co-design of mechanism and gains (optimize/co_design.hpp): see
+// studies/kinds/co_design_section.hpp.
+// Writes summary.json, variables.csv, before_after.csv, constraints.csv, history_<solver>.csv,
+// travel.csv and convergence/travel plots (PNG + SVG with their .gp).
+#pragma once
+
+#include "studies/kinds/section_kind.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optimize/calibration.hpp"
+#include "optimize/co_design.hpp"
+#include "optimize/gradient_check.hpp"
+#include "optimize/pid_tuning.hpp"
+#include "optimize/quasi_static_design.hpp"
+#include "optimize/solver.hpp"
+#include "studies/io/json_fwd.hpp"
+#include "studies/io/output_directory.hpp"
+#include "studies/io/parameter_file.hpp"
+
+namespace clutchopt {
+
+struct TomlContext;  // studies/io/toml_fields.hpp
+
+struct OptimizeSectionSpec {
+  std::string problem = "sizing";  ///< "sizing" (quasi-static design), "pid_gains", "calibration" or "co_design"
+  std::string name;
+  std::string title;
+  std::optional<std::string> diaphragm;
+  optimize::QuasiStaticDesignSpec design;  ///< problem = "sizing"
+  optimize::PidTuningSpec pid;             ///< problem = "pid_gains"
+  optimize::CalibrationSpec calibration;   ///< problem = "calibration"
+  optimize::CoDesignSpec co_design;        ///< problem = "co_design"
+  bool aiding_spring = true;               ///< co_design: false removes the spring (Fp = Ks = 0)
+  std::vector<std::string> solvers = {"ipopt", "slsqp"};
+  optimize::SolverOptions options;  ///< algorithm is set per solver
+};
+
+/// Reads one [[optimize]] table; throws InputError naming file, line and field.
+OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context);
+/// The sizing problem's fields of a table (diaphragm, target_normal_force_N, travel_points,
+/// solver options, objective, variables, constraints) into spec, without checking the table's
+/// keys: for kinds that embed Problem 1 ([[optimum_surface]]). Throws InputError.
+void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec);
+
+/// Everything one section computes (no files).
+struct OptimizeOutcome {
+  ActuatorParams<double> base;      ///< the study's parameters with the section's diaphragm
+  std::vector<double> start;        ///< the start design (the paper's, unless `initial` given)
+  optimize::OptimizationResult start_assessment;
+  std::vector<optimize::OptimizationResult> results;  ///< one per solver, in order
+  optimize::GradientCheckReport gradient_check;       ///< at the start design
+  optimize::DesignFigures before, after;              ///< on a 401-point check grid
+  double largest_disagreement = 0.0;  ///< max over solvers of |Δx_j| / (upper_j − lower_j)
+  double objective_disagreement = 0.0;  ///< max relative objective difference to the first solver
+  bool agree = true;
+};
+
+/// Builds the problem and runs every solver. Throws InputError for bad specs.
+OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
+                            const std::string& where);
+
+/// The study-runner entry: reads, runs, writes into out under folder + "/".
+Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                        const std::string& folder);
+
+/// The [[optimize]] kind for the study runner's table.
+StudySectionKind OptimizeSectionKind();
+
+}  // namespace clutchopt

@@ -1,0 +1,133 @@
+#include "studies/kinds/quasi_static_section.hpp"
+
+#include <cstdio>
+
+#include "model/diaphragm.hpp"
+#include "model/quasi_static.hpp"
+#include "studies/io/parameter_json.hpp"
+#include "studies/io/setting_fields.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/toml_fields.hpp"
+#include "studies/io/version.hpp"
+
+namespace clutchopt {
+
+Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable, double value, const std::string& where) {
+  if (variable == "piston_travel_mm") variable = "piston_travel_m", value *= 1e-3;
+  OperatingVariable kind;
+  try {
+    kind = ParseOperatingVariable(variable);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(where + error.what());
+  }
+  if (const std::string error = OperatingValueError(kind, value); !error.empty())
+    throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error);
+  QuasiStaticPoint<double> q;
+  try {
+    q = EvaluateQuasiStaticAt(params, kind, value);
+  } catch (const std::exception& error) {
+    throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error.what());
+  }
+  Json outputs = Json::object();
+  VisitOutputs(q, [&](const char* name, double& x) { outputs[name] = x; });
+  const auto travel = EvaluateOverTravel(params);
+  Json over_travel = {{"travel_end_m", params.diaphragm.valid_travel_max},
+                      {"minimum_fail_safe_margin_N", travel.minimum_fail_safe_margin},
+                      {"motor_angle_at_minimum_margin_rad", travel.motor_angle_at_minimum_margin},
+                      {"fail_safe", travel.minimum_fail_safe_margin > 0.0 && IsBackDrivable(params.screw)},
+                      {"screw_back_drivable", IsBackDrivable(params.screw)},
+                      {"maximum_engaging_current_A", travel.maximum_engaging_current},
+                      {"motor_angle_at_maximum_current_rad", travel.motor_angle_at_maximum_current},
+                      {"within_current_limit", travel.maximum_engaging_current <= params.limits.current_limit},
+                      {"minimum_spring_force_N", travel.minimum_spring_force},
+                      {"maximum_engaging_torque_Nm", travel.maximum_engaging_torque}};
+  Json result = {{"operating_point", {{variable, value}}}, {"outputs", outputs}, {"over_travel", over_travel}};
+  if (q.piston_travel > params.diaphragm.valid_travel_max || q.piston_travel < 0.0)
+    result["warnings"].push_back("piston travel " + FormatNumber(q.piston_travel * 1e3) +
+                                 " mm is outside the diaphragm's valid range [0, " +
+                                 FormatNumber(params.diaphragm.valid_travel_max * 1e3) + "] mm");
+  return result;
+}
+
+QuasiStaticSectionSpec ReadQuasiStaticSpec(const TomlContext& c) {
+  c.CheckKeys({"name", "title", "at", "without_spring", "diaphragm", "set"});
+  QuasiStaticSectionSpec spec;
+  spec.name = c.RequireString("name");
+  spec.title = c.String("title").value_or("");
+  const toml::table* at = c.Table("at");
+  if (!at || at->size() != 1)
+    throw InputError(c.Where(c.table.get("at")) + c.Field("at") +
+                     ": expected one operating variable, e.g. at = { normal_force_N = 3000.0 }");
+  const TomlContext point{*at, c.file, c.Field("at")};
+  spec.variable = std::string(at->begin()->first.str());
+  spec.value = point.RequireNumber(spec.variable);
+  spec.where = point.Where(&at->begin()->second) + point.path + ": ";
+  if (const auto name = c.String("diaphragm")) {
+    if (*name != "upward" && *name != "downward")
+      throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": '" + *name + "'; allowed: upward, downward");
+    spec.diaphragm = *name;
+  }
+  spec.without_spring = c.Boolean("without_spring").value_or(false);
+  if (const toml::table* set = c.Table("set")) {
+    const TomlContext fields{*set, c.file, c.Field("set")};
+    ActuatorParams<double> probe;
+    for (const auto& [key, node] : *set) {
+      const std::string name(key.str());
+      FieldInfo info{};
+      if (!FindField(probe, name, &info))
+        throw InputError(fields.Where(&node) + fields.Field(name) + ": " + UnknownParameterMessage(name));
+      const double value = CheckParameterValue(fields, name, fields.RequireNumber(name), ParameterRange::Of(info));
+      spec.set.emplace_back(name, value);
+    }
+  }
+  return spec;
+}
+
+Json ComputeQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedParameters& resolved) {
+  ActuatorParams<double> params = resolved.params;
+  if (!spec.diaphragm.empty()) params.diaphragm = NamedDiaphragm<double>(spec.diaphragm);
+  if (spec.without_spring) params.spring.preload = 0.0, params.spring.stiffness = 0.0;
+  for (const auto& [name, value] : spec.set) *FindField(params, name) = value;
+  return QuasiStaticJson(params, spec.variable, spec.value, spec.where);
+}
+
+Json RunQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
+                           const std::string& folder) {
+  Json summary = {{"kind", "quasi_static"},
+                  {"name", spec.name},
+                  {"title", spec.title},
+                  {"clutchopt_version", kVersion},
+                  {"diaphragm", spec.diaphragm.empty() ? params.diaphragm : spec.diaphragm},
+                  {"without_spring", spec.without_spring},
+                  {"set", Json::object()}};
+  for (const auto& [name, value] : spec.set) summary["set"][name] = value;
+  summary.update(ComputeQuasiStaticSection(spec, params));
+  ResolvedParameters evaluated = params;  // what the point was evaluated with
+  if (!spec.diaphragm.empty()) evaluated.params.diaphragm = NamedDiaphragm<double>(spec.diaphragm), evaluated.diaphragm = spec.diaphragm;
+  if (spec.without_spring) evaluated.params.spring.preload = 0.0, evaluated.params.spring.stiffness = 0.0;
+  for (const auto& [name, value] : spec.set) *FindField(evaluated.params, name) = value;
+  summary["parameters"] = ParametersToJson(evaluated);
+  summary["files"] = {folder + "/summary.json"};
+  out.Write(folder + "/summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+namespace {
+
+// [[quasi_static]]: every quasi-static quantity at one operating point.
+// The point is evaluated when checking (cheap), so a point the model refuses stops the study
+// before anything runs.
+void CheckQuasiStaticSection(const TomlContext& section, const ResolvedParameters& params) {
+  ComputeQuasiStaticSection(ReadQuasiStaticSpec(section), params);
+}
+
+Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                    const std::string& folder) {
+  return RunQuasiStaticSection(ReadQuasiStaticSpec(section), params, out, folder);
+}
+
+}  // namespace
+
+StudySectionKind QuasiStaticSectionKind() { return {CheckQuasiStaticSection, RunQuasiStatic, {}, {}}; }
+
+}  // namespace clutchopt

@@ -1,0 +1,125 @@
+// The [[robust]] section of a study file: robust sizing (optimize/robust_sizing.hpp),
+// Problem 1 with chance constraints (mean − κ sd of each limit over a fixed sample set) and
+// a robust objective (mean or mean + κ_f sd of the peak), against the nominal optimum of
+// the same problem, both re-assessed on FRESH samples.
+//   [[robust]]
+//   name = "robust_fitted_downward"        # output sub-folder
+//   title = "..."
+//   samples = 64                           # N, the fixed SAA sample set, [2, 2000]
+//   k_sd = 2.326                           # κ of every limit, [0, 10] (no target) ...
+//   failure_probability = 0.01             # ... or a target: at most p per limit, [1e-12, 0.5]
+//                                          #   (not both); κ starts at Φ⁻¹(1 − p) and is
+//                                          #   corrected per limit (optimize/robust_target.hpp)
+//   confidence = 0.95                      # of the target's certificate, [0.5, 0.9999]
+//   calibration_samples = 2000             # samples that tune κ, [100, 100000]
+//   calibration_seed = 3                   # their seed (differs from seed and validation_seed)
+//   k_sd_by_constraint = { stroke = 1.0 }  # optional κ per named constraint
+//   nominal_constraints = ["spring_open_length"]  # optional: limits on the drawing's values,
+//                                          # held at the nominal parameters as in Problem 1
+//   objective_k_sd = 0.0                   # κ_f: 0 = the mean of the peak, [0, 10]
+//   validation_samples = 4000              # fresh samples, [10, 100000]: plain independent
+//                                          #   draws whatever `sampling` says (they certify)
+//   validation_seed = 2                    # their seed (must differ from `seed`)
+//   # the uncertain inputs (studies/uncertain_inputs.hpp):
+//   diaphragm_fit = "../results/fit_diaphragms/downward_poly5/summary.json"
+//   tolerances = [ { parameter = "spring.preload", sd_percent = 2.0 }, ... ]
+//   sampling = "latin-hypercube"           # plain | latin-hypercube | sobol
+//   seed = 1                               # seed of the SAA sample set
+//   [robust.sizing]                        # the Problem 1 table: every key of an [[optimize]]
+//   name = "nominal"                       #   problem = "sizing" section (optimize_section.hpp)
+//   ...
+// A design variable that is also toleranced follows the design: additively for a tolerance
+// in SI units, relatively for a _percent one (optimize/robust_sizing.hpp).
+// With a target, a limit held by `failure_probability` is certified when the one-sided
+// Clopper-Pearson bound of its failures on the validation samples, at `confidence`, is
+// within p; when the calibration cannot reach the target or a limit is not certified the
+// section still writes everything and lists why in summary.json's requirements_not_met, and
+// `clutchopt run` exits 3.
+// Writes summary.json, comparison.csv (nominal vs robust optimum: variables, peak at the
+// nominal parameters, SAA statistics, fresh-sample failure probabilities with 95 %
+// intervals), variables.csv, constraints.csv and history/convergence of the robust problem,
+// samples.csv (the SAA sample set), calibration.csv (a target's κ steps), validation.csv (every fresh sample at both optima) and
+// validation.{gp,png,svg} (empirical CDFs of the least fail-safe margin and the peak).
+#pragma once
+
+#include "studies/kinds/section_kind.hpp"
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optimize/robust_sizing.hpp"
+#include "optimize/robust_target.hpp"
+#include "studies/io/json_fwd.hpp"
+#include "studies/kinds/optimize_section.hpp"
+#include "studies/io/output_directory.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/uncertain_inputs.hpp"
+
+namespace clutchopt {
+
+struct TomlContext;  // studies/io/toml_fields.hpp
+
+struct RobustSectionSpec {
+  std::string name;
+  std::string title;
+  OptimizeSectionSpec sizing;  ///< the nominal Problem 1 ([robust.sizing])
+  UncertainInputs inputs;
+  int samples = 64;
+  double k_sd = 2.0;
+  std::optional<double> failure_probability;  ///< set: a target per limit, certified
+  double confidence = 0.95;                   ///< of the certificate (one-sided)
+  int calibration_samples = 2000;
+  std::uint64_t calibration_seed = 3;
+  std::map<std::string, double> k_sd_by_constraint;
+  std::vector<std::string> nominal_constraints;
+  double objective_k_sd = 0.0;
+  int validation_samples = 2000;
+  std::uint64_t validation_seed = 2;
+};
+
+/// Reads one [[robust]] table (and its fit summaries); throws InputError "file:line: field: ...".
+RobustSectionSpec ReadRobustSpec(const TomlContext& context);
+
+/// The target of a spec with failure_probability (optimize/robust_target.hpp).
+optimize::FailureTarget TargetOf(const RobustSectionSpec& spec);
+
+/// The sampled parameter sets of `inputs` with `seed`, `count` of them, around `base`, and
+/// how each design variable of `design` follows the design.
+std::vector<ActuatorParams<double>> DrawParameterSets(const UncertainInputs& inputs, std::uint64_t seed, int count,
+                                                      const ActuatorParams<double>& base);
+std::vector<optimize::SampleDeviation> DeviationsOf(const UncertainInputs& inputs,
+                                                    const optimize::QuasiStaticDesignSpec& design);
+
+/// Everything a [[robust]] section computes (no files).
+struct RobustOutcome {
+  OptimizeOutcome nominal;                          ///< Problem 1 by the section's solvers
+  std::vector<double> robust_start;
+  optimize::OptimizationResult robust_start_assessment;
+  std::vector<optimize::OptimizationResult> robust;  ///< one per solver
+  optimize::GradientCheckReport robust_gradient_check;  ///< at the robust start
+  optimize::DesignFigures robust_figures;           ///< at the nominal parameters
+  optimize::UncertaintyAssessment nominal_in_sample, robust_in_sample;  ///< on the SAA samples
+  optimize::UncertaintyAssessment nominal_fresh, robust_fresh;          ///< on the fresh samples
+  // A target's calibration and certificate (failure_probability given).
+  std::vector<std::string> targeted_limits;
+  optimize::TargetCalibration calibration;
+  optimize::TargetCertificate certificate;
+  std::vector<std::string> requirements_not_met;  ///< empty: met (or no target)
+  std::vector<std::vector<double>> sample_values;   ///< the SAA samples (UncertainInputs::Columns())
+  double wall_time_s = 0.0;
+};
+
+RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<double>& params, const std::string& where);
+
+/// The study-runner entries.
+void CheckRobustSection(const TomlContext& section, const ResolvedParameters& params);
+Json RunRobustSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                      const std::string& folder);
+
+/// The [[robust]] kind for the study runner's table.
+StudySectionKind RobustSectionKind();
+
+}  // namespace clutchopt

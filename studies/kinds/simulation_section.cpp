@@ -1,0 +1,521 @@
+#include "studies/kinds/simulation_section.hpp"
+
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "model/existing_actuator.hpp"
+#include "simulate/closed_loop.hpp"
+#include "simulate/existing_system.hpp"
+#include "simulate/fixed_step.hpp"
+#include "simulate/metrics.hpp"
+#include "studies/io/gnuplot_script.hpp"
+#include "studies/io/parameter_json.hpp"
+#include "studies/io/setting_fields.hpp"
+#include "studies/io/text.hpp"
+#include "studies/io/version.hpp"
+
+namespace clutchopt {
+namespace {
+
+FrictionLaw ParseFrictionLaw(const std::string& name) {
+  if (name == "smooth") return FrictionLaw::smooth;
+  if (name == "stick-slip") return FrictionLaw::stick_slip;
+  if (name == "frictionless") return FrictionLaw::frictionless;
+  throw std::invalid_argument("expected smooth, stick-slip or frictionless");
+}
+
+const char* ActuatorKindName(ActuatorKind kind) { return kind == ActuatorKind::existing ? "existing" : "force-aided"; }
+
+std::string Text(double v) { return FormatNumber(v); }
+
+// The field list of a model struct (VisitFields: each field's name, unit and range, in the
+// struct's header) as a settings field list (studies/io/setting_fields.hpp), so that the
+// [[simulation]] tables controller, friction and end_stops are read, range-checked and
+// worded as the section's own settings are. A dimensionless field ("1") shows no unit.
+template <class Struct>
+void ReadModelTable(const TomlContext& parent, const std::string& key, Struct& target) {
+  const toml::table* table = parent.Table(key);
+  if (!table) return;
+  const auto fields = [](Struct& s, auto&& visit) {
+    VisitFields(s, [&](double& value, const FieldInfo& info) {
+      visit(value, ModelFieldSetting(info));
+    });
+  };
+  ReadSettings(TomlContext{*table, parent.file, parent.Field(key)}, target, fields);
+}
+
+std::vector<ScheduleEvent> ReadSchedule(const TomlContext& context, const std::string& key) {
+  std::vector<ScheduleEvent> events;
+  const toml::node* node = context.table.get(key);
+  if (!node) return events;
+  const toml::array* array = node->as_array();
+  if (!array) throw InputError(context.Where(node) + context.Field(key) + ": expected an array of { time_s = ..., value = ... }");
+  int index = 0;
+  for (const auto& element : *array) {
+    ++index;
+    const toml::table* table = element.as_table();
+    const std::string path = context.Field(key) + "[" + std::to_string(index) + "]";
+    if (!table) throw InputError(context.Where(&element) + path + ": expected { time_s = ..., value = ... }");
+    const TomlContext item{*table, context.file, path};
+    item.CheckKeys({"time_s", "value"});
+    events.push_back({item.RequireNumber("time_s"), item.RequireNumber("value")});
+  }
+  return events;
+}
+
+// Fn the manoeuvre aims at [N], from the set point.
+double TargetNormalForce(const ActuatorParams<double>& p, ActuatorKind kind, SetpointKind setpoint, double value,
+                         double final_value) {
+  switch (setpoint) {
+    case SetpointKind::normal_force: return value > 0.0 ? value : 0.0;
+    case SetpointKind::piston_travel: return NormalForce(p.diaphragm, value);
+    case SetpointKind::motor_angle:
+      if (kind == ActuatorKind::existing) return final_value;
+      return NormalForce(p.diaphragm, PistonTravelFromLeverAngle(p.lever, LeverAngleFromMotorAngle(p.lever, ScrewTravelPerRadian(p.screw), value)));
+  }
+  return final_value;
+}
+
+Json OptionalJson(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
+
+Json ManoeuvreJson(const ManoeuvreMetrics& m) {
+  return {{"start_s", m.start_s},
+          {"end_s", m.end_s},
+          {"initial_normal_force_N", m.initial_normal_force_N},
+          {"target_normal_force_N", m.target_normal_force_N},
+          {"final_normal_force_N", m.final_normal_force_N},
+          {"kiss_point_time_s", OptionalJson(m.kiss_point_time_s)},
+          {"t10_s", OptionalJson(m.t10_s)},
+          {"t50_s", OptionalJson(m.t50_s)},
+          {"t90_s", OptionalJson(m.t90_s)},
+          {"settling_2_percent_s", m.settling_2_percent_s},
+          {"settling_5_percent_s", m.settling_5_percent_s},
+          {"overshoot_1", m.overshoot_1},
+          {"itae_normal_force_N_s2", m.itae_normal_force_N_s2},
+          {"itae_motor_angle_rad_s2", m.itae_motor_angle_rad_s2},
+          {"peak_current_A", m.peak_current_A},
+          {"peak_electrical_power_W", m.peak_electrical_power_W},
+          {"energy_J", m.energy_J},
+          {"holding_current_A", m.holding_current_A},
+          {"holding_motor_torque_Nm", m.holding_motor_torque_Nm},
+          {"peak_motor_torque_Nm", m.peak_motor_torque_Nm},
+          {"mean_abs_motor_torque_Nm", m.mean_abs_motor_torque_Nm}};
+}
+
+// Time of the first sample whose state or outputs are not all finite, if any.
+std::optional<double> FirstNonFiniteTime(const Trajectory<double>& trajectory) {
+  for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+    bool finite = std::isfinite(trajectory.time[k]);
+    for (double v : trajectory.states[k]) finite = finite && std::isfinite(v);
+    auto o = trajectory.outputs[k];
+    VisitOutputs(o, [&](const char*, double& v) { finite = finite && std::isfinite(v); });
+    if (!finite) return trajectory.time[k];
+  }
+  return std::nullopt;
+}
+
+std::string SafeLabel(const std::string& label) {
+  std::string out;
+  for (char c : label) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return out.empty() ? "run" : out;
+}
+
+}  // namespace
+
+// The numeric settings of a [[simulation]] section: key, unit, range (studies/io/setting_fields.hpp);
+// the defaults are the member initialisers of Scenario, SimulationSpec and AdaptiveOptions.
+// Cross-field rules stay after the reading: sample_interval_s <= duration_s and event times
+// within the duration (CheckScenario), the sample and RK4 step counts (CheckSimulationBounds).
+constexpr auto kSimulationFields = [](SimulationSpec& spec, auto&& visit) {
+  Scenario& s = spec.scenario;
+  visit(s.duration_s, SettingInfo{"duration_s", "s", 0.0, kMaxScenarioDuration_s, true});
+  visit(s.sample_interval_s, SettingInfo{"sample_interval_s", "s", 0.0, kMaxScenarioDuration_s, true});
+  // In the set point's SI unit (rad, N or m, from `setpoint`); wide: any value the
+  // schedule could hold.
+  visit(s.initial_setpoint, SettingInfo{"initial_setpoint", "", -1e5, 1e5});
+  visit(s.initial_disturbance_N, SettingInfo{"initial_disturbance_N", "N", -1e5, 1e5});
+  visit(s.initial_motor_angle_rad, SettingInfo{"initial_motor_angle_rad", "rad", -1e3, 1e3});
+  visit(spec.step_s, SettingInfo{"step_s", "s", 1e-8, 1e-3});
+  visit(spec.adaptive.relative_tolerance, SettingInfo{"relative_tolerance", "", 1e-14, 1e-2});
+  visit(spec.adaptive.absolute_tolerance, SettingInfo{"absolute_tolerance", "", 1e-16, 1.0});
+};
+
+SimulationSpec ReadSimulationSpec(const TomlContext& c) {
+  SimulationSpec spec;
+  ReadSettings(c, spec, kSimulationFields,
+               {"name", "title", "setpoint", "steps", "disturbances", "integrator", "friction_law", "saturation",
+                "controller", "friction", "end_stops", "variants"});
+  spec.name = c.RequireString("name");
+  spec.title = c.String("title").value_or("");
+  Scenario& s = spec.scenario;
+  s.name = spec.name;
+  if (const auto kind = c.String("setpoint")) {
+    try {
+      s.setpoint_kind = ParseSetpointKind(*kind);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(c.Where(c.table.get("setpoint")) + c.Field("setpoint") + ": " + error.what());
+    }
+  }
+  s.setpoints = ReadSchedule(c, "steps");
+  s.disturbances = ReadSchedule(c, "disturbances");
+  try {
+    CheckScenario(s);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(c.Where(nullptr) + c.path + "." + error.what());
+  }
+  spec.integrator = c.String("integrator").value_or("cvode");
+  if (spec.integrator != "cvode" && spec.integrator != "rk4")
+    throw InputError(c.Where(c.table.get("integrator")) + c.Field("integrator") + ": '" + spec.integrator +
+                     "' is not an integrator; expected cvode or rk4");
+  if (const auto law = c.String("friction_law")) {
+    try {
+      spec.friction_law = ParseFrictionLaw(*law);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(c.Where(c.table.get("friction_law")) + c.Field("friction_law") + ": '" + *law + "': " + error.what());
+    }
+  }
+  if (const auto saturation = c.String("saturation")) {
+    if (*saturation == "smooth") spec.saturation = SaturationModel::smooth;
+    else if (*saturation == "exact") spec.saturation = SaturationModel::exact;
+    else throw InputError(c.Where(c.table.get("saturation")) + c.Field("saturation") + ": '" + *saturation + "': expected smooth or exact");
+  }
+  ReadModelTable(c, "controller", spec.controller);
+  ReadModelTable(c, "friction", spec.dynamics.friction);
+  ReadModelTable(c, "end_stops", spec.dynamics.end_stops);
+  if (spec.dynamics.end_stops.lower_motor_angle >= spec.dynamics.end_stops.upper_motor_angle)
+    throw InputError(c.Where(c.table.get("end_stops")) + c.Field("end_stops") + ".lower_motor_angle: must be below upper_motor_angle");
+  if (const toml::node* node = c.table.get("variants")) {
+    const toml::array* array = node->as_array();
+    if (!array || array->empty()) throw InputError(c.Where(node) + c.Field("variants") + ": expected a non-empty array of tables");
+    spec.variants.clear();
+    int index = 0;
+    for (const auto& element : *array) {
+      ++index;
+      const std::string path = c.Field("variants") + "[" + std::to_string(index) + "]";
+      const toml::table* table = element.as_table();
+      if (!table) throw InputError(c.Where(&element) + path + ": expected a table");
+      const TomlContext v{*table, c.file, path};
+      v.CheckKeys({"label", "actuator", "diaphragm", "without_spring", "friction_law"});
+      SimulationVariant variant;
+      variant.label = v.String("label").value_or("run" + std::to_string(index));
+      for (const auto& other : spec.variants)
+        if (SafeLabel(other.label) == SafeLabel(variant.label))
+          throw InputError(v.Where(table->get("label")) + path + ".label: '" + variant.label + "' is used twice");
+      const std::string actuator = v.String("actuator").value_or("force-aided");
+      if (actuator == "force-aided") variant.actuator = ActuatorKind::force_aided;
+      else if (actuator == "existing") variant.actuator = ActuatorKind::existing;
+      else throw InputError(v.Where(table->get("actuator")) + path + ".actuator: '" + actuator + "': expected force-aided or existing");
+      if (const auto diaphragm = v.String("diaphragm")) {
+        if (*diaphragm != "upward" && *diaphragm != "downward")
+          throw InputError(v.Where(table->get("diaphragm")) + path + ".diaphragm: '" + *diaphragm + "': expected upward or downward");
+        variant.diaphragm = *diaphragm;
+      }
+      variant.without_spring = v.Boolean("without_spring").value_or(false);
+      if (variant.without_spring && variant.actuator == ActuatorKind::existing)
+        throw InputError(v.Where(table->get("without_spring")) + path + ".without_spring: only for the force-aided actuator");
+      if (const auto law = v.String("friction_law")) {
+        try {
+          variant.friction_law = ParseFrictionLaw(*law);
+        } catch (const std::invalid_argument& error) {
+          throw InputError(v.Where(table->get("friction_law")) + path + ".friction_law: '" + *law + "': " + error.what());
+        }
+        if (variant.actuator == ActuatorKind::existing && *variant.friction_law == FrictionLaw::stick_slip)
+          throw InputError(v.Where(table->get("friction_law")) + path + ".friction_law: stick-slip is not available for the existing actuator");
+      }
+      spec.variants.push_back(variant);
+    }
+  }
+  CheckSimulationBounds(spec, c.Where(nullptr) + c.path + ".");
+  return spec;
+}
+
+void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where) {
+  const Scenario& s = spec.scenario;
+  const double samples = s.duration_s / s.sample_interval_s;
+  if (!(samples <= kMaxSimulationSamples))
+    throw InputError(where + "sample_interval_s: duration_s / sample_interval_s = " + Text(s.duration_s) + " / " +
+                     Text(s.sample_interval_s) + " = " + Text(std::ceil(samples)) + " samples; allowed at most " +
+                     Text(kMaxSimulationSamples) + " (raise sample_interval_s or shorten duration_s)");
+  const double steps = s.duration_s / spec.step_s;
+  if (spec.integrator == "rk4" && !(steps <= kMaxRk4Steps))
+    throw InputError(where + "step_s: duration_s / step_s = " + Text(s.duration_s) + " / " + Text(spec.step_s) + " = " +
+                     Text(std::ceil(steps)) + " RK4 steps; allowed at most " + Text(kMaxRk4Steps) +
+                     " (raise step_s, shorten duration_s or use integrator = \"cvode\")");
+}
+
+void CheckSimulationSetting(const char* key, double value, const std::string& option) {
+  CheckOptionSetting<SimulationSpec>(kSimulationFields, key, value, option);
+}
+
+std::vector<std::string> BuiltinScenarioNames() { return {"step", "engagement", "disturbance"}; }
+
+SimulationSpec BuiltinScenario(const std::string& name) {
+  SimulationSpec spec;
+  spec.name = name;
+  if (name == "step") {
+    spec.title = "36 rad motor-angle step at 1 s";
+    spec.scenario.duration_s = 2.0;
+    spec.scenario.setpoints = {{1.0, 36.0}};
+    spec.variants = {{"with spring", ActuatorKind::force_aided, std::nullopt, false, std::nullopt},
+                     {"without spring", ActuatorKind::force_aided, std::nullopt, true, std::nullopt}};
+  } else if (name == "engagement") {
+    spec.title = "Engagement 0 -> 1000 -> 3000 N and disengagement";
+    spec.scenario.duration_s = 4.0;
+    spec.scenario.setpoint_kind = SetpointKind::normal_force;
+    spec.scenario.setpoints = {{0.5, 1000.0}, {1.5, 3000.0}, {2.5, 0.0}};
+    spec.variants = {{"with spring", ActuatorKind::force_aided, std::nullopt, false, std::nullopt},
+                     {"without spring", ActuatorKind::force_aided, std::nullopt, true, std::nullopt}};
+  } else if (name == "disturbance") {
+    spec.title = "Hold the kiss point 1.6 mm, 15 N disturbance at the piston at 6 s";
+    spec.scenario.duration_s = 10.0;
+    spec.scenario.setpoint_kind = SetpointKind::piston_travel;
+    // Approach in two steps: the existing actuator's margin at the crest is ~2 N, which
+    // the position overshoot of one 41 rad step already exceeds (see the README).
+    spec.scenario.setpoints = {{1.0, 1.4e-3}, {3.0, 1.6e-3}};
+    spec.scenario.disturbances = {{6.0, 15.0}};
+    spec.variants = {{"force-aided", ActuatorKind::force_aided, std::nullopt, false, std::nullopt},
+                     {"existing", ActuatorKind::existing, std::nullopt, false, std::nullopt}};
+  } else {
+    std::string list;
+    for (const auto& n : BuiltinScenarioNames()) list += (list.empty() ? "" : ", ") + n;
+    throw InputError("simulate: unknown scenario '" + name + "'; expected one of: " + list +
+                     " (or use a study file with [[simulation]] sections: clutchopt run STUDY.toml)");
+  }
+  return spec;
+}
+
+std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const ResolvedParameters& params) {
+  std::vector<VariantRun> runs;
+  for (const auto& variant : spec.variants) {
+    ActuatorParams<double> p = params.params;
+    std::string diaphragm_name = params.diaphragm;
+    if (variant.diaphragm) p.diaphragm = NamedDiaphragm<double>(*variant.diaphragm), diaphragm_name = *variant.diaphragm;
+    if (variant.without_spring) p.spring.preload = 0.0, p.spring.stiffness = 0.0;
+    const FrictionLaw law = variant.friction_law.value_or(spec.friction_law);
+    const auto start = std::chrono::steady_clock::now();
+    Trajectory<double> trajectory;
+    double residual = std::nan("");
+    try {
+      if (variant.actuator == ActuatorKind::force_aided) {
+        ForceAidedSystem<double> system;
+        system.actuator = p;
+        system.dynamics = spec.dynamics;
+        system.dynamics.friction_law = law;
+        system.controller = spec.controller;
+        system.saturation = spec.saturation;
+        Validate(system.controller);
+        ValidateDynamics(system.actuator, system.dynamics);
+        trajectory = spec.integrator == "rk4" ? SimulateFixedStep(system, spec.scenario, spec.step_s)
+                                              : SimulateAdaptive(system, spec.scenario, spec.adaptive);
+        std::array<double, kClosedLoopStateSize> first{}, last{};
+        std::copy(trajectory.states.front().begin(), trajectory.states.front().end(), first.begin());
+        std::copy(trajectory.states.back().begin(), trajectory.states.back().end(), last.begin());
+        residual = EnergyBalanceResidual(system, first, last);
+      } else {
+        ExistingSystem<double> system;
+        system.actuator.motor = p.motor;
+        system.actuator.limits = p.limits;
+        system.actuator.diaphragm = p.diaphragm;
+        system.actuator.friction = spec.dynamics.friction;
+        system.actuator.friction_law = law;
+        system.controller = spec.controller;
+        system.saturation = spec.saturation;
+        Validate(system.controller);
+        trajectory = spec.integrator == "rk4" ? SimulateFixedStep(system, spec.scenario, spec.step_s)
+                                              : SimulateAdaptive(system, spec.scenario, spec.adaptive);
+      }
+    } catch (const std::invalid_argument& error) {
+      throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what());
+    } catch (const std::domain_error& error) {
+      throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what());
+    } catch (const std::runtime_error& error) {  // e.g. CVODE gave up
+      throw std::runtime_error("simulation " + spec.name + ", variant '" + variant.label + "': " + error.what() +
+                               "; nothing was written");
+    }
+    // A diverged solution is a failure, never rows of NaN reported as success.
+    if (const auto t = FirstNonFiniteTime(trajectory))
+      throw InputError("simulation " + spec.name + ", variant '" + variant.label + "': the " + spec.integrator +
+                       " solution is not finite from t = " + Text(*t) + " s on (it diverged); " +
+                       (spec.integrator == "rk4" ? "reduce the RK4 step (step_s = " + Text(spec.step_s) +
+                                                       " s) or use the cvode integrator"
+                                                 : std::string("tighten the tolerances or check the parameters")) +
+                       "; nothing was written");
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    runs.push_back({variant, p, diaphragm_name, law, std::move(trajectory), residual, seconds});
+  }
+  return runs;
+}
+
+Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const std::vector<VariantRun>& runs,
+                     const OutputDirectory& out, const std::string& prefix) {
+  Json variants = Json::array();
+  std::vector<std::string> files;
+  std::vector<std::string> csv_names;
+  const std::vector<std::string> output_names = SampleOutputNames();
+  for (const VariantRun& run : runs) {
+    const SimulationVariant& variant = run.variant;
+    const ActuatorParams<double>& p = run.params;
+    const Trajectory<double>& trajectory = run.trajectory;
+    const FrictionLaw law = run.friction_law;
+    const std::string& diaphragm_name = run.diaphragm;
+    const double residual = run.energy_balance_residual_J;
+    const double seconds = run.wall_time_s;
+
+    // Trajectory CSV.
+    const std::string csv_name = "trajectory_" + SafeLabel(variant.label) + ".csv";
+    std::ostringstream csv;
+    csv << "time_s";
+    for (const auto& n : output_names) csv << ',' << n;
+    for (const auto& n : trajectory.state_names) csv << ",state." << n;
+    csv << '\n';
+    for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+      csv << FormatNumber(trajectory.time[k]);
+      auto o = trajectory.outputs[k];
+      VisitOutputs(o, [&](const char*, double& v) { csv << ',' << FormatNumber(v); });
+      for (double v : trajectory.states[k]) csv << ',' << FormatNumber(v);
+      csv << '\n';
+    }
+    out.Write(prefix + csv_name, csv.str());
+    files.push_back(prefix + csv_name);
+    csv_names.push_back(csv_name);
+
+    // Metrics per set-point manoeuvre and per disturbance.
+    Json manoeuvres = Json::array();
+    const auto& events = spec.scenario.setpoints;
+    for (std::size_t e = 0; e < events.size(); ++e) {
+      const double t0 = events[e].time_s;
+      const double t1 = e + 1 < events.size() ? events[e + 1].time_s : spec.scenario.duration_s;
+      if (t1 <= t0) continue;
+      const auto [first, last] = WindowIndices(trajectory, t0, t1);
+      (void)first;
+      const double target = TargetNormalForce(p, variant.actuator, spec.scenario.setpoint_kind, events[e].value,
+                                              trajectory.outputs[last].normal_force);
+      Json m = ManoeuvreJson(EvaluateManoeuvre(trajectory, t0, t1, target, p.diaphragm.kiss_point));
+      m["setpoint"] = {{SetpointKindName(spec.scenario.setpoint_kind), events[e].value}};
+      manoeuvres.push_back(m);
+    }
+    Json disturbances = Json::array();
+    const auto& pushes = spec.scenario.disturbances;
+    for (std::size_t e = 0; e < pushes.size(); ++e) {
+      const double t0 = pushes[e].time_s;
+      const double t1 = e + 1 < pushes.size() ? pushes[e + 1].time_s : spec.scenario.duration_s;
+      const auto [first, last] = WindowIndices(trajectory, t0, t1);
+      double travel_max = trajectory.outputs[first].piston_travel;
+      for (std::size_t k = first; k <= last; ++k) travel_max = std::max(travel_max, trajectory.outputs[k].piston_travel);
+      disturbances.push_back({{"time_s", t0},
+                              {"force_N", pushes[e].value},
+                              {"piston_travel_before_mm", trajectory.outputs[first].piston_travel * 1e3},
+                              {"piston_travel_after_mm", trajectory.outputs[last].piston_travel * 1e3},
+                              {"piston_travel_max_mm", travel_max * 1e3},
+                              {"normal_force_before_N", trajectory.outputs[first].normal_force},
+                              {"normal_force_after_N", trajectory.outputs[last].normal_force}});
+    }
+    const auto& final_output = trajectory.outputs.back();
+    variants.push_back({{"label", variant.label},
+                        {"actuator", ActuatorKindName(variant.actuator)},
+                        {"diaphragm", diaphragm_name},
+                        {"without_spring", variant.without_spring},
+                        {"friction_law", FrictionLawName(law)},
+                        {"trajectory", prefix + csv_name},
+                        {"integrator", trajectory.integrator},
+                        {"rhs_evaluations", trajectory.rhs_evaluations},
+                        {"integrator_steps", trajectory.steps},
+                        {"wall_time_s", seconds},
+                        {"energy_balance_residual_J", std::isnan(residual) ? Json(nullptr) : Json(residual)},
+                        {"electrical_energy_J", final_output.electrical_energy},
+                        {"final", {{"time_s", trajectory.time.back()},
+                                   {"motor_angle_rad", final_output.motor_angle},
+                                   {"piston_travel_mm", final_output.piston_travel * 1e3},
+                                   {"normal_force_N", final_output.normal_force},
+                                   {"current_A", final_output.current}}},
+                        {"manoeuvres", manoeuvres},
+                        {"disturbances", disturbances}});
+  }
+
+  // One 2×2 panel figure of all variants.
+  auto column = [&](const std::string& name) {
+    for (std::size_t k = 0; k < output_names.size(); ++k)
+      if (output_names[k] == name) return std::to_string(k + 2);
+    return std::string("2");
+  };
+  std::ostringstream plot;
+  auto panel = [&](const std::string& title, const std::string& ylabel, const std::string& expression) {
+    plot << "set title " << GnuplotQuote(title) << " noenhanced\nset ylabel " << GnuplotQuote(ylabel) << " noenhanced\nplot ";
+    for (std::size_t v = 0; v < csv_names.size(); ++v)
+      plot << (v ? ", \\\n     " : "") << GnuplotQuote(csv_names[v]) << " using 1:" << expression << " with lines lw 2 title "
+           << GnuplotQuote(spec.variants[v].label);
+    plot << "\n";
+  };
+  plot << "set multiplot layout 2,2 title " << GnuplotQuote(spec.title.empty() ? spec.name : spec.title) << " noenhanced\n";
+  panel("Normal force", "normal_force_N", column("normal_force_N"));
+  panel("Piston travel", "piston_travel_mm", "($" + column("piston_travel_m") + "*1000)");
+  panel("Motor current", "current_A", column("current_A"));
+  panel("Motor torque", "motor_torque_Nm", column("motor_torque_Nm"));
+  plot << "unset multiplot\n";
+  const std::string preamble =
+      "# Closed-loop responses; data: trajectory_*.csv (column names carry units). Rerun: gnuplot response.gp\n"
+      "set datafile separator ','\nset key autotitle columnhead\nset key bottom right\nset grid\nset xlabel 'time_s' noenhanced\n";
+  out.Write(prefix + "response.gp", preamble + GnuplotPngAndSvg("response", plot.str(), 1200, 850));
+  out.RunGnuplot(prefix + "response.gp");
+  files.push_back(prefix + "response.gp");
+  files.push_back(prefix + "response.png");
+  files.push_back(prefix + "response.svg");
+
+  Json scenario = {{"duration_s", spec.scenario.duration_s},
+                   {"sample_interval_s", spec.scenario.sample_interval_s},
+                   {"setpoint", SetpointKindName(spec.scenario.setpoint_kind)},
+                   {"initial_setpoint", spec.scenario.initial_setpoint},
+                   {"steps", Json::array()},
+                   {"initial_disturbance_N", spec.scenario.initial_disturbance_N},
+                   {"disturbances", Json::array()},
+                   {"initial_motor_angle_rad", spec.scenario.initial_motor_angle_rad}};
+  for (const auto& e : spec.scenario.setpoints) scenario["steps"].push_back({{"time_s", e.time_s}, {"value", e.value}});
+  for (const auto& e : spec.scenario.disturbances) scenario["disturbances"].push_back({{"time_s", e.time_s}, {"value", e.value}});
+  Json controller = Json::object();
+  auto c = spec.controller;
+  VisitFields(c, [&](double& v, const FieldInfo& info) { controller[std::string(info.name) + "_" + info.unit] = v; });
+  Json dynamics = Json::object();
+  auto d = spec.dynamics;
+  VisitFields(d, [&](const char* group, double& v, const FieldInfo& info) {
+    dynamics[std::string(group) + "." + info.name + "_" + info.unit] = v;
+  });
+  Json summary = {{"kind", "simulation"},
+                  {"name", spec.name},
+                  {"title", spec.title},
+                  {"clutchopt_version", kVersion},
+                  {"scenario", scenario},
+                  {"integrator", {{"name", spec.integrator},
+                                  {"step_s", spec.step_s},
+                                  {"relative_tolerance", spec.adaptive.relative_tolerance},
+                                  {"absolute_tolerance", spec.adaptive.absolute_tolerance}}},
+                  {"saturation", spec.saturation == SaturationModel::exact ? "exact" : "smooth"},
+                  {"controller", controller},
+                  {"dynamics", dynamics},
+                  {"variants", variants},
+                  {"parameters", ParametersToJson(params)},
+                  {"files", files}};
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
+Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
+                   const std::string& prefix) {
+  return WriteSimulation(spec, params, ComputeSimulation(spec, params), out, prefix);
+}
+
+namespace {
+
+void CheckSimulationSection(const TomlContext& section, const ResolvedParameters&) { ReadSimulationSpec(section); }
+
+Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                          const std::string& folder) {
+  return RunSimulation(ReadSimulationSpec(section), params, out, folder + "/");
+}
+
+}  // namespace
+
+StudySectionKind SimulationSectionKind() { return {CheckSimulationSection, RunSimulationSection, {}, {}}; }
+
+}  // namespace clutchopt

@@ -1,0 +1,136 @@
+#include "studies/kinds/surface_section.hpp"
+
+#include "studies/io/surface_output.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <vector>
+
+#include "studies/io/decimal_number.hpp"
+#include "studies/io/json.hpp"
+#include "studies/io/setting_fields.hpp"
+#include "studies/io/text.hpp"
+
+namespace clutchopt {
+namespace {
+
+// The numeric settings of a [[surface]] axis and of the POINTS of `clutchopt surface --x/--y`
+// (studies/io/setting_fields.hpp); the defaults are SurfaceAxis' member initialisers. An
+// axis' from and to are in the unit of its variable (no one range); CheckSurfaceSpec checks
+// to > from, a log axis' from > 0 and the cell count.
+constexpr auto kSurfaceAxisFields = [](SurfaceAxis& axis, auto&& visit) {
+  visit(axis.points, SettingInfo{"points", "", kMinAxisPoints, kMaxAxisPoints});
+  visit(axis.log, SettingInfo{"log", "", 0, 1});
+};
+
+// The range of an axis that sweeps a model parameter: the parameter's own (its field list,
+// SI); none for an operating variable or a lever ratio. The [[surface]] key and
+// `clutchopt surface --x/--y` are checked against it.
+std::optional<ParameterRange> AxisParameterRange(const std::string& variable) {
+  ActuatorParams<double> probe;
+  FieldInfo info{};
+  if (!FindField(probe, variable, &info)) return std::nullopt;
+  return ParameterRange::Of(info);
+}
+
+SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
+  const toml::table* table = parent.Table(key);
+  if (!table) throw InputError(parent.Where(nullptr) + parent.Field(key) + ": missing; expected a table "
+                               "{ variable = \"...\", from = ..., to = ..., points = ... }");
+  const TomlContext axis{*table, parent.file, parent.Field(key)};
+  SurfaceAxis result;
+  ReadSettings(axis, result, kSurfaceAxisFields, {"variable", "from", "to"});
+  result.variable = axis.RequireString("variable");
+  result.from = axis.RequireNumber("from");
+  result.to = axis.RequireNumber("to");
+  if (const auto range = AxisParameterRange(result.variable)) {
+    result.from = CheckParameterValue(axis, "from", result.from, *range);
+    result.to = CheckParameterValue(axis, "to", result.to, *range);
+  }
+  return result;
+}
+
+}  // namespace
+
+SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
+  context.CheckKeys({"name", "title", "output", "x", "y", "at", "color_range"});
+  SurfaceSpec spec;
+  spec.name = context.RequireString("name");
+  spec.title = context.String("title").value_or("");
+  spec.output = context.String("output").value_or(spec.output);
+  spec.x = ReadAxis(context, "x");
+  spec.y = ReadAxis(context, "y");
+  if (const toml::table* at = context.Table("at")) {
+    if (at->size() != 1)
+      throw InputError(context.Where(at) + context.Field("at") + ": expected exactly one operating variable, e.g. { motor_angle_rad = 36 }");
+    const TomlContext at_context{*at, context.file, context.Field("at")};
+    spec.at_variable = std::string(at->begin()->first.str());
+    spec.at_value = at_context.RequireNumber(spec.at_variable);
+  }
+  if (const toml::node* range = context.table.get("color_range")) {
+    const toml::array* array = range->as_array();
+    const auto low = array && array->size() == 2 ? array->get(0)->value<double>() : std::nullopt;
+    const auto high = array && array->size() == 2 ? array->get(1)->value<double>() : std::nullopt;
+    if (!low || !high || !(*high > *low))
+      throw InputError(context.Where(range) + context.Field("color_range") + ": expected [min, max] with max > min");
+    spec.color_min = *low;
+    spec.color_max = *high;
+  }
+  try {
+    CheckSurfaceSpec(spec);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(context.Where(nullptr) + context.path + "." + error.what());
+  }
+  return spec;
+}
+
+SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text) {
+  const auto equals = text.find('=');
+  const std::string usage = option + " " + text + ": expected NAME=FROM:TO:POINTS[:log], e.g. lever_angle_rad=0:0.5:51";
+  if (equals == std::string::npos) throw InputError(usage);
+  SurfaceAxis axis;
+  axis.variable = Trim(text.substr(0, equals));
+  std::vector<std::string> parts;
+  std::stringstream rest(text.substr(equals + 1));
+  for (std::string part; std::getline(rest, part, ':');) parts.push_back(Trim(part));
+  if (parts.size() < 3 || parts.size() > 4) throw InputError(usage);
+  const auto from = ParseDecimalNumber(parts[0]);
+  const auto to = ParseDecimalNumber(parts[1]);
+  const auto points = ParseDecimalNumber(parts[2]);
+  if (!from || !to || !points) throw InputError(usage);
+  // Range-checked (the [[surface]] key's range, an integer) before narrowing to int (a huge
+  // count would wrap or be undefined).
+  CheckOptionSetting<SurfaceAxis>(kSurfaceAxisFields, "points", *points, option + " " + text + ": POINTS");
+  if (parts.size() == 4 && parts[3] != "log") throw InputError(usage);
+  axis.from = *from;
+  axis.to = *to;
+  if (const auto range = AxisParameterRange(axis.variable)) {
+    axis.from = CheckParameterOption(option + " " + text + ": FROM " + FormatNumber(*from), *from, *range);
+    axis.to = CheckParameterOption(option + " " + text + ": TO " + FormatNumber(*to), *to, *range);
+  }
+  axis.points = static_cast<int>(*points);
+  axis.log = parts.size() == 4;
+  return axis;
+}
+
+namespace {
+
+void CheckSurfaceSection(const TomlContext& section, const ResolvedParameters&) { ReadSurfaceSpec(section); }
+
+Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& params,
+                                 const OutputDirectory& out, const std::string& folder) {
+  const SurfaceSpec spec = ReadSurfaceSpec(section);
+  SurfaceResult surface;
+  try {
+    surface = ComputeSurface(params.params, spec);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(section.Where(nullptr) + section.path + ": " + error.what());
+  }
+  return WriteSurface(surface, params, out, folder + "/");
+}
+
+}  // namespace
+
+StudySectionKind SurfaceSectionKind() { return {CheckSurfaceSection, RunSurfaceSection, {}, {}}; }
+
+}  // namespace clutchopt

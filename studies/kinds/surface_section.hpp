@@ -1,0 +1,32 @@
+// The [[surface]] section of a study file and the --x/--y axis syntax of the CLI.
+//   [[surface]]
+//   name = "fig13a"                     # output sub-folder
+//   title = "Fseq over lever angle and preload"
+//   output = "aiding_force_N"           # any quasi-static output (clutchopt quasi-static)
+//   x = { variable = "lever_angle_rad", from = 0.0, to = 0.5, points = 51 }
+//   y = { variable = "spring.preload", from = 0.0, to = 5000.0, points = 41, log = false }
+//                                       # points: [2, 100000], default 41 (also --x/--y's POINTS)
+//   at = { motor_angle_rad = 36.0 }     # operating point when no axis is one
+//   color_range = [-1000.0, 1000.0]      # optional colour-scale limits of the plot
+#pragma once
+
+#include "studies/kinds/section_kind.hpp"
+
+#include <string>
+
+#include "studies/surface.hpp"
+
+namespace clutchopt {
+
+struct TomlContext;  // studies/io/toml_fields.hpp
+
+/// Reads one [[surface]] table; throws InputError with file, line and field.
+SurfaceSpec ReadSurfaceSpec(const TomlContext& context);
+
+/// Parses "NAME=FROM:TO:POINTS[:log]" from the command line.
+SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text);
+
+/// The [[surface]] kind for the study runner's table.
+StudySectionKind SurfaceSectionKind();
+
+}  // namespace clutchopt
