@@ -37,7 +37,7 @@ std::vector<std::string> ViolationsOf(const std::string& path, const std::string
 
 }  // namespace
 
-TEST_CASE("Every library file keeps the include rules of the layers", "[layering]") {
+TEST_CASE("Layering: every library file keeps the include rules of the layers", "[layering]") {
   const auto files = LibrarySources();
   REQUIRE(files.size() > 100);
   const auto violations = IncludeRuleViolations(files);
@@ -47,7 +47,7 @@ TEST_CASE("Every library file keeps the include rules of the layers", "[layering
   CHECK(violations.empty());
 }
 
-TEST_CASE("The include check reports a planted violation of each rule with file and line", "[layering]") {
+TEST_CASE("Layering: the include check reports a planted violation of each rule with file and line", "[layering]") {
   // A lower library including a higher one.
   auto found = ViolationsOf("model/lever.hpp", "#pragma once\n#include \"simulate/fixed_step.hpp\"\n");
   REQUIRE(found.size() == 1);
@@ -75,7 +75,7 @@ TEST_CASE("The include check reports a planted violation of each rule with file 
   CHECK(ViolationsOf("model/lever.hpp", "#include \"tests/run_command.hpp\"").size() == 1);
 }
 
-TEST_CASE("The include check allows what the layers allow", "[layering]") {
+TEST_CASE("Layering: the include check allows what the layers allow", "[layering]") {
   CHECK(ViolationsOf("simulate/adaptive.cpp", "#include \"model/lever.hpp\"\n#include \"uq/doe_sampling.hpp\"\n#include <cmath>").empty());
   CHECK(ViolationsOf("studies/kinds/doe_section.cpp",
                      "#include \"studies/kinds/doe_section.hpp\"\n#include \"studies/kinds/section_kind.hpp\"\n"
