@@ -54,6 +54,8 @@ find_package(CLI11 2 REQUIRED)
 # MPI is found (CLUTCHOPT_HAVE_MPI; `mpirun -np K clutchopt run STUDY.toml`).
 find_package(SQLite3 REQUIRED)
 find_package(Threads REQUIRED)
+# The engine's evaluation threads: oneTBB's task arena (studies/engine/local_evaluation.hpp).
+find_package(TBB REQUIRED)
 option(CLUTCHOPT_WITH_MPI "Build the study engine with MPI when an MPI is found" ON)
 set(CLUTCHOPT_HAVE_MPI OFF)
 if(CLUTCHOPT_WITH_MPI)

@@ -16,6 +16,7 @@ add_library(clutchopt_studies STATIC
   engine/case_engine.cpp
   engine/case_store.cpp
   engine/cluster.cpp
+  engine/local_evaluation.cpp
   engine/progress.cpp
   engine/study_database.cpp
   io/design_point.cpp
@@ -55,7 +56,7 @@ clutchopt_set_options(clutchopt_studies)
 # again; a batch does that once. A file's helpers in its anonymous
 # namespace therefore take names no other file of the library uses.
 set_target_properties(clutchopt_studies PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
-target_link_libraries(clutchopt_studies PRIVATE SQLite::SQLite3 Threads::Threads)
+target_link_libraries(clutchopt_studies PRIVATE SQLite::SQLite3 Threads::Threads TBB::tbb)
 if(CLUTCHOPT_HAVE_MPI)
   target_link_libraries(clutchopt_studies PRIVATE MPI::MPI_CXX)
   set_property(SOURCE engine/cluster.cpp APPEND PROPERTY COMPILE_DEFINITIONS CLUTCHOPT_HAVE_MPI)

@@ -1,17 +1,15 @@
 #include "studies/engine/case_engine.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <exception>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <thread>
 
+#include "studies/engine/local_evaluation.hpp"
 #include "studies/engine/progress.hpp"
 #include "studies/io/stop_request.hpp"
 
@@ -92,9 +90,9 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   std::int64_t failed_recorded = 0;  // of the whole section, before this round
   for (const auto& [id, record] : known)
     if (!record.done) ++failed_recorded;
-  std::vector<std::int64_t> pending;
+  std::vector<std::int64_t> pending_ids;
   for (const std::int64_t id : wanted)
-    if (!known.count(id)) pending.push_back(id);
+    if (!known.count(id)) pending_ids.push_back(id);
 
   // One progress line for the section over all its rounds: created by the first round,
   // counting against CaseCount(); FinishSection prints its last line.
@@ -112,41 +110,11 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
     }
   }
 
-  // Shared with the evaluation threads.
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;
-  std::condition_variable wake;
-  std::vector<CaseRecord> finished;
+  // This process's threads (LocalEvaluation, on oneTBB) and, under MPI, the worker ranks
+  // (next_chunk) take their cases from one counter, `pending`.
+  PendingCases pending(std::move(pending_ids));
   const bool distributed = cluster_ && cluster_->distributed();
-  const int threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads_), pending.size()));
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t)
-    pool.emplace_back([&, t] {
-      const std::string worker = (distributed ? "rank 0 thread " : "thread ") + std::to_string(t + 1);
-      for (;;) {
-        const std::size_t k = next.fetch_add(1);
-        if (k >= pending.size()) break;
-        const std::int64_t id = pending[k];
-        std::vector<double> inputs;
-        CaseRecord record;
-        try {
-          inputs = section.CaseInputs(id);
-          record = EvaluateCase(section, id, std::move(inputs), worker);
-        } catch (const std::exception& error) {
-          record.id = id;
-          record.worker = worker;
-          record.error = std::string("inputs: ") + error.what();
-        }
-        std::lock_guard<std::mutex> lock(mutex);
-        finished.push_back(std::move(record));
-      }
-      wake.notify_one();
-    });
-  auto stop_threads = [&] {
-    next.store(pending.size());
-    for (auto& thread : pool)
-      if (thread.joinable()) thread.join();
-  };
+  LocalEvaluation local(section, pending, threads_, distributed ? "rank 0 thread " : "thread ");
 
   // The main thread: hands chunks to worker ranks, collects, commits, reports.
   std::vector<CaseRecord> batch;
@@ -154,21 +122,22 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   double cost_sum_s = 0.0;
   std::size_t cost_count = 0;
   auto next_chunk = [&](WorkChunk& chunk) {
-    const std::size_t remaining = pending.size() - std::min(pending.size(), next.load());
-    const std::size_t ranks = static_cast<std::size_t>(cluster_->size() - 1 + threads);
+    const std::size_t remaining = pending.Remaining();
+    const std::size_t threads = std::min<std::size_t>(static_cast<std::size_t>(threads_), pending.size());
+    const std::size_t ranks = static_cast<std::size_t>(cluster_->size() - 1) + threads;
     std::size_t size = 1;
     if (cost_count > 0) {
       const double mean_s = std::max(cost_sum_s / static_cast<double>(cost_count), 1e-9);
       size = static_cast<std::size_t>(std::max(1.0, std::floor(kChunkWork_s / mean_s)));
     }
     size = std::max<std::size_t>(1, std::min(size, remaining / (2 * ranks)));
-    const std::size_t first = next.fetch_add(size);
+    const std::size_t first = pending.Take(size);
     chunk.section_index = section_index;
     chunk.ids.clear();
     chunk.inputs.clear();
     for (std::size_t k = first; k < std::min(first + size, pending.size()); ++k) {
-      chunk.ids.push_back(pending[k]);
-      chunk.inputs.push_back(section.CaseInputs(pending[k]));
+      chunk.ids.push_back(pending.id(k));
+      chunk.inputs.push_back(section.CaseInputs(pending.id(k)));
     }
     return !chunk.ids.empty();
   };
@@ -207,11 +176,8 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
     while (collected < pending.size()) {
       if (const int signal = StopSignal()) {
         // A clean stop: the cases finished so far are committed, the rest run on --resume.
-        stop_threads();
-        {
-          std::lock_guard<std::mutex> lock(mutex);
-          received.swap(finished);
-        }
+        local.Stop();
+        local.Collect(received, std::chrono::milliseconds(0));
         take(received);
         append();
         if (store_) store_->Commit();
@@ -219,12 +185,7 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
                                         std::to_string(evaluated_) + " case(s) evaluated by this run are kept in the case "
                                         "database; nothing was replaced: continue with the same command and --resume");
       }
-      {
-        std::unique_lock<std::mutex> lock(mutex);
-        if (finished.empty())
-          wake.wait_for(lock, distributed ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
-        received.swap(finished);
-      }
+      local.Collect(received, distributed ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
       take(received);
       if (distributed) {
         int worker = 0;
@@ -242,11 +203,11 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
       }
       if (progress) progress->line->Update(progress->done + static_cast<std::int64_t>(collected), progress->failed);
     }
-    stop_threads();
+    local.Stop();
     append();  // waits for a database still being created
     if (store_) store_->Commit();
   } catch (...) {
-    stop_threads();
+    local.Stop();
     // The cases appended but not committed may have been rolled back: read the section from
     // the store again should this engine be asked for it after the error.
     if (store_) records_.erase(info.section);

@@ -11,7 +11,8 @@
 // finished here as the store holds them (AsStored), so a resumed run returns what a fresh one
 // would. The store may be a new database still being created (CaseStore::CreateNew): the
 // finished cases wait in memory until it is ready.
-// Threads take the next case from one atomic counter; worker ranks get chunks of ids whose
+// This process's threads (LocalEvaluation: oneTBB workers) take the next case from one atomic
+// counter (PendingCases); worker ranks get chunks of ids from the same counter, whose
 // size follows the measured cost of a case (about 0.2 s of work per chunk), so 1000x costlier
 // closed-loop cases and cheap quasi-static ones both keep every rank busy.
 #pragma once
