@@ -72,7 +72,8 @@ add_library(clutchopt_cli OBJECT
   cli/command_simulate.cpp
   cli/command_optimize.cpp
   cli/command_surface.cpp
-  cli/command_upshift.cpp)
+  cli/command_upshift.cpp
+  cli/command_page.cpp)
 target_link_libraries(clutchopt_cli PUBLIC clutchopt::studies CLI11::CLI11)
 clutchopt_set_options(clutchopt_cli)
 set_target_properties(clutchopt_cli PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)  # as the library
@@ -86,3 +87,6 @@ install(TARGETS clutchopt_studies EXPORT clutchoptTargets
 install(TARGETS clutchopt RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/studies
         FILES_MATCHING PATTERN "*.hpp")
+
+# The report page of every study output folder (studies/io/report_page.hpp, issue 29).
+include(io/report_page.cmake)

@@ -14,5 +14,6 @@ void RegisterUpshiftCommand(CLI::App& app);
 void RegisterSimulateCommand(CLI::App& app);
 void RegisterOptimizeCommand(CLI::App& app);
 void RegisterFitCommand(CLI::App& app);
+void RegisterPageCommand(CLI::App& app);
 
 }  // namespace clutchopt

@@ -1,0 +1,36 @@
+// `clutchopt page FOLDER...`: (re)writes the interactive report page index.html of study
+// output folders from the files they hold (studies/io/report_page.hpp), e.g. for folders
+// written before the page existed or with `run --no-html`; `clutchopt page --index
+// results` writes results/index.html, the page linking every study folder there
+// (studies/io/results_index.hpp). Exit codes: 0 done; 2 a folder that is not a study output
+// of clutchopt (nothing written for it or after it).
+#include <cstdio>
+
+#include "studies/cli/commands.hpp"
+#include "studies/io/report_page.hpp"
+#include "studies/io/results_index.hpp"
+#include "studies/io/output_lock.hpp"
+
+namespace clutchopt {
+
+void RegisterPageCommand(CLI::App& app) {
+  auto* command = app.add_subcommand("page", "write the interactive report page (index.html) of study output folders");
+  auto folders = std::make_shared<std::vector<std::string>>();
+  auto index = std::make_shared<std::string>();
+  command->add_option("folders", *folders, "study output folders, e.g. results/fig13");
+  command->add_option("--index", *index, "also write FOLDER/index.html linking the study folders in FOLDER, e.g. results");
+  command->callback([folders, index] {
+    if (folders->empty() && index->empty()) throw CLI::ValidationError("page", "name at least one study output folder or --index FOLDER");
+    for (const std::string& folder : *folders) {
+      const OutputLock lock(folder, "clutchopt page");
+      WriteReportPage(folder);
+      std::fprintf(stderr, "clutchopt: wrote %s/index.html\n", folder.c_str());
+    }
+    if (!index->empty()) {
+      WriteResultsIndex(*index);
+      std::fprintf(stderr, "clutchopt: wrote %s/index.html\n", index->c_str());
+    }
+  });
+}
+
+}  // namespace clutchopt

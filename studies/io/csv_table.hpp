@@ -1,0 +1,21 @@
+// Reads the CSV tables clutchopt writes back as text cells, for the report page
+// (studies/io/report_page.hpp): a header line, then one row per line; RFC 4180 quoting
+// (a field in double quotes may hold commas, line breaks and "" for a quote); blank lines,
+// which gnuplot's grid files put between scans, are skipped. The cells stay the exact text
+// of the file: the page shows the numbers the run wrote, not a re-formatting of them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace clutchopt {
+
+struct CsvTable {
+  std::vector<std::string> columns;           ///< the header's names
+  std::vector<std::vector<std::string>> rows;  ///< each row's cells, padded or cut to columns.size()
+};
+
+/// Parses `text` (a whole CSV file). An empty text gives a table with no columns.
+CsvTable ParseCsvTable(const std::string& text);
+
+}  // namespace clutchopt
