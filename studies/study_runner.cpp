@@ -15,6 +15,7 @@
 #include "studies/kinds/pareto_section.hpp"
 #include "studies/kinds/fit_section.hpp"
 #include "studies/io/input_files.hpp"
+#include "studies/io/report_page.hpp"
 #include "studies/kinds/montecarlo_section.hpp"
 #include "studies/kinds/sensitivity_section.hpp"
 #include "studies/io/parameter_json.hpp"
@@ -349,6 +350,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   }
   out.Write("summary.json", summary.dump(2) + "\n");
   if (database) database->PlaceInto(out.staging());
+  if (options.html) out.Write("index.html", ReportPageHtml(out.staging()));  // from the files above, committed with them
   out.Commit();
   if (database) database->RemoveWorkFolder();
   outcome.folder = out.target().string();

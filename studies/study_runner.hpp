@@ -58,6 +58,7 @@ struct StudyOptions {
   int jobs = 0;                      ///< evaluation threads; 0: all cores (1 per rank under MPI)
   engine::Cluster* cluster = nullptr;  ///< the MPI ranks; null: this process alone
   bool progress = true;              ///< progress lines on stderr
+  bool html = true;                  ///< also write the report page index.html (studies/io/report_page.hpp)
 };
 
 /// What a run did.

@@ -32,6 +32,8 @@ void RegisterRunCommand(CLI::App& app) {
       ->excludes(resume_flag);
   command->add_flag("--no-progress", [options](std::int64_t) { options->progress = false; },
                     "no progress lines for many-case sections");
+  command->add_flag("--no-html", [options](std::int64_t) { options->html = false; },
+                    "do not write the interactive report page index.html into the output folder");
   command->callback([options, resume, restart] {
     options->resume = *resume ? StudyResume::kResume : *restart ? StudyResume::kRestart : StudyResume::kFresh;
     // Joins the MPI job under mpirun; reset() stops the workers and finalises MPI.

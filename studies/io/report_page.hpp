@@ -28,7 +28,7 @@ namespace clutchopt {
 
 struct ReportPageLimits {
   std::size_t cells_per_table = 40000;
-  std::size_t cells_per_page = 250000;
+  std::size_t cells_per_page = 120000;
   std::size_t least_rows = 50;
 };
 
