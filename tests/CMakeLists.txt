@@ -202,3 +202,17 @@ clutchopt_add_test_executable(fuzz_parameter_file_replay_test
 clutchopt_add_test_executable(fuzz_study_check_replay_test
   SOURCES fuzz_study_check_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp
   LIBRARIES clutchopt::studies)
+
+# The report page (studies/io/report_page.hpp): its sampling, escaping and CSV reading in
+# process; then every shipped study's page in headless Chromium (tests/browser/): loads with
+# no console error, draws one mark per embedded row, shows a pointed-at design's values.
+clutchopt_add_test_executable(report_page_tests
+  SOURCES report_page_test.cpp
+  LIBRARIES clutchopt::studies nlohmann_json::nlohmann_json)
+add_test(NAME report_page_browser
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_pages_test.py
+                 --clutchopt $<TARGET_FILE:clutchopt> --source ${PROJECT_SOURCE_DIR})
+# Exit 77: Chromium, its driver or Selenium is not installed (scripts/install-dependencies.sh
+# installs them); the test says which and is reported as skipped.
+set_tests_properties(report_page_browser PROPERTIES TIMEOUT 600 COST 200 SKIP_RETURN_CODE 77
+                     ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1")

@@ -822,6 +822,7 @@
         const px = scale(xv, 4, W - 4), py = scale(yv, H - 4, 4);
         const p = { canvas, xc, yc, xv, yv, px: xv.map(px), py: yv.map(py) };
         panels.push(p);
+        canvas.pointAt = (r) => [p.px[r], p.py[r]];  // where row r is drawn (CSS pixels from the top left), for tests
         grid.append(canvas);
         let drag = null;
         canvas.addEventListener('mousedown', (e) => { const b = canvas.getBoundingClientRect(); drag = { x0: e.clientX - b.left, y0: e.clientY - b.top }; });
@@ -853,30 +854,41 @@
             const [xa, xb] = [Math.min(d.x0, d.x1), Math.max(d.x0, d.x1)], [ya, yb] = [Math.min(d.y0, d.y1), Math.max(d.y0, d.y1)];
             for (let r = 0; r < p.px.length; ++r) if (finite(p.xv[r]) && finite(p.yv[r]) && p.px[r] >= xa && p.px[r] <= xb && p.py[r] >= ya && p.py[r] <= yb) selection.add(r);
           }
-          drawAll(); showSelection(p);
+          drawBase(); drawAll(); showSelection(p);
         });
       }
     }
     grid.append(h('div', {}));
     for (const xc of xcols) grid.append(h('div', { class: 'label', title: xc, text: xc }));
-    function drawAll(active, drag) {
+    // Each panel's points are drawn into an off-screen canvas when the selection changes;
+    // pointing and dragging only copy it back and draw the ring or the rectangle on top.
+    function drawBase() {
+      const any = selection.size > 0;
       for (const p of panels) {
-        const g = p.canvas.getContext('2d');
+        if (!p.base) { p.base = document.createElement('canvas'); p.base.width = W; p.base.height = H; }
+        const g = p.base.getContext('2d');
         g.clearRect(0, 0, W, H);
-        let drawn = 0;
-        const any = selection.size > 0;
+        let drawn = 0, selected = 0;
         for (let r = 0; r < p.px.length; ++r) {
           if (!finite(p.xv[r]) || !finite(p.yv[r])) continue;
           ++drawn;
-          if (any && selection.has(r)) continue;
+          if (any && selection.has(r)) { ++selected; continue; }
           g.fillStyle = any ? 'rgba(150,150,150,0.35)' : feasibleOf(r) ? 'rgba(31,119,180,0.45)' : 'rgba(214,39,40,0.8)';
           g.fillRect(p.px[r] - 1.2, p.py[r] - 1.2, 2.4, 2.4);
         }
         if (any) { g.fillStyle = 'rgba(214,39,40,0.9)'; for (const r of selection) if (finite(p.xv[r]) && finite(p.yv[r])) g.fillRect(p.px[r] - 1.6, p.py[r] - 1.6, 3.2, 3.2); }
-        if (hovered >= 0 && finite(p.xv[hovered]) && finite(p.yv[hovered])) { g.strokeStyle = '#000'; g.lineWidth = 1.5; g.beginPath(); g.arc(p.px[hovered], p.py[hovered], 4.5, 0, 2 * Math.PI); g.stroke(); }
-        if (drag && p === active && drag.x1 !== undefined) { g.strokeStyle = '#000'; g.setLineDash([4, 3]); g.strokeRect(drag.x0, drag.y0, drag.x1 - drag.x0, drag.y1 - drag.y0); g.setLineDash([]); }
         p.canvas.setAttribute('data-drawn', drawn);
-        p.canvas.setAttribute('data-selected', [...selection].filter((r) => finite(p.xv[r]) && finite(p.yv[r])).length);
+        p.canvas.setAttribute('data-selected', selected);
+      }
+    }
+    function drawAll(active, drag) {
+      for (const p of panels) {
+        if (drag && p !== active) continue;
+        const g = p.canvas.getContext('2d');
+        g.clearRect(0, 0, W, H);
+        g.drawImage(p.base, 0, 0);
+        if (hovered >= 0 && finite(p.xv[hovered]) && finite(p.yv[hovered])) { g.strokeStyle = '#000'; g.lineWidth = 1.5; g.beginPath(); g.arc(p.px[hovered], p.py[hovered], 4.5, 0, 2 * Math.PI); g.stroke(); }
+        if (drag && drag.x1 !== undefined) { g.strokeStyle = '#000'; g.setLineDash([4, 3]); g.strokeRect(drag.x0, drag.y0, drag.x1 - drag.x0, drag.y1 - drag.y0); g.setLineDash([]); }
       }
     }
     function showSelection(p) {
@@ -888,6 +900,7 @@
         rows.length > 200 ? h('div', { class: 'muted', text: `the first 200 of ${rows.length} shown` }) : '');
       info.setAttribute('data-selected', rows.length);
     }
+    drawBase();
     drawAll();
     const feasibleNote = h('div', { class: 'muted', text: 'blue: cases; red: failed cases (their outputs are empty and not drawn) or the selection.' });
     return h('div', {}, sampleNote(t) || '', feasibleNote, h('div', { class: 'row' }, grid, h('div', {}, hoverPanel, info)));
@@ -1132,7 +1145,7 @@
     const body = h('div', { class: 'view' });
     box.append(body);
     if (view) {
-      try { view(s, body); } catch (error) { body.append(h('div', { class: 'bad', text: `this view could not be drawn: ${error.message}` })); console.error(error); }
+      try { view(s, body); } catch (error) { body.append(h('div', { class: 'bad view-error', text: `this view could not be drawn: ${error.message}` })); console.error(error); }
     } else body.append(h('p', { class: 'muted', text: `no interactive view for [[${s.kind}]] sections; its tables and plots are below.` }));
     const imgs = images(s.folder);
     if (imgs.length) box.append(h('details', {}, h('summary', { text: `the section's static plots (${imgs.length} PNG)` }), imgs));
