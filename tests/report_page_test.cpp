@@ -49,7 +49,7 @@ nlohmann::json PageData(const std::string& html) {
   return nlohmann::json::parse(html.substr(begin + open.size(), end - begin - open.size()));
 }
 
-TEST_CASE("SampleRowIndices keeps evenly spaced rows with the first and the last", "[report_page]") {
+TEST_CASE("report page: SampleRowIndices keeps evenly spaced rows with the first and the last", "[report_page]") {
   CHECK(SampleRowIndices(5, 10) == std::vector<std::size_t>{0, 1, 2, 3, 4});
   CHECK(SampleRowIndices(5, 5) == std::vector<std::size_t>{0, 1, 2, 3, 4});
   CHECK(SampleRowIndices(10, 4) == std::vector<std::size_t>{0, 3, 6, 9});
@@ -70,7 +70,7 @@ TEST_CASE("SampleRowIndices keeps evenly spaced rows with the first and the last
   }
 }
 
-TEST_CASE("SampleGridRowIndices keeps a grid: every s-th value of both axes", "[report_page]") {
+TEST_CASE("report page: SampleGridRowIndices keeps a grid: every s-th value of both axes", "[report_page]") {
   // A 101 x 51 grid, x fastest: at most 1000 points leaves step 3 (34 x 17 = 578; step 2: 51 x 26 = 1326).
   std::vector<std::size_t> x, y;
   for (std::size_t j = 0; j < 51; ++j)
@@ -88,7 +88,7 @@ TEST_CASE("SampleGridRowIndices keeps a grid: every s-th value of both axes", "[
   CHECK(SampleGridRowIndices(x, y, 1).size() == 1);
 }
 
-TEST_CASE("RowsKeptPerTable caps each table and shares the page's cells in proportion", "[report_page]") {
+TEST_CASE("report page: RowsKeptPerTable caps each table and shares the page's cells in proportion", "[report_page]") {
   ReportPageLimits limits;
   limits.cells_per_table = 1000;
   limits.cells_per_page = 1500;
@@ -105,12 +105,12 @@ TEST_CASE("RowsKeptPerTable caps each table and shares the page's cells in propo
   CHECK(small[1] == 5);
 }
 
-TEST_CASE("IsJsonNumber follows JSON's number grammar", "[report_page]") {
+TEST_CASE("report page: IsJsonNumber follows JSON's number grammar", "[report_page]") {
   for (const char* yes : {"0", "-0", "12", "0.5", "-3.25e-7", "1E+21", "7820.4166704344025", "1e6"}) CHECK(IsJsonNumber(yes));
   for (const char* no : {"", "-", ".5", "5.", "01", "+1", "1e", "nan", "inf", "-inf", "0x10", "1 ", " 1", "1,5", "true"}) CHECK_FALSE(IsJsonNumber(no));
 }
 
-TEST_CASE("JSON text for a script block cannot end the block and reads back unchanged", "[report_page]") {
+TEST_CASE("report page: JSON text for a script block cannot end the block and reads back unchanged", "[report_page]") {
   const std::vector<std::string> texts = {"plain", "a \"quoted\" \\ back", "</script><script>alert(1)</script>", "<!-- x -->",
                                           "tab\tnew\nline\r\x01\x1f\x7f", "caf\xC3\xA9 \xE2\x80\xA8 \xF0\x9F\x98\x80"};
   for (const auto& text : texts) {
@@ -132,7 +132,7 @@ TEST_CASE("JSON text for a script block cannot end the block and reads back unch
   CHECK(HtmlEscape("<a href=\"x\">&'</a>") == "&lt;a href=&quot;x&quot;&gt;&amp;&#39;&lt;/a&gt;");
 }
 
-TEST_CASE("ParseCsvTable reads quoted fields, skips blank lines and pads short rows", "[report_page]") {
+TEST_CASE("report page: ParseCsvTable reads quoted fields, skips blank lines and pads short rows", "[report_page]") {
   const CsvTable table = ParseCsvTable("a,b,c\r\n1,\"x, \"\"y\"\"\",3\n\n\n4,\"two\nlines\"\n5,6,7,8\n\"\",,\n");
   REQUIRE(table.columns == std::vector<std::string>{"a", "b", "c"});
   REQUIRE(table.rows.size() == 4);
@@ -143,7 +143,7 @@ TEST_CASE("ParseCsvTable reads quoted fields, skips blank lines and pads short r
   CHECK(ParseCsvTable("").columns.empty());
 }
 
-TEST_CASE("StudyExitStatus is 3 for failed cases or unmet requirements, as clutchopt run exits", "[report_page]") {
+TEST_CASE("report page: StudyExitStatus is 3 for failed cases or unmet requirements, as clutchopt run exits", "[report_page]") {
   CHECK(StudyExitStatus(R"({"kind":"study"})") == 0);
   CHECK(StudyExitStatus(R"({"kind":"study","cases":10,"failed_cases":0,"requirements_not_met":[]})") == 0);
   CHECK(StudyExitStatus(R"({"kind":"study","cases":10,"failed_cases":2})") == 3);
@@ -169,7 +169,7 @@ fs::path MakeStudyFolder(const TemporaryDirectory& scratch, std::size_t rows) {
   return folder;
 }
 
-TEST_CASE("the page embeds the summary and every table's cells as written, sampled past the limits", "[report_page]") {
+TEST_CASE("report page: the page embeds the summary and every table's cells as written, sampled past the limits", "[report_page]") {
   const TemporaryDirectory scratch("report_page");
   const fs::path folder = MakeStudyFolder(scratch, 500);
   ReportPageLimits limits;
@@ -208,7 +208,7 @@ TEST_CASE("the page embeds the summary and every table's cells as written, sampl
   CHECK_FALSE(full["tables"]["s/cases.csv"].contains("row_numbers"));
 }
 
-TEST_CASE("a page is written atomically only into a study folder clutchopt wrote", "[report_page]") {
+TEST_CASE("report page: a page is written atomically only into a study folder clutchopt wrote", "[report_page]") {
   const TemporaryDirectory scratch("report_page_write");
   const fs::path folder = MakeStudyFolder(scratch, 3);
   WriteReportPage(folder);
@@ -229,7 +229,7 @@ TEST_CASE("a page is written atomically only into a study folder clutchopt wrote
   CHECK_FALSE(fs::exists(other / "index.html"));
 }
 
-TEST_CASE("the results index links each study with the README's answers", "[report_page]") {
+TEST_CASE("report page: the results index links each study with the README's answers", "[report_page]") {
   const TemporaryDirectory scratch("report_page_index");
   const fs::path results = scratch.path();
   MakeStudyFolder(scratch, 3);  // results/study

@@ -303,8 +303,11 @@ def check_page_views(driver, name, data, screenshots, shot_kinds):
             check(rows == len(tables[folder + '/claims.csv']['rows']), '%s: %d claims shown, %d rows' % (where, rows, len(tables[folder + '/claims.csv']['rows'])))
         if kind == 'simulation':
             check_simulation(driver, element, where, section, tables)
-        if screenshots and kind not in shot_kinds:
+        complete = not driver.execute_script("return arguments[0].textContent.includes('is not in this folder')", element)
+        if screenshots and kind not in shot_kinds and complete:
             driver.execute_script("arguments[0].scrollIntoView()", element)
+            hover(driver, element.find_element(By.TAG_NAME, 'h2'))  # the pointer off the marks: no tooltip in the picture
+            driver.execute_script("arguments[0].scrollIntoView(); document.getElementById('tooltip').style.display = 'none'", element)
             time.sleep(0.2)
             element.screenshot(os.path.join(screenshots, kind + '.png'))
             shot_kinds.add(kind)

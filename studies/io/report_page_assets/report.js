@@ -324,7 +324,8 @@
             g.append(e);
             ++drawn;
             if (s.labels) {
-              const t = svg('text', { x: x + r + 2, y: y - r - 1 }); t.textContent = s.labels[k]; g.append(t);
+              const right = x > (o.left + W - o.right) * 0.75;
+              const t = svg('text', { x: right ? x - r - 2 : x + r + 2, y: y - r - 1, 'text-anchor': right ? 'end' : 'start' }); t.textContent = s.labels[k]; g.append(t);
             }
           }
           g.setAttribute('data-drawn', drawn);
@@ -577,9 +578,15 @@
   // Hover and pin for the rows of one table: a tooltip with `groups`, the detail panel on click.
   function rowHandlers(t, panel, groups, heading) {
     const content = (r) => kvTable(rowGroups(t, r, groups || []));
+    // The tooltip stays small: the first values; the panel beside the chart has them all.
+    const brief = (r) => {
+      let left = 12;
+      const cut = rowGroups(t, r, groups || []).map(([g, pairs]) => { const kept = pairs.slice(0, Math.max(0, left)); left -= kept.length; return [g, kept]; });
+      return h('div', {}, kvTable(cut), panel && left <= 0 ? h('div', { class: 'muted', text: 'every value: in the panel beside the chart' }) : '');
+    };
     return {
       hover: (e, r, mark) => {
-        showTip(e, h('div', {}, h('b', { text: heading ? heading(r) : rowTitle(t, r) }), content(r)));
+        showTip(e, h('div', {}, h('b', { text: heading ? heading(r) : rowTitle(t, r) }), brief(r)));
         if (panel) setDetail(panel, (heading ? heading(r) + ' — ' : '') + rowTitle(t, r), content(r));
         if (panel) panel.setAttribute('data-row', r);
       },
@@ -621,7 +628,7 @@
     const hv = rowHandlers(t, panel, groups, (r) => `${t.get(r, 'status')}, active set ${t.get(r, 'active_set_label') || '—'}`);
     const marks = [];
     for (const [key, label] of [['best_feasible', 'best'], ['worst_feasible', 'worst']]) if (s[key]) marks.push({ x: s[key][sx.column], y: s[key][sy.column], label });
-    const objMap = heatMap({ id: 'optimum', title: `${s.objective.name} [${s.objective.unit}] (grey: no feasible design)`, xs: t.num(sx.column), ys: t.num(sy.column), values, xLabel: `${sx.axis} [${sx.unit}]`, yLabel: `${sy.axis} [${sy.unit}]`, marks, hover: hv.hover, click: hv.click });
+    const objMap = heatMap({ id: 'optimum', width: 500, height: 400, title: `${s.objective.name} [${s.objective.unit}] (grey: no feasible design)`, xs: t.num(sx.column), ys: t.num(sy.column), values, xLabel: `${sx.axis} [${sx.unit}]`, yLabel: `${sy.axis} [${sy.unit}]`, marks, hover: hv.hover, click: hv.click });
     const labels = t.col('active_set_label').map((v) => (v === null ? '' : String(v)));
     const distinctLabels = [...new Set(labels)].sort();
     const catColour = (r) => (labels[r] ? colour(distinctLabels.indexOf(labels[r])) : '#ddd');
@@ -629,7 +636,7 @@
       const set = (s.active_sets || []).find((a) => a.label === l);
       return h('span', { title: set ? set.active.join(', ') : '' }, h('span', { class: 'swatch', style: `background:${colour(distinctLabels.indexOf(l))}` }), l);
     });
-    const setMap = heatMap({ id: 'active-sets', title: 'active set of each cell (labels: the list below)', xs: t.num(sx.column), ys: t.num(sy.column), values: labels, colorOf: (v, r) => catColour(r), xLabel: `${sx.axis} [${sx.unit}]`, yLabel: `${sy.axis} [${sy.unit}]`, legend, hover: hv.hover, click: hv.click });
+    const setMap = heatMap({ id: 'active-sets', width: 420, height: 400, title: 'active set of each cell (labels: the list below)', xs: t.num(sx.column), ys: t.num(sy.column), values: labels, colorOf: (v, r) => catColour(r), xLabel: `${sx.axis} [${sx.unit}]`, yLabel: `${sy.axis} [${sy.unit}]`, legend, hover: hv.hover, click: hv.click });
     box.append(h('div', { class: 'row' }, objMap, setMap, panel), sampleNote(t) || '');
     if (s.active_sets) box.append(h('details', {}, h('summary', { text: `the ${s.active_sets.length} active sets` }),
       dataTable(['label', 'cells', 'active constraints and bounds'], s.active_sets.map((a) => [a.label, a.cells, a.active.join(', ')]))));
@@ -747,8 +754,8 @@
     const row = h('div', { class: 'row' });
     if (tor) {
       for (const out of tor.distinct('output')) {
-        const rows = tor.where('output', out).sort((a, b) => num(tor.get(a, 'rank')) - num(tor.get(b, 'rank')));
-        row.append(barChart({ id: `tornado-${slug(out)}`, title: `${out}: local elasticities`, xLabel: 'elasticity (relative change of the output per relative change of the factor)',
+        const rows = tor.where('output', out).sort((a, b) => Math.abs(num(tor.get(b, 'elasticity_1'))) - Math.abs(num(tor.get(a, 'elasticity_1'))));
+        row.append(barChart({ id: `tornado-${slug(out)}`, title: `${out}: local elasticities`, xLabel: 'elasticity (d ln output / d ln factor)',
           items: rows.map((r) => ({ label: String(tor.get(r, 'factor')), row: r, values: [{ v: num(tor.get(r, 'elasticity_1')) }] })),
           hover: (e, r) => showTip(e, kvTable([['', tor.columns.map((c) => [c, tor.get(r, c)])]])) }));
       }
@@ -791,11 +798,11 @@
           const xs = me.num(`${f}.fraction_1`), ys = me.num(col);
           c.line(xs, ys, { color: colour(fk) });
           c.points(xs, ys, { table: me.path, color: colour(fk), r: 2.4, hover: (e, r) => showTip(e, kvTable([['', [['factor', f], ['bin', me.get(r, 'bin')], [f, me.get(r, f)], ['cases in the bin', me.get(r, `${f}.cases_1`)], [col, me.get(r, col)]]]])) });
-          if (k === 0) c.legend(f, colour(fk));
         });
         row.append(c.render());
       });
-      box.append(h('h3', { text: 'main effects: the mean of each output over the bins of each factor' }), row);
+      const legend = h('div', { class: 'legend' }, factors.map((f, fk) => h('span', {}, h('i', { style: `background:${colour(fk)}` }), f)));
+      box.append(h('h3', { text: 'main effects: the mean of each output over the bins of each factor' }), legend, row, sampleNote(me) || '');
     }
     if (!t) return box.append(missingNote(`${s.folder}/cases.csv`));
     box.append(h('h3', { text: 'scatter matrix: drag a rectangle in a panel to select cases; they are highlighted in every panel' }));
@@ -921,7 +928,7 @@
     res.hline(0, { color: '#333', dash: '1 0' });
     const rx = pts.num('travel_mm').map((x, r) => (inFit[r] === 1 ? x : NaN));
     res.points(rx, pts.num('residual_N'), { table: pts.path, color: '#1f77b4', r: 2.4, hover: hv.hover, click: hv.click });
-    box.append(h('div', { class: 'row' }, h('div', {}, c.render(), res.render()), panel), sampleNote(pts) || '', sampleNote(curve) || '');
+    box.append(h('div', { class: 'row' }, h('div', { class: 'column' }, c.render(), res.render()), panel), sampleNote(pts) || '', sampleNote(curve) || '');
     const figures = [['status', s.status], ['form', s.form], ['free parameters', s.free_parameters], ['rmse [N]', s.rmse_N], ['R²', s.r_squared], ['AIC', s.aic], ['BIC', s.bic], ['points fitted', s.inputs && s.inputs.points_fitted], ['loss', s.inputs && s.inputs.loss]];
     box.append(kvTable([['', figures]]));
     const cmp = table(`${s.folder}/compare.csv`);
@@ -934,8 +941,10 @@
     const cursor = new Cursor(readout);
     cursor.xName = timeColumn;
     const row = h('div', { class: 'row' });
-    columns.forEach((col, k) => {
-      const chart = new Chart({ id: `time-${slug(col)}`, width: 420, height: 210, title: col, xLabel: timeColumn, yLabel: col, cursor, left: 66 });
+    // A column that is one constant in every run (no disturbance, say) gets no chart.
+    const varies = (col) => runs.some((run) => { const ys = run.table.num(col).filter(finite); return ys.some((y) => y !== ys[0]); });
+    columns.filter(varies).forEach((col, k) => {
+      const chart = new Chart({ id: `time-${slug(col)}`, width: 380, height: 210, title: col, xLabel: timeColumn, yLabel: col, cursor, left: 66 });
       runs.forEach((run, n) => {
         if (!run.table.has(col)) return;
         const ts = run.table.num(timeColumn), ys = run.table.num(col);
@@ -945,7 +954,7 @@
       if (k === 0) runs.forEach((run, n) => chart.legend(run.label, colour(n)));
       row.append(chart.render());
     });
-    box.append(title ? h('h3', { text: title }) : '', h('div', { class: 'row' }, row, readout));
+    box.append(title ? h('h3', { text: title }) : '', h('div', { class: 'timegrid' }, row, readout));
     for (const run of runs) { const n = sampleNote(run.table); if (n) box.append(n); }
   }
 
@@ -980,11 +989,11 @@
       const ts = t.num('time_s');
       for (const [title, cols] of groups) {
         if (!cols.length) continue;
-        const chart = new Chart({ id: `upshift-${slug(title)}`, width: 420, height: 210, title, xLabel: 'time_s', cursor, left: 66 });
+        const chart = new Chart({ id: `upshift-${slug(title)}`, width: 380, height: 230, title, xLabel: 'time_s', cursor, left: 66 });
         cols.slice(0, 6).forEach((c, k) => { const ys = t.num(c); chart.line(ts, ys, { color: colour(k) }); chart.legend(c, colour(k)); cursor.source(c, ts, ys); });
         row.append(chart.render());
       }
-      box.append(h('div', { class: 'row' }, row, readout), sampleNote(t) || '');
+      box.append(h('div', { class: 'timegrid' }, row, readout), sampleNote(t) || '');
     } else box.append(missingNote(`${s.folder}/upshift.csv`));
     if (s.metrics) {
       const paper = s.paper || {};
@@ -1009,12 +1018,12 @@
       box.append(h('div', { class: 'row' }, barChart({ id: 'variables', title: 'variables: start and optimum within their bounds (0 = lower, 1 = upper)', xMin: 0, xMax: 1, items, legend: [['start', '#999'], ['optimum', colour(0)]],
         hover: (e, r) => showTip(e, kvTable([['', vars.columns.map((c) => [c, vars.get(r, c)])]])) }), dataTable(vars.columns, vars.rows, { id: vars.path })));
     }
-    const histories = sectionFiles(folder).map((f) => /\/history_([a-z0-9]+)\.csv$/.exec(f.path)).filter((m) => m);
+    const histories = sectionFiles(folder).map((f) => [f.path, /\/history_([a-z0-9]+)\.csv$/.exec(f.path)]).filter(([, m]) => m).map(([path, m]) => [path, m[1]]);
     if (histories.length) {
       const objCol = (t) => t.columns.find((c) => c.startsWith('objective'));
       const c = new Chart({ id: 'convergence', width: 520, height: 260, title: 'convergence: objective at each evaluation (points) and the best feasible so far (line)', xLabel: 'evaluation', yLabel: 'objective' });
       histories.forEach((m, k) => {
-        const t = table(m[0].slice(1));
+        const t = table(m[0]);
         if (!t) return;
         const best = t.columns.find((col) => col.startsWith('best_feasible'));
         c.points(t.num('evaluation'), t.num(objCol(t)), { table: t.path, color: colour(k), r: 2, opacity: 0.5, hover: (e, r) => showTip(e, h('div', {}, h('b', { text: m[1] }), kvTable([['', t.columns.map((col) => [col, t.get(r, col)])]]))) });
@@ -1070,10 +1079,24 @@
     optimizerViews(s, box);
   };
   VIEWS.robust = (s, box) => {
-    const figures = [['feasible', s.feasible], ['target', JSON.stringify(s.target)], ['price in peak [%]', s.price_in_peak_percent], ['nominal: fresh validation', JSON.stringify(s.nominal_fresh)], ['robust: fresh validation', JSON.stringify(s.robust_fresh)]];
-    box.append(kvTable([['', figures]]));
+    const target = s.target || {};
+    box.append(kvTable([['', [['feasible', s.feasible, s.feasible === false ? 'bad' : ''], ['failure probability aimed at (each limit)', target.failure_probability], ['confidence', target.confidence],
+      ['limits', (target.limits || []).join(', ')], ['target met', target.met, target.met === false ? 'bad' : ''], ['price in peak [%]', s.price_in_peak_percent], ['formulation', s.formulation]]]]));
+    // Fresh validation samples: the probability of violating each limit, with its 95 % interval, nominal beside robust.
+    const fresh = [['nominal optimum', s.nominal_fresh], ['robust optimum', s.robust_fresh]].filter(([, v]) => v);
+    if (fresh.length) {
+      const names = [];
+      for (const [, v] of fresh) for (const c of [v.probability_of_failure_any_limit, ...(v.by_constraint || [])]) if (c && !names.includes(c.name)) names.push(c.name);
+      const find = (v, n) => [v.probability_of_failure_any_limit, ...(v.by_constraint || [])].find((c) => c && c.name === n);
+      const cell = (c) => (c ? `${fmtValue(c.probability)} (${fmtValue(c.ci95_lower)} – ${fmtValue(c.ci95_upper)}), ${c.failures} of ${c.samples}` : '');
+      box.append(h('h3', { text: 'fresh validation samples: probability of violating each limit, with its 95 % interval' }),
+        dataTable(['limit', ...fresh.map(([label]) => label)], names.map((n) => [n, ...fresh.map(([, v]) => cell(find(v, n)))]), { id: 'validation' }));
+      const items = names.map((n, k) => ({ label: n, row: k, values: fresh.map(([, v], g) => { const c = find(v, n) || {}; return { v: c.probability, lo: c.ci95_lower, hi: c.ci95_upper, color: g ? colour(0) : '#999' }; }) }));
+      box.append(barChart({ id: 'validation-bars', title: 'probability of violating each limit (bars) and its 95 % interval', xLabel: 'probability', items, legend: fresh.map(([label], g) => [label, g ? colour(0) : '#999']),
+        hover: (e, k) => showTip(e, kvTable([[names[k], fresh.map(([label, v]) => [label, cell(find(v, names[k]))])]])) }));
+    }
     const val = table(`${s.folder}/validation.csv`);
-    if (val) box.append(h('h3', { text: 'validation samples' }), csvTable(val, 20));
+    if (val) box.append(h('details', {}, h('summary', { text: 'validation samples (validation.csv)' }), csvTable(val, 20)));
     optimizerViews(s, box);
   };
 
