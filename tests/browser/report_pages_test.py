@@ -119,6 +119,21 @@ def make_pages(clutchopt, source, work):
     check(os.path.isfile(os.path.join(work, 'bare', 'summary.json')), 'clutchopt run --no-html wrote no summary.json')
     check(not os.path.exists(os.path.join(work, 'bare', 'index.html')), 'clutchopt run --no-html wrote index.html')
     names.append('fresh')
+    # A DOE of 10^5 cases (the shipped quasi-static cases repeated under new ids): its page is
+    # sampled, says so, and stays small.
+    large = os.path.join(results, 'doe_large')
+    shutil.copytree(os.path.join(results, 'doe_sizing'), large, ignore=shutil.ignore_patterns('index.html', 'cases.sqlite'))
+    header, rows = read_csv(os.path.join(large, 'quasi_static', 'cases.csv'))
+    with open(os.path.join(large, 'quasi_static', 'cases.csv'), 'w', newline='', encoding='utf-8') as f:
+        writer = csv.writer(f, lineterminator='\n')
+        writer.writerow(header)
+        for k in range(100000):
+            writer.writerow([str(k)] + rows[k % len(rows)][1:])
+    page = run([clutchopt, 'page', large])
+    check(page.returncode == 0, 'clutchopt page on a 10^5-case DOE: exit %d: %s' % (page.returncode, page.stderr[-2000:]))
+    size = os.path.getsize(os.path.join(large, 'index.html'))
+    check(size < 3 * 1024 * 1024, 'the 10^5-case DOE page is %d bytes' % size)
+    names.append('doe_large')
     index = run([clutchopt, 'page', '--index', results])
     check(index.returncode == 0, 'clutchopt page --index exit code %d: %s' % (index.returncode, index.stderr[-2000:]))
     return results, names
@@ -426,6 +441,10 @@ def main():
             data = json.loads(driver.execute_script("return document.getElementById('clutchopt-data').textContent"))
             check_embedded(name, folder, data)
             check_page_views(driver, name, data, args.screenshots, shot_kinds)
+            if name == 'doe_large':
+                notes = driver.execute_script("return [...document.querySelectorAll('[data-sampled]')].map(e => e.getAttribute('data-sampled'))")
+                check('quasi_static/cases.csv' in notes, 'doe_large: no note that quasi_static/cases.csv is sampled (notes: %s)' % notes)
+                check(time.time() - loaded < 60, 'doe_large: the page took %.0f s' % (time.time() - loaded))
             print('%-28s %6.1f kB  %.1f s' % (name, os.path.getsize(page) / 1024, time.time() - loaded), flush=True)
         # The index links every study's page.
         driver.get('file://' + os.path.join(results, 'index.html'))

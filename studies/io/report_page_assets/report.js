@@ -5,10 +5,10 @@
 // computes nothing the run did not write (no statistic, no fit), only picks, sorts and draws.
 // Hand-written SVG and one canvas view (the DOE scatter matrix) instead of a charting
 // library: the views need scatter, line, band, bar and heat-map charts with hover, a shared
-// time cursor and a brushed selection, which fit in this one file (~60 kB) inlined into every
-// page, where a vendored library (ECharts 5: 1 MB minified) would be copied into each of
-// the ~20 shipped folders; and every drawn point is a DOM element (or a counted canvas mark)
-// that the browser test checks against the embedded rows.
+// time cursor and a brushed selection, which fit in this one file (about 80 kB) inlined into
+// every page, where a vendored library (ECharts 6.1.0's dist/echarts.min.js: 1.1 MB) would
+// be copied into each of the ~20 shipped folders; and every drawn point is a DOM element (or
+// a counted canvas mark) that the browser test checks against the embedded rows.
 (function () {
   'use strict';
 
@@ -68,6 +68,9 @@
   }
   function slug(s) { return String(s).replace(/[^A-Za-z0-9_-]+/g, '-'); }
   function colour(k) { return PALETTE[k % PALETTE.length]; }
+  // 20 distinguishable colours for categories (active sets): the palette, then its light tints.
+  const CATEGORIES = PALETTE.concat(['#aec7e8', '#ff9896', '#98df8a', '#ffbb78', '#c5b0d5', '#c49c94', '#f7b6d2', '#9edae5', '#c7c7c7', '#dbdb8d']);
+  function category(k) { return CATEGORIES[k % CATEGORIES.length]; }
 
   // ---------------------------------------------------------------- the tables
   class Table {
@@ -336,7 +339,7 @@
       if (o.cursor) o.cursor.attach(this, root, plot);
       const box = h('div', { class: 'chart', 'data-chart': o.id || '' });
       if (o.title) box.append(h('div', { class: 'title', text: o.title }));
-      if (this.legendItems.length) box.append(h('div', { class: 'legend' }, this.legendItems.map(([label, c, dash]) => h('span', {}, h('i', { style: `background:${c};${dash ? 'height:2px;border-top:2px dashed ' + c + ';background:none' : ''}` }), label))));
+      if (this.legendItems.length) box.append(h('div', { class: 'legend', style: `max-width:${W}px` }, this.legendItems.map(([label, c, dash]) => h('span', {}, h('i', { style: `background:${c};${dash ? 'height:2px;border-top:2px dashed ' + c + ';background:none' : ''}` }), label))));
       box.append(root);
       return box;
     }
@@ -475,7 +478,7 @@
     if (o.hover) hoverDelegate(cells, '.cell', o.hover, o.click);
     const box = h('div', { class: 'chart', 'data-chart': o.id || '' });
     if (o.title) box.append(h('div', { class: 'title', text: o.title }));
-    if (o.legend) box.append(h('div', { class: 'legend' }, o.legend));
+    if (o.legend) box.append(h('div', { class: 'legend', style: `max-width:${W}px` }, o.legend));
     box.append(root);
     return box;
   }
@@ -631,10 +634,10 @@
     const objMap = heatMap({ id: 'optimum', width: 500, height: 400, title: `${s.objective.name} [${s.objective.unit}] (grey: no feasible design)`, xs: t.num(sx.column), ys: t.num(sy.column), values, xLabel: `${sx.axis} [${sx.unit}]`, yLabel: `${sy.axis} [${sy.unit}]`, marks, hover: hv.hover, click: hv.click });
     const labels = t.col('active_set_label').map((v) => (v === null ? '' : String(v)));
     const distinctLabels = [...new Set(labels)].sort();
-    const catColour = (r) => (labels[r] ? colour(distinctLabels.indexOf(labels[r])) : '#ddd');
+    const catColour = (r) => (labels[r] ? category(distinctLabels.indexOf(labels[r])) : '#ddd');
     const legend = distinctLabels.filter((l) => l).map((l) => {
       const set = (s.active_sets || []).find((a) => a.label === l);
-      return h('span', { title: set ? set.active.join(', ') : '' }, h('span', { class: 'swatch', style: `background:${colour(distinctLabels.indexOf(l))}` }), l);
+      return h('span', { title: set ? set.active.join(', ') : '' }, h('span', { class: 'swatch', style: `background:${category(distinctLabels.indexOf(l))}` }), l);
     });
     const setMap = heatMap({ id: 'active-sets', width: 420, height: 400, title: 'active set of each cell (labels: the list below)', xs: t.num(sx.column), ys: t.num(sy.column), values: labels, colorOf: (v, r) => catColour(r), xLabel: `${sx.axis} [${sx.unit}]`, yLabel: `${sy.axis} [${sy.unit}]`, legend, hover: hv.hover, click: hv.click });
     box.append(h('div', { class: 'row' }, objMap, setMap, panel), sampleNote(t) || '');
