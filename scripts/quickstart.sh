@@ -29,4 +29,8 @@ for k in "${!parts[@]}"; do
   ./build/studies/clutchopt run --no-progress "$study"
   echo "   done in $((SECONDS - part_start)) s"
 done
-echo "quickstart: ${#parts[@]} studies in $((SECONDS - start)) s; start with results/paper/REPORT.md and results/README.md"
+./build/studies/clutchopt page --index results  # results/index.html: every study folder there, with its page
+echo "quickstart: ${#parts[@]} studies in $((SECONDS - start)) s; open in a browser (no server needed):"
+echo "  results/paper/index.html  the paper, claim by claim, each claim beside its plot"
+echo "  results/index.html        every study with its one-line answer, linking its interactive page"
+echo "  then results/paper/REPORT.md and results/README.md"

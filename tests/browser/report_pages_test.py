@@ -34,6 +34,8 @@ import tempfile
 import time
 
 FAILURES = []
+# The page whose first section of a kind is pictured (default: the first complete one).
+SCREENSHOT_PAGES = {'optimize': 'optimize_sizing', 'simulation': 'fresh', 'pareto': 'pareto_torque_margin'}
 
 
 def check(condition, message):
@@ -319,7 +321,8 @@ def check_page_views(driver, name, data, screenshots, shot_kinds):
         if kind == 'simulation':
             check_simulation(driver, element, where, section, tables)
         complete = not driver.execute_script("return arguments[0].textContent.includes('is not in this folder')", element)
-        if screenshots and kind not in shot_kinds and complete:
+        preferred = SCREENSHOT_PAGES.get(kind)
+        if screenshots and kind not in shot_kinds and complete and (preferred is None or preferred == name):
             driver.execute_script("arguments[0].scrollIntoView()", element)
             hover(driver, element.find_element(By.TAG_NAME, 'h2'))  # the pointer off the marks: no tooltip in the picture
             driver.execute_script("arguments[0].scrollIntoView(); document.getElementById('tooltip').style.display = 'none'", element)

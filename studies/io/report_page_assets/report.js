@@ -152,7 +152,7 @@
     return out;
   }
   function marginClass(column, value) {
-    return /margin/.test(column) && num(value) < 0 ? 'bad' : '';
+    return /margin/.test(column) && !column.startsWith('moved.') && num(value) < 0 ? 'bad' : '';  // a negative margin: a limit violated
   }
   function rowTitle(t, r) {
     return `${t.path}, row ${t.fileRow(r) + 1} of ${t.rowsInFile}`;
