@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -65,7 +66,6 @@ std::optional<std::pair<std::size_t, std::size_t>> GridColumns(const fs::path& r
 
 struct FolderTable {
   std::string path;  // relative to the folder, '/'-separated
-  std::uintmax_t bytes = 0;
   CsvTable table;
 };
 
@@ -292,8 +292,10 @@ std::string ReportPageHtml(const fs::path& folder, const ReportPageLimits& limit
     if (!it->is_regular_file()) continue;
     const std::string relative = it->path().lexically_relative(folder).generic_string();
     if (relative == "index.html") continue;
-    files.emplace_back(relative, it->file_size());
-    if (it->path().extension() == ".csv") tables.push_back({relative, it->file_size(), ParseCsvTable(ReadWholeTextFile(it->path()))});
+    std::error_code unreadable;
+    const std::uintmax_t size = fs::file_size(it->path(), unreadable);
+    files.emplace_back(relative, unreadable ? 0 : size);
+    if (it->path().extension() == ".csv") tables.push_back({relative, ParseCsvTable(ReadWholeTextFile(it->path()))});
   }
   std::sort(files.begin(), files.end());
   std::sort(tables.begin(), tables.end(), [](const FolderTable& a, const FolderTable& b) { return a.path < b.path; });

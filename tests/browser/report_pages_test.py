@@ -325,9 +325,11 @@ def check_page_views(driver, name, data, screenshots, shot_kinds):
         if screenshots and kind not in shot_kinds and complete and (preferred is None or preferred == name):
             driver.execute_script("arguments[0].scrollIntoView()", element)
             hover(driver, element.find_element(By.TAG_NAME, 'h2'))  # the pointer off the marks: no tooltip in the picture
-            driver.execute_script("arguments[0].scrollIntoView(); document.getElementById('tooltip').style.display = 'none'", element)
+            # The DOE's picture is its scatter matrix with the brushed selection (the main effects are above it).
+            shot = element.find_element(By.CSS_SELECTOR, '.matrix').find_element(By.XPATH, '../..') if kind == 'doe' else element
+            driver.execute_script("arguments[0].scrollIntoView(); document.getElementById('tooltip').style.display = 'none'", shot)
             time.sleep(0.2)
-            element.screenshot(os.path.join(screenshots, kind + '.png'))
+            shot.screenshot(os.path.join(screenshots, kind + '.png'))
             shot_kinds.add(kind)
 
 
@@ -361,7 +363,7 @@ def check_doe(driver, element, where, t):
         for c in (canvas.get_attribute('data-x'), canvas.get_attribute('data-y')):
             check(close(shown.get(c, 'nan'), t['rows'][k][cols.index(c)]), '%s: case %d %s shown %s' % (where, k, c, shown.get(c)))
     # Brush a rectangle: the same cases are highlighted in every panel and listed.
-    ActionChains(driver).move_to_element_with_offset(canvas, -w // 2 + 5, -hgt // 2 + 5).click_and_hold().move_by_offset(w // 2, hgt // 2).release().perform()
+    ActionChains(driver).move_to_element_with_offset(canvas, -w // 2 + 5, -hgt // 2 + 5).click_and_hold().move_by_offset(w // 3, hgt // 3).release().perform()
     info = element.find_element(By.CSS_SELECTOR, '[data-role=selection]')
     selected = int(info.get_attribute('data-selected') or 0)
     check(selected > 0, '%s: a brushed rectangle selected no case' % where)

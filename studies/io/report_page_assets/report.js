@@ -886,7 +886,7 @@
           g.fillStyle = any ? 'rgba(150,150,150,0.35)' : feasibleOf(r) ? 'rgba(31,119,180,0.45)' : 'rgba(214,39,40,0.8)';
           g.fillRect(p.px[r] - 1.2, p.py[r] - 1.2, 2.4, 2.4);
         }
-        if (any) { g.fillStyle = 'rgba(214,39,40,0.9)'; for (const r of selection) if (finite(p.xv[r]) && finite(p.yv[r])) g.fillRect(p.px[r] - 1.6, p.py[r] - 1.6, 3.2, 3.2); }
+        if (any) { g.fillStyle = 'rgba(255,127,14,0.95)'; for (const r of selection) if (finite(p.xv[r]) && finite(p.yv[r])) g.fillRect(p.px[r] - 1.6, p.py[r] - 1.6, 3.2, 3.2); }
         p.canvas.setAttribute('data-drawn', drawn);
         p.canvas.setAttribute('data-selected', selected);
       }
@@ -912,8 +912,8 @@
     }
     drawBase();
     drawAll();
-    const feasibleNote = h('div', { class: 'muted', text: 'blue: cases; red: failed cases (their outputs are empty and not drawn) or the selection.' });
-    return h('div', {}, sampleNote(t) || '', feasibleNote, h('div', { class: 'row' }, grid, h('div', {}, hoverPanel, info)));
+    const feasibleNote = h('div', { class: 'muted', text: 'blue: cases; red: failed cases (their empty outputs are not drawn); orange: the selected cases, grey: the others.' });
+    return h('div', {}, sampleNote(t) || '', feasibleNote, h('div', { class: 'row' }, grid, h('div', { class: 'side' }, hoverPanel, info)));
   }
 
   VIEWS.fit = (s, box) => {
