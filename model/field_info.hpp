@@ -32,4 +32,12 @@ inline std::string RangeText(const FieldInfo& info) {
   return "[" + number(info.lower) + ", " + number(info.upper) + "] " + info.unit;
 }
 
+/// A unit as it ends a CSV column name: '*', '/' and '^' become '_' ("N/m" → "N_m",
+/// "kg*m^2" → "kg_m_2"), so that "spring.stiffness_N_m" is one word for every tool.
+inline std::string ColumnSafeUnit(std::string unit) {
+  for (char& c : unit)
+    if (c == '*' || c == '/' || c == '^') c = '_';
+  return unit;
+}
+
 }  // namespace clutchopt

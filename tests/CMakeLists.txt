@@ -39,7 +39,9 @@ clutchopt_add_test_executable(model_tests
     model_ball_screw_test.cpp
     model_diaphragm_test.cpp
     model_dynamics_test.cpp
+    model_format_number_test.cpp
     model_lever_test.cpp
+    model_parameter_lookup_test.cpp
     model_quasi_static_test.cpp
     model_spring_test.cpp
   LIBRARIES clutchopt::model Ceres::ceres)

@@ -36,48 +36,7 @@ void Flatten(const toml::table& table, const std::string& prefix, const std::str
   }
 }
 
-std::size_t EditDistance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
-}
-
 }  // namespace
-
-std::string UnknownParameterMessage(const std::string& name) {
-  std::string best;
-  std::size_t best_distance = 1000;
-  for (const auto& candidate : ParameterNames()) {
-    for (const std::string& spelled : {candidate, candidate + "_mm"}) {
-      const std::size_t d = EditDistance(name, spelled);
-      if (d < best_distance) best_distance = d, best = spelled;
-    }
-  }
-  std::string message = "unknown parameter '" + name + "'";
-  if (best_distance <= 4) message += "; did you mean '" + best + "'?";
-  message += " (`clutchopt params` lists them all)";
-  return message;
-}
-
-double* FindField(ActuatorParams<double>& params, const std::string& name, FieldInfo* info) {
-  double* found = nullptr;
-  VisitFields(params, [&](const char* group, double& x, const FieldInfo& field) {
-    if (!found && name == std::string(group) + "." + field.name) {
-      found = &x;
-      if (info) *info = field;
-    }
-  });
-  return found;
-}
 
 void CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
   namespace fs = std::filesystem;

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "model/actuator_params.hpp"
+#include "model/parameter_lookup.hpp"  // FindField, UnknownParameterMessage (pure lookups below studies/)
 
 namespace clutchopt {
 
@@ -74,11 +75,5 @@ void CheckInputFile(const std::string& path, std::uintmax_t max_bytes);
 
 /// The whole content of a user's input file, after CheckInputFile.
 std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes);
-
-/// Looks a parameter field up by full name; nullptr when unknown.
-double* FindField(ActuatorParams<double>& params, const std::string& name, FieldInfo* info = nullptr);
-
-/// "unknown parameter 'x'" plus the closest known name, for messages.
-std::string UnknownParameterMessage(const std::string& name);
 
 }  // namespace clutchopt

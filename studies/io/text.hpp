@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "model/format_number.hpp"  // FormatNumber: the text of a double, shared with analysis/
+
 namespace clutchopt {
 
 inline std::string Trim(const std::string& s) {
@@ -85,14 +87,6 @@ inline std::string FirstDifference(const std::string& recorded, const std::strin
     return "'" + window(line_a) + "' -> '" + window(line_b) + "'";
   }
   return "signatures differ";
-}
-
-/// Shortest round-trip-safe text of a double for CSV and messages ("%.17g" trimmed).
-inline std::string FormatNumber(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.15g", value);
-  if (std::strtod(buffer, nullptr) != value) std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
 }
 
 }  // namespace clutchopt
