@@ -10,9 +10,7 @@ add_library(clutchopt_studies STATIC
   study_runner.cpp
   case_outputs.cpp
   local_sensitivity.cpp
-  parameter_target.cpp
   surface.cpp
-  uncertain_inputs.cpp
   engine/case_engine.cpp
   engine/case_store.cpp
   engine/cluster.cpp
@@ -25,6 +23,7 @@ add_library(clutchopt_studies STATIC
   io/parameter_file.cpp
   io/stop_request.cpp
   io/surface_output.cpp
+  io/uncertain_inputs_reader.cpp
   kinds/co_design_section.cpp
   kinds/doe_section.cpp
   kinds/fit_section.cpp

@@ -2,7 +2,7 @@
 // derivative dy/dp and the normalised sensitivity (elasticity)
 //   e = d ln y / d ln p = (p / y) dy/dp
 // of every output y with respect to one parameter p (a model parameter or the piston-force
-// scale, studies/parameter_target.hpp).
+// scale, uq/parameter_target.hpp).
 // - Quasi-static outputs and over-travel figures: exact derivatives by forward-mode automatic
 //   differentiation, the model evaluated with ceres::Jet<double, 1> seeded on p. The
 //   over-travel figures are Problem 1's (optimize::EvaluateDesignFigures: 401 equally spaced
@@ -22,7 +22,7 @@
 
 #include "model/actuator_params.hpp"
 #include "studies/case_outputs.hpp"
-#include "studies/parameter_target.hpp"
+#include "uq/parameter_target.hpp"
 
 namespace clutchopt {
 

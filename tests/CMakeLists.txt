@@ -1,5 +1,6 @@
 # Catch2 tests: one test file per source file, compiled into one executable per module
-# (model_tests, fit_tests, simulate_tests, optimize_tests, studies_tests) plus the few that
+# (model_tests, fit_tests, uq_tests, simulate_tests, optimize_tests, analysis_tests,
+# studies_tests) plus the few that
 # need their own process setup. Each Catch test case is registered with ctest by
 # catch_discover_tests, so ctest runs every test case in its own process and `ctest -R`
 # selects by test name as before; `build-test/tests/fit_tests '[huber]'` runs one
@@ -71,6 +72,16 @@ clutchopt_add_test_executable(fit_tests
 target_compile_definitions(fit_tests PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(fit_tests clutchopt)
 
+# The uncertainty-quantification mathematics (uq/): designs of experiments, Sobol and Morris
+# estimators, sample statistics, the uncertain-input sampler and its targets.
+clutchopt_add_test_executable(uq_tests
+  SOURCES
+    uq_doe_sampling_test.cpp
+    uq_parameter_target_test.cpp
+    uq_sobol_indices_test.cpp
+    uq_uncertain_inputs_test.cpp
+  LIBRARIES clutchopt::uq Ceres::ceres)
+
 # The dynamics (simulate/): CVODE, CVODES sensitivities, RK4, the existing actuator.
 clutchopt_add_test_executable(simulate_tests
   SOURCES
@@ -124,7 +135,6 @@ clutchopt_add_test_executable(studies_tests
     simulate_study_test.cpp
     studies_cli_test.cpp
     studies_commands_end_to_end_test.cpp
-    studies_doe_sampling_test.cpp
     studies_doe_section_test.cpp
     studies_engine_cli_test.cpp
     studies_indirect_inputs_test.cpp
@@ -142,12 +152,11 @@ clutchopt_add_test_executable(studies_tests
     studies_signals_test.cpp
     studies_robust_section_test.cpp
     studies_sensitivity_section_test.cpp
-    studies_sobol_indices_test.cpp
     studies_study_runner_test.cpp
     studies_summary_file_test.cpp
     studies_surface_test.cpp
     studies_text_test.cpp
-    studies_uncertain_inputs_test.cpp
+    studies_uncertain_inputs_reader_test.cpp
     test_names_test.cpp
   LIBRARIES clutchopt::studies Ceres::ceres nlohmann_json::nlohmann_json SQLite::SQLite3)
 target_compile_definitions(studies_tests PRIVATE

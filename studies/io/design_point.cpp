@@ -5,7 +5,7 @@
 #include <fstream>
 
 #include "studies/io/input_files.hpp"
-#include "studies/parameter_target.hpp"
+#include "uq/parameter_target.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/summary_file.hpp"
 #include "studies/io/text.hpp"

@@ -1,5 +1,5 @@
 // The [[montecarlo]] section of a study file: a design under uncertain inputs (a fit's
-// parameter covariance, tolerances; studies/uncertain_inputs.hpp), N samples evaluated case
+// parameter covariance, tolerances; studies/io/uncertain_inputs_reader.hpp), N samples evaluated case
 // by case on the study engine, and the statistics of the outputs.
 //   [[montecarlo]]
 //   name = "fail_safe"                             # output sub-folder
@@ -36,7 +36,7 @@
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "studies/study_runner.hpp"
-#include "studies/uncertain_inputs.hpp"
+#include "studies/io/uncertain_inputs_reader.hpp"
 
 namespace clutchopt {
 

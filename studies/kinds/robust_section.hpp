@@ -20,7 +20,7 @@
 //   validation_samples = 4000              # fresh samples, [10, 100000]: plain independent
 //                                          #   draws whatever `sampling` says (they certify)
 //   validation_seed = 2                    # their seed (must differ from `seed`)
-//   # the uncertain inputs (studies/uncertain_inputs.hpp):
+//   # the uncertain inputs (studies/io/uncertain_inputs_reader.hpp):
 //   diaphragm_fit = "../results/fit_diaphragms/downward_poly5/summary.json"
 //   tolerances = [ { parameter = "spring.preload", sd_percent = 2.0 }, ... ]
 //   sampling = "latin-hypercube"           # plain | latin-hypercube | sobol
@@ -56,7 +56,7 @@
 #include "studies/kinds/optimize_section.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
-#include "studies/uncertain_inputs.hpp"
+#include "studies/io/uncertain_inputs_reader.hpp"
 
 namespace clutchopt {
 

@@ -35,7 +35,7 @@
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
-#include "studies/parameter_target.hpp"
+#include "uq/parameter_target.hpp"
 #include "studies/study_runner.hpp"
 
 namespace clutchopt {

@@ -4,7 +4,8 @@
 // "diaphragm.piston_force_scale" [1], a factor on every piston-force coefficient c_k of
 // eq. (15) (nominal 1: Fc(lp) scaled as a whole, the part-to-part scatter of a diaphragm's
 // force level). Values are SI inside; `shown_scale` converts a value given in the study file
-// to SI (1e-3 for a "_mm" name).
+// to SI (1e-3 for a "_mm" name). Resolved from the field lists of model/actuator_params.hpp
+// and model/controller.hpp; no files.
 #pragma once
 
 #include <cstddef>

@@ -15,7 +15,7 @@
 
 #include "uq/doe_sampling.hpp"
 
-namespace studies_doe_sampling_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+namespace uq_doe_sampling_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt::doe;
 
@@ -292,4 +292,4 @@ TEST_CASE("full factorial: every level combination once, first factor slowest", 
   CHECK_THROWS(FullFactorialLevels(levels, 24));
 }
 
-}  // namespace studies_doe_sampling_test
+}  // namespace uq_doe_sampling_test

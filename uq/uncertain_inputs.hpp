@@ -1,14 +1,8 @@
 // Uncertain inputs of a robustness study ([[montecarlo]], robust sizing): the coefficients
 // of a fitted diaphragm curve drawn from the fit's parameter covariance, and tolerances on
-// model parameters, sampled plainly, by Latin hypercube or by Sobol points.
-//
-//   diaphragm_fit = "../results/fit_diaphragms/downward_poly5/summary.json"   # or an array
-//   tolerances = [ { parameter = "spring.preload", sd = 40.0 },               # normal, N
-//                  { parameter = "spring.stiffness", sd_percent = 2.0 },      # normal, 2 % of nominal
-//                  { parameter = "lever.piston_arm_mm", plus_minus = 0.1 },   # uniform ± 0.1 mm
-//                  { parameter = "screw.kinetic_friction", sd = 0.02, truncate = true } ]
-//   sampling = "latin-hypercube"    # "plain" (default), "latin-hypercube", "sobol"
-//   seed = 1
+// model parameters, sampled plainly, by Latin hypercube or by Sobol points. The mathematics
+// only; the study-file keys and the fit summaries are read by
+// studies/io/uncertain_inputs_reader.hpp.
 //
 // A sample is a point u of the unit cube [0, 1)^d, d = Σ (fitted parameters) + tolerances,
 // that depends only on (seed, sampling, d, samples, sample id). It is turned into values:
@@ -42,13 +36,9 @@
 #include <Eigen/Dense>
 
 #include "model/actuator_params.hpp"
-#include "studies/io/json_fwd.hpp"
-#include "studies/io/parameter_file.hpp"
-#include "studies/parameter_target.hpp"
+#include "uq/parameter_target.hpp"
 
 namespace clutchopt {
-
-struct TomlContext;  // studies/io/toml_fields.hpp
 
 enum class UncertainSampling { plain, latin_hypercube, sobol };
 
@@ -57,7 +47,7 @@ const char* UncertainSamplingName(UncertainSampling sampling);
 
 /// The parameter uncertainty of one `clutchopt fit` result.
 struct FitUncertainty {
-  std::string summary_path;                 ///< as given, resolved against the study file's folder
+  std::string summary_path;                 ///< the fit's summary.json, as given (resolved against the study file's folder)
   std::string label;                        ///< column prefix: the fit's folder name ("downward_poly5")
   std::string form;                         ///< "poly", "exp-tanh", "almen-laszlo"
   std::vector<std::string> parameter_names; ///< reported parameters, "c1", "a1", "thickness"
@@ -95,19 +85,6 @@ struct UncertainInputs {
   std::vector<std::string> Columns() const;
   bool Empty() const { return Dimension() == 0; }
 };
-
-/// The study-file keys ReadUncertainInputs reads (a kind lists them in its CheckKeys).
-inline constexpr const char* kUncertainInputKeys[] = {"diaphragm_fit", "tolerances", "sampling", "seed"};
-
-/// Reads the uncertain inputs of a section (paths relative to the study file). Throws
-/// InputError "FILE:LINE: FIELD: what; allowed ..." for an unreadable or unusable fit
-/// summary, an unknown parameter, a bad width, a parameter toleranced twice. An empty
-/// result (no keys) is allowed; the caller decides whether it needs inputs.
-UncertainInputs ReadUncertainInputs(const TomlContext& section);
-
-/// Reads one fit summary.json (a `clutchopt fit` / [[fit]] result). `where` prefixes
-/// messages ("file:line: montecarlo[1].diaphragm_fit"). Throws InputError.
-FitUncertainty ReadFitUncertainty(const std::string& summary_path, const std::string& where);
 
 /// Factor A of a symmetric positive semi-definite Σ with A Aᵀ = Σ (pivoted LDLᵀ); `rank`
 /// receives the number of positive pivots. Throws std::invalid_argument when Σ is not
@@ -181,8 +158,5 @@ ActuatorParams<T> ApplyUnitPoint(const UncertainInputs& inputs, const ActuatorPa
   }
   return p;
 }
-
-/// JSON description of the inputs (for summary.json and signatures).
-Json UncertainInputsJson(const UncertainInputs& inputs);
 
 }  // namespace clutchopt

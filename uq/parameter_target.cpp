@@ -1,7 +1,6 @@
-#include "studies/parameter_target.hpp"
+#include "uq/parameter_target.hpp"
 
-#include "studies/io/parameter_file.hpp"
-#include "studies/io/surface_output.hpp"
+#include "model/parameter_lookup.hpp"
 
 namespace clutchopt {
 
@@ -24,10 +23,7 @@ bool ResolveParameterTarget(const std::string& name, ParameterTarget& target, st
                          : "controller settings ('" + name + "') are allowed only as sensitivity factors";
       return false;
     }
-    std::string unit = info.unit;
-    for (char& c : unit)
-      if (c == '*' || c == '/' || c == '^') c = '_';
-    target = ParameterTarget{name, name + "_" + unit, info.unit, info.unit, 1.0, info.lower, info.upper, -1, found};
+    target = ParameterTarget{name, name + "_" + ColumnSafeUnit(info.unit), info.unit, info.unit, 1.0, info.lower, info.upper, -1, found};
     return true;
   }
   ActuatorParams<double> probe;
@@ -51,7 +47,7 @@ bool ResolveParameterTarget(const std::string& name, ParameterTarget& target, st
     if (found < 0 && parameter == std::string(group) + "." + field.name) found = index;
     ++index;
   });
-  target = ParameterTarget{parameter, SurfaceColumnName(parameter), info.unit, scale == 1.0 ? info.unit : "mm",
+  target = ParameterTarget{parameter, ParameterColumnName(parameter), info.unit, scale == 1.0 ? info.unit : "mm",
                            scale, info.lower, info.upper, found, -1};
   return true;
 }

@@ -9,7 +9,7 @@
 #include "uq/doe_sampling.hpp"
 #include "uq/sobol_indices.hpp"
 
-namespace studies_sobol_indices_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+namespace uq_sobol_indices_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
 using namespace clutchopt::sensitivity;
@@ -108,4 +108,4 @@ TEST_CASE("Morris effects of a linear model are exact, and trajectories move one
   CHECK(MorrisDesign{30, 3, 4, 10}.Point(16) != design.Point(16));
 }
 
-}  // namespace studies_sobol_indices_test
+}  // namespace uq_sobol_indices_test
