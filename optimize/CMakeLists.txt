@@ -1,6 +1,7 @@
 # clutchopt::optimize — design vectors, constraints over the travel, exact Jet gradients,
 # NLopt (C++ API) and Ipopt (TNLP) drivers with multi-start, one result form.
-# Knows the model; knows nothing of files, study files or the command line.
+# Knows the model and uq's sample statistics (the failure estimates of robust sizing);
+# knows nothing of files, study files or the command line.
 add_library(clutchopt_optimize STATIC
   calibration.cpp
   co_design.cpp
@@ -18,7 +19,7 @@ target_include_directories(clutchopt_optimize PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
 target_link_libraries(clutchopt_optimize PUBLIC clutchopt::model clutchopt::simulate Ceres::ceres Eigen3::Eigen
-                      PRIVATE NLopt::nlopt PkgConfig::IPOPT)
+                      PRIVATE clutchopt::uq NLopt::nlopt PkgConfig::IPOPT)
 clutchopt_set_options(clutchopt_optimize)
 # CLUTCHOPT_UNITY_BUILD (CMakeLists.txt): 8 files per translation unit, as studies/ (why there).
 set_target_properties(clutchopt_optimize PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)

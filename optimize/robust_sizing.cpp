@@ -5,9 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include <boost/math/distributions/binomial.hpp>
-
 #include "optimize/jet_evaluation.hpp"
+#include "uq/montecarlo_statistics.hpp"
 
 namespace clutchopt::optimize {
 namespace {
@@ -204,14 +203,13 @@ void RobustSizingProblem::CompleteStart(std::span<double> x) const {
 FailureEstimate EstimateFailure(const std::string& name, int failures, int samples, double confidence) {
   if (samples <= 0 || failures < 0 || failures > samples) throw std::invalid_argument("EstimateFailure: need 0 <= failures <= samples, samples > 0");
   if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("EstimateFailure: confidence in (0, 1)");
-  using boost::math::binomial_distribution;
   FailureEstimate e{name, failures, samples, double(failures) / double(samples), 0.0, 1.0, confidence, 1.0};
-  // Clopper-Pearson: the exact two-sided 95 % interval of a binomial proportion, and its
-  // one-sided bound at `confidence` (Boost's find_upper_bound_on_p(n, k, a) solves
-  // P(Binomial(n, p) ≤ k) = a for p; it returns 1 at k = n).
-  e.lower95 = binomial_distribution<>::find_lower_bound_on_p(samples, failures, 0.025);
-  e.upper95 = binomial_distribution<>::find_upper_bound_on_p(samples, failures, 0.025);
-  e.upper_bound = binomial_distribution<>::find_upper_bound_on_p(samples, failures, 1.0 - confidence);
+  // Clopper-Pearson (uq/montecarlo_statistics.hpp): the exact two-sided 95 % interval of a
+  // binomial proportion, and its one-sided bound at `confidence` (the p that solves
+  // P(Binomial(n, p) ≤ k) = 1 − confidence; 1 at k = n).
+  e.lower95 = montecarlo::ClopperPearsonLower(failures, samples, 0.025);
+  e.upper95 = montecarlo::ClopperPearsonUpper(failures, samples, 0.025);
+  e.upper_bound = montecarlo::ClopperPearsonUpper(failures, samples, 1.0 - confidence);
   return e;
 }
 
@@ -307,10 +305,7 @@ UncertaintyAssessment AssessUnderUncertainty(const ActuatorParams<double>& base,
   a.peak_sd = n > 1 ? std::sqrt(squares / (n - 1)) : 0.0;
   std::vector<double> sorted = a.peak;
   std::sort(sorted.begin(), sorted.end());
-  // Type-7 (linear interpolation) sample quantile.
-  const double h = 0.95 * (n - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(h));
-  a.peak_quantile95 = sorted[lo] + (h - double(lo)) * (sorted[std::min(lo + 1, sorted.size() - 1)] - sorted[lo]);
+  a.peak_quantile95 = montecarlo::SortedQuantile(sorted, 0.95);  // type 7 (linear interpolation)
   return a;
 }
 

@@ -77,6 +77,7 @@ add_dependencies(fit_tests clutchopt)
 clutchopt_add_test_executable(uq_tests
   SOURCES
     uq_doe_sampling_test.cpp
+    uq_montecarlo_statistics_test.cpp
     uq_parameter_target_test.cpp
     uq_sobol_indices_test.cpp
     uq_uncertain_inputs_test.cpp

@@ -1,7 +1,8 @@
 // The [[montecarlo]] kind and its statistics: the mean and variance of a linear function of
 // normal inputs (the spring force, eq. (11), at a fixed lever angle) against the analytic
-// ones, a failure probability against the normal tail, the interval formulas against hand
-// values, the design taken from an optimisation's summary, and through the CLI: seeded
+// ones, a failure probability against the normal tail (the interval formulas themselves:
+// tests/uq_montecarlo_statistics_test.cpp), the design taken from an optimisation's
+// summary, and through the CLI: seeded
 // determinism, --jobs 2 = --jobs 1, the products, bad specs (exit 2, one message, nothing written).
 #include <catch2/catch.hpp>
 
@@ -115,27 +116,6 @@ TEST_CASE("montecarlo: the failure probability estimator against a normal tail p
   CHECK(e.clopper_pearson_upper > exact);
   CHECK(e.wilson_lower < e.probability);
   CHECK(e.wilson_upper > e.probability);
-}
-
-TEST_CASE("montecarlo: probability intervals against hand values", "[montecarlo]") {
-  // Clopper-Pearson with k = 0: upper = 1 − (α/2)^(1/n); with k = n: lower = (α/2)^(1/n).
-  const auto none = montecarlo::EstimateProbability(0, 10, 0.95);
-  CHECK(none.clopper_pearson_lower == 0.0);
-  CHECK(none.clopper_pearson_upper == Approx(1.0 - std::pow(0.025, 0.1)).epsilon(1e-10));
-  const auto all = montecarlo::EstimateProbability(10, 10, 0.95);
-  CHECK(all.clopper_pearson_lower == Approx(std::pow(0.025, 0.1)).epsilon(1e-10));
-  // Wilson, k = 5 of n = 10, z = 1.959964: centre 0.5, half-width z sqrt(0.025 + z²/400) / (1 + z²/10).
-  const auto half = montecarlo::EstimateProbability(5, 10, 0.95);
-  const double z = 1.959963984540054;
-  CHECK(half.wilson_upper - 0.5 == Approx(z * std::sqrt(0.025 + z * z / 400.0) / (1.0 + z * z / 10.0)).epsilon(1e-12));
-  CHECK(half.clopper_pearson_lower == Approx(0.187086).epsilon(1e-5));  // tables: Beta(5, 6) 2.5 % quantile
-  CHECK_THROWS(montecarlo::EstimateProbability(11, 10));
-  // Quantiles of 1..5 (type 7): q(0.5) = 3, q(0.25) = 2.
-  const std::vector<double> v = {5, 1, 4, 2, 3};
-  const auto s = montecarlo::ComputeSampleStatistics(v, std::vector<double>{0.25, 0.5});
-  CHECK(s.quantiles[0].value == 2.0);
-  CHECK(s.quantiles[1].value == 3.0);
-  CHECK(s.standard_deviation == Approx(std::sqrt(2.5)));
 }
 
 TEST_CASE("montecarlo: the design comes from an optimisation's summary", "[montecarlo]") {

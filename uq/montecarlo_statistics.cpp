@@ -3,9 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <string>
 
-#include <boost/math/distributions/beta.hpp>
 #include <boost/math/distributions/normal.hpp>
+#include <boost/math/special_functions/beta.hpp>
 
 namespace clutchopt::montecarlo {
 
@@ -57,6 +58,31 @@ SampleStatistics ComputeSampleStatistics(std::span<const double> values, std::sp
   return s;
 }
 
+namespace {
+
+void CheckBinomialCounts(std::int64_t events, std::int64_t trials, double tail_probability, const char* function) {
+  if (trials <= 0 || events < 0 || events > trials)
+    throw std::invalid_argument(std::string(function) + ": need 0 <= events <= trials, trials > 0");
+  if (!(tail_probability > 0.0 && tail_probability < 1.0))
+    throw std::invalid_argument(std::string(function) + ": tail probability in (0, 1)");
+}
+
+}  // namespace
+
+double ClopperPearsonLower(std::int64_t events, std::int64_t trials, double tail_probability) {
+  CheckBinomialCounts(events, trials, tail_probability, "ClopperPearsonLower");
+  if (events == 0) return 0.0;
+  const double n = double(trials), k = double(events);
+  return boost::math::ibeta_inv(k, n - k + 1.0, tail_probability);
+}
+
+double ClopperPearsonUpper(std::int64_t events, std::int64_t trials, double tail_probability) {
+  CheckBinomialCounts(events, trials, tail_probability, "ClopperPearsonUpper");
+  if (events == trials) return 1.0;
+  const double n = double(trials), k = double(events);
+  return boost::math::ibetac_inv(k + 1.0, n - k, tail_probability);
+}
+
 ProbabilityEstimate EstimateProbability(std::int64_t events, std::int64_t trials, double confidence) {
   if (trials <= 0 || events < 0 || events > trials) throw std::invalid_argument("EstimateProbability: need 0 <= events <= trials, trials > 0");
   if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("EstimateProbability: confidence in (0, 1)");
@@ -72,9 +98,8 @@ ProbabilityEstimate EstimateProbability(std::int64_t events, std::int64_t trials
   const double half = z * std::sqrt(p * (1.0 - p) / n + z * z / (4.0 * n * n)) / (1.0 + z * z / n);
   e.wilson_lower = events == 0 ? 0.0 : std::max(centre - half, 0.0);  // exact 0 and 1 at the ends (no rounding residue)
   e.wilson_upper = events == trials ? 1.0 : std::min(centre + half, 1.0);
-  e.clopper_pearson_lower = events == 0 ? 0.0 : boost::math::quantile(boost::math::beta_distribution<double>(k, n - k + 1.0), alpha / 2.0);
-  e.clopper_pearson_upper =
-      events == trials ? 1.0 : boost::math::quantile(boost::math::beta_distribution<double>(k + 1.0, n - k), 1.0 - alpha / 2.0);
+  e.clopper_pearson_lower = ClopperPearsonLower(events, trials, alpha / 2.0);
+  e.clopper_pearson_upper = ClopperPearsonUpper(events, trials, alpha / 2.0);
   return e;
 }
 

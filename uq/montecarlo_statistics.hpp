@@ -11,7 +11,13 @@
 //   P(event) p̂ = k / n with the Wilson score interval
 //            (p̂ + z²/2n ± z √(p̂(1 − p̂)/n + z²/4n²)) / (1 + z²/n)
 //            and the exact Clopper-Pearson interval [B⁻¹(α/2; k, n − k + 1), B⁻¹(1 − α/2; k + 1, n − k)]
-//            (Boost.Math's beta quantile; 0 and 1 at k = 0 and k = n).
+//            (0 and 1 at k = 0 and k = n): the p with P(Binomial(n, p) ≥ k) = α/2, and the p
+//            with P(Binomial(n, p) ≤ k) = α/2. B⁻¹ is Boost.Math's inverse regularised
+//            incomplete beta function, the upper bound taken from the tail probability
+//            itself (ibetac_inv(α/2), not ibeta_inv(1 − α/2), which loses the bits of α/2
+//            that 1 − α/2 rounds away: up to 1.5e-14 relative at 99.9 %).
+// These are the only copies of the type-7 quantile and of Clopper-Pearson in clutchopt
+// (optimize/robust_sizing.cpp uses them for its failure estimates).
 #pragma once
 
 #include <cstdint>
@@ -51,6 +57,17 @@ struct ProbabilityEstimate {
   double wilson_lower = 0.0, wilson_upper = 0.0;
   double clopper_pearson_lower = 0.0, clopper_pearson_upper = 0.0;
 };
+
+/// Clopper-Pearson lower bound of a binomial proportion from `events` of `trials`: the p at
+/// which P(Binomial(trials, p) ≥ events) = `tail_probability` (0 at events = 0), i.e.
+/// B⁻¹(tail_probability; events, trials − events + 1). tail_probability in (0, 1); throws
+/// std::invalid_argument unless 0 <= events <= trials, trials > 0.
+double ClopperPearsonLower(std::int64_t events, std::int64_t trials, double tail_probability);
+
+/// Clopper-Pearson upper bound: the p at which P(Binomial(trials, p) ≤ events) =
+/// `tail_probability` (1 at events = trials), i.e. the (1 − tail_probability) quantile of
+/// Beta(events + 1, trials − events), computed from the tail. Throws as ClopperPearsonLower.
+double ClopperPearsonUpper(std::int64_t events, std::int64_t trials, double tail_probability);
 
 /// P(event) from k events in n trials, intervals at `confidence` (e.g. 0.95).
 ProbabilityEstimate EstimateProbability(std::int64_t events, std::int64_t trials, double confidence = 0.95);
