@@ -69,6 +69,7 @@ add_subdirectory(fit)
 add_subdirectory(uq)
 add_subdirectory(simulate)
 add_subdirectory(optimize)
+add_subdirectory(analysis)
 add_subdirectory(studies)
 
 if(CLUTCHOPT_BUILD_TESTS)

@@ -8,14 +8,12 @@
 #   engine/   the case engine: case database (SQLite), threads, MPI ranks, progress
 add_library(clutchopt_studies STATIC
   study_runner.cpp
-  case_outputs.cpp
-  local_sensitivity.cpp
-  surface.cpp
   engine/case_engine.cpp
   engine/case_store.cpp
   engine/cluster.cpp
   engine/progress.cpp
   engine/study_database.cpp
+  io/case_outputs_reader.cpp
   io/design_point.cpp
   io/input_files.cpp
   io/output_directory.cpp
@@ -46,7 +44,7 @@ target_include_directories(clutchopt_studies PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
 target_link_libraries(clutchopt_studies PUBLIC clutchopt::model clutchopt::fit clutchopt::uq clutchopt::simulate
-                      clutchopt::optimize tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+                      clutchopt::optimize clutchopt::analysis tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
 clutchopt_set_options(clutchopt_studies)
 # CLUTCHOPT_UNITY_BUILD (CMakeLists.txt): the library's files compiled 8 at a time as one
 # translation unit. Most files parse toml++ or nlohmann/json (the ones that read or write

@@ -114,6 +114,14 @@ clutchopt_add_test_executable(optimize_tests
     optimize_solver_test.cpp
   LIBRARIES clutchopt::studies)
 
+# What a case computes (analysis/): case outputs, local sensitivities, surfaces.
+clutchopt_add_test_executable(analysis_tests
+  SOURCES
+    analysis_case_outputs_test.cpp
+    analysis_local_sensitivity_test.cpp
+    analysis_surface_test.cpp
+  LIBRARIES clutchopt::analysis Ceres::ceres)
+
 # The include rules of the layers (tests/layering_rules.hpp, docs/architecture.md), read
 # from every library file's #include lines.
 clutchopt_add_test_executable(layering_tests SOURCES layering_test.cpp)
@@ -155,7 +163,7 @@ clutchopt_add_test_executable(studies_tests
     studies_sensitivity_section_test.cpp
     studies_study_runner_test.cpp
     studies_summary_file_test.cpp
-    studies_surface_test.cpp
+    studies_surface_section_test.cpp
     studies_text_test.cpp
     studies_uncertain_inputs_reader_test.cpp
     test_names_test.cpp

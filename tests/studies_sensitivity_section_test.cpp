@@ -1,7 +1,6 @@
-// [[sensitivity]]: local sensitivities (Jets) against central differences of the double
-// model (EvaluateQuasiStaticAt, optimize::EvaluateDesignFigures), the templated over-travel
-// figures against EvaluateDesignFigures, a Sobol section's cases, and through the CLI:
-// --jobs 2 = --jobs 1 and bad specs (exit 2, one message, nothing written).
+// [[sensitivity]]: the settings' ranges and a factor's spread, and through the CLI: sobol
+// and local sections, --jobs 2 = --jobs 1 and bad specs (exit 2, one message, nothing
+// written). The local sensitivities themselves: tests/analysis_local_sensitivity_test.cpp.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -9,9 +8,6 @@
 #include <fstream>
 #include <sstream>
 
-#include "model/quasi_static.hpp"
-#include "optimize/quasi_static_design.hpp"
-#include "studies/local_sensitivity.hpp"
 #include "studies/kinds/sensitivity_section.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "tests/run_command.hpp"
@@ -24,22 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-CaseOutputSpec Outputs() {
-  const toml::table root = toml::parse(
-      "outputs = [\"aiding_force_N\", \"motor_current_engaging_A\", \"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\", "
-      "\"cycle_energy_J\", \"piston_travel_at_target_m\"]\nat = { motor_angle_rad = 30.0 }\n");
-  CaseOutputSpec spec;
-  ReadCaseOutputs(TomlContext{root, "x.toml", ""}, spec);
-  return spec;
-}
-
-std::vector<double> Direct(const ActuatorParams<double>& p) {
-  const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, 30.0);
-  const auto f = optimize::EvaluateDesignFigures(p, 3000.0);
-  return {q.aiding_force, q.motor_current_engaging, f.min_fail_safe_margin_N, f.peak_motor_current_engaging_A, f.cycle_energy_J,
-          f.piston_travel_at_target_m};
-}
-
 std::string ReadText(const fs::path& path) {
   std::ifstream in(path);
   std::stringstream text;
@@ -48,49 +28,6 @@ std::string ReadText(const fs::path& path) {
 }
 
 }  // namespace
-
-TEST_CASE("the templated over-travel figures in double equal optimize::EvaluateDesignFigures", "[sensitivity]") {
-  for (const char* diaphragm : {"upward", "downward"}) {
-    ActuatorParams<double> p;
-    p.diaphragm = NamedDiaphragm<double>(diaphragm);
-    const auto mine = OverTravelFigures(p, 3000.0);
-    const auto f = optimize::EvaluateDesignFigures(p, 3000.0);
-    const std::vector<double> theirs = {f.min_fail_safe_margin_N,   f.peak_motor_current_engaging_A, f.peak_motor_torque_engaging_Nm,
-                                        f.min_spring_force_N,       f.cycle_energy_J,                f.piston_travel_at_target_m,
-                                        f.motor_angle_at_target_rad, f.motor_torque_at_target_Nm,    f.motor_current_at_target_A,
-                                        f.aiding_force_at_target_N, f.torque_saving_at_target_1};
-    REQUIRE(mine.size() == theirs.size());
-    for (std::size_t k = 0; k < mine.size(); ++k) CHECK(mine[k] == theirs[k]);
-  }
-}
-
-TEST_CASE("local sensitivities from Jets equal central differences of the double model", "[sensitivity]") {
-  const CaseOutputEvaluator evaluator(Outputs());
-  ActuatorParams<double> design;
-  design.diaphragm = DownwardDiaphragm<double>();
-  for (const char* name : {"spring.preload", "lever.piston_arm", "lever.slider_arm", "diaphragm.piston_force_scale", "diaphragm.kiss_point"}) {
-    INFO(name);
-    ParameterTarget target;
-    REQUIRE(ResolveParameterTarget(name, target));
-    const LocalSensitivity s = ComputeLocalSensitivity(evaluator, design, ControllerParams<double>{}, target);
-    const double p0 = TargetValue(target, design), h = 1e-6 * p0;
-    ActuatorParams<double> up = design, down = design;
-    SetTarget(target, p0 + h, up);
-    SetTarget(target, p0 - h, down);
-    const auto y_up = Direct(up), y_down = Direct(down), y0 = Direct(design);
-    for (std::size_t k = 0; k < y0.size(); ++k) {
-      INFO(evaluator.spec().outputs[k].name);
-      const double central = (y_up[k] - y_down[k]) / (2.0 * h);
-      CHECK(s.values[k] == y0[k]);
-      // A grid min/max switches its point between p ± h only at a tie; the Jet differentiates the attained point.
-      // The least margin comes from Brent's method, its value good to ~1e-9 N: the central
-      // difference carries up to 1e-9 N / h of that noise (0.6 N/m for the kiss point).
-      const double noise = evaluator.spec().outputs[k].name == "min_fail_safe_margin_N" ? 1e-9 / h : 0.0;
-      CHECK(s.derivatives[k] == Approx(central).epsilon(2e-4).margin(std::max(1e-9 * std::abs(y0[k]) / p0, noise)));
-      CHECK(s.elasticities[k] == Approx(p0 * s.derivatives[k] / y0[k]));
-    }
-  }
-}
 
 TEST_CASE("sensitivity through the CLI: sobol and local, --jobs 2 equals --jobs 1, bad specs refused", "[sensitivity]") {
   const clutchopt::testing::TemporaryDirectory folder("sensitivity");

@@ -11,20 +11,6 @@
 
 namespace clutchopt {
 
-std::string SurfaceColumnName(const std::string& variable) {
-  if (variable == "lever.l1_over_l2" || variable == "lever.l0_over_l2") return variable + "_1";
-  ActuatorParams<double> p;
-  FieldInfo info{};
-  if (FindField(p, variable, &info)) {
-    std::string unit = info.unit;
-    std::replace(unit.begin(), unit.end(), '*', '_');
-    std::replace(unit.begin(), unit.end(), '/', '_');
-    std::replace(unit.begin(), unit.end(), '^', '_');
-    return variable + "_" + unit;
-  }
-  return variable;  // operating variables carry their unit already
-}
-
 Json WriteSurface(const SurfaceResult& s, const ResolvedParameters& params, const OutputDirectory& out,
                             const std::string& prefix) {
   const std::string xname = SurfaceColumnName(s.spec.x.variable);

@@ -6,13 +6,10 @@
 #include "studies/io/json_fwd.hpp"
 
 #include "studies/io/output_directory.hpp"
+#include "analysis/surface.hpp"  // SurfaceColumnName
 #include "studies/io/parameter_file.hpp"
-#include "studies/surface.hpp"
 
 namespace clutchopt {
-
-/// CSV column name with unit for a surface variable ("spring.preload" → "spring.preload_N").
-std::string SurfaceColumnName(const std::string& variable);
 
 /// Writes the files into `out` (not committed) and returns the summary written.
 Json WriteSurface(const SurfaceResult& surface, const ResolvedParameters& params, const OutputDirectory& out,

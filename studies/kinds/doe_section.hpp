@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/case_outputs.hpp"
+#include "studies/io/case_outputs_reader.hpp"
 #include "studies/engine/case_section.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
@@ -61,7 +61,7 @@ struct DoeFactor {
   int levels = 0;         ///< full factorial: number of levels, ≥ 2 (0 otherwise)
 };
 
-// The outputs and scenarios are shared with the other many-case kinds (studies/case_outputs.hpp).
+// The outputs and scenarios are shared with the other many-case kinds (analysis/case_outputs.hpp).
 using DoeOutputKind = CaseOutputKind;
 using DoeOutput = CaseOutput;
 using DoeScenario = StepScenario;

@@ -11,7 +11,7 @@
 //   design = { "spring.preload" = 8000.0 }         # studies/io/design_point.hpp
 //   diaphragm_fit = "../results/fit_diaphragms/downward_poly5/summary.json"
 //   tolerances = [ { parameter = "spring.preload", sd_percent = 1.0 } ]
-//   outputs = [ "min_fail_safe_margin_N", "step.t90_s" ]      # studies/case_outputs.hpp
+//   outputs = [ "min_fail_safe_margin_N", "step.t90_s" ]      # analysis/case_outputs.hpp
 //   scenarios = [ { name = "step" } ]
 //   limits = [ { output = "min_fail_safe_margin_N", min = 50.0, name = "fail_safe_bound" },
 //              { output = "step.t90_s", max = 0.25 } ]        # violated when output < min or > max
@@ -28,7 +28,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/case_outputs.hpp"
+#include "studies/io/case_outputs_reader.hpp"
 #include "studies/io/design_point.hpp"
 #include "studies/engine/case_section.hpp"
 #include "studies/io/json_fwd.hpp"

@@ -9,7 +9,7 @@
 #include "uq/doe_sampling.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/json.hpp"
-#include "studies/local_sensitivity.hpp"
+#include "analysis/local_sensitivity.hpp"
 #include "studies/io/section_fields.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "uq/sobol_indices.hpp"

@@ -1,5 +1,5 @@
 // The [[sensitivity]] section of a study file: local, Sobol or Morris sensitivities of case
-// outputs (studies/case_outputs.hpp) to model parameters at a design, evaluated case by case
+// outputs (analysis/case_outputs.hpp) to model parameters at a design, evaluated case by case
 // on the study engine.
 //   [[sensitivity]]
 //   name = "sobol_quasi_static"
@@ -17,7 +17,7 @@
 //   confidence = 0.95
 //   seed = 1
 //   outputs = [...]; at = {...}; target_normal_force_N = ...; scenarios = [...]
-// Local: one case per factor (no range: the derivative at the design; studies/local_sensitivity.hpp).
+// Local: one case per factor (no range: the derivative at the design; analysis/local_sensitivity.hpp).
 // Sobol and Morris: the factors uniform over their ranges (uq/sobol_indices.hpp).
 // Products: cases.csv, summary.json and, per method, sensitivities.csv + tornado.gp/.png/.svg
 // (local), indices.csv + indices.gp/.png/.svg (sobol), morris.csv + morris.gp/.png/.svg (morris).
@@ -29,7 +29,7 @@
 #include <string>
 #include <vector>
 
-#include "studies/case_outputs.hpp"
+#include "studies/io/case_outputs_reader.hpp"
 #include "studies/io/design_point.hpp"
 #include "studies/engine/case_section.hpp"
 #include "studies/io/json_fwd.hpp"

@@ -14,7 +14,7 @@
 
 #include <string>
 
-#include "studies/surface.hpp"
+#include "analysis/surface.hpp"
 
 namespace clutchopt {
 

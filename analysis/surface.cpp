@@ -1,12 +1,12 @@
-#include "studies/surface.hpp"
+#include "analysis/surface.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
+#include "model/format_number.hpp"
+#include "model/parameter_lookup.hpp"
 #include "model/quasi_static.hpp"
-#include "studies/io/parameter_file.hpp"
-#include "studies/io/text.hpp"
 
 namespace clutchopt {
 namespace {
@@ -47,6 +47,11 @@ std::vector<double> SurfaceAxis::Values() const {
   }
   values.back() = to;
   return values;
+}
+
+std::string SurfaceColumnName(const std::string& variable) {
+  if (IsRatio(variable)) return variable + "_1";
+  return ParameterColumnName(variable);  // operating variables carry their unit already
 }
 
 bool IsSurfaceVariable(const std::string& name) {

@@ -1,7 +1,7 @@
 // The outputs a many-case section evaluates at one parameter set ([[doe]], [[montecarlo]],
 // [[sensitivity]]): quasi-static outputs at an operating point, Problem 1's over-travel
-// figures, and closed-loop metrics of named step scenarios. One reader for their keys and
-// one evaluator, shared by the kinds.
+// figures, and closed-loop metrics of named step scenarios. One evaluator, shared by the
+// kinds; their study-file keys are read by studies/io/case_outputs_reader.hpp:
 //   outputs = [ "aiding_force_N",                # quasi-static output at `at`
 //               "min_fail_safe_margin_N",        # over-travel figure (Problem 1's)
 //               "step.t90_s" ]                   # closed-loop metric of scenario "step"
@@ -17,12 +17,8 @@
 
 #include "model/actuator_params.hpp"
 #include "model/controller.hpp"
-#include "studies/io/json_fwd.hpp"
-#include "studies/io/parameter_file.hpp"
 
 namespace clutchopt {
-
-struct TomlContext;  // studies/io/toml_fields.hpp
 
 enum class CaseOutputKind {
   quasi_static,  ///< a QuasiStaticOutputNames() entry at the section's operating point
@@ -70,20 +66,8 @@ struct CaseOutputSpec {
   std::string NameList() const;
 };
 
-/// Reads `at`, `target_normal_force_N`, `scenarios` and `outputs` (1 to 64) of a section
-/// into `spec`; every scenario must be used by an output. Throws InputError.
-void ReadCaseOutputs(const TomlContext& section, CaseOutputSpec& spec);
-
-/// Cheap checks at `params`: the operating point and the over-travel target exist for the
-/// study's diaphragm (InputError naming `at` or `target_normal_force_N`).
-void CheckCaseOutputsAt(const TomlContext& section, const CaseOutputSpec& spec, const ActuatorParams<double>& params);
-
 /// "quasi-static", "over-travel", "closed-loop".
 const char* CaseOutputKindName(CaseOutputKind kind);
-
-/// JSON of the outputs, operating point, over-travel target and scenarios (fields
-/// "outputs", "operating_point", "over_travel_target_normal_force_N", "scenarios").
-void AddCaseOutputsJson(const CaseOutputSpec& spec, Json& j);
 
 /// Evaluates the outputs at one parameter set. Const and thread-safe.
 class CaseOutputEvaluator {

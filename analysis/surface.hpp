@@ -2,7 +2,7 @@
 // An axis is an operating variable (lever_angle_rad, motor_angle_rad, piston_travel_m,
 // normal_force_N), any parameter by full name ("spring.preload"), or a lever ratio with
 // l2 held fixed: "lever.l1_over_l2" (sets l1) or "lever.l0_over_l2" (sets l0).
-// Computation only: no files here (see surface_output.hpp).
+// Computation only: no files here (studies/io/surface_output.hpp writes them).
 #pragma once
 
 #include <string>
@@ -50,6 +50,10 @@ struct SurfaceResult {
   std::vector<double> values;  ///< output at (x[i], y[j]) stored at i * y.size() + j
   double At(std::size_t i, std::size_t j) const { return values[i * y.size() + j]; }
 };
+
+/// CSV column name with unit for a surface variable ("spring.preload" → "spring.preload_N",
+/// "lever.l1_over_l2" → "lever.l1_over_l2_1"); an operating variable carries its unit already.
+std::string SurfaceColumnName(const std::string& variable);
 
 /// True for names accepted as a surface axis.
 bool IsSurfaceVariable(const std::string& name);

@@ -1,74 +1,14 @@
-// Surfaces: values equal the model's, grids are as asked, bad specs are refused.
+// The [[surface]] section kind and `clutchopt surface --x/--y` (studies/kinds/surface_section.hpp):
+// axis points and parameter ranges from the field lists, each end accepted, just outside refused.
 #include <catch2/catch.hpp>
 
-#include "model/quasi_static.hpp"
 #include "studies/io/input_error.hpp"
-#include "studies/surface.hpp"
 #include "studies/kinds/surface_section.hpp"
 #include "studies/io/toml_fields.hpp"
 
-namespace studies_surface_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+namespace studies_surface_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
-
-TEST_CASE("surface values equal direct evaluations of the model", "[surface]") {
-  SurfaceSpec spec;
-  spec.output = "aiding_force_N";
-  spec.x = {"lever_angle_rad", 0.0, 0.3, 7, false};
-  spec.y = {"spring.stiffness", 1e3, 1e8, 6, true};
-  const ActuatorParams<double> params;
-  const auto surface = ComputeSurface(params, spec);
-  REQUIRE(surface.x.size() == 7);
-  REQUIRE(surface.y.size() == 6);
-  CHECK(surface.y[1] == Approx(1e4));  // log spacing: one decade a step
-  for (std::size_t i = 0; i < surface.x.size(); ++i)
-    for (std::size_t j = 0; j < surface.y.size(); ++j) {
-      auto p = params;
-      p.spring.stiffness = surface.y[j];
-      CHECK(surface.At(i, j) == AidingForceClosedForm(p.spring, p.lever, surface.x[i]));
-    }
-}
-
-TEST_CASE("ratio axes keep l2 and set l1 or l0 - the operating point is held", "[surface]") {
-  SurfaceSpec spec;
-  spec.output = "aiding_force_N";
-  spec.x = {"lever.l1_over_l2", 0.5, 1.0, 3, false};
-  spec.y = {"lever.l0_over_l2", 0.2, 0.6, 3, false};
-  spec.at_variable = "lever_angle_rad";
-  spec.at_value = 0.1;
-  const ActuatorParams<double> params;
-  const auto surface = ComputeSurface(params, spec);
-  auto p = params;
-  p.lever.piston_arm = 0.75 * p.lever.spring_pivot_distance;
-  p.lever.spring_attachment_arm = 0.4 * p.lever.spring_pivot_distance;
-  CHECK(surface.At(1, 1) == Approx(AidingForceClosedForm(p.spring, p.lever, 0.1)).epsilon(1e-14));
-}
-
-TEST_CASE("bad surface specs are refused with the field named", "[surface]") {
-  using Catch::Contains;
-  const ActuatorParams<double> params;
-  SurfaceSpec spec;
-  spec.x = {"lever_angle_rad", 0.0, 0.3, 7, false};
-  spec.y = {"spring.preload", 0.0, 1000.0, 5, false};
-  auto bad = spec;
-  bad.output = "aiding_force";
-  CHECK_THROWS_WITH(ComputeSurface(params, bad), Contains("output") && Contains("aiding_force_N"));
-  bad = spec;
-  bad.y.variable = "spring.prelod";
-  CHECK_THROWS_WITH(ComputeSurface(params, bad), Contains("y.variable") && Contains("spring.prelod"));
-  bad = spec;
-  bad.x.points = 1;
-  CHECK_THROWS_WITH(ComputeSurface(params, bad), Contains("x.points"));
-  bad = spec;
-  bad.y.log = true;
-  CHECK_THROWS_WITH(ComputeSurface(params, bad), Contains("log axis"));
-  bad = spec;
-  bad.y = {"motor_angle_rad", 0.0, 10.0, 3, false};
-  CHECK_THROWS_WITH(ComputeSurface(params, bad), Contains("at most one axis"));
-  bad = spec;
-  bad.y = {"lever.l0_over_l2", 0.5, 1.2, 3, false};
-  CHECK_THROWS_WITH(ComputeSurface(params, bad), Contains("invalid parameters") && Contains("impossible geometry"));
-}
 
 TEST_CASE("[[surface]] axis points from the field list: each end accepted, just outside refused - --x uses the same range", "[surface]") {
   auto read = [](const std::string& x_points, const std::string& y_extra = "") {
@@ -138,4 +78,4 @@ TEST_CASE("a [[surface]] parameter axis' from and to: the parameter's range, the
   CHECK(ParseAxisArgument("--x", "lever.l1_over_l2=0.5:1.5:3").to == 1.5);
 }
 
-}  // namespace studies_surface_test
+}  // namespace studies_surface_section_test

@@ -1,4 +1,4 @@
-#include "studies/local_sensitivity.hpp"
+#include "analysis/local_sensitivity.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-// Local sensitivities of the case outputs (studies/case_outputs.hpp) at a design: the
+// Local sensitivities of the case outputs (analysis/case_outputs.hpp) at a design: the
 // derivative dy/dp and the normalised sensitivity (elasticity)
 //   e = d ln y / d ln p = (p / y) dy/dp
 // of every output y with respect to one parameter p (a model parameter or the piston-force
@@ -20,8 +20,9 @@
 #include <string>
 #include <vector>
 
+#include "analysis/case_outputs.hpp"
 #include "model/actuator_params.hpp"
-#include "studies/case_outputs.hpp"
+#include "model/controller.hpp"
 #include "uq/parameter_target.hpp"
 
 namespace clutchopt {

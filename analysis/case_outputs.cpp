@@ -1,0 +1,179 @@
+#include "analysis/case_outputs.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include "model/format_number.hpp"
+#include "model/quasi_static.hpp"
+#include "optimize/name_list.hpp"
+#include "optimize/pid_tuning.hpp"
+#include "optimize/quasi_static_design.hpp"
+#include "simulate/adaptive.hpp"
+#include "simulate/closed_loop.hpp"
+#include "simulate/fixed_step.hpp"
+#include "simulate/metrics.hpp"
+
+namespace clutchopt {
+namespace {
+
+using optimize::DesignFigures;
+
+// The over-travel figures: Problem 1's figures of a design (optimize/quasi_static_design.hpp).
+struct OverTravelFigure {
+  const char* name;
+  double DesignFigures::*member;
+};
+constexpr OverTravelFigure kOverTravel[] = {
+    {"min_fail_safe_margin_N", &DesignFigures::min_fail_safe_margin_N},
+    {"peak_motor_current_engaging_A", &DesignFigures::peak_motor_current_engaging_A},
+    {"peak_motor_torque_engaging_Nm", &DesignFigures::peak_motor_torque_engaging_Nm},
+    {"min_spring_force_N", &DesignFigures::min_spring_force_N},
+    {"cycle_energy_J", &DesignFigures::cycle_energy_J},
+    {"piston_travel_at_target_m", &DesignFigures::piston_travel_at_target_m},
+    {"motor_angle_at_target_rad", &DesignFigures::motor_angle_at_target_rad},
+    {"motor_torque_at_target_Nm", &DesignFigures::motor_torque_at_target_Nm},
+    {"motor_current_at_target_A", &DesignFigures::motor_current_at_target_A},
+    {"aiding_force_at_target_N", &DesignFigures::aiding_force_at_target_N},
+    {"torque_saving_at_target_1", &DesignFigures::torque_saving_at_target_1},
+};
+
+const std::vector<std::string>& ClosedLoopMetrics() {
+  static const std::vector<std::string> names = {
+      "t10_s", "t50_s", "t90_s", "settling_2_percent_s", "settling_5_percent_s", "overshoot_1",
+      "itae_normal_force_N_s2", "itae_motor_angle_rad_s2", "peak_current_A", "peak_electrical_power_W",
+      "peak_mechanical_power_W", "energy_J", "final_normal_force_N", "holding_current_A", "peak_motor_torque_Nm"};
+  return names;
+}
+
+}  // namespace
+
+std::vector<std::string> ClosedLoopMetricNames() { return ClosedLoopMetrics(); }
+
+std::vector<std::string> OverTravelFigureNames() {
+  std::vector<std::string> names;
+  for (const auto& f : kOverTravel) names.push_back(f.name);
+  return names;
+}
+
+const CaseOutput* CaseOutputSpec::Find(const std::string& name) const {
+  for (const auto& o : outputs)
+    if (o.name == name) return &o;
+  return nullptr;
+}
+
+std::string CaseOutputSpec::NameList() const {
+  std::vector<std::string> names;
+  for (const auto& o : outputs) names.push_back(o.name);
+  return optimize::JoinNames(names);
+}
+
+const char* CaseOutputKindName(CaseOutputKind kind) {
+  switch (kind) {
+    case CaseOutputKind::quasi_static: return "quasi-static";
+    case CaseOutputKind::over_travel: return "over-travel";
+    case CaseOutputKind::closed_loop: return "closed-loop";
+  }
+  return "quasi-static";
+}
+
+CaseOutputEvaluator::CaseOutputEvaluator(CaseOutputSpec spec) : spec_(std::move(spec)) {
+  const auto qs = QuasiStaticOutputNames();
+  for (const auto& o : spec_.outputs) {
+    if (o.kind == CaseOutputKind::quasi_static) {
+      need_quasi_static_ = true;
+      quasi_static_index_.push_back(static_cast<std::size_t>(std::find(qs.begin(), qs.end(), o.quantity) - qs.begin()));
+    } else {
+      quasi_static_index_.push_back(0);
+    }
+    need_over_travel_ = need_over_travel_ || o.kind == CaseOutputKind::over_travel;
+  }
+}
+
+std::vector<double> CaseOutputEvaluator::Evaluate(const ActuatorParams<double>& p, const ControllerParams<double>& controller) const {
+  try {
+    Validate(p);
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string("invalid parameters: ") + error.what());
+  }
+  std::vector<double> outputs(spec_.outputs.size(), std::nan(""));
+  if (need_quasi_static_) {
+    auto q = EvaluateQuasiStaticAt(p, ParseOperatingVariable(spec_.at_variable), spec_.at_value);
+    std::vector<double> values;
+    VisitOutputs(q, [&](const char*, double& v) { values.push_back(v); });
+    for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
+      if (spec_.outputs[k].kind == CaseOutputKind::quasi_static) outputs[k] = values[quasi_static_index_[k]];
+  }
+  if (need_over_travel_) {
+    const DesignFigures figures = optimize::EvaluateDesignFigures(p, spec_.target_normal_force_N);
+    for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
+      for (const auto& figure : kOverTravel)
+        if (spec_.outputs[k].kind == CaseOutputKind::over_travel && spec_.outputs[k].quantity == figure.name)
+          outputs[k] = figures.*figure.member;
+  }
+  for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
+    bool needed = false;
+    for (const auto& o : spec_.outputs) needed = needed || (o.kind == CaseOutputKind::closed_loop && o.scenario == s);
+    if (needed) ClosedLoop(p, controller, s, outputs);
+  }
+  for (std::size_t k = 0; k < outputs.size(); ++k)
+    if (!std::isfinite(outputs[k]))
+      throw std::domain_error("output " + spec_.outputs[k].name + " is not finite (" + FormatNumber(outputs[k]) + ")");
+  return outputs;
+}
+
+// Simulates scenario s at p and fills its metrics into `outputs`.
+void CaseOutputEvaluator::ClosedLoop(const ActuatorParams<double>& p, const ControllerParams<double>& controller, std::size_t s,
+                                     std::vector<double>& outputs) const {
+  const StepScenario& scenario = spec_.scenarios[s];
+  ForceAidedSystem<double> system;
+  system.actuator = p;
+  system.controller = controller;
+  ValidateDynamics(system.actuator, system.dynamics);  // a case in Painleve's paradox fails, naming it
+  const Scenario run = optimize::NormalForceStepScenario(scenario.step_time_s, scenario.duration_s, scenario.sample_interval_s,
+                                                         scenario.target_normal_force_N);
+  Trajectory<double> trajectory;
+  if (scenario.integrator == "rk4") {
+    trajectory = SimulateFixedStep(system, run, scenario.rk4_step_s);
+  } else {
+    AdaptiveOptions options;
+    options.relative_tolerance = scenario.relative_tolerance;
+    options.absolute_tolerance = scenario.absolute_tolerance;
+    trajectory = SimulateAdaptive(system, run, options);
+  }
+  const double t0 = scenario.step_time_s, t1 = scenario.duration_s;
+  const ManoeuvreMetrics m = EvaluateManoeuvre(trajectory, t0, t1, scenario.target_normal_force_N, p.diaphragm.kiss_point);
+  for (std::size_t k = 0; k < spec_.outputs.size(); ++k) {
+    const CaseOutput& o = spec_.outputs[k];
+    if (o.kind != CaseOutputKind::closed_loop || o.scenario != s) continue;
+    auto time = [&](const std::optional<double>& t, const char* percent) {
+      if (!t)
+        throw std::domain_error("scenario " + scenario.name + ": Fn did not reach " + percent + " % of " +
+                                FormatNumber(scenario.target_normal_force_N) + " N by " + FormatNumber(t1) + " s (" + o.quantity +
+                                " undefined)");
+      return *t;
+    };
+    const std::string& q = o.quantity;
+    double v = std::nan("");
+    if (q == "t10_s") v = time(m.t10_s, "10");
+    else if (q == "t50_s") v = time(m.t50_s, "50");
+    else if (q == "t90_s") v = time(m.t90_s, "90");
+    else if (q == "settling_2_percent_s") v = m.settling_2_percent_s;
+    else if (q == "settling_5_percent_s") v = m.settling_5_percent_s;
+    else if (q == "overshoot_1") v = m.overshoot_1;
+    else if (q == "itae_normal_force_N_s2") v = m.itae_normal_force_N_s2;
+    else if (q == "itae_motor_angle_rad_s2") v = m.itae_motor_angle_rad_s2;
+    else if (q == "peak_current_A") v = m.peak_current_A;
+    else if (q == "peak_electrical_power_W") v = m.peak_electrical_power_W;
+    else if (q == "peak_mechanical_power_W")
+      v = PeakOf<double>(trajectory, t0, t1, [](const SampleOutputs<double>& x) { return x.motor_torque * x.motor_speed; });
+    else if (q == "energy_J") v = m.energy_J;
+    else if (q == "final_normal_force_N") v = m.final_normal_force_N;
+    else if (q == "holding_current_A") v = m.holding_current_A;
+    else if (q == "peak_motor_torque_Nm") v = m.peak_motor_torque_Nm;
+    outputs[k] = v;
+  }
+}
+
+}  // namespace clutchopt
