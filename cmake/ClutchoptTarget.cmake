@@ -29,3 +29,23 @@ function(clutchopt_set_options target)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
 endfunction()
+
+# clutchopt_add_library(NAME SOURCES file.cpp... [PUBLIC target...]): the static library
+# clutchopt_NAME with its alias and export name clutchopt::NAME, the repository root as
+# include root, the shared compile settings, and its install rules (the archive into the
+# package's export set, its folder's headers under include/clutchopt/NAME). Used by uq/ and
+# analysis/; the other libraries still spell the same steps out.
+function(clutchopt_add_library name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;PUBLIC")
+  add_library(clutchopt_${name} STATIC ${arg_SOURCES})
+  add_library(clutchopt::${name} ALIAS clutchopt_${name})
+  set_target_properties(clutchopt_${name} PROPERTIES EXPORT_NAME ${name})
+  target_include_directories(clutchopt_${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/clutchopt>)
+  target_link_libraries(clutchopt_${name} PUBLIC ${arg_PUBLIC})
+  clutchopt_set_options(clutchopt_${name})
+  install(TARGETS clutchopt_${name} EXPORT clutchoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/${name}
+          FILES_MATCHING PATTERN "*.hpp")
+endfunction()
