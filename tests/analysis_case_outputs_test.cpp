@@ -25,11 +25,11 @@ CaseOutput Output(const std::string& name, CaseOutputKind kind, std::size_t scen
   return CaseOutput{name, kind, dot == std::string::npos ? name : name.substr(dot + 1), scenario};
 }
 
-// One step scenario "step" to 3000 N over 0.4 s, integrated by `integrator`.
+// One step scenario "step" to 3000 N at 10 ms (StepScenario's defaults, 0.8 s), integrated
+// by `integrator`.
 CaseOutputSpec StepSpec(const std::string& integrator, const std::vector<std::string>& metrics) {
   CaseOutputSpec spec;
   StepScenario scenario;
-  scenario.duration_s = 0.4;
   scenario.integrator = integrator;
   spec.scenarios.push_back(scenario);
   for (const auto& metric : metrics) spec.outputs.push_back(Output("step." + metric, CaseOutputKind::closed_loop));
@@ -77,11 +77,12 @@ TEST_CASE("analysis: the over-travel outputs are Problem 1's figures in their na
 
 TEST_CASE("analysis: closed-loop step metrics agree between RK4 and CVODE and follow the controller", "[case_outputs]") {
   const std::vector<std::string> metrics = {"t90_s", "final_normal_force_N", "energy_J", "peak_current_A"};
-  ActuatorParams<double> p;
-  p.diaphragm = DownwardDiaphragm<double>();
+  const ActuatorParams<double> p;  // the default (upward) diaphragm
   const auto rk4 = CaseOutputEvaluator(StepSpec("rk4", metrics)).Evaluate(p);
   const auto cvode = CaseOutputEvaluator(StepSpec("cvode", metrics)).Evaluate(p);
   REQUIRE(rk4.size() == 4);
+  INFO("rk4 " << rk4[0] << " " << rk4[1] << " " << rk4[2] << " " << rk4[3] << ", cvode " << cvode[0] << " " << cvode[1] << " "
+              << cvode[2] << " " << cvode[3]);
   CHECK(rk4[0] > 0.01);  // after the step at 10 ms
   CHECK(std::abs(rk4[0] - cvode[0]) <= 2e-3);  // two samples of 1 ms
   CHECK(rk4[1] == Approx(3000.0).epsilon(0.02));
