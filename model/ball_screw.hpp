@@ -12,6 +12,11 @@
 //   sliding, so when an over-aiding spring makes Fm < 0 the two directions swap roles:
 //   engaging then uses tan(αb − atan μ), releasing tan(αb + atan μ).
 //   Frictionless: Tmo = rm Fm tan αb.
+// Without the angles: with tb = tan αb, computed once from the parameters
+// (DeriveScrewParams), the tangent addition formula gives
+//   tan(αb ± atan μ) = (tb ± μ) / (1 ∓ μ tb)                                       (S2)
+// (μ tb ≤ μsk tb < 1, which Validate requires: no self-locking), two operations instead
+// of a tan and an atan for each ratio.
 // At Fm = 0 both branches give Tmo = 0, so Tmo is continuous in Fm with a kink there:
 // dTmo/dFm = rm tan(αb ± atan μ) on either side. sign(Fm) is exact (no smoothing); a Jet
 // gets the derivative of the branch its value lies on (one-sided), and exactly at Fm = 0
@@ -68,6 +73,30 @@ T ScrewTravelPerRadian(const BallScrewParams<T>& p) {
   return p.acting_radius * tan(p.lead_angle);
 }
 
+/// Quantities of the screw that follow from its parameters alone, derived once by
+/// DeriveScrewParams for a caller that evaluates the screw at many points.
+template <class T>
+struct DerivedScrewParams {
+  T lead_tangent;        ///< tb = tan αb [1]
+  T travel_per_radian;   ///< k = rm tan αb [m/rad] (ScrewTravelPerRadian, bit for bit)
+};
+
+template <class T>
+DerivedScrewParams<T> DeriveScrewParams(const BallScrewParams<T>& p) {
+  using std::tan;
+  DerivedScrewParams<T> d;
+  d.lead_tangent = tan(p.lead_angle);
+  d.travel_per_radian = p.acting_radius * d.lead_tangent;
+  return d;
+}
+
+/// (S2): tan(αb + atan μ) [1] from tb = tan αb [1], for any friction coefficient μ [1]
+/// with μ tb < 1 (negative μ gives tan(αb − atan |μ|)).
+template <class T>
+T ScrewTorqueRatioFromLeadTangent(const T& lead_tangent, const T& friction_coefficient) {
+  return (lead_tangent + friction_coefficient) / (T(1.0) - friction_coefficient * lead_tangent);
+}
+
 /// tan αb [1]. For T = double the last lead angle and its tangent are remembered per
 /// thread (compared bit for bit, so the value is exactly tan αb): the dynamics ask for it
 /// at every right-hand side with the same αb (a double right-hand side 92 → 79 ns with
@@ -91,16 +120,22 @@ T LeadTangent(const BallScrewParams<T>& p) {
 /// moves the slider force Fm [N] in the given direction while slipping, from (3)-(8).
 /// Friction opposes the sliding whatever the sign of Fm; Fm = 0 gives 0 (see the top for
 /// the derivative there).
+/// The same from tb = tan αb [1] (DerivedScrewParams), by (S2): no trigonometry.
 template <class T>
-T MotorTorqueForSliderForce(const BallScrewParams<T>& p, const T& slider_force, ScrewMotion motion) {
-  using std::atan;
-  using std::tan;
+T MotorTorqueForSliderForceFromLeadTangent(const BallScrewParams<T>& p, const T& lead_tangent, const T& slider_force,
+                                           ScrewMotion motion) {
   const double force = ValueOf(slider_force);
   const double direction = motion == ScrewMotion::engaging ? 1.0 : (motion == ScrewMotion::releasing ? -1.0 : 0.0);
   const double sigma = direction * (force > 0.0 ? 1.0 : (force < 0.0 ? -1.0 : 0.0));
-  if (sigma > 0.0) return p.acting_radius * slider_force * tan(p.lead_angle + atan(p.kinetic_friction));
-  if (sigma < 0.0) return p.acting_radius * slider_force * tan(p.lead_angle - atan(p.kinetic_friction));
-  return p.acting_radius * slider_force * tan(p.lead_angle);
+  if (sigma > 0.0) return p.acting_radius * slider_force * ScrewTorqueRatioFromLeadTangent(lead_tangent, p.kinetic_friction);
+  if (sigma < 0.0) return p.acting_radius * slider_force * ScrewTorqueRatioFromLeadTangent(lead_tangent, T(-p.kinetic_friction));
+  return p.acting_radius * slider_force * lead_tangent;
+}
+
+template <class T>
+T MotorTorqueForSliderForce(const BallScrewParams<T>& p, const T& slider_force, ScrewMotion motion) {
+  using std::tan;
+  return MotorTorqueForSliderForceFromLeadTangent(p, T(tan(p.lead_angle)), slider_force, motion);
 }
 
 /// True when a positive slider load turns the unpowered motor back (μsk < tan αb).

@@ -10,6 +10,11 @@
 // is Fm l / cos²θ = Fq l / cos θ, as (9)-(10) state. The piston moves dlp = l1 dθ / cos²θ,
 // so the virtual-work moment of Fc is Fc l1 / cos²θ, not the printed Fc l1 (1.6 % apart
 // at 7.6 mm). PistonArmModel selects the arm; the paper's l1 is the default.
+// Without θ: (14) and (17) give t = tan θ directly (t = k θm / l = lp / l1), and for
+// |θ| < π/2 every function of θ the model needs follows from t algebraically:
+//   cos²θ = 1 / (1 + t²),  cos θ = 1 / √(1 + t²),  sin θ = t cos θ                   (T1)
+// so a caller that starts from θm or lp needs neither atan nor tan, cos or sin (only an
+// output that is θ itself needs atan t).
 #pragma once
 
 #include <cmath>
@@ -57,6 +62,46 @@ T LeverTangentFromMotorAngle(const LeverParams<T>& p, const T& travel_per_radian
   return travel_per_radian * motor_angle / p.slider_arm;
 }
 
+/// Inverse of (14): θm = l t / k [rad] from t = tan θ [1]; k = screw travel per radian [m/rad].
+template <class T>
+T MotorAngleFromLeverTangent(const LeverParams<T>& p, const T& travel_per_radian, const T& lever_tangent) {
+  return p.slider_arm * lever_tangent / travel_per_radian;
+}
+
+/// Inverse of (17): t = tan θ = lp / l1 [1] from the piston travel lp [m].
+template <class T>
+T LeverTangentFromPistonTravel(const LeverParams<T>& p, const T& piston_travel) {
+  return piston_travel / p.piston_arm;
+}
+
+/// (17): lp = l1 t [m] from t = tan θ [1].
+template <class T>
+T PistonTravelFromLeverTangent(const LeverParams<T>& p, const T& lever_tangent) {
+  return p.piston_arm * lever_tangent;
+}
+
+/// cos θ, sin θ and cos²θ of a lever angle |θ| < π/2 [1], from its tangent by (T1).
+template <class T>
+struct LeverAngleFunctions {
+  T tangent;         ///< t = tan θ [1]
+  T cosine;          ///< cos θ = 1 / √(1 + t²) [1]
+  T sine;            ///< sin θ = t cos θ [1]
+  T cosine_squared;  ///< cos²θ = 1 / (1 + t²) [1]
+};
+
+/// (T1): one division and one square root instead of a sincos (and a tan to reach t).
+template <class T>
+LeverAngleFunctions<T> LeverAngleFunctionsFromTangent(const T& lever_tangent) {
+  using std::sqrt;
+  LeverAngleFunctions<T> f;
+  f.tangent = lever_tangent;
+  const T secant_squared = T(1.0) + lever_tangent * lever_tangent;  // 1 / cos²θ
+  f.cosine_squared = T(1.0) / secant_squared;
+  f.cosine = T(1.0) / sqrt(secant_squared);
+  f.sine = lever_tangent * f.cosine;
+  return f;
+}
+
 /// (14): θ [rad] from the motor angle θm [rad]; k = screw travel per radian [m/rad].
 template <class T>
 T LeverAngleFromMotorAngle(const LeverParams<T>& p, const T& travel_per_radian, const T& motor_angle) {
@@ -101,6 +146,13 @@ T PistonMomentArm(const LeverParams<T>& p, PistonArmModel model, const T& lever_
     const T c = cos(lever_angle);
     return p.piston_arm / (c * c);
   }
+  return p.piston_arm;
+}
+
+/// Moment arm of the piston force about O [m] from cos²θ [1] (PistonMomentArm without θ).
+template <class T>
+T PistonMomentArmFromCosineSquared(const LeverParams<T>& p, PistonArmModel model, const T& lever_cosine_squared) {
+  if (model == PistonArmModel::virtual_work) return p.piston_arm / lever_cosine_squared;
   return p.piston_arm;
 }
 

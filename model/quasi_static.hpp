@@ -11,6 +11,17 @@
 // cos²θ / l, so the torque saving at equal Fc is 1 − Tmo/Tmo0 = Fseq / Fc.
 // Fail-safe margin: with the motor unpowered the net force Fc − Fseq must push the lever
 // open (and the screw must be back-drivable), so Fc − Fseq > 0 over the whole travel.
+// Evaluated without θ: every operating variable gives t = tan θ directly (t = k θm / l by
+// (14), lp / l1 by (17); tan θ for a given θ), and then, by model/lever.hpp (T1) and
+// model/ball_screw.hpp (S2), with tb = tan αb once per point,
+//   lp = l1 t,  θm = l t / k,  cos²θ = 1/(1 + t²),  cos θ = 1/√(1 + t²),  sin θ = t cos θ,
+//   ls from cos θ (12),  sin α = l0 sin θ / ls (13),  Ms = Fs l2 sin α,  Fseq = Ms / arm,
+//   Fm = (Fc arm − Ms) cos²θ / l = (Fc − Fseq) arm cos²θ / l,
+//   Tmo = rm Fm (tb ± μ) / (1 ∓ μ tb)   (holding: μsk, the sign the load pushes),
+// with arm = l1 (printed) or l1 / cos²θ (virtual work; then arm cos²θ / l = l1 / l). Only
+// the outputs θ = atan t and α = asin(sin α) call a trigonometric function. The composed
+// θ-form of the same equations (tan, cos, sin of θ, tan(αb ± atan μ)) agrees to rounding
+// (tests/model_property_test.cpp checks it over random designs).
 #pragma once
 
 #include <cmath>
@@ -21,6 +32,11 @@
 
 #include "model/actuator_params.hpp"
 #include "model/aiding_force.hpp"
+#include "model/ball_screw.hpp"
+#include "model/diaphragm.hpp"
+#include "model/lever.hpp"
+#include "model/motor.hpp"
+#include "model/spring.hpp"
 #include "model/scalar.hpp"
 
 namespace clutchopt {
@@ -132,77 +148,136 @@ inline std::string OperatingValueError(OperatingVariable variable, double value)
   return "";
 }
 
+/// Where the lever stands, in every coordinate the quasi-static evaluation starts from.
+template <class T>
+struct LeverPosition {
+  T tangent;        ///< t = tan θ [1]
+  T lever_angle;    ///< θ [rad]
+  T motor_angle;    ///< θm [rad]
+  T piston_travel;  ///< lp [m]
+};
+
+/// The lever position where `variable` = value (SI), from t without a round trip through θ:
+/// the given coordinate is kept as given, the others follow from t by (14), (17); θ = atan t
+/// (or the given θ, whose tangent is taken once). k = screw travel per radian [m/rad].
+template <class T>
+LeverPosition<T> LeverPositionAt(const ActuatorParams<T>& p, const T& travel_per_radian, OperatingVariable variable,
+                                 const T& value) {
+  using std::atan;
+  using std::tan;
+  LeverPosition<T> at;
+  auto from_travel = [&](const T& travel) {
+    at.piston_travel = travel;
+    at.tangent = LeverTangentFromPistonTravel(p.lever, travel);
+    at.lever_angle = atan(at.tangent);
+    at.motor_angle = MotorAngleFromLeverTangent(p.lever, travel_per_radian, at.tangent);
+  };
+  switch (variable) {
+    case OperatingVariable::motor_angle:
+      at.motor_angle = value;
+      at.tangent = LeverTangentFromMotorAngle(p.lever, travel_per_radian, value);
+      at.lever_angle = atan(at.tangent);
+      at.piston_travel = PistonTravelFromLeverTangent(p.lever, at.tangent);
+      return at;
+    case OperatingVariable::lever_angle:
+      at.lever_angle = value;
+      at.tangent = tan(value);
+      at.motor_angle = MotorAngleFromLeverTangent(p.lever, travel_per_radian, at.tangent);
+      at.piston_travel = PistonTravelFromLeverTangent(p.lever, at.tangent);
+      return at;
+    case OperatingVariable::piston_travel:
+      from_travel(value);
+      return at;
+    case OperatingVariable::normal_force:
+      from_travel(PistonTravelForNormalForce(p.diaphragm, value));
+      return at;
+    case OperatingVariable::piston_force:
+      from_travel(PistonTravelForPistonForce(p.diaphragm, value));
+      return at;
+  }
+  throw std::invalid_argument("LeverPositionAt: bad operating variable");
+}
+
 /// θ [rad] at the operating point given by `variable` = value (SI).
 template <class T>
 T LeverAngleAt(const ActuatorParams<T>& p, OperatingVariable variable, const T& value) {
-  switch (variable) {
-    case OperatingVariable::motor_angle:
-      return LeverAngleFromMotorAngle(p.lever, ScrewTravelPerRadian(p.screw), value);
-    case OperatingVariable::lever_angle:
-      return value;
-    case OperatingVariable::piston_travel:
-      return LeverAngleFromPistonTravel(p.lever, value);
-    case OperatingVariable::normal_force:
-      return LeverAngleFromPistonTravel(p.lever, PistonTravelForNormalForce(p.diaphragm, value));
-    case OperatingVariable::piston_force:
-      return LeverAngleFromPistonTravel(p.lever, PistonTravelForPistonForce(p.diaphragm, value));
-  }
-  throw std::invalid_argument("LeverAngleAt: bad operating variable");
+  if (variable == OperatingVariable::lever_angle) return value;
+  return LeverPositionAt(p, ScrewTravelPerRadian(p.screw), variable, value).lever_angle;
+}
+
+/// Fm [N] that holds the lever at t = tan θ [1] against Fc, from (33) (see the top).
+template <class T>
+T SliderForceToHoldAtTangent(const ActuatorParams<T>& p, const T& lever_tangent) {
+  const LeverAngleFunctions<T> trig = LeverAngleFunctionsFromTangent(lever_tangent);
+  const T piston_force = PistonForce(p.diaphragm, PistonTravelFromLeverTangent(p.lever, lever_tangent));
+  const T spring_length = SpringLengthFromCosine(p.lever, trig.cosine);
+  const T spring_moment = SpringMomentFromLength(p.spring, p.lever, spring_length, trig.sine);
+  const T arm = PistonMomentArmFromCosineSquared(p.lever, p.piston_arm_model, trig.cosine_squared);
+  return (piston_force * arm - spring_moment) * trig.cosine_squared / p.lever.slider_arm;
 }
 
 /// Fm [N] that holds the lever at θ [rad] against Fc, from (33).
 template <class T>
 T SliderForceToHold(const ActuatorParams<T>& p, const T& lever_angle) {
-  using std::cos;
-  const T piston_force = PistonForce(p.diaphragm, PistonTravelFromLeverAngle(p.lever, lever_angle));
-  const T aiding = AidingForce(p.spring, p.lever, p.piston_arm_model, lever_angle);
-  const T c = cos(lever_angle);
-  return (piston_force - aiding) * PistonMomentArm(p.lever, p.piston_arm_model, lever_angle) * c * c /
-         p.lever.slider_arm;
+  using std::tan;
+  return SliderForceToHoldAtTangent(p, T(tan(lever_angle)));
 }
 
-/// Every quasi-static quantity at lever angle θ [rad].
+/// Every quasi-static quantity at the lever position `at` (LeverPositionAt), with the
+/// screw's derived parameters (DeriveScrewParams(p.screw)) given: the equations at the top.
 template <class T>
-QuasiStaticPoint<T> EvaluateQuasiStatic(const ActuatorParams<T>& p, const T& lever_angle) {
+QuasiStaticPoint<T> EvaluateQuasiStaticAtPosition(const ActuatorParams<T>& p, const DerivedScrewParams<T>& screw,
+                                                  const LeverPosition<T>& at) {
   using std::asin;
-  using std::atan;
-  using std::cos;
-  using std::tan;
   QuasiStaticPoint<T> q;
-  const T travel_per_radian = ScrewTravelPerRadian(p.screw);
-  q.lever_angle = lever_angle;
-  q.motor_angle = MotorAngleFromLeverAngle(p.lever, travel_per_radian, lever_angle);
-  q.piston_travel = PistonTravelFromLeverAngle(p.lever, lever_angle);
-  q.slider_travel = travel_per_radian * q.motor_angle;
-  q.spring_length = SpringLength(p.lever, lever_angle);
-  q.spring_angle = asin(SpringAngleSine(p.lever, lever_angle));
-  q.spring_force = SpringForce(p.spring, p.lever, lever_angle);
-  q.spring_moment = SpringMoment(p.spring, p.lever, lever_angle);
-  q.spring_energy = SpringEnergy(p.spring, p.lever, lever_angle);
-  q.aiding_force = AidingForce(p.spring, p.lever, p.piston_arm_model, lever_angle);
+  const LeverAngleFunctions<T> trig = LeverAngleFunctionsFromTangent(at.tangent);
+  q.lever_angle = at.lever_angle;
+  q.motor_angle = at.motor_angle;
+  q.piston_travel = at.piston_travel;
+  q.slider_travel = p.lever.slider_arm * at.tangent;  // k θm = l tan θ (14)
+  q.spring_length = SpringLengthFromCosine(p.lever, trig.cosine);
+  const T spring_angle_sine = SpringAngleSineFromLength(p.lever, q.spring_length, trig.sine);
+  q.spring_angle = asin(spring_angle_sine);
+  q.spring_force = SpringForceFromLength(p.spring, p.lever, q.spring_length);
+  q.spring_moment = q.spring_force * p.lever.spring_pivot_distance * spring_angle_sine;
+  q.spring_energy = SpringEnergyFromLength(p.spring, p.lever, q.spring_length);
+  const T arm = PistonMomentArmFromCosineSquared(p.lever, p.piston_arm_model, trig.cosine_squared);
+  q.aiding_force = q.spring_moment / arm;
   q.piston_force = PistonForce(p.diaphragm, q.piston_travel);
   q.piston_stiffness = PistonForceSlope(p.diaphragm, q.piston_travel);
   q.normal_force = NormalForce(p.diaphragm, q.piston_travel);
 
-  const T c = cos(lever_angle);
-  const T lever_ratio = PistonMomentArm(p.lever, p.piston_arm_model, lever_angle) * c * c / p.lever.slider_arm;
+  // arm cos²θ / l: l1 cos²θ / l as printed, l1 / l by virtual work (cos²θ cancels).
+  const T lever_ratio = p.piston_arm_model == PistonArmModel::virtual_work
+                            ? T(p.lever.piston_arm / p.lever.slider_arm)
+                            : T(p.lever.piston_arm * trig.cosine_squared / p.lever.slider_arm);
   q.slider_force = (q.piston_force - q.aiding_force) * lever_ratio;
-  q.motor_torque_engaging = MotorTorqueForSliderForce(p.screw, q.slider_force, ScrewMotion::engaging);
-  q.motor_torque_releasing = MotorTorqueForSliderForce(p.screw, q.slider_force, ScrewMotion::releasing);
-  q.motor_torque_frictionless = MotorTorqueForSliderForce(p.screw, q.slider_force, ScrewMotion::frictionless);
-  q.motor_torque_holding =
-      p.screw.acting_radius * q.slider_force * tan(p.screw.lead_angle - atan(p.screw.static_friction));
+  const T& tb = screw.lead_tangent;
+  q.motor_torque_engaging = MotorTorqueForSliderForceFromLeadTangent(p.screw, tb, q.slider_force, ScrewMotion::engaging);
+  q.motor_torque_releasing = MotorTorqueForSliderForceFromLeadTangent(p.screw, tb, q.slider_force, ScrewMotion::releasing);
+  q.motor_torque_frictionless = p.screw.acting_radius * q.slider_force * tb;
+  q.motor_torque_holding = p.screw.acting_radius * q.slider_force *
+                           ScrewTorqueRatioFromLeadTangent(tb, T(-p.screw.static_friction));  // tan(αb − atan μsk)
   q.motor_current_engaging = MotorCurrentForTorque(p.motor, q.motor_torque_engaging);
   q.motor_current_releasing = MotorCurrentForTorque(p.motor, q.motor_torque_releasing);
   q.motor_current_frictionless = MotorCurrentForTorque(p.motor, q.motor_torque_frictionless);
   q.motor_current_holding = MotorCurrentForTorque(p.motor, q.motor_torque_holding);
   const T slider_force_no_spring = q.piston_force * lever_ratio;
-  q.motor_torque_engaging_no_spring = MotorTorqueForSliderForce(p.screw, slider_force_no_spring, ScrewMotion::engaging);
+  q.motor_torque_engaging_no_spring =
+      MotorTorqueForSliderForceFromLeadTangent(p.screw, tb, slider_force_no_spring, ScrewMotion::engaging);
   q.motor_current_engaging_no_spring = MotorCurrentForTorque(p.motor, q.motor_torque_engaging_no_spring);
   q.torque_saving = ValueOf(q.piston_force) != 0.0 ? q.aiding_force / q.piston_force : T(0.0);
   q.fail_safe_margin = q.piston_force - q.aiding_force;
   q.current_margin = p.limits.current_limit - q.motor_current_engaging;
   return q;
+}
+
+/// Every quasi-static quantity at lever angle θ [rad].
+template <class T>
+QuasiStaticPoint<T> EvaluateQuasiStatic(const ActuatorParams<T>& p, const T& lever_angle) {
+  const DerivedScrewParams<T> screw = DeriveScrewParams(p.screw);
+  return EvaluateQuasiStaticAtPosition(
+      p, screw, LeverPositionAt(p, screw.travel_per_radian, OperatingVariable::lever_angle, lever_angle));
 }
 
 /// Extremes of the quasi-static quantities over the travel, for fail-safe and
@@ -221,11 +296,14 @@ struct TravelExtremes {
 template <class T>
 TravelExtremes<T> EvaluateOverTravel(const ActuatorParams<T>& p, int points = 201, const T* travel_end = nullptr) {
   const T end = travel_end ? *travel_end : p.diaphragm.valid_travel_max;
-  const T end_angle = MotorAngleFromLeverAngle(p.lever, ScrewTravelPerRadian(p.screw), LeverAngleFromPistonTravel(p.lever, end));
+  const DerivedScrewParams<T> screw = DeriveScrewParams(p.screw);
+  const T end_angle =
+      MotorAngleFromLeverTangent(p.lever, screw.travel_per_radian, LeverTangentFromPistonTravel(p.lever, end));
   TravelExtremes<T> e;
   for (int k = 0; k < points; ++k) {
     const T motor_angle = end_angle * T(double(k) / double(points - 1));
-    const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, motor_angle);
+    const auto q = EvaluateQuasiStaticAtPosition(
+        p, screw, LeverPositionAt(p, screw.travel_per_radian, OperatingVariable::motor_angle, motor_angle));
     // The open position (k = 0) has Fc = Fseq = 0: the margin there is 0 by definition, so
     // the minimum is taken over the points that press the diaphragm.
     if (k == 1 || (k > 1 && ValueOf(q.fail_safe_margin) < ValueOf(e.minimum_fail_safe_margin))) {
@@ -246,7 +324,8 @@ TravelExtremes<T> EvaluateOverTravel(const ActuatorParams<T>& p, int points = 20
 /// Every quasi-static quantity where `variable` = value [SI unit of the variable].
 template <class T>
 QuasiStaticPoint<T> EvaluateQuasiStaticAt(const ActuatorParams<T>& p, OperatingVariable variable, const T& value) {
-  return EvaluateQuasiStatic(p, LeverAngleAt(p, variable, value));
+  const DerivedScrewParams<T> screw = DeriveScrewParams(p.screw);
+  return EvaluateQuasiStaticAtPosition(p, screw, LeverPositionAt(p, screw.travel_per_radian, variable, value));
 }
 
 }  // namespace clutchopt

@@ -132,20 +132,14 @@ T KineticFrictionCoefficient(const BallScrewParams<T>& screw, const T& sliding_d
   return screw.kinetic_friction * SignOf(sliding_direction) * SignOf(slider_force);
 }
 
-/// (F1): tan(αb + atan μeff) [1], the screw's torque ratio Tmo / (rm Fm).
+/// (F1): tan(αb + atan μeff) [1], the screw's torque ratio Tmo / (rm Fm). From tan αb,
+/// computed once by the caller, the same by (S2): ScrewTorqueRatioFromLeadTangent
+/// (model/ball_screw.hpp), two operations instead of a tan and an atan for each μeff.
 template <class T>
 T ScrewTorqueRatio(const BallScrewParams<T>& screw, const T& friction_coefficient) {
   using std::atan;
   using std::tan;
   return tan(screw.lead_angle + atan(friction_coefficient));
-}
-
-/// (F1) from t = tan αb [1], computed once by the caller: by the tangent addition
-/// formula tan(αb + atan μ) = (t + μ) / (1 − μ t) (μ t < 1, see the top), two
-/// operations instead of a tan and an atan for each μeff of the right-hand side.
-template <class T>
-T ScrewTorqueRatioFromLeadTangent(const T& lead_tangent, const T& friction_coefficient) {
-  return (lead_tangent + friction_coefficient) / (T(1.0) - friction_coefficient * lead_tangent);
 }
 
 }  // namespace clutchopt

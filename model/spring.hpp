@@ -53,6 +53,19 @@ T SpringExtension(const LeverParams<T>& lever, const T& lever_angle) {
   return SpringLength(lever, lever_angle) - (lever.spring_pivot_distance - lever.spring_attachment_arm);
 }
 
+/// (11): Fs [N] from the spring length ls [m] (SpringLength): the same expression as
+/// SpringForce, for a caller that has ls already.
+template <class T>
+T SpringForceFromLength(const SpringParams<T>& spring, const LeverParams<T>& lever, const T& spring_length) {
+  return spring.preload - spring.stiffness * (spring_length - (lever.spring_pivot_distance - lever.spring_attachment_arm));
+}
+
+/// (13): sin α = l0 sin θ / ls [1] from ls [m] and sin θ [1] (SpringAngleSine without θ).
+template <class T>
+T SpringAngleSineFromLength(const LeverParams<T>& lever, const T& spring_length, const T& lever_sine) {
+  return lever.spring_attachment_arm * lever_sine / spring_length;
+}
+
 /// (11): Fs [N], positive in compression (pushing B away from D).
 template <class T>
 T SpringForce(const SpringParams<T>& spring, const LeverParams<T>& lever, const T& lever_angle) {

@@ -89,7 +89,7 @@ bool QuasiStaticDesignProblem::Compute(std::span<const T> x, T& objective, std::
   std::vector<QuasiStaticPoint<T>> points;
   points.reserve(fractions_.size());
   for (double u : fractions_)
-    points.push_back(EvaluateQuasiStatic(p, LeverAngleFromPistonTravel(p.lever, T(target_travel * T(u)))));
+    points.push_back(EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, T(target_travel * T(u))));
 
   std::size_t c = 0;
   switch (spec_.objective.measure) {
@@ -344,7 +344,7 @@ TravelMinimum MinimumOverTravel(const ActuatorParams<double>& p,
                                 const std::function<double(const QuasiStaticPoint<double>&)>& quantity,
                                 double travel_begin, double travel_end, int sweep_points) {
   if (sweep_points < 3) throw std::invalid_argument("MinimumOverTravel: sweep_points must be >= 3");
-  const auto value_at = [&](double lp) { return quantity(EvaluateQuasiStatic(p, LeverAngleFromPistonTravel(p.lever, lp))); };
+  const auto value_at = [&](double lp) { return quantity(EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, lp)); };
   TravelMinimum best{value_at(travel_begin), travel_begin};
   if (!(travel_end > travel_begin)) return best;
   std::vector<double> travel(static_cast<std::size_t>(sweep_points)), value(travel.size());
@@ -390,7 +390,7 @@ DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double targ
   QuasiStaticPoint<double> previous{};
   for (int k = 0; k < points; ++k) {
     const double lp = d.piston_travel_at_target_m * double(k) / double(points - 1);
-    const auto q = EvaluateQuasiStatic(p, LeverAngleFromPistonTravel(p.lever, lp));
+    const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, lp);
     d.peak_motor_torque_engaging_Nm = std::max(d.peak_motor_torque_engaging_Nm, std::abs(q.motor_torque_engaging));
     d.peak_motor_current_engaging_A = std::max(d.peak_motor_current_engaging_A, std::abs(q.motor_current_engaging));
     d.min_spring_force_N = std::min(d.min_spring_force_N, q.spring_force);

@@ -88,7 +88,7 @@ struct TravelMinimum {
   double piston_travel_m = 0.0;  ///< lp where it occurs [m]
 };
 
-/// The exact minimum of q(lp) = quantity(EvaluateQuasiStatic at θ = atan(lp / l1)) over
+/// The exact minimum of q(lp) = quantity(EvaluateQuasiStaticAt the piston travel lp) over
 /// [travel_begin, travel_end] [m], both ends included: a sweep of `sweep_points` equally
 /// spaced travels (ends exact) finds the candidate brackets (every interior local minimum
 /// of the sweep, and the first and last interval), Brent's method

@@ -26,6 +26,7 @@
 #include "model/actuator_dynamics.hpp"
 #include "model/quasi_static.hpp"
 #include "tests/model_test_support.hpp"
+#include "tests/support/quasi_static_through_angle.hpp"
 
 namespace model_property_test {  // each test file in its own namespace (unity batches)
 
@@ -430,7 +431,10 @@ TEST_CASE("property: quasi-static outputs equal an independent implementation of
     PROPERTY_NEAR(q.lever_angle, r.lever_angle, angle_tolerance * std::abs(r.lever_angle));
     PROPERTY_NEAR(q.motor_angle, r.motor_angle, 1e-12 * std::abs(r.motor_angle));
     PROPERTY_NEAR(q.piston_travel, r.piston_travel, 1e-12 * std::abs(r.piston_travel));
-    PROPERTY_NEAR(q.spring_length, r.spring_length, 1e-12 * r.spring_length);
+    // (12) is ill-conditioned where l0 ≈ l2 and θ ≈ 0 (ls ≪ l2): the model's cos θ from
+    // tan θ (T1) and the reference's cos(atan(lp / l1)) may differ by an ulp, which ls
+    // carries times 8 (l2 + l0)² / ls² (the reference's spring_length_magnitude).
+    PROPERTY_NEAR(q.spring_length, r.spring_length, 1e-12 * r.spring_length + 1e-9 * (r.spring_length_magnitude - r.spring_length));
     PROPERTY_NEAR(q.spring_force, r.spring_force, 1e-9 * r.spring_force_magnitude);
     PROPERTY_NEAR(q.spring_moment, r.spring_moment, 1e-9 * r.spring_force_magnitude * c.params.lever.spring_pivot_distance * r.sin_alpha);
     PROPERTY_NEAR(q.spring_energy, r.spring_energy, 1e-9 * r.spring_energy_magnitude);
@@ -805,6 +809,72 @@ TEST_CASE("property: outputs are continuous across Fm = 0 - the kiss point and F
 constexpr int kJetSize = 40;
 using JetN = ceres::Jet<double, kJetSize>;
 
+TEST_CASE("property: the tangent form of the quasi-static model equals its composed theta form", "[property][tangent]") {
+  // model/quasi_static.hpp evaluates through t = tan θ and tan αb ((T1), (S2)); the former
+  // implementation, kept in tests/support/quasi_static_through_angle.hpp, turns every
+  // operating variable into θ and composes the single-purpose functions of θ (tan, cos,
+  // sin, tan(αb ± atan μ)). Both must agree to 1e-12 of each output's rounding scale
+  // (OutputScales with its floors weighted for 1e-12), plus what the θ form's round trip
+  // lp → θ → lp costs it: a relative error of lp of 4 eps (1 + θ tan θ), times the output's
+  // slope in lp.
+  const std::vector<std::string> names = QuasiStaticOutputNames();
+  double largest = 0.0;  // largest |tangent − θ form| / (1e-12 scale) seen
+  std::string largest_name;
+  CheckProperty("tangent form = theta form", kQuasiStaticDesigns, [&] {
+    const QuasiStaticCase c = *QuasiStaticCases();
+    RC_PRE(IsValid(c.params));
+    const double lp = c.piston_travel();
+    const Reference r = ReferenceAt(c.params, lp);
+    const int choice = *rc::gen::inRange(0, 4);
+    OperatingVariable variable = OperatingVariable::piston_travel;
+    double value = lp;
+    if (choice == 0) variable = OperatingVariable::motor_angle, value = r.motor_angle;
+    if (choice == 1) variable = OperatingVariable::lever_angle, value = r.lever_angle;
+    if (choice == 3 && lp > c.params.diaphragm.kiss_point) {
+      const double fn = NormalForce(c.params.diaphragm, lp);
+      if (fn > 0.0 && std::isfinite(fn)) variable = OperatingVariable::normal_force, value = fn;
+    }
+    RC_TAG(int(variable));
+    auto outputs = [](QuasiStaticPoint<double> q) {
+      std::vector<double> out;
+      VisitOutputs(q, [&](const char*, double& x) { out.push_back(x); });
+      return out;
+    };
+    std::vector<double> tangent_form, theta_form;
+    try {
+      tangent_form = outputs(EvaluateQuasiStaticAt(c.params, variable, value));
+    } catch (const std::domain_error&) {
+      RC_DISCARD("the target force is not reached");
+    }
+    theta_form = outputs(reference::EvaluateQuasiStaticAtThroughAngle(c.params, variable, value));
+    const double lp0 = theta_form[2];
+    const std::vector<double> scales = OutputScales(c.params, lp0, 1e12);
+    std::vector<double> travel_noise(names.size(), 0.0);
+    if (lp0 > 0.0) {
+      const auto plus = OutputsAt(c.params, lp0 * (1.0 + 1e-6)), minus = OutputsAt(c.params, lp0 * (1.0 - 1e-6));
+      const double theta = std::atan(lp0 / c.params.lever.piston_arm);
+      const double relative = 4.0 * kEpsilon * (1.0 + theta * std::tan(theta));
+      for (std::size_t o = 0; o < names.size(); ++o)
+        travel_noise[o] = std::abs(plus[o] - minus[o]) / 2e-6 * relative;  // |slope| · lp · relative
+    }
+    for (std::size_t o = 0; o < names.size(); ++o) {
+      if (!std::isfinite(theta_form[o]) && !std::isfinite(tangent_form[o])) continue;
+      const double tolerance = 1e-12 * scales[o] + (std::isfinite(travel_noise[o]) ? travel_noise[o] : 0.0);
+      const double difference = std::abs(tangent_form[o] - theta_form[o]);
+      const double in_scale_units = difference / (1e-12 * scales[o] + 1e-300);
+      if (difference > 1e-300 && in_scale_units > largest) largest = in_scale_units, largest_name = names[o];
+      if (!(difference <= tolerance + 1e-300)) {
+        RC_LOG() << names[o] << ": tangent form " << tangent_form[o] << ", theta form " << theta_form[o] << " (difference "
+                 << difference << ", tolerance " << tolerance << "), operating variable " << int(variable) << " = " << value
+                 << "\n";
+        RC_FAIL(names[o] + " differs between the tangent and the theta form");
+      }
+    }
+  });
+  std::cout << "tangent form vs theta form: largest difference " << largest << " x 1e-12 of the scale (" << largest_name
+            << ")\n";
+}
+
 TEST_CASE("property: Jet gradients equal central differences at random designs", "[property][gradient]") {
   // Every output's derivative with respect to every parameter and the operating value
   // (motor angle, lever angle, piston travel or a target clamp force), Richardson-checked
@@ -816,9 +886,9 @@ TEST_CASE("property: Jet gradients equal central differences at random designs",
     RC_PRE(IsValid(c.params));
     const int choice = *rc::gen::inRange(0, 4);
     const double lp = c.piston_travel();
-    // Lever angles within 0.01 rad of π/2 (lp > 100 l1) are left out: every operating
-    // variable passes through θ = atan(lp / l1) and back (tan, cos near π/2 keep a relative
-    // error of eps θ tan θ), and the central differences there are rounding noise.
+    // Lever angles within 0.01 rad of π/2 (lp > 100 l1) are left out: a given lever angle
+    // passes through tan θ (a relative error of eps θ tan θ near π/2), and the central
+    // differences there are rounding noise.
     RC_PRE(lp <= 100.0 * c.params.lever.piston_arm);
     OperatingVariable variable = OperatingVariable::piston_travel;
     double value = lp;
@@ -865,8 +935,9 @@ TEST_CASE("property: Jet gradients equal central differences at random designs",
     const double lp0 = (*at)[2];
     const auto scales = OutputScales(base, lp0, 1e13);
     const Reference base_reference = ReferenceAt(base, lp0);
-    // Every output passes through lp = l1 tan θ with θ = atan(lp / l1): a relative error of
-    // lp of a few eps (1 + θ tan θ), which an output carries times its slope in lp.
+    // A lever-angle input passes through lp = l1 tan θ: a relative error of lp of a few eps
+    // (1 + θ tan θ), which an output carries times its slope in lp (kept for every input:
+    // a bound, not an estimate).
     std::vector<double> travel_noise(names.size(), 0.0), travel_slope(names.size(), 0.0);
     if (lp0 > 0.0) {
       const auto plus = EvaluateQuasiStaticAt(base, OperatingVariable::piston_travel, lp0 * (1.0 + 1e-6));
