@@ -193,19 +193,38 @@ void BM_CvodeAdams(benchmark::State& state) {
 }
 BENCHMARK(BM_CvodeAdams)->ArgName("rtol_exp")->Arg(6)->Unit(benchmark::kMillisecond);
 
+// One right-hand side as the integrators evaluate it: Prepare()d (tan αb derived once).
 template <class T>
 void BM_RightHandSide(benchmark::State& state) {
   const ForceAidedSystem<T> system = CastSystem<T>(ForceAidedSystem<double>{});
+  const auto prepared = system.Prepare();
   auto x = system.InitialState(T(20.0));
   x[1] = T(30.0);
   x[2] = T(2.0);
   std::array<T, kClosedLoopStateSize> rate;
   for (auto _ : state) {
-    system.Derivative(x, T(36.0), T(0.0), rate);
-    benchmark::DoNotOptimize(rate);
+    prepared.Derivative(x, T(36.0), T(0.0), rate);
+    const auto& computed = rate;  // const: see bench_quasi_static.cpp on DoNotOptimize
+    benchmark::DoNotOptimize(computed);
+    x[1] = T(30.0) + T(1e-300) * rate[1];  // the next call depends on this one: nothing hoisted
+  }
+}
+// The same through ForceAidedSystem::Derivative, which derives tan αb at every call.
+void BM_RightHandSideDerivingEachCall(benchmark::State& state) {
+  const ForceAidedSystem<double> system = CastSystem<double>(ForceAidedSystem<double>{});  // not constants to fold
+  auto x = system.InitialState(20.0);
+  x[1] = 30.0;
+  x[2] = 2.0;
+  std::array<double, kClosedLoopStateSize> rate;
+  for (auto _ : state) {
+    system.Derivative(x, 36.0, 0.0, rate);
+    const auto& computed = rate;
+    benchmark::DoNotOptimize(computed);
+    x[1] = 30.0 + 1e-300 * rate[1];  // the next call depends on this one: nothing hoisted
   }
 }
 BENCHMARK_TEMPLATE(BM_RightHandSide, double);
+BENCHMARK(BM_RightHandSideDerivingEachCall);
 BENCHMARK_TEMPLATE(BM_RightHandSide, ceres::Jet<double, 7>);
 BENCHMARK_TEMPLATE(BM_RightHandSide, ceres::Jet<double, 8>);
 
@@ -249,6 +268,7 @@ BENCHMARK(BM_Rk4JetGradientOfItae)->Unit(benchmark::kMillisecond);
 // to each 1 ms sample (CV_NORMAL, stop time at the end) and Fn computed there.
 struct MinimalLoop {
   ForceAidedSystem<double> system;
+  DerivedScrewParams<double> screw = DeriveScrewParams(system.actuator.screw);  // tan αb once
   double command = 36.0;
   static int Rhs(realtype, N_Vector y, N_Vector ydot, void* user) {
     const auto* self = static_cast<const MinimalLoop*>(user);
@@ -259,7 +279,8 @@ struct MinimalLoop {
     const auto& s = self->system;
     const ControllerOutput<double> c =
         EvaluateController(s.controller, s.actuator.limits, s.saturation, state, self->command, plant.motor_angle, plant.current);
-    const ActuatorForces<double> f = EvaluateActuatorForces(s.actuator, s.dynamics, plant, ActuatorInput<double>{c.voltage, 0.0});
+    const ActuatorForces<double> f =
+        EvaluateActuatorForces(s.actuator, self->screw, s.dynamics, plant, ActuatorInput<double>{c.voltage, 0.0});
     r[0] = plant.motor_speed, r[1] = f.motor_acceleration, r[2] = f.current_rate;
     r[3] = c.rate.position_error_integral, r[4] = c.rate.filtered_motor_angle, r[5] = c.rate.current_error_integral;
     return 0;
@@ -290,8 +311,9 @@ void BM_MinimalCvodeProgram(benchmark::State& state) {
       if (k > 0) CVode(memory, 1e-3 * k, y, &t, CV_NORMAL);
       const double* x = N_VGetArrayPointer(y);
       fn[static_cast<std::size_t>(k)] =
-          EvaluateActuatorForces(loop.system.actuator, loop.system.dynamics, ActuatorState<double>{x[0], x[1], x[2]},
-                                 ActuatorInput<double>{}).normal_force;
+          EvaluateActuatorForces(loop.system.actuator, loop.screw, loop.system.dynamics,
+                                 ActuatorState<double>{x[0], x[1], x[2]}, ActuatorInput<double>{})
+              .normal_force;
     }
     CVodeGetNumSteps(memory, &steps);
     benchmark::DoNotOptimize(fn.back());

@@ -219,20 +219,23 @@ enum class ForceDetail {
   rates,
 };
 
-/// (D1)-(D2) and everything computed on the way. The lever's cos θ and sin θ, the
-/// spring length and the speed part of the smooth friction law are computed once and
-/// shared (the spring length and friction the same values as the single-purpose
-/// functions bit for bit; lp, cos θ and sin θ from tan θ, to rounding).
+/// (D1)-(D2) and everything computed on the way, with the screw's derived parameters
+/// `screw` = DeriveScrewParams(p.screw) given (computed once by a caller that evaluates the
+/// right-hand side many times at the same parameters: tan αb, from which every
+/// tan(αb + atan μ) follows). The lever's cos θ and sin θ, the spring length and the speed
+/// part of the smooth friction law are computed once and shared (the spring length and
+/// friction the same values as the single-purpose functions bit for bit; lp, cos θ and
+/// sin θ from tan θ, to rounding).
 template <class T>
-ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const DynamicsParams<T>& d,
-                                         const ActuatorState<T>& x, const ActuatorInput<T>& u,
-                                         ForceDetail detail = ForceDetail::everything) {
+ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const DerivedScrewParams<T>& screw,
+                                         const DynamicsParams<T>& d, const ActuatorState<T>& x,
+                                         const ActuatorInput<T>& u, ForceDetail detail = ForceDetail::everything) {
   using std::atan;
   using std::sqrt;
   using std::tan;
   ActuatorForces<T> f;
-  f.lead_tangent = LeadTangent(p.screw);               // once per call: every tan(αb + atan μ) follows from it
-  const T k = p.screw.acting_radius * f.lead_tangent;  // ScrewTravelPerRadian [m/rad]
+  f.lead_tangent = screw.lead_tangent;
+  const T& k = screw.travel_per_radian;  // ScrewTravelPerRadian [m/rad]
   // (14), (17) through t = tan θ = k θm / l: θ = atan t (LeverAngleFromMotorAngle, bit for
   // bit), lp = l1 t, cos θ = 1/√(1 + t²), sin θ = t cos θ — the values of lp, cos θ and
   // sin θ from θ by the single-purpose functions up to rounding (a few ulp), for one sqrt
@@ -336,6 +339,14 @@ ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const Dynam
   f.motor_load_torque = p.screw.acting_radius * ratio * f.slider_force;
   f.current_rate = MotorCurrentRate(p.motor, u.voltage, x.current, x.motor_speed);
   return f;
+}
+
+/// The same, deriving the screw's parameters (one tan αb) at every call.
+template <class T>
+ActuatorForces<T> EvaluateActuatorForces(const ActuatorParams<T>& p, const DynamicsParams<T>& d,
+                                         const ActuatorState<T>& x, const ActuatorInput<T>& u,
+                                         ForceDetail detail = ForceDetail::everything) {
+  return EvaluateActuatorForces(p, DeriveScrewParams(p.screw), d, x, u, detail);
 }
 
 /// The right-hand side dx/dt of the actuator plant, (D1)-(D2).

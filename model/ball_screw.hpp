@@ -28,11 +28,7 @@
 // The screw is back-drivable when μsk < tan αb (paper: 0.10 < 0.159).
 #pragma once
 
-#include <bit>
 #include <cmath>
-#include <cstdint>
-#include <limits>
-#include <type_traits>
 
 #include "model/field_info.hpp"
 #include "model/scalar.hpp"
@@ -74,7 +70,9 @@ T ScrewTravelPerRadian(const BallScrewParams<T>& p) {
 }
 
 /// Quantities of the screw that follow from its parameters alone, derived once by
-/// DeriveScrewParams for a caller that evaluates the screw at many points.
+/// DeriveScrewParams for a caller that evaluates the screw at many points (a sweep over
+/// the travel, an integration's right-hand sides): the model keeps no state of its own,
+/// so the caller holds them beside the parameters they came from.
 template <class T>
 struct DerivedScrewParams {
   T lead_tangent;        ///< tb = tan αb [1]
@@ -95,25 +93,6 @@ DerivedScrewParams<T> DeriveScrewParams(const BallScrewParams<T>& p) {
 template <class T>
 T ScrewTorqueRatioFromLeadTangent(const T& lead_tangent, const T& friction_coefficient) {
   return (lead_tangent + friction_coefficient) / (T(1.0) - friction_coefficient * lead_tangent);
-}
-
-/// tan αb [1]. For T = double the last lead angle and its tangent are remembered per
-/// thread (compared bit for bit, so the value is exactly tan αb): the dynamics ask for it
-/// at every right-hand side with the same αb (a double right-hand side 92 → 79 ns with
-/// it). A Jet's αb may carry derivatives: computed every time.
-template <class T>
-T LeadTangent(const BallScrewParams<T>& p) {
-  using std::tan;
-  if constexpr (std::is_same_v<T, double>) {
-    thread_local std::uint64_t remembered_angle =
-        std::bit_cast<std::uint64_t>(std::numeric_limits<double>::quiet_NaN());
-    thread_local double remembered_tangent = std::numeric_limits<double>::quiet_NaN();
-    const std::uint64_t angle = std::bit_cast<std::uint64_t>(p.lead_angle);
-    if (angle != remembered_angle) remembered_tangent = tan(p.lead_angle), remembered_angle = angle;
-    return remembered_tangent;
-  } else {
-    return tan(p.lead_angle);
-  }
 }
 
 /// Tmo = rm Fm tan(αb + atan(σ μBk)) [N·m], σ = s · sign(Fm) (S1): motor torque that

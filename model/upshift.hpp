@@ -320,11 +320,12 @@ void SetDriveline(FlatState<T>& y, const DrivelineState<T>& x) {
   y[4] = x.final_drive_angle, y[5] = x.final_drive_speed, y[6] = x.vehicle_angle, y[7] = x.vehicle_speed;
 }
 
-/// Rates of one actuator slot and its motor quantities, for either actuator model.
+/// Rates of one actuator slot and its motor quantities, for either actuator model;
+/// `screw` = DeriveScrewParams(a.screw), derived once for the whole simulation.
 template <class T>
 MotorPoint<T> ActuatorSlotRates(const UpshiftParams<T>& p, const UpshiftSettings& settings, const ActuatorParams<T>& a,
-                                const T& top_speed, const T& command, const FlatState<T>& y, std::size_t slot,
-                                FlatState<T>& d) {
+                                const DerivedScrewParams<T>& screw, const T& top_speed, const T& command,
+                                const FlatState<T>& y, std::size_t slot, FlatState<T>& d) {
   using std::tanh;
   const T& angle = y[slot];
   const T& speed = y[slot + 1];
@@ -347,7 +348,7 @@ MotorPoint<T> ActuatorSlotRates(const UpshiftParams<T>& p, const UpshiftSettings
     const ControllerOutput<T> c =
         EvaluateController(p.controller, a.limits, settings.saturation, cs, command, plant.motor_angle, plant.current);
     const ActuatorInput<T> u{c.voltage, T(0.0)};
-    const ActuatorForces<T> f = EvaluateActuatorForces(a, p.dynamics, plant, u);
+    const ActuatorForces<T> f = EvaluateActuatorForces(a, screw, p.dynamics, plant, u);
     d[slot] = speed;
     d[slot + 1] = f.motor_acceleration;
     d[slot + 2] = f.current_rate;
@@ -407,6 +408,7 @@ UpshiftResult<T> SimulateUpshift(const UpshiftParams<T>& p, const UpshiftSetting
   no_spring.spring.preload = T(0.0);
   no_spring.spring.stiffness = T(0.0);
   const ActuatorParams<T>* actuators[3] = {&p.actuator, &p.actuator, &no_spring};
+  const DerivedScrewParams<T> screw = DeriveScrewParams(p.actuator.screw);  // the three share the screw
   const T top_speed = p.motion.speed_fraction * p.actuator.limits.supply_voltage / p.actuator.motor.back_emf_constant;
 
   // Initial state: locked in 1st, accelerating at the shift throttle; it starts earlier
@@ -450,7 +452,7 @@ UpshiftResult<T> SimulateUpshift(const UpshiftParams<T>& p, const UpshiftSetting
     FlatState<T> d{};
     MotorPoint<T> motors[3];
     for (int k = 0; k < 3; ++k)
-      motors[k] = ActuatorSlotRates(p, settings, *actuators[k], top_speed, commands[k], s, kActuatorSlot[k], d);
+      motors[k] = ActuatorSlotRates(p, settings, *actuators[k], screw, top_speed, commands[k], s, kActuatorSlot[k], d);
     const DrivelineState<T> x = Driveline(s);
     DrivelineInput<T> u;
     u.engine_torque = EngineTorque(p.engine, x.engine_speed);

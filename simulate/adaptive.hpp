@@ -27,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "simulate/prepared_system.hpp"
 #include "simulate/scenario.hpp"
 
 namespace clutchopt {
@@ -179,6 +180,7 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
                                     const typename System::StateVector* initial_state = nullptr) {
   CheckScenario(scenario);
   constexpr std::size_t n = System::kStateSize;
+  const auto prepared = PrepareSystem(system);  // the parameters' derived quantities once
   const TimeGrid grid = MakeTimeGrid(scenario);
   Trajectory<double> trajectory;
   trajectory.integrator = "cvode";
@@ -225,7 +227,7 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
     segment_end = next_event_after(t0);
     if (options.skip_equilibrium_segments) {
       std::array<double, System::kStateSize> rate;
-      system.Derivative(x, command, disturbance, rate);
+      prepared.Derivative(x, command, disturbance, rate);
       ++equilibrium_checks;
       // (Without the energies only the integrated rates count: a held current dissipates.)
       at_equilibrium = without_energies
@@ -237,22 +239,22 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
       frame = x;
       for (std::size_t k = 0; k < dynamic.size(); ++k) dynamic_state[k] = x[dynamic[k]];
       solver.Restart(t0, dynamic_state.data(),
-                     [&system, &command, &disturbance, &dynamic, &frame](const double* state, double* rate) {
+                     [&prepared, &command, &disturbance, &dynamic, &frame](const double* state, double* rate) {
                        std::array<double, System::kStateSize> in = frame, out;
                        for (std::size_t k = 0; k < dynamic.size(); ++k) in[dynamic[k]] = state[k];
-                       if constexpr (requires { system.Derivative(in, command, disturbance, out, false); })
-                         system.Derivative(in, command, disturbance, out, false);  // no power flows
+                       if constexpr (requires { prepared.Derivative(in, command, disturbance, out, false); })
+                         prepared.Derivative(in, command, disturbance, out, false);  // no power flows
                        else
-                         system.Derivative(in, command, disturbance, out);
+                         prepared.Derivative(in, command, disturbance, out);
                        for (std::size_t k = 0; k < dynamic.size(); ++k) rate[k] = out[dynamic[k]];
                      });
       return;
     }
     if (!split) {
-      solver.Restart(t0, x.data(), [&system, &command, &disturbance](const double* state, double* rate) {
+      solver.Restart(t0, x.data(), [&prepared, &command, &disturbance](const double* state, double* rate) {
         std::array<double, System::kStateSize> in, out;
         std::copy(state, state + n, in.begin());
-        system.Derivative(in, command, disturbance, out);
+        prepared.Derivative(in, command, disturbance, out);
         std::copy(out.begin(), out.end(), rate);
       });
       return;
@@ -262,17 +264,17 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
     for (std::size_t k = 0; k < quadratures.size(); ++k) quadrature_state[k] = x[quadratures[k]];
     solver.Restart(
         t0, dynamic_state.data(),
-        [&system, &command, &disturbance, &dynamic, &frame](const double* state, double* rate) {
+        [&prepared, &command, &disturbance, &dynamic, &frame](const double* state, double* rate) {
           std::array<double, System::kStateSize> in = frame, out;
           for (std::size_t k = 0; k < dynamic.size(); ++k) in[dynamic[k]] = state[k];
-          system.Derivative(in, command, disturbance, out);
+          prepared.Derivative(in, command, disturbance, out);
           for (std::size_t k = 0; k < dynamic.size(); ++k) rate[k] = out[dynamic[k]];
         },
         quadrature_state.data(),
-        [&system, &command, &disturbance, &dynamic, &quadratures, &frame](const double* state, double* rate) {
+        [&prepared, &command, &disturbance, &dynamic, &quadratures, &frame](const double* state, double* rate) {
           std::array<double, System::kStateSize> in = frame, out;
           for (std::size_t k = 0; k < dynamic.size(); ++k) in[dynamic[k]] = state[k];
-          system.Derivative(in, command, disturbance, out);
+          prepared.Derivative(in, command, disturbance, out);
           for (std::size_t k = 0; k < quadratures.size(); ++k) rate[k] = out[quadratures[k]];
         });
   };
@@ -306,9 +308,9 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
         const auto previous = trajectory.outputs.back();
         trajectory.outputs.push_back(previous);
       } else if (options.force_outputs) {
-        trajectory.outputs.push_back(system.Outputs(x, command, disturbance));
-      } else if constexpr (requires { system.KinematicOutputs(x, command, disturbance); }) {
-        trajectory.outputs.push_back(system.KinematicOutputs(x, command, disturbance));
+        trajectory.outputs.push_back(prepared.Outputs(x, command, disturbance));
+      } else if constexpr (requires { prepared.KinematicOutputs(x, command, disturbance); }) {
+        trajectory.outputs.push_back(prepared.KinematicOutputs(x, command, disturbance));
       } else {
         throw std::invalid_argument("SimulateAdaptive: force_outputs = false needs a System with KinematicOutputs");
       }

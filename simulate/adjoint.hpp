@@ -252,6 +252,9 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(
 
   const ForceAidedSystem<double> plain = CastSystem<double>(system);
   const ForceAidedSystem<Big> lifted = adjoint_detail::LiftSystem<Big>(system, kDynamic);
+  // Their right-hand sides with the parameters' derived quantities computed once.
+  const auto plain_prepared = plain.Prepare();
+  const auto lifted_prepared = lifted.Prepare();
   const typename System::StateVector start =
       initial_state ? *initial_state : system.InitialState(Jet(scenario.initial_motor_angle_rad));
 
@@ -349,7 +352,7 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(
     solver.Restart(segment.begin, x.data(), [&, command, disturbance](const double* state, double* rate) {
       for (int i = 0; i < kDynamic; ++i) frame[dynamic[i]] = state[i];
       std::array<double, n> out;
-      plain.Derivative(frame, command, disturbance, out, false);
+      plain_prepared.Derivative(frame, command, disturbance, out, false);
       for (int i = 0; i < kDynamic; ++i) rate[i] = out[dynamic[i]];
     });
     auto full_state = [&](const double* state) {
@@ -463,7 +466,7 @@ AdjointGradient<Jet> AdjointGradientOfIntegral(
       entry.v[i] = 1.0;
     }
     typename ForceAidedSystem<Big>::StateVector out;
-    lifted.Derivative(in, current->lifted_command, current->lifted_disturbance, out, false);
+    lifted_prepared.Derivative(in, current->lifted_command, current->lifted_disturbance, out, false);
     for (int r = 0; r < kDynamic; ++r) {
       const Big& rate = out[dynamic[r]];
       for (int c = 0; c < kDynamic; ++c) point.jacobian[r * kDynamic + c] = rate.v[c];

@@ -171,15 +171,48 @@ struct ForceAidedSystem {
     return T(value);
   }
 
+  /// Derivative, Outputs and KinematicOutputs with the quantities derived from the
+  /// parameters (DeriveScrewParams: tan αb) computed once, by Prepare, for an integrator
+  /// that evaluates them many times at the same parameters; the same values bit for bit.
+  /// Refers to the system it came from: valid while that lives, unchanged.
+  struct Prepared {
+    const ForceAidedSystem* system;
+    DerivedScrewParams<T> screw;
+    CLUTCHOPT_FLATTEN void Derivative(const StateVector& packed, const T& motor_angle_command,
+                                      const T& disturbance_force, StateVector& rate_packed,
+                                      bool energy_rates = true) const {
+      system->DerivativeWith(screw, packed, motor_angle_command, disturbance_force, rate_packed, energy_rates);
+    }
+    CLUTCHOPT_FLATTEN SampleOutputs<T> Outputs(const StateVector& packed, const T& motor_angle_command,
+                                               const T& disturbance_force) const {
+      return system->OutputsWith(screw, packed, motor_angle_command, disturbance_force);
+    }
+    CLUTCHOPT_FLATTEN SampleOutputs<T> KinematicOutputs(const StateVector& packed, const T& motor_angle_command,
+                                                        const T& disturbance_force) const {
+      return system->KinematicOutputsWith(screw, packed, motor_angle_command, disturbance_force);
+    }
+  };
+
+  Prepared Prepare() const { return Prepared{this, DeriveScrewParams(actuator.screw)}; }
+
   /// dX/dt. With energy_rates = false the energy rates are left zero and not computed
   /// (no other rate depends on them: for a caller that does not integrate the energies).
-  CLUTCHOPT_FLATTEN void Derivative(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force,
-                                    StateVector& rate_packed, bool energy_rates = true) const {
+  /// Derives the screw's parameters at every call; an integrator uses Prepare().
+  void Derivative(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force,
+                  StateVector& rate_packed, bool energy_rates = true) const {
+    DerivativeWith(DeriveScrewParams(actuator.screw), packed, motor_angle_command, disturbance_force, rate_packed,
+                   energy_rates);
+  }
+
+  /// Derivative with the screw's derived parameters given (Prepared::Derivative).
+  CLUTCHOPT_FLATTEN void DerivativeWith(const DerivedScrewParams<T>& screw, const StateVector& packed,
+                                        const T& motor_angle_command, const T& disturbance_force,
+                                        StateVector& rate_packed, bool energy_rates = true) const {
     const ClosedLoopState<T> s = UnpackState(packed);
     const ControllerOutput<T> c = EvaluateController(controller, actuator.limits, saturation, s.controller,
                                                      motor_angle_command, s.plant.motor_angle, s.plant.current);
     const ActuatorInput<T> u{c.voltage, disturbance_force};
-    const ActuatorForces<T> f = EvaluateActuatorForces(actuator, dynamics, s.plant, u, ForceDetail::rates);
+    const ActuatorForces<T> f = EvaluateActuatorForces(actuator, screw, dynamics, s.plant, u, ForceDetail::rates);
     ClosedLoopState<T> r;
     r.plant.motor_angle = s.plant.motor_speed;
     r.plant.motor_speed = f.motor_acceleration;
@@ -202,13 +235,18 @@ struct ForceAidedSystem {
     rate_packed = PackState(r);
   }
 
-  CLUTCHOPT_FLATTEN SampleOutputs<T> Outputs(const StateVector& packed, const T& motor_angle_command,
-                                             const T& disturbance_force) const {
+  SampleOutputs<T> Outputs(const StateVector& packed, const T& motor_angle_command, const T& disturbance_force) const {
+    return OutputsWith(DeriveScrewParams(actuator.screw), packed, motor_angle_command, disturbance_force);
+  }
+
+  /// Outputs with the screw's derived parameters given (Prepared::Outputs).
+  CLUTCHOPT_FLATTEN SampleOutputs<T> OutputsWith(const DerivedScrewParams<T>& screw, const StateVector& packed,
+                                                 const T& motor_angle_command, const T& disturbance_force) const {
     const ClosedLoopState<T> s = UnpackState(packed);
     const ControllerOutput<T> c = EvaluateController(controller, actuator.limits, saturation, s.controller,
                                                      motor_angle_command, s.plant.motor_angle, s.plant.current);
     const ActuatorInput<T> u{c.voltage, disturbance_force};
-    const ActuatorForces<T> f = EvaluateActuatorForces(actuator, dynamics, s.plant, u);
+    const ActuatorForces<T> f = EvaluateActuatorForces(actuator, screw, dynamics, s.plant, u);
     SampleOutputs<T> o;
     o.motor_angle = s.plant.motor_angle;
     o.motor_speed = s.plant.motor_speed;
@@ -236,8 +274,15 @@ struct ForceAidedSystem {
   /// kinematics alone — θm, ωm, i, θm*, Fd, θ, lp, Fc, Fn (the same functions as Outputs,
   /// so the same values) — without the controller and the force balance; every other
   /// output is NaN, so that a use of one shows.
-  CLUTCHOPT_FLATTEN SampleOutputs<T> KinematicOutputs(const StateVector& packed, const T& motor_angle_command,
-                                                      const T& disturbance_force) const {
+  SampleOutputs<T> KinematicOutputs(const StateVector& packed, const T& motor_angle_command,
+                                    const T& disturbance_force) const {
+    return KinematicOutputsWith(DeriveScrewParams(actuator.screw), packed, motor_angle_command, disturbance_force);
+  }
+
+  /// KinematicOutputs with the screw's derived parameters given (Prepared::KinematicOutputs).
+  CLUTCHOPT_FLATTEN SampleOutputs<T> KinematicOutputsWith(const DerivedScrewParams<T>& screw, const StateVector& packed,
+                                                          const T& motor_angle_command,
+                                                          const T& disturbance_force) const {
     const ActuatorState<T> plant = UnpackState(packed).plant;
     SampleOutputs<T> o;
     VisitOutputs(o, [](const char*, T& value) { value = NotANumber<T>(); });
@@ -247,8 +292,7 @@ struct ForceAidedSystem {
     o.motor_angle_command = motor_angle_command;
     o.disturbance_force = disturbance_force;
     // θ and lp from tan θ, as EvaluateActuatorForces computes them (the same bits).
-    const T lever_tangent =
-        LeverTangentFromMotorAngle(actuator.lever, ScrewTravelPerRadian(actuator.screw), plant.motor_angle);
+    const T lever_tangent = LeverTangentFromMotorAngle(actuator.lever, screw.travel_per_radian, plant.motor_angle);
     using std::atan;
     o.lever_angle = atan(lever_tangent);
     o.piston_travel = actuator.lever.piston_arm * lever_tangent;

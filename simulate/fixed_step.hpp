@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <stdexcept>
 
+#include "simulate/prepared_system.hpp"
 #include "simulate/scenario.hpp"
 
 namespace clutchopt {
@@ -39,6 +40,7 @@ Trajectory<typename System::Scalar> SimulateFixedStep(const System& system, cons
   using T = typename System::Scalar;
   CheckScenario(scenario);
   if (!(max_step_s > 0.0)) throw std::invalid_argument("max_step_s: must be > 0");
+  const auto prepared = PrepareSystem(system);  // the parameters' derived quantities once
   const TimeGrid grid = MakeTimeGrid(scenario);
   Trajectory<T> trajectory;
   trajectory.integrator = "rk4";
@@ -56,7 +58,7 @@ Trajectory<typename System::Scalar> SimulateFixedStep(const System& system, cons
   };
   auto record = [&](double t, const T& command, const T& disturbance) {
     trajectory.time.push_back(t);
-    trajectory.outputs.push_back(system.Outputs(x, command, disturbance));
+    trajectory.outputs.push_back(prepared.Outputs(x, command, disturbance));
     trajectory.states.emplace_back(x.begin(), x.end());
   };
   // Commands are piecewise constant; cache the last one (the force lookup is a root find).
@@ -71,7 +73,7 @@ Trajectory<typename System::Scalar> SimulateFixedStep(const System& system, cons
     const long n = std::max(1L, static_cast<long>(std::ceil((t1 - t0) / max_step_s - 1e-9)));
     const double h = (t1 - t0) / static_cast<double>(n);
     auto rhs = [&](const std::array<T, System::kStateSize>& state, std::array<T, System::kStateSize>& rate) {
-      system.Derivative(state, command, disturbance, rate);
+      prepared.Derivative(state, command, disturbance, rate);
     };
     for (long step = 0; step < n; ++step) trajectory.rhs_evaluations += Rk4Step(rhs, h, x);
     trajectory.steps += n;

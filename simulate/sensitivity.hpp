@@ -85,6 +85,9 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
     throw std::invalid_argument("SimulateSensitivities: directions must lie in [1, Jet dimension]");
   const std::size_t m = directions;
   const ForceAidedSystem<double> plain = CastSystem<double>(system);
+  // The right-hand sides and outputs with the parameters' derived quantities computed once.
+  const auto plain_prepared = plain.Prepare();
+  const auto prepared = system.Prepare();
   const TimeGrid grid = MakeTimeGrid(scenario);
   Trajectory<Jet> trajectory;
   trajectory.integrator = "cvodes";
@@ -167,7 +170,7 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
   auto rhs = [&](const double* state, double* rate) {
     for (std::size_t k = 0; k < ni; ++k) frame[integrated[k]] = state[k];
     std::array<double, n> out;
-    plain.Derivative(frame, command_value, disturbance_value, out, energies);
+    plain_prepared.Derivative(frame, command_value, disturbance_value, out, energies);
     for (std::size_t k = 0; k < ni; ++k) rate[k] = out[integrated[k]];
   };
   // One Jet pass: the derivative parts of f(Jet(x, s), p) are J s_j + ∂f/∂p_j. The Jet
@@ -181,7 +184,7 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
       for (std::size_t j = 0; j < m; ++j) entry.v[static_cast<int>(j)] = columns[j * ni + k];
     }
     typename System::StateVector out;
-    system.Derivative(in, command, disturbance, out, energies);
+    prepared.Derivative(in, command, disturbance, out, energies);
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t k = 0; k < ni; ++k) rates[j * ni + k] = out[integrated[k]].v[static_cast<int>(j)];
   };
@@ -194,7 +197,7 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
       for (std::size_t j = 0; j < m; ++j) entry.v[static_cast<int>(j)] = state[(1 + j) * ni + k];
     }
     typename System::StateVector out;
-    system.Derivative(in, command, disturbance, out, energies);
+    prepared.Derivative(in, command, disturbance, out, energies);
     for (std::size_t k = 0; k < ni; ++k) rate[k] = out[integrated[k]].a;
     for (std::size_t j = 0; j < m; ++j)
       for (std::size_t k = 0; k < ni; ++k) rate[(1 + j) * ni + k] = out[integrated[k]].v[static_cast<int>(j)];
@@ -268,9 +271,9 @@ Trajectory<Jet> SimulateSensitivities(const ForceAidedSystem<Jet>& system, const
         const auto previous = trajectory.outputs.back();
         trajectory.outputs.push_back(previous);
       } else if (options.outputs.forces) {
-        trajectory.outputs.push_back(system.Outputs(state, command, disturbance));
+        trajectory.outputs.push_back(prepared.Outputs(state, command, disturbance));
       } else {
-        trajectory.outputs.push_back(system.KinematicOutputs(state, command, disturbance));
+        trajectory.outputs.push_back(prepared.KinematicOutputs(state, command, disturbance));
       }
       trajectory.states.emplace_back(state.begin(), state.end());
       std::copy(y.begin(), y.end(), sampled_state.begin());

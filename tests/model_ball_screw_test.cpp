@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
-#include <thread>
 
 #include "model/ball_screw.hpp"
 #include "model/screw_friction.hpp"
@@ -61,32 +60,23 @@ TEST_CASE("the screw ratio from tan(alpha_b) equals tan(alpha_b + atan(mu)), wit
 
 namespace model_ball_screw_test {
 
-// LeadTangent remembers the last angle's tangent per thread: after any sequence of angles
-// it must still be tan αb exactly (bit for bit, also for −0 after +0 and for NaN), on
-// this thread and on another one that starts with nothing remembered.
-TEST_CASE("screw: LeadTangent is tan(alpha_b) bit for bit whatever came before", "[ball_screw]") {
+// DeriveScrewParams: tan αb and k = rm tan αb, the values the single-purpose functions give
+// (bit for bit), with a Jet's derivative d tan / dαb = 1 + tan² αb.
+TEST_CASE("screw: DeriveScrewParams gives tan(alpha_b) and ScrewTravelPerRadian bit for bit", "[ball_screw]") {
   auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
-  auto check_sequence = [&] {
-    bool all_equal = true;
-    for (double angle : {0.158, 0.3, 0.158, 0.158, 1e-6, 0.0, -0.0, 0.0, 1.2, 0.158}) {
-      BallScrewParams<double> s;
-      s.lead_angle = angle;
-      all_equal = all_equal && same_bits(LeadTangent(s), std::tan(angle));
-    }
+  for (double angle : {0.158, 0.3, 1e-6, 0.0, -0.0, 1.2}) {
     BallScrewParams<double> s;
-    s.lead_angle = std::numeric_limits<double>::quiet_NaN();
-    return all_equal && std::isnan(LeadTangent(s));
-  };
-  CHECK(check_sequence());
-  bool other_thread = false;
-  std::thread([&] { other_thread = check_sequence(); }).join();
-  CHECK(other_thread);
-  // A Jet's angle carries its derivative: d tan / dαb = 1 + tan² αb.
+    s.lead_angle = angle;
+    const DerivedScrewParams<double> d = DeriveScrewParams(s);
+    CHECK(same_bits(d.lead_tangent, std::tan(angle)));
+    CHECK(same_bits(d.travel_per_radian, ScrewTravelPerRadian(s)));
+  }
   BallScrewParams<ceres::Jet<double, 1>> jet;
   jet.lead_angle = ceres::Jet<double, 1>(0.158, 0);
-  const auto tangent = LeadTangent(jet);
-  CHECK(tangent.a == std::tan(0.158));
-  CHECK(tangent.v[0] == Approx(1.0 + std::tan(0.158) * std::tan(0.158)).epsilon(1e-15));
+  const auto derived = DeriveScrewParams(jet);
+  CHECK(derived.lead_tangent.a == std::tan(0.158));
+  CHECK(derived.lead_tangent.v[0] == Approx(1.0 + std::tan(0.158) * std::tan(0.158)).epsilon(1e-15));
+  CHECK(derived.travel_per_radian.v[0] == Approx(4e-3 * (1.0 + std::tan(0.158) * std::tan(0.158))).epsilon(1e-15));
 }
 
 }  // namespace model_ball_screw_test

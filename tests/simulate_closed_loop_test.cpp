@@ -3,7 +3,10 @@
 // differences, the measured convergence order of RK4, and RK4 / CVODE agreement.
 #include <catch2/catch.hpp>
 
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include <ceres/jet.h>
 
@@ -405,6 +408,53 @@ TEST_CASE("kinematic outputs equal the full outputs in the fields they compute",
   for (std::size_t k = 0; k < all.outputs.size(); ++k) {
     CHECK(some.outputs[k].normal_force == all.outputs[k].normal_force);
     CHECK(std::isnan(some.outputs[k].voltage));
+  }
+}
+
+// Prepare(): the screw's tan αb derived once, the rates and outputs the same bits as the
+// system's own (which derive it at every call), for doubles and for Jets, at states that
+// reach the stick band, both signs of Fm, the end stops, and for each friction law.
+TEST_CASE("a prepared system gives the rates and outputs of the system bit for bit", "[simulate][prepared]") {
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0 || (std::isnan(a) && std::isnan(b)); };
+  for (const FrictionLaw law : {FrictionLaw::smooth, FrictionLaw::stick_slip, FrictionLaw::frictionless}) {
+    ForceAidedSystem<double> system;
+    system.dynamics.friction_law = law;
+    system.actuator.screw.lead_angle = 0.21;
+    const auto prepared = system.Prepare();
+    for (const double angle : {-0.5, 0.0, 20.0, 36.0, 60.0}) {
+      for (const double speed : {-40.0, 0.0, 5e-4, 30.0}) {
+        auto x = system.InitialState(angle);
+        x[1] = speed;
+        x[2] = 2.0;
+        std::array<double, kClosedLoopStateSize> own{}, from_prepared{};
+        system.Derivative(x, 36.0, 50.0, own);
+        prepared.Derivative(x, 36.0, 50.0, from_prepared);
+        for (std::size_t i = 0; i < own.size(); ++i) CHECK(same_bits(own[i], from_prepared[i]));
+        auto outputs = system.Outputs(x, 36.0, 50.0), prepared_outputs = prepared.Outputs(x, 36.0, 50.0);
+        auto kinematic = system.KinematicOutputs(x, 36.0, 50.0), prepared_kinematic = prepared.KinematicOutputs(x, 36.0, 50.0);
+        std::vector<double> a, b, c, d;
+        VisitOutputs(outputs, [&](const char*, double& v) { a.push_back(v); });
+        VisitOutputs(prepared_outputs, [&](const char*, double& v) { b.push_back(v); });
+        VisitOutputs(kinematic, [&](const char*, double& v) { c.push_back(v); });
+        VisitOutputs(prepared_kinematic, [&](const char*, double& v) { d.push_back(v); });
+        for (std::size_t i = 0; i < a.size(); ++i) CHECK(same_bits(a[i], b[i]));
+        for (std::size_t i = 0; i < c.size(); ++i) CHECK(same_bits(c[i], d[i]));
+      }
+    }
+  }
+  using Jet = ceres::Jet<double, 2>;
+  ForceAidedSystem<Jet> jets = CastSystem<Jet>(ForceAidedSystem<double>{});
+  jets.actuator.screw.lead_angle.v[0] = 1.0;
+  jets.controller.position_gain.v[1] = 1.0;
+  auto x = jets.InitialState(Jet(20.0));
+  x[1] = Jet(30.0);
+  x[2] = Jet(2.0);
+  std::array<Jet, kClosedLoopStateSize> own, from_prepared;
+  jets.Derivative(x, Jet(36.0), Jet(0.0), own);
+  jets.Prepare().Derivative(x, Jet(36.0), Jet(0.0), from_prepared);
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    CHECK(same_bits(own[i].a, from_prepared[i].a));
+    for (int j = 0; j < 2; ++j) CHECK(same_bits(own[i].v[j], from_prepared[i].v[j]));
   }
 }
 
