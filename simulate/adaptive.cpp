@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Eigen/Dense>
 #include <cvodes/cvodes.h>
 #include <cvodes/cvodes_ls.h>
 #include <nvector/nvector_serial.h>
@@ -77,6 +78,15 @@ struct CvodeSolver::Impl {
   std::vector<double> lu;         // nd × nd, row-major, LU of M_dd with partial pivoting
   std::vector<std::size_t> pivot;  // row exchanged with row k at step k
   mutable std::vector<double> work;  // nd
+  // The closed loop's 6 dynamic states with one right-hand side per solve: M_dd's LU by
+  // Eigen's fixed-size partial-pivoting LU instead, the faster there (bench/bench_dense_lu.cpp,
+  // figures in docs/dynamics-performance.md); the block-diagonal solve of many columns keeps
+  // dense_lu.hpp's, the faster for it.
+  static constexpr std::size_t kFixedSize = 6;
+  using FixedMatrix = Eigen::Matrix<double, kFixedSize, kFixedSize>;
+  using FixedVector = Eigen::Matrix<double, kFixedSize, 1>;
+  Eigen::PartialPivLU<FixedMatrix> fixed_lu;
+  bool UsesFixedSizeLu() const { return dynamic.size() == kFixedSize && block_size == 0; }
 
   static int Callback(realtype, N_Vector state, N_Vector rate, void* user) {
     auto* self = static_cast<Impl*>(user);
@@ -203,7 +213,26 @@ struct CvodeSolver::Impl {
   // the substitution in Solve. Returns CVODE's code: 0, or k + 1 when M is singular at k.
   // The closed loop's 6 dynamic states with unrolled loops (the same operations).
   int FactorNewtonMatrix(double gamma) {
+    if (UsesFixedSizeLu()) return FactorFixedSizeNewtonMatrix(gamma);
     return dynamic.size() == 6 ? FactorNewtonMatrixOfSize<6>(gamma) : FactorNewtonMatrixOfSize<0>(gamma);
+  }
+  // The same with Eigen's fixed-size LU (UsesFixedSizeLu). An exactly zero pivot (Eigen
+  // leaves it on U's diagonal and goes on) is CVODE's "singular, recoverable", k + 1.
+  int FactorFixedSizeNewtonMatrix(double gamma) {
+    constexpr std::size_t nd = kFixedSize;
+    const std::size_t nq = quadratures.size();
+    for (std::size_t r = 0; r < nq; ++r)
+      for (std::size_t c = 0; c < nd; ++c) coupling[r * nd + c] = gamma * jacobian[c * n + quadratures[r]];
+    FixedMatrix m;
+    for (std::size_t r = 0; r < nd; ++r)
+      for (std::size_t c = 0; c < nd; ++c)
+        m(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) =
+            (r == c ? 1.0 : 0.0) - gamma * jacobian[c * n + dynamic[r]];
+    fixed_lu.compute(m);
+    for (std::size_t k = 0; k < nd; ++k)
+      if (fixed_lu.matrixLU()(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(k)) == 0.0)
+        return static_cast<int>(k + 1);
+    return 0;
   }
   template <std::size_t kDynamic>
   int FactorNewtonMatrixOfSize(double gamma) {
@@ -252,7 +281,27 @@ struct CvodeSolver::Impl {
   // by the general loops.
   static int LinearSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
     const auto* self = static_cast<const Impl*>(solver->content);
-    return self->dynamic.size() == 6 ? SolveStructured<6>(self, x, b) : SolveStructured<0>(self, x, b);
+    return self->UsesFixedSizeLu() ? SolveFixedSize(self, x, b) : SolveStructured<0>(self, x, b);
+  }
+  // SolveStructured with the factors of FactorFixedSizeNewtonMatrix.
+  static int SolveFixedSize(const Impl* self, N_Vector x, N_Vector b) {
+    constexpr std::size_t nd = kFixedSize;
+    const std::size_t nq = self->quadratures.size();
+    const double* rhs = N_VGetArrayPointer(b);
+    double* solution = N_VGetArrayPointer(x);
+    const double* coupling = self->coupling.data();
+    const sunindextype* dynamic = self->dynamic.data();
+    const sunindextype* quadratures = self->quadratures.data();
+    FixedVector dynamic_rhs;
+    for (std::size_t r = 0; r < nd; ++r) dynamic_rhs(static_cast<Eigen::Index>(r)) = rhs[dynamic[r]];
+    const FixedVector z = self->fixed_lu.solve(dynamic_rhs);
+    for (std::size_t r = 0; r < nq; ++r) {
+      double value = rhs[quadratures[r]];
+      for (std::size_t c = 0; c < nd; ++c) value += coupling[r * nd + c] * z(static_cast<Eigen::Index>(c));
+      solution[quadratures[r]] = value;
+    }
+    for (std::size_t r = 0; r < nd; ++r) solution[dynamic[r]] = z(static_cast<Eigen::Index>(r));
+    return 0;
   }
 
   // Solves diag(M, .., M) x = b with the LU of BlockLinearSystem: the blocks of b are the

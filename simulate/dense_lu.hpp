@@ -1,9 +1,12 @@
 // A small dense LU with partial pivoting, in place (row-major), and its solve: the Newton
-// matrices M = I − γJ of the CVODE solvers (simulate/adaptive.cpp: 6 × 6 to 15 × 15;
-// simulate/backward_problem.cpp: the adjoint's). Why by hand: CVODE calls the factorisation
-// and the solve thousands of times per simulation on matrices this small, where a call into
-// SUNDIALS' dense solver (built unoptimised in Debian) or a general library's LU costs more
-// than the arithmetic; these loops are the textbook Doolittle elimination.
+// matrices M = I − γJ of the CVODE solvers (simulate/adaptive.cpp: the block-diagonal
+// solve of the augmented corrector and sizes other than 6; simulate/backward_problem.cpp:
+// the adjoint's). Why by hand: CVODE calls the factorisation and the solve thousands of
+// times per simulation on matrices this small, where a call into SUNDIALS' dense solver
+// (built unoptimised in Debian) costs more than the arithmetic; these loops are the
+// textbook Doolittle elimination. The closed loop's 6 × 6 matrix with one right-hand side
+// uses Eigen's fixed-size PartialPivLU instead, faster there; SolveDenseLuColumns is faster
+// than Eigen for the block solve's 8 columns (bench/bench_dense_lu.cpp).
 #pragma once
 
 #include <cmath>
