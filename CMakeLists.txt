@@ -70,6 +70,11 @@ add_subdirectory(fit)
 add_subdirectory(optimize)
 add_subdirectory(studies)
 
+# Reference implementations that the tests check against and the benchmarks measure beside
+# the library's (not part of any installed target).
+if(CLUTCHOPT_BUILD_TESTS OR CLUTCHOPT_BUILD_BENCHMARKS)
+  add_subdirectory(tests/support)
+endif()
 if(CLUTCHOPT_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2.13 REQUIRED)

@@ -17,7 +17,7 @@ clutchopt_add_benchmark(bench_simulate clutchopt::simulate Ceres::ceres SUNDIALS
 # bench_dense_lu: the Newton matrices' LU against Eigen's fixed-size one and SUNDIALS' dense solver.
 clutchopt_add_benchmark(bench_dense_lu clutchopt::simulate Eigen3::Eigen SUNDIALS::nvecserial_shared
                         SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
-clutchopt_add_benchmark(bench_fit clutchopt::fit)
+clutchopt_add_benchmark(bench_fit clutchopt::fit clutchopt_reference_fit)
 clutchopt_add_benchmark(bench_engine clutchopt::studies)
 target_compile_definitions(bench_engine PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 clutchopt_add_benchmark(bench_pareto clutchopt::studies)

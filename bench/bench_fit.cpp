@@ -21,7 +21,7 @@
 #include <string>
 
 #include "fit/fit.hpp"
-#include "fit/reference_fit.hpp"
+#include "tests/support/reference_fit.hpp"
 #include "model/diaphragm.hpp"
 
 namespace {

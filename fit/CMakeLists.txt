@@ -9,8 +9,7 @@ add_library(clutchopt_fit STATIC
   polynomial_huber.cpp
   curve_forms.cpp
   gradient_check.cpp
-  fit.cpp
-  reference_fit.cpp)
+  fit.cpp)
 add_library(clutchopt::fit ALIAS clutchopt_fit)
 set_target_properties(clutchopt_fit PROPERTIES EXPORT_NAME fit)
 target_include_directories(clutchopt_fit PUBLIC

@@ -65,7 +65,7 @@ clutchopt_add_test_executable(fit_tests
     fit_row_block_qr_test.cpp
     fit_statistics_test.cpp
     fit_study_test.cpp
-  LIBRARIES clutchopt::studies Ceres::ceres nlohmann_json::nlohmann_json)
+  LIBRARIES clutchopt::studies clutchopt_reference_fit Ceres::ceres nlohmann_json::nlohmann_json)
 target_compile_definitions(fit_tests PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
 add_dependencies(fit_tests clutchopt)
 

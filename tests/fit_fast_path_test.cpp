@@ -11,7 +11,7 @@
 
 #include "fit/fit.hpp"
 #include "fit/forms/almen_laszlo_form.hpp"
-#include "fit/reference_fit.hpp"
+#include "tests/support/reference_fit.hpp"
 #include "model/diaphragm.hpp"
 
 namespace fit_fast_path_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches

@@ -4,7 +4,7 @@
 // and the design matrix by per-point Jet evaluations. Kept, unchanged apart from its name,
 // so that bench/bench_fit.cpp measures the new path beside the one it replaces in one run
 // and tests/fit_fast_path_test.cpp checks that both give the same outputs.
-#include "fit/reference_fit.hpp"
+#include "tests/support/reference_fit.hpp"
 
 #include <algorithm>
 #include <cmath>
