@@ -66,6 +66,35 @@ if(CLUTCHOPT_WITH_MPI)
 endif()
 message(STATUS "clutchopt: study engine with MPI: ${CLUTCHOPT_HAVE_MPI}")
 
+# The Python package (python/, issue 28): the pybind11 module `_clutchopt` around these
+# libraries and the pure-Python package `clutchopt`. Debian's /usr/bin/python3 (numpy, scipy,
+# pandas live there; the first python3 on PATH may be another interpreter without them) and
+# pybind11-dev. ON by default when both are found. The libraries are then compiled as
+# position-independent code, since the module is a shared object that links them; with
+# -fno-semantic-interposition (cmake/ClutchoptTarget.cmake) the code GCC generates for the
+# executables stays what -fPIE gave (Debian's default).
+set(CLUTCHOPT_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the Python package")
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS "${CLUTCHOPT_PYTHON_EXECUTABLE}")
+  set(Python_EXECUTABLE "${CLUTCHOPT_PYTHON_EXECUTABLE}")
+endif()
+find_package(Python 3.9 QUIET COMPONENTS Interpreter Development.Module)
+set(clutchopt_python_found OFF)
+if(Python_FOUND)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(pybind11_FOUND)
+    set(clutchopt_python_found ON)
+  endif()
+endif()
+option(CLUTCHOPT_BUILD_PYTHON "Build the Python package (pybind11 module and pure-Python package)" ${clutchopt_python_found})
+if(CLUTCHOPT_BUILD_PYTHON)
+  if(NOT clutchopt_python_found)
+    message(FATAL_ERROR "CLUTCHOPT_BUILD_PYTHON needs the Python ${CLUTCHOPT_PYTHON_EXECUTABLE} development headers "
+                        "(python3-dev) and pybind11 (pybind11-dev); or configure with -DCLUTCHOPT_BUILD_PYTHON=OFF")
+  endif()
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+message(STATUS "clutchopt: Python package: ${CLUTCHOPT_BUILD_PYTHON} (${Python_EXECUTABLE})")
+
 add_subdirectory(model)
 add_subdirectory(fit)
 add_subdirectory(uq)
@@ -84,6 +113,10 @@ endif()
 if(CLUTCHOPT_BUILD_BENCHMARKS)
   find_package(benchmark 1.7 REQUIRED)
   add_subdirectory(bench)
+endif()
+# After enable_testing(): python/ registers its pytest run with ctest.
+if(CLUTCHOPT_BUILD_PYTHON)
+  add_subdirectory(python)
 endif()
 
 # --- install as a CMake package: find_package(clutchopt) gives clutchopt::model, ... ---

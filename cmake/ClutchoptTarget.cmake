@@ -10,6 +10,12 @@ function(clutchopt_set_options target)
   if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
     target_compile_options(${target} PRIVATE -Wno-restrict)
   endif()
+  # Position-independent code (CLUTCHOPT_BUILD_PYTHON: the Python module links the
+  # libraries): without semantic interposition GCC still inlines and calls directly the
+  # functions a file defines, as it does for -fPIE.
+  if(CMAKE_POSITION_INDEPENDENT_CODE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    target_compile_options(${target} PRIVATE -fno-semantic-interposition)
+  endif()
   if(CLUTCHOPT_WARNINGS_AS_ERRORS)
     target_compile_options(${target} PRIVATE -Werror)
   endif()

@@ -1,0 +1,264 @@
+// ActuatorParams, its field list, and every quasi-static output over numpy arrays of
+// operating points with exact Jacobians (model/quasi_static.hpp: eqs. (11)-(17), (32)-(35)),
+// evaluated in C++ in one call: the loop over the points runs without the GIL.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include <ceres/jet.h>
+
+#include "model/actuator_params.hpp"
+#include "model/quasi_static.hpp"
+#include "python/src/bindings.hpp"
+#include "python/src/errors.hpp"
+#include "python/src/numbers.hpp"
+
+namespace py = pybind11;
+
+namespace clutchopt::python {
+namespace {
+
+using Params = ActuatorParams<double>;
+/// Dual parts per Jet pass of the Jacobian: `wrt` is taken 8 names at a time.
+constexpr int kJacobianJetWidth = 8;
+using JacobianJet = ceres::Jet<double, kJacobianJetWidth>;
+
+/// An operating variable as the CLI's --at names it; piston_travel_mm is piston_travel_m
+/// scaled by 1e-3 (`to_si`).
+struct OperatingPoint {
+  OperatingVariable variable;
+  double to_si = 1.0;
+};
+
+OperatingPoint ParseOperatingPoint(const std::string& name) {
+  if (name == "piston_travel_mm") return {OperatingVariable::piston_travel, 1e-3};
+  try {
+    return {ParseOperatingVariable(name), 1.0};
+  } catch (const std::invalid_argument& error) {
+    ThrowInputError(std::string("quasi_static: ") + error.what() + " (or piston_travel_mm)");
+  }
+}
+
+/// Indices into QuasiStaticOutputNames() of `outputs` (every output when empty).
+std::vector<std::size_t> OutputIndices(const std::vector<std::string>& outputs) {
+  const std::vector<std::string> names = QuasiStaticOutputNames();
+  std::vector<std::size_t> indices;
+  if (outputs.empty()) {
+    for (std::size_t k = 0; k < names.size(); ++k) indices.push_back(k);
+    return indices;
+  }
+  for (const auto& output : outputs) {
+    const auto it = std::find(names.begin(), names.end(), output);
+    if (it == names.end()) {
+      std::string list;
+      for (const auto& name : names) list += (list.empty() ? "" : ", ") + name;
+      ThrowInputError("quasi_static: '" + output + "' is no quasi-static output; expected one of: " + list);
+    }
+    indices.push_back(static_cast<std::size_t>(it - names.begin()));
+  }
+  return indices;
+}
+
+/// The values as a flat C-contiguous double array, each finite and a valid operating value.
+py::array_t<double, py::array::c_style | py::array::forcecast> CheckedValues(const py::handle& values,
+                                                                            const std::string& name,
+                                                                            const OperatingPoint& point) {
+  auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+  if (!array) ThrowInputError("quasi_static: " + name + ": expected a number or an array of numbers");
+  const double* data = array.data();
+  for (py::ssize_t k = 0; k < array.size(); ++k) {
+    const std::string where = "quasi_static: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]");
+    if (!std::isfinite(data[k])) ThrowInputError(where + ": " + FormatValue(data[k]) + " is not a finite number");
+    if (const std::string error = OperatingValueError(point.variable, data[k] * point.to_si); !error.empty())
+      ThrowInputError(where + " = " + FormatValue(data[k]) + ": " + error);
+  }
+  return array;
+}
+
+std::vector<py::ssize_t> ShapeOf(const py::array& array) { return {array.shape(), array.shape() + array.ndim()}; }
+
+/// Every requested output at every point; `outside` counts the points whose piston travel
+/// lies outside [0, valid_travel_max] (the CLI warns about each).
+py::tuple QuasiStatic(const Params& params, const std::string& name, const py::handle& values,
+                      const std::vector<std::string>& outputs) {
+  const OperatingPoint point = ParseOperatingPoint(name);
+  const auto array = CheckedValues(values, name, point);
+  const std::vector<std::size_t> indices = OutputIndices(outputs);
+  const std::vector<std::string> names = QuasiStaticOutputNames();
+  const auto n = static_cast<std::size_t>(array.size());
+  std::vector<py::array_t<double>> columns;
+  std::vector<double*> target(names.size(), nullptr);
+  for (std::size_t index : indices) {
+    columns.emplace_back(ShapeOf(array));
+    target[index] = columns.back().mutable_data();
+  }
+  const double* in = array.data();
+  std::size_t outside = 0;
+  std::size_t first_outside = 0;
+  {
+    py::gil_scoped_release release;
+    for (std::size_t k = 0; k < n; ++k) {
+      QuasiStaticPoint<double> q;
+      try {
+        q = EvaluateQuasiStaticAt(params, point.variable, in[k] * point.to_si);
+      } catch (const std::exception& error) {
+        py::gil_scoped_acquire acquire;
+        ThrowInputError("quasi_static: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]") + " = " +
+                        FormatValue(in[k]) + ": " + error.what());
+      }
+      std::size_t index = 0;
+      VisitOutputs(q, [&](const char*, double& x) {
+        if (double* column = target[index++]) column[k] = x;
+      });
+      if (q.piston_travel > params.diaphragm.valid_travel_max || q.piston_travel < 0.0) {
+        if (outside == 0) first_outside = k;
+        ++outside;
+      }
+    }
+  }
+  py::dict result;
+  for (std::size_t j = 0; j < indices.size(); ++j) result[py::str(names[indices[j]])] = columns[j];
+  return py::make_tuple(result, outside, first_outside);
+}
+
+/// Where each name of `wrt` sits: a parameter (its VisitFields index) or the operating
+/// variable itself (-1).
+std::vector<int> WrtIndices(const std::vector<std::string>& wrt, const std::string& variable) {
+  const std::vector<std::string> parameters = ParameterNames();
+  std::vector<int> indices;
+  for (const auto& name : wrt) {
+    if (name == variable) {
+      indices.push_back(-1);
+      continue;
+    }
+    const auto it = std::find(parameters.begin(), parameters.end(), name);
+    if (it == parameters.end())
+      ThrowInputError("jacobian: wrt: unknown parameter '" + name + "'; expected full parameter names (SI), e.g. "
+                      "spring.stiffness, or the operating variable " + variable);
+    if (std::find(indices.begin(), indices.end(), static_cast<int>(it - parameters.begin())) != indices.end())
+      ThrowInputError("jacobian: wrt: '" + name + "' is given twice");
+    indices.push_back(static_cast<int>(it - parameters.begin()));
+  }
+  return indices;
+}
+
+/// Values (points × outputs) and exact derivatives (points × outputs × wrt) of the
+/// requested outputs, from Jet<double, 8> evaluations of the same model code, 8 names of
+/// `wrt` per pass; the operating variable is held at its value unless it is in `wrt`.
+py::tuple QuasiStaticJacobian(const Params& params, const std::string& name, const py::handle& values,
+                              const std::vector<std::string>& outputs, const std::vector<std::string>& wrt) {
+  const OperatingPoint point = ParseOperatingPoint(name);
+  const auto array = CheckedValues(values, name, point);
+  const std::vector<std::size_t> indices = OutputIndices(outputs);
+  const std::vector<int> wrt_indices = WrtIndices(wrt, name);
+  const auto n = static_cast<std::size_t>(array.size());
+  const std::size_t m = indices.size(), p = wrt.size();
+  std::vector<py::ssize_t> value_shape = ShapeOf(array), jacobian_shape = ShapeOf(array);
+  value_shape.push_back(static_cast<py::ssize_t>(m));
+  jacobian_shape.push_back(static_cast<py::ssize_t>(m));
+  jacobian_shape.push_back(static_cast<py::ssize_t>(p));
+  py::array_t<double> value_array(value_shape), jacobian_array(jacobian_shape);
+  double* value_out = value_array.mutable_data();
+  double* jacobian_out = jacobian_array.mutable_data();
+  const double* in = array.data();
+  std::vector<int> output_slot(QuasiStaticOutputNames().size(), -1);
+  for (std::size_t j = 0; j < m; ++j) output_slot[indices[j]] = static_cast<int>(j);
+  {
+    py::gil_scoped_release release;
+    const std::size_t passes = std::max<std::size_t>(1, (p + kJacobianJetWidth - 1) / kJacobianJetWidth);
+    for (std::size_t pass = 0; pass < passes; ++pass) {
+      const std::size_t first = pass * kJacobianJetWidth, last = std::min(p, first + kJacobianJetWidth);
+      ActuatorParams<JacobianJet> jet_params = CastParams<JacobianJet>(params);
+      int variable_slot = -1;
+      int field = 0;
+      VisitFields(jet_params, [&](const char*, JacobianJet& x, const FieldInfo&) {
+        for (std::size_t s = first; s < last; ++s)
+          if (wrt_indices[s] == field) x.v[static_cast<int>(s - first)] = 1.0;
+        ++field;
+      });
+      for (std::size_t s = first; s < last; ++s)
+        if (wrt_indices[s] == -1) variable_slot = static_cast<int>(s - first);
+      for (std::size_t k = 0; k < n; ++k) {
+        JacobianJet value(in[k] * point.to_si);
+        if (variable_slot >= 0) value.v[variable_slot] = point.to_si;
+        QuasiStaticPoint<JacobianJet> q;
+        try {
+          q = EvaluateQuasiStaticAt(jet_params, point.variable, value);
+        } catch (const std::exception& error) {
+          py::gil_scoped_acquire acquire;
+          ThrowInputError("jacobian: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]") + " = " +
+                          FormatValue(in[k]) + ": " + error.what());
+        }
+        std::size_t index = 0;
+        VisitOutputs(q, [&](const char*, JacobianJet& x) {
+          const int j = output_slot[index++];
+          if (j < 0) return;
+          if (pass == 0) value_out[k * m + static_cast<std::size_t>(j)] = x.a;
+          for (std::size_t s = first; s < last; ++s)
+            jacobian_out[(k * m + static_cast<std::size_t>(j)) * p + s] = x.v[static_cast<int>(s - first)];
+        });
+      }
+    }
+  }
+  return py::make_tuple(value_array, jacobian_array);
+}
+
+}  // namespace
+
+void BindModel(py::module_& m) {
+  py::class_<Params>(m, "ActuatorParams",
+                     "All scalar parameters of the force-aided lever actuator (SI units), resolved and validated.")
+      .def(py::init<>(), "The default set: Table 3 of Liu et al. 2017 (Ks = 7e4 N/m), upward diaphragm.")
+      .def("get",
+           [](Params& p, const std::string& name) {
+             double value = 0.0;
+             bool found = false;
+             VisitFields(p, [&](const char* group, double& x, const FieldInfo& info) {
+               if (!found && name == std::string(group) + "." + info.name) value = x, found = true;
+             });
+             if (!found) throw py::key_error(name);
+             return value;
+           },
+           py::arg("name"), "The value of parameter `name` (full name, e.g. spring.stiffness) [SI unit of the field].")
+      .def("values", [](const Params& p) { return PackValues(p); }, "Every value in field order [SI].")
+      .def_property_readonly("piston_arm_model", [](const Params& p) { return PistonArmModelName(p.piston_arm_model); })
+      .def("__copy__", [](const Params& p) { return Params(p); })
+      .def("__deepcopy__", [](const Params& p, py::dict) { return Params(p); }, py::arg("memo"))
+      .def(py::pickle([](const Params& p) { return py::make_tuple(PackValues(p), PistonArmModelName(p.piston_arm_model)); },
+                      [](const py::tuple& state) {
+                        Params p;
+                        const auto values = state[0].cast<std::vector<double>>();
+                        std::size_t k = 0;
+                        VisitFields(p, [&](const char*, double& x, const FieldInfo&) { x = values.at(k++); });
+                        p.piston_arm_model = ParsePistonArmModel(state[1].cast<std::string>());
+                        Validate(p);
+                        return p;
+                      }));
+
+  m.def("parameter_names", &ParameterNames, "Full names group.field of every scalar parameter, in field order.");
+  m.def("parameter_fields",
+        [] {
+          py::list fields;
+          Params p;
+          VisitFields(p, [&](const char* group, double&, const FieldInfo& info) {
+            fields.append(py::make_tuple(std::string(group) + "." + info.name, info.unit, info.symbol, info.lower, info.upper,
+                                         info.description));
+          });
+          return fields;
+        },
+        "(name, unit, symbol, lower, upper, description) of every scalar parameter, in field order.");
+  m.def("parameter_set_names", &ParameterSetNames);
+  m.def("quasi_static_output_names", &QuasiStaticOutputNames);
+  m.def("quasi_static", &QuasiStatic, py::arg("params"), py::arg("variable"), py::arg("values"), py::arg("outputs"),
+        "({output: array}, points outside the valid travel, index of the first) at every operating point.");
+  m.def("quasi_static_jacobian", &QuasiStaticJacobian, py::arg("params"), py::arg("variable"), py::arg("values"),
+        py::arg("outputs"), py::arg("wrt"), "(values [points × outputs], d output / d wrt [points × outputs × wrt]).");
+}
+
+}  // namespace clutchopt::python

@@ -1,0 +1,14 @@
+// The `_clutchopt` extension module: the C++ libraries of clutchopt for the pure-Python
+// package `clutchopt` (python/clutchopt/__init__.py), which is its documented interface.
+#include <pybind11/pybind11.h>
+
+#include "python/src/bindings.hpp"
+#include "python/src/errors.hpp"
+#include "studies/version.hpp"
+
+PYBIND11_MODULE(_clutchopt, module) {
+  module.doc() = "clutchopt's C++ libraries (model, fit, simulate, optimize, studies); use the `clutchopt` package";
+  module.attr("__version__") = clutchopt::kVersion;
+  clutchopt::python::RegisterErrors(module);
+  clutchopt::python::BindModel(module);
+}
