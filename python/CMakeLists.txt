@@ -47,3 +47,38 @@ if(NOT DEFINED CLUTCHOPT_PYTHON_INSTALL_DIR)
 endif()
 install(TARGETS clutchopt_python LIBRARY DESTINATION ${CLUTCHOPT_PYTHON_INSTALL_DIR}/clutchopt COMPONENT python)
 install(FILES ${package_sources} DESTINATION ${CLUTCHOPT_PYTHON_INSTALL_DIR}/clutchopt COMPONENT python)
+
+# The pytest tests (python/tests/), one ctest entry per file, run with the built package
+# (PYTHONPATH) and the CLI beside it (CLUTCHOPT_CLI: its outputs are the expected values),
+# from the build folder. PYTHONDONTWRITEBYTECODE keeps __pycache__ out of the source tree.
+if(CLUTCHOPT_BUILD_TESTS)
+  set(python_test_environment
+    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
+    "CLUTCHOPT_CLI=$<TARGET_FILE:clutchopt>"
+    "CLUTCHOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "PYTHONDONTWRITEBYTECODE=1"
+    "PYDEVD_DISABLE_FILE_VALIDATION=1")
+  if(CLUTCHOPT_SANITIZE)
+    # The test preset's module is instrumented with AddressSanitizer like the libraries it
+    # links (building uninstrumented copies of them would double the build). An instrumented
+    # shared object in an uninstrumented python needs ASan's runtime loaded first: LD_PRELOAD
+    # of the compiler's libasan.so (UBSan's runtime loads with the module, as usual).
+    # LeakSanitizer is off in these processes: CPython does not free its own objects at exit
+    # (code objects, types, the interpreter state), and LeakSanitizer reports them: 21 reports
+    # for `import numpy` and one quasi_static call, 6 with PYTHONMALLOC=malloc (pymalloc's
+    # arenas are not scanned otherwise). A suppression by the python binary would hide every
+    # leak, since every stack passes through it. The libraries' leaks are checked by their
+    # Catch2 tests, which run with detect_leaks=1.
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_test_environment "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  file(GLOB python_test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
+  foreach(test_file ${python_test_files})
+    get_filename_component(stem ${test_file} NAME_WE)
+    add_test(NAME python_${stem}
+             COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${test_file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(python_${stem} PROPERTIES ENVIRONMENT "${python_test_environment}" TIMEOUT 600)
+  endforeach()
+endif()

@@ -18,6 +18,7 @@ See docs/python.md for a tour.
 from ._clutchopt import InputError, __version__
 from ._parameters import Parameters, diaphragms, parameter_names, parameter_sets, piston_arm_models
 from ._quasi_static import OPERATING_VARIABLES, jacobian, quasi_static, quasi_static_outputs
+from ._study import Study, StudyStopped, check_study, read_cases, run_study
 
 __all__ = [
     "InputError",
@@ -31,4 +32,9 @@ __all__ = [
     "piston_arm_models",
     "quasi_static",
     "quasi_static_outputs",
+    "read_cases",
+    "run_study",
+    "Study",
+    "StudyStopped",
+    "check_study",
 ]

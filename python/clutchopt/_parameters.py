@@ -2,7 +2,6 @@
 CLI's own code (studies/parameter_file.cpp: same order, range checks and messages as
 `clutchopt params --params FILE --set name=value`)."""
 
-import math
 import numbers
 import os
 
@@ -41,10 +40,7 @@ def _value_text(name, value):
         raise _clutchopt.InputError(f"--set {name}: {value!r} is not a number; allowed: a finite number (SI unit of "
                                     "the field) or, for parameter_set, diaphragm, piston_arm_model, a name")
     value = float(value)
-    if not math.isfinite(value):
-        # The CLI's text for a value it cannot read as a plain decimal number.
-        return repr(value)
-    return repr(value)
+    return repr(value)  # the shortest text that reads back; 'inf' and 'nan' are refused as on the command line
 
 
 def _field_of(key):
@@ -97,8 +93,12 @@ class Parameters:
     def _resolve(self):
         assignments = [f"{key}={text}" for key, text in self._assignments.items()]
         files = [self._file] if self._file is not None else []
-        (self._params, self._parameter_set, self._diaphragm, self._origin) = _clutchopt.resolve_parameters(files,
-                                                                                                          assignments)
+        self._set_resolved(_clutchopt.resolve_parameters(files, assignments))
+
+    def _set_resolved(self, native):
+        self._resolved = native
+        self._params = native.params
+        self._parameter_set, self._diaphragm, self._origin = native.parameter_set, native.diaphragm, native.origin
 
     def set(self, name, value=None, **more):
         """Sets parameters by full name, as ``--set name=value``: ``p.set("spring.stiffness", 7e4)``.
@@ -129,8 +129,7 @@ class Parameters:
         other = Parameters.__new__(Parameters)
         other._file = self._file
         other._assignments = dict(self._assignments)
-        other._params, other._parameter_set, other._diaphragm = self._params, self._parameter_set, self._diaphragm
-        other._origin = dict(self._origin)
+        other._set_resolved(self._resolved)  # resolved values are never changed in place
         return other
 
     def __getitem__(self, name):
@@ -230,10 +229,25 @@ def _rebuild(file, assignments):
     return p
 
 
+def resolved(params):
+    """The C++ ResolvedParameters of `params` (a Parameters, or None for the defaults)."""
+    if params is None:
+        return _default()._resolved
+    if isinstance(params, Parameters):
+        return params._resolved
+    raise TypeError(f"expected clutchopt.Parameters, got {type(params).__name__}")
+
+
 def as_native(params):
     """The C++ ActuatorParams of `params` (a Parameters, or None for the defaults)."""
-    if params is None:
-        return Parameters()._native
-    if isinstance(params, Parameters):
-        return params._native
-    raise TypeError(f"expected clutchopt.Parameters, got {type(params).__name__}")
+    return resolved(params).params
+
+
+_default_parameters = None
+
+
+def _default():
+    global _default_parameters
+    if _default_parameters is None:
+        _default_parameters = Parameters()
+    return _default_parameters

@@ -66,8 +66,7 @@ def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, pis
     if frame:
         import pandas
         return pandas.DataFrame({name: numpy.ravel(column) for name, column in result.items()})
-    if scalar:
-        return {name: float(column) for name, column in result.items()}
+    # A scalar point: {name: float} (the extension returns floats for a 0-d input).
     return result
 
 

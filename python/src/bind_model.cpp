@@ -122,8 +122,15 @@ py::tuple QuasiStatic(const Params& params, const std::string& name, const py::h
       }
     }
   }
+  // A scalar point gives Python floats (what a scalar call wants, and 27 0-d arrays cost
+  // more than the evaluation).
   py::dict result;
-  for (std::size_t j = 0; j < indices.size(); ++j) result[py::str(names[indices[j]])] = columns[j];
+  for (std::size_t j = 0; j < indices.size(); ++j) {
+    if (array.ndim() == 0)
+      result[py::str(names[indices[j]])] = py::float_(*columns[j].data());
+    else
+      result[py::str(names[indices[j]])] = columns[j];
+  }
   return py::make_tuple(result, outside, first_outside);
 }
 

@@ -1,0 +1,78 @@
+"""The examples of examples/ run, and their findings are the shipped results': the pandas
+analysis of results/doe_sizing against its summary.json and main_effects.csv, its notebook
+executed by nbclient, and scipy.optimize.minimize with clutchopt's gradients against the
+Problem 1 optimum of results/optimize_sizing."""
+import importlib.util
+import json
+import os
+import subprocess
+import sys
+
+import numpy
+import pandas
+import pytest
+
+
+def load_example(source_dir, name):
+    spec = importlib.util.spec_from_file_location(name, source_dir / "examples" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+def read_json(path):
+    with open(path, encoding="utf-8") as file:
+        return json.load(file)
+
+
+def test_doe_pandas_analysis_finds_what_the_study_summary_states(source_dir):
+    folder = source_dir / "results" / "doe_sizing"
+    findings = load_example(source_dir, "doe_sizing_pandas").analyse(folder)
+    summary = read_json(folder / "quasi_static" / "summary.json")
+    assert findings["cases"] == summary["counts"]["cases"] == 4096
+    assert findings["feasible"] == summary["feasible"]
+    assert findings["best_case_id"] == summary["best_feasible"]["case_id"]
+    for column, value in {**summary["best_feasible"]["inputs"], **summary["best_feasible"]["outputs"]}.items():
+        assert findings["best"][column] == value, column  # the same REAL read back from the database
+    for output, statistics in summary["statistics"].items():
+        assert findings["statistics"].loc["count", output] == statistics["count"]
+        assert findings["statistics"].loc["min", output] == statistics["min"]
+        assert findings["statistics"].loc["max", output] == statistics["max"]
+        assert findings["statistics"].loc["mean", output] == pytest.approx(statistics["mean"], rel=1e-12)
+    table = pandas.read_csv(folder / "quasi_static" / "main_effects.csv", float_precision="round_trip")
+    for (output, factor), means in findings["main_effects"].items():
+        numpy.testing.assert_allclose(means, table[f"{output}.mean_by.{factor}"], rtol=1e-12, err_msg=output)
+    closed_loop = read_json(folder / "closed_loop" / "summary.json")
+    assert len(findings["closed_loop_failed"]) == closed_loop["counts"]["failed"] == 3
+    assert findings["closed_loop_feasible"] == closed_loop["feasible"]
+    assert set(findings["spearman"].index) == {factor["column"] for factor in summary["design"]["factors"]}
+    assert findings["spearman"].abs().max() <= 1.0
+
+
+def test_doe_pandas_analysis_runs_as_a_script(source_dir):
+    completed = subprocess.run([sys.executable, str(source_dir / "examples" / "doe_sizing_pandas.py"),
+                                str(source_dir / "results" / "doe_sizing")], capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    assert "quasi_static: 2494 of 4096 cases feasible; best feasible case 2219" in completed.stdout
+
+
+def test_doe_notebook_executes_and_agrees_with_the_summary(source_dir):
+    nbformat = pytest.importorskip("nbformat")
+    nbclient = pytest.importorskip("nbclient")
+    notebook = nbformat.read(source_dir / "examples" / "doe_sizing_pandas.ipynb", as_version=4)
+    environment_folder = str(source_dir / "results" / "doe_sizing")
+    os.environ["CLUTCHOPT_DOE_FOLDER"] = environment_folder  # read by the notebook's first cell (the kernel inherits it)
+    try:
+        nbclient.NotebookClient(notebook, timeout=600, kernel_name="python3",
+                                resources={"metadata": {"path": str(source_dir / "examples")}}).execute()
+    finally:
+        del os.environ["CLUTCHOPT_DOE_FOLDER"]
+    texts = []
+    for cell in notebook.cells:
+        for output in cell.get("outputs", []):
+            texts.append(output.get("text", "") + output.get("data", {}).get("text/plain", ""))
+    text = "\n".join(texts)
+    assert "2494 of 4096 feasible (summary: 2494); best case 2219 (summary: 2219)" in text
+    difference = float(text.split("largest relative difference from main_effects.csv: ")[1].split()[0])
+    assert difference < 1e-12
+    assert any("image/png" in output.get("data", {}) for cell in notebook.cells for output in cell.get("outputs", []))
