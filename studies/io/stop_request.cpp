@@ -30,6 +30,8 @@ void InstallStopHandlers() {
 
 int StopSignal() { return stop_signal.load(); }
 
+void ClearStopRequest() { stop_signal.store(0); }
+
 std::string SignalName(int signal) {
   switch (signal) {
     case SIGTERM: return "SIGTERM";

@@ -17,6 +17,10 @@ void InstallStopHandlers();
 /// The signal that asked to stop, 0 when none did.
 int StopSignal();
 
+/// Forgets a stop request, for a process that runs again after a stopped run (the Python
+/// package: one interpreter, several studies).
+void ClearStopRequest();
+
 /// "SIGTERM", "SIGINT", "SIGHUP" or "signal N".
 std::string SignalName(int signal);
 

@@ -270,7 +270,8 @@ struct FitData {
 FitData LoadFitData(const FitSpec& spec) {
   FitData loaded;
   try {
-    loaded.all = fit::ParseForceTravelCsv(ReadInputFile(spec.data_file, kMaxDataFileBytes), spec.data_file, spec.columns);
+    loaded.all = fit::ParseForceTravelCsv(spec.data_text ? *spec.data_text : ReadInputFile(spec.data_file, kMaxDataFileBytes),
+                                          spec.data_file, spec.columns);
     loaded.data = fit::SelectBranch(loaded.all, spec.branch);
   } catch (const fit::DataError& error) {
     throw InputError(error.what());
@@ -286,27 +287,28 @@ FitData LoadFitData(const FitSpec& spec) {
 
 void CheckFitData(const FitSpec& spec) { LoadFitData(spec); }
 
-Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix) {
-  const FitData loaded = LoadFitData(spec);
-  const fit::ForceTravelData& all = loaded.all;
-  const fit::ForceTravelData& data = loaded.data;
-  fit::FitResult result;
-  fit::Comparison comparison;
+FitComputation ComputeFit(const FitSpec& spec) {
+  FitData loaded = LoadFitData(spec);
+  FitComputation computed{std::move(loaded.all), std::move(loaded.data), {}, {}};
   try {
     if (spec.compare) {
-      comparison = fit::CompareForms(data, spec.options);
-      result = comparison.fits[comparison.best_aic];
+      computed.comparison = fit::CompareForms(computed.data, spec.options);
+      computed.result = computed.comparison.fits[computed.comparison.best_aic];
     } else {
-      result = fit::FitCurve(data, spec.options);
+      computed.result = fit::FitCurve(computed.data, spec.options);
     }
   } catch (const fit::DataError& error) {
     throw InputError(error.what());
   } catch (const std::invalid_argument& error) {
     throw InputError(spec.data_file + ": " + error.what());
   }
+  return computed;
+}
 
-  WriteCurve(result, out, prefix);
-  WritePoints(all, data, result, out, prefix);
+Json FitSummary(const FitSpec& spec, const FitComputation& computed) {
+  const fit::ForceTravelData& all = computed.all;
+  const fit::ForceTravelData& data = computed.data;
+  const fit::Comparison& comparison = computed.comparison;
   Json summary = {{"kind", "fit"},
                   {"name", spec.name},
                   {"title", spec.title},
@@ -327,14 +329,12 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
                     {"loss", spec.options.loss.ToString()},
                     {"gate_gain_free", spec.options.form.gate_gain_free},
                     {"gate_gain_per_m", spec.options.form.gate_gain_per_m}}}};
-  summary.update(FitJson(result));
+  summary.update(FitJson(computed.result));
   if (data.size() < all.size())
     summary["warnings"].push_back("fitted " + std::to_string(data.size()) + " of the " + std::to_string(all.size()) + " points (branch " +
                                   fit::ToString(spec.branch) + "); the other " + std::to_string(all.size() - data.size()) +
                                   " are on the other branch and not fitted (--branch all fits every point)");
-  Json files = {prefix + "summary.json", prefix + "curve.csv", prefix + "points.csv", prefix + "fit.gp", prefix + "fit.png", prefix + "fit.svg"};
   if (spec.compare) {
-    WriteComparison(comparison, out, prefix);
     Json rows = Json::array();
     for (const auto& r : comparison.rows)
       rows.push_back({{"form", r.form}, {"description", r.description}, {"free_parameters", r.free_parameters}, {"rss_N2", Number(r.rss)},
@@ -346,6 +346,19 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
                              {"best_bic", comparison.rows[comparison.best_bic].description},
                              {"rows", rows},
                              {"notes", comparison.notes}};
+  }
+  return summary;
+}
+
+Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix) {
+  const FitComputation computed = ComputeFit(spec);
+  const fit::ForceTravelData& all = computed.all;
+  WriteCurve(computed.result, out, prefix);
+  WritePoints(all, computed.data, computed.result, out, prefix);
+  Json summary = FitSummary(spec, computed);
+  Json files = {prefix + "summary.json", prefix + "curve.csv", prefix + "points.csv", prefix + "fit.gp", prefix + "fit.png", prefix + "fit.svg"};
+  if (spec.compare) {
+    WriteComparison(computed.comparison, out, prefix);
     files.push_back(prefix + "compare.csv");
   }
   summary["files"] = files;
@@ -355,7 +368,7 @@ Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& 
                      {"note", "fit.png and fit.svg draw every k-th row of points.csv (at most ~" + std::to_string(kPlottedPoints) +
                                   " points); points.csv keeps every point"}};
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
-  WritePlot(spec, result, all.size(), out, prefix);
+  WritePlot(spec, computed.result, all.size(), out, prefix);
   return summary;
 }
 

@@ -27,6 +27,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "fit/fit.hpp"
@@ -47,6 +48,9 @@ struct FitSpec {
   std::string name;   ///< for titles
   std::string title;
   std::string data_file;
+  /// The CSV text itself, when the caller has it in memory (the Python package's arrays);
+  /// data_file then only names it in messages. Empty: read data_file.
+  std::optional<std::string> data_text;
   fit::CsvColumns columns;
   fit::BranchSelection branch = fit::BranchSelection::kLoading;
   fit::FitOptions options;
@@ -69,7 +73,21 @@ void CheckFitDiameters(const fit::CurveFormOptions& form, const std::string& mes
 /// when the file cannot be read, a column is missing, a row is bad or the branch is empty.
 void CheckFitData(const FitSpec& spec);
 
-/// Reads the data, fits (or compares), writes the files under `prefix` and returns the summary.
+/// What a fit computes before writing: every row of the data, the fitted branch and the fit
+/// (the best by AIC with `compare`).
+struct FitComputation {
+  fit::ForceTravelData all, data;
+  fit::FitResult result;
+  fit::Comparison comparison;  ///< with spec.compare only
+};
+
+/// Reads the data and fits (or compares); writes nothing. Bad data or options → InputError.
+FitComputation ComputeFit(const FitSpec& spec);
+
+/// The summary.json RunFit writes for `computed`, but its "files" and "plot".
+Json FitSummary(const FitSpec& spec, const FitComputation& computed);
+
+/// ComputeFit, then writes the files under `prefix` and returns the summary.
 /// Bad data or options → InputError, nothing written.
 Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix = "");
 

@@ -393,6 +393,40 @@ Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParame
 
 }  // namespace
 
+Json OptimizeSummary(const OptimizeSectionSpec& spec, const OptimizeOutcome& o, const ResolvedParameters& params) {
+  const OptimizationResult& best = o.results.front();
+  const Json before = FiguresToJson(o.before), after = FiguresToJson(o.after);
+  Json results = Json::array();
+  for (const auto& r : o.results) results.push_back(ResultToJson(r));
+  Json summary = {
+      {"kind", "optimize"},
+      {"name", spec.name},
+      {"title", spec.title},
+      {"clutchopt_version", kVersion},
+      {"diaphragm", spec.diaphragm.value_or(params.diaphragm)},
+      {"target_normal_force_N", spec.design.target_normal_force},
+      {"travel_points", spec.design.travel_points},
+      {"status", best.status},
+      {"feasible", best.feasible},
+      {"objective", best.objective},
+      {"objective_at_start", o.start_assessment.objective},
+      {"start_feasible", o.start_assessment.feasible},
+      {"beats_start", best.feasible && (best.objective_info.sense == ObjectiveSense::minimize
+                                            ? best.objective < o.start_assessment.objective
+                                            : best.objective > o.start_assessment.objective)},
+      {"solvers_agree", o.agree},
+      {"largest_variable_disagreement_of_range", o.largest_disagreement},
+      {"largest_relative_objective_disagreement", o.objective_disagreement},
+      {"gradient_check_at_start", GradientCheckJson(o.gradient_check)},
+      {"figures_start", before},
+      {"figures_optimum", after},
+      {"figures_note", "figures are computed on a 401-point check grid over [0, lp*], finer than the constraint grid"},
+      {"results", results},
+      {"start_assessment", ResultToJson(o.start_assessment)},
+      {"parameters", ParametersToJson(params)}};
+  return summary;
+}
+
 Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                         const std::string& folder) {
   const OptimizeSectionSpec spec = ReadOptimizeSpec(section);
@@ -466,35 +500,8 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
   out.RunGnuplot(prefix + "travel.gp");
   for (const char* f : {"travel.csv", "travel.gp", "travel.png", "travel.svg"}) files.push_back(prefix + f);
 
-  Json results = Json::array();
-  for (const auto& r : o.results) results.push_back(ResultToJson(r));
-  Json summary = {
-      {"kind", "optimize"},
-      {"name", spec.name},
-      {"title", spec.title},
-      {"clutchopt_version", kVersion},
-      {"diaphragm", spec.diaphragm.value_or(params.diaphragm)},
-      {"target_normal_force_N", spec.design.target_normal_force},
-      {"travel_points", spec.design.travel_points},
-      {"status", best.status},
-      {"feasible", best.feasible},
-      {"objective", best.objective},
-      {"objective_at_start", o.start_assessment.objective},
-      {"start_feasible", o.start_assessment.feasible},
-      {"beats_start", best.feasible && (best.objective_info.sense == ObjectiveSense::minimize
-                                            ? best.objective < o.start_assessment.objective
-                                            : best.objective > o.start_assessment.objective)},
-      {"solvers_agree", o.agree},
-      {"largest_variable_disagreement_of_range", o.largest_disagreement},
-      {"largest_relative_objective_disagreement", o.objective_disagreement},
-      {"gradient_check_at_start", GradientCheckJson(o.gradient_check)},
-      {"figures_start", before},
-      {"figures_optimum", after},
-      {"figures_note", "figures are computed on a 401-point check grid over [0, lp*], finer than the constraint grid"},
-      {"results", results},
-      {"start_assessment", ResultToJson(o.start_assessment)},
-      {"parameters", ParametersToJson(params)},
-      {"files", files}};
+  Json summary = OptimizeSummary(spec, o, params);
+  summary["files"] = files;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   return summary;
 }

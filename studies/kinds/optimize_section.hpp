@@ -114,6 +114,10 @@ struct OptimizeOutcome {
 OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
                             const std::string& where);
 
+/// The summary.json of a sizing section (problem = "sizing") that ran as `outcome`, but its
+/// "files": status, objective, every solver's result, figures, the gradient check, the parameters.
+Json OptimizeSummary(const OptimizeSectionSpec& spec, const OptimizeOutcome& outcome, const ResolvedParameters& params);
+
 /// The study-runner entry: reads, runs, writes into out under folder + "/".
 Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                         const std::string& folder);

@@ -122,6 +122,9 @@ std::string SafeLabel(const std::string& label) {
   return out.empty() ? "run" : out;
 }
 
+// trajectory_<label>.csv of a variant (summary.json names it).
+std::string TrajectoryFileName(const SimulationVariant& variant) { return "trajectory_" + SafeLabel(variant.label) + ".csv"; }
+
 }  // namespace
 
 // The numeric settings of a [[simulation]] section: key, unit, range (studies/io/setting_fields.hpp);
@@ -348,12 +351,9 @@ std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const Reso
   return runs;
 }
 
-Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const std::vector<VariantRun>& runs,
-                     const OutputDirectory& out, const std::string& prefix) {
+Json SimulationSummary(const SimulationSpec& spec, const ResolvedParameters& params, const std::vector<VariantRun>& runs,
+                       const std::string& prefix) {
   Json variants = Json::array();
-  std::vector<std::string> files;
-  std::vector<std::string> csv_names;
-  const std::vector<std::string> output_names = SampleOutputNames();
   for (const VariantRun& run : runs) {
     const SimulationVariant& variant = run.variant;
     const ActuatorParams<double>& p = run.params;
@@ -362,24 +362,7 @@ Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& param
     const std::string& diaphragm_name = run.diaphragm;
     const double residual = run.energy_balance_residual_J;
     const double seconds = run.wall_time_s;
-
-    // Trajectory CSV.
-    const std::string csv_name = "trajectory_" + SafeLabel(variant.label) + ".csv";
-    std::ostringstream csv;
-    csv << "time_s";
-    for (const auto& n : output_names) csv << ',' << n;
-    for (const auto& n : trajectory.state_names) csv << ",state." << n;
-    csv << '\n';
-    for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
-      csv << FormatNumber(trajectory.time[k]);
-      auto o = trajectory.outputs[k];
-      VisitOutputs(o, [&](const char*, double& v) { csv << ',' << FormatNumber(v); });
-      for (double v : trajectory.states[k]) csv << ',' << FormatNumber(v);
-      csv << '\n';
-    }
-    out.Write(prefix + csv_name, csv.str());
-    files.push_back(prefix + csv_name);
-    csv_names.push_back(csv_name);
+    const std::string csv_name = TrajectoryFileName(variant);
 
     // Metrics per set-point manoeuvre and per disturbance.
     Json manoeuvres = Json::array();
@@ -434,35 +417,6 @@ Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& param
                         {"disturbances", disturbances}});
   }
 
-  // One 2×2 panel figure of all variants.
-  auto column = [&](const std::string& name) {
-    for (std::size_t k = 0; k < output_names.size(); ++k)
-      if (output_names[k] == name) return std::to_string(k + 2);
-    return std::string("2");
-  };
-  std::ostringstream plot;
-  auto panel = [&](const std::string& title, const std::string& ylabel, const std::string& expression) {
-    plot << "set title " << GnuplotQuote(title) << " noenhanced\nset ylabel " << GnuplotQuote(ylabel) << " noenhanced\nplot ";
-    for (std::size_t v = 0; v < csv_names.size(); ++v)
-      plot << (v ? ", \\\n     " : "") << GnuplotQuote(csv_names[v]) << " using 1:" << expression << " with lines lw 2 title "
-           << GnuplotQuote(spec.variants[v].label);
-    plot << "\n";
-  };
-  plot << "set multiplot layout 2,2 title " << GnuplotQuote(spec.title.empty() ? spec.name : spec.title) << " noenhanced\n";
-  panel("Normal force", "normal_force_N", column("normal_force_N"));
-  panel("Piston travel", "piston_travel_mm", "($" + column("piston_travel_m") + "*1000)");
-  panel("Motor current", "current_A", column("current_A"));
-  panel("Motor torque", "motor_torque_Nm", column("motor_torque_Nm"));
-  plot << "unset multiplot\n";
-  const std::string preamble =
-      "# Closed-loop responses; data: trajectory_*.csv (column names carry units). Rerun: gnuplot response.gp\n"
-      "set datafile separator ','\nset key autotitle columnhead\nset key bottom right\nset grid\nset xlabel 'time_s' noenhanced\n";
-  out.Write(prefix + "response.gp", preamble + GnuplotPngAndSvg("response", plot.str(), 1200, 850));
-  out.RunGnuplot(prefix + "response.gp");
-  files.push_back(prefix + "response.gp");
-  files.push_back(prefix + "response.png");
-  files.push_back(prefix + "response.svg");
-
   Json scenario = {{"duration_s", spec.scenario.duration_s},
                    {"sample_interval_s", spec.scenario.sample_interval_s},
                    {"setpoint", SetpointKindName(spec.scenario.setpoint_kind)},
@@ -494,8 +448,69 @@ Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& param
                   {"controller", controller},
                   {"dynamics", dynamics},
                   {"variants", variants},
-                  {"parameters", ParametersToJson(params)},
-                  {"files", files}};
+                  {"parameters", ParametersToJson(params)}};
+  return summary;
+}
+
+Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const std::vector<VariantRun>& runs,
+                     const OutputDirectory& out, const std::string& prefix) {
+  std::vector<std::string> files;
+  std::vector<std::string> csv_names;
+  const std::vector<std::string> output_names = SampleOutputNames();
+  for (const VariantRun& run : runs) {
+    const SimulationVariant& variant = run.variant;
+    const Trajectory<double>& trajectory = run.trajectory;
+
+    // Trajectory CSV.
+    const std::string csv_name = TrajectoryFileName(variant);
+    std::ostringstream csv;
+    csv << "time_s";
+    for (const auto& n : output_names) csv << ',' << n;
+    for (const auto& n : trajectory.state_names) csv << ",state." << n;
+    csv << '\n';
+    for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+      csv << FormatNumber(trajectory.time[k]);
+      auto o = trajectory.outputs[k];
+      VisitOutputs(o, [&](const char*, double& v) { csv << ',' << FormatNumber(v); });
+      for (double v : trajectory.states[k]) csv << ',' << FormatNumber(v);
+      csv << '\n';
+    }
+    out.Write(prefix + csv_name, csv.str());
+    files.push_back(prefix + csv_name);
+    csv_names.push_back(csv_name);
+  }
+
+  // One 2×2 panel figure of all variants.
+  auto column = [&](const std::string& name) {
+    for (std::size_t k = 0; k < output_names.size(); ++k)
+      if (output_names[k] == name) return std::to_string(k + 2);
+    return std::string("2");
+  };
+  std::ostringstream plot;
+  auto panel = [&](const std::string& title, const std::string& ylabel, const std::string& expression) {
+    plot << "set title " << GnuplotQuote(title) << " noenhanced\nset ylabel " << GnuplotQuote(ylabel) << " noenhanced\nplot ";
+    for (std::size_t v = 0; v < csv_names.size(); ++v)
+      plot << (v ? ", \\\n     " : "") << GnuplotQuote(csv_names[v]) << " using 1:" << expression << " with lines lw 2 title "
+           << GnuplotQuote(spec.variants[v].label);
+    plot << "\n";
+  };
+  plot << "set multiplot layout 2,2 title " << GnuplotQuote(spec.title.empty() ? spec.name : spec.title) << " noenhanced\n";
+  panel("Normal force", "normal_force_N", column("normal_force_N"));
+  panel("Piston travel", "piston_travel_mm", "($" + column("piston_travel_m") + "*1000)");
+  panel("Motor current", "current_A", column("current_A"));
+  panel("Motor torque", "motor_torque_Nm", column("motor_torque_Nm"));
+  plot << "unset multiplot\n";
+  const std::string preamble =
+      "# Closed-loop responses; data: trajectory_*.csv (column names carry units). Rerun: gnuplot response.gp\n"
+      "set datafile separator ','\nset key autotitle columnhead\nset key bottom right\nset grid\nset xlabel 'time_s' noenhanced\n";
+  out.Write(prefix + "response.gp", preamble + GnuplotPngAndSvg("response", plot.str(), 1200, 850));
+  out.RunGnuplot(prefix + "response.gp");
+  files.push_back(prefix + "response.gp");
+  files.push_back(prefix + "response.png");
+  files.push_back(prefix + "response.svg");
+
+  Json summary = SimulationSummary(spec, params, runs, prefix);
+  summary["files"] = files;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   return summary;
 }

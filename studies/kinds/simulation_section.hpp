@@ -112,6 +112,12 @@ struct VariantRun {
 /// invalid or its solution diverges, std::runtime_error when the integrator gives up.
 std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const ResolvedParameters& params);
 
+/// The summary.json of `runs` (metrics per variant, manoeuvre and disturbance, the
+/// scenario, integrator, controller, parameters) but its "files"; trajectory files are
+/// named under `prefix`. Writes nothing.
+Json SimulationSummary(const SimulationSpec& spec, const ResolvedParameters& params, const std::vector<VariantRun>& runs,
+                       const std::string& prefix = "");
+
 /// Writes the trajectories, metrics, plot and summary of `runs` under `prefix` into `out`
 /// (not committed) and returns the summary.
 Json WriteSimulation(const SimulationSpec& spec, const ResolvedParameters& params, const std::vector<VariantRun>& runs,
