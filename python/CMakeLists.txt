@@ -11,7 +11,13 @@ set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/clutchopt)
 pybind11_add_module(clutchopt_python MODULE NO_EXTRAS
   src/module.cpp
   src/errors.cpp
-  src/bind_model.cpp)
+  src/python_values.cpp
+  src/bind_model.cpp
+  src/bind_parameters.cpp
+  src/bind_fit.cpp
+  src/bind_simulate.cpp
+  src/bind_optimize.cpp
+  src/bind_study.cpp)
 set_target_properties(clutchopt_python PROPERTIES
   OUTPUT_NAME _clutchopt
   LIBRARY_OUTPUT_DIRECTORY ${package_dir}
@@ -56,6 +62,8 @@ if(CLUTCHOPT_BUILD_TESTS)
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}"
     "CLUTCHOPT_CLI=$<TARGET_FILE:clutchopt>"
     "CLUTCHOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    "CLUTCHOPT_BUILD_DIR=${PROJECT_BINARY_DIR}"
+    "CLUTCHOPT_CMAKE=${CMAKE_COMMAND}"
     "PYTHONDONTWRITEBYTECODE=1"
     "PYDEVD_DISABLE_FILE_VALIDATION=1")
   if(CLUTCHOPT_SANITIZE)

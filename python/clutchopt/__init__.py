@@ -16,16 +16,28 @@ See docs/python.md for a tour.
 """
 
 from ._clutchopt import InputError, __version__
+from ._fit import FitResult, curve_forms, fit
+from ._optimize import SizingProblem
 from ._parameters import Parameters, diaphragms, parameter_names, parameter_sets, piston_arm_models
 from ._quasi_static import OPERATING_VARIABLES, jacobian, quasi_static, quasi_static_outputs
+from ._simulate import Run, Simulation, scenarios, simulate
 from ._study import Study, StudyStopped, check_study, read_cases, run_study
 
 __all__ = [
+    "FitResult",
     "InputError",
     "OPERATING_VARIABLES",
     "Parameters",
+    "Run",
+    "Simulation",
+    "SizingProblem",
+    "Study",
+    "StudyStopped",
     "__version__",
+    "check_study",
+    "curve_forms",
     "diaphragms",
+    "fit",
     "jacobian",
     "parameter_names",
     "parameter_sets",
@@ -34,7 +46,6 @@ __all__ = [
     "quasi_static_outputs",
     "read_cases",
     "run_study",
-    "Study",
-    "StudyStopped",
-    "check_study",
+    "scenarios",
+    "simulate",
 ]

@@ -114,6 +114,14 @@ def _ramp_steps(ramp, initial, sample_interval_s):
         raise _clutchopt.InputError(f"simulate: ramp: {ramp!r}; expected (start_s, end_s, value)") from None
     if not (end_s > start_s >= 0.0):
         raise _clutchopt.InputError(f"simulate: ramp: start_s {start_s!r}, end_s {end_s!r}; need 0 <= start_s < end_s")
+    first, last = start_s / sample_interval_s, end_s / sample_interval_s
+    if abs(first - round(first)) < 1e-9 and abs(last - round(last)) < 1e-9:
+        # On the sample grid: the steps at the sample times themselves (k times the interval, as
+        # the integrators' time grid has them), so each sample sees its own ramp value.
+        first, last = int(round(first)), int(round(last))
+        count = max(1, last - first)
+        return [{"time_s": (first + k) * sample_interval_s, "value": initial + (value - initial) * k / count}
+                for k in range(1, count + 1)]
     count = max(1, int(round((end_s - start_s) / sample_interval_s)))
     interval = (end_s - start_s) / count
     return [{"time_s": start_s + k * interval, "value": initial + (value - initial) * k / count}

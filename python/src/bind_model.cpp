@@ -17,7 +17,8 @@
 #include "model/quasi_static.hpp"
 #include "python/src/bindings.hpp"
 #include "python/src/errors.hpp"
-#include "python/src/numbers.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/io/text.hpp"
 
 namespace py = pybind11;
 
@@ -69,14 +70,19 @@ std::vector<std::size_t> OutputIndices(const std::vector<std::string>& outputs) 
 py::array_t<double, py::array::c_style | py::array::forcecast> CheckedValues(const py::handle& values,
                                                                             const std::string& name,
                                                                             const OperatingPoint& point) {
-  auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(values);
+  // Numbers only: numpy would also turn the text "36" or True into a double.
+  const py::array raw = py::array::ensure(values);
+  if (!raw || py::isinstance<py::str>(values) || std::string("biuf").find(raw.dtype().kind()) == std::string::npos ||
+      raw.dtype().kind() == 'b')
+    ThrowInputError("quasi_static: " + name + ": expected a number or an array of numbers");
+  auto array = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
   if (!array) ThrowInputError("quasi_static: " + name + ": expected a number or an array of numbers");
   const double* data = array.data();
   for (py::ssize_t k = 0; k < array.size(); ++k) {
     const std::string where = "quasi_static: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]");
-    if (!std::isfinite(data[k])) ThrowInputError(where + ": " + FormatValue(data[k]) + " is not a finite number");
+    if (!std::isfinite(data[k])) ThrowInputError(where + ": " + FormatNumber(data[k]) + " is not a finite number");
     if (const std::string error = OperatingValueError(point.variable, data[k] * point.to_si); !error.empty())
-      ThrowInputError(where + " = " + FormatValue(data[k]) + ": " + error);
+      ThrowInputError(where + " = " + FormatNumber(data[k]) + ": " + error);
   }
   return array;
 }
@@ -110,7 +116,7 @@ py::tuple QuasiStatic(const Params& params, const std::string& name, const py::h
       } catch (const std::exception& error) {
         py::gil_scoped_acquire acquire;
         ThrowInputError("quasi_static: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]") + " = " +
-                        FormatValue(in[k]) + ": " + error.what());
+                        FormatNumber(in[k]) + ": " + error.what());
       }
       std::size_t index = 0;
       VisitOutputs(q, [&](const char*, double& x) {
@@ -146,8 +152,7 @@ std::vector<int> WrtIndices(const std::vector<std::string>& wrt, const std::stri
     }
     const auto it = std::find(parameters.begin(), parameters.end(), name);
     if (it == parameters.end())
-      ThrowInputError("jacobian: wrt: unknown parameter '" + name + "'; expected full parameter names (SI), e.g. "
-                      "spring.stiffness, or the operating variable " + variable);
+      ThrowInputError("jacobian: wrt: " + UnknownParameterMessage(name) + "; or the operating variable " + variable);
     if (std::find(indices.begin(), indices.end(), static_cast<int>(it - parameters.begin())) != indices.end())
       ThrowInputError("jacobian: wrt: '" + name + "' is given twice");
     indices.push_back(static_cast<int>(it - parameters.begin()));
@@ -200,16 +205,25 @@ py::tuple QuasiStaticJacobian(const Params& params, const std::string& name, con
         } catch (const std::exception& error) {
           py::gil_scoped_acquire acquire;
           ThrowInputError("jacobian: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]") + " = " +
-                          FormatValue(in[k]) + ": " + error.what());
+                          FormatNumber(in[k]) + ": " + error.what());
         }
         std::size_t index = 0;
         VisitOutputs(q, [&](const char*, JacobianJet& x) {
           const int j = output_slot[index++];
           if (j < 0) return;
-          if (pass == 0) value_out[k * m + static_cast<std::size_t>(j)] = x.a;
           for (std::size_t s = first; s < last; ++s)
             jacobian_out[(k * m + static_cast<std::size_t>(j)) * p + s] = x.v[static_cast<int>(s - first)];
         });
+        if (pass == 0) {
+          // The values of the double evaluation, as quasi_static gives them (a Jet's value part
+          // can differ in the last bit: ceres divides as a * (1 / b)).
+          auto point_values = EvaluateQuasiStaticAt(params, point.variable, in[k] * point.to_si);
+          index = 0;
+          VisitOutputs(point_values, [&](const char*, double& x) {
+            const int j = output_slot[index++];
+            if (j >= 0) value_out[k * m + static_cast<std::size_t>(j)] = x;
+          });
+        }
       }
     }
   }

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "fit/force_travel_data.hpp"
-#include "studies/input_error.hpp"
+#include "studies/io/input_error.hpp"
 
 namespace py = pybind11;
 

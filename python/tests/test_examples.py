@@ -76,3 +76,29 @@ def test_doe_notebook_executes_and_agrees_with_the_summary(source_dir):
     difference = float(text.split("largest relative difference from main_effects.csv: ")[1].split()[0])
     assert difference < 1e-12
     assert any("image/png" in output.get("data", {}) for cell in notebook.cells for output in cell.get("outputs", []))
+
+
+def test_scipy_minimize_with_clutchopt_gradients_reproduces_problem_1(source_dir):
+    summary_file = source_dir / "results" / "optimize_sizing" / "summary.json"
+    example = load_example(source_dir, "scipy_sizing")
+    problem = example.sizing_problem()
+    result, x = example.solve_with_scipy(problem)
+    assert result.success, result.message
+    expected = example.reference(summary_file)
+    best = expected["results"][0]
+    assert best["algorithm"] == "ipopt" and expected["feasible"]
+    assert problem.objective(x) == pytest.approx(best["objective"], rel=1e-7)
+    for variable, value in zip(best["variables"], x):
+        assert value == pytest.approx(variable["value"], abs=1e-5 * (variable["upper"] - variable["lower"])), variable["name"]
+    assert problem.margins(x).min() >= -1e-8  # feasible: every constraint met within the solvers' tolerance
+    # The same active set as Ipopt's optimum.
+    active = {c["name"] for c, margin in zip(problem.constraint_info, problem.margins(x)) if abs(margin) < 1e-6}
+    assert active == {c["name"] for c in best["constraints"] if c["active"]}
+
+
+def test_scipy_example_runs_as_a_script(source_dir):
+    completed = subprocess.run([sys.executable, str(source_dir / "examples" / "scipy_sizing.py"),
+                                str(source_dir / "results" / "optimize_sizing" / "summary.json")],
+                               capture_output=True, text=True, timeout=600)
+    assert completed.returncode == 0, completed.stderr
+    assert "scipy SLSQP: Optimization terminated successfully" in completed.stdout

@@ -105,8 +105,8 @@ def test_refusals_carry_the_cli_reason(cli):
 
 def test_a_point_outside_the_valid_travel_warns_as_the_cli(cli):
     expected = cli("quasi-static", "--at", "motor_angle_rad=60")
-    assert "outside the diaphragm's valid range [0, 8] mm" in expected.stderr
-    with pytest.warns(UserWarning, match=r"outside the diaphragm's valid range \[0, 8\] mm at 1 of 2 points"):
+    assert "outside the diaphragm's valid range [0, 10] mm" in expected.stderr
+    with pytest.warns(UserWarning, match=r"outside the diaphragm's valid range \[0, 10\] mm at 1 of 2 points"):
         clutchopt.quasi_static(motor_angle_rad=[36.0, 60.0])
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -132,7 +132,7 @@ def test_jacobian_matches_central_differences(variable, points, diaphragm):
     assert jac.shape == (len(points), len(outputs), len(wrt))
     base = clutchopt.quasi_static(p, outputs=outputs, **{variable: points})
     for j, name in enumerate(outputs):
-        numpy.testing.assert_array_equal(values[:, j], base[name])  # the Jet's value part is the double evaluation
+        numpy.testing.assert_array_equal(values[:, j], base[name])  # the values are the double evaluation
     for k, parameter in enumerate(wrt):
         if parameter == variable:
             x = numpy.asarray(points)
@@ -145,9 +145,11 @@ def test_jacobian_matches_central_differences(variable, points, diaphragm):
             minus = clutchopt.quasi_static(p.copy().set(parameter, p[parameter] - h), outputs=outputs, **{variable: points})
         for j, name in enumerate(outputs):
             central = (plus[name] - minus[name]) / (2.0 * h)
-            scale = numpy.abs(base[name]) / numpy.maximum(abs(p[parameter]) if parameter != variable else 1.0, 1e-3)
-            numpy.testing.assert_allclose(jac[:, j, k], central, rtol=2e-5, atol=1e-6 * (1.0 + scale),
-                                          err_msg=f"d {name} / d {parameter}")
+            # Central-difference error ~ h^2 f''' plus rounding |f| eps / h: the floor scales with |f| / h.
+            floor = 1e-13 * (numpy.abs(base[name]) + 1e-9) / h
+            error = numpy.abs(jac[:, j, k] - central)
+            assert numpy.all(error <= 2e-5 * numpy.abs(central) + floor), (
+                f"d {name} / d {parameter}: jet {jac[:, j, k]} vs central {central} (floor {floor})")
 
 
 def test_jacobian_passes_of_eight_give_the_same_numbers():

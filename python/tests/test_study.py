@@ -125,7 +125,7 @@ STOPPER = textwrap.dedent("""\
 
 
 def test_ctrl_c_stops_a_run_as_the_cli_and_resume_completes_it(tmp_path):
-    study_file = write_study(tmp_path, name="long", samples=1 << 17)
+    study_file = write_study(tmp_path, name="long", samples=1 << 13)
     script = tmp_path / "stopper.py"
     script.write_text(STOPPER)
     out = tmp_path / "long"
@@ -135,7 +135,7 @@ def test_ctrl_c_stops_a_run_as_the_cli_and_resume_completes_it(tmp_path):
     deadline = time.monotonic() + 300
     while not work.exists() and time.monotonic() < deadline and process.poll() is None:
         time.sleep(0.05)
-    time.sleep(0.5)  # some cases committed
+    time.sleep(0.3)  # some cases committed
     process.send_signal(signal.SIGINT)
     stdout, stderr = process.communicate(timeout=300)
     assert process.returncode == 130, (stdout, stderr)
@@ -144,11 +144,11 @@ def test_ctrl_c_stops_a_run_as_the_cli_and_resume_completes_it(tmp_path):
     assert not out.exists()  # partial results removed, the work folder kept
     with sqlite3.connect(work) as connection:
         recorded = connection.execute("SELECT COUNT(*) FROM cases").fetchone()[0]
-    assert 0 < recorded < 1 << 17
+    assert 0 < recorded < 1 << 13
     study = clutchopt.run_study(study_file, out, resume=True, jobs=2, progress=False)
-    assert study.outcome["cases"] == 1 << 17
-    assert study.outcome["evaluated_cases"] == (1 << 17) - recorded
-    assert len(study.cases()) == 1 << 17
+    assert study.outcome["cases"] == 1 << 13
+    assert study.outcome["evaluated_cases"] == (1 << 13) - recorded
+    assert len(study.cases()) == 1 << 13
     assert not (tmp_path / ".long.cases").exists()
 
 
