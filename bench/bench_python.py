@@ -133,14 +133,18 @@ def median_seconds(function, repetitions, batch=1):
 
 
 def largest_relative_difference(a, b):
-    worst = 0.0
+    """max |a - b| / max(|b|, 1e-6 max|b| of the column) over every output: relative, except
+    where a value is tiny against its column (a spring energy of 1e-8 J near the open
+    position, the normal force before the kiss point), where cancellation makes it noise."""
+    worst, where = 0.0, ""
     for name in b:
         x, y = numpy.asarray(a[name]), numpy.asarray(b[name])
-        scale = numpy.maximum(numpy.abs(y), 1e-12 * max(1.0, float(numpy.max(numpy.abs(y)))))
+        scale = numpy.maximum(numpy.abs(y), 1e-6 * float(numpy.max(numpy.abs(y))))
         with numpy.errstate(invalid="ignore", divide="ignore"):
             difference = numpy.where(scale > 0, numpy.abs(x - y) / scale, numpy.abs(x - y))
-        worst = max(worst, float(numpy.nanmax(difference)))
-    return worst
+        if float(numpy.nanmax(difference)) > worst:
+            worst, where = float(numpy.nanmax(difference)), name
+    return worst, where
 
 
 def main():
@@ -192,8 +196,8 @@ def main():
                                       ("clutchopt.quasi_static, 3 outputs", vector_three, vector_three),
                                       ("plain numpy, those 3 outputs only", numpy_three, vector_three)):
         print(f"   {label:44s} {seconds * 1e3:8.1f} ms {seconds / n * 1e9:9.1f} ns {seconds / reference:17.2f}x")
-    print(f"   largest relative difference numpy vs clutchopt: {difference_all:.1e} (27 outputs), "
-          f"{difference_three:.1e} (3 outputs)")
+    print(f"   largest relative difference numpy vs clutchopt: {difference_all[0]:.1e} ({difference_all[1]}; 27 outputs), "
+          f"{difference_three[0]:.1e} ({difference_three[1]}; 3 outputs)")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Quick start, step 1: install what is missing, build in Release, run the flagship study:
+# Quick start, step 1: install what is missing, build in Release (and install the Python
+# package), run the flagship study:
 # the reproduction of the paper's figures and claims, one shipped study file per part,
 # each into results/<study name>/ (summary.json, CSV tables, PNG + SVG plots).
 set -euo pipefail
@@ -7,6 +8,11 @@ cd "$(dirname "$0")/.."
 bash scripts/install-dependencies.sh
 cmake --preset release
 cmake --build --preset release
+# The Python package (docs/python.md): copied into /usr/bin/python3's site directory
+# (/usr/local/lib/python3.X/dist-packages/clutchopt), so `python3 -c "import clutchopt"` works.
+if [ -f build/python/clutchopt/__init__.py ]; then
+  cmake --install build --component python
+fi
 # The flagship: the paper reproduced claim by claim, then one run of each kind of study the
 # toolkit does on top of the model. Every part writes results/<study name>/ (its outputs are
 # committed, so a reader sees them without building). About a minute after the build.

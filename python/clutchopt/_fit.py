@@ -108,8 +108,15 @@ def fit(travel_mm=None, force_N=None, *, data=None, travel_column="travel_mm", f
         native, summary = _clutchopt.fit_file(os.fspath(data), travel_column, force_column, direction or "",
                                               weight or "", options)
         return FitResult(native, summary)
+    def column_of(role, name):
+        """A column of `data` by name, refused as the CLI's reader refuses a missing column."""
+        if name not in data:
+            raise _clutchopt.InputError(f"fit: {role} column '{name}': no such column; columns are: "
+                                        + ", ".join(map(str, data.keys())))
+        return data[name]
+
     if data is not None:  # a DataFrame (or any mapping of columns)
-        columns = {travel_column: data[travel_column], force_column: data[force_column]}
+        columns = {travel_column: column_of("travel", travel_column), force_column: column_of("force", force_column)}
         names = [travel_column, force_column, "", ""]
     elif travel_mm is None or force_N is None:
         raise _clutchopt.InputError("fit: expected travel_mm [mm] and force_N [N] arrays, or data= (a CSV file or a "
@@ -123,7 +130,7 @@ def fit(travel_mm=None, force_N=None, *, data=None, travel_column="travel_mm", f
         if isinstance(given, str):
             if data is None:
                 raise _clutchopt.InputError(f"fit: {default}: a column name needs data=; give an array instead")
-            columns[given], names[slot] = data[given], given
+            columns[given], names[slot] = column_of(default.split("_")[0], given), given
         else:
             columns[default], names[slot] = given, default
     arrays = {}

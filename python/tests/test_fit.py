@@ -155,3 +155,13 @@ def test_help_shows_the_arguments_with_units():
     for expected in ("travel_mm : array [mm]", "force_N : array [N]", "gate_gain_per_m : float [1/m]",
                      "youngs_modulus_Pa : float [Pa]"):
         assert expected in text
+
+
+def test_a_dataframe_without_the_column_is_refused_as_the_cli_refuses_a_file(cli, source_dir, tmp_path):
+    points = read_points(source_dir, "diaphragm_upward.csv")
+    expected = cli("fit", source_dir / "data" / "diaphragm_upward.csv", "--y", "load_N", "--out", tmp_path / "never")
+    assert expected.returncode == 2
+    with pytest.raises(clutchopt.InputError) as error:
+        clutchopt.fit(data=points, force_column="load_N")
+    assert str(error.value) == "fit: force column 'load_N': no such column; columns are: sample, direction, travel_mm, force_N"
+    assert expected.error().endswith("force column 'load_N': no such column; columns are: sample, direction, travel_mm, force_N")
