@@ -70,7 +70,10 @@ if(CLUTCHOPT_BUILD_TESTS)
     # The test preset's module is instrumented with AddressSanitizer like the libraries it
     # links (building uninstrumented copies of them would double the build). An instrumented
     # shared object in an uninstrumented python needs ASan's runtime loaded first: LD_PRELOAD
-    # of the compiler's libasan.so (UBSan's runtime loads with the module, as usual).
+    # of the compiler's libasan.so (UBSan's runtime loads with the module, as usual). And
+    # libstdc++ with it: python links no C++ library, so when ASan starts it finds no
+    # __cxa_throw to intercept, and the first C++ exception thrown in the module aborts with
+    # "CHECK failed: asan_interceptors.cpp:320 ((__interception::real___cxa_throw)) != (0)".
     # LeakSanitizer is off in these processes: CPython does not free its own objects at exit
     # (code objects, types, the interpreter state), and LeakSanitizer reports them: 21 reports
     # for `import numpy` and one quasi_static call, 6 with PYTHONMALLOC=malloc (pymalloc's
@@ -79,7 +82,9 @@ if(CLUTCHOPT_BUILD_TESTS)
     # Catch2 tests, which run with detect_leaks=1.
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan_runtime
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND python_test_environment "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6 OUTPUT_VARIABLE cxx_runtime
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_test_environment "LD_PRELOAD=${asan_runtime} ${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
   file(GLOB python_test_files CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.py)
   foreach(test_file ${python_test_files})

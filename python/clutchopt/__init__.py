@@ -17,7 +17,7 @@ See docs/python.md for a tour.
 
 from ._clutchopt import InputError, __version__
 from ._fit import FitResult, curve_forms, fit
-from ._optimize import SizingProblem
+from ._optimize import OptimizationResult, SizingProblem
 from ._parameters import Parameters, diaphragms, parameter_names, parameter_sets, piston_arm_models
 from ._quasi_static import OPERATING_VARIABLES, jacobian, quasi_static, quasi_static_outputs
 from ._simulate import Run, Simulation, scenarios, simulate
@@ -27,6 +27,7 @@ __all__ = [
     "FitResult",
     "InputError",
     "OPERATING_VARIABLES",
+    "OptimizationResult",
     "Parameters",
     "Run",
     "Simulation",

@@ -8,7 +8,35 @@ import numpy
 from . import _clutchopt
 from ._parameters import resolved
 
-__all__ = ["SizingProblem"]
+__all__ = ["SizingProblem", "OptimizationResult"]
+
+
+class OptimizationResult:
+    """What :meth:`SizingProblem.solve` found: ``summary`` is the section summary
+    ``clutchopt optimize`` writes to summary.json (without its file list); the attributes are
+    views of it: ``status`` ("optimal", "infeasible: ...", ...), ``feasible``, ``objective``
+    [objective unit], ``x`` (the first solver's optimum, numpy, in the order of ``names``),
+    ``design`` ({parameter: value [SI]}), ``figures`` (the optimum's figures on the 401-point
+    check grid: peak_motor_torque_engaging_Nm, min_fail_safe_margin_N, ...), ``figures_start``,
+    ``solvers_agree`` and ``results`` (one dict per solver: variables, constraints with
+    multipliers, iterations, evaluations)."""
+
+    def __init__(self, summary):
+        self.summary = summary
+        self.status = summary["status"]
+        self.feasible = summary["feasible"]
+        self.objective = summary["objective"]
+        self.results = summary["results"]
+        best = self.results[0]
+        self.names = [v["name"] for v in best["variables"]]
+        self.x = numpy.array([v["value"] for v in best["variables"]])
+        self.design = {v["name"]: v["value"] for v in best["variables"] if not v["auxiliary"]}
+        self.figures = summary["figures_optimum"]
+        self.figures_start = summary["figures_start"]
+        self.solvers_agree = summary["solvers_agree"]
+
+    def __repr__(self):
+        return f"<clutchopt.OptimizationResult {self.status}: objective {self.objective:.6g}>"
 
 
 def _variable_table(name, spec):
@@ -194,15 +222,17 @@ class SizingProblem:
     # --- solving -----------------------------------------------------------------------------
     def solve(self, **settings):
         """Solves with the drivers of ``clutchopt optimize`` (every solver of ``solvers``, the
-        first is the result, the others must agree) and returns the section summary it writes
-        to summary.json (status, feasible, objective, results per solver with variables,
-        constraints and multipliers, figures_start, figures_optimum, gradient_check_at_start,
-        solvers_agree, ...). Keyword settings override the constructor's solver settings:
-        solvers, starts, seed, relative_tolerance, feasibility_tolerance, max_evaluations."""
+        first is the result, the others must agree) and returns an :class:`OptimizationResult`
+        around the section summary it writes to summary.json (status, feasible, objective,
+        results per solver with variables, constraints and multipliers, figures_start,
+        figures_optimum, gradient_check_at_start, solvers_agree, ...). Keyword settings
+        override the constructor's solver settings: solvers, starts, seed,
+        relative_tolerance, feasibility_tolerance, max_evaluations. An infeasible optimum is
+        returned with ``feasible`` False (the CLI's exit code 3), never as a success."""
         table = dict(self._table)
         allowed = {"solvers", "starts", "seed", "relative_tolerance", "feasibility_tolerance", "max_evaluations"}
         for key, value in settings.items():
             if key not in allowed:
                 raise TypeError(f"solve() got an unexpected keyword argument {key!r}; allowed: {', '.join(sorted(allowed))}")
             table[key] = list(value) if key == "solvers" else value
-        return _clutchopt.solve_sizing(resolved(self._params), table)
+        return OptimizationResult(_clutchopt.solve_sizing(resolved(self._params), table))

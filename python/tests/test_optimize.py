@@ -62,8 +62,13 @@ def test_start_objective_and_constraints_equal_the_cli(cli_summary):
 @pytest.mark.parametrize("diaphragm", ["upward", "downward"])
 def test_solve_runs_the_cli_drivers_bit_for_bit(cli_summary, diaphragm):
     expected = cli_summary[f"sizing_{diaphragm}"]
-    summary = problem(diaphragm, solvers=["ipopt", "slsqp"], starts=1, seed=1, relative_tolerance=1e-8,
-                      feasibility_tolerance=1e-6, max_evaluations=5000).solve()
+    result = problem(diaphragm, solvers=["ipopt", "slsqp"], starts=1, seed=1, relative_tolerance=1e-8,
+                     feasibility_tolerance=1e-6, max_evaluations=5000).solve()
+    summary = result.summary
+    assert result.status == expected["status"] and result.objective == expected["objective"]
+    assert result.figures == expected["figures_optimum"] and result.feasible
+    assert result.design == {v["name"]: v["value"] for v in expected["results"][0]["variables"] if not v["auxiliary"]}
+    assert list(result.x) == [v["value"] for v in expected["results"][0]["variables"]]
     assert summary["status"] == expected["status"] and summary["feasible"] and summary["solvers_agree"]
     assert summary["objective"] == expected["objective"]
     for key in ("figures_start", "figures_optimum", "gradient_check_at_start", "diaphragm", "beats_start"):
@@ -77,7 +82,7 @@ def test_solve_runs_the_cli_drivers_bit_for_bit(cli_summary, diaphragm):
 def test_the_optimum_is_the_shipped_one(source_dir):
     with open(source_dir / "results" / "optimize_sizing" / "summary.json", encoding="utf-8") as file:
         shipped = {s["name"]: s for s in json.load(file)["sections"]}["sizing_upward"]
-    summary = problem().solve(solvers=["ipopt"])
+    summary = problem().solve(solvers=["ipopt"]).summary
     best = summary["results"][0]
     assert summary["objective"] == pytest.approx(shipped["objective"], rel=1e-9)
     for ours, theirs in zip(best["variables"], shipped["results"][0]["variables"]):
