@@ -70,9 +70,9 @@ message(STATUS "clutchopt: study engine with MPI: ${CLUTCHOPT_HAVE_MPI}")
 # libraries and the pure-Python package `clutchopt`. Debian's /usr/bin/python3 (numpy, scipy,
 # pandas live there; the first python3 on PATH may be another interpreter without them) and
 # pybind11-dev. ON by default when both are found. The libraries are then compiled as
-# position-independent code, since the module is a shared object that links them; with
-# -fno-semantic-interposition (cmake/ClutchoptTarget.cmake) the code GCC generates for the
-# executables stays what -fPIE gave (Debian's default).
+# position-independent code, since the module is a shared object that links them (with
+# -fno-semantic-interposition, cmake/ClutchoptTarget.cmake); docs/python.md says what that
+# changes for the executables.
 set(CLUTCHOPT_PYTHON_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the Python package")
 if(NOT DEFINED Python_EXECUTABLE AND EXISTS "${CLUTCHOPT_PYTHON_EXECUTABLE}")
   set(Python_EXECUTABLE "${CLUTCHOPT_PYTHON_EXECUTABLE}")

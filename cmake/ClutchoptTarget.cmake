@@ -11,8 +11,8 @@ function(clutchopt_set_options target)
     target_compile_options(${target} PRIVATE -Wno-restrict)
   endif()
   # Position-independent code (CLUTCHOPT_BUILD_PYTHON: the Python module links the
-  # libraries): without semantic interposition GCC still inlines and calls directly the
-  # functions a file defines, as it does for -fPIE.
+  # libraries): without semantic interposition GCC may still inline the functions a file
+  # defines, as it does for -fPIE (docs/python.md, "Install").
   if(CMAKE_POSITION_INDEPENDENT_CODE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     target_compile_options(${target} PRIVATE -fno-semantic-interposition)
   endif()

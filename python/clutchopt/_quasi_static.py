@@ -21,12 +21,12 @@ def quasi_static_outputs():
     return list(_clutchopt.quasi_static_output_names())
 
 
-def _operating_point(at):
-    given = {name: value for name, value in at.items() if value is not None}
+def _operating_point(**at):
+    given = [(name, value) for name, value in at.items() if value is not None]
     if len(given) != 1:
         raise _clutchopt.InputError("quasi_static: expected exactly one operating variable of " +
-                                    ", ".join(OPERATING_VARIABLES) + f"; got {', '.join(given) or 'none'}")
-    return next(iter(given.items()))
+                                    ", ".join(OPERATING_VARIABLES) + f"; got {', '.join(n for n, _ in given) or 'none'}")
+    return given[0]
 
 
 def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, piston_travel_m=None,
@@ -53,13 +53,15 @@ def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, pis
     model refuses (a negative force, one the diaphragm never reaches, a non-finite number)
     raises InputError.
     """
-    variable, values = _operating_point(dict(motor_angle_rad=motor_angle_rad, lever_angle_rad=lever_angle_rad,
-                                             piston_travel_m=piston_travel_m, piston_travel_mm=piston_travel_mm,
-                                             normal_force_N=normal_force_N, piston_force_N=piston_force_N))
+    variable, values = _operating_point(motor_angle_rad=motor_angle_rad, lever_angle_rad=lever_angle_rad,
+                                        piston_travel_m=piston_travel_m, piston_travel_mm=piston_travel_mm,
+                                        normal_force_N=normal_force_N, piston_force_N=piston_force_N)
     native = as_native(params)
-    scalar = numpy.ndim(values) == 0
-    result, outside, first = _clutchopt.quasi_static(native, variable, values, list(outputs or []))
+    if isinstance(outputs, str):
+        outputs = [outputs]
+    result, outside, first = _clutchopt.quasi_static(native, variable, values, outputs or [])
     if outside:
+        scalar = numpy.ndim(values) == 0
         where = "" if scalar else f" at {outside} of {numpy.size(values)} points (first: index {first})"
         warnings.warn(f"quasi_static: piston travel outside the diaphragm's valid range [0, "
                       f"{native.get('diaphragm.valid_travel_max') * 1e3:g}] mm{where}", UserWarning, stacklevel=2)
@@ -92,9 +94,9 @@ def jacobian(params=None, outputs=None, wrt=(), *, motor_angle_rad=None, lever_a
     ``points.shape + (len(outputs), len(wrt))`` for a list, in [output unit / wrt unit];
     with ``values=True`` the tuple (values, jacobian).
     """
-    variable, at = _operating_point(dict(motor_angle_rad=motor_angle_rad, lever_angle_rad=lever_angle_rad,
-                                         piston_travel_m=piston_travel_m, piston_travel_mm=piston_travel_mm,
-                                         normal_force_N=normal_force_N, piston_force_N=piston_force_N))
+    variable, at = _operating_point(motor_angle_rad=motor_angle_rad, lever_angle_rad=lever_angle_rad,
+                                    piston_travel_m=piston_travel_m, piston_travel_mm=piston_travel_mm,
+                                    normal_force_N=normal_force_N, piston_force_N=piston_force_N)
     if outputs is None:
         raise _clutchopt.InputError("jacobian: outputs: expected an output name or a list of them")
     one = isinstance(outputs, str)

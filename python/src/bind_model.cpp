@@ -48,7 +48,7 @@ OperatingPoint ParseOperatingPoint(const std::string& name) {
 
 /// Indices into QuasiStaticOutputNames() of `outputs` (every output when empty).
 std::vector<std::size_t> OutputIndices(const std::vector<std::string>& outputs) {
-  const std::vector<std::string> names = QuasiStaticOutputNames();
+  static const std::vector<std::string> names = QuasiStaticOutputNames();
   std::vector<std::size_t> indices;
   if (outputs.empty()) {
     for (std::size_t k = 0; k < names.size(); ++k) indices.push_back(k);
@@ -91,12 +91,46 @@ std::vector<py::ssize_t> ShapeOf(const py::array& array) { return {array.shape()
 
 /// Every requested output at every point; `outside` counts the points whose piston travel
 /// lies outside [0, valid_travel_max] (the CLI warns about each).
+/// One Python float or int: {output: float} without numpy (most of a scalar call's cost
+/// would otherwise be the 0-d arrays).
+py::tuple QuasiStaticScalar(const Params& params, const std::string& name, double value, const OperatingPoint& point,
+                            const std::vector<std::size_t>& indices, const std::vector<std::string>& names) {
+  const std::string where = "quasi_static: " + name;
+  if (!std::isfinite(value)) ThrowInputError(where + ": " + FormatNumber(value) + " is not a finite number");
+  if (const std::string error = OperatingValueError(point.variable, value * point.to_si); !error.empty())
+    ThrowInputError(where + " = " + FormatNumber(value) + ": " + error);
+  QuasiStaticPoint<double> q;
+  try {
+    q = EvaluateQuasiStaticAt(params, point.variable, value * point.to_si);
+  } catch (const std::exception& error) {
+    ThrowInputError(where + " = " + FormatNumber(value) + ": " + error.what());
+  }
+  std::vector<double> all;
+  VisitOutputs(q, [&](const char*, double& x) { all.push_back(x); });
+  // The output names as Python strings made once (interned, kept for the process's life:
+  // a static py::object would be released after the interpreter is gone).
+  static const std::vector<PyObject*> keys = [&] {
+    std::vector<PyObject*> made;
+    for (const auto& output : names) made.push_back(PyUnicode_InternFromString(output.c_str()));
+    return made;
+  }();
+  py::dict result;
+  for (std::size_t index : indices) {
+    const py::float_ number(all[index]);
+    if (PyDict_SetItem(result.ptr(), keys[index], number.ptr()) != 0) throw py::error_already_set();
+  }
+  const bool outside = q.piston_travel > params.diaphragm.valid_travel_max || q.piston_travel < 0.0;
+  return py::make_tuple(result, outside ? 1 : 0, 0);
+}
+
 py::tuple QuasiStatic(const Params& params, const std::string& name, const py::handle& values,
                       const std::vector<std::string>& outputs) {
   const OperatingPoint point = ParseOperatingPoint(name);
-  const auto array = CheckedValues(values, name, point);
   const std::vector<std::size_t> indices = OutputIndices(outputs);
-  const std::vector<std::string> names = QuasiStaticOutputNames();
+  static const std::vector<std::string> names = QuasiStaticOutputNames();
+  if (PyFloat_Check(values.ptr()) || (PyLong_Check(values.ptr()) && !PyBool_Check(values.ptr())))
+    return QuasiStaticScalar(params, name, values.cast<double>(), point, indices, names);
+  const auto array = CheckedValues(values, name, point);
   const auto n = static_cast<std::size_t>(array.size());
   std::vector<py::array_t<double>> columns;
   std::vector<double*> target(names.size(), nullptr);
