@@ -27,7 +27,7 @@ def _assignments(set):
     return [f"{key}={_value_text(key, value)}" for key, value in (set or {}).items()]
 
 
-def run_study(study_file, out=None, *, jobs=0, resume=False, restart=False, set=None, progress=True):
+def run_study(study_file, out=None, *, jobs=0, resume=False, restart=False, set=None, progress=True, html=True):
     """Runs a study file into an output folder, as ``clutchopt run STUDY`` (the same code).
 
     study_file : path of the study (TOML); every section is checked before the first runs.
@@ -37,6 +37,7 @@ def run_study(study_file, out=None, *, jobs=0, resume=False, restart=False, set=
     restart : discard the case database of an interrupted run and start afresh (``--restart``).
     set : {parameter: value [SI]} applied after the study's own parameters (``--set``).
     progress : progress lines of many-case sections on stderr.
+    html : also write the interactive report page index.html into the folder (False: ``--no-html``).
 
     Returns a :class:`Study` of the folder written, with ``outcome`` = {"folder", "cases",
     "failed_cases", "evaluated_cases", "requirements_not_met"}. Bad input raises InputError
@@ -51,7 +52,7 @@ def run_study(study_file, out=None, *, jobs=0, resume=False, restart=False, set=
     try:
         outcome = _clutchopt.run_study(os.fspath(study_file), "" if out is None else os.fspath(out), _assignments(set),
                                        int(jobs), "resume" if resume else "restart" if restart else "fresh",
-                                       bool(progress))
+                                       bool(progress), bool(html))
     except _clutchopt.StopRequested as stop:
         message, signal = stop.args
         raise StudyStopped(message, signal) from None

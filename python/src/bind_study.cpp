@@ -61,11 +61,12 @@ StudyOptions OptionsOf(const std::string& study_file, const std::string& out, co
 }
 
 py::dict RunStudyFile(const std::string& study_file, const std::string& out, const std::vector<std::string>& assignments, int jobs,
-                      const std::string& resume, bool progress) {
+                      const std::string& resume, bool progress, bool html) {
   StudyOptions options = OptionsOf(study_file, out, assignments);
   options.jobs = jobs;
   options.resume = ResumeOf(resume);
   options.progress = progress;
+  options.html = html;
   StudyOutcome outcome;
   {
     py::gil_scoped_release release;
@@ -99,7 +100,7 @@ void BindStudy(py::module_& m) {
     }
   });
   m.def("run_study", &RunStudyFile, py::arg("study_file"), py::arg("out"), py::arg("assignments"), py::arg("jobs"),
-        py::arg("resume"), py::arg("progress"), "Runs a study as `clutchopt run`; the outcome as a dict.");
+        py::arg("resume"), py::arg("progress"), py::arg("html"), "Runs a study as `clutchopt run`; the outcome as a dict.");
   m.def("check_study", &CheckStudyFile, py::arg("study_file"), py::arg("assignments"),
         "Checks every section of a study without running it.");
 }

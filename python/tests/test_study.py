@@ -53,6 +53,8 @@ def test_a_study_gives_the_cli_case_database(cli, tmp_path):
     assert expected.returncode == 0, expected.stderr
     study = clutchopt.run_study(study_file, tmp_path / "python", jobs=2, progress=False)
     assert study.folder == tmp_path / "python"
+    assert (tmp_path / "python" / "index.html").is_file() == (tmp_path / "cli" / "index.html").is_file() == True
+    assert not (clutchopt.run_study(study_file, tmp_path / "plain", html=False).folder / "index.html").exists()
     assert study.outcome["cases"] == 64 and study.outcome["failed_cases"] == 0
     assert study.outcome["evaluated_cases"] == 64
     assert study.outcome["requirements_not_met"] == []
