@@ -7,15 +7,18 @@
   2. the vectorised call on N = 10^6 motor angles (every one of the 27 outputs, and 3 of
      them) against the same outputs written in plain numpy (array expressions of eqs.
      (11)-(17), (33)-(35); the as-printed piston arm), with the largest relative difference
-     between the two as a check that they compute the same thing.
+     between the two as a check that they compute the same thing; and, when the process may
+     use several cores, the wall time of the vectorised call with threads=1 and one per core.
 
-Prints medians of REPETITIONS timings and the ratios. Run after building the module:
+Prints CPU-time medians of REPETITIONS round-robin timings and the ratios. Run after building
+the module:
 
     PYTHONPATH=build/python taskset -c 1 /usr/bin/python3 bench/bench_python.py [--points N] [--repetitions R]
 
 docs/python.md keeps the measured figures. Not a test: nothing here asserts a time.
 """
 import argparse
+import os
 import statistics
 import sys
 import time
@@ -122,14 +125,19 @@ def numpy_three_outputs(p, motor_angle):
     return {"motor_torque_engaging_Nm": torque, "aiding_force_N": aiding, "fail_safe_margin_N": fc - aiding}
 
 
-def median_seconds(function, repetitions, batch=1):
-    times = []
+def median_seconds(cases, repetitions):
+    """{label: median CPU seconds per call} of cases {label: (function, batch)}, measured
+    round-robin (each repetition times every case once), so a change of the machine's load
+    during the run falls on all cases alike. CPU time of this process (time.process_time), as
+    Google Benchmark's CPU column: on a loaded machine wall time also counts waiting for a core."""
+    times = {label: [] for label in cases}
     for _ in range(repetitions):
-        start = time.perf_counter()
-        for _ in range(batch):
-            function()
-        times.append((time.perf_counter() - start) / batch)
-    return statistics.median(times)
+        for label, (function, batch) in cases.items():
+            start = time.process_time()
+            for _ in range(batch):
+                function()
+            times[label].append((time.process_time() - start) / batch)
+    return {label: statistics.median(values) for label, values in times.items()}
 
 
 def largest_relative_difference(a, b):
@@ -159,18 +167,19 @@ def main():
     angles = numpy.linspace(0.0, 36.0, n)  # 0 to 3000 N
     three = ["motor_torque_engaging_Nm", "aiding_force_N", "fail_safe_margin_N"]
 
-    rows = []
-    vector_all = median_seconds(lambda: clutchopt.quasi_static(p, motor_angle_rad=angles), arguments.repetitions)
-    vector_three = median_seconds(lambda: clutchopt.quasi_static(p, motor_angle_rad=angles, outputs=three),
-                                  arguments.repetitions)
-    numpy_all = median_seconds(lambda: numpy_quasi_static(p, angles), arguments.repetitions)
-    numpy_three = median_seconds(lambda: numpy_three_outputs(p, angles), arguments.repetitions)
-    scalar = median_seconds(lambda: clutchopt.quasi_static(p, motor_angle_rad=36.0), arguments.repetitions,
-                            arguments.scalar_batch)
-    bare = median_seconds(lambda: _clutchopt.quasi_static(native, "motor_angle_rad", 36.0, []), arguments.repetitions,
-                          arguments.scalar_batch)
-    scalar_numpy = median_seconds(lambda: numpy_quasi_static(p, numpy.float64(36.0)), arguments.repetitions,
-                                  max(1, arguments.scalar_batch // 20))
+    batch = arguments.scalar_batch
+    medians = median_seconds({
+        "vector_all": (lambda: clutchopt.quasi_static(p, motor_angle_rad=angles), 1),
+        "vector_three": (lambda: clutchopt.quasi_static(p, motor_angle_rad=angles, outputs=three), 1),
+        "numpy_all": (lambda: numpy_quasi_static(p, angles), 1),
+        "numpy_three": (lambda: numpy_three_outputs(p, angles), 1),
+        "scalar": (lambda: clutchopt.quasi_static(p, motor_angle_rad=36.0), batch),
+        "bare": (lambda: _clutchopt.quasi_static(native, "motor_angle_rad", 36.0, []), batch),
+        "scalar_numpy": (lambda: numpy_quasi_static(p, numpy.float64(36.0)), max(1, batch // 20)),
+    }, arguments.repetitions)
+    vector_all, vector_three = medians["vector_all"], medians["vector_three"]
+    numpy_all, numpy_three = medians["numpy_all"], medians["numpy_three"]
+    scalar, bare, scalar_numpy = medians["scalar"], medians["bare"], medians["scalar_numpy"]
     per_point = vector_all / n
 
     difference_all = largest_relative_difference(clutchopt.quasi_static(p, motor_angle_rad=angles),
@@ -179,7 +188,7 @@ def main():
                                                    numpy_three_outputs(p, angles))
 
     print(f"clutchopt {clutchopt.__version__}, Python {sys.version.split()[0]}, numpy {numpy.__version__}; "
-          f"medians of {arguments.repetitions}")
+          f"CPU-time medians of {arguments.repetitions}, round-robin; load average {os.getloadavg()[0]:.1f}")
     print()
     print("1. one scalar quasi-static evaluation (motor_angle_rad=36, all 27 outputs)")
     print(f"   {'clutchopt.quasi_static(p, motor_angle_rad=36.0)':58s} {scalar * 1e6:9.2f} us")
@@ -198,6 +207,17 @@ def main():
         print(f"   {label:44s} {seconds * 1e3:8.1f} ms {seconds / n * 1e9:9.1f} ns {seconds / reference:17.2f}x")
     print(f"   largest relative difference numpy vs clutchopt: {difference_all[0]:.1e} ({difference_all[1]}; 27 outputs), "
           f"{difference_three[0]:.1e} ({difference_three[1]}; 3 outputs)")
+    cores = len(os.sched_getaffinity(0))
+    if cores > 1:  # wall time: what threads= buys on the cores this process may use
+        walls = {threads: [] for threads in (1, cores)}
+        for _ in range(arguments.repetitions):
+            for threads in walls:
+                start = time.perf_counter()
+                clutchopt.quasi_static(p, motor_angle_rad=angles, threads=threads)
+                walls[threads].append(time.perf_counter() - start)
+        one, many = statistics.median(walls[1]), statistics.median(walls[cores])
+        print(f"   wall time, 27 outputs: threads=1 {one * 1e3:.1f} ms, threads={cores} {many * 1e3:.1f} ms "
+              f"({one / many:.2f}x faster; run without taskset to give it the cores)")
 
 
 if __name__ == "__main__":

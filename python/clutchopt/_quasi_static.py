@@ -29,8 +29,14 @@ def _operating_point(**at):
     return given[0]
 
 
+def _threads(threads):
+    if isinstance(threads, bool) or not isinstance(threads, int) or threads < 0:
+        raise _clutchopt.InputError(f"quasi_static: threads = {threads!r}; allowed: an integer >= 0 (0: one per core)")
+    return threads
+
+
 def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, piston_travel_m=None,
-                 piston_travel_mm=None, normal_force_N=None, piston_force_N=None, outputs=None, frame=False):
+                 piston_travel_mm=None, normal_force_N=None, piston_force_N=None, outputs=None, frame=False, threads=1):
     """Every quasi-static output at the given operating points, computed in C++ in one call.
 
     params : clutchopt.Parameters, optional
@@ -46,6 +52,9 @@ def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, pis
         The outputs to return (default: all of :func:`quasi_static_outputs`).
     frame : bool
         Return a pandas DataFrame (one row per point, flattened) instead of a dict.
+    threads : int
+        Threads evaluating the points (0: one per core; default 1). Each point's numbers are
+        the same whatever the count; a thread takes at least 4096 points.
 
     Returns {output name with unit: array of the input's shape} (floats for a scalar input),
     e.g. ``motor_torque_engaging_Nm``, ``aiding_force_N``, ``fail_safe_margin_N``. A point
@@ -59,7 +68,7 @@ def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, pis
     native = as_native(params)
     if isinstance(outputs, str):
         outputs = [outputs]
-    result, outside, first = _clutchopt.quasi_static(native, variable, values, outputs or [])
+    result, outside, first = _clutchopt.quasi_static(native, variable, values, outputs or [], _threads(threads))
     if outside:
         scalar = numpy.ndim(values) == 0
         where = "" if scalar else f" at {outside} of {numpy.size(values)} points (first: index {first})"
@@ -73,7 +82,7 @@ def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, pis
 
 
 def jacobian(params=None, outputs=None, wrt=(), *, motor_angle_rad=None, lever_angle_rad=None, piston_travel_m=None,
-             piston_travel_mm=None, normal_force_N=None, piston_force_N=None, values=False):
+             piston_travel_mm=None, normal_force_N=None, piston_force_N=None, values=False, threads=1):
     """Exact derivatives of quasi-static outputs with respect to parameters, from the same model
     code evaluated with ceres::Jet dual numbers (forward-mode automatic differentiation).
 
@@ -88,7 +97,9 @@ def jacobian(params=None, outputs=None, wrt=(), *, motor_angle_rad=None, lever_a
         vary. With normal_force_N or piston_force_N the travel follows the parameters
         (implicit function theorem through the diaphragm's inverse).
     values : bool
-        Also return the outputs' values.
+        Also return the outputs' values (those of quasi_static, the double evaluation).
+    threads : int
+        Threads evaluating the points (0: one per core; default 1), as for quasi_static.
 
     Returns an array of shape ``points.shape + (len(wrt),)`` for one output name, or
     ``points.shape + (len(outputs), len(wrt))`` for a list, in [output unit / wrt unit];
@@ -104,7 +115,7 @@ def jacobian(params=None, outputs=None, wrt=(), *, motor_angle_rad=None, lever_a
     if not names:
         raise _clutchopt.InputError("jacobian: outputs: expected at least one output name")
     wrt = [wrt] if isinstance(wrt, str) else list(wrt)
-    value, derivative = _clutchopt.quasi_static_jacobian(as_native(params), variable, at, names, wrt)
+    value, derivative = _clutchopt.quasi_static_jacobian(as_native(params), variable, at, names, wrt, _threads(threads))
     if one:
         value, derivative = value[..., 0], derivative[..., 0, :]
     return (value, derivative) if values else derivative

@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <exception>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <ceres/jet.h>
@@ -29,6 +32,36 @@ using Params = ActuatorParams<double>;
 /// Dual parts per Jet pass of the Jacobian: `wrt` is taken 8 names at a time.
 constexpr int kJacobianJetWidth = 8;
 using JacobianJet = ceres::Jet<double, kJacobianJetWidth>;
+
+/// Fewest points a thread of a vectorised call takes (below, starting it costs more).
+constexpr std::size_t kMinimumPointsPerThread = 4096;
+
+/// Runs body(begin, end) over [0, n) in contiguous chunks on `threads` threads (0: one per
+/// core; 1: this thread only). Each point's result depends on that point alone, so the numbers
+/// do not depend on the thread count. When chunks throw, the exception of the first chunk
+/// (the smallest index that failed) is rethrown after every chunk has finished.
+template <class Body>
+void ForChunks(std::size_t n, int threads, Body&& body) {
+  std::size_t count = threads > 0 ? static_cast<std::size_t>(threads) : std::max(1u, std::thread::hardware_concurrency());
+  count = std::min(count, std::max<std::size_t>(1, n / kMinimumPointsPerThread));
+  if (count <= 1) {
+    body(std::size_t{0}, n);
+    return;
+  }
+  std::vector<std::exception_ptr> errors(count);
+  std::vector<std::thread> workers;
+  for (std::size_t c = 0; c < count; ++c)
+    workers.emplace_back([&, c] {
+      try {
+        body(n * c / count, n * (c + 1) / count);
+      } catch (...) {
+        errors[c] = std::current_exception();
+      }
+    });
+  for (auto& worker : workers) worker.join();
+  for (const auto& error : errors)
+    if (error) std::rethrow_exception(error);
+}
 
 /// An operating variable as the CLI's --at names it; piston_travel_mm is piston_travel_m
 /// scaled by 1e-3 (`to_si`).
@@ -124,7 +157,7 @@ py::tuple QuasiStaticScalar(const Params& params, const std::string& name, doubl
 }
 
 py::tuple QuasiStatic(const Params& params, const std::string& name, const py::handle& values,
-                      const std::vector<std::string>& outputs) {
+                      const std::vector<std::string>& outputs, int threads) {
   const OperatingPoint point = ParseOperatingPoint(name);
   const std::vector<std::size_t> indices = OutputIndices(outputs);
   static const std::vector<std::string> names = QuasiStaticOutputNames();
@@ -139,28 +172,35 @@ py::tuple QuasiStatic(const Params& params, const std::string& name, const py::h
     target[index] = columns.back().mutable_data();
   }
   const double* in = array.data();
+  const bool is_array = array.ndim() != 0;
+  std::mutex mutex;
   std::size_t outside = 0;
-  std::size_t first_outside = 0;
+  std::size_t first_outside = n;
   {
     py::gil_scoped_release release;
-    for (std::size_t k = 0; k < n; ++k) {
-      QuasiStaticPoint<double> q;
-      try {
-        q = EvaluateQuasiStaticAt(params, point.variable, in[k] * point.to_si);
-      } catch (const std::exception& error) {
-        py::gil_scoped_acquire acquire;
-        ThrowInputError("quasi_static: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]") + " = " +
-                        FormatNumber(in[k]) + ": " + error.what());
+    ForChunks(n, threads, [&](std::size_t begin, std::size_t end) {
+      std::size_t chunk_outside = 0, chunk_first = n;
+      for (std::size_t k = begin; k < end; ++k) {
+        QuasiStaticPoint<double> q;
+        try {
+          q = EvaluateQuasiStaticAt(params, point.variable, in[k] * point.to_si);
+        } catch (const std::exception& error) {
+          ThrowInputError("quasi_static: " + name + (is_array ? "[" + std::to_string(k) + "]" : "") + " = " +
+                          FormatNumber(in[k]) + ": " + error.what());
+        }
+        std::size_t index = 0;
+        VisitOutputs(q, [&](const char*, double& x) {
+          if (double* column = target[index++]) column[k] = x;
+        });
+        if (q.piston_travel > params.diaphragm.valid_travel_max || q.piston_travel < 0.0) {
+          if (chunk_outside == 0) chunk_first = k;
+          ++chunk_outside;
+        }
       }
-      std::size_t index = 0;
-      VisitOutputs(q, [&](const char*, double& x) {
-        if (double* column = target[index++]) column[k] = x;
-      });
-      if (q.piston_travel > params.diaphragm.valid_travel_max || q.piston_travel < 0.0) {
-        if (outside == 0) first_outside = k;
-        ++outside;
-      }
-    }
+      const std::lock_guard<std::mutex> lock(mutex);
+      outside += chunk_outside;
+      first_outside = std::min(first_outside, chunk_first);
+    });
   }
   // A scalar point gives Python floats (what a scalar call wants, and 27 0-d arrays cost
   // more than the evaluation).
@@ -171,7 +211,7 @@ py::tuple QuasiStatic(const Params& params, const std::string& name, const py::h
     else
       result[py::str(names[indices[j]])] = columns[j];
   }
-  return py::make_tuple(result, outside, first_outside);
+  return py::make_tuple(result, outside, outside > 0 ? first_outside : 0);
 }
 
 /// Where each name of `wrt` sits: a parameter (its VisitFields index) or the operating
@@ -198,7 +238,7 @@ std::vector<int> WrtIndices(const std::vector<std::string>& wrt, const std::stri
 /// requested outputs, from Jet<double, 8> evaluations of the same model code, 8 names of
 /// `wrt` per pass; the operating variable is held at its value unless it is in `wrt`.
 py::tuple QuasiStaticJacobian(const Params& params, const std::string& name, const py::handle& values,
-                              const std::vector<std::string>& outputs, const std::vector<std::string>& wrt) {
+                              const std::vector<std::string>& outputs, const std::vector<std::string>& wrt, int threads) {
   const OperatingPoint point = ParseOperatingPoint(name);
   const auto array = CheckedValues(values, name, point);
   const std::vector<std::size_t> indices = OutputIndices(outputs);
@@ -213,6 +253,7 @@ py::tuple QuasiStaticJacobian(const Params& params, const std::string& name, con
   double* value_out = value_array.mutable_data();
   double* jacobian_out = jacobian_array.mutable_data();
   const double* in = array.data();
+  const bool is_array = array.ndim() != 0;
   std::vector<int> output_slot(QuasiStaticOutputNames().size(), -1);
   for (std::size_t j = 0; j < m; ++j) output_slot[indices[j]] = static_cast<int>(j);
   {
@@ -230,35 +271,36 @@ py::tuple QuasiStaticJacobian(const Params& params, const std::string& name, con
       });
       for (std::size_t s = first; s < last; ++s)
         if (wrt_indices[s] == -1) variable_slot = static_cast<int>(s - first);
-      for (std::size_t k = 0; k < n; ++k) {
-        JacobianJet value(in[k] * point.to_si);
-        if (variable_slot >= 0) value.v[variable_slot] = point.to_si;
-        QuasiStaticPoint<JacobianJet> q;
-        try {
-          q = EvaluateQuasiStaticAt(jet_params, point.variable, value);
-        } catch (const std::exception& error) {
-          py::gil_scoped_acquire acquire;
-          ThrowInputError("jacobian: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]") + " = " +
-                          FormatNumber(in[k]) + ": " + error.what());
-        }
-        std::size_t index = 0;
-        VisitOutputs(q, [&](const char*, JacobianJet& x) {
-          const int j = output_slot[index++];
-          if (j < 0) return;
-          for (std::size_t s = first; s < last; ++s)
-            jacobian_out[(k * m + static_cast<std::size_t>(j)) * p + s] = x.v[static_cast<int>(s - first)];
-        });
-        if (pass == 0) {
-          // The values of the double evaluation, as quasi_static gives them (a Jet's value part
-          // can differ in the last bit: ceres divides as a * (1 / b)).
-          auto point_values = EvaluateQuasiStaticAt(params, point.variable, in[k] * point.to_si);
-          index = 0;
-          VisitOutputs(point_values, [&](const char*, double& x) {
+      ForChunks(n, threads, [&](std::size_t begin, std::size_t end) {
+        for (std::size_t k = begin; k < end; ++k) {
+          JacobianJet value(in[k] * point.to_si);
+          if (variable_slot >= 0) value.v[variable_slot] = point.to_si;
+          QuasiStaticPoint<JacobianJet> q;
+          try {
+            q = EvaluateQuasiStaticAt(jet_params, point.variable, value);
+          } catch (const std::exception& error) {
+            ThrowInputError("jacobian: " + name + (is_array ? "[" + std::to_string(k) + "]" : "") + " = " +
+                            FormatNumber(in[k]) + ": " + error.what());
+          }
+          std::size_t index = 0;
+          VisitOutputs(q, [&](const char*, JacobianJet& x) {
             const int j = output_slot[index++];
-            if (j >= 0) value_out[k * m + static_cast<std::size_t>(j)] = x;
+            if (j < 0) return;
+            for (std::size_t s = first; s < last; ++s)
+              jacobian_out[(k * m + static_cast<std::size_t>(j)) * p + s] = x.v[static_cast<int>(s - first)];
           });
+          if (pass == 0) {
+            // The values of the double evaluation, as quasi_static gives them (a Jet's value part
+            // can differ in the last bit: ceres divides as a * (1 / b)).
+            auto point_values = EvaluateQuasiStaticAt(params, point.variable, in[k] * point.to_si);
+            index = 0;
+            VisitOutputs(point_values, [&](const char*, double& x) {
+              const int j = output_slot[index++];
+              if (j >= 0) value_out[k * m + static_cast<std::size_t>(j)] = x;
+            });
+          }
         }
-      }
+      });
     }
   }
   return py::make_tuple(value_array, jacobian_array);
@@ -311,9 +353,11 @@ void BindModel(py::module_& m) {
   m.def("parameter_set_names", &ParameterSetNames);
   m.def("quasi_static_output_names", &QuasiStaticOutputNames);
   m.def("quasi_static", &QuasiStatic, py::arg("params"), py::arg("variable"), py::arg("values"), py::arg("outputs"),
+        py::arg("threads") = 1,
         "({output: array}, points outside the valid travel, index of the first) at every operating point.");
   m.def("quasi_static_jacobian", &QuasiStaticJacobian, py::arg("params"), py::arg("variable"), py::arg("values"),
-        py::arg("outputs"), py::arg("wrt"), "(values [points × outputs], d output / d wrt [points × outputs × wrt]).");
+        py::arg("outputs"), py::arg("wrt"), py::arg("threads") = 1,
+        "(values [points × outputs], d output / d wrt [points × outputs × wrt]).");
 }
 
 }  // namespace clutchopt::python

@@ -175,3 +175,25 @@ def test_jacobian_refusals():
         clutchopt.jacobian(p, None, ["spring.preload"], motor_angle_rad=1.0)
     scalar = clutchopt.jacobian(p, "aiding_force_N", "spring.preload", motor_angle_rad=36.0)
     assert scalar.shape == (1,)
+
+
+def test_threads_give_the_same_numbers_and_the_first_error():
+    p = clutchopt.Parameters(diaphragm="downward")
+    forces = numpy.linspace(0.0, 3000.0, 20001)
+    one = clutchopt.quasi_static(p, normal_force_N=forces)
+    for threads in (2, 3, 0):
+        many = clutchopt.quasi_static(p, normal_force_N=forces, threads=threads)
+        for name in OUTPUTS:
+            numpy.testing.assert_array_equal(many[name], one[name], err_msg=name)
+    jac_one = clutchopt.jacobian(p, OUTPUTS, WRT, normal_force_N=forces[::2])
+    numpy.testing.assert_array_equal(clutchopt.jacobian(p, OUTPUTS, WRT, normal_force_N=forces[::2], threads=2), jac_one)
+    bad = forces.copy()
+    bad[15000], bad[5000] = 1e9, 2e9  # not reached: the first bad index is named, whichever thread meets it
+    with pytest.raises(clutchopt.InputError, match=r"normal_force_N\[5000\] = 2000000000: "):
+        clutchopt.quasi_static(p, normal_force_N=bad, threads=3)
+    with pytest.warns(UserWarning, match=r"at 2 of 20001 points \(first: index 7\)"):
+        travel = numpy.full(20001, 1.0)
+        travel[7] = travel[19000] = 20.0
+        clutchopt.quasi_static(p, piston_travel_mm=travel, threads=2)
+    with pytest.raises(clutchopt.InputError, match="threads"):
+        clutchopt.quasi_static(p, motor_angle_rad=1.0, threads=-1)
