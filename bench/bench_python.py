@@ -19,6 +19,7 @@ docs/python.md keeps the measured figures. Not a test: nothing here asserts a ti
 """
 import argparse
 import os
+import resource
 import statistics
 import sys
 import time
@@ -207,6 +208,14 @@ def main():
         print(f"   {label:44s} {seconds * 1e3:8.1f} ms {seconds / n * 1e9:9.1f} ns {seconds / reference:17.2f}x")
     print(f"   largest relative difference numpy vs clutchopt: {difference_all[0]:.1e} ({difference_all[1]}; 27 outputs), "
           f"{difference_three[0]:.1e} ({difference_three[1]}; 3 outputs)")
+    print("   user and system CPU of one more call each (system: mostly page faults of fresh arrays):")
+    for label, function in (("clutchopt, 27 outputs", lambda: clutchopt.quasi_static(p, motor_angle_rad=angles)),
+                            ("plain numpy, 27 outputs", lambda: numpy_quasi_static(p, angles))):
+        before = resource.getrusage(resource.RUSAGE_SELF)
+        function()
+        after = resource.getrusage(resource.RUSAGE_SELF)
+        print(f"   {label:44s} user {(after.ru_utime - before.ru_utime) * 1e3:6.1f} ms, system "
+              f"{(after.ru_stime - before.ru_stime) * 1e3:6.1f} ms, {after.ru_minflt - before.ru_minflt} page faults")
     cores = len(os.sched_getaffinity(0))
     if cores > 1:  # wall time: what threads= buys on the cores this process may use
         walls = {threads: [] for threads in (1, cores)}
