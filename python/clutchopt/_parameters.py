@@ -1,5 +1,5 @@
 """Actuator parameters: the named sets, parameter files and `set` by name, resolved by the
-CLI's own code (studies/parameter_file.cpp: same order, range checks and messages as
+CLI's own code (studies/io/parameter_file.cpp: same order, range checks and messages as
 `clutchopt params --params FILE --set name=value`)."""
 
 import numbers
