@@ -45,7 +45,7 @@
 
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
-#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimize_spec.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
 

@@ -5,7 +5,7 @@
 # libFuzzer, ASan, UBSan that aborts); the targets link -fsanitize=fuzzer.
 #   fuzz_csv_reader       fit/force_travel_data.cpp only (cheap: CI builds this one)
 #   fuzz_parameter_file   studies/io/parameter_file.cpp with the two files it calls
-#                         (fit_section.cpp for diaphragm_fit, output_directory.cpp) and
+#                         (io/diaphragm_fit.cpp, output_directory.cpp) and
 #                         clutchopt::fit; not the rest of clutchopt::studies
 #   fuzz_study_check      clutchopt::studies (CheckStudy): the study reader knows every
 #                         section kind, so this one compiles all of clutchopt
@@ -49,7 +49,7 @@ if(NOT CLUTCHOPT_FUZZ_CSV_ONLY)
   find_package(tomlplusplus 3 REQUIRED)
   find_package(nlohmann_json 3.11 REQUIRED)
   clutchopt_add_fuzzer(fuzz_parameter_file parameter_file_fuzzer.cpp
-    ${CLUTCHOPT_SOURCE}/studies/io/parameter_file.cpp ${CLUTCHOPT_SOURCE}/studies/kinds/fit_section.cpp
+    ${CLUTCHOPT_SOURCE}/studies/io/parameter_file.cpp ${CLUTCHOPT_SOURCE}/studies/io/diaphragm_fit.cpp
     ${CLUTCHOPT_SOURCE}/studies/io/output_directory.cpp)
   target_link_libraries(fuzz_parameter_file PRIVATE clutchopt::fit tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
   clutchopt_add_fuzzer(fuzz_study_check study_check_fuzzer.cpp)

@@ -2,12 +2,14 @@
 # The only module that touches the file system and the command line. Its folders, in the
 # order they may include each other (docs/architecture.md; tests/layering_test.cpp):
 #   cli/      the command line: main and one command_*.cpp per subcommand
-#   (root)    the study runner: reads a study file, checks and runs its sections
-#   kinds/    one file pair per section kind ([[doe]], [[optimize]], ...) and the kinds' table types
+#   (root)    the study runner: reads a study file, checks and runs its sections; the kinds' table
+#   kinds/    one file pair per section kind ([[doe]], [[optimize]], ...), the kinds' table types
+#             and code several kinds share (the optimize problems' specs)
 #   io/       TOML and field readers, parameter files, summaries, output folders, plots, JSON, text
 #   engine/   the case engine: case database (SQLite), threads, MPI ranks, progress
 add_library(clutchopt_studies STATIC
   study_runner.cpp
+  section_kinds.cpp
   engine/case_engine.cpp
   engine/case_store.cpp
   engine/cluster.cpp
@@ -16,6 +18,7 @@ add_library(clutchopt_studies STATIC
   engine/study_database.cpp
   io/case_outputs_reader.cpp
   io/design_point.cpp
+  io/diaphragm_fit.cpp
   io/input_files.cpp
   io/output_directory.cpp
   io/output_lock.cpp
@@ -23,18 +26,21 @@ add_library(clutchopt_studies STATIC
   io/stop_request.cpp
   io/surface_output.cpp
   io/uncertain_inputs_reader.cpp
-  kinds/co_design_section.cpp
   kinds/doe_section.cpp
   kinds/fit_section.cpp
   kinds/montecarlo_section.cpp
+  kinds/optimize_co_design.cpp
   kinds/optimize_common.cpp
   kinds/optimize_section.cpp
+  kinds/optimize_sizing.cpp
+  kinds/optimize_spec.cpp
   kinds/optimum_surface_output.cpp
   kinds/optimum_surface_section.cpp
   kinds/pareto_section.cpp
   kinds/quasi_static_section.cpp
   kinds/report_section.cpp
   kinds/robust_section.cpp
+  kinds/section_kind.cpp
   kinds/sensitivity_section.cpp
   kinds/simulation_section.cpp
   kinds/surface_section.cpp

@@ -11,48 +11,22 @@
 #include "studies/engine/case_engine.hpp"
 #include "studies/engine/cluster.hpp"
 #include "studies/engine/study_database.hpp"
-#include "studies/kinds/doe_section.hpp"
-#include "studies/kinds/pareto_section.hpp"
-#include "studies/kinds/fit_section.hpp"
 #include "studies/io/input_files.hpp"
 #include "studies/io/report_page.hpp"
-#include "studies/kinds/montecarlo_section.hpp"
-#include "studies/kinds/sensitivity_section.hpp"
 #include "studies/io/parameter_json.hpp"
-#include "studies/kinds/quasi_static_section.hpp"
-#include "studies/kinds/report_section.hpp"
-#include "studies/kinds/robust_section.hpp"
-#include "studies/kinds/simulation_section.hpp"
-#include "studies/kinds/optimize_section.hpp"
-#include "studies/kinds/optimum_surface_output.hpp"
-#include "studies/io/surface_output.hpp"
-#include "studies/kinds/surface_section.hpp"
-#include "studies/io/toml_fields.hpp"
 #include "studies/io/text.hpp"
+#include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
-#include "studies/kinds/upshift_section.hpp"
 #include "studies/io/version.hpp"
+#include "studies/kinds/report_section.hpp"
+#include "studies/section_kinds.hpp"
 
 namespace clutchopt {
 namespace {
 
 // Every section kind a study file may contain, by its array-of-tables key.
 std::map<std::string, StudySectionKind>& SectionRunners() {
-  static std::map<std::string, StudySectionKind> runners = {
-      {"surface", SurfaceSectionKind()},
-      {"upshift", UpshiftSectionKind()},
-      {"simulation", SimulationSectionKind()},
-      {"optimize", OptimizeSectionKind()},
-      {"fit", FitSectionKind()},
-      {"doe", DoeSectionKind()},
-      {"report", ReportSectionKind()},
-      {"quasi_static", QuasiStaticSectionKind()},
-      {"optimum_surface", OptimumSurfaceSectionKind()},
-      {"pareto", ParetoSectionKind()},
-      {"montecarlo", MonteCarloSectionKind()},
-      {"sensitivity", SensitivitySectionKind()},
-      {"robust", RobustSectionKind()},
-  };
+  static std::map<std::string, StudySectionKind> runners = BuiltInSectionKinds();
   return runners;
 }
 
@@ -103,6 +77,7 @@ struct RunnerSection {
   std::string kind;
   TomlContext context;
   std::string folder;
+  ReadSectionSpec spec;  ///< as the kind read it when the section was checked
 };
 
 // A [[report]] with a calibrated column: the sections its claims read, to be run a second
@@ -121,12 +96,12 @@ std::vector<const RunnerSection*> CalibratedSources(const RunnerSection& section
     const auto found = std::find_if(sections.begin(), sections.end(), [&](const RunnerSection& s) { return s.folder == folder; });
     if (found == sections.end()) throw InputError(spec.calibrated->where + ": no section '" + folder + "'");
     const StudySectionKind& kind = SectionRunners().at(found->kind);
-    if (!kind.run)
+    if (kind.many_cases())
       throw InputError(spec.calibrated->where + ": the claims read '" + folder + "', a [[" + found->kind +
                        "]] section of many cases, which cannot run a second time for the calibrated column; allowed: "
                        "single-run sections (quasi_static, simulation, surface, upshift, optimize, ...)");
     try {
-      kind.check(found->context, values);
+      kind.Read(found->context, values);
     } catch (const InputError& error) {
       throw InputError(std::string(error.what()) + " (with the calibrated parameters of " + spec.calibrated->where + ")");
     }
@@ -188,7 +163,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       CheckPlainFolderName(folder, context.Where(table->get("name")) + path + ".name");
       if (folders[folder]++)
         throw InputError(context.Where(table->get("name")) + path + ".name: '" + folder + "' is used twice");
-      sections.push_back({kind, context, folder});
+      sections.push_back({kind, context, folder, {}});
     }
   }
   if (sections.empty()) throw InputError(options.study_file + ": the study has no sections to run");
@@ -203,7 +178,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   for (std::size_t k : order) in_file_order.push_back(sections[k]);
   sections.swap(in_file_order);
   // Every section's spec is read and validated before the first one runs.
-  for (const auto& section : sections) SectionRunners().at(section.kind).check(section.context, params);
+  for (auto& section : sections) section.spec = SectionRunners().at(section.kind).Read(section.context, params);
   for (const auto& section : sections) CalibratedSources(section, sections, params, nullptr);
   if (!run) return {};
   // Bounded: `--jobs 100000` on 60 000 cases aborted (a thread failed to start) after two
@@ -218,9 +193,9 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   std::vector<int> case_index(sections.size(), -1);
   for (std::size_t k = 0; k < sections.size(); ++k) {
     const StudySectionKind& kind = SectionRunners().at(sections[k].kind);
-    if (!kind.make_cases) continue;
+    if (!kind.many_cases()) continue;
     case_index[k] = static_cast<int>(case_sections.size());
-    case_sections.push_back(kind.make_cases(sections[k].context, params));
+    case_sections.push_back(kind.MakeCases(sections[k].spec, params));
   }
   engine::Cluster* cluster = options.cluster;
   if (cluster && cluster->rank() != 0) {  // an MPI worker: evaluate what rank 0 hands out
@@ -307,7 +282,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       case_engine.FinishSection(infos[k]);
       std::int64_t failed = 0;
       for (const auto& record : records) failed += record.done ? 0 : 1;
-      result = kind.write_products(section.context, params, records, out, section.folder);
+      result = kind.WriteProducts(section.spec, params, records, out, section.folder);
       result["cases"] = records.size();
       result["failed_cases"] = failed;
       result["evaluated_cases"] = case_engine.evaluated() - evaluated_before;
@@ -323,9 +298,9 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
         std::fflush(stderr);
       }
       for (const RunnerSection* source : again)
-        SectionRunners().at(source->kind).run(source->context, calibrated, out,
+        SectionRunners().at(source->kind).Run(source->context, calibrated, out,
                                               section.folder + "/" + kCalibratedSubfolder + "/" + source->folder);
-      result = kind.run(section.context, params, out, section.folder);
+      result = kind.Run(section.context, params, out, section.folder);
     }
     // A section that lists its own unmet requirements has said why; the generic reasons
     // (an infeasible optimum, an unconverged fit) are for the kinds that do not.
@@ -373,7 +348,9 @@ std::string UnsuccessfulSectionReason(const Json& section_summary) {
   return "";
 }
 
-void RegisterStudySectionKind(const std::string& key, StudySectionKind kind) { SectionRunners()[key] = std::move(kind); }
+void RegisterStudySectionKind(const std::string& key, StudySectionKind kind) {
+  SectionRunners().insert_or_assign(key, std::move(kind));
+}
 
 void CheckStudy(const StudyOptions& options) { CheckAndRunStudy(options, false); }
 

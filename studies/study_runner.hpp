@@ -5,26 +5,22 @@
 //   parameters_file = "x.toml"     # optional, relative to the study file
 //   [parameters]                   # optional overrides, same keys as a parameter file
 //   [[surface]] ...                # see surface_section.hpp
-// A section kind is one entry of the table in study_runner.cpp: a check and either a runner
-// (single-run kinds: surface, simulation, optimize, fit, upshift) or, for kinds with many
-// cases (doe), a maker of its engine::CaseSection and a writer of its products from the
-// records. Many-case sections run on the study engine (studies/engine/): threads, MPI ranks,
-// the case database cases.sqlite, --resume. Every section is checked (spec read and
-// validated, referenced files readable) before the first one runs, so a bad section fails at
-// once with its file:line: field message.
+// A section kind is one line of the table in studies/section_kinds.cpp: a check and a run
+// (single-run kinds: surface, simulation, optimize, fit, upshift, ...) or, for kinds with many
+// cases (doe, montecarlo, ...), a reader of its spec, a maker of its engine::CaseSection and a
+// writer of its products from the records (studies/kinds/section_kind.hpp). Many-case
+// sections run on the study engine (studies/engine/): threads, MPI ranks, the case database
+// cases.sqlite, --resume. Every section is checked (spec read and validated, referenced files
+// readable) before the first one runs, so a bad section fails at once with its file:line:
+// field message.
 #pragma once
 
 #include <cstdint>
-#include <functional>
-#include <memory>
 #include <string>
 #include <vector>
 
-#include "studies/engine/case_section.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "studies/kinds/section_kind.hpp"
-#include "studies/io/output_directory.hpp"
-#include "studies/io/parameter_file.hpp"
 
 namespace clutchopt {
 

@@ -83,8 +83,7 @@ class EngineTestCases : public engine::CaseSection {
   EngineTestSpec spec_;
 };
 
-Json WriteProducts(const TomlContext&, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
-                   const OutputDirectory& out, const std::string& folder) {
+Json WriteProducts(const std::vector<engine::CaseRecord>& records, const OutputDirectory& out, const std::string& folder) {
   std::string csv = "case_id,status,x_m,angle_rad,force_N,energy_J\n";
   for (const auto& record : records) {
     char line[256];
@@ -105,12 +104,13 @@ Json WriteProducts(const TomlContext&, const ResolvedParameters&, const std::vec
 void RegisterEngineTestKind() {
   RegisterStudySectionKind(
       "engine_test",
-      {[](const TomlContext& section, const ResolvedParameters&) { ReadSpec(section); },
-       {},
-       [](const TomlContext& section, const ResolvedParameters&) -> std::unique_ptr<engine::CaseSection> {
-         return std::make_unique<EngineTestCases>(ReadSpec(section));
-       },
-       WriteProducts});
+      ManyCaseKind<EngineTestSpec>{
+          .read = [](const TomlContext& section, const ResolvedParameters&) { return ReadSpec(section); },
+          .make_cases = [](const EngineTestSpec& spec, const ResolvedParameters&) -> std::unique_ptr<engine::CaseSection> {
+            return std::make_unique<EngineTestCases>(spec);
+          },
+          .write_products = [](const EngineTestSpec&, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
+                               const OutputDirectory& out, const std::string& folder) { return WriteProducts(records, out, folder); }});
 }
 
 }  // namespace clutchopt::testing

@@ -17,7 +17,7 @@
 #include "optimize/gradient_check.hpp"
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
-#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimize_sizing.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
 #include "tests/temporary_directory.hpp"

@@ -15,7 +15,7 @@
 #include "optimize/gradient_check.hpp"
 #include "optimize/quasi_static_multi_objective.hpp"
 #include "optimize/solver.hpp"
-#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimize_spec.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
 

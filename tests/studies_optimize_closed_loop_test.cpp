@@ -13,7 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "studies/io/input_error.hpp"
-#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimize_spec.hpp"
 #include "studies/study_runner.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "tests/temporary_directory.hpp"

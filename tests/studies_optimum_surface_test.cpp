@@ -22,7 +22,7 @@
 
 #include "studies/engine/case_engine.hpp"
 #include "studies/io/input_error.hpp"
-#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimize_sizing.hpp"
 #include "studies/kinds/optimum_surface_output.hpp"
 #include "studies/kinds/optimum_surface_section.hpp"
 #include "studies/io/text.hpp"

@@ -9,7 +9,7 @@
 #include <string_view>
 
 #include "studies/io/decimal_number.hpp"
-#include "studies/kinds/fit_section.hpp"
+#include "studies/io/diaphragm_fit.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/io/input_files.hpp"
 #include "studies/io/text.hpp"

@@ -540,23 +540,15 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
   return summary;
 }
 
-namespace {
-
 // [[doe]]: a design of experiments, many cases on the engine.
-void CheckDoeSection(const TomlContext& section, const ResolvedParameters& params) { ReadDoeSpec(section, params); }
-
-std::unique_ptr<engine::CaseSection> MakeDoeSection(const TomlContext& section, const ResolvedParameters& params) {
-  return MakeDoeCases(ReadDoeSpec(section, params), params);
+StudySectionKind DoeSectionKind() {
+  return ManyCaseKind<DoeSpec>{
+      .read = ReadDoeSpec,
+      .make_cases = MakeDoeCases,
+      .write_products = [](const DoeSpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records_by_id,
+                           const OutputDirectory& out, const std::string& folder) {
+        return WriteDoeProducts(spec, records_by_id, out, folder);
+      }};
 }
-
-Json WriteDoeSection(const TomlContext& section, const ResolvedParameters& params,
-                     const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
-                     const std::string& folder) {
-  return WriteDoeProducts(ReadDoeSpec(section, params), records_by_id, out, folder);
-}
-
-}  // namespace
-
-StudySectionKind DoeSectionKind() { return {CheckDoeSection, {}, MakeDoeSection, WriteDoeSection}; }
 
 }  // namespace clutchopt

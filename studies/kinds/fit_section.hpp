@@ -1,5 +1,6 @@
 // Fitting diaphragm force-travel data from the CLI (`clutchopt fit`) and from study files
-// ([[fit]] sections), writing the results, and loading a fit into the model's diaphragm.
+// ([[fit]] sections) and writing the results (a parameter file loads a fit into the model's
+// diaphragm with studies/io/diaphragm_fit.hpp).
 //   [[fit]]
 //   name = "upward_poly5"            # output sub-folder
 //   title = "..."                    # optional plot title
@@ -72,12 +73,6 @@ void CheckFitData(const FitSpec& spec);
 /// Reads the data, fits (or compares), writes the files under `prefix` and returns the summary.
 /// Bad data or options → InputError, nothing written.
 Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix = "");
-
-/// Sets the DiaphragmParams fields a fit's summary.json determines ("model_diaphragm");
-/// valid_travel_max becomes the smallest data range of the fits applied so far.
-/// `where` ("file:line") prefixes messages; `origin` records "where (diaphragm_fit PATH)".
-void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
-                       std::map<std::string, std::string>& origin);
 
 /// The [[fit]] kind for the study runner's table.
 StudySectionKind FitSectionKind();

@@ -431,10 +431,13 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
 }
 
 StudySectionKind MonteCarloSectionKind() {
-  return {[](const TomlContext& c, const ResolvedParameters& p) { ReadMonteCarloSpec(c, p); }, {},
-          [](const TomlContext& c, const ResolvedParameters& p) { return MakeMonteCarloCases(ReadMonteCarloSpec(c, p)); },
-          [](const TomlContext& c, const ResolvedParameters& p, const std::vector<engine::CaseRecord>& records, const OutputDirectory& out,
-             const std::string& folder) { return WriteMonteCarloProducts(ReadMonteCarloSpec(c, p), records, out, folder); }};
+  return ManyCaseKind<MonteCarloSpec>{
+      .read = ReadMonteCarloSpec,
+      .make_cases = [](const MonteCarloSpec& spec, const ResolvedParameters&) { return MakeMonteCarloCases(spec); },
+      .write_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
+                           const OutputDirectory& out, const std::string& folder) {
+        return WriteMonteCarloProducts(spec, records, out, folder);
+      }};
 }
 
 }  // namespace clutchopt

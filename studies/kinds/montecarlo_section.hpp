@@ -35,7 +35,7 @@
 #include "uq/montecarlo_statistics.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
-#include "studies/study_runner.hpp"
+#include "studies/kinds/section_kind.hpp"
 #include "studies/io/uncertain_inputs_reader.hpp"
 
 namespace clutchopt {

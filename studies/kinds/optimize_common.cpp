@@ -1,5 +1,5 @@
 // Shared pieces of the [[optimize]] section runners (studies/kinds/optimize_section.cpp for
-// Problems 1, 2, 3b; studies/kinds/co_design_section.cpp for Problem 3a): TOML reading helpers,
+// Problems 1, 2, 3b; studies/kinds/optimize_co_design.cpp for Problem 3a): TOML reading helpers,
 // the solver loop, and the result files every problem writes.
 #include "studies/kinds/optimize_common.hpp"
 

@@ -1,5 +1,5 @@
 // Shared pieces of the [[optimize]] section runners (studies/kinds/optimize_section.cpp for
-// Problems 1, 2 and 3b; studies/kinds/co_design_section.cpp for Problem 3a): reading the parts
+// Problems 1, 2 and 3b; studies/kinds/optimize_co_design.cpp for Problem 3a): reading the parts
 // every problem has (solver options, design variables, quasi-static constraints) with
 // file:line messages, the solver loop, and the result files every problem writes.
 #pragma once
@@ -16,8 +16,8 @@
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/result.hpp"
 #include "studies/io/json_fwd.hpp"
-#include "studies/kinds/optimize_section.hpp"
 #include "studies/io/output_directory.hpp"
+#include "studies/kinds/optimize_spec.hpp"
 
 namespace clutchopt {
 

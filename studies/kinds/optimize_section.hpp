@@ -50,69 +50,24 @@
 // It writes scenarios.csv (published, start and calibrated response time per scenario).
 //
 // Problem 3a, co-design of mechanism and gains (optimize/co_design.hpp): see
-// studies/kinds/co_design_section.hpp.
+// studies/kinds/optimize_co_design.hpp.
 // Writes summary.json, variables.csv, before_after.csv, constraints.csv, history_<solver>.csv,
 // travel.csv and convergence/travel plots (PNG + SVG with their .gp).
 #pragma once
 
-#include "studies/kinds/section_kind.hpp"
-
-#include <cstdint>
-#include <optional>
 #include <string>
-#include <vector>
 
-#include "optimize/calibration.hpp"
-#include "optimize/co_design.hpp"
-#include "optimize/gradient_check.hpp"
-#include "optimize/pid_tuning.hpp"
-#include "optimize/quasi_static_design.hpp"
-#include "optimize/solver.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
+#include "studies/kinds/section_kind.hpp"
 
 namespace clutchopt {
 
 struct TomlContext;  // studies/io/toml_fields.hpp
 
-struct OptimizeSectionSpec {
-  std::string problem = "sizing";  ///< "sizing" (quasi-static design), "pid_gains", "calibration" or "co_design"
-  std::string name;
-  std::string title;
-  std::optional<std::string> diaphragm;
-  optimize::QuasiStaticDesignSpec design;  ///< problem = "sizing"
-  optimize::PidTuningSpec pid;             ///< problem = "pid_gains"
-  optimize::CalibrationSpec calibration;   ///< problem = "calibration"
-  optimize::CoDesignSpec co_design;        ///< problem = "co_design"
-  bool aiding_spring = true;               ///< co_design: false removes the spring (Fp = Ks = 0)
-  std::vector<std::string> solvers = {"ipopt", "slsqp"};
-  optimize::SolverOptions options;  ///< algorithm is set per solver
-};
-
-/// Reads one [[optimize]] table; throws InputError naming file, line and field.
-OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context);
-/// The sizing problem's fields of a table (diaphragm, target_normal_force_N, travel_points,
-/// solver options, objective, variables, constraints) into spec, without checking the table's
-/// keys: for kinds that embed Problem 1 ([[optimum_surface]]). Throws InputError.
-void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec);
-
-/// Everything one section computes (no files).
-struct OptimizeOutcome {
-  ActuatorParams<double> base;      ///< the study's parameters with the section's diaphragm
-  std::vector<double> start;        ///< the start design (the paper's, unless `initial` given)
-  optimize::OptimizationResult start_assessment;
-  std::vector<optimize::OptimizationResult> results;  ///< one per solver, in order
-  optimize::GradientCheckReport gradient_check;       ///< at the start design
-  optimize::DesignFigures before, after;              ///< on a 401-point check grid
-  double largest_disagreement = 0.0;  ///< max over solvers of |Δx_j| / (upper_j − lower_j)
-  double objective_disagreement = 0.0;  ///< max relative objective difference to the first solver
-  bool agree = true;
-};
-
-/// Builds the problem and runs every solver. Throws InputError for bad specs.
-OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
-                            const std::string& where);
+// The spec and its readers: studies/kinds/optimize_spec.hpp; Problem 1 solved without files:
+// studies/kinds/optimize_sizing.hpp; Problem 3a run and written: optimize_co_design.hpp.
 
 /// The study-runner entry: reads, runs, writes into out under folder + "/".
 Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,

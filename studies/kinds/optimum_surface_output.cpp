@@ -307,17 +307,9 @@ Json WriteOptimumSurfaceProducts(const OptimumSurfaceSpec& spec, const ResolvedP
 }
 
 StudySectionKind OptimumSurfaceSectionKind() {
-  StudySectionKind kind;
-  kind.check = [](const TomlContext& section, const ResolvedParameters& params) { ReadOptimumSurfaceSpec(section, params); };
-  kind.make_cases = [](const TomlContext& section, const ResolvedParameters& params) {
-    return MakeOptimumSurfaceCases(ReadOptimumSurfaceSpec(section, params), params);
-  };
-  kind.write_products = [](const TomlContext& section, const ResolvedParameters& params,
-                           const std::vector<engine::CaseRecord>& records, const OutputDirectory& out,
-                           const std::string& folder) {
-    return WriteOptimumSurfaceProducts(ReadOptimumSurfaceSpec(section, params), params, records, out, folder);
-  };
-  return kind;
+  return ManyCaseKind<OptimumSurfaceSpec>{.read = ReadOptimumSurfaceSpec,
+                                          .make_cases = MakeOptimumSurfaceCases,
+                                          .write_products = WriteOptimumSurfaceProducts};
 }
 
 }  // namespace clutchopt

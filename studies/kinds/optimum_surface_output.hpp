@@ -19,7 +19,7 @@
 #include "studies/kinds/optimum_surface_section.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
-#include "studies/study_runner.hpp"
+#include "studies/kinds/section_kind.hpp"
 
 namespace clutchopt {
 

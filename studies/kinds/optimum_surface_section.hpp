@@ -46,7 +46,7 @@
 #include "optimize/quasi_static_design.hpp"
 #include "studies/engine/case_section.hpp"
 #include "studies/io/json_fwd.hpp"
-#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimize_spec.hpp"
 #include "studies/io/parameter_file.hpp"
 
 namespace clutchopt {

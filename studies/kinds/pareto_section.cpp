@@ -11,7 +11,7 @@
 #include "optimize/closed_loop_multi_objective.hpp"
 #include "optimize/epsilon_constraint.hpp"
 #include "optimize/multi_objective.hpp"
-#include "studies/kinds/co_design_section.hpp"
+#include "studies/kinds/optimize_spec.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/io/json.hpp"
@@ -1063,13 +1063,7 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
 }
 
 StudySectionKind ParetoSectionKind() {
-  return {[](const TomlContext& s, const ResolvedParameters& p) { ReadParetoSpec(s, p); },
-          {},
-          [](const TomlContext& s, const ResolvedParameters& p) { return MakeParetoCases(ReadParetoSpec(s, p), p); },
-          [](const TomlContext& s, const ResolvedParameters& p, const std::vector<engine::CaseRecord>& records,
-             const OutputDirectory& out, const std::string& folder) {
-            return WriteParetoProducts(ReadParetoSpec(s, p), p, records, out, folder);
-          }};
+  return ManyCaseKind<ParetoSpec>{.read = ReadParetoSpec, .make_cases = MakeParetoCases, .write_products = WriteParetoProducts};
 }
 
 }  // namespace clutchopt

@@ -128,6 +128,6 @@ Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params
 
 }  // namespace
 
-StudySectionKind QuasiStaticSectionKind() { return {CheckQuasiStaticSection, RunQuasiStatic, {}, {}}; }
+StudySectionKind QuasiStaticSectionKind() { return SingleRunKind{.check = CheckQuasiStaticSection, .run = RunQuasiStatic}; }
 
 }  // namespace clutchopt

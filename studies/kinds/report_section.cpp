@@ -436,6 +436,6 @@ Json RunReport(const TomlContext& section, const ResolvedParameters& params, con
 
 }  // namespace
 
-StudySectionKind ReportSectionKind() { return {CheckReportSection, RunReport, {}, {}}; }
+StudySectionKind ReportSectionKind() { return SingleRunKind{.check = CheckReportSection, .run = RunReport}; }
 
 }  // namespace clutchopt

@@ -516,6 +516,6 @@ Json RunRobustSection(const TomlContext& section, const ResolvedParameters& para
   return summary;
 }
 
-StudySectionKind RobustSectionKind() { return {CheckRobustSection, RunRobustSection, {}, {}}; }
+StudySectionKind RobustSectionKind() { return SingleRunKind{.check = CheckRobustSection, .run = RunRobustSection}; }
 
 }  // namespace clutchopt

@@ -26,7 +26,7 @@
 //   sampling = "latin-hypercube"           # plain | latin-hypercube | sobol
 //   seed = 1                               # seed of the SAA sample set
 //   [robust.sizing]                        # the Problem 1 table: every key of an [[optimize]]
-//   name = "nominal"                       #   problem = "sizing" section (optimize_section.hpp)
+//   name = "nominal"                       #   problem = "sizing" section (optimize_spec.hpp)
 //   ...
 // A design variable that is also toleranced follows the design: additively for a tolerance
 // in SI units, relatively for a _percent one (optimize/robust_sizing.hpp).
@@ -53,7 +53,7 @@
 #include "optimize/robust_sizing.hpp"
 #include "optimize/robust_target.hpp"
 #include "studies/io/json_fwd.hpp"
-#include "studies/kinds/optimize_section.hpp"
+#include "studies/kinds/optimize_sizing.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "studies/io/uncertain_inputs_reader.hpp"

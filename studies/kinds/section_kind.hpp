@@ -1,12 +1,25 @@
-// What a section kind of a study file is to the study runner (studies/study_runner.cpp): a
-// check and either a runner (single-run kinds) or a maker of its engine::CaseSection and a
-// writer of its products (many-case kinds). Each kind's file defines `XSectionKind()`
-// returning one of these; the runner's table lists them by study-file key.
+// What a section kind of a study file is to the study runner (studies/study_runner.cpp).
+// Each kind's file defines `NAMESectionKind()` returning one, built from one of two
+// descriptions whose steps are named:
+//
+//   StudySectionKind SurfaceSectionKind() {          // a single-run kind
+//     return SingleRunKind{.check = CheckSurfaceSection, .run = RunSurfaceSection};
+//   }
+//   StudySectionKind DoeSectionKind() {              // a many-case kind
+//     return ManyCaseKind<DoeSpec>{.read = ReadDoeSpec, .make_cases = MakeDoeCases,
+//                                  .write_products = WriteDoeProducts};
+//   }
+//
+// The runner's table (studies/section_kinds.cpp) lists them by study-file key. A many-case
+// kind's spec is read once, when the runner checks every section before the first runs, and
+// the runner hands that spec to make_cases and write_products.
 #pragma once
 
+#include <any>
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
@@ -18,34 +31,81 @@ namespace clutchopt {
 
 struct TomlContext;  // studies/io/toml_fields.hpp
 
-/// Runs one section: reads `section`, computes, writes into out under `folder` + "/",
-/// and returns its summary.
-using StudySectionRunner = std::function<Json(const TomlContext& section, const ResolvedParameters& params,
-                                                        const OutputDirectory& out, const std::string& folder)>;
+/// A kind whose section runs once: `check` reads and validates the spec, and whatever else is
+/// cheap that `run` would reject (e.g. a data file that cannot be read), without computing
+/// or writing; throws InputError naming file, line and field. `run` reads `section`,
+/// computes, writes into out under `folder` + "/" and returns its summary.
+struct SingleRunKind {
+  std::function<void(const TomlContext& section, const ResolvedParameters& params)> check;
+  std::function<Json(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+                     const std::string& folder)>
+      run;
+};
 
-/// Checks one section without computing or writing: reads and validates its spec and
-/// whatever else is cheap that the runner would reject (e.g. a data file that cannot be
-/// read). Throws InputError naming file, line and field.
-using StudySectionCheck = std::function<void(const TomlContext& section, const ResolvedParameters& params)>;
+/// A kind whose section is many cases on the study engine (studies/engine/): `read` reads and
+/// validates the spec (throws InputError naming file, line and field); `make_cases`
+/// describes its cases (called on every MPI rank, so it must give the same CaseSection
+/// everywhere); `write_products` writes CSV, summary and plots into out under `folder` + "/"
+/// from the records of every case, ordered by id, and returns the section's summary.
+template <class Spec>
+struct ManyCaseKind {
+  std::function<Spec(const TomlContext& section, const ResolvedParameters& params)> read;
+  std::function<std::unique_ptr<engine::CaseSection>(const Spec& spec, const ResolvedParameters& params)> make_cases;
+  std::function<Json(const Spec& spec, const ResolvedParameters& params, const std::vector<engine::CaseRecord>& records_by_id,
+                     const OutputDirectory& out, const std::string& folder)>
+      write_products;
+};
 
-/// Many-case kinds: reads the spec (throws InputError) and describes its cases. Called on
-/// every MPI rank, so it must give the same CaseSection everywhere.
-using CaseSectionMaker =
-    std::function<std::unique_ptr<engine::CaseSection>(const TomlContext& section, const ResolvedParameters& params)>;
+/// A section's spec as its kind read it (a many-case kind's Spec; empty for a single-run
+/// kind), kept by the runner from the check to the products.
+using ReadSectionSpec = std::any;
 
-/// Many-case kinds: writes the products (CSV, summary, plots) into out under `folder` + "/"
-/// from the records of every case, ordered by id; returns the section's summary.
-using CaseProductsWriter = std::function<Json(const TomlContext& section, const ResolvedParameters& params,
-                                              const std::vector<engine::CaseRecord>& records_by_id,
-                                              const OutputDirectory& out, const std::string& folder)>;
+/// One section kind, as the runner calls it.
+class StudySectionKind {
+ public:
+  StudySectionKind(SingleRunKind kind);  // implicit: a kind returns its description
 
-/// One section kind of a study file: `check` and either `run` (single-run kinds) or
-/// `make_cases` and `write_products` (many-case kinds).
-struct StudySectionKind {
-  StudySectionCheck check;
-  StudySectionRunner run;
-  CaseSectionMaker make_cases;
-  CaseProductsWriter write_products;
+  template <class Spec>
+  StudySectionKind(ManyCaseKind<Spec> kind)  // implicit, as above
+      : read_([read = std::move(kind.read)](const TomlContext& section, const ResolvedParameters& params) {
+          return ReadSectionSpec(std::make_shared<const Spec>(read(section, params)));
+        }),
+        make_cases_([make_cases = std::move(kind.make_cases)](const ReadSectionSpec& spec, const ResolvedParameters& params) {
+          return make_cases(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params);
+        }),
+        write_products_([write = std::move(kind.write_products)](
+                            const ReadSectionSpec& spec, const ResolvedParameters& params,
+                            const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
+                            const std::string& folder) {
+          return write(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params, records_by_id, out, folder);
+        }) {}
+
+  /// Whether the section is many cases (make_cases, write_products) rather than one run.
+  bool many_cases() const { return static_cast<bool>(make_cases_); }
+
+  /// Reads and checks one section without computing or writing; throws InputError naming
+  /// file, line and field. Returns the spec a many-case kind's later steps take.
+  ReadSectionSpec Read(const TomlContext& section, const ResolvedParameters& params) const;
+
+  /// Single-run kinds: runs the section (see SingleRunKind::run).
+  Json Run(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
+           const std::string& folder) const;
+
+  /// Many-case kinds: the cases of a section whose spec Read returned.
+  std::unique_ptr<engine::CaseSection> MakeCases(const ReadSectionSpec& spec, const ResolvedParameters& params) const;
+
+  /// Many-case kinds: the products of a section from its records, ordered by id.
+  Json WriteProducts(const ReadSectionSpec& spec, const ResolvedParameters& params,
+                     const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
+                     const std::string& folder) const;
+
+ private:
+  std::function<ReadSectionSpec(const TomlContext&, const ResolvedParameters&)> read_;
+  std::function<Json(const TomlContext&, const ResolvedParameters&, const OutputDirectory&, const std::string&)> run_;
+  std::function<std::unique_ptr<engine::CaseSection>(const ReadSectionSpec&, const ResolvedParameters&)> make_cases_;
+  std::function<Json(const ReadSectionSpec&, const ResolvedParameters&, const std::vector<engine::CaseRecord>&,
+                     const OutputDirectory&, const std::string&)>
+      write_products_;
 };
 
 }  // namespace clutchopt

@@ -470,10 +470,13 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
 }
 
 StudySectionKind SensitivitySectionKind() {
-  return {[](const TomlContext& c, const ResolvedParameters& p) { ReadSensitivitySpec(c, p); }, {},
-          [](const TomlContext& c, const ResolvedParameters& p) { return MakeSensitivityCases(ReadSensitivitySpec(c, p)); },
-          [](const TomlContext& c, const ResolvedParameters& p, const std::vector<engine::CaseRecord>& records, const OutputDirectory& out,
-             const std::string& folder) { return WriteSensitivityProducts(ReadSensitivitySpec(c, p), records, out, folder); }};
+  return ManyCaseKind<SensitivitySpec>{
+      .read = ReadSensitivitySpec,
+      .make_cases = [](const SensitivitySpec& spec, const ResolvedParameters&) { return MakeSensitivityCases(spec); },
+      .write_products = [](const SensitivitySpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
+                           const OutputDirectory& out, const std::string& folder) {
+        return WriteSensitivityProducts(spec, records, out, folder);
+      }};
 }
 
 }  // namespace clutchopt

@@ -36,7 +36,7 @@
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "uq/parameter_target.hpp"
-#include "studies/study_runner.hpp"
+#include "studies/kinds/section_kind.hpp"
 
 namespace clutchopt {
 

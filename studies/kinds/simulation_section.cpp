@@ -516,6 +516,6 @@ Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& 
 
 }  // namespace
 
-StudySectionKind SimulationSectionKind() { return {CheckSimulationSection, RunSimulationSection, {}, {}}; }
+StudySectionKind SimulationSectionKind() { return SingleRunKind{.check = CheckSimulationSection, .run = RunSimulationSection}; }
 
 }  // namespace clutchopt

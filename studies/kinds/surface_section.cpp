@@ -131,6 +131,6 @@ Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& par
 
 }  // namespace
 
-StudySectionKind SurfaceSectionKind() { return {CheckSurfaceSection, RunSurfaceSection, {}, {}}; }
+StudySectionKind SurfaceSectionKind() { return SingleRunKind{.check = CheckSurfaceSection, .run = RunSurfaceSection}; }
 
 }  // namespace clutchopt

@@ -483,6 +483,6 @@ Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& par
 
 }  // namespace
 
-StudySectionKind UpshiftSectionKind() { return {CheckUpshiftSection, RunUpshiftSection, {}, {}}; }
+StudySectionKind UpshiftSectionKind() { return SingleRunKind{.check = CheckUpshiftSection, .run = RunUpshiftSection}; }
 
 }  // namespace clutchopt

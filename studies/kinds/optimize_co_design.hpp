@@ -23,22 +23,18 @@
 // convergence.{gp,png,svg}, scenarios.csv (t90, peak power, current, overshoot, energy per
 // scenario, start vs optimum), mechanism.csv (quasi-static figures per diaphragm) and
 // response.{csv,gp,png,svg} (Fn and motor power over time, start vs optimum).
+// Part of the [[optimize]] kind (studies/kinds/optimize_section.cpp); its table is read by
+// ReadCoDesignSpec (studies/kinds/optimize_spec.hpp), which [[pareto]] uses too.
 #pragma once
 
 #include <string>
 
 #include "studies/io/json_fwd.hpp"
-#include "studies/kinds/optimize_section.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
+#include "studies/kinds/optimize_spec.hpp"
 
 namespace clutchopt {
-
-struct TomlContext;  // studies/io/toml_fields.hpp
-
-/// Reads a problem = "co_design" table; throws InputError naming file, line and field.
-/// `nested`: the table is part of another section ([pareto.co_design]): no name is read.
-OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested = false);
 
 /// Builds the problem, runs the solvers, writes the files under folder + "/".
 Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,

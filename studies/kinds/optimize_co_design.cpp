@@ -1,4 +1,5 @@
-#include "studies/kinds/co_design_section.hpp"
+// Problem 3a run and written as an [[optimize]] section (studies/kinds/optimize_co_design.hpp).
+#include "studies/kinds/optimize_co_design.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -18,100 +19,6 @@
 namespace clutchopt {
 
 using namespace clutchopt::optimize;
-
-namespace {
-
-// Co-design's single-field ranges (studies/io/setting_fields.hpp; defaults: CoDesignSpec's); the
-// other numbers are > 0 (Positive), then the cross-field rules.
-constexpr auto kCoDesignFields = [](CoDesignSpec& c, auto&& visit) {
-  visit(c.response_fraction, SettingInfo{"response_fraction", "", 0.0, 1.0, true, true});
-  visit(c.travel_points, SettingInfo{"travel_points", "", 3, 2001});
-};
-
-}  // namespace
-
-OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
-  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "aiding_spring", "power", "response_time_max_ms",
-                                    "response_fraction", "overshoot_max", "settle_band", "settle_by_s", "step_time_s",
-                                    "duration_s", "rk4_step_s", "sample_interval_s", "response_sample_interval_s",
-                                    "travel_points", "variable", "scenario", "constraint"}));
-  OptimizeSectionSpec spec;
-  spec.problem = "co_design";
-  spec.name = nested ? context.String("name").value_or("") : context.RequireString("name");
-  spec.title = context.String("title").value_or("");
-  spec.solvers = {"slsqp"};
-  spec.options.relative_tolerance = 1e-5;
-  // Scaled: 1e-4 of the start's peak power (~6 mW) and of r·overshoot_max (~6 mN). SLSQP
-  // approaches the many nearly active epigraph rows from outside by ~1e-6 of the scale.
-  spec.options.feasibility_tolerance = 1e-4;
-  spec.options.max_evaluations = 200;
-  ReadSolverOptions(context, spec);
-  spec.aiding_spring = context.Boolean("aiding_spring").value_or(true);
-  CoDesignSpec& c = spec.co_design;
-  const auto field = [&](const std::string& key) { return context.Where(context.table.get(key)) + context.Field(key); };
-  if (const auto power = context.String("power")) {
-    if (*power == "electrical") c.power = MotorPowerMeasure::electrical;
-    else if (*power == "mechanical") c.power = MotorPowerMeasure::mechanical;
-    else throw InputError(field("power") + ": '" + *power + "'; expected electrical (V i) or mechanical (Km i wm)");
-  }
-  c.response_time_max = Positive(context, "response_time_max_ms", c.response_time_max * 1e3) * 1e-3;
-  ReadSettingValues(context, c, kCoDesignFields);
-  c.overshoot_max = context.Number("overshoot_max").value_or(c.overshoot_max);
-  c.settle_band = Positive(context, "settle_band", c.settle_band);
-  c.settle_by = Positive(context, "settle_by_s", c.settle_by);
-  if (c.overshoot_max < 0.0 || c.settle_band < c.overshoot_max)
-    throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
-  c.step_time = context.Number("step_time_s").value_or(c.step_time);
-  c.duration = Positive(context, "duration_s", c.duration);
-  c.rk4_step = ReadRk4Step(context, c.rk4_step);
-  c.sample_interval = Positive(context, "sample_interval_s", c.sample_interval);
-  if (c.step_time < 0.0 || c.step_time >= c.duration) throw InputError(field("step_time_s") + ": must lie in [0, duration_s)");
-  if (c.sample_interval < c.rk4_step) throw InputError(field("sample_interval_s") + ": must be at least rk4_step_s");
-  CheckClosedLoopWork(context, c.duration, c.rk4_step, c.sample_interval);
-  c.response_sample_interval = Positive(context, "response_sample_interval_s", c.response_sample_interval);
-  const double stride = c.response_sample_interval / c.sample_interval;
-  if (stride < 1.0 - 1e-9 || std::abs(stride - std::round(stride)) > 1e-6 * stride)
-    throw InputError(field("response_sample_interval_s") + ": must be a whole multiple of sample_interval_s (" +
-                     FormatNumber(c.sample_interval) + " s)");
-  if (c.step_time + c.response_time_max >= c.duration)
-    throw InputError(field("duration_s") + ": must exceed step_time_s + response_time_max_ms so that t90 can be reached");
-  c.variables = ReadDesignVariables(context, DesignVariableKind::actuator_or_controller);
-  if (c.variables.size() > static_cast<std::size_t>(CoDesignProblem::kMaxDesignVariables))
-    throw InputError(context.Where(nullptr) + context.Field("variable") + ": at most " +
-                     std::to_string(CoDesignProblem::kMaxDesignVariables) + " design variables");
-  const toml::array* variables = ArrayOfTables(context, "variable");
-  for (std::size_t k = 0; k < c.variables.size(); ++k) {
-    const std::string& name = c.variables[k].parameter;
-    const TomlContext v = Element(context, *variables, k, "variable");
-    if (name.starts_with("diaphragm."))
-      throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": '" + name +
-                       "': the diaphragm is set by each scenario, not designed");
-    if (!spec.aiding_spring && name.starts_with("spring."))
-      throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": '" + name +
-                       "' cannot vary with aiding_spring = false (the spring is removed)");
-  }
-  const toml::array* scenarios = ArrayOfTables(context, "scenario");
-  if (!scenarios || scenarios->empty())
-    throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
-  for (std::size_t k = 0; k < scenarios->size(); ++k) {
-    const TomlContext e = Element(context, *scenarios, k, "scenario");
-    e.CheckKeys({"diaphragm", "target_normal_force_N"});
-    PidScenario scenario;
-    scenario.diaphragm = e.String("diaphragm").value_or("upward");
-    if (scenario.diaphragm != "upward" && scenario.diaphragm != "downward")
-      throw InputError(e.Where(e.table.get("diaphragm")) + e.Field("diaphragm") + ": expected upward or downward");
-    scenario.target_normal_force = ReadScenarioTargetForce(e);
-    c.scenarios.push_back(scenario);
-  }
-  c.mechanism_constraints = ReadQuasiStaticConstraints(context);
-  bool mechanism_variable = false;
-  for (const auto& v : c.variables) mechanism_variable = mechanism_variable || !v.parameter.starts_with("controller.");
-  if (!c.mechanism_constraints.empty() && !mechanism_variable)
-    throw InputError(context.Where(nullptr) + context.Field("constraint") +
-                     ": quasi-static constraints need at least one actuator parameter among the variables "
-                     "(with controller gains only they are constants)");
-  return spec;
-}
 
 namespace {
 

@@ -1,0 +1,44 @@
+// Loading a fit's summary.json into the model's diaphragm (studies/io/diaphragm_fit.hpp).
+#include "studies/io/diaphragm_fit.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "fit/force_travel_data.hpp"
+#include "model/actuator_params.hpp"
+#include "studies/io/input_error.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/io/summary_file.hpp"
+#include "studies/io/text.hpp"
+
+namespace clutchopt {
+
+void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
+                       std::map<std::string, std::string>& origin) {
+  const std::string prefix = where + ": diaphragm_fit: " + summary_path + ": ";
+  const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit`");
+  if (JsonString(summary, "kind") != "fit" || !summary.contains("model_diaphragm") || !summary["model_diaphragm"].is_object())
+    throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\" and a \"model_diaphragm\" object)");
+  if (JsonString(summary, "status") != "converged")
+    throw InputError(prefix + "the fit did not converge; refit before using it in the model");
+  ActuatorParams<double> params;
+  params.diaphragm = diaphragm;
+  for (const auto& [key, value] : summary["model_diaphragm"].items()) {
+    FieldInfo info{};
+    double* field = FindField(params, "diaphragm." + key, &info);
+    if (!field) throw InputError(prefix + "model_diaphragm." + key + ": not a diaphragm parameter");
+    if (!value.is_number() || !std::isfinite(value.get<double>()))
+      throw InputError(prefix + "model_diaphragm." + key + ": " + value.dump() + " is not a finite number; expected the finite value a fit writes");
+    if (key == "valid_travel_max" && !(value.get<double>() > 0.0 && value.get<double>() <= fit::kMaximumTravel_m))
+      throw InputError(prefix + "model_diaphragm.valid_travel_max: " + value.dump() + " m is outside the allowed range (0, " +
+                       FormatNumber(fit::kMaximumTravel_m) + "] m");
+    // With several fits the laws hold only where all their data reach.
+    const auto previous = origin.find("diaphragm." + key);
+    const bool from_earlier_fit = previous != origin.end() && previous->second.find("(diaphragm_fit ") != std::string::npos;
+    *field = key == "valid_travel_max" && from_earlier_fit ? std::min(*field, value.get<double>()) : value.get<double>();
+    origin["diaphragm." + key] = where + " (diaphragm_fit " + summary_path + ")";
+  }
+  diaphragm = params.diaphragm;
+}
+
+}  // namespace clutchopt

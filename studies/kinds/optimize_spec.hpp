@@ -1,0 +1,45 @@
+// The spec of an [[optimize]] section (studies/kinds/optimize_section.hpp) and its readers,
+// one per problem: sizing (Problem 1), pid_gains (2), calibration (3b) and co_design (3a).
+// Shared by the kinds that embed one of these problems: [[robust]] ([robust.sizing]),
+// [[optimum_surface]] (the sizing problem per cell) and [[pareto]] ([pareto.co_design]).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optimize/calibration.hpp"
+#include "optimize/co_design.hpp"
+#include "optimize/pid_tuning.hpp"
+#include "optimize/quasi_static_design.hpp"
+#include "optimize/solver.hpp"
+
+namespace clutchopt {
+
+struct TomlContext;  // studies/io/toml_fields.hpp
+
+struct OptimizeSectionSpec {
+  std::string problem = "sizing";  ///< "sizing" (quasi-static design), "pid_gains", "calibration" or "co_design"
+  std::string name;
+  std::string title;
+  std::optional<std::string> diaphragm;
+  optimize::QuasiStaticDesignSpec design;  ///< problem = "sizing"
+  optimize::PidTuningSpec pid;             ///< problem = "pid_gains"
+  optimize::CalibrationSpec calibration;   ///< problem = "calibration"
+  optimize::CoDesignSpec co_design;        ///< problem = "co_design"
+  bool aiding_spring = true;               ///< co_design: false removes the spring (Fp = Ks = 0)
+  std::vector<std::string> solvers = {"ipopt", "slsqp"};
+  optimize::SolverOptions options;  ///< algorithm is set per solver
+};
+
+/// Reads one [[optimize]] table; throws InputError naming file, line and field.
+OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context);
+/// The sizing problem's fields of a table (diaphragm, target_normal_force_N, travel_points,
+/// solver options, objective, variables, constraints) into spec, without checking the table's
+/// keys: for kinds that embed Problem 1 ([[optimum_surface]]). Throws InputError.
+void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec);
+/// Reads a problem = "co_design" table; throws InputError naming file, line and field.
+/// `nested`: the table is part of another section ([pareto.co_design]): no name is read.
+OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested = false);
+
+}  // namespace clutchopt
