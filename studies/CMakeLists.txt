@@ -10,6 +10,7 @@
 add_library(clutchopt_studies STATIC
   study_runner.cpp
   section_kinds.cpp
+  section_key_docs.cpp
   engine/case_engine.cpp
   engine/case_store.cpp
   engine/cluster.cpp
@@ -76,7 +77,8 @@ add_library(clutchopt_cli OBJECT
   cli/command_optimize.cpp
   cli/command_surface.cpp
   cli/command_upshift.cpp
-  cli/command_page.cpp)
+  cli/command_page.cpp
+  cli/command_section_keys.cpp)
 target_link_libraries(clutchopt_cli PUBLIC clutchopt::studies CLI11::CLI11)
 clutchopt_set_options(clutchopt_cli)
 set_target_properties(clutchopt_cli PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)  # as the library

@@ -139,6 +139,7 @@ clutchopt_set_options(clutchopt_with_test_kind)
 # through the executables.
 clutchopt_add_test_executable(studies_tests
   SOURCES
+    docs_key_tables_test.cpp
     docs_links_test.cpp
     driveline_upshift_section_test.cpp
     simulate_study_test.cpp

@@ -79,7 +79,7 @@ TEST_CASE("quasi_static: bad keys give exit 2, one message naming the field, and
        "study.toml:5: quasi_static[1].set.spring.stiffness: 1000000000.5 N/m is out of range; allowed [0, 1000000000] N/m\n"},
       {"at = { normal_force_N = 3000.0 }\nset = { \"screw.kinetic_friction\" = 1.01 }",
        "study.toml:5: quasi_static[1].set.screw.kinetic_friction: 1.01 is out of range; allowed [0, 1]\n"},
-      {"at = { normal_force_N = 3000.0 }\ndiaphragm = \"flat\"", "quasi_static[1].diaphragm: 'flat'; allowed: upward, downward"},
+      {"at = { normal_force_N = 3000.0 }\ndiaphragm = \"flat\"", "quasi_static[1].diaphragm: 'flat'; expected upward or downward"},
       {"at = { normal_force_N = 3000.0 }\ncolour = 1", "quasi_static[1].colour: unknown key"},
   };
   for (const auto& c : bad) {

@@ -15,5 +15,6 @@ void RegisterSimulateCommand(CLI::App& app);
 void RegisterOptimizeCommand(CLI::App& app);
 void RegisterFitCommand(CLI::App& app);
 void RegisterPageCommand(CLI::App& app);
+void RegisterSectionKeysCommand(CLI::App& app);
 
 }  // namespace clutchopt

@@ -38,6 +38,7 @@ int main(int argc, char** argv) {
   clutchopt::RegisterOptimizeCommand(app);
   clutchopt::RegisterFitCommand(app);
   clutchopt::RegisterPageCommand(app);
+  clutchopt::RegisterSectionKeysCommand(app);
   clutchopt::RequireDecimalNumbers(app);  // after every option exists: no hex or octal anywhere
   // Exit codes: 0 success (and --help, --version), 2 bad input (the command line, a file,
   // a value), 3 an infeasible optimum (clutchopt optimize), 1 any other failure.

@@ -1,21 +1,37 @@
-// A section's settings described once: each field's key, unit and allowed range in one
-// list, from which the reading, the range check, the message and the keys a table may
-// hold are derived — as model/*.hpp's VisitFields describe the model's parameters.
+// A section's keys described once: each key's type, unit, allowed range or values, whether it
+// is required, and a one-line description, in one list next to the members it fills, from
+// which the reading, the checks, the messages, the keys a table may hold and the key table of
+// the docs (studies/io/key_table.hpp) are derived -- as model/*.hpp's VisitFields describe the
+// model's parameters, and as OpenMDAO's options.declare(name, default, values, types, lower,
+// upper, desc) does.
 //
 //   constexpr auto kNsga2Fields = [](optimize::Nsga2Options& o, auto&& visit) {
 //     visit(o.population, SettingInfo{"population", "", 8, 10000});
 //     visit(o.crossover_probability, SettingInfo{"crossover_probability", "", 0, 1});
 //   };
+//   constexpr auto kDoeFields = [](DoeSpec& spec, auto&& visit) {
+//     visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
+//     visit(spec.method, SettingInfo{.key = "method", .presence = Presence::required, .values = kDoeMethodNames,
+//                                    .description = "the design"});
+//     ReadBySection factors;  // an array the section reads itself: declared for the keys and the docs
+//     visit(factors, SettingInfo{.key = "factors", .type = "array of tables", .description = "the inputs"});
+//   };
 //   ReadSettings(table, options, kNsga2Fields);            // a table of only these keys
 //   ReadSettings(table, options, kNsga2Fields, {"name"});  // and keys the section reads itself
 //
-// A field absent from the table keeps the struct's default (so the default, too, lives in
-// one place: the struct's member initialiser). Messages:
+// The member's type is the key's: double (also std::optional<double>: absent stays empty),
+// an integer, bool, std::string (also std::optional<std::string>), an enum whose names are
+// `values` in the enum's order, or ReadBySection. A field absent from the table keeps the
+// struct's default (so the default, too, lives in one place: the member's initialiser; the
+// docs show it). Messages:
 //   "study.toml:12: pareto[1].nsga2.population: 2 is out of range; allowed [8, 10000]"
 //   "study.toml:12: scenario[1].duration_s: 0 is out of range; allowed (0, 100] s"
-// Cross-field rules (step time before the duration, a population multiple of 4) stay
-// with the section, after ReadSettings. A command-line flag that sets a field is checked by
-// CheckOptionSetting against the same entry ("--degree 11: allowed [1, 10]").
+//   "study.toml:3: doe[1].method: 'grid'; expected full-factorial, latin-hypercube or sobol"
+//   "study.toml:1: doe[1].name: missing; a string is required"
+//   "study.toml:1: montecarlo[1].samples: missing; the number of samples is required, allowed [2, 1000000]"
+// Cross-field rules (step time before the duration, a population multiple of 4, a key only
+// one method takes) stay with the section, after ReadSettings. A command-line flag that sets a
+// field is checked by CheckOptionSetting against the same entry ("--degree 11: allowed [1, 10]").
 //
 // A model parameter's own entry (model/field_info.hpp: SI unit, closed range) is a setting
 // too: ModelFieldSetting adapts it for a table of model fields ([[simulation]]'s controller,
@@ -30,6 +46,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -41,27 +58,71 @@
 
 namespace clutchopt {
 
+/// Whether a table must hold a key.
+enum class Presence {
+  optional,  ///< absent: the member keeps its default
+  required,  ///< absent: refused ("missing; ...")
+  by_rule,   ///< required or refused by the section's rules between keys (e.g. by its method)
+};
+
+/// A key its section reads itself (an array of tables, a sub-table, a value whose range
+/// depends on another key): declared in the field list for the keys a table may hold and
+/// for the docs; ReadSettings leaves it to the section.
+struct ReadBySection {};
+
 struct SettingInfo {
-  const char* key;
-  const char* unit;  ///< shown after the range; "" when dimensionless
-  double lower;      ///< integers: exact up to 2^53
-  double upper;
+  const char* key = "";
+  const char* unit = "";  ///< shown after the range; "" when dimensionless
+  double lower = -std::numeric_limits<double>::infinity();  ///< integers: exact up to 2^53
+  double upper = std::numeric_limits<double>::infinity();
   bool open_lower = false;  ///< (lower, upper] instead of [lower, upper]
   bool open_upper = false;  ///< [lower, upper) (with open_lower: (lower, upper))
+  const char* type = "";  ///< ReadBySection: the key's type for the docs ("array of tables")
+  Presence presence = Presence::optional;
+  std::span<const char* const> values = {};  ///< strings: the allowed values (an enum's names, in its order)
+  const char* description = "";  ///< one line, for the docs; also in "missing; DESCRIPTION is required, allowed RANGE"
+
+  /// Whether the range bounds anything (numbers without bounds have none).
+  bool HasRange() const { return lower > -std::numeric_limits<double>::infinity() || upper < std::numeric_limits<double>::infinity(); }
 };
 
 namespace setting_fields {
 
-inline std::string AllowedRange(const SettingInfo& info, bool integer) {
+/// "[1, 100]", "(0, 1]": the range without its unit.
+inline std::string RangeText(const SettingInfo& info, bool integer) {
   const auto bound = [&](double value) {
     // 2^63 (the double nearest the largest long long) is shown as that long long: the cast
     // itself would overflow.
     if (integer && value >= 9223372036854775807.0) return std::to_string(std::numeric_limits<long long>::max());
     return integer ? std::to_string(static_cast<long long>(value)) : FormatNumber(value);
   };
-  std::string text = std::string(info.open_lower ? "(" : "[") + bound(info.lower) + ", " + bound(info.upper) + (info.open_upper ? ")" : "]");
+  return std::string(info.open_lower ? "(" : "[") + bound(info.lower) + ", " + bound(info.upper) + (info.open_upper ? ")" : "]");
+}
+
+/// "[1, 100]", "(0, 100] s": the range and its unit, as messages show it.
+inline std::string AllowedRange(const SettingInfo& info, bool integer) {
+  std::string text = RangeText(info, integer);
   if (info.unit[0] != '\0') text += std::string(" ") + info.unit;
   return text;
+}
+
+/// "a, b or c": the allowed values of a string key.
+inline std::string ChoiceList(std::span<const char* const> values) {
+  std::string list;
+  for (std::size_t k = 0; k < values.size(); ++k)
+    list += std::string(k == 0 ? "" : k + 1 == values.size() ? " or " : ", ") + values[k];
+  return list;
+}
+
+/// "file:line: FIELD: missing; ..." of a required key absent from `c`: for a number with a
+/// range "DESCRIPTION is required, allowed RANGE", for one without "a number is required"
+/// (TomlContext::RequireNumber's words), else "a string is required" (RequireString's).
+inline InputError Missing(const TomlContext& c, const SettingInfo& info, bool number, bool integer) {
+  std::string what = number ? "a number is required" : "a string is required";
+  if (number && info.HasRange())
+    what = std::string(info.description[0] != '\0' ? info.description : "a number") + " is required, allowed " +
+           AllowedRange(info, integer);
+  return InputError(c.Where(nullptr) + c.Field(info.key) + ": missing; " + what);
 }
 
 /// Whether `value` lies in the field's range (false for NaN): for the sections that also
@@ -91,7 +152,10 @@ inline void CheckValue(const std::string& where, const std::string& field, doubl
 
 inline void Read(const TomlContext& c, double& value, const SettingInfo& info) {
   const auto read = c.Number(info.key);
-  if (!read) return;
+  if (!read) {
+    if (info.presence == Presence::required) throw Missing(c, info, true, false);
+    return;
+  }
   CheckValue(c.Where(c.table.get(info.key)), c.Field(info.key), *read, info);
   value = *read;
 }
@@ -100,7 +164,10 @@ inline void Read(const TomlContext& c, double& value, const SettingInfo& info) {
 template <class Integer, std::enable_if_t<std::is_integral_v<Integer> && !std::is_same_v<Integer, bool>, int> = 0>
 void Read(const TomlContext& c, Integer& value, const SettingInfo& info) {
   const auto read = c.Integer(info.key);
-  if (!read) return;
+  if (!read) {
+    if (info.presence == Presence::required) throw Missing(c, info, true, true);
+    return;
+  }
   const long long lower = static_cast<long long>(info.lower) + (info.open_lower ? 1 : 0);
   if (*read < lower || static_cast<double>(*read) > info.upper || (info.open_upper && static_cast<double>(*read) == info.upper))
     throw OutOfRange(c.Where(c.table.get(info.key)), c.Field(info.key), std::to_string(*read), AllowedRange(info, true));
@@ -109,7 +176,10 @@ void Read(const TomlContext& c, Integer& value, const SettingInfo& info) {
 
 /// An optional setting: set only when the table has the key.
 inline void Read(const TomlContext& c, std::optional<double>& value, const SettingInfo& info) {
-  if (!c.table.get(info.key)) return;
+  if (!c.table.get(info.key)) {
+    if (info.presence == Presence::required) throw Missing(c, info, true, false);
+    return;
+  }
   double read = 0.0;
   Read(c, read, info);
   value = read;
@@ -118,6 +188,40 @@ inline void Read(const TomlContext& c, std::optional<double>& value, const Setti
 inline void Read(const TomlContext& c, bool& value, const SettingInfo& info) {
   if (const auto read = c.Boolean(info.key)) value = *read;
 }
+
+/// A string, one of `values` when the entry lists them.
+inline void Read(const TomlContext& c, std::string& value, const SettingInfo& info) {
+  const auto read = c.String(info.key);
+  if (!read) {
+    if (info.presence == Presence::required) throw Missing(c, info, false, false);
+    return;
+  }
+  if (!info.values.empty() && std::find(info.values.begin(), info.values.end(), *read) == info.values.end())
+    throw InputError(c.Where(c.table.get(info.key)) + c.Field(info.key) + ": '" + *read + "'; expected " + ChoiceList(info.values));
+  value = *read;
+}
+
+inline void Read(const TomlContext& c, std::optional<std::string>& value, const SettingInfo& info) {
+  std::string read;
+  if (!c.table.get(info.key)) {
+    if (info.presence == Presence::required) throw Missing(c, info, false, false);
+    return;
+  }
+  Read(c, read, info);
+  value = read;
+}
+
+/// An enum named by one of `values` (the names in the enum's order, from 0).
+template <class Enum, std::enable_if_t<std::is_enum_v<Enum>, int> = 0>
+void Read(const TomlContext& c, Enum& value, const SettingInfo& info) {
+  if (info.values.empty()) throw std::logic_error(std::string("setting ") + info.key + ": an enum needs its values");
+  std::string name;
+  if (!c.table.get(info.key) && info.presence != Presence::required) return;
+  Read(c, name, info);
+  value = static_cast<Enum>(std::find(info.values.begin(), info.values.end(), name) - info.values.begin());
+}
+
+inline void Read(const TomlContext&, ReadBySection&, const SettingInfo&) {}
 
 }  // namespace setting_fields
 
@@ -198,6 +302,19 @@ std::vector<std::string> SettingKeys(FieldList&& fields, std::vector<std::string
   std::vector<std::string> keys = std::move(other_keys);
   fields(unused, [&](auto&, const SettingInfo& info) { keys.emplace_back(info.key); });
   return keys;
+}
+
+/// The entry of field `key` of a field list, for the rules between keys that name its range
+/// (std::logic_error when the list has no such field: a programming error).
+template <class Settings, class FieldList>
+SettingInfo FieldInfoOf(FieldList&& fields, const char* key) {
+  Settings unused{};
+  std::optional<SettingInfo> found;
+  fields(unused, [&](auto&, const SettingInfo& info) {
+    if (!found && std::string(info.key) == key) found = info;
+  });
+  if (!found) throw std::logic_error(std::string("FieldInfoOf: no setting ") + key);
+  return *found;
 }
 
 /// Reads every field present in the table (the keys are checked elsewhere).

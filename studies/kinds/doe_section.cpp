@@ -16,31 +16,106 @@
 #include "studies/io/surface_output.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
+#include "studies/kinds/case_output_keys.hpp"
 
 namespace clutchopt {
 namespace {
 
 using namespace section_fields;
 
-// The numeric settings of a [[doe]] section (studies/io/setting_fields.hpp); the defaults are
-// DoeSpec's and DoeFactor's member initialisers. Which method takes which setting, the
-// required ones and the cross-field rules (to > from, the case count) stay after the reading.
-// latin-hypercube and sobol only (refused with full-factorial); samples is required.
+// The keys of a [[doe]] section (studies/io/setting_fields.hpp): type, range, default and
+// meaning, for the reading, the keys a table may hold and the docs' key table; the defaults
+// are DoeSpec's and DoeFactor's member initialisers. Which method takes which setting, the
+// ones required by the method and the other rules between keys stay after the reading.
+constexpr const char* kDoeMethodNames[] = {"full-factorial", "latin-hypercube", "sobol"};  // DoeMethod's order
+
+// latin-hypercube and sobol only (refused with full-factorial); samples is required there.
 constexpr auto kDoeSampledFields = [](DoeSpec& spec, auto&& visit) {
-  visit(spec.samples, SettingInfo{"samples", "", 1, static_cast<double>(kMaxDoeCases)});  // the cap on cases per section
-  visit(spec.seed, SettingInfo{"seed", "", 0, 9223372036854775807.0});                    // [0, 2^63 - 1]
-  visit(spec.main_effect_bins, SettingInfo{"main_effect_bins", "", 2, 100});
+  visit(spec.samples, SettingInfo{.key = "samples",
+                                  .lower = 1,
+                                  .upper = static_cast<double>(kMaxDoeCases),  // the cap on cases per section
+                                  .presence = Presence::by_rule,
+                                  .description = "number of cases; required for latin-hypercube and sobol, refused for "
+                                                 "full-factorial"});
+  visit(spec.seed, SettingInfo{.key = "seed",
+                               .lower = 0,
+                               .upper = 9223372036854775807.0,  // [0, 2^63 - 1]
+                               .description = "seeds the permutations and jitter (latin-hypercube) or the digital shift "
+                                              "(sobol); not for full-factorial"});
+  visit(spec.main_effect_bins, SettingInfo{.key = "main_effect_bins",
+                                           .lower = 2,
+                                           .upper = 100,
+                                           .description = "bins per factor of the main effects; not for full-factorial "
+                                                          "(it uses its levels)"});
 };
 // sobol only.
-constexpr auto kDoeSobolFields = [](DoeSpec& spec, auto&& visit) { visit(spec.digital_shift, SettingInfo{"digital_shift", "", 0, 1}); };
-// full-factorial only, and required there. A factor's from and to have the range of its
-// parameter (the model's field list, FieldInfo), checked in ReadFactor.
-constexpr auto kDoeFactorFields = [](DoeFactor& factor, auto&& visit) { visit(factor.levels, SettingInfo{"levels", "", 2, 1000}); };
+constexpr auto kDoeSobolFields = [](DoeSpec& spec, auto&& visit) {
+  visit(spec.digital_shift, SettingInfo{.key = "digital_shift",
+                                        .description = "sobol only; false: the plain sequence from x_0 = 0 "
+                                                       "([methods](doe.md#methods))"});
+};
+constexpr auto kDoeFields = [](DoeSpec& spec, auto&& visit) {
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder, a plain folder name"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  visit(spec.method, SettingInfo{.key = "method", .presence = Presence::required, .values = kDoeMethodNames, .description = "the design"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "factors",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "1 to 32 factors, the inputs in column order (`factors[]` below)"});
+  VisitCaseOutputKeys(visit);
+  visit(by_section, SettingInfo{.key = "objective",
+                                .type = "table",
+                                .description = "picks the best feasible case (`objective.` below)"});
+  visit(by_section, SettingInfo{.key = "constraints",
+                                .type = "array of tables",
+                                .description = "the feasibility of a done case (`constraints[]` below)"});
+  kDoeSobolFields(spec, visit);
+  kDoeSampledFields(spec, visit);
+};
+// A factor. Its from and to have the range of its parameter (the model's field list,
+// FieldInfo), checked in ReadFactor; levels: full-factorial only, and required there.
+constexpr auto kDoeFactorFields = [](DoeFactor& factor, auto&& visit) {
+  visit(factor.parameter, SettingInfo{.key = "parameter",
+                                      .presence = Presence::required,
+                                      .description = "any name of `clutchopt params`; lengths also as `NAME_mm`"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "from",
+                                .type = "number, the parameter's unit (mm for `_mm`)",
+                                .presence = Presence::required,
+                                .description = "lower bound, inside the parameter's range"});
+  visit(by_section, SettingInfo{.key = "to",
+                                .type = "number, the parameter's unit (mm for `_mm`)",
+                                .presence = Presence::required,
+                                .description = "upper bound, inside the parameter's range and > from"});
+  visit(factor.levels, SettingInfo{.key = "levels",
+                                   .lower = 2,
+                                   .upper = 1000,
+                                   .presence = Presence::by_rule,
+                                   .description = "levels, equally spaced from `from` to `to`; required for "
+                                                  "full-factorial, refused otherwise"});
+};
+// The objective and a constraint (outputs among `outputs`: checked after the reading).
+enum class DoeSense { minimize, maximize };
+constexpr const char* kDoeSenseNames[] = {"minimize", "maximize"};
+struct DoeObjectiveSettings {
+  std::string output;
+  DoeSense sense = DoeSense::minimize;
+};
+constexpr auto kDoeObjectiveFields = [](DoeObjectiveSettings& o, auto&& visit) {
+  visit(o.output, SettingInfo{.key = "output", .presence = Presence::required, .description = "one of `outputs`"});
+  visit(o.sense, SettingInfo{.key = "sense", .values = kDoeSenseNames, .description = "of the best feasible case"});
+};
+constexpr auto kDoeConstraintFields = [](DoeConstraint& k, auto&& visit) {
+  visit(k.output, SettingInfo{.key = "output", .presence = Presence::required, .description = "one of `outputs`"});
+  visit(k.min, SettingInfo{.key = "min", .description = "feasible when output >= min; min, max or both, min <= max"});
+  visit(k.max, SettingInfo{.key = "max", .description = "feasible when output <= max"});
+};
 
 DoeFactor ReadFactor(const TomlContext& f, DoeMethod method, std::vector<std::string>& seen) {
-  f.CheckKeys(SettingKeys<DoeFactor>(kDoeFactorFields, {"parameter", "from", "to"}));
   DoeFactor factor;
-  const std::string key = f.RequireString("parameter");
+  ReadSettings(f, factor, kDoeFactorFields);
+  const std::string key = factor.parameter;
   const toml::node* key_node = f.table.get("parameter");
   ActuatorParams<double> probe;
   FieldInfo info{};
@@ -72,17 +147,14 @@ DoeFactor ReadFactor(const TomlContext& f, DoeMethod method, std::vector<std::st
   if (!(factor.to > factor.from))
     throw InputError(f.Where(f.table.get("to")) + f.Field("to") + ": " + range.Text(to_shown) +
                      " must be greater than from = " + range.Text(from_shown));
-  DoeFactor unused;
-  kDoeFactorFields(unused, [&](auto&, const SettingInfo& setting) {
-    const toml::node* node = f.table.get(setting.key);
-    if (method == DoeMethod::full_factorial && !node)
-      throw InputError(f.Where(nullptr) + f.Field(setting.key) + ": missing; full-factorial needs levels per factor, allowed " +
-                       setting_fields::AllowedRange(setting, true));
-    if (method != DoeMethod::full_factorial && node)
-      throw InputError(f.Where(node) + f.Field(setting.key) + ": only full-factorial takes " + setting.key + "; " +
-                       DoeMethodName(method) + " takes samples");
-  });
-  if (method == DoeMethod::full_factorial) ReadSettingValues(f, factor, kDoeFactorFields);
+  const SettingInfo levels = FieldInfoOf<DoeFactor>(kDoeFactorFields, "levels");
+  const toml::node* node = f.table.get(levels.key);
+  if (method == DoeMethod::full_factorial && !node)
+    throw InputError(f.Where(nullptr) + f.Field(levels.key) + ": missing; full-factorial needs levels per factor, allowed " +
+                     setting_fields::AllowedRange(levels, true));
+  if (method != DoeMethod::full_factorial && node)
+    throw InputError(f.Where(node) + f.Field(levels.key) + ": only full-factorial takes " + levels.key + "; " +
+                     DoeMethodName(method) + " takes samples");
   return factor;
 }
 
@@ -200,14 +272,7 @@ bool Usable(const DoeSpec& spec, const engine::CaseRecord& r) { return RecordUsa
 
 }  // namespace
 
-const char* DoeMethodName(DoeMethod method) {
-  switch (method) {
-    case DoeMethod::full_factorial: return "full-factorial";
-    case DoeMethod::latin_hypercube: return "latin-hypercube";
-    case DoeMethod::sobol: return "sobol";
-  }
-  return "latin-hypercube";
-}
+const char* DoeMethodName(DoeMethod method) { return kDoeMethodNames[static_cast<int>(method)]; }
 
 std::int64_t DoeSpec::CaseCount() const {
   if (method != DoeMethod::full_factorial) return samples;
@@ -217,21 +282,10 @@ std::int64_t DoeSpec::CaseCount() const {
 }
 
 DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys(SettingKeys<DoeSpec>(
-      kDoeSampledFields, SettingKeys<DoeSpec>(kDoeSobolFields, {"name", "title", "method", "factors", "outputs", "at",
-                                                                "target_normal_force_N", "scenarios", "objective", "constraints"})));
   DoeSpec spec;
-  spec.name = c.RequireString("name");
-  spec.title = c.String("title").value_or("");
+  ReadSettings(c, spec, kDoeFields);
   spec.where = c.Where(nullptr) + c.path;
-
-  const std::string method = c.RequireString("method");
-  if (method == "full-factorial") spec.method = DoeMethod::full_factorial;
-  else if (method == "latin-hypercube") spec.method = DoeMethod::latin_hypercube;
-  else if (method == "sobol") spec.method = DoeMethod::sobol;
-  else
-    throw InputError(c.Where(c.table.get("method")) + c.Field("method") + ": unknown method '" + method +
-                     "'; expected full-factorial, latin-hypercube or sobol");
+  const std::string method = DoeMethodName(spec.method);
   const bool sampled = spec.method != DoeMethod::full_factorial;
   {
     DoeSpec unused;
@@ -254,8 +308,6 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
         throw InputError(c.Where(node) + c.Field(info.key) + ": only sobol takes " + info.key);
     });
   }
-  if (sampled) ReadSettingValues(c, spec, kDoeSampledFields);
-  if (spec.method == DoeMethod::sobol) ReadSettingValues(c, spec, kDoeSobolFields);
 
   const toml::array* factors = ArrayOf(c, "factors");
   if (!factors || factors->empty() || factors->size() > kMaxDoeFactors)
@@ -276,29 +328,21 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
 
   if (const toml::table* objective = c.Table("objective")) {
     const TomlContext o{*objective, c.file, c.Field("objective")};
-    o.CheckKeys({"output", "sense"});
-    DoeObjective result;
-    result.output = o.RequireString("output");
-    if (!spec.Find(result.output))
-      throw InputError(o.Where(objective->get("output")) + o.Field("output") + ": '" + result.output +
+    DoeObjectiveSettings read;
+    ReadSettings(o, read, kDoeObjectiveFields);
+    if (!spec.Find(read.output))
+      throw InputError(o.Where(objective->get("output")) + o.Field("output") + ": '" + read.output +
                        "' is not one of the outputs (" + spec.NameList() + ")");
-    const std::string sense = o.String("sense").value_or("minimize");
-    if (sense != "minimize" && sense != "maximize")
-      throw InputError(o.Where(objective->get("sense")) + o.Field("sense") + ": '" + sense + "'; expected minimize or maximize");
-    result.minimize = sense == "minimize";
-    spec.objective = result;
+    spec.objective = DoeObjective{read.output, read.sense == DoeSense::minimize};
   }
   if (const toml::array* constraints = ArrayOf(c, "constraints")) {
     for (std::size_t k = 0; k < constraints->size(); ++k) {
       const TomlContext k_context = ElementTable(c, "constraints", *constraints, k);
-      k_context.CheckKeys({"output", "min", "max"});
       DoeConstraint constraint;
-      constraint.output = k_context.RequireString("output");
+      ReadSettings(k_context, constraint, kDoeConstraintFields);
       if (!spec.Find(constraint.output))
         throw InputError(k_context.Where(k_context.table.get("output")) + k_context.Field("output") + ": '" + constraint.output +
                          "' is not one of the outputs (" + spec.NameList() + ")");
-      constraint.min = k_context.Number("min");
-      constraint.max = k_context.Number("max");
       if (!constraint.min && !constraint.max)
         throw InputError(k_context.Where(nullptr) + k_context.path + ": expected min, max or both");
       if (constraint.min && constraint.max && !(*constraint.min <= *constraint.max))
@@ -541,6 +585,18 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
 }
 
 // [[doe]]: a design of experiments, many cases on the engine.
+namespace {
+
+std::vector<KeyRow> DoeKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<DoeSpec>(kDoeFields);
+  for (auto&& more : {KeyRows<DoeFactor>(kDoeFactorFields, "factors[]."), KeyRows<DoeObjectiveSettings>(kDoeObjectiveFields, "objective."),
+                      KeyRows<DoeConstraint>(kDoeConstraintFields, "constraints[].")})
+    rows.insert(rows.end(), more.begin(), more.end());
+  return rows;
+}
+
+}  // namespace
+
 StudySectionKind DoeSectionKind() {
   return ManyCaseKind<DoeSpec>{
       .read = ReadDoeSpec,
@@ -548,7 +604,8 @@ StudySectionKind DoeSectionKind() {
       .write_products = [](const DoeSpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records_by_id,
                            const OutputDirectory& out, const std::string& folder) {
         return WriteDoeProducts(spec, records_by_id, out, folder);
-      }};
+      },
+      .keys = DoeKeyRows};
 }
 
 }  // namespace clutchopt

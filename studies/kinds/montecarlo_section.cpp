@@ -12,6 +12,7 @@
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
+#include "studies/kinds/case_output_keys.hpp"
 
 namespace clutchopt {
 namespace {
@@ -102,32 +103,52 @@ std::string LimitArrows(const MonteCarloSpec& spec, std::size_t k) {
   return s.str();
 }
 
-// [[montecarlo]]'s own numbers (seed and sampling belong to the uncertain inputs); samples
-// is required.
+// The keys of a [[montecarlo]] section (studies/io/setting_fields.hpp); the defaults are
+// MonteCarloSpec's member initialisers. The uncertain inputs' keys (sampling, seed, fits,
+// tolerances), the design's and the outputs' are read by their shared readers.
 constexpr auto kMonteCarloFields = [](MonteCarloSpec& spec, auto&& visit) {
-  visit(spec.samples, SettingInfo{"samples", "", 2, static_cast<double>(kMaxMonteCarloSamples)});
-  visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
-  visit(spec.histogram_bins, SettingInfo{"histogram_bins", "", 2, 1000});
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder, a plain folder name"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  VisitUncertainInputKeys(visit);
+  VisitDesignPointKeys(visit);
+  VisitCaseOutputKeys(visit);
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "limits", .type = "array of tables", .description = "design limits (`limits[]` below)"});
+  visit(spec.samples, SettingInfo{.key = "samples",
+                                  .lower = 2,
+                                  .upper = static_cast<double>(kMaxMonteCarloSamples),
+                                  .presence = Presence::required,
+                                  .description = "the number of samples"});
+  visit(spec.confidence, SettingInfo{.key = "confidence", .lower = 0.5, .upper = 0.9999, .description = "of the probability intervals"});
+  visit(spec.histogram_bins, SettingInfo{.key = "histogram_bins", .lower = 2, .upper = 1000, .description = "bins of each histogram"});
 };
+
+// A limit (its output among `outputs`, min and max, a name used once: checked after the reading).
+struct MonteCarloLimitSettings {
+  std::string output;
+  std::optional<double> min, max;
+  std::optional<std::string> name;
+};
+constexpr auto kMonteCarloLimitFields = [](MonteCarloLimitSettings& l, auto&& visit) {
+  visit(l.output, SettingInfo{.key = "output", .presence = Presence::required, .description = "one of `outputs`"});
+  visit(l.min, SettingInfo{.key = "min", .description = "violated when output < min; min, max or both, min <= max"});
+  visit(l.max, SettingInfo{.key = "max", .description = "violated when output > max"});
+  visit(l.name, SettingInfo{.key = "name", .description = "used once per section; default the requirement, e.g. `min_fail_safe_margin_N >= 50`"});
+};
+
+std::vector<KeyRow> MonteCarloKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<MonteCarloSpec>(kMonteCarloFields);
+  const std::vector<KeyRow> limits = KeyRows<MonteCarloLimitSettings>(kMonteCarloLimitFields, "limits[].");
+  rows.insert(rows.end(), limits.begin(), limits.end());
+  return rows;
+}
 
 }  // namespace
 
 MonteCarloSpec ReadMonteCarloSpec(const TomlContext& c, const ResolvedParameters& params) {
   MonteCarloSpec spec;
-  ReadSettings(c, spec, kMonteCarloFields,
-               {"name", "title", "sampling", "seed", "diaphragm_fit", "tolerances", "design", "design_from", "outputs", "at",
-                "target_normal_force_N", "scenarios", "limits"});
-  spec.name = c.RequireString("name");
-  spec.title = c.String("title").value_or("");
+  ReadSettings(c, spec, kMonteCarloFields);
   spec.where = c.Where(nullptr) + c.path;
-  {
-    MonteCarloSpec unused;
-    kMonteCarloFields(unused, [&](auto&, const SettingInfo& info) {
-      if (std::string(info.key) == "samples" && !c.table.get(info.key))
-        throw InputError(c.Where(nullptr) + c.Field(info.key) + ": missing; the number of samples is required, allowed " +
-                         setting_fields::AllowedRange(info, true));
-    });
-  }
   spec.design = ReadDesignPoint(c, params);
   spec.inputs = ReadUncertainInputs(c);
   if (spec.inputs.Empty())
@@ -136,19 +157,20 @@ MonteCarloSpec ReadMonteCarloSpec(const TomlContext& c, const ResolvedParameters
   if (const toml::array* limits = ArrayOf(c, "limits")) {
     for (std::size_t k = 0; k < limits->size(); ++k) {
       const TomlContext l = ElementTable(c, "limits", *limits, k);
-      l.CheckKeys({"output", "min", "max", "name"});
+      MonteCarloLimitSettings read;
+      ReadSettings(l, read, kMonteCarloLimitFields);
       MonteCarloLimit limit;
-      limit.output = l.RequireString("output");
+      limit.output = read.output;
       if (!spec.Find(limit.output))
         throw InputError(l.Where(l.table.get("output")) + l.Field("output") + ": '" + limit.output + "' is not one of the outputs (" +
                          spec.NameList() + ")");
-      limit.min = l.Number("min");
-      limit.max = l.Number("max");
+      limit.min = read.min;
+      limit.max = read.max;
       if (!limit.min && !limit.max) throw InputError(l.Where(nullptr) + l.path + ": expected min, max or both");
       if (limit.min && limit.max && !(*limit.min <= *limit.max))
         throw InputError(l.Where(l.table.get("max")) + l.Field("max") + ": " + FormatNumber(*limit.max) + " must not be less than min = " +
                          FormatNumber(*limit.min));
-      limit.name = l.String("name").value_or(LimitText(limit));
+      limit.name = read.name.value_or(LimitText(limit));
       for (const auto& other : spec.limits)
         if (other.name == limit.name) throw InputError(l.Where(l.table.get("name")) + l.Field("name") + ": '" + limit.name + "' is used twice");
       spec.limits.push_back(limit);
@@ -437,7 +459,8 @@ StudySectionKind MonteCarloSectionKind() {
       .write_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
                            const OutputDirectory& out, const std::string& folder) {
         return WriteMonteCarloProducts(spec, records, out, folder);
-      }};
+      },
+      .keys = MonteCarloKeyRows};
 }
 
 }  // namespace clutchopt

@@ -10,6 +10,7 @@
 
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/parameter_file.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
 

@@ -49,11 +49,32 @@ Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable,
   return result;
 }
 
+namespace {
+
+// The keys of a [[quasi_static]] section (studies/io/setting_fields.hpp); the defaults are
+// QuasiStaticSectionSpec's member initialisers.
+constexpr const char* kQuasiStaticDiaphragmNames[] = {"upward", "downward"};
+constexpr auto kQuasiStaticFields = [](QuasiStaticSectionSpec& spec, auto&& visit) {
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder, a plain folder name"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "title"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "at",
+                                .type = "table with one operating variable",
+                                .presence = Presence::required,
+                                .description = "the operating point: exactly one of `motor_angle_rad`, `lever_angle_rad`, "
+                                               "`piston_travel_m`, `piston_travel_mm`, `normal_force_N`, `piston_force_N`"});
+  visit(spec.without_spring, SettingInfo{.key = "without_spring", .description = "Fp = Ks = 0: the same actuator without the aid"});
+  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kQuasiStaticDiaphragmNames, .description = "replaces the study's diaphragm"});
+  visit(by_section, SettingInfo{.key = "set",
+                                .type = "table `{ \"group.field\" = value }`",
+                                .description = "parameters by full name, SI, each inside its range"});
+};
+
+}  // namespace
+
 QuasiStaticSectionSpec ReadQuasiStaticSpec(const TomlContext& c) {
-  c.CheckKeys({"name", "title", "at", "without_spring", "diaphragm", "set"});
   QuasiStaticSectionSpec spec;
-  spec.name = c.RequireString("name");
-  spec.title = c.String("title").value_or("");
+  ReadSettings(c, spec, kQuasiStaticFields);
   const toml::table* at = c.Table("at");
   if (!at || at->size() != 1)
     throw InputError(c.Where(c.table.get("at")) + c.Field("at") +
@@ -62,12 +83,6 @@ QuasiStaticSectionSpec ReadQuasiStaticSpec(const TomlContext& c) {
   spec.variable = std::string(at->begin()->first.str());
   spec.value = point.RequireNumber(spec.variable);
   spec.where = point.Where(&at->begin()->second) + point.path + ": ";
-  if (const auto name = c.String("diaphragm")) {
-    if (*name != "upward" && *name != "downward")
-      throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": '" + *name + "'; allowed: upward, downward");
-    spec.diaphragm = *name;
-  }
-  spec.without_spring = c.Boolean("without_spring").value_or(false);
   if (const toml::table* set = c.Table("set")) {
     const TomlContext fields{*set, c.file, c.Field("set")};
     ActuatorParams<double> probe;
@@ -121,6 +136,8 @@ void CheckQuasiStaticSection(const TomlContext& section, const ResolvedParameter
   ComputeQuasiStaticSection(ReadQuasiStaticSpec(section), params);
 }
 
+std::vector<KeyRow> QuasiStaticKeyRows() { return KeyRows<QuasiStaticSectionSpec>(kQuasiStaticFields); }
+
 Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                     const std::string& folder) {
   return RunQuasiStaticSection(ReadQuasiStaticSpec(section), params, out, folder);
@@ -128,6 +145,6 @@ Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params
 
 }  // namespace
 
-StudySectionKind QuasiStaticSectionKind() { return SingleRunKind{.check = CheckQuasiStaticSection, .run = RunQuasiStatic}; }
+StudySectionKind QuasiStaticSectionKind() { return SingleRunKind{.check = CheckQuasiStaticSection, .run = RunQuasiStatic, .keys = QuasiStaticKeyRows}; }
 
 }  // namespace clutchopt

@@ -11,7 +11,8 @@ StudySectionKind::StudySectionKind(SingleRunKind kind)
         check(section, params);
         return ReadSectionSpec();
       }),
-      run_(std::move(kind.run)) {}
+      run_(std::move(kind.run)),
+      keys_(std::move(kind.keys)) {}
 
 ReadSectionSpec StudySectionKind::Read(const TomlContext& section, const ResolvedParameters& params) const {
   return read_(section, params);

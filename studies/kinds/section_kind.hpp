@@ -7,7 +7,7 @@
 //   }
 //   StudySectionKind DoeSectionKind() {              // a many-case kind
 //     return ManyCaseKind<DoeSpec>{.read = ReadDoeSpec, .make_cases = MakeDoeCases,
-//                                  .write_products = WriteDoeProducts};
+//                                  .write_products = WriteDoeProducts, .keys = DoeKeyRows};
 //   }
 //
 // The runner's table (studies/section_kinds.cpp) lists them by study-file key. A many-case
@@ -24,12 +24,17 @@
 
 #include "studies/engine/case_section.hpp"
 #include "studies/io/json_fwd.hpp"
+#include "studies/io/key_table.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
 
 namespace clutchopt {
 
 struct TomlContext;  // studies/io/toml_fields.hpp
+
+/// The rows of a kind's key table in the docs (studies/io/key_table.hpp), from its field
+/// lists; empty for a kind whose keys are not declared in field lists yet.
+using SectionKeyRows = std::function<std::vector<KeyRow>()>;
 
 /// A kind whose section runs once: `check` reads and validates the spec, and whatever else is
 /// cheap that `run` would reject (e.g. a data file that cannot be read), without computing
@@ -40,13 +45,15 @@ struct SingleRunKind {
   std::function<Json(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                      const std::string& folder)>
       run;
+  SectionKeyRows keys = {};
 };
 
 /// A kind whose section is many cases on the study engine (studies/engine/): `read` reads and
 /// validates the spec (throws InputError naming file, line and field); `make_cases`
 /// describes its cases (called on every MPI rank, so it must give the same CaseSection
 /// everywhere); `write_products` writes CSV, summary and plots into out under `folder` + "/"
-/// from the records of every case, ordered by id, and returns the section's summary.
+/// from the records of every case, ordered by id, and returns the section's summary. `keys`
+/// (both kinds): the key table of the docs.
 template <class Spec>
 struct ManyCaseKind {
   std::function<Spec(const TomlContext& section, const ResolvedParameters& params)> read;
@@ -54,6 +61,7 @@ struct ManyCaseKind {
   std::function<Json(const Spec& spec, const ResolvedParameters& params, const std::vector<engine::CaseRecord>& records_by_id,
                      const OutputDirectory& out, const std::string& folder)>
       write_products;
+  SectionKeyRows keys = {};
 };
 
 /// A section's spec as its kind read it (a many-case kind's Spec; empty for a single-run
@@ -78,7 +86,11 @@ class StudySectionKind {
                             const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
                             const std::string& folder) {
           return write(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params, records_by_id, out, folder);
-        }) {}
+        }),
+        keys_(std::move(kind.keys)) {}
+
+  /// The rows of the kind's key table in the docs (none when its keys are not declared).
+  std::vector<KeyRow> Keys() const { return keys_ ? keys_() : std::vector<KeyRow>(); }
 
   /// Whether the section is many cases (make_cases, write_products) rather than one run.
   bool many_cases() const { return static_cast<bool>(make_cases_); }
@@ -106,6 +118,7 @@ class StudySectionKind {
   std::function<Json(const ReadSectionSpec&, const ResolvedParameters&, const std::vector<engine::CaseRecord>&,
                      const OutputDirectory&, const std::string&)>
       write_products_;
+  SectionKeyRows keys_;
 };
 
 }  // namespace clutchopt

@@ -15,11 +15,14 @@
 #include "uq/sobol_indices.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
+#include "studies/kinds/case_output_keys.hpp"
 
 namespace clutchopt {
 namespace {
 
 using namespace section_fields;
+
+constexpr const char* kSensitivityMethodNames[] = {"local", "sobol", "morris"};  // SensitivityMethod's order
 
 // A factor's value at the design (a controller setting: the default controller's).
 double FactorNominal(const ParameterTarget& target, const ActuatorParams<double>& design) {
@@ -143,14 +146,7 @@ std::string FactorTics(const SensitivitySpec& spec) {
 
 }  // namespace
 
-const char* SensitivityMethodName(SensitivityMethod method) {
-  switch (method) {
-    case SensitivityMethod::local: return "local";
-    case SensitivityMethod::sobol: return "sobol";
-    case SensitivityMethod::morris: return "morris";
-  }
-  return "sobol";
-}
+const char* SensitivityMethodName(SensitivityMethod method) { return kSensitivityMethodNames[static_cast<int>(method)]; }
 
 std::int64_t SensitivitySpec::CaseCount() const {
   const auto d = static_cast<std::int64_t>(factors.size());
@@ -162,21 +158,53 @@ std::int64_t SensitivitySpec::CaseCount() const {
   return 0;
 }
 
-// The numeric settings of a [[sensitivity]] section (studies/io/setting_fields.hpp): those of
-// every method, and those only one method takes (refused with the others; its first
-// setting is required). Defaults: SensitivitySpec's member initialisers. Cross-field
-// rules (an even levels, the case count, the Sobol dimension) stay after the reading.
-constexpr auto kSensitivityFields = [](SensitivitySpec& spec, auto&& visit) {
-  visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
-  visit(spec.seed, SettingInfo{"seed", "", 0, 9223372036854775807.0});  // [0, 2^63 - 1]
-};
+namespace {
+
+// The keys of a [[sensitivity]] section (studies/io/setting_fields.hpp): those of every
+// method, and those only one method takes (refused with the others; its first setting is
+// required). Defaults: SensitivitySpec's member initialisers. Rules between keys (a
+// method's settings, an even levels, the case count, the Sobol dimension) stay after the
+// reading; the design's and the outputs' keys are read by their shared readers.
 constexpr auto kSobolFields = [](SensitivitySpec& spec, auto&& visit) {
-  visit(spec.samples, SettingInfo{"samples", "", 2, 100000});  // required: N, the rows of Saltelli's scheme
-  visit(spec.bootstrap, SettingInfo{"bootstrap", "", 0, 10000});
+  visit(spec.samples, SettingInfo{.key = "samples",
+                                  .lower = 2,
+                                  .upper = 100000,
+                                  .presence = Presence::by_rule,
+                                  .description = "N, the rows of Saltelli's scheme, N (d + 2) cases; sobol only, required there"});
+  visit(spec.bootstrap, SettingInfo{.key = "bootstrap",
+                                    .lower = 0,
+                                    .upper = 10000,
+                                    .description = "resamples of the confidence intervals (0: none); sobol only"});
 };
 constexpr auto kMorrisFields = [](SensitivitySpec& spec, auto&& visit) {
-  visit(spec.trajectories, SettingInfo{"trajectories", "", 2, 100000});  // required: r, the trajectories
-  visit(spec.levels, SettingInfo{"levels", "", 2, 100});
+  visit(spec.trajectories, SettingInfo{.key = "trajectories",
+                                       .lower = 2,
+                                       .upper = 100000,
+                                       .presence = Presence::by_rule,
+                                       .description = "r, the trajectories, r (d + 1) cases; morris only, required there"});
+  visit(spec.levels, SettingInfo{.key = "levels", .lower = 2, .upper = 100, .description = "p, the grid levels, even; morris only"});
+};
+constexpr auto kSensitivityFields = [](SensitivitySpec& spec, auto&& visit) {
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder, a plain folder name"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  visit(spec.method, SettingInfo{.key = "method",
+                                 .presence = Presence::required,
+                                 .values = kSensitivityMethodNames,
+                                 .description = "[methods](sensitivity.md#methods)"});
+  VisitDesignPointKeys(visit);
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "factors",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "1 to 64 factors (`factors[]` below)"});
+  VisitCaseOutputKeys(visit);
+  kMorrisFields(spec, visit);
+  kSobolFields(spec, visit);
+  visit(spec.confidence, SettingInfo{.key = "confidence", .lower = 0.5, .upper = 0.9999, .description = "of the bootstrap intervals"});
+  visit(spec.seed, SettingInfo{.key = "seed",
+                               .lower = 0,
+                               .upper = 9223372036854775807.0,  // [0, 2^63 - 1]
+                               .description = "the Sobol digital shift, the bootstrap, the Morris trajectories"});
 };
 
 // A factor's spread about the design (sobol, morris; one of these, or from and to): the
@@ -189,15 +217,62 @@ struct FactorSpread {
 };
 auto FactorSpreadFields(const char* unit) {
   return [unit](FactorSpread& spread, auto&& visit) {
-    visit(spread.plus_minus, SettingInfo{"plus_minus", unit, 0.0, 1e12, true});
-    visit(spread.plus_minus_percent, SettingInfo{"plus_minus_percent", "%", 0.0, 100.0, true});
+    visit(spread.plus_minus, SettingInfo{.key = "plus_minus",
+                                         .unit = unit,
+                                         .lower = 0.0,
+                                         .upper = 1e12,
+                                         .open_lower = true,
+                                         .presence = Presence::by_rule,
+                                         .description = "sobol, morris: the range is the design value ± this"});
+    visit(spread.plus_minus_percent, SettingInfo{.key = "plus_minus_percent",
+                                                 .unit = "%",
+                                                 .lower = 0.0,
+                                                 .upper = 100.0,
+                                                 .open_lower = true,
+                                                 .presence = Presence::by_rule,
+                                                 .description = "sobol, morris: the range is the design value ± this % of it"});
+  };
+}
+// A factor: its parameter, then its range (sobol and morris: from and to, in the parameter's
+// range, or one spread; local: none), read once the parameter and its unit are known.
+struct SensitivityFactorSettings {
+  std::string parameter;
+  FactorSpread spread;
+};
+auto SensitivityFactorFields(const char* spread_unit) {
+  return [spread_unit](SensitivityFactorSettings& s, auto&& visit) {
+    visit(s.parameter, SettingInfo{.key = "parameter",
+                                   .presence = Presence::required,
+                                   .description = "any name of `clutchopt params` (lengths also `NAME_mm`), "
+                                                  "`diaphragm.piston_force_scale` (a factor on the whole law (15), nominal 1), "
+                                                  "or a controller setting of the scenarios (`controller.position_gain`, ...: "
+                                                  "nominal the default controller's)"});
+    ReadBySection by_section;
+    visit(by_section, SettingInfo{.key = "from",
+                                  .type = "number, the parameter's unit (mm for `_mm`)",
+                                  .presence = Presence::by_rule,
+                                  .description = "sobol, morris: the range's lower end, inside the parameter's range"});
+    visit(by_section, SettingInfo{.key = "to",
+                                  .type = "number, the parameter's unit (mm for `_mm`)",
+                                  .presence = Presence::by_rule,
+                                  .description = "sobol, morris: the range's upper end, > from, inside the parameter's range"});
+    FactorSpreadFields(spread_unit)(s.spread, visit);
   };
 }
 
-// Refuses the settings of `fields` unless the method is `owner`; when it is, reads them and
-// refuses a missing first setting ("missing; `meaning`, allowed RANGE").
+std::vector<KeyRow> SensitivityKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<SensitivitySpec>(kSensitivityFields);
+  const std::vector<KeyRow> factors =
+      KeyRows<SensitivityFactorSettings>(SensitivityFactorFields("the parameter's unit (mm for `_mm`)"), "factors[].");
+  rows.insert(rows.end(), factors.begin(), factors.end());
+  return rows;
+}
+
+// Refuses the settings of `fields` unless the method is `owner`; when it is, refuses a
+// missing first setting ("missing; `meaning`, allowed RANGE").
 template <class FieldList>
-void ReadMethodSettings(const TomlContext& c, SensitivitySpec& spec, SensitivityMethod owner, FieldList&& fields, const char* meaning) {
+void CheckMethodSettings(const TomlContext& c, const SensitivitySpec& spec, SensitivityMethod owner, FieldList&& fields,
+                         const char* meaning) {
   SensitivitySpec unused;
   bool first = true;
   fields(unused, [&](auto&, const SettingInfo& info) {
@@ -209,28 +284,16 @@ void ReadMethodSettings(const TomlContext& c, SensitivitySpec& spec, Sensitivity
                        ", allowed " + setting_fields::AllowedRange(info, true));
     first = false;
   });
-  if (spec.method == owner) ReadSettingValues(c, spec, fields);
 }
 
+}  // namespace
+
 SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys(SettingKeys<SensitivitySpec>(
-      kSensitivityFields, SettingKeys<SensitivitySpec>(
-                              kSobolFields, SettingKeys<SensitivitySpec>(
-                                                kMorrisFields, {"name", "title", "method", "design", "design_from", "factors",
-                                                                "outputs", "at", "target_normal_force_N", "scenarios"}))));
   SensitivitySpec spec;
-  spec.name = c.RequireString("name");
-  spec.title = c.String("title").value_or("");
+  ReadSettings(c, spec, kSensitivityFields);
   spec.where = c.Where(nullptr) + c.path;
-  const std::string method = c.RequireString("method");
-  if (method == "local") spec.method = SensitivityMethod::local;
-  else if (method == "sobol") spec.method = SensitivityMethod::sobol;
-  else if (method == "morris") spec.method = SensitivityMethod::morris;
-  else
-    throw InputError(c.Where(c.table.get("method")) + c.Field("method") + ": unknown method '" + method + "'; allowed local, sobol, morris");
-  ReadMethodSettings(c, spec, SensitivityMethod::sobol, kSobolFields, "N, the rows of Saltelli's scheme");
-  ReadMethodSettings(c, spec, SensitivityMethod::morris, kMorrisFields, "r, the trajectories");
-  ReadSettingValues(c, spec, kSensitivityFields);
+  CheckMethodSettings(c, spec, SensitivityMethod::sobol, kSobolFields, "N, the rows of Saltelli's scheme");
+  CheckMethodSettings(c, spec, SensitivityMethod::morris, kMorrisFields, "r, the trajectories");
   spec.design = ReadDesignPoint(c, params);
 
   const toml::array* factors = ArrayOf(c, "factors");
@@ -239,9 +302,11 @@ SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParamete
   for (std::size_t k = 0; k < factors->size(); ++k) {
     const TomlContext f = ElementTable(c, "factors", *factors, k);
     // The unit of plus_minus is the factor's (checked once the parameter is known).
-    f.CheckKeys(SettingKeys<FactorSpread>(FactorSpreadFields(""), {"parameter", "from", "to"}));
+    SensitivityFactorSettings settings;
+    f.CheckKeys(SettingKeys<SensitivityFactorSettings>(SensitivityFactorFields("")));
+    setting_fields::Read(f, settings.parameter, FieldInfoOf<SensitivityFactorSettings>(SensitivityFactorFields(""), "parameter"));
     SensitivityFactor factor;
-    const std::string name = f.RequireString("parameter");
+    const std::string name = settings.parameter;
     std::string why;
     if (!ResolveParameterTarget(name, factor.target, &why, true)) throw InputError(f.Where(f.table.get("parameter")) + f.Field("parameter") + ": " + why);
     const ParameterRange parameter_range{factor.target.lower, factor.target.upper, factor.target.shown_unit, factor.target.shown_scale};
@@ -476,7 +541,8 @@ StudySectionKind SensitivitySectionKind() {
       .write_products = [](const SensitivitySpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
                            const OutputDirectory& out, const std::string& folder) {
         return WriteSensitivityProducts(spec, records, out, folder);
-      }};
+      },
+      .keys = SensitivityKeyRows};
 }
 
 }  // namespace clutchopt

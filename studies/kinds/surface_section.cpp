@@ -14,13 +14,37 @@
 namespace clutchopt {
 namespace {
 
-// The numeric settings of a [[surface]] axis and of the POINTS of `clutchopt surface --x/--y`
-// (studies/io/setting_fields.hpp); the defaults are SurfaceAxis' member initialisers. An
-// axis' from and to are in the unit of its variable (no one range); CheckSurfaceSpec checks
-// to > from, a log axis' from > 0 and the cell count.
+// The keys of a [[surface]] section and its axes (studies/io/setting_fields.hpp), also the
+// range of the POINTS of `clutchopt surface --x/--y`; the defaults are SurfaceSpec's and
+// SurfaceAxis' member initialisers. An axis' from and to are in the unit of its variable
+// (a model parameter's inside its range, checked in ReadAxis); CheckSurfaceSpec checks the
+// names, to > from, a log axis' from > 0 and the cell count.
+constexpr auto kSurfaceFields = [](SurfaceSpec& spec, auto&& visit) {
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder, a plain folder name"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  visit(spec.output, SettingInfo{.key = "output", .description = "any quasi-static output (`clutchopt quasi-static`)"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "x", .type = "table", .presence = Presence::required, .description = "the x axis (`x.` below)"});
+  visit(by_section, SettingInfo{.key = "y", .type = "table", .presence = Presence::required, .description = "the y axis, as x"});
+  visit(by_section, SettingInfo{.key = "at",
+                                .type = "table with one operating variable",
+                                .description = "the operating point when no axis is one; default `{ motor_angle_rad = 36.0 }`"});
+  visit(by_section, SettingInfo{.key = "color_range",
+                                .type = "array of two numbers, the output's unit",
+                                .description = "colour-scale limits `[min, max]` of the plot, max > min; default automatic"});
+};
 constexpr auto kSurfaceAxisFields = [](SurfaceAxis& axis, auto&& visit) {
-  visit(axis.points, SettingInfo{"points", "", kMinAxisPoints, kMaxAxisPoints});
-  visit(axis.log, SettingInfo{"log", "", 0, 1});
+  visit(axis.variable, SettingInfo{.key = "variable",
+                                   .presence = Presence::required,
+                                   .description = "an operating variable (`lever_angle_rad`, ...), a model parameter by full "
+                                                  "name or a lever ratio"});
+  visit(axis.from, SettingInfo{.key = "from",
+                               .unit = "the variable's unit",
+                               .presence = Presence::required,
+                               .description = "first value; a parameter's inside its range"});
+  visit(axis.to, SettingInfo{.key = "to", .unit = "the variable's unit", .presence = Presence::required, .description = "last value, > from"});
+  visit(axis.points, SettingInfo{.key = "points", .lower = kMinAxisPoints, .upper = kMaxAxisPoints, .description = "grid values"});
+  visit(axis.log, SettingInfo{.key = "log", .description = "logarithmic spacing (from > 0)"});
 };
 
 // The range of an axis that sweeps a model parameter: the parameter's own (its field list,
@@ -39,10 +63,7 @@ SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
                                "{ variable = \"...\", from = ..., to = ..., points = ... }");
   const TomlContext axis{*table, parent.file, parent.Field(key)};
   SurfaceAxis result;
-  ReadSettings(axis, result, kSurfaceAxisFields, {"variable", "from", "to"});
-  result.variable = axis.RequireString("variable");
-  result.from = axis.RequireNumber("from");
-  result.to = axis.RequireNumber("to");
+  ReadSettings(axis, result, kSurfaceAxisFields);
   if (const auto range = AxisParameterRange(result.variable)) {
     result.from = CheckParameterValue(axis, "from", result.from, *range);
     result.to = CheckParameterValue(axis, "to", result.to, *range);
@@ -53,11 +74,8 @@ SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
 }  // namespace
 
 SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
-  context.CheckKeys({"name", "title", "output", "x", "y", "at", "color_range"});
   SurfaceSpec spec;
-  spec.name = context.RequireString("name");
-  spec.title = context.String("title").value_or("");
-  spec.output = context.String("output").value_or(spec.output);
+  ReadSettings(context, spec, kSurfaceFields);
   spec.x = ReadAxis(context, "x");
   spec.y = ReadAxis(context, "y");
   if (const toml::table* at = context.Table("at")) {
@@ -117,6 +135,13 @@ namespace {
 
 void CheckSurfaceSection(const TomlContext& section, const ResolvedParameters&) { ReadSurfaceSpec(section); }
 
+std::vector<KeyRow> SurfaceKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<SurfaceSpec>(kSurfaceFields);
+  const std::vector<KeyRow> axis = KeyRows<SurfaceAxis>(kSurfaceAxisFields, "x.");
+  rows.insert(rows.end(), axis.begin(), axis.end());
+  return rows;
+}
+
 Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& params,
                                  const OutputDirectory& out, const std::string& folder) {
   const SurfaceSpec spec = ReadSurfaceSpec(section);
@@ -131,6 +156,6 @@ Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& par
 
 }  // namespace
 
-StudySectionKind SurfaceSectionKind() { return SingleRunKind{.check = CheckSurfaceSection, .run = RunSurfaceSection}; }
+StudySectionKind SurfaceSectionKind() { return SingleRunKind{.check = CheckSurfaceSection, .run = RunSurfaceSection, .keys = SurfaceKeyRows}; }
 
 }  // namespace clutchopt
