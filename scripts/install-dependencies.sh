@@ -7,7 +7,7 @@ packages=(
   libtomlplusplus-dev nlohmann-json3-dev libcli11-dev libsundials-dev
   catch2 librapidcheck-dev libbenchmark-dev gnuplot-nox
   libsqlite3-dev sqlite3 libtbb-dev libopenmpi-dev openmpi-bin libpagmo-dev
-  libboost-dev libboost-math-dev
+  libboost-dev libboost-math-dev librandom123-dev
   clang libclang-rt-14-dev
   python3-numpy python3-scipy python3-pandas python3-pytest
   pybind11-dev python3-pybind11 python3-dev python3-nbclient python3-nbformat python3-ipykernel

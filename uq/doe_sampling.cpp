@@ -4,21 +4,17 @@
 #include <numeric>
 #include <stdexcept>
 
-#include <boost/random/mersenne_twister.hpp>
-#include <boost/random/seed_seq.hpp>
 #include <boost/random/sobol.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
-#include <boost/random/uniform_real_distribution.hpp>
+
+#include "uq/counter_random.hpp"
 
 namespace clutchopt::doe {
 namespace {
 
-// A generator seeded from (seed, a, b, purpose): every 64-bit part split into two words.
-boost::random::mt19937_64 Generator(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint32_t purpose) {
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v & 0xffffffffu); };
-  auto high = [](std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); };
-  boost::random::seed_seq sequence{low(seed), high(seed), low(a), high(a), low(b), high(b), purpose};
-  return boost::random::mt19937_64(sequence);
+// The stream of (seed, purpose, a, b): Philox keyed by (seed, purpose), counter (a, b, draw).
+uq::PhiloxStream Generator(std::uint64_t seed, std::uint64_t a, std::uint64_t b, std::uint32_t purpose) {
+  return uq::PhiloxStream(seed, purpose, a, b);
 }
 
 constexpr std::uint32_t kPermutation = 0x4c485031u;  // "LHP1"
@@ -74,8 +70,7 @@ std::vector<double> LatinHypercube::Point(std::int64_t id) const {
   std::vector<double> point(dimensions_);
   for (std::size_t f = 0; f < dimensions_; ++f) {
     auto generator = Generator(seed_, static_cast<std::uint64_t>(id), f, kJitter);
-    boost::random::uniform_real_distribution<double> jitter(0.0, 1.0);
-    const double u = (static_cast<double>(Stratum(id, f)) + jitter(generator)) / static_cast<double>(samples_);
+    const double u = (static_cast<double>(Stratum(id, f)) + generator.Uniform()) / static_cast<double>(samples_);
     // (stratum + U) / N rounds to 1 only for U → 1 in the last stratum; keep it inside.
     point[f] = u < 1.0 ? u : std::nextafter(1.0, 0.0);
   }

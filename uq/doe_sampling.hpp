@@ -14,9 +14,10 @@
 //                   (t, m, s)-net in base 2; optionally XOR-ed with a random digital shift
 //                   per dimension drawn from the seed (a digital shift maps elementary
 //                   intervals onto elementary intervals, so it keeps the net).
-// Random numbers come from Boost.Random (mt19937_64, seed_seq, uniform_int_distribution,
-// uniform_real_distribution), whose algorithms are fixed, unlike std::shuffle's and the
-// std distributions', so a seed gives the same design with every compiler.
+// Random numbers come from Philox4x64-10 streams keyed by (seed, purpose) with the counter
+// (index, index, draw) (uq/counter_random.hpp), uniforms from their top 53 bits, integers
+// through Boost.Random's uniform_int_distribution, whose algorithm is fixed, unlike
+// std::shuffle's and the std distributions', so a seed gives the same design with every compiler.
 #pragma once
 
 #include <cstddef>

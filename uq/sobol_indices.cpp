@@ -5,17 +5,16 @@
 #include <numeric>
 #include <stdexcept>
 
-#include <boost/random/mersenne_twister.hpp>
-#include <boost/random/seed_seq.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
+
+#include "uq/counter_random.hpp"
 
 namespace clutchopt::sensitivity {
 namespace {
 
-boost::random::mt19937_64 Generator(std::uint64_t seed, std::uint64_t index, std::uint32_t purpose) {
-  boost::random::seed_seq sequence{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                                   static_cast<std::uint32_t>(index), static_cast<std::uint32_t>(index >> 32), purpose};
-  return boost::random::mt19937_64(sequence);
+// The stream of (seed, purpose, index): Philox keyed by (seed, purpose), counter (index, 0, draw).
+uq::PhiloxStream Generator(std::uint64_t seed, std::uint64_t index, std::uint32_t purpose) {
+  return uq::PhiloxStream(seed, purpose, index);
 }
 
 constexpr std::uint32_t kBootstrap = 0x53424f54u;  // "SBOT"

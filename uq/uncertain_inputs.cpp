@@ -5,12 +5,10 @@
 #include <limits>
 
 #include <boost/math/distributions/normal.hpp>
-#include <boost/random/mersenne_twister.hpp>
-#include <boost/random/seed_seq.hpp>
-#include <boost/random/uniform_real_distribution.hpp>
 
 #include "fit/forms/almen_laszlo_form.hpp"
 #include "model/parameter_lookup.hpp"
+#include "uq/counter_random.hpp"
 #include "uq/doe_sampling.hpp"
 
 namespace clutchopt {
@@ -33,13 +31,10 @@ double ClampUnit(double u) { return std::clamp(u, kSmallestUnit, 1.0 - kSmallest
 double StandardNormalQuantile(double u) { return boost::math::quantile(boost::math::normal_distribution<double>(), ClampUnit(u)); }
 double StandardNormalCdf(double z) { return boost::math::cdf(boost::math::normal_distribution<double>(), z); }
 
-// A generator seeded from (seed, id): plain sampling's point id. The purpose word keeps it
-// apart from the doe sampler's streams.
-boost::random::mt19937_64 PlainGenerator(std::uint64_t seed, std::uint64_t id) {
-  auto low = [](std::uint64_t v) { return static_cast<std::uint32_t>(v & 0xffffffffu); };
-  auto high = [](std::uint64_t v) { return static_cast<std::uint32_t>(v >> 32); };
-  boost::random::seed_seq sequence{low(seed), high(seed), low(id), high(id), 0x4d43504cu /* "MCPL" */};
-  return boost::random::mt19937_64(sequence);
+// The stream of plain sampling's point id: coordinate j is draw j. The purpose word keeps
+// it apart from the doe sampler's streams.
+uq::PhiloxStream PlainGenerator(std::uint64_t seed, std::uint64_t id) {
+  return uq::PhiloxStream(seed, 0x4d43504cu /* "MCPL" */, id);
 }
 
 // x = μ + A z, z_i = Φ⁻¹(u_d), d running on from `d`.
@@ -145,8 +140,7 @@ std::vector<double> UncertainSampler::Point(std::int64_t id) const {
     u = doe::SobolPoint(dimension_, id, design_->shift);
   } else {
     auto generator = PlainGenerator(seed_, static_cast<std::uint64_t>(id));
-    boost::random::uniform_real_distribution<double> uniform(0.0, 1.0);
-    for (auto& v : u) v = uniform(generator);
+    for (auto& v : u) v = generator.Uniform();
   }
   for (auto& v : u) v = ClampUnit(v);
   return u;
