@@ -76,6 +76,7 @@ add_dependencies(fit_tests clutchopt)
 # estimators, sample statistics, the uncertain-input sampler and its targets.
 clutchopt_add_test_executable(uq_tests
   SOURCES
+    uq_counter_random_test.cpp
     uq_doe_sampling_test.cpp
     uq_montecarlo_statistics_test.cpp
     uq_parameter_target_test.cpp
