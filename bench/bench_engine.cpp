@@ -11,6 +11,10 @@
 // The database's cost is the ratio of the store:2 median to the store:0 median at the same jobs.
 // CPU is the benchmark thread's (the engine's collecting, inserting thread); process_cpu_ms
 // is every thread of the process per iteration (evaluation, collecting, creating the file).
+// BM_EngineCeiling: the engine's own ceiling, 10^5 cases that do nothing (one input, one
+// output, both the id), at 1 and 2 threads, in memory (store:0) and into cases.sqlite
+// (store:2): items_per_second is the most cases/s the engine can record; a study whose cases
+// take much longer than 1/that per thread is not engine-bound.
 #include <benchmark/benchmark.h>
 
 #include <sys/resource.h>
@@ -90,6 +94,46 @@ void BM_DoeSizingQuasiStatic(benchmark::State& state) {
 BENCHMARK(BM_DoeSizingQuasiStatic)
     ->ArgNames({"jobs", "store"})
     ->ArgsProduct({{1, 2}, {0, 1, 2}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Cases that do nothing: the engine's cost alone.
+class NothingCases final : public engine::CaseSection {
+ public:
+  std::vector<std::string> InputColumns() const override { return {"id"}; }
+  std::vector<std::string> OutputColumns() const override { return {"value"}; }
+  std::int64_t CaseCount() const override { return 100000; }
+  std::vector<double> CaseInputs(std::int64_t id) const override { return {static_cast<double>(id)}; }
+  std::vector<double> Evaluate(std::int64_t, const std::vector<double>& inputs) const override { return inputs; }
+  std::string Signature() const override { return "nothing"; }
+};
+
+// Arguments: jobs, store (0: in memory, 2: cases.sqlite created before the cases).
+void BM_EngineCeiling(benchmark::State& state) {
+  const int jobs = static_cast<int>(state.range(0));
+  const NothingCases section;
+  const engine::SectionInfo info{"nothing", "doe", 1, section.CaseCount(), section.Signature(),
+                                 section.InputColumns(), section.OutputColumns()};
+  const auto folder = std::filesystem::temp_directory_path() / ("clutchopt_bench_ceiling_" + std::to_string(::getpid()));
+  for (auto _ : state) {
+    std::filesystem::remove_all(folder);
+    std::filesystem::create_directories(folder);
+    std::unique_ptr<engine::CaseStore> store;
+    if (state.range(1) == 2) {
+      store = std::make_unique<engine::CaseStore>(folder / "cases.sqlite");
+      store->AddSection(info);
+    }
+    engine::CaseEngine engine(store.get(), nullptr, {jobs, 1.0, false});
+    const auto records = engine.RunAllCases(info, 0, section);
+    if (store) store->Close();
+    benchmark::DoNotOptimize(records.data());
+  }
+  std::filesystem::remove_all(folder);
+  state.SetItemsProcessed(state.iterations() * section.CaseCount());
+}
+BENCHMARK(BM_EngineCeiling)
+    ->ArgNames({"jobs", "store"})
+    ->ArgsProduct({{1, 2}, {0, 2}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
