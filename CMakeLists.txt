@@ -50,6 +50,9 @@ pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt>=3.11)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3.11 REQUIRED)
 find_package(CLI11 2 REQUIRED)
+# uq/'s random numbers: Random123's Philox4x64 (header-only, Debian librandom123-dev, in the
+# default include path; uq/counter_random.hpp).
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 # The study engine: the case database (SQLite 3), evaluation threads, and MPI ranks when an
 # MPI is found (CLUTCHOPT_HAVE_MPI; `mpirun -np K clutchopt run STUDY.toml`).
 find_package(SQLite3 REQUIRED)

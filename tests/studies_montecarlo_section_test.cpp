@@ -95,9 +95,12 @@ TEST_CASE("montecarlo: mean and variance of a linear function of normal inputs e
     // The median and the 95 % quantile against the normal's, within 4 standard errors.
     CHECK(std::abs(s.quantiles[2].value - mean) < 4.0 * s.quantiles[2].standard_error);
     CHECK(std::abs(s.quantiles[3].value - (mean + 1.6448536269514722 * std::sqrt(variance))) < 4.0 * s.quantiles[3].standard_error);
-    // se of the median of a normal: sqrt(pi/2) sigma / sqrt(n).
+    // se of the median of a normal: sqrt(pi/2) sigma / sqrt(n). The estimate (the spacing of
+    // the order statistics n/2 ± 1.96 sqrt(n/4), about 124 apart) scatters by 9 % of itself
+    // (sd over 4000 numpy samples and over 400 Philox seeds alike), so within 30 % (3.3 sd);
+    // the Philox draws of seed 11 give 0.80 of the value, the Mersenne Twister's were within 20 %.
     if (std::string(sampling) == "plain")
-      CHECK(s.quantiles[2].standard_error == Approx(std::sqrt(std::acos(-1.0) / 2.0 * variance / 4000.0)).epsilon(0.2));
+      CHECK(s.quantiles[2].standard_error == Approx(std::sqrt(std::acos(-1.0) / 2.0 * variance / 4000.0)).epsilon(0.3));
   }
 }
 
