@@ -18,10 +18,8 @@ namespace {
 using namespace section_fields;
 
 // A scenario's numbers: keys, units, ranges (defaults: StepScenario's initialisers).
-// The sections' own target of the over-travel figures (the default: CaseOutputSpec's).
-constexpr auto kCaseOutputFields = [](CaseOutputSpec& spec, auto&& visit) {
-  visit(spec.target_normal_force_N, SettingInfo{"target_normal_force_N", "N", 0.0, 1e5, true});
-};
+// The sections' own keys: VisitCaseOutputKeys (studies/io/case_outputs_reader.hpp).
+constexpr auto kCaseOutputFields = [](CaseOutputSpec& spec, auto&& visit) { VisitCaseOutputKeys(spec, visit); };
 
 constexpr auto kScenarioFields = [](StepScenario& scenario, auto&& visit) {
   visit(scenario.target_normal_force_N, SettingInfo{"target_normal_force_N", "N", 0.0, 1e5, true});

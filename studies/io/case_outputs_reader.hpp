@@ -7,10 +7,39 @@
 #include "analysis/case_outputs.hpp"
 #include "model/actuator_params.hpp"
 #include "studies/io/json_fwd.hpp"
+#include "studies/io/setting_fields.hpp"
 
 namespace clutchopt {
 
 struct TomlContext;  // studies/io/toml_fields.hpp
+
+/// The keys ReadCaseOutputs reads, for a kind's field list (studies/io/setting_fields.hpp):
+/// the keys its table may hold and its key table in the docs. target_normal_force_N is read
+/// from this entry (the default: CaseOutputSpec's); the others by ReadCaseOutputs itself.
+template <class Visit>
+void VisitCaseOutputKeys(CaseOutputSpec& spec, Visit&& visit) {
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "outputs",
+                                .type = "array of strings",
+                                .presence = Presence::required,
+                                .description = "1 to 64 output names, each once, in column order ([outputs](doe.md#outputs))"});
+  visit(by_section, SettingInfo{.key = "at",
+                                .type = "table with one operating variable",
+                                .description = "where quasi-static outputs are evaluated: one of `motor_angle_rad`, "
+                                               "`lever_angle_rad`, `piston_travel_m`, `normal_force_N`, `piston_force_N` "
+                                               "(SI); default `{ motor_angle_rad = 36.0 }`"});
+  visit(spec.target_normal_force_N, SettingInfo{.key = "target_normal_force_N",
+                                                .unit = "N",
+                                                .lower = 0.0,
+                                                .upper = 1e5,
+                                                .open_lower = true,
+                                                .description = "Fn at the end of the engagement travel of the over-travel "
+                                                               "figures"});
+  visit(by_section, SettingInfo{.key = "scenarios",
+                                .type = "array of tables",
+                                .description = "closed-loop step scenarios, each used by at least one output "
+                                               "([outputs](doe.md#outputs))"});
+}
 
 /// Reads `at`, `target_normal_force_N`, `scenarios` and `outputs` (1 to 64) of a section
 /// into `spec`; every scenario must be used by an output. Throws InputError.

@@ -17,6 +17,7 @@
 #include "model/actuator_params.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/parameter_file.hpp"
+#include "studies/io/setting_fields.hpp"
 
 namespace clutchopt {
 
@@ -32,6 +33,23 @@ struct DesignPoint {
 
 /// The keys ReadDesignPoint reads.
 inline constexpr const char* kDesignPointKeys[] = {"design", "design_from"};
+
+/// The same keys for a kind's field list (studies/io/setting_fields.hpp): the keys its table
+/// may hold and its key table in the docs; ReadDesignPoint reads them.
+template <class Visit>
+void VisitDesignPointKeys(Visit&& visit) {
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "design",
+                                .type = "table `{ \"group.field\" = value }`",
+                                .description = "values set after `design_from`, SI (lengths also `_mm`), each inside its "
+                                               "parameter's range; default: the study's parameters"});
+  visit(by_section, SettingInfo{.key = "design_from",
+                                .type = "`{ summary, section }`",
+                                .description = "an optimisation's `summary.json` (of a study or of `clutchopt optimize`); "
+                                               "`section` names the optimize section when there are several. The feasible "
+                                               "result whose objective is the section's is taken; its non-auxiliary "
+                                               "variables are set"});
+}
 
 /// Reads `design_from` and `design` of a section (paths relative to the study file) and
 /// validates the result (Validate). Throws InputError "file:line: field: ...".

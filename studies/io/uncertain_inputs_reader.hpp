@@ -14,6 +14,7 @@
 #include <string>
 
 #include "studies/io/json_fwd.hpp"
+#include "studies/io/setting_fields.hpp"
 #include "uq/uncertain_inputs.hpp"
 
 namespace clutchopt {
@@ -22,6 +23,28 @@ struct TomlContext;  // studies/io/toml_fields.hpp
 
 /// The study-file keys ReadUncertainInputs reads (a kind lists them in its CheckKeys).
 inline constexpr const char* kUncertainInputKeys[] = {"diaphragm_fit", "tolerances", "sampling", "seed"};
+
+/// The same keys for a kind's field list (studies/io/setting_fields.hpp): the keys its table
+/// may hold and its key table in the docs; ReadUncertainInputs reads them.
+template <class Visit>
+void VisitUncertainInputKeys(Visit&& visit) {
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "sampling",
+                                .type = "string",
+                                .description = "how the unit-cube points are drawn: `plain` (default), `latin-hypercube`, "
+                                               "`sobol`"});
+  visit(by_section, SettingInfo{.key = "seed",
+                                .type = "integer",
+                                .description = "[0, 2^63 - 1], default 1: seeds the draws; sample id `k` depends only on "
+                                               "(seed, sampling, dimension, N, k)"});
+  visit(by_section, SettingInfo{.key = "diaphragm_fit",
+                                .type = "path or array of paths",
+                                .description = "relative to the study file: `summary.json` of `clutchopt fit` / `[[fit]]`; "
+                                               "its curve's coefficients are drawn from the fit's covariance"});
+  visit(by_section, SettingInfo{.key = "tolerances",
+                                .type = "array of tables",
+                                .description = "one per parameter ([tolerances](montecarlo.md#tolerances))"});
+}
 
 /// Reads the uncertain inputs of a section (paths relative to the study file). Throws
 /// InputError "FILE:LINE: FIELD: what; allowed ..." for an unreadable or unusable fit

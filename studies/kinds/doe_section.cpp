@@ -16,7 +16,6 @@
 #include "studies/io/surface_output.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
-#include "studies/kinds/case_output_keys.hpp"
 
 namespace clutchopt {
 namespace {
@@ -63,7 +62,7 @@ constexpr auto kDoeFields = [](DoeSpec& spec, auto&& visit) {
                                 .type = "array of tables",
                                 .presence = Presence::required,
                                 .description = "1 to 32 factors, the inputs in column order (`factors[]` below)"});
-  VisitCaseOutputKeys(visit);
+  VisitCaseOutputKeys(spec, visit);
   visit(by_section, SettingInfo{.key = "objective",
                                 .type = "table",
                                 .description = "picks the best feasible case (`objective.` below)"});

@@ -12,7 +12,6 @@
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
-#include "studies/kinds/case_output_keys.hpp"
 
 namespace clutchopt {
 namespace {
@@ -111,7 +110,7 @@ constexpr auto kMonteCarloFields = [](MonteCarloSpec& spec, auto&& visit) {
   visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
   VisitUncertainInputKeys(visit);
   VisitDesignPointKeys(visit);
-  VisitCaseOutputKeys(visit);
+  VisitCaseOutputKeys(spec, visit);
   ReadBySection by_section;
   visit(by_section, SettingInfo{.key = "limits", .type = "array of tables", .description = "design limits (`limits[]` below)"});
   visit(spec.samples, SettingInfo{.key = "samples",

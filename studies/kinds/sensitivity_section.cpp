@@ -15,7 +15,6 @@
 #include "uq/sobol_indices.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
-#include "studies/kinds/case_output_keys.hpp"
 
 namespace clutchopt {
 namespace {
@@ -197,7 +196,7 @@ constexpr auto kSensitivityFields = [](SensitivitySpec& spec, auto&& visit) {
                                 .type = "array of tables",
                                 .presence = Presence::required,
                                 .description = "1 to 64 factors (`factors[]` below)"});
-  VisitCaseOutputKeys(visit);
+  VisitCaseOutputKeys(spec, visit);
   kMorrisFields(spec, visit);
   kSobolFields(spec, visit);
   visit(spec.confidence, SettingInfo{.key = "confidence", .lower = 0.5, .upper = 0.9999, .description = "of the bootstrap intervals"});
