@@ -17,11 +17,11 @@
 #include <ceres/jet.h>
 
 #include "model/actuator_params.hpp"
+#include "model/format_number.hpp"
+#include "model/parameter_lookup.hpp"
 #include "model/quasi_static.hpp"
 #include "python/src/bindings.hpp"
 #include "python/src/errors.hpp"
-#include "studies/io/parameter_file.hpp"
-#include "studies/io/text.hpp"
 
 namespace py = pybind11;
 
