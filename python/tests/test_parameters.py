@@ -58,7 +58,7 @@ def test_named_sets_and_assignments_match_the_cli(cli):
     for name, field in expected["fields"].items():
         assert p[name] == field["value"], name
         assert p.origin.get(name, "default") == field["set_by"], name
-    assert p["lever.slider_arm"] == 0.170 * 1.0 or p["lever.slider_arm"] == 170.0 * 1e-3
+    assert p["lever.slider_arm"] == 170.0 * 1e-3  # the _mm key scaled as the CLI scales it
     assert p["spring.stiffness"] == 7e7  # the printed Ks of the paper-printed-ks set
 
 
