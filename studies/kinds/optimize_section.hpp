@@ -60,6 +60,7 @@
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
+#include "studies/kinds/optimize_sizing.hpp"
 #include "studies/kinds/section_kind.hpp"
 
 namespace clutchopt {
