@@ -42,7 +42,7 @@ std::vector<T> OverTravelFigures(const ActuatorParams<T>& p, double target_norma
   QuasiStaticPoint<T> previous{}, last{};
   for (int k = 0; k < kPoints; ++k) {
     const T lp = travel_end * T(double(k)) / T(double(kPoints - 1));  // as EvaluateDesignFigures rounds
-    const QuasiStaticPoint<T> q = EvaluateQuasiStatic(p, LeverAngleFromPistonTravel(p.lever, lp));
+    const QuasiStaticPoint<T> q = EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, lp);
     if (ValueOf(Absolute(q.motor_torque_engaging)) > ValueOf(peak_torque)) peak_torque = Absolute(q.motor_torque_engaging);
     if (ValueOf(Absolute(q.motor_current_engaging)) > ValueOf(peak_current)) peak_current = Absolute(q.motor_current_engaging);
     if (ValueOf(q.spring_force) < ValueOf(min_spring)) min_spring = q.spring_force;
@@ -69,7 +69,7 @@ std::vector<T> OverTravelFigures(const ActuatorParams<T>& p, double target_norma
     const T lp = least.piston_travel_m == kiss ? p.diaphragm.kiss_point
                  : least.piston_travel_m == end ? travel_end
                                                 : T(least.piston_travel_m);
-    if (margin_seen || least.piston_travel_m == kiss) min_margin = EvaluateQuasiStatic(p, LeverAngleFromPistonTravel(p.lever, lp)).fail_safe_margin;
+    if (margin_seen || least.piston_travel_m == kiss) min_margin = EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, lp).fail_safe_margin;
   }
   return {min_margin,         peak_current,           peak_torque,       min_spring,
           energy,             travel_end,             last.motor_angle,  last.motor_torque_engaging,

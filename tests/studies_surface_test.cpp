@@ -25,7 +25,10 @@ TEST_CASE("surface values equal direct evaluations of the model", "[surface]") {
     for (std::size_t j = 0; j < surface.y.size(); ++j) {
       auto p = params;
       p.spring.stiffness = surface.y[j];
-      CHECK(surface.At(i, j) == AidingForceClosedForm(p.spring, p.lever, surface.x[i]));
+      // The model goes through tan θ (model/quasi_static.hpp), the closed form (35) through
+      // cos θ and sin θ: equal to rounding, of the terms Fp and Ks l2 that (35) subtracts.
+      const double terms = p.spring.preload + p.spring.stiffness * p.lever.spring_pivot_distance;
+      CHECK(surface.At(i, j) == Approx(AidingForceClosedForm(p.spring, p.lever, surface.x[i])).epsilon(1e-12).margin(1e-13 * terms));
     }
 }
 
