@@ -12,6 +12,7 @@
 // optimum in all 16 Problem-1 runs of bench_optimize, so NLopt's default is kept.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -180,8 +181,25 @@ RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
   for (std::size_t j = 0; j < z0.size(); ++j) z0[j] = std::clamp(z0[j], evaluator.lower()[j], evaluator.upper()[j]);
   std::vector<double> z = z0;
   double value = 0.0;
+  // Largest scaled constraint value at z (≤ 0: every constraint met), evaluated through the
+  // same cache as the callbacks.
+  auto largest_violation = [&](const std::vector<double>& at) {
+    if (m == 0 || !evaluator.Evaluate(at.data(), false)) return 0.0;
+    double largest = -std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < m; ++i) largest = std::max(largest, evaluator.c()[i]);
+    return largest;
+  };
   try {
-    const nlopt::result result = run->optimize(z, value);
+    nlopt::result result = run->optimize(z, value);
+    // SLSQP can stop on its relative objective change at a point that still violates a
+    // constraint (its last line searches trade feasibility for the merit function's
+    // decrease); from there one more run, whose first QP starts at that point with fresh
+    // quasi-Newton curvature, usually ends feasible. At most two such restarts.
+    for (int restart = 0; restart < 2 && choice.algorithm == nlopt::LD_SLSQP && !wrap && !penalty &&
+                          (result == nlopt::FTOL_REACHED || result == nlopt::XTOL_REACHED) &&
+                          largest_violation(z) > options.feasibility_tolerance;
+         ++restart)
+      result = run->optimize(z, value);
     outcome.solver_status = ResultText(result);
     outcome.converged = result == nlopt::SUCCESS || result == nlopt::FTOL_REACHED || result == nlopt::XTOL_REACHED ||
                         (choice.global && result == nlopt::MAXEVAL_REACHED);
