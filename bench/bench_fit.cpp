@@ -6,8 +6,9 @@
 //   build/bench/bench_fit --export-data=DIR       # writes DIR/poly.csv, DIR/normal.csv, DIR/clutchopt.json
 //   taskset -c 1 build/bench/bench_fit --benchmark_repetitions=9 --benchmark_report_aggregates_only=true
 //   env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE taskset -c 1 python3 bench/bench_fit_python.py DIR   # DIR must exist
-// BM_*Reference are the old path; BM_Poly5HuberCeres the Ceres path of today's FitCurve that
-// the exact Newton Huber fit replaced; BM_Poly5_1e6 is the 1e6-point fit. Run with glibc's
+// BM_*Reference are the old path; BM_Poly5HuberCeres and BM_ExpTanhCeres the Ceres path of
+// today's FitCurve that the exact Newton Huber fit and the streaming Levenberg-Marquardt
+// fit replaced; BM_Poly5_1e6 is the 1e6-point fit. Run with glibc's
 // default allocator (no tunables, no mallopt): a fit that allocates more than glibc's
 // 128 KiB trim threshold per call pays page faults in every iteration, and that is part
 // of its cost (docs/fit.md: the poly fits allocate ~95-260 KB, no block >= 128 KiB).
@@ -80,6 +81,11 @@ void BM_Poly5HuberCeres(benchmark::State& state) {
 }
 void BM_Poly5HuberReference(benchmark::State& state) { Run(state, ReferenceFitCurve, false, "poly", "huber:20"); }
 void BM_ExpTanh(benchmark::State& state) { Run(state, FitCurve, true, "exp-tanh", "squared"); }
+// The Ceres path the streaming Levenberg-Marquardt fit replaced (FitOptions::ceres_only).
+void BM_ExpTanhCeres(benchmark::State& state) {
+  Run(state, [](const ForceTravelData& data, FitOptions options) { options.ceres_only = true; return FitCurve(data, options); }, true,
+      "exp-tanh", "squared");
+}
 void BM_ExpTanhReference(benchmark::State& state) { Run(state, ReferenceFitCurve, true, "exp-tanh", "squared"); }
 void BM_ExpTanhHuber(benchmark::State& state) { Run(state, FitCurve, true, "exp-tanh", "huber:20"); }
 void BM_ExpTanhHuberReference(benchmark::State& state) { Run(state, ReferenceFitCurve, true, "exp-tanh", "huber:20"); }
@@ -153,6 +159,7 @@ BENCHMARK(BM_Poly5Huber)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poly5HuberCeres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Poly5HuberReference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExpTanh)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ExpTanhCeres)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExpTanhReference)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExpTanhHuber)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ExpTanhHuberReference)->Unit(benchmark::kMillisecond);

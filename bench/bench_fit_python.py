@@ -2,7 +2,10 @@
 """The fits of bench/bench_fit.cpp done the numpy/scipy way, on the same data, for a side-by-side
 timing (Debian python3-numpy, python3-scipy). Run after `bench_fit --export-data=DIR`:
 
-    env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE taskset -c 1 /usr/bin/python3 bench/bench_fit_python.py DIR
+    env -u OPENBLAS_CORETYPE -u OPENBLAS_L2_SIZE taskset -c 1 /usr/bin/python3 bench/bench_fit_python.py DIR [--json FILE]
+
+(--json FILE also writes the medians as {"poly5": {"wall_ms": .., "cpu_ms": ..}, ...}, for
+bench/bench_fit_ratios.sh.)
 
 Each fit includes what clutchopt's includes: the solve, the covariance s^2 (J^T J)^-1 and the
 standard errors. Prints the median of REPETITIONS timings (each the mean over a batch), the
@@ -150,6 +153,8 @@ def poly5_huber(x, y):
 
 def main():
     folder = sys.argv[1]
+    json_file = sys.argv[sys.argv.index("--json") + 1] if "--json" in sys.argv else None
+    medians = {}
     poly = np.loadtxt(os.path.join(folder, "poly.csv"), delimiter=",", skiprows=1)
     normal = np.loadtxt(os.path.join(folder, "normal.csv"), delimiter=",", skiprows=1)
     with open(os.path.join(folder, "clutchopt.json")) as file:
@@ -173,6 +178,10 @@ def main():
         else:
             diff = f"{'(Chebyshev b_j)':>21s} {'':>19s}"
         print(f"{label:55s} {seconds * 1e3:10.3f} {cpu_seconds * 1e3:9.3f} {diff}")
+        medians[key] = {"wall_ms": seconds * 1e3, "cpu_ms": cpu_seconds * 1e3}
+    if json_file:
+        with open(json_file, "w") as file:
+            json.dump(medians, file, indent=1)
 
 
 if __name__ == "__main__":

@@ -7,6 +7,7 @@ add_library(clutchopt_fit STATIC
   polynomial_basis.cpp
   row_block_qr.cpp
   polynomial_huber.cpp
+  levenberg_marquardt.cpp
   curve_forms.cpp
   gradient_check.cpp
   fit.cpp)

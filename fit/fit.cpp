@@ -12,6 +12,7 @@
 #include <ceres/ceres.h>
 
 #include "fit/curve_residuals.hpp"
+#include "fit/levenberg_marquardt.hpp"
 #include "fit/forms/polynomial_form.hpp"
 #include "fit/polynomial_basis.hpp"
 #include "fit/polynomial_huber.hpp"
@@ -240,13 +241,17 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   // squared-loss fit (fit/polynomial_huber.hpp); Ceres when that fails or is asked for.
   const bool exact_huber = polynomial && options.loss.kind == "huber" && !options.ceres_only;
   const bool exact_linear = polynomial && (!robust || exact_huber);
+  // Any other form under squared loss: the streaming Levenberg-Marquardt method
+  // (fit/levenberg_marquardt.hpp), which holds no array of n points; Ceres when it does
+  // not converge, or when asked for.
+  const bool streaming_nonlinear = !polynomial && !robust && !options.ceres_only;
   std::vector<double> x, sqrt_w;
   auto point_vectors = [&] {
     if (!x.empty()) return;
     x.resize(n), sqrt_w.resize(n);
     for (std::size_t i = 0; i < n; ++i) x[i] = data.travel_m[i] * 1e3, sqrt_w[i] = root_weight(i);
   };
-  if (!exact_linear) point_vectors();
+  if (!exact_linear && !streaming_nonlinear) point_vectors();
   constexpr std::size_t kBlockRows = RowBlockQr::kBlockRows;
   auto travel_block_mm = [&](std::size_t start, std::size_t m, double* block_mm) {
     for (std::size_t i = 0; i < m; ++i) block_mm[i] = data.travel_m[start + i] * 1e3;
@@ -289,6 +294,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   Eigen::MatrixXd unit_covariance = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(p), static_cast<Eigen::Index>(p));
   bool solved = false;
   bool huber_covariance = false;  // the exact Huber fit's covariance, from the statistics pass
+  bool streamed_covariance = false;  // the streaming fit's covariance, from the statistics pass
   if (exact_linear) {
     // Exact weighted linear least squares (p free parameters, none fixed; no starting
     // values): the rows [sqrt(w_i) φ(x_i), sqrt(w_i) y_i] stream through a row-block
@@ -342,16 +348,36 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     }
   }
   if (!solved) {
-    point_vectors();
-
     // Starting values from at most kGuessPoints points (a stride through the rows): a
     // starting value needs the curve's shape, not every point.
     const std::size_t stride = (n + kGuessPoints - 1) / kGuessPoints;
     std::vector<double> guess_x, guess_y, guess_w;
-    for (std::size_t i = 0; i < n; i += stride) guess_x.push_back(x[i]), guess_y.push_back(y[i]), guess_w.push_back(w[i]);
+    for (std::size_t i = 0; i < n; i += stride)
+      guess_x.push_back(data.travel_m[i] * 1e3), guess_y.push_back(y[i]), guess_w.push_back(w[i]);
     params = form->InitialGuess(guess_x, guess_y, guess_w);
     for (std::size_t i = 0; i < p; ++i)
       if (!specs[i].fixed) params[i] = std::clamp(params[i], specs[i].lower, specs[i].upper);
+    if (streaming_nonlinear) {
+      const StreamedPoints points{data.travel_m.data(), y.data(), unit_weights ? nullptr : w.data(), n};
+      const LevenbergMarquardtFit streamed = FitLevenbergMarquardt(*form, specs, points, params, options.max_iterations);
+      if (streamed.converged) {
+        params = streamed.parameters;
+        result.solver = "levenberg-marquardt";
+        result.converged = true;
+        result.iterations = streamed.iterations;
+        char report[200];
+        std::snprintf(report, sizeof report,
+                      "bounded Levenberg-Marquardt, streaming: %d iterations, %d passes, initial cost %.6e, final cost %.6e, %s",
+                      streamed.iterations, streamed.passes, streamed.initial_cost, streamed.final_cost,
+                      streamed.termination.c_str());
+        result.status = report;
+        streamed_covariance = true;  // condition number and covariance from the statistics pass
+        solved = true;
+      }
+    }
+  }
+  if (!solved) {
+    point_vectors();
 
     std::unique_ptr<ceres::LossFunction> loss;
     if (options.loss.kind == "huber") loss = std::make_unique<ceres::HuberLoss>(options.loss.scale_N);
@@ -433,15 +459,28 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   std::vector<double> robustified_rows(huber_covariance ? p * kBlockRows : 0), root_block(huber_covariance ? kBlockRows : 0);
   if (robust) scaled.resize(n);
   if (polynomial) basis_block.resize(p * kBlockRows), block_mm.resize(kBlockRows);
-  std::vector<double> fitted_all;  // other forms: one batch call of the form
-  if (!polynomial) {
-    fitted_all.resize(n);
-    form->ForcesAndJacobian(params.data(), x.data(), n, fitted_all.data(), nullptr);
-  }
+  if (!polynomial) block_mm.resize(kBlockRows);
+  // The streaming fit's weighted Jacobian of the free parameters at the minimiser goes
+  // through a row-block QR in the same pass (its R: condition number and covariance).
+  RowBlockQr streamed_qr(free);
+  std::vector<double> jacobian_block(streamed_covariance ? p * kBlockRows : 0),
+      streamed_rows(streamed_covariance ? free * kBlockRows : 0);
   // f(x_i) for i in [start, start + m), m <= kBlockRows; polynomials as Σ_j b_j φ_j(x_i) in
-  // the order of PolynomialForm::Force (same bits).
-  auto fitted_forces = [&](std::size_t start, std::size_t m) -> const double* {
-    if (!polynomial) return fitted_all.data() + start;
+  // the order of PolynomialForm::Force (same bits); other forms by one call of the form per
+  // block (the values of one call for all points, bit for bit), with the Jacobian for the
+  // streaming fit's QR when `with_qr`.
+  auto fitted_forces = [&](std::size_t start, std::size_t m, bool with_qr = false) -> const double* {
+    if (!polynomial) {
+      travel_block_mm(start, m, block_mm.data());
+      form->ForcesAndJacobian(params.data(), block_mm.data(), m, fitted_block.data(), with_qr ? jacobian_block.data() : nullptr);
+      if (with_qr) {
+        for (std::size_t column = 0; column < free; ++column)
+          for (std::size_t i = 0; i < m; ++i)
+            streamed_rows[column * m + i] = root_weight(start + i) * jacobian_block[i * p + static_cast<std::size_t>(free_index[column])];
+        streamed_qr.AddRows(streamed_rows.data(), m);
+      }
+      return fitted_block.data();
+    }
     travel_block_mm(start, m, block_mm.data());
     polynomial->basis().Columns(block_mm.data(), m, basis_block.data(), m);
     double* fitted = fitted_block.data();
@@ -456,7 +495,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   double force_min = std::numeric_limits<double>::infinity(), force_max = -std::numeric_limits<double>::infinity();
   for (std::size_t start = 0; start < n; start += kBlockRows) {
     const std::size_t m = std::min(kBlockRows, n - start);
-    const double* fitted = fitted_forces(start, m);
+    const double* fitted = fitted_forces(start, m, streamed_covariance);
     for (std::size_t k = 0; k < m; ++k) {
       const std::size_t i = start + k;
       const double residual = y[i] - fitted[k];
@@ -471,6 +510,21 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
       for (std::size_t k = 0; k < m; ++k) root_block[k] = root_weight(start + k);
       AddRobustifiedRows(basis_block.data(), p, m, scaled.data() + start, root_block.data(), options.loss.scale_N, robustified_rows.data(),
                          robustified_qr);
+    }
+  }
+  if (streamed_covariance) {
+    // As for Ceres's fits above: the condition number of J from its R, and (RᵀR)⁻¹ of the
+    // free parameters when J is well conditioned.
+    result.condition_number = TriangularConditionNumber(streamed_qr.R());
+    if (result.condition_number < 1e7) {
+      const Eigen::MatrixXd r_inverse = streamed_qr.R().triangularView<Eigen::Upper>().solve(
+          Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(free), static_cast<Eigen::Index>(free)));
+      const Eigen::MatrixXd free_covariance = r_inverse * r_inverse.transpose();
+      for (std::size_t row = 0; row < free; ++row)
+        for (std::size_t column = 0; column < free; ++column)
+          unit_covariance(free_index[row], free_index[column]) =
+              free_covariance(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(column));
+      result.covariance_available = unit_covariance.allFinite();
     }
   }
   if (huber_covariance) {

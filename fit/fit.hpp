@@ -38,8 +38,10 @@ struct FitOptions {
   CurveFormOptions form;
   LossOptions loss;
   int max_iterations = 500;
-  /// Solve polynomial Huber fits with Ceres too (validation and benchmarks of the exact
-  /// Newton path of fit/polynomial_huber.hpp, which is the default).
+  /// Solve with Ceres where a faster path is the default: polynomial Huber fits (the exact
+  /// Newton path of fit/polynomial_huber.hpp) and nonlinear squared-loss fits (the
+  /// streaming Levenberg-Marquardt method of fit/levenberg_marquardt.hpp); for validation
+  /// and benchmarks.
   bool ceres_only = false;
 };
 
@@ -72,7 +74,7 @@ struct FitResult {
   double log_likelihood = 0, aic = 0, bic = 0;
   double t_quantile_95 = 0;
   std::string loss = "squared";
-  std::string solver;            ///< "qr", "newton-huber" (poly, Huber loss) or "ceres"
+  std::string solver;            ///< "qr", "newton-huber" (poly, Huber loss), "levenberg-marquardt" (other forms, squared loss) or "ceres"
   bool converged = false;
   std::string status;            ///< solver report
   int iterations = 0;

@@ -59,6 +59,7 @@ clutchopt_add_test_executable(fit_tests
     fit_fast_path_test.cpp
     fit_gradient_check_test.cpp
     fit_input_test.cpp
+    fit_levenberg_marquardt_test.cpp
     fit_nonlinear_test.cpp
     fit_polynomial_huber_test.cpp
     fit_polynomial_test.cpp
