@@ -132,6 +132,7 @@ clutchopt_add_test_executable(studies_tests
     studies_optimum_surface_test.cpp
     studies_output_lock_test.cpp
     studies_parameter_file_test.cpp
+    studies_plot_failures_test.cpp
     studies_pareto_front_dominance_test.cpp
     studies_pareto_section_test.cpp
     studies_quasi_static_section_test.cpp

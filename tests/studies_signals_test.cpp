@@ -82,10 +82,11 @@ TEST_CASE("SIGTERM and SIGHUP stop a study cleanly and --resume continues it", "
     CliScratch s("signals");
     WriteTextFile(s.work / "study.toml", kDoeStudy);
     HeldRun first(s, "run study.toml --jobs 1");  // its cases committed, plotting
+    // The stop ends the plot: clutchopt kills the held stand-in gnuplot's process group.
     REQUIRE(::kill(first.pid(), signal) == 0);
     CHECK(first.Finish() == 128 + signal);
     const std::string err = SlurpFile(s.root / "held.err");
-    CHECK_THAT(err, Catch::EndsWith("clutchopt: stopped by " + name + " while writing 'results/sizing'; nothing was replaced and "
+    CHECK_THAT(err, Catch::EndsWith("clutchopt: stopped by " + name + " while plotting into 'results/sizing'; nothing was replaced and "
                                     "the partial results were removed; the cases done are kept in 'results/.sizing.cases': "
                                     "continue with the same command and --resume\n"));
     std::vector<std::string> left;
@@ -110,7 +111,7 @@ TEST_CASE("Ctrl-C while plotting is a stop, not a gnuplot failure", "[reliabilit
                                                "PATH='" + (s.root / "bin").string() + "':\"$PATH\"");
   CHECK(run.exit_code == 128 + SIGINT);
   CHECK(run.err == "clutchopt: stopped by SIGINT while plotting into 'maps'; nothing was replaced and the partial results were "
-                   "removed; run the command again (a study: with --resume)\n");
+                   "removed; run the command again\n");
   CHECK(s.Snapshot() == before);
 }
 

@@ -2,6 +2,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -14,9 +15,31 @@
 #include "studies/cli/commands.hpp"
 #include "studies/cli/decimal_options.hpp"
 #include "studies/io/input_error.hpp"
+#include "studies/io/decimal_number.hpp"
 #include "studies/io/input_files.hpp"
+#include "studies/io/output_directory.hpp"
 #include "studies/io/stop_request.hpp"
+#include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
+
+namespace {
+
+// CLUTCHOPT_PLOT_TIMEOUT_S: seconds one gnuplot call may take (studies/io/output_directory.hpp);
+// unset: the default. Throws InputError for anything but a decimal number in range.
+void ReadPlotTimeout() {
+  const char* text = std::getenv(clutchopt::kPlotTimeoutVariable);
+  if (!text) return;
+  constexpr double kMin_s = 0.01, kMax_s = 86400.0;
+  const auto seconds = clutchopt::ParseDecimalNumber(text);
+  if (!seconds || *seconds < kMin_s || *seconds > kMax_s)
+    throw clutchopt::InputError(std::string("environment variable ") + clutchopt::kPlotTimeoutVariable + ": '" +
+                                clutchopt::EscapedForMessage(text) + "' is not a number of seconds in range; allowed: " +
+                                clutchopt::FormatNumber(kMin_s) + " to " + clutchopt::FormatNumber(kMax_s) +
+                                " s (unset: " + clutchopt::FormatNumber(clutchopt::kDefaultPlotTimeout_s) + " s)");
+  clutchopt::SetPlotTimeout(*seconds);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // A closed progress or output stream (`clutchopt run ... 2>&1 | head -1`) must not stop
@@ -28,6 +51,8 @@ int main(int argc, char** argv) {
   clutchopt::InstallStopHandlers();
   CLI::App app{"clutchopt: design optimisation of force-aided lever clutch actuators (Liu et al. 2017)"};
   app.set_version_flag("--version", clutchopt::kVersion);
+  app.footer(std::string("Environment: ") + clutchopt::kPlotTimeoutVariable +
+             "=SECONDS bounds each gnuplot call (default 600 s; docs/reliability.md).");
   app.require_subcommand(1);
   clutchopt::RegisterParamsCommand(app);
   clutchopt::RegisterQuasiStaticCommand(app);
@@ -44,6 +69,7 @@ int main(int argc, char** argv) {
   // output folder holding one is replaced (studies/io/input_files.hpp).
   const clutchopt::InputFileLog input_files;
   try {
+    ReadPlotTimeout();
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {  // --help, --version
     return app.exit(done);

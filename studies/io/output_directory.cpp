@@ -1,14 +1,18 @@
 #include "studies/io/output_directory.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
-#include <cstdlib>
+#include <chrono>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "studies/io/input_error.hpp"
 #include "studies/io/input_files.hpp"
@@ -21,12 +25,6 @@ namespace clutchopt {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string ShellQuote(const std::string& s) {
-  std::string quoted = "'";
-  for (char c : s) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
 std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
@@ -97,17 +95,38 @@ std::vector<InputFile> AllInputs(const std::vector<fs::path>& named) {
   return inputs;
 }
 
+// What a failed or stopped run leaves: "nothing was replaced ...; the cases done are kept in
+// '.NAME.cases': continue ... --resume" for a study with a case database, else "run the
+// command again".
+std::string WhatIsKept(const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path cases = parent / ("." + target.filename().string() + ".cases");
+  std::error_code error;
+  return "nothing was replaced and the partial results were removed; " +
+         (fs::exists(cases, error) ? "the cases done are kept in " + Quoted(cases) + ": continue with the same command and --resume"
+                                   : std::string("run the command again"));
+}
+
 // A clean stop (studies/io/stop_request.hpp) before anything more is written into the staging
 // folder of `target`; the destructor then removes it.
-void StopIfRequested(const fs::path& target) {
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  std::error_code error;
-  const bool cases = fs::exists(parent / ("." + target.filename().string() + ".cases"), error);
-  ThrowIfStopRequested("while writing " + Quoted(target) + "; nothing was replaced and the partial results were removed; " +
-                       (cases ? "the cases done are kept in " + Quoted(parent / ("." + target.filename().string() + ".cases")) +
-                                    ": continue with the same command and --resume"
-                              : "run the command again"));
+void StopIfRequested(const fs::path& target) { ThrowIfStopRequested("while writing " + Quoted(target) + "; " + WhatIsKept(target)); }
+
+// gnuplot's log for a message: its non-empty lines joined by " | ", at most the last 600 bytes.
+std::string LogExcerpt(const std::string& log) {
+  std::string joined;
+  std::size_t begin = 0;
+  while (begin < log.size()) {
+    const std::size_t end = std::min(log.find('\n', begin), log.size());
+    const std::string line = Trim(log.substr(begin, end - begin));
+    if (!line.empty()) joined += (joined.empty() ? "" : " | ") + line;
+    begin = end + 1;
+  }
+  if (joined.empty()) return "(no output)";
+  return joined.size() > 600 ? "..." + joined.substr(joined.size() - 600) : joined;
 }
+
+// Seconds a gnuplot call may take (SetPlotTimeout).
+double plot_timeout_s = kDefaultPlotTimeout_s;
 
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
 // and that carry the marker. Anything else is left alone.
@@ -123,6 +142,10 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
 }
 
 }  // namespace
+
+void SetPlotTimeout(double seconds) { plot_timeout_s = seconds; }
+
+double PlotTimeout() { return plot_timeout_s; }
 
 void CheckPlainFolderName(const std::string& name, const std::string& where) {
   std::string problem;
@@ -226,20 +249,80 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
   StopIfRequested(target_);
   const fs::path script = File(script_name);
   const fs::path folder = script.parent_path();
-  const std::string command = "cd " + ShellQuote(folder.string()) + " && gnuplot " +
-                              ShellQuote(script.filename().string()) + " 2> gnuplot.log";
-  const int status = std::system(command.c_str());
-  // Ctrl-C reaches gnuplot too (one process group), while system() ignores SIGINT here: a
-  // gnuplot ended by SIGINT is the user's stop, not a gnuplot failure.
+  const std::string folder_text = folder.string(), script_text = script.filename().string(),
+                    log_text = (folder / "gnuplot.log").string();
+  const std::string named = Quoted(target_ / script_name);  // where the script will be
+  // gnuplot runs in a process group of its own, without the terminal's input, so that a
+  // timeout or a stop ends it and whatever it started: a plot program that never returned
+  // hung clutchopt for good. A stop signal (Ctrl-C reaches clutchopt, the foreground group)
+  // ends gnuplot within one poll.
+  const pid_t child = ::fork();
+  if (child < 0)
+    throw std::runtime_error("cannot start gnuplot for " + named + ": " + std::strerror(errno));
+  if (child == 0) {  // only async-signal-safe calls until exec
+    ::setpgid(0, 0);
+    ::signal(SIGPIPE, SIG_DFL);  // ignored in clutchopt; an ignored signal stays ignored across exec
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int input = ::open("/dev/null", O_RDONLY);
+    const int log = ::open(log_text.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (input < 0 || log < 0 || ::dup2(input, 0) < 0 || ::dup2(log, 1) < 0 || ::dup2(log, 2) < 0) ::_exit(126);
+    if (::chdir(folder_text.c_str()) != 0) ::_exit(126);
+    ::execlp("gnuplot", "gnuplot", script_text.c_str(), static_cast<char*>(nullptr));
+    ::_exit(errno == ENOENT ? 127 : 126);
+  }
+  ::setpgid(child, child);  // as in the child: whichever runs first, the group exists before a kill
+  auto end_group = [&] {
+    ::kill(-child, SIGKILL);
+    int ignored = 0;
+    while (::waitpid(child, &ignored, 0) < 0 && errno == EINTR) {
+    }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  auto pause = std::chrono::milliseconds(1);
+  int status = 0;
+  for (;;) {
+    const pid_t done = ::waitpid(child, &status, WNOHANG);
+    if (done == child) break;
+    if (done < 0 && errno != EINTR) {
+      const std::string reason = std::strerror(errno);
+      end_group();
+      throw std::runtime_error("cannot wait for gnuplot on " + named + ": " + reason);
+    }
+    if (const int signal = StopSignal()) {
+      end_group();
+      throw StopRequested(signal, "stopped by " + SignalName(signal) + " while plotting into " + Quoted(target_) + "; " +
+                                      WhatIsKept(target_));
+    }
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed_s >= plot_timeout_s) {
+      end_group();
+      throw std::runtime_error("gnuplot did not finish " + named + " within " + FormatNumber(plot_timeout_s) +
+                               " s and was stopped; " + WhatIsKept(target_) + "; a plot that needs longer: set " +
+                               kPlotTimeoutVariable + " to more seconds");
+    }
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::milliseconds(50));
+  }
+  // A gnuplot ended by SIGINT (sent to it directly; Ctrl-C at the terminal reaches clutchopt,
+  // handled above) is the user's stop too, not a gnuplot failure.
   if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
-    throw StopRequested(SIGINT, "stopped by SIGINT while plotting into " + Quoted(target_) +
-                                    "; nothing was replaced and the partial results were removed; run the command again "
-                                    "(a study: with --resume)");
+    throw StopRequested(SIGINT, "stopped by SIGINT while plotting into " + Quoted(target_) + "; " + WhatIsKept(target_));
   StopIfRequested(target_);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+    throw std::runtime_error("cannot plot " + named + ": gnuplot was not found on PATH (is gnuplot installed?); " +
+                             WhatIsKept(target_));
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 126)
+    throw std::runtime_error("cannot plot " + named + ": gnuplot could not be started (not executable, or " +
+                             Quoted(folder) + " not writable); " + WhatIsKept(target_));
   if (status != 0) {
     std::ifstream log(folder / "gnuplot.log");
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    throw std::runtime_error("gnuplot failed on " + script_name + " (is gnuplot installed?): " + text);
+    throw std::runtime_error("gnuplot failed on " + named + " (" +
+                             (WIFSIGNALED(status) ? "ended by signal " + std::to_string(WTERMSIG(status))
+                                                  : "exit code " + std::to_string(WEXITSTATUS(status))) +
+                             "): " + LogExcerpt(text) + "; " + WhatIsKept(target_));
   }
   std::error_code ignored;
   fs::remove(folder / "gnuplot.log", ignored);

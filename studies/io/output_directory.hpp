@@ -29,6 +29,16 @@ namespace clutchopt {
 /// Name of the marker file inside every output folder clutchopt writes.
 inline constexpr const char* kOutputMarkerName = ".clutchopt-output";
 
+/// The environment variable that sets the plot timeout, read where the CLI starts (main()).
+inline constexpr const char* kPlotTimeoutVariable = "CLUTCHOPT_PLOT_TIMEOUT_S";
+/// Seconds one gnuplot call may take unless set otherwise (the largest shipped plot, a
+/// 250 000-cell surface, takes well under a minute).
+inline constexpr double kDefaultPlotTimeout_s = 600.0;
+/// Bounds every later RunGnuplot call to `seconds` of wall time (the process default is
+/// kDefaultPlotTimeout_s); a call that takes longer is ended and reported as such.
+void SetPlotTimeout(double seconds);
+double PlotTimeout();
+
 /// Throws InputError "`where`: '`name`' is not a plain folder name; ..." unless `name` is
 /// one path component: not empty, no '/' or '\\', not starting with '.', no control
 /// characters, at most 200 bytes. `where` is e.g. "study.toml:3: name".
@@ -54,7 +64,10 @@ class OutputDirectory {
   std::filesystem::path File(const std::string& name) const { return staging_ / name; }
   /// Writes a whole text file into the staging folder.
   void Write(const std::string& name, const std::string& content) const;
-  /// Runs gnuplot on a script already written into the staging folder, from the script's folder.
+  /// Runs gnuplot on a script already written into the staging folder, from the script's
+  /// folder, in a process group of its own with /dev/null as input, for at most PlotTimeout()
+  /// seconds: then it is killed and std::runtime_error says so. A stop signal ends it too
+  /// (StopRequested). "is gnuplot installed?" only when gnuplot is not found on PATH.
   void RunGnuplot(const std::string& script_name) const;
   /// Moves the staged folder onto the target (replacing an older clutchopt output); refuses
   /// (InputError, nothing replaced) when an input read since the constructor lies inside.
