@@ -306,7 +306,17 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       case_engine.FinishSection(infos[k]);
       std::int64_t failed = 0;
       for (const auto& record : records) failed += record.done ? 0 : 1;
+      // No case done: gnuplot refuses empty data. The tables are written; every plot is a note.
+      const bool none_done = failed == static_cast<std::int64_t>(records.size());
+      if (none_done)
+        out.SkipPlots("no case of section '" + section.folder + "' is done (all " + std::to_string(failed) +
+                      " failed; their errors are in the study's cases.sqlite)");
       result = kind.write_products(section.context, params, records, out, section.folder);
+      if (none_done) {
+        out.SkipPlots("");
+        result["plots_not_drawn"] = {{"reason", "no case is done"}, {"notes", out.TakePlotNotes()}};
+        outcome.plots_not_drawn.push_back(section.folder);
+      }
       result["cases"] = records.size();
       result["failed_cases"] = failed;
       result["evaluated_cases"] = case_engine.evaluated() - evaluated_before;

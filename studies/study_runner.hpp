@@ -66,6 +66,9 @@ struct StudyOutcome {
   std::int64_t cases = 0;         ///< cases of the many-case sections
   std::int64_t failed_cases = 0;  ///< of which failed
   std::int64_t evaluated_cases = 0;  ///< evaluated by this run (the rest were recorded before)
+  /// Many-case sections none of whose cases is done: their tables are written, each plot is
+  /// a note SCRIPT.no-plot.txt (summary: plots_not_drawn); the run has failed cases (exit 3).
+  std::vector<std::string> plots_not_drawn;
   /// What a section promised and did not deliver ("folder: why"): its summary's
   /// `requirements_not_met` (a [[robust]] failure target not certified) and
   /// UnsuccessfulSectionReason (an infeasible optimum, a fit that did not converge). The

@@ -57,6 +57,9 @@ void RegisterRunCommand(CLI::App& app) {
     cluster.reset();
     std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", outcome.folder.c_str());
     for (const auto& why : outcome.requirements_not_met) std::fprintf(stderr, "clutchopt: not met: %s\n", why.c_str());
+    for (const auto& folder : outcome.plots_not_drawn)
+      std::fprintf(stderr, "clutchopt: %s: no case is done, so no plot was drawn (a note %s/*.no-plot.txt for each)\n",
+                   folder.c_str(), folder.c_str());
     if (outcome.failed_cases > 0)
       std::fprintf(stderr, "clutchopt: %lld of %lld cases failed (status 'failed' in cases.sqlite); exit code 3\n",
                    static_cast<long long>(outcome.failed_cases), static_cast<long long>(outcome.cases));

@@ -252,6 +252,14 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
   const std::string folder_text = folder.string(), script_text = script.filename().string(),
                     log_text = (folder / "gnuplot.log").string();
   const std::string named = Quoted(target_ / script_name);  // where the script will be
+  if (!skip_plots_reason_.empty()) {
+    const std::string stem = script_name.ends_with(".gp") ? script_name.substr(0, script_name.size() - 3) : script_name;
+    Write(stem + ".no-plot.txt", "No plot: " + skip_plots_reason_ + ". The script " + script.filename().string() +
+                                     " is kept: `gnuplot " + script.filename().string() +
+                                     "` in this folder draws it once its data has points.\n");
+    plot_notes_.push_back(stem + ".no-plot.txt");
+    return;
+  }
   // gnuplot runs in a process group of its own, without the terminal's input, so that a
   // timeout or a stop ends it and whatever it started: a plot program that never returned
   // hung clutchopt for good. A stop signal (Ctrl-C reaches clutchopt, the foreground group)
@@ -326,6 +334,14 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
   }
   std::error_code ignored;
   fs::remove(folder / "gnuplot.log", ignored);
+}
+
+void OutputDirectory::SkipPlots(std::string reason) { skip_plots_reason_ = std::move(reason); }
+
+std::vector<std::string> OutputDirectory::TakePlotNotes() {
+  std::vector<std::string> notes;
+  notes.swap(plot_notes_);
+  return notes;
 }
 
 void OutputDirectory::Commit() {

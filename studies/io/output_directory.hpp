@@ -69,6 +69,12 @@ class OutputDirectory {
   /// seconds: then it is killed and std::runtime_error says so. A stop signal ends it too
   /// (StopRequested). "is gnuplot installed?" only when gnuplot is not found on PATH.
   void RunGnuplot(const std::string& script_name) const;
+  /// From now on RunGnuplot draws nothing: beside each script SCRIPT.gp it writes the note
+  /// SCRIPT.no-plot.txt, "No plot: `reason`. ...", and records it (the study runner sets this
+  /// for a section none of whose cases is done: gnuplot refuses empty data). "" draws again.
+  void SkipPlots(std::string reason);
+  /// The notes written instead of plots since the last call (paths inside the folder).
+  std::vector<std::string> TakePlotNotes();
   /// Moves the staged folder onto the target (replacing an older clutchopt output); refuses
   /// (InputError, nothing replaced) when an input read since the constructor lies inside.
   void Commit();
@@ -82,6 +88,8 @@ class OutputDirectory {
   std::vector<std::filesystem::path> inputs_;
   std::unique_ptr<OutputLock> lock_;  ///< held from before the staging folder is made until destruction
   bool committed_ = false;
+  std::string skip_plots_reason_;                   ///< SkipPlots: empty while plots are drawn
+  mutable std::vector<std::string> plot_notes_;     ///< written by RunGnuplot (const) instead of plots
 };
 
 }  // namespace clutchopt
