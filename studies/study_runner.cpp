@@ -257,7 +257,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       if (k == sections.size())
         throw InputError(options.study_file + ": --resume: section '" + folder +
                          "' of the recorded run is no longer in the study; undo the change or use --restart to "
-                         "discard the recorded cases (" + database->work_folder().string() + ")");
+                         "discard the recorded cases (" + database->recorded_file().string() + ")");
       if (signature != infos[k].signature)
         throw InputError(sections[k].context.Where(nullptr) + sections[k].context.path + " ('" + folder +
                          "'): --resume: its cases changed since the recorded run (" +

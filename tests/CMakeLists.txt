@@ -137,6 +137,7 @@ clutchopt_add_test_executable(studies_tests
     studies_pareto_section_test.cpp
     studies_quasi_static_section_test.cpp
     studies_reliability_test.cpp
+    studies_resume_refusals_test.cpp
     studies_report_section_test.cpp
     studies_signals_test.cpp
     studies_robust_section_test.cpp

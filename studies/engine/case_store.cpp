@@ -18,12 +18,18 @@ namespace {
 // The fixed columns of `cases`, before the sections' own.
 const char* const kFixedColumns[] = {"section", "case_id", "status", "error", "seconds", "worker"};
 
+// The file of a connection's main database, for messages.
+std::filesystem::path FileOf(sqlite3* db) {
+  const char* file = sqlite3_db_filename(db, "main");
+  return file ? std::filesystem::path(file) : std::filesystem::path("cases.sqlite");
+}
+
 // A prepared statement that finalizes itself.
 class Statement {
  public:
   Statement(sqlite3* db, const std::string& sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &statement_, nullptr) != SQLITE_OK)
-      throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db)) + " in: " + sql);
+      throw CaseStoreError(FileOf(db), sqlite3_errmsg(db), sql);
   }
   ~Statement() { sqlite3_finalize(statement_); }
   Statement(const Statement&) = delete;
@@ -40,7 +46,7 @@ class Statement {
     const int status = sqlite3_step(statement_);
     if (status == SQLITE_ROW) return true;
     if (status == SQLITE_DONE) return false;
-    throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db_)));
+    throw CaseStoreError(FileOf(db_), sqlite3_errmsg(db_), sqlite3_sql(statement_) ? sqlite3_sql(statement_) : "");
   }
   void Reset() {
     sqlite3_reset(statement_);
@@ -56,7 +62,7 @@ class Statement {
 
  private:
   void Check(int status) const {
-    if (status != SQLITE_OK) throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db_)));
+    if (status != SQLITE_OK) throw CaseStoreError(FileOf(db_), sqlite3_errmsg(db_), "");
   }
   sqlite3* db_;
   sqlite3_stmt* statement_ = nullptr;
@@ -77,13 +83,28 @@ std::string UtcNow() {
 
 }  // namespace
 
+CaseStoreError::CaseStoreError(const std::filesystem::path& file, const std::string& reason, const std::string& statement)
+    : std::runtime_error(file.string() + ": SQLite: " + reason + (statement.empty() ? "" : " (in: " + statement.substr(0, 80) +
+                         (statement.size() > 80 ? "..." : "") + ")") +
+                         "; what was committed before stays in it: continue with --resume once the cause is "
+                         "fixed, or discard the recorded cases with --restart"),
+      reason_(reason) {}
+
 std::string QuoteIdentifier(const std::string& name) {
   std::string quoted = "\"";
   for (const char c : name) quoted += (c == '"') ? std::string("\"\"") : std::string(1, c);
   return quoted + "\"";
 }
 
-CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) { Open(); }
+CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) {
+  try {
+    Open();
+  } catch (...) {  // a file that is not a database fails after the connection is open: no destructor runs
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
 
 CaseStore::CaseStore(const std::filesystem::path& file, Deferred) : file_(file) {}
 
@@ -123,7 +144,7 @@ void CaseStore::Open() {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
-    throw std::runtime_error("cannot open " + file_.string() + ": " + message);
+    throw CaseStoreError(file_, "cannot open the database: " + message, "");
   }
   sqlite3_busy_timeout(db_, 10000);  // a reader (sqlite3, pandas) may hold a lock briefly
   // WAL: readers do not block the writer; synchronous=NORMAL: a committed transaction
@@ -167,7 +188,7 @@ void CaseStore::Close() {
   const int status = sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, &log_frames, &checkpointed);
   if (status != SQLITE_OK) {
     const std::string message = sqlite3_errmsg(db_);
-    throw std::runtime_error(file_.string() + ": the final checkpoint failed: " + message);
+    throw CaseStoreError(file_, "the final checkpoint failed: " + message, "");
   }
   // Back to a rollback journal: a finished cases.sqlite in WAL mode made every reader
   // create -wal and -shm files beside it, and a reader without write permission failed
@@ -176,7 +197,7 @@ void CaseStore::Close() {
   if (sqlite3_exec(db_, "PRAGMA journal_mode=DELETE", nullptr, nullptr, &error) != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    throw std::runtime_error(file_.string() + ": cannot leave WAL mode: " + message);
+    throw CaseStoreError(file_, "cannot leave WAL mode: " + message, "PRAGMA journal_mode=DELETE");
   }
   sqlite3_close(db_);
   db_ = nullptr;
@@ -187,7 +208,7 @@ void CaseStore::Execute(const std::string& sql) const {
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    throw std::runtime_error(file_.string() + ": " + message + " in: " + sql);
+    throw CaseStoreError(file_, message, sql);
   }
 }
 

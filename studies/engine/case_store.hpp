@@ -23,6 +23,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -50,6 +51,18 @@ struct SectionInfo {
   std::string signature;
   std::vector<std::string> input_columns;
   std::vector<std::string> output_columns;
+};
+
+/// A failure of the case database: what() names the file, SQLite's text and what to do
+/// (the committed cases stay: --resume, or --restart to discard them); `reason` is SQLite's
+/// text alone ("file is not a database"), for messages that say more themselves.
+class CaseStoreError : public std::runtime_error {
+ public:
+  CaseStoreError(const std::filesystem::path& file, const std::string& reason, const std::string& statement);
+  const std::string& reason() const { return reason_; }
+
+ private:
+  std::string reason_;
 };
 
 class CaseStore {

@@ -37,11 +37,19 @@ bool IsEmptyFolder(const fs::path& folder) {
   return fs::symlink_status(folder, error).type() == fs::file_type::directory && fs::is_empty(folder, error) && !error;
 }
 
+// What went wrong in a recorded database, for a message that gives its own advice: SQLite's
+// text alone ("SQLite: file is not a database") or the error's.
+std::string Reason(const std::runtime_error& failure) {
+  if (const auto* store = dynamic_cast<const CaseStoreError*>(&failure)) return "SQLite: " + store->reason();
+  return failure.what();
+}
+
 }  // namespace
 
 StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
     : target_(target), work_folder_(WorkFolderOf(target)) {
   const fs::path database = work_folder_ / kDatabase;
+  recorded_file_ = database;
   if (fs::exists(work_folder_)) {
     const bool unmarked_but_empty = !fs::exists(work_folder_ / kMarker) && IsEmptyFolder(work_folder_);
     if (!fs::exists(work_folder_ / kMarker) && !unmarked_but_empty)
@@ -55,21 +63,62 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
     else if (unmarked_but_empty) WriteMarker(work_folder_);  // --resume: nothing recorded, every case runs
   } else if (mode == ResumeMode::kResume) {
     const fs::path finished = target / kDatabase;
-    if (!fs::exists(finished))
+    recorded_file_ = finished;
+    std::error_code error;
+    const fs::file_status status = fs::symlink_status(finished, error);
+    if (!fs::exists(status))
       throw InputError(target.string() + ": --resume: nothing to resume (no " + work_folder_.string() + " and no " +
                        finished.string() + "); run without --resume");
+    if (status.type() != fs::file_type::regular)
+      throw InputError(finished.string() + ": --resume: " +
+                       (status.type() == fs::file_type::symlink     ? "a symbolic link"
+                        : status.type() == fs::file_type::directory ? "a folder"
+                                                                    : "not a regular file") +
+                       ", not the case database clutchopt writes; nothing was changed; run with --restart to run every "
+                       "case afresh (replacing " + target.string() + ")");
+    // A copy to continue from: removed again unless Prepare takes it (the destructor), so a
+    // refused --resume leaves no work folder that would block the next plain run.
     CreateWorkFolder(work_folder_);
-    fs::copy_file(finished, database);
+    copied_from_finished_ = true;
+    try {
+      fs::copy_file(finished, database);
+    } catch (...) {
+      RemoveWorkFolder();
+      throw;
+    }
   }
   if (fs::exists(work_folder_)) {  // a recorded run (perhaps killed while its database was created)
-    store_ = std::make_unique<CaseStore>(database);
-    resumed_ = store_->CaseRowCount() > 0;
+    try {
+      store_ = std::make_unique<CaseStore>(database);
+      resumed_ = store_->CaseRowCount() > 0;
+      signatures_ = store_->SectionSignatures();
+    } catch (const std::runtime_error& failure) {
+      Abandon();
+      throw InputError(recorded_file_.string() + ": --resume: not a case database clutchopt can continue (" +
+                       Reason(failure) + "); " + RestartHint());
+    }
   }
 }
 
-std::map<std::string, std::string> StudyDatabase::RecordedSignatures() const {
-  return store_ ? store_->SectionSignatures() : std::map<std::string, std::string>{};
+StudyDatabase::~StudyDatabase() {
+  if (copied_from_finished_) Abandon();
 }
+
+void StudyDatabase::Abandon() {
+  store_.reset();
+  if (copied_from_finished_) RemoveWorkFolder();
+  copied_from_finished_ = false;
+}
+
+std::string StudyDatabase::RestartHint() const {
+  return recorded_file_.parent_path() != work_folder_  // --resume from a finished target: its copy is gone
+             ? "nothing was changed; run with --restart instead of --resume to run every case afresh (replacing " +
+                   target_.string() + ")"
+             : "the recorded cases were left as they were; discard them with --restart (deleting " + work_folder_.string() +
+                   ") to run every case afresh";
+}
+
+std::map<std::string, std::string> StudyDatabase::RecordedSignatures() const { return signatures_; }
 
 void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections) {
   const auto write = [study, sections](CaseStore& store) {
@@ -77,7 +126,13 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
     for (const SectionInfo& section : sections) store.AddSection(section);
   };
   if (store_) {
-    write(*store_);
+    try {
+      write(*store_);
+    } catch (const std::runtime_error& failure) {
+      throw InputError(recorded_file_.string() + ": --resume: the recorded run cannot be continued (" +
+                       Reason(failure) + "); " + RestartHint());
+    }
+    copied_from_finished_ = false;  // the copy is this run's database now
     return;
   }
   CreateWorkFolder(work_folder_);  // the marker first: a kill from here on leaves a run to resume

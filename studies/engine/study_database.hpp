@@ -38,11 +38,17 @@ class StudyDatabase {
   /// nothing is written yet (Prepare does). Throws InputError (nothing written or deleted) for
   /// a leftover run without --resume/--restart, or --resume with nothing to resume.
   StudyDatabase(const std::filesystem::path& target, ResumeMode mode);
+  /// A copy of a finished target's database that Prepare did not take is removed with its
+  /// work folder: a refused --resume leaves nothing that blocks the next run.
+  ~StudyDatabase();
+  StudyDatabase(const StudyDatabase&) = delete;
+  StudyDatabase& operator=(const StudyDatabase&) = delete;
 
   /// The sections of the recorded run with their signatures; none for a new run.
   std::map<std::string, std::string> RecordedSignatures() const;
   /// Writes the `study` row and the many-case sections: into a recorded run's database, or,
-  /// for a new run, into the database it creates in the work folder it creates.
+  /// for a new run, into the database it creates in the work folder it creates. A recorded
+  /// run that cannot be written: InputError with the --restart hint.
   void Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections);
 
   /// The database; after Prepare.
@@ -50,6 +56,9 @@ class StudyDatabase {
   /// True when cases were recorded before this run.
   bool resumed() const { return resumed_; }
   const std::filesystem::path& work_folder() const { return work_folder_; }
+  /// The database the recorded cases come from, for messages: the work folder's, or with
+  /// --resume from a finished target, the target's cases.sqlite.
+  const std::filesystem::path& recorded_file() const { return recorded_file_; }
 
   /// Checkpoints and closes the database (waiting for its creation and the last commit; the
   /// file is synced) and links (or copies) it into `folder` as cases.sqlite.
@@ -58,10 +67,18 @@ class StudyDatabase {
   void RemoveWorkFolder();
 
  private:
+  /// Closes the store and removes a copy of a finished target's database with its work folder.
+  void Abandon();
+  /// "...; discard them with --restart ..." for a refused --resume.
+  std::string RestartHint() const;
+
   std::filesystem::path target_;
   std::filesystem::path work_folder_;
+  std::filesystem::path recorded_file_;
   std::unique_ptr<CaseStore> store_;  ///< null for a new run until Prepare
+  std::map<std::string, std::string> signatures_;  ///< of the recorded run, read when it is opened
   bool resumed_ = false;
+  bool copied_from_finished_ = false;  ///< the work folder holds a copy not yet taken by Prepare
 };
 
 }  // namespace clutchopt::engine
