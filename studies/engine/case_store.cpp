@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -301,6 +302,77 @@ std::int64_t CaseStore::CaseRowCount() const {
   Statement select(db_, "SELECT count(*) FROM cases");
   select.Step();
   return select.Integer(0);
+}
+
+std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<SectionInfo>& sections,
+                                                           const std::map<std::string, std::string>& recorded) const {
+  WaitUntilReady();
+  std::set<std::string> existing;
+  {
+    Statement info(db_, "PRAGMA table_info(cases)");
+    while (info.Step()) existing.insert(info.Text(1));
+  }
+  // Rows of sections the study does not have (or whose signature is not recorded).
+  {
+    Statement select(db_, "SELECT section, min(case_id) FROM cases GROUP BY section ORDER BY section");
+    while (select.Step()) {
+      const std::string section = select.Text(0);
+      const bool known = std::any_of(sections.begin(), sections.end(), [&](const SectionInfo& s) { return s.section == section; });
+      if (!known) return ImpossibleRow{section, select.Text(1), "a section this study does not have"};
+      if (!recorded.count(section)) return ImpossibleRow{section, select.Text(1), "its section has no recorded signature"};
+    }
+  }
+  const auto number = [](const std::string& column) {
+    return "typeof(" + QuoteIdentifier(column) + ") NOT IN ('integer', 'real')";
+  };
+  for (const SectionInfo& info : sections) {
+    // One query for the section's first impossible row; which rule it breaks is told below.
+    std::vector<std::string> outputs, inputs;
+    bool output_missing = false;
+    for (const auto& column : info.output_columns) {
+      if (existing.count(column)) outputs.push_back(column);
+      else output_missing = true;
+    }
+    for (const auto& column : info.input_columns)
+      if (existing.count(column)) inputs.push_back(column);
+    std::string done_bad = output_missing ? "1" : "0";
+    for (const auto& column : outputs) done_bad += " OR " + number(column);
+    std::string input_bad = "0";
+    for (const auto& column : inputs) input_bad += " OR (" + number(column) + " AND " + QuoteIdentifier(column) + " IS NOT NULL)";
+    std::string columns = "case_id, typeof(case_id), status";
+    for (const auto& column : outputs) columns += ", " + number(column);
+    for (const auto& column : inputs) columns += ", " + number(column) + " AND " + QuoteIdentifier(column) + " IS NOT NULL";
+    Statement select(db_, "SELECT " + columns + " FROM cases WHERE section = ?1 AND (typeof(case_id) != 'integer' OR case_id < 0 OR "
+                          "case_id >= ?2 OR status IS NULL OR status NOT IN ('done', 'failed') OR (status = 'done' AND (" + done_bad +
+                          ")) OR " + input_bad + ") ORDER BY case_id LIMIT 1");
+    select.Bind(1, info.section);
+    select.Bind(2, info.case_count);
+    if (select.Step()) {
+      ImpossibleRow row{info.section, select.Text(0), ""};
+      const std::string range = "0 .. " + std::to_string(info.case_count - 1);
+      if (select.Text(1) != "integer") {
+        row.case_id = "'" + select.Text(0) + "'";
+        row.why = "the case id is not an integer (allowed: " + range + ")";
+      } else if (select.Integer(0) < 0 || select.Integer(0) >= info.case_count) {
+        row.why = "outside the section's cases " + range;
+      } else if (select.Text(2) != "done" && select.Text(2) != "failed") {
+        row.why = "status '" + select.Text(2) + "' (allowed: done, failed)";
+      } else {
+        int index = 3;
+        for (const auto& column : outputs)
+          if (select.Integer(index++) != 0 && select.Text(2) == "done" && row.why.empty())
+            row.why = "a done case without a number in its output column " + column;
+        for (const auto& column : inputs)
+          if (select.Integer(index++) != 0 && row.why.empty()) row.why = "its input column " + column + " holds no number";
+        if (row.why.empty()) row.why = "a done case, but the output columns of its section are missing from the cases table";
+      }
+      return row;
+    }
+    Statement twice(db_, "SELECT case_id FROM cases WHERE section = ? GROUP BY case_id HAVING count(*) > 1 ORDER BY case_id LIMIT 1");
+    twice.Bind(1, info.section);
+    if (twice.Step()) return ImpossibleRow{info.section, twice.Text(0), "recorded more than once"};
+  }
+  return std::nullopt;
 }
 
 void CaseStore::Append(const std::string& section, const std::vector<CaseRecord>& records) {

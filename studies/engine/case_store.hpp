@@ -65,6 +65,13 @@ class CaseStoreError : public std::runtime_error {
   std::string reason_;
 };
 
+/// A row of `cases` that no case of the study can have written (FirstImpossibleRow).
+struct ImpossibleRow {
+  std::string section;
+  std::string case_id;  ///< as stored ("17", "'abc'")
+  std::string why;      ///< e.g. "outside the section's cases 0 .. 15"
+};
+
 class CaseStore {
  public:
   /// Opens (creating if absent) the database at `file` and its tables.
@@ -95,6 +102,14 @@ class CaseStore {
   std::vector<std::int64_t> RecordedIds(const std::string& section) const;
   /// Number of rows of `cases` (all sections).
   std::int64_t CaseRowCount() const;
+  /// The first row of `cases` that none of `sections` (the study's many-case sections, with
+  /// `recorded` the sections recorded with a signature) can have written: a section not among
+  /// them or without a recorded signature, a case id that is not an integer in 0 ..
+  /// case_count - 1 or recorded twice, a status other than done/failed, a done case without a
+  /// number in each output column (or an output column missing), an input that is not a
+  /// number; nothing when every row could be the engine's.
+  std::optional<ImpossibleRow> FirstImpossibleRow(const std::vector<SectionInfo>& sections,
+                                                  const std::map<std::string, std::string>& recorded) const;
   /// Inserts finished cases of an added section into the open transaction (beginning one if
   /// none is open); they are committed, and visible to readers, by the next Commit().
   void Append(const std::string& section, const std::vector<CaseRecord>& records);

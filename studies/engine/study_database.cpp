@@ -1,6 +1,7 @@
 #include "studies/engine/study_database.hpp"
 
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 
 #include "studies/io/input_error.hpp"
@@ -126,6 +127,20 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
     for (const SectionInfo& section : sections) store.AddSection(section);
   };
   if (store_) {
+    // A resumed run continues only from rows a case of this study can have written (ids in
+    // range, known sections, a number in every output of a done case): anything else would
+    // go into the products as if computed.
+    std::optional<ImpossibleRow> impossible;
+    try {
+      impossible = store_->FirstImpossibleRow(sections, signatures_);
+    } catch (const std::runtime_error& failure) {
+      throw InputError(recorded_file_.string() + ": --resume: the recorded cases cannot be read (" +
+                       Reason(failure) + "); " + RestartHint());
+    }
+    if (impossible)
+      throw InputError(recorded_file_.string() + ": --resume: section '" + impossible->section + "', case id " +
+                       impossible->case_id + ": " + impossible->why +
+                       "; no case of this study can have written it, so the recorded cases cannot be trusted; " + RestartHint());
     try {
       write(*store_);
     } catch (const std::runtime_error& failure) {

@@ -48,7 +48,9 @@ class StudyDatabase {
   std::map<std::string, std::string> RecordedSignatures() const;
   /// Writes the `study` row and the many-case sections: into a recorded run's database, or,
   /// for a new run, into the database it creates in the work folder it creates. A recorded
-  /// run that cannot be written: InputError with the --restart hint.
+  /// run is first checked for rows no case of `sections` can have written
+  /// (CaseStore::FirstImpossibleRow): InputError naming the database, section and case id,
+  /// with the --restart hint; nothing is written then.
   void Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections);
 
   /// The database; after Prepare.

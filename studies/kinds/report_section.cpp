@@ -63,6 +63,19 @@ std::string CsvField(const std::string& text) {
 
 // A number for the report's tables: 4 significant digits, a percentage for dimensionless
 // changes and ratios, the unit otherwise.
+// Study text as one cell of a Markdown table: '|' escaped, line breaks as spaces (either
+// would end the cell or the row and break the table).
+std::string TableCell(const std::string& text) {
+  std::string cell;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (text[k] == '|') cell += "\\|";
+    else if (text[k] == '\r' && k + 1 < text.size() && text[k + 1] == '\n') continue;  // CR LF: one space
+    else if (text[k] == '\n' || text[k] == '\r') cell += ' ';
+    else cell += text[k];
+  }
+  return cell;
+}
+
 std::string Shown(double value, const std::string& unit, ClaimComparison comparison) {
   char buffer[64];
   if (unit == "1" && comparison == ClaimComparison::change) {
@@ -315,7 +328,7 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
     if (std::find(groups.begin(), groups.end(), claim.group) == groups.end()) groups.push_back(claim.group);
   for (const auto& group : groups) {
     md << "## " << group << "\n\n| claim | paper | model | tolerance | verdict |";
-    if (second) md << " " << spec.calibrated->label << " | verdict |";
+    if (second) md << " " << TableCell(spec.calibrated->label) << " | verdict |";
     md << "\n|---|---|---|---|---|" << (second ? "---|---|" : "") << "\n";
     std::vector<std::string> reasons;
     std::vector<std::string> images;
@@ -328,8 +341,8 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
         reasons.push_back(claim.claim + ": " + (claim.why.empty() ? std::string("no reason given in the study file.") : claim.why));
         verdict += " (" + std::to_string(reasons.size()) + ")";
       }
-      md << "| " << claim.claim << " | " << Shown(claim.paper, claim.unit, claim.comparison)
-         << (claim.paper_text.empty() ? "" : " (\"" + claim.paper_text + "\")") << " | "
+      md << "| " << TableCell(claim.claim) << " | " << Shown(claim.paper, claim.unit, claim.comparison)
+         << (claim.paper_text.empty() ? "" : " (\"" + TableCell(claim.paper_text) + "\")") << " | "
          << Shown(o.model, claim.unit, claim.comparison) << " | ±"
          << (claim.comparison == ClaimComparison::change && claim.unit == "1"
                  ? Shown(o.tolerance, claim.unit, claim.comparison).substr(1)
@@ -356,7 +369,8 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
        << "/FOLDER/summary.json`.\n\n";
   md << "| claim | model | versus |\n|---|---|---|\n";
   for (const auto& claim : spec.claims)
-    md << "| " << claim.claim << " | `" << claim.model << "` | " << (claim.versus.empty() ? "" : "`" + claim.versus + "`") << " |\n";
+    md << "| " << TableCell(claim.claim) << " | `" << TableCell(claim.model) << "` | "
+       << (claim.versus.empty() ? "" : "`" + TableCell(claim.versus) + "`") << " |\n";
   return md.str();
 }
 
