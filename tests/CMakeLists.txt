@@ -121,6 +121,7 @@ clutchopt_add_test_executable(studies_tests
     driveline_upshift_section_test.cpp
     simulate_study_test.cpp
     studies_cli_test.cpp
+    studies_debris_and_messages_test.cpp
     studies_commands_end_to_end_test.cpp
     studies_doe_sampling_test.cpp
     studies_doe_section_test.cpp

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -128,16 +129,52 @@ std::string LogExcerpt(const std::string& log) {
 // Seconds a gnuplot call may take (SetPlotTimeout).
 double plot_timeout_s = kDefaultPlotTimeout_s;
 
+// The first folder at or below `folder` (symbolic links not followed) whose entries this
+// process may not delete (no write or search permission, a read-only file system), nullopt
+// when the whole tree can be removed. A root-owned result under a non-root user could be
+// moved aside but not deleted, and its `.NAME.old-PID` stayed behind after every run.
+struct Undeletable {
+  fs::path folder;
+  std::string reason;  ///< strerror of access(2), e.g. "Permission denied"
+};
+std::optional<Undeletable> FirstUndeletable(const fs::path& folder) {
+  // Emptying a folder needs write and search permission on it; an empty one goes with its parent.
+  const auto stuck = [](const fs::path& path) -> std::optional<Undeletable> {
+    std::error_code ignored;
+    if (fs::is_empty(path, ignored) || ::access(path.c_str(), W_OK | X_OK) == 0) return std::nullopt;
+    return Undeletable{path, std::strerror(errno)};
+  };
+  if (auto found = stuck(folder)) return found;
+  std::error_code error;
+  for (fs::recursive_directory_iterator it(folder, fs::directory_options::none, error), end; !error && it != end;
+       it.increment(error))
+    if (it->symlink_status().type() == fs::file_type::directory)
+      if (auto found = stuck(it->path())) return found;
+  if (error) return Undeletable{folder, error.message()};  // a folder that cannot be read cannot be emptied either
+  return std::nullopt;
+}
+
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
-// and that carry the marker. Anything else is left alone.
+// and that carry the marker. Anything else is left alone. One that cannot be deleted is
+// left whole (not half-deleted, which could remove its marker first) and reported.
 void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   std::error_code error;
   for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
     const pid_t pid = StagingPid(it->path().filename().string(), name);
     if (pid <= 0 || pid == ::getpid() || ProcessAlive(pid)) continue;
     if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) continue;
-    std::error_code ignored;
-    fs::remove_all(it->path(), ignored);
+    std::error_code failed;
+    if (const auto stuck = FirstUndeletable(it->path())) {
+      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (process %d): %s is not writable by "
+                           "this user (%s); remove it yourself\n",
+                   EscapedForMessage(Quoted(it->path())).c_str(), static_cast<int>(pid),
+                   EscapedForMessage(Quoted(stuck->folder)).c_str(), stuck->reason.c_str());
+      continue;
+    }
+    fs::remove_all(it->path(), failed);
+    if (failed)
+      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (process %d): %s; remove it yourself\n",
+                   EscapedForMessage(Quoted(it->path())).c_str(), static_cast<int>(pid), failed.message().c_str());
   }
 }
 
@@ -202,6 +239,14 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   }
   // From here to the end of the run no other run may touch this target (studies/io/output_lock.hpp).
   lock_ = std::make_unique<OutputLock>(target_, written_by);
+  // Replacing the target deletes it at the end: refused now, before any work, if that cannot
+  // be done (checked under the lock: no other run is moving it meanwhile).
+  if (fs::symlink_status(target_, error).type() == fs::file_type::directory)
+    if (const auto stuck = FirstUndeletable(target_))
+      throw InputError(what + "clutchopt could not delete the previous results in it: " + Quoted(stuck->folder) +
+                       " is not writable by this user (" + stuck->reason + "); nothing was changed; allowed: a "
+                       "folder clutchopt may replace as a whole: make it writable, remove it yourself, or choose another "
+                       "output folder");
   RemoveStaleStaging(parent, name);
   staging_ = parent / ("." + name + ".partial-" + std::to_string(::getpid()));
   const fs::file_status staged = fs::symlink_status(staging_, error);
@@ -370,8 +415,11 @@ void OutputDirectory::Commit() {
     throw std::runtime_error(what + "cannot move the new results into place: " + error.message());
   }
   committed_ = true;
-  std::error_code ignored;
-  fs::remove_all(old, ignored);
+  fs::remove_all(old, error);
+  if (error)  // checked before the work (FirstUndeletable); the folder changed since
+    std::fprintf(stderr, "clutchopt: warning: the previous results, moved aside to %s, could not be deleted: %s; delete "
+                         "that folder yourself\n",
+                 EscapedForMessage(Quoted(old)).c_str(), error.message().c_str());
 }
 
 }  // namespace clutchopt
