@@ -1,6 +1,8 @@
-// Issue 25, item 15, through the `clutchopt` executable: an output folder whose previous
-// results clutchopt could move aside but not delete (a non-root user over a root-owned
-// result) left a `.NAME.old-PID` folder behind after every run, silently.
+// Issue 25, items 15 and 17, through the `clutchopt` executable: an output folder whose
+// previous results clutchopt could move aside but not delete (a non-root user over a
+// root-owned result) left a `.NAME.old-PID` folder behind after every run, silently; the
+// messages echoed ESC sequences raw, a NUL cut them short, and an over-long name was blamed
+// on the folder ".".
 //
 // "Not deletable by this user": run as root, the test runs clutchopt as the user nobody
 // (setpriv) over a root-owned folder, as in the issue; run as another user, it takes the
@@ -108,6 +110,55 @@ TEST_CASE("a stale .old folder that cannot be deleted is reported on every run, 
     CHECK(fs::is_regular_file(s.work / old / ".clutchopt-output"));
     CHECK(fs::is_regular_file(s.work / old / "surface.csv"));
   }
+}
+
+TEST_CASE("issue 25: control characters and NUL in messages are shown escaped, whole", "[reliability][messages]") {
+  CliScratch s("messages");
+  // A NUL and an ESC sequence in a study's string: the message goes on after the NUL, the
+  // ESC is shown as \x1B, not sent to the terminal.
+  WriteTextFile(s.work / "study.toml",
+                "name = \"sizing\"\n[[doe]]\nname = \"d\"\nmethod = \"sob\\u0000ol\\u001b[31m\"\nsamples = 4\n"
+                "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 } ]\n"
+                "outputs = [\"min_fail_safe_margin_N\"]\n");
+  const auto before = s.Snapshot();
+  const CliRun run = s.Cli("run study.toml");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: study.toml:4: doe[1].method: unknown method 'sob\\x00ol\\x1B[31m'"));
+  CHECK(run.err.find('\x1b') == std::string::npos);
+  CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+  // ESC on the command line: in a --set value, and in an output folder's name (refused: a
+  // control character in a folder name is never meant).
+  const CliRun set = s.Cli("params --set 'spring.preload=1\x1b[2J'");
+  CHECK(set.exit_code == 2);
+  CHECK_THAT(set.err, Catch::Contains("1\\x1B[2J"));
+  CHECK(set.err.find('\x1b') == std::string::npos);
+  const CliRun out = s.Cli(kSurface + " --out 'maps\x1b[31m'");
+  CHECK(out.exit_code == 2);
+  CHECK(out.err == "clutchopt: error: output folder 'maps\\x1B[31m': the name holds a control character (byte 5); choose "
+                   "another name\n");
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("issue 25: an over-long output name is blamed on the component at fault with its limit", "[reliability][messages]") {
+  CliScratch s("messages");
+  const auto before = s.Snapshot();
+  const std::string long_name(250, 'a');
+  const CliRun name = s.Cli(kSurface + " --out " + long_name);
+  CHECK(name.exit_code == 2);
+  CHECK(name.err == "clutchopt: error: output folder '" + std::string(40, 'a') + "...' (250 bytes): the folder name '" +
+                        std::string(40, 'a') + "...' (250 bytes) is too long; allowed at most 238 bytes (its staging folder "
+                        "beside it, .NAME.partial-PID, must fit the file system's 255-byte name limit)\n");
+  const std::string long_component(300, 'b');
+  const CliRun component = s.Cli(kSurface + " --out results/" + long_component + "/maps");
+  CHECK(component.exit_code == 2);
+  CHECK(component.err == "clutchopt: error: output folder 'results/" + std::string(32, 'b') + "...' (313 bytes): the path "
+                             "component '" + std::string(40, 'b') + "...' (300 bytes) is longer than the file system's name "
+                             "limit; allowed at most 255 bytes per component\n");
+  // 238 bytes is still a name clutchopt can write.
+  CHECK(s.Cli(kSurface + " --out " + std::string(238, 'c')).exit_code == 0);
+  CHECK(fs::is_regular_file(s.work / std::string(238, 'c') / "surface.csv"));
+  fs::remove_all(s.work / std::string(238, 'c'));
+  CHECK(s.Snapshot() == before);
 }
 
 }  // namespace studies_debris_and_messages_test

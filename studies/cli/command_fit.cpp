@@ -78,15 +78,15 @@ void RegisterFitCommand(CLI::App& app) {
     OutputDirectory out(o->out.empty() ? "results/fit_" + spec.name : o->out, "clutchopt fit", {o->data});
     const Json summary = RunFit(spec, out);
     out.Commit();
-    std::fprintf(stderr, "clutchopt: %s, RMSE %.4g N, R^2 %.6f, AIC %.6g (%s)\n", summary["description"].get<std::string>().c_str(),
+    std::fprintf(stderr, "clutchopt: %s, RMSE %.4g N, R^2 %.6f, AIC %.6g (%s)\n", MessageText(summary["description"].get<std::string>()).c_str(),
                  summary["rmse_N"].is_number() ? summary["rmse_N"].get<double>() : NAN,
                  summary["r_squared"].is_number() ? summary["r_squared"].get<double>() : NAN,
                  summary["aic"].is_number() ? summary["aic"].get<double>() : NAN, summary["status"].get<std::string>().c_str());
-    for (const auto& warning : summary["warnings"]) std::fprintf(stderr, "clutchopt: note: %s\n", warning.get<std::string>().c_str());
-    std::fprintf(stderr, "clutchopt: wrote %s/{summary.json,curve.csv,points.csv,fit.gp,fit.png,fit.svg%s}\n", out.target().c_str(),
+    for (const auto& warning : summary["warnings"]) std::fprintf(stderr, "clutchopt: note: %s\n", MessageText(warning.get<std::string>()).c_str());
+    std::fprintf(stderr, "clutchopt: wrote %s/{summary.json,curve.csv,points.csv,fit.gp,fit.png,fit.svg%s}\n", MessageText(out.target().string()).c_str(),
                  spec.compare ? ",compare.csv" : "");
     if (const std::string why = UnsuccessfulSectionReason(summary); !why.empty()) {
-      std::fprintf(stderr, "clutchopt: %s; exit code 3 (a study refuses this fit as diaphragm_fit)\n", why.c_str());
+      std::fprintf(stderr, "clutchopt: %s; exit code 3 (a study refuses this fit as diaphragm_fit)\n", MessageText(why).c_str());
       throw CLI::RuntimeError(3);
     }
   });

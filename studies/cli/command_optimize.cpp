@@ -12,6 +12,7 @@
 #include "studies/io/json.hpp"
 #include "studies/kinds/optimize_section.hpp"
 #include "studies/study_runner.hpp"
+#include "studies/io/text.hpp"
 
 namespace clutchopt {
 
@@ -52,18 +53,18 @@ void RegisterOptimizeCommand(CLI::App& app) {
     for (const auto& section : summary["sections"]) {
       if (section.value("kind", "") != "optimize") continue;
       const bool feasible = section.value("feasible", false);
-      std::fprintf(stderr, "clutchopt: %s: %s; objective %.6g %s (start %.6g)%s\n", section["name"].get<std::string>().c_str(),
+      std::fprintf(stderr, "clutchopt: %s: %s; objective %.6g %s (start %.6g)%s\n", MessageText(section["name"].get<std::string>()).c_str(),
                    section["status"].get<std::string>().c_str(), section["objective"].get<double>(),
                    section["results"][0]["objective_unit"].get<std::string>().c_str(),
                    section["objective_at_start"].get<double>(),
                    section.value("solvers_agree", true) ? "" : "; WARNING: the solvers disagree");
       if (!feasible) ++infeasible;
     }
-    std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", folder.c_str());
+    std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", MessageText(folder).c_str());
     if (infeasible > 0)
       std::fprintf(stderr, "clutchopt: %d section(s) INFEASIBLE: see most_violated in summary.json\n", infeasible);
     for (const std::string& section : outcome.requirements_not_met)
-      if (section.find("INFEASIBLE") == std::string::npos) std::fprintf(stderr, "clutchopt: %s\n", section.c_str());
+      if (section.find("INFEASIBLE") == std::string::npos) std::fprintf(stderr, "clutchopt: %s\n", MessageText(section).c_str());
     if (infeasible > 0 || !outcome.requirements_not_met.empty() || outcome.failed_cases > 0) throw CLI::RuntimeError(3);
   });
 }

@@ -35,7 +35,7 @@ void RegisterQuasiStaticCommand(CLI::App& app) {
     if (!number) throw InputError("--at " + variable + ": '" + at->substr(equals + 1) + "' is not a finite number");
     Json result = QuasiStaticJson(resolved.params, variable, *number, "--at ");
     for (const auto& warning : result.value("warnings", Json::array()))
-      std::fprintf(stderr, "clutchopt: warning: %s\n", warning.get<std::string>().c_str());
+      std::fprintf(stderr, "clutchopt: warning: %s\n", MessageText(warning.get<std::string>()).c_str());
     if (*with_parameters) result["parameters"] = ParametersToJson(resolved);
     std::cout << result.dump(2) << '\n';
   });

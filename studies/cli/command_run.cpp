@@ -13,6 +13,7 @@
 #include "studies/engine/cluster.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/study_runner.hpp"
+#include "studies/io/text.hpp"
 
 namespace clutchopt {
 
@@ -55,8 +56,8 @@ void RegisterRunCommand(CLI::App& app) {
     const StudyOutcome outcome = RunStudyWithOutcome(*options);
     options->cluster = nullptr;
     cluster.reset();
-    std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", outcome.folder.c_str());
-    for (const auto& why : outcome.requirements_not_met) std::fprintf(stderr, "clutchopt: not met: %s\n", why.c_str());
+    std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", MessageText(outcome.folder).c_str());
+    for (const auto& why : outcome.requirements_not_met) std::fprintf(stderr, "clutchopt: not met: %s\n", MessageText(why).c_str());
     for (const auto& folder : outcome.plots_not_drawn)
       std::fprintf(stderr, "clutchopt: %s: no case is done, so no plot was drawn (a note %s/*.no-plot.txt for each)\n",
                    folder.c_str(), folder.c_str());

@@ -48,7 +48,7 @@ void RegisterSimulateCommand(CLI::App& app) {
     const Json summary = RunSimulation(spec, resolved, out);
     out.Commit();
     for (const auto& variant : summary["variants"]) {
-      std::fprintf(stderr, "clutchopt: %s: final Fn %.1f N at %.3f mm", variant["label"].get<std::string>().c_str(),
+      std::fprintf(stderr, "clutchopt: %s: final Fn %.1f N at %.3f mm", MessageText(variant["label"].get<std::string>()).c_str(),
                    variant["final"]["normal_force_N"].get<double>(), variant["final"]["piston_travel_mm"].get<double>());
       for (const auto& m : variant["manoeuvres"])
         if (!m["t90_s"].is_null()) std::fprintf(stderr, "; t90 %.1f ms", 1e3 * m["t90_s"].get<double>());

@@ -74,27 +74,28 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& done) {  // --help, --version
     return app.exit(done);
   } catch (const clutchopt::StopRequested& stop) {  // the exit code of a process ended by the signal, as shells report it
-    std::fprintf(stderr, "clutchopt: %s\n", stop.what());
+    std::fprintf(stderr, "clutchopt: %s\n", clutchopt::MessageText(stop.what()).c_str());
     return 128 + stop.signal();
   } catch (const CLI::RuntimeError& error) {  // a command's own exit code, e.g. 3
     return error.get_exit_code();
   } catch (const CLI::ParseError& error) {  // CLI11's own codes are 104-109: a bad command line is bad input
-    std::fprintf(stderr, "clutchopt: error: %s (see clutchopt --help)\n", error.what());
+    std::fprintf(stderr, "clutchopt: error: %s (see clutchopt --help)\n", clutchopt::MessageText(error.what()).c_str());
     return 2;
-  } catch (const clutchopt::InputError& error) {
+  } catch (const clutchopt::InputError& error) {  // made safe to print when constructed
     std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
     return 2;
   } catch (const std::filesystem::filesystem_error& error) {
     std::string paths = error.path1().empty() ? "" : " '" + error.path1().string() + "'";
     if (!error.path2().empty()) paths += " -> '" + error.path2().string() + "'";
-    std::fprintf(stderr, "clutchopt: error: file system:%s: %s; earlier results are left as they were\n", paths.c_str(),
+    std::fprintf(stderr, "clutchopt: error: file system:%s: %s; earlier results are left as they were\n",
+                 clutchopt::MessageText(paths).c_str(),
                  error.code().message().c_str());
     return 1;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "clutchopt: error: out of memory; earlier results are left as they were\n");
     return 1;
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
+    std::fprintf(stderr, "clutchopt: error: %s\n", clutchopt::MessageText(error.what()).c_str());
     return 1;
   }
   // What a command printed is its result (params, quasi-static): a full disk or a closed

@@ -1,15 +1,21 @@
 // The one error type for bad user input (parameter files, study files, --set, data).
-// Its message is complete: "FILE:LINE: FIELD: what is wrong; allowed RANGE".
+// Its message is complete: "FILE:LINE: FIELD: what is wrong; allowed RANGE", on one line.
 #pragma once
 
 #include <stdexcept>
 #include <string>
 
+#include "studies/io/text.hpp"
+
 namespace clutchopt {
 
+/// The message is made safe to print when the error is made (MessageText): control
+/// characters and bytes that are not UTF-8 as \xNN, so that a NUL from a file does not cut the
+/// message short and an ESC does not reach the terminal.
 class InputError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit InputError(const std::string& what) : std::runtime_error(MessageText(what)) {}
+  explicit InputError(const char* what) : std::runtime_error(MessageText(what)) {}
 };
 
 /// "file:line: " or "file: " when the line is unknown (0).

@@ -178,6 +178,49 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   }
 }
 
+// The longest entry a run adds beside its target NAME: ".NAME.partial-PID" with a PID of up
+// to 7 digits (Linux's PID_MAX_LIMIT, 4194304), 17 bytes more than NAME.
+constexpr std::size_t kStagingExtraBytes = 17;
+// Room kept below PATH_MAX (4096) for what a run writes inside its target: a section folder
+// (up to 200 bytes), a calibrated report's sub-folders and the file names.
+constexpr std::size_t kInsideBytes = 512;
+
+// "'first 40 bytes...' (N bytes)" of a long name, for messages.
+std::string LongNameExcerpt(const std::string& name) {
+  return "'" + EscapedForMessage(name.substr(0, 40)) + (name.size() > 40 ? "..." : "") + "' (" + std::to_string(name.size()) +
+         " bytes)";
+}
+
+// Refuses (InputError) a target whose path the file system cannot hold, naming the component
+// at fault: a component over the name limit (NAME_MAX of the nearest existing folder, 255 on
+// Linux's file systems), a folder name too long for its staging folder beside it, or a path
+// too long for the files inside. (mkdir's "File name too long" blamed the folder '.'.)
+void CheckPathLengths(const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  fs::path existing = fs::absolute(parent);
+  std::error_code error;
+  while (!fs::is_directory(existing, error) && existing.has_parent_path() && existing != existing.parent_path())
+    existing = existing.parent_path();
+  long name_max = ::pathconf(existing.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = 255;
+  const std::string what = "output folder " + (target.string().size() > 80 ? LongNameExcerpt(target.string()) : Quoted(target));
+  for (const auto& component : target)
+    if (component.string().size() > static_cast<std::size_t>(name_max))
+      throw InputError(what + ": the path component " + LongNameExcerpt(component.string()) +
+                       " is longer than the file system's name limit; allowed at most " + std::to_string(name_max) +
+                       " bytes per component");
+  const std::string name = target.filename().string();
+  if (name.size() + kStagingExtraBytes > static_cast<std::size_t>(name_max))
+    throw InputError(what + ": the folder name " + LongNameExcerpt(name) + " is too long; allowed at most " +
+                     std::to_string(name_max - static_cast<long>(kStagingExtraBytes)) +
+                     " bytes (its staging folder beside it, .NAME.partial-PID, must fit the file system's " +
+                     std::to_string(name_max) + "-byte name limit)");
+  const std::size_t path_limit = 4095 - kInsideBytes - kStagingExtraBytes;
+  if (target.string().size() > path_limit)
+    throw InputError(what + ": the path is " + std::to_string(target.string().size()) + " bytes; allowed at most " +
+                     std::to_string(path_limit) + " (the files written inside must stay below the 4096-byte path limit)");
+}
+
 }  // namespace
 
 void SetPlotTimeout(double seconds) { plot_timeout_s = seconds; }
@@ -218,6 +261,11 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   if (const std::size_t at = FirstInvalidUtf8(target_.string()); at != std::string::npos)
     throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name is not valid UTF-8 (byte " +
                      std::to_string(at + 1) + "); summary.json records it as UTF-8 text: choose another name");
+  for (std::size_t k = 0; k < target_.string().size(); ++k)
+    if (const unsigned char c = static_cast<unsigned char>(target_.string()[k]); c < 0x20 || c == 0x7F)
+      throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name holds a control character (byte " +
+                       std::to_string(k + 1) + "); choose another name");
+  CheckPathLengths(target_);
   const std::string what = "output folder " + Quoted(target_) + ": ";
   const std::string rule = "; clutchopt replaces only folders it wrote (marked with " + std::string(kOutputMarkerName) +
                            ") or empty folders: choose another output folder or remove it yourself";

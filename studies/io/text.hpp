@@ -54,6 +54,46 @@ inline std::string EscapedForMessage(const std::string& text) {
   return out;
 }
 
+/// `text` safe to print on a terminal as one line: control characters (bytes below 0x20, DEL,
+/// the C1 controls U+0080..U+009F, among them ESC and CSI, which start terminal escape
+/// sequences), NUL and bytes that are not valid UTF-8 are written as \xNN; printable ASCII
+/// and valid UTF-8 (units such as "µ", "±") stay as they are. Every message the CLI prints
+/// goes through it; InputError applies it when constructed, so that a NUL inside a message
+/// does not cut it short (what() is a C string).
+inline std::string MessageText(const std::string& text) {
+  std::string out;
+  auto escape = [&](unsigned char c) {
+    char buffer[8];
+    std::snprintf(buffer, sizeof buffer, "\\x%02X", c);
+    out += buffer;
+  };
+  for (std::size_t k = 0; k < text.size();) {
+    const unsigned char c = static_cast<unsigned char>(text[k]);
+    if (c >= 0x20 && c < 0x7F) {
+      out += static_cast<char>(c);
+      ++k;
+      continue;
+    }
+    if (c < 0x80) {  // C0 control or DEL
+      escape(c);
+      ++k;
+      continue;
+    }
+    const std::string rest = text.substr(k, 4);
+    const std::size_t bad = FirstInvalidUtf8(rest);
+    const std::size_t length = c >= 0xF0 ? 4 : c >= 0xE0 ? 3 : 2;
+    const bool c1 = c == 0xC2 && k + 1 < text.size() && static_cast<unsigned char>(text[k + 1]) < 0xA0;
+    if ((bad != std::string::npos && bad < length) || c1) {
+      escape(c);
+      ++k;
+      continue;
+    }
+    out += text.substr(k, length);
+    k += length;
+  }
+  return out;
+}
+
 /// "'…old…' -> '…new…'" for the first line where two texts differ, for messages such as
 /// --resume's "its cases changed since the recorded run": each side is cut to a window
 /// around the first differing character (up to 40 bytes before it, 80 after), so a long
