@@ -112,6 +112,45 @@ TEST_CASE("kill -9 mid-study then --resume records every case once with the unin
   fs::remove_all(folder);
 }
 
+// Issue 25, item 5: SIGTERM while the engine evaluates cases (not only while plotting) stops
+// between cases, commits what is done and says how to continue; --resume then evaluates only
+// the rest and gives the uninterrupted run.
+TEST_CASE("SIGTERM between engine cases commits the cases done and --resume continues from them", "[engine_cli][signals]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_sigterm");
+  const fs::path log = folder / "log.txt";
+  engine_test::WriteText(folder / "reference.toml", Study("reference", "scale = 1.5\n", 200));
+  REQUIRE(engine_test::Run(RunArgs("reference.toml", "reference", {"--jobs", "1"}), folder, log) == 0);
+
+  // 200 cases of 50 ms on one thread (10 s); the first batch is committed after about 1 s.
+  engine_test::WriteText(folder / "study.toml", Study("first", "scale = 1.5\nsleep_s = 0.05\n", 200));
+  const pid_t child = engine_test::Spawn(RunArgs("study.toml", "out", {"--jobs", "1"}), folder, log);
+  const fs::path work_database = folder / ".out.cases" / "cases.sqlite";
+  for (int k = 0; k < 4000 && CommittedRows(work_database) == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  REQUIRE(::kill(child, SIGTERM) == 0);
+  const int status = engine_test::Wait(child);
+  const std::string err = engine_test::ReadText(log);
+  INFO(err);
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
+  const long committed = CommittedRows(work_database);
+  REQUIRE(committed > 0);
+  REQUIRE(committed < 200);  // stopped between cases, not at the end
+  CHECK_THAT(err, Catch::EndsWith("clutchopt: stopped by SIGTERM in section 'slow': " + std::to_string(committed) +
+                                  " case(s) evaluated by this run are kept in the case database; nothing was replaced: "
+                                  "continue with the same command and --resume\n"));
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.path().filename().string().starts_with(".out.")) left.push_back(entry.path().filename().string());
+  CHECK(left == std::vector<std::string>{".out.cases"});  // no staging folder, no lock file
+  CHECK_FALSE(fs::exists(folder / "out"));
+
+  REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume", "--jobs", "2"}), folder, log) == 0);
+  CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  CHECK(engine_test::ReadText(folder / "out" / "summary.json").find("\"evaluated_cases\": " + std::to_string(200 - committed)) !=
+        std::string::npos);
+  fs::remove_all(folder);
+}
+
 TEST_CASE("kill -9 while the database is created then --resume gives the uninterrupted run", "[engine_cli]") {
   const fs::path folder = engine_test::MakeTempFolder("engine_kill_creation");
   const fs::path log = folder / "log.txt";

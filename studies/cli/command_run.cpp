@@ -12,6 +12,7 @@
 #include "studies/cli/commands.hpp"
 #include "studies/engine/cluster.hpp"
 #include "studies/io/input_error.hpp"
+#include "studies/io/stop_request.hpp"
 #include "studies/study_runner.hpp"
 #include "studies/io/text.hpp"
 
@@ -53,7 +54,23 @@ void RegisterRunCommand(CLI::App& app) {
       cluster.reset();
       std::_Exit(exit_code);
     }
-    const StudyOutcome outcome = RunStudyWithOutcome(*options);
+    StudyOutcome outcome;
+    try {
+      outcome = RunStudyWithOutcome(*options);
+    } catch (const std::exception& error) {
+      if (!cluster->distributed()) throw;
+      // Under mpiexec, ending the job while worker ranks hold cases (a stop or an error during
+      // a round) is MPI_Abort, in the cluster's destructor, before main() could say why: say it
+      // here, once, and end the job with the exit code main() would give.
+      const auto* stop = dynamic_cast<const StopRequested*>(&error);
+      const int exit_code = stop ? 128 + stop->signal() : dynamic_cast<const InputError*>(&error) ? 2 : 1;
+      std::fprintf(stderr, stop ? "clutchopt: %s\n" : "clutchopt: error: %s\n", MessageText(error.what()).c_str());
+      std::fflush(stderr);
+      options->cluster = nullptr;
+      cluster->StopWorkers(exit_code);
+      cluster.reset();
+      std::exit(exit_code);
+    }
     options->cluster = nullptr;
     cluster.reset();
     std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", MessageText(outcome.folder).c_str());

@@ -126,12 +126,12 @@ Cluster::~Cluster() {
 #endif
 }
 
-void Cluster::StopWorkers() {
+void Cluster::StopWorkers([[maybe_unused]] int abort_code) {
 #ifdef CLUTCHOPT_HAVE_MPI
   if (stopped_ || !initialised_ || rank_ != 0) return;
   stopped_ = true;
   for (int worker = 1; worker < size_; ++worker)
-    if (busy(worker)) PMPI_Abort(MPI_COMM_WORLD, 1);  // an error interrupted a round; no clean way out
+    if (busy(worker)) PMPI_Abort(MPI_COMM_WORLD, abort_code);  // an error interrupted a round; no clean way out
   for (int worker = 1; worker < size_; ++worker) Send({}, worker, kStop);
 #endif
 }

@@ -45,8 +45,9 @@ class Cluster {
   /// Receives one worker's results if a message is waiting (non-blocking); true when it did.
   bool PollResults(int& worker, std::vector<CaseRecord>& records);
   bool busy(int worker) const { return busy_[static_cast<std::size_t>(worker)]; }
-  /// Sends kStop to every worker (idempotent); MPI_Abort if one is busy.
-  void StopWorkers();
+  /// Sends kStop to every worker (idempotent); MPI_Abort with `abort_code` (the job's exit
+  /// code) if one is busy.
+  void StopWorkers(int abort_code = 1);
 
   // Workers.
   /// Blocks for the next message: true with work, false on kStop.
