@@ -374,6 +374,10 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
     ::_exit(errno == ENOENT ? 127 : 126);
   }
   ::setpgid(child, child);  // as in the child: whichever runs first, the group exists before a kill
+  const auto stopped_while_plotting = [&](int signal) {
+    return StopRequested(signal, "stopped by " + SignalName(signal) + " while plotting into " + Quoted(target_) + "; " +
+                                     WhatIsKept(target_));
+  };
   auto end_group = [&] {
     ::kill(-child, SIGKILL);
     int ignored = 0;
@@ -393,8 +397,7 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
     }
     if (const int signal = StopSignal()) {
       end_group();
-      throw StopRequested(signal, "stopped by " + SignalName(signal) + " while plotting into " + Quoted(target_) + "; " +
-                                      WhatIsKept(target_));
+      throw stopped_while_plotting(signal);
     }
     const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (elapsed_s >= plot_timeout_s) {
@@ -406,11 +409,12 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
     std::this_thread::sleep_for(pause);
     pause = std::min(pause * 2, std::chrono::milliseconds(50));
   }
-  // A gnuplot ended by SIGINT (sent to it directly; Ctrl-C at the terminal reaches clutchopt,
-  // handled above) is the user's stop too, not a gnuplot failure.
+  // A stop that came while gnuplot ran is one while plotting, also when gnuplot ended before
+  // the next poll. A gnuplot ended by SIGINT (sent to it directly; Ctrl-C at the terminal
+  // reaches clutchopt) is the user's stop too, not a gnuplot failure.
+  if (const int signal = StopSignal()) throw stopped_while_plotting(signal);
   if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
-    throw StopRequested(SIGINT, "stopped by SIGINT while plotting into " + Quoted(target_) + "; " + WhatIsKept(target_));
-  StopIfRequested(target_);
+    throw stopped_while_plotting(SIGINT);
   if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
     throw std::runtime_error("cannot plot " + named + ": gnuplot was not found on PATH (is gnuplot installed?); " +
                              WhatIsKept(target_));
