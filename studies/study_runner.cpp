@@ -233,7 +233,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       if (k == sections.size())
         throw InputError(options.study_file + ": --resume: section '" + folder +
                          "' of the recorded run is no longer in the study; undo the change or use --restart to "
-                         "discard the recorded cases (" + database->work_folder().string() + ")");
+                         "discard the recorded cases (" + database->recorded_file().string() + ")");
       if (signature != infos[k].signature)
         throw InputError(sections[k].context.Where(nullptr) + sections[k].context.path + " ('" + folder +
                          "'): --resume: its cases changed since the recorded run (" +
@@ -282,7 +282,17 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       case_engine.FinishSection(infos[k]);
       std::int64_t failed = 0;
       for (const auto& record : records) failed += record.done ? 0 : 1;
+      // No case done: gnuplot refuses empty data. The tables are written; every plot is a note.
+      const bool none_done = failed == static_cast<std::int64_t>(records.size());
+      if (none_done)
+        out.SkipPlots("no case of section '" + section.folder + "' is done (all " + std::to_string(failed) +
+                      " failed; their errors are in the study's cases.sqlite)");
       result = kind.WriteProducts(section.spec, params, records, out, section.folder);
+      if (none_done) {
+        out.SkipPlots("");
+        result["plots_not_drawn"] = {{"reason", "no case is done"}, {"notes", out.TakePlotNotes()}};
+        outcome.plots_not_drawn.push_back(section.folder);
+      }
       result["cases"] = records.size();
       result["failed_cases"] = failed;
       result["evaluated_cases"] = case_engine.evaluated() - evaluated_before;

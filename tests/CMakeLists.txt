@@ -146,6 +146,7 @@ clutchopt_add_test_executable(studies_tests
     driveline_upshift_section_test.cpp
     simulate_study_test.cpp
     studies_cli_test.cpp
+    studies_debris_and_messages_test.cpp
     studies_commands_end_to_end_test.cpp
     studies_doe_section_test.cpp
     studies_engine_cli_test.cpp
@@ -156,10 +157,12 @@ clutchopt_add_test_executable(studies_tests
     studies_optimum_surface_test.cpp
     studies_output_lock_test.cpp
     studies_parameter_file_test.cpp
+    studies_plot_failures_test.cpp
     studies_pareto_front_dominance_test.cpp
     studies_pareto_section_test.cpp
     studies_quasi_static_section_test.cpp
     studies_reliability_test.cpp
+    studies_resume_refusals_test.cpp
     studies_report_section_test.cpp
     studies_signals_test.cpp
     studies_robust_section_test.cpp

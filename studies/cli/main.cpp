@@ -2,6 +2,7 @@
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <exception>
 #include <filesystem>
@@ -14,9 +15,31 @@
 #include "studies/cli/commands.hpp"
 #include "studies/cli/decimal_options.hpp"
 #include "studies/io/input_error.hpp"
+#include "studies/io/decimal_number.hpp"
 #include "studies/io/input_files.hpp"
+#include "studies/io/output_directory.hpp"
 #include "studies/io/stop_request.hpp"
+#include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
+
+namespace {
+
+// CLUTCHOPT_PLOT_TIMEOUT_S: seconds one gnuplot call may take (studies/io/output_directory.hpp);
+// unset: the default. Throws InputError for anything but a decimal number in range.
+void ReadPlotTimeout() {
+  const char* text = std::getenv(clutchopt::kPlotTimeoutVariable);
+  if (!text) return;
+  constexpr double kMin_s = 0.01, kMax_s = 86400.0;
+  const auto seconds = clutchopt::ParseDecimalNumber(text);
+  if (!seconds || *seconds < kMin_s || *seconds > kMax_s)
+    throw clutchopt::InputError(std::string("environment variable ") + clutchopt::kPlotTimeoutVariable + ": '" +
+                                clutchopt::EscapedForMessage(text) + "' is not a number of seconds in range; allowed: " +
+                                clutchopt::FormatNumber(kMin_s) + " to " + clutchopt::FormatNumber(kMax_s) +
+                                " s (unset: " + clutchopt::FormatNumber(clutchopt::kDefaultPlotTimeout_s) + " s)");
+  clutchopt::SetPlotTimeout(*seconds);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   // A closed progress or output stream (`clutchopt run ... 2>&1 | head -1`) must not stop
@@ -28,6 +51,8 @@ int main(int argc, char** argv) {
   clutchopt::InstallStopHandlers();
   CLI::App app{"clutchopt: design optimisation of force-aided lever clutch actuators (Liu et al. 2017)"};
   app.set_version_flag("--version", clutchopt::kVersion);
+  app.footer(std::string("Environment: ") + clutchopt::kPlotTimeoutVariable +
+             "=SECONDS bounds each gnuplot call (default 600 s; docs/reliability.md).");
   app.require_subcommand(1);
   clutchopt::RegisterParamsCommand(app);
   clutchopt::RegisterQuasiStaticCommand(app);
@@ -46,31 +71,33 @@ int main(int argc, char** argv) {
   // output folder holding one is replaced (studies/io/input_files.hpp).
   const clutchopt::InputFileLog input_files;
   try {
+    ReadPlotTimeout();
     app.parse(argc, argv);
   } catch (const CLI::Success& done) {  // --help, --version
     return app.exit(done);
   } catch (const clutchopt::StopRequested& stop) {  // the exit code of a process ended by the signal, as shells report it
-    std::fprintf(stderr, "clutchopt: %s\n", stop.what());
+    std::fprintf(stderr, "clutchopt: %s\n", clutchopt::MessageText(stop.what()).c_str());
     return 128 + stop.signal();
   } catch (const CLI::RuntimeError& error) {  // a command's own exit code, e.g. 3
     return error.get_exit_code();
   } catch (const CLI::ParseError& error) {  // CLI11's own codes are 104-109: a bad command line is bad input
-    std::fprintf(stderr, "clutchopt: error: %s (see clutchopt --help)\n", error.what());
+    std::fprintf(stderr, "clutchopt: error: %s (see clutchopt --help)\n", clutchopt::MessageText(error.what()).c_str());
     return 2;
-  } catch (const clutchopt::InputError& error) {
+  } catch (const clutchopt::InputError& error) {  // made safe to print when constructed
     std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
     return 2;
   } catch (const std::filesystem::filesystem_error& error) {
     std::string paths = error.path1().empty() ? "" : " '" + error.path1().string() + "'";
     if (!error.path2().empty()) paths += " -> '" + error.path2().string() + "'";
-    std::fprintf(stderr, "clutchopt: error: file system:%s: %s; earlier results are left as they were\n", paths.c_str(),
+    std::fprintf(stderr, "clutchopt: error: file system:%s: %s; earlier results are left as they were\n",
+                 clutchopt::MessageText(paths).c_str(),
                  error.code().message().c_str());
     return 1;
   } catch (const std::bad_alloc&) {
     std::fprintf(stderr, "clutchopt: error: out of memory; earlier results are left as they were\n");
     return 1;
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
+    std::fprintf(stderr, "clutchopt: error: %s\n", clutchopt::MessageText(error.what()).c_str());
     return 1;
   }
   // What a command printed is its result (params, quasi-static): a full disk or a closed

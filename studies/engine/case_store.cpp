@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -18,12 +19,18 @@ namespace {
 // The fixed columns of `cases`, before the sections' own.
 const char* const kFixedColumns[] = {"section", "case_id", "status", "error", "seconds", "worker"};
 
+// The file of a connection's main database, for messages.
+std::filesystem::path FileOf(sqlite3* db) {
+  const char* file = sqlite3_db_filename(db, "main");
+  return file ? std::filesystem::path(file) : std::filesystem::path("cases.sqlite");
+}
+
 // A prepared statement that finalizes itself.
 class Statement {
  public:
   Statement(sqlite3* db, const std::string& sql) : db_(db) {
     if (sqlite3_prepare_v2(db, sql.c_str(), -1, &statement_, nullptr) != SQLITE_OK)
-      throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db)) + " in: " + sql);
+      throw CaseStoreError(FileOf(db), sqlite3_errmsg(db), sql);
   }
   ~Statement() { sqlite3_finalize(statement_); }
   Statement(const Statement&) = delete;
@@ -40,7 +47,7 @@ class Statement {
     const int status = sqlite3_step(statement_);
     if (status == SQLITE_ROW) return true;
     if (status == SQLITE_DONE) return false;
-    throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db_)));
+    throw CaseStoreError(FileOf(db_), sqlite3_errmsg(db_), sqlite3_sql(statement_) ? sqlite3_sql(statement_) : "");
   }
   void Reset() {
     sqlite3_reset(statement_);
@@ -56,7 +63,7 @@ class Statement {
 
  private:
   void Check(int status) const {
-    if (status != SQLITE_OK) throw std::runtime_error("cases.sqlite: " + std::string(sqlite3_errmsg(db_)));
+    if (status != SQLITE_OK) throw CaseStoreError(FileOf(db_), sqlite3_errmsg(db_), "");
   }
   sqlite3* db_;
   sqlite3_stmt* statement_ = nullptr;
@@ -77,13 +84,28 @@ std::string UtcNow() {
 
 }  // namespace
 
+CaseStoreError::CaseStoreError(const std::filesystem::path& file, const std::string& reason, const std::string& statement)
+    : std::runtime_error(file.string() + ": SQLite: " + reason + (statement.empty() ? "" : " (in: " + statement.substr(0, 80) +
+                         (statement.size() > 80 ? "..." : "") + ")") +
+                         "; what was committed before stays in it: continue with --resume once the cause is "
+                         "fixed, or discard the recorded cases with --restart"),
+      reason_(reason) {}
+
 std::string QuoteIdentifier(const std::string& name) {
   std::string quoted = "\"";
   for (const char c : name) quoted += (c == '"') ? std::string("\"\"") : std::string(1, c);
   return quoted + "\"";
 }
 
-CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) { Open(); }
+CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) {
+  try {
+    Open();
+  } catch (...) {  // a file that is not a database fails after the connection is open: no destructor runs
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw;
+  }
+}
 
 CaseStore::CaseStore(const std::filesystem::path& file, Deferred) : file_(file) {}
 
@@ -123,7 +145,7 @@ void CaseStore::Open() {
     const std::string message = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
     db_ = nullptr;
-    throw std::runtime_error("cannot open " + file_.string() + ": " + message);
+    throw CaseStoreError(file_, "cannot open the database: " + message, "");
   }
   sqlite3_busy_timeout(db_, 10000);  // a reader (sqlite3, pandas) may hold a lock briefly
   // WAL: readers do not block the writer; synchronous=NORMAL: a committed transaction
@@ -167,7 +189,7 @@ void CaseStore::Close() {
   const int status = sqlite3_wal_checkpoint_v2(db_, nullptr, SQLITE_CHECKPOINT_TRUNCATE, &log_frames, &checkpointed);
   if (status != SQLITE_OK) {
     const std::string message = sqlite3_errmsg(db_);
-    throw std::runtime_error(file_.string() + ": the final checkpoint failed: " + message);
+    throw CaseStoreError(file_, "the final checkpoint failed: " + message, "");
   }
   // Back to a rollback journal: a finished cases.sqlite in WAL mode made every reader
   // create -wal and -shm files beside it, and a reader without write permission failed
@@ -176,7 +198,7 @@ void CaseStore::Close() {
   if (sqlite3_exec(db_, "PRAGMA journal_mode=DELETE", nullptr, nullptr, &error) != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    throw std::runtime_error(file_.string() + ": cannot leave WAL mode: " + message);
+    throw CaseStoreError(file_, "cannot leave WAL mode: " + message, "PRAGMA journal_mode=DELETE");
   }
   sqlite3_close(db_);
   db_ = nullptr;
@@ -187,7 +209,7 @@ void CaseStore::Execute(const std::string& sql) const {
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
     const std::string message = error ? error : "unknown error";
     sqlite3_free(error);
-    throw std::runtime_error(file_.string() + ": " + message + " in: " + sql);
+    throw CaseStoreError(file_, message, sql);
   }
 }
 
@@ -280,6 +302,77 @@ std::int64_t CaseStore::CaseRowCount() const {
   Statement select(db_, "SELECT count(*) FROM cases");
   select.Step();
   return select.Integer(0);
+}
+
+std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<SectionInfo>& sections,
+                                                           const std::map<std::string, std::string>& recorded) const {
+  WaitUntilReady();
+  std::set<std::string> existing;
+  {
+    Statement info(db_, "PRAGMA table_info(cases)");
+    while (info.Step()) existing.insert(info.Text(1));
+  }
+  // Rows of sections the study does not have (or whose signature is not recorded).
+  {
+    Statement select(db_, "SELECT section, min(case_id) FROM cases GROUP BY section ORDER BY section");
+    while (select.Step()) {
+      const std::string section = select.Text(0);
+      const bool known = std::any_of(sections.begin(), sections.end(), [&](const SectionInfo& s) { return s.section == section; });
+      if (!known) return ImpossibleRow{section, select.Text(1), "a section this study does not have"};
+      if (!recorded.count(section)) return ImpossibleRow{section, select.Text(1), "its section has no recorded signature"};
+    }
+  }
+  const auto number = [](const std::string& column) {
+    return "typeof(" + QuoteIdentifier(column) + ") NOT IN ('integer', 'real')";
+  };
+  for (const SectionInfo& info : sections) {
+    // One query for the section's first impossible row; which rule it breaks is told below.
+    std::vector<std::string> outputs, inputs;
+    bool output_missing = false;
+    for (const auto& column : info.output_columns) {
+      if (existing.count(column)) outputs.push_back(column);
+      else output_missing = true;
+    }
+    for (const auto& column : info.input_columns)
+      if (existing.count(column)) inputs.push_back(column);
+    std::string done_bad = output_missing ? "1" : "0";
+    for (const auto& column : outputs) done_bad += " OR " + number(column);
+    std::string input_bad = "0";
+    for (const auto& column : inputs) input_bad += " OR (" + number(column) + " AND " + QuoteIdentifier(column) + " IS NOT NULL)";
+    std::string columns = "case_id, typeof(case_id), status";
+    for (const auto& column : outputs) columns += ", " + number(column);
+    for (const auto& column : inputs) columns += ", " + number(column) + " AND " + QuoteIdentifier(column) + " IS NOT NULL";
+    Statement select(db_, "SELECT " + columns + " FROM cases WHERE section = ?1 AND (typeof(case_id) != 'integer' OR case_id < 0 OR "
+                          "case_id >= ?2 OR status IS NULL OR status NOT IN ('done', 'failed') OR (status = 'done' AND (" + done_bad +
+                          ")) OR " + input_bad + ") ORDER BY case_id LIMIT 1");
+    select.Bind(1, info.section);
+    select.Bind(2, info.case_count);
+    if (select.Step()) {
+      ImpossibleRow row{info.section, select.Text(0), ""};
+      const std::string range = "0 .. " + std::to_string(info.case_count - 1);
+      if (select.Text(1) != "integer") {
+        row.case_id = "'" + select.Text(0) + "'";
+        row.why = "the case id is not an integer (allowed: " + range + ")";
+      } else if (select.Integer(0) < 0 || select.Integer(0) >= info.case_count) {
+        row.why = "outside the section's cases " + range;
+      } else if (select.Text(2) != "done" && select.Text(2) != "failed") {
+        row.why = "status '" + select.Text(2) + "' (allowed: done, failed)";
+      } else {
+        int index = 3;
+        for (const auto& column : outputs)
+          if (select.Integer(index++) != 0 && select.Text(2) == "done" && row.why.empty())
+            row.why = "a done case without a number in its output column " + column;
+        for (const auto& column : inputs)
+          if (select.Integer(index++) != 0 && row.why.empty()) row.why = "its input column " + column + " holds no number";
+        if (row.why.empty()) row.why = "a done case, but the output columns of its section are missing from the cases table";
+      }
+      return row;
+    }
+    Statement twice(db_, "SELECT case_id FROM cases WHERE section = ? GROUP BY case_id HAVING count(*) > 1 ORDER BY case_id LIMIT 1");
+    twice.Bind(1, info.section);
+    if (twice.Step()) return ImpossibleRow{info.section, twice.Text(0), "recorded more than once"};
+  }
+  return std::nullopt;
 }
 
 void CaseStore::Append(const std::string& section, const std::vector<CaseRecord>& records) {

@@ -1,14 +1,19 @@
 #include "studies/io/output_directory.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
-#include <cstdlib>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
+#include <thread>
 
 #include "studies/io/input_error.hpp"
 #include "studies/io/input_files.hpp"
@@ -21,12 +26,6 @@ namespace clutchopt {
 namespace fs = std::filesystem;
 
 namespace {
-
-std::string ShellQuote(const std::string& s) {
-  std::string quoted = "'";
-  for (char c : s) quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-  return quoted + "'";
-}
 
 std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
@@ -97,32 +96,136 @@ std::vector<InputFile> AllInputs(const std::vector<fs::path>& named) {
   return inputs;
 }
 
+// What a failed or stopped run leaves: "nothing was replaced ...; the cases done are kept in
+// '.NAME.cases': continue ... --resume" for a study with a case database, else "run the
+// command again".
+std::string WhatIsKept(const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  const fs::path cases = parent / ("." + target.filename().string() + ".cases");
+  std::error_code error;
+  return "nothing was replaced and the partial results were removed; " +
+         (fs::exists(cases, error) ? "the cases done are kept in " + Quoted(cases) + ": continue with the same command and --resume"
+                                   : std::string("run the command again"));
+}
+
 // A clean stop (studies/io/stop_request.hpp) before anything more is written into the staging
 // folder of `target`; the destructor then removes it.
-void StopIfRequested(const fs::path& target) {
-  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+void StopIfRequested(const fs::path& target) { ThrowIfStopRequested("while writing " + Quoted(target) + "; " + WhatIsKept(target)); }
+
+// gnuplot's log for a message: its non-empty lines joined by " | ", at most the last 600 bytes.
+std::string LogExcerpt(const std::string& log) {
+  std::string joined;
+  std::size_t begin = 0;
+  while (begin < log.size()) {
+    const std::size_t end = std::min(log.find('\n', begin), log.size());
+    const std::string line = Trim(log.substr(begin, end - begin));
+    if (!line.empty()) joined += (joined.empty() ? "" : " | ") + line;
+    begin = end + 1;
+  }
+  if (joined.empty()) return "(no output)";
+  return joined.size() > 600 ? "..." + joined.substr(joined.size() - 600) : joined;
+}
+
+// Seconds a gnuplot call may take (SetPlotTimeout).
+double plot_timeout_s = kDefaultPlotTimeout_s;
+
+// The first folder at or below `folder` (symbolic links not followed) whose entries this
+// process may not delete (no write or search permission, a read-only file system), nullopt
+// when the whole tree can be removed. A root-owned result under a non-root user could be
+// moved aside but not deleted, and its `.NAME.old-PID` stayed behind after every run.
+struct Undeletable {
+  fs::path folder;
+  std::string reason;  ///< strerror of access(2), e.g. "Permission denied"
+};
+std::optional<Undeletable> FirstUndeletable(const fs::path& folder) {
+  // Emptying a folder needs write and search permission on it; an empty one goes with its parent.
+  const auto stuck = [](const fs::path& path) -> std::optional<Undeletable> {
+    std::error_code ignored;
+    if (fs::is_empty(path, ignored) || ::access(path.c_str(), W_OK | X_OK) == 0) return std::nullopt;
+    return Undeletable{path, std::strerror(errno)};
+  };
+  if (auto found = stuck(folder)) return found;
   std::error_code error;
-  const bool cases = fs::exists(parent / ("." + target.filename().string() + ".cases"), error);
-  ThrowIfStopRequested("while writing " + Quoted(target) + "; nothing was replaced and the partial results were removed; " +
-                       (cases ? "the cases done are kept in " + Quoted(parent / ("." + target.filename().string() + ".cases")) +
-                                    ": continue with the same command and --resume"
-                              : "run the command again"));
+  for (fs::recursive_directory_iterator it(folder, fs::directory_options::none, error), end; !error && it != end;
+       it.increment(error))
+    if (it->symlink_status().type() == fs::file_type::directory)
+      if (auto found = stuck(it->path())) return found;
+  if (error) return Undeletable{folder, error.message()};  // a folder that cannot be read cannot be emptied either
+  return std::nullopt;
 }
 
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
-// and that carry the marker. Anything else is left alone.
+// and that carry the marker. Anything else is left alone. One that cannot be deleted is
+// left whole (not half-deleted, which could remove its marker first) and reported.
 void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   std::error_code error;
   for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
     const pid_t pid = StagingPid(it->path().filename().string(), name);
     if (pid <= 0 || pid == ::getpid() || ProcessAlive(pid)) continue;
     if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) continue;
-    std::error_code ignored;
-    fs::remove_all(it->path(), ignored);
+    std::error_code failed;
+    if (const auto stuck = FirstUndeletable(it->path())) {
+      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (process %d): %s is not writable by "
+                           "this user (%s); remove it yourself\n",
+                   EscapedForMessage(Quoted(it->path())).c_str(), static_cast<int>(pid),
+                   EscapedForMessage(Quoted(stuck->folder)).c_str(), stuck->reason.c_str());
+      continue;
+    }
+    fs::remove_all(it->path(), failed);
+    if (failed)
+      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (process %d): %s; remove it yourself\n",
+                   EscapedForMessage(Quoted(it->path())).c_str(), static_cast<int>(pid), failed.message().c_str());
   }
 }
 
+// The longest entry a run adds beside its target NAME: ".NAME.partial-PID" with a PID of up
+// to 7 digits (Linux's PID_MAX_LIMIT, 4194304), 17 bytes more than NAME.
+constexpr std::size_t kStagingExtraBytes = 17;
+// Room kept below PATH_MAX (4096) for what a run writes inside its target: a section folder
+// (up to 200 bytes), a calibrated report's sub-folders and the file names.
+constexpr std::size_t kInsideBytes = 512;
+
+// "'first 40 bytes...' (N bytes)" of a long name, for messages.
+std::string LongNameExcerpt(const std::string& name) {
+  return "'" + EscapedForMessage(name.substr(0, 40)) + (name.size() > 40 ? "..." : "") + "' (" + std::to_string(name.size()) +
+         " bytes)";
+}
+
+// Refuses (InputError) a target whose path the file system cannot hold, naming the component
+// at fault: a component over the name limit (NAME_MAX of the nearest existing folder, 255 on
+// Linux's file systems), a folder name too long for its staging folder beside it, or a path
+// too long for the files inside. (mkdir's "File name too long" blamed the folder '.'.)
+void CheckPathLengths(const fs::path& target) {
+  const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  fs::path existing = fs::absolute(parent);
+  std::error_code error;
+  while (!fs::is_directory(existing, error) && existing.has_parent_path() && existing != existing.parent_path())
+    existing = existing.parent_path();
+  long name_max = ::pathconf(existing.c_str(), _PC_NAME_MAX);
+  if (name_max <= 0) name_max = 255;
+  const std::string what = "output folder " + (target.string().size() > 80 ? LongNameExcerpt(target.string()) : Quoted(target));
+  for (const auto& component : target)
+    if (component.string().size() > static_cast<std::size_t>(name_max))
+      throw InputError(what + ": the path component " + LongNameExcerpt(component.string()) +
+                       " is longer than the file system's name limit; allowed at most " + std::to_string(name_max) +
+                       " bytes per component");
+  const std::string name = target.filename().string();
+  if (name.size() + kStagingExtraBytes > static_cast<std::size_t>(name_max))
+    throw InputError(what + ": the folder name " + LongNameExcerpt(name) + " is too long; allowed at most " +
+                     std::to_string(name_max - static_cast<long>(kStagingExtraBytes)) +
+                     " bytes (its staging folder beside it, .NAME.partial-PID, must fit the file system's " +
+                     std::to_string(name_max) + "-byte name limit)");
+  const std::size_t path_limit = 4095 - kInsideBytes - kStagingExtraBytes;
+  if (target.string().size() > path_limit)
+    throw InputError(what + ": the path is " + std::to_string(target.string().size()) + " bytes; allowed at most " +
+                     std::to_string(path_limit) + " (the files written inside must stay below the 4096-byte path limit)");
+}
+
 }  // namespace
+
+void SetPlotTimeout(double seconds) { plot_timeout_s = seconds; }
+
+double PlotTimeout() { return plot_timeout_s; }
 
 void CheckPlainFolderName(const std::string& name, const std::string& where) {
   std::string problem;
@@ -158,6 +261,11 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   if (const std::size_t at = FirstInvalidUtf8(target_.string()); at != std::string::npos)
     throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name is not valid UTF-8 (byte " +
                      std::to_string(at + 1) + "); summary.json records it as UTF-8 text: choose another name");
+  for (std::size_t k = 0; k < target_.string().size(); ++k)
+    if (const unsigned char c = static_cast<unsigned char>(target_.string()[k]); c < 0x20 || c == 0x7F)
+      throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name holds a control character (byte " +
+                       std::to_string(k + 1) + "); choose another name");
+  CheckPathLengths(target_);
   const std::string what = "output folder " + Quoted(target_) + ": ";
   const std::string rule = "; clutchopt replaces only folders it wrote (marked with " + std::string(kOutputMarkerName) +
                            ") or empty folders: choose another output folder or remove it yourself";
@@ -179,6 +287,14 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   }
   // From here to the end of the run no other run may touch this target (studies/io/output_lock.hpp).
   lock_ = std::make_unique<OutputLock>(target_, written_by);
+  // Replacing the target deletes it at the end: refused now, before any work, if that cannot
+  // be done (checked under the lock: no other run is moving it meanwhile).
+  if (fs::symlink_status(target_, error).type() == fs::file_type::directory)
+    if (const auto stuck = FirstUndeletable(target_))
+      throw InputError(what + "clutchopt could not delete the previous results in it: " + Quoted(stuck->folder) +
+                       " is not writable by this user (" + stuck->reason + "); nothing was changed; allowed: a "
+                       "folder clutchopt may replace as a whole: make it writable, remove it yourself, or choose another "
+                       "output folder");
   RemoveStaleStaging(parent, name);
   staging_ = parent / ("." + name + ".partial-" + std::to_string(::getpid()));
   const fs::file_status staged = fs::symlink_status(staging_, error);
@@ -226,23 +342,103 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
   StopIfRequested(target_);
   const fs::path script = File(script_name);
   const fs::path folder = script.parent_path();
-  const std::string command = "cd " + ShellQuote(folder.string()) + " && gnuplot " +
-                              ShellQuote(script.filename().string()) + " 2> gnuplot.log";
-  const int status = std::system(command.c_str());
-  // Ctrl-C reaches gnuplot too (one process group), while system() ignores SIGINT here: a
-  // gnuplot ended by SIGINT is the user's stop, not a gnuplot failure.
+  const std::string folder_text = folder.string(), script_text = script.filename().string(),
+                    log_text = (folder / "gnuplot.log").string();
+  const std::string named = Quoted(target_ / script_name);  // where the script will be
+  if (!skip_plots_reason_.empty()) {
+    const std::string stem = script_name.ends_with(".gp") ? script_name.substr(0, script_name.size() - 3) : script_name;
+    Write(stem + ".no-plot.txt", "No plot: " + skip_plots_reason_ + ". The script " + script.filename().string() +
+                                     " is kept: `gnuplot " + script.filename().string() +
+                                     "` in this folder draws it once its data has points.\n");
+    plot_notes_.push_back(stem + ".no-plot.txt");
+    return;
+  }
+  // gnuplot runs in a process group of its own, without the terminal's input, so that a
+  // timeout or a stop ends it and whatever it started: a plot program that never returned
+  // hung clutchopt for good. A stop signal (Ctrl-C reaches clutchopt, the foreground group)
+  // ends gnuplot within one poll.
+  const pid_t child = ::fork();
+  if (child < 0)
+    throw std::runtime_error("cannot start gnuplot for " + named + ": " + std::strerror(errno));
+  if (child == 0) {  // only async-signal-safe calls until exec
+    ::setpgid(0, 0);
+    ::signal(SIGPIPE, SIG_DFL);  // ignored in clutchopt; an ignored signal stays ignored across exec
+    sigset_t none;
+    sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int input = ::open("/dev/null", O_RDONLY);
+    const int log = ::open(log_text.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (input < 0 || log < 0 || ::dup2(input, 0) < 0 || ::dup2(log, 1) < 0 || ::dup2(log, 2) < 0) ::_exit(126);
+    if (::chdir(folder_text.c_str()) != 0) ::_exit(126);
+    ::execlp("gnuplot", "gnuplot", script_text.c_str(), static_cast<char*>(nullptr));
+    ::_exit(errno == ENOENT ? 127 : 126);
+  }
+  ::setpgid(child, child);  // as in the child: whichever runs first, the group exists before a kill
+  const auto stopped_while_plotting = [&](int signal) {
+    return StopRequested(signal, "stopped by " + SignalName(signal) + " while plotting into " + Quoted(target_) + "; " +
+                                     WhatIsKept(target_));
+  };
+  auto end_group = [&] {
+    ::kill(-child, SIGKILL);
+    int ignored = 0;
+    while (::waitpid(child, &ignored, 0) < 0 && errno == EINTR) {
+    }
+  };
+  const auto start = std::chrono::steady_clock::now();
+  auto pause = std::chrono::milliseconds(1);
+  int status = 0;
+  for (;;) {
+    const pid_t done = ::waitpid(child, &status, WNOHANG);
+    if (done == child) break;
+    if (done < 0 && errno != EINTR) {
+      const std::string reason = std::strerror(errno);
+      end_group();
+      throw std::runtime_error("cannot wait for gnuplot on " + named + ": " + reason);
+    }
+    if (const int signal = StopSignal()) {
+      end_group();
+      throw stopped_while_plotting(signal);
+    }
+    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (elapsed_s >= plot_timeout_s) {
+      end_group();
+      throw std::runtime_error("gnuplot did not finish " + named + " within " + FormatNumber(plot_timeout_s) +
+                               " s and was stopped; " + WhatIsKept(target_) + "; a plot that needs longer: set " +
+                               kPlotTimeoutVariable + " to more seconds");
+    }
+    std::this_thread::sleep_for(pause);
+    pause = std::min(pause * 2, std::chrono::milliseconds(50));
+  }
+  // A stop that came while gnuplot ran is one while plotting, also when gnuplot ended before
+  // the next poll. A gnuplot ended by SIGINT (sent to it directly; Ctrl-C at the terminal
+  // reaches clutchopt) is the user's stop too, not a gnuplot failure.
+  if (const int signal = StopSignal()) throw stopped_while_plotting(signal);
   if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
-    throw StopRequested(SIGINT, "stopped by SIGINT while plotting into " + Quoted(target_) +
-                                    "; nothing was replaced and the partial results were removed; run the command again "
-                                    "(a study: with --resume)");
-  StopIfRequested(target_);
+    throw stopped_while_plotting(SIGINT);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+    throw std::runtime_error("cannot plot " + named + ": gnuplot was not found on PATH (is gnuplot installed?); " +
+                             WhatIsKept(target_));
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 126)
+    throw std::runtime_error("cannot plot " + named + ": gnuplot could not be started (not executable, or " +
+                             Quoted(folder) + " not writable); " + WhatIsKept(target_));
   if (status != 0) {
     std::ifstream log(folder / "gnuplot.log");
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    throw std::runtime_error("gnuplot failed on " + script_name + " (is gnuplot installed?): " + text);
+    throw std::runtime_error("gnuplot failed on " + named + " (" +
+                             (WIFSIGNALED(status) ? "ended by signal " + std::to_string(WTERMSIG(status))
+                                                  : "exit code " + std::to_string(WEXITSTATUS(status))) +
+                             "): " + LogExcerpt(text) + "; " + WhatIsKept(target_));
   }
   std::error_code ignored;
   fs::remove(folder / "gnuplot.log", ignored);
+}
+
+void OutputDirectory::SkipPlots(std::string reason) { skip_plots_reason_ = std::move(reason); }
+
+std::vector<std::string> OutputDirectory::TakePlotNotes() {
+  std::vector<std::string> notes;
+  notes.swap(plot_notes_);
+  return notes;
 }
 
 void OutputDirectory::Commit() {
@@ -271,8 +467,11 @@ void OutputDirectory::Commit() {
     throw std::runtime_error(what + "cannot move the new results into place: " + error.message());
   }
   committed_ = true;
-  std::error_code ignored;
-  fs::remove_all(old, ignored);
+  fs::remove_all(old, error);
+  if (error)  // checked before the work (FirstUndeletable); the folder changed since
+    std::fprintf(stderr, "clutchopt: warning: the previous results, moved aside to %s, could not be deleted: %s; delete "
+                         "that folder yourself\n",
+                 EscapedForMessage(Quoted(old)).c_str(), error.message().c_str());
 }
 
 }  // namespace clutchopt

@@ -29,6 +29,16 @@ namespace clutchopt {
 /// Name of the marker file inside every output folder clutchopt writes.
 inline constexpr const char* kOutputMarkerName = ".clutchopt-output";
 
+/// The environment variable that sets the plot timeout, read where the CLI starts (main()).
+inline constexpr const char* kPlotTimeoutVariable = "CLUTCHOPT_PLOT_TIMEOUT_S";
+/// Seconds one gnuplot call may take unless set otherwise (the largest shipped plot, a
+/// 250 000-cell surface, takes well under a minute).
+inline constexpr double kDefaultPlotTimeout_s = 600.0;
+/// Bounds every later RunGnuplot call to `seconds` of wall time (the process default is
+/// kDefaultPlotTimeout_s); a call that takes longer is ended and reported as such.
+void SetPlotTimeout(double seconds);
+double PlotTimeout();
+
 /// Throws InputError "`where`: '`name`' is not a plain folder name; ..." unless `name` is
 /// one path component: not empty, no '/' or '\\', not starting with '.', no control
 /// characters, at most 200 bytes. `where` is e.g. "study.toml:3: name".
@@ -54,8 +64,17 @@ class OutputDirectory {
   std::filesystem::path File(const std::string& name) const { return staging_ / name; }
   /// Writes a whole text file into the staging folder.
   void Write(const std::string& name, const std::string& content) const;
-  /// Runs gnuplot on a script already written into the staging folder, from the script's folder.
+  /// Runs gnuplot on a script already written into the staging folder, from the script's
+  /// folder, in a process group of its own with /dev/null as input, for at most PlotTimeout()
+  /// seconds: then it is killed and std::runtime_error says so. A stop signal ends it too
+  /// (StopRequested). "is gnuplot installed?" only when gnuplot is not found on PATH.
   void RunGnuplot(const std::string& script_name) const;
+  /// From now on RunGnuplot draws nothing: beside each script SCRIPT.gp it writes the note
+  /// SCRIPT.no-plot.txt, "No plot: `reason`. ...", and records it (the study runner sets this
+  /// for a section none of whose cases is done: gnuplot refuses empty data). "" draws again.
+  void SkipPlots(std::string reason);
+  /// The notes written instead of plots since the last call (paths inside the folder).
+  std::vector<std::string> TakePlotNotes();
   /// Moves the staged folder onto the target (replacing an older clutchopt output); refuses
   /// (InputError, nothing replaced) when an input read since the constructor lies inside.
   void Commit();
@@ -69,6 +88,8 @@ class OutputDirectory {
   std::vector<std::filesystem::path> inputs_;
   std::unique_ptr<OutputLock> lock_;  ///< held from before the staging folder is made until destruction
   bool committed_ = false;
+  std::string skip_plots_reason_;                   ///< SkipPlots: empty while plots are drawn
+  mutable std::vector<std::string> plot_notes_;     ///< written by RunGnuplot (const) instead of plots
 };
 
 }  // namespace clutchopt
