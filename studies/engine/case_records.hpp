@@ -22,17 +22,6 @@ inline std::vector<const engine::CaseRecord*> OrderedRecords(const std::vector<e
   return ordered;
 }
 
-/// A CSV field in double quotes (quotes doubled, line breaks as spaces).
-inline std::string CsvText(const std::string& text) {
-  std::string out = "\"";
-  for (char c : text) {
-    if (c == '"') out += "\"\"";
-    else if (c == '\n' || c == '\r') out += ' ';
-    else out += c;
-  }
-  return out + "\"";
-}
-
 /// A done record with one value per input and output column.
 inline bool RecordUsable(const engine::CaseRecord& r, std::size_t inputs, std::size_t outputs) {
   return r.done && r.outputs.size() == outputs && r.inputs.size() == inputs;
@@ -53,7 +42,7 @@ inline std::string CasesCsv(const std::vector<std::string>& input_columns, const
     const bool usable = RecordUsable(*r, input_columns.size(), output_columns.size());
     for (std::size_t o = 0; o < output_columns.size(); ++o) csv << ',' << (usable ? FormatNumber(r->outputs[o]) : "");
     csv << ',' << (usable ? "done" : "failed") << ',';
-    if (!usable) csv << CsvText(r->error.empty() ? "outputs missing" : r->error);
+    if (!usable) csv << CsvQuotedLine(r->error.empty() ? "outputs missing" : r->error);
     csv << '\n';
   }
   return csv.str();

@@ -20,6 +20,28 @@ inline std::string Trim(const std::string& s) {
   return s.substr(begin, end - begin + 1);
 }
 
+/// `text` as one CSV field (RFC 4180): as it is when it holds no comma, double quote or line
+/// break, else in double quotes with each quote doubled. Names such as "upward, with spring"
+/// stay one cell.
+inline std::string CsvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return quoted + "\"";
+}
+
+/// `text` as one CSV field always in double quotes (quotes doubled), line breaks written as
+/// spaces so that a message stays one row (cases.csv's error column, the limits table).
+inline std::string CsvQuotedLine(const std::string& text) {
+  std::string out = "\"";
+  for (char c : text) {
+    if (c == '"') out += "\"\"";
+    else if (c == '\n' || c == '\r') out += ' ';
+    else out += c;
+  }
+  return out + "\"";
+}
+
 /// Offset of the first byte of `text` that is not part of valid UTF-8 (RFC 3629: no
 /// overlong forms, no surrogates, at most U+10FFFF), or npos when all of it is. Written
 /// here: a dozen lines, where a library (ICU, Boost.Locale) would be a large dependency

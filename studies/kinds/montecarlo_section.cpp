@@ -289,7 +289,7 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
   Json limits = Json::array();
   for (std::size_t l = 0; l < spec.limits.size(); ++l) {
     const auto& limit = spec.limits[l];
-    limits_csv << CsvText(limit.name) << ',' << limit.output << ',' << (limit.min ? FormatNumber(*limit.min) : "") << ','
+    limits_csv << CsvQuotedLine(limit.name) << ',' << limit.output << ',' << (limit.min ? FormatNumber(*limit.min) : "") << ','
                << (limit.max ? FormatNumber(*limit.max) : "");
     Json j = {{"name", limit.name}, {"output", limit.output}, {"requirement", LimitText(limit)}};
     if (l < results.limits.size()) {

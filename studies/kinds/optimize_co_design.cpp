@@ -97,7 +97,7 @@ Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameter
   Json scenarios = Json::array();
   for (std::size_t k = 0; k < before.size(); ++k) {
     for (const auto* f : {&before[k], &after[k]})
-      table << f->name << ',' << (f == &before[k] ? "start" : "optimum") << ',' << FormatNumber(f->t90_s) << ','
+      table << CsvField(f->name) << ',' << (f == &before[k] ? "start" : "optimum") << ',' << FormatNumber(f->t90_s) << ','
             << FormatNumber(f->peak_power_W) << ',' << FormatNumber(f->peak_electrical_power_W) << ','
             << FormatNumber(f->peak_current_A) << ',' << FormatNumber(f->overshoot_1) << ',' << FormatNumber(f->settling_s)
             << ',' << FormatNumber(f->energy_J) << '\n';

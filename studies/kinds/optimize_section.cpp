@@ -38,7 +38,7 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
            "t90_start_s,t90_optimum_s,settling_start_s,settling_optimum_s,max_deviation_start_m,max_deviation_optimum_m\n";
   Json scenarios = Json::array();
   for (std::size_t k = 0; k < before.size(); ++k) {
-    table << before[k].name << ',' << FormatNumber(before[k].itae_normalised_s2) << ',' << FormatNumber(after[k].itae_normalised_s2)
+    table << CsvField(before[k].name) << ',' << FormatNumber(before[k].itae_normalised_s2) << ',' << FormatNumber(after[k].itae_normalised_s2)
           << ',' << FormatNumber(before[k].overshoot_1) << ',' << FormatNumber(after[k].overshoot_1) << ','
           << FormatNumber(before[k].t90_s) << ',' << FormatNumber(after[k].t90_s) << ',' << FormatNumber(before[k].settling_s)
           << ',' << FormatNumber(after[k].settling_s) << ',' << FormatNumber(before[k].max_deviation_m) << ','
@@ -129,7 +129,7 @@ Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParame
   Json scenarios = Json::array();
   for (std::size_t k = 0; k < before.size(); ++k) {
     const double published = spec.calibration.scenarios[k].response_time;
-    table << problem->ScenarioName(k) << ',' << FormatNumber(published * 1e3) << ',' << FormatNumber(before[k] * 1e3) << ','
+    table << CsvField(problem->ScenarioName(k)) << ',' << FormatNumber(published * 1e3) << ',' << FormatNumber(before[k] * 1e3) << ','
           << FormatNumber(after[k] * 1e3) << ',' << FormatNumber(100.0 * (after[k] - published) / published) << '\n';
     scenarios.push_back({{"scenario", problem->ScenarioName(k)}, {"published_s", published}, {"start_s", before[k]},
                          {"calibrated_s", after[k]}});

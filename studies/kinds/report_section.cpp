@@ -54,13 +54,6 @@ std::vector<std::string> SectionFoldersBefore(const std::string& study_file, lon
   return folders;
 }
 
-std::string CsvField(const std::string& text) {
-  if (text.find_first_of(",\"\n") == std::string::npos) return text;
-  std::string quoted = "\"";
-  for (char c : text) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return quoted + "\"";
-}
-
 // A number for the report's tables: 4 significant digits, a percentage for dimensionless
 // changes and ratios, the unit otherwise.
 // Study text as one cell of a Markdown table: '|' escaped, line breaks as spaces (either
