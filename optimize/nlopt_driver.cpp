@@ -15,6 +15,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <vector>
 
 #include <nlopt.hpp>
 
@@ -51,6 +52,10 @@ struct CallbackData {
   bool derivatives_at_every_point = false;
   bool failed = false;
   int derivative_requests = 0;  ///< objective calls that asked for the gradient
+  /// Largest scaled constraint value at every point the constraint callback saw (≤ 0: every
+  /// constraint met), so that the SLSQP restart check below reads it instead of evaluating
+  /// the returned point again (NLopt returns its best point, not always the last one asked).
+  std::map<std::vector<double>, double> largest_constraint;
 };
 
 double Objective(unsigned n, const double* z, double* gradient, void* data) {
@@ -71,7 +76,12 @@ void Constraints(unsigned m, double* result, unsigned n, const double* z, double
     d->failed = true;
     throw nlopt::forced_stop();
   }
-  for (unsigned i = 0; i < m; ++i) result[i] = d->evaluator->c()[i];
+  double largest = -std::numeric_limits<double>::infinity();
+  for (unsigned i = 0; i < m; ++i) {
+    result[i] = d->evaluator->c()[i];
+    largest = std::max(largest, result[i]);
+  }
+  d->largest_constraint[std::vector<double>(z, z + n)] = largest;
   if (gradient)
     for (unsigned k = 0; k < m * n; ++k) gradient[k] = d->evaluator->jacobian()[k];
 }
@@ -181,10 +191,12 @@ RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
   for (std::size_t j = 0; j < z0.size(); ++j) z0[j] = std::clamp(z0[j], evaluator.lower()[j], evaluator.upper()[j]);
   std::vector<double> z = z0;
   double value = 0.0;
-  // Largest scaled constraint value at z (≤ 0: every constraint met), evaluated through the
-  // same cache as the callbacks.
+  // Largest scaled constraint value at z (≤ 0: every constraint met): as the constraint
+  // callback saw it, or evaluated when NLopt returns a point it never asked about.
   auto largest_violation = [&](const std::vector<double>& at) {
-    if (m == 0 || !evaluator.Evaluate(at.data(), false)) return 0.0;
+    if (m == 0) return 0.0;
+    if (const auto seen = data.largest_constraint.find(at); seen != data.largest_constraint.end()) return seen->second;
+    if (!evaluator.Evaluate(at.data(), false)) return 0.0;
     double largest = -std::numeric_limits<double>::infinity();
     for (std::size_t i = 0; i < m; ++i) largest = std::max(largest, evaluator.c()[i]);
     return largest;

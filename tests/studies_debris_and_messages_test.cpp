@@ -123,7 +123,7 @@ TEST_CASE("issue 25: control characters and NUL in messages are shown escaped, w
   const auto before = s.Snapshot();
   const CliRun run = s.Cli("run study.toml");
   CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: study.toml:4: doe[1].method: unknown method 'sob\\x00ol\\x1B[31m'"));
+  CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: study.toml:4: doe[1].method: 'sob\\x00ol\\x1B[31m'; expected full-factorial, latin-hypercube or sobol"));
   CHECK(run.err.find('\x1b') == std::string::npos);
   CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
   // ESC on the command line: in a --set value, and in an output folder's name (refused: a
