@@ -114,7 +114,7 @@ endif()
 if(CLUTCHOPT_BUILD_TESTS)
   enable_testing()
   find_package(Catch2 2.13 REQUIRED)
-  # Property-based tests (tests/model_property_test.cpp): Debian's librapidcheck-dev.
+  # Property-based tests (tests/model/property_test.cpp): Debian's librapidcheck-dev.
   find_package(rapidcheck REQUIRED)
   add_subdirectory(tests)
 endif()

@@ -21,7 +21,7 @@
 // with arm = l1 (printed) or l1 / cos²θ (virtual work; then arm cos²θ / l = l1 / l). Only
 // the outputs θ = atan t and α = asin(sin α) call a trigonometric function. The composed
 // θ-form of the same equations (tan, cos, sin of θ, tan(αb ± atan μ)) agrees to rounding
-// (tests/model_property_test.cpp checks it over random designs).
+// (tests/model/property_test.cpp checks it over random designs).
 #pragma once
 
 #include <cmath>

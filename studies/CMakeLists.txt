@@ -1,6 +1,6 @@
 # clutchopt::studies — study files, parameter files, output writing — and the `clutchopt` CLI.
 # The only module that touches the file system and the command line. Its folders, in the
-# order they may include each other (docs/architecture.md; tests/layering_test.cpp):
+# order they may include each other (docs/architecture.md; tests/repository/layering_test.cpp):
 #   cli/      the command line: main and one command_*.cpp per subcommand
 #   (root)    the study runner: reads a study file, checks and runs its sections; the kinds' table
 #   kinds/    one file pair per section kind ([[doe]], [[optimize]], ...), the kinds' table types

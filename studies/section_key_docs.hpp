@@ -1,5 +1,5 @@
 // The key tables of the docs generated from the kinds' field lists (studies/io/key_table.hpp):
-// `clutchopt section-keys` prints or rewrites them, tests/docs_key_tables_test.cpp checks
+// `clutchopt section-keys` prints or rewrites them, tests/studies/section_key_docs_test.cpp checks
 // that the committed docs equal them.
 #pragma once
 

@@ -1,10 +1,12 @@
-# Catch2 tests: one test file per source file, compiled into one executable per module
-# (model_tests, fit_tests, uq_tests, simulate_tests, optimize_tests, analysis_tests,
-# studies_tests) plus the few that
-# need their own process setup. Each Catch test case is registered with ctest by
-# catch_discover_tests, so ctest runs every test case in its own process and `ctest -R`
-# selects by test name as before; `build-test/tests/fit_tests '[huber]'` runs one
-# executable's cases by tag or name.
+# Catch2 tests. tests/ mirrors the source tree: the tests of model/lever.hpp are in
+# tests/model/lever_test.cpp, those of studies/io/text.hpp in tests/studies/io/text_test.cpp
+# (a module with several aspects has MODULE_ASPECT_test.cpp), and each folder compiles into
+# one executable named after it (model_tests, fit_tests, ..., studies_io_tests), plus the
+# few that need their own process setup. tests/support/ holds what several test files share,
+# tests/repository/ the checks of the repository itself (include rules, test names, links).
+# Each Catch test case is registered with ctest by catch_discover_tests, so ctest runs every
+# test case in its own process and `ctest -R` selects by test name;
+# `build-test/tests/fit_tests '[huber]'` runs one executable's cases by tag or name.
 #
 # Why module executables: most of a test file's compile time is code generation for the
 # same inline functions and templates (Catch2, Eigen, the model's Jet instantiations), once
@@ -14,7 +16,7 @@
 # separately and 3.7 s as one unit (g++ 12, -O1, ASan + UBSan). A test file therefore keeps
 # its helpers in an anonymous namespace under names no other file of its executable uses.
 include(Catch)
-add_library(clutchopt_test_main STATIC test_main.cpp)
+add_library(clutchopt_test_main STATIC support/test_main.cpp)
 target_link_libraries(clutchopt_test_main PUBLIC Catch2::Catch2)
 
 # clutchopt_add_test_executable(NAME SOURCES file.cpp... LIBRARIES target...)
@@ -22,7 +24,7 @@ function(clutchopt_add_test_executable name)
   cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES")
   add_executable(${name} ${arg_SOURCES})
   target_link_libraries(${name} PRIVATE clutchopt_test_main ${arg_LIBRARIES})
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/run_command.hpp" etc.
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})  # "tests/support/run_command.hpp" etc.
   target_compile_definitions(${name} PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
   clutchopt_set_options(${name})
@@ -33,157 +35,185 @@ endfunction()
 # central differences, the driveline.
 clutchopt_add_test_executable(model_tests
   SOURCES
-    driveline_model_test.cpp
-    driveline_upshift_test.cpp
-    model_actuator_params_test.cpp
-    model_aiding_force_test.cpp
-    model_ball_screw_test.cpp
-    model_diaphragm_test.cpp
-    model_dynamics_test.cpp
-    model_format_number_test.cpp
-    model_lever_test.cpp
-    model_parameter_lookup_test.cpp
-    model_quasi_static_test.cpp
-    model_spring_test.cpp
+    model/actuator_dynamics_test.cpp
+    model/actuator_params_test.cpp
+    model/aiding_force_test.cpp
+    model/ball_screw_test.cpp
+    model/diaphragm_test.cpp
+    model/driveline_test.cpp
+    model/format_number_test.cpp
+    model/lever_test.cpp
+    model/parameter_lookup_test.cpp
+    model/quasi_static_test.cpp
+    model/spring_test.cpp
+    model/upshift_test.cpp
   LIBRARIES clutchopt::model Ceres::ceres)
 
 # Physical laws over random designs (RapidCheck): every parameter drawn over its full
 # allowed range from the VisitFields list, failing designs shrunk and printed with field
 # names; counts and seed are set in the test (docs/testing.md, "Property-based tests").
 clutchopt_add_test_executable(model_property_tests
-  SOURCES model_property_test.cpp
+  SOURCES model/property_test.cpp
   LIBRARIES clutchopt::model Ceres::ceres rapidcheck)
 
-# The diaphragm fits (fit/), in process and through `clutchopt fit`.
+# The diaphragm fits (fit/).
 clutchopt_add_test_executable(fit_tests
   SOURCES
-    fit_cli_test.cpp
-    fit_data_test.cpp
-    fit_fast_path_test.cpp
-    fit_gradient_check_test.cpp
-    fit_input_test.cpp
-    fit_levenberg_marquardt_test.cpp
-    fit_nonlinear_test.cpp
-    fit_polynomial_huber_test.cpp
-    fit_polynomial_test.cpp
-    fit_row_block_qr_test.cpp
-    fit_statistics_test.cpp
-    fit_study_test.cpp
-  LIBRARIES clutchopt::studies clutchopt_reference_fit Ceres::ceres nlohmann_json::nlohmann_json)
-target_compile_definitions(fit_tests PRIVATE CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>")
-add_dependencies(fit_tests clutchopt)
+    fit/fit_fast_path_test.cpp
+    fit/fit_nonlinear_test.cpp
+    fit/fit_polynomial_test.cpp
+    fit/force_travel_data_cells_test.cpp
+    fit/force_travel_data_test.cpp
+    fit/gradient_check_test.cpp
+    fit/levenberg_marquardt_test.cpp
+    fit/polynomial_huber_test.cpp
+    fit/row_block_qr_test.cpp
+    fit/statistics_test.cpp
+  LIBRARIES clutchopt::fit clutchopt_reference_fit Ceres::ceres)
 
 # The uncertainty-quantification mathematics (uq/): designs of experiments, Sobol and Morris
 # estimators, sample statistics, the uncertain-input sampler and its targets.
 clutchopt_add_test_executable(uq_tests
   SOURCES
-    uq_counter_random_test.cpp
-    uq_doe_sampling_test.cpp
-    uq_montecarlo_statistics_test.cpp
-    uq_parameter_target_test.cpp
-    uq_sobol_indices_test.cpp
-    uq_uncertain_inputs_test.cpp
+    uq/counter_random_test.cpp
+    uq/doe_sampling_test.cpp
+    uq/montecarlo_statistics_test.cpp
+    uq/parameter_target_test.cpp
+    uq/sobol_indices_test.cpp
+    uq/uncertain_inputs_test.cpp
   LIBRARIES clutchopt::uq Ceres::ceres)
 
 # The dynamics (simulate/): CVODE, CVODES sensitivities, RK4, the existing actuator.
 clutchopt_add_test_executable(simulate_tests
   SOURCES
-    simulate_adaptive_quadratures_test.cpp
-    simulate_adjoint_test.cpp
-    simulate_closed_loop_test.cpp
-    simulate_dense_lu_test.cpp
-    simulate_equilibrium_test.cpp
-    simulate_existing_test.cpp
-    simulate_fast_serial_vector_test.cpp
-    simulate_problem_gradients_test.cpp
-    simulate_sensitivity_test.cpp
-  LIBRARIES clutchopt::optimize clutchopt::simulate Ceres::ceres)
+    simulate/adaptive_quadratures_test.cpp
+    simulate/adjoint_test.cpp
+    simulate/closed_loop_equilibrium_test.cpp
+    simulate/closed_loop_test.cpp
+    simulate/dense_lu_test.cpp
+    simulate/existing_system_test.cpp
+    simulate/fast_serial_vector_test.cpp
+    simulate/sensitivity_test.cpp
+  LIBRARIES clutchopt::simulate Ceres::ceres)
 
-# The solvers and the Problems (optimize/): analytic optima, multipliers, fronts.
+# The solvers and the Problems (optimize/): analytic optima, multipliers, fronts, gradients
+# of the closed-loop Problems on CVODES sensitivities.
 clutchopt_add_test_executable(optimize_tests
   SOURCES
-    optimize_calibration_test.cpp
-    optimize_closed_loop_multi_objective_test.cpp
-    optimize_co_design_test.cpp
-    optimize_epsilon_constraint_test.cpp
-    optimize_gradient_check_test.cpp
-    optimize_multi_objective_test.cpp
-    optimize_nsga2_test.cpp
-    optimize_pid_tuning_test.cpp
-    optimize_quasi_static_design_test.cpp
-    optimize_quasi_static_multi_objective_test.cpp
-    optimize_robust_sizing_test.cpp
-    optimize_solver_test.cpp
-  LIBRARIES clutchopt::studies)
+    optimize/calibration_test.cpp
+    optimize/closed_loop_multi_objective_test.cpp
+    optimize/co_design_test.cpp
+    optimize/epsilon_constraint_test.cpp
+    optimize/gradient_check_test.cpp
+    optimize/multi_objective_test.cpp
+    optimize/nsga2_test.cpp
+    optimize/pid_tuning_test.cpp
+    optimize/problem_gradients_test.cpp
+    optimize/quasi_static_design_test.cpp
+    optimize/quasi_static_multi_objective_test.cpp
+    optimize/robust_sizing_test.cpp
+    optimize/solver_test.cpp
+  LIBRARIES clutchopt::optimize Ceres::ceres)
 
 # What a case computes (analysis/): case outputs, local sensitivities, surfaces.
 clutchopt_add_test_executable(analysis_tests
   SOURCES
-    analysis_case_outputs_test.cpp
-    analysis_local_sensitivity_test.cpp
-    analysis_surface_test.cpp
+    analysis/case_outputs_test.cpp
+    analysis/local_sensitivity_test.cpp
+    analysis/surface_test.cpp
   LIBRARIES clutchopt::analysis Ceres::ceres)
 
-# The include rules of the layers (tests/layering_rules.hpp, docs/architecture.md), read
-# from every library file's #include lines.
-clutchopt_add_test_executable(layering_tests SOURCES layering_test.cpp)
+# The repository itself: the include rules of the layers (tests/repository/layering_rules.hpp,
+# docs/architecture.md) read from every library file's #include lines, ctest-safe test
+# names, and every relative link of the docs.
+clutchopt_add_test_executable(repository_tests
+  SOURCES
+    repository/docs_links_test.cpp
+    repository/layering_test.cpp
+    repository/test_layout_test.cpp
+    repository/test_names_test.cpp)
 
 # The study engine's test section kind: clutchopt_with_test_kind is the `clutchopt` CLI plus
 # the tests' [[engine_test]] kind.
-add_library(clutchopt_engine_test_kind STATIC engine_test_kind.cpp)
+add_library(clutchopt_engine_test_kind STATIC support/engine_test_kind.cpp)
 target_link_libraries(clutchopt_engine_test_kind PUBLIC clutchopt::studies)
+target_include_directories(clutchopt_engine_test_kind PRIVATE ${PROJECT_SOURCE_DIR})
 clutchopt_set_options(clutchopt_engine_test_kind)
-add_executable(clutchopt_with_test_kind engine_test_kind_registration.cpp)
+add_executable(clutchopt_with_test_kind support/engine_test_kind_registration.cpp)
 target_link_libraries(clutchopt_with_test_kind PRIVATE clutchopt_cli clutchopt_engine_test_kind)
+target_include_directories(clutchopt_with_test_kind PRIVATE ${PROJECT_SOURCE_DIR})
 clutchopt_set_options(clutchopt_with_test_kind)
 
-# Study files, section kinds, the command line and the docs (studies/), in process and
-# through the executables.
-clutchopt_add_test_executable(studies_tests
-  SOURCES
-    docs_key_tables_test.cpp
-    docs_links_test.cpp
-    driveline_upshift_section_test.cpp
-    simulate_study_test.cpp
-    studies_cli_test.cpp
-    studies_debris_and_messages_test.cpp
-    studies_commands_end_to_end_test.cpp
-    studies_doe_section_test.cpp
-    studies_engine_cli_test.cpp
-    studies_indirect_inputs_test.cpp
-    studies_montecarlo_section_test.cpp
-    studies_garbage_input_test.cpp
-    studies_optimize_closed_loop_test.cpp
-    studies_optimum_surface_test.cpp
-    studies_output_lock_test.cpp
-    studies_parameter_file_test.cpp
-    studies_plot_failures_test.cpp
-    studies_pareto_front_dominance_test.cpp
-    studies_pareto_section_test.cpp
-    studies_quasi_static_section_test.cpp
-    studies_reliability_test.cpp
-    studies_resume_refusals_test.cpp
-    studies_report_section_test.cpp
-    studies_signals_test.cpp
-    studies_robust_section_test.cpp
-    studies_sensitivity_section_test.cpp
-    studies_study_runner_test.cpp
-    studies_summary_file_test.cpp
-    studies_surface_section_test.cpp
-    studies_text_test.cpp
-    studies_uncertain_inputs_reader_test.cpp
-    test_names_test.cpp
-  LIBRARIES clutchopt::studies Ceres::ceres nlohmann_json::nlohmann_json SQLite::SQLite3)
-target_compile_definitions(studies_tests PRIVATE
-  CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>"
-  CLUTCHOPT_TEST_KIND_EXECUTABLE="$<TARGET_FILE:clutchopt_with_test_kind>")
-add_dependencies(studies_tests clutchopt clutchopt_with_test_kind)
+# clutchopt_add_study_test_executable(NAME SOURCES file.cpp... [LIBRARIES target...]): a
+# test executable of studies/, in process and through the `clutchopt` executables.
+function(clutchopt_add_study_test_executable name)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "SOURCES;LIBRARIES")
+  clutchopt_add_test_executable(${name} SOURCES ${arg_SOURCES}
+    LIBRARIES clutchopt::studies Ceres::ceres nlohmann_json::nlohmann_json SQLite::SQLite3 ${arg_LIBRARIES})
+  target_compile_definitions(${name} PRIVATE
+    CLUTCHOPT_EXECUTABLE="$<TARGET_FILE:clutchopt>"
+    CLUTCHOPT_TEST_KIND_EXECUTABLE="$<TARGET_FILE:clutchopt_with_test_kind>")
+  add_dependencies(${name} clutchopt clutchopt_with_test_kind)
+endfunction()
 
-# The engine in process with the test kind linked in (its registration must not reach the
-# other study tests).
-clutchopt_add_test_executable(studies_engine_test
-  SOURCES studies_engine_test.cpp
-  LIBRARIES clutchopt_engine_test_kind SQLite::SQLite3)
+# The study runner and what a whole run guarantees (studies/): data safety, signals, plots
+# that fail, resume refusals, garbage input, the generated key tables of docs/sections.md.
+clutchopt_add_study_test_executable(studies_tests
+  SOURCES
+    studies/debris_and_messages_test.cpp
+    studies/garbage_input_test.cpp
+    studies/indirect_inputs_test.cpp
+    studies/plot_failures_test.cpp
+    studies/reliability_test.cpp
+    studies/resume_refusals_test.cpp
+    studies/section_key_docs_test.cpp
+    studies/signals_test.cpp
+    studies/study_runner_test.cpp)
+
+# The commands (studies/cli/), through the executable.
+clutchopt_add_study_test_executable(studies_cli_tests
+  SOURCES
+    studies/cli/command_fit_test.cpp
+    studies/cli/commands_end_to_end_test.cpp
+    studies/cli/commands_test.cpp)
+
+# The readers and writers (studies/io/): parameter files, summaries, text, output locks,
+# the report page's sampling, escaping and CSV reading.
+clutchopt_add_study_test_executable(studies_io_tests
+  SOURCES
+    studies/io/output_lock_test.cpp
+    studies/io/parameter_file_test.cpp
+    studies/io/report_page_test.cpp
+    studies/io/summary_file_test.cpp
+    studies/io/text_test.cpp
+    studies/io/uncertain_inputs_reader_test.cpp)
+
+# The section kinds (studies/kinds/), one test file per kind.
+clutchopt_add_study_test_executable(studies_kinds_tests
+  SOURCES
+    studies/kinds/doe_section_test.cpp
+    studies/kinds/fit_section_test.cpp
+    studies/kinds/montecarlo_section_test.cpp
+    studies/kinds/optimize_section_closed_loop_test.cpp
+    studies/kinds/optimum_surface_section_test.cpp
+    studies/kinds/pareto_section_dominance_test.cpp
+    studies/kinds/pareto_section_test.cpp
+    studies/kinds/quasi_static_section_test.cpp
+    studies/kinds/report_section_test.cpp
+    studies/kinds/robust_section_test.cpp
+    studies/kinds/sensitivity_section_test.cpp
+    studies/kinds/simulation_section_test.cpp
+    studies/kinds/surface_section_test.cpp
+    studies/kinds/upshift_section_test.cpp)
+
+# The engine (studies/engine/): in process with the test kind linked in (its registration
+# must not reach the other study tests), and kill -9 / SIGTERM / --resume through the
+# test-kind executable.
+clutchopt_add_study_test_executable(studies_engine_tests
+  SOURCES
+    studies/engine/case_engine_cli_test.cpp
+    studies/engine/case_engine_test.cpp
+  LIBRARIES clutchopt_engine_test_kind)
 
 # COST: ctest -j starts the tests that take longest first (a clean clone has no timings
 # yet), so that they overlap the many short ones instead of running alone at the end: the
@@ -193,7 +223,7 @@ clutchopt_add_test_executable(studies_engine_test
 if(CLUTCHOPT_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   # OpenMPI keeps allocations to its exit that LeakSanitizer reports; suppressed for this test only
   # (the slow unwinder reaches the OpenMPI frames below its unloaded plugins).
-  add_executable(studies_engine_mpi_test studies_engine_mpi_test.cpp)
+  add_executable(studies_engine_mpi_test studies/engine/cluster_test.cpp)
   target_link_libraries(studies_engine_mpi_test PRIVATE clutchopt_test_main SQLite::SQLite3)
   target_include_directories(studies_engine_mpi_test PRIVATE ${PROJECT_SOURCE_DIR})
   target_compile_definitions(studies_engine_mpi_test PRIVATE
@@ -223,18 +253,14 @@ endif()
 # mutations. Not coverage-guided; the libFuzzer runs are scripts/fuzz.sh (docs/testing.md).
 # One executable each: both targets define LLVMFuzzerTestOneInput.
 clutchopt_add_test_executable(fuzz_parameter_file_replay_test
-  SOURCES fuzz_parameter_file_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/parameter_file_fuzzer.cpp
+  SOURCES fuzz/parameter_file_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/parameter_file_fuzzer.cpp
   LIBRARIES clutchopt::studies)
 clutchopt_add_test_executable(fuzz_study_check_replay_test
-  SOURCES fuzz_study_check_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp
+  SOURCES fuzz/study_check_replay_test.cpp ${PROJECT_SOURCE_DIR}/fuzz/study_check_fuzzer.cpp
   LIBRARIES clutchopt::studies)
 
-# The report page (studies/io/report_page.hpp): its sampling, escaping and CSV reading in
-# process; then every shipped study's page in headless Chromium (tests/browser/): loads with
-# no console error, draws one mark per embedded row, shows a pointed-at design's values.
-clutchopt_add_test_executable(report_page_tests
-  SOURCES report_page_test.cpp
-  LIBRARIES clutchopt::studies nlohmann_json::nlohmann_json)
+# Every shipped study's report page in headless Chromium (tests/browser/): loads with no
+# console error, draws one mark per embedded row, shows a pointed-at design's values.
 add_test(NAME report_page_browser
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_pages_test.py
                  --clutchopt $<TARGET_FILE:clutchopt> --source ${PROJECT_SOURCE_DIR})

@@ -64,7 +64,7 @@ def test_closed_forms_of_the_paper_over_an_array():
     lp_mm = q["piston_travel_m"] * 1e3
     c = [p[f"diaphragm.piston_force_c{j}"] for j in range(11)]
     numpy.testing.assert_allclose(q["piston_force_N"], sum(c[j] * lp_mm**j for j in range(11)), rtol=1e-12, atol=1e-9)
-    # The paper's torque saving at 36 rad: about 30 % (tests/model_quasi_static_test.cpp).
+    # The paper's torque saving at 36 rad: about 30 % (tests/model/quasi_static_test.cpp).
     assert clutchopt.quasi_static(p, motor_angle_rad=36.0)["torque_saving_1"] == pytest.approx(0.30, abs=0.02)
 
 

@@ -5,7 +5,7 @@
 //   | key | type, unit | range / default | meaning |
 //   ...
 //   <!-- end of keys of [[doe]] -->
-// which `clutchopt section-keys --write DOCS` rewrites and tests/docs_key_tables_test.cpp
+// which `clutchopt section-keys --write DOCS` rewrites and tests/studies/section_key_docs_test.cpp
 // compares with the code.
 #pragma once
 

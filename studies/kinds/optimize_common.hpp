@@ -101,7 +101,7 @@ struct SectionSolve {
 /// at x ± h, and the differences stop measuring the derivative (max errors 0.05-2.6 seen).
 /// With CVODES the check therefore runs on a twin of the problem integrated at rtol 1e-10,
 /// atol 1e-12, with 1e-5 scaled steps and tolerance 2e-3: the same settings as
-/// tests/simulate_problem_gradients_test.cpp, where the measured worst error is 6e-4, while a
+/// tests/optimize/problem_gradients_test.cpp, where the measured worst error is 6e-4, while a
 /// wrong derivative (sign, missing term) gives errors of order 1.
 template <class ProblemType, class Base, class ProblemSpec>
 SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const std::string& where, const Base& base,
@@ -120,7 +120,7 @@ SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const s
     tight.absolute_tolerance = 1e-12;
     const ProblemType twin(base, tight);
     // The central difference of the closed-loop outputs has its own error of ~1e-3 (scaled)
-    // near the C¹ kinks of the smooth saturations (tests/simulate_problem_gradients_test.cpp),
+    // near the C¹ kinks of the smooth saturations (tests/optimize/problem_gradients_test.cpp),
     // far above CVODES's noise: the floor atol = noise · max(1, |F|) / h is set to 2e-3 for
     // h = 1e-5, the absolute level the former check used, so errors below it are not seen.
     s.check = optimize::CheckGradients(twin, s.start, 1e-5, 2e-3, kClosedLoopGradientCheckNoise);

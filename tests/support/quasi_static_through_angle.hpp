@@ -2,7 +2,7 @@
 // before the rewrite, kept verbatim apart from the names): every operating variable is turned
 // into θ (atan), and each quantity is composed from the single-purpose functions of θ (tan,
 // cos, sin in each) and the screw torque tan(αb ± atan μ). The reference the property test
-// compares the tangent form with (tests/model_property_test.cpp), and the "before" of
+// compares the tangent form with (tests/model/property_test.cpp), and the "before" of
 // bench/bench_quasi_static.cpp. Not part of any library.
 #pragma once
 

@@ -3,7 +3,7 @@
 // point, the raw Vandermonde condition number by an SVD of the n × p matrix, residuals
 // and the design matrix by per-point Jet evaluations. Kept, unchanged apart from its name,
 // so that bench/bench_fit.cpp measures the new path beside the one it replaces in one run
-// and tests/fit_fast_path_test.cpp checks that both give the same outputs.
+// and tests/fit/fit_fast_path_test.cpp checks that both give the same outputs.
 #include "tests/support/reference_fit.hpp"
 
 #include <algorithm>

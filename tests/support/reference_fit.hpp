@@ -1,6 +1,6 @@
 // The previous FitCurve (one Ceres residual block per point), kept as the reference the
 // fast path of fit/fit.cpp is measured against (bench/bench_fit.cpp) and checked against
-// (tests/fit_fast_path_test.cpp). Same inputs, same FitResult; no data checks. Not part of
+// (tests/fit/fit_fast_path_test.cpp). Same inputs, same FitResult; no data checks. Not part of
 // clutchopt::fit: the target clutchopt_reference_fit (tests/support/CMakeLists.txt).
 #pragma once
 

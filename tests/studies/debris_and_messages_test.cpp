@@ -1,0 +1,164 @@
+// Issue 25, items 15 and 17, through the `clutchopt` executable: an output folder whose
+// previous results clutchopt could move aside but not delete (a non-root user over a
+// root-owned result) left a `.NAME.old-PID` folder behind after every run, silently; the
+// messages echoed ESC sequences raw, a NUL cut them short, and an over-long name was blamed
+// on the folder ".".
+//
+// "Not deletable by this user": run as root, the test runs clutchopt as the user nobody
+// (setpriv) over a root-owned folder, as in the issue; run as another user, it takes the
+// write permission away from the folder.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tests/support/cli_scratch.hpp"
+
+namespace studies_debris_and_messages_test {  // each test file in its own namespace: unity batches
+
+namespace fs = std::filesystem;
+using clutchopt::testing::CliRun;
+using clutchopt::testing::CliScratch;
+using clutchopt::testing::SlurpFile;
+using clutchopt::testing::WriteTextFile;
+
+namespace {
+
+const std::string kSurface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
+constexpr uid_t kNobody = 65534;
+
+// Makes `folder` (and what is in it) a folder this user's clutchopt cannot delete from: as
+// root, the folder stays root's and CliUnprivileged runs clutchopt as nobody, who owns the rest
+// of the scratch folder; otherwise its write permission is taken away (Restore gives it back).
+class Undeletable {
+ public:
+  Undeletable(const CliScratch& s, fs::path folder) : s_(s), folder_(std::move(folder)) {
+    if (::geteuid() == 0) {
+      for (const fs::path& path : {s.root, s.work}) REQUIRE(::chown(path.c_str(), kNobody, kNobody) == 0);
+      for (const auto& entry : fs::recursive_directory_iterator(s.work)) {
+        const std::string relative = entry.path().lexically_relative(folder_).string();
+        if (!relative.empty() && !relative.starts_with("..")) continue;  // `folder` and what is in it stay root's
+        REQUIRE(::lchown(entry.path().c_str(), kNobody, kNobody) == 0);
+      }
+    } else {
+      fs::permissions(folder_, fs::perms::owner_write | fs::perms::group_write | fs::perms::others_write,
+                      fs::perm_options::remove);
+    }
+  }
+  ~Undeletable() {
+    std::error_code ignored;
+    fs::permissions(folder_, fs::perms::owner_all, fs::perm_options::add, ignored);
+  }
+  /// clutchopt ARGUMENTS in work/ as the user who cannot delete the folder.
+  CliRun CliUnprivileged(const std::string& arguments) const {
+    const std::string as = ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+    const std::string command = "cd '" + s_.work.string() + "' && exec " + as + "'" CLUTCHOPT_EXECUTABLE "' " + arguments +
+                                " > '" + (s_.root / "cli.out").string() + "' 2> '" + (s_.root / "cli.err").string() + "'";
+    const int status = std::system(command.c_str());
+    const CliRun run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, SlurpFile(s_.root / "cli.out"),
+                     SlurpFile(s_.root / "cli.err")};
+    UNSCOPED_INFO(command << "\nexit code " << run.exit_code << "\nstderr: " << run.err);
+    return run;
+  }
+
+ private:
+  const CliScratch& s_;
+  fs::path folder_;
+};
+
+}  // namespace
+
+TEST_CASE("issue 25: previous results that cannot be deleted are refused before any work, leaving no .old folder", "[reliability][debris]") {
+  CliScratch s("debris");
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  const Undeletable stuck(s, s.work / "maps");
+  const auto before = s.Snapshot();
+  const CliRun run = stuck.CliUnprivileged(kSurface + " --out maps");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "clutchopt: error: output folder 'maps': clutchopt could not delete the previous results in it: 'maps' "
+                   "is not writable by this user (Permission denied); nothing was changed; allowed: a folder clutchopt may "
+                   "replace as a whole: make it writable, remove it yourself, or choose another output folder\n");
+  CHECK(s.Snapshot() == before);  // no .maps.old-PID, no staging folder, no lock file
+  // Another folder beside it is written as usual by the same user.
+  CHECK(stuck.CliUnprivileged(kSurface + " --out other").exit_code == 0);
+}
+
+TEST_CASE("a stale .old folder that cannot be deleted is reported on every run, not left silently", "[reliability][debris]") {
+  CliScratch s("debris");
+  // Left by an ended run: a dead process id, clutchopt's marker, old results inside.
+  pid_t dead = 4194000;
+  while (::kill(dead, 0) == 0 || errno != ESRCH) --dead;
+  const std::string old = ".maps.old-" + std::to_string(dead);
+  WriteTextFile(s.work / old / ".clutchopt-output", "{}\n");
+  WriteTextFile(s.work / old / "surface.csv", "x\n");
+  const Undeletable stuck(s, s.work / old);
+  const std::string warning = "clutchopt: warning: cannot remove './" + old + "', left by an ended run (process " +
+                              std::to_string(dead) + "): './" + old + "' is not writable by this user (Permission denied); "
+                              "remove it yourself\n";
+  for (int run_number = 1; run_number <= 2; ++run_number) {
+    INFO("run " << run_number);
+    const CliRun run = stuck.CliUnprivileged(kSurface + " --out maps");
+    CHECK(run.exit_code == 0);
+    CHECK_THAT(run.err, Catch::StartsWith(warning));
+    // Left whole, its marker too, so that a later run with the right to delete it removes it.
+    CHECK(fs::is_regular_file(s.work / old / ".clutchopt-output"));
+    CHECK(fs::is_regular_file(s.work / old / "surface.csv"));
+  }
+}
+
+TEST_CASE("issue 25: control characters and NUL in messages are shown escaped, whole", "[reliability][messages]") {
+  CliScratch s("messages");
+  // A NUL and an ESC sequence in a study's string: the message goes on after the NUL, the
+  // ESC is shown as \x1B, not sent to the terminal.
+  WriteTextFile(s.work / "study.toml",
+                "name = \"sizing\"\n[[doe]]\nname = \"d\"\nmethod = \"sob\\u0000ol\\u001b[31m\"\nsamples = 4\n"
+                "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 } ]\n"
+                "outputs = [\"min_fail_safe_margin_N\"]\n");
+  const auto before = s.Snapshot();
+  const CliRun run = s.Cli("run study.toml");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: study.toml:4: doe[1].method: 'sob\\x00ol\\x1B[31m'; expected full-factorial, latin-hypercube or sobol"));
+  CHECK(run.err.find('\x1b') == std::string::npos);
+  CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+  // ESC on the command line: in a --set value, and in an output folder's name (refused: a
+  // control character in a folder name is never meant).
+  const CliRun set = s.Cli("params --set 'spring.preload=1\x1b[2J'");
+  CHECK(set.exit_code == 2);
+  CHECK_THAT(set.err, Catch::Contains("1\\x1B[2J"));
+  CHECK(set.err.find('\x1b') == std::string::npos);
+  const CliRun out = s.Cli(kSurface + " --out 'maps\x1b[31m'");
+  CHECK(out.exit_code == 2);
+  CHECK(out.err == "clutchopt: error: output folder 'maps\\x1B[31m': the name holds a control character (byte 5); choose "
+                   "another name\n");
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("issue 25: an over-long output name is blamed on the component at fault with its limit", "[reliability][messages]") {
+  CliScratch s("messages");
+  const auto before = s.Snapshot();
+  const std::string long_name(250, 'a');
+  const CliRun name = s.Cli(kSurface + " --out " + long_name);
+  CHECK(name.exit_code == 2);
+  CHECK(name.err == "clutchopt: error: output folder '" + std::string(40, 'a') + "...' (250 bytes): the folder name '" +
+                        std::string(40, 'a') + "...' (250 bytes) is too long; allowed at most 238 bytes (its staging folder "
+                        "beside it, .NAME.partial-PID, must fit the file system's 255-byte name limit)\n");
+  const std::string long_component(300, 'b');
+  const CliRun component = s.Cli(kSurface + " --out results/" + long_component + "/maps");
+  CHECK(component.exit_code == 2);
+  CHECK(component.err == "clutchopt: error: output folder 'results/" + std::string(32, 'b') + "...' (313 bytes): the path "
+                             "component '" + std::string(40, 'b') + "...' (300 bytes) is longer than the file system's name "
+                             "limit; allowed at most 255 bytes per component\n");
+  // 238 bytes is still a name clutchopt can write.
+  CHECK(s.Cli(kSurface + " --out " + std::string(238, 'c')).exit_code == 0);
+  CHECK(fs::is_regular_file(s.work / std::string(238, 'c') / "surface.csv"));
+  fs::remove_all(s.work / std::string(238, 'c'));
+  CHECK(s.Snapshot() == before);
+}
+
+}  // namespace studies_debris_and_messages_test

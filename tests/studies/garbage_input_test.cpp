@@ -1,0 +1,317 @@
+// Issue 25 through the `clutchopt` executable, "success on garbage": no numeric option or
+// study-file integer is read as hexadecimal or octal; a force target below 0 N is refused
+// instead of answered at 0 N; an infeasible optimum and a fit that did not converge exit 3
+// whichever command ran them; a failed write of the standard output is not a success.
+// And "unbounded work" on data files: a pipe, a device or a folder as the CSV is refused
+// before anything is read or created, and so is an over-long line, with a short excerpt.
+// Each refusal: the exact exit code, the one message, and the scratch folder unchanged.
+#include <catch2/catch.hpp>
+
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "tests/support/cli_scratch.hpp"
+#include "tests/support/small_studies.hpp"
+
+namespace studies_garbage_input_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
+using clutchopt::testing::CliRun;
+using clutchopt::testing::CliScratch;
+using clutchopt::testing::SlurpFile;
+using clutchopt::testing::WriteTextFile;
+
+namespace {
+
+const std::vector<std::string> kSubcommands = {"params", "quasi-static", "surface", "run",
+                                                "upshift", "simulate", "optimize", "fit"};
+
+// The options of `clutchopt SUBCOMMAND --help` whose type is INT, UINT or FLOAT: read from
+// the help text, so an option added later is covered without editing this test.
+std::vector<std::string> NumericOptions(const CliScratch& scratch, const std::string& subcommand) {
+  const CliRun help = scratch.Cli(subcommand + " --help");
+  REQUIRE(help.exit_code == 0);
+  // CLI11's option lines: "  -j,--jobs INT  text" or "  --rtol FLOAT=1e-08  text".
+  std::vector<std::string> options;
+  std::istringstream text(help.out);
+  for (std::string row; std::getline(text, row);) {
+    std::istringstream words(row);
+    std::string names, type;
+    if (!(words >> names >> type) || names.rfind("-", 0) != 0) continue;
+    type = type.substr(0, type.find_first_of("=:"));
+    if (type != "INT" && type != "UINT" && type != "FLOAT") continue;
+    const auto long_name = names.find("--");
+    if (long_name == std::string::npos) continue;
+    options.push_back(names.substr(long_name, names.find(',', long_name) - long_name));
+  }
+  return options;
+}
+
+// A one-section DOE of 4 quasi-static cases (a fraction of a second).
+const std::string kSmallDoe = R"(name = "small_doe"
+[[doe]]
+name = "cases"
+method = "full-factorial"
+factors = [ { parameter = "spring.preload", from = 2000.0, to = 3000.0, levels = 2 },
+            { parameter = "spring.stiffness", from = 2.0e4, to = 3.0e4, levels = 2 } ]
+target_normal_force_N = 3000.0
+outputs = [ "peak_motor_torque_engaging_Nm" ]
+)";
+
+// An [[optimize]] section whose last constraint no design can meet: 1e7 N of aid at 3000 N.
+const std::string kInfeasibleOptimize = R"(name = "infeasible"
+[[optimize]]
+name = "sizing"
+diaphragm = "upward"
+target_normal_force_N = 3000.0
+travel_points = 11
+solvers = ["slsqp"]
+[optimize.objective]
+measure = "peak_abs"
+quantity = "motor_torque_engaging_Nm"
+sense = "minimize"
+[[optimize.variable]]
+parameter = "spring.preload"
+lower = 500.0
+upper = 8000.0
+[[optimize.constraint]]
+name = "impossible_aid"
+quantity = "aiding_force_N"
+over = "target"
+at_least = 1.0e7
+)";
+
+}  // namespace
+
+TEST_CASE("every numeric option refuses hexadecimal, binary-float and signs it cannot hold", "[cli][garbage]") {
+  CliScratch scratch;
+  std::set<std::string> seen;
+  for (const std::string& subcommand : kSubcommands) {
+    for (const std::string& option : NumericOptions(scratch, subcommand)) {
+      seen.insert(option);
+      for (const std::string value : {"0x10", "0x1p4", "1e400x", "inf"}) {
+        const auto before = scratch.Snapshot();
+        const CliRun run = scratch.Cli(subcommand + " " + option + " " + value);
+        INFO("clutchopt " << subcommand << " " << option << " " << value << "\nstderr: " << run.err);
+        CHECK(run.exit_code == 2);
+        CHECK(run.err.find(option + ": '" + value + "' is not a decimal") != std::string::npos);
+        CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+        CHECK(scratch.Snapshot() == before);
+      }
+    }
+  }
+  // The options the issue names are among those found (the help parsing found them all).
+  for (const char* option : {"--jobs", "--degree", "--gate-gain", "--step", "--rtol"}) {
+    INFO(option);
+    CHECK(seen.count(option) == 1);
+  }
+}
+
+TEST_CASE("a thread count of 010 is ten threads, not eight (no octal)", "[cli][garbage]") {
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "small_doe.toml", kSmallDoe);
+  const CliRun run = scratch.Cli("run small_doe.toml --jobs 010 --no-progress --out out");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(run.err.find("4 cases on 10 thread(s)") != std::string::npos);
+  const CliRun negative = scratch.Cli("run small_doe.toml --jobs -1 --out out2");
+  CHECK(negative.exit_code == 2);
+}
+
+TEST_CASE("integers in hexadecimal, octal or binary are refused in study files and settings", "[cli][garbage]") {
+  CliScratch scratch;
+  for (const auto& [literal, form] : std::vector<std::pair<std::string, std::string>>{
+           {"0x2", "hexadecimal"}, {"0o2", "octal"}, {"0b10", "binary"}}) {
+    std::string study = kSmallDoe;
+    study.replace(study.find("levels = 2 },\n"), std::string("levels = 2").size(), "levels = " + literal);
+    WriteTextFile(scratch.work / "hex.toml", study);
+    const auto before = scratch.Snapshot();
+    const CliRun run = scratch.Cli("run hex.toml --out out");
+    INFO(literal << "\n" << run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: hex.toml:5: doe[1].factors[1].levels: an integer written in " + form +
+                         "; write it in decimal (2)\n");
+    CHECK(scratch.Snapshot() == before);
+  }
+  // The command line's section settings are TOML values too: --starts 0x10.
+  WriteTextFile(scratch.work / "infeasible.toml", kInfeasibleOptimize);
+  const auto before = scratch.Snapshot();
+  const CliRun starts = scratch.Cli("optimize infeasible.toml --starts 0x10 --out out");
+  CHECK(starts.exit_code == 2);
+  CHECK(starts.err == "clutchopt: error: command line: optimize.starts: an integer written in hexadecimal; write it "
+                      "in decimal (16)\n");
+  CHECK(scratch.Snapshot() == before);
+}
+
+TEST_CASE("a normal or piston force below 0 N is refused, not answered at 0 N", "[cli][garbage]") {
+  CliScratch scratch;
+  const auto before = scratch.Snapshot();
+  for (const std::string variable : {"normal_force_N", "piston_force_N"}) {
+    for (const std::string value : {"-100000", "-1e-9"}) {
+      const CliRun run = scratch.Cli("quasi-static --at " + variable + "=" + value);
+      INFO(run.err);
+      CHECK(run.exit_code == 2);
+      CHECK(run.err.find("--at " + variable + " = ") != std::string::npos);
+      CHECK(run.err.find("below 0; allowed [0, inf) N") != std::string::npos);
+      CHECK(run.out.empty());
+    }
+  }
+  const CliRun zero = scratch.Cli("quasi-static --at normal_force_N=0");
+  CHECK(zero.exit_code == 0);
+  // A target beyond reach names no internal function.
+  const CliRun huge = scratch.Cli("quasi-static --at normal_force_N=1e12");
+  CHECK(huge.exit_code == 2);
+  CHECK(huge.err == "clutchopt: error: --at normal_force_N = 1000000000000: the normal force 1e+12 N is not reached "
+                    "within 10 m of piston travel\n");
+  const CliRun surface = scratch.Cli("surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 "
+                                     "--at normal_force_N=-5 --out s");
+  CHECK(surface.exit_code == 2);
+  CHECK(surface.err.find("normal_force_N = -5: -5 N is below 0") != std::string::npos);
+  // The same in a study file's [[doe]] `at`.
+  std::string study = kSmallDoe + "at = { normal_force_N = -5.0 }\n";
+  WriteTextFile(scratch.work / "negative_at.toml", study);
+  const auto with_study = scratch.Snapshot();
+  const CliRun doe = scratch.Cli("run negative_at.toml --out out");
+  CHECK(doe.exit_code == 2);
+  CHECK(doe.err == "clutchopt: error: negative_at.toml:9: doe[1].at.normal_force_N: -5 N is below 0; allowed [0, inf) N "
+                   "(a compressive force)\n");
+  CHECK(scratch.Snapshot() == with_study);
+}
+
+TEST_CASE("an infeasible optimum exits 3 through run and through optimize", "[cli][garbage]") {
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "infeasible.toml", kInfeasibleOptimize);
+  for (const std::string command : {"run", "optimize"}) {
+    const CliRun run = scratch.Cli(command + " infeasible.toml --out out_" + command);
+    INFO(command << "\n" << run.err);
+    CHECK(run.exit_code == 3);
+    CHECK(run.err.find("sizing") != std::string::npos);
+    CHECK(run.err.find("INFEASIBLE") != std::string::npos);
+    // The results are written: the user looks at what was violated.
+    CHECK(std::filesystem::is_regular_file(scratch.work / ("out_" + command) / "sizing" / "summary.json"));
+  }
+}
+
+TEST_CASE("a fit that did not converge exits 3, and a study refuses it with exit 2", "[cli][garbage]") {
+  CliScratch scratch;
+  // Three distinct travels for the 5 coefficients of a degree-5 polynomial: rank 3 of 5.
+  std::string data = "travel_mm,force_N\n";
+  for (int travel = 1; travel <= 3; ++travel)
+    for (int k = 1; k <= 4; ++k) data += std::to_string(travel) + "," + std::to_string(10 * travel + k) + "\n";
+  WriteTextFile(scratch.work / "rank_deficient.csv", data);
+  const CliRun fit = scratch.Cli("fit rank_deficient.csv --degree 5 --branch all --out fit");
+  INFO(fit.err);
+  CHECK(fit.exit_code == 3);
+  CHECK(fit.err.find("the fit's status is 'not converged'") != std::string::npos);
+  REQUIRE(std::filesystem::is_regular_file(scratch.work / "fit" / "summary.json"));
+  CHECK(SlurpFile(scratch.work / "fit" / "summary.json").find("\"status\": \"not converged\"") != std::string::npos);
+  WriteTextFile(scratch.work / "params.toml", "diaphragm_fit = \"fit/summary.json\"\n");
+  const auto before = scratch.Snapshot();
+  const CliRun use = scratch.Cli("quasi-static --params params.toml");
+  CHECK(use.exit_code == 2);
+  CHECK(use.err == "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge; refit "
+                   "before using it in the model\n");
+  CHECK(scratch.Snapshot() == before);
+}
+
+TEST_CASE("a failed write of the standard output is an error, not a success", "[cli][garbage]") {
+  CliScratch scratch;
+  for (const std::string command : {"params", "quasi-static --at motor_angle_rad=36"}) {
+    const CliRun run = scratch.CliWithStdout(command, "/dev/full");
+    INFO(command << "\n" << run.err);
+    CHECK(run.exit_code == 1);
+    CHECK(run.err == "clutchopt: error: writing the standard output failed (No space left on device); the output is "
+                     "incomplete\n");
+  }
+  CHECK(scratch.CliWithStdout("params", "/dev/null").exit_code == 0);
+}
+
+TEST_CASE("a data file that is a pipe, a device or a folder is refused before any work", "[cli][garbage]") {
+  CliScratch scratch;
+  REQUIRE(::mkfifo((scratch.work / "pipe.csv").c_str(), 0600) == 0);
+  std::filesystem::create_directories(scratch.work / "folder.csv");
+  const auto before = scratch.Snapshot();
+  for (const auto& [file, kind] : std::vector<std::pair<std::string, std::string>>{
+           {"pipe.csv", "a device, pipe or socket"}, {"/dev/zero", "a device, pipe or socket"}, {"folder.csv", "a folder"}}) {
+    const CliRun run = scratch.Cli("fit " + file + " --out out");
+    INFO(file << "\n" << run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: " + file + ": not a regular file (" + kind + "); allowed: a regular file\n");
+    CHECK(scratch.Snapshot() == before);
+  }
+}
+
+TEST_CASE("an over-long CSV line is refused by its length, a long bad cell shown as a short excerpt", "[cli][garbage]") {
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "long_line.csv", "travel_mm,force_N\n1," + std::string(5000, '7') + "\n");
+  const CliRun line = scratch.Cli("fit long_line.csv --out out");
+  CHECK(line.exit_code == 2);
+  CHECK(line.err == "clutchopt: error: long_line.csv:2: a line of 5002 bytes; allowed at most 4096 bytes (a row of a few "
+                    "numbers)\n");
+  WriteTextFile(scratch.work / "long_cell.csv", "travel_mm,force_N\n1," + std::string(3000, 'x') + "\n");
+  const CliRun cell = scratch.Cli("fit long_cell.csv --out out");
+  INFO(cell.err);
+  CHECK(cell.exit_code == 2);
+  CHECK(cell.err.find("'" + std::string(40, 'x') + "... (3000 bytes)' is not a number") != std::string::npos);
+  CHECK(cell.err.size() < 400);
+  CHECK_FALSE(std::filesystem::exists(scratch.work / "out"));
+}
+
+TEST_CASE("a finished cases.sqlite is in rollback-journal mode: reading it leaves no -wal or -shm", "[cli][garbage]") {
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  REQUIRE(scratch.Cli("run study.toml --no-progress --out out").exit_code == 0);
+  // The file format's write and read versions, bytes 18 and 19 of the header: 1 rollback
+  // journal, 2 WAL (sqlite.org/fileformat.html).
+  const std::string header = SlurpFile(scratch.work / "out" / "cases.sqlite").substr(0, 20);
+  REQUIRE(header.size() == 20);
+  CHECK(int(header[18]) == 1);
+  CHECK(int(header[19]) == 1);
+  const std::string count_file = (scratch.root / "count.txt").string();
+  REQUIRE(std::system(("sqlite3 '" + (scratch.work / "out" / "cases.sqlite").string() +
+                       "' 'SELECT COUNT(*) FROM cases' > '" + count_file + "'")
+                          .c_str()) == 0);
+  CHECK(SlurpFile(count_file) == "16\n");
+  CHECK_FALSE(std::filesystem::exists(scratch.work / "out" / "cases.sqlite-wal"));
+  CHECK_FALSE(std::filesystem::exists(scratch.work / "out" / "cases.sqlite-shm"));
+}
+
+TEST_CASE("names the outputs cannot hold are refused before any work: non-UTF-8, reserved", "[cli][garbage]") {
+  CliScratch scratch;
+  const std::string latin1 = "caf\xE9";  // 'café' in Latin-1: not UTF-8
+  WriteTextFile(scratch.work / (latin1 + ".csv"), "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n5,52\n6,60\n7,71\n");
+  WriteTextFile(scratch.work / (latin1 + ".toml"), clutchopt::testing::kSixteenCaseDoeStudy);
+  WriteTextFile(scratch.work / "data.csv", "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n5,52\n6,60\n7,71\n");
+  const auto before = scratch.Snapshot();
+  const CliRun fit = scratch.Cli("fit '" + latin1 + ".csv' --degree 2 --out out");
+  CHECK(fit.exit_code == 2);
+  CHECK(fit.err == "clutchopt: error: 'caf\\xE9.csv': the file name is not valid UTF-8 (byte 4); summary.json records "
+                   "every input's name as UTF-8 text: rename the file\n");
+  const CliRun study = scratch.Cli("run '" + latin1 + ".toml' --out out");
+  CHECK(study.exit_code == 2);
+  CHECK(study.err.find("'caf\\xE9.toml': the file name is not valid UTF-8") != std::string::npos);
+  const CliRun out = scratch.Cli("fit data.csv --degree 2 --out '" + latin1 + "'");
+  CHECK(out.exit_code == 2);
+  CHECK(out.err.find("output folder 'caf\\xE9': the name is not valid UTF-8 (byte 4)") != std::string::npos);
+  CHECK(scratch.Snapshot() == before);
+  // A section folder named like a file the study writes at its top.
+  for (const std::string reserved : {"summary.json", "cases.sqlite", "REPORT.md"}) {
+    std::string text = clutchopt::testing::kSixteenCaseDoeStudy;
+    text.replace(text.find("name = \"quasi_static\""), std::string("name = \"quasi_static\"").size(),
+                 "name = \"" + reserved + "\"");
+    WriteTextFile(scratch.work / "reserved.toml", text);
+    const auto with_study = scratch.Snapshot();
+    const CliRun run = scratch.Cli("run reserved.toml --out reserved");
+    INFO(reserved << "\n" << run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.find("reserved.toml:3: doe[1].name: '" + reserved +
+                       "' is the name of a file the study writes at the top of its folder") != std::string::npos);
+    CHECK(scratch.Snapshot() == with_study);
+  }
+}
+
+}  // namespace studies_garbage_input_test

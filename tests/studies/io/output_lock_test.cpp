@@ -1,0 +1,135 @@
+// Issue 25, data loss 2, through the `clutchopt` executable: while a run writes an output
+// folder, a second run on the same folder — plain, --resume or --restart, any command — is
+// refused with exit 2 naming the live run's process, and changes nothing on disk; a run
+// killed with kill -9 leaves no lock in the way of --resume.
+//
+// A live run is held at a known point without timing (tests/support/held_cli_run.hpp).
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli_scratch.hpp"
+#include "tests/support/small_studies.hpp"
+#include "tests/support/held_cli_run.hpp"
+
+namespace studies_output_lock_test {  // each test file in its own namespace: unity batches
+
+namespace fs = std::filesystem;
+using clutchopt::testing::CliRun;
+using clutchopt::testing::CliScratch;
+using clutchopt::testing::HeldRun;
+using clutchopt::testing::SlurpFile;
+using clutchopt::testing::WriteTextFile;
+
+namespace {
+
+const char* const kDoeStudy = clutchopt::testing::kSixteenCaseDoeStudy;  // tests/support/small_studies.hpp
+
+std::string LockedMessage(const std::string& folder, pid_t pid, const std::string& holder) {
+  const fs::path lock = fs::path(folder).parent_path() / ("." + fs::path(folder).filename().string() + ".lock");
+  return "clutchopt: error: output folder '" + folder + "': another clutchopt run (process " + std::to_string(pid) + ", " +
+         holder + ") is writing it now and holds its lock '" + lock.string() + "'; nothing was changed; allowed: one run per output folder at a time: wait for that run to end or stop it, "
+         "then run again (an interrupted run continues with --resume)\n";
+}
+
+// Entries of `folder` whose name starts with ".NAME." (staging, work folder, lock file).
+std::vector<std::string> WorkingEntries(const fs::path& folder, const std::string& name) {
+  std::vector<std::string> found;
+  for (const auto& entry : fs::directory_iterator(folder))
+    if (entry.path().filename().string().starts_with("." + name + ".")) found.push_back(entry.path().filename().string());
+  return found;
+}
+
+}  // namespace
+
+TEST_CASE("issue 25: a second run on the folder of a live study is refused, --resume and --restart too", "[reliability][data-loss][lock]") {
+  CliScratch s("lock");
+  WriteTextFile(s.work / "study.toml", kDoeStudy);
+  HeldRun first(s, "run study.toml --jobs 1");
+  // Held in its products: its cases are in the work folder, its results in the staging folder.
+  REQUIRE(fs::is_regular_file(s.work / "results/.sizing.cases/cases.sqlite"));
+  REQUIRE(fs::is_directory(s.work / ("results/.sizing.partial-" + std::to_string(first.pid()))));
+  CHECK(SlurpFile(s.work / "results/.sizing.lock") == std::to_string(first.pid()) + " clutchopt study sizing\n");
+  const auto before = s.Snapshot();
+  for (const std::string arguments : {"run study.toml", "run study.toml --resume", "run study.toml --restart",
+                                      "run study.toml --out results/sizing --jobs 1"}) {
+    INFO(arguments);
+    const CliRun run = s.Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == LockedMessage("results/sizing", first.pid(), "clutchopt study sizing"));
+    CHECK(s.Snapshot() == before);
+  }
+  // The same folder spelled otherwise is the same lock.
+  const CliRun spelled = s.Cli("run study.toml --out ./results//sizing/");
+  CHECK(spelled.exit_code == 2);
+  CHECK_THAT(spelled.err, Catch::Contains("another clutchopt run (process " + std::to_string(first.pid()) + ", clutchopt study sizing)"));
+  CHECK(s.Snapshot() == before);
+  // Another folder beside it is not locked.
+  CHECK(s.Cli("run study.toml --out results/other --jobs 1").exit_code == 0);
+
+  // The live run was not disturbed: it finishes with every case.
+  CHECK(first.Finish() == 0);
+  const auto summary = nlohmann::json::parse(SlurpFile(s.work / "results/sizing/summary.json"));
+  CHECK(summary["cases"] == 16);
+  CHECK(summary["failed_cases"] == 0);
+  CHECK(fs::is_regular_file(s.work / "results/sizing/cases.sqlite"));
+  CHECK(WorkingEntries(s.work / "results", "sizing").empty());  // no lock file, staging or work folder left
+}
+
+TEST_CASE("a run killed with kill -9 leaves no lock in the way of --resume", "[reliability][data-loss][lock]") {
+  CliScratch s("lock");
+  WriteTextFile(s.work / "study.toml", kDoeStudy);
+  HeldRun first(s, "run study.toml --jobs 1");
+  const pid_t killed = first.pid();
+  first.Kill();
+  // The lock file stays with the dead run's id; its stand-in gnuplot, a child that outlived
+  // it, is still blocked: neither may hold the lock.
+  CHECK(fs::exists(s.work / "results/.sizing.lock"));
+  const CliRun resumed = s.Cli("run study.toml --resume --jobs 1", first.environment());
+  CHECK(resumed.exit_code == 0);
+  CHECK_THAT(resumed.err, !Catch::Contains(std::to_string(killed)));
+  const auto summary = nlohmann::json::parse(SlurpFile(s.work / "results/sizing/summary.json"));
+  CHECK(summary["cases"] == 16);
+  CHECK(summary["sections"][0]["evaluated_cases"] == 0);  // every case was committed before the kill
+  CHECK(WorkingEntries(s.work / "results", "sizing").empty());
+}
+
+TEST_CASE("every command that writes an output folder refuses a second run while one is live", "[reliability][data-loss][lock]") {
+  struct Case {
+    std::string arguments, folder, holder;
+  };
+  const std::string surface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
+  for (const Case& c : std::vector<Case>{
+           {surface + " --out maps", "maps", "clutchopt surface"},
+           {"fit measurement.csv", "results/fit_measurement", "clutchopt fit"},
+           {"simulate step --integrator rk4 --step 1e-4 --out response", "response", "clutchopt simulate step"},
+           {"run study.toml", "results/sizing", "clutchopt study sizing"},
+       }) {
+    INFO(c.arguments);
+    CliScratch s("lock");
+    WriteTextFile(s.work / "study.toml", kDoeStudy);
+    std::string csv = "travel_mm,force_N\n";
+    for (int k = 0; k <= 20; ++k) csv += std::to_string(0.2 * k) + "," + std::to_string(400.0 * 0.2 * k - 20.0 * 0.04 * k * k) + "\n";
+    WriteTextFile(s.work / "measurement.csv", csv);
+    HeldRun first(s, c.arguments);
+    const auto before = s.Snapshot();
+    const CliRun second = s.Cli(c.arguments);
+    CHECK(second.exit_code == 2);
+    CHECK(second.err == LockedMessage(c.folder, first.pid(), c.holder));
+    CHECK(s.Snapshot() == before);
+    CHECK(first.Finish() == 0);
+    CHECK(fs::is_regular_file(s.work / c.folder / ".clutchopt-output"));
+    CHECK(WorkingEntries((s.work / c.folder).parent_path(), fs::path(c.folder).filename().string()).empty());
+  }
+}
+
+}  // namespace studies_output_lock_test

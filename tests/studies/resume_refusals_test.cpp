@@ -1,0 +1,182 @@
+// Issue 25, items 14, 15 and 17, through the `clutchopt` executable: --resume continues only
+// from a case database whose every row a case of the study can have written (rows with ids
+// out of range, of unknown sections or done without outputs went into the final database and
+// CSVs); a refused --resume from a finished folder leaves nothing behind (a new .NAME.cases
+// blocked every later plain run); garbage, a folder or a symbolic link as cases.sqlite is
+// refused with one message and the --restart hint instead of SQLite's raw text.
+#include <catch2/catch.hpp>
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "tests/support/cli_scratch.hpp"
+#include "tests/support/engine_test_support.hpp"
+#include "tests/support/small_studies.hpp"
+
+namespace studies_resume_refusals_test {  // each test file in its own namespace: unity batches
+
+namespace fs = std::filesystem;
+using clutchopt::testing::CliRun;
+using clutchopt::testing::CliScratch;
+using clutchopt::testing::SlurpFile;
+using clutchopt::testing::WriteTextFile;
+
+namespace {
+
+// Runs `sql` on the database file (read-write), REQUIREs success.
+void Execute(const fs::path& database, const std::string& sql) {
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open_v2(database.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK);
+  char* error = nullptr;
+  const int status = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
+  INFO(sql << ": " << (error ? error : ""));
+  sqlite3_free(error);
+  sqlite3_close(db);
+  REQUIRE(status == SQLITE_OK);
+}
+
+// A finished 16-case study in s.work/results/sizing (cases.sqlite in rollback-journal mode).
+void RunSixteenCases(const CliScratch& s) {
+  WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  REQUIRE(s.Cli("run study.toml --jobs 1 --no-progress").exit_code == 0);
+}
+
+std::vector<std::string> Entries(const fs::path& folder) {
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(folder)) names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+// The rows no case of the 16-case study can have written, with what --resume says of each.
+struct Impossible {
+  std::string sql;
+  std::string refusal;  ///< "section 'S', case id N: WHY"
+};
+const std::vector<Impossible> kImpossibleRows = {
+    {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('quasi_static', 16, 'failed', 'x', 0, 'w')",
+     "section 'quasi_static', case id 16: outside the section's cases 0 .. 15"},
+    {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('quasi_static', -1, 'failed', 'x', 0, 'w')",
+     "section 'quasi_static', case id -1: outside the section's cases 0 .. 15"},
+    {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('ghost', 0, 'failed', 'x', 0, 'w')",
+     "section 'ghost', case id 0: a section this study does not have"},
+    {"UPDATE cases SET \"min_fail_safe_margin_N\" = NULL WHERE case_id = 3",
+     "section 'quasi_static', case id 3: a done case without a number in its output column min_fail_safe_margin_N"},
+    {"UPDATE cases SET \"peak_motor_current_engaging_A\" = 'abc' WHERE case_id = 5",
+     "section 'quasi_static', case id 5: a done case without a number in its output column peak_motor_current_engaging_A"},
+    {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('quasi_static', 'x', 'failed', 'x', 0, 'w')",
+     "section 'quasi_static', case id 'x': the case id is not an integer (allowed: 0 .. 15)"},
+};
+
+const std::string kTrust = "; no case of this study can have written it, so the recorded cases cannot be trusted; ";
+
+}  // namespace
+
+TEST_CASE("issue 25: --resume refuses rows of a finished database that no case can have written", "[reliability][resume]") {
+  for (const Impossible& row : kImpossibleRows) {
+    INFO(row.sql);
+    CliScratch s("resume");
+    RunSixteenCases(s);
+    Execute(s.work / "results/sizing/cases.sqlite", row.sql);
+    const auto before = s.Snapshot();
+    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: results/sizing/cases.sqlite: --resume: " + row.refusal + kTrust +
+                         "nothing was changed; run with --restart instead of --resume to run every case afresh (replacing "
+                         "results/sizing)\n");
+    CHECK(s.Snapshot() == before);  // also no .sizing.cases left to block the next run
+    CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+  }
+}
+
+TEST_CASE("an interrupted run's database with rows no case can have written is refused on resume", "[reliability][resume]") {
+  for (const Impossible& row : kImpossibleRows) {
+    INFO(row.sql);
+    CliScratch s("resume");
+    RunSixteenCases(s);
+    // An interrupted run's work folder: its marker and a database (here the finished one).
+    fs::create_directories(s.work / "results/.sizing.cases");
+    WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+    fs::copy_file(s.work / "results/sizing/cases.sqlite", s.work / "results/.sizing.cases/cases.sqlite");
+    const fs::path database = s.work / "results/.sizing.cases/cases.sqlite";
+    Execute(database, row.sql);
+    const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+    auto before = s.Snapshot();
+    before.erase("results/.sizing.cases/cases.sqlite");  // opening it may move it to WAL mode and back
+    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: " + row.refusal + kTrust +
+                         "the recorded cases were left as they were; discard them with --restart (deleting "
+                         "results/.sizing.cases) to run every case afresh\n");
+    auto after = s.Snapshot();
+    CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
+    CHECK(after == before);
+    CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+    CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+    CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+  }
+}
+
+TEST_CASE("issue 25: garbage, a folder or a link as a finished cases.sqlite is refused and leaves nothing behind", "[reliability][resume]") {
+  const std::string restart = "nothing was changed; run with --restart instead of --resume to run every case afresh "
+                              "(replacing results/sizing)\n";
+  struct Case {
+    std::string what;
+    std::string message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"garbage", "clutchopt: error: results/sizing/cases.sqlite: --resume: not a case database clutchopt can continue "
+                       "(SQLite: file is not a database); " + restart},
+           {"empty", ""},  // an empty file is an empty database: every case runs again
+           {"folder", "clutchopt: error: results/sizing/cases.sqlite: --resume: a folder, not the case database clutchopt "
+                      "writes; nothing was changed; run with --restart to run every case afresh (replacing results/sizing)\n"},
+           {"link", "clutchopt: error: results/sizing/cases.sqlite: --resume: a symbolic link, not the case database "
+                    "clutchopt writes; nothing was changed; run with --restart to run every case afresh (replacing "
+                    "results/sizing)\n"},
+       }) {
+    INFO(c.what);
+    CliScratch s("resume");
+    RunSixteenCases(s);
+    const fs::path database = s.work / "results/sizing/cases.sqlite";
+    if (c.what == "folder" || c.what == "link") {
+      fs::rename(database, s.work / "elsewhere.sqlite");
+      if (c.what == "folder") fs::create_directory(database);
+      else fs::create_symlink("../../elsewhere.sqlite", database);
+    } else {
+      WriteTextFile(database, c.what == "garbage" ? std::string(4096, 'x') : std::string());
+    }
+    const auto before = s.Snapshot();
+    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+    if (c.what == "empty") {
+      CHECK(run.exit_code == 0);
+      CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+      continue;
+    }
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == c.message);
+    CHECK(s.Snapshot() == before);  // no .sizing.cases: the next plain run is not blocked
+    CHECK(s.Cli("run study.toml --jobs 1 --no-progress").exit_code == 0);
+  }
+}
+
+TEST_CASE("garbage as an interrupted run's database is refused with the --restart hint", "[reliability][resume]") {
+  CliScratch s("resume");
+  WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+  WriteTextFile(s.work / "results/.sizing.cases/cases.sqlite", std::string(4096, 'x'));
+  const auto before = s.Snapshot();
+  const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: not a case database clutchopt can "
+                   "continue (SQLite: file is not a database); the recorded cases were left as they were; discard them with "
+                   "--restart (deleting results/.sizing.cases) to run every case afresh\n");
+  CHECK(s.Snapshot() == before);
+  CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+}
+
+}  // namespace studies_resume_refusals_test

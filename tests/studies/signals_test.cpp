@@ -1,0 +1,118 @@
+// Issue 25, item 5, through the `clutchopt` executable: a closed progress stream does not
+// stop a run, and SIGTERM, SIGHUP and SIGINT stop it cleanly (cases committed, staging
+// folder and lock removed, a message saying how to continue). `clutchopt run studies/doe_sizing.toml 2>&1 | head -1` died of SIGPIPE (141)
+// once head had exited, leaving `.NAME.cases` and `.NAME.partial-PID`, and the next plain
+// run was refused. Here stdout and stderr are a pipe whose reader is gone before clutchopt
+// starts, so every write it makes meets a closed pipe (no timing involved).
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/support/cli_scratch.hpp"
+#include "tests/support/small_studies.hpp"
+#include "tests/support/held_cli_run.hpp"
+
+namespace studies_signals_test {  // each test file in its own namespace: unity batches
+
+namespace fs = std::filesystem;
+using clutchopt::testing::CliScratch;
+using clutchopt::testing::HeldRun;
+using clutchopt::testing::SlurpFile;
+using clutchopt::testing::WriteTextFile;
+
+namespace {
+
+// `clutchopt ARGUMENTS` in work/ with stdout and stderr on a pipe nobody reads; its exit
+// code, -1 when a signal ended it.
+int RunIntoClosedPipe(const CliScratch& s, const std::string& arguments) {
+  int pipe_ends[2];
+  REQUIRE(::pipe(pipe_ends) == 0);
+  ::close(pipe_ends[0]);  // the reader is gone (head -1 after its line)
+  const std::string command = "cd '" + s.work.string() + "' && exec '" CLUTCHOPT_EXECUTABLE "' " + arguments;
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::signal(SIGPIPE, SIG_DFL);  // as from a shell, whatever the test runner set
+    ::dup2(pipe_ends[1], 1);
+    ::dup2(pipe_ends[1], 2);
+    ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  ::close(pipe_ends[1]);
+  REQUIRE(child > 0);
+  int status = 0;
+  REQUIRE(::waitpid(child, &status, 0) == child);
+  if (WIFSIGNALED(status)) UNSCOPED_INFO("ended by signal " << WTERMSIG(status));
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+const char* const kDoeStudy = clutchopt::testing::kSixteenCaseDoeStudy;  // tests/support/small_studies.hpp
+
+}  // namespace
+
+TEST_CASE("issue 25: a run whose progress stream is closed finishes and leaves nothing behind", "[reliability][signals]") {
+  CliScratch s("signals");
+  WriteTextFile(s.work / "study.toml", kDoeStudy);
+  CHECK(RunIntoClosedPipe(s, "run study.toml --jobs 1") == 0);
+  const auto summary = nlohmann::json::parse(SlurpFile(s.work / "results/sizing/summary.json"));
+  CHECK(summary["cases"] == 16);
+  CHECK(summary["failed_cases"] == 0);
+  std::vector<std::string> left;
+  for (const auto& entry : fs::directory_iterator(s.work / "results"))
+    if (entry.path().filename() != "sizing") left.push_back(entry.path().filename().string());
+  CHECK(left.empty());  // no .sizing.cases, .sizing.partial-PID or .sizing.lock
+  // The next plain run is not refused.
+  CHECK(s.Cli("run study.toml --jobs 1").exit_code == 0);
+  // Single-run commands too.
+  CHECK(RunIntoClosedPipe(s, "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --out maps") == 0);
+  CHECK(fs::is_regular_file(s.work / "maps/surface.csv"));
+}
+
+TEST_CASE("SIGTERM and SIGHUP stop a study cleanly and --resume continues it", "[reliability][signals]") {
+  for (const int signal : {SIGTERM, SIGHUP}) {
+    const std::string name = signal == SIGTERM ? "SIGTERM" : "SIGHUP";
+    INFO(name);
+    CliScratch s("signals");
+    WriteTextFile(s.work / "study.toml", kDoeStudy);
+    HeldRun first(s, "run study.toml --jobs 1");  // its cases committed, plotting
+    // The stop ends the plot: clutchopt kills the held stand-in gnuplot's process group.
+    REQUIRE(::kill(first.pid(), signal) == 0);
+    CHECK(first.Finish() == 128 + signal);
+    const std::string err = SlurpFile(s.root / "held.err");
+    CHECK_THAT(err, Catch::EndsWith("clutchopt: stopped by " + name + " while plotting into 'results/sizing'; nothing was replaced and "
+                                    "the partial results were removed; the cases done are kept in 'results/.sizing.cases': "
+                                    "continue with the same command and --resume\n"));
+    std::vector<std::string> left;
+    for (const auto& entry : fs::directory_iterator(s.work / "results")) left.push_back(entry.path().filename().string());
+    CHECK(left == std::vector<std::string>{".sizing.cases"});  // no staging folder, no lock file, no result
+    const clutchopt::testing::CliRun resumed = s.Cli("run study.toml --resume --jobs 1");
+    CHECK(resumed.exit_code == 0);
+    const auto summary = nlohmann::json::parse(SlurpFile(s.work / "results/sizing/summary.json"));
+    CHECK(summary["cases"] == 16);
+    CHECK(summary["sections"][0]["evaluated_cases"] == 0);  // all 16 were committed before the stop
+  }
+}
+
+TEST_CASE("Ctrl-C while plotting is a stop, not a gnuplot failure", "[reliability][signals]") {
+  // Ctrl-C reaches gnuplot in the same process group while system() ignores it in clutchopt:
+  // a stand-in gnuplot that ends by SIGINT is what clutchopt then sees.
+  CliScratch s("signals");
+  WriteTextFile(s.root / "bin/gnuplot", "#!/bin/sh\nkill -INT $$\n");
+  fs::permissions(s.root / "bin/gnuplot", fs::perms::owner_all);
+  const auto before = s.Snapshot();
+  const clutchopt::testing::CliRun run = s.Cli("surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --out maps",
+                                               "PATH='" + (s.root / "bin").string() + "':\"$PATH\"");
+  CHECK(run.exit_code == 128 + SIGINT);
+  CHECK(run.err == "clutchopt: stopped by SIGINT while plotting into 'maps'; nothing was replaced and the partial results were "
+                   "removed; run the command again\n");
+  CHECK(s.Snapshot() == before);
+}
+
+}  // namespace studies_signals_test

@@ -1,0 +1,131 @@
+// A scratch folder for tests that run the `clutchopt` executable (CLUTCHOPT_EXECUTABLE) and
+// check what it did to the disk: root/work is the command's working folder; its captured
+// output and any helper files go into root, beside work, so that they do not count as
+// something the command wrote. Snapshot() lists every entry under work with its type, size
+// and a hash of its content, so `Snapshot() == before` says nothing was written or deleted.
+#pragma once
+
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "tests/support/temporary_directory.hpp"
+
+namespace clutchopt::testing {
+
+struct CliRun {
+  int exit_code;  ///< WEXITSTATUS; -1 when the process did not exit normally (a crash, a signal)
+  std::string out;
+  std::string err;
+};
+
+inline std::string SlurpFile(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+/// 64-bit FNV-1a of `text` (a content fingerprint for snapshots, not a security hash).
+inline std::uint64_t ContentHash(const std::string& text) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (unsigned char c : text) hash = (hash ^ c) * 1099511628211ull;
+  return hash;
+}
+
+class CliScratch {
+ public:
+  explicit CliScratch(const std::string& prefix = "cli") : directory_(prefix), root(directory_.path()), work(root / "work") {
+    std::filesystem::create_directories(work);
+  }
+
+  /// The shell command that runs `clutchopt ARGUMENTS` in work/ with `environment` (e.g.
+  /// "PATH=/x:$PATH") before it, output into root/NAME.out and root/NAME.err; `exec`, so
+  /// that the shell's process id is clutchopt's.
+  std::string Command(const std::string& arguments, const std::string& name, const std::string& environment = "") const {
+    return "cd '" + work.string() + "' && " + environment + (environment.empty() ? "" : " ") + "exec '" CLUTCHOPT_EXECUTABLE "' " +
+           arguments + " > '" + (root / (name + ".out")).string() + "' 2> '" + (root / (name + ".err")).string() + "'";
+  }
+
+  /// Runs `clutchopt ARGUMENTS` in work/ and waits for it.
+  CliRun Cli(const std::string& arguments, const std::string& environment = "") const {
+    const int status = std::system(Command(arguments, "cli", environment).c_str());
+    const CliRun run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, SlurpFile(root / "cli.out"), SlurpFile(root / "cli.err")};
+    UNSCOPED_INFO("clutchopt " << arguments << "\nexit code " << run.exit_code << "\nstderr: " << run.err);
+    return run;
+  }
+
+  /// Runs `clutchopt ARGUMENTS` in work/ with its standard output into `stdout_target`
+  /// (e.g. /dev/full) instead of the capture; `out` of the result is empty.
+  CliRun CliWithStdout(const std::string& arguments, const std::string& stdout_target) const {
+    const std::string command = "cd '" + work.string() + "' && exec '" CLUTCHOPT_EXECUTABLE "' " + arguments + " > '" +
+                                stdout_target + "' 2> '" + (root / "cli.err").string() + "'";
+    const int status = std::system(command.c_str());
+    const CliRun run{WIFEXITED(status) ? WEXITSTATUS(status) : -1, "", SlurpFile(root / "cli.err")};
+    UNSCOPED_INFO("clutchopt " << arguments << " > " << stdout_target << "\nexit code " << run.exit_code
+                               << "\nstderr: " << run.err);
+    return run;
+  }
+
+  /// Starts `clutchopt ARGUMENTS` in work/ without waiting; returns its process id (output
+  /// into root/NAME.out, root/NAME.err).
+  pid_t Start(const std::string& arguments, const std::string& name, const std::string& environment = "") const {
+    const std::string command = Command(arguments, name, environment);
+    const pid_t child = ::fork();
+    if (child == 0) {
+      ::execl("/bin/sh", "sh", "-c", command.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    REQUIRE(child > 0);
+    return child;
+  }
+
+  /// Waits for a process of Start(); its exit code, -1 when a signal ended it.
+  static int Wait(pid_t child) {
+    int status = 0;
+    REQUIRE(::waitpid(child, &status, 0) == child);
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+
+  /// Every file, folder and symbolic link under work/: "dir", "link -> TARGET", "special"
+  /// (a pipe or socket, not read) or "file SIZE HASH", by path relative to work/.
+  std::map<std::string, std::string> Snapshot() const {
+    namespace fs = std::filesystem;
+    std::map<std::string, std::string> entries;
+    for (const auto& entry : fs::recursive_directory_iterator(work)) {
+      const std::string name = fs::relative(entry.path(), work).string();
+      if (entry.is_symlink()) entries[name] = "link -> " + fs::read_symlink(entry.path()).string();
+      else if (entry.is_directory()) entries[name] = "dir";
+      else if (!entry.is_regular_file()) entries[name] = "special";  // a FIFO: reading it would block
+      else {
+        const std::string content = SlurpFile(entry.path());
+        entries[name] = "file " + std::to_string(content.size()) + " " + std::to_string(ContentHash(content));
+      }
+    }
+    return entries;
+  }
+
+ private:
+  TemporaryDirectory directory_;
+
+ public:
+  const std::filesystem::path root;
+  const std::filesystem::path work;
+};
+
+}  // namespace clutchopt::testing
