@@ -14,6 +14,7 @@
 #include "simulate/closed_loop.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
+#include "simulate/work_estimate.hpp"
 
 namespace clutchopt {
 namespace {
@@ -67,6 +68,23 @@ std::string CaseOutputSpec::NameList() const {
   std::vector<std::string> names;
   for (const auto& o : outputs) names.push_back(o.name);
   return optimize::JoinNames(names);
+}
+
+double CaseOutputWork(const CaseOutputSpec& spec) {
+  bool quasi_static = false, over_travel = false;
+  std::vector<bool> simulated(spec.scenarios.size(), false);
+  for (const auto& o : spec.outputs) {
+    quasi_static = quasi_static || o.kind == CaseOutputKind::quasi_static;
+    over_travel = over_travel || o.kind == CaseOutputKind::over_travel;
+    if (o.kind == CaseOutputKind::closed_loop && o.scenario < simulated.size()) simulated[o.scenario] = true;
+  }
+  double work = (quasi_static ? 1.0 : 0.0) + (over_travel ? kOverTravelFiguresWork : 0.0);
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    if (!simulated[s]) continue;
+    const StepScenario& scenario = spec.scenarios[s];
+    work += SimulationWork(scenario.duration_s, scenario.sample_interval_s, scenario.integrator == "rk4", scenario.rk4_step_s);
+  }
+  return work;
 }
 
 const char* CaseOutputKindName(CaseOutputKind kind) {

@@ -66,6 +66,17 @@ struct CaseOutputSpec {
   std::string NameList() const;
 };
 
+/// Model evaluations of the over-travel figures of one case (optimize::EvaluateDesignFigures:
+/// two sweeps of 401 travels, the Brent refinements of the fail-safe minimum and the travel
+/// at the target force), rounded up.
+inline constexpr double kOverTravelFiguresWork = 1000.0;
+
+/// Estimated work of one case [model evaluations, docs/reliability.md#bounded-work]: 1 for
+/// the quasi-static outputs (one point), kOverTravelFiguresWork for the over-travel figures,
+/// and per scenario with a metric among the outputs its simulation (SimulationWork,
+/// simulate/work_estimate.hpp: steps plus samples).
+double CaseOutputWork(const CaseOutputSpec& spec);
+
 /// "quasi-static", "over-travel", "closed-loop".
 const char* CaseOutputKindName(CaseOutputKind kind);
 

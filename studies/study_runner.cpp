@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -111,9 +112,50 @@ std::vector<const RunnerSection*> CalibratedSources(const RunnerSection& section
   return sources;
 }
 
+// Every section's estimated work, in file order: its kind's estimate, and for a [[report]]
+// with a calibrated column also the sections it runs again with the calibrated parameters.
+std::vector<StudySectionWork> SectionWorks(const std::vector<RunnerSection>& sections, const ResolvedParameters& params) {
+  std::vector<StudySectionWork> works;
+  for (const auto& section : sections) {
+    SectionWork work = SectionRunners().at(section.kind).EstimateWork(section.context, section.spec, params);
+    ResolvedParameters calibrated;
+    for (const RunnerSection* source : CalibratedSources(section, sections, params, &calibrated)) {
+      const SectionWork again = SectionRunners().at(source->kind).EstimateWork(source->context, source->spec, calibrated);
+      work.model_evaluations += again.model_evaluations;
+      work.detail += "; again with the calibrated parameters: " + source->folder + " " + FormatWorkCount(again.model_evaluations);
+    }
+    works.push_back({section.kind, section.folder, work});
+  }
+  return works;
+}
+
+// Refuses the first section whose estimated work is above options.max_work, naming the file,
+// the section, the estimate, the limit and the flag.
+void CheckSectionWorks(const StudyOptions& options, const std::vector<RunnerSection>& sections,
+                       const std::vector<StudySectionWork>& works) {
+  if (!(std::isfinite(options.max_work) && options.max_work >= 1.0))
+    throw InputError("--max-work: " + FormatNumber(options.max_work) +
+                     " is not a limit; allowed: a finite number of model evaluations >= 1 (default " +
+                     FormatWorkCount(kDefaultMaxWork) + ")");
+  for (std::size_t k = 0; k < sections.size(); ++k) {
+    const double work = works[k].work.model_evaluations;
+    if (work <= options.max_work) continue;
+    // The next power of ten at or above the estimate: a limit that admits this section.
+    const double raised = std::isfinite(work) ? std::pow(10.0, std::ceil(std::log10(work))) : work;
+    char suggestion[32];
+    std::snprintf(suggestion, sizeof suggestion, "%.0e", raised);
+    throw InputError(sections[k].context.Where(nullptr) + sections[k].context.path + " ('" + sections[k].folder +
+                     "'): the estimated work is " + FormatWorkCount(work) + " model evaluations (" + works[k].work.detail +
+                     "), above the limit of " + FormatWorkCount(options.max_work) +
+                     " a section may ask for (docs/reliability.md#bounded-work); nothing was run: reduce the section, or "
+                     "raise the limit explicitly, e.g. --max-work " + suggestion);
+  }
+}
+
 // Reads the study and checks every section; with `run`, then runs them and returns the
-// output folder (else returns an empty outcome).
-StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
+// output folder (else returns an empty outcome). With `works`, returns every section's
+// estimated work there instead of checking it (and does not run).
+StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector<StudySectionWork>* works = nullptr) {
   // Every file read from here on, directly or named in another, is kept out of the output
   // folder (OutputDirectory checks them; studies/io/input_files.hpp).
   const InputFileLog input_files;
@@ -180,6 +222,14 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
   // Every section's spec is read and validated before the first one runs.
   for (auto& section : sections) section.spec = SectionRunners().at(section.kind).Read(section.context, params);
   for (const auto& section : sections) CalibratedSources(section, sections, params, nullptr);
+  // Every section's work is estimated and bounded before the first case of the study runs,
+  // so a study whose third section is too big runs and writes nothing at all.
+  const std::vector<StudySectionWork> section_works = SectionWorks(sections, params);
+  if (works) {
+    *works = section_works;
+    return {};
+  }
+  CheckSectionWorks(options, sections, section_works);
   if (!run) return {};
   // Bounded: `--jobs 100000` on 60 000 cases aborted (a thread failed to start) after two
   // minutes and 2.3 GB.
@@ -264,6 +314,11 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
       settings.push_back(setting.kind + "." + setting.key + " = " + setting.toml_value);
     summary["command_line_settings"] = settings;
   }
+  // Before the first case: what each section was estimated to ask for (bounded above).
+  if (options.progress)
+    for (const auto& work : section_works)
+      std::fprintf(stderr, "clutchopt: estimated work: %s %s: %s model evaluations (%s)\n", work.kind.c_str(), work.folder.c_str(),
+                   FormatWorkCount(work.work.model_evaluations).c_str(), MessageText(work.work.detail).c_str());
   int done = 0;
   for (const auto& section : sections) {
     const auto start = std::chrono::steady_clock::now();
@@ -363,6 +418,12 @@ void RegisterStudySectionKind(const std::string& key, StudySectionKind kind) {
 }
 
 void CheckStudy(const StudyOptions& options) { CheckAndRunStudy(options, false); }
+
+std::vector<StudySectionWork> EstimateStudyWork(const StudyOptions& options) {
+  std::vector<StudySectionWork> works;
+  CheckAndRunStudy(options, false, &works);
+  return works;
+}
 
 std::string RunStudy(const StudyOptions& options) { return CheckAndRunStudy(options, true).folder; }
 

@@ -12,7 +12,9 @@
 // sections run on the study engine (studies/engine/): threads, MPI ranks, the case database
 // cases.sqlite, --resume. Every section is checked (spec read and validated, referenced files
 // readable) before the first one runs, so a bad section fails at once with its file:line:
-// field message.
+// field message. Then every section's work is estimated (its kind's estimate,
+// studies/kinds/section_work.hpp): a section above StudyOptions::max_work is refused before
+// anything runs or is written (docs/reliability.md#bounded-work).
 #pragma once
 
 #include <cstdint>
@@ -55,6 +57,9 @@ struct StudyOptions {
   engine::Cluster* cluster = nullptr;  ///< the MPI ranks; null: this process alone
   bool progress = true;              ///< progress lines on stderr
   bool html = true;                  ///< also write the report page index.html (studies/io/report_page.hpp)
+  /// The most estimated work one section may ask for [model evaluations], >= 1
+  /// (studies/kinds/section_work.hpp; `--max-work`).
+  double max_work = kDefaultMaxWork;
 };
 
 /// What a run did.
@@ -78,8 +83,21 @@ struct StudyOutcome {
 std::string UnsuccessfulSectionReason(const Json& section_summary);
 
 /// Reads the study and checks every section as RunStudy does first, without running or
-/// writing anything; throws InputError for the first bad section.
+/// writing anything; throws InputError for the first bad section (or one whose estimated
+/// work is above options.max_work).
 void CheckStudy(const StudyOptions& options);
+
+/// One section's estimated work, as the runner counts it (a [[report]] with a calibrated
+/// column adds the sections it runs again).
+struct StudySectionWork {
+  std::string kind;    ///< "doe"
+  std::string folder;  ///< the section's name
+  SectionWork work;
+};
+
+/// Reads and checks the study as CheckStudy does and returns every section's estimated work,
+/// in file order, without refusing any (options.max_work is not applied).
+std::vector<StudySectionWork> EstimateStudyWork(const StudyOptions& options);
 
 /// Checks every section, then runs them; returns the output folder written.
 std::string RunStudy(const StudyOptions& options);

@@ -145,6 +145,7 @@ clutchopt_add_test_executable(studies_tests
     docs_links_test.cpp
     driveline_upshift_section_test.cpp
     simulate_study_test.cpp
+    studies_bounded_work_test.cpp
     studies_cli_test.cpp
     studies_debris_and_messages_test.cpp
     studies_commands_end_to_end_test.cpp

@@ -583,6 +583,10 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
   return summary;
 }
 
+SectionWork EstimateDoeWork(const DoeSpec& spec) {
+  return CasesWork(static_cast<double>(spec.CaseCount()), CaseOutputWork(spec));
+}
+
 // [[doe]]: a design of experiments, many cases on the engine.
 namespace {
 
@@ -604,7 +608,8 @@ StudySectionKind DoeSectionKind() {
                            const OutputDirectory& out, const std::string& folder) {
         return WriteDoeProducts(spec, records_by_id, out, folder);
       },
-      .keys = DoeKeyRows};
+      .keys = DoeKeyRows,
+      .estimate = [](const DoeSpec& spec, const ResolvedParameters&) { return EstimateDoeWork(spec); }};
 }
 
 }  // namespace clutchopt

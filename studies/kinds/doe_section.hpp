@@ -147,6 +147,10 @@ DoeMainEffects ComputeDoeMainEffects(const DoeSpec& spec, const std::vector<engi
 Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id,
                       const OutputDirectory& out, const std::string& folder);
 
+/// The estimated work of the design (section_work.hpp): its cases x CaseOutputWork (one
+/// quasi-static point, the over-travel figures, each scenario's simulation).
+SectionWork EstimateDoeWork(const DoeSpec& spec);
+
 /// The [[doe]] kind for the study runner's table.
 StudySectionKind DoeSectionKind();
 

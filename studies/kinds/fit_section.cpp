@@ -391,6 +391,22 @@ Json RunFitSection(const TomlContext& section, const ResolvedParameters&, const 
 
 }  // namespace
 
-StudySectionKind FitSectionKind() { return SingleRunKind{.check = CheckFitSection, .run = RunFitSection}; }
+SectionWork EstimateFitWork(const FitSpec& spec) {
+  std::error_code error;
+  const double bytes =
+      spec.data_text ? static_cast<double>(spec.data_text->size()) : static_cast<double>(std::filesystem::file_size(spec.data_file, error));
+  const double rows = error ? 0.0 : std::ceil(bytes / 8.0);
+  const double forms = spec.compare ? kComparedForms : 1.0;
+  return {rows * forms * kFitPassesPerForm, FormatWorkCount(rows) + " rows (bytes / 8) x " + FormatWorkCount(forms) + " form(s) x " +
+                                                FormatWorkCount(kFitPassesPerForm) + " passes"};
+}
+
+StudySectionKind FitSectionKind() {
+  return SingleRunKind{.check = CheckFitSection,
+                       .run = RunFitSection,
+                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
+                         return EstimateFitWork(ReadFitSpec(section));
+                       }};
+}
 
 }  // namespace clutchopt

@@ -92,6 +92,18 @@ Json FitSummary(const FitSpec& spec, const FitComputation& computed);
 /// Bad data or options → InputError, nothing written.
 Json RunFit(const FitSpec& spec, const OutputDirectory& out, const std::string& prefix = "");
 
+/// Passes over the data counted per fitted form by EstimateFitWork: the shipped fits take 3
+/// to 11 iterations.
+inline constexpr double kFitPassesPerForm = 50.0;
+/// Forms fitted with `compare` (fit::CompareForms: poly degrees 1-10 with and without
+/// intercept, exp-tanh, almen-laszlo).
+inline constexpr double kComparedForms = 22.0;
+
+/// The estimated work (section_work.hpp): rows x forms x kFitPassesPerForm, the rows taken as
+/// the data's bytes / 8 (the shortest two-column row with decimals, "1.5,2.5\n") and the
+/// forms 1 or, with compare, kComparedForms. At the kMaxDataFileBytes cap this is 9.2e9.
+SectionWork EstimateFitWork(const FitSpec& spec);
+
 /// The [[fit]] kind for the study runner's table.
 StudySectionKind FitSectionKind();
 

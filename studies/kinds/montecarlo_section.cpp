@@ -451,6 +451,10 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
   return summary;
 }
 
+SectionWork EstimateMonteCarloWork(const MonteCarloSpec& spec) {
+  return CasesWork(static_cast<double>(spec.samples), CaseOutputWork(spec));
+}
+
 StudySectionKind MonteCarloSectionKind() {
   return ManyCaseKind<MonteCarloSpec>{
       .read = ReadMonteCarloSpec,
@@ -459,7 +463,8 @@ StudySectionKind MonteCarloSectionKind() {
                            const OutputDirectory& out, const std::string& folder) {
         return WriteMonteCarloProducts(spec, records, out, folder);
       },
-      .keys = MonteCarloKeyRows};
+      .keys = MonteCarloKeyRows,
+      .estimate = [](const MonteCarloSpec& spec, const ResolvedParameters&) { return EstimateMonteCarloWork(spec); }};
 }
 
 }  // namespace clutchopt

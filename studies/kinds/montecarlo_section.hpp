@@ -90,6 +90,9 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
                              const OutputDirectory& out, const std::string& folder);
 
 /// The [[montecarlo]] entry of the study runner's section table.
+/// The estimated work (section_work.hpp): samples x CaseOutputWork.
+SectionWork EstimateMonteCarloWork(const MonteCarloSpec& spec);
+
 StudySectionKind MonteCarloSectionKind();
 
 }  // namespace clutchopt

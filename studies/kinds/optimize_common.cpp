@@ -12,6 +12,8 @@
 #include "studies/io/json.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "simulate/closed_loop_integration.hpp"
+#include "simulate/work_estimate.hpp"
 #include "studies/io/text.hpp"
 
 namespace clutchopt {
@@ -75,6 +77,41 @@ void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_ste
                      FormatNumber(sample_interval_s) + " = " + FormatNumber(std::ceil(samples)) +
                      " samples per simulation; allowed at most " + FormatNumber(kMaxClosedLoopSamples) +
                      " (raise sample_interval_s)");
+}
+
+namespace {
+
+// Every scenario's simulation of a closed-loop problem (PidTuningSpec, CalibrationSpec, CoDesignSpec).
+template <class ClosedLoopSpec>
+double SimulationsWork(const ClosedLoopSpec& problem) {
+  const bool rk4 = problem.integrator == ClosedLoopIntegrator::rk4;
+  return static_cast<double>(problem.scenarios.size()) * SimulationWork(problem.duration, problem.sample_interval, rk4, problem.rk4_step);
+}
+
+}  // namespace
+
+double CoDesignEvaluationWork(const optimize::CoDesignSpec& co_design) {
+  return SimulationsWork(co_design) + static_cast<double>(co_design.scenarios.size()) * static_cast<double>(co_design.travel_points);
+}
+
+double OptimizeEvaluationWork(const OptimizeSectionSpec& spec) {
+  if (spec.problem == "pid_gains") return SimulationsWork(spec.pid);
+  if (spec.problem == "calibration") return SimulationsWork(spec.calibration);
+  if (spec.problem == "co_design") return CoDesignEvaluationWork(spec.co_design);
+  return static_cast<double>(spec.design.travel_points);
+}
+
+SectionWork SolveWork(const OptimizeSectionSpec& spec, double per_evaluation) {
+  std::size_t variables = spec.design.variables.size();
+  if (spec.problem == "pid_gains") variables = spec.pid.variables.size();
+  if (spec.problem == "calibration") variables = spec.calibration.variables.size();
+  if (spec.problem == "co_design") variables = spec.co_design.variables.size();
+  const double solves = static_cast<double>(spec.solvers.size()) * static_cast<double>(spec.options.starts);
+  const double evaluations = solves * static_cast<double>(spec.options.max_evaluations) + 2.0 * static_cast<double>(variables) + 2.0;
+  return {evaluations * per_evaluation, FormatWorkCount(static_cast<double>(spec.solvers.size())) + " solver(s) x " +
+                                            FormatWorkCount(static_cast<double>(spec.options.starts)) + " start(s) x " +
+                                            FormatWorkCount(static_cast<double>(spec.options.max_evaluations)) +
+                                            " evaluations (max_evaluations) x " + FormatWorkCount(per_evaluation) + " each"};
 }
 
 std::string ColumnUnit(std::string unit) {

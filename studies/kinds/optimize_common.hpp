@@ -18,6 +18,7 @@
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/kinds/optimize_spec.hpp"
+#include "studies/kinds/section_work.hpp"
 
 namespace clutchopt {
 
@@ -58,6 +59,18 @@ inline constexpr double kMaxClosedLoopSamples = 1e5;
 /// Throws InputError naming rk4_step_s or sample_interval_s (at their lines in
 /// `context`) when one simulation of duration_s exceeds the bounds above.
 void CheckClosedLoopWork(const TomlContext& context, double duration_s, double rk4_step_s, double sample_interval_s);
+
+/// Estimated model evaluations of one evaluation of the section's problem (section_work.hpp):
+/// sizing: travel_points quasi-static points; pid_gains, calibration: every scenario's
+/// simulation (SimulationWork, simulate/work_estimate.hpp); co_design: every scenario's
+/// simulation plus its travel_points.
+double OptimizeEvaluationWork(const OptimizeSectionSpec& spec);
+/// The co_design part of OptimizeEvaluationWork, for the kinds that embed Problem 3a.
+double CoDesignEvaluationWork(const optimize::CoDesignSpec& co_design);
+/// Estimated work of solving the section's problem when one evaluation costs
+/// `per_evaluation` model evaluations: solvers x starts x max_evaluations evaluations, plus
+/// the start assessed and its gradient check (2 per variable and 2 more).
+SectionWork SolveWork(const OptimizeSectionSpec& spec, double per_evaluation);
 
 enum class DesignVariableKind {
   actuator,                ///< ActuatorParams names only ("spring.preload")

@@ -285,6 +285,14 @@ void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters&)
 
 }  // namespace
 
-StudySectionKind OptimizeSectionKind() { return SingleRunKind{.check = CheckOptimizeSection, .run = RunOptimizeSection}; }
+SectionWork EstimateOptimizeWork(const OptimizeSectionSpec& spec) { return SolveWork(spec, OptimizeEvaluationWork(spec)); }
+
+StudySectionKind OptimizeSectionKind() {
+  return SingleRunKind{.check = CheckOptimizeSection,
+                       .run = RunOptimizeSection,
+                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
+                         return EstimateOptimizeWork(ReadOptimizeSpec(section));
+                       }};
+}
 
 }  // namespace clutchopt

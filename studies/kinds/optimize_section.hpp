@@ -78,6 +78,10 @@ Json OptimizeSummary(const OptimizeSectionSpec& spec, const OptimizeOutcome& out
 Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                         const std::string& folder);
 
+/// The estimated work of the section (section_work.hpp): SolveWork at OptimizeEvaluationWork
+/// (studies/kinds/optimize_common.hpp).
+SectionWork EstimateOptimizeWork(const OptimizeSectionSpec& spec);
+
 /// The [[optimize]] kind for the study runner's table.
 StudySectionKind OptimizeSectionKind();
 

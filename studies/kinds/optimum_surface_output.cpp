@@ -309,7 +309,10 @@ Json WriteOptimumSurfaceProducts(const OptimumSurfaceSpec& spec, const ResolvedP
 StudySectionKind OptimumSurfaceSectionKind() {
   return ManyCaseKind<OptimumSurfaceSpec>{.read = ReadOptimumSurfaceSpec,
                                           .make_cases = MakeOptimumSurfaceCases,
-                                          .write_products = WriteOptimumSurfaceProducts};
+                                          .write_products = WriteOptimumSurfaceProducts,
+                                          .estimate = [](const OptimumSurfaceSpec& spec, const ResolvedParameters&) {
+                                            return EstimateOptimumSurfaceWork(spec);
+                                          }};
 }
 
 }  // namespace clutchopt

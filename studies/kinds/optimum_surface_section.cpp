@@ -501,6 +501,12 @@ OptimumSurfaceSpec ReadOptimumSurfaceSpec(const TomlContext& c, const ResolvedPa
   return spec;
 }
 
+SectionWork EstimateOptimumSurfaceWork(const OptimumSurfaceSpec& spec) {
+  const SectionWork cell = SolveWork(spec.problem, static_cast<double>(spec.problem.design.travel_points));
+  return {static_cast<double>(spec.CellCount()) * cell.model_evaluations,
+          FormatWorkCount(static_cast<double>(spec.CellCount())) + " cells x " + cell.detail};
+}
+
 std::unique_ptr<engine::CaseSection> MakeOptimumSurfaceCases(const OptimumSurfaceSpec& spec, const ResolvedParameters& params) {
   return std::make_unique<OptimumSurfaceCases>(spec, params);
 }

@@ -143,6 +143,10 @@ inline constexpr int kCellInfeasible = 2;
 
 /// The cells on the engine. `RunRounds` runs the anti-diagonals in order and sets the warm
 /// starts between rounds.
+/// The estimated work (section_work.hpp): cells x SolveWork of the sizing problem at
+/// travel_points per evaluation (studies/kinds/optimize_common.hpp).
+SectionWork EstimateOptimumSurfaceWork(const OptimumSurfaceSpec& spec);
+
 std::unique_ptr<engine::CaseSection> MakeOptimumSurfaceCases(const OptimumSurfaceSpec& spec,
                                                               const ResolvedParameters& params);
 

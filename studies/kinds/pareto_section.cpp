@@ -1062,8 +1062,26 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   return summary;
 }
 
+SectionWork EstimateParetoWork(const ParetoSpec& spec) {
+  const double per_evaluation =
+      spec.closed_loop ? CoDesignEvaluationWork(spec.co_design) : static_cast<double>(spec.design.travel_points);
+  const double objectives = static_cast<double>(spec.closed_loop ? spec.closed_loop_objectives.size() : spec.design.objectives.size());
+  double solves = 0.0, individuals = 0.0;
+  if (spec.Has(ParetoMethod::epsilon_constraint))
+    solves += spec.closed_loop ? spec.epsilon_points : objectives + std::pow(double(spec.epsilon_points), objectives - 1.0);
+  if (spec.Has(ParetoMethod::nsga2)) individuals = double(spec.nsga2.population) * (1.0 + spec.nsga2.generations);
+  if (spec.Has(ParetoMethod::nsga2) && spec.polish) solves += individuals;
+  const double evaluations = solves * spec.solver.max_evaluations + individuals;
+  return {evaluations * per_evaluation, FormatWorkCount(solves) + " solve(s) x " + FormatWorkCount(spec.solver.max_evaluations) +
+                                            " evaluations (max_evaluations) + " + FormatWorkCount(individuals) +
+                                            " NSGA-II individuals, x " + FormatWorkCount(per_evaluation) + " each"};
+}
+
 StudySectionKind ParetoSectionKind() {
-  return ManyCaseKind<ParetoSpec>{.read = ReadParetoSpec, .make_cases = MakeParetoCases, .write_products = WriteParetoProducts};
+  return ManyCaseKind<ParetoSpec>{.read = ReadParetoSpec,
+                                  .make_cases = MakeParetoCases,
+                                  .write_products = WriteParetoProducts,
+                                  .estimate = [](const ParetoSpec& spec, const ResolvedParameters&) { return EstimateParetoWork(spec); }};
 }
 
 }  // namespace clutchopt

@@ -96,6 +96,12 @@ ParetoSpec ReadParetoSpec(const TomlContext& section, const ResolvedParameters& 
 std::unique_ptr<optimize::QuasiStaticMultiObjectiveProblem> MakeParetoProblem(const ParetoSpec& spec,
                                                                             const ResolvedParameters& params);
 
+/// The estimated work (section_work.hpp): per evaluation E = travel_points (closed loop:
+/// CoDesignEvaluationWork); the epsilon-constraint solves (k anchors + points^(k-1) for k
+/// objectives; closed loop: points) and the polishing solves (one per NSGA-II individual)
+/// at max_evaluations each, and the NSGA-II individuals, population x (generations + 1).
+SectionWork EstimateParetoWork(const ParetoSpec& spec);
+
 std::unique_ptr<engine::CaseSection> MakeParetoCases(const ParetoSpec& spec, const ResolvedParameters& params);
 
 /// Writes front.csv, front_<method>.csv, markers.csv, front.{gp,png,svg} and summary.json under

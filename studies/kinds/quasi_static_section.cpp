@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "model/diaphragm.hpp"
+#include "analysis/case_outputs.hpp"
 #include "model/quasi_static.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -145,6 +146,15 @@ Json RunQuasiStatic(const TomlContext& section, const ResolvedParameters& params
 
 }  // namespace
 
-StudySectionKind QuasiStaticSectionKind() { return SingleRunKind{.check = CheckQuasiStaticSection, .run = RunQuasiStatic, .keys = QuasiStaticKeyRows}; }
+SectionWork EstimateQuasiStaticWork() {
+  return {1.0 + kOverTravelFiguresWork, "1 quasi-static point + " + FormatWorkCount(kOverTravelFiguresWork) + " for the over-travel figures"};
+}
+
+StudySectionKind QuasiStaticSectionKind() {
+  return SingleRunKind{.check = CheckQuasiStaticSection,
+                       .run = RunQuasiStatic,
+                       .keys = QuasiStaticKeyRows,
+                       .estimate = [](const TomlContext&, const ResolvedParameters&) { return EstimateQuasiStaticWork(); }};
+}
 
 }  // namespace clutchopt

@@ -53,6 +53,10 @@ Json RunQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedPar
                            const std::string& folder);
 
 /// The [[quasi_static]] kind for the study runner's table.
+/// The estimated work of a section (section_work.hpp): one quasi-static point and the
+/// over-travel figures (kOverTravelFiguresWork, analysis/case_outputs.hpp).
+SectionWork EstimateQuasiStaticWork();
+
 StudySectionKind QuasiStaticSectionKind();
 
 }  // namespace clutchopt

@@ -450,6 +450,12 @@ Json RunReport(const TomlContext& section, const ResolvedParameters& params, con
 
 }  // namespace
 
-StudySectionKind ReportSectionKind() { return SingleRunKind{.check = CheckReportSection, .run = RunReport}; }
+SectionWork EstimateReportWork() { return {0.0, "reads the other sections' results"}; }
+
+StudySectionKind ReportSectionKind() {
+  return SingleRunKind{.check = CheckReportSection,
+                       .run = RunReport,
+                       .estimate = [](const TomlContext&, const ResolvedParameters&) { return EstimateReportWork(); }};
+}
 
 }  // namespace clutchopt

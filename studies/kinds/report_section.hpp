@@ -133,6 +133,10 @@ Json RunReportSection(const TomlContext& context, const ResolvedParameters& para
                       const std::string& folder);
 
 /// The [[report]] kind for the study runner's table.
+/// The estimated work of the report itself (section_work.hpp): none, it reads the other
+/// sections' summaries. The runner adds the sections that a calibrated column runs again.
+SectionWork EstimateReportWork();
+
 StudySectionKind ReportSectionKind();
 
 }  // namespace clutchopt

@@ -516,6 +516,25 @@ Json RunRobustSection(const TomlContext& section, const ResolvedParameters& para
   return summary;
 }
 
-StudySectionKind RobustSectionKind() { return SingleRunKind{.check = CheckRobustSection, .run = RunRobustSection}; }
+SectionWork EstimateRobustWork(const RobustSectionSpec& spec) {
+  const double travel = static_cast<double>(spec.sizing.design.travel_points);
+  const SectionWork nominal = SolveWork(spec.sizing, travel);
+  const double solves = spec.failure_probability ? static_cast<double>(TargetOf(spec).iterations) : 1.0;
+  const SectionWork robust = SolveWork(spec.sizing, static_cast<double>(spec.samples) * travel);
+  const double calibration = spec.failure_probability ? solves * static_cast<double>(spec.calibration_samples) : 0.0;
+  const double assessed = travel * (2.0 * spec.samples + 2.0 * spec.validation_samples + calibration);
+  return {nominal.model_evaluations + solves * robust.model_evaluations + assessed,
+          "nominal " + FormatWorkCount(nominal.model_evaluations) + " + " + FormatWorkCount(solves) + " robust solve(s) x " +
+              robust.detail + " (" + FormatWorkCount(spec.samples) + " samples x " + FormatWorkCount(travel) +
+              " travel points) + " + FormatWorkCount(assessed) + " for the assessments"};
+}
+
+StudySectionKind RobustSectionKind() {
+  return SingleRunKind{.check = CheckRobustSection,
+                       .run = RunRobustSection,
+                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
+                         return EstimateRobustWork(ReadRobustSpec(section));
+                       }};
+}
 
 }  // namespace clutchopt

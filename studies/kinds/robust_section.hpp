@@ -119,6 +119,12 @@ void CheckRobustSection(const TomlContext& section, const ResolvedParameters& pa
 Json RunRobustSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                       const std::string& folder);
 
+/// The estimated work (section_work.hpp), with T = travel_points and SolveWork of
+/// optimize_common.hpp: the nominal Problem 1, SolveWork(T); the robust solves (one, or with
+/// failure_probability the calibration's FailureTarget::iterations), each SolveWork(samples x T);
+/// the assessments, T x (2 samples + 2 validation_samples + iterations x calibration_samples).
+SectionWork EstimateRobustWork(const RobustSectionSpec& spec);
+
 /// The [[robust]] kind for the study runner's table.
 StudySectionKind RobustSectionKind();
 

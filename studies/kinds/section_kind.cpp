@@ -12,7 +12,17 @@ StudySectionKind::StudySectionKind(SingleRunKind kind)
         return ReadSectionSpec();
       }),
       run_(std::move(kind.run)),
-      keys_(std::move(kind.keys)) {}
+      keys_(std::move(kind.keys)) {
+  if (kind.estimate)
+    estimate_ = [estimate = std::move(kind.estimate)](const TomlContext& section, const ReadSectionSpec&,
+                                                     const ResolvedParameters& params) { return estimate(section, params); };
+}
+
+SectionWork StudySectionKind::EstimateWork(const TomlContext& section, const ReadSectionSpec& spec,
+                                           const ResolvedParameters& params) const {
+  if (!estimate_) return {0.0, "not estimated"};
+  return estimate_(section, spec, params);
+}
 
 ReadSectionSpec StudySectionKind::Read(const TomlContext& section, const ResolvedParameters& params) const {
   return read_(section, params);

@@ -3,16 +3,20 @@
 // descriptions whose steps are named:
 //
 //   StudySectionKind SurfaceSectionKind() {          // a single-run kind
-//     return SingleRunKind{.check = CheckSurfaceSection, .run = RunSurfaceSection};
+//     return SingleRunKind{.check = CheckSurfaceSection, .run = RunSurfaceSection,
+//                          .estimate = EstimateSurfaceWork};
 //   }
 //   StudySectionKind DoeSectionKind() {              // a many-case kind
 //     return ManyCaseKind<DoeSpec>{.read = ReadDoeSpec, .make_cases = MakeDoeCases,
-//                                  .write_products = WriteDoeProducts, .keys = DoeKeyRows};
+//                                  .write_products = WriteDoeProducts, .keys = DoeKeyRows,
+//                                  .estimate = EstimateDoeWork};
 //   }
 //
 // The runner's table (studies/section_kinds.cpp) lists them by study-file key. A many-case
 // kind's spec is read once, when the runner checks every section before the first runs, and
-// the runner hands that spec to make_cases and write_products.
+// the runner hands that spec to make_cases, write_products and estimate. Every kind's
+// `estimate` gives the work its section asks for (studies/kinds/section_work.hpp), which the
+// runner bounds before the first case of the study.
 #pragma once
 
 #include <any>
@@ -27,6 +31,7 @@
 #include "studies/io/key_table.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
+#include "studies/kinds/section_work.hpp"
 
 namespace clutchopt {
 
@@ -39,13 +44,15 @@ using SectionKeyRows = std::function<std::vector<KeyRow>()>;
 /// A kind whose section runs once: `check` reads and validates the spec, and whatever else is
 /// cheap that `run` would reject (e.g. a data file that cannot be read), without computing
 /// or writing; throws InputError naming file, line and field. `run` reads `section`,
-/// computes, writes into out under `folder` + "/" and returns its summary.
+/// computes, writes into out under `folder` + "/" and returns its summary. `estimate` (both
+/// kinds): the work of a checked section (section_work.hpp), without computing it.
 struct SingleRunKind {
   std::function<void(const TomlContext& section, const ResolvedParameters& params)> check;
   std::function<Json(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                      const std::string& folder)>
       run;
   SectionKeyRows keys = {};
+  std::function<SectionWork(const TomlContext& section, const ResolvedParameters& params)> estimate = {};
 };
 
 /// A kind whose section is many cases on the study engine (studies/engine/): `read` reads and
@@ -62,6 +69,7 @@ struct ManyCaseKind {
                      const OutputDirectory& out, const std::string& folder)>
       write_products;
   SectionKeyRows keys = {};
+  std::function<SectionWork(const Spec& spec, const ResolvedParameters& params)> estimate = {};
 };
 
 /// A section's spec as its kind read it (a many-case kind's Spec; empty for a single-run
@@ -87,7 +95,13 @@ class StudySectionKind {
                             const std::string& folder) {
           return write(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params, records_by_id, out, folder);
         }),
-        keys_(std::move(kind.keys)) {}
+        keys_(std::move(kind.keys)) {
+    if (kind.estimate)
+      estimate_ = [estimate = std::move(kind.estimate)](const TomlContext&, const ReadSectionSpec& spec,
+                                                       const ResolvedParameters& params) {
+        return estimate(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params);
+      };
+  }
 
   /// The rows of the kind's key table in the docs (none when its keys are not declared).
   std::vector<KeyRow> Keys() const { return keys_ ? keys_() : std::vector<KeyRow>(); }
@@ -98,6 +112,13 @@ class StudySectionKind {
   /// Reads and checks one section without computing or writing; throws InputError naming
   /// file, line and field. Returns the spec a many-case kind's later steps take.
   ReadSectionSpec Read(const TomlContext& section, const ResolvedParameters& params) const;
+
+  /// Whether the kind estimates its work (every built-in kind does).
+  bool estimates_work() const { return static_cast<bool>(estimate_); }
+
+  /// The work of a section that Read checked (its spec as Read returned it); a kind without
+  /// an estimate gives 0 model evaluations, "not estimated".
+  SectionWork EstimateWork(const TomlContext& section, const ReadSectionSpec& spec, const ResolvedParameters& params) const;
 
   /// Single-run kinds: runs the section (see SingleRunKind::run).
   Json Run(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
@@ -119,6 +140,7 @@ class StudySectionKind {
                      const OutputDirectory&, const std::string&)>
       write_products_;
   SectionKeyRows keys_;
+  std::function<SectionWork(const TomlContext&, const ReadSectionSpec&, const ResolvedParameters&)> estimate_;
 };
 
 }  // namespace clutchopt

@@ -533,6 +533,10 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
   return summary;
 }
 
+SectionWork EstimateSensitivityWork(const SensitivitySpec& spec) {
+  return CasesWork(static_cast<double>(spec.CaseCount()), CaseOutputWork(spec));
+}
+
 StudySectionKind SensitivitySectionKind() {
   return ManyCaseKind<SensitivitySpec>{
       .read = ReadSensitivitySpec,
@@ -541,7 +545,8 @@ StudySectionKind SensitivitySectionKind() {
                            const OutputDirectory& out, const std::string& folder) {
         return WriteSensitivityProducts(spec, records, out, folder);
       },
-      .keys = SensitivityKeyRows};
+      .keys = SensitivityKeyRows,
+      .estimate = [](const SensitivitySpec& spec, const ResolvedParameters&) { return EstimateSensitivityWork(spec); }};
 }
 
 }  // namespace clutchopt

@@ -82,6 +82,9 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
                               const OutputDirectory& out, const std::string& folder);
 
 /// The [[sensitivity]] entry of the study runner's section table.
+/// The estimated work (section_work.hpp): CaseCount() x CaseOutputWork.
+SectionWork EstimateSensitivityWork(const SensitivitySpec& spec);
+
 StudySectionKind SensitivitySectionKind();
 
 }  // namespace clutchopt

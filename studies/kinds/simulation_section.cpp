@@ -10,6 +10,7 @@
 #include "simulate/existing_system.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
+#include "simulate/work_estimate.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -531,6 +532,19 @@ Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& 
 
 }  // namespace
 
-StudySectionKind SimulationSectionKind() { return SingleRunKind{.check = CheckSimulationSection, .run = RunSimulationSection}; }
+SectionWork EstimateSimulationWork(const SimulationSpec& spec) {
+  const Scenario& s = spec.scenario;
+  const double each = SimulationWork(s.duration_s, s.sample_interval_s, spec.integrator == "rk4", spec.step_s);
+  return {static_cast<double>(spec.variants.size()) * each,
+          FormatWorkCount(static_cast<double>(spec.variants.size())) + " variant(s) x " + FormatWorkCount(each) + " each"};
+}
+
+StudySectionKind SimulationSectionKind() {
+  return SingleRunKind{.check = CheckSimulationSection,
+                       .run = RunSimulationSection,
+                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
+                         return EstimateSimulationWork(ReadSimulationSpec(section));
+                       }};
+}
 
 }  // namespace clutchopt

@@ -128,6 +128,11 @@ Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params,
                    const std::string& prefix = "");
 
 /// The [[simulation]] kind for the study runner's table.
+/// The estimated work (section_work.hpp): per variant one simulation, SimulationWork
+/// (simulate/work_estimate.hpp: RK4 duration_s / step_s steps, or CVODE's estimated steps,
+/// plus the samples).
+SectionWork EstimateSimulationWork(const SimulationSpec& spec);
+
 StudySectionKind SimulationSectionKind();
 
 }  // namespace clutchopt

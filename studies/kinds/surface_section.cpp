@@ -156,6 +156,18 @@ Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& par
 
 }  // namespace
 
-StudySectionKind SurfaceSectionKind() { return SingleRunKind{.check = CheckSurfaceSection, .run = RunSurfaceSection, .keys = SurfaceKeyRows}; }
+SectionWork EstimateSurfaceWork(const SurfaceSpec& spec) {
+  const double x = spec.x.points, y = spec.y.points;
+  return {x * y, FormatWorkCount(x) + " x " + FormatWorkCount(y) + " quasi-static points"};
+}
+
+StudySectionKind SurfaceSectionKind() {
+  return SingleRunKind{.check = CheckSurfaceSection,
+                       .run = RunSurfaceSection,
+                       .keys = SurfaceKeyRows,
+                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
+                         return EstimateSurfaceWork(ReadSurfaceSpec(section));
+                       }};
+}
 
 }  // namespace clutchopt

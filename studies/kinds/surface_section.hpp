@@ -27,6 +27,9 @@ SurfaceSpec ReadSurfaceSpec(const TomlContext& context);
 SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text);
 
 /// The [[surface]] kind for the study runner's table.
+/// The estimated work (section_work.hpp): x.points x y.points quasi-static points.
+SectionWork EstimateSurfaceWork(const SurfaceSpec& spec);
+
 StudySectionKind SurfaceSectionKind();
 
 }  // namespace clutchopt

@@ -243,9 +243,7 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
   require(s.control_period >= s.time_step, "control_period_s", s.control_period, "[time_step_s, 0.1] s");
   require(s.sample_period >= s.time_step, "sample_period_s", s.sample_period, "[time_step_s, 0.1] s");
   // Work and memory bounds: RK4 steps and rows of upshift.csv over the whole run.
-  const ShiftParams<double>& shift = spec.params.shift;
-  const double duration = s.pre_shift_time + shift.fill_duration + shift.torque_phase_duration +
-                          shift.inertia_phase_duration + shift.end_phase_duration + s.post_shift_time;
+  const double duration = UpshiftRunTime_s(spec);
   if (!(duration / s.time_step <= kMaxUpshiftSteps))
     throw InputError(where + "time_step_s: run time / time_step_s = " + FormatNumber(duration) + " s / " +
                      FormatNumber(s.time_step) + " s = " + FormatNumber(std::ceil(duration / s.time_step)) +
@@ -483,6 +481,25 @@ Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& par
 
 }  // namespace
 
-StudySectionKind UpshiftSectionKind() { return SingleRunKind{.check = CheckUpshiftSection, .run = RunUpshiftSection}; }
+double UpshiftRunTime_s(const UpshiftSpec& spec) {
+  const ShiftParams<double>& shift = spec.params.shift;
+  return spec.settings.pre_shift_time + shift.fill_duration + shift.torque_phase_duration + shift.inertia_phase_duration +
+         shift.end_phase_duration + spec.settings.post_shift_time;
+}
+
+SectionWork EstimateUpshiftWork(const UpshiftSpec& spec) {
+  const double run_time = UpshiftRunTime_s(spec);
+  const double steps = std::ceil(run_time / spec.settings.time_step * (1.0 - 1e-12));
+  const double rows = std::floor(run_time / spec.settings.sample_period * (1.0 + 1e-12)) + 1.0;
+  return {steps + rows, FormatWorkCount(steps) + " RK4 steps + " + FormatWorkCount(rows) + " samples"};
+}
+
+StudySectionKind UpshiftSectionKind() {
+  return SingleRunKind{.check = CheckUpshiftSection,
+                       .run = RunUpshiftSection,
+                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
+                         return EstimateUpshiftWork(ReadUpshiftSpec(section));
+                       }};
+}
 
 }  // namespace clutchopt

@@ -111,6 +111,14 @@ void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& par
                           const std::vector<std::filesystem::path>& inputs = {});
 
 /// The [[upshift]] kind for the study runner's table.
+/// The simulated time of one run [s]: pre_shift_time_s + the four shift phases (their
+/// durations in `shift`) + post_shift_time_s.
+double UpshiftRunTime_s(const UpshiftSpec& spec);
+
+/// The estimated work (section_work.hpp): one RK4 run of UpshiftRunTime_s at time_step_s
+/// (steps) plus its rows at sample_period_s.
+SectionWork EstimateUpshiftWork(const UpshiftSpec& spec);
+
 StudySectionKind UpshiftSectionKind();
 
 }  // namespace clutchopt

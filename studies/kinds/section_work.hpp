@@ -1,0 +1,41 @@
+// The work a section of a study asks for, estimated from its spec before the first case of
+// the whole study runs (docs/reliability.md#bounded-work). One unit, the model evaluation:
+// one quasi-static point = 1, one integrator step = 1 and one sample of a trajectory = 1
+// (simulate/work_estimate.hpp), one evaluation of an optimisation problem = the points or
+// simulations it computes. An optimisation counts every solver and start at its
+// max_evaluations, so the estimate is an upper figure for the solves, not an exact count.
+// Each kind's estimate stands beside it (its `estimate` in studies/kinds/section_kind.hpp);
+// the runner refuses a section above the limit (StudyOptions::max_work, `--max-work`).
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace clutchopt {
+
+/// A section's estimated work.
+struct SectionWork {
+  double model_evaluations = 0.0;  ///< [model evaluations]
+  std::string detail;              ///< how it is counted, e.g. "4096 cases x 1001 each"
+};
+
+/// The default limit on one section's estimated work [model evaluations]: about 3 h of one
+/// core at the ~1 µs per evaluation measured (docs/reliability.md#bounded-work), 30 times the
+/// largest shipped study section. Raised with `clutchopt run --max-work N`.
+inline constexpr double kDefaultMaxWork = 1e10;
+
+/// A count for messages: the integer below 1e6, else three significant digits ("4.1e+07").
+inline std::string FormatWorkCount(double count) {
+  char text[32];
+  if (std::isfinite(count) && std::fabs(count) < 1e6) std::snprintf(text, sizeof text, "%.0f", count);
+  else std::snprintf(text, sizeof text, "%.3g", count);
+  return text;
+}
+
+/// `cases` cases of `per_case` model evaluations each, "N cases x M each".
+inline SectionWork CasesWork(double cases, double per_case) {
+  return {cases * per_case, FormatWorkCount(cases) + " cases x " + FormatWorkCount(per_case) + " each"};
+}
+
+}  // namespace clutchopt
