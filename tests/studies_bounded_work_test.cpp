@@ -24,6 +24,7 @@
 #include "studies/section_kinds.hpp"
 #include "studies/study_runner.hpp"
 #include "tests/cli_scratch.hpp"
+#include "tests/small_studies.hpp"
 
 namespace studies_bounded_work_test {  // each test file in its own namespace: unity batches
 
@@ -168,13 +169,13 @@ TEST_CASE("the issue's three examples are refused with exit 2 before anything is
                      "evaluations (16 cases x 8e+11 each), above the limit of 1e+10" + kLimitHint + "1e+14\n");
     CHECK(s.Snapshot() == before);
   }
-  SECTION("1e6 cases of a 100 s closed loop in [[doe]], [[montecarlo]] and [[sensitivity]]") {
+  SECTION("1e6 cases of a 100 s closed loop in [[doe]] and [[montecarlo]], 4e5 in [[sensitivity]]") {
     const std::string scenario = "scenarios = [ { name = \"s\", duration_s = 100.0 } ]\noutputs = [\"s.t90_s\"]\n";
     const std::map<std::string, std::string> studies = {
         {"doe", doe_head + "samples = 1000000\n" + factors + scenario},
         {"montecarlo", "name = \"big\"\n[[montecarlo]]\nname = \"closed_loop\"\nsamples = 1000000\n"
                        "tolerances = [ { parameter = \"spring.preload\", sd_percent = 1.0 } ]\n" + scenario},
-        {"sensitivity", "name = \"big\"\n[[sensitivity]]\nname = \"closed_loop\"\nmethod = \"sobol\"\nsamples = 250000\n"
+        {"sensitivity", "name = \"big\"\n[[sensitivity]]\nname = \"closed_loop\"\nmethod = \"sobol\"\nsamples = 100000\n"
                         "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 5.0 },\n"
                         "            { parameter = \"spring.stiffness\", plus_minus_percent = 5.0 } ]\n" + scenario}};
     for (const auto& [kind, text] : studies) {
@@ -183,9 +184,11 @@ TEST_CASE("the issue's three examples are refused with exit 2 before anything is
       const auto before = s.Snapshot();
       const CliRun run = s.Cli("run study.toml");
       CHECK(run.exit_code == 2);
-      // 1e6 cases x (100 s x 5000 CVODE steps + 100001 samples).
-      CHECK(run.err == "clutchopt: error: study.toml:2: " + kind + "[1] ('closed_loop'): the estimated work is 6e+11 model "
-                       "evaluations (1e+06 cases x 6e+05 each), above the limit of 1e+10" + kLimitHint + "1e+12\n");
+      // 1e6 cases (sensitivity: 1e5 x (2 factors + 2)) x (100 s x 5000 CVODE steps + 100001 samples).
+      const bool sobol = kind == "sensitivity";
+      CHECK(run.err == "clutchopt: error: study.toml:2: " + kind + "[1] ('closed_loop'): the estimated work is " +
+                           (sobol ? "2.4e+11" : "6e+11") + " model evaluations (" + (sobol ? "400000" : "1e+06") +
+                           " cases x 600001 each), above the limit of 1e+10" + kLimitHint + "1e+12\n");
       CHECK(s.Snapshot() == before);
     }
   }
@@ -203,7 +206,7 @@ TEST_CASE("the issue's three examples are refused with exit 2 before anything is
     // robust one at 2000 x 2001; the assessments 2001 x (2 x 2000 + 2 x 2000).
     const double evaluations = 2.0 * 1000.0 * 5000.0 + 4.0;
     const double work = evaluations * 2001.0 + evaluations * 2000.0 * 2001.0 + 2001.0 * 8000.0;
-    CHECK(work == Approx(4.0e13).epsilon(0.001));
+    CHECK(work == Approx(4.004e13).epsilon(0.001));
     CHECK(run.err == "clutchopt: error: study.toml:2: robust[1] ('aid'): the estimated work is 4e+13 model evaluations "
                      "(nominal 2e+10 + 1 robust solve(s) x 2 solver(s) x 1000 start(s) x 5000 evaluations (max_evaluations) "
                      "x 4e+06 each (2000 samples x 2001 travel points) + 1.6e+07 for the assessments), above the limit of "
@@ -236,11 +239,11 @@ TEST_CASE("the --max-work limit: below a study refuses it, at its estimate it ru
   CliScratch s("work");
   WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
   const auto before = s.Snapshot();
-  // 16 cases x (1 quasi-static point + 1000 for the over-travel figures) = 16016.
-  const CliRun below = s.Cli("run study.toml --jobs 1 --max-work 16015");
+  // 16 cases x 1000 for the over-travel figures (its two outputs are over-travel ones) = 16000.
+  const CliRun below = s.Cli("run study.toml --jobs 1 --max-work 15999");
   CHECK(below.exit_code == 2);
-  CHECK(below.err == "clutchopt: error: study.toml:2: doe[1] ('quasi_static'): the estimated work is 16016 model "
-                     "evaluations (16 cases x 1001 each), above the limit of 16015" + kLimitHint + "1e+05\n");
+  CHECK(below.err == "clutchopt: error: study.toml:2: doe[1] ('quasi_static'): the estimated work is 16000 model "
+                     "evaluations (16 cases x 1000 each), above the limit of 15999" + kLimitHint + "1e+05\n");
   CHECK(s.Snapshot() == before);
   for (const std::string bad : {"0", "-5", "0x10", "1e400", "nan"}) {
     INFO("--max-work " << bad);
@@ -249,10 +252,10 @@ TEST_CASE("the --max-work limit: below a study refuses it, at its estimate it ru
     CHECK_THAT(refused.err, Catch::Contains("--max-work"));
     CHECK(s.Snapshot() == before);
   }
-  const CliRun at = s.Cli("run study.toml --jobs 1 --max-work 16016");
+  const CliRun at = s.Cli("run study.toml --jobs 1 --max-work 16000");
   CHECK(at.exit_code == 0);
-  CHECK_THAT(at.err, Catch::StartsWith("clutchopt: estimated work: doe quasi_static: 16016 model evaluations (16 cases x "
-                                       "1001 each)\n[1/1] doe quasi_static: 16 cases on 1 thread(s)"));
+  CHECK_THAT(at.err, Catch::StartsWith("clutchopt: estimated work: doe quasi_static: 16000 model evaluations (16 cases x "
+                                       "1000 each)\n[1/1] doe quasi_static: 16 cases on 1 thread(s)"));
   CHECK(fs::is_regular_file(s.work / "results/sizing/summary.json"));
 }
 

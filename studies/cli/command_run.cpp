@@ -29,8 +29,9 @@ void RegisterRunCommand(CLI::App& app) {
   command->add_option("--jobs,-j", options->jobs,
                       "threads evaluating cases (default 0: all cores; 1 per rank under mpirun)");
   command->add_option("--max-work", options->max_work,
-                      "the most estimated work one section may ask for, in model evaluations (default 1e10, about 3 h "
-                      "of one core; every section's estimate is printed first; docs/reliability.md#bounded-work)");
+                      "the most estimated work one section may ask for, in model evaluations (default 1e10, a few "
+                      "hours of one thread; every section's estimate is printed before the first case; "
+                      "docs/reliability.md#bounded-work)");
   auto* resume_flag = command->add_flag("--resume", *resume,
                                         "continue an interrupted run from its case database (results/.NAME.cases/)");
   command->add_flag("--restart", *restart, "discard the case database of an interrupted run and start afresh")

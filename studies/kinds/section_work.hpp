@@ -20,9 +20,10 @@ struct SectionWork {
   std::string detail;              ///< how it is counted, e.g. "4096 cases x 1001 each"
 };
 
-/// The default limit on one section's estimated work [model evaluations]: about 3 h of one
-/// core at the ~1 µs per evaluation measured (docs/reliability.md#bounded-work), 30 times the
-/// largest shipped study section. Raised with `clutchopt run --max-work N`.
+/// The default limit on one section's estimated work [model evaluations]: a few hours of one
+/// thread at the 0.6 to 1 µs per estimated evaluation measured on case sections
+/// (docs/reliability.md#bounded-work), 30 times the largest shipped study section (3.3e8).
+/// Raised with `clutchopt run --max-work N`.
 inline constexpr double kDefaultMaxWork = 1e10;
 
 /// A count for messages: the integer below 1e6, else three significant digits ("4.1e+07").
