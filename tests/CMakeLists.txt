@@ -160,6 +160,7 @@ endfunction()
 # that fail, resume refusals, garbage input, the generated key tables of docs/sections.md.
 clutchopt_add_study_test_executable(studies_tests
   SOURCES
+    studies/bounded_work_test.cpp
     studies/debris_and_messages_test.cpp
     studies/garbage_input_test.cpp
     studies/indirect_inputs_test.cpp
