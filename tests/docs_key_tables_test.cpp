@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -104,6 +105,27 @@ TEST_CASE("a field list reads every kind of key with its declared type, range, v
   CHECK_THROWS_AS(FieldInfoOf<Settings>(kSettingsFields, "nothing"), std::logic_error);
 }
 
+TEST_CASE("a range bounded on one side reads as an inequality in messages and key tables", "[docs]") {
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  CHECK(setting_fields::AllowedRange(SettingInfo{.key = "t", .unit = "s", .lower = 0, .upper = infinity, .open_lower = true}, false) ==
+        "> 0 s");
+  CHECK(setting_fields::RangeText(SettingInfo{.key = "k", .lower = 2, .upper = infinity}, true) == ">= 2");
+  CHECK(setting_fields::RangeText(SettingInfo{.key = "x", .lower = -infinity, .upper = 1.5, .open_upper = true}, false) == "< 1.5");
+  CHECK(setting_fields::RangeText(SettingInfo{.key = "x", .lower = -infinity, .upper = 1.5}, false) == "<= 1.5");
+  CHECK(setting_fields::RangeText(SettingInfo{.key = "x", .lower = 0, .upper = 1.5, .open_upper = true}, false) == "[0, 1.5)");
+  const toml::table root = toml::parse("[[test]]\nt = 0.0\n");
+  const TomlContext context{*root["test"][0].as_table(), "t.toml", "test[1]"};
+  double t = 1.0;
+  CHECK_THROWS_WITH(setting_fields::Read(context, t, SettingInfo{.key = "t", .unit = "s", .lower = 0, .upper = infinity, .open_lower = true}),
+                    "t.toml:2: test[1].t: 0 is out of range; allowed > 0 s");
+}
+
+TEST_CASE("a '|' in a key table's cell is escaped so that the row keeps its four cells", "[docs]") {
+  const std::string table = KeyTableMarkdown({KeyRow{"scale", "number", ">= 0", "0: max(|lower|, |upper|)"}});
+  CHECK(table == "| key | type, unit | range / default | meaning |\n|---|---|---|---|\n"
+                 "| `scale` | number | >= 0 | 0: max(\\|lower\\|, \\|upper\\|) |\n");
+}
+
 TEST_CASE("a field list's key table shows each key's type, unit, range, values, default and meaning", "[docs]") {
   const std::string expected =
       "| key | type, unit | range / default | meaning |\n"
@@ -121,7 +143,7 @@ TEST_CASE("a field list's key table shows each key's type, unit, range, values, 
 
 TEST_CASE("the key tables of docs/*.md equal the ones generated from the kinds' field lists", "[docs]") {
   const auto tables = GeneratedKeyTables();
-  for (const char* kind : {"doe", "montecarlo", "sensitivity"}) {
+  for (const char* kind : {"doe", "montecarlo", "sensitivity", "optimize"}) {
     CAPTURE(kind);
     CHECK(tables.count(kind) == 1);
   }

@@ -55,7 +55,7 @@ const std::string kScenario = "[[optimize.scenario]]\ndiaphragm = \"downward\"\n
 TEST_CASE("co-design sections: bad input names file and line and field", "[study][co_design]") {
   CHECK(ErrorOf(kCoDesign + kVariable + kScenario) == "");
   CHECK(ErrorOf(kCoDesign + "power = \"thermal\"\n" + kVariable + kScenario) ==
-        "study.toml:11: optimize[1].power: 'thermal'; expected electrical (V i) or mechanical (Km i wm)");
+        "study.toml:11: optimize[1].power: 'thermal'; expected electrical or mechanical");
   CHECK(ErrorOf(kCoDesign + "respons_time_max_ms = 1.0\n" + kVariable + kScenario).find("study.toml:11: optimize[1].respons_time_max_ms: unknown key") == 0);
   CHECK(ErrorOf(kCoDesign + "aiding_spring = false\n" + kVariable + kScenario +
                 "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 1.0\nupper = 2.0\n")
@@ -185,7 +185,20 @@ TEST_CASE("closed-loop sections: the ranges of their field lists, each end accep
   CHECK(pid("", "target_normal_force_N = 5000.0") == "");
   CHECK(pid("", "target_normal_force_N = 5000.5") ==
         "study.toml:9: optimize[1].scenario[1].target_normal_force_N: 5000.5 is out of range; allowed (0, 5000] N");
-  CHECK(pid("", "") == "study.toml:8: optimize[1].scenario[1].target_normal_force_N: missing; a number is required");
+  CHECK(pid("", "") ==
+        "study.toml:8: optimize[1].scenario[1].target_normal_force_N: missing; the target normal force of the step is required, "
+        "allowed (0, 5000] N");
+  // Numbers > 0 and >= 0, declared without an upper bound.
+  CHECK(pid("duration_s = 0.0\n", "target_normal_force_N = 3000.0") ==
+        "study.toml:4: optimize[1].duration_s: 0 is out of range; allowed > 0 s");
+  CHECK(pid("settle_band = -0.5\n", "target_normal_force_N = 3000.0") ==
+        "study.toml:4: optimize[1].settle_band: -0.5 is out of range; allowed > 0");
+  CHECK(ErrorOf(head + "[[optimize.variable]]\nparameter = \"controller.position_gain\"\nlower = 1.0\nupper = 40.0\nscale = -1.0\n"
+                       "[[optimize.scenario]]\ntarget_normal_force_N = 3000.0\n") ==
+        "study.toml:8: optimize[1].variable[1].scale: -1 is out of range; allowed >= 0");
+  CHECK(pid("", "kind = \"push\"") == "study.toml:9: optimize[1].scenario[1].kind: 'push'; expected step or disturbance");
+  CHECK(pid("", "diaphragm = \"flat\"\ntarget_normal_force_N = 3000.0") ==
+        "study.toml:9: optimize[1].scenario[1].diaphragm: 'flat'; expected upward or downward");
   const std::string push = "kind = \"disturbance\"\n";
   CHECK(pid("", push + "hold_piston_travel_mm = 0.0") ==
         "study.toml:10: optimize[1].scenario[1].hold_piston_travel_mm: 0 is out of range; allowed (0, 10] mm");

@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "studies/io/setting_fields.hpp"
@@ -64,10 +65,10 @@ std::string DefaultText(const Member& value, const SettingInfo& info) {
 }  // namespace key_table
 
 /// The rows of a field list, its keys prefixed by `prefix` ("factors[]."), with the defaults
-/// of a default-constructed Settings.
+/// `defaults` holds (for settings whose defaults a reader sets before reading, such as an
+/// [[optimize]] problem's solver settings).
 template <class Settings, class FieldList>
-std::vector<KeyRow> KeyRows(FieldList&& fields, const std::string& prefix = "") {
-  Settings defaults{};
+std::vector<KeyRow> KeyRowsOf(Settings defaults, FieldList&& fields, const std::string& prefix = "") {
   std::vector<KeyRow> rows;
   fields(defaults, [&](auto& value, const SettingInfo& info) {
     using T = std::decay_t<decltype(value)>;
@@ -96,11 +97,28 @@ std::vector<KeyRow> KeyRows(FieldList&& fields, const std::string& prefix = "") 
   return rows;
 }
 
+/// ... with the defaults of a default-constructed Settings.
+template <class Settings, class FieldList>
+std::vector<KeyRow> KeyRows(FieldList&& fields, const std::string& prefix = "") {
+  return KeyRowsOf(Settings{}, std::forward<FieldList>(fields), prefix);
+}
+
+/// A cell's text with each '|' escaped ("\\|"), so that "max(|lower|, |upper|)" stays in its cell.
+inline std::string MarkdownCell(const std::string& text) {
+  std::string cell;
+  for (char c : text) {
+    if (c == '|') cell += '\\';
+    cell += c;
+  }
+  return cell;
+}
+
 /// The markdown table of `rows`.
 inline std::string KeyTableMarkdown(const std::vector<KeyRow>& rows) {
   std::string text = "| key | type, unit | range / default | meaning |\n|---|---|---|---|\n";
   for (const auto& row : rows)
-    text += "| `" + row.key + "` | " + row.type + " | " + row.range_default + " | " + row.meaning + " |\n";
+    text += "| `" + MarkdownCell(row.key) + "` | " + MarkdownCell(row.type) + " | " + MarkdownCell(row.range_default) + " | " +
+            MarkdownCell(row.meaning) + " |\n";
   return text;
 }
 

@@ -88,7 +88,8 @@ struct SettingInfo {
 
 namespace setting_fields {
 
-/// "[1, 100]", "(0, 1]": the range without its unit.
+/// "[1, 100]", "(0, 1]": the range without its unit; a range bounded on one side only
+/// reads "> 0", ">= 0", "< 1", "<= 1".
 inline std::string RangeText(const SettingInfo& info, bool integer) {
   const auto bound = [&](double value) {
     // 2^63 (the double nearest the largest long long) is shown as that long long: the cast
@@ -96,6 +97,9 @@ inline std::string RangeText(const SettingInfo& info, bool integer) {
     if (integer && value >= 9223372036854775807.0) return std::to_string(std::numeric_limits<long long>::max());
     return integer ? std::to_string(static_cast<long long>(value)) : FormatNumber(value);
   };
+  constexpr double infinity = std::numeric_limits<double>::infinity();
+  if (info.upper == infinity && info.lower > -infinity) return std::string(info.open_lower ? "> " : ">= ") + bound(info.lower);
+  if (info.lower == -infinity && info.upper < infinity) return std::string(info.open_upper ? "< " : "<= ") + bound(info.upper);
   return std::string(info.open_lower ? "(" : "[") + bound(info.lower) + ", " + bound(info.upper) + (info.open_upper ? ")" : "]");
 }
 

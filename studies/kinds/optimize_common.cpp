@@ -13,6 +13,7 @@
 #include "studies/io/parameter_file.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
+#include "studies/kinds/optimize_fields.hpp"
 
 namespace clutchopt {
 
@@ -23,40 +24,6 @@ std::string JoinNames(const std::vector<std::string>& names) {
   std::string text;
   for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
   return text;
-}
-
-double Positive(const TomlContext& c, const std::string& key, double fallback) {
-  const auto value = c.Number(key);
-  if (!value) return fallback;
-  if (!(*value > 0.0)) throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": must be > 0");
-  return *value;
-}
-
-namespace {
-
-struct ClosedLoopSettings {
-  double rk4_step = 0.0;
-  double target_normal_force = 0.0;
-};
-constexpr auto kRk4StepFields = [](ClosedLoopSettings& s, auto&& visit) {
-  visit(s.rk4_step, SettingInfo{"rk4_step_s", "s", 0.0, 1e-3, true});
-};
-constexpr auto kScenarioTargetFields = [](ClosedLoopSettings& s, auto&& visit) {
-  visit(s.target_normal_force, SettingInfo{"target_normal_force_N", "N", 0.0, 5000.0, true});
-};
-
-}  // namespace
-
-double ReadRk4Step(const TomlContext& c, double fallback_s) {
-  ClosedLoopSettings settings{fallback_s, 0.0};
-  ReadSettingValues(c, settings, kRk4StepFields);
-  return settings.rk4_step;
-}
-
-double ReadScenarioTargetForce(const TomlContext& scenario) {
-  ClosedLoopSettings settings{0.0, scenario.RequireNumber("target_normal_force_N")};
-  ReadSettingValues(scenario, settings, kScenarioTargetFields);
-  return settings.target_normal_force;
 }
 
 void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_step_s, double sample_interval_s) {
@@ -84,16 +51,6 @@ std::string ColumnUnit(std::string unit) {
   return unit.empty() ? "1" : unit;
 }
 
-// The solver settings every optimisation section takes (`solvers` is read apart): keys,
-// ranges; defaults are the section's (SolverOptions' initialisers or what the problem sets).
-constexpr auto kSolverFields = [](SolverOptions& o, auto&& visit) {
-  visit(o.starts, SettingInfo{"starts", "", 1, 1000});
-  visit(o.seed, SettingInfo{"seed", "", 0, 4294967295.0});
-  visit(o.relative_tolerance, SettingInfo{"relative_tolerance", "", 0.0, 1.0, true});
-  visit(o.feasibility_tolerance, SettingInfo{"feasibility_tolerance", "", 0.0, 1.0, true});
-  visit(o.max_evaluations, SettingInfo{"max_evaluations", "", 10, 10000000});
-};
-
 void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
   if (const toml::node* node = context.table.get("solvers")) {
     const toml::array* array = node->as_array();
@@ -107,13 +64,11 @@ void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec) {
       spec.solvers.push_back(name->get());
     }
   }
-  ReadSettingValues(context, spec.options, kSolverFields);
+  ReadSettingValues(context, spec, kSolverFields);
 }
 
 std::vector<std::string> WithSolverKeys(std::vector<std::string> keys) {
-  keys.emplace_back("solvers");
-  for (auto& key : SettingKeys<SolverOptions>(kSolverFields)) keys.push_back(std::move(key));
-  return keys;
+  return SettingKeys<OptimizeSectionSpec>(kSolverFields, std::move(keys));
 }
 
 Json ResultToJson(const OptimizationResult& r, ConstraintDetail detail) {
@@ -296,9 +251,8 @@ std::vector<DesignVariableSpec> ReadDesignVariables(const TomlContext& context, 
     throw InputError(context.Where(nullptr) + context.Field("variable") + ": missing; at least one [[" + context.path + ".variable]] is required");
   for (std::size_t k = 0; k < variables->size(); ++k) {
     const TomlContext v = Element(context, *variables, k, "variable");
-    v.CheckKeys({"parameter", "lower", "upper", "scale", "initial"});
     DesignVariableSpec d;
-    d.parameter = v.RequireString("parameter");
+    ReadSettings(v, d, kDesignVariableFields);
     const auto ref = optimize::FindSystemParameter(d.parameter);
     const bool wrong_kind = ref && ((ref->in_controller && kind == DesignVariableKind::actuator) ||
                                     (!ref->in_controller && kind == DesignVariableKind::controller));
@@ -332,8 +286,6 @@ std::vector<DesignVariableSpec> ReadDesignVariables(const TomlContext& context, 
     if (!(d.lower < d.upper))
       throw InputError(v.Where(v.table.get("upper")) + v.Field("lower") + "/" + v.Field("upper") + ": need lower < upper inside " +
                        d.parameter + "'s allowed range " + range.Allowed());
-    d.scale = v.Number("scale").value_or(0.0);
-    if (d.scale < 0.0) throw InputError(v.Where(v.table.get("scale")) + v.Field("scale") + ": must be ≥ 0 (0 = automatic)");
     if (const auto initial = v.Number("initial")) {
       if (*initial < d.lower || *initial > d.upper)
         throw InputError(v.Where(v.table.get("initial")) + v.Field("initial") + ": must lie in [lower, upper]");
@@ -353,15 +305,8 @@ std::vector<QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(const TomlCont
     const auto derived = DerivedDesignQuantityNames();
     for (std::size_t k = 0; k < constraints->size(); ++k) {
       const TomlContext c = Element(context, *constraints, k, "constraint");
-      c.CheckKeys({"name", "quantity", "over", "at_least", "at_most", "scale", "travel_from_mm"});
       QuasiStaticConstraintSpec s;
-      s.name = c.RequireString("name");
-      s.quantity = c.RequireString("quantity");
-      const std::string over = c.String("over").value_or("travel");
-      if (over == "travel") s.location = ConstraintLocation::over_travel;
-      else if (over == "target") s.location = ConstraintLocation::at_target;
-      else if (over == "design") s.location = ConstraintLocation::design;
-      else throw InputError(c.Where(c.table.get("over")) + c.Field("over") + ": '" + over + "'; expected travel, target or design");
+      ReadSettings(c, s, kQuasiStaticConstraintFields);
       if (s.location == ConstraintLocation::design) {
         ActuatorParams<double> probe;
         if (!FindField(probe, s.quantity) && std::find(derived.begin(), derived.end(), s.quantity) == derived.end())
@@ -371,19 +316,10 @@ std::vector<QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(const TomlCont
         throw InputError(c.Where(c.table.get("quantity")) + c.Field("quantity") + ": '" + s.quantity +
                          "' is no quasi-static output; expected one of: " + JoinNames(outputs));
       }
-      const auto at_least = c.Number("at_least"), at_most = c.Number("at_most");
-      if (at_least.has_value() == at_most.has_value())
+      if ((c.table.get("at_least") != nullptr) == (c.table.get("at_most") != nullptr))
         throw InputError(c.Where(nullptr) + c.path + ": give exactly one of at_least or at_most");
-      s.sense = at_least ? ConstraintSense::at_least : ConstraintSense::at_most;
-      s.bound = at_least ? *at_least : *at_most;
-      s.scale = c.Number("scale").value_or(0.0);
-      if (s.scale < 0.0) throw InputError(c.Where(c.table.get("scale")) + c.Field("scale") + ": must be ≥ 0 (0 = automatic)");
-      if (const auto from = c.Number("travel_from_mm")) {
-        if (s.location != ConstraintLocation::over_travel || *from < 0.0)
-          throw InputError(c.Where(c.table.get("travel_from_mm")) + c.Field("travel_from_mm") +
-                           ": only for over = \"travel\", and ≥ 0 mm");
-        s.travel_from = *from * 1e-3;
-      }
+      if (const toml::node* node = c.table.get("travel_from_mm"); node && s.location != ConstraintLocation::over_travel)
+        throw InputError(c.Where(node) + c.Field("travel_from_mm") + ": only for over = \"travel\"");
       result.push_back(s);
     }
   }

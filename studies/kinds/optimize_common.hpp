@@ -29,21 +29,13 @@ inline constexpr double kClosedLoopGradientCheckNoise = 2e-8;
 
 
 std::string JoinNames(const std::vector<std::string>& names);
-/// The number under key (> 0 required), or fallback when absent.
-double Positive(const TomlContext& c, const std::string& key, double fallback);
-
-/// A closed-loop problem's settings that share one range (studies/io/setting_fields.hpp):
-/// `rk4_step_s` (0, 1e-3] s (the current loop has time constants below 1 ms), and a
-/// scenario's required `target_normal_force_N` (0, 5000] N. Refused as "file:line: field:
-/// VALUE is out of range; allowed RANGE".
-double ReadRk4Step(const TomlContext& c, double fallback_s);
-double ReadScenarioTargetForce(const TomlContext& scenario);
 /// A unit as a CSV column suffix ("N*m" → "N_m"; empty → "1").
 std::string ColumnUnit(std::string unit);
 /// Percentage change from before to after ("" when before = 0).
 std::string Percent(double before, double after);
 
-/// solvers, starts, seed, relative_tolerance, feasibility_tolerance, max_evaluations.
+/// solvers, starts, seed, relative_tolerance, feasibility_tolerance, max_evaluations
+/// (declared in studies/kinds/optimize_fields.hpp).
 void ReadSolverOptions(const TomlContext& context, OptimizeSectionSpec& spec);
 /// `keys` and the solver settings' keys that ReadSolverOptions reads (solvers, starts, seed,
 /// relative_tolerance, feasibility_tolerance, max_evaluations): for CheckKeys.

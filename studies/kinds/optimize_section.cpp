@@ -285,6 +285,8 @@ void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters&)
 
 }  // namespace
 
-StudySectionKind OptimizeSectionKind() { return SingleRunKind{.check = CheckOptimizeSection, .run = RunOptimizeSection}; }
+StudySectionKind OptimizeSectionKind() {
+  return SingleRunKind{.check = CheckOptimizeSection, .run = RunOptimizeSection, .keys = OptimizeKeyRows};
+}
 
 }  // namespace clutchopt

@@ -1,13 +1,17 @@
-// The readers of an [[optimize]] table, one per problem (studies/kinds/optimize_spec.hpp).
+// The readers of an [[optimize]] table, one per problem, and its keys
+// (studies/kinds/optimize_spec.hpp).
 #include "studies/kinds/optimize_spec.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <string_view>
 
+#include "studies/io/key_table.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/kinds/optimize_common.hpp"
+#include "studies/kinds/optimize_fields.hpp"
 
 namespace clutchopt {
 
@@ -18,80 +22,268 @@ namespace {
 OptimizeSectionSpec ReadPidSpec(const TomlContext& context);
 OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context);
 
-// The sizing problem's numeric settings (studies/io/setting_fields.hpp; the default is
-// QuasiStaticDesignSpec's): the travel grid of the over-travel figures.
+// The keys of an [[optimize]] table, declared once (studies/io/setting_fields.hpp): the
+// reading, the keys a table may hold and the docs' key table come from these lists. The
+// defaults are the members' initialisers, the solver settings' those a problem's *Defaults()
+// sets. Rules between keys (a time before the duration, one bound of two, a key only one
+// scenario kind takes) stay with the readers. A value given in ms or mm in the file is
+// visited as a local in that unit and written back in SI, with the arithmetic the readers
+// used before the keys were declared (so the values are bit-identical).
+constexpr const char* kProblemNames[] = {"sizing", "pid_gains", "calibration", "co_design"};
+constexpr const char* kOptimizeDiaphragmNames[] = {"upward", "downward"};
+
+// Every problem's table starts with these.
+constexpr auto kHeadFields = [](OptimizeSectionSpec& spec, auto&& visit) {
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  visit(spec.problem, SettingInfo{.key = "problem",
+                                  .values = kProblemNames,
+                                  .description = "Problem 1, 2, 3b or 3a; the keys of each are below, prefixed by its name"});
+};
+
+// Problem 1 (also [[optimum_surface]]'s problem per cell and [robust.sizing]).
+constexpr auto kSizingProblemFields = [](OptimizeSectionSpec& spec, auto&& visit) {
+  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "replaces the study's diaphragm"});
+  visit(spec.design.target_normal_force, PositiveSetting("target_normal_force_N", "N", "Fn at the end of the engagement travel"));
+  visit(spec.design.travel_points, SettingInfo{.key = "travel_points",
+                                               .lower = 3,
+                                               .upper = 2001,
+                                               .description = "grid over [0, lp*] of the constraints over the travel"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "objective", .type = "table", .presence = Presence::required, .description = "what is minimised or maximised (`objective.` keys below)"});
+  visit(by_section, SettingInfo{.key = "variable",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "actuator parameters (keys: [[optimize]]'s `variable[].`)"});
+  visit(by_section, SettingInfo{.key = "constraint", .type = "array of tables", .description = "quasi-static constraints, none is fine (keys: [[optimize]]'s `constraint[].`)"});
+};
 constexpr auto kSizingFields = [](OptimizeSectionSpec& spec, auto&& visit) {
-  visit(spec.design.travel_points, SettingInfo{"travel_points", "", 3, 2001});
+  kHeadFields(spec, visit);
+  kSizingProblemFields(spec, visit);
+  kSolverFields(spec, visit);
 };
 
-// A pid_gains disturbance scenario's ranges: the held piston travel (in mm in the file, m in
-// PidScenario) and the push at the piston; disturbance_time_s is > 0 and before duration_s.
-struct DisturbanceSettings {
-  double hold_piston_travel_mm = 0.0;
-  double disturbance_force = 0.0;
-};
-constexpr auto kDisturbanceFields = [](DisturbanceSettings& s, auto&& visit) {
-  visit(s.hold_piston_travel_mm, SettingInfo{"hold_piston_travel_mm", "mm", 0.0, 10.0, true});
-  visit(s.disturbance_force, SettingInfo{"disturbance_force_N", "N", -1000.0, 1000.0});
+constexpr const char* kObjectiveMeasureNames[] = {"peak_abs", "at_target", "cycle_energy"};  // ObjectiveMeasure's order
+constexpr const char* kObjectiveSenseNames[] = {"minimize", "maximize"};                      // ObjectiveSense's order
+constexpr auto kObjectiveFields = [](QuasiStaticObjectiveSpec& o, auto&& visit) {
+  visit(o.measure, SettingInfo{.key = "measure",
+                               .values = kObjectiveMeasureNames,
+                               .description = "peak |quantity| over the travel, quantity at the target force, or the cycle's "
+                                              "motor energy"});
+  visit(o.quantity, SettingInfo{.key = "quantity", .description = "a quasi-static output (`clutchopt quasi-static`); peak_abs, at_target"});
+  visit(o.sense, SettingInfo{.key = "sense", .values = kObjectiveSenseNames, .description = "of the objective"});
+  visit(o.scale, SettingInfo{.key = "scale", .description = "0: |objective at the start|, or 1"});
+  visit(o.energy_smoothing_torque,
+        PositiveSetting("energy_smoothing_torque_Nm", "N·m", "w of the smooth positive part of the power (cycle_energy)"));
 };
 
-// calibration's response fraction (the others: > 0, rk4_step_s shared, cross-field rules).
-constexpr auto kCalibrationFields = [](CalibrationSpec& c, auto&& visit) {
-  visit(c.response_fraction, SettingInfo{"response_fraction", "", 0.0, 1.0, true, true});
+// Problem 2.
+constexpr auto kPidFields = [](OptimizeSectionSpec& spec, auto&& visit) {
+  kHeadFields(spec, visit);
+  PidTuningSpec& pid = spec.pid;
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "variable",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "controller gains `controller.NAME` (keys: [[optimize]]'s `variable[].`)"});
+  visit(by_section, SettingInfo{.key = "scenario",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "`pid_gains: scenario[].` below"});
+  visit(pid.step_time, SettingInfo{.key = "step_time_s", .unit = "s", .description = "time of the step t0, in [0, duration_s)"});
+  visit(pid.duration, PositiveSetting("duration_s", "s", "end of each simulation"));
+  visit(pid.rk4_step, kRk4StepSetting);
+  visit(pid.sample_interval, PositiveSetting("sample_interval_s", "s", "samples of the ITAE and of the constraints"));
+  visit(pid.overshoot_max, SettingInfo{.key = "overshoot_max", .description = "of the step, 0 <= overshoot_max <= settle_band"});
+  visit(pid.settle_band, PositiveSetting("settle_band", "", "settling band, fraction of the step"));
+  visit(pid.settle_by, PositiveSetting("settle_by_s", "s", "within the band from this time after t0 on"));
+  kSolverFields(spec, visit);
 };
+enum class PidScenarioKind { step, disturbance };
+constexpr const char* kPidScenarioKindNames[] = {"step", "disturbance"};  // PidScenarioKind's order
+constexpr SettingInfo kStepTargetSetting{.key = "target_normal_force_N",
+                                         .unit = "N",
+                                         .lower = 0.0,
+                                         .upper = 5000.0,
+                                         .open_lower = true,
+                                         .presence = Presence::by_rule,
+                                         .description = "the target normal force of the step; required for step, refused "
+                                                        "for disturbance"};
+constexpr auto kPidScenarioFields = [](PidScenario& s, auto&& visit) {
+  PidScenarioKind kind = s.disturbance ? PidScenarioKind::disturbance : PidScenarioKind::step;
+  visit(kind, SettingInfo{.key = "kind",
+                          .values = kPidScenarioKindNames,
+                          .description = "a step of the target force, or a push at the piston holding a travel"});
+  s.disturbance = kind == PidScenarioKind::disturbance;
+  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm"});
+  visit(s.target_normal_force, kStepTargetSetting);
+  double hold_mm = s.hold_piston_travel * 1e3;  // mm in the file, m in PidScenario
+  visit(hold_mm, SettingInfo{.key = "hold_piston_travel_mm",
+                             .unit = "mm",
+                             .lower = 0.0,
+                             .upper = 10.0,
+                             .open_lower = true,
+                             .description = "disturbance only: the piston travel held"});
+  if (s.disturbance) s.hold_piston_travel = hold_mm * 1e-3;
+  visit(s.disturbance_force, SettingInfo{.key = "disturbance_force_N",
+                                         .unit = "N",
+                                         .lower = -1000.0,
+                                         .upper = 1000.0,
+                                         .description = "disturbance only: the push at the piston"});
+  visit(s.disturbance_time, PositiveSetting("disturbance_time_s", "s", "disturbance only: time of the push, < duration_s"));
+};
+
+// Problem 3b.
+constexpr auto kCalibrationFields = [](OptimizeSectionSpec& spec, auto&& visit) {
+  kHeadFields(spec, visit);
+  CalibrationSpec& c = spec.calibration;
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "variable",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "actuator parameters (keys: [[optimize]]'s `variable[].`)"});
+  visit(by_section, SettingInfo{.key = "scenario",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "`calibration: scenario[].` below"});
+  visit(c.motor_angle_step, PositiveSetting("motor_angle_step_rad", "rad", "the motor angle step"));
+  visit(c.step_time, SettingInfo{.key = "step_time_s", .unit = "s", .description = "time of the step, in [0, duration_s)"});
+  visit(c.duration, PositiveSetting("duration_s", "s", "end of each simulation; the response must come before it"));
+  visit(c.rk4_step, kRk4StepSetting);
+  visit(c.sample_interval, PositiveSetting("sample_interval_s", "s", "samples of the response"));
+  visit(c.response_fraction, SettingInfo{.key = "response_fraction",
+                                         .lower = 0.0,
+                                         .upper = 1.0,
+                                         .open_lower = true,
+                                         .open_upper = true,
+                                         .description = "the response time is the time at this fraction of the step"});
+  kSolverFields(spec, visit);
+};
+constexpr auto kCalibrationScenarioFields = [](CalibrationScenario& s, auto&& visit) {
+  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm"});
+  visit(s.with_spring, SettingInfo{.key = "with_spring", .description = "false: Fp = Ks = 0"});
+  double response_time_ms = s.response_time * 1e3;  // ms in the file, s in the scenario
+  SettingInfo info = PositiveSetting("response_time_ms", "ms", "the published response time");
+  info.presence = Presence::required;
+  visit(response_time_ms, info);
+  s.response_time = response_time_ms * 1e-3;
+};
+
+// Problem 3a.
+constexpr const char* kMotorPowerNames[] = {"electrical", "mechanical"};  // MotorPowerMeasure's order
+constexpr auto kCoDesignFields = [](OptimizeSectionSpec& spec, auto&& visit) {
+  kHeadFields(spec, visit);
+  CoDesignSpec& c = spec.co_design;
+  visit(spec.aiding_spring, SettingInfo{.key = "aiding_spring", .description = "false removes the spring (Fp = Ks = 0)"});
+  visit(c.power, SettingInfo{.key = "power", .values = kMotorPowerNames, .description = "the peak power minimised: V i or Km i wm"});
+  double response_time_max_ms = c.response_time_max * 1e3;  // ms in the file, s in the spec
+  visit(response_time_max_ms, PositiveSetting("response_time_max_ms", "ms", "bound on t90 of every scenario"));
+  c.response_time_max = response_time_max_ms * 1e-3;
+  visit(c.response_fraction, SettingInfo{.key = "response_fraction",
+                                         .lower = 0.0,
+                                         .upper = 1.0,
+                                         .open_lower = true,
+                                         .open_upper = true,
+                                         .description = "t90: the fraction of the step"});
+  visit(c.overshoot_max, SettingInfo{.key = "overshoot_max", .description = "of the step, 0 <= overshoot_max <= settle_band"});
+  visit(c.settle_band, PositiveSetting("settle_band", "", "settling band, fraction of the step"));
+  visit(c.settle_by, PositiveSetting("settle_by_s", "s", "within the band from this time after t0 on"));
+  visit(c.step_time, SettingInfo{.key = "step_time_s", .unit = "s", .description = "time of the step t0, in [0, duration_s)"});
+  visit(c.duration, PositiveSetting("duration_s", "s", "end of each simulation, > step_time_s + response_time_max_ms"));
+  visit(c.rk4_step, kRk4StepSetting);
+  visit(c.sample_interval, PositiveSetting("sample_interval_s", "s", "samples of the trajectory and of the power, >= rk4_step_s"));
+  visit(c.response_sample_interval,
+        PositiveSetting("response_sample_interval_s", "s", "samples of the Fn constraints, a whole multiple of sample_interval_s"));
+  visit(c.travel_points, SettingInfo{.key = "travel_points",
+                                     .lower = 3,
+                                     .upper = 2001,
+                                     .description = "grid of the mechanism constraints over the travel"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "variable",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "actuator parameters and controller gains, at most 9 (keys: [[optimize]]'s `variable[].`)"});
+  visit(by_section, SettingInfo{.key = "scenario",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "steps, one per diaphragm and target force (`scenario[].` below)"});
+  visit(by_section, SettingInfo{.key = "constraint",
+                                .type = "array of tables",
+                                .description = "Problem 1's mechanism constraints for both diaphragms (keys: [[optimize]]'s `constraint[].`)"});
+  kSolverFields(spec, visit);
+};
+constexpr auto kCoDesignScenarioFields = [](PidScenario& s, auto&& visit) {
+  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm"});
+  visit(s.target_normal_force, kScenarioTargetSetting);
+};
+
+// Each problem's solver defaults, set before its table is read.
+OptimizeSectionSpec PidDefaults() {
+  OptimizeSectionSpec spec;
+  spec.problem = "pid_gains";
+  spec.solvers = {"slsqp", "cobyla"};
+  spec.options.relative_tolerance = 1e-4;
+  spec.options.max_evaluations = 200;
+  return spec;
+}
+OptimizeSectionSpec CalibrationDefaults() {
+  OptimizeSectionSpec spec;
+  spec.problem = "calibration";
+  spec.solvers = {"ipopt", "slsqp"};
+  spec.options.relative_tolerance = 1e-6;
+  spec.options.max_evaluations = 200;
+  return spec;
+}
+OptimizeSectionSpec CoDesignDefaults() {
+  OptimizeSectionSpec spec;
+  spec.problem = "co_design";
+  spec.solvers = {"slsqp"};
+  spec.options.relative_tolerance = 1e-5;
+  // Scaled: 1e-4 of the start's peak power (~6 mW) and of r·overshoot_max (~6 mN). SLSQP
+  // approaches the many nearly active epigraph rows from outside by ~1e-6 of the scale.
+  spec.options.feasibility_tolerance = 1e-4;
+  spec.options.max_evaluations = 200;
+  return spec;
+}
+
+/// Every scenario of [[path.scenario]] (at least one), each read by `read`.
+template <class Read>
+void ReadScenarios(const TomlContext& context, Read&& read) {
+  const toml::array* scenarios = ArrayOfTables(context, "scenario");
+  if (!scenarios || scenarios->empty())
+    throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
+  for (std::size_t k = 0; k < scenarios->size(); ++k) read(Element(context, *scenarios, k, "scenario"));
+}
 
 }  // namespace
 
 OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
-  const std::string problem = context.String("problem").value_or("sizing");
-  if (problem == "pid_gains") return ReadPidSpec(context);
-  if (problem == "calibration") return ReadCalibrationSpec(context);
-  if (problem == "co_design") return ReadCoDesignSpec(context);
-  if (problem != "sizing")
-    throw InputError(context.Where(context.table.get("problem")) + context.Field("problem") + ": '" + problem +
-                     "'; expected sizing, pid_gains, calibration or co_design");
-  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "diaphragm", "target_normal_force_N", "travel_points",
-                                    "objective", "variable", "constraint"}));
+  OptimizeSectionSpec probe;
+  setting_fields::Read(context, probe.problem, FieldInfoOf<OptimizeSectionSpec>(kHeadFields, "problem"));
+  if (probe.problem == "pid_gains") return ReadPidSpec(context);
+  if (probe.problem == "calibration") return ReadCalibrationSpec(context);
+  if (probe.problem == "co_design") return ReadCoDesignSpec(context);
+  context.CheckKeys(SettingKeys<OptimizeSectionSpec>(kSizingFields));
   OptimizeSectionSpec spec;
-  spec.name = context.RequireString("name");
-  spec.title = context.String("title").value_or("");
+  ReadSettingValues(context, spec, kHeadFields);
   ReadSizingProblem(context, spec);
   return spec;
 }
 
 void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec) {
-  if (const auto d = context.String("diaphragm")) {
-    if (*d != "upward" && *d != "downward")
-      throw InputError(context.Where(context.table.get("diaphragm")) + context.Field("diaphragm") + ": '" + *d +
-                       "' is not a diaphragm; expected upward or downward");
-    spec.diaphragm = *d;
-  }
-  spec.design.target_normal_force = Positive(context, "target_normal_force_N", 3000.0);
-  ReadSettingValues(context, spec, kSizingFields);
+  ReadSettingValues(context, spec, kSizingProblemFields);
   ReadSolverOptions(context, spec);
 
   const toml::table* objective = context.Table("objective");
   if (!objective) throw InputError(context.Where(nullptr) + context.Field("objective") + ": missing; expected a table [" + context.path + ".objective]");
   {
     const TomlContext o{*objective, context.file, context.Field("objective")};
-    o.CheckKeys({"measure", "quantity", "sense", "scale", "energy_smoothing_torque_Nm"});
-    const std::string measure = o.String("measure").value_or("peak_abs");
-    if (measure == "peak_abs") spec.design.objective.measure = ObjectiveMeasure::peak_abs;
-    else if (measure == "at_target") spec.design.objective.measure = ObjectiveMeasure::at_target;
-    else if (measure == "cycle_energy") spec.design.objective.measure = ObjectiveMeasure::cycle_energy;
-    else throw InputError(o.Where(objective->get("measure")) + o.Field("measure") + ": '" + measure + "'; expected peak_abs, at_target or cycle_energy");
-    spec.design.objective.quantity = o.String("quantity").value_or(spec.design.objective.quantity);
+    ReadSettings(o, spec.design.objective, kObjectiveFields);
     const auto outputs = QuasiStaticOutputNames();
     if (spec.design.objective.measure != ObjectiveMeasure::cycle_energy &&
         std::find(outputs.begin(), outputs.end(), spec.design.objective.quantity) == outputs.end())
       throw InputError(o.Where(objective->get("quantity")) + o.Field("quantity") + ": '" + spec.design.objective.quantity +
                        "' is no quasi-static output; expected one of: " + JoinNames(outputs));
-    const std::string sense = o.String("sense").value_or("minimize");
-    if (sense != "minimize" && sense != "maximize")
-      throw InputError(o.Where(objective->get("sense")) + o.Field("sense") + ": '" + sense + "'; expected minimize or maximize");
-    spec.design.objective.sense = sense == "minimize" ? ObjectiveSense::minimize : ObjectiveSense::maximize;
-    spec.design.objective.scale = o.Number("scale").value_or(0.0);
-    spec.design.objective.energy_smoothing_torque = Positive(o, "energy_smoothing_torque_Nm", spec.design.objective.energy_smoothing_torque);
   }
 
   spec.design.variables = ReadDesignVariables(context, DesignVariableKind::actuator);
@@ -101,161 +293,79 @@ void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec) {
 namespace {
 
 OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
-  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "variable", "scenario", "step_time_s", "duration_s",
-                                    "rk4_step_s", "sample_interval_s", "overshoot_max", "settle_band", "settle_by_s"}));
-  OptimizeSectionSpec spec;
-  spec.problem = "pid_gains";
-  spec.name = context.RequireString("name");
-  spec.title = context.String("title").value_or("");
-  spec.solvers = {"slsqp", "cobyla"};
-  spec.options.relative_tolerance = 1e-4;
-  spec.options.max_evaluations = 200;
+  OptimizeSectionSpec spec = PidDefaults();
+  ReadSettings(context, spec, kPidFields);
   ReadSolverOptions(context, spec);
   PidTuningSpec& pid = spec.pid;
-  pid.step_time = context.Number("step_time_s").value_or(pid.step_time);
-  pid.duration = Positive(context, "duration_s", pid.duration);
-  pid.rk4_step = ReadRk4Step(context, pid.rk4_step);
-  pid.sample_interval = Positive(context, "sample_interval_s", pid.sample_interval);
-  pid.overshoot_max = context.Number("overshoot_max").value_or(pid.overshoot_max);
-  pid.settle_band = Positive(context, "settle_band", pid.settle_band);
-  pid.settle_by = Positive(context, "settle_by_s", pid.settle_by);
   if (pid.step_time < 0.0 || pid.step_time >= pid.duration)
     throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
   CheckClosedLoopWork(context, pid.duration, pid.rk4_step, pid.sample_interval);
   if (pid.overshoot_max < 0.0 || pid.settle_band < pid.overshoot_max)
     throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
   pid.variables = ReadDesignVariables(context, DesignVariableKind::controller);
-  const toml::array* scenarios = ArrayOfTables(context, "scenario");
-  if (!scenarios || scenarios->empty())
-    throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
-  for (std::size_t k = 0; k < scenarios->size(); ++k) {
-    const TomlContext c = Element(context, *scenarios, k, "scenario");
-    c.CheckKeys({"kind", "diaphragm", "target_normal_force_N", "hold_piston_travel_mm", "disturbance_force_N",
-                 "disturbance_time_s"});
+  ReadScenarios(context, [&](const TomlContext& c) {
     PidScenario scenario;
-    scenario.diaphragm = c.String("diaphragm").value_or("upward");
-    if (scenario.diaphragm != "upward" && scenario.diaphragm != "downward")
-      throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": expected upward or downward");
-    const std::string kind = c.String("kind").value_or("step");
-    if (kind != "step" && kind != "disturbance")
-      throw InputError(c.Where(c.table.get("kind")) + c.Field("kind") + ": '" + kind + "'; expected step or disturbance");
-    scenario.disturbance = kind == "disturbance";
-    const char* other_kind[] = {"hold_piston_travel_mm", "disturbance_force_N", "disturbance_time_s"};
+    ReadSettings(c, scenario, kPidScenarioFields);
     if (scenario.disturbance) {
       if (c.table.get("target_normal_force_N"))
         throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") +
                          ": not for kind = \"disturbance\" (it holds hold_piston_travel_mm)");
-      DisturbanceSettings settings{scenario.hold_piston_travel * 1e3, scenario.disturbance_force};
-      ReadSettingValues(c, settings, kDisturbanceFields);
-      scenario.hold_piston_travel = settings.hold_piston_travel_mm * 1e-3;
-      scenario.disturbance_force = settings.disturbance_force;
-      scenario.disturbance_time = Positive(c, "disturbance_time_s", scenario.disturbance_time);
       if (scenario.disturbance_time >= pid.duration)
         throw InputError(c.Where(c.table.get("disturbance_time_s")) + c.Field("disturbance_time_s") + ": must be < duration_s");
     } else {
-      for (const char* key : other_kind)
+      for (const char* key : {"hold_piston_travel_mm", "disturbance_force_N", "disturbance_time_s"})
         if (c.table.get(key))
           throw InputError(c.Where(c.table.get(key)) + c.Field(key) + ": only for kind = \"disturbance\"");
-      scenario.target_normal_force = ReadScenarioTargetForce(c);
+      if (!c.table.get(kStepTargetSetting.key)) {
+        SettingInfo required = kStepTargetSetting;
+        required.description = kScenarioTargetSetting.description;
+        throw setting_fields::Missing(c, required, true, false);
+      }
     }
     pid.scenarios.push_back(scenario);
-  }
+  });
   return spec;
 }
 
 OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context) {
-  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "variable", "scenario", "motor_angle_step_rad", "step_time_s",
-                                    "duration_s", "rk4_step_s", "sample_interval_s", "response_fraction"}));
-  OptimizeSectionSpec spec;
-  spec.problem = "calibration";
-  spec.name = context.RequireString("name");
-  spec.title = context.String("title").value_or("");
-  spec.solvers = {"ipopt", "slsqp"};
-  spec.options.relative_tolerance = 1e-6;
-  spec.options.max_evaluations = 200;
+  OptimizeSectionSpec spec = CalibrationDefaults();
+  ReadSettings(context, spec, kCalibrationFields);
   ReadSolverOptions(context, spec);
   CalibrationSpec& c = spec.calibration;
-  c.motor_angle_step = Positive(context, "motor_angle_step_rad", c.motor_angle_step);
-  c.step_time = context.Number("step_time_s").value_or(c.step_time);
-  c.duration = Positive(context, "duration_s", c.duration);
-  c.rk4_step = ReadRk4Step(context, c.rk4_step);
-  c.sample_interval = Positive(context, "sample_interval_s", c.sample_interval);
-  ReadSettingValues(context, c, kCalibrationFields);
   if (c.step_time < 0.0 || c.step_time >= c.duration)
     throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
   CheckClosedLoopWork(context, c.duration, c.rk4_step, c.sample_interval);
   c.variables = ReadDesignVariables(context, DesignVariableKind::actuator);
-  const toml::array* scenarios = ArrayOfTables(context, "scenario");
-  if (!scenarios || scenarios->empty())
-    throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
-  for (std::size_t k = 0; k < scenarios->size(); ++k) {
-    const TomlContext e = Element(context, *scenarios, k, "scenario");
-    e.CheckKeys({"diaphragm", "with_spring", "response_time_ms"});
+  ReadScenarios(context, [&](const TomlContext& e) {
     CalibrationScenario scenario;
-    scenario.diaphragm = e.String("diaphragm").value_or("upward");
-    if (scenario.diaphragm != "upward" && scenario.diaphragm != "downward")
-      throw InputError(e.Where(e.table.get("diaphragm")) + e.Field("diaphragm") + ": expected upward or downward");
-    scenario.with_spring = e.Boolean("with_spring").value_or(true);
-    scenario.response_time = Positive(e, "response_time_ms", 0.0) * 1e-3;
-    if (!(scenario.response_time > 0.0))
-      throw InputError(e.Where(nullptr) + e.Field("response_time_ms") + ": missing; the published response time in ms is required");
+    ReadSettings(e, scenario, kCalibrationScenarioFields);
     c.scenarios.push_back(scenario);
-  }
+  });
   return spec;
 }
 
 }  // namespace
 
-namespace {
-
-// Co-design's single-field ranges (studies/io/setting_fields.hpp; defaults: CoDesignSpec's); the
-// other numbers are > 0 (Positive), then the cross-field rules.
-constexpr auto kCoDesignFields = [](CoDesignSpec& c, auto&& visit) {
-  visit(c.response_fraction, SettingInfo{"response_fraction", "", 0.0, 1.0, true, true});
-  visit(c.travel_points, SettingInfo{"travel_points", "", 3, 2001});
-};
-
-}  // namespace
-
 OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
-  context.CheckKeys(WithSolverKeys({"name", "title", "problem", "aiding_spring", "power", "response_time_max_ms",
-                                    "response_fraction", "overshoot_max", "settle_band", "settle_by_s", "step_time_s",
-                                    "duration_s", "rk4_step_s", "sample_interval_s", "response_sample_interval_s",
-                                    "travel_points", "variable", "scenario", "constraint"}));
-  OptimizeSectionSpec spec;
-  spec.problem = "co_design";
-  spec.name = nested ? context.String("name").value_or("") : context.RequireString("name");
-  spec.title = context.String("title").value_or("");
-  spec.solvers = {"slsqp"};
-  spec.options.relative_tolerance = 1e-5;
-  // Scaled: 1e-4 of the start's peak power (~6 mW) and of r·overshoot_max (~6 mN). SLSQP
-  // approaches the many nearly active epigraph rows from outside by ~1e-6 of the scale.
-  spec.options.feasibility_tolerance = 1e-4;
-  spec.options.max_evaluations = 200;
+  OptimizeSectionSpec spec = CoDesignDefaults();
+  if (nested) {  // part of another section: no name (that section refuses one)
+    ReadSettings(context, spec, [](OptimizeSectionSpec& s, auto&& visit) {
+      kCoDesignFields(s, [&](auto& value, SettingInfo info) {
+        if (std::string_view(info.key) == "name") info.presence = Presence::optional;
+        visit(value, info);
+      });
+    });
+  } else {
+    ReadSettings(context, spec, kCoDesignFields);
+  }
   ReadSolverOptions(context, spec);
-  spec.aiding_spring = context.Boolean("aiding_spring").value_or(true);
   CoDesignSpec& c = spec.co_design;
   const auto field = [&](const std::string& key) { return context.Where(context.table.get(key)) + context.Field(key); };
-  if (const auto power = context.String("power")) {
-    if (*power == "electrical") c.power = MotorPowerMeasure::electrical;
-    else if (*power == "mechanical") c.power = MotorPowerMeasure::mechanical;
-    else throw InputError(field("power") + ": '" + *power + "'; expected electrical (V i) or mechanical (Km i wm)");
-  }
-  c.response_time_max = Positive(context, "response_time_max_ms", c.response_time_max * 1e3) * 1e-3;
-  ReadSettingValues(context, c, kCoDesignFields);
-  c.overshoot_max = context.Number("overshoot_max").value_or(c.overshoot_max);
-  c.settle_band = Positive(context, "settle_band", c.settle_band);
-  c.settle_by = Positive(context, "settle_by_s", c.settle_by);
   if (c.overshoot_max < 0.0 || c.settle_band < c.overshoot_max)
     throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
-  c.step_time = context.Number("step_time_s").value_or(c.step_time);
-  c.duration = Positive(context, "duration_s", c.duration);
-  c.rk4_step = ReadRk4Step(context, c.rk4_step);
-  c.sample_interval = Positive(context, "sample_interval_s", c.sample_interval);
   if (c.step_time < 0.0 || c.step_time >= c.duration) throw InputError(field("step_time_s") + ": must lie in [0, duration_s)");
   if (c.sample_interval < c.rk4_step) throw InputError(field("sample_interval_s") + ": must be at least rk4_step_s");
   CheckClosedLoopWork(context, c.duration, c.rk4_step, c.sample_interval);
-  c.response_sample_interval = Positive(context, "response_sample_interval_s", c.response_sample_interval);
   const double stride = c.response_sample_interval / c.sample_interval;
   if (stride < 1.0 - 1e-9 || std::abs(stride - std::round(stride)) > 1e-6 * stride)
     throw InputError(field("response_sample_interval_s") + ": must be a whole multiple of sample_interval_s (" +
@@ -277,19 +387,11 @@ OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
       throw InputError(v.Where(v.table.get("parameter")) + v.Field("parameter") + ": '" + name +
                        "' cannot vary with aiding_spring = false (the spring is removed)");
   }
-  const toml::array* scenarios = ArrayOfTables(context, "scenario");
-  if (!scenarios || scenarios->empty())
-    throw InputError(context.Where(nullptr) + context.Field("scenario") + ": missing; at least one [[" + context.path + ".scenario]]");
-  for (std::size_t k = 0; k < scenarios->size(); ++k) {
-    const TomlContext e = Element(context, *scenarios, k, "scenario");
-    e.CheckKeys({"diaphragm", "target_normal_force_N"});
+  ReadScenarios(context, [&](const TomlContext& e) {
     PidScenario scenario;
-    scenario.diaphragm = e.String("diaphragm").value_or("upward");
-    if (scenario.diaphragm != "upward" && scenario.diaphragm != "downward")
-      throw InputError(e.Where(e.table.get("diaphragm")) + e.Field("diaphragm") + ": expected upward or downward");
-    scenario.target_normal_force = ReadScenarioTargetForce(e);
+    ReadSettings(e, scenario, kCoDesignScenarioFields);
     c.scenarios.push_back(scenario);
-  }
+  });
   c.mechanism_constraints = ReadQuasiStaticConstraints(context);
   bool mechanism_variable = false;
   for (const auto& v : c.variables) mechanism_variable = mechanism_variable || !v.parameter.starts_with("controller.");
@@ -298,6 +400,69 @@ OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested) {
                      ": quasi-static constraints need at least one actuator parameter among the variables "
                      "(with controller gains only they are constants)");
   return spec;
+}
+
+namespace {
+
+/// `rows` with `prefix` before each key.
+std::vector<KeyRow> Prefixed(std::vector<KeyRow> rows, const std::string& prefix) {
+  for (auto& row : rows) row.key = prefix + row.key;
+  return rows;
+}
+
+/// `solvers`' default, `["ipopt", "slsqp"]`, as the docs show a default.
+std::string SolversDefault(const OptimizeSectionSpec& defaults) {
+  std::string names;
+  for (const auto& solver : defaults.solvers) names += (names.empty() ? "\"" : ", \"") + solver + "\"";
+  return "default `[" + names + "]`";
+}
+
+/// The rows of a problem's own keys (its list without the head), prefixed by "PROBLEM: ",
+/// its solvers' default filled in.
+template <class FieldList>
+std::vector<KeyRow> ProblemRows(const OptimizeSectionSpec& defaults, FieldList&& fields, const std::vector<KeyRow>& extra) {
+  std::vector<KeyRow> rows;
+  for (auto& row : KeyRowsOf(defaults, fields)) {
+    if (row.key == "name" || row.key == "title" || row.key == "problem") continue;
+    if (row.key == "solvers") row.range_default = SolversDefault(defaults);
+    rows.push_back(row);
+  }
+  rows.insert(rows.end(), extra.begin(), extra.end());
+  return Prefixed(rows, defaults.problem + ": ");
+}
+
+}  // namespace
+
+std::vector<KeyRow> SizingKeyRows(const std::string& prefix) {
+  std::vector<KeyRow> rows = KeyRows<OptimizeSectionSpec>(kSizingFields, prefix);
+  for (auto& row : rows)
+    if (row.key == prefix + "solvers") row.range_default = SolversDefault(OptimizeSectionSpec{});
+  for (auto&& more : {KeyRows<QuasiStaticObjectiveSpec>(kObjectiveFields, prefix + "objective."),
+                      KeyRows<DesignVariableSpec>(kDesignVariableFields, prefix + "variable[]."),
+                      KeyRows<QuasiStaticConstraintSpec>(kQuasiStaticConstraintFields, prefix + "constraint[].")})
+    rows.insert(rows.end(), more.begin(), more.end());
+  return rows;
+}
+
+std::vector<KeyRow> CoDesignKeyRows(const std::string& prefix, const std::vector<std::string>& without) {
+  std::vector<KeyRow> rows;
+  for (const auto& row : KeyRowsOf(CoDesignDefaults(), kCoDesignFields))
+    if (std::find(without.begin(), without.end(), row.key) == without.end()) rows.push_back(row);
+  for (const auto& row : KeyRows<PidScenario>(kCoDesignScenarioFields, "scenario[].")) rows.push_back(row);
+  return Prefixed(rows, prefix);
+}
+
+std::vector<KeyRow> OptimizeKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<OptimizeSectionSpec>(kHeadFields);
+  for (auto&& more :
+       {KeyRows<DesignVariableSpec>(kDesignVariableFields, "variable[]."),
+        KeyRows<QuasiStaticConstraintSpec>(kQuasiStaticConstraintFields, "constraint[]."),
+        ProblemRows(OptimizeSectionSpec{}, kSizingFields, KeyRows<QuasiStaticObjectiveSpec>(kObjectiveFields, "objective.")),
+        ProblemRows(PidDefaults(), kPidFields, KeyRows<PidScenario>(kPidScenarioFields, "scenario[].")),
+        ProblemRows(CalibrationDefaults(), kCalibrationFields, KeyRows<CalibrationScenario>(kCalibrationScenarioFields, "scenario[].")),
+        ProblemRows(CoDesignDefaults(), kCoDesignFields, KeyRows<PidScenario>(kCoDesignScenarioFields, "scenario[]."))})
+    rows.insert(rows.end(), more.begin(), more.end());
+  return rows;
 }
 
 }  // namespace clutchopt

@@ -2,6 +2,9 @@
 // one per problem: sizing (Problem 1), pid_gains (2), calibration (3b) and co_design (3a).
 // Shared by the kinds that embed one of these problems: [[robust]] ([robust.sizing]),
 // [[optimum_surface]] (the sizing problem per cell) and [[pareto]] ([pareto.co_design]).
+// Every key is declared once, in the field lists of optimize_spec.cpp and optimize_fields.hpp
+// (studies/io/setting_fields.hpp), from which the reading, the messages and the key table
+// of docs/optimize.md come.
 #pragma once
 
 #include <optional>
@@ -13,6 +16,7 @@
 #include "optimize/pid_tuning.hpp"
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
+#include "studies/io/key_table.hpp"
 
 namespace clutchopt {
 
@@ -41,5 +45,16 @@ void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec);
 /// Reads a problem = "co_design" table; throws InputError naming file, line and field.
 /// `nested`: the table is part of another section ([pareto.co_design]): no name is read.
 OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested = false);
+
+/// The key table of [[optimize]] for the docs (studies/io/key_table.hpp): the head, the
+/// shared variable[] and constraint[] keys, then each problem's keys prefixed by its name.
+std::vector<KeyRow> OptimizeKeyRows();
+/// The rows of a sizing table's keys (name, title, problem, Problem 1's keys, the solver
+/// settings, objective., variable[]., constraint[].), each prefixed by `prefix`: for kinds
+/// that embed the table ([robust.sizing]).
+std::vector<KeyRow> SizingKeyRows(const std::string& prefix);
+/// The rows of a co_design table's keys but `without` (and its scenario[]. keys), prefixed:
+/// for [pareto.co_design].
+std::vector<KeyRow> CoDesignKeyRows(const std::string& prefix, const std::vector<std::string>& without);
 
 }  // namespace clutchopt
