@@ -24,28 +24,63 @@ namespace {
 constexpr int kMaxSamples = 2000;
 constexpr int kMaxValidationSamples = 100000;
 
-// [[robust]]'s numbers: keys, units, ranges (defaults: RobustSectionSpec's initialisers).
+// The keys of a [[robust]] section, declared once (studies/io/setting_fields.hpp); the
+// defaults are RobustSectionSpec's initialisers. [robust.sizing] is an [[optimize]] sizing
+// table (its keys: the [[optimize]] field lists, studies/kinds/optimize_spec.cpp). The rules
+// between keys (k_sd or failure_probability, a target's keys only with a target, seeds that
+// differ, sample counts that can certify the target) stay in ReadRobustSpec.
 constexpr auto kRobustFields = [](RobustSectionSpec& spec, auto&& visit) {
-  visit(spec.samples, SettingInfo{"samples", "", 2, kMaxSamples});
-  visit(spec.k_sd, SettingInfo{"k_sd", "", 0.0, 10.0});
-  visit(spec.objective_k_sd, SettingInfo{"objective_k_sd", "", 0.0, 10.0});
-  visit(spec.validation_samples, SettingInfo{"validation_samples", "", 10, kMaxValidationSamples});
-  visit(spec.validation_seed, SettingInfo{"validation_seed", "", 0, 4294967295.0});
-  // A target's keys (only with failure_probability). 0.9999: a certificate at 1 − 1e-4 needs
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "k_sd_by_constraint",
+                                .type = "table `{ CONSTRAINT = k_sd }`",
+                                .description = "a k_sd in [0, 10] per named constraint of `sizing`, instead of the section's"});
+  visit(by_section, SettingInfo{.key = "nominal_constraints",
+                                .type = "array of strings",
+                                .description = "constraints of `sizing` held at the nominal parameters, as in Problem 1"});
+  visit(by_section, SettingInfo{.key = "sizing",
+                                .type = "table",
+                                .presence = Presence::required,
+                                .description = "the nominal Problem 1: an [[optimize]] sizing table (`sizing.` below)"});
+  VisitUncertainInputKeys(visit);
+  // The failure probability, another way to give k_sd (not both): k_sd = Phi^-1(1 - p).
+  // From 1e-12 (k_sd 7.03): below ~1e-16, 1 - p rounds to 1 and the quantile overflows, and
+  // a normal tail that far out says nothing about a real actuator.
+  visit(spec.failure_probability, SettingInfo{.key = "failure_probability",
+                                              .lower = 1e-12,
+                                              .upper = 0.5,
+                                              .description = "a target: at most this failure probability per limit, "
+                                                             "certified; instead of k_sd"});
+  visit(spec.samples, SettingInfo{.key = "samples", .lower = 2, .upper = kMaxSamples, .description = "N, the fixed SAA sample set"});
+  visit(spec.k_sd, SettingInfo{.key = "k_sd", .lower = 0.0, .upper = 10.0, .description = "each limit held at mean - k_sd sd; or failure_probability"});
+  visit(spec.objective_k_sd, SettingInfo{.key = "objective_k_sd",
+                                         .lower = 0.0,
+                                         .upper = 10.0,
+                                         .description = "the objective is mean + this sd of the peak"});
+  visit(spec.validation_samples, SettingInfo{.key = "validation_samples",
+                                             .lower = 10,
+                                             .upper = kMaxValidationSamples,
+                                             .description = "fresh samples assessing both optima (plain independent draws)"});
+  visit(spec.validation_seed, SettingInfo{.key = "validation_seed",
+                                          .lower = 0,
+                                          .upper = 4294967295.0,
+                                          .description = "their seed, other than `seed`"});
+  // A target's keys (only with failure_probability). 0.9999: a certificate at 1 - 1e-4 needs
   // 10 / p fresh samples already; beyond that a run cannot afford the samples.
-  visit(spec.confidence, SettingInfo{"confidence", "", 0.5, 0.9999});
-  visit(spec.calibration_samples, SettingInfo{"calibration_samples", "", 100, kMaxValidationSamples});
-  visit(spec.calibration_seed, SettingInfo{"calibration_seed", "", 0, 4294967295.0});
-};
-
-// The failure probability, another way to give k_sd (not both): k_sd = Phi^-1(1 - p).
-// From 1e-12 (k_sd 7.03): below ~1e-16, 1 - p rounds to 1 and the quantile overflows, and
-// a normal tail that far out says nothing about a real actuator.
-struct FailureProbability {
-  std::optional<double> p;
-};
-constexpr auto kFailureProbabilityFields = [](FailureProbability& f, auto&& visit) {
-  visit(f.p, SettingInfo{"failure_probability", "", 1e-12, 0.5});
+  visit(spec.confidence, SettingInfo{.key = "confidence",
+                                     .lower = 0.5,
+                                     .upper = 0.9999,
+                                     .description = "with failure_probability: of the certificate (one-sided)"});
+  visit(spec.calibration_samples, SettingInfo{.key = "calibration_samples",
+                                              .lower = 100,
+                                              .upper = kMaxValidationSamples,
+                                              .description = "with failure_probability: samples that tune k_sd per limit"});
+  visit(spec.calibration_seed, SettingInfo{.key = "calibration_seed",
+                                           .lower = 0,
+                                           .upper = 4294967295.0,
+                                           .description = "with failure_probability: their seed, other than seed and "
+                                                          "validation_seed"});
 };
 
 }  // namespace
@@ -58,20 +93,14 @@ FailureTarget TargetOf(const RobustSectionSpec& spec) {
 }
 
 RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
-  std::vector<std::string> other_keys = {"name", "title", "k_sd_by_constraint", "nominal_constraints", "sizing"};
-  for (const char* key : kUncertainInputKeys) other_keys.emplace_back(key);
   RobustSectionSpec spec;
-  ReadSettings(context, spec, kRobustFields, SettingKeys<FailureProbability>(kFailureProbabilityFields, other_keys));
-  spec.name = context.RequireString("name");
-  spec.title = context.String("title").value_or("");
+  ReadSettings(context, spec, kRobustFields);
   if (context.table.get("k_sd") && context.table.get("failure_probability"))
     throw InputError(context.Where(context.table.get("failure_probability")) + context.Field("failure_probability") +
                      ": give k_sd or failure_probability, not both");
-  FailureProbability failure;
-  ReadSettingValues(context, failure, kFailureProbabilityFields);
-  if (failure.p) spec.k_sd = boost::math::quantile(boost::math::normal_distribution<>(), 1.0 - *failure.p);
-  spec.failure_probability = failure.p;
-  if (!failure.p)
+  if (spec.failure_probability)
+    spec.k_sd = boost::math::quantile(boost::math::normal_distribution<>(), 1.0 - *spec.failure_probability);
+  else
     for (const char* key : {"confidence", "calibration_samples", "calibration_seed"})
       if (const toml::node* node = context.table.get(key))
         throw InputError(context.Where(node) + context.Field(key) + ": belongs to a failure target; give failure_probability " +
@@ -99,7 +128,7 @@ RobustSectionSpec ReadRobustSpec(const TomlContext& context) {
                          "; expected one of: " + JoinNames(names));
       }
       double k_sd = 0.0;
-      setting_fields::Read(c, k_sd, SettingInfo{name.c_str(), "", 0.0, 10.0});
+      setting_fields::Read(c, k_sd, SettingInfo{.key = name.c_str(), .lower = 0.0, .upper = 10.0});
       spec.k_sd_by_constraint[name] = k_sd;
     }
   }
@@ -516,6 +545,17 @@ Json RunRobustSection(const TomlContext& section, const ResolvedParameters& para
   return summary;
 }
 
-StudySectionKind RobustSectionKind() { return SingleRunKind{.check = CheckRobustSection, .run = RunRobustSection}; }
+namespace {
+
+std::vector<KeyRow> RobustKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<RobustSectionSpec>(kRobustFields);
+  const std::vector<KeyRow> sizing = SizingKeyRows("sizing.");
+  rows.insert(rows.end(), sizing.begin(), sizing.end());
+  return rows;
+}
+
+}  // namespace
+
+StudySectionKind RobustSectionKind() { return SingleRunKind{.check = CheckRobustSection, .run = RunRobustSection, .keys = RobustKeyRows}; }
 
 }  // namespace clutchopt
