@@ -468,51 +468,130 @@ void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec) {
   spec.co_design.response_time_max = spec.t90_greatest;
 }
 
-// The fail-safe margin objective's start of the travel range, in mm in the file (m inside).
-struct ObjectiveTravel {
-  double travel_from_mm = 0.0;
-};
-constexpr auto kObjectiveTravelFields = [](ObjectiveTravel& t, auto&& visit) {
-  visit(t.travel_from_mm, SettingInfo{"travel_from_mm", "mm", 0.0, 100.0});
-};
-
-// [[pareto]]'s numbers, [pareto.epsilon_constraint] and [pareto.nsga2]: keys, units and ranges (defaults: the
-// structs' initialisers, the solver's set above).
+// The keys of a [[pareto]] section, [pareto.epsilon_constraint], [pareto.nsga2] and an
+// [[pareto.objective]], declared once (studies/io/setting_fields.hpp); defaults: the structs'
+// initialisers and ParetoDefaults()'s solver. [pareto.co_design] is an [[optimize]] co_design
+// table without name, problem, solver settings and response_time_max_ms (its keys: the
+// [[optimize]] field lists); variable and constraint are those of [[optimize]]. Rules between
+// keys (the front's kind, a sense a quantity allows, a population multiple of 4) stay in
+// ReadParetoSpec.
+constexpr const char* kParetoDiaphragmNames[] = {"upward", "downward"};
 constexpr auto kParetoFields = [](ParetoSpec& spec, auto&& visit) {
-  visit(spec.design.target_normal_force, SettingInfo{"target_normal_force_N", "N", 1.0, 1e5});
-  visit(spec.design.travel_points, SettingInfo{"travel_points", "", 3, 2001});
-  visit(spec.solver.feasibility_tolerance, SettingInfo{"feasibility_tolerance", "", 1e-12, 1e-2});
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kParetoDiaphragmNames, .description = "replaces the study's diaphragm"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "methods",
+                                .type = "array of strings",
+                                .description = "`epsilon_constraint`, `nsga2`, each once; default both"});
+  visit(by_section, SettingInfo{.key = "reference_point",
+                                .type = "array of numbers, the objectives' units",
+                                .description = "of the hypervolume, one per objective; default automatic"});
+  visit(by_section, SettingInfo{.key = "objective",
+                                .type = "array of tables",
+                                .presence = Presence::required,
+                                .description = "2 or 3 objectives, all quasi-static or all closed-loop (`objective[].` below)"});
+  visit(by_section, SettingInfo{.key = "epsilon_constraint", .type = "table", .description = "`epsilon_constraint.` below"});
+  visit(by_section, SettingInfo{.key = "nsga2", .type = "table", .description = "`nsga2.` below"});
+  visit(by_section, SettingInfo{.key = "variable",
+                                .type = "array of tables",
+                                .presence = Presence::by_rule,
+                                .description = "quasi-static front: actuator parameters, as [[optimize]]'s `variable[]`"});
+  visit(by_section, SettingInfo{.key = "constraint",
+                                .type = "array of tables",
+                                .description = "quasi-static front: as [[optimize]]'s `constraint[]`"});
+  visit(by_section, SettingInfo{.key = "t90_range_ms",
+                                .type = "array of two numbers, ms",
+                                .presence = Presence::by_rule,
+                                .description = "closed-loop front, required there: [least, greatest] of the t90 bounds, "
+                                               "0 < least < greatest < duration_s - step_time_s"});
+  visit(by_section, SettingInfo{.key = "co_design",
+                                .type = "table",
+                                .presence = Presence::by_rule,
+                                .description = "closed-loop front, required there: Problem 3a's keys (`co_design.` below)"});
+  visit(spec.design.target_normal_force, SettingInfo{.key = "target_normal_force_N",
+                                                     .unit = "N",
+                                                     .lower = 1.0,
+                                                     .upper = 1e5,
+                                                     .description = "quasi-static front: Fn at the end of the engagement travel"});
+  visit(spec.design.travel_points, SettingInfo{.key = "travel_points",
+                                               .lower = 3,
+                                               .upper = 2001,
+                                               .description = "quasi-static front: grid of the constraints over the travel"});
+  visit(spec.solver.feasibility_tolerance, SettingInfo{.key = "feasibility_tolerance",
+                                                       .lower = 1e-12,
+                                                       .upper = 1e-2,
+                                                       .description = "scaled violation that still counts as met"});
 };
+constexpr const char* kEpsilonSolverNames[] = {"slsqp", "ipopt"};
 constexpr auto kEpsilonConstraintFields = [](ParetoSpec& spec, auto&& visit) {
-  visit(spec.epsilon_points, SettingInfo{"points", "", 2, 1000});
-  visit(spec.solver.relative_tolerance, SettingInfo{"relative_tolerance", "", 1e-14, 1e-2});
-  visit(spec.solver.max_evaluations, SettingInfo{"max_evaluations", "", 10, 100000});
+  visit(spec.solver.algorithm, SettingInfo{.key = "solver", .values = kEpsilonSolverNames, .description = "of every epsilon problem"});
+  visit(spec.epsilon_points, SettingInfo{.key = "points",
+                                         .lower = 2,
+                                         .upper = 1000,
+                                         .description = "epsilon values per bounded objective; at most 30 with three objectives"});
+  visit(spec.solver.relative_tolerance, SettingInfo{.key = "relative_tolerance", .lower = 1e-14, .upper = 1e-2, .description = "of the solver"});
+  visit(spec.solver.max_evaluations, SettingInfo{.key = "max_evaluations", .lower = 10, .upper = 100000, .description = "per epsilon problem"});
 };
 constexpr auto kNsga2Fields = [](optimize::Nsga2Options& o, auto&& visit) {
-  visit(o.population, SettingInfo{"population", "", 8, 10000});
-  visit(o.generations, SettingInfo{"generations", "", 0, 100000});
-  visit(o.seed, SettingInfo{"seed", "", 0, 4294967295.0});
-  visit(o.crossover_probability, SettingInfo{"crossover_probability", "", 0.0, 1.0});
-  visit(o.crossover_distribution, SettingInfo{"crossover_distribution", "", 1.0, 100.0});
-  visit(o.mutation_probability, SettingInfo{"mutation_probability", "", 0.0, 1.0});
-  visit(o.mutation_distribution, SettingInfo{"mutation_distribution", "", 1.0, 100.0});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "polish",
+                                .type = "bool",
+                                .description = "polish the final front by SLSQP; default true for a quasi-static front, false "
+                                               "(and only false) for the closed loop"});
+  visit(o.population, SettingInfo{.key = "population", .lower = 8, .upper = 10000, .description = "N, a multiple of 4"});
+  visit(o.generations, SettingInfo{.key = "generations",
+                                   .lower = 0,
+                                   .upper = 100000,
+                                   .description = "after the initial population; population x (generations + 1) <= 1e7"});
+  visit(o.seed, SettingInfo{.key = "seed", .lower = 0, .upper = 4294967295.0, .description = "seeds the whole run"});
+  visit(o.crossover_probability, SettingInfo{.key = "crossover_probability", .lower = 0.0, .upper = 1.0, .description = "p_c"});
+  visit(o.crossover_distribution, SettingInfo{.key = "crossover_distribution", .lower = 1.0, .upper = 100.0, .description = "eta_c"});
+  std::optional<double> mutation_probability;  // < 0 inside: 1/n
+  if (o.mutation_probability >= 0.0) mutation_probability = o.mutation_probability;
+  visit(mutation_probability, SettingInfo{.key = "mutation_probability",
+                                          .lower = 0.0,
+                                          .upper = 1.0,
+                                          .description = "p_m per variable; default 1/n (n variables)"});
+  if (mutation_probability) o.mutation_probability = *mutation_probability;
+  visit(o.mutation_distribution, SettingInfo{.key = "mutation_distribution", .lower = 1.0, .upper = 100.0, .description = "eta_m"});
 };
+// An objective. The sense's default is the one its quantity allows (minimize when either).
+constexpr const char* kParetoSenseNames[] = {"minimize", "maximize"};
+struct ParetoObjectiveSettings {
+  std::string quantity;
+  std::optional<std::string> sense;
+  double travel_from_mm = 0.0;  ///< in mm in the file (m inside)
+};
+constexpr auto kParetoObjectiveFields = [](ParetoObjectiveSettings& o, auto&& visit) {
+  visit(o.quantity, SettingInfo{.key = "quantity",
+                                .presence = Presence::required,
+                                .description = "a quasi-static or closed-loop objective quantity ([objectives](pareto.md#objectives))"});
+  visit(o.sense, SettingInfo{.key = "sense",
+                             .values = kParetoSenseNames,
+                             .description = "default the one the quantity allows, minimize when either"});
+  visit(o.travel_from_mm, SettingInfo{.key = "travel_from_mm",
+                                      .unit = "mm",
+                                      .lower = 0.0,
+                                      .upper = 100.0,
+                                      .description = "min_fail_safe_margin_N only: start of the travel range"});
+};
+
+// The epsilon-constraint solver's defaults, set before the section is read.
+ParetoSpec ParetoDefaults() {
+  ParetoSpec spec;
+  spec.solver.algorithm = "slsqp";
+  spec.solver.relative_tolerance = 1e-8;
+  spec.solver.max_evaluations = 500;
+  return spec;
+}
 
 }  // namespace
 
 ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params) {
-  ParetoSpec spec;
-  ReadSettings(c, spec, kParetoFields,
-               {"name", "title", "diaphragm", "methods", "reference_point", "objective", "epsilon_constraint", "nsga2", "variable",
-                "constraint", "t90_range_ms", "co_design"});
+  ParetoSpec spec = ParetoDefaults();
+  ReadSettings(c, spec, kParetoFields);
   spec.where = c.Where(nullptr) + c.path;
-  spec.name = c.RequireString("name");
-  spec.title = c.String("title").value_or("");
-  if (const auto d = c.String("diaphragm")) {
-    if (*d != "upward" && *d != "downward")
-      throw InputError(c.Where(c.table.get("diaphragm")) + c.Field("diaphragm") + ": '" + *d + "'; allowed: upward, downward");
-    spec.diaphragm = *d;
-  }
 
   // Methods.
   spec.methods = {ParetoMethod::epsilon_constraint, ParetoMethod::nsga2};
@@ -542,9 +621,10 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
   std::vector<const toml::node*> quantity_nodes;
   for (std::size_t i = 0; i < count; ++i) {
     const TomlContext o = Element(c, *objectives, i, "objective");
-    o.CheckKeys({"quantity", "sense", "travel_from_mm"});
+    ParetoObjectiveSettings settings;
+    ReadSettings(o, settings, kParetoObjectiveFields);
     QuasiStaticObjectiveChoice choice;
-    choice.quantity = o.RequireString("quantity");
+    choice.quantity = settings.quantity;
     const toml::node* quantity_node = o.table.get("quantity");
     quantity_nodes.push_back(quantity_node);
     auto quantities = QuasiStaticObjectiveQuantities();
@@ -554,9 +634,7 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
                        JoinNames(quantities));
     const bool closed_loop = IsClosedLoopQuantity(choice.quantity);
     const std::string allowed = closed_loop ? "minimize" : AllowedSense(choice.quantity);
-    const std::string sense = o.String("sense").value_or(allowed == "maximize" ? "maximize" : "minimize");
-    if (sense != "minimize" && sense != "maximize")
-      throw InputError(o.Where(o.table.get("sense")) + o.Field("sense") + ": '" + sense + "'; allowed: minimize, maximize");
+    const std::string sense = settings.sense.value_or(allowed == "maximize" ? "maximize" : "minimize");
     choice.sense = sense == "minimize" ? ObjectiveSense::minimize : ObjectiveSense::maximize;
     if (allowed != "either" && allowed != sense)
       throw InputError(o.Where(o.table.get("sense")) + o.Field("sense") + ": " + choice.quantity + " can only be " + allowed + "d; allowed: " +
@@ -565,9 +643,7 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
       if (choice.quantity != "min_fail_safe_margin_N")
         throw InputError(o.Where(o.table.get("travel_from_mm")) + o.Field("travel_from_mm") +
                          ": only for min_fail_safe_margin_N");
-      ObjectiveTravel travel;
-      ReadSettingValues(o, travel, kObjectiveTravelFields);
-      choice.travel_from = travel.travel_from_mm * 1e-3;
+      choice.travel_from = settings.travel_from_mm * 1e-3;
     }
     for (std::size_t j = 0; j < spec.design.objectives.size(); ++j)
       if (spec.design.objectives[j].quantity == choice.quantity)
@@ -595,17 +671,10 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
       }
   }
 
-  // Epsilon-constraint options.
-  spec.solver.algorithm = "slsqp";
-  spec.solver.relative_tolerance = 1e-8;
-  spec.solver.max_evaluations = 500;
+  // Epsilon-constraint options (the solver's defaults: ParetoDefaults()).
   if (const toml::table* table = c.Table("epsilon_constraint")) {
     const TomlContext e{*table, c.file, c.Field("epsilon_constraint")};
-    ReadSettings(e, spec, kEpsilonConstraintFields, {"solver"});
-    const std::string solver = e.String("solver").value_or("slsqp");
-    if (solver != "slsqp" && solver != "ipopt")
-      throw InputError(e.Where(table->get("solver")) + e.Field("solver") + ": '" + solver + "'; allowed: slsqp, ipopt");
-    spec.solver.algorithm = solver;
+    ReadSettings(e, spec, kEpsilonConstraintFields);
     if (count == 3 && spec.epsilon_points > 30)
       throw InputError(e.Where(table->get("points")) + e.Field("points") + ": " + std::to_string(spec.epsilon_points) +
                        " is out of range for three objectives (points² ε-problems); allowed [2, 30]");
@@ -614,7 +683,7 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
   spec.polish = !spec.closed_loop;
   if (const toml::table* table = c.Table("nsga2")) {
     const TomlContext g{*table, c.file, c.Field("nsga2")};
-    ReadSettings(g, spec.nsga2, kNsga2Fields, {"polish"});
+    ReadSettings(g, spec.nsga2, kNsga2Fields);
     if (const auto polish = g.Boolean("polish")) {
       if (*polish && spec.closed_loop)
         throw InputError(g.Where(table->get("polish")) + g.Field("polish") +
@@ -1062,8 +1131,23 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
   return summary;
 }
 
+namespace {
+
+std::vector<KeyRow> ParetoKeyRows() {
+  std::vector<KeyRow> rows = KeyRowsOf(ParetoDefaults(), kParetoFields);
+  std::vector<std::string> refused = WithSolverKeys({"name", "problem", "response_time_max_ms"});  // in co_design (ReadClosedLoop)
+  for (auto&& more : {KeyRows<ParetoObjectiveSettings>(kParetoObjectiveFields, "objective[]."),
+                      KeyRowsOf(ParetoDefaults(), kEpsilonConstraintFields, "epsilon_constraint."),
+                      KeyRows<optimize::Nsga2Options>(kNsga2Fields, "nsga2."), CoDesignKeyRows("co_design.", refused)})
+    rows.insert(rows.end(), more.begin(), more.end());
+  return rows;
+}
+
+}  // namespace
+
 StudySectionKind ParetoSectionKind() {
-  return ManyCaseKind<ParetoSpec>{.read = ReadParetoSpec, .make_cases = MakeParetoCases, .write_products = WriteParetoProducts};
+  return ManyCaseKind<ParetoSpec>{
+      .read = ReadParetoSpec, .make_cases = MakeParetoCases, .write_products = WriteParetoProducts, .keys = ParetoKeyRows};
 }
 
 }  // namespace clutchopt
