@@ -290,6 +290,7 @@ SectionWork EstimateOptimizeWork(const OptimizeSectionSpec& spec) { return Solve
 StudySectionKind OptimizeSectionKind() {
   return SingleRunKind{.check = CheckOptimizeSection,
                        .run = RunOptimizeSection,
+                       .keys = OptimizeKeyRows,
                        .estimate = [](const TomlContext& section, const ResolvedParameters&) {
                          return EstimateOptimizeWork(ReadOptimizeSpec(section));
                        }};
