@@ -1,7 +1,10 @@
 // tests/ mirrors the source tree (docs/testing.md): a test file tests/FOLDER/NAME_test.cpp of
 // a library folder tests FOLDER/NAME.hpp or .cpp, or one aspect of it as
 // FOLDER/MODULE_ASPECT_test.cpp; and every module of the folders below the study files
-// (uq/, analysis/, studies/io/, studies/engine/) has a test file of its own.
+// (uq/, analysis/, studies/io/, studies/engine/) has a test file of its own. Two places hold
+// tests of more than one module, by design: tests/studies/ itself (what a whole `clutchopt`
+// run guarantees: data safety, signals, bounded work, garbage input) and
+// tests/model/property_test.cpp (physical laws over random designs of the whole model).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -15,8 +18,9 @@ namespace test_layout_test {  // each test file in its own namespace: tests/CMak
 namespace fs = std::filesystem;
 
 const fs::path kSource = CLUTCHOPT_SOURCE_DIR;
-const std::vector<std::string> kLibraryFolders = {"model",   "fit",      "uq",          "simulate",   "optimize",     "analysis",
-                                                  "studies", "studies/cli", "studies/io", "studies/kinds", "studies/engine"};
+const std::vector<std::string> kLibraryFolders = {"model",    "fit",         "uq",         "simulate",      "optimize",
+                                                  "analysis", "studies/cli", "studies/io", "studies/kinds", "studies/engine"};
+const std::set<std::string> kWholeModelTests = {"model/property"};
 
 /// The modules of `folder` (file names without .hpp or .cpp), not looking into subfolders.
 std::set<std::string> ModulesOf(const std::string& folder) {
@@ -49,6 +53,7 @@ TEST_CASE("every test file of a library folder names a module of that folder", "
     const auto modules = ModulesOf(folder);
     for (const auto& test : TestsOf(folder)) {
       ++files;
+      if (kWholeModelTests.count(folder + "/" + test)) continue;
       INFO("tests/" << folder << "/" << test << "_test.cpp");
       CHECK(std::any_of(modules.begin(), modules.end(), [&](const std::string& m) { return Tests(test, m); }));
     }
