@@ -277,26 +277,40 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run) {
                    cluster && cluster->distributed() ? (" and " + std::to_string(cluster->size() - 1) + " worker rank(s)").c_str() : "");
       const std::int64_t evaluated_before = case_engine.evaluated();
       engine::CaseSection& cases = *case_sections[static_cast<std::size_t>(case_index[k])];
-      const std::vector<engine::CaseRecord> records = cases.RunRounds(
-          [&](const std::vector<std::int64_t>& ids) { return case_engine.RunCases(infos[k], case_index[k], cases, ids); });
-      case_engine.FinishSection(infos[k]);
-      std::int64_t failed = 0;
-      for (const auto& record : records) failed += record.done ? 0 : 1;
+      // A kind that streams its products: the records go to the database as they finish and
+      // are read back from it pass by pass (memory flat in the number of cases); any other
+      // kind gets them all, in memory, from its rounds.
+      std::vector<engine::CaseRecord> records;
+      engine::SectionCounts counts;
+      if (kind.streams_products()) {
+        counts = case_engine.RecordAllCases(infos[k], case_index[k], cases);
+      } else {
+        records = cases.RunRounds(
+            [&](const std::vector<std::int64_t>& ids) { return case_engine.RunCases(infos[k], case_index[k], cases, ids); });
+        case_engine.FinishSection(infos[k]);
+        counts.cases = static_cast<std::int64_t>(records.size());
+        for (const auto& record : records) counts.failed += record.done ? 0 : 1;
+      }
+      const std::int64_t failed = counts.failed;
       // No case done: gnuplot refuses empty data. The tables are written; every plot is a note.
-      const bool none_done = failed == static_cast<std::int64_t>(records.size());
+      const bool none_done = failed == counts.cases;
       if (none_done)
         out.SkipPlots("no case of section '" + section.folder + "' is done (all " + std::to_string(failed) +
                       " failed; their errors are in the study's cases.sqlite)");
-      result = kind.WriteProducts(section.spec, params, records, out, section.folder);
+      if (kind.streams_products())
+        result = kind.WriteStreamedProducts(section.spec, params, engine::StoredRecords(database->store(), infos[k].section),
+                                            out, section.folder);
+      else
+        result = kind.WriteProducts(section.spec, params, records, out, section.folder);
       if (none_done) {
         out.SkipPlots("");
         result["plots_not_drawn"] = {{"reason", "no case is done"}, {"notes", out.TakePlotNotes()}};
         outcome.plots_not_drawn.push_back(section.folder);
       }
-      result["cases"] = records.size();
+      result["cases"] = counts.cases;
       result["failed_cases"] = failed;
       result["evaluated_cases"] = case_engine.evaluated() - evaluated_before;
-      outcome.cases += static_cast<std::int64_t>(records.size());
+      outcome.cases += counts.cases;
       outcome.failed_cases += failed;
     } else {
       std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());

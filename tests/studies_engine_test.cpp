@@ -4,7 +4,8 @@
 // a section driving its own rounds (RunRounds) resumed after an interruption, one progress
 // line for all the rounds of a section, cases finished before a new database is created
 // recorded once, the records handed to the products equal to those read back from the file,
-// a run interrupted while its database was being created resumed.
+// a run interrupted while its database was being created resumed, every case recorded
+// without records kept (RecordAllCases) and streamed back from the store by id.
 #include <catch2/catch.hpp>
 
 #include <sqlite3.h>
@@ -254,6 +255,56 @@ TEST_CASE("rounds on subsets evaluate each case once and return the records aske
   const auto all = in_memory.RunAllCases(info, 0, again);
   REQUIRE(all.size() == 10);
   for (std::size_t k = 3; k < 10; ++k) CHECK(all[k].outputs == second[k - 3].outputs);
+  fs::remove_all(folder);
+}
+
+TEST_CASE("RecordAllCases records every case once, keeps none and streams them back by id", "[engine]") {
+  const fs::path folder = engine_test::MakeTempFolder("engine_record_all");
+  CountingCases section;
+  const engine::SectionInfo info{"streamed", "counting", 1, 10, "counting\n", section.InputColumns(),
+                                 section.OutputColumns()};
+  engine::CaseStore store(folder / "cases.sqlite");
+  store.AddSection(info);
+  // An earlier run recorded cases 2 and 7 (7 failed): only the other 8 are evaluated.
+  {
+    engine::CaseRecord two{2, true, "", 0.0, "earlier", {4.0}, {12.0}};
+    engine::CaseRecord seven{7, false, "earlier failure", 0.0, "earlier", {14.0}, {}};
+    store.Append(info.section, {two, seven});
+    store.Commit();
+  }
+  engine::CaseEngine engine(&store, nullptr, {2, 1.0, false});
+  const engine::SectionCounts counts = engine.RecordAllCases(info, 0, section);
+  CHECK(counts.cases == 10);
+  CHECK(counts.failed == 1);  // the earlier failure
+  CHECK(section.evaluations == 8);
+  CHECK(engine.evaluated() == 8);
+  CHECK(store.FailedCount(info.section) == 1);
+  // Streamed back by id: power = 3 x speed = 6 id, as RunAllCases returns them in memory.
+  std::vector<std::int64_t> ids;
+  engine::StoredRecords(store, info.section).ForEach([&](const engine::CaseRecord& r) {
+    ids.push_back(r.id);
+    if (r.id == 7) {
+      CHECK_FALSE(r.done);
+      CHECK(r.error == "earlier failure");
+      CHECK(r.outputs.empty());
+    } else {
+      CHECK(r.done);
+      CHECK(r.inputs == std::vector<double>{2.0 * static_cast<double>(r.id)});
+      CHECK(r.outputs == std::vector<double>{6.0 * static_cast<double>(r.id)});
+    }
+  });
+  CHECK(ids == std::vector<std::int64_t>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9});
+  // A second call finds everything recorded and evaluates nothing.
+  CHECK(engine.RecordAllCases(info, 0, section).cases == 10);
+  CHECK(section.evaluations == 8);
+  // Without a store there is nowhere to record: refused.
+  engine::CaseEngine in_memory(nullptr, nullptr, {1, 1.0, false});
+  CHECK_THROWS_AS(in_memory.RecordAllCases(info, 0, section), std::logic_error);
+  // The records in memory stream in id order whatever their order in the vector.
+  const std::vector<engine::CaseRecord> shuffled = {{5, true, "", 0.0, "", {10.0}, {30.0}}, {1, true, "", 0.0, "", {2.0}, {6.0}}};
+  std::vector<std::int64_t> memory_ids;
+  engine::RecordsInMemory(shuffled).ForEach([&](const engine::CaseRecord& r) { memory_ids.push_back(r.id); });
+  CHECK(memory_ids == std::vector<std::int64_t>{1, 5});
   fs::remove_all(folder);
 }
 

@@ -93,7 +93,35 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   std::vector<std::int64_t> pending_ids;
   for (const std::int64_t id : wanted)
     if (!known.count(id)) pending_ids.push_back(id);
+  Evaluate(info, section_index, section, std::move(pending_ids), static_cast<std::int64_t>(known.size()), failed_recorded,
+           &known);
+  std::vector<CaseRecord> records;
+  for (const std::int64_t id : wanted) records.push_back(known.at(id));
+  return records;
+}
 
+SectionCounts CaseEngine::RecordAllCases(const SectionInfo& info, int section_index, const CaseSection& section) {
+  if (!store_) throw std::logic_error("CaseEngine::RecordAllCases: no case store to record into");
+  // Only the ids and the failures of an earlier (resumed) run are read: 8 bytes a case.
+  const std::vector<std::int64_t> recorded = store_->RecordedIds(info.section);
+  const std::int64_t failed_recorded = store_->FailedCount(info.section);
+  std::vector<std::int64_t> pending_ids;
+  pending_ids.reserve(static_cast<std::size_t>(section.CaseCount()) - std::min(recorded.size(), static_cast<std::size_t>(section.CaseCount())));
+  auto next_recorded = recorded.begin();
+  for (std::int64_t id = 0; id < section.CaseCount(); ++id) {
+    while (next_recorded != recorded.end() && *next_recorded < id) ++next_recorded;
+    if (next_recorded == recorded.end() || *next_recorded != id) pending_ids.push_back(id);
+  }
+  const std::int64_t already = section.CaseCount() - static_cast<std::int64_t>(pending_ids.size());
+  const std::int64_t failed_now =
+      Evaluate(info, section_index, section, std::move(pending_ids), already, failed_recorded, nullptr);
+  FinishSection(info);
+  return {section.CaseCount(), failed_recorded + failed_now};
+}
+
+std::int64_t CaseEngine::Evaluate(const SectionInfo& info, int section_index, const CaseSection& section,
+                                  std::vector<std::int64_t> pending_ids, std::int64_t already, std::int64_t failed_recorded,
+                                  std::map<std::int64_t, CaseRecord>* keep) {
   // One progress line for the section over all its rounds: created by the first round,
   // counting against CaseCount(); FinishSection prints its last line.
   SectionProgress* progress = nullptr;
@@ -101,7 +129,6 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
     auto [entry, first_round] = progress_.try_emplace(info.section);
     progress = &entry->second;
     if (first_round) {
-      const std::int64_t already = static_cast<std::int64_t>(known.size());
       if (already > 0)
         std::fprintf(options_.progress_stream, "  %s: %lld of %lld cases already recorded\n", info.section.c_str(),
                      static_cast<long long>(already), static_cast<long long>(section.CaseCount()));
@@ -119,6 +146,7 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   // The main thread: hands chunks to worker ranks, collects, commits, reports.
   std::vector<CaseRecord> batch;
   std::size_t collected = 0;
+  std::int64_t failed_now = 0;
   double cost_sum_s = 0.0;
   std::size_t cost_count = 0;
   auto next_chunk = [&](WorkChunk& chunk) {
@@ -143,7 +171,10 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   };
   auto take = [&](std::vector<CaseRecord>& records) {
     for (CaseRecord& record : records) {
-      if (!record.done && progress) ++progress->failed;
+      if (!record.done) {
+        ++failed_now;
+        if (progress) ++progress->failed;
+      }
       cost_sum_s += record.seconds;
       ++cost_count;
       batch.push_back(store_ ? AsStored(info, std::move(record)) : std::move(record));
@@ -155,14 +186,16 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   // cases run (on this thread, idle between collections), so that little is left to insert
   // when the last case is done; a new database takes them once it is created (Ready), and
   // until then they wait in `batch`. They are committed (durable against kill -9) at least
-  // every commit_interval_s and at the end.
+  // every commit_interval_s and at the end. Without `keep` (RecordAllCases) a record is
+  // dropped once appended: memory stays flat however many cases run.
   constexpr std::size_t kAppendRows = 256;
   auto append = [&] {
     if (store_) store_->Append(info.section, batch);
-    for (CaseRecord& record : batch) {
-      const std::int64_t id = record.id;
-      known[id] = std::move(record);
-    }
+    if (keep)
+      for (CaseRecord& record : batch) {
+        const std::int64_t id = record.id;
+        (*keep)[id] = std::move(record);
+      }
     evaluated_ += static_cast<std::int64_t>(batch.size());
     batch.clear();
   };
@@ -214,10 +247,7 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
     throw;
   }
   if (progress) progress->done += static_cast<std::int64_t>(collected);
-
-  std::vector<CaseRecord> records;
-  for (const std::int64_t id : wanted) records.push_back(known.at(id));
-  return records;
+  return failed_now;
 }
 
 void CaseEngine::FinishSection(const SectionInfo& info) {

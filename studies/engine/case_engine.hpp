@@ -45,6 +45,12 @@ struct EngineOptions {
 CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector<double> inputs,
                         const std::string& worker);
 
+/// The cases of a section recorded in the store, and how many of them failed.
+struct SectionCounts {
+  std::int64_t cases = 0;
+  std::int64_t failed = 0;
+};
+
 class CaseEngine {
  public:
   /// `store` null: records kept in memory (benchmarks); `cluster` null: this process only.
@@ -57,6 +63,11 @@ class CaseEngine {
                                    const std::vector<std::int64_t>& ids);
   /// Every case 0 .. CaseCount() - 1, then FinishSection.
   std::vector<CaseRecord> RunAllCases(const SectionInfo& info, int section_index, const CaseSection& section);
+  /// Every case 0 .. CaseCount() - 1 not yet recorded, into the store, keeping none in memory
+  /// (each record is dropped once appended; an earlier run's are not read back, only their
+  /// ids), then FinishSection. For sections of one round (CaseSection's default RunRounds)
+  /// whose products read the records from the store (StoredRecords). Needs a store.
+  SectionCounts RecordAllCases(const SectionInfo& info, int section_index, const CaseSection& section);
   /// Prints the last progress line of the section's rounds (one line counts all rounds
   /// against CaseCount(); nothing when no round ran or progress is off).
   void FinishSection(const SectionInfo& info);
@@ -67,6 +78,13 @@ class CaseEngine {
   int threads() const { return threads_; }
 
  private:
+  /// Evaluates `pending_ids` (of a section with `already` cases recorded, `failed_recorded`
+  /// of them failed), appends and commits them; with `keep`, the records as stored go there
+  /// too. Returns how many of the evaluated cases failed.
+  std::int64_t Evaluate(const SectionInfo& info, int section_index, const CaseSection& section,
+                        std::vector<std::int64_t> pending_ids, std::int64_t already, std::int64_t failed_recorded,
+                        std::map<std::int64_t, CaseRecord>* keep);
+
   CaseStore* store_;
   Cluster* cluster_;
   EngineOptions options_;

@@ -3,7 +3,8 @@
 // A case is (section, case id, inputs) -> outputs or a failure. A section kind describes its
 // cases through CaseSection; the engine (studies/engine/) evaluates them on threads or MPI
 // ranks, records them in the case database (cases.sqlite) and hands the finished records back,
-// ordered by case id, so that the kind writes its products (CSV, plots, summary) from them.
+// ordered by case id (in memory, or streamed back from the database: record_stream.hpp), so
+// that the kind writes its products (CSV, plots, summary) from them.
 //
 // Rules a CaseSection obeys, so that serial, threaded, MPI and resumed runs give the same rows:
 // - CaseInputs(id) and Evaluate(id, inputs) depend only on the section's spec and on `id`

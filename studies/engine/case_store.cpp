@@ -438,35 +438,49 @@ void CaseStore::Commit() {
 }
 
 std::vector<CaseRecord> CaseStore::Read(const std::string& section) const {
+  std::vector<CaseRecord> records;
+  ForEach(section, [&](const CaseRecord& record) { records.push_back(record); });
+  return records;
+}
+
+void CaseStore::ForEach(const std::string& section, const std::function<void(const CaseRecord&)>& visit) const {
   // Only this store writes the cases of a database it created (the work folder is its own).
-  if (created_ && !appended_.count(section)) return {};
+  if (created_ && !appended_.count(section)) return;
   WaitUntilReady();
   const auto found = sections_.find(section);
-  if (found == sections_.end()) throw std::logic_error("CaseStore::Read: section " + section + " was not added");
+  if (found == sections_.end()) throw std::logic_error("CaseStore::ForEach: section " + section + " was not added");
   const SectionInfo& info = found->second;
   std::string names = "case_id, status, error, seconds, worker";
   for (const auto* list : {&info.input_columns, &info.output_columns})
     for (const auto& column : *list) names += ", " + QuoteIdentifier(column);
   Statement select(db_, "SELECT " + names + " FROM cases WHERE section = ? ORDER BY case_id");
   select.Bind(1, section);
-  std::vector<CaseRecord> records;
   const int inputs = static_cast<int>(info.input_columns.size());
   const int outputs = static_cast<int>(info.output_columns.size());
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  CaseRecord record;  // one record reused for every row: no allocation once its vectors have grown
   while (select.Step()) {
-    CaseRecord record;
     record.id = select.Integer(0);
     record.done = select.Text(1) == "done";
     record.error = select.Text(2);
     record.seconds = select.Real(3);
     record.worker = select.Text(4);
+    record.inputs.clear();
+    record.outputs.clear();
     for (int k = 0; k < inputs; ++k) record.inputs.push_back(select.IsNull(5 + k) ? nan : select.Real(5 + k));
     if (record.done)
       for (int k = 0; k < outputs; ++k)
         record.outputs.push_back(select.IsNull(5 + inputs + k) ? nan : select.Real(5 + inputs + k));
-    records.push_back(std::move(record));
+    visit(record);
   }
-  return records;
+}
+
+std::int64_t CaseStore::FailedCount(const std::string& section) const {
+  WaitUntilReady();
+  Statement select(db_, "SELECT count(*) FROM cases WHERE section = ? AND status != 'done'");
+  select.Bind(1, section);
+  select.Step();
+  return select.Integer(0);
 }
 
 CaseRecord AsStored(const SectionInfo& section, CaseRecord record) {

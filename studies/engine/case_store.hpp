@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
+#include "studies/engine/record_stream.hpp"
 
 struct sqlite3;
 
@@ -118,6 +119,11 @@ class CaseStore {
   /// Every recorded case of `section`, ordered by case id. On a database this store created,
   /// a section into which nothing was appended is answered at once ({}, without waiting).
   std::vector<CaseRecord> Read(const std::string& section) const;
+  /// As Read, one record at a time: `visit` sees each recorded case of `section` by id (the
+  /// record lives only for the call), so that 10^6 cases are never all in memory.
+  void ForEach(const std::string& section, const std::function<void(const CaseRecord&)>& visit) const;
+  /// Number of recorded cases of `section` that failed.
+  std::int64_t FailedCount(const std::string& section) const;
   /// Commits, checkpoints the write-ahead log into the database file (synced: the file alone
   /// then holds every case) and closes it (idempotent). Throws when the checkpoint cannot
   /// complete (a reader holding the log for longer than the busy timeout).
@@ -142,6 +148,18 @@ class CaseStore {
   mutable std::thread creating_;          ///< CreateNew's thread until joined
   mutable std::exception_ptr creation_error_;
   std::atomic<bool> ready_{true};
+};
+
+/// The recorded cases of one section of a store, streamed from the database on each pass
+/// (CaseStore::ForEach); the store must outlive it.
+class StoredRecords final : public RecordStream {
+ public:
+  StoredRecords(const CaseStore& store, std::string section) : store_(store), section_(std::move(section)) {}
+  void ForEach(const std::function<void(const CaseRecord&)>& visit) const override { store_.ForEach(section_, visit); }
+
+ private:
+  const CaseStore& store_;
+  std::string section_;
 };
 
 /// `record` as Read() returns it once stored: one input per input column (NaN for a missing

@@ -327,13 +327,17 @@ OutputDirectory::~OutputDirectory() {
 }
 
 void OutputDirectory::Write(const std::string& name, const std::string& content) const {
+  WriteWith(name, [&](std::ostream& out) { out << content; });
+}
+
+void OutputDirectory::WriteWith(const std::string& name, const std::function<void(std::ostream&)>& write) const {
   StopIfRequested(target_);
   const fs::path path = File(name);
   std::error_code error;
   fs::create_directories(path.parent_path(), error);
   if (error) throw std::runtime_error("cannot create the folder " + Quoted(path.parent_path()) + ": " + error.message());
   std::ofstream out(path, std::ios::binary);
-  out << content;
+  write(out);
   out.close();
   if (!out) throw std::runtime_error("cannot write " + Quoted(path) + " (disk full or not writable?)");
 }

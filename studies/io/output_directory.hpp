@@ -18,7 +18,9 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -64,6 +66,9 @@ class OutputDirectory {
   std::filesystem::path File(const std::string& name) const { return staging_ / name; }
   /// Writes a whole text file into the staging folder.
   void Write(const std::string& name, const std::string& content) const;
+  /// Writes a text file into the staging folder through a stream: `write` puts its content
+  /// (a 10^5-row table row by row, without the whole text in memory).
+  void WriteWith(const std::string& name, const std::function<void(std::ostream&)>& write) const;
   /// Runs gnuplot on a script already written into the staging folder, from the script's
   /// folder, in a process group of its own with /dev/null as input, for at most PlotTimeout()
   /// seconds: then it is killed and std::runtime_error says so. A stop signal ends it too

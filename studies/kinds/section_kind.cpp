@@ -37,4 +37,11 @@ Json StudySectionKind::WriteProducts(const ReadSectionSpec& spec, const Resolved
   return write_products_(spec, params, records_by_id, out, folder);
 }
 
+Json StudySectionKind::WriteStreamedProducts(const ReadSectionSpec& spec, const ResolvedParameters& params,
+                                             const engine::RecordStream& records, const OutputDirectory& out,
+                                             const std::string& folder) const {
+  if (!write_streamed_products_) throw std::logic_error("StudySectionKind::WriteStreamedProducts: the kind does not stream");
+  return write_streamed_products_(spec, params, records, out, folder);
+}
+
 }  // namespace clutchopt

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
+#include "studies/engine/record_stream.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/key_table.hpp"
 #include "studies/io/output_directory.hpp"
@@ -53,7 +54,11 @@ struct SingleRunKind {
 /// describes its cases (called on every MPI rank, so it must give the same CaseSection
 /// everywhere); `write_products` writes CSV, summary and plots into out under `folder` + "/"
 /// from the records of every case, ordered by id, and returns the section's summary. `keys`
-/// (both kinds): the key table of the docs.
+/// (both kinds): the key table of the docs. `write_streamed_products` (optional, for a kind
+/// of one round whose sections may have 10^6 cases): the same products from the records
+/// streamed out of the case database pass by pass (engine::RecordStream), so that they are
+/// never all in memory; when given, the runner records the cases without keeping them
+/// (CaseEngine::RecordAllCases, not RunRounds) and calls it instead of `write_products`.
 template <class Spec>
 struct ManyCaseKind {
   std::function<Spec(const TomlContext& section, const ResolvedParameters& params)> read;
@@ -62,6 +67,9 @@ struct ManyCaseKind {
                      const OutputDirectory& out, const std::string& folder)>
       write_products;
   SectionKeyRows keys = {};
+  std::function<Json(const Spec& spec, const ResolvedParameters& params, const engine::RecordStream& records,
+                     const OutputDirectory& out, const std::string& folder)>
+      write_streamed_products = {};
 };
 
 /// A section's spec as its kind read it (a many-case kind's Spec; empty for a single-run
@@ -87,7 +95,14 @@ class StudySectionKind {
                             const std::string& folder) {
           return write(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params, records_by_id, out, folder);
         }),
-        keys_(std::move(kind.keys)) {}
+        keys_(std::move(kind.keys)) {
+    if (kind.write_streamed_products)
+      write_streamed_products_ = [write = std::move(kind.write_streamed_products)](
+                                     const ReadSectionSpec& spec, const ResolvedParameters& params,
+                                     const engine::RecordStream& records, const OutputDirectory& out, const std::string& folder) {
+        return write(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params, records, out, folder);
+      };
+  }
 
   /// The rows of the kind's key table in the docs (none when its keys are not declared).
   std::vector<KeyRow> Keys() const { return keys_ ? keys_() : std::vector<KeyRow>(); }
@@ -111,6 +126,12 @@ class StudySectionKind {
                      const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
                      const std::string& folder) const;
 
+  /// Whether the kind writes its products from streamed records (WriteStreamedProducts).
+  bool streams_products() const { return static_cast<bool>(write_streamed_products_); }
+  /// Many-case kinds that stream: the products from records visited pass by pass.
+  Json WriteStreamedProducts(const ReadSectionSpec& spec, const ResolvedParameters& params,
+                             const engine::RecordStream& records, const OutputDirectory& out, const std::string& folder) const;
+
  private:
   std::function<ReadSectionSpec(const TomlContext&, const ResolvedParameters&)> read_;
   std::function<Json(const TomlContext&, const ResolvedParameters&, const OutputDirectory&, const std::string&)> run_;
@@ -118,6 +139,9 @@ class StudySectionKind {
   std::function<Json(const ReadSectionSpec&, const ResolvedParameters&, const std::vector<engine::CaseRecord>&,
                      const OutputDirectory&, const std::string&)>
       write_products_;
+  std::function<Json(const ReadSectionSpec&, const ResolvedParameters&, const engine::RecordStream&, const OutputDirectory&,
+                     const std::string&)>
+      write_streamed_products_;
   SectionKeyRows keys_;
 };
 
