@@ -6,11 +6,14 @@
 // determinism, --jobs 2 = --jobs 1, the products, bad specs (exit 2, one message, nothing written).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "studies/engine/record_stream.hpp"
+#include "studies/io/csv_table.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/io/json.hpp"
 #include "studies/kinds/montecarlo_section.hpp"
@@ -121,6 +124,40 @@ TEST_CASE("montecarlo: the failure probability estimator against a normal tail p
   CHECK(e.wilson_upper > e.probability);
 }
 
+TEST_CASE("montecarlo: above the cases.csv limit the products are the same and cases.csv is an export note", "[montecarlo]") {
+  const MonteCarloSpec spec = Read(kLinear + "limits = [ { output = \"spring_force_N\", min = 7900.0 } ]\n");
+  std::vector<engine::CaseRecord> records = RunSerially(*MakeMonteCarloCases(spec));
+  std::reverse(records.begin(), records.end());  // the stream hands them by id whatever the order
+  const clutchopt::testing::TemporaryDirectory folder("montecarlo_csv_limit");
+  Json in_memory, streamed;
+  {
+    OutputDirectory out(folder / "result");
+    in_memory = WriteMonteCarloProducts(spec, records, out, "all");                          // 4000 <= 100000: cases.csv
+    streamed = WriteMonteCarloProducts(spec, engine::RecordsInMemory(records), out, "few", 3999);  // one case too many
+    out.Commit();
+  }
+  const fs::path all = folder / "result/all", few = folder / "result/few";
+  for (const char* file : {"statistics.csv", "limits.csv", "histograms.csv", "cdf.csv", "convergence.csv", "histograms.gp", "cdf.gp"}) {
+    INFO(file);
+    CHECK(ReadText(all / file) == ReadText(few / file));
+  }
+  CHECK(in_memory["statistics"] == streamed["statistics"]);
+  CHECK(in_memory["limits"] == streamed["limits"]);
+  CHECK(fs::exists(all / "cases.csv"));
+  CHECK(std::count(ReadText(all / "cases.csv").begin(), ReadText(all / "cases.csv").end(), '\n') == 4001);
+  CHECK_FALSE(fs::exists(all / kCasesCsvExportFile));
+  CHECK_FALSE(in_memory.contains("cases_csv"));
+  CHECK_FALSE(fs::exists(few / "cases.csv"));
+  const std::string note = ReadText(few / kCasesCsvExportFile);
+  CHECK(note.find("not written for more than 3999 cases (this section has 4000)") != std::string::npos);
+  CHECK(note.find("sqlite3 -header -csv ../cases.sqlite 'SELECT case_id, \"spring.preload_N\", \"spring.stiffness_N_m\", "
+                  "\"spring_force_N\", status, error FROM cases WHERE section = '\\''few'\\'' ORDER BY case_id' > cases.csv") !=
+        std::string::npos);
+  CHECK(streamed["cases_csv"]["written"] == false);
+  CHECK(streamed["files"][0] == "few/" + std::string(kCasesCsvExportFile));
+  CHECK(in_memory["files"][0] == "all/cases.csv");
+}
+
 TEST_CASE("montecarlo: the design comes from an optimisation's summary", "[montecarlo]") {
   const std::string summary = std::string(CLUTCHOPT_SOURCE_DIR) + "/results/optimize_sizing/summary.json";
   const MonteCarloSpec spec = Read(kLinear + "design_from = { summary = \"" + summary + "\", section = \"sizing_downward\" }\n");
@@ -158,6 +195,33 @@ TEST_CASE("montecarlo through the CLI: seeded, --jobs 2 equals --jobs 1, bad spe
   for (const char* file : {"limits.csv", "histograms.png", "cdf.png", "convergence.png", "summary.json"}) CHECK(fs::exists(folder / "one/fail_safe" / file));
   const Json summary = Json::parse(ReadText(folder / "one/fail_safe/summary.json"));
   CHECK(summary["counts"]["done"].get<int>() + summary["counts"]["failed"].get<int>() == 40);
+
+  // The export command of a section above the cases.csv limit, run on this study's database,
+  // gives cases.csv's rows and columns (numbers to sqlite3's 15 significant digits).
+  if (clutchopt::testing::RunCommand("command -v sqlite3").exit_code != 0) {
+    WARN("sqlite3 is not installed: the export command of cases.csv.export.txt is not run");
+  } else {
+    const CsvTable written = ParseCsvTable(one);
+    REQUIRE(written.columns.size() > 3);
+    const std::vector<std::string> value_columns(written.columns.begin() + 1, written.columns.end() - 2);
+    const std::string note = CasesCsvExportNote("fail_safe", 40, 10, value_columns, {});
+    const std::size_t start = note.find("  sqlite3 "), end = note.find(" > cases.csv");
+    REQUIRE(start != std::string::npos);
+    REQUIRE(end != std::string::npos);
+    const std::string command = note.substr(start + 2, end - start - 2) + " > exported.csv";
+    std::ofstream(folder / "one/fail_safe/export.sh") << command << "\n";
+    REQUIRE(clutchopt::testing::RunCommand("sh export.sh", folder / "one/fail_safe").exit_code == 0);
+    const CsvTable exported = ParseCsvTable(ReadText(folder / "one/fail_safe/exported.csv"));
+    CHECK(exported.columns == written.columns);
+    REQUIRE(exported.rows.size() == 40);
+    REQUIRE(written.rows.size() == 40);
+    for (std::size_t r = 0; r < 40; ++r) {
+      CHECK(exported.rows[r][0] == written.rows[r][0]);
+      for (std::size_t c = 1; c + 2 < written.columns.size(); ++c)
+        CHECK(std::stod(exported.rows[r][c]) == Approx(std::stod(written.rows[r][c])).epsilon(1e-14));
+      CHECK(exported.rows[r][written.columns.size() - 2] == "done");
+    }
+  }
 
   // Bad specs: exit 2, one line file:line: field, nothing written.
   for (const auto& [bad, expected] : std::vector<std::pair<std::string, std::string>>{

@@ -360,110 +360,161 @@ std::unique_ptr<engine::CaseSection> MakeDoeCases(const DoeSpec& spec, const Res
   return std::make_unique<DoeCases>(spec, params);
 }
 
-DoeStatistics ComputeDoeStatistics(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id) {
-  DoeStatistics s;
-  const auto ordered = OrderedRecords(records_by_id);
-  s.cases = static_cast<std::int64_t>(ordered.size());
-  for (const auto& o : spec.outputs) s.outputs.push_back({o.name, 0, 0.0, 0.0, 0.0});
-  std::vector<double> sums(spec.outputs.size(), 0.0);
-  std::vector<std::size_t> constraint_index, all;
-  for (const auto& c : spec.constraints)
-    for (std::size_t k = 0; k < spec.outputs.size(); ++k)
-      if (spec.outputs[k].name == c.output) constraint_index.push_back(k);
-  std::size_t objective_index = 0;
-  if (spec.objective)
-    for (std::size_t k = 0; k < spec.outputs.size(); ++k)
-      if (spec.outputs[k].name == spec.objective->output) objective_index = k;
-  for (std::size_t r = 0; r < ordered.size(); ++r) {
-    const auto& record = *ordered[r];
-    if (!Usable(spec, record)) {
+namespace {
+
+// The statistics, best feasible case and main effects of a section's records, gathered in
+// one pass (Add each record in id order): what WriteDoeProducts needs, without the records.
+class DoeAccumulator {
+ public:
+  explicit DoeAccumulator(const DoeSpec& spec) : spec_(spec), sums_(spec.outputs.size(), 0.0) {
+    for (const auto& o : spec.outputs) statistics_.outputs.push_back({o.name, 0, 0.0, 0.0, 0.0});
+    for (const auto& c : spec.constraints)
+      for (std::size_t k = 0; k < spec.outputs.size(); ++k)
+        if (spec.outputs[k].name == c.output) constraint_index_.push_back(k);
+    if (spec.objective)
+      for (std::size_t k = 0; k < spec.outputs.size(); ++k)
+        if (spec.outputs[k].name == spec.objective->output) objective_index_ = k;
+    const std::size_t outputs = spec.outputs.size();
+    for (const auto& factor : spec.factors) {
+      DoeMainEffects::Factor e;
+      const bool levels = spec.method == DoeMethod::full_factorial;
+      const int bins = levels ? factor.levels : spec.main_effect_bins;
+      for (int b = 0; b < bins; ++b) {
+        const double fraction = levels ? double(b) / double(bins - 1) : (b + 0.5) / bins;
+        e.fraction.push_back(fraction);
+        e.centre.push_back(factor.from + fraction * (factor.to - factor.from));
+      }
+      e.mean.assign(outputs, std::vector<double>(static_cast<std::size_t>(bins), 0.0));
+      e.count.assign(static_cast<std::size_t>(bins), 0);
+      effects_.factors.push_back(e);
+    }
+  }
+
+  /// The statistics part of record `position` (its place in the order the records come in).
+  void AddToStatistics(const engine::CaseRecord& record, std::size_t position) {
+    DoeStatistics& s = statistics_;
+    ++s.cases;
+    if (!Usable(spec_, record)) {
       ++s.failed;
-      continue;
+      if (first_failures_.size() < 10) first_failures_.emplace_back(record.id, record.error);
+      return;
     }
     ++s.done;
-    for (std::size_t k = 0; k < spec.outputs.size(); ++k) {
+    for (std::size_t k = 0; k < spec_.outputs.size(); ++k) {
       const double v = record.outputs[k];
       auto& o = s.outputs[k];
       o.min = o.count == 0 ? v : std::min(o.min, v);
       o.max = o.count == 0 ? v : std::max(o.max, v);
-      sums[k] += v;
+      sums_[k] += v;
       ++o.count;
     }
     bool feasible = true;
-    for (std::size_t c = 0; c < spec.constraints.size(); ++c) {
-      const double v = record.outputs[constraint_index[c]];
-      if (spec.constraints[c].min && !(v >= *spec.constraints[c].min)) feasible = false;
-      if (spec.constraints[c].max && !(v <= *spec.constraints[c].max)) feasible = false;
+    for (std::size_t c = 0; c < spec_.constraints.size(); ++c) {
+      const double v = record.outputs[constraint_index_[c]];
+      if (spec_.constraints[c].min && !(v >= *spec_.constraints[c].min)) feasible = false;
+      if (spec_.constraints[c].max && !(v <= *spec_.constraints[c].max)) feasible = false;
     }
-    if (!feasible) continue;
+    if (!feasible) return;
     ++s.feasible;
-    if (!spec.objective) continue;
-    const double v = record.outputs[objective_index];
-    if (!s.best) {
-      s.best = r;
-      continue;
-    }
-    const double best = ordered[*s.best]->outputs[objective_index];
-    if (spec.objective->minimize ? v < best : v > best) s.best = r;
+    if (!spec_.objective) return;
+    const double v = record.outputs[objective_index_];
+    if (s.best && !(spec_.objective->minimize ? v < best_record_.outputs[objective_index_] : v > best_record_.outputs[objective_index_]))
+      return;
+    s.best = position;
+    best_record_ = record;
   }
-  for (std::size_t k = 0; k < spec.outputs.size(); ++k)
-    if (s.outputs[k].count > 0) s.outputs[k].mean = sums[k] / double(s.outputs[k].count);
+
+  /// The main-effects part of a record.
+  void AddToMainEffects(const engine::CaseRecord& record) {
+    if (!Usable(spec_, record)) return;
+    for (std::size_t f = 0; f < spec_.factors.size(); ++f) {
+      const auto& factor = spec_.factors[f];
+      auto& e = effects_.factors[f];
+      const auto bins = static_cast<int>(e.count.size());
+      const double fraction = (record.inputs[f] - factor.from) / (factor.to - factor.from);
+      int b = spec_.method == DoeMethod::full_factorial ? static_cast<int>(std::lround(fraction * (bins - 1)))
+                                                        : static_cast<int>(std::floor(fraction * bins));
+      b = std::clamp(b, 0, bins - 1);
+      ++e.count[static_cast<std::size_t>(b)];
+      for (std::size_t o = 0; o < spec_.outputs.size(); ++o) e.mean[o][static_cast<std::size_t>(b)] += record.outputs[o];
+    }
+  }
+
+  DoeStatistics Statistics() const {
+    DoeStatistics s = statistics_;
+    for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
+      if (s.outputs[k].count > 0) s.outputs[k].mean = sums_[k] / double(s.outputs[k].count);
+    return s;
+  }
+  DoeMainEffects MainEffects() const {
+    DoeMainEffects effects = effects_;
+    for (auto& e : effects.factors)
+      for (auto& per_output : e.mean)
+        for (std::size_t b = 0; b < per_output.size(); ++b)
+          per_output[b] = e.count[b] > 0 ? per_output[b] / double(e.count[b]) : std::nan("");
+    return effects;
+  }
+  /// The best feasible case's record (when Statistics().best).
+  const engine::CaseRecord& best_record() const { return best_record_; }
+  const std::vector<std::pair<std::int64_t, std::string>>& first_failures() const { return first_failures_; }
+
+ private:
+  const DoeSpec& spec_;
+  DoeStatistics statistics_;
+  std::vector<double> sums_;
+  std::vector<std::size_t> constraint_index_;
+  std::size_t objective_index_ = 0;
+  engine::CaseRecord best_record_;
+  DoeMainEffects effects_;
+  std::vector<std::pair<std::int64_t, std::string>> first_failures_;
+};
+
+}  // namespace
+
+DoeStatistics ComputeDoeStatistics(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id) {
+  const auto ordered = OrderedRecords(records_by_id);
+  DoeAccumulator accumulator(spec);
+  for (std::size_t r = 0; r < ordered.size(); ++r) accumulator.AddToStatistics(*ordered[r], r);
+  DoeStatistics s = accumulator.Statistics();
   // `best` indexes the ordered records; map it back to records_by_id.
   if (s.best) s.best = static_cast<std::size_t>(ordered[*s.best] - records_by_id.data());
   return s;
 }
 
 DoeMainEffects ComputeDoeMainEffects(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id) {
-  DoeMainEffects effects;
-  const std::size_t outputs = spec.outputs.size();
-  for (const auto& factor : spec.factors) {
-    DoeMainEffects::Factor e;
-    const bool levels = spec.method == DoeMethod::full_factorial;
-    const int bins = levels ? factor.levels : spec.main_effect_bins;
-    for (int b = 0; b < bins; ++b) {
-      const double fraction = levels ? double(b) / double(bins - 1) : (b + 0.5) / bins;
-      e.fraction.push_back(fraction);
-      e.centre.push_back(factor.from + fraction * (factor.to - factor.from));
-    }
-    e.mean.assign(outputs, std::vector<double>(static_cast<std::size_t>(bins), 0.0));
-    e.count.assign(static_cast<std::size_t>(bins), 0);
-    effects.factors.push_back(e);
-  }
-  for (const auto& record : records_by_id) {
-    if (!Usable(spec, record)) continue;
-    for (std::size_t f = 0; f < spec.factors.size(); ++f) {
-      const auto& factor = spec.factors[f];
-      auto& e = effects.factors[f];
-      const auto bins = static_cast<int>(e.count.size());
-      const double fraction = (record.inputs[f] - factor.from) / (factor.to - factor.from);
-      int b = spec.method == DoeMethod::full_factorial ? static_cast<int>(std::lround(fraction * (bins - 1)))
-                                                       : static_cast<int>(std::floor(fraction * bins));
-      b = std::clamp(b, 0, bins - 1);
-      ++e.count[static_cast<std::size_t>(b)];
-      for (std::size_t o = 0; o < outputs; ++o) e.mean[o][static_cast<std::size_t>(b)] += record.outputs[o];
-    }
-  }
-  for (auto& e : effects.factors)
-    for (auto& per_output : e.mean)
-      for (std::size_t b = 0; b < per_output.size(); ++b)
-        per_output[b] = e.count[b] > 0 ? per_output[b] / double(e.count[b]) : std::nan("");
-  return effects;
+  DoeAccumulator accumulator(spec);
+  for (const auto& record : records_by_id) accumulator.AddToMainEffects(record);
+  return accumulator.MainEffects();
 }
 
 Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
                       const std::string& folder) {
+  return WriteDoeProducts(spec, engine::RecordsInMemory(records_by_id), out, folder);
+}
+
+Json WriteDoeProducts(const DoeSpec& spec, const engine::RecordStream& records, const OutputDirectory& out,
+                      const std::string& folder) {
   const std::string prefix = folder.empty() ? "" : folder + "/";
-  const auto ordered = OrderedRecords(records_by_id);
   const std::size_t factors = spec.factors.size(), outputs = spec.outputs.size();
 
-  // cases.csv
+  // cases.csv, streamed row by row: the scatter matrix draws from it, so it is written at any
+  // size. The same pass gathers the statistics and main effects.
   std::vector<std::string> input_columns, output_columns;
   for (const auto& f : spec.factors) input_columns.push_back(f.column);
   for (const auto& o : spec.outputs) output_columns.push_back(o.name);
-  out.Write(prefix + "cases.csv", CasesCsv(input_columns, output_columns, ordered));
+  DoeAccumulator accumulator(spec);
+  out.WriteWith(prefix + "cases.csv", [&](std::ostream& csv) {
+    WriteCasesCsvHeader(csv, input_columns, output_columns);
+    std::size_t position = 0;
+    records.ForEach([&](const engine::CaseRecord& r) {
+      WriteCasesCsvRow(csv, factors, outputs, r);
+      accumulator.AddToStatistics(r, position++);
+      accumulator.AddToMainEffects(r);
+    });
+  });
 
   // summary.json
-  const DoeStatistics statistics = ComputeDoeStatistics(spec, records_by_id);
+  const DoeStatistics statistics = accumulator.Statistics();
   Json per_output = Json::object();
   for (const auto& s : statistics.outputs) {
     if (s.count == 0) per_output[s.name] = {{"count", 0}, {"min", nullptr}, {"max", nullptr}, {"mean", nullptr}};
@@ -471,15 +522,14 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
   }
   Json best = nullptr;
   if (statistics.best) {
-    const auto& r = records_by_id[*statistics.best];
+    const auto& r = accumulator.best_record();
     Json inputs = Json::object(), values = Json::object();
     for (std::size_t f = 0; f < factors; ++f) inputs[spec.factors[f].column] = r.inputs[f];
     for (std::size_t o = 0; o < outputs; ++o) values[spec.outputs[o].name] = r.outputs[o];
     best = {{"case_id", r.id}, {"inputs", inputs}, {"outputs", values}};
   }
   Json failures = Json::array();
-  for (const auto* r : ordered)
-    if (!Usable(spec, *r) && failures.size() < 10) failures.push_back({{"case_id", r->id}, {"error", r->error}});
+  for (const auto& [id, error] : accumulator.first_failures()) failures.push_back({{"case_id", id}, {"error", error}});
   const std::vector<std::string> files = {prefix + "cases.csv",          prefix + "summary.json",       prefix + "scatter_matrix.gp",
                                           prefix + "scatter_matrix.png", prefix + "scatter_matrix.svg", prefix + "main_effects.csv",
                                           prefix + "main_effects.gp",    prefix + "main_effects.png",   prefix + "main_effects.svg"};
@@ -531,7 +581,7 @@ Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>
 
   // main_effects.csv: one row per bin; per factor its bin centre, the centre as a fraction
   // of the range and the count; then per factor and output the mean.
-  const DoeMainEffects effects = ComputeDoeMainEffects(spec, records_by_id);
+  const DoeMainEffects effects = accumulator.MainEffects();
   std::size_t rows = 0;
   for (const auto& e : effects.factors) rows = std::max(rows, e.count.size());
   std::ostringstream table;
@@ -604,7 +654,11 @@ StudySectionKind DoeSectionKind() {
                            const OutputDirectory& out, const std::string& folder) {
         return WriteDoeProducts(spec, records_by_id, out, folder);
       },
-      .keys = DoeKeyRows};
+      .keys = DoeKeyRows,
+      .write_streamed_products = [](const DoeSpec& spec, const ResolvedParameters&, const engine::RecordStream& records,
+                                    const OutputDirectory& out, const std::string& folder) {
+        return WriteDoeProducts(spec, records, out, folder);
+      }};
 }
 
 }  // namespace clutchopt

@@ -34,6 +34,7 @@
 
 #include "studies/io/case_outputs_reader.hpp"
 #include "studies/engine/case_section.hpp"
+#include "studies/engine/record_stream.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
@@ -144,6 +145,11 @@ DoeMainEffects ComputeDoeMainEffects(const DoeSpec& spec, const std::vector<engi
 
 /// Writes the products under `folder` + "/" into `out` (not committed) and returns the
 /// summary: cases.csv, summary.json, scatter_matrix.{gp,png,svg}, main_effects.{csv,gp,png,svg}.
+/// From the records streamed in one pass (cases.csv row by row, the statistics and main
+/// effects gathered as it goes; the records are never all in memory), or from records in
+/// memory, ordered by id (the same products).
+Json WriteDoeProducts(const DoeSpec& spec, const engine::RecordStream& records, const OutputDirectory& out,
+                      const std::string& folder);
 Json WriteDoeProducts(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id,
                       const OutputDirectory& out, const std::string& folder);
 

@@ -181,53 +181,107 @@ MonteCarloSpec ReadMonteCarloSpec(const TomlContext& c, const ResolvedParameters
 
 std::unique_ptr<engine::CaseSection> MakeMonteCarloCases(const MonteCarloSpec& spec) { return std::make_unique<MonteCarloCases>(spec); }
 
-bool ViolatesLimit(const MonteCarloSpec& spec, std::size_t limit, const std::vector<double>& outputs) {
-  const MonteCarloLimit& l = spec.limits[limit];
-  for (std::size_t k = 0; k < spec.outputs.size(); ++k) {
-    if (spec.outputs[k].name != l.output) continue;
-    const double v = outputs[k];
-    return (l.min && !(v >= *l.min)) || (l.max && !(v <= *l.max));
-  }
-  return false;
+namespace {
+
+// The index of limit `limit`'s output among spec.outputs (the reader checked it is one).
+std::size_t LimitOutputIndex(const MonteCarloSpec& spec, std::size_t limit) {
+  for (std::size_t k = 0; k < spec.outputs.size(); ++k)
+    if (spec.outputs[k].name == spec.limits[limit].output) return k;
+  return spec.outputs.size();
 }
 
-MonteCarloResults ComputeMonteCarloResults(const MonteCarloSpec& spec, const std::vector<engine::CaseRecord>& records) {
-  MonteCarloResults r;
-  r.cases = static_cast<std::int64_t>(records.size());
-  std::vector<std::vector<double>> values(spec.outputs.size());
-  std::vector<std::int64_t> violations(spec.limits.size(), 0);
-  for (const auto& record : records) {
-    if (!Usable(spec, record)) {
-      ++r.failed;
-      continue;
-    }
-    ++r.done;
-    for (std::size_t k = 0; k < spec.outputs.size(); ++k) values[k].push_back(record.outputs[k]);
-    for (std::size_t l = 0; l < spec.limits.size(); ++l) violations[l] += ViolatesLimit(spec, l, record.outputs) ? 1 : 0;
+bool ViolatesBounds(const MonteCarloLimit& l, double v) { return (l.min && !(v >= *l.min)) || (l.max && !(v <= *l.max)); }
+
+// What the products need of a section's records, as numbers: per output the done cases'
+// values in record order (8 bytes a case an output), the counts, the first failures.
+struct MonteCarloColumns {
+  std::int64_t cases = 0, failed = 0;
+  std::vector<std::vector<double>> values;  ///< [output][k-th done case]
+  std::vector<std::pair<std::int64_t, std::string>> first_failures;  ///< id and error, the first 10
+};
+
+constexpr std::size_t kFirstFailures = 10;
+
+void AddRecord(const MonteCarloSpec& spec, const engine::CaseRecord& record, MonteCarloColumns& columns) {
+  ++columns.cases;
+  if (!Usable(spec, record)) {
+    ++columns.failed;
+    if (columns.first_failures.size() < kFirstFailures) columns.first_failures.emplace_back(record.id, record.error);
+    return;
   }
-  for (const auto& v : values) r.outputs.push_back(montecarlo::ComputeSampleStatistics(v));
+  for (std::size_t k = 0; k < spec.outputs.size(); ++k) columns.values[k].push_back(record.outputs[k]);
+}
+
+MonteCarloColumns ReadColumns(const MonteCarloSpec& spec, const engine::RecordStream& records) {
+  MonteCarloColumns columns;
+  columns.values.resize(spec.outputs.size());
+  records.ForEach([&](const engine::CaseRecord& record) { AddRecord(spec, record, columns); });
+  return columns;
+}
+
+// Violations of limit l among the first n done cases.
+std::int64_t Violations(const MonteCarloSpec& spec, const MonteCarloColumns& columns, std::size_t l, std::size_t n) {
+  const std::size_t k = LimitOutputIndex(spec, l);
+  if (k == spec.outputs.size()) return 0;
+  std::int64_t events = 0;
+  for (std::size_t i = 0; i < n; ++i) events += ViolatesBounds(spec.limits[l], columns.values[k][i]) ? 1 : 0;
+  return events;
+}
+
+MonteCarloResults ResultsOf(const MonteCarloSpec& spec, const MonteCarloColumns& columns) {
+  MonteCarloResults r;
+  r.cases = columns.cases;
+  r.failed = columns.failed;
+  r.done = columns.cases - columns.failed;
+  for (const auto& v : columns.values) r.outputs.push_back(montecarlo::ComputeSampleStatistics(v));
   for (std::size_t l = 0; l < spec.limits.size(); ++l) {
-    if (r.done > 0) r.limits.push_back(montecarlo::EstimateProbability(violations[l], r.done, spec.confidence));
-    if (r.cases > 0) r.limits_if_failed_violate.push_back(montecarlo::EstimateProbability(violations[l] + r.failed, r.cases, spec.confidence));
+    const std::int64_t violations = Violations(spec, columns, l, static_cast<std::size_t>(r.done));
+    if (r.done > 0) r.limits.push_back(montecarlo::EstimateProbability(violations, r.done, spec.confidence));
+    if (r.cases > 0) r.limits_if_failed_violate.push_back(montecarlo::EstimateProbability(violations + r.failed, r.cases, spec.confidence));
   }
   return r;
 }
 
+}  // namespace
+
+bool ViolatesLimit(const MonteCarloSpec& spec, std::size_t limit, const std::vector<double>& outputs) {
+  const std::size_t k = LimitOutputIndex(spec, limit);
+  return k < spec.outputs.size() && ViolatesBounds(spec.limits[limit], outputs[k]);
+}
+
+MonteCarloResults ComputeMonteCarloResults(const MonteCarloSpec& spec, const std::vector<engine::CaseRecord>& records) {
+  MonteCarloColumns columns;
+  columns.values.resize(spec.outputs.size());
+  for (const auto& record : records) AddRecord(spec, record, columns);
+  return ResultsOf(spec, columns);
+}
+
 Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engine::CaseRecord>& records_by_id, const OutputDirectory& out,
                              const std::string& folder) {
+  return WriteMonteCarloProducts(spec, engine::RecordsInMemory(records_by_id), out, folder);
+}
+
+Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const engine::RecordStream& records, const OutputDirectory& out,
+                             const std::string& folder, std::int64_t max_cases_csv_rows) {
   const std::string prefix = folder.empty() ? "" : folder + "/";
-  const auto ordered = OrderedRecords(records_by_id);
   const std::size_t outputs = spec.outputs.size();
   const std::vector<std::string> input_columns = spec.inputs.Columns();
   const std::string title = spec.title.empty() ? spec.name : spec.title;
 
+  // One pass for the numbers, and for cases.csv a second one that streams the rows to the file.
+  const MonteCarloColumns numbers = ReadColumns(spec, records);
   std::vector<std::string> output_columns;
   for (const auto& o : spec.outputs) output_columns.push_back(o.name);
-  out.Write(prefix + "cases.csv", CasesCsv(input_columns, output_columns, ordered));
-
-  std::vector<engine::CaseRecord> in_order;
-  for (const auto* r : ordered) in_order.push_back(*r);
-  const MonteCarloResults results = ComputeMonteCarloResults(spec, in_order);
+  const bool cases_csv = numbers.cases <= max_cases_csv_rows;
+  if (cases_csv)
+    out.WriteWith(prefix + "cases.csv", [&](std::ostream& csv) {
+      WriteCasesCsvHeader(csv, input_columns, output_columns);
+      records.ForEach([&](const engine::CaseRecord& r) { WriteCasesCsvRow(csv, input_columns.size(), outputs, r); });
+    });
+  else
+    out.Write(prefix + kCasesCsvExportFile,
+              CasesCsvExportNote(folder, numbers.cases, max_cases_csv_rows, input_columns, output_columns));
+  const MonteCarloResults results = ResultsOf(spec, numbers);
 
   // The nominal design (the fits' means, no tolerance): its outputs for reference.
   Json nominal = Json::object();
@@ -312,10 +366,7 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
   out.Write(prefix + "limits.csv", limits_csv.str());
 
   // Values per output over the done cases, in id order.
-  std::vector<std::vector<double>> values(outputs);
-  for (const auto& r : in_order)
-    if (Usable(spec, r))
-      for (std::size_t k = 0; k < outputs; ++k) values[k].push_back(r.outputs[k]);
+  const std::vector<std::vector<double>>& values = numbers.values;
 
   // histograms.csv: long form, one row per (output, bin).
   std::ostringstream histograms;
@@ -356,9 +407,6 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
   for (std::size_t l = 0; l < spec.limits.size(); ++l)
     convergence << ",limit" << l + 1 << ".probability_1,limit" << l + 1 << ".lower_1,limit" << l + 1 << ".upper_1";
   convergence << '\n';
-  std::vector<std::vector<double>> done_outputs;
-  for (const auto& r : in_order)
-    if (Usable(spec, r)) done_outputs.push_back(r.outputs);
   for (std::int64_t n : sizes) {
     convergence << n;
     for (std::size_t k = 0; k < outputs; ++k) {
@@ -366,8 +414,7 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
       convergence << ',' << Cell(s.mean) << ',' << Cell(s.mean - 2.0 * s.mean_standard_error) << ',' << Cell(s.mean + 2.0 * s.mean_standard_error);
     }
     for (std::size_t l = 0; l < spec.limits.size(); ++l) {
-      std::int64_t events = 0;
-      for (std::int64_t i = 0; i < n; ++i) events += ViolatesLimit(spec, l, done_outputs[static_cast<std::size_t>(i)]) ? 1 : 0;
+      const std::int64_t events = Violations(spec, numbers, l, static_cast<std::size_t>(n));
       const auto e = montecarlo::EstimateProbability(events, n, spec.confidence);
       convergence << ',' << Cell(e.probability) << ',' << Cell(e.clopper_pearson_lower) << ',' << Cell(e.clopper_pearson_upper);
     }
@@ -432,10 +479,9 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
 
   // summary.json
   Json failures = Json::array();
-  for (const auto* r : ordered)
-    if (!Usable(spec, *r) && failures.size() < 10) failures.push_back({{"case_id", r->id}, {"error", r->error}});
+  for (const auto& [id, error] : numbers.first_failures) failures.push_back({{"case_id", id}, {"error", error}});
   std::vector<std::string> files;
-  for (const char* f : {"cases.csv", "statistics.csv", "limits.csv", "histograms.csv", "histograms.gp", "histograms.png", "histograms.svg",
+  for (const char* f : {cases_csv ? "cases.csv" : kCasesCsvExportFile, "statistics.csv", "limits.csv", "histograms.csv", "histograms.gp", "histograms.png", "histograms.svg",
                         "cdf.csv", "cdf.gp", "cdf.png", "cdf.svg", "convergence.csv", "convergence.gp", "convergence.png", "convergence.svg",
                         "summary.json"})
     files.push_back(prefix + f);
@@ -446,6 +492,10 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engin
   summary["statistics"] = statistics;
   summary["limits"] = limits;
   summary["first_failures"] = failures;
+  if (!cases_csv)
+    summary["cases_csv"] = {{"written", false},
+                            {"reason", "more than " + std::to_string(max_cases_csv_rows) + " cases: the cases are in the study's cases.sqlite"},
+                            {"export", prefix + kCasesCsvExportFile}};
   summary["files"] = files;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   return summary;
@@ -459,7 +509,11 @@ StudySectionKind MonteCarloSectionKind() {
                            const OutputDirectory& out, const std::string& folder) {
         return WriteMonteCarloProducts(spec, records, out, folder);
       },
-      .keys = MonteCarloKeyRows};
+      .keys = MonteCarloKeyRows,
+      .write_streamed_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const engine::RecordStream& records,
+                                    const OutputDirectory& out, const std::string& folder) {
+        return WriteMonteCarloProducts(spec, records, out, folder);
+      }};
 }
 
 }  // namespace clutchopt

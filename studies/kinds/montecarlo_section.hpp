@@ -17,7 +17,8 @@
 //              { output = "step.t90_s", max = 0.25 } ]        # violated when output < min or > max
 //   confidence = 0.95                              # of the probability intervals
 //   histogram_bins = 40
-// Products (WriteMonteCarloProducts): cases.csv, statistics.csv, limits.csv,
+// Products (WriteMonteCarloProducts): cases.csv (up to 10^5 cases, else
+// cases.csv.export.txt with the export command from cases.sqlite), statistics.csv, limits.csv,
 // histograms.csv/.gp/.png/.svg, cdf.csv/.gp/.png/.svg, convergence.csv/.gp/.png/.svg,
 // summary.json. docs/montecarlo.md documents every key.
 #pragma once
@@ -30,7 +31,9 @@
 
 #include "studies/io/case_outputs_reader.hpp"
 #include "studies/io/design_point.hpp"
+#include "studies/engine/case_records.hpp"
 #include "studies/engine/case_section.hpp"
+#include "studies/engine/record_stream.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "uq/montecarlo_statistics.hpp"
 #include "studies/io/output_directory.hpp"
@@ -85,9 +88,19 @@ MonteCarloResults ComputeMonteCarloResults(const MonteCarloSpec& spec, const std
 /// Whether a done case's outputs violate limit `limit`.
 bool ViolatesLimit(const MonteCarloSpec& spec, std::size_t limit, const std::vector<double>& outputs);
 
-/// Writes the products under `folder` + "/" and returns the summary.
+/// Writes the products under `folder` + "/" and returns the summary: from the records
+/// streamed pass by pass (the statistics, quantiles and plots from the done cases' outputs
+/// read as numbers, 8 bytes a case an output; cases.csv streamed row by row up to
+/// kMaxCasesCsvRows cases, above which kCasesCsvExportFile says how to export it from
+/// cases.sqlite), or from records in memory, ordered by id (the same products).
+/// `max_cases_csv_rows`: the limit of cases.csv (a test sets a small one).
+Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const engine::RecordStream& records, const OutputDirectory& out,
+                             const std::string& folder, std::int64_t max_cases_csv_rows = kMaxCasesCsvRows);
 Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const std::vector<engine::CaseRecord>& records_by_id,
                              const OutputDirectory& out, const std::string& folder);
+
+/// The note a section of more than kMaxCasesCsvRows cases writes instead of cases.csv.
+inline constexpr const char* kCasesCsvExportFile = "cases.csv.export.txt";
 
 /// The [[montecarlo]] entry of the study runner's section table.
 StudySectionKind MonteCarloSectionKind();
