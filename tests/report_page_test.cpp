@@ -143,6 +143,24 @@ TEST_CASE("report page: ParseCsvTable reads quoted fields, skips blank lines and
   CHECK(ParseCsvTable("").columns.empty());
 }
 
+TEST_CASE("report page: ForEachCsvRecord streams the records ParseCsvTable reads, unpadded", "[report_page]") {
+  const std::string text = "a,b,c\r\n1,\"x, \"\"y\"\"\",3\n\n\n4,\"two\nlines\"\n5,6,7,8\n\"\",,\n\"end\"\"\"";
+  std::istringstream in(text);
+  std::vector<std::vector<std::string>> records;
+  ForEachCsvRecord(in, [&](std::vector<std::string>& record) { records.push_back(record); });
+  REQUIRE(records.size() == 6);
+  CHECK(records[0] == std::vector<std::string>{"a", "b", "c"});
+  CHECK(records[1] == std::vector<std::string>{"1", "x, \"y\"", "3"});
+  CHECK(records[2] == std::vector<std::string>{"4", "two\nlines"});  // not padded
+  CHECK(records[3] == std::vector<std::string>{"5", "6", "7", "8"});  // not cut
+  CHECK(records[4] == std::vector<std::string>{"", "", ""});
+  CHECK(records[5] == std::vector<std::string>{"end\""});  // a quote doubled at the very end of the file
+  std::istringstream empty("");
+  int calls = 0;
+  ForEachCsvRecord(empty, [&](std::vector<std::string>&) { ++calls; });
+  CHECK(calls == 0);
+}
+
 TEST_CASE("report page: StudyExitStatus is 3 for failed cases or unmet requirements, as clutchopt run exits", "[report_page]") {
   CHECK(StudyExitStatus(R"({"kind":"study"})") == 0);
   CHECK(StudyExitStatus(R"({"kind":"study","cases":10,"failed_cases":0,"requirements_not_met":[]})") == 0);

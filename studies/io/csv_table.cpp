@@ -1,9 +1,10 @@
 #include "studies/io/csv_table.hpp"
 
+#include <sstream>
+
 namespace clutchopt {
 
-CsvTable ParseCsvTable(const std::string& text) {
-  std::vector<std::vector<std::string>> records;
+void ForEachCsvRecord(std::istream& in, const std::function<void(std::vector<std::string>& record)>& visit) {
   std::vector<std::string> record;
   std::string field;
   bool quoted = false;      // inside a quoted field
@@ -11,18 +12,20 @@ CsvTable ParseCsvTable(const std::string& text) {
   auto end_record = [&] {
     if (!line_empty) {
       record.push_back(field);
-      records.push_back(std::move(record));
+      visit(record);
     }
     record.clear();
     field.clear();
     line_empty = true;
   };
-  for (std::size_t k = 0; k < text.size(); ++k) {
-    const char c = text[k];
+  std::streambuf* buffer = in.rdbuf();
+  using Traits = std::char_traits<char>;
+  for (int next = buffer ? buffer->sbumpc() : Traits::eof(); next != Traits::eof(); next = buffer->sbumpc()) {
+    const char c = Traits::to_char_type(next);
     if (quoted) {
-      if (c == '"' && k + 1 < text.size() && text[k + 1] == '"') {
+      if (c == '"' && buffer->sgetc() == '"') {
         field += '"';
-        ++k;
+        buffer->sbumpc();
       } else if (c == '"') {
         quoted = false;
       } else {
@@ -46,13 +49,21 @@ CsvTable ParseCsvTable(const std::string& text) {
     }
   }
   end_record();
+}
+
+CsvTable ParseCsvTable(const std::string& text) {
+  std::istringstream in(text);
   CsvTable table;
-  if (records.empty()) return table;
-  table.columns = std::move(records.front());
-  for (std::size_t r = 1; r < records.size(); ++r) {
-    records[r].resize(table.columns.size());
-    table.rows.push_back(std::move(records[r]));
-  }
+  bool header = true;
+  ForEachCsvRecord(in, [&](std::vector<std::string>& record) {
+    if (header) {
+      table.columns = std::move(record);
+      header = false;
+      return;
+    }
+    record.resize(table.columns.size());
+    table.rows.push_back(std::move(record));
+  });
   return table;
 }
 

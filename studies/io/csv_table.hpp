@@ -5,6 +5,8 @@
 // of the file: the page shows the numbers the run wrote, not a re-formatting of them.
 #pragma once
 
+#include <functional>
+#include <istream>
 #include <string>
 #include <vector>
 
@@ -17,5 +19,10 @@ struct CsvTable {
 
 /// Parses `text` (a whole CSV file). An empty text gives a table with no columns.
 CsvTable ParseCsvTable(const std::string& text);
+
+/// Reads the records of a CSV file one at a time, by the rules of ParseCsvTable (the header
+/// is the first record; rows are not padded): `visit` gets each record's cells, which it may
+/// move from. For a file too large to hold as text cells (a 10^5-row cases.csv).
+void ForEachCsvRecord(std::istream& in, const std::function<void(std::vector<std::string>& record)>& visit);
 
 }  // namespace clutchopt

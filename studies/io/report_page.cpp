@@ -66,31 +66,87 @@ std::optional<std::pair<std::size_t, std::size_t>> GridColumns(const fs::path& r
 
 struct FolderTable {
   std::string path;  // relative to the folder, '/'-separated
+  fs::path file;
+  // The header, and the rows read: every row of a grid table (its sample needs the axes of
+  // all), else only those shown (ReadShownRows), so a 10^5-row cases.csv is never held as text.
   CsvTable table;
+  std::size_t rows_in_file = 0;
+  bool grid = false;  // GridColumns found the table's axes
+  bool all_rows = false;  // table.rows holds every row of the file
 };
+
+// The first pass over a CSV file: its header and number of rows; a grid table is read whole.
+FolderTable ScanCsvFile(const std::string& relative, const fs::path& file) {
+  FolderTable entry{relative, file, {}, 0, false, false};
+  {
+    std::ifstream in(file, std::ios::binary);
+    bool header = true;
+    ForEachCsvRecord(in, [&](std::vector<std::string>& record) {
+      if (header) {
+        entry.table.columns = std::move(record);
+        header = false;
+      } else {
+        ++entry.rows_in_file;
+      }
+    });
+  }
+  if (GridColumns(entry.path, entry.table)) {
+    entry.table = ParseCsvTable(ReadWholeTextFile(file));
+    entry.rows_in_file = entry.table.rows.size();
+    entry.grid = true;
+    entry.all_rows = true;
+  }
+  return entry;
+}
+
+// The rows of the file the page shows (`kept` of rows_in_file, evenly spaced), read in a
+// second pass; for a grid table nothing (all its rows are in).
+void ReadShownRows(FolderTable& entry, std::size_t kept_rows) {
+  if (entry.grid) return;
+  const bool sampled = kept_rows < entry.rows_in_file;
+  const std::vector<std::size_t> shown = sampled ? SampleRowIndices(entry.rows_in_file, kept_rows) : std::vector<std::size_t>();
+  std::ifstream in(entry.file, std::ios::binary);
+  std::size_t row = 0, next = 0;
+  bool header = true;
+  ForEachCsvRecord(in, [&](std::vector<std::string>& record) {
+    if (header) {
+      header = false;
+      return;
+    }
+    if (!sampled || (next < shown.size() && shown[next] == row)) {
+      record.resize(entry.table.columns.size());
+      entry.table.rows.push_back(std::move(record));
+      ++next;
+    }
+    ++row;
+  });
+  entry.all_rows = !sampled;
+}
 
 std::string TableJson(const FolderTable& entry, std::size_t kept_rows) {
   const CsvTable& table = entry.table;
   std::vector<std::size_t> kept;
   std::string sampling;
-  if (kept_rows < table.rows.size()) {
-    if (const auto grid = GridColumns(entry.path, table)) {
+  if (kept_rows < entry.rows_in_file) {
+    if (entry.grid) {
+      const auto grid = GridColumns(entry.path, table);
       kept = SampleGridRowIndices(AxisRanks(table, grid->first), AxisRanks(table, grid->second), kept_rows);
       sampling = "grid: every s-th value of each axis";
     } else {
-      kept = SampleRowIndices(table.rows.size(), kept_rows);
+      kept = SampleRowIndices(entry.rows_in_file, kept_rows);
       sampling = "evenly spaced rows, the first and the last kept";
     }
   }
   std::string json = "{\"columns\":[";
   for (std::size_t c = 0; c < table.columns.size(); ++c) json += (c ? "," : "") + JsonStringForScript(table.columns[c]);
-  json += "],\"rows_in_file\":" + std::to_string(table.rows.size());
+  json += "],\"rows_in_file\":" + std::to_string(entry.rows_in_file);
   const bool sampled = !sampling.empty();
   if (sampled) json += ",\"sampling\":" + JsonStringForScript(sampling);
   json += ",\"rows\":[";
   const std::size_t count = sampled ? kept.size() : table.rows.size();
   for (std::size_t k = 0; k < count; ++k) {
-    const auto& row = table.rows[sampled ? kept[k] : k];
+    // A grid table holds every row; any other only the rows shown, in file order.
+    const auto& row = table.rows[sampled && entry.all_rows ? kept[k] : k];
     json += k ? ",[" : "[";
     for (std::size_t c = 0; c < row.size(); ++c) json += (c ? "," : "") + CsvCellJson(row[c]);
     json += "]";
@@ -295,13 +351,14 @@ std::string ReportPageHtml(const fs::path& folder, const ReportPageLimits& limit
     std::error_code unreadable;
     const std::uintmax_t size = fs::file_size(it->path(), unreadable);
     files.emplace_back(relative, unreadable ? 0 : size);
-    if (it->path().extension() == ".csv") tables.push_back({relative, ParseCsvTable(ReadWholeTextFile(it->path()))});
+    if (it->path().extension() == ".csv") tables.push_back(ScanCsvFile(relative, it->path()));
   }
   std::sort(files.begin(), files.end());
   std::sort(tables.begin(), tables.end(), [](const FolderTable& a, const FolderTable& b) { return a.path < b.path; });
   std::vector<std::pair<std::size_t, std::size_t>> shapes;
-  for (const auto& entry : tables) shapes.emplace_back(entry.table.rows.size(), entry.table.columns.size());
+  for (const auto& entry : tables) shapes.emplace_back(entry.rows_in_file, entry.table.columns.size());
   const std::vector<std::size_t> kept = RowsKeptPerTable(shapes, limits);
+  for (std::size_t t = 0; t < tables.size(); ++t) ReadShownRows(tables[t], kept[t]);
 
   const std::string title = summary.value("name", "study") + (summary.value("description", "").empty() ? "" : " — " + summary.value("description", ""));
   std::string data = "{\"format\":\"clutchopt report page 1\"";
