@@ -83,9 +83,9 @@ class EngineTestCases : public engine::CaseSection {
   EngineTestSpec spec_;
 };
 
-Json WriteProducts(const std::vector<engine::CaseRecord>& records, const OutputDirectory& out, const std::string& folder) {
+Json WriteProducts(const engine::RecordStream& records, const OutputDirectory& out, const std::string& folder) {
   std::string csv = "case_id,status,x_m,angle_rad,force_N,energy_J\n";
-  for (const auto& record : records) {
+  records.ForEach([&](const engine::CaseRecord& record) {
     char line[256];
     if (record.done)
       std::snprintf(line, sizeof line, "%lld,done,%.17g,%.17g,%.17g,%.17g\n", static_cast<long long>(record.id),
@@ -94,7 +94,7 @@ Json WriteProducts(const std::vector<engine::CaseRecord>& records, const OutputD
       std::snprintf(line, sizeof line, "%lld,failed,%.17g,%.17g,,\n", static_cast<long long>(record.id),
                     record.inputs[0], record.inputs[1]);
     csv += line;
-  }
+  });
   out.Write(folder + "/cases.csv", csv);
   return {{"kind", "engine_test"}};
 }
@@ -110,7 +110,16 @@ void RegisterEngineTestKind() {
             return std::make_unique<EngineTestCases>(spec);
           },
           .write_products = [](const EngineTestSpec&, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
-                               const OutputDirectory& out, const std::string& folder) { return WriteProducts(records, out, folder); }});
+                               const OutputDirectory& out, const std::string& folder) {
+            return WriteProducts(engine::RecordsInMemory(records), out, folder);
+          },
+          // The runner takes this one: the cases are recorded without being kept and read back
+          // from cases.sqlite (CaseEngine::RecordAllCases), as for [[montecarlo]] and [[doe]], so
+          // the kill -9, SIGTERM, --resume, --jobs and MPI tests run that path.
+          .write_streamed_products = [](const EngineTestSpec&, const ResolvedParameters&, const engine::RecordStream& records,
+                                        const OutputDirectory& out, const std::string& folder) {
+            return WriteProducts(records, out, folder);
+          }});
 }
 
 }  // namespace clutchopt::testing

@@ -4,7 +4,8 @@
 //   energy_J = scale * x_m * cos(angle_rad)
 // Keys: name, cases (>= 1), scale, fail_ids (cases that throw "case K: deliberately failed"),
 // nan_ids (cases whose energy_J is NaN), sleep_s (wall time per case; it changes no result, so
-// it is not part of the signature: a resumed run may use another). Products: cases.csv.
+// it is not part of the signature: a resumed run may use another). Products: cases.csv, from
+// the records streamed back from cases.sqlite (write_streamed_products).
 #pragma once
 
 namespace clutchopt::testing {
