@@ -143,8 +143,8 @@ TEST_CASE("montecarlo: above the cases.csv limit the products are the same and c
   }
   CHECK(in_memory["statistics"] == streamed["statistics"]);
   CHECK(in_memory["limits"] == streamed["limits"]);
-  CHECK(fs::exists(all / "cases.csv"));
-  CHECK(std::count(ReadText(all / "cases.csv").begin(), ReadText(all / "cases.csv").end(), '\n') == 4001);
+  const std::string cases_csv = ReadText(all / "cases.csv");
+  CHECK(std::count(cases_csv.begin(), cases_csv.end(), '\n') == 4001);
   CHECK_FALSE(fs::exists(all / kCasesCsvExportFile));
   CHECK_FALSE(in_memory.contains("cases_csv"));
   CHECK_FALSE(fs::exists(few / "cases.csv"));
