@@ -113,7 +113,7 @@ clutchopt_add_test_executable(optimize_tests
     optimize/quasi_static_multi_objective_test.cpp
     optimize/robust_sizing_test.cpp
     optimize/solver_test.cpp
-  LIBRARIES clutchopt::optimize Ceres::ceres)
+  LIBRARIES clutchopt::studies Ceres::ceres)
 
 # What a case computes (analysis/): case outputs, local sensitivities, surfaces.
 clutchopt_add_test_executable(analysis_tests
