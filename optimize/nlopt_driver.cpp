@@ -55,7 +55,7 @@ struct CallbackData {
   /// Largest scaled constraint value at every point the constraint callback saw (≤ 0: every
   /// constraint met), so that the SLSQP restart check below reads it instead of evaluating
   /// the returned point again (NLopt returns its best point, not always the last one asked).
-  std::map<std::vector<double>, double> largest_constraint;
+  std::map<std::vector<double>, double> largest_constraint{};
 };
 
 double Objective(unsigned n, const double* z, double* gradient, void* data) {
