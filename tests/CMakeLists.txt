@@ -177,16 +177,40 @@ clutchopt_add_study_test_executable(studies_cli_tests
     studies/cli/commands_end_to_end_test.cpp
     studies/cli/commands_test.cpp)
 
-# The readers and writers (studies/io/): parameter files, summaries, text, output locks,
-# the report page's sampling, escaping and CSV reading.
+# The readers and writers (studies/io/), one test file per module: parameter files, TOML
+# fields and settings, summaries, text, CSV, output folders and locks, the report page.
 clutchopt_add_study_test_executable(studies_io_tests
   SOURCES
+    studies/io/case_outputs_reader_test.cpp
+    studies/io/csv_table_test.cpp
+    studies/io/decimal_number_test.cpp
+    studies/io/design_point_test.cpp
+    studies/io/diaphragm_fit_test.cpp
+    studies/io/gnuplot_script_test.cpp
+    studies/io/input_error_test.cpp
+    studies/io/input_files_test.cpp
+    studies/io/json_fwd_test.cpp
+    studies/io/json_test.cpp
+    studies/io/key_table_test.cpp
+    studies/io/output_directory_test.cpp
     studies/io/output_lock_test.cpp
     studies/io/parameter_file_test.cpp
+    studies/io/parameter_json_test.cpp
+    studies/io/report_page_assets_test.cpp
     studies/io/report_page_test.cpp
+    studies/io/results_index_test.cpp
+    studies/io/section_fields_test.cpp
+    studies/io/setting_fields_test.cpp
+    studies/io/stop_request_test.cpp
     studies/io/summary_file_test.cpp
+    studies/io/surface_output_test.cpp
     studies/io/text_test.cpp
-    studies/io/uncertain_inputs_reader_test.cpp)
+    studies/io/toml_fields_test.cpp
+    studies/io/toml_file_test.cpp
+    studies/io/uncertain_inputs_reader_test.cpp
+    studies/io/version_test.cpp)
+# version_test compares studies/io/version.hpp with the project version.
+target_compile_definitions(studies_io_tests PRIVATE CLUTCHOPT_PROJECT_VERSION="${PROJECT_VERSION}")
 
 # The section kinds (studies/kinds/), one test file per kind.
 clutchopt_add_study_test_executable(studies_kinds_tests

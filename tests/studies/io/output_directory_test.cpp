@@ -1,0 +1,187 @@
+// studies/io/output_directory.hpp in a unique temporary folder: files go into the marked
+// staging folder `.NAME.partial-PID` and reach the target only at Commit(); a destroyed
+// object leaves no staging folder and the previous results as they were; a clutchopt output
+// is replaced, a foreign folder, a file and a symbolic link are refused before anything is
+// written; an input inside the target is refused; a stale staging folder of an ended process
+// is removed; SkipPlots writes the note instead of a plot; CheckPlainFolderName's rules.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "studies/io/input_error.hpp"
+#include "studies/io/input_files.hpp"
+#include "studies/io/json.hpp"
+#include "studies/io/output_directory.hpp"
+#include "studies/io/version.hpp"
+#include "tests/support/temporary_directory.hpp"
+
+namespace studies_output_directory_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
+
+using namespace clutchopt;
+using clutchopt::testing::TemporaryDirectory;
+namespace fs = std::filesystem;
+
+std::string OutputFileText(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void WriteOutputFile(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
+
+template <class Make>
+std::string OutputErrorOf(Make&& make) {
+  try {
+    make();
+  } catch (const InputError& error) {
+    return error.what();
+  }
+  return "";
+}
+
+TEST_CASE("OutputDirectory stages files and commits them with the marker", "[output_directory]") {
+  const TemporaryDirectory folder("output_directory");
+  const fs::path target = folder / "run";
+  const fs::path staging = folder / (".run.partial-" + std::to_string(::getpid()));
+  {
+    OutputDirectory out(target, "clutchopt test");
+    CHECK(out.staging() == staging);
+    CHECK(fs::is_directory(staging));
+    out.Write("sub/data.csv", "a_m\n1\n");
+    CHECK(OutputFileText(staging / "sub/data.csv") == "a_m\n1\n");
+    CHECK_FALSE(fs::exists(target));  // nothing reaches the target before Commit
+    CHECK(fs::exists(OutputLockPath(target)));
+    out.Commit();
+    CHECK_FALSE(fs::exists(staging));
+  }
+  CHECK(OutputFileText(target / "sub/data.csv") == "a_m\n1\n");
+  CHECK(IsClutchoptOutput(target));
+  const Json marker = Json::parse(OutputFileText(target / kOutputMarkerName));
+  CHECK(marker["tool"] == "clutchopt");
+  CHECK(marker["version"] == kVersion);
+  CHECK(marker["written_by"] == "clutchopt test");
+  CHECK_FALSE(fs::exists(OutputLockPath(target)));  // released with the object
+}
+
+TEST_CASE("OutputDirectory without Commit leaves the previous results and no staging folder", "[output_directory]") {
+  const TemporaryDirectory folder("output_directory");
+  const fs::path target = folder / "run";
+  {
+    OutputDirectory first(target);
+    first.Write("value.txt", "old\n");
+    first.Commit();
+  }
+  fs::path staging;
+  {
+    OutputDirectory second(target);
+    staging = second.staging();
+    second.Write("value.txt", "new\n");
+  }  // an error or a stop before Commit
+  CHECK_FALSE(fs::exists(staging));
+  CHECK(OutputFileText(target / "value.txt") == "old\n");
+  {
+    OutputDirectory third(target);  // a clutchopt output is replaced as a whole
+    third.Write("other.txt", "x");
+    third.Commit();
+  }
+  CHECK_FALSE(fs::exists(target / "value.txt"));
+  CHECK(OutputFileText(target / "other.txt") == "x");
+  std::size_t entries = 0;  // the parent holds the target alone: no .old- or .partial- folder
+  for (const auto& entry : fs::directory_iterator(folder.path())) entries += entry.path().filename() == "run" ? 0 : 1;
+  CHECK(entries == 0);
+}
+
+TEST_CASE("OutputDirectory refuses targets that are not clutchopt's", "[output_directory]") {
+  const TemporaryDirectory folder("output_directory");
+  const std::string rule = "; clutchopt replaces only folders it wrote (marked with .clutchopt-output) or empty folders: "
+                           "choose another output folder or remove it yourself";
+  const fs::path foreign = folder / "foreign";
+  fs::create_directory(foreign);
+  WriteOutputFile(foreign / "thesis.tex", "mine");
+  CHECK(OutputErrorOf([&] { OutputDirectory out(foreign); }) ==
+        "output folder '" + foreign.string() + "': exists, is not empty and was not written by clutchopt (no .clutchopt-output)" + rule);
+  CHECK(OutputFileText(foreign / "thesis.tex") == "mine");
+  const fs::path file = folder / "file";
+  WriteOutputFile(file, "x");
+  CHECK(OutputErrorOf([&] { OutputDirectory out(file); }) == "output folder '" + file.string() + "': exists and is a file" + rule);
+  const fs::path link = folder / "link";
+  fs::create_directory_symlink(foreign, link);
+  CHECK(OutputErrorOf([&] { OutputDirectory out(link); }) ==
+        "output folder '" + link.string() + "': exists and is a symbolic link" + rule);
+  // An empty folder is accepted.
+  fs::create_directory(folder / "empty");
+  CHECK(OutputErrorOf([&] { OutputDirectory out(folder / "empty"); }).empty());
+  // Nothing was staged beside the refused targets.
+  for (const auto& entry : fs::directory_iterator(folder.path())) CHECK(entry.path().filename().string().find(".partial-") == std::string::npos);
+}
+
+TEST_CASE("OutputDirectory refuses a target that holds an input", "[output_directory]") {
+  const TemporaryDirectory folder("output_directory");
+  const fs::path target = folder / "fits";
+  {
+    OutputDirectory out(target);
+    out.Write("summary.json", "{}\n");
+    out.Commit();
+  }
+  const fs::path input = target / "summary.json";
+  const std::string message = OutputErrorOf([&] { OutputDirectory out(target, "clutchopt", {input}); });
+  CHECK(message.starts_with("output folder '" + target.string() + "': holds the input '" + input.string() +
+                            "', which replacing the folder would delete"));
+  // A file recorded as read (input_files.hpp), named in another file, is refused too, and named.
+  const InputFileLog log;
+  RecordInputFile(input, "params.toml:3: diaphragm_fit");
+  const std::string recorded = OutputErrorOf([&] { OutputDirectory out(target); });
+  CHECK(recorded.find("(named by params.toml:3: diaphragm_fit)") != std::string::npos);
+  CHECK(OutputFileText(input) == "{}\n");
+}
+
+TEST_CASE("OutputDirectory removes a marked staging folder of an ended process only", "[output_directory]") {
+  const TemporaryDirectory folder("output_directory");
+  // PID 4194304 + 1 is above Linux's largest PID: no such process can be alive.
+  const fs::path stale = folder / ".run.partial-4194305";
+  fs::create_directory(stale);
+  WriteOutputFile(stale / kOutputMarkerName, "{}");
+  const fs::path unmarked = folder / ".run.old-4194306";
+  fs::create_directory(unmarked);
+  WriteOutputFile(unmarked / "data", "keep");
+  { OutputDirectory out(folder / "run"); }
+  CHECK_FALSE(fs::exists(stale));
+  CHECK(OutputFileText(unmarked / "data") == "keep");  // no marker: never removed
+}
+
+TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", "[output_directory]") {
+  const TemporaryDirectory folder("output_directory");
+  OutputDirectory out(folder / "run");
+  out.Write("plots/force.gp", "plot x\n");
+  out.SkipPlots("no case of the section is done");
+  out.RunGnuplot("plots/force.gp");
+  CHECK(out.TakePlotNotes() == std::vector<std::string>{"plots/force.no-plot.txt"});
+  CHECK(out.TakePlotNotes().empty());
+  CHECK(OutputFileText(out.File("plots/force.no-plot.txt")) ==
+        "No plot: no case of the section is done. The script force.gp is kept: `gnuplot force.gp` in this folder draws it "
+        "once its data has points.\n");
+  CHECK_FALSE(fs::exists(out.File("plots/force.png")));
+}
+
+TEST_CASE("CheckPlainFolderName accepts one plain path component", "[output_directory]") {
+  CHECK(OutputErrorOf([] { CheckPlainFolderName("sizing_fitted", "study.toml:3: name"); }).empty());
+  const std::string allowed = "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
+                              "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite or REPORT.md)";
+  CHECK(OutputErrorOf([] { CheckPlainFolderName("a/b", "study.toml:3: name"); }) ==
+        "study.toml:3: name: 'a/b' contains a path separator" + allowed);
+  CHECK(OutputErrorOf([] { CheckPlainFolderName(".hidden", "w"); }) == "w: '.hidden' starts with '.'" + allowed);
+  CHECK(OutputErrorOf([] { CheckPlainFolderName("", "w"); }) == "w: '' is empty" + allowed);
+  CHECK(OutputErrorOf([] { CheckPlainFolderName(std::string(201, 'a'), "w"); }).find("is longer than 200 bytes") != std::string::npos);
+  CHECK(OutputErrorOf([] { CheckPlainFolderName("cases.sqlite", "w"); }) ==
+        "w: 'cases.sqlite' is the name of a file the study writes at the top of its folder" + allowed);
+  CHECK(OutputErrorOf([] { CheckPlainFolderName("a\tb", "w"); }) == "w: 'a\\x09b' contains a control character" + allowed);
+  CHECK(OutputErrorOf([] { CheckPlainFolderName("caf\xE9", "w"); }) == "w: 'caf\\xE9' is not valid UTF-8" + allowed);
+}
+
+}  // namespace studies_output_directory_test
