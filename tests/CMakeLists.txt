@@ -230,13 +230,21 @@ clutchopt_add_study_test_executable(studies_kinds_tests
     studies/kinds/surface_section_test.cpp
     studies/kinds/upshift_section_test.cpp)
 
-# The engine (studies/engine/): in process with the test kind linked in (its registration
-# must not reach the other study tests), and kill -9 / SIGTERM / --resume through the
-# test-kind executable.
+# The engine (studies/engine/): one test file per module (the case store, the study
+# database, the threads, progress, the hash), in process with the test kind linked in (its
+# registration must not reach the other study tests), and kill -9 / SIGTERM / --resume
+# through the test-kind executable.
 clutchopt_add_study_test_executable(studies_engine_tests
   SOURCES
     studies/engine/case_engine_cli_test.cpp
     studies/engine/case_engine_test.cpp
+    studies/engine/case_records_test.cpp
+    studies/engine/case_section_test.cpp
+    studies/engine/case_store_test.cpp
+    studies/engine/fnv_hash_test.cpp
+    studies/engine/local_evaluation_test.cpp
+    studies/engine/progress_test.cpp
+    studies/engine/study_database_test.cpp
   LIBRARIES clutchopt_engine_test_kind)
 
 # COST: ctest -j starts the tests that take longest first (a clean clone has no timings
