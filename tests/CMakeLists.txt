@@ -178,16 +178,40 @@ clutchopt_add_study_test_executable(studies_cli_tests
     studies/cli/commands_end_to_end_test.cpp
     studies/cli/commands_test.cpp)
 
-# The readers and writers (studies/io/): parameter files, summaries, text, output locks,
-# the report page's sampling, escaping and CSV reading.
+# The readers and writers (studies/io/), one test file per module: parameter files, TOML
+# fields and settings, summaries, text, CSV, output folders and locks, the report page.
 clutchopt_add_study_test_executable(studies_io_tests
   SOURCES
+    studies/io/case_outputs_reader_test.cpp
+    studies/io/csv_table_test.cpp
+    studies/io/decimal_number_test.cpp
+    studies/io/design_point_test.cpp
+    studies/io/diaphragm_fit_test.cpp
+    studies/io/gnuplot_script_test.cpp
+    studies/io/input_error_test.cpp
+    studies/io/input_files_test.cpp
+    studies/io/json_fwd_test.cpp
+    studies/io/json_test.cpp
+    studies/io/key_table_test.cpp
+    studies/io/output_directory_test.cpp
     studies/io/output_lock_test.cpp
     studies/io/parameter_file_test.cpp
+    studies/io/parameter_json_test.cpp
+    studies/io/report_page_assets_test.cpp
     studies/io/report_page_test.cpp
+    studies/io/results_index_test.cpp
+    studies/io/section_fields_test.cpp
+    studies/io/setting_fields_test.cpp
+    studies/io/stop_request_test.cpp
     studies/io/summary_file_test.cpp
+    studies/io/surface_output_test.cpp
     studies/io/text_test.cpp
-    studies/io/uncertain_inputs_reader_test.cpp)
+    studies/io/toml_fields_test.cpp
+    studies/io/toml_file_test.cpp
+    studies/io/uncertain_inputs_reader_test.cpp
+    studies/io/version_test.cpp)
+# version_test compares studies/io/version.hpp with the project version.
+target_compile_definitions(studies_io_tests PRIVATE CLUTCHOPT_PROJECT_VERSION="${PROJECT_VERSION}")
 
 # The section kinds (studies/kinds/), one test file per kind.
 clutchopt_add_study_test_executable(studies_kinds_tests
@@ -207,13 +231,21 @@ clutchopt_add_study_test_executable(studies_kinds_tests
     studies/kinds/surface_section_test.cpp
     studies/kinds/upshift_section_test.cpp)
 
-# The engine (studies/engine/): in process with the test kind linked in (its registration
-# must not reach the other study tests), and kill -9 / SIGTERM / --resume through the
-# test-kind executable.
+# The engine (studies/engine/): one test file per module (the case store, the study
+# database, the threads, progress, the hash), in process with the test kind linked in (its
+# registration must not reach the other study tests), and kill -9 / SIGTERM / --resume
+# through the test-kind executable.
 clutchopt_add_study_test_executable(studies_engine_tests
   SOURCES
     studies/engine/case_engine_cli_test.cpp
     studies/engine/case_engine_test.cpp
+    studies/engine/case_records_test.cpp
+    studies/engine/case_section_test.cpp
+    studies/engine/case_store_test.cpp
+    studies/engine/fnv_hash_test.cpp
+    studies/engine/local_evaluation_test.cpp
+    studies/engine/progress_test.cpp
+    studies/engine/study_database_test.cpp
   LIBRARIES clutchopt_engine_test_kind)
 
 # COST: ctest -j starts the tests that take longest first (a clean clone has no timings
