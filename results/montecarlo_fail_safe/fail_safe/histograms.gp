@@ -11,16 +11,16 @@ set multiplot layout 3,3 rowsfirst title "Problem 1 optimum, fitted downward dia
 unset arrow
 set arrow from 0, graph 0 to 0, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
 set arrow from 50, graph 0 to 50, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 49.017197728765154, graph 0 to 49.017197728765154, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 49.017197728764017, graph 0 to 49.017197728764017, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "min_fail_safe_margin_N"
 plot 'histograms.csv' skip 1 using ($1 == 0 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 1.9355382173297924, graph 0 to 1.9355382173297924, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 1.9355382173297919, graph 0 to 1.9355382173297919, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "peak_motor_current_engaging_A"
 plot 'histograms.csv' skip 1 using ($1 == 1 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
-set arrow from 0.25355550647020281, graph 0 to 0.25355550647020281, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.25355550647020275, graph 0 to 0.25355550647020275, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "peak_motor_torque_engaging_Nm"
 plot 'histograms.csv' skip 1 using ($1 == 2 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
@@ -35,12 +35,12 @@ set xlabel "motor_angle_at_target_rad"
 plot 'histograms.csv' skip 1 using ($1 == 4 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 0.44, graph 0 to 0.44, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 0.43619727169701705, graph 0 to 0.43619727169701705, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.43619727196832009, graph 0 to 0.43619727196832009, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.t90_s"
 plot 'histograms.csv' skip 1 using ($1 == 5 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 7.026715366051123, graph 0 to 7.026715366051123, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 7.0267153660548427, graph 0 to 7.0267153660548427, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.peak_current_A"
 plot 'histograms.csv' skip 1 using ($1 == 6 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset multiplot
@@ -53,16 +53,16 @@ set multiplot layout 3,3 rowsfirst title "Problem 1 optimum, fitted downward dia
 unset arrow
 set arrow from 0, graph 0 to 0, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
 set arrow from 50, graph 0 to 50, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 49.017197728765154, graph 0 to 49.017197728765154, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 49.017197728764017, graph 0 to 49.017197728764017, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "min_fail_safe_margin_N"
 plot 'histograms.csv' skip 1 using ($1 == 0 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 1.9355382173297924, graph 0 to 1.9355382173297924, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 1.9355382173297919, graph 0 to 1.9355382173297919, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "peak_motor_current_engaging_A"
 plot 'histograms.csv' skip 1 using ($1 == 1 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
-set arrow from 0.25355550647020281, graph 0 to 0.25355550647020281, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.25355550647020275, graph 0 to 0.25355550647020275, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "peak_motor_torque_engaging_Nm"
 plot 'histograms.csv' skip 1 using ($1 == 2 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
@@ -77,12 +77,12 @@ set xlabel "motor_angle_at_target_rad"
 plot 'histograms.csv' skip 1 using ($1 == 4 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 0.44, graph 0 to 0.44, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 0.43619727169701705, graph 0 to 0.43619727169701705, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 0.43619727196832009, graph 0 to 0.43619727196832009, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.t90_s"
 plot 'histograms.csv' skip 1 using ($1 == 5 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset arrow
 set arrow from 8, graph 0 to 8, graph 1 nohead front dt 2 lw 2 lc rgb '#d62728'
-set arrow from 7.026715366051123, graph 0 to 7.026715366051123, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
+set arrow from 7.0267153660548427, graph 0 to 7.0267153660548427, graph 1 nohead front dt 3 lw 2 lc rgb '#2ca02c'
 set xlabel "step.peak_current_A"
 plot 'histograms.csv' skip 1 using ($1 == 6 ? $4 : 1/0):7:($5 - $3) with boxes fs solid 0.5 lc rgb '#1f77b4' notitle
 unset multiplot

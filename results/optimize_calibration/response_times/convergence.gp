@@ -9,7 +9,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [1]" noenhanced
-set yrange [0.031323458183797448:6.6803315170165325]
+set yrange [0.031323453881481562:6.6803315170165325]
 plot "history_ipopt.csv" using 2:5 with steps lw 2 title "ipopt best feasible", "history_ipopt.csv" using 2:3 with points pt 7 ps 0.3 title "ipopt evaluations", \
      "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations"
 set yrange [*:*]
@@ -28,7 +28,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [1]" noenhanced
-set yrange [0.031323458183797448:6.6803315170165325]
+set yrange [0.031323453881481562:6.6803315170165325]
 plot "history_ipopt.csv" using 2:5 with steps lw 2 title "ipopt best feasible", "history_ipopt.csv" using 2:3 with points pt 7 ps 0.3 title "ipopt evaluations", \
      "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations"
 set yrange [*:*]

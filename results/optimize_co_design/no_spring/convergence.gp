@@ -9,7 +9,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [W]" noenhanced
-set yrange [35.99682279932717:80.333136653317482]
+set yrange [35.996822806091714:80.333136653924726]
 plot "history_ipopt.csv" using 2:5 with steps lw 2 title "ipopt best feasible", "history_ipopt.csv" using 2:3 with points pt 7 ps 0.3 title "ipopt evaluations", \
      "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations"
 set yrange [*:*]
@@ -28,7 +28,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [W]" noenhanced
-set yrange [35.99682279932717:80.333136653317482]
+set yrange [35.996822806091714:80.333136653924726]
 plot "history_ipopt.csv" using 2:5 with steps lw 2 title "ipopt best feasible", "history_ipopt.csv" using 2:3 with points pt 7 ps 0.3 title "ipopt evaluations", \
      "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations"
 set yrange [*:*]

@@ -9,7 +9,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [W]" noenhanced
-set yrange [34.098159726561661:80.337841144427571]
+set yrange [34.098159298917196:80.337841202079375]
 plot "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations", \
      "history_ipopt.csv" using 2:5 with steps lw 2 title "ipopt best feasible", "history_ipopt.csv" using 2:3 with points pt 7 ps 0.3 title "ipopt evaluations"
 set yrange [*:*]
@@ -28,7 +28,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [W]" noenhanced
-set yrange [34.098159726561661:80.337841144427571]
+set yrange [34.098159298917196:80.337841202079375]
 plot "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations", \
      "history_ipopt.csv" using 2:5 with steps lw 2 title "ipopt best feasible", "history_ipopt.csv" using 2:3 with points pt 7 ps 0.3 title "ipopt evaluations"
 set yrange [*:*]

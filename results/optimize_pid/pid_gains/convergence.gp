@@ -9,7 +9,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [s^2]" noenhanced
-set yrange [0.10039155099199762:0.14789958812455642]
+set yrange [0.10039154301985419:0.14789958812455639]
 plot "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations", \
      "history_cobyla.csv" using 2:5 with steps lw 2 title "cobyla best feasible", "history_cobyla.csv" using 2:3 with points pt 7 ps 0.3 title "cobyla evaluations"
 set yrange [*:*]
@@ -28,7 +28,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [s^2]" noenhanced
-set yrange [0.10039155099199762:0.14789958812455642]
+set yrange [0.10039154301985419:0.14789958812455639]
 plot "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations", \
      "history_cobyla.csv" using 2:5 with steps lw 2 title "cobyla best feasible", "history_cobyla.csv" using 2:3 with points pt 7 ps 0.3 title "cobyla evaluations"
 set yrange [*:*]

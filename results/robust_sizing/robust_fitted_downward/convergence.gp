@@ -9,7 +9,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [Nm]" noenhanced
-set yrange [0.24904901491603409:0.55854624250310692]
+set yrange [0.2488405760846335:0.55829170161287134]
 plot "history_ipopt.csv" using 2:5 with steps lw 2 title "ipopt best feasible", "history_ipopt.csv" using 2:3 with points pt 7 ps 0.3 title "ipopt evaluations", \
      "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations"
 set yrange [*:*]
@@ -28,7 +28,7 @@ set logscale x
 set grid
 set key top right noenhanced
 set ylabel "objective [Nm]" noenhanced
-set yrange [0.24904901491603409:0.55854624250310692]
+set yrange [0.2488405760846335:0.55829170161287134]
 plot "history_ipopt.csv" using 2:5 with steps lw 2 title "ipopt best feasible", "history_ipopt.csv" using 2:3 with points pt 7 ps 0.3 title "ipopt evaluations", \
      "history_slsqp.csv" using 2:5 with steps lw 2 title "slsqp best feasible", "history_slsqp.csv" using 2:3 with points pt 7 ps 0.3 title "slsqp evaluations"
 set yrange [*:*]
