@@ -245,6 +245,7 @@ clutchopt_add_study_test_executable(studies_engine_tests
     studies/engine/fnv_hash_test.cpp
     studies/engine/local_evaluation_test.cpp
     studies/engine/progress_test.cpp
+    studies/engine/record_stream_test.cpp
     studies/engine/study_database_test.cpp
   LIBRARIES clutchopt_engine_test_kind)
 

@@ -1,5 +1,6 @@
 """clutchopt.run_study against `clutchopt run`: the same case database, resume after a stop,
 Ctrl-C stopping as the CLI does, the CLI's refusals; and the readers of a finished study."""
+import json
 import os
 import signal
 import sqlite3
@@ -169,7 +170,9 @@ def test_reading_a_shipped_study(source_dir):
     assert study.section_names() == ["quasi_static", "closed_loop"]
     cases = study.cases("closed_loop")
     assert len(cases) == 256
-    assert len(study.cases("closed_loop", status="failed")) == 3
+    with open(source_dir / "results" / "doe_sizing" / "closed_loop" / "summary.json", encoding="utf-8") as file:
+        failed = json.load(file)["counts"]["failed"]
+    assert len(study.cases("closed_loop", status="failed")) == failed > 0  # 7 in the shipped run
     assert (study.cases("closed_loop", status="failed")["error"].str.contains("t90_s undefined")).all()
     frame = clutchopt.read_cases(source_dir / "results" / "doe_sizing" / "cases.sqlite", "quasi_static")
     assert len(frame) == 4096

@@ -161,7 +161,9 @@ TEST_CASE("montecarlo: above the cases.csv limit the products are the same and c
 TEST_CASE("montecarlo: the design comes from an optimisation's summary", "[montecarlo]") {
   const std::string summary = std::string(CLUTCHOPT_SOURCE_DIR) + "/results/optimize_sizing/summary.json";
   const MonteCarloSpec spec = Read(kLinear + "design_from = { summary = \"" + summary + "\", section = \"sizing_downward\" }\n");
-  CHECK(spec.design.params.spring.preload == Approx(1606.468757053524).epsilon(1e-14));
+  // Ipopt's optimum in the committed results (SLSQP's differs by 8e-9 relative, so 1e-12 tells
+  // them apart; a regeneration of results/ moves it at rounding level only).
+  CHECK(spec.design.params.spring.preload == Approx(1606.4687570535443).epsilon(1e-12));
   REQUIRE(spec.design.values.size() == 6);
   // Several optimize sections and none named: refused.
   CHECK_THROWS_WITH(Read(kLinear + "design_from = { summary = \"" + summary + "\" }\n"), Catch::Contains("several optimize sections"));
