@@ -7,7 +7,7 @@
 
 #include "model/format_number.hpp"
 #include "model/quasi_static.hpp"
-#include "optimize/name_list.hpp"
+#include "model/plain_text.hpp"  // JoinNames
 #include "optimize/pid_tuning.hpp"
 #include "optimize/quasi_static_design.hpp"
 #include "simulate/adaptive.hpp"
@@ -67,7 +67,7 @@ const CaseOutput* CaseOutputSpec::Find(const std::string& name) const {
 std::string CaseOutputSpec::NameList() const {
   std::vector<std::string> names;
   for (const auto& o : outputs) names.push_back(o.name);
-  return optimize::JoinNames(names);
+  return JoinNames(names);
 }
 
 double CaseOutputWork(const CaseOutputSpec& spec) {

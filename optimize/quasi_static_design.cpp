@@ -10,7 +10,7 @@
 #include <boost/math/tools/minima.hpp>
 
 #include "optimize/jet_evaluation.hpp"
-#include "optimize/name_list.hpp"
+#include "model/plain_text.hpp"  // JoinNames
 
 namespace clutchopt::optimize {
 namespace {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "optimize/name_list.hpp"
+#include "model/plain_text.hpp"  // JoinNames
 
 namespace clutchopt::optimize {
 

@@ -44,6 +44,7 @@ clutchopt_add_test_executable(model_tests
     model/format_number_test.cpp
     model/lever_test.cpp
     model/parameter_lookup_test.cpp
+    model/plain_text_test.cpp
     model/quasi_static_test.cpp
     model/spring_test.cpp
     model/upshift_test.cpp

@@ -13,11 +13,8 @@
 
 namespace clutchopt::section_fields {
 
-inline std::string Join(const std::vector<std::string>& names) {
-  std::string list;
-  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  return list;
-}
+/// "a, b, c" (model/plain_text.hpp's JoinNames, under the name the key readers use).
+inline std::string Join(const std::vector<std::string>& names) { return JoinNames(names); }
 
 inline bool Contains(const std::vector<std::string>& names, const std::string& name) {
   return std::find(names.begin(), names.end(), name) != names.end();

@@ -10,15 +10,9 @@
 #include <vector>
 
 #include "model/format_number.hpp"  // FormatNumber: the text of a double, shared with analysis/
+#include "model/plain_text.hpp"     // Trim, JoinNames: shared with fit/ and optimize/
 
 namespace clutchopt {
-
-inline std::string Trim(const std::string& s) {
-  const auto begin = s.find_first_not_of(" \t\r\n");
-  if (begin == std::string::npos) return "";
-  const auto end = s.find_last_not_of(" \t\r\n");
-  return s.substr(begin, end - begin + 1);
-}
 
 /// `text` as one CSV field (RFC 4180): as it is when it holds no comma, double quote or line
 /// break, else in double quotes with each quote doubled. Names such as "upward, with spring"

@@ -22,12 +22,6 @@ namespace clutchopt {
 using namespace clutchopt::optimize;
 
 
-std::string JoinNames(const std::vector<std::string>& names) {
-  std::string text;
-  for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
-  return text;
-}
-
 void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_step_s, double sample_interval_s) {
   auto where = [&](const char* key) {
     return c.Where(c.table.get(key) ? c.table.get(key) : c.table.get("duration_s")) + c.Field(key);

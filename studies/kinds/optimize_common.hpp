@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "model/plain_text.hpp"  // JoinNames, used by every optimize kind
 #include "optimize/gradient_check.hpp"
 #include "optimize/solver.hpp"
 #include "studies/io/input_error.hpp"
@@ -29,7 +30,6 @@ struct TomlContext;  // studies/io/toml_fields.hpp
 inline constexpr double kClosedLoopGradientCheckNoise = 2e-8;
 
 
-std::string JoinNames(const std::vector<std::string>& names);
 /// A unit as a CSV column suffix ("N*m" → "N_m"; empty → "1").
 std::string ColumnUnit(std::string unit);
 /// Percentage change from before to after ("" when before = 0).
