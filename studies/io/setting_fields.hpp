@@ -247,9 +247,14 @@ void CheckOptionSetting(FieldList&& fields, const char* key, double value, const
 }
 
 /// A model parameter's entry (model/field_info.hpp) as a setting of a table of model fields:
-/// its name, its unit ("1", dimensionless, shows none), its closed range [SI].
+/// its name, its unit ("1", dimensionless, shows none), its closed range [SI], its
+/// description (for the docs' key tables).
 inline SettingInfo ModelFieldSetting(const FieldInfo& info) {
-  return SettingInfo{info.name, std::string(info.unit) == "1" ? "" : info.unit, info.lower, info.upper};
+  return SettingInfo{.key = info.name,
+                     .unit = std::string(info.unit) == "1" ? "" : info.unit,
+                     .lower = info.lower,
+                     .upper = info.upper,
+                     .description = info.description};
 }
 
 /// The range of a model parameter (its FieldInfo: closed, SI) in the unit a study file or a

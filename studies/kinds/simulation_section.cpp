@@ -1,5 +1,6 @@
 #include "studies/kinds/simulation_section.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <chrono>
 #include <cmath>
@@ -12,6 +13,7 @@
 #include "simulate/metrics.hpp"
 #include "simulate/work_estimate.hpp"
 #include "studies/io/gnuplot_script.hpp"
+#include "studies/io/key_table.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
@@ -19,13 +21,6 @@
 
 namespace clutchopt {
 namespace {
-
-FrictionLaw ParseFrictionLaw(const std::string& name) {
-  if (name == "smooth") return FrictionLaw::smooth;
-  if (name == "stick-slip") return FrictionLaw::stick_slip;
-  if (name == "frictionless") return FrictionLaw::frictionless;
-  throw std::invalid_argument("expected smooth, stick-slip or frictionless");
-}
 
 const char* ActuatorKindName(ActuatorKind kind) { return kind == ActuatorKind::existing ? "existing" : "force-aided"; }
 
@@ -47,6 +42,12 @@ void ReadModelTable(const TomlContext& parent, const std::string& key, Struct& t
   ReadSettings(TomlContext{*table, parent.file, parent.Field(key)}, target, fields);
 }
 
+// The keys of one event of `steps` and `disturbances`, declared once.
+constexpr auto kScheduleEventFields = [](ScheduleEvent& event, auto&& visit) {
+  visit(event.time_s, SettingInfo{.key = "time_s", .unit = "s", .presence = Presence::required, .description = "when, within the duration"});
+  visit(event.value, SettingInfo{.key = "value", .presence = Presence::required, .description = "the new value, in the set point's SI unit (disturbances: N)"});
+};
+
 std::vector<ScheduleEvent> ReadSchedule(const TomlContext& context, const std::string& key) {
   std::vector<ScheduleEvent> events;
   const toml::node* node = context.table.get(key);
@@ -59,9 +60,9 @@ std::vector<ScheduleEvent> ReadSchedule(const TomlContext& context, const std::s
     const toml::table* table = element.as_table();
     const std::string path = context.Field(key) + "[" + std::to_string(index) + "]";
     if (!table) throw InputError(context.Where(&element) + path + ": expected { time_s = ..., value = ... }");
-    const TomlContext item{*table, context.file, path};
-    item.CheckKeys({"time_s", "value"});
-    events.push_back({item.RequireNumber("time_s"), item.RequireNumber("value")});
+    ScheduleEvent event{};
+    ReadSettings(TomlContext{*table, context.file, path}, event, kScheduleEventFields);
+    events.push_back(event);
   }
   return events;
 }
@@ -126,64 +127,99 @@ std::string SafeLabel(const std::string& label) {
 // trajectory_<label>.csv of a variant (summary.json names it).
 std::string TrajectoryFileName(const SimulationVariant& variant) { return "trajectory_" + SafeLabel(variant.label) + ".csv"; }
 
-}  // namespace
 
-// The numeric settings of a [[simulation]] section: key, unit, range (studies/io/setting_fields.hpp);
-// the defaults are the member initialisers of Scenario, SimulationSpec and AdaptiveOptions.
-// Cross-field rules stay after the reading: sample_interval_s <= duration_s and event times
-// within the duration (CheckScenario), the sample and RK4 step counts (CheckSimulationBounds).
+constexpr const char* kSimulationSetpointNames[] = {"motor_angle_rad", "normal_force_N", "piston_travel_m"};  // SetpointKind's order
+constexpr const char* kSimulationIntegratorNames[] = {"cvode", "rk4"};
+constexpr const char* kSimulationFrictionLawNames[] = {"smooth", "stick-slip", "frictionless"};  // FrictionLaw's order
+constexpr const char* kSimulationSaturationNames[] = {"smooth", "exact"};                         // SaturationModel's order
+constexpr const char* kSimulationActuatorNames[] = {"force-aided", "existing"};                    // ActuatorKind's order
+constexpr const char* kSimulationDiaphragmNames[] = {"upward", "downward"};
+
+// The keys of a [[simulation]] section, declared once (studies/io/setting_fields.hpp); the
+// defaults are the member initialisers of Scenario, SimulationSpec and AdaptiveOptions. The
+// tables controller, friction and end_stops hold model fields (their entries: the model's
+// VisitFields). Rules between keys stay after the reading: sample_interval_s <= duration_s
+// and event times within the duration (CheckScenario), lower_motor_angle <
+// upper_motor_angle, labels used once, what the existing actuator cannot take, the sample
+// and RK4 step counts (CheckSimulationBounds).
 constexpr auto kSimulationFields = [](SimulationSpec& spec, auto&& visit) {
   Scenario& s = spec.scenario;
-  visit(s.duration_s, SettingInfo{"duration_s", "s", 0.0, kMaxScenarioDuration_s, true});
-  visit(s.sample_interval_s, SettingInfo{"sample_interval_s", "s", 0.0, kMaxScenarioDuration_s, true});
+  ReadBySection by_section;
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  visit(s.duration_s, SettingInfo{.key = "duration_s", .unit = "s", .lower = 0.0, .upper = kMaxScenarioDuration_s, .open_lower = true,
+                                  .description = "simulated time"});
+  visit(s.sample_interval_s, SettingInfo{.key = "sample_interval_s", .unit = "s", .lower = 0.0, .upper = kMaxScenarioDuration_s,
+                                         .open_lower = true, .description = "trajectory sampling, at most duration_s"});
+  visit(s.setpoint_kind, SettingInfo{.key = "setpoint", .values = kSimulationSetpointNames, .description = "what the set point gives"});
   // In the set point's SI unit (rad, N or m, from `setpoint`); wide: any value the
   // schedule could hold.
-  visit(s.initial_setpoint, SettingInfo{"initial_setpoint", "", -1e5, 1e5});
-  visit(s.initial_disturbance_N, SettingInfo{"initial_disturbance_N", "N", -1e5, 1e5});
-  visit(s.initial_motor_angle_rad, SettingInfo{"initial_motor_angle_rad", "rad", -1e3, 1e3});
-  visit(spec.step_s, SettingInfo{"step_s", "s", 1e-8, 1e-3});
-  visit(spec.adaptive.relative_tolerance, SettingInfo{"relative_tolerance", "", 1e-14, 1e-2});
-  visit(spec.adaptive.absolute_tolerance, SettingInfo{"absolute_tolerance", "", 1e-16, 1.0});
+  visit(s.initial_setpoint, SettingInfo{.key = "initial_setpoint", .lower = -1e5, .upper = 1e5,
+                                        .description = "set point before the first step, in its SI unit"});
+  visit(by_section, SettingInfo{.key = "steps", .type = "array of tables", .description = "set-point changes (`steps[].` below)"});
+  visit(s.initial_disturbance_N, SettingInfo{.key = "initial_disturbance_N", .unit = "N", .lower = -1e5, .upper = 1e5,
+                                             .description = "disturbance force at the piston before the first change, + engaging"});
+  visit(by_section, SettingInfo{.key = "disturbances", .type = "array of tables",
+                                .description = "disturbance changes, N at the piston, + engaging (`steps[].`'s keys)"});
+  visit(s.initial_motor_angle_rad, SettingInfo{.key = "initial_motor_angle_rad", .unit = "rad", .lower = -1e3, .upper = 1e3,
+                                               .description = "start at rest at this motor angle"});
+  visit(spec.integrator, SettingInfo{.key = "integrator", .values = kSimulationIntegratorNames, .description = "adaptive CVODE or fixed-step RK4"});
+  visit(spec.step_s, SettingInfo{.key = "step_s", .unit = "s", .lower = 1e-8, .upper = 1e-3, .description = "the RK4 step"});
+  visit(spec.adaptive.relative_tolerance, SettingInfo{.key = "relative_tolerance", .lower = 1e-14, .upper = 1e-2,
+                                                      .description = "CVODE's relative tolerance"});
+  visit(spec.adaptive.absolute_tolerance, SettingInfo{.key = "absolute_tolerance", .lower = 1e-16, .upper = 1.0,
+                                                      .description = "CVODE's absolute tolerance"});
+  visit(spec.friction_law, SettingInfo{.key = "friction_law", .values = kSimulationFrictionLawNames, .description = "the screw's friction law"});
+  visit(spec.saturation, SettingInfo{.key = "saturation", .values = kSimulationSaturationNames, .description = "the controller's saturations: C1 hinge or hard clamp"});
+  visit(by_section, SettingInfo{.key = "controller", .type = "table", .description = "controller fields (`controller.` below)"});
+  visit(by_section, SettingInfo{.key = "friction", .type = "table", .description = "friction fields (`friction.` below)"});
+  visit(by_section, SettingInfo{.key = "end_stops", .type = "table",
+                                .description = "end-stop fields (`end_stops.` below), lower_motor_angle < upper_motor_angle"});
+  visit(by_section, SettingInfo{.key = "variants", .type = "array of tables",
+                                .description = "non-empty; one run each on the same scenario (`variants[].` below); default one run"});
 };
+
+// The keys of one variant; its label defaults to "runN" (N its position), its friction
+// law to the section's.
+struct VariantSettings {
+  std::optional<std::string> label;
+  ActuatorKind actuator = ActuatorKind::force_aided;
+  std::optional<std::string> diaphragm;
+  bool without_spring = false;
+  std::optional<std::string> friction_law;
+};
+
+constexpr auto kVariantFields = [](VariantSettings& v, auto&& visit) {
+  visit(v.label, SettingInfo{.key = "label", .description = "legend and file name; default run1, run2, ..., used once"});
+  visit(v.actuator, SettingInfo{.key = "actuator", .values = kSimulationActuatorNames, .description = "the force-aided actuator or the existing one"});
+  visit(v.diaphragm, SettingInfo{.key = "diaphragm", .values = kSimulationDiaphragmNames, .description = "replaces the study's diaphragm"});
+  visit(v.without_spring, SettingInfo{.key = "without_spring", .description = "force-aided only: Fp = Ks = 0"});
+  visit(v.friction_law, SettingInfo{.key = "friction_law", .values = kSimulationFrictionLawNames,
+                                    .description = "replaces the section's; stick-slip not for the existing actuator"});
+};
+
+// The rows of a model struct's table for the key table.
+template <class Struct>
+std::vector<KeyRow> ModelTableKeyRows(const std::string& prefix) {
+  const auto fields = [](Struct& s, auto&& visit) {
+    VisitFields(s, [&](double& value, const FieldInfo& info) { visit(value, ModelFieldSetting(info)); });
+  };
+  return KeyRows<Struct>(fields, prefix);
+}
+
+}  // namespace
 
 SimulationSpec ReadSimulationSpec(const TomlContext& c) {
   SimulationSpec spec;
-  ReadSettings(c, spec, kSimulationFields,
-               {"name", "title", "setpoint", "steps", "disturbances", "integrator", "friction_law", "saturation",
-                "controller", "friction", "end_stops", "variants"});
-  spec.name = c.RequireString("name");
-  spec.title = c.String("title").value_or("");
+  ReadSettings(c, spec, kSimulationFields);
   Scenario& s = spec.scenario;
   s.name = spec.name;
-  if (const auto kind = c.String("setpoint")) {
-    try {
-      s.setpoint_kind = ParseSetpointKind(*kind);
-    } catch (const std::invalid_argument& error) {
-      throw InputError(c.Where(c.table.get("setpoint")) + c.Field("setpoint") + ": " + error.what());
-    }
-  }
   s.setpoints = ReadSchedule(c, "steps");
   s.disturbances = ReadSchedule(c, "disturbances");
   try {
     CheckScenario(s);
   } catch (const std::invalid_argument& error) {
     throw InputError(c.Where(nullptr) + c.path + "." + error.what());
-  }
-  spec.integrator = c.String("integrator").value_or("cvode");
-  if (spec.integrator != "cvode" && spec.integrator != "rk4")
-    throw InputError(c.Where(c.table.get("integrator")) + c.Field("integrator") + ": '" + spec.integrator +
-                     "' is not an integrator; expected cvode or rk4");
-  if (const auto law = c.String("friction_law")) {
-    try {
-      spec.friction_law = ParseFrictionLaw(*law);
-    } catch (const std::invalid_argument& error) {
-      throw InputError(c.Where(c.table.get("friction_law")) + c.Field("friction_law") + ": '" + *law + "': " + error.what());
-    }
-  }
-  if (const auto saturation = c.String("saturation")) {
-    if (*saturation == "smooth") spec.saturation = SaturationModel::smooth;
-    else if (*saturation == "exact") spec.saturation = SaturationModel::exact;
-    else throw InputError(c.Where(c.table.get("saturation")) + c.Field("saturation") + ": '" + *saturation + "': expected smooth or exact");
   }
   ReadModelTable(c, "controller", spec.controller);
   ReadModelTable(c, "friction", spec.dynamics.friction);
@@ -201,30 +237,21 @@ SimulationSpec ReadSimulationSpec(const TomlContext& c) {
       const toml::table* table = element.as_table();
       if (!table) throw InputError(c.Where(&element) + path + ": expected a table");
       const TomlContext v{*table, c.file, path};
-      v.CheckKeys({"label", "actuator", "diaphragm", "without_spring", "friction_law"});
+      VariantSettings settings;
+      ReadSettings(v, settings, kVariantFields);
       SimulationVariant variant;
-      variant.label = v.String("label").value_or("run" + std::to_string(index));
+      variant.label = settings.label.value_or("run" + std::to_string(index));
       for (const auto& other : spec.variants)
         if (SafeLabel(other.label) == SafeLabel(variant.label))
           throw InputError(v.Where(table->get("label")) + path + ".label: '" + variant.label + "' is used twice");
-      const std::string actuator = v.String("actuator").value_or("force-aided");
-      if (actuator == "force-aided") variant.actuator = ActuatorKind::force_aided;
-      else if (actuator == "existing") variant.actuator = ActuatorKind::existing;
-      else throw InputError(v.Where(table->get("actuator")) + path + ".actuator: '" + actuator + "': expected force-aided or existing");
-      if (const auto diaphragm = v.String("diaphragm")) {
-        if (*diaphragm != "upward" && *diaphragm != "downward")
-          throw InputError(v.Where(table->get("diaphragm")) + path + ".diaphragm: '" + *diaphragm + "': expected upward or downward");
-        variant.diaphragm = *diaphragm;
-      }
-      variant.without_spring = v.Boolean("without_spring").value_or(false);
+      variant.actuator = settings.actuator;
+      variant.diaphragm = settings.diaphragm;
+      variant.without_spring = settings.without_spring;
       if (variant.without_spring && variant.actuator == ActuatorKind::existing)
         throw InputError(v.Where(table->get("without_spring")) + path + ".without_spring: only for the force-aided actuator");
-      if (const auto law = v.String("friction_law")) {
-        try {
-          variant.friction_law = ParseFrictionLaw(*law);
-        } catch (const std::invalid_argument& error) {
-          throw InputError(v.Where(table->get("friction_law")) + path + ".friction_law: '" + *law + "': " + error.what());
-        }
+      if (settings.friction_law) {
+        const auto* law = std::find(std::begin(kSimulationFrictionLawNames), std::end(kSimulationFrictionLawNames), *settings.friction_law);
+        variant.friction_law = static_cast<FrictionLaw>(law - std::begin(kSimulationFrictionLawNames));
         if (variant.actuator == ActuatorKind::existing && *variant.friction_law == FrictionLaw::stick_slip)
           throw InputError(v.Where(table->get("friction_law")) + path + ".friction_law: stick-slip is not available for the existing actuator");
       }
@@ -530,6 +557,15 @@ Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& 
   return RunSimulation(ReadSimulationSpec(section), params, out, folder + "/");
 }
 
+std::vector<KeyRow> SimulationKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<SimulationSpec>(kSimulationFields);
+  for (auto&& more : {KeyRows<ScheduleEvent>(kScheduleEventFields, "steps[]."), KeyRows<VariantSettings>(kVariantFields, "variants[]."),
+                      ModelTableKeyRows<ControllerParams<double>>("controller."),
+                      ModelTableKeyRows<FrictionParams<double>>("friction."), ModelTableKeyRows<EndStopParams<double>>("end_stops.")})
+    rows.insert(rows.end(), more.begin(), more.end());
+  return rows;
+}
+
 }  // namespace
 
 SectionWork EstimateSimulationWork(const SimulationSpec& spec) {
@@ -542,6 +578,7 @@ SectionWork EstimateSimulationWork(const SimulationSpec& spec) {
 StudySectionKind SimulationSectionKind() {
   return SingleRunKind{.check = CheckSimulationSection,
                        .run = RunSimulationSection,
+                       .keys = SimulationKeyRows,
                        .estimate = [](const TomlContext& section, const ResolvedParameters&) {
                          return EstimateSimulationWork(ReadSimulationSpec(section));
                        }};

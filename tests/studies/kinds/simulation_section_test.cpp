@@ -51,9 +51,17 @@ TEST_CASE("bad [[simulation]] input names file and line and field and range", "[
   CHECK(ErrorOf(head + "step_s = 1.0\n") == "study.toml:3: simulation[1].step_s: 1 is out of range; allowed [1e-08, 0.001] s");
   CHECK(ErrorOf(head + "controller = { position_gain = -1.0 }\n") == "study.toml:3: simulation[1].controller.position_gain: -1 is out of range; allowed [1e-09, 10000] A/rad");
   CHECK(ErrorOf(head + "controller = { position_gian = 1.0 }\n").find("simulation[1].controller.position_gian: unknown key; expected one of: position_gain") != std::string::npos);
-  CHECK(ErrorOf(head + "integrator = \"euler\"\n").find("study.toml:3: simulation[1].integrator: 'euler' is not an integrator") == 0);
+  CHECK(ErrorOf(head + "integrator = \"euler\"\n") == "study.toml:3: simulation[1].integrator: 'euler'; expected cvode or rk4");
   CHECK(ErrorOf(head + "steps = [ { time_s = 5.0, value = 1.0 } ]\n").find("simulation[1].setpoints: event time 5") != std::string::npos);
-  CHECK(ErrorOf(head + "setpoint = \"force\"\n").find("study.toml:3: simulation[1].setpoint: unknown set-point kind 'force'") == 0);
+  CHECK(ErrorOf(head + "setpoint = \"force\"\n") ==
+        "study.toml:3: simulation[1].setpoint: 'force'; expected motor_angle_rad, normal_force_N or piston_travel_m");
+  CHECK(ErrorOf(head + "saturation = \"hard\"\n") == "study.toml:3: simulation[1].saturation: 'hard'; expected smooth or exact");
+  CHECK(ErrorOf(head + "friction_law = \"dry\"\n") ==
+        "study.toml:3: simulation[1].friction_law: 'dry'; expected smooth, stick-slip or frictionless");
+  CHECK(ErrorOf(head + "variants = [ { diaphragm = \"flat\" } ]\n") ==
+        "study.toml:3: simulation[1].variants[1].diaphragm: 'flat'; expected upward or downward");
+  CHECK(ErrorOf(head + "steps = [ { time_s = 0.5 } ]\n") == "study.toml:3: simulation[1].steps[1].value: missing; a number is required");
+  CHECK(ErrorOf("[[simulation]]\nduration_s = 1.0\n") == "study.toml:1: simulation[1].name: missing; a string is required");
   CHECK(ErrorOf(head + "variants = [ { label = \"a\", actuator = \"other\" } ]\n").find("simulation[1].variants[1].actuator: 'other'") != std::string::npos);
   CHECK(ErrorOf(head + "variants = [ { label = \"a\" }, { label = \"a\" } ]\n").find("simulation[1].variants[2].label: 'a' is used twice") != std::string::npos);
   CHECK(ErrorOf(head + "colour = 1\n").find("study.toml:3: simulation[1].colour: unknown key") == 0);
