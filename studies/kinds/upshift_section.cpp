@@ -12,6 +12,7 @@
 
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/input_error.hpp"
+#include "studies/io/key_table.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/section_fields.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -36,24 +37,6 @@ const std::vector<std::string>& Groups() {
   static const std::vector<std::string> groups = {"driveline", "clutch", "engine", "shift", "motion",
                                                   "controller", "friction", "end_stops"};
   return groups;
-}
-
-ClutchFrictionLaw ParseClutchLaw(const std::string& text, const std::string& where) {
-  if (text == "smooth") return ClutchFrictionLaw::smooth;
-  if (text == "exact") return ClutchFrictionLaw::exact;
-  throw InputError(where + "friction_law: '" + text + "' is not a clutch law; expected smooth or exact");
-}
-
-ActuatorModel ParseActuator(const std::string& text, const std::string& where) {
-  if (text == "dynamic") return ActuatorModel::dynamic;
-  if (text == "quasi-static") return ActuatorModel::quasi_static;
-  throw InputError(where + "actuator_model: '" + text + "' is unknown; expected dynamic or quasi-static");
-}
-
-SaturationModel ParseSaturation(const std::string& text, const std::string& where) {
-  if (text == "smooth") return SaturationModel::smooth;
-  if (text == "exact") return SaturationModel::exact;
-  throw InputError(where + "saturation: '" + text + "' is unknown; expected smooth or exact");
 }
 
 const char* LawName(ClutchFrictionLaw law) { return law == ClutchFrictionLaw::exact ? "exact" : "smooth"; }
@@ -125,17 +108,30 @@ void SetUpshiftField(UpshiftSpec& spec, const std::string& name, double value, c
   spec.origin[name] = origin;
 }
 
+constexpr const char* kClutchLawNames[] = {"smooth", "exact"};             // ClutchFrictionLaw's order
+constexpr const char* kActuatorModelNames[] = {"dynamic", "quasi-static"};  // ActuatorModel's order
+constexpr const char* kUpshiftSaturationNames[] = {"smooth", "exact"};             // SaturationModel's order
+
 // The run settings of an [[upshift]] section (studies/io/setting_fields.hpp); the defaults are
 // UpshiftSettings' member initialisers. CheckUpshiftSpec checks the same list for
 // `clutchopt upshift`'s options, then the cross-field rules (both periods at least
 // time_step_s; the step and row counts).
 constexpr auto kUpshiftSettingFields = [](UpshiftSettings& s, auto&& visit) {
-  visit(s.time_step, SettingInfo{"time_step_s", "s", 1e-7, 1e-4});
-  visit(s.control_period, SettingInfo{"control_period_s", "s", 0.0, 0.1, true});
-  visit(s.sample_period, SettingInfo{"sample_period_s", "s", 0.0, 0.1, true});
-  visit(s.pre_shift_time, SettingInfo{"pre_shift_time_s", "s", 0.0, 10.0});
-  visit(s.post_shift_time, SettingInfo{"post_shift_time_s", "s", 0.0, 10.0});
-  visit(s.end_on_slip, SettingInfo{"end_on_slip", "", 0.0, 1.0});
+  visit(s.friction_law, SettingInfo{.key = "friction_law", .values = kClutchLawNames,
+                                    .description = "the clutch law: (27) as printed, or exact lock-up"});
+  visit(s.actuator_model, SettingInfo{.key = "actuator_model", .values = kActuatorModelNames,
+                                      .description = "the actuators: dynamic plant under the controller, or quasi-static motion"});
+  visit(s.saturation, SettingInfo{.key = "saturation", .values = kUpshiftSaturationNames, .description = "the controller saturations (dynamic model)"});
+  visit(s.time_step, SettingInfo{.key = "time_step_s", .unit = "s", .lower = 1e-7, .upper = 1e-4, .description = "the RK4 step"});
+  visit(s.control_period, SettingInfo{.key = "control_period_s", .unit = "s", .lower = 0.0, .upper = 0.1, .open_lower = true,
+                                      .description = "shift-controller (TCU) sample period, at least time_step_s"});
+  visit(s.sample_period, SettingInfo{.key = "sample_period_s", .unit = "s", .lower = 0.0, .upper = 0.1, .open_lower = true,
+                                     .description = "rows of upshift.csv, at least time_step_s"});
+  visit(s.pre_shift_time, SettingInfo{.key = "pre_shift_time_s", .unit = "s", .lower = 0.0, .upper = 10.0,
+                                      .description = "simulated before the shift command"});
+  visit(s.post_shift_time, SettingInfo{.key = "post_shift_time_s", .unit = "s", .lower = 0.0, .upper = 10.0,
+                                       .description = "simulated after the end phase"});
+  visit(s.end_on_slip, SettingInfo{.key = "end_on_slip", .description = "the inertia phase ends at slip <= shift.lock_slip (false: at its duration)"});
 };
 
 // The model's entry for the shift point, upshift.shift_engine_speed (model/upshift.hpp).
@@ -148,57 +144,62 @@ FieldInfo ShiftEngineSpeedInfo() {
   return found;
 }
 
-// The shift point of an [[upshift]] section, in rad/s or in rpm (not both): one field list,
-// both entries with the model's range of upshift.shift_engine_speed, the rpm one converted
-// ([1, 700] rad/s = [9.549..., 6684.5...] rpm). Cross-field rules after the reading: one of
-// the two keys; the 2nd gear holds the engine above idle (CheckUpshiftSpec).
-struct ShiftPoint {
-  std::optional<double> rad_per_s;
-  std::optional<double> rpm;
+// The keys of an [[upshift]] section, declared once: its name and title, the run settings,
+// the shift point in rad/s or in rpm (not both: both entries with the model's range of
+// upshift.shift_engine_speed, the rpm one converted, [1, 700] rad/s = [9.549..., 6684.5...]
+// rpm) and the tables of model fields (groups; read by SetUpshiftField, each field with its
+// model entry). Rules between keys after the reading: one of the two shift-point keys; the
+// 2nd gear holds the engine above idle; the periods and counts (CheckUpshiftSpec).
+struct UpshiftSectionSettings {
+  std::string name;
+  std::string title = "1st -> 2nd clutch-to-clutch upshift";
+  UpshiftSettings settings;
+  std::optional<double> shift_rad_per_s;
+  std::optional<double> shift_rpm;
 };
-constexpr auto kShiftPointFields = [](ShiftPoint& point, auto&& visit) {
+
+constexpr const char* kGroupMeanings[][2] = {
+    {"driveline", "DrivelineParams fields (Table 4, be, bfd)"}, {"clutch", "ClutchParams fields, (26)-(27)"},
+    {"engine", "EngineParams fields, (23)"},                    {"shift", "ShiftParams fields (Fig. 12)"},
+    {"motion", "the quasi-static actuator motion's fields"},    {"controller", "ControllerParams fields (dynamic actuator)"},
+    {"friction", "FrictionParams fields (dynamic actuator)"},   {"end_stops", "EndStopParams fields (dynamic actuator)"}};
+
+constexpr auto kUpshiftFields = [](UpshiftSectionSettings& u, auto&& visit) {
+  visit(u.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
+  visit(u.title, SettingInfo{.key = "title", .description = "plot title"});
+  kUpshiftSettingFields(u.settings, visit);
   const FieldInfo speed = ShiftEngineSpeedInfo();
-  visit(point.rad_per_s, SettingInfo{"shift_engine_speed", speed.unit, speed.lower, speed.upper});
-  visit(point.rpm, SettingInfo{"shift_engine_speed_rpm", "rpm", speed.lower / kRadPerSecondPerRpm, speed.upper / kRadPerSecondPerRpm});
+  visit(u.shift_rad_per_s, SettingInfo{.key = "shift_engine_speed", .unit = speed.unit, .lower = speed.lower, .upper = speed.upper,
+                                       .description = "the shift point; default the model's upshift.shift_engine_speed"});
+  visit(u.shift_rpm, SettingInfo{.key = "shift_engine_speed_rpm",
+                                 .unit = "rpm",
+                                 .lower = speed.lower / kRadPerSecondPerRpm,
+                                 .upper = speed.upper / kRadPerSecondPerRpm,
+                                 .description = "the shift point in rpm, instead of shift_engine_speed"});
+  ReadBySection group;
+  for (const auto& [key, meaning] : kGroupMeanings) visit(group, SettingInfo{.key = key, .type = "table", .description = meaning});
 };
 
 UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
-  std::vector<std::string> keys = SettingKeys<UpshiftSettings>(
-      kUpshiftSettingFields,
-      SettingKeys<ShiftPoint>(kShiftPointFields, {"name", "title", "friction_law", "actuator_model", "saturation"}));
-  for (const auto& group : Groups()) keys.push_back(group);
-  for (const auto& [key, node] : context.table) {
-    bool known = false;
-    for (const auto& k : keys) known = known || key.str() == k;
-    if (!known)
-      throw InputError(context.Where(&node) + context.Field(std::string(key.str())) + ": unknown key; expected one of: " +
-                       section_fields::Join(keys));
-  }
+  UpshiftSectionSettings read;
+  ReadSettings(context, read, kUpshiftFields);
   UpshiftSpec spec;
-  spec.name = context.RequireString("name");
-  spec.title = context.String("title").value_or("1st -> 2nd clutch-to-clutch upshift");
+  spec.name = read.name;
+  spec.title = read.title;
+  spec.settings = read.settings;
   const std::string where = context.Where(nullptr) + context.path + ".";
-  if (const auto law = context.String("friction_law"))
-    spec.settings.friction_law = ParseClutchLaw(*law, context.Where(context.table.get("friction_law")) + context.path + ".");
-  if (const auto model = context.String("actuator_model"))
-    spec.settings.actuator_model = ParseActuator(*model, context.Where(context.table.get("actuator_model")) + context.path + ".");
-  if (const auto saturation = context.String("saturation"))
-    spec.settings.saturation = ParseSaturation(*saturation, context.Where(context.table.get("saturation")) + context.path + ".");
-  ReadSettingValues(context, spec.settings, kUpshiftSettingFields);
   auto line_of = [&](const toml::node* node) { return context.Where(node); };
   auto origin_of = [&](const toml::node* node) {
     std::string text = context.Where(node);
     return text.substr(0, text.size() - 2);  // "file:line"
   };
-  ShiftPoint point;
-  ReadSettingValues(context, point, kShiftPointFields);
-  if (point.rad_per_s && point.rpm)
+  if (read.shift_rad_per_s && read.shift_rpm)
     throw InputError(line_of(context.table.get("shift_engine_speed_rpm")) + context.Field("shift_engine_speed_rpm") +
                      ": give shift_engine_speed or shift_engine_speed_rpm, not both");
-  if (point.rad_per_s || point.rpm) {
-    spec.params.shift_engine_speed = point.rad_per_s ? *point.rad_per_s : *point.rpm * kRadPerSecondPerRpm;
+  if (read.shift_rad_per_s || read.shift_rpm) {
+    spec.params.shift_engine_speed = read.shift_rad_per_s ? *read.shift_rad_per_s : *read.shift_rpm * kRadPerSecondPerRpm;
     spec.origin["upshift.shift_engine_speed"] =
-        origin_of(context.table.get(point.rad_per_s ? "shift_engine_speed" : "shift_engine_speed_rpm"));
+        origin_of(context.table.get(read.shift_rad_per_s ? "shift_engine_speed" : "shift_engine_speed_rpm"));
   }
   for (const auto& group : Groups()) {
     const toml::table* table = context.Table(group);
@@ -494,9 +495,29 @@ SectionWork EstimateUpshiftWork(const UpshiftSpec& spec) {
   return {steps + rows, FormatWorkCount(steps) + " RK4 steps + " + FormatWorkCount(rows) + " samples"};
 }
 
+namespace {
+
+// The key table: the section's keys, then each group's model fields.
+std::vector<KeyRow> UpshiftKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<UpshiftSectionSettings>(kUpshiftFields);
+  for (const auto& group : Groups()) {
+    const auto fields = [&group](UpshiftSpec& spec, auto&& visit) {
+      VisitSpecFields(spec, [&](const char* name, double& value, const FieldInfo& info) {
+        if (group == name) visit(value, ModelFieldSetting(info));
+      });
+    };
+    const std::vector<KeyRow> more = KeyRows<UpshiftSpec>(fields, group + ".");
+    rows.insert(rows.end(), more.begin(), more.end());
+  }
+  return rows;
+}
+
+}  // namespace
+
 StudySectionKind UpshiftSectionKind() {
   return SingleRunKind{.check = CheckUpshiftSection,
                        .run = RunUpshiftSection,
+                       .keys = UpshiftKeyRows,
                        .estimate = [](const TomlContext& section, const ResolvedParameters&) {
                          return EstimateUpshiftWork(ReadUpshiftSpec(section));
                        }};
