@@ -10,6 +10,7 @@
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/io/input_files.hpp"
+#include "studies/io/key_table.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/summary_file.hpp"
@@ -197,18 +198,44 @@ void WriteComparison(const fit::Comparison& comparison, const OutputDirectory& o
   out.Write(prefix + "compare.csv", csv.str());
 }
 
-// The numeric settings of a [[fit]] section and of `clutchopt fit`'s flags
-// (studies/io/setting_fields.hpp); the defaults are fit::CurveFormOptions' member initialisers.
-// The cross-field rule inner_diameter_m < outer_diameter_m stays after the reading
-// (CheckFitDiameters).
+constexpr const char* kFitBranchNames[] = {"loading", "unloading", "all"};   // fit::BranchSelection's order
+constexpr const char* kFitFormNames[] = {"poly", "exp-tanh", "almen-laszlo"};  // fit::CurveFormNames()
+
+// The keys of a [[fit]] section, declared once (studies/io/setting_fields.hpp); the numeric
+// ones also range the flags of `clutchopt fit`. The defaults are the member initialisers of
+// fit::CsvColumns and fit::CurveFormOptions. `data` is read as given and then taken
+// relative to the study file; `loss` is parsed by fit::ParseLoss. The cross-field rule
+// inner_diameter_m < outer_diameter_m stays after the reading (CheckFitDiameters).
 constexpr auto kFitFields = [](FitSpec& spec, auto&& visit) {
   fit::CurveFormOptions& form = spec.options.form;
-  visit(form.degree, SettingInfo{"degree", "", 1, 10});
-  visit(form.gate_gain_per_m, SettingInfo{"gate_gain_per_m", "1/m", 0.0, 1e8, true, true});
-  visit(form.outer_diameter_m, SettingInfo{"outer_diameter_m", "m", 0.0, 2.0, true, true});
-  visit(form.inner_diameter_m, SettingInfo{"inner_diameter_m", "m", 0.0, 2.0, true, true});  // and < outer_diameter_m
-  visit(form.youngs_modulus_Pa, SettingInfo{"youngs_modulus_Pa", "Pa", 0.0, 1e13, true, true});
-  visit(form.poissons_ratio, SettingInfo{"poissons_ratio", "", 0.0, 0.5, true, true});
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  visit(spec.data_file, SettingInfo{.key = "data", .presence = Presence::required,
+                                    .description = "the force-travel CSV, relative to the study file"});
+  visit(spec.columns.travel, SettingInfo{.key = "travel_column", .description = "travel column, suffix _m or _mm"});
+  visit(spec.columns.force, SettingInfo{.key = "force_column", .description = "force column, suffix _N or _kN"});
+  visit(spec.columns.direction, SettingInfo{.key = "direction_column",
+                                            .description = "loading/unloading column; otherwise split at the largest travel"});
+  visit(spec.columns.weight, SettingInfo{.key = "weight_column", .description = "weight column, each > 0; otherwise all 1"});
+  visit(spec.branch, SettingInfo{.key = "branch", .values = kFitBranchNames, .description = "the points fitted"});
+  visit(form.form, SettingInfo{.key = "model", .values = kFitFormNames, .description = "the curve form"});
+  visit(form.degree, SettingInfo{.key = "degree", .lower = 1, .upper = 10, .description = "poly: the degree"});
+  visit(form.intercept, SettingInfo{.key = "intercept", .description = "poly: with a constant term c0"});
+  ReadBySection loss;
+  visit(loss, SettingInfo{.key = "loss", .type = "string",
+                          .description = "`squared` (default), `huber:SCALE_N` or `cauchy:SCALE_N`, SCALE_N a decimal > 0"});
+  visit(form.gate_gain_free, SettingInfo{.key = "gate_gain_free", .description = "exp-tanh: fit the gate gain too"});
+  visit(form.gate_gain_per_m, SettingInfo{.key = "gate_gain_per_m", .unit = "1/m", .lower = 0.0, .upper = 1e8, .open_lower = true,
+                                          .open_upper = true, .description = "exp-tanh: the gate gain (the start value when free)"});
+  visit(form.outer_diameter_m, SettingInfo{.key = "outer_diameter_m", .unit = "m", .lower = 0.0, .upper = 2.0, .open_lower = true,
+                                           .open_upper = true, .description = "almen-laszlo: outer diameter De"});
+  visit(form.inner_diameter_m, SettingInfo{.key = "inner_diameter_m", .unit = "m", .lower = 0.0, .upper = 2.0, .open_lower = true,
+                                           .open_upper = true, .description = "almen-laszlo: inner diameter Di, < outer_diameter_m"});
+  visit(form.youngs_modulus_Pa, SettingInfo{.key = "youngs_modulus_Pa", .unit = "Pa", .lower = 0.0, .upper = 1e13, .open_lower = true,
+                                            .open_upper = true, .description = "almen-laszlo: Young's modulus E"});
+  visit(form.poissons_ratio, SettingInfo{.key = "poissons_ratio", .lower = 0.0, .upper = 0.5, .open_lower = true, .open_upper = true,
+                                         .description = "almen-laszlo: Poisson's ratio"});
+  visit(spec.compare, SettingInfo{.key = "compare", .description = "fit every form and poly degree and select by AIC"});
 };
 
 }  // namespace
@@ -223,38 +250,18 @@ void CheckFitSetting(const char* key, double value, const std::string& option) {
 
 FitSpec ReadFitSpec(const TomlContext& context) {
   FitSpec spec;
-  ReadSettings(context, spec, kFitFields,
-               {"name", "title", "data", "travel_column", "force_column", "direction_column", "weight_column", "branch", "model",
-                "intercept", "loss", "gate_gain_free", "compare"});
-  spec.name = context.RequireString("name");
-  spec.title = context.String("title").value_or("");
+  ReadSettings(context, spec, kFitFields);
   const std::filesystem::path folder = std::filesystem::path(context.file).parent_path();
-  spec.data_file = (folder / context.RequireString("data")).lexically_normal().string();
+  spec.data_file = (folder / spec.data_file).lexically_normal().string();
   RecordInputFile(spec.data_file, context.Where(context.table.get("data")) + context.Field("data"));
-  spec.columns.travel = context.String("travel_column").value_or(spec.columns.travel);
-  spec.columns.force = context.String("force_column").value_or(spec.columns.force);
-  spec.columns.direction = context.String("direction_column").value_or("");
-  spec.columns.weight = context.String("weight_column").value_or("");
   auto where = [&](const char* key) { return context.Where(context.table.get(key)) + context.Field(key) + ": "; };
-  try {
-    spec.branch = fit::ParseBranchSelection(context.String("branch").value_or("loading"));
-  } catch (const std::invalid_argument& error) {
-    throw InputError(where("branch") + error.what());
-  }
-  spec.options.form.form = context.String("model").value_or("poly");
-  const auto names = fit::CurveFormNames();
-  if (std::find(names.begin(), names.end(), spec.options.form.form) == names.end())
-    throw InputError(where("model") + "'" + spec.options.form.form + "' is not a curve form; expected poly, exp-tanh or almen-laszlo");
-  spec.options.form.intercept = context.Boolean("intercept").value_or(false);
   try {
     spec.options.loss = fit::ParseLoss(context.String("loss").value_or("squared"));
   } catch (const std::invalid_argument& error) {
     throw InputError(where("loss") + error.what());
   }
-  spec.options.form.gate_gain_free = context.Boolean("gate_gain_free").value_or(false);
   CheckFitDiameters(spec.options.form, where("inner_diameter_m") + FormatNumber(spec.options.form.inner_diameter_m) +
                                             " m must be less than outer_diameter_m = ");
-  spec.compare = context.Boolean("compare").value_or(false);
   return spec;
 }
 
@@ -401,9 +408,16 @@ SectionWork EstimateFitWork(const FitSpec& spec) {
                                                 FormatWorkCount(kFitPassesPerForm) + " passes"};
 }
 
+namespace {
+
+std::vector<KeyRow> FitKeyRows() { return KeyRows<FitSpec>(kFitFields); }
+
+}  // namespace
+
 StudySectionKind FitSectionKind() {
   return SingleRunKind{.check = CheckFitSection,
                        .run = RunFitSection,
+                       .keys = FitKeyRows,
                        .estimate = [](const TomlContext& section, const ResolvedParameters&) {
                          return EstimateFitWork(ReadFitSpec(section));
                        }};

@@ -145,9 +145,10 @@ TEST_CASE("fit study: [[fit]] sections run in a study - and bad fields are refus
   refused("poissons_ratio = 0.5\n", "bad.toml:5: fit[1].poissons_ratio: 0.5 is out of range; allowed (0, 0.5)");
   refused("gate_gain_per_m = 0\n", "bad.toml:5: fit[1].gate_gain_per_m: 0 is out of range; allowed (0, 100000000) 1/m");
   refused("inner_diameter_m = 0.25\n", "bad.toml:5: fit[1].inner_diameter_m: 0.25 m must be less than outer_diameter_m = 0.2 m");
-  refused("model = \"spline\"\n", "bad.toml:5: fit[1].model: 'spline' is not a curve form");
+  refused("model = \"spline\"\n", "bad.toml:5: fit[1].model: 'spline'; expected poly, exp-tanh or almen-laszlo");
   refused("loss = \"huber:-3\"\n", "bad.toml:5: fit[1].loss");
-  refused("branch = \"sideways\"\n", "bad.toml:5: fit[1].branch");
+  refused("branch = \"sideways\"\n", "bad.toml:5: fit[1].branch: 'sideways'; expected loading, unloading or all");
+  refused("compare = 1\n", "bad.toml:5: fit[1].compare: expected true or false");
   refused("colour = 3\n", "bad.toml:5: fit[1].colour: unknown key");
   refused("force_column = \"force_lbf\"\n", "clamp_force.csv:5: force column 'force_lbf'");
   refused("", "clamp_force.csv:5: force column 'force_N': no such column");
