@@ -11,6 +11,7 @@
 
 #include "studies/io/design_point.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/key_table.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
@@ -61,7 +62,7 @@ std::vector<std::string> SectionFoldersBefore(const std::string& study_file, lon
 std::string TableCell(const std::string& text) {
   std::string cell;
   for (std::size_t k = 0; k < text.size(); ++k) {
-    if (text[k] == '|') cell += "\\|";
+    if (text[k] == '|') cell += "|";
     else if (text[k] == '\r' && k + 1 < text.size() && text[k + 1] == '\n') continue;  // CR LF: one space
     else if (text[k] == '\n' || text[k] == '\r') cell += ' ';
     else cell += text[k];
@@ -94,20 +95,75 @@ double NumberAt(const Json& summaries, const std::string& source, const ReportCl
   return value.get<double>();
 }
 
+constexpr const char* kClaimComparisonNames[] = {"value", "ratio", "change"};  // ClaimComparison's order
+
+// The keys of a [[report]] section, declared once (studies/io/setting_fields.hpp); the
+// title defaults to the name. The claims and the calibrated column are read by the section
+// (their keys: the lists below). Rules between keys: at least one claim, the claims' and
+// the calibrated column's below.
+constexpr auto kReportFields = [](ReportSpec& spec, auto&& visit) {
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "the section's folder (claims.csv, summary.json)"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "REPORT.md's title; default the name"});
+  visit(spec.introduction, SettingInfo{.key = "introduction", .description = "a Markdown paragraph under the title"});
+  ReadBySection by_section;
+  visit(by_section, SettingInfo{.key = "claim", .type = "array of tables", .presence = Presence::required,
+                                .description = "the claims, at least one (`claim[].` below)"});
+  visit(by_section, SettingInfo{.key = "calibrated", .type = "table",
+                                .description = "a second model column with other parameters (`calibrated.` below)"});
+};
+
+// The text keys of a [[report.claim]], read before its numbers (their unit is `unit`).
+// Rules between keys after the reading: model and versus name sections before the report
+// (FOLDER#/json/pointer), versus exactly with as = "ratio" or "change".
+constexpr auto kClaimTextFields = [](ReportClaim& claim, auto&& visit) {
+  visit(claim.group, SettingInfo{.key = "group", .presence = Presence::required, .description = "claims of one group share a table and its images"});
+  visit(claim.claim, SettingInfo{.key = "claim", .presence = Presence::required, .description = "what the paper states"});
+  visit(claim.paper_text, SettingInfo{.key = "paper_text", .description = "the paper's own words, shown beside the number"});
+  visit(claim.unit, SettingInfo{.key = "unit", .presence = Presence::required,
+                                .description = "the unit of paper, the model's value and agree_within; \"1\" for none"});
+  visit(claim.model, SettingInfo{.key = "model", .presence = Presence::required,
+                                 .description = "FOLDER#/json/pointer: a number in the summary.json of a section before the report"});
+  visit(claim.versus, SettingInfo{.key = "versus", .description = "the same, the reference of as = \"ratio\" or \"change\""});
+  visit(claim.comparison, SettingInfo{.key = "as", .values = kClaimComparisonNames,
+                                      .description = "the model's value, model / versus, or model / versus - 1"});
+  visit(claim.why, SettingInfo{.key = "why", .description = "the reason where model and paper differ (shown when they do)"});
+  ReadBySection images;
+  visit(images, SettingInfo{.key = "images", .type = "array of strings",
+                            .description = "image files inside this study's output, written by it"});
+};
+
 // The numeric settings of a [[report.claim]] (studies/io/setting_fields.hpp); the defaults are
 // ReportClaim's member initialisers. paper and agree_within are in the claim's `unit` (read
 // first; "1" shows none), which may be any unit, so their ranges bound the magnitude only:
 // 1e12 of a unit is beyond any figure the paper prints. scale converts SI to `unit` (1000
 // for s -> ms, 1e-3 for Pa -> kPa), so |scale| <= 1e12 too. Cross-field rules after the
-// reading: paper is required, scale non-zero, exactly one of agree_within and
-// agree_within_percent.
+// reading: scale non-zero, exactly one of agree_within and agree_within_percent.
 constexpr auto kClaimFields = [](ReportClaim& claim, auto&& visit) {
   const char* unit = claim.unit == "1" ? "" : claim.unit.c_str();
-  visit(claim.paper, SettingInfo{"paper", unit, -1e12, 1e12});
-  visit(claim.scale, SettingInfo{"scale", "", -1e12, 1e12});
-  visit(claim.agree_within, SettingInfo{"agree_within", unit, 0.0, 1e12});
-  visit(claim.agree_within_percent, SettingInfo{"agree_within_percent", "%", 0.0, 100.0});
+  visit(claim.paper, SettingInfo{.key = "paper", .unit = unit, .lower = -1e12, .upper = 1e12, .presence = Presence::required,
+                                 .description = "the paper's number (in unit)"});
+  visit(claim.scale, SettingInfo{.key = "scale", .lower = -1e12, .upper = 1e12,
+                                 .description = "non-zero: the model's SI value x scale is in unit"});
+  visit(claim.agree_within, SettingInfo{.key = "agree_within", .unit = unit, .lower = 0.0, .upper = 1e12,
+                                        .description = "|model - paper| allowed, in unit; or agree_within_percent"});
+  visit(claim.agree_within_percent, SettingInfo{.key = "agree_within_percent", .unit = "%", .lower = 0.0, .upper = 100.0,
+                                                .description = "|model - paper| allowed, % of |paper|; or agree_within"});
 };
+
+// The keys of the calibrated column; its label defaults to "calibrated". Its design_from is
+// read by ReadDesignPoint (studies/io/design_point.hpp).
+constexpr auto kCalibratedFields = [](ReportCalibrated& calibrated, auto&& visit) {
+  visit(calibrated.label, SettingInfo{.key = "label", .description = "the column's heading"});
+  ReadBySection design_from;
+  visit(design_from, SettingInfo{.key = "design_from", .type = "table `{ summary, section }`", .presence = Presence::required,
+                                 .description = "an optimisation's summary.json (relative to the study file) whose optimum sets the parameters"});
+};
+
+ReportCalibrated CalibratedDefaults() {
+  ReportCalibrated calibrated;
+  calibrated.label = "calibrated";
+  return calibrated;
+}
 
 // "motor.back_emf_constant = 0.05184 V*s/rad, motor.torque_constant = 0.08 N*m/A": the
 // calibrated column's values with their units, for the report's text.
@@ -146,27 +202,21 @@ Json ReadSourceSummaries(const ReportSpec& spec, const OutputDirectory& out, con
 }  // namespace
 
 ReportSpec ReadReportSpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys({"name", "title", "introduction", "claim", "calibrated"});
   ReportSpec spec;
-  spec.name = c.RequireString("name");
-  spec.title = c.String("title").value_or(spec.name);
-  spec.introduction = c.String("introduction").value_or("");
+  ReadSettings(c, spec, kReportFields);
+  if (!c.table.get("title")) spec.title = spec.name;
   const toml::array* claims = ArrayOfTables(c, "claim");
   if (!claims || claims->empty()) throw InputError(c.Where(nullptr) + c.Field("claim") + ": a report needs at least one [[" + c.path + ".claim]]");
   const std::vector<std::string> earlier =
       SectionFoldersBefore(c.file, static_cast<long>(c.table.source().begin.line), c.Where(nullptr) + c.path);
   for (std::size_t k = 0; k < claims->size(); ++k) {
     const TomlContext e = Element(c, *claims, k, "claim");
-    e.CheckKeys(SettingKeys<ReportClaim>(kClaimFields, {"group", "claim", "paper_text", "unit", "model", "versus", "as", "why", "images"}));
+    e.CheckKeys(SettingKeys<ReportClaim>(kClaimFields, SettingKeys<ReportClaim>(kClaimTextFields)));
     ReportClaim claim;
     claim.where = e.Where(nullptr) + e.path;
-    claim.group = e.RequireString("group");
-    claim.claim = e.RequireString("claim");
-    e.RequireNumber("paper");
-    claim.paper_text = e.String("paper_text").value_or("");
-    claim.unit = e.RequireString("unit");
+    ReadSettingValues(e, claim, kClaimTextFields);
     ReadSettingValues(e, claim, kClaimFields);
-    claim.why = e.String("why").value_or("");
+    claim.model.clear(), claim.versus.clear();  // set below, once checked
     for (const char* key : {"model", "versus"}) {
       const auto source = e.String(key);
       if (!source) continue;
@@ -180,12 +230,7 @@ ReportSpec ReadReportSpec(const TomlContext& c, const ResolvedParameters& params
       }
       (std::string(key) == "model" ? claim.model : claim.versus) = *source;
     }
-    if (claim.model.empty()) throw InputError(e.Where(nullptr) + e.Field("model") + ": missing; FOLDER#/json/pointer is required");
-    const std::string as = e.String("as").value_or("value");
-    if (as == "value") claim.comparison = ClaimComparison::value;
-    else if (as == "ratio") claim.comparison = ClaimComparison::ratio;
-    else if (as == "change") claim.comparison = ClaimComparison::change;
-    else throw InputError(e.Where(e.table.get("as")) + e.Field("as") + ": '" + as + "'; allowed: value, ratio, change");
+    const std::string as = kClaimComparisonNames[static_cast<int>(claim.comparison)];
     if ((claim.comparison == ClaimComparison::value) != claim.versus.empty())
       throw InputError(e.Where(e.table.get(claim.versus.empty() ? "as" : "versus")) + e.Field("versus") +
                        (claim.versus.empty() ? ": missing; as = \"" + as + "\" compares model with versus"
@@ -208,15 +253,14 @@ ReportSpec ReadReportSpec(const TomlContext& c, const ResolvedParameters& params
   }
   if (const toml::table* table = c.Table("calibrated")) {
     const TomlContext k{*table, c.file, c.Field("calibrated")};
-    k.CheckKeys({"label", "design_from"});
-    ReportCalibrated calibrated;
+    ReportCalibrated calibrated = CalibratedDefaults();
+    ReadSettings(k, calibrated, kCalibratedFields);
     calibrated.where = k.Where(nullptr) + k.path;
     // The values come from the optimisation that finds them, never typed here, so a rerun of
     // that optimisation changes the column.
     if (!table->get("design_from"))
       throw InputError(calibrated.where + ".design_from: missing; the calibrated column reads its parameters from an "
                        "optimisation's summary.json: design_from = { summary = \"...\", section = \"...\" }");
-    calibrated.label = k.String("label").value_or("calibrated");
     try {
       calibrated.design = ReadDesignPoint(k, params);
     } catch (const InputError& error) {
@@ -445,9 +489,22 @@ Json RunReport(const TomlContext& section, const ResolvedParameters& params, con
 
 SectionWork EstimateReportWork() { return {0.0, "reads the other sections' results"}; }
 
+namespace {
+
+std::vector<KeyRow> ReportKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<ReportSpec>(kReportFields);
+  for (auto&& more : {KeyRows<ReportClaim>(kClaimTextFields, "claim[]."), KeyRows<ReportClaim>(kClaimFields, "claim[]."),
+                      KeyRowsOf(CalibratedDefaults(), kCalibratedFields, "calibrated.")})
+    rows.insert(rows.end(), more.begin(), more.end());
+  return rows;
+}
+
+}  // namespace
+
 StudySectionKind ReportSectionKind() {
   return SingleRunKind{.check = CheckReportSection,
                        .run = RunReport,
+                       .keys = ReportKeyRows,
                        .estimate = [](const TomlContext&, const ResolvedParameters&) { return EstimateReportWork(); }};
 }
 
