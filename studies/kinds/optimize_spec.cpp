@@ -270,6 +270,10 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context) {
   return spec;
 }
 
+std::vector<std::string> SizingProblemKeys(std::vector<std::string> keys) {
+  return SettingKeys<OptimizeSectionSpec>(kSolverFields, SettingKeys<OptimizeSectionSpec>(kSizingProblemFields, std::move(keys)));
+}
+
 void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec) {
   ReadSettingValues(context, spec, kSizingProblemFields);
   ReadSolverOptions(context, spec);

@@ -42,6 +42,9 @@ OptimizeSectionSpec ReadOptimizeSpec(const TomlContext& context);
 /// solver options, objective, variables, constraints) into spec, without checking the table's
 /// keys: for kinds that embed Problem 1 ([[optimum_surface]]). Throws InputError.
 void ReadSizingProblem(const TomlContext& context, OptimizeSectionSpec& spec);
+/// `keys`, then the keys ReadSizingProblem reads (Problem 1's and the solver settings): for
+/// the kinds that embed it to check their table's keys.
+std::vector<std::string> SizingProblemKeys(std::vector<std::string> keys);
 /// Reads a problem = "co_design" table; throws InputError naming file, line and field.
 /// `nested`: the table is part of another section ([pareto.co_design]): no name is read.
 OptimizeSectionSpec ReadCoDesignSpec(const TomlContext& context, bool nested = false);

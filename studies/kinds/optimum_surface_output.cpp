@@ -310,6 +310,7 @@ StudySectionKind OptimumSurfaceSectionKind() {
   return ManyCaseKind<OptimumSurfaceSpec>{.read = ReadOptimumSurfaceSpec,
                                           .make_cases = MakeOptimumSurfaceCases,
                                           .write_products = WriteOptimumSurfaceProducts,
+                                          .keys = OptimumSurfaceKeyRows,
                                           .estimate = [](const OptimumSurfaceSpec& spec, const ResolvedParameters&) {
                                             return EstimateOptimumSurfaceWork(spec);
                                           }};

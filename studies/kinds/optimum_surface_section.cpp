@@ -11,6 +11,7 @@
 #include "optimize/solver.hpp"
 #include "optimize/system_parameters.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/key_table.hpp"
 #include "studies/kinds/optimize_common.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -35,11 +36,29 @@ std::size_t FindVariable(const OptimumSurfaceSpec& spec, const std::string& para
   throw InputError(where + ": '" + parameter + "' is no design variable of this section; variables: " + JoinNames(names));
 }
 
-// The numeric settings of an [[optimum_surface]] axis (studies/io/setting_fields.hpp); points is
-// required. An axis' from and to have the range of what it sweeps (a parameter's, a
-// variable bound's, the target's), checked in ReadAxis.
+// The keys of an [[optimum_surface]] section, declared once (studies/io/setting_fields.hpp),
+// besides Problem 1's, which ReadSizingProblem reads as [[optimize]]'s sizing problem.
+constexpr auto kOptimumSurfaceFields = [](OptimumSurfaceSpec& spec, auto&& visit) {
+  visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
+  visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
+  ReadBySection axis;
+  visit(axis, SettingInfo{.key = "x", .type = "table", .presence = Presence::required, .description = "the x axis (`x.` below)"});
+  visit(axis, SettingInfo{.key = "y", .type = "table", .presence = Presence::required, .description = "the y axis, as x, another axis"});
+};
+
+// The keys of an axis. Its from and to have the range of what it sweeps (a parameter's, a
+// variable bound's, the target's), checked in ReadAxis with the rules between keys (from <
+// to, a bound axis that leaves its variable a range).
 constexpr auto kOptimumAxisFields = [](OptimumAxis& axis, auto&& visit) {
-  visit(axis.points, SettingInfo{"points", "", 2, kMaxOptimumSurfacePoints});
+  visit(axis.axis, SettingInfo{.key = "axis",
+                               .presence = Presence::required,
+                               .description = "a model parameter (not a design variable), `variable.PARAMETER.lower`, "
+                                              "`variable.PARAMETER.upper`, `constraint.NAME` or `target_normal_force_N`"});
+  visit(axis.from, SettingInfo{.key = "from", .unit = "the axis' SI unit", .presence = Presence::required,
+                               .description = "first value; a parameter's or bound's inside the parameter's range, a target's in (0, 1e5] N"});
+  visit(axis.to, SettingInfo{.key = "to", .unit = "the axis' SI unit", .presence = Presence::required, .description = "last value, > from"});
+  visit(axis.points, SettingInfo{.key = "points", .lower = 2, .upper = kMaxOptimumSurfacePoints, .presence = Presence::required,
+                                 .description = "the number of grid points"});
 };
 
 // Reads x or y: { axis, from, to, points }.
@@ -50,8 +69,7 @@ OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const Optimum
                      " = { axis = \"...\", from = ..., to = ..., points = ... }");
   const TomlContext a{*table, c.file, c.Field(key)};
   OptimumAxis axis;
-  ReadSettings(a, axis, kOptimumAxisFields, {"axis", "from", "to"});
-  axis.axis = a.RequireString("axis");
+  ReadSettings(a, axis, kOptimumAxisFields);
   const std::string where = a.Where(table->get("axis")) + a.Field("axis");
   const auto& variables = spec.problem.design.variables;
   // Allowed values of the axis in its unit, for the range check below: a parameter's or a
@@ -107,7 +125,6 @@ OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const Optimum
   }
   for (const char* field : {"from", "to"}) {
     double& value = std::string(field) == "from" ? axis.from : axis.to;
-    value = a.RequireNumber(field);
     if (parameter_range) {
       value = CheckParameterValue(a, field, value, *parameter_range);
     } else if (axis.kind == OptimumAxisKind::target_normal_force && !setting_fields::InRange(value, target_range)) {
@@ -118,10 +135,6 @@ OptimumAxis ReadAxis(const TomlContext& c, const std::string& key, const Optimum
   if (!(axis.to > axis.from))
     throw InputError(a.Where(table->get("to")) + a.Field("to") + ": " + FormatNumber(axis.to) +
                      " must be greater than from = " + FormatNumber(axis.from) + " (the range is empty)");
-  kOptimumAxisFields(axis, [&](auto&, const SettingInfo& info) {
-    if (!table->get(info.key))
-      throw InputError(a.Where(nullptr) + a.Field(info.key) + ": missing; allowed " + setting_fields::AllowedRange(info, true));
-  });
   // A bound axis must leave the variable a non-empty range at every grid value.
   if (axis.kind == OptimumAxisKind::variable_upper && !(axis.from > variables[axis.index].lower))
     throw InputError(a.Where(table->get("from")) + a.Field("from") + ": " + FormatNumber(axis.from) +
@@ -442,11 +455,9 @@ OptimumSurfaceLayout MakeOptimumSurfaceLayout(const OptimumSurfaceSpec& spec, co
 }
 
 OptimumSurfaceSpec ReadOptimumSurfaceSpec(const TomlContext& c, const ResolvedParameters& params) {
-  c.CheckKeys(WithSolverKeys({"name", "title", "diaphragm", "target_normal_force_N", "travel_points", "objective", "variable",
-                              "constraint", "x", "y"}));
+  c.CheckKeys(SizingProblemKeys(SettingKeys<OptimumSurfaceSpec>(kOptimumSurfaceFields)));
   OptimumSurfaceSpec spec;
-  spec.name = c.RequireString("name");
-  spec.title = c.String("title").value_or("");
+  ReadSettingValues(c, spec, kOptimumSurfaceFields);
   spec.where = c.Where(nullptr) + c.path;
   spec.problem.name = spec.name;
   spec.problem.title = spec.title;
@@ -505,6 +516,15 @@ SectionWork EstimateOptimumSurfaceWork(const OptimumSurfaceSpec& spec) {
   const SectionWork cell = SolveWork(spec.problem, static_cast<double>(spec.problem.design.travel_points));
   return {static_cast<double>(spec.CellCount()) * cell.model_evaluations,
           FormatWorkCount(static_cast<double>(spec.CellCount())) + " cells x " + cell.detail};
+}
+
+std::vector<KeyRow> OptimumSurfaceKeyRows() {
+  std::vector<KeyRow> rows = KeyRows<OptimumSurfaceSpec>(kOptimumSurfaceFields);
+  const std::vector<KeyRow> axis = KeyRows<OptimumAxis>(kOptimumAxisFields, "x.");
+  rows.insert(rows.end(), axis.begin(), axis.end());
+  for (const KeyRow& row : SizingKeyRows(""))  // Problem 1's keys but the head's
+    if (row.key != "name" && row.key != "title" && row.key != "problem") rows.push_back(row);
+  return rows;
 }
 
 std::unique_ptr<engine::CaseSection> MakeOptimumSurfaceCases(const OptimumSurfaceSpec& spec, const ResolvedParameters& params) {

@@ -46,6 +46,7 @@
 #include "optimize/quasi_static_design.hpp"
 #include "studies/engine/case_section.hpp"
 #include "studies/io/json_fwd.hpp"
+#include "studies/io/key_table.hpp"
 #include "studies/kinds/optimize_spec.hpp"
 #include "studies/io/parameter_file.hpp"
 
@@ -88,6 +89,10 @@ struct OptimumSurfaceSpec {
   std::int64_t CellCount() const { return std::int64_t(x.points) * y.points; }
   std::int64_t CellId(int i, int j) const { return std::int64_t(j) * x.points + i; }
 };
+
+/// The key table of [[optimum_surface]] for the docs (studies/io/key_table.hpp): its own
+/// keys, the axis' (`x.`) and Problem 1's (as [[optimize]]'s sizing problem).
+std::vector<KeyRow> OptimumSurfaceKeyRows();
 
 /// Reads and checks one [[optimum_surface]] table; throws InputError "FILE:LINE: FIELD: what;
 /// allowed ..." (unknown axis, empty range, an axis that is also a variable, a bound range

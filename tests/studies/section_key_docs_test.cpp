@@ -143,7 +143,8 @@ TEST_CASE("a field list's key table shows each key's type, unit, range, values, 
 
 TEST_CASE("the key tables of docs/*.md equal the ones generated from the kinds' field lists", "[docs]") {
   const auto tables = GeneratedKeyTables();
-  for (const char* kind : {"doe", "montecarlo", "sensitivity", "optimize", "robust", "pareto", "simulation", "upshift", "fit", "report"}) {
+  for (const char* kind : {"doe", "montecarlo", "sensitivity", "optimize", "robust", "pareto", "simulation", "upshift", "fit", "report",
+                           "optimum_surface", "surface", "quasi_static"}) {
     CAPTURE(kind);
     CHECK(tables.count(kind) == 1);
   }

@@ -325,7 +325,7 @@ TEST_CASE("bad optimum_surface specs give one file:line: field message", "[optim
         "study.toml:3: optimum_surface[1].x.points: 61 is out of range; allowed [2, 60]");
   CHECK(ReadError(SurfaceSection(y, fail_safe(", points = 0"))) ==
         "study.toml:4: optimum_surface[1].y.points: 0 is out of range; allowed [2, 60]");
-  CHECK(ReadError(SurfaceSection(fail_safe(""), y)) == "study.toml:3: optimum_surface[1].x.points: missing; allowed [2, 60]");
+  CHECK(ReadError(SurfaceSection(fail_safe(""), y)) == "study.toml:3: optimum_surface[1].x.points: missing; the number of grid points is required, allowed [2, 60]");
   // A target set twice: by the axis and by the key.
   CHECK(ReadError(SurfaceSection(R"({ axis = "target_normal_force_N", from = 2000.0, to = 3000.0, points = 2 })", y,
                                  "target_normal_force_N = 2500.0\n"))
