@@ -177,7 +177,7 @@ TEST_CASE("[[simulation]] controller, friction and end_stops tables from the mod
 }
 
 TEST_CASE("a [[simulation]] section writes CSV with units and summary with metrics and plot script", "[study]") {
-  const testing::TemporaryDirectory scratch("tests/studies/kinds/simulation_section_test.cpp");
+  const testing::TemporaryDirectory scratch("simulation_section_test");
   const std::filesystem::path folder = scratch / "out";
   SimulationSpec spec = BuiltinScenario("step");
   spec.scenario.duration_s = 4.0;
