@@ -299,6 +299,10 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
   }
   engine::CaseEngine case_engine(database ? &database->store() : nullptr, cluster,
                                  {options.jobs, 1.0, options.progress});
+  // As many gnuplot processes at once as evaluation threads: a section's plots are drawn beside
+  // each other and beside the sections that follow (their cases, their tables), and are all
+  // waited for before a [[report]] (which checks its images) and before the study's summary.
+  out.SetPlotParallelism(case_engine.threads());
   StudyOutcome outcome;
 
   Json summary = {{"kind", "study"},
@@ -368,6 +372,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
       outcome.cases += counts.cases;
       outcome.failed_cases += failed;
     } else {
+      if (section.kind == "report") out.FinishPlots();  // its claims' images must be drawn
       std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
       std::fflush(stderr);
       ResolvedParameters calibrated;
@@ -402,6 +407,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
     summary["failed_cases"] = outcome.failed_cases;
     summary["case_database"] = "cases.sqlite";
   }
+  out.FinishPlots();  // every plot drawn (or its failure thrown) before the study's summary and page
   out.Write("summary.json", summary.dump(2) + "\n");
   if (database) database->PlaceInto(out.staging());
   if (options.html) out.Write("index.html", ReportPageHtml(out.staging()));  // from the files above, committed with them

@@ -320,6 +320,7 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
 }
 
 OutputDirectory::~OutputDirectory() {
+  EndPlots();
   if (!committed_) {
     std::error_code ignored;
     fs::remove_all(staging_, ignored);
@@ -346,17 +347,20 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
   StopIfRequested(target_);
   const fs::path script = File(script_name);
   const fs::path folder = script.parent_path();
-  const std::string folder_text = folder.string(), script_text = script.filename().string(),
-                    log_text = (folder / "gnuplot.log").string();
+  const std::string stem = script_name.ends_with(".gp") ? script_name.substr(0, script_name.size() - 3) : script_name;
+  const fs::path log = File(stem + ".gnuplot.log");
+  const std::string folder_text = folder.string(), script_text = script.filename().string(), log_text = log.string();
   const std::string named = Quoted(target_ / script_name);  // where the script will be
   if (!skip_plots_reason_.empty()) {
-    const std::string stem = script_name.ends_with(".gp") ? script_name.substr(0, script_name.size() - 3) : script_name;
     Write(stem + ".no-plot.txt", "No plot: " + skip_plots_reason_ + ". The script " + script.filename().string() +
                                      " is kept: `gnuplot " + script.filename().string() +
                                      "` in this folder draws it once its data has points.\n");
     plot_notes_.push_back(stem + ".no-plot.txt");
     return;
   }
+  // At most plot_parallelism_ gnuplot processes at once: wait for a slot (a failure of an
+  // earlier plot is thrown here).
+  WaitForPlots(static_cast<std::size_t>(plot_parallelism_ - 1));
   // gnuplot runs in a process group of its own, without the terminal's input, so that a
   // timeout or a stop ends it and whatever it started: a plot program that never returned
   // hung clutchopt for good. A stop signal (Ctrl-C reaches clutchopt, the foreground group)
@@ -371,70 +375,92 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
     sigemptyset(&none);
     ::sigprocmask(SIG_SETMASK, &none, nullptr);
     const int input = ::open("/dev/null", O_RDONLY);
-    const int log = ::open(log_text.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (input < 0 || log < 0 || ::dup2(input, 0) < 0 || ::dup2(log, 1) < 0 || ::dup2(log, 2) < 0) ::_exit(126);
+    const int output = ::open(log_text.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (input < 0 || output < 0 || ::dup2(input, 0) < 0 || ::dup2(output, 1) < 0 || ::dup2(output, 2) < 0) ::_exit(126);
     if (::chdir(folder_text.c_str()) != 0) ::_exit(126);
     ::execlp("gnuplot", "gnuplot", script_text.c_str(), static_cast<char*>(nullptr));
     ::_exit(errno == ENOENT ? 127 : 126);
   }
   ::setpgid(child, child);  // as in the child: whichever runs first, the group exists before a kill
+  running_plots_.push_back({child, std::chrono::steady_clock::now(), script_name, log});
+  if (plot_parallelism_ <= 1) WaitForPlots(0);
+}
+
+void OutputDirectory::SetPlotParallelism(int plots) { plot_parallelism_ = std::max(plots, 1); }
+
+void OutputDirectory::FinishPlots() const { WaitForPlots(0); }
+
+void OutputDirectory::EndPlots() const noexcept {
+  for (const RunningPlot& plot : running_plots_) ::kill(-plot.child, SIGKILL);
+  for (const RunningPlot& plot : running_plots_) {
+    int ignored = 0;
+    while (::waitpid(plot.child, &ignored, 0) < 0 && errno == EINTR) {
+    }
+  }
+  running_plots_.clear();
+}
+
+void OutputDirectory::WaitForPlots(std::size_t running) const {
   const auto stopped_while_plotting = [&](int signal) {
     return StopRequested(signal, "stopped by " + SignalName(signal) + " while plotting into " + Quoted(target_) + "; " +
                                      WhatIsKept(target_));
   };
-  auto end_group = [&] {
-    ::kill(-child, SIGKILL);
-    int ignored = 0;
-    while (::waitpid(child, &ignored, 0) < 0 && errno == EINTR) {
-    }
+  // What went wrong with a plot, thrown once every other plot is ended.
+  const auto fail = [&](auto&& failure) {
+    EndPlots();
+    throw failure;
   };
-  const auto start = std::chrono::steady_clock::now();
   auto pause = std::chrono::milliseconds(1);
-  int status = 0;
-  for (;;) {
-    const pid_t done = ::waitpid(child, &status, WNOHANG);
-    if (done == child) break;
-    if (done < 0 && errno != EINTR) {
-      const std::string reason = std::strerror(errno);
-      end_group();
-      throw std::runtime_error("cannot wait for gnuplot on " + named + ": " + reason);
+  while (running_plots_.size() > running) {
+    bool ended_one = false;
+    for (std::size_t k = 0; k < running_plots_.size(); ++k) {
+      const RunningPlot plot = running_plots_[k];
+      const std::string named = Quoted(target_ / plot.script_name);
+      int status = 0;
+      const pid_t done = ::waitpid(plot.child, &status, WNOHANG);
+      if (done < 0 && errno == EINTR) continue;
+      if (done < 0) fail(std::runtime_error("cannot wait for gnuplot on " + named + ": " + std::strerror(errno)));
+      if (done != plot.child) {
+        const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - plot.start).count();
+        if (elapsed_s >= plot_timeout_s)
+          fail(std::runtime_error("gnuplot did not finish " + named + " within " + FormatNumber(plot_timeout_s) +
+                                  " s and was stopped; " + WhatIsKept(target_) + "; a plot that needs longer: set " +
+                                  kPlotTimeoutVariable + " to more seconds"));
+        continue;
+      }
+      running_plots_.erase(running_plots_.begin() + static_cast<std::ptrdiff_t>(k));
+      --k;
+      ended_one = true;
+      // A stop that came while gnuplot ran is one while plotting, also when gnuplot ended before
+      // the next poll. A gnuplot ended by SIGINT (sent to it directly; Ctrl-C at the terminal
+      // reaches clutchopt) is the user's stop too, not a gnuplot failure.
+      if (const int signal = StopSignal()) fail(stopped_while_plotting(signal));
+      if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
+        fail(stopped_while_plotting(SIGINT));
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+        fail(std::runtime_error("cannot plot " + named + ": gnuplot was not found on PATH (is gnuplot installed?); " +
+                                WhatIsKept(target_)));
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 126)
+        fail(std::runtime_error("cannot plot " + named + ": gnuplot could not be started (not executable, or " +
+                                Quoted(File(plot.script_name).parent_path()) + " not writable); " + WhatIsKept(target_)));
+      if (status != 0) {
+        std::ifstream log(plot.log);
+        const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+        fail(std::runtime_error("gnuplot failed on " + named + " (" +
+                                (WIFSIGNALED(status) ? "ended by signal " + std::to_string(WTERMSIG(status))
+                                                     : "exit code " + std::to_string(WEXITSTATUS(status))) +
+                                "): " + LogExcerpt(text) + "; " + WhatIsKept(target_)));
+      }
+      std::error_code ignored;
+      fs::remove(plot.log, ignored);
     }
-    if (const int signal = StopSignal()) {
-      end_group();
-      throw stopped_while_plotting(signal);
-    }
-    const double elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (elapsed_s >= plot_timeout_s) {
-      end_group();
-      throw std::runtime_error("gnuplot did not finish " + named + " within " + FormatNumber(plot_timeout_s) +
-                               " s and was stopped; " + WhatIsKept(target_) + "; a plot that needs longer: set " +
-                               kPlotTimeoutVariable + " to more seconds");
-    }
+    if (running_plots_.size() <= running) break;
+    // A stop signal ends every plot within one poll.
+    if (const int signal = StopSignal()) fail(stopped_while_plotting(signal));
+    if (ended_one) pause = std::chrono::milliseconds(1);
     std::this_thread::sleep_for(pause);
     pause = std::min(pause * 2, std::chrono::milliseconds(50));
   }
-  // A stop that came while gnuplot ran is one while plotting, also when gnuplot ended before
-  // the next poll. A gnuplot ended by SIGINT (sent to it directly; Ctrl-C at the terminal
-  // reaches clutchopt) is the user's stop too, not a gnuplot failure.
-  if (const int signal = StopSignal()) throw stopped_while_plotting(signal);
-  if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
-    throw stopped_while_plotting(SIGINT);
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-    throw std::runtime_error("cannot plot " + named + ": gnuplot was not found on PATH (is gnuplot installed?); " +
-                             WhatIsKept(target_));
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 126)
-    throw std::runtime_error("cannot plot " + named + ": gnuplot could not be started (not executable, or " +
-                             Quoted(folder) + " not writable); " + WhatIsKept(target_));
-  if (status != 0) {
-    std::ifstream log(folder / "gnuplot.log");
-    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-    throw std::runtime_error("gnuplot failed on " + named + " (" +
-                             (WIFSIGNALED(status) ? "ended by signal " + std::to_string(WTERMSIG(status))
-                                                  : "exit code " + std::to_string(WEXITSTATUS(status))) +
-                             "): " + LogExcerpt(text) + "; " + WhatIsKept(target_));
-  }
-  std::error_code ignored;
-  fs::remove(folder / "gnuplot.log", ignored);
 }
 
 void OutputDirectory::SkipPlots(std::string reason) { skip_plots_reason_ = std::move(reason); }
@@ -446,6 +472,7 @@ std::vector<std::string> OutputDirectory::TakePlotNotes() {
 }
 
 void OutputDirectory::Commit() {
+  FinishPlots();
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   const fs::path old = parent / ("." + target_.filename().string() + ".old-" + std::to_string(::getpid()));
   StopIfRequested(target_);

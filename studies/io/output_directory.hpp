@@ -17,6 +17,10 @@
 // is gone and they carry the marker; nothing else is ever removed. See docs/reliability.md.
 #pragma once
 
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstddef>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -70,10 +74,22 @@ class OutputDirectory {
   /// (a 10^5-row table row by row, without the whole text in memory).
   void WriteWith(const std::string& name, const std::function<void(std::ostream&)>& write) const;
   /// Runs gnuplot on a script already written into the staging folder, from the script's
-  /// folder, in a process group of its own with /dev/null as input, for at most PlotTimeout()
-  /// seconds: then it is killed and std::runtime_error says so. A stop signal ends it too
+  /// folder, in a process group of its own with /dev/null as input and its output into
+  /// SCRIPT.gnuplot.log there (removed when it succeeds), for at most PlotTimeout() seconds:
+  /// then it is killed and std::runtime_error says so. A stop signal ends it too
   /// (StopRequested). "is gnuplot installed?" only when gnuplot is not found on PATH.
+  /// With SetPlotParallelism(1) (the default) it returns when gnuplot has ended; with n > 1 it
+  /// starts gnuplot and returns at once, after waiting until fewer than n are running, and a
+  /// failure is thrown by a later RunGnuplot or by FinishPlots.
   void RunGnuplot(const std::string& script_name) const;
+  /// How many gnuplot processes may run at once (>= 1; `--jobs` for a study): n > 1 lets
+  /// RunGnuplot return while its plot is drawn, so that plots run beside each other and beside
+  /// the work that follows them.
+  void SetPlotParallelism(int plots);
+  /// Waits for every plot still running; throws the failure of the first one (in the order
+  /// they were started) that failed, after ending the others. Commit() calls it first; the
+  /// destructor ends the plots still running (their process groups) and reaps them.
+  void FinishPlots() const;
   /// From now on RunGnuplot draws nothing: beside each script SCRIPT.gp it writes the note
   /// SCRIPT.no-plot.txt, "No plot: `reason`. ...", and records it (the study runner sets this
   /// for a section none of whose cases is done: gnuplot refuses empty data). "" draws again.
@@ -95,6 +111,18 @@ class OutputDirectory {
   bool committed_ = false;
   std::string skip_plots_reason_;                   ///< SkipPlots: empty while plots are drawn
   mutable std::vector<std::string> plot_notes_;     ///< written by RunGnuplot (const) instead of plots
+  int plot_parallelism_ = 1;                        ///< SetPlotParallelism
+  struct RunningPlot {                              ///< a gnuplot process started by RunGnuplot
+    pid_t child = 0;                                ///< also its process group
+    std::chrono::steady_clock::time_point start;
+    std::string script_name;                        ///< as given to RunGnuplot
+    std::filesystem::path log;                      ///< SCRIPT.gnuplot.log
+  };
+  mutable std::vector<RunningPlot> running_plots_;  ///< started, not yet waited for, in start order
+  /// Waits until at most `running` plots are still running (see FinishPlots for failures).
+  void WaitForPlots(std::size_t running) const;
+  /// Ends every running plot's process group and reaps it.
+  void EndPlots() const noexcept;
 };
 
 }  // namespace clutchopt
