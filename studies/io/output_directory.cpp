@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <exception>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
@@ -405,15 +406,20 @@ void OutputDirectory::WaitForPlots(std::size_t running) const {
     return StopRequested(signal, "stopped by " + SignalName(signal) + " while plotting into " + Quoted(target_) + "; " +
                                      WhatIsKept(target_));
   };
-  // What went wrong with a plot, thrown once every other plot is ended.
+  // A stop or a timeout, thrown at once once every plot is ended.
   const auto fail = [&](auto&& failure) {
     EndPlots();
     throw failure;
   };
+  // A plot that failed: thrown once every plot started before it has ended (one of them that
+  // fails too is thrown instead), so that the failure reported does not depend on which plot
+  // ended first. `earlier`: how many of the running plots were started before it.
+  std::exception_ptr failed;
+  std::size_t earlier = 0;
   auto pause = std::chrono::milliseconds(1);
-  while (running_plots_.size() > running) {
+  while (failed ? earlier > 0 : running_plots_.size() > running) {
     bool ended_one = false;
-    for (std::size_t k = 0; k < running_plots_.size(); ++k) {
+    for (std::size_t k = 0; k < (failed ? earlier : running_plots_.size()); ++k) {
       const RunningPlot plot = running_plots_[k];
       const std::string named = Quoted(target_ / plot.script_name);
       int status = 0;
@@ -429,7 +435,7 @@ void OutputDirectory::WaitForPlots(std::size_t running) const {
         continue;
       }
       running_plots_.erase(running_plots_.begin() + static_cast<std::ptrdiff_t>(k));
-      --k;
+      if (failed) --earlier;
       ended_one = true;
       // A stop that came while gnuplot ran is one while plotting, also when gnuplot ended before
       // the next poll. A gnuplot ended by SIGINT (sent to it directly; Ctrl-C at the terminal
@@ -437,29 +443,39 @@ void OutputDirectory::WaitForPlots(std::size_t running) const {
       if (const int signal = StopSignal()) fail(stopped_while_plotting(signal));
       if ((WIFSIGNALED(status) && WTERMSIG(status) == SIGINT) || (WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT))
         fail(stopped_while_plotting(SIGINT));
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-        fail(std::runtime_error("cannot plot " + named + ": gnuplot was not found on PATH (is gnuplot installed?); " +
-                                WhatIsKept(target_)));
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 126)
-        fail(std::runtime_error("cannot plot " + named + ": gnuplot could not be started (not executable, or " +
-                                Quoted(File(plot.script_name).parent_path()) + " not writable); " + WhatIsKept(target_)));
-      if (status != 0) {
+      std::string failure;
+      if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
+        failure = "cannot plot " + named + ": gnuplot was not found on PATH (is gnuplot installed?); " + WhatIsKept(target_);
+      } else if (WIFEXITED(status) && WEXITSTATUS(status) == 126) {
+        failure = "cannot plot " + named + ": gnuplot could not be started (not executable, or " +
+                  Quoted(File(plot.script_name).parent_path()) + " not writable); " + WhatIsKept(target_);
+      } else if (status != 0) {
         std::ifstream log(plot.log);
         const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
-        fail(std::runtime_error("gnuplot failed on " + named + " (" +
-                                (WIFSIGNALED(status) ? "ended by signal " + std::to_string(WTERMSIG(status))
-                                                     : "exit code " + std::to_string(WEXITSTATUS(status))) +
-                                "): " + LogExcerpt(text) + "; " + WhatIsKept(target_)));
+        failure = "gnuplot failed on " + named + " (" +
+                  (WIFSIGNALED(status) ? "ended by signal " + std::to_string(WTERMSIG(status))
+                                       : "exit code " + std::to_string(WEXITSTATUS(status))) +
+                  "): " + LogExcerpt(text) + "; " + WhatIsKept(target_);
+      } else {
+        std::error_code ignored;
+        fs::remove(plot.log, ignored);
       }
-      std::error_code ignored;
-      fs::remove(plot.log, ignored);
+      if (!failure.empty()) {  // the earliest failed plot so far: wait for those started before it
+        failed = std::make_exception_ptr(std::runtime_error(failure));
+        earlier = k;
+      }
+      --k;
     }
-    if (running_plots_.size() <= running) break;
+    if (failed ? earlier == 0 : running_plots_.size() <= running) break;
     // A stop signal ends every plot within one poll.
     if (const int signal = StopSignal()) fail(stopped_while_plotting(signal));
     if (ended_one) pause = std::chrono::milliseconds(1);
     std::this_thread::sleep_for(pause);
     pause = std::min(pause * 2, std::chrono::milliseconds(50));
+  }
+  if (failed) {
+    EndPlots();
+    std::rethrow_exception(failed);
   }
 }
 

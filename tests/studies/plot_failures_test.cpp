@@ -118,6 +118,42 @@ TEST_CASE("a study whose plot times out keeps its cases and continues with --res
   CHECK(fs::is_regular_file(s.work / "results/sizing/quasi_static/scatter_matrix.png"));
 }
 
+TEST_CASE("with --jobs 2 a section's plots are drawn at once and a failure is reported in the order they started", "[reliability][plots]") {
+  CliScratch s("plots");
+  WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  const std::string marks = s.root.string();
+  // scatter_matrix.gp (started first) waits until main_effects.gp has started: drawn one after
+  // the other, it gives up after 30 s and fails (exit 7), and so does the run.
+  const std::string waits_for_the_other =
+      "touch '" + marks + "/started-'\"$1\"\n"
+      "if [ \"$1\" = scatter_matrix.gp ]; then\n"
+      "  i=0\n"
+      "  while [ ! -e '" + marks + "/started-main_effects.gp' ]; do i=$((i+1)); [ $i -gt 300 ] && exit 7; sleep 0.1; done\n"
+      "fi\n";
+  const CliRun together = s.Cli("run study.toml --jobs 2 --no-progress", StandInGnuplot(s, waits_for_the_other + "exit 0\n"));
+  CHECK(together.exit_code == 0);
+  CHECK(fs::is_regular_file(s.root / "started-scatter_matrix.gp"));
+  CHECK(fs::is_regular_file(s.root / "started-main_effects.gp"));
+  for (const auto& name : Entries(s.work / "results/sizing/quasi_static")) CHECK_FALSE(name.ends_with(".gnuplot.log"));
+  // Both fail, main_effects.gp first (scatter_matrix.gp ends only after it): the one started
+  // first is reported, as when they ran one after the other.
+  fs::remove(s.root / "started-main_effects.gp");
+  const std::string both_fail =
+      "touch '" + marks + "/started-'\"$1\"\n"
+      "if [ \"$1\" = main_effects.gp ]; then echo 'main effects failed'; touch '" + marks + "/ended-main_effects'; exit 5; fi\n"
+      "i=0\n"
+      "while [ ! -e '" + marks + "/ended-main_effects' ]; do i=$((i+1)); [ $i -gt 300 ] && exit 7; sleep 0.1; done\n"
+      "sleep 0.2\necho 'scatter failed'\nexit 6\n";
+  const CliRun failed = s.Cli("run study.toml --jobs 2 --no-progress", StandInGnuplot(s, both_fail));
+  CHECK(failed.exit_code == 1);
+  CHECK_THAT(failed.err, Catch::EndsWith("clutchopt: error: gnuplot failed on 'results/sizing/quasi_static/scatter_matrix.gp' "
+                                         "(exit code 6): scatter failed; nothing was replaced and the partial results were "
+                                         "removed; the cases done are kept in 'results/.sizing.cases': continue with the same "
+                                         "command and --resume\n"));
+  CHECK(fs::is_regular_file(s.root / "ended-main_effects"));
+  CHECK(Entries(s.work / "results") == std::vector<std::string>{".sizing.cases", "sizing"});  // the earlier result kept
+}
+
 TEST_CASE("a plot timeout that is not a number of seconds in range is refused before any work", "[reliability][plots]") {
   CliScratch s("plots");
   const auto before = s.Snapshot();
