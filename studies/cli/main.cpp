@@ -73,8 +73,8 @@ int main(int argc, char** argv) {
   try {
     ReadPlotTimeout();
     app.parse(argc, argv);
-  } catch (const CLI::Success& done) {  // --help, --version
-    return app.exit(done);
+  } catch (const CLI::Success& done) {  // --help, --version: printed, then checked like any output
+    if (const int code = app.exit(done); code != 0) return code;
   } catch (const clutchopt::StopRequested& stop) {  // the exit code of a process ended by the signal, as shells report it
     std::fprintf(stderr, "clutchopt: %s\n", clutchopt::MessageText(stop.what()).c_str());
     return 128 + stop.signal();

@@ -235,16 +235,16 @@ void CheckPlainFolderName(const std::string& name, const std::string& where) {
   else if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos) problem = "contains a path separator";
   else if (name.front() == '.') problem = "starts with '.'";
   else if (FirstInvalidUtf8(name) != std::string::npos) problem = "is not valid UTF-8";
-  // The files a study writes at the top of its folder: a section folder of that name would
-  // collide with them after every case had run.
-  else if (name == "summary.json" || name == "cases.sqlite" || name == "REPORT.md")
+  // The files a study writes at the top of its folder (index.html: its report page): a section
+  // folder of that name would collide with them after every case had run.
+  else if (name == "summary.json" || name == "cases.sqlite" || name == "REPORT.md" || name == "index.html")
     problem = "is the name of a file the study writes at the top of its folder";
   for (char c : name)
     if (problem.empty() && static_cast<unsigned char>(c) < 0x20) problem = "contains a control character";
   if (!problem.empty())
     throw InputError(where + ": '" + EscapedForMessage(name) + "' " + problem +
                      "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
-                     "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite or REPORT.md)");
+                     "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite, REPORT.md or index.html)");
 }
 
 bool IsClutchoptOutput(const fs::path& folder) {

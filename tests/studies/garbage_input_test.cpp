@@ -220,7 +220,7 @@ TEST_CASE("a fit that did not converge exits 3, and a study refuses it with exit
 
 TEST_CASE("a failed write of the standard output is an error, not a success", "[cli][garbage]") {
   CliScratch scratch;
-  for (const std::string command : {"params", "quasi-static --at motor_angle_rad=36"}) {
+  for (const std::string command : {"params", "quasi-static --at motor_angle_rad=36", "--help", "--version", "params --help"}) {
     const CliRun run = scratch.CliWithStdout(command, "/dev/full");
     INFO(command << "\n" << run.err);
     CHECK(run.exit_code == 1);
@@ -228,6 +228,7 @@ TEST_CASE("a failed write of the standard output is an error, not a success", "[
                      "incomplete\n");
   }
   CHECK(scratch.CliWithStdout("params", "/dev/null").exit_code == 0);
+  CHECK(scratch.CliWithStdout("--help", "/dev/null").exit_code == 0);
 }
 
 TEST_CASE("a data file that is a pipe, a device or a folder is refused before any work", "[cli][garbage]") {
@@ -299,7 +300,7 @@ TEST_CASE("names the outputs cannot hold are refused before any work: non-UTF-8,
   CHECK(out.err.find("output folder 'caf\\xE9': the name is not valid UTF-8 (byte 4)") != std::string::npos);
   CHECK(scratch.Snapshot() == before);
   // A section folder named like a file the study writes at its top.
-  for (const std::string reserved : {"summary.json", "cases.sqlite", "REPORT.md"}) {
+  for (const std::string reserved : {"summary.json", "cases.sqlite", "REPORT.md", "index.html"}) {
     std::string text = clutchopt::testing::kSixteenCaseDoeStudy;
     text.replace(text.find("name = \"quasi_static\""), std::string("name = \"quasi_static\"").size(),
                  "name = \"" + reserved + "\"");

@@ -172,7 +172,7 @@ TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", 
 TEST_CASE("CheckPlainFolderName accepts one plain path component", "[output_directory]") {
   CHECK(OutputErrorOf([] { CheckPlainFolderName("sizing_fitted", "study.toml:3: name"); }).empty());
   const std::string allowed = "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
-                              "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite or REPORT.md)";
+                              "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite, REPORT.md or index.html)";
   CHECK(OutputErrorOf([] { CheckPlainFolderName("a/b", "study.toml:3: name"); }) ==
         "study.toml:3: name: 'a/b' contains a path separator" + allowed);
   CHECK(OutputErrorOf([] { CheckPlainFolderName(".hidden", "w"); }) == "w: '.hidden' starts with '.'" + allowed);
@@ -180,6 +180,8 @@ TEST_CASE("CheckPlainFolderName accepts one plain path component", "[output_dire
   CHECK(OutputErrorOf([] { CheckPlainFolderName(std::string(201, 'a'), "w"); }).find("is longer than 200 bytes") != std::string::npos);
   CHECK(OutputErrorOf([] { CheckPlainFolderName("cases.sqlite", "w"); }) ==
         "w: 'cases.sqlite' is the name of a file the study writes at the top of its folder" + allowed);
+  CHECK(OutputErrorOf([] { CheckPlainFolderName("index.html", "w"); }) ==
+        "w: 'index.html' is the name of a file the study writes at the top of its folder" + allowed);
   CHECK(OutputErrorOf([] { CheckPlainFolderName("a\tb", "w"); }) == "w: 'a\\x09b' contains a control character" + allowed);
   CHECK(OutputErrorOf([] { CheckPlainFolderName("caf\xE9", "w"); }) == "w: 'caf\\xE9' is not valid UTF-8" + allowed);
 }
