@@ -112,7 +112,9 @@ TEST_CASE("every command that writes an output folder refuses a second run while
            {surface + " --out maps", "maps", "clutchopt surface"},
            {"fit measurement.csv", "results/fit_measurement", "clutchopt fit"},
            {"simulate step --integrator rk4 --step 1e-4 --out response", "response", "clutchopt simulate step"},
-           {"run study.toml", "results/sizing", "clutchopt study sizing"},
+           // --jobs 1: plots are drawn one at a time, so the run stays held at its first plot (at
+           // --jobs 2 a second plot would go on beside it and change the folder under the snapshot).
+           {"run study.toml --jobs 1", "results/sizing", "clutchopt study sizing"},
        }) {
     INFO(c.arguments);
     CliScratch s("lock");
