@@ -67,20 +67,42 @@ void CheckBinomialCounts(std::int64_t events, std::int64_t trials, double tail_p
     throw std::invalid_argument(std::string(function) + ": tail probability in (0, 1)");
 }
 
+// x with I_x(a, b) = tail (lower tail) or 1 − I_x(a, b) = tail (upper tail): Boost.Math's
+// ibeta_inv / ibetac_inv. Boost 1.74's Newton iteration finds no root at a = b = 5, tail 0.5
+// (the answer is 0.5; it throws evaluation_error there, and at no other a, b < 3000 with
+// |a − b| <= 2 and the usual tails). Then the root is bracketed and bisected on ibeta itself,
+// which is monotone in x, to the last bit.
+double InverseBeta(double a, double b, double tail, bool upper_tail) {
+  try {
+    return upper_tail ? boost::math::ibetac_inv(a, b, tail) : boost::math::ibeta_inv(a, b, tail);
+  } catch (const boost::math::evaluation_error&) {
+    double low = 0.0, high = 1.0;
+    while (true) {
+      const double middle = 0.5 * (low + high);
+      if (middle <= low || middle >= high) return middle;
+      const double lower_tail = boost::math::ibeta(a, b, middle);
+      if ((upper_tail ? 1.0 - lower_tail > tail : lower_tail < tail))
+        low = middle;
+      else
+        high = middle;
+    }
+  }
+}
+
 }  // namespace
 
 double ClopperPearsonLower(std::int64_t events, std::int64_t trials, double tail_probability) {
   CheckBinomialCounts(events, trials, tail_probability, "ClopperPearsonLower");
   if (events == 0) return 0.0;
   const double n = double(trials), k = double(events);
-  return boost::math::ibeta_inv(k, n - k + 1.0, tail_probability);
+  return InverseBeta(k, n - k + 1.0, tail_probability, false);
 }
 
 double ClopperPearsonUpper(std::int64_t events, std::int64_t trials, double tail_probability) {
   CheckBinomialCounts(events, trials, tail_probability, "ClopperPearsonUpper");
   if (events == trials) return 1.0;
   const double n = double(trials), k = double(events);
-  return boost::math::ibetac_inv(k + 1.0, n - k, tail_probability);
+  return InverseBeta(k + 1.0, n - k, tail_probability, true);
 }
 
 ProbabilityEstimate EstimateProbability(std::int64_t events, std::int64_t trials, double confidence) {

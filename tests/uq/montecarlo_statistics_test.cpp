@@ -91,6 +91,17 @@ TEST_CASE("uq: Clopper-Pearson bounds solve the binomial tail equations they are
   CHECK_THROWS_AS(montecarlo::ClopperPearsonLower(1, 10, 1.0), std::invalid_argument);
 }
 
+TEST_CASE("uq: Clopper-Pearson bounds at the median of a symmetric beta, where Boost 1.74's inverse throws", "[montecarlo]") {
+  // P(X >= 5; 9, 1/2) = P(X <= 4; 9, 1/2) = 1/2 by symmetry, so both bounds at tail 1/2 are
+  // exactly 1/2: lower(5 of 9) needs B^-1(1/2; 5, 5), upper(4 of 9) the same on the other tail
+  // (a [[robust]] `confidence` of 0.5 asks for these). Their neighbours bracket it.
+  CHECK(montecarlo::ClopperPearsonLower(5, 9, 0.5) == Approx(0.5).epsilon(1e-15));
+  CHECK(montecarlo::ClopperPearsonUpper(4, 9, 0.5) == Approx(0.5).epsilon(1e-15));
+  CHECK(montecarlo::ClopperPearsonLower(4, 9, 0.5) < 0.5);
+  CHECK(montecarlo::ClopperPearsonUpper(5, 9, 0.5) > 0.5);
+  CHECK(static_cast<double>(BinomialCdf(4, 9, 0.5)) == 0.5);  // the tail equation itself
+}
+
 TEST_CASE("uq: the type-7 quantile interpolates the order statistics at (n - 1) p", "[montecarlo]") {
   const std::vector<double> four = {1.0, 2.0, 4.0, 8.0};
   CHECK(montecarlo::SortedQuantile(four, 0.0) == 1.0);
