@@ -298,6 +298,30 @@ std::string JsonForScript(const std::string& json) {
   return out;
 }
 
+// The page's copy of the summary keeps every token as summary.json has it, on one line: the
+// indentation is for people reading summary.json, and in the page it would only repeat every
+// summary's layout in every page.
+std::string JsonWithoutLayout(const std::string& json) {
+  std::string out;
+  out.reserve(json.size());
+  bool in_string = false, escaped = false;
+  for (char c : json) {
+    if (in_string) {
+      out += c;
+      if (escaped)
+        escaped = false;
+      else if (c == '\\')
+        escaped = true;
+      else if (c == '"')
+        in_string = false;
+    } else if (c != ' ' && c != '\n' && c != '\t' && c != '\r') {
+      out += c;
+      in_string = c == '"';
+    }
+  }
+  return out;
+}
+
 std::string HtmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
@@ -366,7 +390,7 @@ std::string ReportPageHtml(const fs::path& folder, const ReportPageLimits& limit
   data += ",\"exit_status\":" + std::to_string(StudyExitStatus(summary_text));
   data += ",\"limits\":{\"cells_per_table\":" + std::to_string(limits.cells_per_table) +
           ",\"cells_per_page\":" + std::to_string(limits.cells_per_page) + ",\"least_rows\":" + std::to_string(limits.least_rows) + "}";
-  data += ",\"summary\":" + JsonForScript(summary_text);
+  data += ",\"summary\":" + JsonForScript(JsonWithoutLayout(summary_text));
   data += ",\"files\":[";
   for (std::size_t k = 0; k < files.size(); ++k)
     data += (k ? ",[" : "[") + JsonStringForScript(files[k].first) + "," + std::to_string(files[k].second) + "]";

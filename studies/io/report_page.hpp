@@ -63,6 +63,10 @@ std::string CsvCellJson(const std::string& cell);
 /// inside strings) written as \u003c. The value is unchanged.
 std::string JsonForScript(const std::string& json);
 
+/// Valid JSON text without the whitespace between its tokens: every token as written (a
+/// number keeps its digits; strings, with their spaces and escapes, are untouched).
+std::string JsonWithoutLayout(const std::string& json);
+
 /// `text` with & < > " ' written as HTML character references.
 std::string HtmlEscape(const std::string& text);
 

@@ -125,6 +125,11 @@ TEST_CASE("report page: JSON text for a script block cannot end the block and re
   const std::string safe = JsonForScript(json);
   CHECK(safe.find('<') == std::string::npos);
   CHECK(nlohmann::json::parse(safe) == nlohmann::json::parse(json));
+  // The summary's copy in the page: its layout gone, every token kept (strings with their
+  // spaces, an escaped quote and backslash, numbers with all their digits).
+  const std::string pretty = "{\n  \"a b\": \"x \\\" y\\\\\",\n\t\"n\": [ 0.0095489204307987411 , -1e+300 ],\r\n  \"t\": true\n}\n";
+  CHECK(JsonWithoutLayout(pretty) == "{\"a b\":\"x \\\" y\\\\\",\"n\":[0.0095489204307987411,-1e+300],\"t\":true}");
+  CHECK(nlohmann::json::parse(JsonWithoutLayout(pretty)) == nlohmann::json::parse(pretty));
   CHECK(CsvCellJson("") == "null");
   CHECK(CsvCellJson("0.0095489204307987411") == "0.0095489204307987411");  // the file's token, not a re-formatting
   CHECK(CsvCellJson("nan") == "\"nan\"");
