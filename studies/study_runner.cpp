@@ -117,10 +117,10 @@ std::vector<const RunnerSection*> CalibratedSources(const RunnerSection& section
 std::vector<StudySectionWork> SectionWorks(const std::vector<RunnerSection>& sections, const ResolvedParameters& params) {
   std::vector<StudySectionWork> works;
   for (const auto& section : sections) {
-    SectionWork work = SectionRunners().at(section.kind).EstimateWork(section.context, section.spec, params);
+    SectionWork work = SectionRunners().at(section.kind).EstimateWork(section.context, section.spec);
     ResolvedParameters calibrated;
     for (const RunnerSection* source : CalibratedSources(section, sections, params, &calibrated)) {
-      const SectionWork again = SectionRunners().at(source->kind).EstimateWork(source->context, source->spec, calibrated);
+      const SectionWork again = SectionRunners().at(source->kind).EstimateWork(source->context, source->spec);
       work.model_evaluations += again.model_evaluations;
       work.detail += "; again with the calibrated parameters: " + source->folder + " " + FormatWorkCount(again.model_evaluations);
     }

@@ -663,7 +663,7 @@ StudySectionKind DoeSectionKind() {
                                     const OutputDirectory& out, const std::string& folder) {
         return WriteDoeProducts(spec, records, out, folder);
       },
-      .estimate = [](const DoeSpec& spec, const ResolvedParameters&) { return EstimateDoeWork(spec); }};
+      .estimate = EstimateDoeWork};
 }
 
 }  // namespace clutchopt

@@ -418,9 +418,7 @@ StudySectionKind FitSectionKind() {
   return SingleRunKind{.check = CheckFitSection,
                        .run = RunFitSection,
                        .keys = FitKeyRows,
-                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
-                         return EstimateFitWork(ReadFitSpec(section));
-                       }};
+                       .estimate = EstimateOfSpec<ReadFitSpec, EstimateFitWork>};
 }
 
 }  // namespace clutchopt

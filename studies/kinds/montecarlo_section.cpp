@@ -518,7 +518,7 @@ StudySectionKind MonteCarloSectionKind() {
                                     const OutputDirectory& out, const std::string& folder) {
         return WriteMonteCarloProducts(spec, records, out, folder);
       },
-      .estimate = [](const MonteCarloSpec& spec, const ResolvedParameters&) { return EstimateMonteCarloWork(spec); }};
+      .estimate = EstimateMonteCarloWork};
 }
 
 }  // namespace clutchopt

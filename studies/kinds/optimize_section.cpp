@@ -291,9 +291,7 @@ StudySectionKind OptimizeSectionKind() {
   return SingleRunKind{.check = CheckOptimizeSection,
                        .run = RunOptimizeSection,
                        .keys = OptimizeKeyRows,
-                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
-                         return EstimateOptimizeWork(ReadOptimizeSpec(section));
-                       }};
+                       .estimate = EstimateOfSpec<ReadOptimizeSpec, EstimateOptimizeWork>};
 }
 
 }  // namespace clutchopt

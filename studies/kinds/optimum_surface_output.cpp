@@ -311,9 +311,7 @@ StudySectionKind OptimumSurfaceSectionKind() {
                                           .make_cases = MakeOptimumSurfaceCases,
                                           .write_products = WriteOptimumSurfaceProducts,
                                           .keys = OptimumSurfaceKeyRows,
-                                          .estimate = [](const OptimumSurfaceSpec& spec, const ResolvedParameters&) {
-                                            return EstimateOptimumSurfaceWork(spec);
-                                          }};
+                                          .estimate = EstimateOptimumSurfaceWork};
 }
 
 }  // namespace clutchopt

@@ -1165,7 +1165,7 @@ StudySectionKind ParetoSectionKind() {
                                   .make_cases = MakeParetoCases,
                                   .write_products = WriteParetoProducts,
                                   .keys = ParetoKeyRows,
-                                  .estimate = [](const ParetoSpec& spec, const ResolvedParameters&) { return EstimateParetoWork(spec); }};
+                                  .estimate = EstimateParetoWork};
 }
 
 }  // namespace clutchopt

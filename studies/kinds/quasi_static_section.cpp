@@ -154,7 +154,7 @@ StudySectionKind QuasiStaticSectionKind() {
   return SingleRunKind{.check = CheckQuasiStaticSection,
                        .run = RunQuasiStatic,
                        .keys = QuasiStaticKeyRows,
-                       .estimate = [](const TomlContext&, const ResolvedParameters&) { return EstimateQuasiStaticWork(); }};
+                       .estimate = [](const TomlContext&) { return EstimateQuasiStaticWork(); }};
 }
 
 }  // namespace clutchopt

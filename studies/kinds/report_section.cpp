@@ -505,7 +505,7 @@ StudySectionKind ReportSectionKind() {
   return SingleRunKind{.check = CheckReportSection,
                        .run = RunReport,
                        .keys = ReportKeyRows,
-                       .estimate = [](const TomlContext&, const ResolvedParameters&) { return EstimateReportWork(); }};
+                       .estimate = [](const TomlContext&) { return EstimateReportWork(); }};
 }
 
 }  // namespace clutchopt

@@ -573,9 +573,7 @@ StudySectionKind RobustSectionKind() {
   return SingleRunKind{.check = CheckRobustSection,
                        .run = RunRobustSection,
                        .keys = RobustKeyRows,
-                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
-                         return EstimateRobustWork(ReadRobustSpec(section));
-                       }};
+                       .estimate = EstimateOfSpec<ReadRobustSpec, EstimateRobustWork>};
 }
 
 }  // namespace clutchopt

@@ -1,33 +1,10 @@
 // The [[robust]] section of a study file: robust sizing (optimize/robust_sizing.hpp),
 // Problem 1 with chance constraints (mean − κ sd of each limit over a fixed sample set) and
 // a robust objective (mean or mean + κ_f sd of the peak), against the nominal optimum of
-// the same problem, both re-assessed on FRESH samples.
-//   [[robust]]
-//   name = "robust_fitted_downward"        # output sub-folder
-//   title = "..."
-//   samples = 64                           # N, the fixed SAA sample set, [2, 2000]
-//   k_sd = 2.326                           # κ of every limit, [0, 10] (no target) ...
-//   failure_probability = 0.01             # ... or a target: at most p per limit, [1e-12, 0.5]
-//                                          #   (not both); κ starts at Φ⁻¹(1 − p) and is
-//                                          #   corrected per limit (optimize/robust_target.hpp)
-//   confidence = 0.95                      # of the target's certificate, [0.5, 0.9999]
-//   calibration_samples = 2000             # samples that tune κ, [100, 100000]
-//   calibration_seed = 3                   # their seed (differs from seed and validation_seed)
-//   k_sd_by_constraint = { stroke = 1.0 }  # optional κ per named constraint
-//   nominal_constraints = ["spring_open_length"]  # optional: limits on the drawing's values,
-//                                          # held at the nominal parameters as in Problem 1
-//   objective_k_sd = 0.0                   # κ_f: 0 = the mean of the peak, [0, 10]
-//   validation_samples = 4000              # fresh samples, [10, 100000]: plain independent
-//                                          #   draws whatever `sampling` says (they certify)
-//   validation_seed = 2                    # their seed (must differ from `seed`)
-//   # the uncertain inputs (studies/io/uncertain_inputs_reader.hpp):
-//   diaphragm_fit = "../results/fit_diaphragms/downward_poly5/summary.json"
-//   tolerances = [ { parameter = "spring.preload", sd_percent = 2.0 }, ... ]
-//   sampling = "latin-hypercube"           # plain | latin-hypercube | sobol
-//   seed = 1                               # seed of the SAA sample set
-//   [robust.sizing]                        # the Problem 1 table: every key of an [[optimize]]
-//   name = "nominal"                       #   problem = "sizing" section (optimize_spec.hpp)
-//   ...
+// the same problem, both re-assessed on fresh samples. Its keys (with defaults, ranges and
+// meaning) are declared once, in robust_section.cpp (kRobustFields) and, for the
+// [robust.sizing] table, in optimize_spec.cpp; docs/robust-sizing.md carries the table
+// generated from them (`clutchopt section-keys`), with examples.
 // A design variable that is also toleranced follows the design: additively for a tolerance
 // in SI units, relatively for a _percent one (optimize/robust_sizing.hpp).
 // With a target, a limit held by `failure_probability` is certified when the one-sided
@@ -38,8 +15,9 @@
 // Writes summary.json, comparison.csv (nominal vs robust optimum: variables, peak at the
 // nominal parameters, SAA statistics, fresh-sample failure probabilities with 95 %
 // intervals), variables.csv, constraints.csv and history/convergence of the robust problem,
-// samples.csv (the SAA sample set), calibration.csv (a target's κ steps), validation.csv (every fresh sample at both optima) and
-// validation.{gp,png,svg} (empirical CDFs of the least fail-safe margin and the peak).
+// samples.csv (the SAA sample set), calibration.csv (a target's κ steps), validation.csv
+// (every fresh sample at both optima) and validation.{gp,png,svg} (empirical CDFs of the
+// least fail-safe margin and the peak).
 #pragma once
 
 #include "studies/kinds/section_kind.hpp"

@@ -14,14 +14,12 @@ StudySectionKind::StudySectionKind(SingleRunKind kind)
       run_(std::move(kind.run)),
       keys_(std::move(kind.keys)) {
   if (kind.estimate)
-    estimate_ = [estimate = std::move(kind.estimate)](const TomlContext& section, const ReadSectionSpec&,
-                                                     const ResolvedParameters& params) { return estimate(section, params); };
+    estimate_ = [estimate = std::move(kind.estimate)](const TomlContext& section, const ReadSectionSpec&) { return estimate(section); };
 }
 
-SectionWork StudySectionKind::EstimateWork(const TomlContext& section, const ReadSectionSpec& spec,
-                                           const ResolvedParameters& params) const {
+SectionWork StudySectionKind::EstimateWork(const TomlContext& section, const ReadSectionSpec& spec) const {
   if (!estimate_) return {0.0, "not estimated"};
-  return estimate_(section, spec, params);
+  return estimate_(section, spec);
 }
 
 ReadSectionSpec StudySectionKind::Read(const TomlContext& section, const ResolvedParameters& params) const {

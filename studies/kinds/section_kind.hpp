@@ -4,7 +4,7 @@
 //
 //   StudySectionKind SurfaceSectionKind() {          // a single-run kind
 //     return SingleRunKind{.check = CheckSurfaceSection, .run = RunSurfaceSection,
-//                          .estimate = EstimateSurfaceWork};
+//                          .estimate = EstimateOfSpec<ReadSurfaceSpec, EstimateSurfaceWork>};
 //   }
 //   StudySectionKind DoeSectionKind() {              // a many-case kind
 //     return ManyCaseKind<DoeSpec>{.read = ReadDoeSpec, .make_cases = MakeDoeCases,
@@ -53,8 +53,15 @@ struct SingleRunKind {
                      const std::string& folder)>
       run;
   SectionKeyRows keys = {};
-  std::function<SectionWork(const TomlContext& section, const ResolvedParameters& params)> estimate = {};
+  std::function<SectionWork(const TomlContext& section)> estimate = {};
 };
+
+/// A single-run kind's `estimate` from its spec reader and the spec's estimate:
+/// `.estimate = EstimateOfSpec<ReadFitSpec, EstimateFitWork>`.
+template <auto read_spec, auto estimate_work>
+SectionWork EstimateOfSpec(const TomlContext& section) {
+  return estimate_work(read_spec(section));
+}
 
 /// A kind whose section is many cases on the study engine (studies/engine/): `read` reads and
 /// validates the spec (throws InputError naming file, line and field); `make_cases`
@@ -77,7 +84,7 @@ struct ManyCaseKind {
   std::function<Json(const Spec& spec, const ResolvedParameters& params, const engine::RecordStream& records,
                      const OutputDirectory& out, const std::string& folder)>
       write_streamed_products = {};
-  std::function<SectionWork(const Spec& spec, const ResolvedParameters& params)> estimate = {};
+  std::function<SectionWork(const Spec& spec)> estimate = {};
 };
 
 /// A section's spec as its kind read it (a many-case kind's Spec; empty for a single-run
@@ -111,9 +118,8 @@ class StudySectionKind {
         return write(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params, records, out, folder);
       };
     if (kind.estimate)
-      estimate_ = [estimate = std::move(kind.estimate)](const TomlContext&, const ReadSectionSpec& spec,
-                                                       const ResolvedParameters& params) {
-        return estimate(*std::any_cast<const std::shared_ptr<const Spec>&>(spec), params);
+      estimate_ = [estimate = std::move(kind.estimate)](const TomlContext&, const ReadSectionSpec& spec) {
+        return estimate(*std::any_cast<const std::shared_ptr<const Spec>&>(spec));
       };
   }
 
@@ -130,9 +136,9 @@ class StudySectionKind {
   /// Whether the kind estimates its work (every built-in kind does).
   bool estimates_work() const { return static_cast<bool>(estimate_); }
 
-  /// The work of a section that Read checked (its spec as Read returned it); a kind without
-  /// an estimate gives 0 model evaluations, "not estimated".
-  SectionWork EstimateWork(const TomlContext& section, const ReadSectionSpec& spec, const ResolvedParameters& params) const;
+  /// The work of a section that Read checked (its spec as Read returned it), which depends on
+  /// the spec alone; a kind without an estimate gives 0 model evaluations, "not estimated".
+  SectionWork EstimateWork(const TomlContext& section, const ReadSectionSpec& spec) const;
 
   /// Single-run kinds: runs the section (see SingleRunKind::run).
   Json Run(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
@@ -163,7 +169,7 @@ class StudySectionKind {
                      const std::string&)>
       write_streamed_products_;
   SectionKeyRows keys_;
-  std::function<SectionWork(const TomlContext&, const ReadSectionSpec&, const ResolvedParameters&)> estimate_;
+  std::function<SectionWork(const TomlContext&, const ReadSectionSpec&)> estimate_;
 };
 
 }  // namespace clutchopt

@@ -546,7 +546,7 @@ StudySectionKind SensitivitySectionKind() {
         return WriteSensitivityProducts(spec, records, out, folder);
       },
       .keys = SensitivityKeyRows,
-      .estimate = [](const SensitivitySpec& spec, const ResolvedParameters&) { return EstimateSensitivityWork(spec); }};
+      .estimate = EstimateSensitivityWork};
 }
 
 }  // namespace clutchopt

@@ -579,9 +579,7 @@ StudySectionKind SimulationSectionKind() {
   return SingleRunKind{.check = CheckSimulationSection,
                        .run = RunSimulationSection,
                        .keys = SimulationKeyRows,
-                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
-                         return EstimateSimulationWork(ReadSimulationSpec(section));
-                       }};
+                       .estimate = EstimateOfSpec<ReadSimulationSpec, EstimateSimulationWork>};
 }
 
 }  // namespace clutchopt

@@ -165,9 +165,7 @@ StudySectionKind SurfaceSectionKind() {
   return SingleRunKind{.check = CheckSurfaceSection,
                        .run = RunSurfaceSection,
                        .keys = SurfaceKeyRows,
-                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
-                         return EstimateSurfaceWork(ReadSurfaceSpec(section));
-                       }};
+                       .estimate = EstimateOfSpec<ReadSurfaceSpec, EstimateSurfaceWork>};
 }
 
 }  // namespace clutchopt

@@ -518,9 +518,7 @@ StudySectionKind UpshiftSectionKind() {
   return SingleRunKind{.check = CheckUpshiftSection,
                        .run = RunUpshiftSection,
                        .keys = UpshiftKeyRows,
-                       .estimate = [](const TomlContext& section, const ResolvedParameters&) {
-                         return EstimateUpshiftWork(ReadUpshiftSpec(section));
-                       }};
+                       .estimate = EstimateOfSpec<ReadUpshiftSpec, EstimateUpshiftWork>};
 }
 
 }  // namespace clutchopt
