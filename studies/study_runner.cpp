@@ -15,6 +15,7 @@
 #include "studies/io/input_files.hpp"
 #include "studies/io/report_page.hpp"
 #include "studies/io/parameter_json.hpp"
+#include "studies/io/status_lines.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
@@ -159,6 +160,8 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
   // Every file read from here on, directly or named in another, is kept out of the output
   // folder (OutputDirectory checks them; studies/io/input_files.hpp).
   const InputFileLog input_files;
+  // --no-progress: no status line from the runner or a section kind, only warnings and errors.
+  const StatusLinesScope status_lines(options.progress);
   toml::table root = ParseTomlFile(options.study_file);
   ApplySectionSettings(options.section_settings, root);
   const TomlContext top{root, options.study_file, ""};
@@ -319,10 +322,9 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
     summary["command_line_settings"] = settings;
   }
   // Before the first case: what each section was estimated to ask for (bounded above).
-  if (options.progress)
-    for (const auto& work : section_works)
-      std::fprintf(stderr, "clutchopt: estimated work: %s %s: %s model evaluations (%s)\n", work.kind.c_str(), work.folder.c_str(),
-                   FormatWorkCount(work.work.model_evaluations).c_str(), MessageText(work.work.detail).c_str());
+  for (const auto& work : section_works)
+    StatusLine("clutchopt: estimated work: %s %s: %s model evaluations (%s)\n", work.kind.c_str(), work.folder.c_str(),
+               FormatWorkCount(work.work.model_evaluations).c_str(), MessageText(work.work.detail).c_str());
   int done = 0;
   for (const auto& section : sections) {
     const auto start = std::chrono::steady_clock::now();
@@ -330,10 +332,9 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
     const StudySectionKind& kind = SectionRunners().at(section.kind);
     Json result;
     if (case_index[k] >= 0) {
-      std::fprintf(stderr, "[%d/%zu] %s %s: %lld cases on %d thread(s)%s\n", ++done, sections.size(),
-                   section.kind.c_str(), section.folder.c_str(), static_cast<long long>(infos[k].case_count),
-                   case_engine.threads(),
-                   cluster && cluster->distributed() ? (" and " + std::to_string(cluster->size() - 1) + " worker rank(s)").c_str() : "");
+      StatusLine("[%d/%zu] %s %s: %lld cases on %d thread(s)%s\n", ++done, sections.size(), section.kind.c_str(),
+                 section.folder.c_str(), static_cast<long long>(infos[k].case_count), case_engine.threads(),
+                 cluster && cluster->distributed() ? (" and " + std::to_string(cluster->size() - 1) + " worker rank(s)").c_str() : "");
       const std::int64_t evaluated_before = case_engine.evaluated();
       engine::CaseSection& cases = *case_sections[static_cast<std::size_t>(case_index[k])];
       // A kind that streams its products: the records go to the database as they finish and
@@ -373,14 +374,10 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
       outcome.failed_cases += failed;
     } else {
       if (section.kind == "report") out.FinishPlots();  // its claims' images must be drawn
-      std::fprintf(stderr, "[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
-      std::fflush(stderr);
+      StatusLine("[%d/%zu] %s %s ...", ++done, sections.size(), section.kind.c_str(), section.folder.c_str());
       ResolvedParameters calibrated;
       const std::vector<const RunnerSection*> again = CalibratedSources(section, sections, params, &calibrated);
-      if (!again.empty()) {
-        std::fprintf(stderr, " %zu section(s) again with the calibrated parameters ...", again.size());
-        std::fflush(stderr);
-      }
+      if (!again.empty()) StatusLine(" %zu section(s) again with the calibrated parameters ...", again.size());
       for (const RunnerSection* source : again)
         SectionRunners().at(source->kind).Run(source->context, calibrated, out,
                                               section.folder + "/" + kCalibratedSubfolder + "/" + source->folder);
@@ -392,7 +389,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
     if (const auto it = result.find("requirements_not_met"); it != result.end() && it->is_array())
       for (const auto& why : *it) outcome.requirements_not_met.push_back(section.folder + ": " + why.get<std::string>());
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    if (case_index[k] < 0) std::fprintf(stderr, " done (%.2f s)\n", seconds);
+    if (case_index[k] < 0) StatusLine(" done (%.2f s)\n", seconds);
     result.erase("parameters");  // stated once at the top
     if (const std::string why = UnsuccessfulSectionReason(result);
         !why.empty() && outcome.requirements_not_met.size() == listed_before)

@@ -165,6 +165,7 @@ clutchopt_add_study_test_executable(studies_tests
     studies/debris_and_messages_test.cpp
     studies/garbage_input_test.cpp
     studies/indirect_inputs_test.cpp
+    studies/no_feasible_design_test.cpp
     studies/plot_failures_test.cpp
     studies/reliability_test.cpp
     studies/resume_refusals_test.cpp
@@ -203,6 +204,7 @@ clutchopt_add_study_test_executable(studies_io_tests
     studies/io/results_index_test.cpp
     studies/io/section_fields_test.cpp
     studies/io/setting_fields_test.cpp
+    studies/io/status_lines_test.cpp
     studies/io/stop_request_test.cpp
     studies/io/summary_file_test.cpp
     studies/io/surface_output_test.cpp

@@ -37,7 +37,7 @@ void RegisterRunCommand(CLI::App& app) {
   command->add_flag("--restart", *restart, "discard the case database of an interrupted run and start afresh")
       ->excludes(resume_flag);
   command->add_flag("--no-progress", [options](std::int64_t) { options->progress = false; },
-                    "no progress lines for many-case sections");
+                    "no progress or status lines: stderr holds only warnings and errors");
   command->add_flag("--no-html", [options](std::int64_t) { options->html = false; },
                     "do not write the interactive report page index.html into the output folder");
   command->callback([options, resume, restart] {
@@ -79,7 +79,9 @@ void RegisterRunCommand(CLI::App& app) {
     }
     options->cluster = nullptr;
     cluster.reset();
-    std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", MessageText(outcome.folder).c_str());
+    // --no-progress: only what went wrong (the lines below); a study that succeeds prints nothing.
+    if (options->progress)
+      std::fprintf(stderr, "clutchopt: wrote %s (summary.json and one folder per section)\n", MessageText(outcome.folder).c_str());
     for (const auto& why : outcome.requirements_not_met) std::fprintf(stderr, "clutchopt: not met: %s\n", MessageText(why).c_str());
     for (const auto& folder : outcome.plots_not_drawn)
       std::fprintf(stderr, "clutchopt: %s: no case is done, so no plot was drawn (a note %s/*.no-plot.txt for each)\n",

@@ -97,6 +97,34 @@ std::string QuoteIdentifier(const std::string& name) {
   return quoted + "\"";
 }
 
+void CreateDatabaseFile(const std::filesystem::path& file) {
+  std::filesystem::path fresh = file;
+  fresh += ".new";
+  for (const char* suffix : {"", "-journal", "-wal", "-shm"}) {
+    std::filesystem::path leftover = fresh;
+    leftover += suffix;
+    std::error_code ignored;
+    std::filesystem::remove(leftover, ignored);
+  }
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(fresh.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) != SQLITE_OK) {
+    const std::string message = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw CaseStoreError(fresh, "cannot create the database: " + message, "");
+  }
+  char* error = nullptr;
+  if (sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, &error) != SQLITE_OK) {
+    const std::string message = error ? error : "unknown error";
+    sqlite3_free(error);
+    sqlite3_close(db);
+    throw CaseStoreError(fresh, message, "PRAGMA journal_mode=WAL");
+  }
+  if (sqlite3_close(db) != SQLITE_OK) throw CaseStoreError(fresh, "cannot close the new database", "");
+  std::error_code renamed;
+  std::filesystem::rename(fresh, file, renamed);
+  if (renamed) throw CaseStoreError(file, "cannot rename " + fresh.string() + " to it: " + renamed.message(), "");
+}
+
 CaseStore::CaseStore(const std::filesystem::path& file) : file_(file) {
   try {
     Open();
@@ -322,8 +350,14 @@ std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<Sec
       if (!recorded.count(section)) return ImpossibleRow{section, select.Text(1), "its section has no recorded signature"};
     }
   }
-  const auto number = [](const std::string& column) {
-    return "typeof(" + QuoteIdentifier(column) + ") NOT IN ('integer', 'real')";
+  // What a column of a row holds: 0 a finite number, 1 NULL, 2 not a number (text, a blob),
+  // 3 an infinity. The engine writes a finite number into every input (NULL only when a failed
+  // case's inputs could not be computed) and every output of a done case; SQLite stores NaN
+  // as NULL, so NULL in a done case is a value no case computed.
+  const auto kind = [](const std::string& column) {
+    const std::string c = QuoteIdentifier(column);
+    return "(CASE WHEN typeof(" + c + ") = 'null' THEN 1 WHEN typeof(" + c + ") NOT IN ('integer', 'real') THEN 2 WHEN " + c +
+           " IN (9e999, -9e999) THEN 3 ELSE 0 END)";
   };
   for (const SectionInfo& info : sections) {
     // One query for the section's first impossible row; which rule it breaks is told below.
@@ -336,12 +370,13 @@ std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<Sec
     for (const auto& column : info.input_columns)
       if (existing.count(column)) inputs.push_back(column);
     std::string done_bad = output_missing ? "1" : "0";
-    for (const auto& column : outputs) done_bad += " OR " + number(column);
+    for (const auto& column : outputs) done_bad += " OR " + kind(column) + " != 0";
+    for (const auto& column : inputs) done_bad += " OR " + kind(column) + " = 1";
     std::string input_bad = "0";
-    for (const auto& column : inputs) input_bad += " OR (" + number(column) + " AND " + QuoteIdentifier(column) + " IS NOT NULL)";
+    for (const auto& column : inputs) input_bad += " OR " + kind(column) + " >= 2";
     std::string columns = "case_id, typeof(case_id), status";
-    for (const auto& column : outputs) columns += ", " + number(column);
-    for (const auto& column : inputs) columns += ", " + number(column) + " AND " + QuoteIdentifier(column) + " IS NOT NULL";
+    for (const auto& column : outputs) columns += ", " + kind(column);
+    for (const auto& column : inputs) columns += ", " + kind(column);
     Statement select(db_, "SELECT " + columns + " FROM cases WHERE section = ?1 AND (typeof(case_id) != 'integer' OR case_id < 0 OR "
                           "case_id >= ?2 OR status IS NULL OR status NOT IN ('done', 'failed') OR (status = 'done' AND (" + done_bad +
                           ")) OR " + input_bad + ") ORDER BY case_id LIMIT 1");
@@ -350,20 +385,31 @@ std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<Sec
     if (select.Step()) {
       ImpossibleRow row{info.section, select.Text(0), ""};
       const std::string range = "0 .. " + std::to_string(info.case_count - 1);
+      const bool done = select.Text(2) == "done";
+      const auto holds = [](std::int64_t what) {
+        return what == 1 ? "NULL" : what == 2 ? "no number" : "an infinity, not a finite number";
+      };
       if (select.Text(1) != "integer") {
         row.case_id = "'" + select.Text(0) + "'";
         row.why = "the case id is not an integer (allowed: " + range + ")";
       } else if (select.Integer(0) < 0 || select.Integer(0) >= info.case_count) {
         row.why = "outside the section's cases " + range;
-      } else if (select.Text(2) != "done" && select.Text(2) != "failed") {
+      } else if (!done && select.Text(2) != "failed") {
         row.why = "status '" + select.Text(2) + "' (allowed: done, failed)";
       } else {
         int index = 3;
-        for (const auto& column : outputs)
-          if (select.Integer(index++) != 0 && select.Text(2) == "done" && row.why.empty())
-            row.why = "a done case without a number in its output column " + column;
-        for (const auto& column : inputs)
-          if (select.Integer(index++) != 0 && row.why.empty()) row.why = "its input column " + column + " holds no number";
+        for (const auto& column : outputs) {
+          const std::int64_t what = select.Integer(index++);
+          if (what != 0 && done && row.why.empty())
+            row.why = what == 3 ? "a done case whose output column " + column + " holds an infinity, not a finite number"
+                                : "a done case without a number in its output column " + column + " (" + holds(what) + ")";
+        }
+        for (const auto& column : inputs) {
+          const std::int64_t what = select.Integer(index++);
+          if (row.why.empty() && (what >= 2 || (what == 1 && done)))
+            row.why = std::string(done ? "a done case whose" : "a failed case whose") + " input column " + column + " holds " +
+                      holds(what);
+        }
         if (row.why.empty()) row.why = "a done case, but the output columns of its section are missing from the cases table";
       }
       return row;

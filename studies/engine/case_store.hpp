@@ -172,4 +172,11 @@ CaseRecord AsStored(const SectionInfo& section, CaseRecord record);
 /// An SQL identifier in double quotes ("force_N"), with inner quotes doubled.
 std::string QuoteIdentifier(const std::string& name);
 
+/// Creates the empty case database `file` (absent) so that `file` never exists empty: SQLite
+/// creates a file of 0 bytes and writes its first page a moment later, and a run killed in
+/// between left a 0-byte cases.sqlite that cannot be told from a truncated one. The file is
+/// made as FILE.new (leftovers of a killed creation removed first), switched to WAL (its
+/// first page written and synced), closed and renamed to `file`. CaseStoreError on failure.
+void CreateDatabaseFile(const std::filesystem::path& file);
+
 }  // namespace clutchopt::engine

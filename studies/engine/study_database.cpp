@@ -45,6 +45,14 @@ std::string Reason(const std::runtime_error& failure) {
   return failure.what();
 }
 
+// A case database of 0 bytes: clutchopt puts one in place only with its first page written
+// (CreateDatabaseFile), so an empty one was truncated (a full disk, a copy cut short); it is
+// not taken for a fresh start, which would silently run every case again.
+std::string EmptyDatabaseMessage(const fs::path& database) {
+  return database.string() + ": --resume: an empty database (0 bytes), not a case database clutchopt can continue "
+                             "(a truncated file is damage, not a fresh start); ";
+}
+
 }  // namespace
 
 StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
@@ -77,6 +85,7 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
                                                                     : "not a regular file") +
                        ", not the case database clutchopt writes; nothing was changed; run with --restart to run every "
                        "case afresh (replacing " + target.string() + ")");
+    if (fs::file_size(finished) == 0) throw InputError(EmptyDatabaseMessage(finished) + RestartHint());
     // A copy to continue from: removed again unless Prepare takes it (the destructor), so a
     // refused --resume leaves no work folder that would block the next plain run.
     CreateWorkFolder(work_folder_);
@@ -89,7 +98,12 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
     }
   }
   if (fs::exists(work_folder_)) {  // a recorded run (perhaps killed while its database was created)
+    std::error_code error;
+    if (!copied_from_finished_ && fs::is_regular_file(database, error) && fs::file_size(database, error) == 0 && !error)
+      throw InputError(EmptyDatabaseMessage(database) + RestartHint());
     try {
+      // Killed before its database was in place (CreateDatabaseFile): nothing was recorded.
+      if (!fs::exists(fs::symlink_status(database))) CreateDatabaseFile(database);
       store_ = std::make_unique<CaseStore>(database);
       resumed_ = store_->CaseRowCount() > 0;
       signatures_ = store_->SectionSignatures();
@@ -154,6 +168,7 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
   // Created here, before the first case, not on a thread while the cases run
   // (CaseStore::CreateNew): at rest that cost 1.28-1.38 x the in-memory time at jobs 1 in 5
   // of 9 runs, this 1.03-1.04 x in all (bench_engine store:1 and store:2, docs/engine.md).
+  CreateDatabaseFile(work_folder_ / kDatabase);  // never there empty: a 0-byte one is damage
   store_ = std::make_unique<CaseStore>(work_folder_ / kDatabase);
   write(*store_);
 }

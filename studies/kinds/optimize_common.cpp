@@ -12,6 +12,7 @@
 #include "studies/io/json.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/status_lines.hpp"
 #include "simulate/closed_loop_integration.hpp"
 #include "simulate/work_estimate.hpp"
 #include "studies/io/text.hpp"
@@ -254,8 +255,7 @@ std::vector<OptimizationResult> RunSolvers(const Problem& problem, const Optimiz
     SolverOptions options = spec.options;
     options.algorithm = solver;
     options.start = start;
-    std::fprintf(stderr, " %s", solver.c_str());
-    std::fflush(stderr);
+    StatusLine(" %s", solver.c_str());
     results.push_back(Solve(problem, options));
   }
   return results;

@@ -205,6 +205,12 @@ Json WriteOptimumSurfaceProducts(const OptimumSurfaceSpec& spec, const ResolvedP
                             {"cells_where_the_warm_start_won", warm_won},
                             {"model_evaluations", evaluations}};
   summary["first_failures"] = failures;
+  // A surface of optima without one feasible cell answers nothing it was asked: the run ends
+  // with exit code 3 (studies/study_runner.cpp), its tables and plots written all the same.
+  if (counts.optimal + counts.not_converged == 0)
+    summary["requirements_not_met"] =
+        Json::array({"no cell has a feasible optimum: " + std::to_string(counts.infeasible) + " of " + std::to_string(counts.cells) +
+                     " cells infeasible, " + std::to_string(counts.failed) + " failed (see cells.csv)"});
   summary["parameters"] = ParametersToJson(params);
   summary["files"] = files;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");

@@ -1126,6 +1126,15 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
              ? double(methods.at(ParetoMethod::nsga2).model_evaluations) / double(methods.at(ParetoMethod::epsilon_constraint).model_evaluations)
              : 0.0}};
   }
+  // An empty front (no feasible design found by any method) answers nothing the section was
+  // asked: the run ends with exit code 3 (studies/study_runner.cpp), its tables written.
+  if (best_front.empty()) {
+    std::int64_t cases = 0, failed = 0;
+    for (const auto& [method, m] : methods) cases += m.cases, failed += m.failed;
+    summary["requirements_not_met"] =
+        Json::array({"the Pareto front is empty: none of the " + std::to_string(cases) + " cases found a feasible design (" +
+                     std::to_string(failed) + " failed; the cases are in cases.sqlite)"});
+  }
   summary["files"] = files;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   return summary;

@@ -55,21 +55,32 @@ std::vector<std::string> SectionFoldersBefore(const std::string& study_file, lon
   return folders;
 }
 
-// A number for the report's tables: 4 significant digits, a percentage for dimensionless
-// changes and ratios, the unit otherwise.
-// Study text as one cell of a Markdown table: '|' escaped, line breaks as spaces (either
-// would end the cell or the row and break the table).
+// Study text on one line of REPORT.md (a heading, a list item, a bold sentence): each line
+// break (LF, CR LF, CR) a space; a line break would end the heading or the item and leave
+// the rest as a paragraph of its own.
+std::string InlineText(const std::string& text) {
+  std::string line;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    if (text[k] == '\r' && k + 1 < text.size() && text[k + 1] == '\n') continue;  // CR LF: one space
+    line += (text[k] == '\n' || text[k] == '\r') ? ' ' : text[k];
+  }
+  return line;
+}
+
+// Study text as one cell of a Markdown table: on one line (InlineText) and each '|' escaped
+// as '\|' (either would end the cell or the row and break the table). Every text that reaches
+// a table cell goes through it: claims, paper text, units (in the numbers), sources, labels.
 std::string TableCell(const std::string& text) {
   std::string cell;
-  for (std::size_t k = 0; k < text.size(); ++k) {
-    if (text[k] == '|') cell += "|";
-    else if (text[k] == '\r' && k + 1 < text.size() && text[k + 1] == '\n') continue;  // CR LF: one space
-    else if (text[k] == '\n' || text[k] == '\r') cell += ' ';
-    else cell += text[k];
+  for (const char c : InlineText(text)) {
+    if (c == '|') cell += '\\';
+    cell += c;
   }
   return cell;
 }
 
+// A number for the report's tables: 4 significant digits, a percentage for dimensionless
+// changes and ratios, the unit otherwise.
 std::string Shown(double value, const std::string& unit, ClaimComparison comparison) {
   char buffer[64];
   if (unit == "1" && comparison == ClaimComparison::change) {
@@ -324,7 +335,7 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
   int agree = 0;
   for (const auto& o : outcomes) agree += o.agree ? 1 : 0;
   std::ostringstream md;
-  md << "# " << spec.title << "\n\n";
+  md << "# " << InlineText(spec.title) << "\n\n";
   if (!spec.introduction.empty()) md << spec.introduction << "\n\n";
   md << "**" << outcomes.size() << " claims: " << agree << " agree with the paper, " << outcomes.size() - agree
      << " differ.** Every model number below is read from the summaries this study run wrote "
@@ -340,19 +351,21 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
       else if (!calibrated[k].agree) lost.push_back(k);
     }
     const ReportCalibrated& c = *spec.calibrated;
-    md << "**With the " << c.label << ": " << calibrated_agree << " agree, " << outcomes.size() - static_cast<std::size_t>(calibrated_agree)
-       << " differ.** The column \"" << c.label << "\" is every claim again with " << CalibratedValuesText(c)
-       << ", the optimum of " << c.design.source << "; every other parameter is the first column's. The sections the "
+    const std::string label = InlineText(c.label);
+    md << "**With the " << label << ": " << calibrated_agree << " agree, " << outcomes.size() - static_cast<std::size_t>(calibrated_agree)
+       << " differ.** The column \"" << label << "\" is every claim again with " << CalibratedValuesText(c)
+       << ", the optimum of " << InlineText(c.design.source) << "; every other parameter is the first column's. The sections the "
           "claims read ran a second time with these values (their products are in `" << spec.name << "/"
        << kCalibratedSubfolder << "/`).\n\n";
-    md << "## What the " << c.label << " explains\n\n";
+    md << "## What the " << label << " explains\n\n";
     auto list = [&](const char* heading, const std::vector<std::size_t>& claims) {
       md << heading << " (" << claims.size() << ")" << (claims.empty() ? ": none.\n\n" : ":\n\n");
       for (std::size_t k : claims) {
         const ReportClaim& claim = spec.claims[k];
-        md << "- " << claim.group << ": " << claim.claim << ": paper " << Shown(claim.paper, claim.unit, claim.comparison)
-           << ", model " << Shown(outcomes[k].model, claim.unit, claim.comparison) << ", " << c.label << " "
-           << Shown(calibrated[k].model, claim.unit, claim.comparison) << "\n";
+        md << "- " << InlineText(claim.group + ": " + claim.claim + ": paper " + Shown(claim.paper, claim.unit, claim.comparison) +
+                                 ", model " + Shown(outcomes[k].model, claim.unit, claim.comparison) + ", " + c.label + " " +
+                                 Shown(calibrated[k].model, claim.unit, claim.comparison))
+           << "\n";
       }
       if (!claims.empty()) md << "\n";
     };
@@ -364,7 +377,7 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
   for (const auto& claim : spec.claims)
     if (std::find(groups.begin(), groups.end(), claim.group) == groups.end()) groups.push_back(claim.group);
   for (const auto& group : groups) {
-    md << "## " << group << "\n\n| claim | paper | model | tolerance | verdict |";
+    md << "## " << InlineText(group) << "\n\n| claim | paper | model | tolerance | verdict |";
     if (second) md << " " << TableCell(spec.calibrated->label) << " | verdict |";
     md << "\n|---|---|---|---|---|" << (second ? "---|---|" : "") << "\n";
     std::vector<std::string> reasons;
@@ -375,18 +388,18 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
       const ClaimOutcome& o = outcomes[k];
       std::string verdict = o.agree ? "agrees" : "**differs**";
       if (!o.agree) {
-        reasons.push_back(claim.claim + ": " + (claim.why.empty() ? std::string("no reason given in the study file.") : claim.why));
+        reasons.push_back(InlineText(claim.claim + ": " + (claim.why.empty() ? std::string("no reason given in the study file.") : claim.why)));
         verdict += " (" + std::to_string(reasons.size()) + ")";
       }
-      md << "| " << TableCell(claim.claim) << " | " << Shown(claim.paper, claim.unit, claim.comparison)
+      md << "| " << TableCell(claim.claim) << " | " << TableCell(Shown(claim.paper, claim.unit, claim.comparison))
          << (claim.paper_text.empty() ? "" : " (\"" + TableCell(claim.paper_text) + "\")") << " | "
-         << Shown(o.model, claim.unit, claim.comparison) << " | ±"
-         << (claim.comparison == ClaimComparison::change && claim.unit == "1"
-                 ? Shown(o.tolerance, claim.unit, claim.comparison).substr(1)
-                 : Shown(o.tolerance, claim.unit, ClaimComparison::value))
+         << TableCell(Shown(o.model, claim.unit, claim.comparison)) << " | ±"
+         << TableCell(claim.comparison == ClaimComparison::change && claim.unit == "1"
+                          ? Shown(o.tolerance, claim.unit, claim.comparison).substr(1)
+                          : Shown(o.tolerance, claim.unit, ClaimComparison::value))
          << " | " << verdict << " |";
       if (second)
-        md << " " << Shown(calibrated[k].model, claim.unit, claim.comparison) << " | "
+        md << " " << TableCell(Shown(calibrated[k].model, claim.unit, claim.comparison)) << " | "
            << (calibrated[k].agree ? "agrees" : "**differs**") << " |";
       md << "\n";
       for (const auto& image : claim.images)
@@ -402,7 +415,7 @@ std::string ReportMarkdown(const ReportSpec& spec, const std::vector<ClaimOutcom
   }
   md << "## Where the numbers come from\n\n";
   if (second)
-    md << "The " << spec.calibrated->label << " column reads the same pointers in `" << spec.name << "/" << kCalibratedSubfolder
+    md << "The " << InlineText(spec.calibrated->label) << " column reads the same pointers in `" << spec.name << "/" << kCalibratedSubfolder
        << "/FOLDER/summary.json`.\n\n";
   md << "| claim | model | versus |\n|---|---|---|\n";
   for (const auto& claim : spec.claims)

@@ -12,6 +12,7 @@
 #include "studies/kinds/optimize_common.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/status_lines.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
 
@@ -208,7 +209,7 @@ std::vector<SampleDeviation> DeviationsOf(const UncertainInputs& inputs, const Q
 RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<double>& params, const std::string& where) {
   const auto begin = std::chrono::steady_clock::now();
   RobustOutcome o;
-  std::fprintf(stderr, " nominal:");
+  StatusLine(" nominal:");
   o.nominal = RunOptimize(spec.sizing, params, where);
   const ActuatorParams<double>& base = o.nominal.base;
 
@@ -240,7 +241,7 @@ RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<doub
     const auto calibration = DrawParameterSets(spec.inputs, spec.calibration_seed, spec.calibration_samples, base);
     int step = 0;
     const RobustSolve solve = [&](const RobustSizingProblem& p) {
-      std::fprintf(stderr, " robust %d:", ++step);
+      StatusLine(" robust %d:", ++step);
       return RunSolvers(p, spec.sizing, o.robust_start);
     };
     try {
@@ -256,7 +257,7 @@ RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<doub
       o.robust_start_assessment = Assess(RobustSizingProblem(base, corrected), o.robust_start, spec.sizing.options);
     if (!o.calibration.met) o.requirements_not_met.push_back("calibration: " + o.calibration.reason);
   } else {
-    std::fprintf(stderr, " robust:");
+    StatusLine(" robust:");
     o.robust = RunSolvers(*problem, spec.sizing, o.robust_start);
   }
   const auto& best = o.robust.front();
@@ -533,15 +534,15 @@ Json RunRobustSection(const TomlContext& section, const ResolvedParameters& para
   }
   summary["requirements_not_met"] = o.requirements_not_met;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
-  std::fprintf(stderr, "\nclutchopt: %s: P(any limit violated) on %d fresh samples: nominal %s, robust %s; peak %.6g -> %.6g %s\n",
-               spec.name.c_str(), spec.validation_samples, EstimateText(o.nominal_fresh.any).c_str(),
-               EstimateText(o.robust_fresh.any).c_str(), o.nominal.after.peak_motor_torque_engaging_Nm,
-               o.robust_figures.peak_motor_torque_engaging_Nm, peak_unit.c_str());
+  StatusLine("\nclutchopt: %s: P(any limit violated) on %d fresh samples: nominal %s, robust %s; peak %.6g -> %.6g %s\n",
+             spec.name.c_str(), spec.validation_samples, EstimateText(o.nominal_fresh.any).c_str(),
+             EstimateText(o.robust_fresh.any).c_str(), o.nominal.after.peak_motor_torque_engaging_Nm,
+             o.robust_figures.peak_motor_torque_engaging_Nm, peak_unit.c_str());
   for (const auto& limit : o.certificate.limits)
-    std::fprintf(stderr, "clutchopt: %s: %s: %d of %d fresh samples fail, %.4g [95 %%: %.4g, %.4g]; upper bound %.4g at confidence %g: %s %g\n",
-                 spec.name.c_str(), limit.estimate.name.c_str(), limit.estimate.failures, limit.estimate.samples,
-                 limit.estimate.probability, limit.estimate.lower95, limit.estimate.upper95, limit.estimate.upper_bound,
-                 spec.confidence, limit.met ? "within" : "NOT within", *spec.failure_probability);
+    StatusLine("clutchopt: %s: %s: %d of %d fresh samples fail, %.4g [95 %%: %.4g, %.4g]; upper bound %.4g at confidence %g: %s %g\n",
+               spec.name.c_str(), limit.estimate.name.c_str(), limit.estimate.failures, limit.estimate.samples,
+               limit.estimate.probability, limit.estimate.lower95, limit.estimate.upper95, limit.estimate.upper_bound,
+               spec.confidence, limit.met ? "within" : "NOT within", *spec.failure_probability);
   return summary;
 }
 

@@ -161,4 +161,32 @@ TEST_CASE("issue 25: an over-long output name is blamed on the component at faul
   CHECK(s.Snapshot() == before);
 }
 
+TEST_CASE("issue 25: run --no-progress prints nothing on stderr for a study that succeeds", "[reliability][messages][progress]") {
+  // A many-case section, a single-run one and an optimisation (which named each solver as it
+  // started): with --no-progress none of their status lines, and not the "wrote" line either.
+  CliScratch s("progress");
+  WriteTextFile(s.work / "study.toml",
+                std::string(clutchopt::testing::kSixteenCaseDoeStudy) +
+                    "[[surface]]\nname = \"aid\"\noutput = \"aiding_force_N\"\n"
+                    "x = { variable = \"lever_angle_rad\", from = 0.0, to = 0.2, points = 3 }\n"
+                    "y = { variable = \"spring.preload\", from = 1000.0, to = 3000.0, points = 3 }\n"
+                    "[[optimize]]\nname = \"preload\"\ndiaphragm = \"upward\"\ntarget_normal_force_N = 3000.0\n"
+                    "travel_points = 11\nsolvers = [\"slsqp\"]\n"
+                    "[optimize.objective]\nmeasure = \"peak_abs\"\nquantity = \"motor_torque_engaging_Nm\"\n"
+                    "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 500.0\nupper = 8000.0\n"
+                    "[[optimize.constraint]]\nname = \"spring_compressed\"\nquantity = \"spring_force_N\"\n"
+                    "over = \"travel\"\nat_least = 100\n");
+  const CliRun quiet = s.Cli("run study.toml --jobs 1 --no-progress");
+  CHECK(quiet.exit_code == 0);
+  CHECK(quiet.err.empty());  // was "[2/3] surface aid ... done (0.05 s)", "[3/3] optimize preload ... slsqp done ..."
+  CHECK(quiet.out.empty());
+  REQUIRE(fs::is_regular_file(s.work / "results/sizing/summary.json"));
+  // The same study with progress: the lines --no-progress leaves out (so the check above can fail).
+  const CliRun shown = s.Cli("run study.toml --jobs 1");
+  CHECK(shown.exit_code == 0);
+  for (const char* line : {"clutchopt: estimated work: doe quasi_static: ", "[1/3] doe quasi_static: 16 cases on 1 thread(s)\n",
+                           "[2/3] surface aid ... done (", "[3/3] optimize preload ... slsqp", "clutchopt: wrote results/sizing ("})
+    CHECK_THAT(shown.err, Catch::Contains(line));
+}
+
 }  // namespace studies_debris_and_messages_test

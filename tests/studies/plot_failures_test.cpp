@@ -105,8 +105,7 @@ TEST_CASE("a study whose plot times out keeps its cases and continues with --res
   const CliRun run = s.Cli("run study.toml --jobs 1 --no-progress", StandInGnuplot(s, "exec sleep 1000\n") +
                                                                        " CLUTCHOPT_PLOT_TIMEOUT_S=0.3");
   CHECK(run.exit_code == 1);
-  CHECK(run.err == "[1/1] doe quasi_static: 16 cases on 1 thread(s)\n"
-                   "clutchopt: error: gnuplot did not finish 'results/sizing/quasi_static/scatter_matrix.gp' within 0.3 s "
+  CHECK(run.err == "clutchopt: error: gnuplot did not finish 'results/sizing/quasi_static/scatter_matrix.gp' within 0.3 s "
                    "and was stopped; nothing was replaced and the partial results were removed; the cases done are kept in "
                    "'results/.sizing.cases': continue with the same command and --resume; a plot that needs longer: set "
                    "CLUTCHOPT_PLOT_TIMEOUT_S to more seconds\n");
@@ -192,8 +191,6 @@ TEST_CASE("issue 25: a study whose every case fails finishes with its tables and
   CliScratch s("plots");
   WriteTextFile(s.work / "study.toml", kEveryCaseFailsDoe);
   const std::string expected_err =
-      "[1/1] doe quasi_static: 16 cases on 1 thread(s)\n"
-      "clutchopt: wrote results/sizing (summary.json and one folder per section)\n"
       "clutchopt: quasi_static: no case is done, so no plot was drawn (a note quasi_static/*.no-plot.txt for each)\n"
       "clutchopt: 16 of 16 cases failed (status 'failed' in cases.sqlite); exit code 3\n";
   const CliRun run = s.Cli("run study.toml --jobs 1 --no-progress");

@@ -66,9 +66,27 @@ const std::vector<Impossible> kImpossibleRows = {
     {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('ghost', 0, 'failed', 'x', 0, 'w')",
      "section 'ghost', case id 0: a section this study does not have"},
     {"UPDATE cases SET \"min_fail_safe_margin_N\" = NULL WHERE case_id = 3",
-     "section 'quasi_static', case id 3: a done case without a number in its output column min_fail_safe_margin_N"},
+     "section 'quasi_static', case id 3: a done case without a number in its output column min_fail_safe_margin_N (NULL)"},
     {"UPDATE cases SET \"peak_motor_current_engaging_A\" = 'abc' WHERE case_id = 5",
-     "section 'quasi_static', case id 5: a done case without a number in its output column peak_motor_current_engaging_A"},
+     "section 'quasi_static', case id 5: a done case without a number in its output column peak_motor_current_engaging_A "
+     "(no number)"},
+    // Non-finite values and NULL inputs (9e999 is SQLite's +infinity): cases.csv showed them as
+    // nan or inf, as if computed.
+    {"UPDATE cases SET \"min_fail_safe_margin_N\" = -9e999 WHERE case_id = 7",
+     "section 'quasi_static', case id 7: a done case whose output column min_fail_safe_margin_N holds an infinity, not a "
+     "finite number"},
+    {"UPDATE cases SET \"spring.preload_N\" = NULL WHERE case_id = 2",
+     "section 'quasi_static', case id 2: a done case whose input column spring.preload_N holds NULL"},
+    {"UPDATE cases SET \"spring.stiffness_N_m\" = 9e999 WHERE case_id = 4",
+     "section 'quasi_static', case id 4: a done case whose input column spring.stiffness_N_m holds an infinity, not a "
+     "finite number"},
+    {"UPDATE cases SET \"spring.preload_N\" = 'abc' WHERE case_id = 8",
+     "section 'quasi_static', case id 8: a done case whose input column spring.preload_N holds no number"},
+    {"UPDATE cases SET \"spring.stiffness_N_m\" = x'00' WHERE case_id = 9",
+     "section 'quasi_static', case id 9: a done case whose input column spring.stiffness_N_m holds no number"},
+    {"UPDATE cases SET status = 'failed', error = 'x', \"spring.preload_N\" = -9e999 WHERE case_id = 6",
+     "section 'quasi_static', case id 6: a failed case whose input column spring.preload_N holds an infinity, not a finite "
+     "number"},
     {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('quasi_static', 'x', 'failed', 'x', 0, 'w')",
      "section 'quasi_static', case id 'x': the case id is not an integer (allowed: 0 .. 15)"},
 };
@@ -122,7 +140,7 @@ TEST_CASE("an interrupted run's database with rows no case can have written is r
   }
 }
 
-TEST_CASE("issue 25: garbage, a folder or a link as a finished cases.sqlite is refused and leaves nothing behind", "[reliability][resume]") {
+TEST_CASE("issue 25: garbage, 0 bytes, a folder or a link as a finished cases.sqlite is refused and leaves nothing behind", "[reliability][resume]") {
   const std::string restart = "nothing was changed; run with --restart instead of --resume to run every case afresh "
                               "(replacing results/sizing)\n";
   struct Case {
@@ -132,7 +150,10 @@ TEST_CASE("issue 25: garbage, a folder or a link as a finished cases.sqlite is r
   for (const Case& c : std::vector<Case>{
            {"garbage", "clutchopt: error: results/sizing/cases.sqlite: --resume: not a case database clutchopt can continue "
                        "(SQLite: file is not a database); " + restart},
-           {"empty", ""},  // an empty file is an empty database: every case runs again
+           // 0 bytes: a truncated file, not a fresh start (it was taken for an empty database and
+           // every case ran again, replacing the results)
+           {"empty", "clutchopt: error: results/sizing/cases.sqlite: --resume: an empty database (0 bytes), not a case "
+                     "database clutchopt can continue (a truncated file is damage, not a fresh start); " + restart},
            {"folder", "clutchopt: error: results/sizing/cases.sqlite: --resume: a folder, not the case database clutchopt "
                       "writes; nothing was changed; run with --restart to run every case afresh (replacing results/sizing)\n"},
            {"link", "clutchopt: error: results/sizing/cases.sqlite: --resume: a symbolic link, not the case database "
@@ -152,11 +173,6 @@ TEST_CASE("issue 25: garbage, a folder or a link as a finished cases.sqlite is r
     }
     const auto before = s.Snapshot();
     const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
-    if (c.what == "empty") {
-      CHECK(run.exit_code == 0);
-      CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
-      continue;
-    }
     CHECK(run.exit_code == 2);
     CHECK(run.err == c.message);
     CHECK(s.Snapshot() == before);  // no .sizing.cases: the next plain run is not blocked
@@ -177,6 +193,59 @@ TEST_CASE("garbage as an interrupted run's database is refused with the --restar
                    "--restart (deleting results/.sizing.cases) to run every case afresh\n");
   CHECK(s.Snapshot() == before);
   CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+}
+
+TEST_CASE("issue 25: an interrupted run's database of 0 bytes is refused, not run afresh", "[reliability][resume]") {
+  CliScratch s("resume");
+  WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+  WriteTextFile(s.work / "results/.sizing.cases/cases.sqlite", "");
+  const auto before = s.Snapshot();
+  const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: an empty database (0 bytes), not a case "
+                   "database clutchopt can continue (a truncated file is damage, not a fresh start); the recorded cases were "
+                   "left as they were; discard them with --restart (deleting results/.sizing.cases) to run every case afresh\n");
+  CHECK(s.Snapshot() == before);  // not opened: still 0 bytes, no -wal or -shm beside it
+  CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+  CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+}
+
+TEST_CASE("issue 25: a NULL input of a done case is refused and a corrected resume then continues the run", "[reliability][resume]") {
+  CliScratch s("resume");
+  RunSixteenCases(s);
+  const std::string finished_csv = SlurpFile(s.work / "results/sizing/quasi_static/cases.csv");
+  REQUIRE(finished_csv.find("nan") == std::string::npos);
+  // An interrupted run: its work folder holds the first 10 cases; case 2 lost its preload.
+  fs::create_directories(s.work / "results/.sizing.cases");
+  WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+  const fs::path database = s.work / "results/.sizing.cases/cases.sqlite";
+  fs::copy_file(s.work / "results/sizing/cases.sqlite", database);
+  Execute(database, "DELETE FROM cases WHERE case_id >= 10");
+  Execute(database, "UPDATE cases SET \"spring.preload_N\" = NULL WHERE case_id = 2");
+  const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+  auto before = s.Snapshot();
+  before.erase("results/.sizing.cases/cases.sqlite");
+  const CliRun refused = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+  CHECK(refused.exit_code == 2);
+  CHECK(refused.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: section 'quasi_static', case id 2: a "
+                       "done case whose input column spring.preload_N holds NULL" + kTrust +
+                       "the recorded cases were left as they were; discard them with --restart (deleting "
+                       "results/.sizing.cases) to run every case afresh\n");
+  auto after = s.Snapshot();
+  CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
+  CHECK(after == before);  // the finished results and the work folder as they were
+  CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+  // The value put back (from the finished database, bit for bit): --resume runs the 6 missing
+  // cases and gives the finished run's table.
+  Execute(database, "ATTACH '" + (s.work / "results/sizing/cases.sqlite").string() + "' AS finished; UPDATE cases SET "
+                    "\"spring.preload_N\" = (SELECT \"spring.preload_N\" FROM finished.cases WHERE case_id = 2) WHERE "
+                    "case_id = 2");
+  const CliRun resumed = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+  CHECK(resumed.exit_code == 0);
+  CHECK(resumed.err.empty());
+  CHECK(SlurpFile(s.work / "results/sizing/quasi_static/cases.csv") == finished_csv);
+  CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
 }
 
 }  // namespace studies_resume_refusals_test

@@ -171,8 +171,11 @@ TEST_CASE("kill -9 while the database is created then --resume gives the uninter
     REQUIRE(WIFSIGNALED(status));
     INFO("left: database " << fs::exists(work / "cases.sqlite") << ", rollback journal "
                           << fs::exists(work / "cases.sqlite-journal") << ", log " << fs::exists(work / "cases.sqlite-wal")
+                          << ", being created " << fs::exists(work / "cases.sqlite.new")
                           << ", rows " << CommittedRows(work / "cases.sqlite"));
     REQUIRE(fs::exists(work));
+    // Never an empty cases.sqlite (--resume refuses one as damage): it appears with its first page.
+    CHECK_FALSE((fs::exists(work / "cases.sqlite") && fs::file_size(work / "cases.sqlite") == 0));
     CHECK_FALSE(fs::exists(folder / "out"));
     const int resumed = engine_test::Run(RunArgs("study.toml", "out", {"--resume", "--jobs", "2"}), folder, log);
     INFO(engine_test::ReadText(log));

@@ -498,8 +498,11 @@ TEST_CASE("a run interrupted while its database was created resumes to the whole
   const auto expected = engine_test::DumpCases(reference / "out" / "cases.sqlite");
   REQUIRE(expected.size() == 40);
   // The states a kill -9 can leave while the database is created: the work folder with its
-  // marker and no file, an empty file, a file switched to WAL without tables, with the tables
-  // but no section. Each resumes and gives the uninterrupted run's cases and products.
+  // marker and no file, an empty cases.sqlite.new with its journal (CreateDatabaseFile makes
+  // the file under that name, so cases.sqlite itself is never empty: a 0-byte one is refused
+  // as damage, tests/studies/resume_refusals_test.cpp), a file switched to WAL without
+  // tables, with the tables but no section. Each resumes and gives the uninterrupted run's
+  // cases and products.
   for (int state = 0; state < 4; ++state) {
     INFO("state " << state);
     const fs::path folder = engine_test::MakeTempFolder("engine_creation_killed");
@@ -507,7 +510,10 @@ TEST_CASE("a run interrupted while its database was created resumes to the whole
     fs::create_directories(work);
     engine_test::WriteText(work / "clutchopt-work-folder.txt", "clutchopt's work folder\n");
     const fs::path database = work / "cases.sqlite";
-    if (state == 1) engine_test::WriteText(database, "");
+    if (state == 1) {
+      engine_test::WriteText(work / "cases.sqlite.new", "");
+      engine_test::WriteText(work / "cases.sqlite.new-journal", "");
+    }
     if (state >= 2) {
       sqlite3* db = nullptr;
       REQUIRE(sqlite3_open(database.c_str(), &db) == SQLITE_OK);

@@ -138,6 +138,39 @@ TEST_CASE("FirstImpossibleRow finds rows no case of the study can have written",
   CHECK(unknown->why == "a section this study does not have");
 }
 
+TEST_CASE("FirstImpossibleRow refuses NULL and infinite values no case writes, and keeps a failed case without inputs", "[case_store]") {
+  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  struct Row {
+    CaseRecord record;
+    std::string why;  ///< empty: a row the engine writes
+  };
+  const std::vector<Row> rows = {
+      // CaseInputs threw: a failed case with no inputs (NULL in every input column) is the engine's.
+      {StoreRecord(1, false, {}, {}, "inputs: out of range"), ""},
+      {StoreRecord(1, true, {nan, 2.0}, {3.0}), "a done case whose input column x_m holds NULL"},
+      {StoreRecord(1, true, {1.0, -inf}, {3.0}), "a done case whose input column force_N holds an infinity, not a finite number"},
+      {StoreRecord(1, false, {inf, 2.0}, {}, "diverged"), "a failed case whose input column x_m holds an infinity, not a finite number"},
+      {StoreRecord(1, true, {1.0, 2.0}, {nan}), "a done case without a number in its output column power_W (NULL)"},
+      {StoreRecord(1, true, {1.0, 2.0}, {inf}), "a done case whose output column power_W holds an infinity, not a finite number"},
+  };
+  for (const Row& row : rows) {
+    INFO(row.why);
+    const clutchopt::testing::TemporaryDirectory folder("case_store");
+    CaseStore store(folder / "cases.sqlite");
+    store.AddSection(GridSection());
+    store.Append("grid", {StoreRecord(0, true, {1.0, 2.0}, {3.0}), row.record});
+    store.Commit();
+    const auto impossible = store.FirstImpossibleRow({GridSection()}, store.SectionSignatures());
+    if (row.why.empty()) {
+      CHECK_FALSE(impossible.has_value());
+      continue;
+    }
+    REQUIRE(impossible.has_value());
+    CHECK(impossible->case_id == "1");
+    CHECK(impossible->why == row.why);
+  }
+}
+
 TEST_CASE("AsStored gives a record as Read returns it", "[case_store]") {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   CaseRecord done = StoreRecord(1, true, {-0.0}, {nan, 2.0}, "ignored");

@@ -46,11 +46,11 @@ TEST_CASE("mpiexec -np 2 gives the cases table of --jobs 1 byte for byte", "[eng
   // Both ranks evaluated cases (dynamic chunks: rank 0's thread and rank 1).
   CHECK(Query(folder / "mpi" / "cases.sqlite", "SELECT DISTINCT worker FROM cases ORDER BY worker") ==
         std::vector<std::string>{"rank 0 thread 1", "rank 1"});
-  // Only rank 0 prints: one "wrote" line.
+  // Only rank 0 prints: one line for the failed case (--no-progress: nothing else).
   const std::string text = engine_test::ReadText(log);
-  const auto first = text.find("clutchopt: wrote");
+  const auto first = text.find("clutchopt: 1 of 150 cases failed");
   CHECK(first != std::string::npos);
-  CHECK(text.find("clutchopt: wrote", first + 1) == std::string::npos);
+  CHECK(text.find("clutchopt: 1 of 150 cases failed", first + 1) == std::string::npos);
 
   // --resume under MPI from the finished folder's database: nothing to evaluate, same table.
   CHECK(engine_test::Run(MpiRun({"run", "study.toml", "--out", "mpi", "--resume", "--no-progress"}), folder, log) == 3);

@@ -4,10 +4,12 @@
 // and bad specs refused with exit 2, one message and nothing written.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -318,6 +320,106 @@ TEST_CASE("report: a missing or bad calibration input is refused with exit 2 bef
     CHECK(run.stderr_text.find(c.message) != std::string::npos);
     CHECK_FALSE(fs::exists(folder.path() / "out"));
   }
+}
+
+namespace {
+
+// The lines of `text`.
+std::vector<std::string> ReportLines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
+}
+
+// The cells of a Markdown table row "| a | b \| c |": split at each '|' without a backslash
+// before it (GitHub's rule: "\|" is a '|' inside a cell, even in a code span).
+std::vector<std::string> RowCells(const std::string& row) {
+  std::vector<std::string> cells;
+  std::string cell;
+  for (std::size_t k = 1; k < row.size(); ++k) {  // after the leading '|'
+    if (row[k] == '|' && row[k - 1] != '\\') {
+      cells.push_back(cell);
+      cell.clear();
+    } else {
+      cell += row[k];
+    }
+  }
+  return cells;
+}
+
+// Every table of REPORT.md: each row (a line starting with '|') has its header's number of
+// cells, and the line under the header is the delimiter row; no line break inside a cell left
+// a stray line. Returns the number of tables.
+int CheckTables(const std::string& report) {
+  const std::vector<std::string> lines = ReportLines(report);
+  int tables = 0;
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    if (lines[k].empty() || lines[k][0] != '|') continue;
+    ++tables;
+    const std::size_t columns = RowCells(lines[k]).size();
+    INFO("table at line " << k + 1 << ": " << lines[k]);
+    REQUIRE(k + 1 < lines.size());
+    CHECK(RowCells(lines[k + 1]) == std::vector<std::string>(columns, "---"));
+    for (k += 2; k < lines.size() && !lines[k].empty(); ++k) {
+      INFO("row " << lines[k]);
+      CHECK(lines[k][0] == '|');
+      CHECK(RowCells(lines[k]).size() == columns);
+    }
+  }
+  return tables;
+}
+
+}  // namespace
+
+TEST_CASE("issue 25: a '|' or a line break in any claim text keeps REPORT.md's tables and headings whole", "[report]") {
+  const TemporaryDirectory folder("report_escapes");
+  // TOML "\n" and "\r\n" escapes: line breaks in the title, a group (a heading), a claim, the
+  // paper's text, a unit (inside every number of the row) and a reason; '|' in all of them.
+  const std::string claims =
+      "[[report.claim]]\ngroup = \"Ranges\\nand | bars\"\nclaim = \"ends | at\\n0.2\"\npaper = 0.2\n"
+      "paper_text = \"a | b\\r\\nc\"\nunit = \"r|ad\"\nmodel = \"aid#/x/to\"\nagree_within = 1e-12\n"
+      "[[report.claim]]\ngroup = \"Ranges\\nand | bars\"\nclaim = \"made to differ\"\npaper = 2.0\nunit = \"m|s\\n2\"\n"
+      "model = \"aid#/x/to\"\nagree_within = 0.1\nwhy = \"because\\nthe | test\"\n"
+      "[[report.claim]]\ngroup = \"Plain\"\nclaim = \"the preload grows\"\npaper = 4.0\nunit = \"1\"\n"
+      "model = \"aid#/y/to\"\nversus = \"aid#/y/from\"\nas = \"change\"\nagree_within_percent = 1\n";
+  std::string study = Study(1000.0, claims);
+  const std::string title = "title = \"Test report\"";
+  study.replace(study.find(title), title.size(), "title = \"Test\\nreport | one\"");
+  std::ofstream(folder.path() / "paper.toml") << study;
+  const CommandResult run = RunClutchopt("run paper.toml --out out --no-progress", folder.path());
+  REQUIRE(run.exit_code == 0);
+  const std::string report = ReadTextFile(folder.path() / "out" / "REPORT.md");
+  INFO(report);
+  CHECK(CheckTables(report) == 3);  // two groups and "Where the numbers come from"
+  CHECK(report.find('\r') == std::string::npos);
+  const std::vector<std::string> lines = ReportLines(report);
+  const auto has_line = [&](const std::string& line) { return std::find(lines.begin(), lines.end(), line) != lines.end(); };
+  CHECK(has_line("# Test report | one"));
+  CHECK(has_line("## Ranges and | bars"));  // one heading for the group, on one line
+  CHECK(has_line("## Plain"));
+  // The text survives, each '|' escaped in the cells, each line break a space.
+  CHECK(has_line("| ends \\| at 0.2 | 0.2 r\\|ad (\"a \\| b c\") | 0.2 r\\|ad | ±1e-12 r\\|ad | agrees |"));
+  CHECK(has_line("| made to differ | 2 m\\|s 2 | 0.2 m\\|s 2 | ±0.1 m\\|s 2 | **differs** (1) |"));
+  CHECK(has_line("1. made to differ: because the | test"));
+  CHECK(has_line("| ends \\| at 0.2 | `aid#/x/to` |  |"));
+  // The calibrated column's label: a table heading, a section heading and bold text.
+  std::ofstream(folder.path() / "calibration.json") << CalibrationSummary(0.05, 0.09);
+  std::string calibrated = kCalibratedKey;
+  calibrated.replace(calibrated.find("calibrated motor"), 16, "cal | motor\\nB");
+  std::ofstream(folder.path() / "paper.toml") << CalibratedStudy(calibrated);
+  const CommandResult second = RunClutchopt("run paper.toml --out calibrated --no-progress", folder.path());
+  REQUIRE(second.exit_code == 0);
+  const std::string calibrated_report = ReadTextFile(folder.path() / "calibrated" / "REPORT.md");
+  INFO(calibrated_report);
+  CHECK(CheckTables(calibrated_report) == 3);
+  const std::vector<std::string> calibrated_lines = ReportLines(calibrated_report);
+  const auto has = [&](const std::string& line) {
+    return std::find(calibrated_lines.begin(), calibrated_lines.end(), line) != calibrated_lines.end();
+  };
+  CHECK(has("| claim | paper | model | tolerance | verdict | cal \\| motor B | verdict |"));
+  CHECK(has("## What the cal | motor B explains"));
+  CHECK(calibrated_report.find("**With the cal | motor B: 3 agree, 1 differ.**") != std::string::npos);
 }
 
 }  // namespace studies_report_section_test
