@@ -114,7 +114,7 @@ TEST_CASE("every numeric option refuses hexadecimal, binary-float and signs it c
 TEST_CASE("a thread count of 010 is ten threads, not eight (no octal)", "[cli][garbage]") {
   CliScratch scratch;
   WriteTextFile(scratch.work / "small_doe.toml", kSmallDoe);
-  const CliRun run = scratch.Cli("run small_doe.toml --jobs 010 --no-progress --out out");
+  const CliRun run = scratch.Cli("run small_doe.toml --jobs 010 --out out");  // with progress: the section line says it
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   CHECK(run.err.find("4 cases on 10 thread(s)") != std::string::npos);
