@@ -3,23 +3,16 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
+#include "tests/support/text_file.hpp"
 
 namespace docs_links_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
+using clutchopt::testing::ReadTextFile;
 
 namespace {
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The targets of the Markdown links "[text](target)" and images "![alt](target)" of `text`
 // that point into the repository (no scheme, no pure #anchor), without their #anchor.
@@ -55,7 +48,7 @@ TEST_CASE("every relative link and image of the documentation resolves", "[docs]
   for (const auto& page : pages) {
     INFO(page.string());
     REQUIRE(fs::is_regular_file(page));
-    for (const auto& target : RelativeTargets(ReadText(page))) {
+    for (const auto& target : RelativeTargets(ReadTextFile(page))) {
       INFO(target);
       CHECK(fs::exists(page.parent_path() / target));
       ++links;

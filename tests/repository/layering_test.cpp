@@ -3,10 +3,9 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "tests/repository/layering_rules.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace {
 
@@ -22,10 +21,7 @@ std::vector<SourceFile> LibrarySources() {
     for (const auto& entry : fs::recursive_directory_iterator(root / library)) {
       const auto extension = entry.path().extension();
       if (!entry.is_regular_file() || (extension != ".hpp" && extension != ".cpp")) continue;
-      std::ifstream in(entry.path());
-      std::ostringstream text;
-      text << in.rdbuf();
-      files.push_back({fs::relative(entry.path(), root).generic_string(), text.str()});
+      files.push_back({fs::relative(entry.path(), root).generic_string(), clutchopt::testing::ReadTextFile(entry.path())});
     }
   }
   return files;

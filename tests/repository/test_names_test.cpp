@@ -7,9 +7,9 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
+
+#include "tests/support/text_file.hpp"
 
 namespace test_names_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -18,10 +18,7 @@ TEST_CASE("no TEST_CASE name in tests/ contains a semicolon or starts with a das
   int names = 0;
   for (const auto& entry : std::filesystem::recursive_directory_iterator(tests)) {
     if (entry.path().extension() != ".cpp") continue;
-    std::ifstream in(entry.path());
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string source = text.str();
+    const std::string source = clutchopt::testing::ReadTextFile(entry.path());
     // TEST_CASE ( "name" : the name runs to the next quote (no test name escapes one).
     for (auto at = source.find("TEST_CASE"); at != std::string::npos; at = source.find("TEST_CASE", at + 1)) {
       auto open = source.find_first_not_of(" \t\n", at + 9);

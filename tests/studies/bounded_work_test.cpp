@@ -30,9 +30,7 @@ namespace studies_bounded_work_test {  // each test file in its own namespace: u
 
 namespace fs = std::filesystem;
 using namespace clutchopt;
-using clutchopt::testing::CliRun;
-using clutchopt::testing::CliScratch;
-using clutchopt::testing::WriteTextFile;
+using namespace clutchopt::testing;  // CliRun, CliScratch, WriteTextFile
 
 namespace {
 

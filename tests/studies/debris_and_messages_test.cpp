@@ -23,10 +23,7 @@
 namespace studies_debris_and_messages_test {  // each test file in its own namespace: unity batches
 
 namespace fs = std::filesystem;
-using clutchopt::testing::CliRun;
-using clutchopt::testing::CliScratch;
-using clutchopt::testing::SlurpFile;
-using clutchopt::testing::WriteTextFile;
+using namespace clutchopt::testing;  // CliRun, CliScratch, SlurpFile, WriteTextFile
 
 namespace {
 

@@ -20,10 +20,7 @@
 
 namespace studies_garbage_input_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
-using clutchopt::testing::CliRun;
-using clutchopt::testing::CliScratch;
-using clutchopt::testing::SlurpFile;
-using clutchopt::testing::WriteTextFile;
+using namespace clutchopt::testing;  // CliRun, CliScratch, SlurpFile, WriteTextFile
 
 namespace {
 

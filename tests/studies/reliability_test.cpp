@@ -11,68 +11,25 @@
 #include <array>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/cli_scratch.hpp"
+
 namespace studies_reliability_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
+using namespace clutchopt::testing;  // CliScratch, CliRun, SlurpFile, WriteTextFile
 
 namespace {
 
-struct Run {
-  int exit_code;  ///< WEXITSTATUS; -1 when the process did not exit normally (a crash)
-  std::string out;
-  std::string err;
-};
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void WriteText(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-}
-
-// A scratch folder unique to this test: root/work is the working folder of the CLI, the
-// captured output goes beside it so that it does not count as something written.
-struct Scratch {
-  fs::path root;
-  fs::path work;
-  Scratch() {
-    std::string pattern = (fs::temp_directory_path() / "clutchopt_reliability_XXXXXX").string();
-    REQUIRE(::mkdtemp(pattern.data()) != nullptr);
-    root = pattern;
-    work = root / "work";
-    fs::create_directories(work);
-  }
-  ~Scratch() {
-    std::error_code ignored;
-    fs::remove_all(root, ignored);
-  }
-  Run Cli(const std::string& arguments) const {
-    const std::string command = "cd '" + work.string() + "' && '" CLUTCHOPT_EXECUTABLE "' " + arguments + " > '" +
-                                (root / "stdout.txt").string() + "' 2> '" + (root / "stderr.txt").string() + "'";
-    const int status = std::system(command.c_str());
-    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    return {code, Slurp(root / "stdout.txt"), Slurp(root / "stderr.txt")};
-  }
-  // Every file and folder under work/ with its content ("<dir>" for folders).
-  std::map<std::string, std::string> Snapshot() const {
-    std::map<std::string, std::string> files;
-    for (const auto& entry : fs::recursive_directory_iterator(work))
-      files[fs::relative(entry.path(), work).string()] = entry.is_directory() ? "<dir>" : Slurp(entry.path());
-    return files;
-  }
+// A scratch folder unique to this test (tests/support/cli_scratch.hpp): root/work is the
+// working folder of the CLI, the captured output goes beside it.
+struct Scratch : CliScratch {
+  Scratch() : CliScratch("reliability") {}
 };
 
 // A small surface: 3 x 3 cells, a fraction of a second.
@@ -113,9 +70,9 @@ const char* kMarker = ".clutchopt-output";
 
 TEST_CASE("an existing file given as the output folder is refused and kept", "[reliability][data-loss]") {
   Scratch s;
-  WriteText(s.work / "notes.txt", "my notes\n");
+  WriteTextFile(s.work / "notes.txt", "my notes\n");
   const auto before = s.Snapshot();
-  const Run run = s.Cli(kSurface + " --out notes.txt");
+  const CliRun run = s.Cli(kSurface + " --out notes.txt");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("'notes.txt'") && Catch::Contains("exists and is a file"));
   CHECK(s.Snapshot() == before);
@@ -123,11 +80,11 @@ TEST_CASE("an existing file given as the output folder is refused and kept", "[r
 
 TEST_CASE("the current folder and its parent are refused as output folders", "[reliability][data-loss]") {
   Scratch s;
-  WriteText(s.work / "notes.txt", "my notes\n");
+  WriteTextFile(s.work / "notes.txt", "my notes\n");
   const auto before = s.Snapshot();
   for (const char* out : {".", "..", "./", "/"}) {
     INFO("--out " << out);
-    const Run run = s.Cli(kSurface + " --out " + out);
+    const CliRun run = s.Cli(kSurface + " --out " + out);
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::Contains("output folder '"));
   }
@@ -137,9 +94,9 @@ TEST_CASE("the current folder and its parent are refused as output folders", "[r
 
 TEST_CASE("a folder holding the input is refused before the fit", "[reliability][data-loss]") {
   Scratch s;
-  WriteText(s.work / "d" / "measurement.csv", MeasurementCsv());
+  WriteTextFile(s.work / "d" / "measurement.csv", MeasurementCsv());
   const auto before = s.Snapshot();
-  const Run run = s.Cli("fit d/measurement.csv --out d");
+  const CliRun run = s.Cli("fit d/measurement.csv --out d");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("'d'") && Catch::Contains("not written by clutchopt"));
   CHECK(s.Snapshot() == before);
@@ -147,9 +104,9 @@ TEST_CASE("a folder holding the input is refused before the fit", "[reliability]
 
 TEST_CASE("an unmarked folder with content is refused", "[reliability][data-loss]") {
   Scratch s;
-  WriteText(s.work / "mine" / "thesis.tex", "\\documentclass{article}\n");
+  WriteTextFile(s.work / "mine" / "thesis.tex", "\\documentclass{article}\n");
   const auto before = s.Snapshot();
-  const Run run = s.Cli(kSurface + " --out mine");
+  const CliRun run = s.Cli(kSurface + " --out mine");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("no .clutchopt-output"));
   CHECK(s.Snapshot() == before);
@@ -158,10 +115,10 @@ TEST_CASE("an unmarked folder with content is refused", "[reliability][data-loss
 TEST_CASE("an empty folder is accepted and comes back marked", "[reliability][data-loss]") {
   Scratch s;
   fs::create_directories(s.work / "empty");
-  const Run run = s.Cli(kSurface + " --out empty");
+  const CliRun run = s.Cli(kSurface + " --out empty");
   REQUIRE(run.exit_code == 0);
   CHECK(fs::is_regular_file(s.work / "empty" / "surface.csv"));
-  const auto marker = nlohmann::json::parse(Slurp(s.work / "empty" / kMarker));
+  const auto marker = nlohmann::json::parse(SlurpFile(s.work / "empty" / kMarker));
   CHECK(marker["tool"] == "clutchopt");
   CHECK(marker["written_by"] == "clutchopt surface");
   CHECK(marker["version"].is_string());
@@ -170,14 +127,14 @@ TEST_CASE("an empty folder is accepted and comes back marked", "[reliability][da
 TEST_CASE("a clutchopt folder is replaced but not when it holds the input", "[reliability][data-loss]") {
   Scratch s;
   REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
-  WriteText(s.work / "maps" / "left_over.txt", "from an older version\n");
+  WriteTextFile(s.work / "maps" / "left_over.txt", "from an older version\n");
   REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
   CHECK_FALSE(fs::exists(s.work / "maps" / "left_over.txt"));  // the whole folder was replaced
   CHECK(fs::is_regular_file(s.work / "maps" / kMarker));
 
-  WriteText(s.work / "maps" / "measurement.csv", MeasurementCsv());
+  WriteTextFile(s.work / "maps" / "measurement.csv", MeasurementCsv());
   const auto before = s.Snapshot();
-  const Run run = s.Cli("fit maps/measurement.csv --out maps");
+  const CliRun run = s.Cli("fit maps/measurement.csv --out maps");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("holds the input"));
   CHECK(s.Snapshot() == before);
@@ -187,11 +144,11 @@ TEST_CASE("study names that are not plain folder names are refused", "[reliabili
   for (const std::string name : {"", "../victim", ".", "..", "a/b", "/tmp/victim", ".hidden"}) {
     INFO("name = '" << name << "'");
     Scratch s;
-    WriteText(s.work / "victim" / "precious.txt", "keep me\n");
-    WriteText(s.work / "results" / "other" / "precious.txt", "keep me too\n");
-    WriteText(s.work / "study.toml", SurfaceStudy("name = \"" + name + "\""));
+    WriteTextFile(s.work / "victim" / "precious.txt", "keep me\n");
+    WriteTextFile(s.work / "results" / "other" / "precious.txt", "keep me too\n");
+    WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"" + name + "\""));
     const auto before = s.Snapshot();
-    const Run run = s.Cli("run study.toml");
+    const CliRun run = s.Cli("run study.toml");
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::Contains("study.toml:1: name: '" + name + "'") && Catch::Contains("plain folder name"));
     CHECK(s.Snapshot() == before);
@@ -202,9 +159,9 @@ TEST_CASE("a study whose output folder holds the study file is refused", "[relia
   Scratch s;
   // A clutchopt-marked folder is replaceable, but not while it holds the study being run.
   REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
-  WriteText(s.work / "maps" / "study.toml", SurfaceStudy("name = \"maps\""));
+  WriteTextFile(s.work / "maps" / "study.toml", SurfaceStudy("name = \"maps\""));
   const auto before = s.Snapshot();
-  const Run run = s.Cli("run maps/study.toml --out maps");
+  const CliRun run = s.Cli("run maps/study.toml --out maps");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("holds the input"));
   CHECK(s.Snapshot() == before);
@@ -216,9 +173,9 @@ TEST_CASE("section names that are not plain folder names are refused", "[reliabi
     Scratch s;
     std::string study = SurfaceStudy("name = \"ok\"");
     study.replace(study.find("name = \"map\""), std::string("name = \"map\"").size(), "name = \"" + name + "\"");
-    WriteText(s.work / "study.toml", study);
+    WriteTextFile(s.work / "study.toml", study);
     const auto before = s.Snapshot();
-    const Run run = s.Cli("run study.toml");
+    const CliRun run = s.Cli("run study.toml");
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::Contains("study.toml:3: surface[1].name") && Catch::Contains("plain folder name"));
     CHECK(s.Snapshot() == before);
@@ -229,11 +186,11 @@ TEST_CASE("stale staging folders are removed only when dead and marked", "[relia
   Scratch s;
   const std::string dead = std::to_string(DeadPid());
   const std::string alive = std::to_string(::getpid());
-  WriteText(s.work / (".maps.partial-" + dead) / kMarker, "{}\n");
-  WriteText(s.work / (".maps.partial-" + dead) / "surface.csv", "half\n");
-  WriteText(s.work / (".maps.old-" + dead) / "not_ours.txt", "no marker: not clutchopt's\n");
-  WriteText(s.work / (".maps.partial-" + alive) / kMarker, "{}\n");
-  WriteText(s.work / (".other.partial-" + dead) / kMarker, "{}\n");
+  WriteTextFile(s.work / (".maps.partial-" + dead) / kMarker, "{}\n");
+  WriteTextFile(s.work / (".maps.partial-" + dead) / "surface.csv", "half\n");
+  WriteTextFile(s.work / (".maps.old-" + dead) / "not_ours.txt", "no marker: not clutchopt's\n");
+  WriteTextFile(s.work / (".maps.partial-" + alive) / kMarker, "{}\n");
+  WriteTextFile(s.work / (".other.partial-" + dead) / kMarker, "{}\n");
   REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
   CHECK_FALSE(fs::exists(s.work / (".maps.partial-" + dead)));
   CHECK(fs::exists(s.work / (".maps.old-" + dead) / "not_ours.txt"));
@@ -244,9 +201,9 @@ TEST_CASE("stale staging folders are removed only when dead and marked", "[relia
 
 TEST_CASE("an output folder below a file fails before the work with a clear message", "[reliability][contract]") {
   Scratch s;
-  WriteText(s.work / "notes.txt", "my notes\n");
+  WriteTextFile(s.work / "notes.txt", "my notes\n");
   const auto before = s.Snapshot();
-  const Run run = s.Cli(kSurface + " --out notes.txt/maps");
+  const CliRun run = s.Cli(kSurface + " --out notes.txt/maps");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("cannot create its parent folder 'notes.txt'"));
   CHECK_THAT(run.err, !Catch::Contains("filesystem error"));
@@ -259,18 +216,18 @@ TEST_CASE("deeply nested TOML is refused before parsing", "[reliability][crash]"
   Scratch s;
   std::string header = "[";
   for (int k = 0; k < 100000; ++k) header += "a.";
-  WriteText(s.work / "header.toml", header + "a]\nx = 1\n");
-  WriteText(s.work / "arrays.toml", "x = " + std::string(100000, '[') + std::string(100000, ']') + "\n");
+  WriteTextFile(s.work / "header.toml", header + "a]\nx = 1\n");
+  WriteTextFile(s.work / "arrays.toml", "x = " + std::string(100000, '[') + std::string(100000, ']') + "\n");
   std::string inline_tables = "x = ";
   for (int k = 0; k < 20000; ++k) inline_tables += "{a=";
-  WriteText(s.work / "inline.toml", inline_tables + "1" + std::string(20000, '}') + "\n");
+  WriteTextFile(s.work / "inline.toml", inline_tables + "1" + std::string(20000, '}') + "\n");
   std::string dotted = "spring";
   for (int k = 0; k < 100000; ++k) dotted += ".a";
-  WriteText(s.work / "dotted.toml", "# comment [[[[ \"\n" + dotted + " = 1\n");
+  WriteTextFile(s.work / "dotted.toml", "# comment [[[[ \"\n" + dotted + " = 1\n");
   const auto before = s.Snapshot();
   for (const char* file : {"header.toml", "arrays.toml", "inline.toml", "dotted.toml"}) {
     INFO(file);
-    const Run run = s.Cli(std::string("params --params ") + file);
+    const CliRun run = s.Cli(std::string("params --params ") + file);
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::Contains(std::string(file) + ":") && Catch::Contains("nesting deeper than 64"));
   }
@@ -282,8 +239,8 @@ TEST_CASE("shallow TOML with brackets in strings and many numbers still parses",
   std::string numbers = "# [[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[[\n"
                         "parameter_set = \"paper\" # {{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{{\n"
                         "[spring]\npreload = 1.5e3\n";
-  WriteText(s.work / "ok.toml", numbers);
-  const Run run = s.Cli("params --params ok.toml --json");
+  WriteTextFile(s.work / "ok.toml", numbers);
+  const CliRun run = s.Cli("params --params ok.toml --json");
   REQUIRE(run.exit_code == 0);
   CHECK(nlohmann::json::parse(run.out)["fields"]["spring.preload"]["value"].get<double>() == 1500.0);
 }
@@ -291,18 +248,18 @@ TEST_CASE("shallow TOML with brackets in strings and many numbers still parses",
 TEST_CASE("non-regular and oversized parameter files are refused", "[reliability][garbage]") {
   Scratch s;
   fs::create_directories(s.work / "folder.toml");
-  WriteText(s.work / "big.toml", std::string(2 << 20, '#'));
+  WriteTextFile(s.work / "big.toml", std::string(2 << 20, '#'));
   const auto before = s.Snapshot();
-  const Run device = s.Cli("params --params /dev/zero");
+  const CliRun device = s.Cli("params --params /dev/zero");
   CHECK(device.exit_code == 2);
   CHECK_THAT(device.err, Catch::Contains("/dev/zero: not a regular file"));
-  const Run folder = s.Cli("params --params folder.toml");
+  const CliRun folder = s.Cli("params --params folder.toml");
   CHECK(folder.exit_code == 2);
   CHECK_THAT(folder.err, Catch::Contains("folder.toml: not a regular file (a folder)"));
-  const Run big = s.Cli("params --params big.toml");
+  const CliRun big = s.Cli("params --params big.toml");
   CHECK(big.exit_code == 2);
   CHECK_THAT(big.err, Catch::Contains("big.toml: 2097152 bytes; allowed at most 1048576 bytes"));
-  const Run study = s.Cli("run folder.toml");
+  const CliRun study = s.Cli("run folder.toml");
   CHECK(study.exit_code == 2);
   CHECK_THAT(study.err, Catch::Contains("not a regular file"));
   CHECK(s.Snapshot() == before);
@@ -310,18 +267,18 @@ TEST_CASE("non-regular and oversized parameter files are refused", "[reliability
 
 TEST_CASE("absurd sizes in a study are refused up front naming the field", "[reliability][crash]") {
   Scratch s;
-  WriteText(s.work / "cells.toml", SurfaceStudy("name = \"cells\"", "10000", "10000"));
-  WriteText(s.work / "samples.toml", "name = \"samples\"\n[[simulation]]\nname = \"long\"\nduration_s = 1e4\n"
+  WriteTextFile(s.work / "cells.toml", SurfaceStudy("name = \"cells\"", "10000", "10000"));
+  WriteTextFile(s.work / "samples.toml", "name = \"samples\"\n[[simulation]]\nname = \"long\"\nduration_s = 1e4\n"
                                      "sample_interval_s = 1e-3\n");
-  WriteText(s.work / "steps.toml", "name = \"steps\"\n[[simulation]]\nname = \"fine\"\nduration_s = 1e3\n"
+  WriteTextFile(s.work / "steps.toml", "name = \"steps\"\n[[simulation]]\nname = \"fine\"\nduration_s = 1e3\n"
                                    "sample_interval_s = 1e-2\nintegrator = \"rk4\"\nstep_s = 1e-8\n");
-  WriteText(s.work / "upshift.toml", "name = \"upshift\"\n[[upshift]]\nname = \"fine\"\ntime_step_s = 1e-7\n"
+  WriteTextFile(s.work / "upshift.toml", "name = \"upshift\"\n[[upshift]]\nname = \"fine\"\ntime_step_s = 1e-7\n"
                                      "post_shift_time_s = 10\n");
-  WriteText(s.work / "pid.toml", "name = \"pid\"\n[[optimize]]\nname = \"gains\"\nproblem = \"pid_gains\"\n"
+  WriteTextFile(s.work / "pid.toml", "name = \"pid\"\n[[optimize]]\nname = \"gains\"\nproblem = \"pid_gains\"\n"
                                  "rk4_step_s = 1e-12\n"
                                  "[[optimize.variable]]\nparameter = \"controller.position_gain\"\nlower = 1\nupper = 20\n"
                                  "[[optimize.scenario]]\nkind = \"step\"\n");
-  WriteText(s.work / "wrap.toml", SurfaceStudy("name = \"wrap\"", "4294967298"));
+  WriteTextFile(s.work / "wrap.toml", SurfaceStudy("name = \"wrap\"", "4294967298"));
   const auto before = s.Snapshot();
   const std::map<std::string, std::string> expected = {
       {"cells.toml", "surface[1].y.points: x.points x y.points = 10000 x 10000 = 100000000 cells; allowed at most 250000"},
@@ -334,7 +291,7 @@ TEST_CASE("absurd sizes in a study are refused up front naming the field", "[rel
   };
   for (const auto& [file, message] : expected) {
     INFO(file);
-    const Run run = s.Cli("run " + file);
+    const CliRun run = s.Cli("run " + file);
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::Contains(message));
     CHECK_THAT(run.err, !Catch::Contains("bad_alloc"));
@@ -395,11 +352,11 @@ TEST_CASE("a setting outside the range of its field list exits 2 naming file, li
       {"opt1.toml", "name = \"o\"\n[[optimize]]\nname = \"x\"\ntravel_points = 2\n",
        "opt1.toml:4: optimize[1].travel_points: 2 is out of range; allowed [3, 2001]"},
   };
-  for (const auto& [file, text, message] : cases) WriteText(s.work / file, text);
+  for (const auto& [file, text, message] : cases) WriteTextFile(s.work / file, text);
   const auto before = s.Snapshot();
   for (const auto& [file, text, message] : cases) {
     INFO(file);
-    const Run run = s.Cli("run " + file + " --out out");
+    const CliRun run = s.Cli("run " + file + " --out out");
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::Contains("clutchopt: error: " + message + "\n"));
   }
@@ -409,13 +366,13 @@ TEST_CASE("a setting outside the range of its field list exits 2 naming file, li
 TEST_CASE("absurd sizes on the command line are refused up front", "[reliability][crash]") {
   Scratch s;
   const auto before = s.Snapshot();
-  const Run cells = s.Cli("surface --x lever_angle_rad=0:0.2:10000 --y spring.preload=1000:3000:10000 --out big");
+  const CliRun cells = s.Cli("surface --x lever_angle_rad=0:0.2:10000 --y spring.preload=1000:3000:10000 --out big");
   CHECK(cells.exit_code == 2);
   CHECK_THAT(cells.err, Catch::Contains("100000000 cells; allowed at most 250000"));
-  const Run wrap = s.Cli("surface --x lever_angle_rad=0:0.2:4294967298 --y spring.preload=1000:3000:3 --out big");
+  const CliRun wrap = s.Cli("surface --x lever_angle_rad=0:0.2:4294967298 --y spring.preload=1000:3000:3 --out big");
   CHECK(wrap.exit_code == 2);
   CHECK_THAT(wrap.err, Catch::Contains("--x lever_angle_rad=0:0.2:4294967298: POINTS 4294967298: allowed [2, 100000]"));
-  const Run steps = s.Cli("simulate disturbance --integrator rk4 --step 1e-8 --out sim");
+  const CliRun steps = s.Cli("simulate disturbance --integrator rk4 --step 1e-8 --out sim");
   CHECK(steps.exit_code == 2);
   CHECK_THAT(steps.err, Catch::Contains("step_s: duration_s / step_s = 10 / 1e-08 = 1000000000 RK4 steps; allowed at most"));
   CHECK(s.Snapshot() == before);
@@ -434,7 +391,7 @@ TEST_CASE("a flag that sets a field is refused with the range of the study file'
   };
   for (const auto& [arguments, message] : cases) {
     INFO(arguments);
-    const Run run = s.Cli(arguments);
+    const CliRun run = s.Cli(arguments);
     CHECK(run.exit_code == 2);
     CHECK(run.err == "clutchopt: error: " + message + "\n");
   }
@@ -446,7 +403,7 @@ TEST_CASE("a flag that sets a field is refused with the range of the study file'
 TEST_CASE("a diverging RK4 run fails and writes nothing", "[reliability][garbage]") {
   Scratch s;
   const auto before = s.Snapshot();
-  const Run run = s.Cli("simulate step --integrator rk4 --set motor.coil_inductance=1e-12 --out sim");
+  const CliRun run = s.Cli("simulate step --integrator rk4 --set motor.coil_inductance=1e-12 --out sim");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("variant 'with spring'") && Catch::Contains("not finite from t = ") &&
                           Catch::Contains("reduce the RK4 step") && Catch::Contains("cvode"));
@@ -457,30 +414,30 @@ TEST_CASE("set assignments take plain decimal numbers only", "[reliability][garb
   Scratch s;
   for (const std::string value : {"0x10", "0x1p4", "inf", "nan", "1e400", "7e4x", "1,5", ""}) {
     INFO("value '" << value << "'");
-    const Run run = s.Cli("params --set 'spring.stiffness=" + value + "'");
+    const CliRun run = s.Cli("params --set 'spring.stiffness=" + value + "'");
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::Contains("--set spring.stiffness: '" + value + "' is not a finite number in plain decimal notation"));
   }
-  const Run good = s.Cli("params --json --set spring.stiffness=+7.5e4");
+  const CliRun good = s.Cli("params --json --set spring.stiffness=+7.5e4");
   REQUIRE(good.exit_code == 0);
   CHECK(nlohmann::json::parse(good.out)["fields"]["spring.stiffness"]["value"].get<double>() == 75000.0);
-  const Run at = s.Cli("quasi-static --at motor_angle_rad=0x24");
+  const CliRun at = s.Cli("quasi-static --at motor_angle_rad=0x24");
   CHECK(at.exit_code == 2);
 }
 
 TEST_CASE("a parameter set twice in one source is refused naming both places", "[reliability][garbage]") {
   Scratch s;
-  WriteText(s.work / "twice.toml", "[lever]\npiston_arm = 0.05\npiston_arm_mm = 50\n");
-  const Run file = s.Cli("params --params twice.toml");
+  WriteTextFile(s.work / "twice.toml", "[lever]\npiston_arm = 0.05\npiston_arm_mm = 50\n");
+  const CliRun file = s.Cli("params --params twice.toml");
   CHECK(file.exit_code == 2);
   CHECK_THAT(file.err, Catch::Contains("twice.toml:3: lever.piston_arm_mm: sets lever.piston_arm again") &&
                            Catch::Contains("first set at twice.toml:2 as lever.piston_arm"));
-  const Run command_line = s.Cli("params --set spring.preload=1000 --set spring.preload=2000");
+  const CliRun command_line = s.Cli("params --set spring.preload=1000 --set spring.preload=2000");
   CHECK(command_line.exit_code == 2);
   CHECK_THAT(command_line.err, Catch::Contains("spring.preload: sets spring.preload again"));
   // A later source overrides an earlier one: file, then --set.
-  WriteText(s.work / "once.toml", "[spring]\npreload = 1000\n");
-  const Run override_run = s.Cli("params --json --params once.toml --set spring.preload=2000");
+  WriteTextFile(s.work / "once.toml", "[spring]\npreload = 1000\n");
+  const CliRun override_run = s.Cli("params --json --params once.toml --set spring.preload=2000");
   REQUIRE(override_run.exit_code == 0);
   CHECK(nlohmann::json::parse(override_run.out)["fields"]["spring.preload"]["value"].get<double>() == 2000.0);
 }
@@ -494,13 +451,13 @@ TEST_CASE("command-line errors exit 2 with one message and help exits 0", "[reli
                                       "surface --x lever_angle_rad=0:1:3", "optimize study.toml --starts 0",
                                       "fit --degree x data.csv"}) {
     INFO("clutchopt " << arguments);
-    const Run run = s.Cli(arguments);
+    const CliRun run = s.Cli(arguments);
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: "));
     CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
   }
   CHECK(s.Snapshot() == before);
-  const Run help = s.Cli("--help");
+  const CliRun help = s.Cli("--help");
   CHECK(help.exit_code == 0);
   CHECK_THAT(help.out, Catch::Contains("Subcommands"));
   CHECK(s.Cli("surface --help").exit_code == 0);
@@ -509,9 +466,9 @@ TEST_CASE("command-line errors exit 2 with one message and help exits 0", "[reli
 TEST_CASE("more than 1024 --jobs are refused before any work", "[reliability][crash]") {
   // `--jobs 100000` on a 60 000-case DOE aborted (SIGABRT) after two minutes and 2.3 GB.
   Scratch s;
-  WriteText(s.work / "study.toml", SurfaceStudy("name = \"jobs\""));
+  WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"jobs\""));
   const auto before = s.Snapshot();
-  const Run run = s.Cli("run study.toml --jobs 100000 --out out");
+  const CliRun run = s.Cli("run study.toml --jobs 100000 --out out");
   CHECK(run.exit_code == 2);
   CHECK(run.err == "clutchopt: error: --jobs: 100000 threads is too many; allowed: 1 to 1024, 0 for all cores\n");
   CHECK(s.Snapshot() == before);
@@ -522,14 +479,14 @@ TEST_CASE("an empty --out or --params is refused instead of falling back to a de
   // `--out ''` (e.g. an unset shell variable) used to write results/fit_data and exit 0;
   // `--params ''` used the default parameters without a word.
   Scratch s;
-  WriteText(s.work / "data.csv", MeasurementCsv());
-  WriteText(s.work / "study.toml", SurfaceStudy("name = \"empty_out\""));
+  WriteTextFile(s.work / "data.csv", MeasurementCsv());
+  WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"empty_out\""));
   const auto before = s.Snapshot();
   for (const std::string& arguments : std::vector<std::string>
        {"fit data.csv --out ''", "run study.toml --out ''", "optimize study.toml --out ''", "simulate step --out ''",
         "upshift --out ''", kSurface + " --out ''", "params --params ''", "simulate step --params '' --out sim"}) {
     INFO("clutchopt " << arguments);
-    const Run run = s.Cli(arguments);
+    const CliRun run = s.Cli(arguments);
     CHECK(run.exit_code == 2);
     CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: ") && Catch::Contains("an empty path"));
     CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
@@ -539,13 +496,13 @@ TEST_CASE("an empty --out or --params is refused instead of falling back to a de
 
 TEST_CASE("a duplicate design variable in a later section fails before the first section runs", "[reliability][contract]") {
   Scratch s;
-  WriteText(s.work / "study.toml",
+  WriteTextFile(s.work / "study.toml",
             SurfaceStudy("name = \"both\"") +
                 "[[optimize]]\nname = \"sizing\"\n[optimize.objective]\nquantity = \"motor_torque_engaging_Nm\"\n"
                 "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 1000\nupper = 5000\n"
                 "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 1000\nupper = 4000\n");
   const auto before = s.Snapshot();
-  const Run run = s.Cli("run study.toml");
+  const CliRun run = s.Cli("run study.toml");
   CHECK(run.exit_code == 2);
   CHECK_THAT(run.err, Catch::Contains("study.toml:15: optimize[1].variable[2].parameter: 'spring.preload' is already "
                                       "variable[1] (line 11)"));
@@ -555,12 +512,12 @@ TEST_CASE("a duplicate design variable in a later section fails before the first
 
 TEST_CASE("a UTF-8 byte-order mark in a TOML file is accepted", "[reliability][contract]") {
   Scratch s;
-  WriteText(s.work / "bom.toml", "\xEF\xBB\xBF[spring]\npreload = 1234\n");
-  const Run run = s.Cli("params --json --params bom.toml");
+  WriteTextFile(s.work / "bom.toml", "\xEF\xBB\xBF[spring]\npreload = 1234\n");
+  const CliRun run = s.Cli("params --json --params bom.toml");
   REQUIRE(run.exit_code == 0);
   CHECK(nlohmann::json::parse(run.out)["fields"]["spring.preload"]["value"].get<double>() == 1234.0);
-  WriteText(s.work / "bom_study.toml", "\xEF\xBB\xBF" + SurfaceStudy("name = \"bom\""));
-  const Run study = s.Cli("run bom_study.toml --out bom");
+  WriteTextFile(s.work / "bom_study.toml", "\xEF\xBB\xBF" + SurfaceStudy("name = \"bom\""));
+  const CliRun study = s.Cli("run bom_study.toml --out bom");
   CHECK(study.exit_code == 0);
   CHECK(fs::is_regular_file(s.work / "bom" / "map" / "surface.csv"));
 }

@@ -23,9 +23,7 @@
 namespace docs_key_tables_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
-using clutchopt::testing::ReadTextFile;
-using clutchopt::testing::RunClutchopt;
-using clutchopt::testing::TemporaryDirectory;
+using namespace clutchopt::testing;  // ReadTextFile, RunClutchopt, TemporaryDirectory
 
 namespace fs = std::filesystem;
 

@@ -23,10 +23,7 @@
 namespace studies_signals_test {  // each test file in its own namespace: unity batches
 
 namespace fs = std::filesystem;
-using clutchopt::testing::CliScratch;
-using clutchopt::testing::HeldRun;
-using clutchopt::testing::SlurpFile;
-using clutchopt::testing::WriteTextFile;
+using namespace clutchopt::testing;  // CliScratch, HeldRun, SlurpFile, WriteTextFile
 
 namespace {
 

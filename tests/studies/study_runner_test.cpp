@@ -11,28 +11,22 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "studies/io/input_error.hpp"
 #include "studies/study_runner.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_study_runner_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
 using clutchopt::testing::TemporaryDirectory;
 namespace fs = std::filesystem;
+using clutchopt::testing::ReadTextFile;
 
 namespace {
-
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::string DataFile(const std::string& name) { return std::string(CLUTCHOPT_SOURCE_DIR) + "/data/" + name; }
 
@@ -67,7 +61,7 @@ InProcessRun RunStudyCapturingStderr(const StudyOptions& options, const fs::path
   std::fflush(stderr);
   ::dup2(saved, 2);
   ::close(saved);
-  run.err = Slurp(err_file);
+  run.err = ReadTextFile(err_file);
   return run;
 }
 
@@ -208,7 +202,7 @@ TEST_CASE("study runner: every shipped study file passes the checks") {
   for (const auto& entry : fs::directory_iterator(source / "studies")) {
     if (entry.path().extension() != ".toml") continue;
     // Parameter files (no sections) live there too; a study has a top-level name.
-    const std::string text = Slurp(entry.path());
+    const std::string text = ReadTextFile(entry.path());
     if (text.find("\n[[") == std::string::npos) continue;
     StudyOptions options;
     options.study_file = "studies/" + entry.path().filename().string();

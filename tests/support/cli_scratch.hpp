@@ -14,12 +14,11 @@
 #include <cstdint>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <map>
-#include <sstream>
 #include <string>
 
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace clutchopt::testing {
 
@@ -29,17 +28,8 @@ struct CliRun {
   std::string err;
 };
 
-inline std::string SlurpFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-inline void WriteTextFile(const std::filesystem::path& path, const std::string& text) {
-  std::filesystem::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-}
+/// ReadTextFile (tests/support/text_file.hpp) under the name the CLI tests use.
+inline std::string SlurpFile(const std::filesystem::path& path) { return ReadTextFile(path); }
 
 /// 64-bit FNV-1a of `text` (a content fingerprint for snapshots, not a security hash).
 inline std::uint64_t ContentHash(const std::string& text) {

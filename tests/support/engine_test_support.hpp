@@ -11,32 +11,20 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
+
 namespace engine_test {
 namespace fs = std::filesystem;
 
-inline fs::path MakeTempFolder(const std::string& name) {
-  std::string pattern = (fs::temp_directory_path() / ("clutchopt_" + name + "_XXXXXX")).string();
-  if (!::mkdtemp(pattern.data())) throw std::runtime_error("mkdtemp failed");
-  return pattern;
-}
-
-inline void WriteText(const fs::path& path, const std::string& text) {
-  std::ofstream out(path, std::ios::binary);
-  out << text;
-}
-
-inline std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+// The engine tests' names for tests/support/temporary_directory.hpp and text_file.hpp.
+inline fs::path MakeTempFolder(const std::string& name) { return clutchopt::testing::MakeTemporaryDirectory(name); }
+inline void WriteText(const fs::path& path, const std::string& text) { clutchopt::testing::WriteTextFile(path, text); }
+inline std::string ReadText(const fs::path& path) { return clutchopt::testing::ReadTextFile(path); }
 
 /// Starts `argv` in `folder` with stdout and stderr into `log`; returns the child's pid.
 inline pid_t Spawn(const std::vector<std::string>& argv, const fs::path& folder, const fs::path& log) {

@@ -7,16 +7,18 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
+
 namespace fit_cli_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
+using namespace clutchopt::testing;  // MakeTemporaryDirectory, ReadTextFile, WriteTextFile
 
 namespace {
 
@@ -25,27 +27,14 @@ struct Run {
   std::string err;
 };
 
-std::string Slurp(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // A fresh folder per test (mkdtemp), so that ctest -j2 runs do not share files.
-fs::path Scratch() {
-  std::string pattern = (fs::temp_directory_path() / "clutchopt_fit_cli_XXXXXX").string();
-  REQUIRE(mkdtemp(pattern.data()) != nullptr);
-  return pattern;
-}
+fs::path Scratch() { return MakeTemporaryDirectory("fit_cli"); }
 
 Run RunFit(const fs::path& folder, const std::string& arguments) {
   const std::string command = "cd '" + folder.string() + "' && '" CLUTCHOPT_EXECUTABLE "' fit " + arguments + " > stdout.txt 2> stderr.txt";
   const int status = std::system(command.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, Slurp(folder / "stderr.txt")};
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadTextFile(folder / "stderr.txt")};
 }
-
-void Write(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 // F = 100 lp + 3 lp² − 0.2 lp³ + a small deterministic wiggle, lp in mm, in the given row order.
 std::string Csv(const std::vector<double>& travel_mm, const std::string& header = "travel_mm,force_N") {
@@ -87,7 +76,7 @@ TEST_CASE("fit cli: garbage cells exit 2 with file line and column and write not
   };
   for (const auto& c : cases) {
     SECTION(c.name) {
-      Write(folder / c.name, c.text);
+      WriteTextFile(folder / c.name, c.text);
       for (const char* model : {"poly", "exp-tanh"}) {
         const Run run = RunFit(folder, c.name + " --model " + model + " --out out");
         CHECK(run.exit_code == 2);
@@ -101,10 +90,10 @@ TEST_CASE("fit cli: garbage cells exit 2 with file line and column and write not
 
 TEST_CASE("fit cli: a byte-order mark is skipped and a failed refit leaves the earlier result intact") {
   const fs::path folder = Scratch();
-  Write(folder / "bom.csv", "\xEF\xBB\xBF" + Csv(Range(30, 0.25)));
+  WriteTextFile(folder / "bom.csv", "\xEF\xBB\xBF" + Csv(Range(30, 0.25)));
   const Run good = RunFit(folder, "bom.csv --out out");
   REQUIRE(good.exit_code == 0);
-  const std::string before = Slurp(folder / "out" / "summary.json");
+  const std::string before = ReadTextFile(folder / "out" / "summary.json");
   const auto summary = nlohmann::json::parse(before);
   CHECK(summary["status"] == "converged");
   CHECK(summary["inputs"]["points_fitted"] == 30);
@@ -112,11 +101,11 @@ TEST_CASE("fit cli: a byte-order mark is skipped and a failed refit leaves the e
   // The same file with a hex cell: refused, and out/ is as it was.
   std::string bad = "\xEF\xBB\xBF" + Csv(Range(30, 0.25));
   bad.replace(bad.find("\n0.500000,") + 1, 8, "0x000001");
-  Write(folder / "bom.csv", bad);
+  WriteTextFile(folder / "bom.csv", bad);
   const Run refit = RunFit(folder, "bom.csv --out out");
   CHECK(refit.exit_code == 2);
   CHECK_THAT(refit.err, Catch::Contains("bom.csv:4:") && Catch::Contains("not a number"));
-  CHECK(Slurp(folder / "out" / "summary.json") == before);
+  CHECK(ReadTextFile(folder / "out" / "summary.json") == before);
   fs::remove_all(folder);
 }
 
@@ -125,7 +114,7 @@ TEST_CASE("fit cli: unsorted rows refuse the default loading branch and --branch
   std::vector<double> travel = Range(40, 0.2);
   for (std::size_t i = 0; i + 1 < travel.size(); i += 3) std::swap(travel[i], travel[i + 1]);  // unsorted, no return stroke
   std::swap(travel[5], travel[39]);  // the largest travel early: before, 34 of 40 points were dropped
-  Write(folder / "unsorted.csv", Csv(travel));
+  WriteTextFile(folder / "unsorted.csv", Csv(travel));
   const Run loading = RunFit(folder, "unsorted.csv --out out");
   CHECK(loading.exit_code == 2);
   CHECK_THAT(loading.err, Catch::Contains("unsorted.csv:") && Catch::Contains("column 'travel_mm'") && Catch::Contains("--branch all") &&
@@ -133,7 +122,7 @@ TEST_CASE("fit cli: unsorted rows refuse the default loading branch and --branch
   CHECK_FALSE(fs::exists(folder / "out"));
   const Run all = RunFit(folder, "unsorted.csv --branch all --out out");
   REQUIRE(all.exit_code == 0);
-  const auto summary = nlohmann::json::parse(Slurp(folder / "out" / "summary.json"));
+  const auto summary = nlohmann::json::parse(ReadTextFile(folder / "out" / "summary.json"));
   CHECK(summary["points"] == 40);
   CHECK(summary["inputs"]["points_fitted"] == 40);
   CHECK(summary["inputs"]["points_not_fitted"] == 0);
@@ -144,10 +133,10 @@ TEST_CASE("fit cli: the summary and the notes say how many points of the other b
   const fs::path folder = Scratch();
   std::vector<double> travel = Range(25, 0.4);  // out to 9.6 mm ...
   for (int i = 23; i >= 0; i -= 2) travel.push_back(0.4 * i);  // ... and back, 12 rows
-  Write(folder / "stroke.csv", Csv(travel));
+  WriteTextFile(folder / "stroke.csv", Csv(travel));
   const Run run = RunFit(folder, "stroke.csv --out out");
   REQUIRE(run.exit_code == 0);
-  const auto summary = nlohmann::json::parse(Slurp(folder / "out" / "summary.json"));
+  const auto summary = nlohmann::json::parse(ReadTextFile(folder / "out" / "summary.json"));
   CHECK(summary["inputs"]["points_in_file"] == 37);
   CHECK(summary["inputs"]["points_fitted"] == 25);
   CHECK(summary["inputs"]["points_not_fitted"] == 12);
@@ -166,16 +155,16 @@ TEST_CASE("fit cli: a large fit draws a bounded number of points and keeps every
     const double x = 8.0 * i / (kRows - 1);
     text += std::to_string(x) + "," + std::to_string(100.0 * x + 3.0 * x * x - 0.2 * x * x * x + 0.5 * ((i * 7) % 5 - 2)) + "\n";
   }
-  Write(folder / "large.csv", text);
+  WriteTextFile(folder / "large.csv", text);
   const Run run = RunFit(folder, "large.csv --out out");
   REQUIRE(run.exit_code == 0);
-  const auto summary = nlohmann::json::parse(Slurp(folder / "out" / "summary.json"));
+  const auto summary = nlohmann::json::parse(ReadTextFile(folder / "out" / "summary.json"));
   CHECK(summary["inputs"]["points_fitted"] == kRows);
   CHECK(summary["plot"]["every"] == 40);
   CHECK(summary["plot"]["points_drawn"] == 5000);
-  const std::string points = Slurp(folder / "out" / "points.csv");
+  const std::string points = ReadTextFile(folder / "out" / "points.csv");
   CHECK(std::count(points.begin(), points.end(), '\n') == kRows + 1);  // the header and every row
-  CHECK_THAT(Slurp(folder / "out" / "fit.gp"), Catch::Contains("every 40") && Catch::Contains("5000 of 200000 points drawn"));
+  CHECK_THAT(ReadTextFile(folder / "out" / "fit.gp"), Catch::Contains("every 40") && Catch::Contains("5000 of 200000 points drawn"));
   // Drawn one by one the 2e5 points made a ~27 MB SVG; thinned, ~0.7 MB.
   CHECK(fs::file_size(folder / "out" / "fit.svg") < 3'000'000);
   CHECK(fs::file_size(folder / "out" / "fit.svg") > 10'000);
@@ -184,7 +173,7 @@ TEST_CASE("fit cli: a large fit draws a bounded number of points and keeps every
 
 TEST_CASE("fit cli: a flag outside the range of its [[fit]] key exits 2 with the range and writes nothing") {
   const fs::path folder = Scratch();
-  Write(folder / "data.csv", Csv(Range(12, 0.5)));
+  WriteTextFile(folder / "data.csv", Csv(Range(12, 0.5)));
   const std::vector<std::pair<std::string, std::string>> cases = {
       {"--degree 11", "--degree 11: allowed [1, 10]"},
       {"--model almen-laszlo --poissons-ratio 0.5", "--poissons-ratio 0.5: allowed (0, 0.5)"},

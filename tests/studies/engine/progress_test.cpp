@@ -5,21 +5,13 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "studies/engine/progress.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_progress_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
-
-std::string ProgressText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 TEST_CASE("Progress writes one plain last line to a stream that is not a terminal", "[progress]") {
   const clutchopt::testing::TemporaryDirectory folder("progress");
@@ -29,11 +21,11 @@ TEST_CASE("Progress writes one plain last line to a stream that is not a termina
   {
     clutchopt::engine::Progress progress("doe[1] grid", 20, 5, stream);
     progress.Update(3, 1);  // less than 5 s after the start: no line on a log
-    CHECK(ProgressText(path).empty());
+    CHECK(clutchopt::testing::ReadTextFile(path).empty());
     progress.Finish(15, 2);
   }
   std::fclose(stream);
-  const std::string text = ProgressText(path);
+  const std::string text = clutchopt::testing::ReadTextFile(path);
   INFO(text);
   // "  LABEL: DONE/TOTAL cases, F failed, R cases/s, T s elapsed\n", no carriage return.
   CHECK(text.starts_with("  doe[1] grid: 20/20 cases, 2 failed, "));

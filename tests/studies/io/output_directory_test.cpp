@@ -9,8 +9,6 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "studies/io/input_error.hpp"
@@ -19,21 +17,13 @@
 #include "studies/io/output_directory.hpp"
 #include "studies/io/version.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_output_directory_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
-using clutchopt::testing::TemporaryDirectory;
+using namespace clutchopt::testing;  // TemporaryDirectory, ReadTextFile, WriteTextFile
 namespace fs = std::filesystem;
-
-std::string OutputFileText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void WriteOutputFile(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 template <class Make>
 std::string OutputErrorOf(Make&& make) {
@@ -54,15 +44,15 @@ TEST_CASE("OutputDirectory stages files and commits them with the marker", "[out
     CHECK(out.staging() == staging);
     CHECK(fs::is_directory(staging));
     out.Write("sub/data.csv", "a_m\n1\n");
-    CHECK(OutputFileText(staging / "sub/data.csv") == "a_m\n1\n");
+    CHECK(ReadTextFile(staging / "sub/data.csv") == "a_m\n1\n");
     CHECK_FALSE(fs::exists(target));  // nothing reaches the target before Commit
     CHECK(fs::exists(OutputLockPath(target)));
     out.Commit();
     CHECK_FALSE(fs::exists(staging));
   }
-  CHECK(OutputFileText(target / "sub/data.csv") == "a_m\n1\n");
+  CHECK(ReadTextFile(target / "sub/data.csv") == "a_m\n1\n");
   CHECK(IsClutchoptOutput(target));
-  const Json marker = Json::parse(OutputFileText(target / kOutputMarkerName));
+  const Json marker = Json::parse(ReadTextFile(target / kOutputMarkerName));
   CHECK(marker["tool"] == "clutchopt");
   CHECK(marker["version"] == kVersion);
   CHECK(marker["written_by"] == "clutchopt test");
@@ -84,14 +74,14 @@ TEST_CASE("OutputDirectory without Commit leaves the previous results and no sta
     second.Write("value.txt", "new\n");
   }  // an error or a stop before Commit
   CHECK_FALSE(fs::exists(staging));
-  CHECK(OutputFileText(target / "value.txt") == "old\n");
+  CHECK(ReadTextFile(target / "value.txt") == "old\n");
   {
     OutputDirectory third(target);  // a clutchopt output is replaced as a whole
     third.Write("other.txt", "x");
     third.Commit();
   }
   CHECK_FALSE(fs::exists(target / "value.txt"));
-  CHECK(OutputFileText(target / "other.txt") == "x");
+  CHECK(ReadTextFile(target / "other.txt") == "x");
   std::size_t entries = 0;  // the parent holds the target alone: no .old- or .partial- folder
   for (const auto& entry : fs::directory_iterator(folder.path())) entries += entry.path().filename() == "run" ? 0 : 1;
   CHECK(entries == 0);
@@ -103,12 +93,12 @@ TEST_CASE("OutputDirectory refuses targets that are not clutchopt's", "[output_d
                            "choose another output folder or remove it yourself";
   const fs::path foreign = folder / "foreign";
   fs::create_directory(foreign);
-  WriteOutputFile(foreign / "thesis.tex", "mine");
+  WriteTextFile(foreign / "thesis.tex", "mine");
   CHECK(OutputErrorOf([&] { OutputDirectory out(foreign); }) ==
         "output folder '" + foreign.string() + "': exists, is not empty and was not written by clutchopt (no .clutchopt-output)" + rule);
-  CHECK(OutputFileText(foreign / "thesis.tex") == "mine");
+  CHECK(ReadTextFile(foreign / "thesis.tex") == "mine");
   const fs::path file = folder / "file";
-  WriteOutputFile(file, "x");
+  WriteTextFile(file, "x");
   CHECK(OutputErrorOf([&] { OutputDirectory out(file); }) == "output folder '" + file.string() + "': exists and is a file" + rule);
   const fs::path link = folder / "link";
   fs::create_directory_symlink(foreign, link);
@@ -138,7 +128,7 @@ TEST_CASE("OutputDirectory refuses a target that holds an input", "[output_direc
   RecordInputFile(input, "params.toml:3: diaphragm_fit");
   const std::string recorded = OutputErrorOf([&] { OutputDirectory out(target); });
   CHECK(recorded.find("(named by params.toml:3: diaphragm_fit)") != std::string::npos);
-  CHECK(OutputFileText(input) == "{}\n");
+  CHECK(ReadTextFile(input) == "{}\n");
 }
 
 TEST_CASE("OutputDirectory removes a marked staging folder of an ended process only", "[output_directory]") {
@@ -146,13 +136,13 @@ TEST_CASE("OutputDirectory removes a marked staging folder of an ended process o
   // PID 4194304 + 1 is above Linux's largest PID: no such process can be alive.
   const fs::path stale = folder / ".run.partial-4194305";
   fs::create_directory(stale);
-  WriteOutputFile(stale / kOutputMarkerName, "{}");
+  WriteTextFile(stale / kOutputMarkerName, "{}");
   const fs::path unmarked = folder / ".run.old-4194306";
   fs::create_directory(unmarked);
-  WriteOutputFile(unmarked / "data", "keep");
+  WriteTextFile(unmarked / "data", "keep");
   { OutputDirectory out(folder / "run"); }
   CHECK_FALSE(fs::exists(stale));
-  CHECK(OutputFileText(unmarked / "data") == "keep");  // no marker: never removed
+  CHECK(ReadTextFile(unmarked / "data") == "keep");  // no marker: never removed
 }
 
 TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", "[output_directory]") {
@@ -163,7 +153,7 @@ TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", 
   out.RunGnuplot("plots/force.gp");
   CHECK(out.TakePlotNotes() == std::vector<std::string>{"plots/force.no-plot.txt"});
   CHECK(out.TakePlotNotes().empty());
-  CHECK(OutputFileText(out.File("plots/force.no-plot.txt")) ==
+  CHECK(ReadTextFile(out.File("plots/force.no-plot.txt")) ==
         "No plot: no case of the section is done. The script force.gp is kept: `gnuplot force.gp` in this folder draws it "
         "once its data has points.\n");
   CHECK_FALSE(fs::exists(out.File("plots/force.png")));

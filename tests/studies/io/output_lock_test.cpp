@@ -24,11 +24,7 @@
 namespace studies_output_lock_test {  // each test file in its own namespace: unity batches
 
 namespace fs = std::filesystem;
-using clutchopt::testing::CliRun;
-using clutchopt::testing::CliScratch;
-using clutchopt::testing::HeldRun;
-using clutchopt::testing::SlurpFile;
-using clutchopt::testing::WriteTextFile;
+using namespace clutchopt::testing;  // CliRun, CliScratch, HeldRun, SlurpFile, WriteTextFile
 
 namespace {
 

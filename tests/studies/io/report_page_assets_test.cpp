@@ -2,19 +2,15 @@
 // byte for byte the files of studies/io/report_page_assets/ (embed_report_page_assets.cmake).
 #include <catch2/catch.hpp>
 
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "studies/io/report_page_assets.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_report_page_assets_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 std::string AssetFileText(const std::string& name) {
-  std::ifstream in(std::string(CLUTCHOPT_SOURCE_DIR) + "/studies/io/report_page_assets/" + name, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return clutchopt::testing::ReadTextFile(std::string(CLUTCHOPT_SOURCE_DIR) + "/studies/io/report_page_assets/" + name);
 }
 
 TEST_CASE("the embedded report page assets are the asset files", "[report_page_assets]") {

@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -17,23 +16,14 @@
 #include "studies/io/report_page.hpp"
 #include "studies/io/results_index.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace report_page_test {
 
 namespace fs = std::filesystem;
 using namespace clutchopt;
-using clutchopt::testing::TemporaryDirectory;
+using namespace clutchopt::testing;  // TemporaryDirectory, ReadTextFile, WriteTextFile
 
-void WriteFile(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-}
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 std::size_t Count(const std::string& text, const std::string& what) {
   std::size_t n = 0;
   for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -171,19 +161,19 @@ TEST_CASE("report page: StudyExitStatus is 3 for failed cases or unmet requireme
 // A study folder: summary.json, a section with a 3-column table of `rows` rows and a grid.
 fs::path MakeStudyFolder(const TemporaryDirectory& scratch, std::size_t rows) {
   const fs::path folder = scratch.path() / "study";
-  WriteFile(folder / ".clutchopt-output", "{}\n");
-  WriteFile(folder / "summary.json",
+  WriteTextFile(folder / ".clutchopt-output", "{}\n");
+  WriteTextFile(folder / "summary.json",
             R"({"kind":"study","name":"tiny","description":"a </script> test & more","sections":[{"kind":"doe","folder":"s","wall_time_s":0.5}]})");
   std::string csv = "case_id,x_m,label\n";
   for (std::size_t r = 0; r < rows; ++r) csv += std::to_string(r) + "," + std::to_string(r) + ".125e-3,\"<b>" + std::to_string(r) + "</b>\"\n";
-  WriteFile(folder / "s" / "cases.csv", csv);
+  WriteTextFile(folder / "s" / "cases.csv", csv);
   std::string grid = "x,y,v\n";
   for (int j = 0; j < 20; ++j) {
     for (int i = 0; i < 30; ++i) grid += std::to_string(i) + "," + std::to_string(j) + "," + std::to_string(i * j) + "\n";
     grid += "\n";
   }
-  WriteFile(folder / "s" / "surface.csv", grid);
-  WriteFile(folder / "s" / "plot.png", "not really a png");
+  WriteTextFile(folder / "s" / "surface.csv", grid);
+  WriteTextFile(folder / "s" / "plot.png", "not really a png");
   return folder;
 }
 
@@ -230,19 +220,19 @@ TEST_CASE("report page: a page is written atomically only into a study folder cl
   const TemporaryDirectory scratch("report_page_write");
   const fs::path folder = MakeStudyFolder(scratch, 3);
   WriteReportPage(folder);
-  CHECK(ReadFile(folder / "index.html").starts_with("<!DOCTYPE html>"));
+  CHECK(ReadTextFile(folder / "index.html").starts_with("<!DOCTYPE html>"));
   for (const auto& entry : fs::directory_iterator(folder)) CHECK(entry.path().filename().string().find("partial") == std::string::npos);
   // The page does not list itself.
-  CHECK(PageData(ReadFile(folder / "index.html"))["files"].size() == 4);
+  CHECK(PageData(ReadTextFile(folder / "index.html"))["files"].size() == 4);
   WriteReportPage(folder);
-  CHECK(PageData(ReadFile(folder / "index.html"))["files"].size() == 4);
+  CHECK(PageData(ReadTextFile(folder / "index.html"))["files"].size() == 4);
   // Not clutchopt's folder, or no study summary: refused, nothing written.
   const fs::path other = scratch.path() / "other";
-  WriteFile(other / "summary.json", R"({"kind":"study","name":"x"})");
+  WriteTextFile(other / "summary.json", R"({"kind":"study","name":"x"})");
   CHECK_THROWS_AS(WriteReportPage(other), InputError);
   CHECK_FALSE(fs::exists(other / "index.html"));
-  WriteFile(other / ".clutchopt-output", "{}\n");
-  WriteFile(other / "summary.json", R"({"kind":"fit"})");
+  WriteTextFile(other / ".clutchopt-output", "{}\n");
+  WriteTextFile(other / "summary.json", R"({"kind":"fit"})");
   CHECK_THROWS_AS(WriteReportPage(other), InputError);
   CHECK_FALSE(fs::exists(other / "index.html"));
 }
@@ -251,8 +241,8 @@ TEST_CASE("report page: the results index links each study with the README's ans
   const TemporaryDirectory scratch("report_page_index");
   const fs::path results = scratch.path();
   MakeStudyFolder(scratch, 3);  // results/study
-  WriteFile(results / "late" / "summary.json", R"({"kind":"study","name":"late","description":"not in the README","failed_cases":1})");
-  WriteFile(results / "README.md",
+  WriteTextFile(results / "late" / "summary.json", R"({"kind":"study","name":"late","description":"not in the README","failed_cases":1})");
+  WriteTextFile(results / "README.md",
             "# Results\n\n## The group\n\n| study | what it answers | key figures | plots |\n|---|---|---|---|\n"
             "| [study](study/summary.json) (`studies/x.toml`) | how **much** & why | 1 < 2, [plot](study/s/plot.png) | |\n");
   const std::string html = ResultsIndexHtml(results);
@@ -264,11 +254,11 @@ TEST_CASE("report page: the results index links each study with the README's ans
   CHECK(html.find("exit 3") != std::string::npos);
   WriteReportPage(results / "study");
   WriteResultsIndex(results);
-  CHECK(ReadFile(results / "index.html").find("href=\"study/index.html\">study</a>") != std::string::npos);
+  CHECK(ReadTextFile(results / "index.html").find("href=\"study/index.html\">study</a>") != std::string::npos);
   WriteResultsIndex(results);  // its own file is replaced
-  WriteFile(results / "index.html", "<html>someone else's</html>\n");
+  WriteTextFile(results / "index.html", "<html>someone else's</html>\n");
   CHECK_THROWS_AS(WriteResultsIndex(results), InputError);
-  CHECK(ReadFile(results / "index.html") == "<html>someone else's</html>\n");
+  CHECK(ReadTextFile(results / "index.html") == "<html>someone else's</html>\n");
   CHECK(MarkdownInlineHtml("a `<x>` [b](c d.md) ![i](p.png)") == "a <code>&lt;x&gt;</code> <a href=\"c d.md\">b</a> <a href=\"p.png\">i</a>");
 }
 

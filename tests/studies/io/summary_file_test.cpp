@@ -20,9 +20,7 @@
 namespace studies_summary_file_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
-using clutchopt::testing::ReadTextFile;
-using clutchopt::testing::RunClutchopt;
-using clutchopt::testing::TemporaryDirectory;
+using namespace clutchopt::testing;  // ReadTextFile, RunClutchopt, TemporaryDirectory
 
 namespace {
 

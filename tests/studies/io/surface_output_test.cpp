@@ -4,8 +4,6 @@
 // and sign change read off the four values, the script's ranges.
 #include <catch2/catch.hpp>
 
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "studies/io/json.hpp"
@@ -13,17 +11,11 @@
 #include "studies/io/surface_output.hpp"
 #include "studies/io/version.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_surface_output_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
-
-std::string SurfaceFileText(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 TEST_CASE("WriteSurface writes the grid CSV summary and script", "[surface_output]") {
   SurfaceResult surface;
@@ -39,7 +31,7 @@ TEST_CASE("WriteSurface writes the grid CSV summary and script", "[surface_outpu
   OutputDirectory out(folder / "out");
   out.SkipPlots("test without gnuplot");
   const Json summary = WriteSurface(surface, ResolvedParameters{}, out, "map/");
-  CHECK(SurfaceFileText(out.File("map/surface.csv")) ==
+  CHECK(clutchopt::testing::ReadTextFile(out.File("map/surface.csv")) ==
         "spring.preload_N,lever.l1_over_l2_1,aiding_force_N\n"
         "1000,0.5,-1\n1000,1,2\n\n"
         "2000,0.5,3\n2000,1,4.5\n\n");
@@ -50,8 +42,8 @@ TEST_CASE("WriteSurface writes the grid CSV summary and script", "[surface_outpu
   CHECK(summary["output_changes_sign"] == true);
   CHECK(summary["files"] == Json{"map/surface.csv", "map/surface.gp", "map/surface.png", "map/surface.svg"});
   CHECK(summary["x"]["column"] == "spring.preload_N");
-  CHECK(Json::parse(SurfaceFileText(out.File("map/summary.json"))) == summary);
-  const std::string script = SurfaceFileText(out.File("map/surface.gp"));
+  CHECK(Json::parse(clutchopt::testing::ReadTextFile(out.File("map/summary.json"))) == summary);
+  const std::string script = clutchopt::testing::ReadTextFile(out.File("map/surface.gp"));
   CHECK(script.find("set xrange [1000:2000]\nset yrange [0.5:1]\n") != std::string::npos);
   CHECK(script.find("set output \"surface.png\"") != std::string::npos);
   CHECK(out.TakePlotNotes() == std::vector<std::string>{"map/surface.no-plot.txt"});

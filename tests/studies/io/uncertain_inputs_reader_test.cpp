@@ -13,6 +13,7 @@
 #include "studies/io/json.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/uncertain_inputs_reader.hpp"
+#include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace studies_uncertain_inputs_reader_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -25,15 +26,9 @@ const std::string kPolyFit = std::string(CLUTCHOPT_SOURCE_DIR) + "/results/fit_d
 const std::string kExpTanhFit = std::string(CLUTCHOPT_SOURCE_DIR) + "/results/fit_diaphragms/clamp_exp_tanh/summary.json";
 const std::string kAlmenFit = std::string(CLUTCHOPT_SOURCE_DIR) + "/results/fit_diaphragms/downward_almen_laszlo/summary.json";
 
-struct Section {
-  toml::table root;
-  explicit Section(const std::string& text) : root(toml::parse(std::string_view(text), std::string_view("/study/x.toml"))) {}
-  TomlContext Context() const { return TomlContext{*root["montecarlo"][0].as_table(), "/study/x.toml", "montecarlo[1]"}; }
-};
-
 UncertainInputs Read(const std::string& text) {
-  const Section section("[[montecarlo]]\n" + text);
-  return ReadUncertainInputs(section.Context());
+  const clutchopt::testing::StudySection section("[[montecarlo]]\n" + text, "/study/x.toml");
+  return ReadUncertainInputs(section.Context("montecarlo"));
 }
 
 std::string Message(const std::string& text) {

@@ -3,21 +3,17 @@
 // tests/CMakeLists.txt), and the text of that CMakeLists.txt says so too.
 #include <catch2/catch.hpp>
 
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "studies/io/version.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_version_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 TEST_CASE("kVersion equals the CMake project version", "[version]") {
   CHECK(std::string(clutchopt::kVersion) == CLUTCHOPT_PROJECT_VERSION);
   // The same from the text of the top-level CMakeLists.txt: "project(clutchopt VERSION x.y.z".
-  std::ifstream in(std::string(CLUTCHOPT_SOURCE_DIR) + "/CMakeLists.txt");
-  std::stringstream text;
-  text << in.rdbuf();
-  const std::string cmake = text.str();
+  const std::string cmake = clutchopt::testing::ReadTextFile(std::string(CLUTCHOPT_SOURCE_DIR) + "/CMakeLists.txt");
   const std::string key = "project(clutchopt VERSION ";
   const auto at = cmake.find(key);
   REQUIRE(at != std::string::npos);

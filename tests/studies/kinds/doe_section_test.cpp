@@ -12,7 +12,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -28,24 +27,22 @@
 #include "studies/io/json.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
+#include "tests/support/study_section.hpp"
+#include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_doe_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
 namespace fs = std::filesystem;
+using clutchopt::testing::ReadTextFile;
 
 namespace {
 
-// One [[doe]] section parsed from text; the root table outlives the context.
-struct Section {
-  toml::table root;
-  explicit Section(const std::string& text) : root(toml::parse(std::string_view(text), std::string_view("study.toml"))) {}
-  TomlContext Context() const { return TomlContext{*root["doe"][0].as_table(), "study.toml", "doe[1]"}; }
-};
-
+// The spec of the one [[doe]] section of `text`.
 DoeSpec Read(const std::string& text, const ResolvedParameters& params = {}) {
-  const Section section(text);
-  return ReadDoeSpec(section.Context(), params);
+  const clutchopt::testing::StudySection section(text);
+  return ReadDoeSpec(section.Context("doe"), params);
 }
 
 // Test-only serial evaluation of every case, as the engine records them.
@@ -69,18 +66,7 @@ std::vector<engine::CaseRecord> RunSerially(const engine::CaseSection& cases) {
   return records;
 }
 
-fs::path TempFolder() {
-  std::string pattern = (fs::temp_directory_path() / "clutchopt_doe_test_XXXXXX").string();
-  REQUIRE(::mkdtemp(pattern.data()) != nullptr);
-  return pattern;
-}
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+fs::path TempFolder() { return clutchopt::testing::MakeTemporaryDirectory("doe_test"); }
 
 const char* kQuasiStatic = R"([[doe]]
 name = "qs"
@@ -289,7 +275,7 @@ TEST_CASE("doe summary statistics and best feasible case match a hand computatio
     CHECK(summary["statistics"]["aiding_force_N"]["max"].get<double>() == s.outputs[0].max);
     CHECK(summary["best_feasible"]["case_id"] == best);
   }
-  const std::string csv = ReadText(folder / "result/qs/cases.csv");
+  const std::string csv = ReadTextFile(folder / "result/qs/cases.csv");
   std::istringstream lines(csv);
   std::string line;
   std::getline(lines, line);
@@ -302,7 +288,7 @@ TEST_CASE("doe summary statistics and best feasible case match a hand computatio
     ++row;
   }
   CHECK(row == 12);
-  const Json written = Json::parse(ReadText(folder / "result/qs/summary.json"));
+  const Json written = Json::parse(ReadTextFile(folder / "result/qs/summary.json"));
   CHECK(written["statistics"]["min_fail_safe_margin_N"]["mean"].get<double>() == s.outputs[1].mean);
   for (const char* file : {"scatter_matrix.gp", "scatter_matrix.png", "scatter_matrix.svg", "main_effects.csv",
                            "main_effects.gp", "main_effects.png", "main_effects.svg"})

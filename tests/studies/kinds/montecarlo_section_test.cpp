@@ -10,7 +10,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "studies/engine/record_stream.hpp"
 #include "studies/io/csv_table.hpp"
@@ -19,24 +18,21 @@
 #include "studies/kinds/montecarlo_section.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_montecarlo_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
 namespace fs = std::filesystem;
+using clutchopt::testing::ReadTextFile;
 
 namespace {
 
-struct Section {
-  toml::table root;
-  explicit Section(const std::string& text) : root(toml::parse(std::string_view(text), std::string_view("/study/mc.toml"))) {}
-  TomlContext Context() const { return TomlContext{*root["montecarlo"][0].as_table(), "/study/mc.toml", "montecarlo[1]"}; }
-};
-
 MonteCarloSpec Read(const std::string& text) {
-  const Section section("[[montecarlo]]\nname = \"mc\"\n" + text);
-  return ReadMonteCarloSpec(section.Context(), ResolvedParameters{});
+  const clutchopt::testing::StudySection section("[[montecarlo]]\nname = \"mc\"\n" + text, "/study/mc.toml");
+  return ReadMonteCarloSpec(section.Context("montecarlo"), ResolvedParameters{});
 }
 
 std::vector<engine::CaseRecord> RunSerially(const engine::CaseSection& cases) {
@@ -68,13 +64,6 @@ double SpringDeflection(double angle) {
   const LeverParams<double> lever;
   const double l2 = lever.spring_pivot_distance, l0 = lever.spring_attachment_arm;
   return std::sqrt(l2 * l2 + l0 * l0 - 2.0 * l2 * l0 * std::cos(angle)) - (l2 - l0);
-}
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
 }
 
 }  // namespace
@@ -139,16 +128,16 @@ TEST_CASE("montecarlo: above the cases.csv limit the products are the same and c
   const fs::path all = folder / "result/all", few = folder / "result/few";
   for (const char* file : {"statistics.csv", "limits.csv", "histograms.csv", "cdf.csv", "convergence.csv", "histograms.gp", "cdf.gp"}) {
     INFO(file);
-    CHECK(ReadText(all / file) == ReadText(few / file));
+    CHECK(ReadTextFile(all / file) == ReadTextFile(few / file));
   }
   CHECK(in_memory["statistics"] == streamed["statistics"]);
   CHECK(in_memory["limits"] == streamed["limits"]);
-  const std::string cases_csv = ReadText(all / "cases.csv");
+  const std::string cases_csv = ReadTextFile(all / "cases.csv");
   CHECK(std::count(cases_csv.begin(), cases_csv.end(), '\n') == 4001);
   CHECK_FALSE(fs::exists(all / kCasesCsvExportFile));
   CHECK_FALSE(in_memory.contains("cases_csv"));
   CHECK_FALSE(fs::exists(few / "cases.csv"));
-  const std::string note = ReadText(few / kCasesCsvExportFile);
+  const std::string note = ReadTextFile(few / kCasesCsvExportFile);
   CHECK(note.find("not written for more than 3999 cases (this section has 4000)") != std::string::npos);
   CHECK(note.find("sqlite3 -header -csv ../cases.sqlite 'SELECT case_id, \"spring.preload_N\", \"spring.stiffness_N_m\", "
                   "\"spring_force_N\", status, error FROM cases WHERE section = '\\''few'\\'' ORDER BY case_id' > cases.csv") !=
@@ -190,12 +179,12 @@ TEST_CASE("montecarlo through the CLI: seeded, --jobs 2 equals --jobs 1, bad spe
   };
   REQUIRE(run("--jobs 1 --out one").exit_code == 0);
   REQUIRE(run("--jobs 2 --out two").exit_code == 0);
-  const std::string one = ReadText(folder / "one/fail_safe/cases.csv"), two = ReadText(folder / "two/fail_safe/cases.csv");
+  const std::string one = ReadTextFile(folder / "one/fail_safe/cases.csv"), two = ReadTextFile(folder / "two/fail_safe/cases.csv");
   CHECK(one == two);
-  CHECK(ReadText(folder / "one/fail_safe/statistics.csv") == ReadText(folder / "two/fail_safe/statistics.csv"));
+  CHECK(ReadTextFile(folder / "one/fail_safe/statistics.csv") == ReadTextFile(folder / "two/fail_safe/statistics.csv"));
   CHECK(one.find("downward_poly5.c1_N") != std::string::npos);
   for (const char* file : {"limits.csv", "histograms.png", "cdf.png", "convergence.png", "summary.json"}) CHECK(fs::exists(folder / "one/fail_safe" / file));
-  const Json summary = Json::parse(ReadText(folder / "one/fail_safe/summary.json"));
+  const Json summary = Json::parse(ReadTextFile(folder / "one/fail_safe/summary.json"));
   CHECK(summary["counts"]["done"].get<int>() + summary["counts"]["failed"].get<int>() == 40);
 
   // The export command of a section above the cases.csv limit, run on this study's database,
@@ -213,7 +202,7 @@ TEST_CASE("montecarlo through the CLI: seeded, --jobs 2 equals --jobs 1, bad spe
     const std::string command = note.substr(start + 2, end - start - 2) + " > exported.csv";
     std::ofstream(folder / "one/fail_safe/export.sh") << command << "\n";
     REQUIRE(clutchopt::testing::RunCommand("sh export.sh", folder / "one/fail_safe").exit_code == 0);
-    const CsvTable exported = ParseCsvTable(ReadText(folder / "one/fail_safe/exported.csv"));
+    const CsvTable exported = ParseCsvTable(ReadTextFile(folder / "one/fail_safe/exported.csv"));
     CHECK(exported.columns == written.columns);
     REQUIRE(exported.rows.size() == 40);
     REQUIRE(written.rows.size() == 40);

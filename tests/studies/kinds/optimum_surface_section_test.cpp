@@ -29,6 +29,7 @@
 #include "studies/io/toml_fields.hpp"
 #include "tests/support/engine_test_support.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace studies_optimum_surface_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -72,13 +73,7 @@ std::string SurfaceSection(const std::string& x, const std::string& y, const std
   return "[[optimum_surface]]\nname = \"grid\"\nx = " + x + "\ny = " + y + "\n" + extra + problem;
 }
 
-struct Section {
-  toml::table root;
-  explicit Section(const std::string& text) : root(toml::parse(std::string_view(text), std::string_view("study.toml"))) {}
-  TomlContext Context(const std::string& kind) const {
-    return TomlContext{*root[kind][0].as_table(), "study.toml", kind + "[1]"};
-  }
-};
+using Section = clutchopt::testing::StudySection;  // tests/support/study_section.hpp
 
 OptimumSurfaceSpec Read(const std::string& text) {
   const Section section(text);

@@ -16,9 +16,7 @@
 namespace studies_quasi_static_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
-using clutchopt::testing::CommandResult;
-using clutchopt::testing::RunClutchopt;
-using clutchopt::testing::TemporaryDirectory;
+using namespace clutchopt::testing;  // CommandResult, RunClutchopt, TemporaryDirectory
 
 namespace {
 

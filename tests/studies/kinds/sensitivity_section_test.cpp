@@ -6,28 +6,18 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "studies/kinds/sensitivity_section.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_sensitivity_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
 namespace fs = std::filesystem;
-
-namespace {
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
+using clutchopt::testing::ReadTextFile;
 
 TEST_CASE("sensitivity through the CLI: sobol and local, --jobs 2 equals --jobs 1, bad specs refused", "[sensitivity]") {
   const clutchopt::testing::TemporaryDirectory folder("sensitivity");
@@ -48,10 +38,10 @@ TEST_CASE("sensitivity through the CLI: sobol and local, --jobs 2 equals --jobs 
   };
   REQUIRE(run("s.toml", "--jobs 1 --out one").exit_code == 0);
   REQUIRE(run("s.toml", "--jobs 2 --out two").exit_code == 0);
-  CHECK(ReadText(folder / "one/sobol/cases.csv") == ReadText(folder / "two/sobol/cases.csv"));
-  CHECK(ReadText(folder / "one/sobol/indices.csv") == ReadText(folder / "two/sobol/indices.csv"));
-  CHECK(ReadText(folder / "one/local/sensitivities.csv") == ReadText(folder / "two/local/sensitivities.csv"));
-  const std::string cases = ReadText(folder / "one/sobol/cases.csv");
+  CHECK(ReadTextFile(folder / "one/sobol/cases.csv") == ReadTextFile(folder / "two/sobol/cases.csv"));
+  CHECK(ReadTextFile(folder / "one/sobol/indices.csv") == ReadTextFile(folder / "two/sobol/indices.csv"));
+  CHECK(ReadTextFile(folder / "one/local/sensitivities.csv") == ReadTextFile(folder / "two/local/sensitivities.csv"));
+  const std::string cases = ReadTextFile(folder / "one/sobol/cases.csv");
   CHECK(std::count(cases.begin(), cases.end(), '\n') == 1 + 16 * 4);
   for (const char* file : {"sobol/indices.png", "local/tornado.png", "local/summary.json"}) CHECK(fs::exists(folder / "one" / file));
 
