@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "optimize/closed_loop_multi_objective.hpp"
+#include "tests/support/short_co_design.hpp"
 
 namespace optimize_closed_loop_multi_objective_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -18,30 +19,8 @@ using namespace clutchopt::optimize;
 
 namespace {
 
-/// A short co-design problem: 1000 N step on the downward diaphragm, 0.35 s, CVODE values.
-CoDesignSpec ShortSpec() {
-  CoDesignSpec spec;
-  spec.variables = {{"spring.preload", 500.0, 8000.0},
-                    {"limits.current_limit", 1.0, 8.0},
-                    {"controller.position_gain", 1.0, 40.0}};
-  spec.scenarios = {{"downward", 1000.0}};
-  QuasiStaticConstraintSpec fail_safe;
-  fail_safe.name = "fail_safe";
-  fail_safe.quantity = "fail_safe_margin_N";
-  fail_safe.location = ConstraintLocation::over_travel;
-  fail_safe.sense = ConstraintSense::at_least;
-  fail_safe.bound = 50.0;
-  fail_safe.travel_from = 1.6e-3;
-  spec.mechanism_constraints = {fail_safe};
-  spec.travel_points = 9;
-  spec.step_time = 0.01;
-  spec.duration = 0.35;
-  spec.response_time_max = 0.26;
-  spec.settle_by = 0.3;
-  spec.sample_interval = 2e-4;
-  spec.response_sample_interval = 2e-3;
-  return spec;
-}
+/// The short co-design problem (tests/support/short_co_design.hpp), CVODE values.
+CoDesignSpec ShortSpec() { return clutchopt::testing::ShortCoDesignSpec(); }
 
 struct ByHand {
   double peak_power_W = 0.0, t90_s = std::nan("");

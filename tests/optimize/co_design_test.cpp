@@ -11,6 +11,7 @@
 #include "optimize/co_design.hpp"
 #include "optimize/gradient_check.hpp"
 #include "optimize/solver.hpp"
+#include "tests/support/short_co_design.hpp"
 
 namespace optimize_co_design_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -19,33 +20,11 @@ using namespace clutchopt::optimize;
 
 namespace {
 
-QuasiStaticConstraintSpec FailSafe() {
-  QuasiStaticConstraintSpec c;
-  c.name = "fail_safe";
-  c.quantity = "fail_safe_margin_N";
-  c.location = ConstraintLocation::over_travel;
-  c.sense = ConstraintSense::at_least;
-  c.bound = 50.0;
-  c.travel_from = 1.6e-3;
-  return c;
-}
-
-/// A short co-design problem: 1000 N step on the downward diaphragm, 0.35 s (t90 ≈ 0.22 s).
+/// The short co-design problem (tests/support/short_co_design.hpp) on the RK4-Jet path;
+/// CVODES: tests/optimize/problem_gradients_test.cpp.
 CoDesignSpec ShortSpec() {
-  CoDesignSpec spec;
-  spec.integrator = ClosedLoopIntegrator::rk4;  // the RK4-Jet path; CVODES: tests/optimize/problem_gradients_test.cpp
-  spec.variables = {{"spring.preload", 500.0, 8000.0},
-                    {"limits.current_limit", 1.0, 8.0},
-                    {"controller.position_gain", 1.0, 40.0}};
-  spec.scenarios = {{"downward", 1000.0}};
-  spec.mechanism_constraints = {FailSafe()};
-  spec.travel_points = 9;
-  spec.step_time = 0.01;
-  spec.duration = 0.35;
-  spec.response_time_max = 0.26;
-  spec.settle_by = 0.3;
-  spec.sample_interval = 2e-4;
-  spec.response_sample_interval = 2e-3;
+  CoDesignSpec spec = clutchopt::testing::ShortCoDesignSpec();
+  spec.integrator = ClosedLoopIntegrator::rk4;
   return spec;
 }
 
