@@ -8,21 +8,14 @@
 
 #include "fit/fit.hpp"
 #include "fit/force_travel_data.hpp"
+#include "tests/support/force_travel_csv_error.hpp"
 
 namespace fit_input_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt::fit;
+using clutchopt::testing::ForceTravelCsvError;
 
 namespace {
-
-std::string ErrorOf(const std::string& text, const CsvColumns& columns = {}) {
-  try {
-    ParseForceTravelCsv(text, "test.csv", columns);
-  } catch (const DataError& error) {
-    return error.what();
-  }
-  return "";
-}
 
 double ParsedTravel(const std::string& cell) {
   return ParseForceTravelCsv("travel_mm,force_N\n" + cell + ",1\n5,2\n", "t.csv", {}).travel_m.front();
@@ -45,17 +38,17 @@ TEST_CASE("fit input: cells are plain decimal numbers and the whole cell") {
   CHECK(ParsedTravel("1.25E1") == Approx(12.5e-3));
   CHECK(ParsedTravel("25e-1") == Approx(2.5e-3));
   // 0x10 would be 16 to strtod; here it is not a number, in any column.
-  const std::string hex = ErrorOf("travel_mm,force_N\n0,0\n0x10,5\n");
+  const std::string hex = ForceTravelCsvError("travel_mm,force_N\n0,0\n0x10,5\n");
   CHECK_THAT(hex, Catch::Contains("test.csv:3:") && Catch::Contains("'travel_mm'") && Catch::Contains("'0x10' is not a number") &&
                       Catch::Contains("plain decimal"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\n1,0X1p4\n"), Catch::Contains("test.csv:3:") && Catch::Contains("'force_N'") &&
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\n1,0X1p4\n"), Catch::Contains("test.csv:3:") && Catch::Contains("'force_N'") &&
                                                                Catch::Contains("not a number"));
   for (const char* cell : {"1e", "e3", "--1", "1.2.3", "1_000", "1 000", "12mm", "."})
-    CHECK_THAT(ErrorOf(std::string("travel_mm,force_N\n0,0\n1,") + cell + "\n"),
+    CHECK_THAT(ForceTravelCsvError(std::string("travel_mm,force_N\n0,0\n1,") + cell + "\n"),
                Catch::Contains("test.csv:3:") && Catch::Contains("not a number"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\n1,infinity\n"), Catch::Contains("test.csv:3:") && Catch::Contains("not finite"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\n1,-NaN\n"), Catch::Contains("not finite"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\n1,1e400\n"), Catch::Contains("test.csv:3:") && Catch::Contains("range of double"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\n1,infinity\n"), Catch::Contains("test.csv:3:") && Catch::Contains("not finite"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\n1,-NaN\n"), Catch::Contains("not finite"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\n1,1e400\n"), Catch::Contains("test.csv:3:") && Catch::Contains("range of double"));
 }
 
 TEST_CASE("fit input: a UTF-8 byte-order mark is skipped and odd bytes in names are shown") {
@@ -65,20 +58,20 @@ TEST_CASE("fit input: a UTF-8 byte-order mark is skipped and odd bytes in names 
   CHECK(data.travel_m[2] == Approx(2e-3));
   CHECK(data.line.front() == 2);
   // A name with a no-break space looks like 'travel_mm' but is not; the message says why.
-  const std::string message = ErrorOf("travel\xC2\xA0mm,force_N\n0,0\n");
+  const std::string message = ForceTravelCsvError("travel\xC2\xA0mm,force_N\n0,0\n");
   CHECK_THAT(message, Catch::Contains("travel\\xC2\\xA0mm") && Catch::Contains("'travel_mm': no such column"));
 }
 
 TEST_CASE("fit input: travel and force outside their physical ranges are refused with the allowed range") {
-  const std::string negative = ErrorOf("travel_mm,force_N\n0,0\n-0.5,3\n1,5\n");
+  const std::string negative = ForceTravelCsvError("travel_mm,force_N\n0,0\n-0.5,3\n1,5\n");
   CHECK_THAT(negative, Catch::Contains("test.csv:3:") && Catch::Contains("'travel_mm'") && Catch::Contains("-0.5") &&
                            Catch::Contains("allowed range 0..1000 mm"));
-  CHECK_THAT(ErrorOf("travel_m,force_N\n0,0\n-1e-9,3\n", {"travel_m", "force_N", "", ""}), Catch::Contains("allowed range 0..1 m"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\n1500,3\n"), Catch::Contains("test.csv:3:") && Catch::Contains("0..1000 mm"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\n1,1e300\n"),
+  CHECK_THAT(ForceTravelCsvError("travel_m,force_N\n0,0\n-1e-9,3\n", {"travel_m", "force_N", "", ""}), Catch::Contains("allowed range 0..1 m"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\n1500,3\n"), Catch::Contains("test.csv:3:") && Catch::Contains("0..1000 mm"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\n1,1e300\n"),
              Catch::Contains("test.csv:3:") && Catch::Contains("'force_N'") && Catch::Contains("-1e+08..1e+08 N"));
-  CHECK_THAT(ErrorOf("travel_mm,force_kN\n0,0\n1,-2e5\n", {"travel_mm", "force_kN", "", ""}), Catch::Contains("-100000..100000 kN"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N,w\n0,0,1\n1,1,1e300\n", {"travel_mm", "force_N", "", "w"}),
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_kN\n0,0\n1,-2e5\n", {"travel_mm", "force_kN", "", ""}), Catch::Contains("-100000..100000 kN"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N,w\n0,0,1\n1,1,1e300\n", {"travel_mm", "force_N", "", "w"}),
              Catch::Contains("test.csv:3:") && Catch::Contains("'w'") && Catch::Contains("(0, 1e+12]"));
 }
 

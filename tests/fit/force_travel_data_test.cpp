@@ -6,23 +6,12 @@
 
 #include "fit/fit.hpp"
 #include "fit/force_travel_data.hpp"
+#include "tests/support/force_travel_csv_error.hpp"
 
 namespace fit_data_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt::fit;
-
-namespace {
-
-std::string ErrorOf(const std::string& text, const CsvColumns& columns = {}) {
-  try {
-    ParseForceTravelCsv(text, "test.csv", columns);
-  } catch (const DataError& error) {
-    return error.what();
-  }
-  return "";
-}
-
-}  // namespace
+using clutchopt::testing::ForceTravelCsvError;
 
 TEST_CASE("fit data: units come from the column suffix and are converted to SI") {
   const std::string text = "# a comment line\n# another\ntravel_mm,force_kN,travel_m,force_N\n1.5,2.0,0.0015,2000\n3.0,4.5,0.003,4500\n";
@@ -55,41 +44,41 @@ TEST_CASE("fit data: branches from a direction column or split at the largest tr
 TEST_CASE("fit data: weights are read and must be positive") {
   const auto data = ParseForceTravelCsv("travel_mm,force_N,w\n0,0,1\n1,1,2.5\n", "t.csv", {"travel_mm", "force_N", "", "w"});
   CHECK(data.weight == std::vector<double>{1.0, 2.5});
-  const std::string message = ErrorOf("travel_mm,force_N,w\n0,0,1\n1,1,0\n", {"travel_mm", "force_N", "", "w"});
+  const std::string message = ForceTravelCsvError("travel_mm,force_N,w\n0,0,1\n1,1,0\n", {"travel_mm", "force_N", "", "w"});
   CHECK_THAT(message, Catch::Contains("test.csv:3:") && Catch::Contains("'w'") && Catch::Contains("> 0"));
 }
 
 TEST_CASE("fit data: every bad input gives one message with file and line and column") {
   // Missing column: names the option, the column and the columns there are.
-  CHECK_THAT(ErrorOf("travel_mm,load_N\n0,0\n"),
+  CHECK_THAT(ForceTravelCsvError("travel_mm,load_N\n0,0\n"),
              Catch::Contains("test.csv:1:") && Catch::Contains("'force_N'") && Catch::Contains("columns are: travel_mm, load_N"));
   // Non-numeric cell.
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\n1,abc\n"),
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\n1,abc\n"),
              Catch::Contains("test.csv:3:") && Catch::Contains("'force_N'") && Catch::Contains("'abc' is not a number"));
   // NaN and infinity.
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\nnan,1\n"), Catch::Contains("test.csv:3:") && Catch::Contains("'travel_mm'") &&
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\nnan,1\n"), Catch::Contains("test.csv:3:") && Catch::Contains("'travel_mm'") &&
                                                             Catch::Contains("not finite"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,inf\n1,1\n"), Catch::Contains("test.csv:2:") && Catch::Contains("not finite"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,inf\n1,1\n"), Catch::Contains("test.csv:2:") && Catch::Contains("not finite"));
   // Empty cell.
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,\n1,1\n"), Catch::Contains("test.csv:2:") && Catch::Contains("'force_N'"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,\n1,1\n"), Catch::Contains("test.csv:2:") && Catch::Contains("'force_N'"));
   // Duplicate header.
-  CHECK_THAT(ErrorOf("travel_mm,force_N,force_N\n0,0,0\n"),
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N,force_N\n0,0,0\n"),
              Catch::Contains("test.csv:1:") && Catch::Contains("'force_N'") && Catch::Contains("duplicate header"));
   // Wrong number of cells.
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n0,0\n1,2,3\n"), Catch::Contains("test.csv:3:") && Catch::Contains("3 cells; expected 2"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n0,0\n1,2,3\n"), Catch::Contains("test.csv:3:") && Catch::Contains("3 cells; expected 2"));
   // Zero travel range.
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n2,0\n2,5\n2,7\n"),
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n2,0\n2,5\n2,7\n"),
              Catch::Contains("test.csv:2:") && Catch::Contains("'travel_mm'") && Catch::Contains("travel range > 0"));
   // Unknown unit suffix.
-  CHECK_THAT(ErrorOf("travel_in,force_N\n0,0\n1,1\n", {"travel_in", "force_N", "", ""}),
+  CHECK_THAT(ForceTravelCsvError("travel_in,force_N\n0,0\n1,1\n", {"travel_in", "force_N", "", ""}),
              Catch::Contains("test.csv:1:") && Catch::Contains("'travel_in'") && Catch::Contains("_m or _mm"));
-  CHECK_THAT(ErrorOf("travel_mm,force_lbf\n0,0\n1,1\n", {"travel_mm", "force_lbf", "", ""}), Catch::Contains("_N or _kN"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_lbf\n0,0\n1,1\n", {"travel_mm", "force_lbf", "", ""}), Catch::Contains("_N or _kN"));
   // Bad direction.
-  CHECK_THAT(ErrorOf("travel_mm,force_N,d\n0,0,sideways\n1,1,up\n", {"travel_mm", "force_N", "d", ""}),
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N,d\n0,0,sideways\n1,1,up\n", {"travel_mm", "force_N", "d", ""}),
              Catch::Contains("test.csv:2:") && Catch::Contains("'d'") && Catch::Contains("'sideways'"));
   // No header, no rows.
-  CHECK_THAT(ErrorOf("# only a comment\n"), Catch::Contains("test.csv") && Catch::Contains("no header"));
-  CHECK_THAT(ErrorOf("travel_mm,force_N\n"), Catch::Contains("test.csv:1:") && Catch::Contains("no data rows"));
+  CHECK_THAT(ForceTravelCsvError("# only a comment\n"), Catch::Contains("test.csv") && Catch::Contains("no header"));
+  CHECK_THAT(ForceTravelCsvError("travel_mm,force_N\n"), Catch::Contains("test.csv:1:") && Catch::Contains("no data rows"));
 }
 
 TEST_CASE("fit data: fewer points than parameters is refused with the file named") {
