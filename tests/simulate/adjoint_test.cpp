@@ -22,10 +22,7 @@
 namespace simulate_adjoint_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
-using testing::ActuatorParameter;
-using testing::AngleStep;
-using testing::ForceStep;
-using testing::Gain;
+using namespace clutchopt::testing;  // ActuatorParameter, AngleStep, ForceStep, Gain
 
 namespace {
 

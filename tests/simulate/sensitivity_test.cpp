@@ -18,10 +18,7 @@
 namespace simulate_sensitivity_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
-using testing::ActuatorParameter;
-using testing::AngleStep;
-using testing::ForceStep;
-using testing::Gain;
+using namespace clutchopt::testing;  // ActuatorParameter, AngleStep, ForceStep, Gain
 
 namespace {
 
@@ -54,15 +51,17 @@ AdaptiveOptions Tight() {
   return o;
 }
 
-// Central differences of the metrics of CVODE simulations at rtol 1e-10 [metric / unit of p].
+// Central differences of the metrics of CVODE simulations at rtol 1e-10 [metric / unit of p]
+// w.r.t. the five parameters `parameter` names (Gain or ActuatorParameter).
 template <class MetricsOf>
-std::array<std::array<double, 4>, kGains> CentralDifferences(const Scenario& scenario, MetricsOf metrics_of) {
+std::array<std::array<double, 4>, kGains> CentralDifferences(const Scenario& scenario, MetricsOf metrics_of,
+                                                              double& (*parameter)(ForceAidedSystem<double>&, std::size_t)) {
   std::array<std::array<double, 4>, kGains> d{};
   for (std::size_t k = 0; k < kGains; ++k) {
     ForceAidedSystem<double> up, down;
-    const double h = 1e-4 * std::abs(Gain(up, k));
-    Gain(up, k) += h;
-    Gain(down, k) -= h;
+    const double h = 1e-4 * std::abs(parameter(up, k));
+    parameter(up, k) += h;
+    parameter(down, k) -= h;
     const auto mu = metrics_of(SimulateAdaptive(up, scenario, Tight()));
     const auto md = metrics_of(SimulateAdaptive(down, scenario, Tight()));
     for (std::size_t i = 0; i < 4; ++i) d[k][i] = (mu[i] - md[i]) / (2.0 * h);
@@ -122,7 +121,7 @@ void CheckAgainst(const std::array<Jet, 4>& cvodes, const std::array<std::array<
 TEST_CASE("CVODES sensitivities of ITAE t50 energy and a sample match central differences and RK4-Jet",
           "[simulate][sensitivity]") {
   const Scenario scenario = AngleStep();
-  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return Metrics(t); });
+  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return Metrics(t); }, &Gain<double>);
   const ForceAidedSystem<Jet> system = Seeded();
   const auto rk4 = Metrics(SimulateFixedStep(system, scenario, 1e-4));
   for (Corrector corrector : {Corrector::staggered, Corrector::simultaneous, Corrector::augmented}) {
@@ -142,22 +141,6 @@ TEST_CASE("CVODES sensitivities of ITAE t50 energy and a sample match central di
 
 namespace {
 
-// Central differences of the metrics w.r.t. the actuator parameters (CVODE at rtol 1e-10).
-template <class MetricsOf>
-std::array<std::array<double, 4>, kGains> ActuatorCentralDifferences(const Scenario& scenario, MetricsOf metrics_of) {
-  std::array<std::array<double, 4>, kGains> reference{};
-  for (std::size_t k = 0; k < kGains; ++k) {
-    ForceAidedSystem<double> up, down;
-    const double h = 1e-4 * std::abs(ActuatorParameter(up, k));
-    ActuatorParameter(up, k) += h;
-    ActuatorParameter(down, k) -= h;
-    const auto mu = metrics_of(SimulateAdaptive(up, scenario, Tight()));
-    const auto md = metrics_of(SimulateAdaptive(down, scenario, Tight()));
-    for (std::size_t i = 0; i < 4; ++i) reference[k][i] = (mu[i] - md[i]) / (2.0 * h);
-  }
-  return reference;
-}
-
 // The system with the actuator parameters seeded, and the options with their scales.
 std::pair<ForceAidedSystem<Jet>, SensitivityOptions> ActuatorSeeded() {
   ForceAidedSystem<Jet> system = CastSystem<Jet>(ForceAidedSystem<double>{});
@@ -175,7 +158,7 @@ std::pair<ForceAidedSystem<Jet>, SensitivityOptions> ActuatorSeeded() {
 TEST_CASE("CVODES sensitivities to actuator parameters on a normal-force step match central differences",
           "[simulate][sensitivity]") {
   const Scenario scenario = ForceStep();
-  const auto reference = ActuatorCentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceMetrics(t); });
+  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceMetrics(t); }, &ActuatorParameter<double>);
   auto [system, options] = ActuatorSeeded();
   const auto cvodes = ForceMetrics(SimulateSensitivities(system, scenario, kGains, options));
   const auto rk4 = ForceMetrics(SimulateFixedStep(system, scenario, 1e-4));
@@ -208,7 +191,7 @@ std::array<T, 4> ForceOutputMetrics(const Trajectory<T>& t) {
 TEST_CASE("sensitivities without energies and with kinematic outputs match central differences and RK4-Jet",
           "[simulate][sensitivity]") {
   const Scenario scenario = ForceStep();
-  const auto reference = ActuatorCentralDifferences(scenario, [](const Trajectory<double>& t) { return KinematicMetrics(t); });
+  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return KinematicMetrics(t); }, &ActuatorParameter<double>);
   auto [system, options] = ActuatorSeeded();
   options.outputs.energies = false;
   options.outputs.forces = false;
@@ -231,7 +214,7 @@ TEST_CASE("sensitivities without energies and with kinematic outputs match centr
 TEST_CASE("sensitivities without energies but with force outputs match central differences and RK4-Jet",
           "[simulate][sensitivity]") {
   const Scenario scenario = AngleStep();
-  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceOutputMetrics(t); });
+  const auto reference = CentralDifferences(scenario, [](const Trajectory<double>& t) { return ForceOutputMetrics(t); }, &Gain<double>);
   const ForceAidedSystem<Jet> system = Seeded();
   SensitivityOptions options = Options();
   options.outputs.energies = false;
