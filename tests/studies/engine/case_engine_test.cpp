@@ -36,6 +36,13 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The store's description of `section` as the first section of a study, named `name`, of
+// kind `kind` (its signature "KIND\n"), with `case_count` cases.
+engine::SectionInfo InfoOf(const std::string& name, const std::string& kind, std::int64_t case_count,
+                           const engine::CaseSection& section) {
+  return {name, kind, 1, case_count, kind + "\n", section.InputColumns(), section.OutputColumns()};
+}
+
 // Runs a study with one [[engine_test]] section (extra keys in `keys`) into folder/out.
 StudyOutcome RunTestStudy(const fs::path& folder, const std::string& keys, int jobs,
                           StudyResume resume = StudyResume::kFresh) {
@@ -230,8 +237,7 @@ TEST_CASE("a throwing case and a NaN case are recorded failed with their message
 TEST_CASE("rounds on subsets evaluate each case once and return the records asked for", "[engine]") {
   const fs::path folder = engine_test::MakeTempFolder("engine_rounds");
   CountingCases section;
-  const engine::SectionInfo info{"rounds", "counting", 1, 10, "counting\n", section.InputColumns(),
-                                 section.OutputColumns()};
+  const engine::SectionInfo info = InfoOf("rounds", "counting", 10, section);
   engine::CaseStore store(folder / "cases.sqlite");
   store.AddSection(info);
   engine::CaseEngine engine(&store, nullptr, {2, 1.0, false});
@@ -261,8 +267,7 @@ TEST_CASE("rounds on subsets evaluate each case once and return the records aske
 TEST_CASE("RecordAllCases records every case once, keeps none and streams them back by id", "[engine]") {
   const fs::path folder = engine_test::MakeTempFolder("engine_record_all");
   CountingCases section;
-  const engine::SectionInfo info{"streamed", "counting", 1, 10, "counting\n", section.InputColumns(),
-                                 section.OutputColumns()};
+  const engine::SectionInfo info = InfoOf("streamed", "counting", 10, section);
   engine::CaseStore store(folder / "cases.sqlite");
   store.AddSection(info);
   // An earlier run recorded cases 2 and 7 (7 failed): only the other 8 are evaluated.
@@ -340,7 +345,7 @@ TEST_CASE("a section driving its own rounds resumes after an interruption with t
   }
   const fs::path folder = engine_test::MakeTempFolder("engine_own_rounds");
   ChainCases section(3);
-  const engine::SectionInfo info{"chain", "chain", 1, 12, "chain\n", section.InputColumns(), section.OutputColumns()};
+  const engine::SectionInfo info = InfoOf("chain", "chain", 12, section);
   {
     // Interrupted: the round runner gives up in the third round, after two were recorded.
     engine::CaseStore store(folder / "cases.sqlite");
@@ -377,7 +382,7 @@ TEST_CASE("the rounds of a section show one progress line counting against all i
   std::FILE* stream = std::tmpfile();
   REQUIRE(stream != nullptr);
   ChainCases section(3);  // 4 rounds of 3 cases
-  const engine::SectionInfo info{"chain", "chain", 1, 12, "chain\n", section.InputColumns(), section.OutputColumns()};
+  const engine::SectionInfo info = InfoOf("chain", "chain", 12, section);
   engine::EngineOptions options;
   options.jobs = 1;
   options.progress_stream = stream;
@@ -400,8 +405,7 @@ TEST_CASE("the rounds of a section show one progress line counting against all i
 TEST_CASE("cases finished before a new database is created are recorded once each", "[engine]") {
   const fs::path folder = engine_test::MakeTempFolder("engine_not_ready");
   CountingCases section;
-  const engine::SectionInfo info{"early", "counting", 1, 10, "counting\n", section.InputColumns(),
-                                 section.OutputColumns()};
+  const engine::SectionInfo info = InfoOf("early", "counting", 10, section);
   // The creation waits until every case has been evaluated (at most 20 s), so all ten finish
   // while the database does not exist yet; it records when it went on.
   std::atomic<int> evaluated_when_created{-1};
@@ -437,8 +441,7 @@ TEST_CASE("cases finished before a new database is created are recorded once eac
 TEST_CASE("a creation that fails is reported by the first use of the store", "[engine]") {
   const fs::path folder = engine_test::MakeTempFolder("engine_create_fails");
   CountingCases section;
-  const engine::SectionInfo info{"early", "counting", 1, 10, "counting\n", section.InputColumns(),
-                                 section.OutputColumns()};
+  const engine::SectionInfo info = InfoOf("early", "counting", 10, section);
   // No such folder: SQLite cannot create the file.
   auto store = engine::CaseStore::CreateNew(folder / "missing" / "cases.sqlite",
                                             [&](engine::CaseStore& created) { created.AddSection(info); });
@@ -451,8 +454,7 @@ TEST_CASE("a creation that fails is reported by the first use of the store", "[e
 TEST_CASE("the records handed to the products are those read back from the file, bit for bit", "[engine]") {
   const fs::path folder = engine_test::MakeTempFolder("engine_as_stored");
   AwkwardCases section;
-  const engine::SectionInfo info{"awkward", "awkward", 1, 10, "awkward\n", section.InputColumns(),
-                                 section.OutputColumns()};
+  const engine::SectionInfo info = InfoOf("awkward", "awkward", 10, section);
   std::vector<engine::CaseRecord> handed;
   {
     auto store = engine::CaseStore::CreateNew(folder / "cases.sqlite",

@@ -10,24 +10,16 @@
 #include <vector>
 
 #include "studies/engine/case_records.hpp"
+#include "tests/support/case_record.hpp"
 
 namespace studies_case_records_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using clutchopt::engine::CaseRecord;
-
-CaseRecord MakeRecord(std::int64_t id, bool done, std::vector<double> inputs, std::vector<double> outputs, std::string error = "") {
-  CaseRecord r;
-  r.id = id;
-  r.done = done;
-  r.inputs = std::move(inputs);
-  r.outputs = std::move(outputs);
-  r.error = std::move(error);
-  return r;
-}
+using clutchopt::testing::MakeCaseRecord;
 
 TEST_CASE("OrderedRecords orders by id and keeps ties in order", "[case_records]") {
-  const std::vector<CaseRecord> records = {MakeRecord(2, true, {}, {}), MakeRecord(0, true, {}, {}), MakeRecord(1, true, {1}, {}),
-                                           MakeRecord(1, true, {2}, {})};
+  const std::vector<CaseRecord> records = {MakeCaseRecord(2, true, {}, {}), MakeCaseRecord(0, true, {}, {}), MakeCaseRecord(1, true, {1}, {}),
+                                           MakeCaseRecord(1, true, {2}, {})};
   const auto ordered = clutchopt::OrderedRecords(records);
   REQUIRE(ordered.size() == 4);
   CHECK(ordered[0]->id == 0);
@@ -37,9 +29,9 @@ TEST_CASE("OrderedRecords orders by id and keeps ties in order", "[case_records]
 }
 
 TEST_CASE("CasesCsv writes inputs outputs status and the quoted error", "[case_records]") {
-  const std::vector<CaseRecord> records = {MakeRecord(0, true, {1.5, 2}, {3}),
-                                           MakeRecord(1, false, {0.25, -1}, {}, "solver \"diverged\"\nat t = 0.1 s"),
-                                           MakeRecord(2, true, {1, 1}, {})};  // done but outputs missing
+  const std::vector<CaseRecord> records = {MakeCaseRecord(0, true, {1.5, 2}, {3}),
+                                           MakeCaseRecord(1, false, {0.25, -1}, {}, "solver \"diverged\"\nat t = 0.1 s"),
+                                           MakeCaseRecord(2, true, {1, 1}, {})};  // done but outputs missing
   const std::string csv = clutchopt::CasesCsv({"x_m", "y_N"}, {"power_W"}, clutchopt::OrderedRecords(records));
   CHECK(csv ==
         "case_id,x_m,y_N,power_W,status,error\n"

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "studies/engine/case_store.hpp"
+#include "tests/support/case_record.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace studies_case_store_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -22,25 +23,12 @@ namespace studies_case_store_test {  // each test file in its own namespace: tes
 using namespace clutchopt::engine;
 namespace fs = std::filesystem;
 
-SectionInfo GridSection() {
-  SectionInfo section;
-  section.section = "grid";
-  section.kind = "doe";
-  section.position = 1;
-  section.case_count = 4;
-  section.signature = "grid v1";
-  section.input_columns = {"x_m", "force_N"};
-  section.output_columns = {"power_W"};
-  return section;
-}
+// Section "grid" of kind doe, first in its study: 4 cases of x_m and force_N giving power_W.
+SectionInfo GridSection() { return {"grid", "doe", 1, 4, "grid v1", {"x_m", "force_N"}, {"power_W"}}; }
 
+// A record as a worker thread stores it (0.5 s, "thread 1").
 CaseRecord StoreRecord(std::int64_t id, bool done, std::vector<double> inputs, std::vector<double> outputs, std::string error = "") {
-  CaseRecord r;
-  r.id = id;
-  r.done = done;
-  r.inputs = std::move(inputs);
-  r.outputs = std::move(outputs);
-  r.error = std::move(error);
+  CaseRecord r = clutchopt::testing::MakeCaseRecord(id, done, std::move(inputs), std::move(outputs), std::move(error));
   r.seconds = 0.5;
   r.worker = "thread 1";
   return r;

@@ -21,17 +21,8 @@ using namespace clutchopt::engine;
 using clutchopt::InputError;
 namespace fs = std::filesystem;
 
-SectionInfo SweepSection() {
-  SectionInfo section;
-  section.section = "sweep";
-  section.kind = "doe";
-  section.position = 1;
-  section.case_count = 3;
-  section.signature = "sweep v1";
-  section.input_columns = {"x_m"};
-  section.output_columns = {"y_m"};
-  return section;
-}
+// Section "sweep" of kind doe, first in its study: 3 cases of x_m giving y_m.
+SectionInfo SweepSection() { return {"sweep", "doe", 1, 3, "sweep v1", {"x_m"}, {"y_m"}}; }
 
 const StudyInfo kSweepStudy{"study.toml", "name = \"s\"\n", "0.1.0", "{}"};
 
