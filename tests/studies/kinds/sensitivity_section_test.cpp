@@ -9,6 +9,7 @@
 
 #include "studies/kinds/sensitivity_section.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/range_edges.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/text_file.hpp"
@@ -79,29 +80,20 @@ std::string SensitivityErrorOf(const std::string& text) {
 
 TEST_CASE("each numeric [[sensitivity]] setting is refused just outside each end of its range and accepted just inside", "[sensitivity]") {
   // The ranges as the section's header documents them, written here independently of the code.
-  struct Range {
-    const char* method;
-    const char* key;
-    const char* below;
-    const char* lower;
-    const char* upper;
-    const char* above;
-    const char* allowed;
-  };
-  const Range ranges[] = {
+  const clutchopt::testing::RangeEdges ranges[] = {
       {"sobol", "samples", "1", "2", "100000", "100001", "[2, 100000]"},
       {"sobol", "bootstrap", "-1", "0", "10000", "10001", "[0, 10000]"},
       {"morris", "trajectories", "1", "2", "100000", "100001", "[2, 100000]"},
       {"morris", "levels", "1", "2", "100", "101", "[2, 100]"},
       {"sobol", "confidence", "0.4999999", "0.5", "0.9999", "0.99990001", "[0.5, 0.9999]"},
   };
-  for (const Range& range : ranges) {
+  for (const clutchopt::testing::RangeEdges& range : ranges) {
     CAPTURE(range.key);
-    const std::string sobol = std::string(range.method) == "sobol" ? "samples = 4\n" : "trajectories = 4\n";
+    const std::string sobol = std::string(range.table) == "sobol" ? "samples = 4\n" : "trajectories = 4\n";
     // The setting on line 4 (after the method's required count, unless it is that count).
     const auto section = [&](const std::string& value) {
       const bool is_count = std::string(range.key) == "samples" || std::string(range.key) == "trajectories";
-      return std::string("[[sensitivity]]\nname = \"s\"\nmethod = \"") + range.method + "\"\n" + range.key + " = " + value + "\n" +
+      return std::string("[[sensitivity]]\nname = \"s\"\nmethod = \"") + range.table + "\"\n" + range.key + " = " + value + "\n" +
              (is_count ? "" : sobol) +
              "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 5.0 } ]\noutputs = [\"min_fail_safe_margin_N\"]\n";
     };

@@ -13,6 +13,7 @@
 #include "studies/kinds/simulation_section.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/range_edges.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace simulate_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -142,24 +143,15 @@ TEST_CASE("[[simulation]] controller, friction and end_stops tables from the mod
   const std::string head = "[[simulation]]\nname = \"x\"\nduration_s = 1.0\n";
   // The model's ranges (model/controller.hpp, model/screw_friction.hpp,
   // model/actuator_dynamics.hpp), written out here.
-  struct Range {
-    const char* table;
-    const char* key;
-    const char* lower;
-    const char* upper;
-    const char* below;
-    const char* above;
-    const char* allowed;
+  const clutchopt::testing::RangeEdges ranges[] = {
+      {"controller", "position_gain", "0.99e-9", "1e-9", "1e4", "10000.01", "[1e-09, 10000] A/rad"},
+      {"controller", "position_derivative_time", "-1e-12", "0.0", "10.0", "10.000001", "[0, 10] s"},
+      {"friction", "stick_velocity_window", "0.0", "1e-12", "100.0", "100.0001", "[1e-12, 100] rad/s"},
+      {"friction", "force_sign_width", "-1.0", "1e-9", "1e4", "1e5", "[1e-09, 10000] N"},
+      {"end_stops", "stiffness", "-1.0", "0.0", "1e6", "1.000001e6", "[0, 1000000] N*m/rad"},
+      {"end_stops", "contact_width", "0.0", "1e-9", "10.0", "10.5", "[1e-09, 10] rad"},
   };
-  const Range ranges[] = {
-      {"controller", "position_gain", "1e-9", "1e4", "0.99e-9", "10000.01", "[1e-09, 10000] A/rad"},
-      {"controller", "position_derivative_time", "0.0", "10.0", "-1e-12", "10.000001", "[0, 10] s"},
-      {"friction", "stick_velocity_window", "1e-12", "100.0", "0.0", "100.0001", "[1e-12, 100] rad/s"},
-      {"friction", "force_sign_width", "1e-9", "1e4", "-1.0", "1e5", "[1e-09, 10000] N"},
-      {"end_stops", "stiffness", "0.0", "1e6", "-1.0", "1.000001e6", "[0, 1000000] N*m/rad"},
-      {"end_stops", "contact_width", "1e-9", "10.0", "0.0", "10.5", "[1e-09, 10] rad"},
-  };
-  for (const Range& range : ranges) {
+  for (const clutchopt::testing::RangeEdges& range : ranges) {
     CAPTURE(range.table, range.key);
     const auto line = [&](const char* value) { return head + range.table + " = { " + range.key + " = " + value + " }\n"; };
     CHECK(ErrorOf(line(range.lower)) == "");

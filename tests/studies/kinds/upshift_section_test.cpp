@@ -10,6 +10,7 @@
 #include "studies/study_runner.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/kinds/upshift_section.hpp"
+#include "tests/support/range_edges.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace driveline_upshift_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -78,24 +79,16 @@ TEST_CASE("a study with a bad [[upshift]] section writes nothing", "[upshift][st
 
 TEST_CASE("each [[upshift]] run setting is refused just outside each end of its range and accepted just inside", "[upshift][study]") {
   // The ranges as the section's documentation gives them, written here independently:
-  // key, just below, lower end (or "" when the lower end is a cross-field rule), upper end,
-  // just above, the allowed text.
-  struct Range {
-    const char* key;
-    const char* below;
-    const char* lower;
-    const char* upper;
-    const char* above;
-    const char* allowed;
+  // no table, key, just below, lower end (or "" when the lower end is a cross-field rule),
+  // upper end, just above, the allowed text.
+  const clutchopt::testing::RangeEdges ranges[] = {
+      {"", "time_step_s", "9.9999999e-08", "1e-07", "0.0001", "0.000100000001", "[1e-07, 0.0001] s"},
+      {"", "control_period_s", "0", "2e-05", "0.1", "0.100000001", "(0, 0.1] s"},
+      {"", "sample_period_s", "0", "2e-05", "0.1", "0.100000001", "(0, 0.1] s"},
+      {"", "pre_shift_time_s", "-1e-09", "0", "10", "10.000000001", "[0, 10] s"},
+      {"", "post_shift_time_s", "-1e-09", "0", "10", "10.000000001", "[0, 10] s"},
   };
-  const Range ranges[] = {
-      {"time_step_s", "9.9999999e-08", "1e-07", "0.0001", "0.000100000001", "[1e-07, 0.0001] s"},
-      {"control_period_s", "0", "2e-05", "0.1", "0.100000001", "(0, 0.1] s"},
-      {"sample_period_s", "0", "2e-05", "0.1", "0.100000001", "(0, 0.1] s"},
-      {"pre_shift_time_s", "-1e-09", "0", "10", "10.000000001", "[0, 10] s"},
-      {"post_shift_time_s", "-1e-09", "0", "10", "10.000000001", "[0, 10] s"},
-  };
-  for (const Range& range : ranges) {
+  for (const clutchopt::testing::RangeEdges& range : ranges) {
     CAPTURE(range.key);
     const auto section = [&](const std::string& value) { return "[[upshift]]\nname = \"a\"\n" + std::string(range.key) + " = " + value + "\n"; };
     for (const char* outside : {range.below, range.above})
@@ -148,28 +141,19 @@ TEST_CASE("[[upshift]] shift point from one field list: rad/s or rpm, the model'
 
 TEST_CASE("[[upshift]] model fields and --shift-set share one range: each end accepted, just outside refused", "[upshift][study]") {
   // Ranges as model/engine_map.hpp, model/clutch_torque.hpp and model/upshift.hpp give them,
-  // written here independently: field, lower end, just below, upper end, just above, allowed.
-  struct Range {
-    const char* group;
-    const char* key;
-    const char* lower;
-    const char* below;
-    const char* upper;
-    const char* above;
-    const char* allowed;
+  // written here independently: table, key, just below, lower end, upper end, just above, allowed.
+  const clutchopt::testing::RangeEdges ranges[] = {
+      {"engine", "throttle", "-1e-09", "0", "1", "1.000000001", "[0, 1]"},
+      {"engine", "idle_speed", "-1e-09", "0", "300", "300.000001", "[0, 300] rad/s"},
+      {"clutch", "static_friction", "9.99e-07", "1e-06", "2", "2.000001", "[1e-06, 2]"},
+      {"driveline", "shaft_stiffness", "9.99e-07", "1e-06", "10000000", "10000000.1", "[1e-06, 10000000] N*m/rad"},
   };
-  const Range ranges[] = {
-      {"engine", "throttle", "0", "-1e-09", "1", "1.000000001", "[0, 1]"},
-      {"engine", "idle_speed", "0", "-1e-09", "300", "300.000001", "[0, 300] rad/s"},
-      {"clutch", "static_friction", "1e-06", "9.99e-07", "2", "2.000001", "[1e-06, 2]"},
-      {"driveline", "shaft_stiffness", "1e-06", "9.99e-07", "10000000", "10000000.1", "[1e-06, 10000000] N*m/rad"},
-  };
-  for (const Range& range : ranges) {
-    const std::string field = std::string(range.group) + "." + range.key;
+  for (const clutchopt::testing::RangeEdges& range : ranges) {
+    const std::string field = std::string(range.table) + "." + range.key;
     CAPTURE(field);
     // The study file: the table's line, the section's path, the field, the allowed range.
     for (const char* outside : {range.below, range.above}) {
-      const std::string text = "[[upshift]]\nname = \"a\"\n" + std::string(range.group) + " = { " + range.key + " = " + outside + " }\n";
+      const std::string text = "[[upshift]]\nname = \"a\"\n" + std::string(range.table) + " = { " + range.key + " = " + outside + " }\n";
       CHECK_THROWS_WITH(Read(text), "study.toml:3: upshift[1]." + field + ": " + outside + " is out of range; allowed " + range.allowed);
     }
     // The flag: the same range, in the flag's form.
