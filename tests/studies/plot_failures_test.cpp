@@ -40,19 +40,8 @@ std::string StandInGnuplot(const CliScratch& s, const std::string& body) {
 
 // 16 cases of the doe_sizing kind none of which can be done: a spring attachment arm l0 of
 // 95 to 99 mm is beyond the spring pivot distance l2 = 70 mm (the example).
-const char* const kEveryCaseFailsDoe =
-    "name = \"sizing\"\n"
-    "[[doe]]\n"
-    "name = \"quasi_static\"\n"
-    "method = \"sobol\"\n"
-    "samples = 16\n"
-    "seed = 1\n"
-    "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 },\n"
-    "            { parameter = \"lever.spring_attachment_arm_mm\", from = 95.0, to = 99.0 } ]\n"
-    "target_normal_force_N = 3000.0\n"
-    "at = { normal_force_N = 3000.0 }\n"
-    "outputs = [\"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\"]\n"
-    "main_effect_bins = 4\n";
+const std::string kEveryCaseFailsDoe = clutchopt::testing::SixteenCaseDoeStudyWithFactor(
+    "{ parameter = \"lever.spring_attachment_arm_mm\", from = 95.0, to = 99.0 }");
 
 // The note that stands for the plot of `script` (a .gp file name) in a section of 16 failed cases.
 std::string Note(const std::string& section, const std::string& script) {

@@ -2,6 +2,8 @@
 // that every test means the same study by the same name.
 #pragma once
 
+#include <string>
+
 namespace clutchopt::testing {
 
 /// 16 quasi-static cases of the doe_sizing kind (a Sobol design over two spring
@@ -19,5 +21,13 @@ inline constexpr const char* kSixteenCaseDoeStudy =
     "at = { normal_force_N = 3000.0 }\n"
     "outputs = [\"min_fail_safe_margin_N\", \"peak_motor_current_engaging_A\"]\n"
     "main_effect_bins = 4\n";
+
+/// kSixteenCaseDoeStudy with its second factor (spring.stiffness) replaced by `factor`, an
+/// inline table such as { parameter = "lever.spring_attachment_arm_mm", from = 95.0, to = 99.0 }.
+inline std::string SixteenCaseDoeStudyWithFactor(const std::string& factor) {
+  const std::string stiffness = "{ parameter = \"spring.stiffness\", from = 2.0e4, to = 1.5e5 }";
+  std::string text = kSixteenCaseDoeStudy;
+  return text.replace(text.find(stiffness), stiffness.size(), factor);
+}
 
 }  // namespace clutchopt::testing
