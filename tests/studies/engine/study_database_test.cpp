@@ -13,6 +13,8 @@
 
 #include "studies/engine/study_database.hpp"
 #include "studies/io/input_error.hpp"
+#include "tests/support/case_record.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace studies_study_database_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -20,29 +22,16 @@ namespace studies_study_database_test {  // each test file in its own namespace:
 using namespace clutchopt::engine;
 using clutchopt::InputError;
 namespace fs = std::filesystem;
+using clutchopt::testing::InputErrorOf;
 
 // Section "sweep" of kind doe, first in its study: 3 cases of x_m giving y_m.
 SectionInfo SweepSection() { return {"sweep", "doe", 1, 3, "sweep v1", {"x_m"}, {"y_m"}}; }
 
 const StudyInfo kSweepStudy{"study.toml", "name = \"s\"\n", "0.1.0", "{}"};
 
+// Case `id` of the sweep, done: x = id, y = 2 x.
 CaseRecord DoneRecord(std::int64_t id) {
-  CaseRecord r;
-  r.id = id;
-  r.done = true;
-  r.inputs = {static_cast<double>(id)};
-  r.outputs = {2.0 * static_cast<double>(id)};
-  return r;
-}
-
-template <class Make>
-std::string DatabaseErrorOf(Make&& make) {
-  try {
-    make();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
+  return clutchopt::testing::MakeCaseRecord(id, true, {static_cast<double>(id)}, {2.0 * static_cast<double>(id)});
 }
 
 // A run of the study on `target` interrupted after case 1 was committed.
@@ -81,7 +70,7 @@ TEST_CASE("StudyDatabase refuses a leftover run without resume and continues it 
   const fs::path target = folder / "out";
   const fs::path work = folder / ".out.cases";
   InterruptedRun(target);
-  CHECK(DatabaseErrorOf([&] { StudyDatabase again(target, ResumeMode::kFresh); }) ==
+  CHECK(InputErrorOf([&] { StudyDatabase again(target, ResumeMode::kFresh); }) ==
         work.string() + ": an interrupted run of this study is recorded here; continue it with --resume or discard it with --restart");
   REQUIRE(fs::exists(work / "cases.sqlite"));  // nothing deleted
   {
@@ -104,13 +93,13 @@ TEST_CASE("StudyDatabase refuses resume with nothing recorded and a foreign work
   const clutchopt::testing::TemporaryDirectory folder("study_database");
   const fs::path target = folder / "out";
   const fs::path work = folder / ".out.cases";
-  CHECK(DatabaseErrorOf([&] { StudyDatabase nothing(target, ResumeMode::kResume); }) ==
+  CHECK(InputErrorOf([&] { StudyDatabase nothing(target, ResumeMode::kResume); }) ==
         target.string() + ": --resume: nothing to resume (no " + work.string() + " and no " + (target / "cases.sqlite").string() +
             "); run without --resume");
   CHECK_FALSE(fs::exists(work));
   fs::create_directory(work);
   std::ofstream(work / "notes.txt") << "mine";
-  CHECK(DatabaseErrorOf([&] { StudyDatabase foreign(target, ResumeMode::kRestart); }) ==
+  CHECK(InputErrorOf([&] { StudyDatabase foreign(target, ResumeMode::kRestart); }) ==
         work.string() + ": exists but is not a clutchopt work folder (no clutchopt-work-folder.txt); move it away");
   CHECK(fs::exists(work / "notes.txt"));
 }

@@ -11,6 +11,7 @@
 #include "studies/io/input_error.hpp"
 #include "studies/io/json.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/input_error_of.hpp"
 
 namespace studies_case_outputs_reader_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -23,14 +24,7 @@ CaseOutputSpec ReadOutputsFrom(const std::string& text) {
   return spec;
 }
 
-std::string OutputsErrorOf(const std::string& text) {
-  try {
-    ReadOutputsFrom(text);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
-}
+std::string OutputsErrorOf(const std::string& text) { return clutchopt::testing::InputErrorOf([&] { ReadOutputsFrom(text); }); }
 
 TEST_CASE("ReadCaseOutputs reads the outputs their kinds and a scenario", "[case_outputs_reader]") {
   const CaseOutputSpec spec = ReadOutputsFrom(

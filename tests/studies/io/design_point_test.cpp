@@ -11,6 +11,7 @@
 #include "studies/io/input_error.hpp"
 #include "studies/io/json.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace studies_design_point_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -22,14 +23,7 @@ DesignPoint ReadDesignFrom(const std::string& file, const std::string& text) {
   return ReadDesignPoint(TomlContext{*root["robust"].as_table(), file, "robust[1]"}, ResolvedParameters{});
 }
 
-std::string DesignErrorOf(const std::string& file, const std::string& text) {
-  try {
-    ReadDesignFrom(file, text);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
-}
+std::string DesignErrorOf(const std::string& file, const std::string& text) { return clutchopt::testing::InputErrorOf([&] { ReadDesignFrom(file, text); }); }
 
 TEST_CASE("ReadDesignPoint sets the design values in SI", "[design_point]") {
   const DesignPoint design = ReadDesignFrom("study.toml",

@@ -11,6 +11,7 @@
 #include "model/diaphragm.hpp"
 #include "studies/io/diaphragm_fit.hpp"
 #include "studies/io/input_error.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace studies_diaphragm_fit_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -26,12 +27,7 @@ std::string WriteFitSummary(const testing::TemporaryDirectory& folder, const std
 std::string FitErrorOf(const std::string& path) {
   DiaphragmParams<double> diaphragm;
   std::map<std::string, std::string> origin;
-  try {
-    ApplyDiaphragmFit(path, "params.toml:3", diaphragm, origin);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
+  return clutchopt::testing::InputErrorOf([&] { ApplyDiaphragmFit(path, "params.toml:3", diaphragm, origin); });
 }
 
 TEST_CASE("ApplyDiaphragmFit sets the fitted fields and keeps the smallest valid travel", "[diaphragm_fit]") {

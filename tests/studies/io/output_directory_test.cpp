@@ -16,6 +16,7 @@
 #include "studies/io/json.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/version.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/text_file.hpp"
 
@@ -24,16 +25,6 @@ namespace studies_output_directory_test {  // each test file in its own namespac
 using namespace clutchopt;
 using namespace clutchopt::testing;  // TemporaryDirectory, ReadTextFile, WriteTextFile
 namespace fs = std::filesystem;
-
-template <class Make>
-std::string OutputErrorOf(Make&& make) {
-  try {
-    make();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
-}
 
 TEST_CASE("OutputDirectory stages files and commits them with the marker", "[output_directory]") {
   const TemporaryDirectory folder("output_directory");
@@ -94,19 +85,19 @@ TEST_CASE("OutputDirectory refuses targets that are not clutchopt's", "[output_d
   const fs::path foreign = folder / "foreign";
   fs::create_directory(foreign);
   WriteTextFile(foreign / "thesis.tex", "mine");
-  CHECK(OutputErrorOf([&] { OutputDirectory out(foreign); }) ==
+  CHECK(InputErrorOf([&] { OutputDirectory out(foreign); }) ==
         "output folder '" + foreign.string() + "': exists, is not empty and was not written by clutchopt (no .clutchopt-output)" + rule);
   CHECK(ReadTextFile(foreign / "thesis.tex") == "mine");
   const fs::path file = folder / "file";
   WriteTextFile(file, "x");
-  CHECK(OutputErrorOf([&] { OutputDirectory out(file); }) == "output folder '" + file.string() + "': exists and is a file" + rule);
+  CHECK(InputErrorOf([&] { OutputDirectory out(file); }) == "output folder '" + file.string() + "': exists and is a file" + rule);
   const fs::path link = folder / "link";
   fs::create_directory_symlink(foreign, link);
-  CHECK(OutputErrorOf([&] { OutputDirectory out(link); }) ==
+  CHECK(InputErrorOf([&] { OutputDirectory out(link); }) ==
         "output folder '" + link.string() + "': exists and is a symbolic link" + rule);
   // An empty folder is accepted.
   fs::create_directory(folder / "empty");
-  CHECK(OutputErrorOf([&] { OutputDirectory out(folder / "empty"); }).empty());
+  CHECK(InputErrorOf([&] { OutputDirectory out(folder / "empty"); }).empty());
   // Nothing was staged beside the refused targets.
   for (const auto& entry : fs::directory_iterator(folder.path())) CHECK(entry.path().filename().string().find(".partial-") == std::string::npos);
 }
@@ -120,13 +111,13 @@ TEST_CASE("OutputDirectory refuses a target that holds an input", "[output_direc
     out.Commit();
   }
   const fs::path input = target / "summary.json";
-  const std::string message = OutputErrorOf([&] { OutputDirectory out(target, "clutchopt", {input}); });
+  const std::string message = InputErrorOf([&] { OutputDirectory out(target, "clutchopt", {input}); });
   CHECK(message.starts_with("output folder '" + target.string() + "': holds the input '" + input.string() +
                             "', which replacing the folder would delete"));
   // A file recorded as read (input_files.hpp), named in another file, is refused too, and named.
   const InputFileLog log;
   RecordInputFile(input, "params.toml:3: diaphragm_fit");
-  const std::string recorded = OutputErrorOf([&] { OutputDirectory out(target); });
+  const std::string recorded = InputErrorOf([&] { OutputDirectory out(target); });
   CHECK(recorded.find("(named by params.toml:3: diaphragm_fit)") != std::string::npos);
   CHECK(ReadTextFile(input) == "{}\n");
 }
@@ -160,20 +151,20 @@ TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", 
 }
 
 TEST_CASE("CheckPlainFolderName accepts one plain path component", "[output_directory]") {
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("sizing_fitted", "study.toml:3: name"); }).empty());
+  CHECK(InputErrorOf([] { CheckPlainFolderName("sizing_fitted", "study.toml:3: name"); }).empty());
   const std::string allowed = "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
                               "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite, REPORT.md or index.html)";
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("a/b", "study.toml:3: name"); }) ==
+  CHECK(InputErrorOf([] { CheckPlainFolderName("a/b", "study.toml:3: name"); }) ==
         "study.toml:3: name: 'a/b' contains a path separator" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName(".hidden", "w"); }) == "w: '.hidden' starts with '.'" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("", "w"); }) == "w: '' is empty" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName(std::string(201, 'a'), "w"); }).find("is longer than 200 bytes") != std::string::npos);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("cases.sqlite", "w"); }) ==
+  CHECK(InputErrorOf([] { CheckPlainFolderName(".hidden", "w"); }) == "w: '.hidden' starts with '.'" + allowed);
+  CHECK(InputErrorOf([] { CheckPlainFolderName("", "w"); }) == "w: '' is empty" + allowed);
+  CHECK(InputErrorOf([] { CheckPlainFolderName(std::string(201, 'a'), "w"); }).find("is longer than 200 bytes") != std::string::npos);
+  CHECK(InputErrorOf([] { CheckPlainFolderName("cases.sqlite", "w"); }) ==
         "w: 'cases.sqlite' is the name of a file the study writes at the top of its folder" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("index.html", "w"); }) ==
+  CHECK(InputErrorOf([] { CheckPlainFolderName("index.html", "w"); }) ==
         "w: 'index.html' is the name of a file the study writes at the top of its folder" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("a\tb", "w"); }) == "w: 'a\\x09b' contains a control character" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("caf\xE9", "w"); }) == "w: 'caf\\xE9' is not valid UTF-8" + allowed);
+  CHECK(InputErrorOf([] { CheckPlainFolderName("a\tb", "w"); }) == "w: 'a\\x09b' contains a control character" + allowed);
+  CHECK(InputErrorOf([] { CheckPlainFolderName("caf\xE9", "w"); }) == "w: 'caf\\xE9' is not valid UTF-8" + allowed);
 }
 
 }  // namespace studies_output_directory_test

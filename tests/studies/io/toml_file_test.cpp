@@ -9,6 +9,7 @@
 
 #include "studies/io/input_error.hpp"
 #include "studies/io/toml_file.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace studies_toml_file_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -17,22 +18,12 @@ using clutchopt::InputError;
 using clutchopt::ParseTomlFile;
 using clutchopt::RefuseNonDecimalIntegers;
 using clutchopt::testing::TemporaryDirectory;
+using clutchopt::testing::InputErrorOf;
 
 std::string WriteTomlText(const TemporaryDirectory& folder, const std::string& name, const std::string& text) {
   const std::string path = (folder / name).string();
   std::ofstream(path, std::ios::binary) << text;
   return path;
-}
-
-// The message of the InputError `parse` throws ("" when it throws none).
-template <class Parse>
-std::string TomlErrorOf(Parse&& parse) {
-  try {
-    parse();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
 }
 
 TEST_CASE("ParseTomlFile reads a study file and skips a byte-order mark", "[toml_file]") {
@@ -48,19 +39,19 @@ TEST_CASE("ParseTomlFile reads a study file and skips a byte-order mark", "[toml
 TEST_CASE("ParseTomlFile names file and line of a syntax error", "[toml_file]") {
   const TemporaryDirectory folder("toml_file");
   const std::string path = WriteTomlText(folder, "broken.toml", "a = 1\nb = 2\nc = = 3\n");
-  const std::string message = TomlErrorOf([&] { ParseTomlFile(path); });
+  const std::string message = InputErrorOf([&] { ParseTomlFile(path); });
   CHECK(message.starts_with(path + ":3: TOML syntax error: "));
 }
 
 TEST_CASE("ParseTomlFile refuses integers written in hexadecimal octal or binary", "[toml_file]") {
   const TemporaryDirectory folder("toml_file");
   const std::string hex = WriteTomlText(folder, "hex.toml", "a = 1\n[doe]\nlevels = 0x10\n");
-  CHECK(TomlErrorOf([&] { ParseTomlFile(hex); }) ==
+  CHECK(InputErrorOf([&] { ParseTomlFile(hex); }) ==
         hex + ":3: doe.levels: an integer written in hexadecimal; write it in decimal (16)");
   const std::string octal = WriteTomlText(folder, "octal.toml", "samples = 0o10\n");
-  CHECK(TomlErrorOf([&] { ParseTomlFile(octal); }) == octal + ":1: samples: an integer written in octal; write it in decimal (8)");
+  CHECK(InputErrorOf([&] { ParseTomlFile(octal); }) == octal + ":1: samples: an integer written in octal; write it in decimal (8)");
   const std::string binary = WriteTomlText(folder, "binary.toml", "\n\nlist = [1, 0b101]\n");
-  CHECK(TomlErrorOf([&] { ParseTomlFile(binary); }) ==
+  CHECK(InputErrorOf([&] { ParseTomlFile(binary); }) ==
         binary + ":3: list[2]: an integer written in binary; write it in decimal (5)");
   // Decimal integers, also with underscores, pass.
   const std::string decimal = WriteTomlText(folder, "decimal.toml", "samples = 1_000\n");
@@ -69,9 +60,9 @@ TEST_CASE("ParseTomlFile refuses integers written in hexadecimal octal or binary
 
 TEST_CASE("RefuseNonDecimalIntegers says command line for a table without a file", "[toml_file]") {
   const toml::table set = toml::parse("population = 0x20\n");
-  CHECK(TomlErrorOf([&] { RefuseNonDecimalIntegers(set, "", "pareto"); }) ==
+  CHECK(InputErrorOf([&] { RefuseNonDecimalIntegers(set, "", "pareto"); }) ==
         "command line: pareto.population: an integer written in hexadecimal; write it in decimal (32)");
-  CHECK(TomlErrorOf([&] { RefuseNonDecimalIntegers(toml::parse("population = 32\n"), "", "pareto"); }).empty());
+  CHECK(InputErrorOf([&] { RefuseNonDecimalIntegers(toml::parse("population = 32\n"), "", "pareto"); }).empty());
 }
 
 TEST_CASE("ParseTomlFile refuses nesting deeper than the limit and a missing file", "[toml_file]") {
@@ -80,10 +71,10 @@ TEST_CASE("ParseTomlFile refuses nesting deeper than the limit and a missing fil
   for (int k = 0; k < 70; ++k) deep += "[";
   for (int k = 0; k < 70; ++k) deep += "]";
   const std::string path = WriteTomlText(folder, "deep.toml", "x = 1\n" + deep + "\n");
-  const std::string message = TomlErrorOf([&] { ParseTomlFile(path); });
+  const std::string message = InputErrorOf([&] { ParseTomlFile(path); });
   CHECK(message.starts_with(path + ":2: TOML nesting deeper than 64 levels"));
   const std::string missing = (folder / "missing.toml").string();
-  CHECK(TomlErrorOf([&] { ParseTomlFile(missing); }) == missing + ": cannot open the file (it does not exist)");
+  CHECK(InputErrorOf([&] { ParseTomlFile(missing); }) == missing + ": cannot open the file (it does not exist)");
 }
 
 }  // namespace studies_toml_file_test

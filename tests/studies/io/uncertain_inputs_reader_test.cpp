@@ -13,6 +13,7 @@
 #include "studies/io/json.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/uncertain_inputs_reader.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
 
@@ -31,14 +32,7 @@ UncertainInputs Read(const std::string& text) {
   return ReadUncertainInputs(section.Context("montecarlo"));
 }
 
-std::string Message(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(no error)";
-}
+std::string Message(const std::string& text) { return clutchopt::testing::InputErrorOf([&] { Read(text); }, "(no error)"); }
 
 }  // namespace
 

@@ -27,6 +27,7 @@
 #include "studies/io/json.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/text_file.hpp"
@@ -363,14 +364,7 @@ TEST_CASE("bad doe specs give one message with file line and field", "[doe]") {
 }
 
 // The message of reading a study text's [[doe]] section; empty when it is accepted.
-std::string ReadMessage(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const InputError& error) {
-    return std::string(error.what());
-  }
-  return std::string();
-}
+std::string ReadMessage(const std::string& text) { return clutchopt::testing::InputErrorOf([&] { Read(text); }); }
 
 TEST_CASE("doe settings from the field lists: each end of each range accepted, just outside refused", "[doe]") {
   const std::string factor = "factors = [ { parameter = \"spring.preload\", from = 1000.0, to = 3000.0 } ]\n";

@@ -16,6 +16,8 @@
 #include "studies/kinds/optimize_spec.hpp"
 #include "studies/study_runner.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/input_error_of.hpp"
+#include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace studies_optimize_closed_loop_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -26,14 +28,8 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string ErrorOf(const std::string& text) {
-  const toml::table root = toml::parse(std::string_view(text), std::string_view("study.toml"));
-  const toml::table& section = *root["optimize"].as_array()->get(0)->as_table();
-  try {
-    ReadOptimizeSpec(TomlContext{section, "study.toml", "optimize[1]"});
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
+  const clutchopt::testing::StudySection section(text);
+  return clutchopt::testing::InputErrorOf([&] { ReadOptimizeSpec(section.Context("optimize")); });
 }
 
 const std::string kCoDesign = R"([[optimize]]

@@ -28,6 +28,7 @@
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "tests/support/engine_test_support.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/run_command.hpp"
 #include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
@@ -80,14 +81,7 @@ OptimumSurfaceSpec Read(const std::string& text) {
   return ReadOptimumSurfaceSpec(section.Context("optimum_surface"), {});
 }
 
-std::string ReadError(const std::string& text) {
-  try {
-    Read(text);
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "(accepted)";
-}
+std::string ReadError(const std::string& text) { return clutchopt::testing::InputErrorOf([&] { Read(text); }, "(accepted)"); }
 
 // A round runner that evaluates serially with the engine's EvaluateCase and keeps the records.
 struct SerialRounds {

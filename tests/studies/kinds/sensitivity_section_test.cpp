@@ -9,8 +9,10 @@
 
 #include "studies/kinds/sensitivity_section.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/range_edges.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/text_file.hpp"
 
@@ -66,14 +68,8 @@ namespace {
 
 // The message ReadSensitivitySpec gives for a [[sensitivity]] section, "" when accepted.
 std::string SensitivityErrorOf(const std::string& text) {
-  const toml::table root = toml::parse(std::string_view(text), std::string_view("study.toml"));
-  const toml::table& section = *root["sensitivity"].as_array()->get(0)->as_table();
-  try {
-    ReadSensitivitySpec(TomlContext{section, "study.toml", "sensitivity[1]"}, ResolvedParameters{});
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
+  const clutchopt::testing::StudySection section(text);
+  return clutchopt::testing::InputErrorOf([&] { ReadSensitivitySpec(section.Context("sensitivity"), ResolvedParameters{}); });
 }
 
 }  // namespace

@@ -13,7 +13,9 @@
 #include "studies/kinds/simulation_section.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/range_edges.hpp"
+#include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace simulate_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -23,14 +25,8 @@ using namespace clutchopt;
 namespace {
 
 std::string ErrorOf(const std::string& text) {
-  const toml::table root = toml::parse(std::string_view(text), std::string_view("study.toml"));
-  const toml::table& section = *root["simulation"].as_array()->get(0)->as_table();
-  try {
-    ReadSimulationSpec(TomlContext{section, "study.toml", "simulation[1]"});
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
+  const clutchopt::testing::StudySection section(text);
+  return clutchopt::testing::InputErrorOf([&] { ReadSimulationSpec(section.Context("simulation")); });
 }
 
 // The unit suffixes the simulation writes in CSV column names (SI; "per" or "_" for a
