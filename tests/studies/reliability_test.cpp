@@ -32,6 +32,16 @@ struct Scratch : CliScratch {
   Scratch() : CliScratch("reliability") {}
 };
 
+// Runs each command line (ARGUMENTS, then a text its message holds): each exits 2 saying so.
+void CheckEachRefused(const Scratch& s, const std::vector<std::array<std::string, 2>>& arguments_and_message) {
+  for (const auto& [arguments, message] : arguments_and_message) {
+    INFO(arguments);
+    const CliRun run = s.Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains(message));
+  }
+}
+
 // A small surface: 3 x 3 cells, a fraction of a second.
 const std::string kSurface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
 
@@ -250,18 +260,10 @@ TEST_CASE("non-regular and oversized parameter files are refused", "[reliability
   fs::create_directories(s.work / "folder.toml");
   WriteTextFile(s.work / "big.toml", std::string(2 << 20, '#'));
   const auto before = s.Snapshot();
-  const CliRun device = s.Cli("params --params /dev/zero");
-  CHECK(device.exit_code == 2);
-  CHECK_THAT(device.err, Catch::Contains("/dev/zero: not a regular file"));
-  const CliRun folder = s.Cli("params --params folder.toml");
-  CHECK(folder.exit_code == 2);
-  CHECK_THAT(folder.err, Catch::Contains("folder.toml: not a regular file (a folder)"));
-  const CliRun big = s.Cli("params --params big.toml");
-  CHECK(big.exit_code == 2);
-  CHECK_THAT(big.err, Catch::Contains("big.toml: 2097152 bytes; allowed at most 1048576 bytes"));
-  const CliRun study = s.Cli("run folder.toml");
-  CHECK(study.exit_code == 2);
-  CHECK_THAT(study.err, Catch::Contains("not a regular file"));
+  CheckEachRefused(s, {{"params --params /dev/zero", "/dev/zero: not a regular file"},
+                       {"params --params folder.toml", "folder.toml: not a regular file (a folder)"},
+                       {"params --params big.toml", "big.toml: 2097152 bytes; allowed at most 1048576 bytes"},
+                       {"run folder.toml", "not a regular file"}});
   CHECK(s.Snapshot() == before);
 }
 
@@ -366,15 +368,12 @@ TEST_CASE("a setting outside the range of its field list exits 2 naming file, li
 TEST_CASE("absurd sizes on the command line are refused up front", "[reliability][crash]") {
   Scratch s;
   const auto before = s.Snapshot();
-  const CliRun cells = s.Cli("surface --x lever_angle_rad=0:0.2:10000 --y spring.preload=1000:3000:10000 --out big");
-  CHECK(cells.exit_code == 2);
-  CHECK_THAT(cells.err, Catch::Contains("100000000 cells; allowed at most 250000"));
-  const CliRun wrap = s.Cli("surface --x lever_angle_rad=0:0.2:4294967298 --y spring.preload=1000:3000:3 --out big");
-  CHECK(wrap.exit_code == 2);
-  CHECK_THAT(wrap.err, Catch::Contains("--x lever_angle_rad=0:0.2:4294967298: POINTS 4294967298: allowed [2, 100000]"));
-  const CliRun steps = s.Cli("simulate disturbance --integrator rk4 --step 1e-8 --out sim");
-  CHECK(steps.exit_code == 2);
-  CHECK_THAT(steps.err, Catch::Contains("step_s: duration_s / step_s = 10 / 1e-08 = 1000000000 RK4 steps; allowed at most"));
+  CheckEachRefused(s, {{"surface --x lever_angle_rad=0:0.2:10000 --y spring.preload=1000:3000:10000 --out big",
+                        "100000000 cells; allowed at most 250000"},
+                       {"surface --x lever_angle_rad=0:0.2:4294967298 --y spring.preload=1000:3000:3 --out big",
+                        "--x lever_angle_rad=0:0.2:4294967298: POINTS 4294967298: allowed [2, 100000]"},
+                       {"simulate disturbance --integrator rk4 --step 1e-8 --out sim",
+                        "step_s: duration_s / step_s = 10 / 1e-08 = 1000000000 RK4 steps; allowed at most"}});
   CHECK(s.Snapshot() == before);
 }
 
