@@ -9,8 +9,6 @@
 #include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 
 #include "studies/io/input_error.hpp"
@@ -18,32 +16,15 @@
 #include "studies/io/json.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/version.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_output_directory_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
-using clutchopt::testing::TemporaryDirectory;
+using namespace clutchopt::testing;  // TemporaryDirectory, ReadTextFile, WriteTextFile
 namespace fs = std::filesystem;
-
-std::string OutputFileText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-void WriteOutputFile(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
-
-template <class Make>
-std::string OutputErrorOf(Make&& make) {
-  try {
-    make();
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
-}
 
 TEST_CASE("OutputDirectory stages files and commits them with the marker", "[output_directory]") {
   const TemporaryDirectory folder("output_directory");
@@ -54,15 +35,15 @@ TEST_CASE("OutputDirectory stages files and commits them with the marker", "[out
     CHECK(out.staging() == staging);
     CHECK(fs::is_directory(staging));
     out.Write("sub/data.csv", "a_m\n1\n");
-    CHECK(OutputFileText(staging / "sub/data.csv") == "a_m\n1\n");
+    CHECK(ReadTextFile(staging / "sub/data.csv") == "a_m\n1\n");
     CHECK_FALSE(fs::exists(target));  // nothing reaches the target before Commit
     CHECK(fs::exists(OutputLockPath(target)));
     out.Commit();
     CHECK_FALSE(fs::exists(staging));
   }
-  CHECK(OutputFileText(target / "sub/data.csv") == "a_m\n1\n");
+  CHECK(ReadTextFile(target / "sub/data.csv") == "a_m\n1\n");
   CHECK(IsClutchoptOutput(target));
-  const Json marker = Json::parse(OutputFileText(target / kOutputMarkerName));
+  const Json marker = Json::parse(ReadTextFile(target / kOutputMarkerName));
   CHECK(marker["tool"] == "clutchopt");
   CHECK(marker["version"] == kVersion);
   CHECK(marker["written_by"] == "clutchopt test");
@@ -84,14 +65,14 @@ TEST_CASE("OutputDirectory without Commit leaves the previous results and no sta
     second.Write("value.txt", "new\n");
   }  // an error or a stop before Commit
   CHECK_FALSE(fs::exists(staging));
-  CHECK(OutputFileText(target / "value.txt") == "old\n");
+  CHECK(ReadTextFile(target / "value.txt") == "old\n");
   {
     OutputDirectory third(target);  // a clutchopt output is replaced as a whole
     third.Write("other.txt", "x");
     third.Commit();
   }
   CHECK_FALSE(fs::exists(target / "value.txt"));
-  CHECK(OutputFileText(target / "other.txt") == "x");
+  CHECK(ReadTextFile(target / "other.txt") == "x");
   std::size_t entries = 0;  // the parent holds the target alone: no .old- or .partial- folder
   for (const auto& entry : fs::directory_iterator(folder.path())) entries += entry.path().filename() == "run" ? 0 : 1;
   CHECK(entries == 0);
@@ -103,20 +84,20 @@ TEST_CASE("OutputDirectory refuses targets that are not clutchopt's", "[output_d
                            "choose another output folder or remove it yourself";
   const fs::path foreign = folder / "foreign";
   fs::create_directory(foreign);
-  WriteOutputFile(foreign / "thesis.tex", "mine");
-  CHECK(OutputErrorOf([&] { OutputDirectory out(foreign); }) ==
+  WriteTextFile(foreign / "thesis.tex", "mine");
+  CHECK(InputErrorOf([&] { OutputDirectory out(foreign); }) ==
         "output folder '" + foreign.string() + "': exists, is not empty and was not written by clutchopt (no .clutchopt-output)" + rule);
-  CHECK(OutputFileText(foreign / "thesis.tex") == "mine");
+  CHECK(ReadTextFile(foreign / "thesis.tex") == "mine");
   const fs::path file = folder / "file";
-  WriteOutputFile(file, "x");
-  CHECK(OutputErrorOf([&] { OutputDirectory out(file); }) == "output folder '" + file.string() + "': exists and is a file" + rule);
+  WriteTextFile(file, "x");
+  CHECK(InputErrorOf([&] { OutputDirectory out(file); }) == "output folder '" + file.string() + "': exists and is a file" + rule);
   const fs::path link = folder / "link";
   fs::create_directory_symlink(foreign, link);
-  CHECK(OutputErrorOf([&] { OutputDirectory out(link); }) ==
+  CHECK(InputErrorOf([&] { OutputDirectory out(link); }) ==
         "output folder '" + link.string() + "': exists and is a symbolic link" + rule);
   // An empty folder is accepted.
   fs::create_directory(folder / "empty");
-  CHECK(OutputErrorOf([&] { OutputDirectory out(folder / "empty"); }).empty());
+  CHECK(InputErrorOf([&] { OutputDirectory out(folder / "empty"); }).empty());
   // Nothing was staged beside the refused targets.
   for (const auto& entry : fs::directory_iterator(folder.path())) CHECK(entry.path().filename().string().find(".partial-") == std::string::npos);
 }
@@ -130,15 +111,15 @@ TEST_CASE("OutputDirectory refuses a target that holds an input", "[output_direc
     out.Commit();
   }
   const fs::path input = target / "summary.json";
-  const std::string message = OutputErrorOf([&] { OutputDirectory out(target, "clutchopt", {input}); });
+  const std::string message = InputErrorOf([&] { OutputDirectory out(target, "clutchopt", {input}); });
   CHECK(message.starts_with("output folder '" + target.string() + "': holds the input '" + input.string() +
                             "', which replacing the folder would delete"));
   // A file recorded as read (input_files.hpp), named in another file, is refused too, and named.
   const InputFileLog log;
   RecordInputFile(input, "params.toml:3: diaphragm_fit");
-  const std::string recorded = OutputErrorOf([&] { OutputDirectory out(target); });
+  const std::string recorded = InputErrorOf([&] { OutputDirectory out(target); });
   CHECK(recorded.find("(named by params.toml:3: diaphragm_fit)") != std::string::npos);
-  CHECK(OutputFileText(input) == "{}\n");
+  CHECK(ReadTextFile(input) == "{}\n");
 }
 
 TEST_CASE("OutputDirectory removes a marked staging folder of an ended process only", "[output_directory]") {
@@ -146,13 +127,13 @@ TEST_CASE("OutputDirectory removes a marked staging folder of an ended process o
   // PID 4194304 + 1 is above Linux's largest PID: no such process can be alive.
   const fs::path stale = folder / ".run.partial-4194305";
   fs::create_directory(stale);
-  WriteOutputFile(stale / kOutputMarkerName, "{}");
+  WriteTextFile(stale / kOutputMarkerName, "{}");
   const fs::path unmarked = folder / ".run.old-4194306";
   fs::create_directory(unmarked);
-  WriteOutputFile(unmarked / "data", "keep");
+  WriteTextFile(unmarked / "data", "keep");
   { OutputDirectory out(folder / "run"); }
   CHECK_FALSE(fs::exists(stale));
-  CHECK(OutputFileText(unmarked / "data") == "keep");  // no marker: never removed
+  CHECK(ReadTextFile(unmarked / "data") == "keep");  // no marker: never removed
 }
 
 TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", "[output_directory]") {
@@ -163,27 +144,27 @@ TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", 
   out.RunGnuplot("plots/force.gp");
   CHECK(out.TakePlotNotes() == std::vector<std::string>{"plots/force.no-plot.txt"});
   CHECK(out.TakePlotNotes().empty());
-  CHECK(OutputFileText(out.File("plots/force.no-plot.txt")) ==
+  CHECK(ReadTextFile(out.File("plots/force.no-plot.txt")) ==
         "No plot: no case of the section is done. The script force.gp is kept: `gnuplot force.gp` in this folder draws it "
         "once its data has points.\n");
   CHECK_FALSE(fs::exists(out.File("plots/force.png")));
 }
 
 TEST_CASE("CheckPlainFolderName accepts one plain path component", "[output_directory]") {
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("sizing_fitted", "study.toml:3: name"); }).empty());
+  CHECK(InputErrorOf([] { CheckPlainFolderName("sizing_fitted", "study.toml:3: name"); }).empty());
   const std::string allowed = "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
                               "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite, REPORT.md or index.html)";
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("a/b", "study.toml:3: name"); }) ==
+  CHECK(InputErrorOf([] { CheckPlainFolderName("a/b", "study.toml:3: name"); }) ==
         "study.toml:3: name: 'a/b' contains a path separator" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName(".hidden", "w"); }) == "w: '.hidden' starts with '.'" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("", "w"); }) == "w: '' is empty" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName(std::string(201, 'a'), "w"); }).find("is longer than 200 bytes") != std::string::npos);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("cases.sqlite", "w"); }) ==
+  CHECK(InputErrorOf([] { CheckPlainFolderName(".hidden", "w"); }) == "w: '.hidden' starts with '.'" + allowed);
+  CHECK(InputErrorOf([] { CheckPlainFolderName("", "w"); }) == "w: '' is empty" + allowed);
+  CHECK(InputErrorOf([] { CheckPlainFolderName(std::string(201, 'a'), "w"); }).find("is longer than 200 bytes") != std::string::npos);
+  CHECK(InputErrorOf([] { CheckPlainFolderName("cases.sqlite", "w"); }) ==
         "w: 'cases.sqlite' is the name of a file the study writes at the top of its folder" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("index.html", "w"); }) ==
+  CHECK(InputErrorOf([] { CheckPlainFolderName("index.html", "w"); }) ==
         "w: 'index.html' is the name of a file the study writes at the top of its folder" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("a\tb", "w"); }) == "w: 'a\\x09b' contains a control character" + allowed);
-  CHECK(OutputErrorOf([] { CheckPlainFolderName("caf\xE9", "w"); }) == "w: 'caf\\xE9' is not valid UTF-8" + allowed);
+  CHECK(InputErrorOf([] { CheckPlainFolderName("a\tb", "w"); }) == "w: 'a\\x09b' contains a control character" + allowed);
+  CHECK(InputErrorOf([] { CheckPlainFolderName("caf\xE9", "w"); }) == "w: 'caf\\xE9' is not valid UTF-8" + allowed);
 }
 
 }  // namespace studies_output_directory_test

@@ -6,28 +6,21 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "studies/kinds/sensitivity_section.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/input_error_of.hpp"
+#include "tests/support/range_edges.hpp"
 #include "tests/support/run_command.hpp"
+#include "tests/support/study_section.hpp"
 #include "tests/support/temporary_directory.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_sensitivity_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
 namespace fs = std::filesystem;
-
-namespace {
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-}  // namespace
+using clutchopt::testing::ReadTextFile;
 
 TEST_CASE("sensitivity through the CLI: sobol and local, --jobs 2 equals --jobs 1, bad specs refused", "[sensitivity]") {
   const clutchopt::testing::TemporaryDirectory folder("sensitivity");
@@ -48,10 +41,10 @@ TEST_CASE("sensitivity through the CLI: sobol and local, --jobs 2 equals --jobs 
   };
   REQUIRE(run("s.toml", "--jobs 1 --out one").exit_code == 0);
   REQUIRE(run("s.toml", "--jobs 2 --out two").exit_code == 0);
-  CHECK(ReadText(folder / "one/sobol/cases.csv") == ReadText(folder / "two/sobol/cases.csv"));
-  CHECK(ReadText(folder / "one/sobol/indices.csv") == ReadText(folder / "two/sobol/indices.csv"));
-  CHECK(ReadText(folder / "one/local/sensitivities.csv") == ReadText(folder / "two/local/sensitivities.csv"));
-  const std::string cases = ReadText(folder / "one/sobol/cases.csv");
+  CHECK(ReadTextFile(folder / "one/sobol/cases.csv") == ReadTextFile(folder / "two/sobol/cases.csv"));
+  CHECK(ReadTextFile(folder / "one/sobol/indices.csv") == ReadTextFile(folder / "two/sobol/indices.csv"));
+  CHECK(ReadTextFile(folder / "one/local/sensitivities.csv") == ReadTextFile(folder / "two/local/sensitivities.csv"));
+  const std::string cases = ReadTextFile(folder / "one/sobol/cases.csv");
   CHECK(std::count(cases.begin(), cases.end(), '\n') == 1 + 16 * 4);
   for (const char* file : {"sobol/indices.png", "local/tornado.png", "local/summary.json"}) CHECK(fs::exists(folder / "one" / file));
 
@@ -75,43 +68,28 @@ namespace {
 
 // The message ReadSensitivitySpec gives for a [[sensitivity]] section, "" when accepted.
 std::string SensitivityErrorOf(const std::string& text) {
-  const toml::table root = toml::parse(std::string_view(text), std::string_view("study.toml"));
-  const toml::table& section = *root["sensitivity"].as_array()->get(0)->as_table();
-  try {
-    ReadSensitivitySpec(TomlContext{section, "study.toml", "sensitivity[1]"}, ResolvedParameters{});
-  } catch (const InputError& error) {
-    return error.what();
-  }
-  return "";
+  const clutchopt::testing::StudySection section(text);
+  return clutchopt::testing::InputErrorOf([&] { ReadSensitivitySpec(section.Context("sensitivity"), ResolvedParameters{}); });
 }
 
 }  // namespace
 
 TEST_CASE("each numeric [[sensitivity]] setting is refused just outside each end of its range and accepted just inside", "[sensitivity]") {
   // The ranges as the section's header documents them, written here independently of the code.
-  struct Range {
-    const char* method;
-    const char* key;
-    const char* below;
-    const char* lower;
-    const char* upper;
-    const char* above;
-    const char* allowed;
-  };
-  const Range ranges[] = {
+  const clutchopt::testing::RangeEdges ranges[] = {
       {"sobol", "samples", "1", "2", "100000", "100001", "[2, 100000]"},
       {"sobol", "bootstrap", "-1", "0", "10000", "10001", "[0, 10000]"},
       {"morris", "trajectories", "1", "2", "100000", "100001", "[2, 100000]"},
       {"morris", "levels", "1", "2", "100", "101", "[2, 100]"},
       {"sobol", "confidence", "0.4999999", "0.5", "0.9999", "0.99990001", "[0.5, 0.9999]"},
   };
-  for (const Range& range : ranges) {
+  for (const clutchopt::testing::RangeEdges& range : ranges) {
     CAPTURE(range.key);
-    const std::string sobol = std::string(range.method) == "sobol" ? "samples = 4\n" : "trajectories = 4\n";
+    const std::string sobol = std::string(range.table) == "sobol" ? "samples = 4\n" : "trajectories = 4\n";
     // The setting on line 4 (after the method's required count, unless it is that count).
     const auto section = [&](const std::string& value) {
       const bool is_count = std::string(range.key) == "samples" || std::string(range.key) == "trajectories";
-      return std::string("[[sensitivity]]\nname = \"s\"\nmethod = \"") + range.method + "\"\n" + range.key + " = " + value + "\n" +
+      return std::string("[[sensitivity]]\nname = \"s\"\nmethod = \"") + range.table + "\"\n" + range.key + " = " + value + "\n" +
              (is_count ? "" : sobol) +
              "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 5.0 } ]\noutputs = [\"min_fail_safe_margin_N\"]\n";
     };
