@@ -24,3 +24,6 @@ clutchopt_add_benchmark(bench_pareto clutchopt::studies)
 target_compile_definitions(bench_pareto PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 clutchopt_add_benchmark(bench_montecarlo clutchopt::studies)
 target_compile_definitions(bench_montecarlo PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# bench_closed_loop_case: a closed-loop [[doe]] case of studies/doe_sizing.toml against its simulation.
+clutchopt_add_benchmark(bench_closed_loop_case clutchopt::studies)
+target_compile_definitions(bench_closed_loop_case PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
