@@ -158,6 +158,7 @@ void CaseOutputEvaluator::ClosedLoop(const ActuatorParams<double>& p, const Cont
     AdaptiveOptions options;
     options.relative_tolerance = scenario.relative_tolerance;
     options.absolute_tolerance = scenario.absolute_tolerance;
+    options.record_states = false;  // the metrics read the outputs only
     trajectory = SimulateAdaptive(system, run, options);
   }
   const double t0 = scenario.step_time_s, t1 = scenario.duration_s;

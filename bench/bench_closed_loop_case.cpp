@@ -13,14 +13,18 @@
 //           simulation, the metrics, the record);
 //   part:2  the same case without its quasi-static output (min_fail_safe_margin_N): the
 //           closed-loop part of the case alone;
-//   part:3  the section through the engine: RunAllCases, jobs 1, records in memory.
-// ms_per_case = the iteration's wall time / 256. BM_CaseOverSimulation alternates part 0
-// and part 1 design by design in one loop, timing each, so both see the same load: its
-// counters case_over_simulation (and closed_loop_over_simulation, for part 2) are the
-// ratios of the summed times.
+//   part:3  the section through the engine: RunAllCases, jobs 1, records in memory;
+//   part:4  the simulation as the case runs it: part 0 with AdaptiveOptions::record_states
+//           = false (the metrics read the outputs only; the states are not kept).
+// Per case: 1 / items_per_second (the iteration's wall time / 256). BM_CaseOverSimulation
+// alternates parts 0, 1, 2 and 4 design by design in one loop, timing each, so all see the
+// same load: its counters case_over_simulation (part 1 / part 0), closed_loop_over_simulation
+// (part 2 / part 0) and case_over_lean_simulation (part 1 / part 4) are the ratios of the summed wall times, cpu_* those of this thread's CPU times (robust to load).
 // Run: taskset -c 1 ./build/bench/bench_closed_loop_case --benchmark_repetitions=5
 //        --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
+
+#include <time.h>
 
 #include <chrono>
 #include <memory>
@@ -42,6 +46,13 @@ using namespace clutchopt;
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// CPU time of this thread [s]: under load the wall time includes waiting for a core.
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
 
 // The closed-loop [[doe]] section of studies/doe_sizing.toml, its cases and their parameters.
 struct DoeSizingClosedLoop {
@@ -76,7 +87,9 @@ struct DoeSizingClosedLoop {
   }
 
   // Part 0: the simulation of design `id`, as the case runs it.
-  Trajectory<double> Simulate(std::size_t id) const {
+  // record_states = false: as the case runs it since 2026-12-24 (part 4); true: SimulateAdaptive's
+  // default, what the case ran before (part 0).
+  Trajectory<double> Simulate(std::size_t id, bool record_states = true) const {
     const StepScenario& s = spec.scenarios[0];
     ForceAidedSystem<double> system;
     system.actuator = designs[id];
@@ -84,12 +97,20 @@ struct DoeSizingClosedLoop {
     AdaptiveOptions options;
     options.relative_tolerance = s.relative_tolerance;
     options.absolute_tolerance = s.absolute_tolerance;
+    options.record_states = record_states;
     return SimulateAdaptive(system, run, options);
   }
   // Part 1: the case as the engine evaluates it.
   engine::CaseRecord Case(std::int64_t id) const { return engine::EvaluateCase(*cases, id, cases->CaseInputs(id), "bench"); }
   // Part 2: the closed-loop outputs alone.
-  std::vector<double> ClosedLoopPart(std::size_t id) const { return closed_loop->Evaluate(designs[id]); }
+  // (A design whose Fn does not reach 90 % throws, as in the case: its simulation ran.)
+  std::vector<double> ClosedLoopPart(std::size_t id) const {
+    try {
+      return closed_loop->Evaluate(designs[id]);
+    } catch (const std::domain_error&) {
+      return {};
+    }
+  }
 };
 
 const DoeSizingClosedLoop& Section() {
@@ -108,12 +129,15 @@ void BM_ClosedLoopCase(benchmark::State& state) {
       case 1:
         for (std::int64_t id = 0; id < count; ++id) {
           const engine::CaseRecord record = section.Case(id);
-          if (!record.done) state.SkipWithError(("case failed: " + record.error).c_str());
           benchmark::DoNotOptimize(record.outputs.data());
         }
         break;
       case 2:
         for (std::int64_t id = 0; id < count; ++id) benchmark::DoNotOptimize(section.ClosedLoopPart(static_cast<std::size_t>(id)));
+        break;
+      case 4:
+        for (std::int64_t id = 0; id < count; ++id)
+          benchmark::DoNotOptimize(section.Simulate(static_cast<std::size_t>(id), false));
         break;
       default: {
         const engine::SectionInfo info{"closed_loop", "doe", 1, count, section.cases->Signature(), section.cases->InputColumns(),
@@ -125,29 +149,38 @@ void BM_ClosedLoopCase(benchmark::State& state) {
     }
   }
   state.SetItemsProcessed(state.iterations() * count);
-  state.counters["ms_per_case"] = benchmark::Counter(1e3 * double(count), benchmark::Counter::kIsIterationInvariantRate |
-                                                                               benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_ClosedLoopCase)->ArgName("part")->DenseRange(0, 3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ClosedLoopCase)->ArgName("part")->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// Parts 0, 1 and 2 design by design in one loop: the ratios under the same load.
+// Parts 0, 1, 2 and 4 design by design in one loop: the ratios under the same load.
 void BM_CaseOverSimulation(benchmark::State& state) {
   const auto& section = Section();
-  double simulation_s = 0.0, case_s = 0.0, closed_loop_s = 0.0;
+  double simulation_s = 0.0, case_s = 0.0, closed_loop_s = 0.0, lean_s = 0.0;                  // wall
+  double simulation_cpu_s = 0.0, case_cpu_s = 0.0, closed_loop_cpu_s = 0.0, lean_cpu_s = 0.0;  // this thread's CPU
   std::int64_t cases = 0;
   for (auto _ : state) {
     for (std::size_t id = 0; id < section.designs.size(); ++id) {
       const auto t0 = Clock::now();
+      const double c0 = ThreadCpuSeconds();
       benchmark::DoNotOptimize(section.Simulate(id));
       const auto t1 = Clock::now();
+      const double c1 = ThreadCpuSeconds();
       const engine::CaseRecord record = section.Case(static_cast<std::int64_t>(id));
       benchmark::DoNotOptimize(record.outputs.data());
       const auto t2 = Clock::now();
+      const double c2 = ThreadCpuSeconds();
       benchmark::DoNotOptimize(section.ClosedLoopPart(id));
       const auto t3 = Clock::now();
+      const double c3 = ThreadCpuSeconds();
+      benchmark::DoNotOptimize(section.Simulate(id, false));
+      const auto t4 = Clock::now();
+      const double c4 = ThreadCpuSeconds();
+      lean_s += std::chrono::duration<double>(t4 - t3).count();
+      lean_cpu_s += c4 - c3;
       simulation_s += std::chrono::duration<double>(t1 - t0).count();
       case_s += std::chrono::duration<double>(t2 - t1).count();
       closed_loop_s += std::chrono::duration<double>(t3 - t2).count();
+      simulation_cpu_s += c1 - c0, case_cpu_s += c2 - c1, closed_loop_cpu_s += c3 - c2;
       ++cases;
     }
   }
@@ -156,6 +189,13 @@ void BM_CaseOverSimulation(benchmark::State& state) {
   state.counters["closed_loop_part_ms"] = 1e3 * closed_loop_s / double(cases);
   state.counters["case_over_simulation"] = case_s / simulation_s;
   state.counters["closed_loop_over_simulation"] = closed_loop_s / simulation_s;
+  state.counters["cpu_case_over_simulation"] = case_cpu_s / simulation_cpu_s;
+  state.counters["cpu_closed_loop_over_simulation"] = closed_loop_cpu_s / simulation_cpu_s;
+  state.counters["cpu_simulation_ms"] = 1e3 * simulation_cpu_s / double(cases);
+  state.counters["cpu_case_ms"] = 1e3 * case_cpu_s / double(cases);
+  state.counters["cpu_lean_simulation_ms"] = 1e3 * lean_cpu_s / double(cases);
+  state.counters["case_over_lean_simulation"] = case_s / lean_s;
+  state.counters["cpu_case_over_lean_simulation"] = case_cpu_s / lean_cpu_s;
 }
 BENCHMARK(BM_CaseOverSimulation)->Unit(benchmark::kMillisecond)->UseRealTime();
 

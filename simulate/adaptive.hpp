@@ -78,6 +78,10 @@ struct AdaptiveOptions {
   /// program): a different step sequence, no looser. Default true (everything).
   /// SimulateSensitivities reads SensitivityOutputs::energies instead.
   bool energies = true;
+  /// false: the trajectory's `states` stay empty (time and outputs as with true, bit for
+  /// bit) — for a caller that reads the outputs only, such as a many-case section's
+  /// metrics (analysis/case_outputs.hpp): no vector allocated and freed per sample.
+  bool record_states = true;
 };
 
 /// How CVODES integrates forward sensitivities (simulate/sensitivity.hpp).
@@ -188,7 +192,7 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
   const std::size_t samples = static_cast<std::size_t>(scenario.duration_s / scenario.sample_interval_s) + 2;
   trajectory.time.reserve(samples);
   trajectory.outputs.reserve(samples);
-  trajectory.states.reserve(samples);
+  if (options.record_states) trajectory.states.reserve(samples);
   std::array<double, n> x = initial_state ? *initial_state : system.InitialState(scenario.initial_motor_angle_rad);
   std::vector<bool> quadrature(n, false);
   const std::vector<std::string> names = System::StateNames();
@@ -314,10 +318,11 @@ Trajectory<double> SimulateAdaptive(const System& system, const Scenario& scenar
       } else {
         throw std::invalid_argument("SimulateAdaptive: force_outputs = false needs a System with KinematicOutputs");
       }
-      trajectory.states.emplace_back(x.begin(), x.end());
+      if (options.record_states) trajectory.states.emplace_back(x.begin(), x.end());
       if (without_energies) {  // not integrated: NaN, so that a use shows
         trajectory.outputs.back().electrical_energy = std::numeric_limits<double>::quiet_NaN();
-        for (std::size_t i : quadratures) trajectory.states.back()[i] = std::numeric_limits<double>::quiet_NaN();
+        if (options.record_states)
+          for (std::size_t i : quadratures) trajectory.states.back()[i] = std::numeric_limits<double>::quiet_NaN();
       }
       sampled_state = x, sampled_command = command, sampled_disturbance = disturbance, have_sample = true;
     }
