@@ -19,7 +19,8 @@
 // Per case: 1 / items_per_second (the iteration's wall time / 256). BM_CaseOverSimulation
 // alternates parts 0, 1, 2 and 4 design by design in one loop, timing each, so all see the
 // same load: its counters case_over_simulation (part 1 / part 0), closed_loop_over_simulation
-// (part 2 / part 0) and case_over_lean_simulation (part 1 / part 4) are the ratios of the summed wall times, cpu_* those of this thread's CPU times (robust to load).
+// (part 2 / part 0) and case_over_lean_simulation (part 1 / part 4) are the ratios of the
+// summed wall times, cpu_* those of this thread's CPU times (robust to load).
 // Run: taskset -c 1 ./build/bench/bench_closed_loop_case --benchmark_repetitions=5
 //        --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>

@@ -88,6 +88,7 @@ clutchopt_add_test_executable(uq_tests
 clutchopt_add_test_executable(simulate_tests
   SOURCES
     simulate/adaptive_quadratures_test.cpp
+    simulate/adaptive_record_states_test.cpp
     simulate/adjoint_test.cpp
     simulate/closed_loop_equilibrium_test.cpp
     simulate/closed_loop_test.cpp
