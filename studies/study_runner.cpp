@@ -14,6 +14,7 @@
 #include "studies/engine/study_database.hpp"
 #include "studies/io/input_files.hpp"
 #include "studies/io/report_page.hpp"
+#include "studies/io/stop_request.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
@@ -140,13 +141,20 @@ void CheckSectionWorks(const StudyOptions& options, const std::vector<RunnerSect
   for (std::size_t k = 0; k < sections.size(); ++k) {
     const double work = works[k].work.model_evaluations;
     if (work <= options.max_work) continue;
-    // The next power of ten at or above the estimate: a limit that admits this section.
-    const double raised = std::isfinite(work) ? std::pow(10.0, std::ceil(std::log10(work))) : work;
+    const std::string where = sections[k].context.Where(nullptr) + sections[k].context.path + " ('" + sections[k].folder +
+                              "'): the estimated work is ";
+    // The limit as given (1.5 was shown as "2"); no limit admits an estimate that is not finite.
+    if (!std::isfinite(work))
+      throw InputError(where + "not finite (" + works[k].work.detail + "), above any limit of --max-work " +
+                       "(docs/reliability.md#bounded-work); nothing was run: reduce the section");
+    // The next power of ten at or above the estimate and above the limit: a limit that admits
+    // this section (never below 1, the smallest limit, nor below the estimate).
+    double raised = std::pow(10.0, std::ceil(std::log10(std::max(work, 1.0))));
+    while (raised < work || raised <= options.max_work) raised *= 10.0;
     char suggestion[32];
     std::snprintf(suggestion, sizeof suggestion, "%.0e", raised);
-    throw InputError(sections[k].context.Where(nullptr) + sections[k].context.path + " ('" + sections[k].folder +
-                     "'): the estimated work is " + FormatWorkCount(work) + " model evaluations (" + works[k].work.detail +
-                     "), above the limit of " + FormatWorkCount(options.max_work) +
+    throw InputError(where + FormatNumber(work) + " model evaluations (" + works[k].work.detail +
+                     "), above the limit of " + FormatNumber(options.max_work) +
                      " a section may ask for (docs/reliability.md#bounded-work); nothing was run: reduce the section, or "
                      "raise the limit explicitly, e.g. --max-work " + suggestion);
   }
@@ -159,6 +167,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
   // Every file read from here on, directly or named in another, is kept out of the output
   // folder (OutputDirectory checks them; studies/io/input_files.hpp).
   const InputFileLog input_files;
+  RefuseEmptyPath(options.study_file, "STUDY (the study file)");
   toml::table root = ParseTomlFile(options.study_file);
   ApplySectionSettings(options.section_settings, root);
   const TomlContext top{root, options.study_file, ""};
@@ -179,6 +188,7 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
   ParameterBuilder builder;
   const std::filesystem::path study_folder = std::filesystem::path(options.study_file).parent_path();
   if (const auto file = top.String("parameters_file")) {
+    RefuseEmptyPath(*file, top.Where(root.get("parameters_file")) + "parameters_file");
     RecordInputFile((study_folder / *file).lexically_normal(), top.Where(root.get("parameters_file")) + "parameters_file");
     builder.AddFile((study_folder / *file).string());
   }
@@ -327,6 +337,11 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
   for (const auto& section : sections) {
     const auto start = std::chrono::steady_clock::now();
     const std::size_t k = static_cast<std::size_t>(&section - sections.data());
+    // Between sections (a study of many [[fit]] or other single-run sections): the message
+    // ends with what the run keeps (OutputDirectory's stop context).
+    if (StopSignal() != 0)
+      ThrowIfStopRequested("before section '" + section.folder + "' (" + std::to_string(k) + " of " +
+                           std::to_string(sections.size()) + " sections done)");
     const StudySectionKind& kind = SectionRunners().at(section.kind);
     Json result;
     if (case_index[k] >= 0) {
@@ -381,10 +396,15 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
         std::fprintf(stderr, " %zu section(s) again with the calibrated parameters ...", again.size());
         std::fflush(stderr);
       }
-      for (const RunnerSection* source : again)
-        SectionRunners().at(source->kind).Run(source->context, calibrated, out,
-                                              section.folder + "/" + kCalibratedSubfolder + "/" + source->folder);
-      result = kind.Run(section.context, params, out, section.folder);
+      try {
+        for (const RunnerSection* source : again)
+          SectionRunners().at(source->kind).Run(source->context, calibrated, out,
+                                                section.folder + "/" + kCalibratedSubfolder + "/" + source->folder);
+        result = kind.Run(section.context, params, out, section.folder);
+      } catch (...) {
+        std::fprintf(stderr, "\n");  // the message that follows starts its own line, after "[k/n] KIND NAME ..."
+        throw;
+      }
     }
     // A section that lists its own unmet requirements has said why; the generic reasons
     // (an infeasible optimum, an unconverged fit) are for the kinds that do not.

@@ -45,6 +45,7 @@ void RegisterFitCommand(CLI::App& app) {
   command->add_option("--title", o->title, "plot title");
   command->add_option("--out", o->out, "output folder (default results/fit_<data file name>)")->check(kNonEmptyPath);
   command->callback([o] {
+    RefuseEmptyPath(o->data, "fit DATA");
     FitSpec spec;
     spec.data_file = o->data;
     spec.name = std::filesystem::path(o->data).stem().string();

@@ -9,6 +9,7 @@
 #include "studies/cli/commands.hpp"
 #include "studies/io/report_page.hpp"
 #include "studies/io/results_index.hpp"
+#include "studies/io/input_error.hpp"
 #include "studies/io/output_lock.hpp"
 
 namespace clutchopt {
@@ -19,7 +20,9 @@ void RegisterPageCommand(CLI::App& app) {
   auto index = std::make_shared<std::string>();
   command->add_option("folders", *folders, "study output folders, e.g. results/fig13");
   command->add_option("--index", *index, "also write FOLDER/index.html linking the study folders in FOLDER, e.g. results");
-  command->callback([folders, index] {
+  command->callback([command, folders, index] {
+    for (const std::string& folder : *folders) RefuseEmptyPath(folder, "page FOLDER");
+    if (index->empty() && command->count("--index") > 0) RefuseEmptyPath(*index, "page --index");
     if (folders->empty() && index->empty()) throw CLI::ValidationError("page", "name at least one study output folder or --index FOLDER");
     for (const std::string& folder : *folders) {
       const OutputLock lock(folder, "clutchopt page");

@@ -51,6 +51,7 @@ DesignPoint ReadDesignPoint(const TomlContext& c, const ResolvedParameters& reso
     const TomlContext f{*from, c.file, c.Field("design_from")};
     f.CheckKeys({"summary", "section"});
     const std::string given = f.RequireString("summary");
+    RefuseEmptyPath(given, f.Where(from->get("summary")) + f.Field("summary"));
     const std::string path = (std::filesystem::path(c.file).parent_path() / given).lexically_normal().string();
     RecordInputFile(path, f.Where(from->get("summary")) + f.Field("summary"));  // the output may not hold it
     const std::string prefix = f.Where(from->get("summary")) + f.Field("summary") + ": " + path + ": ";

@@ -18,6 +18,14 @@ class InputError : public std::runtime_error {
   explicit InputError(const char* what) : std::runtime_error(MessageText(what)) {}
 };
 
+/// Throws InputError "`field`: an empty path; allowed: ..." when `path` is "": an empty
+/// argument or key (`clutchopt fit ''`, `diaphragm_fit = ""`, an unset shell variable) was
+/// read as the current folder or opened as "", and failed as ": cannot open the file".
+/// `field` names the option or key, with "FILE:LINE: " for a key in a file.
+inline void RefuseEmptyPath(const std::string& path, const std::string& field) {
+  if (path.empty()) throw InputError(field + ": an empty path; allowed: a file or folder name");
+}
+
 /// "file:line: " or "file: " when the line is unknown (0).
 inline std::string Location(const std::string& file, long line) {
   if (line > 0) return file + ":" + std::to_string(line) + ": ";

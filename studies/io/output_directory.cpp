@@ -281,11 +281,50 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
 
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  // The missing parent folders are created one by one and recorded, so that a run that then
+  // fails (bad data found while reading it, a refusal below) removes exactly those it made:
+  // `clutchopt fit bad.csv --out deep/a/b` left the empty folders deep/ and deep/a behind.
   try {
-    fs::create_directories(parent);
+    std::vector<fs::path> missing;
+    for (fs::path folder = parent; !folder.empty() && !fs::exists(fs::symlink_status(folder, error));
+         folder = folder.parent_path()) {
+      missing.push_back(folder);
+      if (!folder.has_parent_path() || folder.parent_path() == folder) break;
+    }
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+      if (fs::create_directory(*it)) created_parents_.push_back(*it);
+    }
   } catch (const fs::filesystem_error& failure) {
+    RemoveCreatedParents();
     throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " + failure.code().message());
   }
+  try {
+    Prepare(parent, name, written_by);
+  } catch (...) {
+    std::error_code ignored;
+    if (!staging_.empty() && IsClutchoptOutput(staging_)) fs::remove_all(staging_, ignored);
+    lock_.reset();
+    RemoveCreatedParents();
+    throw;
+  }
+  stop_context_ = std::make_unique<StopContext>([target = target_] { return WhatIsKept(target); });
+}
+
+void OutputDirectory::RemoveCreatedParents() noexcept {
+  // Only folders this object created, deepest first, and only while empty (fs::remove does
+  // not delete a folder with entries: a case database kept for --resume keeps its parents).
+  for (auto it = created_parents_.rbegin(); it != created_parents_.rend(); ++it) {
+    std::error_code ignored;
+    fs::remove(*it, ignored);
+  }
+  created_parents_.clear();
+}
+
+void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, const std::string& written_by) {
+  const std::string what = "output folder " + Quoted(target_) + ": ";
+  const std::string rule = "; clutchopt replaces only folders it wrote (marked with " + std::string(kOutputMarkerName) +
+                           ") or empty folders: choose another output folder or remove it yourself";
+  std::error_code error;
   // From here to the end of the run no other run may touch this target (studies/io/output_lock.hpp).
   lock_ = std::make_unique<OutputLock>(target_, written_by);
   // Replacing the target deletes it at the end: refused now, before any work, if that cannot
@@ -321,10 +360,13 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
 }
 
 OutputDirectory::~OutputDirectory() {
+  stop_context_.reset();
   EndPlots();
   if (!committed_) {
     std::error_code ignored;
     fs::remove_all(staging_, ignored);
+    lock_.reset();  // the lock file lies in the parent: removed before the parents this run made
+    RemoveCreatedParents();
   }
 }
 

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "studies/io/output_lock.hpp"
+#include "studies/io/stop_request.hpp"
 
 namespace clutchopt {
 
@@ -107,7 +108,13 @@ class OutputDirectory {
   std::filesystem::path target_;
   std::filesystem::path staging_;
   std::vector<std::filesystem::path> inputs_;
+  std::unique_ptr<StopContext> stop_context_;  ///< a stop's message says what this run keeps (WhatIsKept)
   std::unique_ptr<OutputLock> lock_;  ///< held from before the staging folder is made until destruction
+  std::vector<std::filesystem::path> created_parents_;  ///< parent folders the constructor made, outermost first
+  /// The constructor's part after the parent folders exist: lock, checks, staging folder.
+  void Prepare(const std::filesystem::path& parent, const std::string& name, const std::string& written_by);
+  /// Removes the parent folders this object created (empty ones only), deepest first.
+  void RemoveCreatedParents() noexcept;
   bool committed_ = false;
   std::string skip_plots_reason_;                   ///< SkipPlots: empty while plots are drawn
   mutable std::vector<std::string> plot_notes_;     ///< written by RunGnuplot (const) instead of plots

@@ -40,6 +40,7 @@ void Flatten(const toml::table& table, const std::string& prefix, const std::str
 
 void CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
   namespace fs = std::filesystem;
+  RefuseEmptyPath(path, "input file");  // the callers name the field first; this is the last guard
   if (const std::size_t at = FirstInvalidUtf8(path); at != std::string::npos)
     throw InputError("'" + EscapedForMessage(path) + "': the file name is not valid UTF-8 (byte " + std::to_string(at + 1) +
                      "); summary.json records every input's name as UTF-8 text: rename the file");
@@ -194,6 +195,7 @@ void ParameterBuilder::AddTable(const TomlContext& context) {
       for (const auto& element : *node->as_array()) {
         const auto* path = element.as_string();
         if (!path) throw InputError(where + key + ": expected a string or an array of strings");
+        RefuseEmptyPath(path->get(), Location(file, static_cast<long>(element.source().begin.line)) + key);
         entries_.push_back({key, (std::filesystem::path(file).parent_path() / path->get()).lexically_normal().string(), std::nullopt, entry.where, source});
         RecordInputFile(entries_.back().text, Location(file, static_cast<long>(element.source().begin.line)) + key);
       }
@@ -205,6 +207,7 @@ void ParameterBuilder::AddTable(const TomlContext& context) {
       entry.text = text->get();
       // diaphragm_fit: a fit's summary.json, relative to the parameter file.
       if (key == "diaphragm_fit") {
+        RefuseEmptyPath(entry.text, where + key);
         entry.text = (std::filesystem::path(file).parent_path() / entry.text).lexically_normal().string();
         RecordInputFile(entry.text, where + key);
       }
@@ -236,7 +239,10 @@ void ParameterBuilder::AddAssignment(const std::string& assignment) {
   Entry entry{key, "", std::nullopt, "--set", kCommandLine};
   if (IsChoiceKey(key)) {
     entry.text = value;
-    if (key == "diaphragm_fit") RecordInputFile(value, "--set diaphragm_fit");
+    if (key == "diaphragm_fit") {
+      RefuseEmptyPath(value, "--set diaphragm_fit");
+      RecordInputFile(value, "--set diaphragm_fit");
+    }
   } else {
     const auto number = ParseDecimalNumber(value);
     if (!number)

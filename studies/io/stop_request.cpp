@@ -3,6 +3,8 @@
 #include <signal.h>
 
 #include <atomic>
+#include <mutex>
+#include <utility>
 
 namespace clutchopt {
 namespace {
@@ -41,8 +43,31 @@ std::string SignalName(int signal) {
   }
 }
 
+namespace {
+std::mutex context_mutex;
+StopContext* innermost_context = nullptr;  // guarded by context_mutex
+}  // namespace
+
+StopContext::StopContext(std::function<std::string()> what_is_kept) : what_is_kept_(std::move(what_is_kept)) {
+  const std::lock_guard<std::mutex> lock(context_mutex);
+  outer_ = innermost_context;
+  innermost_context = this;
+}
+
+StopContext::~StopContext() {
+  const std::lock_guard<std::mutex> lock(context_mutex);
+  if (innermost_context == this) innermost_context = outer_;
+}
+
 void ThrowIfStopRequested(const std::string& where) {
-  if (const int signal = StopSignal()) throw StopRequested(signal, "stopped by " + SignalName(signal) + " " + where);
+  const int signal = StopSignal();
+  if (signal == 0) return;
+  std::string kept;
+  {
+    const std::lock_guard<std::mutex> lock(context_mutex);
+    if (innermost_context && innermost_context->what_is_kept_) kept = "; " + innermost_context->what_is_kept_();
+  }
+  throw StopRequested(signal, "stopped by " + SignalName(signal) + " " + where + kept);
 }
 
 }  // namespace clutchopt

@@ -6,6 +6,7 @@
 // at once (the default action), for a run that does not reach a check point soon enough.
 #pragma once
 
+#include <functional>
 #include <stdexcept>
 #include <string>
 
@@ -33,7 +34,29 @@ class StopRequested : public std::runtime_error {
   int signal_;
 };
 
-/// Throws StopRequested ("stopped by SIGTERM " + `where`) when a signal asked to stop.
+/// Throws StopRequested ("stopped by SIGTERM " + `where`) when a signal asked to stop; while
+/// a StopContext is alive, its text follows ("; " + what the run keeps and how to go on).
+/// Every long loop outside the case engine calls it between its steps (the variants of a
+/// [[simulation]] or [[upshift]], the rounds of [[optimize]] and [[robust]], the rows of a
+/// surface, the fits of a [[fit]] section): a SIGTERM between 2000 variants of a long
+/// simulation was honoured only when the last had run.
 void ThrowIfStopRequested(const std::string& where);
+
+/// While alive, ThrowIfStopRequested ends its message with `what_is_kept()` (OutputDirectory
+/// holds one for its target: "nothing was replaced ...; run the command again" or "...
+/// continue with the same command and --resume"). The innermost one alive counts. Not
+/// copyable; made and ended on one thread.
+class StopContext {
+ public:
+  explicit StopContext(std::function<std::string()> what_is_kept);
+  ~StopContext();
+  StopContext(const StopContext&) = delete;
+  StopContext& operator=(const StopContext&) = delete;
+
+ private:
+  friend void ThrowIfStopRequested(const std::string& where);
+  std::function<std::string()> what_is_kept_;
+  StopContext* outer_ = nullptr;
+};
 
 }  // namespace clutchopt

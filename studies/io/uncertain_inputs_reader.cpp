@@ -149,6 +149,7 @@ UncertainInputs ReadUncertainInputs(const TomlContext& c) {
       throw InputError(c.Where(node) + c.Field("diaphragm_fit") + ": expected a path (string) or an array of paths to fit summary.json files");
     }
     for (const auto& [path, element] : paths) {
+      RefuseEmptyPath(path, c.Where(element) + c.Field("diaphragm_fit"));
       const std::string resolved = (folder / path).lexically_normal().string();
       RecordInputFile(resolved, c.Where(element) + c.Field("diaphragm_fit"));  // the output may not hold it
       FitUncertainty fit = ReadFitUncertainty(resolved, c.Where(element) + c.Field("diaphragm_fit"));

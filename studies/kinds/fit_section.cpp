@@ -251,6 +251,7 @@ void CheckFitSetting(const char* key, double value, const std::string& option) {
 FitSpec ReadFitSpec(const TomlContext& context) {
   FitSpec spec;
   ReadSettings(context, spec, kFitFields);
+  RefuseEmptyPath(spec.data_file, context.Where(context.table.get("data")) + context.Field("data"));
   const std::filesystem::path folder = std::filesystem::path(context.file).parent_path();
   spec.data_file = (folder / spec.data_file).lexically_normal().string();
   RecordInputFile(spec.data_file, context.Where(context.table.get("data")) + context.Field("data"));
