@@ -102,13 +102,52 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
                                     FormatNumber(axis->from) + ": " + error);
 }
 
-SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec) {
+std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorParams<double>& params, const SurfaceSpec& spec) {
+  const SurfaceAxis* sweeping = IsOperating(spec.x.variable) ? &spec.x : IsOperating(spec.y.variable) ? &spec.y : nullptr;
+  const std::string operating = sweeping ? sweeping->variable : spec.at_variable;
+  if (operating != "normal_force_N" && operating != "piston_force_N") return std::nullopt;
+  const OperatingVariable kind = ParseOperatingVariable(operating);
+  const std::string axis = sweeping == &spec.x ? "x" : sweeping == &spec.y ? "y" : "at";
+  // Only a parameter axis changes what the diaphragm reaches; the largest force asked for is
+  // the operating axis' `to` (or the fixed point's value) in every cell.
+  const double asked = sweeping ? std::max(sweeping->from, sweeping->to) : spec.at_value;
+  const SurfaceAxis* parameter_axes[] = {&spec.x, &spec.y};
+  const std::vector<double> xs = IsOperating(spec.x.variable) ? std::vector<double>{0.0} : spec.x.Values();
+  const std::vector<double> ys = IsOperating(spec.y.variable) ? std::vector<double>{0.0} : spec.y.Values();
+  for (double x : xs) {
+    for (double y : ys) {
+      ActuatorParams<double> p = params;
+      if (!IsOperating(spec.x.variable)) ApplyAxis(p, spec.x.variable, x);
+      if (!IsOperating(spec.y.variable)) ApplyAxis(p, spec.y.variable, y);
+      try {
+        Validate(p);
+      } catch (const std::invalid_argument&) {
+        continue;  // ComputeSurface names the invalid cell
+      }
+      const std::string error = OperatingReachError(p, kind, asked);
+      if (error.empty()) continue;
+      std::string cell;
+      for (const SurfaceAxis* other : parameter_axes)  // the cell, when an axis changes what the diaphragm reaches
+        if (!IsOperating(other->variable) && other->variable.starts_with("diaphragm."))
+          cell += (cell.empty() ? " (at " : ", ") + other->variable + " = " + FormatNumber(other == &spec.x ? x : y);
+      if (!cell.empty()) cell += ")";
+      return SurfaceReachProblem{axis, operating + " = " + FormatNumber(asked) + cell + ": " + error};
+    }
+  }
+  return std::nullopt;
+}
+
+SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec,
+                             const std::function<void(std::size_t rows_done)>& before_row) {
   CheckSurfaceSpec(spec);
+  if (const auto unreachable = FindUnreachableSurfacePoint(params, spec))
+    throw std::invalid_argument(unreachable->axis + ": " + unreachable->message);
   SurfaceResult result{spec, spec.x.Values(), spec.y.Values(), {}};
   result.values.resize(result.x.size() * result.y.size());
   std::string operating = spec.at_variable;
   double operating_value = spec.at_value;
   for (std::size_t i = 0; i < result.x.size(); ++i) {
+    if (before_row) before_row(i);
     for (std::size_t j = 0; j < result.y.size(); ++j) {
       ActuatorParams<double> p = params;
       for (const auto& [axis, value] : {std::pair{&spec.x, result.x[i]}, std::pair{&spec.y, result.y[j]}}) {

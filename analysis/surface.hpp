@@ -5,6 +5,9 @@
 // Computation only: no files here (studies/io/surface_output.hpp writes them).
 #pragma once
 
+#include <cstddef>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -61,8 +64,22 @@ bool IsSurfaceVariable(const std::string& name);
 /// Checks names and ranges; throws std::invalid_argument with the offending field.
 void CheckSurfaceSpec(const SurfaceSpec& spec);
 
+/// An operating point of the grid that the design cannot reach (OperatingReachError: a
+/// normal or piston force above what the diaphragm gives, for the parameters of that cell).
+struct SurfaceReachProblem {
+  std::string axis;     ///< "x", "y" (the axis that sweeps the force) or "at" (the fixed point)
+  std::string message;  ///< "normal_force_N = V: ... allowed [0, MAX] N", with the cell when an axis sweeps a parameter
+};
+
+/// Checks every cell's operating point before any is evaluated (cheap: no quasi-static
+/// evaluation); nullopt when the design reaches them all. Assumes CheckSurfaceSpec passed.
+std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorParams<double>& params, const SurfaceSpec& spec);
+
 /// Evaluates the surface. Throws std::invalid_argument when a grid point gives invalid
-/// parameters (e.g. l0 ≥ l2), naming the axis value.
-SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec);
+/// parameters (e.g. l0 ≥ l2) or cannot be reached (FindUnreachableSurfacePoint, checked
+/// first, "x: ..." / "y: ..." / "at: ..."), naming the axis value. `before_row`, when given,
+/// is called with the number of rows done before each row of x (a stop check: it may throw).
+SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec,
+                             const std::function<void(std::size_t rows_done)>& before_row = {});
 
 }  // namespace clutchopt

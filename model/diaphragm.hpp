@@ -10,6 +10,7 @@
 // stated shapes, 3000 N at a 36 rad motor angle and ~30 % torque saving at 3000 N.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -133,10 +134,28 @@ T NormalForce(const DiaphragmParams<T>& p, const T& piston_travel) {
   return p.normal_force_stiffness * (x * gate_combined + (exp(a3 * distance + log_gate) - gate_combined) / a3);
 }
 
+/// How far past the kiss point [m] the inverse of (16) searches: a normal force that (16)
+/// does not reach within it is out of reach (MaxReachableNormalForce).
+inline constexpr double kNormalForceSearchTravel_m = 10.0;
+
+/// The largest normal force Fn [N] the inverse of (16) reaches: Fn at kiss point +
+/// kNormalForceSearchTravel_m (Fn rises monotonically past the kiss point). A target above
+/// it is refused as input (it made PistonTravelForNormalForce throw mid-run).
+template <class T>
+double MaxReachableNormalForce(const DiaphragmParams<T>& p) {
+  DiaphragmParams<double> pd;
+  pd.normal_force_stiffness = ValueOf(p.normal_force_stiffness);
+  pd.kiss_point = ValueOf(p.kiss_point);
+  pd.normal_force_curvature = ValueOf(p.normal_force_curvature);
+  pd.gate_gain = ValueOf(p.gate_gain);
+  return NormalForce(pd, pd.kiss_point + kNormalForceSearchTravel_m);
+}
+
 /// Inverse of (16): the piston travel lp [m] at which Fn equals target [N]; the kiss
 /// point for a target ≤ 0. Fn rises monotonically past the kiss point, so bisection on
 /// the double values brackets the root; one Newton step in T then carries exact
 /// derivatives through (implicit function theorem: the residual is zero at the root).
+/// Throws std::domain_error above MaxReachableNormalForce.
 template <class T>
 T PistonTravelForNormalForce(const DiaphragmParams<T>& p, const T& target) {
   if (!(ValueOf(target) > 0.0)) return p.kiss_point;
@@ -149,15 +168,17 @@ T PistonTravelForNormalForce(const DiaphragmParams<T>& p, const T& target) {
   double low = pd.kiss_point;
   double step = 1e-3;
   double high = low + step;
+  const double limit = pd.kiss_point + kNormalForceSearchTravel_m;
   while (NormalForce(pd, high) < goal) {
-    low = high;
-    step *= 2.0;
-    high = low + step;
-    if (step > 10.0) {
-      char text[160];
-      std::snprintf(text, sizeof text, "the normal force %g N is not reached within 10 m of piston travel", goal);
+    if (high >= limit) {
+      char text[200];
+      std::snprintf(text, sizeof text, "the normal force %g N is not reached within %g m of piston travel past the kiss point "
+                    "(at most %g N)", goal, kNormalForceSearchTravel_m, NormalForce(pd, limit));
       throw std::domain_error(text);
     }
+    low = high;
+    step *= 2.0;
+    high = std::min(low + step, limit);
   }
   for (int iteration = 0; iteration < 200 && high - low > 1e-15 * (1.0 + high); ++iteration) {
     const double middle = 0.5 * (low + high);
@@ -177,6 +198,20 @@ T PistonTravelForNormalForce(const DiaphragmParams<T>& p, const T& target) {
   return travel - (NormalForce(p, travel) - target) / slope;
 }
 
+/// The largest piston force Fc (15) [N] the inverse of (15) reaches: the largest Fc at the
+/// points it scans in [0, valid_travel_max] (PistonTravelForPistonForce brackets a target
+/// exactly when one of them reaches it).
+inline constexpr int kPistonForceScanSteps = 2000;
+template <class T>
+double MaxReachablePistonForce(const DiaphragmParams<T>& p) {
+  DiaphragmParams<double> pd;
+  for (std::size_t k = 0; k <= kPistonForceMaxDegree; ++k) pd.piston_force_coefficients[k] = ValueOf(p.piston_force_coefficients[k]);
+  const double end = ValueOf(p.valid_travel_max);
+  double largest = PistonForce(pd, 0.0);
+  for (int step = 1; step <= kPistonForceScanSteps; ++step) largest = std::max(largest, PistonForce(pd, end * step / kPistonForceScanSteps));
+  return largest;
+}
+
 /// Inverse of (15): the smallest piston travel lp in [0, valid_travel_max] [m] at which
 /// Fc equals target [N]. Fc need not be monotone (a "downward" diaphragm has up to three
 /// travels for one force); the first crossing from the open position is the one an
@@ -189,7 +224,7 @@ T PistonTravelForPistonForce(const DiaphragmParams<T>& p, const T& target) {
   for (std::size_t k = 0; k <= kPistonForceMaxDegree; ++k) pd.piston_force_coefficients[k] = ValueOf(p.piston_force_coefficients[k]);
   const double goal = ValueOf(target);
   const double end = ValueOf(p.valid_travel_max);
-  constexpr int kScanSteps = 2000;
+  constexpr int kScanSteps = kPistonForceScanSteps;
   double low = 0.0;
   if (PistonForce(pd, low) - goal >= 0.0) return T(0.0);  // reached at the open position already
   double high = low;

@@ -148,6 +148,33 @@ inline std::string OperatingValueError(OperatingVariable variable, double value)
   return "";
 }
 
+/// Why the design `p` cannot stand at `variable` = `value` [SI], or "" when it can (checked
+/// after OperatingValueError; the message leaves the value to the caller, "VARIABLE = VALUE: "
+/// before it): a normal force above MaxReachableNormalForce (16) or a piston
+/// force above MaxReachablePistonForce (15). The message gives the value and the allowed
+/// range, so that a caller can refuse it as input, naming its option or key, before any work
+/// (the inverses threw in the middle of a surface or a study, exit 1, naming no input).
+inline std::string OperatingReachError(const ActuatorParams<double>& p, OperatingVariable variable, double value) {
+  char text[320];
+  if (variable == OperatingVariable::normal_force) {
+    const double largest = MaxReachableNormalForce(p.diaphragm);
+    if (!(value <= largest)) {
+      std::snprintf(text, sizeof text, "beyond what this diaphragm's normal force reaches; allowed [0, %.9g] N "
+                    "(Fn (16) at %g m of piston travel past the kiss point)", largest, kNormalForceSearchTravel_m);
+      return text;
+    }
+  } else if (variable == OperatingVariable::piston_force) {
+    const double largest = MaxReachablePistonForce(p.diaphragm);
+    if (!(value <= largest)) {
+      std::snprintf(text, sizeof text, "beyond what this diaphragm's piston force reaches; allowed [0, %.9g] N "
+                    "(the largest Fc (15) within diaphragm.valid_travel_max = %g mm)", largest,
+                    p.diaphragm.valid_travel_max * 1e3);
+      return text;
+    }
+  }
+  return "";
+}
+
 /// Where the lever stands, in every coordinate the quasi-static evaluation starts from.
 template <class T>
 struct LeverPosition {

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -153,8 +154,14 @@ void CheckSectionWorks(const StudyOptions& options, const std::vector<RunnerSect
     while (raised < work || raised <= options.max_work) raised *= 10.0;
     char suggestion[32];
     std::snprintf(suggestion, sizeof suggestion, "%.0e", raised);
-    throw InputError(where + FormatNumber(work) + " model evaluations (" + works[k].work.detail +
-                     "), above the limit of " + FormatNumber(options.max_work) +
+    // The limit exactly as given (FormatWorkCount showed --max-work 1.5 as "2"); the estimate
+    // rounded as everywhere else unless the rounding would hide that it is above the limit.
+    const std::string limit = std::strtod(FormatWorkCount(options.max_work).c_str(), nullptr) == options.max_work
+                                  ? FormatWorkCount(options.max_work)
+                                  : FormatNumber(options.max_work);
+    const std::string estimate = std::strtod(FormatWorkCount(work).c_str(), nullptr) > options.max_work ? FormatWorkCount(work)
+                                                                                                      : FormatNumber(work);
+    throw InputError(where + estimate + " model evaluations (" + works[k].work.detail + "), above the limit of " + limit +
                      " a section may ask for (docs/reliability.md#bounded-work); nothing was run: reduce the section, or "
                      "raise the limit explicitly, e.g. --max-work " + suggestion);
   }
@@ -243,7 +250,6 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
   if (!run) return {};
   // Bounded: `--jobs 100000` on 60 000 cases aborted (a thread failed to start) after two
   // minutes and 2.3 GB.
-  constexpr int kMaxJobs = 1024;
   if (options.jobs < 0 || options.jobs > kMaxJobs)
     throw InputError("--jobs: " + std::to_string(options.jobs) + (options.jobs < 0 ? " is negative" : " threads is too many") +
                      "; allowed: 1 to " + std::to_string(kMaxJobs) + ", 0 for all cores");

@@ -47,6 +47,10 @@ struct SectionSetting {
   std::string toml_value;  ///< e.g. "4" or "[\"ipopt\"]"
 };
 
+/// The most evaluation threads `--jobs` may ask for (`--jobs 100000` on 60 000 cases aborted
+/// after two minutes and 2.3 GB, a thread failing to start).
+inline constexpr int kMaxJobs = 1024;
+
 struct StudyOptions {
   std::string study_file;
   std::string out;                       ///< empty: results/<name>

@@ -8,6 +8,7 @@
 #include "studies/io/surface_output.hpp"
 #include "studies/kinds/surface_section.hpp"
 #include "studies/io/decimal_number.hpp"
+#include "studies/io/stop_request.hpp"
 #include "studies/io/text.hpp"
 
 namespace clutchopt {
@@ -45,10 +46,19 @@ void RegisterSurfaceCommand(CLI::App& app) {
     } catch (const std::invalid_argument& error) {
       throw InputError(std::string("surface: ") + error.what());
     }
+    // A force the design cannot reach is bad input, named by its option, before any folder exists.
+    if (const auto unreachable = FindUnreachableSurfacePoint(resolved.params, spec)) {
+      const std::string option = unreachable->axis == "x" ? "--x " + o->x : unreachable->axis == "y" ? "--y " + o->y : "--at " + o->at;
+      throw InputError(option + ": " + unreachable->message);
+    }
     OutputDirectory out(o->out, "clutchopt surface", o->parameters.Inputs());  // refused before the work
     SurfaceResult surface;
     try {
-      surface = ComputeSurface(resolved.params, spec);
+      surface = ComputeSurface(resolved.params, spec, [&](std::size_t rows_done) {
+        if (StopSignal() != 0)
+          ThrowIfStopRequested("in the surface after " + std::to_string(rows_done) + " of " + std::to_string(spec.x.points) +
+                               " rows");
+      });
     } catch (const std::invalid_argument& error) {
       throw InputError(std::string("surface: ") + error.what());
     }

@@ -10,6 +10,7 @@
 // including ones added later, without a check at each add_option.
 #pragma once
 
+#include <cstdlib>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -27,8 +28,29 @@ inline std::string CheckDecimalInteger(std::string& text) {
   if (!all_digits) return "'" + text + "' is not a decimal integer; allowed: digits with an optional sign, e.g. 2";
   const std::size_t first_significant = text.find_first_not_of('0', digits_from);
   const std::string sign = (digits_from == 1 && text[0] == '-') ? "-" : "";
-  text = first_significant == std::string::npos ? std::string("0") : sign + text.substr(first_significant);
+  const std::string normal = first_significant == std::string::npos ? std::string("0") : sign + text.substr(first_significant);
+  // Beyond what an int option holds: CLI11's own "Could not convert: --jobs = 999..." otherwise.
+  const std::string digits = normal.substr(sign.size());
+  const std::string limit = sign.empty() ? "2147483647" : "2147483648";
+  if (digits.size() > limit.size() || (digits.size() == limit.size() && digits > limit))
+    return "'" + text + "' is out of range; expected an integer from -2147483648 to 2147483647";
+  text = normal;
   return "";
+}
+
+/// A check after the decimal one: an integer option's own range, "'TEXT' is out of range;
+/// expected an integer from `lowest` to `highest`" + `note` (e.g. ", 0 for all cores").
+inline CLI::Validator IntegerRange(long long lowest, long long highest, const std::string& note = "") {
+  return CLI::Validator(
+      [lowest, highest, note](std::string& text) {
+        // Before or after the decimal check: text that is not an integer reads as 0 or as far as
+        // its digits go and is refused by that check; one beyond long long saturates, out of range.
+        const long long value = std::strtoll(text.c_str(), nullptr, 10);
+        if (value >= lowest && value <= highest) return std::string();
+        return "'" + text + "' is out of range; expected an integer from " + std::to_string(lowest) + " to " +
+               std::to_string(highest) + note;
+      },
+      "", "INTEGER_RANGE");
 }
 
 /// CheckDecimalInteger without a minus sign: strtoull reads "-5" as 2^64 − 5.

@@ -21,6 +21,7 @@
 #include "studies/io/stop_request.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
+#include "studies/study_runner.hpp"
 
 namespace {
 
@@ -65,6 +66,12 @@ int main(int argc, char** argv) {
   clutchopt::RegisterPageCommand(app);
   clutchopt::RegisterSectionKeysCommand(app);
   clutchopt::RequireDecimalNumbers(app);  // after every option exists: no hex or octal anywhere
+  // --jobs' range on the command line, in the one-line style of the other numeric options
+  // (the study runner checks it again for callers of the library); put in front of the decimal
+  // check (a transform goes first), so that `--jobs 99999999999999999999` is named with this
+  // range, not int's.
+  if (CLI::Option* jobs = app.get_subcommand("run")->get_option_no_throw("--jobs"))
+    jobs->transform(clutchopt::IntegerRange(0, clutchopt::kMaxJobs, " (0: all cores)"));
   // Exit codes: 0 success (and --help, --version), 2 bad input (the command line, a file,
   // a value), 3 an infeasible optimum (clutchopt optimize), 1 any other failure.
   // Every file the command reads, directly or named in another file, is recorded so that no

@@ -156,19 +156,44 @@ std::optional<Undeletable> FirstUndeletable(const fs::path& folder) {
 }
 
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
-// and that carry the marker. Anything else is left alone. One that cannot be deleted is
-// left whole (not half-deleted, which could remove its marker first) and reported.
+// and that carry the marker. Anything else is left alone, and said so on stderr (never a
+// silent exit 0 beside debris): one that cannot be deleted is left whole (not half-deleted,
+// which could remove its marker first), one whose marker is missing or cannot be read (a
+// run killed before it wrote the marker, a folder of another user this one may not read) and
+// one whose process id is in use again are named with what to do.
 void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   std::error_code error;
   for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
     const pid_t pid = StagingPid(it->path().filename().string(), name);
-    if (pid <= 0 || pid == ::getpid() || ProcessAlive(pid)) continue;
-    if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) continue;
+    if (pid <= 0 || pid == ::getpid()) continue;
+    const std::string named = EscapedForMessage(Quoted(it->path()));
+    if (ProcessAlive(pid)) {
+      std::fprintf(stderr, "clutchopt: warning: %s was left by process %d, which is running now (this run holds the "
+                           "folder's lock, so it is not a clutchopt run on it); left as it is: remove it yourself once "
+                           "that process is not clutchopt\n",
+                   named.c_str(), static_cast<int>(pid));
+      continue;
+    }
+    if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) {
+      std::error_code ignored;
+      // Empty: killed before its marker was written; nothing to lose (fs::remove keeps a folder with entries).
+      if (it->symlink_status().type() == fs::file_type::directory && fs::is_empty(it->path(), ignored) && !ignored &&
+          fs::remove(it->path(), ignored))
+        continue;
+      const char* why = it->symlink_status().type() != fs::file_type::directory ? "it is not a folder"
+                        : ::access(it->path().c_str(), R_OK | X_OK) != 0
+                            ? "this user may not read it, so clutchopt cannot see its marker (Permission denied)"
+                            : "it does not carry clutchopt's marker .clutchopt-output";
+      std::fprintf(stderr, "clutchopt: warning: %s, left by an ended run (process %d), is not removed: %s; remove it "
+                           "yourself if it holds nothing you need\n",
+                   named.c_str(), static_cast<int>(pid), why);
+      continue;
+    }
     std::error_code failed;
     if (const auto stuck = FirstUndeletable(it->path())) {
       std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (process %d): %s is not writable by "
                            "this user (%s); remove it yourself\n",
-                   EscapedForMessage(Quoted(it->path())).c_str(), static_cast<int>(pid),
+                   named.c_str(), static_cast<int>(pid),
                    EscapedForMessage(Quoted(stuck->folder)).c_str(), stuck->reason.c_str());
       continue;
     }

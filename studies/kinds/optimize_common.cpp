@@ -12,6 +12,8 @@
 #include "studies/io/json.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/stop_request.hpp"
+#include "model/quasi_static.hpp"
 #include "simulate/closed_loop_integration.hpp"
 #include "simulate/work_estimate.hpp"
 #include "studies/io/text.hpp"
@@ -247,10 +249,25 @@ void WriteConvergence(const OutputDirectory& out, const std::string& prefix, con
 
 }
 
+void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParams<double>& start, const OptimizeSectionSpec& spec) {
+  if (spec.problem != "sizing") return;
+  ActuatorParams<double> p = start;
+  if (spec.diaphragm) p.diaphragm = NamedDiaphragm<double>(*spec.diaphragm);
+  const double target = spec.design.target_normal_force;
+  if (const std::string error = OperatingReachError(p, OperatingVariable::normal_force, target); !error.empty())
+    throw InputError(context.Where(context.table.get("target_normal_force_N")) + context.Field("target_normal_force_N") + ": " +
+                     FormatNumber(target) + " N at the start design: " + error);
+}
+
 std::vector<OptimizationResult> RunSolvers(const Problem& problem, const OptimizeSectionSpec& spec,
                                            const std::vector<double>& start) {
   std::vector<OptimizationResult> results;
   for (const auto& solver : spec.solvers) {
+    // Between solvers, and so between the rounds of a [[robust]] calibration (each round runs
+    // the solvers): a stop waited for every solver of every round.
+    if (StopSignal() != 0)
+      ThrowIfStopRequested("in section '" + spec.name + "' before solver " + solver + " (" + std::to_string(results.size()) +
+                           " of " + std::to_string(spec.solvers.size()) + " solvers done)");
     SolverOptions options = spec.options;
     options.algorithm = solver;
     options.start = start;

@@ -76,6 +76,11 @@ std::vector<optimize::DesignVariableSpec> ReadDesignVariables(const TomlContext&
 std::vector<optimize::QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(const TomlContext& context);
 
 /// Runs every solver of the section from `start`, in order.
+/// Refuses (InputError at FILE:LINE of `context`'s target_normal_force_N) a sizing problem whose
+/// target normal force the start design's diaphragm cannot reach (OperatingReachError): the
+/// inverse of (16) threw while the results were written, after the solvers had run.
+void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParams<double>& start, const OptimizeSectionSpec& spec);
+
 std::vector<optimize::OptimizationResult> RunSolvers(const optimize::Problem& problem, const OptimizeSectionSpec& spec,
                                                      const std::vector<double>& start);
 

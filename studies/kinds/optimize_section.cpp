@@ -281,7 +281,9 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
 
 namespace {
 
-void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters&) { ReadOptimizeSpec(section); }
+void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters& params) {
+  CheckTargetNormalForceReach(section, params.params, ReadOptimizeSpec(section));
+}
 
 }  // namespace
 

@@ -23,6 +23,8 @@ Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable,
   }
   if (const std::string error = OperatingValueError(kind, value); !error.empty())
     throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error);
+  if (const std::string error = OperatingReachError(params, kind, value); !error.empty())
+    throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error);
   QuasiStaticPoint<double> q;
   try {
     q = EvaluateQuasiStaticAt(params, kind, value);

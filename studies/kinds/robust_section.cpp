@@ -286,7 +286,11 @@ RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<doub
   return o;
 }
 
-void CheckRobustSection(const TomlContext& section, const ResolvedParameters&) { ReadRobustSpec(section); }
+void CheckRobustSection(const TomlContext& section, const ResolvedParameters& params) {
+  const RobustSectionSpec spec = ReadRobustSpec(section);
+  if (const toml::table* sizing = section.Table("sizing"))
+    CheckTargetNormalForceReach(TomlContext{*sizing, section.file, section.Field("sizing")}, params.params, spec.sizing);
+}
 
 namespace {
 

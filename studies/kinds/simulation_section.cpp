@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "model/existing_actuator.hpp"
+#include "model/quasi_static.hpp"
 #include "simulate/closed_loop.hpp"
 #include "simulate/existing_system.hpp"
 #include "simulate/fixed_step.hpp"
@@ -16,6 +17,7 @@
 #include "studies/io/key_table.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/stop_request.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
 
@@ -320,6 +322,10 @@ SimulationSpec BuiltinScenario(const std::string& name) {
 std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const ResolvedParameters& params) {
   std::vector<VariantRun> runs;
   for (const auto& variant : spec.variants) {
+    // Between variants: 2000 long variants ran to the end after a SIGTERM (issue 25, item 5).
+    if (StopSignal() != 0)
+      ThrowIfStopRequested("in simulation '" + spec.name + "' before variant '" + variant.label + "' (" +
+                           std::to_string(runs.size()) + " of " + std::to_string(spec.variants.size()) + " done)");
     ActuatorParams<double> p = params.params;
     std::string diaphragm_name = params.diaphragm;
     if (variant.diaphragm) p.diaphragm = NamedDiaphragm<double>(*variant.diaphragm), diaphragm_name = *variant.diaphragm;
@@ -550,7 +556,29 @@ Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params,
 
 namespace {
 
-void CheckSimulationSection(const TomlContext& section, const ResolvedParameters&) { ReadSimulationSpec(section); }
+// A normal-force set point the diaphragm of a variant cannot reach (OperatingReachError) is
+// refused at its steps[k].value, before the study runs: it threw in the middle of the run.
+void CheckSimulationReach(const TomlContext& section, const ResolvedParameters& params, const SimulationSpec& spec) {
+  if (spec.scenario.setpoint_kind != SetpointKind::normal_force) return;
+  const toml::array* steps = section.table.get("steps") ? section.table.get("steps")->as_array() : nullptr;
+  for (std::size_t e = 0; e < spec.scenario.setpoints.size(); ++e) {
+    for (const auto& variant : spec.variants) {
+      ActuatorParams<double> p = params.params;
+      if (variant.diaphragm) p.diaphragm = NamedDiaphragm<double>(*variant.diaphragm);
+      const double value = spec.scenario.setpoints[e].value;
+      const std::string error = OperatingReachError(p, OperatingVariable::normal_force, value);
+      if (error.empty()) continue;
+      const toml::table* step = steps && e < steps->size() ? steps->get(e)->as_table() : nullptr;
+      throw InputError(section.Where(step && step->get("value") ? step->get("value") : nullptr) + section.Field("steps") + "[" +
+                       std::to_string(e + 1) + "].value: normal_force_N = " + FormatNumber(value) + " (variant '" +
+                       variant.label + "'): " + error);
+    }
+  }
+}
+
+void CheckSimulationSection(const TomlContext& section, const ResolvedParameters& params) {
+  CheckSimulationReach(section, params, ReadSimulationSpec(section));
+}
 
 Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                           const std::string& folder) {

@@ -9,6 +9,7 @@
 #include "studies/io/decimal_number.hpp"
 #include "studies/io/json.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/stop_request.hpp"
 #include "studies/io/text.hpp"
 
 namespace clutchopt {
@@ -133,7 +134,22 @@ SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text
 
 namespace {
 
-void CheckSurfaceSection(const TomlContext& section, const ResolvedParameters&) { ReadSurfaceSpec(section); }
+// A force the design cannot reach (FindUnreachableSurfacePoint) refused at FILE:LINE of the
+// axis or `at` key that asks for it, before the study runs.
+void CheckSurfaceReach(const TomlContext& section, const ResolvedParameters& params, const SurfaceSpec& spec) {
+  const auto unreachable = FindUnreachableSurfacePoint(params.params, spec);
+  if (!unreachable) return;
+  const toml::node* node = section.table.get(unreachable->axis);
+  if (const toml::table* axis = node ? node->as_table() : nullptr; axis && unreachable->axis != "at")
+    if (const toml::node* to = axis->get("to")) {
+      throw InputError(section.Where(to) + section.Field(unreachable->axis) + ".to: " + unreachable->message);
+    }
+  throw InputError(section.Where(node) + section.Field(unreachable->axis) + ": " + unreachable->message);
+}
+
+void CheckSurfaceSection(const TomlContext& section, const ResolvedParameters& params) {
+  CheckSurfaceReach(section, params, ReadSurfaceSpec(section));
+}
 
 std::vector<KeyRow> SurfaceKeyRows() {
   std::vector<KeyRow> rows = KeyRows<SurfaceSpec>(kSurfaceFields);
@@ -145,9 +161,14 @@ std::vector<KeyRow> SurfaceKeyRows() {
 Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& params,
                                  const OutputDirectory& out, const std::string& folder) {
   const SurfaceSpec spec = ReadSurfaceSpec(section);
+  CheckSurfaceReach(section, params, spec);
   SurfaceResult surface;
   try {
-    surface = ComputeSurface(params.params, spec);
+    surface = ComputeSurface(params.params, spec, [&](std::size_t rows_done) {
+      if (StopSignal() != 0)
+        ThrowIfStopRequested("in surface '" + spec.name + "' after " + std::to_string(rows_done) + " of " +
+                             std::to_string(spec.x.points) + " rows");
+    });
   } catch (const std::invalid_argument& error) {
     throw InputError(section.Where(nullptr) + section.path + ": " + error.what());
   }

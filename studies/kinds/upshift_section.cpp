@@ -16,6 +16,7 @@
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/section_fields.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/stop_request.hpp"
 #include "studies/io/decimal_number.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
@@ -277,6 +278,7 @@ UpshiftRun ComputeUpshift(const UpshiftSpec& spec, const ResolvedParameters& par
   p.actuator = params.params;
   const auto start = std::chrono::steady_clock::now();
   UpshiftResult<double> result;
+  if (StopSignal() != 0) ThrowIfStopRequested("in upshift '" + spec.name + "' before its simulation");
   try {
     result = SimulateUpshift(p, spec.settings);
   } catch (const std::exception& error) {
