@@ -26,6 +26,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -155,19 +156,27 @@ inline std::string OperatingValueError(OperatingVariable variable, double value)
 /// range, so that a caller can refuse it as input, naming its option or key, before any work
 /// (the inverses threw in the middle of a surface or a study, exit 1, naming no input).
 inline std::string OperatingReachError(const ActuatorParams<double>& p, OperatingVariable variable, double value) {
+  // The largest value as text that is not above it (9 digits, more when 9 round up): every
+  // value up to the one stated is accepted.
+  const auto at_most = [](double largest) {
+    char digits[40];
+    std::snprintf(digits, sizeof digits, "%.9g", largest);
+    if (std::strtod(digits, nullptr) > largest) std::snprintf(digits, sizeof digits, "%.17g", largest);
+    return std::string(digits);
+  };
   char text[320];
   if (variable == OperatingVariable::normal_force) {
     const double largest = MaxReachableNormalForce(p.diaphragm);
     if (!(value <= largest)) {
-      std::snprintf(text, sizeof text, "beyond what this diaphragm's normal force reaches; allowed [0, %.9g] N "
-                    "(Fn (16) at %g m of piston travel past the kiss point)", largest, kNormalForceSearchTravel_m);
+      std::snprintf(text, sizeof text, "beyond what this diaphragm's normal force reaches; allowed [0, %s] N "
+                    "(Fn (16) at %g m of piston travel past the kiss point)", at_most(largest).c_str(), kNormalForceSearchTravel_m);
       return text;
     }
   } else if (variable == OperatingVariable::piston_force) {
     const double largest = MaxReachablePistonForce(p.diaphragm);
     if (!(value <= largest)) {
-      std::snprintf(text, sizeof text, "beyond what this diaphragm's piston force reaches; allowed [0, %.9g] N "
-                    "(the largest Fc (15) within diaphragm.valid_travel_max = %g mm)", largest,
+      std::snprintf(text, sizeof text, "beyond what this diaphragm's piston force reaches; allowed [0, %s] N "
+                    "(the largest Fc (15) within diaphragm.valid_travel_max = %g mm)", at_most(largest).c_str(),
                     p.diaphragm.valid_travel_max * 1e3);
       return text;
     }

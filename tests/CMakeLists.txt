@@ -166,6 +166,7 @@ clutchopt_add_study_test_executable(studies_tests
     studies/garbage_input_test.cpp
     studies/indirect_inputs_test.cpp
     studies/plot_failures_test.cpp
+    studies/refusals_leave_no_folders_test.cpp
     studies/reliability_test.cpp
     studies/resume_refusals_test.cpp
     studies/section_key_docs_test.cpp

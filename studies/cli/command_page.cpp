@@ -5,6 +5,7 @@
 // (studies/io/results_index.hpp). Exit codes: 0 done; 2 a folder that is not a study output
 // of clutchopt (nothing written for it or after it).
 #include <cstdio>
+#include <filesystem>
 
 #include "studies/cli/commands.hpp"
 #include "studies/io/report_page.hpp"
@@ -25,6 +26,9 @@ void RegisterPageCommand(CLI::App& app) {
     if (index->empty() && command->count("--index") > 0) RefuseEmptyPath(*index, "page --index");
     if (folders->empty() && index->empty()) throw CLI::ValidationError("page", "name at least one study output folder or --index FOLDER");
     for (const std::string& folder : *folders) {
+      // Before the lock, whose file lies beside the folder: a missing folder is named as such.
+      if (!std::filesystem::is_directory(folder))
+        throw InputError(folder + ": no such folder; allowed: a study output folder of clutchopt");
       const OutputLock lock(folder, "clutchopt page");
       WriteReportPage(folder);
       std::fprintf(stderr, "clutchopt: wrote %s/index.html\n", folder.c_str());

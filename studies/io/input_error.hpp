@@ -26,6 +26,24 @@ inline void RefuseEmptyPath(const std::string& path, const std::string& field) {
   if (path.empty()) throw InputError(field + ": an empty path; allowed: a file or folder name");
 }
 
+/// "the `last` is not valid UTF-8 (byte N)" when the last component of `path` is not, "the
+/// folder name 'COMPONENT' is not valid UTF-8 (byte N of it)" for the first parent folder that
+/// is not (a parent folder's name was blamed on the file); "" when every component is.
+inline std::string InvalidUtf8Component(const std::string& path, const std::string& last = "file name") {
+  std::size_t begin = 0;
+  while (begin <= path.size()) {
+    const std::size_t end = std::min(path.find('/', begin), path.size());
+    const std::string component = path.substr(begin, end - begin);
+    if (const std::size_t at = FirstInvalidUtf8(component); at != std::string::npos) {
+      if (end == path.size()) return "the " + last + " is not valid UTF-8 (byte " + std::to_string(at + 1) + ")";
+      return "the folder name '" + EscapedForMessage(component) + "' is not valid UTF-8 (byte " + std::to_string(at + 1) +
+             " of it)";
+    }
+    begin = end + 1;
+  }
+  return "";
+}
+
 /// "file:line: " or "file: " when the line is unknown (0).
 inline std::string Location(const std::string& file, long line) {
   if (line > 0) return file + ":" + std::to_string(line) + ": ";

@@ -284,9 +284,9 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   if (target_.empty() || name.empty() || name == "." || name == "..")
     throw InputError("output folder " + Quoted(target_) + ": not a folder name clutchopt can replace; "
                      "allowed: a path ending in a plain folder name, e.g. results/my_run");
-  if (const std::size_t at = FirstInvalidUtf8(target_.string()); at != std::string::npos)
-    throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name is not valid UTF-8 (byte " +
-                     std::to_string(at + 1) + "); summary.json records it as UTF-8 text: choose another name");
+  if (const std::string component = InvalidUtf8Component(target_.string(), "name"); !component.empty())
+    throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': " + component +
+                     "; summary.json records it as UTF-8 text: choose another name");
   for (std::size_t k = 0; k < target_.string().size(); ++k)
     if (const unsigned char c = static_cast<unsigned char>(target_.string()[k]); c < 0x20 || c == 0x7F)
       throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name holds a control character (byte " +

@@ -41,9 +41,9 @@ void Flatten(const toml::table& table, const std::string& prefix, const std::str
 void CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
   namespace fs = std::filesystem;
   RefuseEmptyPath(path, "input file");  // the callers name the field first; this is the last guard
-  if (const std::size_t at = FirstInvalidUtf8(path); at != std::string::npos)
-    throw InputError("'" + EscapedForMessage(path) + "': the file name is not valid UTF-8 (byte " + std::to_string(at + 1) +
-                     "); summary.json records every input's name as UTF-8 text: rename the file");
+  if (const std::string component = InvalidUtf8Component(path); !component.empty())
+    throw InputError("'" + EscapedForMessage(path) + "': " + component + "; summary.json records every input's name as UTF-8 "
+                     "text: rename " + (component.starts_with("the file") ? "the file" : "that folder"));
   RecordInputFile(path);  // an output folder holding it is refused (studies/io/input_files.hpp)
   std::error_code error;
   const fs::file_status status = fs::status(path, error);

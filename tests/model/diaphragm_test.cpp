@@ -3,6 +3,10 @@
 
 #include <ceres/jet.h>
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
 #include "model/quasi_static.hpp"
 
 namespace model_diaphragm_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -40,6 +44,31 @@ TEST_CASE("PistonTravelForNormalForce inverts (16) - also for Jets", "[diaphragm
   const double lp = travel.a;
   const double slope = (NormalForce(d, lp + 1e-9) - NormalForce(d, lp - 1e-9)) / 2e-9;
   CHECK(travel.v[0] == Approx(1.0 / slope).epsilon(1e-6));
+}
+
+TEST_CASE("the reach of the inverses: the largest Fn and Fc a design gives, and refusals above it", "[diaphragm]") {
+  ActuatorParams<double> p;
+  const auto& d = p.diaphragm;
+  // (16) at x = 10 m past the kiss point, where the gate is 1: a1 (x - (1 - e^(-a3 x)) / a3).
+  const double x = kNormalForceSearchTravel_m;
+  const double largest = d.normal_force_stiffness * (x - (1.0 - std::exp(-d.normal_force_curvature * x)) / d.normal_force_curvature);
+  CHECK(MaxReachableNormalForce(d) == Approx(largest).epsilon(1e-12));
+  CHECK(NormalForce(d, PistonTravelForNormalForce(d, 0.999 * largest)) == Approx(0.999 * largest).epsilon(1e-12));
+  CHECK_THROWS_AS(PistonTravelForNormalForce(d, 1.001 * largest), std::domain_error);
+  CHECK(OperatingReachError(p, OperatingVariable::normal_force, MaxReachableNormalForce(d)).empty());
+  CHECK(OperatingReachError(p, OperatingVariable::normal_force, 1.001 * largest).starts_with("beyond what this diaphragm's normal force reaches"));
+  // Fc: the largest value of a scan 10 times finer than the inverse's bounds it from below and
+  // lies close to it (Fc is smooth); every force up to the stated largest is inverted.
+  double finer = 0.0;
+  for (int k = 0; k <= 20000; ++k) finer = std::max(finer, PistonForce(d, d.valid_travel_max * k / 20000.0));
+  const double piston_largest = MaxReachablePistonForce(d);
+  CHECK(piston_largest <= finer);
+  CHECK(piston_largest == Approx(finer).epsilon(1e-5));
+  CHECK(PistonForce(d, PistonTravelForPistonForce(d, piston_largest)) == Approx(piston_largest).epsilon(1e-9));
+  CHECK_THROWS_AS(PistonTravelForPistonForce(d, std::nextafter(piston_largest, 2 * piston_largest) * 1.0001), std::domain_error);
+  CHECK(OperatingReachError(p, OperatingVariable::piston_force, piston_largest).empty());
+  CHECK(!OperatingReachError(p, OperatingVariable::piston_force, 1.0001 * piston_largest).empty());
+  CHECK(OperatingReachError(p, OperatingVariable::motor_angle, 1e9).empty());  // angles and travels: any finite value
 }
 
 TEST_CASE("upward diaphragm rises - downward falls between 1.6 and 5.5 mm and rises after", "[diaphragm]") {

@@ -112,6 +112,60 @@ TEST_CASE("a stale .old folder that cannot be deleted is reported on every run, 
   }
 }
 
+TEST_CASE("stale staging folders that are not removed are named on stderr, never left silently", "[reliability][debris]") {
+  // A non-root user over root's leftovers: a `.partial` folder it may not read (root's umask
+  // 077: its marker cannot be seen), a `.old` folder without the marker (a run killed before it
+  // wrote it) and a `.partial` one it may not delete; all were left without a word, exit 0.
+  CliScratch s("debris");
+  pid_t dead = 4194000;
+  std::vector<pid_t> pids;
+  while (pids.size() < 4) {
+    if (::kill(dead, 0) != 0 && errno == ESRCH) pids.push_back(dead);
+    --dead;
+  }
+  const std::string unreadable = ".maps.partial-" + std::to_string(pids[0]);
+  const std::string unmarked = ".maps.old-" + std::to_string(pids[1]);
+  const std::string undeletable = ".maps.partial-" + std::to_string(pids[2]);
+  const std::string empty = ".maps.partial-" + std::to_string(pids[3]);
+  WriteTextFile(s.work / unreadable / ".clutchopt-output", "{}\n");
+  WriteTextFile(s.work / unmarked / "surface.csv", "x\n");
+  WriteTextFile(s.work / undeletable / ".clutchopt-output", "{}\n");
+  WriteTextFile(s.work / undeletable / "surface.csv", "x\n");
+  fs::create_directory(s.work / empty);  // killed before its marker: nothing in it, removed
+  const Undeletable stuck(s, s.work / undeletable);
+  if (::geteuid() == 0) {
+    for (const std::string& folder : {unreadable, unmarked, empty}) {  // root's, as `undeletable`
+      for (const auto& entry : fs::recursive_directory_iterator(s.work / folder)) REQUIRE(::lchown(entry.path().c_str(), 0, 0) == 0);
+      REQUIRE(::chown((s.work / folder).c_str(), 0, 0) == 0);
+    }
+    fs::permissions(s.work / empty, fs::perms::all);  // an empty folder anyone may remove from its parent
+  }
+  fs::permissions(s.work / unreadable, fs::perms::owner_all, fs::perm_options::replace);  // 700: not readable by nobody
+  const CliRun run = stuck.CliUnprivileged(kSurface + " --out maps");
+  fs::permissions(s.work / unreadable, fs::perms::owner_all | fs::perms::group_read | fs::perms::others_read |
+                                           fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::replace);
+  CHECK(run.exit_code == 0);
+  if (::geteuid() == 0) {  // as another user the folders are this user's: only `undeletable` is stuck
+    CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: './" + unreadable + "', left by an ended run (process " +
+                                        std::to_string(pids[0]) + "), is not removed: this user may not read it, so "
+                                        "clutchopt cannot see its marker (Permission denied); remove it yourself if it "
+                                        "holds nothing you need\n"));
+  }
+  CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: './" + unmarked + "', left by an ended run (process " +
+                                      std::to_string(pids[1]) + "), is not removed: it does not carry clutchopt's marker "
+                                      ".clutchopt-output; remove it yourself if it holds nothing you need\n"));
+  CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: cannot remove './" + undeletable + "', left by an ended run "
+                                      "(process " + std::to_string(pids[2]) + "): './" + undeletable + "' is not writable "
+                                      "by this user (Permission denied); remove it yourself\n"));
+  CHECK_THAT(run.err, Catch::EndsWith("clutchopt: wrote maps/{surface.csv,summary.json,surface.gp,surface.png,surface.svg}\n"));
+  // Named, left whole; the empty one is gone.
+  CHECK(fs::is_regular_file(s.work / unmarked / "surface.csv"));
+  CHECK(fs::is_regular_file(s.work / undeletable / "surface.csv"));
+  CHECK(fs::is_directory(s.work / unreadable) == (::geteuid() == 0));  // another user's own one is removed
+  CHECK(!fs::exists(s.work / empty));
+  CHECK(fs::is_regular_file(s.work / "maps/surface.csv"));
+}
+
 TEST_CASE("issue 25: control characters and NUL in messages are shown escaped, whole", "[reliability][messages]") {
   CliScratch s("messages");
   // A NUL and an ESC sequence in a study's string: the message goes on after the NUL, the

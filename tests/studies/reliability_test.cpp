@@ -513,7 +513,8 @@ TEST_CASE("more than 1024 --jobs are refused before any work", "[reliability][cr
   const auto before = s.Snapshot();
   const Run run = s.Cli("run study.toml --jobs 100000 --out out");
   CHECK(run.exit_code == 2);
-  CHECK(run.err == "clutchopt: error: --jobs: 100000 threads is too many; allowed: 1 to 1024, 0 for all cores\n");
+  CHECK(run.err == "clutchopt: error: --jobs: '100000' is out of range; expected an integer from 0 to 1024 (0: all cores) "
+                   "(see clutchopt --help)\n");
   CHECK(s.Snapshot() == before);
   CHECK(s.Cli("run study.toml --jobs 1024 --out out").exit_code == 0);
 }

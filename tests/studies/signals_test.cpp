@@ -10,6 +10,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -113,6 +114,59 @@ TEST_CASE("Ctrl-C while plotting is a stop, not a gnuplot failure", "[reliabilit
   CHECK(run.err == "clutchopt: stopped by SIGINT while plotting into 'maps'; nothing was replaced and the partial results were "
                    "removed; run the command again\n");
   CHECK(s.Snapshot() == before);
+}
+
+namespace {
+
+// A [[simulation]] of `variants` 2 s RK4 variants (each about 20 000 steps): long enough that
+// a stop comes while it runs, whatever the load.
+std::string ManyVariantStudy(int variants) {
+  std::string list;
+  for (int k = 0; k < variants; ++k) list += std::string(k ? ", " : "") + "{ label = \"v" + std::to_string(k) + "\" }";
+  return "name = \"sims\"\n[[simulation]]\nname = \"long\"\nduration_s = 2.0\nintegrator = \"rk4\"\nstep_s = 1e-4\n"
+         "steps = [ { time_s = 1.0, value = 36.0 } ]\nvariants = [ " + list + " ]\n";
+}
+
+// Waits until `file` holds `text` or `pid` has ended; true when the text came.
+bool WaitForText(const fs::path& file, const std::string& text, pid_t pid) {
+  for (;;) {
+    if (SlurpFile(file).find(text) != std::string::npos) return true;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    ::usleep(20000);
+  }
+}
+
+}  // namespace
+
+TEST_CASE("SIGTERM between the variants of a long simulation stops it cleanly", "[reliability][signals]") {
+  CliScratch s("signals");
+  // Earlier results in the same folder, from the same study with two variants.
+  WriteTextFile(s.work / "study.toml", ManyVariantStudy(2));
+  REQUIRE(s.Cli("run study.toml").exit_code == 0);
+  const auto before = s.Snapshot();
+  WriteTextFile(s.work / "study.toml", ManyVariantStudy(2000));
+  const auto with_long_study = s.Snapshot();
+  const pid_t run = s.Start("run study.toml --max-work 1e12", "long");
+  // The section has started (its line is printed before the first variant), then a short while.
+  REQUIRE(WaitForText(s.root / "long.err", "[1/1] simulation long ...", run));
+  ::usleep(300000);
+  REQUIRE(::kill(run, SIGTERM) == 0);
+  CHECK(CliScratch::Wait(run) == 128 + SIGTERM);
+  const std::string err = SlurpFile(s.root / "long.err");
+  // The section's line is ended, then the one message: where it stopped, and how to go on.
+  CHECK_THAT(err, Catch::Contains("[1/1] simulation long ...\nclutchopt: stopped by SIGTERM in simulation 'long' before "
+                                  "variant 'v"));
+  CHECK_THAT(err, Catch::EndsWith(" of 2000 done); nothing was replaced and the partial results were removed; run the "
+                                  "command again\n"));
+  CHECK(std::count(err.begin(), err.end(), '\n') == 3);  // the estimate, the section, the stop
+  // The earlier results are untouched; no staging folder, lock or case database is left.
+  auto after = s.Snapshot();
+  CHECK(after == with_long_study);
+  after.erase("study.toml");
+  auto earlier = before;
+  earlier.erase("study.toml");
+  CHECK(after == earlier);
 }
 
 }  // namespace studies_signals_test
