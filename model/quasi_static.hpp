@@ -156,12 +156,12 @@ inline std::string OperatingValueError(OperatingVariable variable, double value)
 /// range, so that a caller can refuse it as input, naming its option or key, before any work
 /// (the inverses threw in the middle of a surface or a study, exit 1, naming no input).
 inline std::string OperatingReachError(const ActuatorParams<double>& p, OperatingVariable variable, double value) {
-  // The largest value as text that is not above it (9 digits, more when 9 round up): every
+  // The largest value as text that is not above it (9 digits, rounded down): every
   // value up to the one stated is accepted.
   const auto at_most = [](double largest) {
     char digits[40];
     std::snprintf(digits, sizeof digits, "%.9g", largest);
-    if (std::strtod(digits, nullptr) > largest) std::snprintf(digits, sizeof digits, "%.17g", largest);
+    if (std::strtod(digits, nullptr) > largest) std::snprintf(digits, sizeof digits, "%.9g", largest - std::fabs(largest) * 1e-9);
     return std::string(digits);
   };
   char text[320];

@@ -323,6 +323,11 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
     RemoveCreatedParents();
     throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " + failure.code().message());
   }
+  if (!fs::is_directory(parent, error)) {  // it exists and is a file (`--out notes.txt/maps`)
+    RemoveCreatedParents();
+    throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " +
+                     std::make_error_code(std::errc::not_a_directory).message());
+  }
   try {
     Prepare(parent, name, written_by);
   } catch (...) {

@@ -165,8 +165,8 @@ TEST_CASE("a normal or piston force below 0 N is refused, not answered at 0 N", 
   // A target beyond reach names no internal function.
   const CliRun huge = scratch.Cli("quasi-static --at normal_force_N=1e12");
   CHECK(huge.exit_code == 2);
-  CHECK(huge.err == "clutchopt: error: --at normal_force_N = 1000000000000: the normal force 1e+12 N is not reached "
-                    "within 10 m of piston travel\n");
+  CHECK(huge.err == "clutchopt: error: --at normal_force_N = 1000000000000: beyond what this diaphragm's normal force "
+                    "reaches; allowed [0, 5249825] N (Fn (16) at 10 m of piston travel past the kiss point)\n");
   const CliRun surface = scratch.Cli("surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 "
                                      "--at normal_force_N=-5 --out s");
   CHECK(surface.exit_code == 2);

@@ -127,9 +127,12 @@ TEST_CASE("a force the design cannot reach is refused before any work, naming it
                 "y = { variable = \"spring.preload\", from = 1000.0, to = 3000.0, points = 3 }\n");
   WriteTextFile(s.work / "simulation.toml", "name = \"s\"\n[[simulation]]\nname = \"sim\"\nduration_s = 2.0\n"
                 "setpoint = \"normal_force_N\"\nsteps = [ { time_s = 1.0, value = 1e9 } ]\n");
-  WriteTextFile(s.work / "optimize.toml", "name = \"s\"\n[[optimize]]\nname = \"sizing\"\ndiaphragm = \"upward\"\n"
-                "target_normal_force_N = 1e9\nsolvers = [\"slsqp\"]\n"
-                "[[optimize.variable]]\nparameter = \"spring.preload\"\nlower = 0.0\nupper = 5000.0\ninitial = 2000.0\n");
+  // The shipped sizing study with a target beyond reach (its first section's key, line 23).
+  std::string sizing = clutchopt::testing::SlurpFile(std::filesystem::path(CLUTCHOPT_SOURCE_DIR) / "studies/optimize_sizing.toml");
+  REQUIRE(sizing.find("target_normal_force_N = 3000.0") != std::string::npos);
+  sizing.replace(sizing.find("target_normal_force_N = 3000.0"), std::string("target_normal_force_N = 3000.0").size(),
+                 "target_normal_force_N = 1e9");
+  WriteTextFile(s.work / "optimize.toml", sizing);
   const auto before = s.Snapshot();
   const std::string normal = ": beyond what this diaphragm's normal force reaches; allowed [0, 5249825] N (Fn (16) at 10 m "
                              "of piston travel past the kiss point)";
@@ -141,7 +144,7 @@ TEST_CASE("a force the design cannot reach is refused before any work, naming it
       // The reach depends on the cell when an axis sweeps the diaphragm: the cell is named.
       {"surface --x spring.preload=1000:3000:3 --y diaphragm.normal_force_stiffness=100:1e6:3 --at normal_force_N=3000 --out m",
        "--at normal_force_N=3000: normal_force_N = 3000 (at diaphragm.normal_force_stiffness = 100): beyond what this "
-       "diaphragm's normal force reaches; allowed [0, 999.966667] N (Fn (16) at 10 m of piston travel past the kiss point)"},
+       "diaphragm's normal force reaches; allowed [0, 999.966666] N (Fn (16) at 10 m of piston travel past the kiss point)"},
       {"quasi-static --at piston_force_N=2000",
        "--at piston_force_N = 2000: beyond what this diaphragm's piston force reaches; allowed [0, 1793.09316] N (the "
        "largest Fc (15) within diaphragm.valid_travel_max = 10 mm)"},
@@ -151,7 +154,7 @@ TEST_CASE("a force the design cannot reach is refused before any work, naming it
        "allowed [0, 1793.09316] N (the largest Fc (15) within diaphragm.valid_travel_max = 10 mm)"},
       {"run simulation.toml", "simulation.toml:6: simulation[1].steps[1].value: normal_force_N = 1000000000 (variant 'run')" + normal},
       {"optimize optimize.toml",
-       "optimize.toml:5: optimize[1].target_normal_force_N: 1000000000 N at the start design" + normal},
+       "optimize.toml:23: optimize[1].target_normal_force_N: 1000000000 N at the start design" + normal},
   };
   for (const auto& [arguments, message] : refused) {
     INFO("clutchopt " << arguments);
