@@ -184,7 +184,7 @@ TEST_CASE("a parent folder whose name is not UTF-8 is blamed, not the file in it
   CHECK(s.Snapshot() == before);
 }
 
-TEST_CASE("--jobs out of range and --max-work values are shown exactly, in one line", "[reliability][messages]") {
+TEST_CASE("out-of-range --jobs and --max-work values are shown exactly, in one line", "[reliability][messages]") {
   CliScratch s("numbers");
   WriteTextFile(s.work / "doe.toml", clutchopt::testing::kSixteenCaseDoeStudy);
   const auto before = s.Snapshot();
