@@ -26,6 +26,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -144,6 +145,41 @@ inline std::string OperatingValueError(OperatingVariable variable, double value)
     char text[160];
     std::snprintf(text, sizeof text, "%g N is below 0; allowed [0, inf) N (a compressive force)", value);
     return text;
+  }
+  return "";
+}
+
+/// Why the design `p` cannot stand at `variable` = `value` [SI], or "" when it can (checked
+/// after OperatingValueError; the message leaves the value to the caller, "VARIABLE = VALUE: "
+/// before it): a normal force above MaxReachableNormalForce (16) or a piston
+/// force above MaxReachablePistonForce (15). The message gives the value and the allowed
+/// range, so that a caller can refuse it as input, naming its option or key, before any work
+/// (the inverses threw in the middle of a surface or a study, exit 1, naming no input).
+inline std::string OperatingReachError(const ActuatorParams<double>& p, OperatingVariable variable, double value) {
+  // The largest value as text that is not above it (9 digits, rounded down): every
+  // value up to the one stated is accepted.
+  const auto at_most = [](double largest) {
+    char digits[40];
+    std::snprintf(digits, sizeof digits, "%.9g", largest);
+    if (std::strtod(digits, nullptr) > largest) std::snprintf(digits, sizeof digits, "%.9g", largest - std::fabs(largest) * 1e-9);
+    return std::string(digits);
+  };
+  char text[320];
+  if (variable == OperatingVariable::normal_force) {
+    const double largest = MaxReachableNormalForce(p.diaphragm);
+    if (!(value <= largest)) {
+      std::snprintf(text, sizeof text, "beyond what this diaphragm's normal force reaches; allowed [0, %s] N "
+                    "(Fn (16) at %g m of piston travel past the kiss point)", at_most(largest).c_str(), kNormalForceSearchTravel_m);
+      return text;
+    }
+  } else if (variable == OperatingVariable::piston_force) {
+    const double largest = MaxReachablePistonForce(p.diaphragm);
+    if (!(value <= largest)) {
+      std::snprintf(text, sizeof text, "beyond what this diaphragm's piston force reaches; allowed [0, %s] N "
+                    "(the largest Fc (15) within diaphragm.valid_travel_max = %g mm)", at_most(largest).c_str(),
+                    p.diaphragm.valid_travel_max * 1e3);
+      return text;
+    }
   }
   return "";
 }

@@ -168,6 +168,7 @@ clutchopt_add_study_test_executable(studies_tests
     studies/indirect_inputs_test.cpp
     studies/no_feasible_design_test.cpp
     studies/plot_failures_test.cpp
+    studies/refusals_leave_no_folders_test.cpp
     studies/reliability_test.cpp
     studies/resume_refusals_test.cpp
     studies/section_key_docs_test.cpp

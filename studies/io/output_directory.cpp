@@ -156,19 +156,44 @@ std::optional<Undeletable> FirstUndeletable(const fs::path& folder) {
 }
 
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
-// and that carry the marker. Anything else is left alone. One that cannot be deleted is
-// left whole (not half-deleted, which could remove its marker first) and reported.
+// and that carry the marker. Anything else is left alone, and said so on stderr (never a
+// silent exit 0 beside debris): one that cannot be deleted is left whole (not half-deleted,
+// which could remove its marker first), one whose marker is missing or cannot be read (a
+// run killed before it wrote the marker, a folder of another user this one may not read) and
+// one whose process id is in use again are named with what to do.
 void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   std::error_code error;
   for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
     const pid_t pid = StagingPid(it->path().filename().string(), name);
-    if (pid <= 0 || pid == ::getpid() || ProcessAlive(pid)) continue;
-    if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) continue;
+    if (pid <= 0 || pid == ::getpid()) continue;
+    const std::string named = EscapedForMessage(Quoted(it->path()));
+    if (ProcessAlive(pid)) {
+      std::fprintf(stderr, "clutchopt: warning: %s was left by process %d, which is running now (this run holds the "
+                           "folder's lock, so it is not a clutchopt run on it); left as it is: remove it yourself once "
+                           "that process is not clutchopt\n",
+                   named.c_str(), static_cast<int>(pid));
+      continue;
+    }
+    if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) {
+      std::error_code ignored;
+      // Empty: killed before its marker was written; nothing to lose (fs::remove keeps a folder with entries).
+      if (it->symlink_status().type() == fs::file_type::directory && fs::is_empty(it->path(), ignored) && !ignored &&
+          fs::remove(it->path(), ignored))
+        continue;
+      const char* why = it->symlink_status().type() != fs::file_type::directory ? "it is not a folder"
+                        : ::access(it->path().c_str(), R_OK | X_OK) != 0
+                            ? "this user may not read it, so clutchopt cannot see its marker (Permission denied)"
+                            : "it does not carry clutchopt's marker .clutchopt-output";
+      std::fprintf(stderr, "clutchopt: warning: %s, left by an ended run (process %d), is not removed: %s; remove it "
+                           "yourself if it holds nothing you need\n",
+                   named.c_str(), static_cast<int>(pid), why);
+      continue;
+    }
     std::error_code failed;
     if (const auto stuck = FirstUndeletable(it->path())) {
       std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (process %d): %s is not writable by "
                            "this user (%s); remove it yourself\n",
-                   EscapedForMessage(Quoted(it->path())).c_str(), static_cast<int>(pid),
+                   named.c_str(), static_cast<int>(pid),
                    EscapedForMessage(Quoted(stuck->folder)).c_str(), stuck->reason.c_str());
       continue;
     }
@@ -259,9 +284,9 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   if (target_.empty() || name.empty() || name == "." || name == "..")
     throw InputError("output folder " + Quoted(target_) + ": not a folder name clutchopt can replace; "
                      "allowed: a path ending in a plain folder name, e.g. results/my_run");
-  if (const std::size_t at = FirstInvalidUtf8(target_.string()); at != std::string::npos)
-    throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name is not valid UTF-8 (byte " +
-                     std::to_string(at + 1) + "); summary.json records it as UTF-8 text: choose another name");
+  if (const std::string component = InvalidUtf8Component(target_.string(), "name"); !component.empty())
+    throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': " + component +
+                     "; summary.json records it as UTF-8 text: choose another name");
   for (std::size_t k = 0; k < target_.string().size(); ++k)
     if (const unsigned char c = static_cast<unsigned char>(target_.string()[k]); c < 0x20 || c == 0x7F)
       throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name holds a control character (byte " +
@@ -281,11 +306,55 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
 
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
+  // The missing parent folders are created one by one and recorded, so that a run that then
+  // fails (bad data found while reading it, a refusal below) removes exactly those it made:
+  // `clutchopt fit bad.csv --out deep/a/b` left the empty folders deep/ and deep/a behind.
   try {
-    fs::create_directories(parent);
+    std::vector<fs::path> missing;
+    for (fs::path folder = parent; !folder.empty() && !fs::exists(fs::symlink_status(folder, error));
+         folder = folder.parent_path()) {
+      missing.push_back(folder);
+      if (!folder.has_parent_path() || folder.parent_path() == folder) break;
+    }
+    for (auto it = missing.rbegin(); it != missing.rend(); ++it) {
+      if (fs::create_directory(*it)) created_parents_.push_back(*it);
+    }
   } catch (const fs::filesystem_error& failure) {
+    RemoveCreatedParents();
     throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " + failure.code().message());
   }
+  if (!fs::is_directory(parent, error)) {  // it exists and is a file (`--out notes.txt/maps`)
+    RemoveCreatedParents();
+    throw InputError(what + "cannot create its parent folder " + Quoted(parent) + ": " +
+                     std::make_error_code(std::errc::not_a_directory).message());
+  }
+  try {
+    Prepare(parent, name, written_by);
+  } catch (...) {
+    std::error_code ignored;
+    if (!staging_.empty() && IsClutchoptOutput(staging_)) fs::remove_all(staging_, ignored);
+    lock_.reset();
+    RemoveCreatedParents();
+    throw;
+  }
+  stop_context_ = std::make_unique<StopContext>([target = target_] { return WhatIsKept(target); });
+}
+
+void OutputDirectory::RemoveCreatedParents() noexcept {
+  // Only folders this object created, deepest first, and only while empty (fs::remove does
+  // not delete a folder with entries: a case database kept for --resume keeps its parents).
+  for (auto it = created_parents_.rbegin(); it != created_parents_.rend(); ++it) {
+    std::error_code ignored;
+    fs::remove(*it, ignored);
+  }
+  created_parents_.clear();
+}
+
+void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, const std::string& written_by) {
+  const std::string what = "output folder " + Quoted(target_) + ": ";
+  const std::string rule = "; clutchopt replaces only folders it wrote (marked with " + std::string(kOutputMarkerName) +
+                           ") or empty folders: choose another output folder or remove it yourself";
+  std::error_code error;
   // From here to the end of the run no other run may touch this target (studies/io/output_lock.hpp).
   lock_ = std::make_unique<OutputLock>(target_, written_by);
   // Replacing the target deletes it at the end: refused now, before any work, if that cannot
@@ -321,10 +390,13 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
 }
 
 OutputDirectory::~OutputDirectory() {
+  stop_context_.reset();
   EndPlots();
   if (!committed_) {
     std::error_code ignored;
     fs::remove_all(staging_, ignored);
+    lock_.reset();  // the lock file lies in the parent: removed before the parents this run made
+    RemoveCreatedParents();
   }
 }
 
