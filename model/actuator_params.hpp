@@ -122,13 +122,12 @@ class ValidationError : public std::invalid_argument {
 inline void Validate(const ActuatorParams<double>& params) {
   auto p = params;
   VisitFields(p, [](const char* group, double& x, const FieldInfo& info) {
+    if (std::isfinite(x) && x >= info.lower && x <= info.upper) return;  // the name is spelled only for a message
     const std::string name = std::string(group) + "." + info.name;
     if (!std::isfinite(x)) throw ValidationError(name, "value " + std::to_string(x) + " is not finite; allowed " + RangeText(info));
-    if (x < info.lower || x > info.upper) {
-      char buffer[64];
-      std::snprintf(buffer, sizeof buffer, "%g", x);
-      throw ValidationError(name, std::string("value ") + buffer + " is out of range; allowed " + RangeText(info));
-    }
+    char buffer[64];
+    std::snprintf(buffer, sizeof buffer, "%g", x);
+    throw ValidationError(name, std::string("value ") + buffer + " is out of range; allowed " + RangeText(info));
   });
   auto text = [](double v) {
     char buffer[64];

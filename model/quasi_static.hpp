@@ -223,6 +223,41 @@ T SliderForceToHold(const ActuatorParams<T>& p, const T& lever_angle) {
   return SliderForceToHoldAtTangent(p, T(tan(lever_angle)));
 }
 
+/// The spring's side of (33) at t = tan θ, by (T1) and (11)-(13): ls, sin α, Fs, Ms, the
+/// piston's moment arm and Fseq = Ms / arm. No trigonometric function; shared by
+/// EvaluateQuasiStaticAtPosition and the reduced sweeps below, so that they agree bit for bit.
+template <class T>
+struct SpringAidAtTangent {
+  LeverAngleFunctions<T> trig;  ///< cos θ, sin θ, cos²θ [1]
+  T spring_length;              ///< ls [m] (12)
+  T spring_angle_sine;          ///< sin α [1] (13)
+  T spring_force;               ///< Fs [N] (11)
+  T spring_moment;              ///< Ms = Fs l2 sin α [N·m]
+  T piston_moment_arm;          ///< arm [m]: l1 (printed) or l1 / cos²θ (virtual work)
+  T aiding_force;               ///< Fseq = Ms / arm [N]
+};
+
+template <class T>
+SpringAidAtTangent<T> SpringAidAt(const ActuatorParams<T>& p, const T& lever_tangent) {
+  SpringAidAtTangent<T> a;
+  a.trig = LeverAngleFunctionsFromTangent(lever_tangent);
+  a.spring_length = SpringLengthFromCosine(p.lever, a.trig.cosine);
+  a.spring_angle_sine = SpringAngleSineFromLength(p.lever, a.spring_length, a.trig.sine);
+  a.spring_force = SpringForceFromLength(p.spring, p.lever, a.spring_length);
+  a.spring_moment = a.spring_force * p.lever.spring_pivot_distance * a.spring_angle_sine;
+  a.piston_moment_arm = PistonMomentArmFromCosineSquared(p.lever, p.piston_arm_model, a.trig.cosine_squared);
+  a.aiding_force = a.spring_moment / a.piston_moment_arm;
+  return a;
+}
+
+/// arm cos²θ / l [1], the slider force per unit of Fc − Fseq in (33): l1 cos²θ / l as
+/// printed, l1 / l by virtual work (cos²θ cancels).
+template <class T>
+T SliderForcePerNetPistonForce(const ActuatorParams<T>& p, const T& lever_cosine_squared) {
+  return p.piston_arm_model == PistonArmModel::virtual_work ? T(p.lever.piston_arm / p.lever.slider_arm)
+                                                            : T(p.lever.piston_arm * lever_cosine_squared / p.lever.slider_arm);
+}
+
 /// Every quasi-static quantity at the lever position `at` (LeverPositionAt), with the
 /// screw's derived parameters (DeriveScrewParams(p.screw)) given: the equations at the top.
 template <class T>
@@ -230,27 +265,22 @@ QuasiStaticPoint<T> EvaluateQuasiStaticAtPosition(const ActuatorParams<T>& p, co
                                                   const LeverPosition<T>& at) {
   using std::asin;
   QuasiStaticPoint<T> q;
-  const LeverAngleFunctions<T> trig = LeverAngleFunctionsFromTangent(at.tangent);
+  const SpringAidAtTangent<T> aid = SpringAidAt(p, at.tangent);
   q.lever_angle = at.lever_angle;
   q.motor_angle = at.motor_angle;
   q.piston_travel = at.piston_travel;
   q.slider_travel = p.lever.slider_arm * at.tangent;  // k θm = l tan θ (14)
-  q.spring_length = SpringLengthFromCosine(p.lever, trig.cosine);
-  const T spring_angle_sine = SpringAngleSineFromLength(p.lever, q.spring_length, trig.sine);
-  q.spring_angle = asin(spring_angle_sine);
-  q.spring_force = SpringForceFromLength(p.spring, p.lever, q.spring_length);
-  q.spring_moment = q.spring_force * p.lever.spring_pivot_distance * spring_angle_sine;
+  q.spring_length = aid.spring_length;
+  q.spring_angle = asin(aid.spring_angle_sine);
+  q.spring_force = aid.spring_force;
+  q.spring_moment = aid.spring_moment;
   q.spring_energy = SpringEnergyFromLength(p.spring, p.lever, q.spring_length);
-  const T arm = PistonMomentArmFromCosineSquared(p.lever, p.piston_arm_model, trig.cosine_squared);
-  q.aiding_force = q.spring_moment / arm;
+  q.aiding_force = aid.aiding_force;
   q.piston_force = PistonForce(p.diaphragm, q.piston_travel);
   q.piston_stiffness = PistonForceSlope(p.diaphragm, q.piston_travel);
   q.normal_force = NormalForce(p.diaphragm, q.piston_travel);
 
-  // arm cos²θ / l: l1 cos²θ / l as printed, l1 / l by virtual work (cos²θ cancels).
-  const T lever_ratio = p.piston_arm_model == PistonArmModel::virtual_work
-                            ? T(p.lever.piston_arm / p.lever.slider_arm)
-                            : T(p.lever.piston_arm * trig.cosine_squared / p.lever.slider_arm);
+  const T lever_ratio = SliderForcePerNetPistonForce(p, aid.trig.cosine_squared);
   q.slider_force = (q.piston_force - q.aiding_force) * lever_ratio;
   const T& tb = screw.lead_tangent;
   q.motor_torque_engaging = MotorTorqueForSliderForceFromLeadTangent(p.screw, tb, q.slider_force, ScrewMotion::engaging);

@@ -9,6 +9,7 @@
 
 #include <boost/math/tools/minima.hpp>
 
+#include "model/quasi_static_sweep.hpp"
 #include "optimize/jet_evaluation.hpp"
 #include "model/plain_text.hpp"  // JoinNames
 
@@ -340,11 +341,12 @@ DesignFigures QuasiStaticDesignProblem::Figures(const ActuatorParams<double>& p)
   return EvaluateDesignFigures(p, spec_.target_normal_force);
 }
 
-TravelMinimum MinimumOverTravel(const ActuatorParams<double>& p,
-                                const std::function<double(const QuasiStaticPoint<double>&)>& quantity,
-                                double travel_begin, double travel_end, int sweep_points) {
+namespace {
+
+// MinimumOverTravel of q(lp) = value_at(lp) [unit of q] over [travel_begin, travel_end] [m].
+template <class ValueAt>
+TravelMinimum MinimumOfTravelFunction(const ValueAt& value_at, double travel_begin, double travel_end, int sweep_points) {
   if (sweep_points < 3) throw std::invalid_argument("MinimumOverTravel: sweep_points must be >= 3");
-  const auto value_at = [&](double lp) { return quantity(EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, lp)); };
   TravelMinimum best{value_at(travel_begin), travel_begin};
   if (!(travel_end > travel_begin)) return best;
   std::vector<double> travel(static_cast<std::size_t>(sweep_points)), value(travel.size());
@@ -372,10 +374,23 @@ TravelMinimum MinimumOverTravel(const ActuatorParams<double>& p,
   return best;
 }
 
+}  // namespace
+
+TravelMinimum MinimumOverTravel(const ActuatorParams<double>& p,
+                                const std::function<double(const QuasiStaticPoint<double>&)>& quantity,
+                                double travel_begin, double travel_end, int sweep_points) {
+  const DerivedScrewParams<double> screw = DeriveScrewParams(p.screw);
+  const auto value_at = [&](double lp) {
+    return quantity(EvaluateQuasiStaticAtPosition(p, screw, LeverPositionAt(p, screw.travel_per_radian, OperatingVariable::piston_travel, lp)));
+  };
+  return MinimumOfTravelFunction(value_at, travel_begin, travel_end, sweep_points);
+}
+
 TravelMinimum MinimumFailSafeMargin(const ActuatorParams<double>& p, double travel_begin, double travel_end,
                                     int sweep_points) {
-  return MinimumOverTravel(p, [](const QuasiStaticPoint<double>& q) { return q.fail_safe_margin; }, travel_begin,
-                           travel_end, sweep_points);
+  // Only Fc − Fseq (model/quasi_static_sweep.hpp): the same doubles as the whole point's.
+  const auto margin_at = [&](double lp) { return FailSafeMarginAtPistonTravel(p, lp); };
+  return MinimumOfTravelFunction(margin_at, travel_begin, travel_end, sweep_points);
 }
 
 DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double target_normal_force) {
@@ -387,10 +402,13 @@ DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double targ
   d.min_fail_safe_margin_N = fail_safe.value;
   d.min_fail_safe_margin_travel_m = fail_safe.piston_travel_m;
   d.min_spring_force_N = kInfinity;
-  QuasiStaticPoint<double> previous{};
+  // The figures read only the engagement quantities (model/quasi_static_sweep.hpp), the
+  // screw's tangent once per design: the same doubles as EvaluateQuasiStaticAt's.
+  const DerivedScrewParams<double> screw = DeriveScrewParams(p.screw);
+  EngagementPoint<double> previous{};
   for (int k = 0; k < points; ++k) {
     const double lp = d.piston_travel_at_target_m * double(k) / double(points - 1);
-    const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, lp);
+    const EngagementPoint<double> q = EngagementAtPistonTravel(p, screw, lp);
     d.peak_motor_torque_engaging_Nm = std::max(d.peak_motor_torque_engaging_Nm, std::abs(q.motor_torque_engaging));
     d.peak_motor_current_engaging_A = std::max(d.peak_motor_current_engaging_A, std::abs(q.motor_current_engaging));
     d.min_spring_force_N = std::min(d.min_spring_force_N, q.spring_force);
@@ -405,7 +423,7 @@ DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double targ
       d.motor_torque_at_target_Nm = q.motor_torque_engaging;
       d.motor_current_at_target_A = q.motor_current_engaging;
       d.aiding_force_at_target_N = q.aiding_force;
-      d.torque_saving_at_target_1 = q.torque_saving;
+      d.torque_saving_at_target_1 = q.piston_force != 0.0 ? q.aiding_force / q.piston_force : 0.0;  // as QuasiStaticPoint's
     }
     previous = q;
   }

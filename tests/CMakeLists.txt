@@ -45,6 +45,7 @@ clutchopt_add_test_executable(model_tests
     model/lever_test.cpp
     model/parameter_lookup_test.cpp
     model/plain_text_test.cpp
+    model/quasi_static_sweep_test.cpp
     model/quasi_static_test.cpp
     model/spring_test.cpp
     model/upshift_test.cpp
