@@ -105,7 +105,17 @@ CaseOutputEvaluator::CaseOutputEvaluator(CaseOutputSpec spec) : spec_(std::move(
     } else {
       quasi_static_index_.push_back(0);
     }
+    std::size_t figure = 0;  // std::size(kOverTravel): none (the output stays NaN and fails the case)
+    while (figure < std::size(kOverTravel) && (o.kind != CaseOutputKind::over_travel || o.quantity != kOverTravel[figure].name)) ++figure;
+    over_travel_index_.push_back(figure);
     need_over_travel_ = need_over_travel_ || o.kind == CaseOutputKind::over_travel;
+  }
+  if (need_quasi_static_) {
+    try {
+      at_variable_ = ParseOperatingVariable(spec_.at_variable);
+    } catch (const std::invalid_argument&) {
+      // left unset: Evaluate parses it again and throws, as before
+    }
   }
 }
 
@@ -116,19 +126,30 @@ std::vector<double> CaseOutputEvaluator::Evaluate(const ActuatorParams<double>& 
     throw std::invalid_argument(std::string("invalid parameters: ") + error.what());
   }
   std::vector<double> outputs(spec_.outputs.size(), std::nan(""));
-  if (need_quasi_static_) {
-    auto q = EvaluateQuasiStaticAt(p, ParseOperatingVariable(spec_.at_variable), spec_.at_value);
+  const auto over_travel = [&] {
+    const DesignFigures figures = optimize::EvaluateDesignFigures(p, spec_.target_normal_force_N);
+    for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
+      if (over_travel_index_[k] < std::size(kOverTravel)) outputs[k] = figures.*kOverTravel[over_travel_index_[k]].member;
+    return figures.piston_travel_at_target_m;
+  };
+  const auto quasi_static = [&](const std::optional<double>& piston_travel_m) {
+    auto q = piston_travel_m ? EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, *piston_travel_m)
+                             : EvaluateQuasiStaticAt(p, at_variable_ ? *at_variable_ : ParseOperatingVariable(spec_.at_variable), spec_.at_value);
     std::vector<double> values;
+    values.reserve(32);
     VisitOutputs(q, [&](const char*, double& v) { values.push_back(v); });
     for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
       if (spec_.outputs[k].kind == CaseOutputKind::quasi_static) outputs[k] = values[quasi_static_index_[k]];
-  }
-  if (need_over_travel_) {
-    const DesignFigures figures = optimize::EvaluateDesignFigures(p, spec_.target_normal_force_N);
-    for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
-      for (const auto& figure : kOverTravel)
-        if (spec_.outputs[k].kind == CaseOutputKind::over_travel && spec_.outputs[k].quantity == figure.name)
-          outputs[k] = figures.*figure.member;
+  };
+  // At the over-travel figures' target force, their lp* is the quasi-static operating point:
+  // LeverPositionAt solves Fn = value for lp by the same PistonTravelForNormalForce, which the
+  // figures call first (so a case that cannot reach the force fails with the same message).
+  if (need_over_travel_ && need_quasi_static_ && at_variable_ == OperatingVariable::normal_force &&
+      spec_.at_value == spec_.target_normal_force_N) {
+    quasi_static(over_travel());
+  } else {
+    if (need_quasi_static_) quasi_static(std::nullopt);
+    if (need_over_travel_) over_travel();
   }
   for (std::size_t s = 0; s < spec_.scenarios.size(); ++s) {
     bool needed = false;

@@ -12,11 +12,13 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "model/actuator_params.hpp"
 #include "model/controller.hpp"
+#include "model/quasi_static.hpp"  // OperatingVariable
 
 namespace clutchopt {
 
@@ -96,6 +98,8 @@ class CaseOutputEvaluator {
                   std::vector<double>& outputs) const;
   CaseOutputSpec spec_;
   std::vector<std::size_t> quasi_static_index_;
+  std::vector<std::size_t> over_travel_index_;  ///< per output: its row of the over-travel figures' table
+  std::optional<OperatingVariable> at_variable_;  ///< ParseOperatingVariable(spec_.at_variable), unless it throws
   bool need_quasi_static_ = false;
   bool need_over_travel_ = false;
 };

@@ -4,7 +4,7 @@
 #   mc:  studies/montecarlo_fail_safe.toml without its closed-loop step scenario (the step
 #        outputs and limits dropped), SAMPLES_MC Latin-hypercube samples;
 #   doe: the quasi_static [[doe]] of studies/doe_sizing.toml alone, SAMPLES_DOE Sobol cases.
-# Every repetition runs `clutchopt run FILE --out DIR --jobs J --no-html` for each study, each
+# Every repetition runs `clutchopt run FILE --out DIR --jobs J` (392512a has no --no-html) for each study, each
 # J in (1, 2) and each build in turn (base, new), so that a change of the shared machine's load
 # touches every configuration alike. Reported per (study, jobs, build): the median over REPEAT
 # repetitions (default 3) of the whole run's cases/s (cases / wall seconds of the process) and
@@ -64,7 +64,7 @@ for ((r = 0; r < repeat; r++)); do
         rm -rf "$work/out"
         start=$(date +%s.%N)
         status=0
-        "${exes[$e]}" run "$work/${studies[$s]}.toml" --out "$work/out" --jobs $jobs --no-html > "$work/stdout" 2> "$work/stderr" || status=$?
+        "${exes[$e]}" run "$work/${studies[$s]}.toml" --out "$work/out" --jobs $jobs > "$work/stdout" 2> "$work/stderr" || status=$?
         end=$(date +%s.%N)
         # 0: every case done; 3: done, some cases failed (recorded): both are complete runs.
         if [ $status != 0 ] && [ $status != 3 ]; then

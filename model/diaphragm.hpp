@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "model/field_info.hpp"
 #include "model/scalar.hpp"
@@ -88,12 +89,21 @@ DiaphragmParams<T> NamedDiaphragm(const std::string& name) {
   throw std::invalid_argument("unknown diaphragm '" + name + "'; expected one of: upward, downward");
 }
 
-/// (15): Fc [N] at piston travel lp [m] (Horner in lp / 1 mm).
+/// (15): Fc [N] at piston travel lp [m] (Horner in lp / 1 mm). Horner's steps over leading
+/// zero coefficients (c6..c10 of the paper's degree 5) give 0 · x + 0 = 0 exactly for a
+/// finite x, so a double starts at the highest nonzero coefficient: the same value in half
+/// the steps of a degree-5 law (a Jet or a non-finite travel takes every step).
 template <class T>
 T PistonForce(const DiaphragmParams<T>& p, const T& piston_travel) {
   const T x = piston_travel / kPistonForceTravelUnit;
-  T sum = p.piston_force_coefficients[kPistonForceMaxDegree];
-  for (std::size_t k = kPistonForceMaxDegree; k-- > 0;) sum = sum * x + p.piston_force_coefficients[k];
+  std::size_t top = kPistonForceMaxDegree;
+  if constexpr (std::is_same_v<T, double>) {
+    std::size_t highest = kPistonForceMaxDegree;
+    while (highest > 0 && p.piston_force_coefficients[highest] == 0.0) --highest;
+    if (std::isfinite(x) && p.piston_force_coefficients[highest] != 0.0) top = highest;  // all zero: every step (the sign of 0)
+  }
+  T sum = p.piston_force_coefficients[top];
+  for (std::size_t k = top; k-- > 0;) sum = sum * x + p.piston_force_coefficients[k];
   return sum;
 }
 

@@ -403,8 +403,8 @@ DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double targ
   d.min_fail_safe_margin_travel_m = fail_safe.piston_travel_m;
   d.min_spring_force_N = kInfinity;
   // The figures read only the engagement quantities (model/quasi_static_sweep.hpp), the
-  // screw's tangent once per design: the same doubles as EvaluateQuasiStaticAt's.
-  const DerivedScrewParams<double> screw = DeriveScrewParams(p.screw);
+  // screw's tangent and torque ratios once per design: the same doubles as EvaluateQuasiStaticAt's.
+  const EngagementSweepScrew<double> screw = DeriveEngagementSweepScrew(p.screw);
   EngagementPoint<double> previous{};
   for (int k = 0; k < points; ++k) {
     const double lp = d.piston_travel_at_target_m * double(k) / double(points - 1);

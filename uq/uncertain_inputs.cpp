@@ -44,6 +44,16 @@ Eigen::VectorXd DrawFit(const FitUncertainty& fit, std::span<const double> u, st
   return fit.mean + fit.factor * z;
 }
 
+// The field `name` ("kiss_point") of p.diaphragm, or nullptr: FindField(p, "diaphragm." + name)
+// without spelling every field's full name (once per case and field of a Monte Carlo).
+double* DiaphragmField(ActuatorParams<double>& p, const std::string& name) {
+  double* found = nullptr;
+  VisitFields(p.diaphragm, [&](double& x, const FieldInfo& info) {
+    if (!found && name == info.name) found = &x;
+  });
+  return found;
+}
+
 }  // namespace
 
 std::map<std::string, double> FitUncertainty::DiaphragmFields(const Eigen::VectorXd& x) const {
@@ -232,7 +242,7 @@ ActuatorParams<double> ApplySampleValues(const UncertainInputs& inputs, const Ac
     Eigen::VectorXd x(n);
     for (Eigen::Index i = 0; i < n; ++i) x(i) = values[d++];
     for (const auto& [name, value] : fit.DiaphragmFields(x)) {
-      double* field = FindField(p, "diaphragm." + name);
+      double* field = DiaphragmField(p, name);
       if (!field) throw std::logic_error("ApplySampleValues: unknown diaphragm field " + name);
       *field = value;
     }

@@ -3,11 +3,53 @@
 
 #include <ceres/jet.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
+
 #include "model/quasi_static.hpp"
 
 namespace model_diaphragm_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
+
+// Horner over all eleven coefficients of (15), every step taken: the form PistonForce skips
+// the leading zero steps of.
+double EveryStepHorner(const DiaphragmParams<double>& p, double piston_travel) {
+  const double x = piston_travel / 1e-3;
+  double sum = p.piston_force_coefficients[10];
+  for (int k = 9; k >= 0; --k) sum = sum * x + p.piston_force_coefficients[static_cast<std::size_t>(k)];
+  return sum;
+}
+
+TEST_CASE("PistonForce equals every-step Horner bit for bit, leading zero coefficients or not", "[diaphragm]") {
+  std::mt19937_64 rng(15);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int compared = 0;
+  for (int design = 0; design < 2000; ++design) {
+    DiaphragmParams<double> p;
+    const int degree = design % 11;  // c_degree the highest nonzero; some lower ones zero too
+    for (std::size_t k = 0; k <= 10; ++k)
+      p.piston_force_coefficients[k] = int(k) > degree || (k > 0 && design % 3 == 0 && k % 2 == 0) ? 0.0 : 1e3 * unit(rng);
+    for (double lp : {0.0, -0.0, 1e-3 * unit(rng), 8e-3 * unit(rng), 0.05 * unit(rng)}) {
+      const double expected = EveryStepHorner(p, lp), value = PistonForce(p, lp);
+      INFO("design " << design << ", lp = " << lp);
+      CHECK(value == expected);
+      CHECK(std::signbit(value) == std::signbit(expected));
+      ++compared;
+    }
+  }
+  // All coefficients zero, c0 = -0: the sign of the zero as every step gives it.
+  DiaphragmParams<double> zero;
+  zero.piston_force_coefficients.fill(0.0);
+  zero.piston_force_coefficients[0] = -0.0;
+  CHECK(std::signbit(PistonForce(zero, 2e-3)) == std::signbit(EveryStepHorner(zero, 2e-3)));
+  // A non-finite travel takes every step too (0 · inf is NaN, not 0).
+  DiaphragmParams<double> paper;
+  CHECK(std::isnan(PistonForce(paper, std::numeric_limits<double>::infinity())) ==
+        std::isnan(EveryStepHorner(paper, std::numeric_limits<double>::infinity())));
+  CHECK(compared == 10000);
+}
 
 TEST_CASE("default diaphragm gives 3000 N at a 36 rad motor angle", "[diaphragm]") {
   ActuatorParams<double> p;

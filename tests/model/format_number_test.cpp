@@ -3,8 +3,12 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <limits>
+#include <random>
 #include <string>
 
 #include "model/format_number.hpp"
@@ -36,6 +40,39 @@ TEST_CASE("FormatNumber round-trips every double it writes", "[format]") {
       CHECK(text.size() <= 24);
     }
   }
+}
+
+// The definition by the C library: "%.15g" when strtod reads it back as the same double, else "%.17g".
+std::string PrintfForm(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.15g", value);
+  if (std::strtod(buffer, nullptr) != value) std::snprintf(buffer, sizeof buffer, "%.17g", value);
+  return buffer;
+}
+
+TEST_CASE("FormatNumber writes snprintf's text for random bit patterns and decimal magnitudes", "[format]") {
+  std::mt19937_64 rng(27);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int mismatches = 0, seventeen = 0;
+  for (int k = 0; k < 200000; ++k) {
+    double value = 0.0;
+    if (k % 2 == 0) {
+      const std::uint64_t bits = rng();  // any double: subnormals, NaNs with payloads, infinities
+      std::memcpy(&value, &bits, sizeof value);
+    } else {
+      value = unit(rng) * std::pow(10.0, double(static_cast<int>(rng() % 41) - 20));
+    }
+    const std::string expected = PrintfForm(value), text = FormatNumber(value);
+    if (text != expected && mismatches++ < 5) FAIL_CHECK(text << " != snprintf's " << expected);
+    seventeen += expected.find_first_of("e") == std::string::npos && expected.size() > 18 ? 1 : 0;
+  }
+  for (double value : {0.0, -0.0, 4.9e-324, -4.9e-324, 2.2250738585072014e-308, 1.7976931348623157e308, 1e15, 1e16, 1e-5, 1e-4,
+                       123456789012345678.0, -std::numeric_limits<double>::infinity()}) {
+    INFO(PrintfForm(value));
+    CHECK(FormatNumber(value) == PrintfForm(value));
+  }
+  CHECK(mismatches == 0);
+  CHECK(seventeen > 1000);  // the 17-digit branch was taken
 }
 
 }  // namespace model_format_number_test

@@ -18,7 +18,7 @@
 
 // Both templates compile for a Jet too.
 template clutchopt::EngagementPoint<clutchopt::testing::Jet1> clutchopt::EngagementAtPistonTravel(
-    const clutchopt::ActuatorParams<clutchopt::testing::Jet1>&, const clutchopt::DerivedScrewParams<clutchopt::testing::Jet1>&,
+    const clutchopt::ActuatorParams<clutchopt::testing::Jet1>&, const clutchopt::EngagementSweepScrew<clutchopt::testing::Jet1>&,
     const clutchopt::testing::Jet1&);
 template clutchopt::testing::Jet1 clutchopt::FailSafeMarginAtPistonTravel(const clutchopt::ActuatorParams<clutchopt::testing::Jet1>&,
                                                                           const clutchopt::testing::Jet1&);
@@ -52,7 +52,7 @@ TEST_CASE("the reduced sweep quantities equal the whole quasi-static point's ove
   int points = 0, negative_slider_force = 0, negative_margin = 0;
   for (int design = 0; design < 300; ++design) {
     const ActuatorParams<double> p = RandomDesign(rng);
-    const DerivedScrewParams<double> screw = DeriveScrewParams(p.screw);
+    const EngagementSweepScrew<double> screw = DeriveEngagementSweepScrew(p.screw);
     for (int k = 0; k < 40; ++k) {
       // Travels over the diaphragm's range, the open position and the kiss point included.
       const double lp = k == 0 ? 0.0 : (k == 1 ? p.diaphragm.kiss_point : p.diaphragm.valid_travel_max * unit(rng));
@@ -88,7 +88,7 @@ TEST_CASE("the reduced sweep's Jet derivatives equal the whole point's", "[quasi
     p.spring.preload.v[0] = 1.0;  // d/dFp
     const Jet1 lp(0.5 * ValueOf(p.diaphragm.valid_travel_max));
     const QuasiStaticPoint<Jet1> q = EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, lp);
-    const EngagementPoint<Jet1> e = EngagementAtPistonTravel(p, DeriveScrewParams(p.screw), lp);
+    const EngagementPoint<Jet1> e = EngagementAtPistonTravel(p, DeriveEngagementSweepScrew(p.screw), lp);
     INFO("design " << design);
     CHECK(SameDouble(FailSafeMarginAtPistonTravel(p, lp).v[0], q.fail_safe_margin.v[0]));
     CHECK(SameDouble(e.motor_torque_engaging.v[0], q.motor_torque_engaging.v[0]));
