@@ -13,6 +13,7 @@
 #include <exception>
 #include <fstream>
 #include <optional>
+#include <vector>
 #include <stdexcept>
 #include <thread>
 
@@ -44,10 +45,12 @@ pid_t StagingPid(const std::string& entry, const std::string& name) {
 
 bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno == EPERM; }
 
-// The components of `inside` below `folder` when `inside` is `folder` or lies below it
-// (compared both as written, made absolute, and with symbolic links resolved as far as they
-// exist: a link inside the folder and a link to a file in it both count); nullopt otherwise.
-std::optional<fs::path> PathBelow(const fs::path& inside, const fs::path& folder) {
+// The components of `inside` below `folder`, once as written (made absolute) and once with
+// symbolic links resolved as far as they exist, for each of the two where `inside` is
+// `folder` or lies below it: a link inside the folder and a link to a file in it both count.
+// (Returning the first answer alone missed `lnk/summary.json` with lnk -> the output folder:
+// as written it lies below "lnk", resolved it lies in the folder.)
+std::vector<fs::path> PathsBelow(const fs::path& inside, const fs::path& folder) {
   // Both absolute and normal: "" when a is b, nullopt when a is not below b. (A component
   // loop tripped over the trailing separator of "/x/." normalised: `--out maps` missed maps/.)
   auto below = [](const fs::path& a, fs::path b) -> std::optional<fs::path> {
@@ -59,8 +62,11 @@ std::optional<fs::path> PathBelow(const fs::path& inside, const fs::path& folder
   std::error_code error;
   const fs::path written_inside = fs::absolute(inside, error).lexically_normal();
   const fs::path written_folder = fs::absolute(folder, error).lexically_normal();
-  if (auto rest = below(written_inside, written_folder)) return rest;
-  return below(fs::weakly_canonical(written_inside, error), fs::weakly_canonical(written_folder, error));
+  std::vector<fs::path> paths;
+  if (auto rest = below(written_inside, written_folder)) paths.push_back(*rest);
+  if (auto rest = below(fs::weakly_canonical(written_inside, error), fs::weakly_canonical(written_folder, error)))
+    paths.push_back(*rest);
+  return paths;
 }
 
 // True when `entry` (a name in the target's parent folder) is one that a run on `name` may
@@ -74,9 +80,10 @@ bool IsReplacedEntry(const std::string& entry, const std::string& name) {
 void CheckInputOutside(const InputFile& input, const fs::path& target) {
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
   const std::string name = target.filename().string();
-  const auto below = PathBelow(input.path, parent);
-  if (!below || below->empty() || !IsReplacedEntry(below->begin()->string(), name)) return;
-  const std::string entry = below->begin()->string();
+  std::string entry;
+  for (const fs::path& below : PathsBelow(input.path, parent))
+    if (!below.empty() && IsReplacedEntry(below.begin()->string(), name)) entry = below.begin()->string();
+  if (entry.empty()) return;
   const std::string named = input.named_by.empty() ? "" : " (named by " + input.named_by + ")";
   const std::string allowed = "; allowed: an output folder that holds none of the files the command reads, directly "
                               "or named in another file: choose another output folder or move the input";
@@ -260,16 +267,17 @@ void CheckPlainFolderName(const std::string& name, const std::string& where) {
   else if (name.find('/') != std::string::npos || name.find('\\') != std::string::npos) problem = "contains a path separator";
   else if (name.front() == '.') problem = "starts with '.'";
   else if (FirstInvalidUtf8(name) != std::string::npos) problem = "is not valid UTF-8";
-  // The files a study writes at the top of its folder (index.html: its report page): a section
-  // folder of that name would collide with them after every case had run.
-  else if (name == "summary.json" || name == "cases.sqlite" || name == "REPORT.md" || name == "index.html")
+  // The files a study writes at the top of its folder (index.html: its report page; SQLite's
+  // journal, WAL and shared-memory files beside cases.sqlite): a section folder of that name
+  // would collide with them after every case had run, or break the database.
+  else if (name == "summary.json" || name == "REPORT.md" || name == "index.html" || name.starts_with("cases.sqlite"))
     problem = "is the name of a file the study writes at the top of its folder";
   for (char c : name)
     if (problem.empty() && static_cast<unsigned char>(c) < 0x20) problem = "contains a control character";
   if (!problem.empty())
     throw InputError(where + ": '" + EscapedForMessage(name) + "' " + problem +
                      "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
-                     "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite, REPORT.md or index.html)");
+                     "UTF-8, 1 to 200 bytes, not summary.json, REPORT.md, index.html or cases.sqlite*)");
 }
 
 bool IsClutchoptOutput(const fs::path& folder) {
@@ -529,8 +537,17 @@ void OutputDirectory::WaitForPlots(std::size_t running) const {
                                        : "exit code " + std::to_string(WEXITSTATUS(status))) +
                   "): " + LogExcerpt(text) + "; " + WhatIsKept(target_);
       } else {
+        // Every plot script draws STEM.png and STEM.svg (studies/io/gnuplot_script.hpp): a plot
+        // program that ended well without them has not drawn the plot the summary lists.
+        const fs::path script = File(plot.script_name);
+        const std::string stem = script.stem().string();
         std::error_code ignored;
-        fs::remove(plot.log, ignored);
+        for (const char* extension : {".png", ".svg"})
+          if (failure.empty() && !fs::is_regular_file(script.parent_path() / (stem + extension), ignored))
+            failure = "gnuplot ended without writing " + Quoted(target_ / fs::path(plot.script_name).parent_path() /
+                                                                 (stem + extension)) +
+                      " from " + named + "; " + WhatIsKept(target_);
+        if (failure.empty()) fs::remove(plot.log, ignored);
       }
       if (!failure.empty()) {  // the earliest failed plot so far: wait for those started before it
         failed = std::make_exception_ptr(std::runtime_error(failure));

@@ -239,6 +239,31 @@ TEST_CASE("an input reached through a symbolic link into the output folder is re
   CHECK(s.Snapshot() == before);
 }
 
+TEST_CASE("an input reached through a link beside the output folder is refused", "[reliability][data-loss][indirect-inputs]") {
+  // The link lies in the output folder's own parent: as written the input is below the link,
+  // resolved it is in the folder (the review of 2026-12-24 found these replaced with exit 0).
+  CliScratch s("indirect");
+  CopyFittedLayout(s);
+  fs::create_directory_symlink("fit_diaphragms", s.work / "results/lnkf");
+  fs::create_symlink("fit_diaphragms/downward_poly5/summary.json", s.work / "results/fs.json");
+  fs::copy_file(fs::path(CLUTCHOPT_SOURCE_DIR) / "data/diaphragm_downward.csv", s.work / "results/fit_diaphragms/m.csv");
+  fs::create_symlink("fit_diaphragms/m.csv", s.work / "results/m_link.csv");
+  const auto before = s.Snapshot();
+  for (const std::string& input : {std::string("results/lnkf/downward_poly5/summary.json"), std::string("results/fs.json"),
+                                   (s.work / "results/lnkf/downward_poly5/summary.json").string()}) {
+    INFO(input);
+    const CliRun run = s.Cli("surface --set diaphragm_fit=" + input + " " + kSurfaceAxes + " --out results/fit_diaphragms");
+    CheckOneError(run);
+    CHECK_THAT(run.err, Catch::Contains("output folder 'results/fit_diaphragms': holds the input '" + input +
+                                        "' (named by --set diaphragm_fit), which replacing the folder would delete"));
+    CHECK(s.Snapshot() == before);
+  }
+  const CliRun fit = s.Cli("fit results/m_link.csv --out results/fit_diaphragms");
+  CheckOneError(fit);
+  CHECK_THAT(fit.err, Catch::Contains("holds the input 'results/m_link.csv'"));
+  CHECK(s.Snapshot() == before);
+}
+
 TEST_CASE("an input beside the output folder, not in it, does not stop the run", "[reliability][data-loss][indirect-inputs]") {
   CliScratch s("indirect");
   CopyFittedLayout(s);
