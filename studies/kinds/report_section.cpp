@@ -67,13 +67,14 @@ std::string InlineText(const std::string& text) {
   return line;
 }
 
-// Study text as one cell of a Markdown table: on one line (InlineText) and each '|' escaped
-// as '\|' (either would end the cell or the row and break the table). Every text that reaches
+// Study text as one cell of a Markdown table: on one line (InlineText), each '|' escaped as
+// '\|' (either would end the cell or the row and break the table) and each '\' as '\\' (a
+// backslash of the text before a '|' would otherwise escape the escape). Every text that reaches
 // a table cell goes through it: claims, paper text, units (in the numbers), sources, labels.
 std::string TableCell(const std::string& text) {
   std::string cell;
   for (const char c : InlineText(text)) {
-    if (c == '|') cell += '\\';
+    if (c == '|' || c == '\\') cell += '\\';  // \| and \\: a backslash of the text must not escape the bar
     cell += c;
   }
   return cell;

@@ -297,7 +297,8 @@ TEST_CASE("names the outputs cannot hold are refused before any work: non-UTF-8,
   CHECK(out.err.find("output folder 'caf\\xE9': the name is not valid UTF-8 (byte 4)") != std::string::npos);
   CHECK(scratch.Snapshot() == before);
   // A section folder named like a file the study writes at its top.
-  for (const std::string reserved : {"summary.json", "cases.sqlite", "REPORT.md", "index.html"}) {
+  for (const std::string reserved : {"summary.json", "cases.sqlite", "REPORT.md", "index.html", "cases.sqlite-journal",
+                                     "cases.sqlite-wal", "cases.sqlite-shm"}) {
     std::string text = clutchopt::testing::kSixteenCaseDoeStudy;
     text.replace(text.find("name = \"quasi_static\""), std::string("name = \"quasi_static\"").size(),
                  "name = \"" + reserved + "\"");

@@ -103,6 +103,20 @@ TEST_CASE("a study whose plot times out keeps its cases and continues with --res
   CHECK(fs::is_regular_file(s.work / "results/sizing/quasi_static/scatter_matrix.png"));
 }
 
+TEST_CASE("a plot program that ends well without writing the images is a failure, not a plot", "[reliability][plots]") {
+  CliScratch s("plots");
+  const CliRun run = s.Cli(kSurface, StandInGnuplot(s, "exit 0\n"));
+  CHECK(run.exit_code == 1);
+  CHECK(run.err == "clutchopt: error: gnuplot ended without writing 'maps/surface.png' from 'maps/surface.gp'; " +
+                       std::string("nothing was replaced and the partial results were removed; run the command again\n"));
+  CHECK_FALSE(fs::exists(s.work / "maps"));
+  // Only the SVG missing: named as well.
+  const CliRun half = s.Cli(kSurface, StandInGnuplot(s, "touch \"${1%.gp}.png\"\nexit 0\n"));
+  CHECK(half.exit_code == 1);
+  CHECK_THAT(half.err, Catch::Contains("gnuplot ended without writing 'maps/surface.svg' from 'maps/surface.gp'"));
+  CHECK_FALSE(fs::exists(s.work / "maps"));
+}
+
 TEST_CASE("with --jobs 2 a section's plots are drawn at once and a failure is reported in the order they started", "[reliability][plots]") {
   CliScratch s("plots");
   WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
@@ -115,7 +129,8 @@ TEST_CASE("with --jobs 2 a section's plots are drawn at once and a failure is re
       "  i=0\n"
       "  while [ ! -e '" + marks + "/started-main_effects.gp' ]; do i=$((i+1)); [ $i -gt 300 ] && exit 7; sleep 0.1; done\n"
       "fi\n";
-  const CliRun together = s.Cli("run study.toml --jobs 2 --no-progress", StandInGnuplot(s, waits_for_the_other + "exit 0\n"));
+  const std::string draws = "touch \"${1%.gp}.png\" \"${1%.gp}.svg\"\nexit 0\n";
+  const CliRun together = s.Cli("run study.toml --jobs 2 --no-progress", StandInGnuplot(s, waits_for_the_other + draws));
   CHECK(together.exit_code == 0);
   CHECK(fs::is_regular_file(s.root / "started-scatter_matrix.gp"));
   CHECK(fs::is_regular_file(s.root / "started-main_effects.gp"));

@@ -153,7 +153,7 @@ TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", 
 TEST_CASE("CheckPlainFolderName accepts one plain path component", "[output_directory]") {
   CHECK(InputErrorOf([] { CheckPlainFolderName("sizing_fitted", "study.toml:3: name"); }).empty());
   const std::string allowed = "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
-                              "UTF-8, 1 to 200 bytes, not summary.json, cases.sqlite, REPORT.md or index.html)";
+                              "UTF-8, 1 to 200 bytes, not summary.json, REPORT.md, index.html or cases.sqlite*)";
   CHECK(InputErrorOf([] { CheckPlainFolderName("a/b", "study.toml:3: name"); }) ==
         "study.toml:3: name: 'a/b' contains a path separator" + allowed);
   CHECK(InputErrorOf([] { CheckPlainFolderName(".hidden", "w"); }) == "w: '.hidden' starts with '.'" + allowed);

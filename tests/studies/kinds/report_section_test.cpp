@@ -334,8 +334,13 @@ std::vector<std::string> ReportLines(const std::string& text) {
 std::vector<std::string> RowCells(const std::string& row) {
   std::vector<std::string> cells;
   std::string cell;
+  // As GitHub's tables split a row: a backslash escapes the character after it (so "\\\\|"
+  // is an escaped backslash and then a bar that ends the cell), any other '|' ends the cell.
   for (std::size_t k = 1; k < row.size(); ++k) {  // after the leading '|'
-    if (row[k] == '|' && row[k - 1] != '\\') {
+    if (row[k] == '\\' && k + 1 < row.size()) {
+      cell += row[k];
+      cell += row[++k];
+    } else if (row[k] == '|') {
       cells.push_back(cell);
       cell.clear();
     } else {
@@ -378,6 +383,8 @@ TEST_CASE("issue 25: a '|' or a line break in any claim text keeps REPORT.md's t
       "paper_text = \"a | b\\r\\nc\"\nunit = \"r|ad\"\nmodel = \"aid#/x/to\"\nagree_within = 1e-12\n"
       "[[report.claim]]\ngroup = \"Ranges\\nand | bars\"\nclaim = \"made to differ\"\npaper = 2.0\nunit = \"m|s\\n2\"\n"
       "model = \"aid#/x/to\"\nagree_within = 0.1\nwhy = \"because\\nthe | test\"\n"
+      "[[report.claim]]\ngroup = \"Plain\"\nclaim = \"back\\\\|slash\"\npaper = 0.2\nunit = \"m\\\\|m\"\n"
+      "model = \"aid#/x/to\"\nagree_within = 1e-12\n"
       "[[report.claim]]\ngroup = \"Plain\"\nclaim = \"the preload grows\"\npaper = 4.0\nunit = \"1\"\n"
       "model = \"aid#/y/to\"\nversus = \"aid#/y/from\"\nas = \"change\"\nagree_within_percent = 1\n";
   std::string study = Study(1000.0, claims);
@@ -400,6 +407,8 @@ TEST_CASE("issue 25: a '|' or a line break in any claim text keeps REPORT.md's t
   CHECK(has_line("| made to differ | 2 m\\|s 2 | 0.2 m\\|s 2 | ±0.1 m\\|s 2 | **differs** (1) |"));
   CHECK(has_line("1. made to differ: because the | test"));
   CHECK(has_line("| ends \\| at 0.2 | `aid#/x/to` |  |"));
+  // A backslash of the text before a bar: both escaped, so the bar stays in the cell.
+  CHECK(has_line("| back\\\\\\|slash | 0.2 m\\\\\\|m | 0.2 m\\\\\\|m | ±1e-12 m\\\\\\|m | agrees |"));
   // The calibrated column's label: a table heading, a section heading and bold text.
   std::ofstream(folder.path() / "calibration.json") << CalibrationSummary(0.05, 0.09);
   std::string calibrated = kCalibratedKey;
