@@ -1,5 +1,6 @@
 #include "studies/engine/study_database.hpp"
 
+#include <cstdint>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
@@ -48,9 +49,17 @@ std::string Reason(const std::runtime_error& failure) {
 // A case database of 0 bytes: clutchopt puts one in place only with its first page written
 // (CreateDatabaseFile), so an empty one was truncated (a full disk, a copy cut short); it is
 // not taken for a fresh start, which would silently run every case again.
-std::string EmptyDatabaseMessage(const fs::path& database) {
-  return database.string() + ": --resume: an empty database (0 bytes), not a case database clutchopt can continue "
-                             "(a truncated file is damage, not a fresh start); ";
+// The same for any file shorter than SQLite's 100-byte header: SQLite itself takes a 1-byte
+// file for an empty database. "" when the file is long enough (SQLite then reads the header).
+std::string ShortDatabaseMessage(const fs::path& database) {
+  std::error_code error;
+  const std::uintmax_t bytes = fs::file_size(database, error);
+  if (error || bytes >= 100) return "";
+  const std::string what = bytes == 0 ? "an empty database (0 bytes)"
+                                      : "a truncated database (" + std::to_string(bytes) + (bytes == 1 ? " byte" : " bytes") +
+                                            ", shorter than SQLite's 100-byte header)";
+  return database.string() + ": --resume: " + what +
+         ", not a case database clutchopt can continue (a truncated file is damage, not a fresh start); ";
 }
 
 }  // namespace
@@ -85,7 +94,7 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
                                                                     : "not a regular file") +
                        ", not the case database clutchopt writes; nothing was changed; run with --restart to run every "
                        "case afresh (replacing " + target.string() + ")");
-    if (fs::file_size(finished) == 0) throw InputError(EmptyDatabaseMessage(finished) + RestartHint());
+    if (const std::string message = ShortDatabaseMessage(finished); !message.empty()) throw InputError(message + RestartHint());
     // A copy to continue from: removed again unless Prepare takes it (the destructor), so a
     // refused --resume leaves no work folder that would block the next plain run.
     CreateWorkFolder(work_folder_);
@@ -99,8 +108,16 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
   }
   if (fs::exists(work_folder_)) {  // a recorded run (perhaps killed while its database was created)
     std::error_code error;
-    if (!copied_from_finished_ && fs::is_regular_file(database, error) && fs::file_size(database, error) == 0 && !error)
-      throw InputError(EmptyDatabaseMessage(database) + RestartHint());
+    const fs::file_type type = fs::symlink_status(database, error).type();
+    if (!copied_from_finished_ && type != fs::file_type::regular && type != fs::file_type::not_found)
+      throw InputError(database.string() + ": --resume: " +
+                       (type == fs::file_type::symlink     ? "a symbolic link"
+                        : type == fs::file_type::directory ? "a folder"
+                                                           : "not a regular file") +
+                       ", not the case database clutchopt writes; " + RestartHint());
+    if (!copied_from_finished_ && type == fs::file_type::regular)
+      if (const std::string message = ShortDatabaseMessage(database); !message.empty())
+        throw InputError(message + RestartHint());
     try {
       // Killed before its database was in place (CreateDatabaseFile): nothing was recorded.
       if (!fs::exists(fs::symlink_status(database))) CreateDatabaseFile(database);

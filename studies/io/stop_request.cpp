@@ -67,6 +67,8 @@ void ThrowIfStopRequested(const std::string& where) {
     const std::lock_guard<std::mutex> lock(context_mutex);
     if (innermost_context && innermost_context->what_is_kept_) kept = "; " + innermost_context->what_is_kept_();
   }
+  // A caller that already says what is kept (the output folder's own stop) is not repeated.
+  if (!kept.empty() && where.find(kept.substr(2)) != std::string::npos) kept.clear();
   throw StopRequested(signal, "stopped by " + SignalName(signal) + " " + where + kept);
 }
 

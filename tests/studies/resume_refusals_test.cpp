@@ -208,6 +208,36 @@ TEST_CASE("issue 25: an interrupted run's database of 0 bytes is refused, not ru
   CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
 }
 
+TEST_CASE("an interrupted run's database shorter than SQLite's header or a link is refused, not followed", "[reliability][resume]") {
+  const std::string hint = "the recorded cases were left as they were; discard them with --restart (deleting "
+                           "results/.sizing.cases) to run every case afresh\n";
+  for (const std::string what : {"1 byte", "99 bytes", "link"}) {
+    INFO(what);
+    CliScratch s("resume");
+    WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+    WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+    const fs::path database = s.work / "results/.sizing.cases/cases.sqlite";
+    if (what == "link") {
+      WriteTextFile(s.work / "elsewhere.sqlite", "");  // SQLite would have written every case into it
+      fs::create_symlink("../../elsewhere.sqlite", database);
+    } else {
+      WriteTextFile(database, std::string(what == "1 byte" ? 1 : 99, 'x'));
+    }
+    const auto before = s.Snapshot();
+    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+    CHECK(run.exit_code == 2);
+    if (what == "link")
+      CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: a symbolic link, not the case "
+                       "database clutchopt writes; " + hint);
+    else
+      CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: a truncated database (" +
+                           what +
+                           ", shorter than SQLite's 100-byte header), not a case database clutchopt can continue (a "
+                           "truncated file is damage, not a fresh start); " + hint);
+    CHECK(s.Snapshot() == before);
+  }
+}
+
 TEST_CASE("issue 25: a NULL input of a done case is refused and a corrected resume then continues the run", "[reliability][resume]") {
   CliScratch s("resume");
   RunSixteenCases(s);

@@ -157,6 +157,7 @@ TEST_CASE("SIGTERM between the variants of a long simulation stops it cleanly", 
   CHECK_THAT(err, Catch::EndsWith(" of 2000 done); nothing was replaced and the partial results were removed; run the "
                                   "command again\n"));
   CHECK(std::count(err.begin(), err.end(), '\n') == 3);  // the estimate, the section, the stop
+  CHECK(err.find("nothing was replaced") == err.rfind("nothing was replaced"));  // said once
   // The earlier results are untouched; no staging folder, lock or case database is left.
   auto after = s.Snapshot();
   CHECK(after == with_long_study);
