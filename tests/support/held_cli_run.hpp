@@ -27,7 +27,8 @@ class HeldRun {
     std::filesystem::create_directories(bin);
     // mkdir is atomic: only the first call blocks; later ones (and other runs) pass at once.
     WriteTextFile(bin / "gnuplot", "#!/bin/sh\nif mkdir '" + (s.root / "held").string() + "' 2>/dev/null; then\n  while [ ! -e '" +
-                                       (s.root / "release").string() + "' ]; do sleep 0.05; done\nfi\nexit 0\n");
+                                       (s.root / "release").string() + "' ]; do sleep 0.05; done\nfi\n"
+                                       "touch \"${1%.gp}.png\" \"${1%.gp}.svg\"\nexit 0\n");  // draws its plot
     std::filesystem::permissions(bin / "gnuplot", std::filesystem::perms::owner_all);
     environment_ = "PATH='" + bin.string() + "':\"$PATH\"";
     pid_ = s.Start(arguments, "held", environment_);
