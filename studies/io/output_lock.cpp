@@ -31,6 +31,22 @@ std::string LockHolder(int descriptor) {
   return "process " + pid + (what.empty() ? "" : ", " + what);
 }
 
+// Why the locked file is not one that clutchopt wrote ("" when it is): a lock file is a
+// regular file holding nothing, or the line "PID WHAT" its holder wrote.
+std::string NotALockFile(int descriptor) {
+  struct stat status {};
+  if (::fstat(descriptor, &status) != 0) return std::string("cannot be read: ") + std::strerror(errno);
+  if (!S_ISREG(status.st_mode)) return "is not a regular file";
+  if (status.st_size == 0) return "";
+  char buffer[16] = {};
+  const ssize_t size = ::pread(descriptor, buffer, sizeof buffer, 0);
+  std::size_t digits = 0;
+  while (digits < 10 && static_cast<ssize_t>(digits) < size && buffer[digits] >= '0' && buffer[digits] <= '9') ++digits;
+  if (status.st_size > 4096 || digits == 0 || digits > 9 || static_cast<ssize_t>(digits) >= size || buffer[digits] != ' ')
+    return "holds something clutchopt did not write (a lock file holds the line \"PID COMMAND\")";
+  return "";
+}
+
 bool SameFile(int descriptor, const fs::path& path) {
   struct stat held {};
   struct stat named {};
@@ -68,6 +84,15 @@ OutputLock::OutputLock(const fs::path& target, const std::string& holder) : path
       throw InputError(what + "cannot lock its lock file " + file + ": " + std::strerror(error));
     }
     if (SameFile(descriptor, path_)) {
+      // Only a file clutchopt wrote is taken over (one a run that died left, or an empty one a
+      // run left before writing its id): a user's own file or FIFO of that name is not
+      // truncated and deleted.
+      if (const std::string problem = NotALockFile(descriptor); !problem.empty()) {
+        ::close(descriptor);
+        throw InputError(what + "its lock file " + file + " " + problem +
+                         "; nothing was changed; allowed: no file of that name, or one a clutchopt run left: move "
+                         "that file away");
+      }
       descriptor_ = descriptor;
     } else {
       ::close(descriptor);

@@ -7,6 +7,7 @@
 #include <catch2/catch.hpp>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -97,6 +98,33 @@ TEST_CASE("a run killed with kill -9 leaves no lock in the way of --resume", "[r
   CHECK(summary["cases"] == 16);
   CHECK(summary["sections"][0]["evaluated_cases"] == 0);  // every case was committed before the kill
   CHECK(WorkingEntries(s.work / "results", "sizing").empty());
+}
+
+TEST_CASE("a user's own file or FIFO named like the lock file is not taken over", "[reliability][data-loss][lock]") {
+  // The review of 2026-12-24: a regular file `.NAME.lock` holding "important", or a FIFO there,
+  // was truncated and then deleted by the run.
+  for (const std::string what : {"file", "fifo"}) {
+    INFO(what);
+    CliScratch s("lock");
+    WriteTextFile(s.work / "study.toml", kDoeStudy);
+    fs::create_directories(s.work / "results");
+    const fs::path lock = s.work / "results/.sizing.lock";
+    if (what == "file")
+      WriteTextFile(lock, "important\n");
+    else
+      REQUIRE(::mkfifo(lock.c_str(), 0644) == 0);
+    const CliRun run = s.Cli("run study.toml --jobs 1 --no-progress");
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: output folder 'results/sizing': its lock file 'results/.sizing.lock' " +
+                         std::string(what == "file" ? "holds something clutchopt did not write (a lock file holds the line "
+                                                      "\"PID COMMAND\")"
+                                                    : "is not a regular file") +
+                         "; nothing was changed; allowed: no file of that name, or one a clutchopt run left: move that "
+                         "file away\n");
+    if (what == "file") CHECK(SlurpFile(lock) == "important\n");
+    else CHECK(fs::is_fifo(lock));
+    CHECK_FALSE(fs::exists(s.work / "results/sizing"));
+  }
 }
 
 TEST_CASE("every command that writes an output folder refuses a second run while one is live", "[reliability][data-loss][lock]") {
