@@ -11,6 +11,7 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +34,20 @@ const std::string kBadCsvMessage = "bad.csv:1: travel column 'travel_mm': no suc
 void WriteInputs(const CliScratch& s) {
   WriteTextFile(s.work / "bad.csv", "a,b\n1,x\n");
   WriteTextFile(s.work / "fit_study.toml", "name = \"s\"\n[[fit]]\nname = \"f\"\ndata = \"bad.csv\"\n");
+}
+
+// Each of `refused` (clutchopt's arguments, its one error message): exit 2, exactly that
+// message, no internal function name in it, and the scratch folder as `before`.
+void CheckEachRefused(const CliScratch& s, const std::vector<std::pair<std::string, std::string>>& refused,
+                      const std::map<std::string, std::string>& before) {
+  for (const auto& [arguments, message] : refused) {
+    INFO("clutchopt " << arguments);
+    const CliRun run = s.Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: " + message + "\n");
+    CHECK(run.err.find("PistonTravelFor") == std::string::npos);
+    CHECK(s.Snapshot() == before);
+  }
 }
 
 }  // namespace
@@ -60,13 +75,7 @@ TEST_CASE("every command refused with --out under a new deep path leaves no fold
        "(16) at 10 m of piston travel past the kiss point)"},
       {"params --params deep/a/b.toml", "deep/a/b.toml: cannot open the file (it does not exist)"},
   };
-  for (const auto& [arguments, message] : refused) {
-    INFO("clutchopt " << arguments);
-    const CliRun run = s.Cli(arguments);
-    CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: " + message + "\n");
-    CHECK(s.Snapshot() == before);
-  }
+  CheckEachRefused(s, refused, before);
 }
 
 TEST_CASE("a refusal keeps parent folders that existed before and removes only those it made", "[reliability][refusal]") {
@@ -106,13 +115,7 @@ TEST_CASE("an empty path argument, option or key is refused naming it", "[reliab
       {"fit bad.csv --out ''", "--out" + allowed + " (see clutchopt --help)"},
       {"run fit_study.toml --out ''", "--out" + allowed + " (see clutchopt --help)"},
   };
-  for (const auto& [arguments, message] : refused) {
-    INFO("clutchopt " << arguments);
-    const CliRun run = s.Cli(arguments);
-    CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: " + message + "\n");
-    CHECK(s.Snapshot() == before);
-  }
+  CheckEachRefused(s, refused, before);
 }
 
 TEST_CASE("a force the design cannot reach is refused before any work, naming its option or key", "[reliability][refusal]") {
@@ -156,14 +159,7 @@ TEST_CASE("a force the design cannot reach is refused before any work, naming it
       {"optimize optimize.toml",
        "optimize.toml:23: optimize[1].target_normal_force_N: 1000000000 N at the start design" + normal},
   };
-  for (const auto& [arguments, message] : refused) {
-    INFO("clutchopt " << arguments);
-    const CliRun run = s.Cli(arguments);
-    CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: " + message + "\n");
-    CHECK(run.err.find("PistonTravelFor") == std::string::npos);  // no internal function name
-    CHECK(s.Snapshot() == before);
-  }
+  CheckEachRefused(s, refused, before);
   // Just inside the reach the surface is drawn (the limit is the one the message states).
   CHECK(s.Cli("surface --x normal_force_N=0:5249825:3 --y spring.preload=1000:3000:3 --out m").exit_code == 0);
 }
