@@ -128,6 +128,11 @@ std::vector<double> CaseOutputEvaluator::Evaluate(const ActuatorParams<double>& 
   std::vector<double> outputs(spec_.outputs.size(), std::nan(""));
   const auto over_travel = [&] {
     const DesignFigures figures = optimize::EvaluateDesignFigures(p, spec_.target_normal_force_N);
+    // The figures sweep the engagement up to lp*, the travel at the target force: past the
+    // valid travel they would be extrapolations of the diaphragm's laws (a margin of -7e12 N).
+    if (!WithinValidTravel(p.diaphragm, figures.piston_travel_at_target_m))
+      throw std::domain_error("target_normal_force_N = " + FormatNumber(spec_.target_normal_force_N) + " N: its " +
+                              OutsideValidTravelText(p.diaphragm, figures.piston_travel_at_target_m));
     for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
       if (over_travel_index_[k] < std::size(kOverTravel)) outputs[k] = figures.*kOverTravel[over_travel_index_[k]].member;
     return figures.piston_travel_at_target_m;
@@ -138,8 +143,15 @@ std::vector<double> CaseOutputEvaluator::Evaluate(const ActuatorParams<double>& 
     std::vector<double> values;
     values.reserve(32);
     VisitOutputs(q, [&](const char*, double& v) { values.push_back(v); });
-    for (std::size_t k = 0; k < spec_.outputs.size(); ++k)
-      if (spec_.outputs[k].kind == CaseOutputKind::quasi_static) outputs[k] = values[quasi_static_index_[k]];
+    const bool within_valid_travel = WithinValidTravel(p.diaphragm, q.piston_travel);
+    for (std::size_t k = 0; k < spec_.outputs.size(); ++k) {
+      if (spec_.outputs[k].kind != CaseOutputKind::quasi_static) continue;
+      // Only the lever's and the spring's outputs hold outside the diaphragm's valid travel.
+      if (!within_valid_travel && DependsOnDiaphragmLaws(spec_.outputs[k].quantity))
+        throw std::domain_error("output " + spec_.outputs[k].name + ": at the operating point " + spec_.at_variable + " = " +
+                                FormatNumber(spec_.at_value) + " the " + OutsideValidTravelText(p.diaphragm, q.piston_travel));
+      outputs[k] = values[quasi_static_index_[k]];
+    }
   };
   // At the over-travel figures' target force, their lp* is the quasi-static operating point:
   // LeverPositionAt solves Fn = value for lp by the same PistonTravelForNormalForce, which the

@@ -166,6 +166,12 @@ SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const Surface
                                     " gives invalid parameters: " + error.what());
       }
       auto q = EvaluateQuasiStaticAt(p, ParseOperatingVariable(operating), operating_value);
+      if (DependsOnDiaphragmLaws(spec.output) && !WithinValidTravel(p.diaphragm, q.piston_travel))
+        throw std::invalid_argument("grid point " + spec.x.variable + " = " + FormatNumber(result.x[i]) + ", " +
+                                    spec.y.variable + " = " + FormatNumber(result.y[j]) + ": the " +
+                                    OutsideValidTravelText(p.diaphragm, q.piston_travel) + ", and " + spec.output +
+                                    " needs them; allowed: axis ranges that keep the piston travel within it (or an "
+                                    "output of the lever or the spring)");
       const double value = OutputValue(q, spec.output);
       // A non-finite cell would reach the CSV, the plot and the summary's extremes.
       if (!std::isfinite(value))

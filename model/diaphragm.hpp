@@ -144,13 +144,17 @@ T NormalForce(const DiaphragmParams<T>& p, const T& piston_travel) {
   return p.normal_force_stiffness * (x * gate_combined + (exp(a3 * distance + log_gate) - gate_combined) / a3);
 }
 
-/// How far past the kiss point [m] the inverse of (16) searches: a normal force that (16)
-/// does not reach within it is out of reach (MaxReachableNormalForce).
+/// How far past the kiss point [m] the inverse of (16) searches. The inverse is a
+/// mathematical one (the dynamics may ask for a travel past the data); what a design can be
+/// asked for as input is MaxReachableNormalForce, within the valid travel.
 inline constexpr double kNormalForceSearchTravel_m = 10.0;
 
-/// The largest normal force Fn [N] the inverse of (16) reaches: Fn at kiss point +
-/// kNormalForceSearchTravel_m (Fn rises monotonically past the kiss point). A target above
-/// it is refused as input (it made PistonTravelForNormalForce throw mid-run).
+/// The largest normal force Fn [N] a design can be asked for: Fn (16) at
+/// diaphragm.valid_travel_max, the end of the travel where the laws hold (Fn rises
+/// monotonically past the kiss point, so every force up to it is reached within the valid
+/// travel). A target above it is refused as input: beyond the data the law is an
+/// extrapolation, and the figures computed there (a margin of -7e12 N at 3 m of travel) were
+/// reported as results.
 template <class T>
 double MaxReachableNormalForce(const DiaphragmParams<T>& p) {
   DiaphragmParams<double> pd;
@@ -158,14 +162,14 @@ double MaxReachableNormalForce(const DiaphragmParams<T>& p) {
   pd.kiss_point = ValueOf(p.kiss_point);
   pd.normal_force_curvature = ValueOf(p.normal_force_curvature);
   pd.gate_gain = ValueOf(p.gate_gain);
-  return NormalForce(pd, pd.kiss_point + kNormalForceSearchTravel_m);
+  return NormalForce(pd, ValueOf(p.valid_travel_max));
 }
 
 /// Inverse of (16): the piston travel lp [m] at which Fn equals target [N]; the kiss
 /// point for a target ≤ 0. Fn rises monotonically past the kiss point, so bisection on
 /// the double values brackets the root; one Newton step in T then carries exact
 /// derivatives through (implicit function theorem: the residual is zero at the root).
-/// Throws std::domain_error above MaxReachableNormalForce.
+/// Throws std::domain_error when the target is not reached within kNormalForceSearchTravel_m.
 template <class T>
 T PistonTravelForNormalForce(const DiaphragmParams<T>& p, const T& target) {
   if (!(ValueOf(target) > 0.0)) return p.kiss_point;

@@ -22,6 +22,9 @@
 // the outputs θ = atan t and α = asin(sin α) call a trigonometric function. The composed
 // θ-form of the same equations (tan, cos, sin of θ, tan(αb ± atan μ)) agrees to rounding
 // (tests/model/property_test.cpp checks it over random designs).
+// Where the laws hold: (15) and (16) are fitted on lp in [0, valid_travel_max]; the outputs
+// that need them (DependsOnDiaphragmLaws) are given only there, the lever's and the spring's
+// at any lever angle.
 #pragma once
 
 #include <cmath>
@@ -29,6 +32,7 @@
 #include <cstdlib>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "model/actuator_params.hpp"
@@ -123,6 +127,43 @@ inline std::vector<std::string> QuasiStaticOutputNames() {
   return names;
 }
 
+/// True for the outputs that need the diaphragm's laws (15), (16): every output but the
+/// lever's position and the spring's geometry, force, moment, energy and aid, which hold at
+/// any lever angle. The laws are fitted to data on lp in [0, diaphragm.valid_travel_max];
+/// outside it they are extrapolations (a degree-5 polynomial gave Fc = -2e24 N at 1e6 rad of
+/// motor angle), so clutchopt reports these outputs only within that travel
+/// (WithinValidTravel; docs/model.md, "Where the laws hold").
+inline bool DependsOnDiaphragmLaws(std::string_view output_name) {
+  constexpr std::string_view kLawFree[] = {"motor_angle_rad",  "lever_angle_rad",  "piston_travel_m", "slider_travel_m",
+                                           "spring_length_m",  "spring_angle_rad", "spring_force_N",  "spring_moment_Nm",
+                                           "spring_energy_J",  "aiding_force_N"};
+  for (std::string_view name : kLawFree)
+    if (name == output_name) return false;
+  return true;
+}
+
+/// Relative slack [1] of WithinValidTravel at valid_travel_max: the inverses of (15), (16)
+/// end with a Newton step, so a force reached exactly at the end of the travel comes back a
+/// few ulps past it.
+inline constexpr double kValidTravelSlack = 1e-9;
+
+/// True when the piston travel lp [m] lies in the diaphragm's valid travel
+/// [0, valid_travel_max], where the laws (15), (16) hold (to kValidTravelSlack at the end).
+template <class T>
+bool WithinValidTravel(const DiaphragmParams<T>& d, double piston_travel) {
+  return piston_travel >= 0.0 && piston_travel <= ValueOf(d.valid_travel_max) * (1.0 + kValidTravelSlack);
+}
+
+/// "piston travel X mm is outside the diaphragm's valid travel [0, V] mm", the reason a
+/// diaphragm output is not given at lp [m] (WithinValidTravel is false there).
+template <class T>
+std::string OutsideValidTravelText(const DiaphragmParams<T>& d, double piston_travel) {
+  char text[200];
+  std::snprintf(text, sizeof text, "piston travel %.6g mm is outside the diaphragm's valid travel [0, %.6g] mm, where the laws "
+                "(15), (16) hold", piston_travel * 1e3, ValueOf(d.valid_travel_max) * 1e3);
+  return text;
+}
+
 /// Parses "motor_angle_rad", "lever_angle_rad", "piston_travel_m", "normal_force_N".
 inline OperatingVariable ParseOperatingVariable(const std::string& name) {
   if (name == "motor_angle_rad") return OperatingVariable::motor_angle;
@@ -139,7 +180,7 @@ inline OperatingVariable ParseOperatingVariable(const std::string& name) {
 /// normal force Fn or piston force Fc is a compressive force, ≥ 0 N (the inverses below
 /// would otherwise answer at the kiss point or the open position, as if it were 0 N).
 /// Angles and travels may be any finite value (outside the diaphragm's valid travel the
-/// callers warn).
+/// callers give no output that depends on the diaphragm: DependsOnDiaphragmLaws).
 inline std::string OperatingValueError(OperatingVariable variable, double value) {
   if ((variable == OperatingVariable::normal_force || variable == OperatingVariable::piston_force) && !(value >= 0.0)) {
     char text[160];
@@ -168,8 +209,9 @@ inline std::string OperatingReachError(const ActuatorParams<double>& p, Operatin
   if (variable == OperatingVariable::normal_force) {
     const double largest = MaxReachableNormalForce(p.diaphragm);
     if (!(value <= largest)) {
-      std::snprintf(text, sizeof text, "beyond what this diaphragm's normal force reaches; allowed [0, %s] N "
-                    "(Fn (16) at %g m of piston travel past the kiss point)", at_most(largest).c_str(), kNormalForceSearchTravel_m);
+      std::snprintf(text, sizeof text, "beyond what this diaphragm's normal force reaches within its valid travel; allowed "
+                    "[0, %s] N (Fn (16) at diaphragm.valid_travel_max = %g mm)", at_most(largest).c_str(),
+                    p.diaphragm.valid_travel_max * 1e3);
       return text;
     }
   } else if (variable == OperatingVariable::piston_force) {

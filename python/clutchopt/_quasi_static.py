@@ -57,10 +57,12 @@ def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, pis
         the same whatever the count; a thread takes at least 4096 points.
 
     Returns {output name with unit: array of the input's shape} (floats for a scalar input),
-    e.g. ``motor_torque_engaging_Nm``, ``aiding_force_N``, ``fail_safe_margin_N``. A point
-    outside the diaphragm's valid travel gives a UserWarning, as the CLI warns; a point the
-    model refuses (a negative force, one the diaphragm never reaches, a non-finite number)
-    raises InputError.
+    e.g. ``motor_torque_engaging_Nm``, ``aiding_force_N``, ``fail_safe_margin_N``. At a point
+    outside the diaphragm's valid travel [0, diaphragm.valid_travel_max], where its laws (15)
+    and (16) are not known to hold, the outputs that need them are NaN (the lever's and the
+    spring's are given) and a UserWarning says so, as the CLI gives null and warns; a point the
+    model refuses (a negative force, one the diaphragm does not reach within its valid travel,
+    a non-finite number) raises InputError.
     """
     variable, values = _operating_point(motor_angle_rad=motor_angle_rad, lever_angle_rad=lever_angle_rad,
                                         piston_travel_m=piston_travel_m, piston_travel_mm=piston_travel_mm,
@@ -72,8 +74,9 @@ def quasi_static(params=None, *, motor_angle_rad=None, lever_angle_rad=None, pis
     if outside:
         scalar = numpy.ndim(values) == 0
         where = "" if scalar else f" at {outside} of {numpy.size(values)} points (first: index {first})"
-        warnings.warn(f"quasi_static: piston travel outside the diaphragm's valid range [0, "
-                      f"{native.get('diaphragm.valid_travel_max') * 1e3:g}] mm{where}", UserWarning, stacklevel=2)
+        warnings.warn(f"quasi_static: piston travel outside the diaphragm's valid travel [0, "
+                      f"{native.get('diaphragm.valid_travel_max') * 1e3:g}] mm{where}: the outputs that need its laws "
+                      f"are NaN there", UserWarning, stacklevel=2)
     if frame:
         import pandas
         return pandas.DataFrame({name: numpy.ravel(column) for name, column in result.items()})

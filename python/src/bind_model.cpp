@@ -100,7 +100,7 @@ std::vector<std::size_t> OutputIndices(const std::vector<std::string>& outputs) 
 }
 
 /// The values as a flat C-contiguous double array, each finite and a valid operating value.
-py::array_t<double, py::array::c_style | py::array::forcecast> CheckedValues(const py::handle& values,
+py::array_t<double, py::array::c_style | py::array::forcecast> CheckedValues(const Params& params, const py::handle& values,
                                                                             const std::string& name,
                                                                             const OperatingPoint& point) {
   // Numbers only: numpy would also turn the text "36" or True into a double.
@@ -117,13 +117,35 @@ py::array_t<double, py::array::c_style | py::array::forcecast> CheckedValues(con
     if (const std::string error = OperatingValueError(point.variable, data[k] * point.to_si); !error.empty())
       ThrowInputError(where + " = " + FormatNumber(data[k]) + ": " + error);
   }
+  // A force beyond what the diaphragm reaches within its valid travel, as the CLI refuses it
+  // (OperatingReachError): the first such point is named.
+  const bool normal = point.variable == OperatingVariable::normal_force;
+  if (normal || point.variable == OperatingVariable::piston_force) {
+    const double largest = normal ? MaxReachableNormalForce(params.diaphragm) : MaxReachablePistonForce(params.diaphragm);
+    for (py::ssize_t k = 0; k < array.size(); ++k)
+      if (!(data[k] * point.to_si <= largest))
+        ThrowInputError("quasi_static: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]") + " = " +
+                        FormatNumber(data[k]) + ": " + OperatingReachError(params, point.variable, data[k] * point.to_si));
+  }
   return array;
+}
+
+/// For each output of VisitOutputs: true when it needs the diaphragm's laws, so is NaN at a
+/// point outside the valid travel (DependsOnDiaphragmLaws; the CLI gives null there).
+const std::vector<bool>& DiaphragmOutputs() {
+  static const std::vector<bool> depends = [] {
+    std::vector<bool> made;
+    for (const auto& output : QuasiStaticOutputNames()) made.push_back(DependsOnDiaphragmLaws(output));
+    return made;
+  }();
+  return depends;
 }
 
 std::vector<py::ssize_t> ShapeOf(const py::array& array) { return {array.shape(), array.shape() + array.ndim()}; }
 
 /// Every requested output at every point; `outside` counts the points whose piston travel
-/// lies outside [0, valid_travel_max] (the CLI warns about each).
+/// lies outside [0, valid_travel_max] (the CLI warns about each); there the outputs that need
+/// the diaphragm's laws are NaN.
 /// One Python float or int: {output: float} without numpy (most of a scalar call's cost
 /// would otherwise be the 0-d arrays).
 py::tuple QuasiStaticScalar(const Params& params, const std::string& name, double value, const OperatingPoint& point,
@@ -132,14 +154,17 @@ py::tuple QuasiStaticScalar(const Params& params, const std::string& name, doubl
   if (!std::isfinite(value)) ThrowInputError(where + ": " + FormatNumber(value) + " is not a finite number");
   if (const std::string error = OperatingValueError(point.variable, value * point.to_si); !error.empty())
     ThrowInputError(where + " = " + FormatNumber(value) + ": " + error);
+  if (const std::string error = OperatingReachError(params, point.variable, value * point.to_si); !error.empty())
+    ThrowInputError(where + " = " + FormatNumber(value) + ": " + error);
   QuasiStaticPoint<double> q;
   try {
     q = EvaluateQuasiStaticAt(params, point.variable, value * point.to_si);
   } catch (const std::exception& error) {
     ThrowInputError(where + " = " + FormatNumber(value) + ": " + error.what());
   }
+  const bool outside = !WithinValidTravel(params.diaphragm, q.piston_travel);
   std::vector<double> all;
-  VisitOutputs(q, [&](const char*, double& x) { all.push_back(x); });
+  VisitOutputs(q, [&](const char*, double& x) { all.push_back(outside && DiaphragmOutputs()[all.size()] ? std::nan("") : x); });
   // The output names as Python strings made once (interned, kept for the process's life:
   // a static py::object would be released after the interpreter is gone).
   static const std::vector<PyObject*> keys = [&] {
@@ -152,7 +177,6 @@ py::tuple QuasiStaticScalar(const Params& params, const std::string& name, doubl
     const py::float_ number(all[index]);
     if (PyDict_SetItem(result.ptr(), keys[index], number.ptr()) != 0) throw py::error_already_set();
   }
-  const bool outside = q.piston_travel > params.diaphragm.valid_travel_max || q.piston_travel < 0.0;
   return py::make_tuple(result, outside ? 1 : 0, 0);
 }
 
@@ -163,7 +187,7 @@ py::tuple QuasiStatic(const Params& params, const std::string& name, const py::h
   static const std::vector<std::string> names = QuasiStaticOutputNames();
   if (PyFloat_Check(values.ptr()) || (PyLong_Check(values.ptr()) && !PyBool_Check(values.ptr())))
     return QuasiStaticScalar(params, name, values.cast<double>(), point, indices, names);
-  const auto array = CheckedValues(values, name, point);
+  const auto array = CheckedValues(params, values, name, point);
   const auto n = static_cast<std::size_t>(array.size());
   std::vector<py::array_t<double>> columns;
   std::vector<double*> target(names.size(), nullptr);
@@ -188,11 +212,13 @@ py::tuple QuasiStatic(const Params& params, const std::string& name, const py::h
           ThrowInputError("quasi_static: " + name + (is_array ? "[" + std::to_string(k) + "]" : "") + " = " +
                           FormatNumber(in[k]) + ": " + error.what());
         }
+        const bool point_outside = !WithinValidTravel(params.diaphragm, q.piston_travel);
         std::size_t index = 0;
         VisitOutputs(q, [&](const char*, double& x) {
-          if (double* column = target[index++]) column[k] = x;
+          const bool unknown = point_outside && DiaphragmOutputs()[index];
+          if (double* column = target[index++]) column[k] = unknown ? std::nan("") : x;
         });
-        if (q.piston_travel > params.diaphragm.valid_travel_max || q.piston_travel < 0.0) {
+        if (point_outside) {
           if (chunk_outside == 0) chunk_first = k;
           ++chunk_outside;
         }
@@ -240,7 +266,7 @@ std::vector<int> WrtIndices(const std::vector<std::string>& wrt, const std::stri
 py::tuple QuasiStaticJacobian(const Params& params, const std::string& name, const py::handle& values,
                               const std::vector<std::string>& outputs, const std::vector<std::string>& wrt, int threads) {
   const OperatingPoint point = ParseOperatingPoint(name);
-  const auto array = CheckedValues(values, name, point);
+  const auto array = CheckedValues(params, values, name, point);
   const std::vector<std::size_t> indices = OutputIndices(outputs);
   const std::vector<int> wrt_indices = WrtIndices(wrt, name);
   const auto n = static_cast<std::size_t>(array.size());
@@ -282,12 +308,15 @@ py::tuple QuasiStaticJacobian(const Params& params, const std::string& name, con
             ThrowInputError("jacobian: " + name + (is_array ? "[" + std::to_string(k) + "]" : "") + " = " +
                             FormatNumber(in[k]) + ": " + error.what());
           }
+          // Outside the valid travel the diaphragm's outputs and their derivatives are NaN, as in quasi_static.
+          const bool outside = !WithinValidTravel(params.diaphragm, q.piston_travel.a);
           std::size_t index = 0;
           VisitOutputs(q, [&](const char*, JacobianJet& x) {
+            const bool unknown = outside && DiaphragmOutputs()[index];
             const int j = output_slot[index++];
             if (j < 0) return;
             for (std::size_t s = first; s < last; ++s)
-              jacobian_out[(k * m + static_cast<std::size_t>(j)) * p + s] = x.v[static_cast<int>(s - first)];
+              jacobian_out[(k * m + static_cast<std::size_t>(j)) * p + s] = unknown ? std::nan("") : x.v[static_cast<int>(s - first)];
           });
           if (pass == 0) {
             // The values of the double evaluation, as quasi_static gives them (a Jet's value part
@@ -295,8 +324,9 @@ py::tuple QuasiStaticJacobian(const Params& params, const std::string& name, con
             auto point_values = EvaluateQuasiStaticAt(params, point.variable, in[k] * point.to_si);
             index = 0;
             VisitOutputs(point_values, [&](const char*, double& x) {
+              const bool unknown = outside && DiaphragmOutputs()[index];
               const int j = output_slot[index++];
-              if (j >= 0) value_out[k * m + static_cast<std::size_t>(j)] = x;
+              if (j >= 0) value_out[k * m + static_cast<std::size_t>(j)] = unknown ? std::nan("") : x;
             });
           }
         }

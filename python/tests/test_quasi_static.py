@@ -1,6 +1,7 @@
 """clutchopt.quasi_static and clutchopt.jacobian: the CLI's numbers bit for bit (the same
 model code), the paper's closed forms independently, the CLI's refusals, and the Jet
 derivatives against central differences."""
+import json
 import math
 import warnings
 
@@ -89,7 +90,7 @@ def test_refusals_carry_the_cli_reason(cli):
     assert str(error.value) == f"quasi_static: normal_force_N[1] = -5: {reason}"
     with pytest.raises(clutchopt.InputError, match=r"normal_force_N\[0\]: nan is not a finite number"):
         clutchopt.quasi_static(p, normal_force_N=[math.nan])
-    with pytest.raises(clutchopt.InputError, match="not reached within the diaphragm's valid travel"):
+    with pytest.raises(clutchopt.InputError, match=r"piston_force_N = 10000000: beyond what this diaphragm's piston force reaches; allowed \[0, 1793.09316\] N"):
         clutchopt.quasi_static(p, piston_force_N=1e7)
     with pytest.raises(clutchopt.InputError, match="expected exactly one operating variable"):
         clutchopt.quasi_static(p, motor_angle_rad=1.0, lever_angle_rad=0.1)
@@ -105,9 +106,20 @@ def test_refusals_carry_the_cli_reason(cli):
 
 def test_a_point_outside_the_valid_travel_warns_as_the_cli(cli):
     expected = cli("quasi-static", "--at", "motor_angle_rad=60")
-    assert "outside the diaphragm's valid range [0, 10] mm" in expected.stderr
-    with pytest.warns(UserWarning, match=r"outside the diaphragm's valid range \[0, 10\] mm at 1 of 2 points"):
-        clutchopt.quasi_static(motor_angle_rad=[36.0, 60.0])
+    assert "outside the diaphragm's valid travel [0, 10] mm" in expected.stderr
+    printed = json.loads(expected.stdout)["outputs"]
+    with pytest.warns(UserWarning, match=r"outside the diaphragm's valid travel \[0, 10\] mm at 1 of 2 points"):
+        both = clutchopt.quasi_static(motor_angle_rad=[36.0, 60.0])
+    # Where the CLI gives null (the diaphragm's laws), Python gives NaN; the lever's and the
+    # spring's outputs are the CLI's numbers.
+    for name, value in printed.items():
+        if value is None:
+            assert math.isnan(both[name][1]) and not math.isnan(both[name][0])
+        else:
+            assert both[name][1] == value
+    assert printed["aiding_force_N"] is not None and printed["fail_safe_margin_N"] is None
+    with pytest.raises(clutchopt.InputError, match=r"within its valid travel; allowed \[0, 4235"):
+        clutchopt.quasi_static(normal_force_N=[3000.0, 5000.0])
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         clutchopt.quasi_static(motor_angle_rad=[0.0, 36.0])

@@ -31,8 +31,13 @@ Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable,
   } catch (const std::exception& error) {
     throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error.what());
   }
+  // Outside the diaphragm's valid travel its laws are extrapolations: the outputs that need
+  // them are null there (the warning says why), the lever's and the spring's stay.
+  const bool within_valid_travel = WithinValidTravel(params.diaphragm, q.piston_travel);
   Json outputs = Json::object();
-  VisitOutputs(q, [&](const char* name, double& x) { outputs[name] = x; });
+  VisitOutputs(q, [&](const char* name, double& x) {
+    outputs[name] = within_valid_travel || !DependsOnDiaphragmLaws(name) ? Json(x) : Json(nullptr);
+  });
   const auto travel = EvaluateOverTravel(params);
   Json over_travel = {{"travel_end_m", params.diaphragm.valid_travel_max},
                       {"minimum_fail_safe_margin_N", travel.minimum_fail_safe_margin},
@@ -45,10 +50,9 @@ Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable,
                       {"minimum_spring_force_N", travel.minimum_spring_force},
                       {"maximum_engaging_torque_Nm", travel.maximum_engaging_torque}};
   Json result = {{"operating_point", {{variable, value}}}, {"outputs", outputs}, {"over_travel", over_travel}};
-  if (q.piston_travel > params.diaphragm.valid_travel_max || q.piston_travel < 0.0)
-    result["warnings"].push_back("piston travel " + FormatNumber(q.piston_travel * 1e3) +
-                                 " mm is outside the diaphragm's valid range [0, " +
-                                 FormatNumber(params.diaphragm.valid_travel_max * 1e3) + "] mm");
+  if (!within_valid_travel)
+    result["warnings"].push_back(OutsideValidTravelText(params.diaphragm, q.piston_travel) +
+                                 ": the outputs that need them are null (the lever's and the spring's are given)");
   return result;
 }
 

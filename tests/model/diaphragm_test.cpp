@@ -89,14 +89,23 @@ TEST_CASE("PistonTravelForNormalForce inverts (16) - also for Jets", "[diaphragm
 TEST_CASE("the reach of the inverses: the largest Fn and Fc a design gives, and refusals above it", "[diaphragm]") {
   ActuatorParams<double> p;
   const auto& d = p.diaphragm;
-  // (16) at x = 10 m past the kiss point, where the gate is 1: a1 (x - (1 - e^(-a3 x)) / a3).
-  const double x = kNormalForceSearchTravel_m;
+  // (16) at the end of the valid travel, x = valid_travel_max - a2 = 8.4 mm past the kiss
+  // point, where the gate tanh(1e5 * 8.4e-3) is 1 to the last bit: a1 (x - (1 - e^(-a3 x)) / a3).
+  const double x = d.valid_travel_max - d.kiss_point;
   const double largest = d.normal_force_stiffness * (x - (1.0 - std::exp(-d.normal_force_curvature * x)) / d.normal_force_curvature);
   CHECK(MaxReachableNormalForce(d) == Approx(largest).epsilon(1e-12));
-  CHECK(NormalForce(d, PistonTravelForNormalForce(d, 0.999 * largest)) == Approx(0.999 * largest).epsilon(1e-12));
-  CHECK_THROWS_AS(PistonTravelForNormalForce(d, 1.001 * largest), std::domain_error);
+  CHECK(largest == Approx(4235.0).epsilon(1e-3));  // 525 kN/m (8.4 mm - 0.307 mm)
+  const double travel = PistonTravelForNormalForce(d, MaxReachableNormalForce(d));
+  CHECK(WithinValidTravel(d, travel));  // the inverse lands on the end of the travel, to its slack
+  CHECK(travel == Approx(d.valid_travel_max).epsilon(1e-12));
   CHECK(OperatingReachError(p, OperatingVariable::normal_force, MaxReachableNormalForce(d)).empty());
   CHECK(OperatingReachError(p, OperatingVariable::normal_force, 1.001 * largest).starts_with("beyond what this diaphragm's normal force reaches"));
+  // The inverse itself is mathematical: it still solves past the valid travel, up to
+  // kNormalForceSearchTravel_m past the kiss point, and throws beyond.
+  const double far = kNormalForceSearchTravel_m;
+  const double search_largest = d.normal_force_stiffness * (far - (1.0 - std::exp(-d.normal_force_curvature * far)) / d.normal_force_curvature);
+  CHECK(NormalForce(d, PistonTravelForNormalForce(d, 0.999 * search_largest)) == Approx(0.999 * search_largest).epsilon(1e-12));
+  CHECK_THROWS_AS(PistonTravelForNormalForce(d, 1.001 * search_largest), std::domain_error);
   // Fc: the largest value of a scan 10 times finer than the inverse's bounds it from below and
   // lies close to it (Fc is smooth); every force up to the stated largest is inverted.
   double finer = 0.0;

@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cmath>
+#include <string>
 #include <vector>
 
 #include "model/quasi_static.hpp"
@@ -219,6 +221,43 @@ TEST_CASE("holding a given Fc: piston_force operating variable", "[quasi_static]
   const auto q = EvaluateQuasiStaticAt(paper, OperatingVariable::piston_force, 1270.0);
   CHECK(q.piston_force == Approx(1270.0).epsilon(1e-12));
   CHECK(q.motor_angle == Approx(36.0).epsilon(1e-4));
+}
+
+// DependsOnDiaphragmLaws decides which outputs are withheld outside the valid travel; here the
+// dependence is found by evaluation instead: changing every diaphragm parameter at a fixed
+// lever angle must leave each law-free output bit for bit and move each other output.
+TEST_CASE("the outputs said to need the diaphragm's laws are exactly those that move with the diaphragm", "[quasi_static]") {
+  const ActuatorParams<double> base;
+  ActuatorParams<double> other = base;
+  for (auto& c : other.diaphragm.piston_force_coefficients) c *= 1.3;
+  other.diaphragm.piston_force_coefficients[0] = 5.0;
+  other.diaphragm.normal_force_stiffness *= 1.2;
+  other.diaphragm.kiss_point *= 0.8;
+  other.diaphragm.normal_force_curvature *= 1.5;
+  other.diaphragm.gate_gain *= 0.7;
+  const std::vector<std::string> names = QuasiStaticOutputNames();
+  for (const double lever_angle : {0.04, 0.1, 0.13}) {  // lp = 2.4, 6, 7.8 mm: past both kiss points, Fn > 0
+    auto a = EvaluateQuasiStaticAt(base, OperatingVariable::lever_angle, lever_angle);
+    auto b = EvaluateQuasiStaticAt(other, OperatingVariable::lever_angle, lever_angle);
+    std::vector<double> values_a, values_b;
+    VisitOutputs(a, [&](const char*, double& x) { values_a.push_back(x); });
+    VisitOutputs(b, [&](const char*, double& x) { values_b.push_back(x); });
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      INFO(names[k] << " at theta = " << lever_angle << ": " << values_a[k] << " and " << values_b[k]);
+      CHECK(DependsOnDiaphragmLaws(names[k]) == (values_a[k] != values_b[k]));
+    }
+  }
+}
+
+TEST_CASE("the valid travel: its ends are inside to the inverses' slack, and a negative travel is outside", "[quasi_static]") {
+  const DiaphragmParams<double> d;
+  CHECK(WithinValidTravel(d, 0.0));
+  CHECK(WithinValidTravel(d, d.valid_travel_max));
+  CHECK(WithinValidTravel(d, d.valid_travel_max * (1.0 + 0.5 * kValidTravelSlack)));
+  CHECK_FALSE(WithinValidTravel(d, d.valid_travel_max * (1.0 + 2.0 * kValidTravelSlack)));
+  CHECK_FALSE(WithinValidTravel(d, -1e-12));
+  CHECK_FALSE(WithinValidTravel(d, std::nan("")));
+  CHECK(OutsideValidTravelText(d, 0.0125) == "piston travel 12.5 mm is outside the diaphragm's valid travel [0, 10] mm, where the laws (15), (16) hold");
 }
 
 }  // namespace model_quasi_static_test

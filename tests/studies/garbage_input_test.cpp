@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "tests/support/cli_scratch.hpp"
 #include "tests/support/small_studies.hpp"
 
@@ -163,7 +165,7 @@ TEST_CASE("a normal or piston force below 0 N is refused, not answered at 0 N", 
   const CliRun huge = scratch.Cli("quasi-static --at normal_force_N=1e12");
   CHECK(huge.exit_code == 2);
   CHECK(huge.err == "clutchopt: error: --at normal_force_N = 1000000000000: beyond what this diaphragm's normal force "
-                    "reaches; allowed [0, 5249825] N (Fn (16) at 10 m of piston travel past the kiss point)\n");
+                    "reaches within its valid travel; allowed [0, 4235] N (Fn (16) at diaphragm.valid_travel_max = 10 mm)\n");
   const CliRun surface = scratch.Cli("surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 "
                                      "--at normal_force_N=-5 --out s");
   CHECK(surface.exit_code == 2);
@@ -177,6 +179,78 @@ TEST_CASE("a normal or piston force below 0 N is refused, not answered at 0 N", 
   CHECK(doe.err == "clutchopt: error: negative_at.toml:9: doe[1].at.normal_force_N: -5 N is below 0; allowed [0, inf) N "
                    "(a compressive force)\n");
   CHECK(scratch.Snapshot() == with_study);
+}
+
+// Success on garbage: past the diaphragm's valid travel [0, valid_travel_max] its fitted laws
+// are extrapolations (a degree-5 polynomial: Fc = -2e24 N at 1e6 rad of motor angle), so no
+// output that needs them is given there as a number: null in a quasi-static point, a failed
+// case in a study, a refused grid point in a surface. The lever's and the spring's outputs
+// hold at any angle and are still given.
+TEST_CASE("past the diaphragm's valid travel no output of its laws is reported as a number", "[cli][garbage]") {
+  CliScratch scratch;
+  const auto before = scratch.Snapshot();
+  // Fn is refused as input beyond what it reaches within the valid travel (4235 N here).
+  const CliRun beyond = scratch.Cli("quasi-static --at normal_force_N=4300");
+  CHECK(beyond.exit_code == 2);
+  CHECK(beyond.err.find("--at normal_force_N = 4300: beyond what this diaphragm's normal force reaches within its valid travel") !=
+        std::string::npos);
+  CHECK(scratch.Cli("quasi-static --at normal_force_N=4235").exit_code == 0);
+  for (const std::string at : {"motor_angle_rad=1e6", "lever_angle_rad=-0.1", "piston_travel_mm=10.5"}) {
+    const CliRun point = scratch.Cli("quasi-static --at " + at);
+    INFO(at << "\n" << point.err);
+    CHECK(point.exit_code == 0);
+    CHECK(point.err.find("clutchopt: warning: piston travel ") == 0);
+    CHECK(point.err.find("mm is outside the diaphragm's valid travel [0, 10] mm, where the laws (15), (16) hold: the outputs "
+                         "that need them are null") != std::string::npos);
+    const auto outputs = nlohmann::json::parse(point.out)["outputs"];
+    CHECK(outputs["fail_safe_margin_N"].is_null());
+    CHECK(outputs["piston_force_N"].is_null());
+    CHECK(outputs["motor_current_engaging_A"].is_null());
+    CHECK(outputs["aiding_force_N"].is_number());
+    CHECK(outputs["spring_force_N"].is_number());
+  }
+  const CliRun inside = scratch.Cli("quasi-static --at piston_travel_mm=10");
+  CHECK(inside.exit_code == 0);
+  CHECK(inside.err.empty());
+  CHECK(nlohmann::json::parse(inside.out)["outputs"]["fail_safe_margin_N"].is_number());
+  CHECK(scratch.Snapshot() == before);
+
+  // A surface of a diaphragm output over lever angles past the valid travel (0.3 rad: 18.6 mm)
+  // is refused with nothing written; the aid, a spring output, is drawn over the same axes.
+  const CliRun margin = scratch.Cli("surface --x lever_angle_rad=0:0.3:4 --y spring.preload=1000:3000:2 "
+                                    "--output fail_safe_margin_N --out margin");
+  CHECK(margin.exit_code == 2);
+  CHECK(margin.err.find(", spring.preload = 1000: the piston travel 12.1626 mm is outside the "
+                        "diaphragm's valid travel [0, 10] mm, where the laws (15), (16) hold, and fail_safe_margin_N needs them") !=
+        std::string::npos);
+  CHECK(scratch.Snapshot() == before);
+  const CliRun aid = scratch.Cli("surface --x lever_angle_rad=0:0.3:4 --y spring.preload=1000:3000:2 --output aiding_force_N "
+                                 "--out aid");
+  CHECK(aid.exit_code == 0);
+
+  // In a study each case past the valid travel fails, naming it; the study exits 3.
+  // (Only the quasi-static point's outputs read `at`; the over-travel figures end at the target force.)
+  std::string small = kSmallDoe;
+  small.replace(small.find("outputs = [ \"peak_motor_torque_engaging_Nm\" ]"), std::string("outputs = [ \"peak_motor_torque_engaging_Nm\" ]").size(),
+                "outputs = [ \"peak_motor_torque_engaging_Nm\", \"fail_safe_margin_N\" ]");
+  WriteTextFile(scratch.work / "far.toml", small + "at = { motor_angle_rad = 1.0e6 }\n");
+  const CliRun doe = scratch.Cli("run far.toml --out far");
+  CHECK(doe.exit_code == 3);
+  CHECK(doe.err.find("4 of 4 cases failed") != std::string::npos);
+  const std::string table = SlurpFile(scratch.work / "far" / "cases" / "cases.csv");
+  CHECK(table.find("output fail_safe_margin_N: at the operating point motor_angle_rad = 1000000 the piston travel 212437 mm is "
+                   "outside the diaphragm's valid travel [0, 10] mm") != std::string::npos);
+  // A target force whose travel lies past it (a clamp 100 times softer: 3000 N at 0.6 m) fails alike.
+  std::string soft_study = small;
+  soft_study.replace(soft_study.find("{ parameter = \"spring.stiffness\", from = 2.0e4, to = 3.0e4, levels = 2 }"),
+               std::string("{ parameter = \"spring.stiffness\", from = 2.0e4, to = 3.0e4, levels = 2 }").size(),
+               "{ parameter = \"diaphragm.normal_force_stiffness\", from = 5000.0, to = 6000.0, levels = 2 }");
+  WriteTextFile(scratch.work / "soft.toml", soft_study);
+  const CliRun soft = scratch.Cli("run soft.toml --out soft");
+  INFO(soft.err);
+  CHECK(soft.exit_code == 3);
+  CHECK(SlurpFile(scratch.work / "soft" / "cases" / "cases.csv").find("target_normal_force_N = 3000 N: its piston travel 601.933 mm is outside") !=
+        std::string::npos);
 }
 
 TEST_CASE("an infeasible optimum exits 3 through run and through optimize", "[cli][garbage]") {

@@ -63,16 +63,16 @@ TEST_CASE("every command refused with --out under a new deep path leaves no fold
       {"simulate step --set spring.preload=-5 --out deep/a/b", "--set: spring.preload: value -5 is out of range; allowed [0, 100000] N"},
       {"upshift --shift-set engine.throttle=7 --out deep/a/b", "--shift-set engine.throttle=7: allowed [0, 1]"},
       {"surface --x normal_force_N=0:1e9:3 --y spring.preload=1000:3000:3 --out deep/a/b",
-       "--x normal_force_N=0:1e9:3: normal_force_N = 1000000000: beyond what this diaphragm's normal force reaches; allowed "
-       "[0, 5249825] N (Fn (16) at 10 m of piston travel past the kiss point)"},
+       "--x normal_force_N=0:1e9:3: normal_force_N = 1000000000: beyond what this diaphragm's normal force reaches within "
+       "its valid travel; allowed [0, 4235] N (Fn (16) at diaphragm.valid_travel_max = 10 mm)"},
       {"run fit_study.toml --out deep/a/b", "fit_study.toml:4: fit[1].data: " + kBadCsvMessage},
       {"run fit_study.toml", "fit_study.toml:4: fit[1].data: " + kBadCsvMessage},  // results/s by default
       {"optimize fit_study.toml --out deep/a/b", "fit_study.toml:4: fit[1].data: " + kBadCsvMessage},
       {"page deep/a/b", "deep/a/b: no such folder; allowed: a study output folder of clutchopt"},
       {"page --index deep/a/b", "deep/a/b: no such folder"},
       {"quasi-static --at normal_force_N=1e12",
-       "--at normal_force_N = 1000000000000: beyond what this diaphragm's normal force reaches; allowed [0, 5249825] N (Fn "
-       "(16) at 10 m of piston travel past the kiss point)"},
+       "--at normal_force_N = 1000000000000: beyond what this diaphragm's normal force reaches within its valid travel; "
+       "allowed [0, 4235] N (Fn (16) at diaphragm.valid_travel_max = 10 mm)"},
       {"params --params deep/a/b.toml", "deep/a/b.toml: cannot open the file (it does not exist)"},
   };
   CheckEachRefused(s, refused, before);
@@ -137,8 +137,8 @@ TEST_CASE("a force the design cannot reach is refused before any work, naming it
                  "target_normal_force_N = 1e9");
   WriteTextFile(s.work / "optimize.toml", sizing);
   const auto before = s.Snapshot();
-  const std::string normal = ": beyond what this diaphragm's normal force reaches; allowed [0, 5249825] N (Fn (16) at 10 m "
-                             "of piston travel past the kiss point)";
+  const std::string normal = ": beyond what this diaphragm's normal force reaches within its valid travel; allowed [0, 4235] N "
+                             "(Fn (16) at diaphragm.valid_travel_max = 10 mm)";
   const std::vector<std::pair<std::string, std::string>> refused = {
       {"surface --x normal_force_N=0:1e9:3 --y spring.preload=1000:3000:3 --out m",
        "--x normal_force_N=0:1e9:3: normal_force_N = 1000000000" + normal},
@@ -147,7 +147,8 @@ TEST_CASE("a force the design cannot reach is refused before any work, naming it
       // The reach depends on the cell when an axis sweeps the diaphragm: the cell is named.
       {"surface --x spring.preload=1000:3000:3 --y diaphragm.normal_force_stiffness=100:1e6:3 --at normal_force_N=3000 --out m",
        "--at normal_force_N=3000: normal_force_N = 3000 (at diaphragm.normal_force_stiffness = 100): beyond what this "
-       "diaphragm's normal force reaches; allowed [0, 999.966666] N (Fn (16) at 10 m of piston travel past the kiss point)"},
+       "diaphragm's normal force reaches within its valid travel; allowed [0, 0.806666666] N (Fn (16) at "
+       "diaphragm.valid_travel_max = 10 mm)"},
       {"quasi-static --at piston_force_N=2000",
        "--at piston_force_N = 2000: beyond what this diaphragm's piston force reaches; allowed [0, 1793.09316] N (the "
        "largest Fc (15) within diaphragm.valid_travel_max = 10 mm)"},
@@ -161,7 +162,7 @@ TEST_CASE("a force the design cannot reach is refused before any work, naming it
   };
   CheckEachRefused(s, refused, before);
   // Just inside the reach the surface is drawn (the limit is the one the message states).
-  CHECK(s.Cli("surface --x normal_force_N=0:5249825:3 --y spring.preload=1000:3000:3 --out m").exit_code == 0);
+  CHECK(s.Cli("surface --x normal_force_N=0:4235:3 --y spring.preload=1000:3000:3 --out m").exit_code == 0);
 }
 
 TEST_CASE("a parent folder whose name is not UTF-8 is blamed, not the file in it", "[reliability][messages]") {
