@@ -82,7 +82,8 @@ double CaseOutputWork(const CaseOutputSpec& spec) {
   for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
     if (!simulated[s]) continue;
     const StepScenario& scenario = spec.scenarios[s];
-    work += SimulationWork(scenario.duration_s, scenario.sample_interval_s, scenario.integrator == "rk4", scenario.rk4_step_s);
+    work += SimulationWork(scenario.duration_s, scenario.sample_interval_s, scenario.integrator == "rk4", scenario.rk4_step_s,
+                           scenario.relative_tolerance, scenario.absolute_tolerance);
   }
   return work;
 }

@@ -45,8 +45,8 @@ struct StepScenario {
   double sample_interval_s = 1e-3;        ///< samples of the metrics [s], (0, duration_s]
   std::string integrator = "cvode";       ///< "cvode" or "rk4"
   double rk4_step_s = 1e-4;               ///< rk4 step [s], (0, 1e-2]
-  double relative_tolerance = 1e-6;       ///< cvode [1], (0, 1e-2]
-  double absolute_tolerance = 1e-8;       ///< cvode [state units], (0, 1e-2]
+  double relative_tolerance = 1e-6;       ///< cvode [1], [1e-14, 1e-2]
+  double absolute_tolerance = 1e-8;       ///< cvode [state units], [1e-16, 1e-2]
 };
 
 /// Closed-loop metric names (suffix after "SCENARIO.").

@@ -27,3 +27,9 @@ target_compile_definitions(bench_montecarlo PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJ
 # bench_closed_loop_case: a closed-loop [[doe]] case of studies/doe_sizing.toml against its simulation.
 clutchopt_add_benchmark(bench_closed_loop_case clutchopt::studies)
 target_compile_definitions(bench_closed_loop_case PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# cvode_steps_by_tolerance: a plain program (a table of CVODE's step counts against the work
+# estimate over the tolerances, docs/reliability.md#bounded-work), not a Google Benchmark.
+add_executable(cvode_steps_by_tolerance cvode_steps_by_tolerance.cpp)
+target_link_libraries(cvode_steps_by_tolerance PRIVATE clutchopt::studies)
+target_compile_definitions(cvode_steps_by_tolerance PRIVATE CLUTCHOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+clutchopt_set_options(cvode_steps_by_tolerance)

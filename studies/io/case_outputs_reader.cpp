@@ -27,8 +27,10 @@ constexpr auto kScenarioFields = [](StepScenario& scenario, auto&& visit) {
   visit(scenario.step_time_s, SettingInfo{"step_time_s", "s", 0.0, 100.0});
   visit(scenario.sample_interval_s, SettingInfo{"sample_interval_s", "s", 0.0, 100.0, true});
   visit(scenario.rk4_step_s, SettingInfo{"rk4_step_s", "s", 0.0, 1e-2, true});
-  visit(scenario.relative_tolerance, SettingInfo{"relative_tolerance", "", 0.0, 1e-2, true});
-  visit(scenario.absolute_tolerance, SettingInfo{"absolute_tolerance", "", 0.0, 1e-2, true});
+  // CVODE fails below (rtol 1e-16: "too much accuracy requested"); the work estimate
+  // (simulate/work_estimate.hpp) is measured down to these floors, as in [[simulation]].
+  visit(scenario.relative_tolerance, SettingInfo{"relative_tolerance", "", 1e-14, 1e-2});
+  visit(scenario.absolute_tolerance, SettingInfo{"absolute_tolerance", "", 1e-16, 1e-2});
 };
 
 StepScenario ReadScenario(const TomlContext& s, const std::vector<StepScenario>& earlier) {

@@ -49,7 +49,8 @@ namespace {
 template <class ClosedLoopSpec>
 double SimulationsWork(const ClosedLoopSpec& problem) {
   const bool rk4 = problem.integrator == ClosedLoopIntegrator::rk4;
-  return static_cast<double>(problem.scenarios.size()) * SimulationWork(problem.duration, problem.sample_interval, rk4, problem.rk4_step);
+  return static_cast<double>(problem.scenarios.size()) * SimulationWork(problem.duration, problem.sample_interval, rk4, problem.rk4_step,
+                                                                         problem.relative_tolerance, problem.absolute_tolerance);
 }
 
 }  // namespace

@@ -598,7 +598,8 @@ std::vector<KeyRow> SimulationKeyRows() {
 
 SectionWork EstimateSimulationWork(const SimulationSpec& spec) {
   const Scenario& s = spec.scenario;
-  const double each = SimulationWork(s.duration_s, s.sample_interval_s, spec.integrator == "rk4", spec.step_s);
+  const double each = SimulationWork(s.duration_s, s.sample_interval_s, spec.integrator == "rk4", spec.step_s,
+                                     spec.adaptive.relative_tolerance, spec.adaptive.absolute_tolerance);
   return {static_cast<double>(spec.variants.size()) * each,
           FormatWorkCount(static_cast<double>(spec.variants.size())) + " variant(s) x " + FormatWorkCount(each) + " each"};
 }
