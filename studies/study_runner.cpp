@@ -132,8 +132,41 @@ std::vector<StudySectionWork> SectionWorks(const std::vector<RunnerSection>& sec
   return works;
 }
 
+// The next power of ten at or above `work` and above `limit`: a limit that admits it (never
+// below 1, the smallest limit).
+std::string RaisedLimit(double work, double limit) {
+  double raised = std::pow(10.0, std::ceil(std::log10(std::max(work, 1.0))));
+  while (raised < work || raised <= limit) raised *= 10.0;
+  char suggestion[32];
+  std::snprintf(suggestion, sizeof suggestion, "%.0e", raised);
+  return suggestion;
+}
+
+// The limit exactly as given (FormatWorkCount showed --max-work 1.5 as "2"), and an estimate
+// rounded as everywhere else unless the rounding would hide that it is above the limit.
+std::string LimitText(double limit) {
+  return std::strtod(FormatWorkCount(limit).c_str(), nullptr) == limit ? FormatWorkCount(limit) : FormatNumber(limit);
+}
+std::string AboveLimitText(double work, double limit) {
+  return std::strtod(FormatWorkCount(work).c_str(), nullptr) > limit ? FormatWorkCount(work) : FormatNumber(work);
+}
+
+// Where a section stands: "study.toml:12: doe[2] ('closed_loop')".
+std::string SectionPlace(const RunnerSection& section) {
+  return section.context.Where(nullptr) + section.context.path + " ('" + section.folder + "')";
+}
+
+// The estimated work of the whole study: the sum over its sections [model evaluations].
+double StudyWork(const std::vector<StudySectionWork>& works) {
+  double total = 0.0;
+  for (const auto& work : works) total += work.work.model_evaluations;
+  return total;
+}
+
 // Refuses the first section whose estimated work is above options.max_work, naming the file,
-// the section, the estimate, the limit and the flag.
+// the section, the estimate, the limit and the flag; then the study whose sections' sum is
+// above it (2000 sections each below the limit asked for 2000 times it), naming the sum, its
+// largest sections and the flag.
 void CheckSectionWorks(const StudyOptions& options, const std::vector<RunnerSection>& sections,
                        const std::vector<StudySectionWork>& works) {
   if (!(std::isfinite(options.max_work) && options.max_work >= 1.0))
@@ -143,29 +176,32 @@ void CheckSectionWorks(const StudyOptions& options, const std::vector<RunnerSect
   for (std::size_t k = 0; k < sections.size(); ++k) {
     const double work = works[k].work.model_evaluations;
     if (work <= options.max_work) continue;
-    const std::string where = sections[k].context.Where(nullptr) + sections[k].context.path + " ('" + sections[k].folder +
-                              "'): the estimated work is ";
-    // The limit as given (1.5 was shown as "2"); no limit admits an estimate that is not finite.
+    const std::string where = SectionPlace(sections[k]) + ": the estimated work is ";
+    // No limit admits an estimate that is not finite.
     if (!std::isfinite(work))
       throw InputError(where + "not finite (" + works[k].work.detail + "), above any limit of --max-work " +
                        "(docs/reliability.md#bounded-work); nothing was run: reduce the section");
-    // The next power of ten at or above the estimate and above the limit: a limit that admits
-    // this section (never below 1, the smallest limit, nor below the estimate).
-    double raised = std::pow(10.0, std::ceil(std::log10(std::max(work, 1.0))));
-    while (raised < work || raised <= options.max_work) raised *= 10.0;
-    char suggestion[32];
-    std::snprintf(suggestion, sizeof suggestion, "%.0e", raised);
-    // The limit exactly as given (FormatWorkCount showed --max-work 1.5 as "2"); the estimate
-    // rounded as everywhere else unless the rounding would hide that it is above the limit.
-    const std::string limit = std::strtod(FormatWorkCount(options.max_work).c_str(), nullptr) == options.max_work
-                                  ? FormatWorkCount(options.max_work)
-                                  : FormatNumber(options.max_work);
-    const std::string estimate = std::strtod(FormatWorkCount(work).c_str(), nullptr) > options.max_work ? FormatWorkCount(work)
-                                                                                                      : FormatNumber(work);
-    throw InputError(where + estimate + " model evaluations (" + works[k].work.detail + "), above the limit of " + limit +
+    throw InputError(where + AboveLimitText(work, options.max_work) + " model evaluations (" + works[k].work.detail +
+                     "), above the limit of " + LimitText(options.max_work) +
                      " a section may ask for (docs/reliability.md#bounded-work); nothing was run: reduce the section, or "
-                     "raise the limit explicitly, e.g. --max-work " + suggestion);
+                     "raise the limit explicitly, e.g. --max-work " + RaisedLimit(work, options.max_work));
   }
+  const double total = StudyWork(works);
+  if (total <= options.max_work) return;
+  // The largest sections first (at most three named), in file order among equals.
+  std::vector<std::size_t> order(sections.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return works[a].work.model_evaluations > works[b].work.model_evaluations; });
+  std::string largest;
+  for (std::size_t n = 0; n < std::min<std::size_t>(3, order.size()); ++n)
+    largest += (n ? ", " : "") + SectionPlace(sections[order[n]]) + " " + FormatWorkCount(works[order[n]].work.model_evaluations);
+  throw InputError(options.study_file + ": the estimated work of the study is " + AboveLimitText(total, options.max_work) +
+                   " model evaluations, the sum over its " + std::to_string(sections.size()) +
+                   " sections, each within the limit; above the limit of " + LimitText(options.max_work) +
+                   " a study may ask for (docs/reliability.md#bounded-work); the largest: " + largest +
+                   (sections.size() > 3 ? ", ..." : "") + "; nothing was run: reduce the sections, or raise the limit "
+                   "explicitly, e.g. --max-work " + RaisedLimit(total, options.max_work));
 }
 
 // Reads the study and checks every section; with `run`, then runs them and returns the
@@ -341,6 +377,10 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
   for (const auto& work : section_works)
     StatusLine("clutchopt: estimated work: %s %s: %s model evaluations (%s)\n", work.kind.c_str(), work.folder.c_str(),
                FormatWorkCount(work.work.model_evaluations).c_str(), MessageText(work.work.detail).c_str());
+  // The study's total, bounded by the same limit (one section: its line is the total).
+  if (section_works.size() > 1)
+    StatusLine("clutchopt: estimated work: study %s: %s model evaluations in %zu sections (limit %s, --max-work)\n", name.c_str(),
+               FormatWorkCount(StudyWork(section_works)).c_str(), section_works.size(), LimitText(options.max_work).c_str());
   int done = 0;
   for (const auto& section : sections) {
     const auto start = std::chrono::steady_clock::now();

@@ -13,7 +13,8 @@
 // cases.sqlite, --resume. Every section is checked (spec read and validated, referenced files
 // readable) before the first one runs, so a bad section fails at once with its file:line:
 // field message. Then every section's work is estimated (its kind's estimate,
-// studies/kinds/section_work.hpp): a section above StudyOptions::max_work is refused before
+// studies/kinds/section_work.hpp): a section above StudyOptions::max_work, or a study whose
+// sections sum to more, is refused before
 // anything runs or is written (docs/reliability.md#bounded-work).
 #pragma once
 
@@ -61,7 +62,8 @@ struct StudyOptions {
   engine::Cluster* cluster = nullptr;  ///< the MPI ranks; null: this process alone
   bool progress = true;              ///< progress lines on stderr
   bool html = true;                  ///< also write the report page index.html (studies/io/report_page.hpp)
-  /// The most estimated work one section may ask for [model evaluations], >= 1
+  /// The most estimated work one section, and the sum over the study's sections, may ask for
+  /// [model evaluations], >= 1
   /// (studies/kinds/section_work.hpp; `--max-work`).
   double max_work = kDefaultMaxWork;
 };
@@ -88,7 +90,7 @@ std::string UnsuccessfulSectionReason(const Json& section_summary);
 
 /// Reads the study and checks every section as RunStudy does first, without running or
 /// writing anything; throws InputError for the first bad section (or one whose estimated
-/// work is above options.max_work).
+/// work is above options.max_work, or a study whose sections sum to more).
 void CheckStudy(const StudyOptions& options);
 
 /// One section's estimated work, as the runner counts it (a [[report]] with a calibrated

@@ -35,7 +35,7 @@ void RegisterOptimizeCommand(CLI::App& app) {
                       "cobyla, bobyqa, neldermead, direct, crs2, isres, mlsl)")->take_all();
   command->add_option("--starts", o->starts, "number of starts instead of each section's `starts` (1 = the given start only)");
   command->add_option("--max-work", o->study.max_work,
-                      "the most estimated work one section may ask for, in model evaluations (default 1e10; "
+                      "the most estimated work one section, and the study in all, may ask for, in model evaluations (default 1e10; "
                       "docs/reliability.md#bounded-work)");
   command->add_option("--seed", o->seed, "random seed for extra starts and stochastic solvers, instead of each section's `seed`");
   command->callback([o] {

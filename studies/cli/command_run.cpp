@@ -29,7 +29,7 @@ void RegisterRunCommand(CLI::App& app) {
   command->add_option("--jobs,-j", options->jobs,
                       "threads evaluating cases (default 0: all cores; 1 per rank under mpirun)");
   command->add_option("--max-work", options->max_work,
-                      "the most estimated work one section may ask for, in model evaluations (default 1e10, a few "
+                      "the most estimated work one section, and the study in all, may ask for, in model evaluations (default 1e10, a few "
                       "hours of one thread; every section's estimate is printed before the first case; "
                       "docs/reliability.md#bounded-work)");
   auto* resume_flag = command->add_flag("--resume", *resume,

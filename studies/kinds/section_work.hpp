@@ -5,7 +5,8 @@
 // simulations it computes. An optimisation counts every solver and start at its
 // max_evaluations, so the estimate is an upper figure for the solves, not an exact count.
 // Each kind's estimate stands beside it (its `estimate` in studies/kinds/section_kind.hpp);
-// the runner refuses a section above the limit (StudyOptions::max_work, `--max-work`).
+// the runner refuses a section above the limit (StudyOptions::max_work, `--max-work`), and a
+// study whose sections sum to more.
 #pragma once
 
 #include <cmath>
@@ -20,7 +21,8 @@ struct SectionWork {
   std::string detail;              ///< how it is counted, e.g. "4096 cases x 1001 each"
 };
 
-/// The default limit on one section's estimated work [model evaluations]: a few hours of one
+/// The default limit on one section's estimated work, and on the sum over a study's sections
+/// [model evaluations]: a few hours of one
 /// thread at the 0.6 to 1 µs per estimated evaluation measured on case sections
 /// (docs/reliability.md#bounded-work), 30 times the largest shipped study section (3.3e8).
 /// Raised with `clutchopt run --max-work N`.
