@@ -15,6 +15,7 @@
 #include "studies/kinds/optimize_common.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/stop_request.hpp"
 #include "studies/io/surface_output.hpp"
 #include "studies/io/text.hpp"
 
@@ -323,6 +324,11 @@ class OptimumSurfaceCases : public engine::CaseSection {
     const int nx = spec_.x.points, ny = spec_.y.points;
     std::map<std::int64_t, engine::CaseRecord> records;
     for (int k = 0; k <= nx + ny - 2; ++k) {
+      // Between two rounds (the engine itself stops between the cells of a round).
+      if (StopSignal() != 0)
+        ThrowIfStopRequested("in optimum_surface '" + spec_.name + "' before its diagonal " + std::to_string(k + 1) + " of " +
+                             std::to_string(nx + ny - 1) + " (" + std::to_string(records.size()) + " of " +
+                             std::to_string(CaseCount()) + " cells done)");
       std::vector<std::int64_t> ids;
       for (int i = std::max(0, k - ny + 1); i <= std::min(k, nx - 1); ++i) {
         const int j = k - i;

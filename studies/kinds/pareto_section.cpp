@@ -17,6 +17,7 @@
 #include "studies/io/json.hpp"
 #include "studies/kinds/optimize_common.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/stop_request.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
 
@@ -273,7 +274,9 @@ class ParetoCases : public engine::CaseSection {
     if (spec_.Has(ParetoMethod::epsilon_constraint) && !spec_.closed_loop) {
       EpsilonConstraintPlan plan(*problem_, {spec_.epsilon_points, StartOf(*problem_)});
       std::int64_t next = 0;
+      int round = 0;
       for (auto tasks = plan.Ask(); !tasks.empty(); tasks = plan.Ask()) {
+        StopBetweenRounds("epsilon-constraint round", ++round);
         std::vector<std::int64_t> ids;
         for (const auto& task : tasks) {
           std::vector<double> in = {0.0, static_cast<double>(task.primary)};
@@ -307,7 +310,9 @@ class ParetoCases : public engine::CaseSection {
       Nsga2 loop(lower, upper, spec_.nsga2);
       std::int64_t next = layout_.epsilon_cases;
       std::vector<engine::CaseRecord> individuals;
+      int generation = 0;
       for (auto designs = loop.Ask(); !designs.empty(); designs = loop.Ask()) {
+        StopBetweenRounds("NSGA-II generation", generation++);
         std::vector<std::int64_t> ids;
         for (const auto& x : designs) {
           std::vector<double> in(2 + 2 * k, 0.0);
@@ -333,13 +338,25 @@ class ParetoCases : public engine::CaseSection {
         all.insert(all.end(), records.begin(), records.end());
         individuals.insert(individuals.end(), records.begin(), records.end());
       }
-      if (spec_.polish) PolishNsga2Front(run_round, individuals, all);
+      if (spec_.polish) {
+        StopBetweenRounds("the polishing solves", -1);
+        PolishNsga2Front(run_round, individuals, all);
+      }
     }
     std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.id < b.id; });
     return all;
   }
 
  private:
+  /// Between two rounds (the engine itself stops between the cases of a round): a stop
+  /// request ends the section here, every earlier round's cases committed. `number` < 0: the
+  /// round is named by `what` alone.
+  void StopBetweenRounds(const char* what, int number) const {
+    if (StopSignal() == 0) return;
+    ThrowIfStopRequested("in pareto '" + spec_.name + "' before " + what + (number >= 0 ? " " + std::to_string(number) : std::string()) +
+                         " (" + std::to_string(inputs_.size()) + " of at most " + std::to_string(CaseCount()) + " cases done)");
+  }
+
   /// The closed-loop ε grid as two chains that meet in the middle: one from the loose end
   /// (t90 ≤ greatest), one from the tight end, each solve warm-started from its chain's last
   /// solved optimum (the paper's design until there is one); a round holds one solve per chain.
@@ -350,6 +367,7 @@ class ParetoCases : public engine::CaseSection {
     std::vector<double> chain_start[2] = {StartOf(problem), StartOf(problem)};
     std::int64_t next = 0;
     for (std::size_t low = 0, high = points - 1; low <= high && high < points; ++low, --high) {
+      StopBetweenRounds("epsilon-constraint round", static_cast<int>(low) + 1);
       std::vector<std::size_t> grid = {low};
       if (high != low) grid.push_back(high);
       std::vector<std::int64_t> ids;
