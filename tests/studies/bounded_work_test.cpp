@@ -7,8 +7,14 @@
 // study whose last section is too big running nothing, and the limit raised with --max-work.
 #include <catch2/catch.hpp>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <filesystem>
+#include <tuple>
+#include <utility>
 #include <map>
 #include <string>
 #include <vector>
@@ -30,7 +36,7 @@ namespace studies_bounded_work_test {  // each test file in its own namespace: u
 
 namespace fs = std::filesystem;
 using namespace clutchopt;
-using namespace clutchopt::testing;  // CliRun, CliScratch, WriteTextFile
+using namespace clutchopt::testing;  // CliRun, CliScratch, SlurpFile, WriteTextFile
 
 namespace {
 
@@ -50,6 +56,16 @@ std::map<std::string, double> Works(const fs::path& study) {
 
 fs::path Shipped(const std::string& name) { return fs::path(CLUTCHOPT_SOURCE_DIR) / "studies" / name; }
 
+// Waits until `file` holds `text` or `pid` has ended; true when the text came.
+bool WaitForText(const fs::path& file, const std::string& text, pid_t pid) {
+  for (;;) {
+    if (SlurpFile(file).find(text) != std::string::npos) return true;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    ::usleep(20000);
+  }
+}
+
 const std::string kLimitHint = " a section may ask for (docs/reliability.md#bounded-work); nothing was run: reduce the "
                                "section, or raise the limit explicitly, e.g. --max-work ";
 
@@ -60,11 +76,11 @@ TEST_CASE("an RK4 simulation's estimate is its counted steps plus its samples", 
   for (const double step_s : {1e-4, 2.5e-4, 2e-3}) {  // the last: longer than the sample interval
     INFO("rk4 step " << step_s << " s");
     const Trajectory<double> counted = SimulateFixedStep(system, Step(0.5, 1e-3), step_s);
-    CHECK(SimulationSteps(0.5, 1e-3, true, step_s) == static_cast<double>(counted.steps));
+    CHECK(SimulationSteps(0.5, 1e-3, true, step_s, 1e-8, 1e-10) == static_cast<double>(counted.steps));
     CHECK(SimulationSamples(0.5, 1e-3) == static_cast<double>(counted.time.size()));
-    CHECK(SimulationWork(0.5, 1e-3, true, step_s) == static_cast<double>(counted.steps + counted.time.size()));
+    CHECK(SimulationWork(0.5, 1e-3, true, step_s, 1e-8, 1e-10) == static_cast<double>(counted.steps + counted.time.size()));
   }
-  CHECK(SimulationSteps(0.8, 1e-3, true, 1e-12) == 8e11);  // the issue's scenario: 8e11 steps a case
+  CHECK(SimulationSteps(0.8, 1e-3, true, 1e-12, 1e-8, 1e-10) == 8e11);  // the issue's scenario: 8e11 steps a case
 }
 
 TEST_CASE("a CVODE simulation's estimate is above its counted steps and not absurdly so", "[reliability][work]") {
@@ -75,11 +91,47 @@ TEST_CASE("a CVODE simulation's estimate is above its counted steps and not absu
     options.absolute_tolerance = rtol * 1e-2;
     const Trajectory<double> counted = SimulateAdaptive(system, Step(0.8, 1e-3), options);
     INFO("rtol " << rtol << ": CVODE took " << counted.steps << " steps");
-    const double estimate = SimulationSteps(0.8, 1e-3, false, 0.0);
+    const double estimate = SimulationSteps(0.8, 1e-3, false, 0.0, rtol, rtol * 1e-2);
     CHECK(estimate == 4000.0);  // 0.8 s x kCvodeStepsPerSimulatedSecond
     CHECK(estimate >= static_cast<double>(counted.steps));
     CHECK(estimate <= 20.0 * static_cast<double>(counted.steps));
     CHECK(SimulationSamples(0.8, 1e-3) == static_cast<double>(counted.time.size()));
+  }
+}
+
+TEST_CASE("the CVODE estimate grows as the tolerances tighten, by its documented law", "[reliability][work]") {
+  // n(τ), τ = min(rtol, 100 atol): 5000 / s down to 1e-8, x (1e-8 / τ)^(1/4) down to 1e-11,
+  // then x (1e-11 / τ) (simulate/work_estimate.hpp); the values by hand.
+  CHECK(CvodeStepsPerSimulatedSecond(1e-2, 1e-4) == 5000.0);
+  CHECK(CvodeStepsPerSimulatedSecond(1e-8, 1e-10) == 5000.0);
+  CHECK(CvodeStepsPerSimulatedSecond(1e-10, 1.0) == Approx(5000.0 * std::sqrt(10.0)).epsilon(1e-12));
+  CHECK(CvodeStepsPerSimulatedSecond(1e-11, 1e-13) == Approx(5000.0 * std::pow(1000.0, 0.25)).epsilon(1e-12));
+  const double at_floor = 5000.0 * std::pow(1000.0, 0.25) * 1000.0;  // τ = 1e-14, the keys' floor
+  CHECK(CvodeStepsPerSimulatedSecond(1e-14, 1e-16) == Approx(at_floor).epsilon(1e-12));
+  CHECK(CvodeStepsPerSimulatedSecond(1e-14, 1e-8) == Approx(at_floor).epsilon(1e-12));  // rtol the tighter
+  CHECK(CvodeStepsPerSimulatedSecond(1e-6, 1e-16) == Approx(at_floor).epsilon(1e-12));  // atol the tighter
+  CHECK(SimulationSteps(10.0, 1e-3, false, 0.0, 1e-14, 1e-16) == std::ceil(10.0 * at_floor));
+  CHECK(SimulationSteps(10.0, 1e-3, true, 1e-4, 1e-14, 1e-16) == 100000.0);  // RK4 ignores them
+  CHECK(CvodeStepsPerSimulatedSecond(0.0, 1e-8) == HUGE_VAL);
+}
+
+TEST_CASE("the CVODE estimate is above CVODE's count at every tolerance the keys allow", "[reliability][work]") {
+  // The doe_sizing step with the default design, rtol 1e-2 .. 1e-14 (atol = rtol / 100, the
+  // defaults' ratio), then atol alone down to its floor 1e-16. Measured (docs/reliability.md):
+  // 152 .. 13396 steps; the worst of 32 designs and Fig. 20's run are in the table there.
+  const ForceAidedSystem<double> system;
+  std::vector<std::pair<double, double>> tolerances;
+  for (int e = 2; e <= 14; ++e) tolerances.push_back({std::pow(10.0, -e), std::pow(10.0, -e - 2)});
+  for (const double atol : {1e-2, 1e-12, 1e-16}) tolerances.push_back({1e-6, atol});
+  for (const auto& [rtol, atol] : tolerances) {
+    AdaptiveOptions options;
+    options.relative_tolerance = rtol;
+    options.absolute_tolerance = atol;
+    options.record_states = false;
+    const Trajectory<double> counted = SimulateAdaptive(system, Step(0.8, 1e-3), options);
+    const double estimate = SimulationSteps(0.8, 1e-3, false, 0.0, rtol, atol);
+    INFO("rtol " << rtol << ", atol " << atol << ": CVODE took " << counted.steps << " steps, estimated " << estimate);
+    CHECK(estimate >= 1.5 * static_cast<double>(counted.steps));
   }
 }
 
@@ -137,18 +189,23 @@ TEST_CASE("each kind's estimate against a count by hand from the shipped studies
   CHECK(Works(Shipped("fit_diaphragms.toml")).at("upward_poly5") == std::ceil(bytes / 8.0) * kFitPassesPerForm);
 }
 
-TEST_CASE("every shipped study section is at least 10 times below the default limit", "[reliability][work]") {
-  double largest = 0.0;
-  std::string largest_name;
+TEST_CASE("every shipped study, and each of its sections, is at least 10 times below the default limit", "[reliability][work]") {
+  double largest = 0.0, largest_study = 0.0;
+  std::string largest_name, largest_study_name;
   for (const auto& entry : fs::directory_iterator(fs::path(CLUTCHOPT_SOURCE_DIR) / "studies")) {
     if (entry.path().extension() != ".toml" || entry.path().filename() == "fit_downward_params.toml") continue;
+    double total = 0.0;
     for (const auto& [name, work] : Works(entry.path())) {
       INFO(entry.path().filename().string() << ": " << name << ": " << work);
       CHECK(work * 10.0 <= kDefaultMaxWork);
+      total += work;
       if (work > largest) largest = work, largest_name = entry.path().filename().string() + ": " + name;
     }
+    INFO(entry.path().filename().string() << ": " << total << " in all");
+    CHECK(total * 10.0 <= kDefaultMaxWork);
+    if (total > largest_study) largest_study = total, largest_study_name = entry.path().filename().string();
   }
-  INFO("largest: " << largest_name << " " << largest);
+  INFO("largest section: " << largest_name << " " << largest << "; largest study: " << largest_study_name << " " << largest_study);
   CHECK(largest > 0.0);
 }
 
@@ -268,6 +325,89 @@ TEST_CASE("clutchopt optimize: --starts beyond the limit is refused, --max-work 
                                       "solver(s) x 1000 start(s) x 5000 evaluations (max_evaluations) x 41 each)") &&
                           Catch::Contains("above the limit of 1e+08") && Catch::EndsWith("e.g. --max-work 1e+09\n"));
   CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("a study at rtol 1e-14 is refused at the default limit and runs with a larger --max-work", "[reliability][work]") {
+  CliScratch s("work");
+  const std::string head = "name = \"tight\"\n[[doe]]\nname = \"closed_loop\"\nmethod = \"latin-hypercube\"\nsamples = 1000\n"
+                           "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 } ]\n";
+  const auto scenario = [](const std::string& rtol, const std::string& atol) {
+    return "scenarios = [ { name = \"s\", relative_tolerance = " + rtol + ", absolute_tolerance = " + atol +
+           " } ]\noutputs = [\"s.t90_s\"]\n";
+  };
+  WriteTextFile(s.work / "study.toml", head + scenario("1e-14", "1e-16"));
+  const auto before = s.Snapshot();
+  // Per case: ceil(0.8 s x 5000 x 1000^(1/4) x 1000) CVODE steps + 801 samples (was 4000 + 801
+  // at any tolerance: the issue's rtol 1e-14 ran past 120 s on such an estimate).
+  const double per_case = std::ceil(0.8 * 5000.0 * std::pow(1000.0, 0.25) * 1000.0) + 801.0;
+  CHECK(FormatWorkCount(per_case) == "2.25e+07");
+  const CliRun refused = s.Cli("run study.toml");
+  CHECK(refused.exit_code == 2);
+  CHECK(refused.err == "clutchopt: error: study.toml:2: doe[1] ('closed_loop'): the estimated work is " +
+                           FormatWorkCount(1000.0 * per_case) + " model evaluations (1000 cases x 2.25e+07 each), above the "
+                           "limit of 1e+10" + kLimitHint + "1e+11\n");
+  CHECK(s.Snapshot() == before);
+  // Tighter than CVODE can work with doubles is refused by the keys' ranges.
+  for (const auto& [rtol, atol, key] : std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"1e-15", "1e-16", "relative_tolerance: 1e-15 is out of range; allowed [1e-14, 0.01]"},
+           {"1e-14", "1e-17", "absolute_tolerance: 1e-17 is out of range; allowed [1e-16, 0.01]"}}) {
+    WriteTextFile(s.work / "study.toml", head + scenario(rtol, atol));
+    const auto with_study = s.Snapshot();
+    const CliRun run = s.Cli("run study.toml");
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: study.toml:7: doe[1].scenarios[1]." + key + "\n");
+    CHECK(s.Snapshot() == with_study);
+  }
+  // With the limit raised explicitly it starts (stopped once its cases run: not run to the end).
+  WriteTextFile(s.work / "study.toml", head + scenario("1e-14", "1e-16"));
+  const pid_t run = s.Start("run study.toml --jobs 1 --max-work 1e11", "tight");
+  REQUIRE(WaitForText(s.root / "tight.err", "[1/1] doe closed_loop: 1000 cases on 1 thread(s)", run));
+  REQUIRE(::kill(run, SIGTERM) == 0);
+  CHECK(CliScratch::Wait(run) == 128 + SIGTERM);
+  CHECK_THAT(SlurpFile(s.root / "tight.err"),
+             Catch::StartsWith("clutchopt: estimated work: doe closed_loop: 2.25e+10 model evaluations (1000 cases x 2.25e+07 each)\n"));
+}
+
+TEST_CASE("a study whose sections are each within the limit but whose sum is not is refused", "[reliability][work]") {
+  CliScratch s("work");
+  // The issue's example: 2000 sections of 10^6 quasi-static cases, 1000 evaluations each (the
+  // over-travel figures): 1e9 a section, 2e12 in all.
+  std::string many = "name = \"many\"\n";
+  for (int k = 0; k < 2000; ++k)
+    many += "[[doe]]\nname = \"s" + std::to_string(k) + "\"\nmethod = \"latin-hypercube\"\nsamples = 1000000\n"
+            "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 } ]\noutputs = [\"min_fail_safe_margin_N\"]\n";
+  WriteTextFile(s.work / "study.toml", many);
+  auto before = s.Snapshot();
+  const CliRun run = s.Cli("run study.toml");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "clutchopt: error: study.toml: the estimated work of the study is 2e+12 model evaluations, the sum over its "
+                   "2000 sections, each within the limit; above the limit of 1e+10 a study may ask for "
+                   "(docs/reliability.md#bounded-work); the largest: study.toml:2: doe[1] ('s0') 1e+09, study.toml:8: doe[2] "
+                   "('s1') 1e+09, study.toml:14: doe[3] ('s2') 1e+09, ...; nothing was run: reduce the sections, or raise the "
+                   "limit explicitly, e.g. --max-work 1e+13\n");
+  CHECK(s.Snapshot() == before);
+  // Two sections, the larger named first; each below a lowered limit, their sum above it.
+  WriteTextFile(s.work / "study.toml",
+                std::string(clutchopt::testing::kSixteenCaseDoeStudy) +
+                    "[[surface]]\nname = \"map\"\noutput = \"aiding_force_N\"\nat = { motor_angle_rad = 36.0 }\n"
+                    "x = { variable = \"lever_angle_rad\", from = 0.0, to = 0.2, points = 100 }\n"
+                    "y = { variable = \"spring.preload\", from = 1000.0, to = 3000.0, points = 200 }\n");
+  before = s.Snapshot();
+  // 16 cases x 1000 = 16000 and 100 x 200 = 20000 cells: 36000 in all.
+  const CliRun two = s.Cli("run study.toml --max-work 30000");
+  CHECK(two.exit_code == 2);
+  CHECK(two.err == "clutchopt: error: study.toml: the estimated work of the study is 36000 model evaluations, the sum over its 2 "
+                   "sections, each within the limit; above the limit of 30000 a study may ask for "
+                   "(docs/reliability.md#bounded-work); the largest: study.toml:13: surface[1] ('map') 20000, study.toml:2: "
+                   "doe[1] ('quasi_static') 16000; nothing was run: reduce the sections, or raise the limit explicitly, e.g. "
+                   "--max-work 1e+05\n");
+  CHECK(s.Snapshot() == before);
+  // At the sum it runs, and says the total before the first case.
+  const CliRun at = s.Cli("run study.toml --jobs 1 --max-work 36000");
+  CHECK(at.exit_code == 0);
+  CHECK_THAT(at.err, Catch::Contains("clutchopt: estimated work: surface map: 20000 model evaluations (100 x 200 quasi-static points)\n"
+                                     "clutchopt: estimated work: study sizing: 36000 model evaluations in 2 sections (limit "
+                                     "36000, --max-work)\n[1/2] doe quasi_static"));
 }
 
 }  // namespace studies_bounded_work_test

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -165,6 +166,80 @@ TEST_CASE("SIGTERM between the variants of a long simulation stops it cleanly", 
   auto earlier = before;
   earlier.erase("study.toml");
   CHECK(after == earlier);
+}
+
+namespace {
+
+// A shipped study file's text, its first section only, with each `from` replaced by its `to`.
+std::string ShippedFirstSection(const std::string& file, const std::string& kind,
+                                const std::vector<std::pair<std::string, std::string>>& replacements) {
+  std::string text = SlurpFile(fs::path(CLUTCHOPT_SOURCE_DIR) / "studies" / file);
+  const std::string head = "[[" + kind + "]]\n";
+  const std::size_t second = text.find(head, text.find(head) + head.size());
+  if (second != std::string::npos) text.erase(second);
+  for (const auto& [from, to] : replacements) {
+    const std::size_t at = text.find(from);
+    REQUIRE(at != std::string::npos);
+    text.replace(at, from.size(), to);
+  }
+  return text;
+}
+
+// Runs `small` to the end into results/NAME, then starts `large` (the same name) and stops it
+// with SIGTERM once its section has started: exit 143, one message saying how to continue,
+// the earlier results untouched and nothing left but the case database for --resume.
+void StopDuringSection(const std::string& small, const std::string& large, const std::string& name,
+                       const std::string& started) {
+  CliScratch s("signals");
+  WriteTextFile(s.work / "study.toml", small);
+  REQUIRE(s.Cli("run study.toml --jobs 1 --no-html").exit_code == 0);
+  WriteTextFile(s.work / "study.toml", large);
+  const auto before = s.Snapshot();
+  const pid_t run = s.Start("run study.toml --jobs 1 --no-html", "long");
+  REQUIRE(WaitForText(s.root / "long.err", started, run));
+  ::usleep(300000);
+  REQUIRE(::kill(run, SIGTERM) == 0);
+  CHECK(CliScratch::Wait(run) == 128 + SIGTERM);
+  const std::string err = SlurpFile(s.root / "long.err");
+  INFO(err);
+  const std::size_t stop = err.find("clutchopt: stopped by SIGTERM in ");
+  REQUIRE(stop != std::string::npos);
+  CHECK(err.find("stopped by", stop + 22) == std::string::npos);  // said once
+  CHECK(err.find("error") == std::string::npos);
+  CHECK_THAT(err, Catch::EndsWith("continue with the same command and --resume\n"));
+  CHECK(std::count(err.begin() + static_cast<std::ptrdiff_t>(stop), err.end(), '\n') == 1);  // one line
+  // The earlier results are untouched; beside them only the case database is left.
+  auto after = s.Snapshot();
+  std::vector<std::string> added;
+  for (auto entry = after.begin(); entry != after.end();)
+    if (entry->first.starts_with("results/." + name + ".cases")) {
+      if (entry->first == "results/." + name + ".cases") added.push_back(entry->first);
+      entry = after.erase(entry);
+    } else {
+      ++entry;
+    }
+  CHECK(after == before);
+  CHECK(added.size() <= 1);
+}
+
+}  // namespace
+
+TEST_CASE("SIGTERM during a pareto section stops it cleanly", "[reliability][signals]") {
+  // The first section of studies/pareto_torque_margin.toml: 17 epsilon-constraint solves, 81
+  // NSGA-II generations of 48 and the polishing solves (7793 cases); the earlier run a small one.
+  const std::string large = ShippedFirstSection("pareto_torque_margin.toml", "pareto", {});
+  const std::string small =
+      ShippedFirstSection("pareto_torque_margin.toml", "pareto", {{"points = 15", "points = 2"}, {"population = 48", "population = 8"},
+                                                                   {"generations = 80", "generations = 1"}});
+  StopDuringSection(small, large, "pareto_torque_margin", "[1/1] pareto upward: 7793 cases on 1 thread(s)");
+}
+
+TEST_CASE("SIGTERM during an optimum_surface section stops it cleanly", "[reliability][signals]") {
+  // studies/surface_of_optima.toml: 19 x 19 cells, each a Problem 1 solve; the earlier run 2 x 2.
+  const std::string large = ShippedFirstSection("surface_of_optima.toml", "optimum_surface", {});
+  const std::string small = ShippedFirstSection("surface_of_optima.toml", "optimum_surface",
+                                                {{"points = 19", "points = 2"}, {"points = 19", "points = 2"}});
+  StopDuringSection(small, large, "surface_of_optima", "[1/1] optimum_surface torque_over_packaging: 361 cases on 1 thread(s)");
 }
 
 }  // namespace studies_signals_test
