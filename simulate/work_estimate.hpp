@@ -7,19 +7,20 @@
 //     ceil(interval / h) steps, at least one per sample interval)
 //   CVODE (simulate/adaptive.hpp):  steps = ceil(T · n(τ)),  τ = min(rtol, 100 · atol),
 //     n(τ) = n0                                  τ >= τ0 = 1e-8
-//          = n0 · (τ0 / τ)^(1/4)                 τ1 = 1e-12 <= τ < τ0
+//          = n0 · (τ0 / τ)^(1/4)                 τ1 = 1e-11 <= τ < τ0
 //          = n0 · (τ0 / τ1)^(1/4) · (τ1 / τ)     τ < τ1
 //     n0 = kCvodeStepsPerSimulatedSecond [1/s]. Why this shape: a method of order q that holds
 //     the local error per step to τ takes steps h ∝ τ^(1/(q+1)), so n ∝ τ^(-1/(q+1)); CVODE's
-//     BDF runs at orders 1 to 5 (at 5: τ^(-1/6)), restarts at order 1 after every event, and
-//     the exponent 1/4 (as if of order 3 throughout) is above every slope measured down to
-//     1e-12 (1/6.5 to 1/4.8 on the doe_sizing step). Below 1e-12 the rounding error of double
-//     (2.2e-16) enters CVODE's error estimate and the steps grow about tenfold per decade
-//     (measured 0.74 and 0.93 decades per decade on Fig. 20's 10 s disturbance run), hence
-//     exponent 1. τ = min(rtol, 100 atol): the defaults pair atol = rtol / 100, and a tighter
-//     atol is counted as that tighter rtol (it costs less: 1.45 x the steps at rtol 1e-6 with
-//     atol 1e-16 instead of 1e-8). The keys stop rtol at 1e-14 and atol at 1e-16: below that
-//     CVODE fails ("too much accuracy requested" at rtol 1e-16).
+//     BDF runs at orders 1 to 5 (at 5: τ^(-1/6)) and restarts at order 1 after every event;
+//     the exponent 1/4 (as if of order 3 throughout) is above the slopes measured on the
+//     doe_sizing step's median design (1/6.3 from 1e-6 to 1e-14, 1/4.9 from 1e-11 to 1e-14).
+//     Below 1e-11 the rounding error of double (2.2e-16) enters CVODE's error estimate and the
+//     worst designs take about ten times the steps per decade (8 to 13 measured on doe_sizing
+//     designs, 5.6 and 8.5 on Fig. 20's existing actuator), hence exponent 1.
+//     τ = min(rtol, 100 atol): the defaults pair atol = rtol / 100, and a tighter atol costs
+//     like a tighter rtol (Fig. 20's existing actuator: 40 x the steps at rtol 1e-8 with atol
+//     1e-16 instead of 1e-10). The keys stop rtol at 1e-14 and atol at 1e-16: CVODE fails at
+//     rtol 1e-16 ("too much accuracy requested").
 // CVODE picks its own steps: n(τ) is a documented estimate above the counts measured at every
 // tolerance the keys allow (the table in docs/reliability.md#bounded-work, made with
 // bench/cvode_steps_by_tolerance.cpp and the shipped [[simulation]] sections; checked against
@@ -32,8 +33,9 @@
 namespace clutchopt {
 
 /// Estimated CVODE steps per simulated second at tolerances τ >= kCvodeReferenceTolerance
-/// [1/s]. Measured (docs/reliability.md#bounded-work): at most 1261 per simulated second at
-/// rtol 1e-8 over the shipped [[simulation]] sections, 1926 on the doe_sizing step.
+/// [1/s]. Measured at rtol 1e-8, atol 1e-10 (docs/reliability.md#bounded-work): at most 1261
+/// per simulated second over the shipped [[simulation]] sections, 2939 (2351 steps in 0.8 s)
+/// over 32 designs of the doe_sizing step.
 inline constexpr double kCvodeStepsPerSimulatedSecond = 5000.0;
 /// τ0: at and above it the estimate is kCvodeStepsPerSimulatedSecond [1].
 inline constexpr double kCvodeReferenceTolerance = 1e-8;
