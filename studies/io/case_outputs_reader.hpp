@@ -19,15 +19,13 @@ struct TomlContext;  // studies/io/toml_fields.hpp
 template <class Visit>
 void VisitCaseOutputKeys(CaseOutputSpec& spec, Visit&& visit) {
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "outputs",
-                                .type = "array of strings",
-                                .presence = Presence::required,
-                                .description = "1 to 64 output names, each once, in column order ([outputs](doe.md#outputs))"});
-  visit(by_section, SettingInfo{.key = "at",
-                                .type = "table with one operating variable",
-                                .description = "where quasi-static outputs are evaluated: one of `motor_angle_rad`, "
-                                               "`lever_angle_rad`, `piston_travel_m`, `normal_force_N`, `piston_force_N` "
-                                               "(SI); default `{ motor_angle_rad = 36.0 }`"});
+  visit(by_section, BySectionSetting("outputs", "array of strings",
+                                     "1 to 64 output names, each once, in column order ([outputs](doe.md#outputs))",
+                                     Presence::required));
+  visit(by_section, BySectionSetting("at", "table with one operating variable",
+                                     "where quasi-static outputs are evaluated: one of `motor_angle_rad`, "
+                                     "`lever_angle_rad`, `piston_travel_m`, `normal_force_N`, `piston_force_N` "
+                                     "(SI); default `{ motor_angle_rad = 36.0 }`"));
   visit(spec.target_normal_force_N, SettingInfo{.key = "target_normal_force_N",
                                                 .unit = "N",
                                                 .lower = 0.0,
@@ -35,10 +33,9 @@ void VisitCaseOutputKeys(CaseOutputSpec& spec, Visit&& visit) {
                                                 .open_lower = true,
                                                 .description = "Fn at the end of the engagement travel of the over-travel "
                                                                "figures"});
-  visit(by_section, SettingInfo{.key = "scenarios",
-                                .type = "array of tables",
-                                .description = "closed-loop step scenarios, each used by at least one output "
-                                               "([outputs](doe.md#outputs))"});
+  visit(by_section, BySectionSetting("scenarios", "array of tables",
+                                     "closed-loop step scenarios, each used by at least one output "
+                                     "([outputs](doe.md#outputs))"));
 }
 
 /// Reads `at`, `target_normal_force_N`, `scenarios` and `outputs` (1 to 64) of a section

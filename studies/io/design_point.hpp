@@ -39,16 +39,14 @@ inline constexpr const char* kDesignPointKeys[] = {"design", "design_from"};
 template <class Visit>
 void VisitDesignPointKeys(Visit&& visit) {
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "design",
-                                .type = "table `{ \"group.field\" = value }`",
-                                .description = "values set after `design_from`, SI (lengths also `_mm`), each inside its "
-                                               "parameter's range; default: the study's parameters"});
-  visit(by_section, SettingInfo{.key = "design_from",
-                                .type = "`{ summary, section }`",
-                                .description = "an optimisation's `summary.json` (of a study or of `clutchopt optimize`); "
-                                               "`section` names the optimize section when there are several. The feasible "
-                                               "result whose objective is the section's is taken; its non-auxiliary "
-                                               "variables are set"});
+  visit(by_section, BySectionSetting("design", "table `{ \"group.field\" = value }`",
+                                     "values set after `design_from`, SI (lengths also `_mm`), each inside its "
+                                     "parameter's range; default: the study's parameters"));
+  visit(by_section, BySectionSetting("design_from", "`{ summary, section }`",
+                                     "an optimisation's `summary.json` (of a study or of `clutchopt optimize`); "
+                                     "`section` names the optimize section when there are several. The feasible "
+                                     "result whose objective is the section's is taken; its non-auxiliary "
+                                     "variables are set"));
 }
 
 /// Reads `design_from` and `design` of a section (paths relative to the study file) and

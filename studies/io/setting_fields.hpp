@@ -14,7 +14,7 @@
 //     visit(spec.method, SettingInfo{.key = "method", .presence = Presence::required, .values = kDoeMethodNames,
 //                                    .description = "the design"});
 //     ReadBySection factors;  // an array the section reads itself: declared for the keys and the docs
-//     visit(factors, SettingInfo{.key = "factors", .type = "array of tables", .description = "the inputs"});
+//     visit(factors, BySectionSetting("factors", "array of tables", "the inputs"));
 //   };
 //   ReadSettings(table, options, kNsga2Fields);            // a table of only these keys
 //   ReadSettings(table, options, kNsga2Fields, {"name"});  // and keys the section reads itself
@@ -85,6 +85,20 @@ struct SettingInfo {
   /// Whether the range bounds anything (numbers without bounds have none).
   bool HasRange() const { return lower > -std::numeric_limits<double>::infinity() || upper < std::numeric_limits<double>::infinity(); }
 };
+
+/// The entry of a key its section reads itself (ReadBySection), with its type in words for
+/// the docs: `visit(by_section, BySectionSetting("factors", "array of tables", "the inputs"))`.
+constexpr SettingInfo BySectionSetting(const char* key, const char* type, const char* description,
+                                       Presence presence = Presence::optional) {
+  return SettingInfo{.key = key, .type = type, .presence = presence, .description = description};
+}
+
+/// One end of a range over a model parameter (a factor's `from` and `to`), read by the section
+/// once the parameter is known and checked by CheckParameterValue: a number in the parameter's
+/// unit, or in mm for a length named "NAME_mm".
+constexpr SettingInfo ParameterBoundSetting(const char* key, const char* description, Presence presence) {
+  return BySectionSetting(key, "number, the parameter's unit (mm for `_mm`)", description, presence);
+}
 
 namespace setting_fields {
 

@@ -29,21 +29,17 @@ inline constexpr const char* kUncertainInputKeys[] = {"diaphragm_fit", "toleranc
 template <class Visit>
 void VisitUncertainInputKeys(Visit&& visit) {
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "sampling",
-                                .type = "string",
-                                .description = "how the unit-cube points are drawn: `plain` (default), `latin-hypercube`, "
-                                               "`sobol`"});
-  visit(by_section, SettingInfo{.key = "seed",
-                                .type = "integer",
-                                .description = "[0, 2^63 - 1], default 1: seeds the draws; sample id `k` depends only on "
-                                               "(seed, sampling, dimension, N, k)"});
-  visit(by_section, SettingInfo{.key = "diaphragm_fit",
-                                .type = "path or array of paths",
-                                .description = "relative to the study file: `summary.json` of `clutchopt fit` / `[[fit]]`; "
-                                               "its curve's coefficients are drawn from the fit's covariance"});
-  visit(by_section, SettingInfo{.key = "tolerances",
-                                .type = "array of tables",
-                                .description = "one per parameter ([tolerances](montecarlo.md#tolerances))"});
+  visit(by_section, BySectionSetting("sampling", "string",
+                                     "how the unit-cube points are drawn: `plain` (default), `latin-hypercube`, "
+                                     "`sobol`"));
+  visit(by_section, BySectionSetting("seed", "integer",
+                                     "[0, 2^63 - 1], default 1: seeds the draws; sample id `k` depends only on "
+                                     "(seed, sampling, dimension, N, k)"));
+  visit(by_section, BySectionSetting("diaphragm_fit", "path or array of paths",
+                                     "relative to the study file: `summary.json` of `clutchopt fit` / `[[fit]]`; "
+                                     "its curve's coefficients are drawn from the fit's covariance"));
+  visit(by_section, BySectionSetting("tolerances", "array of tables",
+                                     "one per parameter ([tolerances](montecarlo.md#tolerances))"));
 }
 
 /// Reads the uncertain inputs of a section (paths relative to the study file). Throws

@@ -58,17 +58,13 @@ constexpr auto kDoeFields = [](DoeSpec& spec, auto&& visit) {
   visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
   visit(spec.method, SettingInfo{.key = "method", .presence = Presence::required, .values = kDoeMethodNames, .description = "the design"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "factors",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "1 to 32 factors, the inputs in column order (`factors[]` below)"});
+  visit(by_section, BySectionSetting("factors", "array of tables",
+                                     "1 to 32 factors, the inputs in column order (`factors[]` below)",
+                                     Presence::required));
   VisitCaseOutputKeys(spec, visit);
-  visit(by_section, SettingInfo{.key = "objective",
-                                .type = "table",
-                                .description = "picks the best feasible case (`objective.` below)"});
-  visit(by_section, SettingInfo{.key = "constraints",
-                                .type = "array of tables",
-                                .description = "the feasibility of a done case (`constraints[]` below)"});
+  visit(by_section, BySectionSetting("objective", "table", "picks the best feasible case (`objective.` below)"));
+  visit(by_section, BySectionSetting("constraints", "array of tables",
+                                     "the feasibility of a done case (`constraints[]` below)"));
   kDoeSobolFields(spec, visit);
   kDoeSampledFields(spec, visit);
 };
@@ -79,14 +75,9 @@ constexpr auto kDoeFactorFields = [](DoeFactor& factor, auto&& visit) {
                                       .presence = Presence::required,
                                       .description = "any name of `clutchopt params`; lengths also as `NAME_mm`"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "from",
-                                .type = "number, the parameter's unit (mm for `_mm`)",
-                                .presence = Presence::required,
-                                .description = "lower bound, inside the parameter's range"});
-  visit(by_section, SettingInfo{.key = "to",
-                                .type = "number, the parameter's unit (mm for `_mm`)",
-                                .presence = Presence::required,
-                                .description = "upper bound, inside the parameter's range and > from"});
+  visit(by_section, ParameterBoundSetting("from", "lower bound, inside the parameter's range", Presence::required));
+  visit(by_section, ParameterBoundSetting("to", "upper bound, inside the parameter's range and > from",
+                                          Presence::required));
   visit(factor.levels, SettingInfo{.key = "levels",
                                    .lower = 2,
                                    .upper = 1000,

@@ -222,8 +222,8 @@ constexpr auto kFitFields = [](FitSpec& spec, auto&& visit) {
   visit(form.degree, SettingInfo{.key = "degree", .lower = 1, .upper = 10, .description = "poly: the degree"});
   visit(form.intercept, SettingInfo{.key = "intercept", .description = "poly: with a constant term c0"});
   ReadBySection loss;
-  visit(loss, SettingInfo{.key = "loss", .type = "string",
-                          .description = "`squared` (default), `huber:SCALE_N` or `cauchy:SCALE_N`, SCALE_N a decimal > 0"});
+  visit(loss, BySectionSetting("loss", "string",
+                               "`squared` (default), `huber:SCALE_N` or `cauchy:SCALE_N`, SCALE_N a decimal > 0"));
   visit(form.gate_gain_free, SettingInfo{.key = "gate_gain_free", .description = "exp-tanh: fit the gate gain too"});
   visit(form.gate_gain_per_m, SettingInfo{.key = "gate_gain_per_m", .unit = "1/m", .lower = 0.0, .upper = 1e8, .open_lower = true,
                                           .open_upper = true, .description = "exp-tanh: the gate gain (the start value when free)"});

@@ -112,7 +112,7 @@ constexpr auto kMonteCarloFields = [](MonteCarloSpec& spec, auto&& visit) {
   VisitDesignPointKeys(visit);
   VisitCaseOutputKeys(spec, visit);
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "limits", .type = "array of tables", .description = "design limits (`limits[]` below)"});
+  visit(by_section, BySectionSetting("limits", "array of tables", "design limits (`limits[]` below)"));
   visit(spec.samples, SettingInfo{.key = "samples",
                                   .lower = 2,
                                   .upper = static_cast<double>(kMaxMonteCarloSamples),

@@ -52,9 +52,8 @@ constexpr SettingInfo kScenarioTargetSetting{.key = "target_normal_force_N",
 /// `solvers` (names of AlgorithmNames()) is read by ReadSolverOptions.
 constexpr auto kSolverFields = [](OptimizeSectionSpec& spec, auto&& visit) {
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "solvers",
-                                .type = "array of strings",
-                                .description = "solver names, run in order: the first gives the result, the others are compared"});
+  visit(by_section, BySectionSetting("solvers", "array of strings",
+                                     "solver names, run in order: the first gives the result, the others are compared"));
   optimize::SolverOptions& o = spec.options;
   visit(o.starts, SettingInfo{.key = "starts", .lower = 1, .upper = 1000, .description = "k > 1 adds k - 1 seeded random starts"});
   visit(o.seed, SettingInfo{.key = "seed", .lower = 0, .upper = 4294967295.0, .description = "seeds the random starts"});
@@ -79,18 +78,13 @@ constexpr auto kDesignVariableFields = [](optimize::DesignVariableSpec& d, auto&
                                  .description = "a model parameter by full name (`clutchopt params`), or a controller gain "
                                                 "`controller.NAME` where the problem designs gains"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "lower",
-                                .type = "number, the parameter's SI unit",
-                                .presence = Presence::required,
-                                .description = "lower bound, inside the parameter's range"});
-  visit(by_section, SettingInfo{.key = "upper",
-                                .type = "number, the parameter's SI unit",
-                                .presence = Presence::required,
-                                .description = "upper bound, inside the parameter's range and > lower"});
+  visit(by_section, BySectionSetting("lower", "number, the parameter's SI unit",
+                                     "lower bound, inside the parameter's range", Presence::required));
+  visit(by_section, BySectionSetting("upper", "number, the parameter's SI unit",
+                                     "upper bound, inside the parameter's range and > lower", Presence::required));
   visit(d.scale, NonNegativeSetting("scale", "", "0: max(|lower|, |upper|)"));
-  visit(by_section, SettingInfo{.key = "initial",
-                                .type = "number, the parameter's SI unit",
-                                .description = "the start, in [lower, upper]; default the study's parameter value"});
+  visit(by_section, BySectionSetting("initial", "number, the parameter's SI unit",
+                                     "the start, in [lower, upper]; default the study's parameter value"));
 };
 
 /// A quasi-static [[NAME.constraint]]: exactly one of at_least and at_most; the quantity a

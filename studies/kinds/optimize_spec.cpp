@@ -50,12 +50,12 @@ constexpr auto kSizingProblemFields = [](OptimizeSectionSpec& spec, auto&& visit
                                                .upper = 2001,
                                                .description = "grid over [0, lp*] of the constraints over the travel"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "objective", .type = "table", .presence = Presence::required, .description = "what is minimised or maximised (`objective.` keys below)"});
-  visit(by_section, SettingInfo{.key = "variable",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "actuator parameters (keys: [[optimize]]'s `variable[].`)"});
-  visit(by_section, SettingInfo{.key = "constraint", .type = "array of tables", .description = "quasi-static constraints, none is fine (keys: [[optimize]]'s `constraint[].`)"});
+  visit(by_section, BySectionSetting("objective", "table", "what is minimised or maximised (`objective.` keys below)",
+                                     Presence::required));
+  visit(by_section, BySectionSetting("variable", "array of tables",
+                                     "actuator parameters (keys: [[optimize]]'s `variable[].`)", Presence::required));
+  visit(by_section, BySectionSetting("constraint", "array of tables",
+                                     "quasi-static constraints, none is fine (keys: [[optimize]]'s `constraint[].`)"));
 };
 constexpr auto kSizingFields = [](OptimizeSectionSpec& spec, auto&& visit) {
   kHeadFields(spec, visit);
@@ -82,14 +82,11 @@ constexpr auto kPidFields = [](OptimizeSectionSpec& spec, auto&& visit) {
   kHeadFields(spec, visit);
   PidTuningSpec& pid = spec.pid;
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "variable",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "controller gains `controller.NAME` (keys: [[optimize]]'s `variable[].`)"});
-  visit(by_section, SettingInfo{.key = "scenario",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "`pid_gains: scenario[].` below"});
+  visit(by_section, BySectionSetting("variable", "array of tables",
+                                     "controller gains `controller.NAME` (keys: [[optimize]]'s `variable[].`)",
+                                     Presence::required));
+  visit(by_section, BySectionSetting("scenario", "array of tables", "`pid_gains: scenario[].` below",
+                                     Presence::required));
   visit(pid.step_time, SettingInfo{.key = "step_time_s", .unit = "s", .description = "time of the step t0, in [0, duration_s)"});
   visit(pid.duration, PositiveSetting("duration_s", "s", "end of each simulation"));
   visit(pid.rk4_step, kRk4StepSetting);
@@ -138,14 +135,10 @@ constexpr auto kCalibrationFields = [](OptimizeSectionSpec& spec, auto&& visit) 
   kHeadFields(spec, visit);
   CalibrationSpec& c = spec.calibration;
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "variable",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "actuator parameters (keys: [[optimize]]'s `variable[].`)"});
-  visit(by_section, SettingInfo{.key = "scenario",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "`calibration: scenario[].` below"});
+  visit(by_section, BySectionSetting("variable", "array of tables",
+                                     "actuator parameters (keys: [[optimize]]'s `variable[].`)", Presence::required));
+  visit(by_section, BySectionSetting("scenario", "array of tables", "`calibration: scenario[].` below",
+                                     Presence::required));
   visit(c.motor_angle_step, PositiveSetting("motor_angle_step_rad", "rad", "the motor angle step"));
   visit(c.step_time, SettingInfo{.key = "step_time_s", .unit = "s", .description = "time of the step, in [0, duration_s)"});
   visit(c.duration, PositiveSetting("duration_s", "s", "end of each simulation; the response must come before it"));
@@ -199,17 +192,14 @@ constexpr auto kCoDesignFields = [](OptimizeSectionSpec& spec, auto&& visit) {
                                      .upper = 2001,
                                      .description = "grid of the mechanism constraints over the travel"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "variable",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "actuator parameters and controller gains, at most 9 (keys: [[optimize]]'s `variable[].`)"});
-  visit(by_section, SettingInfo{.key = "scenario",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "steps, one per diaphragm and target force (`scenario[].` below)"});
-  visit(by_section, SettingInfo{.key = "constraint",
-                                .type = "array of tables",
-                                .description = "Problem 1's mechanism constraints for both diaphragms (keys: [[optimize]]'s `constraint[].`)"});
+  visit(by_section, BySectionSetting("variable", "array of tables",
+                                     "actuator parameters and controller gains, at most 9 (keys: [[optimize]]'s `variable[].`)",
+                                     Presence::required));
+  visit(by_section, BySectionSetting("scenario", "array of tables",
+                                     "steps, one per diaphragm and target force (`scenario[].` below)",
+                                     Presence::required));
+  visit(by_section, BySectionSetting("constraint", "array of tables",
+                                     "Problem 1's mechanism constraints for both diaphragms (keys: [[optimize]]'s `constraint[].`)"));
   kSolverFields(spec, visit);
 };
 constexpr auto kCoDesignScenarioFields = [](PidScenario& s, auto&& visit) {

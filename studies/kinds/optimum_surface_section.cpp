@@ -42,8 +42,8 @@ constexpr auto kOptimumSurfaceFields = [](OptimumSurfaceSpec& spec, auto&& visit
   visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
   visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
   ReadBySection axis;
-  visit(axis, SettingInfo{.key = "x", .type = "table", .presence = Presence::required, .description = "the x axis (`x.` below)"});
-  visit(axis, SettingInfo{.key = "y", .type = "table", .presence = Presence::required, .description = "the y axis, as x, another axis"});
+  visit(axis, BySectionSetting("x", "table", "the x axis (`x.` below)", Presence::required));
+  visit(axis, BySectionSetting("y", "table", "the y axis, as x, another axis", Presence::required));
 };
 
 // The keys of an axis. Its from and to have the range of what it sweeps (a parameter's, a

@@ -481,34 +481,26 @@ constexpr auto kParetoFields = [](ParetoSpec& spec, auto&& visit) {
   visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
   visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kParetoDiaphragmNames, .description = "replaces the study's diaphragm"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "methods",
-                                .type = "array of strings",
-                                .description = "`epsilon_constraint`, `nsga2`, each once; default both"});
-  visit(by_section, SettingInfo{.key = "reference_point",
-                                .type = "array of numbers, the objectives' units",
-                                .description = "of the hypervolume, one per objective; default automatic"});
-  visit(by_section, SettingInfo{.key = "objective",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "2 or 3 objectives, all quasi-static or all closed-loop (`objective[].` below)"});
-  visit(by_section, SettingInfo{.key = "epsilon_constraint", .type = "table", .description = "`epsilon_constraint.` below"});
-  visit(by_section, SettingInfo{.key = "nsga2", .type = "table", .description = "`nsga2.` below"});
-  visit(by_section, SettingInfo{.key = "variable",
-                                .type = "array of tables",
-                                .presence = Presence::by_rule,
-                                .description = "quasi-static front: actuator parameters, as [[optimize]]'s `variable[]`"});
-  visit(by_section, SettingInfo{.key = "constraint",
-                                .type = "array of tables",
-                                .description = "quasi-static front: as [[optimize]]'s `constraint[]`"});
-  visit(by_section, SettingInfo{.key = "t90_range_ms",
-                                .type = "array of two numbers, ms",
-                                .presence = Presence::by_rule,
-                                .description = "closed-loop front, required there: [least, greatest] of the t90 bounds, "
-                                               "0 < least < greatest < duration_s - step_time_s"});
-  visit(by_section, SettingInfo{.key = "co_design",
-                                .type = "table",
-                                .presence = Presence::by_rule,
-                                .description = "closed-loop front, required there: Problem 3a's keys (`co_design.` below)"});
+  visit(by_section, BySectionSetting("methods", "array of strings",
+                                     "`epsilon_constraint`, `nsga2`, each once; default both"));
+  visit(by_section, BySectionSetting("reference_point", "array of numbers, the objectives' units",
+                                     "of the hypervolume, one per objective; default automatic"));
+  visit(by_section, BySectionSetting("objective", "array of tables",
+                                     "2 or 3 objectives, all quasi-static or all closed-loop (`objective[].` below)",
+                                     Presence::required));
+  visit(by_section, BySectionSetting("epsilon_constraint", "table", "`epsilon_constraint.` below"));
+  visit(by_section, BySectionSetting("nsga2", "table", "`nsga2.` below"));
+  visit(by_section, BySectionSetting("variable", "array of tables",
+                                     "quasi-static front: actuator parameters, as [[optimize]]'s `variable[]`",
+                                     Presence::by_rule));
+  visit(by_section, BySectionSetting("constraint", "array of tables",
+                                     "quasi-static front: as [[optimize]]'s `constraint[]`"));
+  visit(by_section, BySectionSetting("t90_range_ms", "array of two numbers, ms",
+                                     "closed-loop front, required there: [least, greatest] of the t90 bounds, "
+                                     "0 < least < greatest < duration_s - step_time_s", Presence::by_rule));
+  visit(by_section, BySectionSetting("co_design", "table",
+                                     "closed-loop front, required there: Problem 3a's keys (`co_design.` below)",
+                                     Presence::by_rule));
   visit(spec.design.target_normal_force, SettingInfo{.key = "target_normal_force_N",
                                                      .unit = "N",
                                                      .lower = 1.0,
@@ -535,10 +527,9 @@ constexpr auto kEpsilonConstraintFields = [](ParetoSpec& spec, auto&& visit) {
 };
 constexpr auto kNsga2Fields = [](optimize::Nsga2Options& o, auto&& visit) {
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "polish",
-                                .type = "bool",
-                                .description = "polish the final front by SLSQP; default true for a quasi-static front, false "
-                                               "(and only false) for the closed loop"});
+  visit(by_section, BySectionSetting("polish", "bool",
+                                     "polish the final front by SLSQP; default true for a quasi-static front, false "
+                                     "(and only false) for the closed loop"));
   visit(o.population, SettingInfo{.key = "population", .lower = 8, .upper = 10000, .description = "N, a multiple of 4"});
   visit(o.generations, SettingInfo{.key = "generations",
                                    .lower = 0,

@@ -61,16 +61,14 @@ constexpr auto kQuasiStaticFields = [](QuasiStaticSectionSpec& spec, auto&& visi
   visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder, a plain folder name"});
   visit(spec.title, SettingInfo{.key = "title", .description = "title"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "at",
-                                .type = "table with one operating variable",
-                                .presence = Presence::required,
-                                .description = "the operating point: exactly one of `motor_angle_rad`, `lever_angle_rad`, "
-                                               "`piston_travel_m`, `piston_travel_mm`, `normal_force_N`, `piston_force_N`"});
+  visit(by_section, BySectionSetting("at", "table with one operating variable",
+                                     "the operating point: exactly one of `motor_angle_rad`, `lever_angle_rad`, "
+                                     "`piston_travel_m`, `piston_travel_mm`, `normal_force_N`, `piston_force_N`",
+                                     Presence::required));
   visit(spec.without_spring, SettingInfo{.key = "without_spring", .description = "Fp = Ks = 0: the same actuator without the aid"});
   visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kQuasiStaticDiaphragmNames, .description = "replaces the study's diaphragm"});
-  visit(by_section, SettingInfo{.key = "set",
-                                .type = "table `{ \"group.field\" = value }`",
-                                .description = "parameters by full name, SI, each inside its range"});
+  visit(by_section, BySectionSetting("set", "table `{ \"group.field\" = value }`",
+                                     "parameters by full name, SI, each inside its range"));
 };
 
 }  // namespace

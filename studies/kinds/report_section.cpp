@@ -118,10 +118,10 @@ constexpr auto kReportFields = [](ReportSpec& spec, auto&& visit) {
   visit(spec.title, SettingInfo{.key = "title", .description = "REPORT.md's title; default the name"});
   visit(spec.introduction, SettingInfo{.key = "introduction", .description = "a Markdown paragraph under the title"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "claim", .type = "array of tables", .presence = Presence::required,
-                                .description = "the claims, at least one (`claim[].` below)"});
-  visit(by_section, SettingInfo{.key = "calibrated", .type = "table",
-                                .description = "a second model column with other parameters (`calibrated.` below)"});
+  visit(by_section, BySectionSetting("claim", "array of tables", "the claims, at least one (`claim[].` below)",
+                                     Presence::required));
+  visit(by_section, BySectionSetting("calibrated", "table",
+                                     "a second model column with other parameters (`calibrated.` below)"));
 };
 
 // The text keys of a [[report.claim]], read before its numbers (their unit is `unit`).
@@ -140,8 +140,8 @@ constexpr auto kClaimTextFields = [](ReportClaim& claim, auto&& visit) {
                                       .description = "the model's value, model / versus, or model / versus - 1"});
   visit(claim.why, SettingInfo{.key = "why", .description = "the reason where model and paper differ (shown when they do)"});
   ReadBySection images;
-  visit(images, SettingInfo{.key = "images", .type = "array of strings",
-                            .description = "image files inside this study's output, written by it"});
+  visit(images, BySectionSetting("images", "array of strings",
+                                 "image files inside this study's output, written by it"));
 };
 
 // The numeric settings of a [[report.claim]] (studies/io/setting_fields.hpp); the defaults are
@@ -167,8 +167,9 @@ constexpr auto kClaimFields = [](ReportClaim& claim, auto&& visit) {
 constexpr auto kCalibratedFields = [](ReportCalibrated& calibrated, auto&& visit) {
   visit(calibrated.label, SettingInfo{.key = "label", .description = "the column's heading"});
   ReadBySection design_from;
-  visit(design_from, SettingInfo{.key = "design_from", .type = "table `{ summary, section }`", .presence = Presence::required,
-                                 .description = "an optimisation's summary.json (relative to the study file) whose optimum sets the parameters"});
+  visit(design_from, BySectionSetting("design_from", "table `{ summary, section }`",
+                                      "an optimisation's summary.json (relative to the study file) whose optimum sets the parameters",
+                                      Presence::required));
 };
 
 ReportCalibrated CalibratedDefaults() {

@@ -34,16 +34,13 @@ constexpr auto kRobustFields = [](RobustSectionSpec& spec, auto&& visit) {
   visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
   visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "k_sd_by_constraint",
-                                .type = "table `{ CONSTRAINT = k_sd }`",
-                                .description = "a k_sd in [0, 10] per named constraint of `sizing`, instead of the section's"});
-  visit(by_section, SettingInfo{.key = "nominal_constraints",
-                                .type = "array of strings",
-                                .description = "constraints of `sizing` held at the nominal parameters, as in Problem 1"});
-  visit(by_section, SettingInfo{.key = "sizing",
-                                .type = "table",
-                                .presence = Presence::required,
-                                .description = "the nominal Problem 1: an [[optimize]] sizing table (`sizing.` below)"});
+  visit(by_section, BySectionSetting("k_sd_by_constraint", "table `{ CONSTRAINT = k_sd }`",
+                                     "a k_sd in [0, 10] per named constraint of `sizing`, instead of the section's"));
+  visit(by_section, BySectionSetting("nominal_constraints", "array of strings",
+                                     "constraints of `sizing` held at the nominal parameters, as in Problem 1"));
+  visit(by_section, BySectionSetting("sizing", "table",
+                                     "the nominal Problem 1: an [[optimize]] sizing table (`sizing.` below)",
+                                     Presence::required));
   VisitUncertainInputKeys(visit);
   // The failure probability, another way to give k_sd (not both): k_sd = Phi^-1(1 - p).
   // From 1e-12 (k_sd 7.03): below ~1e-16, 1 - p rounds to 1 and the quantile overflows, and

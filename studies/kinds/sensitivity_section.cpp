@@ -192,10 +192,8 @@ constexpr auto kSensitivityFields = [](SensitivitySpec& spec, auto&& visit) {
                                  .description = "[methods](sensitivity.md#methods)"});
   VisitDesignPointKeys(visit);
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "factors",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "1 to 64 factors (`factors[]` below)"});
+  visit(by_section, BySectionSetting("factors", "array of tables", "1 to 64 factors (`factors[]` below)",
+                                     Presence::required));
   VisitCaseOutputKeys(spec, visit);
   kMorrisFields(spec, visit);
   kSobolFields(spec, visit);
@@ -247,14 +245,12 @@ auto SensitivityFactorFields(const char* spread_unit) {
                                                   "or a controller setting of the scenarios (`controller.position_gain`, ...: "
                                                   "nominal the default controller's)"});
     ReadBySection by_section;
-    visit(by_section, SettingInfo{.key = "from",
-                                  .type = "number, the parameter's unit (mm for `_mm`)",
-                                  .presence = Presence::by_rule,
-                                  .description = "sobol, morris: the range's lower end, inside the parameter's range"});
-    visit(by_section, SettingInfo{.key = "to",
-                                  .type = "number, the parameter's unit (mm for `_mm`)",
-                                  .presence = Presence::by_rule,
-                                  .description = "sobol, morris: the range's upper end, > from, inside the parameter's range"});
+    visit(by_section, ParameterBoundSetting("from",
+                                            "sobol, morris: the range's lower end, inside the parameter's range",
+                                            Presence::by_rule));
+    visit(by_section, ParameterBoundSetting("to",
+                                            "sobol, morris: the range's upper end, > from, inside the parameter's range",
+                                            Presence::by_rule));
     FactorSpreadFields(spread_unit)(s.spread, visit);
   };
 }

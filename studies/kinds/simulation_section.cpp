@@ -158,11 +158,11 @@ constexpr auto kSimulationFields = [](SimulationSpec& spec, auto&& visit) {
   // schedule could hold.
   visit(s.initial_setpoint, SettingInfo{.key = "initial_setpoint", .lower = -1e5, .upper = 1e5,
                                         .description = "set point before the first step, in its SI unit"});
-  visit(by_section, SettingInfo{.key = "steps", .type = "array of tables", .description = "set-point changes (`steps[].` below)"});
+  visit(by_section, BySectionSetting("steps", "array of tables", "set-point changes (`steps[].` below)"));
   visit(s.initial_disturbance_N, SettingInfo{.key = "initial_disturbance_N", .unit = "N", .lower = -1e5, .upper = 1e5,
                                              .description = "disturbance force at the piston before the first change, + engaging"});
-  visit(by_section, SettingInfo{.key = "disturbances", .type = "array of tables",
-                                .description = "disturbance changes, N at the piston, + engaging (`steps[].`'s keys)"});
+  visit(by_section, BySectionSetting("disturbances", "array of tables",
+                                     "disturbance changes, N at the piston, + engaging (`steps[].`'s keys)"));
   visit(s.initial_motor_angle_rad, SettingInfo{.key = "initial_motor_angle_rad", .unit = "rad", .lower = -1e3, .upper = 1e3,
                                                .description = "start at rest at this motor angle"});
   visit(spec.integrator, SettingInfo{.key = "integrator", .values = kSimulationIntegratorNames, .description = "adaptive CVODE or fixed-step RK4"});
@@ -173,12 +173,12 @@ constexpr auto kSimulationFields = [](SimulationSpec& spec, auto&& visit) {
                                                       .description = "CVODE's absolute tolerance"});
   visit(spec.friction_law, SettingInfo{.key = "friction_law", .values = kSimulationFrictionLawNames, .description = "the screw's friction law"});
   visit(spec.saturation, SettingInfo{.key = "saturation", .values = kSimulationSaturationNames, .description = "the controller's saturations: C1 hinge or hard clamp"});
-  visit(by_section, SettingInfo{.key = "controller", .type = "table", .description = "controller fields (`controller.` below)"});
-  visit(by_section, SettingInfo{.key = "friction", .type = "table", .description = "friction fields (`friction.` below)"});
-  visit(by_section, SettingInfo{.key = "end_stops", .type = "table",
-                                .description = "end-stop fields (`end_stops.` below), lower_motor_angle < upper_motor_angle"});
-  visit(by_section, SettingInfo{.key = "variants", .type = "array of tables",
-                                .description = "non-empty; one run each on the same scenario (`variants[].` below); default one run"});
+  visit(by_section, BySectionSetting("controller", "table", "controller fields (`controller.` below)"));
+  visit(by_section, BySectionSetting("friction", "table", "friction fields (`friction.` below)"));
+  visit(by_section, BySectionSetting("end_stops", "table",
+                                     "end-stop fields (`end_stops.` below), lower_motor_angle < upper_motor_angle"));
+  visit(by_section, BySectionSetting("variants", "array of tables",
+                                     "non-empty; one run each on the same scenario (`variants[].` below); default one run"));
 };
 
 // The keys of one variant; its label defaults to "runN" (N its position), its friction

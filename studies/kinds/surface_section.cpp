@@ -25,14 +25,12 @@ constexpr auto kSurfaceFields = [](SurfaceSpec& spec, auto&& visit) {
   visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
   visit(spec.output, SettingInfo{.key = "output", .description = "any quasi-static output (`clutchopt quasi-static`)"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "x", .type = "table", .presence = Presence::required, .description = "the x axis (`x.` below)"});
-  visit(by_section, SettingInfo{.key = "y", .type = "table", .presence = Presence::required, .description = "the y axis, as x"});
-  visit(by_section, SettingInfo{.key = "at",
-                                .type = "table with one operating variable",
-                                .description = "the operating point when no axis is one; default `{ motor_angle_rad = 36.0 }`"});
-  visit(by_section, SettingInfo{.key = "color_range",
-                                .type = "array of two numbers, the output's unit",
-                                .description = "colour-scale limits `[min, max]` of the plot, max > min; default automatic"});
+  visit(by_section, BySectionSetting("x", "table", "the x axis (`x.` below)", Presence::required));
+  visit(by_section, BySectionSetting("y", "table", "the y axis, as x", Presence::required));
+  visit(by_section, BySectionSetting("at", "table with one operating variable",
+                                     "the operating point when no axis is one; default `{ motor_angle_rad = 36.0 }`"));
+  visit(by_section, BySectionSetting("color_range", "array of two numbers, the output's unit",
+                                     "colour-scale limits `[min, max]` of the plot, max > min; default automatic"));
 };
 constexpr auto kSurfaceAxisFields = [](SurfaceAxis& axis, auto&& visit) {
   visit(axis.variable, SettingInfo{.key = "variable",
