@@ -642,18 +642,17 @@ std::vector<KeyRow> DoeKeyRows() {
 }  // namespace
 
 StudySectionKind DoeSectionKind() {
+  // The products need no parameters; one writer takes the records in memory and streamed.
+  const auto write_products = [](const DoeSpec& spec, const ResolvedParameters&, const auto& records,
+                                 const OutputDirectory& out, const std::string& folder) {
+    return WriteDoeProducts(spec, records, out, folder);
+  };
   return ManyCaseKind<DoeSpec>{
       .read = ReadDoeSpec,
       .make_cases = MakeDoeCases,
-      .write_products = [](const DoeSpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records_by_id,
-                           const OutputDirectory& out, const std::string& folder) {
-        return WriteDoeProducts(spec, records_by_id, out, folder);
-      },
+      .write_products = write_products,
       .keys = DoeKeyRows,
-      .write_streamed_products = [](const DoeSpec& spec, const ResolvedParameters&, const engine::RecordStream& records,
-                                    const OutputDirectory& out, const std::string& folder) {
-        return WriteDoeProducts(spec, records, out, folder);
-      },
+      .write_streamed_products = write_products,
       .estimate = EstimateDoeWork};
 }
 

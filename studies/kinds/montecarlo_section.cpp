@@ -506,18 +506,17 @@ SectionWork EstimateMonteCarloWork(const MonteCarloSpec& spec) {
 }
 
 StudySectionKind MonteCarloSectionKind() {
+  // The products need no parameters; one writer takes the records in memory and streamed.
+  const auto write_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const auto& records,
+                                 const OutputDirectory& out, const std::string& folder) {
+    return WriteMonteCarloProducts(spec, records, out, folder);
+  };
   return ManyCaseKind<MonteCarloSpec>{
       .read = ReadMonteCarloSpec,
       .make_cases = [](const MonteCarloSpec& spec, const ResolvedParameters&) { return MakeMonteCarloCases(spec); },
-      .write_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
-                           const OutputDirectory& out, const std::string& folder) {
-        return WriteMonteCarloProducts(spec, records, out, folder);
-      },
+      .write_products = write_products,
       .keys = MonteCarloKeyRows,
-      .write_streamed_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const engine::RecordStream& records,
-                                    const OutputDirectory& out, const std::string& folder) {
-        return WriteMonteCarloProducts(spec, records, out, folder);
-      },
+      .write_streamed_products = write_products,
       .estimate = EstimateMonteCarloWork};
 }
 
