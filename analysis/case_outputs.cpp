@@ -64,11 +64,13 @@ const CaseOutput* CaseOutputSpec::Find(const std::string& name) const {
   return nullptr;
 }
 
-std::string CaseOutputSpec::NameList() const {
+std::vector<std::string> CaseOutputSpec::Names() const {
   std::vector<std::string> names;
   for (const auto& o : outputs) names.push_back(o.name);
-  return JoinNames(names);
+  return names;
 }
+
+std::string CaseOutputSpec::NameList() const { return JoinNames(Names()); }
 
 double CaseOutputWork(const CaseOutputSpec& spec) {
   bool quasi_static = false, over_travel = false;

@@ -64,6 +64,8 @@ struct CaseOutputSpec {
 
   /// The output named `name`, or nullptr.
   const CaseOutput* Find(const std::string& name) const;
+  /// The output names in their order (the outputs' columns of cases.csv).
+  std::vector<std::string> Names() const;
   /// "a, b, c" of the output names, for messages.
   std::string NameList() const;
 };

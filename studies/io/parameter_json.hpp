@@ -4,7 +4,11 @@
 
 #include "studies/io/json.hpp"
 
+#include <string>
+#include <vector>
+
 #include "studies/io/parameter_file.hpp"
+#include "studies/io/text.hpp"
 
 namespace clutchopt {
 
@@ -23,6 +27,16 @@ inline Json ParametersToJson(const ResolvedParameters& resolved) {
           {"diaphragm", resolved.diaphragm},
           {"piston_arm_model", PistonArmModelName(resolved.params.piston_arm_model)},
           {"fields", fields}};
+}
+
+/// Adds the parameters a section's cases run at to its case signature (what the engine
+/// compares before it resumes a case database): "parameters", every packed value
+/// (PackValues) as FormatNumber text, then "piston_arm_model".
+inline void AddParametersToSignature(Json& signature, const ActuatorParams<double>& params) {
+  std::vector<std::string> values;
+  for (double v : PackValues(params)) values.push_back(FormatNumber(v));
+  signature["parameters"] = values;
+  signature["piston_arm_model"] = PistonArmModelName(params.piston_arm_model);
 }
 
 }  // namespace clutchopt

@@ -11,6 +11,7 @@
 #include "uq/doe_sampling.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/parameter_json.hpp"
 #include "studies/io/section_fields.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/surface_output.hpp"
@@ -194,10 +195,7 @@ class DoeCases : public engine::CaseSection {
     }
     Json signature = SpecJson(spec_);
     signature["at_variable"] = spec_.at_variable;
-    std::vector<std::string> values;
-    for (double v : PackValues(base_)) values.push_back(FormatNumber(v));
-    signature["parameters"] = values;
-    signature["piston_arm_model"] = PistonArmModelName(base_.piston_arm_model);
+    AddParametersToSignature(signature, base_);
     signature_ = signature.dump();
   }
 
@@ -206,11 +204,7 @@ class DoeCases : public engine::CaseSection {
     for (const auto& f : spec_.factors) columns.push_back(f.column);
     return columns;
   }
-  std::vector<std::string> OutputColumns() const override {
-    std::vector<std::string> columns;
-    for (const auto& o : spec_.outputs) columns.push_back(o.name);
-    return columns;
-  }
+  std::vector<std::string> OutputColumns() const override { return spec_.Names(); }
   std::int64_t CaseCount() const override { return spec_.CaseCount(); }
 
   std::vector<double> CaseInputs(std::int64_t id) const override {
@@ -490,9 +484,9 @@ Json WriteDoeProducts(const DoeSpec& spec, const engine::RecordStream& records, 
 
   // cases.csv, streamed row by row: the scatter matrix draws from it, so it is written at any
   // size. The same pass gathers the statistics and main effects.
-  std::vector<std::string> input_columns, output_columns;
+  std::vector<std::string> input_columns;
   for (const auto& f : spec.factors) input_columns.push_back(f.column);
-  for (const auto& o : spec.outputs) output_columns.push_back(o.name);
+  const std::vector<std::string> output_columns = spec.Names();
   DoeAccumulator accumulator(spec);
   out.WriteWith(prefix + "cases.csv", [&](std::ostream& csv) {
     WriteCasesCsvHeader(csv, input_columns, output_columns);

@@ -8,6 +8,7 @@
 #include "studies/engine/case_records.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/parameter_json.hpp"
 #include "studies/io/section_fields.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
@@ -46,18 +47,11 @@ class MonteCarloCases : public engine::CaseSection {
   explicit MonteCarloCases(const MonteCarloSpec& spec)
       : spec_(spec), sampler_(spec.inputs, spec.samples), evaluator_(static_cast<const CaseOutputSpec&>(spec)) {
     Json signature = SpecJson(spec_);
-    std::vector<std::string> values;
-    for (double v : PackValues(spec_.design.params)) values.push_back(FormatNumber(v));
-    signature["parameters"] = values;
-    signature["piston_arm_model"] = PistonArmModelName(spec_.design.params.piston_arm_model);
+    AddParametersToSignature(signature, spec_.design.params);
     signature_ = signature.dump();
   }
   std::vector<std::string> InputColumns() const override { return spec_.inputs.Columns(); }
-  std::vector<std::string> OutputColumns() const override {
-    std::vector<std::string> columns;
-    for (const auto& o : spec_.outputs) columns.push_back(o.name);
-    return columns;
-  }
+  std::vector<std::string> OutputColumns() const override { return spec_.Names(); }
   std::int64_t CaseCount() const override { return spec_.samples; }
   std::vector<double> CaseInputs(std::int64_t id) const override {
     return SampleValues(spec_.inputs, sampler_.Point(id), spec_.design.params);
@@ -270,8 +264,7 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const engine::RecordStr
 
   // One pass for the numbers, and for cases.csv a second one that streams the rows to the file.
   const MonteCarloColumns numbers = ReadColumns(spec, records);
-  std::vector<std::string> output_columns;
-  for (const auto& o : spec.outputs) output_columns.push_back(o.name);
+  const std::vector<std::string> output_columns = spec.Names();
   const bool cases_csv = numbers.cases <= max_cases_csv_rows;
   if (cases_csv)
     out.WriteWith(prefix + "cases.csv", [&](std::ostream& csv) {

@@ -9,6 +9,7 @@
 #include "uq/doe_sampling.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/parameter_json.hpp"
 #include "analysis/local_sensitivity.hpp"
 #include "studies/io/section_fields.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -59,10 +60,7 @@ class SensitivityCases : public engine::CaseSection {
   explicit SensitivityCases(const SensitivitySpec& spec) : spec_(spec), evaluator_(static_cast<const CaseOutputSpec&>(spec)) {
     if (spec_.method == SensitivityMethod::sobol) shift_ = doe::SobolDigitalShift(2 * spec_.factors.size(), spec_.seed);
     Json signature = SpecJson(spec_);
-    std::vector<std::string> values;
-    for (double v : PackValues(spec_.design.params)) values.push_back(FormatNumber(v));
-    signature["parameters"] = values;
-    signature["piston_arm_model"] = PistonArmModelName(spec_.design.params.piston_arm_model);
+    AddParametersToSignature(signature, spec_.design.params);
     signature_ = signature.dump();
   }
   std::vector<std::string> InputColumns() const override {
@@ -73,9 +71,7 @@ class SensitivityCases : public engine::CaseSection {
   }
   std::vector<std::string> OutputColumns() const override {
     if (spec_.method == SensitivityMethod::local) return LocalColumns(spec_);
-    std::vector<std::string> columns;
-    for (const auto& o : spec_.outputs) columns.push_back(o.name);
-    return columns;
+    return spec_.Names();
   }
   std::int64_t CaseCount() const override { return spec_.CaseCount(); }
   std::vector<double> CaseInputs(std::int64_t id) const override {

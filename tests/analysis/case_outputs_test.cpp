@@ -121,6 +121,7 @@ TEST_CASE("analysis: refused parameters, an undefined response time and a lookup
   CHECK(named.Find("step.energy_J")->quantity == "energy_J");
   CHECK(named.Find("energy_J") == nullptr);
   CHECK(named.NameList() == "step.t90_s, step.energy_J, aiding_force_N");
+  CHECK(named.Names() == std::vector<std::string>{"step.t90_s", "step.energy_J", "aiding_force_N"});
   CHECK(std::string(CaseOutputKindName(CaseOutputKind::over_travel)) == "over-travel");
   CHECK(std::string(CaseOutputKindName(CaseOutputKind::closed_loop)) == "closed-loop");
   const auto metrics = ClosedLoopMetricNames();
