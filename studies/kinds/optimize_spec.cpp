@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string_view>
+#include <utility>
 
 #include "studies/io/key_table.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -207,32 +208,23 @@ constexpr auto kCoDesignScenarioFields = [](PidScenario& s, auto&& visit) {
   visit(s.target_normal_force, kScenarioTargetSetting);
 };
 
-// Each problem's solver defaults, set before its table is read.
-OptimizeSectionSpec PidDefaults() {
+// Each problem's solver defaults, set before its table is read; every closed-loop problem
+// allows 200 evaluations per start.
+OptimizeSectionSpec ClosedLoopDefaults(const char* problem, std::vector<std::string> solvers, double relative_tolerance) {
   OptimizeSectionSpec spec;
-  spec.problem = "pid_gains";
-  spec.solvers = {"slsqp", "cobyla"};
-  spec.options.relative_tolerance = 1e-4;
+  spec.problem = problem;
+  spec.solvers = std::move(solvers);
+  spec.options.relative_tolerance = relative_tolerance;
   spec.options.max_evaluations = 200;
   return spec;
 }
-OptimizeSectionSpec CalibrationDefaults() {
-  OptimizeSectionSpec spec;
-  spec.problem = "calibration";
-  spec.solvers = {"ipopt", "slsqp"};
-  spec.options.relative_tolerance = 1e-6;
-  spec.options.max_evaluations = 200;
-  return spec;
-}
+OptimizeSectionSpec PidDefaults() { return ClosedLoopDefaults("pid_gains", {"slsqp", "cobyla"}, 1e-4); }
+OptimizeSectionSpec CalibrationDefaults() { return ClosedLoopDefaults("calibration", {"ipopt", "slsqp"}, 1e-6); }
 OptimizeSectionSpec CoDesignDefaults() {
-  OptimizeSectionSpec spec;
-  spec.problem = "co_design";
-  spec.solvers = {"slsqp"};
-  spec.options.relative_tolerance = 1e-5;
+  OptimizeSectionSpec spec = ClosedLoopDefaults("co_design", {"slsqp"}, 1e-5);
   // Scaled: 1e-4 of the start's peak power (~6 mW) and of r·overshoot_max (~6 mN). SLSQP
   // approaches the many nearly active epigraph rows from outside by ~1e-6 of the scale.
   spec.options.feasibility_tolerance = 1e-4;
-  spec.options.max_evaluations = 200;
   return spec;
 }
 
