@@ -120,8 +120,6 @@ Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameter
   out.Write(prefix + "mechanism.csv", mechanism.str());
   WriteResponse(*problem, start, best.x, out, prefix, files);
 
-  Json result_list = Json::array();
-  for (const auto& r : results) result_list.push_back(ResultToJson(r, ConstraintDetail::active_or_violated));
   // The other solvers against the first: this problem is not convex (README, Problem 3a).
   Json others = Json::array();
   for (std::size_t k = 1; k < results.size(); ++k)
@@ -146,12 +144,8 @@ Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameter
                   {"other_solvers", others},
                   {"gradient_check_at_start", GradientCheckJson(check)},
                   {"scenarios", scenarios},
-                  {"mechanism", mechanism_json},
-                  {"results", result_list},
-                  {"parameters", ParametersToJson(params)},
-                  {"files", files}};
-  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
-  return summary;
+                  {"mechanism", mechanism_json}};
+  return WriteClosedLoopSummary(summary, results, ConstraintDetail::active_or_violated, params, files, out, prefix);
 }
 
 }  // namespace clutchopt

@@ -10,6 +10,7 @@
 
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/parameter_json.hpp"
 #include "studies/io/parameter_file.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/status_lines.hpp"
@@ -390,5 +391,17 @@ std::vector<std::string> WriteResultFiles(const OutputDirectory& out, const std:
   return files;
 }
 
+
+Json WriteClosedLoopSummary(Json summary, const std::vector<optimize::OptimizationResult>& results, ConstraintDetail detail,
+                            const ResolvedParameters& params, const std::vector<std::string>& files,
+                            const OutputDirectory& out, const std::string& prefix) {
+  Json result_list = Json::array();
+  for (const auto& r : results) result_list.push_back(ResultToJson(r, detail));
+  summary["results"] = result_list;
+  summary["parameters"] = ParametersToJson(params);
+  summary["files"] = files;
+  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
 
 }  // namespace clutchopt

@@ -168,4 +168,11 @@ std::vector<std::string> WriteResultFiles(const OutputDirectory& out, const std:
                                           const optimize::OptimizationResult& start_assessment, bool constraints_file,
                                           const std::vector<std::string>& more);
 
+/// The end of a closed-loop section's summary: appends "results" (each result by
+/// ResultToJson with `detail`), "parameters" and "files" to `summary`, writes it as
+/// summary.json under prefix and returns it.
+Json WriteClosedLoopSummary(Json summary, const std::vector<optimize::OptimizationResult>& results, ConstraintDetail detail,
+                            const ResolvedParameters& params, const std::vector<std::string>& files,
+                            const OutputDirectory& out, const std::string& prefix);
+
 }  // namespace clutchopt

@@ -92,8 +92,6 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
   out.RunGnuplot(prefix + "response.gp");
   for (const char* f : {"response.csv", "response.gp", "response.png", "response.svg"}) files.push_back(prefix + f);
 
-  Json result_list = Json::array();
-  for (const auto& r : results) result_list.push_back(ResultToJson(r));
   Json summary = {{"kind", "optimize"},
                   {"problem", "pid_gains"},
                   {"name", spec.name},
@@ -106,12 +104,8 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
                   {"start_feasible", start_assessment.feasible},
                   {"beats_start", best.feasible && best.objective < start_assessment.objective},
                   {"gradient_check_at_start", GradientCheckJson(check)},
-                  {"scenarios", scenarios},
-                  {"results", result_list},
-                  {"parameters", ParametersToJson(params)},
-                  {"files", files}};
-  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
-  return summary;
+                  {"scenarios", scenarios}};
+  return WriteClosedLoopSummary(summary, results, ConstraintDetail::every, params, files, out, prefix);
 }
 
 Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
@@ -142,8 +136,6 @@ Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParame
                       {"ratio_to_default", start_value != 0.0 ? Json(v.value / start_value) : Json(nullptr)},
                       {"at_bound", v.at_lower || v.at_upper}});
   }
-  Json result_list = Json::array();
-  for (const auto& r : results) result_list.push_back(ResultToJson(r));
   Json summary = {{"kind", "optimize"},
                   {"problem", "calibration"},
                   {"name", spec.name},
@@ -156,12 +148,8 @@ Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParame
                   {"rms_relative_error", std::sqrt(best.objective / double(before.size()))},
                   {"gradient_check_at_start", GradientCheckJson(check)},
                   {"calibrated_vs_defaults", table3},
-                  {"scenarios", scenarios},
-                  {"results", result_list},
-                  {"parameters", ParametersToJson(params)},
-                  {"files", files}};
-  out.Write(prefix + "summary.json", summary.dump(2) + "\n");
-  return summary;
+                  {"scenarios", scenarios}};
+  return WriteClosedLoopSummary(summary, results, ConstraintDetail::every, params, files, out, prefix);
 }
 
 }  // namespace
