@@ -14,6 +14,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 #include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
+#include "simulate/custom_linear_solver.hpp"
 #include "simulate/dense_lu.hpp"
 #include "simulate/fast_serial_vector.hpp"
 
@@ -246,14 +247,8 @@ struct CvodeSolver::Impl {
     return FactorDenseLu<kDynamic>(lu.data(), pivot.data(), nd);
   }
 
-  // The linear solver CVODE calls with M: the factorisation is made in LinearSystem.
-  static SUNLinearSolver_Type LinearSolverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-  static SUNLinearSolver_ID LinearSolverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-  static int LinearSolverSetup(SUNLinearSolver, SUNMatrix) { return 0; }
-  static int LinearSolverFree(SUNLinearSolver solver) {
-    SUNLinSolFreeEmpty(solver);
-    return 0;
-  }
+  // The linear solver CVODE calls with M (simulate/custom_linear_solver.hpp): the
+  // factorisation is made in LinearSystem.
   // Solves M x = b: M_dd x_d = b_d by the LU, then x_q = b_q − M_qd x_d = b_q + γ J_qd x_d
   // (M_qq = I, M_dq = 0). kDynamic > 0: nd is that compile-time size, for unrolled loops
   // (the same operations in the same order as the general case).
@@ -387,15 +382,9 @@ void CvodeSolver::Restart(double t0, const double* x0, Rhs rhs) {
       if (!s.matrix) throw std::runtime_error("CVODE: dense matrix creation failed");
       const bool structured = s.options.use_quadrature_structure;  // also with no quadratures: our LU
       if (structured) {
-        s.linear_solver = SUNLinSolNewEmpty(s.context);
-        if (!s.linear_solver) throw std::runtime_error("CVODE: linear solver creation failed");
+        s.linear_solver = NewCustomLinearSolver(s.context, &s, s.block_size > 0 ? Impl::BlockSolve : Impl::LinearSolverSolve,
+                                                "CVODE: linear solver creation failed");
         s.custom_linear_solver = true;
-        s.linear_solver->content = &s;
-        s.linear_solver->ops->gettype = Impl::LinearSolverType;
-        s.linear_solver->ops->getid = Impl::LinearSolverId;
-        s.linear_solver->ops->setup = Impl::LinearSolverSetup;
-        s.linear_solver->ops->solve = s.block_size > 0 ? Impl::BlockSolve : Impl::LinearSolverSolve;
-        s.linear_solver->ops->free = Impl::LinearSolverFree;
         const std::size_t nd = s.dynamic.size();
         s.jacobian.assign(s.n * nd, 0.0);
         s.coupling.assign(s.quadratures.size() * nd, 0.0);

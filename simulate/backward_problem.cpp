@@ -12,6 +12,7 @@
 #include <sundials/sundials_linearsolver.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include "simulate/custom_linear_solver.hpp"
 #include "simulate/dense_lu.hpp"
 #include "simulate/fast_serial_vector.hpp"
 
@@ -33,21 +34,14 @@ struct BackwardProblem::Impl {
   long steps_before = 0;  // steps before the last Restart (CVodeReInitB resets the counter)
   long restarts = 0;      // restarts by BackwardTo's step limit
 
-  static int RhsCallback(realtype t, N_Vector x, N_Vector lambda, N_Vector rate, void* user) {
+  // CVODES's callback of the right-hand side `function` (rhs or quadrature_rhs), counted in
+  // `calls`; an exception is CVODES's unrecoverable failure -1.
+  template <auto function, auto calls>
+  static int Callback(realtype t, N_Vector x, N_Vector lambda, N_Vector rate, void* user) {
     auto* self = static_cast<Impl*>(user);
-    ++self->rhs_calls;
+    ++(self->*calls);
     try {
-      self->rhs(t, N_VGetArrayPointer(x), N_VGetArrayPointer(lambda), N_VGetArrayPointer(rate));
-    } catch (...) {
-      return -1;
-    }
-    return 0;
-  }
-  static int QuadratureCallback(realtype t, N_Vector x, N_Vector lambda, N_Vector rate, void* user) {
-    auto* self = static_cast<Impl*>(user);
-    ++self->quadrature_calls;
-    try {
-      self->quadrature_rhs(t, N_VGetArrayPointer(x), N_VGetArrayPointer(lambda), N_VGetArrayPointer(rate));
+      (self->*function)(t, N_VGetArrayPointer(x), N_VGetArrayPointer(lambda), N_VGetArrayPointer(rate));
     } catch (...) {
       return -1;
     }
@@ -79,13 +73,6 @@ struct BackwardProblem::Impl {
         lu[r * n + c] = (r == c ? 1.0 : 0.0) - gamma * self->jacobian_buffer[c * n + r];
     return FactorDenseLu(lu.data(), self->pivot.data(), n);
   }
-  static SUNLinearSolver_Type LinearSolverType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-  static SUNLinearSolver_ID LinearSolverId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
-  static int LinearSolverSetup(SUNLinearSolver, SUNMatrix) { return 0; }
-  static int LinearSolverFree(SUNLinearSolver solver) {
-    SUNLinSolFreeEmpty(solver);
-    return 0;
-  }
   static int LinearSolverSolve(SUNLinearSolver solver, SUNMatrix, N_Vector x, N_Vector b, realtype) {
     const auto* self = static_cast<const Impl*>(solver->content);
     const std::size_t n = self->n;
@@ -95,6 +82,21 @@ struct BackwardProblem::Impl {
     if (z != rhs) std::copy(rhs, rhs + n, z);
     SolveDenseLu(lu, self->pivot.data(), n, z);
     return 0;
+  }
+  // Copies λ (and the quadratures) where CVODES's backward integration stands into
+  // lambda_out (and q); returns that time [s].
+  double CopyState(double* lambda_out, double* q) const {
+    realtype reached = 0.0;
+    Check(CVodeGetB(memory, which, &reached, lambda), "CVodeGetB");
+    const double* data = N_VGetArrayPointer(lambda);
+    std::copy(data, data + n, lambda_out);
+    if (quadrature_count > 0) {
+      realtype quadratures_reached = 0.0;
+      Check(CVodeGetQuadB(memory, which, &quadratures_reached, quadratures), "CVodeGetQuadB");
+      const double* qdata = N_VGetArrayPointer(quadratures);
+      std::copy(qdata, qdata + quadrature_count, q);
+    }
+    return reached;
   }
   void Check(int flag, const char* what) const {
     if (flag < 0) throw std::runtime_error(std::string("CVODES ") + what + " failed with flag " + std::to_string(flag));
@@ -120,7 +122,7 @@ BackwardProblem::BackwardProblem(CvodeSolver& forward, std::size_t n, std::size_
   std::copy(lambda0, lambda0 + n, N_VGetArrayPointer(s.lambda));
   s.time = tB0;
   s.Check(CVodeCreateB(s.memory, CV_BDF, &s.which), "CVodeCreateB");
-  s.Check(CVodeInitB(s.memory, s.which, Impl::RhsCallback, tB0, s.lambda), "CVodeInitB");
+  s.Check(CVodeInitB(s.memory, s.which, Impl::Callback<&Impl::rhs, &Impl::rhs_calls>, tB0, s.lambda), "CVodeInitB");
   s.Check(CVodeSetUserDataB(s.memory, s.which, &s), "CVodeSetUserDataB");
   N_Vector absolute = N_VClone(s.lambda);
   std::copy(tolerances.absolute.begin(), tolerances.absolute.end(), N_VGetArrayPointer(absolute));
@@ -129,14 +131,8 @@ BackwardProblem::BackwardProblem(CvodeSolver& forward, std::size_t n, std::size_
   s.Check(flag, "CVodeSVtolerancesB");
   s.matrix = SUNDenseMatrix(static_cast<sunindextype>(n), static_cast<sunindextype>(n), context);
   if (!s.matrix) throw std::runtime_error("CVODES: backward matrix could not be created");
-  s.linear_solver = SUNLinSolNewEmpty(context);
-  if (!s.linear_solver) throw std::runtime_error("CVODES: backward linear solver could not be created");
-  s.linear_solver->content = &s;
-  s.linear_solver->ops->gettype = Impl::LinearSolverType;
-  s.linear_solver->ops->getid = Impl::LinearSolverId;
-  s.linear_solver->ops->setup = Impl::LinearSolverSetup;
-  s.linear_solver->ops->solve = Impl::LinearSolverSolve;
-  s.linear_solver->ops->free = Impl::LinearSolverFree;
+  s.linear_solver =
+      NewCustomLinearSolver(context, &s, Impl::LinearSolverSolve, "CVODES: backward linear solver could not be created");
   s.lu.assign(n * n, 0.0);
   s.pivot.assign(n, 0);
   s.Check(CVodeSetLinearSolverB(s.memory, s.which, s.linear_solver, s.matrix), "CVodeSetLinearSolverB");
@@ -147,7 +143,8 @@ BackwardProblem::BackwardProblem(CvodeSolver& forward, std::size_t n, std::size_
     if (!s.quadratures) throw std::runtime_error("CVODES: backward quadrature vector could not be created");
     if (compiled_vector_operations) UseCompiledSerialOperations(s.quadratures);
     N_VConst(0.0, s.quadratures);
-    s.Check(CVodeQuadInitB(s.memory, s.which, Impl::QuadratureCallback, s.quadratures), "CVodeQuadInitB");
+    s.Check(CVodeQuadInitB(s.memory, s.which, Impl::Callback<&Impl::quadrature_rhs, &Impl::quadrature_calls>, s.quadratures),
+            "CVodeQuadInitB");
     s.Check(CVodeSetQuadErrConB(s.memory, s.which, tolerances.quadrature_error_control ? SUNTRUE : SUNFALSE),
             "CVodeSetQuadErrConB");
     N_Vector quadrature_absolute = N_VClone(s.quadratures);
@@ -170,16 +167,7 @@ BackwardProblem::~BackwardProblem() {
 void BackwardProblem::BackwardTo(double t, double* lambda, double* q) {
   Impl& s = *impl_;
   s.Check(CVodeB(s.memory, t, CV_NORMAL), "CVodeB");
-  realtype reached = 0.0;
-  s.Check(CVodeGetB(s.memory, s.which, &reached, s.lambda), "CVodeGetB");
-  s.time = reached;
-  const double* data = N_VGetArrayPointer(s.lambda);
-  std::copy(data, data + s.n, lambda);
-  if (s.quadrature_count > 0) {
-    s.Check(CVodeGetQuadB(s.memory, s.which, &reached, s.quadratures), "CVodeGetQuadB");
-    const double* qdata = N_VGetArrayPointer(s.quadratures);
-    std::copy(qdata, qdata + s.quadrature_count, q);
-  }
+  s.time = s.CopyState(lambda, q);
 }
 
 void BackwardProblem::Restart(double t, const double* lambda) {
@@ -241,15 +229,7 @@ void BackwardProblem::BackwardTo(double t, double* lambda, double* q, const std:
   if (!reached_t) {
     BackwardTo(t, lambda, q);
   } else {
-    realtype reached = 0.0;
-    s.Check(CVodeGetB(s.memory, s.which, &reached, s.lambda), "CVodeGetB");
-    const double* data = N_VGetArrayPointer(s.lambda);
-    std::copy(data, data + s.n, lambda);
-    if (s.quadrature_count > 0) {
-      s.Check(CVodeGetQuadB(s.memory, s.which, &reached, s.quadratures), "CVodeGetQuadB");
-      const double* qdata = N_VGetArrayPointer(s.quadratures);
-      std::copy(qdata, qdata + s.quadrature_count, q);
-    }
+    s.CopyState(lambda, q);
   }
   for (std::size_t j = 0; j < s.quadrature_count; ++j) q[j] += carried[j];
 }
