@@ -6,7 +6,7 @@
 #include <cstdio>
 #include <sstream>
 
-#include "model/plain_text.hpp"  // Trim
+#include "model/plain_text.hpp"  // Trim, EscapedForMessage
 
 namespace clutchopt::fit {
 namespace {
@@ -46,18 +46,8 @@ std::string Format(double value) {
 std::string Visible(const std::string& name) {
   // A short excerpt: a cell can be a megabyte of garbage, and the message one line.
   constexpr std::size_t kShown = 40;
-  if (name.size() > kShown) return Visible(name.substr(0, kShown)) + "... (" + std::to_string(name.size()) + " bytes)";
-  std::string out;
-  for (unsigned char c : name) {
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\x%02X", c);
-      out += buffer;
-    }
-  }
-  return out;
+  if (name.size() > kShown) return EscapedForMessage(name.substr(0, kShown)) + "... (" + std::to_string(name.size()) + " bytes)";
+  return EscapedForMessage(name);
 }
 
 /// A plain decimal number, the whole cell: [+-] digits [. digits] [(e|E) [+-] digits], at

@@ -2,6 +2,7 @@
 // at the bottom of the layers, as model/format_number.hpp is for numbers. No physics.
 #pragma once
 
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,23 @@ inline std::string JoinNames(const std::vector<std::string>& names) {
   std::string text;
   for (const auto& n : names) text += (text.empty() ? "" : ", ") + n;
   return text;
+}
+
+/// `text` with every byte outside printable ASCII written as \xNN, for messages: a name's
+/// (a study file's key, a data file's column) invalid or control bytes never reach the
+/// terminal raw.
+inline std::string EscapedForMessage(const std::string& text) {
+  std::string out;
+  for (unsigned char c : text) {
+    if (c >= 0x20 && c < 0x7F) {
+      out += static_cast<char>(c);
+    } else {
+      char buffer[8];
+      std::snprintf(buffer, sizeof buffer, "\\x%02X", c);
+      out += buffer;
+    }
+  }
+  return out;
 }
 
 }  // namespace clutchopt

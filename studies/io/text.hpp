@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "model/format_number.hpp"  // FormatNumber: the text of a double, shared with analysis/
-#include "model/plain_text.hpp"     // Trim, JoinNames: shared with fit/ and optimize/
+#include "model/plain_text.hpp"     // Trim, JoinNames, EscapedForMessage: shared with fit/ and optimize/
 
 namespace clutchopt {
 
@@ -54,22 +54,6 @@ inline std::size_t FirstInvalidUtf8(const std::string& text) {
     k += length;
   }
   return std::string::npos;
-}
-
-/// `text` with every byte outside printable ASCII written as \xNN, for messages: a name's
-/// invalid or control bytes never reach the terminal raw.
-inline std::string EscapedForMessage(const std::string& text) {
-  std::string out;
-  for (unsigned char c : text) {
-    if (c >= 0x20 && c < 0x7F) {
-      out += static_cast<char>(c);
-    } else {
-      char buffer[8];
-      std::snprintf(buffer, sizeof buffer, "\\x%02X", c);
-      out += buffer;
-    }
-  }
-  return out;
 }
 
 /// `text` safe to print on a terminal as one line: control characters (bytes below 0x20, DEL,
