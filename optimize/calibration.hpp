@@ -49,13 +49,10 @@ struct CalibrationSpec {
   double response_fraction = 0.9;  ///< the "response time" is t at this fraction of the step
 };
 
-class CalibrationProblem : public Problem {
+class CalibrationProblem : public DescribedProblem {
  public:
   using Jet = ceres::Jet<double, 8>;
   CalibrationProblem(const ForceAidedSystem<double>& base, CalibrationSpec spec);
-  const std::vector<VariableInfo>& Variables() const override { return variables_; }
-  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
-  const ObjectiveInfo& Objective() const override { return objective_; }
   bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                 std::span<double> objective_gradient, std::span<double> jacobian) const override;
   template <class T>
@@ -74,9 +71,6 @@ class CalibrationProblem : public Problem {
   ForceAidedSystem<double> base_;
   CalibrationSpec spec_;
   std::vector<SystemParameterRef> references_;  ///< per variable: an actuator parameter
-  std::vector<VariableInfo> variables_;
-  std::vector<ConstraintInfo> constraints_;
-  ObjectiveInfo objective_;
 };
 
 }  // namespace clutchopt::optimize

@@ -79,16 +79,13 @@ struct CoDesignSpec {
   int travel_points = 41;           ///< grid of the mechanism constraints over the travel
 };
 
-class CoDesignProblem : public Problem {
+class CoDesignProblem : public DescribedProblem {
  public:
   static constexpr int kMaxDesignVariables = 9;  ///< + the auxiliary P̂ = the Jet size
   using Jet = ceres::Jet<double, kMaxDesignVariables + 1>;
 
   /// Throws std::invalid_argument naming the bad field.
   CoDesignProblem(const ForceAidedSystem<double>& base, CoDesignSpec spec);
-  const std::vector<VariableInfo>& Variables() const override { return variables_; }
-  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
-  const ObjectiveInfo& Objective() const override { return objective_; }
   bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                 std::span<double> objective_gradient, std::span<double> jacobian) const override;
   void CompleteStart(std::span<double> x) const override;
@@ -144,9 +141,6 @@ class CoDesignProblem : public Problem {
   std::vector<std::unique_ptr<QuasiStaticDesignProblem>> mechanism_;  ///< one per diaphragm
   std::size_t response_stride_ = 10;  ///< response_sample_interval / sample_interval
   std::size_t dynamic_constraints_ = 0;
-  std::vector<VariableInfo> variables_;
-  std::vector<ConstraintInfo> constraints_;
-  ObjectiveInfo objective_;
 };
 
 }  // namespace clutchopt::optimize

@@ -43,13 +43,10 @@ struct EpsilonTask {
 };
 
 /// The single-objective problem of a task, as an optimize::Problem.
-class EpsilonProblem : public Problem {
+class EpsilonProblem : public DescribedProblem {
  public:
   /// Throws std::invalid_argument for a task that does not fit the problem.
   EpsilonProblem(const MultiObjectiveProblem& problem, const EpsilonTask& task);
-  const std::vector<VariableInfo>& Variables() const override { return variables_; }
-  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
-  const ObjectiveInfo& Objective() const override { return objective_; }
   bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                 std::span<double> objective_gradient, std::span<double> jacobian) const override;
   void CompleteStart(std::span<double> x) const override;
@@ -62,9 +59,6 @@ class EpsilonProblem : public Problem {
   EpsilonTask task_;
   bool epigraph_ = false;
   std::vector<std::size_t> bounded_pieces_;  ///< piece index of each ε constraint row
-  std::vector<VariableInfo> variables_;
-  std::vector<ConstraintInfo> constraints_;
-  ObjectiveInfo objective_;
 };
 
 /// The result of one solve.

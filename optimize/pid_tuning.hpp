@@ -72,14 +72,11 @@ struct PidTuningSpec {
   double settle_by = 0.6;         ///< settling time bound after t0 [s]
 };
 
-class PidTuningProblem : public Problem {
+class PidTuningProblem : public DescribedProblem {
  public:
   using Jet = ceres::Jet<double, 8>;
   /// Throws std::invalid_argument naming the bad field.
   PidTuningProblem(const ForceAidedSystem<double>& base, PidTuningSpec spec);
-  const std::vector<VariableInfo>& Variables() const override { return variables_; }
-  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
-  const ObjectiveInfo& Objective() const override { return objective_; }
   bool Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                 std::span<double> objective_gradient, std::span<double> jacobian) const override;
   template <class T>
@@ -109,9 +106,6 @@ class PidTuningProblem : public Problem {
   ForceAidedSystem<double> base_;
   PidTuningSpec spec_;
   std::vector<SystemParameterRef> references_;  ///< per variable: a controller gain
-  std::vector<VariableInfo> variables_;
-  std::vector<ConstraintInfo> constraints_;
-  ObjectiveInfo objective_;
 };
 
 }  // namespace clutchopt::optimize

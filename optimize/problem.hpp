@@ -77,6 +77,20 @@ class Problem {
   std::size_t NumConstraints() const { return Constraints().size(); }
 };
 
+/// A Problem whose variables, constraints and objective are fixed when it is built: the
+/// derived constructor fills variables_, constraints_ and objective_, which the accessors return.
+class DescribedProblem : public Problem {
+ public:
+  const std::vector<VariableInfo>& Variables() const override { return variables_; }
+  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
+  const ObjectiveInfo& Objective() const override { return objective_; }
+
+ protected:
+  std::vector<VariableInfo> variables_;
+  std::vector<ConstraintInfo> constraints_;
+  ObjectiveInfo objective_;
+};
+
 /// Solver form of constraint i: c = (bound − g)/scale (at_least) or (g − bound)/scale; ≤ 0 is met.
 inline double ScaledViolationForm(const ConstraintInfo& info, double value) {
   return info.sense == ConstraintSense::at_least ? (info.bound - value) / info.scale

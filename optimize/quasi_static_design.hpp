@@ -111,14 +111,11 @@ DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& params, double
 /// Names accepted as `design` constraint quantities besides the parameter names.
 std::vector<std::string> DerivedDesignQuantityNames();
 
-class QuasiStaticDesignProblem : public Problem {
+class QuasiStaticDesignProblem : public DescribedProblem {
  public:
   /// Throws std::invalid_argument naming the bad field (unknown names, empty ranges).
   QuasiStaticDesignProblem(const ActuatorParams<double>& base, QuasiStaticDesignSpec spec);
 
-  const std::vector<VariableInfo>& Variables() const override { return variables_; }
-  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
-  const ObjectiveInfo& Objective() const override { return objective_; }
   /// Derivatives by the narrowest Jet that holds every variable: 8 dual parts for up to
   /// 8 variables (Problem 1 has 7), else kMaxJetVariables = 16 (a Jet's cost grows with
   /// its width, not with the number of variables seeded).
@@ -157,9 +154,6 @@ class QuasiStaticDesignProblem : public Problem {
   bool epigraph_ = false;
   std::vector<double> fractions_;
   std::vector<ConstraintPlan> plans_;
-  std::vector<VariableInfo> variables_;
-  std::vector<ConstraintInfo> constraints_;
-  ObjectiveInfo objective_;
 };
 
 }  // namespace clutchopt::optimize
