@@ -20,6 +20,7 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -59,6 +60,28 @@ const DoeSizingQuasiStatic& Section() {
   return section;
 }
 
+// One run of every case of `section` on `jobs` threads into a fresh `folder`, with the case
+// store `store` asks for (0: none, in memory; 1: cases.sqlite created while the first cases
+// run; 2: cases.sqlite created before the cases).
+void RunAllCasesOnce(const std::filesystem::path& folder, std::int64_t store_kind, const engine::SectionInfo& info,
+                     const engine::CaseSection& section, int jobs) {
+  std::filesystem::remove_all(folder);
+  std::filesystem::create_directories(folder);
+  std::unique_ptr<engine::CaseStore> store;
+  if (store_kind == 1)
+    store = engine::CaseStore::CreateNew(folder / "cases.sqlite", [&info](engine::CaseStore& created) {
+      created.AddSection(info);
+    });
+  if (store_kind == 2) {
+    store = std::make_unique<engine::CaseStore>(folder / "cases.sqlite");
+    store->AddSection(info);
+  }
+  engine::CaseEngine engine(store.get(), nullptr, {jobs, 1.0, false});
+  const auto records = engine.RunAllCases(info, 0, section);
+  if (store) store->Close();
+  benchmark::DoNotOptimize(records.data());
+}
+
 // Arguments: jobs, store (0: in memory, 1: cases.sqlite created while the first cases run,
 // for comparison, 2: cases.sqlite created before the cases, as `clutchopt run` does).
 void BM_DoeSizingQuasiStatic(benchmark::State& state) {
@@ -70,21 +93,7 @@ void BM_DoeSizingQuasiStatic(benchmark::State& state) {
   double process_cpu_s = 0.0;
   for (auto _ : state) {
     const double cpu_start_s = ProcessCpuSeconds();
-    std::filesystem::remove_all(folder);
-    std::filesystem::create_directories(folder);
-    std::unique_ptr<engine::CaseStore> store;
-    if (state.range(1) == 1)
-      store = engine::CaseStore::CreateNew(folder / "cases.sqlite", [&info](engine::CaseStore& created) {
-        created.AddSection(info);
-      });
-    if (state.range(1) == 2) {
-      store = std::make_unique<engine::CaseStore>(folder / "cases.sqlite");
-      store->AddSection(info);
-    }
-    engine::CaseEngine engine(store.get(), nullptr, {jobs, 1.0, false});
-    const auto records = engine.RunAllCases(info, 0, section);
-    if (store) store->Close();
-    benchmark::DoNotOptimize(records.data());
+    RunAllCasesOnce(folder, state.range(1), info, section, jobs);
     process_cpu_s += ProcessCpuSeconds() - cpu_start_s;
   }
   std::filesystem::remove_all(folder);
@@ -115,19 +124,7 @@ void BM_EngineCeiling(benchmark::State& state) {
   const engine::SectionInfo info{"nothing", "doe", 1, section.CaseCount(), section.Signature(),
                                  section.InputColumns(), section.OutputColumns()};
   const auto folder = std::filesystem::temp_directory_path() / ("clutchopt_bench_ceiling_" + std::to_string(::getpid()));
-  for (auto _ : state) {
-    std::filesystem::remove_all(folder);
-    std::filesystem::create_directories(folder);
-    std::unique_ptr<engine::CaseStore> store;
-    if (state.range(1) == 2) {
-      store = std::make_unique<engine::CaseStore>(folder / "cases.sqlite");
-      store->AddSection(info);
-    }
-    engine::CaseEngine engine(store.get(), nullptr, {jobs, 1.0, false});
-    const auto records = engine.RunAllCases(info, 0, section);
-    if (store) store->Close();
-    benchmark::DoNotOptimize(records.data());
-  }
+  for (auto _ : state) RunAllCasesOnce(folder, state.range(1), info, section, jobs);
   std::filesystem::remove_all(folder);
   state.SetItemsProcessed(state.iterations() * section.CaseCount());
 }
