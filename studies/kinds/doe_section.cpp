@@ -11,6 +11,7 @@
 #include "uq/doe_sampling.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/parameter_json.hpp"
 #include "studies/io/section_fields.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/surface_output.hpp"
@@ -58,17 +59,13 @@ constexpr auto kDoeFields = [](DoeSpec& spec, auto&& visit) {
   visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
   visit(spec.method, SettingInfo{.key = "method", .presence = Presence::required, .values = kDoeMethodNames, .description = "the design"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "factors",
-                                .type = "array of tables",
-                                .presence = Presence::required,
-                                .description = "1 to 32 factors, the inputs in column order (`factors[]` below)"});
+  visit(by_section, BySectionSetting("factors", "array of tables",
+                                     "1 to 32 factors, the inputs in column order (`factors[]` below)",
+                                     Presence::required));
   VisitCaseOutputKeys(spec, visit);
-  visit(by_section, SettingInfo{.key = "objective",
-                                .type = "table",
-                                .description = "picks the best feasible case (`objective.` below)"});
-  visit(by_section, SettingInfo{.key = "constraints",
-                                .type = "array of tables",
-                                .description = "the feasibility of a done case (`constraints[]` below)"});
+  visit(by_section, BySectionSetting("objective", "table", "picks the best feasible case (`objective.` below)"));
+  visit(by_section, BySectionSetting("constraints", "array of tables",
+                                     "the feasibility of a done case (`constraints[]` below)"));
   kDoeSobolFields(spec, visit);
   kDoeSampledFields(spec, visit);
 };
@@ -79,14 +76,9 @@ constexpr auto kDoeFactorFields = [](DoeFactor& factor, auto&& visit) {
                                       .presence = Presence::required,
                                       .description = "any name of `clutchopt params`; lengths also as `NAME_mm`"});
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "from",
-                                .type = "number, the parameter's unit (mm for `_mm`)",
-                                .presence = Presence::required,
-                                .description = "lower bound, inside the parameter's range"});
-  visit(by_section, SettingInfo{.key = "to",
-                                .type = "number, the parameter's unit (mm for `_mm`)",
-                                .presence = Presence::required,
-                                .description = "upper bound, inside the parameter's range and > from"});
+  visit(by_section, ParameterBoundSetting("from", "lower bound, inside the parameter's range", Presence::required));
+  visit(by_section, ParameterBoundSetting("to", "upper bound, inside the parameter's range and > from",
+                                          Presence::required));
   visit(factor.levels, SettingInfo{.key = "levels",
                                    .lower = 2,
                                    .upper = 1000,
@@ -203,10 +195,7 @@ class DoeCases : public engine::CaseSection {
     }
     Json signature = SpecJson(spec_);
     signature["at_variable"] = spec_.at_variable;
-    std::vector<std::string> values;
-    for (double v : PackValues(base_)) values.push_back(FormatNumber(v));
-    signature["parameters"] = values;
-    signature["piston_arm_model"] = PistonArmModelName(base_.piston_arm_model);
+    AddParametersToSignature(signature, base_);
     signature_ = signature.dump();
   }
 
@@ -215,11 +204,7 @@ class DoeCases : public engine::CaseSection {
     for (const auto& f : spec_.factors) columns.push_back(f.column);
     return columns;
   }
-  std::vector<std::string> OutputColumns() const override {
-    std::vector<std::string> columns;
-    for (const auto& o : spec_.outputs) columns.push_back(o.name);
-    return columns;
-  }
+  std::vector<std::string> OutputColumns() const override { return spec_.Names(); }
   std::int64_t CaseCount() const override { return spec_.CaseCount(); }
 
   std::vector<double> CaseInputs(std::int64_t id) const override {
@@ -499,9 +484,9 @@ Json WriteDoeProducts(const DoeSpec& spec, const engine::RecordStream& records, 
 
   // cases.csv, streamed row by row: the scatter matrix draws from it, so it is written at any
   // size. The same pass gathers the statistics and main effects.
-  std::vector<std::string> input_columns, output_columns;
+  std::vector<std::string> input_columns;
   for (const auto& f : spec.factors) input_columns.push_back(f.column);
-  for (const auto& o : spec.outputs) output_columns.push_back(o.name);
+  const std::vector<std::string> output_columns = spec.Names();
   DoeAccumulator accumulator(spec);
   out.WriteWith(prefix + "cases.csv", [&](std::ostream& csv) {
     WriteCasesCsvHeader(csv, input_columns, output_columns);
@@ -651,18 +636,17 @@ std::vector<KeyRow> DoeKeyRows() {
 }  // namespace
 
 StudySectionKind DoeSectionKind() {
+  // The products need no parameters; one writer takes the records in memory and streamed.
+  const auto write_products = [](const DoeSpec& spec, const ResolvedParameters&, const auto& records,
+                                 const OutputDirectory& out, const std::string& folder) {
+    return WriteDoeProducts(spec, records, out, folder);
+  };
   return ManyCaseKind<DoeSpec>{
       .read = ReadDoeSpec,
       .make_cases = MakeDoeCases,
-      .write_products = [](const DoeSpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records_by_id,
-                           const OutputDirectory& out, const std::string& folder) {
-        return WriteDoeProducts(spec, records_by_id, out, folder);
-      },
+      .write_products = write_products,
       .keys = DoeKeyRows,
-      .write_streamed_products = [](const DoeSpec& spec, const ResolvedParameters&, const engine::RecordStream& records,
-                                    const OutputDirectory& out, const std::string& folder) {
-        return WriteDoeProducts(spec, records, out, folder);
-      },
+      .write_streamed_products = write_products,
       .estimate = EstimateDoeWork};
 }
 

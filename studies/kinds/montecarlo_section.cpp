@@ -8,6 +8,7 @@
 #include "studies/engine/case_records.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/json.hpp"
+#include "studies/io/parameter_json.hpp"
 #include "studies/io/section_fields.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
@@ -46,18 +47,11 @@ class MonteCarloCases : public engine::CaseSection {
   explicit MonteCarloCases(const MonteCarloSpec& spec)
       : spec_(spec), sampler_(spec.inputs, spec.samples), evaluator_(static_cast<const CaseOutputSpec&>(spec)) {
     Json signature = SpecJson(spec_);
-    std::vector<std::string> values;
-    for (double v : PackValues(spec_.design.params)) values.push_back(FormatNumber(v));
-    signature["parameters"] = values;
-    signature["piston_arm_model"] = PistonArmModelName(spec_.design.params.piston_arm_model);
+    AddParametersToSignature(signature, spec_.design.params);
     signature_ = signature.dump();
   }
   std::vector<std::string> InputColumns() const override { return spec_.inputs.Columns(); }
-  std::vector<std::string> OutputColumns() const override {
-    std::vector<std::string> columns;
-    for (const auto& o : spec_.outputs) columns.push_back(o.name);
-    return columns;
-  }
+  std::vector<std::string> OutputColumns() const override { return spec_.Names(); }
   std::int64_t CaseCount() const override { return spec_.samples; }
   std::vector<double> CaseInputs(std::int64_t id) const override {
     return SampleValues(spec_.inputs, sampler_.Point(id), spec_.design.params);
@@ -112,7 +106,7 @@ constexpr auto kMonteCarloFields = [](MonteCarloSpec& spec, auto&& visit) {
   VisitDesignPointKeys(visit);
   VisitCaseOutputKeys(spec, visit);
   ReadBySection by_section;
-  visit(by_section, SettingInfo{.key = "limits", .type = "array of tables", .description = "design limits (`limits[]` below)"});
+  visit(by_section, BySectionSetting("limits", "array of tables", "design limits (`limits[]` below)"));
   visit(spec.samples, SettingInfo{.key = "samples",
                                   .lower = 2,
                                   .upper = static_cast<double>(kMaxMonteCarloSamples),
@@ -270,8 +264,7 @@ Json WriteMonteCarloProducts(const MonteCarloSpec& spec, const engine::RecordStr
 
   // One pass for the numbers, and for cases.csv a second one that streams the rows to the file.
   const MonteCarloColumns numbers = ReadColumns(spec, records);
-  std::vector<std::string> output_columns;
-  for (const auto& o : spec.outputs) output_columns.push_back(o.name);
+  const std::vector<std::string> output_columns = spec.Names();
   const bool cases_csv = numbers.cases <= max_cases_csv_rows;
   if (cases_csv)
     out.WriteWith(prefix + "cases.csv", [&](std::ostream& csv) {
@@ -506,18 +499,17 @@ SectionWork EstimateMonteCarloWork(const MonteCarloSpec& spec) {
 }
 
 StudySectionKind MonteCarloSectionKind() {
+  // The products need no parameters; one writer takes the records in memory and streamed.
+  const auto write_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const auto& records,
+                                 const OutputDirectory& out, const std::string& folder) {
+    return WriteMonteCarloProducts(spec, records, out, folder);
+  };
   return ManyCaseKind<MonteCarloSpec>{
       .read = ReadMonteCarloSpec,
       .make_cases = [](const MonteCarloSpec& spec, const ResolvedParameters&) { return MakeMonteCarloCases(spec); },
-      .write_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const std::vector<engine::CaseRecord>& records,
-                           const OutputDirectory& out, const std::string& folder) {
-        return WriteMonteCarloProducts(spec, records, out, folder);
-      },
+      .write_products = write_products,
       .keys = MonteCarloKeyRows,
-      .write_streamed_products = [](const MonteCarloSpec& spec, const ResolvedParameters&, const engine::RecordStream& records,
-                                    const OutputDirectory& out, const std::string& folder) {
-        return WriteMonteCarloProducts(spec, records, out, folder);
-      },
+      .write_streamed_products = write_products,
       .estimate = EstimateMonteCarloWork};
 }
 
