@@ -310,11 +310,15 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
                          "); undo the change or use --restart to discard the recorded cases");
     }
     std::vector<engine::SectionInfo> case_infos;
+    std::vector<const engine::CaseSection*> case_pointers;
     for (std::size_t k = 0; k < sections.size(); ++k)
-      if (case_index[k] >= 0) case_infos.push_back(infos[k]);
+      if (case_index[k] >= 0) {
+        case_infos.push_back(infos[k]);
+        case_pointers.push_back(case_sections[static_cast<std::size_t>(case_index[k])].get());
+      }
     // A new run's database is created while the first cases run; a recorded one is written now.
     database->Prepare({options.study_file, ReadWholeFile(options.study_file), kVersion, ParametersToJson(params).dump()},
-                      case_infos);
+                      case_infos, case_pointers);
   }
   engine::CaseEngine case_engine(database ? &database->store() : nullptr, cluster,
                                  {options.jobs, 1.0, options.progress});
@@ -366,8 +370,12 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
       if (kind.streams_products()) {
         counts = case_engine.RecordAllCases(infos[k], case_index[k], cases);
       } else {
-        records = cases.RunRounds(
-            [&](const std::vector<std::int64_t>& ids) { return case_engine.RunCases(infos[k], case_index[k], cases, ids); });
+        try {
+          records = cases.RunRounds(
+              [&](const std::vector<std::int64_t>& ids) { return case_engine.RunCases(infos[k], case_index[k], cases, ids); });
+        } catch (const engine::RecordedInputChanged& changed) {  // a kind whose rounds set its inputs
+          throw database->Refusal(changed.row());
+        }
         case_engine.FinishSection(infos[k]);
         counts.cases = static_cast<std::int64_t>(records.size());
         for (const auto& record : records) counts.failed += record.done ? 0 : 1;

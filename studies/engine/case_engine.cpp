@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -12,6 +13,7 @@
 #include "studies/engine/local_evaluation.hpp"
 #include "studies/engine/progress.hpp"
 #include "studies/io/stop_request.hpp"
+#include "model/format_number.hpp"
 
 namespace clutchopt::engine {
 namespace {
@@ -25,6 +27,26 @@ double SecondsSince(Clock::time_point start) { return std::chrono::duration<doub
 constexpr double kChunkWork_s = 0.2;
 
 }  // namespace
+
+std::optional<ImpossibleRow> ChangedRecordedInput(const SectionInfo& info, const CaseSection& section,
+                                                  const CaseRecord& record) {
+  if (!record.done) return std::nullopt;
+  CaseRecord expected;
+  expected.id = record.id;
+  expected.done = true;
+  expected.inputs = section.CaseInputs(record.id);
+  expected = AsStored(info, std::move(expected));
+  for (std::size_t k = 0; k < info.input_columns.size(); ++k) {
+    const double stored = k < record.inputs.size() ? record.inputs[k] : std::numeric_limits<double>::quiet_NaN();
+    const double wanted = expected.inputs[k];
+    if (stored == wanted || (std::isnan(stored) && std::isnan(wanted))) continue;
+    return ImpossibleRow{info.section, std::to_string(record.id),
+                         "a done case whose input column " + info.input_columns[k] + " holds " + FormatNumber(stored) +
+                             ", not " + FormatNumber(wanted) + ", the value this study gives case " +
+                             std::to_string(record.id)};
+  }
+  return std::nullopt;
+}
 
 CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector<double> inputs,
                         const std::string& worker) {
@@ -85,8 +107,16 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   // all back, without reading back what was just written.
   auto [section_records, first_time] = records_.try_emplace(info.section);
   std::map<std::int64_t, CaseRecord>& known = section_records->second;
+  std::set<std::int64_t>& unchecked = recorded_unchecked_[info.section];
   if (first_time && store_)
-    for (CaseRecord& record : store_->Read(info.section)) known.emplace(record.id, std::move(record));
+    for (CaseRecord& record : store_->Read(info.section)) {
+      if (record.done) unchecked.insert(record.id);
+      known.emplace(record.id, std::move(record));
+    }
+  // A recorded case's inputs must be the section's at this round (a kind's rounds may set them).
+  for (const std::int64_t id : wanted)
+    if (unchecked.erase(id))
+      if (auto changed = ChangedRecordedInput(info, section, known.at(id))) throw RecordedInputChanged(std::move(*changed));
   std::int64_t failed_recorded = 0;  // of the whole section, before this round
   for (const auto& [id, record] : known)
     if (!record.done) ++failed_recorded;
@@ -254,6 +284,7 @@ void CaseEngine::FinishSection(const SectionInfo& info) {
   // With a store, a later round would read the section back: free its records (10^5 of them
   // in a large design) once the section is done.
   if (store_) records_.erase(info.section);
+  recorded_unchecked_.erase(info.section);
   const auto found = progress_.find(info.section);
   if (found == progress_.end()) return;
   found->second.line->Finish(found->second.done, found->second.failed);

@@ -21,6 +21,9 @@
 #include <cstdio>
 #include <map>
 #include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "studies/engine/case_section.hpp"
@@ -39,6 +42,26 @@ struct EngineOptions {
   /// Progress lines on `progress_stream`.
   bool progress = true;
   std::FILE* progress_stream = stderr;
+};
+
+/// For a done `record` of an earlier run: the first input that is not what `section` gives the
+/// case now (CaseInputs(record.id), as the store would hold it: NaN as NaN, -0 as 0, every
+/// other double exactly), as a row no case of this study can have written; nothing when they
+/// all are, or the record failed. A section makes its cases from (spec, case id) alone, so an
+/// input changed in the database would show the outputs of one case beside another's inputs.
+std::optional<ImpossibleRow> ChangedRecordedInput(const SectionInfo& info, const CaseSection& section,
+                                                  const CaseRecord& record);
+
+/// What RunCases throws for a recorded case whose inputs are not the section's at its round
+/// (ChangedRecordedInput); the study runner turns it into a refusal naming the database.
+class RecordedInputChanged : public std::runtime_error {
+ public:
+  explicit RecordedInputChanged(ImpossibleRow row)
+      : std::runtime_error("section '" + row.section + "', case id " + row.case_id + ": " + row.why), row_(std::move(row)) {}
+  const ImpossibleRow& row() const { return row_; }
+
+ private:
+  ImpossibleRow row_;
 };
 
 /// Evaluates one case: catches what Evaluate throws and non-finite outputs as failures.
@@ -93,6 +116,9 @@ class CaseEngine {
   /// Per section, by id: the records recorded before (read from the store at the section's
   /// first round) and those finished by this engine; with a store, freed by FinishSection.
   std::map<std::string, std::map<std::int64_t, CaseRecord>> records_;
+  /// Per section: the done cases read from the store whose inputs were not yet compared with
+  /// the section's (ChangedRecordedInput, at the round that asks for them).
+  std::map<std::string, std::set<std::int64_t>> recorded_unchecked_;
   struct SectionProgress {
     std::optional<Progress> line;
     std::int64_t done = 0;    ///< cases evaluated in this run, over all rounds so far

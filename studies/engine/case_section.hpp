@@ -66,6 +66,12 @@ class CaseSection {
   /// still depend on (id, inputs) alone: MPI worker ranks receive the inputs from rank 0 and
   /// never see the rounds. CaseCount() is then an upper bound on the ids used.
   virtual std::vector<CaseRecord> RunRounds(const RoundRunner& run_round);
+
+  /// Whether CaseInputs(id) is the case's input for every id before any round runs (true for
+  /// the default one round). A kind whose rounds set the inputs from earlier results returns
+  /// false: --resume then compares a recorded case's inputs with CaseInputs(id) at its round,
+  /// not before the first case.
+  virtual bool InputsKnownBeforeRounds() const { return true; }
 };
 
 /// One finished case as recorded in the case database.

@@ -19,6 +19,26 @@ namespace {
 // The fixed columns of `cases`, before the sections' own.
 const char* const kFixedColumns[] = {"section", "case_id", "status", "error", "seconds", "worker"};
 
+// The tables of a case database, with the statements that create them. CreateDatabaseFile
+// puts a database in place only with all of them, so one without them is damage
+// (MissingCaseTables), not an empty run.
+struct TableSchema {
+  const char* name;
+  const char* create;
+};
+const TableSchema kTables[] = {
+    {"study", "CREATE TABLE IF NOT EXISTS study (study_file TEXT, study_text TEXT, study_hash_fnv1a64 TEXT, "
+              "clutchopt_version TEXT, parameters_json TEXT, written_utc TEXT)"},
+    {"sections", "CREATE TABLE IF NOT EXISTS sections (section TEXT PRIMARY KEY, kind TEXT NOT NULL, position INTEGER, "
+                 "case_count INTEGER, signature TEXT NOT NULL)"},
+    {"columns", "CREATE TABLE IF NOT EXISTS columns (section TEXT NOT NULL, column_name TEXT NOT NULL, "
+                "role TEXT NOT NULL CHECK (role IN ('input', 'output')), position INTEGER, "
+                "PRIMARY KEY (section, column_name))"},
+    {"cases", "CREATE TABLE IF NOT EXISTS cases (section TEXT NOT NULL, case_id INTEGER NOT NULL, "
+              "status TEXT NOT NULL CHECK (status IN ('done', 'failed')), error TEXT, seconds REAL, worker TEXT, "
+              "PRIMARY KEY (section, case_id))"},
+};
+
 // The file of a connection's main database, for messages.
 std::filesystem::path FileOf(sqlite3* db) {
   const char* file = sqlite3_db_filename(db, "main");
@@ -56,6 +76,12 @@ class Statement {
   std::string Text(int column) const {
     const unsigned char* text = sqlite3_column_text(statement_, column);
     return text ? reinterpret_cast<const char*>(text) : "";
+  }
+  /// The column's text with every byte, a NUL too (Text stops at the first NUL).
+  std::string Bytes(int column) const {
+    const unsigned char* text = sqlite3_column_text(statement_, column);
+    return text ? std::string(reinterpret_cast<const char*>(text), static_cast<std::size_t>(sqlite3_column_bytes(statement_, column)))
+                : std::string();
   }
   std::int64_t Integer(int column) const { return sqlite3_column_int64(statement_, column); }
   double Real(int column) const { return sqlite3_column_double(statement_, column); }
@@ -112,13 +138,17 @@ void CreateDatabaseFile(const std::filesystem::path& file) {
     sqlite3_close(db);
     throw CaseStoreError(fresh, "cannot create the database: " + message, "");
   }
-  char* error = nullptr;
-  if (sqlite3_exec(db, "PRAGMA journal_mode=WAL", nullptr, nullptr, &error) != SQLITE_OK) {
-    const std::string message = error ? error : "unknown error";
-    sqlite3_free(error);
-    sqlite3_close(db);
-    throw CaseStoreError(fresh, message, "PRAGMA journal_mode=WAL");
-  }
+  const auto execute = [&](const char* sql) {
+    char* error = nullptr;
+    if (sqlite3_exec(db, sql, nullptr, nullptr, &error) != SQLITE_OK) {
+      const std::string message = error ? error : "unknown error";
+      sqlite3_free(error);
+      sqlite3_close(db);
+      throw CaseStoreError(fresh, message, sql);
+    }
+  };
+  execute("PRAGMA journal_mode=WAL");
+  for (const TableSchema& table : kTables) execute(table.create);  // in place only with its tables
   if (sqlite3_close(db) != SQLITE_OK) throw CaseStoreError(fresh, "cannot close the new database", "");
   std::error_code renamed;
   std::filesystem::rename(fresh, file, renamed);
@@ -180,20 +210,30 @@ void CaseStore::Open() {
   // survives the process being killed (only an operating-system crash may lose the last ones).
   Execute("PRAGMA journal_mode=WAL");
   Execute("PRAGMA synchronous=NORMAL");
-  Execute(
-      "CREATE TABLE IF NOT EXISTS study (study_file TEXT, study_text TEXT, study_hash_fnv1a64 TEXT, "
-      "clutchopt_version TEXT, parameters_json TEXT, written_utc TEXT)");
-  Execute(
-      "CREATE TABLE IF NOT EXISTS sections (section TEXT PRIMARY KEY, kind TEXT NOT NULL, position INTEGER, "
-      "case_count INTEGER, signature TEXT NOT NULL)");
-  Execute(
-      "CREATE TABLE IF NOT EXISTS columns (section TEXT NOT NULL, column_name TEXT NOT NULL, "
-      "role TEXT NOT NULL CHECK (role IN ('input', 'output')), position INTEGER, "
-      "PRIMARY KEY (section, column_name))");
-  Execute(
-      "CREATE TABLE IF NOT EXISTS cases (section TEXT NOT NULL, case_id INTEGER NOT NULL, "
-      "status TEXT NOT NULL CHECK (status IN ('done', 'failed')), error TEXT, seconds REAL, worker TEXT, "
-      "PRIMARY KEY (section, case_id))");
+  for (const TableSchema& table : kTables) Execute(table.create);
+}
+
+std::vector<std::string> MissingCaseTables(const std::filesystem::path& file) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+    const std::string message = db ? sqlite3_errmsg(db) : "out of memory";
+    sqlite3_close(db);
+    throw CaseStoreError(file, "cannot open the database: " + message, "");
+  }
+  std::set<std::string> present;
+  try {
+    sqlite3_busy_timeout(db, 10000);
+    Statement select(db, "SELECT name FROM sqlite_master WHERE type = 'table'");
+    while (select.Step()) present.insert(select.Bytes(0));
+  } catch (...) {
+    sqlite3_close(db);
+    throw;
+  }
+  sqlite3_close(db);
+  std::vector<std::string> missing;
+  for (const TableSchema& table : kTables)
+    if (!present.count(table.name)) missing.push_back(table.name);
+  return missing;
 }
 
 CaseStore::~CaseStore() {
@@ -261,7 +301,7 @@ std::map<std::string, std::string> CaseStore::SectionSignatures() const {
   WaitUntilReady();
   std::map<std::string, std::string> signatures;
   Statement select(db_, "SELECT section, signature FROM sections");
-  while (select.Step()) signatures[select.Text(0)] = select.Text(1);
+  while (select.Step()) signatures[select.Bytes(0)] = select.Text(1);  // names byte for byte
   return signatures;
 }
 
@@ -340,15 +380,29 @@ std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<Sec
     Statement info(db_, "PRAGMA table_info(cases)");
     while (info.Step()) existing.insert(info.Text(1));
   }
-  // Rows of sections the study does not have (or whose signature is not recorded).
+  // Rows of sections the study does not have (or whose signature is not recorded), compared
+  // byte for byte: a name with a NUL in it ('quasi_static' NUL 'x') or stored as a blob is
+  // not the section of that name (its rows went into the final database untouched).
+  const auto known = [&](const std::string& section) {
+    return std::any_of(sections.begin(), sections.end(), [&](const SectionInfo& s) { return s.section == section; });
+  };
   {
-    Statement select(db_, "SELECT section, min(case_id) FROM cases GROUP BY section ORDER BY section");
+    Statement select(db_, "SELECT section, typeof(section), min(case_id) FROM cases GROUP BY section ORDER BY section");
     while (select.Step()) {
-      const std::string section = select.Text(0);
-      const bool known = std::any_of(sections.begin(), sections.end(), [&](const SectionInfo& s) { return s.section == section; });
-      if (!known) return ImpossibleRow{section, select.Text(1), "a section this study does not have"};
-      if (!recorded.count(section)) return ImpossibleRow{section, select.Text(1), "its section has no recorded signature"};
+      const std::string section = select.Bytes(0);
+      if (select.Text(1) != "text" || !known(section))
+        return ImpossibleRow{section, select.Text(2), "a section this study does not have"};
+      if (!recorded.count(section)) return ImpossibleRow{section, select.Text(2), "its section has no recorded signature"};
     }
+  }
+  // The same for the rows that describe the sections: clutchopt writes only names of the
+  // study's sections there, as text without a NUL.
+  for (const char* table : {"sections", "columns"}) {
+    Statement select(db_, std::string("SELECT section, typeof(section) FROM ") + table +
+                              " WHERE typeof(section) != 'text' OR instr(CAST(section AS BLOB), x'00') > 0 LIMIT 1");
+    if (select.Step())
+      return ImpossibleRow{select.Bytes(0), "(none)", std::string("a row of the ") + table + " table naming a section "
+                           "this study does not have"};
   }
   // What a column of a row holds: 0 a finite number, 1 NULL, 2 not a number (text, a blob),
   // 3 an infinity. The engine writes a finite number into every input (NULL only when a failed
@@ -495,12 +549,16 @@ void CaseStore::ForEach(const std::string& section, const std::function<void(con
   WaitUntilReady();
   const auto found = sections_.find(section);
   if (found == sections_.end()) throw std::logic_error("CaseStore::ForEach: section " + section + " was not added");
-  const SectionInfo& info = found->second;
+  ForEachOf(found->second, visit);
+}
+
+void CaseStore::ForEachOf(const SectionInfo& info, const std::function<void(const CaseRecord&)>& visit) const {
+  WaitUntilReady();
   std::string names = "case_id, status, error, seconds, worker";
   for (const auto* list : {&info.input_columns, &info.output_columns})
     for (const auto& column : *list) names += ", " + QuoteIdentifier(column);
   Statement select(db_, "SELECT " + names + " FROM cases WHERE section = ? ORDER BY case_id");
-  select.Bind(1, section);
+  select.Bind(1, info.section);
   const int inputs = static_cast<int>(info.input_columns.size());
   const int outputs = static_cast<int>(info.output_columns.size());
   const double nan = std::numeric_limits<double>::quiet_NaN();

@@ -122,6 +122,9 @@ class CaseStore {
   /// As Read, one record at a time: `visit` sees each recorded case of `section` by id (the
   /// record lives only for the call), so that 10^6 cases are never all in memory.
   void ForEach(const std::string& section, const std::function<void(const CaseRecord&)>& visit) const;
+  /// As ForEach, for a section described by `info` that need not have been added (yet): the
+  /// rows of a recorded run, before Prepare writes into it.
+  void ForEachOf(const SectionInfo& info, const std::function<void(const CaseRecord&)>& visit) const;
   /// Number of recorded cases of `section` that failed.
   std::int64_t FailedCount(const std::string& section) const;
   /// Commits, checkpoints the write-ahead log into the database file (synced: the file alone
@@ -178,5 +181,11 @@ std::string QuoteIdentifier(const std::string& name);
 /// made as FILE.new (leftovers of a killed creation removed first), switched to WAL (its
 /// first page written and synced), closed and renamed to `file`. CaseStoreError on failure.
 void CreateDatabaseFile(const std::filesystem::path& file);
+
+/// The tables of a case database (study, sections, columns, cases) that `file` lacks; empty
+/// when it has them all. CreateDatabaseFile puts a database in place only with every table,
+/// so a valid SQLite file without them (`sqlite3 f 'pragma user_version=1'`, or its tables
+/// dropped) is damage, not an empty run. CaseStoreError when it cannot be read.
+std::vector<std::string> MissingCaseTables(const std::filesystem::path& file);
 
 }  // namespace clutchopt::engine

@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "studies/engine/case_engine.hpp"
 #include "studies/io/input_error.hpp"
 
 namespace clutchopt::engine {
@@ -118,16 +119,28 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
     if (!copied_from_finished_ && type == fs::file_type::regular)
       if (const std::string message = ShortDatabaseMessage(database); !message.empty())
         throw InputError(message + RestartHint());
+    std::vector<std::string> missing;
     try {
       // Killed before its database was in place (CreateDatabaseFile): nothing was recorded.
       if (!fs::exists(fs::symlink_status(database))) CreateDatabaseFile(database);
-      store_ = std::make_unique<CaseStore>(database);
-      resumed_ = store_->CaseRowCount() > 0;
-      signatures_ = store_->SectionSignatures();
+      missing = MissingCaseTables(database);
+      if (missing.empty()) {
+        store_ = std::make_unique<CaseStore>(database);
+        resumed_ = store_->CaseRowCount() > 0;
+        signatures_ = store_->SectionSignatures();
+      }
     } catch (const std::runtime_error& failure) {
       Abandon();
       throw InputError(recorded_file_.string() + ": --resume: not a case database clutchopt can continue (" +
                        Reason(failure) + "); " + RestartHint());
+    }
+    if (!missing.empty()) {
+      std::string names;
+      for (const std::string& table : missing) names += (names.empty() ? "" : ", ") + table;
+      Abandon();
+      throw InputError(recorded_file_.string() + ": --resume: a database without clutchopt's tables (missing: " + names +
+                       "), not a case database clutchopt can continue (clutchopt puts its database in place only with "
+                       "them: this is damage, not a fresh start); " + RestartHint());
     }
   }
 }
@@ -152,7 +165,8 @@ std::string StudyDatabase::RestartHint() const {
 
 std::map<std::string, std::string> StudyDatabase::RecordedSignatures() const { return signatures_; }
 
-void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections) {
+void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections,
+                            const std::vector<const CaseSection*>& cases) {
   const auto write = [study, sections](CaseStore& store) {
     store.WriteStudy(study);
     for (const SectionInfo& section : sections) store.AddSection(section);
@@ -168,16 +182,29 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
       throw InputError(recorded_file_.string() + ": --resume: the recorded cases cannot be read (" +
                        Reason(failure) + "); " + RestartHint());
     }
-    if (impossible)
-      throw InputError(recorded_file_.string() + ": --resume: section '" + impossible->section + "', case id " +
-                       impossible->case_id + ": " + impossible->why +
-                       "; no case of this study can have written it, so the recorded cases cannot be trusted; " + RestartHint());
+    if (impossible) throw Refusal(*impossible);
+    // A done case's inputs are those its id gives now: an edited input would stand beside the
+    // outputs of another case. Kinds whose rounds set the inputs are checked at each round.
+    for (std::size_t k = 0; k < sections.size() && k < cases.size(); ++k) {
+      if (!cases[k] || !cases[k]->InputsKnownBeforeRounds()) continue;
+      std::optional<ImpossibleRow> changed;
+      try {
+        store_->ForEachOf(sections[k], [&](const CaseRecord& record) {
+          if (!changed) changed = ChangedRecordedInput(sections[k], *cases[k], record);
+        });
+      } catch (const CaseStoreError& failure) {
+        throw InputError(recorded_file_.string() + ": --resume: the recorded cases cannot be read (" + Reason(failure) +
+                         "); " + RestartHint());
+      }
+      if (changed) throw Refusal(*changed);
+    }
     try {
       write(*store_);
     } catch (const std::runtime_error& failure) {
       throw InputError(recorded_file_.string() + ": --resume: the recorded run cannot be continued (" +
                        Reason(failure) + "); " + RestartHint());
     }
+    continues_finished_ = copied_from_finished_;
     copied_from_finished_ = false;  // the copy is this run's database now
     return;
   }
@@ -188,6 +215,17 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
   CreateDatabaseFile(work_folder_ / kDatabase);  // never there empty: a 0-byte one is damage
   store_ = std::make_unique<CaseStore>(work_folder_ / kDatabase);
   write(*store_);
+}
+
+InputError StudyDatabase::Refusal(const ImpossibleRow& row) {
+  if (continues_finished_) {
+    copied_from_finished_ = true;
+    continues_finished_ = false;
+    Abandon();
+  }
+  return InputError(recorded_file_.string() + ": --resume: section '" + row.section + "', case id " + row.case_id + ": " +
+                    row.why + "; no case of this study can have written it, so the recorded cases cannot be trusted; " +
+                    RestartHint());
 }
 
 CaseStore& StudyDatabase::store() {

@@ -21,7 +21,9 @@
 #include <string>
 #include <vector>
 
+#include "studies/engine/case_section.hpp"
 #include "studies/engine/case_store.hpp"
+#include "studies/io/input_error.hpp"
 
 namespace clutchopt::engine {
 
@@ -51,7 +53,16 @@ class StudyDatabase {
   /// run is first checked for rows no case of `sections` can have written
   /// (CaseStore::FirstImpossibleRow): InputError naming the database, section and case id,
   /// with the --restart hint; nothing is written then.
-  void Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections);
+  /// `cases`, when given, are the sections' CaseSections (one per entry of `sections`, or
+  /// null): a recorded run is then also refused when a done case's inputs are not those its
+  /// case id gives (ChangedRecordedInput; for kinds whose inputs are known before the rounds).
+  void Prepare(const StudyInfo& study, const std::vector<SectionInfo>& sections,
+               const std::vector<const CaseSection*>& cases = {});
+
+  /// The InputError of a refused --resume for `row`, naming the database, with the --restart
+  /// hint. After Prepare (a round's recorded case, engine::RecordedInputChanged), a copy of a
+  /// finished target's database is removed with its work folder first, as before Prepare.
+  InputError Refusal(const ImpossibleRow& row);
 
   /// The database; after Prepare.
   CaseStore& store();
@@ -78,6 +89,7 @@ class StudyDatabase {
   std::filesystem::path work_folder_;
   std::filesystem::path recorded_file_;
   std::unique_ptr<CaseStore> store_;  ///< null for a new run until Prepare
+  bool continues_finished_ = false;   ///< Prepare took a copy of a finished target's database
   std::map<std::string, std::string> signatures_;  ///< of the recorded run, read when it is opened
   bool resumed_ = false;
   bool copied_from_finished_ = false;  ///< the work folder holds a copy not yet taken by Prepare

@@ -319,6 +319,7 @@ class OptimumSurfaceCases : public engine::CaseSection {
 
   // Round k holds the cells i + j = k; before it, each cell's warm start is set from the
   // records of round k − 1.
+  bool InputsKnownBeforeRounds() const override { return false; }  // set by the rounds
   std::vector<engine::CaseRecord> RunRounds(const engine::RoundRunner& run_round) override {
     const int nx = spec_.x.points, ny = spec_.y.points;
     std::map<std::int64_t, engine::CaseRecord> records;

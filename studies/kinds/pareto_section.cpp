@@ -266,6 +266,7 @@ class ParetoCases : public engine::CaseSection {
     return s.str();
   }
 
+  bool InputsKnownBeforeRounds() const override { return false; }  // set by the rounds
   std::vector<engine::CaseRecord> RunRounds(const engine::RoundRunner& run_round) override {
     std::vector<engine::CaseRecord> all;
     const std::size_t k = layout_.objectives;

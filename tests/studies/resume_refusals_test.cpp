@@ -9,6 +9,7 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -17,6 +18,8 @@
 #include "tests/support/cli_scratch.hpp"
 #include "tests/support/engine_test_support.hpp"
 #include "tests/support/small_studies.hpp"
+
+#include "model/format_number.hpp"
 
 namespace studies_resume_refusals_test {  // each test file in its own namespace: unity batches
 
@@ -35,6 +38,34 @@ void Execute(const fs::path& database, const std::string& sql) {
   sqlite3_free(error);
   sqlite3_close(db);
   REQUIRE(status == SQLITE_OK);
+}
+
+// The REAL in `column` of case `case_id` (read as stored, bit for bit).
+double ReadInput(const fs::path& database, const std::string& column, int case_id) {
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open_v2(database.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK);
+  sqlite3_stmt* select = nullptr;
+  const std::string sql = "SELECT \"" + column + "\" FROM cases WHERE case_id = " + std::to_string(case_id);
+  REQUIRE(sqlite3_prepare_v2(db, sql.c_str(), -1, &select, nullptr) == SQLITE_OK);
+  REQUIRE(sqlite3_step(select) == SQLITE_ROW);
+  const double value = sqlite3_column_double(select, 0);
+  sqlite3_finalize(select);
+  sqlite3_close(db);
+  return value;
+}
+
+// Writes `value` (bound, bit for bit) into `column` of case `case_id`.
+void WriteInput(const fs::path& database, const std::string& column, int case_id, double value) {
+  sqlite3* db = nullptr;
+  REQUIRE(sqlite3_open_v2(database.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr) == SQLITE_OK);
+  sqlite3_stmt* update = nullptr;
+  const std::string sql = "UPDATE cases SET \"" + column + "\" = ? WHERE case_id = " + std::to_string(case_id);
+  REQUIRE(sqlite3_prepare_v2(db, sql.c_str(), -1, &update, nullptr) == SQLITE_OK);
+  sqlite3_bind_double(update, 1, value);
+  const int status = sqlite3_step(update);
+  sqlite3_finalize(update);
+  sqlite3_close(db);
+  REQUIRE(status == SQLITE_DONE);
 }
 
 // A finished 16-case study in s.work/results/sizing (cases.sqlite in rollback-journal mode).
@@ -86,6 +117,14 @@ const std::vector<Impossible> kImpossibleRows = {
      "number"},
     {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('quasi_static', 'x', 'failed', 'x', 0, 'w')",
      "section 'quasi_static', case id 'x': the case id is not an integer (allowed: 0 .. 15)"},
+    // A section name is compared byte for byte: with a NUL in it (read as 'quasi_static' up to
+    // the NUL) or as a blob, it is not the study's section; its row went into the final database.
+    {"UPDATE cases SET section = CAST('quasi_static' || char(0) || 'x' AS TEXT) WHERE case_id = 3",
+     "section 'quasi_static\\x00x', case id 3: a section this study does not have"},
+    {"UPDATE cases SET section = CAST('quasi_static' AS BLOB) WHERE case_id = 4",
+     "section 'quasi_static', case id 4: a section this study does not have"},
+    {"UPDATE columns SET section = CAST('quasi_static' || char(0) AS TEXT) WHERE column_name = 'spring.preload_N'",
+     "section 'quasi_static\\x00', case id (none): a row of the columns table naming a section this study does not have"},
 };
 
 const std::string kTrust = "; no case of this study can have written it, so the recorded cases cannot be trusted; ";
@@ -273,6 +312,108 @@ TEST_CASE("issue 25: a NULL input of a done case is refused and a corrected resu
   CHECK(resumed.err.empty());
   CHECK(SlurpFile(s.work / "results/sizing/quasi_static/cases.csv") == finished_csv);
   CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+}
+
+TEST_CASE("issue 25: --resume refuses a done case whose stored input is not the one its case id gives", "[reliability][resume]") {
+  // The cases are made from (seed, case id): an input changed in the database (by as little as
+  // one unit in the last place) stood beside the outputs computed for the original one.
+  struct Change {
+    std::string column;
+    int case_id;
+    bool one_ulp;  ///< else + 1
+  };
+  for (const Change& change : std::vector<Change>{{"spring.preload_N", 3, false}, {"spring.stiffness_N_m", 11, true},
+                                                  {"spring.preload_N", 0, true}}) {
+    for (const bool interrupted : {false, true}) {
+      INFO(change.column << ", case " << change.case_id << (change.one_ulp ? ", one ulp" : ", + 1")
+                         << (interrupted ? ", interrupted run" : ", finished run"));
+      CliScratch s("resume");
+      RunSixteenCases(s);
+      fs::path database = s.work / "results/sizing/cases.sqlite";
+      if (interrupted) {
+        fs::create_directories(s.work / "results/.sizing.cases");
+        WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+        fs::copy_file(database, s.work / "results/.sizing.cases/cases.sqlite");
+        database = s.work / "results/.sizing.cases/cases.sqlite";
+        Execute(database, "DELETE FROM cases WHERE case_id >= 12");
+      }
+      const double expected = ReadInput(database, change.column, change.case_id);
+      const double stored = change.one_ulp ? std::nextafter(expected, 1e300) : expected + 1.0;
+      REQUIRE(stored != expected);
+      WriteInput(database, change.column, change.case_id, stored);
+      REQUIRE(ReadInput(database, change.column, change.case_id) == stored);
+      const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+      auto before = s.Snapshot();
+      if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
+      const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+      CHECK(run.exit_code == 2);
+      const std::string shown = interrupted ? "results/.sizing.cases/cases.sqlite" : "results/sizing/cases.sqlite";
+      const std::string hint = interrupted ? "the recorded cases were left as they were; discard them with --restart "
+                                             "(deleting results/.sizing.cases) to run every case afresh\n"
+                                           : "nothing was changed; run with --restart instead of --resume to run every "
+                                             "case afresh (replacing results/sizing)\n";
+      const std::string id = std::to_string(change.case_id);
+      CHECK(run.err == "clutchopt: error: " + shown + ": --resume: section 'quasi_static', case id " + id +
+                           ": a done case whose input column " + change.column + " holds " +
+                           clutchopt::FormatNumber(stored) + ", not " + clutchopt::FormatNumber(expected) +
+                           ", the value this study gives case " + id + kTrust + hint);
+      auto after = s.Snapshot();
+      if (interrupted) CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
+      CHECK(after == before);  // a finished run's copy is gone again: no .sizing.cases
+      CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+      // The value put back: --resume continues (the interrupted run's 4 cases are run).
+      WriteInput(database, change.column, change.case_id, expected);
+      CHECK(s.Cli("run study.toml --resume --jobs 1 --no-progress").exit_code == 0);
+      CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+    }
+  }
+}
+
+TEST_CASE("issue 25: a valid SQLite file without clutchopt's tables is refused on resume, not run afresh", "[reliability][resume]") {
+  // `sqlite3 f 'pragma user_version=1'` (4096 bytes, no tables) or a database whose tables were
+  // dropped was taken for an empty database and every case ran again.
+  for (const bool interrupted : {false, true}) {
+    for (const std::string what : {"user_version", "dropped", "no cases table"}) {
+      INFO(what << (interrupted ? ", interrupted run" : ", finished run"));
+      CliScratch s("resume");
+      RunSixteenCases(s);
+      fs::path database = s.work / "results/sizing/cases.sqlite";
+      if (interrupted) {
+        fs::create_directories(s.work / "results/.sizing.cases");
+        WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+        fs::copy_file(database, s.work / "results/.sizing.cases/cases.sqlite");
+        database = s.work / "results/.sizing.cases/cases.sqlite";
+      }
+      std::string missing = "study, sections, columns, cases";
+      if (what == "user_version") {
+        fs::remove(database);
+        sqlite3* db = nullptr;
+        REQUIRE(sqlite3_open_v2(database.c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr) == SQLITE_OK);
+        REQUIRE(sqlite3_exec(db, "PRAGMA user_version=1", nullptr, nullptr, nullptr) == SQLITE_OK);
+        sqlite3_close(db);
+        REQUIRE(fs::file_size(database) > 100);  // past the check for truncated files
+      } else if (what == "dropped") {
+        Execute(database, "DROP TABLE cases; DROP TABLE columns; DROP TABLE sections; DROP TABLE study; VACUUM");
+      } else {
+        Execute(database, "DROP TABLE cases");
+        missing = "cases";
+      }
+      auto before = s.Snapshot();
+      const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+      CHECK(run.exit_code == 2);
+      const std::string shown = interrupted ? "results/.sizing.cases/cases.sqlite" : "results/sizing/cases.sqlite";
+      const std::string hint = interrupted ? "the recorded cases were left as they were; discard them with --restart "
+                                             "(deleting results/.sizing.cases) to run every case afresh\n"
+                                           : "nothing was changed; run with --restart instead of --resume to run every "
+                                             "case afresh (replacing results/sizing)\n";
+      CHECK(run.err == "clutchopt: error: " + shown + ": --resume: a database without clutchopt's tables (missing: " +
+                           missing + "), not a case database clutchopt can continue (clutchopt puts its database in place "
+                           "only with them: this is damage, not a fresh start); " + hint);
+      CHECK(s.Snapshot() == before);
+      CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+      CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+    }
+  }
 }
 
 }  // namespace studies_resume_refusals_test
