@@ -5,6 +5,7 @@
 
 #include "studies/cli/cli_options.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/decimal_options.hpp"
 #include "studies/kinds/fit_section.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/io/json.hpp"
@@ -31,7 +32,10 @@ void RegisterFitCommand(CLI::App& app) {
   command->add_option("--weight", o->weight, "weight column (> 0, relative 1/variance)");
   command->add_option("--branch", o->branch, "points to fit: loading, unloading, all")->capture_default_str();
   command->add_option("--model", o->model, "curve form: poly, exp-tanh, almen-laszlo")->capture_default_str();
-  command->add_option("--degree", o->degree, "poly: degree 1..10")->capture_default_str();
+  const SettingInfo degree = FitSetting("degree");  // the [[fit]] key's range, also beyond int
+  command->add_option("--degree", o->degree, "poly: degree 1..10")
+      ->capture_default_str()
+      ->check(IntegerRange(static_cast<long long>(degree.lower), static_cast<long long>(degree.upper)));
   command->add_flag("--intercept", o->intercept, "poly: fit c0 too (eq. 15 has none)");
   command->add_option("--loss", o->loss, "squared, huber:SCALE_N or cauchy:SCALE_N (residual scale in N)")->capture_default_str();
   command->add_flag("--gate-gain-free", o->gate_gain_free, "exp-tanh: fit the gate gain too");

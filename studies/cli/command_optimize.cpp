@@ -9,6 +9,8 @@
 
 #include "studies/cli/cli_options.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/decimal_options.hpp"
+#include "studies/kinds/optimize_fields.hpp"
 #include "studies/io/json.hpp"
 #include "studies/kinds/optimize_section.hpp"
 #include "studies/study_runner.hpp"
@@ -22,8 +24,8 @@ void RegisterOptimizeCommand(CLI::App& app) {
   struct Options {
     StudyOptions study;
     std::vector<std::string> solvers;
-    std::string starts;
-    std::string seed;
+    int starts = 0;        ///< set when --starts is given
+    long long seed = 0;    ///< set when --seed is given
   };
   auto o = std::make_shared<Options>();
   command->add_option("study", o->study.study_file, "study file (TOML), e.g. studies/optimize_sizing.toml")->required();
@@ -33,12 +35,22 @@ void RegisterOptimizeCommand(CLI::App& app) {
   // checks them like the file's own values (one check, one message).
   command->add_option("--solver", o->solvers, "solver(s) instead of each section's `solvers` (ipopt, slsqp, mma, lbfgs, "
                       "cobyla, bobyqa, neldermead, direct, crs2, isres, mlsl)")->take_all();
-  command->add_option("--starts", o->starts, "number of starts instead of each section's `starts` (1 = the given start only)");
+  // Integers through the one decimal check (studies/cli/decimal_options.hpp) with the
+  // [[optimize]] keys' ranges: as text, "010" and a 20-digit number gave toml++'s parse text
+  // and an empty value was ignored.
+  const auto range = [](const char* key) {
+    const SettingInfo info = FindSetting<OptimizeSectionSpec>(kSolverFields, key);
+    return IntegerRange(static_cast<long long>(info.lower), static_cast<long long>(info.upper));
+  };
+  CLI::Option* starts = command->add_option("--starts", o->starts, "number of starts instead of each section's `starts` "
+                                            "(1 = the given start only)")->check(range("starts"));
   command->add_option("--max-work", o->study.max_work,
                       "the most estimated work one section may ask for, in model evaluations (default 1e10; "
-                      "docs/reliability.md#bounded-work)");
-  command->add_option("--seed", o->seed, "random seed for extra starts and stochastic solvers, instead of each section's `seed`");
-  command->callback([o] {
+                      "docs/reliability.md#bounded-work)")
+      ->default_str("1e10");  // also the example of its "not a decimal number" message
+  CLI::Option* seed = command->add_option("--seed", o->seed, "random seed for extra starts and stochastic solvers, instead "
+                                          "of each section's `seed`")->check(range("seed"));
+  command->callback([o, starts, seed] {
     if (!o->solvers.empty()) {
       toml::array names;
       for (const auto& name : o->solvers) names.push_back(name);
@@ -46,8 +58,8 @@ void RegisterOptimizeCommand(CLI::App& app) {
       text << names;
       o->study.section_settings.push_back({"optimize", "solvers", text.str()});
     }
-    if (!o->starts.empty()) o->study.section_settings.push_back({"optimize", "starts", o->starts});
-    if (!o->seed.empty()) o->study.section_settings.push_back({"optimize", "seed", o->seed});
+    if (starts->count() > 0) o->study.section_settings.push_back({"optimize", "starts", std::to_string(o->starts)});
+    if (seed->count() > 0) o->study.section_settings.push_back({"optimize", "seed", std::to_string(o->seed)});
     const StudyOutcome outcome = RunStudyWithOutcome(o->study);
     const std::string& folder = outcome.folder;
     std::ifstream file(folder + "/summary.json");

@@ -31,7 +31,8 @@ void RegisterRunCommand(CLI::App& app) {
   command->add_option("--max-work", options->max_work,
                       "the most estimated work one section may ask for, in model evaluations (default 1e10, a few "
                       "hours of one thread; every section's estimate is printed before the first case; "
-                      "docs/reliability.md#bounded-work)");
+                      "docs/reliability.md#bounded-work)")
+      ->default_str("1e10");  // also the example of its "not a decimal number" message
   auto* resume_flag = command->add_flag("--resume", *resume,
                                         "continue an interrupted run from its case database (results/.NAME.cases/)");
   command->add_flag("--restart", *restart, "discard the case database of an interrupted run and start afresh")

@@ -21,7 +21,11 @@ namespace clutchopt {
 
 /// Checks `text` as a decimal integer and drops its leading zeros; returns the error text
 /// ("" when it is one).
-inline std::string CheckDecimalInteger(std::string& text) {
+///
+/// With `int_range` false the option has its own range check (IntegerRange, run after this
+/// one), which names the option's range for a value beyond int as for any other: "--degree
+/// 99999999999999999999" stated int's range, not 1 .. 10.
+inline std::string CheckDecimalInteger(std::string& text, bool int_range = true) {
   std::size_t digits_from = (!text.empty() && (text[0] == '+' || text[0] == '-')) ? 1 : 0;
   bool all_digits = text.size() > digits_from;
   for (std::size_t k = digits_from; k < text.size(); ++k) all_digits = all_digits && text[k] >= '0' && text[k] <= '9';
@@ -32,7 +36,7 @@ inline std::string CheckDecimalInteger(std::string& text) {
   // Beyond what an int option holds: CLI11's own "Could not convert: --jobs = 999..." otherwise.
   const std::string digits = normal.substr(sign.size());
   const std::string limit = sign.empty() ? "2147483647" : "2147483648";
-  if (digits.size() > limit.size() || (digits.size() == limit.size() && digits > limit))
+  if (int_range && (digits.size() > limit.size() || (digits.size() == limit.size() && digits > limit)))
     return "'" + text + "' is out of range; expected an integer from -2147483648 to 2147483647";
   text = normal;
   return "";
@@ -40,6 +44,8 @@ inline std::string CheckDecimalInteger(std::string& text) {
 
 /// A check after the decimal one: an integer option's own range, "'TEXT' is out of range;
 /// expected an integer from `lowest` to `highest`" + `note` (e.g. ", 0 for all cores").
+/// Named kIntegerRange: the decimal check then leaves the range to it.
+inline constexpr const char* kIntegerRange = "INTEGER_RANGE";
 inline CLI::Validator IntegerRange(long long lowest, long long highest, const std::string& note = "") {
   return CLI::Validator(
       [lowest, highest, note](std::string& text) {
@@ -50,20 +56,32 @@ inline CLI::Validator IntegerRange(long long lowest, long long highest, const st
         return "'" + text + "' is out of range; expected an integer from " + std::to_string(lowest) + " to " +
                std::to_string(highest) + note;
       },
-      "", "INTEGER_RANGE");
+      "", kIntegerRange);
 }
 
 /// CheckDecimalInteger without a minus sign: strtoull reads "-5" as 2^64 − 5.
-inline std::string CheckDecimalUnsigned(std::string& text) {
+inline std::string CheckDecimalUnsigned(std::string& text, bool int_range = true) {
   if (!text.empty() && text[0] == '-')
     return "'" + text + "' is not a decimal integer >= 0; allowed: digits, e.g. 2";
-  return CheckDecimalInteger(text);
+  return CheckDecimalInteger(text, int_range);
 }
 
-/// Checks `text` as a finite decimal number (ParseDecimalNumber); returns the error text.
-inline std::string CheckDecimalReal(std::string& text) {
+/// Checks `text` as a finite decimal number (ParseDecimalNumber); returns the error text. The
+/// example is `example` (the option's default, a value it accepts) or none: fixed examples
+/// such as -3 were refused by the option's own range (--max-work 0x10 suggested them).
+inline std::string CheckDecimalReal(std::string& text, const std::string& example = "") {
   if (ParseDecimalNumber(text)) return "";
-  return "'" + text + "' is not a decimal number; allowed: a finite number such as 1e-6, 0.25 or -3 (no hex, inf or nan)";
+  return "'" + text + "' is not a decimal number; allowed: a finite decimal number" +
+         (example.empty() ? std::string() : " such as " + example) + " (no hex, inf or nan)";
+}
+
+/// Whether `option` has a check named `name`.
+inline bool HasValidator(CLI::Option* option, const std::string& name) {
+  try {
+    return option->get_validator(name)->get_name() == name;
+  } catch (const CLI::OptionNotFound&) {
+    return false;
+  }
 }
 
 /// Puts the decimal check in front of every INT, UINT and FLOAT option of `app` and of its
@@ -72,12 +90,23 @@ inline void RequireDecimalNumbers(CLI::App& app) {
   for (CLI::Option* option : app.get_options()) {
     std::string type = option->get_type_name();
     type = type.substr(0, type.find(':'));
+    // Decided when the value is checked: a range may be added after this walk (--jobs).
     if (type == "INT")
-      option->transform(CLI::Validator(CheckDecimalInteger, "", "DECIMAL_INTEGER"));
+      option->transform(CLI::Validator(
+          [option](std::string& text) { return CheckDecimalInteger(text, !HasValidator(option, kIntegerRange)); }, "",
+          "DECIMAL_INTEGER"));
     else if (type == "UINT")
-      option->transform(CLI::Validator(CheckDecimalUnsigned, "", "DECIMAL_UNSIGNED"));
+      option->transform(CLI::Validator(
+          [option](std::string& text) { return CheckDecimalUnsigned(text, !HasValidator(option, kIntegerRange)); }, "",
+          "DECIMAL_UNSIGNED"));
     else if (type == "FLOAT")
-      option->transform(CLI::Validator(CheckDecimalReal, "", "DECIMAL_NUMBER"));
+      option->transform(CLI::Validator(
+          [option](std::string& text) {
+            std::string example = option->get_default_str();
+            if (!ParseDecimalNumber(example)) example.clear();
+            return CheckDecimalReal(text, example);
+          },
+          "", "DECIMAL_NUMBER"));
   }
   for (CLI::App* subcommand : app.get_subcommands([](CLI::App*) { return true; })) RequireDecimalNumbers(*subcommand);
 }

@@ -246,6 +246,19 @@ void CheckOptionSetting(FieldList&& fields, const char* key, double value, const
   if (!found) throw std::logic_error(std::string("CheckOptionSetting: no setting ") + key);
 }
 
+/// The entry of field `key` of a field list (its range for a command-line option that sets
+/// the key: one range for the flag and the file). A key not in the list: std::logic_error.
+template <class Settings, class FieldList>
+SettingInfo FindSetting(FieldList&& fields, const char* key) {
+  Settings unused{};
+  std::optional<SettingInfo> found;
+  fields(unused, [&](auto&, const SettingInfo& info) {
+    if (std::string(info.key) == key) found = info;
+  });
+  if (!found) throw std::logic_error(std::string("FindSetting: no setting ") + key);
+  return *found;
+}
+
 /// A model parameter's entry (model/field_info.hpp) as a setting of a table of model fields:
 /// its name, its unit ("1", dimensionless, shows none), its closed range [SI], its
 /// description (for the docs' key tables).

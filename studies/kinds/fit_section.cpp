@@ -248,6 +248,8 @@ void CheckFitSetting(const char* key, double value, const std::string& option) {
   CheckOptionSetting<FitSpec>(kFitFields, key, value, option);
 }
 
+SettingInfo FitSetting(const char* key) { return FindSetting<FitSpec>(kFitFields, key); }
+
 FitSpec ReadFitSpec(const TomlContext& context) {
   FitSpec spec;
   ReadSettings(context, spec, kFitFields);

@@ -65,6 +65,8 @@ FitSpec ReadFitSpec(const TomlContext& context);
 /// ("degree", "gate_gain_per_m", "outer_diameter_m", "inner_diameter_m",
 /// "youngs_modulus_Pa", "poissons_ratio"): InputError "OPTION VALUE: allowed RANGE".
 void CheckFitSetting(const char* key, double value, const std::string& option);
+/// The [[fit]] section's entry of setting `key` (its range, for a flag that sets it).
+SettingInfo FitSetting(const char* key);
 
 /// The cross-field rule of the Almen-Laszlo geometry: inner diameter < outer diameter;
 /// InputError `message` + the outer diameter + " m" otherwise.

@@ -108,6 +108,94 @@ TEST_CASE("every numeric option refuses hexadecimal, binary-float and signs it c
   }
 }
 
+TEST_CASE("every numeric option refuses an empty value, naming itself", "[cli][garbage]") {
+  // `--starts ''` and `--seed ''` (an unset shell variable) were silently ignored.
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "infeasible.toml", kInfeasibleOptimize);
+  const auto before = scratch.Snapshot();
+  std::set<std::string> seen;
+  for (const std::string& subcommand : kSubcommands) {
+    for (const std::string& option : NumericOptions(scratch, subcommand)) {
+      seen.insert(option);
+      const std::string target = subcommand == "optimize" || subcommand == "run" ? " infeasible.toml" : "";
+      const CliRun run = scratch.Cli(subcommand + target + " " + option + " ''");
+      INFO("clutchopt " << subcommand << " " << option << " ''\nstderr: " << run.err);
+      CHECK(run.exit_code == 2);
+      CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: " + option + ": '' is not a decimal"));
+      CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+      CHECK(scratch.Snapshot() == before);
+    }
+  }
+  for (const char* option : {"--starts", "--seed", "--degree", "--jobs", "--max-work"}) {
+    INFO(option);
+    CHECK(seen.count(option) == 1);
+  }
+}
+
+TEST_CASE("integer options state their own range for any number of digits, and 010 is ten", "[cli][garbage]") {
+  // A 20-digit --starts gave toml++'s "not representable in 64 bits", --starts 010 its "leading
+  // zeroes are prohibited", and --degree 99999999999999999999 int's range, not 1 .. 10.
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "infeasible.toml", kInfeasibleOptimize);
+  WriteTextFile(scratch.work / "data.csv", "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n");
+  const auto before = scratch.Snapshot();
+  const std::string twenty = "99999999999999999999";
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"optimize infeasible.toml --starts " + twenty, "--starts: '" + twenty + "' is out of range; expected an integer from 1 to 1000"},
+      {"optimize infeasible.toml --starts -" + twenty, "--starts: '-" + twenty + "' is out of range; expected an integer from 1 to 1000"},
+      {"optimize infeasible.toml --starts 0", "--starts: '0' is out of range; expected an integer from 1 to 1000"},
+      {"optimize infeasible.toml --starts 1001", "--starts: '1001' is out of range; expected an integer from 1 to 1000"},
+      {"optimize infeasible.toml --seed " + twenty, "--seed: '" + twenty + "' is out of range; expected an integer from 0 to 4294967295"},
+      {"optimize infeasible.toml --seed 4294967296", "--seed: '4294967296' is out of range; expected an integer from 0 to 4294967295"},
+      {"optimize infeasible.toml --seed -1", "--seed: '-1' is out of range; expected an integer from 0 to 4294967295"},
+      {"optimize infeasible.toml --seed 1.5", "--seed: '1.5' is not a decimal integer; allowed: digits with an optional sign, e.g. 2"},
+      {"fit data.csv --degree " + twenty, "--degree: '" + twenty + "' is out of range; expected an integer from 1 to 10"},
+      {"fit data.csv --degree 11", "--degree: '11' is out of range; expected an integer from 1 to 10"},
+      {"fit data.csv --degree 0", "--degree: '0' is out of range; expected an integer from 1 to 10"},
+  };
+  for (const auto& [arguments, message] : refused) {
+    const CliRun run = scratch.Cli(arguments + " --out out");
+    INFO("clutchopt " << arguments);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: " + message + " (see clutchopt --help)\n");
+    CHECK(scratch.Snapshot() == before);
+  }
+  // The limits themselves are accepted: 010 is ten starts, the largest seed a seed (the
+  // infeasible problem ends with exit 3, after the section ran with them).
+  const CliRun ten = scratch.Cli("optimize infeasible.toml --starts 010 --seed 4294967295 --out out");
+  CHECK(ten.exit_code == 3);
+  const std::string summary = SlurpFile(scratch.work / "out/summary.json");
+  CHECK(summary.find("\"optimize.starts = 10\"") != std::string::npos);
+  CHECK(summary.find("\"optimize.seed = 4294967295\"") != std::string::npos);
+}
+
+TEST_CASE("a non-decimal --max-work suggests a value --max-work accepts", "[cli][garbage]") {
+  // It suggested 1e-6, 0.25 or -3, which the limit (at least 1) then refused.
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "small_doe.toml", kSmallDoe);
+  const auto before = scratch.Snapshot();
+  const CliRun run = scratch.Cli("run small_doe.toml --max-work 0x10 --out out");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "clutchopt: error: --max-work: '0x10' is not a decimal number; allowed: a finite decimal number such as "
+                   "1e10 (no hex, inf or nan) (see clutchopt --help)\n");
+  CHECK(scratch.Snapshot() == before);
+  CHECK(scratch.Cli("run small_doe.toml --max-work 1e10 --no-progress --out out").exit_code == 0);
+  // Every floating-point option's suggestion is its default (shown by --help as =VALUE).
+  for (const std::string& subcommand : kSubcommands) {
+    const std::string help = scratch.Cli(subcommand + " --help").out;
+    for (const std::string& option : NumericOptions(scratch, subcommand)) {
+      const std::string target = subcommand == "optimize" || subcommand == "run" ? " small_doe.toml" : "";
+      const CliRun refused = scratch.Cli(subcommand + target + " " + option + " 0x1p4");
+      const std::size_t such = refused.err.find("such as ");
+      if (such == std::string::npos) continue;  // an integer option: "e.g. 2"
+      const std::string example = refused.err.substr(such + 8, refused.err.find(' ', such + 8) - such - 8);
+      INFO(subcommand << " " << option << ": " << refused.err);
+      CHECK((help.find(option + " FLOAT=" + example + " ") != std::string::npos ||
+             help.find(option + " FLOAT [" + example + "]") != std::string::npos));
+    }
+  }
+}
+
 TEST_CASE("a thread count of 010 is ten threads, not eight (no octal)", "[cli][garbage]") {
   CliScratch scratch;
   WriteTextFile(scratch.work / "small_doe.toml", kSmallDoe);
@@ -134,13 +222,13 @@ TEST_CASE("integers in hexadecimal, octal or binary are refused in study files a
                          "; write it in decimal (2)\n");
     CHECK(scratch.Snapshot() == before);
   }
-  // The command line's section settings are TOML values too: --starts 0x10.
+  // The command line's section settings go through the same decimal check: --starts 0x10.
   WriteTextFile(scratch.work / "infeasible.toml", kInfeasibleOptimize);
   const auto before = scratch.Snapshot();
   const CliRun starts = scratch.Cli("optimize infeasible.toml --starts 0x10 --out out");
   CHECK(starts.exit_code == 2);
-  CHECK(starts.err == "clutchopt: error: command line: optimize.starts: an integer written in hexadecimal; write it "
-                      "in decimal (16)\n");
+  CHECK(starts.err == "clutchopt: error: --starts: '0x10' is not a decimal integer; allowed: digits with an optional sign, "
+                      "e.g. 2 (see clutchopt --help)\n");
   CHECK(scratch.Snapshot() == before);
 }
 

@@ -112,16 +112,17 @@ TEST_CASE("optimize --solver --starts --seed set the sections' keys and are chec
   CHECK(results[1]["algorithm"] == "cobyla");
   CHECK(results[0]["starts"].size() == 1);  // --starts 1, not the file's 2
 
-  // Bad values get the study file's checks and messages, at "command line", and write nothing.
+  // Bad values get the one decimal check with the study file's ranges (integers), or the study
+  // file's checks at "command line" (solvers), and write nothing.
   const struct {
     const char* arguments;
     const char* message;
   } bad[] = {
-      {"--starts 0", "command line: optimize[1].starts: 0 is out of range; allowed [1, 1000]"},
-      {"--starts 2.5", "command line: optimize[1].starts: expected an integer"},
-      {"--seed -1", "command line: optimize[1].seed: -1 is out of range"},
+      {"--starts 0", "--starts: '0' is out of range; expected an integer from 1 to 1000"},
+      {"--starts 2.5", "--starts: '2.5' is not a decimal integer"},
+      {"--seed -1", "--seed: '-1' is out of range; expected an integer from 0 to 4294967295"},
       {"--solver bogus", "command line: optimize[1].solvers: unknown solver; expected one of: "},
-      {"--seed x", "command line: optimize.seed = x: not a TOML value"},
+      {"--seed x", "--seed: 'x' is not a decimal integer"},
   };
   for (const auto& c : bad) {
     const CommandResult refused = RunCli(std::string("optimize study.toml --out refused ") + c.arguments, folder);
