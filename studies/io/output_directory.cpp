@@ -31,16 +31,32 @@ namespace {
 
 std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
-// The PID of a staging folder ".NAME.partial-PID" / ".NAME.old-PID", or 0 when `entry`
-// is not one for this target name.
-pid_t StagingPid(const std::string& entry, const std::string& name) {
+// A staging folder ".NAME.partial-PID" / ".NAME.old-PID" of this target name: its process id
+// as written (`id`), and `pid`, the process that made it, or 0 when `id` is no process id
+// (".o.partial-0", ".o.partial--5", 20 digits, letters): no running process can have made
+// that one, so it is stale like one whose process ended. `matches` false: not such a name.
+struct StagingName {
+  bool matches = false;
+  pid_t pid = 0;
+  std::string id;
+};
+StagingName StagingNameOf(const std::string& entry, const std::string& name) {
   for (const std::string& prefix : {"." + name + ".partial-", "." + name + ".old-"}) {
-    if (!entry.starts_with(prefix) || entry.size() == prefix.size() || entry.size() > prefix.size() + 9) continue;
-    const std::string digits = entry.substr(prefix.size());
-    if (digits.find_first_not_of("0123456789") != std::string::npos) continue;
-    return static_cast<pid_t>(std::stol(digits));
+    if (!entry.starts_with(prefix)) continue;
+    StagingName staging{true, 0, entry.substr(prefix.size())};
+    const std::string& digits = staging.id;
+    // Linux's largest process id is 4194304 (PID_MAX_LIMIT): 7 digits, no sign, no leading 0.
+    if (!digits.empty() && digits.size() <= 7 && digits[0] != '0' && digits.find_first_not_of("0123456789") == std::string::npos)
+      staging.pid = static_cast<pid_t>(std::stol(digits));
+    return staging;
   }
-  return 0;
+  return {};
+}
+
+// "process 1234", or for a name whose id is no process id "no process ('-5' is not a process id)".
+std::string MadeBy(const StagingName& staging) {
+  return staging.pid > 0 ? "process " + std::to_string(staging.pid)
+                         : "no process ('" + EscapedForMessage(staging.id) + "' is not a process id)";
 }
 
 bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno == EPERM; }
@@ -131,7 +147,9 @@ std::string LogExcerpt(const std::string& log) {
     begin = end + 1;
   }
   if (joined.empty()) return "(no output)";
-  return joined.size() > 600 ? "..." + joined.substr(joined.size() - 600) : joined;
+  // Escaped as every message (a NUL in the log cut the message short, an ESC reached the
+  // terminal); after the cut, so that no escape is split.
+  return MessageText(joined.size() > 600 ? "..." + joined.substr(joined.size() - 600) : joined);
 }
 
 // Seconds a gnuplot call may take (SetPlotTimeout).
@@ -171,10 +189,12 @@ std::optional<Undeletable> FirstUndeletable(const fs::path& folder) {
 void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   std::error_code error;
   for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
-    const pid_t pid = StagingPid(it->path().filename().string(), name);
-    if (pid <= 0 || pid == ::getpid()) continue;
+    const StagingName staging = StagingNameOf(it->path().filename().string(), name);
+    const pid_t pid = staging.pid;
+    if (!staging.matches || (pid > 0 && pid == ::getpid())) continue;
     const std::string named = EscapedForMessage(Quoted(it->path()));
-    if (ProcessAlive(pid)) {
+    const std::string made_by = MadeBy(staging);
+    if (pid > 0 && ProcessAlive(pid)) {
       std::fprintf(stderr, "clutchopt: warning: %s was left by process %d, which is running now (this run holds the "
                            "folder's lock, so it is not a clutchopt run on it); left as it is: remove it yourself once "
                            "that process is not clutchopt\n",
@@ -191,23 +211,23 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
                         : ::access(it->path().c_str(), R_OK | X_OK) != 0
                             ? "this user may not read it, so clutchopt cannot see its marker (Permission denied)"
                             : "it does not carry clutchopt's marker .clutchopt-output";
-      std::fprintf(stderr, "clutchopt: warning: %s, left by an ended run (process %d), is not removed: %s; remove it "
+      std::fprintf(stderr, "clutchopt: warning: %s, left by an ended run (%s), is not removed: %s; remove it "
                            "yourself if it holds nothing you need\n",
-                   named.c_str(), static_cast<int>(pid), why);
+                   named.c_str(), made_by.c_str(), why);
       continue;
     }
     std::error_code failed;
     if (const auto stuck = FirstUndeletable(it->path())) {
-      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (process %d): %s is not writable by "
+      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (%s): %s is not writable by "
                            "this user (%s); remove it yourself\n",
-                   named.c_str(), static_cast<int>(pid),
+                   named.c_str(), made_by.c_str(),
                    EscapedForMessage(Quoted(stuck->folder)).c_str(), stuck->reason.c_str());
       continue;
     }
     fs::remove_all(it->path(), failed);
     if (failed)
-      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (process %d): %s; remove it yourself\n",
-                   EscapedForMessage(Quoted(it->path())).c_str(), static_cast<int>(pid), failed.message().c_str());
+      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (%s): %s; remove it yourself\n",
+                   named.c_str(), made_by.c_str(), failed.message().c_str());
   }
 }
 
@@ -550,7 +570,7 @@ void OutputDirectory::WaitForPlots(std::size_t running) const {
         if (failure.empty()) fs::remove(plot.log, ignored);
       }
       if (!failure.empty()) {  // the earliest failed plot so far: wait for those started before it
-        failed = std::make_exception_ptr(std::runtime_error(failure));
+        failed = std::make_exception_ptr(std::runtime_error(MessageText(failure)));  // what() is a C string: no NUL
         earlier = k;
       }
       --k;

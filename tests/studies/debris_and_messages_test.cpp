@@ -163,6 +163,41 @@ TEST_CASE("stale staging folders that are not removed are named on stderr, never
   CHECK(fs::is_regular_file(s.work / "maps/surface.csv"));
 }
 
+TEST_CASE("staging folders whose process id is no process id are stale folders, removed or named", "[reliability][debris]") {
+  // .maps.partial-0, .maps.partial--5 and one with a 20-digit id were left silently: the id was
+  // not read as a process, so the folder was not looked at.
+  CliScratch s("debris");
+  const std::string huge = ".maps.partial-99999999999999999999";
+  WriteTextFile(s.work / ".maps.partial-0/.clutchopt-output", "{}\n");  // ours: removed
+  WriteTextFile(s.work / ".maps.partial-0/surface.csv", "x\n");
+  fs::create_directory(s.work / ".maps.partial--5");  // empty: removed
+  WriteTextFile(s.work / huge / "notes.txt", "mine\n");  // no marker: named, kept
+  WriteTextFile(s.work / ".maps.old-0123/surface.csv", "x\n");  // a leading zero: no process id clutchopt writes
+  WriteTextFile(s.work / ".maps.partial-", "a file\n");  // not a folder: named, kept
+  WriteTextFile(s.work / ".other.partial-0/.clutchopt-output", "{}\n");  // another name's: not looked at
+  const CliRun run = s.Cli(kSurface + " --out maps");
+  CHECK(run.exit_code == 0);
+  const std::string remove = "; remove it yourself if it holds nothing you need\n";
+  CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: './" + huge + "', left by an ended run (no process "
+                                      "('99999999999999999999' is not a process id)), is not removed: it does not carry "
+                                      "clutchopt's marker .clutchopt-output" + remove));
+  CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: './.maps.old-0123', left by an ended run (no process ('0123' is "
+                                      "not a process id)), is not removed: it does not carry clutchopt's marker "
+                                      ".clutchopt-output" + remove));
+  CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: './.maps.partial-', left by an ended run (no process ('' is not "
+                                      "a process id)), is not removed: it is not a folder" + remove));
+  CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 4);  // the three warnings and the "wrote" line
+  CHECK(run.err.find(".maps.partial-0'") == std::string::npos);  // removed without a word: it was ours
+  CHECK(run.err.find(".other.") == std::string::npos);
+  CHECK(!fs::exists(s.work / ".maps.partial-0"));
+  CHECK(!fs::exists(s.work / ".maps.partial--5"));
+  CHECK(fs::is_regular_file(s.work / huge / "notes.txt"));
+  CHECK(fs::is_regular_file(s.work / ".maps.old-0123/surface.csv"));
+  CHECK(fs::is_regular_file(s.work / ".maps.partial-"));
+  CHECK(fs::is_regular_file(s.work / ".other.partial-0/.clutchopt-output"));
+  CHECK(fs::is_regular_file(s.work / "maps/surface.csv"));
+}
+
 TEST_CASE("issue 25: control characters and NUL in messages are shown escaped, whole", "[reliability][messages]") {
   CliScratch s("messages");
   // A NUL and an ESC sequence in a study's string: the message goes on after the NUL, the

@@ -186,6 +186,12 @@ TEST_CASE("a missing or failing plot program is reported for what it is", "[reli
   CHECK(failing.err == "clutchopt: error: gnuplot failed on 'maps/surface.gp' (exit code 4): line 3: x range is invalid | "
                        "second; nothing was replaced and the partial results were removed; run the command again\n");
   CHECK(s.Snapshot() == before);
+  // A NUL and an ESC in its output: escaped, and the message goes on after them.
+  const CliRun nul = s.Cli(kSurface, StandInGnuplot(s, "printf 'bad\\000byte \\033[31mred' >&2\nexit 4\n"));
+  CHECK(nul.exit_code == 1);
+  CHECK(nul.err == "clutchopt: error: gnuplot failed on 'maps/surface.gp' (exit code 4): bad\\x00byte \\x1B[31mred; nothing "
+                   "was replaced and the partial results were removed; run the command again\n");
+  CHECK(s.Snapshot() == before);
 }
 
 TEST_CASE("issue 25: a study whose every case fails finishes with its tables and a note for each plot, exit 3", "[reliability][plots]") {
