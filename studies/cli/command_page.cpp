@@ -28,14 +28,14 @@ void RegisterPageCommand(CLI::App& app) {
     for (const std::string& folder : *folders) {
       // Before the lock, whose file lies beside the folder: a missing folder is named as such.
       if (!std::filesystem::is_directory(folder))
-        throw InputError(folder + ": no such folder; allowed: a study output folder of clutchopt");
+        throw InputError(PathInMessage(folder) + ": no such folder; allowed: a study output folder of clutchopt");
       const OutputLock lock(folder, "clutchopt page");
       WriteReportPage(folder);
-      std::fprintf(stderr, "clutchopt: wrote %s/index.html\n", folder.c_str());
+      std::fprintf(stderr, "clutchopt: wrote %s/index.html\n", MessageText(folder).c_str());  // a name's bytes escaped
     }
     if (!index->empty()) {
       WriteResultsIndex(*index);
-      std::fprintf(stderr, "clutchopt: wrote %s/index.html\n", index->c_str());
+      std::fprintf(stderr, "clutchopt: wrote %s/index.html\n", MessageText(*index).c_str());
     }
   });
 }

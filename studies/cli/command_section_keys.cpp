@@ -7,6 +7,7 @@
 #include <string>
 
 #include "studies/cli/commands.hpp"
+#include "studies/io/text.hpp"
 #include "studies/section_key_docs.hpp"
 
 namespace clutchopt {
@@ -32,7 +33,7 @@ void RegisterSectionKeysCommand(CLI::App& app) {
     for (const auto& table : found.differing)
       std::fprintf(stderr, "%s: %s\n", table.c_str(), o->write ? "rewritten from the code" : "differs from the code");
     for (const auto& kind : found.missing)
-      std::fprintf(stderr, "[[%s]]: no page of %s holds its key table markers\n", kind.c_str(), o->docs.c_str());
+      std::fprintf(stderr, "[[%s]]: no page of %s holds its key table markers\n", kind.c_str(), MessageText(o->docs).c_str());
     if (!found.missing.empty() || (!o->write && !found.differing.empty())) throw CLI::RuntimeError(1);
   });
 }

@@ -54,7 +54,7 @@ DesignPoint ReadDesignPoint(const TomlContext& c, const ResolvedParameters& reso
     RefuseEmptyPath(given, f.Where(from->get("summary")) + f.Field("summary"));
     const std::string path = (std::filesystem::path(c.file).parent_path() / given).lexically_normal().string();
     RecordInputFile(path, f.Where(from->get("summary")) + f.Field("summary"));  // the output may not hold it
-    const std::string prefix = f.Where(from->get("summary")) + f.Field("summary") + ": " + path + ": ";
+    const std::string prefix = f.Where(from->get("summary")) + f.Field("summary") + ": " + PathInMessage(path) + ": ";
     const Json summary = ReadSummaryFile(path, prefix, "the summary.json of an optimisation");
     const std::string section = f.String("section").value_or("");
     const Json& optimize = FindOptimizeSection(summary, section, prefix);

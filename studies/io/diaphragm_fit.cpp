@@ -15,7 +15,7 @@ namespace clutchopt {
 
 void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
                        std::map<std::string, std::string>& origin) {
-  const std::string prefix = where + ": diaphragm_fit: " + summary_path + ": ";
+  const std::string prefix = where + ": diaphragm_fit: " + PathInMessage(summary_path) + ": ";
   const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit`");
   if (JsonString(summary, "kind") != "fit" || !summary.contains("model_diaphragm") || !summary["model_diaphragm"].is_object())
     throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\" and a \"model_diaphragm\" object)");

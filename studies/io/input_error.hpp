@@ -44,10 +44,10 @@ inline std::string InvalidUtf8Component(const std::string& path, const std::stri
   return "";
 }
 
-/// "file:line: " or "file: " when the line is unknown (0).
+/// "file:line: " or "file: " when the line is unknown (0); the file as PathInMessage shows it.
 inline std::string Location(const std::string& file, long line) {
-  if (line > 0) return file + ":" + std::to_string(line) + ": ";
-  return file + ": ";
+  if (line > 0) return PathInMessage(file) + ":" + std::to_string(line) + ": ";
+  return PathInMessage(file) + ": ";
 }
 
 }  // namespace clutchopt

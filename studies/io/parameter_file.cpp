@@ -47,28 +47,33 @@ void CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
   RecordInputFile(path);  // an output folder holding it is refused (studies/io/input_files.hpp)
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
-  if (!fs::exists(status)) throw InputError(path + ": cannot open the file (it does not exist)");
+  if (!fs::exists(status)) throw InputError(PathInMessage(path) + ": cannot open the file (it does not exist)");
   if (status.type() != fs::file_type::regular)
-    throw InputError(path + ": not a regular file (" +
+    throw InputError(PathInMessage(path) + ": not a regular file (" +
                      std::string(status.type() == fs::file_type::directory ? "a folder" : "a device, pipe or socket") +
                      "); allowed: a regular file");
   const std::uintmax_t size = fs::file_size(path, error);
-  if (error) throw InputError(path + ": cannot read the file size: " + error.message());
+  if (error) throw InputError(PathInMessage(path) + ": cannot read the file size: " + error.message());
   if (size > max_bytes)
-    throw InputError(path + ": " + std::to_string(size) + " bytes; allowed at most " + std::to_string(max_bytes) + " bytes");
+    throw InputError(PathInMessage(path) + ": " + std::to_string(size) + " bytes; allowed at most " + std::to_string(max_bytes) + " bytes");
 }
 
 std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes) {
   CheckInputFile(path, max_bytes);
-  std::error_code error;
-  const std::uintmax_t size = std::filesystem::file_size(path, error);
-  if (error) throw InputError(path + ": cannot read the file size: " + error.message());
+  // Read in blocks up to the bound, whatever the size the file system states: a file under
+  // /proc (st_size 0, with content) was read as empty, and a file growing while it is read
+  // is still bounded.
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path + ": cannot open the file");
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  text.resize(static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw InputError(path + ": cannot read the file");
+  if (!in) throw InputError(PathInMessage(path) + ": cannot open the file");
+  std::string text;
+  char block[65536];
+  while (in.read(block, sizeof block) || in.gcount() > 0) {
+    text.append(block, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > max_bytes)
+      throw InputError(PathInMessage(path) + ": more than " + std::to_string(max_bytes) + " bytes; allowed at most " +
+                       std::to_string(max_bytes) + " bytes");
+  }
+  if (in.bad()) throw InputError(PathInMessage(path) + ": cannot read the file");
   return text;
 }
 
@@ -177,7 +182,7 @@ toml::table ParseTomlFile(const std::string& path) {
     std::ostringstream message;
     message << Location(path, static_cast<long>(begin.line)) << "TOML syntax error: " << error.description();
     if (std::string(error.description()).find("File could not be opened") != std::string::npos)
-      throw InputError(path + ": cannot open the file");
+      throw InputError(PathInMessage(path) + ": cannot open the file");
     throw InputError(message.str());
   }
 }

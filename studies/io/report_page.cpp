@@ -349,16 +349,16 @@ int StudyExitStatus(const std::string& summary_json) {
 std::string ReportPageHtml(const fs::path& folder, const ReportPageLimits& limits) {
   const fs::path summary_path = folder / "summary.json";
   if (!fs::is_regular_file(summary_path))
-    throw InputError(summary_path.string() + ": no such file; a report page is made from a study's output folder (clutchopt run)");
+    throw InputError(PathInMessage(summary_path.string()) + ": no such file; a report page is made from a study's output folder (clutchopt run)");
   const std::string summary_text = ReadWholeTextFile(summary_path);
   Json summary;
   try {
     summary = Json::parse(summary_text);
   } catch (const Json::parse_error& error) {
-    throw InputError(summary_path.string() + ": not JSON (" + error.what() + ")");
+    throw InputError(PathInMessage(summary_path.string()) + ": not JSON (" + error.what() + ")");
   }
   if (!summary.is_object() || summary.value("kind", "") != "study")
-    throw InputError(summary_path.string() + ": kind: not \"study\"; a report page is made from a study's output folder (clutchopt run)");
+    throw InputError(PathInMessage(summary_path.string()) + ": kind: not \"study\"; a report page is made from a study's output folder (clutchopt run)");
 
   // Every file below the folder except hidden ones (the marker, work files) and the page.
   std::vector<std::pair<std::string, std::uintmax_t>> files;
@@ -412,7 +412,7 @@ std::string ReportPageHtml(const fs::path& folder, const ReportPageLimits& limit
 
 void WriteReportPage(const fs::path& folder, const ReportPageLimits& limits) {
   if (!IsClutchoptOutput(folder))
-    throw InputError(folder.string() + ": not an output folder of clutchopt (no " + kOutputMarkerName +
+    throw InputError(PathInMessage(folder.string()) + ": not an output folder of clutchopt (no " + kOutputMarkerName +
                      " marker); its index.html is not written");
   WriteTextFileAtomically(folder / "index.html", ReportPageHtml(folder, limits));
 }
@@ -426,7 +426,7 @@ void WriteTextFileAtomically(const fs::path& target, const std::string& text) {
     if (!out) {
       std::error_code ignored;
       fs::remove(temporary, ignored);
-      throw InputError(temporary.string() + ": cannot be written");
+      throw InputError(PathInMessage(temporary.string()) + ": cannot be written");
     }
   }
   std::error_code error;
@@ -434,7 +434,7 @@ void WriteTextFileAtomically(const fs::path& target, const std::string& text) {
   if (error) {
     std::error_code ignored;
     fs::remove(temporary, ignored);
-    throw InputError(target.string() + ": cannot be written (" + error.message() + ")");
+    throw InputError(PathInMessage(target.string()) + ": cannot be written (" + error.message() + ")");
   }
 }
 

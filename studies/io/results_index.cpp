@@ -190,7 +190,7 @@ std::string ResultsIndexHtml(const fs::path& results) {
 }
 
 void WriteResultsIndex(const fs::path& results) {
-  if (!fs::is_directory(results)) throw InputError(results.string() + ": no such folder");
+  if (!fs::is_directory(results)) throw InputError(PathInMessage(results.string()) + ": no such folder");
   const fs::path target = results / "index.html";
   if (fs::exists(target)) {
     std::ifstream in(target, std::ios::binary);
@@ -198,7 +198,7 @@ void WriteResultsIndex(const fs::path& results) {
     std::getline(in, first);
     std::getline(in, second);
     if (second != kIndexMarker)
-      throw InputError(target.string() + ": exists and was not written by `clutchopt page --index`; it is not replaced");
+      throw InputError(PathInMessage(target.string()) + ": exists and was not written by `clutchopt page --index`; it is not replaced");
   }
   WriteTextFileAtomically(target, ResultsIndexHtml(results));
 }

@@ -31,7 +31,7 @@ inline Json ReadSummaryFile(const std::string& path, const std::string& prefix, 
     text = ReadInputFile(path, kMaxSummaryFileBytes);
   } catch (const InputError& error) {
     std::string what = error.what();
-    if (what.rfind(path + ": ", 0) == 0) what.erase(0, path.size() + 2);  // the prefix names the path already
+    if (const std::string shown = PathInMessage(path) + ": "; what.rfind(shown, 0) == 0) what.erase(0, shown.size());  // the prefix names the path already
     throw InputError(prefix + what + "; expected " + expected);
   }
   // nlohmann's parser keeps its own stack and does not overflow, but an input of brackets

@@ -112,6 +112,16 @@ inline std::string MessageText(const std::string& text) {
   return out;
 }
 
+/// A file or folder name as messages show it: as it is when it holds only printable ASCII
+/// without a space, quote or backslash ("studies/fig13.toml", "bad.csv:1: ..."), else in single
+/// quotes with every byte outside printable ASCII as \xNN ("' '", "'caf\xE9.csv'"): a
+/// name of one space read as nothing before the colon.
+inline std::string PathInMessage(const std::string& path) {
+  bool plain = !path.empty();
+  for (const unsigned char c : path) plain = plain && c > 0x20 && c < 0x7F && c != '\'' && c != '"' && c != '\\';
+  return plain ? path : "'" + EscapedForMessage(path) + "'";
+}
+
 /// "'…old…' -> '…new…'" for the first line where two texts differ, for messages such as
 /// --resume's "its cases changed since the recorded run": each side is cut to a window
 /// around the first differing character (up to 40 bytes before it, 80 after), so a long

@@ -29,7 +29,7 @@ std::string FitLabel(const std::string& path) {
 }  // namespace
 
 FitUncertainty ReadFitUncertainty(const std::string& summary_path, const std::string& where) {
-  const std::string prefix = where + ": " + summary_path + ": ";
+  const std::string prefix = where + ": " + PathInMessage(summary_path) + ": ";
   const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit` or a [[fit]] section");
   if (JsonString(summary, "kind") != "fit" || !summary.contains("parameters") ||
       !summary["parameters"].is_array() || !summary.contains("covariance") || !summary["covariance"].is_object())

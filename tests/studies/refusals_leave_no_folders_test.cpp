@@ -10,6 +10,7 @@
 // reported as ": cannot open the file".
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -118,6 +119,44 @@ TEST_CASE("an empty path argument, option or key is refused naming it", "[reliab
   CheckEachRefused(s, refused, before);
 }
 
+TEST_CASE("a path of one space is shown quoted in the message, as every path that is not plain", "[reliability][messages]") {
+  // "clutchopt: error:  : cannot open the file": the name ' ' read as nothing before the colon.
+  CliScratch s("quoted-paths");
+  const auto before = s.Snapshot();
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"params --params ' '", "' ': cannot open the file (it does not exist)"},
+      {"params --params 'my params.toml'", "'my params.toml': cannot open the file (it does not exist)"},
+      {"run ' '", "' ': cannot open the file (it does not exist)"},
+      {"fit ' ' --out out", "' ': cannot open the file (it does not exist)"},
+      {"page ' '", "' ': no such folder; allowed: a study output folder of clutchopt"},
+  };
+  CheckEachRefused(s, refused, before);
+}
+
+TEST_CASE("a parameter file whose stated size is 0 but that has content is read, not taken as empty", "[reliability][refusal]") {
+  // /proc/self/status: a regular file of st_size 0 whose text is not TOML. It was read as an
+  // empty file, "no overrides", exit 0.
+  CliScratch s("proc-file");
+  const auto before = s.Snapshot();
+  const CliRun run = s.Cli("params --params /proc/self/status");
+  CHECK(run.exit_code == 2);
+  CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: /proc/self/status:1"));
+  CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+  CHECK(run.out.empty());
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("clutchopt page shows a folder name that is not UTF-8 escaped", "[reliability][messages]") {
+  CliScratch s("page-name");
+  WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  REQUIRE(s.Cli("run study.toml --jobs 1 --no-progress --no-html").exit_code == 0);
+  std::filesystem::rename(s.work / "results/sizing", s.work / "results/caf\xe9");
+  const CliRun run = s.Cli("page 'results/caf\xe9'");
+  CHECK(run.exit_code == 0);
+  CHECK(run.err == "clutchopt: wrote results/caf\\xE9/index.html\n");
+  CHECK(std::filesystem::is_regular_file(s.work / "results/caf\xe9/index.html"));
+}
+
 TEST_CASE("a force the design cannot reach is refused before any work, naming its option or key", "[reliability][refusal]") {
   // `clutchopt surface` with a normal_force_N axis beyond the diaphragm's reach exited 1 with
   // a message naming no axis, file or line (the inverse of (16) threw mid-surface).
@@ -191,11 +230,12 @@ TEST_CASE("out-of-range --jobs and --max-work values are shown exactly, in one l
     CHECK(run.err == "clutchopt: error: --jobs: '" + jobs + "' is out of range; expected an integer from 0 to 1024 (0: all "
                      "cores) (see clutchopt --help)\n");
   }
-  // Beyond int in any other integer option: the same style, not CLI11's "Could not convert".
+  // Beyond int in any other integer option: the same style with the option's own range, not
+  // CLI11's "Could not convert" nor int's range.
   const CliRun degree = s.Cli("fit doe.toml --degree 99999999999999999999");
   CHECK(degree.exit_code == 2);
   CHECK(degree.err == "clutchopt: error: --degree: '99999999999999999999' is out of range; expected an integer from "
-                      "-2147483648 to 2147483647 (see clutchopt --help)\n");
+                      "1 to 10 (see clutchopt --help)\n");
   // The limit as given, and a suggestion above both the estimate and the limit.
   const std::string hint = " a section may ask for (docs/reliability.md#bounded-work); nothing was run: reduce the section, "
                            "or raise the limit explicitly, e.g. --max-work 1e+05\n";
