@@ -190,8 +190,10 @@ TEST_CASE("a non-decimal --max-work suggests a value --max-work accepts", "[cli]
       if (such == std::string::npos) continue;  // an integer option: "e.g. 2"
       const std::string example = refused.err.substr(such + 8, refused.err.find(' ', such + 8) - such - 8);
       INFO(subcommand << " " << option << ": " << refused.err);
-      CHECK((help.find(option + " FLOAT=" + example + " ") != std::string::npos ||
-             help.find(option + " FLOAT [" + example + "]") != std::string::npos));
+      const std::string shown = option + " FLOAT=" + example;
+      const std::size_t at = help.find(shown);
+      REQUIRE(at != std::string::npos);
+      CHECK((help[at + shown.size()] == ' ' || help[at + shown.size()] == '\n'));  // the whole default
     }
   }
 }
