@@ -35,7 +35,7 @@ void RegisterFitCommand(CLI::App& app) {
   const SettingInfo degree = FitSetting("degree");  // the [[fit]] key's range, also beyond int
   command->add_option("--degree", o->degree, "poly: degree 1..10")
       ->capture_default_str()
-      ->check(IntegerRange(static_cast<long long>(degree.lower), static_cast<long long>(degree.upper)));
+      ->check(SettingRange(degree, "--degree"));
   command->add_flag("--intercept", o->intercept, "poly: fit c0 too (eq. 15 has none)");
   command->add_option("--loss", o->loss, "squared, huber:SCALE_N or cauchy:SCALE_N (residual scale in N)")->capture_default_str();
   command->add_flag("--gate-gain-free", o->gate_gain_free, "exp-tanh: fit the gate gain too");

@@ -39,8 +39,7 @@ void RegisterOptimizeCommand(CLI::App& app) {
   // [[optimize]] keys' ranges: as text, "010" and a 20-digit number gave toml++'s parse text
   // and an empty value was ignored.
   const auto range = [](const char* key) {
-    const SettingInfo info = FindSetting<OptimizeSectionSpec>(kSolverFields, key);
-    return IntegerRange(static_cast<long long>(info.lower), static_cast<long long>(info.upper));
+    return SettingRange(FindSetting<OptimizeSectionSpec>(kSolverFields, key), std::string("--") + key);
   };
   CLI::Option* starts = command->add_option("--starts", o->starts, "number of starts instead of each section's `starts` "
                                             "(1 = the given start only)")->check(range("starts"));

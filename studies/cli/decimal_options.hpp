@@ -16,6 +16,7 @@
 #include <CLI/CLI.hpp>
 
 #include "studies/io/decimal_number.hpp"
+#include "studies/io/setting_fields.hpp"
 
 namespace clutchopt {
 
@@ -55,6 +56,21 @@ inline CLI::Validator IntegerRange(long long lowest, long long highest, const st
         if (value >= lowest && value <= highest) return std::string();
         return "'" + text + "' is out of range; expected an integer from " + std::to_string(lowest) + " to " +
                std::to_string(highest) + note;
+      },
+      "", kIntegerRange);
+}
+
+/// The range check of an integer option that sets a study key, after the decimal one, in the
+/// style of CheckOptionSetting (studies/io/setting_fields.hpp): InputError "--degree 11:
+/// allowed [1, 10]", also for a value of any number of digits ("--degree
+/// 99999999999999999999: allowed [1, 10]"), thrown past CLI11 to main's exit 2. Named
+/// kIntegerRange, so the decimal check leaves the magnitude to it.
+inline CLI::Validator SettingRange(const SettingInfo& info, const std::string& option) {
+  return CLI::Validator(
+      [info, option](std::string& text) {
+        // The decimal check ran first: an optional minus and digits; strtod saturates far out.
+        if (setting_fields::InRange(std::strtod(text.c_str(), nullptr), info)) return std::string();
+        throw setting_fields::OptionOutOfRange(option + " " + text, setting_fields::AllowedRange(info, true));
       },
       "", kIntegerRange);
 }

@@ -141,23 +141,23 @@ TEST_CASE("integer options state their own range for any number of digits, and 0
   const auto before = scratch.Snapshot();
   const std::string twenty = "99999999999999999999";
   const std::vector<std::pair<std::string, std::string>> refused = {
-      {"optimize infeasible.toml --starts " + twenty, "--starts: '" + twenty + "' is out of range; expected an integer from 1 to 1000"},
-      {"optimize infeasible.toml --starts -" + twenty, "--starts: '-" + twenty + "' is out of range; expected an integer from 1 to 1000"},
-      {"optimize infeasible.toml --starts 0", "--starts: '0' is out of range; expected an integer from 1 to 1000"},
-      {"optimize infeasible.toml --starts 1001", "--starts: '1001' is out of range; expected an integer from 1 to 1000"},
-      {"optimize infeasible.toml --seed " + twenty, "--seed: '" + twenty + "' is out of range; expected an integer from 0 to 4294967295"},
-      {"optimize infeasible.toml --seed 4294967296", "--seed: '4294967296' is out of range; expected an integer from 0 to 4294967295"},
-      {"optimize infeasible.toml --seed -1", "--seed: '-1' is out of range; expected an integer from 0 to 4294967295"},
+      {"optimize infeasible.toml --starts " + twenty, "--starts " + twenty + ": allowed [1, 1000]"},
+      {"optimize infeasible.toml --starts -" + twenty, "--starts -" + twenty + ": allowed [1, 1000]"},
+      {"optimize infeasible.toml --starts 0", "--starts 0: allowed [1, 1000]"},
+      {"optimize infeasible.toml --starts 1001", "--starts 1001: allowed [1, 1000]"},
+      {"optimize infeasible.toml --seed " + twenty, "--seed " + twenty + ": allowed [0, 4294967295]"},
+      {"optimize infeasible.toml --seed 4294967296", "--seed 4294967296: allowed [0, 4294967295]"},
+      {"optimize infeasible.toml --seed -1", "--seed -1: allowed [0, 4294967295]"},
       {"optimize infeasible.toml --seed 1.5", "--seed: '1.5' is not a decimal integer; allowed: digits with an optional sign, e.g. 2"},
-      {"fit data.csv --degree " + twenty, "--degree: '" + twenty + "' is out of range; expected an integer from 1 to 10"},
-      {"fit data.csv --degree 11", "--degree: '11' is out of range; expected an integer from 1 to 10"},
-      {"fit data.csv --degree 0", "--degree: '0' is out of range; expected an integer from 1 to 10"},
+      {"fit data.csv --degree " + twenty, "--degree " + twenty + ": allowed [1, 10]"},
+      {"fit data.csv --degree 11", "--degree 11: allowed [1, 10]"},
+      {"fit data.csv --degree 0", "--degree 0: allowed [1, 10]"},
   };
   for (const auto& [arguments, message] : refused) {
     const CliRun run = scratch.Cli(arguments + " --out out");
     INFO("clutchopt " << arguments);
     CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: " + message + " (see clutchopt --help)\n");
+    CHECK(run.err == "clutchopt: error: " + message + (message.find(": allowed [") != std::string::npos ? "" : " (see clutchopt --help)") + "\n");
     CHECK(scratch.Snapshot() == before);
   }
   // The limits themselves are accepted: 010 is ten starts, the largest seed a seed (the

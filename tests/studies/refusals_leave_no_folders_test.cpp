@@ -234,8 +234,7 @@ TEST_CASE("out-of-range --jobs and --max-work values are shown exactly, in one l
   // CLI11's "Could not convert" nor int's range.
   const CliRun degree = s.Cli("fit doe.toml --degree 99999999999999999999");
   CHECK(degree.exit_code == 2);
-  CHECK(degree.err == "clutchopt: error: --degree: '99999999999999999999' is out of range; expected an integer from "
-                      "1 to 10 (see clutchopt --help)\n");
+  CHECK(degree.err == "clutchopt: error: --degree 99999999999999999999: allowed [1, 10]\n");  // as --degree 11
   // The limit as given, and a suggestion above both the estimate and the limit.
   const std::string hint = " a section may ask for (docs/reliability.md#bounded-work); nothing was run: reduce the section, "
                            "or raise the limit explicitly, e.g. --max-work 1e+05\n";

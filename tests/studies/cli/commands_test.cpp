@@ -118,9 +118,9 @@ TEST_CASE("optimize --solver --starts --seed set the sections' keys and are chec
     const char* arguments;
     const char* message;
   } bad[] = {
-      {"--starts 0", "--starts: '0' is out of range; expected an integer from 1 to 1000"},
+      {"--starts 0", "--starts 0: allowed [1, 1000]"},
       {"--starts 2.5", "--starts: '2.5' is not a decimal integer"},
-      {"--seed -1", "--seed: '-1' is out of range; expected an integer from 0 to 4294967295"},
+      {"--seed -1", "--seed -1: allowed [0, 4294967295]"},
       {"--solver bogus", "command line: optimize[1].solvers: unknown solver; expected one of: "},
       {"--seed x", "--seed: 'x' is not a decimal integer"},
   };
