@@ -502,9 +502,11 @@ TEST_CASE("a run interrupted while its database was created resumes to the whole
   // The states a kill -9 can leave while the database is created: the work folder with its
   // marker and no file, an empty cases.sqlite.new with its journal (CreateDatabaseFile makes
   // the file under that name, so cases.sqlite itself is never empty: a 0-byte one is refused
-  // as damage, tests/studies/resume_refusals_test.cpp), a file switched to WAL without
-  // tables, with the tables but no section. Each resumes and gives the uninterrupted run's
-  // cases and products.
+  // as damage, tests/studies/resume_refusals_test.cpp), with the tables but no section. Each
+  // resumes and gives the uninterrupted run's cases and products. A file switched to WAL
+  // without tables (state 2) is no longer one of them: CreateDatabaseFile renames the file
+  // only with its tables, so such a file is damage and refused (a valid SQLite file without
+  // tables was taken for an empty run).
   for (int state = 0; state < 4; ++state) {
     INFO("state " << state);
     const fs::path folder = engine_test::MakeTempFolder("engine_creation_killed");
@@ -530,6 +532,14 @@ TEST_CASE("a run interrupted while its database was created resumes to the whole
     }
     // Without --resume the leftover is refused; with it the run is completed.
     CHECK_THROWS(RunTestStudy(folder, "cases = 40\nscale = 1.3\nfail_ids = [7]\n", 2));
+    if (state == 2) {
+      CHECK_THROWS_WITH(RunTestStudy(folder, "cases = 40\nscale = 1.3\nfail_ids = [7]\n", 2, StudyResume::kResume),
+                        Catch::Contains(": --resume: a database without clutchopt's tables (missing: study, sections, "
+                                        "columns, cases)"));
+      CHECK(fs::is_regular_file(database));  // left as it was
+      fs::remove_all(folder);
+      continue;
+    }
     const StudyOutcome outcome = RunTestStudy(folder, "cases = 40\nscale = 1.3\nfail_ids = [7]\n", 2, StudyResume::kResume);
     CHECK(outcome.evaluated_cases == 40);
     CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == expected);
