@@ -4,6 +4,7 @@
 ctest sets CLUTCHOPT_CLI and CLUTCHOPT_SOURCE_DIR (python/CMakeLists.txt); run by hand:
     PYTHONPATH=build/python CLUTCHOPT_CLI=build/studies/clutchopt /usr/bin/python3 -m pytest python/tests
 """
+import importlib.util
 import json
 import os
 import pathlib
@@ -13,6 +14,14 @@ import pytest
 
 SOURCE_DIR = pathlib.Path(os.environ.get("CLUTCHOPT_SOURCE_DIR", pathlib.Path(__file__).resolve().parents[2]))
 CLI = pathlib.Path(os.environ.get("CLUTCHOPT_CLI", SOURCE_DIR / "build" / "studies" / "clutchopt"))
+
+
+def load_example(source_dir, name):
+    """The module examples/NAME.py, loaded without running its __main__ part."""
+    spec = importlib.util.spec_from_file_location(name, source_dir / "examples" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 class CliResult:

@@ -2,7 +2,6 @@
 analysis of results/doe_sizing against its summary.json and main_effects.csv, its notebook
 executed by nbclient, and scipy.optimize.minimize with clutchopt's gradients against the
 Problem 1 optimum of results/optimize_sizing."""
-import importlib.util
 import json
 import os
 import subprocess
@@ -12,12 +11,7 @@ import numpy
 import pandas
 import pytest
 
-
-def load_example(source_dir, name):
-    spec = importlib.util.spec_from_file_location(name, source_dir / "examples" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from conftest import load_example
 
 
 def read_json(path):

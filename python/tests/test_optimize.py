@@ -7,25 +7,12 @@ import numpy
 import pytest
 
 import clutchopt
+from conftest import SOURCE_DIR, load_example
 
-VARIABLES = {
-    "spring.preload": (500.0, 8000.0),
-    "spring.stiffness": (1.0e4, 3.0e5),
-    "lever.spring_attachment_arm": (0.010, 0.060),
-    "lever.piston_arm": (0.030, 0.100),
-    "lever.spring_pivot_distance": (0.040, 0.120),
-    "lever.slider_arm": (0.100, 0.180),
-}
-LIMITS = {
-    "spring_compressed": {"quantity": "spring_force_N", "over": "travel", "at_least": 100.0},
-    "fail_safe": {"quantity": "fail_safe_margin_N", "over": "travel", "at_least": 50.0, "travel_from_mm": 1.6},
-    "current_limit": {"quantity": "motor_current_engaging_A", "over": "travel", "at_most": 8.0},
-    "stroke": {"quantity": "motor_angle_rad", "over": "target", "at_most": 40.0},
-    "spring_open_length": {"quantity": "spring.open_length_m", "over": "design", "at_least": 0.030},
-    "preload_deflection": {"quantity": "spring.preload_deflection_m", "over": "design", "at_most": 0.060},
-    "piston_inside_slider": {"quantity": "lever.slider_minus_piston_arm_m", "over": "design", "at_least": 0.030},
-}
-OBJECTIVE = {"measure": "peak_abs", "quantity": "motor_torque_engaging_Nm", "sense": "minimize"}
+# The section sizing_upward of studies/optimize_sizing.toml as examples/scipy_sizing.py states it;
+# the comparisons with the CLI below hold only while it is the study file's, bit for bit.
+SIZING = load_example(SOURCE_DIR, "scipy_sizing")
+VARIABLES, LIMITS, OBJECTIVE = SIZING.VARIABLES, SIZING.LIMITS, SIZING.OBJECTIVE
 
 
 def problem(diaphragm="upward", **settings):
