@@ -36,7 +36,7 @@ namespace studies_bounded_work_test {  // each test file in its own namespace: u
 
 namespace fs = std::filesystem;
 using namespace clutchopt;
-using namespace clutchopt::testing;  // CliRun, CliScratch, SlurpFile, WriteTextFile
+using namespace clutchopt::testing;  // CliRun, CliScratch, SlurpFile, WaitForText, WriteTextFile
 
 namespace {
 
@@ -55,16 +55,6 @@ std::map<std::string, double> Works(const fs::path& study) {
 }
 
 fs::path Shipped(const std::string& name) { return fs::path(CLUTCHOPT_SOURCE_DIR) / "studies" / name; }
-
-// Waits until `file` holds `text` or `pid` has ended; true when the text came.
-bool WaitForText(const fs::path& file, const std::string& text, pid_t pid) {
-  for (;;) {
-    if (SlurpFile(file).find(text) != std::string::npos) return true;
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
-    ::usleep(20000);
-  }
-}
 
 const std::string kLimitHint = " a section may ask for (docs/reliability.md#bounded-work); nothing was run: reduce the "
                                "section, or raise the limit explicitly, e.g. --max-work ";

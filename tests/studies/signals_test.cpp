@@ -25,7 +25,7 @@
 namespace studies_signals_test {  // each test file in its own namespace: unity batches
 
 namespace fs = std::filesystem;
-using namespace clutchopt::testing;  // CliScratch, HeldRun, SlurpFile, WriteTextFile
+using namespace clutchopt::testing;  // CliScratch, HeldRun, SlurpFile, WaitForText, WriteTextFile
 
 namespace {
 
@@ -123,16 +123,6 @@ std::string ManyVariantStudy(int variants) {
   for (int k = 0; k < variants; ++k) list += std::string(k ? ", " : "") + "{ label = \"v" + std::to_string(k) + "\" }";
   return "name = \"sims\"\n[[simulation]]\nname = \"long\"\nduration_s = 2.0\nintegrator = \"rk4\"\nstep_s = 1e-4\n"
          "steps = [ { time_s = 1.0, value = 36.0 } ]\nvariants = [ " + list + " ]\n";
-}
-
-// Waits until `file` holds `text` or `pid` has ended; true when the text came.
-bool WaitForText(const fs::path& file, const std::string& text, pid_t pid) {
-  for (;;) {
-    if (SlurpFile(file).find(text) != std::string::npos) return true;
-    int status = 0;
-    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
-    ::usleep(20000);
-  }
 }
 
 }  // namespace

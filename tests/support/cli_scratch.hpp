@@ -118,4 +118,15 @@ class CliScratch {
   const std::filesystem::path work;
 };
 
+/// Waits until `file` holds `text` or process `pid` (of CliScratch::Start) has ended; true
+/// when the text came. Polls every 20 ms; a run that ended is reaped.
+inline bool WaitForText(const std::filesystem::path& file, const std::string& text, pid_t pid) {
+  for (;;) {
+    if (SlurpFile(file).find(text) != std::string::npos) return true;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    ::usleep(20000);
+  }
+}
+
 }  // namespace clutchopt::testing
