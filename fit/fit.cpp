@@ -44,6 +44,22 @@ double TriangularConditionNumber(const Eigen::MatrixXd& qr) {
   return ConditionNumber(upper);
 }
 
+// Fills the rows and columns `free_index` of `unit_covariance` (p × p, zero at the fixed
+// parameters) with (RᵀR)⁻¹ = R⁻¹ R⁻ᵀ of the free parameters, from the upper triangle of R
+// (free × free) of a QR of their Jacobian; true when `unit_covariance` is all finite.
+bool FillFreeCovariance(const Eigen::MatrixXd& r_factor, const std::vector<Eigen::Index>& free_index,
+                        Eigen::MatrixXd& unit_covariance) {
+  const std::size_t free = free_index.size();
+  const Eigen::MatrixXd r_inverse = r_factor.triangularView<Eigen::Upper>().solve(
+      Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(free), static_cast<Eigen::Index>(free)));
+  const Eigen::MatrixXd free_covariance = r_inverse * r_inverse.transpose();
+  for (std::size_t row = 0; row < free; ++row)
+    for (std::size_t column = 0; column < free; ++column)
+      unit_covariance(free_index[row], free_index[column]) =
+          free_covariance(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(column));
+  return unit_covariance.allFinite();
+}
+
 // Condition number of the weighted raw Vandermonde matrix V (columns x^k, k from 0, or from
 // 1 without intercept) of a polynomial fit, NaN for other forms, from any F with AᵀA = FᵀF
 // where A = V M is the solved Chebyshev design and M the basis's monomial map (without its
@@ -436,15 +452,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
         const Eigen::HouseholderQR<Eigen::MatrixXd> robustified(jacobian);
         r_factor = robustified.matrixQR().topRows(static_cast<Eigen::Index>(free)).triangularView<Eigen::Upper>();
       }
-      // (RᵀR)⁻¹ = R⁻¹ R⁻ᵀ
-      const Eigen::MatrixXd r_inverse = r_factor.triangularView<Eigen::Upper>().solve(
-          Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(free), static_cast<Eigen::Index>(free)));
-      const Eigen::MatrixXd free_covariance = r_inverse * r_inverse.transpose();
-      for (std::size_t row = 0; row < free; ++row)
-        for (std::size_t column = 0; column < free; ++column)
-          unit_covariance(free_index[row], free_index[column]) =
-              free_covariance(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(column));
-      result.covariance_available = unit_covariance.allFinite();
+      result.covariance_available = FillFreeCovariance(r_factor, free_index, unit_covariance);
     }
   }
 
@@ -517,14 +525,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
     // free parameters when J is well conditioned.
     result.condition_number = TriangularConditionNumber(streamed_qr.R());
     if (result.condition_number < 1e7) {
-      const Eigen::MatrixXd r_inverse = streamed_qr.R().triangularView<Eigen::Upper>().solve(
-          Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(free), static_cast<Eigen::Index>(free)));
-      const Eigen::MatrixXd free_covariance = r_inverse * r_inverse.transpose();
-      for (std::size_t row = 0; row < free; ++row)
-        for (std::size_t column = 0; column < free; ++column)
-          unit_covariance(free_index[row], free_index[column]) =
-              free_covariance(static_cast<Eigen::Index>(row), static_cast<Eigen::Index>(column));
-      result.covariance_available = unit_covariance.allFinite();
+      result.covariance_available = FillFreeCovariance(streamed_qr.R(), free_index, unit_covariance);
     }
   }
   if (huber_covariance) {
