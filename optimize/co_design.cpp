@@ -34,12 +34,7 @@ CoDesignProblem::CoDesignProblem(const ForceAidedSystem<double>& base, CoDesignS
   if (!(spec_.response_time_max > 0.0)) throw std::invalid_argument("response_time_max: must be > 0 s");
   if (!(spec_.response_fraction > 0.0 && spec_.response_fraction < 1.0))
     throw std::invalid_argument("response_fraction: must lie in (0, 1)");
-  if (!(spec_.overshoot_max >= 0.0) || !(spec_.settle_band >= spec_.overshoot_max))
-    throw std::invalid_argument("settle_band: must be at least overshoot_max (the band's upper side is the overshoot constraint)");
-  if (!(spec_.step_time >= 0.0 && spec_.duration > spec_.step_time && spec_.rk4_step > 0.0 && spec_.sample_interval > 0.0))
-    throw std::invalid_argument("times: need 0 <= step_time < duration, rk4_step > 0, sample_interval > 0");
-  if (!(spec_.relative_tolerance > 0.0 && spec_.relative_tolerance <= 1e-3 && spec_.absolute_tolerance > 0.0))
-    throw std::invalid_argument("tolerances: need 0 < relative_tolerance <= 1e-3 and absolute_tolerance > 0");
+  CheckStepResponseSettings(spec_);
   const double stride = spec_.response_sample_interval / spec_.sample_interval;
   if (!(stride >= 1.0 - 1e-9) || std::abs(stride - std::round(stride)) > 1e-6 * stride)
     throw std::invalid_argument("response_sample_interval: must be a whole multiple of sample_interval");

@@ -74,12 +74,7 @@ PidTuningProblem::PidTuningProblem(const ForceAidedSystem<double>& base, PidTuni
   if (spec_.variables.empty() || spec_.variables.size() > static_cast<std::size_t>(Jet::DIMENSION))
     throw std::invalid_argument("variables: between 1 and 8 controller gains");
   if (spec_.scenarios.empty()) throw std::invalid_argument("scenarios: at least one");
-  if (!(spec_.overshoot_max >= 0.0) || !(spec_.settle_band >= spec_.overshoot_max))
-    throw std::invalid_argument("settle_band: must be at least overshoot_max (the band's upper side is the overshoot constraint)");
-  if (!(spec_.step_time >= 0.0 && spec_.duration > spec_.step_time && spec_.rk4_step > 0.0 && spec_.sample_interval > 0.0))
-    throw std::invalid_argument("times: need 0 <= step_time < duration, rk4_step > 0, sample_interval > 0");
-  if (!(spec_.relative_tolerance > 0.0 && spec_.relative_tolerance <= 1e-3 && spec_.absolute_tolerance > 0.0))
-    throw std::invalid_argument("tolerances: need 0 < relative_tolerance <= 1e-3 and absolute_tolerance > 0");
+  CheckStepResponseSettings(spec_);
   for (const auto& v : spec_.variables) {
     const auto ref = FindSystemParameter(v.parameter);
     if (!ref) throw std::invalid_argument("variable '" + v.parameter + "': unknown controller parameter");

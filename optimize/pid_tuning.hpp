@@ -24,6 +24,7 @@
 #pragma once
 
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -54,6 +55,20 @@ Scenario DisturbanceScenario(const ForceAidedSystem<double>& system, const PidSc
                              double sample_interval);
 /// "upward 3000 N" or "downward 15 N push at 1.6 mm".
 std::string ScenarioLabel(const PidScenario& scenario);
+
+/// The step-response settings PidTuningSpec and CoDesignSpec share; throws
+/// std::invalid_argument naming the field unless settle_band >= overshoot_max >= 0,
+/// 0 <= step_time < duration [s], rk4_step > 0 [s], sample_interval > 0 [s],
+/// 0 < relative_tolerance <= 1e-3 [1] and absolute_tolerance > 0.
+template <class StepResponseSpec>
+void CheckStepResponseSettings(const StepResponseSpec& spec) {
+  if (!(spec.overshoot_max >= 0.0) || !(spec.settle_band >= spec.overshoot_max))
+    throw std::invalid_argument("settle_band: must be at least overshoot_max (the band's upper side is the overshoot constraint)");
+  if (!(spec.step_time >= 0.0 && spec.duration > spec.step_time && spec.rk4_step > 0.0 && spec.sample_interval > 0.0))
+    throw std::invalid_argument("times: need 0 <= step_time < duration, rk4_step > 0, sample_interval > 0");
+  if (!(spec.relative_tolerance > 0.0 && spec.relative_tolerance <= 1e-3 && spec.absolute_tolerance > 0.0))
+    throw std::invalid_argument("tolerances: need 0 < relative_tolerance <= 1e-3 and absolute_tolerance > 0");
+}
 
 struct PidTuningSpec {
   std::vector<DesignVariableSpec> variables;  ///< controller gains: "controller.position_gain", ...
