@@ -81,13 +81,7 @@ EpsilonPoint SolveClosedLoopEpsilon(const ClosedLoopMultiObjectiveProblem& probl
     o.start.push_back(0.0);
     single.CompleteStart(o.start);  // P̂ at the start: its peak power
     o.record_history = false;
-    const OptimizationResult result = Solve(single, o);
-    point.design = EvaluateDesign(problem, std::span<const double>(result.x).first(problem.NumVariables()),
-                                  options.feasibility_tolerance);
-    point.solved = result.feasible && point.design.evaluated;
-    point.converged = result.converged;
-    point.status = result.status;
-    point.model_evaluations = result.model_evaluations + 1;  // + the assessment above
+    point = EpsilonPointOf(problem, Solve(single, o), options.feasibility_tolerance);
   } catch (const std::exception& error) {
     point.design = EvaluateDesign(problem, start, options.feasibility_tolerance);
     point.status = std::string("failed: ") + error.what();

@@ -122,6 +122,18 @@ std::vector<double> EpsilonProblem::Start() const {
   return x;
 }
 
+EpsilonPoint EpsilonPointOf(const MultiObjectiveProblem& problem, const OptimizationResult& result,
+                            double feasibility_tolerance) {
+  EpsilonPoint point;
+  point.design = EvaluateDesign(problem, std::span<const double>(result.x).first(problem.NumVariables()),
+                                feasibility_tolerance);
+  point.solved = result.feasible && point.design.evaluated;
+  point.converged = result.converged;
+  point.status = result.status;
+  point.model_evaluations = result.model_evaluations + 1;  // + CompleteStart's evaluation of the start
+  return point;
+}
+
 EpsilonPoint SolveEpsilonTask(const MultiObjectiveProblem& problem, const EpsilonTask& task, const SolverOptions& options) {
   const auto begin = std::chrono::steady_clock::now();
   const EpsilonProblem single(problem, task);
@@ -129,13 +141,7 @@ EpsilonPoint SolveEpsilonTask(const MultiObjectiveProblem& problem, const Epsilo
   o.start = single.Start();
   o.record_history = false;
   const OptimizationResult result = Solve(single, o);
-  EpsilonPoint point;
-  point.design = EvaluateDesign(problem, std::span<const double>(result.x).first(problem.NumVariables()),
-                                options.feasibility_tolerance);
-  point.solved = result.feasible && point.design.evaluated;
-  point.converged = result.converged;
-  point.status = result.status;
-  point.model_evaluations = result.model_evaluations + 1;  // + the assessment above
+  EpsilonPoint point = EpsilonPointOf(problem, result, options.feasibility_tolerance);
   point.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
   return point;
 }

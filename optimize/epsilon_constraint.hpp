@@ -71,6 +71,13 @@ struct EpsilonPoint {
   double wall_time_s = 0.0;
 };
 
+/// The point of an ε-constraint solution `result` (its x begins with the variables of
+/// `problem`): the design assessed on `problem` with `feasibility_tolerance`, solved when the
+/// solver met every constraint and the design evaluated, the solver's convergence, status
+/// and model evaluations (+ 1: the CompleteStart of the start); wall_time_s is the caller's.
+EpsilonPoint EpsilonPointOf(const MultiObjectiveProblem& problem, const OptimizationResult& result,
+                            double feasibility_tolerance);
+
 /// Solves a task with options.algorithm (a gradient algorithm: "slsqp" or "ipopt");
 /// options.start is ignored (the task's start is used). Never throws for a model failure:
 /// the point is then reported not solved.
