@@ -20,6 +20,7 @@
 #include "studies/kinds/optimize_sizing.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
+#include "tests/support/solver_checks.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace optimize_quasi_static_design_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -139,10 +140,7 @@ TEST_CASE("largest aid at the target under a fail-safe margin: closed-form prelo
       SolverOptions options;
       options.algorithm = algorithm;
       const OptimizationResult r = Solve(problem, options);
-      CHECK(r.status == "optimal");
-      CHECK(r.x[0] == Approx(expected).epsilon(1e-6));
-      CHECK(r.objective == Approx(fc - margin).epsilon(1e-6));
-      CHECK(r.constraints[0].active);
+      testing::CheckOptimumWithFirstConstraintActive(r, expected, fc - margin);
       // d(max Fseq)/d(margin) = −1: tightening the margin by 1 N costs 1 N of aid.
       CHECK(r.constraints[0].multiplier == Approx(1.0).epsilon(1e-3));
     }

@@ -15,6 +15,7 @@
 #include "optimize/robust_sizing.hpp"
 #include "optimize/robust_target.hpp"
 #include "optimize/solver.hpp"
+#include "tests/support/solver_checks.hpp"
 
 namespace optimize_robust_sizing_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -159,10 +160,7 @@ TEST_CASE("robust largest aid: mean - k sd of a constraint linear in a noisy pre
       SolverOptions options;
       options.algorithm = algorithm;
       const OptimizationResult r = Solve(problem, options);
-      CHECK(r.status == "optimal");
-      CHECK(r.x[0] == Approx(expected).epsilon(1e-6));
-      CHECK(r.objective == Approx(expected_objective).epsilon(1e-6));
-      CHECK(r.constraints[0].active);
+      testing::CheckOptimumWithFirstConstraintActive(r, expected, expected_objective);
     }
     // The nominal optimum lies beyond the robust one by κ s (additive): the price of robustness.
     CHECK(nominal - expected > 1.5 * 80.0);
