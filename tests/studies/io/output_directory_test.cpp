@@ -26,6 +26,17 @@ using namespace clutchopt;
 using namespace clutchopt::testing;  // TemporaryDirectory, ReadTextFile, WriteTextFile
 namespace fs = std::filesystem;
 
+namespace {
+
+// A clutchopt output at `target` holding `file` with `text` alone, written and committed.
+void CommitOneFile(const fs::path& target, const std::string& file, const std::string& text) {
+  OutputDirectory out(target);
+  out.Write(file, text);
+  out.Commit();
+}
+
+}  // namespace
+
 TEST_CASE("OutputDirectory stages files and commits them with the marker", "[output_directory]") {
   const TemporaryDirectory folder("output_directory");
   const fs::path target = folder / "run";
@@ -53,11 +64,7 @@ TEST_CASE("OutputDirectory stages files and commits them with the marker", "[out
 TEST_CASE("OutputDirectory without Commit leaves the previous results and no staging folder", "[output_directory]") {
   const TemporaryDirectory folder("output_directory");
   const fs::path target = folder / "run";
-  {
-    OutputDirectory first(target);
-    first.Write("value.txt", "old\n");
-    first.Commit();
-  }
+  CommitOneFile(target, "value.txt", "old\n");
   fs::path staging;
   {
     OutputDirectory second(target);
@@ -66,11 +73,7 @@ TEST_CASE("OutputDirectory without Commit leaves the previous results and no sta
   }  // an error or a stop before Commit
   CHECK_FALSE(fs::exists(staging));
   CHECK(ReadTextFile(target / "value.txt") == "old\n");
-  {
-    OutputDirectory third(target);  // a clutchopt output is replaced as a whole
-    third.Write("other.txt", "x");
-    third.Commit();
-  }
+  CommitOneFile(target, "other.txt", "x");  // a clutchopt output is replaced as a whole
   CHECK_FALSE(fs::exists(target / "value.txt"));
   CHECK(ReadTextFile(target / "other.txt") == "x");
   std::size_t entries = 0;  // the parent holds the target alone: no .old- or .partial- folder
@@ -105,11 +108,7 @@ TEST_CASE("OutputDirectory refuses targets that are not clutchopt's", "[output_d
 TEST_CASE("OutputDirectory refuses a target that holds an input", "[output_directory]") {
   const TemporaryDirectory folder("output_directory");
   const fs::path target = folder / "fits";
-  {
-    OutputDirectory out(target);
-    out.Write("summary.json", "{}\n");
-    out.Commit();
-  }
+  CommitOneFile(target, "summary.json", "{}\n");
   const fs::path input = target / "summary.json";
   const std::string message = InputErrorOf([&] { OutputDirectory out(target, "clutchopt", {input}); });
   CHECK(message.starts_with("output folder '" + target.string() + "': holds the input '" + input.string() +
