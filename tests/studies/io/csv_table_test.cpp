@@ -18,33 +18,22 @@ TEST_CASE("ParseCsvTable reads the RFC 4180 examples", "[csv_table]") {
   // RFC 4180 2.1, 2.2 and 2.3: CRLF line breaks, the last record with or without one, a header.
   const CsvTable crlf = ParseCsvTable("field_name,field_name,field_name\r\naaa,bbb,ccc\r\nzzz,yyy,xxx\r\n");
   CHECK(crlf.columns == Row{"field_name", "field_name", "field_name"});
-  REQUIRE(crlf.rows.size() == 2);
-  CHECK(crlf.rows[0] == Row{"aaa", "bbb", "ccc"});
-  CHECK(crlf.rows[1] == Row{"zzz", "yyy", "xxx"});
+  CHECK(crlf.rows == std::vector<Row>{{"aaa", "bbb", "ccc"}, {"zzz", "yyy", "xxx"}});
   CHECK(ParseCsvTable("a,b\r\nzzz,yyy").rows == std::vector<Row>{{"zzz", "yyy"}});
   // 2.5 and 2.6: quoted fields, holding a line break and commas.
-  const CsvTable quoted = ParseCsvTable("a,b,c\n\"aaa\",\"b\r\nbb\",\"ccc\"\n\"x,y\",,z\n");
-  REQUIRE(quoted.rows.size() == 2);
-  CHECK(quoted.rows[0] == Row{"aaa", "b\r\nbb", "ccc"});
-  CHECK(quoted.rows[1] == Row{"x,y", "", "z"});
+  CHECK(ParseCsvTable("a,b,c\n\"aaa\",\"b\r\nbb\",\"ccc\"\n\"x,y\",,z\n").rows ==
+        std::vector<Row>{{"aaa", "b\r\nbb", "ccc"}, {"x,y", "", "z"}});
   // 2.7: a double quote inside a quoted field is escaped by another one.
-  const CsvTable doubled = ParseCsvTable("a,b,c\n\"aaa\",\"b\"\"bb\",\"ccc\"\n");
-  REQUIRE(doubled.rows.size() == 1);
-  CHECK(doubled.rows[0] == Row{"aaa", "b\"bb", "ccc"});
+  CHECK(ParseCsvTable("a,b,c\n\"aaa\",\"b\"\"bb\",\"ccc\"\n").rows == std::vector<Row>{{"aaa", "b\"bb", "ccc"}});
 }
 
 TEST_CASE("ParseCsvTable skips blank lines and pads or cuts rows to the header", "[csv_table]") {
   // A gnuplot grid: blank lines between the x blocks; the cells stay the file's text.
   const CsvTable grid = ParseCsvTable("x_m,y_m,force_N\n0,0,1.50\n0,1,2\n\n1,0,3e2\n1,1,4\n\n");
   CHECK(grid.columns == Row{"x_m", "y_m", "force_N"});
-  REQUIRE(grid.rows.size() == 4);
-  CHECK(grid.rows[0] == Row{"0", "0", "1.50"});
-  CHECK(grid.rows[2] == Row{"1", "0", "3e2"});
+  CHECK(grid.rows == std::vector<Row>{{"0", "0", "1.50"}, {"0", "1", "2"}, {"1", "0", "3e2"}, {"1", "1", "4"}});
   // A short row is padded with empty cells, a long one cut.
-  const CsvTable ragged = ParseCsvTable("a,b,c\n1\n1,2,3,4\n");
-  REQUIRE(ragged.rows.size() == 2);
-  CHECK(ragged.rows[0] == Row{"1", "", ""});
-  CHECK(ragged.rows[1] == Row{"1", "2", "3"});
+  CHECK(ParseCsvTable("a,b,c\n1\n1,2,3,4\n").rows == std::vector<Row>{{"1", "", ""}, {"1", "2", "3"}});
   // A line holding only an empty quoted field is a row, not a blank line.
   CHECK(ParseCsvTable("a\n\"\"\n").rows == std::vector<Row>{{""}});
 }
