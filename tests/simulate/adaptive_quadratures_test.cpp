@@ -7,6 +7,7 @@
 
 #include "simulate/adaptive.hpp"
 #include "simulate/closed_loop.hpp"
+#include "tests/support/closed_loop_test_support.hpp"
 
 namespace simulate_adaptive_quadratures_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -14,10 +15,7 @@ using namespace clutchopt;
 
 TEST_CASE("energies as CVODES quadratures match energies in the ODE and close the energy balance",
           "[simulate][cvode][quadrature]") {
-  Scenario s;
-  s.duration_s = 0.4;
-  s.sample_interval_s = 1e-3;
-  s.setpoints = {{0.01, 36.0}};
+  const Scenario s = testing::MotorAngleStep(0.4, 0.01, 36.0);
   AdaptiveOptions in_ode;
   in_ode.relative_tolerance = 1e-9;
   in_ode.absolute_tolerance = 1e-11;

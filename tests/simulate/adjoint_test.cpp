@@ -22,7 +22,7 @@
 namespace simulate_adjoint_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
-using namespace clutchopt::testing;  // ActuatorParameter, AngleStep, ForceStep, Gain
+using namespace clutchopt::testing;  // ActuatorParameter, AngleStep, ForceStep, Gain, MotorAngleStep
 
 namespace {
 
@@ -279,10 +279,7 @@ TEST_CASE("adjoint gradient at the benchmark's tolerances resolves the current l
   // Without AdjointSettings::start_grading one backward step of 15 ms crossed the first
   // millisecond, where the current-loop gains act, and their derivatives came out with
   // the wrong sign (5e-2 of the largest entry; measured, docs/dynamics-performance.md).
-  Scenario scenario;
-  scenario.duration_s = 1.0;
-  scenario.sample_interval_s = 1e-3;
-  scenario.setpoints = {{0.0, 36.0}};
+  const Scenario scenario = MotorAngleStep(1.0, 0.0, 36.0);
   IntegralMetric metric;
   metric.signal = "motor_angle_rad";
   metric.target = 36.0;

@@ -15,20 +15,14 @@
 #include "simulate/existing_system.hpp"
 #include "simulate/fixed_step.hpp"
 #include "simulate/metrics.hpp"
+#include "tests/support/closed_loop_test_support.hpp"
 
 namespace simulate_closed_loop_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 using namespace clutchopt;
+using clutchopt::testing::MotorAngleStep;
 
 namespace {
-
-Scenario StepScenario(double duration, double step_time, double target_rad) {
-  Scenario s;
-  s.duration_s = duration;
-  s.sample_interval_s = 1e-3;
-  s.setpoints = {{step_time, target_rad}};
-  return s;
-}
 
 // The 36 rad step at 0.1 s with a 15 N push at 0.6 s, 1 s, on the named diaphragm.
 struct PushedStep {
@@ -39,7 +33,7 @@ struct PushedStep {
 PushedStep PushedStepOn(const char* diaphragm) {
   PushedStep case_;
   case_.system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
-  case_.scenario = StepScenario(1.0, 0.1, 36.0);
+  case_.scenario = MotorAngleStep(1.0, 0.1, 36.0);
   case_.scenario.disturbances = {{0.6, 15.0}};
   return case_;
 }
@@ -64,7 +58,7 @@ TEST_CASE("energy balance over a 36 rad step to 1e-6 of the electrical energy", 
   for (const char* diaphragm : {"upward", "downward"}) {
     ForceAidedSystem<double> system;
     system.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
-    Scenario s = StepScenario(1.0, 0.1, 36.0);
+    Scenario s = MotorAngleStep(1.0, 0.1, 36.0);
     s.disturbances = {{0.7, 15.0}};
     const auto t = SimulateFixedStep(system, s, 2.5e-5);
     const double energy_in = UnpackState(Last(t)).energy.electrical_input;
@@ -83,7 +77,7 @@ TEST_CASE("current command and voltage never exceed ±8 A and ±12 V", "[simulat
   for (const auto model : {SaturationModel::smooth, SaturationModel::exact}) {
     ForceAidedSystem<double> system;
     system.saturation = model;
-    Scenario s = StepScenario(1.2, 0.1, 36.0);
+    Scenario s = MotorAngleStep(1.2, 0.1, 36.0);
     s.setpoints.push_back({0.7, 0.0});  // and back open: negative saturation
     const auto t = SimulateFixedStep(system, s, 5e-5);
     double peak_command = 0.0, peak_voltage = 0.0, lowest_command = 0.0;
@@ -104,7 +98,7 @@ TEST_CASE("Jet gradient of ITAE with respect to each gain matches central differ
   constexpr int kGains = 7;
   using J = ceres::Jet<double, kGains>;
   ForceAidedSystem<double> base;
-  const Scenario s = StepScenario(0.45, 0.05, 10.0);
+  const Scenario s = MotorAngleStep(0.45, 0.05, 10.0);
   const double step = 1e-4;
   auto gains = [](ControllerParams<double>& c) {
     return std::array<double*, kGains>{&c.position_gain,          &c.position_integral_time,
@@ -144,7 +138,7 @@ TEST_CASE("RK4 converges with order 4 on smooth dynamics", "[simulate][convergen
   // side is then C-infinity. (Through the C1 saturation knees the measured order drops to
   // about 2, as expected for a discontinuous second derivative; see the README.)
   ForceAidedSystem<double> system;
-  Scenario s = StepScenario(0.2, 0.05, 20.3);
+  Scenario s = MotorAngleStep(0.2, 0.05, 20.3);
   s.initial_setpoint = 20.0;
   s.initial_motor_angle_rad = 20.0;
   s.sample_interval_s = 0.01;
@@ -185,7 +179,7 @@ TEST_CASE("RK4 and CVODE agree on the closed-loop step", "[simulate][adaptive]")
 
 TEST_CASE("at the end of the step the actuator holds 36 rad and Fn ≈ 3000 N", "[simulate]") {
   ForceAidedSystem<double> system;
-  const auto t = SimulateAdaptive(system, StepScenario(2.0, 1.0, 36.0));
+  const auto t = SimulateAdaptive(system, MotorAngleStep(2.0, 1.0, 36.0));
   CHECK(t.outputs.back().motor_angle == Approx(36.0).margin(0.05));
   CHECK(t.outputs.back().normal_force == Approx(3000.0).epsilon(0.01));
   // Before the step nothing moves.
@@ -195,7 +189,7 @@ TEST_CASE("at the end of the step the actuator holds 36 rad and Fn ≈ 3000 N", 
 TEST_CASE("trajectories with the smooth friction law approach the stick-slip law as its widths shrink", "[simulate][friction]") {
   // During the 10 rad move (the screw slides the whole time) the smooth law must converge
   // to Karnopp's: compare the motor angle over the motion for shrinking widths.
-  const Scenario s = StepScenario(0.2, 0.02, 10.0);
+  const Scenario s = MotorAngleStep(0.2, 0.02, 10.0);
   ForceAidedSystem<double> exact;
   exact.dynamics.friction_law = FrictionLaw::stick_slip;
   const auto reference = SimulateFixedStep(exact, s, 1e-5);
@@ -221,7 +215,7 @@ TEST_CASE("Jet gradient of the Fn ITAE with respect to design parameters matches
   // plant (and, for the target Fn, through the kinematics), not only the controller.
   using J = ceres::Jet<double, 3>;
   const ForceAidedSystem<double> base;
-  const Scenario s = StepScenario(0.45, 0.05, 10.0);
+  const Scenario s = MotorAngleStep(0.45, 0.05, 10.0);
   const double step = 1e-4;
   auto itae = [&](const auto& system) {
     using T = typename std::decay_t<decltype(system)>::Scalar;
@@ -285,7 +279,7 @@ void CheckEnergyStatesAreQuadratures(const System& system, const Scenario& scena
 }
 
 TEST_CASE("energy states are quadratures: no rate depends on them (both Systems)", "[simulate][adaptive]") {
-  Scenario s = StepScenario(0.6, 0.05, 36.0);
+  Scenario s = MotorAngleStep(0.6, 0.05, 36.0);
   s.disturbances = {{0.4, 15.0}};
   CheckEnergyStatesAreQuadratures(ForceAidedSystem<double>{}, s);
   ForceAidedSystem<double> stick_slip;
@@ -343,7 +337,7 @@ TEST_CASE("CVODE: structured Newton iteration matches the dense one and the RK4 
 // before the step) stays there, and a sample equal to the previous one has its outputs.
 TEST_CASE("CVODE: skipping equilibrium segments and reusing equal samples leave the trajectory bit for bit", "[simulate][adaptive]") {
   const ForceAidedSystem<double> system;
-  const Scenario s = StepScenario(1.5, 1.0, 36.0);
+  const Scenario s = MotorAngleStep(1.5, 1.0, 36.0);
   AdaptiveOptions all;
   AdaptiveOptions none = all;
   none.reuse_equal_samples = false;
@@ -364,7 +358,7 @@ TEST_CASE("CVODE: skipping equilibrium segments and reusing equal samples leave 
   // The rest segment [0, 1) s took no steps: only the 1 s after the step did.
   CHECK(fast.steps < plain.steps);
   // Not at rest (the step at t = 0): nothing is skipped and the result is still right.
-  const Scenario at_zero = StepScenario(0.5, 0.0, 36.0);
+  const Scenario at_zero = MotorAngleStep(0.5, 0.0, 36.0);
   const auto moving = SimulateAdaptive(system, at_zero, all);
   const auto reference = SimulateFixedStep(system, at_zero, 1e-5);
   double worst = 0.0;
@@ -397,9 +391,7 @@ TEST_CASE("kinematic outputs equal the full outputs in the fields they compute",
   CHECK(std::isnan(kinematic.stored_energy.a));
 
   // The same in a double simulation (AdaptiveOptions::force_outputs = false).
-  Scenario s;
-  s.duration_s = 0.1;
-  s.setpoints = {{0.01, 20.0}};
+  const Scenario s = MotorAngleStep(0.1, 0.01, 20.0);
   AdaptiveOptions options;
   const Trajectory<double> all = SimulateAdaptive(ForceAidedSystem<double>{}, s, options);
   options.force_outputs = false;

@@ -8,6 +8,7 @@
 #include "simulate/adaptive.hpp"
 #include "simulate/closed_loop.hpp"
 #include "simulate/sensitivity.hpp"
+#include "tests/support/closed_loop_test_support.hpp"
 
 namespace simulate_fast_serial_vector_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -15,9 +16,7 @@ using namespace clutchopt;
 
 TEST_CASE("compiled vector kernels give bit for bit the trajectories of SUNDIALS' own", "[simulate][cvode]") {
   using Jet = ceres::Jet<double, 3>;
-  Scenario scenario;
-  scenario.duration_s = 0.3;
-  scenario.setpoints = {{0.01, 36.0}};
+  const Scenario scenario = testing::MotorAngleStep(0.3, 0.01, 36.0);
   AdaptiveOptions compiled;
   compiled.relative_tolerance = 1e-6;
   compiled.absolute_tolerance = 1e-9;

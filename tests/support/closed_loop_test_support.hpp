@@ -34,14 +34,18 @@ T& ActuatorParameter(ForceAidedSystem<T>& system, std::size_t k) {
   }
 }
 
-/// A 4 rad motor-angle step at 10 ms, 0.3 s sampled every 1 ms.
-inline Scenario AngleStep() {
+/// A motor-angle step from rest at 0 to `target_rad` at `step_time_s`, `duration_s` long,
+/// sampled every 1 ms.
+inline Scenario MotorAngleStep(double duration_s, double step_time_s, double target_rad) {
   Scenario s;
-  s.duration_s = 0.3;
+  s.duration_s = duration_s;
   s.sample_interval_s = 1e-3;
-  s.setpoints = {{0.01, 4.0}};
+  s.setpoints = {{step_time_s, target_rad}};
   return s;
 }
+
+/// A 4 rad motor-angle step at 10 ms, 0.3 s sampled every 1 ms.
+inline Scenario AngleStep() { return MotorAngleStep(0.3, 0.01, 4.0); }
 
 /// A 3000 N normal-force step at 10 ms, 0.3 s sampled every 1 ms.
 inline Scenario ForceStep() {
