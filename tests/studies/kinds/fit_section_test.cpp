@@ -5,7 +5,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include "model/diaphragm.hpp"
 #include "studies/kinds/fit_section.hpp"
@@ -15,6 +14,7 @@
 #include "studies/study_runner.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/exact_number_text.hpp"
 #include "tests/support/temporary_directory.hpp"
 
 namespace fit_study_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -180,12 +180,7 @@ TEST_CASE("fit study: each setting's range from the field list, ends and just in
       {"youngs_modulus_Pa", 0, 1e13, true, "(0, 10000000000000) Pa"},
       {"poissons_ratio", 0, 0.5, true, "(0, 0.5)"},
   };
-  const auto text = [](double v) {
-    std::ostringstream out;
-    out.precision(17);
-    out << v;
-    return out.str();
-  };
+  const auto text = clutchopt::testing::ExactNumberText;
   for (const Range& range : ranges) {
     CAPTURE(range.key);
     const std::string key = range.key;

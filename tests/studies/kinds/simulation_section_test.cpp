@@ -13,6 +13,7 @@
 #include "studies/kinds/simulation_section.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
+#include "tests/support/exact_number_text.hpp"
 #include "tests/support/input_error_of.hpp"
 #include "tests/support/range_edges.hpp"
 #include "tests/support/study_section.hpp"
@@ -89,12 +90,7 @@ TEST_CASE("each numeric [[simulation]] setting is refused just outside each end 
       {"relative_tolerance", 1e-14, 1e-2, false, "", "1e-14", "0.01"},
       {"absolute_tolerance", 1e-16, 1.0, false, "", "1e-16", "1"},
   };
-  const auto text = [](double value) {
-    std::ostringstream out;
-    out.precision(17);
-    out << value;
-    return out.str();
-  };
+  const auto text = clutchopt::testing::ExactNumberText;
   for (const Range& range : ranges) {
     CAPTURE(range.key);
     const bool is_duration = std::string(range.key) == "duration_s";
