@@ -18,6 +18,7 @@
 #include "optimize/result.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
+#include "studies/io/parameter_file.hpp"
 #include "studies/kinds/optimize_spec.hpp"
 #include "studies/kinds/section_work.hpp"
 
