@@ -12,6 +12,7 @@
 #include "optimize/co_design.hpp"
 #include "optimize/gradient_check.hpp"
 #include "optimize/pid_tuning.hpp"
+#include "tests/support/short_co_design.hpp"
 
 namespace simulate_problem_gradients_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -74,17 +75,13 @@ PidTuningSpec PidSpec() {
   return spec;
 }
 
+// The short co-design problem (tests/support/short_co_design.hpp) with the back-EMF constant
+// as a fourth variable and without its mechanism constraint, sampled every 1 ms (5 ms for
+// the response time).
 CoDesignSpec CoDesign() {
-  CoDesignSpec spec;
-  spec.variables = {{"spring.preload", 500.0, 8000.0},
-                    {"limits.current_limit", 1.0, 8.0},
-                    {"motor.back_emf_constant", 0.05, 0.3},
-                    {"controller.position_gain", 1.0, 40.0}};
-  spec.scenarios = {{"downward", 1000.0}};
-  spec.step_time = 0.01;
-  spec.duration = 0.35;
-  spec.response_time_max = 0.26;
-  spec.settle_by = 0.3;
+  CoDesignSpec spec = testing::ShortCoDesignSpec();
+  spec.variables.insert(spec.variables.begin() + 2, DesignVariableSpec{"motor.back_emf_constant", 0.05, 0.3});
+  spec.mechanism_constraints.clear();
   spec.sample_interval = 1e-3;
   spec.response_sample_interval = 5e-3;
   return spec;
