@@ -8,13 +8,13 @@
 
 #include <algorithm>
 #include <filesystem>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "tests/support/cli_scratch.hpp"
+#include "tests/support/text_file.hpp"
 
 namespace studies_no_feasible_design_test {  // each test file in its own namespace: unity batches
 
@@ -22,6 +22,7 @@ namespace fs = std::filesystem;
 using clutchopt::testing::CliRun;
 using clutchopt::testing::CliScratch;
 using clutchopt::testing::SlurpFile;
+using clutchopt::testing::TextLines;
 using clutchopt::testing::WriteTextFile;
 
 namespace {
@@ -66,13 +67,6 @@ const char* const kEmptyFrontStudy =
 
 nlohmann::json ReadJson(const fs::path& file) { return nlohmann::json::parse(SlurpFile(file)); }
 
-std::vector<std::string> Lines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 std::vector<std::string> Entries(const fs::path& folder) {
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(folder)) names.push_back(entry.path().filename().string());
@@ -107,7 +101,7 @@ TEST_CASE("issue 25: an optimum_surface without a feasible cell exits 3 with its
   CHECK(summary["counts"]["infeasible"] == 4);
   CHECK(summary["counts"]["feasible"] == 0);
   CHECK(summary["best_feasible"].is_null());
-  const auto cells = Lines(SlurpFile(grid / "cells.csv"));
+  const auto cells = TextLines(SlurpFile(grid / "cells.csv"));
   REQUIRE(cells.size() == 1 + 4);
   for (std::size_t k = 1; k < cells.size(); ++k) CHECK(cells[k].find(",infeasible,2,0,") != std::string::npos);
   for (const char* plot : {"optimum.png", "optimum.svg", "active_constraints.png", "active_constraints.svg"})
@@ -129,7 +123,7 @@ TEST_CASE("issue 25: a pareto section whose front is empty exits 3 with its tabl
   CheckNotMet(s, run, "pareto", "front", why);
   CHECK(summary["best_known_front"]["points"] == 0);
   for (const char* table : {"front.csv", "front_epsilon_constraint.csv", "front_nsga2.csv"}) {
-    const auto lines = Lines(SlurpFile(front / table));
+    const auto lines = TextLines(SlurpFile(front / table));
     REQUIRE(lines.size() == 1);  // the header alone
     CHECK(lines[0].rfind("method,case_id,", 0) == 0);
   }

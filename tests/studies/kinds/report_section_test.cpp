@@ -19,7 +19,7 @@
 namespace studies_report_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
-using namespace clutchopt::testing;  // CommandResult, ReadTextFile, RunClutchopt, TemporaryDirectory
+using namespace clutchopt::testing;  // CommandResult, ReadTextFile, RunClutchopt, TemporaryDirectory, TextLines
 
 namespace {
 
@@ -321,14 +321,6 @@ TEST_CASE("report: a missing or bad calibration input is refused with exit 2 bef
 
 namespace {
 
-// The lines of `text`.
-std::vector<std::string> ReportLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
-
 // The cells of a Markdown table row "| a | b \| c |": split at each '|' without a backslash
 // before it (GitHub's rule: "\|" is a '|' inside a cell, even in a code span).
 std::vector<std::string> RowCells(const std::string& row) {
@@ -354,7 +346,7 @@ std::vector<std::string> RowCells(const std::string& row) {
 // cells, and the line under the header is the delimiter row; no line break inside a cell left
 // a stray line. Returns the number of tables.
 int CheckTables(const std::string& report) {
-  const std::vector<std::string> lines = ReportLines(report);
+  const std::vector<std::string> lines = TextLines(report);
   int tables = 0;
   for (std::size_t k = 0; k < lines.size(); ++k) {
     if (lines[k].empty() || lines[k][0] != '|') continue;
@@ -397,7 +389,7 @@ TEST_CASE("issue 25: a '|' or a line break in any claim text keeps REPORT.md's t
   INFO(report);
   CHECK(CheckTables(report) == 3);  // two groups and "Where the numbers come from"
   CHECK(report.find('\r') == std::string::npos);
-  const std::vector<std::string> lines = ReportLines(report);
+  const std::vector<std::string> lines = TextLines(report);
   const auto has_line = [&](const std::string& line) { return std::find(lines.begin(), lines.end(), line) != lines.end(); };
   CHECK(has_line("# Test report | one"));
   CHECK(has_line("## Ranges and | bars"));  // one heading for the group, on one line
@@ -419,7 +411,7 @@ TEST_CASE("issue 25: a '|' or a line break in any claim text keeps REPORT.md's t
   const std::string calibrated_report = ReadTextFile(folder.path() / "calibrated" / "REPORT.md");
   INFO(calibrated_report);
   CHECK(CheckTables(calibrated_report) == 3);
-  const std::vector<std::string> calibrated_lines = ReportLines(calibrated_report);
+  const std::vector<std::string> calibrated_lines = TextLines(calibrated_report);
   const auto has = [&](const std::string& line) {
     return std::find(calibrated_lines.begin(), calibrated_lines.end(), line) != calibrated_lines.end();
   };
