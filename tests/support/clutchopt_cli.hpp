@@ -22,4 +22,14 @@ inline CommandResult RunClutchopt(const std::string& arguments, const std::files
   return run;
 }
 
+/// `clutchopt run STUDY_FILE --out out` in `folder` is refused as bad input: exit code 2,
+/// `message` in its stderr, and no `out` folder written.
+inline void CheckRunRefused(const std::filesystem::path& folder, const std::string& study_file, const std::string& message) {
+  const CommandResult run = RunClutchopt("run " + study_file + " --out out", folder);
+  INFO("stderr: " << run.stderr_text);
+  CHECK(run.exit_code == 2);
+  CHECK(run.stderr_text.find(message) != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(folder / "out"));
+}
+
 }  // namespace clutchopt::testing

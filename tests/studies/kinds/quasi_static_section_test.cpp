@@ -16,7 +16,7 @@
 namespace studies_quasi_static_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
-using namespace clutchopt::testing;  // CommandResult, RunClutchopt, TemporaryDirectory
+using namespace clutchopt::testing;  // CheckRunRefused, CommandResult, RunClutchopt, TemporaryDirectory
 
 namespace {
 
@@ -82,11 +82,8 @@ TEST_CASE("quasi_static: bad keys give exit 2, one message naming the field, and
   };
   for (const auto& c : bad) {
     std::ofstream(folder.path() / "study.toml") << "name = \"points\"\n[[quasi_static]]\nname = \"p\"\n" << c.keys << "\n";
-    const CommandResult run = RunClutchopt("run study.toml --out out", folder.path());
-    INFO(c.keys << "\n" << run.stderr_text);
-    CHECK(run.exit_code == 2);
-    CHECK(run.stderr_text.find(c.message) != std::string::npos);
-    CHECK_FALSE(fs::exists(folder.path() / "out"));
+    INFO(c.keys);
+    CheckRunRefused(folder.path(), "study.toml", c.message);
   }
 }
 

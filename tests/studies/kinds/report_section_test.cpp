@@ -19,7 +19,7 @@
 namespace studies_report_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
-using namespace clutchopt::testing;  // CommandResult, ReadTextFile, RunClutchopt, TemporaryDirectory, TextLines
+using namespace clutchopt::testing;  // CheckRunRefused, CommandResult, ReadTextFile, RunClutchopt, TemporaryDirectory, TextLines
 
 namespace {
 
@@ -128,11 +128,8 @@ TEST_CASE("report: bad claims are refused with exit 2, one message naming the fi
   };
   for (const auto& c : bad) {
     std::ofstream(folder.path() / "paper.toml") << Study(0.0, c.claims);
-    const CommandResult run = RunClutchopt("run paper.toml --out out", folder.path());
-    INFO(c.claims << "\n" << run.stderr_text);
-    CHECK(run.exit_code == 2);
-    CHECK(run.stderr_text.find(c.message) != std::string::npos);
-    CHECK_FALSE(fs::exists(folder.path() / "out"));
+    INFO(c.claims);
+    CheckRunRefused(folder.path(), "paper.toml", c.message);
   }
 }
 
@@ -311,11 +308,8 @@ TEST_CASE("report: a missing or bad calibration input is refused with exit 2 bef
     fs::remove(folder.path() / "calibration.json");
     if (!c.calibration.empty()) std::ofstream(folder.path() / "calibration.json") << c.calibration;
     std::ofstream(folder.path() / "paper.toml") << CalibratedStudy(c.key, c.extra_sections) + c.claims;
-    const CommandResult run = RunClutchopt("run paper.toml --out out", folder.path());
-    INFO(c.key << c.calibration << "\n" << run.stderr_text);
-    CHECK(run.exit_code == 2);
-    CHECK(run.stderr_text.find(c.message) != std::string::npos);
-    CHECK_FALSE(fs::exists(folder.path() / "out"));
+    INFO(c.key << c.calibration);
+    CheckRunRefused(folder.path(), "paper.toml", c.message);
   }
 }
 
