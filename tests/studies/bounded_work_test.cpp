@@ -207,12 +207,8 @@ TEST_CASE("the issue's three examples are refused with exit 2 before anything is
     WriteTextFile(s.work / "study.toml", doe_head + "samples = 16\n" + factors +
                                              "scenarios = [ { name = \"s\", integrator = \"rk4\", rk4_step_s = 1e-12 } ]\n"
                                              "outputs = [\"s.t90_s\"]\n");
-    const auto before = s.Snapshot();
-    const CliRun run = s.Cli("run study.toml");
-    CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: study.toml:2: doe[1] ('closed_loop'): the estimated work is 1.28e+13 model "
-                     "evaluations (16 cases x 8e+11 each), above the limit of 1e+10" + kLimitHint + "1e+14\n");
-    CHECK(s.Snapshot() == before);
+    s.CheckRefused("run study.toml", "clutchopt: error: study.toml:2: doe[1] ('closed_loop'): the estimated work is 1.28e+13 model "
+                                     "evaluations (16 cases x 8e+11 each), above the limit of 1e+10" + kLimitHint + "1e+14\n");
   }
   SECTION("1e6 cases of a 100 s closed loop in [[doe]] and [[montecarlo]], 4e5 in [[sensitivity]]") {
     const std::string scenario = "scenarios = [ { name = \"s\", duration_s = 100.0 } ]\noutputs = [\"s.t90_s\"]\n";
@@ -226,15 +222,11 @@ TEST_CASE("the issue's three examples are refused with exit 2 before anything is
     for (const auto& [kind, text] : studies) {
       INFO(kind);
       WriteTextFile(s.work / "study.toml", text);
-      const auto before = s.Snapshot();
-      const CliRun run = s.Cli("run study.toml");
-      CHECK(run.exit_code == 2);
       // 1e6 cases (sensitivity: 1e5 x (2 factors + 2)) x (100 s x 5000 CVODE steps + 100001 samples).
       const bool sobol = kind == "sensitivity";
-      CHECK(run.err == "clutchopt: error: study.toml:2: " + kind + "[1] ('closed_loop'): the estimated work is " +
-                           (sobol ? "2.4e+11" : "6e+11") + " model evaluations (" + (sobol ? "400000" : "1e+06") +
-                           " cases x 600001 each), above the limit of 1e+10" + kLimitHint + "1e+12\n");
-      CHECK(s.Snapshot() == before);
+      s.CheckRefused("run study.toml", "clutchopt: error: study.toml:2: " + kind + "[1] ('closed_loop'): the estimated work is " +
+                                           (sobol ? "2.4e+11" : "6e+11") + " model evaluations (" + (sobol ? "400000" : "1e+06") +
+                                           " cases x 600001 each), above the limit of 1e+10" + kLimitHint + "1e+12\n");
     }
   }
   SECTION("[[robust]] with 2000 samples x 1000 starts x 2001 travel points") {
@@ -244,19 +236,16 @@ TEST_CASE("the issue's three examples are refused with exit 2 before anything is
                   "[robust.sizing]\nname = \"nominal\"\nsolvers = [\"ipopt\", \"slsqp\"]\nstarts = 1000\ntravel_points = 2001\n"
                   "[robust.sizing.objective]\nmeasure = \"at_target\"\nquantity = \"aiding_force_N\"\nsense = \"maximize\"\n"
                   "[[robust.sizing.variable]]\nparameter = \"spring.preload\"\nlower = 100.0\nupper = 20000.0\n");
-    const auto before = s.Snapshot();
-    const CliRun run = s.Cli("run study.toml");
-    CHECK(run.exit_code == 2);
     // Per solve (2 x 1000 x 5000 + 2 x 1 + 2) evaluations; the nominal one at 2001 points, the
     // robust one at 2000 x 2001; the assessments 2001 x (2 x 2000 + 2 x 2000).
     const double evaluations = 2.0 * 1000.0 * 5000.0 + 4.0;
     const double work = evaluations * 2001.0 + evaluations * 2000.0 * 2001.0 + 2001.0 * 8000.0;
     CHECK(work == Approx(4.004e13).epsilon(0.001));
-    CHECK(run.err == "clutchopt: error: study.toml:2: robust[1] ('aid'): the estimated work is 4e+13 model evaluations "
-                     "(nominal 2e+10 + 1 robust solve(s) x 2 solver(s) x 1000 start(s) x 5000 evaluations (max_evaluations) "
-                     "x 4e+06 each (2000 samples x 2001 travel points) + 1.6e+07 for the assessments), above the limit of "
-                     "1e+10" + kLimitHint + "1e+14\n");
-    CHECK(s.Snapshot() == before);
+    s.CheckRefused("run study.toml",
+                   "clutchopt: error: study.toml:2: robust[1] ('aid'): the estimated work is 4e+13 model evaluations "
+                   "(nominal 2e+10 + 1 robust solve(s) x 2 solver(s) x 1000 start(s) x 5000 evaluations (max_evaluations) "
+                   "x 4e+06 each (2000 samples x 2001 travel points) + 1.6e+07 for the assessments), above the limit of "
+                   "1e+10" + kLimitHint + "1e+14\n");
   }
 }
 
@@ -269,27 +258,21 @@ TEST_CASE("a study whose last section is too big runs none of its sections", "[r
                     "y = { variable = \"spring.preload\", from = 1000.0, to = 3000.0, points = 3 }\n"
                     "[[simulation]]\nname = \"long\"\nduration_s = 100.0\nintegrator = \"rk4\"\nstep_s = 2e-6\n"
                     "sample_interval_s = 1e-3\n");
-  const auto before = s.Snapshot();
   // 100 s / 2e-6 s = 5e7 RK4 steps (the simulation kind's own cap) + 100001 samples: below 1e10,
-  // so the limit is lowered to show the refusal of a section after two that would run.
-  const CliRun lowered = s.Cli("run study.toml --max-work 1e7");
-  CHECK(lowered.exit_code == 2);
-  CHECK(lowered.err == "clutchopt: error: study.toml:19: simulation[1] ('long'): the estimated work is 5.01e+07 model "
-                       "evaluations (1 variant(s) x 5.01e+07 each), above the limit of 1e+07" + kLimitHint + "1e+08\n");
-  CHECK_THAT(lowered.err, !Catch::Contains("[1/3]"));  // no section started
-  CHECK(s.Snapshot() == before);
+  // so the limit is lowered to show the refusal of a section after two that would run (none started).
+  s.CheckRefused("run study.toml --max-work 1e7",
+                 "clutchopt: error: study.toml:19: simulation[1] ('long'): the estimated work is 5.01e+07 model "
+                 "evaluations (1 variant(s) x 5.01e+07 each), above the limit of 1e+07" + kLimitHint + "1e+08\n");
 }
 
 TEST_CASE("the --max-work limit: below a study refuses it, at its estimate it runs", "[reliability][work]") {
   CliScratch s("work");
   WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
-  const auto before = s.Snapshot();
   // 16 cases x 1000 for the over-travel figures (its two outputs are over-travel ones) = 16000.
-  const CliRun below = s.Cli("run study.toml --jobs 1 --max-work 15999");
-  CHECK(below.exit_code == 2);
-  CHECK(below.err == "clutchopt: error: study.toml:2: doe[1] ('quasi_static'): the estimated work is 16000 model "
-                     "evaluations (16 cases x 1000 each), above the limit of 15999" + kLimitHint + "1e+05\n");
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("run study.toml --jobs 1 --max-work 15999",
+                 "clutchopt: error: study.toml:2: doe[1] ('quasi_static'): the estimated work is 16000 model "
+                 "evaluations (16 cases x 1000 each), above the limit of 15999" + kLimitHint + "1e+05\n");
+  const auto before = s.Snapshot();
   for (const std::string bad : {"0", "-5", "0x10", "1e400", "nan"}) {
     INFO("--max-work " << bad);
     const CliRun refused = s.Cli("run study.toml --max-work " + bad);
@@ -326,17 +309,13 @@ TEST_CASE("a study at rtol 1e-14 is refused at the default limit and runs with a
            " } ]\noutputs = [\"s.t90_s\"]\n";
   };
   WriteTextFile(s.work / "study.toml", head + scenario("1e-14", "1e-16"));
-  const auto before = s.Snapshot();
   // Per case: ceil(0.8 s x 5000 x 1000^(1/4) x 1000) CVODE steps + 801 samples (was 4000 + 801
   // at any tolerance: the issue's rtol 1e-14 ran past 120 s on such an estimate).
   const double per_case = std::ceil(0.8 * 5000.0 * std::pow(1000.0, 0.25) * 1000.0) + 801.0;
   CHECK(FormatWorkCount(per_case) == "2.25e+07");
-  const CliRun refused = s.Cli("run study.toml");
-  CHECK(refused.exit_code == 2);
-  CHECK(refused.err == "clutchopt: error: study.toml:2: doe[1] ('closed_loop'): the estimated work is " +
-                           FormatWorkCount(1000.0 * per_case) + " model evaluations (1000 cases x 2.25e+07 each), above the "
-                           "limit of 1e+10" + kLimitHint + "1e+11\n");
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("run study.toml", "clutchopt: error: study.toml:2: doe[1] ('closed_loop'): the estimated work is " +
+                                       FormatWorkCount(1000.0 * per_case) + " model evaluations (1000 cases x 2.25e+07 each), "
+                                       "above the limit of 1e+10" + kLimitHint + "1e+11\n");
   // Tighter than CVODE can work with doubles is refused by the keys' ranges.
   for (const auto& [rtol, atol, key] : std::vector<std::tuple<std::string, std::string, std::string>>{
            {"1e-15", "1e-16", "relative_tolerance: 1e-15 is out of range; allowed [1e-14, 0.01]"},
@@ -367,31 +346,25 @@ TEST_CASE("a study whose sections are each within the limit but whose sum is not
     many += "[[doe]]\nname = \"s" + std::to_string(k) + "\"\nmethod = \"latin-hypercube\"\nsamples = 1000000\n"
             "factors = [ { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 } ]\noutputs = [\"min_fail_safe_margin_N\"]\n";
   WriteTextFile(s.work / "study.toml", many);
-  auto before = s.Snapshot();
-  const CliRun run = s.Cli("run study.toml");
-  CHECK(run.exit_code == 2);
-  CHECK(run.err == "clutchopt: error: study.toml: the estimated work of the study is 2e+12 model evaluations, the sum over its "
-                   "2000 sections, each within the limit; above the limit of 1e+10 a study may ask for "
-                   "(docs/reliability.md#bounded-work); the largest: study.toml:2: doe[1] ('s0') 1e+09, study.toml:8: doe[2] "
-                   "('s1') 1e+09, study.toml:14: doe[3] ('s2') 1e+09, ...; nothing was run: reduce the sections, or raise the "
-                   "limit explicitly, e.g. --max-work 1e+13\n");
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("run study.toml",
+                 "clutchopt: error: study.toml: the estimated work of the study is 2e+12 model evaluations, the sum over its "
+                 "2000 sections, each within the limit; above the limit of 1e+10 a study may ask for "
+                 "(docs/reliability.md#bounded-work); the largest: study.toml:2: doe[1] ('s0') 1e+09, study.toml:8: doe[2] "
+                 "('s1') 1e+09, study.toml:14: doe[3] ('s2') 1e+09, ...; nothing was run: reduce the sections, or raise the "
+                 "limit explicitly, e.g. --max-work 1e+13\n");
   // Two sections, the larger named first; each below a lowered limit, their sum above it.
   WriteTextFile(s.work / "study.toml",
                 std::string(clutchopt::testing::kSixteenCaseDoeStudy) +
                     "[[surface]]\nname = \"map\"\noutput = \"aiding_force_N\"\nat = { motor_angle_rad = 36.0 }\n"
                     "x = { variable = \"lever_angle_rad\", from = 0.0, to = 0.2, points = 100 }\n"
                     "y = { variable = \"spring.preload\", from = 1000.0, to = 3000.0, points = 200 }\n");
-  before = s.Snapshot();
   // 16 cases x 1000 = 16000 and 100 x 200 = 20000 cells: 36000 in all.
-  const CliRun two = s.Cli("run study.toml --max-work 30000");
-  CHECK(two.exit_code == 2);
-  CHECK(two.err == "clutchopt: error: study.toml: the estimated work of the study is 36000 model evaluations, the sum over its 2 "
-                   "sections, each within the limit; above the limit of 30000 a study may ask for "
-                   "(docs/reliability.md#bounded-work); the largest: study.toml:13: surface[1] ('map') 20000, study.toml:2: "
-                   "doe[1] ('quasi_static') 16000; nothing was run: reduce the sections, or raise the limit explicitly, e.g. "
-                   "--max-work 1e+05\n");
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("run study.toml --max-work 30000",
+                 "clutchopt: error: study.toml: the estimated work of the study is 36000 model evaluations, the sum over its 2 "
+                 "sections, each within the limit; above the limit of 30000 a study may ask for "
+                 "(docs/reliability.md#bounded-work); the largest: study.toml:13: surface[1] ('map') 20000, study.toml:2: "
+                 "doe[1] ('quasi_static') 16000; nothing was run: reduce the sections, or raise the limit explicitly, e.g. "
+                 "--max-work 1e+05\n");
   // At the sum it runs, and says the total before the first case.
   const CliRun at = s.Cli("run study.toml --jobs 1 --max-work 36000");
   CHECK(at.exit_code == 0);

@@ -92,6 +92,17 @@ class CliScratch {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
+  /// Runs `clutchopt ARGUMENTS` and checks that it refused them as bad input: exit code 2,
+  /// standard error `expected_err` to the letter, nothing under work/ written or deleted.
+  CliRun CheckRefused(const std::string& arguments, const std::string& expected_err) const {
+    const auto before = Snapshot();
+    const CliRun run = Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == expected_err);
+    CHECK(Snapshot() == before);
+    return run;
+  }
+
   /// Every file, folder and symbolic link under work/: "dir", "link -> TARGET", "special"
   /// (a pipe or socket, not read) or "file SIZE HASH", by path relative to work/.
   std::map<std::string, std::string> Snapshot() const {
