@@ -81,11 +81,7 @@ const char* kMarker = ".clutchopt-output";
 TEST_CASE("an existing file given as the output folder is refused and kept", "[reliability][data-loss]") {
   Scratch s;
   WriteTextFile(s.work / "notes.txt", "my notes\n");
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli(kSurface + " --out notes.txt");
-  CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::Contains("'notes.txt'") && Catch::Contains("exists and is a file"));
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused(kSurface + " --out notes.txt", Catch::Contains("'notes.txt'") && Catch::Contains("exists and is a file"));
 }
 
 TEST_CASE("the current folder and its parent are refused as output folders", "[reliability][data-loss]") {
@@ -105,21 +101,13 @@ TEST_CASE("the current folder and its parent are refused as output folders", "[r
 TEST_CASE("a folder holding the input is refused before the fit", "[reliability][data-loss]") {
   Scratch s;
   WriteTextFile(s.work / "d" / "measurement.csv", MeasurementCsv());
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("fit d/measurement.csv --out d");
-  CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::Contains("'d'") && Catch::Contains("not written by clutchopt"));
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("fit d/measurement.csv --out d", Catch::Contains("'d'") && Catch::Contains("not written by clutchopt"));
 }
 
 TEST_CASE("an unmarked folder with content is refused", "[reliability][data-loss]") {
   Scratch s;
   WriteTextFile(s.work / "mine" / "thesis.tex", "\\documentclass{article}\n");
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli(kSurface + " --out mine");
-  CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::Contains("no .clutchopt-output"));
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused(kSurface + " --out mine", Catch::Contains("no .clutchopt-output"));
 }
 
 TEST_CASE("an empty folder is accepted and comes back marked", "[reliability][data-loss]") {
@@ -143,11 +131,7 @@ TEST_CASE("a clutchopt folder is replaced but not when it holds the input", "[re
   CHECK(fs::is_regular_file(s.work / "maps" / kMarker));
 
   WriteTextFile(s.work / "maps" / "measurement.csv", MeasurementCsv());
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("fit maps/measurement.csv --out maps");
-  CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::Contains("holds the input"));
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("fit maps/measurement.csv --out maps", Catch::Contains("holds the input"));
 }
 
 TEST_CASE("study names that are not plain folder names are refused", "[reliability][data-loss]") {
@@ -157,11 +141,7 @@ TEST_CASE("study names that are not plain folder names are refused", "[reliabili
     WriteTextFile(s.work / "victim" / "precious.txt", "keep me\n");
     WriteTextFile(s.work / "results" / "other" / "precious.txt", "keep me too\n");
     WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"" + name + "\""));
-    const auto before = s.Snapshot();
-    const CliRun run = s.Cli("run study.toml");
-    CHECK(run.exit_code == 2);
-    CHECK_THAT(run.err, Catch::Contains("study.toml:1: name: '" + name + "'") && Catch::Contains("plain folder name"));
-    CHECK(s.Snapshot() == before);
+    s.CheckRefused("run study.toml", Catch::Contains("study.toml:1: name: '" + name + "'") && Catch::Contains("plain folder name"));
   }
 }
 
@@ -170,11 +150,7 @@ TEST_CASE("a study whose output folder holds the study file is refused", "[relia
   // A clutchopt-marked folder is replaceable, but not while it holds the study being run.
   REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
   WriteTextFile(s.work / "maps" / "study.toml", SurfaceStudy("name = \"maps\""));
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("run maps/study.toml --out maps");
-  CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::Contains("holds the input"));
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("run maps/study.toml --out maps", Catch::Contains("holds the input"));
 }
 
 TEST_CASE("section names that are not plain folder names are refused", "[reliability][data-loss]") {
@@ -184,11 +160,7 @@ TEST_CASE("section names that are not plain folder names are refused", "[reliabi
     std::string study = SurfaceStudy("name = \"ok\"");
     study.replace(study.find("name = \"map\""), std::string("name = \"map\"").size(), "name = \"" + name + "\"");
     WriteTextFile(s.work / "study.toml", study);
-    const auto before = s.Snapshot();
-    const CliRun run = s.Cli("run study.toml");
-    CHECK(run.exit_code == 2);
-    CHECK_THAT(run.err, Catch::Contains("study.toml:3: surface[1].name") && Catch::Contains("plain folder name"));
-    CHECK(s.Snapshot() == before);
+    s.CheckRefused("run study.toml", Catch::Contains("study.toml:3: surface[1].name") && Catch::Contains("plain folder name"));
   }
 }
 

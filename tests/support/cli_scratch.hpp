@@ -103,6 +103,16 @@ class CliScratch {
     return run;
   }
 
+  /// The same with standard error matched by `err_matcher` (e.g. Catch::Contains(...)).
+  CliRun CheckRefused(const std::string& arguments, const Catch::Matchers::Impl::MatcherBase<std::string>& err_matcher) const {
+    const auto before = Snapshot();
+    const CliRun run = Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, err_matcher);
+    CHECK(Snapshot() == before);
+    return run;
+  }
+
   /// Every file, folder and symbolic link under work/: "dir", "link -> TARGET", "special"
   /// (a pipe or socket, not read) or "file SIZE HASH", by path relative to work/.
   std::map<std::string, std::string> Snapshot() const {
