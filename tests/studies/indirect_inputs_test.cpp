@@ -66,6 +66,24 @@ void CheckOneError(const CliRun& run) {
   CHECK(run.out.empty());
 }
 
+// A command line and the part of its refusal that names the input in the output folder.
+struct InputRefusal {
+  std::string arguments, message;
+};
+
+// Each command line is refused (CheckOneError) naming its input as one that replacing the
+// output folder would delete, and writes nothing under work/.
+void CheckEachRefusedForItsInput(const CliScratch& s, const std::vector<InputRefusal>& refusals) {
+  const auto before = s.Snapshot();
+  for (const InputRefusal& c : refusals) {
+    INFO(c.arguments);
+    const CliRun run = s.Cli(c.arguments);
+    CheckOneError(run);
+    CHECK_THAT(run.err, Catch::Contains(c.message) && Catch::Contains("which replacing the folder would delete"));
+    CHECK(s.Snapshot() == before);
+  }
+}
+
 const std::string kSurfaceAxes = "--x lever_angle_rad=0:0.3:5 --y spring.preload=0:5000:5";
 const std::string kFit = "results/fit_diaphragms/downward_poly5/summary.json";
 
@@ -137,28 +155,18 @@ TEST_CASE("a study's parameters_file and the fits it names are protected", "[rel
   WriteTextFile(s.work / "results/maps/.clutchopt-output", "{}\n");
   WriteTextFile(s.work / "results/maps/p.toml", "spring.preload = 3000.0\n");
   WriteTextFile(s.work / "studies/maps_params.toml", "name = \"maps\"\nparameters_file = \"../results/maps/p.toml\"\n" + surface);
-  const auto before = s.Snapshot();
-  struct Case {
-    std::string arguments, message;
-  };
-  for (const Case& c : std::vector<Case>{
-           {"run studies/fitted_map.toml --out results/fit_diaphragms",
-            "output folder 'results/fit_diaphragms': holds the input '" + kFit + "' (named by " +
-                PlaceOf(s, "studies/fit_downward_params.toml", "downward_poly5") + ": diaphragm_fit)"},
-           {"run studies/table_map.toml --out results/fit_diaphragms",
-            "output folder 'results/fit_diaphragms': holds the input '" + kFit + "' (named by studies/table_map.toml:7: diaphragm_fit)"},
-           {"run studies/maps_params.toml --out results/maps",
-            "output folder 'results/maps': holds the input 'results/maps/p.toml' (named by "
-            "studies/maps_params.toml:2: parameters_file)"},
-           {"run studies/maps_params.toml",  // the default folder results/<name>
-            "output folder 'results/maps': holds the input 'results/maps/p.toml'"},
-       }) {
-    INFO(c.arguments);
-    const CliRun run = s.Cli(c.arguments);
-    CheckOneError(run);
-    CHECK_THAT(run.err, Catch::Contains(c.message) && Catch::Contains("which replacing the folder would delete"));
-    CHECK(s.Snapshot() == before);
-  }
+  CheckEachRefusedForItsInput(s, {
+    {"run studies/fitted_map.toml --out results/fit_diaphragms",
+     "output folder 'results/fit_diaphragms': holds the input '" + kFit + "' (named by " +
+         PlaceOf(s, "studies/fit_downward_params.toml", "downward_poly5") + ": diaphragm_fit)"},
+    {"run studies/table_map.toml --out results/fit_diaphragms",
+     "output folder 'results/fit_diaphragms': holds the input '" + kFit + "' (named by studies/table_map.toml:7: diaphragm_fit)"},
+    {"run studies/maps_params.toml --out results/maps",
+     "output folder 'results/maps': holds the input 'results/maps/p.toml' (named by "
+     "studies/maps_params.toml:2: parameters_file)"},
+    {"run studies/maps_params.toml",  // the default folder results/<name>
+     "output folder 'results/maps': holds the input 'results/maps/p.toml'"},
+  });
 }
 
 TEST_CASE("diaphragm_fit and design_from of [[montecarlo]], [[robust]] and [[sensitivity]] are protected", "[reliability][data-loss][indirect-inputs]") {
@@ -166,31 +174,21 @@ TEST_CASE("diaphragm_fit and design_from of [[montecarlo]], [[robust]] and [[sen
   CopyFittedLayout(s);
   for (const char* study : {"montecarlo_fail_safe.toml", "robust_sizing.toml", "sensitivity_quasi_static.toml"})
     CopyStudyWithoutParametersFile(s, study);
-  const auto before = s.Snapshot();
-  struct Case {
-    std::string arguments, message;
-  };
-  for (const Case& c : std::vector<Case>{
-           {"run studies/montecarlo_fail_safe.toml --out results/fit_diaphragms",
-            "output folder 'results/fit_diaphragms': holds the input '" + kFit + "' (named by " +
-                PlaceOf(s, "studies/montecarlo_fail_safe.toml", "downward_poly5") + ": montecarlo[1].diaphragm_fit)"},
-           {"run studies/montecarlo_fail_safe.toml --out results/optimize_sizing_fitted",
-            "output folder 'results/optimize_sizing_fitted': holds the input 'results/optimize_sizing_fitted/summary.json' "
-            "(named by " + PlaceOf(s, "studies/montecarlo_fail_safe.toml", "design_from") + ": montecarlo[1].design_from.summary)"},
-           {"run studies/robust_sizing.toml --out results/fit_diaphragms",
-            "output folder 'results/fit_diaphragms': holds the input '" + kFit + "' (named by " +
-                PlaceOf(s, "studies/robust_sizing.toml", "downward_poly5") + ": robust[1].diaphragm_fit)"},
-           {"run studies/sensitivity_quasi_static.toml --out results/optimize_sizing_fitted",
-            "output folder 'results/optimize_sizing_fitted': holds the input 'results/optimize_sizing_fitted/summary.json' "
-            "(named by " + PlaceOf(s, "studies/sensitivity_quasi_static.toml", "design_from") +
-                ": sensitivity[1].design_from.summary)"},
-       }) {
-    INFO(c.arguments);
-    const CliRun run = s.Cli(c.arguments);
-    CheckOneError(run);
-    CHECK_THAT(run.err, Catch::Contains(c.message) && Catch::Contains("which replacing the folder would delete"));
-    CHECK(s.Snapshot() == before);
-  }
+  CheckEachRefusedForItsInput(s, {
+    {"run studies/montecarlo_fail_safe.toml --out results/fit_diaphragms",
+     "output folder 'results/fit_diaphragms': holds the input '" + kFit + "' (named by " +
+         PlaceOf(s, "studies/montecarlo_fail_safe.toml", "downward_poly5") + ": montecarlo[1].diaphragm_fit)"},
+    {"run studies/montecarlo_fail_safe.toml --out results/optimize_sizing_fitted",
+     "output folder 'results/optimize_sizing_fitted': holds the input 'results/optimize_sizing_fitted/summary.json' "
+     "(named by " + PlaceOf(s, "studies/montecarlo_fail_safe.toml", "design_from") + ": montecarlo[1].design_from.summary)"},
+    {"run studies/robust_sizing.toml --out results/fit_diaphragms",
+     "output folder 'results/fit_diaphragms': holds the input '" + kFit + "' (named by " +
+         PlaceOf(s, "studies/robust_sizing.toml", "downward_poly5") + ": robust[1].diaphragm_fit)"},
+    {"run studies/sensitivity_quasi_static.toml --out results/optimize_sizing_fitted",
+     "output folder 'results/optimize_sizing_fitted': holds the input 'results/optimize_sizing_fitted/summary.json' "
+     "(named by " + PlaceOf(s, "studies/sensitivity_quasi_static.toml", "design_from") +
+         ": sensitivity[1].design_from.summary)"},
+  });
 }
 
 TEST_CASE("a [[fit]] section's data in the output folder is refused", "[reliability][data-loss][indirect-inputs]") {
