@@ -82,11 +82,8 @@ TEST_CASE("a refusal keeps parent folders that existed before and removes only t
   CliScratch s("no-folders");
   WriteInputs(s);
   WriteTextFile(s.work / "deep/keep.txt", "mine\n");  // deep/ is the user's: it stays, with its file
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("fit bad.csv --out deep/a/b/c");
-  CHECK(run.exit_code == 2);
-  CHECK(run.err == "clutchopt: error: " + kBadCsvMessage + "\n");
-  CHECK(s.Snapshot() == before);  // deep/a and deep/a/b removed, deep/ and deep/keep.txt kept
+  // Nothing under work/ changes: deep/a and deep/a/b removed, deep/ and deep/keep.txt kept.
+  s.CheckRefused("fit bad.csv --out deep/a/b/c", "clutchopt: error: " + kBadCsvMessage + "\n");
   // The same command with good data creates them and keeps them.
   WriteTextFile(s.work / "good.csv", "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n5,52\n6,60\n7,71\n");
   CHECK(s.Cli("fit good.csv --degree 2 --out deep/a/b/c").exit_code == 0);
@@ -169,16 +166,12 @@ TEST_CASE("a parent folder whose name is not UTF-8 is blamed, not the file in it
   CliScratch s("utf8");
   const std::string latin1 = "caf\xe9";
   WriteTextFile(s.work / latin1 / "data.csv", "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n");
-  const auto before = s.Snapshot();
-  const CliRun fit = s.Cli("fit '" + latin1 + "/data.csv' --degree 2 --out out");
-  CHECK(fit.exit_code == 2);
-  CHECK(fit.err == "clutchopt: error: 'caf\\xE9/data.csv': the folder name 'caf\\xE9' is not valid UTF-8 (byte 4 of it); "
-                   "summary.json records every input's name as UTF-8 text: rename that folder\n");
-  const CliRun out = s.Cli("surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --out '" + latin1 + "/maps'");
-  CHECK(out.exit_code == 2);
-  CHECK(out.err == "clutchopt: error: output folder 'caf\\xE9/maps': the folder name 'caf\\xE9' is not valid UTF-8 (byte 4 "
-                   "of it); summary.json records it as UTF-8 text: choose another name\n");
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("fit '" + latin1 + "/data.csv' --degree 2 --out out",
+                 "clutchopt: error: 'caf\\xE9/data.csv': the folder name 'caf\\xE9' is not valid UTF-8 (byte 4 of it); "
+                 "summary.json records every input's name as UTF-8 text: rename that folder\n");
+  s.CheckRefused("surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --out '" + latin1 + "/maps'",
+                 "clutchopt: error: output folder 'caf\\xE9/maps': the folder name 'caf\\xE9' is not valid UTF-8 (byte 4 "
+                 "of it); summary.json records it as UTF-8 text: choose another name\n");
 }
 
 TEST_CASE("out-of-range --jobs and --max-work values are shown exactly, in one line", "[reliability][messages]") {
