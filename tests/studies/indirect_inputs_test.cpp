@@ -66,6 +66,13 @@ void CheckOneError(const CliRun& run) {
   CHECK(run.out.empty());
 }
 
+// `clutchopt ARGUMENTS` is refused in one error line (CheckOneError) that `err_matcher`
+// matches, and writes nothing under work/.
+void CheckRefusedInOneLine(const CliScratch& s, const std::string& arguments,
+                           const Catch::Matchers::Impl::MatcherBase<std::string>& err_matcher) {
+  CheckOneError(s.CheckRefused(arguments, err_matcher));
+}
+
 // A command line and the part of its refusal that names the input in the output folder.
 struct InputRefusal {
   std::string arguments, message;
@@ -74,13 +81,10 @@ struct InputRefusal {
 // Each command line is refused (CheckOneError) naming its input as one that replacing the
 // output folder would delete, and writes nothing under work/.
 void CheckEachRefusedForItsInput(const CliScratch& s, const std::vector<InputRefusal>& refusals) {
-  const auto before = s.Snapshot();
   for (const InputRefusal& c : refusals) {
     INFO(c.arguments);
-    const CliRun run = s.Cli(c.arguments);
-    CheckOneError(run);
-    CHECK_THAT(run.err, Catch::Contains(c.message) && Catch::Contains("which replacing the folder would delete"));
-    CHECK(s.Snapshot() == before);
+    CheckRefusedInOneLine(s, c.arguments,
+                          Catch::Contains(c.message) && Catch::Contains("which replacing the folder would delete"));
   }
 }
 
@@ -114,17 +118,14 @@ TEST_CASE("every command with --params refuses an output folder holding a file t
     // One fit, the second of the shipped pair: the refusal names whichever input lies in the folder.
     WriteTextFile(s.work / "studies/clamp_only.toml",
                   "# one fit\n\ndiaphragm_fit = \"../results/fit_diaphragms/clamp_exp_tanh/summary.json\"\n");
-    const auto before = s.Snapshot();
     // The folder however it is spelled: with ./ and doubled or trailing separators, absolute.
     for (const std::string& out : {std::string("results/fit_diaphragms"), std::string("./results//fit_diaphragms/"),
                                   (s.work / "results/fit_diaphragms").string()}) {
       INFO(command << " --out " << out);
-      const CliRun run = s.Cli(command + " --params studies/clamp_only.toml --out '" + out + "'");
-      CheckOneError(run);
-      CHECK_THAT(run.err, Catch::Contains("output folder '") &&
-                              Catch::Contains("holds the input 'results/fit_diaphragms/clamp_exp_tanh/summary.json' "
-                                              "(named by studies/clamp_only.toml:3: diaphragm_fit)"));
-      CHECK(s.Snapshot() == before);
+      CheckRefusedInOneLine(s, command + " --params studies/clamp_only.toml --out '" + out + "'",
+                            Catch::Contains("output folder '") &&
+                                Catch::Contains("holds the input 'results/fit_diaphragms/clamp_exp_tanh/summary.json' "
+                                                "(named by studies/clamp_only.toml:3: diaphragm_fit)"));
     }
   }
 }
@@ -132,12 +133,9 @@ TEST_CASE("every command with --params refuses an output folder holding a file t
 TEST_CASE("a fit named by --set diaphragm_fit is protected like one in a file", "[reliability][data-loss][indirect-inputs]") {
   CliScratch s("indirect");
   CopyFittedLayout(s);
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("surface --set diaphragm_fit=" + kFit + " " + kSurfaceAxes + " --out results/fit_diaphragms");
-  CheckOneError(run);
-  CHECK_THAT(run.err, Catch::Contains("output folder 'results/fit_diaphragms': holds the input '" + kFit +
-                                      "' (named by --set diaphragm_fit), which replacing the folder would delete"));
-  CHECK(s.Snapshot() == before);
+  CheckRefusedInOneLine(s, "surface --set diaphragm_fit=" + kFit + " " + kSurfaceAxes + " --out results/fit_diaphragms",
+                        Catch::Contains("output folder 'results/fit_diaphragms': holds the input '" + kFit +
+                                        "' (named by --set diaphragm_fit), which replacing the folder would delete"));
 }
 
 TEST_CASE("a study's parameters_file and the fits it names are protected", "[reliability][data-loss][indirect-inputs]") {
@@ -198,12 +196,9 @@ TEST_CASE("a [[fit]] section's data in the output folder is refused", "[reliabil
   fs::rename(s.work / "data/diaphragm_downward.csv", s.work / "results/fits/downward.csv");
   WriteTextFile(s.work / "fits.toml", "name = \"fits\"\n\n[[fit]]\nname = \"downward\"\ndata = \"results/fits/downward.csv\"\n"
                                       "direction_column = \"direction\"\n");
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("run fits.toml");
-  CheckOneError(run);
-  CHECK_THAT(run.err, Catch::Contains("output folder 'results/fits': holds the input 'results/fits/downward.csv' "
-                                      "(named by fits.toml:5: fit[1].data)"));
-  CHECK(s.Snapshot() == before);
+  CheckRefusedInOneLine(s, "run fits.toml",
+                        Catch::Contains("output folder 'results/fits': holds the input 'results/fits/downward.csv' "
+                                        "(named by fits.toml:5: fit[1].data)"));
 }
 
 TEST_CASE("an input in a folder a run on the target may delete is refused", "[reliability][data-loss][indirect-inputs]") {
@@ -213,14 +208,12 @@ TEST_CASE("an input in a folder a run on the target may delete is refused", "[re
   WriteTextFile(s.work / "results/.maps.cases/p.toml", "spring.preload = 3000.0\n");
   WriteTextFile(s.work / "results/.maps.partial-999999999/.clutchopt-output", "{}\n");
   WriteTextFile(s.work / "results/.maps.partial-999999999/p.toml", "spring.preload = 3000.0\n");
-  const auto before = s.Snapshot();
   for (const std::string folder : {".maps.cases", ".maps.partial-999999999"}) {
     INFO(folder);
-    const CliRun run = s.Cli("surface " + kSurfaceAxes + " --params results/" + folder + "/p.toml --out results/maps");
-    CheckOneError(run);
-    CHECK_THAT(run.err, Catch::Contains("output folder 'results/maps': the input 'results/" + folder + "/p.toml' lies in 'results/" +
-                                        folder + "', which a run on this folder may delete"));
-    CHECK(s.Snapshot() == before);
+    CheckRefusedInOneLine(
+        s, "surface " + kSurfaceAxes + " --params results/" + folder + "/p.toml --out results/maps",
+        Catch::Contains("output folder 'results/maps': the input 'results/" + folder + "/p.toml' lies in 'results/" +
+                        folder + "', which a run on this folder may delete"));
   }
 }
 
@@ -229,12 +222,10 @@ TEST_CASE("an input reached through a symbolic link into the output folder is re
   CopyFittedLayout(s);
   fs::create_directory_symlink("../results/fit_diaphragms/downward_poly5", s.work / "studies/linked_fit");
   WriteTextFile(s.work / "studies/linked.toml", "diaphragm_fit = \"linked_fit/summary.json\"\n");
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("surface --params studies/linked.toml " + kSurfaceAxes + " --out results/fit_diaphragms");
-  CheckOneError(run);
-  CHECK_THAT(run.err, Catch::Contains("output folder 'results/fit_diaphragms': holds the input 'studies/linked_fit/summary.json' "
-                                      "(named by studies/linked.toml:1: diaphragm_fit)"));
-  CHECK(s.Snapshot() == before);
+  CheckRefusedInOneLine(
+      s, "surface --params studies/linked.toml " + kSurfaceAxes + " --out results/fit_diaphragms",
+      Catch::Contains("output folder 'results/fit_diaphragms': holds the input 'studies/linked_fit/summary.json' "
+                      "(named by studies/linked.toml:1: diaphragm_fit)"));
 }
 
 TEST_CASE("an input reached through a link beside the output folder is refused", "[reliability][data-loss][indirect-inputs]") {
@@ -250,11 +241,10 @@ TEST_CASE("an input reached through a link beside the output folder is refused",
   for (const std::string& input : {std::string("results/lnkf/downward_poly5/summary.json"), std::string("results/fs.json"),
                                    (s.work / "results/lnkf/downward_poly5/summary.json").string()}) {
     INFO(input);
-    const CliRun run = s.Cli("surface --set diaphragm_fit=" + input + " " + kSurfaceAxes + " --out results/fit_diaphragms");
-    CheckOneError(run);
-    CHECK_THAT(run.err, Catch::Contains("output folder 'results/fit_diaphragms': holds the input '" + input +
-                                        "' (named by --set diaphragm_fit), which replacing the folder would delete"));
-    CHECK(s.Snapshot() == before);
+    CheckRefusedInOneLine(s,
+                          "surface --set diaphragm_fit=" + input + " " + kSurfaceAxes + " --out results/fit_diaphragms",
+                          Catch::Contains("output folder 'results/fit_diaphragms': holds the input '" + input +
+                                          "' (named by --set diaphragm_fit), which replacing the folder would delete"));
   }
   const CliRun fit = s.Cli("fit results/m_link.csv --out results/fit_diaphragms");
   CheckOneError(fit);
