@@ -44,6 +44,13 @@ void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_ste
                      " (raise sample_interval_s)");
 }
 
+void CheckStepTimeAndWork(const TomlContext& context, double step_time_s, double duration_s, double rk4_step_s,
+                          double sample_interval_s) {
+  if (step_time_s < 0.0 || step_time_s >= duration_s)
+    throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
+  CheckClosedLoopWork(context, duration_s, rk4_step_s, sample_interval_s);
+}
+
 namespace {
 
 // Every scenario's simulation of a closed-loop problem (PidTuningSpec, CalibrationSpec, CoDesignSpec).

@@ -52,6 +52,10 @@ inline constexpr double kMaxClosedLoopSamples = 1e5;
 /// Throws InputError naming rk4_step_s or sample_interval_s (at their lines in
 /// `context`) when one simulation of duration_s exceeds the bounds above.
 void CheckClosedLoopWork(const TomlContext& context, double duration_s, double rk4_step_s, double sample_interval_s);
+/// Throws InputError naming step_time_s unless 0 <= step_time_s < duration_s, then checks as
+/// CheckClosedLoopWork.
+void CheckStepTimeAndWork(const TomlContext& context, double step_time_s, double duration_s, double rk4_step_s,
+                          double sample_interval_s);
 
 /// Estimated model evaluations of one evaluation of the section's problem (section_work.hpp):
 /// sizing: travel_points quasi-static points; pid_gains, calibration: every scenario's

@@ -283,9 +283,7 @@ OptimizeSectionSpec ReadPidSpec(const TomlContext& context) {
   ReadSettings(context, spec, kPidFields);
   ReadSolverOptions(context, spec);
   PidTuningSpec& pid = spec.pid;
-  if (pid.step_time < 0.0 || pid.step_time >= pid.duration)
-    throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
-  CheckClosedLoopWork(context, pid.duration, pid.rk4_step, pid.sample_interval);
+  CheckStepTimeAndWork(context, pid.step_time, pid.duration, pid.rk4_step, pid.sample_interval);
   if (pid.overshoot_max < 0.0 || pid.settle_band < pid.overshoot_max)
     throw InputError(context.Where(nullptr) + context.path + ": need 0 <= overshoot_max <= settle_band");
   pid.variables = ReadDesignVariables(context, DesignVariableKind::controller);
@@ -318,9 +316,7 @@ OptimizeSectionSpec ReadCalibrationSpec(const TomlContext& context) {
   ReadSettings(context, spec, kCalibrationFields);
   ReadSolverOptions(context, spec);
   CalibrationSpec& c = spec.calibration;
-  if (c.step_time < 0.0 || c.step_time >= c.duration)
-    throw InputError(context.Where(context.table.get("step_time_s")) + context.Field("step_time_s") + ": must lie in [0, duration_s)");
-  CheckClosedLoopWork(context, c.duration, c.rk4_step, c.sample_interval);
+  CheckStepTimeAndWork(context, c.step_time, c.duration, c.rk4_step, c.sample_interval);
   c.variables = ReadDesignVariables(context, DesignVariableKind::actuator);
   ReadScenarios(context, [&](const TomlContext& e) {
     CalibrationScenario scenario;
