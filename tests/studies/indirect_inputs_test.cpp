@@ -68,8 +68,8 @@ void CheckOneError(const CliRun& run) {
 
 // `clutchopt ARGUMENTS` is refused in one error line (CheckOneError) that `err_matcher`
 // matches, and writes nothing under work/.
-void CheckRefusedInOneLine(const CliScratch& s, const std::string& arguments,
-                           const Catch::Matchers::Impl::MatcherBase<std::string>& err_matcher) {
+template <class ErrMatcher>
+void CheckRefusedInOneLine(const CliScratch& s, const std::string& arguments, const ErrMatcher& err_matcher) {
   CheckOneError(s.CheckRefused(arguments, err_matcher));
 }
 

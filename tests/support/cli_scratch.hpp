@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <type_traits>
 
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/text_file.hpp"
@@ -104,7 +105,9 @@ class CliScratch {
   }
 
   /// The same with standard error matched by `err_matcher` (e.g. Catch::Contains(...)).
-  CliRun CheckRefused(const std::string& arguments, const Catch::Matchers::Impl::MatcherBase<std::string>& err_matcher) const {
+  template <class ErrMatcher>
+    requires std::is_base_of_v<Catch::Matchers::Impl::MatcherUntypedBase, ErrMatcher>
+  CliRun CheckRefused(const std::string& arguments, const ErrMatcher& err_matcher) const {
     const auto before = Snapshot();
     const CliRun run = Cli(arguments);
     CHECK(run.exit_code == 2);
