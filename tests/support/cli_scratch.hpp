@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <map>
 #include <string>
+#include <type_traits>
 
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/text_file.hpp"
@@ -92,6 +93,29 @@ class CliScratch {
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
 
+  /// Runs `clutchopt ARGUMENTS` and checks that it refused them as bad input: exit code 2,
+  /// standard error `expected_err` to the letter, nothing under work/ written or deleted.
+  CliRun CheckRefused(const std::string& arguments, const std::string& expected_err) const {
+    const auto before = Snapshot();
+    const CliRun run = Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == expected_err);
+    CHECK(Snapshot() == before);
+    return run;
+  }
+
+  /// The same with standard error matched by `err_matcher` (e.g. Catch::Contains(...)).
+  template <class ErrMatcher>
+    requires std::is_base_of_v<Catch::Matchers::Impl::MatcherUntypedBase, ErrMatcher>
+  CliRun CheckRefused(const std::string& arguments, const ErrMatcher& err_matcher) const {
+    const auto before = Snapshot();
+    const CliRun run = Cli(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, err_matcher);
+    CHECK(Snapshot() == before);
+    return run;
+  }
+
   /// Every file, folder and symbolic link under work/: "dir", "link -> TARGET", "special"
   /// (a pipe or socket, not read) or "file SIZE HASH", by path relative to work/.
   std::map<std::string, std::string> Snapshot() const {
@@ -117,5 +141,16 @@ class CliScratch {
   const std::filesystem::path root;
   const std::filesystem::path work;
 };
+
+/// Waits until `file` holds `text` or process `pid` (of CliScratch::Start) has ended; true
+/// when the text came. Polls every 20 ms; a run that ended is reaped.
+inline bool WaitForText(const std::filesystem::path& file, const std::string& text, pid_t pid) {
+  for (;;) {
+    if (SlurpFile(file).find(text) != std::string::npos) return true;
+    int status = 0;
+    if (::waitpid(pid, &status, WNOHANG) == pid) return false;
+    ::usleep(20000);
+  }
+}
 
 }  // namespace clutchopt::testing

@@ -19,7 +19,7 @@
 namespace studies_report_section_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
 namespace fs = std::filesystem;
-using namespace clutchopt::testing;  // CommandResult, ReadTextFile, RunClutchopt, TemporaryDirectory
+using namespace clutchopt::testing;  // CheckRunRefused, CommandResult, ReadTextFile, RunClutchopt, TemporaryDirectory, TextLines
 
 namespace {
 
@@ -128,11 +128,8 @@ TEST_CASE("report: bad claims are refused with exit 2, one message naming the fi
   };
   for (const auto& c : bad) {
     std::ofstream(folder.path() / "paper.toml") << Study(0.0, c.claims);
-    const CommandResult run = RunClutchopt("run paper.toml --out out", folder.path());
-    INFO(c.claims << "\n" << run.stderr_text);
-    CHECK(run.exit_code == 2);
-    CHECK(run.stderr_text.find(c.message) != std::string::npos);
-    CHECK_FALSE(fs::exists(folder.path() / "out"));
+    INFO(c.claims);
+    CheckRunRefused(folder.path(), "paper.toml", c.message);
   }
 }
 
@@ -311,23 +308,12 @@ TEST_CASE("report: a missing or bad calibration input is refused with exit 2 bef
     fs::remove(folder.path() / "calibration.json");
     if (!c.calibration.empty()) std::ofstream(folder.path() / "calibration.json") << c.calibration;
     std::ofstream(folder.path() / "paper.toml") << CalibratedStudy(c.key, c.extra_sections) + c.claims;
-    const CommandResult run = RunClutchopt("run paper.toml --out out", folder.path());
-    INFO(c.key << c.calibration << "\n" << run.stderr_text);
-    CHECK(run.exit_code == 2);
-    CHECK(run.stderr_text.find(c.message) != std::string::npos);
-    CHECK_FALSE(fs::exists(folder.path() / "out"));
+    INFO(c.key << c.calibration);
+    CheckRunRefused(folder.path(), "paper.toml", c.message);
   }
 }
 
 namespace {
-
-// The lines of `text`.
-std::vector<std::string> ReportLines(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
 
 // The cells of a Markdown table row "| a | b \| c |": split at each '|' without a backslash
 // before it (GitHub's rule: "\|" is a '|' inside a cell, even in a code span).
@@ -354,7 +340,7 @@ std::vector<std::string> RowCells(const std::string& row) {
 // cells, and the line under the header is the delimiter row; no line break inside a cell left
 // a stray line. Returns the number of tables.
 int CheckTables(const std::string& report) {
-  const std::vector<std::string> lines = ReportLines(report);
+  const std::vector<std::string> lines = TextLines(report);
   int tables = 0;
   for (std::size_t k = 0; k < lines.size(); ++k) {
     if (lines[k].empty() || lines[k][0] != '|') continue;
@@ -397,7 +383,7 @@ TEST_CASE("issue 25: a '|' or a line break in any claim text keeps REPORT.md's t
   INFO(report);
   CHECK(CheckTables(report) == 3);  // two groups and "Where the numbers come from"
   CHECK(report.find('\r') == std::string::npos);
-  const std::vector<std::string> lines = ReportLines(report);
+  const std::vector<std::string> lines = TextLines(report);
   const auto has_line = [&](const std::string& line) { return std::find(lines.begin(), lines.end(), line) != lines.end(); };
   CHECK(has_line("# Test report | one"));
   CHECK(has_line("## Ranges and | bars"));  // one heading for the group, on one line
@@ -419,7 +405,7 @@ TEST_CASE("issue 25: a '|' or a line break in any claim text keeps REPORT.md's t
   const std::string calibrated_report = ReadTextFile(folder.path() / "calibrated" / "REPORT.md");
   INFO(calibrated_report);
   CHECK(CheckTables(calibrated_report) == 3);
-  const std::vector<std::string> calibrated_lines = ReportLines(calibrated_report);
+  const std::vector<std::string> calibrated_lines = TextLines(calibrated_report);
   const auto has = [&](const std::string& line) {
     return std::find(calibrated_lines.begin(), calibrated_lines.end(), line) != calibrated_lines.end();
   };
