@@ -31,32 +31,24 @@ namespace {
 
 std::string Quoted(const fs::path& path) { return "'" + path.string() + "'"; }
 
-// A staging folder ".NAME.partial-PID" / ".NAME.old-PID" of this target name: its process id
-// as written (`id`), and `pid`, the process that made it, or 0 when `id` is no process id
-// (".o.partial-0", ".o.partial--5", 20 digits, letters): no running process can have made
-// that one, so it is stale like one whose process ended. `matches` false: not such a name.
+// A staging folder ".NAME.partial-PID" / ".NAME.old-PID" of this target name, exactly as
+// clutchopt names them: PID a positive decimal without sign or leading zero, at most 7 digits
+// (Linux's largest process id is 4194304, PID_MAX_LIMIT). Any other name is not clutchopt's
+// and never removed or reported: ".o.partial-0", ".o.old-backup", ".o.partial-mycopy" (a
+// user's copy carries the marker too, so the marker is no proof), and the working files of
+// another output whose name starts with this one (".o.partial-1.partial-123",
+// ".o.partial-1.lock" of the output "o.partial-1"). `pid` 0: not such a name.
 struct StagingName {
-  bool matches = false;
   pid_t pid = 0;
-  std::string id;
 };
 StagingName StagingNameOf(const std::string& entry, const std::string& name) {
   for (const std::string& prefix : {"." + name + ".partial-", "." + name + ".old-"}) {
     if (!entry.starts_with(prefix)) continue;
-    StagingName staging{true, 0, entry.substr(prefix.size())};
-    const std::string& digits = staging.id;
-    // Linux's largest process id is 4194304 (PID_MAX_LIMIT): 7 digits, no sign, no leading 0.
+    const std::string digits = entry.substr(prefix.size());
     if (!digits.empty() && digits.size() <= 7 && digits[0] != '0' && digits.find_first_not_of("0123456789") == std::string::npos)
-      staging.pid = static_cast<pid_t>(std::stol(digits));
-    return staging;
+      return {static_cast<pid_t>(std::stol(digits))};
   }
   return {};
-}
-
-// "process 1234", or for a name whose id is no process id "no process ('-5' is not a process id)".
-std::string MadeBy(const StagingName& staging) {
-  return staging.pid > 0 ? "process " + std::to_string(staging.pid)
-                         : "no process ('" + EscapedForMessage(staging.id) + "' is not a process id)";
 }
 
 bool ProcessAlive(pid_t pid) { return ::kill(pid, 0) == 0 || errno == EPERM; }
@@ -180,6 +172,25 @@ std::optional<Undeletable> FirstUndeletable(const fs::path& folder) {
   return std::nullopt;
 }
 
+// Refuses (InputError, nothing changed) to replace or remove the folder `target` while a live
+// clutchopt run writes below it: a regular file `.*.lock` anywhere in its tree (links not
+// followed) whose flock another process holds. `clutchopt run k1.toml --out o/k1` beside a
+// finished `--out o` lost o/.k1.cases and o/.k1.lock under the live run when o was replaced.
+void RefuseLiveRunInside(const fs::path& target) {
+  std::error_code error;
+  for (fs::recursive_directory_iterator it(target, fs::directory_options::skip_permission_denied, error), end;
+       !error && it != end; it.increment(error)) {
+    const std::string entry = it->path().filename().string();
+    if (entry.size() < 6 || entry.front() != '.' || !entry.ends_with(".lock")) continue;
+    if (it->symlink_status().type() != fs::file_type::regular) continue;
+    if (const auto holder = LockFileHolder(it->path()))
+      throw InputError("output folder " + Quoted(target) + ": another clutchopt run (" + *holder +
+                       ") is writing inside it and holds the lock " + Quoted(it->path()) +
+                       "; replacing the folder would delete that run's files; nothing was changed; allowed: wait for "
+                       "that run to end or stop it, or choose another output folder");
+  }
+}
+
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
 // and that carry the marker. Anything else is left alone, and said so on stderr (never a
 // silent exit 0 beside debris): one that cannot be deleted is left whole (not half-deleted,
@@ -189,12 +200,11 @@ std::optional<Undeletable> FirstUndeletable(const fs::path& folder) {
 void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
   std::error_code error;
   for (fs::directory_iterator it(parent, error), end; !error && it != end; it.increment(error)) {
-    const StagingName staging = StagingNameOf(it->path().filename().string(), name);
-    const pid_t pid = staging.pid;
-    if (!staging.matches || (pid > 0 && pid == ::getpid())) continue;
+    const pid_t pid = StagingNameOf(it->path().filename().string(), name).pid;
+    if (pid <= 0 || pid == ::getpid()) continue;
     const std::string named = EscapedForMessage(Quoted(it->path()));
-    const std::string made_by = MadeBy(staging);
-    if (pid > 0 && ProcessAlive(pid)) {
+    const std::string made_by = "process " + std::to_string(pid);
+    if (ProcessAlive(pid)) {
       std::fprintf(stderr, "clutchopt: warning: %s was left by process %d, which is running now (this run holds the "
                            "folder's lock, so it is not a clutchopt run on it); left as it is: remove it yourself once "
                            "that process is not clutchopt\n",
@@ -319,6 +329,14 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
     if (const unsigned char c = static_cast<unsigned char>(target_.string()[k]); c < 0x20 || c == 0x7F)
       throw InputError("output folder '" + EscapedForMessage(target_.string()) + "': the name holds a control character (byte " +
                        std::to_string(k + 1) + "); choose another name");
+  // A run's working entries beside its target (.NAME.partial-PID, .NAME.old-PID, .NAME.cases,
+  // .NAME.lock) are never an output folder: `--out results/.live.partial-11544` replaced the
+  // staging folder of the live run on results/live.
+  if (name.front() == '.' && (name.ends_with(".lock") || name.ends_with(".cases") ||
+                              name.find(".partial-", 1) != std::string::npos || name.find(".old-", 1) != std::string::npos))
+    throw InputError("output folder '" + EscapedForMessage(target_.string()) +
+                     "': a name clutchopt uses for its working files (.NAME.partial-PID, .NAME.old-PID, .NAME.cases, "
+                     ".NAME.lock); choose another");
   CheckPathLengths(target_);
   const std::string what = "output folder " + Quoted(target_) + ": ";
   const std::string rule = "; clutchopt replaces only folders it wrote (marked with " + std::string(kOutputMarkerName) +
@@ -385,6 +403,7 @@ void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, c
   std::error_code error;
   // From here to the end of the run no other run may touch this target (studies/io/output_lock.hpp).
   lock_ = std::make_unique<OutputLock>(target_, written_by);
+  if (fs::symlink_status(target_, error).type() == fs::file_type::directory) RefuseLiveRunInside(target_);
   // Replacing the target deletes it at the end: refused now, before any work, if that cannot
   // be done (checked under the lock: no other run is moving it meanwhile).
   if (fs::symlink_status(target_, error).type() == fs::file_type::directory)
@@ -613,6 +632,7 @@ void OutputDirectory::Commit() {
     throw std::runtime_error(what + "was replaced by something clutchopt did not write while the work ran; "
                              "nothing was changed, the new results are not kept");
   if (exists) {
+    RefuseLiveRunInside(target_);  // again: a run may have started inside while this one worked
     fs::rename(target_, old, error);
     if (error) throw std::runtime_error(what + "cannot move the previous results aside: " + error.message());
   }

@@ -13,8 +13,11 @@
 // Commit() checks again with the files read since. From the constructor to the destructor
 // the object holds the target's lock (studies/io/output_lock.hpp): a second run on the same
 // target is refused while this one lives. Stale staging folders of killed runs
-// (`.NAME.partial-PID`, `.NAME.old-PID` beside the target) are removed when their process
-// is gone and they carry the marker; nothing else is ever removed. See docs/reliability.md.
+// (`.NAME.partial-PID`, `.NAME.old-PID` beside the target, PID a positive decimal without
+// sign or leading zero: no other name is clutchopt's) are removed when their process is gone
+// and they carry the marker; nothing else is ever removed. A target named like such a working
+// entry is refused; so is replacing a folder in whose tree another live run holds a `.*.lock`
+// (before any work and again in Commit). See docs/reliability.md.
 #pragma once
 
 #include <sys/types.h>

@@ -56,6 +56,18 @@ bool SameFile(int descriptor, const fs::path& path) {
 
 }  // namespace
 
+std::optional<std::string> LockFileHolder(const fs::path& lock_file) {
+  const int descriptor = ::open(lock_file.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC | O_NONBLOCK);
+  if (descriptor < 0) return std::nullopt;
+  struct stat status {};
+  std::optional<std::string> holder;
+  if (::fstat(descriptor, &status) == 0 && S_ISREG(status.st_mode) && ::flock(descriptor, LOCK_EX | LOCK_NB) != 0 &&
+      errno == EWOULDBLOCK)
+    holder = LockHolder(descriptor);
+  ::close(descriptor);  // releases the probe's lock, if it got it
+  return holder;
+}
+
 fs::path OutputLockPath(const fs::path& target) { return target.parent_path() / ("." + target.filename().string() + ".lock"); }
 
 OutputLock::OutputLock(const fs::path& target, const std::string& holder) : path_(OutputLockPath(target)) {

@@ -14,12 +14,19 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 namespace clutchopt {
 
 /// The lock file of output folder `target`: `.NAME.lock` in the same parent folder.
 std::filesystem::path OutputLockPath(const std::filesystem::path& target);
+
+/// Who holds the lock file `lock_file` now, as "process PID, COMMAND" from the line its holder
+/// wrote; nullopt when no process holds it, or when it is no regular file or cannot be opened.
+/// It is probed with flock(LOCK_EX | LOCK_NB) on a read-only descriptor opened without
+/// following a symbolic link, released at once.
+std::optional<std::string> LockFileHolder(const std::filesystem::path& lock_file);
 
 class OutputLock {
  public:

@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -163,39 +164,50 @@ TEST_CASE("stale staging folders that are not removed are named on stderr, never
   CHECK(fs::is_regular_file(s.work / "maps/surface.csv"));
 }
 
-TEST_CASE("staging folders whose process id is no process id are stale folders, removed or named", "[reliability][debris]") {
-  // .maps.partial-0, .maps.partial--5 and one with a 20-digit id were left silently: the id was
-  // not read as a process, so the folder was not looked at.
+TEST_CASE("only .NAME.partial-PID and .NAME.old-PID with a plain PID are clutchopt's: other names are left untouched and silent", "[reliability][debris][data-loss]") {
+  // The review of 2026-12-25: a user's copy `.maps.old-backup` (cp -a of the result, so it
+  // carries the marker) and `.maps.partial-mycopy` were deleted silently, exit 0: an id that is
+  // no process id went through the stale-folder logic, and the marker is no proof. Only the
+  // names clutchopt makes (PID a positive decimal, no sign, no leading zero) are its own.
   CliScratch s("debris");
-  const std::string huge = ".maps.partial-99999999999999999999";
-  WriteTextFile(s.work / ".maps.partial-0/.clutchopt-output", "{}\n");  // ours: removed
-  WriteTextFile(s.work / ".maps.partial-0/surface.csv", "x\n");
-  fs::create_directory(s.work / ".maps.partial--5");  // empty: removed
-  WriteTextFile(s.work / huge / "notes.txt", "mine\n");  // no marker: named, kept
-  WriteTextFile(s.work / ".maps.old-0123/surface.csv", "x\n");  // a leading zero: no process id clutchopt writes
-  WriteTextFile(s.work / ".maps.partial-", "a file\n");  // not a folder: named, kept
-  WriteTextFile(s.work / ".other.partial-0/.clutchopt-output", "{}\n");  // another name's: not looked at
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  const auto copy = [&](const std::string& to) {
+    fs::copy(s.work / "maps", s.work / to, fs::copy_options::recursive);
+    REQUIRE(fs::is_regular_file(s.work / to / ".clutchopt-output"));
+  };
+  copy(".maps.old-backup");
+  WriteTextFile(s.work / ".maps.old-backup/notes.txt", "precious\n");
+  for (const std::string name : {".maps.partial-mycopy", ".maps.old-1x", ".maps.partial-+5", ".maps.partial-1 ",
+                                 ".maps.partial-0", ".maps.old-0123", ".maps.partial-99999999999999999999"})
+    copy(name);
+  fs::create_directory(s.work / ".maps.partial--5");  // empty: still not clutchopt's name
+  WriteTextFile(s.work / ".maps.partial-", "a file\n");
+  // The working files of a live-looking run on another output, "maps.partial-1", whose name
+  // starts with this one's: not maps's leftovers.
+  WriteTextFile(s.work / ".maps.partial-1.lock", "123 clutchopt study sizing\n");
+  WriteTextFile(s.work / ".maps.partial-1.cases/cases.sqlite", "db\n");
+  WriteTextFile(s.work / ".maps.partial-1.partial-123/.clutchopt-output", "{}\n");
+  WriteTextFile(s.work / ".other.partial-4194305/.clutchopt-output", "{}\n");  // another name's: not looked at
+  // Without them the result and the check below could not fail: a real stale folder of this
+  // name (an ended process, the marker) is still removed.
+  pid_t dead = 4194000;
+  while (::kill(dead, 0) == 0 || errno != ESRCH) --dead;
+  const std::string stale = ".maps.partial-" + std::to_string(dead);
+  copy(stale);
+  auto before = s.Snapshot();
   const CliRun run = s.Cli(kSurface + " --out maps");
   CHECK(run.exit_code == 0);
-  const std::string remove = "; remove it yourself if it holds nothing you need\n";
-  CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: './" + huge + "', left by an ended run (no process "
-                                      "('99999999999999999999' is not a process id)), is not removed: it does not carry "
-                                      "clutchopt's marker .clutchopt-output" + remove));
-  CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: './.maps.old-0123', left by an ended run (no process ('0123' is "
-                                      "not a process id)), is not removed: it does not carry clutchopt's marker "
-                                      ".clutchopt-output" + remove));
-  CHECK_THAT(run.err, Catch::Contains("clutchopt: warning: './.maps.partial-', left by an ended run (no process ('' is not "
-                                      "a process id)), is not removed: it is not a folder" + remove));
-  CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 4);  // the three warnings and the "wrote" line
-  CHECK(run.err.find(".maps.partial-0'") == std::string::npos);  // removed without a word: it was ours
-  CHECK(run.err.find(".other.") == std::string::npos);
-  CHECK(!fs::exists(s.work / ".maps.partial-0"));
-  CHECK(!fs::exists(s.work / ".maps.partial--5"));
-  CHECK(fs::is_regular_file(s.work / huge / "notes.txt"));
-  CHECK(fs::is_regular_file(s.work / ".maps.old-0123/surface.csv"));
-  CHECK(fs::is_regular_file(s.work / ".maps.partial-"));
-  CHECK(fs::is_regular_file(s.work / ".other.partial-0/.clutchopt-output"));
-  CHECK(fs::is_regular_file(s.work / "maps/surface.csv"));
+  CHECK(run.err == "clutchopt: wrote maps/{surface.csv,summary.json,surface.gp,surface.png,surface.svg}\n");
+  CHECK(!fs::exists(s.work / stale));
+  // Everything else as it was (maps itself was rewritten: its summary differs).
+  auto after = s.Snapshot();
+  for (auto* entries : {&before, &after})
+    std::erase_if(*entries, [&](const auto& entry) {
+      return entry.first.starts_with(stale) || entry.first == "maps" || entry.first.starts_with("maps/");
+    });
+  CHECK(before.size() > 20);  // the copies and the other name's files are in the comparison
+  CHECK(after == before);
+  CHECK(SlurpFile(s.work / ".maps.old-backup/notes.txt") == "precious\n");
 }
 
 TEST_CASE("issue 25: control characters and NUL in messages are shown escaped, whole", "[reliability][messages]") {

@@ -131,9 +131,33 @@ TEST_CASE("OutputDirectory removes a marked staging folder of an ended process o
   const fs::path unmarked = folder / ".run.old-4194306";
   fs::create_directory(unmarked);
   WriteTextFile(unmarked / "data", "keep");
+  // Marked, but not a name clutchopt makes (a user's copy of the result): never removed.
+  const fs::path copy = folder / ".run.old-backup";
+  fs::create_directory(copy);
+  WriteTextFile(copy / kOutputMarkerName, "{}");
+  const fs::path zero = folder / ".run.partial-0";
+  fs::create_directory(zero);
+  WriteTextFile(zero / kOutputMarkerName, "{}");
   { OutputDirectory out(folder / "run"); }
   CHECK_FALSE(fs::exists(stale));
   CHECK(ReadTextFile(unmarked / "data") == "keep");  // no marker: never removed
+  CHECK(fs::is_regular_file(copy / kOutputMarkerName));
+  CHECK(fs::is_regular_file(zero / kOutputMarkerName));
+}
+
+TEST_CASE("OutputDirectory refuses a target named like a working entry", "[output_directory]") {
+  const TemporaryDirectory folder("output_directory");
+  for (const std::string name : {".run.partial-12", ".run.old-12", ".run.cases", ".run.lock", ".a.partial-x"}) {
+    INFO(name);
+    CHECK(InputErrorOf([&] { OutputDirectory out(folder / name); }) ==
+          "output folder '" + (folder / name).string() + "': a name clutchopt uses for its working files "
+          "(.NAME.partial-PID, .NAME.old-PID, .NAME.cases, .NAME.lock); choose another");
+  }
+  CHECK(fs::is_empty(folder.path()));
+  for (const std::string name : {".run", "run.partial-12", ".run.lockfile", ".partial-3"}) {
+    INFO(name);
+    CHECK(InputErrorOf([&] { OutputDirectory out(folder / name); }).empty());
+  }
 }
 
 TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", "[output_directory]") {

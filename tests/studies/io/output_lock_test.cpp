@@ -158,4 +158,57 @@ TEST_CASE("every command that writes an output folder refuses a second run while
   }
 }
 
+TEST_CASE("an output folder named like a run's working files is refused before any work", "[reliability][data-loss][lock][refus]") {
+  // The review of 2026-12-25: `--out results/.live.partial-PID` replaced the staging folder of
+  // the live run on results/live.
+  CliScratch s("lock");
+  const std::string surface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
+  HeldRun live(s, surface + " --out results/live");
+  const std::string staging = "results/.live.partial-" + std::to_string(live.pid());
+  REQUIRE(fs::is_regular_file(s.work / staging / ".clutchopt-output"));
+  const auto before = s.Snapshot();
+  for (const std::string& out : {staging, "results/.live.old-" + std::to_string(live.pid()), std::string("results/.live.lock"),
+                                std::string("results/.live.cases"), std::string(".x.partial-mine"), std::string(".x.old-1")}) {
+    INFO(out);
+    const CliRun run = s.Cli(surface + " --out " + out);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: output folder '" + out + "': a name clutchopt uses for its working files "
+                     "(.NAME.partial-PID, .NAME.old-PID, .NAME.cases, .NAME.lock); choose another\n");
+    CHECK(s.Snapshot() == before);
+  }
+  CHECK(live.Finish() == 0);
+  CHECK(fs::is_regular_file(s.work / "results/live/surface.csv"));
+  // A hidden name that is not one of them is an output folder as any other.
+  CHECK(s.Cli(surface + " --out .hidden").exit_code == 0);
+  CHECK(fs::is_regular_file(s.work / ".hidden/surface.csv"));
+}
+
+TEST_CASE("an output folder that holds a live run's lock is not replaced", "[reliability][data-loss][lock][refus]") {
+  // The review of 2026-12-25: `clutchopt run k1.toml --out o/k1` live, then `clutchopt surface
+  // --out o` replaced o and deleted o/.k1.cases and o/.k1.lock under the live run.
+  CliScratch s("lock");
+  WriteTextFile(s.work / "study.toml", kDoeStudy);
+  const std::string surface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
+  REQUIRE(s.Cli(surface + " --out o").exit_code == 0);
+  HeldRun inner(s, "run study.toml --jobs 1 --out o/k1");
+  REQUIRE(fs::is_regular_file(s.work / "o/.k1.lock"));
+  REQUIRE(fs::is_regular_file(s.work / "o/.k1.cases/cases.sqlite"));
+  const auto before = s.Snapshot();
+  const CliRun run = s.Cli(surface + " --out o");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "clutchopt: error: output folder 'o': another clutchopt run (process " + std::to_string(inner.pid()) +
+                       ", clutchopt study sizing) is writing inside it and holds the lock 'o/.k1.lock'; replacing the "
+                       "folder would delete that run's files; nothing was changed; allowed: wait for that run to end or "
+                       "stop it, or choose another output folder\n");
+  CHECK(s.Snapshot() == before);
+  // The probe kept no lock: the live run finishes.
+  CHECK(inner.Finish() == 0);
+  CHECK(fs::is_regular_file(s.work / "o/k1/summary.json"));
+  // Once that run has ended, its stale lock file (a killed run's, here written by hand) is no
+  // obstacle: replacing o goes ahead.
+  WriteTextFile(s.work / "o/k1/.old.lock", "4194305 clutchopt surface\n");
+  CHECK(s.Cli(surface + " --out o").exit_code == 0);
+  CHECK_FALSE(fs::exists(s.work / "o/k1"));
+}
+
 }  // namespace studies_output_lock_test
