@@ -164,7 +164,7 @@ TEST_CASE("stale staging folders that are not removed are named on stderr, never
   CHECK(fs::is_regular_file(s.work / "maps/surface.csv"));
 }
 
-TEST_CASE("only .NAME.partial-PID and .NAME.old-PID with a plain PID are clutchopt's: other names are left untouched and silent", "[reliability][debris][data-loss]") {
+TEST_CASE("stale folders: only .NAME.partial-PID and .NAME.old-PID with a plain PID are clutchopt's: other names are left untouched and silent", "[reliability][debris][data-loss]") {
   // The review of 2026-12-25: a user's copy `.maps.old-backup` (cp -a of the result, so it
   // carries the marker) and `.maps.partial-mycopy` were deleted silently, exit 0: an id that is
   // no process id went through the stale-folder logic, and the marker is no proof. Only the
