@@ -30,18 +30,29 @@ constexpr double kChunkWork_s = 0.2;
 
 std::optional<ImpossibleRow> ChangedRecordedInput(const SectionInfo& info, const CaseSection& section,
                                                   const CaseRecord& record) {
-  if (!record.done) return std::nullopt;
   CaseRecord expected;
   expected.id = record.id;
   expected.done = true;
-  expected.inputs = section.CaseInputs(record.id);
+  if (record.done) {
+    expected.inputs = section.CaseInputs(record.id);
+  } else {
+    // A failed case holds NULL inputs only when they could not be computed: if the study
+    // computes them now, the recorded ones must be those (an invented failure with NULL
+    // inputs would otherwise pass).
+    try {
+      expected.inputs = section.CaseInputs(record.id);
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  }
   expected = AsStored(info, std::move(expected));
   for (std::size_t k = 0; k < info.input_columns.size(); ++k) {
     const double stored = k < record.inputs.size() ? record.inputs[k] : std::numeric_limits<double>::quiet_NaN();
     const double wanted = expected.inputs[k];
     if (stored == wanted || (std::isnan(stored) && std::isnan(wanted))) continue;
     return ImpossibleRow{info.section, std::to_string(record.id),
-                         "a done case whose input column " + info.input_columns[k] + " holds " + FormatNumber(stored) +
+                         std::string(record.done ? "a done" : "a failed") + " case whose input column " +
+                             info.input_columns[k] + " holds " + (std::isnan(stored) ? std::string("NULL") : FormatNumber(stored)) +
                              ", not " + FormatNumber(wanted) + ", the value this study gives case " +
                              std::to_string(record.id)};
   }
@@ -110,7 +121,7 @@ std::vector<CaseRecord> CaseEngine::RunCases(const SectionInfo& info, int sectio
   std::set<std::int64_t>& unchecked = recorded_unchecked_[info.section];
   if (first_time && store_)
     for (CaseRecord& record : store_->Read(info.section)) {
-      if (record.done) unchecked.insert(record.id);
+      unchecked.insert(record.id);  // failed ones too: their inputs, if computable, are the section's
       known.emplace(record.id, std::move(record));
     }
   // A recorded case's inputs must be the section's at this round (a kind's rounds may set them).

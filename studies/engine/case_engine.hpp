@@ -44,10 +44,11 @@ struct EngineOptions {
   std::FILE* progress_stream = stderr;
 };
 
-/// For a done `record` of an earlier run: the first input that is not what `section` gives the
+/// For a `record` of an earlier run: the first input that is not what `section` gives the
 /// case now (CaseInputs(record.id), as the store would hold it: NaN as NaN, -0 as 0, every
 /// other double exactly), as a row no case of this study can have written; nothing when they
-/// all are, or the record failed. A section makes its cases from (spec, case id) alone, so an
+/// all are, or the record failed and CaseInputs(record.id) throws (its inputs could not be
+/// computed: NULL is then what the engine wrote). A section makes its cases from (spec, case id) alone, so an
 /// input changed in the database would show the outputs of one case beside another's inputs.
 std::optional<ImpossibleRow> ChangedRecordedInput(const SectionInfo& info, const CaseSection& section,
                                                   const CaseRecord& record);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <ctime>
 #include <limits>
 #include <set>
@@ -372,9 +373,86 @@ std::int64_t CaseStore::CaseRowCount() const {
   return select.Integer(0);
 }
 
+std::optional<ImpossibleRow> CaseStore::FirstForeignSchemaObject(const std::vector<SectionInfo>& sections) const {
+  // The schema clutchopt creates (kTables, AddSection): its four tables, the indexes SQLite
+  // makes for their primary keys, and REAL columns of the study's sections added to `cases`.
+  // Anything else (a trigger rewriting new cases, a view, an index, a column of no section)
+  // was not written by clutchopt and may change what a resumed run records.
+  const std::set<std::string> indexes = {"sqlite_autoindex_sections_1", "sqlite_autoindex_columns_1",
+                                         "sqlite_autoindex_cases_1"};
+  const auto printable = [](const std::string& text) {
+    std::string shown;
+    for (const char c : text) {
+      const auto byte = static_cast<unsigned char>(c);
+      if (byte < 0x20 || byte == 0x7f) {
+        char escaped[8];
+        std::snprintf(escaped, sizeof escaped, "\\x%02x", byte);
+        shown += escaped;
+      } else {
+        shown += c;
+      }
+    }
+    return shown;
+  };
+  {
+    Statement select(db_, "SELECT type, name, tbl_name FROM sqlite_master ORDER BY rowid");
+    while (select.Step()) {
+      const std::string type = select.Bytes(0), name = select.Bytes(1), table = select.Bytes(2);
+      const bool own_table = type == "table" && name == table &&
+                             std::any_of(std::begin(kTables), std::end(kTables),
+                                         [&](const TableSchema& t) { return name == t.name; });
+      const bool own_index = type == "index" && indexes.count(name) && name == "sqlite_autoindex_" + table + "_1";
+      if (!own_table && !own_index)
+        return ImpossibleRow{printable(type) + " '" + printable(name) + "' on table " + printable(table), "",
+                             "an object clutchopt does not create"};
+    }
+  }
+  // Each table's columns: names and declared types as created; `cases` then only REAL columns
+  // of the study's sections.
+  struct Column {
+    const char* name;
+    const char* type;
+  };
+  const std::vector<std::pair<const char*, std::vector<Column>>> expected = {
+      {"study", {{"study_file", "TEXT"}, {"study_text", "TEXT"}, {"study_hash_fnv1a64", "TEXT"},
+                 {"clutchopt_version", "TEXT"}, {"parameters_json", "TEXT"}, {"written_utc", "TEXT"}}},
+      {"sections", {{"section", "TEXT"}, {"kind", "TEXT"}, {"position", "INTEGER"}, {"case_count", "INTEGER"},
+                    {"signature", "TEXT"}}},
+      {"columns", {{"section", "TEXT"}, {"column_name", "TEXT"}, {"role", "TEXT"}, {"position", "INTEGER"}}},
+      {"cases", {{"section", "TEXT"}, {"case_id", "INTEGER"}, {"status", "TEXT"}, {"error", "TEXT"},
+                 {"seconds", "REAL"}, {"worker", "TEXT"}}},
+  };
+  std::set<std::string> section_columns;
+  for (const SectionInfo& info : sections)
+    for (const auto* list : {&info.input_columns, &info.output_columns}) section_columns.insert(list->begin(), list->end());
+  for (const auto& [table, columns] : expected) {
+    Statement info(db_, std::string("PRAGMA table_info(") + table + ")");
+    std::size_t index = 0;
+    while (info.Step()) {
+      const std::string name = info.Bytes(1), type = info.Bytes(2);
+      const bool fixed = index < columns.size();
+      const bool fits = fixed ? name == columns[index].name && type == columns[index].type
+                              : std::string(table) == "cases" && section_columns.count(name) && type == "REAL";
+      if (!fits)
+        return ImpossibleRow{std::string("column '") + printable(name) + "' (declared type '" + printable(type) +
+                                 "') of table " + table,
+                             "",
+                             fixed ? std::string("not the column clutchopt creates there (") + columns[index].name + " " +
+                                         columns[index].type + ")"
+                                   : "a column clutchopt does not create"};
+      ++index;
+    }
+    if (index < columns.size())
+      return ImpossibleRow{std::string("column '") + columns[index].name + "' of table " + table, "",
+                           "missing from the table (clutchopt creates it)"};
+  }
+  return std::nullopt;
+}
+
 std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<SectionInfo>& sections,
                                                            const std::map<std::string, std::string>& recorded) const {
   WaitUntilReady();
+  if (auto foreign = FirstForeignSchemaObject(sections)) return foreign;
   std::set<std::string> existing;
   {
     Statement info(db_, "PRAGMA table_info(cases)");
@@ -403,6 +481,15 @@ std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<Sec
     if (select.Step())
       return ImpossibleRow{select.Bytes(0), "(none)", std::string("a row of the ") + table + " table naming a section "
                            "this study does not have"};
+  }
+  // The sections rows: clutchopt records each section's case count as the study gives it.
+  for (const SectionInfo& info : sections) {
+    Statement count(db_, "SELECT typeof(case_count), case_count FROM sections WHERE section = ?");
+    count.Bind(1, info.section);
+    if (count.Step() && (count.Text(0) != "integer" || count.Integer(1) != info.case_count))
+      return ImpossibleRow{info.section, "(none)", "the sections table records case_count " +
+                           (count.Text(0) == "integer" ? count.Text(1) : "of type " + count.Text(0)) + ", not " +
+                           std::to_string(info.case_count) + ", the number of cases this study gives the section"};
   }
   // What a column of a row holds: 0 a finite number, 1 NULL, 2 not a number (text, a blob),
   // 3 an infinity. The engine writes a finite number into every input (NULL only when a failed
@@ -467,6 +554,39 @@ std::optional<ImpossibleRow> CaseStore::FirstImpossibleRow(const std::vector<Sec
         if (row.why.empty()) row.why = "a done case, but the output columns of its section are missing from the cases table";
       }
       return row;
+    }
+    // The engine's own columns of a done case: no error text, the seconds it took (a finite
+    // number >= 0), the worker's name as text without control characters.
+    {
+      Statement fixed(db_, "SELECT case_id, typeof(error), length(CAST(error AS BLOB)), typeof(seconds), seconds, "
+                           "typeof(worker), CAST(worker AS BLOB) FROM cases WHERE section = ? AND status = 'done' "
+                           "ORDER BY case_id");
+      fixed.Bind(1, info.section);
+      while (fixed.Step()) {
+        std::string why;
+        const std::string error_type = fixed.Text(1), seconds_type = fixed.Text(3), worker_type = fixed.Text(5);
+        if (error_type != "null" && !(error_type == "text" && fixed.Integer(2) == 0))
+          why = "a done case with an error text (column error holds " +
+                (error_type == "text" ? std::string("text") : "a value of type " + error_type) + "; allowed: NULL or empty)";
+        else if (seconds_type != "integer" && seconds_type != "real")
+          why = "a done case whose column seconds holds " + (seconds_type == "null" ? std::string("NULL") : "no number") +
+                " (allowed: a finite number >= 0)";
+        else if (!std::isfinite(fixed.Real(4)) || fixed.Real(4) < 0)
+          why = "a done case whose column seconds holds " + std::string(std::isfinite(fixed.Real(4)) ? "a negative number" : "an infinity") +
+                " (allowed: a finite number >= 0)";
+        else if (worker_type != "text")
+          why = "a done case whose column worker holds " + (worker_type == "null" ? std::string("NULL") : "no text") +
+                " (allowed: text without control characters)";
+        else {
+          const std::string worker = fixed.Bytes(6);
+          if (std::any_of(worker.begin(), worker.end(), [](char c) {
+                const auto byte = static_cast<unsigned char>(c);
+                return byte < 0x20 || byte == 0x7f;
+              }))
+            why = "a done case whose column worker holds a control character (allowed: text without control characters)";
+        }
+        if (!why.empty()) return ImpossibleRow{info.section, fixed.Text(0), why};
+      }
     }
     Statement twice(db_, "SELECT case_id FROM cases WHERE section = ? GROUP BY case_id HAVING count(*) > 1 ORDER BY case_id LIMIT 1");
     twice.Bind(1, info.section);

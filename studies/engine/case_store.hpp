@@ -69,7 +69,8 @@ class CaseStoreError : public std::runtime_error {
 /// A row of `cases` that no case of the study can have written (FirstImpossibleRow).
 struct ImpossibleRow {
   std::string section;
-  std::string case_id;  ///< as stored ("17", "'abc'")
+  std::string case_id;  ///< as stored ("17", "'abc'"); empty: `section` names a schema object
+                        ///< clutchopt does not create, e.g. "trigger 'evil' on table cases"
   std::string why;      ///< e.g. "outside the section's cases 0 .. 15"
 };
 
@@ -108,9 +109,17 @@ class CaseStore {
   /// them or without a recorded signature, a case id that is not an integer in 0 ..
   /// case_count - 1 or recorded twice, a status other than done/failed, a done case without a
   /// number in each output column (or an output column missing), an input that is not a
-  /// number; nothing when every row could be the engine's.
+  /// number, a done case with an error text, seconds that are not a finite number >= 0 or a
+  /// worker that is not text without control characters, a sections row whose case_count is
+  /// not the study's; before any row, a schema object clutchopt does not create
+  /// (FirstForeignSchemaObject); nothing when every row could be the engine's.
   std::optional<ImpossibleRow> FirstImpossibleRow(const std::vector<SectionInfo>& sections,
                                                   const std::map<std::string, std::string>& recorded) const;
+  /// The first entry of sqlite_master other than clutchopt's four tables and their primary-key
+  /// indexes (a trigger, view, index, table), or column whose name or declared type is not the
+  /// one clutchopt creates (in `cases`, past the fixed columns: a REAL column of one of
+  /// `sections`); nothing when the schema is clutchopt's.
+  std::optional<ImpossibleRow> FirstForeignSchemaObject(const std::vector<SectionInfo>& sections) const;
   /// Inserts finished cases of an added section into the open transaction (beginning one if
   /// none is open); they are committed, and visible to readers, by the next Commit().
   void Append(const std::string& section, const std::vector<CaseRecord>& records);

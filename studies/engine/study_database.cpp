@@ -223,8 +223,11 @@ InputError StudyDatabase::Refusal(const ImpossibleRow& row) {
     continues_finished_ = false;
     Abandon();
   }
-  return InputError(recorded_file_.string() + ": --resume: section '" + row.section + "', case id " + row.case_id + ": " +
-                    row.why + "; no case of this study can have written it, so the recorded cases cannot be trusted; " +
+  const bool object = row.case_id.empty();  // a schema object, not a row
+  const std::string where = object ? row.section : "section '" + row.section + "', case id " + row.case_id;
+  return InputError(recorded_file_.string() + ": --resume: " + where + ": " + row.why +
+                    (object ? "; no run of clutchopt creates it" : "; no case of this study can have written it") +
+                    ", so the recorded cases cannot be trusted; " +
                     RestartHint());
 }
 

@@ -81,12 +81,49 @@ std::vector<std::string> Entries(const fs::path& folder) {
   return names;
 }
 
+const std::string kTrust = "; no case of this study can have written it, so the recorded cases cannot be trusted; ";
+// A schema object clutchopt does not create (a trigger rewrote every new case on resume).
+const std::string kForeign = "; no run of clutchopt creates it, so the recorded cases cannot be trusted; ";
+
 // The rows no case of the 16-case study can have written, with what --resume says of each.
 struct Impossible {
   std::string sql;
-  std::string refusal;  ///< "section 'S', case id N: WHY"
+  std::string refusal;  ///< "section 'S', case id N: WHY" (then kTrust) or "OBJECT: WHY" (then kForeign)
 };
+std::string TrustOf(const Impossible& row) { return row.refusal.rfind("section '", 0) == 0 ? kTrust : kForeign; }
 const std::vector<Impossible> kImpossibleRows = {
+    // Schema objects clutchopt never creates: a trigger rewrote each new case's outputs, an
+    // extra column or index went into the final database.
+    {"CREATE TRIGGER evil AFTER INSERT ON cases BEGIN UPDATE cases SET \"min_fail_safe_margin_N\" = -1e300 WHERE "
+     "rowid = new.rowid; END",
+     "trigger 'evil' on table cases: an object clutchopt does not create"},
+    {"CREATE VIEW shown AS SELECT * FROM cases", "view 'shown' on table shown: an object clutchopt does not create"},
+    {"CREATE INDEX by_worker ON cases (worker)", "index 'by_worker' on table cases: an object clutchopt does not create"},
+    {"CREATE TABLE notes (x)", "table 'notes' on table notes: an object clutchopt does not create"},
+    {"ALTER TABLE cases ADD COLUMN evil",
+     "column 'evil' (declared type '') of table cases: a column clutchopt does not create"},
+    {"ALTER TABLE study ADD COLUMN note TEXT",
+     "column 'note' (declared type 'TEXT') of table study: a column clutchopt does not create"},
+    // The engine's own columns of a done case and the recorded case count.
+    {"UPDATE cases SET seconds = 'abc' WHERE case_id = 1",
+     "section 'quasi_static', case id 1: a done case whose column seconds holds no number (allowed: a finite number >= 0)"},
+    {"UPDATE cases SET seconds = -1 WHERE case_id = 2",
+     "section 'quasi_static', case id 2: a done case whose column seconds holds a negative number (allowed: a finite "
+     "number >= 0)"},
+    {"UPDATE cases SET seconds = 9e999 WHERE case_id = 2",
+     "section 'quasi_static', case id 2: a done case whose column seconds holds an infinity (allowed: a finite number >= 0)"},
+    {"UPDATE cases SET worker = 'w' || char(27) || '[2J' WHERE case_id = 3",
+     "section 'quasi_static', case id 3: a done case whose column worker holds a control character (allowed: text "
+     "without control characters)"},
+    {"UPDATE cases SET worker = NULL WHERE case_id = 3",
+     "section 'quasi_static', case id 3: a done case whose column worker holds NULL (allowed: text without control "
+     "characters)"},
+    {"UPDATE cases SET error = 'x' WHERE case_id = 4",
+     "section 'quasi_static', case id 4: a done case with an error text (column error holds text; allowed: NULL or "
+     "empty)"},
+    {"UPDATE sections SET case_count = 17",
+     "section 'quasi_static', case id (none): the sections table records case_count 17, not 16, the number of cases "
+     "this study gives the section"},
     {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('quasi_static', 16, 'failed', 'x', 0, 'w')",
      "section 'quasi_static', case id 16: outside the section's cases 0 .. 15"},
     {"INSERT INTO cases (section, case_id, status, error, seconds, worker) VALUES ('quasi_static', -1, 'failed', 'x', 0, 'w')",
@@ -127,8 +164,6 @@ const std::vector<Impossible> kImpossibleRows = {
      "section 'quasi_static\\x00', case id (none): a row of the columns table naming a section this study does not have"},
 };
 
-const std::string kTrust = "; no case of this study can have written it, so the recorded cases cannot be trusted; ";
-
 }  // namespace
 
 TEST_CASE("issue 25: --resume refuses rows of a finished database that no case can have written", "[reliability][resume]") {
@@ -140,7 +175,7 @@ TEST_CASE("issue 25: --resume refuses rows of a finished database that no case c
     const auto before = s.Snapshot();
     const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
     CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: results/sizing/cases.sqlite: --resume: " + row.refusal + kTrust +
+    CHECK(run.err == "clutchopt: error: results/sizing/cases.sqlite: --resume: " + row.refusal + TrustOf(row) +
                          "nothing was changed; run with --restart instead of --resume to run every case afresh (replacing "
                          "results/sizing)\n");
     CHECK(s.Snapshot() == before);  // also no .sizing.cases left to block the next run
@@ -164,7 +199,7 @@ TEST_CASE("an interrupted run's database with rows no case can have written is r
     before.erase("results/.sizing.cases/cases.sqlite");  // opening it may move it to WAL mode and back
     const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
     CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: " + row.refusal + kTrust +
+    CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: " + row.refusal + TrustOf(row) +
                          "the recorded cases were left as they were; discard them with --restart (deleting "
                          "results/.sizing.cases) to run every case afresh\n");
     auto after = s.Snapshot();
@@ -413,6 +448,46 @@ TEST_CASE("issue 25: a valid SQLite file without clutchopt's tables is refused o
       CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
       CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
     }
+  }
+}
+
+TEST_CASE("issue 25: --resume refuses an invented failed case with NULL inputs the study can compute", "[reliability][resume]") {
+  // A failed case holds NULL inputs only when CaseInputs could not compute them; this study
+  // computes every case's inputs, so a failure with NULL inputs was written by no case.
+  for (const bool interrupted : {false, true}) {
+    INFO((interrupted ? "interrupted run" : "finished run"));
+    CliScratch s("resume");
+    RunSixteenCases(s);
+    fs::path database = s.work / "results/sizing/cases.sqlite";
+    if (interrupted) {
+      fs::create_directories(s.work / "results/.sizing.cases");
+      WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+      fs::copy_file(database, s.work / "results/.sizing.cases/cases.sqlite");
+      database = s.work / "results/.sizing.cases/cases.sqlite";
+      Execute(database, "DELETE FROM cases WHERE case_id >= 12");
+    }
+    const double preload = ReadInput(database, "spring.preload_N", 5);
+    Execute(database, "UPDATE cases SET status = 'failed', error = 'x', \"spring.preload_N\" = NULL, "
+                      "\"spring.stiffness_N_m\" = NULL, \"min_fail_safe_margin_N\" = NULL, "
+                      "\"peak_motor_current_engaging_A\" = NULL WHERE case_id = 5");
+    const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+    auto before = s.Snapshot();
+    if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
+    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+    CHECK(run.exit_code == 2);
+    const std::string shown = interrupted ? "results/.sizing.cases/cases.sqlite" : "results/sizing/cases.sqlite";
+    const std::string hint = interrupted ? "the recorded cases were left as they were; discard them with --restart "
+                                           "(deleting results/.sizing.cases) to run every case afresh\n"
+                                         : "nothing was changed; run with --restart instead of --resume to run every "
+                                           "case afresh (replacing results/sizing)\n";
+    CHECK(run.err == "clutchopt: error: " + shown + ": --resume: section 'quasi_static', case id 5: a failed case whose "
+                         "input column spring.preload_N holds NULL, not " + clutchopt::FormatNumber(preload) +
+                         ", the value this study gives case 5" + kTrust + hint);
+    auto after = s.Snapshot();
+    if (interrupted) CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
+    CHECK(after == before);
+    CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+    CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
   }
 }
 
