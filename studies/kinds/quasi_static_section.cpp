@@ -122,6 +122,11 @@ Json RunQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedPar
                   {"set", Json::object()}};
   for (const auto& [name, value] : spec.set) summary["set"][name] = value;
   summary.update(ComputeQuasiStaticSection(spec, params));
+  // As `clutchopt quasi-static --at` does: a null output is explained on stderr too, not only
+  // in summary.json (warnings stay with --no-progress).
+  for (const auto& warning : summary.value("warnings", Json::array()))
+    std::fprintf(stderr, "clutchopt: warning: %s: %s\n", MessageText(spec.name).c_str(),
+                 MessageText(warning.get<std::string>()).c_str());
   ResolvedParameters evaluated = params;  // what the point was evaluated with
   if (!spec.diaphragm.empty()) evaluated.params.diaphragm = NamedDiaphragm<double>(spec.diaphragm), evaluated.diaphragm = spec.diaphragm;
   if (spec.without_spring) evaluated.params.spring.preload = 0.0, evaluated.params.spring.stiffness = 0.0;

@@ -105,4 +105,32 @@ TEST_CASE("quasi_static set: a parameter at each end of its range is accepted", 
   }
 }
 
+TEST_CASE("quasi_static: a point outside the valid travel warns on stderr as the quasi-static command does", "[quasi_static]") {
+  // The section's null outputs were explained only in summary.json; `clutchopt quasi-static
+  // --at` prints the same warning, which is the expected text here (another code path).
+  const TemporaryDirectory folder("quasi_static_warning");
+  const CommandResult cli = RunClutchopt("quasi-static --at motor_angle_rad=1e6", folder.path());
+  REQUIRE(cli.exit_code == 0);
+  const std::string prefix = "clutchopt: warning: ";
+  REQUIRE(cli.stderr_text.rfind(prefix, 0) == 0);
+  REQUIRE(cli.stderr_text.find('\n') == cli.stderr_text.size() - 1);  // one warning line
+  const std::string warning = cli.stderr_text.substr(prefix.size());
+  std::ofstream(folder.path() / "study.toml") << "name = \"points\"\n"
+                                                 "[[quasi_static]]\nname = \"inside\"\nat = { normal_force_N = 3000.0 }\n"
+                                                 "[[quasi_static]]\nname = \"far\"\nat = { motor_angle_rad = 1e6 }\n";
+  for (const bool progress : {false, true}) {
+    INFO((progress ? "with progress" : "--no-progress"));
+    const std::string out = progress ? "out_progress" : "out_quiet";
+    const CommandResult run = RunClutchopt("run study.toml --out " + out + (progress ? "" : " --no-progress"), folder.path());
+    INFO(run.stderr_text);
+    CHECK(run.exit_code == 0);
+    if (!progress) CHECK(run.stderr_text == prefix + "far: " + warning);  // the inside point warns of nothing
+    else CHECK(run.stderr_text.find(prefix + "far: " + warning) != std::string::npos);
+    CHECK(run.stderr_text.find(prefix + "inside") == std::string::npos);
+    const auto far = ReadJson(folder.path() / out / "far" / "summary.json");
+    REQUIRE(far["warnings"].size() == 1);
+    CHECK(far["warnings"][0].get<std::string>() + "\n" == warning);
+  }
+}
+
 }  // namespace studies_quasi_static_section_test
