@@ -74,6 +74,29 @@ void RunSixteenCases(const CliScratch& s) {
   REQUIRE(s.Cli("run study.toml --jobs 1 --no-progress").exit_code == 0);
 }
 
+// An interrupted run's work folder beside the finished one: its marker and a copy of the
+// finished database (the path returned).
+fs::path WorkFolderCopy(const CliScratch& s) {
+  fs::create_directories(s.work / "results/.sizing.cases");
+  WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+  fs::copy_file(s.work / "results/sizing/cases.sqlite", s.work / "results/.sizing.cases/cases.sqlite");
+  return s.work / "results/.sizing.cases/cases.sqlite";
+}
+
+// The database a --resume refusal names, for a finished or an interrupted run.
+std::string ShownDatabase(bool interrupted) {
+  return interrupted ? "results/.sizing.cases/cases.sqlite" : "results/sizing/cases.sqlite";
+}
+
+// The end of a --resume refusal: what was kept and how to start afresh.
+std::string RefusalHint(bool interrupted) {
+  return interrupted ? "the recorded cases were left as they were; discard them with --restart "
+                       "(deleting results/.sizing.cases) to run every case afresh\n"
+                     : "nothing was changed; run with --restart instead of --resume to run every "
+                       "case afresh (replacing results/sizing)\n";
+}
+
+
 std::vector<std::string> Entries(const fs::path& folder) {
   std::vector<std::string> names;
   for (const auto& entry : fs::directory_iterator(folder)) names.push_back(entry.path().filename().string());
@@ -189,10 +212,7 @@ TEST_CASE("an interrupted run's database with rows no case can have written is r
     CliScratch s("resume");
     RunSixteenCases(s);
     // An interrupted run's work folder: its marker and a database (here the finished one).
-    fs::create_directories(s.work / "results/.sizing.cases");
-    WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
-    fs::copy_file(s.work / "results/sizing/cases.sqlite", s.work / "results/.sizing.cases/cases.sqlite");
-    const fs::path database = s.work / "results/.sizing.cases/cases.sqlite";
+    const fs::path database = WorkFolderCopy(s);
     Execute(database, row.sql);
     const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
     auto before = s.Snapshot();
@@ -318,10 +338,7 @@ TEST_CASE("issue 25: a NULL input of a done case is refused and a corrected resu
   const std::string finished_csv = SlurpFile(s.work / "results/sizing/quasi_static/cases.csv");
   REQUIRE(finished_csv.find("nan") == std::string::npos);
   // An interrupted run: its work folder holds the first 10 cases; case 2 lost its preload.
-  fs::create_directories(s.work / "results/.sizing.cases");
-  WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
-  const fs::path database = s.work / "results/.sizing.cases/cases.sqlite";
-  fs::copy_file(s.work / "results/sizing/cases.sqlite", database);
+  const fs::path database = WorkFolderCopy(s);
   Execute(database, "DELETE FROM cases WHERE case_id >= 10");
   Execute(database, "UPDATE cases SET \"spring.preload_N\" = NULL WHERE case_id = 2");
   const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
@@ -366,10 +383,7 @@ TEST_CASE("issue 25: --resume refuses a done case whose stored input is not the 
       RunSixteenCases(s);
       fs::path database = s.work / "results/sizing/cases.sqlite";
       if (interrupted) {
-        fs::create_directories(s.work / "results/.sizing.cases");
-        WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
-        fs::copy_file(database, s.work / "results/.sizing.cases/cases.sqlite");
-        database = s.work / "results/.sizing.cases/cases.sqlite";
+        database = WorkFolderCopy(s);
         Execute(database, "DELETE FROM cases WHERE case_id >= 12");
       }
       const double expected = ReadInput(database, change.column, change.case_id);
@@ -382,11 +396,8 @@ TEST_CASE("issue 25: --resume refuses a done case whose stored input is not the 
       if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
       const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
       CHECK(run.exit_code == 2);
-      const std::string shown = interrupted ? "results/.sizing.cases/cases.sqlite" : "results/sizing/cases.sqlite";
-      const std::string hint = interrupted ? "the recorded cases were left as they were; discard them with --restart "
-                                             "(deleting results/.sizing.cases) to run every case afresh\n"
-                                           : "nothing was changed; run with --restart instead of --resume to run every "
-                                             "case afresh (replacing results/sizing)\n";
+      const std::string shown = ShownDatabase(interrupted);
+      const std::string hint = RefusalHint(interrupted);
       const std::string id = std::to_string(change.case_id);
       CHECK(run.err == "clutchopt: error: " + shown + ": --resume: section 'quasi_static', case id " + id +
                            ": a done case whose input column " + change.column + " holds " +
@@ -413,12 +424,7 @@ TEST_CASE("issue 25: a valid SQLite file without clutchopt's tables is refused o
       CliScratch s("resume");
       RunSixteenCases(s);
       fs::path database = s.work / "results/sizing/cases.sqlite";
-      if (interrupted) {
-        fs::create_directories(s.work / "results/.sizing.cases");
-        WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
-        fs::copy_file(database, s.work / "results/.sizing.cases/cases.sqlite");
-        database = s.work / "results/.sizing.cases/cases.sqlite";
-      }
+      if (interrupted) database = WorkFolderCopy(s);
       std::string missing = "study, sections, columns, cases";
       if (what == "user_version") {
         fs::remove(database);
@@ -436,11 +442,8 @@ TEST_CASE("issue 25: a valid SQLite file without clutchopt's tables is refused o
       auto before = s.Snapshot();
       const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
       CHECK(run.exit_code == 2);
-      const std::string shown = interrupted ? "results/.sizing.cases/cases.sqlite" : "results/sizing/cases.sqlite";
-      const std::string hint = interrupted ? "the recorded cases were left as they were; discard them with --restart "
-                                             "(deleting results/.sizing.cases) to run every case afresh\n"
-                                           : "nothing was changed; run with --restart instead of --resume to run every "
-                                             "case afresh (replacing results/sizing)\n";
+      const std::string shown = ShownDatabase(interrupted);
+      const std::string hint = RefusalHint(interrupted);
       CHECK(run.err == "clutchopt: error: " + shown + ": --resume: a database without clutchopt's tables (missing: " +
                            missing + "), not a case database clutchopt can continue (clutchopt puts its database in place "
                            "only with them: this is damage, not a fresh start); " + hint);
@@ -460,10 +463,7 @@ TEST_CASE("issue 25: --resume refuses an invented failed case with NULL inputs t
     RunSixteenCases(s);
     fs::path database = s.work / "results/sizing/cases.sqlite";
     if (interrupted) {
-      fs::create_directories(s.work / "results/.sizing.cases");
-      WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
-      fs::copy_file(database, s.work / "results/.sizing.cases/cases.sqlite");
-      database = s.work / "results/.sizing.cases/cases.sqlite";
+      database = WorkFolderCopy(s);
       Execute(database, "DELETE FROM cases WHERE case_id >= 12");
     }
     const double preload = ReadInput(database, "spring.preload_N", 5);
@@ -475,11 +475,8 @@ TEST_CASE("issue 25: --resume refuses an invented failed case with NULL inputs t
     if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
     const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
     CHECK(run.exit_code == 2);
-    const std::string shown = interrupted ? "results/.sizing.cases/cases.sqlite" : "results/sizing/cases.sqlite";
-    const std::string hint = interrupted ? "the recorded cases were left as they were; discard them with --restart "
-                                           "(deleting results/.sizing.cases) to run every case afresh\n"
-                                         : "nothing was changed; run with --restart instead of --resume to run every "
-                                           "case afresh (replacing results/sizing)\n";
+    const std::string shown = ShownDatabase(interrupted);
+    const std::string hint = RefusalHint(interrupted);
     CHECK(run.err == "clutchopt: error: " + shown + ": --resume: section 'quasi_static', case id 5: a failed case whose "
                          "input column spring.preload_N holds NULL, not " + clutchopt::FormatNumber(preload) +
                          ", the value this study gives case 5" + kTrust + hint);
