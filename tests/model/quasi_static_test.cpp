@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -227,23 +228,37 @@ TEST_CASE("holding a given Fc: piston_force operating variable", "[quasi_static]
 // dependence is found by evaluation instead: changing every diaphragm parameter at a fixed
 // lever angle must leave each law-free output bit for bit and move each other output.
 TEST_CASE("the outputs said to need the diaphragm's laws are exactly those that move with the diaphragm", "[quasi_static]") {
-  const ActuatorParams<double> base;
-  ActuatorParams<double> other = base;
-  for (auto& c : other.diaphragm.piston_force_coefficients) c *= 1.3;
-  other.diaphragm.piston_force_coefficients[0] = 5.0;
-  other.diaphragm.normal_force_stiffness *= 1.2;
-  other.diaphragm.kiss_point *= 0.8;
-  other.diaphragm.normal_force_curvature *= 1.5;
-  other.diaphragm.gate_gain *= 0.7;
+  // Over random spring and lever designs (doe_sizing's ranges) and lever angles whose travel
+  // lies past both kiss points (lp >= 45 mm tan 0.04 = 1.8 mm), so that Fn > 0 in both.
+  std::mt19937 random(25);
+  const auto uniform = [&](double low, double high) { return std::uniform_real_distribution<double>(low, high)(random); };
   const std::vector<std::string> names = QuasiStaticOutputNames();
-  for (const double lever_angle : {0.04, 0.1, 0.13}) {  // lp = 2.4, 6, 7.8 mm: past both kiss points, Fn > 0
+  for (int design = 0; design < 25; ++design) {
+    ActuatorParams<double> base;
+    base.spring.preload = uniform(2000.0, 5000.0);
+    base.spring.stiffness = uniform(2.0e4, 1.5e5);
+    base.lever.slider_arm = uniform(0.150, 0.210);
+    base.lever.piston_arm = uniform(0.045, 0.075);
+    base.lever.spring_pivot_distance = uniform(0.060, 0.090);
+    base.lever.spring_attachment_arm = uniform(0.020, 0.040);
+    REQUIRE_NOTHROW(Validate(base));
+    ActuatorParams<double> other = base;
+    for (auto& c : other.diaphragm.piston_force_coefficients) c *= uniform(1.1, 1.5);
+    other.diaphragm.piston_force_coefficients[0] = 5.0;
+    other.diaphragm.normal_force_stiffness *= uniform(1.1, 1.3);
+    other.diaphragm.kiss_point *= 0.8;
+    other.diaphragm.normal_force_curvature *= uniform(1.2, 2.0);
+    other.diaphragm.gate_gain *= 0.7;
+    REQUIRE_NOTHROW(Validate(other));
+    const double lever_angle = uniform(0.04, 0.13);
     auto a = EvaluateQuasiStaticAt(base, OperatingVariable::lever_angle, lever_angle);
     auto b = EvaluateQuasiStaticAt(other, OperatingVariable::lever_angle, lever_angle);
     std::vector<double> values_a, values_b;
     VisitOutputs(a, [&](const char*, double& x) { values_a.push_back(x); });
     VisitOutputs(b, [&](const char*, double& x) { values_b.push_back(x); });
     for (std::size_t k = 0; k < names.size(); ++k) {
-      INFO(names[k] << " at theta = " << lever_angle << ": " << values_a[k] << " and " << values_b[k]);
+      INFO("design " << design << ", " << names[k] << " at theta = " << lever_angle << ": " << values_a[k] << " and "
+                     << values_b[k]);
       CHECK(DependsOnDiaphragmLaws(names[k]) == (values_a[k] != values_b[k]));
     }
   }
