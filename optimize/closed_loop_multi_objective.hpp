@@ -35,16 +35,12 @@ namespace clutchopt::optimize {
 /// The closed-loop objective quantities: "peak_motor_power_W", "t90_s".
 std::vector<std::string> ClosedLoopObjectiveQuantities();
 
-class ClosedLoopMultiObjectiveProblem : public MultiObjectiveProblem {
+class ClosedLoopMultiObjectiveProblem : public DescribedMultiObjectiveProblem {
  public:
   /// `objectives`: both closed-loop quantities, each once, in the order wanted (both are
   /// minimised). Throws std::invalid_argument naming the bad field.
   ClosedLoopMultiObjectiveProblem(const ForceAidedSystem<double>& base, CoDesignSpec spec,
                                   std::vector<std::string> objectives);
-  const std::vector<VariableInfo>& Variables() const override { return variables_; }
-  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
-  const std::vector<ObjectiveInfo>& Objectives() const override { return objectives_; }
-  const std::vector<std::size_t>& PieceCounts() const override { return piece_counts_; }
   /// Values only: returns false when a jacobian is asked for.
   bool Evaluate(std::span<const double> x, std::span<double> pieces, std::span<double> constraints,
                 std::span<double> pieces_jacobian, std::span<double> constraints_jacobian) const override;
@@ -64,10 +60,6 @@ class ClosedLoopMultiObjectiveProblem : public MultiObjectiveProblem {
   std::size_t t90_objective_ = 1;
   std::vector<std::size_t> power_rows_;  ///< co-design rows of the power epigraph
   std::vector<std::size_t> kept_rows_;   ///< co-design rows that are constraints here
-  std::vector<VariableInfo> variables_;
-  std::vector<ConstraintInfo> constraints_;
-  std::vector<ObjectiveInfo> objectives_;
-  std::vector<std::size_t> piece_counts_;
 };
 
 /// One epsilon-constraint point: Problem 3a with response_time_max = t90_max [s], solved

@@ -109,20 +109,26 @@ double Hypervolume(const std::vector<std::vector<double>>& points, std::span<con
   return hv.compute(pagmo::vector_double(reference.begin(), reference.end()));
 }
 
-std::vector<double> IdealPoint(const std::vector<std::vector<double>>& points) {
+namespace {
+
+// Component by component, the value `pick` prefers over every point (min or max).
+template <class Pick>
+std::vector<double> ComponentwiseExtreme(const std::vector<std::vector<double>>& points, Pick pick) {
   if (points.empty()) return {};
-  std::vector<double> ideal = points.front();
+  std::vector<double> extreme = points.front();
   for (const auto& p : points)
-    for (std::size_t i = 0; i < p.size(); ++i) ideal[i] = std::min(ideal[i], p[i]);
-  return ideal;
+    for (std::size_t i = 0; i < p.size(); ++i) extreme[i] = pick(extreme[i], p[i]);
+  return extreme;
+}
+
+}  // namespace
+
+std::vector<double> IdealPoint(const std::vector<std::vector<double>>& points) {
+  return ComponentwiseExtreme(points, [](double a, double b) { return std::min(a, b); });
 }
 
 std::vector<double> NadirPoint(const std::vector<std::vector<double>>& points) {
-  if (points.empty()) return {};
-  std::vector<double> nadir = points.front();
-  for (const auto& p : points)
-    for (std::size_t i = 0; i < p.size(); ++i) nadir[i] = std::max(nadir[i], p[i]);
-  return nadir;
+  return ComponentwiseExtreme(points, [](double a, double b) { return std::max(a, b); });
 }
 
 std::optional<std::size_t> KneePoint(const std::vector<std::vector<double>>& front) {

@@ -55,6 +55,23 @@ class MultiObjectiveProblem {
   std::size_t FirstPiece(std::size_t objective) const;
 };
 
+/// A MultiObjectiveProblem whose variables, constraints, objectives and piece counts are
+/// fixed when it is built: the derived constructor fills the four members, which the
+/// accessors return (as DescribedProblem does for one objective).
+class DescribedMultiObjectiveProblem : public MultiObjectiveProblem {
+ public:
+  const std::vector<VariableInfo>& Variables() const override { return variables_; }
+  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
+  const std::vector<ObjectiveInfo>& Objectives() const override { return objectives_; }
+  const std::vector<std::size_t>& PieceCounts() const override { return piece_counts_; }
+
+ protected:
+  std::vector<VariableInfo> variables_;
+  std::vector<ConstraintInfo> constraints_;
+  std::vector<ObjectiveInfo> objectives_;
+  std::vector<std::size_t> piece_counts_;
+};
+
 /// 1 for a minimised objective, −1 for a maximised one (m = sign · f).
 double MinimizationSign(const ObjectiveInfo& objective);
 

@@ -51,14 +51,10 @@ struct QuasiStaticMultiObjectiveSpec {
   int travel_points = 41;
 };
 
-class QuasiStaticMultiObjectiveProblem : public MultiObjectiveProblem {
+class QuasiStaticMultiObjectiveProblem : public DescribedMultiObjectiveProblem {
  public:
   /// Throws std::invalid_argument naming the bad field.
   QuasiStaticMultiObjectiveProblem(const ActuatorParams<double>& base, QuasiStaticMultiObjectiveSpec spec);
-  const std::vector<VariableInfo>& Variables() const override { return variables_; }
-  const std::vector<ConstraintInfo>& Constraints() const override { return constraints_; }
-  const std::vector<ObjectiveInfo>& Objectives() const override { return objectives_; }
-  const std::vector<std::size_t>& PieceCounts() const override { return piece_counts_; }
   bool Evaluate(std::span<const double> x, std::span<double> pieces, std::span<double> constraints,
                 std::span<double> pieces_jacobian, std::span<double> constraints_jacobian) const override;
   /// The start design (the base parameters, or each variable's `initial`), clamped to the bounds.
@@ -79,10 +75,6 @@ class QuasiStaticMultiObjectiveProblem : public MultiObjectiveProblem {
   std::unique_ptr<QuasiStaticDesignProblem> inner_;
   std::size_t own_rows_ = 0;  ///< inner rows of the study's constraints (the first rows)
   std::vector<Source> sources_;
-  std::vector<VariableInfo> variables_;
-  std::vector<ConstraintInfo> constraints_;
-  std::vector<ObjectiveInfo> objectives_;
-  std::vector<std::size_t> piece_counts_;
 };
 
 }  // namespace clutchopt::optimize
