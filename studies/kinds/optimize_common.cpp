@@ -30,18 +30,16 @@ void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_ste
   auto where = [&](const char* key) {
     return c.Where(c.table.get(key) ? c.table.get(key) : c.table.get("duration_s")) + c.Field(key);
   };
-  const double steps = duration_s / rk4_step_s;
-  if (!(steps <= kMaxClosedLoopRk4Steps))
-    throw InputError(where("rk4_step_s") + ": duration_s / rk4_step_s = " + FormatNumber(duration_s) + " / " +
-                     FormatNumber(rk4_step_s) + " = " + FormatNumber(std::ceil(steps)) +
-                     " RK4 steps per simulation; allowed at most " + FormatNumber(kMaxClosedLoopRk4Steps) +
-                     " (raise rk4_step_s or shorten duration_s)");
-  const double samples = duration_s / sample_interval_s;
-  if (!(samples <= kMaxClosedLoopSamples))
-    throw InputError(where("sample_interval_s") + ": duration_s / sample_interval_s = " + FormatNumber(duration_s) + " / " +
-                     FormatNumber(sample_interval_s) + " = " + FormatNumber(std::ceil(samples)) +
-                     " samples per simulation; allowed at most " + FormatNumber(kMaxClosedLoopSamples) +
-                     " (raise sample_interval_s)");
+  // duration_s / `key`'s value (a step or an interval, s) at most `limit` per simulation.
+  auto check_count = [&](const char* key, double divisor_s, double limit, const char* counted, const char* remedy) {
+    const double count = duration_s / divisor_s;
+    if (!(count <= limit))
+      throw InputError(where(key) + ": duration_s / " + key + " = " + FormatNumber(duration_s) + " / " +
+                       FormatNumber(divisor_s) + " = " + FormatNumber(std::ceil(count)) + " " + counted +
+                       " per simulation; allowed at most " + FormatNumber(limit) + " (" + remedy + ")");
+  };
+  check_count("rk4_step_s", rk4_step_s, kMaxClosedLoopRk4Steps, "RK4 steps", "raise rk4_step_s or shorten duration_s");
+  check_count("sample_interval_s", sample_interval_s, kMaxClosedLoopSamples, "samples", "raise sample_interval_s");
 }
 
 void CheckStepTimeAndWork(const TomlContext& context, double step_time_s, double duration_s, double rk4_step_s,
