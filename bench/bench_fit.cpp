@@ -23,6 +23,7 @@
 
 #include "fit/fit.hpp"
 #include "tests/support/reference_fit.hpp"
+#include "tests/support/synthetic_force_travel.hpp"
 #include "model/diaphragm.hpp"
 
 namespace {
@@ -36,19 +37,12 @@ ForceTravelData Data(bool normal_force, int points = kPoints) {
   const auto diaphragm = clutchopt::UpwardDiaphragm<double>();
   std::mt19937_64 random(12345);
   std::normal_distribution<double> noise(0.0, 10.0);
-  ForceTravelData data;
-  data.file = "bench";
-  data.force_column = "force_N";
-  for (int i = 0; i < points; ++i) {
-    const double travel = 8e-3 * i / (points - 1);
-    data.travel_m.push_back(travel);
-    data.force_N.push_back((normal_force ? clutchopt::NormalForce(diaphragm, travel) : clutchopt::PistonForce(diaphragm, travel)) +
-                           noise(random));
-    data.weight.push_back(1.0);
-    data.branch.push_back(Branch::kLoading);
-    data.line.push_back(i + 2);
-  }
-  return data;
+  return SyntheticForceTravel(
+      "bench", points, 8e-3,
+      [&](double travel) {
+        return normal_force ? clutchopt::NormalForce(diaphragm, travel) : clutchopt::PistonForce(diaphragm, travel);
+      },
+      [&](int) { return noise(random); }, [](int) { return 1.0; });
 }
 
 FitOptions Options(const std::string& form, const std::string& loss) {

@@ -12,6 +12,7 @@
 #include "fit/fit.hpp"
 #include "fit/forms/almen_laszlo_form.hpp"
 #include "tests/support/reference_fit.hpp"
+#include "tests/support/synthetic_force_travel.hpp"
 #include "model/diaphragm.hpp"
 
 namespace fit_fast_path_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
@@ -26,19 +27,10 @@ ForceTravelData Data(bool normal_force, int points) {
   const clutchopt::DiaphragmParams<double> normal;
   std::mt19937_64 random(2026);
   std::normal_distribution<double> noise(0.0, 10.0);
-  ForceTravelData data;
-  data.file = "synthetic";
-  data.force_column = "force_N";
-  for (int i = 0; i < points; ++i) {
-    const double travel = 8e-3 * i / (points - 1);
-    data.travel_m.push_back(travel);
-    data.force_N.push_back((normal_force ? clutchopt::NormalForce(normal, travel) : clutchopt::PistonForce(upward, travel)) +
-                           noise(random) + (i % 397 == 100 ? 300.0 : 0.0));
-    data.weight.push_back(1.0 + 0.5 * (i % 3));
-    data.branch.push_back(Branch::kLoading);
-    data.line.push_back(i + 2);
-  }
-  return data;
+  return SyntheticForceTravel(
+      "synthetic", points, 8e-3,
+      [&](double travel) { return normal_force ? clutchopt::NormalForce(normal, travel) : clutchopt::PistonForce(upward, travel); },
+      [&](int i) { return noise(random) + (i % 397 == 100 ? 300.0 : 0.0); }, [](int i) { return 1.0 + 0.5 * (i % 3); });
 }
 
 // The Almen-László law itself (t = 1.7 mm, h0 = 3.3 mm, r = 1.15) over 0..8.5 mm + N(0, 5 N).
@@ -47,18 +39,9 @@ ForceTravelData AlmenData(int points) {
   const double truth[] = {1.7, 3.3, 1.15};
   std::mt19937_64 random(7);
   std::normal_distribution<double> noise(0.0, 5.0);
-  ForceTravelData data;
-  data.file = "almen";
-  data.force_column = "force_N";
-  for (int i = 0; i < points; ++i) {
-    const double travel_mm = 8.5 * i / (points - 1);
-    data.travel_m.push_back(travel_mm * 1e-3);
-    data.force_N.push_back(form.Force(truth, travel_mm) + noise(random));
-    data.weight.push_back(1.0);
-    data.branch.push_back(Branch::kLoading);
-    data.line.push_back(i + 2);
-  }
-  return data;
+  return SyntheticForceTravel(
+      "almen", points, 8.5e-3, [&](double travel) { return form.Force(truth, travel * 1e3); },
+      [&](int) { return noise(random); }, [](int) { return 1.0; });
 }
 
 double Relative(double a, double b, double scale) { return std::fabs(a - b) / std::max(std::fabs(b), scale); }
