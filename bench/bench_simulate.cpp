@@ -6,7 +6,7 @@
 // respect to 7 controller gains (RK4-Jet, CVODES forward sensitivities and CVODES adjoint),
 // each with its cost ratio to one default simulation measured in the same benchmark
 // (cost_ratio) and, for the *Accuracy and Adjoint ones, its error (error_rel).
-// CVODE BDF methods: see SetMethod (1 = the path before, 3 = the default now).
+// CVODE BDF methods: see MethodOptions (1 = the path before, 3 = the default now).
 // BM_MinimalCvodeProgram is a plain use of the same CVODE. Compare them in one run with
 // the repetitions interleaved, so that the shared machine's load hits all alike:
 //   taskset -c 1 build/bench/bench_simulate
@@ -114,8 +114,11 @@ BENCHMARK(BM_Rk4)->ArgName("step_us")->Arg(150)->Arg(100)->Arg(50)->Unit(benchma
 // only the kinematic outputs at the samples (force_outputs = false: θm, lp, Fn, ...; what
 // the Fn error and the minimal program read); method 5: method 4 without the energy
 // states (energies = false: CVODE over the 6 dynamic states, what the minimal program
-// integrates and reads).
-void SetMethod(AdaptiveOptions& options, std::int64_t method) {
+// integrates and reads). Tolerances: relative [1], absolute [state units].
+AdaptiveOptions MethodOptions(std::int64_t method, double relative_tolerance = 1e-5, double absolute_tolerance = 1e-8) {
+  AdaptiveOptions options;
+  options.relative_tolerance = relative_tolerance;
+  options.absolute_tolerance = absolute_tolerance;
   options.use_quadrature_structure = method >= 1;
   options.reuse_equal_samples = method >= 1;
   options.skip_equilibrium_segments = method >= 1;
@@ -123,13 +126,12 @@ void SetMethod(AdaptiveOptions& options, std::int64_t method) {
   options.compiled_vector_operations = method >= 2;
   options.force_outputs = method <= 3;
   options.energies = method <= 4;
+  return options;
 }
 
 void BM_CvodeBdf(benchmark::State& state) {
-  AdaptiveOptions options;
-  options.relative_tolerance = std::pow(10.0, -static_cast<double>(state.range(0)));
-  options.absolute_tolerance = std::pow(10.0, -static_cast<double>(state.range(1)));
-  SetMethod(options, state.range(2));
+  const AdaptiveOptions options = MethodOptions(state.range(2), std::pow(10.0, -static_cast<double>(state.range(0))),
+                                                std::pow(10.0, -static_cast<double>(state.range(1))));
   const Trajectory<double> t = SimulateRepeatedly(state, Step36(), options);
   Report(state, t);
 }
@@ -143,10 +145,7 @@ BENCHMARK(BM_CvodeBdf)
 // The step at t = 0 (1 s, 1001 samples): the cost of the dynamics alone, without the
 // rest phase that method 1 skips.
 void BM_CvodeBdfStepAtZero(benchmark::State& state) {
-  AdaptiveOptions options;
-  options.relative_tolerance = 1e-5;
-  options.absolute_tolerance = 1e-8;
-  SetMethod(options, state.range(0));
+  const AdaptiveOptions options = MethodOptions(state.range(0));
   const Trajectory<double> t = SimulateRepeatedly(state, Step36AtZero(), options);
   Report(state, t, true);
 }
@@ -171,10 +170,7 @@ BENCHMARK(BM_CvodeBdfStepAtZeroTolerance)
 
 // The same, sampled every 10 ms instead of 1 ms (the cost of the samples).
 void BM_CvodeBdfSparseSamples(benchmark::State& state) {
-  AdaptiveOptions options;
-  options.relative_tolerance = 1e-5;
-  options.absolute_tolerance = 1e-8;
-  SetMethod(options, state.range(0));
+  const AdaptiveOptions options = MethodOptions(state.range(0));
   Scenario s = Step36();
   s.sample_interval_s = 1e-2;
   const Trajectory<double> t = SimulateRepeatedly(state, s, options);

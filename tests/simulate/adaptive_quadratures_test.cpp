@@ -16,9 +16,7 @@ using namespace clutchopt;
 TEST_CASE("energies as CVODES quadratures match energies in the ODE and close the energy balance",
           "[simulate][cvode][quadrature]") {
   const Scenario s = testing::MotorAngleStep(0.4, 0.01, 36.0);
-  AdaptiveOptions in_ode;
-  in_ode.relative_tolerance = 1e-9;
-  in_ode.absolute_tolerance = 1e-11;
+  AdaptiveOptions in_ode{.relative_tolerance = 1e-9, .absolute_tolerance = 1e-11};
   AdaptiveOptions quadratures = in_ode;
   quadratures.energy_as_quadratures = true;
   const ForceAidedSystem<double> system;

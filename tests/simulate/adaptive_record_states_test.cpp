@@ -39,9 +39,7 @@ TEST_CASE("record_states false gives the trajectory of record_states true withou
     system.actuator.lever.spring_attachment_arm = uniform(0.020, 0.040);
     for (const bool energies : {true, false}) {
       INFO("design " << design << ", energies " << energies);
-      AdaptiveOptions with_states;
-      with_states.relative_tolerance = 1e-6;
-      with_states.absolute_tolerance = 1e-8;
+      AdaptiveOptions with_states{.relative_tolerance = 1e-6, .absolute_tolerance = 1e-8};
       with_states.energies = energies;
       AdaptiveOptions without_states = with_states;
       without_states.record_states = false;

@@ -62,9 +62,7 @@ double ContinuousMetric(const ForceAidedSystem<double>& system, const Scenario& 
                                           ? system.EquilibriumState(scenario.initial_motor_angle_rad,
                                                                     scenario.initial_disturbance_N)
                                           : system.InitialState(scenario.initial_motor_angle_rad);
-  AdaptiveOptions options;
-  options.relative_tolerance = 1e-12;
-  options.absolute_tolerance = 1e-14;
+  AdaptiveOptions options{.relative_tolerance = 1e-12, .absolute_tolerance = 1e-14};
   std::vector<double> times = {0.0, metric.window_start_s, metric.window_end_s};
   for (const auto& e : scenario.setpoints) times.push_back(e.time_s);
   for (const auto& e : scenario.disturbances) times.push_back(e.time_s);

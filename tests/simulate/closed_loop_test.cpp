@@ -162,9 +162,7 @@ TEST_CASE("RK4 and CVODE agree on the closed-loop step", "[simulate][adaptive]")
   for (const char* diaphragm : {"upward", "downward"}) {
     const auto [system, s] = PushedStepOn(diaphragm);
     const auto fixed = SimulateFixedStep(system, s, 2.5e-5);
-    AdaptiveOptions options;
-    options.relative_tolerance = 1e-9;
-    options.absolute_tolerance = 1e-10;
+    AdaptiveOptions options{.relative_tolerance = 1e-9, .absolute_tolerance = 1e-10};
     const auto adaptive = SimulateAdaptive(system, s, options);
     REQUIRE(fixed.time.size() == adaptive.time.size());
     double worst = 0.0;

@@ -17,9 +17,7 @@ using namespace clutchopt;
 TEST_CASE("compiled vector kernels give bit for bit the trajectories of SUNDIALS' own", "[simulate][cvode]") {
   using Jet = ceres::Jet<double, 3>;
   const Scenario scenario = testing::MotorAngleStep(0.3, 0.01, 36.0);
-  AdaptiveOptions compiled;
-  compiled.relative_tolerance = 1e-6;
-  compiled.absolute_tolerance = 1e-9;
+  AdaptiveOptions compiled{.relative_tolerance = 1e-6, .absolute_tolerance = 1e-9};
   AdaptiveOptions library = compiled;
   library.compiled_vector_operations = false;
   const ForceAidedSystem<double> plain;

@@ -45,9 +45,7 @@ std::array<T, 4> ForceMetrics(const Trajectory<T>& t) {
 }
 
 AdaptiveOptions Tight() {
-  AdaptiveOptions o;
-  o.relative_tolerance = 1e-10;
-  o.absolute_tolerance = 1e-12;
+  AdaptiveOptions o{.relative_tolerance = 1e-10, .absolute_tolerance = 1e-12};
   return o;
 }
 

@@ -190,9 +190,7 @@ outputs = ["up.t90_s", "up.peak_electrical_power_W", "up.energy_J", "up.itae_nor
   ForceAidedSystem<double> system;
   system.actuator.spring.preload = x[0];
   const Scenario step = optimize::NormalForceStepScenario(0.01, 0.5, 1e-3, 2500.0);
-  AdaptiveOptions options;
-  options.relative_tolerance = 1e-6;
-  options.absolute_tolerance = 1e-8;
+  AdaptiveOptions options{.relative_tolerance = 1e-6, .absolute_tolerance = 1e-8};
   const auto trajectory = SimulateAdaptive(system, step, options);
   const auto m = EvaluateManoeuvre(trajectory, 0.01, 0.5, 2500.0, system.actuator.diaphragm.kiss_point);
   REQUIRE(m.t90_s);
