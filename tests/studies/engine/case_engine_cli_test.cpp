@@ -46,6 +46,14 @@ long CommittedRows(const fs::path& database) {
   }
 }
 
+// The output folder `out` holds the cases and the section's cases.csv of the uninterrupted
+// run in `reference`, row for row and byte for byte.
+void CheckSameAsReference(const fs::path& folder) {
+  CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  CHECK(engine_test::ReadText(folder / "out" / "slow" / "cases.csv") ==
+        engine_test::ReadText(folder / "reference" / "slow" / "cases.csv"));
+}
+
 }  // namespace
 
 TEST_CASE("kill -9 mid-study then --resume records every case once with the uninterrupted values", "[engine_cli]") {
@@ -96,19 +104,17 @@ TEST_CASE("kill -9 mid-study then --resume records every case once with the unin
   const fs::path database = folder / "out" / "cases.sqlite";
   CHECK(Query(database, "SELECT count(*), count(DISTINCT case_id), min(case_id), max(case_id) FROM cases") ==
         std::vector<std::string>{"60|60|0|59"});
-  CHECK(engine_test::DumpCases(database) == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  CheckSameAsReference(folder);
   // The cases committed before the kill were kept, not recomputed (same seconds and worker).
   const auto after = Query(database, "SELECT case_id, seconds, worker FROM cases ORDER BY case_id");
   for (const auto& row : before) CHECK(std::find(after.begin(), after.end(), row) != after.end());
-  CHECK(engine_test::ReadText(folder / "out" / "slow" / "cases.csv") ==
-        engine_test::ReadText(folder / "reference" / "slow" / "cases.csv"));
   // The study table holds the file that was resumed.
   CHECK(Query(database, "SELECT study_text FROM study") ==
         std::vector<std::string>{engine_test::ReadText(folder / "study.toml")});
 
   // --resume on a finished output folder rewrites the products from its database.
   REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 0);
-  CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  CheckSameAsReference(folder);
   fs::remove_all(folder);
 }
 
@@ -145,7 +151,7 @@ TEST_CASE("SIGTERM between engine cases commits the cases done and --resume cont
   CHECK_FALSE(fs::exists(folder / "out"));
 
   REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume", "--jobs", "2"}), folder, log) == 0);
-  CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
+  CheckSameAsReference(folder);
   CHECK(engine_test::ReadText(folder / "out" / "summary.json").find("\"evaluated_cases\": " + std::to_string(200 - committed)) !=
         std::string::npos);
   fs::remove_all(folder);
@@ -181,9 +187,7 @@ TEST_CASE("kill -9 while the database is created then --resume gives the uninter
     INFO(engine_test::ReadText(log));
     REQUIRE(resumed == 3);
     CHECK_FALSE(fs::exists(work));
-    CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == expected);
-    CHECK(engine_test::ReadText(folder / "out" / "slow" / "cases.csv") ==
-          engine_test::ReadText(folder / "reference" / "slow" / "cases.csv"));
+    CheckSameAsReference(folder);
     fs::remove_all(folder / "out");
   }
   fs::remove_all(folder);
@@ -208,9 +212,7 @@ TEST_CASE("an empty work folder left by a kill is resumed - an unmarked one with
 
   CHECK(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 3);
   CHECK_FALSE(fs::exists(work));
-  CHECK(engine_test::DumpCases(folder / "out" / "cases.sqlite") == engine_test::DumpCases(folder / "reference" / "cases.sqlite"));
-  CHECK(engine_test::ReadText(folder / "out" / "slow" / "cases.csv") ==
-        engine_test::ReadText(folder / "reference" / "slow" / "cases.csv"));
+  CheckSameAsReference(folder);
 
   const fs::path other = folder / ".other.cases";
   fs::create_directory(other);

@@ -73,6 +73,19 @@ class CountingCases : public engine::CaseSection {
   mutable std::atomic<int> evaluations{0};
 };
 
+// A CountingCases section of 10 cases, named `name`, added to a new store in a new temporary
+// folder (prefix `temporary`).
+struct CountingStudy {
+  CountingStudy(const std::string& temporary, const std::string& name)
+      : folder(engine_test::MakeTempFolder(temporary)), info(InfoOf(name, "counting", 10, section)), store(folder / "cases.sqlite") {
+    store.AddSection(info);
+  }
+  fs::path folder;
+  CountingCases section;
+  engine::SectionInfo info;
+  engine::CaseStore store;
+};
+
 // A chain driven in rounds of `round_size` consecutive cases, y = x / 2 + 1: case j of a round
 // has input x = c + j, c the last output of the previous round (10 before the first), so the
 // cases of a round are independent and each round depends on the one before.
@@ -235,11 +248,8 @@ TEST_CASE("a throwing case and a NaN case are recorded failed with their message
 }
 
 TEST_CASE("rounds on subsets evaluate each case once and return the records asked for", "[engine]") {
-  const fs::path folder = engine_test::MakeTempFolder("engine_rounds");
-  CountingCases section;
-  const engine::SectionInfo info = InfoOf("rounds", "counting", 10, section);
-  engine::CaseStore store(folder / "cases.sqlite");
-  store.AddSection(info);
+  CountingStudy study("engine_rounds", "rounds");
+  auto& [folder, section, info, store] = study;
   engine::CaseEngine engine(&store, nullptr, {2, 1.0, false});
   const auto first = engine.RunCases(info, 0, section, {0, 1, 2, 3, 4});
   CHECK(first.size() == 5);
@@ -265,11 +275,8 @@ TEST_CASE("rounds on subsets evaluate each case once and return the records aske
 }
 
 TEST_CASE("RecordAllCases records every case once, keeps none and streams them back by id", "[engine]") {
-  const fs::path folder = engine_test::MakeTempFolder("engine_record_all");
-  CountingCases section;
-  const engine::SectionInfo info = InfoOf("streamed", "counting", 10, section);
-  engine::CaseStore store(folder / "cases.sqlite");
-  store.AddSection(info);
+  CountingStudy study("engine_record_all", "streamed");
+  auto& [folder, section, info, store] = study;
   // An earlier run recorded cases 2 and 7 (7 failed): only the other 8 are evaluated.
   {
     engine::CaseRecord two{2, true, "", 0.0, "earlier", {4.0}, {12.0}};
