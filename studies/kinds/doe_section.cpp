@@ -454,6 +454,21 @@ class DoeAccumulator {
   std::vector<std::pair<std::int64_t, std::string>> first_failures_;
 };
 
+
+// The scatter matrix's gnuplot lines that read cases 0 .. last_case of cases.csv once, into the
+// datablock $drawn: the `columns` factor and output columns (cases.csv's columns 2 ..
+// columns + 1), each field as the text it is in the file (strcol: no digit lost, a failed
+// case's empty output stays empty and is not drawn). Every panel then plots from it: gnuplot
+// reads a data file to its end even past `every`'s last point, so 42 panels reading cases.csv
+// each read it 42 times per terminal (32 768 cases: 2 x 42 x 8.7 MB).
+std::string DrawnCasesBlock(std::size_t columns) {
+  std::string fields;
+  for (std::size_t c = 0; c < columns; ++c) fields += (c ? ":" : "") + std::string("(strcol(") + std::to_string(c + 2) + "))";
+  return "# The drawn cases' factor and output columns, read once as text into $drawn; each panel draws from it.\n"
+         "set table $drawn separator comma\n"
+         "plot 'cases.csv' skip 1 every ::0::last_case using " + fields + " with table\n"
+         "unset table\n";
+}
 }  // namespace
 
 DoeStatistics ComputeDoeStatistics(const DoeSpec& spec, const std::vector<engine::CaseRecord>& records_by_id) {
@@ -544,12 +559,12 @@ Json WriteDoeProducts(const DoeSpec& spec, const engine::RecordStream& records, 
                                                                  std::to_string(statistics.cases) + " drawn)"
                                                            : std::string()))
           << "\n";
+  // Every panel draws from $drawn (factors in columns 1 .. factors, then the outputs).
   for (std::size_t o = 0; o < outputs; ++o) {
     for (std::size_t f = 0; f < factors; ++f) {
       scatter << (o + 1 == outputs ? "set xlabel " + GnuplotQuote(spec.factors[f].column) : std::string("unset xlabel")) << "\n"
               << (f == 0 ? "set ylabel " + GnuplotQuote(spec.outputs[o].name) : std::string("unset ylabel")) << "\n"
-              << "plot 'cases.csv' skip 1 every ::0::last_case using " << f + 2 << ":" << factors + o + 2
-              << " with points pt 7 ps 0.3 lc rgb '#1f77b4' notitle\n";
+              << "plot $drawn using " << f + 1 << ":" << factors + o + 1 << " with points pt 7 ps 0.3 lc rgb '#1f77b4' notitle\n";
     }
   }
   scatter << "unset multiplot\n";
@@ -558,7 +573,8 @@ Json WriteDoeProducts(const DoeSpec& spec, const engine::RecordStream& records, 
       "# empty outputs and are not drawn). Rerun: gnuplot scatter_matrix.gp\n"
       "# Cases 0 .. last_case are drawn (cases.csv has them all).\n"
       "last_case = " + std::to_string(std::max<std::int64_t>(drawn - 1, 0)) + "\n"
-      "set datafile separator ','\nset key off\nset tics font ',8'\nset xtics rotate by 30 right\n";
+      "set datafile separator ','\nset key off\nset tics font ',8'\nset xtics rotate by 30 right\n" +
+      DrawnCasesBlock(factors + outputs);
   const int width = std::max(900, 300 * static_cast<int>(factors));
   const int height = std::max(650, 230 * static_cast<int>(outputs));
   out.Write(prefix + "scatter_matrix.gp", scatter_preamble + GnuplotPngAndSvg("scatter_matrix", scatter.str(), width, height));
