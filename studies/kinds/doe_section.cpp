@@ -459,8 +459,8 @@ class DoeAccumulator {
 // datablock $drawn: the `columns` factor and output columns (cases.csv's columns 2 ..
 // columns + 1), each field as the text it is in the file (strcol: no digit lost, a failed
 // case's empty output stays empty and is not drawn). Every panel then plots from it: gnuplot
-// reads a data file to its end even past `every`'s last point, so 42 panels reading cases.csv
-// each read it 42 times per terminal (32 768 cases: 2 x 42 x 8.7 MB).
+// reads a data file to its end even past `every`'s last point, so panels reading cases.csv
+// each read the whole file once per panel and terminal (docs/benchmarks.md, products).
 std::string DrawnCasesBlock(std::size_t columns) {
   std::string fields;
   for (std::size_t c = 0; c < columns; ++c) fields += (c ? ":" : "") + std::string("(strcol(") + std::to_string(c + 2) + "))";
@@ -559,12 +559,14 @@ Json WriteDoeProducts(const DoeSpec& spec, const engine::RecordStream& records, 
                                                                  std::to_string(statistics.cases) + " drawn)"
                                                            : std::string()))
           << "\n";
-  // Every panel draws from $drawn (factors in columns 1 .. factors, then the outputs).
+  // Every panel draws from $drawn (factors in columns 1 .. factors, then the outputs). The points
+  // are small filled squares (pt 5 ps 0.25, about as much ink as the filled circles pt 7 ps 0.3
+  // they replace, which pngcairo draws far more slowly: docs/benchmarks.md, products).
   for (std::size_t o = 0; o < outputs; ++o) {
     for (std::size_t f = 0; f < factors; ++f) {
       scatter << (o + 1 == outputs ? "set xlabel " + GnuplotQuote(spec.factors[f].column) : std::string("unset xlabel")) << "\n"
               << (f == 0 ? "set ylabel " + GnuplotQuote(spec.outputs[o].name) : std::string("unset ylabel")) << "\n"
-              << "plot $drawn using " << f + 1 << ":" << factors + o + 1 << " with points pt 7 ps 0.3 lc rgb '#1f77b4' notitle\n";
+              << "plot $drawn using " << f + 1 << ":" << factors + o + 1 << " with points pt 5 ps 0.25 lc rgb '#1f77b4' notitle\n";
     }
   }
   scatter << "unset multiplot\n";
