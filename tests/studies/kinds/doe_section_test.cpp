@@ -297,6 +297,77 @@ TEST_CASE("doe summary statistics and best feasible case match a hand computatio
   fs::remove_all(folder);
 }
 
+// The scatter matrix reads cases.csv once, into $drawn, and each panel plots two of its
+// columns. Checked against cases.csv itself: gnuplot runs the script's lines up to the
+// datablock and prints it, every row must be the file's row as written (a failed case's
+// outputs empty), and each panel's two columns must be, by cases.csv's header, the factor
+// of its column and the output of its row.
+TEST_CASE("doe scatter matrix: one read of cases.csv and each panel its factor and output", "[doe]") {
+  const DoeSpec spec = Read(kQuasiStatic);
+  auto records = RunSerially(*MakeDoeCases(spec, {}));
+  records[4].done = false;
+  records[4].outputs.clear();
+  records[4].error = "made to fail";
+  const clutchopt::testing::TemporaryDirectory folder("doe_scatter");
+  {
+    OutputDirectory out(folder.path() / "result");
+    WriteDoeProducts(spec, records, out, "qs");
+    out.Commit();
+  }
+  const fs::path qs = folder.path() / "result/qs";
+  const std::vector<std::string> csv = clutchopt::testing::TextLines(ReadTextFile(qs / "cases.csv"));
+  const auto fields = [](const std::string& line) {
+    std::vector<std::string> cells;
+    std::stringstream stream(line);
+    for (std::string cell; std::getline(stream, cell, ',');) {
+      const auto first = cell.find_first_not_of(' '), last = cell.find_last_not_of(' ');
+      cells.push_back(first == std::string::npos ? "" : cell.substr(first, last - first + 1));
+    }
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    return cells;
+  };
+  const std::vector<std::string> header = fields(csv.at(0));
+  const std::size_t factors = spec.factors.size(), outputs = spec.outputs.size();
+
+  // The lines up to the datablock, then its rows printed into drawn.txt.
+  const std::vector<std::string> script = clutchopt::testing::TextLines(ReadTextFile(qs / "scatter_matrix.gp"));
+  std::string probe;
+  std::vector<std::string> plots;
+  bool in_block = true;
+  for (const auto& line : script) {
+    if (in_block) probe += line + "\n";
+    if (line == "unset table") in_block = false;
+    if (line.rfind("plot ", 0) == 0) plots.push_back(line);
+  }
+  REQUIRE_FALSE(in_block);
+  probe += "set print 'drawn.txt'\ndo for [i=1:|$drawn|] { print $drawn[i] }\nunset print\n";
+  clutchopt::testing::WriteTextFile(qs / "probe.gp", probe);
+  REQUIRE(std::system(("cd '" + qs.string() + "' && gnuplot probe.gp").c_str()) == 0);
+  const std::vector<std::string> drawn = clutchopt::testing::TextLines(ReadTextFile(qs / "drawn.txt"));
+  REQUIRE(drawn.size() == records.size());  // 12 cases, all drawn
+  for (std::size_t row = 0; row < drawn.size(); ++row) {
+    const std::vector<std::string> file = fields(csv.at(row + 1)), block = fields(drawn[row]);
+    REQUIRE(block.size() == factors + outputs);
+    for (std::size_t c = 0; c < block.size(); ++c) CHECK(block[c] == file.at(c + 1));  // column c + 1 is cases.csv's c + 2
+  }
+  CHECK(fields(drawn[4]).back().empty());  // the failed case's outputs
+
+  // One read of cases.csv (the datablock), then one panel per (output, factor), rows first,
+  // once for the PNG and once for the SVG.
+  const std::size_t panels = factors * outputs;
+  REQUIRE(plots.size() == 1 + 2 * panels);
+  CHECK(plots[0].find("'cases.csv'") != std::string::npos);
+  for (std::size_t p = 1; p < plots.size(); ++p) {
+    CHECK(plots[p].find("cases.csv") == std::string::npos);
+    unsigned x = 0, y = 0;
+    REQUIRE(std::sscanf(plots[p].c_str(), "plot $drawn using %u:%u", &x, &y) == 2);
+    // $drawn's column k is cases.csv's column k + 1, header[k] (header[0] is case_id).
+    const std::size_t panel = (p - 1) % panels;
+    CHECK(header.at(x) == spec.factors[panel % factors].column);
+    CHECK(header.at(y) == spec.Names()[panel / factors]);
+  }
+}
+
 TEST_CASE("doe main effects: per-level means of a full factorial", "[doe]") {
   const DoeSpec spec = Read(R"([[doe]]
 name = "me"
