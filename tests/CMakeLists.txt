@@ -245,6 +245,7 @@ clutchopt_add_study_test_executable(studies_engine_tests
   SOURCES
     studies/engine/case_engine_cli_test.cpp
     studies/engine/case_engine_test.cpp
+    studies/engine/case_checksum_test.cpp
     studies/engine/case_records_test.cpp
     studies/engine/case_section_test.cpp
     studies/engine/case_store_test.cpp

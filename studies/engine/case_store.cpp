@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "studies/engine/case_checksum.hpp"
 #include "studies/engine/fnv_hash.hpp"
 
 namespace clutchopt::engine {
@@ -39,6 +40,14 @@ const TableSchema kTables[] = {
               "status TEXT NOT NULL CHECK (status IN ('done', 'failed')), error TEXT, seconds REAL, worker TEXT, "
               "PRIMARY KEY (section, case_id))"},
 };
+
+// The checksum of each recorded case (studies/engine/case_checksum.hpp), in the work database
+// only: not one of kTables (a finished cases.sqlite has none, PlaceInto drops it), created
+// when a store opens a database.
+const char* const kChecksumTable = "case_checksums";
+const char* const kCreateChecksumTable =
+    "CREATE TABLE IF NOT EXISTS case_checksums (section TEXT NOT NULL, case_id INTEGER NOT NULL, "
+    "checksum TEXT NOT NULL, PRIMARY KEY (section, case_id))";
 
 // The file of a connection's main database, for messages.
 std::filesystem::path FileOf(sqlite3* db) {
@@ -212,6 +221,12 @@ void CaseStore::Open() {
   Execute("PRAGMA journal_mode=WAL");
   Execute("PRAGMA synchronous=NORMAL");
   for (const TableSchema& table : kTables) Execute(table.create);
+  {
+    Statement select(db_, "SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = ?");
+    select.Bind(1, std::string(kChecksumTable));
+    had_checksums_ = select.Step() && select.Integer(0) > 0;
+  }
+  Execute(kCreateChecksumTable);
 }
 
 std::vector<std::string> MissingCaseTables(const std::filesystem::path& file) {
@@ -379,7 +394,7 @@ std::optional<ImpossibleRow> CaseStore::FirstForeignSchemaObject(const std::vect
   // Anything else (a trigger rewriting new cases, a view, an index, a column of no section)
   // was not written by clutchopt and may change what a resumed run records.
   const std::set<std::string> indexes = {"sqlite_autoindex_sections_1", "sqlite_autoindex_columns_1",
-                                         "sqlite_autoindex_cases_1"};
+                                         "sqlite_autoindex_cases_1", "sqlite_autoindex_case_checksums_1"};
   const auto printable = [](const std::string& text) {
     std::string shown;
     for (const char c : text) {
@@ -399,8 +414,8 @@ std::optional<ImpossibleRow> CaseStore::FirstForeignSchemaObject(const std::vect
     while (select.Step()) {
       const std::string type = select.Bytes(0), name = select.Bytes(1), table = select.Bytes(2);
       const bool own_table = type == "table" && name == table &&
-                             std::any_of(std::begin(kTables), std::end(kTables),
-                                         [&](const TableSchema& t) { return name == t.name; });
+                             (name == kChecksumTable || std::any_of(std::begin(kTables), std::end(kTables),
+                                                                    [&](const TableSchema& t) { return name == t.name; }));
       const bool own_index = type == "index" && indexes.count(name) && name == "sqlite_autoindex_" + table + "_1";
       if (!own_table && !own_index)
         return ImpossibleRow{printable(type) + " '" + printable(name) + "' on table " + printable(table), "",
@@ -421,6 +436,7 @@ std::optional<ImpossibleRow> CaseStore::FirstForeignSchemaObject(const std::vect
       {"columns", {{"section", "TEXT"}, {"column_name", "TEXT"}, {"role", "TEXT"}, {"position", "INTEGER"}}},
       {"cases", {{"section", "TEXT"}, {"case_id", "INTEGER"}, {"status", "TEXT"}, {"error", "TEXT"},
                  {"seconds", "REAL"}, {"worker", "TEXT"}}},
+      {kChecksumTable, {{"section", "TEXT"}, {"case_id", "INTEGER"}, {"checksum", "TEXT"}}},
   };
   std::set<std::string> section_columns;
   for (const SectionInfo& info : sections)
@@ -613,6 +629,7 @@ void CaseStore::Append(const std::string& section, const std::vector<CaseRecord>
       marks += ", ?";
     }
   Statement insert(db_, "INSERT INTO cases (" + names + ") VALUES (" + marks + ")");
+  Statement checksum(db_, "INSERT OR REPLACE INTO case_checksums VALUES (?, ?, ?)");
   if (!in_transaction_) {
     Execute("BEGIN");
     in_transaction_ = true;
@@ -637,12 +654,75 @@ void CaseStore::Append(const std::string& section, const std::vector<CaseRecord>
       for (std::size_t k = 0; k < info.output_columns.size(); ++k, ++index)
         if (record.done && k < record.outputs.size()) insert.Bind(index, record.outputs[k]);
       insert.Step();
+      checksum.Reset();
+      checksum.Bind(1, section);
+      checksum.Bind(2, record.id);
+      checksum.Bind(3, CaseChecksum(section, AsStored(info, record)));
+      checksum.Step();
     }
   } catch (...) {
     in_transaction_ = false;
     Execute("ROLLBACK");
     throw;
   }
+}
+
+std::optional<ImpossibleRow> CaseStore::FirstChangedCase(const std::vector<SectionInfo>& sections) {
+  WaitUntilReady();
+  if (!had_checksums_) {
+    // A finished cases.sqlite (its checksums dropped) or a work database of an earlier
+    // version: its rows passed FirstImpossibleRow and are taken as they are; their checksums
+    // are recorded now, so that a later --resume of this run checks them.
+    Commit();
+    Execute("BEGIN");
+    try {
+      Statement put(db_, "INSERT OR REPLACE INTO case_checksums VALUES (?, ?, ?)");
+      for (const SectionInfo& info : sections)
+        ForEachOf(info, [&](const CaseRecord& record) {
+          put.Reset();
+          put.Bind(1, info.section);
+          put.Bind(2, record.id);
+          put.Bind(3, CaseChecksum(info.section, record));
+          put.Step();
+        });
+      Execute("COMMIT");
+    } catch (...) {
+      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw;
+    }
+    had_checksums_ = true;
+    return std::nullopt;
+  }
+  for (const SectionInfo& info : sections) {
+    std::map<std::int64_t, std::string> recorded;
+    {
+      Statement select(db_, "SELECT case_id, checksum FROM case_checksums WHERE section = ?");
+      select.Bind(1, info.section);
+      while (select.Step()) recorded[select.Integer(0)] = select.Bytes(1);
+    }
+    std::optional<ImpossibleRow> changed;
+    ForEachOf(info, [&](const CaseRecord& record) {
+      if (changed) return;
+      const auto found = recorded.find(record.id);
+      const std::string kind = record.done ? "a done case" : "a failed case";
+      if (found == recorded.end())
+        changed = ImpossibleRow{info.section, std::to_string(record.id),
+                                kind + " without a checksum in the case_checksums table (clutchopt records one with every case)"};
+      else if (found->second != CaseChecksum(info.section, record))
+        changed = ImpossibleRow{info.section, std::to_string(record.id),
+                                kind + " whose inputs, outputs or error were changed after it was written (the checksum "
+                                       "recorded with it in case_checksums does not match the row)"};
+    });
+    if (changed) return changed;
+  }
+  return std::nullopt;
+}
+
+void CaseStore::DropChecksums() {
+  WaitUntilReady();
+  if (!db_) return;
+  Commit();
+  Execute("DROP TABLE IF EXISTS case_checksums");
 }
 
 void CaseStore::Commit() {

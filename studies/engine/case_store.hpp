@@ -120,6 +120,14 @@ class CaseStore {
   /// one clutchopt creates (in `cases`, past the fixed columns: a REAL column of one of
   /// `sections`); nothing when the schema is clutchopt's.
   std::optional<ImpossibleRow> FirstForeignSchemaObject(const std::vector<SectionInfo>& sections) const;
+  /// The first recorded case of `sections` whose row no longer has the checksum recorded
+  /// with it (CaseChecksum: its inputs, outputs, status or error were edited after the case
+  /// was written), or that has none; nothing when all match. A database opened without a
+  /// case_checksums table (a finished cases.sqlite, whose checksums PlaceInto dropped) has
+  /// its rows' checksums recorded instead (after FirstImpossibleRow: taken as they are).
+  std::optional<ImpossibleRow> FirstChangedCase(const std::vector<SectionInfo>& sections);
+  /// Drops the checksum table (for the finished cases.sqlite: its tables and rows as before).
+  void DropChecksums();
   /// Inserts finished cases of an added section into the open transaction (beginning one if
   /// none is open); they are committed, and visible to readers, by the next Commit().
   void Append(const std::string& section, const std::vector<CaseRecord>& records);
@@ -156,6 +164,7 @@ class CaseStore {
   std::map<std::string, SectionInfo> sections_;
   bool in_transaction_ = false;
   bool created_ = false;                  ///< the file was created by this store (CreateNew)
+  bool had_checksums_ = true;             ///< the case_checksums table existed when the file was opened
   std::set<std::string> appended_;        ///< sections appended to through this store
   mutable std::thread creating_;          ///< CreateNew's thread until joined
   mutable std::exception_ptr creation_error_;

@@ -198,6 +198,16 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
       }
       if (changed) throw Refusal(*changed);
     }
+    // A case's row as it was written (after the input check, whose message names the input):
+    // its checksum in case_checksums still matches.
+    std::optional<ImpossibleRow> edited;
+    try {
+      edited = store_->FirstChangedCase(sections);
+    } catch (const std::runtime_error& failure) {
+      throw InputError(recorded_file_.string() + ": --resume: the recorded cases cannot be read (" +
+                       Reason(failure) + "); " + RestartHint());
+    }
+    if (edited) throw Refusal(*edited);
     try {
       write(*store_);
     } catch (const std::runtime_error& failure) {
@@ -237,6 +247,9 @@ CaseStore& StudyDatabase::store() {
 }
 
 void StudyDatabase::PlaceInto(const fs::path& folder) {
+  // The finished cases.sqlite has the tables and rows it had before the checksums existed
+  // (readers, results/ compared across versions); --resume from it records them afresh.
+  store().DropChecksums();
   store().Close();
   const fs::path database = work_folder_ / kDatabase;
   std::error_code link_error;

@@ -11,12 +11,14 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "tests/support/cli_scratch.hpp"
 #include "tests/support/engine_test_support.hpp"
+#include "tests/support/held_cli_run.hpp"
 #include "tests/support/small_studies.hpp"
 
 #include "model/format_number.hpp"
@@ -486,6 +488,97 @@ TEST_CASE("issue 25: --resume refuses an invented failed case with NULL inputs t
     CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
     CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
   }
+}
+
+}  // namespace studies_resume_refusals_test
+
+namespace studies_resume_refusals_test {
+
+// An interrupted run of the 16-case study, killed (kill -9) in its products: every case
+// committed, with its checksum, in results/.sizing.cases/cases.sqlite (the path returned).
+fs::path KilledInProducts(const CliScratch& s) {
+  WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  HeldRun held(s, "run study.toml --jobs 1 --no-progress");
+  held.Kill();
+  const fs::path database = s.work / "results/.sizing.cases/cases.sqlite";
+  REQUIRE(fs::is_regular_file(database));
+  REQUIRE(engine_test::Query(database, "SELECT count(*) FROM cases") == std::vector<std::string>{"16"});
+  REQUIRE(engine_test::Query(database, "SELECT count(*) FROM case_checksums") == std::vector<std::string>{"16"});
+  return database;
+}
+
+}  // namespace studies_resume_refusals_test
+
+namespace studies_resume_refusals_test {
+
+TEST_CASE("issue 25: --resume refuses a case whose stored outputs or error were edited after it was written", "[reliability][resume]") {
+  // Edited outputs of done cases (a spreadsheet round trip, a script) were accepted by
+  // --resume and went into the products as computed. Each row keeps a checksum over its
+  // case id, status, error, inputs and outputs; the finished cases.sqlite has none.
+  const std::string edited = "; no case of this study can have written it, so the recorded cases cannot be trusted; ";
+  const std::vector<std::pair<std::string, std::string>> edits = {
+      // A last-digit change of an output (a value that passes every range check).
+      {"UPDATE cases SET \"min_fail_safe_margin_N\" = \"min_fail_safe_margin_N\" * (1 + 1e-15) WHERE case_id = 3",
+       "section 'quasi_static', case id 3: a done case whose inputs, outputs or error were changed after it was written "
+       "(the checksum recorded with it in case_checksums does not match the row)"},
+      {"UPDATE cases SET \"peak_motor_current_engaging_A\" = 1 WHERE case_id = 0",
+       "section 'quasi_static', case id 0: a done case whose inputs, outputs or error were changed after it was written "
+       "(the checksum recorded with it in case_checksums does not match the row)"},
+      // A done case turned into a failed one (its outputs are then not read).
+      {"UPDATE cases SET status = 'failed', error = 'edited' WHERE case_id = 5",
+       "section 'quasi_static', case id 5: a failed case whose inputs, outputs or error were changed after it was "
+       "written (the checksum recorded with it in case_checksums does not match the row)"},
+      {"DELETE FROM case_checksums WHERE case_id = 2",
+       "section 'quasi_static', case id 2: a done case without a checksum in the case_checksums table (clutchopt records "
+       "one with every case)"},
+  };
+  for (const auto& [sql, refusal] : edits) {
+    INFO(sql);
+    CliScratch s("resume");
+    const fs::path database = KilledInProducts(s);
+    Execute(database, sql);
+    const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+    const auto checksums = engine_test::Query(database, "SELECT * FROM case_checksums ORDER BY section, case_id");
+    // The killed run's files beside the results: its database (with its log), its staging
+    // folder (removed by the next run, its process being gone) and lock.
+    const auto kept = [&] {
+      auto snapshot = s.Snapshot();
+      for (auto it = snapshot.begin(); it != snapshot.end();)
+        it = it->first.rfind("results/.", 0) == 0 ? snapshot.erase(it) : std::next(it);
+      return snapshot;
+    };
+    const auto before = kept();
+    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: " + refusal + edited + RefusalHint(true));
+    CHECK(kept() == before);
+    CHECK(fs::is_regular_file(database));
+    CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+    CHECK(engine_test::Query(database, "SELECT * FROM case_checksums ORDER BY section, case_id") == checksums);
+    CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+  }
+}
+
+TEST_CASE("a resumed run with unedited rows finishes, and the finished cases.sqlite holds no checksums", "[reliability][resume]") {
+  CliScratch s("resume");
+  const fs::path database = KilledInProducts(s);
+  // A worker or seconds edit is no result: not covered, still resumed.
+  Execute(database, "UPDATE cases SET worker = 'edited', seconds = 7 WHERE case_id = 1");
+  const auto recorded = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+  const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+  CHECK(run.exit_code == 0);
+  const fs::path finished = s.work / "results/sizing/cases.sqlite";
+  CHECK(engine_test::Query(finished, "SELECT * FROM cases ORDER BY section, case_id") == recorded);
+  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") ==
+        std::vector<std::string>{"cases", "columns", "sections", "study"});
+  // A plain run's finished database has the same tables; --resume from it records the
+  // checksums afresh (into its copy) and goes on.
+  CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") ==
+        std::vector<std::string>{"cases", "columns", "sections", "study"});
+  CHECK(s.Cli("run study.toml --resume --jobs 1 --no-progress").exit_code == 0);
+  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") ==
+        std::vector<std::string>{"cases", "columns", "sections", "study"});
 }
 
 }  // namespace studies_resume_refusals_test
