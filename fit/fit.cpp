@@ -628,8 +628,20 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
                               " of the raw Vandermonde matrix): the fit itself is solved in a scaled Chebyshev basis, "
                               "but c_k reproduce the curve only with all their digits and their intervals are strongly correlated");
 
+  // A curve that misses the data by more than their weighted mean force does (R^2 < 0, e.g.
+  // eq. 15 without intercept on forces far from 0 N) is no fit, whatever the solver reports:
+  // never "converged", so that no study takes it as a diaphragm (a finite R^2 is checked below).
+  if (result.converged && result.r_squared < 0.0) {
+    result.converged = false;
+    result.worse_than_mean = true;
+  }
+
   // Warnings.
-  if (!result.converged) result.warnings.push_back("the solver did not converge: " + result.status);
+  if (result.worse_than_mean)
+    result.warnings.push_back("the curve fits worse than the data's mean force (R^2 = " + Format(result.r_squared, "%.6g") +
+                              " < 0): not a valid fit; try another curve form, --intercept or another degree");
+  else if (!result.converged)
+    result.warnings.push_back("the solver did not converge: " + result.status);
   if (!result.covariance_available)
     result.warnings.push_back("the covariance is unavailable (Jacobian condition number " + Format(result.condition_number, "%.3g") +
                               ": some parameter is not determined by these data, e.g. a gate gain at its bound): "

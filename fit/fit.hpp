@@ -75,7 +75,8 @@ struct FitResult {
   double t_quantile_95 = 0;
   std::string loss = "squared";
   std::string solver;            ///< "qr", "newton-huber" (poly, Huber loss), "levenberg-marquardt" (other forms, squared loss) or "ceres"
-  bool converged = false;
+  bool converged = false;        ///< false also when the curve fits worse than the mean force (worse_than_mean)
+  bool worse_than_mean = false;  ///< R^2 < 0: the curve misses the data by more than their mean does; no valid fit
   std::string status;            ///< solver report
   int iterations = 0;
   bool covariance_available = false;

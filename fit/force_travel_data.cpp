@@ -130,6 +130,25 @@ void CheckLineLength(const std::string& raw, const std::string& file, long line)
                     std::to_string(kMaximumLineBytes) + " bytes (a row of a few numbers)");
 }
 
+// DataError unless every force is >= 0 N within kNegativeForceFraction of the largest one:
+// a diaphragm presses, it does not pull (negative clamp forces were fitted as "converged").
+// Named in the column's unit (`factor` to N).
+void CheckForceSign(const ForceTravelData& data, const std::string& column, const std::string& unit, double factor) {
+  const auto peak = std::max_element(data.force_N.begin(), data.force_N.end());
+  const double lowest_allowed = *peak > 0.0 ? -kNegativeForceFraction * *peak : 0.0;
+  for (std::size_t i = 0; i < data.size(); ++i) {
+    if (data.force_N[i] >= lowest_allowed) continue;
+    const std::string allowed =
+        *peak > 0.0 ? "forces >= -" + Format(kNegativeForceFraction * 100.0) + " % of the file's largest force (>= " +
+                          Format(lowest_allowed / factor) + " " + unit + " here; the largest is " + Format(*peak / factor) + " " +
+                          unit + " at line " + std::to_string(data.line[static_cast<std::size_t>(peak - data.force_N.begin())]) + ")"
+                    : "forces >= 0 " + unit + " (no force of the file is above 0 " + unit + ")";
+    throw DataError(Where(data.file, data.line[i]) + "column '" + column + "': force " + Format(data.force_N[i] / factor) + " " +
+                    unit + " is physically impossible; allowed: " + allowed +
+                    ": a diaphragm's force is >= 0 N, a small negative reading near zero travel is sensor offset or noise");
+  }
+}
+
 }  // namespace
 
 ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& file, const CsvColumns& columns) {
@@ -240,6 +259,7 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
     data.line.push_back(line);
   }
   if (data.size() == 0) throw DataError(Where(file, header_line) + "no data rows after the header");
+  CheckForceSign(data, Visible(columns.force), force_factor == 1.0 ? "N" : "kN", force_factor);
 
   data.branch.resize(data.size(), Branch::kLoading);
   if (direction_index >= 0) {

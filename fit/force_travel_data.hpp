@@ -14,7 +14,10 @@
 // several cycles) the order says nothing about the branch, and selecting the loading or
 // unloading branch is refused (branch_problem); --branch all still fits every point.
 // Cells: plain decimal numbers only, the whole cell (no hex, inf, nan); travel in
-// [0, kMaximumTravel_m], |force| <= kMaximumForce_N, weight in (0, kMaximumWeight].
+// [0, kMaximumTravel_m], |force| <= kMaximumForce_N, weight in (0, kMaximumWeight]. A
+// diaphragm's force (clamp or release) is >= 0 N: a row may read below 0 N only by
+// sensor offset and noise, at most kNegativeForceFraction of the file's largest force;
+// more (or every force <= 0 N) is refused.
 // A UTF-8 byte-order mark before the header is skipped.
 // Every problem raises DataError with "FILE:LINE: column 'NAME': what; allowed ...".
 #pragma once
@@ -38,6 +41,8 @@ inline constexpr double kMaximumTravel_m = 1.0;  ///< largest travel a data row 
 inline constexpr double kMaximumForce_N = 1e8;   ///< largest |force| a data row may give [N]
 inline constexpr double kMaximumWeight = 1e12;   ///< largest relative weight [1]
 inline constexpr double kStrokeTolerance = 0.01; ///< of the travel range: jitter allowed within one stroke [1]
+/// Of the file's largest force: how far below 0 N a row's force may read (offset, noise) [1].
+inline constexpr double kNegativeForceFraction = 0.1;
 inline constexpr std::size_t kMaximumLineBytes = 4096;  ///< longest CSV line accepted [bytes]
 
 struct CsvColumns {

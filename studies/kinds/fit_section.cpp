@@ -56,7 +56,7 @@ Json FitJson(const fit::FitResult& fit) {
   for (const auto& [key, value] : fit.model_diaphragm) model[key] = Number(value);
   return {{"form", fit.form},
           {"description", fit.description},
-          {"status", fit.converged ? "converged" : "not converged"},
+          {"status", fit.converged ? "converged" : fit.worse_than_mean ? "worse than the mean" : "not converged"},
           {"solver", fit.solver},
           {"solver_report", fit.status},
           {"iterations", fit.iterations},
@@ -279,17 +279,20 @@ struct FitData {
 // columns, bad rows or an empty branch.
 FitData LoadFitData(const FitSpec& spec) {
   FitData loaded;
+  // The path as every reader shows it (quoted and escaped when it holds blanks, quotes or
+  // bytes outside printable ASCII); the CSV reader's messages begin with it.
+  const std::string shown = PathInMessage(spec.data_file);
   try {
     loaded.all = fit::ParseForceTravelCsv(spec.data_text ? *spec.data_text : ReadInputFile(spec.data_file, kMaxDataFileBytes),
-                                          spec.data_file, spec.columns);
+                                          shown, spec.columns);
     loaded.data = fit::SelectBranch(loaded.all, spec.branch);
   } catch (const fit::DataError& error) {
     throw InputError(error.what());
   } catch (const std::invalid_argument& error) {
-    throw InputError(spec.data_file + ": " + error.what());
+    throw InputError(shown + ": " + error.what());
   }
   if (loaded.data.size() == 0)
-    throw InputError(spec.data_file + ": branch " + fit::ToString(spec.branch) + ": no points on this branch; expected loading, unloading or all");
+    throw InputError(shown + ": branch " + fit::ToString(spec.branch) + ": no points on this branch; expected loading, unloading or all");
   return loaded;
 }
 
@@ -310,7 +313,7 @@ FitComputation ComputeFit(const FitSpec& spec) {
   } catch (const fit::DataError& error) {
     throw InputError(error.what());
   } catch (const std::invalid_argument& error) {
-    throw InputError(spec.data_file + ": " + error.what());
+    throw InputError(PathInMessage(spec.data_file) + ": " + error.what());
   }
   return computed;
 }
