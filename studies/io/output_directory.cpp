@@ -310,6 +310,19 @@ void CheckPlainFolderName(const std::string& name, const std::string& where) {
                      "UTF-8, 1 to 200 bytes, not summary.json, REPORT.md, index.html or cases.sqlite*)");
 }
 
+void CheckNameInFileName(const std::string& name, const std::string& where, const std::string& file_name) {
+  std::string problem;
+  if (name.empty()) problem = "is empty";
+  else if (name.size() > kMaxNameInFileBytes) problem = "is longer than " + std::to_string(kMaxNameInFileBytes) + " bytes";
+  else if (FirstInvalidUtf8(name) != std::string::npos) problem = "is not valid UTF-8";
+  for (char c : name)
+    if (problem.empty() && (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)) problem = "contains a control character";
+  if (problem.empty()) return;
+  const std::string shown = name.size() > 40 ? LongNameExcerpt(name) : "'" + EscapedForMessage(name) + "'";
+  throw InputError(where + ": " + shown + " " + problem + "; allowed: 1 to " + std::to_string(kMaxNameInFileBytes) +
+                   " bytes of UTF-8 text without control characters (it names the file " + file_name + ")");
+}
+
 bool IsClutchoptOutput(const fs::path& folder) {
   std::error_code error;
   return fs::symlink_status(folder / kOutputMarkerName, error).type() == fs::file_type::regular;

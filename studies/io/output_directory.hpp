@@ -54,6 +54,15 @@ double PlotTimeout();
 /// characters, at most 200 bytes. `where` is e.g. "study.toml:3: name".
 void CheckPlainFolderName(const std::string& name, const std::string& where);
 
+/// Throws InputError "`where`: 'NAME' ...; allowed: ..." unless `name`, which becomes part of
+/// the file name `file_name` (e.g. trajectory_LABEL.csv for a variant label) inside a
+/// section folder, fits what an output can hold: 1 to kMaxNameInFileBytes bytes of UTF-8
+/// without control characters (the file name then stays well below the 255-byte NAME_MAX
+/// and the path below PATH_MAX with a 200-byte folder name). Before any work: a 250-byte
+/// label was found only when its file was written, after every case had run.
+inline constexpr std::size_t kMaxNameInFileBytes = 200;
+void CheckNameInFileName(const std::string& name, const std::string& where, const std::string& file_name);
+
 /// True when `folder` is a folder that carries clutchopt's marker file.
 bool IsClutchoptOutput(const std::filesystem::path& folder);
 

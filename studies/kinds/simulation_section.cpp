@@ -243,6 +243,7 @@ SimulationSpec ReadSimulationSpec(const TomlContext& c) {
       ReadSettings(v, settings, kVariantFields);
       SimulationVariant variant;
       variant.label = settings.label.value_or("run" + std::to_string(index));
+      CheckNameInFileName(variant.label, v.Where(table->get("label")) + path + ".label", "trajectory_LABEL.csv");
       for (const auto& other : spec.variants)
         if (SafeLabel(other.label) == SafeLabel(variant.label))
           throw InputError(v.Where(table->get("label")) + path + ".label: '" + variant.label + "' is used twice");
