@@ -12,6 +12,8 @@
 #include "studies/io/results_index.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/io/output_lock.hpp"
+#include "studies/io/parameter_file.hpp"
+#include "studies/io/summary_file.hpp"
 
 namespace clutchopt {
 
@@ -29,6 +31,11 @@ void RegisterPageCommand(CLI::App& app) {
       // Before the lock, whose file lies beside the folder: a missing folder is named as such.
       if (!std::filesystem::is_directory(folder))
         throw InputError(PathInMessage(folder) + ": no such folder; allowed: a study output folder of clutchopt");
+      // summary.json is read whole: a pipe or a device of that name, or one beyond a summary's
+      // size, is refused as the input readers refuse it (a FIFO was "no such file", a 6 MB
+      // file "kind: not study").
+      if (const auto summary = std::filesystem::path(folder) / "summary.json"; std::filesystem::exists(summary))
+        CheckFileKindAndSize(summary.string(), kMaxSummaryFileBytes);
       const OutputLock lock(folder, "clutchopt page");
       WriteReportPage(folder);
       std::fprintf(stderr, "clutchopt: wrote %s/index.html\n", MessageText(folder).c_str());  // a name's bytes escaped

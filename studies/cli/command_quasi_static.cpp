@@ -32,7 +32,8 @@ void RegisterQuasiStaticCommand(CLI::App& app) {
     if (equals == std::string::npos) throw InputError("--at " + *at + ": expected VARIABLE=VALUE, e.g. motor_angle_rad=36");
     const std::string variable = Trim(at->substr(0, equals));
     const auto number = ParseDecimalNumber(at->substr(equals + 1));
-    if (!number) throw InputError("--at " + variable + ": '" + at->substr(equals + 1) + "' is not a finite number");
+    if (!number)
+      throw InputError("--at " + variable + ": '" + at->substr(equals + 1) + "' is not a finite number; allowed: " + kDecimalNumberForm);
     Json result = QuasiStaticJson(resolved.params, variable, *number, "--at ");
     for (const auto& warning : result.value("warnings", Json::array()))
       std::fprintf(stderr, "clutchopt: warning: %s\n", MessageText(warning.get<std::string>()).c_str());

@@ -38,7 +38,8 @@ void RegisterSurfaceCommand(CLI::App& app) {
     spec.y = ParseAxisArgument("--y", o->y);
     const auto equals = o->at.find('=');
     const auto value = equals == std::string::npos ? std::nullopt : ParseDecimalNumber(o->at.substr(equals + 1));
-    if (!value) throw InputError("--at " + o->at + ": expected VARIABLE=VALUE, e.g. motor_angle_rad=36");
+    if (!value)
+      throw InputError("--at " + o->at + ": expected VARIABLE=VALUE with VALUE " + kDecimalNumberForm + ", e.g. motor_angle_rad=36");
     spec.at_variable = Trim(o->at.substr(0, equals));
     spec.at_value = *value;
     try {

@@ -30,7 +30,7 @@ inline std::string CheckDecimalInteger(std::string& text, bool int_range = true)
   std::size_t digits_from = (!text.empty() && (text[0] == '+' || text[0] == '-')) ? 1 : 0;
   bool all_digits = text.size() > digits_from;
   for (std::size_t k = digits_from; k < text.size(); ++k) all_digits = all_digits && text[k] >= '0' && text[k] <= '9';
-  if (!all_digits) return "'" + text + "' is not a decimal integer; allowed: digits with an optional sign, e.g. 2";
+  if (!all_digits) return "'" + text + "' is not a decimal integer; allowed: digits with an optional sign, e.g. 2 (no spaces)";
   const std::size_t first_significant = text.find_first_not_of('0', digits_from);
   const std::string sign = (digits_from == 1 && text[0] == '-') ? "-" : "";
   const std::string normal = first_significant == std::string::npos ? std::string("0") : sign + text.substr(first_significant);
@@ -78,7 +78,7 @@ inline CLI::Validator SettingRange(const SettingInfo& info, const std::string& o
 /// CheckDecimalInteger without a minus sign: strtoull reads "-5" as 2^64 − 5.
 inline std::string CheckDecimalUnsigned(std::string& text, bool int_range = true) {
   if (!text.empty() && text[0] == '-')
-    return "'" + text + "' is not a decimal integer >= 0; allowed: digits, e.g. 2";
+    return "'" + text + "' is not a decimal integer >= 0; allowed: digits, e.g. 2 (no spaces)";
   return CheckDecimalInteger(text, int_range);
 }
 
@@ -88,7 +88,7 @@ inline std::string CheckDecimalUnsigned(std::string& text, bool int_range = true
 inline std::string CheckDecimalReal(std::string& text, const std::string& example = "") {
   if (ParseDecimalNumber(text)) return "";
   return "'" + text + "' is not a decimal number; allowed: a finite decimal number" +
-         (example.empty() ? std::string() : " such as " + example) + " (no hex, inf or nan)";
+         (example.empty() ? std::string() : " such as " + example) + " (no spaces, hex, inf or nan)";
 }
 
 /// Whether `option` has a check named `name`.

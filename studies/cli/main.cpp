@@ -34,7 +34,7 @@ void ReadPlotTimeout() {
   const auto seconds = clutchopt::ParseDecimalNumber(text);
   if (!seconds || *seconds < kMin_s || *seconds > kMax_s)
     throw clutchopt::InputError(std::string("environment variable ") + clutchopt::kPlotTimeoutVariable + ": '" +
-                                clutchopt::EscapedForMessage(text) + "' is not a number of seconds in range; allowed: " +
+                                clutchopt::EscapedForMessage(text) + "' is not a number of seconds in range; allowed: a plain decimal number (no spaces) from " +
                                 clutchopt::FormatNumber(kMin_s) + " to " + clutchopt::FormatNumber(kMax_s) +
                                 " s (unset: " + clutchopt::FormatNumber(clutchopt::kDefaultPlotTimeout_s) + " s)");
   clutchopt::SetPlotTimeout(*seconds);

@@ -1,6 +1,7 @@
-// Plain decimal numbers from the command line (--set, --at, --shift-set, surface axes):
-// "7e4", "-0.25", "+3", ".5". Refused: hexadecimal ("0x10"), "inf", "nan", trailing text,
-// embedded spaces. std::from_chars (chars_format::general) does the conversion, so the
+// Plain decimal numbers from the command line (every numeric option, --set, --at,
+// --shift-set, surface axes) and the environment (CLUTCHOPT_PLOT_TIMEOUT_S): "7e4", "-0.25",
+// "+3", ".5". Refused: hexadecimal ("0x10"), "inf", "nan", trailing text, and any space, tab
+// or line break, also before or after the number (" 1", "1 ": a quoting slip, not a value). std::from_chars (chars_format::general) does the conversion, so the
 // locale plays no part and nothing is accepted that strtod would also read as hex.
 #pragma once
 
@@ -12,11 +13,12 @@
 
 namespace clutchopt {
 
-/// The whole of `text` (surrounding blanks ignored) as a finite decimal number, or nothing.
+/// The form every refusal of ParseDecimalNumber names (after the option or key).
+inline constexpr const char* kDecimalNumberForm =
+    "a finite decimal number such as 7e4, -0.25 or 1.5e-3 (no spaces, hexadecimal, inf or nan)";
+
+/// The whole of `text` as a finite decimal number, or nothing (no blanks anywhere).
 inline std::optional<double> ParseDecimalNumber(std::string_view text) {
-  while (!text.empty() && (text.front() == ' ' || text.front() == '\t')) text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\t' || text.back() == '\r' || text.back() == '\n'))
-    text.remove_suffix(1);
   if (text.size() > 1 && text.front() == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
   if (text.empty()) return std::nullopt;
   // Only digits, one sign, '.', and an exponent: keeps out "inf", "nan" and "0x...".

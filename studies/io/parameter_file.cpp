@@ -1,6 +1,7 @@
 #include "studies/io/parameter_file.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -45,6 +46,11 @@ void CheckInputFile(const std::string& path, std::uintmax_t max_bytes) {
     throw InputError("'" + EscapedForMessage(path) + "': " + component + "; summary.json records every input's name as UTF-8 "
                      "text: rename " + (component.starts_with("the file") ? "the file" : "that folder"));
   RecordInputFile(path);  // an output folder holding it is refused (studies/io/input_files.hpp)
+  CheckFileKindAndSize(path, max_bytes);
+}
+
+void CheckFileKindAndSize(const std::string& path, std::uintmax_t max_bytes) {
+  namespace fs = std::filesystem;
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
   if (!fs::exists(status)) throw InputError(PathInMessage(path) + ": cannot open the file (it does not exist)");
@@ -239,20 +245,23 @@ void ParameterBuilder::AddAssignment(const std::string& assignment) {
   const auto equals = assignment.find('=');
   if (equals == std::string::npos || equals == 0)
     throw InputError("--set " + assignment + ": expected name=value, e.g. --set spring.stiffness=7e4");
-  const std::string key = Trim(assignment.substr(0, equals));
-  const std::string value = Trim(assignment.substr(equals + 1));
+  // Numbers as written, no blanks around them (" 7e4" is a quoting slip): the key is not
+  // trimmed either, so "--set ' spring.stiffness=7e4'" is an unknown key, not the stiffness.
+  const std::string key = assignment.substr(0, equals);
+  const std::string value = assignment.substr(equals + 1);
   Entry entry{key, "", std::nullopt, "--set", kCommandLine};
-  if (IsChoiceKey(key)) {
-    entry.text = value;
-    if (key == "diaphragm_fit") {
-      RefuseEmptyPath(value, "--set diaphragm_fit");
-      RecordInputFile(value, "--set diaphragm_fit");
+  if (IsChoiceKey(Trim(key))) {
+    entry.key = Trim(key);
+    entry.text = Trim(value);
+    if (entry.key == "diaphragm_fit") {
+      RefuseEmptyPath(entry.text, "--set diaphragm_fit");
+      RecordInputFile(entry.text, "--set diaphragm_fit");
     }
   } else {
     const auto number = ParseDecimalNumber(value);
     if (!number)
-      throw InputError("--set " + key + ": '" + value + "' is not a finite number in plain decimal notation; allowed: "
-                       "e.g. 7e4, -0.25 or 1.5e-3 (no hexadecimal, inf or nan)");
+      throw InputError("--set " + key + ": '" + value + "' is not a finite number in plain decimal notation; allowed: " +
+                       std::string(kDecimalNumberForm));
     entry.number = *number;
   }
   entries_.push_back(std::move(entry));
@@ -302,6 +311,9 @@ ResolvedParameters ParameterBuilder::Resolve() const {
   };
   for (const auto& entry : entries_)
     if (IsChoiceKey(entry.key) && entry.key != "diaphragm_fit") once_per_source(entry, entry.key);
+  // The entry that set each field last, and its unit as written ("mm" for a NAME_mm key):
+  // a refusal names the key and value the user wrote, not the SI field.
+  std::map<std::string, std::pair<const Entry*, std::string>> written;
   for (const auto& entry : entries_) {
     if (IsChoiceKey(entry.key)) continue;
     std::string field = entry.key;
@@ -320,13 +332,43 @@ ResolvedParameters ParameterBuilder::Resolve() const {
     once_per_source(entry, field);
     *target = *entry.number * scale;
     resolved.origin[field] = entry.where;
+    written[field] = {&entry, scale == 1.0 ? std::string(info.unit) : std::string("mm")};
   }
   try {
     Validate(resolved.params);
   } catch (const ValidationError& error) {
-    const auto origin = resolved.origin.find(error.field());
-    const std::string where = origin == resolved.origin.end() ? "(default value)" : origin->second;
-    throw InputError(where + ": " + error.what());
+    const std::string& field = error.field();
+    const std::string what = error.what();
+    const std::string detail = what.rfind(field + ": ", 0) == 0 ? what.substr(field.size() + 2) : what;
+    auto as_written = [](const std::pair<const Entry*, std::string>& set) {
+      return set.first->key + " = " + FormatNumber(*set.first->number) + (set.second == "1" ? "" : " " + set.second);
+    };
+    if (const auto set = written.find(field); set != written.end()) {
+      const Entry& entry = *set->second.first;
+      if (set->second.second != "mm") throw InputError(entry.where + ": " + what);
+      // A NAME_mm key: its value and range in mm, as written (not "value 0.099 ... m").
+      FieldInfo info{};
+      FindField(resolved.params, field, &info);
+      const double value_mm = *entry.number;
+      if (!(value_mm * 1e-3 >= info.lower && value_mm * 1e-3 <= info.upper))
+        throw InputError(entry.where + ": " + as_written(set->second) + " is out of range; allowed [" + FormatNumber(info.lower * 1e3) +
+                         ", " + FormatNumber(info.upper * 1e3) + "] mm");
+      throw InputError(entry.where + ": " + as_written(set->second) + ": " + detail);
+    }
+    // Set by a diaphragm fit (its summary's path in the origin).
+    if (const auto origin = resolved.origin.find(field); origin != resolved.origin.end())
+      throw InputError(origin->second + ": " + what);
+    // The field refused kept its default: the conflict is with a value the user set, named in
+    // the message (e.g. a3 of the default against --set diaphragm.gate_gain): blame that key.
+    for (const auto& [other, set] : written) {
+      for (std::size_t at = detail.find(other); at != std::string::npos; at = detail.find(other, at + 1)) {
+        const std::size_t end = at + other.size();
+        const auto name_char = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.'; };
+        if ((at > 0 && name_char(detail[at - 1])) || (end < detail.size() && name_char(detail[end]))) continue;
+        throw InputError(set.first->where + ": " + as_written(set) + " conflicts with the default " + field + ": " + detail);
+      }
+    }
+    throw InputError("(default value): " + what);
   }
   return resolved;
 }

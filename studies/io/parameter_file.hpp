@@ -72,6 +72,9 @@ inline constexpr long kMaxTomlNesting = 64;
 /// file (a folder, /dev/zero, a pipe: reading one would never end or never start) or has
 /// more than `max_bytes` bytes. Reads nothing.
 void CheckInputFile(const std::string& path, std::uintmax_t max_bytes);
+/// The kind and size refusals of CheckInputFile alone (no name check, not recorded as an
+/// input): for a file clutchopt reads from a folder it also writes (`clutchopt page`).
+void CheckFileKindAndSize(const std::string& path, std::uintmax_t max_bytes);
 
 /// The whole content of a user's input file, after CheckInputFile.
 std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes);

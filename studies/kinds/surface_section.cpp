@@ -103,13 +103,14 @@ SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
 
 SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text) {
   const auto equals = text.find('=');
-  const std::string usage = option + " " + text + ": expected NAME=FROM:TO:POINTS[:log], e.g. lever_angle_rad=0:0.5:51";
+  const std::string usage = option + " " + text + ": expected NAME=FROM:TO:POINTS[:log] with plain decimal numbers and no spaces, e.g. lever_angle_rad=0:0.5:51";
   if (equals == std::string::npos) throw InputError(usage);
   SurfaceAxis axis;
   axis.variable = Trim(text.substr(0, equals));
   std::vector<std::string> parts;
   std::stringstream rest(text.substr(equals + 1));
-  for (std::string part; std::getline(rest, part, ':');) parts.push_back(Trim(part));
+  // The numbers as written: a blank around one is refused by ParseDecimalNumber.
+  for (std::string part; std::getline(rest, part, ':');) parts.push_back(part);
   if (parts.size() < 3 || parts.size() > 4) throw InputError(usage);
   const auto from = ParseDecimalNumber(parts[0]);
   const auto to = ParseDecimalNumber(parts[1]);

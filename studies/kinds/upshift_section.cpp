@@ -214,7 +214,15 @@ UpshiftSpec ReadUpshiftSpec(const TomlContext& context) {
       SetUpshiftField(spec, field, *value, at, origin_of(&node));
     }
   }
-  CheckUpshiftSpec(spec, where);
+  // A rule between keys is reported at the line of the key it names (not the section's).
+  const UpshiftKeyPlace place_of = [&](const std::string& key) {
+    const toml::node* node = context.table.get(key);
+    if (!node && key == "shift_engine_speed") node = context.table.get("shift_engine_speed_rpm");
+    if (const auto dot = key.find('.'); !node && dot != std::string::npos)
+      if (const toml::table* table = context.Table(key.substr(0, dot))) node = table->get(key.substr(dot + 1));
+    return node ? context.Where(node) + context.path + "." : where;
+  };
+  CheckUpshiftSpec(spec, where, place_of);
   return spec;
 }
 
@@ -222,7 +230,8 @@ void ApplyUpshiftAssignment(UpshiftSpec& spec, const std::string& assignment) {
   const auto equals = assignment.find('=');
   const auto value = equals == std::string::npos ? std::nullopt : ParseDecimalNumber(assignment.substr(equals + 1));
   if (!value)
-    throw InputError("--shift-set " + assignment + ": expected GROUP.FIELD=NUMBER, e.g. engine.throttle=0.3");
+    throw InputError("--shift-set " + assignment + ": expected GROUP.FIELD=NUMBER with NUMBER " + std::string(kDecimalNumberForm) +
+                     ", e.g. engine.throttle=0.3");
   SetUpshiftField(spec, Trim(assignment.substr(0, equals)), *value, "--shift-set ", "--shift-set", "--shift-set " + assignment);
 }
 
@@ -230,10 +239,11 @@ void CheckUpshiftSetting(const char* key, double value, const std::string& optio
   CheckOptionSetting<UpshiftSettings>(kUpshiftSettingFields, key, value, option);
 }
 
-void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
+void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where, const UpshiftKeyPlace& place_of) {
   const UpshiftSettings& s = spec.settings;
+  auto at = [&](const std::string& key) { return place_of ? place_of(key) : where; };
   auto require = [&](bool ok, const std::string& field, double value, const std::string& range) {
-    if (!ok) throw setting_fields::OutOfRange(where, field, FormatNumber(value), range);
+    if (!ok) throw setting_fields::OutOfRange(at(field), field, FormatNumber(value), range);
   };
   // The ranges of the field list (a study's values were checked as they were read; this
   // checks `clutchopt upshift`'s options), then the cross-field rules.
@@ -247,12 +257,12 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
   // Work and memory bounds: RK4 steps and rows of upshift.csv over the whole run.
   const double duration = UpshiftRunTime_s(spec);
   if (!(duration / s.time_step <= kMaxUpshiftSteps))
-    throw InputError(where + "time_step_s: run time / time_step_s = " + FormatNumber(duration) + " s / " +
+    throw InputError(at("time_step_s") + "time_step_s: run time / time_step_s = " + FormatNumber(duration) + " s / " +
                      FormatNumber(s.time_step) + " s = " + FormatNumber(std::ceil(duration / s.time_step)) +
                      " RK4 steps; allowed at most " + FormatNumber(kMaxUpshiftSteps) +
                      " (raise time_step_s or shorten pre_shift_time_s, post_shift_time_s or the shift phases)");
   if (!(duration / s.sample_period <= kMaxUpshiftSamples))
-    throw InputError(where + "sample_period_s: run time / sample_period_s = " + FormatNumber(duration) + " s / " +
+    throw InputError(at("sample_period_s") + "sample_period_s: run time / sample_period_s = " + FormatNumber(duration) + " s / " +
                      FormatNumber(s.sample_period) + " s = " + FormatNumber(std::ceil(duration / s.sample_period)) +
                      " rows; allowed at most " + FormatNumber(kMaxUpshiftSamples) + " (raise sample_period_s)");
   try {
@@ -262,13 +272,21 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
     Validate(spec.params.controller);
     ValidateDynamics(spec.params.actuator, spec.params.dynamics);
   } catch (const std::invalid_argument& error) {
-    throw InputError(where + error.what());
+    // The model's checks name the field first ("fill_duration: ..." or "shift.fill_duration: ..."):
+    // at its key's line when the section sets it.
+    const std::string what = error.what();
+    std::string place = where;
+    if (const auto colon = what.find(':'); colon != std::string::npos && place_of)
+      for (const auto& group : Groups())
+        if (const std::string key = what.substr(0, colon); place == where)
+          place = place_of(key.find('.') == std::string::npos ? group + "." + key : key);
+    throw InputError(place + what);
   }
   // A shift point the 2nd gear cannot hold above idle is no upshift.
   const double after = spec.params.shift_engine_speed * spec.params.driveline.second_gear_ratio /
                        spec.params.driveline.first_gear_ratio;
   if (after < spec.params.engine.idle_speed)
-    throw InputError(where + "shift_engine_speed: " + FormatNumber(spec.params.shift_engine_speed) +
+    throw InputError(at("shift_engine_speed") + "shift_engine_speed: " + FormatNumber(spec.params.shift_engine_speed) +
                      " rad/s drops the engine to " + FormatNumber(after) + " rad/s in 2nd, below engine.idle_speed = " +
                      FormatNumber(spec.params.engine.idle_speed) + " rad/s");
 }

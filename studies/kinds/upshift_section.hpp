@@ -30,6 +30,7 @@
 
 #include "studies/kinds/section_kind.hpp"
 
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -81,8 +82,13 @@ void ApplyUpshiftAssignment(UpshiftSpec& spec, const std::string& assignment);
 /// the [[upshift]] key's range: "--step 0.001: allowed [1e-07, 0.0001] s".
 void CheckUpshiftSetting(const char* key, double value, const std::string& option);
 
-/// Checks the spec (ranges, settings); throws InputError with `where` in front.
-void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where);
+/// The place of one key in messages ("file:line: upshift[1]." of the key's own line), for
+/// the checks between keys; empty function: `where` for every key.
+using UpshiftKeyPlace = std::function<std::string(const std::string& key)>;
+
+/// Checks the spec (ranges, settings); throws InputError with `where` in front, or with
+/// `place_of(KEY)` for a rule that one key breaks (e.g. control_period_s < time_step_s).
+void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where, const UpshiftKeyPlace& place_of = {});
 
 /// One upshift run: its samples and metrics (SI units) and its wall time.
 struct UpshiftRun {

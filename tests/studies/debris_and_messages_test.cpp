@@ -10,6 +10,7 @@
 #include <catch2/catch.hpp>
 
 #include <signal.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -285,6 +286,137 @@ TEST_CASE("issue 25: run --no-progress prints nothing on stderr for a study that
   for (const char* line : {"clutchopt: estimated work: doe quasi_static: ", "[1/3] doe quasi_static: 16 cases on 1 thread(s)\n",
                            "[2/3] surface aid ... done (", "[3/3] optimize preload ... slsqp", "clutchopt: wrote results/sizing ("})
     CHECK_THAT(shown.err, Catch::Contains(line));
+}
+
+}  // namespace studies_debris_and_messages_test
+
+namespace studies_debris_and_messages_test {
+
+TEST_CASE("a variant label too long or unwritable as a file name is refused before any work", "[reliability][messages]") {
+  // A 250-byte label was found only when trajectory_LABEL.csv was written, after every case.
+  CliScratch s("messages");
+  auto study = [](const std::string& label) {
+    return "name = \"sims\"\n[[simulation]]\nname = \"short\"\nduration_s = 0.05\n"
+           "steps = [ { time_s = 0.01, value = 1.0 } ]\nvariants = [ { label = \"" + label + "\" } ]\n";
+  };
+  const std::string allowed = "; allowed: 1 to 200 bytes of UTF-8 text without control characters (it names the file "
+                              "trajectory_LABEL.csv)\n";
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {std::string(250, 'x'), "'" + std::string(40, 'x') + "...' (250 bytes) is longer than 200 bytes"},
+      {std::string(201, 'y'), "'" + std::string(40, 'y') + "...' (201 bytes) is longer than 200 bytes"},
+      {"", "'' is empty"},
+      {"a\\u0001b", "'a\\x01b' contains a control character"},
+  };
+  for (const auto& [label, why] : refused) {
+    WriteTextFile(s.work / "sims.toml", study(label));
+    const auto before = s.Snapshot();
+    const CliRun run = s.Cli("run sims.toml --no-progress");
+    INFO(label);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: sims.toml:6: simulation[1].variants[1].label: " + why + allowed);
+    CHECK(s.Snapshot() == before);
+  }
+  // 200 bytes is a label clutchopt writes.
+  WriteTextFile(s.work / "sims.toml", study(std::string(200, 'z')));
+  REQUIRE(s.Cli("run sims.toml --no-progress").exit_code == 0);
+  CHECK(fs::is_regular_file(s.work / "results/sims/short" / ("trajectory_" + std::string(200, 'z') + ".csv")));
+}
+
+TEST_CASE("a data file's path is shown quoted in the CSV reader's messages, as in every reader's", "[reliability][messages]") {
+  CliScratch s("messages");
+  WriteTextFile(s.work / "my data.csv", "travel_mm,force_N\n0,0\n1,abc\n");
+  WriteTextFile(s.work / "it's.csv", "travel_mm,force_N\n0,0\n1,abc\n");
+  const auto before = s.Snapshot();
+  const std::string rest = ":3: column 'force_N': 'abc' is not a number; expected a finite force as a plain decimal number "
+                           "(e.g. 12.5 or -1.25e3; no hex, inf, nan or spaces)\n";
+  const CliRun space = s.Cli("fit 'my data.csv' --out out");
+  CHECK(space.exit_code == 2);
+  CHECK(space.err == "clutchopt: error: 'my data.csv'" + rest);
+  const CliRun quote = s.Cli("fit \"it's.csv\" --out out");
+  CHECK(quote.exit_code == 2);
+  CHECK(quote.err == "clutchopt: error: 'it's.csv'" + rest);
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("a NAME_mm key is reported with the key, value and range the user wrote, in mm", "[reliability][messages]") {
+  CliScratch s("messages");
+  WriteTextFile(s.work / "p.toml", "lever.spring_attachment_arm_mm = 99\n");
+  WriteTextFile(s.work / "q.toml", "[lever]\nspring_attachment_arm_mm = 2000\n");
+  const auto before = s.Snapshot();
+  const std::string geometry = ": impossible geometry: l0 = 0.099 m must be less than l2 = lever.spring_pivot_distance = 0.07 m\n";
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"params --set lever.spring_attachment_arm_mm=99", "--set: lever.spring_attachment_arm_mm = 99 mm" + geometry},
+      {"params --params p.toml", "p.toml:1: lever.spring_attachment_arm_mm = 99 mm" + geometry},
+      {"params --set lever.spring_attachment_arm_mm=-5",
+       "--set: lever.spring_attachment_arm_mm = -5 mm is out of range; allowed [0.1, 1000] mm\n"},
+      {"params --params q.toml", "q.toml:2: lever.spring_attachment_arm_mm = 2000 mm is out of range; allowed [0.1, 1000] mm\n"},
+      // An SI key keeps its SI message.
+      {"params --set lever.spring_attachment_arm=-5",
+       "--set: lever.spring_attachment_arm: value -5 is out of range; allowed [0.0001, 1] m\n"},
+  };
+  for (const auto& [arguments, message] : refused) {
+    const CliRun run = s.Cli(arguments);
+    INFO(arguments);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: " + message);
+    CHECK(run.out.empty());
+  }
+  CHECK(s.Snapshot() == before);
+}
+
+TEST_CASE("a conflict between a user's value and a default names the user's key, not the default", "[reliability][messages]") {
+  CliScratch s("messages");
+  WriteTextFile(s.work / "g.toml", "[diaphragm]\ngate_gain = 1\n");
+  const std::string conflict = "diaphragm.gate_gain = 1 1/m conflicts with the default diaphragm.normal_force_curvature: "
+                               "a3 = 3000 /m must be below 2 g = 2 x diaphragm.gate_gain = 2 /m: otherwise (16) grows "
+                               "without bound before the kiss point\n";
+  const CliRun set = s.Cli("params --set diaphragm.gate_gain=1");
+  CHECK(set.exit_code == 2);
+  CHECK(set.err == "clutchopt: error: --set: " + conflict);
+  const CliRun file = s.Cli("params --params g.toml");
+  CHECK(file.exit_code == 2);
+  CHECK(file.err == "clutchopt: error: g.toml:2: " + conflict);
+}
+
+TEST_CASE("an [[upshift]] rule between keys is reported at the key's line, not the section's", "[reliability][messages]") {
+  CliScratch s("messages");
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"time_step_s = 0.0001\ncontrol_period_s = 0.00001\n",
+       "u.toml:6: upshift[1].control_period_s: 1e-05 is out of range; allowed [time_step_s, 0.1] s"},
+      {"shift_engine_speed_rpm = 100\n",
+       "u.toml:5: upshift[1].shift_engine_speed: 10.471975511965976 rad/s drops the engine to 6.0126303105467152 rad/s in "
+       "2nd, below engine.idle_speed = 83.7758040957278 rad/s"},
+      {"post_shift_time_s = 10\ntime_step_s = 1e-7\n",
+       "u.toml:6: upshift[1].time_step_s: run time / time_step_s = 11.1 s / 1e-07 s = 111000000 RK4 steps; allowed at most "
+       "20000000 (raise time_step_s or shorten pre_shift_time_s, post_shift_time_s or the shift phases)"},
+  };
+  for (const auto& [keys, message] : refused) {
+    WriteTextFile(s.work / "u.toml", "name = \"u\"\n[[upshift]]\nname = \"a\"\n\n" + keys);
+    const auto before = s.Snapshot();
+    const CliRun run = s.Cli("run u.toml --no-progress");
+    INFO(keys);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: " + message + "\n");
+    CHECK(s.Snapshot() == before);
+  }
+}
+
+TEST_CASE("clutchopt page refuses a summary.json that is a pipe or too large as the input readers do", "[reliability][messages]") {
+  // A FIFO named summary.json was "no such file"; a 6 MB one "kind: not study".
+  CliScratch s("messages");
+  fs::create_directories(s.work / "piped");
+  REQUIRE(::mkfifo((s.work / "piped/summary.json").c_str(), 0600) == 0);
+  fs::create_directories(s.work / "large");
+  WriteTextFile(s.work / "large/summary.json", "{\"kind\": \"x\", \"pad\": \"" + std::string(6 << 20, 'p') + "\"}\n");
+  const auto before = s.Snapshot();
+  const CliRun piped = s.Cli("page piped");
+  CHECK(piped.exit_code == 2);
+  CHECK(piped.err == "clutchopt: error: piped/summary.json: not a regular file (a device, pipe or socket); allowed: a regular file\n");
+  const CliRun large = s.Cli("page large");
+  CHECK(large.exit_code == 2);
+  CHECK(large.err == "clutchopt: error: large/summary.json: " + std::to_string((6 << 20) + 25) +
+                         " bytes; allowed at most 4194304 bytes\n");
+  CHECK(s.Snapshot() == before);
 }
 
 }  // namespace studies_debris_and_messages_test

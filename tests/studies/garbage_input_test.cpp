@@ -134,6 +134,75 @@ TEST_CASE("every numeric option refuses an empty value, naming itself", "[cli][g
   }
 }
 
+TEST_CASE("every numeric option, key and variable refuses blanks around the number, hex, 1e and empty text", "[cli][garbage]") {
+  // `--max-work "1e10 "` gave CLI11's raw "Could not convert"; a leading blank was accepted by
+  // --step, --set key=value, --at and CLUTCHOPT_PLOT_TIMEOUT_S (the number read as written
+  // without it). One strict decimal parser for all (studies/io/decimal_number.hpp).
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "small_doe.toml", kSmallDoe);
+  WriteTextFile(scratch.work / "data.csv", "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n");
+  const auto before = scratch.Snapshot();
+  const std::vector<std::string> values = {" 1", "1 ", "0x1", "1e", ""};
+  std::set<std::string> seen;
+  for (const std::string& subcommand : kSubcommands) {
+    const std::string target = subcommand == "optimize" || subcommand == "run" ? " small_doe.toml"
+                               : subcommand == "fit"                           ? " data.csv"
+                               : subcommand == "simulate"                      ? " step"
+                                                                               : "";
+    for (const std::string& option : NumericOptions(scratch, subcommand)) {
+      seen.insert(option);
+      for (const std::string& value : values) {
+        const CliRun run = scratch.Cli(subcommand + target + " " + option + " '" + value + "' --out out");
+        INFO("clutchopt " << subcommand << " " << option << " '" << value << "'");
+        CHECK(run.exit_code == 2);
+        CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: " + option + ": '" + value + "' is not a decimal"));
+        CHECK_THAT(run.err, Catch::EndsWith("(no spaces) (see clutchopt --help)\n") ||
+                                Catch::EndsWith("(no spaces, hex, inf or nan) (see clutchopt --help)\n"));
+        CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+        CHECK(scratch.Snapshot() == before);
+      }
+    }
+  }
+  for (const char* option : {"--max-work", "--step", "--rtol", "--jobs", "--degree", "--starts"}) {
+    INFO(option);
+    CHECK(seen.count(option) == 1);
+  }
+  // The options whose value holds a number after a name, and the environment variable.
+  for (const std::string& value : values) {
+    const std::vector<std::pair<std::string, std::string>> refused = {
+        {"params --set 'spring.stiffness=" + value + "'",
+         "--set spring.stiffness: '" + value + "' is not a finite number in plain decimal notation; allowed: a finite decimal number"},
+        {"quasi-static --at 'motor_angle_rad=" + value + "'",
+         "--at motor_angle_rad: '" + value + "' is not a finite number; allowed: a finite decimal number"},
+        {"surface --x 'lever_angle_rad=0:0.3:5' --y 'spring.preload=0:5000:5' --at 'motor_angle_rad=" + value + "'",
+         "--at motor_angle_rad=" + value + ": expected VARIABLE=VALUE with VALUE a finite decimal number"},
+        {"surface --x 'lever_angle_rad=" + value + ":0.3:5' --y 'spring.preload=0:5000:5'",
+         "--x lever_angle_rad=" + value + ":0.3:5: expected NAME=FROM:TO:POINTS[:log] with plain decimal numbers and no spaces"},
+        {"upshift --shift-set 'engine.throttle=" + value + "'",
+         "--shift-set engine.throttle=" + value + ": expected GROUP.FIELD=NUMBER with NUMBER a finite decimal number"},
+    };
+    for (const auto& [arguments, message] : refused) {
+      const CliRun run = scratch.Cli(arguments + " --out out");
+      INFO("clutchopt " << arguments);
+      CHECK(run.exit_code == 2);
+      CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: " + message));
+      CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+      CHECK(run.out.empty());
+      CHECK(scratch.Snapshot() == before);
+    }
+    const CliRun timeout = scratch.Cli("params", "CLUTCHOPT_PLOT_TIMEOUT_S='" + value + "'");
+    CHECK(timeout.exit_code == 2);
+    CHECK(timeout.err == "clutchopt: error: environment variable CLUTCHOPT_PLOT_TIMEOUT_S: '" + value +
+                             "' is not a number of seconds in range; allowed: a plain decimal number (no spaces) from 0.01 to "
+                             "86400 s (unset: 600 s)\n");
+    CHECK(timeout.out.empty());
+  }
+  // The same numbers without the blanks are accepted.
+  CHECK(scratch.Cli("params --set spring.stiffness=7e4").exit_code == 0);
+  CHECK(scratch.Cli("quasi-static --at motor_angle_rad=1").exit_code == 0);
+  CHECK(scratch.Cli("params", "CLUTCHOPT_PLOT_TIMEOUT_S=1").exit_code == 0);
+}
+
 TEST_CASE("integer options state their own range for any number of digits, and 010 is ten", "[cli][garbage]") {
   // A 20-digit --starts gave toml++'s "not representable in 64 bits", --starts 010 its "leading
   // zeroes are prohibited", and --degree 99999999999999999999 int's range, not 1 .. 10.
@@ -150,7 +219,7 @@ TEST_CASE("integer options state their own range for any number of digits, and 0
       {"optimize infeasible.toml --seed " + twenty, "--seed " + twenty + ": allowed [0, 4294967295]"},
       {"optimize infeasible.toml --seed 4294967296", "--seed 4294967296: allowed [0, 4294967295]"},
       {"optimize infeasible.toml --seed -1", "--seed -1: allowed [0, 4294967295]"},
-      {"optimize infeasible.toml --seed 1.5", "--seed: '1.5' is not a decimal integer; allowed: digits with an optional sign, e.g. 2"},
+      {"optimize infeasible.toml --seed 1.5", "--seed: '1.5' is not a decimal integer; allowed: digits with an optional sign, e.g. 2 (no spaces)"},
       {"fit data.csv --degree " + twenty, "--degree " + twenty + ": allowed [1, 10]"},
       {"fit data.csv --degree 11", "--degree 11: allowed [1, 10]"},
       {"fit data.csv --degree 0", "--degree 0: allowed [1, 10]"},
@@ -179,7 +248,7 @@ TEST_CASE("a non-decimal --max-work suggests a value --max-work accepts", "[cli]
   const CliRun run = scratch.Cli("run small_doe.toml --max-work 0x10 --out out");
   CHECK(run.exit_code == 2);
   CHECK(run.err == "clutchopt: error: --max-work: '0x10' is not a decimal number; allowed: a finite decimal number such as "
-                   "1e10 (no hex, inf or nan) (see clutchopt --help)\n");
+                   "1e10 (no spaces, hex, inf or nan) (see clutchopt --help)\n");
   CHECK(scratch.Snapshot() == before);
   CHECK(scratch.Cli("run small_doe.toml --max-work 1e10 --no-progress --out out").exit_code == 0);
   // Every floating-point option's suggestion is its default (shown by --help as =VALUE).
@@ -232,7 +301,7 @@ TEST_CASE("integers in hexadecimal, octal or binary are refused in study files a
   const CliRun starts = scratch.Cli("optimize infeasible.toml --starts 0x10 --out out");
   CHECK(starts.exit_code == 2);
   CHECK(starts.err == "clutchopt: error: --starts: '0x10' is not a decimal integer; allowed: digits with an optional sign, "
-                      "e.g. 2 (see clutchopt --help)\n");
+                      "e.g. 2 (no spaces) (see clutchopt --help)\n");
   CHECK(scratch.Snapshot() == before);
 }
 
@@ -370,6 +439,72 @@ TEST_CASE("a fit that did not converge exits 3, and a study refuses it with exit
   CHECK(fit.err.find("the fit's status is 'not converged'") != std::string::npos);
   REQUIRE(std::filesystem::is_regular_file(scratch.work / "fit" / "summary.json"));
   CHECK(SlurpFile(scratch.work / "fit" / "summary.json").find("\"status\": \"not converged\"") != std::string::npos);
+  WriteTextFile(scratch.work / "params.toml", "diaphragm_fit = \"fit/summary.json\"\n");
+  const auto before = scratch.Snapshot();
+  const CliRun use = scratch.Cli("quasi-static --params params.toml");
+  CHECK(use.exit_code == 2);
+  CHECK(use.err == "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge; refit "
+                   "before using it in the model\n");
+  CHECK(scratch.Snapshot() == before);
+}
+
+TEST_CASE("negative forces are refused up front by fit and by a [[fit]] section", "[cli][garbage]") {
+  // Negative clamp forces were fitted as "converged" with R^2 -2.3 and exit 0.
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "negative.csv", "travel_mm,force_N\n0,-100\n1,-300\n2,-200\n3,-500\n4,-100\n5,-900\n");
+  // Within the noise allowance of 10 % of the largest force (1000 N): -50 N; beyond it: -150 N.
+  WriteTextFile(scratch.work / "offset.csv", "# a comment\ntravel_mm,force_N\n0,-50\n0.5,-150\n1,1000\n2,900\n3,950\n");
+  WriteTextFile(scratch.work / "offset_kN.csv", "travel_mm,force_kN\n0,-0.05\n0.5,-0.15\n1,1\n2,0.9\n3,0.95\n");
+  WriteTextFile(scratch.work / "negative.toml", "name = \"negative\"\n[[fit]]\nname = \"clamp\"\ndata = \"negative.csv\"\ndegree = 2\n");
+  const auto before = scratch.Snapshot();
+  const std::string why = ": a diaphragm's force is >= 0 N, a small negative reading near zero travel is sensor offset or noise\n";
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"fit negative.csv --degree 2",
+       "negative.csv:2: column 'force_N': force -100 N is physically impossible; allowed: forces >= 0 N (no force of the file is "
+       "above 0 N)" + why},
+      {"fit offset.csv --degree 2 --branch all",
+       "offset.csv:4: column 'force_N': force -150 N is physically impossible; allowed: forces >= -10 % of the file's largest "
+       "force (>= -100 N here; the largest is 1000 N at line 5)" + why},
+      {"fit offset_kN.csv --y force_kN --degree 2 --branch all",
+       "offset_kN.csv:3: column 'force_kN': force -0.15 kN is physically impossible; allowed: forces >= -10 % of the file's "
+       "largest force (>= -0.1 kN here; the largest is 1 kN at line 4)" + why},
+      {"run negative.toml",
+       "negative.csv:2: column 'force_N': force -100 N is physically impossible; allowed: forces >= 0 N (no force of the file is "
+       "above 0 N)" + why},
+  };
+  for (const auto& [arguments, message] : refused) {
+    const CliRun run = scratch.Cli(arguments + " --out out");
+    INFO("clutchopt " << arguments);
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: "));
+    CHECK_THAT(run.err, Catch::EndsWith(message));
+    CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
+    CHECK(scratch.Snapshot() == before);
+  }
+  // A reading within the allowance is data (the shipped clamp_force.csv has -11 N at 0 mm).
+  WriteTextFile(scratch.work / "noise.csv", "travel_mm,force_N\n0,-50\n0.5,400\n1,1000\n2,1700\n3,2500\n4,3100\n");
+  CHECK(scratch.Cli("fit noise.csv --degree 2 --out noise").exit_code == 0);
+}
+
+TEST_CASE("a fit worse than the data's mean is not converged: exit 3 and refused as diaphragm_fit", "[cli][garbage]") {
+  // Forces near 1000 N over 1..2 mm: eq. (15) of degree 1 without intercept (a line through
+  // 0 N at 0 mm) misses them by far more than their mean does (R^2 about -1350); it was
+  // reported as "converged" with exit 0.
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "offset.csv", "travel_mm,force_N\n1,1000\n1.2,1010\n1.4,990\n1.6,1005\n1.8,1000\n2,1000\n");
+  const CliRun fit = scratch.Cli("fit offset.csv --degree 1 --out fit");
+  CHECK(fit.exit_code == 3);
+  CHECK(fit.err.find("R^2 -1350.") != std::string::npos);
+  CHECK(fit.err.find("(worse than the mean)") != std::string::npos);
+  CHECK(fit.err.find("clutchopt: note: the curve fits worse than the data's mean force (R^2 = -1350.") != std::string::npos);
+  CHECK(fit.err.find("the fit's status is 'worse than the mean' (see solver_report in its summary.json); exit code 3") != std::string::npos);
+  REQUIRE(std::filesystem::is_regular_file(scratch.work / "fit" / "summary.json"));
+  const auto summary = nlohmann::json::parse(SlurpFile(scratch.work / "fit" / "summary.json"));
+  CHECK(summary["status"] == "worse than the mean");
+  CHECK(summary["r_squared"].get<double>() < 0.0);
+  // The same data with an intercept fit well: a valid fit of the same points.
+  CHECK(scratch.Cli("fit offset.csv --degree 1 --intercept --out fit_intercept").exit_code == 0);
+  // No study reads the bad fit as a diaphragm.
   WriteTextFile(scratch.work / "params.toml", "diaphragm_fit = \"fit/summary.json\"\n");
   const auto before = scratch.Snapshot();
   const CliRun use = scratch.Cli("quasi-static --params params.toml");

@@ -162,7 +162,7 @@ TEST_CASE("a plot timeout that is not a number of seconds in range is refused be
     const CliRun run = s.Cli(kSurface, "CLUTCHOPT_PLOT_TIMEOUT_S='" + value + "'");
     CHECK(run.exit_code == 2);
     CHECK(run.err == "clutchopt: error: environment variable CLUTCHOPT_PLOT_TIMEOUT_S: '" + value +
-                         "' is not a number of seconds in range; allowed: 0.01 to 86400 s (unset: 600 s)\n");
+                         "' is not a number of seconds in range; allowed: a plain decimal number (no spaces) from 0.01 to 86400 s (unset: 600 s)\n");
     CHECK(s.Snapshot() == before);
   }
   // In range it is taken; a plot that ends in time is unaffected.

@@ -1,5 +1,5 @@
 // studies/io/decimal_number.hpp: ParseDecimalNumber reads the whole text as a plain finite
-// decimal and refuses what the header documents (hex, inf, nan, trailing text, inner blanks,
+// decimal and refuses what the header documents (hex, inf, nan, trailing text, any blanks,
 // doubled signs); the accepted values are compared with their exact binary values.
 #include <catch2/catch.hpp>
 
@@ -22,14 +22,11 @@ TEST_CASE("ParseDecimalNumber reads the documented decimal forms exactly", "[dec
   CHECK(ParseDecimalNumber("36") == std::optional<double>(36.0));
   // Leading octal-looking zeros are decimal: "010" is ten, not eight.
   CHECK(ParseDecimalNumber("010") == std::optional<double>(10.0));
-  // Blanks around the number are ignored (a trailing line break from a file too).
-  CHECK(ParseDecimalNumber("  2.5\t") == std::optional<double>(2.5));
-  CHECK(ParseDecimalNumber("4\r\n") == std::optional<double>(4.0));
 }
 
 TEST_CASE("ParseDecimalNumber refuses hexadecimal infinities NaN and trailing text", "[decimal_number]") {
   for (const std::string text : {"0x10", "0X1p3", "inf", "-inf", "Infinity", "nan", "NaN", "1e400", "-1e400", "",
-                                 "   ", "12abc", "1,5", "1 2", "--1", "+-1", "++1", "+", "-", ".", "e5", "1e", "1.2.3"}) {
+                                 "   ", "12abc", "1,5", "1 2", " 1", "1 ", "\t1", "1\t", "1\n", "4\r\n", "  2.5\t", "--1", "+-1", "++1", "+", "-", ".", "e5", "1e", "1.2.3"}) {
     INFO("text '" << text << "'");
     CHECK_FALSE(ParseDecimalNumber(text).has_value());
   }
