@@ -43,7 +43,7 @@ const TableSchema kTables[] = {
 
 // The checksum of each recorded case (studies/engine/case_checksum.hpp), in the work database
 // only: not one of kTables (a finished cases.sqlite has none, PlaceInto drops it), created
-// when a store opens a database.
+// by WriteStudy or when FirstChangedCase records the checksums of rows that had none.
 const char* const kChecksumTable = "case_checksums";
 const char* const kCreateChecksumTable =
     "CREATE TABLE IF NOT EXISTS case_checksums (section TEXT NOT NULL, case_id INTEGER NOT NULL, "
@@ -226,7 +226,8 @@ void CaseStore::Open() {
     select.Bind(1, std::string(kChecksumTable));
     had_checksums_ = select.Step() && select.Integer(0) > 0;
   }
-  Execute(kCreateChecksumTable);
+  // Created by WriteStudy (after a resumed run's checks) or FirstChangedCase, not here: a
+  // refused --resume must not leave an empty table that the next one reads as "no checksum".
 }
 
 std::vector<std::string> MissingCaseTables(const std::filesystem::path& file) {
@@ -301,6 +302,7 @@ void CaseStore::WriteStudy(const StudyInfo& study) {
   WaitUntilReady();
   Commit();
   Execute("BEGIN");
+  Execute(kCreateChecksumTable);  // every case appended from now on gets its checksum
   Execute("DELETE FROM study");
   Statement insert(db_, "INSERT INTO study VALUES (?, ?, ?, ?, ?, ?)");
   insert.Bind(1, study.study_file);
@@ -458,6 +460,7 @@ std::optional<ImpossibleRow> CaseStore::FirstForeignSchemaObject(const std::vect
                                    : "a column clutchopt does not create"};
       ++index;
     }
+    if (index == 0 && std::string(table) == kChecksumTable) continue;  // not created yet (a finished database)
     if (index < columns.size())
       return ImpossibleRow{std::string("column '") + columns[index].name + "' of table " + table, "",
                            "missing from the table (clutchopt creates it)"};
@@ -629,11 +632,12 @@ void CaseStore::Append(const std::string& section, const std::vector<CaseRecord>
       marks += ", ?";
     }
   Statement insert(db_, "INSERT INTO cases (" + names + ") VALUES (" + marks + ")");
-  Statement checksum(db_, "INSERT OR REPLACE INTO case_checksums VALUES (?, ?, ?)");
   if (!in_transaction_) {
     Execute("BEGIN");
     in_transaction_ = true;
   }
+  Execute(kCreateChecksumTable);  // in the transaction: a no-op once it exists (WriteStudy)
+  Statement checksum(db_, "INSERT OR REPLACE INTO case_checksums VALUES (?, ?, ?)");
   appended_.insert(section);
   try {
     for (const CaseRecord& record : records) {
@@ -676,6 +680,7 @@ std::optional<ImpossibleRow> CaseStore::FirstChangedCase(const std::vector<Secti
     Commit();
     Execute("BEGIN");
     try {
+      Execute(kCreateChecksumTable);
       Statement put(db_, "INSERT OR REPLACE INTO case_checksums VALUES (?, ?, ?)");
       for (const SectionInfo& info : sections)
         ForEachOf(info, [&](const CaseRecord& record) {

@@ -174,15 +174,15 @@ TEST_CASE("every numeric option, key and variable refuses blanks around the numb
          "--set spring.stiffness: '" + value + "' is not a finite number in plain decimal notation; allowed: a finite decimal number"},
         {"quasi-static --at 'motor_angle_rad=" + value + "'",
          "--at motor_angle_rad: '" + value + "' is not a finite number; allowed: a finite decimal number"},
-        {"surface --x 'lever_angle_rad=0:0.3:5' --y 'spring.preload=0:5000:5' --at 'motor_angle_rad=" + value + "'",
+        {"surface --x 'lever_angle_rad=0:0.3:5' --y 'spring.preload=0:5000:5' --out out --at 'motor_angle_rad=" + value + "'",
          "--at motor_angle_rad=" + value + ": expected VARIABLE=VALUE with VALUE a finite decimal number"},
-        {"surface --x 'lever_angle_rad=" + value + ":0.3:5' --y 'spring.preload=0:5000:5'",
+        {"surface --x 'lever_angle_rad=" + value + ":0.3:5' --y 'spring.preload=0:5000:5' --out out",
          "--x lever_angle_rad=" + value + ":0.3:5: expected NAME=FROM:TO:POINTS[:log] with plain decimal numbers and no spaces"},
-        {"upshift --shift-set 'engine.throttle=" + value + "'",
+        {"upshift --out out --shift-set 'engine.throttle=" + value + "'",
          "--shift-set engine.throttle=" + value + ": expected GROUP.FIELD=NUMBER with NUMBER a finite decimal number"},
     };
     for (const auto& [arguments, message] : refused) {
-      const CliRun run = scratch.Cli(arguments + " --out out");
+      const CliRun run = scratch.Cli(arguments);
       INFO("clutchopt " << arguments);
       CHECK(run.exit_code == 2);
       CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: " + message));
