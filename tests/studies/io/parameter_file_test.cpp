@@ -75,8 +75,11 @@ TEST_CASE("bad parameter files give one message naming file and line and field a
                     Contains("range.toml:3") && Contains("spring.stiffness") && Contains("[0, 1e+09] N/m") && Contains("-1"));
   CHECK_THROWS_WITH(FromFile("geometry.toml", "lever.spring_attachment_arm = 0.08\n"),
                     Contains("geometry.toml:1") && Contains("lever.spring_attachment_arm") && Contains("impossible geometry"));
+  // The rule broken is the default l0's, against the user's l2: the user's key, line and
+  // value as written (in mm) are named, not "(default value)".
   CHECK_THROWS_WITH(FromFile("geometry2.toml", "lever.spring_pivot_distance_mm = 25\n"),
-                    Contains("(default value)") && Contains("lever.spring_attachment_arm") && Contains("l2"));
+                    Contains("geometry2.toml:1: lever.spring_pivot_distance_mm = 25 mm conflicts with the default "
+                             "lever.spring_attachment_arm: impossible geometry") && Contains("l2"));
   CHECK_THROWS_WITH(FromFile("set.toml", "parameter_set = \"papr\"\n"),
                     Contains("set.toml:1") && Contains("parameter_set") && Contains("paper, paper-printed-ks, no-spring"));
   CHECK_THROWS_WITH(FromFile("diaphragm.toml", "diaphragm = 3\n"), Contains("diaphragm.toml:1") && Contains("expected a string"));
