@@ -124,8 +124,8 @@ TEST_CASE("[[upshift]] shift point from one field list: rad/s or rpm, the model'
   CHECK(message("shift_engine_speed = 700.001\n") == "study.toml:3: upshift[1].shift_engine_speed: 700.001 is out of range; allowed [1, 700] rad/s");
   CHECK(message("shift_engine_speed = 0.999\n") == "study.toml:3: upshift[1].shift_engine_speed: 0.999 is out of range; allowed [1, 700] rad/s");
   // The lower end is in range but refused by the cross-field rule (the 2nd gear drops the
-  // engine below idle), not by the range.
-  CHECK(message("shift_engine_speed = 1\n").find("study.toml:1: upshift[1].shift_engine_speed: 1 rad/s drops the engine to") == 0);
+  // engine below idle), not by the range; at the key's line, not the section's.
+  CHECK(message("shift_engine_speed = 1\n").find("study.toml:3: upshift[1].shift_engine_speed: 1 rad/s drops the engine to") == 0);
   // The same range in rpm (30/pi rpm per rad/s: [9.549..., 6684.5...] rpm).
   CHECK(Read(head + "shift_engine_speed_rpm = 6684\n").params.shift_engine_speed == Approx(6684 * 3.14159265358979323846 / 30));
   CHECK(Read(head + "shift_engine_speed_rpm = 6684\n").origin.at("upshift.shift_engine_speed") == "study.toml:3");
