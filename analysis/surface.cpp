@@ -105,12 +105,14 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
 std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorParams<double>& params, const SurfaceSpec& spec) {
   const SurfaceAxis* sweeping = IsOperating(spec.x.variable) ? &spec.x : IsOperating(spec.y.variable) ? &spec.y : nullptr;
   const std::string operating = sweeping ? sweeping->variable : spec.at_variable;
-  if (operating != "normal_force_N" && operating != "piston_force_N") return std::nullopt;
   const OperatingVariable kind = ParseOperatingVariable(operating);
+  const bool force = kind == OperatingVariable::normal_force || kind == OperatingVariable::piston_force;
   const std::string axis = sweeping == &spec.x ? "x" : sweeping == &spec.y ? "y" : "at";
-  // Only a parameter axis changes what the diaphragm reaches; the largest force asked for is
-  // the operating axis' `to` (or the fixed point's value) in every cell.
-  const double asked = sweeping ? std::max(sweeping->from, sweeping->to) : spec.at_value;
+  // Only a parameter axis changes what the diaphragm reaches or the lever's range in the
+  // operating coordinate; the largest force asked for is the operating axis' `to` (or the
+  // fixed point's value) in every cell, and an angle or a travel is checked at both ends.
+  const double high = sweeping ? std::max(sweeping->from, sweeping->to) : spec.at_value;
+  const double low = sweeping ? std::min(sweeping->from, sweeping->to) : spec.at_value;
   const SurfaceAxis* parameter_axes[] = {&spec.x, &spec.y};
   const std::vector<double> xs = IsOperating(spec.x.variable) ? std::vector<double>{0.0} : spec.x.Values();
   const std::vector<double> ys = IsOperating(spec.y.variable) ? std::vector<double>{0.0} : spec.y.Values();
@@ -124,11 +126,14 @@ std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorPar
       } catch (const std::invalid_argument&) {
         continue;  // ComputeSurface names the invalid cell
       }
-      const std::string error = OperatingReachError(p, kind, asked);
+      double asked = high;
+      std::string error = OperatingReachError(p, kind, asked);
+      if (error.empty() && !force) error = OperatingReachError(p, kind, asked = low);
       if (error.empty()) continue;
       std::string cell;
       for (const SurfaceAxis* other : parameter_axes)  // the cell, when an axis changes what the diaphragm reaches
-        if (!IsOperating(other->variable) && other->variable.starts_with("diaphragm."))
+        if (!IsOperating(other->variable) && (force ? other->variable.starts_with("diaphragm.")
+                                                         : other->variable.starts_with("lever.") || other->variable.starts_with("screw.")))
           cell += (cell.empty() ? " (at " : ", ") + other->variable + " = " + FormatNumber(other == &spec.x ? x : y);
       if (!cell.empty()) cell += ")";
       return SurfaceReachProblem{axis, operating + " = " + FormatNumber(asked) + cell + ": " + error};

@@ -65,7 +65,8 @@ bool IsSurfaceVariable(const std::string& name);
 void CheckSurfaceSpec(const SurfaceSpec& spec);
 
 /// An operating point of the grid that the design cannot reach (OperatingReachError: a
-/// normal or piston force above what the diaphragm gives, for the parameters of that cell).
+/// normal or piston force above what the diaphragm gives, or a lever angle, motor angle or
+/// travel outside the lever's range, model/lever_range.hpp, for the parameters of that cell).
 struct SurfaceReachProblem {
   std::string axis;     ///< "x", "y" (the axis that sweeps the force) or "at" (the fixed point)
   std::string message;  ///< "normal_force_N = V: ... allowed [0, MAX] N", with the cell when an axis sweeps a parameter

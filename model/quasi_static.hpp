@@ -40,6 +40,7 @@
 #include "model/ball_screw.hpp"
 #include "model/diaphragm.hpp"
 #include "model/lever.hpp"
+#include "model/lever_range.hpp"
 #include "model/motor.hpp"
 #include "model/spring.hpp"
 #include "model/scalar.hpp"
@@ -179,8 +180,9 @@ inline OperatingVariable ParseOperatingVariable(const std::string& name) {
 /// Why `value` [SI] cannot be an operating point of `variable`, or "" when it can: a target
 /// normal force Fn or piston force Fc is a compressive force, ≥ 0 N (the inverses below
 /// would otherwise answer at the kiss point or the open position, as if it were 0 N).
-/// Angles and travels may be any finite value (outside the diaphragm's valid travel the
-/// callers give no output that depends on the diaphragm: DependsOnDiaphragmLaws).
+/// Angles and travels are checked against the lever's range by OperatingReachError, which
+/// needs the design (outside the diaphragm's valid travel the callers give no output that
+/// depends on the diaphragm: DependsOnDiaphragmLaws).
 inline std::string OperatingValueError(OperatingVariable variable, double value) {
   if ((variable == OperatingVariable::normal_force || variable == OperatingVariable::piston_force) && !(value >= 0.0)) {
     char text[160];
@@ -192,8 +194,9 @@ inline std::string OperatingValueError(OperatingVariable variable, double value)
 
 /// Why the design `p` cannot stand at `variable` = `value` [SI], or "" when it can (checked
 /// after OperatingValueError; the message leaves the value to the caller, "VARIABLE = VALUE: "
-/// before it): a normal force above MaxReachableNormalForce (16) or a piston
-/// force above MaxReachablePistonForce (15). The message gives the value and the allowed
+/// before it): a lever angle, motor angle or piston travel outside the lever's physical
+/// range (LeverRangeError, model/lever_range.hpp), a normal force above
+/// MaxReachableNormalForce (16) or a piston force above MaxReachablePistonForce (15). The message gives the value and the allowed
 /// range, so that a caller can refuse it as input, naming its option or key, before any work
 /// (the inverses threw in the middle of a surface or a study, exit 1, naming no input).
 inline std::string OperatingReachError(const ActuatorParams<double>& p, OperatingVariable variable, double value) {
@@ -205,6 +208,9 @@ inline std::string OperatingReachError(const ActuatorParams<double>& p, Operatin
     if (std::strtod(digits, nullptr) > largest) std::snprintf(digits, sizeof digits, "%.9g", largest - std::fabs(largest) * 1e-9);
     return std::string(digits);
   };
+  if (variable == OperatingVariable::lever_angle) return LeverRangeError(p, LeverCoordinate::lever_angle, value);
+  if (variable == OperatingVariable::motor_angle) return LeverRangeError(p, LeverCoordinate::motor_angle, value);
+  if (variable == OperatingVariable::piston_travel) return LeverRangeError(p, LeverCoordinate::piston_travel, value);
   char text[320];
   if (variable == OperatingVariable::normal_force) {
     const double largest = MaxReachableNormalForce(p.diaphragm);

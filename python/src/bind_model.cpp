@@ -120,6 +120,12 @@ py::array_t<double, py::array::c_style | py::array::forcecast> CheckedValues(con
   // A force beyond what the diaphragm reaches within its valid travel, as the CLI refuses it
   // (OperatingReachError): the first such point is named.
   const bool normal = point.variable == OperatingVariable::normal_force;
+  if (!normal && point.variable != OperatingVariable::piston_force) {  // an angle or a travel: the lever's range
+    for (py::ssize_t k = 0; k < array.size(); ++k)
+      if (const std::string error = OperatingReachError(params, point.variable, data[k] * point.to_si); !error.empty())
+        ThrowInputError("quasi_static: " + name + (array.ndim() == 0 ? "" : "[" + std::to_string(k) + "]") + " = " +
+                        FormatNumber(data[k]) + ": " + error);
+  }
   if (normal || point.variable == OperatingVariable::piston_force) {
     const double largest = normal ? MaxReachableNormalForce(params.diaphragm) : MaxReachablePistonForce(params.diaphragm);
     for (py::ssize_t k = 0; k < array.size(); ++k)

@@ -875,6 +875,51 @@ TEST_CASE("property: the tangent form of the quasi-static model equals its compo
             << ")\n";
 }
 
+TEST_CASE("property: the largest reachable normal force stands inside the valid travel, one lever range for every coordinate",
+          "[property][reach]") {
+  // MaxReachableNormalForce (model/diaphragm.hpp) is claimed to be the largest Fn a design
+  // can be asked for within its valid travel: asked for it, the force lookup (28) (the
+  // inverse of (16), then (17) and (14), LeverPositionAt) must stand at a travel within
+  // [kiss point, valid_travel_max] (to kValidTravelSlack), and its motor-angle command must
+  // map back by (14), (17) to the same travel; a force 1e-6 above it is refused. And the
+  // lever's range (model/lever_range.hpp) must be one rule: a lever angle 1e-6 inside
+  // ±1.5 rad is accepted, and so are the motor angle and travel of its tangent; 1e-6
+  // outside, all three are refused.
+  CheckProperty("reach and lever range", kQuasiStaticDesigns, [&] {
+    const QuasiStaticCase c = *QuasiStaticCases();
+    RC_PRE(IsValid(c.params));
+    const ActuatorParams<double>& p = c.params;
+    const double largest = MaxReachableNormalForce(p.diaphragm);
+    RC_PRE(std::isfinite(largest) && largest > 0.0);
+    RC_ASSERT(OperatingReachError(p, OperatingVariable::normal_force, largest).empty());
+    RC_ASSERT(!OperatingReachError(p, OperatingVariable::normal_force, largest * (1.0 + 1e-6)).empty());
+    const double k = ScrewTravelPerRadian(p.screw);
+    LeverPosition<double> at;
+    try {
+      at = LeverPositionAt(p, k, OperatingVariable::normal_force, largest);
+    } catch (const std::domain_error&) {
+      RC_FAIL("the largest reachable normal force is not reached");
+    }
+    RC_ASSERT(WithinValidTravel(p.diaphragm, at.piston_travel));
+    RC_ASSERT(at.piston_travel >= p.diaphragm.kiss_point * (1.0 - 1e-12));
+    const double command_travel = PistonTravelFromLeverTangent(p.lever, LeverTangentFromMotorAngle(p.lever, k, at.motor_angle));
+    RC_ASSERT(std::abs(command_travel - at.piston_travel) <= 1e-12 * p.diaphragm.valid_travel_max);
+    RC_ASSERT(WithinValidTravel(p.diaphragm, command_travel));
+
+    const double sign = *rc::gen::element(-1.0, 1.0);
+    for (const double factor : {1.0 - 1e-6, 1.0 + 1e-6}) {
+      const double angle = sign * kLeverAngleLimit_rad * factor;
+      const double tangent = std::tan(angle);
+      const bool inside = factor < 1.0;
+      RC_ASSERT(OperatingReachError(p, OperatingVariable::lever_angle, angle).empty() == inside);
+      RC_ASSERT(OperatingReachError(p, OperatingVariable::motor_angle, MotorAngleFromLeverTangent(p.lever, k, tangent)).empty() ==
+                inside);
+      RC_ASSERT(OperatingReachError(p, OperatingVariable::piston_travel, PistonTravelFromLeverTangent(p.lever, tangent)).empty() ==
+                inside);
+    }
+  });
+}
+
 TEST_CASE("property: Jet gradients equal central differences at random designs", "[property][gradient]") {
   // Every output's derivative with respect to every parameter and the operating value
   // (motor angle, lever angle, piston travel or a target clamp force), Richardson-checked

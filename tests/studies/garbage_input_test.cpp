@@ -285,7 +285,7 @@ TEST_CASE("past the diaphragm's valid travel no output of its laws is reported a
   CHECK(beyond.err.find("--at normal_force_N = 4300: beyond what this diaphragm's normal force reaches within its valid travel") !=
         std::string::npos);
   CHECK(scratch.Cli("quasi-static --at normal_force_N=4235").exit_code == 0);
-  for (const std::string at : {"motor_angle_rad=1e6", "lever_angle_rad=-0.1", "piston_travel_mm=10.5"}) {
+  for (const std::string at : {"motor_angle_rad=1000", "lever_angle_rad=-0.1", "piston_travel_mm=10.5"}) {
     const CliRun point = scratch.Cli("quasi-static --at " + at);
     INFO(at << "\n" << point.err);
     CHECK(point.exit_code == 0);
@@ -323,12 +323,12 @@ TEST_CASE("past the diaphragm's valid travel no output of its laws is reported a
   std::string small = kSmallDoe;
   small.replace(small.find("outputs = [ \"peak_motor_torque_engaging_Nm\" ]"), std::string("outputs = [ \"peak_motor_torque_engaging_Nm\" ]").size(),
                 "outputs = [ \"peak_motor_torque_engaging_Nm\", \"fail_safe_margin_N\" ]");
-  WriteTextFile(scratch.work / "far.toml", small + "at = { motor_angle_rad = 1.0e6 }\n");
+  WriteTextFile(scratch.work / "far.toml", small + "at = { motor_angle_rad = 1000.0 }\n");
   const CliRun doe = scratch.Cli("run far.toml --out far");
   CHECK(doe.exit_code == 3);
   CHECK(doe.err.find("4 of 4 cases failed") != std::string::npos);
   const std::string table = SlurpFile(scratch.work / "far" / "cases" / "cases.csv");
-  CHECK(table.find("output fail_safe_margin_N: at the operating point motor_angle_rad = 1000000 the piston travel 212437 mm is "
+  CHECK(table.find("output fail_safe_margin_N: at the operating point motor_angle_rad = 1000 the piston travel 212.437 mm is "
                    "outside the diaphragm's valid travel [0, 10] mm") != std::string::npos);
   // A target force whose travel lies past it (a clamp 100 times softer: 3000 N at 0.6 m) fails alike.
   std::string soft_study = small;
