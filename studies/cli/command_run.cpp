@@ -2,7 +2,9 @@
 // Exit codes: 0 done; 2 bad input (nothing written); 3 finished, but some cases of a
 // many-case section failed (recorded in cases.sqlite, counted in summary.json) or a section
 // did not meet what it was asked for (listed in summary.json's requirements_not_met, e.g. a
-// [[robust]] failure target); 1 other errors.
+// [[robust]] failure target), or a single-run section's result left the model's validity
+// (InvalidResultError: a [[simulation]] trajectory past the diaphragm's valid travel;
+// nothing written); 1 other errors.
 // Under mpirun every rank runs this; rank 0 alone prints, writes and owns the case database.
 #include <cstdio>
 #include <cstdlib>
@@ -12,6 +14,7 @@
 #include "studies/cli/commands.hpp"
 #include "studies/engine/cluster.hpp"
 #include "studies/io/input_error.hpp"
+#include "studies/io/invalid_result_error.hpp"
 #include "studies/io/stop_request.hpp"
 #include "studies/study_runner.hpp"
 #include "studies/io/text.hpp"
@@ -70,7 +73,10 @@ void RegisterRunCommand(CLI::App& app) {
       // a round) is MPI_Abort, in the cluster's destructor, before main() could say why: say it
       // here, once, and end the job with the exit code main() would give.
       const auto* stop = dynamic_cast<const StopRequested*>(&error);
-      const int exit_code = stop ? 128 + stop->signal() : dynamic_cast<const InputError*>(&error) ? 2 : 1;
+      const int exit_code = stop                                              ? 128 + stop->signal()
+                            : dynamic_cast<const InputError*>(&error)         ? 2
+                            : dynamic_cast<const InvalidResultError*>(&error) ? 3
+                                                                              : 1;
       std::fprintf(stderr, stop ? "clutchopt: %s\n" : "clutchopt: error: %s\n", MessageText(error.what()).c_str());
       std::fflush(stderr);
       options->cluster = nullptr;

@@ -15,6 +15,7 @@
 #include "studies/cli/commands.hpp"
 #include "studies/cli/decimal_options.hpp"
 #include "studies/io/input_error.hpp"
+#include "studies/io/invalid_result_error.hpp"
 #include "studies/io/decimal_number.hpp"
 #include "studies/io/input_files.hpp"
 #include "studies/io/output_directory.hpp"
@@ -73,7 +74,8 @@ int main(int argc, char** argv) {
   if (CLI::Option* jobs = app.get_subcommand("run")->get_option_no_throw("--jobs"))
     jobs->transform(clutchopt::IntegerRange(0, clutchopt::kMaxJobs, " (0: all cores)"));
   // Exit codes: 0 success (and --help, --version), 2 bad input (the command line, a file,
-  // a value), 3 an infeasible optimum (clutchopt optimize), 1 any other failure.
+  // a value), 3 an infeasible optimum (clutchopt optimize) or a result outside the model's
+  // validity (InvalidResultError: a trajectory past the diaphragm's valid travel), 1 any other failure.
   // Every file the command reads, directly or named in another file, is recorded so that no
   // output folder holding one is replaced (studies/io/input_files.hpp).
   const clutchopt::InputFileLog input_files;
@@ -93,6 +95,9 @@ int main(int argc, char** argv) {
   } catch (const clutchopt::InputError& error) {  // made safe to print when constructed
     std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
     return 2;
+  } catch (const clutchopt::InvalidResultError& error) {  // finished outside the model's validity: nothing written
+    std::fprintf(stderr, "clutchopt: error: %s\n", error.what());
+    return 3;
   } catch (const std::filesystem::filesystem_error& error) {
     std::string paths = error.path1().empty() ? "" : " '" + error.path1().string() + "'";
     if (!error.path2().empty()) paths += " -> '" + error.path2().string() + "'";

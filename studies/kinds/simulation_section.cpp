@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
 #include <cmath>
 #include <sstream>
 
@@ -14,6 +17,7 @@
 #include "simulate/metrics.hpp"
 #include "simulate/work_estimate.hpp"
 #include "studies/io/gnuplot_script.hpp"
+#include "studies/io/invalid_result_error.hpp"
 #include "studies/io/key_table.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -80,6 +84,71 @@ double TargetNormalForce(const ActuatorParams<double>& p, ActuatorKind kind, Set
       return NormalForce(p.diaphragm, PistonTravelFromLeverAngle(p.lever, LeverAngleFromMotorAngle(p.lever, ScrewTravelPerRadian(p.screw), value)));
   }
   return final_value;
+}
+
+// The largest value as text that is not above it (9 digits, rounded down), so that every
+// value up to the one stated is accepted.
+std::string AtMost(double largest) {
+  char digits[40];
+  std::snprintf(digits, sizeof digits, "%.9g", largest);
+  if (std::strtod(digits, nullptr) > largest) std::snprintf(digits, sizeof digits, "%.9g", largest - std::fabs(largest) * 1e-9);
+  return digits;
+}
+
+// Why the variant cannot hold the set point `value` (SI) at rest, or "": its steady state
+// must lie in the diaphragm's valid travel (WithinValidTravel), where the laws (15), (16)
+// hold. A normal force beyond reach (OperatingReachError); a piston travel outside
+// [0, valid_travel_max]; a motor angle of the force-aided actuator whose travel, by (14) and
+// (17), lies outside it. The existing actuator's motor angle sets an arm ratio, not a
+// travel: its trajectory is checked instead (CheckTrajectoryWithinValidTravel).
+std::string SetpointSteadyStateError(const ActuatorParams<double>& p, ActuatorKind actuator, SetpointKind kind, double value) {
+  const double end = p.diaphragm.valid_travel_max;
+  char text[400];
+  switch (kind) {
+    case SetpointKind::normal_force:
+      return value > 0.0 ? OperatingReachError(p, OperatingVariable::normal_force, value) : "";
+    case SetpointKind::piston_travel:
+      if (WithinValidTravel(p.diaphragm, value)) return "";
+      std::snprintf(text, sizeof text, "its steady state lies outside the diaphragm's valid travel, where the laws (15), (16) "
+                    "hold; allowed [0, %s] m (diaphragm.valid_travel_max)", AtMost(end).c_str());
+      return text;
+    case SetpointKind::motor_angle: {
+      if (actuator == ActuatorKind::existing) return "";
+      const double k = ScrewTravelPerRadian(p.screw);
+      const double travel = PistonTravelFromLeverTangent(p.lever, LeverTangentFromMotorAngle(p.lever, k, value));
+      if (WithinValidTravel(p.diaphragm, travel)) return "";
+      const double largest = MotorAngleFromLeverTangent(p.lever, k, LeverTangentFromPistonTravel(p.lever, end));
+      std::snprintf(text, sizeof text, "its steady state, piston travel %.6g mm by (14), (17), lies outside the diaphragm's "
+                    "valid travel [0, %.6g] mm, where the laws (15), (16) hold; allowed [0, %s] rad with this lever "
+                    "(lever.piston_arm = %g m, lever.slider_arm = %g m) and screw", travel * 1e3, end * 1e3,
+                    AtMost(largest).c_str(), p.lever.piston_arm, p.lever.slider_arm);
+      return text;
+    }
+  }
+  return "";
+}
+
+// A trajectory that leaves the diaphragm's valid travel (an overshoot past the end of the
+// data, or a travel below 0) is not a result: its forces there are extrapolations of the
+// laws. Samples within kValidTravelSlack of the end count as inside (WithinValidTravel, as
+// everywhere): a steady state at exactly the end is reached from below to rounding.
+void CheckTrajectoryWithinValidTravel(const Trajectory<double>& trajectory, const ActuatorParams<double>& p,
+                                      const std::string& where) {
+  for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
+    const double travel = trajectory.outputs[k].piston_travel;
+    if (WithinValidTravel(p.diaphragm, travel)) continue;
+    double extreme = travel;
+    for (std::size_t j = k; j < trajectory.time.size(); ++j)
+      if (std::fabs(trajectory.outputs[j].piston_travel) > std::fabs(extreme)) extreme = trajectory.outputs[j].piston_travel;
+    char when[120];
+    std::snprintf(when, sizeof when, "at t = %.6g s: ", trajectory.time[k]);
+    char farthest[80];
+    std::snprintf(farthest, sizeof farthest, " (the farthest sample: %.6g mm)", extreme * 1e3);
+    throw InvalidResultError(where + ": the trajectory leaves the diaphragm's valid travel " + when +
+                             OutsideValidTravelText(p.diaphragm, travel) + farthest +
+                             "; its forces there are extrapolations, so nothing was written (lower the set point, "
+                             "the disturbance or the overshoot)");
+  }
 }
 
 Json OptionalJson(const std::optional<double>& v) { return v ? Json(*v) : Json(nullptr); }
@@ -319,7 +388,38 @@ SimulationSpec BuiltinScenario(const std::string& name) {
   return spec;
 }
 
+namespace {
+
+// The variant's actuator parameters: the study's, with its diaphragm and spring choices.
+ActuatorParams<double> VariantParams(const ActuatorParams<double>& study, const SimulationVariant& variant) {
+  ActuatorParams<double> p = study;
+  if (variant.diaphragm) p.diaphragm = NamedDiaphragm<double>(*variant.diaphragm);
+  if (variant.without_spring) p.spring.preload = 0.0, p.spring.stiffness = 0.0;
+  return p;
+}
+
+void CheckSimulationSetpoints(const SimulationSpec& spec, const ActuatorParams<double>& study,
+                              const std::function<std::string(std::size_t event)>& where) {
+  const Scenario& s = spec.scenario;
+  const std::string name = SetpointKindName(s.setpoint_kind);
+  for (std::size_t e = 0; e <= s.setpoints.size(); ++e) {  // e = 0: initial_setpoint; e = k: steps[k].value
+    const double value = e == 0 ? s.initial_setpoint : s.setpoints[e - 1].value;
+    for (const auto& variant : spec.variants) {
+      const std::string error = SetpointSteadyStateError(VariantParams(study, variant), variant.actuator, s.setpoint_kind, value);
+      if (!error.empty())
+        throw InputError(where(e) + ": " + name + " = " + FormatNumber(value) + " (variant '" + variant.label + "'): " + error);
+    }
+  }
+}
+
+}  // namespace
+
 std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const ResolvedParameters& params) {
+  // Before any work: every set point's steady state within the valid travel (a [[simulation]]
+  // section has been checked at its TOML lines already; this names the built-in scenario's).
+  CheckSimulationSetpoints(spec, params.params, [&](std::size_t e) {
+    return "simulation " + spec.name + ": " + (e == 0 ? std::string("initial_setpoint") : "steps[" + std::to_string(e) + "].value");
+  });
   std::vector<VariantRun> runs;
   for (const auto& variant : spec.variants) {
     // Between variants: 2000 long variants ran to the end after a SIGTERM (issue 25, item 5).
@@ -379,6 +479,7 @@ std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const Reso
                                                        " s) or use the cvode integrator"
                                                  : std::string("tighten the tolerances or check the parameters")) +
                        "; nothing was written");
+    CheckTrajectoryWithinValidTravel(trajectory, p, "simulation " + spec.name + ", variant '" + variant.label + "'");
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     runs.push_back({variant, p, diaphragm_name, law, std::move(trajectory), residual, seconds});
   }
@@ -556,24 +657,17 @@ Json RunSimulation(const SimulationSpec& spec, const ResolvedParameters& params,
 
 namespace {
 
-// A normal-force set point the diaphragm of a variant cannot reach (OperatingReachError) is
-// refused at its steps[k].value, before the study runs: it threw in the middle of the run.
+// A set point whose steady state lies outside the valid travel of a variant
+// (SetpointSteadyStateError) is refused at its initial_setpoint or steps[k].value, before
+// the study runs: it threw in the middle of the run, or ran past the data with exit 0.
 void CheckSimulationReach(const TomlContext& section, const ResolvedParameters& params, const SimulationSpec& spec) {
-  if (spec.scenario.setpoint_kind != SetpointKind::normal_force) return;
   const toml::array* steps = section.table.get("steps") ? section.table.get("steps")->as_array() : nullptr;
-  for (std::size_t e = 0; e < spec.scenario.setpoints.size(); ++e) {
-    for (const auto& variant : spec.variants) {
-      ActuatorParams<double> p = params.params;
-      if (variant.diaphragm) p.diaphragm = NamedDiaphragm<double>(*variant.diaphragm);
-      const double value = spec.scenario.setpoints[e].value;
-      const std::string error = OperatingReachError(p, OperatingVariable::normal_force, value);
-      if (error.empty()) continue;
-      const toml::table* step = steps && e < steps->size() ? steps->get(e)->as_table() : nullptr;
-      throw InputError(section.Where(step && step->get("value") ? step->get("value") : nullptr) + section.Field("steps") + "[" +
-                       std::to_string(e + 1) + "].value: normal_force_N = " + FormatNumber(value) + " (variant '" +
-                       variant.label + "'): " + error);
-    }
-  }
+  CheckSimulationSetpoints(spec, params.params, [&](std::size_t e) {
+    if (e == 0) return section.Where(section.table.get("initial_setpoint")) + section.Field("initial_setpoint");
+    const toml::table* step = steps && e - 1 < steps->size() ? steps->get(e - 1)->as_table() : nullptr;
+    return section.Where(step && step->get("value") ? step->get("value") : nullptr) + section.Field("steps") + "[" +
+           std::to_string(e) + "].value";
+  });
 }
 
 void CheckSimulationSection(const TomlContext& section, const ResolvedParameters& params) {
