@@ -40,6 +40,8 @@ void RegisterUpshiftCommand(CLI::App& app) {
     spec.settings.time_step = o->step;
     for (const auto& assignment : o->shift_set) ApplyUpshiftAssignment(spec, assignment);
     CheckUpshiftSpec(spec, "");
+    const auto clamp_origin = spec.origin.find("shift.clamp_force");
+    CheckUpshiftReach(spec, resolved.params, clamp_origin == spec.origin.end() ? "clutchopt upshift: " : "--shift-set ");
     RunUpshiftIntoFolder(spec, resolved, o->out, "clutchopt upshift", o->parameters.Inputs());
   });
 }

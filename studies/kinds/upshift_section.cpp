@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <type_traits>
 
+#include "model/quasi_static.hpp"
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/io/key_table.hpp"
@@ -273,7 +274,18 @@ void CheckUpshiftSpec(const UpshiftSpec& spec, const std::string& where) {
                      FormatNumber(spec.params.engine.idle_speed) + " rad/s");
 }
 
+void CheckUpshiftReach(const UpshiftSpec& spec, const ActuatorParams<double>& actuator, const std::string& where) {
+  const double clamp = spec.params.shift.clamp_force;
+  if (const std::string error = OperatingReachError(actuator, OperatingVariable::normal_force, clamp); !error.empty()) {
+    const auto origin = spec.origin.find("shift.clamp_force");
+    throw InputError(where + "shift.clamp_force = " + FormatNumber(clamp) + " N" +
+                     (origin == spec.origin.end() ? " (the default)" : "") + ": " + error +
+                     " (both clutches use the actuator of the parameter set)");
+  }
+}
+
 UpshiftRun ComputeUpshift(const UpshiftSpec& spec, const ResolvedParameters& params) {
+  CheckUpshiftReach(spec, params.params, spec.name + ": ");
   UpshiftParams<double> p = spec.params;
   p.actuator = params.params;
   const auto start = std::chrono::steady_clock::now();
@@ -475,7 +487,12 @@ void RunUpshiftIntoFolder(const UpshiftSpec& spec, const ResolvedParameters& par
 
 namespace {
 
-void CheckUpshiftSection(const TomlContext& section, const ResolvedParameters&) { ReadUpshiftSpec(section); }
+void CheckUpshiftSection(const TomlContext& section, const ResolvedParameters& params) {
+  const UpshiftSpec spec = ReadUpshiftSpec(section);
+  const toml::table* shift = section.Table("shift");
+  const toml::node* clamp = shift ? shift->get("clamp_force") : nullptr;
+  CheckUpshiftReach(spec, params.params, section.Where(clamp) + section.path + ".");
+}
 
 Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                        const std::string& folder) {

@@ -71,6 +71,12 @@ std::vector<std::string> UpshiftFieldNames();
 void SetUpshiftField(UpshiftSpec& spec, const std::string& name, double value, const std::string& where,
                      const std::string& origin, const std::string& option = "");
 
+/// Refuses (InputError, `where` before "shift.clamp_force = V N: ...") a clamp force
+/// beyond what the clutches' diaphragm reaches within its valid travel
+/// (MaxReachableNormalForce; both clutches use the actuator `actuator`): the closed clutch
+/// would be held past the end of the diaphragm's data. Called before any work.
+void CheckUpshiftReach(const UpshiftSpec& spec, const ActuatorParams<double>& actuator, const std::string& where);
+
 /// Reads one [[upshift]] table; throws InputError with file, line and field.
 UpshiftSpec ReadUpshiftSpec(const TomlContext& context);
 
