@@ -1,5 +1,7 @@
 #include "analysis/case_outputs.hpp"
 
+#include <cstdio>
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -141,6 +143,14 @@ std::vector<double> CaseOutputEvaluator::Evaluate(const ActuatorParams<double>& 
     return figures.piston_travel_at_target_m;
   };
   const auto quasi_static = [&](const std::optional<double>& piston_travel_m) {
+    // The operating point by the one rule of every command (OperatingReachError: the lever's
+    // range for an angle or a travel, the reach within the valid travel for a force): checked
+    // before the study when the design's diaphragm and lever are fixed, here when they vary.
+    if (!piston_travel_m) {
+      const OperatingVariable variable = at_variable_ ? *at_variable_ : ParseOperatingVariable(spec_.at_variable);
+      if (const std::string error = OperatingReachError(p, variable, spec_.at_value); !error.empty())
+        throw std::domain_error("at: " + spec_.at_variable + " = " + FormatNumber(spec_.at_value) + ": " + error);
+    }
     auto q = piston_travel_m ? EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, *piston_travel_m)
                              : EvaluateQuasiStaticAt(p, at_variable_ ? *at_variable_ : ParseOperatingVariable(spec_.at_variable), spec_.at_value);
     std::vector<double> values;
@@ -185,6 +195,10 @@ void CaseOutputEvaluator::ClosedLoop(const ActuatorParams<double>& p, const Cont
   system.actuator = p;
   system.controller = controller;
   ValidateDynamics(system.actuator, system.dynamics);  // a case in Painleve's paradox fails, naming it
+  // A target beyond reach (refused before the study when the diaphragm is fixed) fails the case.
+  if (const std::string error = OperatingReachError(p, OperatingVariable::normal_force, scenario.target_normal_force_N); !error.empty())
+    throw std::domain_error("scenario " + scenario.name + ": target_normal_force_N = " + FormatNumber(scenario.target_normal_force_N) +
+                            " N: " + error);
   const Scenario run = optimize::NormalForceStepScenario(scenario.step_time_s, scenario.duration_s, scenario.sample_interval_s,
                                                          scenario.target_normal_force_N);
   Trajectory<double> trajectory;
@@ -197,6 +211,15 @@ void CaseOutputEvaluator::ClosedLoop(const ActuatorParams<double>& p, const Cont
     options.record_states = false;  // the metrics read the outputs only
     trajectory = SimulateAdaptive(system, run, options);
   }
+  // A response that leaves the diaphragm's valid travel (an overshoot past the end of its
+  // data) is no result: its forces there are extrapolations (within kValidTravelSlack: inside).
+  for (std::size_t k = 0; k < trajectory.time.size(); ++k)
+    if (!WithinValidTravel(p.diaphragm, trajectory.outputs[k].piston_travel)) {
+      char when[80];
+      std::snprintf(when, sizeof when, "%.6g", trajectory.time[k]);
+      throw std::domain_error("scenario " + scenario.name + ": the response leaves the diaphragm's valid travel at t = " + when +
+                              " s: " + OutsideValidTravelText(p.diaphragm, trajectory.outputs[k].piston_travel));
+    }
   const double t0 = scenario.step_time_s, t1 = scenario.duration_s;
   const ManoeuvreMetrics m = EvaluateManoeuvre(trajectory, t0, t1, scenario.target_normal_force_N, p.diaphragm.kiss_point);
   for (std::size_t k = 0; k < spec_.outputs.size(); ++k) {

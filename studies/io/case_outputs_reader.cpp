@@ -138,12 +138,43 @@ void ReadCaseOutputs(const TomlContext& c, CaseOutputSpec& spec) {
     }
 }
 
-void CheckCaseOutputsAt(const TomlContext& c, const CaseOutputSpec& spec, const ActuatorParams<double>& params) {
+void CheckCaseOutputsAt(const TomlContext& c, const CaseOutputSpec& spec, const ActuatorParams<double>& params,
+                        const std::vector<std::string>& varied) {
   bool quasi_static = false, over_travel = false;
   for (const auto& o : spec.outputs) {
     quasi_static = quasi_static || o.kind == CaseOutputKind::quasi_static;
     over_travel = over_travel || o.kind == CaseOutputKind::over_travel;
   }
+  const auto varies = [&](std::initializer_list<const char*> groups) {
+    for (const auto& name : varied)
+      for (const char* group : groups)
+        if (name.starts_with(group)) return true;
+    return false;
+  };
+  const bool diaphragm_fixed = !varies({"diaphragm."});
+  if (quasi_static) {
+    const OperatingVariable variable = ParseOperatingVariable(spec.at_variable);
+    const bool force = variable == OperatingVariable::normal_force || variable == OperatingVariable::piston_force;
+    if (force ? diaphragm_fixed : !varies({"lever.", "screw."}))
+      if (const std::string error = OperatingReachError(params, variable, spec.at_value); !error.empty()) {
+        const toml::table* at = c.Table("at");
+        throw InputError(c.Where(at) + c.Field("at") + "." + spec.at_variable + " = " + FormatNumber(spec.at_value) + ": " + error);
+      }
+  }
+  if (diaphragm_fixed)
+    for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+      bool used = false;
+      for (const auto& o : spec.outputs) used = used || (o.kind == CaseOutputKind::closed_loop && o.scenario == s);
+      const double target = spec.scenarios[s].target_normal_force_N;
+      const std::string error = used ? OperatingReachError(params, OperatingVariable::normal_force, target) : "";
+      if (error.empty()) continue;
+      const toml::array* scenarios = ArrayOf(c, "scenarios");
+      const toml::node* node = scenarios && s < scenarios->size() && (*scenarios)[s].as_table()
+                                   ? (*scenarios)[s].as_table()->get("target_normal_force_N")
+                                   : nullptr;
+      throw InputError(c.Where(node) + c.Field("scenarios") + "[" + std::to_string(s + 1) + "].target_normal_force_N = " +
+                       FormatNumber(target) + " N: " + error);
+    }
   try {
     if (quasi_static) EvaluateQuasiStaticAt(params, ParseOperatingVariable(spec.at_variable), spec.at_value);
   } catch (const std::exception& error) {

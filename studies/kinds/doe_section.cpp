@@ -337,7 +337,9 @@ DoeSpec ReadDoeSpec(const TomlContext& c, const ResolvedParameters& params) {
   }
   // Cheap checks at the resolved parameters: the operating point and the over-travel
   // target exist for the study's diaphragm.
-  CheckCaseOutputsAt(c, spec, params.params);
+  std::vector<std::string> varied;
+  for (const auto& factor : spec.factors) varied.push_back(factor.parameter);
+  CheckCaseOutputsAt(c, spec, params.params, varied);
   return spec;
 }
 

@@ -169,7 +169,10 @@ MonteCarloSpec ReadMonteCarloSpec(const TomlContext& c, const ResolvedParameters
       spec.limits.push_back(limit);
     }
   }
-  CheckCaseOutputsAt(c, spec, spec.design.params);
+  std::vector<std::string> varied;  // a fit's uncertainty varies the diaphragm
+  if (!spec.inputs.fits.empty()) varied.push_back("diaphragm.");
+  for (const auto& tolerance : spec.inputs.tolerances) varied.push_back(tolerance.target.parameter);
+  CheckCaseOutputsAt(c, spec, spec.design.params, varied);
   return spec;
 }
 

@@ -358,7 +358,9 @@ SensitivitySpec ReadSensitivitySpec(const TomlContext& c, const ResolvedParamete
     throw InputError(c.Where(nullptr) + c.path + ": " + std::to_string(spec.CaseCount()) + " cases; allowed at most " +
                      std::to_string(kMaxSensitivityCases));
   ReadCaseOutputs(c, spec);
-  CheckCaseOutputsAt(c, spec, spec.design.params);
+  std::vector<std::string> varied;
+  for (const auto& factor : spec.factors) varied.push_back(factor.target.parameter);
+  CheckCaseOutputsAt(c, spec, spec.design.params, varied);
   return spec;
 }
 
