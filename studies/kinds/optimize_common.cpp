@@ -260,6 +260,33 @@ void WriteConvergence(const OutputDirectory& out, const std::string& prefix, con
 }
 
 void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParams<double>& start, const OptimizeSectionSpec& spec) {
+  // The closed-loop problems simulate each scenario with its own diaphragm: a step's target
+  // beyond its reach, or a disturbance's hold travel outside its valid travel, ran the force
+  // lookup past the data and ended in the integrator's raw failure (exit 1).
+  const std::vector<optimize::PidScenario>* scenarios = spec.problem == "pid_gains"   ? &spec.pid.scenarios
+                                                        : spec.problem == "co_design" ? &spec.co_design.scenarios
+                                                                                      : nullptr;
+  if (scenarios) {
+    const toml::array* tables = ArrayOfTables(context, "scenario");
+    for (std::size_t k = 0; k < scenarios->size(); ++k) {
+      const optimize::PidScenario& s = (*scenarios)[k];
+      ActuatorParams<double> p = start;
+      p.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+      const toml::table* table = tables && k < tables->size() ? (*tables)[k].as_table() : nullptr;
+      const std::string field = context.Field("scenario") + "[" + std::to_string(k + 1) + "].";
+      if (s.disturbance) {
+        if (WithinValidTravel(p.diaphragm, s.hold_piston_travel)) continue;
+        throw InputError(context.Where(table ? table->get("hold_piston_travel_mm") : nullptr) + field + "hold_piston_travel_mm: " +
+                         FormatNumber(s.hold_piston_travel * 1e3) + " mm is outside the " + s.diaphragm +
+                         " diaphragm's valid travel, where the laws (15), (16) hold; allowed (0, " +
+                         FormatNumber(p.diaphragm.valid_travel_max * 1e3) + "] mm");
+      }
+      if (const std::string error = OperatingReachError(p, OperatingVariable::normal_force, s.target_normal_force); !error.empty())
+        throw InputError(context.Where(table ? table->get("target_normal_force_N") : nullptr) + field + "target_normal_force_N: " +
+                         FormatNumber(s.target_normal_force) + " N with the " + s.diaphragm + " diaphragm: " + error);
+    }
+    return;
+  }
   if (spec.problem != "sizing") return;
   ActuatorParams<double> p = start;
   if (spec.diaphragm) p.diaphragm = NamedDiaphragm<double>(*spec.diaphragm);
