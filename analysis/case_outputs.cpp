@@ -212,9 +212,10 @@ void CaseOutputEvaluator::ClosedLoop(const ActuatorParams<double>& p, const Cont
     trajectory = SimulateAdaptive(system, run, options);
   }
   // A response that leaves the diaphragm's valid travel (an overshoot past the end of its
-  // data) is no result: its forces there are extrapolations (within kValidTravelSlack: inside).
+  // data) is no result: its forces there are extrapolations (within kValidTravelSlack: inside;
+  // below 0 the end stop at the open position bounds it, as in [[simulation]]).
   for (std::size_t k = 0; k < trajectory.time.size(); ++k)
-    if (!WithinValidTravel(p.diaphragm, trajectory.outputs[k].piston_travel)) {
+    if (!WithinValidTravel(p.diaphragm, std::max(trajectory.outputs[k].piston_travel, 0.0))) {
       char when[80];
       std::snprintf(when, sizeof when, "%.6g", trajectory.time[k]);
       throw std::domain_error("scenario " + scenario.name + ": the response leaves the diaphragm's valid travel at t = " + when +

@@ -128,18 +128,19 @@ std::string SetpointSteadyStateError(const ActuatorParams<double>& p, ActuatorKi
   return "";
 }
 
-// A trajectory that leaves the diaphragm's valid travel (an overshoot past the end of the
-// data, or a travel below 0) is not a result: its forces there are extrapolations of the
-// laws. Samples within kValidTravelSlack of the end count as inside (WithinValidTravel, as
-// everywhere): a steady state at exactly the end is reached from below to rounding.
+// A trajectory that runs past the end of the diaphragm's valid travel (an overshoot, a push)
+// is not a result: its forces there are extrapolations of the laws, which turn over.
+// Samples within kValidTravelSlack of the end count as inside (WithinValidTravel, as
+// everywhere): a steady state at exactly the end is reached from below to rounding. Below
+// 0, the open position, the response is bounded by the end stop at lower_motor_angle (its
+// smooth penalty lets a release to 0 N undershoot by 0.1 um); set points there are refused.
 void CheckTrajectoryWithinValidTravel(const Trajectory<double>& trajectory, const ActuatorParams<double>& p,
                                       const std::string& where) {
   for (std::size_t k = 0; k < trajectory.time.size(); ++k) {
     const double travel = trajectory.outputs[k].piston_travel;
-    if (WithinValidTravel(p.diaphragm, travel)) continue;
+    if (WithinValidTravel(p.diaphragm, std::max(travel, 0.0))) continue;
     double extreme = travel;
-    for (std::size_t j = k; j < trajectory.time.size(); ++j)
-      if (std::fabs(trajectory.outputs[j].piston_travel) > std::fabs(extreme)) extreme = trajectory.outputs[j].piston_travel;
+    for (std::size_t j = k; j < trajectory.time.size(); ++j) extreme = std::max(extreme, trajectory.outputs[j].piston_travel);
     char when[120];
     std::snprintf(when, sizeof when, "at t = %.6g s: ", trajectory.time[k]);
     char farthest[80];
