@@ -174,7 +174,8 @@ clutchopt_add_study_test_executable(studies_tests
     studies/resume_refusals_test.cpp
     studies/section_key_docs_test.cpp
     studies/signals_test.cpp
-    studies/study_runner_test.cpp)
+    studies/study_runner_test.cpp
+    studies/valid_travel_reach_test.cpp)
 
 # The commands (studies/cli/), through the executable.
 clutchopt_add_study_test_executable(studies_cli_tests
@@ -195,6 +196,7 @@ clutchopt_add_study_test_executable(studies_io_tests
     studies/io/gnuplot_script_test.cpp
     studies/io/input_error_test.cpp
     studies/io/input_files_test.cpp
+    studies/io/invalid_result_error_test.cpp
     studies/io/json_fwd_test.cpp
     studies/io/json_test.cpp
     studies/io/key_table_test.cpp

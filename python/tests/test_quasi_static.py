@@ -125,6 +125,25 @@ def test_a_point_outside_the_valid_travel_warns_as_the_cli(cli):
         clutchopt.quasi_static(motor_angle_rad=[0.0, 36.0])
 
 
+def test_angles_outside_the_lever_range_are_refused_as_the_cli(cli):
+    # The lever's range |theta| <= 1.5 rad (model/lever_range.hpp), in every coordinate,
+    # scalar and array, with the CLI's reason; a ValueError like every refusal.
+    for variable, value in (("lever_angle_rad", 1e6), ("motor_angle_rad", 1e300), ("piston_travel_m", -1.0)):
+        expected = cli("quasi-static", "--at", f"{variable}={value!r}")
+        assert expected.returncode == 2
+        reason = expected.error().split(": ", 1)[1]
+        assert reason.startswith("outside the lever's physical range; allowed [")
+        with pytest.raises(ValueError) as error:
+            clutchopt.quasi_static(**{variable: value})
+        assert str(error.value).endswith(reason)
+        with pytest.raises(clutchopt.InputError) as error:
+            clutchopt.quasi_static(**{variable: [0.0, value]})
+        assert str(error.value).startswith(f"quasi_static: {variable}[1] = ") and str(error.value).endswith(reason)
+        with pytest.raises(clutchopt.InputError):
+            clutchopt.jacobian(wrt=["spring.preload"], **{variable: [value]})
+    assert math.isfinite(clutchopt.quasi_static(lever_angle_rad=1.5)["aiding_force_N"])
+
+
 WRT = ["spring.preload", "spring.stiffness", "lever.slider_arm", "lever.piston_arm", "lever.spring_pivot_distance",
        "lever.spring_attachment_arm", "screw.lead_angle", "screw.kinetic_friction", "motor.torque_constant",
        "diaphragm.piston_force_c2"]
