@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <limits>
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "studies/io/gnuplot_script.hpp"
@@ -276,8 +277,10 @@ void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParam
       const std::string field = context.Field("scenario") + "[" + std::to_string(k + 1) + "].";
       if (s.disturbance) {
         if (WithinValidTravel(p.diaphragm, s.hold_piston_travel)) continue;
+        char held[40];
+        std::snprintf(held, sizeof held, "%.6g", s.hold_piston_travel * 1e3);  // mm in the file, m in the scenario
         throw InputError(context.Where(table ? table->get("hold_piston_travel_mm") : nullptr) + field + "hold_piston_travel_mm: " +
-                         FormatNumber(s.hold_piston_travel * 1e3) + " mm is outside the " + s.diaphragm +
+                         held + " mm is outside the " + s.diaphragm +
                          " diaphragm's valid travel, where the laws (15), (16) hold; allowed (0, " +
                          FormatNumber(p.diaphragm.valid_travel_max * 1e3) + "] mm");
       }

@@ -449,7 +449,7 @@ bool IsClosedLoopQuantity(const std::string& quantity) {
 
 /// The closed-loop front's keys: t90_range_ms = [least, greatest] and [pareto.co_design]
 /// (an [[optimize]] co_design table without name, solvers and response_time_max_ms).
-void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec) {
+void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec, const ResolvedParameters& params) {
   for (const char* key : {"variable", "constraint", "diaphragm", "target_normal_force_N", "travel_points"})
     if (const toml::node* node = c.table.get(key))
       throw InputError(c.Where(node) + c.Field(key) + ": not for the closed-loop front; allowed: in [" + c.Field("co_design") +
@@ -464,6 +464,7 @@ void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec) {
       throw InputError(d.Where(node) + d.Field(key) + ": not in [" + d.path + "]; allowed: the solver in [" + c.Field("epsilon_constraint") +
                        "], feasibility_tolerance in [" + c.path + "], the t90 bound from t90_range_ms");
   const OptimizeSectionSpec co_design = ReadCoDesignSpec(d, true);
+  CheckTargetNormalForceReach(d, params.params, co_design);  // a scenario target beyond reach: exit 2, before any case
   spec.co_design = co_design.co_design;
   spec.aiding_spring = co_design.aiding_spring;
 
@@ -667,7 +668,7 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
     if (closed_loop) spec.closed_loop_objectives.push_back(choice.quantity);
     else spec.design.objectives.push_back(choice);
   }
-  if (spec.closed_loop) ReadClosedLoop(c, spec);
+  if (spec.closed_loop) ReadClosedLoop(c, spec, params);
   if (!spec.closed_loop) spec.design.variables = ReadDesignVariables(c, DesignVariableKind::actuator);
   if (!spec.closed_loop) spec.design.constraints = ReadQuasiStaticConstraints(c);
   for (std::size_t i = 0; i < spec.design.objectives.size(); ++i) {

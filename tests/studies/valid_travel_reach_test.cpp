@@ -65,11 +65,12 @@ TEST_CASE("lever angles, motor angles and travels outside the lever's range are 
   CHECK(scratch.Cli("quasi-static --at motor_angle_rad=" + Format("%.6f", motor_limit * 0.999)).exit_code == 0);
   // The same rule in a surface's axis and fixed point, in [[quasi_static]] and in [[doe]] `at`.
   scratch.CheckRefused("surface --x lever_angle_rad=0:2:3 --y spring.preload=1000:3000:2 --output aiding_force_N --out s",
-                       Catch::Contains("x: lever_angle_rad = 2: outside the lever's physical range; allowed [-1.5, 1.5] rad"));
+                       Catch::Contains("--x lever_angle_rad=0:2:3: lever_angle_rad = 2: outside the lever's physical range; "
+                                       "allowed [-1.5, 1.5] rad"));
   scratch.CheckRefused("surface --x spring.stiffness=1e4:3e4:2 --y spring.preload=1000:3000:2 --at motor_angle_rad=-1e5 --out s",
                        Catch::Contains("motor_angle_rad = -100000: outside the lever's physical range"));
   WriteTextFile(scratch.work / "qs.toml", "name = \"qs\"\n[[quasi_static]]\nname = \"far\"\nat = { lever_angle_rad = 3.0 }\n");
-  scratch.CheckRefused("run qs.toml --out out", "clutchopt: error: qs.toml:4: quasi_static[1].at.lever_angle_rad: lever_angle_rad = 3: "
+  scratch.CheckRefused("run qs.toml --out out", "clutchopt: error: qs.toml:4: quasi_static[1].at: lever_angle_rad = 3: "
                                                 "outside the lever's physical range; allowed [-1.5, 1.5] rad (|lever angle| <= 1.5 "
                                                 "rad, where the kinematics (14), (17) hold)\n");
   WriteTextFile(scratch.work / "doe.toml", kDoeHead + "outputs = [ \"aiding_force_N\" ]\nat = { lever_angle_rad = 2.0 }\n");
@@ -141,7 +142,7 @@ TEST_CASE("simulate refuses set points past the valid travel and fails a respons
   scratch.CheckRefused("simulate step --set lever.piston_arm=0.079 --out s",
                        "clutchopt: error: simulation step: steps[1].value: motor_angle_rad = 36 (variant 'with spring'): its steady "
                        "state, piston travel " + Format("%.6g", travel_mm) + " mm by (14), (17), lies outside the diaphragm's valid "
-                       "travel [0, 10] mm, where the laws (15), (16) hold; allowed [0, " + Format("%.9g", largest_rad).substr(0, 9) +
+                       "travel [0, 10] mm, where the laws (15), (16) hold; allowed [0, " + Format("%.9g", largest_rad) +
                        "] rad with this lever (lever.piston_arm = 0.079 m, lever.slider_arm = 0.18 m) and screw\n");
   // In a study: a travel set point past the valid travel, at its FILE:LINE.
   const std::string head = "name = \"sim\"\n[[simulation]]\nname = \"hold\"\nduration_s = 2.0\nsample_interval_s = 5e-3\n"
