@@ -162,7 +162,7 @@ TEST_CASE("simulate refuses set points past the valid travel and fails a respons
                                                    "disturbances = [ { time_s = 1.0, value = 30000.0 } ]\n"
                                                    "end_stops = { upper_motor_angle = 100.0 }\n");
   const auto before = scratch.Snapshot();
-  const CliRun push = scratch.Cli("run push.toml --out out");
+  const CliRun push = scratch.Cli("run --no-progress push.toml --out out");
   CHECK(push.exit_code == 3);
   CHECK_THAT(push.err, Catch::StartsWith("clutchopt: error: simulation hold, variant 'run': the trajectory leaves the diaphragm's "
                                          "valid travel at t = 1.005 s: piston travel "));

@@ -63,18 +63,31 @@ TEST_CASE("CheckCaseOutputsAt evaluates the outputs at the study's parameters", 
   CaseOutputSpec spec;
   ReadCaseOutputs(doe, spec);  // 1e9 N is a compressive force: accepted when read
   const ActuatorParams<double> paper;  // Table 3
-  // 1 GN is beyond any piston force of the paper's diaphragm over its valid travel.
+  // 1 GN is beyond any piston force of the paper's diaphragm over its valid travel: refused
+  // by the reach rule (OperatingReachError) as a normal force would be.
   try {
-    CheckCaseOutputsAt(doe, spec, paper);
+    CheckCaseOutputsAt(doe, spec, paper, {});
     FAIL("no InputError for an unreachable operating point");
   } catch (const InputError& error) {
     const std::string message = error.what();
-    CHECK(message.starts_with("study.toml:3: doe[1].at: the operating point cannot be evaluated at the study's parameters: "));
-    CHECK(message.find("the piston force 1e+09 N is not reached") != std::string::npos);
+    CHECK(message.starts_with("study.toml:3: doe[1].at.piston_force_N = 1000000000: beyond what this diaphragm's piston force "
+                              "reaches; allowed [0, "));
+  }
+  // When the study varies the diaphragm, each case checks its own reach instead; the point
+  // is still evaluated at the study's parameters, which cannot reach it.
+  try {
+    CheckCaseOutputsAt(doe, spec, paper, {"diaphragm.normal_force_stiffness"});
+    FAIL("no InputError for an operating point the study's parameters cannot reach");
+  } catch (const InputError& error) {
+    CHECK(std::string(error.what()).starts_with("study.toml:3: doe[1].at: the operating point cannot be evaluated at the study's "
+                                                "parameters: "));
   }
   spec.at_variable = "motor_angle_rad";  // the default operating point and over-travel target
   spec.at_value = 36.0;
-  CHECK_NOTHROW(CheckCaseOutputsAt(doe, spec, paper));
+  CHECK_NOTHROW(CheckCaseOutputsAt(doe, spec, paper, {}));
+  spec.at_value = 1e5;  // outside the lever's range (|theta| <= 1.5 rad: 3983 rad of motor angle)
+  CHECK_THROWS_AS(CheckCaseOutputsAt(doe, spec, paper, {}), InputError);
+  CHECK_NOTHROW(CheckCaseOutputsAt(doe, spec, paper, {"lever.slider_arm"}));  // checked per case there
 }
 
 TEST_CASE("ReadCaseOutputs refusals name file line and field", "[case_outputs_reader]") {

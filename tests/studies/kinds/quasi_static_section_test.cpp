@@ -106,7 +106,7 @@ TEST_CASE("quasi_static: a point outside the valid travel warns on stderr as the
   // The section's null outputs were explained only in summary.json; `clutchopt quasi-static
   // --at` prints the same warning, which is the expected text here (another code path).
   const TemporaryDirectory folder("quasi_static_warning");
-  const CommandResult cli = RunClutchopt("quasi-static --at motor_angle_rad=1e6", folder.path());
+  const CommandResult cli = RunClutchopt("quasi-static --at motor_angle_rad=1000", folder.path());
   REQUIRE(cli.exit_code == 0);
   const std::string prefix = "clutchopt: warning: ";
   REQUIRE(cli.stderr_text.rfind(prefix, 0) == 0);
@@ -114,7 +114,7 @@ TEST_CASE("quasi_static: a point outside the valid travel warns on stderr as the
   const std::string warning = cli.stderr_text.substr(prefix.size());
   std::ofstream(folder.path() / "study.toml") << "name = \"points\"\n"
                                                  "[[quasi_static]]\nname = \"inside\"\nat = { normal_force_N = 3000.0 }\n"
-                                                 "[[quasi_static]]\nname = \"far\"\nat = { motor_angle_rad = 1e6 }\n";
+                                                 "[[quasi_static]]\nname = \"far\"\nat = { motor_angle_rad = 1000.0 }\n";
   for (const bool progress : {false, true}) {
     INFO((progress ? "with progress" : "--no-progress"));
     const std::string out = progress ? "out_progress" : "out_quiet";
