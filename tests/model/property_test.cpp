@@ -891,6 +891,12 @@ TEST_CASE("property: the largest reachable normal force stands inside the valid 
     const ActuatorParams<double>& p = c.params;
     const double largest = MaxReachableNormalForce(p.diaphragm);
     RC_PRE(std::isfinite(largest) && largest > 0.0);
+    // Where (16) is its own rounding (docs/model.md: an absolute error of eps a1 / a3 from its
+    // cancellation; a3 = 7e-5 /m gave Fn(valid_travel_max) = 5e-4 N against 1.6 N of noise),
+    // its inverse cannot place a force to kValidTravelSlack (1e-9 of the travel: a3 = 3.3 /m
+    // at 50 um of travel gave 8e-4 N with a relative error of 2e-8): the claim is made where
+    // Fn stands 1e10 times above that error.
+    RC_PRE(largest > 1e10 * kEpsilon * p.diaphragm.normal_force_stiffness / p.diaphragm.normal_force_curvature);
     RC_ASSERT(OperatingReachError(p, OperatingVariable::normal_force, largest).empty());
     RC_ASSERT(!OperatingReachError(p, OperatingVariable::normal_force, largest * (1.0 + 1e-6)).empty());
     const double k = ScrewTravelPerRadian(p.screw);
