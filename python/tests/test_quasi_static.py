@@ -141,7 +141,8 @@ def test_angles_outside_the_lever_range_are_refused_as_the_cli(cli):
         assert str(error.value).startswith(f"quasi_static: {variable}[1] = ") and str(error.value).endswith(reason)
         with pytest.raises(clutchopt.InputError):
             clutchopt.jacobian(wrt=["spring.preload"], **{variable: [value]})
-    assert math.isfinite(clutchopt.quasi_static(lever_angle_rad=1.5)["aiding_force_N"])
+    with pytest.warns(UserWarning, match="outside the diaphragm's valid travel"):  # 1.5 rad is 846 mm of travel
+        assert math.isfinite(clutchopt.quasi_static(lever_angle_rad=1.5)["aiding_force_N"])
 
 
 WRT = ["spring.preload", "spring.stiffness", "lever.slider_arm", "lever.piston_arm", "lever.spring_pivot_distance",
