@@ -130,7 +130,7 @@ std::vector<double> CalibrationProblem::ParameterScales() const {
 bool CalibrationProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                                   std::span<double> objective_gradient, std::span<double> jacobian) const {
   const auto function = [this](auto xs, auto& f, auto gs) { return Compute(xs, f, gs); };
-  return JetEvaluate<decltype(function), Jet>(function, x, objective, constraints, objective_gradient, jacobian);
+  return SimulatingJetEvaluate<decltype(function), Jet>(function, x, objective, constraints, objective_gradient, jacobian);
 }
 
 }  // namespace clutchopt::optimize

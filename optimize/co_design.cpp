@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-#include <string_view>
 
 #include "optimize/jet_evaluation.hpp"
 #include "simulate/metrics.hpp"
@@ -230,18 +229,10 @@ bool CoDesignProblem::Evaluate(std::span<const double> x, double& objective, std
   const std::size_t n = x.size();
   const bool derivatives = !objective_gradient.empty() || !jacobian.empty();
   const auto function = [this](auto xs, auto& f, auto gs) { return ComputeDynamic(xs, f, gs); };
-  // As PidTuningProblem::Evaluate: an integrator failure (CVODE) or a refused set point at
-  // this design is a failed evaluation, not the integrator's text as the run's error.
-  try {
-    if (!JetEvaluate<decltype(function), Jet>(function, x, objective, constraints.first(dynamic_constraints_), objective_gradient,
-                                              jacobian.empty() ? jacobian : jacobian.first(dynamic_constraints_ * n)))
-      return false;
-  } catch (const std::domain_error&) {
+  if (!SimulatingJetEvaluate<decltype(function), Jet>(function, x, objective, constraints.first(dynamic_constraints_),
+                                                     objective_gradient,
+                                                     jacobian.empty() ? jacobian : jacobian.first(dynamic_constraints_ * n)))
     return false;
-  } catch (const std::runtime_error& error) {
-    if (std::string_view(error.what()).starts_with("CVODE")) return false;
-    throw;
-  }
   if (mechanism_.empty()) return true;
   const std::vector<double> part = MechanismPart(x);
   const std::size_t columns = part.size();

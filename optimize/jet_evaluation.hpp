@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <span>
 #include <stdexcept>
+#include <string_view>
 #include <vector>
 
 #include <ceres/jet.h>
@@ -42,6 +43,24 @@ bool JetEvaluate(const Function& function, std::span<const double> x, double& ob
     for (std::size_t i = 0; i < m; ++i)
       for (std::size_t j = 0; j < n; ++j) jacobian[i * n + j] = gj[i].v[static_cast<int>(j)];
   return true;
+}
+
+/// JetEvaluate for a problem that simulates the closed loop: an integrator failure (CVODE
+/// gives up on a diverging or stiff response: a std::runtime_error whose text starts with
+/// "CVODE") or a set point the model refuses at this design (std::domain_error) is a failed
+/// evaluation, false, which the solvers step back from and report ("failed: the model
+/// cannot be evaluated"), not the integrator's text as the run's error.
+template <class Function, class Jet = GradientJet>
+bool SimulatingJetEvaluate(const Function& function, std::span<const double> x, double& objective,
+                           std::span<double> constraints, std::span<double> objective_gradient, std::span<double> jacobian) {
+  try {
+    return JetEvaluate<Function, Jet>(function, x, objective, constraints, objective_gradient, jacobian);
+  } catch (const std::domain_error&) {
+    return false;
+  } catch (const std::runtime_error& error) {
+    if (std::string_view(error.what()).starts_with("CVODE")) return false;
+    throw;
+  }
 }
 
 }  // namespace clutchopt::optimize

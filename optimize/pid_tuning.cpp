@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-#include <string_view>
 
 #include "optimize/jet_evaluation.hpp"
 #include "simulate/metrics.hpp"
@@ -250,18 +249,7 @@ Trajectory<double> PidTuningProblem::Simulate(std::span<const double> x, std::si
 bool PidTuningProblem::Evaluate(std::span<const double> x, double& objective, std::span<double> constraints,
                                 std::span<double> objective_gradient, std::span<double> jacobian) const {
   const auto function = [this](auto xs, auto& f, auto gs) { return Compute(xs, f, gs); };
-  // A simulation the integrator cannot finish (CVODE gives up on a diverging or stiff
-  // response) or a set point the model refuses at this design is a failed evaluation, which
-  // the solvers step back from and report ("failed: the model cannot be evaluated"), not
-  // the integrator's text as the run's error.
-  try {
-    return JetEvaluate<decltype(function), Jet>(function, x, objective, constraints, objective_gradient, jacobian);
-  } catch (const std::domain_error&) {
-    return false;
-  } catch (const std::runtime_error& error) {
-    if (std::string_view(error.what()).starts_with("CVODE")) return false;
-    throw;
-  }
+  return SimulatingJetEvaluate<decltype(function), Jet>(function, x, objective, constraints, objective_gradient, jacobian);
 }
 
 }  // namespace clutchopt::optimize
