@@ -342,6 +342,20 @@ T SliderForcePerNetPistonForce(const ActuatorParams<T>& p, const T& lever_cosine
                                                             : T(p.lever.piston_arm * lever_cosine_squared / p.lever.slider_arm);
 }
 
+/// The motor currents (S3) of q's five torques, the torque saving and the fail-safe and
+/// current margins: what follows from q's torques and forces, however they were found.
+template <class T>
+void CompleteFromMotorTorques(const ActuatorParams<T>& p, QuasiStaticPoint<T>& q) {
+  q.motor_current_engaging = MotorCurrentForTorque(p.motor, q.motor_torque_engaging);
+  q.motor_current_releasing = MotorCurrentForTorque(p.motor, q.motor_torque_releasing);
+  q.motor_current_frictionless = MotorCurrentForTorque(p.motor, q.motor_torque_frictionless);
+  q.motor_current_holding = MotorCurrentForTorque(p.motor, q.motor_torque_holding);
+  q.motor_current_engaging_no_spring = MotorCurrentForTorque(p.motor, q.motor_torque_engaging_no_spring);
+  q.torque_saving = ValueOf(q.piston_force) != 0.0 ? q.aiding_force / q.piston_force : T(0.0);
+  q.fail_safe_margin = q.piston_force - q.aiding_force;
+  q.current_margin = p.limits.current_limit - q.motor_current_engaging;
+}
+
 /// Every quasi-static quantity at the lever position `at` (LeverPositionAt), with the
 /// screw's derived parameters (DeriveScrewParams(p.screw)) given: the equations at the top.
 template <class T>
@@ -372,17 +386,10 @@ QuasiStaticPoint<T> EvaluateQuasiStaticAtPosition(const ActuatorParams<T>& p, co
   q.motor_torque_frictionless = p.screw.acting_radius * q.slider_force * tb;
   q.motor_torque_holding = p.screw.acting_radius * q.slider_force *
                            ScrewTorqueRatioFromLeadTangent(tb, T(-p.screw.static_friction));  // tan(αb − atan μsk)
-  q.motor_current_engaging = MotorCurrentForTorque(p.motor, q.motor_torque_engaging);
-  q.motor_current_releasing = MotorCurrentForTorque(p.motor, q.motor_torque_releasing);
-  q.motor_current_frictionless = MotorCurrentForTorque(p.motor, q.motor_torque_frictionless);
-  q.motor_current_holding = MotorCurrentForTorque(p.motor, q.motor_torque_holding);
   const T slider_force_no_spring = q.piston_force * lever_ratio;
   q.motor_torque_engaging_no_spring =
       MotorTorqueForSliderForceFromLeadTangent(p.screw, tb, slider_force_no_spring, ScrewMotion::engaging);
-  q.motor_current_engaging_no_spring = MotorCurrentForTorque(p.motor, q.motor_torque_engaging_no_spring);
-  q.torque_saving = ValueOf(q.piston_force) != 0.0 ? q.aiding_force / q.piston_force : T(0.0);
-  q.fail_safe_margin = q.piston_force - q.aiding_force;
-  q.current_margin = p.limits.current_limit - q.motor_current_engaging;
+  CompleteFromMotorTorques(p, q);
   return q;
 }
 
@@ -407,6 +414,24 @@ struct TravelExtremes {
   T maximum_engaging_torque;            ///< max of Tmo_engaging [N·m]
 };
 
+/// Takes point k of the sweep (k = 0 the open position), at `motor_angle` [rad], into `e`.
+template <class T>
+void IncludeInTravelExtremes(TravelExtremes<T>& e, int k, const T& motor_angle, const QuasiStaticPoint<T>& q) {
+  // The open position (k = 0) has Fc = Fseq = 0: the margin there is 0 by definition, so
+  // the minimum is taken over the points that press the diaphragm.
+  if (k == 1 || (k > 1 && ValueOf(q.fail_safe_margin) < ValueOf(e.minimum_fail_safe_margin))) {
+    e.minimum_fail_safe_margin = q.fail_safe_margin;
+    e.motor_angle_at_minimum_margin = motor_angle;
+  }
+  if (k == 0 || ValueOf(q.motor_current_engaging) > ValueOf(e.maximum_engaging_current)) {
+    e.maximum_engaging_current = q.motor_current_engaging;
+    e.motor_angle_at_maximum_current = motor_angle;
+  }
+  if (k == 0 || ValueOf(q.spring_force) < ValueOf(e.minimum_spring_force)) e.minimum_spring_force = q.spring_force;
+  if (k == 0 || ValueOf(q.motor_torque_engaging) > ValueOf(e.maximum_engaging_torque))
+    e.maximum_engaging_torque = q.motor_torque_engaging;
+}
+
 template <class T>
 TravelExtremes<T> EvaluateOverTravel(const ActuatorParams<T>& p, int points = 201, const T* travel_end = nullptr) {
   const T end = travel_end ? *travel_end : p.diaphragm.valid_travel_max;
@@ -418,19 +443,7 @@ TravelExtremes<T> EvaluateOverTravel(const ActuatorParams<T>& p, int points = 20
     const T motor_angle = end_angle * T(double(k) / double(points - 1));
     const auto q = EvaluateQuasiStaticAtPosition(
         p, screw, LeverPositionAt(p, screw.travel_per_radian, OperatingVariable::motor_angle, motor_angle));
-    // The open position (k = 0) has Fc = Fseq = 0: the margin there is 0 by definition, so
-    // the minimum is taken over the points that press the diaphragm.
-    if (k == 1 || (k > 1 && ValueOf(q.fail_safe_margin) < ValueOf(e.minimum_fail_safe_margin))) {
-      e.minimum_fail_safe_margin = q.fail_safe_margin;
-      e.motor_angle_at_minimum_margin = motor_angle;
-    }
-    if (k == 0 || ValueOf(q.motor_current_engaging) > ValueOf(e.maximum_engaging_current)) {
-      e.maximum_engaging_current = q.motor_current_engaging;
-      e.motor_angle_at_maximum_current = motor_angle;
-    }
-    if (k == 0 || ValueOf(q.spring_force) < ValueOf(e.minimum_spring_force)) e.minimum_spring_force = q.spring_force;
-    if (k == 0 || ValueOf(q.motor_torque_engaging) > ValueOf(e.maximum_engaging_torque))
-      e.maximum_engaging_torque = q.motor_torque_engaging;
+    IncludeInTravelExtremes(e, k, motor_angle, q);
   }
   return e;
 }

@@ -3,7 +3,9 @@
 // into θ (atan), and each quantity is composed from the single-purpose functions of θ (tan,
 // cos, sin in each) and the screw torque tan(αb ± atan μ). The reference the property test
 // compares the tangent form with (tests/model/property_test.cpp), and the "before" of
-// bench/bench_quasi_static.cpp. Not part of any library.
+// bench/bench_quasi_static.cpp. Not part of any library. The sweep over the travel keeps its
+// extremes with the model's IncludeInTravelExtremes, and each point its currents and margins
+// with CompleteFromMotorTorques: the angles, forces and torques are computed the old way.
 #pragma once
 
 #include <cmath>
@@ -75,16 +77,9 @@ QuasiStaticPoint<T> EvaluateQuasiStaticThroughAngle(const ActuatorParams<T>& p, 
   q.motor_torque_frictionless = MotorTorqueForSliderForceThroughAngles(p.screw, q.slider_force, ScrewMotion::frictionless);
   q.motor_torque_holding =
       p.screw.acting_radius * q.slider_force * tan(p.screw.lead_angle - atan(p.screw.static_friction));
-  q.motor_current_engaging = MotorCurrentForTorque(p.motor, q.motor_torque_engaging);
-  q.motor_current_releasing = MotorCurrentForTorque(p.motor, q.motor_torque_releasing);
-  q.motor_current_frictionless = MotorCurrentForTorque(p.motor, q.motor_torque_frictionless);
-  q.motor_current_holding = MotorCurrentForTorque(p.motor, q.motor_torque_holding);
   const T slider_force_no_spring = q.piston_force * lever_ratio;
   q.motor_torque_engaging_no_spring = MotorTorqueForSliderForceThroughAngles(p.screw, slider_force_no_spring, ScrewMotion::engaging);
-  q.motor_current_engaging_no_spring = MotorCurrentForTorque(p.motor, q.motor_torque_engaging_no_spring);
-  q.torque_saving = ValueOf(q.piston_force) != 0.0 ? q.aiding_force / q.piston_force : T(0.0);
-  q.fail_safe_margin = q.piston_force - q.aiding_force;
-  q.current_margin = p.limits.current_limit - q.motor_current_engaging;
+  CompleteFromMotorTorques(p, q);  // currents and margins from the torques, as in the model
   return q;
 }
 
@@ -104,19 +99,7 @@ TravelExtremes<T> EvaluateOverTravelThroughAngle(const ActuatorParams<T>& p, int
   for (int k = 0; k < points; ++k) {
     const T motor_angle = end_angle * T(double(k) / double(points - 1));
     const auto q = EvaluateQuasiStaticAtThroughAngle(p, OperatingVariable::motor_angle, motor_angle);
-    // The open position (k = 0) has Fc = Fseq = 0: the margin there is 0 by definition, so
-    // the minimum is taken over the points that press the diaphragm.
-    if (k == 1 || (k > 1 && ValueOf(q.fail_safe_margin) < ValueOf(e.minimum_fail_safe_margin))) {
-      e.minimum_fail_safe_margin = q.fail_safe_margin;
-      e.motor_angle_at_minimum_margin = motor_angle;
-    }
-    if (k == 0 || ValueOf(q.motor_current_engaging) > ValueOf(e.maximum_engaging_current)) {
-      e.maximum_engaging_current = q.motor_current_engaging;
-      e.motor_angle_at_maximum_current = motor_angle;
-    }
-    if (k == 0 || ValueOf(q.spring_force) < ValueOf(e.minimum_spring_force)) e.minimum_spring_force = q.spring_force;
-    if (k == 0 || ValueOf(q.motor_torque_engaging) > ValueOf(e.maximum_engaging_torque))
-      e.maximum_engaging_torque = q.motor_torque_engaging;
+    IncludeInTravelExtremes(e, k, motor_angle, q);  // the bookkeeping of the model's sweep
   }
   return e;
 }
