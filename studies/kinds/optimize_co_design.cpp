@@ -81,9 +81,7 @@ void WriteResponse(const CoDesignProblem& problem, const std::vector<double>& st
 
 Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                         const std::string& folder, const std::string& where) {
-  ForceAidedSystem<double> base;
-  base.actuator = params.params;
-  if (!spec.aiding_spring) base.actuator.spring.preload = 0.0, base.actuator.spring.stiffness = 0.0;
+  const ForceAidedSystem<double> base = SectionSystem(params, spec.aiding_spring);
   const auto solve = BuildAndSolve<CoDesignProblem>(spec, where, base, spec.co_design);
   const auto& [problem, start, start_assessment, check, results] = solve;
   const OptimizationResult& best = solve.best();

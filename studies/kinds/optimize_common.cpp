@@ -27,6 +27,13 @@ namespace clutchopt {
 using namespace clutchopt::optimize;
 
 
+ForceAidedSystem<double> SectionSystem(const ResolvedParameters& params, bool aiding_spring) {
+  ForceAidedSystem<double> system;
+  system.actuator = params.params;
+  if (!aiding_spring) system.actuator.spring.preload = 0.0, system.actuator.spring.stiffness = 0.0;
+  return system;
+}
+
 void CheckClosedLoopWork(const TomlContext& c, double duration_s, double rk4_step_s, double sample_interval_s) {
   auto where = [&](const char* key) {
     return c.Where(c.table.get(key) ? c.table.get(key) : c.table.get("duration_s")) + c.Field(key);

@@ -16,6 +16,7 @@
 
 #include "optimize/quasi_static_design.hpp"
 #include "optimize/result.hpp"
+#include "simulate/closed_loop.hpp"
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
@@ -95,6 +96,10 @@ enum class ConstraintDetail {
   active_or_violated,   ///< only those (for problems with thousands of sampled constraints)
 };
 /// One result; also a per-group summary (count, active, violated, tightest margin).
+/// The closed-loop system a section starts from: the study's actuator (`params`), without
+/// the aiding spring (Fp = Ks = 0) when `aiding_spring` is false.
+ForceAidedSystem<double> SectionSystem(const ResolvedParameters& params, bool aiding_spring = true);
+
 /// What a closed-loop section computes before writing: the problem, its start, the start
 /// assessed, the gradient check there and one result per solver.
 template <class ProblemType>

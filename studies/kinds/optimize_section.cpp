@@ -24,9 +24,7 @@ namespace {
 
 Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                    const std::string& folder, const std::string& where) {
-  ForceAidedSystem<double> base;
-  base.actuator = params.params;
-  const auto solve = BuildAndSolve<PidTuningProblem>(spec, where, base, spec.pid);
+  const auto solve = BuildAndSolve<PidTuningProblem>(spec, where, SectionSystem(params), spec.pid);
   const auto& [problem, start, start_assessment, check, results] = solve;
   const OptimizationResult& best = solve.best();
   const std::string prefix = folder + "/";
@@ -110,9 +108,7 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
 
 Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                            const std::string& folder, const std::string& where) {
-  ForceAidedSystem<double> base;
-  base.actuator = params.params;
-  const auto solve = BuildAndSolve<CalibrationProblem>(spec, where, base, spec.calibration);
+  const auto solve = BuildAndSolve<CalibrationProblem>(spec, where, SectionSystem(params), spec.calibration);
   const auto& [problem, start, start_assessment, check, results] = solve;
   const OptimizationResult& best = solve.best();
   const std::string prefix = folder + "/";

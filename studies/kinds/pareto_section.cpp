@@ -54,9 +54,7 @@ std::unique_ptr<QuasiStaticMultiObjectiveProblem> BuildQuasiStaticProblem(const 
 
 std::unique_ptr<MultiObjectiveProblem> BuildProblem(const ParetoSpec& spec, const ResolvedParameters& params) {
   if (!spec.closed_loop) return BuildQuasiStaticProblem(spec, params);
-  ForceAidedSystem<double> base;
-  base.actuator = params.params;
-  if (!spec.aiding_spring) base.actuator.spring.preload = 0.0, base.actuator.spring.stiffness = 0.0;
+  const ForceAidedSystem<double> base = SectionSystem(params, spec.aiding_spring);
   try {
     return std::make_unique<ClosedLoopMultiObjectiveProblem>(base, spec.co_design, spec.closed_loop_objectives);
   } catch (const std::invalid_argument& error) {
