@@ -321,11 +321,8 @@ TEST_CASE("a study at rtol 1e-14 is refused at the default limit and runs with a
            {"1e-15", "1e-16", "relative_tolerance: 1e-15 is out of range; allowed [1e-14, 0.01]"},
            {"1e-14", "1e-17", "absolute_tolerance: 1e-17 is out of range; allowed [1e-16, 0.01]"}}) {
     WriteTextFile(s.work / "study.toml", head + scenario(rtol, atol));
-    const auto with_study = s.Snapshot();
-    const CliRun run = s.Cli("run study.toml");
-    CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: study.toml:7: doe[1].scenarios[1]." + key + "\n");
-    CHECK(s.Snapshot() == with_study);
+    const CliRun run =
+        s.CheckRefused("run study.toml", "clutchopt: error: study.toml:7: doe[1].scenarios[1]." + key + "\n");
   }
   // With the limit raised explicitly it starts (stopped once its cases run: not run to the end).
   WriteTextFile(s.work / "study.toml", head + scenario("1e-14", "1e-16"));

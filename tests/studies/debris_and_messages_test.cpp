@@ -326,16 +326,10 @@ TEST_CASE("a data file's path is shown quoted in the CSV reader's messages, as i
   CliScratch s("messages");
   WriteTextFile(s.work / "my data.csv", "travel_mm,force_N\n0,0\n1,abc\n");
   WriteTextFile(s.work / "it's.csv", "travel_mm,force_N\n0,0\n1,abc\n");
-  const auto before = s.Snapshot();
   const std::string rest = ":3: column 'force_N': 'abc' is not a number; expected a finite force as a plain decimal number "
                            "(e.g. 12.5 or -1.25e3; no hex, inf, nan or spaces)\n";
-  const CliRun space = s.Cli("fit 'my data.csv' --out out");
-  CHECK(space.exit_code == 2);
-  CHECK(space.err == "clutchopt: error: 'my data.csv'" + rest);
-  const CliRun quote = s.Cli("fit \"it's.csv\" --out out");
-  CHECK(quote.exit_code == 2);
-  CHECK(quote.err == "clutchopt: error: 'it's.csv'" + rest);
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("fit 'my data.csv' --out out", "clutchopt: error: 'my data.csv'" + rest);
+  s.CheckRefused("fit \"it's.csv\" --out out", "clutchopt: error: 'it's.csv'" + rest);
 }
 
 TEST_CASE("a NAME_mm key is reported with the key, value and range the user wrote, in mm", "[reliability][messages]") {
@@ -355,11 +349,8 @@ TEST_CASE("a NAME_mm key is reported with the key, value and range the user wrot
        "--set: lever.spring_attachment_arm: value -5 is out of range; allowed [0.0001, 1] m\n"},
   };
   for (const auto& [arguments, message] : refused) {
-    const CliRun run = s.Cli(arguments);
     INFO(arguments);
-    CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: " + message);
-    CHECK(run.out.empty());
+    CHECK(s.CheckRefused(arguments, "clutchopt: error: " + message).out.empty());
   }
   CHECK(s.Snapshot() == before);
 }
@@ -370,12 +361,8 @@ TEST_CASE("a conflict between a user's value and a default names the user's key,
   const std::string conflict = "diaphragm.gate_gain = 1 1/m conflicts with the default diaphragm.normal_force_curvature: "
                                "a3 = 3000 /m must be below 2 g = 2 x diaphragm.gate_gain = 2 /m: otherwise (16) grows "
                                "without bound before the kiss point\n";
-  const CliRun set = s.Cli("params --set diaphragm.gate_gain=1");
-  CHECK(set.exit_code == 2);
-  CHECK(set.err == "clutchopt: error: --set: " + conflict);
-  const CliRun file = s.Cli("params --params g.toml");
-  CHECK(file.exit_code == 2);
-  CHECK(file.err == "clutchopt: error: g.toml:2: " + conflict);
+  s.CheckRefused("params --set diaphragm.gate_gain=1", "clutchopt: error: --set: " + conflict);
+  s.CheckRefused("params --params g.toml", "clutchopt: error: g.toml:2: " + conflict);
 }
 
 TEST_CASE("an [[upshift]] rule between keys is reported at the key's line, not the section's", "[reliability][messages]") {
@@ -392,12 +379,8 @@ TEST_CASE("an [[upshift]] rule between keys is reported at the key's line, not t
   };
   for (const auto& [keys, message] : refused) {
     WriteTextFile(s.work / "u.toml", "name = \"u\"\n[[upshift]]\nname = \"a\"\n\n" + keys);
-    const auto before = s.Snapshot();
-    const CliRun run = s.Cli("run u.toml --no-progress");
     INFO(keys);
-    CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: " + message + "\n");
-    CHECK(s.Snapshot() == before);
+    s.CheckRefused("run u.toml --no-progress", "clutchopt: error: " + message + "\n");
   }
 }
 
@@ -408,15 +391,11 @@ TEST_CASE("clutchopt page refuses a summary.json that is a pipe or too large as 
   REQUIRE(::mkfifo((s.work / "piped/summary.json").c_str(), 0600) == 0);
   fs::create_directories(s.work / "large");
   WriteTextFile(s.work / "large/summary.json", "{\"kind\": \"x\", \"pad\": \"" + std::string(6 << 20, 'p') + "\"}\n");
-  const auto before = s.Snapshot();
-  const CliRun piped = s.Cli("page piped");
-  CHECK(piped.exit_code == 2);
-  CHECK(piped.err == "clutchopt: error: piped/summary.json: not a regular file (a device, pipe or socket); allowed: a regular file\n");
-  const CliRun large = s.Cli("page large");
-  CHECK(large.exit_code == 2);
-  CHECK(large.err == "clutchopt: error: large/summary.json: " + std::to_string((6 << 20) + 25) +
-                         " bytes; allowed at most 4194304 bytes\n");
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused(
+      "page piped",
+      "clutchopt: error: piped/summary.json: not a regular file (a device, pipe or socket); allowed: a regular file\n");
+  s.CheckRefused("page large", "clutchopt: error: large/summary.json: " + std::to_string((6 << 20) + 25) +
+                                   " bytes; allowed at most 4194304 bytes\n");
 }
 
 }  // namespace studies_debris_and_messages_test

@@ -86,63 +86,19 @@ at_least = 1.0e7
 
 }  // namespace
 
-TEST_CASE("every numeric option refuses hexadecimal, binary-float and signs it cannot hold", "[cli][garbage]") {
-  CliScratch scratch;
-  std::set<std::string> seen;
-  for (const std::string& subcommand : kSubcommands) {
-    for (const std::string& option : NumericOptions(scratch, subcommand)) {
-      seen.insert(option);
-      for (const std::string value : {"0x10", "0x1p4", "1e400x", "inf"}) {
-        const auto before = scratch.Snapshot();
-        const CliRun run = scratch.Cli(subcommand + " " + option + " " + value);
-        INFO("clutchopt " << subcommand << " " << option << " " << value << "\nstderr: " << run.err);
-        CHECK(run.exit_code == 2);
-        CHECK(run.err.find(option + ": '" + value + "' is not a decimal") != std::string::npos);
-        CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
-        CHECK(scratch.Snapshot() == before);
-      }
-    }
-  }
-  // The options the issue names are among those found (the help parsing found them all).
-  for (const char* option : {"--jobs", "--degree", "--gate-gain", "--step", "--rtol"}) {
-    INFO(option);
-    CHECK(seen.count(option) == 1);
-  }
-}
-
-TEST_CASE("every numeric option refuses an empty value, naming itself", "[cli][garbage]") {
-  // `--starts ''` and `--seed ''` (an unset shell variable) were silently ignored.
-  CliScratch scratch;
-  WriteTextFile(scratch.work / "infeasible.toml", kInfeasibleOptimize);
-  const auto before = scratch.Snapshot();
-  std::set<std::string> seen;
-  for (const std::string& subcommand : kSubcommands) {
-    for (const std::string& option : NumericOptions(scratch, subcommand)) {
-      seen.insert(option);
-      const std::string target = subcommand == "optimize" || subcommand == "run" ? " infeasible.toml" : "";
-      const CliRun run = scratch.Cli(subcommand + target + " " + option + " ''");
-      INFO("clutchopt " << subcommand << " " << option << " ''\nstderr: " << run.err);
-      CHECK(run.exit_code == 2);
-      CHECK_THAT(run.err, Catch::StartsWith("clutchopt: error: " + option + ": '' is not a decimal"));
-      CHECK(std::count(run.err.begin(), run.err.end(), '\n') == 1);
-      CHECK(scratch.Snapshot() == before);
-    }
-  }
-  for (const char* option : {"--starts", "--seed", "--degree", "--jobs", "--max-work"}) {
-    INFO(option);
-    CHECK(seen.count(option) == 1);
-  }
-}
-
 TEST_CASE("every numeric option, key and variable refuses blanks around the number, hex, 1e and empty text", "[cli][garbage]") {
   // `--max-work "1e10 "` gave CLI11's raw "Could not convert"; a leading blank was accepted by
   // --step, --set key=value, --at and CLUTCHOPT_PLOT_TIMEOUT_S (the number read as written
-  // without it). One strict decimal parser for all (studies/io/decimal_number.hpp).
+  // without it). One strict decimal parser for all (studies/io/decimal_number.hpp). Also
+  // hexadecimal and binary-float values, and an empty one: `--starts ''` and `--seed ''` (an
+  // unset shell variable) were silently ignored.
   CliScratch scratch;
   WriteTextFile(scratch.work / "small_doe.toml", kSmallDoe);
   WriteTextFile(scratch.work / "data.csv", "travel_mm,force_N\n1,10\n2,20\n3,31\n4,39\n");
   const auto before = scratch.Snapshot();
   const std::vector<std::string> values = {" 1", "1 ", "0x1", "1e", ""};
+  std::vector<std::string> option_values = values;
+  option_values.insert(option_values.end(), {"0x10", "0x1p4", "1e400x", "inf"});
   std::set<std::string> seen;
   for (const std::string& subcommand : kSubcommands) {
     const std::string target = subcommand == "optimize" || subcommand == "run" ? " small_doe.toml"
@@ -151,7 +107,7 @@ TEST_CASE("every numeric option, key and variable refuses blanks around the numb
                                                                                : "";
     for (const std::string& option : NumericOptions(scratch, subcommand)) {
       seen.insert(option);
-      for (const std::string& value : values) {
+      for (const std::string& value : option_values) {
         const CliRun run = scratch.Cli(subcommand + target + " " + option + " '" + value + "' --out out");
         INFO("clutchopt " << subcommand << " " << option << " '" << value << "'");
         CHECK(run.exit_code == 2);
@@ -163,7 +119,8 @@ TEST_CASE("every numeric option, key and variable refuses blanks around the numb
       }
     }
   }
-  for (const char* option : {"--max-work", "--step", "--rtol", "--jobs", "--degree", "--starts"}) {
+  for (const char* option :
+       {"--max-work", "--step", "--rtol", "--jobs", "--degree", "--starts", "--seed", "--gate-gain"}) {
     INFO(option);
     CHECK(seen.count(option) == 1);
   }
@@ -244,12 +201,10 @@ TEST_CASE("a non-decimal --max-work suggests a value --max-work accepts", "[cli]
   // It suggested 1e-6, 0.25 or -3, which the limit (at least 1) then refused.
   CliScratch scratch;
   WriteTextFile(scratch.work / "small_doe.toml", kSmallDoe);
-  const auto before = scratch.Snapshot();
-  const CliRun run = scratch.Cli("run small_doe.toml --max-work 0x10 --out out");
-  CHECK(run.exit_code == 2);
-  CHECK(run.err == "clutchopt: error: --max-work: '0x10' is not a decimal number; allowed: a finite decimal number such as "
-                   "1e10 (no spaces, hex, inf or nan) (see clutchopt --help)\n");
-  CHECK(scratch.Snapshot() == before);
+  const CliRun run = scratch.CheckRefused(
+      "run small_doe.toml --max-work 0x10 --out out",
+      "clutchopt: error: --max-work: '0x10' is not a decimal number; allowed: a finite decimal number such as "
+      "1e10 (no spaces, hex, inf or nan) (see clutchopt --help)\n");
   CHECK(scratch.Cli("run small_doe.toml --max-work 1e10 --no-progress --out out").exit_code == 0);
   // Every floating-point option's suggestion is its default (shown by --help as =VALUE).
   for (const std::string& subcommand : kSubcommands) {
@@ -297,12 +252,10 @@ TEST_CASE("integers in hexadecimal, octal or binary are refused in study files a
   }
   // The command line's section settings go through the same decimal check: --starts 0x10.
   WriteTextFile(scratch.work / "infeasible.toml", kInfeasibleOptimize);
-  const auto before = scratch.Snapshot();
-  const CliRun starts = scratch.Cli("optimize infeasible.toml --starts 0x10 --out out");
-  CHECK(starts.exit_code == 2);
-  CHECK(starts.err == "clutchopt: error: --starts: '0x10' is not a decimal integer; allowed: digits with an optional sign, "
-                      "e.g. 2 (no spaces) (see clutchopt --help)\n");
-  CHECK(scratch.Snapshot() == before);
+  scratch.CheckRefused(
+      "optimize infeasible.toml --starts 0x10 --out out",
+      "clutchopt: error: --starts: '0x10' is not a decimal integer; allowed: digits with an optional sign, "
+      "e.g. 2 (no spaces) (see clutchopt --help)\n");
 }
 
 TEST_CASE("a normal or piston force below 0 N is refused, not answered at 0 N", "[cli][garbage]") {
@@ -332,12 +285,10 @@ TEST_CASE("a normal or piston force below 0 N is refused, not answered at 0 N", 
   // The same in a study file's [[doe]] `at`.
   std::string study = kSmallDoe + "at = { normal_force_N = -5.0 }\n";
   WriteTextFile(scratch.work / "negative_at.toml", study);
-  const auto with_study = scratch.Snapshot();
-  const CliRun doe = scratch.Cli("run negative_at.toml --out out");
-  CHECK(doe.exit_code == 2);
-  CHECK(doe.err == "clutchopt: error: negative_at.toml:9: doe[1].at.normal_force_N: -5 N is below 0; allowed [0, inf) N "
-                   "(a compressive force)\n");
-  CHECK(scratch.Snapshot() == with_study);
+  scratch.CheckRefused(
+      "run negative_at.toml --out out",
+      "clutchopt: error: negative_at.toml:9: doe[1].at.normal_force_N: -5 N is below 0; allowed [0, inf) N "
+      "(a compressive force)\n");
 }
 
 // Success on garbage: past the diaphragm's valid travel [0, valid_travel_max] its fitted laws
@@ -440,12 +391,10 @@ TEST_CASE("a fit that did not converge exits 3, and a study refuses it with exit
   REQUIRE(std::filesystem::is_regular_file(scratch.work / "fit" / "summary.json"));
   CHECK(SlurpFile(scratch.work / "fit" / "summary.json").find("\"status\": \"not converged\"") != std::string::npos);
   WriteTextFile(scratch.work / "params.toml", "diaphragm_fit = \"fit/summary.json\"\n");
-  const auto before = scratch.Snapshot();
-  const CliRun use = scratch.Cli("quasi-static --params params.toml");
-  CHECK(use.exit_code == 2);
-  CHECK(use.err == "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge; refit "
-                   "before using it in the model\n");
-  CHECK(scratch.Snapshot() == before);
+  scratch.CheckRefused(
+      "quasi-static --params params.toml",
+      "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge; refit "
+      "before using it in the model\n");
 }
 
 TEST_CASE("negative forces are refused up front by fit and by a [[fit]] section", "[cli][garbage]") {
@@ -506,12 +455,10 @@ TEST_CASE("a fit worse than the data's mean is not converged: exit 3 and refused
   CHECK(scratch.Cli("fit offset.csv --degree 1 --intercept --out fit_intercept").exit_code == 0);
   // No study reads the bad fit as a diaphragm.
   WriteTextFile(scratch.work / "params.toml", "diaphragm_fit = \"fit/summary.json\"\n");
-  const auto before = scratch.Snapshot();
-  const CliRun use = scratch.Cli("quasi-static --params params.toml");
-  CHECK(use.exit_code == 2);
-  CHECK(use.err == "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge; refit "
-                   "before using it in the model\n");
-  CHECK(scratch.Snapshot() == before);
+  scratch.CheckRefused(
+      "quasi-static --params params.toml",
+      "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge; refit "
+      "before using it in the model\n");
 }
 
 TEST_CASE("a failed write of the standard output is an error, not a success", "[cli][garbage]") {

@@ -373,12 +373,9 @@ TEST_CASE("a flag that sets a field is refused with the range of the study file'
 
 TEST_CASE("a diverging RK4 run fails and writes nothing", "[reliability][garbage]") {
   Scratch s;
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("simulate step --integrator rk4 --set motor.coil_inductance=1e-12 --out sim");
-  CHECK(run.exit_code == 2);
-  CHECK_THAT(run.err, Catch::Contains("variant 'with spring'") && Catch::Contains("not finite from t = ") &&
-                          Catch::Contains("reduce the RK4 step") && Catch::Contains("cvode"));
-  CHECK(s.Snapshot() == before);
+  s.CheckRefused("simulate step --integrator rk4 --set motor.coil_inductance=1e-12 --out sim",
+                 Catch::Contains("variant 'with spring'") && Catch::Contains("not finite from t = ") &&
+                     Catch::Contains("reduce the RK4 step") && Catch::Contains("cvode"));
 }
 
 TEST_CASE("set assignments take plain decimal numbers only", "[reliability][garbage]") {
@@ -438,12 +435,10 @@ TEST_CASE("more than 1024 --jobs are refused before any work", "[reliability][cr
   // `--jobs 100000` on a 60 000-case DOE aborted (SIGABRT) after two minutes and 2.3 GB.
   Scratch s;
   WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"jobs\""));
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("run study.toml --jobs 100000 --out out");
-  CHECK(run.exit_code == 2);
-  CHECK(run.err == "clutchopt: error: --jobs: '100000' is out of range; expected an integer from 0 to 1024 (0: all cores) "
-                   "(see clutchopt --help)\n");
-  CHECK(s.Snapshot() == before);
+  const CliRun run = s.CheckRefused(
+      "run study.toml --jobs 100000 --out out",
+      "clutchopt: error: --jobs: '100000' is out of range; expected an integer from 0 to 1024 (0: all cores) "
+      "(see clutchopt --help)\n");
   CHECK(s.Cli("run study.toml --jobs 1024 --out out").exit_code == 0);
 }
 

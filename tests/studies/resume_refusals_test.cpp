@@ -110,6 +110,31 @@ const std::string kTrust = "; no case of this study can have written it, so the 
 // A schema object clutchopt does not create (a trigger rewrote every new case on resume).
 const std::string kForeign = "; no run of clutchopt creates it, so the recorded cases cannot be trusted; ";
 
+// The database a test edits before --resume: the finished run's, or a copy in an
+// interrupted run's work folder holding cases 0..11 of 16.
+fs::path DatabaseToEdit(const CliScratch& s, bool interrupted) {
+  if (!interrupted) return s.work / "results/sizing/cases.sqlite";
+  const fs::path database = WorkFolderCopy(s);
+  Execute(database, "DELETE FROM cases WHERE case_id >= 12");
+  return database;
+}
+
+// --resume refuses the edited `database` with exit 2 and
+// "SHOWN: --resume: `refusal`" + kTrust + the hint, and changes nothing: not the files
+// under work/ (a finished run's copy is gone again), not the rows.
+void CheckResumeRefused(const CliScratch& s, bool interrupted, const fs::path& database, const std::string& refusal) {
+  const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+  auto before = s.Snapshot();
+  if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
+  const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err == "clutchopt: error: " + ShownDatabase(interrupted) + ": --resume: " + refusal + kTrust + RefusalHint(interrupted));
+  auto after = s.Snapshot();
+  if (interrupted) CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
+  CHECK(after == before);
+  CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+}
+
 // The rows no case of the 16-case study can have written, with what --resume says of each.
 struct Impossible {
   std::string sql;
@@ -278,13 +303,11 @@ TEST_CASE("garbage as an interrupted run's database is refused with the --restar
   WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
   WriteTextFile(s.work / "results/.sizing.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
   WriteTextFile(s.work / "results/.sizing.cases/cases.sqlite", std::string(4096, 'x'));
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
-  CHECK(run.exit_code == 2);
-  CHECK(run.err == "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: not a case database clutchopt can "
-                   "continue (SQLite: file is not a database); the recorded cases were left as they were; discard them with "
-                   "--restart (deleting results/.sizing.cases) to run every case afresh\n");
-  CHECK(s.Snapshot() == before);
+  const CliRun run = s.CheckRefused(
+      "run study.toml --resume --jobs 1 --no-progress",
+      "clutchopt: error: results/.sizing.cases/cases.sqlite: --resume: not a case database clutchopt can "
+      "continue (SQLite: file is not a database); the recorded cases were left as they were; discard them with "
+      "--restart (deleting results/.sizing.cases) to run every case afresh\n");
   CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
 }
 
@@ -383,32 +406,17 @@ TEST_CASE("issue 25: --resume refuses a done case whose stored input is not the 
                          << (interrupted ? ", interrupted run" : ", finished run"));
       CliScratch s("resume");
       RunSixteenCases(s);
-      fs::path database = s.work / "results/sizing/cases.sqlite";
-      if (interrupted) {
-        database = WorkFolderCopy(s);
-        Execute(database, "DELETE FROM cases WHERE case_id >= 12");
-      }
+      const fs::path database = DatabaseToEdit(s, interrupted);
       const double expected = ReadInput(database, change.column, change.case_id);
       const double stored = change.one_ulp ? std::nextafter(expected, 1e300) : expected + 1.0;
       REQUIRE(stored != expected);
       WriteInput(database, change.column, change.case_id, stored);
       REQUIRE(ReadInput(database, change.column, change.case_id) == stored);
-      const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
-      auto before = s.Snapshot();
-      if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
-      const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
-      CHECK(run.exit_code == 2);
-      const std::string shown = ShownDatabase(interrupted);
-      const std::string hint = RefusalHint(interrupted);
       const std::string id = std::to_string(change.case_id);
-      CHECK(run.err == "clutchopt: error: " + shown + ": --resume: section 'quasi_static', case id " + id +
-                           ": a done case whose input column " + change.column + " holds " +
-                           clutchopt::FormatNumber(stored) + ", not " + clutchopt::FormatNumber(expected) +
-                           ", the value this study gives case " + id + kTrust + hint);
-      auto after = s.Snapshot();
-      if (interrupted) CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
-      CHECK(after == before);  // a finished run's copy is gone again: no .sizing.cases
-      CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+      CheckResumeRefused(s, interrupted, database,
+                         "section 'quasi_static', case id " + id + ": a done case whose input column " + change.column +
+                             " holds " + clutchopt::FormatNumber(stored) + ", not " + clutchopt::FormatNumber(expected) +
+                             ", the value this study gives case " + id);
       // The value put back: --resume continues (the interrupted run's 4 cases are run).
       WriteInput(database, change.column, change.case_id, expected);
       CHECK(s.Cli("run study.toml --resume --jobs 1 --no-progress").exit_code == 0);
@@ -463,29 +471,14 @@ TEST_CASE("issue 25: --resume refuses an invented failed case with NULL inputs t
     INFO((interrupted ? "interrupted run" : "finished run"));
     CliScratch s("resume");
     RunSixteenCases(s);
-    fs::path database = s.work / "results/sizing/cases.sqlite";
-    if (interrupted) {
-      database = WorkFolderCopy(s);
-      Execute(database, "DELETE FROM cases WHERE case_id >= 12");
-    }
+    const fs::path database = DatabaseToEdit(s, interrupted);
     const double preload = ReadInput(database, "spring.preload_N", 5);
     Execute(database, "UPDATE cases SET status = 'failed', error = 'x', \"spring.preload_N\" = NULL, "
                       "\"spring.stiffness_N_m\" = NULL, \"min_fail_safe_margin_N\" = NULL, "
                       "\"peak_motor_current_engaging_A\" = NULL WHERE case_id = 5");
-    const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
-    auto before = s.Snapshot();
-    if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
-    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
-    CHECK(run.exit_code == 2);
-    const std::string shown = ShownDatabase(interrupted);
-    const std::string hint = RefusalHint(interrupted);
-    CHECK(run.err == "clutchopt: error: " + shown + ": --resume: section 'quasi_static', case id 5: a failed case whose "
-                         "input column spring.preload_N holds NULL, not " + clutchopt::FormatNumber(preload) +
-                         ", the value this study gives case 5" + kTrust + hint);
-    auto after = s.Snapshot();
-    if (interrupted) CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
-    CHECK(after == before);
-    CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+    CheckResumeRefused(s, interrupted, database,
+                       "section 'quasi_static', case id 5: a failed case whose input column spring.preload_N holds NULL, not " +
+                           clutchopt::FormatNumber(preload) + ", the value this study gives case 5");
     CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
   }
 }

@@ -35,6 +35,26 @@ std::vector<std::string> RunArgs(const std::string& study, const std::string& ou
   return args;
 }
 
+// A temporary folder (name prefix `temporary`) holding study.toml (`study_text`, when given),
+// in which `clutchopt run STUDY --out OUT --no-progress EXTRA...` runs, its standard error in
+// log.txt.
+struct EngineCliFolder {
+  explicit EngineCliFolder(const std::string& temporary, const std::string& study_text = "")
+      : folder(engine_test::MakeTempFolder(temporary)), log(folder / "log.txt") {
+    if (!study_text.empty()) engine_test::WriteText(folder / "study.toml", study_text);
+  }
+  // Runs to the end; returns the exit code.
+  int Run(const std::string& study, const std::string& out, std::vector<std::string> extra) const {
+    return engine_test::Run(RunArgs(study, out, std::move(extra)), folder, log);
+  }
+  // Starts the run and returns its process id.
+  pid_t Spawn(const std::string& study, const std::string& out, std::vector<std::string> extra) const {
+    return engine_test::Spawn(RunArgs(study, out, std::move(extra)), folder, log);
+  }
+  std::string Log() const { return cli.Log(); }
+  const fs::path folder, log;
+};
+
 // Rows of `cases` committed so far in a database being written (0 while it cannot be read).
 long CommittedRows(const fs::path& database) {
   if (!fs::exists(database)) return 0;
@@ -57,15 +77,15 @@ void CheckSameAsReference(const fs::path& folder) {
 }  // namespace
 
 TEST_CASE("kill -9 mid-study then --resume records every case once with the uninterrupted values", "[engine_cli]") {
-  const fs::path folder = engine_test::MakeTempFolder("engine_kill");
-  const fs::path log = folder / "log.txt";
+  const EngineCliFolder cli("engine_kill");
+  const fs::path& folder = cli.folder;
   // The reference: uninterrupted, serial.
   engine_test::WriteText(folder / "reference.toml", Study("reference", "scale = 1.5\n"));
-  REQUIRE(engine_test::Run(RunArgs("reference.toml", "reference", {"--jobs", "1"}), folder, log) == 0);
+  REQUIRE(cli.Run("reference.toml", "reference", {"--jobs", "1"}) == 0);
 
   // 60 cases of 50 ms on one thread (3 s); the first batch is committed after about 1 s.
   engine_test::WriteText(folder / "study.toml", Study("first", "scale = 1.5\nsleep_s = 0.05\n"));
-  const pid_t child = engine_test::Spawn(RunArgs("study.toml", "out", {"--jobs", "1"}), folder, log);
+  const pid_t child = cli.Spawn("study.toml", "out", {"--jobs", "1"});
   const fs::path work_database = folder / ".out.cases" / "cases.sqlite";
   long seen = 0;
   for (int k = 0; k < 2000 && seen == 0; ++k) {
@@ -74,7 +94,7 @@ TEST_CASE("kill -9 mid-study then --resume records every case once with the unin
   }
   REQUIRE(::kill(child, SIGKILL) == 0);
   const int status = engine_test::Wait(child);
-  INFO(engine_test::ReadText(log));
+  INFO(cli.Log());
   REQUIRE(WIFSIGNALED(status));  // killed, not finished
   CHECK(WTERMSIG(status) == SIGKILL);
   const long committed = CommittedRows(work_database);
@@ -85,21 +105,21 @@ TEST_CASE("kill -9 mid-study then --resume records every case once with the unin
   const auto before = Query(work_database, "SELECT case_id, seconds, worker FROM cases ORDER BY case_id");
 
   // A plain run over the leftover is refused, and deletes nothing.
-  CHECK(engine_test::Run(RunArgs("study.toml", "out", {}), folder, log) == 2);
-  CHECK(engine_test::ReadText(log).find("--resume or discard it with --restart") != std::string::npos);
+  CHECK(cli.Run("study.toml", "out", {}) == 2);
+  CHECK(cli.Log().find("--resume or discard it with --restart") != std::string::npos);
   CHECK(CommittedRows(work_database) == committed);
 
   // A change that changes the cases is refused with --resume, naming the key.
   engine_test::WriteText(folder / "study.toml", Study("first", "scale = 2.5\nsleep_s = 0.05\n"));
-  CHECK(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 2);
-  const std::string refused = engine_test::ReadText(log);
+  CHECK(cli.Run("study.toml", "out", {"--resume"}) == 2);
+  const std::string refused = cli.Log();
   CHECK(refused.find("engine_test[1] ('slow'): --resume: its cases changed") != std::string::npos);
   CHECK(refused.find("'scale=1.5' -> 'scale=2.5'") != std::string::npos);
   CHECK(CommittedRows(work_database) == committed);
 
   // Description and sleep changed only: the resume goes ahead and runs only the rest.
   engine_test::WriteText(folder / "study.toml", Study("second", "scale = 1.5\n"));
-  REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume", "--jobs", "2"}), folder, log) == 0);
+  REQUIRE(cli.Run("study.toml", "out", {"--resume", "--jobs", "2"}) == 0);
   CHECK_FALSE(fs::exists(folder / ".out.cases"));
   const fs::path database = folder / "out" / "cases.sqlite";
   CHECK(Query(database, "SELECT count(*), count(DISTINCT case_id), min(case_id), max(case_id) FROM cases") ==
@@ -113,7 +133,7 @@ TEST_CASE("kill -9 mid-study then --resume records every case once with the unin
         std::vector<std::string>{engine_test::ReadText(folder / "study.toml")});
 
   // --resume on a finished output folder rewrites the products from its database.
-  REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 0);
+  REQUIRE(cli.Run("study.toml", "out", {"--resume"}) == 0);
   CheckSameAsReference(folder);
   fs::remove_all(folder);
 }
@@ -122,19 +142,19 @@ TEST_CASE("kill -9 mid-study then --resume records every case once with the unin
 // between cases, commits what is done and says how to continue; --resume then evaluates only
 // the rest and gives the uninterrupted run.
 TEST_CASE("SIGTERM between engine cases commits the cases done and --resume continues from them", "[engine_cli][signals]") {
-  const fs::path folder = engine_test::MakeTempFolder("engine_sigterm");
-  const fs::path log = folder / "log.txt";
+  const EngineCliFolder cli("engine_sigterm");
+  const fs::path& folder = cli.folder;
   engine_test::WriteText(folder / "reference.toml", Study("reference", "scale = 1.5\n", 200));
-  REQUIRE(engine_test::Run(RunArgs("reference.toml", "reference", {"--jobs", "1"}), folder, log) == 0);
+  REQUIRE(cli.Run("reference.toml", "reference", {"--jobs", "1"}) == 0);
 
   // 200 cases of 50 ms on one thread (10 s); the first batch is committed after about 1 s.
   engine_test::WriteText(folder / "study.toml", Study("first", "scale = 1.5\nsleep_s = 0.05\n", 200));
-  const pid_t child = engine_test::Spawn(RunArgs("study.toml", "out", {"--jobs", "1"}), folder, log);
+  const pid_t child = cli.Spawn("study.toml", "out", {"--jobs", "1"});
   const fs::path work_database = folder / ".out.cases" / "cases.sqlite";
   for (int k = 0; k < 4000 && CommittedRows(work_database) == 0; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   REQUIRE(::kill(child, SIGTERM) == 0);
   const int status = engine_test::Wait(child);
-  const std::string err = engine_test::ReadText(log);
+  const std::string err = cli.Log();
   INFO(err);
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
@@ -150,7 +170,7 @@ TEST_CASE("SIGTERM between engine cases commits the cases done and --resume cont
   CHECK(left == std::vector<std::string>{".out.cases"});  // no staging folder, no lock file
   CHECK_FALSE(fs::exists(folder / "out"));
 
-  REQUIRE(engine_test::Run(RunArgs("study.toml", "out", {"--resume", "--jobs", "2"}), folder, log) == 0);
+  REQUIRE(cli.Run("study.toml", "out", {"--resume", "--jobs", "2"}) == 0);
   CheckSameAsReference(folder);
   CHECK(engine_test::ReadText(folder / "out" / "summary.json").find("\"evaluated_cases\": " + std::to_string(200 - committed)) !=
         std::string::npos);
@@ -158,17 +178,16 @@ TEST_CASE("SIGTERM between engine cases commits the cases done and --resume cont
 }
 
 TEST_CASE("kill -9 while the database is created then --resume gives the uninterrupted run", "[engine_cli]") {
-  const fs::path folder = engine_test::MakeTempFolder("engine_kill_creation");
-  const fs::path log = folder / "log.txt";
-  engine_test::WriteText(folder / "study.toml", Study("creation", "scale = 0.8\nsleep_s = 0.002\nfail_ids = [3]\n"));
-  REQUIRE(engine_test::Run(RunArgs("study.toml", "reference", {"--jobs", "1"}), folder, log) == 3);
+  const EngineCliFolder cli("engine_kill_creation", Study("creation", "scale = 0.8\nsleep_s = 0.002\nfail_ids = [3]\n"));
+  const fs::path& folder = cli.folder;
+  REQUIRE(cli.Run("study.toml", "reference", {"--jobs", "1"}) == 3);
   const auto expected = engine_test::DumpCases(folder / "reference" / "cases.sqlite");
   REQUIRE(expected.size() == 60);
   // The work folder appears just before the database is created (while the first cases run,
   // 60 cases of 2 ms); killed 0 to 16 ms after it appears, the run is in or near that window.
   for (const int delay_us : {0, 500, 1000, 2000, 4000, 8000, 16000}) {
     INFO("killed " << delay_us << " us after the work folder appeared");
-    const pid_t child = engine_test::Spawn(RunArgs("study.toml", "out", {"--jobs", "1"}), folder, log);
+    const pid_t child = cli.Spawn("study.toml", "out", {"--jobs", "1"});
     const fs::path work = folder / ".out.cases";
     for (int k = 0; k < 200000 && !fs::exists(work); ++k) std::this_thread::sleep_for(std::chrono::microseconds(50));
     std::this_thread::sleep_for(std::chrono::microseconds(delay_us));
@@ -183,8 +202,8 @@ TEST_CASE("kill -9 while the database is created then --resume gives the uninter
     // Never an empty cases.sqlite (--resume refuses one as damage): it appears with its first page.
     CHECK_FALSE((fs::exists(work / "cases.sqlite") && fs::file_size(work / "cases.sqlite") == 0));
     CHECK_FALSE(fs::exists(folder / "out"));
-    const int resumed = engine_test::Run(RunArgs("study.toml", "out", {"--resume", "--jobs", "2"}), folder, log);
-    INFO(engine_test::ReadText(log));
+    const int resumed = cli.Run("study.toml", "out", {"--resume", "--jobs", "2"});
+    INFO(cli.Log());
     REQUIRE(resumed == 3);
     CHECK_FALSE(fs::exists(work));
     CheckSameAsReference(folder);
@@ -198,19 +217,18 @@ TEST_CASE("kill -9 while the database is created then --resume gives the uninter
 // runs); a run without --resume is refused as for any interrupted run, writing nothing; an
 // unmarked folder that holds anything is never touched.
 TEST_CASE("an empty work folder left by a kill is resumed - an unmarked one with content is refused untouched", "[engine_cli]") {
-  const fs::path folder = engine_test::MakeTempFolder("engine_empty_work_folder");
-  const fs::path log = folder / "log.txt";
-  engine_test::WriteText(folder / "study.toml", Study("empty work folder", "scale = 0.8\nfail_ids = [3]\n", 12));
-  REQUIRE(engine_test::Run(RunArgs("study.toml", "reference", {"--jobs", "1"}), folder, log) == 3);
+  const EngineCliFolder cli("engine_empty_work_folder", Study("empty work folder", "scale = 0.8\nfail_ids = [3]\n", 12));
+  const fs::path& folder = cli.folder;
+  REQUIRE(cli.Run("study.toml", "reference", {"--jobs", "1"}) == 3);
   const fs::path work = folder / ".out.cases";
 
   fs::create_directory(work);
-  CHECK(engine_test::Run(RunArgs("study.toml", "out", {}), folder, log) == 2);
-  CHECK(engine_test::ReadText(log).find("an interrupted run of this study is recorded here") != std::string::npos);
+  CHECK(cli.Run("study.toml", "out", {}) == 2);
+  CHECK(cli.Log().find("an interrupted run of this study is recorded here") != std::string::npos);
   CHECK(fs::is_empty(work));
   CHECK_FALSE(fs::exists(folder / "out"));
 
-  CHECK(engine_test::Run(RunArgs("study.toml", "out", {"--resume"}), folder, log) == 3);
+  CHECK(cli.Run("study.toml", "out", {"--resume"}) == 3);
   CHECK_FALSE(fs::exists(work));
   CheckSameAsReference(folder);
 
@@ -219,8 +237,8 @@ TEST_CASE("an empty work folder left by a kill is resumed - an unmarked one with
   engine_test::WriteText(other / "notes.txt", "mine\n");
   for (const char* mode : {"--resume", "--restart"}) {
     INFO(mode);
-    CHECK(engine_test::Run(RunArgs("study.toml", "other", {mode}), folder, log) == 2);
-    CHECK(engine_test::ReadText(log).find(".other.cases: exists but is not a clutchopt work folder") != std::string::npos);
+    CHECK(cli.Run("study.toml", "other", {mode}) == 2);
+    CHECK(cli.Log().find(".other.cases: exists but is not a clutchopt work folder") != std::string::npos);
     CHECK(engine_test::ReadText(other / "notes.txt") == "mine\n");
     CHECK_FALSE(fs::exists(folder / "other"));
   }
@@ -228,12 +246,11 @@ TEST_CASE("an empty work folder left by a kill is resumed - an unmarked one with
 }
 
 TEST_CASE("failed cases give exit code 3 and --jobs 2 equals --jobs 1 byte for byte", "[engine_cli]") {
-  const fs::path folder = engine_test::MakeTempFolder("engine_jobs");
-  const fs::path log = folder / "log.txt";
-  engine_test::WriteText(folder / "study.toml", Study("jobs", "scale = 0.3\nfail_ids = [5, 77]\nnan_ids = [300]\n", 400));
-  REQUIRE(engine_test::Run(RunArgs("study.toml", "one", {"--jobs", "1"}), folder, log) == 3);
-  CHECK(engine_test::ReadText(log).find("3 of 400 cases failed") != std::string::npos);
-  REQUIRE(engine_test::Run(RunArgs("study.toml", "two", {"--jobs", "2"}), folder, log) == 3);
+  const EngineCliFolder cli("engine_jobs", Study("jobs", "scale = 0.3\nfail_ids = [5, 77]\nnan_ids = [300]\n", 400));
+  const fs::path& folder = cli.folder;
+  REQUIRE(cli.Run("study.toml", "one", {"--jobs", "1"}) == 3);
+  CHECK(cli.Log().find("3 of 400 cases failed") != std::string::npos);
+  REQUIRE(cli.Run("study.toml", "two", {"--jobs", "2"}) == 3);
   const auto one = engine_test::DumpCases(folder / "one" / "cases.sqlite");
   CHECK(one.size() == 400);
   CHECK(one == engine_test::DumpCases(folder / "two" / "cases.sqlite"));
@@ -241,7 +258,7 @@ TEST_CASE("failed cases give exit code 3 and --jobs 2 equals --jobs 1 byte for b
         std::vector<std::string>{"5|case 5: deliberately failed", "77|case 77: deliberately failed",
                                  "300|output energy_J is not finite (nan)"});
   // A bad --jobs is refused before anything is written.
-  CHECK(engine_test::Run(RunArgs("study.toml", "three", {"--jobs", "-1"}), folder, log) == 2);
+  CHECK(cli.Run("study.toml", "three", {"--jobs", "-1"}) == 2);
   CHECK_FALSE(fs::exists(folder / "three"));
   fs::remove_all(folder);
 }

@@ -147,11 +147,7 @@ TEST_CASE("every command that writes an output folder refuses a second run while
     for (int k = 0; k <= 20; ++k) csv += std::to_string(0.2 * k) + "," + std::to_string(400.0 * 0.2 * k - 20.0 * 0.04 * k * k) + "\n";
     WriteTextFile(s.work / "measurement.csv", csv);
     HeldRun first(s, c.arguments);
-    const auto before = s.Snapshot();
-    const CliRun second = s.Cli(c.arguments);
-    CHECK(second.exit_code == 2);
-    CHECK(second.err == LockedMessage(c.folder, first.pid(), c.holder));
-    CHECK(s.Snapshot() == before);
+    s.CheckRefused(c.arguments, LockedMessage(c.folder, first.pid(), c.holder));
     CHECK(first.Finish() == 0);
     CHECK(fs::is_regular_file(s.work / c.folder / ".clutchopt-output"));
     CHECK(WorkingEntries((s.work / c.folder).parent_path(), fs::path(c.folder).filename().string()).empty());
@@ -193,14 +189,12 @@ TEST_CASE("an output folder that holds a live run's lock is not replaced", "[rel
   HeldRun inner(s, "run study.toml --jobs 1 --out o/k1");
   REQUIRE(fs::is_regular_file(s.work / "o/.k1.lock"));
   REQUIRE(fs::is_regular_file(s.work / "o/.k1.cases/cases.sqlite"));
-  const auto before = s.Snapshot();
-  const CliRun run = s.Cli(surface + " --out o");
-  CHECK(run.exit_code == 2);
-  CHECK(run.err == "clutchopt: error: output folder 'o': another clutchopt run (process " + std::to_string(inner.pid()) +
-                       ", clutchopt study sizing) is writing inside it and holds the lock 'o/.k1.lock'; replacing the "
-                       "folder would delete that run's files; nothing was changed; allowed: wait for that run to end or "
-                       "stop it, or choose another output folder\n");
-  CHECK(s.Snapshot() == before);
+  const CliRun run = s.CheckRefused(
+      surface + " --out o",
+      "clutchopt: error: output folder 'o': another clutchopt run (process " + std::to_string(inner.pid()) +
+          ", clutchopt study sizing) is writing inside it and holds the lock 'o/.k1.lock'; replacing the "
+          "folder would delete that run's files; nothing was changed; allowed: wait for that run to end or "
+          "stop it, or choose another output folder\n");
   // The probe kept no lock: the live run finishes.
   CHECK(inner.Finish() == 0);
   CHECK(fs::is_regular_file(s.work / "o/k1/summary.json"));
