@@ -51,7 +51,7 @@ struct EngineCliFolder {
   pid_t Spawn(const std::string& study, const std::string& out, std::vector<std::string> extra) const {
     return engine_test::Spawn(RunArgs(study, out, std::move(extra)), folder, log);
   }
-  std::string Log() const { return cli.Log(); }
+  std::string Log() const { return engine_test::ReadText(log); }
   const fs::path folder, log;
 };
 
