@@ -117,7 +117,9 @@ TEST_CASE("the reach of the inverses: the largest Fn and Fc a design gives, and 
   CHECK_THROWS_AS(PistonTravelForPistonForce(d, std::nextafter(piston_largest, 2 * piston_largest) * 1.0001), std::domain_error);
   CHECK(OperatingReachError(p, OperatingVariable::piston_force, piston_largest).empty());
   CHECK(!OperatingReachError(p, OperatingVariable::piston_force, 1.0001 * piston_largest).empty());
-  CHECK(OperatingReachError(p, OperatingVariable::motor_angle, 1e9).empty());  // angles and travels: any finite value
+  // Angles and travels: any value within the lever's range (model/lever_range.hpp), none beyond.
+  CHECK(OperatingReachError(p, OperatingVariable::motor_angle, 0.99 * MotorAngleLimit(p)).empty());
+  CHECK(!OperatingReachError(p, OperatingVariable::motor_angle, 1e9).empty());
 }
 
 TEST_CASE("upward diaphragm rises - downward falls between 1.6 and 5.5 mm and rises after", "[diaphragm]") {
