@@ -161,6 +161,12 @@ void CheckCaseOutputsAt(const TomlContext& c, const CaseOutputSpec& spec, const 
         throw InputError(c.Where(at) + c.Field("at") + "." + spec.at_variable + " = " + FormatNumber(spec.at_value) + ": " + error);
       }
   }
+  // The over-travel figures' target: the same rule as a scenario's (it used to fail every case).
+  if (over_travel && diaphragm_fixed)
+    if (const std::string error = OperatingReachError(params, OperatingVariable::normal_force, spec.target_normal_force_N);
+        !error.empty())
+      throw InputError(c.Where(c.table.get("target_normal_force_N")) + c.Field("target_normal_force_N") + " = " +
+                       FormatNumber(spec.target_normal_force_N) + " N: " + error);
   if (diaphragm_fixed)
     for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
       bool used = false;

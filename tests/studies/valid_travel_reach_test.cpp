@@ -131,6 +131,37 @@ TEST_CASE("a closed-loop scenario target beyond reach is refused up front, or fa
                   "valid travel; allowed [0, 4840] N") != std::string::npos);
 }
 
+// The review of 7c05932: a section's own target_normal_force_N (the end of the over-travel
+// figures) beyond reach failed every case with exit 3; scenario targets were refused up front.
+TEST_CASE("a section's over-travel target beyond reach is refused up front, or fails its case", "[cli][garbage][reach]") {
+  CliScratch scratch;
+  std::string doe = kDoeHead + "outputs = [ \"min_fail_safe_margin_N\" ]\n";
+  doe.replace(doe.find("target_normal_force_N = 3000.0"), std::string("target_normal_force_N = 3000.0").size(),
+              "target_normal_force_N = 5000.0");
+  WriteTextFile(scratch.work / "doe.toml", doe);
+  scratch.CheckRefused("run doe.toml --out out",
+                       "clutchopt: error: doe.toml:6: doe[1].target_normal_force_N = 5000 N: beyond what this diaphragm's "
+                       "normal force reaches within its valid travel; allowed [0, 4235] N (Fn (16) at "
+                       "diaphragm.valid_travel_max = 10 mm)\n");
+  WriteTextFile(scratch.work / "sens.toml", "name = \"sens\"\n[[sensitivity]]\nname = \"local\"\nmethod = \"local\"\n"
+                                            "factors = [ { parameter = \"spring.preload\" } ]\ntarget_normal_force_N = 4300.0\n"
+                                            "outputs = [ \"min_fail_safe_margin_N\" ]\n");
+  scratch.CheckRefused("run sens.toml --out out", Catch::StartsWith("clutchopt: error: sens.toml:6: sensitivity[1].target_normal_force_N "
+                                                                    "= 4300 N: beyond what this diaphragm's normal force reaches"));
+  // With a diaphragm factor each case checks its own reach: 4500 N is beyond a1 = 5e5 N/m's
+  // (4033 N) and within a1 = 6e5 N/m's (4840 N).
+  std::string varied = doe;
+  varied.replace(varied.find("target_normal_force_N = 5000.0"), std::string("target_normal_force_N = 5000.0").size(),
+                 "target_normal_force_N = 4500.0");
+  varied.replace(varied.find("spring.preload\", from = 2000.0, to = 3000.0"), std::string("spring.preload\", from = 2000.0, to = 3000.0").size(),
+                 "diaphragm.normal_force_stiffness\", from = 5.0e5, to = 6.0e5");
+  WriteTextFile(scratch.work / "varied.toml", varied);
+  const CliRun run = scratch.Cli("run varied.toml --out varied");
+  INFO(run.err);
+  CHECK(run.exit_code == 3);
+  CHECK(run.err.find("1 of 2 cases failed") != std::string::npos);
+}
+
 TEST_CASE("simulate refuses set points past the valid travel and fails a response that leaves it", "[cli][garbage][reach]") {
   CliScratch scratch;
   // A longer piston arm carries the step's 36 rad to lp = l1 k 36 / l, past 10 mm.
