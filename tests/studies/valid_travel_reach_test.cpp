@@ -41,6 +41,16 @@ factors = [ { parameter = "spring.preload", from = 2000.0, to = 3000.0, levels =
 target_normal_force_N = 3000.0
 )";
 
+// `study` (kDoeHead's factor) with its spring.preload factor replaced by
+// diaphragm.normal_force_stiffness from 5e5 to 6e5 N/m (Fn reaches 4033 and 4840 N), run into
+// varied/: the reach then varies by case, so each case checks its own.
+CliRun RunWithDiaphragmFactor(const CliScratch& scratch, std::string study) {
+  const std::string factor = "spring.preload\", from = 2000.0, to = 3000.0";
+  study.replace(study.find(factor), factor.size(), "diaphragm.normal_force_stiffness\", from = 5.0e5, to = 6.0e5");
+  WriteTextFile(scratch.work / "varied.toml", study);
+  return scratch.Cli("run varied.toml --out varied");
+}
+
 }  // namespace
 
 TEST_CASE("lever angles, motor angles and travels outside the lever's range are refused", "[cli][garbage][reach]") {
@@ -93,11 +103,8 @@ TEST_CASE("a normal and a piston force target in a doe's at are refused by one r
                        Catch::StartsWith("clutchopt: error: piston.toml:8: doe[1].at.piston_force_N = 100000: beyond what this "
                                          "diaphragm's piston force reaches; allowed [0, "));
   // Reach that varies by case (a diaphragm factor): each case past it fails, naming the travel.
-  std::string varied = kDoeHead + "outputs = [ \"fail_safe_margin_N\" ]\nat = { normal_force_N = 4500.0 }\n";
-  varied.replace(varied.find("spring.preload\", from = 2000.0, to = 3000.0"), std::string("spring.preload\", from = 2000.0, to = 3000.0").size(),
-                 "diaphragm.normal_force_stiffness\", from = 5.0e5, to = 6.0e5");
-  WriteTextFile(scratch.work / "varied.toml", varied);
-  const CliRun run = scratch.Cli("run varied.toml --out varied");
+  const CliRun run =
+      RunWithDiaphragmFactor(scratch, kDoeHead + "outputs = [ \"fail_safe_margin_N\" ]\nat = { normal_force_N = 4500.0 }\n");
   INFO(run.err);
   CHECK(run.exit_code == 3);
   CHECK(run.err.find("1 of 2 cases failed") != std::string::npos);
@@ -120,11 +127,7 @@ TEST_CASE("a closed-loop scenario target beyond reach is refused up front, or fa
                                                 scenario);
   scratch.CheckRefused("run sens.toml --out out", Catch::Contains("sensitivity[1].scenarios[1].target_normal_force_N = 5000 N: beyond "
                                                                   "what this diaphragm's normal force reaches"));
-  std::string varied = kDoeHead + scenario;
-  varied.replace(varied.find("spring.preload\", from = 2000.0, to = 3000.0"), std::string("spring.preload\", from = 2000.0, to = 3000.0").size(),
-                 "diaphragm.normal_force_stiffness\", from = 5.0e5, to = 6.0e5");
-  WriteTextFile(scratch.work / "varied.toml", varied);
-  const CliRun run = scratch.Cli("run varied.toml --out varied");
+  const CliRun run = RunWithDiaphragmFactor(scratch, kDoeHead + scenario);
   CHECK(run.exit_code == 3);
   CHECK(SlurpFile(scratch.work / "varied" / "cases" / "cases.csv")
             .find("scenario step: target_normal_force_N = 5000 N: beyond what this diaphragm's normal force reaches within its "
@@ -153,10 +156,7 @@ TEST_CASE("a section's over-travel target beyond reach is refused up front, or f
   std::string varied = doe;
   varied.replace(varied.find("target_normal_force_N = 5000.0"), std::string("target_normal_force_N = 5000.0").size(),
                  "target_normal_force_N = 4500.0");
-  varied.replace(varied.find("spring.preload\", from = 2000.0, to = 3000.0"), std::string("spring.preload\", from = 2000.0, to = 3000.0").size(),
-                 "diaphragm.normal_force_stiffness\", from = 5.0e5, to = 6.0e5");
-  WriteTextFile(scratch.work / "varied.toml", varied);
-  const CliRun run = scratch.Cli("run varied.toml --out varied");
+  const CliRun run = RunWithDiaphragmFactor(scratch, varied);
   INFO(run.err);
   CHECK(run.exit_code == 3);
   CHECK(run.err.find("1 of 2 cases failed") != std::string::npos);
