@@ -217,6 +217,43 @@ TEST_CASE("over the travel: the paper design is fail-safe and within the current
   CHECK(EvaluateOverTravel(NamedParameterSet<double>("paper-printed-ks")).minimum_spring_force < 0.0);
 }
 
+TEST_CASE("over the travel: the sweep's extremes are those of its points, over random designs", "[quasi_static][property]") {
+  // Independent of IncludeInTravelExtremes: the same uniform motor-angle sweep evaluated point
+  // by point here, its minima and maxima taken with std::min/max (the margin's over k >= 1).
+  std::mt19937_64 rng(20261225);
+  const int points = 41;
+  for (int trial = 0; trial < 200; ++trial) {
+    const ActuatorParams<double> p = testing::RandomParams(rng);
+    TravelExtremes<double> e;
+    try {
+      e = EvaluateOverTravel(p, points);
+    } catch (const std::exception&) {
+      continue;  // a design the sweep cannot evaluate is refused, not summarised
+    }
+    const double end_angle = MotorAngleFromLeverTangent(p.lever, DeriveScrewParams(p.screw).travel_per_radian,
+                                                        LeverTangentFromPistonTravel(p.lever, p.diaphragm.valid_travel_max));
+    double margin = 1e300, current = -1e300, spring = 1e300, torque = -1e300;
+    for (int k = 0; k < points; ++k) {
+      const auto q = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, end_angle * double(k) / double(points - 1));
+      if (k >= 1) margin = std::min(margin, q.fail_safe_margin);
+      current = std::max(current, q.motor_current_engaging);
+      spring = std::min(spring, q.spring_force);
+      torque = std::max(torque, q.motor_torque_engaging);
+    }
+    INFO("trial " << trial);
+    // The sweep reaches each point's position by its own route (the screw's derived lead, the
+    // lever tangent): equal to rounding, not to the bit.
+    CHECK(e.minimum_fail_safe_margin == Approx(margin).epsilon(1e-12).margin(1e-9));
+    CHECK(e.maximum_engaging_current == Approx(current).epsilon(1e-12).margin(1e-9));
+    CHECK(e.minimum_spring_force == Approx(spring).epsilon(1e-12).margin(1e-9));
+    CHECK(e.maximum_engaging_torque == Approx(torque).epsilon(1e-12).margin(1e-9));
+    const auto at_margin = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, e.motor_angle_at_minimum_margin);
+    const auto at_current = EvaluateQuasiStaticAt(p, OperatingVariable::motor_angle, e.motor_angle_at_maximum_current);
+    CHECK(at_margin.fail_safe_margin == Approx(margin).epsilon(1e-12).margin(1e-9));
+    CHECK(at_current.motor_current_engaging == Approx(current).epsilon(1e-12).margin(1e-9));
+  }
+}
+
 TEST_CASE("holding a given Fc: piston_force operating variable", "[quasi_static]") {
   const ActuatorParams<double> paper;
   const auto q = EvaluateQuasiStaticAt(paper, OperatingVariable::piston_force, 1270.0);
