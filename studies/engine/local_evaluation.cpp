@@ -42,7 +42,10 @@ LocalEvaluation::LocalEvaluation(const CaseSection& section, PendingCases& pendi
         }
         std::lock_guard<std::mutex> lock(mutex_);
         finished_.push_back(std::move(record));
-        wake_.notify_one();
+        // Waking the collector for every record cost a futex call and two context switches
+        // a case, about 15 % of a quasi-static DOE's CPU (docs/benchmarks.md): it is woken
+        // once a batch is ready, and otherwise finds the records when its wait times out.
+        if (finished_.size() == kWakeBatch) wake_.notify_one();
       }
       std::lock_guard<std::mutex> lock(mutex_);
       --running_;
@@ -54,7 +57,8 @@ LocalEvaluation::~LocalEvaluation() { Stop(); }
 
 void LocalEvaluation::Collect(std::vector<CaseRecord>& records, std::chrono::milliseconds wait) {
   std::unique_lock<std::mutex> lock(mutex_);
-  if (finished_.empty() && running_ > 0) wake_.wait_for(lock, wait, [this] { return !finished_.empty() || running_ == 0; });
+  if (finished_.size() < kWakeBatch && running_ > 0)
+    wake_.wait_for(lock, wait, [this] { return finished_.size() >= kWakeBatch || running_ == 0; });
   for (CaseRecord& record : finished_) records.push_back(std::move(record));
   finished_.clear();
 }

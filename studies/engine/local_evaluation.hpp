@@ -56,12 +56,13 @@ class LocalEvaluation {
   LocalEvaluation& operator=(const LocalEvaluation&) = delete;
 
   /// Appends the records finished since the last call to `records`; waits up to `wait`
-  /// for one when none is ready.
+  /// while fewer than kWakeBatch are ready and a worker still runs.
   void Collect(std::vector<CaseRecord>& records, std::chrono::milliseconds wait);
   /// Closes `pending` and waits for the cases already started. Idempotent.
   void Stop();
 
  private:
+  static constexpr std::size_t kWakeBatch = 64;  ///< records that wake a waiting collector
   struct Arena;  // oneTBB's arena and control, kept out of this header
   PendingCases& pending_;
   std::unique_ptr<Arena> arena_;
