@@ -1,7 +1,7 @@
 // Status lines on stderr: what a run is doing and has done (a section starting, its estimated
 // work, the solver running, what was written). `clutchopt run --no-progress` turns them off
 // for the run, so that stderr then holds nothing but warnings and errors, which are printed
-// with std::fprintf as before, whatever this says. On by default (every other command).
+// with Warning (or std::fprintf), whatever this says. On by default (every other command).
 #pragma once
 
 namespace clutchopt {
@@ -11,6 +11,11 @@ bool StatusLinesOn();
 
 /// printf-style text to stderr, flushed, while status lines are on; nothing otherwise.
 void StatusLine(const char* format, ...) __attribute__((format(printf, 1, 2)));
+
+/// "clutchopt: warning: " and the printf-style text, one line on stderr, also with status
+/// lines off; a status line left open ("[4/18] quasi_static NAME ...") is ended first, so
+/// that the warning starts its own line.
+void Warning(const char* format, ...) __attribute__((format(printf, 1, 2)));
 
 /// Turns status lines on or off for its lifetime, then back to what they were.
 class StatusLinesScope {

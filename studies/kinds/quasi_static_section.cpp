@@ -2,11 +2,12 @@
 
 #include <cstdio>
 
-#include "model/diaphragm.hpp"
 #include "analysis/case_outputs.hpp"
+#include "model/diaphragm.hpp"
 #include "model/quasi_static.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/setting_fields.hpp"
+#include "studies/io/status_lines.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/version.hpp"
@@ -124,9 +125,10 @@ Json RunQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedPar
   summary.update(ComputeQuasiStaticSection(spec, params));
   // As `clutchopt quasi-static --at` does: a null output is explained on stderr too, not only
   // in summary.json (warnings stay with --no-progress).
+  // Named by its folder: a report's calibrated column runs the section again, into
+  // REPORT/calibrated/NAME, and its warning must not read as a repeat of the first.
   for (const auto& warning : summary.value("warnings", Json::array()))
-    std::fprintf(stderr, "clutchopt: warning: %s: %s\n", MessageText(spec.name).c_str(),
-                 MessageText(warning.get<std::string>()).c_str());
+    Warning("%s: %s", MessageText(folder).c_str(), MessageText(warning.get<std::string>()).c_str());
   ResolvedParameters evaluated = params;  // what the point was evaluated with
   if (!spec.diaphragm.empty()) evaluated.params.diaphragm = NamedDiaphragm<double>(spec.diaphragm), evaluated.diaphragm = spec.diaphragm;
   if (spec.without_spring) evaluated.params.spring.preload = 0.0, evaluated.params.spring.stiffness = 0.0;

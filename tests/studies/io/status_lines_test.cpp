@@ -1,6 +1,7 @@
 // studies/io/status_lines.hpp: StatusLine prints (formatted, flushed) while status lines are
 // on and nothing while they are off; StatusLinesScope sets them for its lifetime and then
-// restores what they were, nested scopes included. stderr is captured in a file (dup2).
+// restores what they were, nested scopes included. Warning ends an open status line first. stderr is captured in a file
+// (dup2).
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
@@ -56,6 +57,20 @@ TEST_CASE("StatusLine prints while status lines are on and nothing while they ar
     CHECK_FALSE(clutchopt::StatusLinesOn());  // the inner scope restored "off"
   }
   CHECK(clutchopt::StatusLinesOn());
+}
+
+TEST_CASE("Warning starts its own line after an open status line and prints with status lines off", "[status_lines]") {
+  CHECK(CapturedStderr([] {
+          clutchopt::StatusLine("[%d/%d] quasi_static far ...", 4, 18);
+          clutchopt::Warning("%s: %s", "far", "outside");
+          clutchopt::StatusLine(" done\n");
+        }) == "[4/18] quasi_static far ...\nclutchopt: warning: far: outside\n done\n");
+  CHECK(CapturedStderr([] {
+          clutchopt::StatusLine("[1/2] doe\n");  // a closed line: no empty line before the warning
+          clutchopt::Warning("w%d", 1);
+        }) == "[1/2] doe\nclutchopt: warning: w1\n");
+  const clutchopt::StatusLinesScope off(false);
+  CHECK(CapturedStderr([] { clutchopt::Warning("quiet %s", "run"); }) == "clutchopt: warning: quiet run\n");
 }
 
 }  // namespace studies_status_lines_test

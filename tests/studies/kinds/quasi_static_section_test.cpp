@@ -122,7 +122,8 @@ TEST_CASE("quasi_static: a point outside the valid travel warns on stderr as the
     INFO(run.stderr_text);
     CHECK(run.exit_code == 0);
     if (!progress) CHECK(run.stderr_text == prefix + "far: " + warning);  // the inside point warns of nothing
-    else CHECK(run.stderr_text.find(prefix + "far: " + warning) != std::string::npos);
+    else
+      CHECK(run.stderr_text.find("\n" + prefix + "far: " + warning) != std::string::npos);  // its own line
     CHECK(run.stderr_text.find(prefix + "inside") == std::string::npos);
     const auto far = ReadJson(folder.path() / out / "far" / "summary.json");
     REQUIRE(far["warnings"].size() == 1);
