@@ -41,9 +41,10 @@ const TableSchema kTables[] = {
               "PRIMARY KEY (section, case_id))"},
 };
 
-// The checksum of each recorded case (studies/engine/case_checksum.hpp), in the work database
-// only: not one of kTables (a finished cases.sqlite has none, PlaceInto drops it), created
-// by WriteStudy or when FirstChangedCase records the checksums of rows that had none.
+// The checksum of each recorded case (studies/engine/case_checksum.hpp), kept in the work
+// database and in the finished cases.sqlite: not one of kTables (a finished cases.sqlite of a
+// clutchopt before 2026-12-25 has none, and MissingCaseTables would call that damage), created
+// by WriteStudy or by FirstChangedCase for a database that has no rows yet.
 const char* const kChecksumTable = "case_checksums";
 const char* const kCreateChecksumTable =
     "CREATE TABLE IF NOT EXISTS case_checksums (section TEXT NOT NULL, case_id INTEGER NOT NULL, "
@@ -674,27 +675,19 @@ void CaseStore::Append(const std::string& section, const std::vector<CaseRecord>
 std::optional<ImpossibleRow> CaseStore::FirstChangedCase(const std::vector<SectionInfo>& sections) {
   WaitUntilReady();
   if (!had_checksums_) {
-    // A finished cases.sqlite (its checksums dropped) or a work database of an earlier
-    // version: its rows passed FirstImpossibleRow and are taken as they are; their checksums
-    // are recorded now, so that a later --resume of this run checks them.
+    // Rows without the table cannot be verified: a finished cases.sqlite of a clutchopt that
+    // dropped its checksums there (before 2026-12-25), a work database of one that kept none,
+    // or a table deleted by hand (which made edited rows look like such a database). Taking
+    // them as they are put edited values into the products with exit 0.
+    if (const std::int64_t rows = CaseRowCount(); rows > 0)
+      return ImpossibleRow{"the database has no case_checksums table", "",
+                           "none of its " + std::to_string(rows) + " recorded case(s) can be verified (a finished "
+                           "cases.sqlite written by a clutchopt before 2026-12-25 carries no checksums; or the table was "
+                           "deleted)",
+                           "clutchopt continues only from cases whose checksums it can check"};
+    // Nothing recorded yet (a run killed before its first case): every case is checked from now on.
     Commit();
-    Execute("BEGIN");
-    try {
-      Execute(kCreateChecksumTable);
-      Statement put(db_, "INSERT OR REPLACE INTO case_checksums VALUES (?, ?, ?)");
-      for (const SectionInfo& info : sections)
-        ForEachOf(info, [&](const CaseRecord& record) {
-          put.Reset();
-          put.Bind(1, info.section);
-          put.Bind(2, record.id);
-          put.Bind(3, CaseChecksum(info.section, record));
-          put.Step();
-        });
-      Execute("COMMIT");
-    } catch (...) {
-      sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
-      throw;
-    }
+    Execute(kCreateChecksumTable);
     had_checksums_ = true;
     return std::nullopt;
   }
@@ -721,16 +714,6 @@ std::optional<ImpossibleRow> CaseStore::FirstChangedCase(const std::vector<Secti
     if (changed) return changed;
   }
   return std::nullopt;
-}
-
-void CaseStore::DropChecksums() {
-  WaitUntilReady();
-  if (!db_) return;
-  Commit();
-  Execute("DROP TABLE IF EXISTS case_checksums");
-  // Its pages given back: the finished file as large as without the table (the table's
-  // free pages made results' cases.sqlite up to 30 % larger).
-  Execute("VACUUM");
 }
 
 void CaseStore::Commit() {

@@ -1,4 +1,5 @@
-// The case database, cases.sqlite (SQLite 3, WAL mode). Schema:
+// The case database, cases.sqlite (SQLite 3, WAL mode while a run writes it, a rollback
+// journal once finished: Close). Schema:
 //   study(study_file, study_text, study_hash_fnv1a64, clutchopt_version, parameters_json, written_utc)
 //       one row: the study as last run (the text and hash of its file, resolved parameters)
 //   sections(section PRIMARY KEY, kind, position, case_count, signature)
@@ -9,6 +10,9 @@
 //         columns, REAL, named like the kind's CSV columns with units>, PRIMARY KEY(section, case_id))
 //       one table for every section: the union of the sections' columns, NULL where a section
 //       has no such column (and for the outputs of a failed case).
+//   case_checksums(section, case_id, checksum, PRIMARY KEY(section, case_id))
+//       one row per row of `cases` (studies/engine/case_checksum.hpp), in the work database
+//       and the finished one alike: --resume from either refuses a row that does not match.
 // A CaseStore is used from one thread only (the engine's main thread on rank 0); a store
 // created in the background (CreateNew) lends its connection to its creating thread until the
 // creation is done, and every method but Ready() first waits for that.
@@ -72,6 +76,9 @@ struct ImpossibleRow {
   std::string case_id;  ///< as stored ("17", "'abc'"); empty: `section` names a schema object
                         ///< clutchopt does not create, e.g. "trigger 'evil' on table cases"
   std::string why;      ///< e.g. "outside the section's cases 0 .. 15"
+  /// What follows `why` in the refusal; empty: "no case of this study can have written it"
+  /// (for a schema object: "no run of clutchopt creates it"), "so the recorded cases cannot be trusted".
+  std::string consequence = {};
 };
 
 class CaseStore {
@@ -122,12 +129,12 @@ class CaseStore {
   std::optional<ImpossibleRow> FirstForeignSchemaObject(const std::vector<SectionInfo>& sections) const;
   /// The first recorded case of `sections` whose row no longer has the checksum recorded
   /// with it (CaseChecksum: its inputs, outputs, status or error were edited after the case
-  /// was written), or that has none; nothing when all match. A database opened without a
-  /// case_checksums table (a finished cases.sqlite, whose checksums PlaceInto dropped) has
-  /// its rows' checksums recorded instead (after FirstImpossibleRow: taken as they are).
+  /// was written), or that has none; nothing when all match. A database whose cases rows
+  /// exist but that has no case_checksums table (a finished cases.sqlite of a clutchopt that
+  /// dropped it there, before 2026-12-25, or one whose table was deleted) cannot be verified:
+  /// answered with an ImpossibleRow naming the table (case_id empty). A database without rows
+  /// and without the table (killed before its first case) gets the table now.
   std::optional<ImpossibleRow> FirstChangedCase(const std::vector<SectionInfo>& sections);
-  /// Drops the checksum table (for the finished cases.sqlite: its tables and rows as before).
-  void DropChecksums();
   /// Inserts finished cases of an added section into the open transaction (beginning one if
   /// none is open); they are committed, and visible to readers, by the next Commit().
   void Append(const std::string& section, const std::vector<CaseRecord>& records);

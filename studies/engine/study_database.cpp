@@ -235,9 +235,11 @@ InputError StudyDatabase::Refusal(const ImpossibleRow& row) {
   }
   const bool object = row.case_id.empty();  // a schema object, not a row
   const std::string where = object ? row.section : "section '" + row.section + "', case id " + row.case_id;
-  return InputError(recorded_file_.string() + ": --resume: " + where + ": " + row.why +
-                    (object ? "; no run of clutchopt creates it" : "; no case of this study can have written it") +
-                    ", so the recorded cases cannot be trusted; " +
+  const std::string consequence =
+      !row.consequence.empty() ? row.consequence
+                               : std::string(object ? "no run of clutchopt creates it" : "no case of this study can have written it") +
+                                     ", so the recorded cases cannot be trusted";
+  return InputError(recorded_file_.string() + ": --resume: " + where + ": " + row.why + "; " + consequence + "; " +
                     RestartHint());
 }
 
@@ -247,9 +249,9 @@ CaseStore& StudyDatabase::store() {
 }
 
 void StudyDatabase::PlaceInto(const fs::path& folder) {
-  // The finished cases.sqlite has the tables and rows it had before the checksums existed
-  // (readers, results/ compared across versions); --resume from it records them afresh.
-  store().DropChecksums();
+  // The finished cases.sqlite keeps its case_checksums table: --resume from a finished folder
+  // checks its rows as it checks a work database's (an edited t90 there went into the
+  // products with exit 0 while the table was dropped here).
   store().Close();
   const fs::path database = work_folder_ / kDatabase;
   std::error_code link_error;

@@ -504,28 +504,34 @@ fs::path KilledInProducts(const CliScratch& s) {
 
 namespace studies_resume_refusals_test {
 
+// The edits a checksum catches (values that pass every other rule), with the refusal.
+const std::vector<std::pair<std::string, std::string>> kEditedRows = {
+    // A last-digit change of an output (a value that passes every range check).
+    {"UPDATE cases SET \"min_fail_safe_margin_N\" = \"min_fail_safe_margin_N\" * (1 + 1e-15) WHERE case_id = 3",
+     "section 'quasi_static', case id 3: a done case whose inputs, outputs or error were changed after it was written "
+     "(the checksum recorded with it in case_checksums does not match the row)"},
+    {"UPDATE cases SET \"peak_motor_current_engaging_A\" = 1 WHERE case_id = 0",
+     "section 'quasi_static', case id 0: a done case whose inputs, outputs or error were changed after it was written "
+     "(the checksum recorded with it in case_checksums does not match the row)"},
+    // A done case turned into a failed one (its outputs are then not read): a forged failure.
+    {"UPDATE cases SET status = 'failed', error = 'edited' WHERE case_id = 5",
+     "section 'quasi_static', case id 5: a failed case whose inputs, outputs or error were changed after it was "
+     "written (the checksum recorded with it in case_checksums does not match the row)"},
+    {"UPDATE cases SET status = 'failed', error = 'forged', \"min_fail_safe_margin_N\" = NULL, "
+     "\"peak_motor_current_engaging_A\" = NULL WHERE case_id = 9",
+     "section 'quasi_static', case id 9: a failed case whose inputs, outputs or error were changed after it was "
+     "written (the checksum recorded with it in case_checksums does not match the row)"},
+    {"DELETE FROM case_checksums WHERE case_id = 2",
+     "section 'quasi_static', case id 2: a done case without a checksum in the case_checksums table (clutchopt records "
+     "one with every case)"},
+};
+
 TEST_CASE("issue 25: --resume refuses a case whose stored outputs or error were edited after it was written", "[reliability][resume]") {
   // Edited outputs of done cases (a spreadsheet round trip, a script) were accepted by
   // --resume and went into the products as computed. Each row keeps a checksum over its
-  // case id, status, error, inputs and outputs; the finished cases.sqlite has none.
+  // case id, status, error, inputs and outputs.
   const std::string edited = "; no case of this study can have written it, so the recorded cases cannot be trusted; ";
-  const std::vector<std::pair<std::string, std::string>> edits = {
-      // A last-digit change of an output (a value that passes every range check).
-      {"UPDATE cases SET \"min_fail_safe_margin_N\" = \"min_fail_safe_margin_N\" * (1 + 1e-15) WHERE case_id = 3",
-       "section 'quasi_static', case id 3: a done case whose inputs, outputs or error were changed after it was written "
-       "(the checksum recorded with it in case_checksums does not match the row)"},
-      {"UPDATE cases SET \"peak_motor_current_engaging_A\" = 1 WHERE case_id = 0",
-       "section 'quasi_static', case id 0: a done case whose inputs, outputs or error were changed after it was written "
-       "(the checksum recorded with it in case_checksums does not match the row)"},
-      // A done case turned into a failed one (its outputs are then not read).
-      {"UPDATE cases SET status = 'failed', error = 'edited' WHERE case_id = 5",
-       "section 'quasi_static', case id 5: a failed case whose inputs, outputs or error were changed after it was "
-       "written (the checksum recorded with it in case_checksums does not match the row)"},
-      {"DELETE FROM case_checksums WHERE case_id = 2",
-       "section 'quasi_static', case id 2: a done case without a checksum in the case_checksums table (clutchopt records "
-       "one with every case)"},
-  };
-  for (const auto& [sql, refusal] : edits) {
+  for (const auto& [sql, refusal] : kEditedRows) {
     INFO(sql);
     CliScratch s("resume");
     const fs::path database = KilledInProducts(s);
@@ -552,26 +558,113 @@ TEST_CASE("issue 25: --resume refuses a case whose stored outputs or error were 
   }
 }
 
-TEST_CASE("a resumed run with unedited rows finishes, and the finished cases.sqlite holds no checksums", "[reliability][resume]") {
+TEST_CASE("issue 25: --resume from a finished folder refuses rows edited in its cases.sqlite", "[reliability][resume]") {
+  // The review of b6a393f: the finished cases.sqlite carried no checksums, so an edited t90
+  // or a forged failed case there went into cases.csv and the plots with exit 0. It keeps
+  // them now and --resume checks them as in a work database; a work folder holding a copy
+  // of a finished database (what a resumed run continues from) is checked the same way.
+  for (const bool interrupted : {false, true}) {
+    for (const auto& [sql, refusal] : kEditedRows) {
+      INFO(sql << (interrupted ? ", interrupted run" : ", finished run"));
+      CliScratch s("resume");
+      RunSixteenCases(s);
+      const std::string finished_csv = SlurpFile(s.work / "results/sizing/quasi_static/cases.csv");
+      const fs::path database = DatabaseToEdit(s, interrupted);
+      Execute(database, sql);
+      CheckResumeRefused(s, interrupted, database, refusal);
+      CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+      CHECK(SlurpFile(s.work / "results/sizing/quasi_static/cases.csv") == finished_csv);
+      CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+    }
+  }
+}
+
+TEST_CASE("issue 25: a case database with rows and without its case_checksums table is refused, not taken as it is", "[reliability][resume]") {
+  // A finished cases.sqlite of a clutchopt before 2026-12-25 (which dropped the table there),
+  // or any database whose table was deleted: its rows cannot be verified. Taking them as
+  // they were let an edit plus `DROP TABLE case_checksums` pass as a finished database.
+  for (const bool interrupted : {false, true}) {
+    INFO((interrupted ? "interrupted run" : "finished run"));
+    CliScratch s("resume");
+    RunSixteenCases(s);
+    const fs::path database = DatabaseToEdit(s, interrupted);
+    Execute(database, "UPDATE cases SET \"min_fail_safe_margin_N\" = 1 WHERE case_id = 3; DROP TABLE case_checksums; VACUUM");
+    const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+    auto before = s.Snapshot();
+    if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
+    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: " + ShownDatabase(interrupted) + ": --resume: the database has no case_checksums "
+                     "table: none of its " + std::string(interrupted ? "12" : "16") + " recorded case(s) can be verified "
+                     "(a finished cases.sqlite written by a clutchopt before 2026-12-25 carries no checksums; or the table "
+                     "was deleted); clutchopt continues only from cases whose checksums it can check; " +
+                         RefusalHint(interrupted));
+    auto after = s.Snapshot();
+    if (interrupted) CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
+    CHECK(after == before);
+    CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+    CHECK(engine_test::Query(database, "SELECT count(*) FROM sqlite_master WHERE name = 'case_checksums'") ==
+          std::vector<std::string>{"0"});
+    // --restart runs every case afresh; the new finished database has its checksums again.
+    CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
+    CHECK(engine_test::Query(s.work / "results/sizing/cases.sqlite", "SELECT count(*) FROM case_checksums") ==
+          std::vector<std::string>{"16"});
+    CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+  }
+}
+
+TEST_CASE("an interrupted run killed before its first case resumes although its database has no checksum table yet", "[reliability][resume]") {
+  // Nothing recorded, nothing to verify: a database with clutchopt's tables and no rows.
+  CliScratch s("resume");
+  RunSixteenCases(s);
+  const std::string finished_csv = SlurpFile(s.work / "results/sizing/quasi_static/cases.csv");
+  const fs::path database = WorkFolderCopy(s);
+  Execute(database, "DELETE FROM cases; DROP TABLE case_checksums");
+  const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+  CHECK(run.exit_code == 0);
+  CHECK(run.err.empty());
+  CHECK(SlurpFile(s.work / "results/sizing/quasi_static/cases.csv") == finished_csv);
+  CHECK(engine_test::Query(s.work / "results/sizing/cases.sqlite", "SELECT count(*) FROM case_checksums") ==
+        std::vector<std::string>{"16"});
+}
+
+TEST_CASE("a resumed run with unedited rows finishes, and the finished cases.sqlite keeps its checksums", "[reliability][resume]") {
   CliScratch s("resume");
   const fs::path database = KilledInProducts(s);
   // A worker or seconds edit is no result: not covered, still resumed.
   Execute(database, "UPDATE cases SET worker = 'edited', seconds = 7 WHERE case_id = 1");
   const auto recorded = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
+  const auto checksums = engine_test::Query(database, "SELECT * FROM case_checksums ORDER BY section, case_id");
   const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
   CHECK(run.exit_code == 0);
   const fs::path finished = s.work / "results/sizing/cases.sqlite";
+  const std::vector<std::string> tables = {"case_checksums", "cases", "columns", "sections", "study"};
   CHECK(engine_test::Query(finished, "SELECT * FROM cases ORDER BY section, case_id") == recorded);
-  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") ==
-        std::vector<std::string>{"cases", "columns", "sections", "study"});
-  // A plain run's finished database has the same tables; --resume from it records the
-  // checksums afresh (into its copy) and goes on.
+  CHECK(engine_test::Query(finished, "SELECT * FROM case_checksums ORDER BY section, case_id") == checksums);
+  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") == tables);
+  // A plain run's finished database has the same tables, in rollback-journal mode, and a
+  // read-only reader sees them without leaving -wal or -shm files; --resume from it checks
+  // the checksums and goes on, to the same products.
   CHECK(s.Cli("run study.toml --restart --jobs 1 --no-progress").exit_code == 0);
-  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") ==
-        std::vector<std::string>{"cases", "columns", "sections", "study"});
+  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") == tables);
+  const auto before = s.Snapshot();
+  {
+    sqlite3* db = nullptr;
+    REQUIRE(sqlite3_open_v2(finished.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) == SQLITE_OK);
+    sqlite3_stmt* select = nullptr;
+    REQUIRE(sqlite3_prepare_v2(db, "SELECT (SELECT count(*) FROM case_checksums), (SELECT journal_mode FROM pragma_journal_mode)",
+                               -1, &select, nullptr) == SQLITE_OK);
+    REQUIRE(sqlite3_step(select) == SQLITE_ROW);
+    CHECK(sqlite3_column_int(select, 0) == 16);
+    CHECK(std::string(reinterpret_cast<const char*>(sqlite3_column_text(select, 1))) == "delete");
+    sqlite3_finalize(select);
+    sqlite3_close(db);
+  }
+  CHECK(s.Snapshot() == before);
+  const std::string csv = SlurpFile(s.work / "results/sizing/quasi_static/cases.csv");
   CHECK(s.Cli("run study.toml --resume --jobs 1 --no-progress").exit_code == 0);
-  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") ==
-        std::vector<std::string>{"cases", "columns", "sections", "study"});
+  CHECK(SlurpFile(s.work / "results/sizing/quasi_static/cases.csv") == csv);
+  CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") == tables);
 }
 
 }  // namespace studies_resume_refusals_test
