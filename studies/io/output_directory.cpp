@@ -191,6 +191,65 @@ void RefuseLiveRunInside(const fs::path& target) {
   }
 }
 
+// The name of the marker file in a study's case-database work folder `.NAME.cases`
+// (studies/engine/study_database.cpp), which holds an interrupted run's recorded cases.
+constexpr const char* kWorkFolderMarkerName = "clutchopt-work-folder.txt";
+
+// `folder` for a message: as the user wrote it when it lies at or below the working folder
+// (made relative to it), else absolute.
+std::string ShownFolder(const fs::path& folder) {
+  std::error_code error;
+  const fs::path current = fs::current_path(error);
+  const fs::path relative = folder.lexically_relative(current);
+  if (!error && !relative.empty() && *relative.begin() != ".." && relative != ".") return Quoted(relative);
+  return Quoted(folder);
+}
+
+// Refuses (InputError, nothing changed) a target that lies inside another clutchopt output
+// folder: a folder above it, as written (made absolute) or with symbolic links resolved,
+// that carries the marker. Re-running the command that wrote the outer folder replaces it as
+// a whole, and `clutchopt simulate step --out results/sim1/nested` was deleted with it, with
+// the user's files inside (review of b6a393f).
+void RefuseInsideOtherOutput(const fs::path& target) {
+  std::error_code error;
+  const fs::path written = fs::absolute(target, error).lexically_normal();
+  std::vector<fs::path> ancestors;
+  for (const fs::path& start : {written, fs::weakly_canonical(written, error)})
+    for (fs::path folder = start.parent_path(); !folder.empty(); folder = folder.parent_path()) {
+      if (std::find(ancestors.begin(), ancestors.end(), folder) == ancestors.end()) ancestors.push_back(folder);
+      if (folder == folder.parent_path()) break;
+    }
+  for (const fs::path& folder : ancestors)
+    if (IsClutchoptOutput(folder))
+      throw InputError("output folder " + Quoted(target) + ": lies inside " + ShownFolder(folder) +
+                       ", an output folder of clutchopt (it carries " + kOutputMarkerName + "), which clutchopt replaces "
+                       "as a whole when the command that wrote it runs again, deleting this one with it; nothing was "
+                       "changed; allowed: an output folder outside every folder clutchopt wrote: choose another output "
+                       "folder");
+}
+
+// Refuses (InputError, nothing changed) to replace `target` while its tree holds what another
+// clutchopt run wrote: a folder below it with a marker of its own (the output folder of
+// another run, nested before RefuseInsideOtherOutput existed or moved there; only the target
+// itself carries the marker of this one) or a study's case-database work folder (an
+// interrupted run's recorded cases). Replacing the target deleted them with it.
+void RefuseOtherRunInside(const fs::path& target) {
+  std::error_code error;
+  for (fs::recursive_directory_iterator it(target, fs::directory_options::skip_permission_denied, error), end;
+       !error && it != end; it.increment(error)) {
+    const std::string entry = it->path().filename().string();
+    if (entry != kOutputMarkerName && entry != kWorkFolderMarkerName) continue;
+    const fs::path folder = it->path().parent_path();
+    if (folder == target || it->symlink_status().type() != fs::file_type::regular) continue;
+    const bool output = entry == kOutputMarkerName;
+    throw InputError("output folder " + Quoted(target) + ": holds " + Quoted(folder) + ", " +
+                     (output ? "the output folder of another clutchopt run (it carries its own " + std::string(kOutputMarkerName) + ")"
+                             : "the case database of an interrupted clutchopt run (it holds " + std::string(kWorkFolderMarkerName) + ")") +
+                     ", which replacing the folder would delete; nothing was changed; allowed: a folder that holds only "
+                     "what the run that wrote it wrote: move " + Quoted(folder) + " out of it, or choose another output folder");
+  }
+}
+
 // Removes the stale staging folders of `name` in `parent`: those whose process is gone
 // and that carry the marker. Anything else is left alone, and said so on stderr (never a
 // silent exit 0 beside debris): one that cannot be deleted is left whole (not half-deleted,
@@ -363,6 +422,7 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
     throw InputError(what + "exists, is not empty and was not written by clutchopt (no " + kOutputMarkerName + ")" + rule);
   inputs_ = inputs;
   for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
+  RefuseInsideOtherOutput(target_);
 
   const fs::path parent = target_.has_parent_path() ? target_.parent_path() : fs::path(".");
   // The missing parent folders are created one by one and recorded, so that a run that then
@@ -416,7 +476,10 @@ void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, c
   std::error_code error;
   // From here to the end of the run no other run may touch this target (studies/io/output_lock.hpp).
   lock_ = std::make_unique<OutputLock>(target_, written_by);
-  if (fs::symlink_status(target_, error).type() == fs::file_type::directory) RefuseLiveRunInside(target_);
+  if (fs::symlink_status(target_, error).type() == fs::file_type::directory) {
+    RefuseLiveRunInside(target_);
+    RefuseOtherRunInside(target_);
+  }
   // Replacing the target deletes it at the end: refused now, before any work, if that cannot
   // be done (checked under the lock: no other run is moving it meanwhile).
   if (fs::symlink_status(target_, error).type() == fs::file_type::directory)
@@ -646,6 +709,7 @@ void OutputDirectory::Commit() {
                              "nothing was changed, the new results are not kept");
   if (exists) {
     RefuseLiveRunInside(target_);  // again: a run may have started inside while this one worked
+    RefuseOtherRunInside(target_);
     fs::rename(target_, old, error);
     if (error) throw std::runtime_error(what + "cannot move the previous results aside: " + error.message());
   }

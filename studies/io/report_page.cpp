@@ -410,31 +410,54 @@ std::string ReportPageHtml(const fs::path& folder, const ReportPageLimits& limit
   return html;
 }
 
-void WriteReportPage(const fs::path& folder, const ReportPageLimits& limits) {
+std::string ReportPageOfOutput(const fs::path& folder, const ReportPageLimits& limits) {
   if (!IsClutchoptOutput(folder))
     throw InputError(PathInMessage(folder.string()) + ": not an output folder of clutchopt (no " + kOutputMarkerName +
                      " marker); its index.html is not written");
-  WriteTextFileAtomically(folder / "index.html", ReportPageHtml(folder, limits));
+  return ReportPageHtml(folder, limits);
 }
 
-void WriteTextFileAtomically(const fs::path& target, const std::string& text) {
-  const fs::path temporary = target.parent_path() / ("." + target.filename().string() + ".partial-" + std::to_string(::getpid()));
-  {
+void WriteReportPage(const fs::path& folder, const ReportPageLimits& limits) {
+  WriteTextFileAtomically(folder / "index.html", ReportPageOfOutput(folder, limits));
+}
+
+void WriteTextFileAtomically(const fs::path& target, const std::string& text) { WriteTextFilesAtomically({{target, text}}); }
+
+void WriteTextFilesAtomically(const std::vector<std::pair<fs::path, std::string>>& files) {
+  const auto temporary_of = [](const fs::path& target) {
+    return target.parent_path() / ("." + target.filename().string() + ".partial-" + std::to_string(::getpid()));
+  };
+  std::vector<fs::path> written;
+  const auto remove_written = [&written] {
+    for (const fs::path& temporary : written) {
+      std::error_code ignored;
+      fs::remove(temporary, ignored);
+    }
+  };
+  for (const auto& [target, text] : files) {
+    const fs::path temporary = temporary_of(target);
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (out) written.push_back(temporary);  // created: removed again on failure
     out << text;
     out.flush();
     if (!out) {
+      out.close();
       std::error_code ignored;
       fs::remove(temporary, ignored);
-      throw InputError(PathInMessage(temporary.string()) + ": cannot be written");
+      remove_written();
+      throw InputError(PathInMessage(temporary.string()) + ": cannot be written" +
+                       (files.size() > 1 ? "; none of the pages was replaced" : ""));
     }
   }
-  std::error_code error;
-  fs::rename(temporary, target, error);
-  if (error) {
-    std::error_code ignored;
-    fs::remove(temporary, ignored);
-    throw InputError(PathInMessage(target.string()) + ": cannot be written (" + error.message() + ")");
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    std::error_code error;
+    fs::rename(written[k], files[k].first, error);
+    if (error) {
+      written.erase(written.begin(), written.begin() + static_cast<std::ptrdiff_t>(k));
+      remove_written();
+      throw InputError(PathInMessage(files[k].first.string()) + ": cannot be written (" + error.message() + ")" +
+                       (k > 0 ? "; the " + std::to_string(k) + " page(s) before it were replaced" : ""));
+    }
   }
 }
 

@@ -79,14 +79,27 @@ int StudyExitStatus(const std::string& summary_json);
 /// Throws InputError when `folder` has no summary.json of a study ("kind": "study").
 std::string ReportPageHtml(const std::filesystem::path& folder, const ReportPageLimits& limits = {});
 
-/// Writes ReportPageHtml(folder) as folder/index.html, atomically (a hidden file in the
+/// ReportPageHtml(folder) of a folder clutchopt wrote: InputError when `folder` is not
+/// clutchopt's output (no marker, studies/io/output_directory.hpp) or has no study summary.
+/// Nothing is written.
+std::string ReportPageOfOutput(const std::filesystem::path& folder, const ReportPageLimits& limits = {});
+
+/// Writes ReportPageOfOutput(folder) as folder/index.html, atomically (a hidden file in the
 /// folder renamed onto index.html). Throws InputError when `folder` is not clutchopt's
-/// output (studies/io/output_directory.hpp) or has no study summary.
+/// output or has no study summary.
 void WriteReportPage(const std::filesystem::path& folder, const ReportPageLimits& limits = {});
 
 /// Writes `text` as `target` atomically: into the hidden file `.NAME.partial-PID` beside it,
 /// then renamed onto it (a reader sees the old file or the new one, never a part). Throws
 /// InputError when the folder is not writable.
 void WriteTextFileAtomically(const std::filesystem::path& target, const std::string& text);
+
+/// Writes each (target, text) as WriteTextFileAtomically does, all or none as far as a file
+/// system allows: every hidden file is written first, and only when all are written are they
+/// renamed onto their targets, one after the other. A file that cannot be written removes
+/// the hidden files written so far (no target touched; InputError). A rename failing after
+/// others succeeded (the targets' folders changed meanwhile) leaves those replaced and is
+/// reported (InputError naming the target).
+void WriteTextFilesAtomically(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
 
 }  // namespace clutchopt

@@ -96,7 +96,7 @@ std::string MarkdownInlineHtml(const std::string& markdown) {
   return html;
 }
 
-std::string ResultsIndexHtml(const fs::path& results) {
+std::string ResultsIndexHtml(const fs::path& results, const std::vector<fs::path>& pages_to_come) {
   // The studies: every sub-folder with a study summary.
   struct Study {
     std::string folder, description;
@@ -121,7 +121,11 @@ std::string ResultsIndexHtml(const fs::path& results) {
     study.folder = entry.path().filename().string();
     study.description = summary.value("description", "");
     study.exit_status = StudyExitStatus(text);
-    study.has_page = fs::is_regular_file(entry.path() / "index.html");
+    study.has_page = fs::is_regular_file(entry.path() / "index.html") ||
+                     std::any_of(pages_to_come.begin(), pages_to_come.end(), [&](const fs::path& folder) {
+                       std::error_code ignored;
+                       return fs::equivalent(folder, entry.path(), ignored);
+                     });
     if (const auto sections = summary.find("sections"); sections != summary.end() && sections->is_array())
       for (const auto& section : *sections)
         if (section.contains("wall_time_s") && section["wall_time_s"].is_number()) study.wall_time_s += section["wall_time_s"].get<double>();
@@ -189,10 +193,14 @@ std::string ResultsIndexHtml(const fs::path& results) {
   return html;
 }
 
-void WriteResultsIndex(const fs::path& results) {
+void CheckResultsIndexTarget(const fs::path& results) {
   if (!fs::is_directory(results)) throw InputError(PathInMessage(results.string()) + ": no such folder");
   const fs::path target = results / "index.html";
-  if (fs::exists(target)) {
+  std::error_code error;
+  const fs::file_status status = fs::symlink_status(target, error);
+  if (fs::exists(status) && status.type() != fs::file_type::regular)
+    throw InputError(PathInMessage(target.string()) + ": exists and is not a regular file (a folder, link or pipe); it is not replaced");
+  if (fs::exists(status)) {
     std::ifstream in(target, std::ios::binary);
     std::string first, second;
     std::getline(in, first);
@@ -200,7 +208,11 @@ void WriteResultsIndex(const fs::path& results) {
     if (second != kIndexMarker)
       throw InputError(PathInMessage(target.string()) + ": exists and was not written by `clutchopt page --index`; it is not replaced");
   }
-  WriteTextFileAtomically(target, ResultsIndexHtml(results));
+}
+
+void WriteResultsIndex(const fs::path& results) {
+  CheckResultsIndexTarget(results);
+  WriteTextFileAtomically(results / "index.html", ResultsIndexHtml(results));
 }
 
 }  // namespace clutchopt

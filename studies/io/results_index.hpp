@@ -10,14 +10,22 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace clutchopt {
 
-/// The HTML of the index of `results`.
-std::string ResultsIndexHtml(const std::filesystem::path& results);
+/// The HTML of the index of `results`. A study folder links its index.html when it has one,
+/// or when it is one of `pages_to_come` (folders whose page is written with the index).
+std::string ResultsIndexHtml(const std::filesystem::path& results,
+                             const std::vector<std::filesystem::path>& pages_to_come = {});
 
-/// Writes ResultsIndexHtml(results) as results/index.html atomically. Refuses (InputError)
-/// an index.html there that this function did not write (it starts with its marker comment).
+/// Refuses (InputError, nothing written) to write the index of `results`: a `results` that is
+/// no folder, or an index.html there that WriteResultsIndex did not write (it starts with its
+/// marker comment).
+void CheckResultsIndexTarget(const std::filesystem::path& results);
+
+/// Writes ResultsIndexHtml(results) as results/index.html atomically, after
+/// CheckResultsIndexTarget(results).
 void WriteResultsIndex(const std::filesystem::path& results);
 
 /// One line of Markdown as HTML: [text](target) links, `code`, **bold**; the rest escaped.

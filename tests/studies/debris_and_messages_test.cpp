@@ -398,4 +398,56 @@ TEST_CASE("clutchopt page refuses a summary.json that is a pipe or too large as 
                                    " bytes; allowed at most 4194304 bytes\n");
 }
 
+TEST_CASE("clutchopt page checks every folder and the index before it writes any page", "[reliability][messages][data-loss]") {
+  // The review of b6a393f: `page a bad` and `page a --index results` wrote a/index.html and
+  // then refused with exit 2.
+  CliScratch s("messages");
+  WriteTextFile(s.work / "study.toml", "name = \"a\"\n[[surface]]\nname = \"map\"\n"
+                                       "x = { variable = \"lever_angle_rad\", from = 0.0, to = 0.2, points = 3 }\n"
+                                       "y = { variable = \"spring.preload\", from = 1000.0, to = 3000.0, points = 3 }\n");
+  REQUIRE(s.Cli("run study.toml --no-html --no-progress --out results/a").exit_code == 0);
+  REQUIRE(s.Cli("run study.toml --no-html --no-progress --out results/b").exit_code == 0);
+  REQUIRE(s.Cli(kSurface + " --out results/surface").exit_code == 0);  // an output, not a study's
+  fs::create_directories(s.work / "results/plain");
+  fs::copy_file(s.work / "results/a/summary.json", s.work / "results/plain/summary.json");  // not marked
+  WriteTextFile(s.work / "results/a/index.html", "old page\n");  // rewritten by a page that is written
+  WriteTextFile(s.work / "results/index.html", "<html>my own index</html>\n");
+  const std::string not_study = ": kind: not \"study\"; a report page is made from a study's output folder (clutchopt run)\n";
+  s.CheckRefused("page results/a results/surface", "clutchopt: error: results/surface/summary.json" + not_study);
+  s.CheckRefused("page results/a results/b results/plain",
+                 "clutchopt: error: results/plain: not an output folder of clutchopt (no .clutchopt-output marker); its "
+                 "index.html is not written\n");
+  s.CheckRefused("page results/a results/missing",
+                 "clutchopt: error: results/missing: no such folder; allowed: a study output folder of clutchopt\n");
+  s.CheckRefused("page results/a --index results",
+                 "clutchopt: error: results/index.html: exists and was not written by `clutchopt page --index`; it is not "
+                 "replaced\n");
+  fs::create_directory(s.work / "results/b/index.html");  // a folder where the page goes
+  s.CheckRefused("page results/a results/b",
+                 "clutchopt: error: results/b/index.html: exists and is not a regular file (a folder, link or pipe); it "
+                 "is not replaced and no page was written\n");
+  fs::remove(s.work / "results/b/index.html");
+  fs::remove(s.work / "results/index.html");
+  fs::create_directory(s.work / "results/index.html");
+  s.CheckRefused("page results/a --index results",
+                 "clutchopt: error: results/index.html: exists and is not a regular file (a folder, link or pipe); it is "
+                 "not replaced\n");
+  fs::remove(s.work / "results/index.html");
+  // All well: every page written, a folder named twice once; the index links the pages
+  // written with it.
+  const CliRun run = s.Cli("page results/a ./results/a results/b --index results");
+  CHECK(run.exit_code == 0);
+  CHECK(run.err == "clutchopt: wrote results/a/index.html\nclutchopt: wrote results/b/index.html\n"
+                   "clutchopt: wrote results/index.html\n");
+  CHECK(SlurpFile(s.work / "results/a/index.html").starts_with("<!DOCTYPE html>"));
+  CHECK(SlurpFile(s.work / "results/b/index.html").starts_with("<!DOCTYPE html>"));
+  const std::string index = SlurpFile(s.work / "results/index.html");
+  CHECK_THAT(index, Catch::Contains("href=\"a/index.html\"") && Catch::Contains("href=\"b/index.html\""));
+  std::vector<std::string> hidden;  // no .index.html.partial-PID or lock file left
+  for (const auto& entry : fs::recursive_directory_iterator(s.work / "results"))
+    if (entry.path().filename().string().starts_with(".") && entry.path().filename() != ".clutchopt-output")
+      hidden.push_back(entry.path().string());
+  CHECK(hidden.empty());
+}
+
 }  // namespace studies_debris_and_messages_test

@@ -134,6 +134,86 @@ TEST_CASE("a clutchopt folder is replaced but not when it holds the input", "[re
   s.CheckRefused("fit maps/measurement.csv --out maps", Catch::Contains("holds the input"));
 }
 
+TEST_CASE("an output folder inside another clutchopt output folder is refused before any work", "[reliability][data-loss]") {
+  // The review of b6a393f: `simulate step --out results/sim1/nested` beside the result
+  // results/sim1 was deleted, with a user's file in it, when results/sim1 was written again.
+  Scratch s;
+  REQUIRE(s.Cli(kSurface + " --out results/sim1").exit_code == 0);
+  fs::create_directories(s.work / "results/sim1/plain");
+  fs::create_directory_symlink("results/sim1", s.work / "lnk");
+  const std::string rule = ", an output folder of clutchopt (it carries .clutchopt-output), which clutchopt replaces as a "
+                           "whole when the command that wrote it runs again, deleting this one with it; nothing was "
+                           "changed; allowed: an output folder outside every folder clutchopt wrote: choose another "
+                           "output folder\n";
+  struct Case {
+    std::string command, out, outer;
+  };
+  for (const Case& c : std::vector<Case>{
+           {kSurface, "results/sim1/nested", "results/sim1"},
+           {kSurface, "results/sim1/a/b/c", "results/sim1"},  // no parent created either
+           {kSurface, "results/sim1/plain", "results/sim1"},  // an existing folder inside
+           {kSurface, "./results//sim1/nested/", "results/sim1"},
+           {"simulate step", "results/sim1/nested", "results/sim1"},
+           {"fit d.csv", "results/sim1/fit", "results/sim1"},
+           {kSurface, "lnk/nested", "lnk"},  // through a link into it
+       }) {
+    INFO(c.command << " --out " << c.out);
+    WriteTextFile(s.work / "d.csv", MeasurementCsv());
+    std::string shown = c.out;
+    if (shown.ends_with("/")) shown.pop_back();
+    s.CheckRefused(c.command + " --out " + c.out,
+                   "clutchopt: error: output folder '" + shown + "': lies inside '" + c.outer + "'" + rule);
+  }
+  // A study's folder: refused before any work too (no case database beside it).
+  WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"inner\""));
+  s.CheckRefused("run study.toml --out results/sim1/inner",
+                 "clutchopt: error: output folder 'results/sim1/inner': lies inside 'results/sim1'" + rule);
+  // From inside the outer folder: named absolute.
+  const auto before = s.Snapshot();
+  const std::string command = "cd '" + (s.work / "results/sim1").string() + "' && '" CLUTCHOPT_EXECUTABLE "' " + kSurface +
+                              " --out nested 2> '" + (s.root / "inside.err").string() + "' > /dev/null";
+  const int status = std::system(command.c_str());
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(SlurpFile(s.root / "inside.err") == "clutchopt: error: output folder 'nested': lies inside '" +
+                                                (s.work / "results/sim1").string() + "'" + rule);
+  CHECK(s.Snapshot() == before);
+  // Beside it, and in a folder whose name only starts like it, is fine.
+  CHECK(s.Cli(kSurface + " --out results/sim2").exit_code == 0);
+  CHECK(s.Cli(kSurface + " --out results/sim1x/nested").exit_code == 0);
+}
+
+TEST_CASE("a clutchopt folder holding another run's output folder or case database is not replaced", "[reliability][data-loss]") {
+  // An output nested before the rule above (or moved there), with a file of the user's in it:
+  // replacing the outer folder deleted both.
+  Scratch s;
+  REQUIRE(s.Cli(kSurface + " --out results/sim1").exit_code == 0);
+  REQUIRE(s.Cli(kSurface + " --out elsewhere/nested").exit_code == 0);
+  fs::create_directories(s.work / "results/sim1/sub");
+  fs::rename(s.work / "elsewhere/nested", s.work / "results/sim1/sub/nested");
+  WriteTextFile(s.work / "results/sim1/sub/nested/user.txt", "mine\n");
+  const std::string allowed = ", which replacing the folder would delete; nothing was changed; allowed: a folder that "
+                              "holds only what the run that wrote it wrote: move ";
+  s.CheckRefused(kSurface + " --out results/sim1",
+                 "clutchopt: error: output folder 'results/sim1': holds 'results/sim1/sub/nested', the output folder of "
+                 "another clutchopt run (it carries its own .clutchopt-output)" + allowed +
+                     "'results/sim1/sub/nested' out of it, or choose another output folder\n");
+  // An interrupted study's case database inside it: its recorded cases.
+  fs::rename(s.work / "results/sim1/sub/nested", s.work / "moved_out");
+  WriteTextFile(s.work / "results/sim1/.inner.cases/clutchopt-work-folder.txt", "clutchopt's work folder\n");
+  WriteTextFile(s.work / "results/sim1/.inner.cases/cases.sqlite", std::string(4096, 'x'));
+  s.CheckRefused(kSurface + " --out results/sim1",
+                 "clutchopt: error: output folder 'results/sim1': holds 'results/sim1/.inner.cases', the case database "
+                 "of an interrupted clutchopt run (it holds clutchopt-work-folder.txt)" + allowed +
+                     "'results/sim1/.inner.cases' out of it, or choose another output folder\n");
+  // Without them, the folder is replaced as a whole, a plain file or folder added inside too.
+  fs::remove_all(s.work / "results/sim1/.inner.cases");
+  WriteTextFile(s.work / "results/sim1/sub/notes.txt", "added\n");
+  REQUIRE(s.Cli(kSurface + " --out results/sim1").exit_code == 0);
+  CHECK_FALSE(fs::exists(s.work / "results/sim1/sub"));
+  CHECK(SlurpFile(s.work / "moved_out/user.txt") == "mine\n");
+}
+
 TEST_CASE("study names that are not plain folder names are refused", "[reliability][data-loss]") {
   for (const std::string name : {"", "../victim", ".", "..", "a/b", "/tmp/victim", ".hidden"}) {
     INFO("name = '" << name << "'");

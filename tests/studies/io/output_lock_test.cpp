@@ -181,14 +181,17 @@ TEST_CASE("an output folder named like a run's working files is refused before a
 
 TEST_CASE("an output folder that holds a live run's lock is not replaced", "[reliability][data-loss][lock][refus]") {
   // The review of 2026-12-25: `clutchopt run k1.toml --out o/k1` live, then `clutchopt surface
-  // --out o` replaced o and deleted o/.k1.cases and o/.k1.lock under the live run.
+  // --out o` replaced o and deleted o/.k1.cases and o/.k1.lock under the live run. A run into
+  // o/k1 is refused now while o carries the marker (reliability_test.cpp); o is marked here
+  // after the inner run started, as by a clutchopt before that rule.
   CliScratch s("lock");
   WriteTextFile(s.work / "study.toml", kDoeStudy);
   const std::string surface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
-  REQUIRE(s.Cli(surface + " --out o").exit_code == 0);
+  REQUIRE(s.Cli(surface + " --out marked").exit_code == 0);
   HeldRun inner(s, "run study.toml --jobs 1 --out o/k1");
   REQUIRE(fs::is_regular_file(s.work / "o/.k1.lock"));
   REQUIRE(fs::is_regular_file(s.work / "o/.k1.cases/cases.sqlite"));
+  fs::copy_file(s.work / "marked/.clutchopt-output", s.work / "o/.clutchopt-output");
   const CliRun run = s.CheckRefused(
       surface + " --out o",
       "clutchopt: error: output folder 'o': another clutchopt run (process " + std::to_string(inner.pid()) +
@@ -198,11 +201,16 @@ TEST_CASE("an output folder that holds a live run's lock is not replaced", "[rel
   // The probe kept no lock: the live run finishes.
   CHECK(inner.Finish() == 0);
   CHECK(fs::is_regular_file(s.work / "o/k1/summary.json"));
-  // Once that run has ended, its stale lock file (a killed run's, here written by hand) is no
-  // obstacle: replacing o goes ahead.
-  WriteTextFile(s.work / "o/k1/.old.lock", "4194305 clutchopt surface\n");
+  // Its result is another run's output folder: o is still not replaced (reliability_test.cpp).
+  CHECK(s.Cli(surface + " --out o").exit_code == 2);
+  CHECK(fs::is_regular_file(s.work / "o/k1/summary.json"));
+  // Once that run has ended and its result moved out, a stale lock file (a killed run's, here
+  // written by hand) is no obstacle: replacing o goes ahead.
+  fs::rename(s.work / "o/k1", s.work / "k1");
+  WriteTextFile(s.work / "o/sub/.old.lock", "4194305 clutchopt surface\n");
   CHECK(s.Cli(surface + " --out o").exit_code == 0);
-  CHECK_FALSE(fs::exists(s.work / "o/k1"));
+  CHECK_FALSE(fs::exists(s.work / "o/sub"));
+  CHECK(fs::is_regular_file(s.work / "k1/summary.json"));
 }
 
 }  // namespace studies_output_lock_test
