@@ -120,15 +120,16 @@ fs::path DatabaseToEdit(const CliScratch& s, bool interrupted) {
 }
 
 // --resume refuses the edited `database` with exit 2 and
-// "SHOWN: --resume: `refusal`" + kTrust + the hint, and changes nothing: not the files
+// "SHOWN: --resume: `refusal`" + `trust` + the hint, and changes nothing: not the files
 // under work/ (a finished run's copy is gone again), not the rows.
-void CheckResumeRefused(const CliScratch& s, bool interrupted, const fs::path& database, const std::string& refusal) {
+void CheckResumeRefused(const CliScratch& s, bool interrupted, const fs::path& database, const std::string& refusal,
+                        const std::string& trust = kTrust) {
   const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
   auto before = s.Snapshot();
   if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
   const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
   CHECK(run.exit_code == 2);
-  CHECK(run.err == "clutchopt: error: " + ShownDatabase(interrupted) + ": --resume: " + refusal + kTrust + RefusalHint(interrupted));
+  CHECK(run.err == "clutchopt: error: " + ShownDatabase(interrupted) + ": --resume: " + refusal + trust + RefusalHint(interrupted));
   auto after = s.Snapshot();
   if (interrupted) CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
   CHECK(after == before);
@@ -589,20 +590,11 @@ TEST_CASE("issue 25: a case database with rows and without its case_checksums ta
     RunSixteenCases(s);
     const fs::path database = DatabaseToEdit(s, interrupted);
     Execute(database, "UPDATE cases SET \"min_fail_safe_margin_N\" = 1 WHERE case_id = 3; DROP TABLE case_checksums; VACUUM");
-    const auto rows = engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id");
-    auto before = s.Snapshot();
-    if (interrupted) before.erase("results/.sizing.cases/cases.sqlite");
-    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
-    CHECK(run.exit_code == 2);
-    CHECK(run.err == "clutchopt: error: " + ShownDatabase(interrupted) + ": --resume: the database has no case_checksums "
-                     "table: none of its " + std::string(interrupted ? "12" : "16") + " recorded case(s) can be verified "
-                     "(a finished cases.sqlite written by a clutchopt before 2026-12-25 carries no checksums; or the table "
-                     "was deleted); clutchopt continues only from cases whose checksums it can check; " +
-                         RefusalHint(interrupted));
-    auto after = s.Snapshot();
-    if (interrupted) CHECK(after.erase("results/.sizing.cases/cases.sqlite") == 1);
-    CHECK(after == before);
-    CHECK(engine_test::Query(database, "SELECT * FROM cases ORDER BY section, case_id") == rows);
+    CheckResumeRefused(s, interrupted, database,
+                       "the database has no case_checksums table: none of its " + std::string(interrupted ? "12" : "16") +
+                           " recorded case(s) can be verified (a finished cases.sqlite written by a clutchopt before "
+                           "2026-12-25 carries no checksums; or the table was deleted)",
+                       "; clutchopt continues only from cases whose checksums it can check; ");
     CHECK(engine_test::Query(database, "SELECT count(*) FROM sqlite_master WHERE name = 'case_checksums'") ==
           std::vector<std::string>{"0"});
     // --restart runs every case afresh; the new finished database has its checksums again.
