@@ -209,7 +209,7 @@ std::string ShownFolder(const fs::path& folder) {
 // folder: a folder above it, as written (made absolute) or with symbolic links resolved,
 // that carries the marker. Re-running the command that wrote the outer folder replaces it as
 // a whole, and `clutchopt simulate step --out results/sim1/nested` was deleted with it, with
-// the user's files inside (review of b6a393f).
+// the user's files inside (review of 7c05932).
 void RefuseInsideOtherOutput(const fs::path& target) {
   std::error_code error;
   const fs::path written = fs::absolute(target, error).lexically_normal();

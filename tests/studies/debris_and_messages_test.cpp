@@ -399,7 +399,7 @@ TEST_CASE("clutchopt page refuses a summary.json that is a pipe or too large as 
 }
 
 TEST_CASE("clutchopt page checks every folder and the index before it writes any page", "[reliability][messages][data-loss]") {
-  // The review of b6a393f: `page a bad` and `page a --index results` wrote a/index.html and
+  // The review of 7c05932: `page a bad` and `page a --index results` wrote a/index.html and
   // then refused with exit 2.
   CliScratch s("messages");
   WriteTextFile(s.work / "study.toml", "name = \"a\"\n[[surface]]\nname = \"map\"\n"

@@ -135,7 +135,7 @@ TEST_CASE("a clutchopt folder is replaced but not when it holds the input", "[re
 }
 
 TEST_CASE("an output folder inside another clutchopt output folder is refused before any work", "[reliability][data-loss]") {
-  // The review of b6a393f: `simulate step --out results/sim1/nested` beside the result
+  // The review of 7c05932: `simulate step --out results/sim1/nested` beside the result
   // results/sim1 was deleted, with a user's file in it, when results/sim1 was written again.
   Scratch s;
   REQUIRE(s.Cli(kSurface + " --out results/sim1").exit_code == 0);

@@ -560,7 +560,7 @@ TEST_CASE("issue 25: --resume refuses a case whose stored outputs or error were 
 }
 
 TEST_CASE("issue 25: --resume from a finished folder refuses rows edited in its cases.sqlite", "[reliability][resume]") {
-  // The review of b6a393f: the finished cases.sqlite carried no checksums, so an edited t90
+  // The review of 7c05932: the finished cases.sqlite carried no checksums, so an edited t90
   // or a forged failed case there went into cases.csv and the plots with exit 0. It keeps
   // them now and --resume checks them as in a work database; a work folder holding a copy
   // of a finished database (what a resumed run continues from) is checked the same way.
