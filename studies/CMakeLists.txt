@@ -26,6 +26,7 @@ add_library(clutchopt_studies STATIC
   io/parameter_file.cpp
   io/status_lines.cpp
   io/stop_request.cpp
+  io/emergency_cleanup.cpp
   io/surface_output.cpp
   io/uncertain_inputs_reader.cpp
   kinds/doe_section.cpp

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "studies/engine/case_engine.hpp"
+#include "studies/io/emergency_cleanup.hpp"
 #include "studies/io/input_error.hpp"
 
 namespace clutchopt::engine {
@@ -78,7 +79,10 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
       throw InputError(work_folder_.string() +
                        ": an interrupted run of this study is recorded here; continue it with --resume or "
                        "discard it with --restart");
-    if (mode == ResumeMode::kRestart) fs::remove_all(work_folder_);
+    if (mode == ResumeMode::kRestart) {
+      const CleanupScope cleanup;  // not cut in half by a second stop signal
+      fs::remove_all(work_folder_);
+    }
     else if (unmarked_but_empty) WriteMarker(work_folder_);  // --resume: nothing recorded, every case runs
   } else if (mode == ResumeMode::kResume) {
     const fs::path finished = target / kDatabase;
@@ -258,6 +262,7 @@ void StudyDatabase::PlaceInto(const fs::path& folder) {
 }
 
 void StudyDatabase::RemoveWorkFolder() {
+  const CleanupScope cleanup;  // not cut in half by a second stop signal
   std::error_code ignored;
   fs::remove_all(work_folder_, ignored);
 }

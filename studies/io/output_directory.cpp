@@ -115,13 +115,21 @@ std::vector<InputFile> AllInputs(const std::vector<fs::path>& named) {
 // What a failed or stopped run leaves: "nothing was replaced ...; the cases done are kept in
 // '.NAME.cases': continue ... --resume" for a study with a case database, else "run the
 // command again".
-std::string WhatIsKept(const fs::path& target) {
+// The case database a study keeps beside its output folder `target` for --resume.
+fs::path CaseDatabaseFolder(const fs::path& target) {
   const fs::path parent = target.has_parent_path() ? target.parent_path() : fs::path(".");
-  const fs::path cases = parent / ("." + target.filename().string() + ".cases");
-  std::error_code error;
+  return parent / ("." + target.filename().string() + ".cases");
+}
+
+std::string WhatIsKept(const fs::path& target, bool cases_kept) {
   return "nothing was replaced and the partial results were removed; " +
-         (fs::exists(cases, error) ? "the cases done are kept in " + Quoted(cases) + ": continue with the same command and --resume"
-                                   : std::string("run the command again"));
+         (cases_kept ? "the cases done are kept in " + Quoted(CaseDatabaseFolder(target)) + ": continue with the same command and --resume"
+                     : std::string("run the command again"));
+}
+
+std::string WhatIsKept(const fs::path& target) {
+  std::error_code error;
+  return WhatIsKept(target, fs::exists(CaseDatabaseFolder(target), error));
 }
 
 // A clean stop (studies/io/stop_request.hpp) before anything more is written into the staging
@@ -390,6 +398,7 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   try {
     Prepare(parent, name, written_by);
   } catch (...) {
+    const CleanupScope cleanup;  // not cut short by a second stop signal
     std::error_code ignored;
     if (!staging_.empty() && IsClutchoptOutput(staging_)) fs::remove_all(staging_, ignored);
     lock_.reset();
@@ -427,6 +436,10 @@ void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, c
                        "output folder");
   RemoveStaleStaging(parent, name);
   staging_ = parent / ("." + name + ".partial-" + std::to_string(::getpid()));
+  // Before the folder exists: a second stop signal from now on removes it and the lock.
+  emergency_removal_ = std::make_unique<EmergencyFolderRemoval>(
+      staging_.string(), MessageText("while writing " + Quoted(target_) + "; " + WhatIsKept(target_, false)),
+      CaseDatabaseFolder(target_).string(), MessageText("while writing " + Quoted(target_) + "; " + WhatIsKept(target_, true)));
   const fs::file_status staged = fs::symlink_status(staging_, error);
   if (fs::exists(staged)) {  // left by an earlier OutputDirectory of this process
     if (staged.type() != fs::file_type::directory || !IsClutchoptOutput(staging_))
@@ -450,6 +463,7 @@ void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, c
 }
 
 OutputDirectory::~OutputDirectory() {
+  const CleanupScope cleanup;  // not cut short by a second stop signal
   stop_context_.reset();
   EndPlots();
   if (!committed_) {
@@ -515,6 +529,7 @@ void OutputDirectory::RunGnuplot(const std::string& script_name) const {
     ::_exit(errno == ENOENT ? 127 : 126);
   }
   ::setpgid(child, child);  // as in the child: whichever runs first, the group exists before a kill
+  RegisterEmergencyProcessGroup(child);  // a second stop signal ends it
   running_plots_.push_back({child, std::chrono::steady_clock::now(), script_name, log});
   if (plot_parallelism_ <= 1) WaitForPlots(0);
 }
@@ -529,6 +544,7 @@ void OutputDirectory::EndPlots() const noexcept {
     int ignored = 0;
     while (::waitpid(plot.child, &ignored, 0) < 0 && errno == EINTR) {
     }
+    UnregisterEmergencyProcessGroup(plot.child);
   }
   running_plots_.clear();
 }
@@ -567,6 +583,7 @@ void OutputDirectory::WaitForPlots(std::size_t running) const {
         continue;
       }
       running_plots_.erase(running_plots_.begin() + static_cast<std::ptrdiff_t>(k));
+      UnregisterEmergencyProcessGroup(plot.child);
       if (failed) --earlier;
       ended_one = true;
       // A stop that came while gnuplot ran is one while plotting, also when gnuplot ended before
@@ -644,6 +661,10 @@ void OutputDirectory::Commit() {
                  (!IsClutchoptOutput(target_) && !fs::is_empty(target_, error))))
     throw std::runtime_error(what + "was replaced by something clutchopt did not write while the work ran; "
                              "nothing was changed, the new results are not kept");
+  // From moving the previous results aside to deleting them: not cut in half by a second stop
+  // signal (the previous results would be left under .NAME.old-PID).
+  const CleanupScope swap;
+  if (StopSignal() != 0) StopIfRequested(target_);  // a signal that came since the check above
   if (exists) {
     RefuseLiveRunInside(target_);  // again: a run may have started inside while this one worked
     fs::rename(target_, old, error);
@@ -656,6 +677,7 @@ void OutputDirectory::Commit() {
     throw std::runtime_error(what + "cannot move the new results into place: " + error.message());
   }
   committed_ = true;
+  emergency_removal_.reset();
   fs::remove_all(old, error);
   if (error)  // checked before the work (FirstUndeletable); the folder changed since
     std::fprintf(stderr, "clutchopt: warning: the previous results, moved aside to %s, could not be deleted: %s; delete "

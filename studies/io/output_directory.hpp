@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "studies/io/emergency_cleanup.hpp"
 #include "studies/io/output_lock.hpp"
 #include "studies/io/stop_request.hpp"
 
@@ -122,6 +123,7 @@ class OutputDirectory {
   std::vector<std::filesystem::path> inputs_;
   std::unique_ptr<StopContext> stop_context_;  ///< a stop's message says what this run keeps (WhatIsKept)
   std::unique_ptr<OutputLock> lock_;  ///< held from before the staging folder is made until destruction
+  std::unique_ptr<EmergencyFolderRemoval> emergency_removal_;  ///< a second stop signal removes the staging folder too
   std::vector<std::filesystem::path> created_parents_;  ///< parent folders the constructor made, outermost first
   /// The constructor's part after the parent folders exist: lock, checks, staging folder.
   void Prepare(const std::filesystem::path& parent, const std::string& name, const std::string& written_by);

@@ -111,6 +111,7 @@ OutputLock::OutputLock(const fs::path& target, const std::string& holder) : path
       if (attempt >= 16) throw InputError(what + "its lock file " + file + " keeps being replaced by other runs; try again");
     }
   }
+  emergency_release_ = std::make_unique<EmergencyLockRelease>(path_.string(), descriptor_);
   const std::string line = std::to_string(::getpid()) + " " + holder + "\n";
   // Best effort: the id only improves the message of a refused run.
   [[maybe_unused]] const bool written = ::ftruncate(descriptor_, 0) == 0 &&
@@ -118,6 +119,8 @@ OutputLock::OutputLock(const fs::path& target, const std::string& holder) : path
 }
 
 OutputLock::~OutputLock() {
+  const CleanupScope cleanup;  // not cut short by a second stop signal
+  emergency_release_.reset();
   // Removed while still locked, and only when it is still our file (see the constructor).
   if (SameFile(descriptor_, path_)) ::unlink(path_.c_str());
   ::close(descriptor_);

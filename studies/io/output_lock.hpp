@@ -14,8 +14,11 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <optional>
 #include <string>
+
+#include "studies/io/emergency_cleanup.hpp"
 
 namespace clutchopt {
 
@@ -45,6 +48,7 @@ class OutputLock {
  private:
   std::filesystem::path path_;
   int descriptor_ = -1;
+  std::unique_ptr<EmergencyLockRelease> emergency_release_;  ///< a second stop signal removes the file too
 };
 
 }  // namespace clutchopt

@@ -2,8 +2,13 @@
 // the run stops at the next point that checks it — between cases on the study engine, and
 // before each file or plot written into an output folder — by throwing StopRequested, so the
 // cases done so far are committed, the staging folder is removed as on any error, the lock is
-// released, and main() says how to continue. A second signal of the same kind ends the process
-// at once (the default action), for a run that does not reach a check point soon enough.
+// released, and main() says how to continue. A second stop signal, for a run that does not
+// reach a check point soon enough, ends the process at once from the handler, after it removed
+// the staging folder and the lock file (studies/io/emergency_cleanup.hpp); it used to take the
+// default action and leave both. A second signal that comes within
+// kRepeatedStopSignalWindow_s of the first is the same request (timeout(1) signals its command
+// and then its process group), and one that comes while the clean stop removes its files is
+// ignored.
 #pragma once
 
 #include <functional>
@@ -11,6 +16,9 @@
 #include <string>
 
 namespace clutchopt {
+
+/// Seconds after the first stop signal in which another one counts as the same request.
+inline constexpr double kRepeatedStopSignalWindow_s = 1.0;
 
 /// Installs the handlers (main() does, once).
 void InstallStopHandlers();
