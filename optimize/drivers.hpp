@@ -19,6 +19,7 @@ struct RunOutcome {
   std::vector<double> multipliers;       ///< scaled, size m; empty when the solver has none
   std::vector<double> lower_multipliers; ///< scaled bound multipliers (Ipopt z_L), may be empty
   std::vector<double> upper_multipliers; ///< scaled (Ipopt z_U)
+  bool stopped = false;                  ///< SolverOptions::stop_requested ended the run: z means nothing
 };
 
 RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, std::vector<double> z0,

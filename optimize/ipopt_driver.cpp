@@ -22,6 +22,7 @@
 // SR1, bound_push) was faster on all eight Problem-1 runs, so the defaults stay.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <string>
 
 #include <IpIpoptApplication.hpp>
@@ -38,8 +39,20 @@ using Ipopt::Number;
 
 class ScaledTnlp : public Ipopt::TNLP {
  public:
-  ScaledTnlp(ScaledEvaluator& evaluator, std::vector<double> start, bool derivatives_at_every_point)
-      : evaluator_(evaluator), start_(std::move(start)), derivatives_at_every_point_(derivatives_at_every_point) {}
+  ScaledTnlp(ScaledEvaluator& evaluator, std::vector<double> start, bool derivatives_at_every_point,
+             const std::function<bool()>& stop_requested)
+      : evaluator_(evaluator),
+        start_(std::move(start)),
+        derivatives_at_every_point_(derivatives_at_every_point),
+        stop_requested_(stop_requested) {}
+
+  /// SolverOptions::stop_requested, asked before each evaluation and at each iteration: once
+  /// true, evaluations fail without the model and the next iteration ends the run
+  /// (User_Requested_Stop).
+  bool Stopped() {
+    if (!stopped_ && stop_requested_ && stop_requested_()) stopped_ = true;
+    return stopped_;
+  }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag, IndexStyleEnum& index_style) override {
     n = static_cast<Index>(evaluator_.n());
@@ -67,16 +80,19 @@ class ScaledTnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Index, const Number* x, bool, Number& value) override {
+    if (Stopped()) return false;
     if (!evaluator_.Evaluate(x, derivatives_at_every_point_)) return false;
     value = evaluator_.f();
     return true;
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* gradient) override {
+    if (Stopped()) return false;
     if (!evaluator_.Evaluate(x, true)) return false;
     for (Index j = 0; j < n; ++j) gradient[j] = evaluator_.gradient()[static_cast<std::size_t>(j)];
     return true;
   }
   bool eval_g(Index, const Number* x, bool, Index m, Number* g) override {
+    if (Stopped()) return false;
     if (!evaluator_.Evaluate(x, derivatives_at_every_point_)) return false;
     for (Index i = 0; i < m; ++i) g[i] = evaluator_.c()[static_cast<std::size_t>(i)];
     return true;
@@ -91,6 +107,7 @@ class ScaledTnlp : public Ipopt::TNLP {
         }
       return true;
     }
+    if (Stopped()) return false;
     if (!evaluator_.Evaluate(x, true)) return false;
     for (Index k = 0; k < n * m; ++k) values[k] = evaluator_.jacobian()[static_cast<std::size_t>(k)];
     return true;
@@ -108,12 +125,14 @@ class ScaledTnlp : public Ipopt::TNLP {
                              Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = static_cast<int>(iteration);
-    return true;
+    return !Stopped();
   }
 
   ScaledEvaluator& evaluator_;
   std::vector<double> start_;
   bool derivatives_at_every_point_;
+  const std::function<bool()>& stop_requested_;
+  bool stopped_ = false;
   Ipopt::SolverReturn status_ = Ipopt::UNASSIGNED;
   std::vector<double> final_, lower_multipliers_, upper_multipliers_, multipliers_;
   int iterations_ = 0;
@@ -144,7 +163,7 @@ std::string StatusText(Ipopt::ApplicationReturnStatus status) {
 
 RunOutcome RunIpopt(ScaledEvaluator& evaluator, const SolverOptions& options, std::vector<double> z0) {
   for (std::size_t j = 0; j < z0.size(); ++j) z0[j] = std::clamp(z0[j], evaluator.lower()[j], evaluator.upper()[j]);
-  Ipopt::SmartPtr<ScaledTnlp> tnlp = new ScaledTnlp(evaluator, z0, options.derivatives_at_every_point);
+  Ipopt::SmartPtr<ScaledTnlp> tnlp = new ScaledTnlp(evaluator, z0, options.derivatives_at_every_point, options.stop_requested);
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
   app->Options()->SetIntegerValue("print_level", 0);
   app->Options()->SetStringValue("sb", "yes");
@@ -162,6 +181,11 @@ RunOutcome RunIpopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
     return outcome;
   }
   const Ipopt::ApplicationReturnStatus status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(GetRawPtr(tnlp)));
+  if (tnlp->stopped_) {
+    outcome.stopped = true;
+    outcome.z = z0;
+    return outcome;
+  }
   outcome.solver_status = StatusText(status);
   outcome.converged = status == Ipopt::Solve_Succeeded || status == Ipopt::Solved_To_Acceptable_Level;
   outcome.iterations = tnlp->iterations_;

@@ -12,6 +12,7 @@
 // optimum in all 16 Problem-1 runs of bench_optimize, so NLopt's default is kept.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <stdexcept>
@@ -47,8 +48,22 @@ const std::map<std::string, AlgorithmChoice>& NloptAlgorithms() {
   return table;
 }
 
+// SolverOptions::stop_requested, asked before each model evaluation: true ends the run
+// (nlopt::forced_stop thrown from the callback, NLopt's way to stop from inside).
+struct StopCheck {
+  const std::function<bool()>* stop_requested = nullptr;
+  bool stopped = false;
+  void operator()() {
+    if (stopped || (*stop_requested && (*stop_requested)())) {
+      stopped = true;
+      throw nlopt::forced_stop();
+    }
+  }
+};
+
 struct CallbackData {
   ScaledEvaluator* evaluator;
+  StopCheck* stop;
   bool derivatives_at_every_point = false;
   bool failed = false;
   int derivative_requests = 0;  ///< objective calls that asked for the gradient
@@ -60,6 +75,7 @@ struct CallbackData {
 
 double Objective(unsigned n, const double* z, double* gradient, void* data) {
   auto* d = static_cast<CallbackData*>(data);
+  (*d->stop)();
   if (gradient) ++d->derivative_requests;
   if (!d->evaluator->Evaluate(z, gradient != nullptr || d->derivatives_at_every_point)) {
     d->failed = true;
@@ -72,6 +88,7 @@ double Objective(unsigned n, const double* z, double* gradient, void* data) {
 
 void Constraints(unsigned m, double* result, unsigned n, const double* z, double* gradient, void* data) {
   auto* d = static_cast<CallbackData*>(data);
+  (*d->stop)();
   if (!d->evaluator->Evaluate(z, gradient != nullptr || d->derivatives_at_every_point)) {
     d->failed = true;
     throw nlopt::forced_stop();
@@ -88,12 +105,14 @@ void Constraints(unsigned m, double* result, unsigned n, const double* z, double
 
 struct PenaltyData {
   ScaledEvaluator* evaluator;
+  StopCheck* stop;
   double weight;  ///< ρ of f + ρ Σ max(0, c_i)² (scaled units)
   bool failed = false;
 };
 
 double PenalizedObjective(unsigned n, const double* z, double* gradient, void* data) {
   auto* d = static_cast<PenaltyData*>(data);
+  (*d->stop)();
   ScaledEvaluator& ev = *d->evaluator;
   if (!ev.Evaluate(z, gradient != nullptr)) {
     d->failed = true;
@@ -139,7 +158,8 @@ RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
   const auto n = static_cast<unsigned>(evaluator.n());
   const auto m = static_cast<unsigned>(evaluator.m());
   nlopt::srand(static_cast<unsigned long>(seed));
-  CallbackData data{&evaluator};
+  StopCheck stop{&options.stop_requested};
+  CallbackData data{&evaluator, &stop};
   data.derivatives_at_every_point = options.derivatives_at_every_point && choice.gradient && !choice.global;
 
   // Local algorithms without constraint support run inside AUGLAG. Global ones do not
@@ -172,7 +192,7 @@ RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
     outer.set_local_optimizer(inner);
     run = &outer;
   }
-  PenaltyData penalty_data{&evaluator, options.penalty_weight};
+  PenaltyData penalty_data{&evaluator, &stop, options.penalty_weight};
   if (penalty) {
     run->set_min_objective(PenalizedObjective, &penalty_data);
   } else {
@@ -226,6 +246,11 @@ RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
   } catch (const std::runtime_error& error) {
     outcome.solver_status = std::string("failed: ") + error.what();
   }
+  if (stop.stopped) {
+    outcome.stopped = true;
+    outcome.z = z0;
+    return outcome;
+  }
   for (std::size_t j = 0; j < z.size(); ++j) z[j] = std::clamp(z[j], evaluator.lower()[j], evaluator.upper()[j]);
   if (penalty && std::all_of(z.begin(), z.end(), [](double v) { return std::isfinite(v); })) {
     nlopt::opt polish(choice.gradient ? nlopt::LD_SLSQP : nlopt::LN_COBYLA, n);
@@ -240,6 +265,11 @@ RunOutcome RunNlopt(ScaledEvaluator& evaluator, const SolverOptions& options, st
     } catch (const std::exception& error) {
       outcome.solver_status = global_status + "; polish stopped: " + error.what();
       outcome.converged = false;
+    }
+    if (stop.stopped) {
+      outcome.stopped = true;
+      outcome.z = z0;
+      return outcome;
     }
     for (std::size_t j = 0; j < z.size(); ++j) z[j] = std::clamp(z[j], evaluator.lower()[j], evaluator.upper()[j]);
   }

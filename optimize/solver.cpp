@@ -195,6 +195,7 @@ OptimizationResult Solve(const Problem& problem, const SolverOptions& options) {
   std::vector<StartResult> starts;
   const TimedProblem timed(problem);
   for (int s = 0; s < options.starts; ++s) {
+    if (options.stop_requested && options.stop_requested()) throw SolveStopped(s, options.starts);
     std::vector<double> x0 = first;
     if (s > 0)
       for (std::size_t j = 0; j < n; ++j) {
@@ -208,6 +209,7 @@ OptimizationResult Solve(const Problem& problem, const SolverOptions& options) {
     ScaledEvaluator ev(timed, options.record_history ? &history : nullptr, s,
                        function_evaluations + gradient_evaluations, options.feasibility_tolerance);
     RunOutcome outcome = ipopt ? RunIpopt(ev, options, z0) : RunNlopt(ev, options, z0, options.seed + static_cast<std::uint64_t>(s));
+    if (outcome.stopped) throw SolveStopped(s, options.starts);
     function_evaluations += ev.function_evaluations();
     gradient_evaluations += ev.gradient_evaluations();
     outside += ev.requests_outside_bounds();
@@ -241,6 +243,7 @@ OptimizationResult Solve(const Problem& problem, const SolverOptions& options) {
       best.best_start = s;
       have_best = true;
     }
+    if (options.on_start_done) options.on_start_done(s + 1, options.starts);
   }
   best.function_evaluations = function_evaluations;
   best.gradient_evaluations = gradient_evaluations;

@@ -13,6 +13,8 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,6 +42,28 @@ struct SolverOptions {
   /// at the same point (Ipopt does so at every accepted iterate, SLSQP after each line
   /// search). Derivative-free and global algorithms always evaluate plainly.
   bool derivatives_at_every_point = true;
+  /// Asked before every start and, during a start, before every model evaluation (NLopt,
+  /// Ipopt) and at every Ipopt iteration; once it returns true the solve ends within one
+  /// model evaluation and Solve throws SolveStopped. Empty: never asked. optimize/ knows no
+  /// signals or deadlines: the caller decides what a stop is (the CLI: a stop signal).
+  std::function<bool()> stop_requested;
+  /// Called after every start with (starts done, starts in all), e.g. for progress; empty: none.
+  std::function<void(int, int)> on_start_done;
+};
+
+/// Solve ended early because SolverOptions::stop_requested returned true; no result.
+class SolveStopped : public std::runtime_error {
+ public:
+  SolveStopped(int starts_done, int starts)
+      : std::runtime_error("the solve was stopped after " + std::to_string(starts_done) + " of " + std::to_string(starts) +
+                           " start(s)"),
+        starts_done_(starts_done),
+        starts_(starts) {}
+  int starts_done() const { return starts_done_; }  ///< starts that had ended before the stop
+  int starts() const { return starts_; }
+
+ private:
+  int starts_done_, starts_;
 };
 
 /// Names accepted by SolverOptions::algorithm.
@@ -48,7 +72,8 @@ std::vector<std::string> AlgorithmNames();
 bool UsesGradients(const std::string& algorithm);
 
 /// Runs every start and returns the best (feasible first, then objective).
-/// Throws std::invalid_argument for an unknown algorithm or inconsistent problem.
+/// Throws std::invalid_argument for an unknown algorithm or inconsistent problem, and
+/// SolveStopped when options.stop_requested asked to stop.
 OptimizationResult Solve(const Problem& problem, const SolverOptions& options);
 
 /// Evaluates the problem at x and fills the result fields that do not depend on the

@@ -3,7 +3,10 @@
 // the solver loop, and the result files every problem writes.
 #include "studies/kinds/optimize_common.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <chrono>
 #include <limits>
 #include <cmath>
 #include <cstdio>
@@ -304,20 +307,65 @@ void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParam
                      FormatNumber(target) + " N at the start design: " + error);
 }
 
+namespace {
+
+// Progress of one solver's starts on stderr, as the case engine reports its cases
+// (studies/engine/progress.hpp): on a terminal one line rewritten at most 10 times a second,
+// otherwise a line at most every 5 s; nothing for a solve that ends before the first.
+class StartsProgress {
+ public:
+  StartsProgress(std::string label) : label_(std::move(label)), terminal_(::isatty(2) == 1), start_(Clock::now()), last_(start_) {}
+  void Update(int done, int total) {
+    const auto now = Clock::now();
+    if (Seconds(now - last_) < (terminal_ ? 0.1 : 5.0)) return;
+    last_ = now;
+    const double rate = done / std::max(Seconds(now - start_), 1e-9);
+    // The first line ends "[k/n] optimize NAME ... SOLVER"; on a terminal the later ones rewrite it.
+    StatusLine("%s  %s: %d/%d starts, %.3g starts/s, ETA %.0f s", printed_ && terminal_ ? "\r" : "\n", label_.c_str(), done, total,
+               rate, (total - done) / std::max(rate, 1e-9));
+    printed_ = true;
+  }
+  void Finish(int total) {
+    if (printed_) StatusLine("%s  %s: %d/%d starts, %.1f s elapsed\n", terminal_ ? "\r" : "\n", label_.c_str(), total, total,
+                             Seconds(Clock::now() - start_));
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  static double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+  std::string label_;
+  bool terminal_;
+  Clock::time_point start_, last_;
+  bool printed_ = false;
+};
+
+}  // namespace
+
 std::vector<OptimizationResult> RunSolvers(const Problem& problem, const OptimizeSectionSpec& spec,
                                            const std::vector<double>& start) {
   std::vector<OptimizationResult> results;
   for (const auto& solver : spec.solvers) {
     // Between solvers, and so between the rounds of a [[robust]] calibration (each round runs
     // the solvers): a stop waited for every solver of every round.
-    if (StopSignal() != 0)
-      ThrowIfStopRequested("in section '" + spec.name + "' before solver " + solver + " (" + std::to_string(results.size()) +
-                           " of " + std::to_string(spec.solvers.size()) + " solvers done)");
+    const std::string solvers_done = std::to_string(results.size()) + " of " + std::to_string(spec.solvers.size()) + " solvers done";
+    if (StopSignal() != 0) ThrowIfStopRequested("in section '" + spec.name + "' before solver " + solver + " (" + solvers_done + ")");
     SolverOptions options = spec.options;
     options.algorithm = solver;
     options.start = start;
+    // Also between the starts and inside each solve (at every model evaluation): a stop during
+    // `--starts 1000` waited for all of them (issue 25, review of 2026-12-25).
+    options.stop_requested = [] { return StopSignal() != 0; };
+    StartsProgress progress(spec.name + " " + solver);
+    if (options.starts > 1) options.on_start_done = [&progress](int done, int total) { progress.Update(done, total); };
     StatusLine(" %s", solver.c_str());
-    results.push_back(Solve(problem, options));
+    try {
+      results.push_back(Solve(problem, options));
+    } catch (const SolveStopped& stopped) {
+      ThrowIfStopRequested("in section '" + spec.name + "' during solver " + solver + " (" + std::to_string(stopped.starts_done()) +
+                           " of " + std::to_string(stopped.starts()) + " starts done, " + solvers_done + ")");
+      throw;  // not stopped by a signal: cannot happen, the predicate above is the only one
+    }
+    if (options.starts > 1) progress.Finish(options.starts);
   }
   return results;
 }
