@@ -82,6 +82,8 @@ EpsilonPoint SolveClosedLoopEpsilon(const ClosedLoopMultiObjectiveProblem& probl
     single.CompleteStart(o.start);  // P̂ at the start: its peak power
     o.record_history = false;
     point = EpsilonPointOf(problem, Solve(single, o), options.feasibility_tolerance);
+  } catch (const SolveStopped&) {  // the caller's stop, not a failed point
+    throw;
   } catch (const std::exception& error) {
     point.design = EvaluateDesign(problem, start, options.feasibility_tolerance);
     point.status = std::string("failed: ") + error.what();

@@ -8,6 +8,7 @@
 #include <optional>
 #include <set>
 #include <stdexcept>
+#include <csignal>
 #include <thread>
 
 #include "studies/engine/local_evaluation.hpp"
@@ -77,6 +78,10 @@ CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector
         throw std::runtime_error("output " + columns[k] + " is not finite (" + std::to_string(outputs[k]) + ")");
     record.outputs = std::move(outputs);
     record.done = true;
+  } catch (const StopRequested&) {  // neither done nor failed: evaluated again by --resume
+    record.done = false;
+    record.stopped = true;
+    record.error = "stopped by a signal before the case ended";  // what an MPI worker's record says (sent as failed)
   } catch (const std::exception& error) {
     record.done = false;
     record.error = error.what();
@@ -210,8 +215,13 @@ std::int64_t CaseEngine::Evaluate(const SectionInfo& info, int section_index, co
     }
     return !chunk.ids.empty();
   };
+  bool stopped_cases = false;  ///< a case cut short by a stop was collected (not recorded)
   auto take = [&](std::vector<CaseRecord>& records) {
     for (CaseRecord& record : records) {
+      if (record.stopped) {
+        stopped_cases = true;
+        continue;
+      }
       if (!record.done) {
         ++failed_now;
         if (progress) ++progress->failed;
@@ -247,18 +257,19 @@ std::int64_t CaseEngine::Evaluate(const SectionInfo& info, int section_index, co
         if (next_chunk(chunk)) cluster_->SendWork(worker, chunk);
     auto last_commit = Clock::now();
     std::vector<CaseRecord> received;
+    // A clean stop: the cases finished so far are committed, the rest run on --resume.
+    const auto stop = [&](int signal) {
+      local.Stop();
+      local.Collect(received, std::chrono::milliseconds(0));
+      take(received);
+      append();
+      if (store_) store_->Commit();
+      throw StopRequested(signal, "stopped by " + SignalName(signal) + " in section '" + info.section + "': " +
+                                      std::to_string(evaluated_) + " case(s) evaluated by this run are kept in the case "
+                                      "database; nothing was replaced: continue with the same command and --resume");
+    };
     while (collected < pending.size()) {
-      if (const int signal = StopSignal()) {
-        // A clean stop: the cases finished so far are committed, the rest run on --resume.
-        local.Stop();
-        local.Collect(received, std::chrono::milliseconds(0));
-        take(received);
-        append();
-        if (store_) store_->Commit();
-        throw StopRequested(signal, "stopped by " + SignalName(signal) + " in section '" + info.section + "': " +
-                                        std::to_string(evaluated_) + " case(s) evaluated by this run are kept in the case "
-                                        "database; nothing was replaced: continue with the same command and --resume");
-      }
+      if (const int signal = StopSignal()) stop(signal);
       local.Collect(received, distributed ? std::chrono::milliseconds(1) : std::chrono::milliseconds(50));
       take(received);
       if (distributed) {
@@ -277,6 +288,8 @@ std::int64_t CaseEngine::Evaluate(const SectionInfo& info, int section_index, co
       }
       if (progress) progress->line->Update(progress->done + static_cast<std::int64_t>(collected), progress->failed);
     }
+    // The last cases cut short by a stop: the section is not complete.
+    if (stopped_cases) stop(StopSignal() != 0 ? StopSignal() : SIGTERM);
     local.Stop();
     append();  // waits for a database still being created
     if (store_) store_->Commit();

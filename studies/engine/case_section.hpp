@@ -51,7 +51,9 @@ class CaseSection {
   /// The inputs of case `id`, one per InputColumns() entry.
   virtual std::vector<double> CaseInputs(std::int64_t id) const = 0;
 
-  /// Evaluates case `id` at `inputs`; one value per OutputColumns() entry. Throws on failure.
+  /// Evaluates case `id` at `inputs`; one value per OutputColumns() entry. Throws on failure,
+  /// and StopRequested when a stop signal cut a long evaluation short (the case is then not
+  /// recorded).
   virtual std::vector<double> Evaluate(std::int64_t id, const std::vector<double>& inputs) const = 0;
 
   /// Everything that determines the cases (spec, resolved parameters), as text or a digest.
@@ -83,6 +85,9 @@ struct CaseRecord {
   std::string worker;          ///< "thread 1", "rank 3", ...
   std::vector<double> inputs;  ///< as CaseInputs(id)
   std::vector<double> outputs; ///< as Evaluate(); empty when failed
+  /// Evaluate() was cut short by a stop (it threw StopRequested): no result and no failure;
+  /// the engine does not record it, so --resume evaluates the case again.
+  bool stopped = false;
 };
 
 inline std::vector<CaseRecord> CaseSection::RunRounds(const RoundRunner& run_round) {

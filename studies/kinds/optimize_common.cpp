@@ -5,6 +5,8 @@
 
 #include <unistd.h>
 
+#include <csignal>
+
 #include <algorithm>
 #include <chrono>
 #include <limits>
@@ -354,7 +356,7 @@ std::vector<OptimizationResult> RunSolvers(const Problem& problem, const Optimiz
     options.start = start;
     // Also between the starts and inside each solve (at every model evaluation): a stop during
     // `--starts 1000` waited for all of them (issue 25, review of 2026-12-25).
-    options.stop_requested = [] { return StopSignal() != 0; };
+    options = StoppedBySignals(std::move(options));
     StartsProgress progress(spec.name + " " + solver);
     if (options.starts > 1) options.on_start_done = [&progress](int done, int total) { progress.Update(done, total); };
     StatusLine(" %s", solver.c_str());
@@ -368,6 +370,16 @@ std::vector<OptimizationResult> RunSolvers(const Problem& problem, const Optimiz
     if (options.starts > 1) progress.Finish(options.starts);
   }
   return results;
+}
+
+SolverOptions StoppedBySignals(SolverOptions options) {
+  options.stop_requested = [] { return StopSignal() != 0; };
+  return options;
+}
+
+void ThrowCaseStopped(const SolveStopped& stopped) {
+  const int signal = StopSignal();
+  throw StopRequested(signal != 0 ? signal : SIGTERM, "stopped by " + SignalName(signal != 0 ? signal : SIGTERM) + ": " + stopped.what());
 }
 
 Json FiguresToJson(const DesignFigures& d) {

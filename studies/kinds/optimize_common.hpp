@@ -90,6 +90,23 @@ void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParam
 std::vector<optimize::OptimizationResult> RunSolvers(const optimize::Problem& problem, const OptimizeSectionSpec& spec,
                                                      const std::vector<double>& start);
 
+/// `options` whose solves end at a stop signal (SolverOptions::stop_requested), for the solves
+/// inside one case of the engine ([[optimum_surface]] cells, [[pareto]] epsilon-constraint and
+/// polishing solves); wrap the case's work in StopCaseOnSolveStopped.
+optimize::SolverOptions StoppedBySignals(optimize::SolverOptions options);
+/// Throws StopRequested for `stopped` (the signal asked for).
+[[noreturn]] void ThrowCaseStopped(const optimize::SolveStopped& stopped);
+/// Runs `work()`; a SolveStopped it throws becomes StopRequested, which the case engine takes
+/// for a case cut short (not recorded; --resume evaluates it again).
+template <class Work>
+auto StopCaseOnSolveStopped(Work&& work) -> decltype(work()) {
+  try {
+    return work();
+  } catch (const optimize::SolveStopped& stopped) {
+    ThrowCaseStopped(stopped);
+  }
+}
+
 /// How many constraints ResultToJson lists one by one (all are in constraints.csv).
 enum class ConstraintDetail {
   every,                ///< every constraint

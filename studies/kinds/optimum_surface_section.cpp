@@ -276,11 +276,12 @@ class OptimumSurfaceCases : public engine::CaseSection {
     double start_used = 0.0, solver_used = 0.0, evaluations = 0.0;
     for (std::size_t s = 0; s < spec_.problem.solvers.size(); ++s)
       for (std::size_t k = 0; k < starts.size(); ++k) {
-        optimize::SolverOptions options = spec_.problem.options;
+        // A stop ends the solve (the cell is then not recorded; --resume solves it again).
+        optimize::SolverOptions options = StoppedBySignals(spec_.problem.options);
         options.algorithm = spec_.problem.solvers[s];
         options.start = starts[k];
         options.record_history = false;
-        OptimizationResult result = optimize::Solve(problem, options);
+        OptimizationResult result = StopCaseOnSolveStopped([&] { return optimize::Solve(problem, options); });
         evaluations += result.model_evaluations;
         if (!have || Better(result, best)) {
           best = std::move(result);

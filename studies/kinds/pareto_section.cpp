@@ -201,12 +201,15 @@ class ParetoCases : public engine::CaseSection {
       for (std::size_t i = 0; i < k; ++i)
         if (inputs[2 + k + i] != 0.0) task.epsilon[i] = inputs[2 + i];
       task.start = x;
-      const EpsilonPoint point =
-          spec_.closed_loop
-              ? SolveClosedLoopEpsilon(dynamic_cast<const ClosedLoopMultiObjectiveProblem&>(*problem_),
-                                       task.epsilon[dynamic_cast<const ClosedLoopMultiObjectiveProblem&>(*problem_).T90Objective()], x,
-                                       spec_.solver)
-              : SolveEpsilonTask(*problem_, task, spec_.solver);
+      // A stop ends the solve (the case is then not recorded; --resume solves it again).
+      const optimize::SolverOptions solver = StoppedBySignals(spec_.solver);
+      const EpsilonPoint point = StopCaseOnSolveStopped([&] {
+        return spec_.closed_loop
+                   ? SolveClosedLoopEpsilon(dynamic_cast<const ClosedLoopMultiObjectiveProblem&>(*problem_),
+                                            task.epsilon[dynamic_cast<const ClosedLoopMultiObjectiveProblem&>(*problem_).T90Objective()],
+                                            x, solver)
+                   : SolveEpsilonTask(*problem_, task, solver);
+      });
       design = point.design;
       solved = point.solved ? 1.0 : 0.0;
       converged = point.converged ? 1.0 : 0.0;
