@@ -12,6 +12,8 @@
 #include <cerrno>
 #include <cstring>
 
+#include "studies/io/status_lines.hpp"
+
 namespace clutchopt {
 namespace {
 
@@ -209,6 +211,7 @@ void EndAtOnceAfterCleanup(int signal, const char* signal_name) {
         open_file.st_dev == named_file.st_dev && open_file.st_ino == named_file.st_ino)
       ::unlink(slot.file);  // while still locked; the kernel releases the lock at the end
   }
+  if (StatusLineOpen()) WriteText("\n");  // after "[k/n] KIND NAME ..."
   WriteText("clutchopt: stopped at once by a second ");
   WriteText(signal_name);
   if (newest) {

@@ -12,6 +12,10 @@ bool StatusLinesOn();
 /// printf-style text to stderr, flushed, while status lines are on; nothing otherwise.
 void StatusLine(const char* format, ...) __attribute__((format(printf, 1, 2)));
 
+/// True when the last StatusLine text did not end its line ("[1/2] optimize sizing ... ipopt"),
+/// so that a message printed now starts with a newline. Async-signal-safe.
+bool StatusLineOpen();
+
 /// Turns status lines on or off for its lifetime, then back to what they were.
 class StatusLinesScope {
  public:
