@@ -193,6 +193,7 @@ clutchopt_add_study_test_executable(studies_io_tests
     studies/io/decimal_number_test.cpp
     studies/io/design_point_test.cpp
     studies/io/diaphragm_fit_test.cpp
+    studies/io/emergency_cleanup_test.cpp
     studies/io/gnuplot_script_test.cpp
     studies/io/input_error_test.cpp
     studies/io/input_files_test.cpp

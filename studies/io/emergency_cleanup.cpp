@@ -36,6 +36,7 @@ struct FolderSlot {
   char cases[kPathBytes];
   char message[kMessageBytes];
   char message_with_cases[kMessageBytes];
+  char parents[4 * kPathBytes];  ///< created parent folders, deepest first, each ended by '\0', then one more '\0'
 };
 struct LockSlot {
   std::atomic<int> state{kFree};
@@ -132,10 +133,16 @@ void RemoveRegisteredFolders() {
 }  // namespace
 
 EmergencyFolderRemoval::EmergencyFolderRemoval(const std::string& folder, const std::string& stop_message,
-                                               const std::string& cases, const std::string& stop_message_with_cases) {
+                                               const std::string& cases, const std::string& stop_message_with_cases,
+                                               const std::vector<std::string>& created_parents) {
   slot_ = Claim(folder_slots);
   if (slot_ < 0) return;
   FolderSlot& slot = folder_slots[slot_];
+  std::string parents;
+  for (auto it = created_parents.rbegin(); it != created_parents.rend(); ++it) parents += *it + '\0';
+  if (parents.size() + 1 > sizeof slot.parents) parents.clear();  // too many to hold: left, as after kill -9
+  std::memcpy(slot.parents, parents.data(), parents.size());
+  slot.parents[parents.size()] = '\0';
   if (!CopyText(slot.folder, sizeof slot.folder, folder) || !CopyText(slot.cases, sizeof slot.cases, cases) ||
       !CopyText(slot.message, sizeof slot.message, stop_message) ||
       !CopyText(slot.message_with_cases, sizeof slot.message_with_cases, stop_message_with_cases)) {
@@ -211,6 +218,14 @@ void EndAtOnceAfterCleanup(int signal, const char* signal_name) {
         open_file.st_dev == named_file.st_dev && open_file.st_ino == named_file.st_ino)
       ::unlink(slot.file);  // while still locked; the kernel releases the lock at the end
   }
+  // The parent folders the runs made, once empty (the lock file lay in the innermost).
+  for (FolderSlot& slot : folder_slots)
+    if (slot.state.load() == kTaken)
+      for (const char* parent = slot.parents; *parent != '\0';) {
+        ::unlinkat(AT_FDCWD, parent, AT_REMOVEDIR);  // fails, and keeps it, when not empty
+        while (*parent != '\0') ++parent;
+        ++parent;
+      }
   if (StatusLineOpen()) WriteText("\n");  // after "[k/n] KIND NAME ..."
   WriteText("clutchopt: stopped at once by a second ");
   WriteText(signal_name);

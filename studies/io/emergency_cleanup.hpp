@@ -18,6 +18,7 @@
 
 #include <cstddef>
 #include <string>
+#include <vector>
 
 namespace clutchopt {
 
@@ -26,10 +27,12 @@ namespace clutchopt {
 /// once by a second SIGTERM "), `stop_message_with_cases` instead when the file or folder
 /// `cases` exists then (the case database a --resume continues from). Paths longer than the
 /// table holds are not registered (the next run removes such a staging folder, as after kill -9).
+/// `created_parents` (outermost first: the parent folders the run made) are removed after the
+/// folder and the lock files, deepest first, each only while it is empty.
 class EmergencyFolderRemoval {
  public:
   EmergencyFolderRemoval(const std::string& folder, const std::string& stop_message, const std::string& cases,
-                         const std::string& stop_message_with_cases);
+                         const std::string& stop_message_with_cases, const std::vector<std::string>& created_parents = {});
   ~EmergencyFolderRemoval();
   EmergencyFolderRemoval(const EmergencyFolderRemoval&) = delete;
   EmergencyFolderRemoval& operator=(const EmergencyFolderRemoval&) = delete;

@@ -439,7 +439,8 @@ void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, c
   // Before the folder exists: a second stop signal from now on removes it and the lock.
   emergency_removal_ = std::make_unique<EmergencyFolderRemoval>(
       staging_.string(), MessageText("while writing " + Quoted(target_) + "; " + WhatIsKept(target_, false)),
-      CaseDatabaseFolder(target_).string(), MessageText("while writing " + Quoted(target_) + "; " + WhatIsKept(target_, true)));
+      CaseDatabaseFolder(target_).string(), MessageText("while writing " + Quoted(target_) + "; " + WhatIsKept(target_, true)),
+      std::vector<std::string>(created_parents_.begin(), created_parents_.end()));
   const fs::file_status staged = fs::symlink_status(staging_, error);
   if (fs::exists(staged)) {  // left by an earlier OutputDirectory of this process
     if (staged.type() != fs::file_type::directory || !IsClutchoptOutput(staging_))
