@@ -363,3 +363,76 @@ TEST_CASE("counts are consistent: iterations where defined - evaluations - histo
 }
 
 }  // namespace optimize_solver_test
+
+namespace optimize_solver_test {
+
+namespace {
+
+// Solve's SolveStopped as "WHAT" after checking that its counts say the same; "" when none came.
+std::string StopOf(const Problem& problem, const SolverOptions& options) {
+  try {
+    Solve(problem, options);
+  } catch (const SolveStopped& stopped) {
+    CHECK(std::string(stopped.what()) == "the solve was stopped after " + std::to_string(stopped.starts_done()) + " of " +
+                                             std::to_string(stopped.starts()) + " start(s)");
+    return stopped.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// SolverOptions::stop_requested: asked before every model evaluation, so that a predicate that
+// turns true after the k-th evaluation lets none more happen, whichever driver runs (Ipopt, a
+// native NLopt algorithm, one inside AUGLAG, a global one on the penalty with its polish,
+// MLSL with its local optimiser); Solve then throws SolveStopped, with no result.
+TEST_CASE("a stop request ends a solve before its next model evaluation", "[optimize][stop]") {
+  DiscProblem disc;
+  for (const std::string algorithm : {"ipopt", "slsqp", "cobyla", "lbfgs", "direct", "isres", "mlsl"}) {
+    for (const std::size_t after : {std::size_t{1}, std::size_t{5}}) {
+      CAPTURE(algorithm, after);
+      const RecordingProblem recording(disc);
+      SolverOptions o = Options(algorithm);
+      o.starts = 3;
+      int starts_reported = 0;
+      o.on_start_done = [&](int, int) { ++starts_reported; };
+      o.stop_requested = [&] { return recording.points.size() >= after; };
+      CHECK(StopOf(recording, o) == "the solve was stopped after 0 of 3 start(s)");
+      CHECK(recording.points.size() == after);  // not one evaluation after the stop
+      CHECK(starts_reported == 0);
+    }
+  }
+}
+
+TEST_CASE("a stop request between starts ends the multi-start there - progress counts the starts", "[optimize][stop]") {
+  DiscProblem disc;
+  for (const std::string algorithm : {"ipopt", "slsqp"}) {
+    CAPTURE(algorithm);
+    SolverOptions o = Options(algorithm);
+    o.starts = 5;
+    std::vector<std::pair<int, int>> reported;
+    o.on_start_done = [&](int done, int total) { reported.emplace_back(done, total); };
+    // Never true: the same result as without a predicate, every start reported in order.
+    o.stop_requested = [] { return false; };
+    const OptimizationResult all = Solve(disc, o);
+    SolverOptions plain = Options(algorithm);
+    plain.starts = 5;
+    const OptimizationResult reference = Solve(disc, plain);
+    CHECK(all.x == reference.x);
+    CHECK(all.model_evaluations == reference.model_evaluations);
+    CHECK(reported == std::vector<std::pair<int, int>>{{1, 5}, {2, 5}, {3, 5}, {4, 5}, {5, 5}});
+    // True once two starts are done: the third is not begun.
+    reported.clear();
+    const RecordingProblem recording(disc);
+    o.stop_requested = [&] { return reported.size() >= 2; };
+    CHECK(StopOf(recording, o) == "the solve was stopped after 2 of 5 start(s)");
+    CHECK(reported == std::vector<std::pair<int, int>>{{1, 5}, {2, 5}});
+    // The evaluations of exactly the first two starts: those of a run of two (seeded alike).
+    const RecordingProblem two(disc);
+    plain.starts = 2;
+    Solve(two, plain);
+    CHECK(recording.points == two.points);
+  }
+}
+
+}  // namespace optimize_solver_test

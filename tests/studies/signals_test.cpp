@@ -21,6 +21,8 @@
 #include "tests/support/cli_scratch.hpp"
 #include "tests/support/small_studies.hpp"
 #include "tests/support/held_cli_run.hpp"
+#include "tests/support/engine_test_support.hpp"
+#include "studies/io/stop_request.hpp"
 
 namespace studies_signals_test {  // each test file in its own namespace: unity batches
 
@@ -230,6 +232,122 @@ TEST_CASE("SIGTERM during an optimum_surface section stops it cleanly", "[reliab
   const std::string small = ShippedFirstSection("surface_of_optima.toml", "optimum_surface",
                                                 {{"points = 19", "points = 2"}, {"points = 19", "points = 2"}});
   StopDuringSection(small, large, "surface_of_optima", "[1/1] optimum_surface torque_over_packaging: 361 cases on 1 thread(s)");
+}
+
+TEST_CASE("SIGTERM during a multi-start optimize stops it within the starts - progress counts them", "[reliability][signals]") {
+  // The first problem of studies/optimize_sizing.toml with 1000 starts per solver (Ipopt,
+  // then SLSQP): it ran to the end of all of them before it saw a stop, and said nothing of
+  // its starts meanwhile.
+  CliScratch s("signals");
+  WriteTextFile(s.work / "study.toml", ShippedFirstSection("optimize_sizing.toml", "optimize", {}));
+  const auto before = s.Snapshot();
+  // `optimize --starts 1000`: stopped once its first progress line is out (5 s into Ipopt's starts).
+  pid_t run = s.Start("optimize study.toml --starts 1000 --max-work 1e12", "long");
+  REQUIRE(WaitForText(s.root / "long.err", "/1000 starts, ", run));
+  REQUIRE(::kill(run, SIGTERM) == 0);
+  CHECK(CliScratch::Wait(run) == 128 + SIGTERM);
+  std::string err = SlurpFile(s.root / "long.err");
+  INFO(err);
+  CHECK_THAT(err, Catch::Contains("[1/1] optimize sizing_upward ... ipopt\n  sizing_upward ipopt: "));
+  CHECK_THAT(err, Catch::Contains("\nclutchopt: stopped by SIGTERM in section 'sizing_upward' during solver ipopt ("));
+  CHECK_THAT(err, Catch::EndsWith(" of 1000 starts done, 0 of 2 solvers done); nothing was replaced and the partial results "
+                                  "were removed; run the command again\n"));
+  CHECK(s.Snapshot() == before);  // no results, staging folder or lock
+  // `run` with starts = 1000 in the file, stopped during the first solver's first starts.
+  WriteTextFile(s.work / "study.toml", ShippedFirstSection("optimize_sizing.toml", "optimize", {{"starts = 1", "starts = 1000"}}));
+  const auto with_starts = s.Snapshot();
+  run = s.Start("run study.toml --max-work 1e12", "long");
+  REQUIRE(WaitForText(s.root / "long.err", "[1/1] optimize sizing_upward ... ipopt", run));
+  ::usleep(300000);
+  REQUIRE(::kill(run, SIGTERM) == 0);
+  CHECK(CliScratch::Wait(run) == 128 + SIGTERM);
+  err = SlurpFile(s.root / "long.err");
+  CHECK_THAT(err, Catch::Contains("clutchopt: stopped by SIGTERM in section 'sizing_upward' during solver ipopt ("));
+  CHECK_THAT(err, Catch::EndsWith("run the command again\n"));
+  CHECK(s.Snapshot() == with_starts);
+}
+
+TEST_CASE("a second SIGTERM during a computation without check points removes the staging folder and the lock", "[reliability][signals]") {
+  // One RK4 variant of 4000 s (4e7 steps): the first SIGTERM waits for it to end; the second,
+  // later than the 1 s in which a repeat is the same request, ends the run at once. It used to
+  // take the default action and leave .sims.lock and .sims.partial-PID.
+  CliScratch s("signals");
+  WriteTextFile(s.work / "study.toml", "name = \"sims\"\n[[simulation]]\nname = \"long\"\nduration_s = 4000.0\nsample_interval_s = 1.0\n"
+                                       "integrator = \"rk4\"\nstep_s = 1e-4\nsteps = [ { time_s = 1.0, value = 36.0 } ]\n"
+                                       "variants = [ { label = \"v0\" } ]\n");
+  const auto before = s.Snapshot();
+  const pid_t run = s.Start("run study.toml --max-work 1e12", "long");
+  REQUIRE(WaitForText(s.root / "long.err", "[1/1] simulation long ...", run));
+  REQUIRE(::kill(run, SIGTERM) == 0);
+  ::usleep(static_cast<useconds_t>((clutchopt::kRepeatedStopSignalWindow_s + 0.5) * 1e6));
+  CHECK(fs::exists(s.work / "results/.sims.lock"));  // still running, in its variant
+  REQUIRE(::kill(run, SIGTERM) == 0);
+  CHECK(CliScratch::Wait(run) == 128 + SIGTERM);
+  CHECK(SlurpFile(s.root / "long.err") ==
+        "clutchopt: estimated work: simulation long: 4e+07 model evaluations (1 variant(s) x 4e+07 each)\n"
+        "[1/1] simulation long ...\n"
+        "clutchopt: stopped at once by a second SIGTERM while writing 'results/sims'; nothing was replaced and the partial "
+        "results were removed; run the command again\n");
+  CHECK(s.Snapshot() == before);
+}
+
+namespace {
+
+// Every case of a finished or interrupted run: its case database, as text (without times).
+std::vector<std::string> CasesOf(const fs::path& database) { return engine_test::DumpCases(database); }
+
+}  // namespace
+
+TEST_CASE("a stop signal sent twice at any moment of a doe --resume stops it cleanly", "[reliability][signals]") {
+  // timeout(1) signals its command and then its process group: the second copy took the
+  // default action whenever the handler had run in between (exit 143 without the message,
+  // .NAME.lock and .NAME.partial-PID left; 3 of 4 times at one moment of a --resume). Here
+  // at several moments of a --resume (loading, cases, products, plots, the swap) both copies
+  // come at once; each time the run ends with 143 and its one message, or finishes (0);
+  // nothing but the case database is left, and a further --resume has the cases of an
+  // uninterrupted run.
+  std::string large = kDoeStudy;
+  large.replace(large.find("samples = 16"), 12, "samples = 1024");
+  CliScratch reference("signals");
+  WriteTextFile(reference.work / "study.toml", large);
+  REQUIRE(reference.Cli("run study.toml --jobs 1 --no-html").exit_code == 0);
+  const std::vector<std::string> all_cases = CasesOf(reference.work / "results/sizing/cases.sqlite");
+  REQUIRE(all_cases.size() == 1024);
+  for (const double delay_s : {0.05, 0.2, 0.5, 0.9, 1.4}) {
+    CAPTURE(delay_s);
+    CliScratch s("signals");
+    WriteTextFile(s.work / "study.toml", large);
+    // An interrupted run (stopped during its cases, or finished).
+    pid_t run = s.Start("run study.toml --jobs 1 --no-html", "first");
+    REQUIRE(WaitForText(s.root / "first.err", "[1/1] doe quasi_static: 1024 cases", run));
+    REQUIRE(::kill(run, SIGTERM) == 0);
+    const int first = CliScratch::Wait(run);
+    REQUIRE((first == 128 + SIGTERM || first == 0));
+    run = s.Start("run study.toml --jobs 1 --no-html --resume", "resumed");
+    ::usleep(static_cast<useconds_t>(delay_s * 1e6));
+    REQUIRE(::kill(run, SIGTERM) == 0);
+    ::kill(run, SIGTERM);  // the second copy (it may have ended meanwhile)
+    const int code = CliScratch::Wait(run);
+    const std::string err = SlurpFile(s.root / "resumed.err");
+    INFO(err);
+    std::vector<std::string> left;
+    for (const auto& entry : fs::directory_iterator(s.work / "results"))
+      if (entry.path().filename() != "sizing" && entry.path().filename() != ".sizing.cases") left.push_back(entry.path().filename().string());
+    CHECK(left.empty());  // no .sizing.lock, no .sizing.partial-PID
+    if (code == -1) {
+      CHECK(err.empty());  // ended by the signal before main() had started: nothing written
+    } else if (code == 128 + SIGTERM) {
+      const std::size_t stop = err.find("clutchopt: stopped by SIGTERM ");
+      REQUIRE(stop != std::string::npos);
+      CHECK(err.find("stopped", stop + 20) == std::string::npos);  // one message
+      CHECK_THAT(err, Catch::EndsWith("continue with the same command and --resume\n"));
+    } else {
+      CHECK(code == 0);
+    }
+    if (code != 0) REQUIRE(s.Cli("run study.toml --jobs 1 --no-html --resume").exit_code == 0);
+    CHECK(CasesOf(s.work / "results/sizing/cases.sqlite") == all_cases);
+    CHECK_FALSE(fs::exists(s.work / "results/.sizing.cases"));
+  }
 }
 
 }  // namespace studies_signals_test
