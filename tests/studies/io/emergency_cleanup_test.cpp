@@ -17,6 +17,7 @@
 #include <string>
 
 #include "studies/io/emergency_cleanup.hpp"
+#include "studies/io/status_lines.hpp"
 #include "studies/io/stop_request.hpp"
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/text_file.hpp"
@@ -43,13 +44,16 @@ enum class Between { nothing, wait_past_window, wait_past_window_in_cleanup };
 // Forks; the child installs the stop handlers, raises SIGTERM, does `between`, raises
 // `second` and, when it still runs, ends with exit code 7. Returns the child's wait status;
 // its stderr goes to `err`.
-int ChildWithTwoSignals(Between between, int second, const fs::path& err) {
+int ChildWithTwoSignals(Between between, int second, const fs::path& err, const char* status_line = nullptr) {
   const int err_file = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   REQUIRE(err_file >= 0);
   const pid_t child = ::fork();
   REQUIRE(child >= 0);
   if (child == 0) {
+    const StatusLinesScope on(true);
+    StatusLine("\n");  // to the test's stderr: an earlier test may have left a status line open
     ::dup2(err_file, 2);
+    if (status_line) StatusLine("%s", status_line);  // left open: the message starts on its own line
     InstallStopHandlers();
     ::raise(SIGTERM);
     if (between != Between::nothing) Sleep(kRepeatedStopSignalWindow_s + 0.2);
@@ -139,10 +143,10 @@ TEST_CASE("a second stop signal later removes the staging folder, the lock file 
 
 TEST_CASE("a second stop signal without anything registered ends the process with a message", "[stop_request]") {
   TemporaryDirectory dir("emergency");
-  const int status = ChildWithTwoSignals(Between::wait_past_window, SIGTERM, dir / "err");
+  const int status = ChildWithTwoSignals(Between::wait_past_window, SIGTERM, dir / "err", "[1/1] simulation long ...");
   REQUIRE(WIFEXITED(status));
   CHECK(WEXITSTATUS(status) == 128 + SIGTERM);
-  CHECK(ReadTextFile(dir / "err") == "clutchopt: stopped at once by a second SIGTERM; nothing was left behind\n");
+  CHECK(ReadTextFile(dir / "err") == "[1/1] simulation long ...\nclutchopt: stopped at once by a second SIGTERM; nothing was left behind\n");
 }
 
 }  // namespace studies_emergency_cleanup_test
