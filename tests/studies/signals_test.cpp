@@ -302,24 +302,25 @@ TEST_CASE("a stop signal sent twice at any moment of a doe --resume stops it cle
   // timeout(1) signals its command and then its process group: the second copy took the
   // default action whenever the handler had run in between (exit 143 without the message,
   // .NAME.lock and .NAME.partial-PID left; 3 of 4 times at one moment of a --resume). Here
-  // at several moments of a --resume (loading, cases, products, plots, the swap) both copies
+  // at several moments of a --resume (startup, loading, cases, products, plots, the swap,
+  // after it; the whole resumed run takes about 0.7 s on the test build) both copies
   // come at once; each time the run ends with 143 and its one message, or finishes (0);
   // nothing but the case database is left, and a further --resume has the cases of an
   // uninterrupted run.
   std::string large = kDoeStudy;
-  large.replace(large.find("samples = 16"), 12, "samples = 1024");
+  large.replace(large.find("samples = 16"), 12, "samples = 2048");  // 0.7 s on the test build
   CliScratch reference("signals");
   WriteTextFile(reference.work / "study.toml", large);
   REQUIRE(reference.Cli("run study.toml --jobs 1 --no-html").exit_code == 0);
   const std::vector<std::string> all_cases = CasesOf(reference.work / "results/sizing/cases.sqlite");
-  REQUIRE(all_cases.size() == 1024);
-  for (const double delay_s : {0.05, 0.2, 0.5, 0.9, 1.4}) {
+  REQUIRE(all_cases.size() == 2048);
+  for (const double delay_s : {0.03, 0.08, 0.15, 0.25, 0.35, 0.5, 0.7}) {
     CAPTURE(delay_s);
     CliScratch s("signals");
     WriteTextFile(s.work / "study.toml", large);
     // An interrupted run (stopped during its cases, or finished).
     pid_t run = s.Start("run study.toml --jobs 1 --no-html", "first");
-    REQUIRE(WaitForText(s.root / "first.err", "[1/1] doe quasi_static: 1024 cases", run));
+    REQUIRE(WaitForText(s.root / "first.err", "[1/1] doe quasi_static: 2048 cases", run));
     REQUIRE(::kill(run, SIGTERM) == 0);
     const int first = CliScratch::Wait(run);
     REQUIRE((first == 128 + SIGTERM || first == 0));
