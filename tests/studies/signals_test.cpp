@@ -327,7 +327,10 @@ TEST_CASE("a stop signal sent twice at any moment of a doe --resume stops it cle
     run = s.Start("run study.toml --jobs 1 --no-html --resume", "resumed");
     ::usleep(static_cast<useconds_t>(delay_s * 1e6));
     REQUIRE(::kill(run, SIGTERM) == 0);
-    ::kill(run, SIGTERM);  // the second copy (it may have ended meanwhile)
+    // The second copy 2 ms later, as timeout(1) sends it: late enough that the handler has run
+    // (the release build of b6a393f then died at 4 of 4 moments), within the 1 s window.
+    ::usleep(2000);
+    ::kill(run, SIGTERM);  // it may have ended meanwhile
     const int code = CliScratch::Wait(run);
     const std::string err = SlurpFile(s.root / "resumed.err");
     INFO(err);
