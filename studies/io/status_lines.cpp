@@ -1,15 +1,15 @@
 #include "studies/io/status_lines.hpp"
 
-#include <algorithm>
 #include <atomic>
 #include <cstdarg>
 #include <cstdio>
+#include <string>
 
 namespace clutchopt {
 namespace {
 
 std::atomic<bool> status_lines_on{true};
-std::atomic<bool> line_open{false};  ///< the last status text did not end its line
+std::atomic<bool> status_line_open{false};
 
 }  // namespace
 
@@ -17,20 +17,26 @@ bool StatusLinesOn() { return status_lines_on.load(); }
 
 void StatusLine(const char* format, ...) {
   if (!StatusLinesOn()) return;
-  va_list arguments;
+  va_list arguments, again;
   va_start(arguments, format);
-  char text[4096];
-  const int length = std::vsnprintf(text, sizeof text, format, arguments);
+  va_copy(again, arguments);
+  const int size = std::vsnprintf(nullptr, 0, format, arguments);
   va_end(arguments);
-  if (length < 0) return;
-  std::fputs(text, stderr);  // a longer text is cut: status lines are short
+  if (size > 0) {
+    std::string text(static_cast<std::size_t>(size) + 1, '\0');
+    std::vsnprintf(text.data(), text.size(), format, again);
+    text.pop_back();
+    std::fputs(text.c_str(), stderr);
+    status_line_open.store(text.back() != '\n');
+  }
+  va_end(again);
   std::fflush(stderr);
-  const std::size_t shown = std::min(static_cast<std::size_t>(length), sizeof text - 1);
-  if (shown > 0) line_open.store(text[shown - 1] != '\n');
 }
 
+bool StatusLineOpen() { return status_line_open.load(); }
+
 void Warning(const char* format, ...) {
-  if (line_open.exchange(false)) std::fputc('\n', stderr);
+  if (status_line_open.exchange(false)) std::fputc('\n', stderr);
   std::fputs("clutchopt: warning: ", stderr);
   va_list arguments;
   va_start(arguments, format);

@@ -12,6 +12,10 @@ bool StatusLinesOn();
 /// printf-style text to stderr, flushed, while status lines are on; nothing otherwise.
 void StatusLine(const char* format, ...) __attribute__((format(printf, 1, 2)));
 
+/// True when the last StatusLine text did not end its line ("[1/2] optimize sizing ... ipopt"),
+/// so that a message printed now starts with a newline. Async-signal-safe.
+bool StatusLineOpen();
+
 /// "clutchopt: warning: " and the printf-style text, one line on stderr, also with status
 /// lines off; a status line left open ("[4/18] quasi_static NAME ...") is ended first, so
 /// that the warning starts its own line.
