@@ -18,6 +18,8 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "model/field_info.hpp"
 #include "model/scalar.hpp"
@@ -88,6 +90,30 @@ DiaphragmParams<T> NamedDiaphragm(const std::string& name) {
   if (name == "upward") return UpwardDiaphragm<T>();
   if (name == "downward") return DownwardDiaphragm<T>();
   throw std::invalid_argument("unknown diaphragm '" + name + "'; expected one of: upward, downward");
+}
+
+/// The diaphragm values a user set explicitly (in [parameters], a parameter file or `--set`),
+/// each by its field name of VisitFields ("valid_travel_max") and its value in the field's SI
+/// unit. A section, variant or scenario that names a diaphragm takes that diaphragm's laws
+/// and keeps these, as the study's `diaphragm = NAME` does (docs/reliability.md, "A named
+/// diaphragm keeps the values you set").
+struct UserDiaphragmValues {
+  std::vector<std::pair<std::string, double>> fields;  ///< field name, value [the field's unit]
+};
+
+/// NAME's diaphragm (NamedDiaphragm) with the user's values applied on top of it. Throws
+/// std::invalid_argument for an unknown name or field.
+template <class T>
+DiaphragmParams<T> NamedDiaphragm(const std::string& name, const UserDiaphragmValues& user) {
+  DiaphragmParams<T> p = NamedDiaphragm<T>(name);
+  for (const auto& [field, value] : user.fields) {
+    bool found = false;
+    VisitFields(p, [&](T& x, const FieldInfo& info) {
+      if (field == info.name) x = T(value), found = true;
+    });
+    if (!found) throw std::invalid_argument("unknown diaphragm field '" + field + "'");
+  }
+  return p;
 }
 
 /// (15): Fc [N] at piston travel lp [m] (Horner in lp / 1 mm). Horner's steps over leading

@@ -73,7 +73,7 @@ template <class T>
 ForceAidedSystem<T> CalibrationProblem::SystemFor(std::span<const T> x, std::size_t scenario) const {
   ForceAidedSystem<double> plain = base_;
   const auto& s = spec_.scenarios[scenario];
-  plain.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+  plain.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm, spec_.user_diaphragm);
   if (!s.with_spring) plain.actuator.spring.preload = 0.0, plain.actuator.spring.stiffness = 0.0;
   ForceAidedSystem<T> system = CastSystem<T>(plain);
   for (std::size_t j = 0; j < references_.size(); ++j) {

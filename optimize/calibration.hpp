@@ -19,6 +19,7 @@
 
 #include <ceres/jet_fwd.h>
 
+#include "model/diaphragm.hpp"
 #include "optimize/problem.hpp"
 #include "optimize/system_parameters.hpp"
 #include "simulate/closed_loop.hpp"
@@ -36,6 +37,9 @@ struct CalibrationScenario {
 struct CalibrationSpec {
   std::vector<DesignVariableSpec> variables;  ///< actuator parameters: "motor.back_emf_constant", ...
   std::vector<CalibrationScenario> scenarios;
+  /// The diaphragm values the user set, kept over each scenario's named diaphragm
+  /// (model/diaphragm.hpp, docs/reliability.md); empty: the named diaphragms as they are.
+  UserDiaphragmValues user_diaphragm;
   double motor_angle_step = 36.0;  ///< θm* [rad]
   double step_time = 0.01;         ///< [s]
   double duration = 0.6;           ///< [s]; t90 must occur before it

@@ -118,7 +118,7 @@ CoDesignProblem::CoDesignProblem(const ForceAidedSystem<double>& base, CoDesignS
                                   "(with controller gains only they are constants)");
     for (const auto& diaphragm : mechanism_diaphragms_) {
       ActuatorParams<double> params = base_.actuator;
-      params.diaphragm = NamedDiaphragm<double>(diaphragm);
+      params.diaphragm = NamedDiaphragm<double>(diaphragm, spec_.user_diaphragm);
       mechanism.target_normal_force = 0.0;
       for (const auto& s : spec_.scenarios)
         if (s.diaphragm == diaphragm) mechanism.target_normal_force = std::max(mechanism.target_normal_force, s.target_normal_force);
@@ -179,7 +179,7 @@ std::vector<double> CoDesignProblem::StartDesign() const {
 template <class T>
 ForceAidedSystem<T> CoDesignProblem::SystemFor(std::span<const T> x, const std::string& diaphragm) const {
   ForceAidedSystem<double> plain = base_;
-  plain.actuator.diaphragm = NamedDiaphragm<double>(diaphragm);
+  plain.actuator.diaphragm = NamedDiaphragm<double>(diaphragm, spec_.user_diaphragm);
   ForceAidedSystem<T> system = CastSystem<T>(plain);
   for (std::size_t j = 0; j < references_.size(); ++j) SystemParameter(system, references_[j]) = x[j];
   return system;
@@ -310,7 +310,7 @@ std::vector<CoDesignProblem::ScenarioFigures> CoDesignProblem::Figures(std::span
 
 DesignFigures CoDesignProblem::MechanismFigures(std::span<const double> x, const std::string& diaphragm) const {
   ActuatorParams<double> params = SystemAt(x).actuator;
-  params.diaphragm = NamedDiaphragm<double>(diaphragm);
+  params.diaphragm = NamedDiaphragm<double>(diaphragm, spec_.user_diaphragm);
   double target = 0.0;
   for (const auto& s : spec_.scenarios)
     if (s.diaphragm == diaphragm) target = std::max(target, s.target_normal_force);

@@ -34,6 +34,7 @@
 
 #include <ceres/jet_fwd.h>
 
+#include "model/diaphragm.hpp"
 #include "optimize/pid_tuning.hpp"
 #include "optimize/problem.hpp"
 #include "optimize/quasi_static_design.hpp"
@@ -54,6 +55,9 @@ struct CoDesignSpec {
   /// gains ("controller.position_gain", ...); at most kMaxDesignVariables.
   std::vector<DesignVariableSpec> variables;
   std::vector<PidScenario> scenarios;                       ///< diaphragm × target Fn [N]
+  /// The diaphragm values the user set, kept over each scenario's named diaphragm
+  /// (model/diaphragm.hpp, docs/reliability.md); empty: the named diaphragms as they are.
+  UserDiaphragmValues user_diaphragm;
   std::vector<QuasiStaticConstraintSpec> mechanism_constraints;  ///< Problem 1 constraints
   MotorPowerMeasure power = MotorPowerMeasure::mechanical;
   double response_time_max = 0.45;  ///< bound on t90 of every scenario [s], > 0

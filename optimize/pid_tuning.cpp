@@ -144,7 +144,7 @@ bool PidTuningProblem::Compute(std::span<const T> x, T& objective, std::span<T> 
     const PidScenario& s = spec_.scenarios[index];
     system.actuator.diaphragm = CastParams<T>([&] {
       ActuatorParams<double> p = base_.actuator;
-      p.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+      p.diaphragm = NamedDiaphragm<double>(s.diaphragm, spec_.user_diaphragm);
       return p;
     }()).diaphragm;
     const Trajectory<T> trajectory =
@@ -189,7 +189,7 @@ std::vector<double> PidTuningProblem::ParameterScales() const {
 void PidTuningProblem::CheckHoldable(const PidScenario& s) const {
   // The start must be an equilibrium (EquilibriumState holds only inside the saturations).
   ForceAidedSystem<double> system = base_;
-  system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+  system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm, spec_.user_diaphragm);
   const double angle = system.MotorAngleCommand(SetpointKind::piston_travel, s.hold_piston_travel);
   const auto x = system.EquilibriumState(angle, 0.0);
   std::array<double, ForceAidedSystem<double>::kStateSize> rate{};
@@ -207,7 +207,7 @@ Scenario PidTuningProblem::ScenarioOf(std::size_t index) const {
   const PidScenario& s = spec_.scenarios.at(index);
   if (!s.disturbance) return StepScenario(spec_, s.target_normal_force);
   ForceAidedSystem<double> system = base_;
-  system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm);
+  system.actuator.diaphragm = NamedDiaphragm<double>(s.diaphragm, spec_.user_diaphragm);
   return DisturbanceScenario(system, s, spec_.duration, spec_.sample_interval);
 }
 
@@ -242,7 +242,7 @@ std::vector<PidTuningProblem::ScenarioFigures> PidTuningProblem::Figures(std::sp
 Trajectory<double> PidTuningProblem::Simulate(std::span<const double> x, std::size_t index) const {
   ForceAidedSystem<double> system = base_;
   for (std::size_t j = 0; j < references_.size(); ++j) SystemParameter(system, references_[j]) = x[j];
-  system.actuator.diaphragm = NamedDiaphragm<double>(spec_.scenarios.at(index).diaphragm);
+  system.actuator.diaphragm = NamedDiaphragm<double>(spec_.scenarios.at(index).diaphragm, spec_.user_diaphragm);
   return SimulateScenario(system, ScenarioOf(index), spec_.scenarios.at(index), Integration(), 0, {});
 }
 

@@ -30,6 +30,7 @@
 
 #include <ceres/jet_fwd.h>
 
+#include "model/diaphragm.hpp"
 #include "optimize/problem.hpp"
 #include "optimize/system_parameters.hpp"
 #include "simulate/closed_loop.hpp"
@@ -73,6 +74,9 @@ void CheckStepResponseSettings(const StepResponseSpec& spec) {
 struct PidTuningSpec {
   std::vector<DesignVariableSpec> variables;  ///< controller gains: "controller.position_gain", ...
   std::vector<PidScenario> scenarios;
+  /// The diaphragm values the user set, kept over each scenario's named diaphragm
+  /// (model/diaphragm.hpp, docs/reliability.md); empty: the named diaphragms as they are.
+  UserDiaphragmValues user_diaphragm;
   double step_time = 0.01;        ///< t0 [s]
   double duration = 0.8;          ///< t1 [s]
   double rk4_step = 1e-4;         ///< fixed RK4 step [s] (integrator rk4)

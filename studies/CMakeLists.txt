@@ -24,6 +24,7 @@ add_library(clutchopt_studies STATIC
   io/output_directory.cpp
   io/output_lock.cpp
   io/parameter_file.cpp
+  io/section_diaphragm.cpp
   io/status_lines.cpp
   io/stop_request.cpp
   io/surface_output.cpp

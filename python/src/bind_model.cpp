@@ -63,20 +63,16 @@ void ForChunks(std::size_t n, int threads, Body&& body) {
     if (error) std::rethrow_exception(error);
 }
 
-/// An operating variable as the CLI's --at names it; piston_travel_mm is piston_travel_m
-/// scaled by 1e-3 (`to_si`).
+/// An operating variable as the CLI's --at names it: a key of the one table, kOperatingKeys
+/// (model/quasi_static.hpp); piston_travel_mm is piston_travel_m scaled by 1e-3 (`to_si`).
 struct OperatingPoint {
   OperatingVariable variable;
   double to_si = 1.0;
 };
 
 OperatingPoint ParseOperatingPoint(const std::string& name) {
-  if (name == "piston_travel_mm") return {OperatingVariable::piston_travel, 1e-3};
-  try {
-    return {ParseOperatingVariable(name), 1.0};
-  } catch (const std::invalid_argument& error) {
-    ThrowInputError(std::string("quasi_static: ") + error.what() + " (or piston_travel_mm)");
-  }
+  if (const OperatingKey* key = FindOperatingKey(name)) return {key->variable, key->to_si};
+  ThrowInputError("quasi_static: unknown operating variable '" + name + "'; expected " + OperatingKeyList());
 }
 
 /// Indices into QuasiStaticOutputNames() of `outputs` (every output when empty).

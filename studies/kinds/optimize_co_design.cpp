@@ -82,7 +82,7 @@ void WriteResponse(const CoDesignProblem& problem, const std::vector<double>& st
 Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                         const std::string& folder, const std::string& where) {
   const ForceAidedSystem<double> base = SectionSystem(params, spec.aiding_spring);
-  const auto solve = BuildAndSolve<CoDesignProblem>(spec, where, base, spec.co_design);
+  const auto solve = BuildAndSolve<CoDesignProblem>(spec, where, base, WithUserDiaphragm(spec.co_design, params));
   const auto& [problem, start, start_assessment, check, results] = solve;
   const OptimizationResult& best = solve.best();
   const std::string prefix = folder + "/";
@@ -143,7 +143,7 @@ Json RunCoDesignSection(const OptimizeSectionSpec& spec, const ResolvedParameter
                   {"gradient_check_at_start", GradientCheckJson(check)},
                   {"scenarios", scenarios},
                   {"mechanism", mechanism_json}};
-  return WriteClosedLoopSummary(summary, results, ConstraintDetail::active_or_violated, params, files, out, prefix);
+  return WriteClosedLoopSummary(summary, ScenarioDiaphragms(spec.co_design.scenarios), results, ConstraintDetail::active_or_violated, params, files, out, prefix);
 }
 
 }  // namespace clutchopt

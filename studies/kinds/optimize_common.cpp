@@ -13,6 +13,7 @@
 #include "studies/io/json.hpp"
 #include "studies/io/parameter_json.hpp"
 #include "studies/io/parameter_file.hpp"
+#include "studies/io/section_diaphragm.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/status_lines.hpp"
 #include "studies/io/stop_request.hpp"
@@ -265,21 +266,34 @@ void WriteConvergence(const OutputDirectory& out, const std::string& prefix, con
 
 }
 
-void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParams<double>& start, const OptimizeSectionSpec& spec) {
+void CheckTargetNormalForceReach(const TomlContext& context, const ResolvedParameters& params, const OptimizeSectionSpec& spec) {
   // The closed-loop problems simulate each scenario with its own diaphragm: a step's target
   // beyond its reach, or a disturbance's hold travel outside its valid travel, ran the force
-  // lookup past the data and ended in the integrator's raw failure (exit 1).
+  // lookup past the data and ended in the integrator's raw failure (exit 1). Each named
+  // diaphragm keeps the user's diaphragm values (studies/io/section_diaphragm.hpp).
   const std::vector<optimize::PidScenario>* scenarios = spec.problem == "pid_gains"   ? &spec.pid.scenarios
                                                         : spec.problem == "co_design" ? &spec.co_design.scenarios
                                                                                       : nullptr;
+  if (spec.problem == "calibration") {
+    const toml::array* tables = ArrayOfTables(context, "scenario");
+    for (std::size_t k = 0; k < spec.calibration.scenarios.size(); ++k) {
+      const toml::table* table = tables && k < tables->size() ? (*tables)[k].as_table() : nullptr;
+      const toml::node* key = table ? table->get("diaphragm") : nullptr;
+      CheckSectionDiaphragm(params, spec.calibration.scenarios[k].diaphragm,
+                            context.Where(key ? key : table) + context.Field("scenario") + "[" + std::to_string(k + 1) + "].diaphragm", key != nullptr);
+    }
+    return;
+  }
   if (scenarios) {
     const toml::array* tables = ArrayOfTables(context, "scenario");
     for (std::size_t k = 0; k < scenarios->size(); ++k) {
       const optimize::PidScenario& s = (*scenarios)[k];
-      ActuatorParams<double> p = start;
-      p.diaphragm = NamedDiaphragm<double>(s.diaphragm);
       const toml::table* table = tables && k < tables->size() ? (*tables)[k].as_table() : nullptr;
       const std::string field = context.Field("scenario") + "[" + std::to_string(k + 1) + "].";
+      const toml::node* key = table ? table->get("diaphragm") : nullptr;
+      CheckSectionDiaphragm(params, s.diaphragm, context.Where(key ? key : table) + field + "diaphragm", key != nullptr);
+      ActuatorParams<double> p = params.params;
+      p.diaphragm = SectionDiaphragm(params, s.diaphragm);
       if (s.disturbance) {
         if (WithinValidTravel(p.diaphragm, s.hold_piston_travel)) continue;
         char held[40];
@@ -296,8 +310,11 @@ void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParam
     return;
   }
   if (spec.problem != "sizing") return;
-  ActuatorParams<double> p = start;
-  if (spec.diaphragm) p.diaphragm = NamedDiaphragm<double>(*spec.diaphragm);
+  ActuatorParams<double> p = params.params;
+  if (spec.diaphragm) {
+    CheckSectionDiaphragm(params, *spec.diaphragm, context.Where(context.table.get("diaphragm")) + context.Field("diaphragm"));
+    p.diaphragm = SectionDiaphragm(params, *spec.diaphragm);
+  }
   const double target = spec.design.target_normal_force;
   if (const std::string error = OperatingReachError(p, OperatingVariable::normal_force, target); !error.empty())
     throw InputError(context.Where(context.table.get("target_normal_force_N")) + context.Field("target_normal_force_N") + ": " +
@@ -435,13 +452,17 @@ std::vector<std::string> WriteResultFiles(const OutputDirectory& out, const std:
 }
 
 
-Json WriteClosedLoopSummary(Json summary, const std::vector<optimize::OptimizationResult>& results, ConstraintDetail detail,
+Json WriteClosedLoopSummary(Json summary, const std::vector<std::string>& scenario_diaphragms,
+                            const std::vector<optimize::OptimizationResult>& results, ConstraintDetail detail,
                             const ResolvedParameters& params, const std::vector<std::string>& files,
                             const OutputDirectory& out, const std::string& prefix) {
   Json result_list = Json::array();
   for (const auto& r : results) result_list.push_back(ResultToJson(r, detail));
   summary["results"] = result_list;
   summary["parameters"] = ParametersToJson(params);
+  Json diaphragms = Json::object();
+  for (const std::string& name : scenario_diaphragms) diaphragms[name] = SectionDiaphragmJson(params, name)["fields"];
+  summary["scenario_diaphragms"] = diaphragms;
   summary["files"] = files;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
   return summary;

@@ -4,6 +4,7 @@
 // file:line messages, the solver loop, and the result files every problem writes.
 #pragma once
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <utility>
@@ -20,6 +21,7 @@
 #include "studies/io/json_fwd.hpp"
 #include "studies/io/output_directory.hpp"
 #include "studies/io/parameter_file.hpp"
+#include "studies/io/section_diaphragm.hpp"
 #include "studies/kinds/optimize_spec.hpp"
 #include "studies/kinds/section_work.hpp"
 
@@ -84,8 +86,27 @@ std::vector<optimize::QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(cons
 /// Runs every solver of the section from `start`, in order.
 /// Refuses (InputError at FILE:LINE of `context`'s target_normal_force_N) a sizing problem whose
 /// target normal force the start design's diaphragm cannot reach (OperatingReachError): the
-/// inverse of (16) threw while the results were written, after the solvers had run.
-void CheckTargetNormalForceReach(const TomlContext& context, const ActuatorParams<double>& start, const OptimizeSectionSpec& spec);
+/// inverse of (16) threw while the results were written, after the solvers had run. The same
+/// for each closed-loop scenario's target or hold travel; and every named diaphragm (the
+/// section's, each scenario's) the rule of studies/io/section_diaphragm.hpp cannot give.
+void CheckTargetNormalForceReach(const TomlContext& context, const ResolvedParameters& params, const OptimizeSectionSpec& spec);
+
+/// The distinct diaphragm names of `scenarios` (PidScenario or CalibrationScenario), in order.
+template <class Scenarios>
+std::vector<std::string> ScenarioDiaphragms(const Scenarios& scenarios) {
+  std::vector<std::string> names;
+  for (const auto& s : scenarios)
+    if (std::find(names.begin(), names.end(), s.diaphragm) == names.end()) names.push_back(s.diaphragm);
+  return names;
+}
+
+/// `problem_spec` (a PidTuningSpec, CoDesignSpec or CalibrationSpec) with the user's diaphragm
+/// values kept over its scenarios' named diaphragms (studies/io/section_diaphragm.hpp).
+template <class ProblemSpec>
+ProblemSpec WithUserDiaphragm(ProblemSpec problem_spec, const ResolvedParameters& params) {
+  problem_spec.user_diaphragm = UserDiaphragm(params);
+  return problem_spec;
+}
 
 std::vector<optimize::OptimizationResult> RunSolvers(const optimize::Problem& problem, const OptimizeSectionSpec& spec,
                                                      const std::vector<double>& start);
@@ -179,9 +200,12 @@ std::vector<std::string> WriteResultFiles(const OutputDirectory& out, const std:
                                           const std::vector<std::string>& more);
 
 /// The end of a closed-loop section's summary: appends "results" (each result by
-/// ResultToJson with `detail`), "parameters" and "files" to `summary`, writes it as
-/// summary.json under prefix and returns it.
-Json WriteClosedLoopSummary(Json summary, const std::vector<optimize::OptimizationResult>& results, ConstraintDetail detail,
+/// ResultToJson with `detail`), "parameters", "scenario_diaphragms" (each of
+/// `scenario_diaphragms`, the scenarios' diaphragm names, as it was simulated:
+/// SectionDiaphragmJson) and "files" to `summary`, writes it as summary.json under prefix
+/// and returns it.
+Json WriteClosedLoopSummary(Json summary, const std::vector<std::string>& scenario_diaphragms,
+                            const std::vector<optimize::OptimizationResult>& results, ConstraintDetail detail,
                             const ResolvedParameters& params, const std::vector<std::string>& files,
                             const OutputDirectory& out, const std::string& prefix);
 

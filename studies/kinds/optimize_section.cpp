@@ -24,7 +24,7 @@ namespace {
 
 Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                    const std::string& folder, const std::string& where) {
-  const auto solve = BuildAndSolve<PidTuningProblem>(spec, where, SectionSystem(params), spec.pid);
+  const auto solve = BuildAndSolve<PidTuningProblem>(spec, where, SectionSystem(params), WithUserDiaphragm(spec.pid, params));
   const auto& [problem, start, start_assessment, check, results] = solve;
   const OptimizationResult& best = solve.best();
   const std::string prefix = folder + "/";
@@ -103,12 +103,12 @@ Json RunPidSection(const OptimizeSectionSpec& spec, const ResolvedParameters& pa
                   {"beats_start", best.feasible && best.objective < start_assessment.objective},
                   {"gradient_check_at_start", GradientCheckJson(check)},
                   {"scenarios", scenarios}};
-  return WriteClosedLoopSummary(summary, results, ConstraintDetail::every, params, files, out, prefix);
+  return WriteClosedLoopSummary(summary, ScenarioDiaphragms(spec.pid.scenarios), results, ConstraintDetail::every, params, files, out, prefix);
 }
 
 Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
                            const std::string& folder, const std::string& where) {
-  const auto solve = BuildAndSolve<CalibrationProblem>(spec, where, SectionSystem(params), spec.calibration);
+  const auto solve = BuildAndSolve<CalibrationProblem>(spec, where, SectionSystem(params), WithUserDiaphragm(spec.calibration, params));
   const auto& [problem, start, start_assessment, check, results] = solve;
   const OptimizationResult& best = solve.best();
   const std::string prefix = folder + "/";
@@ -145,7 +145,7 @@ Json RunCalibrationSection(const OptimizeSectionSpec& spec, const ResolvedParame
                   {"gradient_check_at_start", GradientCheckJson(check)},
                   {"calibrated_vs_defaults", table3},
                   {"scenarios", scenarios}};
-  return WriteClosedLoopSummary(summary, results, ConstraintDetail::every, params, files, out, prefix);
+  return WriteClosedLoopSummary(summary, ScenarioDiaphragms(spec.calibration.scenarios), results, ConstraintDetail::every, params, files, out, prefix);
 }
 
 }  // namespace
@@ -161,6 +161,7 @@ Json OptimizeSummary(const OptimizeSectionSpec& spec, const OptimizeOutcome& o, 
       {"title", spec.title},
       {"clutchopt_version", kVersion},
       {"diaphragm", spec.diaphragm.value_or(params.diaphragm)},
+      {"diaphragm_parameters", spec.diaphragm ? SectionDiaphragmJson(params, *spec.diaphragm)["fields"] : Json("the study's (parameters)")},
       {"target_normal_force_N", spec.design.target_normal_force},
       {"travel_points", spec.design.travel_points},
       {"status", best.status},
@@ -193,7 +194,7 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
     return RunCalibrationSection(spec, params, out, folder, section.Where(nullptr) + section.path + ": ");
   if (spec.problem == "co_design")
     return RunCoDesignSection(spec, params, out, folder, section.Where(nullptr) + section.path + ": ");
-  const OptimizeOutcome o = RunOptimize(spec, params.params, section.Where(nullptr) + section.path + ": ");
+  const OptimizeOutcome o = RunOptimize(spec, params.params, section.Where(nullptr) + section.path + ": ", UserDiaphragm(params));
   const std::string prefix = folder + "/";
   const OptimizationResult& best = o.results.front();
 
@@ -266,7 +267,7 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
 namespace {
 
 void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters& params) {
-  CheckTargetNormalForceReach(section, params.params, ReadOptimizeSpec(section));
+  CheckTargetNormalForceReach(section, params, ReadOptimizeSpec(section));
 }
 
 }  // namespace

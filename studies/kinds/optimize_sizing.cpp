@@ -14,10 +14,10 @@ namespace clutchopt {
 using namespace clutchopt::optimize;
 
 OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
-                            const std::string& where) {
+                            const std::string& where, const UserDiaphragmValues& user_diaphragm) {
   OptimizeOutcome outcome;
   outcome.base = params;
-  if (spec.diaphragm) outcome.base.diaphragm = NamedDiaphragm<double>(*spec.diaphragm);
+  if (spec.diaphragm) outcome.base.diaphragm = NamedDiaphragm<double>(*spec.diaphragm, user_diaphragm);
   std::unique_ptr<QuasiStaticDesignProblem> problem;
   try {
     problem = std::make_unique<QuasiStaticDesignProblem>(outcome.base, spec.design);

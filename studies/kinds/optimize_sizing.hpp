@@ -29,8 +29,9 @@ struct OptimizeOutcome {
 };
 
 /// Builds the problem and runs every solver. Throws InputError for bad specs, prefixed by
-/// `where` ("file:line: optimize[1]: ").
+/// `where` ("file:line: optimize[1]: "). The section's named diaphragm keeps `user_diaphragm`
+/// (studies/io/section_diaphragm.hpp: UserDiaphragm of the study's parameters).
 OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
-                            const std::string& where);
+                            const std::string& where, const UserDiaphragmValues& user_diaphragm = {});
 
 }  // namespace clutchopt

@@ -44,7 +44,7 @@ constexpr auto kHeadFields = [](OptimizeSectionSpec& spec, auto&& visit) {
 
 // Problem 1 (also [[optimum_surface]]'s problem per cell and [robust.sizing]).
 constexpr auto kSizingProblemFields = [](OptimizeSectionSpec& spec, auto&& visit) {
-  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "replaces the study's diaphragm"});
+  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "its laws replace the study's diaphragm's; the diaphragm.* values you set are kept"});
   visit(spec.design.target_normal_force, PositiveSetting("target_normal_force_N", "N", "Fn at the end of the engagement travel"));
   visit(spec.design.travel_points, SettingInfo{.key = "travel_points",
                                                .lower = 3,
@@ -113,7 +113,7 @@ constexpr auto kPidScenarioFields = [](PidScenario& s, auto&& visit) {
                           .values = kPidScenarioKindNames,
                           .description = "a step of the target force, or a push at the piston holding a travel"});
   s.disturbance = kind == PidScenarioKind::disturbance;
-  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm"});
+  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm's laws; the diaphragm.* values you set are kept"});
   visit(s.target_normal_force, kStepTargetSetting);
   double hold_mm = s.hold_piston_travel * 1e3;  // mm in the file, m in PidScenario
   visit(hold_mm, SettingInfo{.key = "hold_piston_travel_mm",
@@ -154,7 +154,7 @@ constexpr auto kCalibrationFields = [](OptimizeSectionSpec& spec, auto&& visit) 
   kSolverFields(spec, visit);
 };
 constexpr auto kCalibrationScenarioFields = [](CalibrationScenario& s, auto&& visit) {
-  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm"});
+  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm's laws; the diaphragm.* values you set are kept"});
   visit(s.with_spring, SettingInfo{.key = "with_spring", .description = "false: Fp = Ks = 0"});
   double response_time_ms = s.response_time * 1e3;  // ms in the file, s in the scenario
   SettingInfo info = PositiveSetting("response_time_ms", "ms", "the published response time");
@@ -204,7 +204,7 @@ constexpr auto kCoDesignFields = [](OptimizeSectionSpec& spec, auto&& visit) {
   kSolverFields(spec, visit);
 };
 constexpr auto kCoDesignScenarioFields = [](PidScenario& s, auto&& visit) {
-  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm"});
+  visit(s.diaphragm, SettingInfo{.key = "diaphragm", .values = kOptimizeDiaphragmNames, .description = "the scenario's diaphragm's laws; the diaphragm.* values you set are kept"});
   visit(s.target_normal_force, kScenarioTargetSetting);
 };
 

@@ -7,6 +7,7 @@
 
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/io/parameter_json.hpp"
+#include "studies/io/section_diaphragm.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/version.hpp"
@@ -212,6 +213,8 @@ Json WriteOptimumSurfaceProducts(const OptimumSurfaceSpec& spec, const ResolvedP
         Json::array({"no cell has a feasible optimum: " + std::to_string(counts.infeasible) + " of " + std::to_string(counts.cells) +
                      " cells infeasible, " + std::to_string(counts.failed) + " failed (see cells.csv)"});
   summary["parameters"] = ParametersToJson(params);
+  if (spec.problem.diaphragm)  // the cells' diaphragm: its named laws, the user's values kept
+    summary["diaphragm_parameters"] = SectionDiaphragmJson(params, *spec.problem.diaphragm)["fields"];
   summary["files"] = files;
   out.Write(prefix + "summary.json", summary.dump(2) + "\n");
 

@@ -14,6 +14,7 @@
 #include "studies/io/key_table.hpp"
 #include "studies/kinds/optimize_common.hpp"
 #include "studies/io/parameter_json.hpp"
+#include "studies/io/section_diaphragm.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/stop_request.hpp"
 #include "studies/io/surface_output.hpp"
@@ -409,7 +410,7 @@ double OptimumAxis::Value(int k) const {
 OptimumSurfaceCellProblem CellProblem(const OptimumSurfaceSpec& spec, const ResolvedParameters& params, double x_value,
                                       double y_value) {
   OptimumSurfaceCellProblem cell{params.params, spec.problem.design};
-  if (spec.problem.diaphragm) cell.base.diaphragm = NamedDiaphragm<double>(*spec.problem.diaphragm);
+  if (spec.problem.diaphragm) cell.base.diaphragm = SectionDiaphragm(params, *spec.problem.diaphragm);  // keeps the user's diaphragm values
   ApplyAxis(spec.x, x_value, cell);
   ApplyAxis(spec.y, y_value, cell);
   return cell;
@@ -469,6 +470,8 @@ OptimumSurfaceSpec ReadOptimumSurfaceSpec(const TomlContext& c, const ResolvedPa
   spec.problem.name = spec.name;
   spec.problem.title = spec.title;
   ReadSizingProblem(c, spec.problem);
+  if (spec.problem.diaphragm)
+    CheckSectionDiaphragm(params, *spec.problem.diaphragm, c.Where(c.table.get("diaphragm")) + c.Field("diaphragm"));
   for (std::size_t k = 0; k < spec.problem.design.constraints.size(); ++k)
     for (std::size_t m = 0; m < k; ++m)
       if (spec.problem.design.constraints[m].name == spec.problem.design.constraints[k].name) {

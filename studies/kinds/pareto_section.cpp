@@ -16,6 +16,7 @@
 #include "studies/io/input_error.hpp"
 #include "studies/io/json.hpp"
 #include "studies/kinds/optimize_common.hpp"
+#include "studies/io/section_diaphragm.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/stop_request.hpp"
 #include "studies/io/text.hpp"
@@ -40,7 +41,7 @@ constexpr double kReferenceMargin = 0.1;
 
 ActuatorParams<double> BaseOf(const ParetoSpec& spec, const ResolvedParameters& params) {
   ActuatorParams<double> base = params.params;
-  if (spec.diaphragm) base.diaphragm = NamedDiaphragm<double>(*spec.diaphragm);
+  if (spec.diaphragm) base.diaphragm = SectionDiaphragm(params, *spec.diaphragm);  // keeps the user's diaphragm values
   return base;
 }
 
@@ -462,8 +463,8 @@ void ReadClosedLoop(const TomlContext& c, ParetoSpec& spec, const ResolvedParame
       throw InputError(d.Where(node) + d.Field(key) + ": not in [" + d.path + "]; allowed: the solver in [" + c.Field("epsilon_constraint") +
                        "], feasibility_tolerance in [" + c.path + "], the t90 bound from t90_range_ms");
   const OptimizeSectionSpec co_design = ReadCoDesignSpec(d, true);
-  CheckTargetNormalForceReach(d, params.params, co_design);  // a scenario target beyond reach: exit 2, before any case
-  spec.co_design = co_design.co_design;
+  CheckTargetNormalForceReach(d, params, co_design);  // a scenario target beyond reach: exit 2, before any case
+  spec.co_design = WithUserDiaphragm(co_design.co_design, params);
   spec.aiding_spring = co_design.aiding_spring;
 
   const toml::node* node = c.table.get("t90_range_ms");
@@ -497,7 +498,7 @@ constexpr const char* kParetoDiaphragmNames[] = {"upward", "downward"};
 constexpr auto kParetoFields = [](ParetoSpec& spec, auto&& visit) {
   visit(spec.name, SettingInfo{.key = "name", .presence = Presence::required, .description = "output sub-folder"});
   visit(spec.title, SettingInfo{.key = "title", .description = "plot title"});
-  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kParetoDiaphragmNames, .description = "replaces the study's diaphragm"});
+  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kParetoDiaphragmNames, .description = "its laws replace the study's diaphragm's; the diaphragm.* values you set are kept"});
   ReadBySection by_section;
   visit(by_section, BySectionSetting("methods", "array of strings",
                                      "`epsilon_constraint`, `nsga2`, each once; default both"));
@@ -667,6 +668,7 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
     else spec.design.objectives.push_back(choice);
   }
   if (spec.closed_loop) ReadClosedLoop(c, spec, params);
+  if (spec.diaphragm) CheckSectionDiaphragm(params, *spec.diaphragm, c.Where(c.table.get("diaphragm")) + c.Field("diaphragm"));
   if (!spec.closed_loop) spec.design.variables = ReadDesignVariables(c, DesignVariableKind::actuator);
   if (!spec.closed_loop) spec.design.constraints = ReadQuasiStaticConstraints(c);
   for (std::size_t i = 0; i < spec.design.objectives.size(); ++i) {
@@ -1114,6 +1116,7 @@ Json WriteParetoProducts(const ParetoSpec& spec, const ResolvedParameters& param
 
   Json summary = {{"kind", "pareto"}, {"name", spec.name}, {"title", spec.title}, {"clutchopt_version", kVersion}};
   summary["diaphragm"] = spec.diaphragm.value_or(params.diaphragm);
+  if (spec.diaphragm) summary["diaphragm_parameters"] = SectionDiaphragmJson(params, *spec.diaphragm)["fields"];  // as used
   Json objectives = Json::array();
   for (const auto& o : problem->Objectives())
     objectives.push_back({{"quantity", o.name}, {"unit", o.unit}, {"sense", o.sense == ObjectiveSense::minimize ? "minimize" : "maximize"}});

@@ -6,6 +6,7 @@
 #include "analysis/case_outputs.hpp"
 #include "model/quasi_static.hpp"
 #include "studies/io/parameter_json.hpp"
+#include "studies/io/section_diaphragm.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/toml_fields.hpp"
@@ -13,23 +14,22 @@
 
 namespace clutchopt {
 
-Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable, double value, const std::string& where) {
-  if (variable == "piston_travel_mm") variable = "piston_travel_m", value *= 1e-3;
-  OperatingVariable kind;
-  try {
-    kind = ParseOperatingVariable(variable);
-  } catch (const std::invalid_argument& error) {
-    throw InputError(where + error.what());
-  }
-  if (const std::string error = OperatingValueError(kind, value); !error.empty())
-    throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error);
-  if (const std::string error = OperatingReachError(params, kind, value); !error.empty())
-    throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error);
+Json QuasiStaticJson(const ActuatorParams<double>& params, const std::string& variable, double value, const std::string& where) {
+  // The key and value as written ("piston_travel_mm = 9"), computed in SI; every message and
+  // the output's operating_point name them as written.
+  const OperatingKey* key = FindOperatingKey(variable);
+  if (!key) throw InputError(where + "unknown operating variable '" + variable + "'; expected " + OperatingKeyList());
+  const OperatingVariable kind = key->variable;
+  const double si_value = value * key->to_si;
+  const std::string written = variable + " = " + FormatNumber(value);
+  if (const std::string error = OperatingValueError(kind, si_value); !error.empty()) throw InputError(where + written + ": " + error);
+  if (const std::string error = OperatingReachError(params, kind, si_value, key->unit); !error.empty())
+    throw InputError(where + written + ": " + error);
   QuasiStaticPoint<double> q;
   try {
-    q = EvaluateQuasiStaticAt(params, kind, value);
+    q = EvaluateQuasiStaticAt(params, kind, si_value);
   } catch (const std::exception& error) {
-    throw InputError(where + variable + " = " + FormatNumber(value) + ": " + error.what());
+    throw InputError(where + written + ": " + error.what());
   }
   // Outside the diaphragm's valid travel its laws are extrapolations: the outputs that need
   // them are null there (the warning says why), the lever's and the spring's stay.
@@ -70,7 +70,7 @@ constexpr auto kQuasiStaticFields = [](QuasiStaticSectionSpec& spec, auto&& visi
                                      "`piston_travel_m`, `piston_travel_mm`, `normal_force_N`, `piston_force_N`",
                                      Presence::required));
   visit(spec.without_spring, SettingInfo{.key = "without_spring", .description = "Fp = Ks = 0: the same actuator without the aid"});
-  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kQuasiStaticDiaphragmNames, .description = "replaces the study's diaphragm"});
+  visit(spec.diaphragm, SettingInfo{.key = "diaphragm", .values = kQuasiStaticDiaphragmNames, .description = "its laws replace the study's diaphragm's; the diaphragm.* values you set are kept"});
   visit(by_section, BySectionSetting("set", "table `{ \"group.field\" = value }`",
                                      "parameters by full name, SI, each inside its range"));
 };
@@ -103,12 +103,22 @@ QuasiStaticSectionSpec ReadQuasiStaticSpec(const TomlContext& c) {
   return spec;
 }
 
+namespace {
+
+// What the point is evaluated with: the study's parameters, the section's diaphragm (its laws,
+// keeping the user's diaphragm values: studies/io/section_diaphragm.hpp), spring and `set`.
+ResolvedParameters EvaluatedParameters(const QuasiStaticSectionSpec& spec, const ResolvedParameters& resolved) {
+  ResolvedParameters evaluated = resolved;
+  if (!spec.diaphragm.empty()) evaluated.params.diaphragm = SectionDiaphragm(resolved, spec.diaphragm), evaluated.diaphragm = spec.diaphragm;
+  if (spec.without_spring) evaluated.params.spring.preload = 0.0, evaluated.params.spring.stiffness = 0.0;
+  for (const auto& [name, value] : spec.set) *FindField(evaluated.params, name) = value;
+  return evaluated;
+}
+
+}  // namespace
+
 Json ComputeQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedParameters& resolved) {
-  ActuatorParams<double> params = resolved.params;
-  if (!spec.diaphragm.empty()) params.diaphragm = NamedDiaphragm<double>(spec.diaphragm);
-  if (spec.without_spring) params.spring.preload = 0.0, params.spring.stiffness = 0.0;
-  for (const auto& [name, value] : spec.set) *FindField(params, name) = value;
-  return QuasiStaticJson(params, spec.variable, spec.value, spec.where);
+  return QuasiStaticJson(EvaluatedParameters(spec, resolved).params, spec.variable, spec.value, spec.where);
 }
 
 Json RunQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedParameters& params, const OutputDirectory& out,
@@ -127,11 +137,7 @@ Json RunQuasiStaticSection(const QuasiStaticSectionSpec& spec, const ResolvedPar
   for (const auto& warning : summary.value("warnings", Json::array()))
     std::fprintf(stderr, "clutchopt: warning: %s: %s\n", MessageText(spec.name).c_str(),
                  MessageText(warning.get<std::string>()).c_str());
-  ResolvedParameters evaluated = params;  // what the point was evaluated with
-  if (!spec.diaphragm.empty()) evaluated.params.diaphragm = NamedDiaphragm<double>(spec.diaphragm), evaluated.diaphragm = spec.diaphragm;
-  if (spec.without_spring) evaluated.params.spring.preload = 0.0, evaluated.params.spring.stiffness = 0.0;
-  for (const auto& [name, value] : spec.set) *FindField(evaluated.params, name) = value;
-  summary["parameters"] = ParametersToJson(evaluated);
+  summary["parameters"] = ParametersToJson(EvaluatedParameters(spec, params));  // what the point was evaluated with
   summary["files"] = {folder + "/summary.json"};
   out.Write(folder + "/summary.json", summary.dump(2) + "\n");
   return summary;
@@ -143,7 +149,10 @@ namespace {
 // The point is evaluated when checking (cheap), so a point the model refuses stops the study
 // before anything runs.
 void CheckQuasiStaticSection(const TomlContext& section, const ResolvedParameters& params) {
-  ComputeQuasiStaticSection(ReadQuasiStaticSpec(section), params);
+  const QuasiStaticSectionSpec spec = ReadQuasiStaticSpec(section);
+  if (!spec.diaphragm.empty())
+    CheckSectionDiaphragm(params, spec.diaphragm, section.Where(section.table.get("diaphragm")) + section.Field("diaphragm"));
+  ComputeQuasiStaticSection(spec, params);
 }
 
 std::vector<KeyRow> QuasiStaticKeyRows() { return KeyRows<QuasiStaticSectionSpec>(kQuasiStaticFields); }

@@ -7,7 +7,7 @@
 //                                       # piston_travel_m, piston_travel_mm, normal_force_N, piston_force_N
 //   without_spring = true               # optional: Fp = Ks = 0 (the same actuator, no aid)
 //   set = { "spring.stiffness" = 1e6 }  # optional: parameters by full name, SI, in their ranges
-//   diaphragm = "downward"              # optional: replaces the study's diaphragm
+//   diaphragm = "downward"              # optional: its laws, the diaphragm.* values you set kept
 // summary.json: {"operating_point", "outputs" (every quantity with its unit in the name),
 // "over_travel", "warnings" (a point outside the diaphragm's valid travel), "parameters"}.
 #pragma once
@@ -27,9 +27,11 @@ namespace clutchopt {
 
 struct TomlContext;  // studies/io/toml_fields.hpp
 
-/// The JSON of `clutchopt quasi-static` at `variable` = value [SI; "piston_travel_mm" in mm].
+/// The JSON of `clutchopt quasi-static` at `variable` = value: a key of kOperatingKeys
+/// (model/quasi_static.hpp) and its value in the key's unit ("piston_travel_mm" in mm); the
+/// messages and "operating_point" name them as written.
 /// Throws InputError "`where`...: ..." for an unknown variable or a point the model refuses.
-Json QuasiStaticJson(const ActuatorParams<double>& params, std::string variable, double value, const std::string& where);
+Json QuasiStaticJson(const ActuatorParams<double>& params, const std::string& variable, double value, const std::string& where);
 
 struct QuasiStaticSectionSpec {
   std::string name;

@@ -11,6 +11,7 @@
 #include "studies/io/gnuplot_script.hpp"
 #include "studies/kinds/optimize_common.hpp"
 #include "studies/io/parameter_json.hpp"
+#include "studies/io/section_diaphragm.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/status_lines.hpp"
 #include "studies/io/text.hpp"
@@ -203,11 +204,12 @@ std::vector<SampleDeviation> DeviationsOf(const UncertainInputs& inputs, const Q
   return deviation;
 }
 
-RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<double>& params, const std::string& where) {
+RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<double>& params, const std::string& where,
+                        const UserDiaphragmValues& user_diaphragm) {
   const auto begin = std::chrono::steady_clock::now();
   RobustOutcome o;
   StatusLine(" nominal:");
-  o.nominal = RunOptimize(spec.sizing, params, where);
+  o.nominal = RunOptimize(spec.sizing, params, where, user_diaphragm);
   const ActuatorParams<double>& base = o.nominal.base;
 
   RobustSizingSpec robust;
@@ -287,7 +289,7 @@ RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<doub
 void CheckRobustSection(const TomlContext& section, const ResolvedParameters& params) {
   const RobustSectionSpec spec = ReadRobustSpec(section);
   if (const toml::table* sizing = section.Table("sizing"))
-    CheckTargetNormalForceReach(TomlContext{*sizing, section.file, section.Field("sizing")}, params.params, spec.sizing);
+    CheckTargetNormalForceReach(TomlContext{*sizing, section.file, section.Field("sizing")}, params, spec.sizing);
 }
 
 namespace {
@@ -363,7 +365,7 @@ std::string EstimateText(const FailureEstimate& e) {
 Json RunRobustSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,
                       const std::string& folder) {
   const RobustSectionSpec spec = ReadRobustSpec(section);
-  const RobustOutcome o = RunRobust(spec, params.params, section.Where(nullptr) + section.path + ": ");
+  const RobustOutcome o = RunRobust(spec, params.params, section.Where(nullptr) + section.path + ": ", UserDiaphragm(params));
   const std::string prefix = folder + "/";
   const OptimizationResult& nominal = o.nominal.results.front();
   const OptimizationResult& robust = o.robust.front();

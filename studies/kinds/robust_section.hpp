@@ -90,7 +90,9 @@ struct RobustOutcome {
   double wall_time_s = 0.0;
 };
 
-RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<double>& params, const std::string& where);
+/// The sizing's named diaphragm keeps `user_diaphragm` (as RunOptimize's).
+RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<double>& params, const std::string& where,
+                        const UserDiaphragmValues& user_diaphragm = {});
 
 /// The study-runner entries.
 void CheckRobustSection(const TomlContext& section, const ResolvedParameters& params);

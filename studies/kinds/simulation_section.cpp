@@ -20,6 +20,7 @@
 #include "studies/io/invalid_result_error.hpp"
 #include "studies/io/key_table.hpp"
 #include "studies/io/parameter_json.hpp"
+#include "studies/io/section_diaphragm.hpp"
 #include "studies/io/setting_fields.hpp"
 #include "studies/io/stop_request.hpp"
 #include "studies/io/text.hpp"
@@ -264,7 +265,7 @@ struct VariantSettings {
 constexpr auto kVariantFields = [](VariantSettings& v, auto&& visit) {
   visit(v.label, SettingInfo{.key = "label", .description = "legend and file name; default run1, run2, ..., used once"});
   visit(v.actuator, SettingInfo{.key = "actuator", .values = kSimulationActuatorNames, .description = "the force-aided actuator or the existing one"});
-  visit(v.diaphragm, SettingInfo{.key = "diaphragm", .values = kSimulationDiaphragmNames, .description = "replaces the study's diaphragm"});
+  visit(v.diaphragm, SettingInfo{.key = "diaphragm", .values = kSimulationDiaphragmNames, .description = "its laws replace the study's diaphragm's; the diaphragm.* values you set are kept"});
   visit(v.without_spring, SettingInfo{.key = "without_spring", .description = "force-aided only: Fp = Ks = 0"});
   visit(v.friction_law, SettingInfo{.key = "friction_law", .values = kSimulationFrictionLawNames,
                                     .description = "replaces the section's; stick-slip not for the existing actuator"});
@@ -284,6 +285,12 @@ std::vector<KeyRow> ModelTableKeyRows(const std::string& prefix) {
 SimulationSpec ReadSimulationSpec(const TomlContext& c) {
   SimulationSpec spec;
   ReadSettings(c, spec, kSimulationFields);
+  // The section's bounds first, at the key's line (the duration's when the key is not written):
+  // they are the ones a study meets, stricter than CheckScenario's.
+  CheckSimulationBounds(spec, [&](const char* key) {
+    const toml::node* node = c.table.get(key) ? c.table.get(key) : c.table.get("duration_s");
+    return c.Where(node) + c.path + ".";
+  });
   Scenario& s = spec.scenario;
   s.name = spec.name;
   s.setpoints = ReadSchedule(c, "steps");
@@ -331,20 +338,19 @@ SimulationSpec ReadSimulationSpec(const TomlContext& c) {
       spec.variants.push_back(variant);
     }
   }
-  CheckSimulationBounds(spec, c.Where(nullptr) + c.path + ".");
   return spec;
 }
 
-void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where) {
+void CheckSimulationBounds(const SimulationSpec& spec, const std::function<std::string(const char* key)>& where) {
   const Scenario& s = spec.scenario;
   const double samples = s.duration_s / s.sample_interval_s;
   if (!(samples <= kMaxSimulationSamples))
-    throw InputError(where + "sample_interval_s: duration_s / sample_interval_s = " + Text(s.duration_s) + " / " +
+    throw InputError(where("sample_interval_s") + "sample_interval_s: duration_s / sample_interval_s = " + Text(s.duration_s) + " / " +
                      Text(s.sample_interval_s) + " = " + Text(std::ceil(samples)) + " samples; allowed at most " +
                      Text(kMaxSimulationSamples) + " (raise sample_interval_s or shorten duration_s)");
   const double steps = s.duration_s / spec.step_s;
   if (spec.integrator == "rk4" && !(steps <= kMaxRk4Steps))
-    throw InputError(where + "step_s: duration_s / step_s = " + Text(s.duration_s) + " / " + Text(spec.step_s) + " = " +
+    throw InputError(where("step_s") + "step_s: duration_s / step_s = " + Text(s.duration_s) + " / " + Text(spec.step_s) + " = " +
                      Text(std::ceil(steps)) + " RK4 steps; allowed at most " + Text(kMaxRk4Steps) +
                      " (raise step_s, shorten duration_s or use integrator = \"cvode\")");
 }
@@ -392,15 +398,16 @@ SimulationSpec BuiltinScenario(const std::string& name) {
 
 namespace {
 
-// The variant's actuator parameters: the study's, with its diaphragm and spring choices.
-ActuatorParams<double> VariantParams(const ActuatorParams<double>& study, const SimulationVariant& variant) {
-  ActuatorParams<double> p = study;
-  if (variant.diaphragm) p.diaphragm = NamedDiaphragm<double>(*variant.diaphragm);
+// The variant's actuator parameters: the study's, with its diaphragm (keeping the user's
+// diaphragm values, studies/io/section_diaphragm.hpp) and spring choices.
+ActuatorParams<double> VariantParams(const ResolvedParameters& study, const SimulationVariant& variant) {
+  ActuatorParams<double> p = study.params;
+  if (variant.diaphragm) p.diaphragm = SectionDiaphragm(study, *variant.diaphragm);
   if (variant.without_spring) p.spring.preload = 0.0, p.spring.stiffness = 0.0;
   return p;
 }
 
-void CheckSimulationSetpoints(const SimulationSpec& spec, const ActuatorParams<double>& study,
+void CheckSimulationSetpoints(const SimulationSpec& spec, const ResolvedParameters& study,
                               const std::function<std::string(std::size_t event)>& where) {
   const Scenario& s = spec.scenario;
   const std::string name = SetpointKindName(s.setpoint_kind);
@@ -419,7 +426,10 @@ void CheckSimulationSetpoints(const SimulationSpec& spec, const ActuatorParams<d
 std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const ResolvedParameters& params) {
   // Before any work: every set point's steady state within the valid travel (a [[simulation]]
   // section has been checked at its TOML lines already; this names the built-in scenario's).
-  CheckSimulationSetpoints(spec, params.params, [&](std::size_t e) {
+  for (const auto& variant : spec.variants)
+    if (variant.diaphragm)
+      CheckSectionDiaphragm(params, *variant.diaphragm, "simulation " + spec.name + ", variant '" + variant.label + "': diaphragm");
+  CheckSimulationSetpoints(spec, params, [&](std::size_t e) {
     return "simulation " + spec.name + ": " + (e == 0 ? std::string("initial_setpoint") : "steps[" + std::to_string(e) + "].value");
   });
   std::vector<VariantRun> runs;
@@ -428,10 +438,8 @@ std::vector<VariantRun> ComputeSimulation(const SimulationSpec& spec, const Reso
     if (StopSignal() != 0)
       ThrowIfStopRequested("in simulation '" + spec.name + "' before variant '" + variant.label + "' (" +
                            std::to_string(runs.size()) + " of " + std::to_string(spec.variants.size()) + " done)");
-    ActuatorParams<double> p = params.params;
-    std::string diaphragm_name = params.diaphragm;
-    if (variant.diaphragm) p.diaphragm = NamedDiaphragm<double>(*variant.diaphragm), diaphragm_name = *variant.diaphragm;
-    if (variant.without_spring) p.spring.preload = 0.0, p.spring.stiffness = 0.0;
+    const ActuatorParams<double> p = VariantParams(params, variant);
+    const std::string diaphragm_name = variant.diaphragm.value_or(params.diaphragm);
     const FrictionLaw law = variant.friction_law.value_or(spec.friction_law);
     const auto start = std::chrono::steady_clock::now();
     Trajectory<double> trajectory;
@@ -552,6 +560,8 @@ Json SimulationSummary(const SimulationSpec& spec, const ResolvedParameters& par
                                    {"current_A", final_output.current}}},
                         {"manoeuvres", manoeuvres},
                         {"disturbances", disturbances}});
+    // The diaphragm the variant ran with: its named laws and the user's values kept.
+    if (variant.diaphragm) variants.back()["diaphragm_parameters"] = SectionDiaphragmJson(params, *variant.diaphragm);
   }
 
   Json scenario = {{"duration_s", spec.scenario.duration_s},
@@ -663,8 +673,17 @@ namespace {
 // (SetpointSteadyStateError) is refused at its initial_setpoint or steps[k].value, before
 // the study runs: it threw in the middle of the run, or ran past the data with exit 0.
 void CheckSimulationReach(const TomlContext& section, const ResolvedParameters& params, const SimulationSpec& spec) {
+  // A variant's named diaphragm keeps the user's diaphragm values: refused at its key when it cannot.
+  const toml::array* variants = section.table.get("variants") ? section.table.get("variants")->as_array() : nullptr;
+  for (std::size_t k = 0; k < spec.variants.size(); ++k) {
+    if (!spec.variants[k].diaphragm) continue;
+    const toml::table* variant = variants && k < variants->size() ? variants->get(k)->as_table() : nullptr;
+    CheckSectionDiaphragm(params, *spec.variants[k].diaphragm,
+                          section.Where(variant ? variant->get("diaphragm") : nullptr) + section.Field("variants") + "[" +
+                              std::to_string(k + 1) + "].diaphragm");
+  }
   const toml::array* steps = section.table.get("steps") ? section.table.get("steps")->as_array() : nullptr;
-  CheckSimulationSetpoints(spec, params.params, [&](std::size_t e) {
+  CheckSimulationSetpoints(spec, params, [&](std::size_t e) {
     if (e == 0) return section.Where(section.table.get("initial_setpoint")) + section.Field("initial_setpoint");
     const toml::table* step = steps && e - 1 < steps->size() ? steps->get(e - 1)->as_table() : nullptr;
     return section.Where(step && step->get("value") ? step->get("value") : nullptr) + section.Field("steps") + "[" +

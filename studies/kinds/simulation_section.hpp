@@ -22,8 +22,9 @@
 //                { label = "without spring", without_spring = true },
 //                { label = "existing", actuator = "existing", diaphragm = "downward" } ]
 // Each variant is one run on the same scenario; a variant may set actuator
-// ("force-aided" or "existing"), diaphragm ("upward", "downward"; replaces the study's
-// diaphragm), without_spring (force-aided: Fp = Ks = 0) and friction_law.
+// ("force-aided" or "existing"), diaphragm ("upward", "downward"; its laws replace the study's,
+// keeping the diaphragm.* values the user set: studies/io/section_diaphragm.hpp),
+// without_spring (force-aided: Fp = Ks = 0) and friction_law.
 // Output: trajectory_<label>.csv per variant (time_s, every output and state with units),
 // summary.json (metrics per manoeuvre and per disturbance), response.gp/.png/.svg
 // (Fn, piston travel, current, motor torque over time, all variants overlaid).
@@ -31,6 +32,7 @@
 
 #include "studies/kinds/section_kind.hpp"
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,7 +54,7 @@ enum class ActuatorKind { force_aided, existing };
 struct SimulationVariant {
   std::string label = "run";
   ActuatorKind actuator = ActuatorKind::force_aided;
-  std::optional<std::string> diaphragm;  ///< replaces the study's diaphragm when set
+  std::optional<std::string> diaphragm;  ///< its laws replace the study's diaphragm's when set (the user's diaphragm.* values kept)
   bool without_spring = false;
   std::optional<FrictionLaw> friction_law;
 };
@@ -73,13 +75,18 @@ struct SimulationSpec {
 
 /// Work and memory bounds of one simulation variant, checked before it runs: samples
 /// (duration_s / sample_interval_s; each keeps every output and state, ~0.4 kB, and a
-/// CSV row of ~0.6 kB) and RK4 steps (duration_s / step_s).
+/// CSV row of ~0.6 kB, so 200000 samples are ~0.2 GB of trajectory in memory and on disk)
+/// and RK4 steps (duration_s / step_s). These are the limits a user meets (docs/reliability.md,
+/// bounded work): they are checked before the integrators' own, wider bound on any caller's
+/// scenario (kMaxScenarioSamples, simulate/scenario.hpp).
 inline constexpr double kMaxSimulationSamples = 200000;
 inline constexpr double kMaxRk4Steps = 5e7;
+static_assert(kMaxSimulationSamples <= kMaxScenarioSamples, "the section's bound is the one a study meets");
 
-/// Throws InputError "`where`FIELD: ..." when the spec exceeds the bounds above; `where`
-/// is e.g. "study.toml:12: simulation[1]." or "--".
-void CheckSimulationBounds(const SimulationSpec& spec, const std::string& where);
+/// Throws InputError "WHERE(FIELD)FIELD: ..." when the spec exceeds the bounds above;
+/// `where(key)` is e.g. "study.toml:12: simulation[1]." with the line of `key` in the file, or
+/// "--step: scenario step: " on the command line.
+void CheckSimulationBounds(const SimulationSpec& spec, const std::function<std::string(const char* key)>& where);
 
 /// Throws InputError "`option` VALUE: allowed RANGE" when `value` lies outside the range of
 /// the [[simulation]] setting `key` (e.g. "step_s"): `clutchopt simulate --step` checks its

@@ -3,9 +3,12 @@
 #include "studies/io/surface_output.hpp"
 
 #include <cmath>
+#include <cstdlib>
+#include <optional>
 #include <sstream>
 #include <vector>
 
+#include "model/quasi_static.hpp"
 #include "studies/io/decimal_number.hpp"
 #include "studies/io/json.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -46,14 +49,25 @@ constexpr auto kSurfaceAxisFields = [](SurfaceAxis& axis, auto&& visit) {
   visit(axis.log, SettingInfo{.key = "log", .description = "logarithmic spacing (from > 0)"});
 };
 
-// The range of an axis that sweeps a model parameter: the parameter's own (its field list,
-// SI); none for an operating variable or a lever ratio. The [[surface]] key and
-// `clutchopt surface --x/--y` are checked against it.
-std::optional<ParameterRange> AxisParameterRange(const std::string& variable) {
+// An axis' variable as written, in SI: its SI name, the factor from a written value to SI,
+// and, for a model parameter, its range (its field list's, in the written unit: mm for a
+// length's NAME_mm, as --set and a [[doe]] factor take it). The [[surface]] key and
+// `clutchopt surface --x/--y` are checked against it. A lever ratio, or a name none of these
+// know (CheckSurfaceSpec names it), is kept as it is.
+struct AxisVariable {
+  std::string si_name;
+  double to_si = 1.0;
+  std::optional<ParameterRange> range;
+};
+AxisVariable ResolveAxisVariable(const std::string& written) {
+  if (const OperatingKey* key = FindOperatingKey(written)) return {key->si_name, key->to_si, std::nullopt};
   ActuatorParams<double> probe;
   FieldInfo info{};
-  if (!FindField(probe, variable, &info)) return std::nullopt;
-  return ParameterRange::Of(info);
+  if (FindField(probe, written, &info)) return {written, 1.0, ParameterRange::Of(info)};
+  const std::string base = written.size() > 3 && written.ends_with("_mm") ? written.substr(0, written.size() - 3) : "";
+  if (!base.empty() && FindField(probe, base, &info) && std::string(info.unit) == "m")
+    return {base, 1e-3, ParameterRange{info.lower, info.upper, "mm", 1e-3}};
+  return {written, 1.0, std::nullopt};
 }
 
 SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
@@ -63,9 +77,13 @@ SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
   const TomlContext axis{*table, parent.file, parent.Field(key)};
   SurfaceAxis result;
   ReadSettings(axis, result, kSurfaceAxisFields);
-  if (const auto range = AxisParameterRange(result.variable)) {
-    result.from = CheckParameterValue(axis, "from", result.from, *range);
-    result.to = CheckParameterValue(axis, "to", result.to, *range);
+  const AxisVariable variable = ResolveAxisVariable(result.variable);
+  result.variable = variable.si_name;
+  if (variable.range) {
+    result.from = CheckParameterValue(axis, "from", result.from, *variable.range);
+    result.to = CheckParameterValue(axis, "to", result.to, *variable.range);
+  } else {
+    result.from *= variable.to_si, result.to *= variable.to_si;
   }
   return result;
 }
@@ -81,8 +99,8 @@ SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
     if (at->size() != 1)
       throw InputError(context.Where(at) + context.Field("at") + ": expected exactly one operating variable, e.g. { motor_angle_rad = 36 }");
     const TomlContext at_context{*at, context.file, context.Field("at")};
-    spec.at_variable = std::string(at->begin()->first.str());
-    spec.at_value = at_context.RequireNumber(spec.at_variable);
+    const std::string variable(at->begin()->first.str());
+    SetSurfaceAt(spec, variable, at_context.RequireNumber(variable));
   }
   if (const toml::node* range = context.table.get("color_range")) {
     const toml::array* array = range->as_array();
@@ -114,21 +132,33 @@ SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text
   if (parts.size() < 3 || parts.size() > 4) throw InputError(usage);
   const auto from = ParseDecimalNumber(parts[0]);
   const auto to = ParseDecimalNumber(parts[1]);
-  const auto points = ParseDecimalNumber(parts[2]);
-  if (!from || !to || !points) throw InputError(usage);
-  // Range-checked (the [[surface]] key's range, an integer) before narrowing to int (a huge
-  // count would wrap or be undefined).
-  CheckOptionSetting<SurfaceAxis>(kSurfaceAxisFields, "points", *points, option + " " + text + ": POINTS");
+  if (!from || !to) throw InputError(usage);
+  // A count is a whole number in decimal digits: "3.0" or "3e0" read as 3 before.
+  const std::string allowed_points = "allowed a whole number in [" + std::to_string(kMinAxisPoints) + ", " +
+                                     std::to_string(kMaxAxisPoints) + "], in decimal digits";
+  if (parts[2].empty() || parts[2].find_first_not_of("0123456789") != std::string::npos)
+    throw InputError(option + " " + text + ": POINTS '" + parts[2] + "' is not a whole number in decimal digits; " + allowed_points);
+  const double points = std::strtod(parts[2].c_str(), nullptr);  // digits only: exact below 2^53, huge ones refused next
+  // Range-checked (the [[surface]] key's range) before narrowing to int.
+  CheckOptionSetting<SurfaceAxis>(kSurfaceAxisFields, "points", points, option + " " + text + ": POINTS");
   if (parts.size() == 4 && parts[3] != "log") throw InputError(usage);
-  axis.from = *from;
-  axis.to = *to;
-  if (const auto range = AxisParameterRange(axis.variable)) {
-    axis.from = CheckParameterOption(option + " " + text + ": FROM " + FormatNumber(*from), *from, *range);
-    axis.to = CheckParameterOption(option + " " + text + ": TO " + FormatNumber(*to), *to, *range);
+  const AxisVariable variable = ResolveAxisVariable(axis.variable);
+  axis.variable = variable.si_name;
+  axis.from = *from * variable.to_si;
+  axis.to = *to * variable.to_si;
+  if (variable.range) {
+    axis.from = CheckParameterOption(option + " " + text + ": FROM " + FormatNumber(*from), *from, *variable.range);
+    axis.to = CheckParameterOption(option + " " + text + ": TO " + FormatNumber(*to), *to, *variable.range);
   }
-  axis.points = static_cast<int>(*points);
+  axis.points = static_cast<int>(points);
   axis.log = parts.size() == 4;
   return axis;
+}
+
+void SetSurfaceAt(SurfaceSpec& spec, const std::string& variable, double value) {
+  const OperatingKey* key = FindOperatingKey(variable);
+  spec.at_variable = key ? key->si_name : variable;
+  spec.at_value = key ? value * key->to_si : value;
 }
 
 namespace {

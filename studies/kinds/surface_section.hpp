@@ -7,6 +7,10 @@
 //   y = { variable = "spring.preload", from = 0.0, to = 5000.0, points = 41, log = false }
 //                                       # points: [2, 100000], default 41 (also --x/--y's POINTS)
 //   at = { motor_angle_rad = 36.0 }     # operating point when no axis is one
+// An axis or `at` takes every name --set and `at` take, computed in SI: the operating keys of
+// kOperatingKeys (model/quasi_static.hpp, piston_travel_mm in mm), a parameter by full name
+// and a length's NAME_mm in mm (lever.slider_arm_mm), its from/to checked in mm; the
+// surface's columns are in SI (piston_travel_m, lever.slider_arm_m).
 //   color_range = [-1000.0, 1000.0]      # optional colour-scale limits of the plot
 #pragma once
 
@@ -23,8 +27,15 @@ struct TomlContext;  // studies/io/toml_fields.hpp
 /// Reads one [[surface]] table; throws InputError with file, line and field.
 SurfaceSpec ReadSurfaceSpec(const TomlContext& context);
 
-/// Parses "NAME=FROM:TO:POINTS[:log]" from the command line.
+/// Parses "NAME=FROM:TO:POINTS[:log]" from the command line. POINTS is a whole number in
+/// decimal digits ("3.0" and "3e0" are refused). NAME and the ends as a [[surface]] axis
+/// takes them (below).
 SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text);
+
+/// Sets the surface's operating point `variable` = `value` as written: a key of
+/// kOperatingKeys (model/quasi_static.hpp), kept in SI (piston_travel_mm = 5 as
+/// piston_travel_m = 0.005); an unknown name is left for CheckSurfaceSpec to name.
+void SetSurfaceAt(SurfaceSpec& spec, const std::string& variable, double value);
 
 /// The [[surface]] kind for the study runner's table.
 /// The estimated work (section_work.hpp): x.points x y.points quasi-static points.
