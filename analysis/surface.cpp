@@ -11,9 +11,10 @@
 namespace clutchopt {
 namespace {
 
+// An operating variable in SI (the readers convert a key in another unit, piston_travel_mm).
 bool IsOperating(const std::string& name) {
-  return name == "motor_angle_rad" || name == "lever_angle_rad" || name == "piston_travel_m" ||
-         name == "normal_force_N" || name == "piston_force_N";
+  const OperatingKey* key = FindOperatingKey(name);
+  return key && key->to_si == 1.0;
 }
 bool IsRatio(const std::string& name) { return name == "lever.l1_over_l2" || name == "lever.l0_over_l2"; }
 
@@ -70,9 +71,9 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
     const std::string which = axis == &spec.x ? "x" : "y";
     if (!IsSurfaceVariable(axis->variable))
       throw std::invalid_argument(which + ".variable: unknown variable '" + axis->variable +
-                                  "'; expected an operating variable (motor_angle_rad, lever_angle_rad, "
-                                  "piston_travel_m, normal_force_N, piston_force_N), lever.l1_over_l2, lever.l0_over_l2 or a "
-                                  "parameter name (clutchopt params)");
+                                  "'; expected an operating variable (" + OperatingKeyList() +
+                                  "), lever.l1_over_l2, lever.l0_over_l2 or a parameter name, a length also as NAME_mm in mm "
+                                  "(clutchopt params)");
     if (axis->points < kMinAxisPoints || axis->points > kMaxAxisPoints)
       throw std::invalid_argument(which + ".points: " + std::to_string(axis->points) + " is out of range; allowed [" +
                                   std::to_string(kMinAxisPoints) + ", " + std::to_string(kMaxAxisPoints) + "]");
@@ -92,7 +93,7 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
     throw std::invalid_argument("y.variable: at most one axis may be an operating variable");
   if (!IsOperating(spec.at_variable))
     throw std::invalid_argument("at: '" + spec.at_variable +
-                                "' is not an operating variable (motor_angle_rad, lever_angle_rad, piston_travel_m, normal_force_N, piston_force_N)");
+                                "' is not an operating variable (" + OperatingKeyList() + ")");
   if (const std::string error = OperatingValueError(ParseOperatingVariable(spec.at_variable), spec.at_value); !error.empty())
     throw std::invalid_argument("at: " + spec.at_variable + " = " + FormatNumber(spec.at_value) + ": " + error);
   for (const auto* axis : {&spec.x, &spec.y})

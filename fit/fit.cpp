@@ -169,17 +169,17 @@ LossOptions ParseLoss(const std::string& text) {
   const auto colon = text.find(':');
   loss.kind = text.substr(0, colon);
   if (loss.kind != "huber" && loss.kind != "cauchy")
-    throw std::invalid_argument("loss '" + text + "': expected squared, huber:SCALE_N or cauchy:SCALE_N");
+    throw std::invalid_argument("'" + text + "': expected squared, huber:SCALE_N or cauchy:SCALE_N");
   if (colon == std::string::npos)
-    throw std::invalid_argument("loss '" + text + "': give the residual scale in N, e.g. " + loss.kind + ":20");
+    throw std::invalid_argument("'" + text + "': give the residual scale in N, e.g. " + loss.kind + ":20");
   const std::string number = text.substr(colon + 1);
   // A plain decimal only: strtod alone would also read hex ("0x10") and "infinity".
   if (number.find_first_not_of("0123456789.eE+-") != std::string::npos)
-    throw std::invalid_argument("loss '" + text + "': scale '" + number + "' must be a plain decimal number > 0 (N)");
+    throw std::invalid_argument("'" + text + "': scale '" + number + "' must be a plain decimal number > 0 (N)");
   char* end = nullptr;
   loss.scale_N = std::strtod(number.c_str(), &end);
   if (number.empty() || end != number.c_str() + number.size() || !std::isfinite(loss.scale_N) || !(loss.scale_N > 0))
-    throw std::invalid_argument("loss '" + text + "': scale '" + number + "' must be a finite number > 0 (N)");
+    throw std::invalid_argument("'" + text + "': scale '" + number + "' must be a finite number > 0 (N)");
   return loss;
 }
 

@@ -31,7 +31,7 @@ struct LossOptions {
   double scale_N = 0.0;          ///< residual scale a [N] of the robust loss (> 0)
   std::string ToString() const;
 };
-/// "squared", "huber:SCALE_N", "cauchy:SCALE_N"; throws std::invalid_argument.
+/// "squared", "huber:SCALE_N", "cauchy:SCALE_N"; throws std::invalid_argument "'TEXT': why" (the caller names its key).
 LossOptions ParseLoss(const std::string& text);
 
 struct FitOptions {

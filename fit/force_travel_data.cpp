@@ -282,7 +282,7 @@ BranchSelection ParseBranchSelection(const std::string& text) {
   if (text == "loading") return BranchSelection::kLoading;
   if (text == "unloading") return BranchSelection::kUnloading;
   if (text == "all") return BranchSelection::kAll;
-  throw std::invalid_argument("branch '" + text + "': expected loading, unloading or all");
+  throw std::invalid_argument("'" + text + "': expected loading, unloading or all");
 }
 
 const char* ToString(BranchSelection selection) {

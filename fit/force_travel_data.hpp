@@ -71,7 +71,7 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
 
 /// Which points a fit uses.
 enum class BranchSelection { kLoading, kUnloading, kAll };
-BranchSelection ParseBranchSelection(const std::string& text);  ///< "loading", "unloading", "all"
+BranchSelection ParseBranchSelection(const std::string& text);  ///< "loading", "unloading", "all"; else std::invalid_argument "'TEXT': ..." (the caller names its key)
 const char* ToString(BranchSelection selection);
 
 /// The points of one branch (or all), in their original order. DataError (branch_problem)

@@ -47,9 +47,10 @@ double PistonTravelLimit(const ActuatorParams<T>& p) {
 enum class LeverCoordinate { lever_angle, motor_angle, piston_travel };
 
 /// Why the lever cannot stand at `coordinate` = `value` [rad or m], or "" when it can: a
-/// value outside the range, with the range in the coordinate's unit ("allowed [-a, a] rad").
+/// value outside the range, with the range in the coordinate's unit ("allowed [-a, a] rad"); a
+/// piston travel's range in `travel_unit` ("m", or "mm" for a travel written in mm).
 template <class T>
-std::string LeverRangeError(const ActuatorParams<T>& p, LeverCoordinate coordinate, double value) {
+std::string LeverRangeError(const ActuatorParams<T>& p, LeverCoordinate coordinate, double value, const char* travel_unit = "m") {
   double limit = kLeverAngleLimit_rad;
   if (coordinate == LeverCoordinate::motor_angle) limit = MotorAngleLimit(p);
   if (coordinate == LeverCoordinate::piston_travel) limit = PistonTravelLimit(p);
@@ -61,6 +62,10 @@ std::string LeverRangeError(const ActuatorParams<T>& p, LeverCoordinate coordina
   else if (coordinate == LeverCoordinate::motor_angle)
     std::snprintf(text, sizeof text, "outside the lever's physical range; allowed [%.9g, %.9g] rad (|lever angle| <= %g rad "
                   "through (14) with this lever and screw)", -limit, limit, kLeverAngleLimit_rad);
+  else if (std::string(travel_unit) == "mm")
+    std::snprintf(text, sizeof text, "outside the lever's physical range; allowed [%.9g, %.9g] mm (|lever angle| <= %g rad "
+                  "through (17) with lever.piston_arm = %g mm)", -limit * 1e3, limit * 1e3, kLeverAngleLimit_rad,
+                  ValueOf(p.lever.piston_arm) * 1e3);
   else
     std::snprintf(text, sizeof text, "outside the lever's physical range; allowed [%.9g, %.9g] m (|lever angle| <= %g rad "
                   "through (17) with lever.piston_arm = %g m)", -limit, limit, kLeverAngleLimit_rad, ValueOf(p.lever.piston_arm));

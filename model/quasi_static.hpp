@@ -165,16 +165,52 @@ std::string OutsideValidTravelText(const DiaphragmParams<T>& d, double piston_tr
   return text;
 }
 
-/// Parses "motor_angle_rad", "lever_angle_rad", "piston_travel_m", "normal_force_N".
+/// An operating-point key as a user writes it: the one table of the keys `clutchopt
+/// quasi-static --at`, a [[quasi_static]], [[doe]] (and every case section's) or [[surface]]
+/// `at`, and a surface axis (`--x`, [[surface]] x/y) accept. `si_name` is the variable's
+/// name in SI ("piston_travel_m"), under which it is computed; a value written for `name` is
+/// in `unit`, `to_si` times it in SI.
+struct OperatingKey {
+  const char* name;      ///< as written: "piston_travel_mm"
+  OperatingVariable variable;
+  const char* si_name;   ///< "piston_travel_m"
+  const char* unit;      ///< of a value written for `name`: "mm"
+  double to_si;          ///< written value × to_si = SI value
+};
+inline constexpr OperatingKey kOperatingKeys[] = {
+    {"motor_angle_rad", OperatingVariable::motor_angle, "motor_angle_rad", "rad", 1.0},
+    {"lever_angle_rad", OperatingVariable::lever_angle, "lever_angle_rad", "rad", 1.0},
+    {"piston_travel_m", OperatingVariable::piston_travel, "piston_travel_m", "m", 1.0},
+    {"piston_travel_mm", OperatingVariable::piston_travel, "piston_travel_m", "mm", 1e-3},
+    {"normal_force_N", OperatingVariable::normal_force, "normal_force_N", "N", 1.0},
+    {"piston_force_N", OperatingVariable::piston_force, "piston_force_N", "N", 1.0},
+};
+
+/// The key of kOperatingKeys named `name`, or nullptr.
+inline const OperatingKey* FindOperatingKey(const std::string& name) {
+  for (const OperatingKey& key : kOperatingKeys)
+    if (name == key.name) return &key;
+  return nullptr;
+}
+
+/// "motor_angle_rad, lever_angle_rad, piston_travel_m, piston_travel_mm, normal_force_N or
+/// piston_force_N": every key of kOperatingKeys, for messages.
+inline std::string OperatingKeyList() {
+  std::string list;
+  constexpr std::size_t count = sizeof kOperatingKeys / sizeof kOperatingKeys[0];
+  for (std::size_t k = 0; k < count; ++k) list += (k == 0 ? "" : k + 1 == count ? " or " : ", ") + std::string(kOperatingKeys[k].name);
+  return list;
+}
+
+/// The variable of an operating key in SI ("motor_angle_rad", "lever_angle_rad",
+/// "piston_travel_m", "normal_force_N", "piston_force_N"); a key in another unit
+/// ("piston_travel_mm") is converted by its OperatingKey first. Throws std::invalid_argument
+/// naming every key of kOperatingKeys otherwise.
 inline OperatingVariable ParseOperatingVariable(const std::string& name) {
-  if (name == "motor_angle_rad") return OperatingVariable::motor_angle;
-  if (name == "lever_angle_rad") return OperatingVariable::lever_angle;
-  if (name == "piston_travel_m") return OperatingVariable::piston_travel;
-  if (name == "normal_force_N") return OperatingVariable::normal_force;
-  if (name == "piston_force_N") return OperatingVariable::piston_force;
-  throw std::invalid_argument("unknown operating variable '" + name +
-                              "'; expected motor_angle_rad, lever_angle_rad, piston_travel_m, normal_force_N or "
-                              "piston_force_N");
+  const OperatingKey* key = FindOperatingKey(name);
+  if (key && key->to_si == 1.0) return key->variable;
+  if (key) throw std::invalid_argument("operating variable '" + name + "' is in " + key->unit + "; convert it to " + key->si_name + " first");
+  throw std::invalid_argument("unknown operating variable '" + name + "'; expected " + OperatingKeyList());
 }
 
 /// Why `value` [SI] cannot be an operating point of `variable`, or "" when it can: a target
@@ -199,7 +235,9 @@ inline std::string OperatingValueError(OperatingVariable variable, double value)
 /// MaxReachableNormalForce (16) or a piston force above MaxReachablePistonForce (15). The message gives the value and the allowed
 /// range, so that a caller can refuse it as input, naming its option or key, before any work
 /// (the inverses threw in the middle of a surface or a study, exit 1, naming no input).
-inline std::string OperatingReachError(const ActuatorParams<double>& p, OperatingVariable variable, double value) {
+/// `travel_unit` is the unit of the message's travel range ("mm" for a travel written in mm).
+inline std::string OperatingReachError(const ActuatorParams<double>& p, OperatingVariable variable, double value,
+                                       const char* travel_unit = "m") {
   // The largest value as text that is not above it (9 digits, rounded down): every
   // value up to the one stated is accepted.
   const auto at_most = [](double largest) {
@@ -210,7 +248,7 @@ inline std::string OperatingReachError(const ActuatorParams<double>& p, Operatin
   };
   if (variable == OperatingVariable::lever_angle) return LeverRangeError(p, LeverCoordinate::lever_angle, value);
   if (variable == OperatingVariable::motor_angle) return LeverRangeError(p, LeverCoordinate::motor_angle, value);
-  if (variable == OperatingVariable::piston_travel) return LeverRangeError(p, LeverCoordinate::piston_travel, value);
+  if (variable == OperatingVariable::piston_travel) return LeverRangeError(p, LeverCoordinate::piston_travel, value, travel_unit);
   char text[320];
   if (variable == OperatingVariable::normal_force) {
     const double largest = MaxReachableNormalForce(p.diaphragm);

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -53,13 +54,24 @@ inline SetpointKind ParseSetpointKind(const std::string& name) {
 /// field list (studies/kinds/simulation_section.cpp) states to the user.
 inline constexpr double kMaxScenarioDuration_s = 1e4;
 
+/// Most samples of one scenario (duration_s / sample_interval_s), CheckScenario's bound for
+/// any caller of the integrators (~4 GB of trajectory at ~0.4 kB a sample). A [[simulation]]
+/// section meets its own, stricter limit first (kMaxSimulationSamples,
+/// studies/kinds/simulation_section.hpp).
+inline constexpr double kMaxScenarioSamples = 1e7;
+
 /// Throws std::invalid_argument naming the offending field.
 inline void CheckScenario(const Scenario& s) {
   if (!(s.duration_s > 0.0) || !std::isfinite(s.duration_s) || s.duration_s > kMaxScenarioDuration_s)
     throw std::invalid_argument("duration_s: must be in (0, 1e4] s");
   if (!(s.sample_interval_s > 0.0) || s.sample_interval_s > s.duration_s)
     throw std::invalid_argument("sample_interval_s: must be in (0, duration_s]");
-  if (s.duration_s / s.sample_interval_s > 1e7) throw std::invalid_argument("sample_interval_s: more than 1e7 samples");
+  if (s.duration_s / s.sample_interval_s > kMaxScenarioSamples) {
+    char text[200];
+    std::snprintf(text, sizeof text, "sample_interval_s: duration_s / sample_interval_s = %.6g samples; allowed at most %.6g",
+                  std::ceil(s.duration_s / s.sample_interval_s), kMaxScenarioSamples);
+    throw std::invalid_argument(text);
+  }
   auto check = [&](const std::vector<ScheduleEvent>& events, const char* name) {
     double last = -1.0;
     for (const auto& e : events) {

@@ -42,7 +42,7 @@ void RegisterSimulateCommand(CLI::App& app) {
     spec.integrator = o->integrator;
     spec.step_s = o->step;
     spec.adaptive.relative_tolerance = o->relative_tolerance;
-    CheckSimulationBounds(spec, "--step: scenario " + o->scenario + ": ");
+    CheckSimulationBounds(spec, [&](const char*) { return "--step: scenario " + o->scenario + ": "; });
     OutputDirectory out(o->out.empty() ? "results/simulate-" + o->scenario : o->out, "clutchopt simulate " + o->scenario,
                         o->parameters.Inputs());
     const Json summary = RunSimulation(spec, resolved, out);

@@ -40,8 +40,7 @@ void RegisterSurfaceCommand(CLI::App& app) {
     const auto value = equals == std::string::npos ? std::nullopt : ParseDecimalNumber(o->at.substr(equals + 1));
     if (!value)
       throw InputError("--at " + o->at + ": expected VARIABLE=VALUE with VALUE " + kDecimalNumberForm + ", e.g. motor_angle_rad=36");
-    spec.at_variable = Trim(o->at.substr(0, equals));
-    spec.at_value = *value;
+    SetSurfaceAt(spec, Trim(o->at.substr(0, equals)), *value);
     try {
       CheckSurfaceSpec(spec);
     } catch (const std::invalid_argument& error) {

@@ -103,15 +103,16 @@ void ReadCaseOutputs(const TomlContext& c, CaseOutputSpec& spec) {
     const TomlContext at_context{*at, c.file, c.Field("at")};
     if (at->size() != 1)
       throw InputError(c.Where(at) + c.Field("at") + ": expected exactly one operating variable, e.g. { motor_angle_rad = 36 }");
-    spec.at_variable = std::string(at->begin()->first.str());
-    try {
-      ParseOperatingVariable(spec.at_variable);
-    } catch (const std::invalid_argument& error) {
-      throw InputError(c.Where(at) + at_context.Field(spec.at_variable) + ": " + error.what());
-    }
-    spec.at_value = at_context.RequireNumber(spec.at_variable);
-    if (const std::string error = OperatingValueError(ParseOperatingVariable(spec.at_variable), spec.at_value); !error.empty())
-      throw InputError(c.Where(at) + at_context.Field(spec.at_variable) + ": " + error);
+    // A key of the one table (kOperatingKeys), computed in SI: piston_travel_mm as piston_travel_m.
+    const std::string written(at->begin()->first.str());
+    const OperatingKey* key = FindOperatingKey(written);
+    if (!key)
+      throw InputError(c.Where(at) + at_context.Field(written) + ": unknown operating variable '" + written + "'; expected " +
+                       OperatingKeyList());
+    spec.at_variable = key->si_name;
+    spec.at_value = at_context.RequireNumber(written) * key->to_si;
+    if (const std::string error = OperatingValueError(key->variable, spec.at_value); !error.empty())
+      throw InputError(c.Where(at) + at_context.Field(written) + ": " + error);
   }
   ReadSettingValues(c, spec, kCaseOutputFields);
 
@@ -155,11 +156,19 @@ void CheckCaseOutputsAt(const TomlContext& c, const CaseOutputSpec& spec, const 
   if (quasi_static) {
     const OperatingVariable variable = ParseOperatingVariable(spec.at_variable);
     const bool force = variable == OperatingVariable::normal_force || variable == OperatingVariable::piston_force;
-    if (force ? diaphragm_fixed : !varies({"lever.", "screw."}))
-      if (const std::string error = OperatingReachError(params, variable, spec.at_value); !error.empty()) {
-        const toml::table* at = c.Table("at");
-        throw InputError(c.Where(at) + c.Field("at") + "." + spec.at_variable + " = " + FormatNumber(spec.at_value) + ": " + error);
+    if (force ? diaphragm_fixed : !varies({"lever.", "screw."})) {
+      if (const toml::table* at = c.Table("at"); at && at->size() == 1) {
+        // Named and ranged as written (the key's unit, e.g. piston_travel_mm in mm).
+        const std::string written(at->begin()->first.str());
+        const OperatingKey* key = FindOperatingKey(written);
+        const char* unit = key ? key->unit : "m";
+        if (const std::string error = OperatingReachError(params, variable, spec.at_value, unit); !error.empty())
+          throw InputError(c.Where(at) + c.Field("at") + "." + written + " = " +
+                           FormatNumber(at->begin()->second.value<double>().value_or(spec.at_value)) + ": " + error);
+      } else if (const std::string error = OperatingReachError(params, variable, spec.at_value); !error.empty()) {
+        throw InputError(c.Where(nullptr) + c.Field("at") + "." + spec.at_variable + " = " + FormatNumber(spec.at_value) + ": " + error);
       }
+    }
   }
   // The over-travel figures' target: the same rule as a scenario's (it used to fail every case).
   if (over_travel && diaphragm_fixed)

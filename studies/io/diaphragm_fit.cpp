@@ -13,14 +13,31 @@
 
 namespace clutchopt {
 
+void CheckFitSummaryStatus(const Json& summary, const std::string& prefix, const std::string& use) {
+  const std::string status = JsonString(summary, "status");
+  const auto found = summary.find("r_squared");
+  const bool has_number = found != summary.end() && found->is_number();
+  const std::string r_squared = has_number ? FormatNumber(found->get<double>()) : found == summary.end() ? "missing" : found->dump();
+  if (status == "worse than the mean")
+    throw InputError(prefix + "the fit is worse than the mean (status \"worse than the mean\": R² = " + r_squared +
+                     " < 0, its curve predicts the forces worse than their mean does); refit (another form or degree) before " + use);
+  if (status != "converged") {
+    const auto shown = summary.find("status");
+    throw InputError(prefix + "the fit did not converge (status " + (shown == summary.end() ? std::string("missing") : shown->dump()) +
+                     "); allowed: status \"converged\"; refit before " + use);
+  }
+  if (!has_number || !(found->get<double>() >= 0.0 && found->get<double>() <= 1.0))
+    throw InputError(prefix + "r_squared: " + r_squared + "; allowed a number in [0, 1] for status \"converged\" (a fit "
+                     "below 0 has status \"worse than the mean\"); refit, or restore the file the fit wrote");
+}
+
 void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
                        std::map<std::string, std::string>& origin) {
   const std::string prefix = where + ": diaphragm_fit: " + PathInMessage(summary_path) + ": ";
   const Json summary = ReadSummaryFile(summary_path, prefix, "the summary.json of `clutchopt fit`");
   if (JsonString(summary, "kind") != "fit" || !summary.contains("model_diaphragm") || !summary["model_diaphragm"].is_object())
     throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\" and a \"model_diaphragm\" object)");
-  if (JsonString(summary, "status") != "converged")
-    throw InputError(prefix + "the fit did not converge; refit before using it in the model");
+  CheckFitSummaryStatus(summary, prefix, "using it in the model");
   ActuatorParams<double> params;
   params.diaphragm = diaphragm;
   for (const auto& [key, value] : summary["model_diaphragm"].items()) {

@@ -6,8 +6,16 @@
 #include <string>
 
 #include "model/diaphragm.hpp"
+#include "studies/io/json_fwd.hpp"
 
 namespace clutchopt {
+
+/// Refuses (InputError "PREFIX...", with `use`, e.g. "using it in the model") a fit summary
+/// that is not a converged fit: its "status" says what it is ("worse than the mean: R² = -0.2
+/// < 0 ..." or "did not converge"), and a "converged" one must hold "r_squared" as a number in
+/// [0, 1] (a fit sets "worse than the mean" below 0; a missing, null or out-of-range value is a
+/// hand-edited or damaged file), named with its value and range.
+void CheckFitSummaryStatus(const Json& summary, const std::string& prefix, const std::string& use);
 
 /// Sets the DiaphragmParams fields a fit's summary.json determines ("model_diaphragm");
 /// valid_travel_max becomes the smallest data range of the fits applied so far.

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "model/field_info.hpp"
+#include "studies/io/diaphragm_fit.hpp"
 #include "studies/io/input_files.hpp"
 #include "studies/io/json.hpp"
 #include "studies/io/setting_fields.hpp"
@@ -34,7 +35,7 @@ FitUncertainty ReadFitUncertainty(const std::string& summary_path, const std::st
   if (JsonString(summary, "kind") != "fit" || !summary.contains("parameters") ||
       !summary["parameters"].is_array() || !summary.contains("covariance") || !summary["covariance"].is_object())
     throw InputError(prefix + "not a fit summary (expected \"kind\": \"fit\", \"parameters\" and \"covariance\")");
-  if (JsonString(summary, "status") != "converged") throw InputError(prefix + "the fit did not converge; refit before sampling from it");
+  CheckFitSummaryStatus(summary, prefix, "sampling from it");
   FitUncertainty fit;
   fit.summary_path = summary_path;
   fit.label = FitLabel(summary_path);
