@@ -167,7 +167,9 @@ clutchopt_add_study_test_executable(studies_tests
     studies/debris_and_messages_test.cpp
     studies/garbage_input_test.cpp
     studies/indirect_inputs_test.cpp
+    studies/named_diaphragm_test.cpp
     studies/no_feasible_design_test.cpp
+    studies/operating_keys_test.cpp
     studies/plot_failures_test.cpp
     studies/refusals_leave_no_folders_test.cpp
     studies/reliability_test.cpp

@@ -24,8 +24,8 @@ void VisitCaseOutputKeys(CaseOutputSpec& spec, Visit&& visit) {
                                      Presence::required));
   visit(by_section, BySectionSetting("at", "table with one operating variable",
                                      "where quasi-static outputs are evaluated: one of `motor_angle_rad`, "
-                                     "`lever_angle_rad`, `piston_travel_m`, `normal_force_N`, `piston_force_N` "
-                                     "(SI); default `{ motor_angle_rad = 36.0 }`"));
+                                     "`lever_angle_rad`, `piston_travel_m`, `piston_travel_mm` (in mm), `normal_force_N`, "
+                                     "`piston_force_N`; default `{ motor_angle_rad = 36.0 }`"));
   visit(spec.target_normal_force_N, SettingInfo{.key = "target_normal_force_N",
                                                 .unit = "N",
                                                 .lower = 0.0,

@@ -38,10 +38,10 @@ constexpr auto kSurfaceFields = [](SurfaceSpec& spec, auto&& visit) {
 constexpr auto kSurfaceAxisFields = [](SurfaceAxis& axis, auto&& visit) {
   visit(axis.variable, SettingInfo{.key = "variable",
                                    .presence = Presence::required,
-                                   .description = "an operating variable (`lever_angle_rad`, ...), a model parameter by full "
-                                                  "name or a lever ratio"});
+                                   .description = "an operating variable (`lever_angle_rad`, `piston_travel_mm`, ...), a model "
+                                                  "parameter by full name (a length also as NAME_mm, in mm) or a lever ratio"});
   visit(axis.from, SettingInfo{.key = "from",
-                               .unit = "the variable's unit",
+                               .unit = "the variable's unit (mm for a _mm name)",
                                .presence = Presence::required,
                                .description = "first value; a parameter's inside its range"});
   visit(axis.to, SettingInfo{.key = "to", .unit = "the variable's unit", .presence = Presence::required, .description = "last value, > from"});

@@ -393,8 +393,23 @@ TEST_CASE("a fit that did not converge exits 3, and a study refuses it with exit
   WriteTextFile(scratch.work / "params.toml", "diaphragm_fit = \"fit/summary.json\"\n");
   scratch.CheckRefused(
       "quasi-static --params params.toml",
-      "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge; refit "
-      "before using it in the model\n");
+      "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge (status \"not converged\"); "
+      "allowed: status \"converged\"; refit before using it in the model\n");
+}
+
+TEST_CASE("a bad --loss or --branch, or a [[fit]] loss, names its key once", "[cli][garbage]") {
+  // "--loss loss 'bogus': ..." named the option twice (the parser's message began with it).
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "curve.csv", "travel_mm,force_N\n0,0\n1,100\n2,180\n3,250\n4,330\n5,400\n");
+  scratch.CheckRefused("fit curve.csv --loss bogus --out fit",
+                       "clutchopt: error: --loss 'bogus': expected squared, huber:SCALE_N or cauchy:SCALE_N\n");
+  scratch.CheckRefused("fit curve.csv --loss huber:x --out fit",
+                       "clutchopt: error: --loss 'huber:x': scale 'x' must be a plain decimal number > 0 (N)\n");
+  scratch.CheckRefused("fit curve.csv --branch sideways --out fit",
+                       "clutchopt: error: --branch 'sideways': expected loading, unloading or all\n");
+  WriteTextFile(scratch.work / "f.toml", "name = \"f\"\n[[fit]]\nname = \"a\"\ndata = \"curve.csv\"\nloss = \"bogus\"\n");
+  scratch.CheckRefused("run f.toml --out out",
+                       "clutchopt: error: f.toml:5: fit[1].loss: 'bogus': expected squared, huber:SCALE_N or cauchy:SCALE_N\n");
 }
 
 TEST_CASE("negative forces are refused up front by fit and by a [[fit]] section", "[cli][garbage]") {
@@ -455,10 +470,14 @@ TEST_CASE("a fit worse than the data's mean is not converged: exit 3 and refused
   CHECK(scratch.Cli("fit offset.csv --degree 1 --intercept --out fit_intercept").exit_code == 0);
   // No study reads the bad fit as a diaphragm.
   WriteTextFile(scratch.work / "params.toml", "diaphragm_fit = \"fit/summary.json\"\n");
-  scratch.CheckRefused(
+  // Refused as what it is (it read "did not converge"), with its R² and the range.
+  const CliRun refused = scratch.CheckRefused(
       "quasi-static --params params.toml",
-      "clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit did not converge; refit "
-      "before using it in the model\n");
+      Catch::StartsWith("clutchopt: error: params.toml:1: diaphragm_fit: fit/summary.json: the fit is worse than the mean "
+                        "(status \"worse than the mean\": R² = -1350.") &&
+          Catch::EndsWith(" < 0, its curve predicts the forces worse than their mean does); refit (another form or degree) "
+                          "before using it in the model\n"));
+  CHECK(std::count(refused.err.begin(), refused.err.end(), '\n') == 1);
 }
 
 TEST_CASE("a failed write of the standard output is an error, not a success", "[cli][garbage]") {

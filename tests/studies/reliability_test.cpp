@@ -244,6 +244,8 @@ TEST_CASE("absurd sizes in a study are refused up front naming the field", "[rel
   WriteTextFile(s.work / "cells.toml", SurfaceStudy("name = \"cells\"", "10000", "10000"));
   WriteTextFile(s.work / "samples.toml", "name = \"samples\"\n[[simulation]]\nname = \"long\"\nduration_s = 1e4\n"
                                      "sample_interval_s = 1e-3\n");
+  WriteTextFile(s.work / "finer.toml", "name = \"finer\"\n[[simulation]]\nname = \"long\"\nsample_interval_s = 1e-4\n"
+                                   "duration_s = 1e4\n");
   WriteTextFile(s.work / "steps.toml", "name = \"steps\"\n[[simulation]]\nname = \"fine\"\nduration_s = 1e3\n"
                                    "sample_interval_s = 1e-2\nintegrator = \"rk4\"\nstep_s = 1e-8\n");
   WriteTextFile(s.work / "upshift.toml", "name = \"upshift\"\n[[upshift]]\nname = \"fine\"\ntime_step_s = 1e-7\n"
@@ -256,9 +258,14 @@ TEST_CASE("absurd sizes in a study are refused up front naming the field", "[rel
   const auto before = s.Snapshot();
   const std::map<std::string, std::string> expected = {
       {"cells.toml", "surface[1].y.points: x.points x y.points = 10000 x 10000 = 100000000 cells; allowed at most 250000"},
-      {"samples.toml", "simulation[1].sample_interval_s: duration_s / sample_interval_s = 10000 / 0.001 = 10000000 samples; "
-                       "allowed at most 200000"},
-      {"steps.toml", "simulation[1].step_s: duration_s / step_s = 1000 / 1e-08 = 100000000000 RK4 steps; allowed at most 50000000"},
+      // At the key's line (it was the section's), and the one limit a study meets (1e8 samples
+      // read "more than 1e7 samples", the integrators' bound, before).
+      {"samples.toml", "samples.toml:5: simulation[1].sample_interval_s: duration_s / sample_interval_s = 10000 / 0.001 = "
+                       "10000000 samples; allowed at most 200000 (raise sample_interval_s or shorten duration_s)\n"},
+      {"finer.toml", "finer.toml:4: simulation[1].sample_interval_s: duration_s / sample_interval_s = 10000 / 0.0001 = "
+                     "100000000 samples; allowed at most 200000"},
+      {"steps.toml", "steps.toml:7: simulation[1].step_s: duration_s / step_s = 1000 / 1e-08 = 100000000000 RK4 steps; "
+                     "allowed at most 50000000"},
       {"upshift.toml", "upshift[1].time_step_s: run time / time_step_s"},
       {"pid.toml", "pid.toml:5: optimize[1].rk4_step_s: duration_s / rk4_step_s"},
       {"wrap.toml", "wrap.toml:4: surface[1].x.points: 4294967298 is out of range; allowed [2, 100000]"},

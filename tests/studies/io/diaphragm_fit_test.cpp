@@ -33,9 +33,9 @@ std::string FitErrorOf(const std::string& path) {
 TEST_CASE("ApplyDiaphragmFit sets the fitted fields and keeps the smallest valid travel", "[diaphragm_fit]") {
   const testing::TemporaryDirectory folder("diaphragm_fit");
   const std::string first = WriteFitSummary(folder, "first.json",
-      R"({"kind":"fit","status":"converged","model_diaphragm":{"kiss_point":0.002,"valid_travel_max":0.008}})");
+      R"({"kind":"fit","status":"converged","r_squared":0.99,"model_diaphragm":{"kiss_point":0.002,"valid_travel_max":0.008}})");
   const std::string second = WriteFitSummary(folder, "second.json",
-      R"({"kind":"fit","status":"converged","model_diaphragm":{"kiss_point":0.003,"valid_travel_max":0.01}})");
+      R"({"kind":"fit","status":"converged","r_squared":0.99,"model_diaphragm":{"kiss_point":0.003,"valid_travel_max":0.01}})");
   DiaphragmParams<double> diaphragm;
   const double gate_gain = diaphragm.gate_gain;
   std::map<std::string, std::string> origin;
@@ -56,15 +56,16 @@ TEST_CASE("ApplyDiaphragmFit refuses what is not a converged fit of diaphragm fi
   const std::string study = WriteFitSummary(folder, "study.json", R"({"kind":"study"})");
   CHECK(FitErrorOf(study) == prefix(study) + "not a fit summary (expected \"kind\": \"fit\" and a \"model_diaphragm\" object)");
   const std::string failed = WriteFitSummary(folder, "failed.json", R"({"kind":"fit","status":"failed","model_diaphragm":{}})");
-  CHECK(FitErrorOf(failed) == prefix(failed) + "the fit did not converge; refit before using it in the model");
+  CHECK(FitErrorOf(failed) == prefix(failed) + "the fit did not converge (status \"failed\"); allowed: status \"converged\"; refit "
+                                               "before using it in the model");
   const std::string unknown = WriteFitSummary(folder, "unknown.json",
-      R"({"kind":"fit","status":"converged","model_diaphragm":{"colour":1}})");
+      R"({"kind":"fit","status":"converged","r_squared":0.99,"model_diaphragm":{"colour":1}})");
   CHECK(FitErrorOf(unknown) == prefix(unknown) + "model_diaphragm.colour: not a diaphragm parameter");
   const std::string text = WriteFitSummary(folder, "text.json",
-      R"({"kind":"fit","status":"converged","model_diaphragm":{"kiss_point":"x"}})");
+      R"({"kind":"fit","status":"converged","r_squared":0.99,"model_diaphragm":{"kiss_point":"x"}})");
   CHECK(FitErrorOf(text) == prefix(text) + "model_diaphragm.kiss_point: \"x\" is not a finite number; expected the finite value a fit writes");
   const std::string far = WriteFitSummary(folder, "far.json",
-      R"({"kind":"fit","status":"converged","model_diaphragm":{"valid_travel_max":2.0}})");
+      R"({"kind":"fit","status":"converged","r_squared":0.99,"model_diaphragm":{"valid_travel_max":2.0}})");
   CHECK(FitErrorOf(far) == prefix(far) + "model_diaphragm.valid_travel_max: 2.0 m is outside the allowed range (0, 1] m");
 }
 

@@ -50,6 +50,14 @@ std::string FitSummary(const std::string& parameters = "", const std::string& ma
   return summary.dump(1);
 }
 
+// FitSummary() with `key` set to the JSON text `value`, or removed when `value` is "".
+std::string FitSummaryWith(const std::string& key, const std::string& value) {
+  nlohmann::ordered_json summary = nlohmann::ordered_json::parse(FitSummary());
+  if (value.empty()) summary.erase(key);
+  else summary[key] = nlohmann::ordered_json::parse(value);
+  return summary.dump(1);
+}
+
 const char* kMonteCarloStudy =
     "name = \"mc\"\n"
     "[[montecarlo]]\n"
@@ -84,6 +92,17 @@ TEST_CASE("a parameter file's diaphragm_fit summary is bounded and checked", "[s
     CHECK(run.exit_code == 0);
     CHECK(run.stdout_text.find("piston_force_c5") != std::string::npos);
   }
+  SECTION("a converged status with an R² no converged fit has (a hand-edited summary)") {
+    for (const std::string r_squared : {"-0.5", "1.5", "null", "\"0.9\""}) {
+      INFO(r_squared);
+      WriteText(folder / "fit.json", FitSummaryWith("r_squared", r_squared));
+      CheckRefused(folder, params, "p.toml:1: diaphragm_fit: fit.json: r_squared: " + r_squared +
+                                       "; allowed a number in [0, 1] for status \"converged\" (a fit below 0 has status "
+                                       "\"worse than the mean\"); refit, or restore the file the fit wrote");
+    }
+    WriteText(folder / "fit.json", FitSummaryWith("r_squared", ""));
+    CheckRefused(folder, params, "p.toml:1: diaphragm_fit: fit.json: r_squared: missing; allowed a number in [0, 1]");
+  }
   SECTION("larger than the limit") {
     WriteText(folder / "fit.json", R"({"kind": "fit", "pad": ")" + std::string(4u << 20, 'x') + "\"}");
     CheckRefused(folder, params, "p.toml:1: diaphragm_fit: fit.json: " + std::to_string(26 + (4u << 20)) + " bytes; allowed at most 4194304 bytes");
@@ -111,7 +130,7 @@ TEST_CASE("a parameter file's diaphragm_fit summary is bounded and checked", "[s
     CheckRefused(folder, params, "p.toml:1: diaphragm_fit: fit.json: the fit did not converge");
     WriteText(folder / "fit.json", "[1, 2]");
     CheckRefused(folder, params, "p.toml:1: diaphragm_fit: fit.json: not a fit summary");
-    WriteText(folder / "fit.json", R"({"kind": "fit", "status": "converged", "model_diaphragm": {"piston_force_c1": "1"}})");
+    WriteText(folder / "fit.json", R"({"kind": "fit", "status": "converged", "r_squared": 0.99, "model_diaphragm": {"piston_force_c1": "1"}})");
     CheckRefused(folder, params, "fit.json: model_diaphragm.piston_force_c1: \"1\" is not a finite number");
   }
 }
@@ -127,6 +146,16 @@ TEST_CASE("a montecarlo section's diaphragm_fit summary is bounded and checked",
     const auto run = RunClutchopt(run_study, folder.path());
     CHECK(run.exit_code == 0);
     CHECK(fs::exists(folder / "out/m/summary.json"));
+  }
+  SECTION("a fit worse than the mean, and a converged one with R² below 0") {
+    std::string worse = FitSummaryWith("r_squared", "-0.25");
+    worse.replace(worse.find("\"status\": \"converged\""), 21, "\"status\": \"worse than the mean\"");
+    WriteText(folder / "fit.json", worse);
+    CheckRefused(folder, run_study, where + "the fit is worse than the mean (status \"worse than the mean\": R² = -0.25 < 0, its "
+                                            "curve predicts the forces worse than their mean does); refit (another form or "
+                                            "degree) before sampling from it");
+    WriteText(folder / "fit.json", FitSummaryWith("r_squared", "-0.25"));
+    CheckRefused(folder, run_study, where + "r_squared: -0.25; allowed a number in [0, 1] for status \"converged\"");
   }
   SECTION("more parameters than any fit form has, before anything is sized by them") {
     // 60 000 parameters and 60 000 empty covariance rows (1 MB): the former code sized a
