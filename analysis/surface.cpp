@@ -106,6 +106,13 @@ void CheckSurfaceSpec(const SurfaceSpec& spec) {
 std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorParams<double>& params, const SurfaceSpec& spec) {
   const SurfaceAxis* sweeping = IsOperating(spec.x.variable) ? &spec.x : IsOperating(spec.y.variable) ? &spec.y : nullptr;
   const std::string operating = sweeping ? sweeping->variable : spec.at_variable;
+  // The refusal names the operating key and the cell as written, values in their units (mm).
+  const auto written_of = [&](const SurfaceAxis* a) -> const WrittenName& { return a == &spec.x ? spec.x_written : spec.y_written; };
+  const auto name_of = [&](const SurfaceAxis* a) { return written_of(a).name.empty() ? a->variable : written_of(a).name; };
+  const WrittenName& operating_as_written = sweeping ? written_of(sweeping) : spec.at_written;
+  const std::string operating_written = operating_as_written.name.empty() ? operating : operating_as_written.name;
+  const double operating_to_si = operating_as_written.to_si;
+  const char* travel_unit = operating_to_si == 1e-3 ? "mm" : "m";
   const OperatingVariable kind = ParseOperatingVariable(operating);
   const bool force = kind == OperatingVariable::normal_force || kind == OperatingVariable::piston_force;
   const std::string axis = sweeping == &spec.x ? "x" : sweeping == &spec.y ? "y" : "at";
@@ -128,16 +135,16 @@ std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorPar
         continue;  // ComputeSurface names the invalid cell
       }
       double asked = high;
-      std::string error = OperatingReachError(p, kind, asked);
-      if (error.empty() && !force) error = OperatingReachError(p, kind, asked = low);
+      std::string error = OperatingReachError(p, kind, asked, travel_unit);
+      if (error.empty() && !force) error = OperatingReachError(p, kind, asked = low, travel_unit);
       if (error.empty()) continue;
       std::string cell;
       for (const SurfaceAxis* other : parameter_axes)  // the cell, when an axis changes what the diaphragm reaches
         if (!IsOperating(other->variable) && (force ? other->variable.starts_with("diaphragm.")
                                                          : other->variable.starts_with("lever.") || other->variable.starts_with("screw.")))
-          cell += (cell.empty() ? " (at " : ", ") + other->variable + " = " + FormatNumber(other == &spec.x ? x : y);
+          cell += (cell.empty() ? " (at " : ", ") + name_of(other) + " = " + FormatNumber((other == &spec.x ? x : y) / written_of(other).to_si);
       if (!cell.empty()) cell += ")";
-      return SurfaceReachProblem{axis, operating + " = " + FormatNumber(asked) + cell + ": " + error};
+      return SurfaceReachProblem{axis, operating_written + " = " + FormatNumber(asked / operating_to_si) + cell + ": " + error};
     }
   }
   return std::nullopt;

@@ -32,6 +32,14 @@ struct SurfaceAxis {
   std::vector<double> Values() const;
 };
 
+/// A name as the user wrote it when it is not the SI one the surface computes with
+/// ("piston_travel_mm", "lever.slider_arm_mm"); a value written for it × to_si = SI. The
+/// refusals of FindUnreachableSurfacePoint name it and its values as written.
+struct WrittenName {
+  std::string name;  ///< "" = the SI name itself
+  double to_si = 1.0;
+};
+
 struct SurfaceSpec {
   std::string name;                            ///< folder name of the result
   std::string title;                           ///< plot title
@@ -40,6 +48,7 @@ struct SurfaceSpec {
   SurfaceAxis y;
   std::string at_variable = "motor_angle_rad"; ///< operating point when no axis is one
   double at_value = 36.0;                      ///< [SI unit of at_variable]
+  WrittenName x_written, y_written, at_written;  ///< as the user wrote x, y and at_variable
   /// Colour-scale limits of the plot [unit of the output]; equal = automatic. Values
   /// outside are drawn in the end colours (the CSV keeps them all).
   double color_min = 0.0;

@@ -209,6 +209,7 @@ clutchopt_add_study_test_executable(studies_io_tests
     studies/io/report_page_assets_test.cpp
     studies/io/report_page_test.cpp
     studies/io/results_index_test.cpp
+    studies/io/section_diaphragm_test.cpp
     studies/io/section_fields_test.cpp
     studies/io/setting_fields_test.cpp
     studies/io/status_lines_test.cpp

@@ -34,8 +34,8 @@ void RegisterSurfaceCommand(CLI::App& app) {
     spec.name = std::filesystem::path(o->out).filename().string();
     spec.title = o->title;
     spec.output = o->output;
-    spec.x = ParseAxisArgument("--x", o->x);
-    spec.y = ParseAxisArgument("--y", o->y);
+    spec.x = ParseAxisArgument("--x", o->x, &spec.x_written);
+    spec.y = ParseAxisArgument("--y", o->y, &spec.y_written);
     const auto equals = o->at.find('=');
     const auto value = equals == std::string::npos ? std::nullopt : ParseDecimalNumber(o->at.substr(equals + 1));
     if (!value)

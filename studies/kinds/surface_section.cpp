@@ -70,7 +70,7 @@ AxisVariable ResolveAxisVariable(const std::string& written) {
   return {written, 1.0, std::nullopt};
 }
 
-SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
+SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key, WrittenName& written) {
   const toml::table* table = parent.Table(key);
   if (!table) throw InputError(parent.Where(nullptr) + parent.Field(key) + ": missing; expected a table "
                                "{ variable = \"...\", from = ..., to = ..., points = ... }");
@@ -78,6 +78,7 @@ SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
   SurfaceAxis result;
   ReadSettings(axis, result, kSurfaceAxisFields);
   const AxisVariable variable = ResolveAxisVariable(result.variable);
+  written = variable.si_name == result.variable ? WrittenName{} : WrittenName{result.variable, variable.to_si};
   result.variable = variable.si_name;
   if (variable.range) {
     result.from = CheckParameterValue(axis, "from", result.from, *variable.range);
@@ -93,8 +94,8 @@ SurfaceAxis ReadAxis(const TomlContext& parent, const std::string& key) {
 SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
   SurfaceSpec spec;
   ReadSettings(context, spec, kSurfaceFields);
-  spec.x = ReadAxis(context, "x");
-  spec.y = ReadAxis(context, "y");
+  spec.x = ReadAxis(context, "x", spec.x_written);
+  spec.y = ReadAxis(context, "y", spec.y_written);
   if (const toml::table* at = context.Table("at")) {
     if (at->size() != 1)
       throw InputError(context.Where(at) + context.Field("at") + ": expected exactly one operating variable, e.g. { motor_angle_rad = 36 }");
@@ -119,7 +120,7 @@ SurfaceSpec ReadSurfaceSpec(const TomlContext& context) {
   return spec;
 }
 
-SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text) {
+SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text, WrittenName* written) {
   const auto equals = text.find('=');
   const std::string usage = option + " " + text + ": expected NAME=FROM:TO:POINTS[:log] with plain decimal numbers and no spaces, e.g. lever_angle_rad=0:0.5:51";
   if (equals == std::string::npos) throw InputError(usage);
@@ -143,6 +144,7 @@ SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text
   CheckOptionSetting<SurfaceAxis>(kSurfaceAxisFields, "points", points, option + " " + text + ": POINTS");
   if (parts.size() == 4 && parts[3] != "log") throw InputError(usage);
   const AxisVariable variable = ResolveAxisVariable(axis.variable);
+  if (written) *written = variable.si_name == axis.variable ? WrittenName{} : WrittenName{axis.variable, variable.to_si};
   axis.variable = variable.si_name;
   axis.from = *from * variable.to_si;
   axis.to = *to * variable.to_si;
@@ -159,6 +161,7 @@ void SetSurfaceAt(SurfaceSpec& spec, const std::string& variable, double value) 
   const OperatingKey* key = FindOperatingKey(variable);
   spec.at_variable = key ? key->si_name : variable;
   spec.at_value = key ? value * key->to_si : value;
+  if (spec.at_variable != variable) spec.at_written = {variable, key->to_si};
 }
 
 namespace {

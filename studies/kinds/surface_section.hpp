@@ -30,7 +30,8 @@ SurfaceSpec ReadSurfaceSpec(const TomlContext& context);
 /// Parses "NAME=FROM:TO:POINTS[:log]" from the command line. POINTS is a whole number in
 /// decimal digits ("3.0" and "3e0" are refused). NAME and the ends as a [[surface]] axis
 /// takes them (below).
-SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text);
+/// `written` (when given) receives NAME as written when it is not the axis' SI name.
+SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text, WrittenName* written = nullptr);
 
 /// Sets the surface's operating point `variable` = `value` as written: a key of
 /// kOperatingKeys (model/quasi_static.hpp), kept in SI (piston_travel_mm = 5 as

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -136,6 +137,14 @@ TEST_CASE("optimize scenarios and sections keep the user's valid travel", "[cli]
   scratch.CheckRefused("optimize push.toml --set diaphragm.valid_travel_max=5e-3 --out out",
                        "clutchopt: error: push.toml:12: optimize[1].scenario[1].hold_piston_travel_mm: 6 mm is outside the "
                        "downward diaphragm's valid travel, where the laws (15), (16) hold; allowed (0, 5] mm\n");
+  // The shipped Problem 2 and 3a studies (the review's commands), refused before any solve.
+  for (const auto& [study, scenario] : {std::pair{"optimize_pid.toml", "scenario[2]"}, std::pair{"optimize_co_design.toml", "scenario[1]"}}) {
+    std::filesystem::copy_file(std::string(CLUTCHOPT_SOURCE_DIR "/studies/") + study, scratch.work / study);
+    scratch.CheckRefused(std::string("optimize ") + study + " --set diaphragm.valid_travel_max=5e-3 --out out",
+                         Catch::StartsWith("clutchopt: error: " + std::string(study) + ":") &&
+                             Catch::EndsWith(": optimize[1]." + std::string(scenario) + ".target_normal_force_N: 3000 N with the upward "
+                                             "diaphragm: " + BeyondReachAt5mm() + "\n"));
+  }
   // Problem 1 with the section's diaphragm.
   WriteTextFile(scratch.work / "sizing.toml",
                 "name = \"sizing\"\n[[optimize]]\nname = \"s\"\ndiaphragm = \"downward\"\ntarget_normal_force_N = 3000\n"

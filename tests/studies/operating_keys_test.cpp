@@ -91,6 +91,12 @@ TEST_CASE("a surface axis takes piston_travel_mm and a length's NAME_mm as --set
   REQUIRE(scratch.Cli("surface --x lever.slider_arm_mm=100:200:3" + y + " --out arm_mm").exit_code == 0);
   REQUIRE(scratch.Cli("surface --x lever.slider_arm=0.1:0.2:3" + y + " --out arm_m").exit_code == 0);
   CHECK(SlurpFile(scratch.work / "arm_mm" / "surface.csv") == SlurpFile(scratch.work / "arm_m" / "surface.csv"));
+  // An axis in mm is refused in mm as written, its cell's NAME_mm value too.
+  scratch.CheckRefused("surface --x piston_travel_mm=0:5000:3" + y + " --out out",
+                       "clutchopt: error: --x piston_travel_mm=0:5000:3: piston_travel_mm = 5000: " + TravelRangeInMm() + "\n");
+  scratch.CheckRefused("surface --x lever.slider_arm_mm=1:2:3" + y + " --out out",
+                       Catch::StartsWith("clutchopt: error: --at motor_angle_rad=36: motor_angle_rad = 36 (at lever.slider_arm_mm "
+                                         "= 1): outside the lever's physical range; allowed ["));
   // The ends of a NAME_mm axis are checked in mm, against the parameter's own range.
   clutchopt::FieldInfo info{};
   clutchopt::ActuatorParams<double> probe;

@@ -57,8 +57,8 @@ TEST_CASE("quasi_static sections equal the quasi-static command with the same pa
   CHECK(no_spring["outputs"]["motor_torque_engaging_Nm"].get<double>() ==
         Approx(base["outputs"]["motor_torque_engaging_no_spring_Nm"].get<double>()).epsilon(1e-12));
   CHECK(no_spring["outputs"]["aiding_force_N"].get<double>() == 0.0);
-  // A travel in mm is the same point as in m.
-  CHECK(in_mm["operating_point"]["piston_travel_m"].get<double>() == Approx(0.005).epsilon(1e-15));
+  // A travel in mm is the same point as in m, recorded as written.
+  CHECK(in_mm["operating_point"] == nlohmann::json{{"piston_travel_mm", 5.0}});
   CHECK(in_mm["outputs"]["piston_travel_m"].get<double>() == Approx(0.005).epsilon(1e-12));
 }
 

@@ -40,7 +40,9 @@ TEST_CASE("[[surface]] axis points from the field list: each end accepted, just 
   CHECK_THROWS_WITH(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:1"), "--x lever_angle_rad=0:0.3:1: POINTS 1: allowed [2, 100000]");
   CHECK_THROWS_WITH(ParseAxisArgument("--y", "spring.preload=1:1000:100001"),
                     "--y spring.preload=1:1000:100001: POINTS 100001: allowed [2, 100000]");
-  CHECK_THROWS_WITH(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:2.5"), "--x lever_angle_rad=0:0.3:2.5: POINTS 2.5: allowed [2, 100000]");
+  CHECK_THROWS_WITH(ParseAxisArgument("--x", "lever_angle_rad=0:0.3:2.5"),
+                    "--x lever_angle_rad=0:0.3:2.5: POINTS '2.5' is not a whole number in decimal digits; allowed a whole number "
+                    "in [2, 100000], in decimal digits");
 }
 
 TEST_CASE("a [[surface]] parameter axis' from and to: the parameter's range, the same for --x/--y", "[surface]") {
