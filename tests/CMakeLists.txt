@@ -167,7 +167,9 @@ clutchopt_add_study_test_executable(studies_tests
     studies/debris_and_messages_test.cpp
     studies/garbage_input_test.cpp
     studies/indirect_inputs_test.cpp
+    studies/named_diaphragm_test.cpp
     studies/no_feasible_design_test.cpp
+    studies/operating_keys_test.cpp
     studies/plot_failures_test.cpp
     studies/refusals_leave_no_folders_test.cpp
     studies/reliability_test.cpp
@@ -208,6 +210,7 @@ clutchopt_add_study_test_executable(studies_io_tests
     studies/io/report_page_assets_test.cpp
     studies/io/report_page_test.cpp
     studies/io/results_index_test.cpp
+    studies/io/section_diaphragm_test.cpp
     studies/io/section_fields_test.cpp
     studies/io/setting_fields_test.cpp
     studies/io/status_lines_test.cpp
