@@ -81,7 +81,8 @@ CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector
   } catch (const StopRequested&) {  // neither done nor failed: evaluated again by --resume
     record.done = false;
     record.stopped = true;
-    record.error = "stopped by a signal before the case ended";  // what an MPI worker's record says (sent as failed)
+    // Never recorded: the engine drops stopped records, an MPI worker's too (cluster.cpp).
+    record.error = "stopped by a signal before the case ended";
   } catch (const std::exception& error) {
     record.done = false;
     record.error = error.what();

@@ -31,6 +31,11 @@ namespace {
   return std::getenv("OMPI_COMM_WORLD_SIZE") || std::getenv("PMI_SIZE") || std::getenv("PMIX_RANK");
 }
 
+// A record's status byte in a results message.
+constexpr std::uint8_t kRecordFailed = 0;
+constexpr std::uint8_t kRecordDone = 1;
+constexpr std::uint8_t kRecordStopped = 2;
+
 // Messages are flat byte buffers: a chunk or a list of records has variable-length parts
 // (inputs, outputs, error texts), which MPI derived datatypes describe poorly; packing by
 // hand is a few lines and both ends are this file.
@@ -167,7 +172,9 @@ bool Cluster::PollResults([[maybe_unused]] int& worker, [[maybe_unused]] std::ve
   for (std::uint64_t k = 0; k < count; ++k) {
     CaseRecord record;
     record.id = unpacker.Get<std::int64_t>();
-    record.done = unpacker.Get<std::uint8_t>() != 0;
+    const auto record_status = unpacker.Get<std::uint8_t>();  // as SendResults packs it
+    record.done = record_status == kRecordDone;
+    record.stopped = record_status == kRecordStopped;
     record.seconds = unpacker.Get<double>();
     record.error = unpacker.GetText();
     record.worker = unpacker.GetText();
@@ -214,7 +221,9 @@ void Cluster::SendResults([[maybe_unused]] const std::vector<CaseRecord>& record
   packer.Put(static_cast<std::uint64_t>(records.size()));
   for (const CaseRecord& record : records) {
     packer.Put(record.id);
-    packer.Put(static_cast<std::uint8_t>(record.done ? 1 : 0));
+    // A case a stop cut short travels as such: rank 0 then does not record it (it would
+    // have been a failed case that --resume keeps, not one it evaluates again).
+    packer.Put(record.stopped ? kRecordStopped : record.done ? kRecordDone : kRecordFailed);
     packer.Put(record.seconds);
     packer.PutText(record.error);
     packer.PutText(record.worker);
