@@ -71,7 +71,7 @@ py::tuple SimulateBuiltin(const ResolvedParameters& params, const std::string& n
   spec.integrator = integrator;
   spec.step_s = step_s;
   spec.adaptive.relative_tolerance = relative_tolerance;
-  CheckSimulationBounds(spec, "simulate: scenario " + name + ": ");
+  CheckSimulationBounds(spec, [&](const char*) { return "simulate: scenario " + name + ": "; });
   return Results(spec, params);
 }
 
