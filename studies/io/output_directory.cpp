@@ -520,6 +520,9 @@ void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, c
                                 "delete this file to keep clutchopt from ever replacing or deleting the folder"}};
   try {
     Write(kOutputMarkerName, marker.dump(2) + "\n");
+  } catch (const StopRequested&) {  // a stop signal, not a folder it cannot write into: exit 128 + signal
+    fs::remove_all(staging_, error);
+    throw;
   } catch (const std::exception& failure) {
     fs::remove_all(staging_, error);
     throw InputError(what + "cannot write into the folder " + Quoted(parent) + ": " + failure.what());
