@@ -122,6 +122,7 @@ bool QuasiStaticDesignProblem::Compute(std::span<const T> x, T& objective, std::
       break;
     }
   }
+  if (varies_diaphragm_) constraints[c++] = p.diaphragm.valid_travel_max - target_travel;
   for (const auto& plan : plans_) {
     if (plan.output_index >= 0) {
       for (std::size_t k : plan.points) constraints[c++] = OutputAt(points[k], plan.output_index);
@@ -147,6 +148,11 @@ template bool QuasiStaticDesignProblem::Compute<GradientJet>(std::span<const Gra
 using NarrowJet = ceres::Jet<double, 8>;
 template bool QuasiStaticDesignProblem::Compute<NarrowJet>(std::span<const NarrowJet>, NarrowJet&, std::span<NarrowJet>) const;
 
+bool VariesDiaphragm(const std::vector<DesignVariableSpec>& variables) {
+  return std::any_of(variables.begin(), variables.end(),
+                     [](const DesignVariableSpec& v) { return v.parameter.starts_with("diaphragm."); });
+}
+
 QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>& base, QuasiStaticDesignSpec spec)
     : base_(base), spec_(std::move(spec)) {
   if (spec_.variables.empty()) throw std::invalid_argument("variables: at least one design variable is required");
@@ -154,6 +160,17 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
     throw std::invalid_argument("travel_points: " + std::to_string(spec_.travel_points) + " is out of range; allowed [3, 2001]");
   if (!(spec_.target_normal_force > 0.0))
     throw std::invalid_argument("target_normal_force_N: must be > 0 N");
+  // The reach rule of every other input (model/quasi_static.hpp, OperatingReachError): the
+  // figures are computed up to the target's travel, and past diaphragm.valid_travel_max the
+  // laws (15), (16) are extrapolations. With no diaphragm parameter among the variables the
+  // reach is the base design's for every design, so a target beyond it is refused here.
+  // When a diaphragm parameter varies, the reach varies by design, so it becomes a constraint
+  // of every design instead (the row after the objective's epigraph rows, below).
+  varies_diaphragm_ = VariesDiaphragm(spec_.variables);
+  if (!varies_diaphragm_)
+    if (const std::string error = OperatingReachError(base_, OperatingVariable::normal_force, spec_.target_normal_force);
+        !error.empty())
+      throw std::invalid_argument("target_normal_force_N: " + ShortNumber(spec_.target_normal_force) + " N: " + error);
 
   for (const auto& v : spec_.variables) {
     FieldInfo info{};
@@ -229,6 +246,13 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
     }
   }
 
+  // The reach row comes before the study's constraints, so that they stay the last rows
+  // (QuasiStaticMultiObjectiveProblem appends its objectives' helper constraints to them).
+  if (varies_diaphragm_)
+    constraints_.push_back({std::string(kTargetWithinValidTravel) + " (diaphragm.valid_travel_max - lp*)",
+                            kTargetWithinValidTravel, "m", ConstraintSense::at_least, 0.0,
+                            base_.diaphragm.valid_travel_max});
+
   const auto derived = DerivedDesignQuantityNames();
   for (std::size_t s = 0; s < spec_.constraints.size(); ++s) {
     const auto& cs = spec_.constraints[s];
@@ -281,6 +305,7 @@ QuasiStaticDesignProblem::QuasiStaticDesignProblem(const ActuatorParams<double>&
     offset = 2 * fractions_.size();
     f = peak;
   }
+  if (varies_diaphragm_) ++offset;  // its scale is set above
   objective_.scale = objective.scale > 0.0 ? objective.scale : (std::abs(f) > 0.0 ? std::abs(f) : 1.0);
   for (const auto& plan : plans_) {
     const auto& cs = spec_.constraints[plan.spec_index];

@@ -65,6 +65,18 @@ struct QuasiStaticDesignSpec {
   int travel_points = 41;               ///< grid points over [0, lp*], ≥ 3
 };
 
+/// Whether a diaphragm.* parameter is among the design `variables`: then the normal force the
+/// diaphragm reaches within its valid travel varies by design, and QuasiStaticDesignProblem
+/// adds the constraint kTargetWithinValidTravel to every design; otherwise the reach is the
+/// base design's for every design, and QuasiStaticDesignProblem refuses a target beyond it.
+bool VariesDiaphragm(const std::vector<DesignVariableSpec>& variables);
+
+/// The group of the constraint lp* <= diaphragm.valid_travel_max [m] (written
+/// valid_travel_max - lp* >= 0, scale: the base design's valid_travel_max), lp* the piston
+/// travel where Fn (16) = target_normal_force: the target is reached where the laws (15),
+/// (16) hold, not on their extrapolation. Present only when VariesDiaphragm.
+inline constexpr const char* kTargetWithinValidTravel = "target_within_valid_travel";
+
 /// Key quasi-static figures of one design, for before/after tables.
 struct DesignFigures {
   double piston_travel_at_target_m = 0.0;
@@ -113,7 +125,10 @@ std::vector<std::string> DerivedDesignQuantityNames();
 
 class QuasiStaticDesignProblem : public DescribedProblem {
  public:
-  /// Throws std::invalid_argument naming the bad field (unknown names, empty ranges).
+  /// Throws std::invalid_argument naming the bad field (unknown names, empty ranges, a
+  /// target_normal_force beyond the base design's reach (OperatingReachError) when no
+  /// diaphragm parameter varies: VariesDiaphragm). When one varies, the constraint after the
+  /// objective's epigraph rows (the first, without them) is kTargetWithinValidTravel.
   QuasiStaticDesignProblem(const ActuatorParams<double>& base, QuasiStaticDesignSpec spec);
 
   /// Derivatives by the narrowest Jet that holds every variable: 8 dual parts for up to
@@ -152,6 +167,7 @@ class QuasiStaticDesignProblem : public DescribedProblem {
   std::vector<int> parameter_index_;  ///< per design variable: index in VisitFields order
   int objective_output_ = -1;
   bool epigraph_ = false;
+  bool varies_diaphragm_ = false;  ///< VariesDiaphragm(spec_.variables): the reach row is added
   std::vector<double> fractions_;
   std::vector<ConstraintPlan> plans_;
 };

@@ -3,10 +3,11 @@
 // one-variable sizing problem with a closed-form optimum, the shipped Problem 1 study
 // solved by Ipopt and SLSQP (agreeing, feasible, better than the paper's design, inside
 // the bounds) for both diaphragms, infeasibility, seeds and study-file errors.
-#include <catch2/catch.hpp>
+#include "optimize/quasi_static_design.hpp"
 
 #include <ceres/jet.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -14,12 +15,12 @@
 #include <string>
 
 #include "model/aiding_force.hpp"
+#include "model/diaphragm.hpp"
 #include "optimize/gradient_check.hpp"
-#include "optimize/quasi_static_design.hpp"
 #include "optimize/solver.hpp"
-#include "studies/kinds/optimize_sizing.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "studies/io/toml_file.hpp"
+#include "studies/kinds/optimize_sizing.hpp"
 #include "tests/support/solver_checks.hpp"
 #include "tests/support/temporary_directory.hpp"
 
@@ -145,6 +146,63 @@ TEST_CASE("largest aid at the target under a fail-safe margin: closed-form prelo
       CHECK(r.constraints[0].multiplier == Approx(1.0).epsilon(1e-3));
     }
   }
+}
+
+TEST_CASE("a diaphragm design variable makes reaching the target within the valid travel a constraint",
+          "[optimize][reach]") {
+  // Fn (16) is a1 times a function of lp alone, so the least a1 whose Fn reaches the target
+  // F within the valid travel lp_max is a1* = F a1_0 / Fn_0(lp_max). Maximising lp* (the
+  // travel where Fn = F, which grows as a1 falls) has its optimum there: lp* = lp_max, with
+  // the reach row (the first) active.
+  const ActuatorParams<double> p;
+  const double target = 4500.0;
+  const double least_stiffness =
+      target * p.diaphragm.normal_force_stiffness / NormalForce(p.diaphragm, p.diaphragm.valid_travel_max);
+  REQUIRE(least_stiffness > 5.5e5);  // beyond the default a1 = 5.25e5 N/m's reach
+  QuasiStaticDesignSpec spec;
+  spec.target_normal_force = target;
+  spec.variables = {{"diaphragm.normal_force_stiffness", 4.0e5, 6.0e5}};
+  spec.objective.measure = ObjectiveMeasure::at_target;
+  spec.objective.quantity = "piston_travel_m";
+  spec.objective.sense = ObjectiveSense::maximize;
+  const QuasiStaticDesignProblem problem(p, spec);
+  REQUIRE(problem.NumConstraints() == 1);
+  CHECK(problem.Constraints()[0].group == kTargetWithinValidTravel);
+  CHECK(problem.Constraints()[0].unit == "m");
+  const auto reach_row = [&](double stiffness) {
+    double f = 0.0;
+    std::vector<double> g(1);
+    REQUIRE(problem.Evaluate(std::vector<double>{stiffness}, f, g, {}, {}));
+    return g[0];
+  };
+  CHECK(std::abs(reach_row(least_stiffness)) < 1e-12);
+  CHECK(reach_row(least_stiffness * (1.0 - 1e-3)) < 0.0);
+  CHECK(reach_row(least_stiffness * (1.0 + 1e-3)) > 0.0);
+  CHECK(CheckGradients(problem, std::vector<double>{4.5e5}).max_error < 1e-6);
+  for (const std::string algorithm : {"ipopt", "slsqp", "cobyla"}) {
+    CAPTURE(algorithm);
+    SolverOptions options;
+    options.algorithm = algorithm;
+    const OptimizationResult r = Solve(problem, options);
+    testing::CheckOptimumWithFirstConstraintActive(r, least_stiffness, p.diaphragm.valid_travel_max);
+  }
+  // Without the diaphragm variable the same target is refused as input (it used to be checked
+  // for no design when one was a variable).
+  spec.variables = {{"spring.preload", 100.0, 20000.0}};
+  CHECK_THROWS_WITH(
+      QuasiStaticDesignProblem(p, spec),
+      Catch::StartsWith("target_normal_force_N: 4500 N: beyond what this diaphragm's normal force reaches"));
+  // Problem 1 with a1 among its variables: the reach row's Jet gradient with the rest.
+  OptimizeSectionSpec sizing = ShippedSection("sizing_upward");
+  sizing.design.target_normal_force = target;
+  sizing.design.variables.push_back({"diaphragm.normal_force_stiffness", 4.0e5, 6.0e5});
+  const QuasiStaticDesignProblem problem1(p, sizing.design);
+  std::vector<double> x = problem1.DesignOf(p);
+  x[problem1.NumVariables() - 2] = 5.8e5;  // the last design variable, before the peak bound
+  problem1.CompleteStart(x);
+  const GradientCheckReport report = CheckGradients(problem1, x);
+  CHECK(report.passed);
+  CHECK(report.max_error < 1e-6);
 }
 
 TEST_CASE("Problem 1: Ipopt and SLSQP agree and beat the paper's design with every constraint met", "[optimize][problem1]") {
