@@ -74,6 +74,10 @@ std::vector<std::string> CaseOutputSpec::Names() const {
 
 std::string CaseOutputSpec::NameList() const { return JoinNames(Names()); }
 
+std::string CaseOutputSpec::AtText() const {
+  return at_written.Shown(at_variable) + " = " + FormatShortest(at_written.Shown(at_value));
+}
+
 double CaseOutputWork(const CaseOutputSpec& spec) {
   bool quasi_static = false, over_travel = false;
   std::vector<bool> simulated(spec.scenarios.size(), false);
@@ -148,8 +152,9 @@ std::vector<double> CaseOutputEvaluator::Evaluate(const ActuatorParams<double>& 
     // before the study when the design's diaphragm and lever are fixed, here when they vary.
     if (!piston_travel_m) {
       const OperatingVariable variable = at_variable_ ? *at_variable_ : ParseOperatingVariable(spec_.at_variable);
-      if (const std::string error = OperatingReachError(p, variable, spec_.at_value); !error.empty())
-        throw std::domain_error("at: " + spec_.at_variable + " = " + FormatNumber(spec_.at_value) + ": " + error);
+      if (const std::string error = OperatingReachError(p, variable, spec_.at_value, spec_.at_written.to_si == 1e-3 ? "mm" : "m");
+          !error.empty())
+        throw std::domain_error("at: " + spec_.AtText() + ": " + error);
     }
     auto q = piston_travel_m ? EvaluateQuasiStaticAt(p, OperatingVariable::piston_travel, *piston_travel_m)
                              : EvaluateQuasiStaticAt(p, at_variable_ ? *at_variable_ : ParseOperatingVariable(spec_.at_variable), spec_.at_value);
@@ -161,8 +166,8 @@ std::vector<double> CaseOutputEvaluator::Evaluate(const ActuatorParams<double>& 
       if (spec_.outputs[k].kind != CaseOutputKind::quasi_static) continue;
       // Only the lever's and the spring's outputs hold outside the diaphragm's valid travel.
       if (!within_valid_travel && DependsOnDiaphragmLaws(spec_.outputs[k].quantity))
-        throw std::domain_error("output " + spec_.outputs[k].name + ": at the operating point " + spec_.at_variable + " = " +
-                                FormatNumber(spec_.at_value) + " the " + OutsideValidTravelText(p.diaphragm, q.piston_travel));
+        throw std::domain_error("output " + spec_.outputs[k].name + ": at the operating point " + spec_.AtText() + " the " +
+                                OutsideValidTravelText(p.diaphragm, q.piston_travel));
       outputs[k] = values[quasi_static_index_[k]];
     }
   };

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/written_name.hpp"
 #include "model/actuator_params.hpp"
 #include "model/controller.hpp"
 #include "model/quasi_static.hpp"  // OperatingVariable
@@ -59,6 +60,7 @@ struct CaseOutputSpec {
   std::vector<CaseOutput> outputs;
   std::string at_variable = "motor_angle_rad";  ///< operating variable of quasi-static outputs
   double at_value = 36.0;                       ///< [SI unit of at_variable]
+  WrittenName at_written;                       ///< the key as written (piston_travel_mm), recorded so
   double target_normal_force_N = 3000.0;        ///< over-travel figures: Fn at the end of the travel [N]
   std::vector<StepScenario> scenarios;
 
@@ -68,6 +70,8 @@ struct CaseOutputSpec {
   std::vector<std::string> Names() const;
   /// "a, b, c" of the output names, for messages.
   std::string NameList() const;
+  /// The operating point as written, for messages: "piston_travel_mm = 15".
+  std::string AtText() const;
 };
 
 /// Model evaluations of the over-travel figures of one case (optimize::EvaluateDesignFigures:

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <stdexcept>
+#include <utility>
 
 #include "model/format_number.hpp"
 #include "model/parameter_lookup.hpp"
@@ -35,6 +38,25 @@ double OutputValue(QuasiStaticPoint<double>& q, const std::string& output) {
     if (output == name) result = value;
   });
   return result;
+}
+
+// The name and value of an axis as the user wrote them.
+const WrittenName& WrittenOf(const SurfaceSpec& spec, const SurfaceAxis* axis) {
+  return axis == &spec.x ? spec.x_written : spec.y_written;
+}
+std::string ShownName(const SurfaceSpec& spec, const SurfaceAxis* axis) { return WrittenOf(spec, axis).Shown(axis->variable); }
+std::string ShownValue(const SurfaceSpec& spec, const SurfaceAxis* axis, double value_si) {
+  return FormatShortest(WrittenOf(spec, axis).Shown(value_si));
+}
+
+// "grid point x = X, y = Y" of the cell at the SI values x, y of the axes (an operating
+// axis' too), as written; " at NAME = V" after it for the fixed operating point.
+std::string CellText(const SurfaceSpec& spec, double x, double y) {
+  std::string text = "grid point " + ShownName(spec, &spec.x) + " = " + ShownValue(spec, &spec.x, x) + ", " +
+                     ShownName(spec, &spec.y) + " = " + ShownValue(spec, &spec.y, y);
+  if (!IsOperating(spec.x.variable) && !IsOperating(spec.y.variable))
+    text += " at " + spec.at_written.Shown(spec.at_variable) + " = " + FormatShortest(spec.at_written.Shown(spec.at_value));
+  return text;
 }
 
 }  // namespace
@@ -107,12 +129,9 @@ std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorPar
   const SurfaceAxis* sweeping = IsOperating(spec.x.variable) ? &spec.x : IsOperating(spec.y.variable) ? &spec.y : nullptr;
   const std::string operating = sweeping ? sweeping->variable : spec.at_variable;
   // The refusal names the operating key and the cell as written, values in their units (mm).
-  const auto written_of = [&](const SurfaceAxis* a) -> const WrittenName& { return a == &spec.x ? spec.x_written : spec.y_written; };
-  const auto name_of = [&](const SurfaceAxis* a) { return written_of(a).name.empty() ? a->variable : written_of(a).name; };
-  const WrittenName& operating_as_written = sweeping ? written_of(sweeping) : spec.at_written;
-  const std::string operating_written = operating_as_written.name.empty() ? operating : operating_as_written.name;
-  const double operating_to_si = operating_as_written.to_si;
-  const char* travel_unit = operating_to_si == 1e-3 ? "mm" : "m";
+  const WrittenName& operating_as_written = sweeping ? WrittenOf(spec, sweeping) : spec.at_written;
+  const std::string operating_written = operating_as_written.Shown(operating);
+  const char* travel_unit = operating_as_written.to_si == 1e-3 ? "mm" : "m";
   const OperatingVariable kind = ParseOperatingVariable(operating);
   const bool force = kind == OperatingVariable::normal_force || kind == OperatingVariable::piston_force;
   const std::string axis = sweeping == &spec.x ? "x" : sweeping == &spec.y ? "y" : "at";
@@ -142,9 +161,91 @@ std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorPar
       for (const SurfaceAxis* other : parameter_axes)  // the cell, when an axis changes what the diaphragm reaches
         if (!IsOperating(other->variable) && (force ? other->variable.starts_with("diaphragm.")
                                                          : other->variable.starts_with("lever.") || other->variable.starts_with("screw.")))
-          cell += (cell.empty() ? " (at " : ", ") + name_of(other) + " = " + FormatNumber((other == &spec.x ? x : y) / written_of(other).to_si);
+          cell += (cell.empty() ? " (at " : ", ") + ShownName(spec, other) + " = " + ShownValue(spec, other, other == &spec.x ? x : y);
       if (!cell.empty()) cell += ")";
-      return SurfaceReachProblem{axis, operating_written + " = " + FormatNumber(asked / operating_to_si) + cell + ": " + error};
+      const bool at_from = sweeping && asked == sweeping->from && asked != sweeping->to;
+      return SurfaceReachProblem{axis, operating_written + " = " + FormatShortest(operating_as_written.Shown(asked)) + cell + ": " + error,
+                                 at_from ? "from" : "to"};
+    }
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// The axis a cell's invalid parameters stem from: the one whose variable (or, for a lever
+// ratio, the arm it sets) is the field Validate names, else the later parameter axis.
+const SurfaceAxis* AxisOfInvalidField(const SurfaceSpec& spec, const std::string& field) {
+  const auto sets = [&](const SurfaceAxis& a) {
+    return a.variable == field || (a.variable == "lever.l1_over_l2" && field == "lever.piston_arm") ||
+           (a.variable == "lever.l0_over_l2" && field == "lever.spring_attachment_arm");
+  };
+  for (const SurfaceAxis* a : {&spec.x, &spec.y})
+    if (!IsOperating(a->variable) && sets(*a)) return a;
+  return IsOperating(spec.y.variable) ? &spec.x : &spec.y;
+}
+
+// "allowed lever_angle_rad in [0, 0.165148677] rad here": the operating values whose piston
+// travel lies in [0, valid_travel_max] with the cell's lever and screw, in the unit written
+// (travels and angles grow together from 0 at the open position, (14), (17)); a force's
+// reach was checked before (FindUnreachableSurfacePoint).
+std::string ValidTravelRangeText(const ActuatorParams<double>& p, OperatingVariable kind, const std::string& name,
+                                 const WrittenName& written) {
+  const double end = p.diaphragm.valid_travel_max;
+  const double tangent = LeverTangentFromPistonTravel(p.lever, end);
+  double largest = 0.0;
+  const char* unit = "";
+  switch (kind) {
+    case OperatingVariable::piston_travel: largest = written.Shown(end), unit = written.to_si == 1.0 ? "m" : "mm"; break;
+    case OperatingVariable::lever_angle: largest = std::atan(tangent), unit = "rad"; break;
+    case OperatingVariable::motor_angle: largest = MotorAngleFromLeverTangent(p.lever, ScrewTravelPerRadian(p.screw), tangent), unit = "rad"; break;
+    default: return "allowed: axis ranges that keep the piston travel within it";
+  }
+  return "allowed " + name + " in [0, " + FormatAtMost(largest) + "] " + unit + " there";
+}
+
+}  // namespace
+
+std::optional<SurfaceReachProblem> FindSurfaceInputProblem(const ActuatorParams<double>& params, const SurfaceSpec& spec) {
+  if (auto unreachable = FindUnreachableSurfacePoint(params, spec)) return unreachable;
+  const SurfaceAxis* sweeping = IsOperating(spec.x.variable) ? &spec.x : IsOperating(spec.y.variable) ? &spec.y : nullptr;
+  const OperatingVariable kind = ParseOperatingVariable(sweeping ? sweeping->variable : spec.at_variable);
+  const WrittenName& operating_written = sweeping ? WrittenOf(spec, sweeping) : spec.at_written;
+  const std::string operating_name = operating_written.Shown(sweeping ? sweeping->variable : spec.at_variable);
+  const std::vector<double> operating = sweeping ? sweeping->Values() : std::vector<double>{spec.at_value};
+  const std::vector<double> xs = IsOperating(spec.x.variable) ? std::vector<double>{0.0} : spec.x.Values();
+  const std::vector<double> ys = IsOperating(spec.y.variable) ? std::vector<double>{0.0} : spec.y.Values();
+  const bool needs_laws = DependsOnDiaphragmLaws(spec.output);
+  // The cell as written, the operating axis at `value`.
+  const auto cell_text = [&](double x, double y, double value) {
+    return CellText(spec, sweeping == &spec.x ? value : x, sweeping == &spec.y ? value : y);
+  };
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    for (std::size_t j = 0; j < ys.size(); ++j) {
+      ActuatorParams<double> p = params;
+      if (!IsOperating(spec.x.variable)) ApplyAxis(p, spec.x.variable, xs[i]);
+      if (!IsOperating(spec.y.variable)) ApplyAxis(p, spec.y.variable, ys[j]);
+      try {
+        Validate(p);
+      } catch (const ValidationError& error) {
+        const SurfaceAxis* axis = AxisOfInvalidField(spec, error.field());
+        const std::size_t index = axis == &spec.x ? i : j;
+        return SurfaceReachProblem{axis == &spec.x ? "x" : "y",
+                                   cell_text(xs[i], ys[j], operating.front()) + " gives invalid parameters: " + error.what(),
+                                   index == 0 ? "from" : "to"};
+      }
+      if (!needs_laws) continue;
+      const double travel_per_radian = ScrewTravelPerRadian(p.screw);
+      for (std::size_t k = 0; k < operating.size(); ++k) {
+        const double travel = LeverPositionAt(p, travel_per_radian, kind, operating[k]).piston_travel;
+        if (WithinValidTravel(p.diaphragm, travel)) continue;
+        return SurfaceReachProblem{sweeping == &spec.x ? "x" : sweeping == &spec.y ? "y" : "at",
+                                   cell_text(xs[i], ys[j], operating[k]) + ": the " + OutsideValidTravelText(p.diaphragm, travel) +
+                                       ", and " + spec.output + " needs them; " +
+                                       ValidTravelRangeText(p, kind, operating_name, operating_written) +
+                                       " (or an output of the lever or the spring)",
+                                   k == 0 ? "from" : "to"};
+      }
     }
   }
   return std::nullopt;
@@ -153,8 +254,7 @@ std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorPar
 SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec,
                              const std::function<void(std::size_t rows_done)>& before_row) {
   CheckSurfaceSpec(spec);
-  if (const auto unreachable = FindUnreachableSurfacePoint(params, spec))
-    throw std::invalid_argument(unreachable->axis + ": " + unreachable->message);
+  if (const auto problem = FindSurfaceInputProblem(params, spec)) throw std::invalid_argument(problem->axis + ": " + problem->message);
   SurfaceResult result{spec, spec.x.Values(), spec.y.Values(), {}};
   result.values.resize(result.x.size() * result.y.size());
   std::string operating = spec.at_variable;
@@ -171,25 +271,12 @@ SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const Surface
           ApplyAxis(p, axis->variable, value);
         }
       }
-      try {
-        Validate(p);
-      } catch (const std::invalid_argument& error) {
-        throw std::invalid_argument("grid point " + spec.x.variable + " = " + FormatNumber(result.x[i]) + ", " +
-                                    spec.y.variable + " = " + FormatNumber(result.y[j]) +
-                                    " gives invalid parameters: " + error.what());
-      }
+      // Every cell's parameters and piston travel were checked above (FindSurfaceInputProblem).
       auto q = EvaluateQuasiStaticAt(p, ParseOperatingVariable(operating), operating_value);
-      if (DependsOnDiaphragmLaws(spec.output) && !WithinValidTravel(p.diaphragm, q.piston_travel))
-        throw std::invalid_argument("grid point " + spec.x.variable + " = " + FormatNumber(result.x[i]) + ", " +
-                                    spec.y.variable + " = " + FormatNumber(result.y[j]) + ": the " +
-                                    OutsideValidTravelText(p.diaphragm, q.piston_travel) + ", and " + spec.output +
-                                    " needs them; allowed: axis ranges that keep the piston travel within it (or an "
-                                    "output of the lever or the spring)");
       const double value = OutputValue(q, spec.output);
       // A non-finite cell would reach the CSV, the plot and the summary's extremes.
       if (!std::isfinite(value))
-        throw std::invalid_argument("grid point " + spec.x.variable + " = " + FormatNumber(result.x[i]) + ", " +
-                                    spec.y.variable + " = " + FormatNumber(result.y[j]) + ": " + spec.output +
+        throw std::invalid_argument(CellText(spec, result.x[i], result.y[j]) + ": " + spec.output +
                                     " is not finite there; allowed: axis ranges where the output is defined");
       result.values[i * result.y.size() + j] = value;
     }

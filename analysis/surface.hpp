@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/written_name.hpp"
 #include "model/actuator_params.hpp"
 
 namespace clutchopt {
@@ -30,14 +31,6 @@ struct SurfaceAxis {
   int points = 41;       ///< number of grid values, ≥ 2
   bool log = false;      ///< logarithmic spacing (from, to > 0)
   std::vector<double> Values() const;
-};
-
-/// A name as the user wrote it when it is not the SI one the surface computes with
-/// ("piston_travel_mm", "lever.slider_arm_mm"); a value written for it × to_si = SI. The
-/// refusals of FindUnreachableSurfacePoint name it and its values as written.
-struct WrittenName {
-  std::string name;  ///< "" = the SI name itself
-  double to_si = 1.0;
 };
 
 struct SurfaceSpec {
@@ -79,16 +72,27 @@ void CheckSurfaceSpec(const SurfaceSpec& spec);
 struct SurfaceReachProblem {
   std::string axis;     ///< "x", "y" (the axis that sweeps the force) or "at" (the fixed point)
   std::string message;  ///< "normal_force_N = V: ... allowed [0, MAX] N", with the cell when an axis sweeps a parameter
+  std::string key = "to";  ///< the axis' key that holds the value: "from" or "to" (unused for "at")
 };
 
 /// Checks every cell's operating point before any is evaluated (cheap: no quasi-static
 /// evaluation); nullopt when the design reaches them all. Assumes CheckSurfaceSpec passed.
 std::optional<SurfaceReachProblem> FindUnreachableSurfacePoint(const ActuatorParams<double>& params, const SurfaceSpec& spec);
 
-/// Evaluates the surface. Throws std::invalid_argument when a grid point gives invalid
-/// parameters (e.g. l0 ≥ l2) or cannot be reached (FindUnreachableSurfacePoint, checked
-/// first, "x: ..." / "y: ..." / "at: ..."), naming the axis value. `before_row`, when given,
-/// is called with the number of rows done before each row of x (a stop check: it may throw).
+/// Everything about the grid that refuses it as input, before any cell is evaluated (the
+/// lever's kinematics and the parameter checks, no quasi-static evaluation): an operating
+/// point beyond reach (FindUnreachableSurfacePoint), a cell whose parameters are invalid
+/// (Validate, e.g. l0 >= l2; `axis` names the parameter axis), and, for an output that needs
+/// the diaphragm's laws (DependsOnDiaphragmLaws), a cell whose piston travel lies outside the
+/// valid travel (`axis` names the operating axis, or "at"). Names and values as written
+/// (WrittenName), with the allowed range. nullopt when every cell can be computed; only a
+/// non-finite output is left to ComputeSurface. Assumes CheckSurfaceSpec passed.
+std::optional<SurfaceReachProblem> FindSurfaceInputProblem(const ActuatorParams<double>& params, const SurfaceSpec& spec);
+
+/// Evaluates the surface. Throws std::invalid_argument for what FindSurfaceInputProblem
+/// finds (checked first, "x: ..." / "y: ..." / "at: ...") and for a cell whose output is not
+/// finite, naming the axis values. `before_row`, when given, is called with the number of
+/// rows done before each row of x (a stop check: it may throw).
 SurfaceResult ComputeSurface(const ActuatorParams<double>& params, const SurfaceSpec& spec,
                              const std::function<void(std::size_t rows_done)>& before_row = {});
 

@@ -159,7 +159,23 @@ void CheckFinite(const FitResult& fit, const ForceTravelData& data) {
       if (!std::isfinite(value)) fail("a downward region", value);
 }
 
+// DataError unless the data have more points than the form has free parameters.
+void CheckPointCount(const ForceTravelData& data, const CurveForm& form) {
+  std::size_t free = 0;
+  for (const auto& parameter : form.Parameters()) free += parameter.fixed ? 0 : 1;
+  if (data.size() <= free)
+    throw DataError(data.file + ": " + std::to_string(data.size()) + " data points for the " + std::to_string(free) +
+                    " free parameters of the " + form.Description() + " fit; need more points than parameters");
+}
+
 }  // namespace
+
+void CheckFitInputs(const ForceTravelData& data, const FitOptions& options, bool compare) {
+  CheckData(data);
+  if (compare) return;  // each form is tried; one that cannot be fitted is skipped
+  const auto [travel_low, travel_high] = std::minmax_element(data.travel_m.begin(), data.travel_m.end());
+  CheckPointCount(data, *MakeCurveForm(options.form, *travel_low * 1e3, *travel_high * 1e3));
+}
 
 std::string LossOptions::ToString() const { return kind == "squared" ? kind : kind + ":" + Format(scale_N, "%.17g"); }
 
@@ -278,9 +294,7 @@ FitResult FitCurve(const ForceTravelData& data, const FitOptions& options) {
   for (std::size_t k = 0; k < p; ++k)
     if (!specs[k].fixed) free_index.push_back(static_cast<Eigen::Index>(k));
   const std::size_t free = free_index.size();
-  if (n <= free)
-    throw DataError(data.file + ": " + std::to_string(n) + " data points for the " + std::to_string(free) +
-                    " free parameters of the " + form->Description() + " fit; need more points than parameters");
+  CheckPointCount(data, *form);
 
   FitResult result;
   result.form = form->Name();

@@ -111,6 +111,12 @@ inline constexpr double kMinimumForceSpan_N = 1e-6;
 /// is then a failure, never "converged"); std::invalid_argument for bad options.
 FitResult FitCurve(const ForceTravelData& data, const FitOptions& options);
 
+/// What FitCurve refuses of the data and options before it fits, without fitting: points out
+/// of range and forces that do not vary (DataError), an unusable form (std::invalid_argument)
+/// and, unless `compare` (CompareForms skips a form it cannot fit), no more points than free
+/// parameters (DataError). A study checks its [[fit]] sections so before its first case.
+void CheckFitInputs(const ForceTravelData& data, const FitOptions& options, bool compare = false);
+
 /// Ranges of [from, to] where a smooth force(travel) falls (dF/dlp < 0), merged, with
 /// ends refined by bisection; ranges whose drop is below `minimum_drop_N` are ignored
 /// (FitCurve uses 1e-4 of the fitted force range).

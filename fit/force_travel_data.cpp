@@ -1,6 +1,7 @@
 #include "fit/force_travel_data.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -211,7 +212,12 @@ ForceTravelData ParseForceTravelCsv(const std::string& text, const std::string& 
       // Built only for a message (per cell it cost more than the number itself).
       auto where = [&] { return Where(file, line) + "column '" + Visible(header[static_cast<std::size_t>(index)]) + "': '" + Visible(cell) + "' "; };
       if (!IsPlainDecimal(cell)) {
-        const bool infinite_or_nan = cell.find_first_of("iInN") != std::string::npos && cell.find_first_of("xX") == std::string::npos;
+        // "inf", "-Infinity", "nan", "NaN(1)": what strtod reads as not finite; anything else
+        // (a word, an ESC or NUL byte) is no number at all.
+        std::string word = cell.substr(!cell.empty() && (cell.front() == '+' || cell.front() == '-') ? 1 : 0);
+        for (char& c : word) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+        const bool infinite_or_nan =
+            word == "inf" || word == "infinity" || word == "nan" || (word.starts_with("nan(") && word.ends_with(")"));
         throw DataError(where() + (infinite_or_nan ? "is not finite" : "is not a number") + "; expected a finite " + what +
                         " as a plain decimal number (e.g. 12.5 or -1.25e3; no hex, inf, nan or spaces)");
       }

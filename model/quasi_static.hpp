@@ -39,6 +39,7 @@
 #include "model/aiding_force.hpp"
 #include "model/ball_screw.hpp"
 #include "model/diaphragm.hpp"
+#include "model/format_number.hpp"
 #include "model/lever.hpp"
 #include "model/lever_range.hpp"
 #include "model/motor.hpp"
@@ -238,14 +239,6 @@ inline std::string OperatingValueError(OperatingVariable variable, double value)
 /// `travel_unit` is the unit of the message's travel range ("mm" for a travel written in mm).
 inline std::string OperatingReachError(const ActuatorParams<double>& p, OperatingVariable variable, double value,
                                        const char* travel_unit = "m") {
-  // The largest value as text that is not above it (9 digits, rounded down): every
-  // value up to the one stated is accepted.
-  const auto at_most = [](double largest) {
-    char digits[40];
-    std::snprintf(digits, sizeof digits, "%.9g", largest);
-    if (std::strtod(digits, nullptr) > largest) std::snprintf(digits, sizeof digits, "%.9g", largest - std::fabs(largest) * 1e-9);
-    return std::string(digits);
-  };
   if (variable == OperatingVariable::lever_angle) return LeverRangeError(p, LeverCoordinate::lever_angle, value);
   if (variable == OperatingVariable::motor_angle) return LeverRangeError(p, LeverCoordinate::motor_angle, value);
   if (variable == OperatingVariable::piston_travel) return LeverRangeError(p, LeverCoordinate::piston_travel, value, travel_unit);
@@ -254,7 +247,7 @@ inline std::string OperatingReachError(const ActuatorParams<double>& p, Operatin
     const double largest = MaxReachableNormalForce(p.diaphragm);
     if (!(value <= largest)) {
       std::snprintf(text, sizeof text, "beyond what this diaphragm's normal force reaches within its valid travel; allowed "
-                    "[0, %s] N (Fn (16) at diaphragm.valid_travel_max = %g mm)", at_most(largest).c_str(),
+                    "[0, %s] N (Fn (16) at diaphragm.valid_travel_max = %g mm)", FormatAtMost(largest).c_str(),
                     p.diaphragm.valid_travel_max * 1e3);
       return text;
     }
@@ -262,7 +255,7 @@ inline std::string OperatingReachError(const ActuatorParams<double>& p, Operatin
     const double largest = MaxReachablePistonForce(p.diaphragm);
     if (!(value <= largest)) {
       std::snprintf(text, sizeof text, "beyond what this diaphragm's piston force reaches; allowed [0, %s] N "
-                    "(the largest Fc (15) within diaphragm.valid_travel_max = %g mm)", at_most(largest).c_str(),
+                    "(the largest Fc (15) within diaphragm.valid_travel_max = %g mm)", FormatAtMost(largest).c_str(),
                     p.diaphragm.valid_travel_max * 1e3);
       return text;
     }

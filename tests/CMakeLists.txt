@@ -124,6 +124,7 @@ clutchopt_add_test_executable(analysis_tests
     analysis/case_outputs_test.cpp
     analysis/local_sensitivity_test.cpp
     analysis/surface_test.cpp
+    analysis/written_name_test.cpp
   LIBRARIES clutchopt::analysis Ceres::ceres)
 
 # The repository itself: the include rules of the layers (tests/repository/layering_rules.hpp,

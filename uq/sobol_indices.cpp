@@ -81,7 +81,12 @@ SobolIndices EstimateSobolIndices(const SaltelliLayout& layout, std::span<const 
   }
   if (rows_left_out) *rows_left_out = layout.rows - static_cast<std::int64_t>(rows.size());
   SobolIndices result;
-  if (rows.size() < 2) throw std::invalid_argument("EstimateSobolIndices: fewer than two complete rows");
+  // Reached from a study whose cases failed: the message is the user's, without this
+  // function's name.
+  if (rows.size() < 2)
+    throw std::invalid_argument("only " + std::to_string(rows.size()) + " of " + std::to_string(layout.rows) +
+                                " rows have all their " + std::to_string(stride) +
+                                " cases done with a finite value; the indices need at least two such rows");
   std::vector<double> first, total;
   Indices(layout, values, rows, result.variance, result.mean, first, total);
   const std::size_t d = layout.factors;

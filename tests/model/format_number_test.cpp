@@ -1,7 +1,9 @@
 // FormatNumber (model/format_number.hpp): 15 significant digits when they read back as the
-// same double, 17 otherwise; every value written reads back exactly.
-#include <catch2/catch.hpp>
+// same double, 17 otherwise; every value written reads back exactly. FormatShortest (the
+// shortest round trip for messages) and FormatAtMost (an allowed range's upper end) beside it.
+#include "model/format_number.hpp"
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -10,12 +12,13 @@
 #include <limits>
 #include <random>
 #include <string>
-
-#include "model/format_number.hpp"
+#include <vector>
 
 namespace model_format_number_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
+using clutchopt::FormatAtMost;
 using clutchopt::FormatNumber;
+using clutchopt::FormatShortest;
 
 TEST_CASE("FormatNumber writes the short form when it reads back, the 17-digit one otherwise", "[format]") {
   CHECK(FormatNumber(0.1) == "0.1");
@@ -73,6 +76,54 @@ TEST_CASE("FormatNumber writes snprintf's text for random bit patterns and decim
   }
   CHECK(mismatches == 0);
   CHECK(seventeen > 1000);  // the 17-digit branch was taken
+}
+
+TEST_CASE("FormatShortest: %.15g when it reads back, else the fewest digits that do", "[format]") {
+  CHECK(FormatShortest(1.0 / 3.0) == "0.3333333333333333");  // 16 digits, one fewer than FormatNumber's
+  CHECK(std::strtod("0.3333333333333333", nullptr) == 1.0 / 3.0);
+  CHECK(std::strtod("0.333333333333333", nullptr) != 1.0 / 3.0);  // and 15 are too few
+  CHECK(FormatShortest(0.1 + 0.2) == "0.30000000000000004");  // 17 needed
+  CHECK(FormatShortest(100000.0) == "100000");  // as written, not 1e+05
+  CHECK(FormatShortest(15.0) == "15");
+  CHECK(FormatShortest(-0.0) == "0");
+  CHECK(FormatShortest(-2.5e-7) == "-2.5e-07");
+  double x = 1.0;
+  for (int k = 0; k < 2000; ++k) {
+    x = std::nextafter(x * 1.37, 0.0);
+    if (x > 1e300) x = 1e-300;
+    const std::string text = FormatShortest(x);
+    INFO(text);
+    CHECK(std::strtod(text.c_str(), nullptr) == x);
+    CHECK(text.size() <= FormatNumber(x).size());
+  }
+}
+
+TEST_CASE("FormatAtMost states 9 digits, rounded down where %.9g rounds up", "[format]") {
+  CHECK(FormatAtMost(10.0) == "10");
+  CHECK(FormatAtMost(std::atan(0.01 / 0.06)) == "0.165148677");
+  CHECK(FormatAtMost(2.0 / 3.0) == "0.666666666");  // %.9g rounds up to 0.666666667
+}
+
+// Over random values, both signs and many magnitudes: never above the value (subtracting a
+// relative 1e-9 and printing "%.9g" again rounded up for 935 of 10000, e.g. 2252.8855694786
+// gave "2252.88557"), and at most one unit of the 9th digit below it (10^(floor(log10 |v|) - 8)).
+TEST_CASE("FormatAtMost states 9 digits never above the value", "[format]") {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(1.0, 10.0);
+  std::uniform_int_distribution<int> decade(-12, 12);
+  std::vector<double> values = {9.9999999999, 1.0000000004, 99999999950.0, 2252.8855694786, -0.6666666666666666};
+  for (int k = 0; k < 20000; ++k) values.push_back((k % 2 ? -1.0 : 1.0) * unit(rng) * std::pow(10.0, decade(rng)));
+  for (const double value : values) {
+    const std::string text = FormatAtMost(value);
+    INFO(value << " " << text);
+    const double stated = std::strtod(text.c_str(), nullptr);
+    CHECK(stated <= value);
+    CHECK(stated >= value - 1.0000001 * std::pow(10.0, std::floor(std::log10(std::fabs(value))) - 8));
+    std::size_t significant = 0;  // 9 significant digits at most
+    for (const char c : text.substr(0, text.find('e')))
+      if (c >= '0' && c <= '9' && (significant > 0 || c != '0')) ++significant;
+    CHECK(significant <= 9);
+  }
 }
 
 }  // namespace model_format_number_test
