@@ -9,7 +9,7 @@ packages=(
   libsqlite3-dev sqlite3 libtbb-dev libopenmpi-dev openmpi-bin libpagmo-dev
   libboost-dev libboost-math-dev librandom123-dev
   clang libclang-rt-14-dev
-  python3-numpy python3-scipy python3-pandas python3-pytest
+  python3-numpy python3-scipy python3-pandas python3-matplotlib python3-pytest
   pybind11-dev python3-pybind11 python3-dev python3-nbclient python3-nbformat python3-ipykernel
   chromium chromium-driver python3-selenium
 )
