@@ -4,9 +4,10 @@
 # Every source is compiled with -fsanitize=fuzzer-no-link,address,undefined (coverage for
 # libFuzzer, ASan, UBSan that aborts); the targets link -fsanitize=fuzzer.
 #   fuzz_csv_reader       fit/force_travel_data.cpp only (cheap: CI builds this one)
-#   fuzz_parameter_file   studies/io/parameter_file.cpp with the two files it calls
-#                         (io/diaphragm_fit.cpp, output_directory.cpp) and
-#                         clutchopt::fit; not the rest of clutchopt::studies
+#   fuzz_parameter_file   ReadParameterFile (studies/io/parameter_file.cpp), linked with
+#                         clutchopt::studies: the reader calls the decimal parser, the
+#                         input-file checks, the TOML reader and the fit summaries, which
+#                         call the output folder's marker and lock code in turn
 #   fuzz_study_check      clutchopt::studies (CheckStudy): the study reader knows every
 #                         section kind, so this one compiles all of clutchopt
 cmake_minimum_required(VERSION 3.25)
@@ -45,13 +46,8 @@ if(NOT CLUTCHOPT_FUZZ_CSV_ONLY)
   set(CLUTCHOPT_BUILD_BENCHMARKS OFF CACHE BOOL "" FORCE)
   set(CLUTCHOPT_SANITIZE OFF CACHE BOOL "" FORCE)  # the flags above already sanitize everything
   add_subdirectory(${CLUTCHOPT_SOURCE} clutchopt EXCLUDE_FROM_ALL)
-  # Imported targets found in the subdirectory are not visible here.
-  find_package(tomlplusplus 3 REQUIRED)
-  find_package(nlohmann_json 3.11 REQUIRED)
-  clutchopt_add_fuzzer(fuzz_parameter_file parameter_file_fuzzer.cpp
-    ${CLUTCHOPT_SOURCE}/studies/io/parameter_file.cpp ${CLUTCHOPT_SOURCE}/studies/io/diaphragm_fit.cpp
-    ${CLUTCHOPT_SOURCE}/studies/io/output_directory.cpp)
-  target_link_libraries(fuzz_parameter_file PRIVATE clutchopt::fit tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+  clutchopt_add_fuzzer(fuzz_parameter_file parameter_file_fuzzer.cpp)
+  target_link_libraries(fuzz_parameter_file PRIVATE clutchopt::studies)
   clutchopt_add_fuzzer(fuzz_study_check study_check_fuzzer.cpp)
   target_link_libraries(fuzz_study_check PRIVATE clutchopt::studies)
 endif()

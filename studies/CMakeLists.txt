@@ -23,6 +23,7 @@ add_library(clutchopt_studies STATIC
   io/input_files.cpp
   io/output_directory.cpp
   io/output_lock.cpp
+  io/output_marker.cpp
   io/parameter_file.cpp
   io/section_diaphragm.cpp
   io/status_lines.cpp

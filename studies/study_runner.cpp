@@ -234,8 +234,16 @@ StudyOutcome CheckAndRunStudy(const StudyOptions& options, bool run, std::vector
   ParameterBuilder builder;
   const std::filesystem::path study_folder = std::filesystem::path(options.study_file).parent_path();
   if (const auto file = top.String("parameters_file")) {
-    RefuseEmptyPath(*file, top.Where(root.get("parameters_file")) + "parameters_file");
-    RecordInputFile((study_folder / *file).lexically_normal(), top.Where(root.get("parameters_file")) + "parameters_file");
+    const std::string named = top.Where(root.get("parameters_file")) + "parameters_file";
+    RefuseEmptyPath(*file, named);
+    RecordInputFile((study_folder / *file).lexically_normal(), named);
+    // A missing file, a folder or /dev/zero is named with the key that names it, as a
+    // diaphragm_fit or design_from is; what the file holds is named by its own lines.
+    try {
+      CheckInputFile((study_folder / *file).string(), kMaxTomlFileBytes);
+    } catch (const InputError& error) {
+      throw InputError(named + ": " + error.what());
+    }
     builder.AddFile((study_folder / *file).string());
   }
   if (const toml::table* table = top.Table("parameters")) builder.AddTable(TomlContext{*table, options.study_file, "parameters"});

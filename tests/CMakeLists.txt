@@ -168,6 +168,7 @@ clutchopt_add_study_test_executable(studies_tests
     studies/debris_and_messages_test.cpp
     studies/garbage_input_test.cpp
     studies/indirect_inputs_test.cpp
+    studies/later_section_refusals_test.cpp
     studies/named_diaphragm_test.cpp
     studies/no_feasible_design_test.cpp
     studies/operating_keys_test.cpp
@@ -206,6 +207,7 @@ clutchopt_add_study_test_executable(studies_io_tests
     studies/io/key_table_test.cpp
     studies/io/output_directory_test.cpp
     studies/io/output_lock_test.cpp
+    studies/io/output_marker_test.cpp
     studies/io/parameter_file_test.cpp
     studies/io/parameter_json_test.cpp
     studies/io/report_page_assets_test.cpp

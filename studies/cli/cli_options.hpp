@@ -1,13 +1,13 @@
 // Options shared by the subcommands: --params FILE and repeated --set name=value.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
-
 #include "studies/io/parameter_file.hpp"
+#include "studies/io/text.hpp"
 
 namespace clutchopt {
 
@@ -17,6 +17,17 @@ namespace clutchopt {
 inline const CLI::Validator kNonEmptyPath(
     [](std::string& value) { return value.empty() ? std::string("an empty path; allowed: a file or folder name") : std::string(); },
     "", "NON_EMPTY_PATH");
+
+/// CLI11 check for a free-text option that goes into summary.json (--title, a CSV column name):
+/// text that is not UTF-8 is refused with exit 2 before any work (JSON holds UTF-8 only; it
+/// failed after the work with the JSON library's own message).
+inline const CLI::Validator kUtf8Text(
+    [](std::string& value) {
+      const std::size_t bad = FirstInvalidUtf8(value);
+      return bad == std::string::npos ? std::string()
+                                      : "not valid UTF-8 (byte " + std::to_string(bad + 1) + "); allowed: UTF-8 text";
+    },
+    "", "UTF8_TEXT");
 
 struct ParameterOptions {
   std::string params_file;

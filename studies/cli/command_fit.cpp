@@ -25,11 +25,18 @@ void RegisterFitCommand(CLI::App& app) {
   };
   auto o = std::make_shared<Options>();
   command->add_option("data", o->data, "CSV file with a header line (lines starting with # are comments)")->required();
-  command->add_option("--x", o->x, "travel column; unit from its suffix: _m or _mm")->capture_default_str();
-  command->add_option("--y", o->y, "force column; unit from its suffix: _N or _kN")->capture_default_str();
-  command->add_option("--direction", o->direction, "direction column (loading/unloading, up/down, +1/-1); "
-                      "default: loading up to the largest travel, unloading after");
-  command->add_option("--weight", o->weight, "weight column (> 0, relative 1/variance)");
+  command->add_option("--x", o->x, "travel column; unit from its suffix: _m or _mm")
+      ->capture_default_str()
+      ->check(kUtf8Text);
+  command->add_option("--y", o->y, "force column; unit from its suffix: _N or _kN")
+      ->capture_default_str()
+      ->check(kUtf8Text);
+  command
+      ->add_option("--direction", o->direction,
+                   "direction column (loading/unloading, up/down, +1/-1); "
+                   "default: loading up to the largest travel, unloading after")
+      ->check(kUtf8Text);
+  command->add_option("--weight", o->weight, "weight column (> 0, relative 1/variance)")->check(kUtf8Text);
   command->add_option("--branch", o->branch, "points to fit: loading, unloading, all")->capture_default_str();
   command->add_option("--model", o->model, "curve form: poly, exp-tanh, almen-laszlo")->capture_default_str();
   const SettingInfo degree = FitSetting("degree");  // the [[fit]] key's range, also beyond int
@@ -46,7 +53,7 @@ void RegisterFitCommand(CLI::App& app) {
   command->add_option("--poissons-ratio", o->poissons_ratio, "almen-laszlo: nu [1]")->capture_default_str();
   command->add_flag("--compare", o->compare, "model selection: every poly degree with and without intercept, exp-tanh, "
                     "almen-laszlo; the lowest AIC is reported and plotted");
-  command->add_option("--title", o->title, "plot title");
+  command->add_option("--title", o->title, "plot title")->check(kUtf8Text);
   command->add_option("--out", o->out, "output folder (default results/fit_<data file name>)")->check(kNonEmptyPath);
   command->callback([o] {
     RefuseEmptyPath(o->data, "fit DATA");

@@ -41,7 +41,7 @@ void RegisterPageCommand(CLI::App& app) {
     for (const std::string& folder : *folders) {
       // Before the lock, whose file lies beside the folder: a missing folder is named as such.
       if (!fs::is_directory(folder))
-        throw InputError(PathInMessage(folder) + ": no such folder; allowed: a study output folder of clutchopt");
+        throw InputError(PathInMessage(folder) + NotAFolder(folder) + "; allowed: a study output folder of clutchopt");
       std::error_code error;
       const fs::path canonical = fs::weakly_canonical(folder, error);
       if (std::find(resolved.begin(), resolved.end(), canonical) != resolved.end()) continue;
@@ -65,7 +65,7 @@ void RegisterPageCommand(CLI::App& app) {
         CheckFileKindAndSize(summary.string(), kMaxSummaryFileBytes);
       refuse_unreplaceable(fs::path(folder) / "index.html");
       locks.push_back(std::make_unique<OutputLock>(folder, "clutchopt page"));
-      pages.emplace_back(fs::path(folder) / "index.html", ReportPageOfOutput(folder));
+      for (auto& file : ReportPageFilesOfOutput(folder)) pages.push_back(std::move(file));  // the page, its marker's list
     }
     if (!index->empty()) {
       CheckResultsIndexTarget(*index);

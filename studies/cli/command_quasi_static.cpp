@@ -1,6 +1,5 @@
 // `clutchopt quasi-static --at VARIABLE=VALUE`: every quasi-static quantity as JSON
 // (studies/kinds/quasi_static_section.hpp computes it).
-#include <cstdio>
 #include <iostream>
 
 #include "studies/io/json.hpp"
@@ -9,6 +8,7 @@
 #include "studies/cli/commands.hpp"
 #include "studies/io/input_error.hpp"
 #include "studies/io/parameter_json.hpp"
+#include "studies/io/status_lines.hpp"
 #include "studies/kinds/quasi_static_section.hpp"
 #include "studies/io/decimal_number.hpp"
 #include "studies/io/text.hpp"
@@ -36,7 +36,7 @@ void RegisterQuasiStaticCommand(CLI::App& app) {
       throw InputError("--at " + variable + ": '" + at->substr(equals + 1) + "' is not a finite number; allowed: " + kDecimalNumberForm);
     Json result = QuasiStaticJson(resolved.params, variable, *number, "--at ");
     for (const auto& warning : result.value("warnings", Json::array()))
-      std::fprintf(stderr, "clutchopt: warning: %s\n", MessageText(warning.get<std::string>()).c_str());
+      Warning("%s", MessageText(warning.get<std::string>()).c_str());
     if (*with_parameters) result["parameters"] = ParametersToJson(resolved);
     std::cout << result.dump(2) << '\n';
   });

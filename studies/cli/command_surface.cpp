@@ -26,7 +26,7 @@ void RegisterSurfaceCommand(CLI::App& app) {
   command->add_option("--y", o->y, "y axis: NAME=FROM:TO:POINTS[:log]")->required();
   command->add_option("--output", o->output, "quasi-static output to map (see `clutchopt quasi-static`)")->capture_default_str();
   command->add_option("--at", o->at, "operating point when no axis is one")->capture_default_str();
-  command->add_option("--title", o->title, "plot title");
+  command->add_option("--title", o->title, "plot title")->check(kUtf8Text);
   command->add_option("--out", o->out, "output folder")->required()->check(kNonEmptyPath);
   command->callback([o] {
     const ResolvedParameters resolved = o->parameters.Resolve();
@@ -46,8 +46,9 @@ void RegisterSurfaceCommand(CLI::App& app) {
     } catch (const std::invalid_argument& error) {
       throw InputError(std::string("surface: ") + error.what());
     }
-    // A force the design cannot reach is bad input, named by its option, before any folder exists.
-    if (const auto unreachable = FindUnreachableSurfacePoint(resolved.params, spec)) {
+    // A point the design cannot reach, a cell's invalid parameters or piston travel outside the
+    // valid travel is bad input, named by its option, before any folder exists.
+    if (const auto unreachable = FindSurfaceInputProblem(resolved.params, spec)) {
       const std::string option = unreachable->axis == "x" ? "--x " + o->x : unreachable->axis == "y" ? "--y " + o->y : "--at " + o->at;
       throw InputError(option + ": " + unreachable->message);
     }

@@ -217,9 +217,9 @@ void CaseStore::Open() {
     throw CaseStoreError(file_, "cannot open the database: " + message, "");
   }
   sqlite3_busy_timeout(db_, 10000);  // a reader (sqlite3, pandas) may hold a lock briefly
-  // WAL: readers do not block the writer; synchronous=NORMAL: a committed transaction
-  // survives the process being killed (only an operating-system crash may lose the last ones).
-  Execute("PRAGMA journal_mode=WAL");
+  // synchronous=NORMAL: a committed transaction survives the process being killed (only an
+  // operating-system crash may lose the last ones). The journal mode is left as found until
+  // the first write (BeginWriting), so that a refused --resume leaves the file as it was.
   Execute("PRAGMA synchronous=NORMAL");
   for (const TableSchema& table : kTables) Execute(table.create);
   {
@@ -239,6 +239,7 @@ std::vector<std::string> MissingCaseTables(const std::filesystem::path& file) {
     throw CaseStoreError(file, "cannot open the database: " + message, "");
   }
   std::set<std::string> present;
+  sqlite3_db_config(db, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);  // it only reads: the log stays as found
   try {
     sqlite3_busy_timeout(db, 10000);
     Statement select(db, "SELECT name FROM sqlite_master WHERE type = 'table'");
@@ -266,6 +267,14 @@ CaseStore::~CaseStore() {
 void CaseStore::Close() {
   WaitUntilReady();
   if (!db_) return;
+  if (!writing_) {
+    // Nothing was written through this connection (a refused --resume): no checkpoint and no
+    // change of journal mode, so the database and its log stay byte for byte as found.
+    sqlite3_db_config(db_, SQLITE_DBCONFIG_NO_CKPT_ON_CLOSE, 1, nullptr);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    return;
+  }
   Commit();
   // The checkpoint syncs the log and then the database file: after it the file alone holds
   // every case durably, so it may be linked into results/. A reader still holding the log
@@ -290,6 +299,15 @@ void CaseStore::Close() {
   db_ = nullptr;
 }
 
+void CaseStore::BeginWriting() {
+  if (writing_) return;
+  // WAL: readers do not block the writer. Switching a database in rollback-journal mode
+  // (a finished cases.sqlite, a stopped run's) rewrites its header, so only a run that is
+  // about to write switches.
+  Execute("PRAGMA journal_mode=WAL");
+  writing_ = true;
+}
+
 void CaseStore::Execute(const std::string& sql) const {
   char* error = nullptr;
   if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &error) != SQLITE_OK) {
@@ -301,6 +319,7 @@ void CaseStore::Execute(const std::string& sql) const {
 
 void CaseStore::WriteStudy(const StudyInfo& study) {
   WaitUntilReady();
+  BeginWriting();
   Commit();
   Execute("BEGIN");
   Execute(kCreateChecksumTable);  // every case appended from now on gets its checksum
@@ -326,6 +345,7 @@ std::map<std::string, std::string> CaseStore::SectionSignatures() const {
 
 void CaseStore::AddSection(const SectionInfo& section) {
   WaitUntilReady();
+  BeginWriting();
   Commit();
   std::set<std::string> existing;
   {
@@ -632,6 +652,7 @@ void CaseStore::Append(const std::string& section, const std::vector<CaseRecord>
       names += ", " + QuoteIdentifier(column);
       marks += ", ?";
     }
+  BeginWriting();
   Statement insert(db_, "INSERT INTO cases (" + names + ") VALUES (" + marks + ")");
   if (!in_transaction_) {
     Execute("BEGIN");
@@ -685,9 +706,8 @@ std::optional<ImpossibleRow> CaseStore::FirstChangedCase(const std::vector<Secti
                            "cases.sqlite written by a clutchopt before 2026-12-25 carries no checksums; or the table was "
                            "deleted)",
                            "clutchopt continues only from cases whose checksums it can check"};
-    // Nothing recorded yet (a run killed before its first case): every case is checked from now on.
-    Commit();
-    Execute(kCreateChecksumTable);
+    // Nothing recorded yet (a run killed before its first case): every case is checked from
+    // now on (WriteStudy creates the table; created here, a refused --resume would write).
     had_checksums_ = true;
     return std::nullopt;
   }

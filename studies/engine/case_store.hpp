@@ -165,11 +165,14 @@ class CaseStore {
   /// Joins the creating thread, if any, and rethrows what it threw.
   void WaitUntilReady() const;
   void Execute(const std::string& sql) const;
+  /// Puts the database into write-ahead-log mode before the first write through this store.
+  void BeginWriting();
 
   std::filesystem::path file_;
   sqlite3* db_ = nullptr;
   std::map<std::string, SectionInfo> sections_;
   bool in_transaction_ = false;
+  bool writing_ = false;                  ///< something was (about to be) written through this connection
   bool created_ = false;                  ///< the file was created by this store (CreateNew)
   bool had_checksums_ = true;             ///< the case_checksums table existed when the file was opened
   std::set<std::string> appended_;        ///< sections appended to through this store

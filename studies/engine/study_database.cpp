@@ -1,13 +1,20 @@
 #include "studies/engine/study_database.hpp"
 
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <optional>
 #include <stdexcept>
+#include <vector>
 
 #include "studies/engine/case_engine.hpp"
 #include "studies/io/emergency_cleanup.hpp"
 #include "studies/io/input_error.hpp"
+#include "studies/io/status_lines.hpp"
+#include "studies/io/text.hpp"
 
 namespace clutchopt::engine {
 namespace fs = std::filesystem;
@@ -39,6 +46,29 @@ void CreateWorkFolder(const fs::path& folder) {
 bool IsEmptyFolder(const fs::path& folder) {
   std::error_code error;
   return fs::symlink_status(folder, error).type() == fs::file_type::directory && fs::is_empty(folder, error) && !error;
+}
+
+// The entries clutchopt writes into a work folder: its marker, the database and SQLite's
+// files beside it (studies/engine/case_store.cpp opens it in WAL mode while a run is live),
+// and the same for the database being created, cases.sqlite.new (CreateDatabaseFile).
+bool IsWorkFolderEntry(const std::string& name) {
+  if (name == kMarker) return true;
+  for (const std::string& database : {std::string(kDatabase), std::string(kDatabase) + ".new"})
+    for (const char* suffix : {"", "-journal", "-wal", "-shm"})
+      if (name == database + suffix) return true;
+  return false;
+}
+
+// The first entry of the work folder `folder` that clutchopt does not write, or nullopt. A
+// user's notes put there were deleted with the folder when a --resume finished (the afternoon
+// review of 2026-12-25).
+std::optional<std::string> ForeignWorkFolderEntry(const fs::path& folder) {
+  std::error_code error;
+  for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    const std::string name = it->path().filename().string();
+    if (!IsWorkFolderEntry(name)) return name;  // one of its names as a link or folder: refused below, by name
+  }
+  return std::nullopt;
 }
 
 // What went wrong in a recorded database, for a message that gives its own advice: SQLite's
@@ -75,10 +105,27 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
     if (!fs::exists(work_folder_ / kMarker) && !unmarked_but_empty)
       throw InputError(work_folder_.string() + ": exists but is not a clutchopt work folder (no " + kMarker +
                        "); move it away");
+    if (const auto foreign = ForeignWorkFolderEntry(work_folder_))
+      throw InputError(
+          work_folder_.string() + ": holds '" + EscapedForMessage(*foreign) +
+          "', which clutchopt did not write, and clutchopt removes this work folder when the study "
+          "finishes or restarts; nothing was changed; allowed: only the files clutchopt wrote there: move '" +
+          EscapedForMessage(*foreign) + "' out of it");
     if (mode == ResumeMode::kFresh)
       throw InputError(work_folder_.string() +
-                       ": an interrupted run of this study is recorded here; continue it with --resume or "
+                       ": an interrupted run on this output folder is recorded here; continue it with --resume or "
                        "discard it with --restart");
+    // A database this user may not write (another user's run) is no damage: --restart is no
+    // remedy (SQLite's "attempt to write a readonly database" came with that hint).
+    for (const fs::path& path : {work_folder_, database}) {
+      std::error_code missing;
+      if (!fs::exists(fs::symlink_status(path, missing)) || ::access(path.c_str(), W_OK) == 0) continue;
+      const int error = errno;
+      throw InputError(path.string() + ": " + (mode == ResumeMode::kResume ? "--resume" : "--restart") +
+                       ": not writable by this user (" + std::strerror(error) +
+                       "); nothing was changed; allowed: a work folder and case database this user may write: run as "
+                       "the user who wrote them, or give this user write permission");
+    }
     if (mode == ResumeMode::kRestart) {
       const CleanupScope cleanup;  // not cut in half by a second stop signal
       fs::remove_all(work_folder_);
@@ -123,6 +170,13 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
     if (!copied_from_finished_ && type == fs::file_type::regular)
       if (const std::string message = ShortDatabaseMessage(database); !message.empty())
         throw InputError(message + RestartHint());
+    // Opening a database whose header says WAL creates its -wal and -shm files: a refused
+    // --resume removes those it made (a refusal leaves the work folder as it was).
+    for (const char* suffix : {"-wal", "-shm"}) {
+      fs::path sidecar = database;
+      sidecar += suffix;
+      if (!fs::exists(fs::symlink_status(sidecar, error))) absent_sidecars_.push_back(sidecar);
+    }
     std::vector<std::string> missing;
     try {
       // Killed before its database was in place (CreateDatabaseFile): nothing was recorded.
@@ -135,6 +189,7 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
       }
     } catch (const std::runtime_error& failure) {
       Abandon();
+      RemoveSidecarsMadeHere();
       throw InputError(recorded_file_.string() + ": --resume: not a case database clutchopt can continue (" +
                        Reason(failure) + "); " + RestartHint());
     }
@@ -142,6 +197,7 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
       std::string names;
       for (const std::string& table : missing) names += (names.empty() ? "" : ", ") + table;
       Abandon();
+      RemoveSidecarsMadeHere();
       throw InputError(recorded_file_.string() + ": --resume: a database without clutchopt's tables (missing: " + names +
                        "), not a case database clutchopt can continue (clutchopt puts its database in place only with "
                        "them: this is damage, not a fresh start); " + RestartHint());
@@ -151,6 +207,10 @@ StudyDatabase::StudyDatabase(const fs::path& target, ResumeMode mode)
 
 StudyDatabase::~StudyDatabase() {
   if (copied_from_finished_) Abandon();
+  if (!prepared_) {  // refused before the first write: closed, then the files its opening made removed
+    store_.reset();
+    RemoveSidecarsMadeHere();
+  }
 }
 
 void StudyDatabase::Abandon() {
@@ -220,6 +280,7 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
     }
     continues_finished_ = copied_from_finished_;
     copied_from_finished_ = false;  // the copy is this run's database now
+    prepared_ = true;
     return;
   }
   CreateWorkFolder(work_folder_);  // the marker first: a kill from here on leaves a run to resume
@@ -229,6 +290,7 @@ void StudyDatabase::Prepare(const StudyInfo& study, const std::vector<SectionInf
   CreateDatabaseFile(work_folder_ / kDatabase);  // never there empty: a 0-byte one is damage
   store_ = std::make_unique<CaseStore>(work_folder_ / kDatabase);
   write(*store_);
+  prepared_ = true;
 }
 
 InputError StudyDatabase::Refusal(const ImpossibleRow& row) {
@@ -263,10 +325,31 @@ void StudyDatabase::PlaceInto(const fs::path& folder) {
   if (link_error) fs::copy_file(database, folder / kDatabase, fs::copy_options::overwrite_existing);
 }
 
+void StudyDatabase::RemoveSidecarsMadeHere() noexcept {
+  // Only an empty log (a connection that wrote nothing; a log with frames would hold data).
+  for (const fs::path& sidecar : absent_sidecars_) {
+    std::error_code error;
+    if (fs::symlink_status(sidecar, error).type() != fs::file_type::regular) continue;
+    if (sidecar.string().ends_with("-wal") && fs::file_size(sidecar, error) != 0) continue;
+    fs::remove(sidecar, error);
+  }
+  absent_sidecars_.clear();
+}
+
 void StudyDatabase::RemoveWorkFolder() {
   const CleanupScope cleanup;  // not cut in half by a second stop signal
-  std::error_code ignored;
-  fs::remove_all(work_folder_, ignored);
+  // Only what clutchopt writes there; a file put in during the run keeps the folder (and the
+  // next run names it). The entries a run checked at its start are all clutchopt's.
+  std::error_code error;
+  std::vector<fs::path> ours;
+  for (fs::directory_iterator it(work_folder_, error), end; !error && it != end; it.increment(error))
+    if (IsWorkFolderEntry(it->path().filename().string()) && it->symlink_status().type() == fs::file_type::regular)
+      ours.push_back(it->path());
+  for (const fs::path& entry : ours) fs::remove(entry, error);
+  fs::remove(work_folder_, error);  // only when empty
+  if (fs::exists(fs::symlink_status(work_folder_, error)))
+    Warning("%s: kept: it holds files clutchopt did not write (the recorded cases in it were removed)",
+            MessageText(work_folder_.string()).c_str());
 }
 
 }  // namespace clutchopt::engine

@@ -93,6 +93,11 @@ class StudyDatabase {
   std::map<std::string, std::string> signatures_;  ///< of the recorded run, read when it is opened
   bool resumed_ = false;
   bool copied_from_finished_ = false;  ///< the work folder holds a copy not yet taken by Prepare
+  bool prepared_ = false;              ///< Prepare succeeded: the run goes on (and may write)
+  /// The database's -wal and -shm files that did not exist when a recorded run was found;
+  /// a refused --resume removes them again (RemoveSidecarsMadeHere).
+  std::vector<std::filesystem::path> absent_sidecars_;
+  void RemoveSidecarsMadeHere() noexcept;
 };
 
 }  // namespace clutchopt::engine

@@ -110,7 +110,8 @@ void ReadCaseOutputs(const TomlContext& c, CaseOutputSpec& spec) {
       throw InputError(c.Where(at) + at_context.Field(written) + ": unknown operating variable '" + written + "'; expected " +
                        OperatingKeyList());
     spec.at_variable = key->si_name;
-    spec.at_value = at_context.RequireNumber(written) * key->to_si;
+    spec.at_value = at_context.RequireNumber(written) * key->to_si + 0.0;  // -0 as 0
+    if (written != key->si_name) spec.at_written = {written, key->to_si};
     if (const std::string error = OperatingValueError(key->variable, spec.at_value); !error.empty())
       throw InputError(c.Where(at) + at_context.Field(written) + ": " + error);
   }
@@ -156,7 +157,16 @@ void CheckCaseOutputsAt(const TomlContext& c, const CaseOutputSpec& spec, const 
   if (quasi_static) {
     const OperatingVariable variable = ParseOperatingVariable(spec.at_variable);
     const bool force = variable == OperatingVariable::normal_force || variable == OperatingVariable::piston_force;
-    if (force ? diaphragm_fixed : !varies({"lever.", "screw."})) {
+    // Checked here when its range is the same for every case: a force's reach is the
+    // diaphragm's; the lever angle's range |θ| <= 1.5 rad is every design's; the motor angle's
+    // l tan θmax / k (14) and the piston travel's l1 tan θmax (17) are their lever's and screw's.
+    // Otherwise a case whose design cannot stand there fails alone.
+    bool same_for_every_case = !varies({"lever.", "screw."});
+    if (force) same_for_every_case = diaphragm_fixed;
+    if (variable == OperatingVariable::lever_angle) same_for_every_case = true;
+    if (variable == OperatingVariable::motor_angle) same_for_every_case = !varies({"lever.slider_arm", "screw."});
+    if (variable == OperatingVariable::piston_travel) same_for_every_case = !varies({"lever.piston_arm"});
+    if (same_for_every_case) {
       if (const toml::table* at = c.Table("at"); at && at->size() == 1) {
         // Named and ranged as written (the key's unit, e.g. piston_travel_mm in mm).
         const std::string written(at->begin()->first.str());
@@ -167,6 +177,32 @@ void CheckCaseOutputsAt(const TomlContext& c, const CaseOutputSpec& spec, const 
                            FormatNumber(at->begin()->second.value<double>().value_or(spec.at_value)) + ": " + error);
       } else if (const std::string error = OperatingReachError(params, variable, spec.at_value); !error.empty()) {
         throw InputError(c.Where(nullptr) + c.Field("at") + "." + spec.at_variable + " = " + FormatNumber(spec.at_value) + ": " + error);
+      }
+    }
+    // An angle or a travel whose piston travel lp lies past the diaphragm's valid travel, for
+    // an output that needs the diaphragm's laws there: every case failed on it, exit 3. Known
+    // up front when neither the diaphragm nor what turns the point into lp varies (lp = l1 tan θ,
+    // tan θ = k θm / l by (14), (17)).
+    bool travel_same_for_every_case = diaphragm_fixed && !force;
+    if (variable == OperatingVariable::lever_angle) travel_same_for_every_case &= !varies({"lever.piston_arm"});
+    if (variable == OperatingVariable::motor_angle) travel_same_for_every_case &= !varies({"lever.", "screw."});
+    if (travel_same_for_every_case) {
+      const double travel =
+          LeverPositionAt(params, ScrewTravelPerRadian(params.screw), variable, spec.at_value).piston_travel;
+      const CaseOutput* needs_laws = nullptr;
+      for (const auto& o : spec.outputs)
+        if (!needs_laws && o.kind == CaseOutputKind::quasi_static && DependsOnDiaphragmLaws(o.quantity))
+          needs_laws = &o;
+      if (needs_laws && !WithinValidTravel(params.diaphragm, travel)) {
+        const toml::table* at = c.Table("at");
+        const std::string written = at && at->size() == 1 ? std::string(at->begin()->first.str()) : spec.at_variable;
+        const double shown =
+            at && at->size() == 1 ? at->begin()->second.value<double>().value_or(spec.at_value) : spec.at_value;
+        throw InputError(
+            c.Where(at) + c.Field("at") + "." + written + " = " + FormatNumber(shown) + ": the " +
+            OutsideValidTravelText(params.diaphragm, travel) + ", and " + needs_laws->name +
+            " needs them, in every case; allowed: a point whose piston travel lies within it (or outputs of "
+            "the lever and the spring alone)");
       }
     }
   }
@@ -223,7 +259,7 @@ void AddCaseOutputsJson(const CaseOutputSpec& spec, Json& j) {
                          {"relative_tolerance", s.relative_tolerance},
                          {"absolute_tolerance", s.absolute_tolerance}});
   j["outputs"] = outputs;
-  j["operating_point"] = {{spec.at_variable, spec.at_value}};
+  j["operating_point"] = {{spec.at_written.Shown(spec.at_variable), spec.at_written.Shown(spec.at_value)}};  // as written
   j["over_travel_target_normal_force_N"] = spec.target_normal_force_N;
   j["scenarios"] = scenarios;
 }

@@ -45,7 +45,8 @@ void ReadCaseOutputs(const TomlContext& section, CaseOutputSpec& spec);
 /// Cheap checks at `params`: the operating point and the over-travel target exist for the
 /// study's diaphragm (InputError naming `at` or `target_normal_force_N`). `varied` lists the
 /// parameters the study's cases change (full SI names): where none changes what decides it
-/// (diaphragm.* for a force, lever.* and screw.* for an angle or a travel), the operating
+/// (diaphragm.* for a force, nothing for a lever angle, lever.slider_arm and screw.* for a
+/// motor angle, lever.piston_arm for a piston travel), the operating
 /// point and every scenario's target_normal_force_N are checked by OperatingReachError here,
 /// before any case (exit 2); otherwise each case checks its own and fails.
 void CheckCaseOutputsAt(const TomlContext& section, const CaseOutputSpec& spec, const ActuatorParams<double>& params,

@@ -5,6 +5,7 @@
 // of the file: the page shows the numbers the run wrote, not a re-formatting of them.
 #pragma once
 
+#include <cstddef>
 #include <functional>
 #include <istream>
 #include <string>
@@ -24,5 +25,11 @@ CsvTable ParseCsvTable(const std::string& text);
 /// is the first record; rows are not padded): `visit` gets each record's cells, which it may
 /// move from. For a file too large to hold as text cells (a 10^5-row cases.csv).
 void ForEachCsvRecord(std::istream& in, const std::function<void(std::vector<std::string>& record)>& visit);
+
+/// As ForEachCsvRecord, for the records whose index (0: the header) `wanted` accepts; the
+/// others are scanned without building their cells. `wanted` is asked once per record, in
+/// order. Returns the number of records in the file (blank lines not counted).
+std::size_t ForEachWantedCsvRecord(std::istream& in, const std::function<bool(std::size_t index)>& wanted,
+                                   const std::function<void(std::vector<std::string>& record)>& visit);
 
 }  // namespace clutchopt

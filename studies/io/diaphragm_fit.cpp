@@ -31,6 +31,18 @@ void CheckFitSummaryStatus(const Json& summary, const std::string& prefix, const
                      "below 0 has status \"worse than the mean\"); refit, or restore the file the fit wrote");
 }
 
+bool SetByDiaphragmFit(const std::string& origin) { return origin.find("(diaphragm_fit ") != std::string::npos; }
+
+FittedDiaphragmFields FittedDiaphragm(const std::map<std::string, std::string>& origin) {
+  FittedDiaphragmFields fitted;
+  for (const auto& [field, where] : origin) {
+    if (!field.starts_with("diaphragm.") || !SetByDiaphragmFit(where)) continue;
+    fitted.fields += (fitted.fields.empty() ? "" : ", ") + field;
+    fitted.origin = where;
+  }
+  return fitted;
+}
+
 void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
                        std::map<std::string, std::string>& origin) {
   const std::string prefix = where + ": diaphragm_fit: " + PathInMessage(summary_path) + ": ";
@@ -51,7 +63,7 @@ void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where
                        FormatNumber(fit::kMaximumTravel_m) + "] m");
     // With several fits the laws hold only where all their data reach.
     const auto previous = origin.find("diaphragm." + key);
-    const bool from_earlier_fit = previous != origin.end() && previous->second.find("(diaphragm_fit ") != std::string::npos;
+    const bool from_earlier_fit = previous != origin.end() && SetByDiaphragmFit(previous->second);
     *field = key == "valid_travel_max" && from_earlier_fit ? std::min(*field, value.get<double>()) : value.get<double>();
     origin["diaphragm." + key] = where + " (diaphragm_fit " + summary_path + ")";
   }

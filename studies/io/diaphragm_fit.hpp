@@ -23,4 +23,17 @@ void CheckFitSummaryStatus(const Json& summary, const std::string& prefix, const
 void ApplyDiaphragmFit(const std::string& summary_path, const std::string& where, DiaphragmParams<double>& diaphragm,
                        std::map<std::string, std::string>& origin);
 
+/// Whether `origin` (an entry of ResolvedParameters::origin) is a diaphragm_fit's, as
+/// ApplyDiaphragmFit records it.
+bool SetByDiaphragmFit(const std::string& origin);
+
+/// The diaphragm fields a diaphragm_fit set (SetByDiaphragmFit): their names, comma-separated
+/// in key order ("diaphragm.kiss_point, diaphragm.piston_force_c1"), and the origin of the
+/// last; both empty when no fit set one.
+struct FittedDiaphragmFields {
+  std::string fields;
+  std::string origin;
+};
+FittedDiaphragmFields FittedDiaphragm(const std::map<std::string, std::string>& origin);
+
 }  // namespace clutchopt

@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
+#include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -198,6 +199,14 @@ void EndAtOnceAfterCleanup(int signal, const char* signal_name) {
   // The plots first: gnuplot writes into the staging folder.
   for (std::atomic<pid_t>& slot : group_slots)
     if (const pid_t group = slot.load(); group > 0) ::kill(-group, SIGKILL);
+  // Until they are gone: a gnuplot killed inside a system call finishes it (a file it was
+  // creating would appear after the folder was removed). The group's leader is the child.
+  for (std::atomic<pid_t>& slot : group_slots)
+    if (const pid_t group = slot.load(); group > 0) {
+      int status = 0;
+      while (::waitpid(group, &status, 0) < 0 && errno == EINTR) {
+      }
+    }
   const FolderSlot* newest = nullptr;
   for (FolderSlot& slot : folder_slots) {
     int expected = kArmed;

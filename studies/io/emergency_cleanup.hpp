@@ -7,8 +7,11 @@
 // file registered here, says so on stderr and only then ends the process with 128 + the signal.
 //
 // Everything the handler touches is prepared beforehand (paths and messages as fixed-size
-// C strings in a fixed table); the handler uses only async-signal-safe calls (kill, openat,
-// getdents64, unlinkat, lstat, fstat, write, _exit). While a CleanupScope is alive (the swap
+// C strings in a fixed table); the handler uses only async-signal-safe calls (kill, waitpid,
+// openat, getdents64, unlinkat, lstat, fstat, write, _exit). It runs on the main thread (a
+// case worker that receives the signal passes it on with pthread_kill), so that nothing of
+// clutchopt's writes into the staging folder while it is removed, and it waits for the
+// killed gnuplot processes before removing it. While a CleanupScope is alive (the swap
 // of a finished result into place, the removal of a staging folder on an error or a clean
 // stop, the release of the lock), a repeated signal is ignored: that work is short and must
 // not be cut in half (a half-done swap would leave the previous results under .NAME.old-PID).

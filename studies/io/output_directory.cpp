@@ -19,10 +19,10 @@
 
 #include "studies/io/input_error.hpp"
 #include "studies/io/input_files.hpp"
-#include "studies/io/json.hpp"
+#include "studies/io/output_marker.hpp"
+#include "studies/io/status_lines.hpp"
 #include "studies/io/stop_request.hpp"
 #include "studies/io/text.hpp"
-#include "studies/io/version.hpp"
 
 namespace clutchopt {
 namespace fs = std::filesystem;
@@ -218,6 +218,14 @@ std::string ShownFolder(const fs::path& folder) {
 // that carries the marker. Re-running the command that wrote the outer folder replaces it as
 // a whole, and `clutchopt simulate step --out results/sim1/nested` was deleted with it, with
 // the user's files inside (review of 7c05932).
+// A name clutchopt gives its working files beside an output folder NAME: .NAME.partial-PID,
+// .NAME.old-PID, .NAME.cases, .NAME.lock.
+bool IsWorkingFileName(const std::string& name) {
+  return !name.empty() && name.front() == '.' &&
+         (name.ends_with(".lock") || name.ends_with(".cases") || name.find(".partial-", 1) != std::string::npos ||
+          name.find(".old-", 1) != std::string::npos);
+}
+
 void RefuseInsideOtherOutput(const fs::path& target) {
   std::error_code error;
   const fs::path written = fs::absolute(target, error).lexically_normal();
@@ -227,6 +235,28 @@ void RefuseInsideOtherOutput(const fs::path& target) {
       if (std::find(ancestors.begin(), ancestors.end(), folder) == ancestors.end()) ancestors.push_back(folder);
       if (folder == folder.parent_path()) break;
     }
+  // A live run's output folder need not exist yet, nor carry its marker: its lock beside it
+  // tells (`fit ... --out o/k1/mine` during `run k1.toml --out o/k1` created o/k1, and the
+  // live run then could not keep its results).
+  for (const fs::path& folder : ancestors) {
+    if (!folder.has_filename() || folder == folder.parent_path()) continue;
+    // Inside a run's work folder or staging folder (`--out o/.k1.cases/mine` beside a live
+    // run on o/k1: the live run then kept its work folder and every later run was refused).
+    if (IsWorkingFileName(folder.filename().string()) && fs::is_directory(fs::symlink_status(folder, error)))
+      throw InputError(
+          "output folder " + Quoted(target) + ": lies inside " + ShownFolder(folder) +
+          ", a working folder of clutchopt (.NAME.partial-PID, .NAME.old-PID or .NAME.cases beside an "
+          "output folder NAME), which clutchopt removes when its run ends; nothing was changed; allowed: an "
+          "output folder outside every folder clutchopt writes: choose another output folder");
+    const fs::path lock = OutputLockPath(folder);
+    if (fs::symlink_status(lock, error).type() != fs::file_type::regular) continue;
+    if (const auto holder = LockFileHolder(lock))
+      throw InputError("output folder " + Quoted(target) + ": lies inside " + ShownFolder(folder) +
+                       ", the output folder of a live clutchopt run (" + *holder + ", holding " + ShownFolder(lock) +
+                       "), which it replaces as a whole when it ends, deleting this one with it; nothing was changed; "
+                       "allowed: an output folder outside every folder clutchopt writes: wait for that run to end or "
+                       "choose another output folder");
+  }
   for (const fs::path& folder : ancestors)
     if (IsClutchoptOutput(folder))
       throw InputError("output folder " + Quoted(target) + ": lies inside " + ShownFolder(folder) +
@@ -272,10 +302,9 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
     const std::string named = EscapedForMessage(Quoted(it->path()));
     const std::string made_by = "process " + std::to_string(pid);
     if (ProcessAlive(pid)) {
-      std::fprintf(stderr, "clutchopt: warning: %s was left by process %d, which is running now (this run holds the "
-                           "folder's lock, so it is not a clutchopt run on it); left as it is: remove it yourself once "
-                           "that process is not clutchopt\n",
-                   named.c_str(), static_cast<int>(pid));
+      Warning("%s was left by process %d, which is running now (this run holds the folder's lock, so it is not a "
+              "clutchopt run on it); left as it is: remove it yourself once that process is not clutchopt",
+              named.c_str(), static_cast<int>(pid));
       continue;
     }
     if (it->symlink_status().type() != fs::file_type::directory || !IsClutchoptOutput(it->path())) {
@@ -288,23 +317,20 @@ void RemoveStaleStaging(const fs::path& parent, const std::string& name) {
                         : ::access(it->path().c_str(), R_OK | X_OK) != 0
                             ? "this user may not read it, so clutchopt cannot see its marker (Permission denied)"
                             : "it does not carry clutchopt's marker .clutchopt-output";
-      std::fprintf(stderr, "clutchopt: warning: %s, left by an ended run (%s), is not removed: %s; remove it "
-                           "yourself if it holds nothing you need\n",
-                   named.c_str(), made_by.c_str(), why);
+      Warning("%s, left by an ended run (%s), is not removed: %s; remove it yourself if it holds nothing you need",
+              named.c_str(), made_by.c_str(), why);
       continue;
     }
     std::error_code failed;
     if (const auto stuck = FirstUndeletable(it->path())) {
-      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (%s): %s is not writable by "
-                           "this user (%s); remove it yourself\n",
-                   named.c_str(), made_by.c_str(),
-                   EscapedForMessage(Quoted(stuck->folder)).c_str(), stuck->reason.c_str());
+      Warning("cannot remove %s, left by an ended run (%s): %s is not writable by this user (%s); remove it yourself",
+              named.c_str(), made_by.c_str(), EscapedForMessage(Quoted(stuck->folder)).c_str(), stuck->reason.c_str());
       continue;
     }
     fs::remove_all(it->path(), failed);
     if (failed)
-      std::fprintf(stderr, "clutchopt: warning: cannot remove %s, left by an ended run (%s): %s; remove it yourself\n",
-                   named.c_str(), made_by.c_str(), failed.message().c_str());
+      Warning("cannot remove %s, left by an ended run (%s): %s; remove it yourself", named.c_str(), made_by.c_str(),
+              failed.message().c_str());
   }
 }
 
@@ -369,12 +395,12 @@ void CheckPlainFolderName(const std::string& name, const std::string& where) {
   // would collide with them after every case had run, or break the database.
   else if (name == "summary.json" || name == "REPORT.md" || name == "index.html" || name.starts_with("cases.sqlite"))
     problem = "is the name of a file the study writes at the top of its folder";
-  for (char c : name)
-    if (problem.empty() && static_cast<unsigned char>(c) < 0x20) problem = "contains a control character";
+  if (problem.empty()) problem = UnfitNameCharacter(name);
   if (!problem.empty())
     throw InputError(where + ": '" + EscapedForMessage(name) + "' " + problem +
                      "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
-                     "UTF-8, 1 to 200 bytes, not summary.json, REPORT.md, index.html or cases.sqlite*)");
+                     "UTF-8 without control, bidirectional or invisible format characters, 1 to 200 bytes, not "
+                     "summary.json, REPORT.md, index.html or cases.sqlite*)");
 }
 
 void CheckNameInFileName(const std::string& name, const std::string& where, const std::string& file_name) {
@@ -382,12 +408,12 @@ void CheckNameInFileName(const std::string& name, const std::string& where, cons
   if (name.empty()) problem = "is empty";
   else if (name.size() > kMaxNameInFileBytes) problem = "is longer than " + std::to_string(kMaxNameInFileBytes) + " bytes";
   else if (FirstInvalidUtf8(name) != std::string::npos) problem = "is not valid UTF-8";
-  for (char c : name)
-    if (problem.empty() && (static_cast<unsigned char>(c) < 0x20 || c == 0x7F)) problem = "contains a control character";
+  if (problem.empty()) problem = UnfitNameCharacter(name);
   if (problem.empty()) return;
   const std::string shown = name.size() > 40 ? LongNameExcerpt(name) : "'" + EscapedForMessage(name) + "'";
   throw InputError(where + ": " + shown + " " + problem + "; allowed: 1 to " + std::to_string(kMaxNameInFileBytes) +
-                   " bytes of UTF-8 text without control characters (it names the file " + file_name + ")");
+                   " bytes of UTF-8 text without control, bidirectional or invisible format characters (it names the "
+                   "file " + file_name + ")");
 }
 
 bool IsClutchoptOutput(const fs::path& folder) {
@@ -412,8 +438,7 @@ OutputDirectory::OutputDirectory(fs::path target, std::string written_by, const 
   // A run's working entries beside its target (.NAME.partial-PID, .NAME.old-PID, .NAME.cases,
   // .NAME.lock) are never an output folder: `--out results/.live.partial-11544` replaced the
   // staging folder of the live run on results/live.
-  if (name.front() == '.' && (name.ends_with(".lock") || name.ends_with(".cases") ||
-                              name.find(".partial-", 1) != std::string::npos || name.find(".old-", 1) != std::string::npos))
+  if (IsWorkingFileName(name))
     throw InputError("output folder '" + EscapedForMessage(target_.string()) +
                      "': a name clutchopt uses for its working files (.NAME.partial-PID, .NAME.old-PID, .NAME.cases, "
                      ".NAME.lock); choose another");
@@ -485,9 +510,11 @@ void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, c
   std::error_code error;
   // From here to the end of the run no other run may touch this target (studies/io/output_lock.hpp).
   lock_ = std::make_unique<OutputLock>(target_, written_by);
+  target_existed_ = fs::exists(fs::symlink_status(target_, error));
   if (fs::symlink_status(target_, error).type() == fs::file_type::directory) {
     RefuseLiveRunInside(target_);
     RefuseOtherRunInside(target_);
+    if (IsClutchoptOutput(target_)) RefuseEntriesNotWritten(target_);
   }
   // Replacing the target deletes it at the end: refused now, before any work, if that cannot
   // be done (checked under the lock: no other run is moving it meanwhile).
@@ -513,13 +540,9 @@ void OutputDirectory::Prepare(const fs::path& parent, const std::string& name, c
   if (!fs::create_directory(staging_, error) || error)
     throw InputError(what + "cannot write into the folder " + Quoted(parent) + ": " + error.message() +
                      "; allowed: a folder you may write to");
-  const Json marker = {{"tool", "clutchopt"},
-                       {"version", kVersion},
-                       {"written_by", written_by},
-                       {"note", "clutchopt wrote this folder and may replace it when the same command runs again; "
-                                "delete this file to keep clutchopt from ever replacing or deleting the folder"}};
+  written_by_ = written_by;
   try {
-    Write(kOutputMarkerName, marker.dump(2) + "\n");
+    Write(kOutputMarkerName, OutputMarkerText(written_by, {}));  // the list of what it holds comes with Commit()
   } catch (const StopRequested&) {  // a stop signal, not a folder it cannot write into: exit 128 + signal
     fs::remove_all(staging_, error);
     throw;
@@ -720,14 +743,25 @@ void OutputDirectory::Commit() {
   const std::string what = "output folder " + Quoted(target_) + ": ";
   // Checked again, with the files read since the constructor: none may be replaced.
   for (const InputFile& input : AllInputs(inputs_)) CheckInputOutside(input, target_);
+  // What this run wrote, recorded in its marker: the next run on the target replaces exactly that.
+  try {
+    Write(kOutputMarkerName, OutputMarkerText(written_by_, OutputEntries(staging_)));
+  } catch (const StopRequested&) {
+    throw;
+  } catch (const std::exception& failure) {
+    throw std::runtime_error(what + "cannot record its entries in " + kOutputMarkerName + ": " + failure.what() + "; " +
+                             WhatIsKept(target_));
+  }
   // Checked again: the target may have changed while the work ran.
   std::error_code error;
   const fs::file_status status = fs::symlink_status(target_, error);
   const bool exists = fs::exists(status);
   if (exists && (status.type() != fs::file_type::directory ||
                  (!IsClutchoptOutput(target_) && !fs::is_empty(target_, error))))
-    throw std::runtime_error(what + "was replaced by something clutchopt did not write while the work ran; "
-                             "nothing was changed, the new results are not kept");
+    throw std::runtime_error(what + (target_existed_ ? "was replaced" : "was created") +
+                             " by something clutchopt did not write while the work ran (move it away before you run "
+                             "again); " +
+                             WhatIsKept(target_));
   // From moving the previous results aside to deleting them: not cut in half by a second stop
   // signal (the previous results would be left under .NAME.old-PID).
   const CleanupScope swap;
@@ -735,6 +769,7 @@ void OutputDirectory::Commit() {
   if (exists) {
     RefuseLiveRunInside(target_);  // again: a run may have started inside while this one worked
     RefuseOtherRunInside(target_);
+    if (IsClutchoptOutput(target_)) RefuseEntriesNotWritten(target_);  // again: a file may have been put there meanwhile
     fs::rename(target_, old, error);
     if (error) throw std::runtime_error(what + "cannot move the previous results aside: " + error.message());
   }
@@ -748,9 +783,8 @@ void OutputDirectory::Commit() {
   emergency_removal_.reset();
   fs::remove_all(old, error);
   if (error)  // checked before the work (FirstUndeletable); the folder changed since
-    std::fprintf(stderr, "clutchopt: warning: the previous results, moved aside to %s, could not be deleted: %s; delete "
-                         "that folder yourself\n",
-                 EscapedForMessage(Quoted(old)).c_str(), error.message().c_str());
+    Warning("the previous results, moved aside to %s, could not be deleted: %s; delete that folder yourself",
+            EscapedForMessage(Quoted(old)).c_str(), error.message().c_str());
 }
 
 }  // namespace clutchopt

@@ -3,7 +3,8 @@
 // the previous results untouched and no partial folder behind (the destructor removes it).
 //
 // clutchopt only deletes or replaces what it created. Every folder it writes carries the
-// marker file `.clutchopt-output` (JSON: tool, version, what wrote it). The constructor
+// marker file `.clutchopt-output` (JSON: tool, version, what wrote it and, written by
+// Commit(), the list of every entry it wrote: studies/io/output_marker.hpp). The constructor
 // refuses, with InputError and before any work, a target that exists and is not
 // clutchopt's: a file, a symbolic link, or a folder that has content but no marker (an
 // empty folder is accepted). It also refuses a target that holds one of the inputs: those
@@ -16,8 +17,10 @@
 // (`.NAME.partial-PID`, `.NAME.old-PID` beside the target, PID a positive decimal without
 // sign or leading zero: no other name is clutchopt's) are removed when their process is gone
 // and they carry the marker; nothing else is ever removed. A target named like such a working
-// entry is refused; so is replacing a folder in whose tree another live run holds a `.*.lock`
-// (before any work and again in Commit). See docs/reliability.md.
+// entry is refused; so is replacing a folder in whose tree another live run holds a `.*.lock`,
+// or that holds an entry its marker does not list (put there by someone else; a marker
+// without a list, an older clutchopt's, lists nothing and the folder is replaced as a whole),
+// both before any work and again in Commit. See docs/reliability.md.
 #pragma once
 
 #include <sys/types.h>
@@ -33,12 +36,10 @@
 
 #include "studies/io/emergency_cleanup.hpp"
 #include "studies/io/output_lock.hpp"
+#include "studies/io/output_marker.hpp"
 #include "studies/io/stop_request.hpp"
 
 namespace clutchopt {
-
-/// Name of the marker file inside every output folder clutchopt writes.
-inline constexpr const char* kOutputMarkerName = ".clutchopt-output";
 
 /// The environment variable that sets the plot timeout, read where the CLI starts (main()).
 inline constexpr const char* kPlotTimeoutVariable = "CLUTCHOPT_PLOT_TIMEOUT_S";
@@ -51,14 +52,16 @@ void SetPlotTimeout(double seconds);
 double PlotTimeout();
 
 /// Throws InputError "`where`: '`name`' is not a plain folder name; ..." unless `name` is
-/// one path component: not empty, no '/' or '\\', not starting with '.', no control
-/// characters, at most 200 bytes. `where` is e.g. "study.toml:3: name".
+/// one path component: not empty, no '/' or '\\', not starting with '.', UTF-8 without
+/// control, bidirectional or invisible format characters (UnfitNameCharacter,
+/// studies/io/text.hpp), at most 200 bytes. `where` is e.g. "study.toml:3: name".
 void CheckPlainFolderName(const std::string& name, const std::string& where);
 
 /// Throws InputError "`where`: 'NAME' ...; allowed: ..." unless `name`, which becomes part of
 /// the file name `file_name` (e.g. trajectory_LABEL.csv for a variant label) inside a
 /// section folder, fits what an output can hold: 1 to kMaxNameInFileBytes bytes of UTF-8
-/// without control characters (the file name then stays well below the 255-byte NAME_MAX
+/// without control, bidirectional or invisible format characters (UnfitNameCharacter; the
+/// file name then stays well below the 255-byte NAME_MAX
 /// and the path below PATH_MAX with a 200-byte folder name). Before any work: a 250-byte
 /// label was found only when its file was written, after every case had run.
 inline constexpr std::size_t kMaxNameInFileBytes = 200;
@@ -108,10 +111,14 @@ class OutputDirectory {
   /// SCRIPT.no-plot.txt, "No plot: `reason`. ...", and records it (the study runner sets this
   /// for a section none of whose cases is done: gnuplot refuses empty data). "" draws again.
   void SkipPlots(std::string reason);
+  /// Whether SkipPlots has a reason set (RunGnuplot writes notes instead of plots).
+  bool PlotsSkipped() const { return !skip_plots_reason_.empty(); }
   /// The notes written instead of plots since the last call (paths inside the folder).
   std::vector<std::string> TakePlotNotes();
-  /// Moves the staged folder onto the target (replacing an older clutchopt output); refuses
-  /// (InputError, nothing replaced) when an input read since the constructor lies inside.
+  /// Records every entry of the staging folder in its marker, then moves the staged folder
+  /// onto the target (replacing an older clutchopt output); refuses (InputError, nothing
+  /// replaced) when an input read since the constructor lies inside or the target holds an
+  /// entry its marker does not list.
   void Commit();
 
   const std::filesystem::path& target() const { return target_; }
@@ -120,6 +127,7 @@ class OutputDirectory {
  private:
   std::filesystem::path target_;
   std::filesystem::path staging_;
+  std::string written_by_;  ///< the marker's written_by
   std::vector<std::filesystem::path> inputs_;
   std::unique_ptr<StopContext> stop_context_;  ///< a stop's message says what this run keeps (WhatIsKept)
   std::unique_ptr<OutputLock> lock_;  ///< held from before the staging folder is made until destruction
@@ -130,6 +138,7 @@ class OutputDirectory {
   /// Removes the parent folders this object created (empty ones only), deepest first.
   void RemoveCreatedParents() noexcept;
   bool committed_ = false;
+  bool target_existed_ = false;                     ///< the target existed when the lock was taken (Commit's message)
   std::string skip_plots_reason_;                   ///< SkipPlots: empty while plots are drawn
   mutable std::vector<std::string> plot_notes_;     ///< written by RunGnuplot (const) instead of plots
   int plot_parallelism_ = 1;                        ///< SetPlotParallelism

@@ -83,7 +83,7 @@ OutputLock::OutputLock(const fs::path& target, const std::string& holder) : path
       if (error == ELOOP)
         throw InputError(what + "its lock file " + file + " is a symbolic link; clutchopt does not follow it: remove it");
       throw InputError(what + "cannot create its lock file " + file + ": " + std::strerror(error) +
-                       "; allowed: a folder you may write to");
+                       "; nothing was changed; allowed: a folder you may write to, without a folder of that name");
     }
     if (::flock(descriptor, LOCK_EX | LOCK_NB) != 0) {
       const int error = errno;

@@ -1,9 +1,13 @@
 #include "studies/io/parameter_file.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -53,11 +57,18 @@ void CheckFileKindAndSize(const std::string& path, std::uintmax_t max_bytes) {
   namespace fs = std::filesystem;
   std::error_code error;
   const fs::file_status status = fs::status(path, error);
+  // A name too long or a folder that may not be searched is not "it does not exist".
+  if (error && error != std::errc::no_such_file_or_directory && error != std::errc::not_a_directory)
+    throw InputError(PathInMessage(path) + ": cannot open the file (" + error.message() + ")");
   if (!fs::exists(status)) throw InputError(PathInMessage(path) + ": cannot open the file (it does not exist)");
   if (status.type() != fs::file_type::regular)
     throw InputError(PathInMessage(path) + ": not a regular file (" +
                      std::string(status.type() == fs::file_type::directory ? "a folder" : "a device, pipe or socket") +
                      "); allowed: a regular file");
+  // One this user may not read: said here, with the reason, so that a caller that names the
+  // key (parameters_file, diaphragm_fit) names it too (it was "cannot open the file" alone).
+  if (::access(path.c_str(), R_OK) != 0)
+    throw InputError(PathInMessage(path) + ": cannot open the file (" + std::strerror(errno) + ")");
   const std::uintmax_t size = fs::file_size(path, error);
   if (error) throw InputError(PathInMessage(path) + ": cannot read the file size: " + error.message());
   if (size > max_bytes)
@@ -70,7 +81,7 @@ std::string ReadInputFile(const std::string& path, std::uintmax_t max_bytes) {
   // /proc (st_size 0, with content) was read as empty, and a file growing while it is read
   // is still bounded.
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(PathInMessage(path) + ": cannot open the file");
+  if (!in) throw InputError(PathInMessage(path) + ": cannot open the file (" + std::strerror(errno) + ")");
   std::string text;
   char block[65536];
   while (in.read(block, sizeof block) || in.gcount() > 0) {
@@ -202,6 +213,14 @@ void ParameterBuilder::AddTable(const TomlContext& context) {
   for (const auto& [key, node] : flat) {
     const std::string where = Location(file, static_cast<long>(node->source().begin.line));
     Entry entry{key, "", std::nullopt, where.substr(0, where.size() - 2), source};
+    // A study's top-level key below [parameters]: TOML puts every key after a [table] header
+    // into that table, and the key was refused as "expected a number, got a string".
+    if (key == "parameters_file" || key == "name" || key == "description")
+      throw InputError(where + key + ": not a parameter but a study file's top-level key; " +
+                       (context.path == "parameters"
+                            ? "here it stands inside [parameters] (TOML puts every key below a [table] header into that "
+                              "table); allowed: at the top of the study, above the [parameters] line"
+                            : "allowed: in the study file, above its [parameters] line, not in a parameter file"));
     if (key == "diaphragm_fit" && node->is_array()) {  // several fits, e.g. piston force and normal force
       for (const auto& element : *node->as_array()) {
         const auto* path = element.as_string();
@@ -298,6 +317,14 @@ ResolvedParameters ParameterBuilder::Resolve() const {
   }
   for (const auto& entry : entries_)
     if (entry.key == "diaphragm_fit") ApplyDiaphragmFit(entry.text, entry.where, resolved.params.diaphragm, resolved.origin);
+  // A named diaphragm and a diaphragm_fit are two different laws: the fit's replaced the
+  // name's while summary.json named the diaphragm (review of 27069c5). Refused, as below the
+  // study (studies/io/section_diaphragm.hpp), in whichever sources the two were set.
+  const auto named = std::find_if(entries_.rbegin(), entries_.rend(), [](const Entry& e) { return e.key == "diaphragm"; });
+  if (const FittedDiaphragmFields fitted = FittedDiaphragm(resolved.origin); named != entries_.rend() && !fitted.fields.empty())
+    throw InputError(named->where + ": diaphragm = \"" + named->text + "\": conflicts with the diaphragm_fit at " + fitted.origin +
+                     ", which sets " + fitted.fields + "; the fitted laws would replace the named diaphragm's; allowed: a "
+                     "named diaphragm or a diaphragm_fit, not both (remove one of the two)");
   // The field each entry sets, for the once-per-source rule: (source, field) -> entry.
   std::map<std::pair<int, std::string>, const Entry*> set_in_source;
   auto once_per_source = [&](const Entry& entry, const std::string& field) {

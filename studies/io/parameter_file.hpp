@@ -37,7 +37,9 @@ class ParameterBuilder {
  public:
   /// Adds every key of a parameter table (a parameter file, or the [parameters] table of a
   /// study file): `table.table` read from `table.file`. Messages name the file, the line and
-  /// the field by its full name (`table.path` is not used).
+  /// the field by its full name (`table.path` only tells a study's [parameters], "parameters",
+  /// from a parameter file, "", in the refusal of a study's top-level key such as
+  /// parameters_file written among the parameters).
   void AddTable(const TomlContext& table);
   /// Adds a parameter file by path.
   void AddFile(const std::string& path);

@@ -16,6 +16,7 @@
 #include "studies/io/report_page_assets.hpp"
 #include "studies/io/json.hpp"
 #include "studies/io/output_directory.hpp"
+#include "studies/io/output_marker.hpp"
 #include "studies/io/text.hpp"
 #include "studies/io/version.hpp"
 
@@ -80,15 +81,10 @@ FolderTable ScanCsvFile(const std::string& relative, const fs::path& file) {
   FolderTable entry{relative, file, {}, 0, false, false};
   {
     std::ifstream in(file, std::ios::binary);
-    bool header = true;
-    ForEachCsvRecord(in, [&](std::vector<std::string>& record) {
-      if (header) {
-        entry.table.columns = std::move(record);
-        header = false;
-      } else {
-        ++entry.rows_in_file;
-      }
-    });
+    const std::size_t records = ForEachWantedCsvRecord(
+        in, [](std::size_t index) { return index == 0; },
+        [&](std::vector<std::string>& record) { entry.table.columns = std::move(record); });
+    entry.rows_in_file = records > 0 ? records - 1 : 0;
   }
   if (GridColumns(entry.path, entry.table)) {
     entry.table = ParseCsvTable(ReadWholeTextFile(file));
@@ -106,19 +102,17 @@ void ReadShownRows(FolderTable& entry, std::size_t kept_rows) {
   const bool sampled = kept_rows < entry.rows_in_file;
   const std::vector<std::size_t> shown = sampled ? SampleRowIndices(entry.rows_in_file, kept_rows) : std::vector<std::size_t>();
   std::ifstream in(entry.file, std::ios::binary);
-  std::size_t row = 0, next = 0;
-  bool header = true;
-  ForEachCsvRecord(in, [&](std::vector<std::string>& record) {
-    if (header) {
-      header = false;
-      return;
-    }
-    if (!sampled || (next < shown.size() && shown[next] == row)) {
-      record.resize(entry.table.columns.size());
-      entry.table.rows.push_back(std::move(record));
-      ++next;
-    }
-    ++row;
+  std::size_t next = 0;  // the first of `shown` not yet passed
+  const auto wanted = [&](std::size_t index) {
+    if (index == 0) return false;  // the header, read by ScanCsvFile
+    const std::size_t row = index - 1;
+    if (!sampled) return true;
+    while (next < shown.size() && shown[next] < row) ++next;
+    return next < shown.size() && shown[next] == row;
+  };
+  ForEachWantedCsvRecord(in, wanted, [&](std::vector<std::string>& record) {
+    record.resize(entry.table.columns.size());
+    entry.table.rows.push_back(std::move(record));
   });
   entry.all_rows = !sampled;
 }
@@ -359,6 +353,12 @@ std::string ReportPageHtml(const fs::path& folder, const ReportPageLimits& limit
   }
   if (!summary.is_object() || summary.value("kind", "") != "study")
     throw InputError(PathInMessage(summary_path.string()) + ": kind: not \"study\"; a report page is made from a study's output folder (clutchopt run)");
+  // The page lists the sections; a summary without them is not one clutchopt wrote (its page
+  // was written, empty, with exit 0).
+  if (const auto sections = summary.find("sections"); sections == summary.end())
+    throw InputError(PathInMessage(summary_path.string()) + ": sections: missing; a study's summary lists its sections (clutchopt run writes it)");
+  else if (!sections->is_array() || !std::all_of(sections->begin(), sections->end(), [](const Json& s) { return s.is_object(); }))
+    throw InputError(PathInMessage(summary_path.string()) + ": sections: not a list of sections; a study's summary lists its sections (clutchopt run writes it)");
 
   // Every file below the folder except hidden ones (the marker, work files) and the page.
   std::vector<std::pair<std::string, std::uintmax_t>> files;
@@ -410,6 +410,13 @@ std::string ReportPageHtml(const fs::path& folder, const ReportPageLimits& limit
   return html;
 }
 
+std::string NotAFolder(const fs::path& path) {
+  std::error_code error;
+  const fs::file_status status = fs::status(path, error);  // a link to a folder is a folder
+  if (!fs::exists(status)) return ": no such folder";
+  return status.type() == fs::file_type::regular ? ": is a file, not a folder" : ": is not a folder (a pipe, device or socket)";
+}
+
 std::string ReportPageOfOutput(const fs::path& folder, const ReportPageLimits& limits) {
   if (!IsClutchoptOutput(folder))
     throw InputError(PathInMessage(folder.string()) + ": not an output folder of clutchopt (no " + kOutputMarkerName +
@@ -417,8 +424,25 @@ std::string ReportPageOfOutput(const fs::path& folder, const ReportPageLimits& l
   return ReportPageHtml(folder, limits);
 }
 
+std::vector<std::pair<fs::path, std::string>> ReportPageFilesOfOutput(const fs::path& folder, const ReportPageLimits& limits) {
+  std::string html = ReportPageOfOutput(folder, limits);
+  std::vector<std::pair<fs::path, std::string>> files;
+  const fs::path page = folder / "index.html";
+  if (const auto listed = RecordedOutputEntries(folder)) {
+    std::error_code error;
+    if (fs::exists(fs::symlink_status(page, error)) && !std::binary_search(listed->begin(), listed->end(), "index.html"))
+      throw InputError(PathInMessage(page.string()) + ": exists and clutchopt did not write it (the folder's " + kOutputMarkerName +
+                       " does not list it); it is not replaced and no page was written; allowed: move it out of the folder "
+                       "or delete it, then run again");
+    // First: should the page's rename then fail, the list names a page that is not there, harmless.
+    if (auto marker = OutputMarkerWithEntry(folder, "index.html")) files.emplace_back(folder / kOutputMarkerName, std::move(*marker));
+  }
+  files.emplace_back(page, std::move(html));
+  return files;
+}
+
 void WriteReportPage(const fs::path& folder, const ReportPageLimits& limits) {
-  WriteTextFileAtomically(folder / "index.html", ReportPageOfOutput(folder, limits));
+  WriteTextFilesAtomically(ReportPageFilesOfOutput(folder, limits));
 }
 
 void WriteTextFileAtomically(const fs::path& target, const std::string& text) { WriteTextFilesAtomically({{target, text}}); }

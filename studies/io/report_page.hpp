@@ -84,9 +84,21 @@ std::string ReportPageHtml(const std::filesystem::path& folder, const ReportPage
 /// Nothing is written.
 std::string ReportPageOfOutput(const std::filesystem::path& folder, const ReportPageLimits& limits = {});
 
-/// Writes ReportPageOfOutput(folder) as folder/index.html, atomically (a hidden file in the
-/// folder renamed onto index.html). Throws InputError when `folder` is not clutchopt's
-/// output or has no study summary.
+/// The files `clutchopt page FOLDER` writes: (folder/index.html, ReportPageOfOutput(folder)),
+/// and before it the folder's marker with index.html added to its list of entries
+/// (studies/io/output_marker.hpp) when it has a list without it. Throws InputError when the
+/// marker has a list and an index.html it does not list exists (a file clutchopt did not
+/// write is not replaced), and as ReportPageOfOutput. Nothing is written.
+std::vector<std::pair<std::filesystem::path, std::string>> ReportPageFilesOfOutput(const std::filesystem::path& folder,
+                                                                                   const ReportPageLimits& limits = {});
+
+/// ": no such folder", ": is a file, not a folder" or ": is not a folder (...)" for a path
+/// that is not a folder (a link to a folder is one), to follow the path in a message.
+std::string NotAFolder(const std::filesystem::path& path);
+
+/// Writes ReportPageFilesOfOutput(folder) atomically (hidden files in the folder renamed onto
+/// index.html and the marker). Throws InputError when `folder` is not clutchopt's output or
+/// has no study summary.
 void WriteReportPage(const std::filesystem::path& folder, const ReportPageLimits& limits = {});
 
 /// Writes `text` as `target` atomically: into the hidden file `.NAME.partial-PID` beside it,

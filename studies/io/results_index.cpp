@@ -194,7 +194,7 @@ std::string ResultsIndexHtml(const fs::path& results, const std::vector<fs::path
 }
 
 void CheckResultsIndexTarget(const fs::path& results) {
-  if (!fs::is_directory(results)) throw InputError(PathInMessage(results.string()) + ": no such folder");
+  if (!fs::is_directory(results)) throw InputError(PathInMessage(results.string()) + NotAFolder(results));
   const fs::path target = results / "index.html";
   std::error_code error;
   const fs::file_status status = fs::symlink_status(target, error);

@@ -3,6 +3,7 @@
 #include "studies/io/section_diaphragm.hpp"
 
 #include "model/actuator_params.hpp"
+#include "studies/io/diaphragm_fit.hpp"
 #include "studies/io/input_error.hpp"
 
 namespace clutchopt {
@@ -11,8 +12,6 @@ namespace {
 
 constexpr const char* kDiaphragmPrefix = "diaphragm.";
 
-bool SetByFit(const std::string& origin) { return origin.find("(diaphragm_fit ") != std::string::npos; }
-
 }  // namespace
 
 UserDiaphragmValues UserDiaphragm(const ResolvedParameters& params) {
@@ -20,7 +19,7 @@ UserDiaphragmValues UserDiaphragm(const ResolvedParameters& params) {
   DiaphragmParams<double> diaphragm = params.params.diaphragm;
   VisitFields(diaphragm, [&](double& value, const FieldInfo& info) {
     const auto origin = params.origin.find(kDiaphragmPrefix + std::string(info.name));
-    if (origin != params.origin.end() && !SetByFit(origin->second)) user.fields.emplace_back(info.name, value);
+    if (origin != params.origin.end() && !SetByDiaphragmFit(origin->second)) user.fields.emplace_back(info.name, value);
   });
   return user;
 }
@@ -31,14 +30,8 @@ DiaphragmParams<double> SectionDiaphragm(const ResolvedParameters& params, const
 
 void CheckSectionDiaphragm(const ResolvedParameters& params, const std::string& name, const std::string& field, bool written) {
   const std::string head = field + " = \"" + name + "\"" + (written ? "" : " (the default)") + ": ";
-  std::string fitted, fit_origin;
-  for (const auto& [key, origin] : params.origin) {
-    if (key.rfind(kDiaphragmPrefix, 0) != 0 || !SetByFit(origin)) continue;
-    fitted += (fitted.empty() ? "" : ", ") + key;
-    fit_origin = origin;
-  }
-  if (!fitted.empty())
-    throw InputError(head + "conflicts with the study's diaphragm_fit at " + fit_origin + ", which sets " + fitted +
+  if (const FittedDiaphragmFields fitted = FittedDiaphragm(params.origin); !fitted.fields.empty())
+    throw InputError(head + "conflicts with the study's diaphragm_fit at " + fitted.origin + ", which sets " + fitted.fields +
                      "; a named diaphragm would replace the fitted laws; allowed: a named diaphragm or a diaphragm_fit, "
                      "not both (remove one of the two)");
   ActuatorParams<double> p = params.params;

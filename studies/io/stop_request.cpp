@@ -1,5 +1,6 @@
 #include "studies/io/stop_request.hpp"
 
+#include <pthread.h>
 #include <signal.h>
 #include <time.h>
 
@@ -14,6 +15,7 @@ namespace clutchopt {
 namespace {
 
 std::atomic<int> stop_signal{0};
+pthread_t main_thread;                      ///< the thread that installed the handlers (set before they are installed)
 std::atomic<long long> first_signal_ns{0};  ///< CLOCK_MONOTONIC when the first stop signal came, 0: none
 static_assert(std::atomic<int>::is_always_lock_free && std::atomic<long long>::is_always_lock_free,
               "the flags are set in a signal handler");
@@ -45,14 +47,25 @@ extern "C" void OnStopSignal(int signal) {
   // removes its files is ignored (that work is short); any other ends the run at once, after
   // removing what it would have removed (studies/io/emergency_cleanup.hpp).
   if (!stop_signal.compare_exchange_strong(no_signal, signal) &&
-      MonotonicNanoseconds() - first_signal_ns.load() >= static_cast<long long>(kRepeatedStopSignalWindow_s * 1e9) && !CleanupUnderway())
+      MonotonicNanoseconds() - first_signal_ns.load() >= static_cast<long long>(kRepeatedStopSignalWindow_s * 1e9) &&
+      !CleanupUnderway()) {
+    // The cleanup runs on the main thread, which writes the products into the staging folder:
+    // run on a case worker instead, it raced with a file the main thread was creating there.
+    // The main thread's handler takes the same decision (the flag is set, the time only grows).
+    if (!pthread_equal(pthread_self(), main_thread)) {
+      ::pthread_kill(main_thread, signal);  // async-signal-safe, as pthread_self
+      errno = saved_errno;
+      return;
+    }
     EndAtOnceAfterCleanup(signal, NameOf(signal));
+  }
   errno = saved_errno;
 }
 
 }  // namespace
 
 void InstallStopHandlers() {
+  main_thread = pthread_self();
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);

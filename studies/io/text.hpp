@@ -56,6 +56,49 @@ inline std::size_t FirstInvalidUtf8(const std::string& text) {
   return std::string::npos;
 }
 
+/// What makes a character unfit for a name (a folder or a file name part): a control
+/// character (C0 below U+0020, DEL, the C1 controls U+0080..U+009F, among them NEL U+0085),
+/// a bidirectional control (U+202A..U+202E embeddings and overrides, U+2066..U+2069
+/// isolates, the marks U+200E, U+200F, U+061C), which shows the text around it reordered
+/// ("abc\u202Etxt.exe" reads "abcexe.txt"), or an invisible format character that makes two
+/// different names look the same (U+00AD soft hyphen, U+180E, U+200B zero width space,
+/// U+2028/U+2029 line and paragraph separators, U+2060..U+2064, U+206A..U+206F, U+FEFF,
+/// U+FFF9..U+FFFB). U+200C/U+200D (ZWNJ, ZWJ) are kept: Persian, Indic scripts and emoji need
+/// them. kNone for any other character.
+enum class NameCharacterProblem { kNone, kControl, kBidirectional, kInvisible };
+inline NameCharacterProblem NameCharacterProblemOf(char32_t c) {
+  if (c < 0x20 || c == 0x7F || (c >= 0x80 && c <= 0x9F)) return NameCharacterProblem::kControl;
+  if ((c >= 0x202A && c <= 0x202E) || (c >= 0x2066 && c <= 0x2069) || c == 0x200E || c == 0x200F || c == 0x061C)
+    return NameCharacterProblem::kBidirectional;
+  if (c == 0x00AD || c == 0x180E || c == 0x200B || c == 0x2028 || c == 0x2029 || (c >= 0x2060 && c <= 0x2064) ||
+      (c >= 0x206A && c <= 0x206F) || c == 0xFEFF || (c >= 0xFFF9 && c <= 0xFFFB))
+    return NameCharacterProblem::kInvisible;
+  return NameCharacterProblem::kNone;
+}
+
+/// For a name that is valid UTF-8 (FirstInvalidUtf8): "" when no character is unfit
+/// (NameCharacterProblemOf), else why, e.g. "contains a control character", "contains the
+/// bidirectional control character U+202E" or "contains the invisible character U+200B".
+inline std::string UnfitNameCharacter(const std::string& text) {
+  for (std::size_t k = 0; k < text.size();) {
+    const unsigned char lead = static_cast<unsigned char>(text[k]);
+    const std::size_t length = lead < 0x80 ? 1 : lead >= 0xF0 ? 4 : lead >= 0xE0 ? 3 : 2;
+    char32_t c = length == 1 ? lead : length == 2 ? lead & 0x1F : length == 3 ? lead & 0x0F : lead & 0x07;
+    for (std::size_t j = 1; j < length && k + j < text.size(); ++j) c = (c << 6) | (static_cast<unsigned char>(text[k + j]) & 0x3F);
+    k += length;
+    char code[16];
+    std::snprintf(code, sizeof code, "U+%04X", static_cast<unsigned>(c));
+    switch (NameCharacterProblemOf(c)) {
+      case NameCharacterProblem::kNone: continue;
+      case NameCharacterProblem::kControl: return "contains a control character";
+      case NameCharacterProblem::kBidirectional:
+        return std::string("contains the bidirectional control character ") + code + ", which shows the text around it reordered";
+      case NameCharacterProblem::kInvisible: return std::string("contains the invisible character ") + code;
+    }
+  }
+  return "";
+}
+
 /// `text` safe to print on a terminal as one line: control characters (bytes below 0x20, DEL,
 /// the C1 controls U+0080..U+009F, among them ESC and CSI, which start terminal escape
 /// sequences), NUL and bytes that are not valid UTF-8 are written as \xNN; printable ASCII

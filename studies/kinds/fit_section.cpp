@@ -298,7 +298,18 @@ FitData LoadFitData(const FitSpec& spec) {
 
 }  // namespace
 
-void CheckFitData(const FitSpec& spec) { LoadFitData(spec); }
+// The data read, and what the fit refuses of them before fitting (fit::CheckFitInputs: points
+// out of range, forces that do not vary, too few points for the form), as ComputeFit words it.
+void CheckFitData(const FitSpec& spec) {
+  const FitData loaded = LoadFitData(spec);
+  try {
+    fit::CheckFitInputs(loaded.data, spec.options, spec.compare);
+  } catch (const fit::DataError& error) {
+    throw InputError(error.what());
+  } catch (const std::invalid_argument& error) {
+    throw InputError(PathInMessage(spec.data_file) + ": " + error.what());
+  }
+}
 
 FitComputation ComputeFit(const FitSpec& spec) {
   FitData loaded = LoadFitData(spec);

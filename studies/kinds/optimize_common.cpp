@@ -315,15 +315,19 @@ void CheckTargetNormalForceReach(const TomlContext& context, const ResolvedParam
     return;
   }
   if (spec.problem != "sizing") return;
+  CheckDesignTargetReach(context, params, spec.diaphragm, spec.design.target_normal_force, " at the start design");
+}
+
+void CheckDesignTargetReach(const TomlContext& context, const ResolvedParameters& params, const std::optional<std::string>& diaphragm,
+                            double target_normal_force_N, const std::string& qualifier) {
   ActuatorParams<double> p = params.params;
-  if (spec.diaphragm) {
-    CheckSectionDiaphragm(params, *spec.diaphragm, context.Where(context.table.get("diaphragm")) + context.Field("diaphragm"));
-    p.diaphragm = SectionDiaphragm(params, *spec.diaphragm);
+  if (diaphragm) {
+    CheckSectionDiaphragm(params, *diaphragm, context.Where(context.table.get("diaphragm")) + context.Field("diaphragm"));
+    p.diaphragm = SectionDiaphragm(params, *diaphragm);
   }
-  const double target = spec.design.target_normal_force;
-  if (const std::string error = OperatingReachError(p, OperatingVariable::normal_force, target); !error.empty())
+  if (const std::string error = OperatingReachError(p, OperatingVariable::normal_force, target_normal_force_N); !error.empty())
     throw InputError(context.Where(context.table.get("target_normal_force_N")) + context.Field("target_normal_force_N") + ": " +
-                     FormatNumber(target) + " N at the start design: " + error);
+                     FormatNumber(target_normal_force_N) + " N" + qualifier + ": " + error);
 }
 
 namespace {

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -90,6 +91,15 @@ std::vector<optimize::QuasiStaticConstraintSpec> ReadQuasiStaticConstraints(cons
 /// for each closed-loop scenario's target or hold travel; and every named diaphragm (the
 /// section's, each scenario's) the rule of studies/io/section_diaphragm.hpp cannot give.
 void CheckTargetNormalForceReach(const TomlContext& context, const ResolvedParameters& params, const OptimizeSectionSpec& spec);
+/// Refuses (InputError at FILE:LINE of `context`'s target_normal_force_N, or of the section
+/// when the key is absent: "FIELD: VALUE N" + `qualifier` + ": " + OperatingReachError) a
+/// Problem 1 target normal force beyond what the section's diaphragm (`diaphragm`, checked by
+/// CheckSectionDiaphragm; else the parameters') reaches within its valid travel. [[pareto]]'s
+/// quasi-static front and [[optimum_surface]] call it while the study is read, before any
+/// case, when no diaphragm parameter is a design variable (optimize::VariesDiaphragm): the
+/// reach is then every design's.
+void CheckDesignTargetReach(const TomlContext& context, const ResolvedParameters& params, const std::optional<std::string>& diaphragm,
+                            double target_normal_force_N, const std::string& qualifier = "");
 
 /// The distinct diaphragm names of `scenarios` (PidScenario or CalibrationScenario), in order.
 template <class Scenarios>
@@ -150,8 +160,21 @@ struct SectionSolve {
   const optimize::OptimizationResult& best() const { return results.front(); }
 };
 
-/// Builds ProblemType(base, problem_spec) (its std::invalid_argument becomes an InputError
-/// prefixed by `where`), assesses and gradient-checks the start and runs every solver.
+/// ProblemType(base, problem_spec), its std::exception an InputError prefixed by `where`: what
+/// the problem refuses (a bound, a scenario, a start the model cannot simulate) depends on the
+/// inputs alone, so the section's check builds it too (CheckOptimizeSection), before the first
+/// case of the study and before its output folder exists.
+template <class ProblemType, class Base, class ProblemSpec>
+std::unique_ptr<ProblemType> BuildSectionProblem(const std::string& where, const Base& base, const ProblemSpec& problem_spec) {
+  try {
+    return std::make_unique<ProblemType>(base, problem_spec);
+  } catch (const std::exception& error) {
+    throw InputError(where + error.what());
+  }
+}
+
+/// Builds ProblemType(base, problem_spec) (BuildSectionProblem), assesses and gradient-checks
+/// the start and runs every solver.
 ///
 /// The check's central differences run through whole simulations, so they need values that
 /// are smooth on the scale of the step. RK4 values are (1e-6 scaled steps, tolerance 1e-4).
@@ -165,11 +188,7 @@ template <class ProblemType, class Base, class ProblemSpec>
 SectionSolve<ProblemType> BuildAndSolve(const OptimizeSectionSpec& spec, const std::string& where, const Base& base,
                                         const ProblemSpec& problem_spec) {
   SectionSolve<ProblemType> s;
-  try {
-    s.problem = std::make_unique<ProblemType>(base, problem_spec);
-  } catch (const std::exception& error) {
-    throw InputError(where + error.what());
-  }
+  s.problem = BuildSectionProblem<ProblemType>(where, base, problem_spec);
   s.start = s.problem->StartDesign();
   s.start_assessment = optimize::Assess(*s.problem, s.start, spec.options);
   if (problem_spec.integrator == decltype(problem_spec.integrator)::cvodes) {  // ClosedLoopIntegrator

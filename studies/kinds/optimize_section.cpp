@@ -266,8 +266,21 @@ Json RunOptimizeSection(const TomlContext& section, const ResolvedParameters& pa
 
 namespace {
 
+// The targets within reach, then the problem built as the run builds it: what it refuses (a
+// bound, a scenario, a start the closed loop cannot simulate) is refused before the first
+// case of the study, not after the sections before this one ran (review of 27069c5).
 void CheckOptimizeSection(const TomlContext& section, const ResolvedParameters& params) {
-  CheckTargetNormalForceReach(section, params, ReadOptimizeSpec(section));
+  const OptimizeSectionSpec spec = ReadOptimizeSpec(section);
+  CheckTargetNormalForceReach(section, params, spec);
+  const std::string where = section.Where(nullptr) + section.path + ": ";
+  if (spec.problem == "pid_gains")
+    BuildSectionProblem<PidTuningProblem>(where, SectionSystem(params), WithUserDiaphragm(spec.pid, params));
+  else if (spec.problem == "calibration")
+    BuildSectionProblem<CalibrationProblem>(where, SectionSystem(params), WithUserDiaphragm(spec.calibration, params));
+  else if (spec.problem == "co_design")
+    BuildSectionProblem<CoDesignProblem>(where, SectionSystem(params, spec.aiding_spring), WithUserDiaphragm(spec.co_design, params));
+  else
+    BuildSizingProblem(spec, params.params, where, UserDiaphragm(params));
 }
 
 }  // namespace

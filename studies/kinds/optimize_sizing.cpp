@@ -13,17 +13,23 @@ namespace clutchopt {
 
 using namespace clutchopt::optimize;
 
+ActuatorParams<double> SizingBase(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
+                                  const UserDiaphragmValues& user_diaphragm) {
+  ActuatorParams<double> base = params;
+  if (spec.diaphragm) base.diaphragm = NamedDiaphragm<double>(*spec.diaphragm, user_diaphragm);
+  return base;
+}
+
+std::unique_ptr<QuasiStaticDesignProblem> BuildSizingProblem(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
+                                                             const std::string& where, const UserDiaphragmValues& user_diaphragm) {
+  return BuildSectionProblem<QuasiStaticDesignProblem>(where, SizingBase(spec, params, user_diaphragm), spec.design);
+}
+
 OptimizeOutcome RunOptimize(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
                             const std::string& where, const UserDiaphragmValues& user_diaphragm) {
   OptimizeOutcome outcome;
-  outcome.base = params;
-  if (spec.diaphragm) outcome.base.diaphragm = NamedDiaphragm<double>(*spec.diaphragm, user_diaphragm);
-  std::unique_ptr<QuasiStaticDesignProblem> problem;
-  try {
-    problem = std::make_unique<QuasiStaticDesignProblem>(outcome.base, spec.design);
-  } catch (const std::exception& error) {
-    throw InputError(where + error.what());
-  }
+  outcome.base = SizingBase(spec, params, user_diaphragm);
+  const std::unique_ptr<QuasiStaticDesignProblem> problem = BuildSizingProblem(spec, params, where, user_diaphragm);
   outcome.start.clear();
   for (const auto& v : problem->Variables()) outcome.start.push_back(v.initial);
   problem->CompleteStart(outcome.start);

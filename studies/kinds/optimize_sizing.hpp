@@ -4,6 +4,7 @@
 // (its nominal design).
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,17 @@ struct OptimizeOutcome {
   double objective_disagreement = 0.0;  ///< max relative objective difference to the first solver
   bool agree = true;
 };
+
+/// The study's parameters with the section's named diaphragm, which keeps `user_diaphragm`.
+ActuatorParams<double> SizingBase(const OptimizeSectionSpec& spec, const ActuatorParams<double>& params,
+                                  const UserDiaphragmValues& user_diaphragm = {});
+
+/// Problem 1 on SizingBase; what it refuses is an InputError prefixed by `where`. Built by the
+/// section's check too, before the study's first case (studies/kinds/optimize_common.hpp,
+/// BuildSectionProblem).
+std::unique_ptr<optimize::QuasiStaticDesignProblem> BuildSizingProblem(const OptimizeSectionSpec& spec,
+                                                                       const ActuatorParams<double>& params, const std::string& where,
+                                                                       const UserDiaphragmValues& user_diaphragm = {});
 
 /// Builds the problem and runs every solver. Throws InputError for bad specs, prefixed by
 /// `where` ("file:line: optimize[1]: "). The section's named diaphragm keeps `user_diaphragm`

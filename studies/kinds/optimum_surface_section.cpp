@@ -496,9 +496,16 @@ OptimumSurfaceSpec ReadOptimumSurfaceSpec(const TomlContext& c, const ResolvedPa
                        ", not below the upper-bound axis's " + FormatNumber(upper.from) +
                        "; allowed: ranges that leave lower < upper in every cell");
   }
-  if ((spec.x.kind == OptimumAxisKind::target_normal_force || spec.y.kind == OptimumAxisKind::target_normal_force) &&
-      c.table.get(kTarget))
+  const bool target_axis = spec.x.kind == OptimumAxisKind::target_normal_force || spec.y.kind == OptimumAxisKind::target_normal_force;
+  if (target_axis && c.table.get(kTarget))
     throw InputError(c.Where(c.table.get(kTarget)) + c.Field(kTarget) + ": set by an axis; remove it");
+  // A target beyond the diaphragm's reach, at its key (the reach is every cell's unless an
+  // axis or a variable is a diaphragm parameter: then the corner cells below tell).
+  const auto on_diaphragm = [](const OptimumAxis& axis) {
+    return axis.kind == OptimumAxisKind::parameter && axis.parameter.starts_with("diaphragm.");
+  };
+  if (!target_axis && !on_diaphragm(spec.x) && !on_diaphragm(spec.y) && !optimize::VariesDiaphragm(spec.problem.design.variables))
+    CheckDesignTargetReach(c, params, spec.problem.diaphragm, spec.problem.design.target_normal_force);
   // The corner cells are built as the cells will be, so that what Problem 1 or the model
   // refuses (a parameter out of the model's range, a target beyond the diaphragm's reach)
   // is refused now, before any cell runs.
@@ -509,8 +516,10 @@ OptimumSurfaceSpec ReadOptimumSurfaceSpec(const TomlContext& c, const ResolvedPa
       Validate(cell.base);
       const optimize::QuasiStaticDesignProblem problem(cell.base, cell.design);
     } catch (const std::exception& error) {
-      throw InputError(spec.where + ": the cell at " + spec.x.column + " = " + FormatNumber(x) + ", " + spec.y.column +
-                       " = " + FormatNumber(y) + " cannot be built: " + error.what());
+      // Named by the axes as written (x.axis): a constraint axis has no column yet (its unit
+      // comes from the problem, built below).
+      throw InputError(spec.where + ": the cell at " + spec.x.axis + " = " + FormatNumber(x) + ", " + spec.y.axis + " = " +
+                       FormatNumber(y) + " cannot be built: " + error.what());
     }
   }
   // A constraint axis takes its unit from the problem.

@@ -674,6 +674,9 @@ ParetoSpec ReadParetoSpec(const TomlContext& c, const ResolvedParameters& params
   if (spec.diaphragm) CheckSectionDiaphragm(params, *spec.diaphragm, c.Where(c.table.get("diaphragm")) + c.Field("diaphragm"));
   if (!spec.closed_loop) spec.design.variables = ReadDesignVariables(c, DesignVariableKind::actuator);
   if (!spec.closed_loop) spec.design.constraints = ReadQuasiStaticConstraints(c);
+  // The quasi-static front's target beyond the diaphragm's reach: exit 2 at its key, before any case.
+  if (!spec.closed_loop && !optimize::VariesDiaphragm(spec.design.variables))
+    CheckDesignTargetReach(c, params, spec.diaphragm, spec.design.target_normal_force);
   for (std::size_t i = 0; i < spec.design.objectives.size(); ++i) {
     const std::string underlying = UnderlyingQuantity(spec.design.objectives[i].quantity);
     for (const auto& constraint : spec.design.constraints)
@@ -1165,9 +1168,20 @@ SectionWork EstimateParetoWork(const ParetoSpec& spec) {
   if (spec.Has(ParetoMethod::nsga2)) individuals = double(spec.nsga2.population) * (1.0 + spec.nsga2.generations);
   if (spec.Has(ParetoMethod::nsga2) && spec.polish) solves += individuals;
   const double evaluations = solves * spec.solver.max_evaluations + individuals;
-  return {evaluations * per_evaluation, FormatWorkCount(solves) + " solve(s) x " + FormatWorkCount(spec.solver.max_evaluations) +
-                                            " evaluations (max_evaluations) + " + FormatWorkCount(individuals) +
-                                            " NSGA-II individuals, x " + FormatWorkCount(per_evaluation) + " each"};
+  SectionWork work{evaluations * per_evaluation,
+                   FormatWorkCount(solves) + " solve(s) x " + FormatWorkCount(spec.solver.max_evaluations) +
+                       " evaluations (max_evaluations) + " + FormatWorkCount(individuals) + " NSGA-II individuals, x " +
+                       FormatWorkCount(per_evaluation) + " each"};
+  if (spec.Has(ParetoMethod::nsga2)) {
+    // Every generation sorts its population (population² pairs) by dominance.
+    const double pairs = double(spec.nsga2.population) * double(spec.nsga2.population) * (1.0 + spec.nsga2.generations);
+    const double per_pair = kWorkPerSortedPairPerObjective * objectives;
+    work.model_evaluations += pairs * per_pair;
+    work.detail += " + " + FormatWorkCount(pairs) + " pairs sorted (population² x " +
+                   FormatWorkCount(1.0 + spec.nsga2.generations) + " generations), x " + FormatWorkFactor(per_pair) +
+                   " each";
+  }
+  return work;
 }
 
 namespace {

@@ -16,6 +16,7 @@
 namespace clutchopt {
 
 Json QuasiStaticJson(const ActuatorParams<double>& params, const std::string& variable, double value, const std::string& where) {
+  if (value == 0.0) value = 0.0;  // -0 as 0: `--at piston_travel_mm=-0` printed -0.0
   // The key and value as written ("piston_travel_mm = 9"), computed in SI; every message and
   // the output's operating_point name them as written.
   const OperatingKey* key = FindOperatingKey(variable);

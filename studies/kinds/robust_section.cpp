@@ -204,14 +204,11 @@ std::vector<SampleDeviation> DeviationsOf(const UncertainInputs& inputs, const Q
   return deviation;
 }
 
-RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<double>& params, const std::string& where,
-                        const UserDiaphragmValues& user_diaphragm) {
-  const auto begin = std::chrono::steady_clock::now();
-  RobustOutcome o;
-  StatusLine(" nominal:");
-  o.nominal = RunOptimize(spec.sizing, params, where, user_diaphragm);
-  const ActuatorParams<double>& base = o.nominal.base;
+namespace {
 
+// The robust problem's spec on the nominal problem's base (the study's parameters with the
+// sizing's diaphragm): its SAA samples drawn, the deviations and the k_sd of the section.
+RobustSizingSpec RobustSpecOf(const RobustSectionSpec& spec, const ActuatorParams<double>& base) {
   RobustSizingSpec robust;
   robust.design = spec.sizing.design;
   robust.samples = DrawParameterSets(spec.inputs, spec.inputs.seed, spec.samples, base);
@@ -220,13 +217,22 @@ RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<doub
   robust.constraint_k_sd_by_name = spec.k_sd_by_constraint;
   robust.objective_k_sd = spec.objective_k_sd;
   robust.nominal_constraints = spec.nominal_constraints;
+  return robust;
+}
+
+}  // namespace
+
+RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<double>& params, const std::string& where,
+                        const UserDiaphragmValues& user_diaphragm) {
+  const auto begin = std::chrono::steady_clock::now();
+  RobustOutcome o;
+  StatusLine(" nominal:");
+  o.nominal = RunOptimize(spec.sizing, params, where, user_diaphragm);
+  const ActuatorParams<double>& base = o.nominal.base;
+
+  const RobustSizingSpec robust = RobustSpecOf(spec, base);
   for (const auto& u : UnitPoints(spec.inputs, spec.samples)) o.sample_values.push_back(SampleValues(spec.inputs, u, base));
-  std::unique_ptr<RobustSizingProblem> problem;
-  try {
-    problem = std::make_unique<RobustSizingProblem>(base, robust);
-  } catch (const std::invalid_argument& error) {
-    throw InputError(where + error.what());
-  }
+  const std::unique_ptr<RobustSizingProblem> problem = BuildSectionProblem<RobustSizingProblem>(where, base, robust);
   // The robust problem starts where the nominal one does (the same start design).
   o.robust_start = o.nominal.start;
   problem->CompleteStart(o.robust_start);
@@ -286,10 +292,16 @@ RobustOutcome RunRobust(const RobustSectionSpec& spec, const ActuatorParams<doub
   return o;
 }
 
+// The sizing's targets within reach, then the nominal and the robust problems built as the run
+// builds them: what they refuse is refused before the first case of the study (review of 27069c5).
 void CheckRobustSection(const TomlContext& section, const ResolvedParameters& params) {
   const RobustSectionSpec spec = ReadRobustSpec(section);
   if (const toml::table* sizing = section.Table("sizing"))
     CheckTargetNormalForceReach(TomlContext{*sizing, section.file, section.Field("sizing")}, params, spec.sizing);
+  const std::string where = section.Where(nullptr) + section.path + ": ";
+  BuildSizingProblem(spec.sizing, params.params, where, UserDiaphragm(params));
+  const ActuatorParams<double> base = SizingBase(spec.sizing, params.params, UserDiaphragm(params));
+  BuildSectionProblem<RobustSizingProblem>(where, base, RobustSpecOf(spec, base));
 }
 
 namespace {

@@ -28,11 +28,30 @@ struct SectionWork {
 /// Raised with `clutchopt run --max-work N`.
 inline constexpr double kDefaultMaxWork = 1e10;
 
+/// Post-processing a section does after its cases, in model evaluations, at the figures
+/// measured on the Release build (docs/reliability.md#bounded-work; 2026-12-25, load 1-1.5):
+/// - one value of one Sobol bootstrap resample (resampled rows x (d + 2) values x outputs x
+///   resamples): 1.1 ns measured, 2 ns under load, counted as 0.002 evaluations;
+/// - one pair of NSGA-II individuals in a generation's non-dominated sorting and selection
+///   (population² pairs a generation, 2 objectives): 32-50 ns measured at populations 2000 and
+///   4000 (about 40 ns at 10 000 in the review's run), counted as 0.025 evaluations per objective.
+/// Without them a Sobol section with bootstrap = 10 000 or an NSGA-II front of population
+/// 10 000 ran for an hour or more under an estimate of minutes.
+inline constexpr double kWorkPerBootstrapValue = 0.002;
+inline constexpr double kWorkPerSortedPairPerObjective = 0.025;
+
 /// A count for messages: the integer below 1e6, else three significant digits ("4.1e+07").
 inline std::string FormatWorkCount(double count) {
   char text[32];
   if (std::isfinite(count) && std::fabs(count) < 1e6) std::snprintf(text, sizeof text, "%.0f", count);
   else std::snprintf(text, sizeof text, "%.3g", count);
+  return text;
+}
+
+/// A per-item factor for messages, shortest form ("0.002", "0.05").
+inline std::string FormatWorkFactor(double factor) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", factor);
   return text;
 }
 

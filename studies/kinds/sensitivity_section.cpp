@@ -447,6 +447,8 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
     std::ostringstream table;
     table << "output_index,output,factor_index,factor,first_order_1,first_order_lower_1,first_order_upper_1,total_1,total_lower_1,total_upper_1\n";
     Json results = Json::object();
+    std::string no_indices_reason;  // the first output's reason, when no output has indices
+    bool no_indices_reason_needed = true;
     for (std::size_t k = 0; k < outputs; ++k) {
       std::int64_t left_out = 0;
       Json entry;
@@ -468,7 +470,9 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
                  {"sum_of_first_order", sum_first}, {"rows_used", spec.samples - left_out}, {"rows_left_out", left_out}, {"factors", factors}};
       } catch (const std::invalid_argument& error) {
         entry = {{"error", error.what()}};
+        if (no_indices_reason.empty()) no_indices_reason = error.what();
       }
+      if (!entry.contains("error")) no_indices_reason_needed = false;
       results[spec.outputs[k].name] = entry;
     }
     out.Write(prefix + "indices.csv", table.str());
@@ -487,8 +491,19 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
                                      "# Rerun: gnuplot indices.gp\nset datafile separator ','\nset key off\nset yrange [-0.05:1.05]\nset grid y\n"
                                      "set xrange [-0.6:" + FormatNumber(double(d) - 0.4) + "]\nset tics font ',8'\nset title font ',10'\nset lmargin 14\n" +
                                          FactorTics(spec) + GnuplotPngAndSvg("indices", plot.str(), width, height));
-    out.RunGnuplot(prefix + "indices.gp");
-    for (const char* f : {"indices.csv", "indices.gp", "indices.png", "indices.svg"}) files.push_back(prefix + f);
+    files.push_back(prefix + "indices.csv");
+    files.push_back(prefix + "indices.gp");
+    if (no_indices_reason_needed && outputs > 0 && !out.PlotsSkipped()) {
+      // indices.csv holds its header only: a plot would show empty panels as if drawn.
+      out.Write(prefix + "indices.no-plot.txt", "No plot: no output has Sobol indices (" + no_indices_reason +
+                                                    "). The script indices.gp is kept: `gnuplot indices.gp` in this "
+                                                    "folder draws it once indices.csv has rows.\n");
+      files.push_back(prefix + "indices.no-plot.txt");
+    } else {
+      out.RunGnuplot(prefix + "indices.gp");
+      files.push_back(prefix + "indices.png");
+      files.push_back(prefix + "indices.svg");
+    }
   } else {
     const sensitivity::MorrisDesign design = cases.Morris();
     std::ostringstream table;
@@ -528,7 +543,18 @@ Json WriteSensitivityProducts(const SensitivitySpec& spec, const std::vector<eng
 }
 
 SectionWork EstimateSensitivityWork(const SensitivitySpec& spec) {
-  return CasesWork(static_cast<double>(spec.CaseCount()), CaseOutputWork(spec));
+  SectionWork work = CasesWork(static_cast<double>(spec.CaseCount()), CaseOutputWork(spec));
+  if (spec.method == SensitivityMethod::sobol && spec.bootstrap > 0) {
+    // Each resample draws `samples` rows of d + 2 values, for every output.
+    const double values =
+        double(spec.bootstrap) * double(spec.outputs.size()) * double(spec.samples) * double(spec.factors.size() + 2);
+    work.model_evaluations += values * kWorkPerBootstrapValue;
+    work.detail += " + " + FormatWorkCount(values) + " bootstrap values (" + std::to_string(spec.bootstrap) +
+                   " resamples x " + std::to_string(spec.outputs.size()) + " outputs x " +
+                   std::to_string(spec.samples) + " rows x " + std::to_string(spec.factors.size() + 2) + "), x " +
+                   FormatWorkFactor(kWorkPerBootstrapValue) + " each";
+  }
+  return work;
 }
 
 StudySectionKind SensitivitySectionKind() {

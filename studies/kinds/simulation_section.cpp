@@ -87,15 +87,6 @@ double TargetNormalForce(const ActuatorParams<double>& p, ActuatorKind kind, Set
   return final_value;
 }
 
-// The largest value as text that is not above it (9 digits, rounded down), so that every
-// value up to the one stated is accepted.
-std::string AtMost(double largest) {
-  char digits[40];
-  std::snprintf(digits, sizeof digits, "%.9g", largest);
-  if (std::strtod(digits, nullptr) > largest) std::snprintf(digits, sizeof digits, "%.9g", largest - std::fabs(largest) * 1e-9);
-  return digits;
-}
-
 // Why the variant cannot hold the set point `value` (SI) at rest, or "": its steady state
 // must lie in the diaphragm's valid travel (WithinValidTravel), where the laws (15), (16)
 // hold. A normal force beyond reach (OperatingReachError); a piston travel outside
@@ -111,7 +102,7 @@ std::string SetpointSteadyStateError(const ActuatorParams<double>& p, ActuatorKi
     case SetpointKind::piston_travel:
       if (WithinValidTravel(p.diaphragm, value)) return "";
       std::snprintf(text, sizeof text, "its steady state lies outside the diaphragm's valid travel, where the laws (15), (16) "
-                    "hold; allowed [0, %s] m (diaphragm.valid_travel_max)", AtMost(end).c_str());
+                    "hold; allowed [0, %s] m (diaphragm.valid_travel_max)", FormatAtMost(end).c_str());
       return text;
     case SetpointKind::motor_angle: {
       if (actuator == ActuatorKind::existing) return "";
@@ -122,7 +113,7 @@ std::string SetpointSteadyStateError(const ActuatorParams<double>& p, ActuatorKi
       std::snprintf(text, sizeof text, "its steady state, piston travel %.6g mm by (14), (17), lies outside the diaphragm's "
                     "valid travel [0, %.6g] mm, where the laws (15), (16) hold; allowed [0, %s] rad with this lever "
                     "(lever.piston_arm = %g m, lever.slider_arm = %g m) and screw", travel * 1e3, end * 1e3,
-                    AtMost(largest).c_str(), p.lever.piston_arm, p.lever.slider_arm);
+                    FormatAtMost(largest).c_str(), p.lever.piston_arm, p.lever.slider_arm);
       return text;
     }
   }
@@ -691,8 +682,21 @@ void CheckSimulationReach(const TomlContext& section, const ResolvedParameters& 
   });
 }
 
+// The set points within reach, then what the simulation refuses before it integrates and
+// depends on the inputs alone: the controller's ranges and, for the force-aided actuator,
+// the dynamics' condition on the study's parameters (ValidateDynamics: no Painleve paradox),
+// before the first case of the study (review of 27069c5).
 void CheckSimulationSection(const TomlContext& section, const ResolvedParameters& params) {
-  CheckSimulationReach(section, params, ReadSimulationSpec(section));
+  const SimulationSpec spec = ReadSimulationSpec(section);
+  CheckSimulationReach(section, params, spec);
+  for (const auto& variant : spec.variants) {
+    try {
+      Validate(spec.controller);
+      if (variant.actuator == ActuatorKind::force_aided) ValidateDynamics(VariantParams(params, variant), spec.dynamics);
+    } catch (const std::invalid_argument& error) {
+      throw InputError(section.Where(nullptr) + section.path + ": variant '" + variant.label + "': " + error.what());
+    }
+  }
 }
 
 Json RunSimulationSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,

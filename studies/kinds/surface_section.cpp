@@ -159,6 +159,7 @@ SurfaceAxis ParseAxisArgument(const std::string& option, const std::string& text
 
 void SetSurfaceAt(SurfaceSpec& spec, const std::string& variable, double value) {
   const OperatingKey* key = FindOperatingKey(variable);
+  if (value == 0.0) value = 0.0;  // -0 as 0
   spec.at_variable = key ? key->si_name : variable;
   spec.at_value = key ? value * key->to_si : value;
   if (spec.at_variable != variable) spec.at_written = {variable, key->to_si};
@@ -166,21 +167,25 @@ void SetSurfaceAt(SurfaceSpec& spec, const std::string& variable, double value) 
 
 namespace {
 
-// A force the design cannot reach (FindUnreachableSurfacePoint) refused at FILE:LINE of the
-// axis or `at` key that asks for it, before the study runs.
-void CheckSurfaceReach(const TomlContext& section, const ResolvedParameters& params, const SurfaceSpec& spec) {
-  const auto unreachable = FindUnreachableSurfacePoint(params.params, spec);
-  if (!unreachable) return;
-  const toml::node* node = section.table.get(unreachable->axis);
-  if (const toml::table* axis = node ? node->as_table() : nullptr; axis && unreachable->axis != "at")
-    if (const toml::node* to = axis->get("to")) {
-      throw InputError(section.Where(to) + section.Field(unreachable->axis) + ".to: " + unreachable->message);
-    }
-  throw InputError(section.Where(node) + section.Field(unreachable->axis) + ": " + unreachable->message);
+// What refuses the grid as input (FindSurfaceInputProblem: a point beyond reach, a cell's
+// invalid parameters or, for an output of the diaphragm's laws, a piston travel outside its
+// valid travel) refused at FILE:LINE of the axis' from/to key or the `at` key that asks for
+// it, before the study runs: a surface after a [[doe]] ran the doe's cases first (review of
+// 27069c5).
+void CheckSurfaceInputs(const TomlContext& section, const ResolvedParameters& params, const SurfaceSpec& spec) {
+  const auto problem = FindSurfaceInputProblem(params.params, spec);
+  if (!problem) return;
+  const toml::node* node = section.table.get(problem->axis);
+  const toml::table* table = node ? node->as_table() : nullptr;
+  if (table && problem->axis != "at")
+    if (const toml::node* key = table->get(problem->key))
+      throw InputError(section.Where(key) + section.Field(problem->axis) + "." + problem->key + ": " + problem->message);
+  if (table && problem->axis == "at" && table->size() == 1) node = &table->begin()->second;  // the key's own line
+  throw InputError(section.Where(node) + section.Field(problem->axis) + ": " + problem->message);
 }
 
 void CheckSurfaceSection(const TomlContext& section, const ResolvedParameters& params) {
-  CheckSurfaceReach(section, params, ReadSurfaceSpec(section));
+  CheckSurfaceInputs(section, params, ReadSurfaceSpec(section));
 }
 
 std::vector<KeyRow> SurfaceKeyRows() {
@@ -192,8 +197,7 @@ std::vector<KeyRow> SurfaceKeyRows() {
 
 Json RunSurfaceSection(const TomlContext& section, const ResolvedParameters& params,
                                  const OutputDirectory& out, const std::string& folder) {
-  const SurfaceSpec spec = ReadSurfaceSpec(section);
-  CheckSurfaceReach(section, params, spec);
+  const SurfaceSpec spec = ReadSurfaceSpec(section);  // its inputs were checked with the study (CheckSurfaceSection)
   SurfaceResult surface;
   try {
     surface = ComputeSurface(params.params, spec, [&](std::size_t rows_done) {

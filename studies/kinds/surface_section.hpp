@@ -9,8 +9,9 @@
 //   at = { motor_angle_rad = 36.0 }     # operating point when no axis is one
 // An axis or `at` takes every name --set and `at` take, computed in SI: the operating keys of
 // kOperatingKeys (model/quasi_static.hpp, piston_travel_mm in mm), a parameter by full name
-// and a length's NAME_mm in mm (lever.slider_arm_mm), its from/to checked in mm; the
-// surface's columns are in SI (piston_travel_m, lever.slider_arm_m).
+// and a length's NAME_mm in mm (lever.slider_arm_mm), its from/to checked in mm; a
+// parameter's column is in SI (lever.slider_arm_m), an operating key's as written
+// (piston_travel_mm, in mm: studies/io/surface_output.cpp).
 //   color_range = [-1000.0, 1000.0]      # optional colour-scale limits of the plot
 #pragma once
 

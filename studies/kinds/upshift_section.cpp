@@ -510,6 +510,13 @@ void CheckUpshiftSection(const TomlContext& section, const ResolvedParameters& p
   const toml::table* shift = section.Table("shift");
   const toml::node* clamp = shift ? shift->get("clamp_force") : nullptr;
   CheckUpshiftReach(spec, params.params, section.Where(clamp) + section.path + ".");
+  // The dynamics' condition on the actuator the shift runs with, the study's (CheckUpshiftSpec
+  // checked the spec's own): refused before the first case of the study, not when it simulates.
+  try {
+    ValidateDynamics(params.params, spec.params.dynamics);
+  } catch (const std::invalid_argument& error) {
+    throw InputError(section.Where(nullptr) + section.path + ": " + error.what());
+  }
 }
 
 Json RunUpshiftSection(const TomlContext& section, const ResolvedParameters& params, const OutputDirectory& out,

@@ -143,10 +143,11 @@ TEST_CASE("each kind's estimate against a count by hand from the shipped studies
   CHECK(doe.at("closed_loop") == 256.0 * (1000.0 + 4000.0 + 801.0));
   // [[montecarlo]]: 4000 samples x (1000 over-travel + 4000 + 801 for the step).
   CHECK(Works(Shipped("montecarlo_fail_safe.toml")).at("fail_safe") == 4000.0 * (1000.0 + 4801.0));
-  // [[sensitivity]]: sobol N (d + 2) cases, morris r (d + 1), local d, x 1000 (over-travel only).
+  // [[sensitivity]]: sobol N (d + 2) cases, morris r (d + 1), local d, x 1000 (over-travel
+  // only); sobol's bootstrap: 500 resamples x 6 outputs x N rows x (d + 2) values x 0.002.
   const auto sensitivity = Works(Shipped("sensitivity_quasi_static.toml"));
   CHECK(sensitivity.at("local") == 7.0 * 1000.0);
-  CHECK(sensitivity.at("sobol") == 4096.0 * 9.0 * 1000.0);
+  CHECK(sensitivity.at("sobol") == Approx(4096.0 * 9.0 * 1000.0 + 500.0 * 6.0 * 4096.0 * 9.0 * 0.002).epsilon(1e-12));
   CHECK(sensitivity.at("morris") == 60.0 * 18.0 * 1000.0);
   // [[optimize]] sizing: (2 solvers x 1 start x 5000 + 2 x 6 variables + 2) x 41 travel points.
   const auto sizing = Works(Shipped("optimize_sizing.toml"));
@@ -157,8 +158,9 @@ TEST_CASE("each kind's estimate against a count by hand from the shipped studies
   // [[optimum_surface]]: 19 x 19 cells x (1 x 1 x 5000 + 14) x 41.
   CHECK(Works(Shipped("surface_of_optima.toml")).at("torque_over_packaging") == 361.0 * 5014.0 * 41.0);
   // [[pareto]] quasi-static: (2 anchors + 15 points + 48 x 81 polishing solves) x 500 + 48 x 81
-  // individuals, x 41.
-  CHECK(Works(Shipped("pareto_torque_margin.toml")).at("upward") == ((17.0 + 3888.0) * 500.0 + 3888.0) * 41.0);
+  // individuals, x 41; NSGA-II's sorting: 48² pairs x 81 generations x 2 objectives x 0.025.
+  CHECK(Works(Shipped("pareto_torque_margin.toml")).at("upward") ==
+        Approx(((17.0 + 3888.0) * 500.0 + 3888.0) * 41.0 + 48.0 * 48.0 * 81.0 * 0.05).epsilon(1e-12));
   // [[robust]]: nominal 10014 x 41; 12 calibration solves x 10014 x 64 samples x 41; the
   // assessments 41 x (2 x 64 + 2 x 20000 + 12 x 20000).
   CHECK(Works(Shipped("robust_sizing.toml")).at("robust_fitted_downward") ==
@@ -224,9 +226,14 @@ TEST_CASE("the issue's three examples are refused with exit 2 before anything is
       WriteTextFile(s.work / "study.toml", text);
       // 1e6 cases (sensitivity: 1e5 x (2 factors + 2)) x (100 s x 5000 CVODE steps + 100001 samples).
       const bool sobol = kind == "sensitivity";
-      s.CheckRefused("run study.toml", "clutchopt: error: study.toml:2: " + kind + "[1] ('closed_loop'): the estimated work is " +
-                                           (sobol ? "2.4e+11" : "6e+11") + " model evaluations (" + (sobol ? "400000" : "1e+06") +
-                                           " cases x 600001 each), above the limit of 1e+10" + kLimitHint + "1e+12\n");
+      s.CheckRefused("run study.toml",
+                     "clutchopt: error: study.toml:2: " + kind + "[1] ('closed_loop'): the estimated work is " +
+                         (sobol ? "2.4e+11" : "6e+11") + " model evaluations (" + (sobol ? "400000" : "1e+06") +
+                         " cases x 600001 each" +
+                         (sobol ? " + 2e+08 bootstrap values (500 resamples x 1 outputs x 100000 rows x 4), x "
+                                  "0.002 each"
+                                : "") +
+                         "), above the limit of 1e+10" + kLimitHint + "1e+12\n");
     }
   }
   SECTION("[[robust]] with 2000 samples x 1000 starts x 2001 travel points") {
@@ -247,6 +254,43 @@ TEST_CASE("the issue's three examples are refused with exit 2 before anything is
                    "x 4e+06 each (2000 samples x 2001 travel points) + 1.6e+07 for the assessments), above the limit of "
                    "1e+10" + kLimitHint + "1e+14\n");
   }
+}
+
+// Work after the cases: a Sobol section's bootstrap and NSGA-II's sorting of every generation.
+// The afternoon review of 2026-12-25 (D5) measured 68 s for a Sobol section estimated at 200 000
+// evaluations (bootstrap = 10 000) and 4 s a generation of an NSGA-II population of 10 000
+// estimated at 30 000 evaluations a generation. Each estimate below is counted by hand.
+TEST_CASE("a sobol bootstrap and NSGA-II sorting count in the estimated work", "[reliability][work]") {
+  CliScratch s("work");
+  WriteTextFile(
+      s.work / "sobol.toml",
+      "name = \"big\"\n[[sensitivity]]\nname = \"s\"\nmethod = \"sobol\"\nsamples = 20000\nbootstrap = 10000\n"
+      "factors = [ { parameter = \"spring.preload\", plus_minus_percent = 5.0 },\n"
+      "            { parameter = \"spring.stiffness\", plus_minus_percent = 5.0 } ]\n"
+      "at = { normal_force_N = 3000.0 }\noutputs = [\"aiding_force_N\", \"spring_force_N\"]\n");
+  // 20000 x 4 cases x 1 point + 10000 x 2 outputs x 20000 rows x 4 values x 0.002.
+  CHECK(20000.0 * 4.0 + 10000.0 * 2.0 * 20000.0 * 4.0 * 0.002 == 3280000.0);
+  s.CheckRefused(
+      "run sobol.toml --max-work 1e6",
+      "clutchopt: error: sobol.toml:2: sensitivity[1] ('s'): the estimated work is 3.28e+06 model evaluations "
+      "(80000 cases x 1 each + 1.6e+09 bootstrap values (10000 resamples x 2 outputs x 20000 rows x 4), x 0.002 "
+      "each), above the limit of 1e+06" +
+          kLimitHint + "1e+07\n");
+  std::string pareto = SlurpFile(Shipped("pareto_torque_margin.toml"));
+  pareto = pareto.substr(0, pareto.find("\n[[pareto]]", pareto.find("[[pareto]]") + 1));  // the upward front alone
+  pareto.replace(pareto.find("methods = [\"epsilon_constraint\", \"nsga2\"]"), 41, "methods = [\"nsga2\"]");
+  pareto.replace(pareto.find("population = 48"), 15, "population = 10000\npolish = false");
+  pareto.replace(pareto.find("generations = 80"), 16, "generations = 10");
+  pareto.replace(pareto.find("travel_points = 41"), 18, "travel_points = 3");
+  WriteTextFile(s.work / "pareto.toml", pareto);
+  // 10000 x 11 individuals x 3 travel points + 10000² x 11 pairs x 2 objectives x 0.025.
+  CHECK(110000.0 * 3.0 + 1e8 * 11.0 * 0.05 == 55330000.0);
+  s.CheckRefused(
+      "run pareto.toml --max-work 1e7",
+      "clutchopt: error: pareto.toml:12: pareto[1] ('upward'): the estimated work is 5.53e+07 model evaluations "
+      "(0 solve(s) x 500 evaluations (max_evaluations) + 110000 NSGA-II individuals, x 3 each + 1.1e+09 pairs sorted "
+      "(population² x 11 generations), x 0.05 each), above the limit of 1e+07" +
+          kLimitHint + "1e+08\n");
 }
 
 TEST_CASE("a study whose last section is too big runs none of its sections", "[reliability][work]") {

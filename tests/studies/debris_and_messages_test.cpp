@@ -7,13 +7,12 @@
 // "Not deletable by this user": run as root, the test runs clutchopt as the user nobody
 // (setpriv) over a root-owned folder, as in the issue; run as another user, it takes the
 // write permission away from the folder.
-#include <catch2/catch.hpp>
-
 #include <signal.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <cerrno>
 #include <filesystem>
 #include <map>
@@ -21,6 +20,8 @@
 #include <vector>
 
 #include "tests/support/cli_scratch.hpp"
+#include "tests/support/held_cli_run.hpp"
+#include "tests/support/small_studies.hpp"
 
 namespace studies_debris_and_messages_test {  // each test file in its own namespace: unity batches
 
@@ -299,13 +300,16 @@ TEST_CASE("a variant label too long or unwritable as a file name is refused befo
     return "name = \"sims\"\n[[simulation]]\nname = \"short\"\nduration_s = 0.05\n"
            "steps = [ { time_s = 0.01, value = 1.0 } ]\nvariants = [ { label = \"" + label + "\" } ]\n";
   };
-  const std::string allowed = "; allowed: 1 to 200 bytes of UTF-8 text without control characters (it names the file "
-                              "trajectory_LABEL.csv)\n";
+  const std::string allowed = "; allowed: 1 to 200 bytes of UTF-8 text without control, bidirectional or invisible "
+                              "format characters (it names the file trajectory_LABEL.csv)\n";
   const std::vector<std::pair<std::string, std::string>> refused = {
       {std::string(250, 'x'), "'" + std::string(40, 'x') + "...' (250 bytes) is longer than 200 bytes"},
       {std::string(201, 'y'), "'" + std::string(40, 'y') + "...' (201 bytes) is longer than 200 bytes"},
       {"", "'' is empty"},
       {"a\\u0001b", "'a\\x01b' contains a control character"},
+      {"a\\u0085b", "'a\\xC2\\x85b' contains a control character"},
+      {"a\\u202Eb", "'a\\xE2\\x80\\xAEb' contains the bidirectional control character U+202E, which shows the text "
+                    "around it reordered"},
   };
   for (const auto& [label, why] : refused) {
     WriteTextFile(s.work / "sims.toml", study(label));
@@ -330,6 +334,38 @@ TEST_CASE("a data file's path is shown quoted in the CSV reader's messages, as i
                            "(e.g. 12.5 or -1.25e3; no hex, inf, nan or spaces)\n";
   s.CheckRefused("fit 'my data.csv' --out out", "clutchopt: error: 'my data.csv'" + rest);
   s.CheckRefused("fit \"it's.csv\" --out out", "clutchopt: error: 'it's.csv'" + rest);
+}
+
+// The afternoon review of 2026-12-25: a CSV cell holding ESC or NUL was "not finite" (any cell with an i
+// or n was), a 300-byte file name "does not exist", and a folder where the lock file goes
+// gave no "nothing was changed".
+TEST_CASE("a non-number cell, an over-long file name and a folder as lock file are named for what they are",
+          "[reliability][messages]") {
+  CliScratch s("messages");
+  const std::string rule =
+      "; expected a finite force as a plain decimal number (e.g. 12.5 or -1.25e3; no hex, inf, nan or spaces)\n";
+  const std::vector<std::pair<std::string, std::string>> cells = {
+      {"nan", "'nan' is not finite"},
+      {"-Infinity", "'-Infinity' is not finite"},
+      {"+inf", "'+inf' is not finite"},
+      {"NaN(1)", "'NaN(1)' is not finite"},
+      {"none", "'none' is not a number"},
+      {std::string("1\x1b[31m"), "'1\\x1B[31m' is not a number"},
+      {std::string("in\0f", 4), "'in\\x00f' is not a number"},
+  };
+  for (const auto& [cell, why] : cells) {
+    INFO(why);
+    WriteTextFile(s.work / "d.csv", "travel_mm,force_N\n0,0\n1," + cell + "\n");
+    s.CheckRefused("fit d.csv --out out", "clutchopt: error: d.csv:3: column 'force_N': " + why + rule);
+  }
+  const std::string long_name(300, 'a');
+  s.CheckRefused("fit " + long_name + ".csv --out out",
+                 "clutchopt: error: " + long_name + ".csv: cannot open the file (File name too long)\n");
+  fs::create_directories(s.work / ".maps.lock");
+  s.CheckRefused(
+      "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --out maps",
+      "clutchopt: error: output folder 'maps': cannot create its lock file '.maps.lock': Is a directory; nothing "
+      "was changed; allowed: a folder you may write to, without a folder of that name\n");
 }
 
 TEST_CASE("a NAME_mm key is reported with the key, value and range the user wrote, in mm", "[reliability][messages]") {
@@ -405,12 +441,16 @@ TEST_CASE("clutchopt page checks every folder and the index before it writes any
   WriteTextFile(s.work / "study.toml", "name = \"a\"\n[[surface]]\nname = \"map\"\n"
                                        "x = { variable = \"lever_angle_rad\", from = 0.0, to = 0.2, points = 3 }\n"
                                        "y = { variable = \"spring.preload\", from = 1000.0, to = 3000.0, points = 3 }\n");
-  REQUIRE(s.Cli("run study.toml --no-html --no-progress --out results/a").exit_code == 0);
+  REQUIRE(s.Cli("run study.toml --no-progress --out results/a").exit_code == 0);  // its page listed in its marker
   REQUIRE(s.Cli("run study.toml --no-html --no-progress --out results/b").exit_code == 0);
   REQUIRE(s.Cli(kSurface + " --out results/surface").exit_code == 0);  // an output, not a study's
   fs::create_directories(s.work / "results/plain");
   fs::copy_file(s.work / "results/a/summary.json", s.work / "results/plain/summary.json");  // not marked
-  WriteTextFile(s.work / "results/a/index.html", "old page\n");  // rewritten by a page that is written
+  WriteTextFile(s.work / "results/a/index.html", "old page\n");  // clutchopt's, edited: rewritten by a page that is written
+  WriteTextFile(s.work / "README.md", "# notes\n");
+  fs::create_directories(s.work / "results/nosections");
+  fs::copy_file(s.work / "results/a/.clutchopt-output", s.work / "results/nosections/.clutchopt-output");
+  WriteTextFile(s.work / "results/nosections/summary.json", "{\"kind\": \"study\", \"name\": \"a\"}\n");
   WriteTextFile(s.work / "results/index.html", "<html>my own index</html>\n");
   const std::string not_study = ": kind: not \"study\"; a report page is made from a study's output folder (clutchopt run)\n";
   s.CheckRefused("page results/a results/surface", "clutchopt: error: results/surface/summary.json" + not_study);
@@ -422,6 +462,20 @@ TEST_CASE("clutchopt page checks every folder and the index before it writes any
   s.CheckRefused("page results/a --index results",
                  "clutchopt: error: results/index.html: exists and was not written by `clutchopt page --index`; it is not "
                  "replaced\n");
+  // A file is not a folder; a summary without its sections is not a study's.
+  s.CheckRefused("page results/a README.md",
+                 "clutchopt: error: README.md: is a file, not a folder; allowed: a study output folder of clutchopt\n");
+  s.CheckRefused("page --index README.md", "clutchopt: error: README.md: is a file, not a folder\n");
+  s.CheckRefused("page results/a results/nosections",
+                 "clutchopt: error: results/nosections/summary.json: sections: missing; a study's summary lists its "
+                 "sections (clutchopt run writes it)\n");
+  // An index.html the marker of results/b (run with --no-html) does not list is not clutchopt's.
+  WriteTextFile(s.work / "results/b/index.html", "my own page\n");
+  s.CheckRefused("page results/a results/b",
+                 "clutchopt: error: results/b/index.html: exists and clutchopt did not write it (the folder's "
+                 ".clutchopt-output does not list it); it is not replaced and no page was written; allowed: move it out "
+                 "of the folder or delete it, then run again\n");
+  fs::remove(s.work / "results/b/index.html");
   fs::create_directory(s.work / "results/b/index.html");  // a folder where the page goes
   s.CheckRefused("page results/a results/b",
                  "clutchopt: error: results/b/index.html: exists and is not a regular file (a folder, link or pipe); it "
@@ -448,6 +502,47 @@ TEST_CASE("clutchopt page checks every folder and the index before it writes any
     if (entry.path().filename().string().starts_with(".") && entry.path().filename() != ".clutchopt-output")
       hidden.push_back(entry.path().string());
   CHECK(hidden.empty());
+}
+
+// Another user's interrupted run: its case database cannot be written by this user. --resume
+// failed with SQLite's "attempt to write a readonly database" and the advice to discard the
+// cases with --restart (afternoon review of 2026-12-25); that is no damage, and --restart no remedy.
+TEST_CASE("a work folder this user may not write is refused on resume without the restart advice",
+          "[reliability][messages]") {
+  CliScratch s("debris");
+  WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  {
+    clutchopt::testing::HeldRun held(s, "run study.toml --jobs 1 --no-progress");
+    held.Kill();
+  }
+  REQUIRE(fs::is_regular_file(s.work / "results/.sizing.cases/cases.sqlite"));
+  const Undeletable theirs(s, s.work / "results/.sizing.cases");
+  const CliRun run = theirs.CliUnprivileged("run study.toml --resume --jobs 1 --no-progress");
+  CHECK(run.exit_code == 2);
+  CHECK(run.err ==
+        "clutchopt: error: results/.sizing.cases: --resume: not writable by this user (Permission denied); "
+        "nothing was changed; allowed: a work folder and case database this user may write: run as the user "
+        "who wrote them, or give this user write permission\n");
+  CHECK(fs::is_regular_file(s.work / "results/.sizing.cases/cases.sqlite"));
+  CHECK_FALSE(fs::exists(s.work / "results/sizing"));
+}
+
+// A parameters_file this user may not read was "noperm.toml: cannot open the file", without
+// the study line that names it nor the reason (the second review of 2026-12-25).
+TEST_CASE("a parameters_file this user may not read is named with its key and the reason", "[reliability][messages]") {
+  CliScratch s("debris");
+  WriteTextFile(s.work / "noperm.toml", "spring.preload = 3000.0\n");
+  WriteTextFile(s.work / "s.toml",
+                "name = \"x\"\nparameters_file = \"noperm.toml\"\n[[quasi_static]]\nname = \"p\"\n"
+                "at = { normal_force_N = 1000.0 }\n");
+  const Undeletable theirs(s, s.work / "noperm.toml");
+  fs::permissions(s.work / "noperm.toml", fs::perms::none, fs::perm_options::replace);
+  const CliRun run = theirs.CliUnprivileged("run s.toml --out o --no-progress");
+  fs::permissions(s.work / "noperm.toml", fs::perms::owner_read | fs::perms::owner_write, fs::perm_options::replace);
+  CHECK(run.exit_code == 2);
+  CHECK(run.err ==
+        "clutchopt: error: s.toml:2: parameters_file: noperm.toml: cannot open the file (Permission denied)\n");
+  CHECK_FALSE(fs::exists(s.work / "o"));
 }
 
 }  // namespace studies_debris_and_messages_test

@@ -338,18 +338,35 @@ TEST_CASE("past the diaphragm's valid travel no output of its laws is reported a
                                  "--out aid");
   CHECK(aid.exit_code == 0);
 
-  // In a study each case past the valid travel fails, naming it; the study exits 3.
-  // (Only the quasi-static point's outputs read `at`; the over-travel figures end at the target force.)
+  // In a study whose cases vary neither the diaphragm nor the lever nor the screw, a point past
+  // the valid travel fails every case alike: refused before any work (the afternoon review of 2026-12-25:
+  // every case ran and failed, exit 3). (Only the quasi-static point's outputs read `at`; the
+  // over-travel figures end at the target force.)
   std::string small = kSmallDoe;
   small.replace(small.find("outputs = [ \"peak_motor_torque_engaging_Nm\" ]"), std::string("outputs = [ \"peak_motor_torque_engaging_Nm\" ]").size(),
                 "outputs = [ \"peak_motor_torque_engaging_Nm\", \"fail_safe_margin_N\" ]");
   WriteTextFile(scratch.work / "far.toml", small + "at = { motor_angle_rad = 1000.0 }\n");
   const CliRun doe = scratch.Cli("run far.toml --out far");
-  CHECK(doe.exit_code == 3);
-  CHECK(doe.err.find("4 of 4 cases failed") != std::string::npos);
+  CHECK(doe.exit_code == 2);
+  CHECK_THAT(doe.err, Catch::EndsWith(
+                          ": doe[1].at.motor_angle_rad = 1000: the piston travel 212.437 mm is outside the diaphragm's "
+                          "valid travel [0, 10] mm, where the laws (15), (16) hold, and fail_safe_margin_N needs "
+                          "them, in every case; allowed: a point whose piston travel lies within it (or outputs of "
+                          "the lever and the spring alone)\n"));
+  CHECK_FALSE(std::filesystem::exists(scratch.work / "far"));
+  // With the lever varied the travel differs by case: each case past it fails, naming it; exit 3.
+  std::string by_case = small;
+  by_case.replace(by_case.find("{ parameter = \"spring.stiffness\", from = 2.0e4, to = 3.0e4, levels = 2 }"),
+                  std::string("{ parameter = \"spring.stiffness\", from = 2.0e4, to = 3.0e4, levels = 2 }").size(),
+                  "{ parameter = \"lever.piston_arm_mm\", from = 50.0, to = 60.0, levels = 2 }");
+  WriteTextFile(scratch.work / "far_by_case.toml", by_case + "at = { motor_angle_rad = 1000.0 }\n");
+  const CliRun by_case_run = scratch.Cli("run far_by_case.toml --out far");
+  CHECK(by_case_run.exit_code == 3);
+  CHECK(by_case_run.err.find("4 of 4 cases failed") != std::string::npos);
   const std::string table = SlurpFile(scratch.work / "far" / "cases" / "cases.csv");
-  CHECK(table.find("output fail_safe_margin_N: at the operating point motor_angle_rad = 1000 the piston travel 212.437 mm is "
-                   "outside the diaphragm's valid travel [0, 10] mm") != std::string::npos);
+  CHECK(table.find("output fail_safe_margin_N: at the operating point motor_angle_rad = 1000 the piston travel ") !=
+        std::string::npos);
+  CHECK(table.find("mm is outside the diaphragm's valid travel [0, 10] mm") != std::string::npos);
   // A target force whose travel lies past it (a clamp 100 times softer: 3000 N at 0.6 m) fails alike.
   std::string soft_study = small;
   soft_study.replace(soft_study.find("{ parameter = \"spring.stiffness\", from = 2.0e4, to = 3.0e4, levels = 2 }"),
@@ -576,6 +593,35 @@ TEST_CASE("names the outputs cannot hold are refused before any work: non-UTF-8,
                        "' is the name of a file the study writes at the top of its folder") != std::string::npos);
     CHECK(scratch.Snapshot() == with_study);
   }
+}
+
+// The review of 27069c5: `parameters_file = "..."` written below [parameters] (TOML puts it
+// into that table) was refused as "parameters_file: expected a number, got a string". Now the
+// message says what the key is and where it belongs; the same for description, and for the
+// key in a parameter file.
+TEST_CASE("a study's top-level key written inside its parameters table is refused naming where it belongs", "[cli][garbage]") {
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "p.toml", "spring.preload = 3000\n");
+  const std::string section = "[[quasi_static]]\nname = \"q\"\nat = { lever_angle_rad = 0.1 }\n";
+  WriteTextFile(scratch.work / "inside.toml",
+                "name = \"x\"\n[parameters]\nspring.stiffness = 7e4\nparameters_file = \"p.toml\"\n" + section);
+  const std::string inside = ": not a parameter but a study file's top-level key; here it stands inside [parameters] (TOML puts "
+                             "every key below a [table] header into that table); allowed: at the top of the study, above the "
+                             "[parameters] line\n";
+  scratch.CheckRefused("run inside.toml --out deep/out", "clutchopt: error: inside.toml:4: parameters_file" + inside);
+  WriteTextFile(scratch.work / "description.toml", "name = \"x\"\n[parameters]\ndescription = \"d\"\n" + section);
+  scratch.CheckRefused("run description.toml --out deep/out", "clutchopt: error: description.toml:3: description" + inside);
+  WriteTextFile(scratch.work / "params.toml", "spring.stiffness = 7e4\nparameters_file = \"p.toml\"\n");
+  scratch.CheckRefused("quasi-static --params params.toml",
+                       "clutchopt: error: params.toml:2: parameters_file: not a parameter but a study file's top-level key; "
+                       "allowed: in the study file, above its [parameters] line, not in a parameter file\n");
+  // Above [parameters] it is read: the preload of p.toml, then the table's stiffness.
+  WriteTextFile(scratch.work / "above.toml",
+                "name = \"x\"\nparameters_file = \"p.toml\"\n[parameters]\nspring.stiffness = 7e4\n" + section);
+  REQUIRE(scratch.Cli("run above.toml --out above").exit_code == 0);
+  const auto summary = nlohmann::json::parse(SlurpFile(scratch.work / "above" / "summary.json"));
+  INFO(summary.dump());
+  CHECK(summary.dump().find("p.toml:1") != std::string::npos);
 }
 
 }  // namespace studies_garbage_input_test

@@ -125,6 +125,42 @@ TEST_CASE("a named diaphragm with a diaphragm_fit, or with a value its laws cann
                        "be below diaphragm.valid_travel_max = 0.0085 m\n");
 }
 
+// The review of 27069c5: the study's own `diaphragm = NAME` with a diaphragm_fit in its
+// parameters ran with the fit's laws while summary.json named the diaphragm. Refused as below
+// the study, in any of the sources (a study's [parameters], its parameters_file, --params,
+// --set), by every command that resolves parameters.
+TEST_CASE("a study's or a command's named diaphragm with a diaphragm_fit is refused before any work", "[cli][named_diaphragm]") {
+  CliScratch scratch;
+  WriteTextFile(scratch.work / "fit.json",
+                R"({"kind": "fit", "status": "converged", "r_squared": 0.99, "model_diaphragm": {"piston_force_c1": 100.0}})");
+  const std::string conflict = "conflicts with the diaphragm_fit at ";
+  const std::string tail = " (diaphragm_fit fit.json), which sets diaphragm.piston_force_c1; the fitted laws would replace the named "
+                           "diaphragm's; allowed: a named diaphragm or a diaphragm_fit, not both (remove one of the two)\n";
+  // Both in [parameters], then the fit in the parameters_file and the name in [parameters].
+  WriteTextFile(scratch.work / "both.toml", SimulationStudy("diaphragm = \"downward\"\ndiaphragm_fit = \"fit.json\"", "1000", ""));
+  scratch.CheckRefused("run both.toml --out deep/out",
+                       "clutchopt: error: both.toml:3: diaphragm = \"downward\": " + conflict + "both.toml:4" + tail);
+  WriteTextFile(scratch.work / "fit.toml", "diaphragm_fit = \"fit.json\"\n");
+  WriteTextFile(scratch.work / "file.toml", "parameters_file = \"fit.toml\"\n" + SimulationStudy("diaphragm = \"upward\"", "1000", ""));
+  scratch.CheckRefused("run file.toml --out deep/out",
+                       "clutchopt: error: file.toml:4: diaphragm = \"upward\": " + conflict + "fit.toml:1" + tail);
+  WriteTextFile(scratch.work / "plain.toml", SimulationStudy("", "1000", ""));
+  scratch.CheckRefused("run plain.toml --set diaphragm_fit=fit.json --set diaphragm=downward --out deep/out",
+                       "clutchopt: error: --set: diaphragm = \"downward\": " + conflict + "--set" + tail);
+  // Every command taking --params and --set.
+  for (const std::string command : {"quasi-static", "params", "surface --x spring.preload=1000:2000:2 --y spring.stiffness=1e4:2e4:2 "
+                                    "--out deep/out", "simulate step --out deep/out", "upshift --out deep/out"})
+    scratch.CheckRefused(command + " --params fit.toml --set diaphragm=downward",
+                         "clutchopt: error: --set: diaphragm = \"downward\": " + conflict + "fit.toml:1" + tail);
+  // Either alone is used: the fit's coefficient, and the downward law's (model/diaphragm.hpp).
+  const CliRun fitted = scratch.Cli("params --params fit.toml");
+  CHECK(fitted.exit_code == 0);
+  CHECK(fitted.out.find("fit.toml:1 (diaphragm_fit fit.json)") != std::string::npos);
+  const CliRun named = scratch.Cli("params --set diaphragm=downward");
+  CHECK(named.exit_code == 0);
+  CHECK(named.out.find("2304.15") != std::string::npos);
+}
+
 TEST_CASE("optimize scenarios and sections keep the user's valid travel", "[cli][named_diaphragm]") {
   CliScratch scratch;
   // The review's case: `optimize pid` with --set diaphragm.valid_travel_max=5e-3 ran past 5 mm.

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -87,7 +88,13 @@ TEST_CASE("a surface axis takes piston_travel_mm and a length's NAME_mm as --set
   const std::string y = " --y spring.preload=1000:3000:2 --output aiding_force_N";
   REQUIRE(scratch.Cli("surface --x piston_travel_mm=0:5:3" + y + " --out mm").exit_code == 0);
   REQUIRE(scratch.Cli("surface --x piston_travel_m=0:0.005:3" + y + " --out m").exit_code == 0);
-  CHECK(SlurpFile(scratch.work / "mm" / "surface.csv") == SlurpFile(scratch.work / "m" / "surface.csv"));
+  // The same grid and outputs; the mm axis recorded as written: its column and values in mm.
+  std::string in_mm = SlurpFile(scratch.work / "m" / "surface.csv");
+  for (const auto& [m, mm] : {std::pair<std::string, std::string>{"piston_travel_m,", "piston_travel_mm,"}, {"\n0.0025,", "\n2.5,"},
+                              {"\n0.005,", "\n5,"}})
+    for (auto at = in_mm.find(m); at != std::string::npos; at = in_mm.find(m, at + mm.size())) in_mm.replace(at, m.size(), mm);
+  CHECK(SlurpFile(scratch.work / "mm" / "surface.csv") == in_mm);
+  CHECK(in_mm.rfind("piston_travel_mm,spring.preload_N,aiding_force_N\n0,1000,", 0) == 0);
   REQUIRE(scratch.Cli("surface --x lever.slider_arm_mm=100:200:3" + y + " --out arm_mm").exit_code == 0);
   REQUIRE(scratch.Cli("surface --x lever.slider_arm=0.1:0.2:3" + y + " --out arm_m").exit_code == 0);
   CHECK(SlurpFile(scratch.work / "arm_mm" / "surface.csv") == SlurpFile(scratch.work / "arm_m" / "surface.csv"));

@@ -276,4 +276,66 @@ TEST_CASE("montecarlo and sensitivity sections with no case done write their tab
   }
 }
 
+// gnuplot replaces `command` by its output anywhere on a script's line, inside double quotes
+// too: a title with backquotes ran the command (exit 0), and a title with a line break made
+// every run of its study fail after the cases, --resume included (issue 25 review, D2 and D4).
+TEST_CASE("titles with backquotes and line breaks are drawn as text and run nothing", "[reliability][plots]") {
+  CliScratch s("plots");
+  const fs::path ran = s.root / "ran";
+  // In sh's single quotes a backquote and a line break are text (the scratch path has no space).
+  const std::string title = "a`touch " + ran.string() + "`b\nsecond line";
+  const CliRun surface =
+      s.Cli("surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --title '" + title + "' --out maps");
+  CHECK(surface.exit_code == 0);
+  CHECK_FALSE(fs::exists(ran));
+  CHECK(fs::is_regular_file(s.work / "maps/surface.png"));
+  CHECK_THAT(SlurpFile(s.work / "maps/surface.gp"),
+             Catch::Contains("a\\140touch " + ran.string() + "\\140b\\nsecond line"));
+
+  const CliRun fit =
+      s.Cli("fit '" CLUTCHOPT_SOURCE_DIR "/data/clamp_force.csv' --y normal_force_kN --model exp-tanh --title '" +
+            title + "' --out fitted");
+  CHECK(fit.exit_code == 0);
+  CHECK_FALSE(fs::exists(ran));
+
+  std::string study = clutchopt::testing::kSixteenCaseDoeStudy;
+  study.replace(study.find("method ="), 0, "title = \"first line\\nsecond `touch " + ran.string() + "`\"\n");
+  WriteTextFile(s.work / "study.toml", study);
+  const CliRun run = s.Cli("run study.toml --jobs 1 --no-progress");
+  CHECK(run.exit_code == 0);
+  CHECK_FALSE(fs::exists(ran));
+  CHECK(fs::is_regular_file(s.work / "results/sizing/quasi_static/scatter_matrix.png"));
+  CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});  // no work folder left
+}
+
+// Sobol indices need rows whose d + 2 cases are all done: with a spring attachment arm l0 of
+// 60 to 99 mm most cases fail (l0 beyond the pivot distance, 70 mm) and fewer than two of the 8
+// rows are complete. The summary said "EstimateSobolIndices: fewer than two complete rows" and
+// a plot of empty panels was drawn (issue 25 review, D7).
+TEST_CASE("a sobol section without indices says why in the user's terms and draws no empty plot",
+          "[reliability][plots]") {
+  CliScratch s("plots");
+  WriteTextFile(s.work / "study.toml",
+                "name = \"d7\"\n[[sensitivity]]\nname = \"s\"\nmethod = \"sobol\"\nsamples = 8\nbootstrap = 10\n"
+                "factors = [ { parameter = \"lever.spring_attachment_arm_mm\", from = 60.0, to = 99.0 },\n"
+                "            { parameter = \"spring.preload\", from = 2000.0, to = 5000.0 } ]\n"
+                "at = { normal_force_N = 3000.0 }\noutputs = [\"aiding_force_N\"]\n");
+  const CliRun run = s.Cli("run study.toml --out out --jobs 1 --no-progress");
+  CHECK(run.exit_code == 3);  // cases failed
+  const fs::path section = s.work / "out/s";
+  const auto summary = nlohmann::json::parse(SlurpFile(section / "summary.json"));
+  const std::string error = summary["sobol"]["aiding_force_N"].value("error", "");
+  INFO(error);
+  CHECK_THAT(error,
+             Catch::Matches("only [01] of 8 rows have all their 4 cases done with a finite value; the indices need at "
+                            "least two such rows"));
+  CHECK(SlurpFile(section / "indices.no-plot.txt") ==
+        "No plot: no output has Sobol indices (" + error +
+            "). The script indices.gp is kept: `gnuplot indices.gp` in this "
+            "folder draws it once indices.csv has rows.\n");
+  CHECK(fs::is_regular_file(section / "indices.gp"));
+  CHECK_FALSE(fs::exists(section / "indices.png"));
+  CHECK(SlurpFile(s.work / "out/index.html").find("EstimateSobolIndices") == std::string::npos);
+}
+
 }  // namespace studies_plot_failures_test

@@ -213,6 +213,48 @@ TEST_CASE("a parent folder whose name is not UTF-8 is blamed, not the file in it
                  "of it); summary.json records it as UTF-8 text: choose another name\n");
 }
 
+// A study's parameters_file that is missing, a folder or a device is named with the key that
+// names it, as diaphragm_fit and design_from are (issue 25 review, D8: only the file was named).
+TEST_CASE("a parameters_file that cannot be read is named with the study's line and key", "[reliability][messages]") {
+  CliScratch s("params_file");
+  const std::string sections = "[[quasi_static]]\nname = \"q\"\nat = { normal_force_N = 3000.0 }\n";
+  WriteTextFile(s.work / "missing.toml", "name = \"s\"\nparameters_file = \"absent.toml\"\n" + sections);
+  WriteTextFile(s.work / "device.toml", "name = \"s\"\nparameters_file = \"/dev/zero\"\n" + sections);
+  WriteTextFile(s.work / "folder.toml", "name = \"s\"\n\nparameters_file = \"sub\"\n" + sections);
+  std::filesystem::create_directories(s.work / "sub");
+  s.CheckRefused(
+      "run missing.toml --out o",
+      "clutchopt: error: missing.toml:2: parameters_file: absent.toml: cannot open the file (it does not exist)\n");
+  s.CheckRefused("run device.toml --out o",
+                 "clutchopt: error: device.toml:2: parameters_file: /dev/zero: not a regular file "
+                 "(a device, pipe or socket); allowed: a regular file\n");
+  s.CheckRefused("run folder.toml --out o",
+                 "clutchopt: error: folder.toml:3: parameters_file: sub: not a regular file (a "
+                 "folder); allowed: a regular file\n");
+}
+
+// summary.json holds a title and the fitted columns' names as UTF-8 text: such text that is
+// not UTF-8 failed after the work, exit 1, with the JSON library's own message (issue 25
+// review, D3). The CSV's column is Latin-1 too, so --y names an existing column.
+TEST_CASE("a title or column name that is not UTF-8 is refused before any work", "[reliability][messages]") {
+  CliScratch s("utf8");
+  const std::string latin1 = "caf\xe9";
+  WriteTextFile(s.work / "data.csv", "travel_mm," + latin1 + "_N\n1,10\n2,20\n3,31\n4,39\n");
+  const std::string not_utf8 = ": not valid UTF-8 (byte 4); allowed: UTF-8 text (see clutchopt --help)\n";
+  s.CheckRefused(
+      "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --title '" + latin1 + "' --out maps",
+      "clutchopt: error: --title" + not_utf8);
+  s.CheckRefused("fit data.csv --y travel_mm --x travel_mm --degree 2 --title '" + latin1 + "' --out out",
+                 "clutchopt: error: --title" + not_utf8);
+  s.CheckRefused("fit data.csv --y '" + latin1 + "_N' --degree 2 --out out", "clutchopt: error: --y" + not_utf8);
+  s.CheckRefused("fit data.csv --y force_N --weight '" + latin1 + "' --degree 2 --out out",
+                 "clutchopt: error: --weight" + not_utf8);
+  // UTF-8 text beyond ASCII is a title like any other.
+  CHECK(s.Cli("surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3 --title 'caf\xc3\xa9 \xc2\xb1' --out "
+              "maps")
+            .exit_code == 0);
+}
+
 TEST_CASE("out-of-range --jobs and --max-work values are shown exactly, in one line", "[reliability][messages]") {
   CliScratch s("numbers");
   WriteTextFile(s.work / "doe.toml", clutchopt::testing::kSixteenCaseDoeStudy);

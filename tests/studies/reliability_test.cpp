@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdlib>
 #include <filesystem>
@@ -18,6 +19,8 @@
 #include <nlohmann/json.hpp>
 
 #include "tests/support/cli_scratch.hpp"
+#include "tests/support/held_cli_run.hpp"
+#include "tests/support/small_studies.hpp"
 
 namespace studies_reliability_test {  // each test file in its own namespace: tests/CMakeLists.txt compiles them in unity batches
 
@@ -125,9 +128,11 @@ TEST_CASE("an empty folder is accepted and comes back marked", "[reliability][da
 TEST_CASE("a clutchopt folder is replaced but not when it holds the input", "[reliability][data-loss]") {
   Scratch s;
   REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
-  WriteTextFile(s.work / "maps" / "left_over.txt", "from an older version\n");
+  WriteTextFile(s.work / "maps" / "surface.csv", "edited by hand\n");  // a file clutchopt wrote: replaced
+  fs::remove(s.work / "maps" / "surface.svg");                          // or deleted: nothing lost
   REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
-  CHECK_FALSE(fs::exists(s.work / "maps" / "left_over.txt"));  // the whole folder was replaced
+  CHECK(SlurpFile(s.work / "maps" / "surface.csv").starts_with("lever_angle_rad"));
+  CHECK(fs::is_regular_file(s.work / "maps" / "surface.svg"));
   CHECK(fs::is_regular_file(s.work / "maps" / kMarker));
 
   WriteTextFile(s.work / "maps" / "measurement.csv", MeasurementCsv());
@@ -206,12 +211,140 @@ TEST_CASE("a clutchopt folder holding another run's output folder or case databa
                  "clutchopt: error: output folder 'results/sim1': holds 'results/sim1/.inner.cases', the case database "
                  "of an interrupted clutchopt run (it holds clutchopt-work-folder.txt)" + allowed +
                      "'results/sim1/.inner.cases' out of it, or choose another output folder\n");
-  // Without them, the folder is replaced as a whole, a plain file or folder added inside too.
+  // Without them, a plain folder added inside is not clutchopt's either (its marker lists
+  // what it wrote): refused until it is moved out.
   fs::remove_all(s.work / "results/sim1/.inner.cases");
   WriteTextFile(s.work / "results/sim1/sub/notes.txt", "added\n");
+  s.CheckRefused(kSurface + " --out results/sim1", Catch::Contains("holds the folder 'results/sim1/sub', which clutchopt did not write"));
+  fs::remove_all(s.work / "results/sim1/sub");
   REQUIRE(s.Cli(kSurface + " --out results/sim1").exit_code == 0);
-  CHECK_FALSE(fs::exists(s.work / "results/sim1/sub"));
   CHECK(SlurpFile(s.work / "moved_out/user.txt") == "mine\n");
+}
+
+namespace {
+
+// What the marker of `folder` must list: every entry below it (relative, '/', folders with a
+// trailing '/', sorted), the marker left out, walked here independently of clutchopt.
+std::vector<std::string> EntriesOnDisk(const fs::path& folder) {
+  std::vector<std::string> entries;
+  for (const auto& entry : fs::recursive_directory_iterator(folder)) {
+    const std::string relative = entry.path().lexically_relative(folder).generic_string();
+    if (relative != kMarker) entries.push_back(relative + (entry.is_directory() && !entry.is_symlink() ? "/" : ""));
+  }
+  std::sort(entries.begin(), entries.end());
+  return entries;
+}
+
+std::vector<std::string> MarkerEntries(const fs::path& folder) {
+  const auto marker = nlohmann::json::parse(SlurpFile(folder / kMarker));
+  REQUIRE(marker.contains("entries"));
+  return marker["entries"].get<std::vector<std::string>>();
+}
+
+// "output folder 'TARGET': holds [the folder ]'ENTRY', which clutchopt did not write ..." for
+// one entry.
+std::string NotWrittenRefusal(const std::string& target, const std::string& entry, bool folder = false) {
+  return "clutchopt: error: output folder '" + target + "': holds " + (folder ? "the folder '" : "'") + entry +
+         "', which clutchopt did not write (its .clutchopt-output does not list it); replacing the folder would delete "
+         "it; nothing was changed; allowed: a folder that holds only what clutchopt wrote into it: move '" + entry +
+         "' out of the folder or delete it, then run again\n";
+}
+
+}  // namespace
+
+TEST_CASE("every command lists in its marker exactly what it wrote, the same on a re-run", "[reliability][data-loss]") {
+  Scratch s;
+  WriteTextFile(s.work / "d.csv", MeasurementCsv());
+  WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"ok\""));
+  const std::vector<std::array<std::string, 2>> commands = {
+      {kSurface + " --out maps", "maps"},
+      {"fit d.csv --out fitted", "fitted"},
+      {"simulate step --out sim", "sim"},
+      {"run study.toml --no-progress", "results/ok"},
+      {"run study.toml --no-progress --no-html --out plain", "plain"},
+  };
+  for (const auto& [command, folder] : commands) {
+    INFO(command);
+    REQUIRE(s.Cli(command).exit_code == 0);
+    const std::string marker = SlurpFile(s.work / folder / kMarker);
+    CHECK(MarkerEntries(s.work / folder) == EntriesOnDisk(s.work / folder));
+    CHECK(MarkerEntries(s.work / folder).size() > 1);
+    REQUIRE(s.Cli(command).exit_code == 0);  // it holds only what it wrote: replaced
+    CHECK(SlurpFile(s.work / folder / kMarker) == marker);  // no time or process id in it
+  }
+  // `clutchopt page` adds the page it writes to the list.
+  CHECK_FALSE(fs::exists(s.work / "plain/index.html"));
+  REQUIRE(s.Cli("page plain").exit_code == 0);
+  CHECK(MarkerEntries(s.work / "plain") == EntriesOnDisk(s.work / "plain"));
+  CHECK(s.Cli("run study.toml --no-progress --no-html --out plain").exit_code == 0);
+}
+
+TEST_CASE("a file or folder put into a result by hand is not deleted: the run is refused", "[reliability][data-loss]") {
+  // The review of 27069c5: a *.sqlite placed inside a result was deleted with it.
+  Scratch s;
+  WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"ok\""));
+  REQUIRE(s.Cli("run study.toml --no-progress").exit_code == 0);
+  const std::string marker = SlurpFile(s.work / "results/ok" / kMarker);
+  // A file at the top, a folder with files, a database at depth in a folder clutchopt wrote.
+  WriteTextFile(s.work / "results/ok/notes.txt", "my notes\n");
+  s.CheckRefused("run study.toml --no-progress", NotWrittenRefusal("results/ok", "results/ok/notes.txt"));
+  fs::rename(s.work / "results/ok/notes.txt", s.work / "notes.txt");
+  WriteTextFile(s.work / "results/ok/mine/a.txt", "a\n");
+  WriteTextFile(s.work / "results/ok/mine/b/c.txt", "c\n");
+  s.CheckRefused("run study.toml --no-progress", NotWrittenRefusal("results/ok", "results/ok/mine", true));
+  fs::rename(s.work / "results/ok/mine", s.work / "mine");
+  WriteTextFile(s.work / "results/ok/map/analysis.sqlite", "SQLite format 3" + std::string(100, '\0'));
+  s.CheckRefused("run study.toml --no-progress", NotWrittenRefusal("results/ok", "results/ok/map/analysis.sqlite"));
+  // Several: the first in sorted order is named, and how many more.
+  WriteTextFile(s.work / "results/ok/map/a.txt", "a\n");
+  WriteTextFile(s.work / "results/ok/z.txt", "z\n");
+  s.CheckRefused("run study.toml --no-progress",
+                 Catch::StartsWith("clutchopt: error: output folder 'results/ok': holds 'results/ok/map/a.txt', which "
+                                   "clutchopt did not write (its .clutchopt-output does not list it), and 2 more entries "
+                                   "clutchopt did not write; replacing the folder would delete them;"));
+  // Also the single-run commands, and no case database is left beside it by the refusal.
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  WriteTextFile(s.work / "maps/my.sqlite", "SQLite format 3");
+  s.CheckRefused(kSurface + " --out maps", NotWrittenRefusal("maps", "maps/my.sqlite"));
+  // Moved out: a clean re-run replaces the folder again, with the same marker.
+  for (const char* entry : {"map/analysis.sqlite", "map/a.txt", "z.txt"}) fs::remove(s.work / "results/ok" / entry);
+  REQUIRE(s.Cli("run study.toml --no-progress").exit_code == 0);
+  CHECK(SlurpFile(s.work / "results/ok" / kMarker) == marker);
+  CHECK(SlurpFile(s.work / "notes.txt") == "my notes\n");
+  CHECK(SlurpFile(s.work / "mine/b/c.txt") == "c\n");
+}
+
+TEST_CASE("a file put into the result while a study runs is kept: the swap is refused and --resume continues", "[reliability][data-loss]") {
+  Scratch s;
+  WriteTextFile(s.work / "study.toml", kSixteenCaseDoeStudy);
+  REQUIRE(s.Cli("run study.toml --no-progress").exit_code == 0);
+  const std::string marker = SlurpFile(s.work / "results/sizing" / kMarker);
+  const std::string database = SlurpFile(s.work / "results/sizing/cases.sqlite");
+  HeldRun run(s, "run study.toml --jobs 1 --no-progress");  // held in its products, its cases recorded
+  WriteTextFile(s.work / "results/sizing/quasi_static/late.sqlite", "SQLite format 3");
+  CHECK(run.Finish() == 2);
+  CHECK_THAT(SlurpFile(s.root / "held.err"),
+             Catch::Contains("output folder 'results/sizing': holds 'results/sizing/quasi_static/late.sqlite', which "
+                             "clutchopt did not write"));
+  CHECK(SlurpFile(s.work / "results/sizing/quasi_static/late.sqlite") == "SQLite format 3");
+  CHECK(SlurpFile(s.work / "results/sizing/cases.sqlite") == database);  // the previous result as it was
+  CHECK(fs::is_regular_file(s.work / "results/.sizing.cases/cases.sqlite"));  // the cases kept for --resume
+  fs::rename(s.work / "results/sizing/quasi_static/late.sqlite", s.work / "late.sqlite");
+  const CliRun resumed = s.Cli("run study.toml --resume --no-progress");
+  CHECK(resumed.exit_code == 0);
+  CHECK_FALSE(fs::exists(s.work / "results/.sizing.cases"));
+  CHECK(SlurpFile(s.work / "results/sizing" / kMarker) == marker);
+}
+
+TEST_CASE("a result whose marker has no list, written by an older clutchopt, is replaced as a whole", "[reliability][data-loss]") {
+  Scratch s;
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  WriteTextFile(s.work / "maps" / kMarker, "{\n  \"tool\": \"clutchopt\",\n  \"version\": \"0.1.0\",\n  \"written_by\": "
+                                          "\"clutchopt surface\"\n}\n");
+  WriteTextFile(s.work / "maps/left_over.txt", "from an older version\n");
+  REQUIRE(s.Cli(kSurface + " --out maps").exit_code == 0);
+  CHECK_FALSE(fs::exists(s.work / "maps/left_over.txt"));
+  CHECK(MarkerEntries(s.work / "maps") == EntriesOnDisk(s.work / "maps"));
 }
 
 TEST_CASE("study names that are not plain folder names are refused", "[reliability][data-loss]") {
@@ -241,6 +374,31 @@ TEST_CASE("section names that are not plain folder names are refused", "[reliabi
     study.replace(study.find("name = \"map\""), std::string("name = \"map\"").size(), "name = \"" + name + "\"");
     WriteTextFile(s.work / "study.toml", study);
     s.CheckRefused("run study.toml", Catch::Contains("study.toml:3: surface[1].name") && Catch::Contains("plain folder name"));
+  }
+}
+
+TEST_CASE("section and study names with DEL, C1, bidirectional or invisible characters are refused", "[reliability][data-loss]") {
+  const std::string allowed = "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
+                              "UTF-8 without control, bidirectional or invisible format characters, 1 to 200 bytes, not "
+                              "summary.json, REPORT.md, index.html or cases.sqlite*)\n";
+  const std::string reordered = ", which shows the text around it reordered";
+  // TOML escapes in the study file; the message shows the bytes.
+  const std::vector<std::array<std::string, 2>> names = {
+      {"a\\u007Fb", "'a\\x7Fb' contains a control character"},
+      {"a\\u0085b", "'a\\xC2\\x85b' contains a control character"},
+      {"abc\\u202Etxt", "'abc\\xE2\\x80\\xAEtxt' contains the bidirectional control character U+202E" + reordered},
+      {"a\\u2067b", "'a\\xE2\\x81\\xA7b' contains the bidirectional control character U+2067" + reordered},
+      {"a\\u200Bb", "'a\\xE2\\x80\\x8Bb' contains the invisible character U+200B"},
+  };
+  for (const auto& [name, why] : names) {
+    INFO(name);
+    Scratch s;
+    std::string study = SurfaceStudy("name = \"ok\"");
+    study.replace(study.find("name = \"map\""), std::string("name = \"map\"").size(), "name = \"" + name + "\"");
+    WriteTextFile(s.work / "study.toml", study);
+    s.CheckRefused("run study.toml --no-progress", "clutchopt: error: study.toml:3: surface[1].name: " + why + allowed);
+    WriteTextFile(s.work / "study.toml", SurfaceStudy("name = \"" + name + "\""));
+    s.CheckRefused("run study.toml --no-progress", "clutchopt: error: study.toml:1: name: " + why + allowed);
   }
 }
 

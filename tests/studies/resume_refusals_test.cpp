@@ -273,8 +273,12 @@ TEST_CASE("issue 25: garbage, 0 bytes, a folder or a link as a finished cases.sq
            // every case ran again, replacing the results)
            {"empty", "clutchopt: error: results/sizing/cases.sqlite: --resume: an empty database (0 bytes), not a case "
                      "database clutchopt can continue (a truncated file is damage, not a fresh start); " + restart},
-           {"folder", "clutchopt: error: results/sizing/cases.sqlite: --resume: a folder, not the case database clutchopt "
-                      "writes; nothing was changed; run with --restart to run every case afresh (replacing results/sizing)\n"},
+           // A folder where clutchopt wrote the file is not clutchopt's: the output folder is not
+           // replaced (its marker lists cases.sqlite as a file), with --resume or without.
+           {"folder", "clutchopt: error: output folder 'results/sizing': holds the folder 'results/sizing/cases.sqlite', "
+                      "which clutchopt did not write (its .clutchopt-output does not list it); replacing the folder would "
+                      "delete it; nothing was changed; allowed: a folder that holds only what clutchopt wrote into it: move "
+                      "'results/sizing/cases.sqlite' out of the folder or delete it, then run again\n"},
            {"link", "clutchopt: error: results/sizing/cases.sqlite: --resume: a symbolic link, not the case database "
                     "clutchopt writes; nothing was changed; run with --restart to run every case afresh (replacing "
                     "results/sizing)\n"},
@@ -295,6 +299,10 @@ TEST_CASE("issue 25: garbage, 0 bytes, a folder or a link as a finished cases.sq
     CHECK(run.exit_code == 2);
     CHECK(run.err == c.message);
     CHECK(s.Snapshot() == before);  // no .sizing.cases: the next plain run is not blocked
+    if (c.what == "folder") {
+      s.CheckRefused("run study.toml --jobs 1 --no-progress", c.message);
+      fs::remove(database);
+    }
     CHECK(s.Cli("run study.toml --jobs 1 --no-progress").exit_code == 0);
   }
 }
@@ -657,6 +665,108 @@ TEST_CASE("a resumed run with unedited rows finishes, and the finished cases.sql
   CHECK(s.Cli("run study.toml --resume --jobs 1 --no-progress").exit_code == 0);
   CHECK(SlurpFile(s.work / "results/sizing/quasi_static/cases.csv") == csv);
   CHECK(engine_test::Query(finished, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name") == tables);
+}
+
+}  // namespace studies_resume_refusals_test
+
+namespace studies_resume_refusals_test {
+
+// Every file of the interrupted run's work folder, byte for byte (its database, its log).
+std::map<std::string, std::string> WorkFolderBytes(const CliScratch& s) {
+  std::map<std::string, std::string> files;
+  for (const auto& entry : fs::directory_iterator(s.work / "results/.sizing.cases"))
+    files[entry.path().filename().string()] = SlurpFile(entry.path());
+  return files;
+}
+
+TEST_CASE("a refused --resume leaves an interrupted run's database and its log byte for byte as they were",
+          "[reliability][resume]") {
+  // The refused run used to close the database as a finishing run does: its log checkpointed
+  // into the file and the journal mode switched back, so the file changed with no row
+  // changed (review of 27069c5). Killed in WAL mode, and in rollback-journal mode (as a
+  // stopped run leaves it). And in WAL mode with its log and index folded in and removed, as
+  // SQLite's last connection does when it closes with a checkpoint (the header still says WAL:
+  // bytes 18 and 19 are 2): opening it made them again, and a refused --resume left them (the
+  // third review of 2026-12-25: cases.sqlite-shm of 32768 bytes and an empty -wal).
+  enum class Found { wal_with_log, rollback_journal, wal_without_log };
+  for (const Found found : {Found::wal_with_log, Found::rollback_journal, Found::wal_without_log}) {
+    INFO("state " << static_cast<int>(found));
+    CliScratch s("resume");
+    const fs::path database = KilledInProducts(s);
+    if (found == Found::rollback_journal) Execute(database, "PRAGMA journal_mode=DELETE");
+    if (found == Found::wal_without_log) {
+      Execute(database, "PRAGMA wal_checkpoint(TRUNCATE)");
+      for (const char* suffix : {"-wal", "-shm"}) fs::remove(database.string() + suffix);
+      REQUIRE(SlurpFile(database).substr(18, 2) == std::string("\x02\x02"));
+    }
+    const auto files = WorkFolderBytes(s);
+    REQUIRE(files.count("cases.sqlite") == 1);
+    CHECK(files.count("cases.sqlite-wal") == (found == Found::wal_with_log ? 1 : 0));
+    CHECK(files.count("cases.sqlite-shm") == (found == Found::wal_with_log ? 1 : 0));
+    std::string edited = clutchopt::testing::kSixteenCaseDoeStudy;
+    edited.replace(edited.find("seed = 1"), 8, "seed = 2");
+    WriteTextFile(s.work / "study.toml", edited);
+    const CliRun run = s.Cli("run study.toml --resume --jobs 1 --no-progress");
+    CHECK(run.exit_code == 2);
+    CHECK_THAT(run.err, Catch::Contains("--resume: its cases changed since the recorded run"));
+    CHECK(WorkFolderBytes(s) == files);
+    // Undone, the same database continues: all 16 cases were recorded, none runs again.
+    WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+    CHECK(s.Cli("run study.toml --resume --jobs 1 --no-progress").exit_code == 0);
+    CHECK(engine_test::Query(s.work / "results/sizing/cases.sqlite", "SELECT count(*) FROM cases") ==
+          std::vector<std::string>{"16"});
+  }
+}
+
+}  // namespace studies_resume_refusals_test
+
+namespace studies_resume_refusals_test {
+
+// clutchopt removes a study's work folder when the study finishes or restarts: a user's file
+// put there was deleted with it, exit 0 (the afternoon review of 2026-12-25). Such a folder is refused
+// before any work, and a file put there while the run is live keeps the folder.
+TEST_CASE("a user's file in an interrupted run's work folder is refused and never deleted", "[reliability][resume]") {
+  CliScratch s("resume");
+  const fs::path database = KilledInProducts(s);
+  WriteTextFile(s.work / "results/.sizing.cases/notes.txt", "mine\n");
+  // The killed run's staging folder is removed by the next run (its process is gone), before
+  // the work folder is read: the first refusal is compared on the work folder alone.
+  const std::string recorded = SlurpFile(database);
+  const std::vector<std::string> entries = Entries(s.work / "results/.sizing.cases");
+  CHECK(s.Cli("run study.toml --jobs 1 --no-progress --resume").exit_code == 2);
+  CHECK(SlurpFile(database) == recorded);
+  CHECK(Entries(s.work / "results/.sizing.cases") == entries);
+  const auto before = s.Snapshot();
+  const std::string refused =
+      "clutchopt: error: results/.sizing.cases: holds 'notes.txt', which clutchopt did not write, and clutchopt "
+      "removes "
+      "this work folder when the study finishes or restarts; nothing was changed; allowed: only the files clutchopt "
+      "wrote there: move 'notes.txt' out of it\n";
+  for (const std::string mode : {" --resume", " --restart", ""}) {
+    INFO(mode);
+    const CliRun run = s.Cli("run study.toml --jobs 1 --no-progress" + mode);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == refused);
+    CHECK(s.Snapshot() == before);
+  }
+  fs::rename(s.work / "results/.sizing.cases/notes.txt", s.work / "notes.txt");
+  CHECK(s.Cli("run study.toml --resume --jobs 1 --no-progress").exit_code == 0);
+  CHECK(Entries(s.work / "results") == std::vector<std::string>{"sizing"});
+  CHECK(SlurpFile(s.work / "notes.txt") == "mine\n");
+}
+
+TEST_CASE("a user's file put into a live run's work folder is kept when the run finishes", "[reliability][resume]") {
+  CliScratch s("resume");
+  WriteTextFile(s.work / "study.toml", clutchopt::testing::kSixteenCaseDoeStudy);
+  HeldRun held(s, "run study.toml --jobs 1");
+  WriteTextFile(s.work / "results/.sizing.cases/notes.txt", "mine\n");
+  CHECK(held.Finish() == 0);
+  CHECK(SlurpFile(s.root / "held.err")
+            .find("clutchopt: warning: results/.sizing.cases: kept: it holds files clutchopt did "
+                  "not write (the recorded cases in it were removed)\n") != std::string::npos);
+  CHECK(Entries(s.work / "results/.sizing.cases") == std::vector<std::string>{"notes.txt"});
+  CHECK(SlurpFile(s.work / "results/.sizing.cases/notes.txt") == "mine\n");
+  CHECK(fs::is_regular_file(s.work / "results/sizing/cases.sqlite"));
 }
 
 }  // namespace studies_resume_refusals_test

@@ -256,12 +256,15 @@ TEST_CASE("SIGTERM during a multi-start optimize stops it within the starts - pr
   // `run` with starts = 1000 in the file, stopped during the first solver's first starts.
   WriteTextFile(s.work / "study.toml", ShippedFirstSection("optimize_sizing.toml", "optimize", {{"starts = 1", "starts = 1000"}}));
   const auto with_starts = s.Snapshot();
-  run = s.Start("run study.toml --max-work 1e12", "long");
-  REQUIRE(WaitForText(s.root / "long.err", "[1/1] optimize sizing_upward ... ipopt", run));
+  // Its own output file: waiting in long.err found the first run's line before this run's
+  // shell had truncated it, and the stop then came before the section (under load).
+  run = s.Start("run study.toml --max-work 1e12", "long_run");
+  REQUIRE(WaitForText(s.root / "long_run.err", "[1/1] optimize sizing_upward ... ipopt", run));
   ::usleep(300000);
   REQUIRE(::kill(run, SIGTERM) == 0);
   CHECK(CliScratch::Wait(run) == 128 + SIGTERM);
-  err = SlurpFile(s.root / "long.err");
+  err = SlurpFile(s.root / "long_run.err");
+  INFO(err);
   CHECK_THAT(err, Catch::Contains("clutchopt: stopped by SIGTERM in section 'sizing_upward' during solver ipopt ("));
   CHECK_THAT(err, Catch::EndsWith("run the command again\n"));
   CHECK(s.Snapshot() == with_starts);

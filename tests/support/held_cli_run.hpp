@@ -26,8 +26,12 @@ class HeldRun {
     const std::filesystem::path bin = s.root / "bin";
     std::filesystem::create_directories(bin);
     // mkdir is atomic: only the first call blocks; later ones (and other runs) pass at once.
-    WriteTextFile(bin / "gnuplot", "#!/bin/sh\nif mkdir '" + (s.root / "held").string() + "' 2>/dev/null; then\n  while [ ! -e '" +
-                                       (s.root / "release").string() + "' ]; do sleep 0.05; done\nfi\n"
+    // It also stops waiting once the scratch folder is gone: a test that ended before the
+    // release was seen left it polling for good.
+    WriteTextFile(bin / "gnuplot", "#!/bin/sh\nif mkdir '" + (s.root / "held").string() +
+                                       "' 2>/dev/null; then\n  while [ ! -e '" + (s.root / "release").string() +
+                                       "' ]; do [ -d '" + s.root.string() +
+                                       "' ] || exit 1; sleep 0.05; done\nfi\n"
                                        "touch \"${1%.gp}.png\" \"${1%.gp}.svg\"\nexit 0\n");  // draws its plot
     std::filesystem::permissions(bin / "gnuplot", std::filesystem::perms::owner_all);
     environment_ = "PATH='" + bin.string() + "':\"$PATH\"";

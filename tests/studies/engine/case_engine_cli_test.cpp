@@ -224,7 +224,7 @@ TEST_CASE("an empty work folder left by a kill is resumed - an unmarked one with
 
   fs::create_directory(work);
   CHECK(cli.Run("study.toml", "out", {}) == 2);
-  CHECK(cli.Log().find("an interrupted run of this study is recorded here") != std::string::npos);
+  CHECK(cli.Log().find("an interrupted run on this output folder is recorded here") != std::string::npos);
   CHECK(fs::is_empty(work));
   CHECK_FALSE(fs::exists(folder / "out"));
 

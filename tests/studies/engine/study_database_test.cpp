@@ -71,7 +71,9 @@ TEST_CASE("StudyDatabase refuses a leftover run without resume and continues it 
   const fs::path work = folder / ".out.cases";
   InterruptedRun(target);
   CHECK(InputErrorOf([&] { StudyDatabase again(target, ResumeMode::kFresh); }) ==
-        work.string() + ": an interrupted run of this study is recorded here; continue it with --resume or discard it with --restart");
+        work.string() +
+            ": an interrupted run on this output folder is recorded here; continue it with --resume or discard it with "
+            "--restart");
   REQUIRE(fs::exists(work / "cases.sqlite"));  // nothing deleted
   {
     StudyDatabase resumed(target, ResumeMode::kResume);

@@ -10,6 +10,8 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "studies/io/input_error.hpp"
 #include "studies/io/input_files.hpp"
@@ -176,7 +178,8 @@ TEST_CASE("OutputDirectory SkipPlots writes a note instead of running gnuplot", 
 TEST_CASE("CheckPlainFolderName accepts one plain path component", "[output_directory]") {
   CHECK(InputErrorOf([] { CheckPlainFolderName("sizing_fitted", "study.toml:3: name"); }).empty());
   const std::string allowed = "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
-                              "UTF-8, 1 to 200 bytes, not summary.json, REPORT.md, index.html or cases.sqlite*)";
+                              "UTF-8 without control, bidirectional or invisible format characters, 1 to 200 bytes, not "
+                              "summary.json, REPORT.md, index.html or cases.sqlite*)";
   CHECK(InputErrorOf([] { CheckPlainFolderName("a/b", "study.toml:3: name"); }) ==
         "study.toml:3: name: 'a/b' contains a path separator" + allowed);
   CHECK(InputErrorOf([] { CheckPlainFolderName(".hidden", "w"); }) == "w: '.hidden' starts with '.'" + allowed);
@@ -188,6 +191,45 @@ TEST_CASE("CheckPlainFolderName accepts one plain path component", "[output_dire
         "w: 'index.html' is the name of a file the study writes at the top of its folder" + allowed);
   CHECK(InputErrorOf([] { CheckPlainFolderName("a\tb", "w"); }) == "w: 'a\\x09b' contains a control character" + allowed);
   CHECK(InputErrorOf([] { CheckPlainFolderName("caf\xE9", "w"); }) == "w: 'caf\\xE9' is not valid UTF-8" + allowed);
+}
+
+TEST_CASE("CheckPlainFolderName refuses DEL, C1 controls, bidirectional controls and invisible characters", "[output_directory]") {
+  const std::string allowed = "; allowed: a plain folder name (one path component, not starting with '.', no '/' or '\\', "
+                              "UTF-8 without control, bidirectional or invisible format characters, 1 to 200 bytes, not "
+                              "summary.json, REPORT.md, index.html or cases.sqlite*)";
+  const std::string reordered = ", which shows the text around it reordered";
+  // Each as its UTF-8 bytes (Unicode's tables), the message showing the bytes escaped.
+  const std::vector<std::pair<std::string, std::string>> refused = {
+      {"a\x7F" "b", "'a\\x7Fb' contains a control character"},                         // DEL
+      {"a\xC2\x85" "b", "'a\\xC2\\x85b' contains a control character"},             // NEL U+0085
+      {"a\xC2\x9B" "b", "'a\\xC2\\x9Bb' contains a control character"},             // CSI U+009B
+      {"a\xC2\x80", "'a\\xC2\\x80' contains a control character"},                  // U+0080
+      {"abc\xE2\x80\xAEtxt", "'abc\\xE2\\x80\\xAEtxt' contains the bidirectional control character U+202E" + reordered},
+      {"\xE2\x80\xAA" "x", "'\\xE2\\x80\\xAAx' contains the bidirectional control character U+202A" + reordered},
+      {"x\xE2\x81\xA6", "'x\\xE2\\x81\\xA6' contains the bidirectional control character U+2066" + reordered},
+      {"x\xE2\x81\xA9", "'x\\xE2\\x81\\xA9' contains the bidirectional control character U+2069" + reordered},
+      {"x\xE2\x80\x8F", "'x\\xE2\\x80\\x8F' contains the bidirectional control character U+200F" + reordered},
+      {"x\xD8\x9C", "'x\\xD8\\x9C' contains the bidirectional control character U+061C" + reordered},
+      {"a\xE2\x80\x8B" "b", "'a\\xE2\\x80\\x8Bb' contains the invisible character U+200B"},
+      {"a\xEF\xBB\xBF", "'a\\xEF\\xBB\\xBF' contains the invisible character U+FEFF"},
+      {"a\xC2\xAD" "b", "'a\\xC2\\xADb' contains the invisible character U+00AD"},
+      {"a\xE2\x80\xA8" "b", "'a\\xE2\\x80\\xA8b' contains the invisible character U+2028"},
+  };
+  for (const auto& [name, why] : refused) {
+    INFO(why);
+    CHECK(InputErrorOf([&] { CheckPlainFolderName(name, "w"); }) == "w: " + why + allowed);
+  }
+  // Two more of each kind, by their code points.
+  CHECK_THAT(InputErrorOf([] { CheckPlainFolderName("a\xE2\x80\xA9" "b", "w"); }), Catch::Contains("the invisible character U+2029"));
+  CHECK_THAT(InputErrorOf([] { CheckPlainFolderName("a\xE2\x81\xA0" "b", "w"); }), Catch::Contains("the invisible character U+2060"));
+  // The neighbours of each range, and what other scripts need, are names.
+  for (const std::string name : {"\xC2\xB5m" /* µm */, "a\xC2\xA0" "b" /* U+00A0, after the C1 range */,
+                                 "a\xE2\x80\x8C" "b" /* ZWNJ U+200C */, "a\xE2\x80\x8D" "b" /* ZWJ U+200D */,
+                                 "a\xE2\x80\xAF" "b" /* U+202F, after U+202E */, "a\xE2\x81\xA5" "b" /* U+2065 */,
+                                 "\xE6\xB8\xAC\xE5\xAE\x9A" /* CJK */}) {
+    INFO(name);
+    CHECK(InputErrorOf([&] { CheckPlainFolderName(name, "w"); }).empty());
+  }
 }
 
 }  // namespace studies_output_directory_test

@@ -179,19 +179,84 @@ TEST_CASE("an output folder named like a run's working files is refused before a
   CHECK(fs::is_regular_file(s.work / ".hidden/surface.csv"));
 }
 
+TEST_CASE("an output folder inside a live run's output folder is refused before any work",
+          "[reliability][data-loss][lock][refus]") {
+  // The afternoon review of 2026-12-25 (D1): during `run long.toml --out scratch/long`, `fit ... --out
+  // scratch/long/mine` created scratch/long (which the live run had not made yet, nor
+  // marked) and exited 0; the live run then could not keep its results (exit 1).
+  CliScratch s("lock");
+  WriteTextFile(s.work / "study.toml", kDoeStudy);
+  const std::string surface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
+  HeldRun live(s, "run study.toml --jobs 1 --out o/k1");
+  REQUIRE(fs::is_regular_file(s.work / "o/.k1.lock"));
+  REQUIRE_FALSE(fs::exists(s.work / "o/k1"));
+  const auto before = s.Snapshot();
+  const std::string refused =
+      "lies inside 'o/k1', the output folder of a live clutchopt run (process " + std::to_string(live.pid()) +
+      ", clutchopt study sizing, holding 'o/.k1.lock'), which it "
+      "replaces as a whole when it ends, deleting this one with it; nothing was changed; allowed: "
+      "an output folder outside every folder clutchopt writes: wait for that run to end or choose "
+      "another output folder\n";
+  for (const auto& [out, shown] : std::vector<std::pair<std::string, std::string>>{
+           {"o/k1/mine", "o/k1/mine"}, {"o/k1/a/b", "o/k1/a/b"}, {"./o//k1/mine/", "./o//k1/mine"}}) {
+    INFO(out);
+    const CliRun run = s.Cli(surface + " --out " + out);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err == "clutchopt: error: output folder '" + shown + "': " + refused);
+    CHECK(s.Snapshot() == before);
+  }
+  // Nor inside its work folder: the live run kept it at its end, and every later run was
+  // refused (the second review of 2026-12-25).
+  REQUIRE(fs::is_directory(s.work / "o/.k1.cases"));
+  const CliRun working = s.Cli(surface + " --out o/.k1.cases/mine");
+  CHECK(working.exit_code == 2);
+  CHECK(working.err ==
+        "clutchopt: error: output folder 'o/.k1.cases/mine': lies inside 'o/.k1.cases', a working folder of "
+        "clutchopt (.NAME.partial-PID, .NAME.old-PID or .NAME.cases beside an output folder NAME), which "
+        "clutchopt removes when its run ends; nothing was changed; allowed: an output folder outside every "
+        "folder clutchopt writes: choose another output folder\n");
+  CHECK(s.Snapshot() == before);
+  // A sibling is not inside: drawn while the run is live.
+  CHECK(s.Cli(surface + " --out o/k2").exit_code == 0);
+  CHECK(live.Finish() == 0);
+  CHECK(fs::is_regular_file(s.work / "o/k1/summary.json"));
+}
+
+TEST_CASE("a folder made where a live run writes is kept and the run says how to go on",
+          "[reliability][data-loss][lock]") {
+  // Not a clutchopt command (those are refused above): a user's own file put where the live
+  // run will write. The run keeps its cases and names them; the message said "was replaced"
+  // for a folder that did not exist and gave no way on (afternoon review of 2026-12-25, D1).
+  CliScratch s("lock");
+  WriteTextFile(s.work / "study.toml", kDoeStudy);
+  HeldRun live(s, "run study.toml --jobs 1 --out o/k1");
+  WriteTextFile(s.work / "o/k1/notes.txt", "mine\n");
+  CHECK(live.Finish() == 1);
+  CHECK(SlurpFile(s.root / "held.err")
+            .ends_with("clutchopt: error: output folder 'o/k1': was created by something clutchopt did not write while "
+                       "the work ran (move "
+                       "it away before you run again); nothing was replaced and the partial results were removed; the "
+                       "cases done are kept "
+                       "in 'o/.k1.cases': continue with the same command and --resume\n"));
+  CHECK(SlurpFile(s.work / "o/k1/notes.txt") == "mine\n");
+  fs::rename(s.work / "o/k1", s.work / "mine");
+  CHECK(s.Cli("run study.toml --jobs 1 --out o/k1 --resume --no-progress").exit_code == 0);
+  CHECK(fs::is_regular_file(s.work / "o/k1/summary.json"));
+}
+
 TEST_CASE("an output folder that holds a live run's lock is not replaced", "[reliability][data-loss][lock][refus]") {
   // The review of 2026-12-25: `clutchopt run k1.toml --out o/k1` live, then `clutchopt surface
   // --out o` replaced o and deleted o/.k1.cases and o/.k1.lock under the live run. A run into
   // o/k1 is refused now while o carries the marker (reliability_test.cpp); o is marked here
-  // after the inner run started, as by a clutchopt before that rule.
+  // after the inner run started, as by a clutchopt before that rule (a marker without the list
+  // of entries, which would refuse o/k1 as not written by the run that wrote o).
   CliScratch s("lock");
   WriteTextFile(s.work / "study.toml", kDoeStudy);
   const std::string surface = "surface --x lever_angle_rad=0:0.2:3 --y spring.preload=1000:3000:3";
-  REQUIRE(s.Cli(surface + " --out marked").exit_code == 0);
   HeldRun inner(s, "run study.toml --jobs 1 --out o/k1");
   REQUIRE(fs::is_regular_file(s.work / "o/.k1.lock"));
   REQUIRE(fs::is_regular_file(s.work / "o/.k1.cases/cases.sqlite"));
-  fs::copy_file(s.work / "marked/.clutchopt-output", s.work / "o/.clutchopt-output");
+  WriteTextFile(s.work / "o/.clutchopt-output", "{\"tool\": \"clutchopt\", \"written_by\": \"clutchopt surface\"}\n");
   const CliRun run = s.CheckRefused(
       surface + " --out o",
       "clutchopt: error: output folder 'o': another clutchopt run (process " + std::to_string(inner.pid()) +

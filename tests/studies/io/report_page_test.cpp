@@ -13,8 +13,10 @@
 
 #include "studies/io/input_error.hpp"
 #include "studies/io/csv_table.hpp"
+#include "studies/io/output_marker.hpp"
 #include "studies/io/report_page.hpp"
 #include "studies/io/results_index.hpp"
+#include "tests/support/input_error_of.hpp"
 #include "tests/support/temporary_directory.hpp"
 #include "tests/support/text_file.hpp"
 
@@ -242,6 +244,42 @@ TEST_CASE("report page: a page is written atomically only into a study folder cl
   CHECK_FALSE(fs::exists(other / "index.html"));
 }
 
+TEST_CASE("report page: a listing marker gets index.html added, and an index.html it does not list is kept", "[report_page][data-loss]") {
+  const TemporaryDirectory scratch("report_page_listed");
+  const fs::path folder = MakeStudyFolder(scratch, 3);
+  WriteTextFile(folder / ".clutchopt-output", OutputMarkerText("clutchopt study tiny", OutputEntries(folder)));
+  WriteReportPage(folder);
+  CHECK(ReadTextFile(folder / "index.html").starts_with("<!DOCTYPE html>"));
+  CHECK(RecordedOutputEntries(folder) == OutputEntries(folder));  // index.html listed with the rest
+  const std::string marker = ReadTextFile(folder / ".clutchopt-output");
+  WriteReportPage(folder);  // listed already: the marker stays as it is
+  CHECK(ReadTextFile(folder / ".clutchopt-output") == marker);
+  // An index.html the list does not name is someone else's: not replaced.
+  WriteTextFile(folder / ".clutchopt-output", OutputMarkerText("clutchopt study tiny", {"s/", "s/cases.csv", "summary.json"}));
+  WriteTextFile(folder / "index.html", "my page\n");
+  CHECK(InputErrorOf([&] { WriteReportPage(folder); }) ==
+        (folder / "index.html").string() + ": exists and clutchopt did not write it (the folder's .clutchopt-output does not "
+        "list it); it is not replaced and no page was written; allowed: move it out of the folder or delete it, then run again");
+  CHECK(ReadTextFile(folder / "index.html") == "my page\n");
+}
+
+TEST_CASE("report page: a summary without its sections list is refused", "[report_page]") {
+  const TemporaryDirectory scratch("report_page_sections");
+  const fs::path folder = MakeStudyFolder(scratch, 3);
+  const std::string summary = (folder / "summary.json").string();
+  const std::string rest = "; a study's summary lists its sections (clutchopt run writes it)";
+  WriteTextFile(folder / "summary.json", R"({"kind":"study","name":"tiny"})");
+  CHECK(InputErrorOf([&] { WriteReportPage(folder); }) == summary + ": sections: missing" + rest);
+  WriteTextFile(folder / "summary.json", R"({"kind":"study","name":"tiny","sections":{"a":1}})");
+  CHECK(InputErrorOf([&] { WriteReportPage(folder); }) == summary + ": sections: not a list of sections" + rest);
+  WriteTextFile(folder / "summary.json", R"({"kind":"study","name":"tiny","sections":[1]})");
+  CHECK(InputErrorOf([&] { WriteReportPage(folder); }) == summary + ": sections: not a list of sections" + rest);
+  CHECK_FALSE(fs::exists(folder / "index.html"));
+  WriteTextFile(folder / "summary.json", R"({"kind":"study","name":"tiny","sections":[]})");  // no sections: a page
+  WriteReportPage(folder);
+  CHECK(fs::is_regular_file(folder / "index.html"));
+}
+
 TEST_CASE("report page: the results index links each study with the README's answers", "[report_page]") {
   const TemporaryDirectory scratch("report_page_index");
   const fs::path results = scratch.path();
@@ -265,6 +303,38 @@ TEST_CASE("report page: the results index links each study with the README's ans
   CHECK_THROWS_AS(WriteResultsIndex(results), InputError);
   CHECK(ReadTextFile(results / "index.html") == "<html>someone else's</html>\n");
   CHECK(MarkdownInlineHtml("a `<x>` [b](c d.md) ![i](p.png)") == "a <code>&lt;x&gt;</code> <a href=\"c d.md\">b</a> <a href=\"p.png\">i</a>");
+}
+
+TEST_CASE("report page: ForEachWantedCsvRecord builds only the wanted records and counts them all", "[report_page]") {
+  // The same records as a full read, across block boundaries (a quote pair split by the
+  // 64 KiB block), with blank lines not counted.
+  std::string text = "a,b\n";
+  std::vector<std::vector<std::string>> expected = {{"a", "b"}};
+  for (int k = 0; k < 9000; ++k) {
+    const std::string cell = "\"x\"\"" + std::to_string(k) + "\n,\"";  // "x""k<newline>,"
+    text += std::to_string(k) + "," + cell + "\r\n" + (k % 7 == 0 ? "\n" : "");
+    expected.push_back({std::to_string(k), "x\"" + std::to_string(k) + "\n,"});
+  }
+  REQUIRE(text.size() > (std::size_t{1} << 17));
+  std::istringstream all(text);
+  std::vector<std::vector<std::string>> full;
+  ForEachCsvRecord(all, [&](std::vector<std::string>& record) { full.push_back(record); });
+  CHECK(full == expected);
+  std::istringstream some(text);
+  std::vector<std::size_t> asked;
+  std::vector<std::vector<std::string>> kept;
+  const std::size_t count = ForEachWantedCsvRecord(
+      some,
+      [&](std::size_t index) {
+        asked.push_back(index);
+        return index % 1000 == 3;
+      },
+      [&](std::vector<std::string>& record) { kept.push_back(record); });
+  CHECK(count == expected.size());
+  REQUIRE(asked.size() == expected.size() + 1);  // once per record, and once past the last
+  for (std::size_t k = 0; k < asked.size(); ++k) CHECK(asked[k] == k);
+  REQUIRE(kept.size() == 9);
+  for (std::size_t k = 0; k < kept.size(); ++k) CHECK(kept[k] == expected[1000 * k + 3]);
 }
 
 }  // namespace report_page_test

@@ -59,8 +59,13 @@ TEST_CASE("fit study: RunFit writes every file and the fit plugs into the model 
   std::getline(curve, header);
   CHECK(header == "travel_m,travel_mm,force_N,standard_error_N,band95_lower_N,band95_upper_N,slope_N_per_m");
 
-  // A parameter file next to the results references the summary by a relative path.
-  WriteFile(folder / "params.toml", "diaphragm = \"upward\"\ndiaphragm_fit = \"downward_fit/summary.json\"\n");
+  // A parameter file next to the results references the summary by a relative path. With a
+  // diaphragm named beside it the two laws conflict: refused (studies/io/parameter_file.cpp).
+  WriteFile(folder / "named.toml", "diaphragm = \"upward\"\ndiaphragm_fit = \"downward_fit/summary.json\"\n");
+  ParameterBuilder named;
+  named.AddFile((folder / "named.toml").string());
+  CHECK_THROWS_WITH(named.Resolve(), Catch::Contains("named.toml:1: diaphragm = \"upward\": conflicts with the diaphragm_fit at "));
+  WriteFile(folder / "params.toml", "# over the default (upward) diaphragm\ndiaphragm_fit = \"downward_fit/summary.json\"\n");
   ParameterBuilder builder;
   builder.AddFile((folder / "params.toml").string());
   const ResolvedParameters resolved = builder.Resolve();

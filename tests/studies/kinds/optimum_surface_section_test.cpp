@@ -350,7 +350,20 @@ TEST_CASE("optimum_surface axis from and to: the range of what the axis sweeps, 
         at + "from: 0 N is out of range; allowed (0, 100000] N");
   CHECK(ReadError(SurfaceSection(x("target_normal_force_N", "2000.0", "100000.001"), y)) ==
         at + "to: 100000.001 N is out of range; allowed (0, 100000] N");
-  CHECK(ReadError(SurfaceSection(x("target_normal_force_N", "1e-9", "100000.0"), y)) == "(accepted)");
+  // The axis' upper end passes the range check; the reach rule (model/quasi_static.hpp) then
+  // refuses it at the corner cell for the upward diaphragm (4235 N at 10 mm), and accepts it
+  // for one whose a1 (set as by --set) carries Fn (16), linear in a1, past 1e5 N at 10 mm.
+  CHECK(ReadError(SurfaceSection(x("target_normal_force_N", "1e-9", "100000.0"), y)) ==
+        "study.toml:1: optimum_surface[1]: the cell at target_normal_force_N = 100000, constraint.stroke = 30 cannot be built: "
+        "target_normal_force_N: 1e+05 N: beyond what this diaphragm's normal force reaches within its valid travel; allowed "
+        "[0, 4235] N (Fn (16) at diaphragm.valid_travel_max = 10 mm)");
+  ResolvedParameters stiff;
+  stiff.params.diaphragm.normal_force_stiffness = 525.0e3 * 1e5 / 4235.0 * 1.01;  // the default a1 reaches 4235.x N
+  stiff.origin["diaphragm.normal_force_stiffness"] = "--set";
+  CHECK(clutchopt::testing::InputErrorOf([&] {
+          const Section section(SurfaceSection(x("target_normal_force_N", "1e-9", "100000.0"), y));
+          ReadOptimumSurfaceSpec(section.Context("optimum_surface"), stiff);
+        }, "(accepted)") == "(accepted)");
 }
 
 TEST_CASE("clutchopt run: optimum_surface with --jobs 1 and 2 and after an interrupted run", "[optimum_surface]") {

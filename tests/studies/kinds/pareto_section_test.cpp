@@ -3,18 +3,19 @@
 // feasible and non-dominated; the epsilon-constraint anchors bounding the front; --jobs 2
 // giving the files of --jobs 1; the NSGA-II seed deciding its front; and bad specs refused
 // with exit code 2, one file:line:field message and nothing written.
-#include <catch2/catch.hpp>
+#include "studies/kinds/pareto_section.hpp"
 
+#include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
+#include "model/actuator_params.hpp"
+#include "model/diaphragm.hpp"
 #include "studies/io/input_error.hpp"
-#include "studies/kinds/pareto_section.hpp"
 #include "studies/io/toml_fields.hpp"
 #include "tests/support/clutchopt_cli.hpp"
 #include "tests/support/temporary_directory.hpp"
@@ -160,6 +161,45 @@ TEST_CASE("a pareto section writes feasible, non-dominated fronts of both method
       const double tq = std::stod(rows[q][torque]), mq = std::stod(rows[q][margin]);
       CHECK_FALSE((tq <= t && mq >= m && (tq < t || mq > m)));
     }
+  }
+}
+
+// The review of 5085f33: with a diaphragm parameter among the variables the reach of the
+// target varied by design and was checked for none, so the front held designs whose target
+// lay past the valid travel, on the laws' extrapolation (a1 = 4.79e5 N/m, reaching about
+// 3870 N, for a 4500 N target). Every front design now reaches it within the travel: Fn (16)
+// is a1 times a function of the travel, so a1 >= 4500 N a1_0 / Fn_0(lp_max).
+TEST_CASE("a pareto front with a diaphragm variable holds only designs that reach the target within the valid travel",
+          "[pareto][reach]") {
+  const TemporaryDirectory folder("pareto_reach");
+  std::string study =
+      Replace(Study(), "diaphragm = \"upward\"\n", "diaphragm = \"upward\"\ntarget_normal_force_N = 4500.0\n");
+  study =
+      Replace(study, "[[pareto.constraint]]\n",
+              "[[pareto.variable]]\nparameter = \"diaphragm.normal_force_stiffness\"\nlower = 4.0e5\nupper = 6.0e5\n"
+              "[[pareto.constraint]]\n");
+  // 4500 N lies near the end of the 10 mm travel, about 50 rad of this lever's motor angle.
+  study = Replace(study, "at_most = 40.0", "at_most = 60.0");
+  std::ofstream(folder.path() / "study.toml") << study;
+  const CommandResult run = RunClutchopt("run study.toml --out out --jobs 1 --no-progress", folder.path());
+  INFO(run.stderr_text);
+  REQUIRE(run.exit_code == 0);
+  const clutchopt::ActuatorParams<double> p;  // the upward diaphragm's laws
+  const double lp_max = p.diaphragm.valid_travel_max;
+  const double least_stiffness =
+      4500.0 * p.diaphragm.normal_force_stiffness / clutchopt::NormalForce(p.diaphragm, lp_max);
+  const auto rows = Csv(folder.path() / "out" / "front" / "front.csv");
+  REQUIRE(rows.size() > 2);
+  const auto& header = rows[0];
+  const std::size_t stiffness = Column(header, "diaphragm.normal_force_stiffness_N_m");
+  const std::size_t reach = Column(header, "margin.target_within_valid_travel_m");
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    CAPTURE(r);
+    auto diaphragm = p.diaphragm;
+    diaphragm.normal_force_stiffness = std::stod(rows[r][stiffness]);
+    CHECK(diaphragm.normal_force_stiffness >= least_stiffness * (1.0 - 1e-5));
+    CHECK(clutchopt::NormalForce(diaphragm, lp_max) >= 4500.0 * (1.0 - 1e-5));
+    CHECK(std::stod(rows[r][reach]) >= -2e-8);  // the feasibility tolerance 1e-6 of lp_max
   }
 }
 
