@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
+#include <utility>
 
 #include <boost/random/sobol.hpp>
 #include <boost/random/uniform_int_distribution.hpp>
@@ -87,24 +88,41 @@ std::vector<std::uint64_t> SobolDigitalShift(std::size_t dimensions, std::uint64
 }
 
 std::vector<double> SobolPoint(std::size_t dimensions, std::int64_t id, const std::vector<std::uint64_t>& shift) {
+  return SobolSequence(dimensions, shift).Point(id);
+}
+
+struct SobolSequence::Engine {
+  boost::random::sobol prototype;
+};
+
+SobolSequence::SobolSequence(std::size_t dimensions, std::vector<std::uint64_t> shift)
+    : dimensions_(dimensions), shift_(std::move(shift)) {
+  if (!shift_.empty() && shift_.size() != dimensions_) throw std::invalid_argument("SobolPoint: one shift word per dimension");
+  if (dimensions_ > 0) engine_ = std::make_unique<const Engine>(Engine{boost::random::sobol(dimensions_)});
+}
+
+SobolSequence::~SobolSequence() = default;
+SobolSequence::SobolSequence(SobolSequence&&) noexcept = default;
+SobolSequence& SobolSequence::operator=(SobolSequence&&) noexcept = default;
+
+std::vector<double> SobolSequence::Point(std::int64_t id) const {
   if (id < 0) throw std::out_of_range("SobolPoint: negative id");
-  if (!shift.empty() && shift.size() != dimensions) throw std::invalid_argument("SobolPoint: one shift word per dimension");
   // Point id is x_id of Sobol's sequence in Gray-code order (Antonov-Saleev), x_0 = 0: only
   // then are points 0 .. 2^m - 1 a (t, m, s)-net. Boost's engine starts after x_0 (its first
   // point is x_1 = (1/2, ..., 1/2); seed(n) positions it at x_{n+1}), so x_0 is the zero
   // word here and x_id, id >= 1, is Boost's point id - 1. Boost's points 0 .. 2^m - 1 are
   // x_1 .. x_{2^m}: x_0's stratum [0, 2^-m) of every factor stays empty and x_{2^m} doubles
   // up in [2^-m, 2^(1-m)).
-  std::vector<std::uint64_t> words(dimensions, 0);
-  if (id > 0) {
-    boost::random::sobol sequence(dimensions);
+  std::vector<std::uint64_t> words(dimensions_, 0);
+  if (id > 0 && engine_) {
+    boost::random::sobol sequence = engine_->prototype;  // the copy moves; the prototype stays at its start
     sequence.seed(static_cast<std::uint64_t>(id - 1));
     for (auto& word : words) word = sequence();
   }
-  std::vector<double> point(dimensions);
-  for (std::size_t f = 0; f < dimensions; ++f) {
+  std::vector<double> point(dimensions_);
+  for (std::size_t f = 0; f < dimensions_; ++f) {
     std::uint64_t word = words[f];
-    if (!shift.empty()) word ^= shift[f];
+    if (!shift_.empty()) word ^= shift_[f];
     point[f] = std::ldexp(static_cast<double>(word >> 11), -53);
   }
   return point;

@@ -22,6 +22,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace clutchopt::doe {
@@ -66,5 +67,29 @@ std::vector<std::uint64_t> SobolDigitalShift(std::size_t dimensions, std::uint64
 /// coordinate). Points 0 .. 2^m - 1 put exactly one point into each interval
 /// [k/2^m, (k+1)/2^m) of every coordinate.
 std::vector<double> SobolPoint(std::size_t dimensions, std::int64_t id, const std::vector<std::uint64_t>& shift = {});
+
+/// The points SobolPoint gives, of one design: Boost's engine with its direction numbers is
+/// built once, and each Point copies it and positions the copy at the point. Building the
+/// engine (its direction numbers from the primitive polynomials) cost about 2.4 us a point
+/// against 0.16 us for the copy (docs/benchmarks.md), 6 % of a quasi-static DOE case.
+/// Point is const and may be called from many threads at once.
+class SobolSequence {
+ public:
+  /// Throws std::invalid_argument when `shift` is neither empty nor one word per dimension.
+  explicit SobolSequence(std::size_t dimensions, std::vector<std::uint64_t> shift = {});
+  ~SobolSequence();
+  SobolSequence(SobolSequence&&) noexcept;
+  SobolSequence& operator=(SobolSequence&&) noexcept;
+
+  /// SobolPoint(dimensions, id, shift); std::out_of_range for id < 0.
+  std::vector<double> Point(std::int64_t id) const;
+  std::size_t dimensions() const { return dimensions_; }
+
+ private:
+  struct Engine;  // boost::random::sobol, kept out of this header
+  std::size_t dimensions_ = 0;
+  std::vector<std::uint64_t> shift_;
+  std::unique_ptr<const Engine> engine_;
+};
 
 }  // namespace clutchopt::doe

@@ -125,7 +125,7 @@ std::vector<std::string> UncertainInputs::Columns() const {
 
 struct UncertainSampler::Design {
   std::unique_ptr<doe::LatinHypercube> hypercube;
-  std::vector<std::uint64_t> shift;
+  std::unique_ptr<doe::SobolSequence> sobol;  ///< sampling sobol: the points, shifted
 };
 
 UncertainSampler::UncertainSampler(const UncertainInputs& inputs, std::int64_t samples)
@@ -134,7 +134,8 @@ UncertainSampler::UncertainSampler(const UncertainInputs& inputs, std::int64_t s
   if (samples < 1) throw std::invalid_argument("UncertainSampler: at least one sample");
   if (sampling_ == UncertainSampling::latin_hypercube && dimension_ > 0)
     design_->hypercube = std::make_unique<doe::LatinHypercube>(samples, dimension_, seed_);
-  if (sampling_ == UncertainSampling::sobol) design_->shift = doe::SobolDigitalShift(dimension_, seed_);
+  if (sampling_ == UncertainSampling::sobol)
+    design_->sobol = std::make_unique<doe::SobolSequence>(dimension_, doe::SobolDigitalShift(dimension_, seed_));
 }
 
 UncertainSampler::~UncertainSampler() = default;
@@ -147,7 +148,7 @@ std::vector<double> UncertainSampler::Point(std::int64_t id) const {
   if (sampling_ == UncertainSampling::latin_hypercube) {
     u = design_->hypercube->Point(id);
   } else if (sampling_ == UncertainSampling::sobol) {
-    u = doe::SobolPoint(dimension_, id, design_->shift);
+    u = design_->sobol->Point(id);
   } else {
     auto generator = PlainGenerator(seed_, static_cast<std::uint64_t>(id));
     for (auto& v : u) v = generator.Uniform();

@@ -62,6 +62,11 @@ std::optional<ImpossibleRow> ChangedRecordedInput(const SectionInfo& info, const
 
 CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector<double> inputs,
                         const std::string& worker) {
+  return EvaluateCase(section, section.OutputColumns(), id, std::move(inputs), worker);
+}
+
+CaseRecord EvaluateCase(const CaseSection& section, const std::vector<std::string>& columns, std::int64_t id,
+                        std::vector<double> inputs, const std::string& worker) {
   CaseRecord record;
   record.id = id;
   record.worker = worker;
@@ -69,7 +74,6 @@ CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector
   const auto start = Clock::now();
   try {
     std::vector<double> outputs = section.Evaluate(id, record.inputs);
-    const std::vector<std::string> columns = section.OutputColumns();
     if (outputs.size() != columns.size())
       throw std::logic_error("the section returned " + std::to_string(outputs.size()) + " outputs for " +
                              std::to_string(columns.size()) + " columns");
@@ -324,9 +328,10 @@ void ServeCases(Cluster& cluster, const std::vector<const CaseSection*>& section
     if (chunk.section_index < 0 || static_cast<std::size_t>(chunk.section_index) >= sections.size())
       throw std::logic_error("MPI: work for an unknown section");
     const CaseSection& section = *sections[static_cast<std::size_t>(chunk.section_index)];
+    const std::vector<std::string> columns = section.OutputColumns();
     records.clear();
     for (std::size_t k = 0; k < chunk.ids.size(); ++k)
-      records.push_back(EvaluateCase(section, chunk.ids[k], std::move(chunk.inputs[k]), worker));
+      records.push_back(EvaluateCase(section, columns, chunk.ids[k], std::move(chunk.inputs[k]), worker));
     cluster.SendResults(records);
   }
 }

@@ -68,6 +68,10 @@ class RecordedInputChanged : public std::runtime_error {
 /// Evaluates one case: catches what Evaluate throws and non-finite outputs as failures.
 CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector<double> inputs,
                         const std::string& worker);
+/// The same with the section's OutputColumns() given, for a caller that evaluates many cases
+/// of it (a DOE case spent about 2 % of its time building the column names again).
+CaseRecord EvaluateCase(const CaseSection& section, const std::vector<std::string>& output_columns, std::int64_t id,
+                        std::vector<double> inputs, const std::string& worker);
 
 /// The cases of a section recorded in the store, and how many of them failed.
 struct SectionCounts {

@@ -27,13 +27,14 @@ LocalEvaluation::LocalEvaluation(const CaseSection& section, PendingCases& pendi
   running_ = workers;
   for (int t = 0; t < workers; ++t)
     arena_->arena.enqueue([this, &section, worker = worker_prefix + std::to_string(t + 1)] {
+      const std::vector<std::string> columns = section.OutputColumns();
       for (;;) {
         const std::size_t k = pending_.Take();
         if (k >= pending_.size()) break;
         const std::int64_t id = pending_.id(k);
         CaseRecord record;
         try {
-          record = EvaluateCase(section, id, section.CaseInputs(id), worker);
+          record = EvaluateCase(section, columns, id, section.CaseInputs(id), worker);
         } catch (const std::exception& error) {
           record = CaseRecord{};
           record.id = id;

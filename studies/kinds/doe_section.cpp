@@ -181,7 +181,10 @@ class DoeCases : public engine::CaseSection {
     Validate(base_);
     if (spec_.method == DoeMethod::latin_hypercube)
       hypercube_ = std::make_unique<doe::LatinHypercube>(spec_.samples, spec_.factors.size(), spec_.seed);
-    if (spec_.method == DoeMethod::sobol && spec_.digital_shift) shift_ = doe::SobolDigitalShift(spec_.factors.size(), spec_.seed);
+    if (spec_.method == DoeMethod::sobol)
+      sobol_ = std::make_unique<doe::SobolSequence>(
+          spec_.factors.size(),
+          spec_.digital_shift ? doe::SobolDigitalShift(spec_.factors.size(), spec_.seed) : std::vector<std::uint64_t>());
     for (const auto& f : spec_.factors) {
       levels_.push_back(f.levels);
       ActuatorParams<double> probe;
@@ -217,7 +220,7 @@ class DoeCases : public engine::CaseSection {
     } else if (spec_.method == DoeMethod::latin_hypercube) {
       fractions = hypercube_->Point(id);
     } else {
-      fractions = doe::SobolPoint(n, id, shift_);
+      fractions = sobol_->Point(id);
     }
     std::vector<double> inputs(n);
     for (std::size_t f = 0; f < n; ++f) {
@@ -246,7 +249,7 @@ class DoeCases : public engine::CaseSection {
   ActuatorParams<double> base_;
   CaseOutputEvaluator evaluator_;
   std::unique_ptr<doe::LatinHypercube> hypercube_;
-  std::vector<std::uint64_t> shift_;
+  std::unique_ptr<doe::SobolSequence> sobol_;  ///< method sobol: the points (shifted when digital_shift)
   std::vector<int> levels_;
   std::vector<int> field_index_;
   std::string signature_;

@@ -58,7 +58,9 @@ Json SpecJson(const SensitivitySpec& spec) {
 class SensitivityCases : public engine::CaseSection {
  public:
   explicit SensitivityCases(const SensitivitySpec& spec) : spec_(spec), evaluator_(static_cast<const CaseOutputSpec&>(spec)) {
-    if (spec_.method == SensitivityMethod::sobol) shift_ = doe::SobolDigitalShift(2 * spec_.factors.size(), spec_.seed);
+    if (spec_.method == SensitivityMethod::sobol)
+      sobol_ = std::make_unique<doe::SobolSequence>(2 * spec_.factors.size(),
+                                                    doe::SobolDigitalShift(2 * spec_.factors.size(), spec_.seed));
     Json signature = SpecJson(spec_);
     AddParametersToSignature(signature, spec_.design.params);
     signature_ = signature.dump();
@@ -83,7 +85,7 @@ class SensitivityCases : public engine::CaseSection {
     if (spec_.method == SensitivityMethod::sobol) {
       const sensitivity::SaltelliLayout layout{spec_.samples, d};
       const std::int64_t row = id / static_cast<std::int64_t>(d + 2);
-      u = sensitivity::SaltelliPoint(layout, id, doe::SobolPoint(2 * d, row, shift_));
+      u = sensitivity::SaltelliPoint(layout, id, sobol_->Point(row));
     } else {
       u = Morris().Point(id);
     }
@@ -119,7 +121,7 @@ class SensitivityCases : public engine::CaseSection {
  private:
   SensitivitySpec spec_;
   CaseOutputEvaluator evaluator_;
-  std::vector<std::uint64_t> shift_;
+  std::unique_ptr<doe::SobolSequence> sobol_;  ///< the Saltelli rows' Sobol points (method sobol)
   std::string signature_;
 };
 
