@@ -5,6 +5,7 @@
 add_library(clutchopt_optimize STATIC
   calibration.cpp
   co_design.cpp
+  design_sweeps.cpp
   gradient_check.cpp
   ipopt_driver.cpp
   nlopt_driver.cpp
@@ -23,6 +24,8 @@ target_link_libraries(clutchopt_optimize PUBLIC clutchopt::model clutchopt::simu
 clutchopt_set_options(clutchopt_optimize)
 # CLUTCHOPT_UNITY_BUILD (CMakeLists.txt): 8 files per translation unit, as studies/ (why there).
 set_target_properties(clutchopt_optimize PROPERTIES UNITY_BUILD ${CLUTCHOPT_UNITY_BUILD} UNITY_BUILD_BATCH_SIZE 8)
+# The over-travel sweeps in vector lanes (design_sweeps.cpp says why the option).
+set_source_files_properties(design_sweeps.cpp PROPERTIES COMPILE_OPTIONS -fno-math-errno SKIP_UNITY_BUILD_INCLUSION ON)
 install(TARGETS clutchopt_optimize EXPORT clutchoptTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/clutchopt/optimize
         FILES_MATCHING PATTERN "*.hpp")

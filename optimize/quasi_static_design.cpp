@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <functional>
 #include <limits>
+#include <span>
 #include <stdexcept>
 
 #include <boost/math/tools/minima.hpp>
 
 #include "model/quasi_static_sweep.hpp"
+#include "optimize/design_sweeps.hpp"
 #include "optimize/jet_evaluation.hpp"
 #include "model/plain_text.hpp"  // JoinNames
 
@@ -368,20 +370,23 @@ DesignFigures QuasiStaticDesignProblem::Figures(const ActuatorParams<double>& p)
 
 namespace {
 
-// MinimumOverTravel of q(lp) = value_at(lp) [unit of q] over [travel_begin, travel_end] [m].
-template <class ValueAt>
-TravelMinimum MinimumOfTravelFunction(const ValueAt& value_at, double travel_begin, double travel_end, int sweep_points) {
+// MinimumOverTravel of q(lp) = value_at(lp) [unit of q] over [travel_begin, travel_end] [m];
+// sweep(travels, values) fills values[k] = value_at(travels[k]) for the whole grid at once.
+template <class ValueAt, class Sweep>
+TravelMinimum MinimumOfTravelFunction(const ValueAt& value_at, const Sweep& sweep, double travel_begin, double travel_end,
+                                      int sweep_points) {
   if (sweep_points < 3) throw std::invalid_argument("MinimumOverTravel: sweep_points must be >= 3");
-  TravelMinimum best{value_at(travel_begin), travel_begin};
-  if (!(travel_end > travel_begin)) return best;
+  if (!(travel_end > travel_begin)) return TravelMinimum{value_at(travel_begin), travel_begin};
   std::vector<double> travel(static_cast<std::size_t>(sweep_points)), value(travel.size());
-  for (std::size_t k = 0; k < travel.size(); ++k) {
-    // Both ends exactly: the kiss point is where the fail-safe margin is often smallest.
-    travel[k] = k + 1 == travel.size() ? travel_end
-                                       : travel_begin + (travel_end - travel_begin) * double(k) / double(sweep_points - 1);
-    value[k] = k == 0 ? best.value : value_at(travel[k]);
+  // Both ends exactly: the kiss point is where the fail-safe margin is often smallest.
+  for (std::size_t k = 0; k < travel.size(); ++k)
+    travel[k] = k == 0                 ? travel_begin
+                : k + 1 == travel.size() ? travel_end
+                                         : travel_begin + (travel_end - travel_begin) * double(k) / double(sweep_points - 1);
+  sweep(std::span<const double>(travel), std::span<double>(value));
+  TravelMinimum best{value[0], travel[0]};
+  for (std::size_t k = 1; k < travel.size(); ++k)
     if (value[k] < best.value) best = {value[k], travel[k]};
-  }
   // Refine every bracket that can hold a minimum: each interior local minimum of the
   // sweep (bracket [k−1, k+1]) and the end intervals (a dip inside the first or last
   // interval). Brent's method to half the double mantissa (2^-26 relative in travel, the
@@ -408,14 +413,18 @@ TravelMinimum MinimumOverTravel(const ActuatorParams<double>& p,
   const auto value_at = [&](double lp) {
     return quantity(EvaluateQuasiStaticAtPosition(p, screw, LeverPositionAt(p, screw.travel_per_radian, OperatingVariable::piston_travel, lp)));
   };
-  return MinimumOfTravelFunction(value_at, travel_begin, travel_end, sweep_points);
+  const auto sweep = [&](std::span<const double> travel, std::span<double> value) {
+    for (std::size_t k = 0; k < travel.size(); ++k) value[k] = value_at(travel[k]);
+  };
+  return MinimumOfTravelFunction(value_at, sweep, travel_begin, travel_end, sweep_points);
 }
 
 TravelMinimum MinimumFailSafeMargin(const ActuatorParams<double>& p, double travel_begin, double travel_end,
                                     int sweep_points) {
   // Only Fc − Fseq (model/quasi_static_sweep.hpp): the same doubles as the whole point's.
   const auto margin_at = [&](double lp) { return FailSafeMarginAtPistonTravel(p, lp); };
-  return MinimumOfTravelFunction(margin_at, travel_begin, travel_end, sweep_points);
+  const auto sweep = [&](std::span<const double> travel, std::span<double> margin) { SweepFailSafeMargins(p, travel, margin); };
+  return MinimumOfTravelFunction(margin_at, sweep, travel_begin, travel_end, sweep_points);
 }
 
 DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double target_normal_force) {
@@ -430,10 +439,13 @@ DesignFigures EvaluateDesignFigures(const ActuatorParams<double>& p, double targ
   // The figures read only the engagement quantities (model/quasi_static_sweep.hpp), the
   // screw's tangent and torque ratios once per design: the same doubles as EvaluateQuasiStaticAt's.
   const EngagementSweepScrew<double> screw = DeriveEngagementSweepScrew(p.screw);
+  std::vector<double> travel(static_cast<std::size_t>(points));
+  for (int k = 0; k < points; ++k) travel[static_cast<std::size_t>(k)] = d.piston_travel_at_target_m * double(k) / double(points - 1);
+  EngagementSweep sweep;
+  SweepEngagement(p, screw, travel, sweep);
   EngagementPoint<double> previous{};
   for (int k = 0; k < points; ++k) {
-    const double lp = d.piston_travel_at_target_m * double(k) / double(points - 1);
-    const EngagementPoint<double> q = EngagementAtPistonTravel(p, screw, lp);
+    const EngagementPoint<double> q = sweep.At(static_cast<std::size_t>(k));
     d.peak_motor_torque_engaging_Nm = std::max(d.peak_motor_torque_engaging_Nm, std::abs(q.motor_torque_engaging));
     d.peak_motor_current_engaging_A = std::max(d.peak_motor_current_engaging_A, std::abs(q.motor_current_engaging));
     d.min_spring_force_N = std::min(d.min_spring_force_N, q.spring_force);

@@ -106,6 +106,7 @@ clutchopt_add_test_executable(optimize_tests
     optimize/calibration_test.cpp
     optimize/closed_loop_multi_objective_test.cpp
     optimize/co_design_test.cpp
+    optimize/design_sweeps_test.cpp
     optimize/epsilon_constraint_test.cpp
     optimize/gradient_check_test.cpp
     optimize/multi_objective_test.cpp

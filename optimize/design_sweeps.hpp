@@ -1,0 +1,22 @@
+// The two sweeps over the piston travel of every design's over-travel figures
+// (EvaluateDesignFigures, optimize/quasi_static_design.hpp): the fail-safe margin at each
+// travel of [kiss point, lp*] and the engagement quantities at each travel of [0, lp*], by the
+// batched forms of model/quasi_static_sweep.hpp, compiled for vector instructions
+// (design_sweeps.cpp says how). Each value is the double the one-travel form gives.
+#pragma once
+
+#include <span>
+
+#include "model/actuator_params.hpp"
+#include "model/quasi_static_sweep.hpp"
+
+namespace clutchopt::optimize {
+
+/// margin[k] = FailSafeMarginAtPistonTravel(p, travel[k]) [N] for travels [m].
+void SweepFailSafeMargins(const ActuatorParams<double>& p, std::span<const double> travel, std::span<double> margin);
+
+/// sweep.At(k) = EngagementAtPistonTravel(p, screw, travel[k]) for travels [m].
+void SweepEngagement(const ActuatorParams<double>& p, const EngagementSweepScrew<double>& screw,
+                     std::span<const double> travel, EngagementSweep& sweep);
+
+}  // namespace clutchopt::optimize
