@@ -32,19 +32,7 @@ bool SameDouble(double a, double b) {
   return std::abs(a - b) <= 4.0 * std::numeric_limits<double>::epsilon() * std::max(std::abs(a), std::abs(b));
 }
 
-ActuatorParams<double> RandomDesign(std::mt19937_64& rng) {
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  ActuatorParams<double> p = testing::RandomParams(rng);
-  if (unit(rng) < 0.5) p.diaphragm = DownwardDiaphragm<double>();
-  for (std::size_t k = 1; k <= 5; ++k) p.diaphragm.piston_force_coefficients[k] *= 0.5 + unit(rng);
-  p.piston_arm_model = unit(rng) < 0.5 ? PistonArmModel::as_printed : PistonArmModel::virtual_work;
-  p.screw.lead_angle = 0.05 + 0.3 * unit(rng);
-  p.screw.acting_radius = 1e-3 + 9e-3 * unit(rng);
-  p.screw.kinetic_friction = 0.2 * unit(rng);
-  p.screw.static_friction = p.screw.kinetic_friction * (1.0 + unit(rng));
-  p.motor.torque_constant = 0.01 + 0.1 * unit(rng);
-  return p;
-}
+ActuatorParams<double> RandomDesign(std::mt19937_64& rng) { return testing::RandomSweepDesign(rng); }
 
 TEST_CASE("the reduced sweep quantities equal the whole quasi-static point's over random designs", "[quasi_static][sweep]") {
   std::mt19937_64 rng(27);

@@ -54,4 +54,20 @@ inline bool DerivativesAgree(double analytic, double central_h, double central_2
   return std::abs(analytic - numeric) <= DerivativeTolerance(analytic, central_h, central_2h, value_scale, h);
 }
 
+/// RandomParams with what a sweep over the travel meets: a rising or a falling diaphragm (its
+/// piston-force coefficients scaled), either piston-arm model, and a random screw and motor.
+inline ActuatorParams<double> RandomSweepDesign(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  ActuatorParams<double> p = RandomParams(rng);
+  if (unit(rng) < 0.5) p.diaphragm = DownwardDiaphragm<double>();
+  for (std::size_t k = 1; k <= 5; ++k) p.diaphragm.piston_force_coefficients[k] *= 0.5 + unit(rng);
+  p.piston_arm_model = unit(rng) < 0.5 ? PistonArmModel::as_printed : PistonArmModel::virtual_work;
+  p.screw.lead_angle = 0.05 + 0.3 * unit(rng);
+  p.screw.acting_radius = 1e-3 + 9e-3 * unit(rng);
+  p.screw.kinetic_friction = 0.2 * unit(rng);
+  p.screw.static_friction = p.screw.kinetic_friction * (1.0 + unit(rng));
+  p.motor.torque_constant = 0.01 + 0.1 * unit(rng);
+  return p;
+}
+
 }  // namespace clutchopt::testing
