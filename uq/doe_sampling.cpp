@@ -114,7 +114,9 @@ std::vector<double> SobolSequence::Point(std::int64_t id) const {
   // x_1 .. x_{2^m}: x_0's stratum [0, 2^-m) of every factor stays empty and x_{2^m} doubles
   // up in [2^-m, 2^(1-m)).
   std::vector<std::uint64_t> words(dimensions_, 0);
-  if (id > 0 && engine_) {
+  if (id > 0) {
+    if (dimensions_ == 0) throw std::invalid_argument("SobolPoint: zero dimensions");
+    if (!engine_) throw std::logic_error("SobolSequence: used after it was moved from");
     boost::random::sobol sequence = engine_->prototype;  // the copy moves; the prototype stays at its start
     sequence.seed(static_cast<std::uint64_t>(id - 1));
     for (auto& word : words) word = sequence();

@@ -75,13 +75,16 @@ std::vector<double> SobolPoint(std::size_t dimensions, std::int64_t id, const st
 /// Point is const and may be called from many threads at once.
 class SobolSequence {
  public:
-  /// Throws std::invalid_argument when `shift` is neither empty nor one word per dimension.
+  /// Throws std::invalid_argument when `shift` is neither empty nor one word per dimension, and
+  /// Boost's error for more dimensions than SobolMaxDimension() (here, where SobolPoint before
+  /// SobolSequence threw it only for an id > 0).
   explicit SobolSequence(std::size_t dimensions, std::vector<std::uint64_t> shift = {});
   ~SobolSequence();
   SobolSequence(SobolSequence&&) noexcept;
   SobolSequence& operator=(SobolSequence&&) noexcept;
 
-  /// SobolPoint(dimensions, id, shift); std::out_of_range for id < 0.
+  /// SobolPoint(dimensions, id, shift); std::out_of_range for id < 0, std::invalid_argument
+  /// for an id > 0 in zero dimensions (the origin, id 0, has none).
   std::vector<double> Point(std::int64_t id) const;
   std::size_t dimensions() const { return dimensions_; }
 

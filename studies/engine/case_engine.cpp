@@ -60,9 +60,31 @@ std::optional<ImpossibleRow> ChangedRecordedInput(const SectionInfo& info, const
   return std::nullopt;
 }
 
+namespace {
+
+// A failed record of case `id` for an error that came before its evaluation.
+CaseRecord FailedBeforeEvaluation(std::int64_t id, std::vector<double> inputs, const std::string& worker,
+                                  const std::exception& error) {
+  CaseRecord record;
+  record.id = id;
+  record.worker = worker;
+  record.inputs = std::move(inputs);
+  record.error = error.what();
+  if (record.error.empty()) record.error = "failed (exception without a message)";
+  return record;
+}
+
+}  // namespace
+
 CaseRecord EvaluateCase(const CaseSection& section, std::int64_t id, std::vector<double> inputs,
                         const std::string& worker) {
-  return EvaluateCase(section, section.OutputColumns(), id, std::move(inputs), worker);
+  std::vector<std::string> columns;
+  try {
+    columns = section.OutputColumns();
+  } catch (const std::exception& error) {  // a failed case, as when Evaluate throws
+    return FailedBeforeEvaluation(id, std::move(inputs), worker, error);
+  }
+  return EvaluateCase(section, columns, id, std::move(inputs), worker);
 }
 
 CaseRecord EvaluateCase(const CaseSection& section, const std::vector<std::string>& columns, std::int64_t id,
@@ -328,10 +350,16 @@ void ServeCases(Cluster& cluster, const std::vector<const CaseSection*>& section
     if (chunk.section_index < 0 || static_cast<std::size_t>(chunk.section_index) >= sections.size())
       throw std::logic_error("MPI: work for an unknown section");
     const CaseSection& section = *sections[static_cast<std::size_t>(chunk.section_index)];
-    const std::vector<std::string> columns = section.OutputColumns();
     records.clear();
-    for (std::size_t k = 0; k < chunk.ids.size(); ++k)
-      records.push_back(EvaluateCase(section, columns, chunk.ids[k], std::move(chunk.inputs[k]), worker));
+    try {
+      const std::vector<std::string> columns = section.OutputColumns();
+      for (std::size_t k = 0; k < chunk.ids.size(); ++k)
+        records.push_back(EvaluateCase(section, columns, chunk.ids[k], std::move(chunk.inputs[k]), worker));
+    } catch (const std::exception& error) {  // the chunk's cases fail, as when Evaluate throws
+      records.clear();
+      for (std::size_t k = 0; k < chunk.ids.size(); ++k)
+        records.push_back(FailedBeforeEvaluation(chunk.ids[k], std::move(chunk.inputs[k]), worker, error));
+    }
     cluster.SendResults(records);
   }
 }

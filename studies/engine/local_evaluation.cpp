@@ -21,20 +21,21 @@ struct LocalEvaluation::Arena {
 LocalEvaluation::LocalEvaluation(const CaseSection& section, PendingCases& pending, int threads,
                                  const std::string& worker_prefix)
     : pending_(pending) {
+  // Here, not in a task: an exception escaping an enqueued task ends the process.
+  output_columns_ = section.OutputColumns();
   const int workers = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), pending.size()));
   if (workers == 0) return;
   arena_ = std::make_unique<Arena>(workers);
   running_ = workers;
   for (int t = 0; t < workers; ++t)
     arena_->arena.enqueue([this, &section, worker = worker_prefix + std::to_string(t + 1)] {
-      const std::vector<std::string> columns = section.OutputColumns();
       for (;;) {
         const std::size_t k = pending_.Take();
         if (k >= pending_.size()) break;
         const std::int64_t id = pending_.id(k);
         CaseRecord record;
         try {
-          record = EvaluateCase(section, columns, id, section.CaseInputs(id), worker);
+          record = EvaluateCase(section, output_columns_, id, section.CaseInputs(id), worker);
         } catch (const std::exception& error) {
           record = CaseRecord{};
           record.id = id;

@@ -65,6 +65,7 @@ class LocalEvaluation {
   static constexpr std::size_t kWakeBatch = 64;  ///< records that wake a waiting collector
   struct Arena;  // oneTBB's arena and control, kept out of this header
   PendingCases& pending_;
+  std::vector<std::string> output_columns_;  ///< the section's, built once on the constructing thread
   std::unique_ptr<Arena> arena_;
   std::mutex mutex_;
   std::condition_variable wake_;

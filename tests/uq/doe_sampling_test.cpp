@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <stdexcept>
 #include <vector>
 
 #include <boost/random/sobol.hpp>
@@ -290,6 +291,31 @@ TEST_CASE("full factorial: every level combination once, first factor slowest", 
   CHECK(FullFactorialCount(levels, 23) == -1);
   CHECK(FullFactorialCount({1000, 1000, 1000}, 1000000) == -1);
   CHECK_THROWS(FullFactorialLevels(levels, 24));
+}
+
+TEST_CASE("sobol: a sequence's points in any order are those of the sequence drawn in order", "[doe][sampling]") {
+  // SobolSequence copies its engine for each point: a point that moved the prototype would
+  // shift every later one. Expected: Boost's engine drawn in order, point id - 1 for id >= 1.
+  const std::size_t d = 5;
+  const auto shift = SobolDigitalShift(d, 9);
+  const SobolSequence sequence(d, shift);
+  std::vector<std::vector<std::uint64_t>> words(600, std::vector<std::uint64_t>(d, 0));
+  boost::random::sobol in_order(d);
+  for (std::size_t id = 1; id < words.size(); ++id)
+    for (auto& word : words[id]) word = in_order();
+  std::vector<std::int64_t> ids(words.size());
+  for (std::size_t k = 0; k < ids.size(); ++k) ids[k] = static_cast<std::int64_t>((k * 337) % ids.size());  // 337 prime to 600
+  for (const std::int64_t id : ids) {
+    const auto point = sequence.Point(id);
+    for (std::size_t f = 0; f < d; ++f) {
+      INFO("id " << id << ", dimension " << f);
+      CHECK(point[f] == std::ldexp(static_cast<double>((words[static_cast<std::size_t>(id)][f] ^ shift[f]) >> 11), -53));
+    }
+  }
+  CHECK(SobolSequence(0).Point(0).empty());  // the origin of no dimensions
+  CHECK_THROWS_AS(SobolSequence(0).Point(1), std::invalid_argument);
+  CHECK_THROWS_AS(SobolSequence(2, {1, 2, 3}), std::invalid_argument);
+  CHECK_THROWS_AS(sequence.Point(-1), std::out_of_range);
 }
 
 }  // namespace uq_doe_sampling_test
