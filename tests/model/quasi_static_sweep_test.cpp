@@ -49,14 +49,10 @@ TEST_CASE("the reduced sweep quantities equal the whole quasi-static point's ove
       const double margin = FailSafeMarginAtPistonTravel(p, lp);
       INFO("design " << design << ", lp = " << lp << " m");
       CHECK(SameDouble(margin, q.fail_safe_margin));
-      CHECK(SameDouble(e.motor_angle, q.motor_angle));
-      CHECK(SameDouble(e.spring_force, q.spring_force));
-      CHECK(SameDouble(e.aiding_force, q.aiding_force));
-      CHECK(SameDouble(e.piston_force, q.piston_force));
-      CHECK(SameDouble(e.slider_force, q.slider_force));
-      CHECK(SameDouble(e.motor_torque_engaging, q.motor_torque_engaging));
-      CHECK(SameDouble(e.motor_torque_releasing, q.motor_torque_releasing));
-      CHECK(SameDouble(e.motor_current_engaging, q.motor_current_engaging));
+      testing::CheckEngagementFields(e, q, [](const char* field, double a, double b) {
+        INFO(field);
+        CHECK(SameDouble(a, b));
+      });
       ++points;
       negative_slider_force += q.slider_force < 0.0 ? 1 : 0;
       negative_margin += q.fail_safe_margin < 0.0 ? 1 : 0;

@@ -52,14 +52,10 @@ void CheckSweeps(const ActuatorParams<double>& p, const std::vector<double>& tra
       INFO((build == optimize::SweepInstructions::best ? "best" : "baseline") << " build, travel " << travel[k] << " m");
       CHECK(Same(margin[k], FailSafeMarginAtPistonTravel(p, travel[k])));
       const EngagementPoint<double> swept = sweep.At(k), alone = EngagementAtPistonTravel(p, screw, travel[k]);
-      CHECK(Same(swept.motor_angle, alone.motor_angle));
-      CHECK(Same(swept.spring_force, alone.spring_force));
-      CHECK(Same(swept.aiding_force, alone.aiding_force));
-      CHECK(Same(swept.piston_force, alone.piston_force));
-      CHECK(Same(swept.slider_force, alone.slider_force));
-      CHECK(Same(swept.motor_torque_engaging, alone.motor_torque_engaging));
-      CHECK(Same(swept.motor_torque_releasing, alone.motor_torque_releasing));
-      CHECK(Same(swept.motor_current_engaging, alone.motor_current_engaging));
+      testing::CheckEngagementFields(swept, alone, [](const char* field, double a, double b) {
+        INFO(field);
+        CHECK(Same(a, b));
+      });
     }
   }
 }

@@ -70,4 +70,19 @@ inline ActuatorParams<double> RandomSweepDesign(std::mt19937_64& rng) {
   return p;
 }
 
+/// `check(name, a.field, b.field)` for each field of an EngagementPoint
+/// (model/quasi_static_sweep.hpp) between `a` and `b`, which may be an EngagementPoint or a
+/// QuasiStaticPoint (the fields of the same names).
+template <class A, class B, class Check>
+void CheckEngagementFields(const A& a, const B& b, const Check& check) {
+  check("motor_angle", a.motor_angle, b.motor_angle);
+  check("spring_force", a.spring_force, b.spring_force);
+  check("aiding_force", a.aiding_force, b.aiding_force);
+  check("piston_force", a.piston_force, b.piston_force);
+  check("slider_force", a.slider_force, b.slider_force);
+  check("motor_torque_engaging", a.motor_torque_engaging, b.motor_torque_engaging);
+  check("motor_torque_releasing", a.motor_torque_releasing, b.motor_torque_releasing);
+  check("motor_current_engaging", a.motor_current_engaging, b.motor_current_engaging);
+}
+
 }  // namespace clutchopt::testing
